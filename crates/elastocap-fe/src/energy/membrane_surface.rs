@@ -1,0 +1,30 @@
+//! Membrane surface energies per current area (fourth and fifth integrals of
+//! (5.1)): gamma_sl + gamma_sv on the wet part, 2 gamma_sv on the dry part.
+
+use num_dual::DualNum;
+
+use super::{frustum_area, Density};
+use crate::mesh::{Element, Geometry, Part};
+
+#[derive(Debug, Clone, Copy)]
+pub struct MembraneSurface {
+    /// gamma_sl + gamma_sv
+    pub gamma_wet: f64,
+    /// 2 gamma_sv
+    pub gamma_dry: f64,
+}
+
+impl Density for MembraneSurface {
+    const NAME: &'static str = "membrane_surface";
+    fn applies(&self, part: Part) -> bool {
+        part != Part::Drop
+    }
+    fn element<D: DualNum<Primitive = f64> + Copy>(&self, e: &Element, g: &Geometry<D>) -> D {
+        let gamma = if e.part == Part::Wet {
+            self.gamma_wet
+        } else {
+            self.gamma_dry
+        };
+        frustum_area(g) * gamma
+    }
+}

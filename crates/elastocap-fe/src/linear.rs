@@ -1,0 +1,167 @@
+//! Sparse symmetric factorization with inertia (faer's simplicial LDL^T).
+//!
+//! The symbolic analysis (AMD ordering, elimination tree, pattern of L) is
+//! done once per mesh layout and reused by every numeric factorization —
+//! across Newton iterations, inertia corrections and warm-started solves.
+//! The signs of D give the inertia of the factored matrix (Sylvester's law).
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Par, Side};
+
+use crate::assembly::HessianPattern;
+
+/// Counts of positive, negative and zero pivots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Inertia {
+    pub positive: usize,
+    pub negative: usize,
+    pub zero: usize,
+}
+
+/// Why a factorization could not be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LinearError {
+    #[error("symbolic analysis failed: {0}")]
+    Symbolic(String),
+    #[error("zero or non-finite pivot at position {0}")]
+    ZeroPivot(usize),
+}
+
+/// A reusable LDL^T factorization of matrices with one fixed pattern.
+pub struct Ldlt {
+    symbolic: SymbolicCholesky<usize>,
+    l_col_ptr: Vec<usize>,
+    values: Vec<f64>,
+    mem: MemBuffer,
+    n: usize,
+    factored: bool,
+}
+
+impl Ldlt {
+    /// Symbolic analysis of `pattern` (done once).
+    pub fn analyze(pattern: &HessianPattern) -> Result<Ldlt, LinearError> {
+        let n = pattern.n;
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
+            ..Default::default()
+        };
+        let symbolic = factorize_symbolic_cholesky(sym, Side::Upper, SymmetricOrdering::Amd, params)
+            .map_err(|e| LinearError::Symbolic(format!("{e:?}")))?;
+        let l_col_ptr = match symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) => s.col_ptr().to_vec(),
+            SymbolicCholeskyRaw::Supernodal(_) => {
+                return Err(LinearError::Symbolic("expected a simplicial factorization".into()))
+            }
+        };
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]);
+        let mem = MemBuffer::new(req);
+        let values = vec![0.0; symbolic.len_val()];
+        Ok(Ldlt {
+            symbolic,
+            l_col_ptr,
+            values,
+            mem,
+            n,
+            factored: false,
+        })
+    }
+
+    /// Numeric factorization of the matrix with `values` on `pattern`'s
+    /// upper triangle; returns its inertia.
+    pub fn factor(&mut self, pattern: &HessianPattern, values: &[f64]) -> Result<Inertia, LinearError> {
+        self.factored = false;
+        let n = self.n;
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
+        let a = SparseColMatRef::new(sym, values);
+        let stack = MemStack::new(&mut self.mem);
+        self.symbolic
+            .factorize_numeric_ldlt(
+                &mut self.values,
+                a,
+                Side::Upper,
+                LdltRegularization::default(),
+                Par::Seq,
+                stack,
+                Default::default(),
+            )
+            .map_err(|e| match e {
+                faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index } => LinearError::ZeroPivot(index),
+            })?;
+        let mut inertia = Inertia::default();
+        for k in 0..n {
+            let d = self.values[self.l_col_ptr[k]];
+            if !d.is_finite() {
+                return Err(LinearError::ZeroPivot(k));
+            }
+            if d > 0.0 {
+                inertia.positive += 1;
+            } else if d < 0.0 {
+                inertia.negative += 1;
+            } else {
+                inertia.zero += 1;
+            }
+        }
+        self.factored = true;
+        Ok(inertia)
+    }
+
+    /// Solve A x = rhs in place with the last factorization.
+    pub fn solve(&mut self, rhs: &mut [f64]) {
+        assert!(self.factored, "solve before a successful factorization");
+        let ldlt = faer::sparse::linalg::cholesky::LdltRef::new(&self.symbolic, &self.values);
+        let stack = MemStack::new(&mut self.mem);
+        let n = self.n;
+        let m = MatMut::from_column_major_slice_mut(rhs, n, 1);
+        ldlt.solve_in_place_with_conj(Conj::No, m, Par::Seq, stack);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 1D chain with an indefinite diagonal: inertia and solve.
+    #[test]
+    fn inertia_and_solve_on_a_small_indefinite_matrix() {
+        let n = 6;
+        let mut col_ptr = vec![0];
+        let mut row_idx = vec![];
+        let mut vals = vec![];
+        for c in 0..n {
+            if c > 0 {
+                row_idx.push(c - 1);
+                vals.push(1.0);
+            }
+            row_idx.push(c);
+            vals.push(if c == 2 { -3.0 } else { 4.0 });
+            col_ptr.push(row_idx.len());
+        }
+        let pattern = HessianPattern {
+            n,
+            col_ptr,
+            row_idx,
+            element_slots: vec![],
+            diag: vec![],
+        };
+        let mut f = Ldlt::analyze(&pattern).unwrap();
+        let inertia = f.factor(&pattern, &vals).unwrap();
+        assert_eq!(inertia.negative, 1);
+        assert_eq!(inertia.positive, 5);
+        let x: Vec<f64> = (0..n).map(|i| i as f64 + 1.0).collect();
+        let mut b = pattern.sym_mul(&vals, &x);
+        f.solve(&mut b);
+        for i in 0..n {
+            assert!((b[i] - x[i]).abs() < 1e-12);
+        }
+    }
+}

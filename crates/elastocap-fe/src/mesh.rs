@@ -1,0 +1,610 @@
+//! The discretization: which unknowns exist, and where every node is as an
+//! affine function of them.
+//!
+//! Unknowns (docs/theory.md §3):
+//! - drop meridian, nodes 0 (apex, on the axis) .. n_drop (triple point):
+//!   the apex height z_a, and for each interior node i one normal offset h_i
+//!   from a guide polyline P (equal arc length), the guide being dragged
+//!   affinely with the apex and the triple point:
+//!   x_i = P_i + w_i (x_T - P_N) + (1 - w_i) ((0, z_a) - P_0) + h_i n_i.
+//!   One unknown per node: no node can slide along the curve, so the
+//!   Hessian has no zero-energy tangential mode.
+//! - the triple point x_T = (r_T, z_T), shared by drop, wet and dry membrane;
+//! - wet membrane nodes 0 (centre, r = 0) .. n_wet (triple point): z_c and
+//!   (r_i, z_i), at reference radii R_i = A xi_i;
+//! - dry membrane nodes 0 (triple point) .. n_dry (clamp, fixed at (1, 0)):
+//!   (r_j, z_j) at R_j = A + (1 - A) xi_j;
+//! - A, the reference radius of the contact circle: a free unknown, so
+//!   stretch continuity (5.12) emerges from dH/dA = 0.
+
+/// Which curve an element belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    Drop,
+    Wet,
+    Dry,
+}
+
+/// Element counts of the three curves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    pub n_drop: usize,
+    pub n_wet: usize,
+    pub n_dry: usize,
+}
+
+/// Slot that an element does not use.
+pub const NONE: usize = usize::MAX;
+/// Unknowns an element depends on, at most.
+pub const LOCAL: usize = 5;
+
+impl Layout {
+    /// Split a total element count over drop : wet : dry as 0.4 : 0.3 : 0.3.
+    pub fn from_total(elements: usize) -> Layout {
+        let n_drop = ((0.4 * elements as f64).round() as usize).max(8);
+        let n_wet = ((0.3 * elements as f64).round() as usize).max(8);
+        let n_dry = elements.saturating_sub(n_drop + n_wet).max(8);
+        Layout {
+            n_drop,
+            n_wet,
+            n_dry,
+        }
+    }
+    pub fn elements(&self) -> usize {
+        self.n_drop + self.n_wet + self.n_dry
+    }
+    pub const Z_APEX: usize = 0;
+    /// Normal offset of interior drop node i (1 <= i < n_drop).
+    pub fn h(&self, i: usize) -> usize {
+        debug_assert!(i >= 1 && i < self.n_drop);
+        i
+    }
+    pub fn r_t(&self) -> usize {
+        self.n_drop
+    }
+    pub fn z_t(&self) -> usize {
+        self.n_drop + 1
+    }
+    pub fn z_centre(&self) -> usize {
+        self.n_drop + 2
+    }
+    /// r of interior wet node i (1 <= i < n_wet); z is the next index.
+    pub fn wet_r(&self, i: usize) -> usize {
+        debug_assert!(i >= 1 && i < self.n_wet);
+        self.n_drop + 3 + 2 * (i - 1)
+    }
+    /// r of interior dry node j (1 <= j < n_dry); z is the next index.
+    pub fn dry_r(&self, j: usize) -> usize {
+        debug_assert!(j >= 1 && j < self.n_dry);
+        self.n_drop + 3 + 2 * (self.n_wet - 1) + 2 * (j - 1)
+    }
+    pub fn contact_reference(&self) -> usize {
+        self.n_drop + 3 + 2 * (self.n_wet - 1) + 2 * (self.n_dry - 1)
+    }
+    /// Number of primal unknowns (the multiplier p is kept apart).
+    pub fn n_unknowns(&self) -> usize {
+        self.contact_reference() + 1
+    }
+}
+
+/// A node position as an affine function of at most four unknowns.
+#[derive(Debug, Clone, Copy)]
+pub struct NodeMap {
+    pub base: [f64; 2],
+    pub terms: [(usize, [f64; 2]); 4],
+}
+
+impl NodeMap {
+    fn fixed(base: [f64; 2]) -> NodeMap {
+        NodeMap {
+            base,
+            terms: [(NONE, [0.0; 2]); 4],
+        }
+    }
+    fn free(r: usize, z: usize) -> NodeMap {
+        let mut m = NodeMap::fixed([0.0; 2]);
+        m.terms[0] = (r, [1.0, 0.0]);
+        m.terms[1] = (z, [0.0, 1.0]);
+        m
+    }
+    pub fn eval(&self, u: &[f64]) -> [f64; 2] {
+        let mut x = self.base;
+        for &(k, c) in &self.terms {
+            if k != NONE {
+                x[0] += c[0] * u[k];
+                x[1] += c[1] * u[k];
+            }
+        }
+        x
+    }
+}
+
+/// The drop's guide polyline: node i sits at offset h_i along normal n_i.
+#[derive(Debug, Clone)]
+pub struct DropGuide {
+    pub p: Vec<[f64; 2]>,
+    pub normal: Vec<[f64; 2]>,
+    /// arc-length fraction of each guide node
+    pub w: Vec<f64>,
+}
+
+impl DropGuide {
+    /// Guide through `nodes` resampled to equal arc length along the polyline.
+    pub fn equal_arc_length(nodes: &[[f64; 2]], n: usize) -> DropGuide {
+        let mut s = vec![0.0; nodes.len()];
+        for i in 1..nodes.len() {
+            s[i] = s[i - 1] + dist(nodes[i - 1], nodes[i]);
+        }
+        let total = s[nodes.len() - 1];
+        let mut p = Vec::with_capacity(n + 1);
+        let mut k = 0;
+        for i in 0..=n {
+            let target = total * i as f64 / n as f64;
+            while k + 2 < nodes.len() && s[k + 1] < target {
+                k += 1;
+            }
+            let seg = (s[k + 1] - s[k]).max(f64::MIN_POSITIVE);
+            let t = ((target - s[k]) / seg).clamp(0.0, 1.0);
+            p.push([
+                nodes[k][0] + t * (nodes[k + 1][0] - nodes[k][0]),
+                nodes[k][1] + t * (nodes[k + 1][1] - nodes[k][1]),
+            ]);
+        }
+        p[0] = [0.0, nodes[0][1]];
+        p[n] = nodes[nodes.len() - 1];
+        DropGuide::through(p)
+    }
+
+    /// Guide with the given nodes, normals from central differences.
+    pub fn through(p: Vec<[f64; 2]>) -> DropGuide {
+        let n = p.len() - 1;
+        let mut s = vec![0.0; n + 1];
+        for i in 1..=n {
+            s[i] = s[i - 1] + dist(p[i - 1], p[i]);
+        }
+        let w = s.iter().map(|x| x / s[n]).collect();
+        let normal = (0..=n)
+            .map(|i| {
+                let a = p[i.saturating_sub(1)];
+                let b = p[(i + 1).min(n)];
+                let (tr, tz) = (b[0] - a[0], b[1] - a[1]);
+                let l = (tr * tr + tz * tz).sqrt();
+                [tz / l, -tr / l]
+            })
+            .collect();
+        DropGuide { p, normal, w }
+    }
+}
+
+fn slot(k: usize, dofs: &mut [usize; LOCAL]) -> usize {
+    if let Some(s) = dofs.iter().position(|&d| d == k) {
+        return s;
+    }
+    let s = dofs
+        .iter()
+        .position(|&d| d == NONE)
+        .expect("at most 5 unknowns per element");
+    dofs[s] = k;
+    s
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+}
+
+/// One element: its unknowns and its two end nodes (and reference radii) as
+/// affine functions of them.
+#[derive(Debug, Clone)]
+pub struct Element {
+    pub part: Part,
+    /// index of the element within its part (0 = first from the axis, or the triple point for dry)
+    pub index: usize,
+    pub dofs: [usize; LOCAL],
+    pub xa0: [f64; 2],
+    pub xa: [[f64; 2]; LOCAL],
+    pub xb0: [f64; 2],
+    pub xb: [[f64; 2]; LOCAL],
+    /// reference radius R = R0 + sum R[k] u_k (membrane only)
+    pub ra0: f64,
+    pub ra: [f64; LOCAL],
+    pub rb0: f64,
+    pub rb: [f64; LOCAL],
+    /// first wet element: R_a = 0 and r_a = 0 identically
+    pub on_axis: bool,
+}
+
+/// Element geometry in terms of (possibly dual) numbers.
+pub struct Geometry<D> {
+    pub xa: [D; 2],
+    pub xb: [D; 2],
+    pub ra: D,
+    pub rb: D,
+}
+
+impl Element {
+    fn new(part: Part, index: usize, a: NodeMap, b: NodeMap, ra: (f64, f64), rb: (f64, f64), a_dof: usize) -> Element {
+        let mut dofs = [NONE; LOCAL];
+        let mut e = Element {
+            part,
+            index,
+            dofs,
+            xa0: a.base,
+            xa: [[0.0; 2]; LOCAL],
+            xb0: b.base,
+            xb: [[0.0; 2]; LOCAL],
+            ra0: ra.0,
+            ra: [0.0; LOCAL],
+            rb0: rb.0,
+            rb: [0.0; LOCAL],
+            on_axis: false,
+        };
+        for &(k, c) in &a.terms {
+            if k != NONE {
+                let s = slot(k, &mut dofs);
+                e.xa[s][0] += c[0];
+                e.xa[s][1] += c[1];
+            }
+        }
+        for &(k, c) in &b.terms {
+            if k != NONE {
+                let s = slot(k, &mut dofs);
+                e.xb[s][0] += c[0];
+                e.xb[s][1] += c[1];
+            }
+        }
+        if part != Part::Drop && (ra.1 != 0.0 || rb.1 != 0.0) {
+            let s = slot(a_dof, &mut dofs);
+            e.ra[s] = ra.1;
+            e.rb[s] = rb.1;
+        }
+        e.dofs = dofs;
+        e
+    }
+
+    /// An element whose local unknowns are its end points' Cartesian
+    /// coordinates (r_a, z_a, r_b, z_b) with fixed reference radii: used to
+    /// take derivatives with respect to one node alone (reactions).
+    pub fn cartesian(part: Part, index: usize, r_ref: (f64, f64), on_axis: bool) -> Element {
+        let mut xa = [[0.0; 2]; LOCAL];
+        let mut xb = [[0.0; 2]; LOCAL];
+        xa[0] = [1.0, 0.0];
+        xa[1] = [0.0, 1.0];
+        xb[2] = [1.0, 0.0];
+        xb[3] = [0.0, 1.0];
+        Element {
+            part,
+            index,
+            dofs: [0, 1, 2, 3, NONE],
+            xa0: [0.0; 2],
+            xa,
+            xb0: [0.0; 2],
+            xb,
+            ra0: r_ref.0,
+            ra: [0.0; LOCAL],
+            rb0: r_ref.1,
+            rb: [0.0; LOCAL],
+            on_axis,
+        }
+    }
+
+    /// Local unknown values gathered from the global vector.
+    pub fn gather(&self, u: &[f64]) -> [f64; LOCAL] {
+        let mut l = [0.0; LOCAL];
+        for (s, &k) in self.dofs.iter().enumerate() {
+            if k != NONE {
+                l[s] = u[k];
+            }
+        }
+        l
+    }
+
+    /// Geometry from local unknowns.
+    pub fn geometry<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, l: &[D; LOCAL]) -> Geometry<D> {
+        let mut xa = [D::from(self.xa0[0]), D::from(self.xa0[1])];
+        let mut xb = [D::from(self.xb0[0]), D::from(self.xb0[1])];
+        let mut ra = D::from(self.ra0);
+        let mut rb = D::from(self.rb0);
+        for s in 0..LOCAL {
+            if self.dofs[s] == NONE {
+                continue;
+            }
+            let v = l[s];
+            for c in 0..2 {
+                if self.xa[s][c] != 0.0 {
+                    xa[c] += v * self.xa[s][c];
+                }
+                if self.xb[s][c] != 0.0 {
+                    xb[c] += v * self.xb[s][c];
+                }
+            }
+            if self.ra[s] != 0.0 {
+                ra += v * self.ra[s];
+            }
+            if self.rb[s] != 0.0 {
+                rb += v * self.rb[s];
+            }
+        }
+        Geometry { xa, xb, ra, rb }
+    }
+}
+
+/// The whole mesh: layout, drop guide and membrane reference parameters.
+#[derive(Debug, Clone)]
+pub struct Mesh {
+    pub layout: Layout,
+    pub guide: DropGuide,
+    /// wet nodes at R = A xi (xi in [0, 1])
+    pub xi_wet: Vec<f64>,
+    /// dry nodes at R = A + (1 - A) xi
+    pub xi_dry: Vec<f64>,
+    /// contact radius the dry grading was built for (kept across refinements)
+    pub a_ref: f64,
+    pub elements: Vec<Element>,
+}
+
+impl Mesh {
+    /// A mesh with uniform wet nodes and dry nodes graded geometrically from
+    /// the triple point so that the first dry element matches the wet ones
+    /// at the reference contact radius `a_ref`.
+    pub fn new(layout: Layout, guide: DropGuide, a_ref: f64) -> Mesh {
+        let xi_wet = (0..=layout.n_wet).map(|i| i as f64 / layout.n_wet as f64).collect();
+        let xi_dry = dry_grading(layout.n_dry, a_ref, a_ref / layout.n_wet as f64);
+        let mut m = Mesh {
+            layout,
+            guide,
+            xi_wet,
+            xi_dry,
+            a_ref,
+            elements: Vec::new(),
+        };
+        m.build_elements();
+        m
+    }
+
+    /// Replace the drop guide (re-guiding), keeping the layout.
+    pub fn set_guide(&mut self, guide: DropGuide) {
+        self.guide = guide;
+        self.build_elements();
+    }
+
+    pub fn drop_node(&self, i: usize) -> NodeMap {
+        let l = &self.layout;
+        let n = l.n_drop;
+        if i == 0 {
+            let mut m = NodeMap::fixed([0.0, 0.0]);
+            m.terms[0] = (Layout::Z_APEX, [0.0, 1.0]);
+            return m;
+        }
+        if i == n {
+            return NodeMap::free(l.r_t(), l.z_t());
+        }
+        let g = &self.guide;
+        let w = g.w[i];
+        let (p0, pn, pi) = (g.p[0], g.p[n], g.p[i]);
+        // x_i = P_i + w (x_T - P_N) + (1 - w)((0, z_a) - P_0) + h_i n_i
+        let base = [
+            pi[0] - w * pn[0] - (1.0 - w) * p0[0],
+            pi[1] - w * pn[1] - (1.0 - w) * p0[1],
+        ];
+        NodeMap {
+            base,
+            terms: [
+                (l.h(i), g.normal[i]),
+                (Layout::Z_APEX, [0.0, 1.0 - w]),
+                (l.r_t(), [w, 0.0]),
+                (l.z_t(), [0.0, w]),
+            ],
+        }
+    }
+
+    pub fn wet_node(&self, i: usize) -> NodeMap {
+        let l = &self.layout;
+        if i == 0 {
+            let mut m = NodeMap::fixed([0.0, 0.0]);
+            m.terms[0] = (l.z_centre(), [0.0, 1.0]);
+            m
+        } else if i == l.n_wet {
+            NodeMap::free(l.r_t(), l.z_t())
+        } else {
+            NodeMap::free(l.wet_r(i), l.wet_r(i) + 1)
+        }
+    }
+
+    pub fn dry_node(&self, j: usize) -> NodeMap {
+        let l = &self.layout;
+        if j == 0 {
+            NodeMap::free(l.r_t(), l.z_t())
+        } else if j == l.n_dry {
+            NodeMap::fixed([1.0, 0.0])
+        } else {
+            NodeMap::free(l.dry_r(j), l.dry_r(j) + 1)
+        }
+    }
+
+    /// Reference radius of wet node i as (constant, coefficient of A).
+    pub fn wet_reference(&self, i: usize) -> (f64, f64) {
+        (0.0, self.xi_wet[i])
+    }
+    /// Reference radius of dry node j as (constant, coefficient of A).
+    pub fn dry_reference(&self, j: usize) -> (f64, f64) {
+        let xi = self.xi_dry[j];
+        (xi, 1.0 - xi)
+    }
+
+    fn build_elements(&mut self) {
+        let l = self.layout;
+        let a = l.contact_reference();
+        let mut els = Vec::with_capacity(l.elements());
+        for i in 0..l.n_drop {
+            els.push(Element::new(Part::Drop, i, self.drop_node(i), self.drop_node(i + 1), (0.0, 0.0), (0.0, 0.0), a));
+        }
+        for i in 0..l.n_wet {
+            let mut e = Element::new(
+                Part::Wet,
+                i,
+                self.wet_node(i),
+                self.wet_node(i + 1),
+                self.wet_reference(i),
+                self.wet_reference(i + 1),
+                a,
+            );
+            e.on_axis = i == 0;
+            els.push(e);
+        }
+        for j in 0..l.n_dry {
+            els.push(Element::new(
+                Part::Dry,
+                j,
+                self.dry_node(j),
+                self.dry_node(j + 1),
+                self.dry_reference(j),
+                self.dry_reference(j + 1),
+                a,
+            ));
+        }
+        self.elements = els;
+    }
+
+    /// Node positions of the three curves (drop apex→TP, wet centre→TP, dry TP→clamp).
+    pub fn curves(&self, u: &[f64]) -> Curves {
+        let l = &self.layout;
+        Curves {
+            drop: (0..=l.n_drop).map(|i| self.drop_node(i).eval(u)).collect(),
+            wet: (0..=l.n_wet).map(|i| self.wet_node(i).eval(u)).collect(),
+            dry: (0..=l.n_dry).map(|j| self.dry_node(j).eval(u)).collect(),
+            wet_reference: (0..=l.n_wet).map(|i| self.xi_wet[i] * u[l.contact_reference()]).collect(),
+            dry_reference: (0..=l.n_dry)
+                .map(|j| {
+                    let (c, k) = self.dry_reference(j);
+                    c + k * u[l.contact_reference()]
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Interpolate a state onto a mesh of another layout (nested iteration):
+/// the drop resampled at equal arc length, membrane positions linear in R.
+pub fn prolongate(coarse: &Mesh, u: &[f64], layout: Layout) -> (Mesh, Vec<f64>) {
+    let c = coarse.curves(u);
+    let lc = coarse.layout;
+    let a = u[lc.contact_reference()];
+    let guide = DropGuide::equal_arc_length(&c.drop, layout.n_drop);
+    let fine = Mesh::new(layout, guide, coarse.a_ref);
+    let mut v = vec![0.0; layout.n_unknowns()];
+    v[Layout::Z_APEX] = u[Layout::Z_APEX];
+    v[layout.r_t()] = u[lc.r_t()];
+    v[layout.z_t()] = u[lc.z_t()];
+    v[layout.z_centre()] = u[lc.z_centre()];
+    v[layout.contact_reference()] = a;
+    let interp = |refs: &[f64], pts: &[[f64; 2]], r: f64| -> [f64; 2] {
+        let k = match refs.iter().position(|&x| x >= r) {
+            Some(0) => 1,
+            Some(k) => k,
+            None => refs.len() - 1,
+        };
+        let t = (r - refs[k - 1]) / (refs[k] - refs[k - 1]);
+        [
+            pts[k - 1][0] + t * (pts[k][0] - pts[k - 1][0]),
+            pts[k - 1][1] + t * (pts[k][1] - pts[k - 1][1]),
+        ]
+    };
+    for i in 1..layout.n_wet {
+        let x = interp(&c.wet_reference, &c.wet, a * fine.xi_wet[i]);
+        v[layout.wet_r(i)] = x[0];
+        v[layout.wet_r(i) + 1] = x[1];
+    }
+    for j in 1..layout.n_dry {
+        let (c0, k) = fine.dry_reference(j);
+        let x = interp(&c.dry_reference, &c.dry, c0 + k * a);
+        v[layout.dry_r(j)] = x[0];
+        v[layout.dry_r(j) + 1] = x[1];
+    }
+    (fine, v)
+}
+
+/// The three discrete curves of a state.
+#[derive(Debug, Clone)]
+pub struct Curves {
+    pub drop: Vec<[f64; 2]>,
+    pub wet: Vec<[f64; 2]>,
+    pub dry: Vec<[f64; 2]>,
+    pub wet_reference: Vec<f64>,
+    pub dry_reference: Vec<f64>,
+}
+
+/// xi_j = (e^{k s} - 1)/(e^k - 1), s = j/n, with k >= 0 chosen so that the
+/// first dry element's reference length (1 - A) xi_1 is about `h_first`.
+fn dry_grading(n: usize, a_ref: f64, h_first: f64) -> Vec<f64> {
+    let span = 1.0 - a_ref;
+    let first = |k: f64| {
+        if k < 1e-12 {
+            span / n as f64
+        } else {
+            span * ((k / n as f64).exp_m1() / k.exp_m1())
+        }
+    };
+    let mut k = 0.0;
+    if first(0.0) > h_first {
+        let (mut lo, mut hi) = (0.0, 1.0);
+        while first(hi) > h_first && hi < 200.0 {
+            hi *= 2.0;
+        }
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if first(mid) > h_first {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        k = 0.5 * (lo + hi);
+    }
+    (0..=n)
+        .map(|j| {
+            let s = j as f64 / n as f64;
+            if k < 1e-12 {
+                s
+            } else {
+                (k * s).exp_m1() / k.exp_m1()
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layout_indices_are_a_partition() {
+        let l = Layout::from_total(50);
+        let mut seen = vec![0; l.n_unknowns()];
+        seen[Layout::Z_APEX] += 1;
+        for i in 1..l.n_drop {
+            seen[l.h(i)] += 1;
+        }
+        seen[l.r_t()] += 1;
+        seen[l.z_t()] += 1;
+        seen[l.z_centre()] += 1;
+        for i in 1..l.n_wet {
+            seen[l.wet_r(i)] += 1;
+            seen[l.wet_r(i) + 1] += 1;
+        }
+        for j in 1..l.n_dry {
+            seen[l.dry_r(j)] += 1;
+            seen[l.dry_r(j) + 1] += 1;
+        }
+        seen[l.contact_reference()] += 1;
+        assert!(seen.iter().all(|&c| c == 1));
+    }
+
+    #[test]
+    fn grading_is_monotone_and_matches_first_element() {
+        let xi = dry_grading(100, 0.05, 0.05 / 75.0);
+        assert!((xi[0]).abs() < 1e-15 && (xi[100] - 1.0).abs() < 1e-12);
+        assert!(xi.windows(2).all(|w| w[1] > w[0]));
+        let first = 0.95 * xi[1];
+        assert!((first / (0.05 / 75.0) - 1.0).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,70 @@
+//! The user-facing result: [`elastocap_model::Report`] from a [`Solution`].
+
+use elastocap_model::Report;
+
+use crate::mesh::Part;
+use crate::newton::Solution;
+use crate::triple_point::{analyze, membrane_elements};
+
+/// Areas / (2 pi) of the wet and dry membrane, (3.13).
+pub fn membrane_areas(sol: &Solution) -> (f64, f64) {
+    let (mut wet, mut dry) = (0.0, 0.0);
+    for e in &sol.mesh.elements {
+        if e.part == Part::Drop {
+            continue;
+        }
+        let g = e.geometry(&e.gather(&sol.u));
+        let l = ((g.xb[0] - g.xa[0]).powi(2) + (g.xb[1] - g.xa[1]).powi(2)).sqrt();
+        let omega = 0.5 * (g.xa[0] + g.xb[0]) * l;
+        if e.part == Part::Wet {
+            wet += omega
+        } else {
+            dry += omega
+        }
+    }
+    (wet, dry)
+}
+
+/// Build the report of a solution.
+pub fn report(sol: &Solution) -> Report {
+    let tp = analyze(sol);
+    let s = &sol.scene;
+    let t_m = 0.5 * (tp.t_m_wet + tp.t_m_dry);
+    let tm: Vec<f64> = membrane_elements(sol).iter().map(|x| x.4).collect();
+    let (mn, mx) = tm.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let (ow, od) = membrane_areas(sol);
+    // (3.15) with uniform T^m: T0 = T^m / (2 (Omega_wm + Omega_dm)) + 2 gamma_sv
+    let t0_pred = t_m / (2.0 * (ow + od)) + 2.0 * s.gamma_sv();
+    let z_apex = sol.u[crate::mesh::Layout::Z_APEX];
+    let beta = 0.5 * (sol.p - s.omega2.unwrap_or(0.0) * z_apex);
+    Report {
+        method: "fe".into(),
+        status: sol.status.as_str().into(),
+        kind: s.kind.name().into(),
+        volume: s.volume,
+        pretension: s.pretension,
+        theta_d_deg: tp.theta_d.to_degrees(),
+        theta_wm_deg: tp.theta_wm.to_degrees(),
+        theta_dm_deg: tp.theta_dm.to_degrees(),
+        t_wm: tp.t_wm,
+        t_dm: tp.t_dm,
+        t_m,
+        contact_radius: tp.contact_radius,
+        contact_reference: tp.contact_reference,
+        apex_curvature: beta,
+        pressure: sol.p,
+        energy: sol.energy,
+        stretch_s_wet: tp.stretch_s_wet,
+        stretch_s_dry: tp.stretch_s_dry,
+        stretch_jump: (tp.stretch_s_wet - tp.stretch_s_dry).abs() / tp.stretch_s_dry,
+        force_balance_residual: tp.force_balance_residual,
+        tm_variation: (mx - mn) / t_m,
+        pretension_residual: (t0_pred - s.pretension).abs() / s.pretension,
+        newton_iterations: sol.iterations,
+        kkt_residual: sol.kkt_residual,
+        stable: sol.stable,
+        kkt_negative_eigenvalues: sol.kkt_inertia.negative,
+        elements: sol.mesh.layout.elements(),
+        effects: sol.effects.clone(),
+    }
+}

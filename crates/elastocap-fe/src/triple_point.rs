@@ -1,0 +1,169 @@
+//! Angles, tensions and stretches at the triple point, evaluated at the
+//! scheme's full order.
+//!
+//! Angles and total tensions come from the consistent nodal reactions: the
+//! derivative of each part's discrete energy (drop; wet membrane with its
+//! pressure and gravity load; dry membrane) with respect to the triple
+//! point's position alone. For the exact solution that derivative is the
+//! part's flux -2 pi a T t exactly (the interior residual against the
+//! hat function vanishes), so the discrete reaction converges like the
+//! energy, at second order; the slope of the last element alone would be
+//! first order. Stretches are element-wise constants, second-order at
+//! element midpoints, extrapolated linearly to the triple point.
+
+use elastocap_model::neumann;
+
+use crate::energy::EnergyTerm;
+use crate::mesh::{Element, Mesh, Part, LOCAL};
+use crate::newton::Solution;
+use crate::problem::Problem;
+
+/// Quantities at the contact line.
+#[derive(Debug, Clone, Copy)]
+pub struct TriplePoint {
+    pub theta_d: f64,
+    pub theta_wm: f64,
+    pub theta_dm: f64,
+    /// |reaction| / (2 pi a) of each part: 1 for the drop at convergence
+    pub t_drop: f64,
+    pub t_wm: f64,
+    pub t_dm: f64,
+    /// mechanical tension T0^m lambda_s lambda_phi on each side
+    pub t_m_wet: f64,
+    pub t_m_dry: f64,
+    pub stretch_s_wet: f64,
+    pub stretch_s_dry: f64,
+    pub stretch_phi: f64,
+    pub contact_radius: f64,
+    pub contact_reference: f64,
+    pub height: f64,
+    /// norm of (2.27) with the drop's tension 1
+    pub force_balance_residual: f64,
+}
+
+/// Element-wise membrane data: (part, midpoint reference radius, lambda_s, lambda_phi at the midpoint, T^m).
+pub fn membrane_elements(sol: &Solution) -> Vec<(Part, f64, f64, f64, f64)> {
+    let t0m = sol.scene.mechanical_pretension();
+    sol.mesh
+        .elements
+        .iter()
+        .filter(|e| e.part != Part::Drop)
+        .map(|e| {
+            let g = e.geometry(&e.gather(&sol.u));
+            let l = ((g.xb[0] - g.xa[0]).powi(2) + (g.xb[1] - g.xa[1]).powi(2)).sqrt();
+            let ls = l / (g.rb - g.ra);
+            let rm = 0.5 * (g.ra + g.rb);
+            let lphi = 0.5 * (g.xa[0] + g.xb[0]) / rm;
+            (e.part, rm, ls, lphi, t0m * ls * lphi)
+        })
+        .collect()
+}
+
+/// Reaction of one part on the triple point: d(part's energy)/d(x_TP) with
+/// all other nodes fixed. Surface and strain terms are local and taken from
+/// their element gradients. The liquid load (pressure p minus the
+/// hydrostatic head omega^2 z) is taken as its local virtual work on the
+/// element, int phi_TP (omega^2 z - p) (n . dx) dA, the swept-volume form:
+/// the closed-curve volume formula splits the volume between drop and wet
+/// membrane non-locally (its per-segment derivatives carry pi a^2 terms
+/// that cancel only in the sum), the swept form is the same sum split locally.
+fn reaction(problem: &Problem, e: &Element, local: &[f64; LOCAL], node_b: bool, p: f64) -> [f64; 2] {
+    let mut f = [0.0; 2];
+    let (o0, o1) = if node_b { (2, 3) } else { (0, 1) };
+    for t in &problem.terms {
+        if t.name() == crate::energy::Gravity::NAME_STR {
+            continue;
+        }
+        let (_, g) = t.element_gradient(e, local);
+        f[0] += g[o0];
+        f[1] += g[o1];
+    }
+    if e.part != Part::Dry && node_b {
+        let sigma = crate::energy::liquid_side(e.part, problem.j);
+        let omega2 = problem.scene.omega2.unwrap_or(0.0);
+        let (xa, xb) = ([local[0], local[1]], [local[2], local[3]]);
+        let (dr, dz) = (xb[0] - xa[0], xb[1] - xa[1]);
+        let l = dr.hypot(dz);
+        let nu = [-dz / l, dr / l];
+        // int_0^1 t r(t) (omega^2 z(t) - p) dt, cubic: two-point Gauss is exact
+        let q = 0.5 / 3f64.sqrt();
+        let mut integral = 0.0;
+        for t in [0.5 - q, 0.5 + q] {
+            let r = xa[0] + t * dr;
+            let z = xa[1] + t * dz;
+            integral += 0.5 * t * r * (omega2 * z - p);
+        }
+        let k = -sigma * 2.0 * std::f64::consts::PI * l * integral;
+        f[0] += k * nu[0];
+        f[1] += k * nu[1];
+    }
+    f
+}
+
+fn extrapolate(x1: f64, y1: f64, x2: f64, y2: f64, x: f64) -> f64 {
+    y1 + (y1 - y2) * (x - x1) / (x1 - x2)
+}
+
+/// Evaluate the triple point of a solution.
+pub fn analyze(sol: &Solution) -> TriplePoint {
+    let problem = Problem::new(&sol.scene);
+    let mesh: &Mesh = &sol.mesh;
+    let l = mesh.layout;
+    let c = mesh.curves(&sol.u);
+    let a_ref = sol.contact_reference();
+    let xt = c.drop[l.n_drop];
+    let a = xt[0];
+    let two_pi_a = 2.0 * std::f64::consts::PI * a;
+    let j = problem.j;
+    // drop: last element, triple point is node b
+    let d0 = c.drop[l.n_drop - 1];
+    let e = Element::cartesian(Part::Drop, l.n_drop - 1, (0.0, 0.0), false);
+    let fd = reaction(&problem, &e, &[d0[0], d0[1], xt[0], xt[1], 0.0], true, sol.p);
+    // wet: last element, triple point is node b
+    let w0 = c.wet[l.n_wet - 1];
+    let e = Element::cartesian(Part::Wet, l.n_wet - 1, (c.wet_reference[l.n_wet - 1], a_ref), l.n_wet == 1);
+    let fw = reaction(&problem, &e, &[w0[0], w0[1], xt[0], xt[1], 0.0], true, sol.p);
+    // dry: first element, triple point is node a
+    let y1 = c.dry[1];
+    let e = Element::cartesian(Part::Dry, 0, (a_ref, c.dry_reference[1]), false);
+    let fy = reaction(&problem, &e, &[xt[0], xt[1], y1[0], y1[1], 0.0], false, sol.p);
+    let td = [-fd[0] / two_pi_a, -fd[1] / two_pi_a];
+    let tw = [-fw[0] / two_pi_a, -fw[1] / two_pi_a];
+    let ty = [-fy[0] / two_pi_a, -fy[1] / two_pi_a];
+    // drop tension along (-cos th_d, j sin th_d); wet along (-cos th_wm, -sin th_wm);
+    // dry along (cos th_dm, sin th_dm) (Fig 2, (2.27))
+    let theta_d = (j * td[1]).atan2(-td[0]);
+    let theta_wm = (-tw[1]).atan2(-tw[0]);
+    let theta_dm = ty[1].atan2(ty[0]);
+    let t_drop = td[0].hypot(td[1]);
+    let t_wm = tw[0].hypot(tw[1]);
+    let t_dm = ty[0].hypot(ty[1]);
+    // stretches: element midpoints, extrapolated to R = A
+    let els = membrane_elements(sol);
+    let wet: Vec<_> = els.iter().filter(|x| x.0 == Part::Wet).collect();
+    let dry: Vec<_> = els.iter().filter(|x| x.0 == Part::Dry).collect();
+    let (w1, w2) = (wet[wet.len() - 1], wet[wet.len() - 2]);
+    let (y1, y2) = (dry[0], dry[1]);
+    let stretch_s_wet = extrapolate(w1.1, w1.2, w2.1, w2.2, a_ref);
+    let stretch_s_dry = extrapolate(y1.1, y1.2, y2.1, y2.2, a_ref);
+    let stretch_phi = a / a_ref;
+    let t0m = sol.scene.mechanical_pretension();
+    let r = neumann::residual(j, theta_d, theta_wm, theta_dm, t_wm, t_dm);
+    TriplePoint {
+        theta_d,
+        theta_wm,
+        theta_dm,
+        t_drop,
+        t_wm,
+        t_dm,
+        t_m_wet: t0m * stretch_s_wet * stretch_phi,
+        t_m_dry: t0m * stretch_s_dry * stretch_phi,
+        stretch_s_wet,
+        stretch_s_dry,
+        stretch_phi,
+        contact_radius: a,
+        contact_reference: a_ref,
+        height: xt[1],
+        force_balance_residual: r[0].hypot(r[1]),
+    }
+}
