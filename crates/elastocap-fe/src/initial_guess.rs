@@ -10,11 +10,15 @@ use crate::newton::SolveError;
 /// Largest contact radius the flat-membrane guess may have.
 const A_MAX: f64 = 0.75;
 
-/// Mesh, unknowns and multiplier of the cap guess. If the cap at the
-/// requested angle would reach past a = 0.75, the angle is raised until it
-/// does not.
-pub fn spherical_cap(scene: &Scene, layout: Layout, angle_deg: Option<f64>) -> Result<(Mesh, Vec<f64>, f64), SolveError> {
-    let j = scene.kind.j();
+/// The drop's share of the elements: three quarters split between drop and
+/// wet membrane in proportion to the cap's arc length and contact radius.
+pub fn drop_share(scene: &Scene, angle_deg: Option<f64>) -> f64 {
+    let theta = cap_angle(scene, angle_deg).unwrap_or(std::f64::consts::FRAC_PI_2);
+    let arc = theta / theta.sin();
+    0.75 * arc / (arc + 1.0)
+}
+
+fn cap_angle(scene: &Scene, angle_deg: Option<f64>) -> Result<f64, SolveError> {
     let v = scene.volume;
     let mut theta = match (angle_deg, scene.surface) {
         (Some(d), _) => d.to_radians(),
@@ -46,6 +50,17 @@ pub fn spherical_cap(scene: &Scene, layout: Layout, angle_deg: Option<f64>) -> R
         }
         theta = hi;
     }
+    Ok(theta)
+}
+
+/// Mesh, unknowns and multiplier of the cap guess. If the cap at the
+/// requested angle would reach past a = 0.75, the angle is raised until it
+/// does not.
+pub fn spherical_cap(scene: &Scene, layout: Layout, angle_deg: Option<f64>) -> Result<(Mesh, Vec<f64>, f64), SolveError> {
+    let j = scene.kind.j();
+    let v = scene.volume;
+    let theta = cap_angle(scene, angle_deg)?;
+    let radius = |th: f64| (v / (std::f64::consts::PI * cap_volume_factor(th))).cbrt();
     let a = radius(theta);
     let rd = a / theta.sin();
     let n = layout.n_drop;
@@ -61,7 +76,6 @@ pub fn spherical_cap(scene: &Scene, layout: Layout, angle_deg: Option<f64>) -> R
     let z_apex = pts[0][1];
     let mesh = Mesh::new(layout, DropGuide::through(pts), a);
     let mut u = vec![0.0; layout.n_unknowns()];
-    u[Layout::Z_APEX] = z_apex;
     u[layout.r_t()] = a;
     u[layout.z_t()] = 0.0;
     u[layout.z_centre()] = 0.0;

@@ -3,12 +3,13 @@
 //!
 //! Unknowns (docs/theory.md §3):
 //! - drop meridian, nodes 0 (apex, on the axis) .. n_drop (triple point):
-//!   the apex height z_a, and for each interior node i one normal offset h_i
-//!   from a guide polyline P (equal arc length), the guide being dragged
-//!   affinely with the apex and the triple point:
-//!   x_i = P_i + w_i (x_T - P_N) + (1 - w_i) ((0, z_a) - P_0) + h_i n_i.
-//!   One unknown per node: no node can slide along the curve, so the
-//!   Hessian has no zero-energy tangential mode.
+//!   for each interior node i one normal offset h_i from a guide polyline P
+//!   (equal arc length), the guide being dragged affinely with the triple
+//!   point: x_i = P_i + w_i (x_T - P_N) + h_i n_i. One unknown per node: no
+//!   node can slide along the curve, so the Hessian has no zero-energy
+//!   tangential mode. The apex is not free: it is the vertex of the
+//!   parabola z = c0 + c2 r^2 through nodes 1 and 2, so the meridian meets
+//!   the axis horizontally by construction (no spike or dimple mode).
 //! - the triple point x_T = (r_T, z_T), shared by drop, wet and dry membrane;
 //! - wet membrane nodes 0 (centre, r = 0) .. n_wet (triple point): z_c and
 //!   (r_i, z_i), at reference radii R_i = A xi_i;
@@ -41,8 +42,15 @@ pub const LOCAL: usize = 5;
 impl Layout {
     /// Split a total element count over drop : wet : dry as 0.4 : 0.3 : 0.3.
     pub fn from_total(elements: usize) -> Layout {
-        let n_drop = ((0.4 * elements as f64).round() as usize).max(8);
-        let n_wet = ((0.3 * elements as f64).round() as usize).max(8);
+        Layout::split(elements, 0.4)
+    }
+
+    /// A quarter of the elements to the dry membrane (graded towards the
+    /// triple point), `drop_share` to the drop, the rest to the wet membrane.
+    pub fn split(elements: usize, drop_share: f64) -> Layout {
+        let drop_share = drop_share.clamp(0.2, 0.6);
+        let n_drop = ((drop_share * elements as f64).round() as usize).max(8);
+        let n_wet = (((0.75 - drop_share) * elements as f64).round() as usize).max(8);
         let n_dry = elements.saturating_sub(n_drop + n_wet).max(8);
         Layout {
             n_drop,
@@ -53,33 +61,32 @@ impl Layout {
     pub fn elements(&self) -> usize {
         self.n_drop + self.n_wet + self.n_dry
     }
-    pub const Z_APEX: usize = 0;
     /// Normal offset of interior drop node i (1 <= i < n_drop).
     pub fn h(&self, i: usize) -> usize {
         debug_assert!(i >= 1 && i < self.n_drop);
-        i
+        i - 1
     }
     pub fn r_t(&self) -> usize {
-        self.n_drop
+        self.n_drop - 1
     }
     pub fn z_t(&self) -> usize {
-        self.n_drop + 1
+        self.n_drop
     }
     pub fn z_centre(&self) -> usize {
-        self.n_drop + 2
+        self.n_drop + 1
     }
     /// r of interior wet node i (1 <= i < n_wet); z is the next index.
     pub fn wet_r(&self, i: usize) -> usize {
         debug_assert!(i >= 1 && i < self.n_wet);
-        self.n_drop + 3 + 2 * (i - 1)
+        self.n_drop + 2 + 2 * (i - 1)
     }
     /// r of interior dry node j (1 <= j < n_dry); z is the next index.
     pub fn dry_r(&self, j: usize) -> usize {
         debug_assert!(j >= 1 && j < self.n_dry);
-        self.n_drop + 3 + 2 * (self.n_wet - 1) + 2 * (j - 1)
+        self.n_drop + 2 + 2 * (self.n_wet - 1) + 2 * (j - 1)
     }
     pub fn contact_reference(&self) -> usize {
-        self.n_drop + 3 + 2 * (self.n_wet - 1) + 2 * (self.n_dry - 1)
+        self.n_drop + 2 + 2 * (self.n_wet - 1) + 2 * (self.n_dry - 1)
     }
     /// Number of primal unknowns (the multiplier p is kept apart).
     pub fn n_unknowns(&self) -> usize {
@@ -211,6 +218,11 @@ pub struct Element {
     pub rb: [f64; LOCAL],
     /// first wet element: R_a = 0 and r_a = 0 identically
     pub on_axis: bool,
+    /// first drop element: node a is the apex, the parabola's vertex through
+    /// node b (drop node 1) and node c (drop node 2)
+    pub apex: bool,
+    pub xc0: [f64; 2],
+    pub xc: [[f64; 2]; LOCAL],
 }
 
 /// Element geometry in terms of (possibly dual) numbers.
@@ -237,6 +249,9 @@ impl Element {
             rb0: rb.0,
             rb: [0.0; LOCAL],
             on_axis: false,
+            apex: false,
+            xc0: [0.0; 2],
+            xc: [[0.0; 2]; LOCAL],
         };
         for &(k, c) in &a.terms {
             if k != NONE {
@@ -284,7 +299,27 @@ impl Element {
             rb0: r_ref.1,
             rb: [0.0; LOCAL],
             on_axis,
+            apex: false,
+            xc0: [0.0; 2],
+            xc: [[0.0; 2]; LOCAL],
         }
+    }
+
+    /// The first drop element: apex (dependent) to node 1, with node 2's map.
+    fn drop_apex(b: NodeMap, c: NodeMap) -> Element {
+        let mut e = Element::new(Part::Drop, 0, NodeMap::fixed([0.0; 2]), b, (0.0, 0.0), (0.0, 0.0), NONE);
+        let mut dofs = e.dofs;
+        for &(k, coef) in &c.terms {
+            if k != NONE {
+                let sl = slot(k, &mut dofs);
+                e.xc[sl][0] += coef[0];
+                e.xc[sl][1] += coef[1];
+            }
+        }
+        e.dofs = dofs;
+        e.xc0 = c.base;
+        e.apex = true;
+        e
     }
 
     /// Local unknown values gathered from the global vector.
@@ -304,11 +339,19 @@ impl Element {
         let mut xb = [D::from(self.xb0[0]), D::from(self.xb0[1])];
         let mut ra = D::from(self.ra0);
         let mut rb = D::from(self.rb0);
+        let mut xc = [D::from(self.xc0[0]), D::from(self.xc0[1])];
         for s in 0..LOCAL {
             if self.dofs[s] == NONE {
                 continue;
             }
             let v = l[s];
+            if self.apex {
+                for c in 0..2 {
+                    if self.xc[s][c] != 0.0 {
+                        xc[c] += v * self.xc[s][c];
+                    }
+                }
+            }
             for c in 0..2 {
                 if self.xa[s][c] != 0.0 {
                     xa[c] += v * self.xa[s][c];
@@ -324,8 +367,17 @@ impl Element {
                 rb += v * self.rb[s];
             }
         }
+        if self.apex {
+            xa = [D::from(0.0), apex_height(xb, xc)];
+        }
         Geometry { xa, xb, ra, rb }
     }
+}
+
+/// Height of the vertex of z = c0 + c2 r^2 through nodes 1 and 2.
+pub fn apex_height<D: num_dual::DualNum<Primitive = f64> + Copy>(x1: [D; 2], x2: [D; 2]) -> D {
+    let (q1, q2) = (x1[0] * x1[0], x2[0] * x2[0]);
+    x1[1] + (x1[1] - x2[1]) * q1 / (q2 - q1)
 }
 
 /// The whole mesh: layout, drop guide and membrane reference parameters.
@@ -370,29 +422,22 @@ impl Mesh {
     pub fn drop_node(&self, i: usize) -> NodeMap {
         let l = &self.layout;
         let n = l.n_drop;
-        if i == 0 {
-            let mut m = NodeMap::fixed([0.0, 0.0]);
-            m.terms[0] = (Layout::Z_APEX, [0.0, 1.0]);
-            return m;
-        }
+        assert!(i > 0, "the apex is a dependent node, see Mesh::curves");
         if i == n {
             return NodeMap::free(l.r_t(), l.z_t());
         }
         let g = &self.guide;
         let w = g.w[i];
-        let (p0, pn, pi) = (g.p[0], g.p[n], g.p[i]);
-        // x_i = P_i + w (x_T - P_N) + (1 - w)((0, z_a) - P_0) + h_i n_i
-        let base = [
-            pi[0] - w * pn[0] - (1.0 - w) * p0[0],
-            pi[1] - w * pn[1] - (1.0 - w) * p0[1],
-        ];
+        let (pn, pi) = (g.p[n], g.p[i]);
+        // x_i = P_i + w (x_T - P_N) + h_i n_i
+        let base = [pi[0] - w * pn[0], pi[1] - w * pn[1]];
         NodeMap {
             base,
             terms: [
                 (l.h(i), g.normal[i]),
-                (Layout::Z_APEX, [0.0, 1.0 - w]),
                 (l.r_t(), [w, 0.0]),
                 (l.z_t(), [0.0, w]),
+                (NONE, [0.0; 2]),
             ],
         }
     }
@@ -435,7 +480,8 @@ impl Mesh {
         let l = self.layout;
         let a = l.contact_reference();
         let mut els = Vec::with_capacity(l.elements());
-        for i in 0..l.n_drop {
+        els.push(Element::drop_apex(self.drop_node(1), self.drop_node(2)));
+        for i in 1..l.n_drop {
             els.push(Element::new(Part::Drop, i, self.drop_node(i), self.drop_node(i + 1), (0.0, 0.0), (0.0, 0.0), a));
         }
         for i in 0..l.n_wet {
@@ -468,8 +514,12 @@ impl Mesh {
     /// Node positions of the three curves (drop apex→TP, wet centre→TP, dry TP→clamp).
     pub fn curves(&self, u: &[f64]) -> Curves {
         let l = &self.layout;
+        let mut drop: Vec<[f64; 2]> = (0..=l.n_drop)
+            .map(|i| if i == 0 { [0.0; 2] } else { self.drop_node(i).eval(u) })
+            .collect();
+        drop[0] = [0.0, apex_height(drop[1], drop[2])];
         Curves {
-            drop: (0..=l.n_drop).map(|i| self.drop_node(i).eval(u)).collect(),
+            drop,
             wet: (0..=l.n_wet).map(|i| self.wet_node(i).eval(u)).collect(),
             dry: (0..=l.n_dry).map(|j| self.dry_node(j).eval(u)).collect(),
             wet_reference: (0..=l.n_wet).map(|i| self.xi_wet[i] * u[l.contact_reference()]).collect(),
@@ -492,7 +542,6 @@ pub fn prolongate(coarse: &Mesh, u: &[f64], layout: Layout) -> (Mesh, Vec<f64>) 
     let guide = DropGuide::equal_arc_length(&c.drop, layout.n_drop);
     let fine = Mesh::new(layout, guide, coarse.a_ref);
     let mut v = vec![0.0; layout.n_unknowns()];
-    v[Layout::Z_APEX] = u[Layout::Z_APEX];
     v[layout.r_t()] = u[lc.r_t()];
     v[layout.z_t()] = u[lc.z_t()];
     v[layout.z_centre()] = u[lc.z_centre()];
@@ -580,7 +629,6 @@ mod tests {
     fn layout_indices_are_a_partition() {
         let l = Layout::from_total(50);
         let mut seen = vec![0; l.n_unknowns()];
-        seen[Layout::Z_APEX] += 1;
         for i in 1..l.n_drop {
             seen[l.h(i)] += 1;
         }

@@ -179,7 +179,10 @@ impl Solver {
     pub fn solve(&mut self, scene: &Scene, start: Option<&Solution>) -> Result<Solution, SolveError> {
         let t0 = Instant::now();
         let problem = Problem::new(scene);
-        let layout = Layout::from_total(self.settings.elements);
+        let layout = Layout::split(
+            self.settings.elements,
+            initial_guess::drop_share(scene, self.settings.initial_angle_deg),
+        );
         let mut sequence_iterations = 0;
         let (mesh, mut u, p) = match start {
             Some(s) => {
@@ -661,7 +664,8 @@ pub fn valid_with(mesh: &Mesh, u: &[f64], min_turn_cos: f64) -> bool {
         };
         nodes_ok && lens_ok && turns_ok && axis_ok
     };
-    if !(ok_curve(&c.drop, true, false) && ok_curve(&c.wet, true, false) && ok_curve(&c.dry, false, true)) {
+    let (okd, okw, oky) = (ok_curve(&c.drop, true, false), ok_curve(&c.wet, true, false), ok_curve(&c.dry, false, true));
+    if !(okd && okw && oky) {
         return false;
     }
     // drop elements may not shrink to nothing relative to the others

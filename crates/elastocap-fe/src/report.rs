@@ -35,7 +35,7 @@ pub fn report(sol: &Solution) -> Report {
     let (ow, od) = membrane_areas(sol);
     // (3.15) with uniform T^m: T0 = T^m / (2 (Omega_wm + Omega_dm)) + 2 gamma_sv
     let t0_pred = t_m / (2.0 * (ow + od)) + 2.0 * s.gamma_sv();
-    let z_apex = sol.u[crate::mesh::Layout::Z_APEX];
+    let z_apex = sol.mesh.curves(&sol.u).drop[0][1];
     let beta = 0.5 * (sol.p - s.omega2.unwrap_or(0.0) * z_apex);
     Report {
         method: "fe".into(),

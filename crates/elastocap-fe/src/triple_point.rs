@@ -13,7 +13,6 @@
 
 use elastocap_model::neumann;
 
-use crate::energy::EnergyTerm;
 use crate::mesh::{Element, Mesh, Part, LOCAL};
 use crate::newton::Solution;
 use crate::problem::Problem;

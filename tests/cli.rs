@@ -1,0 +1,59 @@
+//! The command line: the default scene, JSON fields, bad input.
+
+use std::process::Command;
+
+fn elastocap() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_elastocap"))
+}
+
+#[test]
+fn solve_default_scene_json_has_the_documented_fields() {
+    let out = elastocap().args(["solve", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for f in [
+        "kind", "volume", "pretension", "theta_d_deg", "theta_wm_deg", "theta_dm_deg", "t_wm", "t_dm", "t_m",
+        "contact_radius", "contact_reference", "apex_curvature", "pressure", "energy", "stretch_s_wet",
+        "stretch_s_dry", "stretch_jump", "newton_iterations", "kkt_residual", "stable", "elements", "effects",
+    ] {
+        assert!(v.get(f).is_some(), "missing field {f}");
+    }
+    assert_eq!(v["kind"], "sessile");
+    assert_eq!(v["stable"], true);
+    assert!(v["kkt_residual"].as_f64().unwrap() <= 1e-10);
+    let effects: Vec<&str> = v["effects"].as_array().unwrap().iter().map(|e| e.as_str().unwrap()).collect();
+    assert!(effects.contains(&"gravity") && effects.contains(&"membrane_surface"));
+}
+
+#[test]
+fn profile_csv_is_written() {
+    let dir = std::env::temp_dir().join(format!("elastocap-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("profile.csv");
+    let out = elastocap().args(["solve", "--elements", "100", "--profile"]).arg(&path).output().unwrap();
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.starts_with("part,r,z,R,lambda_s,lambda_phi"));
+    assert!(text.lines().any(|l| l.starts_with("drop,")) && text.lines().any(|l| l.starts_with("dry,")));
+}
+
+#[test]
+fn bad_scenes_exit_non_zero_naming_the_field() {
+    let dir = std::env::temp_dir().join(format!("elastocap-cli-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = [
+        ("kind = \"sessile\"\n[drop]\nvolume = -1\n[membrane]\npretension = 1.5\n", "drop.volume"),
+        ("kind = \"sessile\"\n[drop]\nvolume = 0.05\nvolum = 2\n[membrane]\npretension = 1.5\n", "volum"),
+        ("kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 0.8\n[surface]\ngamma_sv = 0.5\ngamma_sl = 0.5\n", "compression"),
+        ("kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 3\n[surface]\ngamma_sv = 1.5\ngamma_sl = 0.2\n", "wetting"),
+    ];
+    for (i, (text, needle)) in cases.iter().enumerate() {
+        let path = dir.join(format!("bad{i}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let out = elastocap().arg("solve").arg(&path).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "case {i}");
+        let err = String::from_utf8_lossy(&out.stderr).to_lowercase();
+        assert!(err.contains(needle), "case {i}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    }
+}

@@ -1,0 +1,46 @@
+//! Test 7 of issue #2: the pendent scene (V = 0.0548, T0 = 1.5, omega^2 =
+//! 10, gamma_sv = 0.5, Young 75 deg) started from caps of 40, 50 and 66 deg
+//! always reaches the same equilibrium, a minimum (`stable`), whose energy
+//! is the lowest of all stationary points found (plain Newton from the same
+//! starts, without inertia control, is the search for other ones).
+
+mod common;
+use common::*;
+use elastocap_fe::{Settings, Solver};
+
+#[test]
+fn same_stable_minimum_from_every_start() {
+    let s = scene_with("pendent", 0.0548, 1.5, YOUNG75, Some(10.0));
+    let mut minima = vec![];
+    let mut others = vec![];
+    for angle in [40.0, 50.0, 66.0] {
+        let mut settings = Settings::from_scene(&s);
+        settings.initial_angle_deg = Some(angle);
+        let sol = Solver::new(settings.clone()).solve(&s, None).unwrap();
+        assert!(sol.converged(), "start {angle}: {:?}", sol.status);
+        assert!(sol.stable, "start {angle}: KKT inertia {:?}", sol.kkt_inertia);
+        let r = elastocap_fe::report::report(&sol);
+        println!("start {angle} deg: theta_d {:.6} deg, energy {:.12}, stable {}", r.theta_d_deg, sol.energy, sol.stable);
+        minima.push((r.theta_d_deg, sol.energy));
+        settings.inertia_correction = false;
+        let plain = Solver::new(settings).solve(&s, None).unwrap();
+        if plain.converged() {
+            println!(
+                "  plain Newton from {angle} deg: energy {:.12}, stable {}, KKT negative eigenvalues {}",
+                plain.energy, plain.stable, plain.kkt_inertia.negative
+            );
+            others.push(plain.energy);
+        } else {
+            println!("  plain Newton from {angle} deg: {:?}", plain.status);
+        }
+    }
+    let (t0, e0) = minima[0];
+    for &(t, e) in &minima {
+        assert!((t - t0).abs() < 1e-4, "theta_d {t} vs {t0}");
+        assert!((e - e0).abs() < 1e-7 * e0.abs(), "energy {e} vs {e0}");
+    }
+    let e_min = minima.iter().map(|m| m.1).fold(f64::INFINITY, f64::min);
+    for e in others {
+        assert!(e_min <= e + 1e-7 * e.abs(), "a stationary point {e} below the minimum {e_min}");
+    }
+}
