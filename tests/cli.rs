@@ -9,19 +9,47 @@ fn elastocap() -> Command {
 #[test]
 fn solve_default_scene_json_has_the_documented_fields() {
     let out = elastocap().args(["solve", "--json"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for f in [
-        "kind", "volume", "pretension", "theta_d_deg", "theta_wm_deg", "theta_dm_deg", "t_wm", "t_dm", "t_m",
-        "contact_radius", "contact_reference", "apex_curvature", "pressure", "energy", "stretch_s_wet",
-        "stretch_s_dry", "stretch_jump", "newton_iterations", "kkt_residual", "stable", "elements", "effects",
+        "kind",
+        "volume",
+        "pretension",
+        "theta_d_deg",
+        "theta_wm_deg",
+        "theta_dm_deg",
+        "t_wm",
+        "t_dm",
+        "t_m",
+        "contact_radius",
+        "contact_reference",
+        "apex_curvature",
+        "pressure",
+        "energy",
+        "stretch_s_wet",
+        "stretch_s_dry",
+        "stretch_jump",
+        "newton_iterations",
+        "kkt_residual",
+        "stable",
+        "elements",
+        "effects",
     ] {
         assert!(v.get(f).is_some(), "missing field {f}");
     }
     assert_eq!(v["kind"], "sessile");
     assert_eq!(v["stable"], true);
     assert!(v["kkt_residual"].as_f64().unwrap() <= 1e-10);
-    let effects: Vec<&str> = v["effects"].as_array().unwrap().iter().map(|e| e.as_str().unwrap()).collect();
+    let effects: Vec<&str> = v["effects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e.as_str().unwrap())
+        .collect();
     assert!(effects.contains(&"gravity") && effects.contains(&"membrane_surface"));
 }
 
@@ -30,11 +58,17 @@ fn profile_csv_is_written() {
     let dir = std::env::temp_dir().join(format!("elastocap-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("profile.csv");
-    let out = elastocap().args(["solve", "--elements", "100", "--profile"]).arg(&path).output().unwrap();
+    let out = elastocap()
+        .args(["solve", "--elements", "100", "--profile"])
+        .arg(&path)
+        .output()
+        .unwrap();
     assert!(out.status.success());
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.starts_with("part,r,z,R,lambda_s,lambda_phi"));
-    assert!(text.lines().any(|l| l.starts_with("drop,")) && text.lines().any(|l| l.starts_with("dry,")));
+    assert!(
+        text.lines().any(|l| l.starts_with("drop,")) && text.lines().any(|l| l.starts_with("dry,"))
+    );
 }
 
 #[test]

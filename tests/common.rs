@@ -8,7 +8,13 @@ pub fn scene(text: &str) -> Scene {
     Scene::from_toml_str(text).expect("test scene is valid")
 }
 
-pub fn scene_with(kind: &str, volume: f64, pretension: f64, surface: &str, omega2: Option<f64>) -> Scene {
+pub fn scene_with(
+    kind: &str,
+    volume: f64,
+    pretension: f64,
+    surface: &str,
+    omega2: Option<f64>,
+) -> Scene {
     let mut t = format!("kind = \"{kind}\"\n[drop]\nvolume = {volume}\n[membrane]\npretension = {pretension}\n{surface}\n");
     if let Some(w) = omega2 {
         t.push_str(&format!("[gravity]\nomega2 = {w}\n"));
@@ -23,7 +29,12 @@ pub fn solve_n(scene: &Scene, elements: usize) -> (Solution, Report) {
     s.elements = elements;
     let mut solver = Solver::new(Settings::from_scene(&s));
     let sol = solver.solve(&s, None).expect("solve starts");
-    assert!(sol.converged(), "{elements} elements: {:?}, residual {:e}", sol.status, sol.kkt_residual);
+    assert!(
+        sol.converged(),
+        "{elements} elements: {:?}, residual {:e}",
+        sol.status,
+        sol.kkt_residual
+    );
     assert!(sol.kkt_residual <= 1e-10);
     let rep = elastocap_fe::report::report(&sol);
     (sol, rep)

@@ -14,13 +14,25 @@ fn force_balance_and_stretch_jump_vanish_under_refinement() {
         let fb: Vec<f64> = reps.iter().map(|r| r.force_balance_residual).collect();
         let sj: Vec<f64> = reps.iter().map(|r| r.stretch_jump).collect();
         let (ofb, osj) = (orders(&fb), orders(&sj));
-        println!("{kind}: (2.27) residual {:?}, observed orders {ofb:.2?}", fb.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>());
-        println!("{kind}: stretch jump {:?}, observed orders {osj:.2?}", sj.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>());
+        println!(
+            "{kind}: (2.27) residual {:?}, observed orders {ofb:.2?}",
+            fb.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>()
+        );
+        println!(
+            "{kind}: stretch jump {:?}, observed orders {osj:.2?}",
+            sj.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>()
+        );
         for r in &reps {
             assert!(r.stable, "{kind}: not a minimum");
         }
         assert!(fb[3] < 1e-6 && sj[3] < 1e-6, "{kind}: {fb:?} {sj:?}");
-        assert!(ofb.iter().all(|&o| o > 1.6), "{kind}: (2.27) orders {ofb:?}");
-        assert!(osj.iter().all(|&o| o > 1.6), "{kind}: stretch-jump orders {osj:?}");
+        assert!(
+            ofb.iter().all(|&o| o > 1.6),
+            "{kind}: (2.27) orders {ofb:?}"
+        );
+        assert!(
+            osj.iter().all(|&o| o > 1.6),
+            "{kind}: stretch-jump orders {osj:?}"
+        );
     }
 }

@@ -7,8 +7,20 @@ use common::*;
 #[test]
 fn sessile_drop_beyond_ninety_degrees_converges() {
     let cases = [
-        scene_with("sessile", 0.05, 20.0, "[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 120\n", Some(10.0)),
-        scene_with("sessile", 0.05, 3.0, "[surface]\ngamma_sv = 0.0\ngamma_sl = 0.75\n", Some(10.0)),
+        scene_with(
+            "sessile",
+            0.05,
+            20.0,
+            "[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 120\n",
+            Some(10.0),
+        ),
+        scene_with(
+            "sessile",
+            0.05,
+            3.0,
+            "[surface]\ngamma_sv = 0.0\ngamma_sl = 0.75\n",
+            Some(10.0),
+        ),
     ];
     for s in &cases {
         let (sol, r) = solve_n(s, 400);

@@ -13,13 +13,21 @@ fn stretch_continuity_comes_from_varying_a() {
     let s = scene_with("sessile", 0.05, 1.5, YOUNG75, Some(10.0));
     let (free, free_rep) = solve_n(&s, 400);
     let a_star = free.contact_reference();
-    println!("free: A = {a_star:.8}, stretch jump {:.2e}, energy {:.12}", free_rep.stretch_jump, free.energy);
+    println!(
+        "free: A = {a_star:.8}, stretch jump {:.2e}, energy {:.12}",
+        free_rep.stretch_jump, free.energy
+    );
     assert!(free_rep.stretch_jump < 1e-4);
     for da in [-0.03, -0.01, 0.01, 0.03] {
         let mut settings = Settings::from_scene(&s);
         settings.frozen_contact_reference = Some(a_star + da);
         let sol = Solver::new(settings).solve(&s, None).unwrap();
-        assert!(sol.converged(), "frozen A = {}: {:?}", a_star + da, sol.status);
+        assert!(
+            sol.converged(),
+            "frozen A = {}: {:?}",
+            a_star + da,
+            sol.status
+        );
         let rep = elastocap_fe::report::report(&sol);
         println!(
             "A = {:.5}: theta_d {:.4} deg, stretch jump {:.3e}, (2.27) residual {:.2e}, energy {:.12}",
@@ -29,10 +37,23 @@ fn stretch_continuity_comes_from_varying_a() {
             rep.force_balance_residual,
             sol.energy
         );
-        assert!((sol.contact_reference() - (a_star + da)).abs() < 1e-15, "A moved");
-        assert!(rep.force_balance_residual < 1e-4, "(2.27) must hold on the force-only family");
-        assert!(rep.stretch_jump > 1e-3 && rep.stretch_jump.is_finite(), "jump {}", rep.stretch_jump);
+        assert!(
+            (sol.contact_reference() - (a_star + da)).abs() < 1e-15,
+            "A moved"
+        );
+        assert!(
+            rep.force_balance_residual < 1e-4,
+            "(2.27) must hold on the force-only family"
+        );
+        assert!(
+            rep.stretch_jump > 1e-3 && rep.stretch_jump.is_finite(),
+            "jump {}",
+            rep.stretch_jump
+        );
         assert!(sol.energy > free.energy, "the free A has the lowest energy");
-        assert!((rep.theta_d_deg - free_rep.theta_d_deg).abs() > 1e-3, "a different member of the family");
+        assert!(
+            (rep.theta_d_deg - free_rep.theta_d_deg).abs() > 1e-3,
+            "a different member of the family"
+        );
     }
 }

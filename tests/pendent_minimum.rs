@@ -18,9 +18,16 @@ fn same_stable_minimum_from_every_start() {
         settings.initial_angle_deg = Some(angle);
         let sol = Solver::new(settings.clone()).solve(&s, None).unwrap();
         assert!(sol.converged(), "start {angle}: {:?}", sol.status);
-        assert!(sol.stable, "start {angle}: KKT inertia {:?}", sol.kkt_inertia);
+        assert!(
+            sol.stable,
+            "start {angle}: KKT inertia {:?}",
+            sol.kkt_inertia
+        );
         let r = elastocap_fe::report::report(&sol);
-        println!("start {angle} deg: theta_d {:.6} deg, energy {:.12}, stable {}", r.theta_d_deg, sol.energy, sol.stable);
+        println!(
+            "start {angle} deg: theta_d {:.6} deg, energy {:.12}, stable {}",
+            r.theta_d_deg, sol.energy, sol.stable
+        );
         minima.push((r.theta_d_deg, sol.energy));
         settings.inertia_correction = false;
         let plain = Solver::new(settings).solve(&s, None).unwrap();
@@ -41,6 +48,9 @@ fn same_stable_minimum_from_every_start() {
     }
     let e_min = minima.iter().map(|m| m.1).fold(f64::INFINITY, f64::min);
     for e in others {
-        assert!(e_min <= e + 1e-7 * e.abs(), "a stationary point {e} below the minimum {e_min}");
+        assert!(
+            e_min <= e + 1e-7 * e.abs(),
+            "a stationary point {e} below the minimum {e_min}"
+        );
     }
 }

@@ -14,9 +14,23 @@ fn mechanical_tension_is_uniform_and_pretension_relation_holds() {
         let var: Vec<f64> = reps.iter().map(|r| r.tm_variation).collect();
         let pre: Vec<f64> = reps.iter().map(|r| r.pretension_residual).collect();
         let e = |v: &[f64]| v.iter().map(|x| format!("{x:.2e}")).collect::<Vec<_>>();
-        println!("{kind}: T^m variation {:?} (orders {:.2?}), (3.15) residual {:?} (orders {:.2?})", e(&var), orders(&var), e(&pre), orders(&pre));
-        assert!(var[1] < 1e-3, "{kind}: variation at the default mesh {}", var[1]);
-        assert!(pre[1] < 1e-4, "{kind}: (3.15) at the default mesh {}", pre[1]);
+        println!(
+            "{kind}: T^m variation {:?} (orders {:.2?}), (3.15) residual {:?} (orders {:.2?})",
+            e(&var),
+            orders(&var),
+            e(&pre),
+            orders(&pre)
+        );
+        assert!(
+            var[1] < 1e-3,
+            "{kind}: variation at the default mesh {}",
+            var[1]
+        );
+        assert!(
+            pre[1] < 1e-4,
+            "{kind}: (3.15) at the default mesh {}",
+            pre[1]
+        );
         assert!(orders(&var).iter().all(|&o| o > 1.5), "{kind}: {var:?}");
         assert!(orders(&pre).iter().all(|&o| o > 1.5), "{kind}: {pre:?}");
     }

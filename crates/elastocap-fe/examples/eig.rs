@@ -14,16 +14,40 @@ fn main() {
     let v = pr.liquid_volume(&mesh, &u, &pat, Order::Full);
     let n = pat.n;
     let mut m = nalgebra::DMatrix::<f64>::zeros(n, n);
-    for c in 0..n { for idx in pat.col_ptr[c]..pat.col_ptr[c+1] { let r = pat.row_idx[idx]; let val = e.hess[idx] - p * v.hess[idx]; m[(r,c)] = val; m[(c,r)] = val; } }
+    for c in 0..n {
+        for idx in pat.col_ptr[c]..pat.col_ptr[c + 1] {
+            let r = pat.row_idx[idx];
+            let val = e.hess[idx] - p * v.hess[idx];
+            m[(r, c)] = val;
+            m[(c, r)] = val;
+        }
+    }
     let eig = m.clone().symmetric_eigen();
     let mut idx: Vec<usize> = (0..n).collect();
-    idx.sort_by(|a,b| eig.eigenvalues[*a].partial_cmp(&eig.eigenvalues[*b]).unwrap());
+    idx.sort_by(|a, b| {
+        eig.eigenvalues[*a]
+            .partial_cmp(&eig.eigenvalues[*b])
+            .unwrap()
+    });
     println!("layout {:?} n={n} p={p}", layout);
     for &k in idx.iter().take(6) {
         let vec = eig.eigenvectors.column(k);
-        let mut comp: Vec<(usize,f64)> = vec.iter().enumerate().map(|(i,x)| (i,*x)).collect();
-        comp.sort_by(|a,b| b.1.abs().partial_cmp(&a.1.abs()).unwrap());
-        println!("eig {:.4e}: top dofs {:?}", eig.eigenvalues[k], &comp[..5].iter().map(|(i,x)| format!("{i}:{x:.2}")).collect::<Vec<_>>());
+        let mut comp: Vec<(usize, f64)> = vec.iter().enumerate().map(|(i, x)| (i, *x)).collect();
+        comp.sort_by(|a, b| b.1.abs().partial_cmp(&a.1.abs()).unwrap());
+        println!(
+            "eig {:.4e}: top dofs {:?}",
+            eig.eigenvalues[k],
+            &comp[..5]
+                .iter()
+                .map(|(i, x)| format!("{i}:{x:.2}"))
+                .collect::<Vec<_>>()
+        );
     }
-    println!("r_t={} z_t={} zc={} A={}", layout.r_t(), layout.z_t(), layout.z_centre(), layout.contact_reference());
+    println!(
+        "r_t={} z_t={} zc={} A={}",
+        layout.r_t(),
+        layout.z_t(),
+        layout.z_centre(),
+        layout.contact_reference()
+    );
 }

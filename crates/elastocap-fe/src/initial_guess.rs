@@ -56,7 +56,11 @@ fn cap_angle(scene: &Scene, angle_deg: Option<f64>) -> Result<f64, SolveError> {
 /// Mesh, unknowns and multiplier of the cap guess. If the cap at the
 /// requested angle would reach past a = 0.75, the angle is raised until it
 /// does not.
-pub fn spherical_cap(scene: &Scene, layout: Layout, angle_deg: Option<f64>) -> Result<(Mesh, Vec<f64>, f64), SolveError> {
+pub fn spherical_cap(
+    scene: &Scene,
+    layout: Layout,
+    angle_deg: Option<f64>,
+) -> Result<(Mesh, Vec<f64>, f64), SolveError> {
     let j = scene.kind.j();
     let v = scene.volume;
     let theta = cap_angle(scene, angle_deg)?;

@@ -12,6 +12,9 @@
 //! High level: [`solve`]. Low level: [`Solver`] (reuses the symbolic
 //! factorization across solves and accepts a warm start).
 
+// Element and sparse loops index several arrays with one counter.
+#![allow(clippy::needless_range_loop)]
+
 pub mod assembly;
 pub mod energy;
 pub mod initial_guess;
@@ -23,7 +26,7 @@ pub mod profile;
 pub mod report;
 pub mod triple_point;
 
-pub use newton::{Settings, Solution, Solver, Status, SolveError};
+pub use newton::{Settings, Solution, SolveError, Solver, Status};
 
 use elastocap_model::{Report, Scene};
 

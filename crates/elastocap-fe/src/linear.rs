@@ -8,7 +8,8 @@
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw,
+    SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
@@ -47,17 +48,21 @@ impl Ldlt {
     /// Symbolic analysis of `pattern` (done once).
     pub fn analyze(pattern: &HessianPattern) -> Result<Ldlt, LinearError> {
         let n = pattern.n;
-        let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
+        let sym =
+            SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
         let params = CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
             ..Default::default()
         };
-        let symbolic = factorize_symbolic_cholesky(sym, Side::Upper, SymmetricOrdering::Amd, params)
-            .map_err(|e| LinearError::Symbolic(format!("{e:?}")))?;
+        let symbolic =
+            factorize_symbolic_cholesky(sym, Side::Upper, SymmetricOrdering::Amd, params)
+                .map_err(|e| LinearError::Symbolic(format!("{e:?}")))?;
         let l_col_ptr = match symbolic.raw() {
             SymbolicCholeskyRaw::Simplicial(s) => s.col_ptr().to_vec(),
             SymbolicCholeskyRaw::Supernodal(_) => {
-                return Err(LinearError::Symbolic("expected a simplicial factorization".into()))
+                return Err(LinearError::Symbolic(
+                    "expected a simplicial factorization".into(),
+                ))
             }
         };
         let req = StackReq::any_of(&[
@@ -78,10 +83,15 @@ impl Ldlt {
 
     /// Numeric factorization of the matrix with `values` on `pattern`'s
     /// upper triangle; returns its inertia.
-    pub fn factor(&mut self, pattern: &HessianPattern, values: &[f64]) -> Result<Inertia, LinearError> {
+    pub fn factor(
+        &mut self,
+        pattern: &HessianPattern,
+        values: &[f64],
+    ) -> Result<Inertia, LinearError> {
         self.factored = false;
         let n = self.n;
-        let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
+        let sym =
+            SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
         let a = SparseColMatRef::new(sym, values);
         let stack = MemStack::new(&mut self.mem);
         self.symbolic
@@ -95,7 +105,9 @@ impl Ldlt {
                 Default::default(),
             )
             .map_err(|e| match e {
-                faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index } => LinearError::ZeroPivot(index),
+                faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index } => {
+                    LinearError::ZeroPivot(index)
+                }
             })?;
         let mut inertia = Inertia::default();
         for k in 0..n {

@@ -234,7 +234,15 @@ pub struct Geometry<D> {
 }
 
 impl Element {
-    fn new(part: Part, index: usize, a: NodeMap, b: NodeMap, ra: (f64, f64), rb: (f64, f64), a_dof: usize) -> Element {
+    fn new(
+        part: Part,
+        index: usize,
+        a: NodeMap,
+        b: NodeMap,
+        ra: (f64, f64),
+        rb: (f64, f64),
+        a_dof: usize,
+    ) -> Element {
         let mut dofs = [NONE; LOCAL];
         let mut e = Element {
             part,
@@ -307,7 +315,15 @@ impl Element {
 
     /// The first drop element: apex (dependent) to node 1, with node 2's map.
     fn drop_apex(b: NodeMap, c: NodeMap) -> Element {
-        let mut e = Element::new(Part::Drop, 0, NodeMap::fixed([0.0; 2]), b, (0.0, 0.0), (0.0, 0.0), NONE);
+        let mut e = Element::new(
+            Part::Drop,
+            0,
+            NodeMap::fixed([0.0; 2]),
+            b,
+            (0.0, 0.0),
+            (0.0, 0.0),
+            NONE,
+        );
         let mut dofs = e.dofs;
         for &(k, coef) in &c.terms {
             if k != NONE {
@@ -334,7 +350,10 @@ impl Element {
     }
 
     /// Geometry from local unknowns.
-    pub fn geometry<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, l: &[D; LOCAL]) -> Geometry<D> {
+    pub fn geometry<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        l: &[D; LOCAL],
+    ) -> Geometry<D> {
         let mut xa = [D::from(self.xa0[0]), D::from(self.xa0[1])];
         let mut xb = [D::from(self.xb0[0]), D::from(self.xb0[1])];
         let mut ra = D::from(self.ra0);
@@ -399,7 +418,9 @@ impl Mesh {
     /// the triple point so that the first dry element matches the wet ones
     /// at the reference contact radius `a_ref`.
     pub fn new(layout: Layout, guide: DropGuide, a_ref: f64) -> Mesh {
-        let xi_wet = (0..=layout.n_wet).map(|i| i as f64 / layout.n_wet as f64).collect();
+        let xi_wet = (0..=layout.n_wet)
+            .map(|i| i as f64 / layout.n_wet as f64)
+            .collect();
         let xi_dry = dry_grading(layout.n_dry, a_ref, a_ref / layout.n_wet as f64);
         let mut m = Mesh {
             layout,
@@ -482,7 +503,15 @@ impl Mesh {
         let mut els = Vec::with_capacity(l.elements());
         els.push(Element::drop_apex(self.drop_node(1), self.drop_node(2)));
         for i in 1..l.n_drop {
-            els.push(Element::new(Part::Drop, i, self.drop_node(i), self.drop_node(i + 1), (0.0, 0.0), (0.0, 0.0), a));
+            els.push(Element::new(
+                Part::Drop,
+                i,
+                self.drop_node(i),
+                self.drop_node(i + 1),
+                (0.0, 0.0),
+                (0.0, 0.0),
+                a,
+            ));
         }
         for i in 0..l.n_wet {
             let mut e = Element::new(
@@ -515,14 +544,22 @@ impl Mesh {
     pub fn curves(&self, u: &[f64]) -> Curves {
         let l = &self.layout;
         let mut drop: Vec<[f64; 2]> = (0..=l.n_drop)
-            .map(|i| if i == 0 { [0.0; 2] } else { self.drop_node(i).eval(u) })
+            .map(|i| {
+                if i == 0 {
+                    [0.0; 2]
+                } else {
+                    self.drop_node(i).eval(u)
+                }
+            })
             .collect();
         drop[0] = [0.0, apex_height(drop[1], drop[2])];
         Curves {
             drop,
             wet: (0..=l.n_wet).map(|i| self.wet_node(i).eval(u)).collect(),
             dry: (0..=l.n_dry).map(|j| self.dry_node(j).eval(u)).collect(),
-            wet_reference: (0..=l.n_wet).map(|i| self.xi_wet[i] * u[l.contact_reference()]).collect(),
+            wet_reference: (0..=l.n_wet)
+                .map(|i| self.xi_wet[i] * u[l.contact_reference()])
+                .collect(),
             dry_reference: (0..=l.n_dry)
                 .map(|j| {
                     let (c, k) = self.dry_reference(j);

@@ -17,7 +17,7 @@ use elastocap_model::Scene;
 
 use crate::assembly::{Assembly, HessianPattern, Order};
 use crate::initial_guess;
-use crate::linear::{Inertia, LinearError, Ldlt};
+use crate::linear::{Inertia, Ldlt, LinearError};
 use crate::mesh::{DropGuide, Layout, Mesh, Part};
 use crate::problem::Problem;
 
@@ -176,7 +176,11 @@ impl Solver {
 
     /// Solve `scene`, from `start` (warm start, same mesh) or the default
     /// initial guess.
-    pub fn solve(&mut self, scene: &Scene, start: Option<&Solution>) -> Result<Solution, SolveError> {
+    pub fn solve(
+        &mut self,
+        scene: &Scene,
+        start: Option<&Solution>,
+    ) -> Result<Solution, SolveError> {
         let t0 = Instant::now();
         let problem = Problem::new(scene);
         let layout = Layout::split(
@@ -194,7 +198,9 @@ impl Solver {
                 }
                 (s.mesh.clone(), s.u.clone(), s.p)
             }
-            None if self.settings.elements > COARSE_ELEMENTS => {
+            None if self.settings.elements > COARSE_ELEMENTS
+                && self.settings.inertia_correction =>
+            {
                 // nested iteration: solve on a mesh 4x coarser, interpolate, go on
                 let mut coarse_settings = self.settings.clone();
                 coarse_settings.elements = (self.settings.elements / 4).max(COARSE_ELEMENTS);
@@ -222,7 +228,11 @@ impl Solver {
         if self.cache.as_ref().is_none_or(|c| c.layout != layout) {
             let pattern = HessianPattern::new(&mesh);
             let ldlt = Ldlt::analyze(&pattern)?;
-            self.cache = Some(Cache { layout, pattern, ldlt });
+            self.cache = Some(Cache {
+                layout,
+                pattern,
+                ldlt,
+            });
         }
         let mut run = Run {
             settings: &self.settings,
@@ -305,7 +315,9 @@ impl Run<'_> {
     }
 
     fn energy_value(&self, mesh: &Mesh, u: &[f64]) -> f64 {
-        self.problem.energy(mesh, u, &self.cache.pattern, Order::Value).value
+        self.problem
+            .energy(mesh, u, &self.cache.pattern, Order::Value)
+            .value
     }
 
     /// Move u along `dir` until V = V0 (secant iterations on the scalar step).
@@ -435,7 +447,9 @@ impl Run<'_> {
         let mut iterations = 0;
         // start on the constraint
         {
-            let v = self.problem.liquid_volume(&mesh, &u, &self.cache.pattern, Order::Full);
+            let v = self
+                .problem
+                .liquid_volume(&mesh, &u, &self.cache.pattern, Order::Full);
             let slope: f64 = v.grad.iter().map(|g| g * g).sum();
             let dir = v.grad.clone();
             let mut trial = u.clone();
@@ -447,7 +461,9 @@ impl Run<'_> {
         loop {
             if pt.residual <= self.settings.tolerance {
                 // converged on this guide; re-guide the drop if its elements drifted apart
-                if reguides < self.settings.max_reguides && drop_spacing_spread(&mesh, &u) > self.settings.spacing_tolerance {
+                if reguides < self.settings.max_reguides
+                    && drop_spacing_spread(&mesh, &u) > self.settings.spacing_tolerance
+                {
                     self.reguide(&mut mesh, &mut u);
                     reguides += 1;
                     pt = self.evaluate(&mesh, &u, p);
@@ -522,7 +538,9 @@ impl Run<'_> {
                             reguided: true,
                             spacing_spread: 0.0,
                         });
-                        if history.len() >= 3 && history[history.len() - 3..].iter().all(|h| h.step == 0.0) {
+                        if history.len() >= 3
+                            && history[history.len() - 3..].iter().all(|h| h.step == 0.0)
+                        {
                             status = Status::LineSearchFailed;
                             break;
                         }
@@ -559,7 +577,16 @@ impl Run<'_> {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn line_search(&self, mesh: &Mesh, u: &[f64], pt: &Point, dx: &[f64], w: &[f64], s: f64, delta: f64) -> Option<(Vec<f64>, f64)> {
+    fn line_search(
+        &self,
+        mesh: &Mesh,
+        u: &[f64],
+        pt: &Point,
+        dx: &[f64],
+        w: &[f64],
+        s: f64,
+        delta: f64,
+    ) -> Option<(Vec<f64>, f64)> {
         let phi0 = pt.e.value;
         let dphi: f64 = pt.e.grad.iter().zip(dx).map(|(a, b)| a * b).sum();
         let local = delta == 0.0 && pt.residual < 1e-6;
@@ -597,7 +624,9 @@ impl Run<'_> {
         for i in 1..l.n_drop {
             u[l.h(i)] = 0.0;
         }
-        let v = self.problem.liquid_volume(mesh, u, &self.cache.pattern, Order::Full);
+        let v = self
+            .problem
+            .liquid_volume(mesh, u, &self.cache.pattern, Order::Full);
         let slope: f64 = v.grad.iter().map(|g| g * g).sum();
         let dir = v.grad.clone();
         let mut trial = u.to_vec();
@@ -646,10 +675,9 @@ pub fn valid_with(mesh: &Mesh, u: &[f64], min_turn_cos: f64) -> bool {
     let seg = |w: &[[f64; 2]]| [w[1][0] - w[0][0], w[1][1] - w[0][1]];
     let ok_curve = |pts: &[[f64; 2]], on_axis: bool, fixed_last: bool| {
         let n = pts.len();
-        let nodes_ok = pts
-            .iter()
-            .enumerate()
-            .all(|(i, x)| (on_axis && i == 0) || (fixed_last && i == n - 1) || (x[0] > 0.0 && x[0] <= 1.0));
+        let nodes_ok = pts.iter().enumerate().all(|(i, x)| {
+            (on_axis && i == 0) || (fixed_last && i == n - 1) || (x[0] > 0.0 && x[0] <= 1.0)
+        });
         let segs: Vec<[f64; 2]> = pts.windows(2).map(seg).collect();
         let lens_ok = segs.iter().all(|d| d[0].hypot(d[1]) > 1e-14);
         let turns_ok = segs.windows(2).all(|w| {
@@ -664,12 +692,23 @@ pub fn valid_with(mesh: &Mesh, u: &[f64], min_turn_cos: f64) -> bool {
         };
         nodes_ok && lens_ok && turns_ok && axis_ok
     };
-    let (okd, okw, oky) = (ok_curve(&c.drop, true, false), ok_curve(&c.wet, true, false), ok_curve(&c.dry, false, true));
+    let (okd, okw, oky) = (
+        ok_curve(&c.drop, true, false),
+        ok_curve(&c.wet, true, false),
+        ok_curve(&c.dry, false, true),
+    );
     if !(okd && okw && oky) {
         return false;
     }
     // drop elements may not shrink to nothing relative to the others
-    let lens: Vec<f64> = c.drop.windows(2).map(|w| { let d = seg(w); d[0].hypot(d[1]) }).collect();
+    let lens: Vec<f64> = c
+        .drop
+        .windows(2)
+        .map(|w| {
+            let d = seg(w);
+            d[0].hypot(d[1])
+        })
+        .collect();
     let mean = lens.iter().sum::<f64>() / lens.len() as f64;
     if lens.iter().any(|&l| l < 0.05 * mean) {
         return false;
@@ -682,7 +721,7 @@ pub fn valid_with(mesh: &Mesh, u: &[f64], min_turn_cos: f64) -> bool {
         let g = e.geometry(&e.gather(u));
         let l = ((g.xb[0] - g.xa[0]).powi(2) + (g.xb[1] - g.xa[1]).powi(2)).sqrt();
         let dr = g.rb - g.ra;
-        if !(dr > 0.0) || l / dr < 1e-3 {
+        if dr.is_nan() || dr <= 0.0 || l / dr < 1e-3 {
             return false;
         }
     }

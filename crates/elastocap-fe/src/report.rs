@@ -31,7 +31,11 @@ pub fn report(sol: &Solution) -> Report {
     let s = &sol.scene;
     let t_m = 0.5 * (tp.t_m_wet + tp.t_m_dry);
     let tm: Vec<f64> = membrane_elements(sol).iter().map(|x| x.4).collect();
-    let (mn, mx) = tm.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let (mn, mx) = tm
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
     let (ow, od) = membrane_areas(sol);
     // (3.15) with uniform T^m: T0 = T^m / (2 (Omega_wm + Omega_dm)) + 2 gamma_sv
     let t0_pred = t_m / (2.0 * (ow + od)) + 2.0 * s.gamma_sv();

@@ -66,7 +66,13 @@ pub fn membrane_elements(sol: &Solution) -> Vec<(Part, f64, f64, f64, f64)> {
 /// the closed-curve volume formula splits the volume between drop and wet
 /// membrane non-locally (its per-segment derivatives carry pi a^2 terms
 /// that cancel only in the sum), the swept form is the same sum split locally.
-fn reaction(problem: &Problem, e: &Element, local: &[f64; LOCAL], node_b: bool, p: f64) -> [f64; 2] {
+fn reaction(
+    problem: &Problem,
+    e: &Element,
+    local: &[f64; LOCAL],
+    node_b: bool,
+    p: f64,
+) -> [f64; 2] {
     let mut f = [0.0; 2];
     let (o0, o1) = if node_b { (2, 3) } else { (0, 1) };
     for t in &problem.terms {
@@ -117,15 +123,38 @@ pub fn analyze(sol: &Solution) -> TriplePoint {
     // drop: last element, triple point is node b
     let d0 = c.drop[l.n_drop - 1];
     let e = Element::cartesian(Part::Drop, l.n_drop - 1, (0.0, 0.0), false);
-    let fd = reaction(&problem, &e, &[d0[0], d0[1], xt[0], xt[1], 0.0], true, sol.p);
+    let fd = reaction(
+        &problem,
+        &e,
+        &[d0[0], d0[1], xt[0], xt[1], 0.0],
+        true,
+        sol.p,
+    );
     // wet: last element, triple point is node b
     let w0 = c.wet[l.n_wet - 1];
-    let e = Element::cartesian(Part::Wet, l.n_wet - 1, (c.wet_reference[l.n_wet - 1], a_ref), l.n_wet == 1);
-    let fw = reaction(&problem, &e, &[w0[0], w0[1], xt[0], xt[1], 0.0], true, sol.p);
+    let e = Element::cartesian(
+        Part::Wet,
+        l.n_wet - 1,
+        (c.wet_reference[l.n_wet - 1], a_ref),
+        l.n_wet == 1,
+    );
+    let fw = reaction(
+        &problem,
+        &e,
+        &[w0[0], w0[1], xt[0], xt[1], 0.0],
+        true,
+        sol.p,
+    );
     // dry: first element, triple point is node a
     let y1 = c.dry[1];
     let e = Element::cartesian(Part::Dry, 0, (a_ref, c.dry_reference[1]), false);
-    let fy = reaction(&problem, &e, &[xt[0], xt[1], y1[0], y1[1], 0.0], false, sol.p);
+    let fy = reaction(
+        &problem,
+        &e,
+        &[xt[0], xt[1], y1[0], y1[1], 0.0],
+        false,
+        sol.p,
+    );
     let td = [-fd[0] / two_pi_a, -fd[1] / two_pi_a];
     let tw = [-fw[0] / two_pi_a, -fw[1] / two_pi_a];
     let ty = [-fy[0] / two_pi_a, -fy[1] / two_pi_a];

@@ -72,8 +72,16 @@ fn check(term: &dyn EnergyTerm, kind: &str) {
         }
     }
     println!("{} ({kind}): worst gradient error {worst_g:.2e}, worst Hessian error {worst_h:.2e} (relative to max entry)", term.name());
-    assert!(worst_g < 1e-7, "{}: gradient mismatch {worst_g:e}", term.name());
-    assert!(worst_h < 1e-6, "{}: Hessian mismatch {worst_h:e}", term.name());
+    assert!(
+        worst_g < 1e-7,
+        "{}: gradient mismatch {worst_g:e}",
+        term.name()
+    );
+    assert!(
+        worst_h < 1e-6,
+        "{}: Hessian mismatch {worst_h:e}",
+        term.name()
+    );
 }
 
 #[test]
@@ -89,8 +97,20 @@ fn volume_derivatives() {
 
 #[test]
 fn gravity_derivatives() {
-    check(&Gravity { omega2: 10.0, j: 1.0 }, "sessile");
-    check(&Gravity { omega2: 10.0, j: -1.0 }, "pendent");
+    check(
+        &Gravity {
+            omega2: 10.0,
+            j: 1.0,
+        },
+        "sessile",
+    );
+    check(
+        &Gravity {
+            omega2: 10.0,
+            j: -1.0,
+        },
+        "pendent",
+    );
 }
 
 #[test]

@@ -4,7 +4,14 @@
 /// Residual of (2.27a,b) with the liquid–air tension 1:
 /// `T_dm cos th_dm - cos th_d - T_wm cos th_wm` and
 /// `T_dm sin th_dm + j sin th_d - T_wm sin th_wm`.
-pub fn residual(j: f64, theta_d: f64, theta_wm: f64, theta_dm: f64, t_wm: f64, t_dm: f64) -> [f64; 2] {
+pub fn residual(
+    j: f64,
+    theta_d: f64,
+    theta_wm: f64,
+    theta_dm: f64,
+    t_wm: f64,
+    t_dm: f64,
+) -> [f64; 2] {
     [
         t_dm * theta_dm.cos() - theta_d.cos() - t_wm * theta_wm.cos(),
         t_dm * theta_dm.sin() + j * theta_d.sin() - t_wm * theta_wm.sin(),
@@ -28,7 +35,10 @@ pub fn closure_cosines(t_wm: f64, t_dm: f64) -> Option<(f64, f64)> {
 /// th_k = -j th_d + j arccos(c_k) (ERRATA item 1). Returns (th_wm, th_dm).
 pub fn membrane_angles(j: f64, theta_d: f64, t_wm: f64, t_dm: f64) -> Option<(f64, f64)> {
     let (c_wm, c_dm) = closure_cosines(t_wm, t_dm)?;
-    Some((-j * theta_d + j * c_wm.acos(), -j * theta_d + j * c_dm.acos()))
+    Some((
+        -j * theta_d + j * c_wm.acos(),
+        -j * theta_d + j * c_dm.acos(),
+    ))
 }
 
 #[cfg(test)]

@@ -80,21 +80,36 @@ impl Report {
         row("T_dm", format!("{:.10}", self.t_dm));
         row("T^m", format!("{:.10}", self.t_m));
         row("contact radius a", format!("{:.10}", self.contact_radius));
-        row("contact reference A", format!("{:.10}", self.contact_reference));
-        row("apex curvature beta", format!("{:.10}", self.apex_curvature));
+        row(
+            "contact reference A",
+            format!("{:.10}", self.contact_reference),
+        );
+        row(
+            "apex curvature beta",
+            format!("{:.10}", self.apex_curvature),
+        );
         row("pressure p", format!("{:.10}", self.pressure));
         row("energy H_T", format!("{:.12}", self.energy));
         row("stretch_s wet", format!("{:.10}", self.stretch_s_wet));
         row("stretch_s dry", format!("{:.10}", self.stretch_s_dry));
         row("stretch jump", format!("{:.3e}", self.stretch_jump));
-        row("(2.27) residual", format!("{:.3e}", self.force_balance_residual));
+        row(
+            "(2.27) residual",
+            format!("{:.3e}", self.force_balance_residual),
+        );
         row("T^m variation", format!("{:.3e}", self.tm_variation));
-        row("(3.15) residual", format!("{:.3e}", self.pretension_residual));
+        row(
+            "(3.15) residual",
+            format!("{:.3e}", self.pretension_residual),
+        );
         row("newton iterations", format!("{}", self.newton_iterations));
         row("KKT residual", format!("{:.3e}", self.kkt_residual));
         row(
             "stable",
-            format!("{} (KKT negative eigenvalues: {})", self.stable, self.kkt_negative_eigenvalues),
+            format!(
+                "{} (KKT negative eigenvalues: {})",
+                self.stable, self.kkt_negative_eigenvalues
+            ),
         );
         row("elements", format!("{}", self.elements));
         row("effects", self.effects.join(", "));

@@ -199,10 +199,12 @@ impl Scene {
                             second: "surface.young_angle_deg",
                         })
                     }
-                    (None, None) => return Err(SceneError::Missing {
-                        field: "surface.gamma_sl",
-                        hint: "give surface.gamma_sl or surface.young_angle_deg",
-                    }),
+                    (None, None) => {
+                        return Err(SceneError::Missing {
+                            field: "surface.gamma_sl",
+                            hint: "give surface.gamma_sl or surface.young_angle_deg",
+                        })
+                    }
                     (Some(g), None) => finite("surface.gamma_sl", g)?,
                     (None, Some(deg)) => {
                         let deg = finite("surface.young_angle_deg", deg)?;
@@ -226,16 +228,10 @@ impl Scene {
                 }
                 let spread = gamma_sv - gamma_sl;
                 if spread >= 1.0 {
-                    return Err(SceneError::CompleteWetting {
-                        gamma_sv,
-                        gamma_sl,
-                    });
+                    return Err(SceneError::CompleteWetting { gamma_sv, gamma_sl });
                 }
                 if spread <= -1.0 {
-                    return Err(SceneError::CompleteDrying {
-                        gamma_sv,
-                        gamma_sl,
-                    });
+                    return Err(SceneError::CompleteDrying { gamma_sv, gamma_sl });
                 }
                 Some(Surface { gamma_sv, gamma_sl })
             }
@@ -361,8 +357,7 @@ impl Scene {
             mesh: Some(RawMesh {
                 elements: Some(self.elements),
             }),
-            solver: if self.solver.max_iterations.is_none() && self.solver.time_limit_s.is_none()
-            {
+            solver: if self.solver.max_iterations.is_none() && self.solver.time_limit_s.is_none() {
                 None
             } else {
                 Some(self.solver)
@@ -443,7 +438,11 @@ mod tests {
             ("volume = 0.05", "volume = 0.0", "drop.volume"),
             ("volume = 0.05", "volume = nan", "drop.volume"),
             ("pretension = 1.5", "pretension = 0.9", "compression"),
-            ("young_angle_deg = 75", "young_angle_deg = 75\ngamma_sl = 0.2", "exclusive"),
+            (
+                "young_angle_deg = 75",
+                "young_angle_deg = 75\ngamma_sl = 0.2",
+                "exclusive",
+            ),
             ("young_angle_deg = 75", "gamma_sl = -0.6", "wetting"),
             ("elements = 400", "elements = 3", "mesh.elements"),
             ("omega2 = 10.0", "omega2 = inf", "gravity.omega2"),

@@ -69,7 +69,11 @@ fn branch(j: f64, t_m: f64, gsv: f64, gsl: f64, volume: f64) -> Option<Branch> {
     let theta_wm = (j * theta_d.sin()).atan2(t_dm - c);
     let f = cap_volume_factor(theta_d) + cap_volume_factor(theta_wm.abs());
     let a = (volume / (std::f64::consts::PI * f)).cbrt();
-    Some(Branch { theta_d, theta_wm, a })
+    Some(Branch {
+        theta_d,
+        theta_wm,
+        a,
+    })
 }
 
 /// Solve the zero-gravity equilibrium of `scene` (its gravity table is ignored).

@@ -10,7 +10,11 @@ use clap::{Parser, Subcommand};
 use elastocap_model::{Report, Scene};
 
 #[derive(Parser)]
-#[command(name = "elastocap", version, about = "Equilibrium shapes of drops on pre-stretched nonlinear elastic membranes")]
+#[command(
+    name = "elastocap",
+    version,
+    about = "Equilibrium shapes of drops on pre-stretched nonlinear elastic membranes"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -51,7 +55,10 @@ fn load(scene: &Option<PathBuf>) -> Result<Scene, String> {
 
 fn print_report(rep: &Report, json: bool) {
     if json {
-        println!("{}", serde_json::to_string_pretty(rep).expect("report serializes"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(rep).expect("report serializes")
+        );
     } else {
         print!("{}", rep.to_table());
     }
@@ -136,5 +143,6 @@ fn main() -> ExitCode {
 }
 
 fn shoot(scene: &Scene) -> Result<Report, String> {
-    elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default()).map_err(|e| e.to_string())
+    elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default())
+        .map_err(|e| e.to_string())
 }

@@ -16,8 +16,8 @@ use crate::mesh::{Element, Geometry, Part};
 /// lambda_s = L / (R_b - R_a) is constant and lambda_phi = r / R, so the
 /// integral is pi T0^m lambda_s^2 int r(R)^2 / R dR, done exactly:
 /// with r = alpha + beta R, int r^2/R dR = alpha^2 ln(R_b/R_a)
-/// + 2 alpha beta (R_b - R_a) + beta^2 (R_b^2 - R_a^2)/2
-/// (on the axis element r = r_b R / R_b and the integral is r_b^2 / 2).
+/// plus 2 alpha beta (R_b - R_a) plus beta^2 (R_b^2 - R_a^2)/2; on the
+/// axis element r = r_b R / R_b and the integral is r_b^2 / 2.
 #[derive(Debug, Clone, Copy)]
 pub struct I2Strain {
     /// T0^m = T0 - 2 gamma_sv
@@ -34,7 +34,9 @@ impl I2Strain {
         let dr_ref = g.rb - g.ra;
         let beta = (rb - ra) / dr_ref;
         let alpha = ra - beta * g.ra;
-        alpha * alpha * (g.rb / g.ra).ln() + alpha * beta * dr_ref * 2.0 + beta * beta * (g.rb * g.rb - g.ra * g.ra) * 0.5
+        alpha * alpha * (g.rb / g.ra).ln()
+            + alpha * beta * dr_ref * 2.0
+            + beta * beta * (g.rb * g.rb - g.ra * g.ra) * 0.5
     }
 }
 

@@ -22,6 +22,7 @@ impl Density for Volume {
     fn element<D: DualNum<Primitive = f64> + Copy>(&self, e: &Element, g: &Geometry<D>) -> D {
         let (ra, rb) = (g.xa[0], g.xb[0]);
         let dz = g.xb[1] - g.xa[1];
-        dz * (ra * ra + ra * rb + rb * rb) * (liquid_side(e.part, self.j) * std::f64::consts::PI / 3.0)
+        dz * (ra * ra + ra * rb + rb * rb)
+            * (liquid_side(e.part, self.j) * std::f64::consts::PI / 3.0)
     }
 }
