@@ -42,6 +42,23 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Solve the scene both ways (FE minimizer and shooting) and compare, quantity by quantity.
+    Verify {
+        scene: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The force-only family of §4: the FE with the contact line's reference radius A frozen
+    /// at N values in [A0, A1], each member compared with the shooting family member of the
+    /// same drop angle (Appendix B with (3.7), (3.10), (3.15)).
+    Family {
+        scene: Option<PathBuf>,
+        /// A0:A1:N
+        #[arg(long, value_name = "A0:A1:N")]
+        contact_reference: String,
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the built-in default scene file.
     DefaultScene,
 }
@@ -120,6 +137,37 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         }
+        Command::Verify { scene, json } => {
+            let scene = match load(&scene) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            compare::verify(&scene, json)
+        }
+        Command::Family {
+            scene,
+            contact_reference,
+            json,
+        } => {
+            let scene = match load(&scene) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let range = match compare::parse_range(&contact_reference) {
+                Ok(r) => r,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            compare::family(&scene, range, json)
+        }
         Command::Shoot { scene, json } => {
             let scene = match load(&scene) {
                 Ok(s) => s,
@@ -141,6 +189,8 @@ fn main() -> ExitCode {
         }
     }
 }
+
+mod compare;
 
 fn shoot(scene: &Scene) -> Result<Report, String> {
     elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default())

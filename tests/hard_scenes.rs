@@ -1,0 +1,3 @@
+//! placeholder, filled below
+#[test]
+fn placeholder() {}
