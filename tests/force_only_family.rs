@@ -61,7 +61,7 @@ fn fe_and_shooting_families_agree_and_energy_is_minimal_at_zero_jump() {
             .min_by(|&i, &j| members[i].3.partial_cmp(&members[j].3).unwrap())
             .unwrap();
         assert_eq!(imin, 4, "{kind}: lowest energy at member {imin}");
-        let (x0, x1, x2) = (members[3].0, members[4].0, members[5].0);
+        let (x0, x1) = (members[3].0, members[4].0);
         let (e0, e1, e2) = (members[3].3, members[4].3, members[5].3);
         let h = x1 - x0;
         let a_min = x1 - 0.5 * h * (e2 - e0) / (e2 - 2.0 * e1 + e0);

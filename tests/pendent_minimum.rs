@@ -44,12 +44,33 @@ fn same_stable_minimum_from_every_start() {
     let (t0, e0) = minima[0];
     for &(t, e) in &minima {
         assert!((t - t0).abs() < 1e-4, "theta_d {t} vs {t0}");
-        assert!((e - e0).abs() < 1e-7 * e0.abs(), "energy {e} vs {e0}");
+        assert!((e - e0).abs() < 1e-8 * e0.abs(), "energy {e} vs {e0}");
     }
+    // the wider search of `solve --all-branches`: caps from 20 to 140 deg, with and without inertia control
+    let points = elastocap_fe::branches::stationary_points(&s);
+    for p in &points {
+        println!(
+            "stationary point: energy {:.12}, theta_d {:.6} deg, KKT negative eigenvalues {}, stable {} ({} starts)",
+            p.report.energy,
+            p.report.theta_d_deg,
+            p.report.kkt_negative_eigenvalues,
+            p.report.stable,
+            p.found_from.len()
+        );
+        others.push(p.report.energy);
+    }
+    assert!(
+        points[0].report.stable && (points[0].report.theta_d_deg - t0).abs() < 1e-4,
+        "the lowest stationary point is the minimum found from every start"
+    );
+    assert!(
+        points.iter().any(|p| !p.report.stable),
+        "the search also finds a saddle"
+    );
     let e_min = minima.iter().map(|m| m.1).fold(f64::INFINITY, f64::min);
     for e in others {
         assert!(
-            e_min <= e + 1e-7 * e.abs(),
+            e_min <= e + 1e-8 * e.abs(),
             "a stationary point {e} below the minimum {e_min}"
         );
     }

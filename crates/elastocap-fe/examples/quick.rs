@@ -27,6 +27,9 @@ fn main() {
         );
     }
     dump(&sol);
+    if let Some(c) = &sol.continuation {
+        println!("{}", c.describe());
+    }
     apex(&sol);
     let rep = elastocap_fe::report::report(&sol);
     println!("{}", rep.to_table());

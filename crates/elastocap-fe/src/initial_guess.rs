@@ -10,7 +10,9 @@ use crate::newton::SolveError;
 /// Largest contact radius the flat-membrane guess may have.
 const A_MAX: f64 = 0.75;
 
-/// The drop's share of the elements: three quarters split between drop and
+/// The drop's share of the elements (from the default cap, whatever the
+/// initial angle, so that the discretization does not depend on the start):
+/// three quarters split between drop and
 /// wet membrane in proportion to the cap's arc length and contact radius.
 pub fn drop_share(scene: &Scene, angle_deg: Option<f64>) -> f64 {
     let theta = cap_angle(scene, angle_deg).unwrap_or(std::f64::consts::FRAC_PI_2);

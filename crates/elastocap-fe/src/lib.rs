@@ -16,6 +16,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod assembly;
+pub mod branches;
 pub mod energy;
 pub mod initial_guess;
 pub mod linear;

@@ -42,10 +42,16 @@ pub struct Settings {
     /// Total element count (default: the scene's).
     pub elements: usize,
     /// Re-guide the drop mesh at convergence until its element lengths vary by
-    /// at most this fraction (default 0.02).
+    /// at most this fraction (default 0.002).
     pub spacing_tolerance: f64,
     /// Maximum number of drop re-guidings per solve (default 12).
     pub max_reguides: usize,
+    /// When the direct solve fails, continue from an easier scene (smaller
+    /// volume, a mechanical pre-tension of at least 0.5) to the requested one
+    /// (default true).
+    pub continuation: bool,
+    /// Print continuation steps on stderr (default false).
+    pub verbose: bool,
 }
 
 impl Settings {
@@ -58,8 +64,10 @@ impl Settings {
             frozen_contact_reference: None,
             initial_angle_deg: None,
             elements: scene.elements,
-            spacing_tolerance: 0.02,
+            spacing_tolerance: 0.002,
             max_reguides: 12,
+            continuation: true,
+            verbose: false,
         }
     }
 }
@@ -74,6 +82,13 @@ pub enum Status {
     LineSearchFailed,
     /// the Hessian could not be shifted to the right inertia
     InertiaCorrectionFailed,
+    /// continuation from an easier scene could not reach the requested one
+    /// (see [`Solution::continuation`]); for a pendent drop in volume: past
+    /// its maximum volume no equilibrium exists, the drop detaches
+    ContinuationStalled,
+    /// the discrete state is stationary but the total tensions cannot close
+    /// Neumann's triangle (2.27): no equilibrium, the drop engulfs the membrane
+    NeumannOpen,
 }
 
 impl Status {
@@ -84,6 +99,8 @@ impl Status {
             Status::TimeLimit => "wall-clock limit reached",
             Status::LineSearchFailed => "line search failed",
             Status::InertiaCorrectionFailed => "inertia correction failed",
+            Status::ContinuationStalled => "continuation stalled",
+            Status::NeumannOpen => "no equilibrium: Neumann triangle cannot close",
         }
     }
 }
@@ -95,8 +112,6 @@ pub enum SolveError {
     InitialGuess(String),
     #[error("linear algebra: {0}")]
     Linear(#[from] LinearError),
-    #[error("warm start has {found} elements but the solve asks for {expected}; pass a start of the same mesh")]
-    WarmStartMismatch { expected: usize, found: usize },
 }
 
 /// One Newton iteration, for diagnostics.
@@ -109,6 +124,57 @@ pub struct IterationRecord {
     pub reguided: bool,
     /// (max - min)/mean of the drop's element lengths after the step
     pub spacing_spread: f64,
+}
+
+/// How a solve got there when the direct solve failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Continuation {
+    /// the easier scene the path started from
+    pub from_volume: f64,
+    pub from_pretension: f64,
+    /// the scene the path reached (the requested one unless stalled)
+    pub reached_volume: f64,
+    pub reached_pretension: f64,
+    pub target_volume: f64,
+    pub target_pretension: f64,
+    /// accepted continuation steps
+    pub steps: usize,
+    /// when stalled with dV/dp -> 0 along the path (a fold): the maximum
+    /// volume of the branch, from a quadratic fit V(p) through the last
+    /// accepted states
+    pub fold_volume: Option<f64>,
+    pub pendent: bool,
+}
+
+impl Continuation {
+    /// One line for the output.
+    pub fn describe(&self) -> String {
+        if let Some(vmax) = self.fold_volume {
+            return format!(
+                "no equilibrium found beyond V = {:.6} (T0 = {:.6}) on the branch from V = {:.6}: the branch turns back at its maximum volume V_max ~ {:.6} (dp/dV -> -inf, a fold), so the requested V = {} has no equilibrium connected to smaller drops{}",
+                self.reached_volume,
+                self.reached_pretension,
+                self.from_volume,
+                vmax,
+                self.target_volume,
+                if self.pendent {
+                    " (a pendent drop past its maximum volume detaches)"
+                } else {
+                    " (the drop sinks further into its pouch than any axisymmetric equilibrium allows)"
+                }
+            );
+        }
+        format!(
+            "continued from V = {:.6}, T0 = {:.6} to V = {:.6}, T0 = {:.6} in {} steps (target V = {}, T0 = {})",
+            self.from_volume,
+            self.from_pretension,
+            self.reached_volume,
+            self.reached_pretension,
+            self.steps,
+            self.target_volume,
+            self.target_pretension
+        )
+    }
 }
 
 /// The state a solve ends in.
@@ -133,6 +199,8 @@ pub struct Solution {
     pub frozen_contact_reference: Option<f64>,
     pub effects: Vec<String>,
     pub elapsed: Duration,
+    /// set when the solve needed continuation (also when it stalled)
+    pub continuation: Option<Continuation>,
 }
 
 impl Solution {
@@ -175,29 +243,152 @@ impl Solver {
     }
 
     /// Solve `scene`, from `start` (warm start, same mesh) or the default
-    /// initial guess.
+    /// initial guess; if that fails, by continuation from an easier scene.
+    /// A converged state whose tensions cannot close Neumann's triangle is
+    /// reported as [`Status::NeumannOpen`].
     pub fn solve(
         &mut self,
         scene: &Scene,
         start: Option<&Solution>,
     ) -> Result<Solution, SolveError> {
         let t0 = Instant::now();
-        let problem = Problem::new(scene);
-        let layout = Layout::split(
-            self.settings.elements,
-            initial_guess::drop_share(scene, self.settings.initial_angle_deg),
-        );
-        let mut sequence_iterations = 0;
-        let (mesh, mut u, p) = match start {
-            Some(s) => {
-                if s.mesh.layout != layout {
-                    return Err(SolveError::WarmStartMismatch {
-                        expected: layout.elements(),
-                        found: s.mesh.layout.elements(),
-                    });
-                }
-                (s.mesh.clone(), s.u.clone(), s.p)
+        let mut sol = self.solve_direct(scene, start)?;
+        if !sol.converged()
+            && start.is_none()
+            && self.settings.continuation
+            && self.settings.inertia_correction
+        {
+            sol = self.continue_to(scene, sol, t0)?;
+        }
+        if sol.converged() && !neumann_closes(&sol) {
+            sol.status = Status::NeumannOpen;
+        }
+        sol.elapsed = t0.elapsed();
+        Ok(sol)
+    }
+
+    /// Continuation in volume and pre-tension: solve an easier scene (the
+    /// volume halved until the direct solve converges, a mechanical
+    /// pre-tension of at least 0.5), then walk geometrically to the requested
+    /// (V, T0) with warm starts on one mesh (one symbolic factorization),
+    /// adapting the step; every accepted state is a converged, stable minimum.
+    fn continue_to(
+        &mut self,
+        scene: &Scene,
+        failed: Solution,
+        t0: Instant,
+    ) -> Result<Solution, SolveError> {
+        let gsv = scene.gamma_sv();
+        let t0m = scene.mechanical_pretension();
+        let t0m_start = t0m.max(0.5);
+        let mut easy = scene.clone();
+        easy.pretension = t0m_start + 2.0 * gsv;
+        let mut start = None;
+        let mut factor = 1.0;
+        for _ in 0..12 {
+            if t0.elapsed() > self.settings.time_limit {
+                break;
             }
+            let sol = self.solve_direct(&easy, None)?;
+            if sol.converged() && sol.stable {
+                start = Some(sol);
+                break;
+            }
+            factor *= 0.5;
+            easy.volume = scene.volume * factor;
+        }
+        let Some(mut prev) = start else {
+            return Ok(failed);
+        };
+        let (v0, v1) = (easy.volume, scene.volume);
+        let (p0, p1) = (t0m_start, t0m);
+        let at = |t: f64| {
+            let mut s = scene.clone();
+            s.volume = v0.powf(1.0 - t) * v1.powf(t);
+            s.pretension = p0.powf(1.0 - t) * p1.powf(t) + 2.0 * gsv;
+            if t >= 1.0 {
+                s.volume = v1;
+                s.pretension = scene.pretension;
+            }
+            s
+        };
+        let (mut t, mut dt, mut steps) = (0.0f64, 0.25f64, 0usize);
+        let mut iterations = prev.iterations;
+        let mut stalled = false;
+        let mut path: Vec<(f64, f64)> = vec![(prev.p, prev.scene.volume)];
+        // a warm-started step that needs many iterations is a failed step
+        let max_iterations = self.settings.max_iterations;
+        self.settings.max_iterations = max_iterations.min(30);
+        while t < 1.0 {
+            if t0.elapsed() > self.settings.time_limit {
+                prev.status = Status::TimeLimit;
+                stalled = true;
+                break;
+            }
+            let t_new = (t + dt).min(1.0);
+            let target = at(t_new);
+            let sol = self.solve_direct(&target, Some(&prev))?;
+            if self.settings.verbose {
+                eprintln!(
+                    "continuation t = {t_new:.5} V = {:.6} T0 = {:.6}: {:?} after {} its, residual {:.2e}, stable {}, p = {:.10}",
+                    target.volume, target.pretension, sol.status, sol.iterations, sol.kkt_residual, sol.stable, sol.p
+                );
+            }
+            iterations += sol.iterations;
+            if sol.converged() && sol.stable {
+                prev = sol;
+                path.push((prev.p, prev.scene.volume));
+                t = t_new;
+                steps += 1;
+                dt = (dt * 1.5).min(0.5);
+            } else {
+                dt *= 0.5;
+                if dt < 2e-3 {
+                    stalled = true;
+                    prev.status = Status::ContinuationStalled;
+                    break;
+                }
+            }
+        }
+        self.settings.max_iterations = max_iterations;
+        prev.iterations = iterations;
+        let fold_volume = if stalled { fold_estimate(&path) } else { None };
+        prev.continuation = Some(Continuation {
+            from_volume: v0,
+            from_pretension: p0 + 2.0 * gsv,
+            reached_volume: prev.scene.volume,
+            reached_pretension: prev.scene.pretension,
+            target_volume: scene.volume,
+            target_pretension: scene.pretension,
+            steps,
+            fold_volume,
+            pendent: scene.kind == elastocap_model::Kind::Pendent,
+        });
+        if !stalled {
+            prev.scene = scene.clone();
+        }
+        Ok(prev)
+    }
+
+    fn solve_direct(
+        &mut self,
+        scene: &Scene,
+        start: Option<&Solution>,
+    ) -> Result<Solution, SolveError> {
+        let t0 = Instant::now();
+        let problem = Problem::new(scene);
+        let layout = match start {
+            Some(s) => s.mesh.layout,
+            None => Layout::split(
+                self.settings.elements,
+                initial_guess::drop_share(scene, None),
+            ),
+        };
+        let mut sequence_iterations = 0;
+        let mut coarse_continuation = None;
+        let (mesh, mut u, p) = match start {
+            // a warm start keeps its own mesh (and so the cached symbolic factorization)
+            Some(s) => (s.mesh.clone(), s.u.clone(), s.p),
             None if self.settings.elements > COARSE_ELEMENTS
                 && self.settings.inertia_correction =>
             {
@@ -208,6 +399,7 @@ impl Solver {
                 let mut coarse_solver = Solver::new(coarse_settings);
                 let coarse = coarse_solver.solve(scene, None)?;
                 sequence_iterations = coarse.iterations;
+                coarse_continuation = coarse.continuation.clone();
                 if coarse.converged() {
                     let (m, v) = crate::mesh::prolongate(&coarse.mesh, &coarse.u, layout);
                     (m, v, coarse.p)
@@ -243,9 +435,48 @@ impl Solver {
         };
         let mut sol = run.newton(mesh, u, p);
         sol.iterations += sequence_iterations;
+        sol.continuation = coarse_continuation;
         sol.elapsed = t0.elapsed();
         Ok(sol)
     }
+}
+
+/// Maximum of V(p) from the last three accepted (p, V) states when the path
+/// approaches a fold (|dV/dp| shrinking to a small fraction of its earlier
+/// value); None otherwise.
+fn fold_estimate(path: &[(f64, f64)]) -> Option<f64> {
+    if path.len() < 4 {
+        return None;
+    }
+    let n = path.len();
+    let slope = |i: usize| (path[i + 1].1 - path[i].1) / (path[i + 1].0 - path[i].0);
+    let (s_early, s_late) = (slope(n - 4).abs(), slope(n - 2).abs());
+    if !(s_late < 0.5 * s_early) {
+        return None;
+    }
+    // quadratic through the last three points, V = c0 + c1 p + c2 p^2
+    let [(x0, y0), (x1, y1), (x2, y2)] = [path[n - 3], path[n - 2], path[n - 1]];
+    let d01 = (y1 - y0) / (x1 - x0);
+    let d12 = (y2 - y1) / (x2 - x1);
+    let c2 = (d12 - d01) / (x2 - x0);
+    let c1 = d01 - c2 * (x0 + x1);
+    let c0 = y0 - c1 * x0 - c2 * x0 * x0;
+    if c2 >= 0.0 {
+        return None;
+    }
+    let p_star = -c1 / (2.0 * c2);
+    let v = c0 + c1 * p_star + c2 * p_star * p_star;
+    (v.is_finite() && v >= y2).then_some(v)
+}
+
+/// Whether the constitutive total tensions at the triple point,
+/// T^m + gamma_sl + gamma_sv and T^m + 2 gamma_sv, and the liquid's 1 can
+/// form Neumann's triangle.
+fn neumann_closes(sol: &Solution) -> bool {
+    let tp = crate::triple_point::analyze(sol);
+    let t_wm = tp.t_m_wet + sol.scene.gamma_wet();
+    let t_dm = tp.t_m_dry + sol.scene.gamma_dry();
+    elastocap_model::neumann::closure_cosines(t_wm, t_dm).is_some()
 }
 
 struct Run<'a> {
@@ -256,8 +487,13 @@ struct Run<'a> {
     t0: Instant,
 }
 
+fn pt_p(pt: &Point) -> f64 {
+    pt.p
+}
+
 /// Everything evaluated at one iterate.
 struct Point {
+    p: f64,
     e: Assembly,
     v: Assembly,
     grad_l: Vec<f64>,
@@ -300,6 +536,7 @@ impl Run<'_> {
         let force = grad_l.iter().fold(0.0f64, |m, x| m.max(x.abs())) / gross;
         let c = (v.value - self.problem.target_volume).abs() / self.problem.target_volume;
         Point {
+            p,
             residual: force.max(c),
             e,
             v,
@@ -573,6 +810,7 @@ impl Run<'_> {
             frozen_contact_reference: self.settings.frozen_contact_reference,
             effects: self.problem.effects(),
             elapsed: Duration::ZERO,
+            continuation: None,
         }
     }
 
@@ -587,8 +825,12 @@ impl Run<'_> {
         s: f64,
         delta: f64,
     ) -> Option<(Vec<f64>, f64)> {
-        let phi0 = pt.e.value;
-        let dphi: f64 = pt.e.grad.iter().zip(dx).map(|(a, b)| a * b).sum();
+        // trial points are projected onto V = V0; when the current point is not
+        // (a warm start at a new volume), compare with its first-order
+        // projection E - p (V - V0)
+        let c = pt.v.value - self.problem.target_volume;
+        let phi0 = pt.e.value - pt_p(pt) * c;
+        let dphi: f64 = pt.grad_l.iter().zip(dx).map(|(a, b)| a * b).sum();
         let local = delta == 0.0 && pt.residual < 1e-6;
         let plain = !self.settings.inertia_correction;
         let mut alpha = 1.0;

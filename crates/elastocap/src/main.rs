@@ -35,6 +35,9 @@ enum Command {
         /// write the drop, wet and dry curves as CSV
         #[arg(long, value_name = "FILE.csv")]
         profile: Option<PathBuf>,
+        /// list the stationary points found from a spread of starts, lowest energy first
+        #[arg(long)]
+        all_branches: bool,
     },
     /// Solve the same scene by shooting the ODEs (Appendix C): the cross-check.
     Shoot {
@@ -93,6 +96,7 @@ fn main() -> ExitCode {
             elements,
             json,
             profile,
+            all_branches,
         } => {
             let mut scene = match load(&scene) {
                 Ok(s) => s,
@@ -111,6 +115,9 @@ fn main() -> ExitCode {
                 }
                 scene.elements = n;
             }
+            if all_branches {
+                return branches(&scene, json);
+            }
             let (sol, rep) = match elastocap_fe::solve(&scene) {
                 Ok(x) => x,
                 Err(e) => {
@@ -124,9 +131,33 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             }
-            print_report(&rep, json);
+            if json {
+                let mut v = serde_json::to_value(&rep).expect("report serializes");
+                v["continuation"] = match &sol.continuation {
+                    Some(c) => serde_json::Value::String(c.describe()),
+                    None => serde_json::Value::Null,
+                };
+                println!("{}", serde_json::to_string_pretty(&v).expect("serializes"));
+            } else {
+                print_report(&rep, false);
+                if let Some(c) = &sol.continuation {
+                    println!("{:<26} {}", "continuation", c.describe());
+                }
+            }
             if sol.converged() {
                 ExitCode::SUCCESS
+            } else if let (elastocap_fe::Status::ContinuationStalled, Some(c)) =
+                (sol.status, &sol.continuation)
+            {
+                eprintln!("error: {}", c.describe());
+                ExitCode::from(1)
+            } else if sol.status == elastocap_fe::Status::NeumannOpen {
+                eprintln!(
+                    "error: no equilibrium: the total tensions T_wm = {:.6}, T_dm = {:.6} and the liquid's 1 cannot close Neumann's triangle (2.27) (T_wm + T_dm < 1 or |T_dm - T_wm| > 1): the drop would engulf the membrane; raise membrane.pretension or the surface energies",
+                    rep.t_m + scene.gamma_wet(),
+                    rep.t_m + scene.gamma_dry()
+                );
+                ExitCode::from(1)
             } else {
                 eprintln!(
                     "error: the solve did not converge ({}) after {} Newton iterations; last scaled KKT residual {:.3e}",
@@ -191,6 +222,52 @@ fn main() -> ExitCode {
 }
 
 mod compare;
+
+fn branches(scene: &Scene, json: bool) -> ExitCode {
+    let points = elastocap_fe::branches::stationary_points(scene);
+    if json {
+        let v: Vec<serde_json::Value> = points
+            .iter()
+            .map(|p| {
+                let mut v = serde_json::to_value(&p.report).expect("serializes");
+                v["found_from"] = serde_json::json!(p.found_from);
+                v
+            })
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&v).expect("serializes"));
+    } else {
+        println!(
+            "{:>3} {:>18} {:>14} {:>14} {:>14} {:>8} {:>7}  found from",
+            "#",
+            "energy H_T",
+            "theta_d [deg]",
+            "theta_wm [deg]",
+            "theta_dm [deg]",
+            "neg.eig",
+            "stable"
+        );
+        for (i, p) in points.iter().enumerate() {
+            let r = &p.report;
+            println!(
+                "{:>3} {:>18.12} {:>14.6} {:>14.6} {:>14.6} {:>8} {:>7}  {}",
+                i + 1,
+                r.energy,
+                r.theta_d_deg,
+                r.theta_wm_deg,
+                r.theta_dm_deg,
+                r.kkt_negative_eigenvalues,
+                r.stable,
+                p.found_from.join("; ")
+            );
+        }
+    }
+    if points.is_empty() {
+        eprintln!("error: no stationary point found from any start");
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
 
 fn shoot(scene: &Scene) -> Result<Report, String> {
     elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default())
