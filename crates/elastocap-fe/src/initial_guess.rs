@@ -7,6 +7,9 @@ use elastocap_model::Scene;
 use crate::mesh::{DropGuide, Layout, Mesh};
 use crate::newton::SolveError;
 
+/// Smallest volume the solver resolves (contact radius ~ 1e-4 r0).
+pub const MIN_VOLUME: f64 = 1e-12;
+
 /// Largest contact radius the flat-membrane guess may have.
 const A_MAX: f64 = 0.75;
 
@@ -65,6 +68,11 @@ pub fn spherical_cap(
 ) -> Result<(Mesh, Vec<f64>, f64), SolveError> {
     let j = scene.kind.j();
     let v = scene.volume;
+    if v < MIN_VOLUME {
+        return Err(SolveError::InitialGuess(format!(
+            "drop.volume = {v:e} is below {MIN_VOLUME:e}: the contact radius would be under 1e-4 r0, too small to resolve next to the clamp radius; use drop.volume >= {MIN_VOLUME:e}"
+        )));
+    }
     let theta = cap_angle(scene, angle_deg)?;
     let radius = |th: f64| (v / (std::f64::consts::PI * cap_volume_factor(th))).cbrt();
     let a = radius(theta);

@@ -112,6 +112,8 @@ pub enum SolveError {
     InitialGuess(String),
     #[error("linear algebra: {0}")]
     Linear(#[from] LinearError),
+    #[error("the solve ended ({status}) in a state with non-finite values; the scene is outside what the discretization can represent")]
+    NonFinite { status: String },
 }
 
 /// One Newton iteration, for diagnostics.
@@ -259,6 +261,16 @@ impl Solver {
             && self.settings.inertia_correction
         {
             sol = self.continue_to(scene, sol, t0)?;
+        }
+        if sol
+            .u
+            .iter()
+            .chain([&sol.p, &sol.energy, &sol.kkt_residual])
+            .any(|x| !x.is_finite())
+        {
+            return Err(SolveError::NonFinite {
+                status: sol.status.as_str().to_string(),
+            });
         }
         if sol.converged() && !neumann_closes(&sol) {
             sol.status = Status::NeumannOpen;
