@@ -44,3 +44,17 @@ pub fn solve_n(scene: &Scene, elements: usize) -> (Solution, Report) {
 pub fn orders(errors: &[f64]) -> Vec<f64> {
     errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
 }
+
+/// FE minus shooting: |d theta| in rad for theta_d, theta_wm, theta_dm; relative for t_wm, t_dm, contact_radius.
+pub fn diffs(fe: &elastocap_model::Report, sh: &elastocap_model::Report) -> [f64; 6] {
+    let rad = |a: f64, b: f64| (a - b).abs().to_radians();
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    [
+        rad(fe.theta_d_deg, sh.theta_d_deg),
+        rad(fe.theta_wm_deg, sh.theta_wm_deg),
+        rad(fe.theta_dm_deg, sh.theta_dm_deg),
+        rel(fe.t_wm, sh.t_wm),
+        rel(fe.t_dm, sh.t_dm),
+        rel(fe.contact_radius, sh.contact_radius),
+    ]
+}

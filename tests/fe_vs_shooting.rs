@@ -40,19 +40,6 @@ fn table() -> Vec<(&'static str, f64, f64, usize, Option<f64>)> {
     ]
 }
 
-fn diffs(fe: &elastocap_model::Report, sh: &elastocap_model::Report) -> [f64; 6] {
-    let rad = |a: f64, b: f64| (a - b).abs().to_radians();
-    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
-    [
-        rad(fe.theta_d_deg, sh.theta_d_deg),
-        rad(fe.theta_wm_deg, sh.theta_wm_deg),
-        rad(fe.theta_dm_deg, sh.theta_dm_deg),
-        rel(fe.t_wm, sh.t_wm),
-        rel(fe.t_dm, sh.t_dm),
-        rel(fe.contact_radius, sh.contact_radius),
-    ]
-}
-
 #[test]
 fn fe_minimizer_agrees_with_shooting() {
     let names = [

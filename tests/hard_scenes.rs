@@ -70,16 +70,7 @@ fn agree_with_shooting(name: &str, elements: usize) -> elastocap_model::Report {
     let fe = elastocap_fe::report::report(&sol);
     let sh = elastocap_shoot::shoot(&s, &elastocap_shoot::ShootSettings::default())
         .unwrap_or_else(|e| panic!("{name}: shooting: {e}"));
-    let rad = |a: f64, b: f64| (a - b).abs().to_radians();
-    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
-    let d = [
-        rad(fe.theta_d_deg, sh.theta_d_deg),
-        rad(fe.theta_wm_deg, sh.theta_wm_deg),
-        rad(fe.theta_dm_deg, sh.theta_dm_deg),
-        rel(fe.t_wm, sh.t_wm),
-        rel(fe.t_dm, sh.t_dm),
-        rel(fe.contact_radius, sh.contact_radius),
-    ];
+    let d = diffs(&fe, &sh);
     println!(
         "{name} ({elements} elements): theta_d {:.4} deg, theta_wm {:.4}, theta_dm {:.4}, continuation: {}; FE - shooting {:?}",
         fe.theta_d_deg,

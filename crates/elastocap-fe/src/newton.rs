@@ -453,6 +453,29 @@ impl Solver {
     }
 }
 
+/// Factor W and return w = W^-1 g, s = g^T w and the inertia of the bordered
+/// matrix [W, -g; -g^T, 0]: Sylvester's law gives inertia(W) plus that of the
+/// Schur complement -s. None if W has a zero pivot.
+fn bordered_inertia(
+    ldlt: &mut Ldlt,
+    pat: &HessianPattern,
+    w_values: &[f64],
+    g: &[f64],
+) -> Option<(Vec<f64>, f64, Inertia)> {
+    let mut inertia = ldlt.factor(pat, w_values).ok()?;
+    let mut w = g.to_vec();
+    ldlt.solve(&mut w);
+    let s: f64 = w.iter().zip(g).map(|(a, b)| a * b).sum();
+    if s > 0.0 {
+        inertia.negative += 1;
+    } else if s < 0.0 {
+        inertia.positive += 1;
+    } else {
+        inertia.zero += 1;
+    }
+    Some((w, s, inertia))
+}
+
 /// Maximum of V(p) from the last three accepted (p, V) states when the path
 /// approaches a fold (|dV/dp| shrinking to a small fraction of its earlier
 /// value); None otherwise.
@@ -624,20 +647,9 @@ impl Run<'_> {
                     vals[d] += delta;
                 }
             }
-            let ok = self.cache.ldlt.factor(pat, &vals);
-            if let Ok(inertia_w) = ok {
-                let mut w = pt.v.grad.clone();
-                self.cache.ldlt.solve(&mut w);
-                let s: f64 = w.iter().zip(&pt.v.grad).map(|(a, b)| a * b).sum();
-                let mut inertia = inertia_w;
-                // Schur complement of the border: -s
-                if s > 0.0 {
-                    inertia.negative += 1;
-                } else if s < 0.0 {
-                    inertia.positive += 1;
-                } else {
-                    inertia.zero += 1;
-                }
+            if let Some((w, s, inertia)) =
+                bordered_inertia(&mut self.cache.ldlt, pat, &vals, &pt.v.grad)
+            {
                 let right = inertia.negative == 1 && inertia.zero == 0 && s.is_finite();
                 if right || !self.settings.inertia_correction {
                     if delta > 0.0 {
@@ -673,20 +685,7 @@ impl Run<'_> {
 
     /// Inertia of the unshifted KKT matrix at a point.
     fn kkt_inertia(&mut self, pt: &Point) -> Option<Inertia> {
-        let pat = &self.cache.pattern;
-        let inertia_w = self.cache.ldlt.factor(pat, &pt.w).ok()?;
-        let mut w = pt.v.grad.clone();
-        self.cache.ldlt.solve(&mut w);
-        let s: f64 = w.iter().zip(&pt.v.grad).map(|(a, b)| a * b).sum();
-        let mut inertia = inertia_w;
-        if s > 0.0 {
-            inertia.negative += 1;
-        } else if s < 0.0 {
-            inertia.positive += 1;
-        } else {
-            inertia.zero += 1;
-        }
-        Some(inertia)
+        bordered_inertia(&mut self.cache.ldlt, &self.cache.pattern, &pt.w, &pt.v.grad).map(|x| x.2)
     }
 
     fn newton(&mut self, mut mesh: Mesh, mut u: Vec<f64>, mut p: f64) -> Solution {
