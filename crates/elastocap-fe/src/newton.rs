@@ -486,7 +486,7 @@ fn fold_estimate(path: &[(f64, f64)]) -> Option<f64> {
     let n = path.len();
     let slope = |i: usize| (path[i + 1].1 - path[i].1) / (path[i + 1].0 - path[i].0);
     let (s_early, s_late) = (slope(n - 4).abs(), slope(n - 2).abs());
-    if !(s_late < 0.5 * s_early) {
+    if s_late.is_nan() || s_late >= 0.5 * s_early {
         return None;
     }
     // quadratic through the last three points, V = c0 + c1 p + c2 p^2

@@ -58,8 +58,7 @@ impl Material {
 
 // ---------------------------------------------------------------- raw file
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Serialize)]
 struct RawScene {
     kind: Kind,
     drop: RawDrop,
@@ -70,36 +69,31 @@ struct RawScene {
     solver: Option<SolverTable>,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Serialize)]
 struct RawDrop {
     volume: f64,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Serialize)]
 struct RawMembrane {
     pretension: f64,
     #[serde(default)]
     material: Material,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Serialize)]
 struct RawSurface {
     gamma_sv: f64,
     gamma_sl: Option<f64>,
     young_angle_deg: Option<f64>,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Serialize)]
 struct RawGravity {
     omega2: f64,
 }
 
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Serialize)]
 struct RawMesh {
     elements: Option<usize>,
 }
@@ -161,77 +155,82 @@ impl Scene {
         Scene::from_toml_str(DEFAULT_SCENE_TOML).expect("built-in scene is valid")
     }
 
-    /// Parse and validate a scene file's text.
+    /// Parse and validate a scene file's text. Every error is one line
+    /// naming the field, the value and what is allowed.
     pub fn from_toml_str(text: &str) -> Result<Scene, SceneError> {
-        let raw: RawScene = toml::from_str(text).map_err(|e| SceneError::Parse {
-            message: one_line(&e.to_string()),
-        })?;
-        Scene::from_raw(raw)
+        let table: toml::Table = text.parse().map_err(|e| syntax_error(text, &e))?;
+        Scene::from_raw(RawScene::from_table(&table)?)
     }
 
     /// Read, parse and validate a scene file.
     pub fn from_file(path: &std::path::Path) -> Result<Scene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
             path: path.display().to_string(),
-            message: e.to_string(),
+            message: one_line(&e.to_string()),
         })?;
         Scene::from_toml_str(&text)
     }
 
     fn from_raw(raw: RawScene) -> Result<Scene, SceneError> {
-        let volume = finite("drop.volume", raw.drop.volume)?;
-        if volume <= 0.0 {
-            return Err(SceneError::OutOfRange {
-                field: "drop.volume",
-                value: volume,
-                allowed: "a drop volume V/r0^3 > 0",
-            });
-        }
-        let pretension = finite("membrane.pretension", raw.membrane.pretension)?;
+        let volume = checked("drop.volume", raw.drop.volume, ALLOWED_VOLUME, |v| {
+            v > 0.0 && v <= MAX_MAGNITUDE
+        })?;
+        let pretension = checked(
+            "membrane.pretension",
+            raw.membrane.pretension,
+            ALLOWED_PRETENSION,
+            |t| t > 0.0 && t <= MAX_MAGNITUDE,
+        )?;
         let surface = match raw.surface {
             None => None,
             Some(s) => {
-                let gamma_sv = finite("surface.gamma_sv", s.gamma_sv)?;
-                let gamma_sl = match (s.gamma_sl, s.young_angle_deg) {
-                    (Some(_), Some(_)) => {
+                let gamma_sv = checked("surface.gamma_sv", s.gamma_sv, ALLOWED_GAMMA_SV, |g| {
+                    (0.0..=MAX_MAGNITUDE).contains(&g)
+                })?;
+                let (gamma_sl, young) = match (s.gamma_sl, s.young_angle_deg) {
+                    (Some(g), Some(deg)) => {
                         return Err(SceneError::Exclusive {
                             first: "surface.gamma_sl",
+                            first_value: g,
                             second: "surface.young_angle_deg",
+                            second_value: deg,
                         })
                     }
                     (None, None) => {
                         return Err(SceneError::Missing {
                             field: "surface.gamma_sl",
-                            hint: "give surface.gamma_sl or surface.young_angle_deg",
+                            hint: "allowed: give exactly one of surface.gamma_sl (>= 0) or \
+                                   surface.young_angle_deg (0 < theta_Y < 180)",
                         })
                     }
-                    (Some(g), None) => finite("surface.gamma_sl", g)?,
+                    (Some(g), None) => (finite("surface.gamma_sl", g, ALLOWED_GAMMA_SL)?, None),
                     (None, Some(deg)) => {
-                        let deg = finite("surface.young_angle_deg", deg)?;
-                        if !(deg > 0.0 && deg < 180.0) {
-                            return Err(SceneError::OutOfRange {
-                                field: "surface.young_angle_deg",
-                                value: deg,
-                                allowed: "a Young angle strictly between 0 and 180 degrees",
-                            });
-                        }
+                        let deg = checked("surface.young_angle_deg", deg, ALLOWED_YOUNG, |d| {
+                            d > 0.0 && d < 180.0
+                        })?;
                         // (6.1): gamma_sl = gamma_sv - cos theta_Y
-                        gamma_sv - deg.to_radians().cos()
+                        (gamma_sv - deg.to_radians().cos(), Some(deg))
                     }
                 };
-                if gamma_sv < 0.0 {
-                    return Err(SceneError::OutOfRange {
-                        field: "surface.gamma_sv",
-                        value: gamma_sv,
-                        allowed: "a membrane–air surface energy >= 0",
-                    });
-                }
                 let spread = gamma_sv - gamma_sl;
                 if spread >= 1.0 {
                     return Err(SceneError::CompleteWetting { gamma_sv, gamma_sl });
                 }
                 if spread <= -1.0 {
                     return Err(SceneError::CompleteDrying { gamma_sv, gamma_sl });
+                }
+                if gamma_sl < 0.0 {
+                    return Err(match young {
+                        Some(young_angle_deg) => SceneError::NegativeGammaSl {
+                            young_angle_deg,
+                            gamma_sv,
+                        },
+                        None => SceneError::OutOfRange {
+                            field: "surface.gamma_sl",
+                            value: gamma_sl,
+                            allowed: ALLOWED_GAMMA_SL,
+                        },
+                    });
                 }
                 Some(Surface { gamma_sv, gamma_sl })
             }
@@ -245,27 +244,19 @@ impl Scene {
         }
         let omega2 = match raw.gravity {
             None => None,
-            Some(g) => {
-                let w = finite("gravity.omega2", g.omega2)?;
-                if w < 0.0 {
-                    return Err(SceneError::OutOfRange {
-                        field: "gravity.omega2",
-                        value: w,
-                        allowed: "omega2 = (r0/l_c)^2 >= 0 (leave [gravity] out for none)",
-                    });
-                }
-                Some(w)
-            }
+            Some(g) => Some(checked("gravity.omega2", g.omega2, ALLOWED_OMEGA2, |w| {
+                (0.0..=MAX_MAGNITUDE).contains(&w)
+            })?),
         };
         let elements = raw
             .mesh
             .and_then(|m| m.elements)
             .unwrap_or(DEFAULT_ELEMENTS);
-        if elements < MIN_ELEMENTS {
-            return Err(SceneError::OutOfRange {
+        if !(MIN_ELEMENTS..=MAX_ELEMENTS).contains(&elements) {
+            return Err(SceneError::CountOutOfRange {
                 field: "mesh.elements",
-                value: elements as f64,
-                allowed: "at least 24 elements",
+                value: i64::try_from(elements).unwrap_or(i64::MAX),
+                allowed: ALLOWED_ELEMENTS,
             });
         }
         let solver = raw.solver.unwrap_or(SolverTable {
@@ -273,20 +264,15 @@ impl Scene {
             time_limit_s: None,
         });
         if let Some(t) = solver.time_limit_s {
-            let t = finite("solver.time_limit_s", t)?;
-            if t <= 0.0 {
-                return Err(SceneError::OutOfRange {
-                    field: "solver.time_limit_s",
-                    value: t,
-                    allowed: "a wall-clock limit > 0 seconds",
-                });
-            }
+            checked("solver.time_limit_s", t, ALLOWED_TIME_LIMIT, |t| {
+                t > 0.0 && t <= MAX_TIME_LIMIT_S
+            })?;
         }
         if solver.max_iterations == Some(0) {
-            return Err(SceneError::OutOfRange {
+            return Err(SceneError::CountOutOfRange {
                 field: "solver.max_iterations",
-                value: 0.0,
-                allowed: "at least one iteration",
+                value: 0,
+                allowed: ALLOWED_ITERATIONS,
             });
         }
         Ok(Scene {
@@ -388,11 +374,408 @@ omega2 = 10.0
 elements = 400
 "#;
 
-fn finite(field: &'static str, v: f64) -> Result<f64, SceneError> {
+// ---------------------------------------------------------------- reading the table
+//
+// The file is parsed into a plain `toml::Table` and read field by field, so
+// that every error can name the full dotted path, the value and what is
+// allowed in one line (serde's messages carry neither the path nor a
+// single-line form).
+
+const ALLOWED_TOP: &str = "kind, [drop], [membrane], [surface], [gravity], [mesh], [solver]";
+const ALLOWED_KIND: &str = "\"sessile\" or \"pendent\"";
+const ALLOWED_VOLUME: &str = "a drop volume 0 < V/r0^3 <= 1e6";
+const ALLOWED_PRETENSION: &str = "a pre-tension 0 < T0 <= 1e6 (and T0 > 2 gamma_sv)";
+const ALLOWED_MATERIAL: &str = "\"i2\" (the paper's I2 membrane, the default)";
+const ALLOWED_GAMMA_SV: &str = "a membrane-air surface energy 0 <= gamma_sv <= 1e6";
+const ALLOWED_GAMMA_SL: &str =
+    "a membrane-liquid surface energy gamma_sl >= 0 with |gamma_sv - gamma_sl| < 1";
+const ALLOWED_YOUNG: &str = "a Young angle strictly between 0 and 180 degrees";
+const ALLOWED_OMEGA2: &str = "0 <= omega2 = (r0/l_c)^2 <= 1e6 (leave [gravity] out for none)";
+const ALLOWED_ELEMENTS: &str = "a whole number of elements from 24 to 1000000";
+const ALLOWED_ITERATIONS: &str = "a whole number of Newton iterations >= 1";
+const ALLOWED_TIME_LIMIT: &str = "a wall-clock limit 0 < time_limit_s <= 1e6 seconds";
+
+/// Largest magnitude of volume, pre-tension, surface energies and omega2:
+/// beyond it the scene is absurd and products of such numbers could overflow.
+pub const MAX_MAGNITUDE: f64 = 1e6;
+/// Largest total element count a scene may ask for.
+pub const MAX_ELEMENTS: usize = 1_000_000;
+/// Largest `solver.time_limit_s` (about 11.6 days).
+pub const MAX_TIME_LIMIT_S: f64 = 1e6;
+
+impl RawScene {
+    fn from_table(t: &toml::Table) -> Result<RawScene, SceneError> {
+        only_keys(
+            t,
+            "",
+            &[
+                "kind", "drop", "membrane", "surface", "gravity", "mesh", "solver",
+            ],
+            ALLOWED_TOP,
+        )?;
+        let kind = match get_str(t, "kind", "kind", ALLOWED_KIND)? {
+            None => {
+                return Err(SceneError::Missing {
+                    field: "kind",
+                    hint: "allowed: kind = \"sessile\" or kind = \"pendent\"",
+                })
+            }
+            Some("sessile") => Kind::Sessile,
+            Some("pendent") => Kind::Pendent,
+            Some(other) => return Err(unknown_value("kind", other, ALLOWED_KIND)),
+        };
+
+        let d = get_table(t, "drop", "drop", "a table [drop] with volume = V")?.ok_or(
+            SceneError::Missing {
+                field: "drop",
+                hint: "allowed: a table [drop] with volume = V (> 0)",
+            },
+        )?;
+        only_keys(d, "drop.", &["volume"], "volume")?;
+        let volume =
+            get_f64(d, "volume", "drop.volume", ALLOWED_VOLUME)?.ok_or(SceneError::Missing {
+                field: "drop.volume",
+                hint: "allowed: a drop volume 0 < V/r0^3 <= 1e6, e.g. volume = 0.05",
+            })?;
+
+        let m = get_table(
+            t,
+            "membrane",
+            "membrane",
+            "a table [membrane] with pretension = T0",
+        )?
+        .ok_or(SceneError::Missing {
+            field: "membrane",
+            hint: "allowed: a table [membrane] with pretension = T0 (> 0)",
+        })?;
+        only_keys(
+            m,
+            "membrane.",
+            &["pretension", "material"],
+            "pretension, material",
+        )?;
+        let pretension = get_f64(m, "pretension", "membrane.pretension", ALLOWED_PRETENSION)?
+            .ok_or(SceneError::Missing {
+                field: "membrane.pretension",
+                hint: "allowed: a pre-tension 0 < T0 <= 1e6, e.g. pretension = 1.5",
+            })?;
+        let material = match get_str(m, "material", "membrane.material", ALLOWED_MATERIAL)? {
+            None | Some("i2") => Material::I2,
+            Some(other) => return Err(unknown_value("membrane.material", other, ALLOWED_MATERIAL)),
+        };
+
+        let surface = match get_table(
+            t,
+            "surface",
+            "surface",
+            "a table [surface] with gamma_sv and gamma_sl or young_angle_deg",
+        )? {
+            None => None,
+            Some(s) => {
+                only_keys(
+                    s,
+                    "surface.",
+                    &["gamma_sv", "gamma_sl", "young_angle_deg"],
+                    "gamma_sv, gamma_sl, young_angle_deg",
+                )?;
+                let gamma_sv = get_f64(s, "gamma_sv", "surface.gamma_sv", ALLOWED_GAMMA_SV)?
+                    .ok_or(SceneError::Missing {
+                        field: "surface.gamma_sv",
+                        hint: "allowed: a membrane-air surface energy gamma_sv >= 0 (leave \
+                               [surface] out for none)",
+                    })?;
+                Some(RawSurface {
+                    gamma_sv,
+                    gamma_sl: get_f64(s, "gamma_sl", "surface.gamma_sl", ALLOWED_GAMMA_SL)?,
+                    young_angle_deg: get_f64(
+                        s,
+                        "young_angle_deg",
+                        "surface.young_angle_deg",
+                        ALLOWED_YOUNG,
+                    )?,
+                })
+            }
+        };
+
+        let gravity = match get_table(t, "gravity", "gravity", "a table [gravity] with omega2")? {
+            None => None,
+            Some(g) => {
+                only_keys(g, "gravity.", &["omega2"], "omega2")?;
+                let omega2 = get_f64(g, "omega2", "gravity.omega2", ALLOWED_OMEGA2)?
+                    .ok_or(SceneError::Missing {
+                    field: "gravity.omega2",
+                    hint: "allowed: 0 <= omega2 = (r0/l_c)^2 <= 1e6 (leave [gravity] out for none)",
+                })?;
+                Some(RawGravity { omega2 })
+            }
+        };
+
+        let mesh = match get_table(t, "mesh", "mesh", "a table [mesh] with elements = N")? {
+            None => None,
+            Some(ms) => {
+                only_keys(ms, "mesh.", &["elements"], "elements")?;
+                Some(RawMesh {
+                    elements: get_count(ms, "elements", "mesh.elements", ALLOWED_ELEMENTS)?,
+                })
+            }
+        };
+
+        let solver = match get_table(
+            t,
+            "solver",
+            "solver",
+            "a table [solver] with max_iterations and/or time_limit_s",
+        )? {
+            None => None,
+            Some(sv) => {
+                only_keys(
+                    sv,
+                    "solver.",
+                    &["max_iterations", "time_limit_s"],
+                    "max_iterations, time_limit_s",
+                )?;
+                Some(SolverTable {
+                    max_iterations: get_count(
+                        sv,
+                        "max_iterations",
+                        "solver.max_iterations",
+                        ALLOWED_ITERATIONS,
+                    )?,
+                    time_limit_s: get_f64(
+                        sv,
+                        "time_limit_s",
+                        "solver.time_limit_s",
+                        ALLOWED_TIME_LIMIT,
+                    )?,
+                })
+            }
+        };
+
+        Ok(RawScene {
+            kind,
+            drop: RawDrop { volume },
+            membrane: RawMembrane {
+                pretension,
+                material,
+            },
+            surface,
+            gravity,
+            mesh,
+            solver,
+        })
+    }
+}
+
+/// Refuse any key of `t` not in `keys`; `prefix` is the table's dotted path plus ".".
+fn only_keys(
+    t: &toml::Table,
+    prefix: &str,
+    keys: &[&str],
+    allowed: &'static str,
+) -> Result<(), SceneError> {
+    match t.iter().find(|(k, _)| !keys.contains(&k.as_str())) {
+        None => Ok(()),
+        Some((k, v)) => Err(SceneError::UnknownField {
+            field: format!("{prefix}{}", show_key(k)),
+            value: show(v),
+            allowed,
+        }),
+    }
+}
+
+fn get_table<'a>(
+    t: &'a toml::Table,
+    key: &str,
+    field: &'static str,
+    allowed: &'static str,
+) -> Result<Option<&'a toml::Table>, SceneError> {
+    match t.get(key) {
+        None => Ok(None),
+        Some(toml::Value::Table(x)) => Ok(Some(x)),
+        Some(v) => Err(wrong_type(field, v, allowed)),
+    }
+}
+
+fn get_str<'a>(
+    t: &'a toml::Table,
+    key: &str,
+    field: &'static str,
+    allowed: &'static str,
+) -> Result<Option<&'a str>, SceneError> {
+    match t.get(key) {
+        None => Ok(None),
+        Some(toml::Value::String(s)) => Ok(Some(s.as_str())),
+        Some(v) => Err(wrong_type(field, v, allowed)),
+    }
+}
+
+/// A number: a TOML float, or an integer taken as a float.
+fn get_f64(
+    t: &toml::Table,
+    key: &str,
+    field: &'static str,
+    allowed: &'static str,
+) -> Result<Option<f64>, SceneError> {
+    match t.get(key) {
+        None => Ok(None),
+        Some(toml::Value::Float(x)) => Ok(Some(*x)),
+        Some(toml::Value::Integer(i)) => Ok(Some(*i as f64)),
+        Some(v) => Err(wrong_type(field, v, allowed)),
+    }
+}
+
+/// A whole, non-negative count (TOML integer).
+fn get_count(
+    t: &toml::Table,
+    key: &str,
+    field: &'static str,
+    allowed: &'static str,
+) -> Result<Option<usize>, SceneError> {
+    match t.get(key) {
+        None => Ok(None),
+        Some(toml::Value::Integer(i)) => match usize::try_from(*i) {
+            Ok(n) => Ok(Some(n)),
+            Err(_) => Err(SceneError::CountOutOfRange {
+                field,
+                value: *i,
+                allowed,
+            }),
+        },
+        Some(v) => Err(wrong_type(field, v, allowed)),
+    }
+}
+
+fn wrong_type(field: &'static str, v: &toml::Value, allowed: &'static str) -> SceneError {
+    SceneError::WrongType {
+        field,
+        value: show(v),
+        allowed,
+    }
+}
+
+fn unknown_value(field: &'static str, value: &str, allowed: &'static str) -> SceneError {
+    SceneError::UnknownValue {
+        field,
+        value: show(&toml::Value::String(value.to_string())),
+        allowed,
+    }
+}
+
+/// Longest value or key shown in an error message, in characters.
+const SHOW_MAX: usize = 48;
+
+fn truncate(s: &str) -> String {
+    if s.chars().count() <= SHOW_MAX {
+        s.to_string()
+    } else {
+        let mut t: String = s.chars().take(SHOW_MAX).collect();
+        t.push_str("...");
+        t
+    }
+}
+
+/// A value as one short line of TOML-like text (strings quoted and escaped).
+fn show(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => format!("\"{}\"", truncate(&s.escape_debug().to_string())),
+        toml::Value::Float(x) if x.is_nan() => "nan".to_string(),
+        toml::Value::Float(x) => x.to_string(),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Boolean(b) => b.to_string(),
+        toml::Value::Datetime(d) => d.to_string(),
+        toml::Value::Array(_) => format!("(an array) {}", truncate(&escaped_line(&v.to_string()))),
+        toml::Value::Table(_) => format!("(a table) {}", truncate(&escaped_line(&v.to_string()))),
+    }
+}
+
+/// A key as written: bare if it is a bare key, else quoted and escaped.
+fn show_key(k: &str) -> String {
+    let bare = !k.is_empty()
+        && k.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    if bare {
+        truncate(k)
+    } else {
+        format!("\"{}\"", truncate(&k.escape_debug().to_string()))
+    }
+}
+
+/// One line: whitespace runs collapsed, control characters escaped.
+fn escaped_line(s: &str) -> String {
+    one_line(s)
+        .chars()
+        .flat_map(|c| {
+            if c.is_control() {
+                c.escape_debug().collect::<Vec<_>>()
+            } else {
+                vec![c]
+            }
+        })
+        .collect()
+}
+
+/// A TOML syntax error as one line: line, column, the offending text and the parser's message.
+fn syntax_error(text: &str, e: &toml::de::Error) -> SceneError {
+    let message = escaped_line(e.message());
+    let Some(span) = e.span() else {
+        return SceneError::Parse { message };
+    };
+    // Byte offsets, clamped to the text and moved back to char boundaries.
+    let floor = |mut i: usize| {
+        i = i.min(text.len());
+        while !text.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
+    };
+    let start = floor(span.start);
+    let end = floor(span.end.max(span.start));
+    let before = &text[..start];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = text[line_start..start].chars().count() + 1;
+    let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+    let line_text = truncate(&escaped_line(text[line_start..line_end].trim()));
+    let token = truncate(&escaped_line(&text[start..end.min(line_end)]));
+    let at = if token.is_empty() {
+        String::new()
+    } else {
+        format!(" at `{token}`")
+    };
+    SceneError::Parse {
+        message: format!("line {line}, column {column}{at} (in `{line_text}`): {message}"),
+    }
+}
+
+/// `v` if finite, else [`SceneError::NotFinite`].
+fn finite(field: &'static str, v: f64, allowed: &'static str) -> Result<f64, SceneError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(SceneError::NotFinite { field, value: v })
+        Err(SceneError::NotFinite {
+            field,
+            value: v,
+            allowed,
+        })
+    }
+}
+
+/// `v` if finite and `ok(v)`, else the matching error.
+fn checked(
+    field: &'static str,
+    v: f64,
+    allowed: &'static str,
+    ok: impl Fn(f64) -> bool,
+) -> Result<f64, SceneError> {
+    let v = finite(field, v, allowed)?;
+    if ok(v) {
+        Ok(v)
+    } else {
+        Err(SceneError::OutOfRange {
+            field,
+            value: v,
+            allowed,
+        })
     }
 }
 

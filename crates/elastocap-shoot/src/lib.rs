@@ -14,6 +14,7 @@
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod arclength;
 mod continuation;
 mod drop;
 mod dry_membrane;
@@ -22,6 +23,7 @@ mod family;
 mod meridian;
 mod newton;
 mod report;
+mod rigid;
 mod rk;
 mod shape;
 mod solve;
@@ -29,7 +31,8 @@ mod triple_point;
 mod wet_membrane;
 
 pub use family::{shoot_family_member, FamilyMember};
-pub use solve::shoot;
+pub use rigid::{rigid_sessile_drop, RigidDrop};
+pub use solve::{pendent_max_volume, shoot, MaxVolume};
 
 use thiserror::Error;
 

@@ -28,7 +28,7 @@ pub struct Meridian {
 }
 
 impl Meridian {
-    fn rhs(&self, y: &[f64; N]) -> [f64; N] {
+    pub fn rhs(&self, y: &[f64; N]) -> [f64; N] {
         let (r, z, psi) = (y[R], y[Z], y[PSI]);
         let (sn, cs) = psi.sin_cos();
         let load = self.f0 + self.f1 * (z - self.z0);
@@ -44,7 +44,7 @@ impl Meridian {
     }
 
     /// Series from the axis: psi = c1 s + c3 s^3 with c1 = f0/2, c3 = f1 c1/8.
-    fn series(&self, s: f64) -> [f64; N] {
+    pub fn series(&self, s: f64) -> [f64; N] {
         let c1 = 0.5 * self.f0;
         let c3 = self.f1 * c1 / 8.0;
         let psi = c1 * s + c3 * s.powi(3);
@@ -55,7 +55,7 @@ impl Meridian {
     }
 
     /// Start length: small enough that the neglected O(s^5) terms are below roundoff.
-    fn s_start(&self) -> f64 {
+    pub fn s_start(&self) -> f64 {
         let scale = 1.0_f64.max(self.f0.abs()).max(self.f1.abs().sqrt());
         1e-4 / scale
     }
@@ -64,7 +64,6 @@ impl Meridian {
     pub fn shoot_to_length(&self, s_end: f64, tol: &Tolerance) -> Result<Outcome<N>, RkError> {
         let s0 = self.s_start().min(0.5 * s_end);
         let f = |_s: f64, y: &[f64; N]| self.rhs(y);
-        let guard = |y: &[f64; N]| (y[R] <= 0.0).then_some("the meridian crossed the axis");
         let watch = Watch {
             guard: Some(&guard),
             ..Watch::default()
@@ -84,13 +83,23 @@ impl Meridian {
         let s0 = self.s_start().min(1e-3);
         let f = |_s: f64, y: &[f64; N]| self.rhs(y);
         let event = |_s: f64, y: &[f64; N]| y[PSI] - psi_end;
-        let guard = |y: &[f64; N]| (y[R] <= 0.0).then_some("the meridian crossed the axis");
         let watch = Watch {
             event: Some(&event),
             guard: Some(&guard),
             ..Watch::default()
         };
         rk::integrate(&f, s0, self.series(s0), s_max, tol, &watch)
+    }
+}
+
+/// Shots must stay between the axis and the clamp radius.
+fn guard(y: &[f64; N]) -> Option<&'static str> {
+    if y[R] <= 0.0 {
+        Some("the meridian crossed the axis")
+    } else if y[R] >= 1.0 {
+        Some("the meridian crossed the clamp radius r = 1")
+    } else {
+        None
     }
 }
 

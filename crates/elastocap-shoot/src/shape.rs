@@ -143,7 +143,7 @@ impl Problem {
             return fail("dry membrane mechanical tension <= 0");
         }
         let cat = Catenoid::new(a, z_t, theta_dm)
-            .ok_or("the dry membrane would run inward (|theta_dm| >= 90 deg)")?;
+            .ok_or("the dry membrane would fold flat onto itself (|theta_dm| >= 175 deg)")?;
         let omega_dm = cat.area();
         // (B4) by discs along the closed meridian drop + wet membrane
         let volume = j * (wm.y[VOL] - d.y[VOL]);

@@ -10,7 +10,7 @@ use std::time::Instant;
 use elastocap_model::zero_gravity::{self, ZeroGravityError};
 use elastocap_model::{Material, Scene};
 
-use crate::continuation::{self, Stuck};
+use crate::arclength::{self, ArcStuck, End, Point};
 use crate::newton::{self, NewtonParams};
 use crate::report::{build, Meta};
 use crate::rk::Tolerance;
@@ -102,7 +102,8 @@ pub fn check_inputs(scene: &Scene, st: &ShootSettings) -> Result<(), ShootError>
         "pretension - 2 gamma_sv",
         scene.mechanical_pretension(),
         scene.mechanical_pretension() > 0.0,
-        "a positive mechanical pre-tension T0 > 2 gamma_sv",
+        "a positive mechanical pre-tension T0 > 2 gamma_sv (otherwise the membrane is in \
+         compression and would wrinkle; raise the pretension)",
     )?;
     sc(
         "surface.gamma_sv",
@@ -114,7 +115,8 @@ pub fn check_inputs(scene: &Scene, st: &ShootSettings) -> Result<(), ShootError>
         "surface.gamma_sv - gamma_sl",
         scene.gamma_sv() - scene.gamma_sl(),
         (scene.gamma_sv() - scene.gamma_sl()).abs() < 1.0,
-        "partial wetting, |gamma_sv - gamma_sl| < 1",
+        "partial wetting, |gamma_sv - gamma_sl| < 1 (gamma_sv - gamma_sl >= 1 is complete \
+         wetting: the drop spreads over the whole membrane)",
     )?;
     let w2 = scene.omega2.unwrap_or(0.0);
     sc("gravity.omega2", w2, w2 >= 0.0, "omega2 >= 0")?;
@@ -172,7 +174,10 @@ fn zero_gravity_start(
         reason: match e {
             ZeroGravityError::TriangleOpen => format!(
                 "at V = {volume} Neumann's triangle (2.27) cannot close: the membrane tensions \
-                 are too small against the liquid-air tension (raise the pretension)"
+                 are too small against the liquid-air tension at every mechanical tension the \
+                 drop can stretch the membrane to (T_wm + T_dm < 1; with gamma_sv = gamma_sl = 0 \
+                 T^m must reach 0.5), so the drop would engulf the membrane, the membrane \
+                 wrapping the drop completely (raise the pretension)"
             ),
             ZeroGravityError::ReachesClamp => format!(
                 "at V = {volume} the contact circle would reach the clamp (a >= 1) even \
@@ -201,27 +206,64 @@ pub(crate) struct Solution {
     pub iterations: usize,
 }
 
-fn stuck(what: &str, from: f64, to: f64, log: bool, s: Stuck, seconds: f64) -> ShootError {
+/// A physical description of a state where a branch ends (a fold or a
+/// shot that fails), for the error message.
+pub(crate) fn diagnose(scene: &Scene, pb: &Problem, x: &[f64; M]) -> String {
+    let Ok(s) = pb.shape(x) else {
+        return "the last state cannot be shot".into();
+    };
+    let j = pb.j;
+    let wedge = s.theta_d + j * s.theta_wm;
+    let state = format!(
+        "theta_d = {:.2} deg, theta_wm = {:.2} deg, theta_dm = {:.2} deg, T^m = {:.5}, \
+         contact radius a = {:.4}",
+        s.theta_d.to_degrees(),
+        s.theta_wm.to_degrees(),
+        s.theta_dm.to_degrees(),
+        s.t_wm_m,
+        s.a
+    );
+    let c_wm = elastocap_model::neumann::closure_cosines(s.t_wm, s.t_dm).map(|c| c.0);
+    if wedge > 150f64.to_radians() || c_wm.is_some_and(|c| c < -0.95) {
+        return format!(
+            "the drop would engulf the membrane: Neumann's triangle (1, T_wm, T_dm) is at the \
+             edge of closing (liquid wedge angle theta_d + j theta_wm = {:.2} deg, close to 180), \
+             the membrane wraps the liquid and the contact circle closes ({state}); raise the \
+             pretension (T^m must stay above the closing threshold, 0.5 when gamma_sv = \
+             gamma_sl = 0) or use a smaller drop or weaker gravity",
+            wedge.to_degrees()
+        );
+    }
+    if scene.kind == elastocap_model::Kind::Pendent {
+        return format!(
+            "the pendent drop would detach: its weight can no longer be held by the contact \
+             line ({state})"
+        );
+    }
+    format!(
+        "the sessile drop sinks into a deepening pouch and the branch folds over ({state}); \
+         past the fold the branch returns to smaller volumes while the contact circle closes \
+         over the liquid (the membrane engulfs it): a larger drop has no equilibrium connected \
+         to small drops"
+    )
+}
+
+fn arc_stuck(
+    scene: &Scene,
+    what: &str,
+    pb: &Problem,
+    s: ArcStuck,
+    value: f64,
+    seconds: f64,
+) -> ShootError {
     if s.reason == "time limit" {
         return ShootError::TimeLimit { seconds };
     }
-    if s.t == 0.0 {
-        return ShootError::NoConvergence {
-            residual: s.residual,
-            iterations: s.iterations,
-        };
-    }
-    let at = if log {
-        (from.ln() + s.t * (to.ln() - from.ln())).exp()
-    } else {
-        from + s.t * (to - from)
-    };
     ShootError::NoEquilibrium {
         reason: format!(
-            "continuation in {what} from {from} to {to} stopped at {what} = {at:.6} ({}); \
-             the branch has a fold there (e.g. the largest pendent drop) or the Newton budget \
-             (max_newton, solver.max_iterations) is too small",
-            s.reason
+            "continuation in {what} stopped at {what} = {value:.6} ({}); there {}",
+            s.reason,
+            diagnose(scene, pb, &s.last.x)
         ),
     }
 }
@@ -235,60 +277,141 @@ pub(crate) fn solve_uniform(scene: &Scene, st: &ShootSettings) -> Result<Solutio
     let prm = newton_params(scene, st);
     let w2 = scene.omega2.unwrap_or(0.0);
     let v = scene.volume;
+    let no_conv = |e: newton::NewtonFailure| ShootError::NoConvergence {
+        residual: e.residual,
+        iterations: e.iterations,
+    };
     if w2 == 0.0 {
         let x0 = zero_gravity_start(scene, st, v)?;
         let pb = problem(scene, st, 0.0, v, Closure::Uniform);
-        let s =
-            newton::solve(|x| pb.residual(x), x0, &prm).map_err(|e| ShootError::NoConvergence {
-                residual: e.residual,
-                iterations: e.iterations,
-            })?;
+        let s = newton::solve(|x| pb.residual(x), x0, &prm).map_err(no_conv)?;
         return Ok(Solution {
             x: s.x,
             iterations: s.iterations,
         });
     }
     let vs = v.min(st.start_volume);
-    let x0 = zero_gravity_start(scene, st, vs)?;
-    // stage 1: switch gravity on at the small volume
-    let a = continuation::follow(
-        |t| problem(scene, st, t * w2, vs, Closure::Uniform),
-        x0,
-        &prm,
-        0.25,
-        st.max_continuation_steps,
-        &deadline,
-    )
-    .map_err(|s| stuck("omega2", 0.0, w2, false, s, limit))?;
+    // stage 1: switch gravity on at the small volume (pseudo-arclength in omega2)
+    let (xa, mut iterations) = match gravity_on(scene, st, vs, &deadline) {
+        Ok(ok) => ok,
+        // near the edge of closing small drops can be engulfed where larger
+        // ones are not: then switch gravity on at the full volume instead
+        Err(first) if vs < v && !matches!(first, ShootError::TimeLimit { .. }) => {
+            return match gravity_on(scene, st, v, &deadline) {
+                Ok((x, iterations)) => Ok(Solution { x, iterations }),
+                Err(ShootError::TimeLimit { seconds }) => Err(ShootError::TimeLimit { seconds }),
+                Err(_) => Err(first),
+            };
+        }
+        Err(e) => return Err(e),
+    };
     if vs == v {
-        return Ok(Solution {
-            x: a.x,
-            iterations: a.iterations,
-        });
+        return Ok(Solution { x: xa, iterations });
     }
-    // stage 2: grow the volume at full gravity (in ln V)
-    let (lv0, lv1) = (vs.ln(), v.ln());
-    let b = continuation::follow(
-        |t| {
-            problem(
-                scene,
-                st,
-                w2,
-                (lv0 + t * (lv1 - lv0)).exp(),
-                Closure::Uniform,
-            )
-        },
-        a.x,
+    // stage 2: grow the volume at full gravity (pseudo-arclength in ln V)
+    let at_v = |l: f64| problem(scene, st, w2, l.exp(), Closure::Uniform);
+    let b = arclength::follow(
+        at_v,
+        xa,
+        vs.ln(),
+        v.ln(),
         &prm,
-        0.2,
+        0.05,
         st.max_continuation_steps,
         &deadline,
     )
-    .map_err(|s| stuck("volume", vs, v, true, s, limit))?;
-    Ok(Solution {
-        x: b.x,
-        iterations: a.iterations + b.iterations,
-    })
+    .map_err(|s| {
+        let l = s.last.lam;
+        arc_stuck(scene, "volume", &at_v(l), s, l.exp(), limit)
+    })?;
+    iterations += b.iterations;
+    match b.end {
+        End::Reached { x } => Ok(Solution { x, iterations }),
+        End::Fold { points } => Err(fold_error(scene, st, &points, v)),
+    }
+}
+
+/// The equilibrium at volume `v` with the scene's gravity, from the
+/// zero-gravity closed form by pseudo-arclength continuation in omega2.
+fn gravity_on(
+    scene: &Scene,
+    st: &ShootSettings,
+    v: f64,
+    deadline: &dyn Fn() -> bool,
+) -> Result<([f64; M], usize), ShootError> {
+    let prm = newton_params(scene, st);
+    let limit = time_limit(scene);
+    let w2 = scene.omega2.unwrap_or(0.0);
+    let x0 = zero_gravity_start(scene, st, v)?;
+    let pb0 = problem(scene, st, 0.0, v, Closure::Uniform);
+    let s0 =
+        newton::solve(|x| pb0.residual(x), x0, &prm).map_err(|e| ShootError::NoConvergence {
+            residual: e.residual,
+            iterations: e.iterations,
+        })?;
+    let at_w = |w: f64| problem(scene, st, w, v, Closure::Uniform);
+    let a = arclength::follow(
+        at_w,
+        s0.x,
+        0.0,
+        w2,
+        &prm,
+        0.1,
+        st.max_continuation_steps,
+        deadline,
+    )
+    .map_err(|s| {
+        let w = s.last.lam;
+        arc_stuck(scene, "omega2", &at_w(w), s, w, limit)
+    })?;
+    let iterations = s0.iterations + a.iterations;
+    match a.end {
+        End::Reached { x } => Ok((x, iterations)),
+        End::Fold { points } => {
+            let top = points
+                .iter()
+                .max_by(|p, q| p.lam.total_cmp(&q.lam))
+                .copied()
+                .unwrap_or(points[0]);
+            Err(ShootError::NoEquilibrium {
+                reason: format!(
+                    "at V = {v} the branch folds when gravity is switched on: no equilibrium \
+                     above omega2 = {:.6}; there {}",
+                    top.lam,
+                    diagnose(scene, &at_w(top.lam), &top.x)
+                ),
+            })
+        }
+    }
+}
+
+/// The error for a volume beyond the fold of the small-volume branch.
+fn fold_error(scene: &Scene, st: &ShootSettings, points: &[Point], v: f64) -> ShootError {
+    let w2 = scene.omega2.unwrap_or(0.0);
+    let pb = problem(scene, st, w2, v, Closure::Uniform);
+    let (vmax, x) = match arclength::volume_fold(&pb, points, &newton_params(scene, st)) {
+        Ok(f) => f,
+        Err(_) => {
+            let top = points
+                .iter()
+                .max_by(|p, q| p.lam.total_cmp(&q.lam))
+                .copied()
+                .unwrap_or(points[0]);
+            (top.lam.exp(), top.x)
+        }
+    };
+    let what = if scene.kind == elastocap_model::Kind::Pendent {
+        "pendent"
+    } else {
+        "sessile"
+    };
+    ShootError::NoEquilibrium {
+        reason: format!(
+            "no {what} equilibrium above V_max = {vmax:.6} (V = {v} requested): the volume is \
+             largest at a fold of the branch, where {}",
+            diagnose(scene, &pb, &x)
+        ),
+    }
 }
 
 /// Solve the scene by shooting (Appendix C) and report the equilibrium.
@@ -321,6 +444,119 @@ pub fn shoot(
             iterations: sol.iterations,
         },
     )
+}
+
+/// The largest pendent drop of a scene: the fold of its small-volume branch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MaxVolume {
+    /// V_max: above it no pendent equilibrium exists on the branch (the drop would detach)
+    pub volume: f64,
+    pub theta_d_deg: f64,
+    pub theta_wm_deg: f64,
+    pub theta_dm_deg: f64,
+    /// mechanical tension T^m
+    pub t_m: f64,
+    pub contact_radius: f64,
+    pub apex_curvature: f64,
+    /// pressure at the clamp level
+    pub pressure: f64,
+    pub energy: f64,
+    /// the full report of the state at the fold (its `volume` is V_max)
+    pub report: elastocap_model::Report,
+    /// pseudo-arclength steps taken to reach the fold
+    pub continuation_steps: usize,
+}
+
+/// Follow the small-volume branch of a pendent scene (its volume is ignored,
+/// every other parameter kept) by pseudo-arclength continuation in ln V up
+/// to its fold, and return the largest volume and the state there.
+pub fn pendent_max_volume(
+    scene: &Scene,
+    settings: &ShootSettings,
+) -> Result<MaxVolume, ShootError> {
+    if scene.kind != elastocap_model::Kind::Pendent {
+        return Err(ShootError::InvalidScene {
+            field: "kind",
+            value: scene.kind.j(),
+            allowed: "a pendent scene (kind = \"pendent\"): only hanging drops detach",
+        });
+    }
+    let w2 = scene.omega2.unwrap_or(0.0);
+    if !(w2 > 0.0) {
+        return Err(ShootError::InvalidScene {
+            field: "gravity.omega2",
+            value: w2,
+            allowed: "omega2 > 0: without gravity a pendent drop has no largest volume",
+        });
+    }
+    let mut small = scene.clone();
+    small.volume = settings.start_volume;
+    check_inputs(&small, settings)?;
+    let clock = Instant::now();
+    let limit = time_limit(scene);
+    let deadline = || clock.elapsed().as_secs_f64() > limit;
+    let start = solve_uniform(&small, settings)?;
+    let prm = newton_params(scene, settings);
+    let at_v = |l: f64| problem(scene, settings, w2, l.exp(), Closure::Uniform);
+    let l0 = settings.start_volume.ln();
+    // far beyond any drop the clamp can hold (the contact circle a < 1)
+    let l1 = 20f64.ln();
+    let path = arclength::follow(
+        at_v,
+        start.x,
+        l0,
+        l1,
+        &prm,
+        0.05,
+        settings.max_continuation_steps,
+        &deadline,
+    )
+    .map_err(|s| {
+        let l = s.last.lam;
+        arc_stuck(scene, "volume", &at_v(l), s, l.exp(), limit)
+    })?;
+    let points = match path.end {
+        End::Fold { points } => points,
+        End::Reached { .. } => {
+            return Err(ShootError::NoEquilibrium {
+                reason: "the pendent branch reached V = 20 without a fold".into(),
+            })
+        }
+    };
+    let pb = at_v(l0);
+    let (vmax, x) =
+        arclength::volume_fold(&pb, &points, &prm).map_err(|e| ShootError::NoEquilibrium {
+            reason: format!("the fold of the pendent branch could not be located ({e})"),
+        })?;
+    let mut at = scene.clone();
+    at.volume = vmax;
+    let pbm = problem(&at, settings, w2, vmax, Closure::Uniform);
+    let shape = pbm
+        .shape(&x)
+        .map_err(|reason| ShootError::NoEquilibrium { reason })?;
+    let res = pbm.residual_of(&shape);
+    let residual = res.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let report = build(
+        &at,
+        &shape,
+        &Meta {
+            residual,
+            iterations: start.iterations + path.iterations,
+        },
+    )?;
+    Ok(MaxVolume {
+        volume: vmax,
+        theta_d_deg: report.theta_d_deg,
+        theta_wm_deg: report.theta_wm_deg,
+        theta_dm_deg: report.theta_dm_deg,
+        t_m: report.t_m,
+        contact_radius: report.contact_radius,
+        apex_curvature: report.apex_curvature,
+        pressure: report.pressure,
+        energy: report.energy,
+        report,
+        continuation_steps: path.steps,
+    })
 }
 
 #[cfg(test)]
