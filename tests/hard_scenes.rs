@@ -209,3 +209,58 @@ fn deep_pouch_before_the_fold_matches_the_paper() {
     assert!(min_z < -0.5, "deep pouch: {min_z}");
     let _ = scene_with; // shared helpers
 }
+
+#[test]
+fn rigid_limit_drop_shape_is_the_bashforth_adams_drop() {
+    let s = hard("rigid").unwrap();
+    let sol = solve_at(&s, 400);
+    assert!(sol.converged());
+    let r = elastocap_fe::report::report(&sol);
+    let young = s.surface.unwrap().young_angle();
+    let ba = elastocap_shoot::rigid_sessile_drop(
+        s.volume,
+        young,
+        s.omega2,
+        1.0,
+        &elastocap_shoot::ShootSettings::default(),
+    )
+    .unwrap();
+    let c = sol.mesh.curves(&sol.u);
+    let z_tp = c.drop[c.drop.len() - 1][1];
+    let height = c.drop[0][1] - z_tp;
+    println!(
+        "rigid: FE a = {:.8}, height = {:.8}; Bashforth-Adams a = {:.8}, height = {:.8}",
+        r.contact_radius, height, ba.contact_radius, ba.height
+    );
+    assert!((r.contact_radius - ba.contact_radius).abs() / ba.contact_radius < 2e-5);
+    // the membrane at T0 = 1e4 still sags by O(1/T0): theta_wm ~ 0.007 deg, i.e. ~2e-5 in height
+    assert!((height - ba.height).abs() / ba.height < 1e-4);
+    // the whole meridian, node by node at equal arc-length fractions
+    let n = c.drop.len() - 1;
+    let mut worst = 0.0f64;
+    for (i, x) in c.drop.iter().enumerate() {
+        let p = ba.point_at_arc_fraction(i as f64 / n as f64);
+        worst = worst.max((x[0] - p[0]).hypot(x[1] - z_tp - p[1]));
+    }
+    println!("rigid: largest distance between the FE drop and the rigid-plane drop {worst:.2e}");
+    assert!(worst < 1e-4 * ba.contact_radius, "{worst}");
+}
+
+#[test]
+fn fe_maximum_volume_matches_the_shooting_fold() {
+    let s = hard("pendent-too-large").unwrap();
+    let sol = solve_at(&s, 400);
+    let vmax_fe = sol
+        .continuation
+        .as_ref()
+        .and_then(|c| c.fold_volume)
+        .expect("fold");
+    let mv = elastocap_shoot::pendent_max_volume(&s, &elastocap_shoot::ShootSettings::default())
+        .unwrap();
+    println!("pendent V_max: FE {vmax_fe:.6}, shooting {:.8}", mv.volume);
+    assert!((vmax_fe - mv.volume).abs() / mv.volume < 2e-3);
+    match elastocap_shoot::shoot(&s, &elastocap_shoot::ShootSettings::default()) {
+        Err(e) => assert!(e.to_string().contains("detach"), "{e}"),
+        Ok(_) => panic!("shooting found a pendent equilibrium past V_max"),
+    }
+}

@@ -7,9 +7,14 @@
 //! the triple point closes with (2.27) and the corrected (C1a,b) (ERRATA 1);
 //! Newton on six unknowns imposes the triple point, the clamp, the volume
 //! (B4) and the pre-tension (3.15). Continuation starts from the zero-gravity
-//! closed form at a small volume, switches gravity on and grows the volume,
-//! so the branch followed is the one that starts at small volume.
-//! See docs/shooting.md.
+//! closed form at a small volume, switches gravity on and grows the volume
+//! (pseudo-arclength, so folds are detected and located), so the branch
+//! followed is the one that starts at small volume. Beyond its fold `shoot`
+//! returns `NoEquilibrium` with V_max and the physical reason (a pendent
+//! drop detaches, a sessile one sinks into the membrane, near the closing
+//! edge of Neumann's triangle the drop engulfs the membrane);
+//! [`pendent_max_volume`] returns that fold. [`rigid_sessile_drop`] is the
+//! rigid-plane limit (Bashforth–Adams). See docs/shooting.md.
 
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

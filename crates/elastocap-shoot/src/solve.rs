@@ -1,9 +1,12 @@
 //! `shoot`: the scene's equilibrium on the small-volume branch.
 //!
 //! Path: the zero-gravity closed form at V_s = min(V, start_volume) starts
-//! Newton; gravity omega2 is switched on in steps at V_s; then ln V grows
-//! to the scene's volume. Pendent drops can have several equilibria at one
-//! (V, T0): this path follows the one connected to small drops.
+//! Newton; gravity omega2 is switched on at V_s; then ln V grows to the
+//! scene's volume, both by pseudo-arclength continuation (`arclength.rs`).
+//! Pendent drops, and sessile drops on soft membranes, can have several
+//! equilibria at one (V, T0): this path follows the one connected to small
+//! drops, and a fold of it (V_max) is an error that states the physical
+//! reason (`diagnose`). `pendent_max_volume` returns that fold.
 
 use std::time::Instant;
 
@@ -145,6 +148,12 @@ pub(crate) fn problem(
     }
 }
 
+/// The scene's solver.max_iterations: the Newton iterations allowed in all
+/// (over every continuation stage); unlimited when not given.
+pub(crate) fn budget(scene: &Scene) -> usize {
+    scene.solver.max_iterations.unwrap_or(usize::MAX)
+}
+
 /// Newton parameters; the scene's solver.max_iterations also caps each solve.
 pub(crate) fn newton_params(scene: &Scene, st: &ShootSettings) -> NewtonParams {
     NewtonParams {
@@ -224,7 +233,11 @@ pub(crate) fn diagnose(scene: &Scene, pb: &Problem, x: &[f64; M]) -> String {
         s.a
     );
     let c_wm = elastocap_model::neumann::closure_cosines(s.t_wm, s.t_dm).map(|c| c.0);
-    if wedge > 150f64.to_radians() || c_wm.is_some_and(|c| c < -0.95) {
+    // engulfing: the triangle nearly flat with the wet membrane wrapped
+    // round the liquid (not a drop close to complete drying, where theta_d
+    // alone makes the wedge wide)
+    let wrapped = j * s.theta_wm > std::f64::consts::FRAC_PI_2;
+    if wrapped && (wedge > 150f64.to_radians() || c_wm.is_some_and(|c| c < -0.9)) {
         return format!(
             "the drop would engulf the membrane: Neumann's triangle (1, T_wm, T_dm) is at the \
              edge of closing (liquid wedge angle theta_d + j theta_wm = {:.2} deg, close to 180), \
@@ -242,9 +255,9 @@ pub(crate) fn diagnose(scene: &Scene, pb: &Problem, x: &[f64; M]) -> String {
     }
     format!(
         "the sessile drop sinks into a deepening pouch and the branch folds over ({state}); \
-         past the fold the branch returns to smaller volumes while the contact circle closes \
-         over the liquid (the membrane engulfs it): a larger drop has no equilibrium connected \
-         to small drops"
+         past the fold the branch returns to smaller volumes as ever deeper pouches whose \
+         contact circle closes over the liquid: a larger drop would sink into the membrane, it \
+         has no equilibrium connected to small drops"
     )
 }
 
@@ -258,6 +271,26 @@ fn arc_stuck(
 ) -> ShootError {
     if s.reason == "time limit" {
         return ShootError::TimeLimit { seconds };
+    }
+    if s.reason == arclength::BUDGET {
+        let residual = pb.residual(&s.last.x).map_or(f64::INFINITY, |r| {
+            r.iter().fold(0.0, |m: f64, v| m.max(v.abs()))
+        });
+        return ShootError::NoConvergence {
+            residual,
+            iterations: s.iterations,
+        };
+    }
+    let a = pb.shape(&s.last.x).map_or(0.0, |sh| sh.a);
+    if s.reason.contains("clamp") || s.reason.contains("outside (0, 1)") || a > 0.98 {
+        return ShootError::NoEquilibrium {
+            reason: format!(
+                "continuation in {what} stopped at {what} = {value:.6}: the drop reaches the \
+                 clamp (contact radius a = {a:.4}, {}), it would spill over the clamped \
+                 edge",
+                s.reason
+            ),
+        };
     }
     ShootError::NoEquilibrium {
         reason: format!(
@@ -292,23 +325,48 @@ pub(crate) fn solve_uniform(scene: &Scene, st: &ShootSettings) -> Result<Solutio
     }
     let vs = v.min(st.start_volume);
     // stage 1: switch gravity on at the small volume (pseudo-arclength in omega2)
-    let (xa, mut iterations) = match gravity_on(scene, st, vs, &deadline) {
-        Ok(ok) => ok,
-        // near the edge of closing small drops can be engulfed where larger
-        // ones are not: then switch gravity on at the full volume instead
-        Err(first) if vs < v && !matches!(first, ShootError::TimeLimit { .. }) => {
-            return match gravity_on(scene, st, v, &deadline) {
-                Ok((x, iterations)) => Ok(Solution { x, iterations }),
-                Err(ShootError::TimeLimit { seconds }) => Err(ShootError::TimeLimit { seconds }),
-                Err(_) => Err(first),
-            };
-        }
+    let first = match gravity_on(scene, st, vs, &deadline) {
+        Ok((xa, it)) => return grow_volume(scene, st, xa, vs, it, &deadline),
+        Err(e @ ShootError::NoEquilibrium { .. }) => e,
         Err(e) => return Err(e),
     };
+    if vs < v {
+        // near the edge of closing small drops can be engulfed where larger
+        // ones are not: switch gravity on at the full volume instead
+        match gravity_on(scene, st, v, &deadline) {
+            Ok((x, iterations)) => return Ok(Solution { x, iterations }),
+            Err(ShootError::NoEquilibrium { .. }) => {}
+            Err(e) => return Err(e),
+        }
+    }
+    // the largest drop of the branch may be smaller than the start volume
+    // (strongly hydrophobic pendent drops): start smaller, find its fold
+    for k in 1..=2 {
+        let vk = vs / 30f64.powi(k);
+        if let Ok((xa, it)) = gravity_on(scene, st, vk, &deadline) {
+            return grow_volume(scene, st, xa, vk, it, &deadline);
+        }
+    }
+    Err(first)
+}
+
+/// Stage 2: grow the volume from `vs` (state `xa`, at full gravity) to the
+/// scene's (pseudo-arclength in ln V); a fold is an error with V_max.
+fn grow_volume(
+    scene: &Scene,
+    st: &ShootSettings,
+    xa: [f64; M],
+    vs: f64,
+    iterations: usize,
+    deadline: &dyn Fn() -> bool,
+) -> Result<Solution, ShootError> {
+    let v = scene.volume;
     if vs == v {
         return Ok(Solution { x: xa, iterations });
     }
-    // stage 2: grow the volume at full gravity (pseudo-arclength in ln V)
+    let w2 = scene.omega2.unwrap_or(0.0);
+    let prm = newton_params(scene, st);
+    let limit = time_limit(scene);
     let at_v = |l: f64| problem(scene, st, w2, l.exp(), Closure::Uniform);
     let b = arclength::follow(
         at_v,
@@ -318,13 +376,14 @@ pub(crate) fn solve_uniform(scene: &Scene, st: &ShootSettings) -> Result<Solutio
         &prm,
         0.05,
         st.max_continuation_steps,
-        &deadline,
+        budget(scene).saturating_sub(iterations),
+        deadline,
     )
     .map_err(|s| {
         let l = s.last.lam;
         arc_stuck(scene, "volume", &at_v(l), s, l.exp(), limit)
     })?;
-    iterations += b.iterations;
+    let iterations = iterations + b.iterations;
     match b.end {
         End::Reached { x } => Ok(Solution { x, iterations }),
         End::Fold { points } => Err(fold_error(scene, st, &points, v)),
@@ -358,6 +417,7 @@ fn gravity_on(
         &prm,
         0.1,
         st.max_continuation_steps,
+        budget(scene).saturating_sub(s0.iterations),
         deadline,
     )
     .map_err(|s| {
@@ -489,16 +549,33 @@ pub fn pendent_max_volume(
             allowed: "omega2 > 0: without gravity a pendent drop has no largest volume",
         });
     }
+    branch_max_volume(scene, settings)
+}
+
+/// The fold in V of the small-volume branch of any scene with gravity.
+pub(crate) fn branch_max_volume(
+    scene: &Scene,
+    settings: &ShootSettings,
+) -> Result<MaxVolume, ShootError> {
+    let w2 = scene.omega2.unwrap_or(0.0);
     let mut small = scene.clone();
     small.volume = settings.start_volume;
     check_inputs(&small, settings)?;
     let clock = Instant::now();
     let limit = time_limit(scene);
     let deadline = || clock.elapsed().as_secs_f64() > limit;
-    let start = solve_uniform(&small, settings)?;
+    // start below the fold: the start volume, or smaller if it is past it
+    let mut start = solve_uniform(&small, settings);
+    for k in 1..=2 {
+        if matches!(start, Err(ShootError::NoEquilibrium { .. })) {
+            small.volume = settings.start_volume / 30f64.powi(k);
+            start = solve_uniform(&small, settings);
+        }
+    }
+    let start = start?;
     let prm = newton_params(scene, settings);
     let at_v = |l: f64| problem(scene, settings, w2, l.exp(), Closure::Uniform);
-    let l0 = settings.start_volume.ln();
+    let l0 = small.volume.ln();
     // far beyond any drop the clamp can hold (the contact circle a < 1)
     let l1 = 20f64.ln();
     let path = arclength::follow(
@@ -509,6 +586,7 @@ pub fn pendent_max_volume(
         &prm,
         0.05,
         settings.max_continuation_steps,
+        budget(scene).saturating_sub(start.iterations),
         &deadline,
     )
     .map_err(|s| {
@@ -631,5 +709,69 @@ mod fold {
         let e = crate::shoot(&big, &st).unwrap_err();
         assert!(matches!(e, ShootError::NoEquilibrium { .. }), "{e}");
         assert!(e.to_string().contains("fold"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod past_the_fold {
+    use super::*;
+
+    /// The Fig 3 setting (T0 = 2, gamma_sv = gamma_sl = 0.5, omega2 = 10):
+    /// past its fold near V = 0.99 the branch returns to smaller volumes as
+    /// ever deeper pouches with a shrinking contact circle, and the wet
+    /// membrane turns past 90 deg (not a graph over r); the arc-length
+    /// formulation follows it, and no point of it reaches V = 2.
+    #[test]
+    fn fig3_branch_turns_back_into_a_closing_pouch() {
+        let text = "kind = \"sessile\"\n[drop]\nvolume = 2.0\n[membrane]\npretension = 2.0\n\
+                    [surface]\ngamma_sv = 0.5\ngamma_sl = 0.5\n[gravity]\nomega2 = 10.0\n";
+        let scene = Scene::from_toml_str(text).unwrap();
+        let st = ShootSettings::default();
+        let mut start = scene.clone();
+        start.volume = 0.9;
+        let x = solve_uniform(&start, &st).unwrap().x;
+        let at_v = |l: f64| problem(&scene, &st, 10.0, l.exp(), Closure::Uniform);
+        let (mut vmax, mut turned, mut last_a) = (0.0_f64, false, 1.0_f64);
+        let mut shrinking = true;
+        let mut wm_max = 0.0_f64;
+        let mut n = 0;
+        let mut trace = |p: &Point| {
+            n += 1;
+            let pb = at_v(p.lam);
+            let s = pb.shape(&p.x).unwrap();
+            let r = pb.residual_of(&s);
+            assert!(r.iter().all(|v| v.abs() < 1e-8), "{r:?}");
+            let v = p.lam.exp();
+            assert!(v < 1.0, "the branch reaches V = {v}");
+            if v < vmax {
+                turned = true;
+            }
+            vmax = vmax.max(v);
+            if turned && vmax - v > 0.1 {
+                shrinking &= s.a < last_a;
+                last_a = s.a;
+                wm_max = wm_max.max(s.theta_wm);
+            }
+            n < 600 && s.theta_wm < 95f64.to_radians()
+        };
+        let _ = arclength::follow_traced(
+            at_v,
+            x,
+            0.9f64.ln(),
+            2f64.ln(),
+            &newton_params(&scene, &st),
+            0.05,
+            2000,
+            usize::MAX,
+            &|| false,
+            Some(&mut trace),
+        );
+        assert!(turned && vmax > 0.985 && vmax < 0.995, "V_max {vmax}");
+        assert!(shrinking, "the contact circle closes on the way back");
+        assert!(
+            wm_max > 90f64.to_radians(),
+            "theta_wm {}",
+            wm_max.to_degrees()
+        );
     }
 }

@@ -246,7 +246,8 @@ fn unsupported_input_gives_typed_errors() {
         Err(ShootError::NoConvergence { .. }) | Err(ShootError::NoEquilibrium { .. }) => {}
         other => panic!("expected a typed failure, got {other:?}"),
     }
-    // a too-small Newton budget is reported, never a NaN
+    // one Newton iteration per solve: either a typed failure (never a NaN)
+    // or, as the pseudo-arclength steps shrink, a result converged to newton_tol
     let tight = ShootSettings {
         max_newton: 1,
         newton_tol: 1e-15,
@@ -255,6 +256,17 @@ fn unsupported_input_gives_typed_errors() {
     match shoot(&Scene::default_scene(), &tight) {
         Err(ShootError::NoConvergence { residual, .. }) => assert!(!residual.is_nan()),
         Err(ShootError::NoEquilibrium { .. }) => {}
+        Ok(r) => assert!(r.kkt_residual <= 1e-15, "{}", r.kkt_residual),
         other => panic!("expected a typed failure, got {other:?}"),
+    }
+    // the scene's max_iterations bounds the Newton iterations of the whole solve
+    let mut s = Scene::default_scene();
+    s.solver.max_iterations = Some(20);
+    match shoot(&s, &ShootSettings::default()) {
+        Err(ShootError::NoConvergence {
+            residual,
+            iterations,
+        }) => assert!(!residual.is_nan() && iterations <= 40, "{iterations}"),
+        other => panic!("expected NoConvergence, got {other:?}"),
     }
 }
