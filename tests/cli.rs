@@ -91,3 +91,83 @@ fn bad_scenes_exit_non_zero_naming_the_field() {
         assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
     }
 }
+
+#[test]
+fn shoot_verify_family_and_branches_commands() {
+    let out = elastocap().args(["shoot", "--json"]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["method"], "shooting");
+
+    let out = elastocap().args(["verify", "--json"]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["all_pass"], true);
+    assert!(v["comparison"].as_array().unwrap().len() >= 6);
+
+    let out = elastocap()
+        .args(["family", "--contact-reference", "0.34:0.37:4", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let members = v.as_array().unwrap();
+    assert_eq!(members.len(), 4);
+    for m in members {
+        for f in ["contact_reference", "theta_d_deg", "stretch_jump", "energy"] {
+            assert!(m[f].is_number(), "{f}");
+        }
+    }
+
+    let dir = std::env::temp_dir().join(format!("elastocap-cli-branches-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = format!(
+        "{}/../../data/scenes/pendent.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let out = elastocap()
+        .args(["solve", "--all-branches", "--json", &scene])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let pts = v.as_array().unwrap();
+    assert!(pts.len() >= 2);
+    let e: Vec<f64> = pts.iter().map(|p| p["energy"].as_f64().unwrap()).collect();
+    assert!(e.windows(2).all(|w| w[0] <= w[1]), "lowest energy first");
+    assert_eq!(pts[0]["stable"], true);
+}
+
+#[test]
+fn no_equilibrium_is_a_non_zero_exit_with_the_reason() {
+    let scene = format!(
+        "{}/../../data/scenes/hard/pendent-too-large.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let out = elastocap().args(["solve", &scene]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("maximum volume") && err.contains("detaches"),
+        "{err}"
+    );
+    let scene = format!(
+        "{}/../../data/scenes/hard/neumann-edge-open.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let out = elastocap().args(["solve", &scene]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("engulf"));
+}
