@@ -64,7 +64,8 @@ macro_rules! bad {
     ($name:ident, $text:expr, $($needle:expr),+) => {
         #[test]
         fn $name() {
-            check(stringify!($name), &$text, &[$($needle),+]);
+            let text: String = ($text).into();
+            check(stringify!($name), &text, &[$($needle),+]);
         }
     };
 }
@@ -255,7 +256,14 @@ bad!(
     edit("volume = 0.05", "volume = -0.05"),
     "drop.volume = -0.05",
     "out of range",
-    "0 < v/r0^3"
+    "1e-12 <= v/r0^3"
+);
+bad!(
+    volume_below_resolution,
+    edit("volume = 0.05", "volume = 5e-324"),
+    "drop.volume = 5e-324",
+    "out of range",
+    "1e-12"
 );
 bad!(
     zero_volume,
@@ -266,7 +274,7 @@ bad!(
 bad!(
     absurd_volume,
     edit("volume = 0.05", "volume = 1e300"),
-    "drop.volume = 1000000000",
+    "drop.volume = 1e300 ",
     "<= 1e6"
 );
 bad!(
@@ -323,7 +331,7 @@ bad!(
 bad!(
     absurd_time_limit,
     plus("[solver]\ntime_limit_s = 1e30\n"),
-    "solver.time_limit_s = 1000000000",
+    "solver.time_limit_s = 1e30 ",
     "<= 1e6 seconds"
 );
 
@@ -377,7 +385,7 @@ bad!(
 bad!(
     complete_drying,
     plus("[surface]\ngamma_sv = 0.1\ngamma_sl = 1.2\n"),
-    "surface.gamma_sl - surface.gamma_sv = 1.09",
+    "surface.gamma_sl - surface.gamma_sv = 1.1 ",
     "complete drying",
     "gamma_sl - gamma_sv < 1"
 );
@@ -413,7 +421,7 @@ bad!(
     "line 2",
     "second line"
 );
-bad!(empty_file, String::new(), "kind is missing");
+bad!(empty_file, "", "kind is missing");
 
 #[test]
 fn not_utf8_names_the_file() {

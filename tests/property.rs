@@ -9,25 +9,31 @@
 //! are all finite and which, when converged, has a KKT residual <= 1e-10
 //! and a (2.27) residual below `FORCE_BALANCE_BOUND`.
 //!
-//! `mutated_scene_files` feeds `FUZZ_CASES` (default 5000) mutations of
+//! `mutated_scene_files` feeds `FUZZ_CASES` (default 20000) mutations of
 //! data/scenes/*.toml to the parser: no panic, one-line errors, and any
 //! accepted scene is valid.
 //!
-//! More by hand: `PROPTEST_CASES=20000 FUZZ_CASES=100000 cargo test -p elastocap --test property`.
+//! More by hand, with a seed of your own:
+//! `PROPTEST_CASES=20000 PROPTEST_RNG_SEED=7 FUZZ_CASES=100000 cargo test -p elastocap --test property`
+//! (add `ELASTOCAP_PROPERTY_REPORT_ONLY=1` and `-- --nocapture` to list
+//! every solve and violation instead of stopping at the first).
 
 use std::fmt::Write as _;
 
 use elastocap_fe::{Settings, Solver};
 use elastocap_model::Scene;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRng};
+use proptest::test_runner::{Config, RngSeed, TestRng};
 
 /// Bound on `force_balance_residual` of a converged 48-element solve. The
-/// residual of (2.27) is a discretization error, O(h^2) in the element
-/// size; over the drawn ranges at 48 elements the largest seen was about
-/// 3e-3 (at the smallest volumes and largest pre-tensions, where few
-/// elements fall on the drop), so 1e-2 leaves a margin of ~3.
-const FORCE_BALANCE_BOUND: f64 = 1e-2;
+/// (2.27) residual is a discretization error, O(h^2): over 22000 drawn
+/// scenes the largest at 48 elements was 1.09e-2 (a sessile drop at
+/// theta_d ~ 160 deg under omega2 ~ 40: 2.9e-3 and 7.5e-4 at 96 and 192
+/// elements); 3e-2 leaves a margin of ~3.
+const FORCE_BALANCE_BOUND: f64 = 3e-2;
+
+/// The seed CI draws with (`PROPTEST_RNG_SEED` overrides it).
+const SEED: u64 = 20_261_213;
 
 fn env_count(name: &str, default: u32) -> u32 {
     std::env::var(name)
@@ -237,7 +243,8 @@ fn report_only() -> bool {
 
 macro_rules! require {
     ($cond:expr, $($msg:tt)+) => {
-        if !$cond {
+        let ok: bool = $cond;
+        if !ok {
             if report_only() {
                 eprintln!("VIOLATION {}", format!($($msg)+).replace('\n', " | "));
                 return;
@@ -309,6 +316,11 @@ proptest! {
     #![proptest_config(Config {
         cases: env_count("PROPTEST_CASES", 2000),
         failure_persistence: None,
+        rng_seed: if std::env::var_os("PROPTEST_RNG_SEED").is_some() {
+            Config::default().rng_seed
+        } else {
+            RngSeed::Fixed(SEED)
+        },
         .. Config::default()
     })]
 
@@ -448,7 +460,7 @@ fn assert_valid(s: &Scene, text: &str) {
 
 #[test]
 fn mutated_scene_files() {
-    let cases = env_count("FUZZ_CASES", 5000);
+    let cases = env_count("FUZZ_CASES", 20000);
     let mut rng = TestRng::deterministic_rng(proptest::test_runner::RngAlgorithm::ChaCha);
     let (mut accepted, mut refused) = (0, 0);
     for k in 0..cases {

@@ -1,7 +1,34 @@
 //! Typed errors for scene input: each is one line naming the field (its full
 //! dotted path), the value and what is allowed.
 
+use std::fmt;
+
 use thiserror::Error;
+
+/// A number as an error message shows it: TOML's `nan`/`inf`, exponent
+/// form for very large or small magnitudes, and at most 12 significant
+/// digits (a computed 1.0999999999999999 reads 1.1, and 1e300 is not 301 digits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x.is_nan() {
+            return f.write_str("nan");
+        }
+        if x.is_infinite() {
+            return f.write_str(if x > 0.0 { "inf" } else { "-inf" });
+        }
+        // rounded to 12 significant digits, then the shortest text of that
+        let r: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+        if r == 0.0 || (1e-4..1e9).contains(&r.abs()) {
+            write!(f, "{r}")
+        } else {
+            write!(f, "{r:e}")
+        }
+    }
+}
 
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SceneError {
@@ -31,13 +58,13 @@ pub enum SceneError {
         value: String,
         allowed: &'static str,
     },
-    #[error("{field} = {value} is not a finite number; allowed: {allowed}")]
+    #[error("{field} = {} is not a finite number; allowed: {allowed}", Num(*value))]
     NotFinite {
         field: &'static str,
         value: f64,
         allowed: &'static str,
     },
-    #[error("{field} = {value} is out of range; allowed: {allowed}")]
+    #[error("{field} = {} is out of range; allowed: {allowed}", Num(*value))]
     OutOfRange {
         field: &'static str,
         value: f64,
@@ -51,8 +78,8 @@ pub enum SceneError {
         allowed: &'static str,
     },
     #[error(
-        "{first} = {first_value} and {second} = {second_value} are mutually exclusive; \
-         allowed: give only one of them"
+        "{first} = {} and {second} = {} are mutually exclusive; allowed: give only one of them",
+        Num(*first_value), Num(*second_value)
     )]
     Exclusive {
         first: &'static str,
@@ -66,28 +93,33 @@ pub enum SceneError {
         hint: &'static str,
     },
     #[error(
-        "membrane.pretension = {pretension} with surface.gamma_sv = {gamma_sv}: the mechanical \
-         pre-tension T0 - 2 gamma_sv = {} <= 0 puts the membrane in compression (it would \
-         wrinkle); allowed: pretension > 2 gamma_sv", pretension - 2.0 * gamma_sv
+        "membrane.pretension = {} with surface.gamma_sv = {}: the mechanical pre-tension \
+         T0 - 2 gamma_sv = {} <= 0 puts the membrane in compression (it would wrinkle); \
+         allowed: pretension > 2 gamma_sv",
+        Num(*pretension), Num(*gamma_sv), Num(pretension - 2.0 * gamma_sv)
     )]
     Compression { pretension: f64, gamma_sv: f64 },
     #[error(
-        "surface.gamma_sv - surface.gamma_sl = {} >= 1 (gamma_sv = {gamma_sv}, gamma_sl = \
-         {gamma_sl}): complete wetting, the liquid spreads into a film and no drop equilibrium \
-         exists; allowed: gamma_sv - gamma_sl < 1", gamma_sv - gamma_sl
+        "surface.gamma_sv - surface.gamma_sl = {} >= 1 (gamma_sv = {}, gamma_sl = {}): \
+         complete wetting, the liquid spreads into a film and no drop equilibrium exists; \
+         allowed: gamma_sv - gamma_sl < 1",
+        Num(gamma_sv - gamma_sl), Num(*gamma_sv), Num(*gamma_sl)
     )]
     CompleteWetting { gamma_sv: f64, gamma_sl: f64 },
     #[error(
-        "surface.gamma_sl - surface.gamma_sv = {} >= 1 (gamma_sv = {gamma_sv}, gamma_sl = \
-         {gamma_sl}): complete drying, the drop would not touch the membrane; allowed: \
-         gamma_sl - gamma_sv < 1", gamma_sl - gamma_sv
+        "surface.gamma_sl - surface.gamma_sv = {} >= 1 (gamma_sv = {}, gamma_sl = {}): \
+         complete drying, the drop would not touch the membrane; allowed: \
+         gamma_sl - gamma_sv < 1",
+        Num(gamma_sl - gamma_sv), Num(*gamma_sv), Num(*gamma_sl)
     )]
     CompleteDrying { gamma_sv: f64, gamma_sl: f64 },
     #[error(
-        "surface.young_angle_deg = {young_angle_deg} with surface.gamma_sv = {gamma_sv} gives \
-         gamma_sl = gamma_sv - cos(theta_Y) = {} < 0, a negative membrane-liquid surface \
-         energy; allowed: gamma_sv >= cos(theta_Y) = {}",
-         gamma_sv - young_angle_deg.to_radians().cos(), young_angle_deg.to_radians().cos()
+        "surface.young_angle_deg = {} with surface.gamma_sv = {} gives gamma_sl = \
+         gamma_sv - cos(theta_Y) = {} < 0, a negative membrane-liquid surface energy; \
+         allowed: gamma_sv >= cos(theta_Y) = {}",
+        Num(*young_angle_deg), Num(*gamma_sv),
+        Num(gamma_sv - young_angle_deg.to_radians().cos()),
+        Num(young_angle_deg.to_radians().cos())
     )]
     NegativeGammaSl { young_angle_deg: f64, gamma_sv: f64 },
 }

@@ -58,6 +58,8 @@ impl Material {
 
 // ---------------------------------------------------------------- raw file
 
+/// The file's tables as read (see `RawScene::from_table`), before the
+/// physical checks of `Scene::from_raw`; also what `to_toml_string` writes.
 #[derive(Debug, Clone, Serialize)]
 struct RawScene {
     kind: Kind,
@@ -77,7 +79,6 @@ struct RawDrop {
 #[derive(Debug, Clone, Serialize)]
 struct RawMembrane {
     pretension: f64,
-    #[serde(default)]
     material: Material,
 }
 
@@ -173,7 +174,7 @@ impl Scene {
 
     fn from_raw(raw: RawScene) -> Result<Scene, SceneError> {
         let volume = checked("drop.volume", raw.drop.volume, ALLOWED_VOLUME, |v| {
-            v > 0.0 && v <= MAX_MAGNITUDE
+            (MIN_VOLUME..=MAX_MAGNITUDE).contains(&v)
         })?;
         let pretension = checked(
             "membrane.pretension",
@@ -383,7 +384,8 @@ elements = 400
 
 const ALLOWED_TOP: &str = "kind, [drop], [membrane], [surface], [gravity], [mesh], [solver]";
 const ALLOWED_KIND: &str = "\"sessile\" or \"pendent\"";
-const ALLOWED_VOLUME: &str = "a drop volume 0 < V/r0^3 <= 1e6";
+const ALLOWED_VOLUME: &str =
+    "a drop volume 1e-12 <= V/r0^3 <= 1e6 (below 1e-12 the contact radius is under 1e-4 r0)";
 const ALLOWED_PRETENSION: &str = "a pre-tension 0 < T0 <= 1e6 (and T0 > 2 gamma_sv)";
 const ALLOWED_MATERIAL: &str = "\"i2\" (the paper's I2 membrane, the default)";
 const ALLOWED_GAMMA_SV: &str = "a membrane-air surface energy 0 <= gamma_sv <= 1e6";
@@ -398,6 +400,8 @@ const ALLOWED_TIME_LIMIT: &str = "a wall-clock limit 0 < time_limit_s <= 1e6 sec
 /// Largest magnitude of volume, pre-tension, surface energies and omega2:
 /// beyond it the scene is absurd and products of such numbers could overflow.
 pub const MAX_MAGNITUDE: f64 = 1e6;
+/// Smallest drop volume V/r0^3 (contact radius ~ 1e-4 r0).
+pub const MIN_VOLUME: f64 = 1e-12;
 /// Largest total element count a scene may ask for.
 pub const MAX_ELEMENTS: usize = 1_000_000;
 /// Largest `solver.time_limit_s` (about 11.6 days).
@@ -435,7 +439,7 @@ impl RawScene {
         let volume =
             get_f64(d, "volume", "drop.volume", ALLOWED_VOLUME)?.ok_or(SceneError::Missing {
                 field: "drop.volume",
-                hint: "allowed: a drop volume 0 < V/r0^3 <= 1e6, e.g. volume = 0.05",
+                hint: "allowed: a drop volume 1e-12 <= V/r0^3 <= 1e6, e.g. volume = 0.05",
             })?;
 
         let m = get_table(
@@ -834,6 +838,92 @@ mod tests {
             let text = DEFAULT_SCENE_TOML.replace(from, to);
             let err = Scene::from_toml_str(&text).unwrap_err().to_string();
             assert!(err.to_lowercase().contains(needle), "{to}: {err}");
+        }
+    }
+
+    fn err(text: &str) -> String {
+        let e = Scene::from_toml_str(text).unwrap_err().to_string();
+        assert!(
+            !e.contains('\n') && !e.contains('\r'),
+            "not one line: {e:?}"
+        );
+        e
+    }
+
+    #[test]
+    fn errors_are_one_line_with_odd_keys_and_values() {
+        let base = "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n";
+        // a key with a newline in it
+        let e = err(&format!("{base}\"a\\nb\" = 1\n"));
+        assert!(e.contains("membrane.\"a\\nb\" = 1"), "{e}");
+        // a multi-line string value
+        let e = err(&base.replace("0.05", "\"\"\"one\ntwo\"\"\""));
+        assert!(e.contains("drop.volume = \"one\\ntwo\""), "{e}");
+        // a long value is cut
+        let long = "x".repeat(500);
+        let e = err(&base.replace("0.05", &format!("\"{long}\"")));
+        assert!(e.len() < 200 && e.contains("..."), "{e}");
+        // an inline table and an array of tables
+        let e = err(&format!("{base}[gravity]\nomega2 = {{ a = 1 }}\n"));
+        assert!(e.contains("gravity.omega2 = (a table)"), "{e}");
+        let e = err(&base.replace("[drop]", "[[drop]]"));
+        assert!(e.contains("drop = (an array)"), "{e}");
+    }
+
+    #[test]
+    fn syntax_errors_give_line_column_and_text() {
+        let e = err("kind = \"sessile\"\n[drop]\nvolume = = 1\n");
+        assert!(
+            e.contains("line 3, column 10") && e.contains("volume = = 1"),
+            "{e}"
+        );
+        // offsets are character-based and stay on char boundaries
+        let e = err("k\u{e9}\u{1F600} = \u{e9}\n");
+        assert!(e.contains("line 1"), "{e}");
+        for text in [
+            "[",
+            "\"",
+            "a = '",
+            "\u{0}",
+            "a = 1\r",
+            "[a]\n[a]",
+            "=\u{1F600}",
+        ] {
+            err(text);
+        }
+    }
+
+    #[test]
+    fn counts_are_whole_numbers_in_range() {
+        let base = DEFAULT_SCENE_TOML;
+        let e = err(&base.replace("elements = 400", "elements = 2000000"));
+        assert!(e.contains("mesh.elements = 2000000"), "{e}");
+        let e = err(&format!("{base}[solver]\nmax_iterations = 1.5\n"));
+        assert!(
+            e.contains("solver.max_iterations = 1.5 has the wrong type"),
+            "{e}"
+        );
+        let ok = Scene::from_toml_str(&format!("{base}[solver]\nmax_iterations = 7\n")).unwrap();
+        assert_eq!(ok.solver.max_iterations, Some(7));
+    }
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        use crate::error::Num;
+        let cases = [
+            (0.05, "0.05"),
+            (-0.0, "-0"),
+            (1.0999999999999999, "1.1"),
+            (1e300, "1e300"),
+            (5e-324, "5e-324"),
+            (-2.5e-7, "-2.5e-7"),
+            (123456789.0, "123456789"),
+            (15.268562161466281, "15.2685621615"),
+            (f64::NAN, "nan"),
+            (f64::NEG_INFINITY, "-inf"),
+        ];
+        for (x, want) in cases {
+            assert_eq!(Num(x).to_string(), want);
         }
     }
 }

@@ -106,10 +106,13 @@ fn main() -> ExitCode {
                 }
             };
             if let Some(n) = elements {
-                if n < elastocap_model::scene::MIN_ELEMENTS {
+                if !(elastocap_model::scene::MIN_ELEMENTS..=elastocap_model::scene::MAX_ELEMENTS)
+                    .contains(&n)
+                {
                     eprintln!(
-                        "error: --elements = {n} is out of range; allowed: at least {}",
-                        elastocap_model::scene::MIN_ELEMENTS
+                        "error: --elements = {n} is out of range; allowed: a whole number of elements from {} to {}",
+                        elastocap_model::scene::MIN_ELEMENTS,
+                        elastocap_model::scene::MAX_ELEMENTS
                     );
                     return ExitCode::from(2);
                 }
