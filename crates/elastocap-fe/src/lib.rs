@@ -7,6 +7,9 @@
 //! - [`problem`]: the terms a scene switches on, and the volume constraint;
 //! - [`assembly`], [`linear`]: sparse pattern, faer LDL^T with inertia;
 //! - [`newton`]: inertia-controlled Newton with a feasible line search;
+//! - [`mesh_quality`]: the states a step may reach (no folds, nothing past the clamp);
+//! - [`continuation`]: continuation in volume / pre-tension and fold detection;
+//! - [`branches`]: stationary points from a spread of starts (`--all-branches`);
 //! - [`initial_guess`], [`triple_point`], [`report`], [`profile`].
 //!
 //! High level: [`solve`]. Low level: [`Solver`] (reuses the symbolic
@@ -17,16 +20,19 @@
 
 pub mod assembly;
 pub mod branches;
+pub mod continuation;
 pub mod energy;
 pub mod initial_guess;
 pub mod linear;
 pub mod mesh;
+pub mod mesh_quality;
 pub mod newton;
 pub mod problem;
 pub mod profile;
 pub mod report;
 pub mod triple_point;
 
+pub use continuation::Continuation;
 pub use newton::{Settings, Solution, SolveError, Solver, Status};
 
 use elastocap_model::{Report, Scene};
