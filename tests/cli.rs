@@ -171,3 +171,27 @@ fn no_equilibrium_is_a_non_zero_exit_with_the_reason() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("engulf"));
 }
+
+#[test]
+fn work_precision_ladder_converges() {
+    let out = elastocap()
+        .args(["work-precision", "--meshes", "100,200,400", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rungs = v.as_array().unwrap();
+    assert_eq!(rungs.len(), 3);
+    let e: Vec<f64> = rungs
+        .iter()
+        .map(|r| r["theta_d"].as_f64().unwrap())
+        .collect();
+    assert!(
+        e[0] > 3.0 * e[1] && e[1] > 3.0 * e[2],
+        "second order: {e:?}"
+    );
+}

@@ -272,3 +272,99 @@ pub fn family(scene: &Scene, range: (f64, f64, usize), json: bool) -> ExitCode {
         ExitCode::from(1)
     }
 }
+
+/// One rung of the work-precision ladder.
+#[derive(Debug, Serialize)]
+pub struct Rung {
+    pub elements: usize,
+    pub seconds: f64,
+    pub newton_iterations: usize,
+    /// |FE - shooting|: angles in rad, the rest relative
+    pub theta_d: f64,
+    pub theta_wm: f64,
+    pub theta_dm: f64,
+    pub t_wm: f64,
+    pub t_dm: f64,
+    pub contact_radius: f64,
+    pub energy: f64,
+    pub stretch_jump: f64,
+}
+
+/// The FE at each element count against the shooting solution, with wall times.
+pub fn work_precision(scene: &Scene, meshes: &[usize], json: bool) -> ExitCode {
+    let sh = match elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default()) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: shooting reference: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let mut rungs = Vec::new();
+    for &n in meshes {
+        let mut s = scene.clone();
+        s.elements = n;
+        let t = std::time::Instant::now();
+        let fe = match elastocap_fe::solve(&s) {
+            Ok((sol, rep)) if sol.converged() => rep,
+            Ok((sol, _)) => {
+                eprintln!("error: {n} elements: {}", sol.status.as_str());
+                return ExitCode::from(1);
+            }
+            Err(e) => {
+                eprintln!("error: {n} elements: {e}");
+                return ExitCode::from(1);
+            }
+        };
+        let seconds = t.elapsed().as_secs_f64();
+        let d = compare(&fe, &sh);
+        let get = |q: &str| {
+            d.iter()
+                .find(|r| r.quantity == q)
+                .map_or(f64::NAN, |r| r.difference)
+        };
+        rungs.push(Rung {
+            elements: n,
+            seconds,
+            newton_iterations: fe.newton_iterations,
+            theta_d: get("theta_d_deg"),
+            theta_wm: get("theta_wm_deg"),
+            theta_dm: get("theta_dm_deg"),
+            t_wm: get("t_wm"),
+            t_dm: get("t_dm"),
+            contact_radius: get("contact_radius"),
+            energy: get("energy"),
+            stretch_jump: fe.stretch_jump,
+        });
+    }
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rungs).expect("serializes")
+        );
+    } else {
+        println!(
+            "{:>9} {:>9} {:>5} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
+            "elements",
+            "time [s]",
+            "its",
+            "theta_d",
+            "theta_wm",
+            "theta_dm",
+            "t_wm",
+            "t_dm",
+            "a",
+            "H_T",
+            "jump"
+        );
+        for r in &rungs {
+            println!(
+                "{:>9} {:>9.4} {:>5} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e}",
+                r.elements, r.seconds, r.newton_iterations, r.theta_d, r.theta_wm, r.theta_dm, r.t_wm, r.t_dm, r.contact_radius, r.energy, r.stretch_jump
+            );
+        }
+        println!(
+            "(FE minus shooting: angles in rad, others relative; the stretch jump is the FE's own)"
+        );
+    }
+    ExitCode::SUCCESS
+}

@@ -62,6 +62,16 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// What accuracy costs: the FE on a ladder of meshes against the shooting
+    /// solution, with the error of each quantity and the wall time.
+    WorkPrecision {
+        scene: Option<PathBuf>,
+        /// comma-separated element counts
+        #[arg(long, default_value = "100,200,400,800,1600,3200")]
+        meshes: String,
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the built-in default scene file.
     DefaultScene,
 }
@@ -201,6 +211,43 @@ fn main() -> ExitCode {
                 }
             };
             compare::family(&scene, range, json)
+        }
+        Command::WorkPrecision {
+            scene,
+            meshes,
+            json,
+        } => {
+            let scene = match load(&scene) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let meshes: Result<Vec<usize>, _> = meshes
+                .split(',')
+                .map(|m| m.trim().parse::<usize>())
+                .collect();
+            match meshes {
+                Ok(m)
+                    if !m.is_empty()
+                        && m.iter().all(|&n| {
+                            (elastocap_model::scene::MIN_ELEMENTS
+                                ..=elastocap_model::scene::MAX_ELEMENTS)
+                                .contains(&n)
+                        }) =>
+                {
+                    compare::work_precision(&scene, &m, json)
+                }
+                _ => {
+                    eprintln!(
+                        "error: --meshes is not valid; allowed: comma-separated element counts from {} to {}",
+                        elastocap_model::scene::MIN_ELEMENTS,
+                        elastocap_model::scene::MAX_ELEMENTS
+                    );
+                    ExitCode::from(2)
+                }
+            }
         }
         Command::Shoot { scene, json } => {
             let scene = match load(&scene) {
