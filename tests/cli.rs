@@ -195,3 +195,33 @@ fn work_precision_ladder_converges() {
         "second order: {e:?}"
     );
 }
+
+#[test]
+fn bounded_work_ends_with_a_status_and_the_last_residual() {
+    let dir = std::env::temp_dir().join(format!("elastocap-cli-bounded-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (table, needle) in [
+        ("time_limit_s = 0.0005", "wall-clock limit"),
+        ("max_iterations = 2", "maximum iterations"),
+    ] {
+        let path = dir.join("bounded.toml");
+        std::fs::write(
+            &path,
+            format!("kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n[mesh]\nelements = 3200\n[solver]\n{table}\n"),
+        )
+        .unwrap();
+        let out = elastocap()
+            .args(["solve", "--json"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{table}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(needle) && err.contains("residual"),
+            "{table}: {err}"
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert!(v["kkt_residual"].as_f64().unwrap().is_finite());
+    }
+}
