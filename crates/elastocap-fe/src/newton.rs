@@ -206,7 +206,11 @@ impl Solver {
     ) -> Result<Solution, SolveError> {
         let t0 = Instant::now();
         let mut sol = self.solve_direct(scene, start)?;
+        // the user's budget is final: no continuation after hitting it
+        let budget_hit = sol.status == Status::TimeLimit
+            || (sol.status == Status::MaxIterations && scene.solver.max_iterations.is_some());
         if !sol.converged()
+            && !budget_hit
             && start.is_none()
             && self.settings.continuation
             && self.settings.inertia_correction
@@ -258,6 +262,13 @@ impl Solver {
                 coarse_settings.tolerance = self.settings.tolerance.max(1e-8);
                 let mut coarse_solver = Solver::new(coarse_settings);
                 let coarse = coarse_solver.solve(scene, None)?;
+                if coarse.status == Status::TimeLimit
+                    || (coarse.status == Status::MaxIterations
+                        && scene.solver.max_iterations.is_some())
+                {
+                    // the budget is spent on the coarse level: report that state
+                    return Ok(coarse);
+                }
                 sequence_iterations = coarse.iterations;
                 coarse_continuation = coarse.continuation.clone();
                 if coarse.converged() {
