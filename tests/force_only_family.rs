@@ -55,6 +55,12 @@ fn fe_and_shooting_families_agree_and_energy_is_minimal_at_zero_jump() {
             members.push((a, r.theta_d_deg, signed, r.energy));
             prev = Some(sol);
         }
+        // nine warm-started solves on one mesh: one symbolic factorization
+        assert_eq!(
+            solver.symbolic_analyses(),
+            1,
+            "{kind}: symbolic factorization reused"
+        );
         // the energy along the family is minimal at the member nearest A*, and a parabola through
         // the three lowest members puts the minimum at A* within the mesh tolerance
         let imin = (0..members.len())

@@ -177,6 +177,7 @@ pub struct Solver {
     pub settings: Settings,
     cache: Option<Cache>,
     last_delta: f64,
+    analyses: usize,
 }
 
 /// Smallest and largest shift tried by the inertia correction, relative to
@@ -191,8 +192,16 @@ impl Solver {
         Solver {
             settings,
             cache: None,
+            analyses: 0,
             last_delta: 0.0,
         }
+    }
+
+    /// How many symbolic analyses (sparsity pattern, AMD ordering, elimination
+    /// tree) this solver has done: one per mesh layout, reused by every
+    /// numeric factorization and every warm-started solve after it.
+    pub fn symbolic_analyses(&self) -> usize {
+        self.analyses
     }
 
     /// Solve `scene`, from `start` (warm start, same mesh) or the default
@@ -291,6 +300,7 @@ impl Solver {
         if self.cache.as_ref().is_none_or(|c| c.layout != layout) {
             let pattern = HessianPattern::new(&mesh);
             let ldlt = Ldlt::analyze(&pattern)?;
+            self.analyses += 1;
             self.cache = Some(Cache {
                 layout,
                 pattern,
