@@ -6,6 +6,18 @@ fn elastocap() -> Command {
     Command::new(env!("CARGO_BIN_EXE_elastocap"))
 }
 
+/// A fresh scratch folder for one test.
+fn scratch_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("elastocap-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A file under data/scenes/.
+fn data(path: &str) -> String {
+    format!("{}/../../data/scenes/{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
 #[test]
 fn solve_default_scene_json_has_the_documented_fields() {
     let out = elastocap().args(["solve", "--json"]).output().unwrap();
@@ -55,8 +67,7 @@ fn solve_default_scene_json_has_the_documented_fields() {
 
 #[test]
 fn profile_csv_is_written() {
-    let dir = std::env::temp_dir().join(format!("elastocap-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("profile");
     let path = dir.join("profile.csv");
     let out = elastocap()
         .args(["solve", "--elements", "100", "--profile"])
@@ -73,8 +84,7 @@ fn profile_csv_is_written() {
 
 #[test]
 fn bad_scenes_exit_non_zero_naming_the_field() {
-    let dir = std::env::temp_dir().join(format!("elastocap-cli-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("bad");
     let cases = [
         ("kind = \"sessile\"\n[drop]\nvolume = -1\n[membrane]\npretension = 1.5\n", "drop.volume"),
         ("kind = \"sessile\"\n[drop]\nvolume = 0.05\nvolum = 2\n[membrane]\npretension = 1.5\n", "volum"),
@@ -131,12 +141,7 @@ fn shoot_verify_family_and_branches_commands() {
         }
     }
 
-    let dir = std::env::temp_dir().join(format!("elastocap-cli-branches-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let scene = format!(
-        "{}/../../data/scenes/pendent.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let scene = data("pendent.toml");
     let out = elastocap()
         .args(["solve", "--all-branches", "--json", &scene])
         .output()
@@ -152,10 +157,7 @@ fn shoot_verify_family_and_branches_commands() {
 
 #[test]
 fn no_equilibrium_is_a_non_zero_exit_with_the_reason() {
-    let scene = format!(
-        "{}/../../data/scenes/hard/pendent-too-large.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let scene = data("hard/pendent-too-large.toml");
     let out = elastocap().args(["solve", &scene]).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
@@ -163,10 +165,7 @@ fn no_equilibrium_is_a_non_zero_exit_with_the_reason() {
         err.contains("maximum volume") && err.contains("detaches"),
         "{err}"
     );
-    let scene = format!(
-        "{}/../../data/scenes/hard/neumann-edge-open.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let scene = data("hard/neumann-edge-open.toml");
     let out = elastocap().args(["solve", &scene]).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("engulf"));
@@ -198,8 +197,7 @@ fn work_precision_ladder_converges() {
 
 #[test]
 fn bounded_work_ends_with_a_status_and_the_last_residual() {
-    let dir = std::env::temp_dir().join(format!("elastocap-cli-bounded-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("bounded");
     for (table, needle) in [
         ("time_limit_s = 0.0005", "wall-clock limit"),
         ("max_iterations = 2", "maximum iterations"),

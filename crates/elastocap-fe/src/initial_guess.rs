@@ -36,7 +36,7 @@ fn cap_angle(scene: &Scene, angle_deg: Option<f64>) -> Result<f64, SolveError> {
             theta.to_degrees()
         )));
     }
-    let radius = |th: f64| (v / (std::f64::consts::PI * cap_volume_factor(th))).cbrt();
+    let radius = |th: f64| cap_radius(v, th);
     if radius(theta) > A_MAX {
         let hi_limit = 179f64.to_radians();
         if radius(hi_limit) > A_MAX {
@@ -58,6 +58,11 @@ fn cap_angle(scene: &Scene, angle_deg: Option<f64>) -> Result<f64, SolveError> {
     Ok(theta)
 }
 
+/// Contact radius of a spherical cap of volume `v` and contact angle `theta`.
+fn cap_radius(v: f64, theta: f64) -> f64 {
+    (v / (std::f64::consts::PI * cap_volume_factor(theta))).cbrt()
+}
+
 /// Mesh, unknowns and multiplier of the cap guess. If the cap at the
 /// requested angle would reach past a = 0.75, the angle is raised until it
 /// does not.
@@ -74,8 +79,7 @@ pub fn spherical_cap(
         )));
     }
     let theta = cap_angle(scene, angle_deg)?;
-    let radius = |th: f64| (v / (std::f64::consts::PI * cap_volume_factor(th))).cbrt();
-    let a = radius(theta);
+    let a = cap_radius(v, theta);
     let rd = a / theta.sin();
     let n = layout.n_drop;
     let pts: Vec<[f64; 2]> = (0..=n)

@@ -195,7 +195,8 @@ fn slot(k: usize, dofs: &mut [usize; LOCAL]) -> usize {
     s
 }
 
-fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+/// Distance between two points of the (r, z) plane.
+pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
 }
 

@@ -2,15 +2,17 @@
 //! axis or the clamp circle, no collapsed element, no fold) and the drop's
 //! element-length spread that triggers re-guiding.
 
-use crate::mesh::{Mesh, Part};
+use crate::energy::length;
+use crate::mesh::{dist, Mesh, Part};
+
+/// Element lengths of a polyline.
+fn segment_lengths(pts: &[[f64; 2]]) -> Vec<f64> {
+    pts.windows(2).map(|w| dist(w[0], w[1])).collect()
+}
 
 /// (max - min) / mean of the drop's element lengths.
 pub fn drop_spacing_spread(mesh: &Mesh, u: &[f64]) -> f64 {
-    let d = &mesh.curves(u).drop;
-    let lens: Vec<f64> = d
-        .windows(2)
-        .map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt())
-        .collect();
+    let lens = segment_lengths(&mesh.curves(u).drop);
     let mean = lens.iter().sum::<f64>() / lens.len() as f64;
     let (mn, mx) = lens
         .iter()
@@ -69,14 +71,7 @@ pub fn valid_with(mesh: &Mesh, u: &[f64], min_turn_cos: f64) -> bool {
         return false;
     }
     // drop elements may not shrink to nothing relative to the others
-    let lens: Vec<f64> = c
-        .drop
-        .windows(2)
-        .map(|w| {
-            let d = seg(w);
-            d[0].hypot(d[1])
-        })
-        .collect();
+    let lens = segment_lengths(&c.drop);
     let mean = lens.iter().sum::<f64>() / lens.len() as f64;
     if lens.iter().any(|&l| l < 0.05 * mean) {
         return false;
@@ -87,7 +82,7 @@ pub fn valid_with(mesh: &Mesh, u: &[f64], min_turn_cos: f64) -> bool {
             continue;
         }
         let g = e.geometry(&e.gather(u));
-        let l = ((g.xb[0] - g.xa[0]).powi(2) + (g.xb[1] - g.xa[1]).powi(2)).sqrt();
+        let l = length(&g);
         let dr = g.rb - g.ra;
         if dr.is_nan() || dr <= 0.0 || l / dr < 1e-3 {
             return false;

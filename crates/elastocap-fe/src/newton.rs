@@ -363,10 +363,6 @@ struct Run<'a> {
     t0: Instant,
 }
 
-fn pt_p(pt: &Point) -> f64 {
-    pt.p
-}
-
 /// Everything evaluated at one iterate.
 struct Point {
     p: f64,
@@ -681,7 +677,7 @@ impl Run<'_> {
         // (a warm start at a new volume), compare with its first-order
         // projection E - p (V - V0)
         let c = pt.v.value - self.problem.target_volume;
-        let phi0 = pt.e.value - pt_p(pt) * c;
+        let phi0 = pt.e.value - pt.p * c;
         let dphi: f64 = pt.grad_l.iter().zip(dx).map(|(a, b)| a * b).sum();
         let local = delta == 0.0 && pt.residual < 1e-6;
         let plain = !self.settings.inertia_correction;

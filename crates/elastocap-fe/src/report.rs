@@ -14,7 +14,7 @@ pub fn membrane_areas(sol: &Solution) -> (f64, f64) {
             continue;
         }
         let g = e.geometry(&e.gather(&sol.u));
-        let l = ((g.xb[0] - g.xa[0]).powi(2) + (g.xb[1] - g.xa[1]).powi(2)).sqrt();
+        let l = crate::energy::length(&g);
         let omega = 0.5 * (g.xa[0] + g.xb[0]) * l;
         if e.part == Part::Wet {
             wet += omega

@@ -49,7 +49,7 @@ pub fn membrane_elements(sol: &Solution) -> Vec<(Part, f64, f64, f64, f64)> {
         .filter(|e| e.part != Part::Drop)
         .map(|e| {
             let g = e.geometry(&e.gather(&sol.u));
-            let l = ((g.xb[0] - g.xa[0]).powi(2) + (g.xb[1] - g.xa[1]).powi(2)).sqrt();
+            let l = crate::energy::length(&g);
             let ls = l / (g.rb - g.ra);
             let rm = 0.5 * (g.ra + g.rb);
             let lphi = 0.5 * (g.xa[0] + g.xb[0]) / rm;

@@ -70,26 +70,30 @@ pub fn compare(fe: &Report, sh: &Report) -> Vec<Row> {
     ]
 }
 
+/// The FE report of a converged solve, or why there is none.
+fn fe_report(scene: &Scene) -> Result<Report, String> {
+    match elastocap_fe::solve(scene) {
+        Ok((sol, rep)) if sol.converged() => Ok(rep),
+        Ok((sol, _)) => Err(format!(
+            "the FE solve did not converge ({}), last scaled KKT residual {:.3e}",
+            sol.status.as_str(),
+            sol.kkt_residual
+        )),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// The shooting solution (Appendix C), or why there is none.
+pub(crate) fn shooting_report(scene: &Scene) -> Result<Report, String> {
+    elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default())
+        .map_err(|e| format!("shooting: {e}"))
+}
+
 pub fn verify(scene: &Scene, json: bool) -> ExitCode {
-    let fe = match elastocap_fe::solve(scene) {
-        Ok((sol, rep)) if sol.converged() => rep,
-        Ok((sol, _)) => {
-            eprintln!(
-                "error: the FE solve did not converge ({}), last scaled KKT residual {:.3e}",
-                sol.status.as_str(),
-                sol.kkt_residual
-            );
-            return ExitCode::from(1);
-        }
-        Err(e) => {
+    let (fe, sh) = match (fe_report(scene), shooting_report(scene)) {
+        (Ok(fe), Ok(sh)) => (fe, sh),
+        (Err(e), _) | (_, Err(e)) => {
             eprintln!("error: {e}");
-            return ExitCode::from(1);
-        }
-    };
-    let sh = match elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default()) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: shooting: {e}");
             return ExitCode::from(1);
         }
     };
@@ -236,10 +240,11 @@ pub fn family(scene: &Scene, range: (f64, f64, usize), json: bool) -> ExitCode {
     let members = family_members(scene, range);
     let ok = members.iter().all(|m| m.status == "converged");
     if json {
-        let txt = serde_json::to_string_pretty(&members)
-            .expect("serializes")
-            .replace("NaN", "null");
-        println!("{txt}");
+        // serde_json writes the NaN fields of failed members as null
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&members).expect("serializes")
+        );
     } else {
         println!(
             "{:>10} {:>14} {:>12} {:>18} {:>10} | {:>12} {:>18}",
@@ -292,10 +297,10 @@ pub struct Rung {
 
 /// The FE at each element count against the shooting solution, with wall times.
 pub fn work_precision(scene: &Scene, meshes: &[usize], json: bool) -> ExitCode {
-    let sh = match elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default()) {
+    let sh = match shooting_report(scene) {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("error: shooting reference: {e}");
+            eprintln!("error: reference: {e}");
             return ExitCode::from(1);
         }
     };
@@ -304,12 +309,8 @@ pub fn work_precision(scene: &Scene, meshes: &[usize], json: bool) -> ExitCode {
         let mut s = scene.clone();
         s.elements = n;
         let t = std::time::Instant::now();
-        let fe = match elastocap_fe::solve(&s) {
-            Ok((sol, rep)) if sol.converged() => rep,
-            Ok((sol, _)) => {
-                eprintln!("error: {n} elements: {}", sol.status.as_str());
-                return ExitCode::from(1);
-            }
+        let fe = match fe_report(&s) {
+            Ok(r) => r,
             Err(e) => {
                 eprintln!("error: {n} elements: {e}");
                 return ExitCode::from(1);

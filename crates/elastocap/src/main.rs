@@ -76,10 +76,14 @@ enum Command {
     DefaultScene,
 }
 
-fn load(scene: &Option<PathBuf>) -> Result<Scene, String> {
+/// The scene file, or the built-in default; a bad scene is reported here (exit 2).
+fn load(scene: &Option<PathBuf>) -> Result<Scene, ExitCode> {
     match scene {
         None => Ok(Scene::default_scene()),
-        Some(p) => Scene::from_file(p).map_err(|e| e.to_string()),
+        Some(p) => Scene::from_file(p).map_err(|e| {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }),
     }
 }
 
@@ -95,8 +99,14 @@ fn print_report(rep: &Report, json: bool) {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match cli.command {
+    match run(Cli::parse().command) {
+        Ok(code) | Err(code) => code,
+    }
+}
+
+/// One command; an early `Err` is an exit code already explained on stderr.
+fn run(command: Command) -> Result<ExitCode, ExitCode> {
+    let code = match command {
         Command::DefaultScene => {
             print!("{}", elastocap_model::scene::DEFAULT_SCENE_TOML);
             ExitCode::SUCCESS
@@ -108,13 +118,7 @@ fn main() -> ExitCode {
             profile,
             all_branches,
         } => {
-            let mut scene = match load(&scene) {
-                Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
-            };
+            let mut scene = load(&scene)?;
             if let Some(n) = elements {
                 if !(elastocap_model::scene::MIN_ELEMENTS..=elastocap_model::scene::MAX_ELEMENTS)
                     .contains(&n)
@@ -124,24 +128,24 @@ fn main() -> ExitCode {
                         elastocap_model::scene::MIN_ELEMENTS,
                         elastocap_model::scene::MAX_ELEMENTS
                     );
-                    return ExitCode::from(2);
+                    return Ok(ExitCode::from(2));
                 }
                 scene.elements = n;
             }
             if all_branches {
-                return branches(&scene, json);
+                return Ok(branches(&scene, json));
             }
             let (sol, rep) = match elastocap_fe::solve(&scene) {
                 Ok(x) => x,
                 Err(e) => {
                     eprintln!("error: {e}");
-                    return ExitCode::from(1);
+                    return Ok(ExitCode::from(1));
                 }
             };
             if let Some(path) = profile {
                 if let Err(e) = std::fs::write(&path, elastocap_fe::profile::csv(&sol)) {
                     eprintln!("error: cannot write {}: {e}", path.display());
-                    return ExitCode::from(2);
+                    return Ok(ExitCode::from(2));
                 }
             }
             if json {
@@ -182,13 +186,7 @@ fn main() -> ExitCode {
             }
         }
         Command::Verify { scene, json } => {
-            let scene = match load(&scene) {
-                Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
-            };
+            let scene = load(&scene)?;
             compare::verify(&scene, json)
         }
         Command::Family {
@@ -196,18 +194,12 @@ fn main() -> ExitCode {
             contact_reference,
             json,
         } => {
-            let scene = match load(&scene) {
-                Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
-            };
+            let scene = load(&scene)?;
             let range = match compare::parse_range(&contact_reference) {
                 Ok(r) => r,
                 Err(e) => {
                     eprintln!("error: {e}");
-                    return ExitCode::from(2);
+                    return Ok(ExitCode::from(2));
                 }
             };
             compare::family(&scene, range, json)
@@ -217,13 +209,7 @@ fn main() -> ExitCode {
             meshes,
             json,
         } => {
-            let scene = match load(&scene) {
-                Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
-            };
+            let scene = load(&scene)?;
             let meshes: Result<Vec<usize>, _> = meshes
                 .split(',')
                 .map(|m| m.trim().parse::<usize>())
@@ -250,14 +236,8 @@ fn main() -> ExitCode {
             }
         }
         Command::Shoot { scene, json } => {
-            let scene = match load(&scene) {
-                Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
-            };
-            match shoot(&scene) {
+            let scene = load(&scene)?;
+            match compare::shooting_report(&scene) {
                 Ok(rep) => {
                     print_report(&rep, json);
                     ExitCode::SUCCESS
@@ -268,7 +248,8 @@ fn main() -> ExitCode {
                 }
             }
         }
-    }
+    };
+    Ok(code)
 }
 
 mod compare;
@@ -317,9 +298,4 @@ fn branches(scene: &Scene, json: bool) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
-}
-
-fn shoot(scene: &Scene) -> Result<Report, String> {
-    elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default())
-        .map_err(|e| e.to_string())
 }
