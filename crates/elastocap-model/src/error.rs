@@ -37,6 +37,12 @@ pub enum SceneError {
     /// Not a TOML document at all (syntax): where, and what the parser expected.
     #[error("scene file is not valid TOML: {message}")]
     Parse { message: String },
+    /// A parameter name (as a sweep or fit gives it) that names no scalar scene field.
+    #[error(
+        "{name:?} is not a scene parameter; allowed: drop.volume, membrane.pretension, \
+         surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2"
+    )]
+    UnknownParameter { name: String },
     /// A key the scene format does not have.
     #[error("{field} = {value} is not a known field; allowed here: {allowed}")]
     UnknownField {
@@ -122,4 +128,24 @@ pub enum SceneError {
         Num(young_angle_deg.to_radians().cos())
     )]
     NegativeGammaSl { young_angle_deg: f64, gamma_sv: f64 },
+}
+
+impl SceneError {
+    /// The physical no-equilibrium reason behind a refused scene, when the
+    /// refusal is physics (compression, complete wetting), not a typo.
+    pub fn no_equilibrium(&self) -> Option<crate::NoEquilibrium> {
+        match *self {
+            SceneError::Compression {
+                pretension,
+                gamma_sv,
+            } => Some(crate::NoEquilibrium::Compression {
+                pretension,
+                gamma_sv,
+            }),
+            SceneError::CompleteWetting { gamma_sv, gamma_sl } => {
+                Some(crate::NoEquilibrium::CompleteWetting { gamma_sv, gamma_sl })
+            }
+            _ => None,
+        }
+    }
 }

@@ -1,13 +1,23 @@
 //! elastocap-model: what a scene is and what a solution reports, shared by the
 //! finite-element minimizer (`elastocap-fe`) and the shooting cross-check
 //! (`elastocap-shoot`). No solver lives here.
+//!
+//! - [`scene`]: scene files and their validation into a [`Scene`];
+//! - [`material`]: the membrane laws W(lambda_s, lambda_phi) ([`MembraneLaw`]);
+//! - [`outcome`]: how a solve ends ([`Status`], [`NoEquilibrium`]);
+//! - [`report`]: the reported numbers ([`Report`]) and their error estimates;
+//! - [`neumann`], [`zero_gravity`]: the triple-point balance and the closed form.
 
 pub mod error;
+pub mod material;
 pub mod neumann;
+pub mod outcome;
 pub mod report;
 pub mod scene;
 pub mod zero_gravity;
 
 pub use error::SceneError;
-pub use report::Report;
-pub use scene::{Kind, Material, Scene, Surface};
+pub use material::{Law, Material, MembraneLaw};
+pub use outcome::{Check, CheckFailure, FoldMechanism, NoEquilibrium, Status};
+pub use report::{Errors, Report};
+pub use scene::{Budget, Kind, MeshSpec, Parameter, Scene, Surface};

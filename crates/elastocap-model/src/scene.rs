@@ -5,10 +5,19 @@
 //! A table that is left out names an effect that does not exist: no
 //! `[gravity]` means no gravity term at all, no `[surface]` means zero solid
 //! surface energies.
+//!
+//! A [`Scene`] is valid by construction: its fields are private, and every
+//! change (`Scene::with`, `with_volume`, ...) goes through the same
+//! validation as the file.
+
+use std::fmt;
+use std::str::FromStr;
+use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::SceneError;
+use crate::material::Material;
 
 /// Smallest total element count a scene may ask for.
 pub const MIN_ELEMENTS: usize = 24;
@@ -39,20 +48,151 @@ impl Kind {
     }
 }
 
-/// Membrane constitutive law.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Material {
-    /// W = W(I2), the paper's I2 membrane (3.2): equibiaxial tension.
-    #[default]
-    I2,
+/// A scalar scene parameter that sweeps, continuation and fits can vary,
+/// named by its dotted field in the scene file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Parameter {
+    #[serde(rename = "drop.volume")]
+    Volume,
+    #[serde(rename = "membrane.pretension")]
+    Pretension,
+    #[serde(rename = "surface.gamma_sv")]
+    GammaSv,
+    #[serde(rename = "surface.gamma_sl")]
+    GammaSl,
+    #[serde(rename = "surface.young_angle_deg")]
+    YoungAngleDeg,
+    #[serde(rename = "gravity.omega2")]
+    Omega2,
 }
 
-impl Material {
-    pub fn name(self) -> &'static str {
+impl Parameter {
+    /// Every parameter, in file order.
+    pub const ALL: [Parameter; 6] = [
+        Parameter::Volume,
+        Parameter::Pretension,
+        Parameter::GammaSv,
+        Parameter::GammaSl,
+        Parameter::YoungAngleDeg,
+        Parameter::Omega2,
+    ];
+
+    /// The dotted field name of the scene file.
+    pub fn field(self) -> &'static str {
         match self {
-            Material::I2 => "i2",
+            Parameter::Volume => "drop.volume",
+            Parameter::Pretension => "membrane.pretension",
+            Parameter::GammaSv => "surface.gamma_sv",
+            Parameter::GammaSl => "surface.gamma_sl",
+            Parameter::YoungAngleDeg => "surface.young_angle_deg",
+            Parameter::Omega2 => "gravity.omega2",
         }
+    }
+
+    /// The paper's symbol, for tables and axis labels.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Parameter::Volume => "V",
+            Parameter::Pretension => "T0",
+            Parameter::GammaSv => "gamma_sv",
+            Parameter::GammaSl => "gamma_sl",
+            Parameter::YoungAngleDeg => "theta_Y [deg]",
+            Parameter::Omega2 => "omega^2",
+        }
+    }
+}
+
+impl fmt::Display for Parameter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.field())
+    }
+}
+
+impl FromStr for Parameter {
+    type Err = SceneError;
+    fn from_str(s: &str) -> Result<Parameter, SceneError> {
+        Parameter::ALL
+            .into_iter()
+            .find(|p| p.field() == s.trim())
+            .ok_or_else(|| SceneError::UnknownParameter {
+                name: s.trim().to_string(),
+            })
+    }
+}
+
+/// Solid surface energies (present only when the scene has `[surface]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Surface {
+    /// membrane–air energy gamma_sv / gamma
+    pub gamma_sv: f64,
+    /// membrane–liquid energy gamma_sl / gamma
+    pub gamma_sl: f64,
+    /// the Young angle as the file gave it (then gamma_sl = gamma_sv - cos theta_Y, (6.1))
+    pub young_angle_deg: Option<f64>,
+}
+
+impl Surface {
+    /// cos of the Young angle, (6.1): gamma_sv - gamma_sl.
+    pub fn cos_young(&self) -> f64 {
+        self.gamma_sv - self.gamma_sl
+    }
+    /// Young–Dupré angle in radians.
+    pub fn young_angle(&self) -> f64 {
+        match self.young_angle_deg {
+            Some(d) => d.to_radians(),
+            None => self.cos_young().clamp(-1.0, 1.0).acos(),
+        }
+    }
+}
+
+/// cos of an angle in degrees, exact where the cosine is rational (multiples
+/// of 60 and 90 degrees), so that gamma_sv - cos(theta_Y) is exactly 0 for
+/// gamma_sv = 0, theta_Y = 90 or gamma_sv = 1/2, theta_Y = 60.
+pub fn cos_deg(deg: f64) -> f64 {
+    let r = deg.rem_euclid(360.0);
+    match r {
+        0.0 => 1.0,
+        60.0 | 300.0 => 0.5,
+        90.0 | 270.0 => 0.0,
+        120.0 | 240.0 => -0.5,
+        180.0 => -1.0,
+        _ => deg.to_radians().cos(),
+    }
+}
+
+/// The `[mesh]` table: the element count, or the accuracy to refine to.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MeshSpec {
+    /// total element count over drop + wet + dry membrane (default 400)
+    pub elements: usize,
+    /// refine until the estimated discretization error of every angle is
+    /// below this (radians); `None`: solve at `elements` only
+    pub tolerance: Option<f64>,
+}
+
+/// The `[solver]` table: the work one solve may do, the same for the FE
+/// minimizer and the shooting solver.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Budget {
+    /// Newton iterations the whole solve may spend, over every mesh level
+    /// and continuation step (default: no limit but the time limit).
+    pub max_iterations: Option<usize>,
+    /// Wall-clock limit of one solve in seconds (default 60).
+    pub time_limit_s: Option<f64>,
+}
+
+/// Default of [`Budget::time_limit_s`].
+pub const DEFAULT_TIME_LIMIT_S: f64 = 60.0;
+
+impl Budget {
+    /// The wall-clock limit (the default when not given).
+    pub fn time_limit(&self) -> Duration {
+        Duration::from_secs_f64(self.time_limit_s.unwrap_or(DEFAULT_TIME_LIMIT_S))
+    }
+    /// The iteration limit (`usize::MAX` when not given).
+    pub fn iteration_limit(&self) -> usize {
+        self.max_iterations.unwrap_or(usize::MAX)
     }
 }
 
@@ -68,7 +208,7 @@ struct RawScene {
     surface: Option<RawSurface>,
     gravity: Option<RawGravity>,
     mesh: Option<RawMesh>,
-    solver: Option<SolverTable>,
+    solver: Option<Budget>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -79,13 +219,17 @@ struct RawDrop {
 #[derive(Debug, Clone, Serialize)]
 struct RawMembrane {
     pretension: f64,
-    material: Material,
+    material: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    alpha0: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize)]
 struct RawSurface {
     gamma_sv: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
     gamma_sl: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     young_angle_deg: Option<f64>,
 }
 
@@ -96,57 +240,38 @@ struct RawGravity {
 
 #[derive(Debug, Clone, Serialize)]
 struct RawMesh {
+    #[serde(skip_serializing_if = "Option::is_none")]
     elements: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tolerance: Option<f64>,
 }
 
-/// Optional `[solver]` table: bounds on the work of one solve.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct SolverTable {
-    /// Maximum number of Newton iterations (default 200).
-    pub max_iterations: Option<usize>,
-    /// Wall-clock limit of one solve in seconds (default 60).
-    pub time_limit_s: Option<f64>,
+impl RawScene {
+    /// The `[surface]` table, added (both energies 0) when absent.
+    fn surface_mut(&mut self) -> &mut RawSurface {
+        self.surface.get_or_insert(RawSurface {
+            gamma_sv: 0.0,
+            gamma_sl: Some(0.0),
+            young_angle_deg: None,
+        })
+    }
 }
 
 // ---------------------------------------------------------------- validated
 
-/// Solid surface energies (present only when the scene has `[surface]`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Surface {
-    /// membrane–air energy gamma_sv / gamma
-    pub gamma_sv: f64,
-    /// membrane–liquid energy gamma_sl / gamma
-    pub gamma_sl: f64,
-}
-
-impl Surface {
-    /// cos of the Young angle, (6.1): gamma_sv - gamma_sl.
-    pub fn cos_young(&self) -> f64 {
-        self.gamma_sv - self.gamma_sl
-    }
-    /// Young–Dupré angle in radians.
-    pub fn young_angle(&self) -> f64 {
-        self.cos_young().clamp(-1.0, 1.0).acos()
-    }
-}
-
 /// A validated scene: every number finite and physically meaningful.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Fields are private; read them with the accessors, change them with the
+/// validating `with_*` methods.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
-    pub kind: Kind,
-    /// V / r0^3 > 0
-    pub volume: f64,
-    /// T0: total tension of the flat pre-stretched membrane (3.14)
-    pub pretension: f64,
-    pub material: Material,
-    /// `None`: no solid surface energies (the term is not assembled).
-    pub surface: Option<Surface>,
-    /// `None`: no gravity (the term is not assembled). Otherwise omega^2 = (r0/l_c)^2 (2.21).
-    pub omega2: Option<f64>,
-    /// total element count over drop + wet + dry membrane
-    pub elements: usize,
-    pub solver: SolverTable,
+    kind: Kind,
+    volume: f64,
+    pretension: f64,
+    material: Material,
+    surface: Option<Surface>,
+    omega2: Option<f64>,
+    mesh: MeshSpec,
+    budget: Budget,
 }
 
 impl Scene {
@@ -163,18 +288,36 @@ impl Scene {
         Scene::from_raw(RawScene::from_table(&table)?)
     }
 
-    /// Read, parse and validate a scene file.
+    /// Read, parse and validate a scene file (at most [`MAX_FILE_BYTES`]).
     pub fn from_file(path: &std::path::Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+        use std::io::Read;
+        let io = |e: std::io::Error| SceneError::Io {
             path: path.display().to_string(),
             message: one_line(&e.to_string()),
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let mut bytes = Vec::new();
+        file.take(MAX_FILE_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(SceneError::Io {
+                path: path.display().to_string(),
+                message: format!(
+                    "larger than {MAX_FILE_BYTES} bytes; a scene file is a short TOML text"
+                ),
+            });
+        }
+        let text = String::from_utf8(bytes).map_err(|_| SceneError::Io {
+            path: path.display().to_string(),
+            message: "not UTF-8 text; a scene file is a TOML text".into(),
         })?;
         Scene::from_toml_str(&text)
     }
 
     fn from_raw(raw: RawScene) -> Result<Scene, SceneError> {
         let volume = checked("drop.volume", raw.drop.volume, ALLOWED_VOLUME, |v| {
-            (MIN_VOLUME..=MAX_MAGNITUDE).contains(&v)
+            (MIN_VOLUME..=MAX_VOLUME).contains(&v)
         })?;
         let pretension = checked(
             "membrane.pretension",
@@ -184,57 +327,7 @@ impl Scene {
         )?;
         let surface = match raw.surface {
             None => None,
-            Some(s) => {
-                let gamma_sv = checked("surface.gamma_sv", s.gamma_sv, ALLOWED_GAMMA_SV, |g| {
-                    (0.0..=MAX_MAGNITUDE).contains(&g)
-                })?;
-                let (gamma_sl, young) = match (s.gamma_sl, s.young_angle_deg) {
-                    (Some(g), Some(deg)) => {
-                        return Err(SceneError::Exclusive {
-                            first: "surface.gamma_sl",
-                            first_value: g,
-                            second: "surface.young_angle_deg",
-                            second_value: deg,
-                        })
-                    }
-                    (None, None) => {
-                        return Err(SceneError::Missing {
-                            field: "surface.gamma_sl",
-                            hint: "allowed: give exactly one of surface.gamma_sl (>= 0) or \
-                                   surface.young_angle_deg (0 < theta_Y < 180)",
-                        })
-                    }
-                    (Some(g), None) => (finite("surface.gamma_sl", g, ALLOWED_GAMMA_SL)?, None),
-                    (None, Some(deg)) => {
-                        let deg = checked("surface.young_angle_deg", deg, ALLOWED_YOUNG, |d| {
-                            d > 0.0 && d < 180.0
-                        })?;
-                        // (6.1): gamma_sl = gamma_sv - cos theta_Y
-                        (gamma_sv - deg.to_radians().cos(), Some(deg))
-                    }
-                };
-                let spread = gamma_sv - gamma_sl;
-                if spread >= 1.0 {
-                    return Err(SceneError::CompleteWetting { gamma_sv, gamma_sl });
-                }
-                if spread <= -1.0 {
-                    return Err(SceneError::CompleteDrying { gamma_sv, gamma_sl });
-                }
-                if gamma_sl < 0.0 {
-                    return Err(match young {
-                        Some(young_angle_deg) => SceneError::NegativeGammaSl {
-                            young_angle_deg,
-                            gamma_sv,
-                        },
-                        None => SceneError::OutOfRange {
-                            field: "surface.gamma_sl",
-                            value: gamma_sl,
-                            allowed: ALLOWED_GAMMA_SL,
-                        },
-                    });
-                }
-                Some(Surface { gamma_sv, gamma_sl })
-            }
+            Some(s) => Some(validated_surface(s)?),
         };
         let gsv = surface.map_or(0.0, |s| s.gamma_sv);
         if pretension - 2.0 * gsv <= 0.0 {
@@ -243,6 +336,7 @@ impl Scene {
                 gamma_sv: gsv,
             });
         }
+        let material = Material::from_file(&raw.membrane.material, raw.membrane.alpha0)?;
         let omega2 = match raw.gravity {
             None => None,
             Some(g) => Some(checked("gravity.omega2", g.omega2, ALLOWED_OMEGA2, |w| {
@@ -251,6 +345,7 @@ impl Scene {
         };
         let elements = raw
             .mesh
+            .as_ref()
             .and_then(|m| m.elements)
             .unwrap_or(DEFAULT_ELEMENTS);
         if !(MIN_ELEMENTS..=MAX_ELEMENTS).contains(&elements) {
@@ -260,16 +355,19 @@ impl Scene {
                 allowed: ALLOWED_ELEMENTS,
             });
         }
-        let solver = raw.solver.unwrap_or(SolverTable {
-            max_iterations: None,
-            time_limit_s: None,
-        });
-        if let Some(t) = solver.time_limit_s {
+        let tolerance = match raw.mesh.as_ref().and_then(|m| m.tolerance) {
+            None => None,
+            Some(t) => Some(checked("mesh.tolerance", t, ALLOWED_TOLERANCE, |t| {
+                (MIN_TOLERANCE..=MAX_TOLERANCE).contains(&t)
+            })?),
+        };
+        let budget = raw.solver.unwrap_or_default();
+        if let Some(t) = budget.time_limit_s {
             checked("solver.time_limit_s", t, ALLOWED_TIME_LIMIT, |t| {
                 t > 0.0 && t <= MAX_TIME_LIMIT_S
             })?;
         }
-        if solver.max_iterations == Some(0) {
+        if budget.max_iterations == Some(0) {
             return Err(SceneError::CountOutOfRange {
                 field: "solver.max_iterations",
                 value: 0,
@@ -280,14 +378,87 @@ impl Scene {
             kind: raw.kind,
             volume,
             pretension,
-            material: raw.membrane.material,
+            material,
             surface,
             omega2,
-            elements,
-            solver,
+            mesh: MeshSpec {
+                elements,
+                tolerance,
+            },
+            budget,
         })
     }
 
+    /// The scene as the file tables it came from (what the user gave).
+    fn to_raw(&self) -> RawScene {
+        RawScene {
+            kind: self.kind,
+            drop: RawDrop {
+                volume: self.volume,
+            },
+            membrane: RawMembrane {
+                pretension: self.pretension,
+                material: self.material.name().to_string(),
+                alpha0: self.material.alpha0(),
+            },
+            surface: self.surface.map(|s| RawSurface {
+                gamma_sv: s.gamma_sv,
+                gamma_sl: s.young_angle_deg.is_none().then_some(s.gamma_sl),
+                young_angle_deg: s.young_angle_deg,
+            }),
+            gravity: self.omega2.map(|w| RawGravity { omega2: w }),
+            mesh: Some(RawMesh {
+                elements: Some(self.mesh.elements),
+                tolerance: self.mesh.tolerance,
+            }),
+            solver: (self.budget != Budget::default()).then_some(self.budget),
+        }
+    }
+
+    // ------------------------------------------------------------ reading
+
+    pub fn kind(&self) -> Kind {
+        self.kind
+    }
+    /// j = +1 sessile, -1 pendent.
+    pub fn j(&self) -> f64 {
+        self.kind.j()
+    }
+    /// V / r0^3.
+    pub fn volume(&self) -> f64 {
+        self.volume
+    }
+    /// T0: total tension of the flat pre-stretched membrane (3.14).
+    pub fn pretension(&self) -> f64 {
+        self.pretension
+    }
+    pub fn material(&self) -> &Material {
+        &self.material
+    }
+    /// `None`: no solid surface energies (the term is not assembled).
+    pub fn surface(&self) -> Option<Surface> {
+        self.surface
+    }
+    /// `None`: no gravity (the term is not assembled). Otherwise
+    /// omega^2 = (r0/l_c)^2 (2.21).
+    pub fn omega2(&self) -> Option<f64> {
+        self.omega2
+    }
+    /// omega^2, 0 without gravity.
+    pub fn gravity(&self) -> f64 {
+        self.omega2.unwrap_or(0.0)
+    }
+    /// Total element count over drop + wet + dry membrane.
+    pub fn elements(&self) -> usize {
+        self.mesh.elements
+    }
+    pub fn mesh(&self) -> MeshSpec {
+        self.mesh
+    }
+    /// The `[solver]` table.
+    pub fn budget(&self) -> Budget {
+        self.budget
+    }
     /// gamma_sv (0 without `[surface]`).
     pub fn gamma_sv(&self) -> f64 {
         self.surface.map_or(0.0, |s| s.gamma_sv)
@@ -308,12 +479,95 @@ impl Scene {
     pub fn gamma_dry(&self) -> f64 {
         2.0 * self.gamma_sv()
     }
-    /// Names of the effects this scene simulates.
+
+    /// The value of a parameter (`None` when its effect is absent: no
+    /// `[gravity]` for omega2, no `[surface]` for the surface energies).
+    pub fn parameter(&self, p: Parameter) -> Option<f64> {
+        match p {
+            Parameter::Volume => Some(self.volume),
+            Parameter::Pretension => Some(self.pretension),
+            Parameter::GammaSv => self.surface.map(|s| s.gamma_sv),
+            Parameter::GammaSl => self.surface.map(|s| s.gamma_sl),
+            Parameter::YoungAngleDeg => self.surface.map(|s| s.young_angle().to_degrees()),
+            Parameter::Omega2 => self.omega2,
+        }
+    }
+
+    // ------------------------------------------------------------ changing (validated)
+
+    /// This scene with parameter `p` set to `value`, validated like a file.
+    /// Setting omega2 on a scene without gravity switches gravity on;
+    /// setting a surface energy on a scene without `[surface]` adds one
+    /// (the other energy 0). gamma_sl and the Young angle are two ways to
+    /// give the same number: setting one replaces the other, and setting
+    /// gamma_sv keeps whichever the scene was given by.
+    pub fn with(&self, p: Parameter, value: f64) -> Result<Scene, SceneError> {
+        let mut raw = self.to_raw();
+        match p {
+            Parameter::Volume => raw.drop.volume = value,
+            Parameter::Pretension => raw.membrane.pretension = value,
+            Parameter::GammaSv => raw.surface_mut().gamma_sv = value,
+            Parameter::GammaSl => {
+                let s = raw.surface_mut();
+                s.gamma_sl = Some(value);
+                s.young_angle_deg = None;
+            }
+            Parameter::YoungAngleDeg => {
+                let s = raw.surface_mut();
+                s.young_angle_deg = Some(value);
+                s.gamma_sl = None;
+            }
+            Parameter::Omega2 => raw.gravity = Some(RawGravity { omega2: value }),
+        }
+        Scene::from_raw(raw)
+    }
+
+    /// This scene with drop volume `v` (validated).
+    pub fn with_volume(&self, v: f64) -> Result<Scene, SceneError> {
+        self.with(Parameter::Volume, v)
+    }
+    /// This scene with pre-tension `t` (validated).
+    pub fn with_pretension(&self, t: f64) -> Result<Scene, SceneError> {
+        self.with(Parameter::Pretension, t)
+    }
+    /// This scene as a sessile or pendent drop.
+    pub fn with_kind(&self, kind: Kind) -> Scene {
+        Scene {
+            kind,
+            ..self.clone()
+        }
+    }
+    /// This scene with `n` elements (validated).
+    pub fn with_elements(&self, n: usize) -> Result<Scene, SceneError> {
+        let mut raw = self.to_raw();
+        raw.mesh = Some(RawMesh {
+            elements: Some(n),
+            tolerance: self.mesh.tolerance,
+        });
+        Scene::from_raw(raw)
+    }
+    /// This scene refined to the angle tolerance `t` (radians; `None`: none).
+    pub fn with_tolerance(&self, t: Option<f64>) -> Result<Scene, SceneError> {
+        let mut raw = self.to_raw();
+        raw.mesh = Some(RawMesh {
+            elements: Some(self.mesh.elements),
+            tolerance: t,
+        });
+        Scene::from_raw(raw)
+    }
+    /// This scene with the work budget `b` (validated).
+    pub fn with_budget(&self, b: Budget) -> Result<Scene, SceneError> {
+        let mut raw = self.to_raw();
+        raw.solver = Some(b);
+        Scene::from_raw(raw)
+    }
+
+    /// Names of the effects this scene simulates (the energy terms, in the
+    /// order the FE assembles them, and the volume constraint last).
     pub fn effects(&self) -> Vec<String> {
         let mut e = vec![
             "drop_surface".to_string(),
-            "volume_constraint".to_string(),
-            format!("membrane_strain_{}", self.material.name()),
+            format!("membrane_strain_{}", self.material.name().replace('-', "_")),
         ];
         if self.surface.is_some() {
             e.push("membrane_surface".to_string());
@@ -321,37 +575,88 @@ impl Scene {
         if self.omega2.is_some() {
             e.push("gravity".to_string());
         }
+        e.push("volume_constraint".to_string());
         e
     }
 
     /// The scene as TOML text (round-trips through [`Scene::from_toml_str`]).
     pub fn to_toml_string(&self) -> String {
-        let raw = RawScene {
-            kind: self.kind,
-            drop: RawDrop {
-                volume: self.volume,
-            },
-            membrane: RawMembrane {
-                pretension: self.pretension,
-                material: self.material,
-            },
-            surface: self.surface.map(|s| RawSurface {
-                gamma_sv: s.gamma_sv,
-                gamma_sl: Some(s.gamma_sl),
-                young_angle_deg: None,
-            }),
-            gravity: self.omega2.map(|w| RawGravity { omega2: w }),
-            mesh: Some(RawMesh {
-                elements: Some(self.elements),
-            }),
-            solver: if self.solver.max_iterations.is_none() && self.solver.time_limit_s.is_none() {
-                None
-            } else {
-                Some(self.solver)
-            },
-        };
-        toml::to_string(&raw).expect("scene serializes")
+        toml::to_string(&self.to_raw()).expect("scene serializes")
     }
+}
+
+/// A scene serializes as its file tables (the TOML structure).
+impl Serialize for Scene {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.to_raw().serialize(s)
+    }
+}
+
+/// The surface table's physical checks: partial wetting, non-negative energies.
+fn validated_surface(s: RawSurface) -> Result<Surface, SceneError> {
+    let gamma_sv = checked("surface.gamma_sv", s.gamma_sv, ALLOWED_GAMMA_SV, |g| {
+        (0.0..=MAX_MAGNITUDE).contains(&g)
+    })?;
+    let (gamma_sl, young) = match (s.gamma_sl, s.young_angle_deg) {
+        (Some(g), Some(deg)) => {
+            return Err(SceneError::Exclusive {
+                first: "surface.gamma_sl",
+                first_value: g,
+                second: "surface.young_angle_deg",
+                second_value: deg,
+            })
+        }
+        (None, None) => {
+            return Err(SceneError::Missing {
+                field: "surface.gamma_sl",
+                hint: "allowed: give exactly one of surface.gamma_sl (>= 0) or \
+                       surface.young_angle_deg (0 < theta_Y < 180)",
+            })
+        }
+        (Some(g), None) => (
+            checked("surface.gamma_sl", g, ALLOWED_GAMMA_SL, |g| {
+                g <= MAX_MAGNITUDE
+            })?,
+            None,
+        ),
+        (None, Some(deg)) => {
+            let deg = checked("surface.young_angle_deg", deg, ALLOWED_YOUNG, |d| {
+                d > 0.0 && d < 180.0
+            })?;
+            // (6.1): gamma_sl = gamma_sv - cos theta_Y; a rounding residue
+            // of a few ulps below 0 is the exact case gamma_sl = 0
+            let mut g = gamma_sv - cos_deg(deg);
+            if g < 0.0 && g >= -4.0 * f64::EPSILON * gamma_sv.max(1.0) {
+                g = 0.0;
+            }
+            (g, Some(deg))
+        }
+    };
+    let spread = gamma_sv - gamma_sl;
+    if spread >= 1.0 {
+        return Err(SceneError::CompleteWetting { gamma_sv, gamma_sl });
+    }
+    if spread <= -1.0 {
+        return Err(SceneError::CompleteDrying { gamma_sv, gamma_sl });
+    }
+    if gamma_sl < 0.0 {
+        return Err(match young {
+            Some(young_angle_deg) => SceneError::NegativeGammaSl {
+                young_angle_deg,
+                gamma_sv,
+            },
+            None => SceneError::OutOfRange {
+                field: "surface.gamma_sl",
+                value: gamma_sl,
+                allowed: ALLOWED_GAMMA_SL,
+            },
+        });
+    }
+    Ok(Surface {
+        gamma_sv,
+        gamma_sl,
+        young_angle_deg: young,
+    })
 }
 
 /// The built-in default scene as a scene file.
@@ -387,7 +692,10 @@ const ALLOWED_KIND: &str = "\"sessile\" or \"pendent\"";
 const ALLOWED_VOLUME: &str =
     "a drop volume 1e-12 <= V/r0^3 <= 1e6 (below 1e-12 the contact radius is under 1e-4 r0)";
 const ALLOWED_PRETENSION: &str = "a pre-tension 0 < T0 <= 1e6 (and T0 > 2 gamma_sv)";
-const ALLOWED_MATERIAL: &str = "\"i2\" (the paper's I2 membrane, the default)";
+const ALLOWED_ALPHA0: &str =
+    "a scaled shear modulus 0 < alpha0 = mu t0 / gamma <= 1e6 (only to report the pre-stretch)";
+const ALLOWED_TOLERANCE: &str =
+    "an angle tolerance 1e-12 <= tolerance <= 0.1 (radians) for the estimated discretization error";
 const ALLOWED_GAMMA_SV: &str = "a membrane-air surface energy 0 <= gamma_sv <= 1e6";
 const ALLOWED_GAMMA_SL: &str =
     "a membrane-liquid surface energy gamma_sl >= 0 with |gamma_sv - gamma_sl| < 1";
@@ -402,6 +710,14 @@ const ALLOWED_TIME_LIMIT: &str = "a wall-clock limit 0 < time_limit_s <= 1e6 sec
 pub const MAX_MAGNITUDE: f64 = 1e6;
 /// Smallest drop volume V/r0^3 (contact radius ~ 1e-4 r0).
 pub const MIN_VOLUME: f64 = 1e-12;
+/// Largest drop volume V/r0^3 a scene may give (larger drops reach the
+/// clamp long before: the solvers say so as a physical outcome).
+pub const MAX_VOLUME: f64 = MAX_MAGNITUDE;
+/// Largest scene file read, in bytes.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+/// Range of `[mesh] tolerance` (radians).
+pub const MIN_TOLERANCE: f64 = 1e-12;
+pub const MAX_TOLERANCE: f64 = 0.1;
 /// Largest total element count a scene may ask for.
 pub const MAX_ELEMENTS: usize = 1_000_000;
 /// Largest `solver.time_limit_s` (about 11.6 days).
@@ -455,18 +771,23 @@ impl RawScene {
         only_keys(
             m,
             "membrane.",
-            &["pretension", "material"],
-            "pretension, material",
+            &["pretension", "material", "alpha0"],
+            "pretension, material, alpha0",
         )?;
         let pretension = get_f64(m, "pretension", "membrane.pretension", ALLOWED_PRETENSION)?
             .ok_or(SceneError::Missing {
                 field: "membrane.pretension",
                 hint: "allowed: a pre-tension 0 < T0 <= 1e6, e.g. pretension = 1.5",
             })?;
-        let material = match get_str(m, "material", "membrane.material", ALLOWED_MATERIAL)? {
-            None | Some("i2") => Material::I2,
-            Some(other) => return Err(unknown_value("membrane.material", other, ALLOWED_MATERIAL)),
-        };
+        let material = get_str(
+            m,
+            "material",
+            "membrane.material",
+            crate::material::ALLOWED_MATERIAL,
+        )?
+        .unwrap_or("i2")
+        .to_string();
+        let alpha0 = get_f64(m, "alpha0", "membrane.alpha0", ALLOWED_ALPHA0)?;
 
         let surface = match get_table(
             t,
@@ -517,9 +838,10 @@ impl RawScene {
         let mesh = match get_table(t, "mesh", "mesh", "a table [mesh] with elements = N")? {
             None => None,
             Some(ms) => {
-                only_keys(ms, "mesh.", &["elements"], "elements")?;
+                only_keys(ms, "mesh.", &["elements", "tolerance"], "elements, tolerance")?;
                 Some(RawMesh {
                     elements: get_count(ms, "elements", "mesh.elements", ALLOWED_ELEMENTS)?,
+                    tolerance: get_f64(ms, "tolerance", "mesh.tolerance", ALLOWED_TOLERANCE)?,
                 })
             }
         };
@@ -538,7 +860,7 @@ impl RawScene {
                     &["max_iterations", "time_limit_s"],
                     "max_iterations, time_limit_s",
                 )?;
-                Some(SolverTable {
+                Some(Budget {
                     max_iterations: get_count(
                         sv,
                         "max_iterations",
@@ -561,6 +883,7 @@ impl RawScene {
             membrane: RawMembrane {
                 pretension,
                 material,
+                alpha0,
             },
             surface,
             gravity,
@@ -657,7 +980,7 @@ fn wrong_type(field: &'static str, v: &toml::Value, allowed: &'static str) -> Sc
     }
 }
 
-fn unknown_value(field: &'static str, value: &str, allowed: &'static str) -> SceneError {
+pub(crate) fn unknown_value(field: &'static str, value: &str, allowed: &'static str) -> SceneError {
     SceneError::UnknownValue {
         field,
         value: show(&toml::Value::String(value.to_string())),
@@ -683,6 +1006,8 @@ fn show(v: &toml::Value) -> String {
     match v {
         toml::Value::String(s) => format!("\"{}\"", truncate(&s.escape_debug().to_string())),
         toml::Value::Float(x) if x.is_nan() => "nan".to_string(),
+        // a whole float keeps its point: `400.0`, not `400`, where the type matters
+        toml::Value::Float(x) if x.fract() == 0.0 && x.abs() < 1e15 => format!("{x:.1}"),
         toml::Value::Float(x) => x.to_string(),
         toml::Value::Integer(i) => i.to_string(),
         toml::Value::Boolean(b) => b.to_string(),
@@ -752,7 +1077,7 @@ fn syntax_error(text: &str, e: &toml::de::Error) -> SceneError {
 }
 
 /// `v` if finite, else [`SceneError::NotFinite`].
-fn finite(field: &'static str, v: f64, allowed: &'static str) -> Result<f64, SceneError> {
+pub(crate) fn finite(field: &'static str, v: f64, allowed: &'static str) -> Result<f64, SceneError> {
     if v.is_finite() {
         Ok(v)
     } else {
@@ -765,7 +1090,7 @@ fn finite(field: &'static str, v: f64, allowed: &'static str) -> Result<f64, Sce
 }
 
 /// `v` if finite and `ok(v)`, else the matching error.
-fn checked(
+pub(crate) fn checked(
     field: &'static str,
     v: f64,
     allowed: &'static str,
@@ -801,7 +1126,7 @@ mod tests {
         assert!((surf.gamma_sl - (0.5 - 75f64.to_radians().cos())).abs() < 1e-15);
         assert!((surf.gamma_sl - 0.2412).abs() < 1e-4);
         assert_eq!(s.omega2, Some(10.0));
-        assert_eq!(s.elements, 400);
+        assert_eq!(s.elements(), 400);
     }
 
     #[test]
@@ -904,7 +1229,7 @@ mod tests {
             "{e}"
         );
         let ok = Scene::from_toml_str(&format!("{base}[solver]\nmax_iterations = 7\n")).unwrap();
-        assert_eq!(ok.solver.max_iterations, Some(7));
+        assert_eq!(ok.budget().max_iterations, Some(7));
     }
 
     #[test]

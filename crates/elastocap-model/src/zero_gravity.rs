@@ -78,10 +78,10 @@ fn branch(j: f64, t_m: f64, gsv: f64, gsl: f64, volume: f64) -> Option<Branch> {
 
 /// Solve the zero-gravity equilibrium of `scene` (its gravity table is ignored).
 pub fn solve(scene: &Scene) -> Result<ZeroGravity, ZeroGravityError> {
-    let j = scene.kind.j();
+    let j = scene.j();
     let (gsv, gsl) = (scene.gamma_sv(), scene.gamma_sl());
     let t0m = scene.mechanical_pretension();
-    let v = scene.volume;
+    let v = scene.volume();
     // g(T) = T - T0m (1 + a^2 tan^2(theta_wm/2)) on the closure domain; g(T0m) <= 0.
     let g = |t: f64| {
         branch(j, t, gsv, gsl, v).map(|b| {
@@ -178,7 +178,7 @@ mod tests {
             for extra in ["", "[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 75\n"] {
                 let s = scene(kind, extra);
                 let z = solve(&s).unwrap();
-                let j = s.kind.j();
+                let j = s.j();
                 let r = neumann::residual(j, z.theta_d, z.theta_wm, z.theta_dm, z.t_wm, z.t_dm);
                 assert!(r[0].abs() < 1e-12 && r[1].abs() < 1e-12);
                 let vol = std::f64::consts::PI

@@ -1,0 +1,258 @@
+//! How a solve ends, shared by the FE minimizer and the shooting solver:
+//! [`Status`] (serialized as the JSON `status` string), the physical
+//! reason when no equilibrium exists ([`NoEquilibrium`]), and the
+//! acceptance checks a converged state must pass ([`CheckFailure`]).
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::Num;
+use crate::scene::{Kind, Parameter};
+
+/// How a solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Status {
+    /// an equilibrium that passed every acceptance check
+    #[serde(rename = "converged")]
+    Converged,
+    /// no equilibrium exists; the reason is a [`NoEquilibrium`]
+    #[serde(rename = "no equilibrium")]
+    NoEquilibrium,
+    /// the iteration budget (`[solver] max_iterations`) ran out
+    #[serde(rename = "maximum iterations reached")]
+    MaxIterations,
+    /// the wall-clock budget (`[solver] time_limit_s`) ran out
+    #[serde(rename = "wall-clock limit reached")]
+    TimeLimit,
+    /// no acceptable step along the Newton direction
+    #[serde(rename = "line search failed")]
+    LineSearchFailed,
+    /// the Hessian could not be shifted to the inertia of a minimum
+    #[serde(rename = "inertia correction failed")]
+    InertiaCorrectionFailed,
+    /// continuation from an easier scene stopped without a physical reason
+    #[serde(rename = "continuation stalled")]
+    ContinuationStalled,
+    /// a stationary state that failed an acceptance check ([`CheckFailure`])
+    #[serde(rename = "acceptance checks failed")]
+    Rejected,
+}
+
+impl Status {
+    /// The JSON `status` string.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Converged => "converged",
+            Status::NoEquilibrium => "no equilibrium",
+            Status::MaxIterations => "maximum iterations reached",
+            Status::TimeLimit => "wall-clock limit reached",
+            Status::LineSearchFailed => "line search failed",
+            Status::InertiaCorrectionFailed => "inertia correction failed",
+            Status::ContinuationStalled => "continuation stalled",
+            Status::Rejected => "acceptance checks failed",
+        }
+    }
+    pub fn converged(self) -> bool {
+        self == Status::Converged
+    }
+    /// The user's budget (iterations or time) ran out.
+    pub fn budget_spent(self) -> bool {
+        matches!(self, Status::MaxIterations | Status::TimeLimit)
+    }
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// What a drop does past a fold of its branch (descriptive; the typed
+/// outcome is the fold itself).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FoldMechanism {
+    /// a pendent drop too heavy for its contact line detaches
+    Detaches,
+    /// a sessile drop sinks into a pouch that closes over it
+    Sinks,
+    /// the membrane wraps the drop, Neumann's triangle at its closing edge
+    Engulfs,
+}
+
+/// Why no equilibrium exists: the physical reason, typed. FE and shooting
+/// give the same variant for the same scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "reason", rename_all = "snake_case")]
+pub enum NoEquilibrium {
+    /// The branch that starts at small drops turns back at a fold in
+    /// `parameter`: no equilibrium on it beyond `limit` (for the volume,
+    /// V_max) towards the requested value.
+    Fold {
+        parameter: Parameter,
+        limit: f64,
+        requested: f64,
+        mechanism: FoldMechanism,
+    },
+    /// The contact circle reaches the clamp (a -> 1): the liquid would
+    /// spill over the clamped edge.
+    ReachesClamp {
+        parameter: Parameter,
+        /// the parameter's value where the contact radius reached `contact_radius`
+        reached: f64,
+        requested: f64,
+        contact_radius: f64,
+    },
+    /// The total tensions T_wm, T_dm and the liquid's 1 cannot form
+    /// Neumann's triangle (2.27): the drop would engulf the membrane.
+    NeumannOpen { t_wm: f64, t_dm: f64 },
+    /// The membrane would be in compression (T0 <= 2 gamma_sv): it wrinkles.
+    Compression { pretension: f64, gamma_sv: f64 },
+    /// gamma_sv - gamma_sl >= 1: the liquid spreads into a film.
+    CompleteWetting { gamma_sv: f64, gamma_sl: f64 },
+}
+
+impl NoEquilibrium {
+    /// The variant's name, for comparing outcomes of two solvers.
+    pub fn name(&self) -> &'static str {
+        match self {
+            NoEquilibrium::Fold { .. } => "fold",
+            NoEquilibrium::ReachesClamp { .. } => "reaches_clamp",
+            NoEquilibrium::NeumannOpen { .. } => "neumann_open",
+            NoEquilibrium::Compression { .. } => "compression",
+            NoEquilibrium::CompleteWetting { .. } => "complete_wetting",
+        }
+    }
+
+    /// The mechanism of a fold, from the kind of drop and the state at the fold.
+    pub fn fold_mechanism(kind: Kind, wrapped: bool) -> FoldMechanism {
+        match (wrapped, kind) {
+            (true, _) => FoldMechanism::Engulfs,
+            (false, Kind::Pendent) => FoldMechanism::Detaches,
+            (false, Kind::Sessile) => FoldMechanism::Sinks,
+        }
+    }
+}
+
+impl fmt::Display for NoEquilibrium {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            NoEquilibrium::Fold {
+                parameter,
+                limit,
+                requested,
+                mechanism,
+            } => {
+                let sym = parameter.symbol();
+                write!(
+                    f,
+                    "the branch of equilibria from small drops turns back at a fold: no \
+                     equilibrium beyond {sym} = {} ({} = {} requested); ",
+                    Num(limit),
+                    parameter.field(),
+                    Num(requested)
+                )?;
+                f.write_str(match mechanism {
+                    FoldMechanism::Detaches => {
+                        "past its largest volume the pendent drop detaches (its weight exceeds \
+                         what the contact line holds); use a smaller drop, a stiffer membrane or \
+                         weaker gravity"
+                    }
+                    FoldMechanism::Sinks => {
+                        "the sessile drop sinks into a pouch that closes over it; use a smaller \
+                         drop, a higher pre-tension or weaker gravity"
+                    }
+                    FoldMechanism::Engulfs => {
+                        "the membrane wraps the drop (Neumann's triangle at its closing edge); \
+                         raise the pre-tension or use a smaller drop"
+                    }
+                })
+            }
+            NoEquilibrium::ReachesClamp {
+                parameter,
+                reached,
+                requested,
+                contact_radius,
+            } => write!(
+                f,
+                "the contact circle reaches the clamp (a = {} at {} = {}, {} requested): the \
+                 liquid would spill over the clamped edge; use a smaller drop",
+                Num(contact_radius),
+                parameter.field(),
+                Num(reached),
+                Num(requested)
+            ),
+            NoEquilibrium::NeumannOpen { t_wm, t_dm } => write!(
+                f,
+                "the total tensions T_wm = {}, T_dm = {} and the liquid's 1 cannot close \
+                 Neumann's triangle (2.27): the drop would engulf the membrane; raise \
+                 membrane.pretension or the surface energies",
+                Num(t_wm),
+                Num(t_dm)
+            ),
+            NoEquilibrium::Compression {
+                pretension,
+                gamma_sv,
+            } => write!(
+                f,
+                "the membrane is in compression (T0 = {} <= 2 gamma_sv = {}): it wrinkles; \
+                 raise membrane.pretension",
+                Num(pretension),
+                Num(2.0 * gamma_sv)
+            ),
+            NoEquilibrium::CompleteWetting { gamma_sv, gamma_sl } => write!(
+                f,
+                "complete wetting (gamma_sv - gamma_sl = {} >= 1): the liquid spreads into a \
+                 film; lower gamma_sv or raise gamma_sl",
+                Num(gamma_sv - gamma_sl)
+            ),
+        }
+    }
+}
+
+/// An acceptance check of a stationary state, independent of the Newton
+/// residual.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Check {
+    /// every reported number is finite
+    Finite,
+    /// the liquid volume is the requested one
+    Volume,
+    /// the triple-point force balance (2.27) holds to discretization accuracy
+    ForceBalance,
+    /// the pre-tension relation (3.15) holds to discretization accuracy
+    Pretension,
+    /// the state lies inside the clamp, every element valid
+    Geometry,
+    /// the state is a minimum (KKT inertia), not a saddle
+    Stability,
+}
+
+/// A failed acceptance check: the measured value and what was allowed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CheckFailure {
+    pub check: Check,
+    pub value: f64,
+    pub allowed: f64,
+}
+
+impl fmt::Display for CheckFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let what = match self.check {
+            Check::Finite => "non-finite values in the state",
+            Check::Volume => "volume off the requested one (relative)",
+            Check::ForceBalance => "triple-point force balance (2.27) residual",
+            Check::Pretension => "pre-tension relation (3.15) residual (relative)",
+            Check::Geometry => "state outside the clamp or with a collapsed element",
+            Check::Stability => "negative eigenvalues of the KKT matrix beyond one (a saddle)",
+        };
+        write!(
+            f,
+            "{what}: {} > allowed {}",
+            Num(self.value),
+            Num(self.allowed)
+        )
+    }
+}

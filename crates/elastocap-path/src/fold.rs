@@ -1,0 +1,114 @@
+//! Locating a fold: the extreme value of lambda along the branch near a
+//! turn. The branch is parametrized by the distance hh along a fixed
+//! secant direction t from a base point (each sample is an arclength
+//! corrector on the plane t . (u - u_base) = hh), which stays monotone
+//! through the turn; lambda(hh) is then maximized (or minimized) by
+//! successive parabolic interpolation, bracketed by three samples.
+
+use crate::{Branch, Plane};
+
+/// One sample of the branch along the secant.
+#[derive(Debug, Clone)]
+pub struct Sample<S> {
+    pub hh: f64,
+    pub lambda: f64,
+    pub state: S,
+}
+
+/// The plane t . (u - u_base) = hh.
+pub fn plane_at(t: &[f64], t_lambda: f64, base: &[f64], base_lambda: f64, scale: f64, hh: f64) -> Plane {
+    Plane {
+        point: base.iter().zip(t).map(|(y, n)| y + hh * n).collect(),
+        point_lambda: base_lambda + hh * t_lambda * scale,
+        normal: t.to_vec(),
+        normal_lambda: t_lambda,
+        lambda_scale: scale,
+    }
+}
+
+/// The sample at distance `hh`, corrected from the nearest known sample.
+pub fn sample<B: Branch>(
+    b: &mut B,
+    t: &[f64],
+    t_lambda: f64,
+    base: &[f64],
+    base_lambda: f64,
+    scale: f64,
+    hh: f64,
+    known: &[Sample<B::State>],
+) -> Option<Sample<B::State>> {
+    let near = known
+        .iter()
+        .min_by(|a, c| (a.hh - hh).abs().total_cmp(&(c.hh - hh).abs()))?;
+    let plane = plane_at(t, t_lambda, base, base_lambda, scale, hh);
+    let dy: Vec<f64> = t.iter().map(|n| (hh - near.hh) * n).collect();
+    let guess = b.predict(&near.state, &dy);
+    let lam_guess = near.lambda + (hh - near.hh) * t_lambda * scale;
+    match b.solve_on(&plane, &guess, lam_guess)? {
+        Ok((state, lambda)) => Some(Sample { hh, lambda, state }),
+        Err(_) => None,
+    }
+}
+
+/// The extreme of lambda bracketed by `tri` (three samples, the middle one
+/// the most extreme in direction `dir`: +1 maximum, -1 minimum).
+#[allow(clippy::too_many_arguments)]
+pub fn locate<B: Branch>(
+    b: &mut B,
+    t: &[f64],
+    t_lambda: f64,
+    base: &[f64],
+    base_lambda: f64,
+    scale: f64,
+    dir: f64,
+    mut tri: Vec<Sample<B::State>>,
+) -> Sample<B::State> {
+    let value = |s: &Sample<B::State>| dir * s.lambda;
+    for _ in 0..60 {
+        tri.sort_by(|a, c| a.hh.total_cmp(&c.hh));
+        let (x0, x1, x2) = (tri[0].hh, tri[1].hh, tri[2].hh);
+        let (f0, f1, f2) = (value(&tri[0]), value(&tri[1]), value(&tri[2]));
+        let num = (x1 - x0).powi(2) * (f1 - f2) - (x1 - x2).powi(2) * (f1 - f0);
+        let den = (x1 - x0) * (f1 - f2) - (x1 - x2) * (f1 - f0);
+        let mut x = if den != 0.0 && (num / den).is_finite() {
+            x1 - 0.5 * num / den
+        } else {
+            f64::NAN
+        };
+        // fall back to a golden section of the larger interval
+        let golden = 0.381_966_011_250_105;
+        if !(x > x0 && x < x2) || (x - x1).abs() < 1e-12 * (x2 - x0) {
+            x = if x2 - x1 > x1 - x0 {
+                x1 + golden * (x2 - x1)
+            } else {
+                x1 - golden * (x1 - x0)
+            };
+        }
+        if (x2 - x0) < 1e-10 * (x0.abs() + x2.abs()).max(1e-6) {
+            break;
+        }
+        let Some(s) = sample(b, t, t_lambda, base, base_lambda, scale, x, &tri) else {
+            break;
+        };
+        let fs = value(&s);
+        let converged = (fs - f1).abs() <= 1e-15 * f1.abs().max(1e-300);
+        if fs >= f1 {
+            // the new best: keep it in the middle
+            if x < x1 {
+                tri = vec![tri[0].clone(), s, tri[1].clone()];
+            } else {
+                tri = vec![tri[1].clone(), s, tri[2].clone()];
+            }
+        } else if x < x1 {
+            tri[0] = s;
+        } else {
+            tri[2] = s;
+        }
+        if converged {
+            break;
+        }
+    }
+    tri.into_iter()
+        .max_by(|a, c| value(a).total_cmp(&value(c)))
+        .expect("three samples")
+}
