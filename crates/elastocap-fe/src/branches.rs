@@ -4,11 +4,14 @@
 //! volume) the inertia-controlled solver returns a minimum; plain Newton
 //! (no inertia control, full steps) from caps of many angles also lands on
 //! saddles and maxima of H_T. Each distinct stationary point is listed with
-//! its energy and KKT inertia, lowest energy first.
+//! its energy and KKT inertia, lowest energy first. Every start uses the
+//! same mesh (the mesh depends on the scene only), so one stationary point
+//! found from several starts is recognized as one.
 
 use elastocap_model::{Report, Scene};
 
-use crate::newton::{Settings, Solution, Solver};
+use crate::settings::Settings;
+use crate::solver::{Request, Solver};
 
 /// One stationary point.
 #[derive(Debug, Clone)]
@@ -21,16 +24,36 @@ pub struct StationaryPoint {
 /// Initial cap angles tried, in degrees.
 pub const START_ANGLES: [f64; 9] = [20.0, 35.0, 50.0, 65.0, 80.0, 95.0, 110.0, 125.0, 140.0];
 
+/// Two reports describe the same stationary point: the drop angle within
+/// 1e-3 deg (or 20 times its error estimate) and the energy within 1e-7
+/// relative (or 20 times its error estimate).
+fn same(a: &Report, b: &Report) -> bool {
+    let est = |q: &str| a.error_of(q).max(b.error_of(q));
+    let tol = |q: &str, floor: f64| {
+        let e = est(q);
+        if e.is_finite() {
+            floor.max(20.0 * e)
+        } else {
+            floor
+        }
+    };
+    (a.theta_d_deg - b.theta_d_deg).abs() <= tol("theta_d_deg", 1e-3)
+        && (a.energy - b.energy).abs() <= tol("energy", 1e-7 * a.energy.abs().max(1.0))
+}
+
 /// Stationary points of `scene` from caps at [`START_ANGLES`], with and without inertia control.
 pub fn stationary_points(scene: &Scene) -> Vec<StationaryPoint> {
-    let mut found: Vec<(Solution, StationaryPoint)> = Vec::new();
+    let mut found: Vec<StationaryPoint> = Vec::new();
     for &angle in &START_ANGLES {
         for controlled in [true, false] {
-            let mut settings = Settings::from_scene(scene);
-            settings.initial_angle_deg = Some(angle);
-            settings.inertia_correction = controlled;
-            settings.continuation = controlled;
-            let Ok(sol) = Solver::new(settings).solve(scene, None) else {
+            let settings = Settings::default()
+                .with_inertia_correction(controlled)
+                .with_continuation(controlled);
+            let Ok(mut solver) = Solver::new(settings) else {
+                continue;
+            };
+            let Ok(sol) = solver.solve_request(&Request::new(scene).with_initial_angle_deg(angle))
+            else {
                 continue;
             };
             if !sol.converged() {
@@ -45,23 +68,20 @@ pub fn stationary_points(scene: &Scene) -> Vec<StationaryPoint> {
                 }
             );
             let rep = crate::report::report(&sol);
-            let same = found.iter_mut().find(|(s, p)| {
-                (s.energy - sol.energy).abs() <= 1e-7 * sol.energy.abs().max(1.0)
-                    && (p.report.theta_d_deg - rep.theta_d_deg).abs() < 1e-3
-            });
-            match same {
-                Some((_, p)) => p.found_from.push(label),
-                None => found.push((
-                    sol,
-                    StationaryPoint {
-                        report: rep,
-                        found_from: vec![label],
-                    },
-                )),
+            match found.iter_mut().find(|p| same(&p.report, &rep)) {
+                Some(p) => {
+                    p.found_from.push(label);
+                    if p.report.errors.is_none() && rep.errors.is_some() {
+                        p.report = rep;
+                    }
+                }
+                None => found.push(StationaryPoint {
+                    report: rep,
+                    found_from: vec![label],
+                }),
             }
         }
     }
-    let mut out: Vec<StationaryPoint> = found.into_iter().map(|(_, p)| p).collect();
-    out.sort_by(|a, b| a.report.energy.total_cmp(&b.report.energy));
-    out
+    found.sort_by(|a, b| a.report.energy.total_cmp(&b.report.energy));
+    found
 }

@@ -1,197 +1,567 @@
-//! Continuation in volume and pre-tension, and the fold of a branch in V.
-//!
-//! When the direct solve from the cap fails, the solver starts from an
-//! easier scene and walks to the requested one with warm starts on one mesh
-//! (docs/theory.md §7). A path that stalls while dV/dp -> 0 has met a fold:
-//! past the branch's maximum volume no equilibrium connected to small drops
-//! exists.
+//! The FE as a branch for the path follower (`elastocap-path`), and the
+//! continuation from an easier scene that the solver falls back on when
+//! the direct solve fails: a smaller drop on a membrane of mechanical
+//! pre-tension at least 0.5, then the pre-tension, then the volume walked
+//! to the requested scene with warm starts on one mesh. A path that stops
+//! says why: a fold located by pseudo-arclength (V_max), the contact circle
+//! at the clamp, or Neumann's triangle open.
 
-use std::time::Instant;
+use std::sync::Arc;
 
-use elastocap_model::Scene;
+use elastocap_model::{NoEquilibrium, Parameter, Scene};
+use elastocap_path::{Branch, End, Options, Plane};
 
-use crate::newton::{Solution, SolveError, Solver, Status};
+use crate::coords::BranchCoords;
+use crate::initial_guess::{self, GuessError};
+use crate::linear::Inertia;
+use crate::mesh::{Layout, Mesh, MeshFamily};
+pub(crate) use crate::budget::Clock;
+use crate::newton::{bordered_inertia, kkt_point, newton, run, solution, Cache, Limits, Outcome};
+use crate::plane_corrector;
+use crate::problem::Problem;
+use crate::settings::Settings;
+use crate::solution::{Continuation, Solution, SolveError, Status};
 
-/// How a solve got there when the direct solve failed.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Continuation {
-    /// the easier scene the path started from
-    pub from_volume: f64,
-    pub from_pretension: f64,
-    /// the scene the path reached (the requested one unless stalled)
-    pub reached_volume: f64,
-    pub reached_pretension: f64,
-    pub target_volume: f64,
-    pub target_pretension: f64,
-    /// accepted continuation steps
-    pub steps: usize,
-    /// when stalled with dV/dp -> 0 along the path (a fold): the maximum
-    /// volume of the branch, from a quadratic fit V(p) through the last
-    /// accepted states
-    pub fold_volume: Option<f64>,
-    pub pendent: bool,
+/// Newton iterations one continuation step may take: more means the step
+/// is too long.
+pub(crate) const STEP_ITERATIONS: usize = 30;
+
+/// A state on a branch.
+#[derive(Debug, Clone)]
+pub(crate) struct FeState {
+    pub mesh: Mesh,
+    pub u: Vec<f64>,
+    pub p: f64,
+    pub lambda: f64,
+    pub stable: bool,
+    pub inertia: Inertia,
+    pub energy: f64,
+    pub kkt_residual: f64,
+    pub iterations: usize,
 }
 
-impl Continuation {
-    /// One line for the output.
-    pub fn describe(&self) -> String {
-        if let Some(vmax) = self.fold_volume {
-            return format!(
-                "no equilibrium found beyond V = {:.6} (T0 = {:.6}) on the branch from V = {:.6}: the branch turns back at its maximum volume V_max ~ {:.6} (dp/dV -> -inf, a fold), so the requested V = {} has no equilibrium connected to smaller drops{}",
-                self.reached_volume,
-                self.reached_pretension,
-                self.from_volume,
-                vmax,
-                self.target_volume,
-                if self.pendent {
-                    " (a pendent drop past its maximum volume detaches)"
-                } else {
-                    " (the drop sinks further into its pouch than any axisymmetric equilibrium allows)"
-                }
+/// The FE at fixed layout as a one-parameter family: `scene_at(lambda)`.
+pub(crate) struct FeBranch<'a> {
+    pub settings: &'a Settings,
+    pub cache: &'a mut Cache,
+    pub clock: &'a Clock,
+    pub scene_at: &'a dyn Fn(f64) -> Option<Scene>,
+    pub coords: BranchCoords,
+    /// the natural corrector accepts only minima (continuation); a sweep
+    /// through folds accepts any converged state
+    pub require_stable: bool,
+    pub last_iterations: usize,
+}
+
+impl FeBranch<'_> {
+    fn state(&mut self, problem: &Problem, mesh: Mesh, u: Vec<f64>, p: f64, lambda: f64) -> FeState {
+        let pt = kkt_point(problem, &self.cache.pattern, &mesh, &u, p, None);
+        let inertia = bordered_inertia(&mut self.cache.ldlt, &self.cache.pattern, &pt.w, &pt.v.grad)
+            .map(|x| x.2)
+            .unwrap_or(Inertia {
+                positive: 0,
+                negative: 0,
+                zero: self.cache.pattern.n + 1,
+            });
+        FeState {
+            mesh,
+            u,
+            p,
+            lambda,
+            stable: inertia.negative == 1 && inertia.zero == 0,
+            inertia,
+            energy: pt.e.value,
+            kkt_residual: pt.residual,
+            iterations: self.last_iterations,
+        }
+    }
+}
+
+impl Branch for FeBranch<'_> {
+    type State = FeState;
+    type Failure = Status;
+
+    fn solve_at(&mut self, lambda: f64, guess: &FeState) -> Result<FeState, Status> {
+        let Some(scene) = (self.scene_at)(lambda) else {
+            return Err(Status::ContinuationStalled);
+        };
+        let problem = Problem::new(&scene);
+        let limits = Limits {
+            iterations: STEP_ITERATIONS.min(self.clock.left()),
+            deadline: self.clock.deadline,
+        };
+        let out = newton(
+            self.settings,
+            &problem,
+            self.cache,
+            limits,
+            None,
+            guess.mesh.clone(),
+            guess.u.clone(),
+            guess.p,
+        );
+        self.clock.spend(out.iterations);
+        self.last_iterations = out.iterations;
+        if self.settings.verbose() {
+            eprintln!(
+                "continuation lambda = {lambda:.6}: {} after {} its, residual {:.2e}, stable {}",
+                out.status, out.iterations, out.kkt_residual, out.stable
             );
         }
-        format!(
-            "continued from V = {:.6}, T0 = {:.6} to V = {:.6}, T0 = {:.6} in {} steps (target V = {}, T0 = {})",
-            self.from_volume,
-            self.from_pretension,
-            self.reached_volume,
-            self.reached_pretension,
-            self.steps,
-            self.target_volume,
-            self.target_pretension
-        )
+        if out.status == Status::Converged && (out.stable || !self.require_stable) {
+            Ok(FeState {
+                mesh: out.mesh,
+                u: out.u,
+                p: out.p,
+                lambda,
+                stable: out.stable,
+                inertia: out.kkt_inertia,
+                energy: out.energy,
+                kkt_residual: out.kkt_residual,
+                iterations: out.iterations,
+            })
+        } else if out.status == Status::Converged {
+            Err(Status::Rejected)
+        } else {
+            Err(out.status)
+        }
+    }
+
+    fn coords(&self, s: &FeState) -> Vec<f64> {
+        self.coords.of(&s.mesh, &s.u, s.p)
+    }
+
+    fn predict(&self, base: &FeState, dy: &[f64]) -> FeState {
+        let (u, p) = self.coords.shift(&base.mesh, &base.u, base.p, dy);
+        FeState {
+            u,
+            p,
+            ..base.clone()
+        }
+    }
+
+    fn solve_on(
+        &mut self,
+        plane: &Plane,
+        guess: &FeState,
+        lambda_guess: f64,
+    ) -> Option<Result<(FeState, f64), Status>> {
+        let r = plane_corrector::correct(
+            self.cache,
+            self.scene_at,
+            &self.coords,
+            &guess.mesh,
+            plane,
+            guess.u.clone(),
+            guess.p,
+            lambda_guess,
+            self.settings.tolerance(),
+            STEP_ITERATIONS.min(self.clock.left()),
+        );
+        Some(match r {
+            Ok(on) => {
+                self.clock.spend(on.iterations);
+                self.last_iterations = on.iterations;
+                let s = self.state(&on.problem, guess.mesh.clone(), on.u, on.p, on.lambda);
+                Ok((s, on.lambda))
+            }
+            Err(_) => Err(Status::ContinuationStalled),
+        })
+    }
+
+    fn stable(&mut self, s: &FeState) -> Option<bool> {
+        Some(s.stable)
+    }
+
+    fn last_iterations(&self) -> usize {
+        self.last_iterations
+    }
+
+    fn expired(&self) -> bool {
+        self.clock.spent()
     }
 }
 
-impl Solver {
-    /// Continuation in volume and pre-tension: solve an easier scene (the
-    /// volume halved until the direct solve converges, a mechanical
-    /// pre-tension of at least 0.5), then walk geometrically to the requested
-    /// (V, T0) with warm starts on one mesh (one symbolic factorization),
-    /// adapting the step; every accepted state is a converged, stable minimum.
-    pub(crate) fn continue_to(
-        &mut self,
-        scene: &Scene,
-        failed: Solution,
-        t0: Instant,
-    ) -> Result<Solution, SolveError> {
-        let gsv = scene.gamma_sv();
-        let t0m = scene.mechanical_pretension();
-        let t0m_start = t0m.max(0.5);
-        let mut easy = scene.clone();
-        easy.pretension = t0m_start + 2.0 * gsv;
-        let mut start = None;
-        let mut factor = 1.0;
-        for _ in 0..12 {
-            if t0.elapsed() > self.settings.time_limit {
-                break;
-            }
-            let sol = self.solve_direct(&easy, None)?;
-            if sol.converged() && sol.stable {
-                start = Some(sol);
-                break;
-            }
-            factor *= 0.5;
-            easy.volume = scene.volume * factor;
-        }
-        let Some(mut prev) = start else {
-            return Ok(failed);
-        };
-        let (v0, v1) = (easy.volume, scene.volume);
-        let (p0, p1) = (t0m_start, t0m);
-        let at = |t: f64| {
-            let mut s = scene.clone();
-            s.volume = v0.powf(1.0 - t) * v1.powf(t);
-            s.pretension = p0.powf(1.0 - t) * p1.powf(t) + 2.0 * gsv;
-            if t >= 1.0 {
-                s.volume = v1;
-                s.pretension = scene.pretension;
-            }
-            s
-        };
-        let (mut t, mut dt, mut steps) = (0.0f64, 0.25f64, 0usize);
-        let mut iterations = prev.iterations;
-        let mut stalled = false;
-        let mut path: Vec<(f64, f64)> = vec![(prev.p, prev.scene.volume)];
-        // a warm-started step that needs many iterations is a failed step
-        let max_iterations = self.settings.max_iterations;
-        self.settings.max_iterations = max_iterations.min(30);
-        while t < 1.0 {
-            if t0.elapsed() > self.settings.time_limit {
-                prev.status = Status::TimeLimit;
-                stalled = true;
-                break;
-            }
-            let t_new = (t + dt).min(1.0);
-            let target = at(t_new);
-            let sol = self.solve_direct(&target, Some(&prev))?;
-            if self.settings.verbose {
-                eprintln!(
-                    "continuation t = {t_new:.5} V = {:.6} T0 = {:.6}: {:?} after {} its, residual {:.2e}, stable {}, p = {:.10}",
-                    target.volume, target.pretension, sol.status, sol.iterations, sol.kkt_residual, sol.stable, sol.p
-                );
-            }
-            iterations += sol.iterations;
-            if sol.converged() && sol.stable {
-                prev = sol;
-                path.push((prev.p, prev.scene.volume));
-                t = t_new;
-                steps += 1;
-                dt = (dt * 1.5).min(0.5);
+/// The outcome of walking to the requested scene.
+pub(crate) struct Walk {
+    /// the last state reached (at the requested scene when reached)
+    pub state: FeState,
+    /// the scene of that state
+    pub scene: Scene,
+    pub reason: Option<NoEquilibrium>,
+    pub status: Status,
+    pub steps: usize,
+}
+
+/// Options of a continuation stage.
+fn stage_options() -> Options {
+    Options {
+        first_step: 0.25,
+        min_step: 2e-3,
+        max_step: 0.5,
+        grow: 1.5,
+        ..Options::default()
+    }
+}
+
+/// Whether the membrane wraps the liquid at a state: the wet membrane past
+/// 90 deg and a liquid wedge near 180 (the shooting solver's rule).
+fn wrapped(problem: &Problem, mesh: &Mesh, u: &[f64], p: f64) -> bool {
+    let tp = crate::triple_point::analyze_state(problem, mesh, u, p);
+    let j = problem.j;
+    j * tp.theta_wm > std::f64::consts::FRAC_PI_2
+        && tp.theta_d + j * tp.theta_wm > 150f64.to_radians()
+}
+
+/// Contact radius of a state.
+fn contact_radius(mesh: &Mesh, u: &[f64]) -> f64 {
+    u[mesh.layout.r_t()]
+}
+
+/// Walk parameter `param` (in ln) from `start` (solved at `from`) to `to`
+/// with the other scene data of `base`; where the natural path stalls,
+/// pseudo-arclength confirms and locates the fold, or the contact radius
+/// says the drop reached the clamp.
+#[allow(clippy::too_many_arguments)]
+fn walk(
+    settings: &Settings,
+    cache: &mut Cache,
+    clock: &Clock,
+    base: &Scene,
+    param: Parameter,
+    start: FeState,
+    from: f64,
+    to: f64,
+) -> Walk {
+    let gsv = base.gamma_sv();
+    let value = |l: f64| match param {
+        Parameter::Pretension => l.exp() + 2.0 * gsv,
+        _ => l.exp(),
+    };
+    let scene_at = |l: f64| base.with(param, value(l)).ok();
+    let p_scale = start.p.abs().max(1.0);
+    let mut branch = FeBranch {
+        settings,
+        cache,
+        clock,
+        scene_at: &scene_at,
+        coords: BranchCoords { p_scale },
+        require_stable: true,
+        last_iterations: 0,
+    };
+    let (l0, l1) = (from.ln(), to.ln());
+    let path = elastocap_path::follow_natural(&mut branch, start.clone(), l0, &[l1], &stage_options(), true);
+    let steps = path.points.len();
+    let last = path.points.last().map(|p| p.state.clone()).unwrap_or(start);
+    let scene_of = |l: f64| scene_at(l).unwrap_or_else(|| base.clone());
+    match path.end {
+        End::Reached => Walk {
+            scene: scene_of(l1),
+            state: last,
+            reason: None,
+            status: Status::Converged,
+            steps,
+        },
+        End::Expired => Walk {
+            scene: scene_of(last.lambda),
+            status: if clock.left() == 0 {
+                Status::MaxIterations
             } else {
-                dt *= 0.5;
-                if dt < 2e-3 {
-                    stalled = true;
-                    prev.status = Status::ContinuationStalled;
-                    break;
+                Status::TimeLimit
+            },
+            state: last,
+            reason: None,
+            steps,
+        },
+        _ => {
+            // the natural path stalled: the clamp, or a fold located by pseudo-arclength
+            let requested = value(l1);
+            let reached = value(last.lambda);
+            let a = contact_radius(&last.mesh, &last.u);
+            let clamp = NoEquilibrium::ReachesClamp {
+                parameter: param,
+                reached,
+                requested,
+                contact_radius: a,
+            };
+            if a >= 0.95 {
+                return Walk {
+                    scene: scene_of(last.lambda),
+                    state: last,
+                    reason: Some(clamp),
+                    status: Status::NoEquilibrium,
+                    steps,
+                };
+            }
+            let opts = Options {
+                first_step: 0.02,
+                min_step: 1e-7,
+                max_step: 0.1,
+                grow: 1.5,
+                cheap_iterations: 6,
+                max_steps: 400,
+                ..Options::default()
+            };
+            branch.require_stable = false;
+            let arc = elastocap_path::follow_arclength(&mut branch, last.clone(), last.lambda, &[l1], &opts, false);
+            if let Some(f) = arc.folds.first() {
+                let problem = Problem::new(&scene_of(f.lambda));
+                let mechanism = NoEquilibrium::fold_mechanism(
+                    base.kind(),
+                    wrapped(&problem, &f.state.mesh, &f.state.u, f.state.p),
+                );
+                return Walk {
+                    scene: scene_of(last.lambda),
+                    state: last,
+                    reason: Some(NoEquilibrium::Fold {
+                        parameter: param,
+                        limit: value(f.lambda),
+                        requested,
+                        mechanism,
+                    }),
+                    status: Status::NoEquilibrium,
+                    steps,
+                };
+            }
+            if arc.reached() {
+                if let Some(q) = arc.points.last() {
+                    if q.stable == Some(true) {
+                        return Walk {
+                            scene: scene_of(l1),
+                            state: q.state.clone(),
+                            reason: None,
+                            status: Status::Converged,
+                            steps: steps + arc.points.len(),
+                        };
+                    }
                 }
             }
+            let a_end = arc
+                .points
+                .last()
+                .map_or(a, |q| contact_radius(&q.state.mesh, &q.state.u));
+            if a_end >= 0.9 {
+                return Walk {
+                    scene: scene_of(last.lambda),
+                    state: last,
+                    reason: Some(NoEquilibrium::ReachesClamp {
+                        parameter: param,
+                        reached,
+                        requested,
+                        contact_radius: a_end,
+                    }),
+                    status: Status::NoEquilibrium,
+                    steps,
+                };
+            }
+            Walk {
+                scene: scene_of(last.lambda),
+                state: last,
+                reason: None,
+                status: if clock.spent() {
+                    Status::TimeLimit
+                } else {
+                    Status::ContinuationStalled
+                },
+                steps,
+            }
         }
-        self.settings.max_iterations = max_iterations;
-        prev.iterations = iterations;
-        let fold_volume = if stalled { fold_estimate(&path) } else { None };
-        prev.continuation = Some(Continuation {
-            from_volume: v0,
-            from_pretension: p0 + 2.0 * gsv,
-            reached_volume: prev.scene.volume,
-            reached_pretension: prev.scene.pretension,
-            target_volume: scene.volume,
-            target_pretension: scene.pretension,
-            steps,
-            fold_volume,
-            pendent: scene.kind == elastocap_model::Kind::Pendent,
-        });
-        if !stalled {
-            prev.scene = scene.clone();
-        }
-        Ok(prev)
     }
 }
 
-/// Maximum of V(p) from the last three accepted (p, V) states when the path
-/// approaches a fold (|dV/dp| shrinking to a small fraction of its earlier
-/// value); None otherwise.
-fn fold_estimate(path: &[(f64, f64)]) -> Option<f64> {
-    if path.len() < 4 {
-        return None;
+/// Continuation from an easier scene to `problem`'s on one layout: an
+/// easy start (the volume halved until the direct solve converges to a
+/// minimum, a mechanical pre-tension of at least 0.5), then the
+/// pre-tension, then the volume. The cache is created for the layout when
+/// `slot` holds none for it.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn from_easier(
+    settings: &Settings,
+    problem: Arc<Problem>,
+    slot: &mut Option<Cache>,
+    analyses: &mut usize,
+    layout: Layout,
+    family: MeshFamily,
+    clock: &Clock,
+) -> Result<Solution, SolveError> {
+    let scene = problem.scene().clone();
+    let gsv = scene.gamma_sv();
+    let t0m = problem.t0m;
+    let t0m_easy = t0m.max(0.5);
+    let easy_pretension = t0m_easy + 2.0 * gsv;
+    let mut v = scene.volume();
+    let mut attempts = 0;
+    let mut start: Option<(FeState, f64)> = None;
+    let mut last_failed = None;
+    while attempts < 12 && v >= elastocap_model::scene::MIN_VOLUME && !clock.spent() {
+        let easy = scene.with_pretension(easy_pretension)?.with_volume(v)?;
+        let ep = Problem::new(&easy);
+        match initial_guess::spherical_cap(&ep, layout, family, None) {
+            Err(GuessError::TooLarge { .. }) => {}
+            Ok((mesh, u, p)) => {
+                attempts += 1;
+                if slot.as_ref().is_none_or(|c| c.layout != layout) {
+                    *slot = Some(Cache::new(&mesh)?);
+                    *analyses += 1;
+                }
+                let cache = slot.as_mut().expect("cache");
+                let out = run(settings, &ep, cache, clock, None, mesh, u, p);
+                if out.status == Status::Converged && out.stable {
+                    start = Some((
+                        FeState {
+                            mesh: out.mesh,
+                            u: out.u,
+                            p: out.p,
+                            lambda: 0.0,
+                            stable: true,
+                            inertia: out.kkt_inertia,
+                            energy: out.energy,
+                            kkt_residual: out.kkt_residual,
+                            iterations: out.iterations,
+                        },
+                        v,
+                    ));
+                    break;
+                }
+                last_failed = Some(out);
+            }
+        }
+        v *= 0.5;
     }
-    let n = path.len();
-    let slope = |i: usize| (path[i + 1].1 - path[i].1) / (path[i + 1].0 - path[i].0);
-    let (s_early, s_late) = (slope(n - 4).abs(), slope(n - 2).abs());
-    if s_late.is_nan() || s_late >= 0.5 * s_early {
-        return None;
+    let Some((state, v_easy)) = start else {
+        // no easy start: report the last failure as it was
+        let status = if clock.spent() {
+            if clock.left() == 0 {
+                Status::MaxIterations
+            } else {
+                Status::TimeLimit
+            }
+        } else {
+            Status::ContinuationStalled
+        };
+        return Ok(match last_failed {
+            Some(out) => {
+                let mut s = solution(problem, out, None);
+                s.status = status;
+                s
+            }
+            None => unreached(problem, layout, family, status),
+        });
+    };
+    let cache = slot.as_mut().expect("cache");
+    let easy_scene = scene.with_pretension(easy_pretension)?.with_volume(v_easy)?;
+    let mut steps = 0;
+    // stage 1: the pre-tension, at the easy volume
+    let (mut state, mut at, mut status, mut reason) = (state, easy_scene.clone(), Status::Converged, None);
+    if t0m_easy != t0m {
+        let w = walk(settings, cache, clock, &easy_scene, Parameter::Pretension, state, t0m_easy, t0m);
+        steps += w.steps;
+        (state, at, status, reason) = (w.state, w.scene, w.status, w.reason);
     }
-    // quadratic through the last three points, V = c0 + c1 p + c2 p^2
-    let [(x0, y0), (x1, y1), (x2, y2)] = [path[n - 3], path[n - 2], path[n - 1]];
-    let d01 = (y1 - y0) / (x1 - x0);
-    let d12 = (y2 - y1) / (x2 - x1);
-    let c2 = (d12 - d01) / (x2 - x0);
-    let c1 = d01 - c2 * (x0 + x1);
-    let c0 = y0 - c1 * x0 - c2 * x0 * x0;
-    if c2 >= 0.0 {
-        return None;
+    // stage 2: the volume
+    if status == Status::Converged && v_easy != scene.volume() {
+        let base = at.clone();
+        let w = walk(settings, cache, clock, &base, Parameter::Volume, state, v_easy, scene.volume());
+        steps += w.steps;
+        (state, at, status, reason) = (w.state, w.scene, w.status, w.reason);
     }
-    let p_star = -c1 / (2.0 * c2);
-    let v = c0 + c1 * p_star + c2 * p_star * p_star;
-    (v.is_finite() && v >= y2).then_some(v)
+    let reached_problem = if status == Status::Converged {
+        problem.clone()
+    } else {
+        Arc::new(Problem::new(&at))
+    };
+    // the reached state, re-evaluated on its own problem
+    let out = run(
+        settings,
+        &reached_problem,
+        cache,
+        clock,
+        None,
+        state.mesh,
+        state.u,
+        state.p,
+    );
+    let mut sol = solution(reached_problem, out, None);
+    if status != Status::Converged || !sol.converged() {
+        sol.status = if status == Status::Converged {
+            Status::ContinuationStalled
+        } else {
+            status
+        };
+    }
+    sol.reason = reason;
+    sol.continuation = Some(Continuation {
+        from_volume: v_easy,
+        from_pretension: easy_pretension,
+        reached_volume: at.volume(),
+        reached_pretension: at.pretension(),
+        target_volume: scene.volume(),
+        target_pretension: scene.pretension(),
+        steps,
+    });
+    Ok(sol)
 }
+
+/// A solution standing for "nothing reached": the flat membrane with the
+/// smallest cap the layout can carry, never reported as an equilibrium.
+fn unreached(problem: Arc<Problem>, layout: Layout, family: MeshFamily, status: Status) -> Solution {
+    let small = problem
+        .scene()
+        .with_volume(elastocap_model::scene::MIN_VOLUME.max(1e-6))
+        .map(|s| Problem::new(&s))
+        .unwrap_or_else(|_| Problem::new(problem.scene()));
+    let (mesh, u, p) = initial_guess::spherical_cap(&small, layout, family, None)
+        .expect("a tiny cap fits");
+    let n = layout.n_unknowns();
+    let pattern = crate::assembly::HessianPattern::new(&mesh);
+    let energy = problem
+        .energy(&mesh, &u, &pattern, crate::assembly::Order::Value)
+        .value;
+    Solution {
+        problem,
+        mesh,
+        u,
+        p,
+        status,
+        reason: None,
+        checks_failed: Vec::new(),
+        iterations: 0,
+        kkt_residual: 1.0,
+        kkt_inertia: Inertia {
+            positive: 0,
+            negative: 0,
+            zero: n + 1,
+        },
+        stable: false,
+        energy,
+        reguides: 0,
+        history: Vec::new(),
+        frozen_contact_reference: None,
+        elapsed: std::time::Duration::ZERO,
+        continuation: None,
+        errors: None,
+        coarser: Vec::new(),
+    }
+}
+
+/// A [`Solution`] from a converged branch state.
+pub(crate) fn solution_from_state(problem: Arc<Problem>, s: FeState) -> Solution {
+    solution(
+        problem,
+        Outcome {
+            mesh: s.mesh,
+            u: s.u,
+            p: s.p,
+            status: Status::Converged,
+            iterations: s.iterations,
+            kkt_residual: s.kkt_residual,
+            kkt_inertia: s.inertia,
+            stable: s.stable,
+            energy: s.energy,
+            reguides: 0,
+            history: Vec::new(),
+        },
+        None,
+    )
+}
+

@@ -2,45 +2,77 @@
 //! constrained minimum of the free energy H_T (5.1)–(5.3), by finite
 //! elements and Newton's method on a sparse KKT system.
 //!
-//! - [`mesh`]: unknowns and node maps (the contact line's reference radius A is one of them);
-//! - [`energy`]: one type per physical term of H_T, each adding value, gradient and Hessian;
-//! - [`problem`]: the terms a scene switches on, and the volume constraint;
-//! - [`assembly`], [`linear`]: sparse pattern, faer LDL^T with inertia;
-//! - [`newton`]: inertia-controlled Newton with a feasible line search;
-//! - [`mesh_quality`]: the states a step may reach (no folds, nothing past the clamp);
-//! - [`continuation`]: continuation in volume / pre-tension and fold detection;
-//! - [`branches`]: stationary points from a spread of starts (`--all-branches`);
-//! - [`initial_guess`], [`triple_point`], [`report`], [`profile`].
+//! One direction of flow: a [`Scene`](elastocap_model::Scene) becomes a
+//! [`Problem`] once (its energy terms, its membrane law); the [`Solver`]
+//! turns a problem into a [`Solution`] (with its [`Status`], acceptance
+//! checks and error estimate); [`report`] and [`profile`] read solutions.
+//! docs/architecture.md shows which module depends on which.
 //!
-//! High level: [`solve`]. Low level: [`Solver`] (reuses the symbolic
-//! factorization across solves and accepts a warm start).
+//! High level: [`solve`].
+//!
+//! ```
+//! let scene = elastocap_model::Scene::default_scene();
+//! let (solution, report) = elastocap_fe::solve(&scene).unwrap();
+//! assert!(solution.converged());
+//! // theta_d with its estimated discretization error
+//! let e = report.error_of("theta_d_deg");
+//! assert!(report.theta_d_deg > 40.0 && e < 1e-3);
+//! ```
+//!
+//! Low level: a [`Solver`] keeps the sparsity pattern and the symbolic
+//! factorization of its mesh layout, and warm-starts each re-solve from
+//! the last solution — a sweep costs one symbolic analysis:
+//!
+//! ```
+//! use elastocap_fe::{Settings, Solver};
+//! let scene = elastocap_model::Scene::default_scene();
+//! let mut solver = Solver::new(Settings::default()).unwrap();
+//! let first = solver.solve(&scene).unwrap();
+//! for k in 1..=5 {
+//!     let next = scene.with_volume(0.05 + 0.002 * k as f64).unwrap();
+//!     let sol = solver.update_scene(&next).unwrap();
+//!     assert!(sol.converged() && sol.mesh.layout == first.mesh.layout);
+//! }
+//! assert_eq!(solver.symbolic_analyses(), 1);
+//! ```
 
 // Element and sparse loops index several arrays with one counter.
 #![allow(clippy::needless_range_loop)]
 
-pub mod assembly;
+mod acceptance;
 pub mod branches;
-pub mod continuation;
-pub mod energy;
-pub mod initial_guess;
-pub mod linear;
-pub mod mesh;
-pub mod mesh_quality;
-pub mod newton;
-pub mod problem;
+mod budget;
+mod continuation;
+mod coords;
+mod estimate;
+mod mesh_quality;
+mod newton;
+pub mod path;
+mod plane_corrector;
+mod problem;
 pub mod profile;
 pub mod report;
+mod settings;
+mod solution;
+mod solver;
 pub mod triple_point;
 
-pub use continuation::Continuation;
-pub use newton::{Settings, Solution, SolveError, Solver, Status};
+pub mod internals;
+pub(crate) use internals::{assembly, energy, initial_guess, linear, mesh};
+
+pub use elastocap_model::MembraneLaw;
+pub use energy::EnergyTerm;
+pub use problem::Problem;
+pub use settings::{Settings, SettingsError};
+pub use solution::{Continuation, IterationRecord, Solution, SolveError, Status};
+pub use solver::{Request, Solver};
 
 use elastocap_model::{Report, Scene};
 
-/// Solve `scene` from the default initial guess with default settings.
+/// Solve `scene` cold with default settings, and report it.
 pub fn solve(scene: &Scene) -> Result<(Solution, Report), SolveError> {
-    let mut solver = Solver::new(Settings::from_scene(scene));
-    let sol = solver.solve(scene, None)?;
+    let mut solver = Solver::new(Settings::default())?;
+    let sol = solver.solve(scene)?;
     let rep = report::report(&sol);
     Ok((sol, rep))
 }

@@ -1,28 +1,45 @@
-//! `--profile`: the three curves as CSV (part, r, z, and for membrane nodes
-//! R, lambda_s, lambda_phi; nodal lambda_s is the mean of the adjacent
-//! elements', one-sided at the ends).
+//! The [`Profile`] of a solution (`--profile`): the three curves node by
+//! node; nodal lambda_s (and the tensions) are the means of the adjacent
+//! elements', one-sided at the ends.
+
+use elastocap_model::{Curve, MembraneLaw, Profile, ProfileRow};
 
 use crate::mesh::Part;
-use crate::newton::Solution;
+use crate::solution::Solution;
 use crate::triple_point::membrane_elements;
 
-pub fn csv(sol: &Solution) -> String {
+/// The solution's profile.
+pub fn profile(sol: &Solution) -> Profile {
     let c = sol.mesh.curves(&sol.u);
-    let mut out = String::from("part,r,z,R,lambda_s,lambda_phi\n");
-    for x in &c.drop {
-        out.push_str(&format!("drop,{:.15e},{:.15e},,,\n", x[0], x[1]));
+    let law = &sol.problem.law;
+    let mut rows = Vec::with_capacity(c.drop.len() + c.wet.len() + c.dry.len());
+    let arc = |pts: &[[f64; 2]]| -> Vec<f64> {
+        let mut s = vec![0.0; pts.len()];
+        for i in 1..pts.len() {
+            s[i] = s[i - 1] + (pts[i][0] - pts[i - 1][0]).hypot(pts[i][1] - pts[i - 1][1]);
+        }
+        s
+    };
+    for (x, s) in c.drop.iter().zip(arc(&c.drop)) {
+        rows.push(ProfileRow {
+            curve: Curve::Drop,
+            s,
+            r: x[0],
+            z: x[1],
+            r_ref: None,
+            lambda_s: None,
+            lambda_phi: None,
+            t_s: None,
+            t_phi: None,
+        });
     }
-    let els = membrane_elements(sol);
-    let wet: Vec<f64> = els
-        .iter()
-        .filter(|e| e.0 == Part::Wet)
-        .map(|e| e.2)
-        .collect();
-    let dry: Vec<f64> = els
-        .iter()
-        .filter(|e| e.0 == Part::Dry)
-        .map(|e| e.2)
-        .collect();
+    let els = membrane_elements(&sol.problem, &sol.mesh, &sol.u);
+    let stretch = |part: Part| -> Vec<f64> {
+        els.iter()
+            .filter(|e| e.part == part)
+            .map(|e| e.lambda_s)
+            .collect()
+    };
     let nodal = |ls: &[f64], i: usize| -> f64 {
         if i == 0 {
             ls[0]
@@ -32,28 +49,37 @@ pub fn csv(sol: &Solution) -> String {
             0.5 * (ls[i - 1] + ls[i])
         }
     };
-    for (i, x) in c.wet.iter().enumerate() {
-        let rr = c.wet_reference[i];
-        let lphi = if i == 0 { nodal(&wet, 0) } else { x[0] / rr };
-        out.push_str(&format!(
-            "wet,{:.15e},{:.15e},{:.15e},{:.15e},{:.15e}\n",
-            x[0],
-            x[1],
-            rr,
-            nodal(&wet, i),
-            lphi
-        ));
+    for (curve, part, pts, refs) in [
+        (Curve::Wet, Part::Wet, &c.wet, &c.wet_reference),
+        (Curve::Dry, Part::Dry, &c.dry, &c.dry_reference),
+    ] {
+        let ls = stretch(part);
+        for (i, (x, s)) in pts.iter().zip(arc(pts)).enumerate() {
+            let rr = refs[i];
+            let lambda_s = nodal(&ls, i);
+            // on the axis lambda_phi = lambda_s (isotropy at the centre)
+            let lambda_phi = if rr > 0.0 { x[0] / rr } else { lambda_s };
+            let (t_s, t_phi) = law.tensions(lambda_s, lambda_phi);
+            rows.push(ProfileRow {
+                curve,
+                s,
+                r: x[0],
+                z: x[1],
+                r_ref: Some(rr),
+                lambda_s: Some(lambda_s),
+                lambda_phi: Some(lambda_phi),
+                t_s: Some(t_s),
+                t_phi: Some(t_phi),
+            });
+        }
     }
-    for (i, x) in c.dry.iter().enumerate() {
-        let rr = c.dry_reference[i];
-        out.push_str(&format!(
-            "dry,{:.15e},{:.15e},{:.15e},{:.15e},{:.15e}\n",
-            x[0],
-            x[1],
-            rr,
-            nodal(&dry, i),
-            x[0] / rr
-        ));
+    Profile {
+        j: sol.problem.j,
+        rows,
     }
-    out
+}
+
+/// The profile as CSV.
+pub fn csv(sol: &Solution) -> String {
+    profile(sol).to_csv()
 }

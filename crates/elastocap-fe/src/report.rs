@@ -1,9 +1,9 @@
-//! The user-facing result: [`elastocap_model::Report`] from a [`Solution`].
+//! The user-facing result: an [`elastocap_model::Report`] from a [`Solution`].
 
-use elastocap_model::Report;
+use elastocap_model::{MembraneLaw, Report};
 
 use crate::mesh::Part;
-use crate::newton::Solution;
+use crate::solution::Solution;
 use crate::triple_point::{analyze, membrane_elements};
 
 /// Areas / (2 pi) of the wet and dry membrane, (3.13).
@@ -14,8 +14,7 @@ pub fn membrane_areas(sol: &Solution) -> (f64, f64) {
             continue;
         }
         let g = e.geometry(&e.gather(&sol.u));
-        let l = crate::energy::length(&g);
-        let omega = 0.5 * (g.xa[0] + g.xb[0]) * l;
+        let omega = 0.5 * (g.xa[0] + g.xb[0]) * g.length();
         if e.part == Part::Wet {
             wet += omega
         } else {
@@ -28,25 +27,33 @@ pub fn membrane_areas(sol: &Solution) -> (f64, f64) {
 /// Build the report of a solution.
 pub fn report(sol: &Solution) -> Report {
     let tp = analyze(sol);
-    let s = &sol.scene;
+    let pb = &sol.problem;
+    let s = pb.scene();
     let t_m = 0.5 * (tp.t_m_wet + tp.t_m_dry);
-    let tm: Vec<f64> = membrane_elements(sol).iter().map(|x| x.4).collect();
-    let (mn, mx) = tm
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-            (a.min(x), b.max(x))
-        });
+    // the spread of the mechanical tension over the membrane: (2.12) says
+    // uniform for an equibiaxial (I2) law
+    let els = membrane_elements(pb, &sol.mesh, &sol.u);
+    let (mn, mx) = els.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x.t_s), b.max(x.t_s))
+    });
+    let tm_variation = if pb.law.equibiaxial() {
+        (mx - mn) / t_m
+    } else {
+        f64::NAN
+    };
     let (ow, od) = membrane_areas(sol);
     // (3.15) with uniform T^m: T0 = T^m / (2 (Omega_wm + Omega_dm)) + 2 gamma_sv
     let t0_pred = t_m / (2.0 * (ow + od)) + 2.0 * s.gamma_sv();
     let z_apex = sol.mesh.curves(&sol.u).drop[0][1];
-    let beta = 0.5 * (sol.p - s.omega2.unwrap_or(0.0) * z_apex);
+    let beta = 0.5 * (sol.p - pb.omega2 * z_apex);
     Report {
         method: "fe".into(),
-        status: sol.status.as_str().into(),
-        kind: s.kind.name().into(),
-        volume: s.volume,
-        pretension: s.pretension,
+        status: sol.status,
+        reason: sol.reason.clone(),
+        checks_failed: sol.checks_failed.clone(),
+        kind: s.kind().name().into(),
+        volume: s.volume(),
+        pretension: s.pretension(),
         theta_d_deg: tp.theta_d.to_degrees(),
         theta_wm_deg: tp.theta_wm.to_degrees(),
         theta_dm_deg: tp.theta_dm.to_degrees(),
@@ -55,6 +62,7 @@ pub fn report(sol: &Solution) -> Report {
         t_m,
         contact_radius: tp.contact_radius,
         contact_reference: tp.contact_reference,
+        apex_height: z_apex,
         apex_curvature: beta,
         pressure: sol.p,
         energy: sol.energy,
@@ -62,13 +70,19 @@ pub fn report(sol: &Solution) -> Report {
         stretch_s_dry: tp.stretch_s_dry,
         stretch_jump: (tp.stretch_s_wet - tp.stretch_s_dry).abs() / tp.stretch_s_dry,
         force_balance_residual: tp.force_balance_residual,
-        tm_variation: (mx - mn) / t_m,
-        pretension_residual: (t0_pred - s.pretension).abs() / s.pretension,
+        tm_variation,
+        pretension_residual: if pb.law.equibiaxial() {
+            (t0_pred - s.pretension()).abs() / s.pretension()
+        } else {
+            f64::NAN
+        },
         newton_iterations: sol.iterations,
         kkt_residual: sol.kkt_residual,
         stable: sol.stable,
-        kkt_negative_eigenvalues: sol.kkt_inertia.negative,
-        elements: sol.mesh.layout.elements(),
-        effects: sol.effects.clone(),
+        kkt_negative_eigenvalues: Some(sol.kkt_inertia.negative),
+        elements: Some(sol.mesh.layout.elements()),
+        effects: sol.effects(),
+        errors: sol.errors.clone(),
+        solve_ms: sol.elapsed.as_secs_f64() * 1e3,
     }
 }

@@ -11,11 +11,11 @@
 //! first order. Stretches are element-wise constants, second-order at
 //! element midpoints, extrapolated linearly to the triple point.
 
-use elastocap_model::neumann;
+use elastocap_model::{neumann, MembraneLaw};
 
 use crate::mesh::{Element, Mesh, Part, LOCAL};
-use crate::newton::Solution;
 use crate::problem::Problem;
+use crate::solution::Solution;
 
 /// Quantities at the contact line.
 #[derive(Debug, Clone, Copy)]
@@ -27,9 +27,15 @@ pub struct TriplePoint {
     pub t_drop: f64,
     pub t_wm: f64,
     pub t_dm: f64,
-    /// mechanical tension T0^m lambda_s lambda_phi on each side
+    /// meridional mechanical tension T_s^m on each side (2.6)
     pub t_m_wet: f64,
     pub t_m_dry: f64,
+    /// hoop mechanical tension T_phi^m on each side
+    pub t_phi_m_wet: f64,
+    pub t_phi_m_dry: f64,
+    /// W / lambda_phi - T_s^m lambda_s on each side: (5.9) says equal
+    pub contact_invariant_wet: f64,
+    pub contact_invariant_dry: f64,
     pub stretch_s_wet: f64,
     pub stretch_s_dry: f64,
     pub stretch_phi: f64,
@@ -40,20 +46,39 @@ pub struct TriplePoint {
     pub force_balance_residual: f64,
 }
 
-/// Element-wise membrane data: (part, midpoint reference radius, lambda_s, lambda_phi at the midpoint, T^m).
-pub fn membrane_elements(sol: &Solution) -> Vec<(Part, f64, f64, f64, f64)> {
-    let t0m = sol.scene.mechanical_pretension();
-    sol.mesh
-        .elements
+/// One membrane element's midpoint data.
+#[derive(Debug, Clone, Copy)]
+pub struct MembraneElement {
+    pub part: Part,
+    /// midpoint reference radius
+    pub r_ref: f64,
+    pub lambda_s: f64,
+    /// lambda_phi at the midpoint
+    pub lambda_phi: f64,
+    /// mechanical tensions T_s^m, T_phi^m (2.6)
+    pub t_s: f64,
+    pub t_phi: f64,
+}
+
+/// Element-wise membrane data (stretches from the pre-stretched state).
+pub fn membrane_elements(problem: &Problem, mesh: &Mesh, u: &[f64]) -> Vec<MembraneElement> {
+    mesh.elements
         .iter()
         .filter(|e| e.part != Part::Drop)
         .map(|e| {
-            let g = e.geometry(&e.gather(&sol.u));
-            let l = crate::energy::length(&g);
-            let ls = l / (g.rb - g.ra);
+            let g = e.geometry(&e.gather(u));
+            let ls = g.length() / (g.rb - g.ra);
             let rm = 0.5 * (g.ra + g.rb);
             let lphi = 0.5 * (g.xa[0] + g.xb[0]) / rm;
-            (e.part, rm, ls, lphi, t0m * ls * lphi)
+            let (t_s, t_phi) = problem.law.tensions(ls, lphi);
+            MembraneElement {
+                part: e.part,
+                r_ref: rm,
+                lambda_s: ls,
+                lambda_phi: lphi,
+                t_s,
+                t_phi,
+            }
         })
         .collect()
 }
@@ -75,8 +100,9 @@ fn reaction(
 ) -> [f64; 2] {
     let mut f = [0.0; 2];
     let (o0, o1) = if node_b { (2, 3) } else { (0, 1) };
-    for t in &problem.terms {
-        if t.name() == crate::energy::Gravity::NAME_STR {
+    for t in problem.terms() {
+        // the liquid's load is added below in its local form
+        if !t.is_local() {
             continue;
         }
         let (_, g) = t.element_gradient(e, local);
@@ -85,7 +111,7 @@ fn reaction(
     }
     if e.part != Part::Dry && node_b {
         let sigma = crate::energy::liquid_side(e.part, problem.j);
-        let omega2 = problem.scene.omega2.unwrap_or(0.0);
+        let omega2 = problem.omega2;
         let (xa, xb) = ([local[0], local[1]], [local[2], local[3]]);
         let (dr, dz) = (xb[0] - xa[0], xb[1] - xa[1]);
         let l = dr.hypot(dz);
@@ -111,11 +137,14 @@ fn extrapolate(x1: f64, y1: f64, x2: f64, y2: f64, x: f64) -> f64 {
 
 /// Evaluate the triple point of a solution.
 pub fn analyze(sol: &Solution) -> TriplePoint {
-    let problem = Problem::new(&sol.scene);
-    let mesh: &Mesh = &sol.mesh;
+    analyze_state(&sol.problem, &sol.mesh, &sol.u, sol.p)
+}
+
+/// Evaluate the triple point of the state (u, p) on `mesh`.
+pub fn analyze_state(problem: &Problem, mesh: &Mesh, u: &[f64], p: f64) -> TriplePoint {
     let l = mesh.layout;
-    let c = mesh.curves(&sol.u);
-    let a_ref = sol.contact_reference();
+    let c = mesh.curves(u);
+    let a_ref = u[l.contact_reference()];
     let xt = c.drop[l.n_drop];
     let a = xt[0];
     let two_pi_a = 2.0 * std::f64::consts::PI * a;
@@ -123,13 +152,7 @@ pub fn analyze(sol: &Solution) -> TriplePoint {
     // drop: last element, triple point is node b
     let d0 = c.drop[l.n_drop - 1];
     let e = Element::cartesian(Part::Drop, l.n_drop - 1, (0.0, 0.0), false);
-    let fd = reaction(
-        &problem,
-        &e,
-        &[d0[0], d0[1], xt[0], xt[1], 0.0],
-        true,
-        sol.p,
-    );
+    let fd = reaction(problem, &e, &[d0[0], d0[1], xt[0], xt[1], 0.0], true, p);
     // wet: last element, triple point is node b
     let w0 = c.wet[l.n_wet - 1];
     let e = Element::cartesian(
@@ -138,23 +161,11 @@ pub fn analyze(sol: &Solution) -> TriplePoint {
         (c.wet_reference[l.n_wet - 1], a_ref),
         l.n_wet == 1,
     );
-    let fw = reaction(
-        &problem,
-        &e,
-        &[w0[0], w0[1], xt[0], xt[1], 0.0],
-        true,
-        sol.p,
-    );
+    let fw = reaction(problem, &e, &[w0[0], w0[1], xt[0], xt[1], 0.0], true, p);
     // dry: first element, triple point is node a
     let y1 = c.dry[1];
     let e = Element::cartesian(Part::Dry, 0, (a_ref, c.dry_reference[1]), false);
-    let fy = reaction(
-        &problem,
-        &e,
-        &[xt[0], xt[1], y1[0], y1[1], 0.0],
-        false,
-        sol.p,
-    );
+    let fy = reaction(problem, &e, &[xt[0], xt[1], y1[0], y1[1], 0.0], false, p);
     let td = [-fd[0] / two_pi_a, -fd[1] / two_pi_a];
     let tw = [-fw[0] / two_pi_a, -fw[1] / two_pi_a];
     let ty = [-fy[0] / two_pi_a, -fy[1] / two_pi_a];
@@ -167,15 +178,17 @@ pub fn analyze(sol: &Solution) -> TriplePoint {
     let t_wm = tw[0].hypot(tw[1]);
     let t_dm = ty[0].hypot(ty[1]);
     // stretches: element midpoints, extrapolated to R = A
-    let els = membrane_elements(sol);
-    let wet: Vec<_> = els.iter().filter(|x| x.0 == Part::Wet).collect();
-    let dry: Vec<_> = els.iter().filter(|x| x.0 == Part::Dry).collect();
+    let els = membrane_elements(problem, mesh, u);
+    let wet: Vec<_> = els.iter().filter(|x| x.part == Part::Wet).collect();
+    let dry: Vec<_> = els.iter().filter(|x| x.part == Part::Dry).collect();
     let (w1, w2) = (wet[wet.len() - 1], wet[wet.len() - 2]);
     let (y1, y2) = (dry[0], dry[1]);
-    let stretch_s_wet = extrapolate(w1.1, w1.2, w2.1, w2.2, a_ref);
-    let stretch_s_dry = extrapolate(y1.1, y1.2, y2.1, y2.2, a_ref);
+    let stretch_s_wet = extrapolate(w1.r_ref, w1.lambda_s, w2.r_ref, w2.lambda_s, a_ref);
+    let stretch_s_dry = extrapolate(y1.r_ref, y1.lambda_s, y2.r_ref, y2.lambda_s, a_ref);
     let stretch_phi = a / a_ref;
-    let t0m = sol.scene.mechanical_pretension();
+    let law = &problem.law;
+    let (t_m_wet, t_phi_m_wet) = law.tensions(stretch_s_wet, stretch_phi);
+    let (t_m_dry, t_phi_m_dry) = law.tensions(stretch_s_dry, stretch_phi);
     let r = neumann::residual(j, theta_d, theta_wm, theta_dm, t_wm, t_dm);
     TriplePoint {
         theta_d,
@@ -184,8 +197,12 @@ pub fn analyze(sol: &Solution) -> TriplePoint {
         t_drop,
         t_wm,
         t_dm,
-        t_m_wet: t0m * stretch_s_wet * stretch_phi,
-        t_m_dry: t0m * stretch_s_dry * stretch_phi,
+        t_m_wet,
+        t_m_dry,
+        t_phi_m_wet,
+        t_phi_m_dry,
+        contact_invariant_wet: law.contact_invariant(stretch_s_wet, stretch_phi),
+        contact_invariant_dry: law.contact_invariant(stretch_s_dry, stretch_phi),
         stretch_s_wet,
         stretch_s_dry,
         stretch_phi,

@@ -1,9 +1,12 @@
 //! Every energy term's gradient and Hessian against central finite differences.
 
-use elastocap_fe::assembly::{Assembly, HessianPattern, Order};
-use elastocap_fe::energy::{DropSurface, EnergyTerm, Gravity, I2Strain, MembraneSurface, Volume};
-use elastocap_fe::initial_guess::spherical_cap;
-use elastocap_fe::mesh::{Layout, Mesh};
+use elastocap_fe::internals::assembly::{Assembly, HessianPattern, Order};
+use elastocap_fe::internals::energy::{
+    DropSurface, EnergyTerm, Gravity, I2Strain, MembraneSurface, Volume,
+};
+use elastocap_fe::internals::initial_guess::spherical_cap;
+use elastocap_fe::internals::mesh::{Layout, Mesh, MeshFamily};
+use elastocap_fe::Problem;
 use elastocap_model::Scene;
 
 fn perturbed_state(kind: &str) -> (Mesh, Vec<f64>) {
@@ -12,7 +15,9 @@ fn perturbed_state(kind: &str) -> (Mesh, Vec<f64>) {
     ))
     .unwrap();
     let layout = Layout::from_total(30);
-    let (mesh, mut u, _) = spherical_cap(&scene, layout, None).unwrap();
+    let problem = Problem::new(&scene);
+    let (mesh, mut u, _) =
+        spherical_cap(&problem, layout, MeshFamily::new(layout, 0.25), None).unwrap();
     // deterministic, smooth-ish perturbation of every unknown
     for (k, x) in u.iter_mut().enumerate() {
         *x += 2e-3 * ((k as f64 * 1.7).sin() + 0.3 * (k as f64 * 0.31).cos());

@@ -9,9 +9,11 @@
 //! - [`neumann`], [`zero_gravity`]: the triple-point balance and the closed form.
 
 pub mod error;
+mod field;
 pub mod material;
 pub mod neumann;
 pub mod outcome;
+pub mod profile;
 pub mod report;
 pub mod scene;
 pub mod zero_gravity;
@@ -19,5 +21,6 @@ pub mod zero_gravity;
 pub use error::SceneError;
 pub use material::{Law, Material, MembraneLaw};
 pub use outcome::{Check, CheckFailure, FoldMechanism, NoEquilibrium, Status};
+pub use profile::{Curve, Profile, ProfileRow};
 pub use report::{Errors, Report};
 pub use scene::{Budget, Kind, MeshSpec, Parameter, Scene, Surface};

@@ -12,7 +12,7 @@ use num_dual::{DualNum, DualSVec64};
 use serde::Serialize;
 
 use crate::error::SceneError;
-use crate::scene::{checked, unknown_value, MAX_MAGNITUDE};
+use crate::field::{checked, unknown_value, MAX_MAGNITUDE};
 
 /// What `membrane.material` may be.
 pub const ALLOWED_MATERIAL: &str = "\"i2\" (the paper's I2 membrane, the default)";

@@ -31,6 +31,22 @@ pub fn closure_cosines(t_wm: f64, t_dm: f64) -> Option<(f64, f64)> {
     }
 }
 
+/// [`closure_cosines`] for one uniform mechanical tension T^m (5.13):
+/// T_wm = T^m + gamma_wet, T_dm = T^m + gamma_dry, with the difference
+/// T_dm^2 - T_wm^2 = (gamma_dry - gamma_wet)(T_dm + T_wm) formed exactly, so
+/// that at large tensions (1e5) rounding cannot open a closed triangle.
+pub fn closure_cosines_uniform(t_m: f64, gamma_wet: f64, gamma_dry: f64) -> Option<(f64, f64)> {
+    let (t_wm, t_dm) = (t_m + gamma_wet, t_m + gamma_dry);
+    let diff = (gamma_dry - gamma_wet) * (t_dm + t_wm);
+    let c_wm = (diff - 1.0) / (2.0 * t_wm);
+    let c_dm = (diff + 1.0) / (2.0 * t_dm);
+    if t_wm > 0.0 && t_dm > 0.0 && c_wm.abs() <= 1.0 && c_dm.abs() <= 1.0 {
+        Some((c_wm, c_dm))
+    } else {
+        None
+    }
+}
+
 /// Membrane angles from the drop angle and the two total tensions:
 /// th_k = -j th_d + j arccos(c_k) (ERRATA item 1). Returns (th_wm, th_dm).
 pub fn membrane_angles(j: f64, theta_d: f64, t_wm: f64, t_dm: f64) -> Option<(f64, f64)> {
@@ -56,6 +72,15 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn uniform_closure_is_exact_at_large_tensions() {
+        // gamma_sv = 0.5, Young 175 deg: T_dm - T_wm = cos 175 deg, T ~ 1e5
+        let (gsv, gsl) = (0.5, 0.5 - 175f64.to_radians().cos());
+        let (c_wm, _) = closure_cosines_uniform(1e5, gsv + gsl, 2.0 * gsv).unwrap();
+        assert!((c_wm - 175f64.to_radians().cos()).abs() < 1e-4);
+        assert!(closure_cosines_uniform(0.2, 0.0, 0.0).is_none());
     }
 
     #[test]

@@ -38,6 +38,21 @@ pub fn follow_arclength<B: Branch>(
     opts: &Options,
     keep_steps: bool,
 ) -> Path<B::State, B::Failure> {
+    follow_arclength_revisiting(b, start, lambda0, targets, &[], opts, keep_steps)
+}
+
+/// [`follow_arclength`]; with `through_folds`, the values landed on past
+/// each fold are `targets` and `revisit` (e.g. the values a sweep reached
+/// before the path began).
+pub fn follow_arclength_revisiting<B: Branch>(
+    b: &mut B,
+    start: B::State,
+    lambda0: f64,
+    targets: &[f64],
+    revisit: &[f64],
+    opts: &Options,
+    keep_steps: bool,
+) -> Path<B::State, B::Failure> {
     let mut path = Path {
         points: Vec::new(),
         folds: Vec::new(),
@@ -167,8 +182,12 @@ pub fn follow_arclength<B: Branch>(
             let top = fold::locate(b, &t, t_lambda, &p1.y, p1.lambda, scale, dir, tri);
             // targets under the top are reached on the near side first
             land_between(b, &mut path, &mut pending, &p1, &top, dir, scale, keep_steps);
-            let stable_before = b.stable(&p1.state);
-            let stable_after = b.stable(&q.state);
+            // the top may lie before p1 (lambda still grew to p1 past it)
+            let (stable_before, stable_after) = if top.hh < 0.0 {
+                (b.stable(&p0.state), b.stable(&p1.state))
+            } else {
+                (b.stable(&p1.state), b.stable(&q.state))
+            };
             path.folds.push(Fold {
                 lambda: top.lambda,
                 state: top.state.clone(),
@@ -188,10 +207,12 @@ pub fn follow_arclength<B: Branch>(
             dir = -dir;
             pending = targets
                 .iter()
+                .chain(revisit)
                 .copied()
                 .filter(|&v| dir * (v - top.lambda) > 0.0)
                 .collect();
             pending.sort_by(|a, c| (dir * a).total_cmp(&(dir * c)));
+            pending.dedup();
             let top_point = Point {
                 y: b.coords(&top.state),
                 lambda: top.lambda,

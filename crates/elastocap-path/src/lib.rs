@@ -18,7 +18,7 @@ pub mod arclength;
 pub mod fold;
 pub mod natural;
 
-pub use arclength::follow_arclength;
+pub use arclength::{follow_arclength, follow_arclength_revisiting};
 pub use natural::follow_natural;
 
 /// A one-parameter family of systems F(x, lambda) = 0, as the path

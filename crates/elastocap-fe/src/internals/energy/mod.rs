@@ -29,6 +29,11 @@ pub use volume::Volume;
 pub trait Density {
     /// Name reported in the output's `effects`.
     const NAME: &'static str;
+    /// True when an element's value is its own (surface, strain energy);
+    /// false when the elements split one closed-curve integral (the
+    /// liquid's volume and weight), so that an element's gradient is not
+    /// the physical force on its nodes.
+    const LOCAL: bool = true;
     /// Whether elements of `part` carry this term.
     fn applies(&self, part: Part) -> bool;
     /// The element's contribution, as a function of its geometry.
@@ -38,6 +43,8 @@ pub trait Density {
 /// Anything that adds value, gradient and Hessian entries to an assembly.
 pub trait EnergyTerm: Send + Sync {
     fn name(&self) -> &'static str;
+    /// See [`Density::LOCAL`].
+    fn is_local(&self) -> bool;
     fn add_to(&self, mesh: &Mesh, u: &[f64], pattern: &HessianPattern, asm: &mut Assembly);
     /// This term's part of the value, per element (for reports and tests).
     fn element_values(&self, mesh: &Mesh, u: &[f64]) -> Vec<f64>;
@@ -49,6 +56,10 @@ pub trait EnergyTerm: Send + Sync {
 impl<T: Density + Send + Sync> EnergyTerm for T {
     fn name(&self) -> &'static str {
         T::NAME
+    }
+
+    fn is_local(&self) -> bool {
+        T::LOCAL
     }
 
     fn add_to(&self, mesh: &Mesh, u: &[f64], pattern: &HessianPattern, asm: &mut Assembly) {

@@ -15,6 +15,7 @@ pub struct Volume {
 }
 
 impl Density for Volume {
+    const LOCAL: bool = false;
     const NAME: &'static str = "volume_constraint";
     fn applies(&self, part: Part) -> bool {
         part != Part::Dry

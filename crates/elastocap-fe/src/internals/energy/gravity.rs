@@ -17,12 +17,8 @@ pub struct Gravity {
     pub j: f64,
 }
 
-impl Gravity {
-    /// The term's name, for code that must single it out.
-    pub const NAME_STR: &'static str = "gravity";
-}
-
 impl Density for Gravity {
+    const LOCAL: bool = false;
     const NAME: &'static str = "gravity";
     fn applies(&self, part: Part) -> bool {
         part != Part::Dry

@@ -47,15 +47,31 @@ impl Layout {
 
     /// A quarter of the elements to the dry membrane (graded towards the
     /// triple point), `drop_share` to the drop, the rest to the wet membrane.
+    /// Counts are rounded to multiples of 4 where the total allows, so that
+    /// the two coarser levels of the nested iteration halve every part
+    /// exactly (the error estimate compares meshes of h and 2h).
     pub fn split(elements: usize, drop_share: f64) -> Layout {
         let drop_share = drop_share.clamp(0.2, 0.6);
-        let n_drop = ((drop_share * elements as f64).round() as usize).max(8);
-        let n_wet = (((0.75 - drop_share) * elements as f64).round() as usize).max(8);
+        let q = if elements >= 96 { 4.0 } else { 1.0 };
+        let round = |x: f64| ((x / q).round() * q) as usize;
+        let n_drop = round(drop_share * elements as f64).max(8);
+        let n_wet = round((0.75 - drop_share) * elements as f64).max(8);
         let n_dry = elements.saturating_sub(n_drop + n_wet).max(8);
         Layout {
             n_drop,
             n_wet,
             n_dry,
+        }
+    }
+
+    /// The layout with half the elements in every part (rounded up, at
+    /// least 8 per part).
+    pub fn halved(&self) -> Layout {
+        let h = |n: usize| n.div_ceil(2).max(8);
+        Layout {
+            n_drop: h(self.n_drop),
+            n_wet: h(self.n_wet),
+            n_dry: h(self.n_dry),
         }
     }
     pub fn elements(&self) -> usize {
@@ -394,10 +410,41 @@ impl Element {
     }
 }
 
+impl<D: num_dual::DualNum<Primitive = f64> + Copy> Geometry<D> {
+    /// Segment length |x_b - x_a|.
+    pub fn length(&self) -> D {
+        let dr = self.xb[0] - self.xa[0];
+        let dz = self.xb[1] - self.xa[1];
+        (dr * dr + dz * dz).sqrt()
+    }
+}
+
 /// Height of the vertex of z = c0 + c2 r^2 through nodes 1 and 2.
 pub fn apex_height<D: num_dual::DualNum<Primitive = f64> + Copy>(x1: [D; 2], x2: [D; 2]) -> D {
     let (q1, q2) = (x1[0] * x1[0], x2[0] * x2[0]);
     x1[1] + (x1[1] - x2[1]) * q1 / (q2 - q1)
+}
+
+/// The reference parameters shared by every level of a nested iteration:
+/// the contact radius the dry grading was built for and the grading's
+/// exponent, so that a coarse level's nodes are every other node of the
+/// next finer level.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshFamily {
+    pub a_ref: f64,
+    /// dry nodes at xi = (e^{k s} - 1)/(e^k - 1), s = j / n_dry
+    pub k: f64,
+}
+
+impl MeshFamily {
+    /// The family whose finest layout is `finest`: the first dry element
+    /// matches the wet ones at `a_ref`.
+    pub fn new(finest: Layout, a_ref: f64) -> MeshFamily {
+        MeshFamily {
+            a_ref,
+            k: grading_exponent(finest.n_dry, a_ref, a_ref / finest.n_wet as f64),
+        }
+    }
 }
 
 /// The whole mesh: layout, drop guide and membrane reference parameters.
@@ -409,26 +456,24 @@ pub struct Mesh {
     pub xi_wet: Vec<f64>,
     /// dry nodes at R = A + (1 - A) xi
     pub xi_dry: Vec<f64>,
-    /// contact radius the dry grading was built for (kept across refinements)
-    pub a_ref: f64,
+    pub family: MeshFamily,
     pub elements: Vec<Element>,
 }
 
 impl Mesh {
-    /// A mesh with uniform wet nodes and dry nodes graded geometrically from
-    /// the triple point so that the first dry element matches the wet ones
-    /// at the reference contact radius `a_ref`.
-    pub fn new(layout: Layout, guide: DropGuide, a_ref: f64) -> Mesh {
+    /// A mesh with uniform wet nodes and dry nodes graded geometrically
+    /// from the triple point (the family's grading).
+    pub fn new(layout: Layout, guide: DropGuide, family: MeshFamily) -> Mesh {
         let xi_wet = (0..=layout.n_wet)
             .map(|i| i as f64 / layout.n_wet as f64)
             .collect();
-        let xi_dry = dry_grading(layout.n_dry, a_ref, a_ref / layout.n_wet as f64);
+        let xi_dry = dry_grading(layout.n_dry, family.k);
         let mut m = Mesh {
             layout,
             guide,
             xi_wet,
             xi_dry,
-            a_ref,
+            family,
             elements: Vec::new(),
         };
         m.build_elements();
@@ -573,37 +618,56 @@ impl Mesh {
 
 /// Interpolate a state onto a mesh of another layout (nested iteration):
 /// the drop resampled at equal arc length, membrane positions linear in R.
+/// Linear in the node counts (one merge-like pass per curve).
 pub fn prolongate(coarse: &Mesh, u: &[f64], layout: Layout) -> (Mesh, Vec<f64>) {
     let c = coarse.curves(u);
     let lc = coarse.layout;
     let a = u[lc.contact_reference()];
     let guide = DropGuide::equal_arc_length(&c.drop, layout.n_drop);
-    let fine = Mesh::new(layout, guide, coarse.a_ref);
+    let fine = Mesh::new(layout, guide, coarse.family);
     let mut v = vec![0.0; layout.n_unknowns()];
     v[layout.r_t()] = u[lc.r_t()];
     v[layout.z_t()] = u[lc.z_t()];
     v[layout.z_centre()] = u[lc.z_centre()];
     v[layout.contact_reference()] = a;
-    let interp = |refs: &[f64], pts: &[[f64; 2]], r: f64| -> [f64; 2] {
-        let k = match refs.iter().position(|&x| x >= r) {
-            Some(0) => 1,
-            Some(k) => k,
-            None => refs.len() - 1,
-        };
-        let t = (r - refs[k - 1]) / (refs[k] - refs[k - 1]);
-        [
-            pts[k - 1][0] + t * (pts[k][0] - pts[k - 1][0]),
-            pts[k - 1][1] + t * (pts[k][1] - pts[k - 1][1]),
-        ]
+    // a cursor that only moves forward: the fine radii increase
+    struct Cursor<'a> {
+        refs: &'a [f64],
+        pts: &'a [[f64; 2]],
+        k: usize,
+    }
+    impl Cursor<'_> {
+        fn at(&mut self, r: f64) -> [f64; 2] {
+            let n = self.refs.len();
+            while self.k + 1 < n - 1 && self.refs[self.k + 1] < r {
+                self.k += 1;
+            }
+            let (k0, k1) = (self.k, self.k + 1);
+            let t = (r - self.refs[k0]) / (self.refs[k1] - self.refs[k0]);
+            [
+                self.pts[k0][0] + t * (self.pts[k1][0] - self.pts[k0][0]),
+                self.pts[k0][1] + t * (self.pts[k1][1] - self.pts[k0][1]),
+            ]
+        }
+    }
+    let mut wet = Cursor {
+        refs: &c.wet_reference,
+        pts: &c.wet,
+        k: 0,
     };
     for i in 1..layout.n_wet {
-        let x = interp(&c.wet_reference, &c.wet, a * fine.xi_wet[i]);
+        let x = wet.at(a * fine.xi_wet[i]);
         v[layout.wet_r(i)] = x[0];
         v[layout.wet_r(i) + 1] = x[1];
     }
+    let mut dry = Cursor {
+        refs: &c.dry_reference,
+        pts: &c.dry,
+        k: 0,
+    };
     for j in 1..layout.n_dry {
         let (c0, k) = fine.dry_reference(j);
-        let x = interp(&c.dry_reference, &c.dry, c0 + k * a);
+        let x = dry.at(c0 + k * a);
         v[layout.dry_r(j)] = x[0];
         v[layout.dry_r(j) + 1] = x[1];
     }
@@ -620,9 +684,10 @@ pub struct Curves {
     pub dry_reference: Vec<f64>,
 }
 
-/// xi_j = (e^{k s} - 1)/(e^k - 1), s = j/n, with k >= 0 chosen so that the
-/// first dry element's reference length (1 - A) xi_1 is about `h_first`.
-fn dry_grading(n: usize, a_ref: f64, h_first: f64) -> Vec<f64> {
+/// The exponent k >= 0 of xi(s) = (e^{k s} - 1)/(e^k - 1), s = j/n, for
+/// which the first dry element's reference length (1 - A) xi_1 is about
+/// `h_first`.
+fn grading_exponent(n: usize, a_ref: f64, h_first: f64) -> f64 {
     let span = 1.0 - a_ref;
     let first = |k: f64| {
         if k < 1e-12 {
@@ -631,22 +696,26 @@ fn dry_grading(n: usize, a_ref: f64, h_first: f64) -> Vec<f64> {
             span * ((k / n as f64).exp_m1() / k.exp_m1())
         }
     };
-    let mut k = 0.0;
-    if first(0.0) > h_first {
-        let (mut lo, mut hi) = (0.0, 1.0);
-        while first(hi) > h_first && hi < 200.0 {
-            hi *= 2.0;
-        }
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if first(mid) > h_first {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        k = 0.5 * (lo + hi);
+    if first(0.0) <= h_first {
+        return 0.0;
     }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    while first(hi) > h_first && hi < 200.0 {
+        hi *= 2.0;
+    }
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if first(mid) > h_first {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Dry grading xi_j = (e^{k s} - 1)/(e^k - 1), s = j/n.
+fn dry_grading(n: usize, k: f64) -> Vec<f64> {
     (0..=n)
         .map(|j| {
             let s = j as f64 / n as f64;
@@ -687,10 +756,16 @@ mod tests {
 
     #[test]
     fn grading_is_monotone_and_matches_first_element() {
-        let xi = dry_grading(100, 0.05, 0.05 / 75.0);
+        let xi = dry_grading(100, grading_exponent(100, 0.05, 0.05 / 75.0));
         assert!((xi[0]).abs() < 1e-15 && (xi[100] - 1.0).abs() < 1e-12);
         assert!(xi.windows(2).all(|w| w[1] > w[0]));
         let first = 0.95 * xi[1];
         assert!((first / (0.05 / 75.0) - 1.0).abs() < 1e-6);
+        // a coarse level's nodes are every other node of the fine one
+        let k = grading_exponent(100, 0.05, 0.05 / 75.0);
+        let (fine, coarse) = (dry_grading(100, k), dry_grading(50, k));
+        for j in 0..=50 {
+            assert!((coarse[j] - fine[2 * j]).abs() < 1e-15);
+        }
     }
 }

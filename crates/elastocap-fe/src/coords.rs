@@ -1,0 +1,103 @@
+//! Coordinates of an FE state for the path follower: the node positions
+//! (r, z) of the drop, wet and dry membrane, the contact reference A and
+//! the scaled multiplier p. They do not depend on the drop's guide, so a
+//! secant between two states stays meaningful across re-guiding; they are
+//! affine in the unknowns, so a plane in them is a linear constraint.
+
+use crate::mesh::{Mesh, NodeMap, NONE};
+
+/// How node positions and p enter the coordinate vector.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BranchCoords {
+    /// p is divided by this (positions are O(1) already)
+    pub p_scale: f64,
+}
+
+/// The node maps of a mesh in coordinate order (each gives two coordinates;
+/// the wet centre gives only z, flagged by `centre`).
+fn nodes(mesh: &Mesh) -> Vec<(NodeMap, bool)> {
+    let l = mesh.layout;
+    let mut v = Vec::with_capacity(l.n_drop + l.n_wet + l.n_dry);
+    for i in 1..=l.n_drop {
+        v.push((mesh.drop_node(i), false));
+    }
+    v.push((mesh.wet_node(0), true));
+    for i in 1..l.n_wet {
+        v.push((mesh.wet_node(i), false));
+    }
+    for j in 1..l.n_dry {
+        v.push((mesh.dry_node(j), false));
+    }
+    v
+}
+
+impl BranchCoords {
+    /// The coordinates of (u, p).
+    pub fn of(&self, mesh: &Mesh, u: &[f64], p: f64) -> Vec<f64> {
+        let mut y = Vec::with_capacity(2 * mesh.layout.elements() + 2);
+        for (m, centre) in nodes(mesh) {
+            let x = m.eval(u);
+            if !centre {
+                y.push(x[0]);
+            }
+            y.push(x[1]);
+        }
+        y.push(u[mesh.layout.contact_reference()]);
+        y.push(p / self.p_scale);
+        y
+    }
+
+    /// d(n . y)/du and d(n . y)/dp for a normal `n` in coordinates.
+    pub fn plane_gradient(&self, mesh: &Mesh, n: &[f64]) -> (Vec<f64>, f64) {
+        let mut g = vec![0.0; mesh.layout.n_unknowns()];
+        let mut c = 0;
+        for (m, centre) in nodes(mesh) {
+            let (nr, nz) = if centre {
+                (0.0, n[c])
+            } else {
+                (n[c], n[c + 1])
+            };
+            c += if centre { 1 } else { 2 };
+            for &(k, coef) in &m.terms {
+                if k != NONE {
+                    g[k] += nr * coef[0] + nz * coef[1];
+                }
+            }
+        }
+        g[mesh.layout.contact_reference()] += n[c];
+        (g, n[c + 1] / self.p_scale)
+    }
+
+    /// (u, p) moved by `dy` in coordinates: membrane nodes, the triple
+    /// point, A and p directly; interior drop nodes along their normals
+    /// (the tangential part of a drop node's move is a re-spacing).
+    pub fn shift(&self, mesh: &Mesh, u: &[f64], p: f64, dy: &[f64]) -> (Vec<f64>, f64) {
+        let l = mesh.layout;
+        let mut v = u.to_vec();
+        let t = 2 * (l.n_drop - 1);
+        let d_t = [dy[t], dy[t + 1]];
+        v[l.r_t()] += d_t[0];
+        v[l.z_t()] += d_t[1];
+        for i in 1..l.n_drop {
+            let (dr, dz) = (dy[2 * (i - 1)], dy[2 * (i - 1) + 1]);
+            let w = mesh.guide.w[i];
+            let n = mesh.guide.normal[i];
+            v[l.h(i)] += n[0] * (dr - w * d_t[0]) + n[1] * (dz - w * d_t[1]);
+        }
+        let mut c = 2 * l.n_drop;
+        v[l.z_centre()] += dy[c];
+        c += 1;
+        for i in 1..l.n_wet {
+            v[l.wet_r(i)] += dy[c];
+            v[l.wet_r(i) + 1] += dy[c + 1];
+            c += 2;
+        }
+        for j in 1..l.n_dry {
+            v[l.dry_r(j)] += dy[c];
+            v[l.dry_r(j) + 1] += dy[c + 1];
+            c += 2;
+        }
+        v[l.contact_reference()] += dy[c];
+        (v, p + dy[c + 1] * self.p_scale)
+    }
+}

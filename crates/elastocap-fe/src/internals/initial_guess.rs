@@ -1,0 +1,116 @@
+//! The default initial guess: a spherical cap at the Young angle (90 deg
+//! without surface energies) on the flat pre-stretched membrane.
+
+use elastocap_model::zero_gravity::cap_volume_factor;
+
+use crate::mesh::{DropGuide, Layout, Mesh, MeshFamily};
+use crate::problem::Problem;
+
+/// Largest contact radius the flat-membrane guess may have.
+const A_MAX: f64 = 0.75;
+
+/// Why there is no cap guess for a scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GuessError {
+    /// even a 179 deg cap of this volume reaches past r = 0.75: start from
+    /// a smaller drop (continuation in volume)
+    TooLarge { volume: f64 },
+}
+
+/// The cap angle for `volume`: `angle` (or the problem's default), raised
+/// until the cap's contact radius is at most 0.75.
+fn cap_angle(volume: f64, angle: f64) -> Result<f64, GuessError> {
+    let radius = |th: f64| cap_radius(volume, th);
+    if radius(angle) <= A_MAX {
+        return Ok(angle);
+    }
+    let hi_limit = 179f64.to_radians();
+    if radius(hi_limit) > A_MAX {
+        return Err(GuessError::TooLarge { volume });
+    }
+    let (mut lo, mut hi) = (angle, hi_limit);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if radius(mid) > A_MAX {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    Ok(hi)
+}
+
+/// The layout of `elements` elements for `problem`: the drop's share from
+/// the default cap (whatever the initial angle of a solve, so that starts
+/// from different caps reach the same discrete minimum): three quarters
+/// split between drop and wet membrane in proportion to the cap's arc
+/// length and contact radius.
+pub fn layout(problem: &Problem, elements: usize) -> Layout {
+    let theta = cap_angle(problem.target_volume, problem.default_angle)
+        .unwrap_or(std::f64::consts::FRAC_PI_2);
+    let arc = theta / theta.sin();
+    Layout::split(elements, 0.75 * arc / (arc + 1.0))
+}
+
+/// Contact radius of a spherical cap of volume `v` and contact angle `theta`.
+pub fn cap_radius(v: f64, theta: f64) -> f64 {
+    (v / (std::f64::consts::PI * cap_volume_factor(theta))).cbrt()
+}
+
+/// The largest volume a cap guess exists for (a 179 deg cap of contact radius 0.75).
+pub fn largest_cap_volume() -> f64 {
+    let th = 179f64.to_radians();
+    std::f64::consts::PI * A_MAX.powi(3) * cap_volume_factor(th)
+}
+
+/// The contact radius the mesh family of `problem` is graded for: the
+/// default cap's (0.75 when no cap fits), so that the mesh depends on the
+/// scene and the element count only — a warm-started re-solve and a cold
+/// solve of the same scene use the same mesh.
+pub fn reference_radius(problem: &Problem) -> f64 {
+    let v = problem.target_volume;
+    cap_angle(v, problem.default_angle).map_or(A_MAX, |th| cap_radius(v, th))
+}
+
+/// Mesh, unknowns and multiplier of the cap guess at the problem's volume.
+/// `angle` (radians) defaults to the problem's; the mesh belongs to
+/// `family` (the nested iteration's grading).
+pub fn spherical_cap(
+    problem: &Problem,
+    layout: Layout,
+    family: MeshFamily,
+    angle: Option<f64>,
+) -> Result<(Mesh, Vec<f64>, f64), GuessError> {
+    let j = problem.j;
+    let v = problem.target_volume;
+    let theta = cap_angle(v, angle.unwrap_or(problem.default_angle))?;
+    let a = cap_radius(v, theta);
+    let rd = a / theta.sin();
+    let n = layout.n_drop;
+    let mut pts: Vec<[f64; 2]> = (0..=n)
+        .map(|i| {
+            let phi = theta * i as f64 / n as f64;
+            [rd * phi.sin(), j * rd * (phi.cos() - theta.cos())]
+        })
+        .collect();
+    pts[0][0] = 0.0;
+    pts[n] = [a, 0.0];
+    let z_apex = pts[0][1];
+    let mesh = Mesh::new(layout, DropGuide::through(pts), family);
+    let mut u = vec![0.0; layout.n_unknowns()];
+    u[layout.r_t()] = a;
+    u[layout.z_t()] = 0.0;
+    u[layout.z_centre()] = 0.0;
+    for i in 1..layout.n_wet {
+        u[layout.wet_r(i)] = a * mesh.xi_wet[i];
+    }
+    for jn in 1..layout.n_dry {
+        let (c, k) = mesh.dry_reference(jn);
+        u[layout.dry_r(jn)] = c + k * a;
+    }
+    u[layout.contact_reference()] = a;
+    // pressure at z = 0: Laplace pressure at the apex plus the hydrostatic head
+    let beta = theta.sin() / a;
+    let p = 2.0 * beta + problem.omega2 * z_apex;
+    Ok((mesh, u, p))
+}

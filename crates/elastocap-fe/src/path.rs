@@ -1,0 +1,347 @@
+//! Path following in one scene parameter (sweeps): the branch of a scene
+//! followed through requested values, warm-started point to point on one
+//! mesh layout (one symbolic analysis), with step control between values,
+//! a fold located by pseudo-arclength where the natural path stalls, and —
+//! on request — the branch followed around the fold, every point marked
+//! with its stability (KKT inertia). Each reported point is a full solve
+//! result: remeshed for its own scene (it equals a cold solve's), checked,
+//! and with its error estimate.
+
+use std::sync::Arc;
+
+use elastocap_model::{NoEquilibrium, Parameter, Scene};
+use elastocap_path::{End, Options};
+
+use crate::budget::Clock;
+use crate::continuation::{solution_from_state, FeBranch, FeState};
+use crate::coords::BranchCoords;
+use crate::problem::Problem;
+use crate::solution::{Solution, SolveError, Status};
+use crate::solver::Solver;
+
+/// What to follow.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathRequest {
+    pub parameter: Parameter,
+    /// the requested values, in path order
+    pub values: Vec<f64>,
+    /// step in ln(value) (a parameter over decades: the volume) rather than in the value
+    pub log: bool,
+    /// follow the branch around folds (pseudo-arclength), reporting the
+    /// requested values met again on the far side
+    pub through_folds: bool,
+}
+
+/// One point of a path: a requested value and its solution (or why none).
+#[derive(Debug, Clone)]
+pub struct PathPoint {
+    pub value: f64,
+    /// the solve result at `value`; `None` when no equilibrium was reached
+    pub solution: Option<Solution>,
+    /// when `solution` is `None`: how the attempt ended
+    pub status: Status,
+    pub reason: Option<NoEquilibrium>,
+    /// the KKT inertia says a minimum (volume-controlled stability)
+    pub stable: Option<bool>,
+    /// on the far side of a fold (`through_folds`)
+    pub past_fold: bool,
+}
+
+/// A fold met by the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathFold {
+    /// the parameter's extreme value (V_max for the volume)
+    pub value: f64,
+    /// the stability just before and just after the fold, as found
+    pub stable_before: Option<bool>,
+    pub stable_after: Option<bool>,
+}
+
+/// The followed path.
+#[derive(Debug, Clone)]
+pub struct Path {
+    pub points: Vec<PathPoint>,
+    pub folds: Vec<PathFold>,
+}
+
+impl Solver {
+    /// Follow `scene` through `request.values` of `request.parameter`.
+    pub fn follow(&mut self, scene: &Scene, request: &PathRequest) -> Result<Path, SolveError> {
+        let p = request.parameter;
+        let mut path = Path {
+            points: Vec::new(),
+            folds: Vec::new(),
+        };
+        let Some(&v0) = request.values.first() else {
+            return Ok(path);
+        };
+        let to_internal = |v: f64| if request.log { v.ln() } else { v };
+        let from_internal = |l: f64| if request.log { l.exp() } else { l };
+        let first = self.solve(&scene.with(p, v0)?)?;
+        let mut good = first.converged().then(|| first.clone());
+        path.points.push(point(v0, first, false));
+        let mut fold_limit: Option<(f64, NoEquilibrium)> = None;
+        let mut k = 1;
+        while k < request.values.len() {
+            let v = request.values[k];
+            let Some(cur) = good.clone() else {
+                // nothing converged yet: cold solves until one does
+                let s = self.solve(&scene.with(p, v)?)?;
+                if s.converged() {
+                    good = Some(s.clone());
+                }
+                path.points.push(point(v, s, false));
+                k += 1;
+                continue;
+            };
+            if let Some((limit, reason)) = &fold_limit {
+                let dir = (v - cur.scene().parameter(p).unwrap_or(v)).signum();
+                if dir * (v - limit) > 0.0 {
+                    path.points.push(PathPoint {
+                        value: v,
+                        solution: None,
+                        status: Status::NoEquilibrium,
+                        reason: Some(reason.clone()),
+                        stable: None,
+                        past_fold: false,
+                    });
+                    k += 1;
+                    continue;
+                }
+            }
+            let target = scene.with(p, v)?;
+            // a direct warm step first, sub-steps by natural continuation if it fails
+            let s = self.warm(Arc::new(Problem::new(&target)), &cur, None)?;
+            if s.converged() && s.stable {
+                good = Some(s.clone());
+                path.points.push(point(v, s, false));
+                k += 1;
+                continue;
+            }
+            let walked = self.walk_between(scene, p, &cur, v, &to_internal, &from_internal)?;
+            match walked {
+                Walked::Reached(state) => {
+                    let problem = Arc::new(Problem::new(&target));
+                    let start = solution_from_state(problem.clone(), state);
+                    let s = self.warm(problem, &start, None)?;
+                    if s.converged() {
+                        good = Some(s.clone());
+                    }
+                    path.points.push(point(v, s, false));
+                    k += 1;
+                }
+                Walked::Stalled(last) => {
+                    // pseudo-arclength from the last minimum: a fold, or nothing
+                    let remaining: Vec<f64> = request.values[k..].to_vec();
+                    let arc = self.arclength(scene, p, &last, &remaining, request, &to_internal, &from_internal)?;
+                    if let Some(f) = arc.folds.first() {
+                        let reason = NoEquilibrium::Fold {
+                            parameter: p,
+                            limit: f.value,
+                            requested: v,
+                            mechanism: NoEquilibrium::fold_mechanism(scene.kind(), false),
+                        };
+                        fold_limit = Some((f.value, reason));
+                    }
+                    path.folds.extend(arc.folds);
+                    if request.through_folds {
+                        path.points.extend(arc.points);
+                        return Ok(path);
+                    }
+                    // the targets the arclength path landed on before the fold
+                    let landed = arc.points.len();
+                    path.points.extend(arc.points);
+                    k += landed.max(0);
+                    if landed == 0 {
+                        let reason = fold_limit.as_ref().map(|f| f.1.clone());
+                        path.points.push(PathPoint {
+                            value: v,
+                            solution: None,
+                            status: if reason.is_some() {
+                                Status::NoEquilibrium
+                            } else {
+                                Status::ContinuationStalled
+                            },
+                            reason,
+                            stable: None,
+                            past_fold: false,
+                        });
+                        k += 1;
+                    }
+                    if let Some(last) = path.points.iter().rev().find_map(|q| q.solution.clone()) {
+                        if last.converged() && last.stable {
+                            good = Some(last);
+                        }
+                    }
+                }
+            }
+        }
+        Ok(path)
+    }
+
+    /// Natural continuation on the finest mesh from `cur` to value `v`.
+    fn walk_between(
+        &mut self,
+        scene: &Scene,
+        p: Parameter,
+        cur: &Solution,
+        v: f64,
+        to_internal: &dyn Fn(f64) -> f64,
+        from_internal: &dyn Fn(f64) -> f64,
+    ) -> Result<Walked, SolveError> {
+        let clock = Clock::new(scene.budget());
+        let scene_at = |l: f64| scene.with(p, from_internal(l)).ok();
+        let mut cache = self.take_cache(&cur.mesh)?;
+        let l0 = to_internal(cur.scene().parameter(p).unwrap_or(v));
+        let start = state_of(cur, l0);
+        let settings = self.settings().clone();
+        let mut branch = FeBranch {
+            settings: &settings,
+            cache: &mut cache,
+            clock: &clock,
+            scene_at: &scene_at,
+            coords: BranchCoords {
+                p_scale: cur.p.abs().max(1.0),
+            },
+            require_stable: true,
+            last_iterations: 0,
+        };
+        let opts = Options {
+            first_step: 0.5,
+            min_step: 1e-3,
+            max_step: 1.0,
+            ..Options::default()
+        };
+        let walk = elastocap_path::follow_natural(&mut branch, start.clone(), l0, &[to_internal(v)], &opts, true);
+        self.put_cache(cache);
+        Ok(match walk.end {
+            End::Reached => Walked::Reached(walk.points.last().expect("reached").state.clone()),
+            _ => Walked::Stalled(walk.points.last().map_or(start, |q| q.state.clone())),
+        })
+    }
+
+    /// Pseudo-arclength from `last` through `targets`.
+    #[allow(clippy::too_many_arguments)]
+    fn arclength(
+        &mut self,
+        scene: &Scene,
+        p: Parameter,
+        last: &FeState,
+        targets: &[f64],
+        request: &PathRequest,
+        to_internal: &dyn Fn(f64) -> f64,
+        from_internal: &dyn Fn(f64) -> f64,
+    ) -> Result<Path, SolveError> {
+        let clock = Clock::new(scene.budget());
+        let scene_at = |l: f64| scene.with(p, from_internal(l)).ok();
+        let mut cache = self.take_cache(&last.mesh)?;
+        let settings = self.settings().clone();
+        let internal: Vec<f64> = targets.iter().map(|&v| to_internal(v)).collect();
+        let revisit: Vec<f64> = request.values.iter().map(|&v| to_internal(v)).collect();
+        let (lo, hi) = request
+            .values
+            .iter()
+            .map(|&v| to_internal(v))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+        let opts = Options {
+            first_step: 0.02,
+            min_step: 1e-7,
+            max_step: 0.05,
+            grow: 1.5,
+            cheap_iterations: 6,
+            max_steps: 2000,
+            through_folds: request.through_folds,
+            window: Some((lo, hi)),
+        };
+        let found = {
+            let mut branch = FeBranch {
+                settings: &settings,
+                cache: &mut cache,
+                clock: &clock,
+                scene_at: &scene_at,
+                coords: BranchCoords {
+                    p_scale: last.p.abs().max(1.0),
+                },
+                require_stable: false,
+                last_iterations: 0,
+            };
+            elastocap_path::follow_arclength_revisiting(
+                &mut branch,
+                last.clone(),
+                last.lambda,
+                &internal,
+                &revisit,
+                &opts,
+                false,
+            )
+        };
+        self.put_cache(cache);
+        let mut out = Path {
+            points: Vec::new(),
+            folds: Vec::new(),
+        };
+        let mut folds_passed = 0;
+        let mut fold_at: Vec<f64> = Vec::new();
+        for f in &found.folds {
+            fold_at.push(f.lambda);
+            out.folds.push(PathFold {
+                value: from_internal(f.lambda),
+                stable_before: f.stable_before,
+                stable_after: f.stable_after,
+            });
+        }
+        // points in path order; a point is past a fold once its state's
+        // stability differs from the start's or a fold value was passed
+        let mut seen = std::collections::HashMap::new();
+        for q in found.points {
+            let v = from_internal(q.lambda);
+            let count = seen.entry(v.to_bits()).or_insert(0);
+            *count += 1;
+            if *count > 1 {
+                folds_passed = folds_passed.max(1);
+            }
+            let problem = Arc::new(Problem::new(&scene.with(p, v)?));
+            let stable = q.state.stable;
+            let mut sol = solution_from_state(problem, q.state);
+            sol.status = Status::Converged;
+            let clock = Clock::new(scene.budget());
+            if self.settings().error_estimate() {
+                sol.coarser = self.companions(&sol, &clock, stable)?;
+            }
+            let sol = self.finish_public(sol);
+            out.points.push(point(v, sol, folds_passed > 0 || !stable));
+        }
+        Ok(out)
+    }
+}
+
+enum Walked {
+    Reached(FeState),
+    Stalled(FeState),
+}
+
+/// The branch state of a solution at internal parameter `lambda`.
+fn state_of(s: &Solution, lambda: f64) -> FeState {
+    FeState {
+        mesh: s.mesh.clone(),
+        u: s.u.clone(),
+        p: s.p,
+        lambda,
+        stable: s.stable,
+        inertia: s.kkt_inertia,
+        energy: s.energy,
+        kkt_residual: s.kkt_residual,
+        iterations: s.iterations,
+    }
+}
+
+fn point(value: f64, s: Solution, past_fold: bool) -> PathPoint {
+    PathPoint {
+        value,
+        status: s.status,
+        reason: s.reason.clone(),
+        stable: Some(s.stable),
+        past_fold,
+        solution: Some(s),
+    }
+}

@@ -1,0 +1,144 @@
+//! What a solve returns: the [`Solution`] (the state and how it was
+//! reached), its [`Status`] and, when a solve cannot start, a
+//! [`SolveError`]. Nothing here depends on how the solution was found.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use elastocap_model::{CheckFailure, Errors, NoEquilibrium, Scene, SceneError};
+
+use crate::linear::{Inertia, LinearError};
+use crate::mesh::Mesh;
+use crate::problem::Problem;
+use crate::settings::SettingsError;
+
+pub use elastocap_model::Status;
+
+/// Why a solve could not start (or ended in a state that cannot be
+/// reported). Outcomes of a started solve — no equilibrium, a spent
+/// budget — are a [`Status`], not an error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
+    /// A scene derived during the solve (continuation, a sweep) is invalid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error("{field} = {value} is invalid; allowed: {allowed}")]
+    Request {
+        field: &'static str,
+        value: f64,
+        allowed: &'static str,
+    },
+    #[error("linear algebra: {0}")]
+    Linear(#[from] LinearError),
+    #[error(
+        "the solve ended ({status}) in a state with non-finite values; the scene is outside \
+         what the discretization can represent"
+    )]
+    NonFinite { status: Status },
+}
+
+/// One Newton iteration, for diagnostics.
+#[derive(Debug, Clone, Copy)]
+pub struct IterationRecord {
+    pub kkt_residual: f64,
+    pub energy: f64,
+    pub delta: f64,
+    pub step: f64,
+    pub reguided: bool,
+    /// (max - min)/mean of the drop's element lengths after the step
+    pub spacing_spread: f64,
+}
+
+/// How a solve got there when the direct solve failed: a path from an
+/// easier scene (smaller volume, higher pre-tension) to the requested one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Continuation {
+    pub from_volume: f64,
+    pub from_pretension: f64,
+    /// the scene the path reached (the requested one unless it stopped)
+    pub reached_volume: f64,
+    pub reached_pretension: f64,
+    pub target_volume: f64,
+    pub target_pretension: f64,
+    /// accepted continuation steps
+    pub steps: usize,
+}
+
+impl Continuation {
+    /// One line for the output.
+    pub fn describe(&self) -> String {
+        format!(
+            "continued from V = {}, T0 = {} to V = {}, T0 = {} in {} steps (target V = {}, T0 = {})",
+            elastocap_model::error::Num(self.from_volume),
+            elastocap_model::error::Num(self.from_pretension),
+            elastocap_model::error::Num(self.reached_volume),
+            elastocap_model::error::Num(self.reached_pretension),
+            self.steps,
+            elastocap_model::error::Num(self.target_volume),
+            elastocap_model::error::Num(self.target_pretension)
+        )
+    }
+    /// True when the path reached the requested scene.
+    pub fn reached(&self) -> bool {
+        self.reached_volume == self.target_volume && self.reached_pretension == self.target_pretension
+    }
+}
+
+/// The state a solve ends in.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    /// the problem this state belongs to (its scene: [`Solution::scene`])
+    pub problem: Arc<Problem>,
+    pub mesh: Mesh,
+    /// primal unknowns (see [`crate::mesh::Layout`])
+    pub u: Vec<f64>,
+    /// the volume multiplier (pressure at the clamp level)
+    pub p: f64,
+    pub status: Status,
+    /// when `status` is [`Status::NoEquilibrium`]: the physical reason
+    pub reason: Option<NoEquilibrium>,
+    /// acceptance checks the state failed (then `status` is `Rejected`)
+    pub checks_failed: Vec<CheckFailure>,
+    pub iterations: usize,
+    pub kkt_residual: f64,
+    /// inertia of the KKT matrix at the returned state (no shift)
+    pub kkt_inertia: Inertia,
+    /// the KKT inertia is right: a strict constrained minimum
+    pub stable: bool,
+    pub energy: f64,
+    pub reguides: usize,
+    pub history: Vec<IterationRecord>,
+    pub frozen_contact_reference: Option<f64>,
+    pub elapsed: Duration,
+    /// set when the solve needed continuation from an easier scene
+    pub continuation: Option<Continuation>,
+    /// discretization error estimates (Richardson against the half mesh)
+    pub errors: Option<Errors>,
+    /// the converged solutions on the coarser meshes of the nested
+    /// iteration, finest first (used for the error estimate)
+    pub coarser: Vec<Arc<Solution>>,
+}
+
+impl Solution {
+    pub fn converged(&self) -> bool {
+        self.status == Status::Converged
+    }
+    /// The scene solved.
+    pub fn scene(&self) -> &Scene {
+        self.problem.scene()
+    }
+    /// A, the contact line's reference radius.
+    pub fn contact_reference(&self) -> f64 {
+        self.u[self.mesh.layout.contact_reference()]
+    }
+    /// Total element count.
+    pub fn elements(&self) -> usize {
+        self.mesh.layout.elements()
+    }
+    /// Names of the energy terms assembled.
+    pub fn effects(&self) -> Vec<String> {
+        self.problem.effects()
+    }
+}

@@ -1,0 +1,521 @@
+//! The solver: validated [`Settings`], the sparsity pattern and symbolic
+//! factorization of one mesh layout (kept across solves), and the drivers
+//! around the Newton run — nested iteration from a coarse mesh, the warm
+//! re-solve of a changed scene, continuation from an easier scene when the
+//! direct solve fails, and the checks and error estimate of every result.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use elastocap_model::{NoEquilibrium, Scene};
+
+use crate::acceptance;
+use crate::budget::Clock;
+use crate::continuation;
+use crate::estimate;
+use crate::initial_guess;
+use crate::mesh::{Mesh, MeshFamily};
+use crate::newton::{run, solution, Cache};
+use crate::problem::Problem;
+use crate::settings::{Settings, SettingsError};
+use crate::solution::{Solution, SolveError, Status};
+
+/// Meshes finer than this are started from the solution on a mesh of half
+/// the elements (nested iteration).
+pub const COARSE_ELEMENTS: usize = 120;
+
+/// What to solve and from where: the problem data of one solve (the
+/// numerics are the solver's [`Settings`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Request<'a> {
+    pub scene: &'a Scene,
+    /// warm start from this solution (its mesh is kept); `None`: the cap guess
+    pub start: Option<&'a Solution>,
+    /// the cap guess's angle in degrees (default: the Young angle, 90 without surface energies)
+    pub initial_angle_deg: Option<f64>,
+    /// hold the contact line's reference radius A at this value (a member
+    /// of the force-only family of §4); `None`: A is free and stretch
+    /// continuity emerges
+    pub frozen_contact_reference: Option<f64>,
+    /// total element count (default: the scene's)
+    pub elements: Option<usize>,
+}
+
+impl<'a> Request<'a> {
+    pub fn new(scene: &'a Scene) -> Request<'a> {
+        Request {
+            scene,
+            start: None,
+            initial_angle_deg: None,
+            frozen_contact_reference: None,
+            elements: None,
+        }
+    }
+    pub fn with_start(mut self, start: &'a Solution) -> Self {
+        self.start = Some(start);
+        self
+    }
+    pub fn with_initial_angle_deg(mut self, deg: f64) -> Self {
+        self.initial_angle_deg = Some(deg);
+        self
+    }
+    pub fn with_frozen_contact_reference(mut self, a: f64) -> Self {
+        self.frozen_contact_reference = Some(a);
+        self
+    }
+    pub fn with_elements(mut self, n: usize) -> Self {
+        self.elements = Some(n);
+        self
+    }
+
+    fn validate(&self) -> Result<(), SolveError> {
+        let bad = |field, value, allowed| {
+            Err(SolveError::Request {
+                field,
+                value,
+                allowed,
+            })
+        };
+        if let Some(a) = self.frozen_contact_reference {
+            if !(a > 0.0 && a < 1.0) {
+                return bad(
+                    "frozen_contact_reference",
+                    a,
+                    "a reference radius strictly between 0 and 1",
+                );
+            }
+        }
+        if let Some(d) = self.initial_angle_deg {
+            if !(d > 0.0 && d < 180.0) {
+                return bad(
+                    "initial_angle_deg",
+                    d,
+                    "an initial cap angle strictly between 0 and 180 degrees",
+                );
+            }
+        }
+        if let Some(n) = self.elements {
+            if !(elastocap_model::scene::MIN_ELEMENTS..=elastocap_model::scene::MAX_ELEMENTS)
+                .contains(&n)
+            {
+                return bad(
+                    "elements",
+                    n as f64,
+                    "a whole number of elements from 24 to 1000000",
+                );
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A coarser level kept for warm-started error estimates.
+struct Level {
+    cache: Option<Cache>,
+}
+
+/// The FE solver. Keeps the sparsity pattern and the symbolic
+/// factorization of the last mesh layout (one analysis per layout), and
+/// the last solution, from which [`Solver::update_scene`] warm-starts.
+pub struct Solver {
+    settings: Settings,
+    cache: Option<Cache>,
+    analyses: usize,
+    last: Option<Solution>,
+    companions: Vec<Level>,
+}
+
+impl Solver {
+    /// A solver with validated settings.
+    pub fn new(settings: Settings) -> Result<Solver, SettingsError> {
+        settings.validate()?;
+        Ok(Solver {
+            settings,
+            cache: None,
+            analyses: 0,
+            last: None,
+            companions: Vec::new(),
+        })
+    }
+
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// Replace the settings (validated; the cached factorization is kept).
+    pub fn update_settings(&mut self, settings: Settings) -> Result<(), SettingsError> {
+        settings.validate()?;
+        self.settings = settings;
+        Ok(())
+    }
+
+    /// How many symbolic analyses (sparsity pattern, ordering, elimination
+    /// tree) this solver has done on its finest mesh: one per mesh layout,
+    /// reused by every numeric factorization and every warm start after it.
+    pub fn symbolic_analyses(&self) -> usize {
+        self.analyses
+    }
+
+    /// The last solution this solver returned.
+    pub fn last(&self) -> Option<&Solution> {
+        self.last.as_ref()
+    }
+
+    /// Solve `scene` cold, from the cap guess (refined to the scene's
+    /// `[mesh] tolerance` when it has one).
+    pub fn solve(&mut self, scene: &Scene) -> Result<Solution, SolveError> {
+        self.solve_request(&Request::new(scene))
+    }
+
+    /// Re-solve for a changed scene, warm-started from the last solution
+    /// when it converged on the same layout (the pattern and symbolic
+    /// factorization are kept); a cold solve otherwise, or when the warm
+    /// start does not converge.
+    pub fn update_scene(&mut self, scene: &Scene) -> Result<Solution, SolveError> {
+        let warm = self.last.take().filter(|s| s.converged());
+        let sol = match &warm {
+            Some(prev) => {
+                let problem = Arc::new(Problem::new(scene));
+                let layout = initial_guess::layout(&problem, scene.elements());
+                if layout == prev.mesh.layout {
+                    let s = self.warm(problem, prev, None)?;
+                    if s.converged() {
+                        Some(s)
+                    } else {
+                        None
+                    }
+                } else {
+                    None
+                }
+            }
+            None => None,
+        };
+        match sol {
+            Some(s) => {
+                self.last = Some(s.clone());
+                Ok(s)
+            }
+            None => self.solve(scene),
+        }
+    }
+
+    /// Solve one request.
+    pub fn solve_request(&mut self, req: &Request) -> Result<Solution, SolveError> {
+        req.validate()?;
+        let t0 = Instant::now();
+        let problem = Arc::new(Problem::new(req.scene));
+        let mut sol = match req.start {
+            Some(start) => self.warm(problem, start, req.frozen_contact_reference)?,
+            None => {
+                let elements = req.elements.unwrap_or(req.scene.elements());
+                let sol = self.cold(
+                    problem.clone(),
+                    elements,
+                    req.initial_angle_deg.map(f64::to_radians),
+                    req.frozen_contact_reference,
+                )?;
+                match req.scene.mesh().tolerance {
+                    Some(tol) if sol.converged() => self.refine(problem, sol, tol, req)?,
+                    _ => sol,
+                }
+            }
+        };
+        sol.elapsed = t0.elapsed();
+        self.last = Some(sol.clone());
+        Ok(sol)
+    }
+
+    /// Refine until the estimated angle error is below `tol` (radians).
+    fn refine(
+        &mut self,
+        problem: Arc<Problem>,
+        mut sol: Solution,
+        tol: f64,
+        req: &Request,
+    ) -> Result<Solution, SolveError> {
+        for _ in 0..6 {
+            let Some(e) = sol.errors.as_ref() else {
+                return Ok(sol);
+            };
+            let err = e.angle_error_rad();
+            if err <= tol && e.asymptotic {
+                return Ok(sol);
+            }
+            let n = sol.elements();
+            let factor = if e.asymptotic && err.is_finite() && err > 0.0 {
+                (1.3 * (err / tol).sqrt()).clamp(1.5, 16.0)
+            } else {
+                2.0
+            };
+            let next = (((n as f64 * factor) / 8.0).ceil() as usize * 8)
+                .min(elastocap_model::scene::MAX_ELEMENTS);
+            if next <= n {
+                return Ok(sol);
+            }
+            let s = self.cold(
+                problem.clone(),
+                next,
+                req.initial_angle_deg.map(f64::to_radians),
+                req.frozen_contact_reference,
+            )?;
+            if !s.converged() {
+                return Ok(s);
+            }
+            sol = s;
+        }
+        Ok(sol)
+    }
+
+    /// Take the finest level's cache for `mesh` out of the solver (a new
+    /// symbolic analysis when the layout changed); give it back with
+    /// [`Solver::put_cache`].
+    pub(crate) fn take_cache(&mut self, mesh: &Mesh) -> Result<Cache, SolveError> {
+        self.cache_for(mesh)
+    }
+    pub(crate) fn put_cache(&mut self, cache: Cache) {
+        self.cache = Some(cache);
+    }
+    /// [`Solver::finish`] for the path module.
+    pub(crate) fn finish_public(&self, sol: Solution) -> Solution {
+        self.finish(sol)
+    }
+
+    /// The finest level's cache for `mesh` (one symbolic analysis per layout).
+    fn cache_for(&mut self, mesh: &Mesh) -> Result<Cache, SolveError> {
+        match self.cache.take() {
+            Some(c) if c.layout == mesh.layout => Ok(c),
+            _ => {
+                self.analyses += 1;
+                Ok(Cache::new(mesh)?)
+            }
+        }
+    }
+
+    /// A warm start from `start`: its layout, remeshed for the new scene's
+    /// mesh family (so that the result equals a cold solve's), then
+    /// Newton; the coarser levels of the error estimate are restricted from
+    /// the result and re-solved.
+    pub(crate) fn warm(
+        &mut self,
+        problem: Arc<Problem>,
+        start: &Solution,
+        frozen: Option<f64>,
+    ) -> Result<Solution, SolveError> {
+        let clock = Clock::new(problem.scene().budget());
+        let family = MeshFamily::new(start.mesh.layout, initial_guess::reference_radius(&problem));
+        let (mesh, u) = remesh(&start.mesh, &start.u, family);
+        let mut cache = self.cache_for(&mesh)?;
+        let out = run(&self.settings, &problem, &mut cache, &clock, frozen, mesh, u, start.p);
+        self.cache = Some(cache);
+        let mut sol = solution(problem.clone(), out, frozen);
+        sol.iterations = clock.used();
+        if sol.converged() && self.settings.error_estimate() {
+            sol.coarser = self.companions(&sol, &clock, true)?;
+        }
+        Ok(self.finish(sol))
+    }
+
+    /// The two coarser levels of a converged solution (for its error
+    /// estimate): restricted by interpolation onto the halved layouts of
+    /// its mesh family and re-solved there — inertia-controlled for a
+    /// minimum, plain Newton for a saddle (an unstable branch).
+    pub(crate) fn companions(
+        &mut self,
+        sol: &Solution,
+        clock: &Clock,
+        controlled: bool,
+    ) -> Result<Vec<Arc<Solution>>, SolveError> {
+        let settings = self.settings.clone().with_inertia_correction(controlled);
+        let mut out: Vec<Arc<Solution>> = Vec::new();
+        let (mut mesh, mut u, mut p) = (sol.mesh.clone(), sol.u.clone(), sol.p);
+        for k in 0..2 {
+            let layout = mesh.layout.halved();
+            if layout == mesh.layout || layout.elements() < elastocap_model::scene::MIN_ELEMENTS {
+                break;
+            }
+            let (m, v) = crate::mesh::prolongate(&mesh, &u, layout);
+            if self.companions.len() <= k {
+                self.companions.push(Level { cache: None });
+            }
+            let mut cache = match self.companions[k].cache.take() {
+                Some(c) if c.layout == layout => c,
+                _ => Cache::new(&m)?,
+            };
+            let o = run(&settings, &sol.problem, &mut cache, clock, sol.frozen_contact_reference, m, v, p);
+            self.companions[k].cache = Some(cache);
+            let s = solution(sol.problem.clone(), o, sol.frozen_contact_reference);
+            if !s.converged() {
+                break;
+            }
+            (mesh, u, p) = (s.mesh.clone(), s.u.clone(), s.p);
+            out.push(Arc::new(s));
+        }
+        Ok(out)
+    }
+
+    /// A cold solve at `elements`: nested iteration from the coarsest
+    /// level (each level started from the one below, interpolated), with
+    /// continuation from an easier scene on the coarsest level when the
+    /// direct solve fails there.
+    fn cold(
+        &mut self,
+        problem: Arc<Problem>,
+        elements: usize,
+        angle: Option<f64>,
+        frozen: Option<f64>,
+    ) -> Result<Solution, SolveError> {
+        let clock = Clock::new(problem.scene().budget());
+        let finest = initial_guess::layout(&problem, elements);
+        let family = MeshFamily::new(finest, initial_guess::reference_radius(&problem));
+        // levels from the finest down: halve while above COARSE_ELEMENTS,
+        // and keep two coarser levels for the error estimate
+        let mut levels = vec![finest];
+        if self.settings.inertia_correction() {
+            loop {
+                let last = *levels.last().expect("a level");
+                let want = last.elements() > COARSE_ELEMENTS
+                    || (self.settings.error_estimate() && levels.len() < 3);
+                let h = last.halved();
+                if !want || h == last || h.elements() < elastocap_model::scene::MIN_ELEMENTS {
+                    break;
+                }
+                levels.push(h);
+            }
+        }
+        levels.reverse();
+        let mut solved: Vec<Solution> = Vec::new();
+        for (k, &layout) in levels.iter().enumerate() {
+            let finest_level = k + 1 == levels.len();
+            let mut slot = if finest_level { self.cache.take() } else { None };
+            let mut analyses = 0;
+            let start = match solved.last() {
+                Some(prev) => {
+                    let (m, v) = crate::mesh::prolongate(&prev.mesh, &prev.u, layout);
+                    Some((m, v, prev.p))
+                }
+                None => initial_guess::spherical_cap(&problem, layout, family, angle).ok(),
+            };
+            let mut sol = None;
+            if let Some((m, v, p)) = start {
+                if slot.as_ref().is_none_or(|c| c.layout != layout) {
+                    slot = Some(Cache::new(&m)?);
+                    analyses += 1;
+                }
+                let cache = slot.as_mut().expect("cache");
+                let out = run(&self.settings, &problem, cache, &clock, frozen, m, v, p);
+                sol = Some(solution(problem.clone(), out, frozen));
+            }
+            let failed = sol.as_ref().is_none_or(|s| !s.converged());
+            let may_continue = failed
+                && !clock.spent()
+                && self.settings.continuation()
+                && self.settings.inertia_correction()
+                && frozen.is_none();
+            if may_continue {
+                sol = Some(continuation::from_easier(
+                    &self.settings,
+                    problem.clone(),
+                    &mut slot,
+                    &mut analyses,
+                    layout,
+                    family,
+                    &clock,
+                )?);
+            }
+            let mut sol = sol.expect("a start or a continuation");
+            // a fold or the clamp found on a coarse level close to the
+            // requested scene may be a discretization artefact: decide on
+            // the finest mesh
+            if !finest_level && near_limit(&sol) && !clock.spent() {
+                let finest_slot = &mut self.cache;
+                let mut n = 0;
+                sol = continuation::from_easier(
+                    &self.settings,
+                    problem.clone(),
+                    finest_slot,
+                    &mut n,
+                    finest,
+                    family,
+                    &clock,
+                )?;
+                self.analyses += n;
+                solved.clear();
+                solved.push(sol);
+                break;
+            }
+            if finest_level {
+                self.analyses += analyses;
+                self.cache = slot;
+            }
+            let converged = sol.converged();
+            solved.push(sol);
+            if !converged {
+                break;
+            }
+        }
+        let mut sol = solved.pop().expect("one level at least");
+        if sol.converged() && sol.mesh.layout == finest {
+            sol.coarser = solved.into_iter().rev().take(2).map(Arc::new).collect();
+        }
+        sol.iterations = clock.used();
+        Ok(self.finish(sol))
+    }
+
+    /// The checks every returned state goes through: finite values, the
+    /// Neumann triangle, the acceptance checks, and the error estimate.
+    fn finish(&self, mut sol: Solution) -> Solution {
+        if sol.converged() {
+            let tp = crate::triple_point::analyze(&sol);
+            let t_m = 0.5 * (tp.t_m_wet + tp.t_m_dry);
+            let closes = elastocap_model::neumann::closure_cosines_uniform(
+                t_m,
+                sol.problem.gamma_wet,
+                sol.problem.gamma_dry,
+            )
+            .is_some();
+            if !closes {
+                sol.status = Status::NoEquilibrium;
+                sol.reason = Some(NoEquilibrium::NeumannOpen {
+                    t_wm: t_m + sol.problem.gamma_wet,
+                    t_dm: t_m + sol.problem.gamma_dry,
+                });
+            }
+        }
+        if sol.converged() && self.settings.error_estimate() && !sol.coarser.is_empty() {
+            sol.errors = Some(estimate::richardson(&sol));
+        }
+        if sol.converged() {
+            let failed = acceptance::check(&sol);
+            if !failed.is_empty() {
+                sol.status = Status::Rejected;
+                sol.checks_failed = failed;
+            }
+        }
+        sol
+    }
+}
+
+/// A no-equilibrium outcome whose limit (V_max, or where the clamp was
+/// reached) lies within 5% of the requested value.
+fn near_limit(sol: &Solution) -> bool {
+    match sol.reason {
+        Some(NoEquilibrium::Fold {
+            limit, requested, ..
+        }) => (limit - requested).abs() < 0.05 * requested.abs(),
+        Some(NoEquilibrium::ReachesClamp {
+            reached, requested, ..
+        }) => (reached - requested).abs() < 0.05 * requested.abs(),
+        _ => false,
+    }
+}
+
+/// The state on a mesh of the same layout in `family` (the membrane nodes
+/// interpolated in R, the drop re-guided at equal arc length).
+fn remesh(mesh: &Mesh, u: &[f64], family: MeshFamily) -> (Mesh, Vec<f64>) {
+    if mesh.family == family {
+        return (mesh.clone(), u.to_vec());
+    }
+    let mut m = mesh.clone();
+    m.family = family;
+    crate::mesh::prolongate(&m, u, mesh.layout)
+}
