@@ -1,0 +1,585 @@
+//! Drawing one [`Axes`] into a rectangle of the image: ranges, layout of the
+//! plot box and its labels, ticks, curves, reference lines, annotations,
+//! legend and inset.
+
+use plotters::prelude::DrawingBackend;
+
+use crate::canvas::{Canvas, Rgb};
+use crate::clip::inside;
+use crate::cycle::auto_style;
+use crate::legend::{self, Entry};
+use crate::marker;
+use crate::model::{Axes, Curve, Dash, Orientation, Style};
+use crate::stroke;
+use crate::text::{HAlign, Layout, VAlign};
+use crate::ticks::{Scale, Ticks};
+use crate::PlotError;
+
+/// Text sizes relative to the figure's font size.
+const TICK_TEXT: f64 = 0.85;
+const SMALL_TEXT: f64 = 0.85;
+/// Line widths of the frame and ticks.
+const FRAME_WIDTH: f64 = 1.0;
+const BLACK: Rgb = [0; 3];
+const WHITE: Rgb = [255; 3];
+
+/// The plot box on screen and the scales that map data into it.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    /// `[x0, y0, x1, y1]`, screen pixels, y down.
+    rect: [f64; 4],
+    x: Scale,
+    y: Scale,
+}
+
+impl Frame {
+    /// Data point to screen; NaN components for points the axes cannot show.
+    fn px(&self, p: [f64; 2]) -> [f64; 2] {
+        let [x0, y0, x1, y1] = self.rect;
+        [
+            x0 + self.x.unit(p[0]) * (x1 - x0),
+            y1 - self.y.unit(p[1]) * (y1 - y0),
+        ]
+    }
+}
+
+/// Draws `ax` into `cell` (screen rectangle). `em` is the label font size;
+/// `what` names the panel in error messages; insets of insets are ignored.
+pub(crate) fn draw<DB: DrawingBackend>(
+    cv: &Canvas<DB>,
+    ax: &Axes,
+    cell: [f64; 4],
+    em: f64,
+    what: &str,
+    nested: bool,
+) -> Result<(), PlotError> {
+    for (i, c) in ax.curves.iter().enumerate() {
+        if let Some(s) = &c.stable {
+            if s.len() != c.points.len() {
+                return Err(PlotError::InvalidFigure(format!(
+                    "{what}, curve {i} ({:?}): {} stability flags for {} points",
+                    c.label,
+                    s.len(),
+                    c.points.len()
+                )));
+            }
+        }
+    }
+    let xs = scale(ax, 0, what)?;
+    let ys = scale(ax, 1, what)?;
+    let p = place(ax, cell, em, xs, ys, what)?;
+    let f = p.frame;
+    let small = em * SMALL_TEXT;
+
+    // Reference lines, behind the data.
+    for r in &ax.ref_lines {
+        draw_ref_line(cv, &f, r, small)?;
+    }
+
+    // Curves.
+    let mut drawn: Vec<Vec<[f64; 2]>> = Vec::new();
+    let mut entries = Vec::new();
+    let mut auto = 0;
+    for c in &ax.curves {
+        let style = match &c.style {
+            Some(s) => s.clone(),
+            None => {
+                auto += 1;
+                auto_style(auto - 1)
+            }
+        };
+        let screen = draw_curve(cv, &f, c, &style)?;
+        if !c.label.trim().is_empty() {
+            entries.push(Entry {
+                label: Layout::new(&c.label, small),
+                style,
+            });
+        }
+        drawn.push(screen);
+    }
+
+    // Annotations.
+    for a in &ax.annotations {
+        let at = f.px(a.at);
+        if !inside(at, f.rect) {
+            continue;
+        }
+        let color = a.color.rgb();
+        if let Some(m) = &a.marker {
+            marker::draw(cv, m, at, color)?;
+        }
+        let [dx, dy] = a.offset_px.map(|v| if v.is_finite() { v } else { 0.0 });
+        let h = if dx > 0.0 {
+            HAlign::Left
+        } else if dx < 0.0 {
+            HAlign::Right
+        } else {
+            HAlign::Center
+        };
+        let v = if dy >= 0.0 {
+            VAlign::Bottom
+        } else {
+            VAlign::Top
+        };
+        let text = Layout::new(&a.text, small);
+        cv.text(&text, [at[0] + dx, at[1] - dy], h, v, false, color)?;
+    }
+
+    draw_frame(cv, &p, em)?;
+    legend::draw(cv, f.rect, ax.legend, &entries, small, &drawn)?;
+
+    if let (Some(inset), false) = (&ax.inset, nested) {
+        let [a, b, c, d] = inset.rect;
+        if [a, b, c, d].iter().all(|v| v.is_finite()) && c > a && d > b {
+            let [x0, y0, x1, y1] = f.rect;
+            let (w, h) = (x1 - x0, y1 - y0);
+            let r = [x0 + a * w, y1 - d * h, x0 + c * w, y1 - b * h];
+            cv.rect(r, Some(WHITE), None)?;
+            draw(cv, &inset.axes, r, em * 0.8, &format!("{what} inset"), true)?;
+        } else {
+            return Err(PlotError::InvalidFigure(format!(
+                "{what}: inset rectangle {:?} is not [x0, y0, x1, y1] with x0 < x1, y0 < y1",
+                inset.rect
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Whether a point can be drawn on these axes (finite; positive on log axes).
+fn drawable(ax: &Axes, p: [f64; 2]) -> bool {
+    p[0].is_finite()
+        && p[1].is_finite()
+        && (!ax.log_x || p[0] > 0.0)
+        && (!ax.log_y || p[1] > 0.0)
+}
+
+/// The range of axis `k` (0 = x, 1 = y): explicit, or fitted to the data.
+fn scale(ax: &Axes, k: usize, what: &str) -> Result<Scale, PlotError> {
+    let (explicit, log, name) = if k == 0 {
+        (ax.x_range, ax.log_x, "x")
+    } else {
+        (ax.y_range, ax.log_y, "y")
+    };
+    if let Some([lo, hi]) = explicit {
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(PlotError::InvalidFigure(format!(
+                "{what}: {name} range [{lo}, {hi}] must be finite with min < max"
+            )));
+        }
+        if log && lo <= 0.0 {
+            return Err(PlotError::InvalidFigure(format!(
+                "{what}: log {name} axis needs a positive range, got [{lo}, {hi}]"
+            )));
+        }
+        return Ok(Scale { log, lo, hi });
+    }
+
+    // Data extent, limited to points within the other axis' fixed range.
+    let other = if k == 0 { ax.y_range } else { ax.x_range };
+    let in_other = |p: [f64; 2]| match other {
+        Some([a, b]) => p[1 - k] >= a.min(b) && p[1 - k] <= a.max(b),
+        None => true,
+    };
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    let mut add = |v: f64| {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    };
+    for c in &ax.curves {
+        for &p in &c.points {
+            if drawable(ax, p) && in_other(p) {
+                add(p[k]);
+            }
+        }
+    }
+    for a in &ax.annotations {
+        if drawable(ax, a.at) && in_other(a.at) {
+            add(a.at[k]);
+        }
+    }
+    for r in &ax.ref_lines {
+        let along = matches!(
+            (r.orientation, k),
+            (Orientation::Vertical, 0) | (Orientation::Horizontal, 1)
+        );
+        if along && r.value.is_finite() && (!log || r.value > 0.0) {
+            add(r.value);
+        }
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        return Err(PlotError::EmptyData(format!(
+            "{what}: no drawable point for the {name} axis and no {name}_range"
+        )));
+    }
+    const PAD: f64 = 0.04;
+    if log {
+        let (mut a, mut b) = (lo.log10(), hi.log10());
+        if b - a < 1e-9 {
+            a -= 0.5;
+            b += 0.5;
+        }
+        let pad = PAD * (b - a);
+        Ok(Scale {
+            log,
+            lo: 10f64.powf(a - pad),
+            hi: 10f64.powf(b + pad),
+        })
+    } else {
+        if hi - lo <= 1e-12 * lo.abs().max(hi.abs()).max(1e-300) {
+            let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+            lo -= d;
+            hi += d;
+        }
+        let pad = PAD * (hi - lo);
+        Ok(Scale {
+            log,
+            lo: lo - pad,
+            hi: hi + pad,
+        })
+    }
+}
+
+/// The laid-out panel: plot box, ticks and where the labels go.
+struct Placed {
+    frame: Frame,
+    xt: Ticks,
+    yt: Ticks,
+    title: Layout,
+    x_label: Layout,
+    y_label: Layout,
+    tick_em: f64,
+    y_tick_width: f64,
+    tick_height: f64,
+}
+
+fn max_width(labels: &Ticks, em: f64) -> f64 {
+    labels
+        .major
+        .iter()
+        .map(|t| Layout::new(&t.label, em).width)
+        .fold(0.0, f64::max)
+}
+
+/// Lays out the panel: margins for the labels, the plot box, equal aspect.
+fn place(
+    ax: &Axes,
+    cell: [f64; 4],
+    em: f64,
+    mut xs: Scale,
+    mut ys: Scale,
+    what: &str,
+) -> Result<Placed, PlotError> {
+    let tick_em = em * TICK_TEXT;
+    let pad = 0.45 * em;
+    let title = Layout::new(&ax.title, em);
+    let x_label = Layout::new(&ax.x_label, em);
+    let y_label = Layout::new(&ax.y_label, em);
+    let tick_height = Layout::new("0", tick_em).height();
+
+    let top = pad
+        + if title.is_empty() {
+            0.35 * em
+        } else {
+            title.height() + 0.45 * em
+        };
+    let bottom = pad
+        + 0.45 * em
+        + tick_height
+        + if x_label.is_empty() {
+            0.0
+        } else {
+            0.35 * em + x_label.height()
+        };
+    let height = (cell[3] - cell[1]) - top - bottom;
+    let too_small = || {
+        PlotError::InvalidFigure(format!(
+            "{what}: the panel is too small for its labels; enlarge size_px or reduce font_px"
+        ))
+    };
+    if height < 2.0 * em {
+        return Err(too_small());
+    }
+    let y_tick_width = max_width(&ys.ticks(height), tick_em);
+    let left = pad
+        + if y_label.is_empty() {
+            0.0
+        } else {
+            y_label.height() + 0.4 * em
+        }
+        + y_tick_width
+        + 0.4 * em;
+    let right = pad + 0.9 * em;
+    let width = (cell[2] - cell[0]) - left - right;
+    if width < 2.0 * em {
+        return Err(too_small());
+    }
+    let mut rect = [cell[0] + left, cell[1] + top, cell[2] - right, cell[3] - bottom];
+
+    if ax.equal_aspect && !xs.log && !ys.log {
+        let sx = width / (xs.hi - xs.lo);
+        let sy = height / (ys.hi - ys.lo);
+        if sx > sy * (1.0 + 1e-9) {
+            if ax.x_range.is_none() {
+                let (c, half) = ((xs.lo + xs.hi) / 2.0, width / sy / 2.0);
+                xs = Scale {
+                    lo: c - half,
+                    hi: c + half,
+                    ..xs
+                };
+            } else {
+                let w = (xs.hi - xs.lo) * sy;
+                let cx = (rect[0] + rect[2]) / 2.0;
+                rect[0] = cx - w / 2.0;
+                rect[2] = cx + w / 2.0;
+            }
+        } else if sy > sx * (1.0 + 1e-9) {
+            if ax.y_range.is_none() {
+                let (c, half) = ((ys.lo + ys.hi) / 2.0, height / sx / 2.0);
+                ys = Scale {
+                    lo: c - half,
+                    hi: c + half,
+                    ..ys
+                };
+            } else {
+                let h = (ys.hi - ys.lo) * sx;
+                let cy = (rect[1] + rect[3]) / 2.0;
+                rect[1] = cy - h / 2.0;
+                rect[3] = cy + h / 2.0;
+            }
+        }
+    }
+    let xt = xs.ticks(rect[2] - rect[0]);
+    let yt = ys.ticks(rect[3] - rect[1]);
+    Ok(Placed {
+        frame: Frame { rect, x: xs, y: ys },
+        y_tick_width: max_width(&yt, tick_em).max(y_tick_width),
+        xt,
+        yt,
+        title,
+        x_label,
+        y_label,
+        tick_em,
+        tick_height,
+    })
+}
+
+/// Indices of the labels to keep so that neighbours do not overlap: every
+/// `n`-th for the smallest `n` that works.
+fn thin(pos: &[f64], size: &[f64], gap: f64) -> usize {
+    for n in 1..=pos.len().max(1) {
+        let ok = (n..pos.len()).step_by(n).all(|i| {
+            let j = i - n;
+            (pos[i] - pos[j]).abs() >= (size[i] + size[j]) / 2.0 + gap
+        });
+        if ok {
+            return n;
+        }
+    }
+    pos.len().max(1)
+}
+
+/// Frame, inward ticks on all four sides, tick labels, axis labels, title.
+fn draw_frame<DB: DrawingBackend>(cv: &Canvas<DB>, p: &Placed, em: f64) -> Result<(), PlotError> {
+    let f = &p.frame;
+    let [x0, y0, x1, y1] = f.rect;
+    let major = 0.42 * em;
+    let minor = 0.24 * em;
+    let tw = 0.85 * FRAME_WIDTH;
+    let within = |v: f64, a: f64, b: f64| v >= a - 0.5 && v <= b + 0.5;
+
+    // X ticks.
+    let mut xpos = Vec::new();
+    let mut xlab = Vec::new();
+    for t in &p.xt.major {
+        let x = x0 + f.x.unit(t.value) * (x1 - x0);
+        if !within(x, x0, x1) {
+            continue;
+        }
+        cv.polyline(&[[x, y1], [x, y1 - major]], BLACK, tw)?;
+        cv.polyline(&[[x, y0], [x, y0 + major]], BLACK, tw)?;
+        xpos.push(x);
+        xlab.push(Layout::new(&t.label, p.tick_em));
+    }
+    for &v in &p.xt.minor {
+        let x = x0 + f.x.unit(v) * (x1 - x0);
+        if within(x, x0, x1) {
+            cv.polyline(&[[x, y1], [x, y1 - minor]], BLACK, tw)?;
+            cv.polyline(&[[x, y0], [x, y0 + minor]], BLACK, tw)?;
+        }
+    }
+    let widths: Vec<f64> = xlab.iter().map(|l| l.width).collect();
+    let every = thin(&xpos, &widths, 0.6 * em);
+    for i in (0..xpos.len()).step_by(every) {
+        cv.text(&xlab[i], [xpos[i], y1 + 0.45 * em], HAlign::Center, VAlign::Top, false, BLACK)?;
+    }
+
+    // Y ticks.
+    let mut ypos = Vec::new();
+    let mut ylab = Vec::new();
+    for t in &p.yt.major {
+        let y = y1 - f.y.unit(t.value) * (y1 - y0);
+        if !within(y, y0, y1) {
+            continue;
+        }
+        cv.polyline(&[[x0, y], [x0 + major, y]], BLACK, tw)?;
+        cv.polyline(&[[x1, y], [x1 - major, y]], BLACK, tw)?;
+        ypos.push(y);
+        ylab.push(Layout::new(&t.label, p.tick_em));
+    }
+    for &v in &p.yt.minor {
+        let y = y1 - f.y.unit(v) * (y1 - y0);
+        if within(y, y0, y1) {
+            cv.polyline(&[[x0, y], [x0 + minor, y]], BLACK, tw)?;
+            cv.polyline(&[[x1, y], [x1 - minor, y]], BLACK, tw)?;
+        }
+    }
+    let heights: Vec<f64> = ylab.iter().map(|l| l.height()).collect();
+    let every = thin(&ypos, &heights, 0.15 * em);
+    for i in (0..ypos.len()).step_by(every) {
+        cv.text(&ylab[i], [x0 - 0.4 * em, ypos[i]], HAlign::Right, VAlign::Middle, false, BLACK)?;
+    }
+
+    cv.rect(f.rect, None, Some((BLACK, FRAME_WIDTH)))?;
+
+    // Axis labels and title.
+    let xc = (x0 + x1) / 2.0;
+    let yc = (y0 + y1) / 2.0;
+    let xl_y = y1 + 0.45 * em + p.tick_height + 0.35 * em;
+    cv.text(&p.x_label, [xc, xl_y], HAlign::Center, VAlign::Top, false, BLACK)?;
+    let yl_x = x0 - 0.4 * em - p.y_tick_width - 0.4 * em - p.y_label.height();
+    cv.text(&p.y_label, [yl_x, yc], HAlign::Center, VAlign::Top, true, BLACK)?;
+    cv.text(&p.title, [xc, y0 - 0.45 * em], HAlign::Center, VAlign::Bottom, false, BLACK)?;
+    Ok(())
+}
+
+/// A dashed line across the box and its label.
+fn draw_ref_line<DB: DrawingBackend>(
+    cv: &Canvas<DB>,
+    f: &Frame,
+    r: &crate::model::RefLine,
+    em: f64,
+) -> Result<(), PlotError> {
+    let style = r
+        .style
+        .clone()
+        .unwrap_or_else(|| Style::line(Dash::Dashed, 0.35, 1.1));
+    let [x0, y0, x1, y1] = f.rect;
+    let color = style.color.rgb();
+    let label = Layout::new(&r.label, em);
+    match r.orientation {
+        Orientation::Horizontal => {
+            let u = f.y.unit(r.value);
+            if !(0.0..=1.0).contains(&u) {
+                return Ok(());
+            }
+            let y = y1 - u * (y1 - y0);
+            stroke::dashed(cv, &[[x0, y], [x1, y]], style.dash, color, style.width, f.rect)?;
+            // Above the line, at its right end; below it if there is no room.
+            let (ty, v) = if y - y0 > label.height() + 0.5 * em {
+                (y - 0.25 * em, VAlign::Bottom)
+            } else {
+                (y + 0.25 * em, VAlign::Top)
+            };
+            cv.text(&label, [x1 - 0.4 * em, ty], HAlign::Right, v, false, color)?;
+        }
+        Orientation::Vertical => {
+            let u = f.x.unit(r.value);
+            if !(0.0..=1.0).contains(&u) {
+                return Ok(());
+            }
+            let x = x0 + u * (x1 - x0);
+            stroke::dashed(cv, &[[x, y1], [x, y0]], style.dash, color, style.width, f.rect)?;
+            let (tx, h) = if x1 - x > label.width + 0.8 * em {
+                (x + 0.3 * em, HAlign::Left)
+            } else {
+                (x - 0.3 * em, HAlign::Right)
+            };
+            cv.text(&label, [tx, y0 + 0.4 * em], h, VAlign::Top, false, color)?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws a curve (line with stability dashes, then markers) and returns its
+/// visible screen polyline for legend placement.
+fn draw_curve<DB: DrawingBackend>(
+    cv: &Canvas<DB>,
+    f: &Frame,
+    c: &Curve,
+    style: &Style,
+) -> Result<Vec<[f64; 2]>, PlotError> {
+    let screen: Vec<[f64; 2]> = c.points.iter().map(|&p| f.px(p)).collect();
+    let color = style.color.rgb();
+    if style.width > 0.0 {
+        match &c.stable {
+            Some(stable) if stable.iter().any(|s| !s) => {
+                // Runs of segments of one kind; a segment is unstable when
+                // both of its end points are.
+                let mut runs: Vec<(bool, Vec<[f64; 2]>)> = Vec::new();
+                for i in 0..screen.len().saturating_sub(1) {
+                    let unstable = !stable[i] && !stable[i + 1];
+                    match runs.last_mut() {
+                        Some((u, pts)) if *u == unstable => pts.push(screen[i + 1]),
+                        _ => runs.push((unstable, vec![screen[i], screen[i + 1]])),
+                    }
+                }
+                for (unstable, pts) in runs {
+                    let dash = if unstable {
+                        style.dash.unstable_counterpart()
+                    } else {
+                        style.dash
+                    };
+                    stroke::dashed(cv, &pts, dash, color, style.width, f.rect)?;
+                }
+            }
+            _ => stroke::dashed(cv, &screen, style.dash, color, style.width, f.rect)?,
+        }
+    }
+    if let Some(m) = &style.marker {
+        let visible: Vec<[f64; 2]> = screen
+            .iter()
+            .map(|&p| {
+                if inside(p, f.rect) {
+                    p
+                } else {
+                    [f64::NAN; 2]
+                }
+            })
+            .collect();
+        for i in marker::marked_points(&visible, m.every_px.max(0.0)) {
+            marker::draw(cv, m, visible[i], color)?;
+        }
+    }
+    Ok(screen
+        .into_iter()
+        .map(|p| if inside(p, f.rect) { p } else { [f64::NAN; 2] })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thinning_keeps_labels_apart() {
+        let pos = [0.0, 10.0, 20.0, 30.0, 40.0];
+        assert_eq!(thin(&pos, &[4.0; 5], 1.0), 1);
+        assert_eq!(thin(&pos, &[12.0; 5], 1.0), 2);
+        assert_eq!(thin(&[], &[], 1.0), 1);
+    }
+
+    #[test]
+    fn auto_range_skips_what_log_axes_cannot_show() {
+        let ax = Axes {
+            log_y: true,
+            curves: vec![Curve::new("", vec![[0.0, 0.0], [1.0, 10.0], [2.0, 100.0], [3.0, -5.0]])],
+            ..Axes::default()
+        };
+        let y = scale(&ax, 1, "test").unwrap();
+        assert!(y.lo > 5.0 && y.lo < 10.0 && y.hi > 100.0 && y.hi < 200.0, "{y:?}");
+        let x = scale(&ax, 0, "test").unwrap();
+        assert!(x.lo > 0.5 && x.hi < 2.5, "only x of drawable points: {x:?}");
+    }
+}
