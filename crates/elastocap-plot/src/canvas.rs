@@ -84,22 +84,79 @@ impl<DB: DrawingBackend> Canvas<DB> {
     }
 
     /// Strokes an open polyline.
+    ///
+    /// SVG gets one `<polyline>`. Bitmaps get one filled quad per segment and
+    /// a disc at every joint that turns: plotters strokes a wide path as a
+    /// single polygon filled even-odd, which cancels itself wherever the
+    /// outline overlaps (sharp turns, small closed outlines).
     pub fn polyline(&self, points: &[[f64; 2]], c: Rgb, width: f64) -> Result<(), PlotError> {
-        if !(width > 0.0) {
+        if width.is_nan() || width <= 0.0 {
             return Ok(());
         }
-        let path = self.path(points);
-        if path.len() < 2 {
-            return Ok(());
+        match self.surface {
+            Surface::Svg => {
+                let path = self.path(points);
+                if path.len() < 2 {
+                    return Ok(());
+                }
+                let style = ShapeStyle {
+                    color: color(c).to_rgba(),
+                    filled: false,
+                    stroke_width: self.stroke(width),
+                };
+                self.area
+                    .draw(&PathElement::new(path, style))
+                    .map_err(backend_err)
+            }
+            Surface::Bitmap => self.stroke_bitmap(points, c, width),
         }
-        let style = ShapeStyle {
-            color: color(c).to_rgba(),
-            filled: false,
-            stroke_width: self.stroke(width),
-        };
-        self.area
-            .draw(&PathElement::new(path, style))
-            .map_err(backend_err)
+    }
+
+    fn stroke_bitmap(&self, points: &[[f64; 2]], c: Rgb, width: f64) -> Result<(), PlotError> {
+        let pts: Vec<[f64; 2]> = points
+            .iter()
+            .copied()
+            .filter(|p| p[0].is_finite() && p[1].is_finite())
+            .collect();
+        let r = width / 2.0;
+        let mut prev_dir: Option<[f64; 2]> = None;
+        for w in pts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let len = dx.hypot(dy);
+            if len.is_nan() || len <= 1e-9 {
+                continue;
+            }
+            let d = [dx / len, dy / len];
+            let n = [-d[1] * r, d[0] * r];
+            let quad = [
+                [a[0] + n[0], a[1] + n[1]],
+                [b[0] + n[0], b[1] + n[1]],
+                [b[0] - n[0], b[1] - n[1]],
+                [a[0] - n[0], a[1] - n[1]],
+            ];
+            self.polygon(&quad, c)?;
+            if let Some(p) = prev_dir {
+                // Round join where the line turns by more than a few degrees.
+                if p[0] * d[0] + p[1] * d[1] < 0.995 {
+                    self.disc(a, r, c)?;
+                }
+            }
+            prev_dir = Some(d);
+        }
+        Ok(())
+    }
+
+    /// Fills a disc.
+    pub fn disc(&self, c: [f64; 2], r: f64, col: Rgb) -> Result<(), PlotError> {
+        let n = ((r * self.scale * 2.0).ceil() as usize).clamp(8, 32);
+        let pts: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / n as f64;
+                [c[0] + r * a.cos(), c[1] + r * a.sin()]
+            })
+            .collect();
+        self.polygon(&pts, col)
     }
 
     /// Fills a polygon.
@@ -120,12 +177,7 @@ impl<DB: DrawingBackend> Canvas<DB> {
         fill: Option<Rgb>,
         stroke: Option<(Rgb, f64)>,
     ) -> Result<(), PlotError> {
-        let corners = [
-            [r[0], r[1]],
-            [r[2], r[1]],
-            [r[2], r[3]],
-            [r[0], r[3]],
-        ];
+        let corners = [[r[0], r[1]], [r[2], r[1]], [r[2], r[3]], [r[0], r[3]]];
         if let Some(f) = fill {
             let (a, b) = (self.px([r[0], r[1]]), self.px([r[2], r[3]]));
             self.area

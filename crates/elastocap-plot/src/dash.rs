@@ -191,7 +191,7 @@ mod tests {
         assert!(pattern(Dash::Solid, 1.5).is_empty());
         for dash in [Dash::Dashed, Dash::DashDot, Dash::Dotted] {
             let p = pattern(dash, 1.5);
-            assert!(p.len() % 2 == 0 && p.iter().all(|l| *l > 0.0));
+            assert!(p.len().is_multiple_of(2) && p.iter().all(|l| *l > 0.0));
         }
         let dd = pattern(Dash::DashDot, 2.0);
         assert!(dd[0] > 3.0 * dd[2], "dash much longer than dot: {dd:?}");
@@ -241,7 +241,10 @@ mod tests {
         let line = [[0.0, 0.0], [3.0, 4.0], [6.0, 0.0]];
         assert_eq!(split_dashes(&line, &[], 0.0), vec![line.to_vec()]);
         assert_eq!(split_dashes(&line, &[0.0, 0.0], 0.0), vec![line.to_vec()]);
-        assert_eq!(split_dashes(&line, &[f64::NAN, 1.0], 0.0), vec![line.to_vec()]);
+        assert_eq!(
+            split_dashes(&line, &[f64::NAN, 1.0], 0.0),
+            vec![line.to_vec()]
+        );
         assert_eq!(split_dashes(&line, &[-1.0, 2.0], 0.0), vec![line.to_vec()]);
     }
 

@@ -66,7 +66,7 @@ pub(crate) fn advance(text: &str, em: f64) -> f64 {
     let font = face().as_scaled(scale(em));
     let mut x = 0.0f32;
     let mut prev = None;
-    for c in text.chars() {
+    for c in text.chars().filter(|&c| !is_combining(c)) {
         let id = font.glyph_id(c);
         if let Some(p) = prev {
             x += font.kern(p, id);
@@ -77,19 +77,69 @@ pub(crate) fn advance(text: &str, em: f64) -> f64 {
     f64::from(x)
 }
 
+/// Combining marks drawn below their base (the rest of U+0300–U+036F go above).
+fn is_below_mark(c: char) -> bool {
+    matches!(c as u32,
+        0x0316..=0x0319 | 0x031C..=0x0333 | 0x0339..=0x033C | 0x0345 | 0x0347..=0x0349
+        | 0x034D..=0x034E | 0x0353..=0x0356 | 0x0359..=0x035A)
+}
+
+fn is_combining(c: char) -> bool {
+    matches!(c as u32, 0x0300..=0x036F)
+}
+
+/// Ink bounds of a glyph in pixels relative to its origin, y up:
+/// `(x_min, x_max, y_min, y_max)`.
+fn ink(id: ab_glyph::GlyphId, em: f64) -> Option<(f32, f32, f32, f32)> {
+    let f = face();
+    let k = (em / f64::from(f.units_per_em().unwrap_or(2048.0))) as f32;
+    f.outline(id).map(|o| {
+        // ab_glyph stores the vertical extent as (top, bottom); sort it.
+        let b = o.bounds;
+        let (lo, hi) = (b.min.y.min(b.max.y), b.min.y.max(b.max.y));
+        (b.min.x * k, b.max.x * k, lo * k, hi * k)
+    })
+}
+
 /// Rasterises `text` with its baseline starting at `(x, y)` (pixels, `y`
 /// down) at an em size of `em`, calling `put(px, py, coverage)` for every
 /// touched pixel.
+///
+/// Combining accents (U+0300–U+036F) are centred on the preceding glyph
+/// and lifted clear of it (or dropped below it), so `T̄` gets its bar over
+/// the capital: the font's own mark positioning would need OpenType
+/// shaping, which the rasteriser does not do.
 pub(crate) fn rasterize(text: &str, em: f64, x: f64, y: f64, mut put: impl FnMut(i32, i32, f32)) {
     let font = face().as_scaled(scale(em));
+    let gap = (0.07 * em) as f32;
     let mut pen = x as f32;
     let mut prev = None;
+    // Origin and ink box of the last base glyph (accents stack upwards).
+    let mut base: Option<(f32, (f32, f32, f32, f32))> = None;
     for c in text.chars() {
         let id = font.glyph_id(c);
-        if let Some(p) = prev {
-            pen += font.kern(p, id);
+        let mut origin = ab_glyph::point(pen, y as f32);
+        if is_combining(c) {
+            if let (Some((bx, b)), Some(m)) = (base, ink(id, em)) {
+                let dx = bx + (b.0 + b.1) / 2.0 - (m.0 + m.1) / 2.0;
+                let mh = m.3 - m.2;
+                let (lift, grown) = if is_below_mark(c) {
+                    (b.2 - gap - m.3, (b.0, b.1, b.2 - gap - mh, b.3))
+                } else {
+                    (b.3 + gap - m.2, (b.0, b.1, b.2, b.3 + gap + mh))
+                };
+                origin = ab_glyph::point(dx, y as f32 - lift);
+                base = Some((bx, grown));
+            }
+        } else {
+            if let Some(p) = prev {
+                pen += font.kern(p, id);
+                origin.x = pen;
+            }
+            base = ink(id, em).map(|b| (pen, b));
+            prev = Some(id);
         }
-        let glyph = id.with_scale_and_position(font.scale(), ab_glyph::point(pen, y as f32));
+        let glyph = id.with_scale_and_position(font.scale(), origin);
         if let Some(outline) = face().outline_glyph(glyph) {
             let b = outline.px_bounds();
             let (bx, by) = (b.min.x as i32, b.min.y as i32);
@@ -99,8 +149,9 @@ pub(crate) fn rasterize(text: &str, em: f64, x: f64, y: f64, mut put: impl FnMut
                 }
             });
         }
-        pen += font.h_advance(id);
-        prev = Some(id);
+        if !is_combining(c) {
+            pen += font.h_advance(id);
+        }
     }
 }
 
@@ -111,7 +162,8 @@ mod tests {
     #[test]
     fn bundled_font_parses_and_has_the_paper_symbols() {
         let _ = face();
-        for c in "θλγωμαδΔΩρσϕφ°−×±·\u{0304}\u{0305}T₀₁²³≤≥√π".chars() {
+        for c in "θλγωμαδΔΩρσϕφ°−×±·\u{0304}\u{0305}T₀₁²³≤≥√π".chars()
+        {
             assert!(has_glyph(c), "missing glyph for {c:?} (U+{:04X})", c as u32);
         }
         register_with_plotters().unwrap();
@@ -141,8 +193,8 @@ mod tests {
         });
         assert!(n > 50);
         assert!(min_x >= 9 && max_x <= 10 + advance("T̄λ", 20.0) as i32 + 2);
-        // The bar sits above the cap height (about 0.73 em above the baseline).
-        assert!(min_y < 30 - 15, "{min_y}");
+        // The bar sits clear above the cap height (0.73 em above the baseline).
+        assert!(min_y < 30 - 16, "{min_y}");
         assert!(max_y <= 31);
     }
 }

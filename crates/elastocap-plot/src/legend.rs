@@ -96,7 +96,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
 
 /// How much of the drawn curves a candidate legend rectangle would cover
 /// (number of 3-pixel samples along the curves that fall inside it).
-fn coverage(rect: [f64; 4], curves: &[Vec<[f64; 2]>]) -> usize {
+pub(crate) fn coverage(rect: [f64; 4], curves: &[Vec<[f64; 2]>]) -> usize {
     let mut n = 0;
     for line in curves {
         for w in line.windows(2) {

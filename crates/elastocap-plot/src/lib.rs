@@ -28,6 +28,7 @@
 
 #![warn(missing_docs)]
 
+mod annotate;
 mod canvas;
 pub mod check;
 mod clip;
@@ -51,4 +52,4 @@ pub use model::{
     Orientation, RefLine, Style,
 };
 pub use render::{render, render_png, render_svg, Format};
-pub use shape::{shape_axes, Shape};
+pub use shape::{shape_axes, shape_figure, Shape};

@@ -110,6 +110,8 @@ pub struct Curve {
     /// Legend text; empty keeps the curve out of the legend.
     pub label: String,
     /// The points `[x, y]`. A non-finite point (NaN, inf) breaks the curve.
+    /// In JSON a non-finite coordinate is written, and may be given, as `null`.
+    #[serde(deserialize_with = "points::deserialize")]
     pub points: Vec<[f64; 2]>,
     /// Per-point stability, same length as `points`. A segment whose two end
     /// points are both unstable is drawn with the curve's
@@ -232,7 +234,11 @@ impl Color {
     pub fn rgb(self) -> [u8; 3] {
         match self {
             Color::Grey(g) => {
-                let g = if g.is_finite() { g.clamp(0.0, 1.0) } else { 0.0 };
+                let g = if g.is_finite() {
+                    g.clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
                 let v = (g * 255.0).round() as u8;
                 [v, v, v]
             }
@@ -376,6 +382,10 @@ pub struct Annotation {
     pub marker: Option<Marker>,
     /// Colour of text and marker.
     pub color: Color,
+    /// Let the renderer pick the side of the point (eight directions at the
+    /// distance of `offset_px`) where the text covers the fewest curves and
+    /// other labels; `offset_px`'s direction wins ties.
+    pub auto_place: bool,
 }
 
 impl Default for Annotation {
@@ -391,6 +401,7 @@ impl Default for Annotation {
                 every_px: 0.0,
             }),
             color: Color::Grey(0.0),
+            auto_place: false,
         }
     }
 }
@@ -408,6 +419,12 @@ impl Annotation {
     /// The same annotation with the text at another offset (pixels, `y` up).
     pub fn offset(mut self, dx: f64, dy: f64) -> Self {
         self.offset_px = [dx, dy];
+        self
+    }
+
+    /// The same annotation with its text placed clear of the curves.
+    pub fn auto_placed(mut self) -> Self {
+        self.auto_place = true;
         self
     }
 }
@@ -438,4 +455,19 @@ pub struct Inset {
     /// `[x0, y0, x1, y1]`: the region the inset occupies, tick labels
     /// included, as fractions of the parent's plot box, origin lower left.
     pub rect: [f64; 4],
+}
+
+/// Point lists whose gaps (NaN) survive a trip through JSON, which writes
+/// NaN as `null`: `null` reads back as NaN.
+pub(crate) mod points {
+    use serde::{Deserialize, Deserializer};
+
+    /// Reads `[[x, y], ...]` where any coordinate may be `null` (= NaN).
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 2]>, D::Error> {
+        let raw: Vec<[Option<f64>; 2]> = Vec::deserialize(d)?;
+        Ok(raw
+            .into_iter()
+            .map(|p| p.map(|v| v.unwrap_or(f64::NAN)))
+            .collect())
+    }
 }

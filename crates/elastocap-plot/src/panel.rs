@@ -43,6 +43,36 @@ impl Frame {
     }
 }
 
+/// The cell height at which `ax` (equal aspect, linear axes) fills a cell
+/// `width` wide exactly, its plot box matching the data's aspect ratio;
+/// `None` for axes without equal aspect. `guess` seeds the iteration (the
+/// y tick labels, and so the left margin, depend on the height).
+pub(crate) fn fitted_height(
+    ax: &Axes,
+    width: f64,
+    guess: f64,
+    em: f64,
+    what: &str,
+) -> Result<Option<f64>, PlotError> {
+    if !ax.equal_aspect || ax.log_x || ax.log_y {
+        return Ok(None);
+    }
+    let xs = scale(ax, 0, what)?;
+    let ys = scale(ax, 1, what)?;
+    let mut h = guess.max(8.0 * em);
+    for _ in 0..6 {
+        let m = margins(ax, [0.0, 0.0, width, h], em, &ys);
+        let box_w = width - m.left - m.right;
+        let needed = box_w * (ys.hi - ys.lo) / (xs.hi - xs.lo) + m.top + m.bottom;
+        let done = (needed - h).abs() < 0.25;
+        h = needed.max(4.0 * em);
+        if done {
+            break;
+        }
+    }
+    Ok(Some(h))
+}
+
 /// Draws `ax` into `cell` (screen rectangle). `em` is the label font size;
 /// `what` names the panel in error messages; insets of insets are ignored.
 pub(crate) fn draw<DB: DrawingBackend>(
@@ -71,13 +101,17 @@ pub(crate) fn draw<DB: DrawingBackend>(
     let f = p.frame;
     let small = em * SMALL_TEXT;
 
-    // Reference lines, behind the data.
+    // Reference lines, behind the data. Everything drawn is remembered (in
+    // screen coordinates) so annotations and the legend can keep clear of it.
+    let mut drawn: Vec<Vec<[f64; 2]>> = Vec::new();
     for r in &ax.ref_lines {
-        draw_ref_line(cv, &f, r, small)?;
+        if let Some((line, label)) = draw_ref_line(cv, &f, r, small)? {
+            drawn.push(line);
+            drawn.push(box_outline(label));
+        }
     }
 
     // Curves.
-    let mut drawn: Vec<Vec<[f64; 2]>> = Vec::new();
     let mut entries = Vec::new();
     let mut auto = 0;
     for c in &ax.curves {
@@ -98,32 +132,10 @@ pub(crate) fn draw<DB: DrawingBackend>(
         drawn.push(screen);
     }
 
-    // Annotations.
-    for a in &ax.annotations {
-        let at = f.px(a.at);
-        if !inside(at, f.rect) {
-            continue;
-        }
-        let color = a.color.rgb();
-        if let Some(m) = &a.marker {
-            marker::draw(cv, m, at, color)?;
-        }
-        let [dx, dy] = a.offset_px.map(|v| if v.is_finite() { v } else { 0.0 });
-        let h = if dx > 0.0 {
-            HAlign::Left
-        } else if dx < 0.0 {
-            HAlign::Right
-        } else {
-            HAlign::Center
-        };
-        let v = if dy >= 0.0 {
-            VAlign::Bottom
-        } else {
-            VAlign::Top
-        };
-        let text = Layout::new(&a.text, small);
-        cv.text(&text, [at[0] + dx, at[1] - dy], h, v, false, color)?;
-    }
+    // Annotations, then the legend clear of curves and annotation texts.
+    let notes: Vec<_> = ax.annotations.iter().map(|a| (a, f.px(a.at))).collect();
+    let boxes = crate::annotate::draw(cv, f.rect, &notes, small, &drawn)?;
+    drawn.extend(boxes.into_iter().map(box_outline));
 
     draw_frame(cv, &p, em)?;
     legend::draw(cv, f.rect, ax.legend, &entries, small, &drawn)?;
@@ -146,12 +158,23 @@ pub(crate) fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
+/// A text box as a polyline for coverage counting: its outline and a line
+/// through its middle (so a box inside a candidate region counts too).
+fn box_outline(b: [f64; 4]) -> Vec<[f64; 2]> {
+    let ym = (b[1] + b[3]) / 2.0;
+    vec![
+        [b[0], b[1]],
+        [b[2], b[1]],
+        [b[2], b[3]],
+        [b[0], b[3]],
+        [b[0], ym],
+        [b[2], ym],
+    ]
+}
+
 /// Whether a point can be drawn on these axes (finite; positive on log axes).
 fn drawable(ax: &Axes, p: [f64; 2]) -> bool {
-    p[0].is_finite()
-        && p[1].is_finite()
-        && (!ax.log_x || p[0] > 0.0)
-        && (!ax.log_y || p[1] > 0.0)
+    p[0].is_finite() && p[1].is_finite() && (!ax.log_x || p[0] > 0.0) && (!ax.log_y || p[1] > 0.0)
 }
 
 /// The range of axis `k` (0 = x, 1 = y): explicit, or fitted to the data.
@@ -262,22 +285,27 @@ fn max_width(labels: &Ticks, em: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Lays out the panel: margins for the labels, the plot box, equal aspect.
-fn place(
-    ax: &Axes,
-    cell: [f64; 4],
-    em: f64,
-    mut xs: Scale,
-    mut ys: Scale,
-    what: &str,
-) -> Result<Placed, PlotError> {
+/// Space around the plot box for the tick labels, axis labels and title.
+struct Margins {
+    left: f64,
+    top: f64,
+    right: f64,
+    bottom: f64,
+    y_tick_width: f64,
+    tick_height: f64,
+    tick_em: f64,
+    title: Layout,
+    x_label: Layout,
+    y_label: Layout,
+}
+
+fn margins(ax: &Axes, cell: [f64; 4], em: f64, ys: &Scale) -> Margins {
     let tick_em = em * TICK_TEXT;
     let pad = 0.45 * em;
     let title = Layout::new(&ax.title, em);
     let x_label = Layout::new(&ax.x_label, em);
     let y_label = Layout::new(&ax.y_label, em);
     let tick_height = Layout::new("0", tick_em).height();
-
     let top = pad
         + if title.is_empty() {
             0.35 * em
@@ -293,29 +321,67 @@ fn place(
             0.35 * em + x_label.height()
         };
     let height = (cell[3] - cell[1]) - top - bottom;
+    let y_tick_width = max_width(&ys.ticks(height.max(1.0)), tick_em);
+    let left =
+        pad + if y_label.is_empty() {
+            0.0
+        } else {
+            y_label.height() + 0.4 * em
+        } + y_tick_width
+            + 0.4 * em;
+    let right = pad + 0.9 * em;
+    Margins {
+        left,
+        top,
+        right,
+        bottom,
+        y_tick_width,
+        tick_height,
+        tick_em,
+        title,
+        x_label,
+        y_label,
+    }
+}
+
+/// Lays out the panel: margins for the labels, the plot box, equal aspect.
+fn place(
+    ax: &Axes,
+    cell: [f64; 4],
+    em: f64,
+    mut xs: Scale,
+    mut ys: Scale,
+    what: &str,
+) -> Result<Placed, PlotError> {
+    let m = margins(ax, cell, em, &ys);
     let too_small = || {
         PlotError::InvalidFigure(format!(
             "{what}: the panel is too small for its labels; enlarge size_px or reduce font_px"
         ))
     };
-    if height < 2.0 * em {
+    let height = (cell[3] - cell[1]) - m.top - m.bottom;
+    let width = (cell[2] - cell[0]) - m.left - m.right;
+    if height < 2.0 * em || width < 2.0 * em {
         return Err(too_small());
     }
-    let y_tick_width = max_width(&ys.ticks(height), tick_em);
-    let left = pad
-        + if y_label.is_empty() {
-            0.0
-        } else {
-            y_label.height() + 0.4 * em
-        }
-        + y_tick_width
-        + 0.4 * em;
-    let right = pad + 0.9 * em;
-    let width = (cell[2] - cell[0]) - left - right;
-    if width < 2.0 * em {
-        return Err(too_small());
-    }
-    let mut rect = [cell[0] + left, cell[1] + top, cell[2] - right, cell[3] - bottom];
+    let Margins {
+        left,
+        top,
+        right,
+        bottom,
+        y_tick_width,
+        tick_height,
+        tick_em,
+        title,
+        x_label,
+        y_label,
+    } = m;
+    let mut rect = [
+        cell[0] + left,
+        cell[1] + top,
+        cell[2] - right,
+        cell[3] - bottom,
+    ];
 
     if ax.equal_aspect && !xs.log && !ys.log {
         let sx = width / (xs.hi - xs.lo);
@@ -412,7 +478,14 @@ fn draw_frame<DB: DrawingBackend>(cv: &Canvas<DB>, p: &Placed, em: f64) -> Resul
     let widths: Vec<f64> = xlab.iter().map(|l| l.width).collect();
     let every = thin(&xpos, &widths, 0.6 * em);
     for i in (0..xpos.len()).step_by(every) {
-        cv.text(&xlab[i], [xpos[i], y1 + 0.45 * em], HAlign::Center, VAlign::Top, false, BLACK)?;
+        cv.text(
+            &xlab[i],
+            [xpos[i], y1 + 0.45 * em],
+            HAlign::Center,
+            VAlign::Top,
+            false,
+            BLACK,
+        )?;
     }
 
     // Y ticks.
@@ -438,7 +511,14 @@ fn draw_frame<DB: DrawingBackend>(cv: &Canvas<DB>, p: &Placed, em: f64) -> Resul
     let heights: Vec<f64> = ylab.iter().map(|l| l.height()).collect();
     let every = thin(&ypos, &heights, 0.15 * em);
     for i in (0..ypos.len()).step_by(every) {
-        cv.text(&ylab[i], [x0 - 0.4 * em, ypos[i]], HAlign::Right, VAlign::Middle, false, BLACK)?;
+        cv.text(
+            &ylab[i],
+            [x0 - 0.4 * em, ypos[i]],
+            HAlign::Right,
+            VAlign::Middle,
+            false,
+            BLACK,
+        )?;
     }
 
     cv.rect(f.rect, None, Some((BLACK, FRAME_WIDTH)))?;
@@ -447,20 +527,45 @@ fn draw_frame<DB: DrawingBackend>(cv: &Canvas<DB>, p: &Placed, em: f64) -> Resul
     let xc = (x0 + x1) / 2.0;
     let yc = (y0 + y1) / 2.0;
     let xl_y = y1 + 0.45 * em + p.tick_height + 0.35 * em;
-    cv.text(&p.x_label, [xc, xl_y], HAlign::Center, VAlign::Top, false, BLACK)?;
+    cv.text(
+        &p.x_label,
+        [xc, xl_y],
+        HAlign::Center,
+        VAlign::Top,
+        false,
+        BLACK,
+    )?;
     let yl_x = x0 - 0.4 * em - p.y_tick_width - 0.4 * em - p.y_label.height();
-    cv.text(&p.y_label, [yl_x, yc], HAlign::Center, VAlign::Top, true, BLACK)?;
-    cv.text(&p.title, [xc, y0 - 0.45 * em], HAlign::Center, VAlign::Bottom, false, BLACK)?;
+    cv.text(
+        &p.y_label,
+        [yl_x, yc],
+        HAlign::Center,
+        VAlign::Top,
+        true,
+        BLACK,
+    )?;
+    cv.text(
+        &p.title,
+        [xc, y0 - 0.45 * em],
+        HAlign::Center,
+        VAlign::Bottom,
+        false,
+        BLACK,
+    )?;
     Ok(())
 }
 
-/// A dashed line across the box and its label.
+/// A drawn reference line (screen polyline) and its label's box.
+type DrawnRefLine = (Vec<[f64; 2]>, [f64; 4]);
+
+/// A dashed line across the box and its label; returns the line and the
+/// label's box (screen), or `None` if the line is outside the range.
 fn draw_ref_line<DB: DrawingBackend>(
     cv: &Canvas<DB>,
     f: &Frame,
     r: &crate::model::RefLine,
     em: f64,
-) -> Result<(), PlotError> {
+) -> Result<Option<DrawnRefLine>, PlotError> {
     let style = r
         .style
         .clone()
@@ -472,34 +577,57 @@ fn draw_ref_line<DB: DrawingBackend>(
         Orientation::Horizontal => {
             let u = f.y.unit(r.value);
             if !(0.0..=1.0).contains(&u) {
-                return Ok(());
+                return Ok(None);
             }
             let y = y1 - u * (y1 - y0);
-            stroke::dashed(cv, &[[x0, y], [x1, y]], style.dash, color, style.width, f.rect)?;
+            stroke::dashed(
+                cv,
+                &[[x0, y], [x1, y]],
+                style.dash,
+                color,
+                style.width,
+                f.rect,
+            )?;
             // Above the line, at its right end; below it if there is no room.
             let (ty, v) = if y - y0 > label.height() + 0.5 * em {
                 (y - 0.25 * em, VAlign::Bottom)
             } else {
                 (y + 0.25 * em, VAlign::Top)
             };
-            cv.text(&label, [x1 - 0.4 * em, ty], HAlign::Right, v, false, color)?;
+            let at = [x1 - 0.4 * em, ty];
+            cv.text(&label, at, HAlign::Right, v, false, color)?;
+            Ok(Some((
+                vec![[x0, y], [x1, y]],
+                label.bbox(at, HAlign::Right, v),
+            )))
         }
         Orientation::Vertical => {
             let u = f.x.unit(r.value);
             if !(0.0..=1.0).contains(&u) {
-                return Ok(());
+                return Ok(None);
             }
             let x = x0 + u * (x1 - x0);
-            stroke::dashed(cv, &[[x, y1], [x, y0]], style.dash, color, style.width, f.rect)?;
+            stroke::dashed(
+                cv,
+                &[[x, y1], [x, y0]],
+                style.dash,
+                color,
+                style.width,
+                f.rect,
+            )?;
             let (tx, h) = if x1 - x > label.width + 0.8 * em {
                 (x + 0.3 * em, HAlign::Left)
             } else {
                 (x - 0.3 * em, HAlign::Right)
             };
-            cv.text(&label, [tx, y0 + 0.4 * em], h, VAlign::Top, false, color)?;
+            let at = [tx, y0 + 0.4 * em];
+            cv.text(&label, at, h, VAlign::Top, false, color)?;
+            Ok(Some((
+                vec![[x, y1], [x, y0]],
+                label.bbox(at, h, VAlign::Top),
+            )))
         }
     }
-    Ok(())
 }
 
 /// Draws a curve (line with stability dashes, then markers) and returns its
@@ -540,13 +668,7 @@ fn draw_curve<DB: DrawingBackend>(
     if let Some(m) = &style.marker {
         let visible: Vec<[f64; 2]> = screen
             .iter()
-            .map(|&p| {
-                if inside(p, f.rect) {
-                    p
-                } else {
-                    [f64::NAN; 2]
-                }
-            })
+            .map(|&p| if inside(p, f.rect) { p } else { [f64::NAN; 2] })
             .collect();
         for i in marker::marked_points(&visible, m.every_px.max(0.0)) {
             marker::draw(cv, m, visible[i], color)?;
@@ -574,11 +696,17 @@ mod tests {
     fn auto_range_skips_what_log_axes_cannot_show() {
         let ax = Axes {
             log_y: true,
-            curves: vec![Curve::new("", vec![[0.0, 0.0], [1.0, 10.0], [2.0, 100.0], [3.0, -5.0]])],
+            curves: vec![Curve::new(
+                "",
+                vec![[0.0, 0.0], [1.0, 10.0], [2.0, 100.0], [3.0, -5.0]],
+            )],
             ..Axes::default()
         };
         let y = scale(&ax, 1, "test").unwrap();
-        assert!(y.lo > 5.0 && y.lo < 10.0 && y.hi > 100.0 && y.hi < 200.0, "{y:?}");
+        assert!(
+            y.lo > 5.0 && y.lo < 10.0 && y.hi > 100.0 && y.hi < 200.0,
+            "{y:?}"
+        );
         let x = scale(&ax, 0, "test").unwrap();
         assert!(x.lo > 0.5 && x.hi < 2.5, "only x of drawable points: {x:?}");
     }

@@ -74,6 +74,33 @@ fn validate(figure: &Figure) -> Result<(), PlotError> {
     Ok(())
 }
 
+impl Figure {
+    /// Sets the image height so that panels with
+    /// [`equal_aspect`](crate::Axes::equal_aspect) fill their cells exactly,
+    /// instead of leaving blank bands (all cells share one height: the
+    /// largest any such panel needs). The width is kept; figures without
+    /// equal-aspect panels are left alone.
+    pub fn fit_height(&mut self) -> Result<(), PlotError> {
+        validate(self)?;
+        let cw = f64::from(self.size_px[0]) / self.cols as f64;
+        let ch = f64::from(self.size_px[1]) / self.rows as f64;
+        let mut needed: Option<f64> = None;
+        for (i, ax) in self.panels.iter().enumerate() {
+            if let Some(h) = panel::fitted_height(ax, cw, ch, self.font_px, &format!("panel {i}"))?
+            {
+                needed = Some(needed.map_or(h, |n: f64| n.max(h)));
+            }
+        }
+        if let Some(h) = needed {
+            let total = (h * self.rows as f64)
+                .ceil()
+                .clamp(1.0, f64::from(MAX_SIDE));
+            self.size_px[1] = total as u32;
+        }
+        Ok(())
+    }
+}
+
 /// Draws every panel into its grid cell.
 fn draw_figure<DB: plotters::prelude::DrawingBackend>(
     cv: &Canvas<DB>,
@@ -175,9 +202,14 @@ pub fn render_svg(figure: &Figure) -> Result<String, PlotError> {
     // Nominal size in the header; round joins for the polylines.
     let header = format!("<svg width=\"{sw}\" height=\"{sh}\"");
     let Some(start) = svg.find(&header) else {
-        return Err(PlotError::Backend("unexpected SVG header from plotters".into()));
+        return Err(PlotError::Backend(
+            "unexpected SVG header from plotters".into(),
+        ));
     };
-    svg.replace_range(start..start + header.len(), &format!("<svg width=\"{w}\" height=\"{h}\""));
+    svg.replace_range(
+        start..start + header.len(),
+        &format!("<svg width=\"{w}\" height=\"{h}\""),
+    );
     if let Some(end) = svg[start..].find('>') {
         svg.insert_str(
             start + end + 1,
@@ -193,7 +225,10 @@ mod tests {
 
     #[test]
     fn format_from_extension() {
-        assert_eq!(Format::from_path(Path::new("a/b.PNG")).unwrap(), Format::Png);
+        assert_eq!(
+            Format::from_path(Path::new("a/b.PNG")).unwrap(),
+            Format::Png
+        );
         assert_eq!(Format::from_path(Path::new("b.svg")).unwrap(), Format::Svg);
         assert!(matches!(
             Format::from_path(Path::new("b.pdf")),

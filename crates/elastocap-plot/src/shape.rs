@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::cycle::auto_style;
 use crate::model::{
-    Annotation, Axes, Color, Curve, Dash, LegendPosition, Marker, MarkerShape, Style,
+    Annotation, Axes, Color, Curve, Dash, Figure, LegendPosition, Marker, MarkerShape, Style,
 };
 
 /// One computed equilibrium, in units of the clamp radius (clamp at `r = 1, z = 0`, z up).
@@ -17,10 +17,13 @@ pub struct Shape {
     /// `+1` sessile drop (on the membrane), `−1` pendent drop (under it).
     pub j: f64,
     /// Drop profile `[r, z]` from the apex (`r = 0`) to the triple point.
+    #[serde(deserialize_with = "crate::model::points::deserialize")]
     pub drop: Vec<[f64; 2]>,
     /// Wet membrane from the centre (`r = 0`) to the triple point.
+    #[serde(deserialize_with = "crate::model::points::deserialize")]
     pub wet: Vec<[f64; 2]>,
     /// Dry membrane from the triple point to the clamp `(1, 0)`.
+    #[serde(deserialize_with = "crate::model::points::deserialize")]
     pub dry: Vec<[f64; 2]>,
     /// Drop angle with the horizontal at the triple point, degrees.
     pub theta_d_deg: f64,
@@ -56,6 +59,55 @@ fn mirrored(half: &[[f64; 2]]) -> Vec<[f64; 2]> {
     out
 }
 
+/// A one-panel figure of [`shape_axes`], `width_px` wide and as tall as the
+/// shapes need at equal aspect (so the plot box is not mostly empty), with
+/// room for the angle labels and, above the shapes, for the legend.
+/// After adding a title, call [`Figure::fit_height`] again.
+pub fn shape_figure(shapes: &[Shape], annotate_angles: bool, width_px: u32) -> Figure {
+    let mut axes = shape_axes(shapes, annotate_angles);
+    let (mut lo, mut hi) = (0.0f64, 0.0f64);
+    for s in shapes {
+        for p in s.drop.iter().chain(&s.wet).chain(&s.dry) {
+            if p[1].is_finite() {
+                lo = lo.min(p[1]);
+                hi = hi.max(p[1]);
+            }
+        }
+    }
+    let font = Figure::default().font_px;
+    // Plot box width: the figure less the panel's side margins (tick and axis labels).
+    let box_w = (f64::from(width_px) - 6.2 * font).max(50.0);
+    let px_per_unit = box_w / 2.16;
+    // Legend: rows of 1.3 (small) ems, padding, and its margin from the frame.
+    let rows = axes
+        .curves
+        .iter()
+        .filter(|c| !c.label.trim().is_empty())
+        .count() as f64;
+    let small = 0.85 * font;
+    let legend_px = if rows > 0.0 {
+        1.3 * small * rows + 1.3 * small
+    } else {
+        0.0
+    };
+    // Below and above the shapes: room for a line of angle labels.
+    let room = if annotate_angles {
+        2.2 * small
+    } else {
+        0.6 * small
+    } / px_per_unit;
+    let y0 = lo - room;
+    let y1 = hi + room + legend_px / px_per_unit;
+    axes.y_range = Some([y0, y1]);
+    let mut fig = Figure {
+        size_px: [width_px, (width_px / 2).max(1)],
+        ..Figure::single(axes)
+    };
+    // Errors (no data, absurd sizes) surface when the figure is rendered.
+    let _ = fig.fit_height();
+    fig
+}
+
 /// Unit vector from `from` towards the first point of `towards` that is a
 /// visible distance away, or `None`.
 fn direction(from: [f64; 2], towards: impl Iterator<Item = [f64; 2]>) -> Option<[f64; 2]> {
@@ -88,14 +140,6 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
     let mut curves = Vec::new();
     let mut annotations = Vec::new();
 
-    // The flat, pre-stretched membrane and the clamps.
-    curves.push(Curve {
-        label: "pre-stretched membrane".into(),
-        points: vec![[-1.0, 0.0], [1.0, 0.0]],
-        stable: None,
-        style: Some(Style::line(Dash::Dashed, 0.5, 1.0)),
-    });
-
     for (k, s) in shapes.iter().enumerate() {
         let drop_style = auto_style(k);
         let membrane = |amount: f64| Style {
@@ -115,6 +159,15 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
             (s.label.clone(), String::new(), String::new())
         };
         curves.push(Curve {
+            label: drop_label,
+            points: mirrored(&s.drop),
+            stable: None,
+            style: Some(Style {
+                width: 1.5,
+                ..drop_style
+            }),
+        });
+        curves.push(Curve {
             label: wet_label,
             points: mirrored(&s.wet),
             stable: None,
@@ -125,15 +178,6 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
             points: mirrored(&s.dry),
             stable: None,
             style: Some(membrane(0.68)),
-        });
-        curves.push(Curve {
-            label: drop_label,
-            points: mirrored(&s.drop),
-            stable: None,
-            style: Some(Style {
-                width: 1.5,
-                ..drop_style
-            }),
         });
 
         // Triple points.
@@ -157,7 +201,13 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
         }
     }
 
-    // Clamps.
+    // The flat, pre-stretched membrane (last in the legend), and the clamps.
+    curves.push(Curve {
+        label: "pre-stretched membrane".into(),
+        points: vec![[-1.0, 0.0], [1.0, 0.0]],
+        stable: None,
+        style: Some(Style::line(Dash::Dashed, 0.5, 1.0)),
+    });
     curves.push(Curve {
         label: String::new(),
         points: vec![[-1.0, 0.0], [1.0, 0.0]],
@@ -235,7 +285,11 @@ fn angle_marks(s: &Shape, t: [f64; 2], curves: &mut Vec<Curve>, notes: &mut Vec<
             style: Some(thin.clone()),
         });
         // Arc from the horizontal on the ray's side to the ray.
-        let reference = if d[0] >= 0.0 { 0.0 } else { std::f64::consts::PI };
+        let reference = if d[0] >= 0.0 {
+            0.0
+        } else {
+            std::f64::consts::PI
+        };
         let phi = d[1].atan2(d[0]);
         let mut sweep = phi - reference;
         while sweep > std::f64::consts::PI {
@@ -258,18 +312,17 @@ fn angle_marks(s: &Shape, t: [f64; 2], curves: &mut Vec<Curve>, notes: &mut Vec<
             style: Some(thin.clone()),
         });
         let text = if value.is_finite() {
-            format!("{name} = {value:.1}°")
+            format!("{name} = {value:.1}°").replace('-', "\u{2212}")
         } else {
             name.to_string()
         };
-        let sx = if d[0] >= 0.0 { 5.0 } else { -5.0 };
-        let sy = if d[1] >= 0.0 { 3.0 } else { -3.0 };
         notes.push(Annotation {
             at: tip,
             text,
-            offset_px: [sx, sy],
+            offset_px: [5.0 * d[0], 5.0 * d[1]],
             marker: None,
             color: Color::Grey(0.0),
+            auto_place: true,
         });
     }
 }

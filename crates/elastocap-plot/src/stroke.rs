@@ -31,27 +31,15 @@ pub(crate) fn dashed<DB: DrawingBackend>(
         for d in split_dashes(&piece.points, &pat, piece.start) {
             if dash == Dash::Dotted {
                 let (a, b) = (d[0], d[d.len() - 1]);
-                dot(cv, [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0], width * 0.62, color)?;
+                cv.disc(
+                    [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0],
+                    width * 0.62,
+                    color,
+                )?;
             } else {
                 cv.polyline(&d, color, width)?;
             }
         }
     }
     Ok(())
-}
-
-/// A filled disc.
-pub(crate) fn dot<DB: DrawingBackend>(
-    cv: &Canvas<DB>,
-    c: [f64; 2],
-    r: f64,
-    color: Rgb,
-) -> Result<(), PlotError> {
-    let pts: Vec<[f64; 2]> = (0..12)
-        .map(|i| {
-            let a = i as f64 * std::f64::consts::TAU / 12.0;
-            [c[0] + r * a.cos(), c[1] + r * a.sin()]
-        })
-        .collect();
-    cv.polygon(&pts, color)
 }

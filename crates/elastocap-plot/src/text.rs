@@ -209,6 +209,13 @@ impl Layout {
         [dx, dy]
     }
 
+    /// The screen box `[x0, y0, x1, y1]` of the (unrotated) text anchored at `at`.
+    pub fn bbox(&self, at: [f64; 2], h: HAlign, v: VAlign) -> [f64; 4] {
+        let [dx, dy] = self.origin_offset(h, v);
+        let (x0, base) = (at[0] + dx, at[1] + dy);
+        [x0, base - self.ascent, x0 + self.width, base + self.descent]
+    }
+
     /// Whether there is nothing to draw.
     pub fn is_empty(&self) -> bool {
         self.runs.iter().all(|r| r.text.trim().is_empty())
@@ -254,7 +261,11 @@ mod tests {
     fn groups_signs_and_single_characters() {
         assert_eq!(
             spans("T_{wm}^{m}"),
-            vec![sp("T", Level::Normal), sp("wm", Level::Sub), sp("m", Level::Sup)]
+            vec![
+                sp("T", Level::Normal),
+                sp("wm", Level::Sub),
+                sp("m", Level::Sup)
+            ]
         );
         assert_eq!(
             spans("10^-3"),
@@ -262,7 +273,11 @@ mod tests {
         );
         assert_eq!(
             spans("V^*_1"),
-            vec![sp("V", Level::Normal), sp("*", Level::Sup), sp("1", Level::Sub)]
+            vec![
+                sp("V", Level::Normal),
+                sp("*", Level::Sup),
+                sp("1", Level::Sub)
+            ]
         );
     }
 
@@ -270,7 +285,10 @@ mod tests {
     fn escapes_and_odd_input() {
         assert_eq!(spans(r"file\_name"), vec![sp("file_name", Level::Normal)]);
         assert_eq!(spans("x_"), vec![sp("x_", Level::Normal)]);
-        assert_eq!(spans("x_{unclosed"), vec![sp("x", Level::Normal), sp("unclosed", Level::Sub)]);
+        assert_eq!(
+            spans("x_{unclosed"),
+            vec![sp("x", Level::Normal), sp("unclosed", Level::Sub)]
+        );
         assert_eq!(spans("\\"), vec![sp("\\", Level::Normal)]);
         assert!(spans("").is_empty());
         assert_eq!(plain("θ_{dm} (deg)"), "θdm (deg)");

@@ -295,7 +295,13 @@ mod tests {
         let t = s.ticks(400.0);
         assert_eq!(
             labels(&t),
-            ["10^{\u{2212}3}", "10^{\u{2212}2}", "10^{\u{2212}1}", "10^{0}", "10^{1}"]
+            [
+                "10^{\u{2212}3}",
+                "10^{\u{2212}2}",
+                "10^{\u{2212}1}",
+                "10^{0}",
+                "10^{1}"
+            ]
         );
         assert!(t.minor.contains(&0.002) || t.minor.iter().any(|m| (m - 0.002).abs() < 1e-12));
     }
@@ -309,7 +315,10 @@ mod tests {
         };
         let t = s.ticks(400.0);
         let l = labels(&t);
-        assert!(l.contains(&"1") && l.contains(&"2") && l.contains(&"0.5"), "{l:?}");
+        assert!(
+            l.contains(&"1") && l.contains(&"2") && l.contains(&"0.5"),
+            "{l:?}"
+        );
     }
 
     #[test]
