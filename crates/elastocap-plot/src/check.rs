@@ -50,10 +50,13 @@ impl RgbImage {
 /// Decodes PNG bytes (any bit depth and colour type) into 8-bit RGB.
 pub fn decode_png(bytes: &[u8]) -> Result<RgbImage, PlotError> {
     let err = |e: png::DecodingError| PlotError::Png(e.to_string());
-    let mut decoder = png::Decoder::new(bytes);
+    let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     decoder.set_transformations(png::Transformations::normalize_to_color8());
     let mut reader = decoder.read_info().map_err(err)?;
-    let mut buf = vec![0; reader.output_buffer_size()];
+    let size = reader
+        .output_buffer_size()
+        .ok_or_else(|| PlotError::Png("image too large to decode".into()))?;
+    let mut buf = vec![0; size];
     let info = reader.next_frame(&mut buf).map_err(err)?;
     buf.truncate(info.buffer_size());
     let (w, h) = (info.width, info.height);

@@ -15,6 +15,93 @@ pub(crate) struct Entry {
     pub style: Style,
 }
 
+/// Legend geometry for `labels` at text size `em`.
+pub(crate) struct Geometry {
+    pad: f64,
+    sample: f64,
+    row: f64,
+    /// Box width and height.
+    pub size: [f64; 2],
+    /// Gap between the box and the plot frame.
+    pub margin: f64,
+}
+
+impl Geometry {
+    pub fn new<'a>(labels: impl Iterator<Item = &'a Layout>, em: f64) -> Geometry {
+        let pad = 0.45 * em;
+        let sample = 2.6 * em;
+        let row = 1.3 * em;
+        let (mut n, mut text_w) = (0usize, 0.0f64);
+        for l in labels {
+            n += 1;
+            text_w = text_w.max(l.width);
+        }
+        Geometry {
+            pad,
+            sample,
+            row,
+            size: [
+                pad + sample + 0.5 * em + text_w + pad,
+                pad * 0.8 * 2.0 + row * n as f64,
+            ],
+            margin: 0.55 * em,
+        }
+    }
+
+    /// The box at a corner of `frame`.
+    pub fn corner(&self, frame: [f64; 4], p: LegendPosition) -> [f64; 4] {
+        let [w, h] = self.size;
+        let (left, top) = match p {
+            LegendPosition::UpperLeft => (true, true),
+            LegendPosition::LowerLeft => (true, false),
+            LegendPosition::LowerRight => (false, false),
+            _ => (false, true),
+        };
+        let x0 = if left {
+            frame[0] + self.margin
+        } else {
+            frame[2] - self.margin - w
+        };
+        let y0 = if top {
+            frame[1] + self.margin
+        } else {
+            frame[3] - self.margin - h
+        };
+        [x0, y0, x0 + w, y0 + h]
+    }
+
+    /// The box for `position`; for [`LegendPosition::Best`], the corner
+    /// covering the fewest `obstacles`, and how many it covers.
+    pub fn place(
+        &self,
+        frame: [f64; 4],
+        position: LegendPosition,
+        obstacles: &[Vec<[f64; 2]>],
+    ) -> ([f64; 4], usize) {
+        match position {
+            LegendPosition::Best => [
+                LegendPosition::UpperRight,
+                LegendPosition::UpperLeft,
+                LegendPosition::LowerRight,
+                LegendPosition::LowerLeft,
+            ]
+            .into_iter()
+            .map(|p| {
+                let r = self.corner(frame, p);
+                (r, coverage(r, obstacles))
+            })
+            .enumerate()
+            .min_by_key(|(i, (_, c))| (*c, *i))
+            .map(|(_, rc)| rc)
+            .unwrap_or((self.corner(frame, LegendPosition::UpperRight), 0)),
+            p => {
+                let r = self.corner(frame, p);
+                (r, coverage(r, obstacles))
+            }
+        }
+    }
+}
+
 /// Draws the legend inside `frame` (screen rectangle `[x0, y0, x1, y1]`, y
 /// down). `obstacles` are the drawn curves in screen coordinates, used by
 /// [`LegendPosition::Best`] to find the emptiest corner.
@@ -29,48 +116,9 @@ pub(crate) fn draw<DB: DrawingBackend>(
     if entries.is_empty() || position == LegendPosition::None {
         return Ok(());
     }
-    let pad = 0.45 * em;
-    let sample = 2.6 * em;
-    let row = 1.3 * em;
-    let text_w = entries.iter().fold(0.0f64, |m, e| m.max(e.label.width));
-    let w = pad + sample + 0.5 * em + text_w + pad;
-    let h = pad * 0.8 * 2.0 + row * entries.len() as f64;
-    let margin = 0.55 * em;
-
-    let corner = |p: LegendPosition| -> [f64; 4] {
-        let (left, top) = match p {
-            LegendPosition::UpperLeft => (true, true),
-            LegendPosition::LowerLeft => (true, false),
-            LegendPosition::LowerRight => (false, false),
-            _ => (false, true),
-        };
-        let x0 = if left {
-            frame[0] + margin
-        } else {
-            frame[2] - margin - w
-        };
-        let y0 = if top {
-            frame[1] + margin
-        } else {
-            frame[3] - margin - h
-        };
-        [x0, y0, x0 + w, y0 + h]
-    };
-    let rect = match position {
-        LegendPosition::Best => [
-            LegendPosition::UpperRight,
-            LegendPosition::UpperLeft,
-            LegendPosition::LowerRight,
-            LegendPosition::LowerLeft,
-        ]
-        .into_iter()
-        .map(corner)
-        .enumerate()
-        .min_by_key(|(i, r)| (coverage(*r, obstacles), *i))
-        .map(|(_, r)| r)
-        .unwrap_or_else(|| corner(LegendPosition::UpperRight)),
-        p => corner(p),
-    };
+    let g = Geometry::new(entries.iter().map(|e| &e.label), em);
+    let (pad, sample, row) = (g.pad, g.sample, g.row);
+    let (rect, _) = g.place(frame, position, obstacles);
 
     cv.rect(rect, Some([255; 3]), Some(([90; 3], 0.8)))?;
     for (i, e) in entries.iter().enumerate() {

@@ -4,7 +4,9 @@
 //! [`Figure`] of [`Axes`] panels holding [`Curve`]s, reference lines and
 //! annotations, and [`render`] writes it, the format chosen by the file
 //! extension. [`shape_axes`] turns computed equilibria ([`Shape`]) into a
-//! to-scale cross-section with the triple-point angles marked.
+//! to-scale cross-section with the triple-point angles marked, and
+//! [`shape_figure`] wraps it in a figure sized to the shapes
+//! ([`Figure::fit_height`] does that for any equal-aspect figure).
 //!
 //! ```no_run
 //! use elastocap_plot::{render, Axes, Curve, Figure, RefLine};
@@ -25,6 +27,8 @@
 //! * Non-finite points break a curve; points a log axis cannot show are
 //!   skipped; nothing here panics on bad data, errors are [`PlotError`]s.
 //! * Per-point stability draws unstable branches dashed ([`Curve::stable`]).
+//! * Bitmaps are drawn supersampled and averaged down; [`check`] decodes
+//!   PNGs for tests.
 
 #![warn(missing_docs)]
 

@@ -9,7 +9,7 @@ use crate::clip::inside;
 use crate::cycle::auto_style;
 use crate::legend::{self, Entry};
 use crate::marker;
-use crate::model::{Axes, Curve, Dash, Orientation, Style};
+use crate::model::{Axes, Curve, Dash, LegendPosition, Orientation, Style};
 use crate::stroke;
 use crate::text::{HAlign, Layout, VAlign};
 use crate::ticks::{Scale, Ticks};
@@ -63,7 +63,8 @@ pub(crate) fn fitted_height(
     for _ in 0..6 {
         let m = margins(ax, [0.0, 0.0, width, h], em, &ys);
         let box_w = width - m.left - m.right;
-        let needed = box_w * (ys.hi - ys.lo) / (xs.hi - xs.lo) + m.top + m.bottom;
+        let room = legend_room(ax, em * SMALL_TEXT).unwrap_or(0.0);
+        let needed = box_w * (ys.hi - ys.lo) / (xs.hi - xs.lo) + m.top + m.bottom + room;
         let done = (needed - h).abs() < 0.25;
         h = needed.max(4.0 * em);
         if done {
@@ -97,9 +98,25 @@ pub(crate) fn draw<DB: DrawingBackend>(
     }
     let xs = scale(ax, 0, what)?;
     let ys = scale(ax, 1, what)?;
-    let p = place(ax, cell, em, xs, ys, what)?;
-    let f = p.frame;
     let small = em * SMALL_TEXT;
+    let mut p = place(ax, cell, em, xs, ys, what)?;
+    if let Some(room) = legend_room(ax, small) {
+        // With an automatic y range, a legend that would cover data in every
+        // corner gets room of its own above the data.
+        let screen: Vec<Vec<[f64; 2]>> = ax
+            .curves
+            .iter()
+            .map(|c| c.points.iter().map(|&q| p.frame.px(q)).collect())
+            .collect();
+        let labels = legend_labels(ax, small);
+        let g = legend::Geometry::new(labels.iter(), small);
+        let (_, covered) = g.place(p.frame.rect, LegendPosition::Best, &screen);
+        let h = p.frame.rect[3] - p.frame.rect[1];
+        if covered > 0 && room < 0.6 * h {
+            p = place(ax, cell, em, xs, extend_top(ys, room / h), what)?;
+        }
+    }
+    let f = p.frame;
 
     // Reference lines, behind the data. Everything drawn is remembered (in
     // screen coordinates) so annotations and the legend can keep clear of it.
@@ -156,6 +173,47 @@ pub(crate) fn draw<DB: DrawingBackend>(
         }
     }
     Ok(())
+}
+
+/// Layouts of the legend labels of `ax`.
+fn legend_labels(ax: &Axes, small: f64) -> Vec<Layout> {
+    ax.curves
+        .iter()
+        .filter(|c| !c.label.trim().is_empty())
+        .map(|c| Layout::new(&c.label, small))
+        .collect()
+}
+
+/// Height (pixels) a [`LegendPosition::Best`] legend needs above the data
+/// when the y range is automatic; `None` when no room is ever made.
+fn legend_room(ax: &Axes, small: f64) -> Option<f64> {
+    if ax.legend != LegendPosition::Best || ax.y_range.is_some() {
+        return None;
+    }
+    let labels = legend_labels(ax, small);
+    if labels.is_empty() {
+        return None;
+    }
+    let g = legend::Geometry::new(labels.iter(), small);
+    Some(g.size[1] + 2.0 * g.margin)
+}
+
+/// `s` with its upper end raised so the old range fills the lower
+/// `1 - frac` of the axis.
+fn extend_top(s: Scale, frac: f64) -> Scale {
+    let keep = (1.0 - frac).clamp(0.1, 1.0);
+    if s.log {
+        let (a, b) = (s.lo.log10(), s.hi.log10());
+        Scale {
+            hi: 10f64.powf(a + (b - a) / keep),
+            ..s
+        }
+    } else {
+        Scale {
+            hi: s.lo + (s.hi - s.lo) / keep,
+            ..s
+        }
+    }
 }
 
 /// A text box as a polyline for coverage counting: its outline and a line
@@ -690,6 +748,41 @@ mod tests {
         assert_eq!(thin(&pos, &[4.0; 5], 1.0), 1);
         assert_eq!(thin(&pos, &[12.0; 5], 1.0), 2);
         assert_eq!(thin(&[], &[], 1.0), 1);
+    }
+
+    #[test]
+    fn fitted_height_gives_a_box_with_the_data_aspect() {
+        let shape = crate::Shape {
+            j: 1.0,
+            drop: vec![[0.0, 0.2], [0.3, 0.0]],
+            wet: vec![[0.0, -0.05], [0.3, 0.0]],
+            dry: vec![[0.3, 0.0], [1.0, 0.0]],
+            ..crate::Shape::default()
+        };
+        let mut ax = crate::shape_axes(&[shape], false);
+        ax.title = "(a)".into();
+        let em = 16.0;
+        let h = fitted_height(&ax, 800.0, 400.0, em, "t").unwrap().unwrap();
+        let xs = scale(&ax, 0, "t").unwrap();
+        let ys = scale(&ax, 1, "t").unwrap();
+        let p = place(&ax, [0.0, 0.0, 800.0, h], em, xs, ys, "t").unwrap();
+        let [x0, y0, x1, y1] = p.frame.rect;
+        let px_per_x = (x1 - x0) / (p.frame.x.hi - p.frame.x.lo);
+        let px_per_y = (y1 - y0) / (p.frame.y.hi - p.frame.y.lo);
+        assert!(
+            (px_per_x / px_per_y - 1.0).abs() < 1e-9,
+            "{px_per_x} {px_per_y}"
+        );
+        // The box fills the cell's width (less margins): nothing was shrunk.
+        assert!(x1 - x0 > 800.0 - 8.0 * em, "{x0} {x1}");
+        // Any cell size keeps the aspect, by shrinking the box or widening a range.
+        for (w, h) in [(800.0, 800.0), (900.0, 200.0)] {
+            let p = place(&ax, [0.0, 0.0, w, h], em, xs, ys, "t").unwrap();
+            let [x0, y0, x1, y1] = p.frame.rect;
+            let ax_ = (x1 - x0) / (p.frame.x.hi - p.frame.x.lo);
+            let ay_ = (y1 - y0) / (p.frame.y.hi - p.frame.y.lo);
+            assert!((ax_ / ay_ - 1.0).abs() < 1e-9);
+        }
     }
 
     #[test]

@@ -32,8 +32,9 @@ impl Format {
     }
 }
 
-/// Largest accepted image side, in pixels.
-const MAX_SIDE: u32 = 20_000;
+/// Largest accepted image side, and area, in pixels.
+const MAX_SIDE: u32 = 16_384;
+const MAX_AREA: u64 = 50_000_000;
 /// SVG coordinates are written this many times finer than the nominal size
 /// (plotters rounds them to integers); the `viewBox` scales them back.
 const SVG_SCALE: u32 = 4;
@@ -52,9 +53,9 @@ fn validate(figure: &Figure) -> Result<(), PlotError> {
     if figure.panels.is_empty() {
         return Err(PlotError::EmptyData("the figure has no panels".into()));
     }
-    if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE {
+    if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE || u64::from(w) * u64::from(h) > MAX_AREA {
         return Err(PlotError::InvalidFigure(format!(
-            "size_px {w} x {h}: each side must be 1..={MAX_SIDE}"
+            "size_px {w} x {h}: each side must be 1..={MAX_SIDE}, the area at most {MAX_AREA} pixels"
         )));
     }
     if figure.rows == 0 || figure.cols == 0 || figure.rows * figure.cols < figure.panels.len() {
@@ -122,7 +123,7 @@ fn draw_figure<DB: plotters::prelude::DrawingBackend>(
 fn supersampling(w: u32, h: u32) -> u32 {
     match u64::from(w) * u64::from(h) {
         0..=4_000_000 => 3,
-        4_000_001..=16_000_000 => 2,
+        4_000_001..=12_000_000 => 2,
         _ => 1,
     }
 }

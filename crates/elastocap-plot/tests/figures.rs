@@ -98,7 +98,13 @@ fn four_volumes_sessile_and_pendent() {
     a.title = "(a)".into();
     let mut b = shape_axes(&pendent, false);
     b.title = "(b)".into();
-    let fig = Figure::grid(vec![a, b], 2, 1, [900, 900]);
+    let mut fig = Figure::grid(vec![a, b], 2, 1, [900, 900]);
+    fig.fit_height().unwrap();
+    assert!(
+        fig.size_px[1] < 900,
+        "fitted to the shapes: {:?}",
+        fig.size_px
+    );
     render_both(
         &out,
         "shape_four_volumes",
