@@ -384,7 +384,8 @@ pub struct Annotation {
     pub color: Color,
     /// Let the renderer pick the side of the point (eight directions at the
     /// distance of `offset_px`) where the text covers the fewest curves and
-    /// other labels; `offset_px`'s direction wins ties.
+    /// other labels; `offset_px`'s direction wins ties. On by default;
+    /// [`Annotation::offset`] turns it off.
     pub auto_place: bool,
 }
 
@@ -401,13 +402,14 @@ impl Default for Annotation {
                 every_px: 0.0,
             }),
             color: Color::Grey(0.0),
-            auto_place: false,
+            auto_place: true,
         }
     }
 }
 
 impl Annotation {
-    /// A dot at `at` with `text` up and to the right of it.
+    /// A dot at `at` with `text` beside it, up and to the right unless that
+    /// covers a curve (see [`auto_place`](Annotation::auto_place)).
     pub fn new(at: [f64; 2], text: impl Into<String>) -> Self {
         Annotation {
             at,
@@ -416,9 +418,10 @@ impl Annotation {
         }
     }
 
-    /// The same annotation with the text at another offset (pixels, `y` up).
+    /// The same annotation with the text at exactly this offset (pixels, `y` up).
     pub fn offset(mut self, dx: f64, dy: f64) -> Self {
         self.offset_px = [dx, dy];
+        self.auto_place = false;
         self
     }
 
