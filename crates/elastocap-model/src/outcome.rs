@@ -144,28 +144,38 @@ impl fmt::Display for NoEquilibrium {
                 requested,
                 mechanism,
             } => {
-                let sym = parameter.symbol();
-                write!(
-                    f,
-                    "the branch of equilibria from small drops turns back at a fold: no \
-                     equilibrium beyond {sym} = {} ({} = {} requested); ",
-                    Num(limit),
-                    parameter.field(),
-                    Num(requested)
-                )?;
+                if parameter == Parameter::Volume {
+                    write!(
+                        f,
+                        "the branch of equilibria from small drops turns back at its maximum \
+                         volume V_max = {} (a fold), so the requested V = {} has no equilibrium \
+                         on it; ",
+                        Num(limit),
+                        Num(requested)
+                    )?;
+                } else {
+                    write!(
+                        f,
+                        "the branch of equilibria turns back at a fold in {}: no equilibrium \
+                         beyond {} = {} ({} requested); ",
+                        parameter.field(),
+                        parameter.symbol(),
+                        Num(limit),
+                        Num(requested)
+                    )?;
+                }
                 f.write_str(match mechanism {
                     FoldMechanism::Detaches => {
-                        "past its largest volume the pendent drop detaches (its weight exceeds \
-                         what the contact line holds); use a smaller drop, a stiffer membrane or \
-                         weaker gravity"
+                        "past it the pendent drop detaches (its weight exceeds what the contact \
+                         line holds); use a smaller drop, a stiffer membrane or weaker gravity"
                     }
                     FoldMechanism::Sinks => {
-                        "the sessile drop sinks into a pouch that closes over it; use a smaller \
-                         drop, a higher pre-tension or weaker gravity"
+                        "past it the sessile drop sinks into a pouch that closes over it; use a \
+                         smaller drop, a higher pre-tension or weaker gravity"
                     }
                     FoldMechanism::Engulfs => {
-                        "the membrane wraps the drop (Neumann's triangle at its closing edge); \
-                         raise the pre-tension or use a smaller drop"
+                        "past it the membrane wraps the drop (Neumann's triangle at its closing \
+                         edge); raise the pre-tension or use a smaller drop"
                     }
                 })
             }

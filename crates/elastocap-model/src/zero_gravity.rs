@@ -44,8 +44,11 @@ pub enum ZeroGravityError {
 
 /// Volume of a spherical cap of base radius a and contact angle theta, over pi a^3.
 pub fn cap_volume_factor(theta: f64) -> f64 {
+    // 2 - 3c + c^3 = (1 - c)^2 (2 + c) with 1 - c = 2 sin^2(theta/2): no
+    // cancellation at small angles
     let (s, c) = theta.sin_cos();
-    (2.0 - 3.0 * c + c * c * c) / (3.0 * s * s * s)
+    let h = 2.0 * (0.5 * theta).sin().powi(2);
+    h * h * (2.0 + c) / (3.0 * s * s * s)
 }
 
 struct Branch {
@@ -170,6 +173,19 @@ mod tests {
             "kind = \"{kind}\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n{extra}"
         ))
         .unwrap()
+    }
+
+    #[test]
+    fn cap_volume_factor_is_accurate_at_small_angles() {
+        // pi a^3 f(theta) -> pi a^3 theta / 4 as theta -> 0
+        for th in [1e-8, 1e-5, 1e-3] {
+            let f = cap_volume_factor(th);
+            assert!((f / (th / 4.0) - 1.0).abs() < 1e-5, "{th}: {f}");
+        }
+        let th = 1.2f64;
+        let (s, c) = th.sin_cos();
+        let direct = (2.0 - 3.0 * c + c * c * c) / (3.0 * s * s * s);
+        assert!((cap_volume_factor(th) - direct).abs() < 1e-15);
     }
 
     #[test]

@@ -8,7 +8,7 @@
 //! (landing on the targets again on the far side) until it leaves the
 //! parameter window.
 
-use crate::fold::{self, Sample};
+use crate::fold::{self, Sample, Secant};
 use crate::{distance, Branch, End, Fold, Options, Path, PathPoint, Plane};
 
 struct Point<S> {
@@ -56,6 +56,7 @@ pub fn follow_arclength_revisiting<B: Branch>(
     let mut path = Path {
         points: Vec::new(),
         folds: Vec::new(),
+        missed: Vec::new(),
         end: End::Reached,
         steps: 0,
     };
@@ -128,22 +129,23 @@ pub fn follow_arclength_revisiting<B: Branch>(
         }
         path.steps += 1;
         let d = distance(&p0.y, p0.lambda, &p1.y, p1.lambda, scale);
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             path.end = End::Stalled {
                 failure: None,
                 lambda: p1.lambda,
             };
             return path;
         }
-        let t: Vec<f64> = p1.y.iter().zip(&p0.y).map(|(a, c)| (a - c) / d).collect();
-        let t_lambda = (p1.lambda - p0.lambda) / scale / d;
+        let sec = Secant {
+            t: p1.y.iter().zip(&p0.y).map(|(a, c)| (a - c) / d).collect(),
+            t_lambda: (p1.lambda - p0.lambda) / scale / d,
+            base: p1.y.clone(),
+            base_lambda: p1.lambda,
+            scale,
+        };
         let q = fold::sample(
             b,
-            &t,
-            t_lambda,
-            &p1.y,
-            p1.lambda,
-            scale,
+            &sec,
             h,
             &[Sample {
                 hh: 0.0,
@@ -151,16 +153,19 @@ pub fn follow_arclength_revisiting<B: Branch>(
                 state: p1.state.clone(),
             }],
         );
-        let Some(q) = q else {
-            h *= 0.5;
-            if h < opts.min_step {
-                path.end = End::Stalled {
-                    failure: None,
-                    lambda: p1.lambda,
-                };
-                return path;
+        let q = match q {
+            Ok(q) => q,
+            Err(f) => {
+                h *= 0.5;
+                if h < opts.min_step {
+                    path.end = End::Stalled {
+                        failure: f,
+                        lambda: p1.lambda,
+                    };
+                    return path;
+                }
+                continue;
             }
-            continue;
         };
         let cheap = b.last_iterations() <= opts.cheap_iterations;
         let turned = dir * (q.lambda - p1.lambda) < 0.0;
@@ -179,7 +184,7 @@ pub fn follow_arclength_revisiting<B: Branch>(
                 },
                 q.clone(),
             ];
-            let top = fold::locate(b, &t, t_lambda, &p1.y, p1.lambda, scale, dir, tri);
+            let top = fold::locate(b, &sec, dir, tri);
             // targets under the top are reached on the near side first
             land_between(b, &mut path, &mut pending, &p1, &top, dir, scale, keep_steps);
             // the top may lie before p1 (lambda still grew to p1 past it)
@@ -330,14 +335,17 @@ fn land_between<B: Branch>(
             Some(Ok((s, _))) => Some(s),
             _ => b.solve_at(target, &guess).ok(),
         };
-        if let Some(state) = solved {
-            let stable = b.stable(&state);
-            path.points.push(PathPoint {
-                lambda: target,
-                state,
-                stable,
-                target: true,
-            });
+        match solved {
+            Some(state) => {
+                let stable = b.stable(&state);
+                path.points.push(PathPoint {
+                    lambda: target,
+                    state,
+                    stable,
+                    target: true,
+                });
+            }
+            None => path.missed.push(target),
         }
     }
 }

@@ -15,51 +15,59 @@ pub struct Sample<S> {
     pub state: S,
 }
 
-/// The plane t . (u - u_base) = hh.
-pub fn plane_at(t: &[f64], t_lambda: f64, base: &[f64], base_lambda: f64, scale: f64, hh: f64) -> Plane {
-    Plane {
-        point: base.iter().zip(t).map(|(y, n)| y + hh * n).collect(),
-        point_lambda: base_lambda + hh * t_lambda * scale,
-        normal: t.to_vec(),
-        normal_lambda: t_lambda,
-        lambda_scale: scale,
+/// A base point and a unit direction in scaled coordinates
+/// u = (y, lambda / scale): the branch is sampled on the planes
+/// t . (u - u_base) = hh.
+#[derive(Debug, Clone)]
+pub struct Secant {
+    pub t: Vec<f64>,
+    pub t_lambda: f64,
+    pub base: Vec<f64>,
+    pub base_lambda: f64,
+    pub scale: f64,
+}
+
+impl Secant {
+    /// The plane t . (u - u_base) = hh.
+    pub fn plane_at(&self, hh: f64) -> Plane {
+        Plane {
+            point: self.base.iter().zip(&self.t).map(|(y, n)| y + hh * n).collect(),
+            point_lambda: self.base_lambda + hh * self.t_lambda * self.scale,
+            normal: self.t.clone(),
+            normal_lambda: self.t_lambda,
+            lambda_scale: self.scale,
+        }
     }
 }
 
-/// The sample at distance `hh`, corrected from the nearest known sample.
+/// The sample at distance `hh`, corrected from the nearest known sample;
+/// `Err` carries the corrector's failure (`None`: the branch cannot do
+/// arclength).
 pub fn sample<B: Branch>(
     b: &mut B,
-    t: &[f64],
-    t_lambda: f64,
-    base: &[f64],
-    base_lambda: f64,
-    scale: f64,
+    sec: &Secant,
     hh: f64,
     known: &[Sample<B::State>],
-) -> Option<Sample<B::State>> {
+) -> Result<Sample<B::State>, Option<B::Failure>> {
     let near = known
         .iter()
-        .min_by(|a, c| (a.hh - hh).abs().total_cmp(&(c.hh - hh).abs()))?;
-    let plane = plane_at(t, t_lambda, base, base_lambda, scale, hh);
-    let dy: Vec<f64> = t.iter().map(|n| (hh - near.hh) * n).collect();
+        .min_by(|a, c| (a.hh - hh).abs().total_cmp(&(c.hh - hh).abs()))
+        .ok_or(None)?;
+    let plane = sec.plane_at(hh);
+    let dy: Vec<f64> = sec.t.iter().map(|n| (hh - near.hh) * n).collect();
     let guess = b.predict(&near.state, &dy);
-    let lam_guess = near.lambda + (hh - near.hh) * t_lambda * scale;
-    match b.solve_on(&plane, &guess, lam_guess)? {
-        Ok((state, lambda)) => Some(Sample { hh, lambda, state }),
-        Err(_) => None,
+    let lam_guess = near.lambda + (hh - near.hh) * sec.t_lambda * sec.scale;
+    match b.solve_on(&plane, &guess, lam_guess).ok_or(None)? {
+        Ok((state, lambda)) => Ok(Sample { hh, lambda, state }),
+        Err(f) => Err(Some(f)),
     }
 }
 
 /// The extreme of lambda bracketed by `tri` (three samples, the middle one
 /// the most extreme in direction `dir`: +1 maximum, -1 minimum).
-#[allow(clippy::too_many_arguments)]
 pub fn locate<B: Branch>(
     b: &mut B,
-    t: &[f64],
-    t_lambda: f64,
-    base: &[f64],
-    base_lambda: f64,
-    scale: f64,
+    sec: &Secant,
     dir: f64,
     mut tri: Vec<Sample<B::State>>,
 ) -> Sample<B::State> {
@@ -87,7 +95,7 @@ pub fn locate<B: Branch>(
         if (x2 - x0) < 1e-10 * (x0.abs() + x2.abs()).max(1e-6) {
             break;
         }
-        let Some(s) = sample(b, t, t_lambda, base, base_lambda, scale, x, &tri) else {
+        let Ok(s) = sample(b, sec, x, &tri) else {
             break;
         };
         let fs = value(&s);

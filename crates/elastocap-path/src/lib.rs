@@ -52,7 +52,7 @@ pub trait Branch {
         plane: &Plane,
         guess: &Self::State,
         lambda_guess: f64,
-    ) -> Option<Result<(Self::State, f64), Self::Failure>> {
+    ) -> OnPlane<Self::State, Self::Failure> {
         let _ = (plane, guess, lambda_guess);
         None
     }
@@ -76,6 +76,10 @@ pub trait Branch {
         false
     }
 }
+
+/// What an arclength corrector returns: `None` when the branch cannot solve
+/// on a plane, else the state and its lambda, or why the corrector failed.
+pub type OnPlane<S, F> = Option<Result<(S, f64), F>>;
 
 /// The hyperplane n . (y - y0) + n_lambda (lambda - lambda0) / lambda_scale = 0
 /// in the branch's coordinates y, with n a unit vector together with n_lambda.
@@ -188,6 +192,8 @@ pub struct Path<S, F> {
     pub points: Vec<PathPoint<S>>,
     /// folds passed or met, in path order
     pub folds: Vec<Fold<S>>,
+    /// targets the path crossed but could not land on (their corrector failed)
+    pub missed: Vec<f64>,
     pub end: End<F>,
     /// steps taken, accepted or not
     pub steps: usize,
@@ -259,7 +265,7 @@ pub(crate) mod toy {
             plane: &Plane,
             guess: &f64,
             lambda_guess: f64,
-        ) -> Option<Result<(f64, f64), String>> {
+        ) -> OnPlane<f64, String> {
             // two unknowns (x, lambda): F = 0 and the plane, by Newton
             let (mut x, mut l) = (*guess, lambda_guess);
             for _ in 0..50 {

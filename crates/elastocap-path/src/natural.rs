@@ -23,6 +23,7 @@ pub fn follow_natural<B: Branch>(
     let mut path = Path {
         points: Vec::new(),
         folds: Vec::new(),
+        missed: Vec::new(),
         end: End::Reached,
         steps: 0,
     };

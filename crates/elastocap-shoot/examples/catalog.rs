@@ -3,8 +3,8 @@
 
 use std::time::Instant;
 
-use elastocap_model::Scene;
-use elastocap_shoot::{pendent_max_volume, rigid_sessile_drop, shoot, ShootSettings};
+use elastocap_model::{NoEquilibrium, Scene};
+use elastocap_shoot::{pendent_max_volume, rigid_plane, rigid_sessile_drop, shoot, ShootSettings};
 
 fn scene(kind: &str, v: f64, t0: f64, surface: Option<&str>, omega2: Option<f64>) -> Scene {
     let mut t =
@@ -92,6 +92,69 @@ fn main() {
             "Neumann T0=0.499 V=1e-3 g",
             scene("sessile", 1e-3, 0.499, bare, g),
         ),
+        // issue 8 (items 1, 3, 4)
+        ("i8 W=50", scene("sessile", 0.05, 1.5, paper, Some(50.0))),
+        (
+            "i8 G=1 Y=10 V=0.2 T0=5",
+            scene(
+                "sessile",
+                0.2,
+                5.0,
+                Some("gamma_sv = 1.0\nyoung_angle_deg = 10"),
+                None,
+            ),
+        ),
+        (
+            "i8 gsl=0.3 T0=0.34",
+            scene(
+                "sessile",
+                0.01,
+                0.34,
+                Some("gamma_sv = 0.0\ngamma_sl = 0.3"),
+                g,
+            ),
+        ),
+        ("i8 V=2 T0=1e6", scene("sessile", 2.0, 1e6, paper, None)),
+        (
+            "i8 pendent Y=175 T0=1e5",
+            scene(
+                "pendent",
+                1e-3,
+                1e5,
+                Some("gamma_sv = 0.5\nyoung_angle_deg = 175"),
+                g,
+            ),
+        ),
+        (
+            "i8 pendent Y=120 T0=3",
+            scene(
+                "pendent",
+                0.05,
+                3.0,
+                Some("gamma_sv = 0.5\nyoung_angle_deg = 120"),
+                g,
+            ),
+        ),
+        (
+            "i8 Y=175 T0=1e5 V=1e-4",
+            scene(
+                "sessile",
+                1e-4,
+                1e5,
+                Some("gamma_sv = 0.5\nyoung_angle_deg = 175"),
+                g,
+            ),
+        ),
+        (
+            "i8 Y=175 T0=1e6 V=1e-4",
+            scene(
+                "sessile",
+                1e-4,
+                1e6,
+                Some("gamma_sv = 0.5\nyoung_angle_deg = 175"),
+                g,
+            ),
+        ),
     ];
     let t = Instant::now();
     let pend = scene("pendent", 0.05, 1.5, paper, g);
@@ -124,18 +187,45 @@ fn main() {
         ),
         Err(e) => println!("rigid plane: {e}"),
     }
-    println!("| scene | theta_d | theta_wm | theta_dm | T^m | a | H_T | ms |");
-    println!("|---|---|---|---|---|---|---|---|");
+    for kind in ["sessile", "pendent"] {
+        let sc = scene(kind, 0.05, 1.5, paper, g);
+        match rigid_plane(&sc, &st) {
+            Ok(r) => println!(
+                "rigid_plane {kind} V=0.05: a {:.9} apex {:.9} beta {:.9} theta_d {:.9} ({:.1} ms, angle error {:.1e} rad)",
+                r.contact_radius,
+                r.apex_height,
+                r.apex_curvature,
+                r.theta_d_deg,
+                r.solve_ms,
+                r.errors.as_ref().map_or(f64::NAN, |e| e.angle_error_rad())
+            ),
+            Err(e) => println!("rigid_plane {kind}: {e}"),
+        }
+    }
+    println!("| scene | theta_d | theta_wm | theta_dm | T^m | a | H_T | angle error | ms |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for (name, sc) in cases {
         let t = Instant::now();
         let r = shoot(&sc, &st);
         let ms = t.elapsed().as_secs_f64() * 1e3;
         match r {
             Ok(r) => println!(
-                "| {name} | {:.4} | {:.4} | {:.4} | {:.6} | {:.6} | {:.6} | {ms:.0} |",
-                r.theta_d_deg, r.theta_wm_deg, r.theta_dm_deg, r.t_m, r.contact_radius, r.energy
+                "| {name} | {:.4} | {:.4} | {:.4} | {:.6} | {:.6} | {:.6} | {:.0e} | {ms:.0} |",
+                r.theta_d_deg,
+                r.theta_wm_deg,
+                r.theta_dm_deg,
+                r.t_m,
+                r.contact_radius,
+                r.energy,
+                r.errors.as_ref().map_or(f64::NAN, |e| e.angle_error_rad())
             ),
-            Err(e) => println!("| {name} | error ({ms:.0} ms): {e} |"),
+            Err(e) => println!(
+                "| {name} | {} ({ms:.0} ms): {e} |",
+                e.reason().map_or(format!("{:?}", e.status()), |r| match r {
+                    NoEquilibrium::Fold { mechanism, .. } => format!("fold/{mechanism:?}"),
+                    r => r.name().to_string(),
+                })
+            ),
         }
     }
 }

@@ -6,15 +6,21 @@
 //! uniform-tension solution of [`crate::shoot`] and the energy minimum along
 //! the family.
 //!
-//! Members are reached by continuation in theta_d from the uniform solution.
+//! Members are reached by natural continuation in theta_d from the uniform
+//! solution (the workspace's path follower, `elastocap_path::natural`).
 
-use elastocap_model::Scene;
+use elastocap_model::{Check, CheckFailure, Scene};
+use elastocap_path::{follow_natural, Options};
 
-use crate::continuation;
+use crate::classify;
 use crate::energy::{free_energy, reference_radius_sq};
-use crate::shape::{Closure, M};
-use crate::solve::{newton_params, problem, solve_uniform, time_limit};
+use crate::membrane::Membrane;
+use crate::report::unshootable;
+use crate::shape::{Closure, Problem, M};
+use crate::solve::{corrector, equilibrium, supported, tolerance};
+use crate::stage::{Shooting, Stage};
 use crate::triple_point::balance_residual;
+use crate::work::Work;
 use crate::{ShootError, ShootSettings};
 
 /// One member of the force-only family (angles in radians).
@@ -62,57 +68,33 @@ pub fn shoot_family_member(
             allowed: "a drop angle strictly between 0 and pi (radians)",
         });
     }
-    let sol = solve_uniform(scene, settings)?;
-    let w2 = scene.omega2.unwrap_or(0.0);
-    let v = scene.volume;
-    let uniform = problem(scene, settings, w2, v, Closure::Uniform);
-    let th0 = uniform
-        .shape(&sol.x)
-        .map_err(|reason| ShootError::NoEquilibrium { reason })?
-        .theta_d;
-    let at = |t: f64| {
-        problem(
-            scene,
-            settings,
-            w2,
-            v,
-            Closure::Family {
-                theta_d: th0 + t * (theta_d - th0),
-            },
-        )
+    settings.validate()?;
+    supported(scene)?;
+    let mut work = Work::new(scene.budget());
+    let (v, w2) = (scene.volume(), scene.gravity());
+    let sys = Membrane::new(scene, tolerance(settings), Stage::Volume { omega2: w2 });
+    let x: [f64; M] = equilibrium(&sys, &mut work, settings, v, w2)?;
+    let uniform = Problem::new(scene, tolerance(settings), w2, v, Closure::Uniform);
+    let th0 = uniform.shape(&x).map_err(|_| unshootable())?.theta_d;
+    if th0 == theta_d {
+        return member(scene, settings, theta_d, &x);
+    }
+    // the uniform solution is the family member at th0
+    let fam = sys.at(Stage::Angle {
+        omega2: w2,
+        volume: v,
+    });
+    let mut b = corrector(fam, &mut work, settings);
+    let opts = Options {
+        first_step: 0.5,
+        min_step: 1e-3,
+        cheap_iterations: 4,
+        max_steps: settings.max_continuation_steps,
+        ..Options::default()
     };
-    let prm = newton_params(scene, settings);
-    let clock = std::time::Instant::now();
-    let limit = time_limit(scene);
-    let deadline = || clock.elapsed().as_secs_f64() > limit;
-    let f = continuation::follow(
-        at,
-        sol.x,
-        &prm,
-        0.5,
-        settings.max_continuation_steps,
-        &deadline,
-    )
-    .map_err(|s| {
-        if s.reason == "time limit" {
-            ShootError::TimeLimit { seconds: limit }
-        } else if s.t == 0.0 {
-            ShootError::NoConvergence {
-                residual: s.residual,
-                iterations: s.iterations,
-            }
-        } else {
-            ShootError::NoEquilibrium {
-                reason: format!(
-                    "the force-only family from theta_d = {:.4} deg stopped at {:.4} deg ({})",
-                    th0.to_degrees(),
-                    (th0 + s.t * (theta_d - th0)).to_degrees(),
-                    s.reason
-                ),
-            }
-        }
-    })?;
-    member(scene, settings, theta_d, &f.x)
+    let path = follow_natural(&mut b, x, th0, &[theta_d], &opts, false);
+    let x = classify::finish(&b, &path, (th0, x), theta_d)?;
+    member(scene, settings, theta_d, &x)
 }
 
 fn member(
@@ -121,16 +103,14 @@ fn member(
     theta_d: f64,
     x: &[f64; M],
 ) -> Result<FamilyMember, ShootError> {
-    let pb = problem(
+    let pb = Problem::new(
         scene,
-        st,
-        scene.omega2.unwrap_or(0.0),
-        scene.volume,
+        tolerance(st),
+        scene.gravity(),
+        scene.volume(),
         Closure::Family { theta_d },
     );
-    let s = pb
-        .shape(x)
-        .map_err(|reason| ShootError::NoEquilibrium { reason })?;
+    let s = pb.shape(x).map_err(|_| unshootable())?;
     let residual = pb
         .residual_of(&s)
         .iter()
@@ -165,9 +145,14 @@ fn member(
         m.energy,
         m.force_balance_residual,
     ];
-    if nums.iter().any(|v| !v.is_finite()) {
-        return Err(ShootError::NoEquilibrium {
-            reason: "the family member has a non-finite derived quantity".into(),
+    let bad = nums.iter().filter(|v| !v.is_finite()).count();
+    if bad > 0 {
+        return Err(ShootError::Rejected {
+            checks: vec![CheckFailure {
+                check: Check::Finite,
+                value: bad as f64,
+                allowed: 0.0,
+            }],
         });
     }
     Ok(m)

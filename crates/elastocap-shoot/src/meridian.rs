@@ -5,7 +5,7 @@
 //! is started at a short s0 from a series, where sin(psi)/r -> dpsi/ds and so
 //! dpsi/ds = f0/2 at s = 0. Quadratures ride along for areas and volumes.
 
-use crate::rk::{self, Outcome, RkError, Tolerance, Watch};
+use crate::rk::{self, Crossing, Outcome, RkError, Tolerance, Watch};
 
 /// Components of the state.
 pub const R: usize = 0;
@@ -92,12 +92,16 @@ impl Meridian {
     }
 }
 
-/// Shots must stay between the axis and the clamp radius.
-fn guard(y: &[f64; N]) -> Option<&'static str> {
+/// Shots must stay between the axis and the clamp radius, and not curl up:
+/// no drop or membrane meridian turns by more than pi (a trial state of
+/// Newton can, for tens of thousands of steps).
+fn guard(y: &[f64; N]) -> Option<Crossing> {
     if y[R] <= 0.0 {
-        Some("the meridian crossed the axis")
+        Some(Crossing::Axis)
     } else if y[R] >= 1.0 {
-        Some("the meridian crossed the clamp radius r = 1")
+        Some(Crossing::ClampRadius)
+    } else if y[PSI].abs() > 2.0 * std::f64::consts::PI {
+        Some(Crossing::Curl)
     } else {
         None
     }

@@ -1,12 +1,59 @@
 //! Damped Newton's method with a forward-difference Jacobian and Gaussian
-//! elimination with partial pivoting (the systems are 5 x 5).
+//! elimination with partial pivoting (the systems have at most 7 unknowns:
+//! the shooting unknowns and, for pseudo-arclength, the parameter).
+
+use std::fmt;
+
+use crate::shape::Shot;
+
+/// Why a Newton solve failed (typed: the path follower classifies by it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cause {
+    /// the start state cannot be shot
+    Start(Shot),
+    /// the iterations allowed to this solve ran out
+    IterationLimit,
+    /// the Jacobian is singular (a fold or a degenerate shape)
+    Singular,
+    /// no step along the Newton direction lowers the residual; `shot` is
+    /// why the last trial state could not be shot, if it could not
+    LineSearch { shot: Option<Shot> },
+}
+
+impl fmt::Display for Cause {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Cause::Start(s) => write!(f, "the start state cannot be shot ({s})"),
+            Cause::IterationLimit => f.write_str("Newton ran out of iterations"),
+            Cause::Singular => f.write_str("singular Jacobian (a fold or a degenerate shape)"),
+            Cause::LineSearch { shot: None } => {
+                f.write_str("line search failed (no decrease of the residual)")
+            }
+            Cause::LineSearch { shot: Some(s) } => {
+                write!(f, "line search failed (trial states cannot be shot: {s})")
+            }
+        }
+    }
+}
+
+impl Cause {
+    /// The shot failure behind this cause, if any.
+    pub fn shot(&self) -> Option<Shot> {
+        match *self {
+            Cause::Start(s) => Some(s),
+            Cause::LineSearch { shot } => shot,
+            Cause::IterationLimit | Cause::Singular => None,
+        }
+    }
+}
 
 /// Why Newton stopped without converging.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonFailure {
+    /// max-norm of the residual at the last iterate (inf if never shot)
     pub residual: f64,
     pub iterations: usize,
-    pub reason: String,
+    pub cause: Cause,
 }
 
 /// Newton parameters.
@@ -16,26 +63,27 @@ pub struct NewtonParams {
     pub max_iter: usize,
     /// relative forward-difference step
     pub fd_step: f64,
-    /// per-unknown scale floors for the difference step
+    /// floor of the per-unknown scale of the difference step
     pub floor: f64,
 }
 
 /// Converged solution.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Solved<const M: usize> {
-    pub x: [f64; M],
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solved {
+    pub x: Vec<f64>,
     pub residual: f64,
     pub iterations: usize,
 }
 
-fn norm<const M: usize>(r: &[f64; M]) -> f64 {
+fn norm(r: &[f64]) -> f64 {
     r.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
 }
 
-/// Solve A d = b in place; `None` when A is singular.
-pub fn lu_solve<const M: usize>(mut a: [[f64; M]; M], mut b: [f64; M]) -> Option<[f64; M]> {
-    for k in 0..M {
-        let p = (k..M).max_by(|&i, &l| a[i][k].abs().total_cmp(&a[l][k].abs()))?;
+/// Solve A d = b (A row-major, n x n); `None` when A is singular.
+pub fn lu_solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &l| a[i][k].abs().total_cmp(&a[l][k].abs()))?;
         if a[p][k].abs() < 1e-300 || !a[p][k].is_finite() {
             return None;
         }
@@ -51,10 +99,10 @@ pub fn lu_solve<const M: usize>(mut a: [[f64; M]; M], mut b: [f64; M]) -> Option
             b[k + 1 + i] -= m * b[k];
         }
     }
-    let mut x = [0.0; M];
-    for k in (0..M).rev() {
+    let mut x = vec![0.0; n];
+    for k in (0..n).rev() {
         let mut s = b[k];
-        for c in k + 1..M {
+        for c in k + 1..n {
             s -= a[k][c] * x[c];
         }
         x[k] = s / a[k][k];
@@ -62,20 +110,55 @@ pub fn lu_solve<const M: usize>(mut a: [[f64; M]; M], mut b: [f64; M]) -> Option
     x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
-/// Solve F(x) = 0 from x0. F may refuse a state (Err) — the step is then halved.
-pub fn solve<const M: usize, F>(
-    f: F,
-    x0: [f64; M],
-    prm: &NewtonParams,
-) -> Result<Solved<M>, NewtonFailure>
+/// Forward-difference Jacobian at x (F(x) = r), column by column; a
+/// column whose forward state cannot be shot is differenced backwards.
+fn jacobian<F>(f: &F, x: &[f64], r: &[f64], prm: &NewtonParams) -> Result<Vec<Vec<f64>>, Shot>
 where
-    F: Fn(&[f64; M]) -> Result<[f64; M], String>,
+    F: Fn(&[f64]) -> Result<Vec<f64>, Shot>,
 {
-    let mut x = x0;
-    let mut r = f(&x).map_err(|reason| NewtonFailure {
+    let n = x.len();
+    let mut jac = vec![vec![0.0; n]; n];
+    for c in 0..n {
+        let h = prm.fd_step * x[c].abs().max(prm.floor);
+        let mut xp = x.to_vec();
+        xp[c] += h;
+        let rp = match f(&xp) {
+            Ok(rp) => rp,
+            Err(_) => {
+                xp[c] = x[c] - h;
+                let rm = f(&xp)?;
+                (0..n).map(|i| 2.0 * r[i] - rm[i]).collect()
+            }
+        };
+        for i in 0..n {
+            jac[i][c] = (rp[i] - r[i]) / h;
+        }
+    }
+    Ok(jac)
+}
+
+/// The Newton step still pending at x: -J^-1 F(x) (`None` if singular or
+/// not shootable).
+pub fn correction<F>(f: F, x: &[f64], prm: &NewtonParams) -> Option<Vec<f64>>
+where
+    F: Fn(&[f64]) -> Result<Vec<f64>, Shot>,
+{
+    let r = f(x).ok()?;
+    let jac = jacobian(&f, x, &r, prm).ok()?;
+    lu_solve(jac, r.iter().map(|v| -v).collect())
+}
+
+/// Solve F(x) = 0 from x0. F may refuse a state (Err): a trial step is
+/// then halved, a difference step taken the other way.
+pub fn solve<F>(f: F, x0: &[f64], prm: &NewtonParams) -> Result<Solved, NewtonFailure>
+where
+    F: Fn(&[f64]) -> Result<Vec<f64>, Shot>,
+{
+    let mut x = x0.to_vec();
+    let mut r = f(&x).map_err(|s| NewtonFailure {
         residual: f64::INFINITY,
         iterations: 0,
-        reason,
+        cause: Cause::Start(s),
     })?;
     let mut rn = norm(&r);
     let mut it = 0;
@@ -87,84 +170,43 @@ where
                 iterations: it,
             });
         }
-        if it >= prm.max_iter {
-            return Err(NewtonFailure {
-                residual: rn,
-                iterations: it,
-                reason: "iteration limit".into(),
-            });
-        }
-        it += 1;
-        // forward-difference Jacobian, column by column
-        let mut jac = [[0.0; M]; M];
-        for c in 0..M {
-            let h = prm.fd_step * x[c].abs().max(prm.floor);
-            let mut xp = x;
-            xp[c] += h;
-            let rp = match f(&xp) {
-                Ok(rp) => rp,
-                Err(_) => {
-                    // one-sided the other way
-                    xp[c] = x[c] - h;
-                    let rm = f(&xp).map_err(|reason| NewtonFailure {
-                        residual: rn,
-                        iterations: it,
-                        reason,
-                    })?;
-                    let mut neg = [0.0; M];
-                    for i in 0..M {
-                        neg[i] = 2.0 * r[i] - rm[i];
-                    }
-                    neg
-                }
-            };
-            for i in 0..M {
-                jac[i][c] = (rp[i] - r[i]) / h;
-            }
-        }
-        let mut rhs = r;
-        for v in rhs.iter_mut() {
-            *v = -*v;
-        }
-        let d = lu_solve(jac, rhs).ok_or_else(|| NewtonFailure {
+        let failure = move |cause, it| NewtonFailure {
             residual: rn,
             iterations: it,
-            reason: "singular Jacobian (a fold or a degenerate shape)".into(),
-        })?;
+            cause,
+        };
+        if it >= prm.max_iter {
+            return Err(failure(Cause::IterationLimit, it));
+        }
+        it += 1;
+        let jac = jacobian(&f, &x, &r, prm).map_err(|s| failure(Cause::Start(s), it))?;
+        let rhs: Vec<f64> = r.iter().map(|v| -v).collect();
+        let d = lu_solve(jac, rhs).ok_or_else(|| failure(Cause::Singular, it))?;
         // backtracking on the residual norm
         let mut lam = 1.0;
         let mut accepted = false;
+        let mut refused = None;
         for _ in 0..20 {
-            let mut xt = x;
-            for i in 0..M {
-                xt[i] += lam * d[i];
-            }
-            if let Ok(rt) = f(&xt) {
-                let tn = norm(&rt);
-                if tn.is_finite() && tn < (1.0 - 1e-4 * lam) * rn {
-                    x = xt;
-                    r = rt;
-                    rn = tn;
-                    accepted = true;
-                    break;
+            let xt: Vec<f64> = x.iter().zip(&d).map(|(a, b)| a + lam * b).collect();
+            match f(&xt) {
+                Ok(rt) => {
+                    let tn = norm(&rt);
+                    // at roundoff level a full step that does not increase the residual is fine
+                    let roundoff = lam == 1.0 && tn <= rn && tn < 1e3 * prm.tol;
+                    if tn.is_finite() && (tn < (1.0 - 1e-4 * lam) * rn || roundoff) {
+                        x = xt;
+                        r = rt;
+                        rn = tn;
+                        accepted = true;
+                        break;
+                    }
                 }
-                // at roundoff level a full step that does not increase the residual is fine
-                if lam == 1.0 && tn <= rn && tn < 1e3 * prm.tol {
-                    x = xt;
-                    r = rt;
-                    rn = tn;
-                    accepted = true;
-                    break;
-                }
+                Err(s) => refused = Some(s),
             }
             lam *= 0.5;
         }
         if !accepted {
-            return Err(NewtonFailure {
-                residual: rn,
-                iterations: it,
-                reason: "line search failed (no decrease of the residual)".into(),
-            });
+            return Err(failure(Cause::LineSearch { shot: refused }, it));
         }
     }
 }
@@ -175,14 +217,14 @@ mod tests {
 
     #[test]
     fn solves_a_nonlinear_system() {
-        let f = |x: &[f64; 2]| Ok([x[0] * x[0] + x[1] * x[1] - 4.0, x[0] - x[1].exp()]);
+        let f = |x: &[f64]| Ok(vec![x[0] * x[0] + x[1] * x[1] - 4.0, x[0] - x[1].exp()]);
         let prm = NewtonParams {
             tol: 1e-13,
             max_iter: 50,
             fd_step: 1e-7,
             floor: 1.0,
         };
-        let s = solve(f, [1.0, 0.5], &prm).unwrap();
+        let s = solve(f, &[1.0, 0.5], &prm).unwrap();
         let r = f(&s.x).unwrap();
         assert!(r[0].abs() < 1e-13 && r[1].abs() < 1e-13);
     }

@@ -1,14 +1,28 @@
-//! The rigid-plane limit: a drop on (sessile) or under (pendent) a rigid
-//! flat plane with the Young contact angle — the Bashforth–Adams problem.
-//! The drop's meridian (2.19) is shot from the apex in arc length; Newton on
+//! The rigid-plane limit: a drop on (sessile, j = +1) or under (pendent,
+//! j = -1) a rigid flat plane with the Young contact angle — the
+//! Bashforth–Adams problem, the same equations for both kinds. The drop's
+//! meridian (2.19) is shot from the apex in arc length; Newton on
 //! (beta, s_d) imposes the contact angle psi(s_d) = -j theta_Y and the
-//! volume V = -j Q_d (discs between the drop and the plane). Gravity is
-//! switched on in steps from the spherical cap.
+//! volume V = -j Q_d (discs between the drop and the plane). The path is
+//! the membrane's (`solve::equilibrium`): the spherical cap at a small
+//! volume, gravity switched on, the volume grown; a pendent drop past its
+//! largest volume is a fold (`Detaches`).
+
+use std::f64::consts::PI;
+use std::time::Instant;
+
+use elastocap_model::error::Num;
+use elastocap_model::zero_gravity::cap_volume_factor;
+use elastocap_model::{Budget, Kind, NoEquilibrium, Parameter, Report, Scene, Status};
 
 use crate::drop;
-use crate::meridian::{Meridian, PSI, R, VOL, Z};
-use crate::newton::{self, NewtonParams};
+use crate::estimate;
+use crate::meridian::{Meridian, MOM, PSI, R, VOL, Z};
 use crate::rk::{self, Tolerance, Watch};
+use crate::shape::Shot;
+use crate::solve::{equilibrium, tolerance};
+use crate::stage::{Shooting, Stage};
+use crate::work::Work;
 use crate::{ShootError, ShootSettings};
 
 /// Points of [`RigidDrop::profile`].
@@ -72,6 +86,96 @@ impl RigidDrop {
     }
 }
 
+/// The drop on a rigid plane as a [`Shooting`] system: x = [beta, s_d],
+/// the apex at z = 0 (z up), the plane at z_t = z_d(s_d).
+#[derive(Debug, Clone, Copy)]
+pub struct RigidPlane {
+    pub j: f64,
+    /// the Young angle theta_Y (radians)
+    pub theta: f64,
+    pub tol: Tolerance,
+    pub stage: Stage,
+}
+
+impl RigidPlane {
+    fn end(&self, omega2: f64, x: &[f64; 2]) -> Result<[f64; crate::meridian::N], Shot> {
+        if !(x[1] > 0.0) {
+            return Err(Shot::Length);
+        }
+        let d = drop::shoot(self.j, x[0], 0.0, omega2, x[1], &self.tol).map_err(Shot::Drop)?;
+        Ok(d.y)
+    }
+}
+
+impl Shooting<2> for RigidPlane {
+    fn stage(&self) -> Stage {
+        self.stage
+    }
+    fn at(&self, stage: Stage) -> RigidPlane {
+        RigidPlane { stage, ..*self }
+    }
+    fn kind(&self) -> Kind {
+        if self.j > 0.0 {
+            Kind::Sessile
+        } else {
+            Kind::Pendent
+        }
+    }
+    fn tol(&self) -> Tolerance {
+        self.tol
+    }
+    fn with_tol(&self, tol: Tolerance) -> RigidPlane {
+        RigidPlane { tol, ..*self }
+    }
+    fn residual(&self, lambda: f64, x: &[f64; 2]) -> Result<[f64; 2], Shot> {
+        let (omega2, volume) = self.stage.omega2_volume(lambda);
+        let y = self.end(omega2, x)?;
+        Ok([
+            y[PSI] + self.j * self.theta,
+            (-self.j * y[VOL] - volume) / volume,
+        ])
+    }
+    /// The spherical cap: V = pi a^3 f(theta).
+    fn zero_gravity(&self, volume: f64) -> Result<[f64; 2], ShootError> {
+        let f = cap_volume_factor(self.theta);
+        let a = (volume / (PI * f)).cbrt();
+        if !(a < 1.0) {
+            return Err(ShootError::NoEquilibrium {
+                reason: NoEquilibrium::ReachesClamp {
+                    parameter: Parameter::Volume,
+                    reached: PI * f,
+                    requested: volume,
+                    contact_radius: 1.0,
+                },
+                detail: "spherical cap on the rigid plane".into(),
+            });
+        }
+        let beta = self.theta.sin() / a;
+        Ok([beta, self.theta / beta])
+    }
+    fn contact_radius(&self, lambda: f64, x: &[f64; 2]) -> Option<f64> {
+        let (omega2, _) = self.stage.omega2_volume(lambda);
+        self.end(omega2, x).ok().map(|y| y[R])
+    }
+    fn wrapped(&self, _lambda: f64, _x: &[f64; 2]) -> bool {
+        false
+    }
+    fn describe(&self, lambda: f64, x: &[f64; 2]) -> String {
+        let (omega2, volume) = self.stage.omega2_volume(lambda);
+        match self.end(omega2, x) {
+            Ok(y) => format!(
+                "rigid plane: beta = {:.5}, a = {:.4}, apex height {:.4} at V = {}, omega2 = {}",
+                x[0],
+                y[R],
+                -y[Z],
+                Num(volume),
+                Num(omega2)
+            ),
+            Err(e) => format!("rigid plane: a state that cannot be shot ({e})"),
+        }
+    }
+}
+
 /// The drop of volume `volume` on a rigid plane with contact angle
 /// `young_angle` (radians, in (0, pi)), gravity `omega2` (None: none) and
 /// j = +1 (sessile, on the plane) or -1 (pendent, under it).
@@ -92,7 +196,7 @@ pub fn rigid_sessile_drop(
     if !(volume > 0.0 && volume.is_finite()) {
         return bad("volume", volume, "a drop volume V > 0");
     }
-    if !(young_angle > 0.0 && young_angle < std::f64::consts::PI) {
+    if !(young_angle > 0.0 && young_angle < PI) {
         return bad(
             "young_angle",
             young_angle,
@@ -106,87 +210,125 @@ pub fn rigid_sessile_drop(
     if !(j == 1.0 || j == -1.0) {
         return bad("j", j, "+1 (sessile) or -1 (pendent)");
     }
-    let tol = Tolerance {
-        rtol: settings.rtol,
-        atol: settings.atol,
+    settings.validate()?;
+    let sys = RigidPlane {
+        j,
+        theta: young_angle,
+        tol: tolerance(settings),
+        stage: Stage::Volume { omega2: w2 },
     };
-    let prm = NewtonParams {
-        tol: settings.newton_tol,
-        max_iter: settings.max_newton,
-        fd_step: settings.fd_step,
-        floor: 0.1,
+    let mut work = Work::new(Budget::default());
+    let x = equilibrium(&sys, &mut work, settings, volume, w2)?;
+    profile(j, w2, x, young_angle, &sys.tol, work.used)
+}
+
+/// The rigid-plane equilibrium of a scene as a [`Report`] (both kinds; the
+/// cross-check of the FE's rigid substrate). The plane is the clamp plane
+/// z = 0, the contact angle the scene's Young angle (90 deg without
+/// `[surface]`). A rigid plate does not stretch: theta_wm = theta_dm = 0,
+/// both stretches 1, A = a, and the tensions are those of the flat
+/// pre-stretched membrane (T^m = T0 - 2 gamma_sv, T_wm = T^m + gamma_sl +
+/// gamma_sv, T_dm = T0). `energy` is H_T without the (constant) strain
+/// energy: drop area + omega2 int z dV + (gamma_sl + gamma_sv) pi a^2 +
+/// 2 gamma_sv pi (1 - a^2). `force_balance_residual` is the Young
+/// condition's |theta_d - theta_Y| (the plate takes the vertical load).
+pub fn rigid_plane(scene: &Scene, settings: &ShootSettings) -> Result<Report, ShootError> {
+    let clock = Instant::now();
+    settings.validate()?;
+    let theta = scene.surface().map_or(PI / 2.0, |s| s.young_angle());
+    let (v, w2) = (scene.volume(), scene.gravity());
+    let sys = RigidPlane {
+        j: scene.j(),
+        theta,
+        tol: tolerance(settings),
+        stage: Stage::Volume { omega2: w2 },
     };
-    let th = young_angle;
-    // residuals at unknowns (beta, s_d), apex at z = 0
-    let residual = |w: f64, x: &[f64; 2]| -> Result<[f64; 2], String> {
-        if !(x[1] > 0.0) {
-            return Err("drop arc length <= 0".into());
-        }
-        let d = drop::shoot(j, x[0], 0.0, w, x[1], &tol).map_err(|e| format!("drop: {e}"))?;
-        Ok([d.y[PSI] + j * th, (-j * d.y[VOL] - volume) / volume])
-    };
-    // spherical cap start: V = pi a^3 f(theta)
-    let f = elastocap_model::zero_gravity::cap_volume_factor(th);
-    let a0 = (volume / (std::f64::consts::PI * f)).cbrt();
-    let beta0 = th.sin() / a0;
-    let mut x = [beta0, th / beta0];
-    let mut iterations = 0;
-    let no_conv = |e: newton::NewtonFailure, it: usize| ShootError::NoConvergence {
-        residual: e.residual,
-        iterations: it + e.iterations,
-    };
-    let s = newton::solve(|y| residual(0.0, y), x, &prm).map_err(|e| no_conv(e, 0))?;
-    x = s.x;
-    iterations += s.iterations;
-    // switch gravity on
-    if w2 > 0.0 {
-        let (mut t, mut dt) = (0.0_f64, 0.1_f64);
-        let mut prev: Option<(f64, [f64; 2])> = None;
-        while t < 1.0 {
-            let t1 = (t + dt).min(1.0);
-            let mut guess = x;
-            if let Some((tp, xp)) = prev {
-                let q = (t1 - t) / (t - tp);
-                guess = [x[0] + q * (x[0] - xp[0]), x[1] + q * (x[1] - xp[1])];
-            }
-            let inner = NewtonParams {
-                max_iter: prm.max_iter.min(12),
-                ..prm
-            };
-            match newton::solve(|y| residual(t1 * w2, y), guess, &inner) {
-                Ok(s) => {
-                    iterations += s.iterations;
-                    prev = Some((t, x));
-                    t = t1;
-                    x = s.x;
-                    if s.iterations <= 4 {
-                        dt *= 1.6;
-                    }
-                }
-                Err(e) => {
-                    iterations += e.iterations;
-                    dt *= 0.5;
-                    if dt < 1e-4 {
-                        return Err(ShootError::NoEquilibrium {
-                            reason: format!(
-                                "the drop on a rigid plane has no equilibrium at omega2 = {:.6} \
-                                 and V = {volume} ({}){}",
-                                t1 * w2,
-                                e.reason,
-                                if j < 0.0 {
-                                    ": the pendent drop would detach (its volume is above the \
-                                     largest pendent drop)"
-                                } else {
-                                    ""
-                                }
-                            ),
-                        });
-                    }
-                }
-            }
-        }
+    let mut work = Work::new(scene.budget());
+    let x = equilibrium(&sys, &mut work, settings, v, w2)?;
+    let at = sys.at(Stage::Gravity { volume: v });
+    let mut r =
+        plane_report(scene, &at, w2, &x, work.used).ok_or_else(crate::report::unshootable)?;
+    let bad = crate::report::numbers(&r)
+        .iter()
+        .filter(|q| !q.is_finite())
+        .count();
+    if bad > 0 || !(r.contact_radius > 0.0 && r.contact_radius < 1.0) {
+        return Err(crate::report::unshootable());
     }
-    profile(j, w2, x, th, &tol, iterations)
+    r.errors = estimate::natural(&at, w2, &x, settings, &r, |s, y| {
+        plane_report(scene, s, w2, y, 0)
+    });
+    r.solve_ms = clock.elapsed().as_secs_f64() * 1e3;
+    Ok(r)
+}
+
+/// The report of a rigid-plane state at lambda = omega2 of `sys` (a
+/// `Stage::Gravity` system at the scene's volume).
+fn plane_report(
+    scene: &Scene,
+    sys: &RigidPlane,
+    w2: f64,
+    x: &[f64; 2],
+    iterations: usize,
+) -> Option<Report> {
+    let (j, v) = (sys.j, scene.volume());
+    let y = sys.end(w2, x).ok()?;
+    let res = sys.residual(w2, x).ok()?;
+    let (a, z_t) = (y[R], y[Z]);
+    // apex at 0, plane at z_t: heights from the plane are z - z_t
+    let apex = -z_t;
+    let theta_d = -j * y[PSI];
+    let (gsv, gsl) = (scene.gamma_sv(), scene.gamma_sl());
+    let t0m = scene.mechanical_pretension();
+    // int z dV over the liquid, z from the plane: -j Q_mom - z_t V (Q_mom in the apex frame)
+    let z_moment = -j * y[MOM] - z_t * v;
+    let energy = 2.0 * PI * y[crate::meridian::AREA]
+        + w2 * z_moment
+        + (gsl + gsv) * PI * a * a
+        + 2.0 * gsv * PI * (1.0 - a * a);
+    let mut effects: Vec<String> = scene
+        .effects()
+        .into_iter()
+        .filter(|e| !e.starts_with("membrane_strain"))
+        .collect();
+    effects.insert(1, "rigid_plane".into());
+    Some(Report {
+        method: "shooting (rigid plane)".into(),
+        status: Status::Converged,
+        reason: None,
+        checks_failed: Vec::new(),
+        kind: scene.kind().name().into(),
+        volume: v,
+        pretension: scene.pretension(),
+        theta_d_deg: theta_d.to_degrees(),
+        theta_wm_deg: 0.0,
+        theta_dm_deg: 0.0,
+        t_wm: t0m + gsl + gsv,
+        t_dm: t0m + 2.0 * gsv,
+        t_m: t0m,
+        contact_radius: a,
+        contact_reference: a,
+        apex_height: apex,
+        apex_curvature: x[0],
+        // P(z) = 2 beta - omega2 (z - z_apex) at the plane z = 0
+        pressure: 2.0 * x[0] + w2 * apex,
+        energy,
+        stretch_s_wet: 1.0,
+        stretch_s_dry: 1.0,
+        stretch_jump: 0.0,
+        force_balance_residual: (theta_d - sys.theta).abs(),
+        tm_variation: 0.0,
+        pretension_residual: 0.0,
+        newton_iterations: iterations,
+        kkt_residual: res.iter().fold(0.0_f64, |m, q| m.max(q.abs())),
+        // the branch from the small cap, no fold passed (as `report::fill`)
+        stable: true,
+        kkt_negative_eigenvalues: None,
+        elements: None,
+        effects,
+        errors: None,
+        solve_ms: 0.0,
+    })
 }
 
 fn profile(
@@ -198,8 +340,8 @@ fn profile(
     iterations: usize,
 ) -> Result<RigidDrop, ShootError> {
     let (beta, s_d) = (x[0], x[1]);
-    let bad = |reason: String| ShootError::NoEquilibrium { reason };
-    let end = drop::shoot(j, beta, 0.0, w2, s_d, tol).map_err(|e| bad(format!("drop: {e}")))?;
+    let bad = |_| crate::report::unshootable();
+    let end = drop::shoot(j, beta, 0.0, w2, s_d, tol).map_err(bad)?;
     let z_t = end.y[Z];
     // the profile: from the start of the series, step by step
     let m = Meridian {
@@ -220,8 +362,7 @@ fn profile(
         } else {
             k as f64 * h
         };
-        let o = rk::integrate(&rhs, s, y, sk, tol, &Watch::default())
-            .map_err(|e| bad(format!("drop profile: {e}")))?;
+        let o = rk::integrate(&rhs, s, y, sk, tol, &Watch::default()).map_err(bad)?;
         s = o.s;
         y = o.y;
         pts.push([y[R], y[Z] - z_t]);
@@ -249,7 +390,7 @@ fn profile(
             .iter()
             .all(|p| p[0].is_finite() && p[1].is_finite());
     if !finite || (r.contact_angle - th).abs() > 1e-6 {
-        return Err(bad("the rigid-plane drop is not a usable shape".into()));
+        return Err(crate::report::unshootable());
     }
     Ok(r)
 }

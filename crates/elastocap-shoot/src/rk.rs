@@ -15,7 +15,7 @@ pub struct Tolerance {
 }
 
 /// Why an integration stopped early.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RkError {
     /// The right-hand side or the state became NaN/inf at `s`.
     NonFinite { s: f64 },
@@ -24,7 +24,7 @@ pub enum RkError {
     /// More than the allowed number of steps.
     TooManySteps { s: f64 },
     /// The caller's guard rejected the state at `s`.
-    Aborted { s: f64, reason: &'static str },
+    Aborted { s: f64, reason: Crossing },
     /// The end was reached without the requested event.
     NoEvent { s: f64 },
 }
@@ -187,8 +187,29 @@ fn finite<const N: usize>(y: &[f64; N]) -> bool {
 
 /// Event function g(s, y); the integration stops at its first sign change.
 pub type EventFn<'a, const N: usize> = &'a dyn Fn(f64, &[f64; N]) -> f64;
+/// What a guard saw: a meridian left the strip 0 < r < 1, or curled up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Crossing {
+    /// the curve crossed the axis r = 0
+    Axis,
+    /// the curve crossed the clamp radius r = 1
+    ClampRadius,
+    /// the tangent angle passed 2 pi: the curve curls up
+    Curl,
+}
+
+impl std::fmt::Display for Crossing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Crossing::Axis => "the meridian crossed the axis",
+            Crossing::ClampRadius => "the meridian crossed the clamp radius r = 1",
+            Crossing::Curl => "the meridian curled up (tangent angle past 2 pi)",
+        })
+    }
+}
+
 /// Guard: a reason to abort, checked at every accepted step.
-pub type GuardFn<'a, const N: usize> = &'a dyn Fn(&[f64; N]) -> Option<&'static str>;
+pub type GuardFn<'a, const N: usize> = &'a dyn Fn(&[f64; N]) -> Option<Crossing>;
 
 /// What the integration watches besides the end point.
 pub struct Watch<'a, const N: usize> {
@@ -491,7 +512,7 @@ mod tests {
             integrate(&f, 0.0, [0.0; 3], 3.0, &TIGHT, &watch),
             Err(RkError::NoEvent { .. })
         ));
-        let guard = |y: &[f64; 3]| (y[2] > 1.0).then_some("turned");
+        let guard = |y: &[f64; 3]| (y[2] > 1.0).then_some(Crossing::Axis);
         let watch = Watch {
             guard: Some(&guard),
             ..Watch::default()

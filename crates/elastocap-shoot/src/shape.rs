@@ -18,9 +18,11 @@
 //! For the force-only family (§4) residual 2 is replaced by theta_d - theta_d*
 //! and T_dm, theta_dm follow from the balance (B1)–(B2) with T_wm.
 
+use std::fmt;
+
 use crate::dry_membrane::Catenoid;
 use crate::meridian::{AREA, MOM, PSI, R, VOL, Z};
-use crate::rk::Tolerance;
+use crate::rk::{Crossing, RkError, Tolerance};
 use crate::{drop, triple_point, wet_membrane};
 
 pub const M: usize = 6;
@@ -89,49 +91,133 @@ pub struct Shape {
     pub z_wm: f64,
 }
 
-fn fail<T>(msg: impl Into<String>) -> Result<T, String> {
-    Err(msg.into())
+/// Why a shot is not a usable shape (typed: continuation classifies by it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shot {
+    NonFinite,
+    /// an arc length (drop or wet membrane) <= 0
+    Length,
+    /// a mechanical or total tension <= 0
+    Tension,
+    /// the drop meridian failed (crossed the axis or the clamp radius, ...)
+    Drop(RkError),
+    /// the wet membrane's meridian failed
+    Wet(RkError),
+    /// the drop ends outside 0 < a < 1
+    ContactOutside {
+        a: f64,
+    },
+    /// the drop angle left (-pi/2, pi)
+    DropAngle {
+        theta_d: f64,
+    },
+    /// 1, T_wm, T_dm cannot form Neumann's triangle (2.27)
+    TriangleOpen {
+        t_wm: f64,
+        t_dm: f64,
+    },
+    /// |theta_dm| >= 175 deg: the dry membrane would fold flat onto itself
+    DryFold,
+}
+
+impl Shot {
+    /// The drop (or the wet membrane) reached the clamp radius: a -> 1.
+    pub fn reaches_clamp(&self) -> bool {
+        let crossed = |e: &RkError| {
+            matches!(
+                e,
+                RkError::Aborted {
+                    reason: Crossing::ClampRadius,
+                    ..
+                }
+            )
+        };
+        match self {
+            Shot::ContactOutside { a } => *a >= 1.0,
+            Shot::Drop(e) | Shot::Wet(e) => crossed(e),
+            _ => false,
+        }
+    }
+}
+
+impl fmt::Display for Shot {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Shot::NonFinite => f.write_str("non-finite unknowns"),
+            Shot::Length => f.write_str("an arc length <= 0"),
+            Shot::Tension => f.write_str("a membrane tension <= 0"),
+            Shot::Drop(e) => write!(f, "drop: {e}"),
+            Shot::Wet(e) => write!(f, "wet membrane: {e}"),
+            Shot::ContactOutside { a } => write!(f, "contact radius a = {a} outside (0, 1)"),
+            Shot::DropAngle { theta_d } => write!(f, "drop angle {theta_d} outside (-pi/2, pi)"),
+            Shot::TriangleOpen { t_wm, t_dm } => write!(
+                f,
+                "the tensions 1, T_wm = {t_wm}, T_dm = {t_dm} do not close Neumann's triangle"
+            ),
+            Shot::DryFold => {
+                f.write_str("the dry membrane would fold flat onto itself (|theta_dm| >= 175 deg)")
+            }
+        }
+    }
 }
 
 impl Problem {
+    /// The scene's problem at gravity `omega2` and volume `volume`.
+    pub fn new(
+        scene: &elastocap_model::Scene,
+        tol: Tolerance,
+        omega2: f64,
+        volume: f64,
+        closure: Closure,
+    ) -> Problem {
+        Problem {
+            j: scene.j(),
+            omega2,
+            volume,
+            pretension: scene.pretension(),
+            gamma_sv: scene.gamma_sv(),
+            gamma_sl: scene.gamma_sl(),
+            closure,
+            tol,
+        }
+    }
+
     /// Build the shape for unknowns x (Err: the shot is not a usable shape).
-    pub fn shape(&self, x: &[f64; M]) -> Result<Shape, String> {
+    pub fn shape(&self, x: &[f64; M]) -> Result<Shape, Shot> {
         if x.iter().any(|v| !v.is_finite()) {
-            return fail("non-finite unknowns");
+            return Err(Shot::NonFinite);
         }
         let (j, w2) = (self.j, self.omega2);
         let (beta, s_d, z_apex, z_c, t_wm_m) = (x[BETA], x[S_D], x[Z_APEX], x[Z_C], x[T_M]);
         if !(s_d > 0.0) {
-            return fail("drop arc length <= 0");
+            return Err(Shot::Length);
         }
         let t_wm = t_wm_m + self.gamma_sl + self.gamma_sv;
         if !(t_wm_m > 0.0 && t_wm > 0.0) {
-            return fail("wet membrane tension <= 0");
+            return Err(Shot::Tension);
         }
-        let d =
-            drop::shoot(j, beta, z_apex, w2, s_d, &self.tol).map_err(|e| format!("drop: {e}"))?;
+        let d = drop::shoot(j, beta, z_apex, w2, s_d, &self.tol).map_err(Shot::Drop)?;
         let (a, z_t, psi_d) = (d.y[R], d.y[Z], d.y[PSI]);
         if !(a > 0.0 && a < 1.0) {
-            return fail(format!("contact radius a = {a} outside (0, 1)"));
+            return Err(Shot::ContactOutside { a });
         }
         // drop angle with the horizontal; psi_d = -j theta_d
         let theta_d = -j * psi_d;
         if !(theta_d > -std::f64::consts::FRAC_PI_2 && theta_d < std::f64::consts::PI) {
-            return fail(format!("drop angle {theta_d} outside (-pi/2, pi)"));
+            return Err(Shot::DropAngle { theta_d });
         }
         let p = 2.0 * beta + w2 * z_apex;
         let s_w = x[S_W];
         if !(s_w > 0.0) {
-            return fail("wet membrane arc length <= 0");
+            return Err(Shot::Length);
         }
-        let wm = wet_membrane::shoot(j, p, w2, t_wm, z_c, s_w, &self.tol)
-            .map_err(|e| format!("wet membrane: {e}"))?;
+        let wm = wet_membrane::shoot(j, p, w2, t_wm, z_c, s_w, &self.tol).map_err(Shot::Wet)?;
         let theta_wm = wm.y[PSI];
         let (theta_wm_closure, theta_dm, t_dm_m, t_dm) = match self.closure {
             Closure::Uniform => {
                 let t_dm = t_wm_m + 2.0 * self.gamma_sv;
                 let (wm_c, dm_c) = triple_point::closure(j, theta_d, t_wm, t_dm)
-                    .ok_or("the tensions 1, T_wm, T_dm do not close Neumann's triangle")?;
+                    .ok_or(Shot::TriangleOpen { t_wm, t_dm })?;
                 (wm_c, dm_c, t_wm_m, t_dm)
             }
             Closure::Family { .. } => {
@@ -140,10 +226,9 @@ impl Problem {
             }
         };
         if !(t_dm_m > 0.0) {
-            return fail("dry membrane mechanical tension <= 0");
+            return Err(Shot::Tension);
         }
-        let cat = Catenoid::new(a, z_t, theta_dm)
-            .ok_or("the dry membrane would fold flat onto itself (|theta_dm| >= 175 deg)")?;
+        let cat = Catenoid::new(a, z_t, theta_dm).ok_or(Shot::DryFold)?;
         let omega_dm = cat.area();
         // (B4) by discs along the closed meridian drop + wet membrane
         let volume = j * (wm.y[VOL] - d.y[VOL]);
@@ -196,10 +281,9 @@ impl Problem {
     /// Complete [beta, s_d, z_apex, z_c, T^m] with the wet arc length s_w at
     /// which the wet membrane reaches the angle theta_wm (event location),
     /// or, failing that, the arc length of a spherical cap with that angle.
-    pub fn with_wet_arc_length(&self, x: [f64; M - 1], theta_wm: f64) -> Result<[f64; M], String> {
+    pub fn with_wet_arc_length(&self, x: [f64; M - 1], theta_wm: f64) -> Result<[f64; M], Shot> {
         let (j, w2) = (self.j, self.omega2);
-        let d = drop::shoot(j, x[BETA], x[Z_APEX], w2, x[S_D], &self.tol)
-            .map_err(|e| format!("drop: {e}"))?;
+        let d = drop::shoot(j, x[BETA], x[Z_APEX], w2, x[S_D], &self.tol).map_err(Shot::Drop)?;
         let a = d.y[R];
         let t_wm = x[T_M] + self.gamma_sl + self.gamma_sv;
         let p = 2.0 * x[BETA] + w2 * x[Z_APEX];
@@ -215,7 +299,7 @@ impl Problem {
     }
 
     /// Residuals of one shot.
-    pub fn residual(&self, x: &[f64; M]) -> Result<[f64; M], String> {
+    pub fn residual(&self, x: &[f64; M]) -> Result<[f64; M], Shot> {
         self.shape(x).map(|s| self.residual_of(&s))
     }
 }

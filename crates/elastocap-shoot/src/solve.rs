@@ -1,661 +1,263 @@
-//! `shoot`: the scene's equilibrium on the small-volume branch.
+//! The equilibrium on the branch from small drops, for any [`Shooting`]
+//! system (the membrane and the rigid plane), and [`shoot`].
 //!
-//! Path: the zero-gravity closed form at V_s = min(V, start_volume) starts
-//! Newton; gravity omega2 is switched on at V_s; then ln V grows to the
-//! scene's volume, both by pseudo-arclength continuation (`arclength.rs`).
-//! Pendent drops, and sessile drops on soft membranes, can have several
-//! equilibria at one (V, T0): this path follows the one connected to small
-//! drops, and a fold of it (V_max) is an error that states the physical
-//! reason (`diagnose`). `pendent_max_volume` returns that fold.
+//! Path: the zero-gravity start at V_s = min(V, start_volume) is polished
+//! by Newton; gravity omega2 is switched on at V_s; then ln V grows to the
+//! scene's volume. Both stages are pseudo-arclength continuation by the
+//! workspace's one path follower (`elastocap_path`), so a fold ends the
+//! stage, located, and is reported with its physical reason
+//! (`classify.rs`). Fallbacks when switching gravity on at V_s finds no
+//! equilibrium: switch it on at the full volume, or at V_s / 30, V_s / 900
+//! (the largest drop of a branch can be smaller than V_s).
 
 use std::time::Instant;
 
-use elastocap_model::zero_gravity::{self, ZeroGravityError};
-use elastocap_model::{Material, Scene};
+use elastocap_model::scene::MIN_VOLUME;
+use elastocap_model::{Material, Report, Scene};
+use elastocap_path::{follow_arclength, Branch, Options};
 
-use crate::arclength::{self, ArcStuck, End, Point};
-use crate::newton::{self, NewtonParams};
-use crate::report::{build, Meta};
+use crate::branch::ShootBranch;
+use crate::classify;
+use crate::estimate;
+use crate::membrane::Membrane;
+use crate::newton::NewtonParams;
+use crate::report;
 use crate::rk::Tolerance;
-use crate::shape::{Closure, Problem, M};
+use crate::shape::M;
+use crate::stage::{Shooting, Stage};
+use crate::work::Work;
 use crate::{ShootError, ShootSettings};
 
-/// Refuse what the solver does not handle, with a typed error.
-pub fn check_inputs(scene: &Scene, st: &ShootSettings) -> Result<(), ShootError> {
-    match scene.material {
-        Material::I2 => {}
-        #[allow(unreachable_patterns)]
-        other => {
-            return Err(ShootError::UnsupportedMaterial {
-                material: other.name().to_string(),
-            })
-        }
-    }
-    let set = |field, value: f64, ok: bool, allowed| {
-        if ok && value.is_finite() {
-            Ok(())
-        } else {
-            Err(ShootError::InvalidSettings {
-                field,
-                value,
-                allowed,
-            })
-        }
-    };
-    set(
-        "rtol",
-        st.rtol,
-        st.rtol >= 1e-15 && st.rtol <= 1e-3,
-        "1e-15 <= rtol <= 1e-3",
-    )?;
-    set(
-        "atol",
-        st.atol,
-        st.atol >= 1e-16 && st.atol <= 1e-3,
-        "1e-16 <= atol <= 1e-3",
-    )?;
-    set(
-        "newton_tol",
-        st.newton_tol,
-        st.newton_tol > 0.0 && st.newton_tol < 1e-2,
-        "0 < newton_tol < 1e-2",
-    )?;
-    set(
-        "fd_step",
-        st.fd_step,
-        st.fd_step > 0.0 && st.fd_step < 1e-2,
-        "0 < fd_step < 1e-2",
-    )?;
-    set(
-        "start_volume",
-        st.start_volume,
-        st.start_volume > 0.0,
-        "start_volume > 0",
-    )?;
-    set(
-        "max_newton",
-        st.max_newton as f64,
-        st.max_newton >= 1,
-        "max_newton >= 1",
-    )?;
-    let sc = |field, value: f64, ok: bool, allowed| {
-        if ok && value.is_finite() {
-            Ok(())
-        } else {
-            Err(ShootError::InvalidScene {
-                field,
-                value,
-                allowed,
-            })
-        }
-    };
-    sc(
-        "drop.volume",
-        scene.volume,
-        scene.volume > 0.0,
-        "a drop volume V > 0",
-    )?;
-    sc(
-        "membrane.pretension",
-        scene.pretension,
-        scene.pretension.is_finite(),
-        "a finite pretension",
-    )?;
-    sc(
-        "pretension - 2 gamma_sv",
-        scene.mechanical_pretension(),
-        scene.mechanical_pretension() > 0.0,
-        "a positive mechanical pre-tension T0 > 2 gamma_sv (otherwise the membrane is in \
-         compression and would wrinkle; raise the pretension)",
-    )?;
-    sc(
-        "surface.gamma_sv",
-        scene.gamma_sv(),
-        scene.gamma_sv() >= 0.0,
-        "gamma_sv >= 0",
-    )?;
-    sc(
-        "surface.gamma_sv - gamma_sl",
-        scene.gamma_sv() - scene.gamma_sl(),
-        (scene.gamma_sv() - scene.gamma_sl()).abs() < 1.0,
-        "partial wetting, |gamma_sv - gamma_sl| < 1 (gamma_sv - gamma_sl >= 1 is complete \
-         wetting: the drop spreads over the whole membrane)",
-    )?;
-    let w2 = scene.omega2.unwrap_or(0.0);
-    sc("gravity.omega2", w2, w2 >= 0.0, "omega2 >= 0")?;
-    Ok(())
-}
+/// Newton iterations of one continuation corrector: from a good predictor
+/// Newton converges in a few; more means the step is too long.
+pub const CORRECTOR_ITERATIONS: usize = 12;
 
-pub(crate) fn problem(
-    scene: &Scene,
-    st: &ShootSettings,
-    omega2: f64,
-    volume: f64,
-    closure: Closure,
-) -> Problem {
-    Problem {
-        j: scene.kind.j(),
-        omega2,
-        volume,
-        pretension: scene.pretension,
-        gamma_sv: scene.gamma_sv(),
-        gamma_sl: scene.gamma_sl(),
-        closure,
-        tol: Tolerance {
-            rtol: st.rtol,
-            atol: st.atol,
-        },
+/// Refuse a material the shooting equations do not describe.
+pub fn supported(scene: &Scene) -> Result<(), ShootError> {
+    match scene.material() {
+        // uniform equibiaxial tension (2.11): the shooting equations hold
+        Material::I2 { .. } => Ok(()),
     }
 }
 
-/// The scene's solver.max_iterations: the Newton iterations allowed in all
-/// (over every continuation stage); unlimited when not given.
-pub(crate) fn budget(scene: &Scene) -> usize {
-    scene.solver.max_iterations.unwrap_or(usize::MAX)
+pub fn tolerance(st: &ShootSettings) -> Tolerance {
+    Tolerance {
+        rtol: st.rtol,
+        atol: st.atol,
+    }
 }
 
-/// Newton parameters; the scene's solver.max_iterations also caps each solve.
-pub(crate) fn newton_params(scene: &Scene, st: &ShootSettings) -> NewtonParams {
+/// Newton parameters with at most `cap` iterations per solve.
+pub fn newton_params(st: &ShootSettings, cap: usize) -> NewtonParams {
     NewtonParams {
         tol: st.newton_tol,
-        max_iter: st
-            .max_newton
-            .min(scene.solver.max_iterations.unwrap_or(usize::MAX)),
+        max_iter: cap,
         fd_step: st.fd_step,
         floor: 0.1,
     }
 }
 
-/// Wall-clock limit of one solve: solver.time_limit_s, default 60 s.
-pub(crate) fn time_limit(scene: &Scene) -> f64 {
-    scene.solver.time_limit_s.unwrap_or(60.0)
+/// Step control of the path follower (steps in scaled coordinates).
+pub fn options(st: &ShootSettings, first_step: f64) -> Options {
+    Options {
+        first_step,
+        min_step: 1e-7,
+        max_step: 0.15,
+        grow: 1.5,
+        cheap_iterations: 3,
+        max_steps: st.max_continuation_steps,
+        through_folds: false,
+        window: None,
+    }
 }
 
-/// Shooting unknowns of the zero-gravity closed form at `volume`.
-fn zero_gravity_start(
-    scene: &Scene,
+/// A branch for `sys` with continuation correctors.
+pub fn corrector<'w, S: Shooting<N>, const N: usize>(
+    sys: S,
+    work: &'w mut Work,
     st: &ShootSettings,
-    volume: f64,
-) -> Result<[f64; M], ShootError> {
-    let mut s = scene.clone();
-    s.volume = volume;
-    let z = zero_gravity::solve(&s).map_err(|e| ShootError::NoEquilibrium {
-        reason: match e {
-            ZeroGravityError::TriangleOpen => format!(
-                "at V = {volume} Neumann's triangle (2.27) cannot close: the membrane tensions \
-                 are too small against the liquid-air tension at every mechanical tension the \
-                 drop can stretch the membrane to (T_wm + T_dm < 1; with gamma_sv = gamma_sl = 0 \
-                 T^m must reach 0.5), so the drop would engulf the membrane, the membrane \
-                 wrapping the drop completely (raise the pretension)"
-            ),
-            ZeroGravityError::ReachesClamp => format!(
-                "at V = {volume} the contact circle would reach the clamp (a >= 1) even \
-                 without gravity (use a smaller volume)"
-            ),
-        },
-    })?;
-    // spherical cap: arc length theta_d / beta from the apex
-    let x = [
-        z.apex_curvature,
-        z.theta_d / z.apex_curvature,
-        z.apex_height,
-        z.membrane_centre_height,
-        z.t_m,
-    ];
-    problem(scene, st, 0.0, volume, Closure::Uniform)
-        .with_wet_arc_length(x, z.theta_wm)
-        .map_err(|reason| ShootError::NoEquilibrium {
-            reason: format!("the zero-gravity start cannot be shot: {reason}"),
-        })
-}
-
-/// A converged uniform-tension solution and how it was reached.
-pub(crate) struct Solution {
-    pub x: [f64; M],
-    pub iterations: usize,
-}
-
-/// A physical description of a state where a branch ends (a fold or a
-/// shot that fails), for the error message.
-pub(crate) fn diagnose(scene: &Scene, pb: &Problem, x: &[f64; M]) -> String {
-    let Ok(s) = pb.shape(x) else {
-        return "the last state cannot be shot".into();
-    };
-    let j = pb.j;
-    let wedge = s.theta_d + j * s.theta_wm;
-    let state = format!(
-        "theta_d = {:.2} deg, theta_wm = {:.2} deg, theta_dm = {:.2} deg, T^m = {:.5}, \
-         contact radius a = {:.4}",
-        s.theta_d.to_degrees(),
-        s.theta_wm.to_degrees(),
-        s.theta_dm.to_degrees(),
-        s.t_wm_m,
-        s.a
-    );
-    let c_wm = elastocap_model::neumann::closure_cosines(s.t_wm, s.t_dm).map(|c| c.0);
-    // engulfing: the triangle nearly flat with the wet membrane wrapped
-    // round the liquid (not a drop close to complete drying, where theta_d
-    // alone makes the wedge wide)
-    let wrapped = j * s.theta_wm > std::f64::consts::FRAC_PI_2;
-    if wrapped && (wedge > 150f64.to_radians() || c_wm.is_some_and(|c| c < -0.9)) {
-        return format!(
-            "the drop would engulf the membrane: Neumann's triangle (1, T_wm, T_dm) is at the \
-             edge of closing (liquid wedge angle theta_d + j theta_wm = {:.2} deg, close to 180), \
-             the membrane wraps the liquid and the contact circle closes ({state}); raise the \
-             pretension (T^m must stay above the closing threshold, 0.5 when gamma_sv = \
-             gamma_sl = 0) or use a smaller drop or weaker gravity",
-            wedge.to_degrees()
-        );
-    }
-    if scene.kind == elastocap_model::Kind::Pendent {
-        return format!(
-            "the pendent drop would detach: its weight can no longer be held by the contact \
-             line ({state})"
-        );
-    }
-    format!(
-        "the sessile drop sinks into a deepening pouch and the branch folds over ({state}); \
-         past the fold the branch returns to smaller volumes as ever deeper pouches whose \
-         contact circle closes over the liquid: a larger drop would sink into the membrane, it \
-         has no equilibrium connected to small drops"
+) -> ShootBranch<'w, S, N> {
+    ShootBranch::new(
+        sys,
+        work,
+        newton_params(st, st.max_newton.min(CORRECTOR_ITERATIONS)),
     )
 }
 
-fn arc_stuck(
-    scene: &Scene,
-    what: &str,
-    pb: &Problem,
-    s: ArcStuck,
-    value: f64,
-    seconds: f64,
-) -> ShootError {
-    if s.reason == "time limit" {
-        return ShootError::TimeLimit { seconds };
-    }
-    if s.reason == arclength::BUDGET {
-        let residual = pb.residual(&s.last.x).map_or(f64::INFINITY, |r| {
-            r.iter().fold(0.0, |m: f64, v| m.max(v.abs()))
-        });
-        return ShootError::NoConvergence {
-            residual,
-            iterations: s.iterations,
-        };
-    }
-    let a = pb.shape(&s.last.x).map_or(0.0, |sh| sh.a);
-    if s.reason.contains("clamp") || s.reason.contains("outside (0, 1)") || a > 0.98 {
-        return ShootError::NoEquilibrium {
-            reason: format!(
-                "continuation in {what} stopped at {what} = {value:.6}: the drop reaches the \
-                 clamp (contact radius a = {a:.4}, {}), it would spill over the clamped \
-                 edge",
-                s.reason
-            ),
-        };
-    }
-    ShootError::NoEquilibrium {
-        reason: format!(
-            "continuation in {what} stopped at {what} = {value:.6} ({}); there {}",
-            s.reason,
-            diagnose(scene, pb, &s.last.x)
-        ),
+/// Newton without gravity at volume `v` from a start guess (max_newton
+/// iterations).
+fn polish<S: Shooting<N>, const N: usize>(
+    sys: &S,
+    work: &mut Work,
+    st: &ShootSettings,
+    v: f64,
+    x0: [f64; N],
+) -> Result<[f64; N], ShootError> {
+    let g = sys.at(Stage::Gravity { volume: v });
+    let mut b = ShootBranch::new(g, work, newton_params(st, st.max_newton));
+    match b.solve_at(0.0, &x0) {
+        Ok(x) => Ok(x),
+        Err(f) => Err(classify::failed_start(sys, b.work, (0.0, v), x0, f)),
     }
 }
 
-/// The uniform-tension equilibrium on the small-volume branch.
-pub(crate) fn solve_uniform(scene: &Scene, st: &ShootSettings) -> Result<Solution, ShootError> {
-    check_inputs(scene, st)?;
-    let clock = Instant::now();
-    let limit = time_limit(scene);
-    let deadline = || clock.elapsed().as_secs_f64() > limit;
-    let prm = newton_params(scene, st);
-    let w2 = scene.omega2.unwrap_or(0.0);
-    let v = scene.volume;
-    let no_conv = |e: newton::NewtonFailure| ShootError::NoConvergence {
-        residual: e.residual,
-        iterations: e.iterations,
-    };
-    if w2 == 0.0 {
-        let x0 = zero_gravity_start(scene, st, v)?;
-        let pb = problem(scene, st, 0.0, v, Closure::Uniform);
-        let s = newton::solve(|x| pb.residual(x), x0, &prm).map_err(no_conv)?;
-        return Ok(Solution {
-            x: s.x,
-            iterations: s.iterations,
-        });
+/// One stage from (lambda0, x0) to `target`, typed.
+pub fn follow<S: Shooting<N>, const N: usize>(
+    sys: S,
+    work: &mut Work,
+    st: &ShootSettings,
+    x0: [f64; N],
+    lambda0: f64,
+    target: f64,
+    first_step: f64,
+) -> Result<[f64; N], ShootError> {
+    let mut b = corrector(sys, work, st);
+    let path = follow_arclength(
+        &mut b,
+        x0,
+        lambda0,
+        &[target],
+        &options(st, first_step),
+        true,
+    );
+    classify::finish(&b, &path, (lambda0, x0), target)
+}
+
+/// The equilibrium at volume `v` with gravity `w2`, from the zero-gravity
+/// start by continuation in omega2.
+fn gravity_on<S: Shooting<N>, const N: usize>(
+    sys: &S,
+    work: &mut Work,
+    st: &ShootSettings,
+    v: f64,
+    w2: f64,
+) -> Result<[f64; N], ShootError> {
+    let x0 = sys.zero_gravity(v)?;
+    let x = polish(sys, work, st, v, x0)?;
+    follow(
+        sys.at(Stage::Gravity { volume: v }),
+        work,
+        st,
+        x,
+        0.0,
+        w2,
+        0.1,
+    )
+}
+
+/// Grow the volume from `vs` (state `x`, at gravity `w2`) to `v`.
+fn grow_volume<S: Shooting<N>, const N: usize>(
+    sys: &S,
+    work: &mut Work,
+    st: &ShootSettings,
+    x: [f64; N],
+    (vs, v): (f64, f64),
+    w2: f64,
+) -> Result<[f64; N], ShootError> {
+    if vs == v {
+        return Ok(x);
     }
+    let s = sys.at(Stage::Volume { omega2: w2 });
+    follow(s, work, st, x, vs.ln(), v.ln(), 0.05)
+}
+
+/// The equilibrium of `sys` at (omega2 = w2, V = v) on the branch from
+/// small drops.
+pub fn equilibrium<S: Shooting<N>, const N: usize>(
+    sys: &S,
+    work: &mut Work,
+    st: &ShootSettings,
+    v: f64,
+    w2: f64,
+) -> Result<[f64; N], ShootError> {
+    if w2 == 0.0 {
+        let x0 = sys.zero_gravity(v)?;
+        return polish(sys, work, st, v, x0);
+    }
+    // another path may still succeed (never after the budget is spent)
+    let retry = |e: &ShootError| {
+        matches!(
+            e,
+            ShootError::NoEquilibrium { .. } | ShootError::Stalled { .. }
+        )
+    };
     let vs = v.min(st.start_volume);
-    // stage 1: switch gravity on at the small volume (pseudo-arclength in omega2)
-    let first = match gravity_on(scene, st, vs, &deadline) {
-        Ok((xa, it)) => return grow_volume(scene, st, xa, vs, it, &deadline),
-        Err(e @ ShootError::NoEquilibrium { .. }) => e,
+    let first = match gravity_on(sys, work, st, vs, w2) {
+        Ok(x) => return grow_volume(sys, work, st, x, (vs, v), w2),
+        Err(e) if retry(&e) => e,
         Err(e) => return Err(e),
     };
     if vs < v {
-        // near the edge of closing small drops can be engulfed where larger
-        // ones are not: switch gravity on at the full volume instead
-        match gravity_on(scene, st, v, &deadline) {
-            Ok((x, iterations)) => return Ok(Solution { x, iterations }),
-            Err(ShootError::NoEquilibrium { .. }) => {}
+        // near the closing edge of Neumann's triangle small drops can be
+        // engulfed where larger ones are not
+        match gravity_on(sys, work, st, v, w2) {
+            Ok(x) => return Ok(x),
+            Err(e) if retry(&e) => {}
             Err(e) => return Err(e),
         }
     }
-    // the largest drop of the branch may be smaller than the start volume
-    // (strongly hydrophobic pendent drops): start smaller, find its fold
     for k in 1..=2 {
         let vk = vs / 30f64.powi(k);
-        if let Ok((xa, it)) = gravity_on(scene, st, vk, &deadline) {
-            return grow_volume(scene, st, xa, vk, it, &deadline);
+        if vk < MIN_VOLUME {
+            break;
+        }
+        match gravity_on(sys, work, st, vk, w2) {
+            Ok(x) => return grow_volume(sys, work, st, x, (vk, v), w2),
+            Err(e) if retry(&e) => {}
+            Err(e) => return Err(e),
         }
     }
     Err(first)
 }
 
-/// Stage 2: grow the volume from `vs` (state `xa`, at full gravity) to the
-/// scene's (pseudo-arclength in ln V); a fold is an error with V_max.
-fn grow_volume(
-    scene: &Scene,
-    st: &ShootSettings,
-    xa: [f64; M],
-    vs: f64,
-    iterations: usize,
-    deadline: &dyn Fn() -> bool,
-) -> Result<Solution, ShootError> {
-    let v = scene.volume;
-    if vs == v {
-        return Ok(Solution { x: xa, iterations });
-    }
-    let w2 = scene.omega2.unwrap_or(0.0);
-    let prm = newton_params(scene, st);
-    let limit = time_limit(scene);
-    let at_v = |l: f64| problem(scene, st, w2, l.exp(), Closure::Uniform);
-    let b = arclength::follow(
-        at_v,
-        xa,
-        vs.ln(),
-        v.ln(),
-        &prm,
-        0.05,
-        st.max_continuation_steps,
-        budget(scene).saturating_sub(iterations),
-        deadline,
-    )
-    .map_err(|s| {
-        let l = s.last.lam;
-        arc_stuck(scene, "volume", &at_v(l), s, l.exp(), limit)
-    })?;
-    let iterations = iterations + b.iterations;
-    match b.end {
-        End::Reached { x } => Ok(Solution { x, iterations }),
-        End::Fold { points } => Err(fold_error(scene, st, &points, v)),
-    }
-}
-
-/// The equilibrium at volume `v` with the scene's gravity, from the
-/// zero-gravity closed form by pseudo-arclength continuation in omega2.
-fn gravity_on(
-    scene: &Scene,
-    st: &ShootSettings,
-    v: f64,
-    deadline: &dyn Fn() -> bool,
-) -> Result<([f64; M], usize), ShootError> {
-    let prm = newton_params(scene, st);
-    let limit = time_limit(scene);
-    let w2 = scene.omega2.unwrap_or(0.0);
-    let x0 = zero_gravity_start(scene, st, v)?;
-    let pb0 = problem(scene, st, 0.0, v, Closure::Uniform);
-    let s0 =
-        newton::solve(|x| pb0.residual(x), x0, &prm).map_err(|e| ShootError::NoConvergence {
-            residual: e.residual,
-            iterations: e.iterations,
-        })?;
-    let at_w = |w: f64| problem(scene, st, w, v, Closure::Uniform);
-    let a = arclength::follow(
-        at_w,
-        s0.x,
-        0.0,
-        w2,
-        &prm,
-        0.1,
-        st.max_continuation_steps,
-        budget(scene).saturating_sub(s0.iterations),
-        deadline,
-    )
-    .map_err(|s| {
-        let w = s.last.lam;
-        arc_stuck(scene, "omega2", &at_w(w), s, w, limit)
-    })?;
-    let iterations = s0.iterations + a.iterations;
-    match a.end {
-        End::Reached { x } => Ok((x, iterations)),
-        End::Fold { points } => {
-            let top = points
-                .iter()
-                .max_by(|p, q| p.lam.total_cmp(&q.lam))
-                .copied()
-                .unwrap_or(points[0]);
-            Err(ShootError::NoEquilibrium {
-                reason: format!(
-                    "at V = {v} the branch folds when gravity is switched on: no equilibrium \
-                     above omega2 = {:.6}; there {}",
-                    top.lam,
-                    diagnose(scene, &at_w(top.lam), &top.x)
-                ),
-            })
-        }
-    }
-}
-
-/// The error for a volume beyond the fold of the small-volume branch.
-fn fold_error(scene: &Scene, st: &ShootSettings, points: &[Point], v: f64) -> ShootError {
-    let w2 = scene.omega2.unwrap_or(0.0);
-    let pb = problem(scene, st, w2, v, Closure::Uniform);
-    let (vmax, x) = match arclength::volume_fold(&pb, points, &newton_params(scene, st)) {
-        Ok(f) => f,
-        Err(_) => {
-            let top = points
-                .iter()
-                .max_by(|p, q| p.lam.total_cmp(&q.lam))
-                .copied()
-                .unwrap_or(points[0]);
-            (top.lam.exp(), top.x)
-        }
-    };
-    let what = if scene.kind == elastocap_model::Kind::Pendent {
-        "pendent"
-    } else {
-        "sessile"
-    };
-    ShootError::NoEquilibrium {
-        reason: format!(
-            "no {what} equilibrium above V_max = {vmax:.6} (V = {v} requested): the volume is \
-             largest at a fold of the branch, where {}",
-            diagnose(scene, &pb, &x)
-        ),
-    }
-}
-
-/// Solve the scene by shooting (Appendix C) and report the equilibrium.
-///
-/// `stable` is true because the branch followed starts at small volume,
-/// where the equilibrium is the energy minimum; the Hessian is not computed
-/// (see docs/shooting.md).
-pub fn shoot(
-    scene: &Scene,
-    settings: &ShootSettings,
-) -> Result<elastocap_model::Report, ShootError> {
-    let sol = solve_uniform(scene, settings)?;
-    let pb = problem(
-        scene,
-        settings,
-        scene.omega2.unwrap_or(0.0),
-        scene.volume,
-        Closure::Uniform,
-    );
-    let shape = pb
-        .shape(&sol.x)
-        .map_err(|reason| ShootError::NoEquilibrium { reason })?;
-    let res = pb.residual_of(&shape);
-    let residual = res.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    build(
-        scene,
-        &shape,
-        &Meta {
-            residual,
-            iterations: sol.iterations,
-        },
-    )
-}
-
-/// The largest pendent drop of a scene: the fold of its small-volume branch.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MaxVolume {
-    /// V_max: above it no pendent equilibrium exists on the branch (the drop would detach)
-    pub volume: f64,
-    pub theta_d_deg: f64,
-    pub theta_wm_deg: f64,
-    pub theta_dm_deg: f64,
-    /// mechanical tension T^m
-    pub t_m: f64,
-    pub contact_radius: f64,
-    pub apex_curvature: f64,
-    /// pressure at the clamp level
-    pub pressure: f64,
-    pub energy: f64,
-    /// the full report of the state at the fold (its `volume` is V_max)
-    pub report: elastocap_model::Report,
-    /// pseudo-arclength steps taken to reach the fold
-    pub continuation_steps: usize,
-}
-
-/// Follow the small-volume branch of a pendent scene (its volume is ignored,
-/// every other parameter kept) by pseudo-arclength continuation in ln V up
-/// to its fold, and return the largest volume and the state there.
-pub fn pendent_max_volume(
-    scene: &Scene,
-    settings: &ShootSettings,
-) -> Result<MaxVolume, ShootError> {
-    if scene.kind != elastocap_model::Kind::Pendent {
-        return Err(ShootError::InvalidScene {
-            field: "kind",
-            value: scene.kind.j(),
-            allowed: "a pendent scene (kind = \"pendent\"): only hanging drops detach",
-        });
-    }
-    let w2 = scene.omega2.unwrap_or(0.0);
-    if !(w2 > 0.0) {
-        return Err(ShootError::InvalidScene {
-            field: "gravity.omega2",
-            value: w2,
-            allowed: "omega2 > 0: without gravity a pendent drop has no largest volume",
-        });
-    }
-    branch_max_volume(scene, settings)
-}
-
-/// The fold in V of the small-volume branch of any scene with gravity.
-pub(crate) fn branch_max_volume(
-    scene: &Scene,
-    settings: &ShootSettings,
-) -> Result<MaxVolume, ShootError> {
-    let w2 = scene.omega2.unwrap_or(0.0);
-    let mut small = scene.clone();
-    small.volume = settings.start_volume;
-    check_inputs(&small, settings)?;
+/// Solve the scene by shooting (Appendix C) and report the equilibrium,
+/// with an a-posteriori error estimate of every quantity (`estimate.rs`).
+pub fn shoot(scene: &Scene, settings: &ShootSettings) -> Result<Report, ShootError> {
     let clock = Instant::now();
-    let limit = time_limit(scene);
-    let deadline = || clock.elapsed().as_secs_f64() > limit;
-    // start below the fold: the start volume, or smaller if it is past it
-    let mut start = solve_uniform(&small, settings);
-    for k in 1..=2 {
-        if matches!(start, Err(ShootError::NoEquilibrium { .. })) {
-            small.volume = settings.start_volume / 30f64.powi(k);
-            start = solve_uniform(&small, settings);
-        }
-    }
-    let start = start?;
-    let prm = newton_params(scene, settings);
-    let at_v = |l: f64| problem(scene, settings, w2, l.exp(), Closure::Uniform);
-    let l0 = small.volume.ln();
-    // far beyond any drop the clamp can hold (the contact circle a < 1)
-    let l1 = 20f64.ln();
-    let path = arclength::follow(
-        at_v,
-        start.x,
-        l0,
-        l1,
-        &prm,
-        0.05,
-        settings.max_continuation_steps,
-        budget(scene).saturating_sub(start.iterations),
-        &deadline,
-    )
-    .map_err(|s| {
-        let l = s.last.lam;
-        arc_stuck(scene, "volume", &at_v(l), s, l.exp(), limit)
-    })?;
-    let points = match path.end {
-        End::Fold { points } => points,
-        End::Reached { .. } => {
-            return Err(ShootError::NoEquilibrium {
-                reason: "the pendent branch reached V = 20 without a fold".into(),
-            })
-        }
-    };
-    let pb = at_v(l0);
-    let (vmax, x) =
-        arclength::volume_fold(&pb, &points, &prm).map_err(|e| ShootError::NoEquilibrium {
-            reason: format!("the fold of the pendent branch could not be located ({e})"),
-        })?;
-    let mut at = scene.clone();
-    at.volume = vmax;
-    let pbm = problem(&at, settings, w2, vmax, Closure::Uniform);
-    let shape = pbm
-        .shape(&x)
-        .map_err(|reason| ShootError::NoEquilibrium { reason })?;
-    let res = pbm.residual_of(&shape);
-    let residual = res.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let report = build(
-        &at,
-        &shape,
-        &Meta {
-            residual,
-            iterations: start.iterations + path.iterations,
-        },
-    )?;
-    Ok(MaxVolume {
-        volume: vmax,
-        theta_d_deg: report.theta_d_deg,
-        theta_wm_deg: report.theta_wm_deg,
-        theta_dm_deg: report.theta_dm_deg,
-        t_m: report.t_m,
-        contact_radius: report.contact_radius,
-        apex_curvature: report.apex_curvature,
-        pressure: report.pressure,
-        energy: report.energy,
-        report,
-        continuation_steps: path.steps,
-    })
+    settings.validate()?;
+    supported(scene)?;
+    let mut work = Work::new(scene.budget());
+    let (v, w2) = (scene.volume(), scene.gravity());
+    let sys = Membrane::new(scene, tolerance(settings), Stage::Volume { omega2: w2 });
+    let x: [f64; M] = equilibrium(&sys, &mut work, settings, v, w2)?;
+    let mut r = report::membrane(&sys, (w2, v), &x, settings, work.used)?;
+    let at = sys.at(Stage::Gravity { volume: v });
+    r.errors = estimate::natural(&at, w2, &x, settings, &r, |s, y| {
+        estimate::membrane_report(s, w2, y)
+    });
+    r.solve_ms = clock.elapsed().as_secs_f64() * 1e3;
+    Ok(r)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shape::{Closure, Problem};
+    use elastocap_model::{Budget, Kind};
+
+    pub fn solve_uniform(scene: &Scene, st: &ShootSettings) -> Result<[f64; M], ShootError> {
+        let sys = Membrane::new(scene, tolerance(st), Stage::Volume { omega2: 0.0 });
+        let mut work = Work::new(scene.budget());
+        equilibrium(&sys, &mut work, st, scene.volume(), scene.gravity())
+    }
+
+    pub fn problem(scene: &Scene, st: &ShootSettings, w2: f64, v: f64) -> Problem {
+        Problem::new(scene, tolerance(st), w2, v, Closure::Uniform)
+    }
 
     /// The converged shape satisfies every shooting equation, in particular
     /// (B4) and (3.15), to 1e-10, for both kinds with gravity.
     #[test]
     fn volume_pretension_and_triple_point_are_satisfied() {
         let st = ShootSettings::default();
-        for (kind, v) in [
-            (elastocap_model::Kind::Sessile, 0.05),
-            (elastocap_model::Kind::Pendent, 0.0548),
-        ] {
-            let mut scene = Scene::default_scene();
-            scene.kind = kind;
-            scene.volume = v;
-            let sol = solve_uniform(&scene, &st).unwrap();
-            let pb = problem(&scene, &st, 10.0, v, Closure::Uniform);
-            let s = pb.shape(&sol.x).unwrap();
+        for (kind, v) in [(Kind::Sessile, 0.05), (Kind::Pendent, 0.0548)] {
+            let scene = Scene::default_scene()
+                .with_kind(kind)
+                .with_volume(v)
+                .unwrap();
+            let x = solve_uniform(&scene, &st).unwrap();
+            let pb = problem(&scene, &st, 10.0, v);
+            let s = pb.shape(&x).unwrap();
             assert!((s.volume - v).abs() < 1e-10 * v, "volume {}", s.volume);
             assert!((s.t0 - 1.5).abs() < 1e-10 * 1.5, "T0 {}", s.t0);
             assert!((s.z_wm - s.z_t).abs() < 1e-10, "triple point heights");
@@ -665,11 +267,6 @@ mod tests {
             assert!((s.p - s.beta * 2.0 - 10.0 * s.z_apex).abs() < 1e-12);
         }
     }
-}
-
-#[cfg(test)]
-mod fold {
-    use super::*;
 
     /// A pendent drop on a nearly rigid hydrophobic membrane has a largest
     /// volume: along the drop's arc length the volume passes a maximum near
@@ -683,19 +280,20 @@ mod fold {
             .replace("volume = 0.05", "volume = 0.03");
         let scene = Scene::from_toml_str(&text).unwrap();
         let st = ShootSettings::default();
-        let sol = solve_uniform(&scene, &st).unwrap();
-        let pb = problem(&scene, &st, 10.0, 0.03, Closure::Uniform);
-        let (mut x, s0) = (sol.x, sol.x[1]);
+        let x0 = solve_uniform(&scene, &st).unwrap();
+        let pb = problem(&scene, &st, 10.0, 0.03);
+        let (mut x, s0) = (x0, x0[1]);
         let mut vols = vec![];
         for k in 0..12 {
             // prescribe the drop's arc length instead of the volume
             let target = s0 * (1.0 + 0.01 * k as f64);
-            let f = |y: &[f64; M]| {
-                let mut r = pb.residual(y)?;
+            let f = |y: &[f64]| {
+                let mut r = pb.residual(&y.try_into().unwrap())?.to_vec();
                 r[3] = y[1] - target;
                 Ok(r)
             };
-            x = newton::solve(f, x, &newton_params(&scene, &st)).unwrap().x;
+            let s = crate::newton::solve(f, &x, &newton_params(&st, st.max_newton)).unwrap();
+            x.copy_from_slice(&s.x);
             vols.push(pb.shape(&x).unwrap().volume);
         }
         let vmax = vols.iter().cloned().fold(0.0, f64::max);
@@ -704,17 +302,11 @@ mod fold {
             vols.last().unwrap() < &vmax && vols[0] < vmax,
             "a maximum inside"
         );
-        let mut big = scene.clone();
-        big.volume = 0.05;
+        let big = scene.with_volume(0.05).unwrap();
         let e = crate::shoot(&big, &st).unwrap_err();
         assert!(matches!(e, ShootError::NoEquilibrium { .. }), "{e}");
         assert!(e.to_string().contains("fold"), "{e}");
     }
-}
-
-#[cfg(test)]
-mod past_the_fold {
-    use super::*;
 
     /// The Fig 3 setting (T0 = 2, gamma_sv = gamma_sl = 0.5, omega2 = 10):
     /// past its fold near V = 0.99 the branch returns to smaller volumes as
@@ -727,21 +319,21 @@ mod past_the_fold {
                     [surface]\ngamma_sv = 0.5\ngamma_sl = 0.5\n[gravity]\nomega2 = 10.0\n";
         let scene = Scene::from_toml_str(text).unwrap();
         let st = ShootSettings::default();
-        let mut start = scene.clone();
-        start.volume = 0.9;
-        let x = solve_uniform(&start, &st).unwrap().x;
-        let at_v = |l: f64| problem(&scene, &st, 10.0, l.exp(), Closure::Uniform);
+        let start = scene.with_volume(0.9).unwrap();
+        let x = solve_uniform(&start, &st).unwrap();
+        let sys = Membrane::new(&scene, tolerance(&st), Stage::Volume { omega2: 10.0 });
+        let at_v = |l: f64| sys.problem(l);
         let (mut vmax, mut turned, mut last_a) = (0.0_f64, false, 1.0_f64);
         let mut shrinking = true;
         let mut wm_max = 0.0_f64;
         let mut n = 0;
-        let mut trace = |p: &Point| {
+        let mut trace = |lam: f64, x: &[f64; M]| {
             n += 1;
-            let pb = at_v(p.lam);
-            let s = pb.shape(&p.x).unwrap();
+            let pb = at_v(lam);
+            let s = pb.shape(x).unwrap();
             let r = pb.residual_of(&s);
             assert!(r.iter().all(|v| v.abs() < 1e-8), "{r:?}");
-            let v = p.lam.exp();
+            let v = lam.exp();
             assert!(v < 1.0, "the branch reaches V = {v}");
             if v < vmax {
                 turned = true;
@@ -754,18 +346,21 @@ mod past_the_fold {
             }
             n < 600 && s.theta_wm < 95f64.to_radians()
         };
-        let _ = arclength::follow_traced(
-            at_v,
-            x,
-            0.9f64.ln(),
-            2f64.ln(),
-            &newton_params(&scene, &st),
-            0.05,
-            2000,
-            usize::MAX,
-            &|| false,
-            Some(&mut trace),
-        );
+        // through the fold, every step kept; the trace ends the walk
+        let mut work = Work::new(Budget::default());
+        let mut b = corrector(sys.clone(), &mut work, &st);
+        let opts = Options {
+            through_folds: true,
+            window: Some((1e-6f64.ln(), 2f64.ln())),
+            max_steps: 600,
+            ..options(&st, 0.05)
+        };
+        let path = follow_arclength(&mut b, x, 0.9f64.ln(), &[2f64.ln()], &opts, true);
+        for p in &path.points {
+            if !trace(p.lambda, &p.state) {
+                break;
+            }
+        }
         assert!(turned && vmax > 0.985 && vmax < 0.995, "V_max {vmax}");
         assert!(shrinking, "the contact circle closes on the way back");
         assert!(

@@ -9,9 +9,10 @@ use elastocap_shoot::{shoot, shoot_family_member, ShootError, ShootSettings};
 fn family_member_at_the_solution_is_the_solution_and_the_energy_minimum() {
     let st = ShootSettings::default();
     for (kind, v) in [(Kind::Sessile, 0.05), (Kind::Pendent, 0.0548)] {
-        let mut sc = Scene::default_scene();
-        sc.kind = kind;
-        sc.volume = v;
+        let sc = Scene::default_scene()
+            .with_kind(kind)
+            .with_volume(v)
+            .unwrap();
         let r = shoot(&sc, &st).unwrap();
         let th = r.theta_d_deg.to_radians();
         let m = shoot_family_member(&sc, th, &st).unwrap();

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use elastocap_model::{zero_gravity, Report, Scene};
+use elastocap_model::{zero_gravity, Report, Scene, SceneError, Status};
 use elastocap_shoot::{pendent_max_volume, rigid_sessile_drop, shoot, ShootError, ShootSettings};
 
 fn scene(kind: &str, v: f64, t0: f64, surface: Option<&str>, omega2: Option<f64>) -> Scene {
@@ -36,7 +36,7 @@ const BARE: Option<&str> = Some("gamma_sv = 0.0\ngamma_sl = 0.0");
 /// A converged report: residuals at roundoff and every number finite.
 fn converged(sc: &Scene) -> Report {
     let r = shoot(sc, &ShootSettings::default()).unwrap_or_else(|e| panic!("{sc:?}: {e}"));
-    assert_eq!(r.status, "converged");
+    assert_eq!(r.status, Status::Converged);
     assert!(
         r.kkt_residual < 1e-10,
         "shooting residual {}",
@@ -179,16 +179,14 @@ fn pendent_sweep_ends_at_its_largest_volume() {
     assert!(m.theta_d_deg > 80.0 && m.theta_wm_deg < 0.0 && m.theta_dm_deg > 20.0);
     assert!((m.report.volume - m.volume).abs() < 1e-15);
     // just below: an equilibrium close to the fold state; just above: none
-    let mut below = base.clone();
-    below.volume = 0.9999 * m.volume;
+    let below = base.with_volume(0.9999 * m.volume).unwrap();
     let r = converged(&below);
     assert!(
         (r.theta_d_deg - m.theta_d_deg).abs() < 0.5,
         "{}",
         r.theta_d_deg
     );
-    let mut above = base.clone();
-    above.volume = 1.0001 * m.volume;
+    let above = base.with_volume(1.0001 * m.volume).unwrap();
     let t = Instant::now();
     let msg = no_equilibrium(&above, &["detach", "V_max"]);
     assert!(t.elapsed().as_secs_f64() < 2.0, "slow: {msg}");
@@ -197,8 +195,7 @@ fn pendent_sweep_ends_at_its_largest_volume() {
         "{msg}"
     );
     // the catalog's pendent-too-large scene
-    let mut big = base.clone();
-    big.volume = 0.3;
+    let big = base.with_volume(0.3).unwrap();
     no_equilibrium(&big, &["detach", "V_max"]);
     // a stiff hydrophobic membrane: the fold near 0.0324 found by sampling the drop's arc length
     let stiff = scene(
@@ -308,10 +305,10 @@ fn tiny_slack_and_strong_or_no_gravity() {
     let vmax = number_after(&m, "V_max = ");
     assert!(vmax > 0.06 && vmax < 0.062, "{m}");
     // compression is refused: it would wrinkle
-    let mut c = scene("sessile", 0.01, 1.001, PAPER, Some(10.0));
-    c.pretension = 0.999;
-    let e = shoot(&c, &ShootSettings::default()).unwrap_err();
-    assert!(matches!(e, ShootError::InvalidScene { .. }) && e.to_string().contains("wrinkle"));
+    // (the model refuses it: a `Scene` in compression cannot be built)
+    let c = scene("sessile", 0.01, 1.001, PAPER, Some(10.0));
+    let e = c.with_pretension(0.999).unwrap_err();
+    assert!(matches!(e, SceneError::Compression { .. }) && e.to_string().contains("wrinkle"));
     // pancake drops at omega2 = 100 on a stiff membrane
     let r = converged(&scene("sessile", 0.05, 10.0, PAPER, Some(100.0)));
     assert!(r.theta_d_deg < 75.0 && r.theta_dm_deg > 5.0);

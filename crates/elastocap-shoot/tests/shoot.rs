@@ -1,7 +1,9 @@
 //! Shooting solutions of whole scenes: the zero-gravity closed form, the
 //! paper's gravity scenes (Figs 6, 7), theta_d > 90 deg and typed errors.
 
-use elastocap_model::{scene::DEFAULT_SCENE_TOML, zero_gravity, Kind, Scene};
+use elastocap_model::{
+    scene::DEFAULT_SCENE_TOML, zero_gravity, Budget, Kind, Parameter, Scene, Status,
+};
 use elastocap_shoot::{shoot, ShootError, ShootSettings};
 
 fn scene(kind: &str, volume: f64, pretension: f64, surface: Option<&str>, gravity: bool) -> Scene {
@@ -72,8 +74,9 @@ fn wet_membrane_beyond_ninety_degrees() {
 
 #[test]
 fn vanishing_gravity_tends_to_the_closed_form() {
-    let mut sc = Scene::default_scene();
-    sc.omega2 = Some(1e-9);
+    let sc = Scene::default_scene()
+        .with(Parameter::Omega2, 1e-9)
+        .unwrap();
     let z = zero_gravity::solve(&sc).unwrap();
     let r = shoot(&sc, &ShootSettings::default()).unwrap();
     assert!((r.theta_d_deg.to_radians() - z.theta_d).abs() < 1e-8);
@@ -86,7 +89,7 @@ fn default_sessile_scene_with_gravity() {
     let z = zero_gravity::solve(&sc).unwrap();
     let r = shoot(&sc, &ShootSettings::default()).unwrap();
     assert_eq!(r.method, "shooting");
-    assert_eq!(r.status, "converged");
+    assert_eq!(r.status, Status::Converged);
     assert!(
         r.force_balance_residual < 1e-10,
         "{}",
@@ -103,7 +106,7 @@ fn default_sessile_scene_with_gravity() {
     assert!((r.t_dm / 1.5 - 1.0).abs() < 0.05, "T_dm {}", r.t_dm);
     assert!((r.t_dm - r.t_wm - 75f64.to_radians().cos()).abs() < 1e-12);
     assert!(r.t_m > z.t_m, "gravity stretches the membrane more");
-    assert!(r.stable && r.elements == 0 && r.stretch_jump == 0.0);
+    assert!(r.stable && r.elements.is_none() && r.stretch_jump == 0.0);
     assert!(r.effects.contains(&"gravity".to_string()));
 }
 
@@ -113,7 +116,7 @@ fn paper_pendent_scene_with_gravity() {
         .replace("kind = \"sessile\"", "kind = \"pendent\"")
         .replace("volume = 0.05", "volume = 0.0548");
     let sc = Scene::from_toml_str(&text).unwrap();
-    assert_eq!(sc.kind, Kind::Pendent);
+    assert_eq!(sc.kind(), Kind::Pendent);
     let z = zero_gravity::solve(&sc).unwrap();
     let r = shoot(&sc, &ShootSettings::default()).unwrap();
     assert!(r.force_balance_residual < 1e-10);
@@ -131,13 +134,13 @@ fn paper_pendent_scene_with_gravity() {
 fn pressure_is_the_volume_derivative_of_the_energy() {
     let st = ShootSettings::default();
     for (kind, v) in [(Kind::Sessile, 0.05), (Kind::Pendent, 0.0548)] {
-        let mut sc = Scene::default_scene();
-        sc.kind = kind;
-        sc.volume = v;
+        let sc = Scene::default_scene()
+            .with_kind(kind)
+            .with_volume(v)
+            .unwrap();
         let h = 1e-5;
         let e = |dv: f64| {
-            let mut s = sc.clone();
-            s.volume = v + dv;
+            let s = sc.with_volume(v + dv).unwrap();
             shoot(&s, &st).unwrap().energy
         };
         let dedv = (e(h) - e(-h)) / (2.0 * h);
@@ -210,25 +213,11 @@ fn unsupported_input_gives_typed_errors() {
         shoot(&sc, &bad),
         Err(ShootError::InvalidSettings { .. })
     ));
-    // scenes built by hand bypass the model's validation
-    let mut s = sc.clone();
-    s.volume = -1.0;
-    assert!(matches!(
-        shoot(&s, &ShootSettings::default()),
-        Err(ShootError::InvalidScene { .. })
-    ));
-    let mut s = sc.clone();
-    s.pretension = f64::NAN;
-    assert!(matches!(
-        shoot(&s, &ShootSettings::default()),
-        Err(ShootError::InvalidScene { .. })
-    ));
-    let mut s = sc.clone();
-    s.omega2 = Some(-1.0);
-    assert!(matches!(
-        shoot(&s, &ShootSettings::default()),
-        Err(ShootError::InvalidScene { .. })
-    ));
+    // an invalid scene cannot be built any more: the model refuses it
+    // (a `Scene` is valid by construction, so the solver need not re-check)
+    assert!(sc.with_volume(-1.0).is_err());
+    assert!(sc.with_pretension(f64::NAN).is_err());
+    assert!(sc.with(Parameter::Omega2, -1.0).is_err());
     // a drop too large for the clamp has no equilibrium
     let s = scene("sessile", 5.0, 1.5, Some(DEFAULT_SURFACE), false);
     let e = shoot(&s, &ShootSettings::default()).unwrap_err();
@@ -240,8 +229,13 @@ fn unsupported_input_gives_typed_errors() {
     assert!(matches!(e, ShootError::NoEquilibrium { .. }), "{e}");
     assert!(e.to_string().contains("raise the pretension"), "{e}");
     // the scene's Newton budget is honoured
-    let mut s = Scene::default_scene();
-    s.solver.max_iterations = Some(1);
+    let s0 = Scene::default_scene();
+    let s = s0
+        .with_budget(Budget {
+            max_iterations: Some(1),
+            ..s0.budget()
+        })
+        .unwrap();
     match shoot(&s, &ShootSettings::default()) {
         Err(ShootError::NoConvergence { .. }) | Err(ShootError::NoEquilibrium { .. }) => {}
         other => panic!("expected a typed failure, got {other:?}"),
@@ -260,8 +254,12 @@ fn unsupported_input_gives_typed_errors() {
         other => panic!("expected a typed failure, got {other:?}"),
     }
     // the scene's max_iterations bounds the Newton iterations of the whole solve
-    let mut s = Scene::default_scene();
-    s.solver.max_iterations = Some(20);
+    let s = s0
+        .with_budget(Budget {
+            max_iterations: Some(20),
+            ..s0.budget()
+        })
+        .unwrap();
     match shoot(&s, &ShootSettings::default()) {
         Err(ShootError::NoConvergence {
             residual,

@@ -1,0 +1,209 @@
+//! How a shooting solve fails, typed: the physical reason when no
+//! equilibrium exists ([`NoEquilibrium`], the model's, shared with the FE),
+//! the spent budget, or a continuation that stalled without a physical
+//! reason. Every message is one line: what happened and what to change.
+
+use std::fmt;
+
+use elastocap_model::error::Num;
+use elastocap_model::{CheckFailure, FoldMechanism, NoEquilibrium, Parameter, Status};
+use thiserror::Error;
+
+use crate::newton::Cause;
+
+/// Why a continuation stopped short of its target without a physical reason.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stall {
+    /// the last corrector failed this way and the step shrank to nothing
+    Corrector(Cause),
+    /// the stage took `ShootSettings::max_continuation_steps` steps
+    Steps { steps: usize },
+    /// two successive points coincide: the path has no direction
+    Secant,
+}
+
+impl fmt::Display for Stall {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Stall::Corrector(c) => write!(f, "the corrector failed ({c})"),
+            Stall::Steps { steps } => write!(f, "{steps} continuation steps taken"),
+            Stall::Secant => f.write_str("the path lost its direction (zero secant)"),
+        }
+    }
+}
+
+/// Why no shooting solution was returned.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ShootError {
+    #[error(
+        "membrane.material = {material}: the shooting solver handles I2 membranes only \
+         (uniform equibiaxial tension, (2.11)); use material = \"i2\" or the FE solver"
+    )]
+    UnsupportedMaterial { material: String },
+    #[error("setting {field} = {value} is invalid; allowed: {allowed}")]
+    InvalidSettings {
+        field: &'static str,
+        value: f64,
+        allowed: &'static str,
+    },
+    #[error("{field} = {value} is invalid; allowed: {allowed}")]
+    InvalidScene {
+        field: &'static str,
+        value: f64,
+        allowed: &'static str,
+    },
+    /// Newton did not converge in the iterations it was allowed: the whole
+    /// solve's `[solver] max_iterations`, or (a path that stalled) its
+    /// correctors' per-solve limit.
+    #[error(
+        "shooting did not converge: residual {residual:.3e} after {iterations} Newton \
+         iterations; raise [solver] max_iterations (or [solver] time_limit_s), or reach the \
+         scene in smaller steps (solve a smaller drop.volume or gravity.omega2 first)"
+    )]
+    NoConvergence { residual: f64, iterations: usize },
+    /// No equilibrium on the branch from small drops: the physical reason
+    /// (typed, the same variant as the FE's) and the state for humans.
+    #[error("{}", no_equilibrium_message(reason, detail))]
+    NoEquilibrium {
+        reason: NoEquilibrium,
+        detail: String,
+    },
+    #[error(
+        "the shooting solve exceeded [solver] time_limit_s = {seconds} s; raise \
+         [solver] time_limit_s"
+    )]
+    TimeLimit { seconds: f64 },
+    /// A continuation stopped without a physical reason. `parameter` is the
+    /// scene parameter it varied (`None`: the family's drop angle theta_d).
+    #[error(
+        "continuation in {} stalled at {} ({} requested) with no physical reason found: \
+         {stall}; raise [solver] max_iterations, or reach the scene in smaller steps of \
+         drop.volume or gravity.omega2",
+        parameter.map_or("theta_d", |p| p.field()), Num(*reached), Num(*requested)
+    )]
+    Stalled {
+        parameter: Option<Parameter>,
+        reached: f64,
+        requested: f64,
+        stall: Stall,
+    },
+    /// A converged state that failed an acceptance check.
+    #[error(
+        "the converged shooting state failed its acceptance checks: {}",
+        checks.iter().map(|c| c.to_string()).collect::<Vec<_>>().join("; ")
+    )]
+    Rejected { checks: Vec<CheckFailure> },
+}
+
+impl ShootError {
+    /// The JSON status of this outcome (`None`: bad input, nothing solved).
+    pub fn status(&self) -> Option<Status> {
+        match self {
+            ShootError::UnsupportedMaterial { .. }
+            | ShootError::InvalidSettings { .. }
+            | ShootError::InvalidScene { .. } => None,
+            ShootError::NoConvergence { .. } => Some(Status::MaxIterations),
+            ShootError::NoEquilibrium { .. } => Some(Status::NoEquilibrium),
+            ShootError::TimeLimit { .. } => Some(Status::TimeLimit),
+            ShootError::Stalled { .. } => Some(Status::ContinuationStalled),
+            ShootError::Rejected { .. } => Some(Status::Rejected),
+        }
+    }
+
+    /// The physical reason, when no equilibrium exists.
+    pub fn reason(&self) -> Option<&NoEquilibrium> {
+        match self {
+            ShootError::NoEquilibrium { reason, .. } => Some(reason),
+            _ => None,
+        }
+    }
+
+    /// The user's budget (iterations or time) is spent: final, nothing
+    /// else may be tried.
+    pub fn budget_spent(&self) -> bool {
+        matches!(
+            self,
+            ShootError::NoConvergence { .. } | ShootError::TimeLimit { .. }
+        )
+    }
+}
+
+/// One line: the physical reason, what to change, and the state.
+fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
+    let what = match *reason {
+        NoEquilibrium::Fold {
+            parameter,
+            limit,
+            requested,
+            mechanism,
+        } => {
+            let (mech, advice) = match mechanism {
+                FoldMechanism::Detaches => (
+                    "the pendent drop would detach: its weight exceeds what the contact line holds",
+                    "use a smaller volume, a higher pretension or weaker gravity",
+                ),
+                FoldMechanism::Sinks => (
+                    "the sessile drop sinks into a deepening pouch whose contact circle closes \
+                     over the liquid",
+                    "use a smaller volume, a higher pretension or weaker gravity",
+                ),
+                FoldMechanism::Engulfs => (
+                    "the drop would engulf the membrane: Neumann's triangle (2.27) is at the \
+                     edge of closing and the membrane wraps the liquid",
+                    "raise the pretension (T^m must stay above the triangle's closing \
+                     threshold) or use a smaller volume or weaker gravity",
+                ),
+            };
+            let how = match parameter {
+                Parameter::Volume => "V_max",
+                Parameter::Omega2 => "omega2_max",
+                _ => parameter.symbol(),
+            };
+            let path = match parameter {
+                Parameter::Omega2 => "switching gravity on, the branch from the zero-gravity drop",
+                _ => "the branch from small drops",
+            };
+            format!(
+                "no equilibrium above {how} = {} ({} = {} requested): {path} turns back at a \
+                 fold there; {mech}; {advice}",
+                Num(limit),
+                parameter.field(),
+                Num(requested)
+            )
+        }
+        NoEquilibrium::ReachesClamp {
+            parameter,
+            reached,
+            requested,
+            contact_radius,
+        } => format!(
+            "the contact circle reaches the clamp (a = {} at {} = {}, {} requested): the liquid \
+             would spill over the clamped edge; use a smaller volume{}",
+            Num(contact_radius),
+            parameter.field(),
+            Num(reached),
+            Num(requested),
+            if parameter == Parameter::Omega2 {
+                " or weaker gravity"
+            } else {
+                " or a higher pretension"
+            }
+        ),
+        NoEquilibrium::NeumannOpen { t_wm, t_dm } => format!(
+            "Neumann's triangle (2.27) cannot close: the total tensions T_wm = {}, T_dm = {} and \
+             the liquid-air tension 1 form no triangle at any stretch the drop can give the \
+             membrane, so the drop would engulf the membrane; raise the pretension (without \
+             surface energies T^m must reach 0.5) or the surface energies",
+            Num(t_wm),
+            Num(t_dm)
+        ),
+        NoEquilibrium::Compression { .. } | NoEquilibrium::CompleteWetting { .. } => {
+            reason.to_string()
+        }
+    };
+    if detail.is_empty() {
+        what
+    } else {
+        format!("{what} [{detail}]")
+    }
+}

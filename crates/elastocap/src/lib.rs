@@ -1,0 +1,10 @@
+//! The `elastocap` command line as a library: one module per command, each
+//! over the library crates (the FE minimizer, the shooting cross-check,
+//! the plots). `main.rs` only parses arguments.
+
+pub mod compare;
+pub mod family;
+pub mod load;
+pub mod output;
+pub mod solve;
+pub mod work_precision;

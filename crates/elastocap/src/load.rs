@@ -1,0 +1,51 @@
+//! The scene a command works on: the file (or the built-in default) with
+//! the command line's overrides, validated like the file itself.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use elastocap_model::Scene;
+
+use crate::output::{fail, BAD_INPUT};
+
+/// Mesh overrides from the command line.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Overrides {
+    pub elements: Option<usize>,
+    pub tolerance: Option<f64>,
+}
+
+/// The scene file (or the built-in default) with `overrides`; a bad scene
+/// is reported here (one line, exit 2).
+pub fn scene(path: &Option<PathBuf>, overrides: Overrides) -> Result<Scene, ExitCode> {
+    let bad = |e: elastocap_model::SceneError| fail(BAD_INPUT, e);
+    let mut s = match path {
+        None => Scene::default_scene(),
+        Some(p) => Scene::from_file(p).map_err(bad)?,
+    };
+    if let Some(n) = overrides.elements {
+        s = s.with_elements(n).map_err(|_| {
+            fail(
+                BAD_INPUT,
+                format!(
+                    "--elements = {n} is out of range; allowed: a whole number of elements from {} to {}",
+                    elastocap_model::scene::MIN_ELEMENTS,
+                    elastocap_model::scene::MAX_ELEMENTS
+                ),
+            )
+        })?;
+    }
+    if let Some(t) = overrides.tolerance {
+        s = s.with_tolerance(Some(t)).map_err(|_| {
+            fail(
+                BAD_INPUT,
+                format!(
+                    "--tolerance = {t} is out of range; allowed: {} <= tolerance <= {} (radians, the estimated angle error)",
+                    elastocap_model::scene::MIN_TOLERANCE,
+                    elastocap_model::scene::MAX_TOLERANCE
+                ),
+            )
+        })?;
+    }
+    Ok(s)
+}
