@@ -25,10 +25,9 @@ pub fn scene_with(
 pub const YOUNG75: &str = "[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 75\n";
 
 pub fn solve_n(scene: &Scene, elements: usize) -> (Solution, Report) {
-    let mut s = scene.clone();
-    s.elements = elements;
-    let mut solver = Solver::new(Settings::from_scene(&s));
-    let sol = solver.solve(&s, None).expect("solve starts");
+    let s = scene.with_elements(elements).expect("element count in range");
+    let mut solver = Solver::new(Settings::default()).expect("default settings");
+    let sol = solver.solve(&s).expect("solve starts");
     assert!(
         sol.converged(),
         "{elements} elements: {:?}, residual {:e}",

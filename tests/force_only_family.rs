@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use elastocap_fe::{Settings, Solver};
+use elastocap_fe::{Request, Settings, Solver};
 
 #[test]
 fn fe_and_shooting_families_agree_and_energy_is_minimal_at_zero_jump() {
@@ -14,15 +14,16 @@ fn fe_and_shooting_families_agree_and_energy_is_minimal_at_zero_jump() {
         let s = scene_with(kind, v, 1.5, YOUNG75, Some(10.0));
         let (free, free_rep) = solve_n(&s, 400);
         let a_star = free.contact_reference();
-        let mut settings = Settings::from_scene(&s);
-        let mut solver = Solver::new(settings.clone());
+        let mut solver = Solver::new(Settings::default()).unwrap();
         let mut prev: Option<elastocap_fe::Solution> = None;
         let mut members = vec![];
         for k in 0..9 {
             let a = a_star - 0.02 + 0.005 * k as f64;
-            settings.frozen_contact_reference = Some(a);
-            solver.settings = settings.clone();
-            let sol = solver.solve(&s, prev.as_ref()).unwrap();
+            let mut req = Request::new(&s).with_frozen_contact_reference(a);
+            if let Some(p) = prev.as_ref() {
+                req = req.with_start(p);
+            }
+            let sol = solver.solve_request(&req).unwrap();
             assert!(sol.converged(), "{kind} A = {a}: {:?}", sol.status);
             let r = elastocap_fe::report::report(&sol);
             let sh = elastocap_shoot::shoot_family_member(

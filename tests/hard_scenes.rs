@@ -6,7 +6,7 @@
 mod common;
 use common::*;
 use elastocap_fe::{Settings, Solution, Solver, Status};
-use elastocap_model::{Scene, SceneError};
+use elastocap_model::{NoEquilibrium, Scene, SceneError};
 
 fn hard(name: &str) -> Result<Scene, SceneError> {
     let path = format!(
@@ -17,11 +17,19 @@ fn hard(name: &str) -> Result<Scene, SceneError> {
 }
 
 fn solve_at(scene: &Scene, elements: usize) -> Solution {
-    let mut s = scene.clone();
-    s.elements = elements;
-    Solver::new(Settings::from_scene(&s))
-        .solve(&s, None)
+    let s = scene.with_elements(elements).unwrap();
+    Solver::new(Settings::default())
+        .unwrap()
+        .solve(&s)
         .expect("solve starts")
+}
+
+/// V_max of a fold found by the solve (the typed reason's limit).
+fn fold_volume(sol: &Solution) -> Option<f64> {
+    match sol.reason {
+        Some(NoEquilibrium::Fold { limit, .. }) => Some(limit),
+        _ => None,
+    }
 }
 
 fn segments_cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
@@ -109,7 +117,7 @@ fn zero_gravity_given_explicitly_matches_closed_form() {
     let sol = solve_at(&s, 400);
     assert!(sol.converged());
     assert!(
-        sol.effects.iter().any(|e| e == "gravity"),
+        sol.effects().iter().any(|e| e == "gravity"),
         "omega2 = 0 given: the term exists (and vanishes)"
     );
     let r = elastocap_fe::report::report(&sol);
@@ -161,7 +169,8 @@ fn neumann_triangle_at_the_edge_of_closing() {
     let s = hard("neumann-edge-open").unwrap();
     assert!(elastocap_model::zero_gravity::solve(&s).is_err());
     let sol = solve_at(&s, 400);
-    assert_eq!(sol.status, Status::NeumannOpen);
+    assert_eq!(sol.status, Status::NoEquilibrium);
+    assert!(matches!(sol.reason, Some(NoEquilibrium::NeumannOpen { .. })));
 }
 
 #[test]
@@ -173,16 +182,16 @@ fn past_the_maximum_volume_no_equilibrium_is_reported() {
     ] {
         let s = hard(name).unwrap();
         let sol = solve_at(&s, 400);
-        assert_eq!(sol.status, Status::ContinuationStalled, "{name}");
+        assert_eq!(sol.status, Status::NoEquilibrium, "{name}");
         let c = sol.continuation.as_ref().unwrap();
-        let vmax = c.fold_volume.expect("a fold is detected");
+        let vmax = fold_volume(&sol).expect("a fold is detected");
         println!("{name}: {}", c.describe());
         assert!(
             vmax > lo && vmax < hi && vmax >= c.reached_volume,
             "{name}: V_max {vmax}"
         );
         assert!(
-            sol.scene.volume < s.volume,
+            sol.scene().volume() < s.volume(),
             "the report is the reached state, not a wrong shape at the target"
         );
         assert_geometry_sane(&sol, name);
@@ -192,8 +201,7 @@ fn past_the_maximum_volume_no_equilibrium_is_reported() {
 #[test]
 fn deep_pouch_before_the_fold_matches_the_paper() {
     // the Fig 3 setting at V = 0.94: the dry membrane leaves at about 51 deg, the drop angle about 29 deg
-    let mut s = hard("pouch-2").unwrap();
-    s.volume = 0.94;
+    let s = hard("pouch-2").unwrap().with_volume(0.94).unwrap();
     let sol = solve_at(&s, 400);
     assert!(sol.converged() && sol.stable);
     assert_geometry_sane(&sol, "pouch at 0.94");
@@ -216,11 +224,11 @@ fn rigid_limit_drop_shape_is_the_bashforth_adams_drop() {
     let sol = solve_at(&s, 400);
     assert!(sol.converged());
     let r = elastocap_fe::report::report(&sol);
-    let young = s.surface.unwrap().young_angle();
+    let young = s.surface().unwrap().young_angle();
     let ba = elastocap_shoot::rigid_sessile_drop(
-        s.volume,
+        s.volume(),
         young,
-        s.omega2,
+        s.omega2(),
         1.0,
         &elastocap_shoot::ShootSettings::default(),
     )
@@ -250,11 +258,7 @@ fn rigid_limit_drop_shape_is_the_bashforth_adams_drop() {
 fn fe_maximum_volume_matches_the_shooting_fold() {
     let s = hard("pendent-too-large").unwrap();
     let sol = solve_at(&s, 400);
-    let vmax_fe = sol
-        .continuation
-        .as_ref()
-        .and_then(|c| c.fold_volume)
-        .expect("fold");
+    let vmax_fe = fold_volume(&sol).expect("fold");
     let mv = elastocap_shoot::pendent_max_volume(&s, &elastocap_shoot::ShootSettings::default())
         .unwrap();
     println!("pendent V_max: FE {vmax_fe:.6}, shooting {:.8}", mv.volume);

@@ -26,7 +26,7 @@ fn sessile_drop_beyond_ninety_degrees_converges() {
         let (sol, r) = solve_n(s, 400);
         println!(
             "T0 = {}: theta_d {:.4} deg, theta_wm {:.4}, theta_dm {:.4}, (2.27) residual {:.2e}, stretch jump {:.2e}, {} iterations",
-            s.pretension, r.theta_d_deg, r.theta_wm_deg, r.theta_dm_deg, r.force_balance_residual, r.stretch_jump, r.newton_iterations
+            s.pretension(), r.theta_d_deg, r.theta_wm_deg, r.theta_dm_deg, r.force_balance_residual, r.stretch_jump, r.newton_iterations
         );
         assert!(r.theta_d_deg > 90.0);
         assert!(sol.stable);

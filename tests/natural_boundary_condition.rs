@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use elastocap_fe::{Settings, Solver};
+use elastocap_fe::{Request, Settings, Solver};
 
 #[test]
 fn stretch_continuity_comes_from_varying_a() {
@@ -19,9 +19,10 @@ fn stretch_continuity_comes_from_varying_a() {
     );
     assert!(free_rep.stretch_jump < 1e-4);
     for da in [-0.03, -0.01, 0.01, 0.03] {
-        let mut settings = Settings::from_scene(&s);
-        settings.frozen_contact_reference = Some(a_star + da);
-        let sol = Solver::new(settings).solve(&s, None).unwrap();
+        let sol = Solver::new(Settings::default())
+            .unwrap()
+            .solve_request(&Request::new(&s).with_frozen_contact_reference(a_star + da))
+            .unwrap();
         assert!(
             sol.converged(),
             "frozen A = {}: {:?}",

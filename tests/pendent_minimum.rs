@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use elastocap_fe::{Settings, Solver};
+use elastocap_fe::{Request, Settings, Solver};
 
 #[test]
 fn same_stable_minimum_from_every_start() {
@@ -14,9 +14,11 @@ fn same_stable_minimum_from_every_start() {
     let mut minima = vec![];
     let mut others = vec![];
     for angle in [40.0, 50.0, 66.0] {
-        let mut settings = Settings::from_scene(&s);
-        settings.initial_angle_deg = Some(angle);
-        let sol = Solver::new(settings.clone()).solve(&s, None).unwrap();
+        let req = Request::new(&s).with_initial_angle_deg(angle);
+        let sol = Solver::new(Settings::default())
+            .unwrap()
+            .solve_request(&req)
+            .unwrap();
         assert!(sol.converged(), "start {angle}: {:?}", sol.status);
         assert!(
             sol.stable,
@@ -29,8 +31,10 @@ fn same_stable_minimum_from_every_start() {
             r.theta_d_deg, sol.energy, sol.stable
         );
         minima.push((r.theta_d_deg, sol.energy));
-        settings.inertia_correction = false;
-        let plain = Solver::new(settings).solve(&s, None).unwrap();
+        let plain = Solver::new(Settings::default().with_inertia_correction(false))
+            .unwrap()
+            .solve_request(&req)
+            .unwrap();
         if plain.converged() {
             println!(
                 "  plain Newton from {angle} deg: energy {:.12}, stable {}, KKT negative eigenvalues {}",
@@ -50,7 +54,7 @@ fn same_stable_minimum_from_every_start() {
     let points = elastocap_fe::branches::stationary_points(&s);
     for p in &points {
         println!(
-            "stationary point: energy {:.12}, theta_d {:.6} deg, KKT negative eigenvalues {}, stable {} ({} starts)",
+            "stationary point: energy {:.12}, theta_d {:.6} deg, KKT negative eigenvalues {:?}, stable {} ({} starts)",
             p.report.energy,
             p.report.theta_d_deg,
             p.report.kkt_negative_eigenvalues,

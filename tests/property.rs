@@ -256,12 +256,17 @@ macro_rules! require {
 
 /// Solve a parsed scene at 48 elements and check the outputs.
 fn solve_and_check(scene: Scene, text: &str) {
-    let mut s = scene;
-    s.elements = 48;
-    s.solver.time_limit_s = Some(2.0);
-    s.solver.max_iterations = Some(100);
+    let s = scene
+        .with_elements(48)
+        .and_then(|s| {
+            s.with_budget(elastocap_model::Budget {
+                max_iterations: Some(100),
+                time_limit_s: Some(2.0),
+            })
+        })
+        .unwrap();
     let start = std::time::Instant::now();
-    let sol = match Solver::new(Settings::from_scene(&s)).solve(&s, None) {
+    let sol = match Solver::new(Settings::default()).unwrap().solve(&s) {
         Ok(sol) => sol,
         Err(e) => {
             // a typed refusal to start: fine, if it reads as one line
@@ -441,18 +446,18 @@ fn mutate(text: &str, rng: &mut TestRng) -> String {
 /// A scene the parser accepts is a valid one.
 fn assert_valid(s: &Scene, text: &str) {
     let finite = [
-        s.volume,
-        s.pretension,
+        s.volume(),
+        s.pretension(),
         s.gamma_sv(),
         s.gamma_sl(),
-        s.omega2.unwrap_or(0.0),
+        s.omega2().unwrap_or(0.0),
     ];
     assert!(
         finite.iter().all(|x| x.is_finite()),
         "accepted {s:?} from\n{text}"
     );
-    assert!(s.volume > 0.0 && s.mechanical_pretension() > 0.0, "{s:?}");
-    assert!(s.elements >= elastocap_model::scene::MIN_ELEMENTS, "{s:?}");
+    assert!(s.volume() > 0.0 && s.mechanical_pretension() > 0.0, "{s:?}");
+    assert!(s.elements() >= elastocap_model::scene::MIN_ELEMENTS, "{s:?}");
     assert!((s.gamma_sv() - s.gamma_sl()).abs() < 1.0, "{s:?}");
     // and it round-trips
     assert_eq!(Scene::from_toml_str(&s.to_toml_string()).as_ref(), Ok(s));

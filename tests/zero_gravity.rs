@@ -39,7 +39,7 @@ fn matches_closed_form_at_second_order() {
         let e400 = errors(s, 400);
         println!(
             "{:?} V={} T0={} gsv={} gsl={}: |d theta_d| = {:.2e} rad, |d theta_wm| = {:.2e} rad, t_m rel {:.2e}, a rel {:.2e}, |theta_dm| = {:.2e}",
-            s.kind, s.volume, s.pretension, s.gamma_sv(), s.gamma_sl(), e400[0], e400[1], e400[2], e400[3], e400[4]
+            s.kind(), s.volume(), s.pretension(), s.gamma_sv(), s.gamma_sl(), e400[0], e400[1], e400[2], e400[3], e400[4]
         );
         assert!(
             e400[0] < 1e-4 && e400[1] < 1e-4 && e400[4] < 1e-4,
