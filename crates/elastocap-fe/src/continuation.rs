@@ -25,6 +25,10 @@ use crate::solution::{Continuation, Solution, SolveError, Status};
 /// Newton iterations one continuation step may take: more means the step
 /// is too long.
 pub(crate) const STEP_ITERATIONS: usize = 30;
+/// Volumes tried for the easy start (halving each time), and the Newton
+/// iterations each attempt may take.
+const EASY_ATTEMPTS: usize = 30;
+const EASY_ITERATIONS: usize = 60;
 
 /// A state on a branch.
 #[derive(Debug, Clone)]
@@ -165,7 +169,12 @@ impl Branch for FeBranch<'_> {
                 let s = self.state(&on.problem, guess.mesh.clone(), on.u, on.p, on.lambda);
                 Ok((s, on.lambda))
             }
-            Err(_) => Err(Status::ContinuationStalled),
+            Err(f) => {
+                if self.settings.verbose() {
+                    eprintln!("arclength corrector at lambda ~ {lambda_guess:.6}: {f:?}");
+                }
+                Err(Status::ContinuationStalled)
+            }
         })
     }
 
@@ -239,17 +248,17 @@ fn walk(
         _ => l.exp(),
     };
     let scene_at = |l: f64| base.with(param, value(l)).ok();
-    let p_scale = start.p.abs().max(1.0);
     let mut branch = FeBranch {
         settings,
         cache,
         clock,
         scene_at: &scene_at,
-        coords: BranchCoords { p_scale },
+        coords: BranchCoords::at(&start.mesh, &start.u, start.p),
         require_stable: true,
         last_iterations: 0,
     };
     let (l0, l1) = (from.ln(), to.ln());
+    let start = FeState { lambda: l0, ..start };
     let path = elastocap_path::follow_natural(&mut branch, start.clone(), l0, &[l1], &stage_options(), true);
     let steps = path.points.len();
     let last = path.points.last().map(|p| p.state.clone()).unwrap_or(start);
@@ -304,6 +313,16 @@ fn walk(
             };
             branch.require_stable = false;
             let arc = elastocap_path::follow_arclength(&mut branch, last.clone(), last.lambda, &[l1], &opts, false);
+            if settings.verbose() {
+                eprintln!(
+                    "arclength from {param} = {}: {:?} after {} steps, {} points, {} folds",
+                    value(last.lambda),
+                    arc.end,
+                    arc.steps,
+                    arc.points.len(),
+                    arc.folds.len()
+                );
+            }
             if let Some(f) = arc.folds.first() {
                 let problem = Problem::new(&scene_of(f.lambda));
                 let mechanism = NoEquilibrium::fold_mechanism(
@@ -393,7 +412,7 @@ pub(crate) fn from_easier(
     let mut attempts = 0;
     let mut start: Option<(FeState, f64)> = None;
     let mut last_failed = None;
-    while attempts < 12 && v >= elastocap_model::scene::MIN_VOLUME && !clock.spent() {
+    while attempts < EASY_ATTEMPTS && v >= elastocap_model::scene::MIN_VOLUME && !clock.spent() {
         let easy = scene.with_pretension(easy_pretension)?.with_volume(v)?;
         let ep = Problem::new(&easy);
         match initial_guess::spherical_cap(&ep, layout, family, None) {
@@ -405,7 +424,9 @@ pub(crate) fn from_easier(
                     *analyses += 1;
                 }
                 let cache = slot.as_mut().expect("cache");
-                let out = run(settings, &ep, cache, clock, None, mesh, u, p);
+                // a cheap attempt: a cap that converges does so in a few iterations
+                let quick = settings.clone().with_max_newton_iterations(EASY_ITERATIONS);
+                let out = run(&quick, &ep, cache, clock, None, mesh, u, p);
                 if out.status == Status::Converged && out.stable {
                     start = Some((
                         FeState {
@@ -450,18 +471,71 @@ pub(crate) fn from_easier(
     };
     let cache = slot.as_mut().expect("cache");
     let easy_scene = scene.with_pretension(easy_pretension)?.with_volume(v_easy)?;
+    let record = Continuation {
+        from_volume: v_easy,
+        from_pretension: easy_pretension,
+        reached_volume: v_easy,
+        reached_pretension: easy_pretension,
+        target_volume: scene.volume(),
+        target_pretension: scene.pretension(),
+        steps: 0,
+    };
+    Ok(walk_to(settings, problem, cache, clock, state, easy_scene, record))
+}
+
+/// Resume a walk that stopped on a coarser mesh, from `start` (a minimum
+/// of the reached scene, on this cache's layout): the rest of the way to
+/// `problem`'s scene, concluded like [`from_easier`].
+pub(crate) fn resume(
+    settings: &Settings,
+    problem: Arc<Problem>,
+    cache: &mut Cache,
+    clock: &Clock,
+    start: &Solution,
+    record: Continuation,
+) -> Solution {
+    let state = FeState {
+        mesh: start.mesh.clone(),
+        u: start.u.clone(),
+        p: start.p,
+        lambda: 0.0,
+        stable: start.stable,
+        inertia: start.kkt_inertia,
+        energy: start.energy,
+        kkt_residual: start.kkt_residual,
+        iterations: 0,
+    };
+    walk_to(settings, problem, cache, clock, state, start.scene().clone(), record)
+}
+
+/// Walk from `state` at scene `at` to `problem`'s scene: the pre-tension
+/// first (at `at`'s volume), then the volume; the reached state becomes a
+/// solution with the reason the walk stopped.
+fn walk_to(
+    settings: &Settings,
+    problem: Arc<Problem>,
+    cache: &mut Cache,
+    clock: &Clock,
+    state: FeState,
+    at: Scene,
+    mut record: Continuation,
+) -> Solution {
+    let scene = problem.scene().clone();
+    let gsv = scene.gamma_sv();
     let mut steps = 0;
-    // stage 1: the pre-tension, at the easy volume
-    let (mut state, mut at, mut status, mut reason) = (state, easy_scene.clone(), Status::Converged, None);
-    if t0m_easy != t0m {
-        let w = walk(settings, cache, clock, &easy_scene, Parameter::Pretension, state, t0m_easy, t0m);
+    let (mut state, mut at, mut status, mut reason) = (state, at, Status::Converged, None);
+    // stage 1: the pre-tension, at the reached volume
+    if at.pretension() != scene.pretension() {
+        let base = at.clone();
+        let (from, to) = (at.pretension() - 2.0 * gsv, scene.pretension() - 2.0 * gsv);
+        let w = walk(settings, cache, clock, &base, Parameter::Pretension, state, from, to);
         steps += w.steps;
         (state, at, status, reason) = (w.state, w.scene, w.status, w.reason);
     }
     // stage 2: the volume
-    if status == Status::Converged && v_easy != scene.volume() {
+    if status == Status::Converged && at.volume() != scene.volume() {
         let base = at.clone();
-        let w = walk(settings, cache, clock, &base, Parameter::Volume, state, v_easy, scene.volume());
+        let w = walk(settings, cache, clock, &base, Parameter::Volume, state, at.volume(), scene.volume());
         steps += w.steps;
         (state, at, status, reason) = (w.state, w.scene, w.status, w.reason);
     }
@@ -490,16 +564,11 @@ pub(crate) fn from_easier(
         };
     }
     sol.reason = reason;
-    sol.continuation = Some(Continuation {
-        from_volume: v_easy,
-        from_pretension: easy_pretension,
-        reached_volume: at.volume(),
-        reached_pretension: at.pretension(),
-        target_volume: scene.volume(),
-        target_pretension: scene.pretension(),
-        steps,
-    });
-    Ok(sol)
+    record.reached_volume = at.volume();
+    record.reached_pretension = at.pretension();
+    record.steps += steps;
+    sol.continuation = Some(record);
+    sol
 }
 
 /// A solution standing for "nothing reached": the flat membrane with the

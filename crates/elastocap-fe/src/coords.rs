@@ -6,11 +6,25 @@
 
 use crate::mesh::{Mesh, NodeMap, NONE};
 
-/// How node positions and p enter the coordinate vector.
+/// How node positions and p enter the coordinate vector: both scaled to
+/// order one, so that a secant sees the shape change as well as the
+/// parameter (a tiny drop's nodes move by tiny lengths).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct BranchCoords {
-    /// p is divided by this (positions are O(1) already)
+    /// p is divided by this
     pub p_scale: f64,
+    /// positions and A are divided by this (the drop's contact radius)
+    pub length_scale: f64,
+}
+
+impl BranchCoords {
+    /// The scales of a branch through the state (u, p) on `mesh`.
+    pub fn at(mesh: &Mesh, u: &[f64], p: f64) -> BranchCoords {
+        BranchCoords {
+            p_scale: p.abs().max(1e-6),
+            length_scale: u[mesh.layout.r_t()].abs().clamp(1e-4, 1.0),
+        }
+    }
 }
 
 /// The node maps of a mesh in coordinate order (each gives two coordinates;
@@ -34,21 +48,23 @@ fn nodes(mesh: &Mesh) -> Vec<(NodeMap, bool)> {
 impl BranchCoords {
     /// The coordinates of (u, p).
     pub fn of(&self, mesh: &Mesh, u: &[f64], p: f64) -> Vec<f64> {
+        let l = self.length_scale;
         let mut y = Vec::with_capacity(2 * mesh.layout.elements() + 2);
         for (m, centre) in nodes(mesh) {
             let x = m.eval(u);
             if !centre {
-                y.push(x[0]);
+                y.push(x[0] / l);
             }
-            y.push(x[1]);
+            y.push(x[1] / l);
         }
-        y.push(u[mesh.layout.contact_reference()]);
+        y.push(u[mesh.layout.contact_reference()] / l);
         y.push(p / self.p_scale);
         y
     }
 
     /// d(n . y)/du and d(n . y)/dp for a normal `n` in coordinates.
     pub fn plane_gradient(&self, mesh: &Mesh, n: &[f64]) -> (Vec<f64>, f64) {
+        let l = self.length_scale;
         let mut g = vec![0.0; mesh.layout.n_unknowns()];
         let mut c = 0;
         for (m, centre) in nodes(mesh) {
@@ -60,11 +76,11 @@ impl BranchCoords {
             c += if centre { 1 } else { 2 };
             for &(k, coef) in &m.terms {
                 if k != NONE {
-                    g[k] += nr * coef[0] + nz * coef[1];
+                    g[k] += (nr * coef[0] + nz * coef[1]) / l;
                 }
             }
         }
-        g[mesh.layout.contact_reference()] += n[c];
+        g[mesh.layout.contact_reference()] += n[c] / l;
         (g, n[c + 1] / self.p_scale)
     }
 
@@ -72,6 +88,8 @@ impl BranchCoords {
     /// point, A and p directly; interior drop nodes along their normals
     /// (the tangential part of a drop node's move is a re-spacing).
     pub fn shift(&self, mesh: &Mesh, u: &[f64], p: f64, dy: &[f64]) -> (Vec<f64>, f64) {
+        let scaled: Vec<f64> = dy.iter().map(|d| d * self.length_scale).collect();
+        let dy = &scaled[..];
         let l = mesh.layout;
         let mut v = u.to_vec();
         let t = 2 * (l.n_drop - 1);
@@ -98,6 +116,6 @@ impl BranchCoords {
             c += 2;
         }
         v[l.contact_reference()] += dy[c];
-        (v, p + dy[c + 1] * self.p_scale)
+        (v, p + dy[c + 1] / self.length_scale * self.p_scale)
     }
 }

@@ -1,9 +1,10 @@
 //! A-posteriori error estimates by Richardson extrapolation: the scheme
 //! converges at order 2 (docs/theory.md §6), so with q_h on the mesh and
 //! q_2h on the mesh of half the elements, |q_h - q| ~ |q_h - q_2h| / 3.
-//! A third mesh (4h) gives the observed order; when it is not close to 2
-//! the meshes are not in the asymptotic range, and the estimate is the
-//! full difference |q_h - q_2h| (no division), flagged `asymptotic: false`.
+//! A third mesh (4h) gives each quantity's observed order; where it is not
+//! close to 2 that quantity is not in the asymptotic range and gets the
+//! conservative max(|q_h - q_2h|, |q_2h - q_4h| / 4); `asymptotic` is
+//! true when every quantity converges at order 2.
 
 use std::collections::BTreeMap;
 
@@ -16,6 +17,43 @@ use crate::solution::Solution;
 /// Observed orders within this range count as asymptotic.
 pub const ASYMPTOTIC_ORDER: (f64, f64) = (1.6, 2.6);
 
+/// The floor of every estimate: what the Newton tolerance leaves in a
+/// quantity (1e-7 deg for angles, 1e-9 max(1, |q|) for the others).
+fn floor(q: &str, value: f64) -> f64 {
+    if q.ends_with("_deg") {
+        1e-7
+    } else {
+        1e-9 * value.abs().max(1.0)
+    }
+}
+
+/// The estimate of one quantity from its values on the meshes h, 2h and
+/// (when there) 4h, with the mesh ratio squared `r2`: (estimate,
+/// observed order, asymptotic). Each quantity is judged by its own order:
+/// a quantity still pre-asymptotic while the others converge (an apex
+/// curvature, a drop angle whose two coarse values agree by accident) gets
+/// the conservative estimate max(|q_h - q_2h|, |q_2h - q_4h| / r2).
+fn one(q: &str, a: f64, b: f64, c: Option<f64>, r2: f64) -> (f64, Option<f64>, bool) {
+    let d1 = (a - b).abs();
+    let fl = floor(q, a);
+    let Some(c) = c else {
+        return ((d1 / (r2 - 1.0)).max(fl), None, false);
+    };
+    let d2 = (b - c).abs();
+    if d1 <= fl && d2 <= 4.0 * fl {
+        // both differences at the level of the solver's tolerance
+        return (fl, None, true);
+    }
+    let p = (d2 / d1).log2();
+    let asymptotic = p >= ASYMPTOTIC_ORDER.0 && p <= ASYMPTOTIC_ORDER.1;
+    let e = if asymptotic {
+        d1 / (r2 - 1.0)
+    } else {
+        d1.max(d2 / r2)
+    };
+    (e.max(fl), p.is_finite().then_some(p), asymptotic)
+}
+
 /// The estimate of a converged solution with its coarser levels.
 pub fn richardson(sol: &Solution) -> Errors {
     let fine = report(sol);
@@ -24,38 +62,24 @@ pub fn richardson(sol: &Solution) -> Errors {
     let n_f = sol.elements() as f64;
     let n_c = sol.coarser[0].elements() as f64;
     let r2 = (n_f / n_c).powi(2);
-    // observed order from the three levels, per quantity; the median of
-    // those whose differences are well above roundoff
     let mut orders: Vec<f64> = Vec::new();
-    if let Some(cc) = levels.get(1) {
-        for q in QUANTITIES {
-            let (a, b, c) = (
-                fine.quantity(q).unwrap_or(f64::NAN),
-                coarse.quantity(q).unwrap_or(f64::NAN),
-                cc.quantity(q).unwrap_or(f64::NAN),
-            );
-            let (d1, d2) = ((a - b).abs(), (b - c).abs());
-            if d1 > 1e-12 * a.abs().max(1e-3) && d2.is_finite() && d1.is_finite() {
-                orders.push((d2 / d1).log2());
-            }
-        }
-    }
-    orders.sort_by(f64::total_cmp);
-    let observed = (!orders.is_empty()).then(|| orders[orders.len() / 2]);
-    let asymptotic =
-        observed.is_some_and(|p| p >= ASYMPTOTIC_ORDER.0 && p <= ASYMPTOTIC_ORDER.1);
+    let mut all_asymptotic = levels.len() > 1;
     let mut estimates = BTreeMap::new();
     let mut extrapolated = BTreeMap::new();
     for q in QUANTITIES {
-        let (a, b) = (
-            fine.quantity(q).unwrap_or(f64::NAN),
-            coarse.quantity(q).unwrap_or(f64::NAN),
-        );
-        let d = a - b;
-        let e = if asymptotic { d.abs() / (r2 - 1.0) } else { d.abs() };
+        let get = |r: &Report| r.quantity(q).unwrap_or(f64::NAN);
+        let (a, b) = (get(&fine), get(coarse));
+        let c = levels.get(1).map(get);
+        let (e, p, asymptotic) = one(q, a, b, c, r2);
+        if let Some(p) = p {
+            orders.push(p);
+        }
+        all_asymptotic &= asymptotic;
         estimates.insert(q.to_string(), e);
-        extrapolated.insert(q.to_string(), a + d / (r2 - 1.0));
+        extrapolated.insert(q.to_string(), a + (a - b) / (r2 - 1.0));
     }
+    orders.sort_by(f64::total_cmp);
+    let observed = (!orders.is_empty()).then(|| orders[orders.len() / 2]);
     Errors {
         method: format!(
             "richardson {}/{}{} elements",
@@ -67,7 +91,7 @@ pub fn richardson(sol: &Solution) -> Errors {
         ),
         estimates,
         observed_order: observed,
-        asymptotic,
+        asymptotic: all_asymptotic,
         extrapolated: Some(extrapolated),
     }
 }

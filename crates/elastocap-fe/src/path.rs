@@ -200,9 +200,7 @@ impl Solver {
             cache: &mut cache,
             clock: &clock,
             scene_at: &scene_at,
-            coords: BranchCoords {
-                p_scale: cur.p.abs().max(1.0),
-            },
+            coords: BranchCoords::at(&cur.mesh, &cur.u, cur.p),
             require_stable: true,
             last_iterations: 0,
         };
@@ -259,9 +257,7 @@ impl Solver {
                 cache: &mut cache,
                 clock: &clock,
                 scene_at: &scene_at,
-                coords: BranchCoords {
-                    p_scale: last.p.abs().max(1.0),
-                },
+                coords: BranchCoords::at(&last.mesh, &last.u, last.p),
                 require_stable: false,
                 last_iterations: 0,
             };

@@ -77,6 +77,7 @@ pub(crate) fn correct(
                 iterations: it,
             });
         }
+
         if it == max_iterations {
             return Err(PlaneFailure::Iterations);
         }
@@ -104,6 +105,7 @@ pub(crate) fn correct(
         else {
             return Err(PlaneFailure::Singular);
         };
+
         let mut x0: Vec<f64> = pt.grad_l.iter().map(|g| -g).collect();
         cache.ldlt.solve(&mut x0);
         let mut x2: Vec<f64> = f_l.iter().map(|g| -g).collect();
@@ -133,6 +135,7 @@ pub(crate) fn correct(
                 if let Some(pb) = problem_at(lt) {
                     let q = kkt_point(&pb, &cache.pattern, mesh, &ut, pt_, None);
                     let rq = q.residual.max(plane_residual(&ut, pt_, lt).abs());
+
                     if rq.is_finite() && (rq < res || (alpha == 1.0 && rq < 10.0 * res)) {
                         u = ut;
                         p = pt_;

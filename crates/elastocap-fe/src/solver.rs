@@ -237,8 +237,10 @@ impl Solver {
             let Some(e) = sol.errors.as_ref() else {
                 return Ok(sol);
             };
+            // each estimate is conservative where its quantity is not yet
+            // asymptotic, so the test is on the estimate alone
             let err = e.angle_error_rad();
-            if err <= tol && e.asymptotic {
+            if err <= tol {
                 return Ok(sol);
             }
             let n = sol.elements();
@@ -423,22 +425,14 @@ impl Solver {
                 )?);
             }
             let mut sol = sol.expect("a start or a continuation");
-            // a fold or the clamp found on a coarse level close to the
-            // requested scene may be a discretization artefact: decide on
-            // the finest mesh
-            if !finest_level && near_limit(&sol) && !clock.spent() {
-                let finest_slot = &mut self.cache;
-                let mut n = 0;
-                sol = continuation::from_easier(
-                    &self.settings,
-                    problem.clone(),
-                    finest_slot,
-                    &mut n,
-                    finest,
-                    family,
-                    &clock,
-                )?;
-                self.analyses += n;
+            // a fold or the clamp met on a coarse level: take the reached
+            // state up to the finest mesh and decide (and locate) there
+            let stopped_walk = matches!(
+                sol.reason,
+                Some(NoEquilibrium::Fold { .. } | NoEquilibrium::ReachesClamp { .. })
+            );
+            if !finest_level && stopped_walk && !clock.spent() {
+                sol = self.resume_on_finest(&problem, sol, &levels[k + 1..], &clock)?;
                 solved.clear();
                 solved.push(sol);
                 break;
@@ -459,6 +453,69 @@ impl Solver {
         }
         sol.iterations = clock.used();
         Ok(self.finish(sol))
+    }
+
+    /// A walk that stopped on a coarse level (`coarse`, at the reached
+    /// scene) taken up through `finer` levels by nested iteration at the
+    /// reached scene, and resumed on the finest towards `problem`'s scene.
+    fn resume_on_finest(
+        &mut self,
+        problem: &Arc<Problem>,
+        coarse: Solution,
+        finer: &[crate::mesh::Layout],
+        clock: &Clock,
+    ) -> Result<Solution, SolveError> {
+        let record = coarse.continuation.clone().expect("a walk's record");
+        let reached = coarse.problem.clone();
+        let mut sol = coarse;
+        for (i, &layout) in finer.iter().enumerate() {
+            let (m, v) = crate::mesh::prolongate(&sol.mesh, &sol.u, layout);
+            let mut cache = if i + 1 == finer.len() {
+                self.cache_for(&m)?
+            } else {
+                Cache::new(&m)?
+            };
+            let out = run(&self.settings, &reached, &mut cache, clock, None, m, v, sol.p);
+            let next = solution(reached.clone(), out, None);
+            if !next.converged() {
+                // the reached scene lies past the fold on this finer mesh:
+                // the whole walk again on the finest
+                let finest = *finer.last().expect("a finer level");
+                let mut slot = Some(cache).filter(|c| c.layout == finest);
+                let mut n = 0;
+                let s = continuation::from_easier(
+                    &self.settings,
+                    problem.clone(),
+                    &mut slot,
+                    &mut n,
+                    finest,
+                    sol.mesh.family,
+                    clock,
+                )?;
+                self.analyses += n;
+                if slot.is_some() {
+                    self.cache = slot;
+                }
+                return Ok(s);
+            }
+            if i + 1 == finer.len() {
+                let mut s = continuation::resume(
+                    &self.settings,
+                    problem.clone(),
+                    &mut cache,
+                    clock,
+                    &next,
+                    record,
+                );
+                self.cache = Some(cache);
+                if s.converged() && self.settings.error_estimate() {
+                    s.coarser = self.companions(&s, clock, true)?;
+                }
+                return Ok(s);
+            }
+            sol = next;
+        }
+        Ok(sol)
     }
 
     /// The checks every returned state goes through: finite values, the
@@ -492,20 +549,6 @@ impl Solver {
             }
         }
         sol
-    }
-}
-
-/// A no-equilibrium outcome whose limit (V_max, or where the clamp was
-/// reached) lies within 5% of the requested value.
-fn near_limit(sol: &Solution) -> bool {
-    match sol.reason {
-        Some(NoEquilibrium::Fold {
-            limit, requested, ..
-        }) => (limit - requested).abs() < 0.05 * requested.abs(),
-        Some(NoEquilibrium::ReachesClamp {
-            reached, requested, ..
-        }) => (reached - requested).abs() < 0.05 * requested.abs(),
-        _ => false,
     }
 }
 
