@@ -1,8 +1,6 @@
 //! Sparse assembly: the fixed Hessian pattern of a mesh (upper triangle,
 //! compressed columns) and the accumulators an energy term adds into.
 
-use std::collections::BTreeSet;
-
 use crate::mesh::{Mesh, LOCAL, NONE};
 
 /// How much of a term to evaluate.
@@ -10,6 +8,8 @@ use crate::mesh::{Mesh, LOCAL, NONE};
 pub enum Order {
     /// the value only (line searches)
     Value,
+    /// value, gradient and gross gradient, no Hessian (projections)
+    Gradient,
     /// value, gradient and Hessian
     Full,
 }
@@ -27,49 +27,67 @@ pub struct HessianPattern {
 }
 
 impl HessianPattern {
+    /// The pattern by counting, O(nnz + n): rows are visited in increasing
+    /// order, so every column's rows come out sorted, a duplicate (row, col)
+    /// is recognised by the last row seen in that column, and each element
+    /// pair learns its value slot as the entry is created.
     pub fn new(mesh: &Mesh) -> HessianPattern {
         let n = mesh.layout.n_unknowns();
-        let mut cols: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); n];
-        for (k, c) in cols.iter_mut().enumerate() {
-            c.insert(k);
-        }
+        // the (element, slot) pairs of each unknown, elements ascending
+        let mut at_ptr = vec![0usize; n + 1];
         for e in &mesh.elements {
-            for &a in &e.dofs {
-                for &b in &e.dofs {
-                    if a != NONE && b != NONE && a <= b {
-                        cols[b].insert(a);
-                    }
+            for &k in e.dofs.iter().filter(|&&k| k != NONE) {
+                at_ptr[k + 1] += 1;
+            }
+        }
+        for k in 0..n {
+            at_ptr[k + 1] += at_ptr[k];
+        }
+        let mut at = vec![(0usize, 0usize); at_ptr[n]];
+        let mut next = at_ptr[..n].to_vec();
+        for (ei, e) in mesh.elements.iter().enumerate() {
+            for (s, &k) in e.dofs.iter().enumerate() {
+                if k != NONE {
+                    at[next[k]] = (ei, s);
+                    next[k] += 1;
                 }
             }
         }
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::new();
-        col_ptr.push(0);
-        for c in &cols {
-            row_idx.extend(c.iter().copied());
-            col_ptr.push(row_idx.len());
-        }
-        let find = |row: usize, col: usize| -> usize {
-            let s = &row_idx[col_ptr[col]..col_ptr[col + 1]];
-            col_ptr[col] + s.binary_search(&row).expect("entry in pattern")
-        };
-        let element_slots = mesh
-            .elements
-            .iter()
-            .map(|e| {
-                let mut sl = [[NONE; LOCAL]; LOCAL];
-                for s in 0..LOCAL {
-                    for t in 0..LOCAL {
-                        let (a, b) = (e.dofs[s], e.dofs[t]);
-                        if a != NONE && b != NONE && a <= b {
-                            sl[s][t] = find(a, b);
-                        }
-                    }
+        // pass 1: distinct rows per column
+        let mut last = vec![NONE; n];
+        let mut col_ptr = vec![0usize; n + 1];
+        for a in 0..n {
+            row_entries(mesh, &at[at_ptr[a]..at_ptr[a + 1]], a, |b, _| {
+                if last[b] != a {
+                    last[b] = a;
+                    col_ptr[b + 1] += 1;
                 }
-                sl
-            })
-            .collect();
-        let diag = (0..n).map(|k| find(k, k)).collect();
+            });
+        }
+        for k in 0..n {
+            col_ptr[k + 1] += col_ptr[k];
+        }
+        // pass 2: fill rows; the current entry of column b is (a, b)
+        let mut row_idx = vec![0usize; col_ptr[n]];
+        let mut element_slots = vec![[[NONE; LOCAL]; LOCAL]; mesh.elements.len()];
+        let mut diag = vec![NONE; n];
+        let mut fill = col_ptr[..n].to_vec();
+        let mut current = vec![NONE; n];
+        last.fill(NONE);
+        for a in 0..n {
+            row_entries(mesh, &at[at_ptr[a]..at_ptr[a + 1]], a, |b, pair| {
+                if last[b] != a {
+                    last[b] = a;
+                    current[b] = fill[b];
+                    row_idx[fill[b]] = a;
+                    fill[b] += 1;
+                }
+                match pair {
+                    Some((ei, s, t)) => element_slots[ei][s][t] = current[b],
+                    None => diag[a] = current[b],
+                }
+            });
+        }
         HessianPattern {
             n,
             col_ptr,
@@ -100,6 +118,25 @@ impl HessianPattern {
     }
 }
 
+/// The upper-triangle entries (a, b), b >= a, of row `a`: the diagonal
+/// (pair None), then for each (element, slot s) holding unknown a every
+/// slot t with dofs[t] >= a (pair Some((element, s, t))).
+fn row_entries(
+    mesh: &Mesh,
+    at: &[(usize, usize)],
+    a: usize,
+    mut f: impl FnMut(usize, Option<(usize, usize, usize)>),
+) {
+    f(a, None);
+    for &(ei, s) in at {
+        for (t, &b) in mesh.elements[ei].dofs.iter().enumerate() {
+            if b != NONE && b >= a {
+                f(b, Some((ei, s, t)));
+            }
+        }
+    }
+}
+
 /// Value, gradient, gross gradient (sum of |element contributions|, the
 /// scale of the forces that cancel at a node) and Hessian values.
 #[derive(Debug, Clone)]
@@ -113,16 +150,34 @@ pub struct Assembly {
 
 impl Assembly {
     pub fn new(pattern: &HessianPattern, order: Order) -> Assembly {
-        let (n, nnz) = match order {
-            Order::Value => (0, 0),
-            Order::Full => (pattern.n, pattern.nnz()),
-        };
-        Assembly {
+        let mut a = Assembly {
             order,
             value: 0.0,
-            grad: vec![0.0; n],
-            gross: vec![0.0; n],
-            hess: vec![0.0; nnz],
+            grad: Vec::new(),
+            gross: Vec::new(),
+            hess: Vec::new(),
+        };
+        a.reset(pattern, order);
+        a
+    }
+
+    /// Zero the accumulators for a new evaluation of `order`, reusing the
+    /// buffers: no allocation once they have held a `Full` assembly.
+    pub fn reset(&mut self, pattern: &HessianPattern, order: Order) {
+        let (n, nnz) = match order {
+            Order::Value => (0, 0),
+            Order::Gradient => (pattern.n, 0),
+            Order::Full => (pattern.n, pattern.nnz()),
+        };
+        self.order = order;
+        self.value = 0.0;
+        for (v, len) in [
+            (&mut self.grad, n),
+            (&mut self.gross, n),
+            (&mut self.hess, nnz),
+        ] {
+            v.clear();
+            v.resize(len, 0.0);
         }
     }
 }

@@ -1,9 +1,19 @@
 //! Sparse symmetric factorization with inertia (faer's simplicial LDL^T).
 //!
-//! The symbolic analysis (AMD ordering, elimination tree, pattern of L) is
+//! The symbolic analysis (ordering, elimination tree, pattern of L) is
 //! done once per mesh layout and reused by every numeric factorization —
 //! across Newton iterations, inertia corrections and warm-started solves.
-//! The signs of D give the inertia of the factored matrix (Sylvester's law).
+//! The signs of D give the inertia of the factored matrix (Sylvester's law),
+//! whatever the ordering.
+//!
+//! Ordering. The unknowns are numbered along the three chains (drop, wet,
+//! dry), with the triple point after the drop offsets (it couples to every
+//! drop node) and A last (it couples to every membrane element). In that
+//! natural order eliminating a drop offset creates no fill (its neighbours
+//! h_{i+1}, r_T, z_T are already coupled), the chains fill nothing, and the
+//! two arrow columns are eliminated when their remaining neighbours are few:
+//! L has about nnz(A) entries, as with AMD, and no ordering work is needed
+//! (`examples/kernels.rs` measures both). Natural is the default.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
@@ -34,6 +44,16 @@ pub enum LinearError {
     ZeroPivot(usize),
 }
 
+/// Fill-reducing ordering of the symbolic analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Ordering {
+    /// the unknowns' own order (the default: no fill for these meshes)
+    #[default]
+    Natural,
+    /// approximate minimum degree
+    Amd,
+}
+
 /// A reusable LDL^T factorization of matrices with one fixed pattern.
 pub struct Ldlt {
     symbolic: SymbolicCholesky<usize>,
@@ -42,11 +62,17 @@ pub struct Ldlt {
     mem: MemBuffer,
     n: usize,
     factored: bool,
+    ordering: Ordering,
 }
 
 impl Ldlt {
-    /// Symbolic analysis of `pattern` (done once).
+    /// Symbolic analysis of `pattern` (done once), default ordering.
     pub fn analyze(pattern: &HessianPattern) -> Result<Ldlt, LinearError> {
+        Ldlt::analyze_with(pattern, Ordering::default())
+    }
+
+    /// Symbolic analysis of `pattern` with the given ordering.
+    pub fn analyze_with(pattern: &HessianPattern, ordering: Ordering) -> Result<Ldlt, LinearError> {
         let n = pattern.n;
         let sym =
             SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
@@ -54,9 +80,12 @@ impl Ldlt {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
             ..Default::default()
         };
-        let symbolic =
-            factorize_symbolic_cholesky(sym, Side::Upper, SymmetricOrdering::Amd, params)
-                .map_err(|e| LinearError::Symbolic(format!("{e:?}")))?;
+        let ord = match ordering {
+            Ordering::Natural => SymmetricOrdering::Identity,
+            Ordering::Amd => SymmetricOrdering::Amd,
+        };
+        let symbolic = factorize_symbolic_cholesky(sym, Side::Upper, ord, params)
+            .map_err(|e| LinearError::Symbolic(format!("{e:?}")))?;
         let l_col_ptr = match symbolic.raw() {
             SymbolicCholeskyRaw::Simplicial(s) => s.col_ptr().to_vec(),
             SymbolicCholeskyRaw::Supernodal(_) => {
@@ -78,7 +107,17 @@ impl Ldlt {
             mem,
             n,
             factored: false,
+            ordering,
         })
+    }
+
+    pub fn ordering(&self) -> Ordering {
+        self.ordering
+    }
+
+    /// Stored entries of L (diagonal included): the fill of the ordering.
+    pub fn nnz_l(&self) -> usize {
+        self.l_col_ptr[self.n]
     }
 
     /// Numeric factorization of the matrix with `values` on `pattern`'s

@@ -1,29 +1,82 @@
-//! Every energy term's gradient and Hessian against central finite differences.
+//! Every energy term's gradient and Hessian against central finite
+//! differences, by the closed forms (the default path) and by num-dual
+//! (`AutoDiff`), on a perturbed coarse state, a state near uniform stretch
+//! and a fine mesh (thin elements).
 
 use elastocap_fe::assembly::{Assembly, HessianPattern, Order};
-use elastocap_fe::energy::{DropSurface, EnergyTerm, Gravity, I2Strain, MembraneSurface, Volume};
+use elastocap_fe::energy::{
+    AutoDiff, DropSurface, EnergyTerm, Gravity, I2Strain, MembraneSurface, Volume,
+};
 use elastocap_fe::initial_guess::spherical_cap;
 use elastocap_fe::mesh::{Layout, Mesh};
 use elastocap_model::Scene;
 
-fn perturbed_state(kind: &str) -> (Mesh, Vec<f64>) {
+/// Which state to differentiate at.
+#[derive(Clone, Copy, Debug)]
+enum State {
+    /// 30 elements, every unknown perturbed by ~2e-3
+    Perturbed,
+    /// 30 elements, the membrane at uniform stretch r = 1.05 R but for
+    /// 1e-9 perturbations (alpha = r_a - beta R_a ~ 0 on every membrane element)
+    NearUniformStretch,
+    /// 3000 elements, perturbed by ~1e-5 (thin elements)
+    Fine,
+}
+
+fn state(kind: &str, which: State) -> (Mesh, Vec<f64>) {
     let scene = Scene::from_toml_str(&format!(
         "kind = \"{kind}\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 75\n[gravity]\nomega2 = 10\n"
     ))
     .unwrap();
-    let layout = Layout::from_total(30);
-    let (mesh, mut u, _) = spherical_cap(&scene, layout, None).unwrap();
+    let total = if matches!(which, State::Fine) {
+        3000
+    } else {
+        30
+    };
+    let (mesh, mut u, _) = spherical_cap(&scene, Layout::from_total(total), None).unwrap();
+    let l = mesh.layout;
+    let amplitude = match which {
+        State::Perturbed => 2e-3,
+        State::NearUniformStretch => 1e-9,
+        State::Fine => 1e-5,
+    };
+    if matches!(which, State::NearUniformStretch) {
+        // the flat guess has r = R; stretch it uniformly (r and r_T together)
+        for i in 1..l.n_wet {
+            u[l.wet_r(i)] *= 1.05;
+        }
+        for j in 1..l.n_dry {
+            u[l.dry_r(j)] *= 1.05;
+        }
+        u[l.r_t()] *= 1.05;
+    }
     // deterministic, smooth-ish perturbation of every unknown
     for (k, x) in u.iter_mut().enumerate() {
-        *x += 2e-3 * ((k as f64 * 1.7).sin() + 0.3 * (k as f64 * 0.31).cos());
+        *x += amplitude * ((k as f64 * 1.7).sin() + 0.3 * (k as f64 * 0.31).cos());
     }
     (mesh, u)
 }
 
 fn check(term: &dyn EnergyTerm, kind: &str) {
-    let (mesh, u) = perturbed_state(kind);
+    for which in [State::Perturbed, State::NearUniformStretch, State::Fine] {
+        check_at(term, kind, which);
+    }
+}
+
+fn check_at(term: &dyn EnergyTerm, kind: &str, which: State) {
+    let (mesh, u) = state(kind, which);
     let pat = HessianPattern::new(&mesh);
     let n = u.len();
+    // every unknown on coarse meshes, a spread of them (with the triple
+    // point and A) on the fine one
+    let l = mesh.layout;
+    let unknowns: Vec<usize> = if n < 200 {
+        (0..n).collect()
+    } else {
+        let mut k: Vec<usize> = (0..n).step_by(97).collect();
+        k.extend([l.r_t(), l.z_t(), l.z_centre(), l.contact_reference()]);
+        k
+    };
     let mut full = Assembly::new(&pat, Order::Full);
     term.add_to(&mesh, &u, &pat, &mut full);
     let value = |x: &[f64]| {
@@ -32,12 +85,24 @@ fn check(term: &dyn EnergyTerm, kind: &str) {
         a.value
     };
     let grad = |x: &[f64]| {
-        let mut a = Assembly::new(&pat, Order::Full);
+        let mut a = Assembly::new(&pat, Order::Gradient);
         term.add_to(&mesh, x, &pat, &mut a);
         a.grad
     };
+    let g_max = full.grad.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+    let gap = grad(&u)
+        .iter()
+        .zip(&full.grad)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+        / g_max;
+    assert!(gap <= 1e-13, "Gradient order differs from Full by {gap:e}");
     assert!((value(&u) - full.value).abs() <= 1e-14 * full.value.abs().max(1.0));
-    let h = 1e-6;
+    // step below the thin elements' lengths (truncation ~ (h/L)^2)
+    let h = if matches!(which, State::Fine) {
+        1e-7
+    } else {
+        1e-6
+    };
     let gscale = full.grad.iter().fold(1e-300f64, |m, g| m.max(g.abs()));
     let mut hscale = 1e-300f64;
     for v in &full.hess {
@@ -45,7 +110,7 @@ fn check(term: &dyn EnergyTerm, kind: &str) {
     }
     let mut worst_g = 0.0f64;
     let mut worst_h = 0.0f64;
-    for k in 0..n {
+    for &k in &unknowns {
         let mut up = u.clone();
         let mut dn = u.clone();
         up[k] += h;
@@ -71,7 +136,7 @@ fn check(term: &dyn EnergyTerm, kind: &str) {
             worst_h = worst_h.max((fdh - col[i]).abs() / hscale);
         }
     }
-    println!("{} ({kind}): worst gradient error {worst_g:.2e}, worst Hessian error {worst_h:.2e} (relative to max entry)", term.name());
+    println!("{} ({kind}, {which:?}): worst gradient error {worst_g:.2e}, worst Hessian error {worst_h:.2e} (relative to max entry)", term.name());
     assert!(
         worst_g < 1e-7,
         "{}: gradient mismatch {worst_g:e}",
@@ -87,12 +152,14 @@ fn check(term: &dyn EnergyTerm, kind: &str) {
 #[test]
 fn drop_surface_derivatives() {
     check(&DropSurface, "sessile");
+    check(&AutoDiff(DropSurface), "sessile");
 }
 
 #[test]
 fn volume_derivatives() {
     check(&Volume { j: 1.0 }, "sessile");
     check(&Volume { j: -1.0 }, "pendent");
+    check(&AutoDiff(Volume { j: 1.0 }), "sessile");
 }
 
 #[test]
@@ -111,11 +178,19 @@ fn gravity_derivatives() {
         },
         "pendent",
     );
+    check(
+        &AutoDiff(Gravity {
+            omega2: 10.0,
+            j: 1.0,
+        }),
+        "sessile",
+    );
 }
 
 #[test]
 fn membrane_strain_derivatives() {
     check(&I2Strain { t0m: 0.5 }, "sessile");
+    check(&AutoDiff(I2Strain { t0m: 0.5 }), "sessile");
 }
 
 #[test]
@@ -125,6 +200,13 @@ fn membrane_surface_derivatives() {
             gamma_wet: 0.74,
             gamma_dry: 1.0,
         },
+        "sessile",
+    );
+    check(
+        &AutoDiff(MembraneSurface {
+            gamma_wet: 0.74,
+            gamma_dry: 1.0,
+        }),
         "sessile",
     );
 }

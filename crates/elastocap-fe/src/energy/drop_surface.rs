@@ -2,7 +2,8 @@
 
 use num_dual::DualNum;
 
-use super::{frustum_area, Density};
+use super::{frustum_area, frustum_area_jet, Density, GeoJet};
+use crate::assembly::Order;
 use crate::mesh::{Element, Geometry, Part};
 
 /// gamma = 1 times the drop's area: sum of frustum areas pi (r_a + r_b) L.
@@ -16,5 +17,8 @@ impl Density for DropSurface {
     }
     fn element<D: DualNum<Primitive = f64> + Copy>(&self, _e: &Element, g: &Geometry<D>) -> D {
         frustum_area(g)
+    }
+    fn geometric(&self, _e: &Element, g: &Geometry<f64>, order: Order) -> Option<GeoJet> {
+        Some(frustum_area_jet(g, order))
     }
 }

@@ -3,7 +3,8 @@
 
 use num_dual::DualNum;
 
-use super::{frustum_area, Density};
+use super::{frustum_area, frustum_area_jet, Density, GeoJet};
+use crate::assembly::Order;
 use crate::mesh::{Element, Geometry, Part};
 
 #[derive(Debug, Clone, Copy)]
@@ -14,17 +15,27 @@ pub struct MembraneSurface {
     pub gamma_dry: f64,
 }
 
+impl MembraneSurface {
+    fn gamma(&self, part: Part) -> f64 {
+        if part == Part::Wet {
+            self.gamma_wet
+        } else {
+            self.gamma_dry
+        }
+    }
+}
+
 impl Density for MembraneSurface {
     const NAME: &'static str = "membrane_surface";
     fn applies(&self, part: Part) -> bool {
         part != Part::Drop
     }
     fn element<D: DualNum<Primitive = f64> + Copy>(&self, e: &Element, g: &Geometry<D>) -> D {
-        let gamma = if e.part == Part::Wet {
-            self.gamma_wet
-        } else {
-            self.gamma_dry
-        };
-        frustum_area(g) * gamma
+        frustum_area(g) * self.gamma(e.part)
+    }
+    fn geometric(&self, e: &Element, g: &Geometry<f64>, order: Order) -> Option<GeoJet> {
+        let mut q = frustum_area_jet(g, order);
+        q.scale(self.gamma(e.part));
+        Some(q)
     }
 }

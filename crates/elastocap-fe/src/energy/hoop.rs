@@ -1,0 +1,121 @@
+//! The hoop integral of the strain term, in a form without cancellation.
+//!
+//! For r linear in R on [R_a, R_b], int r^2 / R dR = r_a^2 psi_aa(rho) +
+//! 2 r_a r_b psi_ab(rho) + r_b^2 psi_bb(rho), rho = (R_b - R_a)/R_a, with
+//! psi_p(rho) = rho int_0^1 p(t) / (1 + rho t) dt for p = (1-t)^2, t(1-t),
+//! t^2: positive weights, so the form has no cancellation, also near
+//! uniform stretch (r ~ R) where the textbook form alpha^2 ln(R_b/R_a) + ...
+//! with alpha = r_a - beta R_a loses digits. With t = (1 + x)/2 and
+//! sigma = rho/(2 + rho), 1 + rho t = (1 + rho/2)(1 + sigma x) and
+//!   psi_aa = sigma/2 (S0 + (1 + 2 sigma) S1),
+//!   psi_ab = sigma/2 (S0 - S1),
+//!   psi_bb = sigma/2 (S0 + (1 - 2 sigma) S1),
+//! S0 = sum sigma^2j/(2j+1) = atanh(sigma)/sigma, S1 = sum sigma^2j/(2j+3) =
+//! (S0 - 1)/sigma^2: positive series, summed for sigma <= 1/2 (rho <= 2,
+//! every element of the meshes built here), closed form above.
+
+use num_dual::DualNum;
+
+/// psi_aa, psi_ab, psi_bb at rho = (R_b - R_a)/R_a > 0, generic so that
+/// their rho-derivatives come from dual numbers.
+pub fn hoop_weights<D: DualNum<Primitive = f64> + Copy>(rho: D) -> [D; 3] {
+    let sigma = rho / (rho + 2.0);
+    let s = sigma.re();
+    let (s0, s1) = if s <= 0.5 {
+        let x = sigma * sigma;
+        let n = series_terms(x.re());
+        // Horner from the last term
+        let (mut s0, mut s1) = (D::from(0.0), D::from(0.0));
+        for j in (0..n).rev() {
+            let j = j as f64;
+            s0 = s0 * x + 1.0 / (2.0 * j + 1.0);
+            s1 = s1 * x + 1.0 / (2.0 * j + 3.0);
+        }
+        (s0, s1)
+    } else {
+        let s0 = rho.ln_1p() / (sigma * 2.0);
+        (s0, (s0 - 1.0) / (sigma * sigma))
+    };
+    let half = sigma * 0.5;
+    let two_sigma = sigma * 2.0;
+    [
+        half * (s0 + (two_sigma + 1.0) * s1),
+        half * (s0 - s1),
+        half * (s0 + (-two_sigma + 1.0) * s1),
+    ]
+}
+
+/// Terms of the series in x = sigma^2 that leave a tail below 1e-17 of the
+/// sum, also in its second derivative in sigma (term j ~ (2j)^2 x^(j-1)).
+fn series_terms(x: f64) -> usize {
+    let mut n = 1;
+    let mut p = 1.0;
+    while n < 64 && p * (4 * n * n) as f64 > 1e-17 {
+        p *= x;
+        n += 1;
+    }
+    n
+}
+
+/// int_{R_a}^{R_b} r^2 / R dR for r linear in R, from the weights.
+pub fn hoop_integral<D: DualNum<Primitive = f64> + Copy>(ra: D, rb: D, rho: D) -> D {
+    let [paa, pab, pbb] = hoop_weights(rho);
+    ra * ra * paa + ra * rb * pab * 2.0 + rb * rb * pbb
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// n-point Gauss–Legendre nodes and weights on [0, 1].
+    fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+        let legendre = |x: f64| {
+            let (mut p0, mut p1) = (1.0, x);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            (p1, n as f64 * (x * p1 - p0) / (x * x - 1.0))
+        };
+        (0..n)
+            .map(|i| {
+                let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+                for _ in 0..50 {
+                    let (p, dp) = legendre(x);
+                    x -= p / dp;
+                }
+                let dp = legendre(x).1;
+                (0.5 * (1.0 + x), 1.0 / ((1.0 - x * x) * dp * dp))
+            })
+            .collect()
+    }
+
+    /// The weights against their defining integrals by 40-point Gauss
+    /// quadrature (converged to roundoff for rho up to 10), on both sides
+    /// of the switch from the series to the closed form at rho = 2.
+    #[test]
+    fn weights_match_quadrature() {
+        let nodes = gauss_legendre(40);
+        for rho in [
+            1e-12, 1e-6, 1e-4, 0.01, 0.1, 0.3, 0.9, 1.0, 1.9, 2.0, 2.000001, 3.0, 5.0, 10.0,
+        ] {
+            let w = hoop_weights(rho);
+            let mut q = [0.0; 3];
+            for &(t, wt) in &nodes {
+                let f = rho * wt / (1.0 + rho * t);
+                q[0] += f * (1.0 - t) * (1.0 - t);
+                q[1] += f * t * (1.0 - t);
+                q[2] += f * t * t;
+            }
+            for k in 0..3 {
+                assert!(
+                    (w[k] - q[k]).abs() <= 1e-15 * q[k],
+                    "rho {rho}: weight {k} {} vs {}",
+                    w[k],
+                    q[k]
+                );
+            }
+        }
+    }
+}
