@@ -4,8 +4,9 @@
 //!   closed forms, per order;
 //! - Hessian pattern by ordered sets (the former construction) and by
 //!   counting, symbolic analysis (natural and AMD ordering, with the fill
-//!   nnz(L)), numeric factorization and full assembly at N = 1e3 .. 1e6
-//!   elements, with the fitted exponent p of cost ~ N^p;
+//!   nnz(L)), numeric factorization and full assembly of E and V (terms one
+//!   by one, and fused with `add_terms`) at N = 1e3 .. 1e6 elements, with
+//!   the fitted exponent p of cost ~ N^p;
 //! - one solve of the default scene at 400 elements.
 //!
 //! Times are the best of repeated runs, one thread.
@@ -17,7 +18,8 @@ use std::time::Instant;
 
 use elastocap_fe::assembly::{Assembly, HessianPattern, Order};
 use elastocap_fe::energy::{
-    AutoDiff, Density, DropSurface, EnergyTerm, Gravity, I2Strain, MembraneSurface, Volume,
+    add_terms, AutoDiff, Density, DropSurface, EnergyTerm, Gravity, I2Strain, MembraneSurface,
+    Volume,
 };
 use elastocap_fe::initial_guess::spherical_cap;
 use elastocap_fe::linear::{Ldlt, Ordering};
@@ -144,7 +146,8 @@ fn main() {
         "symbolic, AMD",
         "numeric, natural",
         "numeric, AMD",
-        "assembly E+V, Full",
+        "assembly E+V, per term",
+        "assembly E+V, fused",
     ];
     let mut times = vec![vec![]; names.len()];
     println!("\nsparse set-up [ms] (nnz(L) natural / AMD):");
@@ -173,6 +176,12 @@ fn main() {
             for term in &problem.terms {
                 term.add_to(&mesh, &u, &pat, &mut asm);
             }
+            problem.volume.add_to(&mesh, &u, &pat, &mut asm);
+            asm.value
+        }));
+        t.push(best(budget, || {
+            asm.reset(&pat, Order::Full);
+            add_terms(&problem.terms, &mesh, &u, &pat, &mut asm);
             problem.volume.add_to(&mesh, &u, &pat, &mut asm);
             asm.value
         }));

@@ -33,22 +33,25 @@ impl HessianPattern {
     /// pair learns its value slot as the entry is created.
     pub fn new(mesh: &Mesh) -> HessianPattern {
         let n = mesh.layout.n_unknowns();
-        // the (element, slot) pairs of each unknown, elements ascending
+        // the elements' unknowns, compact (the walks below touch only these)
+        let dofs: Vec<[usize; LOCAL]> = mesh.elements.iter().map(|e| e.dofs).collect();
+        // the (element, slot) pairs of each unknown, as element * LOCAL + slot,
+        // elements ascending
         let mut at_ptr = vec![0usize; n + 1];
-        for e in &mesh.elements {
-            for &k in e.dofs.iter().filter(|&&k| k != NONE) {
+        for d in &dofs {
+            for &k in d.iter().filter(|&&k| k != NONE) {
                 at_ptr[k + 1] += 1;
             }
         }
         for k in 0..n {
             at_ptr[k + 1] += at_ptr[k];
         }
-        let mut at = vec![(0usize, 0usize); at_ptr[n]];
+        let mut at = vec![0usize; at_ptr[n]];
         let mut next = at_ptr[..n].to_vec();
-        for (ei, e) in mesh.elements.iter().enumerate() {
-            for (s, &k) in e.dofs.iter().enumerate() {
+        for (ei, d) in dofs.iter().enumerate() {
+            for (s, &k) in d.iter().enumerate() {
                 if k != NONE {
-                    at[next[k]] = (ei, s);
+                    at[next[k]] = ei * LOCAL + s;
                     next[k] += 1;
                 }
             }
@@ -57,7 +60,7 @@ impl HessianPattern {
         let mut last = vec![NONE; n];
         let mut col_ptr = vec![0usize; n + 1];
         for a in 0..n {
-            row_entries(mesh, &at[at_ptr[a]..at_ptr[a + 1]], a, |b, _| {
+            row_entries(&dofs, &at[at_ptr[a]..at_ptr[a + 1]], a, |b, _| {
                 if last[b] != a {
                     last[b] = a;
                     col_ptr[b + 1] += 1;
@@ -75,7 +78,7 @@ impl HessianPattern {
         let mut current = vec![NONE; n];
         last.fill(NONE);
         for a in 0..n {
-            row_entries(mesh, &at[at_ptr[a]..at_ptr[a + 1]], a, |b, pair| {
+            row_entries(&dofs, &at[at_ptr[a]..at_ptr[a + 1]], a, |b, pair| {
                 if last[b] != a {
                     last[b] = a;
                     current[b] = fill[b];
@@ -119,17 +122,19 @@ impl HessianPattern {
 }
 
 /// The upper-triangle entries (a, b), b >= a, of row `a`: the diagonal
-/// (pair None), then for each (element, slot s) holding unknown a every
-/// slot t with dofs[t] >= a (pair Some((element, s, t))).
+/// (pair None), then for each (element, slot s) holding unknown a (`at`,
+/// as element * LOCAL + s) every slot t with dofs[t] >= a (pair
+/// Some((element, s, t))).
 fn row_entries(
-    mesh: &Mesh,
-    at: &[(usize, usize)],
+    dofs: &[[usize; LOCAL]],
+    at: &[usize],
     a: usize,
     mut f: impl FnMut(usize, Option<(usize, usize, usize)>),
 ) {
     f(a, None);
-    for &(ei, s) in at {
-        for (t, &b) in mesh.elements[ei].dofs.iter().enumerate() {
+    for &p in at {
+        let (ei, s) = (p / LOCAL, p % LOCAL);
+        for (t, &b) in dofs[ei].iter().enumerate() {
             if b != NONE && b >= a {
                 f(b, Some((ei, s, t)));
             }

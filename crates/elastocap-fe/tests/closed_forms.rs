@@ -192,7 +192,8 @@ fn compare<T: EnergyTerm>(fast: &T, reference: &dyn EnergyTerm, parts: &[Part]) 
                     fast.name()
                 );
                 assert_eq!(g.value, a.value);
-                assert_eq!(v.value, a.value);
+                // the value order evaluates Density::element in f64
+                assert!((v.value - a.value).abs() <= 1e-15 * a.value.abs());
                 let (ev, eg, eh) = errors(&a, &b);
                 let w = ev.max(eg).max(eh);
                 assert!(
@@ -526,6 +527,54 @@ fn assembled_terms_match_num_dual() {
         if e.dofs[s] == NONE {
             assert_eq!(j.grad[s], 0.0);
             assert!(j.hess[s].iter().all(|&h| h == 0.0));
+        }
+    }
+}
+
+/// All terms element by element with one shared Hessian pull-back
+/// (`add_terms`) against adding them one by one, also with num-dual terms
+/// mixed in (their own scatter), in every order.
+#[test]
+fn fused_assembly_matches_term_by_term() {
+    let sc = scene("pendent");
+    let (mesh, mut u, _) = spherical_cap(&sc, Layout::from_total(80), None).unwrap();
+    for (k, x) in u.iter_mut().enumerate() {
+        *x += 1e-3 * (k as f64 * 0.9).cos();
+    }
+    let pat = HessianPattern::new(&mesh);
+    let mixed: Vec<Box<dyn EnergyTerm>> = vec![
+        Box::new(DropSurface),
+        Box::new(I2Strain { t0m: 0.7 }),
+        Box::new(AutoDiff(MembraneSurface {
+            gamma_wet: 0.74,
+            gamma_dry: 1.0,
+        })),
+        Box::new(Gravity {
+            omega2: 10.0,
+            j: -1.0,
+        }),
+    ];
+    let problem = elastocap_fe::problem::Problem::new(&sc);
+    for terms in [&problem.terms, &mixed] {
+        for order in [Order::Full, Order::Gradient, Order::Value] {
+            let mut one_by_one = Assembly::new(&pat, order);
+            for t in terms.iter() {
+                t.add_to(&mesh, &u, &pat, &mut one_by_one);
+            }
+            let mut fused = Assembly::new(&pat, order);
+            elastocap_fe::energy::add_terms(terms, &mesh, &u, &pat, &mut fused);
+            let rel = |x: &[f64], y: &[f64]| {
+                let s = y.iter().fold(1e-300f64, |m, v| m.max(v.abs()));
+                x.iter()
+                    .zip(y)
+                    .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()))
+                    / s
+            };
+            assert!(rel(&[fused.value], &[one_by_one.value]) <= 1e-14);
+            assert!(rel(&fused.grad, &one_by_one.grad) <= 1e-14);
+            assert!(rel(&fused.gross, &one_by_one.gross) <= 1e-14);
+            assert!(rel(&fused.hess, &one_by_one.hess) <= 1e-14);
+            assert_eq!(fused.hess.len(), one_by_one.hess.len());
         }
     }
 }

@@ -14,7 +14,7 @@
 //! (S0 - 1)/sigma^2: positive series, summed for sigma <= 1/2 (rho <= 2,
 //! every element of the meshes built here), closed form above.
 
-use num_dual::DualNum;
+use num_dual::{Dual2_64, DualNum};
 
 /// psi_aa, psi_ab, psi_bb at rho = (R_b - R_a)/R_a > 0, generic so that
 /// their rho-derivatives come from dual numbers.
@@ -27,9 +27,8 @@ pub fn hoop_weights<D: DualNum<Primitive = f64> + Copy>(rho: D) -> [D; 3] {
         // Horner from the last term
         let (mut s0, mut s1) = (D::from(0.0), D::from(0.0));
         for j in (0..n).rev() {
-            let j = j as f64;
-            s0 = s0 * x + 1.0 / (2.0 * j + 1.0);
-            s1 = s1 * x + 1.0 / (2.0 * j + 3.0);
+            s0 = s0 * x + INV_ODD[j];
+            s1 = s1 * x + INV_ODD[j + 1];
         }
         (s0, s1)
     } else {
@@ -45,12 +44,69 @@ pub fn hoop_weights<D: DualNum<Primitive = f64> + Copy>(rho: D) -> [D; 3] {
     ]
 }
 
+/// The weights with their first and second rho-derivatives, as
+/// `hoop_weights` on a seeded second-order dual number (the same formulas),
+/// but with the series and its x-derivatives summed by one Horner pass in
+/// f64: about three times cheaper, for the closed-form Hessian.
+pub fn hoop_weights_jet(rho: f64) -> [Dual2_64; 3] {
+    let q = 1.0 / (rho + 2.0);
+    let s = rho * q;
+    if s > 0.5 {
+        return hoop_weights(Dual2_64::from_re(rho).derivative());
+    }
+    // sigma(rho) and its derivatives: 2/(rho+2)^2, -4/(rho+2)^3
+    let sigma = Dual2_64::new(s, 2.0 * q * q, -4.0 * q * q * q);
+    let x = s * s;
+    let n = series_terms(x);
+    // S, S_x, S_xx by Horner
+    let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+    for j in (0..n).rev() {
+        for (p, c) in [(&mut a, INV_ODD[j]), (&mut b, INV_ODD[j + 1])] {
+            p[2] = p[2] * x + 2.0 * p[1];
+            p[1] = p[1] * x + p[0];
+            p[0] = p[0] * x + c;
+        }
+    }
+    // S(x(sigma(rho))): x_sigma = 2 sigma, x_sigma_sigma = 2
+    let compose = |p: [f64; 3]| {
+        let f1 = p[1] * 2.0 * s;
+        let f2 = p[2] * 4.0 * x + 2.0 * p[1];
+        Dual2_64::new(
+            p[0],
+            f1 * sigma.v1,
+            f2 * sigma.v1 * sigma.v1 + f1 * sigma.v2,
+        )
+    };
+    let (s0, s1) = (compose(a), compose(b));
+    let half = sigma * 0.5;
+    let two_sigma = sigma * 2.0;
+    [
+        half * (s0 + (two_sigma + 1.0) * s1),
+        half * (s0 - s1),
+        half * (s0 + (-two_sigma + 1.0) * s1),
+    ]
+}
+
+/// Most terms of the series.
+const MAX_TERMS: usize = 64;
+
+/// 1/(2j + 1), j = 0 ..= MAX_TERMS.
+const INV_ODD: [f64; MAX_TERMS + 1] = {
+    let mut t = [0.0; MAX_TERMS + 1];
+    let mut j = 0;
+    while j <= MAX_TERMS {
+        t[j] = 1.0 / (2 * j + 1) as f64;
+        j += 1;
+    }
+    t
+};
+
 /// Terms of the series in x = sigma^2 that leave a tail below 1e-17 of the
 /// sum, also in its second derivative in sigma (term j ~ (2j)^2 x^(j-1)).
 fn series_terms(x: f64) -> usize {
     let mut n = 1;
     let mut p = 1.0;
-    while n < 64 && p * (4 * n * n) as f64 > 1e-17 {
+    while n < MAX_TERMS && p * (4 * n * n) as f64 > 1e-17 {
         p *= x;
         n += 1;
     }
@@ -89,6 +145,23 @@ mod tests {
                 (0.5 * (1.0 + x), 1.0 / ((1.0 - x * x) * dp * dp))
             })
             .collect()
+    }
+
+    /// The Horner jet against dual numbers through the generic weights.
+    #[test]
+    fn weights_jet_matches_dual_numbers() {
+        for rho in [1e-12, 1e-6, 1e-3, 0.05, 0.3, 1.0, 1.9, 2.0, 2.5, 10.0] {
+            let a = hoop_weights_jet(rho);
+            let b = hoop_weights(Dual2_64::from_re(rho).derivative());
+            for k in 0..3 {
+                for (x, y) in [(a[k].re, b[k].re), (a[k].v1, b[k].v1), (a[k].v2, b[k].v2)] {
+                    assert!(
+                        (x - y).abs() <= 1e-15 * y.abs().max(1e-300) + 1e-300,
+                        "rho {rho}: {x} vs {y}"
+                    );
+                }
+            }
+        }
     }
 
     /// The weights against their defining integrals by 40-point Gauss

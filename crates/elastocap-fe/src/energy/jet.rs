@@ -13,7 +13,7 @@
 //! (R/dR)^2 in the Hessian.
 
 use crate::assembly::Order;
-use crate::mesh::{Element, LOCAL, NONE};
+use crate::mesh::{Element, LOCAL};
 
 /// Number of geometric variables: r_a, z_a, dr, dz, R_a, dR.
 pub const GEO: usize = 6;
@@ -42,32 +42,47 @@ impl GeoJet {
         }
     }
 
-    /// f = a b by the product rule (gradient and Hessian up to the lower
-    /// order of the two).
-    pub fn product(a: &GeoJet, b: &GeoJet) -> GeoJet {
-        let order = lower(a.order, b.order);
-        let vars = a.vars.max(b.vars);
-        let mut f = GeoJet::zero(order, vars);
-        f.value = a.value * b.value;
-        if order == Order::Value {
-            return f;
+    /// self <- self b for b a function of the K variables `vars` only,
+    /// given by its value, gradient and Hessian in those: the product rule
+    /// touches only their rows and columns besides scaling self.
+    pub fn mul_sparse<const K: usize>(
+        &mut self,
+        vars: [usize; K],
+        value: f64,
+        grad: [f64; K],
+        hess: [[f64; K]; K],
+    ) {
+        let a = self.value;
+        self.value = a * value;
+        if self.order == Order::Value {
+            return;
         }
-        for i in 0..vars {
-            f.grad[i] = a.grad[i] * b.value + a.value * b.grad[i];
-        }
-        if order == Order::Full {
-            for i in 0..vars {
-                for j in i..vars {
-                    let h = a.hess[i][j] * b.value
-                        + a.value * b.hess[i][j]
-                        + a.grad[i] * b.grad[j]
-                        + b.grad[i] * a.grad[j];
-                    f.hess[i][j] = h;
-                    f.hess[j][i] = h;
+        if self.order == Order::Full {
+            for row in self.hess.iter_mut() {
+                for h in row.iter_mut() {
+                    *h *= value;
+                }
+            }
+            for (x, &k) in vars.iter().enumerate() {
+                for (y, &l) in vars.iter().enumerate() {
+                    self.hess[k][l] += a * hess[x][y];
+                }
+                for i in 0..GEO {
+                    let c = self.grad[i] * grad[x];
+                    self.hess[i][k] += c;
+                    self.hess[k][i] += c;
                 }
             }
         }
-        f
+        for g in self.grad.iter_mut() {
+            *g *= value;
+        }
+        for (x, &k) in vars.iter().enumerate() {
+            self.grad[k] += a * grad[x];
+        }
+        self.vars = self
+            .vars
+            .max(vars.iter().map(|&k| k + 1).max().unwrap_or(0));
     }
 
     /// Multiply value and derivatives by a constant.
@@ -79,14 +94,6 @@ impl GeoJet {
                 self.hess[i][j] *= k;
             }
         }
-    }
-}
-
-fn lower(a: Order, b: Order) -> Order {
-    match (a, b) {
-        (Order::Value, _) | (_, Order::Value) => Order::Value,
-        (Order::Gradient, _) | (_, Order::Gradient) => Order::Gradient,
-        _ => Order::Full,
     }
 }
 
@@ -109,70 +116,100 @@ impl LocalJet {
     }
 }
 
-/// J^T, row s: d q / d l_s.
-fn jacobian_t(e: &Element) -> [[f64; GEO]; LOCAL] {
-    let mut jt = [[0.0; GEO]; LOCAL];
-    for s in 0..LOCAL {
-        jt[s] = [
-            e.xa[s][0],
-            e.xa[s][1],
-            e.xb[s][0] - e.xa[s][0],
-            e.xb[s][1] - e.xa[s][1],
-            e.ra[s],
-            e.rb[s] - e.ra[s],
-        ];
+/// Row width of the pull-back's work arrays: LOCAL padded to an even
+/// number, so that the rows vectorize in pairs.
+const W: usize = LOCAL + 1;
+
+/// J, row i: d q_i / d l, padded: the element's affine map in geometric
+/// variables.
+pub struct Jacobian {
+    rows: [[f64; W]; GEO],
+}
+
+impl Jacobian {
+    pub fn new(e: &Element) -> Jacobian {
+        let mut rows = [[0.0; W]; GEO];
+        for s in 0..LOCAL {
+            let col = [
+                e.xa[s][0],
+                e.xa[s][1],
+                e.xb[s][0] - e.xa[s][0],
+                e.xb[s][1] - e.xa[s][1],
+                e.ra[s],
+                e.rb[s] - e.ra[s],
+            ];
+            for i in 0..GEO {
+                rows[i][s] = col[i];
+            }
+        }
+        Jacobian { rows }
     }
-    jt
+
+    /// J^T grad over the first `vars` geometric variables.
+    pub fn gradient(&self, grad: &[f64; GEO], vars: usize) -> [f64; LOCAL] {
+        if vars <= 4 {
+            self.gradient_n::<4>(grad)
+        } else {
+            self.gradient_n::<GEO>(grad)
+        }
+    }
+
+    /// J^T H J over the first `vars` geometric variables.
+    pub fn hessian(&self, hess: &[[f64; GEO]; GEO], vars: usize) -> [[f64; LOCAL]; LOCAL] {
+        if vars <= 4 {
+            self.hessian_n::<4>(hess)
+        } else {
+            self.hessian_n::<GEO>(hess)
+        }
+    }
+
+    // innermost loops run over the (padded) local slots
+    fn gradient_n<const N: usize>(&self, grad: &[f64; GEO]) -> [f64; LOCAL] {
+        let mut g = [0.0; W];
+        for i in 0..N {
+            for t in 0..W {
+                g[t] += grad[i] * self.rows[i][t];
+            }
+        }
+        std::array::from_fn(|t| g[t])
+    }
+
+    fn hessian_n<const N: usize>(&self, hess: &[[f64; GEO]; GEO]) -> [[f64; LOCAL]; LOCAL] {
+        // hj = H J, then J^T hj
+        let mut hj = [[0.0; W]; N];
+        for j in 0..N {
+            for i in 0..N {
+                let h = hess[j][i];
+                for t in 0..W {
+                    hj[j][t] += h * self.rows[i][t];
+                }
+            }
+        }
+        let mut h = [[0.0; W]; LOCAL];
+        for j in 0..N {
+            for s in 0..LOCAL {
+                let a = self.rows[j][s];
+                for t in 0..W {
+                    h[s][t] += a * hj[j][t];
+                }
+            }
+        }
+        std::array::from_fn(|s| std::array::from_fn(|t| h[s][t]))
+    }
 }
 
 /// Pull a geometric jet back to the local unknowns: J^T grad, J^T H J.
+/// Unused slots have zero columns in J and get zeros.
 pub fn pull_back(e: &Element, q: &GeoJet) -> LocalJet {
     let mut out = LocalJet::zero();
     out.value = q.value;
     if q.order == Order::Value {
         return out;
     }
-    let jt = jacobian_t(e);
-    let n = q.vars;
-    let active: [bool; LOCAL] = std::array::from_fn(|s| e.dofs[s] != NONE);
-    // m[s] = H J e_s
-    let mut m = [[0.0; GEO]; LOCAL];
-    for s in 0..LOCAL {
-        if !active[s] {
-            continue;
-        }
-        let mut g = 0.0;
-        for i in 0..n {
-            g += jt[s][i] * q.grad[i];
-        }
-        out.grad[s] = g;
-        if q.order == Order::Full {
-            for j in 0..n {
-                let mut acc = 0.0;
-                for i in 0..n {
-                    acc += q.hess[j][i] * jt[s][i];
-                }
-                m[s][j] = acc;
-            }
-        }
-    }
+    let jac = Jacobian::new(e);
+    out.grad = jac.gradient(&q.grad, q.vars);
     if q.order == Order::Full {
-        for s in 0..LOCAL {
-            if !active[s] {
-                continue;
-            }
-            for t in s..LOCAL {
-                if !active[t] {
-                    continue;
-                }
-                let mut acc = 0.0;
-                for j in 0..n {
-                    acc += jt[t][j] * m[s][j];
-                }
-                out.hess[s][t] = acc;
-                out.hess[t][s] = acc;
-            }
-        }
+        out.hess = jac.hessian(&q.hess, q.vars);
     }
     out
 }

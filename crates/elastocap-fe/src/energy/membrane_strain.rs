@@ -9,7 +9,7 @@
 
 use num_dual::{Dual2_64, DualNum};
 
-use super::hoop::{hoop_integral, hoop_weights};
+use super::hoop::{hoop_integral, hoop_weights_jet};
 use super::{length, Density, GeoJet};
 use crate::assembly::Order;
 use crate::mesh::{Element, Geometry, Part};
@@ -46,10 +46,10 @@ impl Density for I2Strain {
         lambda_s * lambda_s * I2Strain::hoop_integral(e, g) * (std::f64::consts::PI * self.t0m)
     }
 
-    /// pi T0^m P T I in (r_a, z_a, dr, dz, R_a, dR): P = dr^2 + dz^2 = L^2,
-    /// T = 1/dR^2 and the hoop integral I(r_a, r_b = r_a + dr, rho), rho =
-    /// dR/R_a, whose rho-derivatives come from a one-variable dual number;
-    /// the products by the product rule.
+    /// pi T0^m P T I in (r_a, z_a, dr, dz, R_a, dR): the hoop integral
+    /// I(r_a, r_b = r_a + dr, rho), rho = dR/R_a, with its rho-derivatives
+    /// from `hoop_weights_jet`, times T = 1/dR^2, times P = dr^2 + dz^2 = L^2
+    /// (product rule).
     fn geometric(&self, e: &Element, g: &Geometry<f64>, order: Order) -> Option<GeoJet> {
         const DR: usize = 2;
         const DZ: usize = 3;
@@ -57,19 +57,6 @@ impl Density for I2Strain {
         const DREF: usize = 5;
         let (ra, rb, big_ra) = (g.xa[0], g.xb[0], g.ra);
         let (dr, dz, d_ref) = (rb - ra, g.xb[1] - g.xa[1], g.rb - g.ra);
-        // P = dr^2 + dz^2
-        let mut p = GeoJet::zero(order, 6);
-        p.value = dr * dr + dz * dz;
-        p.grad[DR] = 2.0 * dr;
-        p.grad[DZ] = 2.0 * dz;
-        p.hess[DR][DR] = 2.0;
-        p.hess[DZ][DZ] = 2.0;
-        // T = 1 / dR^2
-        let mut t = GeoJet::zero(order, 6);
-        let inv = 1.0 / d_ref;
-        t.value = inv * inv;
-        t.grad[DREF] = -2.0 * inv * t.value;
-        t.hess[DREF][DREF] = 6.0 * t.value * t.value;
         // I; r-derivatives in (r_a, dr) are (d/dr_a + d/dr_b, d/dr_b)
         let mut i = GeoJet::zero(order, 6);
         if e.on_axis {
@@ -84,7 +71,7 @@ impl Density for I2Strain {
             }
         } else {
             let rho = d_ref / big_ra;
-            let w = hoop_weights(Dual2_64::from_re(rho).derivative());
+            let w = hoop_weights_jet(rho);
             // the quadratic form [r_a r_b] W [r_a r_b]^T with W = [aa ab; ab bb]
             let form = |f: fn(&Dual2_64) -> f64| {
                 let (aa, ab, bb) = (f(&w[0]), f(&w[1]), f(&w[2]));
@@ -128,8 +115,13 @@ impl Density for I2Strain {
                 }
             }
         }
-        let mut q = GeoJet::product(&p, &GeoJet::product(&t, &i));
-        q.scale(std::f64::consts::PI * self.t0m);
-        Some(q)
+        // times T = 1/dR^2, then P = dr^2 + dz^2
+        let t = 1.0 / (d_ref * d_ref);
+        let t1 = -2.0 * t / d_ref;
+        i.mul_sparse([DREF], t, [t1], [[-3.0 * t1 / d_ref]]);
+        let p = dr * dr + dz * dz;
+        i.mul_sparse([DR, DZ], p, [2.0 * dr, 2.0 * dz], [[2.0, 0.0], [0.0, 2.0]]);
+        i.scale(std::f64::consts::PI * self.t0m);
+        Some(i)
     }
 }

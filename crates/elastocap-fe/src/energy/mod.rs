@@ -15,6 +15,7 @@
 
 pub mod autodiff;
 pub mod drop_surface;
+pub mod fused;
 pub mod gravity;
 pub mod hoop;
 pub mod jet;
@@ -30,6 +31,7 @@ use crate::mesh::{Element, Geometry, Mesh, Part, LOCAL, NONE};
 
 pub use autodiff::AutoDiff;
 pub use drop_surface::DropSurface;
+pub use fused::add_terms;
 pub use gravity::Gravity;
 pub use jet::{GeoJet, LocalJet, GEO};
 pub use membrane_strain::I2Strain;
@@ -64,6 +66,11 @@ pub trait EnergyTerm: Send + Sync {
     /// Value and derivatives up to `order` of one element's contribution
     /// with respect to its local unknowns (zero where the term does not apply).
     fn element_jet(&self, e: &Element, local: &[f64; LOCAL], order: Order) -> LocalJet;
+    /// Whether elements of `part` carry this term.
+    fn applies_to(&self, part: Part) -> bool;
+    /// The closed form in geometric variables of element `e` at geometry
+    /// `g` (None: the term has none, or `e` is the apex element).
+    fn element_geometric(&self, e: &Element, g: &Geometry<f64>, order: Order) -> Option<GeoJet>;
 }
 
 impl<T: Density + Send + Sync> EnergyTerm for T {
@@ -82,22 +89,15 @@ impl<T: Density + Send + Sync> EnergyTerm for T {
             if order == Order::Value {
                 continue;
             }
-            let slots = &pattern.element_slots[ei];
             for s in 0..LOCAL {
                 let k = e.dofs[s];
-                if k == NONE {
-                    continue;
+                if k != NONE {
+                    asm.grad[k] += d.grad[s];
+                    asm.gross[k] += d.grad[s].abs();
                 }
-                asm.grad[k] += d.grad[s];
-                asm.gross[k] += d.grad[s].abs();
-                if order == Order::Full {
-                    for t in 0..LOCAL {
-                        let idx = slots[s][t];
-                        if idx != NONE && e.dofs[t] != NONE && k <= e.dofs[t] {
-                            asm.hess[idx] += d.hess[s][t];
-                        }
-                    }
-                }
+            }
+            if order == Order::Full {
+                fused::scatter_hessian(e.dofs, &pattern.element_slots[ei], &d.hess, asm);
             }
         }
     }
@@ -114,6 +114,17 @@ impl<T: Density + Send + Sync> EnergyTerm for T {
         local_jet(self, e, local, order)
     }
 
+    fn applies_to(&self, part: Part) -> bool {
+        self.applies(part)
+    }
+
+    fn element_geometric(&self, e: &Element, g: &Geometry<f64>, order: Order) -> Option<GeoJet> {
+        if e.apex || !self.applies(e.part) {
+            return None;
+        }
+        self.geometric(e, g, order)
+    }
+
     fn element_values(&self, mesh: &Mesh, u: &[f64]) -> Vec<f64> {
         mesh.elements
             .iter()
@@ -122,10 +133,11 @@ impl<T: Density + Send + Sync> EnergyTerm for T {
     }
 }
 
-/// One element's local jet: the closed form pulled back where the term has
-/// one (all elements but the apex element), num-dual otherwise.
+/// One element's local jet: the value from [`Density::element`] in f64;
+/// derivatives from the closed form pulled back where the term has one (all
+/// elements but the apex element), from num-dual otherwise.
 fn local_jet<T: Density>(t: &T, e: &Element, local: &[f64; LOCAL], order: Order) -> LocalJet {
-    if !e.apex {
+    if order != Order::Value && !e.apex {
         if let Some(q) = t.geometric(e, &e.geometry(local), order) {
             return jet::pull_back(e, &q);
         }
