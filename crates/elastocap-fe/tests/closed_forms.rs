@@ -578,3 +578,23 @@ fn fused_assembly_matches_term_by_term() {
         }
     }
 }
+
+/// The branch-free geometry of the closed-form path is `Element::geometry`
+/// bit for bit on every element but the apex one.
+#[test]
+fn affine_geometry_is_element_geometry() {
+    for kind in ["sessile", "pendent"] {
+        let (mesh, mut u, _) = spherical_cap(&scene(kind), Layout::from_total(90), None).unwrap();
+        for (k, x) in u.iter_mut().enumerate() {
+            *x += 1e-3 * (k as f64 * 1.3).sin();
+        }
+        for e in mesh.elements.iter().filter(|e| !e.apex) {
+            let l = e.gather(&u);
+            let (a, b) = (
+                elastocap_fe::energy::jet::affine_geometry(e, &l),
+                e.geometry(&l),
+            );
+            assert_eq!((a.xa, a.xb, a.ra, a.rb), (b.xa, b.xb, b.ra, b.rb));
+        }
+    }
+}

@@ -28,7 +28,11 @@ pub fn add_terms(
     }
     for (ei, e) in mesh.elements.iter().enumerate() {
         let local = e.gather(u);
-        let g = e.geometry(&local);
+        let g = if e.apex {
+            e.geometry(&local)
+        } else {
+            super::jet::affine_geometry(e, &local)
+        };
         let jac = Jacobian::new(e);
         let mut hess = [[0.0; GEO]; GEO];
         let mut vars = 0;

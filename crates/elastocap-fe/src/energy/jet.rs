@@ -13,7 +13,7 @@
 //! (R/dR)^2 in the Hessian.
 
 use crate::assembly::Order;
-use crate::mesh::{Element, LOCAL};
+use crate::mesh::{Element, Geometry, LOCAL};
 
 /// Number of geometric variables: r_a, z_a, dr, dz, R_a, dR.
 pub const GEO: usize = 6;
@@ -97,6 +97,30 @@ impl GeoJet {
     }
 }
 
+/// `Element::geometry` in f64 for an element whose nodes are affine in its
+/// unknowns (not the apex element), without branches: the skipped terms
+/// are exact zeros (zero coefficients), so for finite unknowns every
+/// coordinate is the same number (up to the sign of a zero).
+pub fn affine_geometry(e: &Element, l: &[f64; LOCAL]) -> Geometry<f64> {
+    debug_assert!(!e.apex);
+    let mut g = Geometry {
+        xa: e.xa0,
+        xb: e.xb0,
+        ra: e.ra0,
+        rb: e.rb0,
+    };
+    for s in 0..LOCAL {
+        let v = l[s];
+        for c in 0..2 {
+            g.xa[c] += v * e.xa[s][c];
+            g.xb[c] += v * e.xb[s][c];
+        }
+        g.ra += v * e.ra[s];
+        g.rb += v * e.rb[s];
+    }
+    g
+}
+
 /// Value, gradient and Hessian of an element term in its local unknowns
 /// (entries of unused slots are zero).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,33 +140,26 @@ impl LocalJet {
     }
 }
 
-/// Row width of the pull-back's work arrays: LOCAL padded to an even
-/// number, so that the rows vectorize in pairs.
-const W: usize = LOCAL + 1;
-
-/// J, row i: d q_i / d l, padded: the element's affine map in geometric
-/// variables.
+/// The element's affine map in geometric variables, by local slot:
+/// `jt[s]` = J e_s = d q / d l_s.
 pub struct Jacobian {
-    rows: [[f64; W]; GEO],
+    jt: [[f64; GEO]; LOCAL],
 }
 
 impl Jacobian {
     pub fn new(e: &Element) -> Jacobian {
-        let mut rows = [[0.0; W]; GEO];
-        for s in 0..LOCAL {
-            let col = [
-                e.xa[s][0],
-                e.xa[s][1],
-                e.xb[s][0] - e.xa[s][0],
-                e.xb[s][1] - e.xa[s][1],
-                e.ra[s],
-                e.rb[s] - e.ra[s],
-            ];
-            for i in 0..GEO {
-                rows[i][s] = col[i];
-            }
+        Jacobian {
+            jt: std::array::from_fn(|s| {
+                [
+                    e.xa[s][0],
+                    e.xa[s][1],
+                    e.xb[s][0] - e.xa[s][0],
+                    e.xb[s][1] - e.xa[s][1],
+                    e.ra[s],
+                    e.rb[s] - e.ra[s],
+                ]
+            }),
         }
-        Jacobian { rows }
     }
 
     /// J^T grad over the first `vars` geometric variables.
@@ -163,43 +180,35 @@ impl Jacobian {
         }
     }
 
-    // innermost loops run over the (padded) local slots
     fn gradient_n<const N: usize>(&self, grad: &[f64; GEO]) -> [f64; LOCAL] {
-        let mut g = [0.0; W];
-        for i in 0..N {
-            for t in 0..W {
-                g[t] += grad[i] * self.rows[i][t];
-            }
-        }
-        std::array::from_fn(|t| g[t])
+        std::array::from_fn(|s| (0..N).map(|i| self.jt[s][i] * grad[i]).sum())
     }
 
     fn hessian_n<const N: usize>(&self, hess: &[[f64; GEO]; GEO]) -> [[f64; LOCAL]; LOCAL] {
-        // hj = H J, then J^T hj
-        let mut hj = [[0.0; W]; N];
-        for j in 0..N {
+        // hj[t] = H J e_t (H symmetric), h[s][t] = (J e_s) . hj[t], s <= t mirrored
+        let mut hj = [[0.0; N]; LOCAL];
+        for t in 0..LOCAL {
             for i in 0..N {
-                let h = hess[j][i];
-                for t in 0..W {
-                    hj[j][t] += h * self.rows[i][t];
+                let a = self.jt[t][i];
+                for j in 0..N {
+                    hj[t][j] += a * hess[i][j];
                 }
             }
         }
-        let mut h = [[0.0; W]; LOCAL];
-        for j in 0..N {
-            for s in 0..LOCAL {
-                let a = self.rows[j][s];
-                for t in 0..W {
-                    h[s][t] += a * hj[j][t];
-                }
+        let mut h = [[0.0; LOCAL]; LOCAL];
+        for s in 0..LOCAL {
+            for t in s..LOCAL {
+                let acc: f64 = (0..N).map(|j| self.jt[s][j] * hj[t][j]).sum();
+                h[s][t] = acc;
+                h[t][s] = acc;
             }
         }
-        std::array::from_fn(|s| std::array::from_fn(|t| h[s][t]))
+        h
     }
 }
 
 /// Pull a geometric jet back to the local unknowns: J^T grad, J^T H J.
-/// Unused slots have zero columns in J and get zeros.
+/// Unused slots have zero columns in J and get zeros (finite jets).
 pub fn pull_back(e: &Element, q: &GeoJet) -> LocalJet {
     let mut out = LocalJet::zero();
     out.value = q.value;

@@ -8,10 +8,12 @@
 //! in closed form ([`Density::geometric`]); these are pulled back to the
 //! local unknowns exactly ([`jet`]) and are then used everywhere except on
 //! the apex element (its apex is a nonlinear function of nodes 1 and 2).
-//! [`AutoDiff`] forces the num-dual path, the reference. The blanket
-//! [`EnergyTerm`] impl adds either into an [`Assembly`]. Every term's
-//! derivatives are checked against finite differences and the closed forms
-//! against num-dual in tests.
+//! [`AutoDiff`] forces the num-dual path, the reference. Values alone
+//! (`Order::Value`) always come from [`Density::element`] in f64. The
+//! blanket [`EnergyTerm`] impl adds a term into an [`Assembly`];
+//! [`add_terms`] adds several with one Hessian pull-back per element. Every
+//! term's derivatives are checked against finite differences and the closed
+//! forms against num-dual and a quadrature reference in tests.
 
 pub mod autodiff;
 pub mod drop_surface;
@@ -66,11 +68,15 @@ pub trait EnergyTerm: Send + Sync {
     /// Value and derivatives up to `order` of one element's contribution
     /// with respect to its local unknowns (zero where the term does not apply).
     fn element_jet(&self, e: &Element, local: &[f64; LOCAL], order: Order) -> LocalJet;
-    /// Whether elements of `part` carry this term.
-    fn applies_to(&self, part: Part) -> bool;
+    /// Whether elements of `part` may carry this term (default: all).
+    fn applies_to(&self, _part: Part) -> bool {
+        true
+    }
     /// The closed form in geometric variables of element `e` at geometry
-    /// `g` (None: the term has none, or `e` is the apex element).
-    fn element_geometric(&self, e: &Element, g: &Geometry<f64>, order: Order) -> Option<GeoJet>;
+    /// `g` (None, the default: the term has none, or `e` is the apex element).
+    fn element_geometric(&self, _e: &Element, _g: &Geometry<f64>, _order: Order) -> Option<GeoJet> {
+        None
+    }
 }
 
 impl<T: Density + Send + Sync> EnergyTerm for T {
@@ -137,12 +143,17 @@ impl<T: Density + Send + Sync> EnergyTerm for T {
 /// derivatives from the closed form pulled back where the term has one (all
 /// elements but the apex element), from num-dual otherwise.
 fn local_jet<T: Density>(t: &T, e: &Element, local: &[f64; LOCAL], order: Order) -> LocalJet {
-    if order != Order::Value && !e.apex {
-        if let Some(q) = t.geometric(e, &e.geometry(local), order) {
+    let mut out = LocalJet::zero();
+    if !e.apex {
+        let g = jet::affine_geometry(e, local);
+        if order == Order::Value {
+            out.value = t.element(e, &g);
+            return out;
+        }
+        if let Some(q) = t.geometric(e, &g, order) {
             return jet::pull_back(e, &q);
         }
     }
-    let mut out = LocalJet::zero();
     match order {
         Order::Value => out.value = t.element(e, &e.geometry(local)),
         Order::Gradient => {
