@@ -15,7 +15,7 @@ pub enum Order {
 }
 
 /// The Hessian's sparsity pattern (upper triangle, CSC) with, for every
-/// element, the value slot of each local pair (s, t) with dofs[s] <= dofs[t].
+/// element, the value slot of each local pair `(s, t)` with `dofs[s] <= dofs[t]`.
 #[derive(Debug, Clone)]
 pub struct HessianPattern {
     pub n: usize,
