@@ -11,17 +11,17 @@
 //!   psi_ab = sigma/2 (S0 - S1),
 //!   psi_bb = sigma/2 (S0 + (1 - 2 sigma) S1),
 //! S0 = sum sigma^2j/(2j+1) = atanh(sigma)/sigma, S1 = sum sigma^2j/(2j+3) =
-//! (S0 - 1)/sigma^2: positive series, summed for sigma <= 1/2 (rho <= 2,
-//! every element of the meshes built here), closed form above.
+//! (S0 - 1)/sigma^2: positive series, summed for |sigma| <= 1/2 (-2/3 <=
+//! rho <= 2, every element of the meshes built here), closed form beyond.
 
 use num_dual::{Dual2_64, DualNum};
 
-/// psi_aa, psi_ab, psi_bb at rho = (R_b - R_a)/R_a > 0, generic so that
+/// psi_aa, psi_ab, psi_bb at rho = (R_b - R_a)/R_a > -1, generic so that
 /// their rho-derivatives come from dual numbers.
 pub fn hoop_weights<D: DualNum<Primitive = f64> + Copy>(rho: D) -> [D; 3] {
     let sigma = rho / (rho + 2.0);
     let s = sigma.re();
-    let (s0, s1) = if s <= 0.5 {
+    let (s0, s1) = if s.abs() <= 0.5 {
         let x = sigma * sigma;
         let n = series_terms(x.re());
         // Horner from the last term
@@ -51,7 +51,7 @@ pub fn hoop_weights<D: DualNum<Primitive = f64> + Copy>(rho: D) -> [D; 3] {
 pub fn hoop_weights_jet(rho: f64) -> [Dual2_64; 3] {
     let q = 1.0 / (rho + 2.0);
     let s = rho * q;
-    if s > 0.5 {
+    if s.abs() > 0.5 {
         return hoop_weights(Dual2_64::from_re(rho).derivative());
     }
     // sigma(rho) and its derivatives: 2/(rho+2)^2, -4/(rho+2)^3
@@ -150,7 +150,9 @@ mod tests {
     /// The Horner jet against dual numbers through the generic weights.
     #[test]
     fn weights_jet_matches_dual_numbers() {
-        for rho in [1e-12, 1e-6, 1e-3, 0.05, 0.3, 1.0, 1.9, 2.0, 2.5, 10.0] {
+        for rho in [
+            -0.8, -0.3, 1e-12, 1e-6, 1e-3, 0.05, 0.3, 1.0, 1.9, 2.0, 2.5, 10.0,
+        ] {
             let a = hoop_weights_jet(rho);
             let b = hoop_weights(Dual2_64::from_re(rho).derivative());
             for k in 0..3 {
@@ -171,7 +173,8 @@ mod tests {
     fn weights_match_quadrature() {
         let nodes = gauss_legendre(40);
         for rho in [
-            1e-12, 1e-6, 1e-4, 0.01, 0.1, 0.3, 0.9, 1.0, 1.9, 2.0, 2.000001, 3.0, 5.0, 10.0,
+            -0.9, -0.7, -0.6, -0.1, -1e-6, 1e-12, 1e-6, 1e-4, 0.01, 0.1, 0.3, 0.9, 1.0, 1.9, 2.0,
+            2.000001, 3.0, 5.0, 10.0,
         ] {
             let w = hoop_weights(rho);
             let mut q = [0.0; 3];
@@ -183,7 +186,8 @@ mod tests {
             }
             for k in 0..3 {
                 assert!(
-                    (w[k] - q[k]).abs() <= 1e-15 * q[k],
+                    // (inverted elements, rho < -1/2, are not met in practice)
+                    (w[k] - q[k]).abs() <= if rho < -0.5 { 1e-14 } else { 1e-15 } * q[k].abs(),
                     "rho {rho}: weight {k} {} vs {}",
                     w[k],
                     q[k]
