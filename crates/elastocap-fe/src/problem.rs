@@ -88,6 +88,11 @@ impl Problem {
         &self.terms
     }
 
+    /// The volume of the constraint (5.2), as a term.
+    pub fn volume_term(&self) -> &Volume {
+        &self.volume
+    }
+
     /// E (all energy terms) at u.
     pub fn energy(&self, mesh: &Mesh, u: &[f64], pattern: &HessianPattern, order: Order) -> Assembly {
         let mut a = Assembly::new(pattern, order);

@@ -114,3 +114,11 @@ pub fn spherical_cap(
     let p = 2.0 * beta + problem.omega2 * z_apex;
     Ok((mesh, u, p))
 }
+
+/// The default cap state of `scene` on `layout` (its own mesh family): the
+/// starting point tests and benchmarks differentiate and time at.
+pub fn cap_state(scene: &elastocap_model::Scene, layout: Layout) -> (Mesh, Vec<f64>, f64) {
+    let problem = Problem::new(scene);
+    let family = MeshFamily::new(layout, reference_radius(&problem));
+    spherical_cap(&problem, layout, family, None).expect("the scene's cap fits")
+}
