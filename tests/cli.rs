@@ -223,3 +223,180 @@ fn bounded_work_ends_with_a_status_and_the_last_residual() {
         assert!(v["kkt_residual"].as_f64().unwrap().is_finite());
     }
 }
+
+/// Issue 8 item 6: the smaller dishonesties of main, each fixed.
+#[test]
+fn family_ranges_are_bounded_and_rows_carry_their_status() {
+    for bad in ["1e-300:0.35:2", "0.3:0.999999999:2", "0.3:0.4:100000000"] {
+        let out = elastocap()
+            .args(["family", "--contact-reference", bad])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+    }
+    let out = elastocap()
+        .args(["family", "--contact-reference", "0.01:0.99:6", "--json"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for m in v.as_array().unwrap() {
+        assert!(m["status"].is_string() && m["volume"].is_number());
+        let converged = m["status"] == "converged";
+        // a member that did not converge shows no numbers as if it had
+        assert_eq!(m["theta_d_deg"].is_number(), converged, "{m}");
+        // the shooting column is the member with the same A
+        if let Some(a) = m["shooting_contact_reference"].as_f64() {
+            assert!((a - m["contact_reference"].as_f64().unwrap()).abs() < 1e-8);
+        }
+    }
+}
+
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = elastocap()
+        .args(["family", "--contact-reference", "0.34:0.37:30"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 64];
+    child
+        .stdout
+        .as_mut()
+        .unwrap()
+        .read_exact(&mut first)
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn shooting_reports_no_fake_inertia_and_all_branches_lists_each_point_once() {
+    let out = elastocap().args(["shoot", "--json"]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["kkt_negative_eigenvalues"].is_null() && v["elements"].is_null());
+    assert!(v["errors"]["theta_d_deg"].is_number());
+    let scene = data("pendent.toml");
+    let out = elastocap()
+        .args([
+            "solve",
+            "--all-branches",
+            "--json",
+            "--elements",
+            "100",
+            &scene,
+        ])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let pts = v.as_array().unwrap();
+    for (i, a) in pts.iter().enumerate() {
+        for b in &pts[i + 1..] {
+            let (ta, tb) = (
+                a["theta_d_deg"].as_f64().unwrap(),
+                b["theta_d_deg"].as_f64().unwrap(),
+            );
+            assert!(
+                (ta - tb).abs() > 1e-2,
+                "one stationary point listed twice: {ta} {tb}"
+            );
+        }
+    }
+    // --profile with --all-branches is refused, not ignored
+    let out = elastocap()
+        .args([
+            "solve",
+            "--all-branches",
+            "--profile",
+            "/tmp/never.csv",
+            &scene,
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn refusals_read_well() {
+    let dir = scratch_dir("refusals");
+    // a tiny V_max is printed with its digits, not as 0.000000
+    let path = dir.join("tiny-vmax.toml");
+    std::fs::write(
+        &path,
+        "kind = \"pendent\"\n[drop]\nvolume = 0.1\n[membrane]\npretension = 1.5\n[surface]\ngamma_sv = 0.25\nyoung_angle_deg = 160\n[gravity]\nomega2 = 100\n",
+    )
+    .unwrap();
+    let out = elastocap().arg("solve").arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        err.contains("V_max = 4.") && err.contains("e-5") && !err.contains("0.000000"),
+        "{err}"
+    );
+    // a huge drop is a physical outcome, not "too large for a cap guess"
+    let path = dir.join("huge.toml");
+    std::fs::write(
+        &path,
+        "kind = \"sessile\"\n[drop]\nvolume = 1e6\n[membrane]\npretension = 1.5\n",
+    )
+    .unwrap();
+    let out = elastocap()
+        .args(["solve", "--json"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["reason"]["reason"], "reaches_clamp", "{v}");
+    // a float where a count belongs is shown as written
+    let path = dir.join("float-count.toml");
+    std::fs::write(
+        &path,
+        "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n[mesh]\nelements = 400.0\n",
+    )
+    .unwrap();
+    let out = elastocap().arg("solve").arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("400.0"));
+    // an endless file is refused at once
+    if std::path::Path::new("/dev/zero").exists() {
+        let t = std::time::Instant::now();
+        let out = elastocap().args(["solve", "/dev/zero"]).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        assert!(t.elapsed().as_secs_f64() < 5.0);
+    }
+}
+
+#[test]
+fn verify_passes_on_every_shipped_scene_with_an_equilibrium() {
+    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(data(""))
+        .unwrap()
+        .chain(std::fs::read_dir(data("hard")).unwrap())
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    for f in files {
+        let Ok(scene) = elastocap_model::Scene::from_file(&f) else {
+            continue; // the catalog's refused scenes
+        };
+        let (sol, _) = elastocap_fe::solve(&scene).unwrap();
+        let out = elastocap().arg("verify").arg(&f).output().unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        if sol.converged() {
+            assert!(out.status.success(), "{}: {text}", f.display());
+        } else {
+            assert!(
+                text.contains("same physical reason"),
+                "{}: {text}",
+                f.display()
+            );
+        }
+    }
+}

@@ -25,7 +25,9 @@ pub fn scene_with(
 pub const YOUNG75: &str = "[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 75\n";
 
 pub fn solve_n(scene: &Scene, elements: usize) -> (Solution, Report) {
-    let s = scene.with_elements(elements).expect("element count in range");
+    let s = scene
+        .with_elements(elements)
+        .expect("element count in range");
     let mut solver = Solver::new(Settings::default()).expect("default settings");
     let sol = solver.solve(&s).expect("solve starts");
     assert!(
@@ -56,4 +58,92 @@ pub fn diffs(fe: &elastocap_model::Report, sh: &elastocap_model::Report) -> [f64
         rel(fe.t_dm, sh.t_dm),
         rel(fe.contact_radius, sh.contact_radius),
     ]
+}
+
+/// A small deterministic generator (64-bit LCG), for seeded scene grids.
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    pub fn next(&mut self) -> u64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        self.0 >> 33
+    }
+    pub fn pick<T: Copy>(&mut self, xs: &[T]) -> T {
+        xs[(self.next() as usize) % xs.len()]
+    }
+}
+
+/// The random grid of issue 8: kinds x V in {1e-4 .. 0.2} x T in {1.05 .. 1e3}
+/// x gamma_sv in {0 .. 2} x Young angle in {20 .. 160} x omega2 in {none, 1
+/// .. 100}, `n` valid scenes from `seed` at `elements` elements.
+pub fn random_grid(seed: u64, n: usize, elements: usize) -> Vec<(String, Scene)> {
+    let mut rng = Lcg(seed);
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let kind = rng.pick(&["sessile", "pendent"]);
+        let v = rng.pick(&[1e-4, 1e-3, 0.01, 0.05, 0.1, 0.2]);
+        let t = rng.pick(&[1.05, 1.5, 3.0, 10.0, 100.0, 1e3]);
+        let g = rng.pick(&[0.0, 0.25, 0.5, 1.0, 2.0]);
+        let y = rng.pick(&[20.0, 45.0, 75.0, 90.0, 120.0, 160.0]);
+        let w = rng.pick(&[None, Some(1.0), Some(10.0), Some(30.0), Some(100.0)]);
+        let mut text = format!(
+            "kind = \"{kind}\"\n[drop]\nvolume = {v}\n[membrane]\npretension = {t}\n[surface]\ngamma_sv = {g}\nyoung_angle_deg = {y}\n[mesh]\nelements = {elements}\n[solver]\ntime_limit_s = 30\n"
+        );
+        if let Some(w) = w {
+            text.push_str(&format!("[gravity]\nomega2 = {w}\n"));
+        }
+        // combinations the validator refuses (compression, gamma_sl < 0) are skipped
+        if let Ok(s) = Scene::from_toml_str(&text) {
+            out.push((format!("{kind} V={v} T0={t} gsv={g} Y={y} omega2={w:?}"), s));
+        }
+    }
+    out
+}
+
+/// Both solvers on `scene`: `Ok` when they agree (both equilibria within
+/// the error estimates, or both refusing with the same typed reason),
+/// `Err` with what differs.
+pub fn solvers_agree(scene: &Scene) -> Result<String, String> {
+    let (sol, fe) = elastocap_fe::solve(scene).map_err(|e| format!("FE error {e}"))?;
+    let sh = elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default());
+    match (sol.converged(), sh) {
+        (true, Ok(sh)) => {
+            let bad: Vec<String> = elastocap::compare::compare(&fe, &sh)
+                .iter()
+                .filter(|r| !r.pass)
+                .map(|r| {
+                    format!(
+                        "{}: |d| {:.2e} > {:.2e}",
+                        r.quantity, r.difference, r.allowed
+                    )
+                })
+                .collect();
+            if bad.is_empty() {
+                Ok("both converged and agree".into())
+            } else {
+                Err(bad.join("; "))
+            }
+        }
+        (false, Err(e)) => {
+            let (a, b) = (
+                sol.reason.as_ref().map(|r| r.name()),
+                e.reason().map(|r| r.name()),
+            );
+            match (a, b) {
+                (Some(x), Some(y)) if x == y => Ok(format!("both refuse: {x}")),
+                _ => Err(format!(
+                    "FE {} {:?} vs shooting {:?} ({e})",
+                    sol.status, a, b
+                )),
+            }
+        }
+        (true, Err(e)) => Err(format!("only the FE converged; shooting: {e}")),
+        (false, Ok(_)) => Err(format!(
+            "only shooting converged; FE: {} {:?} {:?}",
+            sol.status, sol.reason, sol.checks_failed
+        )),
+    }
 }

@@ -170,7 +170,10 @@ fn neumann_triangle_at_the_edge_of_closing() {
     assert!(elastocap_model::zero_gravity::solve(&s).is_err());
     let sol = solve_at(&s, 400);
     assert_eq!(sol.status, Status::NoEquilibrium);
-    assert!(matches!(sol.reason, Some(NoEquilibrium::NeumannOpen { .. })));
+    assert!(matches!(
+        sol.reason,
+        Some(NoEquilibrium::NeumannOpen { .. })
+    ));
 }
 
 #[test]

@@ -457,7 +457,10 @@ fn assert_valid(s: &Scene, text: &str) {
         "accepted {s:?} from\n{text}"
     );
     assert!(s.volume() > 0.0 && s.mechanical_pretension() > 0.0, "{s:?}");
-    assert!(s.elements() >= elastocap_model::scene::MIN_ELEMENTS, "{s:?}");
+    assert!(
+        s.elements() >= elastocap_model::scene::MIN_ELEMENTS,
+        "{s:?}"
+    );
     assert!((s.gamma_sv() - s.gamma_sl()).abs() < 1.0, "{s:?}");
     // and it round-trips
     assert_eq!(Scene::from_toml_str(&s.to_toml_string()).as_ref(), Ok(s));

@@ -27,7 +27,9 @@ pub fn check(sol: &Solution) -> Vec<CheckFailure> {
     let mut failed = Vec::new();
     let pb = &sol.problem;
     let pat = HessianPattern::new(&sol.mesh);
-    let v = pb.liquid_volume(&sol.mesh, &sol.u, &pat, Order::Value).value;
+    let v = pb
+        .liquid_volume(&sol.mesh, &sol.u, &pat, Order::Value)
+        .value;
     let dv = (v - pb.target_volume).abs() / pb.target_volume;
     if !(dv <= VOLUME_TOLERANCE) {
         failed.push(CheckFailure {

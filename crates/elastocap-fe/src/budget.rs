@@ -38,4 +38,3 @@ impl Clock {
         self.left() == 0 || Instant::now() > self.deadline
     }
 }
-

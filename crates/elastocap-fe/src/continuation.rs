@@ -11,11 +11,11 @@ use std::sync::Arc;
 use elastocap_model::{NoEquilibrium, Parameter, Scene};
 use elastocap_path::{Branch, End, Options, Plane};
 
+pub(crate) use crate::budget::Clock;
 use crate::coords::BranchCoords;
 use crate::initial_guess::{self, GuessError};
 use crate::linear::Inertia;
 use crate::mesh::{Layout, Mesh, MeshFamily};
-pub(crate) use crate::budget::Clock;
 use crate::newton::{bordered_inertia, kkt_point, newton, run, solution, Cache, Limits, Outcome};
 use crate::plane_corrector;
 use crate::problem::Problem;
@@ -28,6 +28,9 @@ pub(crate) const STEP_ITERATIONS: usize = 30;
 /// Volumes tried for the easy start (halving each time), and the Newton
 /// iterations each attempt may take.
 const EASY_ATTEMPTS: usize = 30;
+/// The volume at which Neumann's triangle is probed in the zero-gravity
+/// closed form (the shooting solver's start volume).
+const NEUMANN_PROBE_VOLUME: f64 = 2e-3;
 const EASY_ITERATIONS: usize = 60;
 
 /// A state on a branch.
@@ -58,15 +61,23 @@ pub(crate) struct FeBranch<'a> {
 }
 
 impl FeBranch<'_> {
-    fn state(&mut self, problem: &Problem, mesh: Mesh, u: Vec<f64>, p: f64, lambda: f64) -> FeState {
+    fn state(
+        &mut self,
+        problem: &Problem,
+        mesh: Mesh,
+        u: Vec<f64>,
+        p: f64,
+        lambda: f64,
+    ) -> FeState {
         let pt = kkt_point(problem, &self.cache.pattern, &mesh, &u, p, None);
-        let inertia = bordered_inertia(&mut self.cache.ldlt, &self.cache.pattern, &pt.w, &pt.v.grad)
-            .map(|x| x.2)
-            .unwrap_or(Inertia {
-                positive: 0,
-                negative: 0,
-                zero: self.cache.pattern.n + 1,
-            });
+        let inertia =
+            bordered_inertia(&mut self.cache.ldlt, &self.cache.pattern, &pt.w, &pt.v.grad)
+                .map(|x| x.2)
+                .unwrap_or(Inertia {
+                    positive: 0,
+                    negative: 0,
+                    zero: self.cache.pattern.n + 1,
+                });
         FeState {
             mesh,
             u,
@@ -227,6 +238,35 @@ fn contact_radius(mesh: &Mesh, u: &[f64]) -> f64 {
     u[mesh.layout.r_t()]
 }
 
+/// The largest parameter value of a branch approaching a turning point,
+/// from the accepted (p, value) states: when |d value / dp| has fallen to
+/// less than half of its earlier size, the maximum of the parabola
+/// value(p) through the last three states; `None` otherwise.
+fn fold_estimate(trail: &[(f64, f64)]) -> Option<f64> {
+    let n = trail.len();
+    if n < 4 {
+        return None;
+    }
+    let slope = |i: usize| (trail[i + 1].1 - trail[i].1) / (trail[i + 1].0 - trail[i].0);
+    let (early, late) = (slope(n - 4).abs(), slope(n - 2).abs());
+    if late.is_nan() || late >= 0.5 * early {
+        return None;
+    }
+    let [(x0, y0), (x1, y1), (x2, y2)] = [trail[n - 3], trail[n - 2], trail[n - 1]];
+    let d01 = (y1 - y0) / (x1 - x0);
+    let d12 = (y2 - y1) / (x2 - x1);
+    let c2 = (d12 - d01) / (x2 - x0);
+    let c1 = d01 - c2 * (x0 + x1);
+    let c0 = y0 - c1 * x0 - c2 * x0 * x0;
+    let top = if c2 * (y2 - y0).signum() < 0.0 {
+        let p = -c1 / (2.0 * c2);
+        c0 + c1 * p + c2 * p * p
+    } else {
+        return None;
+    };
+    (top.is_finite() && (top - y2) * (y2 - y0).signum() >= 0.0).then_some(top)
+}
+
 /// Walk parameter `param` (in ln) from `start` (solved at `from`) to `to`
 /// with the other scene data of `base`; where the natural path stalls,
 /// pseudo-arclength confirms and locates the fold, or the contact radius
@@ -258,9 +298,24 @@ fn walk(
         last_iterations: 0,
     };
     let (l0, l1) = (from.ln(), to.ln());
-    let start = FeState { lambda: l0, ..start };
-    let path = elastocap_path::follow_natural(&mut branch, start.clone(), l0, &[l1], &stage_options(), true);
+    let start = FeState {
+        lambda: l0,
+        ..start
+    };
+    let path = elastocap_path::follow_natural(
+        &mut branch,
+        start.clone(),
+        l0,
+        &[l1],
+        &stage_options(),
+        true,
+    );
     let steps = path.points.len();
+    // (p, parameter) of the accepted states, for the fold's fallback estimate
+    let trail: Vec<(f64, f64)> = std::iter::once(&start)
+        .chain(path.points.iter().map(|q| &q.state))
+        .map(|st| (st.p, value(st.lambda)))
+        .collect();
     let last = path.points.last().map(|p| p.state.clone()).unwrap_or(start);
     let scene_of = |l: f64| scene_at(l).unwrap_or_else(|| base.clone());
     match path.end {
@@ -312,7 +367,14 @@ fn walk(
                 ..Options::default()
             };
             branch.require_stable = false;
-            let arc = elastocap_path::follow_arclength(&mut branch, last.clone(), last.lambda, &[l1], &opts, false);
+            let arc = elastocap_path::follow_arclength(
+                &mut branch,
+                last.clone(),
+                last.lambda,
+                &[l1],
+                &opts,
+                false,
+            );
             if settings.verbose() {
                 eprintln!(
                     "arclength from {param} = {}: {:?} after {} steps, {} points, {} folds",
@@ -373,6 +435,27 @@ fn walk(
                     steps,
                 };
             }
+            // the arclength corrector could not go on: the natural path's own
+            // evidence of a turning point, d(parameter)/dp -> 0
+            if let Some(limit) = fold_estimate(&trail) {
+                let problem = Problem::new(&scene_of(last.lambda));
+                let mechanism = NoEquilibrium::fold_mechanism(
+                    base.kind(),
+                    wrapped(&problem, &last.mesh, &last.u, last.p),
+                );
+                return Walk {
+                    scene: scene_of(last.lambda),
+                    state: last,
+                    reason: Some(NoEquilibrium::Fold {
+                        parameter: param,
+                        limit,
+                        requested,
+                        mechanism,
+                    }),
+                    status: Status::NoEquilibrium,
+                    steps,
+                };
+            }
             Walk {
                 scene: scene_of(last.lambda),
                 state: last,
@@ -404,6 +487,20 @@ pub(crate) fn from_easier(
     clock: &Clock,
 ) -> Result<Solution, SolveError> {
     let scene = problem.scene().clone();
+    // Neumann's triangle open for every drop the membrane can carry at this
+    // pre-tension (the zero-gravity family at a small volume, as the
+    // shooting solver starts): no path can reach the scene
+    let small = scene.with_volume(scene.volume().min(NEUMANN_PROBE_VOLUME))?;
+    if let Err(elastocap_model::zero_gravity::ZeroGravityError::TriangleOpen) =
+        elastocap_model::zero_gravity::solve(&small)
+    {
+        let mut sol = unreached(problem.clone(), layout, family, Status::NoEquilibrium);
+        sol.reason = Some(NoEquilibrium::NeumannOpen {
+            t_wm: problem.t0m + problem.gamma_wet,
+            t_dm: problem.t0m + problem.gamma_dry,
+        });
+        return Ok(sol);
+    }
     let gsv = scene.gamma_sv();
     let t0m = problem.t0m;
     let t0m_easy = t0m.max(0.5);
@@ -470,7 +567,9 @@ pub(crate) fn from_easier(
         });
     };
     let cache = slot.as_mut().expect("cache");
-    let easy_scene = scene.with_pretension(easy_pretension)?.with_volume(v_easy)?;
+    let easy_scene = scene
+        .with_pretension(easy_pretension)?
+        .with_volume(v_easy)?;
     let record = Continuation {
         from_volume: v_easy,
         from_pretension: easy_pretension,
@@ -480,7 +579,9 @@ pub(crate) fn from_easier(
         target_pretension: scene.pretension(),
         steps: 0,
     };
-    Ok(walk_to(settings, problem, cache, clock, state, easy_scene, record))
+    Ok(walk_to(
+        settings, problem, cache, clock, state, easy_scene, record,
+    ))
 }
 
 /// Resume a walk that stopped on a coarser mesh, from `start` (a minimum
@@ -505,7 +606,15 @@ pub(crate) fn resume(
         kkt_residual: start.kkt_residual,
         iterations: 0,
     };
-    walk_to(settings, problem, cache, clock, state, start.scene().clone(), record)
+    walk_to(
+        settings,
+        problem,
+        cache,
+        clock,
+        state,
+        start.scene().clone(),
+        record,
+    )
 }
 
 /// Walk from `state` at scene `at` to `problem`'s scene: the pre-tension
@@ -528,14 +637,32 @@ fn walk_to(
     if at.pretension() != scene.pretension() {
         let base = at.clone();
         let (from, to) = (at.pretension() - 2.0 * gsv, scene.pretension() - 2.0 * gsv);
-        let w = walk(settings, cache, clock, &base, Parameter::Pretension, state, from, to);
+        let w = walk(
+            settings,
+            cache,
+            clock,
+            &base,
+            Parameter::Pretension,
+            state,
+            from,
+            to,
+        );
         steps += w.steps;
         (state, at, status, reason) = (w.state, w.scene, w.status, w.reason);
     }
     // stage 2: the volume
     if status == Status::Converged && at.volume() != scene.volume() {
         let base = at.clone();
-        let w = walk(settings, cache, clock, &base, Parameter::Volume, state, at.volume(), scene.volume());
+        let w = walk(
+            settings,
+            cache,
+            clock,
+            &base,
+            Parameter::Volume,
+            state,
+            at.volume(),
+            scene.volume(),
+        );
         steps += w.steps;
         (state, at, status, reason) = (w.state, w.scene, w.status, w.reason);
     }
@@ -573,14 +700,19 @@ fn walk_to(
 
 /// A solution standing for "nothing reached": the flat membrane with the
 /// smallest cap the layout can carry, never reported as an equilibrium.
-fn unreached(problem: Arc<Problem>, layout: Layout, family: MeshFamily, status: Status) -> Solution {
+fn unreached(
+    problem: Arc<Problem>,
+    layout: Layout,
+    family: MeshFamily,
+    status: Status,
+) -> Solution {
     let small = problem
         .scene()
         .with_volume(elastocap_model::scene::MIN_VOLUME.max(1e-6))
         .map(|s| Problem::new(&s))
         .unwrap_or_else(|_| Problem::new(problem.scene()));
-    let (mesh, u, p) = initial_guess::spherical_cap(&small, layout, family, None)
-        .expect("a tiny cap fits");
+    let (mesh, u, p) =
+        initial_guess::spherical_cap(&small, layout, family, None).expect("a tiny cap fits");
     let n = layout.n_unknowns();
     let pattern = crate::assembly::HessianPattern::new(&mesh);
     let energy = problem
@@ -633,4 +765,3 @@ pub(crate) fn solution_from_state(problem: Arc<Problem>, s: FeState) -> Solution
         None,
     )
 }
-

@@ -2,7 +2,7 @@
 //! constrained minimum of the free energy H_T (5.1)–(5.3), by finite
 //! elements and Newton's method on a sparse KKT system.
 //!
-//! One direction of flow: a [`Scene`](elastocap_model::Scene) becomes a
+//! One direction of flow: an [`elastocap_model::Scene`] becomes a
 //! [`Problem`] once (its energy terms, its membrane law); the [`Solver`]
 //! turns a problem into a [`Solution`] (with its [`Status`], acceptance
 //! checks and error estimate); [`report`] and [`profile`] read solutions.
@@ -38,6 +38,8 @@
 
 // Element and sparse loops index several arrays with one counter.
 #![allow(clippy::needless_range_loop)]
+// `!(x <= allowed)` on purpose: a NaN fails the check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod acceptance;
 pub mod branches;

@@ -133,7 +133,15 @@ impl Solver {
                 Walked::Stalled(last) => {
                     // pseudo-arclength from the last minimum: a fold, or nothing
                     let remaining: Vec<f64> = request.values[k..].to_vec();
-                    let arc = self.arclength(scene, p, &last, &remaining, request, &to_internal, &from_internal)?;
+                    let arc = self.arclength(
+                        scene,
+                        p,
+                        &last,
+                        &remaining,
+                        request,
+                        &to_internal,
+                        &from_internal,
+                    )?;
                     if let Some(f) = arc.folds.first() {
                         let reason = NoEquilibrium::Fold {
                             parameter: p,
@@ -151,7 +159,7 @@ impl Solver {
                     // the targets the arclength path landed on before the fold
                     let landed = arc.points.len();
                     path.points.extend(arc.points);
-                    k += landed.max(0);
+                    k += landed;
                     if landed == 0 {
                         let reason = fold_limit.as_ref().map(|f| f.1.clone());
                         path.points.push(PathPoint {
@@ -210,7 +218,14 @@ impl Solver {
             max_step: 1.0,
             ..Options::default()
         };
-        let walk = elastocap_path::follow_natural(&mut branch, start.clone(), l0, &[to_internal(v)], &opts, true);
+        let walk = elastocap_path::follow_natural(
+            &mut branch,
+            start.clone(),
+            l0,
+            &[to_internal(v)],
+            &opts,
+            true,
+        );
         self.put_cache(cache);
         Ok(match walk.end {
             End::Reached => Walked::Reached(walk.points.last().expect("reached").state.clone()),
@@ -240,7 +255,9 @@ impl Solver {
             .values
             .iter()
             .map(|&v| to_internal(v))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x), b.max(x))
+            });
         let opts = Options {
             first_step: 0.02,
             min_step: 1e-7,

@@ -94,7 +94,13 @@ impl Problem {
     }
 
     /// E (all energy terms) at u.
-    pub fn energy(&self, mesh: &Mesh, u: &[f64], pattern: &HessianPattern, order: Order) -> Assembly {
+    pub fn energy(
+        &self,
+        mesh: &Mesh,
+        u: &[f64],
+        pattern: &HessianPattern,
+        order: Order,
+    ) -> Assembly {
         let mut a = Assembly::new(pattern, order);
         for t in &self.terms {
             t.add_to(mesh, u, pattern, &mut a);

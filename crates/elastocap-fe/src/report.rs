@@ -33,9 +33,11 @@ pub fn report(sol: &Solution) -> Report {
     // the spread of the mechanical tension over the membrane: (2.12) says
     // uniform for an equibiaxial (I2) law
     let els = membrane_elements(pb, &sol.mesh, &sol.u);
-    let (mn, mx) = els.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-        (a.min(x.t_s), b.max(x.t_s))
-    });
+    let (mn, mx) = els
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x.t_s), b.max(x.t_s))
+        });
     let tm_variation = if pb.law.equibiaxial() {
         (mx - mn) / t_m
     } else {

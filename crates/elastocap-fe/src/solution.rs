@@ -82,7 +82,8 @@ impl Continuation {
     }
     /// True when the path reached the requested scene.
     pub fn reached(&self) -> bool {
-        self.reached_volume == self.target_volume && self.reached_pretension == self.target_pretension
+        self.reached_volume == self.target_volume
+            && self.reached_pretension == self.target_pretension
     }
 }
 

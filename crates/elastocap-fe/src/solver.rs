@@ -307,7 +307,16 @@ impl Solver {
         let family = MeshFamily::new(start.mesh.layout, initial_guess::reference_radius(&problem));
         let (mesh, u) = remesh(&start.mesh, &start.u, family);
         let mut cache = self.cache_for(&mesh)?;
-        let out = run(&self.settings, &problem, &mut cache, &clock, frozen, mesh, u, start.p);
+        let out = run(
+            &self.settings,
+            &problem,
+            &mut cache,
+            &clock,
+            frozen,
+            mesh,
+            u,
+            start.p,
+        );
         self.cache = Some(cache);
         let mut sol = solution(problem.clone(), out, frozen);
         sol.iterations = clock.used();
@@ -343,7 +352,16 @@ impl Solver {
                 Some(c) if c.layout == layout => c,
                 _ => Cache::new(&m)?,
             };
-            let o = run(&settings, &sol.problem, &mut cache, clock, sol.frozen_contact_reference, m, v, p);
+            let o = run(
+                &settings,
+                &sol.problem,
+                &mut cache,
+                clock,
+                sol.frozen_contact_reference,
+                m,
+                v,
+                p,
+            );
             self.companions[k].cache = Some(cache);
             let s = solution(sol.problem.clone(), o, sol.frozen_contact_reference);
             if !s.converged() {
@@ -388,7 +406,11 @@ impl Solver {
         let mut solved: Vec<Solution> = Vec::new();
         for (k, &layout) in levels.iter().enumerate() {
             let finest_level = k + 1 == levels.len();
-            let mut slot = if finest_level { self.cache.take() } else { None };
+            let mut slot = if finest_level {
+                self.cache.take()
+            } else {
+                None
+            };
             let mut analyses = 0;
             let start = match solved.last() {
                 Some(prev) => {
@@ -475,7 +497,16 @@ impl Solver {
             } else {
                 Cache::new(&m)?
             };
-            let out = run(&self.settings, &reached, &mut cache, clock, None, m, v, sol.p);
+            let out = run(
+                &self.settings,
+                &reached,
+                &mut cache,
+                clock,
+                None,
+                m,
+                v,
+                sol.p,
+            );
             let next = solution(reached.clone(), out, None);
             if !next.converged() {
                 // the reached scene lies past the fold on this finer mesh:

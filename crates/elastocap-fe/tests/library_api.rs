@@ -15,13 +15,28 @@ const PENDENT_TOO_LARGE: &str = "kind = \"pendent\"\n[drop]\nvolume = 0.3\n[memb
 #[test]
 fn settings_are_validated_with_typed_errors() {
     assert!(Solver::new(Settings::default()).is_ok());
-    let e = Solver::new(Settings::default().with_tolerance(-1.0)).err().unwrap();
-    assert!(matches!(e, SettingsError::Invalid { field: "tolerance", .. }), "{e}");
+    let e = Solver::new(Settings::default().with_tolerance(-1.0))
+        .err()
+        .unwrap();
+    assert!(
+        matches!(
+            e,
+            SettingsError::Invalid {
+                field: "tolerance",
+                ..
+            }
+        ),
+        "{e}"
+    );
     let mut s = Solver::new(Settings::default()).unwrap();
     assert!(s
         .update_settings(Settings::default().with_max_newton_iterations(0))
         .is_err());
-    assert_eq!(s.settings(), &Settings::default(), "a refused update changes nothing");
+    assert_eq!(
+        s.settings(),
+        &Settings::default(),
+        "a refused update changes nothing"
+    );
     let e = s
         .solve_request(&Request::new(&Scene::default_scene()).with_frozen_contact_reference(1.5))
         .err()
@@ -36,7 +51,11 @@ fn a_failed_continuation_leaves_the_settings_alone() {
     let mut solver = Solver::new(Settings::default()).unwrap();
     let sol = solver.solve(&scene(PENDENT_TOO_LARGE)).unwrap();
     assert_eq!(sol.status, Status::NoEquilibrium);
-    assert!(matches!(sol.reason, Some(NoEquilibrium::Fold { .. })), "{:?}", sol.reason);
+    assert!(
+        matches!(sol.reason, Some(NoEquilibrium::Fold { .. })),
+        "{:?}",
+        sol.reason
+    );
     assert_eq!(solver.settings(), &Settings::default());
     assert_eq!(solver.settings().max_newton_iterations(), 200);
     // a Newton run that needs more than 30 iterations: plain Newton on the
@@ -50,7 +69,11 @@ fn a_failed_continuation_leaves_the_settings_alone() {
         .solve_request(&Request::new(&pendent).with_initial_angle_deg(125.0))
         .unwrap();
     assert!(sol.iterations > 30, "{} iterations", sol.iterations);
-    assert!(sol.iterations > 150, "the cap is 200, not 30: {}", sol.iterations);
+    assert!(
+        sol.iterations > 150,
+        "the cap is 200, not 30: {}",
+        sol.iterations
+    );
 }
 
 #[test]
@@ -69,7 +92,11 @@ fn warm_started_volume_path_equals_cold_solves() {
             },
         )
         .unwrap();
-    assert_eq!(solver.symbolic_analyses(), 1, "one symbolic analysis for the whole path");
+    assert_eq!(
+        solver.symbolic_analyses(),
+        1,
+        "one symbolic analysis for the whole path"
+    );
     assert_eq!(path.points.len(), 50);
     let mut worst = 0.0f64;
     for (q, v) in path.points.iter().zip(&values) {
@@ -97,11 +124,16 @@ fn update_scene_warm_starts_and_keeps_the_factorization() {
     let first = solver.solve(&scene).unwrap();
     let mut prev_iterations = first.iterations;
     for t0 in [1.6, 1.8, 2.0, 2.5] {
-        let s = solver.update_scene(&scene.with_pretension(t0).unwrap()).unwrap();
+        let s = solver
+            .update_scene(&scene.with_pretension(t0).unwrap())
+            .unwrap();
         assert!(s.converged(), "{t0}: {}", s.status);
         assert!(s.errors.is_some(), "a warm result has its error estimate");
         prev_iterations = prev_iterations.min(s.iterations);
     }
     assert_eq!(solver.symbolic_analyses(), 1);
-    assert!(prev_iterations < first.iterations, "warm starts are cheaper");
+    assert!(
+        prev_iterations < first.iterations,
+        "warm starts are cheaper"
+    );
 }

@@ -86,7 +86,11 @@ pub(crate) fn get_count(
     }
 }
 
-pub(crate) fn wrong_type(field: &'static str, v: &toml::Value, allowed: &'static str) -> SceneError {
+pub(crate) fn wrong_type(
+    field: &'static str,
+    v: &toml::Value,
+    allowed: &'static str,
+) -> SceneError {
     SceneError::WrongType {
         field,
         value: show(v),
@@ -191,7 +195,11 @@ pub(crate) fn syntax_error(text: &str, e: &toml::de::Error) -> SceneError {
 }
 
 /// `v` if finite, else [`SceneError::NotFinite`].
-pub(crate) fn finite(field: &'static str, v: f64, allowed: &'static str) -> Result<f64, SceneError> {
+pub(crate) fn finite(
+    field: &'static str,
+    v: f64,
+    allowed: &'static str,
+) -> Result<f64, SceneError> {
     if v.is_finite() {
         Ok(v)
     } else {
@@ -225,4 +233,3 @@ pub(crate) fn checked(
 pub(crate) fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
-

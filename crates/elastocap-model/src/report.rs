@@ -215,7 +215,8 @@ impl Report {
                 format!(
                     "{} (observed order {}, {})",
                     e.method,
-                    e.observed_order.map_or("-".to_string(), |p| format!("{p:.2}")),
+                    e.observed_order
+                        .map_or("-".to_string(), |p| format!("{p:.2}")),
                     if e.asymptotic {
                         "asymptotic"
                     } else {
@@ -243,7 +244,10 @@ impl Report {
             ),
             None => row(
                 "stable",
-                format!("{} (the branch from small drops passed no fold)", self.stable),
+                format!(
+                    "{} (the branch from small drops passed no fold)",
+                    self.stable
+                ),
             ),
         }
         if let Some(n) = self.elements {

@@ -840,7 +840,12 @@ impl RawScene {
         let mesh = match get_table(t, "mesh", "mesh", "a table [mesh] with elements = N")? {
             None => None,
             Some(ms) => {
-                only_keys(ms, "mesh.", &["elements", "tolerance"], "elements, tolerance")?;
+                only_keys(
+                    ms,
+                    "mesh.",
+                    &["elements", "tolerance"],
+                    "elements, tolerance",
+                )?;
                 Some(RawMesh {
                     elements: get_count(ms, "elements", "mesh.elements", ALLOWED_ELEMENTS)?,
                     tolerance: get_f64(ms, "tolerance", "mesh.tolerance", ALLOWED_TOLERANCE)?,

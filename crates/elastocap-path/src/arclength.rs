@@ -186,7 +186,16 @@ pub fn follow_arclength_revisiting<B: Branch>(
             ];
             let top = fold::locate(b, &sec, dir, tri);
             // targets under the top are reached on the near side first
-            land_between(b, &mut path, &mut pending, &p1, &top, dir, scale, keep_steps);
+            land_between(
+                b,
+                &mut path,
+                &mut pending,
+                &p1,
+                &top,
+                dir,
+                scale,
+                keep_steps,
+            );
             // the top may lie before p1 (lambda still grew to p1 past it)
             let (stable_before, stable_after) = if top.hh < 0.0 {
                 (b.stable(&p0.state), b.stable(&p1.state))
@@ -228,7 +237,16 @@ pub fn follow_arclength_revisiting<B: Branch>(
                 lambda: q.lambda,
                 state: q.state,
             };
-            land_between(b, &mut path, &mut pending, &top_point, &qp_as_sample(&qp), dir, scale, keep_steps);
+            land_between(
+                b,
+                &mut path,
+                &mut pending,
+                &top_point,
+                &qp_as_sample(&qp),
+                dir,
+                scale,
+                keep_steps,
+            );
             record_step(b, &mut path, &qp, keep_steps);
             p0 = p1;
             p1 = qp;
@@ -238,7 +256,16 @@ pub fn follow_arclength_revisiting<B: Branch>(
                 lambda: q.lambda,
                 state: q.state,
             };
-            land_between(b, &mut path, &mut pending, &p1, &qp_as_sample(&qp), dir, scale, keep_steps);
+            land_between(
+                b,
+                &mut path,
+                &mut pending,
+                &p1,
+                &qp_as_sample(&qp),
+                dir,
+                scale,
+                keep_steps,
+            );
             record_step(b, &mut path, &qp, keep_steps);
             p0 = p1;
             p1 = qp;

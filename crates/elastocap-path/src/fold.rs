@@ -31,7 +31,12 @@ impl Secant {
     /// The plane t . (u - u_base) = hh.
     pub fn plane_at(&self, hh: f64) -> Plane {
         Plane {
-            point: self.base.iter().zip(&self.t).map(|(y, n)| y + hh * n).collect(),
+            point: self
+                .base
+                .iter()
+                .zip(&self.t)
+                .map(|(y, n)| y + hh * n)
+                .collect(),
             point_lambda: self.base_lambda + hh * self.t_lambda * self.scale,
             normal: self.t.clone(),
             normal_lambda: self.t_lambda,

@@ -142,10 +142,23 @@ pub fn run(scene: &Scene, range: (f64, f64, usize), json: bool) -> ExitCode {
     } else {
         output::println(&format!(
             "{:>10} {:>26} {:>14} {:>12} {:>18} {:>10} | {:>12} {:>18}",
-            "A", "status", "theta_d [deg]", "stretch jump", "energy H_T", "(2.27)", "shooting A", "shooting H_T"
+            "A",
+            "status",
+            "theta_d [deg]",
+            "stretch jump",
+            "energy H_T",
+            "(2.27)",
+            "shooting A",
+            "shooting H_T"
         ));
         let f = |x: Option<f64>, p: usize, e: bool| {
-            x.map_or("-".to_string(), |v| if e { format!("{v:.p$e}") } else { format!("{v:.p$}") })
+            x.map_or("-".to_string(), |v| {
+                if e {
+                    format!("{v:.p$e}")
+                } else {
+                    format!("{v:.p$}")
+                }
+            })
         };
         for m in &members {
             output::println(&format!(

@@ -133,8 +133,12 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 solve::run(&scene, &out)
             }
         }
-        Command::Shoot { scene, json } => compare::shoot(&load::scene(&scene, Overrides::default())?, json),
-        Command::Verify { scene, mesh, json } => compare::verify(&load::scene(&scene, mesh.into())?, json),
+        Command::Shoot { scene, json } => {
+            compare::shoot(&load::scene(&scene, Overrides::default())?, json)
+        }
+        Command::Verify { scene, mesh, json } => {
+            compare::verify(&load::scene(&scene, mesh.into())?, json)
+        }
         Command::Family {
             scene,
             contact_reference,
@@ -152,8 +156,10 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             json,
         } => {
             let scene = load::scene(&scene, Overrides::default())?;
-            let meshes: Result<Vec<usize>, _> =
-                meshes.split(',').map(|m| m.trim().parse::<usize>()).collect();
+            let meshes: Result<Vec<usize>, _> = meshes
+                .split(',')
+                .map(|m| m.trim().parse::<usize>())
+                .collect();
             match meshes {
                 Ok(m)
                     if !m.is_empty()

@@ -137,7 +137,13 @@ pub fn all_branches(scene: &Scene, out: &Outputs) -> ExitCode {
     } else {
         output::println(&format!(
             "{:>3} {:>18} {:>14} {:>14} {:>14} {:>8} {:>7}  found from",
-            "#", "energy H_T", "theta_d [deg]", "theta_wm [deg]", "theta_dm [deg]", "neg.eig", "stable"
+            "#",
+            "energy H_T",
+            "theta_d [deg]",
+            "theta_wm [deg]",
+            "theta_dm [deg]",
+            "neg.eig",
+            "stable"
         ));
         for (i, p) in points.iter().enumerate() {
             let r = &p.report;
@@ -148,7 +154,8 @@ pub fn all_branches(scene: &Scene, out: &Outputs) -> ExitCode {
                 r.theta_d_deg,
                 r.theta_wm_deg,
                 r.theta_dm_deg,
-                r.kkt_negative_eigenvalues.map_or("-".into(), |n| n.to_string()),
+                r.kkt_negative_eigenvalues
+                    .map_or("-".into(), |n| n.to_string()),
                 r.stable,
                 p.found_from.join("; ")
             ));

@@ -74,7 +74,18 @@ pub fn run(scene: &Scene, meshes: &[usize], json: bool) -> ExitCode {
     } else {
         output::println(&format!(
             "{:>9} {:>9} {:>5} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
-            "elements", "time [s]", "its", "theta_d", "estimate", "theta_wm", "theta_dm", "t_wm", "t_dm", "a", "H_T", "jump"
+            "elements",
+            "time [s]",
+            "its",
+            "theta_d",
+            "estimate",
+            "theta_wm",
+            "theta_dm",
+            "t_wm",
+            "t_dm",
+            "a",
+            "H_T",
+            "jump"
         ));
         for r in &rungs {
             output::println(&format!(

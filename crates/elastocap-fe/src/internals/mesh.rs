@@ -228,7 +228,7 @@ pub struct Element {
     pub xa: [[f64; 2]; LOCAL],
     pub xb0: [f64; 2],
     pub xb: [[f64; 2]; LOCAL],
-    /// reference radius R = R0 + sum R[k] u_k (membrane only)
+    /// reference radius R = R0 + sum_k R_k u_k (membrane only)
     pub ra0: f64,
     pub ra: [f64; LOCAL],
     pub rb0: f64,
