@@ -14,9 +14,10 @@
 use std::time::Instant;
 
 use crate::assembly::{Assembly, HessianPattern, Order};
+use crate::energy::EnergyTerm;
 use crate::linear::{Inertia, Ldlt, LinearError};
 use crate::mesh::{DropGuide, Layout, Mesh};
-use crate::mesh_quality::{drop_spacing_spread, valid, valid_with, MAX_TURN_COS};
+use crate::mesh_quality::{Checker, MAX_TURN_COS};
 use crate::problem::Problem;
 use crate::settings::Settings;
 use std::sync::Arc;
@@ -86,8 +87,24 @@ pub(crate) fn newton(
     limits: Limits,
     frozen: Option<f64>,
     mesh: Mesh,
+    u: Vec<f64>,
+    p: f64,
+) -> Outcome {
+    newton_from(settings, problem, cache, limits, frozen, mesh, u, p, false)
+}
+
+/// [`newton`] from a warm start: a converged state of a nearby problem.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn newton_from(
+    settings: &Settings,
+    problem: &Problem,
+    cache: &mut Cache,
+    limits: Limits,
+    frozen: Option<f64>,
+    mesh: Mesh,
     mut u: Vec<f64>,
     p: f64,
+    warm: bool,
 ) -> Outcome {
     if let Some(a) = frozen {
         u[mesh.layout.contact_reference()] = a;
@@ -98,6 +115,7 @@ pub(crate) fn newton(
         cache,
         limits,
         frozen: frozen.is_some(),
+        warm,
     };
     run.newton(mesh, u, p)
 }
@@ -131,6 +149,7 @@ struct Run<'a> {
     cache: &'a mut Cache,
     limits: Limits,
     frozen: bool,
+    warm: bool,
 }
 
 /// Everything evaluated at one iterate.
@@ -139,9 +158,79 @@ pub(crate) struct Point {
     pub e: Assembly,
     pub v: Assembly,
     pub grad_l: Vec<f64>,
+    /// W = Hess E - p Hess V (empty until assembled: [`Point::full`])
     pub w: Vec<f64>,
     /// scaled KKT residual: max |dL/du_k| / max gross_k, and |V - V0| / V0
     pub residual: f64,
+    /// the Hessian W is assembled at this iterate
+    pub full: bool,
+}
+
+impl Point {
+    fn empty(pat: &HessianPattern) -> Point {
+        Point {
+            p: 0.0,
+            e: Assembly::new(pat, Order::Value),
+            v: Assembly::new(pat, Order::Value),
+            grad_l: Vec::new(),
+            w: Vec::new(),
+            residual: f64::INFINITY,
+            full: false,
+        }
+    }
+
+    /// Fill in the KKT quantities at (u, p); `order` Full also assembles W.
+    #[allow(clippy::too_many_arguments)]
+    fn fill(
+        &mut self,
+        problem: &Problem,
+        pat: &HessianPattern,
+        mesh: &Mesh,
+        u: &[f64],
+        p: f64,
+        frozen: Option<usize>,
+        order: Order,
+    ) {
+        self.e.reset(pat, order);
+        crate::energy::add_terms(problem.terms(), mesh, u, pat, &mut self.e);
+        self.v.reset(pat, order);
+        problem.volume_term().add_to(mesh, u, pat, &mut self.v);
+        self.p = p;
+        self.grad_l.clear();
+        self.grad_l
+            .extend(self.e.grad.iter().zip(&self.v.grad).map(|(a, b)| a - p * b));
+        self.full = order == Order::Full;
+        self.w.clear();
+        if self.full {
+            self.w
+                .extend(self.e.hess.iter().zip(&self.v.hess).map(|(a, b)| a - p * b));
+        }
+        if let Some(k) = frozen {
+            self.grad_l[k] = 0.0;
+            self.v.grad[k] = 0.0;
+            if self.full {
+                for col in 0..pat.n {
+                    for idx in pat.col_ptr[col]..pat.col_ptr[col + 1] {
+                        let row = pat.row_idx[idx];
+                        if row == k || col == k {
+                            self.w[idx] = if row == col { 1.0 } else { 0.0 };
+                        }
+                    }
+                }
+            }
+        }
+        let gross = self
+            .e
+            .gross
+            .iter()
+            .zip(&self.v.gross)
+            .map(|(a, b)| a + p.abs() * b)
+            .fold(0.0f64, f64::max)
+            .max(f64::MIN_POSITIVE);
+        let force = self.grad_l.iter().fold(0.0f64, |m, x| m.max(x.abs())) / gross;
+        let c = (self.v.value - problem.target_volume).abs() / problem.target_volume;
+        self.residual = force.max(c);
+    }
 }
 
 /// The KKT quantities at (u, p): E and V with gradients and Hessians,
@@ -155,39 +244,31 @@ pub(crate) fn kkt_point(
     p: f64,
     frozen: Option<usize>,
 ) -> Point {
-    let e = problem.energy(mesh, u, pat, Order::Full);
-    let mut v = problem.liquid_volume(mesh, u, pat, Order::Full);
-    let mut grad_l: Vec<f64> = e.grad.iter().zip(&v.grad).map(|(a, b)| a - p * b).collect();
-    let mut w: Vec<f64> = e.hess.iter().zip(&v.hess).map(|(a, b)| a - p * b).collect();
-    if let Some(k) = frozen {
-        grad_l[k] = 0.0;
-        v.grad[k] = 0.0;
-        for col in 0..pat.n {
-            for idx in pat.col_ptr[col]..pat.col_ptr[col + 1] {
-                let row = pat.row_idx[idx];
-                if row == k || col == k {
-                    w[idx] = if row == col { 1.0 } else { 0.0 };
-                }
-            }
-        }
-    }
-    let gross = e
-        .gross
-        .iter()
-        .zip(&v.gross)
-        .map(|(a, b)| a + p.abs() * b)
-        .fold(0.0f64, f64::max)
-        .max(f64::MIN_POSITIVE);
-    let force = grad_l.iter().fold(0.0f64, |m, x| m.max(x.abs())) / gross;
-    let c = (v.value - problem.target_volume).abs() / problem.target_volume;
-    Point {
-        p,
-        residual: force.max(c),
-        e,
-        v,
-        grad_l,
-        w,
-    }
+    let mut pt = Point::empty(pat);
+    pt.fill(problem, pat, mesh, u, p, frozen, Order::Full);
+    pt
+}
+
+/// Buffers of one Newton run, reused by every iteration (no allocation in
+/// the loop once they have their size).
+struct Work {
+    pt: Point,
+    /// W (+ delta I) as factored
+    vals: Vec<f64>,
+    /// w = (W + delta I)^-1 g
+    wg: Vec<f64>,
+    u1: Vec<f64>,
+    dx: Vec<f64>,
+    trial: Vec<f64>,
+    base: Vec<f64>,
+    check: Checker,
+}
+
+/// The result of an inertia-controlled factorization.
+struct Factored {
+    delta: f64,
+    s: f64,
+    inertia: Inertia,
 }
 
 impl Run<'_> {
@@ -195,15 +276,10 @@ impl Run<'_> {
         self.frozen.then(|| self.cache.layout.contact_reference())
     }
 
-    fn evaluate(&self, mesh: &Mesh, u: &[f64], p: f64) -> Point {
-        kkt_point(
-            self.problem,
-            &self.cache.pattern,
-            mesh,
-            u,
-            p,
-            self.frozen_index(),
-        )
+    fn evaluate(&self, work: &mut Work, mesh: &Mesh, u: &[f64], p: f64, order: Order) {
+        let frozen = self.frozen_index();
+        work.pt
+            .fill(self.problem, &self.cache.pattern, mesh, u, p, frozen, order);
     }
 
     fn volume_value(&self, mesh: &Mesh, u: &[f64]) -> f64 {
@@ -218,16 +294,20 @@ impl Run<'_> {
             .value
     }
 
-    /// Move u along `dir` until V = V0 (secant iterations on the scalar step).
-    fn project_volume(&self, mesh: &Mesh, u: &mut [f64], dir: &[f64], slope: f64) -> bool {
+    /// Move `u` along `dir` until V = V0 (secant iterations on the scalar
+    /// step; the state's validity is checked by the caller).
+    fn project_volume(
+        &self,
+        mesh: &Mesh,
+        u: &mut [f64],
+        base: &mut Vec<f64>,
+        dir: &[f64],
+        slope: f64,
+    ) -> bool {
         let v0 = self.problem.target_volume;
         let tol = 1e-13 * v0.max(1e-300);
-        let base = u.to_vec();
-        let at = |t: f64, out: &mut [f64]| {
-            for k in 0..out.len() {
-                out[k] = base[k] + t * dir[k];
-            }
-        };
+        base.clear();
+        base.extend_from_slice(u);
         let mut f0 = self.volume_value(mesh, u) - v0;
         if f0.abs() <= tol {
             return true;
@@ -237,11 +317,13 @@ impl Run<'_> {
         }
         let (mut t0, mut t1) = (0.0, -f0 / slope);
         for _ in 0..40 {
-            at(t1, u);
-            if !valid(mesh, u) {
-                return false;
+            for k in 0..u.len() {
+                u[k] = base[k] + t1 * dir[k];
             }
             let f1 = self.volume_value(mesh, u) - v0;
+            if !f1.is_finite() {
+                return false;
+            }
             if f1.abs() <= tol {
                 return true;
             }
@@ -257,25 +339,49 @@ impl Run<'_> {
         false
     }
 
-    /// Factor W + delta I with delta >= 0 chosen so the KKT inertia is right.
-    /// Returns (delta, solution w = (W + delta I)^-1 g, s = g^T w, inertia of K at delta).
-    fn factor(&mut self, pt: &Point) -> Result<(f64, Vec<f64>, f64, Inertia), Status> {
+    /// The start projected onto V = V0 along grad V.
+    fn project_start(&self, work: &mut Work, mesh: &Mesh, u: &mut Vec<f64>) {
+        let mut v = self
+            .problem
+            .liquid_volume(mesh, u, &self.cache.pattern, Order::Gradient);
+        let slope: f64 = v.grad.iter().map(|g| g * g).sum();
+        let dir = std::mem::take(&mut v.grad);
+        work.trial.clear();
+        work.trial.extend_from_slice(u);
+        let mut base = std::mem::take(&mut work.base);
+        let ok = self.project_volume(mesh, &mut work.trial, &mut base, &dir, slope)
+            && work.check.valid_with(mesh, &work.trial, MAX_TURN_COS);
+        work.base = base;
+        if ok {
+            u.copy_from_slice(&work.trial);
+        }
+    }
+
+    /// Factor W + delta I with delta >= 0 chosen so the KKT inertia is
+    /// right; leaves w = (W + delta I)^-1 g in `work.wg`.
+    fn factor(&mut self, work: &mut Work) -> Result<Factored, Status> {
         let pat = &self.cache.pattern;
         let n = pat.n;
-        let mean_diag = pat.diag.iter().map(|&d| pt.w[d].abs()).sum::<f64>() / n as f64;
+        let mean_diag = pat.diag.iter().map(|&d| work.pt.w[d].abs()).sum::<f64>() / n as f64;
         let scale = mean_diag.max(1e-12);
         let mut delta = 0.0;
         let mut tries = 0;
         loop {
-            let mut vals = pt.w.clone();
+            work.vals.clear();
+            work.vals.extend_from_slice(&work.pt.w);
             if delta > 0.0 {
                 for &d in &pat.diag {
-                    vals[d] += delta;
+                    work.vals[d] += delta;
                 }
             }
-            if let Some((w, s, inertia)) =
-                bordered_inertia(&mut self.cache.ldlt, pat, &vals, &pt.v.grad)
-            {
+            let f = bordered_inertia_into(
+                &mut self.cache.ldlt,
+                pat,
+                &work.vals,
+                &work.pt.v.grad,
+                &mut work.wg,
+            );
+            if let Some((s, inertia)) = f {
                 let right = inertia.negative == 1 && inertia.zero == 0 && s.is_finite();
                 if right || !self.settings.inertia_correction() {
                     if delta > 0.0 {
@@ -283,7 +389,7 @@ impl Run<'_> {
                     } else if right {
                         self.cache.last_delta = 0.0;
                     }
-                    return Ok((delta, w, s, inertia));
+                    return Ok(Factored { delta, s, inertia });
                 }
             } else if !self.settings.inertia_correction() {
                 return Err(Status::InertiaCorrectionFailed);
@@ -309,41 +415,45 @@ impl Run<'_> {
         }
     }
 
-    /// Inertia of the unshifted KKT matrix at a point.
-    fn kkt_inertia(&mut self, pt: &Point) -> Option<Inertia> {
-        bordered_inertia(&mut self.cache.ldlt, &self.cache.pattern, &pt.w, &pt.v.grad).map(|x| x.2)
-    }
-
     fn newton(&mut self, mut mesh: Mesh, mut u: Vec<f64>, mut p: f64) -> Outcome {
         let mut history = Vec::new();
         let mut reguides = 0usize;
         let status;
         let mut iterations = 0;
-        // start on the constraint
-        {
-            let v = self
-                .problem
-                .liquid_volume(&mesh, &u, &self.cache.pattern, Order::Full);
-            let slope: f64 = v.grad.iter().map(|g| g * g).sum();
-            let dir = v.grad.clone();
-            let mut trial = u.clone();
-            if self.project_volume(&mesh, &mut trial, &dir, slope) {
-                u = trial;
-            }
+        let n = self.cache.pattern.n;
+        let mut work = Work {
+            pt: Point::empty(&self.cache.pattern),
+            vals: Vec::with_capacity(self.cache.pattern.nnz()),
+            wg: vec![0.0; n],
+            u1: vec![0.0; n],
+            dx: vec![0.0; n],
+            trial: Vec::with_capacity(n),
+            base: Vec::with_capacity(n),
+            check: Checker::default(),
+        };
+        // start on the constraint, unless the start is a warm one (then the
+        // first Newton step moves along the physical response W^-1 g to the
+        // new volume, far better than a shift along grad V)
+        if !self.warm {
+            self.project_start(&mut work, &mesh, &mut u);
         }
-        let mut pt = self.evaluate(&mesh, &u, p);
+        // the Hessian is assembled only when another iteration is needed
+        self.evaluate(&mut work, &mesh, &u, p, Order::Full);
+        // the unshifted inertia of the last factorization, and the residual it was taken at
+        let mut last_inertia: Option<(Inertia, f64)> = None;
         loop {
-            if pt.residual <= self.settings.tolerance() {
+            if work.pt.residual <= self.settings.tolerance() {
                 // converged on this guide; re-guide the drop if its elements drifted apart
                 if reguides < self.settings.max_reguides()
-                    && drop_spacing_spread(&mesh, &u) > self.settings.spacing_tolerance()
+                    && work.check.spacing_spread(&mesh, &u) > self.settings.spacing_tolerance()
                 {
-                    self.reguide(&mut mesh, &mut u);
+                    self.reguide(&mut work, &mut mesh, &mut u);
                     reguides += 1;
-                    pt = self.evaluate(&mesh, &u, p);
+                    last_inertia = None;
+                    self.evaluate(&mut work, &mesh, &u, p, Order::Gradient);
                     history.push(IterationRecord {
-                        kkt_residual: pt.residual,
-                        energy: pt.e.value,
+                        kkt_residual: work.pt.residual,
+                        energy: work.pt.e.value,
                         delta: 0.0,
                         step: 0.0,
                         reguided: true,
@@ -363,37 +473,53 @@ impl Run<'_> {
                 break;
             }
             iterations += 1;
-            let (delta, w, s, _inertia) = match self.factor(&pt) {
+            if !work.pt.full {
+                self.evaluate(&mut work, &mesh, &u, p, Order::Full);
+            }
+            let f = match self.factor(&mut work) {
                 Ok(f) => f,
                 Err(st) => {
                     status = st;
                     break;
                 }
             };
+            last_inertia = (f.delta == 0.0).then_some((f.inertia, work.pt.residual));
             // step: dx = u1 + dp w, u1 = -(W + delta I)^-1 grad L
-            let mut u1: Vec<f64> = pt.grad_l.iter().map(|g| -g).collect();
-            self.cache.ldlt.solve(&mut u1);
-            let c = pt.v.value - self.problem.target_volume;
-            let gu1: f64 = pt.v.grad.iter().zip(&u1).map(|(a, b)| a * b).sum();
-            let dp = if s != 0.0 { (-c - gu1) / s } else { 0.0 };
-            let dx: Vec<f64> = u1.iter().zip(&w).map(|(a, b)| a + dp * b).collect();
-            match self.line_search(&mesh, &u, &pt, &dx, &w, s, delta) {
-                Some((u_new, alpha)) => {
-                    u = u_new;
+            for (a, g) in work.u1.iter_mut().zip(&work.pt.grad_l) {
+                *a = -g;
+            }
+            self.cache.ldlt.solve(&mut work.u1);
+            let c = work.pt.v.value - self.problem.target_volume;
+            let gu1: f64 = work.pt.v.grad.iter().zip(&work.u1).map(|(a, b)| a * b).sum();
+            let dp = if f.s != 0.0 { (-c - gu1) / f.s } else { 0.0 };
+            for k in 0..n {
+                work.dx[k] = work.u1[k] + dp * work.wg[k];
+            }
+            // quadratic convergence: from a residual below 1e-4 the next one
+            // is likely below the tolerance, and its Hessian not needed
+            let next_order = if work.pt.residual < 1e-4 {
+                Order::Gradient
+            } else {
+                Order::Full
+            };
+            match self.line_search(&mut work, &mesh, &u, f.s, f.delta) {
+                Some(alpha) => {
+                    std::mem::swap(&mut u, &mut work.trial);
                     p += alpha * dp;
-                    pt = self.evaluate(&mesh, &u, p);
+                    self.evaluate(&mut work, &mesh, &u, p, next_order);
                     let mut reguided = false;
-                    let spread = drop_spacing_spread(&mesh, &u);
+                    let spread = work.check.spacing_spread(&mesh, &u);
                     if spread > 0.5 && reguides < 4 * self.settings.max_reguides() {
-                        self.reguide(&mut mesh, &mut u);
+                        self.reguide(&mut work, &mut mesh, &mut u);
                         reguides += 1;
                         reguided = true;
-                        pt = self.evaluate(&mesh, &u, p);
+                        last_inertia = None;
+                        self.evaluate(&mut work, &mesh, &u, p, Order::Gradient);
                     }
                     history.push(IterationRecord {
-                        kkt_residual: pt.residual,
-                        energy: pt.e.value,
-                        delta,
+                        kkt_residual: work.pt.residual,
+                        energy: work.pt.e.value,
+                        delta: f.delta,
                         step: alpha,
                         reguided,
                         spacing_spread: spread,
@@ -401,13 +527,14 @@ impl Run<'_> {
                 }
                 None => {
                     if reguides < 4 * self.settings.max_reguides() {
-                        self.reguide(&mut mesh, &mut u);
+                        self.reguide(&mut work, &mut mesh, &mut u);
                         reguides += 1;
-                        pt = self.evaluate(&mesh, &u, p);
+                        last_inertia = None;
+                        self.evaluate(&mut work, &mesh, &u, p, Order::Gradient);
                         history.push(IterationRecord {
-                            kkt_residual: pt.residual,
-                            energy: pt.e.value,
-                            delta,
+                            kkt_residual: work.pt.residual,
+                            energy: work.pt.e.value,
+                            delta: f.delta,
                             step: 0.0,
                             reguided: true,
                             spacing_spread: 0.0,
@@ -425,15 +552,39 @@ impl Run<'_> {
                 }
             }
         }
-        let kkt_inertia = self.kkt_inertia(&pt).unwrap_or(Inertia {
-            positive: 0,
-            negative: 0,
-            zero: self.cache.pattern.n + 1,
-        });
+        // the KKT inertia at the returned state: that of the last unshifted
+        // factorization when it was taken one short Newton step before
+        // (residual <= 1e-6: the states differ by the square of that), else
+        // factored here
+        let reuse = match last_inertia {
+            Some((i, r)) if status == Status::Converged && r <= 1e-6 => Some(i),
+            _ => None,
+        };
+        let kkt_inertia = match reuse {
+            Some(i) => i,
+            None => {
+                if !work.pt.full {
+                    self.evaluate(&mut work, &mesh, &u, p, Order::Full);
+                }
+                bordered_inertia_into(
+                    &mut self.cache.ldlt,
+                    &self.cache.pattern,
+                    &work.pt.w,
+                    &work.pt.v.grad,
+                    &mut work.wg,
+                )
+                .map(|x| x.1)
+                .unwrap_or(Inertia {
+                    positive: 0,
+                    negative: 0,
+                    zero: n + 1,
+                })
+            }
+        };
         let stable = kkt_inertia.negative == 1 && kkt_inertia.zero == 0;
         Outcome {
-            energy: pt.e.value,
-            kkt_residual: pt.residual,
+            energy: work.pt.e.value,
+            kkt_residual: work.pt.residual,
             mesh,
             u,
             p,
@@ -446,37 +597,38 @@ impl Run<'_> {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn line_search(
-        &self,
-        mesh: &Mesh,
-        u: &[f64],
-        pt: &Point,
-        dx: &[f64],
-        w: &[f64],
-        s: f64,
-        delta: f64,
-    ) -> Option<(Vec<f64>, f64)> {
+    /// A step along `work.dx` (halved until acceptable) into `work.trial`;
+    /// returns its length alpha.
+    fn line_search(&self, work: &mut Work, mesh: &Mesh, u: &[f64], s: f64, delta: f64) -> Option<f64> {
         // trial points are projected onto V = V0; when the current point is not
         // (a warm start at a new volume), compare with its first-order
         // projection E - p (V - V0)
+        let pt = &work.pt;
         let c = pt.v.value - self.problem.target_volume;
         let phi0 = pt.e.value - pt.p * c;
-        let dphi: f64 = pt.grad_l.iter().zip(dx).map(|(a, b)| a * b).sum();
+        let dphi: f64 = pt.grad_l.iter().zip(&work.dx).map(|(a, b)| a * b).sum();
         let local = delta == 0.0 && pt.residual < 1e-6;
         let plain = !self.settings.inertia_correction();
+        let turn = if plain { -1.0 } else { MAX_TURN_COS };
         let mut alpha = 1.0;
+        let mut base = std::mem::take(&mut work.base);
+        let mut found = None;
         for _ in 0..50 {
-            let mut trial: Vec<f64> = u.iter().zip(dx).map(|(a, b)| a + alpha * b).collect();
-            let turn = if plain { -1.0 } else { MAX_TURN_COS };
-            if valid_with(mesh, &trial, turn) {
+            work.trial.clear();
+            work.trial
+                .extend(u.iter().zip(&work.dx).map(|(a, b)| a + alpha * b));
+            if work.check.valid_with(mesh, &work.trial, turn) {
                 if plain {
-                    return Some((trial, alpha));
+                    found = Some(alpha);
+                    break;
                 }
-                if self.project_volume(mesh, &mut trial, w, s) {
-                    let e = self.energy_value(mesh, &trial);
+                if self.project_volume(mesh, &mut work.trial, &mut base, &work.wg, s)
+                    && work.check.valid_with(mesh, &work.trial, turn)
+                {
+                    let e = self.energy_value(mesh, &work.trial);
                     if e.is_finite() && (local || e <= phi0 + 1e-4 * alpha * dphi.min(0.0)) {
-                        return Some((trial, alpha));
+                        found = Some(alpha);
+                        break;
                     }
                 }
             }
@@ -485,12 +637,13 @@ impl Run<'_> {
                 break;
             }
         }
-        None
+        work.base = base;
+        found
     }
 
     /// New drop guide through the current drop nodes, at equal arc length;
     /// offsets reset to zero (the shape is kept, nodes are redistributed).
-    fn reguide(&self, mesh: &mut Mesh, u: &mut [f64]) {
+    fn reguide(&self, work: &mut Work, mesh: &mut Mesh, u: &mut Vec<f64>) {
         let l = mesh.layout;
         let curves = mesh.curves(u);
         let guide = DropGuide::equal_arc_length(&curves.drop, l.n_drop);
@@ -498,16 +651,53 @@ impl Run<'_> {
         for i in 1..l.n_drop {
             u[l.h(i)] = 0.0;
         }
-        let v = self
-            .problem
-            .liquid_volume(mesh, u, &self.cache.pattern, Order::Full);
-        let slope: f64 = v.grad.iter().map(|g| g * g).sum();
-        let dir = v.grad.clone();
-        let mut trial = u.to_vec();
-        if self.project_volume(mesh, &mut trial, &dir, slope) {
-            u.copy_from_slice(&trial);
-        }
+        self.project_start(work, mesh, u);
     }
+}
+
+/// [`bordered_inertia`] with `w` written into a given buffer: returns
+/// (s, inertia).
+fn bordered_inertia_into(
+    ldlt: &mut Ldlt,
+    pat: &HessianPattern,
+    w_values: &[f64],
+    g: &[f64],
+    w: &mut Vec<f64>,
+) -> Option<(f64, Inertia)> {
+    let mut inertia = ldlt.factor(pat, w_values).ok()?;
+    w.clear();
+    w.extend_from_slice(g);
+    ldlt.solve(w);
+    let s: f64 = w.iter().zip(g).map(|(a, b)| a * b).sum();
+    if s > 0.0 {
+        inertia.negative += 1;
+    } else if s < 0.0 {
+        inertia.positive += 1;
+    } else {
+        inertia.zero += 1;
+    }
+    Some((s, inertia))
+}
+
+/// One Newton run within the clock's budget from a warm start.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_warm(
+    settings: &Settings,
+    problem: &Problem,
+    cache: &mut Cache,
+    clock: &Clock,
+    frozen: Option<f64>,
+    mesh: Mesh,
+    u: Vec<f64>,
+    p: f64,
+) -> Outcome {
+    let limits = Limits {
+        iterations: settings.max_newton_iterations().min(clock.left()),
+        deadline: clock.deadline,
+    };
+    let out = newton_from(settings, problem, cache, limits, frozen, mesh, u, p, true);
+    clock.spend(out.iterations);
+    out
 }
 
 /// One Newton run within the clock's budget.

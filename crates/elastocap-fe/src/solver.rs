@@ -15,7 +15,7 @@ use crate::continuation;
 use crate::estimate;
 use crate::initial_guess;
 use crate::mesh::{Mesh, MeshFamily};
-use crate::newton::{run, solution, Cache};
+use crate::newton::{run, run_warm, solution, Cache};
 use crate::problem::Problem;
 use crate::settings::{Settings, SettingsError};
 use crate::solution::{Solution, SolveError, Status};
@@ -307,7 +307,7 @@ impl Solver {
         let family = MeshFamily::new(start.mesh.layout, initial_guess::reference_radius(&problem));
         let (mesh, u) = remesh(&start.mesh, &start.u, family);
         let mut cache = self.cache_for(&mesh)?;
-        let out = run(
+        let out = run_warm(
             &self.settings,
             &problem,
             &mut cache,

@@ -586,6 +586,30 @@ impl Mesh {
         self.elements = els;
     }
 
+    /// [`Mesh::curves`] into existing vectors (no allocation once they
+    /// have the capacity).
+    pub fn curves_into(&self, u: &[f64], c: &mut Curves) {
+        let l = &self.layout;
+        let a = u[l.contact_reference()];
+        c.drop.clear();
+        c.drop.push([0.0; 2]);
+        for i in 1..=l.n_drop {
+            c.drop.push(self.drop_node(i).eval(u));
+        }
+        c.drop[0] = [0.0, apex_height(c.drop[1], c.drop[2])];
+        c.wet.clear();
+        c.wet.extend((0..=l.n_wet).map(|i| self.wet_node(i).eval(u)));
+        c.dry.clear();
+        c.dry.extend((0..=l.n_dry).map(|j| self.dry_node(j).eval(u)));
+        c.wet_reference.clear();
+        c.wet_reference.extend(self.xi_wet.iter().map(|xi| xi * a));
+        c.dry_reference.clear();
+        c.dry_reference.extend((0..=l.n_dry).map(|j| {
+            let (c0, k) = self.dry_reference(j);
+            c0 + k * a
+        }));
+    }
+
     /// Node positions of the three curves (drop apex→TP, wet centre→TP, dry TP→clamp).
     pub fn curves(&self, u: &[f64]) -> Curves {
         let l = &self.layout;
@@ -675,7 +699,7 @@ pub fn prolongate(coarse: &Mesh, u: &[f64], layout: Layout) -> (Mesh, Vec<f64>) 
 }
 
 /// The three discrete curves of a state.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Curves {
     pub drop: Vec<[f64; 2]>,
     pub wet: Vec<[f64; 2]>,
