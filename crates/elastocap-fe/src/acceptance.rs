@@ -7,9 +7,10 @@
 
 use elastocap_model::{Check, CheckFailure};
 
-use crate::assembly::{HessianPattern, Order};
+use elastocap_model::Report;
+
+use crate::energy::EnergyTerm;
 use crate::mesh_quality::valid_with;
-use crate::report::report;
 use crate::solution::Solution;
 
 /// Largest relative volume error of an accepted state.
@@ -22,14 +23,15 @@ pub const RESIDUAL_FLOOR: f64 = 1e-9;
 /// Without an error estimate: a coarse sanity bound on those residuals.
 pub const RESIDUAL_UNESTIMATED: f64 = 5e-2;
 
-/// The failed checks of a converged state (empty: accepted).
-pub fn check(sol: &Solution) -> Vec<CheckFailure> {
+/// The failed checks of a converged state with its report `rep` (empty: accepted).
+pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
     let mut failed = Vec::new();
     let pb = &sol.problem;
-    let pat = HessianPattern::new(&sol.mesh);
-    let v = pb
-        .liquid_volume(&sol.mesh, &sol.u, &pat, Order::Value)
-        .value;
+    let v: f64 = pb
+        .volume_term()
+        .element_values(&sol.mesh, &sol.u)
+        .iter()
+        .sum();
     let dv = (v - pb.target_volume).abs() / pb.target_volume;
     if !(dv <= VOLUME_TOLERANCE) {
         failed.push(CheckFailure {
@@ -45,7 +47,6 @@ pub fn check(sol: &Solution) -> Vec<CheckFailure> {
             allowed: 0.0,
         });
     }
-    let rep = report(sol);
     let finite = elastocap_model::report::QUANTITIES
         .iter()
         .all(|q| rep.quantity(q).is_some_and(f64::is_finite));

@@ -742,6 +742,7 @@ fn unreached(
         continuation: None,
         errors: None,
         coarser: Vec::new(),
+        extrapolated: false,
     }
 }
 

@@ -66,7 +66,7 @@ pub use elastocap_model::MembraneLaw;
 pub use energy::EnergyTerm;
 pub use problem::Problem;
 pub use settings::{Settings, SettingsError};
-pub use solution::{Continuation, IterationRecord, Solution, SolveError, Status};
+pub use solution::{Continuation, IterationRecord, Level, Solution, SolveError, Status};
 pub use solver::{Request, Solver};
 
 use elastocap_model::{Report, Scene};

@@ -84,9 +84,8 @@ impl Checker {
         }
         // drop elements may not shrink to nothing relative to the others
         let n = c.drop.len() - 1;
-        let len = |i: usize| {
-            (c.drop[i + 1][0] - c.drop[i][0]).hypot(c.drop[i + 1][1] - c.drop[i][1])
-        };
+        let len =
+            |i: usize| (c.drop[i + 1][0] - c.drop[i][0]).hypot(c.drop[i + 1][1] - c.drop[i][1]);
         let mean = (0..n).map(len).sum::<f64>() / n as f64;
         if (0..n).any(|i| len(i) < 0.05 * mean) {
             return false;

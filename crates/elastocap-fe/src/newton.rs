@@ -14,7 +14,6 @@
 use std::time::Instant;
 
 use crate::assembly::{Assembly, HessianPattern, Order};
-use crate::energy::EnergyTerm;
 use crate::linear::{Inertia, Ldlt, LinearError};
 use crate::mesh::{DropGuide, Layout, Mesh};
 use crate::mesh_quality::{Checker, MAX_TURN_COS};
@@ -155,7 +154,9 @@ struct Run<'a> {
 /// Everything evaluated at one iterate.
 pub(crate) struct Point {
     pub p: f64,
+    /// E (its Hessian is not kept: W is)
     pub e: Assembly,
+    /// V with its gradient (no Hessian)
     pub v: Assembly,
     pub grad_l: Vec<f64>,
     /// W = Hess E - p Hess V (empty until assembled: [`Point::full`])
@@ -191,10 +192,25 @@ impl Point {
         frozen: Option<usize>,
         order: Order,
     ) {
+        // E and V with their gradients, and W = Hess E - p Hess V (in
+        // e.hess), in one pass
         self.e.reset(pat, order);
-        crate::energy::add_terms(problem.terms(), mesh, u, pat, &mut self.e);
-        self.v.reset(pat, order);
-        problem.volume_term().add_to(mesh, u, pat, &mut self.v);
+        let v_order = if order == Order::Full {
+            Order::Gradient
+        } else {
+            order
+        };
+        self.v.reset(pat, v_order);
+        crate::energy::add_lagrangian(
+            problem.terms(),
+            problem.volume_term(),
+            p,
+            mesh,
+            u,
+            pat,
+            &mut self.e,
+            &mut self.v,
+        );
         self.p = p;
         self.grad_l.clear();
         self.grad_l
@@ -202,8 +218,7 @@ impl Point {
         self.full = order == Order::Full;
         self.w.clear();
         if self.full {
-            self.w
-                .extend(self.e.hess.iter().zip(&self.v.hess).map(|(a, b)| a - p * b));
+            std::mem::swap(&mut self.w, &mut self.e.hess);
         }
         if let Some(k) = frozen {
             self.grad_l[k] = 0.0;
@@ -490,7 +505,14 @@ impl Run<'_> {
             }
             self.cache.ldlt.solve(&mut work.u1);
             let c = work.pt.v.value - self.problem.target_volume;
-            let gu1: f64 = work.pt.v.grad.iter().zip(&work.u1).map(|(a, b)| a * b).sum();
+            let gu1: f64 = work
+                .pt
+                .v
+                .grad
+                .iter()
+                .zip(&work.u1)
+                .map(|(a, b)| a * b)
+                .sum();
             let dp = if f.s != 0.0 { (-c - gu1) / f.s } else { 0.0 };
             for k in 0..n {
                 work.dx[k] = work.u1[k] + dp * work.wg[k];
@@ -599,7 +621,14 @@ impl Run<'_> {
 
     /// A step along `work.dx` (halved until acceptable) into `work.trial`;
     /// returns its length alpha.
-    fn line_search(&self, work: &mut Work, mesh: &Mesh, u: &[f64], s: f64, delta: f64) -> Option<f64> {
+    fn line_search(
+        &self,
+        work: &mut Work,
+        mesh: &Mesh,
+        u: &[f64],
+        s: f64,
+        delta: f64,
+    ) -> Option<f64> {
         // trial points are projected onto V = V0; when the current point is not
         // (a warm start at a new volume), compare with its first-order
         // projection E - p (V - V0)
@@ -757,5 +786,6 @@ pub(crate) fn solution(problem: Arc<Problem>, out: Outcome, frozen: Option<f64>)
         continuation: None,
         errors: None,
         coarser: Vec::new(),
+        extrapolated: false,
     }
 }

@@ -9,7 +9,7 @@ use crate::triple_point::{analyze, membrane_elements};
 /// Areas / (2 pi) of the wet and dry membrane, (3.13).
 pub fn membrane_areas(sol: &Solution) -> (f64, f64) {
     let (mut wet, mut dry) = (0.0, 0.0);
-    for e in &sol.mesh.elements {
+    for e in sol.mesh.elements.iter() {
         if e.part == Part::Drop {
             continue;
         }
@@ -48,7 +48,7 @@ pub fn report(sol: &Solution) -> Report {
     let t0_pred = t_m / (2.0 * (ow + od)) + 2.0 * s.gamma_sv();
     let z_apex = sol.mesh.curves(&sol.u).drop[0][1];
     let beta = 0.5 * (sol.p - pb.omega2 * z_apex);
-    Report {
+    let mut rep = Report {
         method: "fe".into(),
         status: sol.status,
         reason: sol.reason.clone(),
@@ -86,5 +86,45 @@ pub fn report(sol: &Solution) -> Report {
         effects: sol.effects(),
         errors: sol.errors.clone(),
         solve_ms: sol.elapsed.as_secs_f64() * 1e3,
+        extrapolated: false,
+    };
+    if sol.extrapolated {
+        use_extrapolated(&mut rep);
     }
+    rep
+}
+
+/// The report's quantities replaced by their Richardson-extrapolated
+/// values, and its error estimates by theirs.
+fn use_extrapolated(rep: &mut Report) {
+    let Some(e) = rep.errors.as_mut() else {
+        return;
+    };
+    let (Some(values), Some(errors)) = (e.extrapolated.clone(), e.extrapolated_errors.clone())
+    else {
+        return;
+    };
+    for (q, v) in &values {
+        let slot = match q.as_str() {
+            "theta_d_deg" => &mut rep.theta_d_deg,
+            "theta_wm_deg" => &mut rep.theta_wm_deg,
+            "theta_dm_deg" => &mut rep.theta_dm_deg,
+            "t_wm" => &mut rep.t_wm,
+            "t_dm" => &mut rep.t_dm,
+            "t_m" => &mut rep.t_m,
+            "contact_radius" => &mut rep.contact_radius,
+            "contact_reference" => &mut rep.contact_reference,
+            "apex_height" => &mut rep.apex_height,
+            "apex_curvature" => &mut rep.apex_curvature,
+            "pressure" => &mut rep.pressure,
+            "energy" => &mut rep.energy,
+            "stretch_s_wet" => &mut rep.stretch_s_wet,
+            "stretch_s_dry" => &mut rep.stretch_s_dry,
+            _ => continue,
+        };
+        *slot = *v;
+    }
+    e.estimates = errors;
+    e.method = format!("extrapolated, {}", e.method);
+    rep.extrapolated = true;
 }

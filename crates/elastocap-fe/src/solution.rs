@@ -87,6 +87,13 @@ impl Continuation {
     }
 }
 
+/// A coarser level of a solution: its element count and its report.
+#[derive(Debug, Clone)]
+pub struct Level {
+    pub elements: usize,
+    pub report: elastocap_model::Report,
+}
+
 /// The state a solve ends in.
 #[derive(Debug, Clone)]
 pub struct Solution {
@@ -117,9 +124,12 @@ pub struct Solution {
     pub continuation: Option<Continuation>,
     /// discretization error estimates (Richardson against the half mesh)
     pub errors: Option<Errors>,
-    /// the converged solutions on the coarser meshes of the nested
-    /// iteration, finest first (used for the error estimate)
-    pub coarser: Vec<Arc<Solution>>,
+    /// the converged coarser levels of the nested iteration, finest first
+    /// (the error estimate compares with them)
+    pub coarser: Vec<Level>,
+    /// report the Richardson-extrapolated values (a solve to a tolerance
+    /// that extrapolation met at fewer elements)
+    pub extrapolated: bool,
 }
 
 impl Solution {

@@ -18,11 +18,13 @@ use crate::mesh::{Mesh, MeshFamily};
 use crate::newton::{run, run_warm, solution, Cache};
 use crate::problem::Problem;
 use crate::settings::{Settings, SettingsError};
-use crate::solution::{Solution, SolveError, Status};
+use crate::solution::{Level, Solution, SolveError, Status};
 
 /// Meshes finer than this are started from the solution on a mesh of half
 /// the elements (nested iteration).
 pub const COARSE_ELEMENTS: usize = 120;
+/// The first mesh of a solve to a tolerance (at most the scene's).
+pub const TOLERANCE_START: usize = 128;
 
 /// What to solve and from where: the problem data of one solve (the
 /// numerics are the solver's [`Settings`]).
@@ -109,8 +111,8 @@ impl<'a> Request<'a> {
     }
 }
 
-/// A coarser level kept for warm-started error estimates.
-struct Level {
+/// The cache of a coarser level, kept for the error estimates of warm re-solves.
+struct CompanionCache {
     cache: Option<Cache>,
 }
 
@@ -122,7 +124,7 @@ pub struct Solver {
     cache: Option<Cache>,
     analyses: usize,
     last: Option<Solution>,
-    companions: Vec<Level>,
+    companions: Vec<CompanionCache>,
 }
 
 impl Solver {
@@ -207,7 +209,24 @@ impl Solver {
         let mut sol = match req.start {
             Some(start) => self.warm(problem, start, req.frozen_contact_reference)?,
             None => {
-                let elements = req.elements.unwrap_or(req.scene.elements());
+                let mut elements = req.elements.unwrap_or(req.scene.elements());
+                // a solve to a tolerance starts small and refines, with a Newton
+                // tolerance whose floor lies well below the requested one
+                if let Some(tol) = req.scene.mesh().tolerance {
+                    elements = elements.min(TOLERANCE_START);
+                    let floor = estimate::angle_floor_rad(self.settings.tolerance());
+                    if floor > tol / 3.0 {
+                        let newton = (self.settings.tolerance() * tol / (3.0 * floor)).max(1e-13);
+                        let saved = self.settings.clone();
+                        self.settings = saved.clone().with_tolerance(newton);
+                        let r = self.solve_request(&Request {
+                            start: None,
+                            ..*req
+                        });
+                        self.settings = saved;
+                        return r;
+                    }
+                }
                 let sol = self.cold(
                     problem.clone(),
                     elements,
@@ -225,7 +244,11 @@ impl Solver {
         Ok(sol)
     }
 
-    /// Refine until the estimated angle error is below `tol` (radians).
+    /// Refine until the estimated angle error is below `tol` (radians): the
+    /// discrete solution's own values when their estimate meets it, else
+    /// the Richardson-extrapolated values when theirs does (one solve then
+    /// gives both meshes), else a finer mesh predicted from the observed
+    /// orders (2 raw, 4 extrapolated).
     fn refine(
         &mut self,
         problem: Arc<Problem>,
@@ -233,25 +256,38 @@ impl Solver {
         tol: f64,
         req: &Request,
     ) -> Result<Solution, SolveError> {
-        for _ in 0..6 {
+        for _ in 0..8 {
             let Some(e) = sol.errors.as_ref() else {
                 return Ok(sol);
             };
             // each estimate is conservative where its quantity is not yet
-            // asymptotic, so the test is on the estimate alone
-            let err = e.angle_error_rad();
-            if err <= tol {
+            // asymptotic, so the test is on the estimates alone
+            let raw = e.angle_error_rad();
+            let ext = e.extrapolated_angle_error_rad();
+            if self.settings.verbose() {
+                eprintln!(
+                    "refine: {} elements, raw {raw:.2e}, extrapolated {ext:.2e}",
+                    sol.elements()
+                );
+            }
+            if raw <= tol {
                 return Ok(sol);
             }
-            let n = sol.elements();
-            let factor = if e.asymptotic && err.is_finite() && err > 0.0 {
-                (1.3 * (err / tol).sqrt()).clamp(1.5, 16.0)
+            if ext <= tol {
+                sol.extrapolated = true;
+                return Ok(sol);
+            }
+            let n = sol.elements() as f64;
+            let by_raw = n * 1.3 * (raw / tol).sqrt();
+            let by_ext = if ext.is_finite() {
+                n * 1.3 * (ext / tol).powf(0.25)
             } else {
-                2.0
+                f64::INFINITY
             };
-            let next = (((n as f64 * factor) / 8.0).ceil() as usize * 8)
-                .min(elastocap_model::scene::MAX_ELEMENTS);
-            if next <= n {
+            let target = by_raw.min(by_ext).clamp(1.5 * n, 16.0 * n);
+            let next =
+                ((target / 32.0).ceil() as usize * 32).min(elastocap_model::scene::MAX_ELEMENTS);
+            if next <= sol.elements() {
                 return Ok(sol);
             }
             let s = self.cold(
@@ -335,9 +371,9 @@ impl Solver {
         sol: &Solution,
         clock: &Clock,
         controlled: bool,
-    ) -> Result<Vec<Arc<Solution>>, SolveError> {
+    ) -> Result<Vec<Level>, SolveError> {
         let settings = self.settings.clone().with_inertia_correction(controlled);
-        let mut out: Vec<Arc<Solution>> = Vec::new();
+        let mut out: Vec<Level> = Vec::new();
         let (mut mesh, mut u, mut p) = (sol.mesh.clone(), sol.u.clone(), sol.p);
         for k in 0..2 {
             let layout = mesh.layout.halved();
@@ -346,7 +382,7 @@ impl Solver {
             }
             let (m, v) = crate::mesh::prolongate(&mesh, &u, layout);
             if self.companions.len() <= k {
-                self.companions.push(Level { cache: None });
+                self.companions.push(CompanionCache { cache: None });
             }
             let mut cache = match self.companions[k].cache.take() {
                 Some(c) if c.layout == layout => c,
@@ -367,8 +403,8 @@ impl Solver {
             if !s.converged() {
                 break;
             }
-            (mesh, u, p) = (s.mesh.clone(), s.u.clone(), s.p);
-            out.push(Arc::new(s));
+            out.push(level(&s));
+            (mesh, u, p) = (s.mesh, s.u, s.p);
         }
         Ok(out)
     }
@@ -403,7 +439,11 @@ impl Solver {
             }
         }
         levels.reverse();
-        let mut solved: Vec<Solution> = Vec::new();
+        // the last level solved, and the summaries of the levels below it
+        // (only the summaries are kept: a coarse mesh is dropped once the next
+        // level starts from it)
+        let mut prev: Option<Solution> = None;
+        let mut below: Vec<Level> = Vec::new();
         for (k, &layout) in levels.iter().enumerate() {
             let finest_level = k + 1 == levels.len();
             let mut slot = if finest_level {
@@ -412,7 +452,7 @@ impl Solver {
                 None
             };
             let mut analyses = 0;
-            let start = match solved.last() {
+            let start = match prev.as_ref() {
                 Some(prev) => {
                     let (m, v) = crate::mesh::prolongate(&prev.mesh, &prev.u, layout);
                     Some((m, v, prev.p))
@@ -455,8 +495,8 @@ impl Solver {
             );
             if !finest_level && stopped_walk && !clock.spent() {
                 sol = self.resume_on_finest(&problem, sol, &levels[k + 1..], &clock)?;
-                solved.clear();
-                solved.push(sol);
+                below.clear();
+                prev = Some(sol);
                 break;
             }
             if finest_level {
@@ -464,14 +504,20 @@ impl Solver {
                 self.cache = slot;
             }
             let converged = sol.converged();
-            solved.push(sol);
+            if let Some(p) = prev.take() {
+                if converged && self.settings.error_estimate() {
+                    below.insert(0, level(&p));
+                    below.truncate(2);
+                }
+            }
+            prev = Some(sol);
             if !converged {
                 break;
             }
         }
-        let mut sol = solved.pop().expect("one level at least");
+        let mut sol = prev.expect("one level at least");
         if sol.converged() && sol.mesh.layout == finest {
-            sol.coarser = solved.into_iter().rev().take(2).map(Arc::new).collect();
+            sol.coarser = below;
         }
         sol.iterations = clock.used();
         Ok(self.finish(sol))
@@ -549,37 +595,48 @@ impl Solver {
         Ok(sol)
     }
 
-    /// The checks every returned state goes through: finite values, the
-    /// Neumann triangle, the acceptance checks, and the error estimate.
+    /// The checks every returned state goes through: the Neumann triangle,
+    /// the error estimate and the acceptance checks (one report of the
+    /// state serves them all).
     fn finish(&self, mut sol: Solution) -> Solution {
-        if sol.converged() {
-            let tp = crate::triple_point::analyze(&sol);
-            let t_m = 0.5 * (tp.t_m_wet + tp.t_m_dry);
-            let closes = elastocap_model::neumann::closure_cosines_uniform(
-                t_m,
-                sol.problem.gamma_wet,
-                sol.problem.gamma_dry,
-            )
-            .is_some();
-            if !closes {
-                sol.status = Status::NoEquilibrium;
-                sol.reason = Some(NoEquilibrium::NeumannOpen {
-                    t_wm: t_m + sol.problem.gamma_wet,
-                    t_dm: t_m + sol.problem.gamma_dry,
-                });
-            }
+        if !sol.converged() {
+            return sol;
         }
-        if sol.converged() && self.settings.error_estimate() && !sol.coarser.is_empty() {
-            sol.errors = Some(estimate::richardson(&sol));
+        let rep = crate::report::report(&sol);
+        let closes = elastocap_model::neumann::closure_cosines_uniform(
+            rep.t_m,
+            sol.problem.gamma_wet,
+            sol.problem.gamma_dry,
+        )
+        .is_some();
+        if !closes {
+            sol.status = Status::NoEquilibrium;
+            sol.reason = Some(NoEquilibrium::NeumannOpen {
+                t_wm: rep.t_m + sol.problem.gamma_wet,
+                t_dm: rep.t_m + sol.problem.gamma_dry,
+            });
+            return sol;
         }
-        if sol.converged() {
-            let failed = acceptance::check(&sol);
-            if !failed.is_empty() {
-                sol.status = Status::Rejected;
-                sol.checks_failed = failed;
-            }
+        if self.settings.error_estimate() && !sol.coarser.is_empty() {
+            sol.errors = Some(estimate::richardson(&sol, &rep, self.settings.tolerance()));
+        }
+        // the acceptance checks read the error estimate
+        let mut rep = rep;
+        rep.errors = sol.errors.clone();
+        let failed = acceptance::check(&sol, &rep);
+        if !failed.is_empty() {
+            sol.status = Status::Rejected;
+            sol.checks_failed = failed;
         }
         sol
+    }
+}
+
+/// The summary of a coarser level.
+fn level(s: &Solution) -> Level {
+    Level {
+        elements: s.elements(),
+        report: crate::report::report(s),
     }
 }
 

@@ -82,6 +82,11 @@ pub struct Report {
     /// wall time of the solve itself in milliseconds (not process start-up)
     #[serde(default)]
     pub solve_ms: f64,
+    /// the quantities are the Richardson-extrapolated values (a solve to a
+    /// tolerance that extrapolation met), their `errors` those of the
+    /// extrapolated values; false: the discrete solution's own values
+    #[serde(default)]
+    pub extrapolated: bool,
 }
 
 /// Names of the reported physical quantities that carry an error estimate.
@@ -119,6 +124,12 @@ pub struct Errors {
     /// the Richardson-extrapolated values (one order higher), when made
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub extrapolated: Option<BTreeMap<String, f64>>,
+    /// the estimated errors of the extrapolated values: |ext_h - ext_2h| / 7
+    /// (exact for a remainder of order 3, a factor ~2 high for order 4)
+    /// where the quantity converges at order 2, else the raw estimate plus
+    /// the size of the extrapolation
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extrapolated_errors: Option<BTreeMap<String, f64>>,
 }
 
 impl Errors {
@@ -126,6 +137,18 @@ impl Errors {
     pub fn of(&self, q: &str) -> f64 {
         self.estimates.get(q).copied().unwrap_or(f64::NAN)
     }
+    /// The largest error estimate of the extrapolated angles, in radians
+    /// (infinite when there are none).
+    pub fn extrapolated_angle_error_rad(&self) -> f64 {
+        let Some(e) = &self.extrapolated_errors else {
+            return f64::INFINITY;
+        };
+        ["theta_d_deg", "theta_wm_deg", "theta_dm_deg"]
+            .iter()
+            .map(|q| e.get(*q).copied().unwrap_or(f64::INFINITY).to_radians())
+            .fold(0.0, f64::max)
+    }
+
     /// The largest angle error estimate, in radians.
     pub fn angle_error_rad(&self) -> f64 {
         ["theta_d_deg", "theta_wm_deg", "theta_dm_deg"]

@@ -114,6 +114,7 @@ fn combine(
         // integrator's, checked in tests/estimate.rs, not observed per solve
         asymptotic: true,
         extrapolated: None,
+        extrapolated_errors: None,
     }
 }
 

@@ -62,6 +62,7 @@ pub fn fill(scene: &Scene, pb: &Problem, s: &Shape, iterations: usize) -> Report
         effects: scene.effects(),
         errors: None,
         solve_ms: 0.0,
+        extrapolated: false,
     }
 }
 

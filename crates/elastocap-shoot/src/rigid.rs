@@ -328,6 +328,7 @@ fn plane_report(
         effects,
         errors: None,
         solve_ms: 0.0,
+        extrapolated: false,
     })
 }
 

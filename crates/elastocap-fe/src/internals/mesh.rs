@@ -457,7 +457,8 @@ pub struct Mesh {
     /// dry nodes at R = A + (1 - A) xi
     pub xi_dry: Vec<f64>,
     pub family: MeshFamily,
-    pub elements: Vec<Element>,
+    /// shared between clones (rebuilt, not changed, when the guide changes)
+    pub elements: std::sync::Arc<Vec<Element>>,
 }
 
 impl Mesh {
@@ -474,7 +475,7 @@ impl Mesh {
             xi_wet,
             xi_dry,
             family,
-            elements: Vec::new(),
+            elements: std::sync::Arc::new(Vec::new()),
         };
         m.build_elements();
         m
@@ -583,7 +584,7 @@ impl Mesh {
                 a,
             ));
         }
-        self.elements = els;
+        self.elements = std::sync::Arc::new(els);
     }
 
     /// [`Mesh::curves`] into existing vectors (no allocation once they
@@ -598,9 +599,11 @@ impl Mesh {
         }
         c.drop[0] = [0.0, apex_height(c.drop[1], c.drop[2])];
         c.wet.clear();
-        c.wet.extend((0..=l.n_wet).map(|i| self.wet_node(i).eval(u)));
+        c.wet
+            .extend((0..=l.n_wet).map(|i| self.wet_node(i).eval(u)));
         c.dry.clear();
-        c.dry.extend((0..=l.n_dry).map(|j| self.dry_node(j).eval(u)));
+        c.dry
+            .extend((0..=l.n_dry).map(|j| self.dry_node(j).eval(u)));
         c.wet_reference.clear();
         c.wet_reference.extend(self.xi_wet.iter().map(|xi| xi * a));
         c.dry_reference.clear();

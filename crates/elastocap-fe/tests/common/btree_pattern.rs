@@ -14,7 +14,7 @@ pub fn btree_pattern(mesh: &Mesh) -> HessianPattern {
     for (k, c) in cols.iter_mut().enumerate() {
         c.insert(k);
     }
-    for e in &mesh.elements {
+    for e in mesh.elements.iter() {
         for &a in &e.dofs {
             for &b in &e.dofs {
                 if a != NONE && b != NONE && a <= b {

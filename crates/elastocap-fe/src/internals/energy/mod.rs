@@ -33,7 +33,7 @@ use crate::mesh::{Element, Geometry, Mesh, Part, LOCAL, NONE};
 
 pub use autodiff::AutoDiff;
 pub use drop_surface::DropSurface;
-pub use fused::add_terms;
+pub use fused::{add_lagrangian, add_terms};
 pub use gravity::Gravity;
 pub use jet::{GeoJet, LocalJet, GEO};
 pub use membrane_strain::I2Strain;
