@@ -23,7 +23,7 @@ fn curve_ok(pts: &[[f64; 2]], on_axis: bool, fixed_last: bool, min_turn_cos: f64
     let n = pts.len();
     for (i, x) in pts.iter().enumerate() {
         let exempt = (on_axis && i == 0) || (fixed_last && i == n - 1);
-        if !exempt && !(x[0] > 0.0 && x[0] <= 1.0) {
+        if !(exempt || x[0] > 0.0 && x[0] <= 1.0) {
             return false;
         }
     }

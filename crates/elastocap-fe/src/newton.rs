@@ -355,7 +355,7 @@ impl Run<'_> {
     }
 
     /// The start projected onto V = V0 along grad V.
-    fn project_start(&self, work: &mut Work, mesh: &Mesh, u: &mut Vec<f64>) {
+    fn project_start(&self, work: &mut Work, mesh: &Mesh, u: &mut [f64]) {
         let mut v = self
             .problem
             .liquid_volume(mesh, u, &self.cache.pattern, Order::Gradient);
@@ -672,7 +672,7 @@ impl Run<'_> {
 
     /// New drop guide through the current drop nodes, at equal arc length;
     /// offsets reset to zero (the shape is kept, nodes are redistributed).
-    fn reguide(&self, work: &mut Work, mesh: &mut Mesh, u: &mut Vec<f64>) {
+    fn reguide(&self, work: &mut Work, mesh: &mut Mesh, u: &mut [f64]) {
         let l = mesh.layout;
         let curves = mesh.curves(u);
         let guide = DropGuide::equal_arc_length(&curves.drop, l.n_drop);
