@@ -268,8 +268,6 @@ pub(crate) fn kkt_point(
 /// the loop once they have their size).
 struct Work {
     pt: Point,
-    /// W (+ delta I) as factored
-    vals: Vec<f64>,
     /// w = (W + delta I)^-1 g
     wg: Vec<f64>,
     u1: Vec<f64>,
@@ -382,20 +380,24 @@ impl Run<'_> {
         let mut delta = 0.0;
         let mut tries = 0;
         loop {
-            work.vals.clear();
-            work.vals.extend_from_slice(&work.pt.w);
+            // W + delta I in place (the shift is taken off again at once)
             if delta > 0.0 {
                 for &d in &pat.diag {
-                    work.vals[d] += delta;
+                    work.pt.w[d] += delta;
                 }
             }
             let f = bordered_inertia_into(
                 &mut self.cache.ldlt,
                 pat,
-                &work.vals,
+                &work.pt.w,
                 &work.pt.v.grad,
                 &mut work.wg,
             );
+            if delta > 0.0 {
+                for &d in &pat.diag {
+                    work.pt.w[d] -= delta;
+                }
+            }
             if let Some((s, inertia)) = f {
                 let right = inertia.negative == 1 && inertia.zero == 0 && s.is_finite();
                 if right || !self.settings.inertia_correction() {
@@ -431,14 +433,14 @@ impl Run<'_> {
     }
 
     fn newton(&mut self, mut mesh: Mesh, mut u: Vec<f64>, mut p: f64) -> Outcome {
-        let mut history = Vec::new();
+        // every buffer is sized here: the iterations allocate nothing
+        let mut history = Vec::with_capacity(self.limits.iterations.min(256) + 16);
         let mut reguides = 0usize;
         let status;
         let mut iterations = 0;
         let n = self.cache.pattern.n;
         let mut work = Work {
             pt: Point::empty(&self.cache.pattern),
-            vals: Vec::with_capacity(self.cache.pattern.nnz()),
             wg: vec![0.0; n],
             u1: vec![0.0; n],
             dx: vec![0.0; n],

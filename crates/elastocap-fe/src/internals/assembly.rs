@@ -3,6 +3,11 @@
 
 use crate::mesh::{Mesh, LOCAL, NONE};
 
+/// A value slot of the Hessian pattern, as stored per element.
+pub type Slot = u32;
+/// The slot of a pair an element does not have.
+pub const NO_SLOT: Slot = Slot::MAX;
+
 /// How much of a term to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Order {
@@ -21,7 +26,10 @@ pub struct HessianPattern {
     pub n: usize,
     pub col_ptr: Vec<usize>,
     pub row_idx: Vec<usize>,
-    pub element_slots: Vec<[[usize; LOCAL]; LOCAL]>,
+    /// per element, the value slot of each local pair (s, t) with
+    /// dofs[s] <= dofs[t], or [`NO_SLOT`] (u32: half the memory of usize at
+    /// a million elements)
+    pub element_slots: Vec<[[Slot; LOCAL]; LOCAL]>,
     /// value slot of each diagonal entry
     pub diag: Vec<usize>,
 }
@@ -72,7 +80,7 @@ impl HessianPattern {
         }
         // pass 2: fill rows; the current entry of column b is (a, b)
         let mut row_idx = vec![0usize; col_ptr[n]];
-        let mut element_slots = vec![[[NONE; LOCAL]; LOCAL]; mesh.elements.len()];
+        let mut element_slots = vec![[[NO_SLOT; LOCAL]; LOCAL]; mesh.elements.len()];
         let mut diag = vec![NONE; n];
         let mut fill = col_ptr[..n].to_vec();
         let mut current = vec![NONE; n];
@@ -86,11 +94,15 @@ impl HessianPattern {
                     fill[b] += 1;
                 }
                 match pair {
-                    Some((ei, s, t)) => element_slots[ei][s][t] = current[b],
+                    Some((ei, s, t)) => element_slots[ei][s][t] = current[b] as Slot,
                     None => diag[a] = current[b],
                 }
             });
         }
+        assert!(
+            col_ptr[n] < NO_SLOT as usize,
+            "a Hessian of more than 4e9 entries"
+        );
         HessianPattern {
             n,
             col_ptr,

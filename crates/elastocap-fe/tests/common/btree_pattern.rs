@@ -38,12 +38,12 @@ pub fn btree_pattern(mesh: &Mesh) -> HessianPattern {
         .elements
         .iter()
         .map(|e| {
-            let mut sl = [[NONE; LOCAL]; LOCAL];
+            let mut sl = [[elastocap_fe::internals::assembly::NO_SLOT; LOCAL]; LOCAL];
             for s in 0..LOCAL {
                 for t in 0..LOCAL {
                     let (a, b) = (e.dofs[s], e.dofs[t]);
                     if a != NONE && b != NONE && a <= b {
-                        sl[s][t] = find(a, b);
+                        sl[s][t] = find(a, b) as elastocap_fe::internals::assembly::Slot;
                     }
                 }
             }

@@ -8,7 +8,7 @@
 
 use super::jet::{Jacobian, GEO};
 use super::EnergyTerm;
-use crate::assembly::{Assembly, HessianPattern, Order};
+use crate::assembly::{Assembly, HessianPattern, Order, Slot, NO_SLOT};
 use crate::mesh::{Mesh, LOCAL, NONE};
 
 /// Add `terms` at `u` into `asm` (of any order).
@@ -87,7 +87,7 @@ fn one_term(
     scale: f64,
     hess: &mut [[f64; GEO]; GEO],
     vars: &mut usize,
-    slots: &[[usize; LOCAL]; LOCAL],
+    slots: &[[Slot; LOCAL]; LOCAL],
     w: &mut Assembly,
 ) -> (f64, [f64; LOCAL]) {
     match t.element_geometric(el, g, order) {
@@ -197,7 +197,7 @@ pub fn add_lagrangian(
 /// Add a local Hessian to the upper-triangle values.
 pub(crate) fn scatter_hessian(
     dofs: [usize; LOCAL],
-    slots: &[[usize; LOCAL]; LOCAL],
+    slots: &[[Slot; LOCAL]; LOCAL],
     h: &[[f64; LOCAL]; LOCAL],
     asm: &mut Assembly,
 ) {
@@ -207,8 +207,8 @@ pub(crate) fn scatter_hessian(
         }
         for t in 0..LOCAL {
             let idx = slots[s][t];
-            if idx != NONE {
-                asm.hess[idx] += h[s][t];
+            if idx != NO_SLOT {
+                asm.hess[idx as usize] += h[s][t];
             }
         }
     }
