@@ -1,11 +1,13 @@
 //! The acceptance test of every converged state, independent of the
 //! Newton residual: the volume is the requested one, every number is
-//! finite, the state lies inside the clamp, and the discrete force balance
-//! (2.27) and pre-tension relation (3.15) hold within what the mesh's own
-//! error estimate allows. A state that fails is never reported as
-//! converged.
+//! finite, the state lies inside the clamp, and what holds for the scene
+//! holds within what the mesh's own error estimate allows: the force
+//! balance (2.27) (Young's law on a rigid plane); for one uniform I2
+//! tension the pre-tension relation (3.15); for a law with T_s != T_phi
+//! the meridional equilibrium (2.3a) and the natural boundary condition
+//! (5.9). A state that fails is never reported as converged.
 
-use elastocap_model::{Check, CheckFailure};
+use elastocap_model::{Check, CheckFailure, MembraneLaw};
 
 use elastocap_model::Report;
 
@@ -47,7 +49,7 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
             allowed: 0.0,
         });
     }
-    let finite = elastocap_model::report::QUANTITIES
+    let finite = crate::estimate::present_quantities(pb)
         .iter()
         .all(|q| rep.quantity(q).is_some_and(f64::is_finite));
     if !finite {
@@ -58,11 +60,13 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
         });
         return failed;
     }
+    // (max ignores the NaN tensions of a rigid plane)
     let scale = rep.t_wm.max(rep.t_dm).max(1.0);
     let allowed = match &sol.errors {
         Some(e) => {
             let angles = e.angle_error_rad();
             let tensions = (e.of("t_wm") / rep.t_wm).max(e.of("t_dm") / rep.t_dm);
+            let tensions = if tensions.is_nan() { 0.0 } else { tensions };
             (RESIDUAL_FACTOR * (angles + tensions)).max(RESIDUAL_FLOOR)
         }
         None => RESIDUAL_UNESTIMATED,
@@ -84,6 +88,25 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
             value: rep.pretension_residual,
             allowed,
         });
+    }
+    // what replaces the uniform-tension relations: (2.3a) where T_s != T_phi,
+    // (5.9) wherever it is not plain stretch continuity
+    if let Some(m) = pb.membrane.as_ref() {
+        if !m.law.equibiaxial() && !(rep.meridional_residual <= allowed) {
+            failed.push(CheckFailure {
+                check: Check::Meridional,
+                value: rep.meridional_residual,
+                allowed,
+            });
+        }
+        let free = sol.frozen_contact_reference.is_none();
+        if free && !m.uniform && !(rep.contact_residual <= allowed) {
+            failed.push(CheckFailure {
+                check: Check::ContactCondition,
+                value: rep.contact_residual,
+                allowed,
+            });
+        }
     }
     failed
 }

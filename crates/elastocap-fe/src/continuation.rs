@@ -229,8 +229,10 @@ fn stage_options() -> Options {
 fn wrapped(problem: &Problem, mesh: &Mesh, u: &[f64], p: f64) -> bool {
     let tp = crate::triple_point::analyze_state(problem, mesh, u, p);
     let j = problem.j;
-    j * tp.theta_wm > std::f64::consts::FRAC_PI_2
-        && tp.theta_d + j * tp.theta_wm > 150f64.to_radians()
+    tp.membrane.is_some_and(|m| {
+        j * m.theta_wm > std::f64::consts::FRAC_PI_2
+            && tp.theta_d + j * m.theta_wm > 150f64.to_radians()
+    })
 }
 
 /// Contact radius of a state.
@@ -489,28 +491,37 @@ pub(crate) fn from_easier(
     let scene = problem.scene().clone();
     // Neumann's triangle open for every drop the membrane can carry at this
     // pre-tension (the zero-gravity family at a small volume, as the
-    // shooting solver starts): no path can reach the scene
-    let small = scene.with_volume(scene.volume().min(NEUMANN_PROBE_VOLUME))?;
-    if let Err(elastocap_model::zero_gravity::ZeroGravityError::TriangleOpen) =
-        elastocap_model::zero_gravity::solve(&small)
-    {
-        let mut sol = unreached(problem.clone(), layout, family, Status::NoEquilibrium);
-        sol.reason = Some(NoEquilibrium::NeumannOpen {
-            t_wm: problem.t0m + problem.gamma_wet,
-            t_dm: problem.t0m + problem.gamma_dry,
-        });
-        return Ok(sol);
+    // shooting solver starts; for a law with T_s != T_phi the I2 form is
+    // the small-drop limit, T^m ~ T0^m): no path can reach the scene
+    if let Some(m) = problem.membrane.as_ref() {
+        let small = scene.with_volume(scene.volume().min(NEUMANN_PROBE_VOLUME))?;
+        if let Err(elastocap_model::zero_gravity::ZeroGravityError::TriangleOpen) =
+            elastocap_model::zero_gravity::solve(&small)
+        {
+            let mut sol = unreached(problem.clone(), layout, family, Status::NoEquilibrium);
+            sol.reason = Some(NoEquilibrium::NeumannOpen {
+                t_wm: m.t0m + problem.gamma_wet,
+                t_dm: m.t0m + problem.gamma_dry,
+            });
+            return Ok(sol);
+        }
     }
-    let gsv = scene.gamma_sv();
-    let t0m = problem.t0m;
-    let t0m_easy = t0m.max(0.5);
-    let easy_pretension = t0m_easy + 2.0 * gsv;
+    // the easy scene: a mechanical pre-tension of at least 0.5 where the
+    // material reaches it (a neo-Hookean membrane stays below alpha0), the
+    // scene's own support otherwise
+    let easy_base = match problem.membrane.as_ref() {
+        Some(m) => scene
+            .with_pretension(m.t0m.max(0.5) + 2.0 * scene.gamma_sv())
+            .unwrap_or_else(|_| scene.clone()),
+        None => scene.clone(),
+    };
+    let easy_pretension = easy_base.pretension();
     let mut v = scene.volume();
     let mut attempts = 0;
     let mut start: Option<(FeState, f64)> = None;
     let mut last_failed = None;
     while attempts < EASY_ATTEMPTS && v >= elastocap_model::scene::MIN_VOLUME && !clock.spent() {
-        let easy = scene.with_pretension(easy_pretension)?.with_volume(v)?;
+        let easy = easy_base.with_volume(v)?;
         let ep = Problem::new(&easy);
         match initial_guess::spherical_cap(&ep, layout, family, None) {
             Err(GuessError::TooLarge { .. }) => {}
@@ -567,9 +578,7 @@ pub(crate) fn from_easier(
         });
     };
     let cache = slot.as_mut().expect("cache");
-    let easy_scene = scene
-        .with_pretension(easy_pretension)?
-        .with_volume(v_easy)?;
+    let easy_scene = easy_base.with_volume(v_easy)?;
     let record = Continuation {
         from_volume: v_easy,
         from_pretension: easy_pretension,
@@ -633,8 +642,8 @@ fn walk_to(
     let gsv = scene.gamma_sv();
     let mut steps = 0;
     let (mut state, mut at, mut status, mut reason) = (state, at, Status::Converged, None);
-    // stage 1: the pre-tension, at the reached volume
-    if at.pretension() != scene.pretension() {
+    // stage 1: the pre-tension, at the reached volume (a membrane only)
+    if !scene.is_rigid() && at.pretension() != scene.pretension() {
         let base = at.clone();
         let (from, to) = (at.pretension() - 2.0 * gsv, scene.pretension() - 2.0 * gsv);
         let w = walk(

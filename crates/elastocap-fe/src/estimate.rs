@@ -8,10 +8,20 @@
 
 use std::collections::BTreeMap;
 
-use elastocap_model::report::QUANTITIES;
+use elastocap_model::report::{MEMBRANE_QUANTITIES, QUANTITIES};
 use elastocap_model::{Errors, Report};
 
+use crate::problem::Problem;
 use crate::solution::Solution;
+
+/// The quantities of [`QUANTITIES`] that exist for the problem's support
+/// (a rigid plane has no membrane angles, tensions or stretches).
+pub fn present_quantities(problem: &Problem) -> Vec<&'static str> {
+    QUANTITIES
+        .into_iter()
+        .filter(|q| problem.membrane.is_some() || !MEMBRANE_QUANTITIES.contains(q))
+        .collect()
+}
 
 /// Observed orders within this range count as asymptotic.
 pub const ASYMPTOTIC_ORDER: (f64, f64) = (1.6, 2.6);
@@ -77,7 +87,7 @@ pub fn richardson(sol: &Solution, fine: &Report, newton_tolerance: f64) -> Error
     let mut estimates = BTreeMap::new();
     let mut extrapolated = BTreeMap::new();
     let mut extrapolated_errors = BTreeMap::new();
-    for q in QUANTITIES {
+    for q in present_quantities(&sol.problem) {
         let get = |r: &Report| r.quantity(q).unwrap_or(f64::NAN);
         let (a, b) = (get(fine), get(coarse));
         let c = levels.get(1).map(|r| get(r));

@@ -1,13 +1,45 @@
 //! The problem, built once from a scene: the energy terms the scene
 //! switches on (an absent `[gravity]` or `[surface]` adds no term at all),
-//! the volume constraint, the membrane law, and the derived numbers every
+//! the volume constraint, the membrane laws, and the derived numbers every
 //! later stage reads (the solver never goes back to the scene).
 
-use elastocap_model::{Law, Material, Scene};
+use elastocap_model::scene::strain_term_name;
+use elastocap_model::{Law, Material, MembraneLaw, Scene};
 
 use crate::assembly::{Assembly, HessianPattern, Order};
-use crate::energy::{DropSurface, EnergyTerm, Gravity, I2Strain, MembraneSurface, Volume};
-use crate::mesh::Mesh;
+use crate::energy::{
+    DropSurface, EnergyTerm, Gravity, HyperelasticStrain, I2Strain, MembraneSurface, Volume,
+};
+use crate::mesh::{Mesh, Part};
+
+/// The membrane of a problem: its laws and surface energies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MembraneModel {
+    /// the dry membrane's law (W per pre-stretched area)
+    pub law: Law,
+    /// the wet membrane's law (the dry one unless the wet part is swollen)
+    pub wet_law: Law,
+    /// wet over dry shear modulus
+    pub wet_ratio: f64,
+    /// T0^m = T0 - 2 gamma_sv
+    pub t0m: f64,
+    /// the pre-stretch from the unstretched state, when known
+    pub lambda0: Option<f64>,
+    /// one equibiaxial law on both sides: the mechanical tension is uniform
+    /// (2.12), (5.13), and (3.15) holds
+    pub uniform: bool,
+}
+
+impl MembraneModel {
+    /// The law of the elements of `part`.
+    pub fn law_of(&self, part: Part) -> &Law {
+        if part == Part::Wet {
+            &self.wet_law
+        } else {
+            &self.law
+        }
+    }
+}
 
 /// H_T without the constraint term, the constraint V(x) = V0, and the
 /// scene's derived data.
@@ -19,12 +51,10 @@ pub struct Problem {
     pub(crate) terms: Vec<Box<dyn EnergyTerm>>,
     pub(crate) volume: Volume,
     pub target_volume: f64,
-    /// the membrane law (tensions at the triple point, the report)
-    pub law: Law,
+    /// the membrane (`None` on a rigid substrate)
+    pub membrane: Option<MembraneModel>,
     /// omega^2 (0 without gravity)
     pub omega2: f64,
-    /// T0^m = T0 - 2 gamma_sv
-    pub t0m: f64,
     /// gamma_sl + gamma_sv and 2 gamma_sv (0 without surface energies)
     pub gamma_wet: f64,
     pub gamma_dry: f64,
@@ -38,18 +68,38 @@ impl Problem {
     /// matched here: a new one cannot be silently solved as another.
     pub fn new(scene: &Scene) -> Problem {
         let j = scene.j();
-        let t0m = scene.mechanical_pretension();
-        let law = scene.material().law(t0m);
         let mut terms: Vec<Box<dyn EnergyTerm>> = vec![Box::new(DropSurface)];
-        match scene.material() {
-            Material::I2 { .. } => terms.push(Box::new(I2Strain { t0m })),
-        }
-        if scene.surface().is_some() {
-            terms.push(Box::new(MembraneSurface {
-                gamma_wet: scene.gamma_wet(),
-                gamma_dry: scene.gamma_dry(),
-            }));
-        }
+        let membrane = scene.membrane().map(|m| {
+            let (law, wet_law) = (m.law(), m.wet_law());
+            let t0m = m.mechanical_pretension();
+            let name = strain_term_name(m.material(), m.swollen());
+            match m.material() {
+                // the exact hoop integral (`hoop.rs`)
+                Material::I2 { .. } => terms.push(Box::new(I2Strain { t0m })),
+                // quadrature with num-dual derivatives (`hyperelastic.rs`)
+                Material::MooneyRivlin { .. } | Material::NeoHookean { .. } => {
+                    terms.push(Box::new(HyperelasticStrain {
+                        wet: wet_law,
+                        dry: law,
+                        name,
+                    }))
+                }
+            }
+            if scene.surface().is_some() {
+                terms.push(Box::new(MembraneSurface {
+                    gamma_wet: scene.gamma_wet(),
+                    gamma_dry: scene.gamma_dry(),
+                }));
+            }
+            MembraneModel {
+                law,
+                wet_law,
+                wet_ratio: m.wet_alpha0_ratio(),
+                t0m,
+                lambda0: m.pre_stretch(),
+                uniform: law.equibiaxial() && !m.swollen(),
+            }
+        });
         if let Some(omega2) = scene.omega2() {
             terms.push(Box::new(Gravity { omega2, j }));
         }
@@ -62,9 +112,8 @@ impl Problem {
             terms,
             volume: Volume { j },
             target_volume: scene.volume(),
-            law,
+            membrane,
             omega2: scene.gravity(),
-            t0m,
             gamma_wet: scene.gamma_wet(),
             gamma_dry: scene.gamma_dry(),
             default_angle,
@@ -74,6 +123,13 @@ impl Problem {
     /// The scene this problem was built from.
     pub fn scene(&self) -> &Scene {
         &self.scene
+    }
+
+    /// The membrane; panics on a rigid substrate (for membrane-only stages).
+    pub fn membrane(&self) -> &MembraneModel {
+        self.membrane
+            .as_ref()
+            .expect("a membrane scene (the caller checked the support)")
     }
 
     /// Names of the assembled terms, the volume constraint last.

@@ -1,6 +1,8 @@
 //! The [`Profile`] of a solution (`--profile`): the three curves node by
-//! node; nodal lambda_s (and the tensions) are the means of the adjacent
-//! elements', one-sided at the ends.
+//! node (the drop alone on a rigid substrate); nodal lambda_s (and the
+//! tensions, from each part's law) are the means of the adjacent
+//! elements', one-sided at the ends; the stretches from the unstretched
+//! state when lambda_0 is known.
 
 use elastocap_model::{Curve, MembraneLaw, Profile, ProfileRow};
 
@@ -11,7 +13,6 @@ use crate::triple_point::membrane_elements;
 /// The solution's profile.
 pub fn profile(sol: &Solution) -> Profile {
     let c = sol.mesh.curves(&sol.u);
-    let law = &sol.problem.law;
     let mut rows = Vec::with_capacity(c.drop.len() + c.wet.len() + c.dry.len());
     let arc = |pts: &[[f64; 2]]| -> Vec<f64> {
         let mut s = vec![0.0; pts.len()];
@@ -31,8 +32,18 @@ pub fn profile(sol: &Solution) -> Profile {
             lambda_phi: None,
             t_s: None,
             t_phi: None,
+            lambda_s_total: None,
+            lambda_phi_total: None,
         });
     }
+    let Some(model) = sol.problem.membrane.as_ref() else {
+        // a rigid substrate: the drop alone
+        return Profile {
+            j: sol.problem.j,
+            rows,
+        };
+    };
+    let total = |x: f64| model.lambda0.map(|l0| l0 * x);
     let els = membrane_elements(&sol.problem, &sol.mesh, &sol.u);
     let stretch = |part: Part| -> Vec<f64> {
         els.iter()
@@ -59,7 +70,7 @@ pub fn profile(sol: &Solution) -> Profile {
             let lambda_s = nodal(&ls, i);
             // on the axis lambda_phi = lambda_s (isotropy at the centre)
             let lambda_phi = if rr > 0.0 { x[0] / rr } else { lambda_s };
-            let (t_s, t_phi) = law.tensions(lambda_s, lambda_phi);
+            let (t_s, t_phi) = model.law_of(part).tensions(lambda_s, lambda_phi);
             rows.push(ProfileRow {
                 curve,
                 s,
@@ -70,6 +81,8 @@ pub fn profile(sol: &Solution) -> Profile {
                 lambda_phi: Some(lambda_phi),
                 t_s: Some(t_s),
                 t_phi: Some(t_phi),
+                lambda_s_total: total(lambda_s),
+                lambda_phi_total: total(lambda_phi),
             });
         }
     }

@@ -1,16 +1,17 @@
 //! The user-facing result: an [`elastocap_model::Report`] from a [`Solution`].
 
-use elastocap_model::{MembraneLaw, Report};
+use elastocap_model::{ContactLine, MembraneLaw, MembraneSide, Report};
 
 use crate::mesh::Part;
+use crate::problem::MembraneModel;
 use crate::solution::Solution;
-use crate::triple_point::{analyze, membrane_elements};
+use crate::triple_point::{analyze, membrane_elements, meridional_residual, MembraneContact};
 
 /// Areas / (2 pi) of the wet and dry membrane, (3.13).
 pub fn membrane_areas(sol: &Solution) -> (f64, f64) {
     let (mut wet, mut dry) = (0.0, 0.0);
     for e in sol.mesh.elements.iter() {
-        if e.part == Part::Drop {
+        if !matches!(e.part, Part::Wet | Part::Dry) {
             continue;
         }
         let g = e.geometry(&e.gather(&sol.u));
@@ -24,30 +25,100 @@ pub fn membrane_areas(sol: &Solution) -> (f64, f64) {
     (wet, dry)
 }
 
-/// Build the report of a solution.
+/// The membrane's numbers of a report: (t_m, tm_variation,
+/// pretension_residual, meridional_residual, contact line).
+struct MembraneNumbers {
+    t_m: f64,
+    tm_variation: f64,
+    pretension_residual: f64,
+    meridional_residual: f64,
+    contact_line: ContactLine,
+}
+
+fn membrane_numbers(
+    sol: &Solution,
+    mc: &MembraneContact,
+    model: &MembraneModel,
+) -> MembraneNumbers {
+    let pb = &sol.problem;
+    let s = pb.scene();
+    let t_m = 0.5 * (mc.wet.t_s_m + mc.dry.t_s_m);
+    let els = membrane_elements(pb, &sol.mesh, &sol.u);
+    let spread = |part: Option<Part>| {
+        let (mn, mx, sum, n) = els
+            .iter()
+            .filter(|x| part.is_none_or(|p| x.part == p))
+            .fold(
+                (f64::INFINITY, f64::NEG_INFINITY, 0.0, 0),
+                |(a, b, s, n), x| (a.min(x.t_s), b.max(x.t_s), s + x.t_s, n + 1),
+            );
+        (mn, mx, sum / n as f64)
+    };
+    let equibiaxial = model.law.equibiaxial();
+    let (ow, od) = membrane_areas(sol);
+    let (tm_variation, t0_pred) = if model.uniform {
+        // (2.12): one uniform T^m over the whole membrane; (3.15) with it:
+        // T0 = T^m / (2 (Omega_wm + Omega_dm)) + 2 gamma_sv
+        let (mn, mx, _) = spread(None);
+        (
+            (mx - mn) / t_m,
+            t_m / (2.0 * (ow + od)) + 2.0 * s.gamma_sv(),
+        )
+    } else if equibiaxial {
+        // a swollen I2 membrane: T^m uniform on each side; (3.7) and (3.10)
+        // with the wet pre-tension q T0^m give
+        // T0^m = 1 / (2 (q Omega_wm / T_wm^m + Omega_dm / T_dm^m))
+        let side = |p| {
+            let (mn, mx, mean) = spread(Some(p));
+            (mx - mn) / mean
+        };
+        let q = model.wet_ratio;
+        (
+            side(Part::Wet).max(side(Part::Dry)),
+            1.0 / (2.0 * (q * ow / mc.wet.t_s_m + od / mc.dry.t_s_m)) + 2.0 * s.gamma_sv(),
+        )
+    } else {
+        // T_s != T_phi: neither holds; (2.3a) is the check
+        (f64::NAN, f64::NAN)
+    };
+    let total = |x: f64| model.lambda0.map(|l0| l0 * x);
+    let side = |m: &crate::triple_point::Side, gamma: f64| MembraneSide {
+        stretch_s: m.stretch_s,
+        stretch_phi: mc.stretch_phi,
+        stretch_s_total: total(m.stretch_s),
+        stretch_phi_total: total(mc.stretch_phi),
+        t_s_m: m.t_s_m,
+        t_phi_m: m.t_phi_m,
+        t_s: m.t_s_m + gamma,
+        t_phi: m.t_phi_m + gamma,
+    };
+    MembraneNumbers {
+        t_m,
+        tm_variation,
+        pretension_residual: (t0_pred - s.pretension()).abs() / s.pretension(),
+        meridional_residual: meridional_residual(&els),
+        contact_line: ContactLine {
+            wet: side(&mc.wet, pb.gamma_wet),
+            dry: side(&mc.dry, pb.gamma_dry),
+        },
+    }
+}
+
+/// Build the report of a solution. Membrane quantities are NaN (JSON
+/// `null`) on a rigid substrate, the I2-only checks (`tm_variation`,
+/// `pretension_residual`) NaN for a law with T_s != T_phi.
 pub fn report(sol: &Solution) -> Report {
     let tp = analyze(sol);
     let pb = &sol.problem;
     let s = pb.scene();
-    let t_m = 0.5 * (tp.t_m_wet + tp.t_m_dry);
-    // the spread of the mechanical tension over the membrane: (2.12) says
-    // uniform for an equibiaxial (I2) law
-    let els = membrane_elements(pb, &sol.mesh, &sol.u);
-    let (mn, mx) = els
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-            (a.min(x.t_s), b.max(x.t_s))
-        });
-    let tm_variation = if pb.law.equibiaxial() {
-        (mx - mn) / t_m
-    } else {
-        f64::NAN
+    let nan = f64::NAN;
+    let membrane = match (tp.membrane.as_ref(), pb.membrane.as_ref()) {
+        (Some(mc), Some(model)) => Some((mc, membrane_numbers(sol, mc, model))),
+        _ => None,
     };
-    let (ow, od) = membrane_areas(sol);
-    // (3.15) with uniform T^m: T0 = T^m / (2 (Omega_wm + Omega_dm)) + 2 gamma_sv
-    let t0_pred = t_m / (2.0 * (ow + od)) + 2.0 * s.gamma_sv();
     let z_apex = sol.mesh.curves(&sol.u).drop[0][1];
     let beta = 0.5 * (sol.p - pb.omega2 * z_apex);
+    let m = membrane.as_ref();
     let mut rep = Report {
         method: "fe".into(),
         status: sol.status,
@@ -57,27 +128,29 @@ pub fn report(sol: &Solution) -> Report {
         volume: s.volume(),
         pretension: s.pretension(),
         theta_d_deg: tp.theta_d.to_degrees(),
-        theta_wm_deg: tp.theta_wm.to_degrees(),
-        theta_dm_deg: tp.theta_dm.to_degrees(),
-        t_wm: tp.t_wm,
-        t_dm: tp.t_dm,
-        t_m,
+        theta_wm_deg: m.map_or(nan, |(c, _)| c.theta_wm.to_degrees()),
+        theta_dm_deg: m.map_or(nan, |(c, _)| c.theta_dm.to_degrees()),
+        t_wm: m.map_or(nan, |(c, _)| c.t_wm),
+        t_dm: m.map_or(nan, |(c, _)| c.t_dm),
+        t_m: m.map_or(nan, |(_, n)| n.t_m),
         contact_radius: tp.contact_radius,
-        contact_reference: tp.contact_reference,
+        contact_reference: m.map_or(nan, |(c, _)| c.contact_reference),
         apex_height: z_apex,
         apex_curvature: beta,
         pressure: sol.p,
         energy: sol.energy,
-        stretch_s_wet: tp.stretch_s_wet,
-        stretch_s_dry: tp.stretch_s_dry,
-        stretch_jump: (tp.stretch_s_wet - tp.stretch_s_dry).abs() / tp.stretch_s_dry,
+        stretch_s_wet: m.map_or(nan, |(c, _)| c.wet.stretch_s),
+        stretch_s_dry: m.map_or(nan, |(c, _)| c.dry.stretch_s),
+        stretch_jump: m.map_or(nan, |(c, _)| {
+            (c.wet.stretch_s - c.dry.stretch_s).abs() / c.dry.stretch_s
+        }),
         force_balance_residual: tp.force_balance_residual,
-        tm_variation,
-        pretension_residual: if pb.law.equibiaxial() {
-            (t0_pred - s.pretension()).abs() / s.pretension()
-        } else {
-            f64::NAN
-        },
+        tm_variation: m.map_or(nan, |(_, n)| n.tm_variation),
+        pretension_residual: m.map_or(nan, |(_, n)| n.pretension_residual),
+        lambda0: pb.membrane.as_ref().and_then(|x| x.lambda0),
+        contact_line: m.map(|(_, n)| n.contact_line),
+        contact_residual: m.map_or(nan, |(c, _)| c.contact_residual),
+        meridional_residual: m.map_or(nan, |(_, n)| n.meridional_residual),
         newton_iterations: sol.iterations,
         kkt_residual: sol.kkt_residual,
         stable: sol.stable,

@@ -80,10 +80,12 @@ impl Continuation {
             elastocap_model::error::Num(self.target_pretension)
         )
     }
-    /// True when the path reached the requested scene.
+    /// True when the path reached the requested scene (the pre-tension is
+    /// NaN on both sides for a rigid substrate).
     pub fn reached(&self) -> bool {
+        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
         self.reached_volume == self.target_volume
-            && self.reached_pretension == self.target_pretension
+            && same(self.reached_pretension, self.target_pretension)
     }
 }
 
@@ -140,8 +142,11 @@ impl Solution {
     pub fn scene(&self) -> &Scene {
         self.problem.scene()
     }
-    /// A, the contact line's reference radius.
+    /// A, the contact line's reference radius (NaN on a rigid substrate).
     pub fn contact_reference(&self) -> f64 {
+        if self.problem.membrane.is_none() {
+            return f64::NAN;
+        }
         self.u[self.mesh.layout.contact_reference()]
     }
     /// Total element count.

@@ -78,6 +78,13 @@ impl<'a> Request<'a> {
                 allowed,
             })
         };
+        if self.scene.is_rigid() {
+            return bad(
+                "substrate.rigid",
+                1.0,
+                "a [membrane] scene (the rigid substrate is not solved yet)",
+            );
+        }
         if let Some(a) = self.frozen_contact_reference {
             if !(a > 0.0 && a < 1.0) {
                 return bad(
@@ -603,18 +610,24 @@ impl Solver {
             return sol;
         }
         let rep = crate::report::report(&sol);
-        let closes = elastocap_model::neumann::closure_cosines_uniform(
-            rep.t_m,
-            sol.problem.gamma_wet,
-            sol.problem.gamma_dry,
-        )
-        .is_some();
-        if !closes {
+        // Neumann's triangle with the constitutive total tensions: one
+        // uniform T^m (5.13), or the meridional tensions of each side
+        let (gw, gd) = (sol.problem.gamma_wet, sol.problem.gamma_dry);
+        let open = match (sol.problem.membrane.as_ref(), rep.contact_line.as_ref()) {
+            (Some(m), _) if m.uniform => {
+                elastocap_model::neumann::closure_cosines_uniform(rep.t_m, gw, gd)
+                    .is_none()
+                    .then_some((rep.t_m + gw, rep.t_m + gd))
+            }
+            (Some(_), Some(c)) => elastocap_model::neumann::closure_cosines(c.wet.t_s, c.dry.t_s)
+                .is_none()
+                .then_some((c.wet.t_s, c.dry.t_s)),
+            // a rigid plane: the Young angle exists (|cos theta_Y| < 1 is validated)
+            _ => None,
+        };
+        if let Some((t_wm, t_dm)) = open {
             sol.status = Status::NoEquilibrium;
-            sol.reason = Some(NoEquilibrium::NeumannOpen {
-                t_wm: rep.t_m + sol.problem.gamma_wet,
-                t_dm: rep.t_m + sol.problem.gamma_dry,
-            });
+            sol.reason = Some(NoEquilibrium::NeumannOpen { t_wm, t_dm });
             return sol;
         }
         if self.settings.error_estimate() && !sol.coarser.is_empty() {

@@ -21,29 +21,45 @@ use crate::solution::Solution;
 #[derive(Debug, Clone, Copy)]
 pub struct TriplePoint {
     pub theta_d: f64,
+    /// |reaction| / (2 pi a) of the drop: 1 at convergence
+    pub t_drop: f64,
+    pub contact_radius: f64,
+    pub height: f64,
+    /// on a membrane: norm of (2.27) with the drop's tension 1; on a rigid
+    /// plane: |cos theta_d - cos theta_Y| (Young's law, the horizontal balance)
+    pub force_balance_residual: f64,
+    /// the membrane's side of the contact line (`None` on a rigid substrate)
+    pub membrane: Option<MembraneContact>,
+}
+
+/// The membrane at the contact line.
+#[derive(Debug, Clone, Copy)]
+pub struct MembraneContact {
     pub theta_wm: f64,
     pub theta_dm: f64,
-    /// |reaction| / (2 pi a) of each part: 1 for the drop at convergence
-    pub t_drop: f64,
+    /// |reaction| / (2 pi a) of the wet and dry membrane
     pub t_wm: f64,
     pub t_dm: f64,
-    /// meridional mechanical tension T_s^m on each side (2.6)
-    pub t_m_wet: f64,
-    pub t_m_dry: f64,
-    /// hoop mechanical tension T_phi^m on each side
-    pub t_phi_m_wet: f64,
-    pub t_phi_m_dry: f64,
-    /// W / lambda_phi - T_s^m lambda_s on each side: (5.9) says equal
-    pub contact_invariant_wet: f64,
-    pub contact_invariant_dry: f64,
-    pub stretch_s_wet: f64,
-    pub stretch_s_dry: f64,
+    pub wet: Side,
+    pub dry: Side,
+    /// lambda_phi = a / A (continuous)
     pub stretch_phi: f64,
-    pub contact_radius: f64,
     pub contact_reference: f64,
-    pub height: f64,
-    /// norm of (2.27) with the drop's tension 1
-    pub force_balance_residual: f64,
+    /// |Q_wet - Q_dry| / (T_s^m lambda_s)_dry, Q = W / lambda_phi - T_s^m
+    /// lambda_s: the residual of (5.9)
+    pub contact_residual: f64,
+}
+
+/// One side of the contact line: the stretch extrapolated to R = A and the
+/// side's law there.
+#[derive(Debug, Clone, Copy)]
+pub struct Side {
+    pub stretch_s: f64,
+    /// meridional and hoop mechanical tensions (2.6)
+    pub t_s_m: f64,
+    pub t_phi_m: f64,
+    /// W / lambda_phi - T_s^m lambda_s, (5.9)
+    pub contact_invariant: f64,
 }
 
 /// One membrane element's midpoint data.
@@ -52,6 +68,8 @@ pub struct MembraneElement {
     pub part: Part,
     /// midpoint reference radius
     pub r_ref: f64,
+    /// midpoint current radius
+    pub r: f64,
     pub lambda_s: f64,
     /// lambda_phi at the midpoint
     pub lambda_phi: f64,
@@ -60,20 +78,26 @@ pub struct MembraneElement {
     pub t_phi: f64,
 }
 
-/// Element-wise membrane data (stretches from the pre-stretched state).
+/// Element-wise membrane data (stretches from the pre-stretched state; none
+/// on a rigid substrate).
 pub fn membrane_elements(problem: &Problem, mesh: &Mesh, u: &[f64]) -> Vec<MembraneElement> {
+    let Some(m) = problem.membrane.as_ref() else {
+        return Vec::new();
+    };
     mesh.elements
         .iter()
-        .filter(|e| e.part != Part::Drop)
+        .filter(|e| matches!(e.part, Part::Wet | Part::Dry))
         .map(|e| {
             let g = e.geometry(&e.gather(u));
             let ls = g.length() / (g.rb - g.ra);
             let rm = 0.5 * (g.ra + g.rb);
-            let lphi = 0.5 * (g.xa[0] + g.xb[0]) / rm;
-            let (t_s, t_phi) = problem.law.tensions(ls, lphi);
+            let r = 0.5 * (g.xa[0] + g.xb[0]);
+            let lphi = r / rm;
+            let (t_s, t_phi) = m.law_of(e.part).tensions(ls, lphi);
             MembraneElement {
                 part: e.part,
                 r_ref: rm,
+                r,
                 lambda_s: ls,
                 lambda_phi: lphi,
                 t_s,
@@ -81,6 +105,26 @@ pub fn membrane_elements(problem: &Problem, mesh: &Mesh, u: &[f64]) -> Vec<Membr
             }
         })
         .collect()
+}
+
+/// The largest residual of the meridional equilibrium (2.3a) between
+/// neighbouring elements of one part, in the form d(r T_s)/dR = T_phi dr/dR
+/// (the surface energies cancel: they are uniform per part), relative to
+/// T_s dR: [(r T_s^m)_{k+1} - (r T_s^m)_k - (T_phi^m)_mean (r_{k+1} - r_k)]
+/// / (T_s^m (R_{k+1} - R_k)) from the element midpoints. For an I2 law it
+/// is the relative change of T^m between neighbours. NaN without a membrane.
+pub fn meridional_residual(els: &[MembraneElement]) -> f64 {
+    if els.is_empty() {
+        return f64::NAN;
+    }
+    els.windows(2)
+        .filter(|w| w[0].part == w[1].part)
+        .map(|w| {
+            let (a, b) = (&w[0], &w[1]);
+            let d = b.r * b.t_s - a.r * a.t_s - 0.5 * (a.t_phi + b.t_phi) * (b.r - a.r);
+            (d / (0.5 * (a.t_s + b.t_s) * (b.r_ref - a.r_ref))).abs()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Reaction of one part on the triple point: d(part's energy)/d(x_TP) with
@@ -109,7 +153,7 @@ fn reaction(
         f[0] += g[o0];
         f[1] += g[o1];
     }
-    if e.part != Part::Dry && node_b {
+    if matches!(e.part, Part::Drop | Part::Wet) && node_b {
         let sigma = crate::energy::liquid_side(e.part, problem.j);
         let omega2 = problem.omega2;
         let (xa, xb) = ([local[0], local[1]], [local[2], local[3]]);
@@ -144,7 +188,6 @@ pub fn analyze(sol: &Solution) -> TriplePoint {
 pub fn analyze_state(problem: &Problem, mesh: &Mesh, u: &[f64], p: f64) -> TriplePoint {
     let l = mesh.layout;
     let c = mesh.curves(u);
-    let a_ref = u[l.contact_reference()];
     let xt = c.drop[l.n_drop];
     let a = xt[0];
     let two_pi_a = 2.0 * std::f64::consts::PI * a;
@@ -153,6 +196,24 @@ pub fn analyze_state(problem: &Problem, mesh: &Mesh, u: &[f64], p: f64) -> Tripl
     let d0 = c.drop[l.n_drop - 1];
     let e = Element::cartesian(Part::Drop, l.n_drop - 1, (0.0, 0.0), false);
     let fd = reaction(problem, &e, &[d0[0], d0[1], xt[0], xt[1], 0.0], true, p);
+    let td = [-fd[0] / two_pi_a, -fd[1] / two_pi_a];
+    // drop tension along (-cos th_d, j sin th_d) (Fig 2, (2.27))
+    let theta_d = (j * td[1]).atan2(-td[0]);
+    let t_drop = td[0].hypot(td[1]);
+    let Some(model) = problem.membrane.as_ref() else {
+        // Young's law, cos theta_Y = gamma_sv - gamma_sl (6.1): the plane
+        // takes the vertical load
+        let cos_young = problem.gamma_dry - problem.gamma_wet;
+        return TriplePoint {
+            theta_d,
+            t_drop,
+            contact_radius: a,
+            height: xt[1],
+            force_balance_residual: (theta_d.cos() - cos_young).abs(),
+            membrane: None,
+        };
+    };
+    let a_ref = u[l.contact_reference()];
     // wet: last element, triple point is node b
     let w0 = c.wet[l.n_wet - 1];
     let e = Element::cartesian(
@@ -166,15 +227,11 @@ pub fn analyze_state(problem: &Problem, mesh: &Mesh, u: &[f64], p: f64) -> Tripl
     let y1 = c.dry[1];
     let e = Element::cartesian(Part::Dry, 0, (a_ref, c.dry_reference[1]), false);
     let fy = reaction(problem, &e, &[xt[0], xt[1], y1[0], y1[1], 0.0], false, p);
-    let td = [-fd[0] / two_pi_a, -fd[1] / two_pi_a];
     let tw = [-fw[0] / two_pi_a, -fw[1] / two_pi_a];
     let ty = [-fy[0] / two_pi_a, -fy[1] / two_pi_a];
-    // drop tension along (-cos th_d, j sin th_d); wet along (-cos th_wm, -sin th_wm);
-    // dry along (cos th_dm, sin th_dm) (Fig 2, (2.27))
-    let theta_d = (j * td[1]).atan2(-td[0]);
+    // wet along (-cos th_wm, -sin th_wm); dry along (cos th_dm, sin th_dm) (Fig 2, (2.27))
     let theta_wm = (-tw[1]).atan2(-tw[0]);
     let theta_dm = ty[1].atan2(ty[0]);
-    let t_drop = td[0].hypot(td[1]);
     let t_wm = tw[0].hypot(tw[1]);
     let t_dm = ty[0].hypot(ty[1]);
     // stretches: element midpoints, extrapolated to R = A
@@ -186,29 +243,35 @@ pub fn analyze_state(problem: &Problem, mesh: &Mesh, u: &[f64], p: f64) -> Tripl
     let stretch_s_wet = extrapolate(w1.r_ref, w1.lambda_s, w2.r_ref, w2.lambda_s, a_ref);
     let stretch_s_dry = extrapolate(y1.r_ref, y1.lambda_s, y2.r_ref, y2.lambda_s, a_ref);
     let stretch_phi = a / a_ref;
-    let law = &problem.law;
-    let (t_m_wet, t_phi_m_wet) = law.tensions(stretch_s_wet, stretch_phi);
-    let (t_m_dry, t_phi_m_dry) = law.tensions(stretch_s_dry, stretch_phi);
+    let side = |law: &elastocap_model::Law, stretch_s: f64| {
+        let (t_s_m, t_phi_m) = law.tensions(stretch_s, stretch_phi);
+        Side {
+            stretch_s,
+            t_s_m,
+            t_phi_m,
+            contact_invariant: law.contact_invariant(stretch_s, stretch_phi),
+        }
+    };
+    let wet = side(&model.wet_law, stretch_s_wet);
+    let dry = side(&model.law, stretch_s_dry);
     let r = neumann::residual(j, theta_d, theta_wm, theta_dm, t_wm, t_dm);
     TriplePoint {
         theta_d,
-        theta_wm,
-        theta_dm,
         t_drop,
-        t_wm,
-        t_dm,
-        t_m_wet,
-        t_m_dry,
-        t_phi_m_wet,
-        t_phi_m_dry,
-        contact_invariant_wet: law.contact_invariant(stretch_s_wet, stretch_phi),
-        contact_invariant_dry: law.contact_invariant(stretch_s_dry, stretch_phi),
-        stretch_s_wet,
-        stretch_s_dry,
-        stretch_phi,
         contact_radius: a,
-        contact_reference: a_ref,
         height: xt[1],
         force_balance_residual: r[0].hypot(r[1]),
+        membrane: Some(MembraneContact {
+            theta_wm,
+            theta_dm,
+            t_wm,
+            t_dm,
+            wet,
+            dry,
+            stretch_phi,
+            contact_reference: a_ref,
+            contact_residual: (wet.contact_invariant - dry.contact_invariant).abs()
+                / (dry.t_s_m * dry.stretch_s).abs(),
+        }),
     }
 }

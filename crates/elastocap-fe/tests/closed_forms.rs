@@ -4,7 +4,8 @@
 
 use elastocap_fe::internals::assembly::{Assembly, HessianPattern, Order};
 use elastocap_fe::internals::energy::{
-    AutoDiff, DropSurface, EnergyTerm, Gravity, I2Strain, LocalJet, MembraneSurface, Volume,
+    AutoDiff, DropSurface, EnergyTerm, Gravity, HyperelasticStrain, I2Strain, LocalJet,
+    MembraneSurface, Volume,
 };
 use elastocap_fe::internals::initial_guess::cap_state;
 use elastocap_fe::internals::mesh::{Element, Layout, Part, LOCAL, NONE};
@@ -241,6 +242,87 @@ fn membrane_surface_matches_num_dual() {
         gamma_dry: 1.0,
     };
     compare(&m, &AutoDiff(m), &[Part::Wet, Part::Dry]);
+}
+
+/// The general strain term's derivatives by num-dual in the geometric
+/// variables (pulled back) against num-dual in the local unknowns, and its
+/// quadrature of the I2 law against the exact hoop integral.
+#[test]
+fn hyperelastic_strain_matches_num_dual_and_the_exact_i2_integral() {
+    use elastocap_model::{Law, Material};
+    let mr = Material::MooneyRivlin {
+        c1: 0.3,
+        alpha0: 0.5,
+    }
+    .law(0.5)
+    .unwrap();
+    let t = HyperelasticStrain {
+        wet: mr.scaled(0.5),
+        dry: mr,
+        name: "membrane_strain_mooney_rivlin",
+    };
+    let reference = AutoDiff(t);
+    let mut rng = Rng(0x5eed);
+    let mut worst = 0.0f64;
+    for target in targets(&mut rng) {
+        for part in [Part::Wet, Part::Dry] {
+            if target.on_axis && part != Part::Wet {
+                continue;
+            }
+            for dense in [false, true] {
+                let (e, l) = element(part, &target, dense, &mut rng);
+                let a = t.element_jet(&e, &l, Order::Full);
+                let g = t.element_jet(&e, &l, Order::Gradient);
+                // num-dual in local unknowns loses (R_a / dR) digits on thin
+                // elements (the differences are formed from the nodes)
+                let rho = (target.x[5] - target.x[4]) / target.x[4];
+                let tol = if rho > 1e-3 || target.on_axis {
+                    1e-12
+                } else {
+                    1e-15 / rho
+                };
+                let (_, eg, eh) = errors(&a, &reference.element_jet(&e, &l, Order::Full));
+                let (_, e2, _) = errors(&g, &a);
+                assert!(
+                    eg.max(eh).max(e2) <= tol,
+                    "{part:?} ({}, dense {dense}): gradient {eg:.1e}, Hessian {eh:.1e}, orders {e2:.1e}",
+                    target.label
+                );
+                worst = worst.max(eg.max(eh) * (tol / 1e-12).recip());
+            }
+        }
+    }
+    println!(
+        "hyperelastic strain: worst scaled difference to num-dual in local unknowns {worst:.2e}"
+    );
+    // I2 through the quadrature: 3 Gauss points integrate r^2/R on
+    // [R_a, R_b] to O(rho^6) with rho = dR / R_a
+    let i2 = elastocap_model::material::I2Law { t0m: 0.5 };
+    let q = HyperelasticStrain {
+        wet: Law::I2(i2),
+        dry: Law::I2(i2),
+        name: "membrane_strain_i2_quadrature",
+    };
+    let exact = I2Strain { t0m: 0.5 };
+    let mut rng = Rng(7);
+    for t in targets(&mut rng) {
+        let (e, l) = element(Part::Wet, &t, false, &mut rng);
+        let (a, b) = (
+            q.element_jet(&e, &l, Order::Value).value,
+            exact.element_jet(&e, &l, Order::Value).value,
+        );
+        let rho = (t.x[5] - t.x[4]) / t.x[4];
+        let bound = if t.on_axis {
+            1e-14
+        } else {
+            5e-14 + rho.powi(6)
+        };
+        assert!(
+            (a - b).abs() <= bound * b.abs(),
+            "{}: {a} vs {b} (rho {rho:.2e})",
+            t.label
+        );
+    }
 }
 
 #[test]

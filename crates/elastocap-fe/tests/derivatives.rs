@@ -5,11 +5,12 @@
 
 use elastocap_fe::internals::assembly::{Assembly, HessianPattern, Order};
 use elastocap_fe::internals::energy::{
-    AutoDiff, DropSurface, EnergyTerm, Gravity, I2Strain, MembraneSurface, Volume,
+    AutoDiff, DropSurface, EnergyTerm, Gravity, HyperelasticStrain, I2Strain, MembraneSurface,
+    Volume,
 };
 use elastocap_fe::internals::initial_guess::cap_state;
 use elastocap_fe::internals::mesh::{Layout, Mesh};
-use elastocap_model::Scene;
+use elastocap_model::{Law, Material, Scene};
 
 /// Which state to differentiate at.
 #[derive(Clone, Copy, Debug)]
@@ -64,6 +65,12 @@ fn check(term: &dyn EnergyTerm, kind: &str) {
 }
 
 fn check_at(term: &dyn EnergyTerm, kind: &str, which: State) {
+    check_at_step(term, kind, which, None)
+}
+
+/// [`check_at`] with the finite-difference step of the fine state given
+/// (a strongly nonlinear law needs a smaller one: truncation ~ (h/L)^2).
+fn check_at_step(term: &dyn EnergyTerm, kind: &str, which: State, fine_step: Option<f64>) {
     let (mesh, u) = state(kind, which);
     let pat = HessianPattern::new(&mesh);
     let n = u.len();
@@ -99,7 +106,7 @@ fn check_at(term: &dyn EnergyTerm, kind: &str, which: State) {
     assert!((value(&u) - full.value).abs() <= 1e-14 * full.value.abs().max(1.0));
     // step below the thin elements' lengths (truncation ~ (h/L)^2)
     let h = if matches!(which, State::Fine) {
-        1e-7
+        fine_step.unwrap_or(1e-7)
     } else {
         1e-6
     };
@@ -209,4 +216,39 @@ fn membrane_surface_derivatives() {
         }),
         "sessile",
     );
+}
+
+/// The general-membrane strain term (Gauss–Legendre in R, num-dual in the
+/// geometric variables) for Mooney–Rivlin and neo-Hookean laws, and with
+/// a swollen (softer) wet part; its num-dual path in the local unknowns too.
+#[test]
+fn hyperelastic_strain_derivatives() {
+    let law = |m: Material, t0m: f64| m.law(t0m).expect("reachable pre-tension");
+    let mr = law(
+        Material::MooneyRivlin {
+            c1: 0.3,
+            alpha0: 0.5,
+        },
+        0.5,
+    );
+    let nh = law(Material::NeoHookean { alpha0: 2.0 }, 0.5);
+    for (dry, wet) in [(mr, mr), (nh, nh), (mr, mr.scaled(0.5))] {
+        let term = HyperelasticStrain {
+            wet,
+            dry,
+            name: "membrane_strain_test",
+        };
+        for which in [State::Perturbed, State::NearUniformStretch, State::Fine] {
+            // (h/L)^2 with the third derivatives of the lambda^-2 terms of I1, I2
+            check_at_step(&term, "sessile", which, Some(3e-8));
+            check_at_step(&AutoDiff(term), "sessile", which, Some(3e-8));
+        }
+    }
+    // the I2 law through the same quadrature
+    let i2 = HyperelasticStrain {
+        wet: Law::I2(elastocap_model::material::I2Law { t0m: 0.5 }),
+        dry: Law::I2(elastocap_model::material::I2Law { t0m: 0.5 }),
+        name: "membrane_strain_i2_quadrature",
+    };
+    check(&i2, "pendent");
 }

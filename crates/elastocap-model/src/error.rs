@@ -128,6 +128,48 @@ pub enum SceneError {
         Num(young_angle_deg.to_radians().cos())
     )]
     NegativeGammaSl { young_angle_deg: f64, gamma_sv: f64 },
+    /// A field of `[membrane]` that the named material does not have.
+    #[error(
+        "{field} = {} does not apply to membrane.material = \"{material}\"; allowed: {allowed}",
+        Num(*value)
+    )]
+    NotForMaterial {
+        field: &'static str,
+        value: f64,
+        material: &'static str,
+        allowed: &'static str,
+    },
+    /// A pre-tension no pre-stretch lambda_0 >= 1 of the material gives:
+    /// T0 - 2 gamma_sv = alpha0 (1 - lambda_0^-6) < alpha0 for a
+    /// neo-Hookean (c1 = 1) membrane.
+    #[error(
+        "membrane.pretension = {} with membrane.alpha0 = {} and surface.gamma_sv = {}: a \
+         {material} membrane reaches at most T0 - 2 gamma_sv = alpha0 (1 - lambda0^-6) < alpha0 \
+         at any pre-stretch lambda0; allowed: pretension < alpha0 + 2 gamma_sv = {}",
+        Num(*pretension), Num(*alpha0), Num(*gamma_sv), Num(*largest)
+    )]
+    UnreachablePretension {
+        material: &'static str,
+        pretension: f64,
+        alpha0: f64,
+        gamma_sv: f64,
+        /// the largest pre-tension T0 (exclusive): alpha0 + 2 gamma_sv
+        largest: f64,
+    },
+    /// Both `[membrane]` and `[substrate]`: a drop sits on one support.
+    #[error(
+        "[membrane] (pretension = {}) and [substrate] are mutually exclusive: the drop sits on a \
+         membrane or on a rigid substrate; allowed: give only one of them",
+        Num(*pretension)
+    )]
+    BothSupports { pretension: f64 },
+    /// A membrane parameter set on a scene whose drop sits on a rigid substrate.
+    #[error(
+        "{field} = {} cannot be set: the scene has a rigid [substrate] and no membrane; allowed: \
+         a scene with [membrane]",
+        Num(*value)
+    )]
+    NoMembrane { field: &'static str, value: f64 },
 }
 
 impl SceneError {

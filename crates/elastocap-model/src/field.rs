@@ -50,6 +50,19 @@ pub(crate) fn get_str<'a>(
     }
 }
 
+pub(crate) fn get_bool(
+    t: &toml::Table,
+    key: &str,
+    field: &'static str,
+    allowed: &'static str,
+) -> Result<Option<bool>, SceneError> {
+    match t.get(key) {
+        None => Ok(None),
+        Some(toml::Value::Boolean(b)) => Ok(Some(*b)),
+        Some(v) => Err(wrong_type(field, v, allowed)),
+    }
+}
+
 /// A number: a TOML float, or an integer taken as a float.
 pub(crate) fn get_f64(
     t: &toml::Table,

@@ -3,7 +3,8 @@
 //! (`elastocap-shoot`). No solver lives here.
 //!
 //! - [`scene`]: scene files and their validation into a [`Scene`];
-//! - [`material`]: the membrane laws W(lambda_s, lambda_phi) ([`MembraneLaw`]);
+//! - [`material`]: the membrane laws W(lambda_s, lambda_phi) ([`MembraneLaw`]):
+//!   I2, Mooney–Rivlin, neo-Hookean;
 //! - [`outcome`]: how a solve ends ([`Status`], [`NoEquilibrium`]);
 //! - [`report`]: the reported numbers ([`Report`]) and their error estimates;
 //! - [`neumann`], [`zero_gravity`]: the triple-point balance and the closed form.
@@ -22,5 +23,5 @@ pub use error::SceneError;
 pub use material::{Law, Material, MembraneLaw};
 pub use outcome::{Check, CheckFailure, FoldMechanism, NoEquilibrium, Status};
 pub use profile::{Curve, Profile, ProfileRow};
-pub use report::{Errors, Report};
-pub use scene::{Budget, Kind, MeshSpec, Parameter, Scene, Surface};
+pub use report::{ContactLine, Errors, MembraneSide, Report};
+pub use scene::{Budget, Kind, Membrane, MeshSpec, Parameter, Scene, Support, Surface};

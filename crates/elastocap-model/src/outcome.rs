@@ -234,6 +234,11 @@ pub enum Check {
     ForceBalance,
     /// the pre-tension relation (3.15) holds to discretization accuracy
     Pretension,
+    /// the meridional equilibrium (2.3a) holds along the membrane to
+    /// discretization accuracy (a law with T_s != T_phi)
+    Meridional,
+    /// the natural boundary condition (5.9) holds to discretization accuracy
+    ContactCondition,
     /// the state lies inside the clamp, every element valid
     Geometry,
     /// the state is a minimum (KKT inertia), not a saddle
@@ -255,6 +260,8 @@ impl fmt::Display for CheckFailure {
             Check::Volume => "volume off the requested one (relative)",
             Check::ForceBalance => "triple-point force balance (2.27) residual",
             Check::Pretension => "pre-tension relation (3.15) residual (relative)",
+            Check::Meridional => "meridional equilibrium (2.3a) residual (relative)",
+            Check::ContactCondition => "natural boundary condition (5.9) residual (relative)",
             Check::Geometry => "state outside the clamp or with a collapsed element",
             Check::Stability => "negative eigenvalues of the KKT matrix beyond one (a saddle)",
         };

@@ -24,7 +24,8 @@ impl Curve {
     }
 }
 
-/// One node. Membrane quantities are `None` on the drop.
+/// One node. Membrane quantities are `None` on the drop (and there are no
+/// membrane rows on a rigid substrate).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ProfileRow {
     pub curve: Curve,
@@ -41,6 +42,12 @@ pub struct ProfileRow {
     /// mechanical tensions T_s^m, T_phi^m (2.6)
     pub t_s: Option<f64>,
     pub t_phi: Option<f64>,
+    /// stretches from the unstretched state, lambda_0 lambda_s and
+    /// lambda_0 lambda_phi (2.9), when lambda_0 is known
+    #[serde(default)]
+    pub lambda_s_total: Option<f64>,
+    #[serde(default)]
+    pub lambda_phi_total: Option<f64>,
 }
 
 /// A solution's three curves.
@@ -62,13 +69,16 @@ impl Profile {
     }
 
     /// The CSV of `--profile`: part, r, z, R, lambda_s, lambda_phi (the
-    /// original columns first), then s, T_s^m, T_phi^m.
+    /// original columns first), then s, T_s^m, T_phi^m and the stretches
+    /// from the unstretched state (empty where a quantity does not exist).
     pub fn to_csv(&self) -> String {
-        let mut out = String::from("part,r,z,R,lambda_s,lambda_phi,s,t_s,t_phi\n");
+        let mut out = String::from(
+            "part,r,z,R,lambda_s,lambda_phi,s,t_s,t_phi,lambda_s_total,lambda_phi_total\n",
+        );
         let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.15e}"));
         for r in &self.rows {
             out.push_str(&format!(
-                "{},{:.15e},{:.15e},{},{},{},{:.15e},{},{}\n",
+                "{},{:.15e},{:.15e},{},{},{},{:.15e},{},{},{},{}\n",
                 r.curve.name(),
                 r.r,
                 r.z,
@@ -77,7 +87,9 @@ impl Profile {
                 o(r.lambda_phi),
                 r.s,
                 o(r.t_s),
-                o(r.t_phi)
+                o(r.t_phi),
+                o(r.lambda_s_total),
+                o(r.lambda_phi_total)
             ));
         }
         out

@@ -1,15 +1,53 @@
 //! What a solution reports: the JSON fields of `elastocap solve --json`
 //! (and `elastocap shoot --json`, which fills the same fields).
+//!
+//! A quantity that does not exist for the scene (the membrane's angles,
+//! tensions and stretches on a rigid substrate, the I2-only checks of
+//! another law) is NaN, written as JSON `null` (and read back as NaN).
 
 use std::collections::BTreeMap;
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::outcome::{CheckFailure, NoEquilibrium, Status};
 
+/// An f64 field that may be NaN (written as `null` by serde_json): `null` reads as NaN.
+fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// The membrane on one side of the triple point (the FE's stretches are
+/// extrapolated from the element midpoints, the tensions from the law).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MembraneSide {
+    /// meridional stretch lambda_s from the pre-stretched state
+    pub stretch_s: f64,
+    /// hoop stretch lambda_phi = a / A from the pre-stretched state
+    pub stretch_phi: f64,
+    /// the same from the unstretched state, lambda_0 lambda_s and
+    /// lambda_0 lambda_phi (2.9) (`None` when lambda_0 is not known)
+    pub stretch_s_total: Option<f64>,
+    pub stretch_phi_total: Option<f64>,
+    /// mechanical tensions T_s^m, T_phi^m (2.6)
+    pub t_s_m: f64,
+    pub t_phi_m: f64,
+    /// total tensions T_s, T_phi: mechanical plus the side's surface
+    /// energies (gamma_sl + gamma_sv wet, 2 gamma_sv dry)
+    pub t_s: f64,
+    pub t_phi: f64,
+}
+
+/// Both sides of the triple point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactLine {
+    pub wet: MembraneSide,
+    pub dry: MembraneSide,
+}
+
 /// One equilibrium. Angles in degrees as in the paper (Fig 2, signs of §6:
 /// theta_wm < 0 is a bulge); tensions total (mechanical + surface) unless
-/// named `t_m`; lengths by r0.
+/// named `t_m`; lengths by r0. Quantities that do not exist for the scene
+/// are NaN (JSON `null`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Report {
     /// "fe" (finite-element minimizer) or "shooting" (Appendix C)
@@ -23,47 +61,84 @@ pub struct Report {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub checks_failed: Vec<CheckFailure>,
     pub kind: String,
+    #[serde(deserialize_with = "nan_if_null")]
     pub volume: f64,
+    #[serde(deserialize_with = "nan_if_null")]
     pub pretension: f64,
     /// drop angle with the horizontal at the triple point
+    #[serde(deserialize_with = "nan_if_null")]
     pub theta_d_deg: f64,
     /// wet-membrane angle at the triple point
+    #[serde(deserialize_with = "nan_if_null")]
     pub theta_wm_deg: f64,
     /// dry-membrane angle at the triple point
+    #[serde(deserialize_with = "nan_if_null")]
     pub theta_dm_deg: f64,
     /// total wet-membrane tension T_wm = T^m + gamma_sl + gamma_sv
+    #[serde(deserialize_with = "nan_if_null")]
     pub t_wm: f64,
     /// total dry-membrane tension T_dm = T^m + 2 gamma_sv
+    #[serde(deserialize_with = "nan_if_null")]
     pub t_dm: f64,
     /// mechanical tension T^m at the triple point
+    #[serde(deserialize_with = "nan_if_null")]
     pub t_m: f64,
     /// a: current radius of the contact circle
+    #[serde(deserialize_with = "nan_if_null")]
     pub contact_radius: f64,
     /// A: reference (pre-stretched) radius of the contact circle
+    #[serde(deserialize_with = "nan_if_null")]
     pub contact_reference: f64,
     /// signed height z of the drop's apex above the clamp plane (z up)
-    #[serde(default)]
+    #[serde(default, deserialize_with = "nan_if_null")]
     pub apex_height: f64,
     /// beta = 1/b, curvature at the drop's apex
+    #[serde(deserialize_with = "nan_if_null")]
     pub apex_curvature: f64,
     /// the volume multiplier p (pressure at the clamp level z = 0)
+    #[serde(deserialize_with = "nan_if_null")]
     pub pressure: f64,
     /// H_T at the solution (strain energy relative to the pre-stretched state)
+    #[serde(deserialize_with = "nan_if_null")]
     pub energy: f64,
     /// meridional stretch lambda_s (relative to the pre-stretched state), wet side of the triple point
+    #[serde(deserialize_with = "nan_if_null")]
     pub stretch_s_wet: f64,
     /// meridional stretch, dry side of the triple point
+    #[serde(deserialize_with = "nan_if_null")]
     pub stretch_s_dry: f64,
     /// |wet - dry| / dry; (5.12) says 0
+    #[serde(deserialize_with = "nan_if_null")]
     pub stretch_jump: f64,
     /// residual of the force balance (2.27) with the reported angles and tensions
+    #[serde(deserialize_with = "nan_if_null")]
     pub force_balance_residual: f64,
     /// max minus min of the element-wise mechanical tension over the membrane, divided by t_m
+    #[serde(deserialize_with = "nan_if_null")]
     pub tm_variation: f64,
     /// residual of the pre-tension relation (3.15), relative to T0
+    #[serde(deserialize_with = "nan_if_null")]
     pub pretension_residual: f64,
+    /// the pre-stretch lambda_0 from the unstretched state ((3.14) for I2,
+    /// the exact equibiaxial relation otherwise), when alpha0 is known
+    #[serde(default)]
+    pub lambda0: Option<f64>,
+    /// the membrane at the triple point, side by side (`None` when the
+    /// solver does not resolve it, and on a rigid substrate)
+    #[serde(default)]
+    pub contact_line: Option<ContactLine>,
+    /// |(W/lambda_phi - T_s^m lambda_s)_wet - (...)_dry| / (T_s^m lambda_s)_dry:
+    /// the residual of the natural boundary condition (5.9)
+    #[serde(default = "nan", deserialize_with = "nan_if_null")]
+    pub contact_residual: f64,
+    /// the largest residual of the meridional equilibrium (2.3a),
+    /// d(r T_s)/dR = T_phi dr/dR, between neighbouring membrane elements,
+    /// relative to T_s
+    #[serde(default = "nan", deserialize_with = "nan_if_null")]
+    pub meridional_residual: f64,
     pub newton_iterations: usize,
     /// scaled KKT residual at the returned state
+    #[serde(deserialize_with = "nan_if_null")]
     pub kkt_residual: f64,
     /// true when the state is a minimum of H_T at fixed volume: for the FE
     /// the KKT matrix has exactly one negative eigenvalue; for shooting, the
@@ -139,14 +214,21 @@ impl Errors {
     }
     /// The largest error estimate of the extrapolated angles, in radians
     /// (infinite when there are none).
+    /// (Angles that do not exist for the scene, those of the membrane on a
+    /// rigid substrate, have no estimate and are left out.)
     pub fn extrapolated_angle_error_rad(&self) -> f64 {
         let Some(e) = &self.extrapolated_errors else {
             return f64::INFINITY;
         };
-        ["theta_d_deg", "theta_wm_deg", "theta_dm_deg"]
+        let present: Vec<f64> = ["theta_d_deg", "theta_wm_deg", "theta_dm_deg"]
             .iter()
+            .filter(|q| self.estimates.contains_key(**q))
             .map(|q| e.get(*q).copied().unwrap_or(f64::INFINITY).to_radians())
-            .fold(0.0, f64::max)
+            .collect();
+        if present.is_empty() {
+            return f64::INFINITY;
+        }
+        present.into_iter().fold(0.0, f64::max)
     }
 
     /// The largest angle error estimate, in radians.
@@ -157,6 +239,23 @@ impl Errors {
             .fold(0.0, f64::max)
     }
 }
+
+fn nan() -> f64 {
+    f64::NAN
+}
+
+/// The quantities of [`QUANTITIES`] that exist only with a membrane (NaN on
+/// a rigid substrate).
+pub const MEMBRANE_QUANTITIES: [&str; 8] = [
+    "theta_wm_deg",
+    "theta_dm_deg",
+    "t_wm",
+    "t_dm",
+    "t_m",
+    "contact_reference",
+    "stretch_s_wet",
+    "stretch_s_dry",
+];
 
 impl Report {
     /// The value of a quantity by name (one of [`QUANTITIES`], or the other
@@ -183,6 +282,8 @@ impl Report {
             "force_balance_residual" => self.force_balance_residual,
             "tm_variation" => self.tm_variation,
             "pretension_residual" => self.pretension_residual,
+            "contact_residual" => self.contact_residual,
+            "meridional_residual" => self.meridional_residual,
             "kkt_residual" => self.kkt_residual,
             _ => return None,
         })
@@ -211,7 +312,11 @@ impl Report {
         }
         row("kind", self.kind.clone());
         row("volume V", format!("{}", self.volume));
-        row("pretension T0", format!("{}", self.pretension));
+        if self.pretension.is_nan() {
+            row("support", "rigid plane (no membrane)".to_string());
+        } else {
+            row("pretension T0", format!("{}", self.pretension));
+        }
         let errors = self.errors.as_ref();
         let mut q = |label: &str, name: &str, digits: usize| {
             let v = self.quantity(name).unwrap_or(f64::NAN);
@@ -248,16 +353,51 @@ impl Report {
                 ),
             );
         }
-        row("stretch jump", format!("{:.3e}", self.stretch_jump));
-        row(
-            "(2.27) residual",
-            format!("{:.3e}", self.force_balance_residual),
-        );
-        row("T^m variation", format!("{:.3e}", self.tm_variation));
-        row(
-            "(3.15) residual",
-            format!("{:.3e}", self.pretension_residual),
-        );
+        if let Some(l0) = self.lambda0 {
+            row("pre-stretch lambda0", format!("{l0:.10}"));
+        }
+        if let Some(c) = &self.contact_line {
+            for (side, m) in [("wet", &c.wet), ("dry", &c.dry)] {
+                let total = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.10}"));
+                row(
+                    &format!("{side}: lambda_s, lambda_phi"),
+                    format!("{:.10}  {:.10}", m.stretch_s, m.stretch_phi),
+                );
+                row(
+                    &format!("{side}: hat lambda_s, _phi"),
+                    format!(
+                        "{}  {}",
+                        total(m.stretch_s_total),
+                        total(m.stretch_phi_total)
+                    ),
+                );
+                row(
+                    &format!("{side}: T_s^m, T_phi^m"),
+                    format!("{:.10}  {:.10}", m.t_s_m, m.t_phi_m),
+                );
+                row(
+                    &format!("{side}: T_s, T_phi"),
+                    format!("{:.10}  {:.10}", m.t_s, m.t_phi),
+                );
+            }
+        }
+        let small = |x: f64| {
+            if x.is_nan() {
+                "n/a".to_string()
+            } else {
+                format!("{x:.3e}")
+            }
+        };
+        row("stretch jump", small(self.stretch_jump));
+        row("(2.27) residual", small(self.force_balance_residual));
+        row("T^m variation", small(self.tm_variation));
+        row("(3.15) residual", small(self.pretension_residual));
+        if !self.contact_residual.is_nan() {
+            row("(5.9) residual", small(self.contact_residual));
+        }
+        if !self.meridional_residual.is_nan() {
+            row("(2.3a) residual", small(self.meridional_residual));
+        }
         row("newton iterations", format!("{}", self.newton_iterations));
         row("KKT residual", format!("{:.3e}", self.kkt_residual));
         match self.kkt_negative_eigenvalues {

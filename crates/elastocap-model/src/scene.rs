@@ -4,7 +4,8 @@
 //! radius r0, tensions and surface energies by the liquid–air tension gamma.
 //! A table that is left out names an effect that does not exist: no
 //! `[gravity]` means no gravity term at all, no `[surface]` means zero solid
-//! surface energies.
+//! surface energies. The drop sits on a `[membrane]` or, with
+//! `[substrate] rigid = true` in its place, on a rigid plane ([`Support`]).
 //!
 //! A [`Scene`] is valid by construction: its fields are private, and every
 //! change (`Scene::with`, `with_volume`, ...) goes through the same
@@ -18,10 +19,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::SceneError;
 use crate::field::{
-    checked, get_count, get_f64, get_str, get_table, one_line, only_keys, syntax_error,
+    checked, get_bool, get_count, get_f64, get_str, get_table, one_line, only_keys, syntax_error,
     unknown_value,
 };
-use crate::material::Material;
+use crate::material::{Law, Material};
 
 /// Smallest total element count a scene may ask for.
 pub const MIN_ELEMENTS: usize = 24;
@@ -208,7 +209,8 @@ impl Budget {
 struct RawScene {
     kind: Kind,
     drop: RawDrop,
-    membrane: RawMembrane,
+    membrane: Option<RawMembrane>,
+    substrate: Option<RawSubstrate>,
     surface: Option<RawSurface>,
     gravity: Option<RawGravity>,
     mesh: Option<RawMesh>,
@@ -225,7 +227,16 @@ struct RawMembrane {
     pretension: f64,
     material: String,
     #[serde(skip_serializing_if = "Option::is_none")]
+    c1: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     alpha0: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    wet_alpha0_ratio: Option<f64>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct RawSubstrate {
+    rigid: bool,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -263,6 +274,65 @@ impl RawScene {
 
 // ---------------------------------------------------------------- validated
 
+/// What the drop sits on (sessile) or hangs from (pendent).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Support {
+    /// the clamped, pre-stretched membrane of the paper (`[membrane]`)
+    Membrane(Membrane),
+    /// a rigid plane at z = 0, the clamp plane (`[substrate] rigid = true`):
+    /// the classical sessile or pendent drop with Young's contact angle
+    Rigid,
+}
+
+/// A validated `[membrane]` table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Membrane {
+    pretension: f64,
+    material: Material,
+    wet_alpha0_ratio: f64,
+    /// lambda_0 when alpha0 is known
+    pre_stretch: Option<f64>,
+    /// T0 - 2 gamma_sv
+    t0m: f64,
+}
+
+impl Membrane {
+    /// The pre-tension T0 (3.14).
+    pub fn pretension(&self) -> f64 {
+        self.pretension
+    }
+    /// The material and its parameters.
+    pub fn material(&self) -> &Material {
+        &self.material
+    }
+    /// The wet membrane's shear modulus over the dry one's (1: not swollen).
+    pub fn wet_alpha0_ratio(&self) -> f64 {
+        self.wet_alpha0_ratio
+    }
+    /// The pre-stretch lambda_0 from the unstretched state (when alpha0 is known).
+    pub fn pre_stretch(&self) -> Option<f64> {
+        self.pre_stretch
+    }
+    /// T0^m = T0 - 2 gamma_sv.
+    pub fn mechanical_pretension(&self) -> f64 {
+        self.t0m
+    }
+    /// The dry membrane's law, W per pre-stretched area.
+    pub fn law(&self) -> Law {
+        self.material
+            .law(self.t0m)
+            .expect("a validated membrane reaches its pre-tension")
+    }
+    /// The wet membrane's law: the dry one times `wet_alpha0_ratio`.
+    pub fn wet_law(&self) -> Law {
+        self.law().scaled(self.wet_alpha0_ratio)
+    }
+    /// The wet part has another modulus than the dry part.
+    pub fn swollen(&self) -> bool {
+        self.wet_alpha0_ratio != 1.0
+    }
+}
+
 /// A validated scene: every number finite and physically meaningful.
 /// Fields are private; read them with the accessors, change them with the
 /// validating `with_*` methods.
@@ -270,8 +340,7 @@ impl RawScene {
 pub struct Scene {
     kind: Kind,
     volume: f64,
-    pretension: f64,
-    material: Material,
+    support: Support,
     surface: Option<Surface>,
     omega2: Option<f64>,
     mesh: MeshSpec,
@@ -323,24 +392,32 @@ impl Scene {
         let volume = checked("drop.volume", raw.drop.volume, ALLOWED_VOLUME, |v| {
             (MIN_VOLUME..=MAX_VOLUME).contains(&v)
         })?;
-        let pretension = checked(
-            "membrane.pretension",
-            raw.membrane.pretension,
-            ALLOWED_PRETENSION,
-            |t| t > 0.0 && t <= MAX_MAGNITUDE,
-        )?;
+        let pretension = match (&raw.membrane, &raw.substrate) {
+            (Some(m), Some(_)) => {
+                return Err(SceneError::BothSupports {
+                    pretension: m.pretension,
+                })
+            }
+            (None, None) => return Err(MISSING_SUPPORT),
+            (None, Some(_)) => None,
+            (Some(m), None) => Some(checked(
+                "membrane.pretension",
+                m.pretension,
+                ALLOWED_PRETENSION,
+                |t| t > 0.0 && t <= MAX_MAGNITUDE,
+            )?),
+        };
         let surface = match raw.surface {
             None => None,
             Some(s) => Some(validated_surface(s)?),
         };
         let gsv = surface.map_or(0.0, |s| s.gamma_sv);
-        if pretension - 2.0 * gsv <= 0.0 {
-            return Err(SceneError::Compression {
-                pretension,
-                gamma_sv: gsv,
-            });
-        }
-        let material = Material::from_file(&raw.membrane.material, raw.membrane.alpha0)?;
+        let support = match (pretension, &raw.membrane) {
+            (Some(pretension), Some(m)) => {
+                Support::Membrane(validated_membrane(m, pretension, gsv)?)
+            }
+            _ => Support::Rigid,
+        };
         let omega2 = match raw.gravity {
             None => None,
             Some(g) => Some(checked("gravity.omega2", g.omega2, ALLOWED_OMEGA2, |w| {
@@ -381,8 +458,7 @@ impl Scene {
         Ok(Scene {
             kind: raw.kind,
             volume,
-            pretension,
-            material,
+            support,
             surface,
             omega2,
             mesh: MeshSpec {
@@ -400,11 +476,14 @@ impl Scene {
             drop: RawDrop {
                 volume: self.volume,
             },
-            membrane: RawMembrane {
-                pretension: self.pretension,
-                material: self.material.name().to_string(),
-                alpha0: self.material.alpha0(),
-            },
+            membrane: self.membrane().map(|m| RawMembrane {
+                pretension: m.pretension,
+                material: m.material.name().to_string(),
+                c1: m.material.c1_in_file(),
+                alpha0: m.material.alpha0(),
+                wet_alpha0_ratio: m.swollen().then_some(m.wet_alpha0_ratio),
+            }),
+            substrate: self.is_rigid().then_some(RawSubstrate { rigid: true }),
             surface: self.surface.map(|s| RawSurface {
                 gamma_sv: s.gamma_sv,
                 gamma_sl: s.young_angle_deg.is_none().then_some(s.gamma_sl),
@@ -432,12 +511,33 @@ impl Scene {
     pub fn volume(&self) -> f64 {
         self.volume
     }
-    /// T0: total tension of the flat pre-stretched membrane (3.14).
-    pub fn pretension(&self) -> f64 {
-        self.pretension
+    /// What the drop sits on.
+    pub fn support(&self) -> &Support {
+        &self.support
     }
-    pub fn material(&self) -> &Material {
-        &self.material
+    /// The membrane (`None` on a rigid substrate).
+    pub fn membrane(&self) -> Option<&Membrane> {
+        match &self.support {
+            Support::Membrane(m) => Some(m),
+            Support::Rigid => None,
+        }
+    }
+    /// The drop sits on a rigid substrate (no membrane).
+    pub fn is_rigid(&self) -> bool {
+        self.support == Support::Rigid
+    }
+    /// T0: total tension of the flat pre-stretched membrane (3.14); NaN on
+    /// a rigid substrate (no membrane: reported as absent).
+    pub fn pretension(&self) -> f64 {
+        self.membrane().map_or(f64::NAN, |m| m.pretension)
+    }
+    /// The membrane's material (`None` on a rigid substrate).
+    pub fn material(&self) -> Option<&Material> {
+        self.membrane().map(|m| &m.material)
+    }
+    /// The pre-stretch lambda_0 (when the membrane's alpha0 is known).
+    pub fn pre_stretch(&self) -> Option<f64> {
+        self.membrane().and_then(|m| m.pre_stretch)
     }
     /// `None`: no solid surface energies (the term is not assembled).
     pub fn surface(&self) -> Option<Surface> {
@@ -471,9 +571,10 @@ impl Scene {
     pub fn gamma_sl(&self) -> f64 {
         self.surface.map_or(0.0, |s| s.gamma_sl)
     }
-    /// Mechanical pre-tension T0^m = T0 - 2 gamma_sv = mu t0 lambda_0^2 (ERRATA item 6).
+    /// Mechanical pre-tension T0^m = T0 - 2 gamma_sv (ERRATA item 6); NaN
+    /// on a rigid substrate.
     pub fn mechanical_pretension(&self) -> f64 {
-        self.pretension - 2.0 * self.gamma_sv()
+        self.membrane().map_or(f64::NAN, |m| m.t0m)
     }
     /// Wet-membrane surface energy gamma_sl + gamma_sv.
     pub fn gamma_wet(&self) -> f64 {
@@ -489,7 +590,7 @@ impl Scene {
     pub fn parameter(&self, p: Parameter) -> Option<f64> {
         match p {
             Parameter::Volume => Some(self.volume),
-            Parameter::Pretension => Some(self.pretension),
+            Parameter::Pretension => self.membrane().map(|m| m.pretension),
             Parameter::GammaSv => self.surface.map(|s| s.gamma_sv),
             Parameter::GammaSl => self.surface.map(|s| s.gamma_sl),
             Parameter::YoungAngleDeg => self.surface.map(|s| s.young_angle().to_degrees()),
@@ -509,7 +610,15 @@ impl Scene {
         let mut raw = self.to_raw();
         match p {
             Parameter::Volume => raw.drop.volume = value,
-            Parameter::Pretension => raw.membrane.pretension = value,
+            Parameter::Pretension => match raw.membrane.as_mut() {
+                Some(m) => m.pretension = value,
+                None => {
+                    return Err(SceneError::NoMembrane {
+                        field: "membrane.pretension",
+                        value,
+                    })
+                }
+            },
             Parameter::GammaSv => raw.surface_mut().gamma_sv = value,
             Parameter::GammaSl => {
                 let s = raw.surface_mut();
@@ -569,12 +678,19 @@ impl Scene {
     /// Names of the effects this scene simulates (the energy terms, in the
     /// order the FE assembles them, and the volume constraint last).
     pub fn effects(&self) -> Vec<String> {
-        let mut e = vec![
-            "drop_surface".to_string(),
-            format!("membrane_strain_{}", self.material.name().replace('-', "_")),
-        ];
-        if self.surface.is_some() {
-            e.push("membrane_surface".to_string());
+        let mut e = vec!["drop_surface".to_string()];
+        match &self.support {
+            Support::Membrane(m) => {
+                e.push(strain_term_name(&m.material, m.swollen()).to_string());
+                if self.surface.is_some() {
+                    e.push("membrane_surface".to_string());
+                }
+            }
+            Support::Rigid => {
+                if self.surface.is_some() {
+                    e.push("substrate_surface".to_string());
+                }
+            }
         }
         if self.omega2.is_some() {
             e.push("gravity".to_string());
@@ -594,6 +710,61 @@ impl Serialize for Scene {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         self.to_raw().serialize(s)
     }
+}
+
+/// The name of the strain-energy term of a material (`effects`).
+pub fn strain_term_name(material: &Material, swollen: bool) -> &'static str {
+    match (material, swollen) {
+        (Material::I2 { .. }, false) => "membrane_strain_i2",
+        (Material::I2 { .. }, true) => "membrane_strain_i2_swollen",
+        (Material::MooneyRivlin { .. }, false) => "membrane_strain_mooney_rivlin",
+        (Material::MooneyRivlin { .. }, true) => "membrane_strain_mooney_rivlin_swollen",
+        (Material::NeoHookean { .. }, false) => "membrane_strain_neo_hookean",
+        (Material::NeoHookean { .. }, true) => "membrane_strain_neo_hookean_swollen",
+    }
+}
+
+const MISSING_SUPPORT: SceneError = SceneError::Missing {
+    field: "membrane",
+    hint: "allowed: a table [membrane] with pretension = T0 (> 0), or [substrate] with \
+           rigid = true for a rigid plane",
+};
+
+/// The membrane table's physical checks: no compression, the material's
+/// parameters, a pre-tension the material can reach.
+fn validated_membrane(m: &RawMembrane, pretension: f64, gsv: f64) -> Result<Membrane, SceneError> {
+    let t0m = pretension - 2.0 * gsv;
+    if t0m <= 0.0 {
+        return Err(SceneError::Compression {
+            pretension,
+            gamma_sv: gsv,
+        });
+    }
+    let material = Material::from_file(&m.material, m.alpha0, m.c1)?;
+    let wet_alpha0_ratio = match m.wet_alpha0_ratio {
+        None => 1.0,
+        Some(q) => checked("membrane.wet_alpha0_ratio", q, ALLOWED_WET_RATIO, |q| {
+            q > 0.0 && q <= MAX_MAGNITUDE
+        })?,
+    };
+    if let (Some(alpha0), Some(c1)) = (material.alpha0(), material.c1()) {
+        if let Err(largest) = crate::material::pre_stretch(t0m, alpha0, c1) {
+            return Err(SceneError::UnreachablePretension {
+                material: material.name(),
+                pretension,
+                alpha0,
+                gamma_sv: gsv,
+                largest: largest + 2.0 * gsv,
+            });
+        }
+    }
+    Ok(Membrane {
+        pretension,
+        material,
+        wet_alpha0_ratio,
+        pre_stretch: material.pre_stretch(t0m),
+        t0m,
+    })
 }
 
 /// The surface table's physical checks: partial wetting, non-negative energies.
@@ -691,13 +862,21 @@ elements = 400
 // allowed in one line (serde's messages carry neither the path nor a
 // single-line form).
 
-const ALLOWED_TOP: &str = "kind, [drop], [membrane], [surface], [gravity], [mesh], [solver]";
+const ALLOWED_TOP: &str =
+    "kind, [drop], [membrane] or [substrate], [surface], [gravity], [mesh], [solver]";
 const ALLOWED_KIND: &str = "\"sessile\" or \"pendent\"";
 const ALLOWED_VOLUME: &str =
     "a drop volume 1e-12 <= V/r0^3 <= 1e6 (below 1e-12 the contact radius is under 1e-4 r0)";
 const ALLOWED_PRETENSION: &str = "a pre-tension 0 < T0 <= 1e6 (and T0 > 2 gamma_sv)";
 const ALLOWED_ALPHA0: &str =
-    "a scaled shear modulus 0 < alpha0 = mu t0 / gamma <= 1e6 (only to report the pre-stretch)";
+    "a scaled shear modulus 0 < alpha0 = mu t0 / gamma <= 1e6 (for \"i2\" \
+     only to report the pre-stretch)";
+const ALLOWED_C1: &str = "a Mooney-Rivlin constant 0 <= c1 <= 1 (3.1)";
+const ALLOWED_WET_RATIO: &str =
+    "a wet-to-dry shear modulus ratio 0 < wet_alpha0_ratio <= 1e6 (default 1: not swollen)";
+const ALLOWED_MEMBRANE_KEYS: &str = "pretension, material, c1, alpha0, wet_alpha0_ratio";
+const ALLOWED_RIGID: &str =
+    "rigid = true (a rigid plane; a deformable support is a [membrane] table instead)";
 const ALLOWED_TOLERANCE: &str =
     "an angle tolerance 1e-12 <= tolerance <= 0.1 (radians) for the estimated discretization error";
 const ALLOWED_GAMMA_SV: &str = "a membrane-air surface energy 0 <= gamma_sv <= 1e6";
@@ -731,7 +910,14 @@ impl RawScene {
             t,
             "",
             &[
-                "kind", "drop", "membrane", "surface", "gravity", "mesh", "solver",
+                "kind",
+                "drop",
+                "membrane",
+                "substrate",
+                "surface",
+                "gravity",
+                "mesh",
+                "solver",
             ],
             ALLOWED_TOP,
         )?;
@@ -760,36 +946,79 @@ impl RawScene {
                 hint: "allowed: a drop volume 1e-12 <= V/r0^3 <= 1e6, e.g. volume = 0.05",
             })?;
 
-        let m = get_table(
+        let membrane = match get_table(
             t,
             "membrane",
             "membrane",
             "a table [membrane] with pretension = T0",
-        )?
-        .ok_or(SceneError::Missing {
-            field: "membrane",
-            hint: "allowed: a table [membrane] with pretension = T0 (> 0)",
-        })?;
-        only_keys(
-            m,
-            "membrane.",
-            &["pretension", "material", "alpha0"],
-            "pretension, material, alpha0",
-        )?;
-        let pretension = get_f64(m, "pretension", "membrane.pretension", ALLOWED_PRETENSION)?
-            .ok_or(SceneError::Missing {
-                field: "membrane.pretension",
-                hint: "allowed: a pre-tension 0 < T0 <= 1e6, e.g. pretension = 1.5",
-            })?;
-        let material = get_str(
-            m,
-            "material",
-            "membrane.material",
-            crate::material::ALLOWED_MATERIAL,
-        )?
-        .unwrap_or("i2")
-        .to_string();
-        let alpha0 = get_f64(m, "alpha0", "membrane.alpha0", ALLOWED_ALPHA0)?;
+        )? {
+            None => None,
+            Some(m) => {
+                only_keys(
+                    m,
+                    "membrane.",
+                    &["pretension", "material", "c1", "alpha0", "wet_alpha0_ratio"],
+                    ALLOWED_MEMBRANE_KEYS,
+                )?;
+                let pretension =
+                    get_f64(m, "pretension", "membrane.pretension", ALLOWED_PRETENSION)?.ok_or(
+                        SceneError::Missing {
+                            field: "membrane.pretension",
+                            hint: "allowed: a pre-tension 0 < T0 <= 1e6, e.g. pretension = 1.5",
+                        },
+                    )?;
+                let material = get_str(
+                    m,
+                    "material",
+                    "membrane.material",
+                    crate::material::ALLOWED_MATERIAL,
+                )?
+                .unwrap_or("i2")
+                .to_string();
+                Some(RawMembrane {
+                    pretension,
+                    material,
+                    c1: get_f64(m, "c1", "membrane.c1", ALLOWED_C1)?,
+                    alpha0: get_f64(m, "alpha0", "membrane.alpha0", ALLOWED_ALPHA0)?,
+                    wet_alpha0_ratio: get_f64(
+                        m,
+                        "wet_alpha0_ratio",
+                        "membrane.wet_alpha0_ratio",
+                        ALLOWED_WET_RATIO,
+                    )?,
+                })
+            }
+        };
+        let substrate = match get_table(
+            t,
+            "substrate",
+            "substrate",
+            "a table [substrate] with rigid = true",
+        )? {
+            None => None,
+            Some(sb) => {
+                only_keys(sb, "substrate.", &["rigid"], "rigid")?;
+                match get_bool(sb, "rigid", "substrate.rigid", ALLOWED_RIGID)? {
+                    None => {
+                        return Err(SceneError::Missing {
+                            field: "substrate.rigid",
+                            hint: "allowed: rigid = true (a rigid plane)",
+                        })
+                    }
+                    Some(false) => {
+                        return Err(SceneError::UnknownValue {
+                            field: "substrate.rigid",
+                            value: "false".into(),
+                            allowed: ALLOWED_RIGID,
+                        })
+                    }
+                    Some(true) => Some(RawSubstrate { rigid: true }),
+                }
+            }
+        };
+        if membrane.is_none() && substrate.is_none() {
+            return Err(MISSING_SUPPORT);
+        }
 
         let surface = match get_table(
             t,
@@ -887,11 +1116,8 @@ impl RawScene {
         Ok(RawScene {
             kind,
             drop: RawDrop { volume },
-            membrane: RawMembrane {
-                pretension,
-                material,
-                alpha0,
-            },
+            membrane,
+            substrate,
             surface,
             gravity,
             mesh,
@@ -909,7 +1135,7 @@ mod tests {
         let s = Scene::default_scene();
         assert_eq!(s.kind, Kind::Sessile);
         assert_eq!(s.volume, 0.05);
-        assert_eq!(s.pretension, 1.5);
+        assert_eq!(s.pretension(), 1.5);
         let surf = s.surface.unwrap();
         assert!((surf.gamma_sl - (0.5 - 75f64.to_radians().cos())).abs() < 1e-15);
         assert!((surf.gamma_sl - 0.2412).abs() < 1e-4);
@@ -1018,6 +1244,160 @@ mod tests {
         );
         let ok = Scene::from_toml_str(&format!("{base}[solver]\nmax_iterations = 7\n")).unwrap();
         assert_eq!(ok.budget().max_iterations, Some(7));
+    }
+
+    const MR: &str = "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n";
+
+    #[test]
+    fn general_materials_are_read_and_checked() {
+        let s = Scene::from_toml_str(&format!(
+            "{MR}material = \"mooney-rivlin\"\nc1 = 0.25\nalpha0 = 0.5\nwet_alpha0_ratio = 0.5\n"
+        ))
+        .unwrap();
+        let m = s.membrane().unwrap();
+        assert_eq!(
+            *m.material(),
+            Material::MooneyRivlin {
+                c1: 0.25,
+                alpha0: 0.5
+            }
+        );
+        assert_eq!(m.wet_alpha0_ratio(), 0.5);
+        let l0 = s.pre_stretch().unwrap();
+        let t = 0.5 * crate::material::equibiaxial_tension(0.25, l0);
+        assert!((t - 1.5).abs() < 1e-14, "{t}");
+        assert_eq!(Scene::from_toml_str(&s.to_toml_string()).unwrap(), s);
+        assert_eq!(
+            s.effects()[1],
+            "membrane_strain_mooney_rivlin_swollen".to_string()
+        );
+        let nh =
+            Scene::from_toml_str(&format!("{MR}material = \"neo-hookean\"\nalpha0 = 2\n")).unwrap();
+        assert_eq!(nh.material().unwrap().c1(), Some(1.0));
+        assert_eq!(nh.membrane().unwrap().wet_alpha0_ratio(), 1.0);
+        assert_eq!(Scene::from_toml_str(&nh.to_toml_string()).unwrap(), nh);
+        for (extra, needles) in [
+            (
+                "material = \"mooney-rivlin\"\nalpha0 = 0.5\n",
+                &["membrane.c1 is missing", "0 <= c1 <= 1"][..],
+            ),
+            (
+                "material = \"mooney-rivlin\"\nc1 = 0.5\n",
+                &["membrane.alpha0 is missing", "mooney-rivlin"],
+            ),
+            (
+                "material = \"mooney-rivlin\"\nc1 = 1.5\nalpha0 = 1\n",
+                &["membrane.c1 = 1.5", "out of range", "0 <= c1 <= 1"],
+            ),
+            (
+                "material = \"neo-hookean\"\n",
+                &["membrane.alpha0 is missing", "neo-hookean"],
+            ),
+            (
+                "material = \"neo-hookean\"\nalpha0 = 2\nc1 = 0.5\n",
+                &[
+                    "membrane.c1 = 0.5",
+                    "neo-hookean",
+                    "only with material = \"mooney-rivlin\"",
+                ],
+            ),
+            ("c1 = 0.5\n", &["membrane.c1 = 0.5", "\"i2\""]),
+            (
+                "material = \"neo-hookean\"\nalpha0 = 1.5\n",
+                &[
+                    "membrane.pretension = 1.5",
+                    "alpha0 = 1.5",
+                    "pretension < alpha0 + 2 gamma_sv = 1.5",
+                ],
+            ),
+            (
+                "wet_alpha0_ratio = 0\n",
+                &[
+                    "membrane.wet_alpha0_ratio = 0",
+                    "out of range",
+                    "0 < wet_alpha0_ratio",
+                ],
+            ),
+            (
+                "wet_alpha0_ratio = \"soft\"\n",
+                &["membrane.wet_alpha0_ratio = \"soft\"", "wrong type"],
+            ),
+            (
+                "alpha = 1\n",
+                &[
+                    "membrane.alpha = 1",
+                    "not a known field",
+                    "wet_alpha0_ratio",
+                ],
+            ),
+        ] {
+            let e = err(&format!("{MR}{extra}"));
+            for n in needles {
+                assert!(e.contains(n), "{extra:?}: {n:?} not in {e}");
+            }
+        }
+        // the largest neo-Hookean pre-tension counts gamma_sv: alpha0 + 2 gamma_sv
+        let e = err(&format!(
+            "{MR}material = \"neo-hookean\"\nalpha0 = 1\n[surface]\ngamma_sv = 0.25\ngamma_sl = 0.25\n"
+        ));
+        assert!(e.contains("= 1.5"), "{e}");
+        assert!(Scene::from_toml_str(&format!(
+            "{MR}material = \"neo-hookean\"\nalpha0 = 1.01\n[surface]\ngamma_sv = 0.25\ngamma_sl = 0.25\n"
+        ))
+        .is_ok());
+    }
+
+    #[test]
+    fn a_rigid_substrate_replaces_the_membrane() {
+        let rigid = "kind = \"pendent\"\n[drop]\nvolume = 0.05\n[substrate]\nrigid = true\n";
+        let s = Scene::from_toml_str(rigid).unwrap();
+        assert!(s.is_rigid() && s.membrane().is_none() && s.material().is_none());
+        assert!(s.pretension().is_nan() && s.mechanical_pretension().is_nan());
+        assert_eq!(s.parameter(Parameter::Pretension), None);
+        assert_eq!(Scene::from_toml_str(&s.to_toml_string()).unwrap(), s);
+        assert_eq!(s.effects(), vec!["drop_surface", "volume_constraint"]);
+        let e = s.with_pretension(2.0).unwrap_err().to_string();
+        assert!(
+            e.contains("membrane.pretension = 2") && e.contains("rigid [substrate]"),
+            "{e}"
+        );
+        // a rigid plane has no compression check: gamma_sv is the solid's
+        let s = Scene::from_toml_str(&format!(
+            "{rigid}[surface]\ngamma_sv = 3\nyoung_angle_deg = 150\n"
+        ))
+        .unwrap();
+        assert_eq!(s.effects()[1], "substrate_surface");
+        for (text, needles) in [
+            (
+                format!("{rigid}[membrane]\npretension = 1.5\n"),
+                &["[membrane]", "[substrate]", "mutually exclusive"][..],
+            ),
+            (
+                "kind = \"sessile\"\n[drop]\nvolume = 0.05\n".to_string(),
+                &["membrane is missing", "[substrate] with rigid = true"],
+            ),
+            (
+                rigid.replace("true", "false"),
+                &["substrate.rigid = false", "rigid = true"],
+            ),
+            (
+                rigid.replace("true", "1"),
+                &["substrate.rigid = 1", "wrong type"],
+            ),
+            (
+                rigid.replace("rigid = true", ""),
+                &["substrate.rigid is missing"],
+            ),
+            (
+                rigid.replace("rigid = true", "rigid = true\nstiff = 1"),
+                &["substrate.stiff = 1", "not a known field"],
+            ),
+        ] {
+            let e = err(&text);
+            for n in needles {
+                assert!(e.contains(n), "{text:?}: {n:?} not in {e}");
+            }
+        }
     }
 
     #[test]

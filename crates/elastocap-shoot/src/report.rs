@@ -63,6 +63,10 @@ pub fn fill(scene: &Scene, pb: &Problem, s: &Shape, iterations: usize) -> Report
         errors: None,
         solve_ms: 0.0,
         extrapolated: false,
+        lambda0: scene.pre_stretch(),
+        contact_line: None,
+        contact_residual: f64::NAN,
+        meridional_residual: f64::NAN,
     }
 }
 

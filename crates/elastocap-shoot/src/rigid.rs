@@ -329,6 +329,10 @@ fn plane_report(
         errors: None,
         solve_ms: 0.0,
         extrapolated: false,
+        lambda0: scene.pre_stretch(),
+        contact_line: None,
+        contact_residual: f64::NAN,
+        meridional_residual: f64::NAN,
     })
 }
 

@@ -34,9 +34,29 @@ pub const CORRECTOR_ITERATIONS: usize = 12;
 
 /// Refuse a material the shooting equations do not describe.
 pub fn supported(scene: &Scene) -> Result<(), ShootError> {
-    match scene.material() {
+    let Some(m) = scene.membrane() else {
+        return Err(ShootError::InvalidScene {
+            field: "substrate.rigid",
+            value: 1.0,
+            allowed: "a [membrane] scene here (a rigid substrate is solved by rigid_plane)",
+        });
+    };
+    if m.swollen() {
+        // (5.9) then asks for a stretch jump; the shooting imposes (5.12)
+        return Err(ShootError::InvalidScene {
+            field: "membrane.wet_alpha0_ratio",
+            value: m.wet_alpha0_ratio(),
+            allowed: "1 (the shooting assumes stretch continuity (5.12)); use the FE solver",
+        });
+    }
+    match m.material() {
         // uniform equibiaxial tension (2.11): the shooting equations hold
         Material::I2 { .. } => Ok(()),
+        other @ (Material::MooneyRivlin { .. } | Material::NeoHookean { .. }) => {
+            Err(ShootError::UnsupportedMaterial {
+                material: other.name().to_string(),
+            })
+        }
     }
 }
 
@@ -215,6 +235,9 @@ pub fn equilibrium<S: Shooting<N>, const N: usize>(
 pub fn shoot(scene: &Scene, settings: &ShootSettings) -> Result<Report, ShootError> {
     let clock = Instant::now();
     settings.validate()?;
+    if scene.is_rigid() {
+        return crate::rigid::rigid_plane(scene, settings);
+    }
     supported(scene)?;
     let mut work = Work::new(scene.budget());
     let (v, w2) = (scene.volume(), scene.gravity());

@@ -24,6 +24,8 @@ pub enum Part {
     Drop,
     Wet,
     Dry,
+    /// the wetted disc of a rigid substrate (one element, axis to triple point)
+    Plane,
 }
 
 /// Element counts of the three curves.

@@ -13,6 +13,9 @@ pub struct AutoDiff<T>(pub T);
 
 impl<T: Density> Density for AutoDiff<T> {
     const NAME: &'static str = T::NAME;
+    fn label(&self) -> &'static str {
+        self.0.label()
+    }
     fn applies(&self, part: Part) -> bool {
         self.0.applies(part)
     }

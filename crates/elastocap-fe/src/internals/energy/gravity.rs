@@ -32,7 +32,7 @@ impl Density for Gravity {
     const LOCAL: bool = false;
     const NAME: &'static str = "gravity";
     fn applies(&self, part: Part) -> bool {
-        part != Part::Dry
+        matches!(part, Part::Drop | Part::Wet)
     }
     fn element<D: DualNum<Primitive = f64> + Copy>(&self, e: &Element, g: &Geometry<D>) -> D {
         let dz = g.xb[1] - g.xa[1];

@@ -39,7 +39,7 @@ impl I2Strain {
 impl Density for I2Strain {
     const NAME: &'static str = "membrane_strain_i2";
     fn applies(&self, part: Part) -> bool {
-        part != Part::Drop
+        matches!(part, Part::Wet | Part::Dry)
     }
     fn element<D: DualNum<Primitive = f64> + Copy>(&self, e: &Element, g: &Geometry<D>) -> D {
         let lambda_s = length(g) / (g.rb - g.ra);

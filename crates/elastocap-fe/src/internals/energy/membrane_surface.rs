@@ -28,7 +28,7 @@ impl MembraneSurface {
 impl Density for MembraneSurface {
     const NAME: &'static str = "membrane_surface";
     fn applies(&self, part: Part) -> bool {
-        part != Part::Drop
+        matches!(part, Part::Wet | Part::Dry)
     }
     fn element<D: DualNum<Primitive = f64> + Copy>(&self, e: &Element, g: &Geometry<D>) -> D {
         frustum_area(g) * self.gamma(e.part)

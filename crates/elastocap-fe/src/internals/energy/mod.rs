@@ -20,6 +20,7 @@ pub mod drop_surface;
 pub mod fused;
 pub mod gravity;
 pub mod hoop;
+pub mod hyperelastic;
 pub mod jet;
 pub mod membrane_strain;
 pub mod membrane_surface;
@@ -35,6 +36,7 @@ pub use autodiff::AutoDiff;
 pub use drop_surface::DropSurface;
 pub use fused::{add_lagrangian, add_terms};
 pub use gravity::Gravity;
+pub use hyperelastic::HyperelasticStrain;
 pub use jet::{GeoJet, LocalJet, GEO};
 pub use membrane_strain::I2Strain;
 pub use membrane_surface::MembraneSurface;
@@ -44,6 +46,11 @@ pub use volume::Volume;
 pub trait Density {
     /// Name reported in the output's `effects`.
     const NAME: &'static str;
+    /// The name of this instance (default [`Density::NAME`]; a term whose
+    /// name depends on its parameters, such as its material, overrides it).
+    fn label(&self) -> &'static str {
+        Self::NAME
+    }
     /// True when an element's value is its own (surface, strain energy);
     /// false when the elements split one closed-curve integral (the
     /// liquid's volume and weight), so that an element's gradient is not
@@ -88,7 +95,7 @@ pub trait EnergyTerm: Send + Sync {
 
 impl<T: Density + Send + Sync> EnergyTerm for T {
     fn name(&self) -> &'static str {
-        T::NAME
+        self.label()
     }
 
     fn is_local(&self) -> bool {
@@ -283,6 +290,6 @@ pub(crate) fn liquid_side(part: Part, j: f64) -> f64 {
     match part {
         Part::Drop => -j,
         Part::Wet => j,
-        Part::Dry => 0.0,
+        Part::Dry | Part::Plane => 0.0,
     }
 }

@@ -21,7 +21,7 @@ impl Density for Volume {
     const LOCAL: bool = false;
     const NAME: &'static str = "volume_constraint";
     fn applies(&self, part: Part) -> bool {
-        part != Part::Dry
+        matches!(part, Part::Drop | Part::Wet)
     }
     fn element<D: DualNum<Primitive = f64> + Copy>(&self, e: &Element, g: &Geometry<D>) -> D {
         let (ra, rb) = (g.xa[0], g.xb[0]);

@@ -1,0 +1,177 @@
+//! Issue 11, general hyperelastic membranes (T_s != T_phi): the
+//! Mooney–Rivlin and neo-Hookean membranes with the full invariants,
+//! verified without a shooting solution — (a) the I2 limit at large
+//! pre-stretch at the rate the neglected terms predict, (c) mesh
+//! convergence at order 2, (d) the force balance (2.27) with the
+//! meridional total tensions, and the natural boundary condition (5.9)
+//! emerging at O(h^2). (b), the flat membrane's T0(lambda0), is a unit
+//! test of the model crate (`material.rs`).
+
+mod common;
+use common::*;
+use elastocap_model::material::equibiaxial_tension;
+use elastocap_model::{neumann, Report, Scene};
+
+/// The default scene (sessile, V = 0.05, T0 = 1.5, gamma_sv = 0.5, Young
+/// 75 deg, omega^2 = 10) with the membrane lines `material`.
+fn scene_of(material: &str, elements: usize) -> Scene {
+    scene(&format!(
+        "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n{material}\n{YOUNG75}[gravity]\nomega2 = 10\n[mesh]\nelements = {elements}\n"
+    ))
+}
+
+/// A Mooney–Rivlin membrane whose pre-stretch at T0^m = 0.5 is `lambda0`.
+fn mooney_rivlin(c1: f64, lambda0: f64) -> String {
+    let alpha0 = 0.5 / equibiaxial_tension(c1, lambda0);
+    format!("material = \"mooney-rivlin\"\nc1 = {c1}\nalpha0 = {alpha0:e}")
+}
+
+/// (a) Against the I2 membrane (3.2) on the same mesh (the discretization
+/// errors cancel in the difference): with c1 = 0 the full I2 differs from
+/// (lambda_s lambda_phi)^2 by L_s^-2 + L_phi^-2, a part lambda0^-6 of it;
+/// with c1 > 0 the I1 term is a part lambda0^-2 of the I2 term. At fixed
+/// T0, lambda0^2 ~ T0^m / alpha0, so the rates are alpha0^3 and alpha0.
+#[test]
+fn mooney_rivlin_approaches_the_i2_membrane_at_the_predicted_rate() {
+    let i2 = solve_n(&scene_of("material = \"i2\"", 400), 400).1;
+    for (c1, lambdas, rate) in [(0.0, [4.0, 8.0, 16.0], 6.0), (0.5, [8.0, 16.0, 32.0], 2.0)] {
+        let d: Vec<[f64; 3]> = lambdas
+            .iter()
+            .map(|&l0| {
+                let (_, r) = solve_n(&scene_of(&mooney_rivlin(c1, l0), 400), 400);
+                assert!((r.lambda0.unwrap() - l0).abs() < 1e-12 * l0);
+                [
+                    (r.theta_d_deg - i2.theta_d_deg).abs(),
+                    (r.t_wm - i2.t_wm).abs(),
+                    (r.contact_radius - i2.contact_radius).abs(),
+                ]
+            })
+            .collect();
+        for q in 0..3 {
+            let orders: Vec<f64> = d.windows(2).map(|w| (w[0][q] / w[1][q]).log2()).collect();
+            println!(
+                "c1 = {c1}, lambda0 {lambdas:?}: |MR - I2| {:.3e} {:.3e} {:.3e}, observed rate in lambda0 {orders:.3?} (predicted {rate})",
+                d[0][q], d[1][q], d[2][q]
+            );
+            let last = orders[orders.len() - 1];
+            assert!((last - rate).abs() < 0.25, "c1 {c1}: rate {orders:?}");
+        }
+    }
+}
+
+fn constitutive_balance(r: &Report) -> f64 {
+    let c = r.contact_line.unwrap();
+    let rad = f64::to_radians;
+    let res = neumann::residual(
+        1.0,
+        rad(r.theta_d_deg),
+        rad(r.theta_wm_deg),
+        rad(r.theta_dm_deg),
+        c.wet.t_s,
+        c.dry.t_s,
+    );
+    res[0].hypot(res[1])
+}
+
+/// (c), (d) and (5.9): every residual converges at order 2 on Mooney–Rivlin
+/// and neo-Hookean membranes, and the error estimate sees order 2.
+#[test]
+fn general_membranes_converge_at_order_two() {
+    for material in [
+        "material = \"mooney-rivlin\"\nc1 = 0.3\nalpha0 = 0.5",
+        "material = \"neo-hookean\"\nalpha0 = 2",
+    ] {
+        let meshes = [200, 400, 800, 1600];
+        let reps: Vec<Report> = meshes
+            .iter()
+            .map(|&n| solve_n(&scene_of(material, n), n).1)
+            .collect();
+        let series = |f: &dyn Fn(&Report) -> f64| reps.iter().map(f).collect::<Vec<f64>>();
+        let contact = series(&|r| r.contact_residual);
+        let meridional = series(&|r| r.meridional_residual);
+        let balance = series(&constitutive_balance);
+        let tension = series(&|r| (r.t_wm - r.contact_line.unwrap().wet.t_s).abs() / r.t_wm);
+        for (name, s) in [
+            ("(5.9) residual", &contact),
+            ("(2.3a) residual", &meridional),
+            ("(2.27) with T_s(wet), T_s(dry)", &balance),
+            ("|T_wm reaction - T_s(wet)| / T_wm", &tension),
+        ] {
+            println!(
+                "{material:?}: {name} {:.2e} (orders {:.2?})",
+                s.iter().copied().fold(0.0, f64::max),
+                orders(s)
+            );
+            assert!(
+                orders(s).iter().all(|&o| (o - 2.0).abs() < 0.15),
+                "{name}: {s:?}"
+            );
+        }
+        assert!(contact[1] < 1e-4 && balance[1] < 1e-4 && meridional[1] < 1e-4);
+        for (r, &n) in reps.iter().zip(&meshes) {
+            let e = r.errors.as_ref().expect("an error estimate");
+            let p = e.observed_order.unwrap();
+            println!(
+                "{n} elements: observed order {p:.4}, asymptotic {}",
+                e.asymptotic
+            );
+            // from the default mesh on (its levels 400/200/100) every quantity at order 2
+            assert!((p - 2.0).abs() < 0.05, "observed order {p}");
+            assert!(e.asymptotic || n < 400, "{n}: {e:?}");
+            let c = r.contact_line.unwrap();
+            // T_s != T_phi: the law is not equibiaxial
+            assert!((c.wet.t_s_m - c.wet.t_phi_m).abs() > 1e-2);
+            assert!(r.tm_variation.is_nan() && r.pretension_residual.is_nan());
+            assert!(r.status.converged() && r.checks_failed.is_empty());
+        }
+    }
+}
+
+/// The report and profile name lambda0 and the stretches from the
+/// unstretched state; the I2 membrane reports them when alpha0 is given;
+/// quantities that do not hold for the law are NaN, JSON null.
+#[test]
+fn report_and_profile_of_a_general_membrane() {
+    let s = scene_of("material = \"mooney-rivlin\"\nc1 = 0.3\nalpha0 = 0.5", 200);
+    let (sol, r) = solve_n(&s, 200);
+    let l0 = s.pre_stretch().unwrap();
+    assert_eq!(r.lambda0, Some(l0));
+    assert!((0.5 * equibiaxial_tension(0.3, l0) - s.mechanical_pretension()).abs() < 1e-14);
+    let c = r.contact_line.unwrap();
+    for side in [c.wet, c.dry] {
+        assert_eq!(side.stretch_s_total, Some(l0 * side.stretch_s));
+        assert_eq!(side.stretch_phi_total, Some(l0 * side.stretch_phi));
+    }
+    assert!((c.wet.t_s - c.wet.t_s_m - s.gamma_wet()).abs() < 1e-15);
+    assert!((c.dry.t_phi - c.dry.t_phi_m - s.gamma_dry()).abs() < 1e-15);
+    let json: serde_json::Value = serde_json::to_value(&r).unwrap();
+    assert!(json["tm_variation"].is_null() && json["pretension_residual"].is_null());
+    assert!(json["contact_residual"].as_f64().unwrap() < 1e-3);
+    assert_eq!(json["lambda0"].as_f64(), Some(l0));
+    // read back: null is NaN again
+    let back: Report = serde_json::from_value(json).unwrap();
+    assert!(back.tm_variation.is_nan() && back.lambda0 == Some(l0));
+    let p = elastocap_fe::profile::profile(&sol);
+    for row in p.rows.iter().filter(|r| r.lambda_s.is_some()) {
+        assert_eq!(row.lambda_s_total, Some(l0 * row.lambda_s.unwrap()));
+        assert!(row.t_s.unwrap() > 0.0 && row.t_phi.unwrap() > 0.0);
+    }
+    let csv = elastocap_fe::profile::csv(&sol);
+    assert!(csv.starts_with(
+        "part,r,z,R,lambda_s,lambda_phi,s,t_s,t_phi,lambda_s_total,lambda_phi_total\n"
+    ));
+    assert!(r
+        .effects
+        .contains(&"membrane_strain_mooney_rivlin".to_string()));
+    // I2: lambda0 = sqrt(T0^m / alpha0) (3.14) when alpha0 is given, absent otherwise
+    let (_, i2) = solve_n(&scene_of("material = \"i2\"\nalpha0 = 0.125", 200), 200);
+    assert_eq!(i2.lambda0, Some(2.0));
+    assert_eq!(
+        i2.contact_line.unwrap().wet.stretch_s_total,
+        Some(2.0 * i2.stretch_s_wet)
+    );
+    let (_, plain) = solve_n(&scene_of("", 200), 200);
+    assert_eq!(plain.lambda0, None);
+    assert!(plain.contact_line.unwrap().dry.stretch_s_total.is_none());
+    assert!(plain.tm_variation < 1e-3 && plain.pretension_residual < 1e-3);
+}
