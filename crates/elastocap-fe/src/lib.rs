@@ -54,6 +54,7 @@ mod plane_corrector;
 mod problem;
 pub mod profile;
 pub mod report;
+pub mod sensitivity;
 mod settings;
 mod solution;
 mod solver;

@@ -304,6 +304,21 @@ impl Solver {
         Ok(sol)
     }
 
+    /// The derivatives of `sol`'s reported quantities with respect to
+    /// `parameter`, by implicit differentiation of the KKT system at the
+    /// solution (one factorization and two solves; see
+    /// [`crate::sensitivity`]).
+    pub fn sensitivity(
+        &mut self,
+        sol: &Solution,
+        parameter: elastocap_model::Parameter,
+    ) -> Result<crate::sensitivity::Sensitivity, SolveError> {
+        let mut cache = self.take_cache(&sol.mesh)?;
+        let r = crate::sensitivity::sensitivity(sol, parameter, &mut cache);
+        self.put_cache(cache);
+        r
+    }
+
     /// Take the finest level's cache for `mesh` out of the solver (a new
     /// symbolic analysis when the layout changed); give it back with
     /// [`Solver::put_cache`].
