@@ -7,4 +7,5 @@ pub mod family;
 pub mod load;
 pub mod output;
 pub mod solve;
+pub mod sweep;
 pub mod work_precision;

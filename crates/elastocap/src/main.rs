@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use elastocap::load::{self, Overrides};
 use elastocap::output::{fail, BAD_INPUT};
-use elastocap::{compare, family, solve, work_precision};
+use elastocap::{compare, family, solve, sweep, work_precision};
 
 #[derive(Parser)]
 #[command(
@@ -96,6 +96,10 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Follow the scene through the values of one parameter (a path), or two (a grid of
+    /// paths): sweep.csv, sweep.json and, with --plot, figures. `sweep --merge DIR...`
+    /// joins the parts of a sharded grid; `sweep --rerun DIR/sweep.json` repeats a run.
+    Sweep(sweep::Args),
     /// Print the built-in default scene file.
     DefaultScene,
 }
@@ -133,6 +137,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 solve::run(&scene, &out)
             }
         }
+        Command::Sweep(args) => sweep::run(&args, &std::env::args().collect::<Vec<_>>()),
         Command::Shoot { scene, json } => {
             compare::shoot(&load::scene(&scene, Overrides::default())?, json)
         }

@@ -1,0 +1,411 @@
+//! `elastocap sweep`: a scene followed through the values of one parameter
+//! (a path), or of two (a grid: one path per value of the second, the
+//! "lines"). Each line is one `Solver::follow` call — warm-started point
+//! to point on one mesh layout, folds located (and followed around with
+//! `--through-folds`), every point's stability recorded — and a failed
+//! point keeps its row. Lines run in parallel, written in a fixed order;
+//! `--shard K/N` runs every N-th line and `--merge` joins the parts.
+//!
+//! Files: `sweep.csv` (module `table`), `sweep.json` (module `record`),
+//! figures (module `plot`).
+
+mod line;
+mod merge;
+mod plot;
+mod record;
+mod spec;
+mod table;
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use elastocap_model::Scene;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+
+pub use line::{refusal_name, Fold, Line, LineJob, Point, INVALID_SCENE, SOLVE_ERROR};
+pub use merge::merge;
+pub use plot::{short, symbol, PlotFormat};
+pub use record::{shell_line, Failure, LineSummary, Plan, Record, RunSettings, Summary, FORMAT};
+pub use spec::{check_pair, Shard, SweepError, Vary, MAX_COUNT, MAX_POINTS, MAX_THREADS};
+pub use table::{header, row, Table, REPORT_COLUMNS, TIMING_COLUMN};
+
+/// Where a sweep writes when neither `--out` nor `--json` is given.
+pub const DEFAULT_OUT: &str = "sweep-out";
+
+/// The options of `elastocap sweep`.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct Args {
+    /// scene file (TOML; the built-in default scene without it)
+    pub scene: Option<PathBuf>,
+    /// FIELD=START:END:COUNT[:log] (FIELD: drop.volume, membrane.pretension, surface.gamma_sv,
+    /// surface.gamma_sl, surface.young_angle_deg, gravity.omega2); twice for a grid: the path
+    /// parameter first, then the lines' parameter
+    #[arg(long, value_name = "FIELD=START:END:COUNT")]
+    pub vary: Vec<String>,
+    /// space the path parameter's values geometrically and step the path in ln
+    #[arg(long)]
+    pub log: bool,
+    /// write sweep.csv and sweep.json into DIR (default sweep-out; with --json and no --out,
+    /// only stdout)
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// print sweep.json with every row to stdout
+    #[arg(long)]
+    pub json: bool,
+    /// follow the branch around folds by pseudo-arclength (the far side is unstable)
+    #[arg(long)]
+    pub through_folds: bool,
+    /// worker threads for the lines of a grid (default: the machine's cores)
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// run the K-th of N interleaved parts of a grid's lines (lines K, K+N, ...; 1-based)
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// draw each quantity against the path parameter into DIR
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// figure files of --plot
+    #[arg(long, value_enum, default_value_t = PlotFormat::Png)]
+    pub plot_format: PlotFormat,
+    /// join the folders of the parts of a sharded grid (each holding sweep.csv and sweep.json)
+    #[arg(long, value_name = "DIR", num_args = 1..)]
+    pub merge: Vec<PathBuf>,
+    /// repeat the sweep recorded in a sweep.json
+    #[arg(long, value_name = "FILE")]
+    pub rerun: Option<PathBuf>,
+    /// total element count (overrides the scene's [mesh] elements)
+    #[arg(long)]
+    pub elements: Option<usize>,
+}
+
+/// `elastocap sweep`: exit 0 when every point converged, 1 otherwise, 2 bad input.
+pub fn run(args: &Args, argv: &[String]) -> ExitCode {
+    match execute(args, argv) {
+        Ok(code) => code,
+        Err(e) => fail(BAD_INPUT, e),
+    }
+}
+
+fn conflict(
+    option: &'static str,
+    others: &[(&'static str, bool)],
+    hint: &'static str,
+) -> Result<(), SweepError> {
+    match others.iter().find(|o| o.1) {
+        Some(&(other, _)) => Err(SweepError::Conflict {
+            option,
+            other,
+            hint,
+        }),
+        None => Ok(()),
+    }
+}
+
+fn execute(args: &Args, argv: &[String]) -> Result<ExitCode, SweepError> {
+    let defines = [
+        ("SCENE", args.scene.is_some()),
+        ("--vary", !args.vary.is_empty()),
+        ("--log", args.log),
+        ("--through-folds", args.through_folds),
+        ("--elements", args.elements.is_some()),
+    ];
+    if !args.merge.is_empty() {
+        let mut others = defines.to_vec();
+        others.extend([
+            ("--rerun", args.rerun.is_some()),
+            ("--shard", args.shard.is_some()),
+        ]);
+        conflict(
+            "--merge",
+            &others,
+            "it joins finished parts; allowed with it: --out, --json, --plot, --plot-format",
+        )?;
+        let (record, table) = merge(&args.merge, argv)?;
+        return finish(args, record, table);
+    }
+    let (scene, plan, recorded_shard) = match &args.rerun {
+        Some(path) => {
+            conflict(
+                "--rerun",
+                &defines,
+                "it repeats the recorded sweep; allowed with it: --out, --json, --threads, --shard, --plot, --plot-format",
+            )?;
+            let r = Record::read(path)?;
+            let scene = r.base_scene().expect("checked by Record::read");
+            (scene, r.sweep, r.settings.shard)
+        }
+        None => {
+            let scene = load_scene(args)?;
+            (scene.clone(), plan_of(args, &scene)?, None)
+        }
+    };
+    let lines = plan.outer.map_or(1, |o| o.count);
+    let shard = match &args.shard {
+        Some(text) if plan.outer.is_none() => {
+            return Err(SweepError::ShardPath { text: text.clone() })
+        }
+        Some(text) => Some(Shard::parse(text, lines)?),
+        None => recorded_shard,
+    };
+    let threads = match args.threads {
+        Some(n) if !(1..=MAX_THREADS).contains(&n) => return Err(SweepError::Threads { value: n }),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let t0 = Instant::now();
+    let computed = compute(
+        &scene,
+        &plan,
+        shard,
+        threads,
+        std::io::stderr().is_terminal(),
+    )?;
+    let settings = RunSettings {
+        threads,
+        shard,
+        elements: scene.elements(),
+        solver: format!("{:?}", elastocap_fe::Settings::default()),
+    };
+    let record = Record::new(
+        argv,
+        &scene,
+        &plan,
+        settings,
+        &computed,
+        t0.elapsed().as_secs_f64(),
+    );
+    let table = table_of(&plan, &computed);
+    finish(args, record, table)
+}
+
+/// The scene of the command line, for a sweep.
+fn load_scene(args: &Args) -> Result<Scene, SweepError> {
+    let mut s = match &args.scene {
+        None => Scene::default_scene(),
+        Some(p) => Scene::from_file(p).map_err(|e| SweepError::Record {
+            path: p.display().to_string(),
+            message: e.to_string(),
+        })?,
+    };
+    if let Some(n) = args.elements {
+        s = s
+            .with_elements(n)
+            .map_err(|_| SweepError::Elements { value: n })?;
+    }
+    if let Some(t) = s.mesh().tolerance {
+        return Err(SweepError::Tolerance { value: t });
+    }
+    Ok(s)
+}
+
+/// The plan of `--vary` (and `--log`, `--through-folds`), checked against `scene`.
+pub fn plan_of(args: &Args, scene: &Scene) -> Result<Plan, SweepError> {
+    let (inner, outer) = match args.vary.as_slice() {
+        [] => return Err(SweepError::Nothing),
+        [a] => (Vary::parse(a, args.log)?, None),
+        [a, b] => {
+            let (a, b) = (Vary::parse(a, args.log)?, Vary::parse(b, false)?);
+            check_pair(&a, &b)?;
+            (a, Some(b))
+        }
+        more => return Err(SweepError::VaryCount { count: more.len() }),
+    };
+    inner.validate_on(scene)?;
+    if let Some(o) = &outer {
+        o.validate_on(scene)?;
+    }
+    Ok(Plan {
+        inner,
+        outer,
+        through_folds: args.through_folds,
+    })
+}
+
+/// The lines of `plan` (those of `shard`), on `threads` threads, in line order.
+pub fn compute(
+    scene: &Scene,
+    plan: &Plan,
+    shard: Option<Shard>,
+    threads: usize,
+    progress: bool,
+) -> Result<Vec<Line>, SweepError> {
+    let outer = plan.outer_values();
+    let jobs: Vec<LineJob> = outer
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| shard.is_none_or(|s| s.has(*i)))
+        .map(|(i, v)| LineJob {
+            base: scene,
+            inner: &plan.inner,
+            outer: plan.outer.map(|o| (o.parameter, v.expect("a grid's line"))),
+            line: i,
+            through_folds: plan.through_folds,
+        })
+        .collect();
+    let bar = progress_bar(progress, plan, jobs.len());
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|_| SweepError::Threads { value: threads })?;
+    let lines = pool.install(|| {
+        jobs.par_iter()
+            .map(|j| {
+                let l = j.run();
+                bar.inc(1);
+                l
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    Ok(lines)
+}
+
+/// A bar over the lines of a grid, a spinner for one path; hidden off a terminal.
+fn progress_bar(show: bool, plan: &Plan, lines: usize) -> ProgressBar {
+    if !show {
+        return ProgressBar::hidden();
+    }
+    let what = format!(
+        "{} ({} values)",
+        plan.inner.parameter.field(),
+        plan.inner.count
+    );
+    let bar = if plan.outer.is_some() {
+        let b = ProgressBar::new(lines as u64);
+        if let Ok(s) = ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:32}] {pos}/{len} lines, {msg}, eta {eta}",
+        ) {
+            b.set_style(s.progress_chars("=> "));
+        }
+        b
+    } else {
+        let b = ProgressBar::new_spinner();
+        if let Ok(s) = ProgressStyle::with_template("{spinner} {elapsed_precise} following {msg}") {
+            b.set_style(s);
+        }
+        b.enable_steady_tick(Duration::from_millis(120));
+        b
+    };
+    bar.set_message(what);
+    bar
+}
+
+/// The CSV table of computed lines.
+pub fn table_of(plan: &Plan, lines: &[Line]) -> Table {
+    let grid = plan.outer.is_some();
+    Table {
+        header: header(plan.inner.parameter, plan.outer.map(|o| o.parameter)),
+        rows: lines
+            .iter()
+            .flat_map(|l| l.points.iter().map(|p| row(p, grid)))
+            .collect(),
+    }
+}
+
+fn write(path: &Path, text: &str) -> Result<(), SweepError> {
+    std::fs::write(path, text).map_err(|e| SweepError::Write {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// Write the files, print, plot; the exit code says whether every point converged.
+fn finish(args: &Args, mut record: Record, table: Table) -> Result<ExitCode, SweepError> {
+    let out = match (&args.out, args.json) {
+        (Some(d), _) => Some(d.clone()),
+        (None, false) => Some(PathBuf::from(DEFAULT_OUT)),
+        (None, true) => None,
+    };
+    if let Some(dir) = &out {
+        std::fs::create_dir_all(dir).map_err(|e| SweepError::Write {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?;
+        write(&dir.join("sweep.csv"), &table.to_csv())?;
+        write(&dir.join("sweep.json"), &output::json(&record))?;
+    }
+    let figures = match &args.plot {
+        Some(dir) => plot::write(&record, &table, dir, args.plot_format)?,
+        None => Vec::new(),
+    };
+    if args.json {
+        record.points = Some(table.to_json());
+        output::print(&output::json(&record));
+    } else {
+        output::print(&summary(
+            &record,
+            out.as_deref(),
+            args.plot.as_deref(),
+            figures.len(),
+        ));
+    }
+    let s = &record.summary;
+    Ok(if s.failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        fail(
+            NO_EQUILIBRIUM,
+            format!(
+                "{} of {} points have no converged equilibrium (their status and reason are in sweep.csv, in words under \"failures\" in sweep.json)",
+                s.failed, s.points
+            ),
+        )
+    })
+}
+
+/// The few lines printed without `--json`.
+fn summary(r: &Record, out: Option<&Path>, plot: Option<&Path>, figures: usize) -> String {
+    let s = &r.summary;
+    let mut text = format!(
+        "sweep of {} ({} values{}){}: {} points, {} converged ({} unstable), {} failed, {:.2} s\n",
+        r.sweep.inner.parameter.field(),
+        r.sweep.inner.count,
+        if r.sweep.inner.log { ", log" } else { "" },
+        r.sweep.outer.map_or(String::new(), |o| format!(
+            " x {} ({} lines{})",
+            o.parameter.field(),
+            o.count,
+            r.settings.shard.map_or(String::new(), |sh| format!(
+                ", part {sh}: {} of them",
+                s.lines
+            ))
+        )),
+        s.points,
+        s.converged,
+        s.unstable,
+        s.failed,
+        s.wall_s
+    );
+    let st = |b: Option<bool>| b.map_or("?", |b| if b { "stable" } else { "unstable" });
+    for f in &r.folds {
+        text.push_str(&format!(
+            "fold at {} = {}{}: {} before, {} after\n",
+            r.sweep.inner.parameter.field(),
+            elastocap_model::error::Num(f.value),
+            f.outer_value.map_or(String::new(), |v| format!(
+                " (line {}, {} = {})",
+                f.line,
+                r.sweep.outer.map_or("", |o| o.parameter.field()),
+                v
+            )),
+            st(f.stable_before),
+            st(f.stable_after)
+        ));
+    }
+    if let Some(d) = out {
+        text.push_str(&format!(
+            "wrote {} and {}\n",
+            d.join("sweep.csv").display(),
+            d.join("sweep.json").display()
+        ));
+    }
+    if let Some(d) = plot {
+        text.push_str(&format!("wrote {figures} figures into {}\n", d.display()));
+    }
+    text
+}

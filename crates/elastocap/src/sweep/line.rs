@@ -1,0 +1,325 @@
+//! One line of a sweep: the path in the inner parameter at one outer value,
+//! one `Solver::follow` call (one solver, so one symbolic factorization
+//! per mesh layout), turned into points. A failed point keeps its place
+//! with its status and reason; nothing here stops the line.
+
+use std::time::Instant;
+
+use elastocap_fe::path::{PathPoint, PathRequest};
+use elastocap_fe::{Request, Settings, Solution, Solver};
+use elastocap_model::{NoEquilibrium, Parameter, Report, Scene, SceneError, Status};
+use serde::{Deserialize, Serialize};
+
+use super::spec::Vary;
+
+/// Status of a value the scene refuses for a reason that is not physics
+/// (only in a grid: each value alone was accepted).
+pub const INVALID_SCENE: &str = "invalid scene";
+/// Status of a point whose solve could not start (a linear-algebra failure).
+pub const SOLVE_ERROR: &str = "solve error";
+
+/// The `reason` of an "invalid scene" point.
+pub fn refusal_name(e: &SceneError) -> &'static str {
+    match e {
+        SceneError::NegativeGammaSl { .. } => "negative_gamma_sl",
+        SceneError::CompleteDrying { .. } => "complete_drying",
+        SceneError::Compression { .. } => "compression",
+        SceneError::CompleteWetting { .. } => "complete_wetting",
+        SceneError::OutOfRange { .. } | SceneError::CountOutOfRange { .. } => "out_of_range",
+        _ => "invalid",
+    }
+}
+
+/// One point of a line, in path order.
+#[derive(Debug, Clone)]
+pub struct Point {
+    pub inner: f64,
+    pub outer: Option<f64>,
+    pub line: usize,
+    /// position in the line's path order
+    pub index: usize,
+    /// `Status::as_str`, or [`INVALID_SCENE`] / [`SOLVE_ERROR`]
+    pub status: String,
+    /// the typed reason's `name()` (no equilibrium), or the refusal's
+    /// ([`refusal_name`], an invalid scene)
+    pub reason: Option<&'static str>,
+    pub stable: Option<bool>,
+    pub negatives: Option<usize>,
+    pub past_fold: bool,
+    /// the report of a converged point (`None` for every failed one)
+    pub report: Option<Report>,
+    /// work of the attempt, also for a failed one that ran
+    pub newton_iterations: Option<usize>,
+    pub kkt_residual: Option<f64>,
+    /// the point's own solve time where the solver measured it
+    pub solve_ms: Option<f64>,
+    /// why a failed point failed, one line
+    pub message: Option<String>,
+}
+
+impl Point {
+    pub fn converged(&self) -> bool {
+        self.status == Status::Converged.as_str()
+    }
+}
+
+/// A fold met by a line.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Fold {
+    pub line: usize,
+    pub outer_value: Option<f64>,
+    /// the inner parameter's extreme value (V_max for the volume)
+    pub value: f64,
+    pub stable_before: Option<bool>,
+    pub stable_after: Option<bool>,
+}
+
+/// A computed line.
+#[derive(Debug, Clone)]
+pub struct Line {
+    pub line: usize,
+    pub outer_value: Option<f64>,
+    pub points: Vec<Point>,
+    pub folds: Vec<Fold>,
+    /// symbolic analyses of the line's solver (1: one layout, as asked)
+    pub symbolic_analyses: usize,
+    /// `follow` calls (more than one when refused values split the line)
+    pub follows: usize,
+    pub notes: Vec<String>,
+    pub wall_ms: f64,
+}
+
+/// What one line solves.
+pub struct LineJob<'a> {
+    pub base: &'a Scene,
+    pub inner: &'a Vary,
+    pub outer: Option<(Parameter, f64)>,
+    pub line: usize,
+    pub through_folds: bool,
+}
+
+impl LineJob<'_> {
+    /// Follow the line.
+    pub fn run(&self) -> Line {
+        let t0 = Instant::now();
+        let mut line = Line {
+            line: self.line,
+            outer_value: self.outer.map(|o| o.1),
+            points: Vec::new(),
+            folds: Vec::new(),
+            symbolic_analyses: 0,
+            follows: 0,
+            notes: Vec::new(),
+            wall_ms: 0.0,
+        };
+        let values = self.inner.values();
+        let scene = match self.outer {
+            Some((p, v)) => self.base.with(p, v),
+            None => Ok(self.base.clone()),
+        };
+        match scene {
+            Err(e) => {
+                for v in values {
+                    self.push(&mut line, self.refused(v, &e));
+                }
+            }
+            Ok(scene) => {
+                let mut solver = Solver::new(Settings::default()).expect("default settings");
+                // runs of values the scene accepts, each one path
+                let mut run: Vec<f64> = Vec::new();
+                for v in values {
+                    match scene.with(self.inner.parameter, v) {
+                        Ok(_) => run.push(v),
+                        Err(e) => {
+                            self.follow(&mut solver, &scene, std::mem::take(&mut run), &mut line);
+                            self.push(&mut line, self.refused(v, &e));
+                        }
+                    }
+                }
+                self.follow(&mut solver, &scene, run, &mut line);
+                line.symbolic_analyses = solver.symbolic_analyses();
+            }
+        }
+        line.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
+        line
+    }
+
+    fn push(&self, line: &mut Line, mut p: Point) {
+        p.index = line.points.len();
+        line.points.push(p);
+    }
+
+    /// A point with no solve behind it.
+    fn bare(&self, v: f64, status: &str) -> Point {
+        Point {
+            inner: v,
+            outer: self.outer.map(|o| o.1),
+            line: self.line,
+            index: 0,
+            status: status.into(),
+            reason: None,
+            stable: None,
+            negatives: None,
+            past_fold: false,
+            report: None,
+            newton_iterations: None,
+            kkt_residual: None,
+            solve_ms: None,
+            message: None,
+        }
+    }
+
+    /// A value the scene refuses: physics (compression, complete wetting)
+    /// is "no equilibrium" with its reason, anything else "invalid scene".
+    fn refused(&self, v: f64, e: &SceneError) -> Point {
+        let mut p = match e.no_equilibrium() {
+            Some(r) => {
+                let mut p = self.bare(v, Status::NoEquilibrium.as_str());
+                p.reason = Some(r.name());
+                p
+            }
+            None => {
+                let mut p = self.bare(v, INVALID_SCENE);
+                p.reason = Some(refusal_name(e));
+                p
+            }
+        };
+        p.message = Some(e.to_string());
+        p
+    }
+
+    /// Follow `values` from a cold first point; on a solve error, point by point.
+    fn follow(&self, solver: &mut Solver, scene: &Scene, values: Vec<f64>, line: &mut Line) {
+        if values.is_empty() {
+            return;
+        }
+        line.follows += 1;
+        let request = PathRequest {
+            parameter: self.inner.parameter,
+            values: values.clone(),
+            log: self.inner.log,
+            through_folds: self.through_folds,
+        };
+        let path = match solver.follow(scene, &request) {
+            Ok(path) => path,
+            Err(e) => {
+                line.notes.push(format!(
+                    "the path from {} = {} stopped ({e}); its points were solved one by one",
+                    self.inner.parameter.field(),
+                    values[0]
+                ));
+                return self.one_by_one(solver, scene, &values, line);
+            }
+        };
+        let first_fold = path.folds.first().map(|f| f.value);
+        for f in &path.folds {
+            line.folds.push(Fold {
+                line: self.line,
+                outer_value: self.outer.map(|o| o.1),
+                value: f.value,
+                stable_before: f.stable_before,
+                stable_after: f.stable_after,
+            });
+        }
+        let mut reached = std::collections::HashSet::new();
+        for q in &path.points {
+            reached.insert(q.value.to_bits());
+            let p = self.path_point(q);
+            self.push(line, p);
+        }
+        // requested values the path never met (beyond a fold it went around)
+        for &v in &values {
+            if reached.contains(&v.to_bits()) {
+                continue;
+            }
+            let mut p = match first_fold {
+                Some(limit) => {
+                    let r = NoEquilibrium::Fold {
+                        parameter: self.inner.parameter,
+                        limit,
+                        requested: v,
+                        mechanism: NoEquilibrium::fold_mechanism(scene.kind(), false),
+                    };
+                    let mut p = self.bare(v, Status::NoEquilibrium.as_str());
+                    p.reason = Some(r.name());
+                    p.message = Some(r.to_string());
+                    p
+                }
+                None => {
+                    let mut p = self.bare(v, Status::ContinuationStalled.as_str());
+                    p.message = Some("the path did not reach this value".into());
+                    p
+                }
+            };
+            p.past_fold = false;
+            self.push(line, p);
+        }
+    }
+
+    /// The fallback when a path cannot continue: each value warm-started
+    /// from the last converged point (cold when that fails).
+    fn one_by_one(&self, solver: &mut Solver, scene: &Scene, values: &[f64], line: &mut Line) {
+        let mut good: Option<Solution> = None;
+        for &v in values {
+            let target = scene
+                .with(self.inner.parameter, v)
+                .expect("checked by the caller");
+            let mut sol = match &good {
+                Some(g) => solver.solve_request(&Request::new(&target).with_start(g)),
+                None => solver.solve(&target),
+            };
+            if good.is_some() && sol.as_ref().map_or(true, |s| !s.converged()) {
+                sol = solver.solve(&target);
+            }
+            let p = match sol {
+                Ok(sol) => {
+                    let p = self.solved_point(v, &sol, false);
+                    if sol.converged() {
+                        good = Some(sol);
+                    }
+                    p
+                }
+                Err(e) => {
+                    let mut p = self.bare(v, SOLVE_ERROR);
+                    p.message = Some(e.to_string());
+                    p
+                }
+            };
+            self.push(line, p);
+        }
+    }
+
+    fn path_point(&self, q: &PathPoint) -> Point {
+        match &q.solution {
+            Some(sol) => self.solved_point(q.value, sol, q.past_fold),
+            None => {
+                let mut p = self.bare(q.value, q.status.as_str());
+                p.reason = q.reason.as_ref().map(NoEquilibrium::name);
+                p.message = Some(match &q.reason {
+                    Some(r) => format!("no equilibrium: {r}"),
+                    None => q.status.as_str().to_string(),
+                });
+                p.past_fold = q.past_fold;
+                p
+            }
+        }
+    }
+
+    fn solved_point(&self, v: f64, sol: &Solution, past_fold: bool) -> Point {
+        let rep = elastocap_fe::report::report(sol);
+        let mut p = self.bare(v, sol.status.as_str());
+        p.past_fold = past_fold;
+        p.newton_iterations = Some(sol.iterations);
+        p.kkt_residual = Some(sol.kkt_residual).filter(|r| r.is_finite());
+        p.solve_ms = Some(rep.solve_ms).filter(|&t| t > 0.0);
+        if sol.converged() {
+            p.stable = Some(sol.stable);
+            p.negatives = Some(sol.kkt_inertia.negative);
+            p.report = Some(rep);
+        } else {
+            p.reason = sol.reason.as_ref().map(NoEquilibrium::name);
+            p.message = Some(crate::solve::why_not(sol, &rep));
+        }
+        p
+    }
+}

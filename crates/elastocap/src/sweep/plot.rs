@@ -1,0 +1,278 @@
+//! `sweep --plot DIR`: each reported quantity against the varied
+//! parameter, read from the sweep's table and record (so merged sweeps
+//! plot too). Folds are vertical reference lines, unstable parts dashed,
+//! a grid is one curve per line with the outer value in the legend.
+
+use std::path::{Path, PathBuf};
+
+use elastocap_model::Parameter;
+use elastocap_plot::{Axes, Curve, Dash, Figure, Marker, MarkerShape, RefLine, Style};
+
+use super::record::Record;
+use super::spec::SweepError;
+use super::table::Table;
+
+/// Which files `--plot` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum PlotFormat {
+    #[default]
+    Png,
+    Svg,
+    Both,
+}
+
+impl PlotFormat {
+    fn extensions(self) -> &'static [&'static str] {
+        match self {
+            PlotFormat::Png => &["png"],
+            PlotFormat::Svg => &["svg"],
+            PlotFormat::Both => &["png", "svg"],
+        }
+    }
+}
+
+/// One figure: its file stem, y label and the (column, symbol) curves.
+struct Quantity {
+    file: &'static str,
+    y_label: &'static str,
+    curves: &'static [(&'static str, &'static str)],
+}
+
+const FIGURES: [Quantity; 7] = [
+    Quantity {
+        file: "angles",
+        y_label: "θ [°]",
+        curves: &[
+            ("theta_d_deg", "θ_d"),
+            ("theta_wm_deg", "θ_wm"),
+            ("theta_dm_deg", "θ_dm"),
+        ],
+    },
+    Quantity {
+        file: "tensions",
+        y_label: "T̄",
+        curves: &[("t_wm", "T̄_wm"), ("t_dm", "T̄_dm"), ("t_m", "T̄^m")],
+    },
+    Quantity {
+        file: "contact_radius",
+        y_label: "ā",
+        curves: &[("contact_radius", "ā")],
+    },
+    Quantity {
+        file: "apex_height",
+        y_label: "z̄_apex",
+        curves: &[("apex_height", "z̄_apex")],
+    },
+    Quantity {
+        file: "pressure",
+        y_label: "p̄",
+        curves: &[("pressure", "p̄")],
+    },
+    Quantity {
+        file: "energy",
+        y_label: "H̄_T",
+        curves: &[("energy", "H̄_T")],
+    },
+    Quantity {
+        file: "stretches",
+        y_label: "λ_s",
+        curves: &[("stretch_s_wet", "λ_s wet"), ("stretch_s_dry", "λ_s dry")],
+    },
+];
+
+/// The paper's symbol of a parameter, for axis labels and legends.
+pub fn symbol(p: Parameter) -> &'static str {
+    match p {
+        Parameter::Volume => "V̄",
+        Parameter::Pretension => "T̄₀",
+        Parameter::GammaSv => "γ̄_sv",
+        Parameter::GammaSl => "γ̄_sl",
+        Parameter::YoungAngleDeg => "θ_Y [°]",
+        Parameter::Omega2 => "ω^2",
+    }
+}
+
+/// A number for a label: four significant digits, no trailing zeros.
+pub fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let a = x.abs();
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{x:.3e}");
+    }
+    let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// The k-th curve's style: always solid (dashes are kept for unstable
+/// parts), told apart in grey print by marker and grey level.
+fn style(k: usize) -> Style {
+    use MarkerShape::*;
+    const MARKS: [Option<(MarkerShape, bool)>; 9] = [
+        None,
+        Some((Circle, false)),
+        Some((Square, true)),
+        Some((TriangleUp, false)),
+        Some((Diamond, true)),
+        Some((Cross, false)),
+        Some((TriangleDown, true)),
+        Some((Plus, false)),
+        Some((Circle, true)),
+    ];
+    let grey = [0.0, 0.45][(k / MARKS.len()) % 2];
+    let s = Style::line(Dash::Solid, grey, 1.6);
+    match MARKS[k % MARKS.len()] {
+        Some((shape, filled)) => s.with_marker(Marker::new(shape, filled)),
+        None => s,
+    }
+}
+
+/// A line of the table: its rows and its outer value.
+struct Series {
+    outer: Option<f64>,
+    rows: Vec<usize>,
+}
+
+/// Write every figure into `dir`; returns the files written.
+pub fn write(
+    record: &Record,
+    table: &Table,
+    dir: &Path,
+    format: PlotFormat,
+) -> Result<Vec<PathBuf>, SweepError> {
+    let bad = |path: &Path, message: String| SweepError::Plot {
+        path: path.display().to_string(),
+        message,
+    };
+    std::fs::create_dir_all(dir).map_err(|e| bad(dir, e.to_string()))?;
+    let plan = &record.sweep;
+    let inner = plan.inner.parameter;
+    let outer = plan.outer.map(|o| o.parameter);
+    let x = table.numbers(inner.field());
+    let stable: Vec<bool> = {
+        let c = table.column("stable");
+        table
+            .rows
+            .iter()
+            .map(|r| c.is_none_or(|c| r[c] != "false"))
+            .collect()
+    };
+    let line_of = table.numbers("line");
+    let outer_of = outer.map(|o| table.numbers(o.field()));
+    let mut series: Vec<Series> = Vec::new();
+    for (i, l) in line_of.iter().enumerate() {
+        match series.last_mut() {
+            Some(s) if line_of[s.rows[0]] == *l => s.rows.push(i),
+            _ => series.push(Series {
+                outer: outer_of.as_ref().map(|o| o[i]),
+                rows: vec![i],
+            }),
+        }
+    }
+    if series.is_empty() {
+        return Err(bad(dir, "the sweep has no points".into()));
+    }
+    // the fixed pre-tension, a reference line for the tensions
+    let t0 = (inner != Parameter::Pretension && outer != Some(Parameter::Pretension))
+        .then(|| record.base_scene().ok().map(|s| s.pretension()))
+        .flatten();
+    let outer_label = |v: Option<f64>| match (outer, v) {
+        (Some(o), Some(v)) => format!("{} = {}", symbol(o), short(v)),
+        _ => String::new(),
+    };
+    let fold_lines: Vec<RefLine> = record
+        .folds
+        .iter()
+        .map(|f| {
+            let name = if inner == Parameter::Volume {
+                "V̄_max".to_string()
+            } else {
+                format!("{} (fold)", symbol(inner))
+            };
+            let mut label = format!("{name} = {}", short(f.value));
+            if outer.is_some() {
+                label = format!("{label}, {}", outer_label(f.outer_value));
+            }
+            RefLine::vertical(f.value, label)
+        })
+        .collect();
+    let axes = |y_label: &str| {
+        let mut ax = Axes::new(symbol(inner), y_label);
+        ax.log_x = plan.inner.log;
+        ax.ref_lines.extend(fold_lines.iter().cloned());
+        ax
+    };
+    let curve = |k: usize, label: String, rows: &[usize], column: &str| {
+        let y = table.numbers(column);
+        let points = rows.iter().map(|&i| [x[i], y[i]]).collect();
+        Curve::new(label, points)
+            .with_stability(rows.iter().map(|&i| stable[i]).collect())
+            .with_style(style(k))
+    };
+    let mut written = Vec::new();
+    for q in &FIGURES {
+        let figure = if outer.is_none() {
+            let mut ax = axes(q.y_label);
+            let rows = &series[0].rows;
+            for (k, (c, sym)) in q.curves.iter().enumerate() {
+                let label = if q.curves.len() > 1 {
+                    sym.to_string()
+                } else {
+                    String::new()
+                };
+                ax.curves.push(curve(k, label, rows, c));
+            }
+            if q.file == "tensions" {
+                if let Some(t0) = t0 {
+                    ax.ref_lines
+                        .push(RefLine::horizontal(t0, format!("T̄₀ = {}", short(t0))));
+                }
+            }
+            Figure::single(ax)
+        } else {
+            let panels: Vec<Axes> = q
+                .curves
+                .iter()
+                .map(|(c, sym)| {
+                    let mut ax = axes(sym);
+                    for (k, s) in series.iter().enumerate() {
+                        ax.curves.push(curve(k, outer_label(s.outer), &s.rows, c));
+                    }
+                    if q.file == "tensions" {
+                        if let Some(t0) = t0 {
+                            ax.ref_lines
+                                .push(RefLine::horizontal(t0, format!("T̄₀ = {}", short(t0))));
+                        }
+                    }
+                    ax
+                })
+                .collect();
+            let n = panels.len() as u32;
+            Figure::grid(panels, 1, n as usize, [560 * n, 480])
+        };
+        for ext in format.extensions() {
+            let path = dir.join(format!("{}.{ext}", q.file));
+            elastocap_plot::render(&figure, &path).map_err(|e| bad(&path, e.to_string()))?;
+            written.push(path);
+        }
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn labels_are_short() {
+        use super::short;
+        assert_eq!(short(0.142123456), "0.1421");
+        assert_eq!(short(1.5), "1.5");
+        assert_eq!(short(10.0), "10");
+        assert_eq!(short(2e-5), "2.000e-5");
+    }
+}

@@ -1,0 +1,194 @@
+//! `sweep.csv`: one row per point in path order, lines in order. Cells
+//! are plain (numbers in their shortest round-trip form, `true`/`false`,
+//! words); a value that does not exist (a failed point, a NaN) is an empty
+//! cell. `solve_ms` is the last column, the only one that depends on timing.
+
+use elastocap_model::report::QUANTITIES;
+use elastocap_model::Parameter;
+
+use super::line::Point;
+
+/// The report's numeric fields, in `solve --json` order (after the
+/// identification columns).
+pub const REPORT_COLUMNS: [&str; 20] = [
+    "volume",
+    "pretension",
+    "theta_d_deg",
+    "theta_wm_deg",
+    "theta_dm_deg",
+    "t_wm",
+    "t_dm",
+    "t_m",
+    "contact_radius",
+    "contact_reference",
+    "apex_height",
+    "apex_curvature",
+    "pressure",
+    "energy",
+    "stretch_s_wet",
+    "stretch_s_dry",
+    "stretch_jump",
+    "force_balance_residual",
+    "tm_variation",
+    "pretension_residual",
+];
+
+/// The timing column (excluded when runs are compared).
+pub const TIMING_COLUMN: &str = "solve_ms";
+
+/// A table of cells (the CSV as read or to be written).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+/// The columns of a sweep over `inner` (and `outer`, a grid).
+pub fn header(inner: Parameter, outer: Option<Parameter>) -> Vec<String> {
+    let mut h: Vec<String> = vec![inner.field().into()];
+    if let Some(o) = outer {
+        h.push(o.field().into());
+    }
+    for c in [
+        "line",
+        "point",
+        "status",
+        "reason",
+        "stable",
+        "kkt_negative_eigenvalues",
+        "past_fold",
+    ] {
+        h.push(c.into());
+    }
+    h.extend(REPORT_COLUMNS.iter().map(|c| c.to_string()));
+    for c in ["newton_iterations", "kkt_residual", "elements"] {
+        h.push(c.into());
+    }
+    h.extend(QUANTITIES.iter().map(|q| format!("err_{q}")));
+    h.push("errors_asymptotic".into());
+    h.push(TIMING_COLUMN.into());
+    h
+}
+
+/// A number, shortest round-trip form; exponent form outside 1e-4..1e15.
+fn num(x: f64) -> String {
+    if !x.is_finite() {
+        String::new()
+    } else if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+fn opt<T: ToString>(x: Option<T>) -> String {
+    x.map_or(String::new(), |v| v.to_string())
+}
+
+/// The cells of one point, in [`header`] order.
+pub fn row(p: &Point, grid: bool) -> Vec<String> {
+    let mut r = vec![num(p.inner)];
+    if grid {
+        r.push(p.outer.map_or(String::new(), num));
+    }
+    r.push(p.line.to_string());
+    r.push(p.index.to_string());
+    r.push(p.status.clone());
+    r.push(opt(p.reason));
+    r.push(opt(p.stable));
+    r.push(opt(p.negatives));
+    r.push(p.past_fold.to_string());
+    let rep = p.report.as_ref();
+    for c in REPORT_COLUMNS {
+        r.push(rep.and_then(|r| r.quantity(c)).map_or(String::new(), num));
+    }
+    r.push(opt(p.newton_iterations));
+    r.push(p.kkt_residual.map_or(String::new(), num));
+    r.push(opt(rep.and_then(|r| r.elements)));
+    let errors = rep.and_then(|r| r.errors.as_ref());
+    for q in QUANTITIES {
+        r.push(errors.map_or(String::new(), |e| num(e.of(q))));
+    }
+    r.push(opt(errors.map(|e| e.asymptotic)));
+    r.push(p.solve_ms.map_or(String::new(), num));
+    r
+}
+
+impl Table {
+    /// The CSV text (no cell holds a comma, a quote or a newline).
+    pub fn to_csv(&self) -> String {
+        let mut s = self.header.join(",");
+        s.push('\n');
+        for r in &self.rows {
+            s.push_str(&r.join(","));
+            s.push('\n');
+        }
+        s
+    }
+
+    /// Read CSV text written by [`Table::to_csv`].
+    pub fn from_csv(text: &str) -> Result<Table, String> {
+        let mut lines = text.lines();
+        let header: Vec<String> = lines
+            .next()
+            .ok_or("empty file")?
+            .split(',')
+            .map(String::from)
+            .collect();
+        let mut rows = Vec::new();
+        for (i, l) in lines.enumerate() {
+            let r: Vec<String> = l.split(',').map(String::from).collect();
+            if r.len() != header.len() {
+                return Err(format!(
+                    "row {} has {} cells, the header {}",
+                    i + 1,
+                    r.len(),
+                    header.len()
+                ));
+            }
+            rows.push(r);
+        }
+        Ok(Table { header, rows })
+    }
+
+    /// Index of a column.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.header.iter().position(|h| h == name)
+    }
+
+    /// A column as numbers (NaN for an empty cell).
+    pub fn numbers(&self, name: &str) -> Vec<f64> {
+        let Some(c) = self.column(name) else {
+            return vec![f64::NAN; self.rows.len()];
+        };
+        self.rows
+            .iter()
+            .map(|r| r[c].parse().unwrap_or(f64::NAN))
+            .collect()
+    }
+
+    /// The rows as JSON objects (empty cells `null`, numbers and booleans typed).
+    pub fn to_json(&self) -> Vec<serde_json::Value> {
+        self.rows
+            .iter()
+            .map(|r| {
+                let mut m = serde_json::Map::new();
+                for (h, c) in self.header.iter().zip(r) {
+                    let v = if c.is_empty() {
+                        serde_json::Value::Null
+                    } else if let Ok(b) = c.parse::<bool>() {
+                        serde_json::Value::Bool(b)
+                    } else if let Ok(i) = c.parse::<i64>() {
+                        serde_json::json!(i)
+                    } else if let Ok(n) = c.parse::<f64>() {
+                        serde_json::json!(n)
+                    } else {
+                        serde_json::Value::String(c.clone())
+                    };
+                    m.insert(h.clone(), v);
+                }
+                serde_json::Value::Object(m)
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,473 @@
+//! Issue 9: `elastocap sweep` — paths equal to cold solves, the pendent
+//! fold located, the far branch followed, shard + merge equal to the
+//! whole run, failed points kept in place, exit codes, figures.
+
+mod common;
+use common::*;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use elastocap::sweep::{compute, Plan, Vary, TIMING_COLUMN};
+use elastocap_model::{Parameter, Scene};
+
+fn elastocap() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_elastocap"))
+}
+
+fn run(args: &[&str]) -> Output {
+    elastocap().args(args).output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh scratch folder for one test.
+fn scratch(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("elastocap-sweep-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The paper's pendent setting (T0 1.5, gamma_sv 0.5, Young 75, omega2 10).
+fn pendent(elements: usize) -> Scene {
+    scene_with("pendent", 0.1, 1.5, YOUNG75, Some(10.0))
+        .with_elements(elements)
+        .unwrap()
+}
+
+fn write_scene(dir: &Path, scene: &Scene) -> PathBuf {
+    let p = dir.join("scene.toml");
+    std::fs::write(&p, scene.to_toml_string()).unwrap();
+    p
+}
+
+fn vary(parameter: Parameter, start: f64, end: f64, count: usize) -> Vary {
+    Vary {
+        parameter,
+        start,
+        end,
+        count,
+        log: false,
+    }
+}
+
+/// sweep.csv without the timing column.
+fn csv_without_timing(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let t = header.iter().position(|h| *h == TIMING_COLUMN).unwrap();
+    text.lines()
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells.remove(t);
+            cells.join(",")
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn a_path_of_30_points_equals_cold_solves() {
+    let scene = Scene::default_scene().with_elements(150).unwrap();
+    let plan = Plan {
+        inner: vary(Parameter::Volume, 0.02, 0.1, 30),
+        outer: None,
+        through_folds: false,
+    };
+    let lines = compute(&scene, &plan, None, 1, false).unwrap();
+    assert_eq!(lines.len(), 1);
+    let line = &lines[0];
+    assert_eq!(line.points.len(), 30);
+    assert_eq!(
+        (line.symbolic_analyses, line.follows),
+        (1, 1),
+        "one path on one layout"
+    );
+    let mut worst: f64 = 0.0;
+    for p in &line.points {
+        assert!(p.converged() && p.stable == Some(true), "V = {}", p.inner);
+        let r = p.report.as_ref().unwrap();
+        let (_, cold) = elastocap_fe::solve(&scene.with_volume(p.inner).unwrap()).unwrap();
+        for (a, b) in [
+            (r.theta_d_deg, cold.theta_d_deg),
+            (r.theta_wm_deg, cold.theta_wm_deg),
+            (r.theta_dm_deg, cold.theta_dm_deg),
+        ] {
+            worst = worst.max((a - b).abs().to_radians());
+        }
+        assert!((r.t_wm - cold.t_wm).abs() < 1e-8 && (r.energy - cold.energy).abs() < 1e-8);
+        // the error estimate too (the coarse levels re-solved from the point)
+        let (e, c) = (r.error_of("theta_d_deg"), cold.error_of("theta_d_deg"));
+        assert!((e - c).abs() <= 1e-2 * c.abs(), "{e} vs {c}");
+    }
+    println!("largest angle difference to cold solves: {worst:.2e} rad");
+    assert!(worst < 1e-8, "{worst:e}");
+}
+
+#[test]
+fn the_pendent_fold_is_located_and_points_past_it_say_so() {
+    let dir = scratch("fold");
+    let scene = write_scene(&dir, &pendent(200));
+    let out = dir.join("out");
+    let o = run(&[
+        "sweep",
+        s(&scene),
+        "--vary",
+        "drop.volume=0.12:0.15:16",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let rec = json(&out.join("sweep.json"));
+    let folds = rec["folds"].as_array().unwrap();
+    assert_eq!(folds.len(), 1, "{folds:?}");
+    let v_fold = folds[0]["value"].as_f64().unwrap();
+    let vmax = elastocap_shoot::pendent_max_volume(&pendent(200), &Default::default())
+        .unwrap()
+        .volume;
+    println!("fold at V = {v_fold:.6}, shooting V_max = {vmax:.6}");
+    assert!((v_fold - vmax).abs() < 1e-3 * vmax);
+    assert_eq!(folds[0]["stable_before"], true);
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 16);
+    for r in &rows {
+        let v: f64 = r[0].parse().unwrap();
+        if v < v_fold {
+            assert_eq!((r[3], r[4], r[5]), ("converged", "", "true"), "{r:?}");
+        } else {
+            assert_eq!((r[3], r[4]), ("no equilibrium", "fold"), "{r:?}");
+            // no number for a point that has no equilibrium, and never NaN
+            assert!(r[8..r.len() - 1].iter().all(|c| c.is_empty()), "{r:?}");
+        }
+    }
+    assert!(!csv.to_lowercase().contains("nan"));
+    let fails = rec["failures"].as_array().unwrap();
+    assert!(fails[0]["message"]
+        .as_str()
+        .unwrap()
+        .contains("maximum volume V_max"));
+}
+
+#[test]
+fn through_folds_comes_back_on_the_far_branch() {
+    let plan = Plan {
+        inner: vary(Parameter::Volume, 0.124, 0.148, 7),
+        outer: None,
+        through_folds: true,
+    };
+    let lines = compute(&pendent(200), &plan, None, 1, false).unwrap();
+    let line = &lines[0];
+    assert_eq!(line.folds.len(), 1);
+    let f = &line.folds[0];
+    assert_eq!((f.stable_before, f.stable_after), (Some(true), Some(false)));
+    let mut far = 0;
+    let mut crossed = false;
+    for p in &line.points {
+        println!(
+            "V = {}: {} stable {:?} past fold {}",
+            p.inner, p.status, p.stable, p.past_fold
+        );
+        if !p.converged() {
+            // the requested values beyond V_max, after the path
+            assert!(p.inner > f.value && p.reason == Some("fold"));
+            continue;
+        }
+        if p.past_fold {
+            crossed = true;
+            far += 1;
+            assert!(p.inner < f.value);
+            assert_eq!((p.stable, p.negatives), (Some(false), Some(2)));
+        } else {
+            assert!(!crossed, "the near branch comes first");
+            assert_eq!((p.stable, p.negatives), (Some(true), Some(1)));
+        }
+    }
+    assert!(far >= 5, "back along the far branch: {far} points");
+    assert_eq!(line.symbolic_analyses, 1);
+}
+
+#[test]
+fn shards_merged_equal_the_whole_run() {
+    let dir = scratch("shard");
+    let scene = write_scene(&dir, &Scene::default_scene().with_elements(100).unwrap());
+    let grid = [
+        "sweep",
+        s(&scene),
+        "--vary",
+        "drop.volume=0.03:0.07:5",
+        "--vary",
+        "membrane.pretension=1.3:1.9:4",
+    ];
+    let whole = dir.join("whole");
+    let o = elastocap()
+        .args(grid)
+        .args(["--threads", "2", "--out", s(&whole)])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let mut parts = Vec::new();
+    for k in 1..=3 {
+        let d = dir.join(format!("part{k}"));
+        let o = elastocap()
+            .args(grid)
+            .args([
+                "--threads",
+                "1",
+                "--shard",
+                &format!("{k}/3"),
+                "--out",
+                s(&d),
+            ])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        parts.push(d);
+    }
+    // part 2 of 3 holds line 1 only
+    let p2 = json(&parts[1].join("sweep.json"));
+    assert_eq!(p2["lines"].as_array().unwrap().len(), 1);
+    assert_eq!(p2["lines"][0]["line"], 1);
+    let merged = dir.join("merged");
+    let mut args: Vec<&str> = vec!["sweep", "--out", s(&merged), "--merge"];
+    args.extend(parts.iter().rev().map(|p| s(p)));
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        csv_without_timing(&merged.join("sweep.csv")),
+        csv_without_timing(&whole.join("sweep.csv"))
+    );
+    let (m, w) = (
+        json(&merged.join("sweep.json")),
+        json(&whole.join("sweep.json")),
+    );
+    for k in ["scene", "sweep", "folds", "failures"] {
+        assert_eq!(m[k], w[k], "{k}");
+    }
+    assert_eq!(m["summary"]["points"], 20);
+    // every line on one layout
+    for l in w["lines"].as_array().unwrap() {
+        assert_eq!(l["symbolic_analyses"], 1);
+    }
+
+    // parts missing, repeated, or of another sweep are refused (exit 2)
+    for bad in [
+        vec![s(&parts[0]), s(&parts[1])],
+        vec![s(&parts[0]), s(&parts[0]), s(&parts[1])],
+        vec![s(&parts[0]), s(&parts[1]), s(&whole)],
+    ] {
+        let mut args = vec!["sweep", "--out", s(&merged), "--merge"];
+        args.extend(bad);
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    }
+
+    // a run repeats from its own record
+    let again = dir.join("again");
+    let o = run(&[
+        "sweep",
+        "--rerun",
+        s(&whole.join("sweep.json")),
+        "--out",
+        s(&again),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        csv_without_timing(&again.join("sweep.csv")),
+        csv_without_timing(&whole.join("sweep.csv"))
+    );
+}
+
+#[test]
+fn a_failed_line_keeps_its_rows_and_the_others_run() {
+    let dir = scratch("failed");
+    let scene = write_scene(&dir, &Scene::default_scene().with_elements(100).unwrap());
+    let out = dir.join("out");
+    // T0 = 0.9 <= 2 gamma_sv: the membrane is in compression on line 0
+    let o = run(&[
+        "sweep",
+        s(&scene),
+        "--vary",
+        "drop.volume=0.03:0.06:4",
+        "--vary",
+        "membrane.pretension=0.9:1.7:3",
+        "--out",
+        s(&out),
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 12);
+    for p in points {
+        if p["line"] == 0 {
+            assert_eq!(p["status"], "no equilibrium");
+            assert_eq!(p["reason"], "compression");
+            assert!(p["theta_d_deg"].is_null() && p["stable"].is_null());
+        } else {
+            assert_eq!(p["status"], "converged", "{p}");
+            assert!(p["theta_d_deg"].as_f64().unwrap() > 0.0);
+        }
+    }
+    assert_eq!(v["summary"]["failed"], 4);
+    assert!(v["failures"][0]["message"]
+        .as_str()
+        .unwrap()
+        .contains("compression"));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert!(!csv.to_lowercase().contains("nan"));
+
+    // combinations the scene refuses: theta_Y = 60, 70 with gamma_sv = 0.3
+    // give gamma_sl < 0 (each value alone is fine); the line goes on after them
+    let plan = Plan {
+        inner: vary(Parameter::YoungAngleDeg, 60.0, 90.0, 4),
+        outer: Some(vary(Parameter::GammaSv, 0.3, 0.5, 2)),
+        through_folds: false,
+    };
+    let base = Scene::default_scene().with_elements(100).unwrap();
+    let lines = compute(&base, &plan, None, 2, false).unwrap();
+    let first = &lines[0].points;
+    for p in &first[..2] {
+        assert_eq!(p.status, elastocap::sweep::INVALID_SCENE);
+        assert_eq!(p.reason, Some("negative_gamma_sl"));
+    }
+    assert!(first[2..].iter().all(|p| p.converged()));
+    assert!(lines[1].points.iter().all(|p| p.converged()));
+}
+
+#[test]
+fn exit_codes_and_one_line_refusals() {
+    let dir = scratch("codes");
+    let out = dir.join("ok");
+    let o = run(&[
+        "sweep",
+        "--elements",
+        "100",
+        "--vary",
+        "drop.volume=0.01:0.05:5",
+        "--log",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("5 converged"));
+    let rec = json(&out.join("sweep.json"));
+    assert_eq!(rec["sweep"]["inner"]["log"], true);
+    assert!(rec["command"].as_str().unwrap().contains("--log"));
+    let refused = [
+        vec!["--vary", "drop.volume=0.01:0.05"],
+        vec!["--vary", "drop.size=0.01:0.05:5"],
+        vec!["--vary", "drop.volume=nan:0.05:5"],
+        vec!["--vary", "drop.volume=0.01:0.05:0"],
+        vec!["--vary", "drop.volume=0.01:0.05:100001"],
+        vec!["--vary", "drop.volume=0:0.05:5", "--log"],
+        vec!["--vary", "drop.volume=0.1:2e6:5"],
+        vec!["--vary", "surface.young_angle_deg=20:90:5"],
+        vec!["--vary", "drop.volume=0.01:0.05:5", "--shard", "1/2"],
+        vec![
+            "--vary",
+            "drop.volume=0.01:0.05:5",
+            "--vary",
+            "drop.volume=0.01:0.05:3",
+        ],
+        vec![
+            "--vary",
+            "drop.volume=0.01:0.05:5",
+            "--vary",
+            "membrane.pretension=1.3:1.9:2",
+            "--shard",
+            "3/2",
+        ],
+        vec!["--vary", "drop.volume=0.01:0.05:5", "--threads", "0"],
+        vec![],
+    ];
+    for extra in refused {
+        let mut args = vec!["sweep", "--out", s(&dir)];
+        args.extend(extra.iter().copied());
+        let o = run(&args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert_eq!(e.lines().count(), 1, "{args:?}: {e}");
+        assert!(e.starts_with("error: "), "{e}");
+        println!("{e}");
+    }
+}
+
+#[test]
+fn figures_are_written_and_not_blank() {
+    let dir = scratch("plot");
+    let scene = write_scene(&dir, &pendent(100));
+    let figs = dir.join("figs");
+    let o = elastocap()
+        .current_dir(&dir)
+        .args([
+            "sweep",
+            s(&scene),
+            "--vary",
+            "drop.volume=0.11:0.15:9",
+            "--through-folds",
+            "--json",
+            "--plot",
+            s(&figs),
+            "--plot-format",
+            "both",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        !dir.join("sweep-out").exists(),
+        "--json alone writes no files"
+    );
+    for f in [
+        "angles",
+        "tensions",
+        "contact_radius",
+        "apex_height",
+        "pressure",
+        "energy",
+        "stretches",
+    ] {
+        let png = figs.join(format!("{f}.png"));
+        let var = elastocap_plot::check::png_pixel_variance(&png).unwrap();
+        assert!(var > 50.0, "{f}: pixel variance {var}");
+        let svg = std::fs::read_to_string(figs.join(format!("{f}.svg"))).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("V̄"), "{f}");
+    }
+    let svg = std::fs::read_to_string(figs.join("angles.svg")).unwrap();
+    assert!(svg.contains("max"), "the fold is labelled V̄_max");
+
+    // a grid: one curve per line, legend of the outer value
+    let grid = dir.join("grid");
+    let o = run(&[
+        "sweep",
+        "--elements",
+        "100",
+        "--vary",
+        "drop.volume=0.02:0.06:4",
+        "--vary",
+        "membrane.pretension=1.4:2:2",
+        "--json",
+        "--plot",
+        s(&grid),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let var = elastocap_plot::check::png_pixel_variance(&grid.join("tensions.png")).unwrap();
+    assert!(var > 50.0);
+}
