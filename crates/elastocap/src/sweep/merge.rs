@@ -77,7 +77,7 @@ pub fn merge(dirs: &[PathBuf], argv: &[String]) -> Result<(Record, Table), Sweep
         .collect();
     if !missing.is_empty() {
         return Err(merge_error(format!(
-            "parts {} are missing; allowed: every part 1/{n} .. {n}/{n} once",
+            "missing part(s) {}; allowed: every part 1/{n} .. {n}/{n} once",
             missing.join(", ")
         )));
     }
