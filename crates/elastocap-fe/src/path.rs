@@ -8,6 +8,7 @@
 //! and with its error estimate.
 
 use std::sync::Arc;
+use std::time::Instant;
 
 use elastocap_model::{NoEquilibrium, Parameter, Scene};
 use elastocap_path::{End, Options};
@@ -83,6 +84,7 @@ impl Solver {
         let mut fold_limit: Option<(f64, NoEquilibrium)> = None;
         let mut k = 1;
         while k < request.values.len() {
+            let t0 = Instant::now();
             let v = request.values[k];
             let Some(cur) = good.clone() else {
                 // nothing converged yet: cold solves until one does
@@ -90,7 +92,7 @@ impl Solver {
                 if s.converged() {
                     good = Some(s.clone());
                 }
-                path.points.push(point(v, s, false));
+                path.points.push(timed(point(v, s, false), t0));
                 k += 1;
                 continue;
             };
@@ -114,7 +116,7 @@ impl Solver {
             let s = self.warm(Arc::new(Problem::new(&target)), &cur, None)?;
             if s.converged() && s.stable {
                 good = Some(s.clone());
-                path.points.push(point(v, s, false));
+                path.points.push(timed(point(v, s, false), t0));
                 k += 1;
                 continue;
             }
@@ -127,7 +129,7 @@ impl Solver {
                     if s.converged() {
                         good = Some(s.clone());
                     }
-                    path.points.push(point(v, s, false));
+                    path.points.push(timed(point(v, s, false), t0));
                     k += 1;
                 }
                 Walked::Stalled(last) => {
@@ -245,6 +247,7 @@ impl Solver {
         to_internal: &dyn Fn(f64) -> f64,
         from_internal: &dyn Fn(f64) -> f64,
     ) -> Result<Path, SolveError> {
+        let t_path = Instant::now();
         let clock = Clock::new(scene.budget());
         let scene_at = |l: f64| scene.with(p, from_internal(l)).ok();
         let mut cache = self.take_cache(&last.mesh)?;
@@ -289,6 +292,8 @@ impl Solver {
             )
         };
         self.put_cache(cache);
+        // the arclength walk's time, shared evenly by the points it landed on
+        let share = t_path.elapsed() / found.points.len().max(1) as u32;
         let mut out = Path {
             points: Vec::new(),
             folds: Vec::new(),
@@ -314,6 +319,7 @@ impl Solver {
                 folds_passed = folds_passed.max(1);
             }
             let problem = Arc::new(Problem::new(&scene.with(p, v)?));
+            let t0 = Instant::now();
             let stable = q.state.stable;
             let mut sol = solution_from_state(problem, q.state);
             sol.status = Status::Converged;
@@ -321,7 +327,8 @@ impl Solver {
             if self.settings().error_estimate() {
                 sol.coarser = self.companions(&sol, &clock, stable)?;
             }
-            let sol = self.finish_public(sol);
+            let mut sol = self.finish_public(sol);
+            sol.elapsed = share + t0.elapsed();
             out.points.push(point(v, sol, folds_passed > 0 || !stable));
         }
         Ok(out)
@@ -346,6 +353,15 @@ fn state_of(s: &Solution, lambda: f64) -> FeState {
         kkt_residual: s.kkt_residual,
         iterations: s.iterations,
     }
+}
+
+/// `pt` with its solution's time set to the time since `t0` (the point's
+/// whole attempt, sub-steps included).
+fn timed(mut pt: PathPoint, t0: Instant) -> PathPoint {
+    if let Some(s) = pt.solution.as_mut() {
+        s.elapsed = t0.elapsed();
+    }
+    pt
 }
 
 fn point(value: f64, s: Solution, past_fold: bool) -> PathPoint {
