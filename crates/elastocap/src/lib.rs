@@ -4,6 +4,7 @@
 
 pub mod compare;
 pub mod family;
+pub mod figures;
 pub mod load;
 pub mod output;
 pub mod solve;

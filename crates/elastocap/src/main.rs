@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use elastocap::load::{self, Overrides};
 use elastocap::output::{fail, BAD_INPUT};
-use elastocap::{compare, family, solve, work_precision};
+use elastocap::{compare, family, figures, solve, work_precision};
 
 #[derive(Parser)]
 #[command(
@@ -96,6 +96,21 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Regenerate the paper's figures 3 and 5-10 from the scene files in
+    /// data/scenes/paper/ (warm-started paths), with values.json of the key values.
+    Figures {
+        /// output folder
+        #[arg(long, default_value = "docs/figures")]
+        out: PathBuf,
+        #[arg(long, value_enum, default_value_t = figures::Format::Png)]
+        format: figures::Format,
+        /// elements of every solve (default 400)
+        #[arg(long)]
+        elements: Option<usize>,
+        /// folder of the paper scene files (default data/scenes/paper)
+        #[arg(long)]
+        scenes: Option<PathBuf>,
+    },
     /// Print the built-in default scene file.
     DefaultScene,
 }
@@ -132,6 +147,22 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             } else {
                 solve::run(&scene, &out)
             }
+        }
+        Command::Figures {
+            out,
+            format,
+            elements,
+            scenes,
+        } => {
+            let mut opts = figures::Options::new(out);
+            opts.format = format;
+            if let Some(n) = elements {
+                opts.elements = n;
+            }
+            if let Some(d) = scenes {
+                opts.scenes = d;
+            }
+            figures::run(&opts)
         }
         Command::Shoot { scene, json } => {
             compare::shoot(&load::scene(&scene, Overrides::default())?, json)
