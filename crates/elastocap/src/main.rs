@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use elastocap::load::{self, Overrides};
 use elastocap::output::{fail, BAD_INPUT};
-use elastocap::{compare, family, solve, sweep, work_precision};
+use elastocap::{compare, family, figures, solve, sweep, work_precision};
 
 #[derive(Parser)]
 #[command(
@@ -100,6 +100,21 @@ enum Command {
     /// paths): sweep.csv, sweep.json and, with --plot, figures. `sweep --merge DIR...`
     /// joins the parts of a sharded grid; `sweep --rerun DIR/sweep.json` repeats a run.
     Sweep(sweep::Args),
+    /// Regenerate the paper's figures 3 and 5-10 from the scene files in
+    /// data/scenes/paper/ (warm-started paths), with values.json of the key values.
+    Figures {
+        /// output folder
+        #[arg(long, default_value = "docs/figures")]
+        out: PathBuf,
+        #[arg(long, value_enum, default_value_t = figures::Format::Png)]
+        format: figures::Format,
+        /// elements of every solve (default 400)
+        #[arg(long)]
+        elements: Option<usize>,
+        /// folder of the paper scene files (default data/scenes/paper)
+        #[arg(long)]
+        scenes: Option<PathBuf>,
+    },
     /// Print the built-in default scene file.
     DefaultScene,
 }
@@ -138,6 +153,22 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             }
         }
         Command::Sweep(args) => sweep::run(&args, &std::env::args().collect::<Vec<_>>()),
+        Command::Figures {
+            out,
+            format,
+            elements,
+            scenes,
+        } => {
+            let mut opts = figures::Options::new(out);
+            opts.format = format;
+            if let Some(n) = elements {
+                opts.elements = n;
+            }
+            if let Some(d) = scenes {
+                opts.scenes = d;
+            }
+            figures::run(&opts)
+        }
         Command::Shoot { scene, json } => {
             compare::shoot(&load::scene(&scene, Overrides::default())?, json)
         }
