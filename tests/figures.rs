@@ -34,26 +34,16 @@ fn options() -> Options {
     o
 }
 
-/// The sample solved again by a fresh solver: cold from the cap guess; a
-/// force-only family member (frozen A) from the free equilibrium in one
-/// warm step when its cold solve does not converge (the FE has no
-/// continuation for frozen-A requests).
+/// The sample solved again by a fresh solver, cold (a force-only family
+/// member with its frozen A too: the solver reaches it from the free
+/// equilibrium by itself when the cap guess fails).
 fn cold(s: &Sample) -> elastocap_model::Report {
     let mut solver = Solver::new(Settings::default()).unwrap();
     let mut req = Request::new(&s.scene);
     if let Some(a) = s.frozen_contact_reference {
         req = req.with_frozen_contact_reference(a);
     }
-    let mut sol = solver.solve_request(&req).unwrap();
-    if !sol.converged() && s.frozen_contact_reference.is_some() {
-        println!(
-            "frozen A = {:?}: cold solve {}, warm from the free equilibrium",
-            s.frozen_contact_reference, sol.status
-        );
-        let free = solver.solve(&s.scene).unwrap();
-        assert!(free.converged());
-        sol = solver.solve_request(&req.with_start(&free)).unwrap();
-    }
+    let sol = solver.solve_request(&req).unwrap();
     assert!(
         sol.converged(),
         "{} {} (A = {:?}): fresh solve {}",

@@ -39,6 +39,15 @@ fn the_pendent_fold_is_passed_and_the_far_branch_followed() {
         (fold.stable_before, fold.stable_after),
         (Some(true), Some(false))
     );
+    // the turning point itself is reported: its volume is V_max, its state an equilibrium
+    let at = fold.solution.as_ref().expect("the fold's state");
+    assert!(at.converged(), "fold state: {}", at.status);
+    let rep = elastocap_fe::report::report(at);
+    assert!((rep.volume - fold.value).abs() < 1e-9 * fold.value);
+    println!(
+        "at the fold: theta_d {:.4} deg, KKT negative eigenvalues {}",
+        rep.theta_d_deg, at.kkt_inertia.negative
+    );
     let mut far = 0;
     let mut crossed = false;
     for q in &path.points {

@@ -49,10 +49,14 @@ pub struct PathPoint {
 }
 
 /// A fold met by the path.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct PathFold {
     /// the parameter's extreme value (V_max for the volume)
     pub value: f64,
+    /// the located turning-point state as a solution at `value` (the
+    /// KKT matrix is singular there: `stable` is false and the error
+    /// estimate is present only when the coarser levels turned too)
+    pub solution: Option<Box<Solution>>,
     /// the stability just before and just after the fold, as found
     pub stable_before: Option<bool>,
     pub stable_after: Option<bool>,
@@ -300,10 +304,13 @@ impl Solver {
         };
         let mut folds_passed = 0;
         let mut fold_at: Vec<f64> = Vec::new();
-        for f in &found.folds {
+        for f in found.folds {
             fold_at.push(f.lambda);
+            let value = from_internal(f.lambda);
+            let solution = self.fold_solution(scene, p, value, f.state);
             out.folds.push(PathFold {
-                value: from_internal(f.lambda),
+                value,
+                solution,
                 stable_before: f.stable_before,
                 stable_after: f.stable_after,
             });
@@ -332,6 +339,28 @@ impl Solver {
             out.points.push(point(v, sol, folds_passed > 0 || !stable));
         }
         Ok(out)
+    }
+}
+
+impl Solver {
+    /// The fold state as a finished solution at `value` (none when the
+    /// scene there is refused).
+    fn fold_solution(
+        &mut self,
+        scene: &Scene,
+        p: Parameter,
+        value: f64,
+        state: FeState,
+    ) -> Option<Box<Solution>> {
+        let problem = Arc::new(Problem::new(&scene.with(p, value).ok()?));
+        let stable = state.stable;
+        let mut sol = solution_from_state(problem, state);
+        sol.status = Status::Converged;
+        if self.settings().error_estimate() {
+            let clock = Clock::new(scene.budget());
+            sol.coarser = self.companions(&sol, &clock, stable).unwrap_or_default();
+        }
+        Some(Box::new(self.finish_public(sol)))
     }
 }
 

@@ -227,12 +227,17 @@ impl Solver {
                         return r;
                     }
                 }
-                let sol = self.cold(
+                let mut sol = self.cold(
                     problem.clone(),
                     elements,
                     req.initial_angle_deg.map(f64::to_radians),
                     req.frozen_contact_reference,
                 )?;
+                if let (Some(a), false) = (req.frozen_contact_reference, sol.converged()) {
+                    if let Some(walked) = self.frozen_from_free(&problem, elements, a, req)? {
+                        sol = walked;
+                    }
+                }
                 match req.scene.mesh().tolerance {
                     Some(tol) if sol.converged() => self.refine(problem, sol, tol, req)?,
                     _ => sol,
@@ -242,6 +247,55 @@ impl Solver {
         sol.elapsed = t0.elapsed();
         self.last = Some(sol.clone());
         Ok(sol)
+    }
+
+    /// A frozen-A member that failed from the spherical-cap start, reached
+    /// instead from the free equilibrium by warm steps in A (halved on
+    /// failure). `None` when the free solve or the walk fails.
+    fn frozen_from_free(
+        &mut self,
+        problem: &Arc<Problem>,
+        elements: usize,
+        target: f64,
+        req: &Request,
+    ) -> Result<Option<Solution>, SolveError> {
+        if !self.settings.continuation() {
+            return Ok(None);
+        }
+        let free = self.cold(
+            problem.clone(),
+            elements,
+            req.initial_angle_deg.map(f64::to_radians),
+            None,
+        )?;
+        if !free.converged() {
+            return Ok(None);
+        }
+        let mut cur = free;
+        let mut a = cur.contact_reference();
+        let mut step = target - a;
+        for _ in 0..60 {
+            let next = if (target - a).abs() <= step.abs() {
+                target
+            } else {
+                a + step
+            };
+            let s = self.warm(problem.clone(), &cur, Some(next))?;
+            if s.converged() {
+                if next == target {
+                    return Ok(Some(s));
+                }
+                a = next;
+                cur = s;
+                step *= 1.5;
+            } else {
+                step *= 0.5;
+                if step.abs() < 1e-6 * target.abs().max(1e-3) {
+                    break;
+                }
+            }
+        }
+        Ok(None)
     }
 
     /// Refine until the estimated angle error is below `tol` (radians): the
