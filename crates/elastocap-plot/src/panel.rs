@@ -652,7 +652,7 @@ fn draw_ref_line<DB: DrawingBackend>(
             } else {
                 (y + 0.25 * em, VAlign::Top)
             };
-            let at = [x1 - 0.4 * em, ty];
+            let at = [x1 - 0.8 * em, ty];
             cv.text(&label, at, HAlign::Right, v, false, color)?;
             Ok(Some((
                 vec![[x0, y], [x1, y]],
@@ -673,12 +673,13 @@ fn draw_ref_line<DB: DrawingBackend>(
                 style.width,
                 f.rect,
             )?;
-            let (tx, h) = if x1 - x > label.width + 0.8 * em {
-                (x + 0.3 * em, HAlign::Left)
+            // Beside the line, clear of the frame's top edge and ticks.
+            let (tx, h) = if x1 - x > label.width + 1.2 * em {
+                (x + 0.4 * em, HAlign::Left)
             } else {
-                (x - 0.3 * em, HAlign::Right)
+                (x - 0.4 * em, HAlign::Right)
             };
-            let at = [tx, y0 + 0.4 * em];
+            let at = [tx, y0 + 0.8 * em];
             cv.text(&label, at, h, VAlign::Top, false, color)?;
             Ok(Some((
                 vec![[x, y1], [x, y0]],

@@ -179,8 +179,8 @@ fn log_ticks(lo: f64, hi: f64, target: f64) -> Ticks {
     let decades = last - first + 1;
     let within = |v: f64| v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9);
 
-    if decades >= 2 {
-        // Label every decade, or every n-th one on long axes.
+    if decades >= 2 && b - a >= 2.0 {
+        // Two decades or more: label every decade, or every n-th one on long axes.
         let every = ((decades as f64 / target).ceil() as i32).max(1);
         let mut major = Vec::new();
         let mut minor = Vec::new();
@@ -319,6 +319,18 @@ mod tests {
             l.contains(&"1") && l.contains(&"2") && l.contains(&"0.5"),
             "{l:?}"
         );
+    }
+
+    #[test]
+    fn log_ranges_under_two_decades_label_one_two_five() {
+        // 1..20 holds two decade ticks (1, 10) but spans 1.3 decades
+        let s = Scale {
+            log: true,
+            lo: 1.0,
+            hi: 20.0,
+        };
+        let l = labels(&s.ticks(400.0)).join(" ");
+        assert_eq!(l, "1 2 5 10 20");
     }
 
     #[test]
