@@ -16,6 +16,9 @@
 //! [`rigid_sessile_drop`] are the rigid-plane limit (Bashforth–Adams).
 //! Every report carries an a-posteriori error estimate of each quantity
 //! (`estimate.rs`; `None` only if its re-solve fails).
+//! [`general::zero_gravity`] solves the zero-gravity drop on any
+//! hyperelastic membrane law (T_s != T_phi) by shooting (2.3) in the
+//! pre-stretched radius.
 //! See docs/shooting.md.
 
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
@@ -29,6 +32,7 @@ mod energy;
 mod error;
 mod estimate;
 mod family;
+pub mod general;
 mod max_volume;
 mod membrane;
 mod meridian;

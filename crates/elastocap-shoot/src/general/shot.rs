@@ -1,0 +1,198 @@
+//! One shot of the zero-gravity general membrane: from the unknowns
+//! x = [beta, theta_d, lambda_c, A, theta_dm, lambda_s,dry] build the
+//! spherical-cap drop, the wet membrane R in [0, A] from its centre, the dry
+//! membrane R in [A, 1] and measure the conditions.
+//!
+//! The drop is a cap (uniform pressure p = 2 beta): a = sin(theta_d)/beta.
+//! Heights are fixed afterwards: the whole shape is translated so that the
+//! clamp is at z = 0, and the apex placed so that the cap's edge is the
+//! wet membrane's end (nothing depends on z without gravity).
+//!
+//! Residuals:
+//! 1. r_wm(A) - a                     the membrane passes the triple point
+//! 2. (2.27a) T_dm cos theta_dm - cos theta_d - T_wm cos theta_wm
+//! 3. (2.27b) T_dm sin theta_dm + j sin theta_d - T_wm sin theta_wm
+//! 4. (5.9)   [W/lambda_phi - T_s^m lambda_s]_wet - [...]_dry at R = A
+//! 5. r_dm(1) - 1                     the clamp
+//! 6. (V(B4) - V) / V
+//!
+//! T_wm, T_dm are the total meridional tensions each side of R = A; r, z
+//! and lambda_phi = a/A are continuous there by construction.
+
+use elastocap_model::MembraneLaw;
+
+use super::ode::{self, Centre, Part, AREA, LS, N, PSI, R, STRAIN, VOL, Z};
+use crate::rk::Tolerance;
+use crate::shape::Shot;
+use std::f64::consts::PI;
+
+pub const M: usize = 6;
+pub const BETA: usize = 0;
+pub const THETA_D: usize = 1;
+pub const LAMBDA_C: usize = 2;
+pub const A_REF: usize = 3;
+pub const THETA_DM: usize = 4;
+pub const LS_DRY: usize = 5;
+
+/// The physical problem with its two laws.
+#[derive(Debug, Clone, Copy)]
+pub struct System<'a, LW, LD> {
+    pub j: f64,
+    pub volume: f64,
+    pub gamma_sv: f64,
+    pub gamma_sl: f64,
+    pub wet: &'a LW,
+    pub dry: &'a LD,
+    pub tol: Tolerance,
+}
+
+/// Everything one shot measures (heights from the clamp plane).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shape {
+    pub x: [f64; M],
+    pub beta: f64,
+    pub theta_d: f64,
+    pub a: f64,
+    pub pressure: f64,
+    pub z_apex: f64,
+    pub z_c: f64,
+    pub z_t: f64,
+    pub centre: Centre,
+    /// wet end (R = A) and dry end (R = 1), heights not yet translated
+    pub wet_end: [f64; N],
+    pub dry_end: [f64; N],
+    pub theta_wm: f64,
+    pub theta_dm: f64,
+    pub lambda_phi: f64,
+    pub ls_wet: f64,
+    pub ls_dry: f64,
+    pub wet: ode::Local,
+    pub dry: ode::Local,
+    /// (5.9) each side
+    pub invariant_wet: f64,
+    pub invariant_dry: f64,
+    pub volume: f64,
+    /// H_T (5.1) at V = V0
+    pub energy: f64,
+}
+
+impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
+    pub fn wet_part(&self, pressure: f64) -> Part<'_, LW> {
+        Part {
+            law: self.wet,
+            gamma: self.gamma_sl + self.gamma_sv,
+            load: self.j * pressure,
+        }
+    }
+
+    pub fn dry_part(&self) -> Part<'_, LD> {
+        Part {
+            law: self.dry,
+            gamma: 2.0 * self.gamma_sv,
+            load: 0.0,
+        }
+    }
+
+    pub fn shape(&self, x: &[f64; M]) -> Result<Shape, Shot> {
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(Shot::NonFinite);
+        }
+        let j = self.j;
+        let (beta, theta_d, lc, aa, theta_dm, ls_d) = (
+            x[BETA],
+            x[THETA_D],
+            x[LAMBDA_C],
+            x[A_REF],
+            x[THETA_DM],
+            x[LS_DRY],
+        );
+        if !(theta_d > 0.0 && theta_d < PI) {
+            return Err(Shot::DropAngle { theta_d });
+        }
+        if !(beta > 0.0) {
+            return Err(Shot::Length);
+        }
+        let a = theta_d.sin() / beta;
+        if !(a > 0.0 && a < 1.0) {
+            return Err(Shot::ContactOutside { a });
+        }
+        if !(aa > 0.0 && aa < 1.0 && lc > 0.0 && ls_d > 0.0) {
+            return Err(Shot::Length);
+        }
+        let pressure = 2.0 * beta;
+        let wet = self.wet_part(pressure);
+        let centre = Centre::new(&wet, lc, 0.0).map_err(|_| Shot::Tension)?;
+        let r0 = centre.r_start(aa);
+        let we = ode::integrate(&wet, r0, centre.state(r0), aa, &self.tol, true)
+            .map_err(Shot::Wet)?
+            .y;
+        let lp = we[R] / aa;
+        let dry = self.dry_part();
+        let y0 = [we[R], we[Z], theta_dm, ls_d, 0.0, 0.0, 0.0];
+        let de = ode::integrate(&dry, aa, y0, 1.0, &self.tol, false)
+            .map_err(Shot::Wet)?
+            .y;
+        let lw = wet.local(aa, &we);
+        let ld = dry.local(aa, &y0);
+        if !(lw.t_s > 0.0 && ld.t_s > 0.0) {
+            return Err(Shot::Tension);
+        }
+        let q = |d: &super::law::Derivs, ls: f64| d.w / lp - d.t_s(lp) * ls;
+        let (inv_w, inv_d) = (q(&lw.d, we[LS]), q(&ld.d, ls_d));
+        // the cap: height h = (1 - cos theta_d)/beta = 2 sin^2(theta_d/2)/beta
+        let h = 2.0 * (0.5 * theta_d).sin().powi(2) / beta;
+        let rho = 1.0 / beta;
+        let cap = PI * h * h * (3.0 * rho - h) / 3.0;
+        // (B4): V = j (Q_wm - Q_d), Q_d = -j cap
+        let volume = j * we[VOL] + cap;
+        let z_c = -de[Z];
+        let z_t = we[Z] + z_c;
+        let z_apex = z_t + j * h;
+        let tau = 2.0 * PI;
+        let energy = tau * rho * h
+            + (self.gamma_sl + self.gamma_sv) * tau * we[AREA]
+            + 2.0 * self.gamma_sv * tau * de[AREA]
+            + tau * (we[STRAIN] + de[STRAIN]);
+        Ok(Shape {
+            x: *x,
+            beta,
+            theta_d,
+            a,
+            pressure,
+            z_apex,
+            z_c,
+            z_t,
+            centre,
+            wet_end: we,
+            dry_end: de,
+            theta_wm: we[PSI],
+            theta_dm,
+            lambda_phi: lp,
+            ls_wet: we[LS],
+            ls_dry: ls_d,
+            wet: lw,
+            dry: ld,
+            invariant_wet: inv_w,
+            invariant_dry: inv_d,
+            volume,
+            energy,
+        })
+    }
+
+    pub fn residual_of(&self, s: &Shape) -> [f64; M] {
+        let (tw, td) = (s.wet.t_s, s.dry.t_s);
+        let (wm, dm, d) = (s.theta_wm, s.theta_dm, s.theta_d);
+        [
+            s.wet_end[R] - s.a,
+            td * dm.cos() - d.cos() - tw * wm.cos(),
+            td * dm.sin() + self.j * d.sin() - tw * wm.sin(),
+            s.invariant_wet - s.invariant_dry,
+            s.dry_end[R] - 1.0,
+            (s.volume - self.volume) / self.volume,
+        ]
+    }
+
+    pub fn residual(&self, x: &[f64; M]) -> Result<[f64; M], Shot> {
+        self.shape(x).map(|s| self.residual_of(&s))
+    }
+}
