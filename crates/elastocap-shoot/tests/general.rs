@@ -254,13 +254,13 @@ fn pressure_is_the_volume_derivative_of_the_energy() {
     for ratio in [1.0, 0.5] {
         for kind in [Kind::Sessile, Kind::Pendent] {
             let v = 0.05;
-            let dv = 1e-4;
             let g = solve(kind, v, ratio, &st);
-            let hp = solve(kind, v + dv, ratio, &st).energy;
-            let hm = solve(kind, v - dv, ratio, &st).energy;
-            let slope = (hp - hm) / (2.0 * dv);
+            let h = |v: f64| solve(kind, v, ratio, &st).energy;
+            let d = |dv: f64| (h(v + dv) - h(v - dv)) / (2.0 * dv);
+            // Richardson on the centred differences: O(dv^4)
+            let slope = (4.0 * d(5e-4) - d(1e-3)) / 3.0;
             assert!(
-                (slope - g.pressure).abs() < 1e-6 * g.pressure,
+                (slope - g.pressure).abs() < 2e-8 * g.pressure,
                 "ratio {ratio} {kind:?}: dH/dV {slope} vs p {}",
                 g.pressure
             );
@@ -319,7 +319,7 @@ fn results_converge_with_the_tolerance_and_the_estimate_holds() {
                 let est = g.error_of(q);
                 largest = largest.max(truth / exact.quantity(q).unwrap().abs().max(1.0));
                 // measurable: well above the reference's own error and roundoff
-                if truth > 1e2 * exact.error_of(q) + 1e-13 {
+                if truth > 10.0 * exact.error_of(q) + 1e-14 {
                     let f = est / truth;
                     assert!(
                         f > 0.1 && f < 10.0,
@@ -361,4 +361,53 @@ fn typed_outcomes() {
         ),
         "{e}"
     );
+}
+
+/// The 144-scene range of docs/shooting.md (about 12 s): every scene
+/// converges or is typed; the failures are swollen wet parts at
+/// T0^m = 5, which spread the drop to the clamp or into a film.
+#[test]
+#[ignore]
+fn range_of_laws_volumes_and_pretensions() {
+    let st = GeneralSettings {
+        estimate: false,
+        ..GeneralSettings::default()
+    };
+    let (mut typed, mut films) = (0, 0);
+    for c1 in [0.0, 0.5, 1.0] {
+        for l0 in [1.2, 1.5, 3.0] {
+            for t0m in [0.2, 0.5, 1.0, 5.0] {
+                for v in [1e-4, 0.01, 0.1, 0.3] {
+                    for ratio in [1.0, 0.5] {
+                        let law = mr(c1, l0, t0m);
+                        let wet = MooneyRivlin {
+                            alpha0: ratio * law.alpha0,
+                            ..law
+                        };
+                        let tag = format!("c1 {c1} l0 {l0} T0m {t0m} V {v} ratio {ratio}");
+                        match general::zero_gravity(Kind::Sessile, v, GSV, gsl75(), &wet, &law, &st)
+                        {
+                            Ok(g) => {
+                                assert!(g.force_balance_residual < 1e-10, "{tag}");
+                                assert!(g.contact_invariant_residual < 1e-10, "{tag}");
+                                if g.theta_d_deg < 1.0 {
+                                    eprintln!(
+                                        "film: {tag}: a = {:.3}, theta_d = {:.4} deg",
+                                        g.contact_radius, g.theta_d_deg
+                                    );
+                                    films += 1;
+                                }
+                            }
+                            Err(e) => {
+                                assert!(e.reason().is_some(), "{tag}: {e}");
+                                assert!(ratio < 1.0 && t0m == 5.0, "{tag}: {e}");
+                                typed += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!((typed, films), (16, 3));
 }
