@@ -39,8 +39,6 @@ use law::Blend;
 use ode::{Part, N, PSI, R, Z};
 use shot::{Shape, System, M};
 
-pub use law::Derivs;
-
 /// One point of a membrane meridian (heights from the clamp plane).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MembranePoint {
@@ -330,6 +328,7 @@ impl<LW: MembraneLaw, LD: MembraneLaw> Branch for Blending<'_, LW, LD> {
     fn predict(&self, base: &[f64; M], dy: &[f64]) -> [f64; M] {
         let mut x = *base;
         for (xi, d) in x.iter_mut().zip(dy) {
+            // the inverse of `coord` (branch.rs): x = 0.05 sinh(y)
             *xi = 0.05 * (coord(*xi) + d).sinh();
         }
         x
