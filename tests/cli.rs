@@ -174,7 +174,17 @@ fn no_equilibrium_is_a_non_zero_exit_with_the_reason() {
 #[test]
 fn work_precision_ladder_converges() {
     let out = elastocap()
-        .args(["work-precision", "--meshes", "100,200,400", "--json"])
+        .args([
+            "work-precision",
+            "--meshes",
+            "100,200,400",
+            "--rtols",
+            "1e-6",
+            "--repeats",
+            "1",
+            "--no-tolerance-route",
+            "--json",
+        ])
         .output()
         .unwrap();
     assert!(
@@ -183,11 +193,11 @@ fn work_precision_ladder_converges() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let rungs = v.as_array().unwrap();
+    let rungs = v["fe"].as_array().unwrap();
     assert_eq!(rungs.len(), 3);
     let e: Vec<f64> = rungs
         .iter()
-        .map(|r| r["theta_d"].as_f64().unwrap())
+        .map(|r| r["raw"]["theta_d"]["error"].as_f64().unwrap())
         .collect();
     assert!(
         e[0] > 3.0 * e[1] && e[1] > 3.0 * e[2],

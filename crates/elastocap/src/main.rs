@@ -86,13 +86,36 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// What accuracy costs: the FE on a ladder of meshes against the shooting
-    /// solution, with the error of each quantity and the solve time.
+    /// What accuracy costs: error against solve time for the FE (raw and
+    /// extrapolated, over a ladder of meshes) and the shooting solver (over
+    /// its tolerances), against a tight shooting reference.
     WorkPrecision {
         scene: Option<PathBuf>,
-        /// comma-separated element counts
-        #[arg(long, default_value = "100,200,400,800,1600,3200")]
+        /// comma-separated element counts of the FE ladder
+        #[arg(long, default_value = "50,100,200,400,800,1600,3200,6400,12800,25600")]
         meshes: String,
+        /// comma-separated shooting tolerances (rtol = atol)
+        #[arg(
+            long,
+            default_value = "1e-4,1e-5,1e-6,1e-7,1e-8,1e-9,1e-10,1e-11,1e-12"
+        )]
+        rtols: String,
+        /// tolerance of the shooting reference
+        #[arg(long, default_value_t = work_precision::REFERENCE_RTOL)]
+        reference_rtol: f64,
+        /// runs of a short solve (the median time is kept)
+        #[arg(long, default_value_t = 7)]
+        repeats: usize,
+        /// skip the `--tolerance` solves of the "needed" table
+        #[arg(long)]
+        no_tolerance_route: bool,
+        /// draw the diagram (PNG or SVG by the extension; may be repeated)
+        #[arg(long, value_name = "FILE.png|FILE.svg")]
+        plot: Vec<PathBuf>,
+        /// also write every point as JSON to this file
+        #[arg(long, value_name = "FILE.json")]
+        save_json: Option<PathBuf>,
+        /// print every point as JSON instead of Markdown tables
         #[arg(long)]
         json: bool,
     },
@@ -104,6 +127,11 @@ fn main() -> ExitCode {
     match run(Cli::parse().command) {
         Ok(code) | Err(code) => code,
     }
+}
+
+/// A comma-separated list; `None` when an item does not parse.
+fn list<T: std::str::FromStr>(text: &str) -> Option<Vec<T>> {
+    text.split(',').map(|x| x.trim().parse().ok()).collect()
 }
 
 /// One command; an early `Err` is an exit code already explained on stderr.
@@ -153,33 +181,61 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
         Command::WorkPrecision {
             scene,
             meshes,
+            rtols,
+            reference_rtol,
+            repeats,
+            no_tolerance_route,
+            plot,
+            save_json,
             json,
         } => {
             let scene = load::scene(&scene, Overrides::default())?;
-            let meshes: Result<Vec<usize>, _> = meshes
-                .split(',')
-                .map(|m| m.trim().parse::<usize>())
-                .collect();
-            match meshes {
-                Ok(m)
-                    if !m.is_empty()
-                        && m.iter().all(|&n| {
-                            (elastocap_model::scene::MIN_ELEMENTS
-                                ..=elastocap_model::scene::MAX_ELEMENTS)
-                                .contains(&n)
-                        }) =>
-                {
-                    work_precision::run(&scene, &m, json)
-                }
-                _ => fail(
+            let (lo, hi) = (
+                elastocap_model::scene::MIN_ELEMENTS,
+                elastocap_model::scene::MAX_ELEMENTS,
+            );
+            let meshes: Vec<usize> = list(&meshes)
+                .filter(|m| !m.is_empty() && m.iter().all(|n| (lo..=hi).contains(n)))
+                .ok_or_else(|| {
+                    fail(
+                        BAD_INPUT,
+                        format!("--meshes = {meshes:?} is not valid; allowed: comma-separated element counts from {lo} to {hi}"),
+                    )
+                })?;
+            let tol_ok = |t: &f64| (1e-15..=1e-3).contains(t);
+            let rtols: Vec<f64> = list(&rtols)
+                .filter(|r| !r.is_empty() && r.iter().all(tol_ok))
+                .ok_or_else(|| {
+                    fail(
+                        BAD_INPUT,
+                        format!("--rtols = {rtols:?} is not valid; allowed: comma-separated tolerances from 1e-15 to 1e-3"),
+                    )
+                })?;
+            if !tol_ok(&reference_rtol) {
+                return Err(fail(
                     BAD_INPUT,
-                    format!(
-                        "--meshes is not valid; allowed: comma-separated element counts from {} to {}",
-                        elastocap_model::scene::MIN_ELEMENTS,
-                        elastocap_model::scene::MAX_ELEMENTS
-                    ),
-                ),
+                    format!("--reference-rtol = {reference_rtol} is out of range; allowed: 1e-15 to 1e-3"),
+                ));
             }
+            if !(1..=100).contains(&repeats) {
+                return Err(fail(
+                    BAD_INPUT,
+                    format!("--repeats = {repeats} is out of range; allowed: 1 to 100"),
+                ));
+            }
+            let opts = work_precision::Options {
+                meshes,
+                rtols,
+                reference_rtol,
+                repeats,
+                tolerance_route: !no_tolerance_route,
+            };
+            let out = work_precision::Outputs {
+                plots: plot,
+                json_file: save_json,
+                json,
+            };
+            work_precision::run(&scene, &opts, &out)
         }
     })
 }
