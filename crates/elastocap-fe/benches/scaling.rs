@@ -1,5 +1,6 @@
 //! Cost against N = 1e3, 1e4, 1e5, 1e6 elements (built-in scene): assembly
-//! alone (E and V with Hessians, as one Newton iteration assembles them),
+//! alone (E and V with Hessians, as one Newton iteration assembles them, and
+//! by the fused `add_terms`),
 //! numeric factorization alone, the symbolic analysis (pattern and
 //! elimination tree, once per layout), and the whole solver's cost per
 //! Newton iteration (warm re-solves without the error estimate's levels);
@@ -56,7 +57,9 @@ fn kernels(c: &mut Criterion) {
         let (mesh, u) = state(&scene, n);
         let pat = HessianPattern::new(&mesh);
         let mut asm = Assembly::new(&pat, Order::Full);
+        let mut vol = Assembly::new(&pat, Order::Full);
 
+        // as newton.rs assembles: term by term into E, the volume into V
         let mut g = c.benchmark_group("assembly");
         configure(&mut g, n);
         let id = format!("assembly/{n}");
@@ -64,9 +67,29 @@ fn kernels(c: &mut Criterion) {
             b.iter_custom(|iters| {
                 common::timed(&id, iters, || {
                     asm.reset(&pat, Order::Full);
+                    vol.reset(&pat, Order::Full);
+                    for t in problem.terms() {
+                        t.add_to(&mesh, &u, &pat, &mut asm);
+                    }
+                    problem.volume_term().add_to(&mesh, &u, &pat, &mut vol);
+                    asm.value + vol.value
+                })
+            })
+        });
+        g.finish();
+
+        // the fused path (one pull-back per element), which the solver does not use yet
+        let mut g = c.benchmark_group("assembly_fused");
+        configure(&mut g, n);
+        let id = format!("assembly_fused/{n}");
+        g.bench_function(BenchmarkId::from_parameter(n), |b| {
+            b.iter_custom(|iters| {
+                common::timed(&id, iters, || {
+                    asm.reset(&pat, Order::Full);
+                    vol.reset(&pat, Order::Full);
                     add_terms(problem.terms(), &mesh, &u, &pat, &mut asm);
-                    problem.volume_term().add_to(&mesh, &u, &pat, &mut asm);
-                    asm.value
+                    problem.volume_term().add_to(&mesh, &u, &pat, &mut vol);
+                    asm.value + vol.value
                 })
             })
         });
@@ -141,12 +164,19 @@ fn newton(c: &mut Criterion) {
 
 fn summary() {
     let groups = [
-        ("assembly", "assembly of E and V (value, gradient, Hessian)"),
+        (
+            "assembly",
+            "assembly of E and V (value, gradient, Hessian), term by term as newton.rs",
+        ),
+        (
+            "assembly_fused",
+            "the same, fused (`add_terms`; not used by the solver)",
+        ),
         ("factorization", "numeric LDL^T"),
         ("symbolic", "pattern + symbolic analysis"),
         ("newton_iteration", "solver, per Newton iteration (warm)"),
     ];
-    let mut body = String::from("Medians of thread CPU time.\n\n| cost | N = 1e3 | 1e4 | 1e5 | 1e6 | exponent p (cost ~ N^p) | per element at 1e6 |\n| --- | --- | --- | --- | --- | --- | --- |\n");
+    let mut body = String::from("Medians of thread CPU time.\n\n| cost | N = 1e3 | 1e4 | 1e5 | 1e6 | exponent p (cost ~ N^p; between neighbours) | per element at 1e6 |\n| --- | --- | --- | --- | --- | --- | --- |\n");
     let mut newton_p = None;
     for (g, what) in groups {
         let t: Vec<Option<f64>> = SIZES
@@ -165,6 +195,14 @@ fn summary() {
         if g == "newton_iteration" && xs.len() == SIZES.len() {
             newton_p = p;
         }
+        // the slope between neighbouring sizes, where both were measured
+        let local: Vec<String> = t
+            .windows(2)
+            .map(|w| match (w[0], w[1]) {
+                (Some(a), Some(b)) => format!("{:.2}", (b / a).log10()),
+                _ => "-".into(),
+            })
+            .collect();
         let cells: Vec<String> = t
             .iter()
             .map(|t| t.map_or("-".into(), common::time))
@@ -176,7 +214,7 @@ fn summary() {
             cells[1],
             cells[2],
             cells[3],
-            p.map_or("-".into(), |p| format!("{p:.3}"))
+            p.map_or("-".into(), |p| format!("{p:.3} ({})", local.join(" / ")))
         ));
     }
     let its: Vec<String> = SIZES
