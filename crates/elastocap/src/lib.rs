@@ -4,7 +4,9 @@
 
 pub mod compare;
 pub mod family;
+pub mod figures;
 pub mod load;
 pub mod output;
 pub mod solve;
+pub mod sweep;
 pub mod work_precision;
