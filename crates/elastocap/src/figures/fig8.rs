@@ -25,7 +25,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     let p = t.points().next().ok_or_else(|| missing("fig8", &t, v))?;
     ctx.cross_check(format!("fig8 sessile V = {}", num(v)), p);
     let prof = elastocap_fe::profile::profile(&p.solution);
-    let lambda0 = scene.material().pre_stretch(scene.mechanical_pretension());
+    let lambda0 = scene.pre_stretch();
     let scale = lambda0.unwrap_or(1.0);
     let (s_name, phi_name) = if lambda0.is_some() {
         ("λ̂_s", "λ̂_φ")
