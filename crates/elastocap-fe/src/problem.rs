@@ -74,16 +74,17 @@ impl Problem {
             let t0m = m.mechanical_pretension();
             let name = strain_term_name(m.material(), m.swollen());
             match m.material() {
-                // the exact hoop integral (`hoop.rs`)
-                Material::I2 { .. } => terms.push(Box::new(I2Strain { t0m })),
-                // quadrature with num-dual derivatives (`hyperelastic.rs`)
-                Material::MooneyRivlin { .. } | Material::NeoHookean { .. } => {
-                    terms.push(Box::new(HyperelasticStrain {
-                        wet: wet_law,
-                        dry: law,
-                        name,
-                    }))
-                }
+                // one I2 law on both sides: the exact hoop integral (`hoop.rs`)
+                Material::I2 { .. } if !m.swollen() => terms.push(Box::new(I2Strain { t0m })),
+                // two laws (a swollen wet part) or T_s != T_phi: quadrature
+                // with num-dual derivatives (`hyperelastic.rs`)
+                Material::I2 { .. }
+                | Material::MooneyRivlin { .. }
+                | Material::NeoHookean { .. } => terms.push(Box::new(HyperelasticStrain {
+                    wet: wet_law,
+                    dry: law,
+                    name,
+                })),
             }
             if scene.surface().is_some() {
                 terms.push(Box::new(MembraneSurface {

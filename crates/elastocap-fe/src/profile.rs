@@ -1,7 +1,8 @@
 //! The [`Profile`] of a solution (`--profile`): the three curves node by
 //! node (the drop alone on a rigid substrate); nodal lambda_s (and the
 //! tensions, from each part's law) are the means of the adjacent
-//! elements', one-sided at the ends; the stretches from the unstretched
+//! elements', extrapolated from the last two at the triple point and
+//! one-sided at the axis and the clamp; the stretches from the unstretched
 //! state when lambda_0 is known.
 
 use elastocap_model::{Curve, MembraneLaw, Profile, ProfileRow};
@@ -45,19 +46,36 @@ pub fn profile(sol: &Solution) -> Profile {
     };
     let total = |x: f64| model.lambda0.map(|l0| l0 * x);
     let els = membrane_elements(&sol.problem, &sol.mesh, &sol.u);
-    let stretch = |part: Part| -> Vec<f64> {
+    // (midpoint reference radius, lambda_s) of each element of a part
+    let stretch = |part: Part| -> Vec<(f64, f64)> {
         els.iter()
             .filter(|e| e.part == part)
-            .map(|e| e.lambda_s)
+            .map(|e| (e.r_ref, e.lambda_s))
             .collect()
     };
-    let nodal = |ls: &[f64], i: usize| -> f64 {
+    // the triple-point end: linear extrapolation from the two nearest
+    // element midpoints (1.5 l_0 - 0.5 l_1 on a uniform mesh), as the
+    // report's stretch_s_wet/dry; the axis and clamp ends: the end element's
+    let nodal = |ls: &[(f64, f64)], i: usize, rr: f64, contact_end: bool| -> f64 {
+        let n = ls.len();
+        let ends = |k0: usize, k1: usize| {
+            let ((x0, y0), (x1, y1)) = (ls[k0], ls[k1]);
+            y0 + (y0 - y1) * (rr - x0) / (x0 - x1)
+        };
         if i == 0 {
-            ls[0]
-        } else if i == ls.len() {
-            ls[ls.len() - 1]
+            if contact_end && n >= 2 {
+                ends(0, 1)
+            } else {
+                ls[0].1
+            }
+        } else if i == n {
+            if contact_end && n >= 2 {
+                ends(n - 1, n - 2)
+            } else {
+                ls[n - 1].1
+            }
         } else {
-            0.5 * (ls[i - 1] + ls[i])
+            0.5 * (ls[i - 1].1 + ls[i].1)
         }
     };
     for (curve, part, pts, refs) in [
@@ -65,9 +83,12 @@ pub fn profile(sol: &Solution) -> Profile {
         (Curve::Dry, Part::Dry, &c.dry, &c.dry_reference),
     ] {
         let ls = stretch(part);
+        let last = pts.len() - 1;
         for (i, (x, s)) in pts.iter().zip(arc(pts)).enumerate() {
             let rr = refs[i];
-            let lambda_s = nodal(&ls, i);
+            // the wet curve ends, the dry curve starts, at the triple point
+            let contact_end = (part == Part::Wet && i == last) || (part == Part::Dry && i == 0);
+            let lambda_s = nodal(&ls, i, rr, contact_end);
             // on the axis lambda_phi = lambda_s (isotropy at the centre)
             let lambda_phi = if rr > 0.0 { x[0] / rr } else { lambda_s };
             let (t_s, t_phi) = model.law_of(part).tensions(lambda_s, lambda_phi);

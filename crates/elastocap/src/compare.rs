@@ -3,7 +3,8 @@
 
 use std::process::ExitCode;
 
-use elastocap_model::{Report, Scene};
+use elastocap_model::{Material, Report, Scene};
+use elastocap_shoot::general::{GeneralReport, GeneralSettings};
 use elastocap_shoot::{ShootError, ShootSettings};
 use serde::Serialize;
 
@@ -49,26 +50,89 @@ pub fn compare(fe: &Report, sh: &Report) -> Vec<Row> {
     COMPARED
         .iter()
         .map(|&q| {
-            let (a, b) = (
+            row(
+                q,
                 fe.quantity(q).unwrap_or(f64::NAN),
                 sh.quantity(q).unwrap_or(f64::NAN),
-            );
-            let (ea, eb) = (fe.error_of(q), sh.error_of(q));
-            let est = |e: f64| if e.is_finite() { e } else { 0.0 };
-            let allowed = ESTIMATE_FACTOR * (est(ea) + est(eb)) + 1e-8 * b.abs().max(1.0);
-            let difference = (a - b).abs();
-            Row {
-                quantity: q,
-                fe: a,
-                shooting: b,
-                difference,
-                allowed,
-                fe_error_estimate: ea,
-                shooting_error_estimate: eb,
-                pass: difference <= allowed && ea.is_finite(),
-            }
+                fe.error_of(q),
+                sh.error_of(q),
+            )
         })
         .collect()
+}
+
+/// Quantities compared against the general-membrane shooting (FE report
+/// name, `GeneralReport` name): the meridional total tensions T_s stand for
+/// t_wm, t_dm.
+pub const COMPARED_GENERAL: [(&str, &str); 13] = [
+    ("theta_d_deg", "theta_d_deg"),
+    ("theta_wm_deg", "theta_wm_deg"),
+    ("theta_dm_deg", "theta_dm_deg"),
+    ("t_wm", "t_s_wet"),
+    ("t_dm", "t_s_dry"),
+    ("contact_radius", "contact_radius"),
+    ("contact_reference", "contact_reference"),
+    ("apex_height", "apex_height"),
+    ("apex_curvature", "apex_curvature"),
+    ("pressure", "pressure"),
+    ("energy", "energy"),
+    ("stretch_s_wet", "stretch_s_wet"),
+    ("stretch_s_dry", "stretch_s_dry"),
+];
+
+/// One row from two values and their error estimates.
+fn row(quantity: &'static str, a: f64, b: f64, ea: f64, eb: f64) -> Row {
+    let est = |e: f64| if e.is_finite() { e } else { 0.0 };
+    let allowed = ESTIMATE_FACTOR * (est(ea) + est(eb)) + 1e-8 * b.abs().max(1.0);
+    let difference = (a - b).abs();
+    Row {
+        quantity,
+        fe: a,
+        shooting: b,
+        difference,
+        allowed,
+        fe_error_estimate: ea,
+        shooting_error_estimate: eb,
+        pass: difference <= allowed && ea.is_finite(),
+    }
+}
+
+/// The FE report against the general-membrane shooting at zero gravity
+/// (issue 11, check (e)).
+pub fn compare_general(fe: &Report, g: &GeneralReport) -> Vec<Row> {
+    COMPARED_GENERAL
+        .iter()
+        .map(|&(q, gq)| {
+            row(
+                q,
+                fe.quantity(q).unwrap_or(f64::NAN),
+                g.quantity(gq).unwrap_or(f64::NAN),
+                fe.error_of(q),
+                g.error_of(gq),
+            )
+        })
+        .collect()
+}
+
+/// The scene's membrane is one the shooting of Appendix C does not
+/// describe (T_s != T_phi, or a swollen wet part) but the general-membrane
+/// shooting does at zero gravity: `Some(result)` of that shooting, `None`
+/// for every other scene.
+pub fn general_reference(scene: &Scene) -> Option<Result<GeneralReport, ShootError>> {
+    let m = scene.membrane()?;
+    let general = m.swollen() || !matches!(m.material(), Material::I2 { .. });
+    if !general || scene.omega2().is_some() {
+        return None;
+    }
+    Some(elastocap_shoot::general::zero_gravity(
+        scene.kind(),
+        scene.volume(),
+        scene.gamma_sv(),
+        scene.gamma_sl(),
+        &m.wet_law(),
+        &m.law(),
+        &GeneralSettings::default(),
+    ))
 }
 
 /// The shooting solution (Appendix C).
@@ -114,6 +178,9 @@ struct Verification<'a> {
 /// solvers' own error estimates; when neither finds an equilibrium, whether
 /// they give the same physical reason.
 pub fn verify(scene: &Scene, json: bool) -> ExitCode {
+    if let Some(general) = general_reference(scene) {
+        return verify_general(scene, general, json);
+    }
     let fe = elastocap_fe::solve(scene);
     let sh = shooting_report(scene);
     let (fe_sol, fe) = match fe {
@@ -168,22 +235,7 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
         };
         output::print(&output::json(&v));
     } else {
-        output::println(&format!(
-            "{:<18} {:>20} {:>20} {:>11} {:>9} {:>9}  pass",
-            "quantity", "FE", "shooting", "difference", "allowed", "FE error"
-        ));
-        for r in &rows {
-            output::println(&format!(
-                "{:<18} {:>20.12} {:>20.12} {:>11.2e} {:>9.1e} {:>9.1e}  {}",
-                r.quantity,
-                r.fe,
-                r.shooting,
-                r.difference,
-                r.allowed,
-                r.fe_error_estimate,
-                if r.pass { "yes" } else { "NO" }
-            ));
-        }
+        print_rows(&rows);
         output::println(&format!(
             "(differences in the quantity's unit, degrees for angles; allowed = {ESTIMATE_FACTOR} x (FE + shooting error estimates) + 1e-8 max(1, |value|); FE at {} elements, {})",
             fe.elements.unwrap_or(0),
@@ -192,6 +244,125 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
         output::println(&format!(
             "FE stretch jump {:.2e}, FE (2.27) residual {:.2e}, FE KKT residual {:.2e}, stable {}",
             fe.stretch_jump, fe.force_balance_residual, fe.kkt_residual, fe.stable
+        ));
+        output::println(if all_pass {
+            "all quantities agree within the error estimates"
+        } else {
+            "SOME QUANTITIES DISAGREE"
+        });
+    }
+    if all_pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(NO_EQUILIBRIUM)
+    }
+}
+
+/// The comparison table of `verify`.
+fn print_rows(rows: &[Row]) {
+    output::println(&format!(
+        "{:<18} {:>20} {:>20} {:>11} {:>9} {:>9}  pass",
+        "quantity", "FE", "shooting", "difference", "allowed", "FE error"
+    ));
+    for r in rows {
+        output::println(&format!(
+            "{:<18} {:>20.12} {:>20.12} {:>11.2e} {:>9.1e} {:>9.1e}  {}",
+            r.quantity,
+            r.fe,
+            r.shooting,
+            r.difference,
+            r.allowed,
+            r.fe_error_estimate,
+            if r.pass { "yes" } else { "NO" }
+        ));
+    }
+}
+
+#[derive(Debug, Serialize)]
+struct GeneralVerification<'a> {
+    fe: &'a Report,
+    /// the general-membrane shooting's numbers (its report is not a `Report`)
+    shooting_method: &'static str,
+    comparison: Vec<Row>,
+    fe_contact_residual: f64,
+    shooting_contact_residual: f64,
+    all_pass: bool,
+}
+
+/// `verify` of a general (or swollen) membrane at zero gravity: the FE
+/// against the shooting of the membrane equations (2.3) with the same laws
+/// (`elastocap_shoot::general::zero_gravity`), quantity by quantity.
+fn verify_general(
+    scene: &Scene,
+    general: Result<GeneralReport, ShootError>,
+    json: bool,
+) -> ExitCode {
+    let (fe_sol, fe) = match elastocap_fe::solve(scene) {
+        Ok(x) => x,
+        Err(e) => return fail(NO_EQUILIBRIUM, format!("FE: {e}")),
+    };
+    let g = match (fe_sol.converged(), general) {
+        (true, Ok(g)) => g,
+        (converged, general) => {
+            let fe_line = if converged {
+                "an equilibrium".to_string()
+            } else {
+                crate::solve::why_not(&fe_sol, &fe)
+            };
+            let sh_line = match &general {
+                Ok(_) => "an equilibrium".to_string(),
+                Err(e) => e.to_string(),
+            };
+            let same = match (
+                &fe_sol.reason,
+                general.as_ref().err().and_then(|e| e.reason()),
+            ) {
+                (Some(a), Some(b)) => a.name() == b.name(),
+                _ => false,
+            };
+            if json {
+                output::print(&output::json(&serde_json::json!({
+                    "fe": fe_line,
+                    "shooting": sh_line,
+                    "same_reason": same,
+                    "all_pass": false,
+                })));
+            } else {
+                output::println(&format!("FE:                        {fe_line}"));
+                output::println(&format!("general-membrane shooting: {sh_line}"));
+                output::println(if same {
+                    "no equilibrium: both solvers give the same physical reason"
+                } else {
+                    "THE SOLVERS DISAGREE on whether (or why) an equilibrium exists"
+                });
+            }
+            return ExitCode::from(NO_EQUILIBRIUM);
+        }
+    };
+    let rows = compare_general(&fe, &g);
+    let all_pass = rows.iter().all(|r| r.pass);
+    if json {
+        output::print(&output::json(&GeneralVerification {
+            fe: &fe,
+            shooting_method: "general-membrane shooting at zero gravity, (2.3) with (5.9)",
+            fe_contact_residual: fe.contact_residual,
+            shooting_contact_residual: g.contact_invariant_residual,
+            comparison: rows,
+            all_pass,
+        }));
+    } else {
+        output::println(
+            "shooting: the general-membrane equations (2.3) at zero gravity, the same wet and dry laws",
+        );
+        print_rows(&rows);
+        output::println(&format!(
+            "(differences in the quantity's unit, degrees for angles; allowed = {ESTIMATE_FACTOR} x (FE + shooting error estimates) + 1e-8 max(1, |value|); FE at {} elements, {}; t_wm, t_dm against the meridional total tensions T_s)",
+            fe.elements.unwrap_or(0),
+            fe.errors.as_ref().map_or("no estimate".to_string(), |e| e.method.clone())
+        ));
+        output::println(&format!(
+            "FE (5.9) residual {:.2e}, shooting (5.9) residual {:.2e}, FE stretch jump {:.2e}, shooting stretch jump {:.2e}",
+            fe.contact_residual, g.contact_invariant_residual, fe.stretch_jump, g.stretch_jump
         ));
         output::println(if all_pass {
             "all quantities agree within the error estimates"
