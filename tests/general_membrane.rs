@@ -10,7 +10,7 @@
 mod common;
 use common::*;
 use elastocap_model::material::equibiaxial_tension;
-use elastocap_model::{neumann, Report, Scene};
+use elastocap_model::{neumann, MembraneLaw, Report, Scene};
 
 /// The default scene (sessile, V = 0.05, T0 = 1.5, gamma_sv = 0.5, Young
 /// 75 deg, omega^2 = 10) with the membrane lines `material`.
@@ -174,4 +174,167 @@ fn report_and_profile_of_a_general_membrane() {
     assert_eq!(plain.lambda0, None);
     assert!(plain.contact_line.unwrap().dry.stretch_s_total.is_none());
     assert!(plain.tm_variation < 1e-3 && plain.pretension_residual < 1e-3);
+}
+
+/// The swollen (or stiffened) wet membrane: (5.9) no longer gives stretch
+/// continuity but a jump. The FE's wet stretch at the contact line
+/// converges at O(h^2) to the one (5.9) predicts from the dry side (the
+/// wet law's `matching_stretch`), and so does the (5.9) residual; for I2
+/// the jump is lambda_s,wet = lambda_s,dry / sqrt(q) (the constant of
+/// (5.10a) dropped with the lambda0^-4 terms, see docs/theory.md).
+#[test]
+fn swollen_wet_membrane_jumps_in_stretch_as_5_9_predicts() {
+    for (material, q) in [
+        ("material = \"i2\"", 0.5),
+        ("material = \"i2\"", 2.0),
+        ("material = \"mooney-rivlin\"\nc1 = 0.3\nalpha0 = 0.5", 0.5),
+        ("material = \"neo-hookean\"\nalpha0 = 2", 0.7),
+    ] {
+        let q: f64 = q;
+        let text = format!("{material}\nwet_alpha0_ratio = {q}");
+        let meshes = [200, 400, 800, 1600];
+        let mut mismatch = Vec::new();
+        let mut residual = Vec::new();
+        let mut jump = 0.0;
+        for &n in &meshes {
+            let s = scene_of(&text, n);
+            let (_, r) = solve_n(&s, n);
+            assert!(
+                r.status.converged() && r.checks_failed.is_empty(),
+                "{text}: {r:?}"
+            );
+            assert!(r.effects[1].ends_with("_swollen"), "{:?}", r.effects);
+            let m = s.membrane().unwrap();
+            let c = r.contact_line.unwrap();
+            let lp = c.wet.stretch_phi;
+            let predicted = m
+                .wet_law()
+                .matching_stretch(m.law().contact_invariant(c.dry.stretch_s, lp), lp)
+                .expect("(5.9) has a wet stretch");
+            mismatch.push((c.wet.stretch_s - predicted).abs() / predicted);
+            residual.push(r.contact_residual);
+            jump = (c.wet.stretch_s - c.dry.stretch_s) / c.dry.stretch_s;
+            if material.contains("i2") {
+                let ratio = c.wet.stretch_s / c.dry.stretch_s;
+                assert!(
+                    (ratio * q.sqrt() - 1.0).abs() < 1e-3,
+                    "{text}: ratio {ratio}"
+                );
+                // (5.13) no longer holds: T^m jumps by sqrt(q)
+                assert!((c.wet.t_s_m / c.dry.t_s_m - q.sqrt()).abs() < 1e-3);
+            }
+        }
+        println!(
+            "{text:?}: jump {jump:.4}, |lambda_s,wet - (5.9) prediction| [{}] (orders {:.2?}), (5.9) residual [{}] (orders {:.2?})",
+            sci(&mismatch),
+            orders(&mismatch),
+            sci(&residual),
+            orders(&residual)
+        );
+        assert!(jump.abs() > 0.02, "{text}: a jump {jump}");
+        for s in [&mismatch, &residual] {
+            assert!(
+                orders(s).iter().all(|&o| (o - 2.0).abs() < 0.2),
+                "{text}: {s:?}"
+            );
+        }
+        assert!(mismatch[1] < 1e-4 && residual[1] < 1e-4);
+    }
+}
+
+/// (e) The zero-gravity limit: the wet membrane of a general law is no
+/// spherical cap; the FE agrees with the shooting of (2.3) with the same
+/// laws (`elastocap_shoot::general`) within the solvers' own error
+/// estimates (the `verify` comparison), sessile and pendent, swollen too,
+/// and its distance to the shooting falls at O(h^2).
+#[test]
+fn zero_gravity_general_membranes_match_the_general_shooting() {
+    for kind in ["sessile", "pendent"] {
+        for material in [
+            "material = \"mooney-rivlin\"\nc1 = 0.3\nalpha0 = 0.5",
+            "material = \"neo-hookean\"\nalpha0 = 2",
+            "material = \"mooney-rivlin\"\nc1 = 0.0\nalpha0 = 0.2\nwet_alpha0_ratio = 0.5",
+            "material = \"i2\"\nwet_alpha0_ratio = 0.5",
+        ] {
+            let text = |n: usize| {
+                format!(
+                    "kind = \"{kind}\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n{material}\n{YOUNG75}[mesh]\nelements = {n}\n"
+                )
+            };
+            let g = elastocap::compare::general_reference(&scene(&text(400)))
+                .expect("a general membrane at zero gravity")
+                .expect("the general shooting converges");
+            assert!(g.wet_curvature_spread > 1e-4 || material.contains("i2"));
+            let mut dist = Vec::new();
+            for n in [200, 400, 800] {
+                let (_, r) = solve_n(&scene(&text(n)), n);
+                let rows = elastocap::compare::compare_general(&r, &g);
+                if n == 400 {
+                    for row in &rows {
+                        assert!(row.pass, "{kind} {material:?}: {row:?}");
+                    }
+                }
+                dist.push(
+                    (r.theta_d_deg - g.theta_d_deg)
+                        .abs()
+                        .max((r.contact_radius - g.contact_radius).abs() * 100.0),
+                );
+            }
+            println!(
+                "{kind} {material:?}: FE - general shooting [{}] (orders {:.2?})",
+                sci(&dist),
+                orders(&dist)
+            );
+            assert!(
+                orders(&dist).iter().all(|&o| (o - 2.0).abs() < 0.3),
+                "{dist:?}"
+            );
+        }
+    }
+}
+
+/// The profile's stretch at the triple point is the report's (both
+/// extrapolated from the two nearest element midpoints), not the end
+/// element's value.
+#[test]
+fn profile_stretch_at_the_triple_point_is_extrapolated() {
+    for material in [
+        "material = \"i2\"",
+        "material = \"neo-hookean\"\nalpha0 = 2",
+    ] {
+        let (sol, r) = solve_n(&scene_of(material, 400), 400);
+        let p = elastocap_fe::profile::profile(&sol);
+        let wet: Vec<_> = p
+            .rows
+            .iter()
+            .filter(|x| x.curve == elastocap_model::Curve::Wet)
+            .collect();
+        let dry: Vec<_> = p
+            .rows
+            .iter()
+            .filter(|x| x.curve == elastocap_model::Curve::Dry)
+            .collect();
+        let (w, d) = (wet[wet.len() - 1], dry[0]);
+        assert!(
+            (w.lambda_s.unwrap() - r.stretch_s_wet).abs() < 1e-12,
+            "{w:?} {}",
+            r.stretch_s_wet
+        );
+        assert!(
+            (d.lambda_s.unwrap() - r.stretch_s_dry).abs() < 1e-12,
+            "{d:?} {}",
+            r.stretch_s_dry
+        );
+        // the arc length starts at each curve's start and grows
+        assert_eq!(wet[0].s, 0.0);
+        assert!(wet.windows(2).all(|x| x[1].s > x[0].s));
+    }
+}
+
+/// Numbers in scientific notation, for the printed tables.
+fn sci(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| format!("{x:.2e}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
