@@ -7,8 +7,10 @@ use elastocap_model::scene::strain_term_name;
 use elastocap_model::{Law, Material, MembraneLaw, Scene};
 
 use crate::assembly::{Assembly, HessianPattern, Order};
+use crate::energy::rigid_plane::FLAT_PLANE;
 use crate::energy::{
-    DropSurface, EnergyTerm, Gravity, HyperelasticStrain, I2Strain, MembraneSurface, Volume,
+    DropSurface, EnergyTerm, FlatPlane, Gravity, HyperelasticStrain, I2Strain, MembraneSurface,
+    SubstrateSurface, Volume,
 };
 use crate::mesh::{Mesh, Part};
 
@@ -101,6 +103,16 @@ impl Problem {
                 uniform: law.equibiaxial() && !m.swollen(),
             }
         });
+        if membrane.is_none() {
+            // a rigid substrate: the wetted disc's energy, and the plane's
+            // nodes held flat (`energy/rigid_plane.rs`)
+            if scene.surface().is_some() {
+                terms.push(Box::new(SubstrateSurface {
+                    gamma_diff: scene.gamma_sl() - scene.gamma_sv(),
+                }));
+            }
+            terms.push(Box::new(FlatPlane));
+        }
         if let Some(omega2) = scene.omega2() {
             terms.push(Box::new(Gravity { omega2, j }));
         }
@@ -135,7 +147,14 @@ impl Problem {
 
     /// Names of the assembled terms, the volume constraint last.
     pub fn effects(&self) -> Vec<String> {
-        let mut e: Vec<String> = self.terms.iter().map(|t| t.name().to_string()).collect();
+        // (the rigid plane's node holder is no physical effect)
+        let mut e: Vec<String> = self
+            .terms
+            .iter()
+            .map(|t| t.name())
+            .filter(|n| *n != FLAT_PLANE)
+            .map(str::to_string)
+            .collect();
         e.push("volume_constraint".to_string());
         e
     }

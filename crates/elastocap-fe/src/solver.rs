@@ -78,14 +78,14 @@ impl<'a> Request<'a> {
                 allowed,
             })
         };
-        if self.scene.is_rigid() {
-            return bad(
-                "substrate.rigid",
-                1.0,
-                "a [membrane] scene (the rigid substrate is not solved yet)",
-            );
-        }
         if let Some(a) = self.frozen_contact_reference {
+            if self.scene.is_rigid() {
+                return bad(
+                    "frozen_contact_reference",
+                    a,
+                    "none on a rigid [substrate] (no membrane, no reference radius A)",
+                );
+            }
             if !(a > 0.0 && a < 1.0) {
                 return bad(
                     "frozen_contact_reference",

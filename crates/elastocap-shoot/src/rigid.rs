@@ -248,9 +248,11 @@ pub fn rigid_plane(scene: &Scene, settings: &ShootSettings) -> Result<Report, Sh
     let at = sys.at(Stage::Gravity { volume: v });
     let mut r =
         plane_report(scene, &at, w2, &x, work.used).ok_or_else(crate::report::unshootable)?;
+    // (a rigid [substrate] has no membrane numbers: they are NaN)
+    let present = |q: &f64| !(scene.is_rigid() && q.is_nan());
     let bad = crate::report::numbers(&r)
         .iter()
-        .filter(|q| !q.is_finite())
+        .filter(|q| present(q) && !q.is_finite())
         .count();
     if bad > 0 || !(r.contact_radius > 0.0 && r.contact_radius < 1.0) {
         return Err(crate::report::unshootable());
@@ -282,10 +284,16 @@ fn plane_report(
     let t0m = scene.mechanical_pretension();
     // int z dV over the liquid, z from the plane: -j Q_mom - z_t V (Q_mom in the apex frame)
     let z_moment = -j * y[MOM] - z_t * v;
-    let energy = 2.0 * PI * y[crate::meridian::AREA]
-        + w2 * z_moment
-        + (gsl + gsv) * PI * a * a
-        + 2.0 * gsv * PI * (1.0 - a * a);
+    // on a rigid [substrate] the FE's H_T: the wetted disc replaces the
+    // plane's dry surface, (gamma_sl - gamma_sv) pi a^2
+    let surface = if scene.is_rigid() {
+        (gsl - gsv) * PI * a * a
+    } else {
+        (gsl + gsv) * PI * a * a + 2.0 * gsv * PI * (1.0 - a * a)
+    };
+    let energy = 2.0 * PI * y[crate::meridian::AREA] + w2 * z_moment + surface;
+    // membrane numbers: none on a rigid [substrate] (NaN, JSON null)
+    let m = |x: f64| if scene.is_rigid() { f64::NAN } else { x };
     let mut effects: Vec<String> = scene
         .effects()
         .into_iter()
@@ -301,24 +309,24 @@ fn plane_report(
         volume: v,
         pretension: scene.pretension(),
         theta_d_deg: theta_d.to_degrees(),
-        theta_wm_deg: 0.0,
-        theta_dm_deg: 0.0,
-        t_wm: t0m + gsl + gsv,
-        t_dm: t0m + 2.0 * gsv,
-        t_m: t0m,
+        theta_wm_deg: m(0.0),
+        theta_dm_deg: m(0.0),
+        t_wm: m(t0m + gsl + gsv),
+        t_dm: m(t0m + 2.0 * gsv),
+        t_m: m(t0m),
         contact_radius: a,
-        contact_reference: a,
+        contact_reference: m(a),
         apex_height: apex,
         apex_curvature: x[0],
         // P(z) = 2 beta - omega2 (z - z_apex) at the plane z = 0
         pressure: 2.0 * x[0] + w2 * apex,
         energy,
-        stretch_s_wet: 1.0,
-        stretch_s_dry: 1.0,
-        stretch_jump: 0.0,
+        stretch_s_wet: m(1.0),
+        stretch_s_dry: m(1.0),
+        stretch_jump: m(0.0),
         force_balance_residual: (theta_d - sys.theta).abs(),
-        tm_variation: 0.0,
-        pretension_residual: 0.0,
+        tm_variation: m(0.0),
+        pretension_residual: m(0.0),
         newton_iterations: iterations,
         kkt_residual: res.iter().fold(0.0_f64, |m, q| m.max(q.abs())),
         // the branch from the small cap, no fold passed (as `report::fill`)

@@ -47,8 +47,11 @@ pub const ESTIMATE_FACTOR: f64 = 3.0;
 
 /// The FE report against the shooting report, quantity by quantity.
 pub fn compare(fe: &Report, sh: &Report) -> Vec<Row> {
+    // a rigid substrate has no membrane quantities (NaN in both reports)
+    let rigid = fe.pretension.is_nan();
     COMPARED
         .iter()
+        .filter(|q| !(rigid && elastocap_model::report::MEMBRANE_QUANTITIES.contains(q)))
         .map(|&q| {
             row(
                 q,

@@ -49,7 +49,7 @@ pub fn layout(problem: &Problem, elements: usize) -> Layout {
     let theta = cap_angle(problem.target_volume, problem.default_angle)
         .unwrap_or(std::f64::consts::FRAC_PI_2);
     let arc = theta / theta.sin();
-    Layout::split(elements, 0.75 * arc / (arc + 1.0))
+    Layout::split(elements, 0.75 * arc / (arc + 1.0)).on_rigid(problem.membrane.is_none())
 }
 
 /// Contact radius of a spherical cap of volume `v` and contact angle `theta`.

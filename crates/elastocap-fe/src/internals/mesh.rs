@@ -24,8 +24,12 @@ pub enum Part {
     Drop,
     Wet,
     Dry,
-    /// the wetted disc of a rigid substrate (one element, axis to triple point)
+    /// a rigid substrate (`[substrate] rigid = true`): the wetted disc, axis
+    /// to triple point, in place of the wet membrane
     Plane,
+    /// a rigid substrate: the bare plane, triple point to r = 1, in place
+    /// of the dry membrane
+    Bare,
 }
 
 /// Element counts of the three curves.
@@ -34,6 +38,10 @@ pub struct Layout {
     pub n_drop: usize,
     pub n_wet: usize,
     pub n_dry: usize,
+    /// a rigid substrate: the triple point stays on z = 0 (z_T is no drop
+    /// unknown) and the membrane's unknowns only describe the flat plane
+    /// (`energy/rigid_plane.rs`)
+    pub rigid: bool,
 }
 
 /// Slot that an element does not use.
@@ -63,6 +71,26 @@ impl Layout {
             n_drop,
             n_wet,
             n_dry,
+            rigid: false,
+        }
+    }
+
+    /// The same layout on a rigid substrate (`rigid`) or on a membrane. On
+    /// a rigid substrate the plane's nodes carry no physics: 8 % of the
+    /// elements each (at least 8, multiples of 4 from 96 elements on, so
+    /// that every part still halves exactly), the rest to the drop.
+    pub fn on_rigid(self, rigid: bool) -> Layout {
+        if !rigid {
+            return Layout { rigid, ..self };
+        }
+        let elements = self.elements();
+        let q = if elements >= 96 { 4.0 } else { 1.0 };
+        let plane = (((0.08 * elements as f64) / q).round() * q).max(8.0) as usize;
+        Layout {
+            n_drop: elements.saturating_sub(2 * plane).max(8),
+            n_wet: plane,
+            n_dry: plane,
+            rigid,
         }
     }
 
@@ -74,6 +102,7 @@ impl Layout {
             n_drop: h(self.n_drop),
             n_wet: h(self.n_wet),
             n_dry: h(self.n_dry),
+            rigid: self.rigid,
         }
     }
     pub fn elements(&self) -> usize {
@@ -493,20 +522,28 @@ impl Mesh {
         let l = &self.layout;
         let n = l.n_drop;
         assert!(i > 0, "the apex is a dependent node, see Mesh::curves");
+        // on a rigid substrate the triple point is (r_T, 0): z_T is not a
+        // drop unknown
+        let z_t = if l.rigid { NONE } else { l.z_t() };
         if i == n {
-            return NodeMap::free(l.r_t(), l.z_t());
+            let mut m = NodeMap::fixed([0.0; 2]);
+            m.terms[0] = (l.r_t(), [1.0, 0.0]);
+            m.terms[1] = (z_t, [0.0, 1.0]);
+            return m;
         }
         let g = &self.guide;
         let w = g.w[i];
         let (pn, pi) = (g.p[n], g.p[i]);
-        // x_i = P_i + w (x_T - P_N) + h_i n_i
-        let base = [pi[0] - w * pn[0], pi[1] - w * pn[1]];
+        // x_i = P_i + w (x_T - P_N) + h_i n_i (on a rigid substrate z_T =
+        // P_N,z = 0)
+        let pnz = if l.rigid { 0.0 } else { pn[1] };
+        let base = [pi[0] - w * pn[0], pi[1] - w * pnz];
         NodeMap {
             base,
             terms: [
                 (l.h(i), g.normal[i]),
                 (l.r_t(), [w, 0.0]),
-                (l.z_t(), [0.0, w]),
+                (z_t, [0.0, w]),
                 (NONE, [0.0; 2]),
             ],
         }
@@ -562,9 +599,14 @@ impl Mesh {
                 a,
             ));
         }
+        let (wet, dry) = if l.rigid {
+            (Part::Plane, Part::Bare)
+        } else {
+            (Part::Wet, Part::Dry)
+        };
         for i in 0..l.n_wet {
             let mut e = Element::new(
-                Part::Wet,
+                wet,
                 i,
                 self.wet_node(i),
                 self.wet_node(i + 1),
@@ -577,7 +619,7 @@ impl Mesh {
         }
         for j in 0..l.n_dry {
             els.push(Element::new(
-                Part::Dry,
+                dry,
                 j,
                 self.dry_node(j),
                 self.dry_node(j + 1),

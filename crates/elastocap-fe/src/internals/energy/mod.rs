@@ -24,6 +24,7 @@ pub mod hyperelastic;
 pub mod jet;
 pub mod membrane_strain;
 pub mod membrane_surface;
+pub mod rigid_plane;
 pub mod volume;
 
 use nalgebra::SVector;
@@ -40,6 +41,7 @@ pub use hyperelastic::HyperelasticStrain;
 pub use jet::{GeoJet, LocalJet, GEO};
 pub use membrane_strain::I2Strain;
 pub use membrane_surface::MembraneSurface;
+pub use rigid_plane::{FlatPlane, SubstrateSurface};
 pub use volume::Volume;
 
 /// An element-wise energy density.
@@ -290,6 +292,6 @@ pub(crate) fn liquid_side(part: Part, j: f64) -> f64 {
     match part {
         Part::Drop => -j,
         Part::Wet => j,
-        Part::Dry | Part::Plane => 0.0,
+        Part::Dry | Part::Plane | Part::Bare => 0.0,
     }
 }
