@@ -410,3 +410,47 @@ fn verify_passes_on_every_shipped_scene_with_an_equilibrium() {
         }
     }
 }
+
+/// Issue 11 on the command line: a rigid substrate's profile is the drop
+/// alone with its arc length; verify of a general membrane with gravity
+/// says there is no cross-check (exit 2), not that the solvers disagree.
+#[test]
+fn rigid_profile_and_general_verify_without_a_cross_check() {
+    let dir = scratch_dir("issue11");
+    let out = elastocap()
+        .args(["solve", &data("rigid.toml"), "--profile"])
+        .arg(dir.join("p.csv"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("p.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("part,r,z,R,lambda_s,lambda_phi,s,"));
+    let rows: Vec<&str> = lines.collect();
+    assert!(rows.len() > 300 && rows.iter().all(|l| l.starts_with("drop,")));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("apex height") && text.contains("rigid plane"),
+        "{text}"
+    );
+    let scene = dir.join("nh.toml");
+    std::fs::write(
+        &scene,
+        "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\nmaterial = \"neo-hookean\"\nalpha0 = 2\n[gravity]\nomega2 = 10\n",
+    )
+    .unwrap();
+    let out = elastocap().arg("verify").arg(&scene).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("no shooting cross-check") && err.contains("zero gravity"),
+        "{err}"
+    );
+}

@@ -190,6 +190,18 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
         Ok(x) => x,
         Err(e) => return fail(NO_EQUILIBRIUM, format!("FE: {e}")),
     };
+    // a scene the shooting does not describe (a general or swollen
+    // membrane with gravity): nothing to compare against, not a disagreement
+    if let Err(e) = &sh {
+        if e.status().is_none() {
+            return fail(
+                BAD_INPUT,
+                format!(
+                    "verify: no shooting cross-check for this scene ({e}); the general-membrane shooting covers zero gravity only; `elastocap solve` gives the FE result with its error estimates"
+                ),
+            );
+        }
+    }
     if !fe_sol.converged() || sh.is_err() {
         let fe_line = if fe_sol.converged() {
             "an equilibrium".to_string()
