@@ -27,7 +27,7 @@ pub struct HessianPattern {
     pub col_ptr: Vec<usize>,
     pub row_idx: Vec<usize>,
     /// per element, the value slot of each local pair (s, t) with
-    /// dofs[s] <= dofs[t], or [`NO_SLOT`] (u32: half the memory of usize at
+    /// dofs\[s\] <= dofs\[t\], or [`NO_SLOT`] (u32: half the memory of usize at
     /// a million elements)
     pub element_slots: Vec<[[Slot; LOCAL]; LOCAL]>,
     /// value slot of each diagonal entry
