@@ -5,8 +5,8 @@
 
 use elastocap_fe::internals::assembly::{Assembly, HessianPattern, Order};
 use elastocap_fe::internals::energy::{
-    AutoDiff, DropSurface, EnergyTerm, Gravity, HyperelasticStrain, I2Strain, MembraneSurface,
-    Volume,
+    AutoDiff, DropSurface, EnergyTerm, FlatPlane, Gravity, HyperelasticStrain, I2Strain,
+    MembraneSurface, SubstrateSurface, Volume,
 };
 use elastocap_fe::internals::initial_guess::cap_state;
 use elastocap_fe::internals::mesh::{Layout, Mesh};
@@ -24,9 +24,15 @@ enum State {
     Fine,
 }
 
+/// `kind`: "sessile", "pendent", or "rigid-sessile", "rigid-pendent" (the
+/// drop on a rigid [substrate], its layout on the plane).
 fn state(kind: &str, which: State) -> (Mesh, Vec<f64>) {
+    let (kind, support) = match kind.strip_prefix("rigid-") {
+        Some(k) => (k, "[substrate]\nrigid = true\n"),
+        None => (kind, "[membrane]\npretension = 1.5\n"),
+    };
     let scene = Scene::from_toml_str(&format!(
-        "kind = \"{kind}\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 75\n[gravity]\nomega2 = 10\n"
+        "kind = \"{kind}\"\n[drop]\nvolume = 0.05\n{support}[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 75\n[gravity]\nomega2 = 10\n"
     ))
     .unwrap();
     let total = if matches!(which, State::Fine) {
@@ -34,7 +40,8 @@ fn state(kind: &str, which: State) -> (Mesh, Vec<f64>) {
     } else {
         30
     };
-    let (mesh, mut u, _) = cap_state(&scene, Layout::from_total(total));
+    let layout = Layout::from_total(total).on_rigid(scene.is_rigid());
+    let (mesh, mut u, _) = cap_state(&scene, layout);
     let l = mesh.layout;
     let amplitude = match which {
         State::Perturbed => 2e-3,
@@ -251,4 +258,19 @@ fn hyperelastic_strain_derivatives() {
         name: "membrane_strain_i2_quadrature",
     };
     check(&i2, "pendent");
+}
+
+/// The rigid substrate's terms (the wetted disc's energy, the plane's node
+/// holder) and the drop's terms on the rigid layout (the triple point on
+/// z = 0), against central differences.
+#[test]
+fn rigid_substrate_derivatives() {
+    for kind in ["rigid-sessile", "rigid-pendent"] {
+        check(&SubstrateSurface { gamma_diff: 0.3 }, kind);
+        check(&FlatPlane, kind);
+        check(&DropSurface, kind);
+        let j = if kind == "rigid-sessile" { 1.0 } else { -1.0 };
+        check(&Gravity { omega2: 10.0, j }, kind);
+        check(&Volume { j }, kind);
+    }
 }
