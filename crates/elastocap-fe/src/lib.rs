@@ -46,6 +46,7 @@ pub mod branches;
 mod budget;
 mod continuation;
 mod coords;
+pub mod curve_sensitivity;
 mod estimate;
 mod mesh_quality;
 mod newton;

@@ -8,7 +8,8 @@
 //! / (g^T W^-1 g). F_l = d(grad L)/dl by central differences in lambda (the
 //! energy is linear in every parameter but the Young angle). The reported
 //! quantities' derivatives follow by central differences of the report
-//! along the tangent (u, p, lambda) +- eps (du, dp, 1).
+//! along the tangent (u, p, lambda) +- eps (du, dp, 1). At a bound of the
+//! parameter (gamma_sv = 0, T0 = 2 gamma_sv) the differences are one-sided.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -33,6 +34,9 @@ pub struct Sensitivity {
     pub derivatives: BTreeMap<String, f64>,
     /// d p / d parameter (the volume multiplier)
     pub pressure: f64,
+    /// d u / d parameter, the primal unknowns' tangent (node positions:
+    /// [`crate::curve_sensitivity`])
+    pub du: Vec<f64>,
 }
 
 impl Sensitivity {
@@ -56,6 +60,23 @@ fn gradient_l(problem: &Problem, cache: &Cache, sol: &Solution, u: &[f64], p: f6
     g
 }
 
+/// Offsets (in steps) and weights of a second-order difference in the
+/// parameter: central where the scene is valid on both sides, one-sided
+/// (three points) at a bound such as gamma_sv = 0 or T0 = 2 gamma_sv.
+fn stencil<T>(
+    value: f64,
+    step: f64,
+    at: &impl Fn(f64) -> Result<T, SolveError>,
+) -> (Vec<f64>, Vec<f64>) {
+    if at(value - step).is_ok() && at(value + step).is_ok() {
+        (vec![-1.0, 1.0], vec![-0.5, 0.5])
+    } else if at(value + 2.0 * step).is_ok() {
+        (vec![0.0, 1.0, 2.0], vec![-1.5, 2.0, -0.5])
+    } else {
+        (vec![-2.0, -1.0, 0.0], vec![0.5, -2.0, 1.5])
+    }
+}
+
 /// The sensitivity of `sol` to `parameter`, with `cache` holding the
 /// pattern and symbolic factorization of its layout.
 pub(crate) fn sensitivity(
@@ -73,17 +94,17 @@ pub(crate) fn sensitivity(
     let at = |l: f64| -> Result<Arc<Problem>, SolveError> {
         Ok(Arc::new(Problem::new(&scene.with(parameter, l)?)))
     };
-    let (pp, pm) = (at(value + eps)?, at(value - eps)?);
-    let (gp, gm) = (
-        gradient_l(&pp, cache, sol, &sol.u, sol.p),
-        gradient_l(&pm, cache, sol, &sol.u, sol.p),
-    );
-    let f_l: Vec<f64> = gp
-        .iter()
-        .zip(&gm)
-        .map(|(a, b)| (a - b) / (2.0 * eps))
-        .collect();
-    let v0_l = (pp.target_volume - pm.target_volume) / (2.0 * eps);
+    let (offsets, weights) = stencil(value, eps, &at);
+    let mut f_l = vec![0.0; sol.u.len()];
+    let mut v0_l = 0.0;
+    for (&o, &w) in offsets.iter().zip(&weights) {
+        let pr = at(value + o * eps)?;
+        let g = gradient_l(&pr, cache, sol, &sol.u, sol.p);
+        for (f, gi) in f_l.iter_mut().zip(&g) {
+            *f += w * gi / eps;
+        }
+        v0_l += w * pr.target_volume / eps;
+    }
     let frozen = sol
         .frozen_contact_reference
         .map(|_| sol.mesh.layout.contact_reference());
@@ -104,28 +125,31 @@ pub(crate) fn sensitivity(
     let du: Vec<f64> = x1.iter().zip(&x2).map(|(a, b)| dp * a - b).collect();
     // the reported quantities along the tangent
     let h = 1e-4;
-    let shifted = |sign: f64, problem: Arc<Problem>| {
+    let shifted = |o: f64, problem: Arc<Problem>| {
         let mut s = sol.clone();
         s.errors = None;
         s.extrapolated = false;
         s.problem = problem;
         for (x, d) in s.u.iter_mut().zip(&du) {
-            *x += sign * h * d;
+            *x += o * h * d;
         }
-        s.p += sign * h * dp;
+        s.p += o * h * dp;
         crate::report::report(&s)
     };
-    let (hp, hm) = (at(value + h)?, at(value - h)?);
-    let (rp, rm) = (shifted(1.0, hp), shifted(-1.0, hm));
-    let mut derivatives = BTreeMap::new();
-    for q in QUANTITIES {
-        let d =
-            (rp.quantity(q).unwrap_or(f64::NAN) - rm.quantity(q).unwrap_or(f64::NAN)) / (2.0 * h);
-        derivatives.insert(q.to_string(), d);
+    let (offsets, weights) = stencil(value, h, &at);
+    let mut derivatives: BTreeMap<String, f64> =
+        QUANTITIES.iter().map(|q| (q.to_string(), 0.0)).collect();
+    for (&o, &w) in offsets.iter().zip(&weights) {
+        let rep = shifted(o, at(value + o * h)?);
+        for q in QUANTITIES {
+            *derivatives.get_mut(q).expect("inserted") +=
+                w * rep.quantity(q).unwrap_or(f64::NAN) / h;
+        }
     }
     Ok(Sensitivity {
         parameter,
         derivatives,
         pressure: dp,
+        du,
     })
 }

@@ -6,6 +6,7 @@
 //! - [`material`]: the membrane laws W(lambda_s, lambda_phi) ([`MembraneLaw`]);
 //! - [`outcome`]: how a solve ends ([`Status`], [`NoEquilibrium`]);
 //! - [`report`]: the reported numbers ([`Report`]) and their error estimates;
+//! - [`units`]: SI-unit scenes (`[units]`) and SI results;
 //! - [`neumann`], [`zero_gravity`]: the triple-point balance and the closed form.
 
 pub mod error;
@@ -16,6 +17,7 @@ pub mod outcome;
 pub mod profile;
 pub mod report;
 pub mod scene;
+pub mod units;
 pub mod zero_gravity;
 
 pub use error::SceneError;

@@ -288,7 +288,9 @@ impl Scene {
     /// Parse and validate a scene file's text. Every error is one line
     /// naming the field, the value and what is allowed.
     pub fn from_toml_str(text: &str) -> Result<Scene, SceneError> {
-        let table: toml::Table = text.parse().map_err(|e| syntax_error(text, &e))?;
+        let mut table: toml::Table = text.parse().map_err(|e| syntax_error(text, &e))?;
+        // an SI `[units]` table becomes the nondimensional fields (units.rs)
+        crate::units::apply(&mut table)?;
         Scene::from_raw(RawScene::from_table(&table)?)
     }
 
@@ -691,7 +693,8 @@ elements = 400
 // allowed in one line (serde's messages carry neither the path nor a
 // single-line form).
 
-const ALLOWED_TOP: &str = "kind, [drop], [membrane], [surface], [gravity], [mesh], [solver]";
+const ALLOWED_TOP: &str =
+    "kind, [drop], [membrane], [surface], [gravity], [mesh], [solver], [units]";
 const ALLOWED_KIND: &str = "\"sessile\" or \"pendent\"";
 const ALLOWED_VOLUME: &str =
     "a drop volume 1e-12 <= V/r0^3 <= 1e6 (below 1e-12 the contact radius is under 1e-4 r0)";

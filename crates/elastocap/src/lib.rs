@@ -4,6 +4,7 @@
 
 pub mod compare;
 pub mod family;
+pub mod infer;
 pub mod load;
 pub mod output;
 pub mod solve;

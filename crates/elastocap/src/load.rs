@@ -49,3 +49,18 @@ pub fn scene(path: &Option<PathBuf>, overrides: Overrides) -> Result<Scene, Exit
     }
     Ok(s)
 }
+
+/// The `[units]` conversion of the scene file (`None`: no file, or no
+/// `[units]`); the file was validated by [`scene`] already.
+pub fn units(
+    path: &Option<PathBuf>,
+) -> Result<Option<elastocap_model::units::Conversion>, ExitCode> {
+    let Some(p) = path else { return Ok(None) };
+    let text = std::fs::read_to_string(p).map_err(|e| {
+        fail(
+            BAD_INPUT,
+            format!("cannot read scene file {}: {e}", p.display()),
+        )
+    })?;
+    elastocap_model::units::Conversion::from_toml_str(&text).map_err(|e| fail(BAD_INPUT, e))
+}

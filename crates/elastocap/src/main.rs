@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use elastocap::load::{self, Overrides};
 use elastocap::output::{fail, BAD_INPUT};
-use elastocap::{compare, family, solve, work_precision};
+use elastocap::{compare, family, infer, solve, work_precision};
 
 #[derive(Parser)]
 #[command(
@@ -96,6 +96,25 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Fit the [free] parameters of SCENE to measured drops (angles, radii, heights or a
+    /// profile): bounded Gauss-Newton with QP steps; estimates with standard errors.
+    Infer {
+        scene: Option<PathBuf>,
+        /// the measurements and the free parameters (TOML, docs/inverse.md)
+        #[arg(long, value_name = "FILE.toml")]
+        measured: PathBuf,
+        #[arg(long)]
+        json: bool,
+        /// draw data vs fit (PNG or SVG by the extension)
+        #[arg(long, value_name = "FILE.png|FILE.svg")]
+        plot: Option<PathBuf>,
+        /// Gauss-Newton iterations at most
+        #[arg(long, default_value_t = 50)]
+        max_iterations: usize,
+        /// one line per iteration on stderr
+        #[arg(long)]
+        verbose: bool,
+    },
     /// Print the built-in default scene file.
     DefaultScene,
 }
@@ -121,17 +140,40 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             plot,
             all_branches,
         } => {
-            let scene = load::scene(&scene, mesh.into())?;
+            let path = scene;
+            let scene = load::scene(&path, mesh.into())?;
+            let units = load::units(&path)?;
             let out = solve::Outputs {
                 json,
                 profile,
                 plot,
+                units,
             };
             if all_branches {
                 solve::all_branches(&scene, &out)
             } else {
                 solve::run(&scene, &out)
             }
+        }
+        Command::Infer {
+            scene,
+            measured,
+            json,
+            plot,
+            max_iterations,
+            verbose,
+        } => {
+            let path = scene;
+            let scene = load::scene(&path, Overrides::default())?;
+            let units = load::units(&path)?;
+            let args = infer::Args {
+                measured,
+                json,
+                plot,
+                max_iterations,
+                verbose,
+            };
+            infer::run(&scene, units.as_ref(), &args)
         }
         Command::Shoot { scene, json } => {
             compare::shoot(&load::scene(&scene, Overrides::default())?, json)

@@ -17,6 +17,8 @@ pub struct Outputs {
     pub json: bool,
     pub profile: Option<PathBuf>,
     pub plot: Option<PathBuf>,
+    /// the scene's `[units]` conversion: printed, and SI values beside the results
+    pub units: Option<elastocap_model::units::Conversion>,
 }
 
 /// The one line that says why a solve is not an equilibrium.
@@ -89,9 +91,20 @@ pub fn run(scene: &Scene, out: &Outputs) -> ExitCode {
         Err(e) => return fail(NO_EQUILIBRIUM, e),
     };
     if out.json {
-        output::print(&output::json(&report_json(&sol, &rep)));
+        let mut v = report_json(&sol, &rep);
+        if let Some(c) = &out.units {
+            v["units"] = serde_json::to_value(c).expect("serializes");
+            v["si"] = serde_json::to_value(c.units.si(&rep)).expect("serializes");
+        }
+        output::print(&output::json(&v));
     } else {
+        if let Some(c) = &out.units {
+            output::print(&c.to_table());
+        }
         output::print(&rep.to_table());
+        if let Some(c) = &out.units {
+            output::print(&c.units.si(&rep).to_table());
+        }
         if let Some(c) = &sol.continuation {
             output::println(&format!("{:<26} {}", "continuation", c.describe()));
         }

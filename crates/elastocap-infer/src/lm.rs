@@ -1,0 +1,304 @@
+//! The outer loop: bounded Gauss–Newton / Levenberg–Marquardt with a
+//! trust-region box. Each step is the QP of [`crate::step`]; a step is
+//! accepted when the actual reduction of 1/2 chi^2 is at least 1e-4 of the
+//! predicted one, and the box radius grows (x2) after a very good step that
+//! hit it and shrinks (to a quarter of the step) after a poor or rejected
+//! one (or a forward solve that found no equilibrium at the trial point).
+//! Converged when the next step changes no parameter by more than
+//! [`STEP_TOLERANCE`] of its standard error (the data cannot see such a
+//! change), or the predicted reduction is below 1e-12 (1 + chi^2 / 2).
+
+use nalgebra::DMatrix;
+
+use crate::covariance::covariance;
+use crate::free::Constraint;
+use crate::identifiability::{check, Unidentifiable};
+use crate::residuals::{Model, State};
+use crate::step::solve_step;
+
+/// A step smaller than this many standard errors in every parameter ends the fit.
+pub const STEP_TOLERANCE: f64 = 1e-3;
+
+/// How a fit ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FitStatus {
+    Converged,
+    MaxIterations,
+    /// a forward solve found no equilibrium (at the start, or at every
+    /// trial point down to a vanishing trust region)
+    ForwardSolveFailed {
+        /// 1-based
+        experiment: usize,
+        reason: String,
+    },
+    /// the step QP could not be solved
+    StepFailed {
+        reason: String,
+    },
+    Unidentifiable(Unidentifiable),
+}
+
+impl FitStatus {
+    /// The JSON `status` string.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            FitStatus::Converged => "converged",
+            FitStatus::MaxIterations => "maximum iterations reached",
+            FitStatus::ForwardSolveFailed { .. } => "forward solve failed",
+            FitStatus::StepFailed { .. } => "step failed",
+            FitStatus::Unidentifiable(_) => "unidentifiable",
+        }
+    }
+    /// One line saying why the fit did not converge (`None` when it did).
+    pub fn message(&self) -> Option<String> {
+        match self {
+            FitStatus::Converged => None,
+            FitStatus::MaxIterations => Some(
+                "the fit reached its iteration limit (--max-iterations) before converging; \
+                 start closer (the scene's values are the start) or raise the limit"
+                    .into(),
+            ),
+            FitStatus::ForwardSolveFailed { experiment, reason } => Some(format!(
+                "experiment {experiment}: the forward solve failed ({reason}); start from \
+                 values with an equilibrium or narrow the bounds in [free]"
+            )),
+            FitStatus::StepFailed { reason } => Some(reason.clone()),
+            FitStatus::Unidentifiable(u) => Some(u.message.clone()),
+        }
+    }
+}
+
+/// Options of a fit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitOptions {
+    pub max_iterations: usize,
+    /// print one line per iteration on stderr
+    pub verbose: bool,
+}
+
+impl Default for FitOptions {
+    fn default() -> FitOptions {
+        FitOptions {
+            max_iterations: 50,
+            verbose: false,
+        }
+    }
+}
+
+/// The outcome of the loop.
+#[derive(Debug, Clone)]
+pub struct Fit {
+    pub status: FitStatus,
+    /// the last accepted state (`None` when the start had no equilibrium)
+    pub state: Option<State>,
+    pub jacobian: Option<DMatrix<f64>>,
+    /// the constraints active at the solution and their multipliers
+    pub active: Vec<(Constraint, f64)>,
+    pub iterations: usize,
+    /// 1/2 chi^2 after each accepted step (the start first)
+    pub history: Vec<f64>,
+}
+
+fn column_norms(j: &DMatrix<f64>) -> Vec<f64> {
+    (0..j.ncols()).map(|k| j.column(k).norm()).collect()
+}
+
+/// The identifiability check on the unknowns not fixed by an active simple bound.
+fn identifiable(
+    model: &Model,
+    j: &DMatrix<f64>,
+    x: &[f64],
+    fixed: &[usize],
+) -> Result<(), Unidentifiable> {
+    let names: Vec<String> = model
+        .setup
+        .unknowns
+        .iter()
+        .map(|u| u.name.clone())
+        .collect();
+    let cols: Vec<usize> = (0..x.len()).filter(|k| !fixed.contains(k)).collect();
+    check(j, &cols, &names, &model.setup.ranges(x))
+}
+
+/// Fit the model from the setup's start.
+pub fn fit(model: &mut Model, options: &FitOptions) -> Fit {
+    let mut out = Fit {
+        status: FitStatus::MaxIterations,
+        state: None,
+        jacobian: None,
+        active: Vec::new(),
+        iterations: 0,
+        history: Vec::new(),
+    };
+    let x0 = model.setup.start();
+    let mut state = match model.evaluate(&x0) {
+        Ok(s) => s,
+        Err(f) => {
+            out.status = FitStatus::ForwardSolveFailed {
+                experiment: f.experiment + 1,
+                reason: format!("at the start: {}", f.reason),
+            };
+            return out;
+        }
+    };
+    let mut j = match model.jacobian(&state) {
+        Ok(j) => j,
+        Err(f) => {
+            out.status = FitStatus::ForwardSolveFailed {
+                experiment: f.experiment + 1,
+                reason: f.reason,
+            };
+            out.state = Some(state);
+            return out;
+        }
+    };
+    out.history.push(state.cost());
+    if let Err(u) = identifiable(model, &j, &state.x, &[]) {
+        out.status = FitStatus::Unidentifiable(u);
+        out.state = Some(state);
+        out.jacobian = Some(j);
+        return out;
+    }
+    let n = x0.len();
+    let mut scale: Vec<f64> = column_norms(&j).iter().map(|s| s.max(1e-12)).collect();
+    let mut radius = (0.5 * (2.0 * state.cost()).sqrt()).max(1.0);
+    let mut mu = 1e-6;
+    // the box also limits each step to `frac` of the parameters' physical
+    // ranges: 0.1 at first, up to 0.5 after very good steps
+    let mut frac = 0.1;
+    loop {
+        let x = state.x.clone();
+        let cons = model.setup.constraints(&x);
+        let ranges = model.setup.ranges(&x);
+        // the box: the trust radius, and at most `frac` of a physical range per step
+        let radii: Vec<f64> = (0..n)
+            .map(|k| radius.min(frac * ranges[k] * scale[k]))
+            .collect();
+        let step = match solve_step(&j, &state.r, &cons, &scale, &radii, mu) {
+            Ok(s) => s,
+            Err(e) => {
+                out.status = FitStatus::StepFailed {
+                    reason: e.to_string(),
+                };
+                break;
+            }
+        };
+        let active_rows: Vec<Vec<(usize, f64)>> = step
+            .active
+            .iter()
+            .map(|&(i, _)| cons[i].coeffs.clone())
+            .collect();
+        out.active = step
+            .active
+            .iter()
+            .map(|&(i, l)| (cons[i].clone(), l))
+            .collect();
+        let sigma = covariance(&j, &active_rows).map(|c| c.std_error);
+        let negligible = (0..n).all(|k| {
+            let s = sigma.as_ref().and_then(|s| s[k]);
+            let d = step.d[k].abs();
+            match s {
+                Some(s) => d <= STEP_TOLERANCE * s,
+                None => d <= 1e-12 * (1.0 + x[k].abs()),
+            }
+        });
+        let cost = state.cost();
+        if options.verbose {
+            eprintln!(
+                "infer: iteration {}, chi2 {:.6e}, x {:?}, step {:?}, predicted {:.3e}, radius {:.3e}",
+                out.iterations,
+                2.0 * cost,
+                x,
+                step.d,
+                step.predicted,
+                radius
+            );
+        }
+        if (negligible && !step.box_active) || step.predicted <= 1e-12 * (1.0 + cost) {
+            out.status = FitStatus::Converged;
+            break;
+        }
+        if out.iterations >= options.max_iterations {
+            out.status = FitStatus::MaxIterations;
+            break;
+        }
+        out.iterations += 1;
+        let mut xn: Vec<f64> = x.iter().zip(&step.d).map(|(a, d)| a + d).collect();
+        // an active bound on one unknown is met exactly (the polished QP
+        // puts it there up to rounding)
+        for &(i, _) in &step.active {
+            if let Some((k, at)) = cons[i].boundary(&x) {
+                xn[k] = at;
+            }
+        }
+        let dmax = (0..n).fold(0.0f64, |m, k| m.max((step.d[k] * scale[k]).abs()));
+        match model.evaluate(&xn) {
+            Err(f) => {
+                radius = 0.25 * dmax;
+                frac = (0.25 * frac).max(1e-6);
+                mu *= 4.0;
+                if radius < 1e-10 {
+                    out.status = FitStatus::ForwardSolveFailed {
+                        experiment: f.experiment + 1,
+                        reason: f.reason,
+                    };
+                    break;
+                }
+            }
+            Ok(trial) => {
+                let actual = cost - trial.cost();
+                let rho = actual / step.predicted;
+                if rho > 1e-4 {
+                    let jn = match model.jacobian(&trial) {
+                        Ok(j) => j,
+                        Err(f) => {
+                            out.status = FitStatus::ForwardSolveFailed {
+                                experiment: f.experiment + 1,
+                                reason: f.reason,
+                            };
+                            break;
+                        }
+                    };
+                    state = trial;
+                    j = jn;
+                    for (s, c) in scale.iter_mut().zip(column_norms(&j)) {
+                        *s = s.max(c);
+                    }
+                    out.history.push(state.cost());
+                    if rho > 0.75 {
+                        mu = (mu / 3.0).max(1e-12);
+                        if step.box_active {
+                            radius *= 2.0;
+                            frac = (2.0 * frac).min(0.5);
+                        }
+                    } else if rho < 0.25 {
+                        radius = 0.25 * dmax;
+                        frac = (0.5 * frac).max(1e-6);
+                        mu *= 2.0;
+                    }
+                } else {
+                    radius = 0.25 * dmax;
+                    frac = (0.25 * frac).max(1e-6);
+                    mu *= 4.0;
+                }
+                if radius < 1e-12 {
+                    out.status = FitStatus::Converged;
+                    break;
+                }
+            }
+        }
+    }
+    if out.status == FitStatus::Converged {
+        let fixed: Vec<usize> = out
+            .active
+            .iter()
+            .filter_map(|(c, _)| c.boundary(&state.x).map(|(k, _)| k))
+            .collect();
+        if let Err(u) = identifiable(model, &j, &state.x, &fixed) {
+            out.status = FitStatus::Unidentifiable(u);
+        }
+    }
+    out.state = Some(state);
+    out.jacobian = Some(j);
+    out
+}

@@ -1,0 +1,781 @@
+//! The measured file (`--measured FILE.toml`): one `[[experiment]]` per
+//! drop (scene fields that override SCENE's, measurements `[value, sd]`,
+//! optionally a measured profile) and the `[free]` unknowns. Unknown keys
+//! are refused, and every error names the field, the value and what to
+//! change.
+//!
+//! ```toml
+//! [[experiment]]
+//! volume = 0.05
+//! pretension = 20.0
+//! theta_d_deg = [74.2, 0.05]
+//! [free]
+//! "surface.gamma_sl" = [0.0, 1.5]
+//! "surface.gamma_sv" = []
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use elastocap_model::error::Num;
+use elastocap_model::{Kind, Parameter};
+use thiserror::Error;
+
+/// A measured quantity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Observable {
+    ThetaD,
+    ThetaWm,
+    ThetaDm,
+    ContactRadius,
+    ApexHeight,
+    /// z of the membrane's centre (signed, z up; a sessile drop's sag is < 0)
+    CentreDeflection,
+}
+
+impl Observable {
+    pub const ALL: [Observable; 6] = [
+        Observable::ThetaD,
+        Observable::ThetaWm,
+        Observable::ThetaDm,
+        Observable::ContactRadius,
+        Observable::ApexHeight,
+        Observable::CentreDeflection,
+    ];
+    /// The key in the measured file.
+    pub fn key(self) -> &'static str {
+        match self {
+            Observable::ThetaD => "theta_d_deg",
+            Observable::ThetaWm => "theta_wm_deg",
+            Observable::ThetaDm => "theta_dm_deg",
+            Observable::ContactRadius => "contact_radius",
+            Observable::ApexHeight => "apex_height",
+            Observable::CentreDeflection => "centre_deflection",
+        }
+    }
+    /// The [`elastocap_model::Report`] quantity it is (`None`: read from
+    /// the profile).
+    pub fn quantity(self) -> Option<&'static str> {
+        match self {
+            Observable::CentreDeflection => None,
+            o => Some(o.key()),
+        }
+    }
+    /// Values a measurement may have.
+    fn allowed(self) -> (&'static str, fn(f64) -> bool) {
+        match self {
+            Observable::ThetaD => ("0 < theta_d_deg < 180", |x| x > 0.0 && x < 180.0),
+            Observable::ThetaWm | Observable::ThetaDm => {
+                ("-180 < angle < 180 degrees", |x| x > -180.0 && x < 180.0)
+            }
+            Observable::ContactRadius => ("0 < contact_radius < 1 (by r0)", |x| x > 0.0 && x < 1.0),
+            Observable::ApexHeight | Observable::CentreDeflection => {
+                ("a height |z| < 100 (by r0)", |x| x.abs() < 100.0)
+            }
+        }
+    }
+}
+
+/// One measurement with its standard deviation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    pub observable: Observable,
+    pub value: f64,
+    pub sd: f64,
+}
+
+/// Which curve a measured profile point lies on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ProfilePart {
+    Drop,
+    Membrane,
+}
+
+/// One measured (r, z) point (scene units: by r0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfilePoint {
+    /// `None`: matched to the nearest of drop and membrane
+    pub part: Option<ProfilePart>,
+    pub r: f64,
+    pub z: f64,
+}
+
+/// A measured side-view profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredProfile {
+    pub path: PathBuf,
+    /// standard deviation of each point's position normal to the curve
+    pub sd: f64,
+    pub points: Vec<ProfilePoint>,
+}
+
+/// A scene field an experiment overrides.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Override {
+    Parameter(Parameter, f64),
+    Kind(Kind),
+    Elements(usize),
+}
+
+/// One drop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Experiment {
+    /// 1-based, in file order
+    pub number: usize,
+    pub name: Option<String>,
+    pub overrides: Vec<Override>,
+    pub measurements: Vec<Measurement>,
+    pub profile: Option<MeasuredProfile>,
+}
+
+/// An unknown as `[free]` gives it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FreeSpec {
+    pub parameter: Parameter,
+    /// `Some(k)`: experiment k's own value (1-based); `None`: shared by all
+    /// experiments (for `drop.volume`: one unknown per experiment)
+    pub experiment: Option<usize>,
+    pub lower: Option<f64>,
+    pub upper: Option<f64>,
+}
+
+/// The measured file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measured {
+    pub experiments: Vec<Experiment>,
+    pub free: Vec<FreeSpec>,
+}
+
+/// Why a measured file is refused.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum MeasuredError {
+    #[error("cannot read {path}: {message}")]
+    Io { path: String, message: String },
+    #[error("the measured file is not valid TOML: {message}")]
+    Parse { message: String },
+    #[error("{field} = {value} is not a known field; allowed here: {allowed}")]
+    UnknownField {
+        field: String,
+        value: String,
+        allowed: &'static str,
+    },
+    #[error("{field} = {value} has the wrong type; allowed: {allowed}")]
+    WrongType {
+        field: String,
+        value: String,
+        allowed: &'static str,
+    },
+    #[error("{field} = {} is out of range; allowed: {allowed}", Num(*value))]
+    OutOfRange {
+        field: String,
+        value: f64,
+        allowed: &'static str,
+    },
+    #[error("{field} is missing; {hint}")]
+    Missing { field: String, hint: &'static str },
+    #[error("{field}: {message}")]
+    Invalid { field: String, message: String },
+    #[error("{path}, line {line}: {message}")]
+    Profile {
+        path: String,
+        line: usize,
+        message: String,
+    },
+}
+
+const ALLOWED_TOP: &str = "[[experiment]] (one per drop) and [free]";
+const ALLOWED_EXPERIMENT: &str = "name, kind, volume, pretension, gamma_sv, gamma_sl, \
+     young_angle_deg, omega2, elements, theta_d_deg, theta_wm_deg, theta_dm_deg, \
+     contact_radius, apex_height, centre_deflection, profile, profile_sd";
+const ALLOWED_FREE: &str = "drop.volume, membrane.pretension, surface.gamma_sv, \
+     surface.gamma_sl, surface.young_angle_deg, gravity.omega2, each optionally with \
+     [k] for experiment k's own value, = [] or [min, max]";
+const ALLOWED_MEASUREMENT: &str = "[value, sd] with a finite value and sd > 0";
+/// Largest measured profile read (points).
+pub const MAX_PROFILE_POINTS: usize = 100_000;
+/// Largest measured file read, in bytes.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
+fn show(v: &toml::Value) -> String {
+    let s = v.to_string();
+    let s: String = s.split_whitespace().collect::<Vec<_>>().join(" ");
+    if s.chars().count() > 48 {
+        format!("{}...", s.chars().take(48).collect::<String>())
+    } else {
+        s
+    }
+}
+
+fn num(field: &str, v: &toml::Value, allowed: &'static str) -> Result<f64, MeasuredError> {
+    let x = match v {
+        toml::Value::Float(x) => *x,
+        toml::Value::Integer(i) => *i as f64,
+        _ => {
+            return Err(MeasuredError::WrongType {
+                field: field.to_string(),
+                value: show(v),
+                allowed,
+            })
+        }
+    };
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(MeasuredError::OutOfRange {
+            field: field.to_string(),
+            value: x,
+            allowed,
+        })
+    }
+}
+
+fn read_text(path: &Path) -> Result<String, MeasuredError> {
+    use std::io::Read;
+    let io = |m: String| MeasuredError::Io {
+        path: path.display().to_string(),
+        message: m,
+    };
+    let f = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+    let mut bytes = Vec::new();
+    f.take(MAX_FILE_BYTES * 8 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| io(e.to_string()))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES * 8 {
+        return Err(io(format!("larger than {} bytes", MAX_FILE_BYTES * 8)));
+    }
+    String::from_utf8(bytes).map_err(|_| io("not UTF-8 text".into()))
+}
+
+impl Measured {
+    /// Read a measured file; a profile's path is relative to the file.
+    pub fn from_file(path: &Path) -> Result<Measured, MeasuredError> {
+        let text = read_text(path)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        Measured::from_toml_str(&text, dir)
+    }
+
+    /// Parse a measured file's text; profile paths relative to `dir`.
+    pub fn from_toml_str(text: &str, dir: &Path) -> Result<Measured, MeasuredError> {
+        let t: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| MeasuredError::Parse {
+                message: e.message().split_whitespace().collect::<Vec<_>>().join(" ")
+                    + &e.span()
+                        .map(|s| {
+                            let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+                            format!(" (line {line})")
+                        })
+                        .unwrap_or_default(),
+            })?;
+        if let Some((k, v)) = t
+            .iter()
+            .find(|(k, _)| k.as_str() != "experiment" && k.as_str() != "free")
+        {
+            return Err(MeasuredError::UnknownField {
+                field: k.clone(),
+                value: show(v),
+                allowed: ALLOWED_TOP,
+            });
+        }
+        let experiments = match t.get("experiment") {
+            None => {
+                return Err(MeasuredError::Missing {
+                    field: "experiment".into(),
+                    hint: "add one [[experiment]] table per drop, with its measurements \
+                           (e.g. theta_d_deg = [74.2, 0.05])",
+                })
+            }
+            Some(toml::Value::Array(a)) if !a.is_empty() => a,
+            Some(v) => {
+                return Err(MeasuredError::WrongType {
+                    field: "experiment".into(),
+                    value: show(v),
+                    allowed: "[[experiment]] tables, one per drop",
+                })
+            }
+        };
+        let experiments = experiments
+            .iter()
+            .enumerate()
+            .map(|(i, e)| experiment(i + 1, e, dir))
+            .collect::<Result<Vec<_>, _>>()?;
+        let free = match t.get("free") {
+            None => {
+                return Err(MeasuredError::Missing {
+                    field: "free".into(),
+                    hint: "add a [free] table naming the unknowns, e.g. \
+                           \"surface.gamma_sl\" = [] (physical bounds only)",
+                })
+            }
+            Some(toml::Value::Table(f)) => free(f, experiments.len())?,
+            Some(v) => {
+                return Err(MeasuredError::WrongType {
+                    field: "free".into(),
+                    value: show(v),
+                    allowed: "a table [free] of \"dotted.name\" = [] or [min, max]",
+                })
+            }
+        };
+        Ok(Measured { experiments, free })
+    }
+
+    /// The number of measured values (profile points included).
+    pub fn data_count(&self) -> usize {
+        self.experiments
+            .iter()
+            .map(|e| e.measurements.len() + e.profile.as_ref().map_or(0, |p| p.points.len()))
+            .sum()
+    }
+}
+
+fn experiment(number: usize, v: &toml::Value, dir: &Path) -> Result<Experiment, MeasuredError> {
+    let prefix = format!("experiment[{number}]");
+    let toml::Value::Table(t) = v else {
+        return Err(MeasuredError::WrongType {
+            field: prefix,
+            value: show(v),
+            allowed: "a table [[experiment]]",
+        });
+    };
+    let field = |k: &str| format!("{prefix}.{k}");
+    let mut e = Experiment {
+        number,
+        name: None,
+        overrides: Vec::new(),
+        measurements: Vec::new(),
+        profile: None,
+    };
+    let mut profile_file: Option<String> = None;
+    let mut profile_sd: Option<f64> = None;
+    for (k, v) in t {
+        let f = field(k);
+        if let Some(o) = Observable::ALL.iter().find(|o| o.key() == k) {
+            e.measurements.push(measurement(&f, *o, v)?);
+            continue;
+        }
+        match k.as_str() {
+            "name" => match v {
+                toml::Value::String(s) => e.name = Some(s.clone()),
+                _ => {
+                    return Err(MeasuredError::WrongType {
+                        field: f,
+                        value: show(v),
+                        allowed: "a label string",
+                    })
+                }
+            },
+            "kind" => {
+                let kind = match v.as_str() {
+                    Some("sessile") => Kind::Sessile,
+                    Some("pendent") => Kind::Pendent,
+                    _ => {
+                        return Err(MeasuredError::WrongType {
+                            field: f,
+                            value: show(v),
+                            allowed: "\"sessile\" or \"pendent\"",
+                        })
+                    }
+                };
+                e.overrides.push(Override::Kind(kind));
+            }
+            "elements" => match v.as_integer() {
+                Some(n) if n >= 24 && n <= 1_000_000 => {
+                    e.overrides.push(Override::Elements(n as usize))
+                }
+                _ => {
+                    return Err(MeasuredError::WrongType {
+                        field: f,
+                        value: show(v),
+                        allowed: "a whole number of elements from 24 to 1000000",
+                    })
+                }
+            },
+            "profile" => match v {
+                toml::Value::String(s) => profile_file = Some(s.clone()),
+                _ => {
+                    return Err(MeasuredError::WrongType {
+                        field: f,
+                        value: show(v),
+                        allowed: "a CSV file name (r, z columns, relative to the measured file)",
+                    })
+                }
+            },
+            "profile_sd" => {
+                let sd = num(
+                    &f,
+                    v,
+                    "a standard deviation > 0 of the profile points (by r0)",
+                )?;
+                if !(sd > 0.0) {
+                    return Err(MeasuredError::OutOfRange {
+                        field: f,
+                        value: sd,
+                        allowed: "a standard deviation > 0 of the profile points (by r0)",
+                    });
+                }
+                profile_sd = Some(sd);
+            }
+            other => {
+                let p = Parameter::ALL
+                    .into_iter()
+                    .find(|p| p.field().split_once('.').map(|x| x.1) == Some(other));
+                match p {
+                    Some(p) => e.overrides.push(Override::Parameter(
+                        p,
+                        num(&f, v, "a number (the scene field's value, nondimensional)")?,
+                    )),
+                    None => {
+                        return Err(MeasuredError::UnknownField {
+                            field: f,
+                            value: show(v),
+                            allowed: ALLOWED_EXPERIMENT,
+                        })
+                    }
+                }
+            }
+        }
+    }
+    e.measurements.sort_by_key(|m| m.observable);
+    match (profile_file, profile_sd) {
+        (None, None) => {}
+        (Some(_), None) => {
+            return Err(MeasuredError::Missing {
+                field: field("profile_sd"),
+                hint: "a measured profile needs the standard deviation of its points \
+                       (by r0), e.g. profile_sd = 0.002",
+            })
+        }
+        (None, Some(_)) => {
+            return Err(MeasuredError::Missing {
+                field: field("profile"),
+                hint: "profile_sd is given without a profile = \"file.csv\"",
+            })
+        }
+        (Some(file), Some(sd)) => {
+            let path = dir.join(&file);
+            e.profile = Some(MeasuredProfile {
+                points: read_profile(&path)?,
+                path,
+                sd,
+            });
+        }
+    }
+    if e.measurements.is_empty() && e.profile.is_none() {
+        return Err(MeasuredError::Missing {
+            field: format!("{prefix}: measurements"),
+            hint: "give at least one of theta_d_deg, theta_wm_deg, theta_dm_deg, \
+                   contact_radius, apex_height, centre_deflection = [value, sd], or a profile",
+        });
+    }
+    Ok(e)
+}
+
+fn measurement(field: &str, o: Observable, v: &toml::Value) -> Result<Measurement, MeasuredError> {
+    let wrong = || MeasuredError::WrongType {
+        field: field.to_string(),
+        value: show(v),
+        allowed: ALLOWED_MEASUREMENT,
+    };
+    let toml::Value::Array(a) = v else {
+        return Err(wrong());
+    };
+    if a.len() != 2 {
+        return Err(wrong());
+    }
+    let value = num(field, &a[0], ALLOWED_MEASUREMENT)?;
+    let sd = num(&format!("{field} sd"), &a[1], ALLOWED_MEASUREMENT)?;
+    let (allowed, ok) = o.allowed();
+    if !ok(value) {
+        return Err(MeasuredError::OutOfRange {
+            field: field.to_string(),
+            value,
+            allowed,
+        });
+    }
+    if !(sd > 0.0) {
+        return Err(MeasuredError::OutOfRange {
+            field: format!("{field} sd"),
+            value: sd,
+            allowed: "a standard deviation > 0 (in the quantity's unit)",
+        });
+    }
+    Ok(Measurement {
+        observable: o,
+        value,
+        sd,
+    })
+}
+
+fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredError> {
+    let mut out: Vec<FreeSpec> = Vec::new();
+    for (k, v) in t {
+        let f = format!("free.\"{k}\"");
+        let (name, experiment) = match k.split_once('[') {
+            None => (k.as_str(), None),
+            Some((n, rest)) => {
+                let idx = rest
+                    .strip_suffix(']')
+                    .and_then(|s| s.parse::<usize>().ok())
+                    .filter(|&i| i >= 1 && i <= experiments);
+                match idx {
+                    Some(i) => (n, Some(i)),
+                    None => {
+                        return Err(MeasuredError::Invalid {
+                            field: f,
+                            message: format!(
+                                "[k] must name an experiment 1..={experiments} (in file order)"
+                            ),
+                        })
+                    }
+                }
+            }
+        };
+        if name == "membrane.alpha0" {
+            return Err(MeasuredError::Invalid {
+                field: f,
+                message: "alpha0 = mu t0 / gamma does not change the shape of an I2 membrane \
+                          (only its pre-stretch, (3.14), §6), so no measurement of the drop can \
+                          determine it; remove it from [free]"
+                    .into(),
+            });
+        }
+        let parameter: Parameter = name.parse().map_err(|_| MeasuredError::UnknownField {
+            field: f.clone(),
+            value: show(v),
+            allowed: ALLOWED_FREE,
+        })?;
+        let bounds = match v {
+            toml::Value::Array(a) if a.is_empty() => (None, None),
+            toml::Value::Array(a) if a.len() == 2 => {
+                let lo = num(&f, &a[0], "[min, max] with min < max")?;
+                let hi = num(&f, &a[1], "[min, max] with min < max")?;
+                if !(lo < hi) {
+                    return Err(MeasuredError::Invalid {
+                        field: f,
+                        message: format!(
+                            "bounds [{}, {}] are empty; allowed: [min, max] with min < max, or [] \
+                             for the physical bounds only",
+                            Num(lo),
+                            Num(hi)
+                        ),
+                    });
+                }
+                (Some(lo), Some(hi))
+            }
+            _ => {
+                return Err(MeasuredError::WrongType {
+                    field: f,
+                    value: show(v),
+                    allowed: "[] (physical bounds only) or [min, max]",
+                })
+            }
+        };
+        if out.iter().any(|o| {
+            o.parameter == parameter
+                && (o.experiment.is_none() || experiment.is_none() || o.experiment == experiment)
+        }) {
+            return Err(MeasuredError::Invalid {
+                field: f,
+                message: format!(
+                    "{name} is free twice (shared and per experiment); give either \"{name}\" \
+                     or \"{name}[k]\" entries"
+                ),
+            });
+        }
+        out.push(FreeSpec {
+            parameter,
+            experiment,
+            lower: bounds.0,
+            upper: bounds.1,
+        });
+    }
+    let has = |p: Parameter| out.iter().any(|o| o.parameter == p);
+    if has(Parameter::GammaSl) && has(Parameter::YoungAngleDeg) {
+        return Err(MeasuredError::Invalid {
+            field: "free".into(),
+            message: "surface.gamma_sl and surface.young_angle_deg are two names of one number \
+                      (gamma_sl = gamma_sv - cos theta_Y, (6.1)); free only one of them"
+                .into(),
+        });
+    }
+    if out.is_empty() {
+        return Err(MeasuredError::Missing {
+            field: "free".into(),
+            hint: "name at least one unknown, e.g. \"surface.gamma_sl\" = []",
+        });
+    }
+    Ok(out)
+}
+
+/// A measured profile: CSV with a header naming columns `r` and `z` and
+/// optionally `part` (drop / membrane, or the solver's wet / dry).
+pub fn read_profile(path: &Path) -> Result<Vec<ProfilePoint>, MeasuredError> {
+    let text = read_text(path)?;
+    let err = |line: usize, message: String| MeasuredError::Profile {
+        path: path.display().to_string(),
+        line,
+        message,
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let Some((hl, header)) = lines.next() else {
+        return Err(err(
+            1,
+            "empty; allowed: a header with columns r, z (and part)".into(),
+        ));
+    };
+    let cols: Vec<&str> = header.split(',').map(|c| c.trim()).collect();
+    let col = |name: &str| cols.iter().position(|c| c.eq_ignore_ascii_case(name));
+    let (Some(ir), Some(iz)) = (col("r"), col("z")) else {
+        return Err(err(
+            hl + 1,
+            format!("header `{header}` lacks columns r and z; allowed: r,z or part,r,z"),
+        ));
+    };
+    let ip = col("part");
+    let mut out = Vec::new();
+    for (i, l) in lines {
+        let f: Vec<&str> = l.split(',').map(|c| c.trim()).collect();
+        let num = |j: usize, what: &str| -> Result<f64, MeasuredError> {
+            f.get(j)
+                .and_then(|s| s.parse::<f64>().ok())
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| err(i + 1, format!("{what} is not a finite number in `{l}`")))
+        };
+        let (r, z) = (num(ir, "r")?, num(iz, "z")?);
+        if !(0.0..=1.0).contains(&r) {
+            return Err(err(
+                i + 1,
+                format!("r = {r} outside 0 <= r <= 1 (by r0, the clamp radius)"),
+            ));
+        }
+        let part = match ip.and_then(|j| f.get(j)) {
+            None => None,
+            Some(&"drop") => Some(ProfilePart::Drop),
+            Some(&"membrane") | Some(&"wet") | Some(&"dry") => Some(ProfilePart::Membrane),
+            Some(&"") => None,
+            Some(other) => {
+                return Err(err(
+                    i + 1,
+                    format!("part `{other}` is not drop, membrane, wet or dry"),
+                ))
+            }
+        };
+        out.push(ProfilePoint { part, r, z });
+        if out.len() > MAX_PROFILE_POINTS {
+            return Err(err(i + 1, format!("more than {MAX_PROFILE_POINTS} points")));
+        }
+    }
+    if out.is_empty() {
+        return Err(err(hl + 1, "no points after the header".into()));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+[[experiment]]
+volume = 0.05
+pretension = 20.0
+theta_d_deg = [74.2, 0.05]
+[[experiment]]
+volume = 0.05
+pretension = 1.5
+theta_d_deg = [46.1, 0.05]
+theta_wm_deg = [50.4, 0.05]
+contact_radius = [0.321, 0.002]
+[free]
+"surface.gamma_sl" = [0.0, 1.5]
+"surface.gamma_sv" = []
+"#;
+
+    fn err(text: &str) -> String {
+        Measured::from_toml_str(text, Path::new("."))
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn the_issue_format_parses() {
+        let m = Measured::from_toml_str(GOOD, Path::new(".")).unwrap();
+        assert_eq!(m.experiments.len(), 2);
+        assert_eq!(m.experiments[1].measurements.len(), 3);
+        assert_eq!(m.free.len(), 2);
+        assert_eq!(m.data_count(), 4);
+        let gsl = m
+            .free
+            .iter()
+            .find(|f| f.parameter == Parameter::GammaSl)
+            .unwrap();
+        assert_eq!((gsl.lower, gsl.upper), (Some(0.0), Some(1.5)));
+    }
+
+    #[test]
+    fn bad_files_name_the_field() {
+        let cases = [
+            (
+                "theta_d_deg = [46.1, 0.05]",
+                "theta_dd = [46.1, 0.05]",
+                "experiment[2].theta_dd",
+            ),
+            (
+                "theta_d_deg = [46.1, 0.05]",
+                "theta_d_deg = [46.1, 0]",
+                "experiment[2].theta_d_deg sd",
+            ),
+            (
+                "theta_d_deg = [46.1, 0.05]",
+                "theta_d_deg = 46.1",
+                "experiment[2].theta_d_deg",
+            ),
+            (
+                "theta_d_deg = [46.1, 0.05]",
+                "theta_d_deg = [46.1, nan]",
+                "experiment[2].theta_d_deg",
+            ),
+            (
+                "\"surface.gamma_sv\" = []",
+                "\"surface.gama_sv\" = []",
+                "surface.gama_sv",
+            ),
+            (
+                "\"surface.gamma_sv\" = []",
+                "\"surface.gamma_sv\" = [1, 0]",
+                "surface.gamma_sv",
+            ),
+            (
+                "\"surface.gamma_sv\" = []",
+                "\"surface.gamma_sv[3]\" = []",
+                "surface.gamma_sv[3]",
+            ),
+            (
+                "\"surface.gamma_sv\" = []",
+                "\"surface.young_angle_deg\" = []",
+                "two names",
+            ),
+            (
+                "\"surface.gamma_sv\" = []",
+                "\"membrane.alpha0\" = []",
+                "alpha0",
+            ),
+            (
+                "pretension = 1.5",
+                "pretension = \"x\"",
+                "experiment[2].pretension",
+            ),
+            ("[free]", "[fre]", "fre"),
+        ];
+        for (from, to, needle) in cases {
+            let text = GOOD.replacen(from, to, 1);
+            assert_ne!(text, GOOD, "{from}");
+            let e = err(&text);
+            assert!(e.contains(needle), "{to}: {e}");
+            assert!(!e.contains('\n'), "{e}");
+        }
+        assert!(err("[free]\n\"surface.gamma_sv\" = []\n").contains("experiment"));
+    }
+}

@@ -1,0 +1,309 @@
+//! What a fit reports (`elastocap infer --json`): the estimates with their
+//! standard errors, the correlation matrix, the reduced chi^2, every
+//! residual, the status and the work done.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::covariance::covariance;
+use crate::lm::Fit;
+use crate::residuals::{Model, RowKind};
+
+/// One estimated parameter.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Estimate {
+    pub value: f64,
+    /// from (J^T W J)^-1 with the measured sd (not scaled by chi^2);
+    /// `null` at an active bound (or without an identifiable fit)
+    pub std_error: Option<f64>,
+    /// std_error sqrt(max(chi2_reduced, 1))
+    pub std_error_scaled: Option<f64>,
+    /// an active constraint holds this parameter (at a bound)
+    pub at_bound: bool,
+    pub start: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub si: Option<SiValue>,
+}
+
+/// An estimate in SI (a scene with `[units]`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SiValue {
+    pub value: f64,
+    pub std_error: Option<f64>,
+    pub unit: &'static str,
+}
+
+/// One residual.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Residual {
+    /// 1-based
+    pub experiment: usize,
+    /// "theta_d_deg", ..., or "profile[i]" (measured 0: the distance to the curve)
+    pub quantity: String,
+    pub measured: f64,
+    pub fitted: f64,
+    pub sd: f64,
+    /// (fitted - measured) / sd
+    pub normalized: f64,
+}
+
+/// A constraint active at the solution.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ActiveConstraint {
+    pub constraint: String,
+    /// the KKT multiplier, d(chi^2 / 2) per unit relaxation (> 0)
+    pub multiplier: f64,
+}
+
+/// The fit's report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InferReport {
+    /// "converged", "maximum iterations reached", "forward solve failed",
+    /// "step failed", "unidentifiable"
+    pub status: String,
+    /// why the fit did not converge (`null` when it did)
+    pub message: Option<String>,
+    pub estimates: BTreeMap<String, Estimate>,
+    /// correlation[a][b] of the estimates (free subspace)
+    pub correlation: BTreeMap<String, BTreeMap<String, f64>>,
+    pub chi2: Option<f64>,
+    /// chi^2 / (data - free parameters); `null` without degrees of freedom
+    pub chi2_reduced: Option<f64>,
+    pub degrees_of_freedom: i64,
+    pub residuals: Vec<Residual>,
+    pub active_constraints: Vec<ActiveConstraint>,
+    /// what the standard errors mean
+    pub std_error_kind: &'static str,
+    pub iterations: usize,
+    pub forward_solves: usize,
+    pub time_s: f64,
+}
+
+const STD_ERROR_KIND: &str =
+    "from (J^T W J)^-1 with W = 1/sd^2 of the measured file, not scaled by \
+     chi2_reduced (std_error_scaled is); the free subspace when bounds are active";
+
+impl InferReport {
+    /// The report of `fit` on `model` (with SI values when `units` is given).
+    pub fn new(
+        model: &Model,
+        fit: &Fit,
+        units: Option<&elastocap_model::units::Units>,
+        time_s: f64,
+    ) -> InferReport {
+        let unknowns = &model.setup.unknowns;
+        let n = unknowns.len();
+        let x: Vec<f64> = fit
+            .state
+            .as_ref()
+            .map_or_else(|| model.setup.start(), |s| s.x.clone());
+        let identifiable = !matches!(fit.status, crate::lm::FitStatus::Unidentifiable(_));
+        let active_rows: Vec<Vec<(usize, f64)>> =
+            fit.active.iter().map(|(c, _)| c.coeffs.clone()).collect();
+        let cov = fit
+            .jacobian
+            .as_ref()
+            .filter(|_| identifiable)
+            .and_then(|j| covariance(j, &active_rows));
+        let m = model.rows.len();
+        let n_fixed = fit
+            .active
+            .iter()
+            .filter(|(c, _)| c.boundary(&x).is_some())
+            .count();
+        let dof = m as i64 - (n - n_fixed.min(n)) as i64;
+        let chi2 = fit.state.as_ref().map(|s| 2.0 * s.cost());
+        let chi2_reduced = chi2.filter(|_| dof > 0).map(|c| c / dof as f64);
+        let inflate = chi2_reduced.map_or(1.0, |c| c.max(1.0).sqrt());
+        let mut estimates = BTreeMap::new();
+        for (k, u) in unknowns.iter().enumerate() {
+            let at_bound = fit
+                .active
+                .iter()
+                .any(|(c, _)| c.coeffs.iter().any(|&(i, _)| i == k));
+            let se = cov.as_ref().and_then(|c| c.std_error[k]);
+            let si = units.and_then(|un| {
+                use elastocap_model::Parameter::*;
+                let (f, unit): (Box<dyn Fn(f64) -> f64>, &'static str) = match u.parameter {
+                    Volume => (Box::new(|v| un.volume_ul(v)), "uL"),
+                    Pretension | GammaSv | GammaSl => (Box::new(|v| un.tension_n_m(v)), "N/m"),
+                    _ => return None,
+                };
+                Some(SiValue {
+                    value: f(x[k]),
+                    std_error: se.map(|s| f(s)),
+                    unit,
+                })
+            });
+            estimates.insert(
+                u.name.clone(),
+                Estimate {
+                    value: x[k],
+                    std_error: se,
+                    std_error_scaled: se.map(|s| s * inflate),
+                    at_bound,
+                    start: u.start,
+                    si,
+                },
+            );
+        }
+        let mut correlation = BTreeMap::new();
+        if let Some(c) = &cov {
+            for a in 0..n {
+                let mut row = BTreeMap::new();
+                for b in 0..n {
+                    row.insert(unknowns[b].name.clone(), c.correlation[(a, b)]);
+                }
+                correlation.insert(unknowns[a].name.clone(), row);
+            }
+        }
+        let residuals = match &fit.state {
+            None => Vec::new(),
+            Some(s) => model
+                .rows
+                .iter()
+                .enumerate()
+                .map(|(i, row)| Residual {
+                    experiment: row.experiment + 1,
+                    quantity: row.label(),
+                    measured: row.measured,
+                    fitted: s.fitted[i],
+                    sd: row.sd,
+                    normalized: s.r[i],
+                })
+                .collect(),
+        };
+        InferReport {
+            status: fit.status.as_str().to_string(),
+            message: fit.status.message(),
+            estimates,
+            correlation,
+            chi2,
+            chi2_reduced,
+            degrees_of_freedom: dof,
+            residuals,
+            active_constraints: fit
+                .active
+                .iter()
+                .map(|(c, l)| ActiveConstraint {
+                    constraint: c.label.clone(),
+                    multiplier: *l,
+                })
+                .collect(),
+            std_error_kind: STD_ERROR_KIND,
+            iterations: fit.iterations,
+            forward_solves: model.solves,
+            time_s,
+        }
+    }
+
+    pub fn converged(&self) -> bool {
+        self.status == "converged"
+    }
+
+    /// A readable table.
+    pub fn to_table(&self) -> String {
+        let mut s = format!("status                     {}\n", self.status);
+        if let Some(m) = &self.message {
+            s.push_str(&format!("message                    {m}\n"));
+        }
+        s.push_str(&format!(
+            "{:<28} {:>16} {:>12} {:>9}  start\n",
+            "parameter", "estimate", "std error", "at bound"
+        ));
+        for (name, e) in &self.estimates {
+            s.push_str(&format!(
+                "{:<28} {:>16.8} {:>12} {:>9}  {:.6}\n",
+                name,
+                e.value,
+                e.std_error.map_or("-".to_string(), |x| format!("{x:.2e}")),
+                if e.at_bound { "yes" } else { "no" },
+                e.start
+            ));
+            if let Some(si) = &e.si {
+                s.push_str(&format!(
+                    "{:<28} {:>16.8e} {:>12} {}\n",
+                    "",
+                    si.value,
+                    si.std_error.map_or("-".to_string(), |x| format!("{x:.2e}")),
+                    si.unit
+                ));
+            }
+        }
+        if self.correlation.len() > 1 {
+            s.push_str("correlation\n");
+            for (a, row) in &self.correlation {
+                let vals: Vec<String> = row.values().map(|v| format!("{v:>8.4}")).collect();
+                s.push_str(&format!("  {a:<26} {}\n", vals.join(" ")));
+            }
+        }
+        for c in &self.active_constraints {
+            s.push_str(&format!(
+                "active bound               {} (multiplier {:.3e})\n",
+                c.constraint, c.multiplier
+            ));
+        }
+        s.push_str(&format!(
+            "chi2                       {}\n",
+            self.chi2.map_or("-".into(), |c| format!("{c:.4}"))
+        ));
+        s.push_str(&format!(
+            "chi2 reduced               {} ({} degrees of freedom)\n",
+            self.chi2_reduced.map_or("-".into(), |c| format!("{c:.4}")),
+            self.degrees_of_freedom
+        ));
+        let profile_rows = self
+            .residuals
+            .iter()
+            .filter(|r| r.quantity.starts_with("profile["))
+            .count();
+        s.push_str(&format!(
+            "{:<4} {:<18} {:>14} {:>14} {:>10} {:>10}\n",
+            "exp", "quantity", "measured", "fitted", "sd", "(f-m)/sd"
+        ));
+        for r in self
+            .residuals
+            .iter()
+            .filter(|r| !r.quantity.starts_with("profile["))
+        {
+            s.push_str(&format!(
+                "{:<4} {:<18} {:>14.6} {:>14.6} {:>10.2e} {:>10.3}\n",
+                r.experiment, r.quantity, r.measured, r.fitted, r.sd, r.normalized
+            ));
+        }
+        if profile_rows > 0 {
+            let rms = (self
+                .residuals
+                .iter()
+                .filter(|r| r.quantity.starts_with("profile["))
+                .map(|r| r.normalized * r.normalized)
+                .sum::<f64>()
+                / profile_rows as f64)
+                .sqrt();
+            s.push_str(&format!(
+                "profile                    {profile_rows} points, rms normalized distance {rms:.3}\n"
+            ));
+        }
+        s.push_str(&format!(
+            "iterations                 {} ({} forward solves, {:.2} s)\n",
+            self.iterations, self.forward_solves, self.time_s
+        ));
+        s.push_str(&format!(
+            "std errors                 {}\n",
+            self.std_error_kind
+        ));
+        s
+    }
+}
+
+/// The residual rows of the measured quantities (for plots).
+pub fn quantity_rows(model: &Model) -> Vec<usize> {
+    model
+        .rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| matches!(r.kind, RowKind::Quantity(_)))
+        .map(|(i, _)| i)
+        .collect()
+}

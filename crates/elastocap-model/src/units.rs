@@ -1,0 +1,665 @@
+//! SI-unit scenes: the optional `[units]` table of a scene file, converted
+//! exactly once into the nondimensional tables the solvers read, and the
+//! scales that turn a nondimensional result back into SI.
+//!
+//! The scales are those of §2.2 (2.18), (2.21), (2.22) and (3.5): lengths by
+//! the clamp radius r0, tensions and surface energies by the liquid–air
+//! tension gamma, so
+//!
+//! | nondimensional | from SI |
+//! | --- | --- |
+//! | `gravity.omega2` | rho g r0^2 / gamma (2.21) |
+//! | `drop.volume` | V / r0^3 (V in microlitres: 1 uL = 1e-9 m^3) |
+//! | `membrane.pretension` | T0 / gamma, or alpha0 lambda0^2 + 2 gamma_sv (3.14) from mu, t0, lambda0 |
+//! | `membrane.alpha0` | mu t0 / gamma (3.5b) |
+//! | `surface.gamma_sv`, `surface.gamma_sl` | gamma_sv / gamma, gamma_sl / gamma (3.5c,d) |
+//!
+//! Each conversion is one multiplication or division by a scale computed
+//! once ([`Units`]), and the way back uses the same scale, so SI -> nondim
+//! -> SI is exact to one rounding (<= 1 ulp).
+
+use serde::Serialize;
+
+use crate::error::{Num, SceneError};
+use crate::field::{checked, get_f64, get_str, only_keys};
+use crate::report::Report;
+
+/// The keys of `[units]`.
+pub const UNIT_KEYS: [&str; 11] = [
+    "r0_m",
+    "gamma_n_m",
+    "rho_kg_m3",
+    "g_m_s2",
+    "volume_ul",
+    "pretension_n_m",
+    "mu_pa",
+    "t0_m",
+    "lambda0",
+    "gamma_sv_n_m",
+    "gamma_sl_n_m",
+];
+const ALLOWED_UNITS: &str = "r0_m, gamma_n_m, rho_kg_m3, g_m_s2, volume_ul, pretension_n_m, \
+                             mu_pa, t0_m, lambda0, gamma_sv_n_m, gamma_sl_n_m";
+const ALLOWED_R0: &str = "a clamp radius 0 < r0_m <= 1000 (metres)";
+const ALLOWED_GAMMA: &str = "a liquid-air tension 0 < gamma_n_m <= 10 (N/m; water 0.072)";
+const ALLOWED_RHO: &str =
+    "a liquid density 0 <= rho_kg_m3 <= 1e5 (kg/m^3; water 997); leave it out for no gravity";
+const ALLOWED_G: &str = "a gravitational acceleration 0 <= g_m_s2 <= 1000 (m/s^2; default 9.81)";
+const ALLOWED_VOLUME_UL: &str = "a drop volume volume_ul > 0 (microlitres)";
+const ALLOWED_PRETENSION_N_M: &str = "a membrane pre-tension pretension_n_m > 0 (N/m)";
+const ALLOWED_MU: &str = "a shear modulus mu_pa > 0 (Pa)";
+const ALLOWED_T0: &str = "an unstretched membrane thickness t0_m > 0 (metres)";
+const ALLOWED_LAMBDA0: &str = "an isotropic pre-stretch lambda0 >= 1 (below 1 is compression)";
+const ALLOWED_GAMMA_S: &str = "a solid surface energy >= 0 (N/m)";
+
+/// Default of `units.g_m_s2`.
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// The SI scales of a scene.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Units {
+    /// clamp radius r0 [m]: the length scale
+    pub r0_m: f64,
+    /// liquid–air tension gamma [N/m]: the tension scale
+    pub gamma_n_m: f64,
+    /// liquid density [kg/m^3] (`None`: the scene's gravity is not from units)
+    pub rho_kg_m3: Option<f64>,
+    /// gravitational acceleration [m/s^2]
+    pub g_m_s2: f64,
+    /// microlitres per nondimensional volume unit: r0^3 / 1e-9 m^3
+    volume_scale_ul: f64,
+}
+
+impl Units {
+    /// Scales from r0 [m] and gamma [N/m] (and the liquid's rho, g).
+    pub fn new(r0_m: f64, gamma_n_m: f64, rho_kg_m3: Option<f64>, g_m_s2: f64) -> Units {
+        Units {
+            r0_m,
+            gamma_n_m,
+            rho_kg_m3,
+            g_m_s2,
+            volume_scale_ul: r0_m * r0_m * r0_m * 1e9,
+        }
+    }
+
+    /// omega^2 = rho g r0^2 / gamma (2.21), when the density is given.
+    pub fn omega2(&self) -> Option<f64> {
+        self.rho_kg_m3
+            .map(|rho| rho * self.g_m_s2 * (self.r0_m * self.r0_m) / self.gamma_n_m)
+    }
+    /// The capillary length l_c = sqrt(gamma / (rho g)) [m] (2.21).
+    pub fn capillary_length_m(&self) -> Option<f64> {
+        self.rho_kg_m3
+            .map(|rho| (self.gamma_n_m / (rho * self.g_m_s2)).sqrt())
+    }
+
+    /// A volume in microlitres, nondimensional (V / r0^3).
+    pub fn volume_from_ul(&self, v_ul: f64) -> f64 {
+        v_ul / self.volume_scale_ul
+    }
+    /// A nondimensional volume in microlitres.
+    pub fn volume_ul(&self, v: f64) -> f64 {
+        v * self.volume_scale_ul
+    }
+    /// A tension or surface energy in N/m, nondimensional (by gamma).
+    pub fn tension_from_n_m(&self, t: f64) -> f64 {
+        t / self.gamma_n_m
+    }
+    /// A nondimensional tension or surface energy in N/m.
+    pub fn tension_n_m(&self, t: f64) -> f64 {
+        t * self.gamma_n_m
+    }
+    /// A nondimensional length in millimetres.
+    pub fn length_mm(&self, x: f64) -> f64 {
+        x * (self.r0_m * 1e3)
+    }
+    /// A length in millimetres, nondimensional.
+    pub fn length_from_mm(&self, x_mm: f64) -> f64 {
+        x_mm / (self.r0_m * 1e3)
+    }
+    /// A nondimensional pressure (by gamma / r0) in Pa.
+    pub fn pressure_pa(&self, p: f64) -> f64 {
+        p * (self.gamma_n_m / self.r0_m)
+    }
+    /// A nondimensional energy (by gamma r0^2) in J.
+    pub fn energy_j(&self, e: f64) -> f64 {
+        e * (self.gamma_n_m * self.r0_m * self.r0_m)
+    }
+    /// alpha0 = mu t0 / gamma (3.5b).
+    pub fn alpha0(&self, mu_pa: f64, t0_m: f64) -> f64 {
+        mu_pa * t0_m / self.gamma_n_m
+    }
+
+    /// A report's dimensional quantities in SI (lengths in mm).
+    pub fn si(&self, rep: &Report) -> SiReport {
+        SiReport {
+            volume_ul: self.volume_ul(rep.volume),
+            pretension_n_m: self.tension_n_m(rep.pretension),
+            t_wm_n_m: self.tension_n_m(rep.t_wm),
+            t_dm_n_m: self.tension_n_m(rep.t_dm),
+            t_m_n_m: self.tension_n_m(rep.t_m),
+            contact_radius_mm: self.length_mm(rep.contact_radius),
+            contact_reference_mm: self.length_mm(rep.contact_reference),
+            apex_height_mm: self.length_mm(rep.apex_height),
+            apex_curvature_per_mm: rep.apex_curvature / (self.r0_m * 1e3),
+            pressure_pa: self.pressure_pa(rep.pressure),
+            energy_j: self.energy_j(rep.energy),
+        }
+    }
+}
+
+/// A report's dimensional quantities in SI, beside the nondimensional ones
+/// (the `si` object of `--json`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SiReport {
+    pub volume_ul: f64,
+    pub pretension_n_m: f64,
+    pub t_wm_n_m: f64,
+    pub t_dm_n_m: f64,
+    pub t_m_n_m: f64,
+    pub contact_radius_mm: f64,
+    pub contact_reference_mm: f64,
+    pub apex_height_mm: f64,
+    pub apex_curvature_per_mm: f64,
+    pub pressure_pa: f64,
+    pub energy_j: f64,
+}
+
+impl SiReport {
+    /// Extra lines for the text report.
+    pub fn to_table(&self) -> String {
+        let rows = [
+            ("volume [uL]", self.volume_ul),
+            ("pretension T0 [N/m]", self.pretension_n_m),
+            ("T_wm [N/m]", self.t_wm_n_m),
+            ("T_dm [N/m]", self.t_dm_n_m),
+            ("T^m [N/m]", self.t_m_n_m),
+            ("contact radius a [mm]", self.contact_radius_mm),
+            ("contact reference A [mm]", self.contact_reference_mm),
+            ("apex height [mm]", self.apex_height_mm),
+            ("apex curvature [1/mm]", self.apex_curvature_per_mm),
+            ("pressure p [Pa]", self.pressure_pa),
+            ("energy H_T [J]", self.energy_j),
+        ];
+        rows.iter()
+            .map(|(k, v)| format!("{k:<26} {v:.8e}\n"))
+            .collect()
+    }
+}
+
+/// One converted field: the nondimensional field written, its value, and
+/// where it came from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Converted {
+    pub field: &'static str,
+    pub value: f64,
+    /// the formula with the SI values, e.g. "rho g r0^2 / gamma"
+    pub from: String,
+}
+
+/// What a `[units]` table did: its scales and each converted field.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Conversion {
+    pub units: Units,
+    pub converted: Vec<Converted>,
+}
+
+impl Conversion {
+    /// The conversion of a scene file's text (`None`: no `[units]`). Errors
+    /// as [`crate::Scene::from_toml_str`] gives them.
+    pub fn from_toml_str(text: &str) -> Result<Option<Conversion>, SceneError> {
+        let mut table: toml::Table = text
+            .parse()
+            .map_err(|e| crate::field::syntax_error(text, &e))?;
+        apply(&mut table)
+    }
+
+    /// The short table `solve` prints.
+    pub fn to_table(&self) -> String {
+        let u = &self.units;
+        let mut s = format!(
+            "units: r0 = {} m, gamma = {} N/m",
+            Num(u.r0_m),
+            Num(u.gamma_n_m)
+        );
+        if let Some(rho) = u.rho_kg_m3 {
+            s.push_str(&format!(
+                ", rho = {} kg/m^3, g = {} m/s^2",
+                Num(rho),
+                Num(u.g_m_s2)
+            ));
+        }
+        s.push('\n');
+        for c in &self.converted {
+            s.push_str(&format!(
+                "  {:<20} = {:<16} = {}\n",
+                c.field,
+                Num(c.value),
+                c.from
+            ));
+        }
+        if let Some(l) = u.capillary_length_m() {
+            s.push_str(&format!(
+                "  capillary length l_c = sqrt(gamma / (rho g)) = {} mm\n",
+                Num(l * 1e3)
+            ));
+        }
+        s
+    }
+}
+
+/// Put `value` at `table.key` unless the file already gives it there.
+fn put(
+    t: &mut toml::Table,
+    table: &str,
+    key: &str,
+    field: &'static str,
+    si_field: &'static str,
+    si_value: f64,
+    value: f64,
+) -> Result<(), SceneError> {
+    let sub = t
+        .entry(table.to_string())
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    let toml::Value::Table(sub) = sub else {
+        return Err(crate::field::wrong_type(
+            field_table(field),
+            sub,
+            "a table (the scene's own; [units] fills it)",
+        ));
+    };
+    if let Some(v) = sub.get(key) {
+        return Err(SceneError::Exclusive {
+            first: si_field,
+            first_value: si_value,
+            second: field,
+            second_value: v
+                .as_float()
+                .or(v.as_integer().map(|i| i as f64))
+                .unwrap_or(f64::NAN),
+        });
+    }
+    sub.insert(key.to_string(), toml::Value::Float(value));
+    Ok(())
+}
+
+fn field_table(field: &'static str) -> &'static str {
+    match field.split_once('.') {
+        Some(("drop", _)) => "drop",
+        Some(("membrane", _)) => "membrane",
+        Some(("surface", _)) => "surface",
+        _ => "gravity",
+    }
+}
+
+/// A number the file already gives at `table.key` (0 when absent or not a number).
+fn given(t: &toml::Table, table: &str, key: &str) -> f64 {
+    t.get(table)
+        .and_then(|s| s.as_table())
+        .and_then(|s| s.get(key))
+        .and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
+        .unwrap_or(0.0)
+}
+
+/// Take `[units]` out of a scene file's table and write the nondimensional
+/// fields it gives (a field the file also gives is refused as exclusive).
+pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneError> {
+    let Some(raw) = t.remove("units") else {
+        return Ok(None);
+    };
+    let toml::Value::Table(u) = &raw else {
+        return Err(crate::field::wrong_type(
+            "units",
+            &raw,
+            "a table [units] with r0_m and gamma_n_m",
+        ));
+    };
+    only_keys(u, "units.", &UNIT_KEYS, ALLOWED_UNITS)?;
+    let num =
+        |key: &str, field: &'static str, allowed: &'static str| get_f64(u, key, field, allowed);
+    let r0 = num("r0_m", "units.r0_m", ALLOWED_R0)?.ok_or(SceneError::Missing {
+        field: "units.r0_m",
+        hint: "allowed: the clamp radius in metres, e.g. r0_m = 0.005 (the length scale)",
+    })?;
+    let r0 = checked("units.r0_m", r0, ALLOWED_R0, |x| x > 0.0 && x <= 1e3)?;
+    let gamma = num("gamma_n_m", "units.gamma_n_m", ALLOWED_GAMMA)?.ok_or(SceneError::Missing {
+        field: "units.gamma_n_m",
+        hint: "allowed: the liquid-air tension in N/m, e.g. gamma_n_m = 0.072 (the tension scale)",
+    })?;
+    let gamma = checked("units.gamma_n_m", gamma, ALLOWED_GAMMA, |x| {
+        x > 0.0 && x <= 10.0
+    })?;
+    let rho = match num("rho_kg_m3", "units.rho_kg_m3", ALLOWED_RHO)? {
+        None => None,
+        Some(r) => Some(checked("units.rho_kg_m3", r, ALLOWED_RHO, |x| {
+            (0.0..=1e5).contains(&x)
+        })?),
+    };
+    let g = match num("g_m_s2", "units.g_m_s2", ALLOWED_G)? {
+        None => STANDARD_GRAVITY,
+        Some(g) => {
+            if rho.is_none() {
+                return Err(SceneError::Missing {
+                    field: "units.rho_kg_m3",
+                    hint: "units.g_m_s2 is given without the liquid density: add rho_kg_m3 \
+                           (kg/m^3) or leave g_m_s2 out",
+                });
+            }
+            checked("units.g_m_s2", g, ALLOWED_G, |x| (0.0..=1e3).contains(&x))?
+        }
+    };
+    let units = Units::new(r0, gamma, rho, g);
+    let mut converted = Vec::new();
+    let mut record = |field: &'static str, value: f64, from: String| {
+        converted.push(Converted { field, value, from });
+    };
+
+    if let (Some(rho), Some(w)) = (rho, units.omega2()) {
+        put(
+            t,
+            "gravity",
+            "omega2",
+            "gravity.omega2",
+            "units.rho_kg_m3",
+            rho,
+            w,
+        )?;
+        record(
+            "gravity.omega2",
+            w,
+            format!(
+                "rho g r0^2 / gamma = {} * {} * {}^2 / {}",
+                Num(rho),
+                Num(g),
+                Num(r0),
+                Num(gamma)
+            ),
+        );
+    }
+    if let Some(v) = num("volume_ul", "units.volume_ul", ALLOWED_VOLUME_UL)? {
+        let v = checked("units.volume_ul", v, ALLOWED_VOLUME_UL, |x| x > 0.0)?;
+        let nd = units.volume_from_ul(v);
+        put(t, "drop", "volume", "drop.volume", "units.volume_ul", v, nd)?;
+        record(
+            "drop.volume",
+            nd,
+            format!("V / r0^3 = {} uL / ({} m)^3", Num(v), Num(r0)),
+        );
+    }
+    for (key, si_field, nd_key, nd_field) in [
+        (
+            "gamma_sv_n_m",
+            "units.gamma_sv_n_m",
+            "gamma_sv",
+            "surface.gamma_sv",
+        ),
+        (
+            "gamma_sl_n_m",
+            "units.gamma_sl_n_m",
+            "gamma_sl",
+            "surface.gamma_sl",
+        ),
+    ] {
+        if let Some(x) = num(key, si_field, ALLOWED_GAMMA_S)? {
+            let x = checked(si_field, x, ALLOWED_GAMMA_S, |x| x >= 0.0)?;
+            let nd = units.tension_from_n_m(x);
+            put(t, "surface", nd_key, nd_field, si_field, x, nd)?;
+            record(
+                nd_field,
+                nd,
+                format!("{key} / gamma = {} / {}", Num(x), Num(gamma)),
+            );
+        }
+    }
+    let mu = num("mu_pa", "units.mu_pa", ALLOWED_MU)?;
+    let t0 = num("t0_m", "units.t0_m", ALLOWED_T0)?;
+    let lambda0 = num("lambda0", "units.lambda0", ALLOWED_LAMBDA0)?;
+    if let Some(tp) = num(
+        "pretension_n_m",
+        "units.pretension_n_m",
+        ALLOWED_PRETENSION_N_M,
+    )? {
+        let tp = checked("units.pretension_n_m", tp, ALLOWED_PRETENSION_N_M, |x| {
+            x > 0.0
+        })?;
+        if let Some(l) = lambda0 {
+            return Err(SceneError::Exclusive {
+                first: "units.pretension_n_m",
+                first_value: tp,
+                second: "units.lambda0",
+                second_value: l,
+            });
+        }
+        let nd = units.tension_from_n_m(tp);
+        put(
+            t,
+            "membrane",
+            "pretension",
+            "membrane.pretension",
+            "units.pretension_n_m",
+            tp,
+            nd,
+        )?;
+        record(
+            "membrane.pretension",
+            nd,
+            format!("T0 / gamma = {} / {}", Num(tp), Num(gamma)),
+        );
+    }
+    match (mu, t0) {
+        (None, None) => {
+            if lambda0.is_some() {
+                return Err(SceneError::Missing {
+                    field: "units.mu_pa",
+                    hint: "units.lambda0 needs the membrane's shear modulus mu_pa and \
+                           thickness t0_m (the pre-tension follows from (3.14))",
+                });
+            }
+        }
+        (Some(_), None) | (None, Some(_)) => {
+            return Err(SceneError::Missing {
+                field: if mu.is_none() {
+                    "units.mu_pa"
+                } else {
+                    "units.t0_m"
+                },
+                hint: "give both the shear modulus mu_pa (Pa) and the unstretched thickness \
+                       t0_m (m): alpha0 = mu t0 / gamma",
+            })
+        }
+        (Some(mu), Some(t0)) => {
+            let mu = checked("units.mu_pa", mu, ALLOWED_MU, |x| x > 0.0)?;
+            let t0 = checked("units.t0_m", t0, ALLOWED_T0, |x| x > 0.0)?;
+            let alpha0 = units.alpha0(mu, t0);
+            put(
+                t,
+                "membrane",
+                "alpha0",
+                "membrane.alpha0",
+                "units.mu_pa",
+                mu,
+                alpha0,
+            )?;
+            record(
+                "membrane.alpha0",
+                alpha0,
+                format!(
+                    "mu t0 / gamma = {} Pa * {} m / {}",
+                    Num(mu),
+                    Num(t0),
+                    Num(gamma)
+                ),
+            );
+            if let Some(l) = lambda0 {
+                let l = checked("units.lambda0", l, ALLOWED_LAMBDA0, |x| x >= 1.0)?;
+                let gsv = given(t, "surface", "gamma_sv");
+                let material = t
+                    .get("membrane")
+                    .and_then(|m| m.as_table())
+                    .map(|m| get_str(m, "material", "membrane.material", ""))
+                    .transpose()?
+                    .flatten()
+                    .unwrap_or("i2")
+                    .to_string();
+                let nd = pretension_from_prestretch(&material, alpha0, l, gsv)?;
+                put(
+                    t,
+                    "membrane",
+                    "pretension",
+                    "membrane.pretension",
+                    "units.lambda0",
+                    l,
+                    nd,
+                )?;
+                record(
+                    "membrane.pretension",
+                    nd,
+                    format!(
+                        "alpha0 lambda0^2 + 2 gamma_sv (3.14) = {} * {}^2 + 2 * {}",
+                        Num(alpha0),
+                        Num(l),
+                        Num(gsv)
+                    ),
+                );
+            }
+        }
+    }
+    Ok(Some(Conversion { units, converted }))
+}
+
+/// The total pre-tension T0 of a flat membrane pre-stretched by lambda0,
+/// by material: I2 (3.14), T0 = alpha0 lambda0^2 + 2 gamma_sv (ERRATA 6).
+fn pretension_from_prestretch(
+    material: &str,
+    alpha0: f64,
+    lambda0: f64,
+    gamma_sv: f64,
+) -> Result<f64, SceneError> {
+    match material {
+        "i2" => Ok(alpha0 * lambda0 * lambda0 + 2.0 * gamma_sv),
+        other => Err(crate::field::unknown_value(
+            "membrane.material",
+            other,
+            "a material whose pre-tension follows from units.lambda0: \"i2\" (3.14); \
+             otherwise give units.pretension_n_m",
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Scene;
+
+    const WATER: &str = r#"kind = "sessile"
+[units]
+r0_m = 0.005
+gamma_n_m = 0.072
+rho_kg_m3 = 997
+volume_ul = 5
+pretension_n_m = 0.1
+gamma_sv_n_m = 0.02
+gamma_sl_n_m = 0.04
+"#;
+
+    /// |a - b| in units in the last place of b.
+    fn ulps(a: f64, b: f64) -> f64 {
+        (a - b).abs() / (b.abs() * f64::EPSILON / 2.0).max(f64::MIN_POSITIVE)
+    }
+
+    #[test]
+    fn conversion_matches_the_formulas() {
+        let s = Scene::from_toml_str(WATER).unwrap();
+        let w = 997.0 * 9.81 * 0.005f64.powi(2) / 0.072;
+        assert!((s.gravity() - w).abs() <= 1e-15 * w);
+        assert!((s.volume() - 5e-9 / 0.005f64.powi(3)).abs() < 1e-15);
+        assert!((s.pretension() - 0.1 / 0.072).abs() < 1e-15);
+        assert!((s.gamma_sv() - 0.02 / 0.072).abs() < 1e-15);
+        assert!((s.gamma_sl() - 0.04 / 0.072).abs() < 1e-15);
+        let c = Conversion::from_toml_str(WATER).unwrap().unwrap();
+        assert_eq!(c.converted.len(), 5);
+        assert!(c.to_table().contains("gravity.omega2"));
+    }
+
+    #[test]
+    fn round_trip_si_nondim_si_within_one_ulp() {
+        // a deterministic spread of magnitudes (no RNG in the model crate)
+        let mut worst: f64 = 0.0;
+        for i in 0..2000 {
+            let x = 1.0 + (i as f64 * 0.618_033_988_75).fract();
+            let r0 = x * 10f64.powi(i % 7 - 5);
+            let gamma = 0.01 + x * 0.07;
+            let u = Units::new(r0, gamma, Some(1000.0), 9.81);
+            let v_ul = x * 10f64.powi(i % 5 - 2);
+            let t = x * 0.3;
+            worst = worst
+                .max(ulps(u.volume_ul(u.volume_from_ul(v_ul)), v_ul))
+                .max(ulps(u.tension_n_m(u.tension_from_n_m(t)), t))
+                .max(ulps(u.length_mm(u.length_from_mm(t)), t));
+        }
+        assert!(worst <= 1.0, "worst round trip {worst} ulp");
+        // exact where the scales are powers of two
+        let u = Units::new(0.5, 0.0625, None, 9.81);
+        for x in [0.1, 0.3, 1.7, 123.456] {
+            assert_eq!(u.tension_n_m(u.tension_from_n_m(x)), x);
+            assert_eq!(u.length_mm(u.length_from_mm(x)), x);
+        }
+    }
+
+    #[test]
+    fn scene_round_trip_through_results() {
+        let s = Scene::from_toml_str(WATER).unwrap();
+        let u = Conversion::from_toml_str(WATER).unwrap().unwrap().units;
+        assert!(ulps(u.volume_ul(s.volume()), 5.0) <= 1.0);
+        assert!(ulps(u.tension_n_m(s.pretension()), 0.1) <= 1.0);
+        assert!(ulps(u.tension_n_m(s.gamma_sv()), 0.02) <= 1.0);
+        let rho = s.gravity() * u.gamma_n_m / (u.g_m_s2 * u.r0_m * u.r0_m);
+        assert!(ulps(rho, 997.0) <= 4.0);
+    }
+
+    #[test]
+    fn prestretch_gives_the_pretension_by_3_14() {
+        let text = WATER.replace(
+            "pretension_n_m = 0.1\n",
+            "mu_pa = 3e5\nt0_m = 2e-5\nlambda0 = 1.2\n",
+        );
+        let s = Scene::from_toml_str(&text).unwrap();
+        let alpha0 = 3e5 * 2e-5 / 0.072;
+        assert!((s.material().alpha0().unwrap() - alpha0).abs() < 1e-12 * alpha0);
+        let t0 = alpha0 * 1.44 + 2.0 * 0.02 / 0.072;
+        assert!((s.pretension() - t0).abs() < 1e-12 * t0);
+    }
+
+    #[test]
+    fn bad_units_are_typed_errors_naming_the_field() {
+        let cases = [
+            ("r0_m = 0.005", "r0_m = 0.005\nradius = 1", "units.radius"),
+            ("r0_m = 0.005\n", "", "units.r0_m"),
+            ("r0_m = 0.005", "r0_m = -1", "units.r0_m"),
+            ("gamma_n_m = 0.072", "gamma_n_m = \"x\"", "units.gamma_n_m"),
+            ("volume_ul = 5", "volume_ul = 0", "units.volume_ul"),
+            (
+                "pretension_n_m = 0.1",
+                "pretension_n_m = 0.1\nlambda0 = 2",
+                "exclusive",
+            ),
+            ("pretension_n_m = 0.1", "mu_pa = 1e5", "units.t0_m"),
+            ("rho_kg_m3 = 997", "rho_kg_m3 = nan", "units.rho_kg_m3"),
+            ("rho_kg_m3 = 997\n", "g_m_s2 = 9.8\n", "units.rho_kg_m3"),
+        ];
+        for (from, to, needle) in cases {
+            let text = WATER.replace(from, to);
+            let e = Scene::from_toml_str(&text).unwrap_err().to_string();
+            assert!(e.to_lowercase().contains(needle), "{to}: {e}");
+            assert!(!e.contains('\n'), "{e}");
+        }
+        // an SI value and its nondimensional field together
+        let e = Scene::from_toml_str(&format!("{WATER}[drop]\nvolume = 0.04\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("units.volume_ul") && e.contains("drop.volume"),
+            "{e}"
+        );
+    }
+}
