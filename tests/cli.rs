@@ -378,6 +378,7 @@ fn verify_passes_on_every_shipped_scene_with_an_equilibrium() {
     let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(data(""))
         .unwrap()
         .chain(std::fs::read_dir(data("hard")).unwrap())
+        .chain(std::fs::read_dir(data("si")).unwrap())
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();

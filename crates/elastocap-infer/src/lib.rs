@@ -16,6 +16,11 @@
 //!
 //! docs/inverse.md describes the method and the file format.
 
+// Dense loops index several arrays with one counter.
+#![allow(clippy::needless_range_loop)]
+// `!(x > 0.0)` on purpose: a NaN fails the check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod covariance;
 pub mod free;
 pub mod identifiability;

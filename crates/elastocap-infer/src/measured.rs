@@ -378,7 +378,7 @@ fn experiment(number: usize, v: &toml::Value, dir: &Path) -> Result<Experiment, 
                 e.overrides.push(Override::Kind(kind));
             }
             "elements" => match v.as_integer() {
-                Some(n) if n >= 24 && n <= 1_000_000 => {
+                Some(n) if (24..=1_000_000).contains(&n) => {
                     e.overrides.push(Override::Elements(n as usize))
                 }
                 _ => {

@@ -132,7 +132,7 @@ impl InferReport {
                 };
                 Some(SiValue {
                     value: f(x[k]),
-                    std_error: se.map(|s| f(s)),
+                    std_error: se.map(&f),
                     unit,
                 })
             });

@@ -57,6 +57,19 @@ pub fn run(scene: &Scene, units: Option<&Conversion>, args: &Args) -> ExitCode {
     }
 }
 
+/// The plot label of a measured quantity.
+fn symbol(kind: &RowKind) -> &'static str {
+    match kind {
+        RowKind::Quantity(Observable::ThetaD) => "θ_d",
+        RowKind::Quantity(Observable::ThetaWm) => "θ_{wm}",
+        RowKind::Quantity(Observable::ThetaDm) => "θ_{dm}",
+        RowKind::Quantity(Observable::ContactRadius) => "a",
+        RowKind::Quantity(Observable::ApexHeight) => "z_{apex}",
+        RowKind::Quantity(Observable::CentreDeflection) => "z_{centre}",
+        RowKind::ProfilePoint(..) => "profile",
+    }
+}
+
 fn markers(shape: MarkerShape, filled: bool) -> Style {
     Style {
         width: 0.0,
@@ -152,7 +165,7 @@ pub fn plot(inf: &Inference, path: &Path) -> Result<(), String> {
             ax.annotations.push(
                 elastocap_plot::Annotation::new(
                     [x, r.measured],
-                    format!("{}: {}", r.experiment + 1, r.label()),
+                    format!("{}: {}", r.experiment + 1, symbol(&r.kind)),
                 )
                 .auto_placed(),
             );
@@ -167,6 +180,39 @@ pub fn plot(inf: &Inference, path: &Path) -> Result<(), String> {
         ax.x_range = Some([0.3, idx.len() as f64 + 0.7]);
         panels.push(ax);
     }
+    // every measurement's normalized residual, with the +-1 sd band
+    let mut ax = Axes::new("measurement", "(fitted − measured) / sd");
+    let pts: Vec<[f64; 2]> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| matches!(r.kind, RowKind::Quantity(_)))
+        .enumerate()
+        .map(|(n, (i, _))| [n as f64 + 1.0, state.r[i]])
+        .collect();
+    for (n, (i, r)) in rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| matches!(r.kind, RowKind::Quantity(_)))
+        .enumerate()
+    {
+        ax.annotations.push(
+            elastocap_plot::Annotation::new(
+                [n as f64 + 1.0, state.r[i]],
+                format!("{}: {}", r.experiment + 1, symbol(&r.kind)),
+            )
+            .auto_placed(),
+        );
+    }
+    let count = pts.len();
+    ax.curves.push(
+        Curve::new("normalized residual", pts).with_style(markers(MarkerShape::Circle, true)),
+    );
+    for y in [-1.0, 0.0, 1.0] {
+        ax.ref_lines
+            .push(elastocap_plot::RefLine::horizontal(y, ""));
+    }
+    ax.x_range = Some([0.3, count as f64 + 0.7]);
+    panels.push(ax);
     let cols = panels.len().max(1);
     let fig = Figure::grid(panels, 1, cols, [700 * cols as u32, 600]);
     elastocap_plot::render(&fig, path).map_err(|e| e.to_string())
