@@ -4,8 +4,10 @@
 
 pub mod compare;
 pub mod family;
+pub mod figures;
 pub mod infer;
 pub mod load;
 pub mod output;
 pub mod solve;
+pub mod sweep;
 pub mod work_precision;
