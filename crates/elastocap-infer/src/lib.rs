@@ -12,7 +12,8 @@
 //! - [`free`]: the unknowns, the experiments' scenes, the constraints;
 //! - [`residuals`], [`jacobian`], [`profile_fit`]: the model and its derivatives;
 //! - [`step`], [`lm`]: the QP step and the outer loop;
-//! - [`covariance`], [`identifiability`], [`report`]: what the data determine.
+//! - [`covariance`], [`identifiability`], [`report`]: what the data determine;
+//! - [`discretization`]: the estimates' discretization error and its check.
 //!
 //! docs/inverse.md describes the method and the file format.
 
@@ -22,6 +23,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod covariance;
+pub mod discretization;
 pub mod free;
 pub mod identifiability;
 pub mod jacobian;
@@ -77,7 +79,56 @@ pub fn infer(
     let t0 = Instant::now();
     let setup = free::Setup::new(scene, measured)?;
     let mut model = Model::new(setup, measured);
-    let fit = lm::fit(&mut model, options);
-    let report = InferReport::new(&model, &fit, units, t0.elapsed().as_secs_f64());
+    let mut fit = lm::fit(&mut model, options);
+    let disc = discretization_check(&model, &mut fit);
+    let report = InferReport::new(&model, &fit, disc, units, t0.elapsed().as_secs_f64());
     Ok(Inference { report, model, fit })
+}
+
+/// The estimates' discretization error of a converged fit; a fit whose
+/// estimates the mesh biases by more than
+/// [`discretization::MAX_BIAS`] standard errors (or whose error cannot be
+/// estimated) is not converged.
+fn discretization_check(model: &Model, fit: &mut Fit) -> Option<discretization::Discretization> {
+    if fit.status != FitStatus::Converged {
+        return None;
+    }
+    let (Some(state), Some(j)) = (&fit.state, &fit.jacobian) else {
+        return None;
+    };
+    let active: Vec<Vec<(usize, f64)>> = fit.active.iter().map(|(c, _)| c.coeffs.clone()).collect();
+    let Some(cov) = covariance::covariance(j, &active) else {
+        fit.status = FitStatus::MeshTooCoarse {
+            reason: "the covariance at the solution is singular, so the estimates' \
+                     discretization error cannot be propagated"
+                .into(),
+        };
+        return None;
+    };
+    match discretization::estimate(model, state, j, &cov) {
+        Err(reason) => {
+            fit.status = FitStatus::MeshTooCoarse {
+                reason: format!("the estimates' discretization error: {reason}"),
+            };
+            None
+        }
+        Ok(d) => {
+            if d.worst_bias > discretization::MAX_BIAS {
+                fit.status = FitStatus::MeshTooCoarse {
+                    reason: format!(
+                        "the discretization error of {} is {:.2} of its standard error \
+                         (limit {}; {}): the mesh biases the estimate more than the data's \
+                         noise allows; raise mesh.elements (or the experiments' elements) to \
+                         about {}",
+                        d.worst,
+                        d.worst_bias,
+                        discretization::MAX_BIAS,
+                        d.method,
+                        d.elements_needed
+                    ),
+                };
+            }
+            Some(d)
+        }
+    }
 }

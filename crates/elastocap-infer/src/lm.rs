@@ -36,6 +36,12 @@ pub enum FitStatus {
         reason: String,
     },
     Unidentifiable(Unidentifiable),
+    /// converged, but an estimate's discretization error exceeds
+    /// [`crate::discretization::MAX_BIAS`] of its standard error, or the
+    /// error could not be estimated
+    MeshTooCoarse {
+        reason: String,
+    },
 }
 
 impl FitStatus {
@@ -47,6 +53,7 @@ impl FitStatus {
             FitStatus::ForwardSolveFailed { .. } => "forward solve failed",
             FitStatus::StepFailed { .. } => "step failed",
             FitStatus::Unidentifiable(_) => "unidentifiable",
+            FitStatus::MeshTooCoarse { .. } => "mesh too coarse",
         }
     }
     /// One line saying why the fit did not converge (`None` when it did).
@@ -64,6 +71,7 @@ impl FitStatus {
             )),
             FitStatus::StepFailed { reason } => Some(reason.clone()),
             FitStatus::Unidentifiable(u) => Some(u.message.clone()),
+            FitStatus::MeshTooCoarse { reason } => Some(reason.clone()),
         }
     }
 }

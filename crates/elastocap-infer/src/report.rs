@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use crate::covariance::covariance;
+use crate::discretization::Discretization;
 use crate::lm::Fit;
 use crate::residuals::{Model, RowKind};
 
@@ -19,6 +20,10 @@ pub struct Estimate {
     pub std_error: Option<f64>,
     /// std_error sqrt(max(chi2_reduced, 1))
     pub std_error_scaled: Option<f64>,
+    /// how far the estimate lies from the one on the exact (continuum)
+    /// model: Richardson over coarser meshes (`discretization`); `null`
+    /// when the fit did not converge
+    pub discretization_error: Option<f64>,
     /// an active constraint holds this parameter (at a bound)
     pub at_bound: bool,
     pub start: f64,
@@ -31,6 +36,7 @@ pub struct Estimate {
 pub struct SiValue {
     pub value: f64,
     pub std_error: Option<f64>,
+    pub discretization_error: Option<f64>,
     pub unit: &'static str,
 }
 
@@ -68,6 +74,8 @@ pub struct InferReport {
     /// correlation[a][b] of the estimates (free subspace)
     pub correlation: BTreeMap<String, BTreeMap<String, f64>>,
     pub chi2: Option<f64>,
+    /// the estimates' discretization errors and how they were made
+    pub discretization: Option<Discretization>,
     /// chi^2 / (data - free parameters); `null` without degrees of freedom
     pub chi2_reduced: Option<f64>,
     pub degrees_of_freedom: i64,
@@ -89,6 +97,7 @@ impl InferReport {
     pub fn new(
         model: &Model,
         fit: &Fit,
+        discretization: Option<Discretization>,
         units: Option<&elastocap_model::units::Units>,
         time_s: f64,
     ) -> InferReport {
@@ -123,6 +132,9 @@ impl InferReport {
                 .iter()
                 .any(|(c, _)| c.coeffs.iter().any(|&(i, _)| i == k));
             let se = cov.as_ref().and_then(|c| c.std_error[k]);
+            let de = discretization
+                .as_ref()
+                .and_then(|d| d.errors.get(&u.name).copied());
             let si = units.and_then(|un| {
                 use elastocap_model::Parameter::*;
                 let (f, unit): (Box<dyn Fn(f64) -> f64>, &'static str) = match u.parameter {
@@ -133,6 +145,7 @@ impl InferReport {
                 Some(SiValue {
                     value: f(x[k]),
                     std_error: se.map(&f),
+                    discretization_error: de.map(&f),
                     unit,
                 })
             });
@@ -142,6 +155,7 @@ impl InferReport {
                     value: x[k],
                     std_error: se,
                     std_error_scaled: se.map(|s| s * inflate),
+                    discretization_error: de,
                     at_bound,
                     start: u.start,
                     si,
@@ -180,6 +194,7 @@ impl InferReport {
             estimates,
             correlation,
             chi2,
+            discretization,
             chi2_reduced,
             degrees_of_freedom: dof,
             residuals,
@@ -208,28 +223,44 @@ impl InferReport {
         if let Some(m) = &self.message {
             s.push_str(&format!("message                    {m}\n"));
         }
+        let num = |x: Option<f64>| x.map_or("-".to_string(), |x| format!("{x:.2e}"));
         s.push_str(&format!(
-            "{:<28} {:>16} {:>12} {:>9}  start\n",
-            "parameter", "estimate", "std error", "at bound"
+            "{:<28} {:>16} {:>12} {:>12} {:>9}  start\n",
+            "parameter", "estimate", "std error", "discr. error", "at bound"
         ));
         for (name, e) in &self.estimates {
             s.push_str(&format!(
-                "{:<28} {:>16.8} {:>12} {:>9}  {:.6}\n",
+                "{:<28} {:>16.8} {:>12} {:>12} {:>9}  {:.6}\n",
                 name,
                 e.value,
-                e.std_error.map_or("-".to_string(), |x| format!("{x:.2e}")),
+                num(e.std_error),
+                num(e.discretization_error),
                 if e.at_bound { "yes" } else { "no" },
                 e.start
             ));
             if let Some(si) = &e.si {
                 s.push_str(&format!(
-                    "{:<28} {:>16.8e} {:>12} {}\n",
+                    "{:<28} {:>16.8e} {:>12} {:>12} {}\n",
                     "",
                     si.value,
-                    si.std_error.map_or("-".to_string(), |x| format!("{x:.2e}")),
+                    num(si.std_error),
+                    num(si.discretization_error),
                     si.unit
                 ));
             }
+        }
+        if let Some(d) = &self.discretization {
+            s.push_str(&format!(
+                "discretization             {}, {}; worst {} at {:.3} std errors\n",
+                d.method,
+                if d.asymptotic {
+                    "order 2 observed"
+                } else {
+                    "not asymptotic (conservative estimate)"
+                },
+                d.worst,
+                d.worst_bias
+            ));
         }
         if self.correlation.len() > 1 {
             s.push_str("correlation\n");

@@ -102,8 +102,9 @@ pub struct Model {
     pub solves: usize,
 }
 
-/// The solver settings of a fit: no error estimate on every iterate (the
-/// final state is re-solved with one).
+/// The solver settings of a fit: no error estimate of the forward solves
+/// (the estimates' own discretization error is made from coarser meshes at
+/// the solution, discretization.rs).
 pub fn settings() -> Settings {
     Settings::default().with_error_estimate(false)
 }
@@ -121,12 +122,17 @@ pub fn polylines(sol: &Solution) -> Polylines {
 
 impl Model {
     pub fn new(setup: Setup, measured: &Measured) -> Model {
+        Model::with_rows(setup, rows(measured))
+    }
+
+    /// The model of `setup` with the residual rows `rows` (fresh solvers).
+    pub fn with_rows(setup: Setup, rows: Vec<Row>) -> Model {
         let solvers = (0..setup.scenes.len())
             .map(|_| Solver::new(settings()).expect("valid settings"))
             .collect();
         Model {
             setup,
-            rows: rows(measured),
+            rows,
             solvers,
             solves: 0,
         }

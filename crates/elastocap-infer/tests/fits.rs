@@ -1,13 +1,15 @@
 //! Inverse fits on synthetic data made by the forward solver: recovery
 //! within the standard errors (seeded noise), the two-pre-tension
 //! protocol, an active bound handled by the QP, a profile fit, the
-//! refusal of an unidentifiable set-up, and the Jacobian against central
-//! differences of re-solves. Coarse meshes (150–200 elements): the data
+//! refusal of an unidentifiable set-up, the Jacobian against central
+//! differences of re-solves, and the estimates' discretization error
+//! against the bias of a coarse mesh. Coarse meshes (150–200 elements): the data
 //! are made on the same mesh, so the discretization error cancels.
 
 use std::path::Path;
 
 use elastocap_fe::{Settings, Solver};
+use elastocap_infer::discretization::MAX_BIAS;
 use elastocap_infer::free::Setup;
 use elastocap_infer::{infer, FitOptions, FitStatus, Measured, Model};
 use elastocap_model::{Parameter, Scene};
@@ -418,4 +420,78 @@ fn the_jacobian_matches_central_differences_of_re_solves() {
         }
     }
     println!("worst scaled Jacobian error {worst:.3}");
+}
+
+/// The protocol's measured file with angle sd `sd_angle` and radius sd `sd_radius`.
+fn protocol_text(p: &Protocol, sd_angle: f64, sd_radius: f64) -> String {
+    format!(
+        "[[experiment]]\npretension = 20.0\ntheta_d_deg = [{}, {sd_angle}]\n\
+         [[experiment]]\npretension = 1.5\ntheta_d_deg = [{}, {sd_angle}]\n\
+         theta_wm_deg = [{}, {sd_angle}]\ncontact_radius = [{}, {sd_radius}]\n[free]\n\
+         {FREE_ENERGIES}\n",
+        p.high.theta_d_deg, p.low.theta_d_deg, p.low.theta_wm_deg, p.low.contact_radius
+    )
+}
+
+#[test]
+fn the_estimates_discretization_error_predicts_the_mesh_bias() {
+    // exact data from a fine mesh (960 elements: its own error is 1/64 of
+    // the fit's at 120), fitted on coarse ones
+    let truth = scene(0.5, 0.25).with_elements(960).unwrap();
+    let p = Protocol::new(&truth);
+    let start = scene(0.4, 0.3).with_elements(120).unwrap();
+    let measured = |scale: f64| {
+        let text = protocol_text(&p, SD_ANGLE * scale, SD_RADIUS * scale);
+        Measured::from_toml_str(&text, Path::new(".")).unwrap()
+    };
+    let truths = [("surface.gamma_sv", 0.5), ("surface.gamma_sl", 0.25)];
+    // 120/60/30 elements: pre-asymptotic, the conservative estimate bounds the bias
+    let r = infer(&start, &measured(1.0), None, &FitOptions::default())
+        .unwrap()
+        .report;
+    println!("{}", r.to_table());
+    assert_eq!(r.status, "converged", "{:?}", r.message);
+    for (k, t) in truths {
+        let e = &r.estimates[k];
+        let (actual, est) = ((e.value - t).abs(), e.discretization_error.unwrap());
+        println!("{k}: mesh bias {actual:.3e}, estimated {est:.3e}");
+        assert!(
+            actual <= est && est <= 5.0 * actual,
+            "{k}: {actual} vs {est}"
+        );
+    }
+    // the same data with 50x smaller sd: the bias now exceeds MAX_BIAS std
+    // errors, and the fit says so instead of reporting converged
+    let tight = measured(1.0 / 50.0);
+    let r = infer(&start, &tight, None, &FitOptions::default())
+        .unwrap()
+        .report;
+    println!("{}", r.to_table());
+    assert_eq!(r.status, "mesh too coarse");
+    let d = r.discretization.as_ref().unwrap();
+    assert!(d.worst_bias > MAX_BIAS && d.elements_needed > 120);
+    let msg = r.message.as_deref().unwrap();
+    assert!(
+        msg.contains("raise mesh.elements") && msg.contains(&d.elements_needed.to_string()),
+        "{msg}"
+    );
+    // on the suggested mesh the check passes, in the asymptotic range, and
+    // the estimated error matches the bias against the fine data
+    let finer = start.with_elements(d.elements_needed).unwrap();
+    let r = infer(&finer, &tight, None, &FitOptions::default())
+        .unwrap()
+        .report;
+    println!("{}", r.to_table());
+    assert_eq!(r.status, "converged", "{:?}", r.message);
+    let d = r.discretization.as_ref().unwrap();
+    assert!(d.asymptotic && d.worst_bias <= MAX_BIAS, "{d:?}");
+    for (k, t) in truths {
+        let e = &r.estimates[k];
+        let (actual, est) = ((e.value - t).abs(), e.discretization_error.unwrap());
+        println!("{k}: mesh bias {actual:.3e}, estimated {est:.3e}");
+        assert!(
+            actual <= 2.0 * est && est <= 2.0 * actual,
+            "{k}: {actual} vs {est}"
+        );
+    }
 }
