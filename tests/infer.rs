@@ -209,3 +209,51 @@ fn solve_prints_the_si_conversion_and_si_results() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("units.volume_ml"));
 }
+
+#[test]
+fn an_si_scene_is_fitted_from_si_measurements_with_si_estimates() {
+    let out = elastocap()
+        .args(["infer", &data("scenes/si/water-pdms.toml"), "--measured"])
+        .arg(data("measured/water-pdms-si.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "converged");
+    // the data were made with gamma_sv = 0.022 N/m, gamma_sl = 0.0475 N/m
+    for (k, truth) in [("surface.gamma_sv", 0.022), ("surface.gamma_sl", 0.0475)] {
+        let e = &v["estimates"][k];
+        let si = &e["si"];
+        assert_eq!(si["unit"], "N/m");
+        let (x, se) = (
+            si["value"].as_f64().unwrap(),
+            si["std_error"].as_f64().unwrap(),
+        );
+        assert!((x - truth).abs() < 3.0 * se, "{k}: {x} +- {se}");
+        // SI and nondimensional agree through gamma = 0.072 N/m
+        assert!((x - 0.072 * e["value"].as_f64().unwrap()).abs() < 1e-15);
+        let de = e["discretization_error"].as_f64().unwrap();
+        assert!(
+            de > 0.0 && de < 0.2 * e["std_error"].as_f64().unwrap(),
+            "{de}"
+        );
+    }
+    // contact_radius_mm = [1.270, 0.005] with r0 = 5 mm: 0.254 by r0
+    let a = v["residuals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["quantity"] == "contact_radius")
+        .unwrap();
+    assert!((a["measured"].as_f64().unwrap() - 0.254).abs() < 1e-15);
+    assert!((a["sd"].as_f64().unwrap() - 0.001).abs() < 1e-15);
+    assert!(v["discretization"]["method"]
+        .as_str()
+        .unwrap()
+        .starts_with("richardson 400/200/100"));
+}

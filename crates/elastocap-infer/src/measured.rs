@@ -17,6 +17,7 @@
 use std::path::{Path, PathBuf};
 
 use elastocap_model::error::Num;
+use elastocap_model::units::Units;
 use elastocap_model::{Kind, Parameter};
 use thiserror::Error;
 
@@ -185,7 +186,9 @@ pub enum MeasuredError {
 const ALLOWED_TOP: &str = "[[experiment]] (one per drop) and [free]";
 const ALLOWED_EXPERIMENT: &str = "name, kind, volume, pretension, gamma_sv, gamma_sl, \
      young_angle_deg, omega2, elements, theta_d_deg, theta_wm_deg, theta_dm_deg, \
-     contact_radius, apex_height, centre_deflection, profile, profile_sd";
+     contact_radius, apex_height, centre_deflection, profile, profile_sd; with a scene's \
+     [units] also volume_ul, pretension_n_m, gamma_sv_n_m, gamma_sl_n_m, contact_radius_mm, \
+     apex_height_mm, centre_deflection_mm, profile_sd_mm";
 const ALLOWED_FREE: &str = "drop.volume, membrane.pretension, surface.gamma_sv, \
      surface.gamma_sl, surface.young_angle_deg, gravity.omega2, each optionally with \
      [k] for experiment k's own value, = [] or [min, max]";
@@ -248,13 +251,29 @@ fn read_text(path: &Path) -> Result<String, MeasuredError> {
 impl Measured {
     /// Read a measured file; a profile's path is relative to the file.
     pub fn from_file(path: &Path) -> Result<Measured, MeasuredError> {
+        Measured::from_file_in(path, None)
+    }
+
+    /// Read a measured file for a scene with `[units]`: its SI keys
+    /// (`contact_radius_mm`, `volume_ul`, a profile in mm, ...) are
+    /// converted by the scene's scales.
+    pub fn from_file_in(path: &Path, units: Option<&Units>) -> Result<Measured, MeasuredError> {
         let text = read_text(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        Measured::from_toml_str(&text, dir)
+        Measured::from_toml_str_in(&text, dir, units)
     }
 
     /// Parse a measured file's text; profile paths relative to `dir`.
     pub fn from_toml_str(text: &str, dir: &Path) -> Result<Measured, MeasuredError> {
+        Measured::from_toml_str_in(text, dir, None)
+    }
+
+    /// Parse a measured file's text with the scene's SI scales (if any).
+    pub fn from_toml_str_in(
+        text: &str,
+        dir: &Path,
+        units: Option<&Units>,
+    ) -> Result<Measured, MeasuredError> {
         let t: toml::Table = text
             .parse()
             .map_err(|e: toml::de::Error| MeasuredError::Parse {
@@ -296,7 +315,7 @@ impl Measured {
         let experiments = experiments
             .iter()
             .enumerate()
-            .map(|(i, e)| experiment(i + 1, e, dir))
+            .map(|(i, e)| experiment(i + 1, e, dir, units))
             .collect::<Result<Vec<_>, _>>()?;
         let free = match t.get("free") {
             None => {
@@ -327,7 +346,47 @@ impl Measured {
     }
 }
 
-fn experiment(number: usize, v: &toml::Value, dir: &Path) -> Result<Experiment, MeasuredError> {
+/// The SI keys of an experiment: (key, nondimensional key, what it is).
+#[derive(Clone, Copy)]
+enum Si {
+    /// a length measurement in mm
+    Length(Observable),
+    /// a scene field in its SI unit
+    Field(Parameter),
+    /// the profile's sd in mm
+    ProfileSd,
+}
+
+fn si_key(k: &str) -> Option<Si> {
+    Some(match k {
+        "contact_radius_mm" => Si::Length(Observable::ContactRadius),
+        "apex_height_mm" => Si::Length(Observable::ApexHeight),
+        "centre_deflection_mm" => Si::Length(Observable::CentreDeflection),
+        "volume_ul" => Si::Field(Parameter::Volume),
+        "pretension_n_m" => Si::Field(Parameter::Pretension),
+        "gamma_sv_n_m" => Si::Field(Parameter::GammaSv),
+        "gamma_sl_n_m" => Si::Field(Parameter::GammaSl),
+        "profile_sd_mm" => Si::ProfileSd,
+        _ => return None,
+    })
+}
+
+/// An SI key without a scene's `[units]`.
+fn needs_units(field: String) -> MeasuredError {
+    MeasuredError::Invalid {
+        field,
+        message: "an SI value needs a scene with a [units] table (r0_m, gamma_n_m); give the \
+                  nondimensional key (without the unit suffix) or add [units] to the scene"
+            .into(),
+    }
+}
+
+fn experiment(
+    number: usize,
+    v: &toml::Value,
+    dir: &Path,
+    units: Option<&Units>,
+) -> Result<Experiment, MeasuredError> {
     let prefix = format!("experiment[{number}]");
     let toml::Value::Table(t) = v else {
         return Err(MeasuredError::WrongType {
@@ -349,7 +408,42 @@ fn experiment(number: usize, v: &toml::Value, dir: &Path) -> Result<Experiment, 
     for (k, v) in t {
         let f = field(k);
         if let Some(o) = Observable::ALL.iter().find(|o| o.key() == k) {
-            e.measurements.push(measurement(&f, *o, v)?);
+            e.measurements.push(measurement(&f, *o, v, 1.0)?);
+            continue;
+        }
+        if let Some(si) = si_key(k) {
+            let Some(u) = units else {
+                return Err(needs_units(f));
+            };
+            // lengths by r0 (mm -> r0 units), tensions by gamma, volumes by r0^3
+            let mm = u.length_from_mm(1.0);
+            match si {
+                Si::Length(o) => e.measurements.push(measurement(&f, o, v, mm)?),
+                Si::Field(p) => {
+                    let x = num(&f, v, "a number (the scene field's value in SI)")?;
+                    let nd = match p {
+                        Parameter::Volume => u.volume_from_ul(x),
+                        _ => u.tension_from_n_m(x),
+                    };
+                    e.overrides.push(Override::Parameter(p, nd));
+                }
+                Si::ProfileSd => {
+                    let sd = num(&f, v, "a standard deviation > 0 of the profile points (mm)")?;
+                    if !(sd > 0.0) {
+                        return Err(MeasuredError::OutOfRange {
+                            field: f,
+                            value: sd,
+                            allowed: "a standard deviation > 0 of the profile points (mm)",
+                        });
+                    }
+                    if profile_sd.replace(sd * mm).is_some() {
+                        return Err(MeasuredError::Invalid {
+                            field: f,
+                            message: "profile_sd and profile_sd_mm are one number; give one".into(),
+                        });
+                    }
+                }
+            }
             continue;
         }
         match k.as_str() {
@@ -412,7 +506,12 @@ fn experiment(number: usize, v: &toml::Value, dir: &Path) -> Result<Experiment, 
                         allowed: "a standard deviation > 0 of the profile points (by r0)",
                     });
                 }
-                profile_sd = Some(sd);
+                if profile_sd.replace(sd).is_some() {
+                    return Err(MeasuredError::Invalid {
+                        field: f,
+                        message: "profile_sd and profile_sd_mm are one number; give one".into(),
+                    });
+                }
             }
             other => {
                 let p = Parameter::ALL
@@ -453,7 +552,7 @@ fn experiment(number: usize, v: &toml::Value, dir: &Path) -> Result<Experiment, 
         (Some(file), Some(sd)) => {
             let path = dir.join(&file);
             e.profile = Some(MeasuredProfile {
-                points: read_profile(&path)?,
+                points: read_profile(&path, units)?,
                 path,
                 sd,
             });
@@ -469,7 +568,14 @@ fn experiment(number: usize, v: &toml::Value, dir: &Path) -> Result<Experiment, 
     Ok(e)
 }
 
-fn measurement(field: &str, o: Observable, v: &toml::Value) -> Result<Measurement, MeasuredError> {
+/// A `[value, sd]` measurement, both multiplied by `scale` (an SI length
+/// into r0 units; 1 otherwise) before the range check.
+fn measurement(
+    field: &str,
+    o: Observable,
+    v: &toml::Value,
+    scale: f64,
+) -> Result<Measurement, MeasuredError> {
     let wrong = || MeasuredError::WrongType {
         field: field.to_string(),
         value: show(v),
@@ -481,8 +587,8 @@ fn measurement(field: &str, o: Observable, v: &toml::Value) -> Result<Measuremen
     if a.len() != 2 {
         return Err(wrong());
     }
-    let value = num(field, &a[0], ALLOWED_MEASUREMENT)?;
-    let sd = num(&format!("{field} sd"), &a[1], ALLOWED_MEASUREMENT)?;
+    let value = num(field, &a[0], ALLOWED_MEASUREMENT)? * scale;
+    let sd = num(&format!("{field} sd"), &a[1], ALLOWED_MEASUREMENT)? * scale;
     let (allowed, ok) = o.allowed();
     if !ok(value) {
         return Err(MeasuredError::OutOfRange {
@@ -606,9 +712,13 @@ fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredEr
     Ok(out)
 }
 
-/// A measured profile: CSV with a header naming columns `r` and `z` and
-/// optionally `part` (drop / membrane, or the solver's wet / dry).
-pub fn read_profile(path: &Path) -> Result<Vec<ProfilePoint>, MeasuredError> {
+/// A measured profile: CSV with a header naming columns `r` and `z` (by
+/// r0; or `r_mm` and `z_mm` with a scene's `[units]`) and optionally `part`
+/// (drop / membrane, or the solver's wet / dry).
+pub fn read_profile(
+    path: &Path,
+    units: Option<&Units>,
+) -> Result<Vec<ProfilePoint>, MeasuredError> {
     let text = read_text(path)?;
     let err = |line: usize, message: String| MeasuredError::Profile {
         path: path.display().to_string(),
@@ -627,11 +737,28 @@ pub fn read_profile(path: &Path) -> Result<Vec<ProfilePoint>, MeasuredError> {
     };
     let cols: Vec<&str> = header.split(',').map(|c| c.trim()).collect();
     let col = |name: &str| cols.iter().position(|c| c.eq_ignore_ascii_case(name));
-    let (Some(ir), Some(iz)) = (col("r"), col("z")) else {
-        return Err(err(
-            hl + 1,
-            format!("header `{header}` lacks columns r and z; allowed: r,z or part,r,z"),
-        ));
+    let (ir, iz, scale) = match (col("r"), col("z"), col("r_mm"), col("z_mm")) {
+        (Some(ir), Some(iz), None, None) => (ir, iz, 1.0),
+        (None, None, Some(ir), Some(iz)) => match units {
+            Some(u) => (ir, iz, u.length_from_mm(1.0)),
+            None => {
+                return Err(err(
+                    hl + 1,
+                    "columns r_mm, z_mm need a scene with a [units] table (r0_m); give r, z \
+                     by r0 or add [units] to the scene"
+                        .into(),
+                ))
+            }
+        },
+        _ => {
+            return Err(err(
+                hl + 1,
+                format!(
+                    "header `{header}` lacks columns r and z; allowed: r,z or part,r,z (by r0), \
+                     or r_mm,z_mm with a scene's [units]"
+                ),
+            ))
+        }
     };
     let ip = col("part");
     let mut out = Vec::new();
@@ -643,7 +770,7 @@ pub fn read_profile(path: &Path) -> Result<Vec<ProfilePoint>, MeasuredError> {
                 .filter(|x| x.is_finite())
                 .ok_or_else(|| err(i + 1, format!("{what} is not a finite number in `{l}`")))
         };
-        let (r, z) = (num(ir, "r")?, num(iz, "z")?);
+        let (r, z) = (num(ir, "r")? * scale, num(iz, "z")? * scale);
         if !(0.0..=1.0).contains(&r) {
             return Err(err(
                 i + 1,
@@ -777,5 +904,78 @@ contact_radius = [0.321, 0.002]
             assert!(!e.contains('\n'), "{e}");
         }
         assert!(err("[free]\n\"surface.gamma_sv\" = []\n").contains("experiment"));
+    }
+
+    #[test]
+    fn si_keys_are_converted_by_the_scene_units() {
+        let u = Units::new(0.005, 0.072, Some(997.0), 9.81);
+        let text = "[[experiment]]\nvolume_ul = 5\npretension_n_m = 0.08\n\
+                    gamma_sv_n_m = 0.018\ncontact_radius_mm = [1.27, 0.005]\n\
+                    apex_height_mm = [0.95, 0.01]\n[free]\n\"surface.gamma_sl\" = []\n";
+        let m = Measured::from_toml_str_in(text, Path::new("."), Some(&u)).unwrap();
+        let e = &m.experiments[0];
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-15 * b.abs().max(1.0);
+        let over = |p: Parameter| {
+            e.overrides
+                .iter()
+                .find_map(|o| match *o {
+                    Override::Parameter(q, v) if q == p => Some(v),
+                    _ => None,
+                })
+                .unwrap()
+        };
+        assert!(close(over(Parameter::Volume), 0.04));
+        assert!(close(over(Parameter::Pretension), 0.08 / 0.072));
+        assert!(close(over(Parameter::GammaSv), 0.25));
+        let a = e
+            .measurements
+            .iter()
+            .find(|m| m.observable == Observable::ContactRadius)
+            .unwrap();
+        assert!(close(a.value, 0.254) && close(a.sd, 0.001), "{a:?}");
+        let h = e
+            .measurements
+            .iter()
+            .find(|m| m.observable == Observable::ApexHeight)
+            .unwrap();
+        assert!(close(h.value, 0.19) && close(h.sd, 0.002), "{h:?}");
+        // without [units] an SI key is refused, naming it
+        let e = Measured::from_toml_str(
+            "[[experiment]]\nvolume_ul = 5\ntheta_d_deg = [80, 0.1]\n[free]\n\
+             \"surface.gamma_sl\" = []\n",
+            Path::new("."),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("experiment[1].volume_ul") && e.contains("[units]"),
+            "{e}"
+        );
+        // a profile in mm
+        let dir =
+            std::env::temp_dir().join(format!("elastocap-measured-si-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("p.csv"),
+            "part,r_mm,z_mm\ndrop,0.5,1.0\nmembrane,4.0,-0.1\n",
+        )
+        .unwrap();
+        let text = "[[experiment]]\nprofile = \"p.csv\"\nprofile_sd_mm = 0.01\n[free]\n\
+                    \"surface.gamma_sl\" = []\n";
+        let m = Measured::from_toml_str_in(text, &dir, Some(&u)).unwrap();
+        let p = m.experiments[0].profile.as_ref().unwrap();
+        assert!(close(p.sd, 0.002));
+        assert!(close(p.points[0].r, 0.1) && close(p.points[0].z, 0.2));
+        assert!(close(p.points[1].r, 0.8) && close(p.points[1].z, -0.02));
+        let e = Measured::from_toml_str(text, &dir).unwrap_err().to_string();
+        assert!(e.contains("profile_sd_mm"), "{e}");
+        let e = Measured::from_toml_str(
+            "[[experiment]]\nprofile = \"p.csv\"\nprofile_sd = 0.01\n[free]\n\
+             \"surface.gamma_sl\" = []\n",
+            &dir,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("r_mm, z_mm need a scene with a [units]"), "{e}");
     }
 }

@@ -167,6 +167,10 @@ fn coverage_of_three_standard_errors_in_200_seeded_trials() {
         t.elapsed().as_secs_f64()
     );
     assert!(cover >= 0.95);
+    // and the std errors are not inflated: 68.3 % within 1 se (the two
+    // estimates are 0.9996 correlated: ~200 independent checks, sd 0.033)
+    let one = within1 as f64 / checks as f64;
+    assert!((0.58..=0.78).contains(&one), "{one}");
 }
 
 #[test]

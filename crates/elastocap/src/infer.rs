@@ -26,7 +26,7 @@ pub struct Args {
 
 /// Run a fit. Exit 0 converged, 1 not (the status and why), 2 bad input.
 pub fn run(scene: &Scene, units: Option<&Conversion>, args: &Args) -> ExitCode {
-    let measured = match Measured::from_file(&args.measured) {
+    let measured = match Measured::from_file_in(&args.measured, units.map(|c| &c.units)) {
         Ok(m) => m,
         Err(e) => return fail(BAD_INPUT, e),
     };
