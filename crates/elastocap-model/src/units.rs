@@ -562,9 +562,12 @@ gamma_sv_n_m = 0.02
 gamma_sl_n_m = 0.04
 "#;
 
-    /// |a - b| in units in the last place of b.
+    /// |a - b| in units in the last place of b (the spacing of the floats
+    /// just above |b|). Two roundings, x / s then * s, leave < 2 ulp, and the
+    /// difference of two floats in one binade is whole ulps: <= 1.
     fn ulps(a: f64, b: f64) -> f64 {
-        (a - b).abs() / (b.abs() * f64::EPSILON / 2.0).max(f64::MIN_POSITIVE)
+        let b = b.abs();
+        (a.abs() - b).abs() / (f64::from_bits(b.to_bits() + 1) - b)
     }
 
     #[test]
