@@ -257,3 +257,47 @@ fn an_si_scene_is_fitted_from_si_measurements_with_si_estimates() {
         .unwrap()
         .starts_with("richardson 400/200/100"));
 }
+
+#[test]
+fn a_profile_from_solve_is_fitted_and_plotted_on_the_shape() {
+    // `solve --profile` writes a CSV the measured file reads as it is
+    let dir = scratch_dir("profile");
+    let csv = dir.join("profile.csv");
+    let out = elastocap()
+        .args(["solve", &data("scenes/default.toml"), "--profile"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    std::fs::write(
+        dir.join("m.toml"),
+        "[[experiment]]\npretension = 1.7\nprofile = \"profile.csv\"\nprofile_sd = 0.002\n\
+         [free]\n\"membrane.pretension\" = []\n",
+    )
+    .unwrap();
+    let png = dir.join("fit.png");
+    let out = elastocap()
+        .args(["infer", &data("scenes/default.toml"), "--measured"])
+        .arg(dir.join("m.toml"))
+        .arg("--json")
+        .arg("--plot")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "converged");
+    let e = &v["estimates"]["membrane.pretension"];
+    let (x, se) = (
+        e["value"].as_f64().unwrap(),
+        e["std_error"].as_f64().unwrap(),
+    );
+    assert_eq!(e["start"].as_f64().unwrap(), 1.7);
+    assert!((x - 1.5).abs() < 1e-6 && se < 0.01, "{x} +- {se}");
+    assert!(v["residuals"].as_array().unwrap().len() > 300);
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+}

@@ -78,58 +78,89 @@ fn markers(shape: MarkerShape, filled: bool) -> Style {
     .with_marker(Marker::new(shape, filled).on_every_point())
 }
 
-/// Data vs fit: the measured profile points on the fitted shapes, or the
-/// measured quantities with their error bars beside the fitted values.
+/// The fitted shapes of every experiment with the measured points on them:
+/// a profile's points, and the measured contact radius (on the fitted
+/// triple point's height), apex height and centre deflection (at r = 0).
+fn shape_panel(inf: &Inference, state: &elastocap_infer::residuals::State) -> Axes {
+    let rows = &inf.model.rows;
+    let mut shapes = Vec::new();
+    for (e, sol) in state.solutions.iter().enumerate() {
+        let rep = &state.reports[e];
+        let prof = elastocap_fe::profile::profile(sol);
+        shapes.push(elastocap_plot::Shape {
+            j: prof.j,
+            drop: prof.points(Part::Drop),
+            wet: prof.points(Part::Wet),
+            dry: prof.points(Part::Dry),
+            theta_d_deg: rep.theta_d_deg,
+            theta_wm_deg: rep.theta_wm_deg,
+            theta_dm_deg: rep.theta_dm_deg,
+            label: format!("fit, experiment {}", e + 1),
+        });
+    }
+    let mut ax = elastocap_plot::shape_axes(&shapes, false);
+    for e in 0..state.solutions.len() {
+        let profile: Vec<[f64; 2]> = rows
+            .iter()
+            .filter(|r| r.experiment == e)
+            .filter_map(|r| match r.kind {
+                RowKind::ProfilePoint(_, q) => Some([q.r, q.z]),
+                _ => None,
+            })
+            .collect();
+        if !profile.is_empty() {
+            ax.curves.push(
+                Curve::new(format!("measured profile, experiment {}", e + 1), profile)
+                    .with_style(markers(MarkerShape::Circle, false)),
+            );
+        }
+        // the triple point's fitted height carries the measured radius
+        let z_tp = state.solutions[e]
+            .mesh
+            .curves(&state.solutions[e].u)
+            .wet
+            .last()
+            .map_or(0.0, |p| p[1]);
+        let points: Vec<[f64; 2]> = rows
+            .iter()
+            .filter(|r| r.experiment == e)
+            .filter_map(|r| match r.kind {
+                // the shapes are drawn mirrored about r = 0: both sides
+                RowKind::Quantity(Observable::ContactRadius) => {
+                    Some(vec![[r.measured, z_tp], [-r.measured, z_tp]])
+                }
+                RowKind::Quantity(Observable::ApexHeight)
+                | RowKind::Quantity(Observable::CentreDeflection) => Some(vec![[0.0, r.measured]]),
+                _ => None,
+            })
+            .flatten()
+            .collect();
+        if !points.is_empty() {
+            ax.curves.push(
+                Curve::new(format!("measured, experiment {}", e + 1), points)
+                    .with_style(markers(MarkerShape::Cross, false)),
+            );
+        }
+    }
+    ax
+}
+
+/// Data vs fit: the fitted shapes with the measured points on them, the
+/// measured quantities with their error bars beside the fitted values, and
+/// the normalized residuals.
 pub fn plot(inf: &Inference, path: &Path) -> Result<(), String> {
     let Some(state) = &inf.fit.state else {
         return Err("no fitted state to plot (the start had no equilibrium)".into());
     };
     let rows = &inf.model.rows;
-    let profiled: Vec<usize> = (0..state.solutions.len())
-        .filter(|&e| {
-            rows.iter()
-                .any(|r| r.experiment == e && matches!(r.kind, RowKind::ProfilePoint(..)))
-        })
-        .collect();
-    if !profiled.is_empty() {
-        let mut shapes = Vec::new();
-        for &e in &profiled {
-            let sol = &state.solutions[e];
-            let rep = &state.reports[e];
-            let prof = elastocap_fe::profile::profile(sol);
-            shapes.push(elastocap_plot::Shape {
-                j: prof.j,
-                drop: prof.points(Part::Drop),
-                wet: prof.points(Part::Wet),
-                dry: prof.points(Part::Dry),
-                theta_d_deg: rep.theta_d_deg,
-                theta_wm_deg: rep.theta_wm_deg,
-                theta_dm_deg: rep.theta_dm_deg,
-                label: format!("fit, experiment {}", e + 1),
-            });
-        }
-        let mut ax = elastocap_plot::shape_axes(&shapes, false);
-        for &e in &profiled {
-            let pts: Vec<[f64; 2]> = rows
-                .iter()
-                .filter(|r| r.experiment == e)
-                .filter_map(|r| match r.kind {
-                    RowKind::ProfilePoint(_, q) => Some([q.r, q.z]),
-                    _ => None,
-                })
-                .collect();
-            ax.curves.push(
-                Curve::new(format!("measured, experiment {}", e + 1), pts)
-                    .with_style(markers(MarkerShape::Circle, false)),
-            );
-        }
-        let mut fig = Figure::single(ax);
+    let mut panels = vec![shape_panel(inf, state)];
+    if !rows.iter().any(|r| matches!(r.kind, RowKind::Quantity(_))) {
+        let mut fig = Figure::single(panels.remove(0));
         fig.size_px = [1200, 700];
         fig.fit_height().map_err(|e| e.to_string())?;
         return elastocap_plot::render(&fig, path).map_err(|e| e.to_string());
     }
     // the measured quantities: angles in one panel, lengths in another
-    let mut panels = Vec::new();
     for (angles, y_label) in [(true, "angle [°]"), (false, "length / r₀")] {
         let idx: Vec<usize> = rows
             .iter()
