@@ -126,6 +126,19 @@ impl Setup {
                 experiment: e.number,
                 source: err,
             })?;
+            // a fit needs one fixed mesh: a mesh refined to a tolerance would
+            // change between iterates (the objective would jump) and on the
+            // coarse levels of the discretization estimate
+            if let Some(t) = s.mesh().tolerance {
+                return Err(InferError::Setup {
+                    field: "mesh.tolerance".into(),
+                    message: format!(
+                        "mesh.tolerance = {t} refines the mesh per solve, but a fit solves every \
+                         iterate on one fixed mesh (and estimates its estimates' discretization \
+                         error from N/2 and N/4 elements); give mesh.elements instead"
+                    ),
+                });
+            }
             scenes.push(s);
         }
         let has = |p: Parameter| measured.free.iter().any(|f| f.parameter == p);

@@ -290,6 +290,24 @@ fn young_angle_and_gamma_sv_free_in_the_young_form() {
 }
 
 #[test]
+fn a_scene_refined_to_a_tolerance_is_refused() {
+    let s = scene(0.5, 0.25).with_tolerance(Some(1e-5)).unwrap();
+    let m = Measured::from_toml_str(
+        "[[experiment]]\ntheta_d_deg = [60, 0.1]\n[free]\n\"surface.gamma_sl\" = []\n",
+        Path::new("."),
+    )
+    .unwrap();
+    let e = infer(&s, &m, None, &FitOptions::default())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("mesh.tolerance") && e.contains("mesh.elements"),
+        "{e}"
+    );
+}
+
+#[test]
 fn a_free_surface_energy_needs_a_surface_table() {
     let s = Scene::from_toml_str(
         "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n",
