@@ -7,6 +7,7 @@
 //!   I2, Mooney–Rivlin, neo-Hookean;
 //! - [`outcome`]: how a solve ends ([`Status`], [`NoEquilibrium`]);
 //! - [`report`]: the reported numbers ([`Report`]) and their error estimates;
+//! - [`units`]: SI-unit scenes (`[units]`) and SI results;
 //! - [`neumann`], [`zero_gravity`]: the triple-point balance and the closed form.
 
 pub mod error;
@@ -17,6 +18,7 @@ pub mod outcome;
 pub mod profile;
 pub mod report;
 pub mod scene;
+pub mod units;
 pub mod zero_gravity;
 
 pub use error::SceneError;

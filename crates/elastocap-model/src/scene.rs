@@ -357,7 +357,9 @@ impl Scene {
     /// Parse and validate a scene file's text. Every error is one line
     /// naming the field, the value and what is allowed.
     pub fn from_toml_str(text: &str) -> Result<Scene, SceneError> {
-        let table: toml::Table = text.parse().map_err(|e| syntax_error(text, &e))?;
+        let mut table: toml::Table = text.parse().map_err(|e| syntax_error(text, &e))?;
+        // an SI `[units]` table becomes the nondimensional fields (units.rs)
+        crate::units::apply(&mut table)?;
         Scene::from_raw(RawScene::from_table(&table)?)
     }
 
@@ -863,7 +865,7 @@ elements = 400
 // single-line form).
 
 const ALLOWED_TOP: &str =
-    "kind, [drop], [membrane] or [substrate], [surface], [gravity], [mesh], [solver]";
+    "kind, [drop], [membrane] or [substrate], [surface], [gravity], [mesh], [solver], [units]";
 const ALLOWED_KIND: &str = "\"sessile\" or \"pendent\"";
 const ALLOWED_VOLUME: &str =
     "a drop volume 1e-12 <= V/r0^3 <= 1e6 (below 1e-12 the contact radius is under 1e-4 r0)";
