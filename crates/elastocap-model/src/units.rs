@@ -501,7 +501,12 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
                     .flatten()
                     .unwrap_or("i2")
                     .to_string();
-                let nd = pretension_from_prestretch(&material, alpha0, l, gsv)?;
+                let c1 = t
+                    .get("membrane")
+                    .and_then(|m| m.as_table())
+                    .and_then(|m| m.get("c1"))
+                    .and_then(|v| v.as_float());
+                let nd = pretension_from_prestretch(&material, alpha0, c1, l, gsv)?;
                 put(
                     t,
                     "membrane",
@@ -514,12 +519,22 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
                 record(
                     "membrane.pretension",
                     nd,
-                    format!(
-                        "alpha0 lambda0^2 + 2 gamma_sv (3.14) = {} * {}^2 + 2 * {}",
-                        Num(alpha0),
-                        Num(l),
-                        Num(gsv)
-                    ),
+                    if material == "i2" {
+                        format!(
+                            "alpha0 lambda0^2 + 2 gamma_sv (3.14) = {} * {}^2 + 2 * {}",
+                            Num(alpha0),
+                            Num(l),
+                            Num(gsv)
+                        )
+                    } else {
+                        format!(
+                            "alpha0 (1 - lambda0^-6)(c1 + (1 - c1) lambda0^2) + 2 gamma_sv, \
+                             alpha0 = {}, lambda0 = {}, gamma_sv = {}",
+                            Num(alpha0),
+                            Num(l),
+                            Num(gsv)
+                        )
+                    },
                 );
             }
         }
@@ -528,20 +543,35 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
 }
 
 /// The total pre-tension T0 of a flat membrane pre-stretched by lambda0,
-/// by material: I2 (3.14), T0 = alpha0 lambda0^2 + 2 gamma_sv (ERRATA 6).
+/// by material: I2 (3.14), T0 = alpha0 lambda0^2 + 2 gamma_sv (ERRATA 6);
+/// Mooney-Rivlin and neo-Hookean by the exact equibiaxial relation
+/// T0 = alpha0 (1 - lambda0^-6)(c1 + (1 - c1) lambda0^2) + 2 gamma_sv.
 fn pretension_from_prestretch(
     material: &str,
     alpha0: f64,
+    c1: Option<f64>,
     lambda0: f64,
     gamma_sv: f64,
 ) -> Result<f64, SceneError> {
+    let general =
+        |c1: f64| alpha0 * crate::material::equibiaxial_tension(c1, lambda0) + 2.0 * gamma_sv;
     match material {
         "i2" => Ok(alpha0 * lambda0 * lambda0 + 2.0 * gamma_sv),
+        "neo-hookean" => Ok(general(1.0)),
+        // c1 is validated (0 <= c1 <= 1) with the rest of the membrane table
+        "mooney-rivlin" => match c1 {
+            Some(c1) => Ok(general(c1)),
+            None => Err(SceneError::Missing {
+                field: "membrane.c1",
+                hint: "a Mooney-Rivlin membrane needs c1 in [0, 1] (3.1) for its \
+                       pre-tension to follow from units.lambda0",
+            }),
+        },
         other => Err(crate::field::unknown_value(
             "membrane.material",
             other,
-            "a material whose pre-tension follows from units.lambda0: \"i2\" (3.14); \
-             otherwise give units.pretension_n_m",
+            "a material whose pre-tension follows from units.lambda0: \"i2\" (3.14), \
+             \"mooney-rivlin\" or \"neo-hookean\"; otherwise give units.pretension_n_m",
         )),
     }
 }
@@ -628,9 +658,34 @@ gamma_sl_n_m = 0.04
         );
         let s = Scene::from_toml_str(&text).unwrap();
         let alpha0 = 3e5 * 2e-5 / 0.072;
-        assert!((s.material().alpha0().unwrap() - alpha0).abs() < 1e-12 * alpha0);
+        assert!((s.material().unwrap().alpha0().unwrap() - alpha0).abs() < 1e-12 * alpha0);
         let t0 = alpha0 * 1.44 + 2.0 * 0.02 / 0.072;
         assert!((s.pretension() - t0).abs() < 1e-12 * t0);
+    }
+
+    #[test]
+    fn prestretch_of_a_general_membrane_is_the_exact_equibiaxial_one() {
+        for (material, lambda0) in [
+            ("material = \"neo-hookean\"\n", 1.3),
+            ("material = \"mooney-rivlin\"\nc1 = 0.3\n", 1.7),
+        ] {
+            let text = WATER.replace(
+                "pretension_n_m = 0.1\n",
+                &format!("mu_pa = 3e5\nt0_m = 2e-5\nlambda0 = {lambda0}\n"),
+            ) + "[membrane]\n"
+                + material;
+            let s = Scene::from_toml_str(&text).unwrap();
+            let t0m = s.pretension() - 2.0 * s.gamma_sv();
+            let back = s.material().unwrap().pre_stretch(t0m).unwrap();
+            assert!((back - lambda0).abs() < 1e-12, "{material}: {back}");
+        }
+        // Mooney-Rivlin without c1 names the field
+        let text = WATER.replace(
+            "pretension_n_m = 0.1\n",
+            "mu_pa = 3e5\nt0_m = 2e-5\nlambda0 = 1.2\n",
+        ) + "[membrane]\nmaterial = \"mooney-rivlin\"\n";
+        let e = Scene::from_toml_str(&text).unwrap_err().to_string();
+        assert!(e.contains("membrane.c1"), "{e}");
     }
 
     #[test]
