@@ -26,7 +26,7 @@ pub const MARGIN: f64 = 1e-6;
 /// One unknown of the fit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Unknown {
-    /// "surface.gamma_sv", or "drop.volume[2]" for experiment 2's own
+    /// "surface.gamma_sv", or `"drop.volume[2]"` for experiment 2's own
     pub name: String,
     pub parameter: Parameter,
     /// `Some(e)`: experiment e's own (0-based); `None`: shared

@@ -45,7 +45,7 @@ pub struct SiValue {
 pub struct Residual {
     /// 1-based
     pub experiment: usize,
-    /// "theta_d_deg", ..., or "profile[i]" (measured 0: the distance to the curve)
+    /// "theta_d_deg", ..., or `"profile[i]"` (measured 0: the distance to the curve)
     pub quantity: String,
     pub measured: f64,
     pub fitted: f64,
@@ -71,7 +71,7 @@ pub struct InferReport {
     /// why the fit did not converge (`null` when it did)
     pub message: Option<String>,
     pub estimates: BTreeMap<String, Estimate>,
-    /// correlation[a][b] of the estimates (free subspace)
+    /// `correlation[a][b]` of the estimates (free subspace)
     pub correlation: BTreeMap<String, BTreeMap<String, f64>>,
     pub chi2: Option<f64>,
     /// the estimates' discretization errors and how they were made

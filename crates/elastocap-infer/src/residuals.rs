@@ -29,7 +29,7 @@ pub struct Row {
 }
 
 impl Row {
-    /// "theta_d_deg" or "profile[12]".
+    /// "theta_d_deg" or `"profile[12]"`.
     pub fn label(&self) -> String {
         match &self.kind {
             RowKind::Quantity(o) => o.key().to_string(),

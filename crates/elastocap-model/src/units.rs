@@ -58,7 +58,7 @@ pub const STANDARD_GRAVITY: f64 = 9.81;
 /// The SI scales of a scene.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Units {
-    /// clamp radius r0 [m]: the length scale
+    /// clamp radius r0 (m): the length scale
     pub r0_m: f64,
     /// liquid–air tension gamma [N/m]: the tension scale
     pub gamma_n_m: f64,
@@ -71,7 +71,7 @@ pub struct Units {
 }
 
 impl Units {
-    /// Scales from r0 [m] and gamma [N/m] (and the liquid's rho, g).
+    /// Scales from r0 (m) and gamma (N/m) (and the liquid's rho, g).
     pub fn new(r0_m: f64, gamma_n_m: f64, rho_kg_m3: Option<f64>, g_m_s2: f64) -> Units {
         Units {
             r0_m,
@@ -87,7 +87,7 @@ impl Units {
         self.rho_kg_m3
             .map(|rho| rho * self.g_m_s2 * (self.r0_m * self.r0_m) / self.gamma_n_m)
     }
-    /// The capillary length l_c = sqrt(gamma / (rho g)) [m] (2.21).
+    /// The capillary length l_c = sqrt(gamma / (rho g)) (m) (2.21).
     pub fn capillary_length_m(&self) -> Option<f64> {
         self.rho_kg_m3
             .map(|rho| (self.gamma_n_m / (rho * self.g_m_s2)).sqrt())

@@ -42,10 +42,14 @@ pub const DEFAULT_OUT: &str = "sweep-out";
 pub struct Args {
     /// scene file (TOML; the built-in default scene without it)
     pub scene: Option<PathBuf>,
-    /// FIELD=START:END:COUNT[:log] (FIELD: drop.volume, membrane.pretension, surface.gamma_sv,
-    /// surface.gamma_sl, surface.young_angle_deg, gravity.omega2); twice for a grid: the path
-    /// parameter first, then the lines' parameter
-    #[arg(long, value_name = "FIELD=START:END:COUNT")]
+    /// `FIELD=START:END:COUNT[:log]`: the varied scene field and its values (see the help text)
+    #[arg(
+        long,
+        value_name = "FIELD=START:END:COUNT",
+        help = "FIELD=START:END:COUNT[:log] (FIELD: drop.volume, membrane.pretension, \
+                surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2); \
+                twice for a grid: the path parameter first, then the lines' parameter"
+    )]
     pub vary: Vec<String>,
     /// space the path parameter's values geometrically and step the path in ln
     #[arg(long)]
@@ -78,8 +82,11 @@ pub struct Args {
     /// repeat the sweep recorded in a sweep.json
     #[arg(long, value_name = "FILE")]
     pub rerun: Option<PathBuf>,
-    /// total element count (overrides the scene's [mesh] elements)
-    #[arg(long)]
+    /// total element count (overrides the scene's `[mesh] elements`)
+    #[arg(
+        long,
+        help = "total element count (overrides the scene's [mesh] elements)"
+    )]
     pub elements: Option<usize>,
 }
 
