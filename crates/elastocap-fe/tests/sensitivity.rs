@@ -18,8 +18,8 @@ fn implicit_derivatives_match_finite_differences_of_solves() {
     ] {
         let sens = solver.sensitivity(&sol, p).unwrap();
         let v = scene.parameter(p).unwrap();
-        let mut fd = |q: &str| {
-            let mut r = |x: f64| {
+        let fd = |q: &str| {
+            let r = |x: f64| {
                 let s = scene.with(p, x).unwrap();
                 let (_, rep) = elastocap_fe::solve(&s).unwrap();
                 rep.quantity(q).unwrap()

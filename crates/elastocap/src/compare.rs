@@ -3,6 +3,7 @@
 
 use std::process::ExitCode;
 
+use elastocap_fe::{Solution, SolveError};
 use elastocap_model::{Report, Scene};
 use elastocap_shoot::{ShootError, ShootSettings};
 use serde::Serialize;
@@ -104,75 +105,138 @@ pub fn shoot(scene: &Scene, json: bool) -> ExitCode {
 struct Verification<'a> {
     fe: &'a Report,
     shooting: &'a Report,
-    comparison: Vec<Row>,
+    comparison: &'a [Row],
     fe_stretch_jump: f64,
     fe_force_balance_residual: f64,
     all_pass: bool,
+}
+
+/// Both solvers on one scene: what `verify` prints.
+#[derive(Debug)]
+pub struct Verified {
+    pub fe_solution: Solution,
+    pub fe: Report,
+    pub shooting: Result<Report, ShootError>,
+    /// the quantity-by-quantity comparison when both found an equilibrium
+    pub comparison: Option<Vec<Row>>,
+}
+
+impl Verified {
+    /// Every quantity agrees within the estimates (false without an equilibrium).
+    pub fn all_pass(&self) -> bool {
+        self.comparison
+            .as_ref()
+            .is_some_and(|rows| rows.iter().all(|r| r.pass))
+    }
+
+    /// Neither found an equilibrium, for the same physical reason.
+    pub fn same_reason(&self) -> bool {
+        match (
+            &self.fe_solution.reason,
+            self.shooting.as_ref().err().and_then(|e| e.reason()),
+        ) {
+            (Some(a), Some(b)) => a.name() == b.name(),
+            _ => false,
+        }
+    }
+
+    /// The FE's outcome in one line ("an equilibrium" or why not).
+    pub fn fe_line(&self) -> String {
+        if self.fe_solution.converged() {
+            "an equilibrium".to_string()
+        } else {
+            crate::solve::why_not(&self.fe_solution, &self.fe)
+        }
+    }
+
+    /// The shooting's outcome in one line.
+    pub fn shooting_line(&self) -> String {
+        match &self.shooting {
+            Ok(_) => "an equilibrium".to_string(),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    /// Both reports and the comparison, when both found an equilibrium
+    /// (serialized in field order by `verify --json`).
+    fn both(&self) -> Option<Verification<'_>> {
+        match (&self.comparison, &self.shooting) {
+            (Some(rows), Ok(sh)) => Some(Verification {
+                fe: &self.fe,
+                shooting: sh,
+                fe_stretch_jump: self.fe.stretch_jump,
+                fe_force_balance_residual: self.fe.force_balance_residual,
+                comparison: rows,
+                all_pass: self.all_pass(),
+            }),
+            _ => None,
+        }
+    }
+
+    /// What `verify --json` prints.
+    pub fn to_json(&self) -> serde_json::Value {
+        match self.both() {
+            Some(v) => serde_json::to_value(v).expect("serializes"),
+            None => serde_json::json!({
+                "fe": self.fe_line(),
+                "shooting": self.shooting_line(),
+                "fe_reason": self.fe_solution.reason,
+                "shooting_reason": self.shooting.as_ref().err().and_then(|e| e.reason()),
+                "same_reason": self.same_reason(),
+                "all_pass": false,
+            }),
+        }
+    }
+}
+
+/// Solve `scene` by the FE minimizer and by shooting and compare them.
+pub fn verification(scene: &Scene) -> Result<Verified, SolveError> {
+    let (fe_solution, fe) = elastocap_fe::solve(scene)?;
+    let shooting = shooting_report(scene);
+    let comparison = match &shooting {
+        Ok(sh) if fe_solution.converged() => Some(compare(&fe, sh)),
+        _ => None,
+    };
+    Ok(Verified {
+        fe_solution,
+        fe,
+        shooting,
+        comparison,
+    })
 }
 
 /// `elastocap verify`: both solvers, every quantity judged against the
 /// solvers' own error estimates; when neither finds an equilibrium, whether
 /// they give the same physical reason.
 pub fn verify(scene: &Scene, json: bool) -> ExitCode {
-    let fe = elastocap_fe::solve(scene);
-    let sh = shooting_report(scene);
-    let (fe_sol, fe) = match fe {
-        Ok(x) => x,
+    let v = match verification(scene) {
+        Ok(v) => v,
         Err(e) => return fail(NO_EQUILIBRIUM, format!("FE: {e}")),
     };
-    if !fe_sol.converged() || sh.is_err() {
-        let fe_line = if fe_sol.converged() {
-            "an equilibrium".to_string()
-        } else {
-            crate::solve::why_not(&fe_sol, &fe)
-        };
-        let sh_line = match &sh {
-            Ok(_) => "an equilibrium".to_string(),
-            Err(e) => e.to_string(),
-        };
-        let same = match (&fe_sol.reason, sh.as_ref().err().and_then(|e| e.reason())) {
-            (Some(a), Some(b)) => a.name() == b.name(),
-            _ => false,
-        };
+    let fe = &v.fe;
+    let Some(rows) = &v.comparison else {
         if json {
-            output::print(&output::json(&serde_json::json!({
-                "fe": fe_line,
-                "shooting": sh_line,
-                "fe_reason": fe_sol.reason,
-                "shooting_reason": sh.as_ref().err().and_then(|e| e.reason()),
-                "same_reason": same,
-                "all_pass": false,
-            })));
+            output::print(&output::json(&v.to_json()));
         } else {
-            output::println(&format!("FE:       {fe_line}"));
-            output::println(&format!("shooting: {sh_line}"));
-            output::println(if same {
+            output::println(&format!("FE:       {}", v.fe_line()));
+            output::println(&format!("shooting: {}", v.shooting_line()));
+            output::println(if v.same_reason() {
                 "no equilibrium: both solvers give the same physical reason"
             } else {
                 "THE SOLVERS DISAGREE on whether (or why) an equilibrium exists"
             });
         }
         return ExitCode::from(NO_EQUILIBRIUM);
-    }
-    let sh = sh.expect("checked");
-    let rows = compare(&fe, &sh);
-    let all_pass = rows.iter().all(|r| r.pass);
+    };
+    let all_pass = v.all_pass();
     if json {
-        let v = Verification {
-            fe: &fe,
-            shooting: &sh,
-            fe_stretch_jump: fe.stretch_jump,
-            fe_force_balance_residual: fe.force_balance_residual,
-            comparison: rows,
-            all_pass,
-        };
-        output::print(&output::json(&v));
+        output::print(&output::json(&v.both()));
     } else {
         output::println(&format!(
             "{:<18} {:>20} {:>20} {:>11} {:>9} {:>9}  pass",
             "quantity", "FE", "shooting", "difference", "allowed", "FE error"
         ));
-        for r in &rows {
+        for r in rows {
             output::println(&format!(
                 "{:<18} {:>20.12} {:>20.12} {:>11.2e} {:>9.1e} {:>9.1e}  {}",
                 r.quantity,

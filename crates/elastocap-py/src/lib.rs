@@ -1,0 +1,32 @@
+//! Python bindings of elastocap (`import elastocap`): the library, not the
+//! command line. The native module is `elastocap._native`; the package's
+//! `__init__.py` re-exports it and adds the pure-Python tables (sweeps,
+//! families, `.to_pandas()`). Every Rust error becomes a typed Python
+//! exception (`elastocap/_errors.py`); solves release the GIL.
+
+use pyo3::prelude::*;
+
+mod compare;
+mod convert;
+mod errors;
+mod result;
+mod scene;
+mod solver;
+mod sweep;
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<scene::PyScene>()?;
+    m.add_class::<solver::PySettings>()?;
+    m.add_class::<solver::PySolver>()?;
+    m.add_class::<result::PyRes>()?;
+    m.add_class::<result::PyErrors>()?;
+    m.add_class::<compare::PyVerification>()?;
+    m.add_function(wrap_pyfunction!(solver::solve, m)?)?;
+    m.add_function(wrap_pyfunction!(compare::shoot, m)?)?;
+    m.add_function(wrap_pyfunction!(compare::verify, m)?)?;
+    m.add_function(wrap_pyfunction!(compare::_family, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::_sweep, m)?)?;
+    Ok(())
+}
