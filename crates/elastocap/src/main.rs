@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use elastocap::load::{self, Overrides};
 use elastocap::output::{fail, BAD_INPUT};
-use elastocap::{compare, family, solve, work_precision};
+use elastocap::{compare, family, figures, solve, sweep, work_precision};
 
 #[derive(Parser)]
 #[command(
@@ -86,15 +86,57 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// What accuracy costs: the FE on a ladder of meshes against the shooting
-    /// solution, with the error of each quantity and the solve time.
+    /// What accuracy costs: error against solve time for the FE (raw and
+    /// extrapolated, over a ladder of meshes) and the shooting solver (over
+    /// its tolerances), against a tight shooting reference.
     WorkPrecision {
         scene: Option<PathBuf>,
-        /// comma-separated element counts
-        #[arg(long, default_value = "100,200,400,800,1600,3200")]
+        /// comma-separated element counts of the FE ladder
+        #[arg(long, default_value = "50,100,200,400,800,1600,3200,6400,12800,25600")]
         meshes: String,
+        /// comma-separated shooting tolerances (rtol = atol)
+        #[arg(
+            long,
+            default_value = "1e-4,1e-5,1e-6,1e-7,1e-8,1e-9,1e-10,1e-11,1e-12"
+        )]
+        rtols: String,
+        /// tolerance of the shooting reference
+        #[arg(long, default_value_t = work_precision::REFERENCE_RTOL)]
+        reference_rtol: f64,
+        /// runs of a short solve (the median time is kept)
+        #[arg(long, default_value_t = 7)]
+        repeats: usize,
+        /// skip the `--tolerance` solves of the "needed" table
+        #[arg(long)]
+        no_tolerance_route: bool,
+        /// draw the diagram (PNG or SVG by the extension; may be repeated)
+        #[arg(long, value_name = "FILE.png|FILE.svg")]
+        plot: Vec<PathBuf>,
+        /// also write every point as JSON to this file
+        #[arg(long, value_name = "FILE.json")]
+        save_json: Option<PathBuf>,
+        /// print every point as JSON instead of Markdown tables
         #[arg(long)]
         json: bool,
+    },
+    /// Follow the scene through the values of one parameter (a path), or two (a grid of
+    /// paths): sweep.csv, sweep.json and, with --plot, figures. `sweep --merge DIR...`
+    /// joins the parts of a sharded grid; `sweep --rerun DIR/sweep.json` repeats a run.
+    Sweep(sweep::Args),
+    /// Regenerate the paper's figures 3 and 5-10 from the scene files in
+    /// data/scenes/paper/ (warm-started paths), with values.json of the key values.
+    Figures {
+        /// output folder
+        #[arg(long, default_value = "docs/figures")]
+        out: PathBuf,
+        #[arg(long, value_enum, default_value_t = figures::Format::Png)]
+        format: figures::Format,
+        /// elements of every solve (default 400)
+        #[arg(long)]
+        elements: Option<usize>,
+        /// folder of the paper scene files (default data/scenes/paper)
+        #[arg(long)]
+        scenes: Option<PathBuf>,
     },
     /// Print the built-in default scene file.
     DefaultScene,
@@ -104,6 +146,11 @@ fn main() -> ExitCode {
     match run(Cli::parse().command) {
         Ok(code) | Err(code) => code,
     }
+}
+
+/// A comma-separated list; `None` when an item does not parse.
+fn list<T: std::str::FromStr>(text: &str) -> Option<Vec<T>> {
+    text.split(',').map(|x| x.trim().parse().ok()).collect()
 }
 
 /// One command; an early `Err` is an exit code already explained on stderr.
@@ -133,6 +180,23 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 solve::run(&scene, &out)
             }
         }
+        Command::Sweep(args) => sweep::run(&args, &std::env::args().collect::<Vec<_>>()),
+        Command::Figures {
+            out,
+            format,
+            elements,
+            scenes,
+        } => {
+            let mut opts = figures::Options::new(out);
+            opts.format = format;
+            if let Some(n) = elements {
+                opts.elements = n;
+            }
+            if let Some(d) = scenes {
+                opts.scenes = d;
+            }
+            figures::run(&opts)
+        }
         Command::Shoot { scene, json } => {
             compare::shoot(&load::scene(&scene, Overrides::default())?, json)
         }
@@ -153,33 +217,61 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
         Command::WorkPrecision {
             scene,
             meshes,
+            rtols,
+            reference_rtol,
+            repeats,
+            no_tolerance_route,
+            plot,
+            save_json,
             json,
         } => {
             let scene = load::scene(&scene, Overrides::default())?;
-            let meshes: Result<Vec<usize>, _> = meshes
-                .split(',')
-                .map(|m| m.trim().parse::<usize>())
-                .collect();
-            match meshes {
-                Ok(m)
-                    if !m.is_empty()
-                        && m.iter().all(|&n| {
-                            (elastocap_model::scene::MIN_ELEMENTS
-                                ..=elastocap_model::scene::MAX_ELEMENTS)
-                                .contains(&n)
-                        }) =>
-                {
-                    work_precision::run(&scene, &m, json)
-                }
-                _ => fail(
+            let (lo, hi) = (
+                elastocap_model::scene::MIN_ELEMENTS,
+                elastocap_model::scene::MAX_ELEMENTS,
+            );
+            let meshes: Vec<usize> = list(&meshes)
+                .filter(|m| !m.is_empty() && m.iter().all(|n| (lo..=hi).contains(n)))
+                .ok_or_else(|| {
+                    fail(
+                        BAD_INPUT,
+                        format!("--meshes = {meshes:?} is not valid; allowed: comma-separated element counts from {lo} to {hi}"),
+                    )
+                })?;
+            let tol_ok = |t: &f64| (1e-15..=1e-3).contains(t);
+            let rtols: Vec<f64> = list(&rtols)
+                .filter(|r| !r.is_empty() && r.iter().all(tol_ok))
+                .ok_or_else(|| {
+                    fail(
+                        BAD_INPUT,
+                        format!("--rtols = {rtols:?} is not valid; allowed: comma-separated tolerances from 1e-15 to 1e-3"),
+                    )
+                })?;
+            if !tol_ok(&reference_rtol) {
+                return Err(fail(
                     BAD_INPUT,
-                    format!(
-                        "--meshes is not valid; allowed: comma-separated element counts from {} to {}",
-                        elastocap_model::scene::MIN_ELEMENTS,
-                        elastocap_model::scene::MAX_ELEMENTS
-                    ),
-                ),
+                    format!("--reference-rtol = {reference_rtol} is out of range; allowed: 1e-15 to 1e-3"),
+                ));
             }
+            if !(1..=100).contains(&repeats) {
+                return Err(fail(
+                    BAD_INPUT,
+                    format!("--repeats = {repeats} is out of range; allowed: 1 to 100"),
+                ));
+            }
+            let opts = work_precision::Options {
+                meshes,
+                rtols,
+                reference_rtol,
+                repeats,
+                tolerance_route: !no_tolerance_route,
+            };
+            let out = work_precision::Outputs {
+                plots: plot,
+                json_file: save_json,
+                json,
+            };
+            work_precision::run(&scene, &opts, &out)
         }
     })
 }
