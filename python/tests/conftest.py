@@ -29,7 +29,7 @@ def cli():
     if exe is None or not exe.exists():
         if os.environ.get("ELASTOCAP_BIN"):
             pytest.fail(f"ELASTOCAP_BIN={exe} does not exist")
-        pytest.skip("no elastocap binary (cargo build first, or set ELASTOCAP_BIN)")
+        pytest.fail("no elastocap binary: run scripts/test, or cargo build and set ELASTOCAP_BIN")
 
     def run(*args):
         p = subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True, timeout=300)

@@ -1,10 +1,10 @@
-"""sweep(): warm-started paths equal cold solves; columns as numpy arrays."""
+"""sweep(): the CLI's rows, warm-started paths equal cold solves; columns as numpy arrays."""
 
 import numpy as np
 import pytest
 
 import elastocap
-from conftest import HARD
+from conftest import HARD, without_timing
 from test_solver import QUANTITIES
 
 # a converged sweep point equals the cold solve of its scene to this
@@ -19,7 +19,7 @@ def test_a_volume_path_equals_cold_solves():
     assert len(sw) == 7 and sw.parameters == ["drop.volume"]
     assert (sw["drop.volume"] == volumes).all() and sw["drop.volume"].dtype == np.float64
     assert sw.converged.all() and (sw["status"] == "converged").all()
-    assert list(sw["start"]) == ["cold"] + ["path"] * 6
+    assert sw.lines[0]["symbolic_analyses"] == 1 and sw.lines[0]["follows"] == 1
     assert sw["stable"].dtype == bool and sw["stable"].all()
     assert sw["line"].dtype == np.int64 and (sw["point"] == np.arange(7)).all()
     for i, v in enumerate(volumes):
@@ -32,6 +32,34 @@ def test_a_volume_path_equals_cold_solves():
         assert sw["err_theta_d_deg"][i] == warm.errors["theta_d_deg"]
 
 
+def cli_rows(cli, *args):
+    code, out, _ = cli("sweep", *args, "--json")
+    return code, out
+
+
+def test_a_path_is_the_clis_sweep(cli):
+    code, out = cli_rows(cli, "--vary", "drop.volume=0.02:0.08:7")
+    sw = elastocap.sweep(elastocap.Scene(), vary={"drop.volume": "0.02:0.08:7"})
+    assert code == 0 and len(sw) == 7
+    # every cell but the timing, to the last digit
+    rows = [{k: v for k, v in r.items() if k != "message"} for r in sw.rows]
+    assert without_timing(rows) == without_timing(out["points"])
+    assert sw.folds == out["folds"] == []
+
+
+def test_a_grid_through_a_fold_is_the_clis_sweep(cli):
+    path = HARD / "pendent-too-large.toml"
+    args = ["--vary", "drop.volume=0.1:0.2:4", "--vary", "gravity.omega2=8:10:2"]
+    code, out = cli_rows(cli, path, *args)
+    sw = elastocap.sweep(path, vary={"drop.volume": "0.1:0.2:4", "gravity.omega2": "8:10:2"})
+    assert code == 1  # points past the fold have no equilibrium
+    rows = [{k: v for k, v in r.items() if k != "message"} for r in sw.rows]
+    assert without_timing(rows) == without_timing(out["points"])
+    assert sw.folds == out["folds"] and len(sw.folds) == 2
+    assert [f["message"] for f in out["failures"]] == [
+        m for m, st in zip(sw["message"], sw["status"]) if st != "converged"]
+
+
 def test_past_a_fold_the_rows_say_no_equilibrium():
     scene = elastocap.Scene(HARD / "pendent-too-large.toml")
     sw = elastocap.sweep(scene, vary={"drop.volume": [0.1, 0.13, 0.16, 0.2]})
@@ -40,7 +68,9 @@ def test_past_a_fold_the_rows_say_no_equilibrium():
     assert list(sw["reason"][2:]) == ["fold", "fold"]
     assert len(sw.folds) == 1 and 0.13 < sw.folds[0]["value"] < 0.16
     assert np.isnan(sw["theta_d_deg"][2:]).all() and sw.results[2] is None
-    assert sw.rows[2]["reason_details"]["limit"] == sw.folds[0]["value"]
+    assert "V_max" in sw["message"][2] and sw["message"][0] is None
+    # the converged rows carry their equilibrium's profile
+    assert sw.results[1].profile()["z"][0] == sw.results[1].apex_height
 
 
 def test_a_grid_on_threads_equals_the_serial_grid():
@@ -66,6 +96,13 @@ def test_bad_sweeps_are_refused():
     assert e.value.field == "drop.volume" and e.value.value == -1.0
     with pytest.raises(elastocap.SettingsError):
         elastocap.sweep(s, vary={})
+    with pytest.raises(elastocap.SettingsError) as e:
+        elastocap.sweep(s, vary={"drop.volume": "0.1:0.2"})
+    assert "START:END:COUNT" in str(e.value)
+    with pytest.raises(elastocap.SettingsError):
+        elastocap.sweep(s, vary={"drop.volume": [0.1, float("nan")]})
+    with pytest.raises(elastocap.SettingsError):
+        elastocap.sweep(s, vary={"drop.volume": [0.1], "membrane.pretension": [2.0]}, threads=0)
     with pytest.raises(elastocap.SettingsError):
         elastocap.sweep(s, vary={"drop.volume": [0.1], "membrane.pretension": [2], "gravity.omega2": [1]})
     with pytest.raises(elastocap.SceneError) as e:

@@ -1,405 +1,116 @@
-//! `elastocap.sweep`: a scene followed through the values of one parameter
-//! (a path) or two (a grid: one path per value of the second, a "line").
-//! Each line is one FE `Solver::follow` (warm starts point to point on one
-//! mesh layout, folds located); a point that ends without an equilibrium
-//! and without a physical reason is solved again cold. Lines run on worker
-//! threads without the GIL. The columns are those of the CLI's sweep.csv.
+//! `elastocap.sweep`: the CLI's sweep (`elastocap::sweep`): one parameter
+//! (a path) or two (a grid: one path per value of the second, a "line"),
+//! each line one `Solver::follow` on one mesh layout, folds located. The
+//! lines run on worker threads without the GIL; the rows are the CLI's
+//! `sweep --json` rows, and each converged row keeps its FE state.
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-
-use elastocap_fe::path::{PathPoint, PathRequest};
-use elastocap_fe::{Request, Settings, Solution, Solver};
-use elastocap_model::report::QUANTITIES;
-use elastocap_model::{NoEquilibrium, Parameter, Report, Scene, SceneError, Status};
+use elastocap::sweep::{self as cli, LineJob, SweepError, Vary, MAX_COUNT, MAX_POINTS};
+use elastocap_model::{Parameter, Scene, SceneError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyString};
 
+use crate::convert::json_to_py;
 use crate::errors::{invalid_argument, scene_error};
 use crate::result::PyRes;
 use crate::scene::scene_of;
+use crate::solver::detached;
 
-/// Most values of one varied parameter, and of a whole sweep.
-pub const MAX_COUNT: usize = 100_000;
-pub const MAX_POINTS: usize = 1_000_000;
-
-/// Status of a value the scene refuses for a reason that is not physics.
-pub const INVALID_SCENE: &str = "invalid scene";
-/// Status of a point whose solve could not start.
-pub const SOLVE_ERROR: &str = "solve error";
-
-/// The report's numeric columns, in `solve --json` order.
-pub const REPORT_COLUMNS: [&str; 20] = [
-    "volume",
-    "pretension",
-    "theta_d_deg",
-    "theta_wm_deg",
-    "theta_dm_deg",
-    "t_wm",
-    "t_dm",
-    "t_m",
-    "contact_radius",
-    "contact_reference",
-    "apex_height",
-    "apex_curvature",
-    "pressure",
-    "energy",
-    "stretch_s_wet",
-    "stretch_s_dry",
-    "stretch_jump",
-    "force_balance_residual",
-    "tm_variation",
-    "pretension_residual",
-];
-
-struct Plan {
-    inner: Parameter,
+/// One varied parameter and its values in path order.
+struct Axis {
+    parameter: Parameter,
     values: Vec<f64>,
-    outer: Option<(Parameter, Vec<f64>)>,
-    log: bool,
-    through_folds: bool,
 }
 
-/// One point of a line, in path order.
-struct Point {
-    inner: f64,
-    outer: Option<f64>,
-    status: String,
-    reason: Option<NoEquilibrium>,
-    /// a refusal's name (invalid scene)
-    refusal: Option<&'static str>,
-    stable: Option<bool>,
-    negatives: Option<usize>,
-    past_fold: bool,
-    /// "cold" (solved from the cap guess), "path" (warm, along the path) or None
-    start: Option<&'static str>,
-    solved: Option<(Solution, Report)>,
-    newton_iterations: Option<usize>,
-    kkt_residual: Option<f64>,
-    solve_ms: Option<f64>,
-    message: Option<String>,
-}
-
-impl Point {
-    fn bare(inner: f64, outer: Option<f64>, status: &str) -> Point {
-        Point {
-            inner,
-            outer,
-            status: status.into(),
-            reason: None,
-            refusal: None,
-            stable: None,
-            negatives: None,
-            past_fold: false,
-            start: None,
-            solved: None,
-            newton_iterations: None,
-            kkt_residual: None,
-            solve_ms: None,
-            message: None,
-        }
-    }
-
-    /// Worth a cold re-solve: ended without an equilibrium and without a
-    /// physical reason or a spent budget.
-    fn retry_cold(&self) -> bool {
-        self.solved.is_none()
-            && self.reason.is_none()
-            && self.refusal.is_none()
-            && ![
-                Status::Converged.as_str(),
-                Status::NoEquilibrium.as_str(),
-                Status::MaxIterations.as_str(),
-                Status::TimeLimit.as_str(),
-                INVALID_SCENE,
-            ]
-            .contains(&self.status.as_str())
-    }
-}
-
-struct Fold {
-    line: usize,
-    outer: Option<f64>,
-    value: f64,
-    stable_before: Option<bool>,
-    stable_after: Option<bool>,
-}
-
-struct Line {
-    points: Vec<Point>,
-    folds: Vec<Fold>,
-    notes: Vec<String>,
-}
-
-/// The refusal's name for an invalid (non-physical) scene.
-fn refusal_name(e: &SceneError) -> &'static str {
+/// A bad sweep argument as a Python exception: a scene refusal as
+/// `SceneError`, anything else `SettingsError` on `vary`.
+fn sweep_error(py: Python<'_>, e: &SweepError, value: f64) -> PyErr {
     match e {
-        SceneError::NegativeGammaSl { .. } => "negative_gamma_sl",
-        SceneError::CompleteDrying { .. } => "complete_drying",
-        SceneError::OutOfRange { .. } | SceneError::CountOutOfRange { .. } => "out_of_range",
-        _ => "invalid",
+        SweepError::Parameter { source, .. } | SweepError::Value { source, .. } => {
+            scene_error(py, source)
+        }
+        _ => bad_vary(py, value, e.to_string()),
     }
 }
 
-fn refused(v: f64, outer: Option<f64>, e: &SceneError) -> Point {
-    let mut p = match e.no_equilibrium() {
-        Some(r) => {
-            let mut p = Point::bare(v, outer, Status::NoEquilibrium.as_str());
-            p.reason = Some(r);
-            p
-        }
-        None => {
-            let mut p = Point::bare(v, outer, INVALID_SCENE);
-            p.refusal = Some(refusal_name(e));
-            p
-        }
-    };
-    p.message = Some(e.to_string());
-    p
+fn bad_vary(py: Python<'_>, value: f64, message: String) -> PyErr {
+    invalid_argument(
+        py,
+        "vary",
+        value,
+        "one or two parameters, each a 1-D sequence of finite numbers or \"START:END:COUNT[:log]\"",
+        message,
+    )
 }
 
-fn solved(
-    v: f64,
-    outer: Option<f64>,
-    sol: Solution,
-    past_fold: bool,
-    start: &'static str,
-) -> Point {
-    let rep = elastocap_fe::report::report(&sol);
-    let mut p = Point::bare(v, outer, sol.status.as_str());
-    p.past_fold = past_fold;
-    p.start = Some(start);
-    p.newton_iterations = Some(sol.iterations);
-    p.kkt_residual = Some(sol.kkt_residual).filter(|r| r.is_finite());
-    p.solve_ms = Some(rep.solve_ms).filter(|&t| t > 0.0);
-    if sol.converged() {
-        p.stable = Some(sol.stable);
-        p.negatives = Some(sol.kkt_inertia.negative);
-        p.solved = Some((sol, rep));
-    } else {
-        p.reason = sol.reason.clone();
-        p.message = Some(elastocap::solve::why_not(&sol, &rep));
+/// The values of one `vary` entry: a "START:END:COUNT[:log]" spec (the
+/// CLI's `--vary`, the same values) or a sequence of numbers.
+fn axis(py: Python<'_>, name: &str, spec: &Bound<'_, PyAny>, log: bool) -> PyResult<Axis> {
+    let parameter: Parameter = name.parse().map_err(|e| scene_error(py, &e))?;
+    let f = parameter.field();
+    if let Ok(s) = spec.cast::<PyString>() {
+        let text = format!("{name}={}", s.to_cow()?);
+        let v = Vary::parse(&text, log).map_err(|e| sweep_error(py, &e, f64::NAN))?;
+        return Ok(Axis {
+            parameter,
+            values: v.values(),
+        });
     }
-    p
+    let values: Vec<f64> = spec.extract().map_err(|_| {
+        let shown = spec.repr().map(|r| r.to_string()).unwrap_or_default();
+        bad_vary(
+            py,
+            f64::NAN,
+            format!("vary {f} = {shown} is not a sequence of numbers; allowed: a 1-D sequence of numbers or \"START:END:COUNT[:log]\""),
+        )
+    })?;
+    if values.is_empty() || values.len() > MAX_COUNT {
+        return Err(bad_vary(
+            py,
+            values.len() as f64,
+            format!(
+                "vary {f} has {} values; allowed: 1 to {MAX_COUNT}",
+                values.len()
+            ),
+        ));
+    }
+    for &v in &values {
+        if !v.is_finite() {
+            return Err(bad_vary(
+                py,
+                v,
+                format!("vary {f} = {v} is not a finite number; allowed: finite values"),
+            ));
+        }
+        if log && v <= 0.0 {
+            return Err(bad_vary(py, v, format!("vary {f} = {v} with log = True is not positive; allowed: positive values on a log scale")));
+        }
+    }
+    Ok(Axis { parameter, values })
 }
 
-fn path_point(q: &PathPoint, outer: Option<f64>, start: &'static str) -> Point {
-    match &q.solution {
-        Some(sol) => solved(q.value, outer, sol.clone(), q.past_fold, start),
-        None => {
-            let mut p = Point::bare(q.value, outer, q.status.as_str());
-            p.reason = q.reason.clone();
-            p.message = Some(match &q.reason {
-                Some(r) => format!("no equilibrium: {r}"),
-                None => q.status.as_str().to_string(),
-            });
-            p.past_fold = q.past_fold;
-            p
+/// Every value must make a scene of `base`, unless the refusal is physics
+/// (then that point is "no equilibrium" with its reason), as the CLI's.
+fn validate_on(py: Python<'_>, a: &Axis, base: &Scene) -> PyResult<()> {
+    for &v in &a.values {
+        if let Err(e) = base.with(a.parameter, v) {
+            if e.no_equilibrium().is_none() {
+                return Err(scene_error(py, &e));
+            }
         }
     }
+    Ok(())
 }
 
-impl Plan {
-    /// Follow line `line` (at the outer value `outer`).
-    fn line(&self, base: &Scene, line: usize, outer: Option<f64>) -> Line {
-        let mut out = Line {
-            points: Vec::new(),
-            folds: Vec::new(),
-            notes: Vec::new(),
-        };
-        let scene = match (&self.outer, outer) {
-            (Some((p, _)), Some(v)) => base.with(*p, v),
-            _ => Ok(base.clone()),
-        };
-        let scene = match scene {
-            Ok(s) => s,
-            Err(e) => {
-                for &v in &self.values {
-                    out.points.push(refused(v, outer, &e));
-                }
-                return out;
-            }
-        };
-        let mut solver = match Solver::new(Settings::default()) {
-            Ok(s) => s,
-            Err(e) => {
-                for &v in &self.values {
-                    let mut p = Point::bare(v, outer, SOLVE_ERROR);
-                    p.message = Some(e.to_string());
-                    out.points.push(p);
-                }
-                return out;
-            }
-        };
-        // runs of values the scene accepts, each one path
-        let mut run: Vec<f64> = Vec::new();
-        for &v in &self.values {
-            match scene.with(self.inner, v) {
-                Ok(_) => run.push(v),
-                Err(e) => {
-                    self.follow(
-                        &mut solver,
-                        &scene,
-                        std::mem::take(&mut run),
-                        line,
-                        outer,
-                        &mut out,
-                    );
-                    out.points.push(refused(v, outer, &e));
-                }
-            }
-        }
-        self.follow(&mut solver, &scene, run, line, outer, &mut out);
-        out
-    }
-
-    fn follow(
-        &self,
-        solver: &mut Solver,
-        scene: &Scene,
-        values: Vec<f64>,
-        line: usize,
-        outer: Option<f64>,
-        out: &mut Line,
-    ) {
-        if values.is_empty() {
-            return;
-        }
-        let first = out.points.len();
-        let request = PathRequest {
-            parameter: self.inner,
-            values: values.clone(),
-            log: self.log,
-            through_folds: self.through_folds,
-        };
-        match solver.follow(scene, &request) {
-            Err(e) => {
-                out.notes.push(format!(
-                    "the path from {} = {} stopped ({e}); its points were solved one by one",
-                    self.inner.field(),
-                    values[0]
-                ));
-                self.one_by_one(solver, scene, &values, outer, out);
-            }
-            Ok(path) => {
-                let first_fold = path.folds.first().map(|f| f.value);
-                for f in &path.folds {
-                    out.folds.push(Fold {
-                        line,
-                        outer,
-                        value: f.value,
-                        stable_before: f.stable_before,
-                        stable_after: f.stable_after,
-                    });
-                }
-                let mut reached = std::collections::HashSet::new();
-                for (i, q) in path.points.iter().enumerate() {
-                    reached.insert(q.value.to_bits());
-                    out.points
-                        .push(path_point(q, outer, if i == 0 { "cold" } else { "path" }));
-                }
-                // requested values the path never met (beyond a fold)
-                for &v in &values {
-                    if reached.contains(&v.to_bits()) {
-                        continue;
-                    }
-                    let p = match first_fold {
-                        Some(limit) => {
-                            let r = NoEquilibrium::Fold {
-                                parameter: self.inner,
-                                limit,
-                                requested: v,
-                                mechanism: NoEquilibrium::fold_mechanism(scene.kind(), false),
-                            };
-                            let mut p = Point::bare(v, outer, Status::NoEquilibrium.as_str());
-                            p.message = Some(format!("no equilibrium: {r}"));
-                            p.reason = Some(r);
-                            p
-                        }
-                        None => {
-                            let mut p = Point::bare(v, outer, Status::ContinuationStalled.as_str());
-                            p.message = Some("the path did not reach this value".into());
-                            p
-                        }
-                    };
-                    out.points.push(p);
-                }
-            }
-        }
-        // the cold fallback
-        for p in &mut out.points[first..] {
-            if !p.retry_cold() {
-                continue;
-            }
-            let Ok(target) = scene.with(self.inner, p.inner) else {
-                continue;
-            };
-            if let Ok(sol) = solver.solve(&target) {
-                let past = p.past_fold;
-                *p = solved(p.inner, outer, sol, past, "cold");
-            }
-        }
-    }
-
-    /// When a path cannot continue: each value warm-started from the last
-    /// converged point (cold when that fails).
-    fn one_by_one(
-        &self,
-        solver: &mut Solver,
-        scene: &Scene,
-        values: &[f64],
-        outer: Option<f64>,
-        out: &mut Line,
-    ) {
-        let mut good: Option<Solution> = None;
-        for &v in values {
-            let Ok(target) = scene.with(self.inner, v) else {
-                continue;
-            };
-            let mut start = "cold";
-            let mut sol = match &good {
-                Some(g) => {
-                    start = "path";
-                    solver.solve_request(&Request::new(&target).with_start(g))
-                }
-                None => solver.solve(&target),
-            };
-            if good.is_some() && sol.as_ref().map_or(true, |s| !s.converged()) {
-                start = "cold";
-                sol = solver.solve(&target);
-            }
-            let p = match sol {
-                Ok(sol) => {
-                    if sol.converged() {
-                        good = Some(sol.clone());
-                    }
-                    solved(v, outer, sol, false, start)
-                }
-                Err(e) => {
-                    let mut p = Point::bare(v, outer, SOLVE_ERROR);
-                    p.message = Some(e.to_string());
-                    p
-                }
-            };
-            out.points.push(p);
-        }
-    }
-}
-
-/// Check the sweep's input as the CLI does (exit 2 there, an exception here).
-fn plan_of(
+/// The checked axes: the path's, then the lines' (a grid).
+fn axes(
     py: Python<'_>,
     base: &Scene,
-    vary: Vec<(String, Vec<f64>)>,
+    vary: &Bound<'_, PyList>,
     log: bool,
-    through_folds: bool,
-) -> PyResult<Plan> {
-    let bad = |value: f64, message: String| {
-        invalid_argument(py, "vary", value, "see the message", message)
-    };
+) -> PyResult<(Axis, Option<Axis>)> {
     if vary.is_empty() || vary.len() > 2 {
-        return Err(bad(
+        return Err(bad_vary(
+            py,
             vary.len() as f64,
             format!("vary has {} parameters; allowed: one (a path) or two (a grid: the path parameter first, then the parameter of the lines)", vary.len()),
         ));
@@ -410,201 +121,150 @@ fn plan_of(
             &SceneError::OutOfRange {
                 field: "mesh.tolerance",
                 value: t,
-                allowed: "no [mesh] tolerance in a sweep (it follows one mesh layout; set mesh.elements instead)",
+                allowed: "no [mesh] tolerance in a sweep (it follows one mesh layout; set mesh.elements or elements= instead)",
             },
         ));
     }
-    let mut parsed = Vec::new();
-    for (name, values) in vary {
-        let p: Parameter = name.parse().map_err(|e| scene_error(py, &e))?;
-        let f = p.field();
-        if values.is_empty() || values.len() > MAX_COUNT {
-            return Err(bad(
-                values.len() as f64,
-                format!(
-                    "vary {f} has {} values; allowed: 1 to {MAX_COUNT}",
-                    values.len()
-                ),
-            ));
-        }
-        for &v in &values {
-            if !v.is_finite() {
-                return Err(bad(
-                    v,
-                    format!("vary {f} = {v} is not a finite number; allowed: finite values"),
-                ));
-            }
-            if log && parsed.is_empty() && v <= 0.0 {
-                return Err(bad(v, format!("vary {f} = {v} with log = True is not positive; allowed: positive values on a log scale")));
-            }
-            if let Err(e) = base.with(p, v) {
-                if e.no_equilibrium().is_none() {
-                    return Err(scene_error(py, &e));
-                }
-            }
-        }
-        parsed.push((p, values));
+    let mut out = Vec::new();
+    for (i, item) in vary.iter().enumerate() {
+        let (name, spec): (String, Bound<'_, PyAny>) = item.extract()?;
+        // `log` spaces and steps the path parameter only, as `--log`
+        let a = axis(py, &name, &spec, log && i == 0)?;
+        validate_on(py, &a, base)?;
+        out.push(a);
     }
-    if let [(a, _), (b, _)] = &parsed[..] {
-        if a == b {
-            return Err(bad(
+    let mut out = out.into_iter();
+    let inner = out.next().expect("one axis at least");
+    let outer = out.next();
+    if let Some(o) = &outer {
+        use Parameter::{GammaSl, YoungAngleDeg};
+        if o.parameter == inner.parameter {
+            return Err(bad_vary(
+                py,
                 f64::NAN,
                 format!(
                     "vary {} is given twice; allowed: two different parameters",
-                    a.field()
+                    o.parameter.field()
                 ),
             ));
         }
         if matches!(
-            (a, b),
-            (Parameter::GammaSl, Parameter::YoungAngleDeg)
-                | (Parameter::YoungAngleDeg, Parameter::GammaSl)
+            (inner.parameter, o.parameter),
+            (GammaSl, YoungAngleDeg) | (YoungAngleDeg, GammaSl)
         ) {
-            return Err(bad(f64::NAN, "vary surface.gamma_sl and surface.young_angle_deg set the same number (gamma_sl = gamma_sv - cos theta_Y); allowed: vary one of them".into()));
+            return Err(sweep_error(py, &SweepError::SameNumber, f64::NAN));
+        }
+        let points = inner.values.len().saturating_mul(o.values.len());
+        if points > MAX_POINTS {
+            return Err(sweep_error(
+                py,
+                &SweepError::TooLarge { points },
+                points as f64,
+            ));
         }
     }
-    let points: usize = parsed.iter().map(|(_, v)| v.len()).product();
-    if points > MAX_POINTS {
-        return Err(bad(points as f64, format!("the sweep has {points} points; allowed: at most {MAX_POINTS} (split it into several sweeps)")));
-    }
-    let mut it = parsed.into_iter();
-    let (inner, values) = it.next().expect("one parameter at least");
-    Ok(Plan {
-        inner,
-        values,
-        outer: it.next(),
-        log,
-        through_folds,
-    })
+    Ok((inner, outer))
 }
 
-/// Rows, results, folds and notes of a sweep.
+/// Rows, results, folds and per-line summaries of a sweep.
 type SweepOut<'py> = (
     Bound<'py, PyList>,
     Bound<'py, PyList>,
+    Bound<'py, PyAny>,
     Bound<'py, PyList>,
-    Vec<String>,
 );
 
-/// Follow the sweep: (rows, results, folds, notes); the rows are dicts in
-/// line and path order, `results[i]` the Result of row i (None unless it converged).
+/// Follow the sweep: (rows, results, folds, lines). `vary` is a list of
+/// (field, values or "START:END:COUNT[:log]"), the path's first; the rows
+/// are the CLI's `sweep --json` rows (plus `message`) in line and path
+/// order, `results[i]` the Result of row i (None unless it converged).
 #[pyfunction]
 #[pyo3(signature = (scene, vary, log=false, through_folds=false, threads=None))]
 pub fn _sweep<'py>(
     py: Python<'py>,
     scene: &Bound<'py, PyAny>,
-    vary: Vec<(String, Vec<f64>)>,
+    vary: &Bound<'py, PyList>,
     log: bool,
     through_folds: bool,
-    threads: Option<usize>,
+    threads: Option<i64>,
 ) -> PyResult<SweepOut<'py>> {
     let base = scene_of(Some(scene))?;
-    let plan = plan_of(py, &base, vary, log, through_folds)?;
-    let outer: Vec<Option<f64>> = match &plan.outer {
-        Some((_, v)) => v.iter().map(|&x| Some(x)).collect(),
+    let (inner, outer) = axes(py, &base, vary, log)?;
+    let outer_values: Vec<Option<f64>> = match &outer {
+        Some(o) => o.values.iter().map(|&v| Some(v)).collect(),
         None => vec![None],
     };
-    let threads = threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .clamp(1, outer.len());
-    let lines: Vec<Line> = py.detach(|| {
-        let next = AtomicUsize::new(0);
-        let done: Mutex<Vec<Option<Line>>> = Mutex::new((0..outer.len()).map(|_| None).collect());
-        std::thread::scope(|s| {
-            for _ in 0..threads {
-                s.spawn(|| loop {
-                    let i = next.fetch_add(1, Ordering::SeqCst);
-                    if i >= outer.len() {
-                        break;
-                    }
-                    let line = catch_unwind(AssertUnwindSafe(|| plan.line(&base, i, outer[i])))
-                        .unwrap_or_else(|_| Line {
-                            points: plan
-                                .values
-                                .iter()
-                                .map(|&v| {
-                                    let mut p = Point::bare(v, outer[i], SOLVE_ERROR);
-                                    p.message =
-                                        Some("internal error; please report the scene".into());
-                                    p
-                                })
-                                .collect(),
-                            folds: Vec::new(),
-                            notes: Vec::new(),
-                        });
-                    done.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(line);
-                });
+    let threads = match threads {
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        Some(n) => match usize::try_from(n) {
+            Ok(n) if (1..=cli::MAX_THREADS).contains(&n) => n,
+            _ => {
+                return Err(invalid_argument(
+                    py,
+                    "threads",
+                    n as f64,
+                    "1 to 1024",
+                    format!("threads = {n}; allowed: 1 to {}", cli::MAX_THREADS),
+                ))
             }
-        });
-        done.into_inner()
-            .unwrap_or_else(|p| p.into_inner())
-            .into_iter()
-            .flatten()
-            .collect()
-    });
+        },
+    }
+    .min(outer_values.len());
+    let jobs: Vec<LineJob> = outer_values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| LineJob {
+            base: &base,
+            parameter: inner.parameter,
+            values: &inner.values,
+            log,
+            outer: outer.as_ref().zip(*v).map(|(o, v)| (o.parameter, v)),
+            line: i,
+            through_folds,
+            keep_solutions: true,
+        })
+        .collect();
+    let lines = detached(py, "sweep", || cli::run_jobs(&jobs, threads, || {}))?
+        .map_err(|e| sweep_error(py, &e, threads as f64))?;
+
+    // the rows exactly as `elastocap sweep --json` writes them
+    let grid = outer.is_some();
+    let table = cli::Table {
+        header: cli::header(inner.parameter, outer.as_ref().map(|o| o.parameter)),
+        rows: lines
+            .iter()
+            .flat_map(|l| l.points.iter().map(|p| cli::row(p, grid)))
+            .collect(),
+    };
+    let folds: Vec<&cli::Fold> = lines.iter().flat_map(|l| &l.folds).collect();
+    let folds = json_to_py(py, &serde_json::to_value(folds).unwrap_or_default())?;
+    let summaries = PyList::empty(py);
+    for l in &lines {
+        let d = PyDict::new(py);
+        d.set_item("line", l.line)?;
+        d.set_item("outer_value", l.outer_value)?;
+        d.set_item("points", l.points.len())?;
+        d.set_item(
+            "converged",
+            l.points.iter().filter(|p| p.converged()).count(),
+        )?;
+        d.set_item("symbolic_analyses", l.symbolic_analyses)?;
+        d.set_item("follows", l.follows)?;
+        d.set_item("wall_ms", l.wall_ms)?;
+        d.set_item("notes", &l.notes)?;
+        summaries.append(d)?;
+    }
     let rows = PyList::empty(py);
     let results = PyList::empty(py);
-    let folds = PyList::empty(py);
-    let mut notes = Vec::new();
-    let inner_field = plan.inner.field();
-    let outer_field = plan.outer.as_ref().map(|(p, _)| p.field());
-    for (li, line) in lines.into_iter().enumerate() {
-        notes.extend(line.notes);
-        for f in line.folds {
-            let d = PyDict::new(py);
-            d.set_item("line", f.line)?;
-            if let Some(of) = outer_field {
-                d.set_item(of, f.outer)?;
-            }
-            d.set_item("value", f.value)?;
-            d.set_item("stable_before", f.stable_before)?;
-            d.set_item("stable_after", f.stable_after)?;
-            folds.append(d)?;
-        }
-        for (pi, p) in line.points.into_iter().enumerate() {
-            let d = PyDict::new(py);
-            d.set_item(inner_field, p.inner)?;
-            if let Some(of) = outer_field {
-                d.set_item(of, p.outer)?;
-            }
-            d.set_item("line", li)?;
-            d.set_item("point", pi)?;
-            d.set_item("status", &p.status)?;
-            d.set_item(
-                "reason",
-                p.reason.as_ref().map(NoEquilibrium::name).or(p.refusal),
-            )?;
-            d.set_item("stable", p.stable)?;
-            d.set_item("kkt_negative_eigenvalues", p.negatives)?;
-            d.set_item("past_fold", p.past_fold)?;
-            d.set_item("start", p.start)?;
-            let rep = p.solved.as_ref().map(|(_, r)| r);
-            for c in REPORT_COLUMNS {
-                d.set_item(c, rep.and_then(|r| r.quantity(c)))?;
-            }
-            d.set_item("newton_iterations", p.newton_iterations)?;
-            d.set_item("kkt_residual", p.kkt_residual)?;
-            d.set_item("elements", rep.and_then(|r| r.elements))?;
-            let errors = rep.and_then(|r| r.errors.as_ref());
-            for q in QUANTITIES {
-                d.set_item(format!("err_{q}"), errors.map(|e| e.of(q)))?;
-            }
-            d.set_item("errors_asymptotic", errors.map(|e| e.asymptotic))?;
-            d.set_item("solve_ms", p.solve_ms)?;
-            d.set_item("message", p.message.as_deref())?;
-            match &p.reason {
-                Some(r) => d.set_item(
-                    "reason_details",
-                    crate::convert::json_to_py(py, &serde_json::to_value(r).unwrap_or_default())?,
-                )?,
-                None => d.set_item("reason_details", py.None())?,
-            }
-            rows.append(d)?;
-            match p.solved {
-                Some((sol, rep)) => results.append(Py::new(py, PyRes::fe(sol, rep))?)?,
-                None => results.append(py.None())?,
-            }
+    let points = lines.into_iter().flat_map(|l| l.points.into_iter());
+    for (json, p) in table.to_json().iter().zip(points) {
+        let d = json_to_py(py, json)?.cast_into::<PyDict>()?;
+        d.set_item("message", p.message.as_deref())?;
+        rows.append(d)?;
+        match (p.solution, p.report) {
+            (Some(sol), Some(rep)) => results.append(Py::new(py, PyRes::fe(*sol, rep))?)?,
+            _ => results.append(py.None())?,
         }
     }
-    Ok((rows, results, folds, notes))
+    Ok((rows, results, folds, summaries))
 }

@@ -235,34 +235,47 @@ pub fn compute(
     progress: bool,
 ) -> Result<Vec<Line>, SweepError> {
     let outer = plan.outer_values();
+    let values = plan.inner.values();
     let jobs: Vec<LineJob> = outer
         .iter()
         .enumerate()
         .filter(|(i, _)| shard.is_none_or(|s| s.has(*i)))
         .map(|(i, v)| LineJob {
             base: scene,
-            inner: &plan.inner,
+            parameter: plan.inner.parameter,
+            values: &values,
+            log: plan.inner.log,
             outer: plan.outer.map(|o| (o.parameter, v.expect("a grid's line"))),
             line: i,
             through_folds: plan.through_folds,
+            keep_solutions: false,
         })
         .collect();
     let bar = progress_bar(progress, plan, jobs.len());
+    let lines = run_jobs(&jobs, threads, || bar.inc(1));
+    bar.finish_and_clear();
+    lines
+}
+
+/// Run `jobs` on `threads` worker threads, in line order; `done` after each line.
+pub fn run_jobs(
+    jobs: &[LineJob<'_>],
+    threads: usize,
+    done: impl Fn() + Sync,
+) -> Result<Vec<Line>, SweepError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|_| SweepError::Threads { value: threads })?;
-    let lines = pool.install(|| {
+    Ok(pool.install(|| {
         jobs.par_iter()
             .map(|j| {
                 let l = j.run();
-                bar.inc(1);
+                done();
                 l
             })
             .collect()
-    });
-    bar.finish_and_clear();
-    Ok(lines)
+    }))
 }
 
 /// A bar over the lines of a grid, a spinner for one path; hidden off a terminal.

@@ -58,7 +58,7 @@ SceneLike = Union[Scene, Mapping[str, Any], str, Any, None]
 
 def sweep(
     scene: SceneLike,
-    vary: Mapping[str, Sequence[float]],
+    vary: Mapping[str, Union[str, Sequence[float]]],
     *,
     log: bool = False,
     through_folds: bool = False,
@@ -66,40 +66,45 @@ def sweep(
     threads: Optional[int] = None,
 ) -> Sweep:
     """Follow ``scene`` through the values of one parameter (a path) or two
-    (a grid), like ``elastocap sweep``.
+    (a grid): ``elastocap sweep``, the same rows.
 
     ``vary`` maps dotted fields ("drop.volume", "membrane.pretension",
     "surface.gamma_sv", "surface.gamma_sl", "surface.young_angle_deg",
-    "gravity.omega2") to their values, in path order. The first entry is
-    the path: each point is warm-started from the one before on one mesh
-    layout (natural continuation, a fold located by pseudo-arclength; with
-    ``through_folds`` the branch is followed around it); a point that ends
-    without an equilibrium and without a physical reason is solved again
-    cold. A second entry makes a grid: one path per value of it (a
-    "line"), lines on ``threads`` worker threads (default: the cores).
-    ``log`` steps the path in ln(value). Each converged point equals a cold
-    solve of its scene to the Newton tolerance (docs/python.md).
+    "gravity.omega2") to their values in path order: a 1-D sequence of
+    numbers, or the CLI's "START:END:COUNT[:log]" (the same values as
+    ``--vary``). The first entry is the path: each point is warm-started
+    from the one before on one mesh layout (natural continuation, a fold
+    located by pseudo-arclength; with ``through_folds`` the branch is
+    followed around it, the far side unstable). A second entry makes a
+    grid: one path per value of it (a "line"), the lines on ``threads``
+    worker threads (default: the cores) without the GIL. ``log`` steps the
+    path in ln(value). A converged point equals a cold solve of its scene
+    to the Newton tolerance.
 
     Returns a ``Sweep``: one row per point with the columns of the CLI's
-    sweep.csv as numpy arrays, ``results`` (a ``Result`` per converged
-    row), ``folds`` and ``to_pandas()``."""
+    sweep.csv (plus ``message``) as numpy arrays, ``results`` (a
+    ``Result`` per converged row, with its profile), ``folds``, ``lines``
+    (per-line summaries) and ``to_pandas()``."""
     if not isinstance(vary, Mapping):
         raise TypeError("vary must be a dict {field: values}, e.g. {'drop.volume': [0.01, 0.02]}")
     pairs = []
     for name, values in vary.items():
+        if isinstance(values, str):
+            pairs.append((str(name), values))
+            continue
         arr = _np.asarray(values, dtype=float)
         if arr.ndim != 1:
-            raise TypeError(f"vary[{name!r}] must be a 1-D sequence of numbers")
+            raise TypeError(f"vary[{name!r}] must be a 1-D sequence of numbers or 'START:END:COUNT'")
         pairs.append((str(name), arr.tolist()))
     s = Scene(scene) if not isinstance(scene, Scene) else scene
     if elements is not None:
         s = s.replace(elements=elements)
-    rows, results, folds, notes = _native._sweep(s, pairs, log, through_folds, threads)
+    rows, results, folds, lines = _native._sweep(s, pairs, log, through_folds, threads)
     names = [p for p, _ in pairs]
-    floats = names + list(_REPORT_COLUMNS) + [
-        "kkt_residual", "solve_ms", "newton_iterations", "elements", "kkt_negative_eigenvalues"
-    ] + [f"err_{q}" for q in _QUANTITIES]
-    return Sweep(rows, results, folds, notes, names, floats)
+    floats = names + list(_REPORT_COLUMNS) + ["kkt_residual", "solve_ms"] + [
+        f"err_{q}" for q in _QUANTITIES
+    ]
+    return Sweep(rows, results, folds, lines, names, floats)
 
 
 def family(scene: SceneLike, start: float, end: float, count: int) -> Table:

@@ -281,6 +281,7 @@ class Table:
 class Sweep(Table):
     results: List[Optional[Result]]
     folds: List[Dict[str, Any]]
+    lines: List[Dict[str, Any]]
     notes: List[str]
     parameters: List[str]
     @property
@@ -301,7 +302,7 @@ def verify(
 def family(scene: SceneLike, start: float, end: float, count: int) -> Table: ...
 def sweep(
     scene: SceneLike,
-    vary: Mapping[str, Sequence[float]],
+    vary: Mapping[str, Union[str, Sequence[float]]],
     *,
     log: bool = False,
     through_folds: bool = False,

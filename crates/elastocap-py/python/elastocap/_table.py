@@ -73,26 +73,31 @@ class Table:
 
 
 class Sweep(Table):
-    """A sweep: one row per point, lines in order, each line in path order.
+    """A sweep: one row per point, lines in order, each line in path order
+    (the rows of ``elastocap sweep --json``, plus ``message``).
 
     ``results[i]`` is the ``Result`` of row i (None unless it converged);
-    ``folds`` lists the folds met (line, value, stability either side);
-    ``parameters`` the varied fields (the path's first); ``notes`` what the
-    sweep had to do differently (a path solved point by point)."""
+    ``folds`` lists the folds met (line, outer_value, value, stability
+    either side); ``lines`` one summary per line (points, converged,
+    symbolic_analyses: 1 when the line kept one mesh layout, follows,
+    wall_ms, notes); ``parameters`` the varied fields (the path's first);
+    ``notes`` what the lines had to do differently (a path solved point by
+    point)."""
 
     def __init__(
         self,
         rows: List[Dict[str, Any]],
         results: List[Any],
         folds: List[Dict[str, Any]],
-        notes: List[str],
+        lines: List[Dict[str, Any]],
         parameters: List[str],
         floats: Iterable[str],
     ) -> None:
         super().__init__(rows, floats)
         self.results = results
         self.folds = folds
-        self.notes = notes
+        self.lines = lines
+        self.notes = [n for line in lines for n in line["notes"]]
         self.parameters = parameters
 
     @property

@@ -10,8 +10,6 @@ use elastocap_fe::{Request, Settings, Solution, Solver};
 use elastocap_model::{NoEquilibrium, Parameter, Report, Scene, SceneError, Status};
 use serde::{Deserialize, Serialize};
 
-use super::spec::Vary;
-
 /// Status of a value the scene refuses for a reason that is not physics
 /// (only in a grid: each value alone was accepted).
 pub const INVALID_SCENE: &str = "invalid scene";
@@ -55,6 +53,8 @@ pub struct Point {
     pub solve_ms: Option<f64>,
     /// why a failed point failed, one line
     pub message: Option<String>,
+    /// the FE state of a converged point, when the job keeps it
+    pub solution: Option<Box<Solution>>,
 }
 
 impl Point {
@@ -89,13 +89,18 @@ pub struct Line {
     pub wall_ms: f64,
 }
 
-/// What one line solves.
+/// What one line solves: the path parameter through `values` (stepped
+/// in ln with `log`) at the outer value.
 pub struct LineJob<'a> {
     pub base: &'a Scene,
-    pub inner: &'a Vary,
+    pub parameter: Parameter,
+    pub values: &'a [f64],
+    pub log: bool,
     pub outer: Option<(Parameter, f64)>,
     pub line: usize,
     pub through_folds: bool,
+    /// keep each converged point's FE solution (profiles, warm starts)
+    pub keep_solutions: bool,
 }
 
 impl LineJob<'_> {
@@ -112,7 +117,7 @@ impl LineJob<'_> {
             notes: Vec::new(),
             wall_ms: 0.0,
         };
-        let values = self.inner.values();
+        let values = self.values.iter().copied();
         let scene = match self.outer {
             Some((p, v)) => self.base.with(p, v),
             None => Ok(self.base.clone()),
@@ -128,7 +133,7 @@ impl LineJob<'_> {
                 // runs of values the scene accepts, each one path
                 let mut run: Vec<f64> = Vec::new();
                 for v in values {
-                    match scene.with(self.inner.parameter, v) {
+                    match scene.with(self.parameter, v) {
                         Ok(_) => run.push(v),
                         Err(e) => {
                             self.follow(&mut solver, &scene, std::mem::take(&mut run), &mut line);
@@ -166,6 +171,7 @@ impl LineJob<'_> {
             kkt_residual: None,
             solve_ms: None,
             message: None,
+            solution: None,
         }
     }
 
@@ -195,9 +201,9 @@ impl LineJob<'_> {
         }
         line.follows += 1;
         let request = PathRequest {
-            parameter: self.inner.parameter,
+            parameter: self.parameter,
             values: values.clone(),
-            log: self.inner.log,
+            log: self.log,
             through_folds: self.through_folds,
         };
         let path = match solver.follow(scene, &request) {
@@ -205,7 +211,7 @@ impl LineJob<'_> {
             Err(e) => {
                 line.notes.push(format!(
                     "the path from {} = {} stopped ({e}); its points were solved one by one",
-                    self.inner.parameter.field(),
+                    self.parameter.field(),
                     values[0]
                 ));
                 return self.one_by_one(solver, scene, &values, line);
@@ -235,7 +241,7 @@ impl LineJob<'_> {
             let mut p = match first_fold {
                 Some(limit) => {
                     let r = NoEquilibrium::Fold {
-                        parameter: self.inner.parameter,
+                        parameter: self.parameter,
                         limit,
                         requested: v,
                         mechanism: NoEquilibrium::fold_mechanism(scene.kind(), false),
@@ -262,7 +268,7 @@ impl LineJob<'_> {
         let mut good: Option<Solution> = None;
         for &v in values {
             let target = scene
-                .with(self.inner.parameter, v)
+                .with(self.parameter, v)
                 .expect("checked by the caller");
             let mut sol = match &good {
                 Some(g) => solver.solve_request(&Request::new(&target).with_start(g)),
@@ -316,6 +322,9 @@ impl LineJob<'_> {
             p.stable = Some(sol.stable);
             p.negatives = Some(sol.kkt_inertia.negative);
             p.report = Some(rep);
+            if self.keep_solutions {
+                p.solution = Some(Box::new(sol.clone()));
+            }
         } else {
             p.reason = sol.reason.as_ref().map(NoEquilibrium::name);
             p.message = Some(crate::solve::why_not(sol, &rep));
