@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import elastocap
-from conftest import HARD, SHIPPED, without_timing
+from conftest import HARD, SCENES, SHIPPED, without_timing
 
 FLOAT_FIELDS = [
     "volume", "pretension", "theta_d_deg", "theta_wm_deg", "theta_dm_deg", "t_wm", "t_dm",
@@ -105,7 +105,8 @@ def test_settings_are_validated():
 def test_profile_arrays_shapes_and_units():
     r = elastocap.solve(SHIPPED[0])
     p = r.profile()
-    keys = ["part", "s", "r", "z", "R", "lambda_s", "lambda_phi", "t_s", "t_phi"]
+    keys = ["part", "s", "r", "z", "R", "lambda_s", "lambda_phi", "t_s", "t_phi",
+            "lambda_s_total", "lambda_phi_total"]
     assert list(p) == keys
     n = len(p["r"])
     assert all(p[k].shape == (n,) for k in keys)
@@ -134,10 +135,29 @@ def test_profile_arrays_shapes_and_units():
     assert abs(np.median(p["t_s"][~drop]) / r.t_m - 1) < 0.05
     # the CSV of --profile holds the same numbers
     csv = r.profile_csv().splitlines()
-    assert csv[0] == "part,r,z,R,lambda_s,lambda_phi,s,t_s,t_phi" and len(csv) == n + 1
+    assert csv[0] == ("part,r,z,R,lambda_s,lambda_phi,s,t_s,t_phi,lambda_s_total,"
+                      "lambda_phi_total") and len(csv) == n + 1
 
 
 def test_shooting_has_no_profile():
     r = elastocap.shoot()
     with pytest.raises(elastocap.ElastocapError):
         r.profile()
+
+
+def test_general_membrane_and_rigid_substrate():
+    mr = SCENES / "mooney-rivlin.toml"
+    sc, r = elastocap.Scene(mr), elastocap.solve(mr)
+    assert sc.material == "mooney-rivlin" and sc.c1 is not None and not sc.rigid
+    p = r.profile()
+    m = p["part"] != "drop"
+    # stretches from the unstretched state: lambda_0 times those from the pre-stretched one (2.9)
+    np.testing.assert_allclose(p["lambda_s_total"][m], sc.pre_stretch * p["lambda_s"][m], rtol=1e-12)
+    np.testing.assert_allclose(p["lambda_phi_total"][m], sc.pre_stretch * p["lambda_phi"][m], rtol=1e-12)
+    rigid = SCENES / "rigid.toml"
+    sc, r = elastocap.Scene(rigid), elastocap.solve(rigid)
+    assert sc.rigid and sc.material is None and sc.wet_alpha0_ratio is None
+    # no membrane: its quantities are absent (None, null in the JSON), the drop's are there
+    assert r.pretension is None and r.t_wm is None and r.theta_wm_deg is None
+    assert r.converged and 0 < r.contact_radius < 1 and r.theta_d_deg > 0
+    assert (r.profile()["part"] == "drop").all()

@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 mod compare;
 mod convert;
 mod errors;
+mod infer;
 mod result;
 mod scene;
 mod solver;
@@ -28,5 +29,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compare::verify, m)?)?;
     m.add_function(wrap_pyfunction!(compare::_family, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(infer::infer, m)?)?;
     Ok(())
 }

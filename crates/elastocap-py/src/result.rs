@@ -126,8 +126,10 @@ impl PyRes {
     /// the curve's start: apex, centre, triple point), `r`, `z` (z up from
     /// the clamp plane), `R` (reference radius), `lambda_s`, `lambda_phi`
     /// (stretches from the pre-stretched state), `t_s`, `t_phi`
-    /// (mechanical tensions T^m). Lengths by r0, tensions by the
-    /// liquid-air tension; membrane columns are NaN on the drop. Only an
+    /// (mechanical tensions T^m), `lambda_s_total`, `lambda_phi_total`
+    /// (stretches from the unstretched state, NaN when lambda_0 is not
+    /// known). Lengths by r0, tensions by the liquid-air tension; membrane
+    /// columns are NaN on the drop. Only an
     /// FE equilibrium has a profile.
     fn profile<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
         let py = slf.py();
@@ -161,6 +163,8 @@ impl PyRes {
         d.set_item("lambda_phi", col(&|r| o(r.lambda_phi)))?;
         d.set_item("t_s", col(&|r| o(r.t_s)))?;
         d.set_item("t_phi", col(&|r| o(r.t_phi)))?;
+        d.set_item("lambda_s_total", col(&|r| o(r.lambda_s_total)))?;
+        d.set_item("lambda_phi_total", col(&|r| o(r.lambda_phi_total)))?;
         Ok(d)
     }
 
@@ -229,8 +233,8 @@ impl PyRes {
     }
     /// T0.
     #[getter]
-    fn pretension(&self) -> f64 {
-        self.report.pretension
+    fn pretension(&self) -> Option<f64> {
+        present(self.report.pretension)
     }
     /// Drop angle with the horizontal at the triple point [deg].
     #[getter]
@@ -239,28 +243,28 @@ impl PyRes {
     }
     /// Wet-membrane angle at the triple point [deg] (< 0: a bulge).
     #[getter]
-    fn theta_wm_deg(&self) -> f64 {
-        self.report.theta_wm_deg
+    fn theta_wm_deg(&self) -> Option<f64> {
+        present(self.report.theta_wm_deg)
     }
     /// Dry-membrane angle at the triple point [deg].
     #[getter]
-    fn theta_dm_deg(&self) -> f64 {
-        self.report.theta_dm_deg
+    fn theta_dm_deg(&self) -> Option<f64> {
+        present(self.report.theta_dm_deg)
     }
     /// Total wet-membrane tension T_wm.
     #[getter]
-    fn t_wm(&self) -> f64 {
-        self.report.t_wm
+    fn t_wm(&self) -> Option<f64> {
+        present(self.report.t_wm)
     }
     /// Total dry-membrane tension T_dm.
     #[getter]
-    fn t_dm(&self) -> f64 {
-        self.report.t_dm
+    fn t_dm(&self) -> Option<f64> {
+        present(self.report.t_dm)
     }
     /// Mechanical tension T^m at the triple point.
     #[getter]
-    fn t_m(&self) -> f64 {
-        self.report.t_m
+    fn t_m(&self) -> Option<f64> {
+        present(self.report.t_m)
     }
     /// a: current radius of the contact circle.
     #[getter]
@@ -269,8 +273,8 @@ impl PyRes {
     }
     /// A: reference radius of the contact circle.
     #[getter]
-    fn contact_reference(&self) -> f64 {
-        self.report.contact_reference
+    fn contact_reference(&self) -> Option<f64> {
+        present(self.report.contact_reference)
     }
     /// Signed height z of the apex above the clamp plane.
     #[getter]
@@ -294,18 +298,18 @@ impl PyRes {
     }
     /// Meridional stretch on the wet side of the triple point.
     #[getter]
-    fn stretch_s_wet(&self) -> f64 {
-        self.report.stretch_s_wet
+    fn stretch_s_wet(&self) -> Option<f64> {
+        present(self.report.stretch_s_wet)
     }
     /// Meridional stretch on the dry side of the triple point.
     #[getter]
-    fn stretch_s_dry(&self) -> f64 {
-        self.report.stretch_s_dry
+    fn stretch_s_dry(&self) -> Option<f64> {
+        present(self.report.stretch_s_dry)
     }
     /// |wet - dry| / dry; (5.12) says 0.
     #[getter]
-    fn stretch_jump(&self) -> f64 {
-        self.report.stretch_jump
+    fn stretch_jump(&self) -> Option<f64> {
+        present(self.report.stretch_jump)
     }
     /// |(2.27)| with the reported angles and tensions.
     #[getter]
@@ -314,13 +318,13 @@ impl PyRes {
     }
     /// Spread of the element-wise T^m over the membrane, relative.
     #[getter]
-    fn tm_variation(&self) -> f64 {
-        self.report.tm_variation
+    fn tm_variation(&self) -> Option<f64> {
+        present(self.report.tm_variation)
     }
     /// Residual of (3.15), relative to T0.
     #[getter]
-    fn pretension_residual(&self) -> f64 {
-        self.report.pretension_residual
+    fn pretension_residual(&self) -> Option<f64> {
+        present(self.report.pretension_residual)
     }
     /// Newton iterations of the whole solve.
     #[getter]
@@ -558,4 +562,11 @@ impl PyErrors {
             self.inner.of("theta_d_deg")
         )
     }
+}
+
+/// A quantity the scene does not have (NaN in the report: a rigid
+/// substrate's membrane numbers, an I2-only check on another material) is
+/// None, as `null` in the JSON.
+fn present(x: f64) -> Option<f64> {
+    (!x.is_nan()).then_some(x)
 }

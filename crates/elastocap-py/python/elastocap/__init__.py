@@ -18,6 +18,7 @@ import numpy as _np
 
 from ._errors import (
     ElastocapError,
+    InferError,
     NoEquilibrium,
     NotConverged,
     SceneError,
@@ -36,6 +37,7 @@ from ._native import (
     shoot,
     solve,
     verify,
+    infer,
 )
 from . import _native
 from ._table import Sweep, Table
@@ -127,6 +129,7 @@ def family(scene: SceneLike, start: float, end: float, count: int) -> Table:
 __all__ = [
     "ElastocapError",
     "Errors",
+    "InferError",
     "NoEquilibrium",
     "NotConverged",
     "Result",
@@ -142,6 +145,7 @@ __all__ = [
     "Verification",
     "__version__",
     "family",
+    "infer",
     "shoot",
     "solve",
     "sweep",

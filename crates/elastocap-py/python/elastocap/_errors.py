@@ -89,3 +89,13 @@ class SolveError(ElastocapError, RuntimeError):
     reported (linear algebra, non-finite values, an internal error)."""
 
     status: Optional[str] = None
+
+
+class InferError(ElastocapError, ValueError):
+    """An inverse fit that cannot start: a bad measured file (``path``),
+    free parameters that do not fit the scene, or an experiment whose
+    overrides make an invalid scene. A fit that runs but does not converge
+    (or finds the data unidentifiable) is not an error: its report's
+    ``status`` and ``message`` say why."""
+
+    path: Optional[str] = None
