@@ -315,15 +315,18 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
         output::print(&output::json(&v.both()));
     } else {
         print_rows(rows);
-        output::println(&format!(
-            "(differences in the quantity's unit, degrees for angles; allowed = {ESTIMATE_FACTOR} x (FE + shooting error estimates) + 1e-8 max(1, |value|); FE at {} elements, {})",
-            fe.elements.unwrap_or(0),
-            fe.errors.as_ref().map_or("no estimate".to_string(), |e| e.method.clone())
-        ));
+        print_allowed(fe, "");
         output::println(&format!(
             "FE stretch jump {:.2e}, FE (2.27) residual {:.2e}, FE KKT residual {:.2e}, stable {}",
             fe.stretch_jump, fe.force_balance_residual, fe.kkt_residual, fe.stable
         ));
+    }
+    verdict(all_pass, json)
+}
+
+/// The last line of `verify` (text) and its exit code.
+fn verdict(all_pass: bool, json: bool) -> ExitCode {
+    if !json {
         output::println(if all_pass {
             "all quantities agree within the error estimates"
         } else {
@@ -335,6 +338,15 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
     } else {
         ExitCode::from(NO_EQUILIBRIUM)
     }
+}
+
+/// What the comparison table's `allowed` column means, and the FE mesh.
+fn print_allowed(fe: &Report, extra: &str) {
+    output::println(&format!(
+        "(differences in the quantity's unit, degrees for angles; allowed = {ESTIMATE_FACTOR} x (FE + shooting error estimates) + 1e-8 max(1, |value|); FE at {} elements, {}{extra})",
+        fe.elements.unwrap_or(0),
+        fe.errors.as_ref().map_or("no estimate".to_string(), |e| e.method.clone())
+    ));
 }
 
 /// The comparison table of `verify`.
@@ -434,24 +446,14 @@ fn verify_general(
             "shooting: the general-membrane equations (2.3) at zero gravity, the same wet and dry laws",
         );
         print_rows(&rows);
-        output::println(&format!(
-            "(differences in the quantity's unit, degrees for angles; allowed = {ESTIMATE_FACTOR} x (FE + shooting error estimates) + 1e-8 max(1, |value|); FE at {} elements, {}; t_wm, t_dm against the meridional total tensions T_s)",
-            fe.elements.unwrap_or(0),
-            fe.errors.as_ref().map_or("no estimate".to_string(), |e| e.method.clone())
-        ));
+        print_allowed(
+            &fe,
+            "; t_wm, t_dm against the meridional total tensions T_s",
+        );
         output::println(&format!(
             "FE (5.9) residual {:.2e}, shooting (5.9) residual {:.2e}, FE stretch jump {:.2e}, shooting stretch jump {:.2e}",
             fe.contact_residual, g.contact_invariant_residual, fe.stretch_jump, g.stretch_jump
         ));
-        output::println(if all_pass {
-            "all quantities agree within the error estimates"
-        } else {
-            "SOME QUANTITIES DISAGREE"
-        });
     }
-    if all_pass {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(NO_EQUILIBRIUM)
-    }
+    verdict(all_pass, json)
 }
