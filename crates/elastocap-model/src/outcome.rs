@@ -167,7 +167,7 @@ impl fmt::Display for NoEquilibrium {
                 f.write_str(match mechanism {
                     FoldMechanism::Detaches => {
                         "past it the pendent drop detaches (its weight exceeds what the contact \
-                         line holds); use a smaller drop, a stiffer membrane or weaker gravity"
+                         line holds); use a smaller drop or weaker gravity (on a membrane, also a stiffer one)"
                     }
                     FoldMechanism::Sinks => {
                         "past it the sessile drop sinks into a pouch that closes over it; use a \
