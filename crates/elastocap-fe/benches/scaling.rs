@@ -59,7 +59,7 @@ fn kernels(c: &mut Criterion) {
         let mut asm = Assembly::new(&pat, Order::Full);
         let mut vol = Assembly::new(&pat, Order::Full);
 
-        // as newton.rs assembles: term by term into E, the volume into V
+        // term by term into E, the volume into V (`Problem::energy`, used for line-search values)
         let mut g = c.benchmark_group("assembly");
         configure(&mut g, n);
         let id = format!("assembly/{n}");
@@ -166,11 +166,11 @@ fn summary() {
     let groups = [
         (
             "assembly",
-            "assembly of E and V (value, gradient, Hessian), term by term as newton.rs",
+            "assembly of E and V (value, gradient, Hessian), term by term (`Problem::energy`)",
         ),
         (
             "assembly_fused",
-            "the same, fused (`add_terms`; not used by the solver)",
+            "the same, fused (`add_terms`, one pull-back per element; the Newton step uses its Lagrangian form `add_lagrangian`)",
         ),
         ("factorization", "numeric LDL^T"),
         ("symbolic", "pattern + symbolic analysis"),
