@@ -318,7 +318,12 @@ impl Report {
             row("pretension T0", format!("{}", self.pretension));
         }
         let errors = self.errors.as_ref();
+        let rigid = self.pretension.is_nan();
         let mut q = |label: &str, name: &str, digits: usize| {
+            // a rigid substrate has no membrane quantities: no row
+            if rigid && MEMBRANE_QUANTITIES.contains(&name) {
+                return;
+            }
             let v = self.quantity(name).unwrap_or(f64::NAN);
             let e = errors.map_or(String::new(), |e| format!("  +- {:.1e}", e.of(name)));
             row(label, format!("{v:<20.digits$}{e}"));

@@ -317,8 +317,16 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
         print_rows(rows);
         print_allowed(fe, "");
         output::println(&format!(
-            "FE stretch jump {:.2e}, FE (2.27) residual {:.2e}, FE KKT residual {:.2e}, stable {}",
-            fe.stretch_jump, fe.force_balance_residual, fe.kkt_residual, fe.stable
+            "{}FE (2.27) residual {:.2e}, FE KKT residual {:.2e}, stable {}",
+            // a rigid substrate has no membrane stretch
+            if fe.stretch_jump.is_nan() {
+                String::new()
+            } else {
+                format!("FE stretch jump {:.2e}, ", fe.stretch_jump)
+            },
+            fe.force_balance_residual,
+            fe.kkt_residual,
+            fe.stable
         ));
     }
     verdict(all_pass, json)
