@@ -198,30 +198,17 @@ impl Verified {
 
     /// Neither found an equilibrium, for the same physical reason.
     pub fn same_reason(&self) -> bool {
-        match (
-            &self.fe_solution.reason,
-            self.shooting.as_ref().err().and_then(|e| e.reason()),
-        ) {
-            (Some(a), Some(b)) => a.name() == b.name(),
-            _ => false,
-        }
+        same_reason(&self.fe_solution, &self.shooting)
     }
 
     /// The FE's outcome in one line ("an equilibrium" or why not).
     pub fn fe_line(&self) -> String {
-        if self.fe_solution.converged() {
-            "an equilibrium".to_string()
-        } else {
-            crate::solve::why_not(&self.fe_solution, &self.fe)
-        }
+        fe_outcome(&self.fe_solution, &self.fe)
     }
 
     /// The shooting's outcome in one line.
     pub fn shooting_line(&self) -> String {
-        match &self.shooting {
-            Ok(_) => "an equilibrium".to_string(),
-            Err(e) => e.to_string(),
-        }
+        shooting_outcome(&self.shooting)
     }
 
     /// Both reports and the comparison, when both found an equilibrium
@@ -300,13 +287,12 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
         if json {
             output::print(&output::json(&v.to_json()));
         } else {
-            output::println(&format!("FE:       {}", v.fe_line()));
-            output::println(&format!("shooting: {}", v.shooting_line()));
-            output::println(if v.same_reason() {
-                "no equilibrium: both solvers give the same physical reason"
-            } else {
-                "THE SOLVERS DISAGREE on whether (or why) an equilibrium exists"
-            });
+            print_no_equilibrium(
+                "shooting",
+                &v.fe_line(),
+                &v.shooting_line(),
+                v.same_reason(),
+            );
         }
         return ExitCode::from(NO_EQUILIBRIUM);
     };
@@ -330,6 +316,44 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
         ));
     }
     verdict(all_pass, json)
+}
+
+/// The FE's outcome in one line ("an equilibrium" or why not).
+fn fe_outcome(sol: &Solution, rep: &Report) -> String {
+    if sol.converged() {
+        "an equilibrium".to_string()
+    } else {
+        crate::solve::why_not(sol, rep)
+    }
+}
+
+/// A shooting outcome in one line ("an equilibrium" or why not).
+fn shooting_outcome<T>(sh: &Result<T, ShootError>) -> String {
+    match sh {
+        Ok(_) => "an equilibrium".to_string(),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// Neither solver found an equilibrium, for the same physical reason.
+fn same_reason<T>(fe: &Solution, sh: &Result<T, ShootError>) -> bool {
+    match (&fe.reason, sh.as_ref().err().and_then(|e| e.reason())) {
+        (Some(a), Some(b)) => a.name() == b.name(),
+        _ => false,
+    }
+}
+
+/// `verify` without an equilibrium: both outcomes, aligned after their
+/// labels, and whether the physical reasons agree.
+fn print_no_equilibrium(shooting_label: &str, fe_line: &str, sh_line: &str, same: bool) {
+    let w = shooting_label.len() + 2;
+    output::println(&format!("{:<w$}{fe_line}", "FE:"));
+    output::println(&format!("{:<w$}{sh_line}", format!("{shooting_label}:")));
+    output::println(if same {
+        "no equilibrium: both solvers give the same physical reason"
+    } else {
+        "THE SOLVERS DISAGREE on whether (or why) an equilibrium exists"
+    });
 }
 
 /// The last line of `verify` (text) and its exit code.
@@ -402,23 +426,10 @@ fn verify_general(
     };
     let g = match (fe_sol.converged(), general) {
         (true, Ok(g)) => g,
-        (converged, general) => {
-            let fe_line = if converged {
-                "an equilibrium".to_string()
-            } else {
-                crate::solve::why_not(&fe_sol, &fe)
-            };
-            let sh_line = match &general {
-                Ok(_) => "an equilibrium".to_string(),
-                Err(e) => e.to_string(),
-            };
-            let same = match (
-                &fe_sol.reason,
-                general.as_ref().err().and_then(|e| e.reason()),
-            ) {
-                (Some(a), Some(b)) => a.name() == b.name(),
-                _ => false,
-            };
+        (_, general) => {
+            let fe_line = fe_outcome(&fe_sol, &fe);
+            let sh_line = shooting_outcome(&general);
+            let same = same_reason(&fe_sol, &general);
             if json {
                 output::print(&output::json(&serde_json::json!({
                     "fe": fe_line,
@@ -427,13 +438,7 @@ fn verify_general(
                     "all_pass": false,
                 })));
             } else {
-                output::println(&format!("FE:                        {fe_line}"));
-                output::println(&format!("general-membrane shooting: {sh_line}"));
-                output::println(if same {
-                    "no equilibrium: both solvers give the same physical reason"
-                } else {
-                    "THE SOLVERS DISAGREE on whether (or why) an equilibrium exists"
-                });
+                print_no_equilibrium("general-membrane shooting", &fe_line, &sh_line, same);
             }
             return ExitCode::from(NO_EQUILIBRIUM);
         }
