@@ -1,10 +1,12 @@
 //! A-posteriori error estimates by Richardson extrapolation: the scheme
 //! converges at order 2 (docs/theory.md §6), so with q_h on the mesh and
 //! q_2h on the mesh of half the elements, |q_h - q| ~ |q_h - q_2h| / 3.
-//! A third mesh (4h) gives each quantity's observed order; where it is not
+//! A third mesh (4h) gives each quantity's observed order p; where it is not
 //! close to 2 that quantity is not in the asymptotic range and gets the
 //! conservative max(|q_h - q_2h|, |q_2h - q_4h| / 4); `asymptotic` is
-//! true when every quantity converges at order 2.
+//! true when every quantity converges at order 2. An observed order a
+//! little below 2 (the apex height converges as h^2 log h: the axis) is
+//! used as it is: |q_h - q| ~ |q_h - q_2h| / (2^p - 1).
 
 use std::collections::BTreeMap;
 
@@ -43,31 +45,122 @@ pub fn angle_floor_rad(newton_tolerance: f64) -> f64 {
     floor("_deg", 0.0, newton_tolerance).to_radians()
 }
 
+/// The order p of a sequence whose error is C h^p, from the ratio
+/// `d2 / d1` of its successive differences on meshes h, rho1 h and
+/// rho1 rho2 h: d2 / d1 = rho1^p (rho2^p - 1) / (rho1^p - 1), which is
+/// increasing in p (bisection on [0, 12]; log2(d2 / d1) when both ratios
+/// are 2). Outside the bracket: the bracket's end; NaN for a NaN ratio.
+fn observed_order(ratio: f64, rho1: f64, rho2: f64) -> f64 {
+    if ratio.is_nan() {
+        return f64::NAN;
+    }
+    let f = |p: f64| {
+        let (a, b) = (rho1.powf(p), rho2.powf(p));
+        (a * (b - 1.0) / (a - 1.0)).ln() - ratio.ln()
+    };
+    let (mut lo, mut hi) = (1e-6, 12.0);
+    if f(lo) >= 0.0 {
+        return 0.0;
+    }
+    if f(hi) <= 0.0 {
+        return hi;
+    }
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 /// The estimate of one quantity from its values on the meshes h, 2h and
-/// (when there) 4h, with the mesh ratio squared `r2`: (estimate,
-/// observed order, asymptotic). Each quantity is judged by its own order:
-/// a quantity still pre-asymptotic while the others converge (an apex
-/// curvature, a drop angle whose two coarse values agree by accident) gets
-/// the conservative estimate max(|q_h - q_2h|, |q_2h - q_4h| / r2).
-fn one(q: &str, a: f64, b: f64, c: Option<f64>, r2: f64, tol: f64) -> (f64, Option<f64>, bool) {
+/// (when there) 4h, with the mesh ratio squared `r2`. Each quantity is
+/// judged by its own order: a quantity still pre-asymptotic while the
+/// others converge (an apex curvature, a drop angle whose two coarse values
+/// agree by accident) gets the conservative estimate
+/// max(|q_h - q_2h|, |q_2h - q_4h| / r2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct One {
+    /// the estimated error of q_h
+    error: f64,
+    /// the observed order (three meshes, differences above the floor)
+    order: Option<f64>,
+    asymptotic: bool,
+    /// the order the estimate uses: the observed one clamped to [1.6, 2]
+    /// when asymptotic, 2 otherwise
+    order_used: f64,
+}
+
+fn one(q: &str, a: f64, b: f64, c: Option<f64>, r2: f64, rho2: f64, tol: f64) -> One {
     let d1 = (a - b).abs();
     let fl = floor(q, a, tol);
+    let order2 = |error: f64, order, asymptotic| One {
+        error,
+        order,
+        asymptotic,
+        order_used: 2.0,
+    };
     let Some(c) = c else {
-        return ((d1 / (r2 - 1.0)).max(fl), None, false);
+        return order2((d1 / (r2 - 1.0)).max(fl), None, false);
     };
     let d2 = (b - c).abs();
     if d1 <= fl && d2 <= 4.0 * fl {
         // both differences at the level of the solver's tolerance
-        return (fl, None, true);
+        return order2(fl, None, true);
     }
-    let p = (d2 / d1).log2();
+    let p = observed_order(d2 / d1, r2.sqrt(), rho2);
     let asymptotic = p >= ASYMPTOTIC_ORDER.0 && p <= ASYMPTOTIC_ORDER.1;
-    let e = if asymptotic {
-        d1 / (r2 - 1.0)
-    } else {
-        d1.max(d2 / r2)
+    if !asymptotic {
+        return order2(d1.max(d2 / r2).max(fl), p.is_finite().then_some(p), false);
+    }
+    // an order above 2 is a coarse level's h^4 content, not faster
+    // convergence: never trusted beyond 2
+    let used = p.min(2.0);
+    One {
+        error: (d1 / (r2.powf(used / 2.0) - 1.0)).max(fl),
+        order: Some(p),
+        asymptotic,
+        order_used: used,
+    }
+}
+
+/// The error of the order-2 extrapolated value ext = q_h + (q_h - q_2h)/(r2 - 1).
+/// With a fourth mesh (8h) the extrapolations of (h, 2h), (2h, 4h) and
+/// (4h, 8h) give the extrapolated sequence's own observed order p_e, and
+/// the error is |ext - ext_2h| / (2^p_e - 1) with p_e clamped to [1, 4]
+/// (below 1 the sequence is not converging: the raw estimate plus the
+/// extrapolation's step). With three meshes p_e cannot be observed: the
+/// extrapolated values are taken to converge at order 3 or better,
+/// |ext - ext_2h| / 7 — an assumption, so a solve to a tolerance accepts
+/// that estimate only with a margin (`Solver::refine`).
+fn extrapolated_error(
+    one: &One,
+    (a, b): (f64, f64),
+    (ext_2h, ext_4h): (Option<f64>, Option<f64>),
+    (r2, rho2): (f64, f64),
+    fl: f64,
+) -> f64 {
+    let ext = a + (a - b) / (r2 - 1.0);
+    let fallback = one.error + (ext - a).abs();
+    let Some(ext_2h) = ext_2h.filter(|_| one.asymptotic) else {
+        return fallback;
     };
-    (e.max(fl), p.is_finite().then_some(p), asymptotic)
+    let d1 = (ext - ext_2h).abs();
+    let Some(ext_4h) = ext_4h else {
+        return (d1 / 7.0).max(fl);
+    };
+    let d2 = (ext_2h - ext_4h).abs();
+    if d1 <= fl && d2 <= 4.0 * fl {
+        return fl;
+    }
+    let p = observed_order(d2 / d1, r2.sqrt(), rho2);
+    if !(p >= 1.0) {
+        return fallback.max(fl);
+    }
+    (d1 / (r2.powf(p.min(4.0) / 2.0) - 1.0)).max(fl)
 }
 
 /// The estimate of a converged solution with its coarser levels, solved to
@@ -84,6 +177,12 @@ pub fn richardson(sol: &Solution, fine: &Report, newton_tolerance: f64) -> Error
         .coarser
         .get(1)
         .map(|cc| (n_c / cc.elements as f64).powi(2));
+    let rho2 = r2c.map_or(2.0, f64::sqrt);
+    let r2cc = sol
+        .coarser
+        .get(1)
+        .zip(sol.coarser.get(2))
+        .map(|(c, cc)| (c.elements as f64 / cc.elements as f64).powi(2));
     let mut estimates = BTreeMap::new();
     let mut extrapolated = BTreeMap::new();
     let mut extrapolated_errors = BTreeMap::new();
@@ -91,24 +190,24 @@ pub fn richardson(sol: &Solution, fine: &Report, newton_tolerance: f64) -> Error
         let get = |r: &Report| r.quantity(q).unwrap_or(f64::NAN);
         let (a, b) = (get(fine), get(coarse));
         let c = levels.get(1).map(|r| get(r));
-        let (e, p, asymptotic) = one(q, a, b, c, r2, newton_tolerance);
-        if let Some(p) = p {
+        let o = one(q, a, b, c, r2, rho2, newton_tolerance);
+        if let Some(p) = o.order {
             orders.push(p);
         }
-        all_asymptotic &= asymptotic;
-        estimates.insert(q.to_string(), e);
-        let ext = a + (a - b) / (r2 - 1.0);
-        extrapolated.insert(q.to_string(), ext);
-        // the extrapolated value's error: from the extrapolation one level
-        // down, where the quantity converges at order 2
-        let e_ext = match (c, r2c) {
-            (Some(c), Some(r2c)) if asymptotic => {
-                let ext_2h = b + (b - c) / (r2c - 1.0);
-                ((ext - ext_2h).abs() / 7.0).max(floor(q, a, newton_tolerance))
-            }
-            _ => e + (ext - a).abs(),
-        };
-        extrapolated_errors.insert(q.to_string(), e_ext);
+        all_asymptotic &= o.asymptotic;
+        estimates.insert(q.to_string(), o.error);
+        extrapolated.insert(q.to_string(), a + (a - b) / (r2 - 1.0));
+        let ext_2h = c.zip(r2c).map(|(c, r2c)| b + (b - c) / (r2c - 1.0));
+        let d = levels.get(2).map(|r| get(r));
+        let ext_4h = c
+            .zip(d)
+            .zip(r2cc)
+            .map(|((c, d), r2cc)| c + (c - d) / (r2cc - 1.0));
+        let fl = floor(q, a, newton_tolerance);
+        extrapolated_errors.insert(
+            q.to_string(),
+            extrapolated_error(&o, (a, b), (ext_2h, ext_4h), (r2, rho2), fl),
+        );
     }
     orders.sort_by(f64::total_cmp);
     let observed = (!orders.is_empty()).then(|| orders[orders.len() / 2]);
@@ -117,14 +216,78 @@ pub fn richardson(sol: &Solution, fine: &Report, newton_tolerance: f64) -> Error
             "richardson {}/{}{} elements",
             sol.elements(),
             sol.coarser[0].elements,
-            sol.coarser
-                .get(1)
-                .map_or(String::new(), |c| format!("/{}", c.elements))
+            sol.coarser[1..]
+                .iter()
+                .map(|c| format!("/{}", c.elements))
+                .collect::<String>()
         ),
         estimates,
         observed_order: observed,
         asymptotic: all_asymptotic,
         extrapolated: Some(extrapolated),
         extrapolated_errors: Some(extrapolated_errors),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// q(h) = 1 + c2 h^2 + c3 h^2 ln h + c4 h^4 on h, 2h, 4h: the estimates
+    /// against the true errors of q_h and of its extrapolation.
+    fn ratios(c2: f64, c3: f64, c4: f64, h: f64) -> (f64, f64, One) {
+        let q = |h: f64| 1.0 + c2 * h * h + c3 * h * h * h.ln() + c4 * h.powi(4);
+        let (a, b, c) = (q(h), q(2.0 * h), q(4.0 * h));
+        let o = one("x", a, b, Some(c), 4.0, 2.0, 1e-30);
+        let fl = floor("x", a, 1e-30);
+        let d = q(8.0 * h);
+        let (ext_2h, ext_4h) = (b + (b - c) / 3.0, c + (c - d) / 3.0);
+        let e_ext = extrapolated_error(&o, (a, b), (Some(ext_2h), Some(ext_4h)), (4.0, 2.0), fl);
+        let ext = a + (a - b) / 3.0;
+        ((a - 1.0).abs() / o.error, (ext - 1.0).abs() / e_ext, o)
+    }
+
+    #[test]
+    fn a_pure_order_two_sequence_is_estimated_exactly() {
+        let (raw, _, o) = ratios(3.0, 0.0, 0.0, 1e-2);
+        assert!((raw - 1.0).abs() < 1e-9, "{raw}");
+        assert!(o.asymptotic && (o.order.unwrap() - 2.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn an_h2_log_h_sequence_is_estimated_within_a_factor_of_the_truth() {
+        // the apex height of data/scenes/pendent.toml, fitted over 100 to
+        // 1600 elements (h = 1/N): observed orders 1.65-1.8 from 200 on
+        for h in [5e-3, 2.5e-3, 1.25e-3, 6.25e-4] {
+            let (raw, ext, o) = ratios(0.24, 0.27, 0.0, h);
+            assert!(o.asymptotic && o.order_used < 2.0, "{o:?}");
+            assert!((0.8..1.25).contains(&raw), "raw {raw} at h = {h}");
+            assert!(
+                (1.0 / 3.0..3.0).contains(&ext),
+                "extrapolated {ext} at h = {h}"
+            );
+        }
+    }
+
+    #[test]
+    fn an_h4_term_never_makes_the_estimate_smaller_than_order_two_gives() {
+        // an observed order above 2 from a coarse level's h^4 content
+        let (raw, ext, o) = ratios(1.0, 0.0, 400.0, 1e-2);
+        assert!(o.order.unwrap() > 2.0 && o.order_used == 2.0, "{o:?}");
+        assert!(raw <= 1.0, "raw {raw}");
+        // a pure h^4 remainder: the four meshes see order 4 exactly
+        assert!((ext - 1.0).abs() < 1e-6, "extrapolated {ext}");
+    }
+
+    #[test]
+    fn the_observed_order_of_unequal_mesh_ratios() {
+        // levels 128/64/35 (a part at its minimum of 8 elements)
+        let (rho1, rho2): (f64, f64) = (2.0, 64.0 / 35.0);
+        for p in [1.0, 1.7, 2.0, 3.0, 4.0] {
+            let (d1, d2) = (rho1.powf(p) - 1.0, rho1.powf(p) * (rho2.powf(p) - 1.0));
+            let got = observed_order(d2 / d1, rho1, rho2);
+            assert!((got - p).abs() < 1e-9, "{got} for {p}");
+        }
+        assert!((observed_order(4.0, 2.0, 2.0) - 2.0).abs() < 1e-12);
     }
 }

@@ -334,7 +334,10 @@ impl Solver {
             if raw <= tol {
                 return Ok(sol);
             }
-            if ext <= tol {
+            // an extrapolated estimate from three meshes assumes the
+            // extrapolated values' order (estimate.rs): accepted with a margin
+            let margin = if sol.coarser.len() >= 3 { 1.0 } else { 3.0 };
+            if margin * ext <= tol {
                 sol.extrapolated = true;
                 return Ok(sol);
             }
@@ -500,7 +503,7 @@ impl Solver {
         let finest = initial_guess::layout(&problem, elements);
         let family = MeshFamily::new(finest, initial_guess::reference_radius(&problem));
         // levels from the finest down: halve while above COARSE_ELEMENTS,
-        // and keep two coarser levels for the error estimate
+        // and at least two coarser levels for the error estimate
         let mut levels = vec![finest];
         if self.settings.inertia_correction() {
             loop {
@@ -583,7 +586,9 @@ impl Solver {
             if let Some(p) = prev.take() {
                 if converged && self.settings.error_estimate() {
                     below.insert(0, level(&p));
-                    below.truncate(2);
+                    // a third coarser level, where the nested iteration
+                    // has one, checks the extrapolated values' own order
+                    below.truncate(3);
                 }
             }
             prev = Some(sol);
