@@ -14,9 +14,13 @@
 //! isotropic (W symmetric), stretches measured from the pre-stretched
 //! state, as `MembraneLaw` says. See docs/shooting.md, "General membranes".
 
+mod gravity;
 mod law;
 mod ode;
 mod shot;
+mod with_gravity;
+
+pub use with_gravity::with_gravity;
 
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -68,6 +72,8 @@ pub struct MembranePoint {
 pub struct GeneralReport {
     pub kind: Kind,
     pub volume: f64,
+    /// the Bond number omega^2 (0: [`zero_gravity`])
+    pub omega2: f64,
     pub gamma_sv: f64,
     pub gamma_sl: f64,
     /// T0 = T0^m + 2 gamma_sv, T0^m = T_s^m(1, 1) of the dry law
@@ -111,16 +117,17 @@ pub struct GeneralReport {
     pub force_balance_residual: f64,
     /// |(5.9) wet - dry|, from the laws' `contact_invariant`
     pub contact_invariant_residual: f64,
-    /// largest |r T_s sin psi - j p r^2 / 2| (wet) or |r T_s sin psi| (dry)
-    /// over the profile: the vertical force balance of a cap, an exact
-    /// first integral of (2.3b)
+    /// largest |r T_s sin psi - integral of q r dr| (wet; j p r^2 / 2
+    /// without gravity) or |r T_s sin psi - omega2 V / (2 pi)| (dry) over
+    /// the profile: the vertical force balance, an exact first integral of
+    /// (2.3b)
     pub vertical_balance_residual: f64,
     /// (max - min) of kappa_s and kappa_phi over the wet membrane divided
     /// by the centre curvature: 0 for a spherical cap
     pub wet_curvature_spread: f64,
     /// largest |T_s^m - T_phi^m| over the membrane, divided by T0^m
     pub tension_anisotropy: f64,
-    /// max-norm of the six shooting residuals
+    /// max-norm of the shooting residuals (six, or seven with gravity)
     pub shooting_residual: f64,
     pub newton_iterations: usize,
     /// continuation steps in the blend parameter t (0: none needed)
@@ -234,6 +241,7 @@ impl From<ShootSettings> for GeneralSettings {
 #[derive(Debug, Clone, Copy)]
 struct Params {
     j: f64,
+    omega2: f64,
     volume: f64,
     gamma_sv: f64,
     gamma_sl: f64,
@@ -243,6 +251,7 @@ impl Params {
     fn system<'a, LW, LD>(&self, wet: &'a LW, dry: &'a LD, tol: Tolerance) -> System<'a, LW, LD> {
         System {
             j: self.j,
+            omega2: self.omega2,
             volume: self.volume,
             gamma_sv: self.gamma_sv,
             gamma_sl: self.gamma_sl,
@@ -411,7 +420,39 @@ pub fn zero_gravity<LW: MembraneLaw, LD: MembraneLaw>(
 ) -> Result<GeneralReport, ShootError> {
     let clock = Instant::now();
     let st = &settings.shoot;
-    st.validate()?;
+    let (p, t0m) = validate(kind, volume, 0.0, gamma_sv, gamma_sl, wet_law, dry_law, settings)?;
+    let tol = tolerance(st);
+    let z = solve_zero(&p, kind, t0m, wet_law, dry_law, st)?;
+    let sys = p.system(wet_law, dry_law, tol);
+    let s = sys.shape(&z.x).map_err(|_| unshootable())?;
+    let mut r = report(&sys, kind, t0m, &s, settings.profile_points).ok_or_else(unshootable)?;
+    r.newton_iterations = z.iterations;
+    r.continuation_steps = z.steps;
+    let checks = acceptance(&r, st);
+    if !checks.is_empty() {
+        return Err(ShootError::Rejected { checks });
+    }
+    if settings.estimate {
+        r.errors = zero_gravity_estimate(&p, (wet_law, dry_law), kind, t0m, &z.x, st, &r);
+    }
+    r.solve_ms = clock.elapsed().as_secs_f64() * 1e3;
+    Ok(r)
+}
+
+/// Refuse input the shooting cannot honour; the problem and the dry law's
+/// rest tension T0^m.
+#[allow(clippy::too_many_arguments)]
+fn validate<LW: MembraneLaw, LD: MembraneLaw>(
+    kind: Kind,
+    volume: f64,
+    omega2: f64,
+    gamma_sv: f64,
+    gamma_sl: f64,
+    wet_law: &LW,
+    dry_law: &LD,
+    settings: &GeneralSettings,
+) -> Result<(Params, f64), ShootError> {
+    settings.shoot.validate()?;
     if settings.profile_points < 2 {
         return Err(ShootError::InvalidSettings {
             field: "profile_points",
@@ -421,6 +462,13 @@ pub fn zero_gravity<LW: MembraneLaw, LD: MembraneLaw>(
     }
     if !(MIN_VOLUME..=MAX_VOLUME).contains(&volume) {
         return Err(invalid("volume", volume, "1e-12 <= V <= 1e6"));
+    }
+    if !(omega2 >= 0.0 && omega2.is_finite()) {
+        return Err(invalid(
+            "omega2",
+            omega2,
+            "0 <= omega2, finite (the drop's side is `kind`)",
+        ));
     }
     if !(gamma_sv >= 0.0 && gamma_sv.is_finite()) {
         return Err(invalid("gamma_sv", gamma_sv, "0 <= gamma_sv, finite"));
@@ -457,10 +505,32 @@ pub fn zero_gravity<LW: MembraneLaw, LD: MembraneLaw>(
     }
     let p = Params {
         j: kind.j(),
+        omega2,
         volume,
         gamma_sv,
         gamma_sl,
     };
+    Ok((p, t0m))
+}
+
+/// A converged zero-gravity state and what it cost.
+struct ZeroState {
+    x: [f64; M],
+    iterations: usize,
+    steps: usize,
+}
+
+/// The zero-gravity state of `p` (its omega2 ignored): the I2 closed form,
+/// polished, then the blend t from I2 to the given laws.
+fn solve_zero<LW: MembraneLaw, LD: MembraneLaw>(
+    p: &Params,
+    kind: Kind,
+    t0m: f64,
+    wet_law: &LW,
+    dry_law: &LD,
+    st: &ShootSettings,
+) -> Result<ZeroState, ShootError> {
+    let p = Params { omega2: 0.0, ..*p };
     let i2 = I2Law { t0m };
     let laws = (wet_law, dry_law, i2);
     let tol = tolerance(st);
@@ -481,7 +551,24 @@ pub fn zero_gravity<LW: MembraneLaw, LD: MembraneLaw>(
         last: 0,
         failure: None,
     };
-    let opts = Options {
+    let path = follow_natural(&mut b, x, 0.0, &[1.0], &path_options(st), true);
+    iterations += b.iterations;
+    match (&path.end, path.last()) {
+        (End::Reached, Some(pt)) => Ok(ZeroState {
+            x: pt.state,
+            iterations,
+            steps: path.steps,
+        }),
+        _ => {
+            let (t, last) = path.last().map_or((0.0, x), |pt| (pt.lambda, pt.state));
+            Err(classify(&p, laws, tol, (t, &last), b.failure, iterations))
+        }
+    }
+}
+
+/// The path follower's steps (fractions of the parameter's range).
+fn path_options(st: &ShootSettings) -> Options {
+    Options {
         first_step: 0.25,
         min_step: 1e-4,
         max_step: 1.0,
@@ -490,29 +577,7 @@ pub fn zero_gravity<LW: MembraneLaw, LD: MembraneLaw>(
         max_steps: st.max_continuation_steps,
         through_folds: false,
         window: None,
-    };
-    let path = follow_natural(&mut b, x, 0.0, &[1.0], &opts, true);
-    iterations += b.iterations;
-    let x = match (&path.end, path.last()) {
-        (End::Reached, Some(pt)) => pt.state,
-        _ => {
-            let (t, last) = path.last().map_or((0.0, x), |pt| (pt.lambda, pt.state));
-            return Err(classify(&p, laws, tol, (t, &last), b.failure, iterations));
-        }
-    };
-    let sys = p.system(wet_law, dry_law, tol);
-    let mut r = report(&sys, kind, t0m, &x, settings.profile_points).ok_or_else(unshootable)?;
-    r.newton_iterations = iterations;
-    r.continuation_steps = path.steps;
-    let checks = acceptance(&r, st);
-    if !checks.is_empty() {
-        return Err(ShootError::Rejected { checks });
     }
-    if settings.estimate {
-        r.errors = estimate(&p, (wet_law, dry_law), kind, t0m, &x, st, &r);
-    }
-    r.solve_ms = clock.elapsed().as_secs_f64() * 1e3;
-    Ok(r)
 }
 
 fn unshootable() -> ShootError {
@@ -645,15 +710,22 @@ fn point<L: MembraneLaw>(part: &Part<'_, L>, rr: f64, y: &[f64; N], dz: f64) -> 
     }
 }
 
-/// The two profiles, integrated piece by piece (n intervals each).
+/// The two profiles, integrated piece by piece (n intervals each), and
+/// the largest vertical-balance residual along them: the first integral of
+/// (2.3b), r T_s sin psi = integral of q r dr on the wet part (j p r^2 / 2
+/// without gravity) and the liquid's weight omega2 V / (2 pi) on the dry.
 fn profiles<LW: MembraneLaw, LD: MembraneLaw>(
     sys: &System<'_, LW, LD>,
     s: &Shape,
     n: usize,
-) -> Option<(Vec<MembranePoint>, Vec<MembranePoint>)> {
-    let wet = sys.wet_part(s.pressure);
+) -> Option<(Vec<MembranePoint>, Vec<MembranePoint>, f64)> {
+    let wet = sys.wet_part(s.p_centre);
     let c = &s.centre;
-    let aa = s.x[shot::A_REF];
+    let aa = s.aa;
+    let mut vertical = 0.0_f64;
+    let mut balance = |q: &MembranePoint, load: f64| {
+        vertical = vertical.max((q.r * q.t_s * q.psi.sin() - load).abs());
+    };
     let kc = c.c1 / c.lambda_c;
     let mut w = vec![MembranePoint {
         reference: 0.0,
@@ -675,31 +747,35 @@ fn profiles<LW: MembraneLaw, LD: MembraneLaw>(
         let r1 = aa * k as f64 / n as f64;
         y = ode::integrate(&wet, r0, y, r1, &sys.tol, true).ok()?.y;
         r0 = r1;
-        w.push(point(&wet, r1, &y, s.z_c));
+        let q = point(&wet, r1, &y, s.z_c);
+        balance(&q, y[ode::LOAD]);
+        w.push(q);
     }
     let dry = sys.dry_part();
-    let mut y = [y[R], y[Z], s.theta_dm, s.ls_dry, 0.0, 0.0, 0.0];
+    let weight = sys.omega2 * s.volume / (2.0 * std::f64::consts::PI);
+    let mut y = shot::dry_start(&y, s.theta_dm, s.ls_dry);
     let mut d = vec![point(&dry, aa, &y, s.z_c)];
+    balance(&d[0], weight);
     let mut r0 = aa;
     for k in 1..=n {
         let r1 = aa + (1.0 - aa) * k as f64 / n as f64;
         y = ode::integrate(&dry, r0, y, r1, &sys.tol, false).ok()?.y;
         r0 = r1;
-        d.push(point(&dry, r1, &y, s.z_c));
+        let q = point(&dry, r1, &y, s.z_c);
+        balance(&q, weight);
+        d.push(q);
     }
-    Some((w, d))
+    Some((w, d, vertical))
 }
 
-/// The report of state x (`n` profile intervals; 0: no profile).
+/// The report of shape s (`n` profile intervals; 0: no profile).
 fn report<LW: MembraneLaw, LD: MembraneLaw>(
     sys: &System<'_, LW, LD>,
     kind: Kind,
     t0m: f64,
-    x: &[f64; M],
+    s: &Shape,
     n: usize,
 ) -> Option<GeneralReport> {
-    let s = sys.shape(x).ok()?;
-    let res = sys.residual_of(&s);
     let j = sys.j;
     let lp = s.lambda_phi;
     // the laws' own tensions and (5.9), as the FE computes them
@@ -711,16 +787,11 @@ fn report<LW: MembraneLaw, LD: MembraneLaw>(
         (sys.wet.contact_invariant(s.ls_wet, lp) - sys.dry.contact_invariant(s.ls_dry, lp)).abs();
     let (wm, dm, d) = (s.theta_wm, s.theta_dm, s.theta_d);
     let fb = elastocap_model::neumann::residual(j, d, wm, dm, tsw + gw, tsd + gd);
-    let (wp, dp) = if n > 0 {
-        profiles(sys, &s, n)?
+    let (wp, dp, vertical) = if n > 0 {
+        profiles(sys, s, n)?
     } else {
-        (Vec::new(), Vec::new())
+        (Vec::new(), Vec::new(), 0.0)
     };
-    let vertical = wp
-        .iter()
-        .map(|q| (q.r * q.t_s * q.psi.sin() - 0.5 * j * s.pressure * q.r * q.r).abs())
-        .chain(dp.iter().map(|q| (q.r * q.t_s * q.psi.sin()).abs()))
-        .fold(0.0, f64::max);
     let (lo, hi) = wp
         .iter()
         .flat_map(|q| [q.kappa_s, q.kappa_phi])
@@ -737,6 +808,7 @@ fn report<LW: MembraneLaw, LD: MembraneLaw>(
     Some(GeneralReport {
         kind,
         volume: s.volume,
+        omega2: sys.omega2,
         gamma_sv: sys.gamma_sv,
         gamma_sl: sys.gamma_sl,
         pretension: t0m + 2.0 * sys.gamma_sv,
@@ -752,7 +824,7 @@ fn report<LW: MembraneLaw, LD: MembraneLaw>(
         t_s_m_dry: tsd,
         t_phi_m_dry: tpd,
         contact_radius: s.a,
-        contact_reference: s.x[shot::A_REF],
+        contact_reference: s.aa,
         apex_height: s.z_apex,
         apex_curvature: s.beta,
         pressure: s.pressure,
@@ -769,7 +841,7 @@ fn report<LW: MembraneLaw, LD: MembraneLaw>(
         vertical_balance_residual: vertical,
         wet_curvature_spread: if n > 0 { (hi - lo) / kc.abs() } else { 0.0 },
         tension_anisotropy: anis,
-        shooting_residual: res.iter().fold(0.0_f64, |m, v| m.max(v.abs())),
+        shooting_residual: s.residual,
         newton_iterations: 0,
         continuation_steps: 0,
         wet_profile: wp,
@@ -780,39 +852,21 @@ fn report<LW: MembraneLaw, LD: MembraneLaw>(
 }
 
 /// Error estimates as the crate's others (`estimate.rs`): re-solves with
-/// the integrator loosened by 1e2 and 1e3 (the global error of DOPRI5 is
-/// proportional to the tolerance), the pending Newton step, roundoff.
-fn estimate<LW: MembraneLaw, LD: MembraneLaw>(
-    p: &Params,
-    (wet, dry): (&LW, &LD),
-    kind: Kind,
-    t0m: f64,
-    x: &[f64; M],
-    st: &ShootSettings,
+/// the integrator loosened by 1e2 and 1e3 (`resolve(tol, newton_tol)`; the
+/// global error of DOPRI5 is proportional to the tolerance), the pending
+/// Newton step (`corrected`), roundoff.
+fn estimate(
     base: &GeneralReport,
+    st: &ShootSettings,
+    resolve: impl Fn(Tolerance, f64) -> Option<GeneralReport>,
+    corrected: Option<GeneralReport>,
 ) -> Option<Errors> {
     let tol = tolerance(st);
     let mut loose = Vec::new();
     for level in crate::estimate::LEVELS {
         let lt = crate::estimate::loosened(tol, level);
-        let sys = p.system(wet, dry, lt);
-        let prm = NewtonParams {
-            tol: st.newton_tol.max(1e-2 * lt.rtol),
-            ..params(st, crate::solve::CORRECTOR_ITERATIONS)
-        };
-        let f = |u: &[f64]| sys.residual(&array(u)).map(|r| r.to_vec());
-        let xl = array(&newton::solve(f, x, &prm).ok()?.x);
-        loose.push((lt.rtol, report(&sys, kind, t0m, &xl, 0)?));
+        loose.push((lt.rtol, resolve(lt, st.newton_tol.max(1e-2 * lt.rtol))?));
     }
-    let sys = p.system(wet, dry, tol);
-    let f = |u: &[f64]| sys.residual(&array(u)).map(|r| r.to_vec());
-    let corrected = newton::correction(f, x, &params(st, 1)).and_then(|d| {
-        let mut y = *x;
-        for (a, b) in y.iter_mut().zip(&d) {
-            *a += b;
-        }
-        report(&sys, kind, t0m, &y, 0)
-    });
     let closure = (f64::EPSILON * base.t_s_wet.max(base.t_s_dry).max(1.0)).to_degrees();
     let mut estimates = BTreeMap::new();
     for q in GENERAL_QUANTITIES {
@@ -844,4 +898,36 @@ fn estimate<LW: MembraneLaw, LD: MembraneLaw>(
         extrapolated: None,
         extrapolated_errors: None,
     })
+}
+
+/// The zero-gravity estimate: re-solves of the six-unknown cap system.
+fn zero_gravity_estimate<LW: MembraneLaw, LD: MembraneLaw>(
+    p: &Params,
+    (wet, dry): (&LW, &LD),
+    kind: Kind,
+    t0m: f64,
+    x: &[f64; M],
+    st: &ShootSettings,
+    base: &GeneralReport,
+) -> Option<Errors> {
+    let resolve = |lt: Tolerance, ntol: f64| {
+        let sys = p.system(wet, dry, lt);
+        let prm = NewtonParams {
+            tol: ntol,
+            ..params(st, crate::solve::CORRECTOR_ITERATIONS)
+        };
+        let f = |u: &[f64]| sys.residual(&array(u)).map(|r| r.to_vec());
+        let xl = array(&newton::solve(f, x, &prm).ok()?.x);
+        report(&sys, kind, t0m, &sys.shape(&xl).ok()?, 0)
+    };
+    let sys = p.system(wet, dry, tolerance(st));
+    let f = |u: &[f64]| sys.residual(&array(u)).map(|r| r.to_vec());
+    let corrected = newton::correction(f, x, &params(st, 1)).and_then(|d| {
+        let mut y = *x;
+        for (a, b) in y.iter_mut().zip(&d) {
+            *a += b;
+        }
+        report(&sys, kind, t0m, &sys.shape(&y).ok()?, 0)
+    });
+    estimate(base, st, resolve, corrected)
 }

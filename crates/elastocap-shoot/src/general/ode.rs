@@ -15,8 +15,13 @@
 //! For I2 (W = (T0^m/2)(lambda_s lambda_phi)^2) the last line is
 //! (lambda_s lambda_phi)' = 0: T_s = T_phi uniform, (2.12).
 //!
+//! The wet load is the drop's hydrostatic pressure at the membrane's own
+//! height, q(z) = j (p_c - omega2 z) (z, p_c from the wet centre; dry: 0).
+//!
 //! Quadratures: the integral of r ds (area / 2 pi), of pi r^2 dz (volume by
-//! discs, (B4)) and of R W dR (strain energy / 2 pi).
+//! discs, (B4)), of R W dR (strain energy / 2 pi), of pi r^2 z dz (first
+//! moment, gravity energy) and of q r dr (the vertical load / 2 pi: the
+//! first integral r T_s sin psi of (2.3b)).
 
 use std::f64::consts::PI;
 
@@ -32,15 +37,19 @@ pub const LS: usize = 3;
 pub const AREA: usize = 4;
 pub const VOL: usize = 5;
 pub const STRAIN: usize = 6;
-pub const N: usize = 7;
+pub const MOM: usize = 7;
+pub const LOAD: usize = 8;
+pub const N: usize = 9;
 
 /// One part of the membrane: its law, its surface tension (gamma_sl +
-/// gamma_sv wet, 2 gamma_sv dry) and its normal load q.
+/// gamma_sv wet, 2 gamma_sv dry) and its normal load q(z) = load +
+/// slope z (wet: load = j p_c, slope = -j omega2; dry: 0, 0).
 #[derive(Debug, Clone, Copy)]
 pub struct Part<'a, L> {
     pub law: &'a L,
     pub gamma: f64,
     pub load: f64,
+    pub slope: f64,
 }
 
 /// Tensions and curvatures at one point.
@@ -60,6 +69,11 @@ pub struct Local {
 
 impl<L: MembraneLaw> Part<'_, L> {
     /// Tensions and curvatures at R (> 0) in state y.
+    /// q at height z.
+    pub fn load_at(&self, z: f64) -> f64 {
+        self.load + self.slope * z
+    }
+
     pub fn local(&self, rr: f64, y: &[f64; N]) -> Local {
         let (r, psi, ls) = (y[R], y[PSI], y[LS]);
         let lp = r / rr;
@@ -73,7 +87,7 @@ impl<L: MembraneLaw> Part<'_, L> {
             t_phi_m,
             t_s,
             t_phi,
-            kappa_s: (self.load - t_phi * kappa_phi) / t_s,
+            kappa_s: (self.load_at(y[Z]) - t_phi * kappa_phi) / t_s,
             kappa_phi,
             d,
         }
@@ -104,6 +118,8 @@ impl<L: MembraneLaw> Part<'_, L> {
             r * ls,
             PI * r * r * dz,
             rr * c.d.w,
+            PI * r * r * y[Z] * dz,
+            self.load_at(y[Z]) * r * dr,
         ]
     }
 }
@@ -123,6 +139,8 @@ pub struct Centre {
     /// total tension at the centre
     pub t_c: f64,
     pub w_c: f64,
+    /// the load at the centre
+    pub q_c: f64,
 }
 
 /// Why the centre series cannot be formed.
@@ -159,14 +177,16 @@ impl Centre {
         if !(t_c > 0.0) || !(den.abs() > 0.0) || !den.is_finite() {
             return Err(CentreError::Degenerate);
         }
-        let c1 = l * part.load / (2.0 * t_c);
+        let q_c = part.load_at(z_c);
+        let c1 = l * q_c / (2.0 * t_c);
         let q = 0.5 * l * c1 * c1;
         // (2.3a) at O(R): a2 (3 A_s - A_p) + b2 (3 B_s - B_p) = 0, a2 = 3 b2 + q
         let b2 = -q * (3.0 * a_s - a_p) / den;
         let a2 = 3.0 * b2 + q;
-        // (2.3b) at O(R^2)
+        // (2.3b) at O(R^2); the load's own O(R^2) term is slope l c1 R^2 / 2
         let dt = (a_s + a_p) * a2 + (b_s + b_p) * b2;
-        let c3 = 0.25 * (c1 * (a2 + b2) / l + c1.powi(3) / 6.0 - c1 * dt / t_c);
+        let q2 = 0.5 * part.slope * l * c1;
+        let c3 = 0.25 * (c1 * (a2 + b2) / l + c1.powi(3) / 6.0 - c1 * dt / t_c + l * q2 / t_c);
         Ok(Centre {
             lambda_c: l,
             z_c,
@@ -176,6 +196,7 @@ impl Centre {
             b2,
             t_c,
             w_c: d.w,
+            q_c,
         })
     }
 
@@ -193,14 +214,17 @@ impl Centre {
         let (l, c1, c3) = (self.lambda_c, self.c1, self.c3);
         let r2 = rr * rr;
         let z4 = l * (c3 - c1.powi(3) / 6.0) + self.a2 * c1;
+        let vol = 0.25 * PI * l * l * l * c1 * r2 * r2;
         [
             l * rr + self.b2 * rr * r2,
             self.z_c + 0.5 * l * c1 * r2 + 0.25 * z4 * r2 * r2,
             c1 * rr + c3 * rr * r2,
             l + self.a2 * r2,
             0.5 * l * l * r2,
-            0.25 * PI * l * l * l * c1 * r2 * r2,
+            vol,
             0.5 * self.w_c * r2,
+            self.z_c * vol,
+            0.5 * self.q_c * l * l * r2,
         ]
     }
 }
@@ -256,6 +280,7 @@ mod tests {
             law: &law,
             gamma: 0.3,
             load: 2.5,
+            slope: 0.0,
         };
         let lc = 1.2;
         let c = Centre::new(&part, lc, 0.0).unwrap();
@@ -295,6 +320,7 @@ mod tests {
             law: &Test,
             gamma: 0.2,
             load: 3.0,
+            slope: 0.0,
         };
         let c = Centre::new(&part, 1.1, 0.0).unwrap();
         assert!(

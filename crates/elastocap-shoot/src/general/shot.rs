@@ -34,10 +34,12 @@ pub const A_REF: usize = 3;
 pub const THETA_DM: usize = 4;
 pub const LS_DRY: usize = 5;
 
-/// The physical problem with its two laws.
+/// The physical problem with its two laws (`shape` is the zero-gravity
+/// shot and needs omega2 = 0; `gravity.rs` shoots omega2 >= 0).
 #[derive(Debug, Clone, Copy)]
 pub struct System<'a, LW, LD> {
     pub j: f64,
+    pub omega2: f64,
     pub volume: f64,
     pub gamma_sv: f64,
     pub gamma_sl: f64,
@@ -49,11 +51,15 @@ pub struct System<'a, LW, LD> {
 /// Everything one shot measures (heights from the clamp plane).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Shape {
-    pub x: [f64; M],
+    /// A, the contact line's pre-stretched radius
+    pub aa: f64,
     pub beta: f64,
     pub theta_d: f64,
     pub a: f64,
+    /// at the clamp level z = 0
     pub pressure: f64,
+    /// at the wet centre (the wet part's load is j (p_c - omega2 (z - z_c)))
+    pub p_centre: f64,
     pub z_apex: f64,
     pub z_c: f64,
     pub z_t: f64,
@@ -74,14 +80,18 @@ pub struct Shape {
     pub volume: f64,
     /// H_T (5.1) at V = V0
     pub energy: f64,
+    /// the residuals (`residual_of`)
+    pub residual: f64,
 }
 
 impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
-    pub fn wet_part(&self, pressure: f64) -> Part<'_, LW> {
+    /// The wet part in the frame of its centre (z_c = 0), pressure p_c there.
+    pub fn wet_part(&self, p_centre: f64) -> Part<'_, LW> {
         Part {
             law: self.wet,
             gamma: self.gamma_sl + self.gamma_sv,
-            load: self.j * pressure,
+            load: self.j * p_centre,
+            slope: -self.j * self.omega2,
         }
     }
 
@@ -90,10 +100,12 @@ impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
             law: self.dry,
             gamma: 2.0 * self.gamma_sv,
             load: 0.0,
+            slope: 0.0,
         }
     }
 
     pub fn shape(&self, x: &[f64; M]) -> Result<Shape, Shot> {
+        debug_assert!(self.omega2 == 0.0, "the cap shot is the zero-gravity one");
         if x.iter().any(|v| !v.is_finite()) {
             return Err(Shot::NonFinite);
         }
@@ -128,7 +140,7 @@ impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
             .y;
         let lp = we[R] / aa;
         let dry = self.dry_part();
-        let y0 = [we[R], we[Z], theta_dm, ls_d, 0.0, 0.0, 0.0];
+        let y0 = dry_start(&we, theta_dm, ls_d);
         let de = ode::integrate(&dry, aa, y0, 1.0, &self.tol, false)
             .map_err(Shot::Wet)?
             .y;
@@ -153,12 +165,13 @@ impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
             + (self.gamma_sl + self.gamma_sv) * tau * we[AREA]
             + 2.0 * self.gamma_sv * tau * de[AREA]
             + tau * (we[STRAIN] + de[STRAIN]);
-        Ok(Shape {
-            x: *x,
+        let mut s = Shape {
+            aa,
             beta,
             theta_d,
             a,
             pressure,
+            p_centre: pressure,
             z_apex,
             z_c,
             z_t,
@@ -176,9 +189,13 @@ impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
             invariant_dry: inv_d,
             volume,
             energy,
-        })
+            residual: 0.0,
+        };
+        s.residual = max_norm(&self.residual_of(&s));
+        Ok(s)
     }
 
+    /// Residuals 1-6 of the module header (common to the gravity shot).
     pub fn residual_of(&self, s: &Shape) -> [f64; M] {
         let (tw, td) = (s.wet.t_s, s.dry.t_s);
         let (wm, dm, d) = (s.theta_wm, s.theta_dm, s.theta_d);
@@ -195,4 +212,19 @@ impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
     pub fn residual(&self, x: &[f64; M]) -> Result<[f64; M], Shot> {
         self.shape(x).map(|s| self.residual_of(&s))
     }
+}
+
+/// The dry part's start at R = A: the wet end's r, z, the dry angle and
+/// stretch, the quadratures at zero.
+pub fn dry_start(wet_end: &[f64; N], theta_dm: f64, ls_dry: f64) -> [f64; N] {
+    let mut y = [0.0; N];
+    y[R] = wet_end[R];
+    y[Z] = wet_end[Z];
+    y[PSI] = theta_dm;
+    y[LS] = ls_dry;
+    y
+}
+
+pub fn max_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
 }

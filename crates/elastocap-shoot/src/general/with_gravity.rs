@@ -1,0 +1,282 @@
+//! The general membrane with gravity: the zero-gravity equilibrium of
+//! [`super::zero_gravity`] (same laws, same volume) is the start, and the
+//! workspace's path follower moves omega2 from 0 to the requested value,
+//! Newton on the seven unknowns of `gravity.rs` at each step.
+
+use std::time::Instant;
+
+use elastocap_model::{Kind, MembraneLaw, NoEquilibrium, Parameter};
+use elastocap_path::{follow_natural, Branch, End};
+
+use super::gravity::{from_cap, MG};
+use super::{
+    acceptance, estimate, params, path_options, report, solve_zero, tolerance,
+    unshootable, validate, GeneralReport, GeneralSettings, Params,
+};
+use crate::branch::coord;
+use crate::newton::{self, Cause, NewtonFailure, NewtonParams};
+use crate::rk::Tolerance;
+use crate::settings::ShootSettings;
+use crate::shape::Shot;
+use crate::{ShootError, Stall};
+
+fn array(v: &[f64]) -> [f64; MG] {
+    let mut x = [0.0; MG];
+    x.copy_from_slice(&v[..MG]);
+    x
+}
+
+/// Newton on the gravity system of `p` (its omega2).
+fn solve_at<LW: MembraneLaw, LD: MembraneLaw>(
+    p: &Params,
+    (wet, dry): (&LW, &LD),
+    tol: Tolerance,
+    x0: &[f64; MG],
+    prm: &NewtonParams,
+) -> Result<([f64; MG], usize), NewtonFailure> {
+    let sys = p.system(wet, dry, tol);
+    let f = |x: &[f64]| sys.gravity_residual(&array(x)).map(|r| r.to_vec());
+    newton::solve(f, x0, prm).map(|s| (array(&s.x), s.iterations))
+}
+
+/// omega2 from 0 to the scene's, as a path-follower branch.
+struct Gravity<'a, LW, LD> {
+    p: Params,
+    laws: (&'a LW, &'a LD),
+    tol: Tolerance,
+    prm: NewtonParams,
+    iterations: usize,
+    last: usize,
+    failure: Option<NewtonFailure>,
+}
+
+impl<LW: MembraneLaw, LD: MembraneLaw> Branch for Gravity<'_, LW, LD> {
+    type State = [f64; MG];
+    type Failure = NewtonFailure;
+
+    fn solve_at(&mut self, omega2: f64, guess: &[f64; MG]) -> Result<[f64; MG], NewtonFailure> {
+        let p = Params { omega2, ..self.p };
+        let out = solve_at(&p, self.laws, self.tol, guess, &self.prm);
+        let it = match &out {
+            Ok((_, it)) => *it,
+            Err(e) => e.iterations,
+        };
+        self.iterations += it;
+        self.last = it;
+        match out {
+            Ok((x, _)) => Ok(x),
+            Err(e) => {
+                self.failure = Some(e);
+                Err(e)
+            }
+        }
+    }
+
+    fn coords(&self, x: &[f64; MG]) -> Vec<f64> {
+        x.iter().map(|&v| coord(v)).collect()
+    }
+
+    fn predict(&self, base: &[f64; MG], dy: &[f64]) -> [f64; MG] {
+        let mut x = *base;
+        for (xi, d) in x.iter_mut().zip(dy) {
+            // the inverse of `coord` (branch.rs): x = 0.05 sinh(y)
+            *xi = 0.05 * (coord(*xi) + d).sinh();
+        }
+        x
+    }
+
+    fn last_iterations(&self) -> usize {
+        self.last
+    }
+}
+
+/// The equilibrium of a drop of volume `volume` at Bond number `omega2`
+/// (>= 0; the drop hangs below the membrane for `Kind::Pendent`) on a
+/// membrane whose wet part follows `wet_law` and dry part `dry_law`; the
+/// other arguments and the errors as for [`super::zero_gravity`], plus a
+/// continuation in omega2 that stops short (`NoEquilibrium` when the
+/// contact circle reaches the clamp or Neumann's triangle opens on the
+/// way, else `Stalled` with the omega2 reached). Heights are from the
+/// clamp plane, the pressure is the liquid's at that level (P(z) = p -
+/// omega2 z) and the energy (5.1) includes omega2 times the liquid's first
+/// moment about it, as in [`crate::shoot`]. At omega2 = 0 it is the
+/// zero-gravity equilibrium, and for an I2 law the equilibrium of
+/// [`crate::shoot`].
+#[allow(clippy::too_many_arguments)]
+pub fn with_gravity<LW: MembraneLaw, LD: MembraneLaw>(
+    kind: Kind,
+    volume: f64,
+    omega2: f64,
+    gamma_sv: f64,
+    gamma_sl: f64,
+    wet_law: &LW,
+    dry_law: &LD,
+    settings: &GeneralSettings,
+) -> Result<GeneralReport, ShootError> {
+    let clock = Instant::now();
+    let st = &settings.shoot;
+    let (p, t0m) = validate(
+        kind, volume, omega2, gamma_sv, gamma_sl, wet_law, dry_law, settings,
+    )?;
+    let tol = tolerance(st);
+    let laws = (wet_law, dry_law);
+    let z = solve_zero(&p, kind, t0m, wet_law, dry_law, st)?;
+    let p0 = Params { omega2: 0.0, ..p };
+    let cap = p0
+        .system(wet_law, dry_law, tol)
+        .shape(&z.x)
+        .map_err(|_| unshootable())?;
+    // the zero-gravity state in the gravity unknowns, polished there
+    let (x0, it0) = solve_at(&p0, laws, tol, &from_cap(&cap), &params(st, st.max_newton))
+        .map_err(|e| ShootError::NoConvergence {
+            residual: e.residual,
+            iterations: z.iterations + e.iterations,
+        })?;
+    let mut iterations = z.iterations + it0;
+    let mut steps = z.steps;
+    let x = if omega2 == 0.0 {
+        x0
+    } else {
+        let mut b = Gravity {
+            p,
+            laws,
+            tol,
+            prm: params(st, st.max_newton.min(crate::solve::CORRECTOR_ITERATIONS)),
+            iterations: 0,
+            last: 0,
+            failure: None,
+        };
+        let path = follow_natural(&mut b, x0, 0.0, &[omega2], &path_options(st), true);
+        iterations += b.iterations;
+        steps += path.steps;
+        match (&path.end, path.last()) {
+            (End::Reached, Some(pt)) => pt.state,
+            (end, last) => {
+                let (w, xl) = last.map_or((0.0, x0), |pt| (pt.lambda, pt.state));
+                let stall = match end {
+                    End::MaxSteps => Stall::Steps { steps: path.steps },
+                    _ => Stall::Corrector(b.failure.map_or(Cause::IterationLimit, |f| f.cause)),
+                };
+                return Err(classify(&p, laws, tol, (w, &xl), b.failure, stall));
+            }
+        }
+    };
+    let sys = p.system(wet_law, dry_law, tol);
+    let s = sys.gravity_shape(&x).map_err(|_| unshootable())?;
+    let mut r = report(&sys, kind, t0m, &s, settings.profile_points).ok_or_else(unshootable)?;
+    r.newton_iterations = iterations;
+    r.continuation_steps = steps;
+    let mut checks = acceptance(&r, st);
+    // the first integral, along the profile at the integrator's accuracy
+    let vertical = (1e3 * st.newton_tol).max(1e-9).max(1e3 * st.rtol);
+    let scale = r.t_s_wet.max(r.t_s_dry).max(1.0);
+    if !(r.vertical_balance_residual / scale <= vertical) {
+        checks.push(elastocap_model::CheckFailure {
+            check: elastocap_model::Check::ForceBalance,
+            value: r.vertical_balance_residual / scale,
+            allowed: vertical,
+        });
+    }
+    if !checks.is_empty() {
+        return Err(ShootError::Rejected { checks });
+    }
+    if settings.estimate {
+        r.errors = gravity_estimate(&p, laws, kind, t0m, &x, st, &r);
+    }
+    r.solve_ms = clock.elapsed().as_secs_f64() * 1e3;
+    Ok(r)
+}
+
+/// Why the continuation in omega2 ended short, from the last converged
+/// state (at omega2 = w) and the failure there (the rules of
+/// `super::classify`).
+fn classify<LW: MembraneLaw, LD: MembraneLaw>(
+    p: &Params,
+    (wet, dry): (&LW, &LD),
+    tol: Tolerance,
+    (w, x): (f64, &[f64; MG]),
+    failure: Option<NewtonFailure>,
+    stall: Stall,
+) -> ShootError {
+    let shot = failure.and_then(|f| f.cause.shot());
+    let at = Params { omega2: w, ..*p };
+    let stalled = ShootError::Stalled {
+        parameter: Some(Parameter::Omega2),
+        reached: w,
+        requested: p.omega2,
+        stall,
+    };
+    let Ok(s) = at.system(wet, dry, tol).gravity_shape(x) else {
+        return stalled;
+    };
+    let detail = format!(
+        "general membrane with gravity, omega2 = {w:.6} of {}: theta_d = {:.3} deg, theta_wm = \
+         {:.3} deg, T_wm = {:.5}, T_dm = {:.5}, a = {:.4}, V = {}",
+        p.omega2,
+        s.theta_d.to_degrees(),
+        s.theta_wm.to_degrees(),
+        s.wet.t_s,
+        s.dry.t_s,
+        s.a,
+        p.volume
+    );
+    let clamp = s.a >= 0.98 || shot.is_some_and(|f| f.reaches_clamp());
+    let edge = s.theta_d < 1f64.to_radians()
+        || matches!(
+            shot,
+            Some(Shot::TriangleOpen { .. }) | Some(Shot::DropAngle { .. })
+        );
+    if clamp {
+        ShootError::NoEquilibrium {
+            reason: NoEquilibrium::ReachesClamp {
+                parameter: Parameter::Omega2,
+                reached: w,
+                requested: p.omega2,
+                contact_radius: s.a,
+            },
+            detail,
+        }
+    } else if edge {
+        ShootError::NoEquilibrium {
+            reason: NoEquilibrium::NeumannOpen {
+                t_wm: s.wet.t_s,
+                t_dm: s.dry.t_s,
+            },
+            detail,
+        }
+    } else {
+        stalled
+    }
+}
+
+/// The estimate of `super::estimate` on the seven-unknown system.
+#[allow(clippy::too_many_arguments)]
+fn gravity_estimate<LW: MembraneLaw, LD: MembraneLaw>(
+    p: &Params,
+    (wet, dry): (&LW, &LD),
+    kind: Kind,
+    t0m: f64,
+    x: &[f64; MG],
+    st: &ShootSettings,
+    base: &GeneralReport,
+) -> Option<elastocap_model::Errors> {
+    let resolve = |lt: Tolerance, ntol: f64| {
+        let prm = NewtonParams {
+            tol: ntol,
+            ..params(st, crate::solve::CORRECTOR_ITERATIONS)
+        };
+        let (xl, _) = solve_at(p, (wet, dry), lt, x, &prm).ok()?;
+        let sys = p.system(wet, dry, lt);
+        report(&sys, kind, t0m, &sys.gravity_shape(&xl).ok()?, 0)
+    };
+    let sys = p.system(wet, dry, tolerance(st));
+    let f = |u: &[f64]| sys.gravity_residual(&array(u)).map(|r| r.to_vec());
+    let corrected = newton::correction(f, x, &params(st, 1)).and_then(|d| {
+        let mut y = *x;
+        for (a, b) in y.iter_mut().zip(&d) {
+            *a += b;
+        }
+        report(&sys, kind, t0m, &sys.gravity_shape(&y).ok()?, 0)
+    });
+    estimate(base, st, resolve, corrected)
+}
