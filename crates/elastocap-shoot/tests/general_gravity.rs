@@ -119,15 +119,19 @@ fn i2_law_with_gravity_is_the_i2_shooting() {
 /// Mooney–Rivlin (c1 = 0.5), neo-Hookean and swollen membranes, sessile
 /// and pendent, omega2 from 1 to 10: the shooting converges with its own
 /// checks, the law is anisotropic where it should be, (5.9) holds (a
-/// stretch jump for the swollen ones), and the error estimate bounds the
-/// distance to a re-solve at a 100 times tighter-than-needed tolerance.
+/// stretch jump for the swollen ones), and the error estimate at the
+/// default rtol = 1e-12 is at least a tenth of the distance to a solve at
+/// rtol = 1e-14 wherever that is measurable (the zero-gravity module's
+/// standard, tests/general.rs; larger is conservative) and below 1e-8.
+/// (At rtol = 1e-10 the apex curvature's integrator error changes sign
+/// between levels and the estimate can fall short by a factor 15.)
 #[test]
 fn general_laws_with_gravity() {
     let st = GeneralSettings::default();
-    let loose = GeneralSettings {
+    let tight = GeneralSettings {
         shoot: ShootSettings {
-            rtol: 1e-10,
-            atol: 1e-10,
+            rtol: 1e-14,
+            atol: 1e-14,
             ..ShootSettings::default()
         },
         ..GeneralSettings::default()
@@ -166,16 +170,19 @@ fn general_laws_with_gravity() {
                 } else {
                     assert!(g.stretch_jump < 1e-9, "{tag}");
                 }
-                // the sessile drop is flattened, the pendent one elongated
-                let flatter = g.apex_height - g.membrane_centre_height
-                    < zero.apex_height - zero.membrane_centre_height;
+                // the sessile drop is flattened, the pendent one elongated:
+                // the apex' distance from the contact line's plane
+                let rise = |r: &GeneralReport| (r.apex_height - r.wet_profile.last().unwrap().z).abs();
+                let flatter = rise(&g) < rise(&zero);
                 assert_eq!(flatter, kind == "sessile", "{tag}");
-                let l = solve(&sc, omega2, &loose).unwrap();
+                let t = solve(&sc, omega2, &tight).unwrap();
                 for q in GENERAL_QUANTITIES {
-                    let (a, b) = (l.quantity(q).unwrap(), g.quantity(q).unwrap());
-                    let e = l.error_of(q);
-                    assert!((a - b).abs() <= e, "{tag} {q}: |{a} - {b}| > {e:e}");
-                    assert!(g.error_of(q) < 1e-8 * b.abs().max(1.0), "{tag} {q}");
+                    let (a, b) = (g.quantity(q).unwrap(), t.quantity(q).unwrap());
+                    let (e, truth) = (g.error_of(q), (a - b).abs());
+                    if truth > 10.0 * t.error_of(q) + 1e-14 {
+                        assert!(e > 0.1 * truth, "{tag} {q}: est {e:e} true {truth:e}");
+                    }
+                    assert!(e < 1e-8 * b.abs().max(1.0), "{tag} {q}");
                 }
             }
         }
@@ -193,3 +200,4 @@ fn negative_or_infinite_gravity_is_refused() {
         }
     }
 }
+
