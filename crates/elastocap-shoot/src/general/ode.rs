@@ -310,49 +310,55 @@ mod tests {
         }
     }
 
-    /// The centre series is right to O(R^4): the end state does not depend
-    /// on where the integration starts. (Start errors off the regular
-    /// solution decay like R0 / R, the axis' singular mode, so the
-    /// start is forgiving; (100/30)^4 = 123.)
+    /// The centre series is right to O(R^4), with and without a
+    /// hydrostatic load (slope): the end state does not depend on where the
+    /// integration starts. (Start errors off the regular solution decay
+    /// like R0 / R, the axis' singular mode, so the start is forgiving;
+    /// (100/30)^4 = 123, where a wrong R^3 term would give 37.)
     #[test]
     fn end_state_is_independent_of_the_start_radius() {
-        let part = Part {
-            law: &Test,
-            gamma: 0.2,
-            load: 3.0,
-            slope: 0.0,
-        };
-        let c = Centre::new(&part, 1.1, 0.0).unwrap();
-        assert!(
-            c.b2 != -0.25 * (0.5 * 1.1 * c.c1 * c.c1),
-            "not the I2 series"
-        );
-        let tight = Tolerance {
-            rtol: 1e-14,
-            atol: 1e-14,
-        };
-        let end = |c: &Centre, r0: f64| {
-            integrate(&part, r0, c.state(r0), 0.5, &tight, true)
-                .unwrap()
-                .y
-        };
-        let r0 = c.r_start(0.5);
-        let base = end(&c, r0);
-        let gap = |y: [f64; N]| {
-            [R, Z, PSI, LS, AREA, VOL, STRAIN]
-                .iter()
-                .map(|&i| (y[i] - base[i]).abs())
-                .fold(0.0, f64::max)
-        };
-        for f in [10.0, 1.0 / 30.0] {
-            let g = gap(end(&c, f * r0));
-            assert!(g < 2e-13, "R0 x {f}: {g}");
+        for slope in [0.0, -8.0] {
+            let part = Part {
+                law: &Test,
+                gamma: 0.2,
+                load: 3.0,
+                slope,
+            };
+            let c = Centre::new(&part, 1.1, 0.0).unwrap();
+            assert!(
+                c.b2 != -0.25 * (0.5 * 1.1 * c.c1 * c.c1),
+                "not the I2 series"
+            );
+            let tight = Tolerance {
+                rtol: 1e-14,
+                atol: 1e-14,
+            };
+            let end = |c: &Centre, r0: f64| {
+                integrate(&part, r0, c.state(r0), 0.5, &tight, true)
+                    .unwrap()
+                    .y
+            };
+            let r0 = c.r_start(0.5);
+            let base = end(&c, r0);
+            let gap = |y: [f64; N]| {
+                (0..N)
+                    .map(|i| (y[i] - base[i]).abs())
+                    .fold(0.0, f64::max)
+            };
+            // (the O(R0^4) remainder at 10 R0 is 3e-13 without the load, 1.3e-12 with it)
+            for (f, allowed) in [(10.0, 2e-12), (1.0 / 30.0, 1e-13)] {
+                let g = gap(end(&c, f * r0));
+                assert!(g < allowed, "slope {slope}, R0 x {f}: {g}");
+            }
+            // what is left from a late start is the neglected O(R0^4) term
+            let ratio = gap(end(&c, 100.0 * r0)) / gap(end(&c, 30.0 * r0));
+            assert!(ratio > 80.0 && ratio < 200.0, "slope {slope}: {ratio}");
+            // the end state is not equibiaxial: the law does differ from I2 there
+            let l = part.local(0.5, &base);
+            assert!((l.t_s_m - l.t_phi_m).abs() > 1e-3);
+            // the first integral of (2.3b): r T_s sin psi = integral of q r dr
+            let first = base[R] * l.t_s * base[PSI].sin();
+            assert!((first - base[LOAD]).abs() < 1e-12, "{first} {}", base[LOAD]);
         }
-        // what is left from a late start is the neglected O(R0^4) term
-        let ratio = gap(end(&c, 100.0 * r0)) / gap(end(&c, 30.0 * r0));
-        assert!(ratio > 80.0 && ratio < 200.0, "{ratio}");
-        // the end state is not equibiaxial: the law does differ from I2 there
-        let l = part.local(0.5, &base);
-        assert!((l.t_s_m - l.t_phi_m).abs() > 1e-3);
     }
 }
