@@ -447,11 +447,18 @@ fn rigid_profile_and_general_verify_without_a_cross_check() {
         "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\nmaterial = \"neo-hookean\"\nalpha0 = 2\n[gravity]\nomega2 = 10\n",
     )
     .unwrap();
+    // a general membrane with gravity: verified against the general shooting
     let out = elastocap().arg("verify").arg(&scene).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let text = String::from_utf8_lossy(&out.stdout);
     assert!(
-        err.contains("no shooting cross-check") && err.contains("zero gravity"),
-        "{err}"
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("(2.3) with gravity omega2 = 10")
+            && text.contains("apex_height")
+            && text.contains("all quantities agree within the error estimates"),
+        "{text}"
     );
 }

@@ -101,8 +101,8 @@ fn row(quantity: &'static str, a: f64, b: f64, ea: f64, eb: f64) -> Row {
     }
 }
 
-/// The FE report against the general-membrane shooting at zero gravity
-/// (issue 11, check (e)).
+/// The FE report against the general-membrane shooting, with or without
+/// gravity (issue 11, check (e)).
 pub fn compare_general(fe: &Report, g: &GeneralReport) -> Vec<Row> {
     COMPARED_GENERAL
         .iter()
@@ -120,23 +120,26 @@ pub fn compare_general(fe: &Report, g: &GeneralReport) -> Vec<Row> {
 
 /// The scene's membrane is one the shooting of Appendix C does not
 /// describe (T_s != T_phi, or a swollen wet part) but the general-membrane
-/// shooting does at zero gravity: `Some(result)` of that shooting, `None`
-/// for every other scene.
+/// shooting of (2.3) does: `Some(result)` of that shooting (at zero gravity
+/// `general::zero_gravity`, else `general::with_gravity`, continued in
+/// omega2 from it), `None` for every other scene.
 pub fn general_reference(scene: &Scene) -> Option<Result<GeneralReport, ShootError>> {
     let m = scene.membrane()?;
     let general = m.swollen() || !matches!(m.material(), Material::I2 { .. });
-    if !general || scene.omega2().is_some() {
+    if !general {
         return None;
     }
-    Some(elastocap_shoot::general::zero_gravity(
+    let (wet, dry, st) = (m.wet_law(), m.law(), GeneralSettings::default());
+    let (kind, v, gsv, gsl) = (
         scene.kind(),
         scene.volume(),
         scene.gamma_sv(),
         scene.gamma_sl(),
-        &m.wet_law(),
-        &m.law(),
-        &GeneralSettings::default(),
-    ))
+    );
+    Some(match scene.omega2() {
+        None => elastocap_shoot::general::zero_gravity(kind, v, gsv, gsl, &wet, &dry, &st),
+        Some(w) => elastocap_shoot::general::with_gravity(kind, v, w, gsv, gsl, &wet, &dry, &st),
+    })
 }
 
 /// The shooting solution (Appendix C).
@@ -270,14 +273,14 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
         Ok(v) => v,
         Err(e) => return fail(NO_EQUILIBRIUM, format!("FE: {e}")),
     };
-    // a scene the shooting does not describe (a general or swollen
-    // membrane with gravity): nothing to compare against, not a disagreement
+    // a scene the shooting refuses: nothing to compare against, not a
+    // disagreement
     if let Err(e) = &v.shooting {
         if e.status().is_none() {
             return fail(
                 BAD_INPUT,
                 format!(
-                    "verify: no shooting cross-check for this scene ({e}); the general-membrane shooting covers zero gravity only; `elastocap solve` gives the FE result with its error estimates"
+                    "verify: no shooting cross-check for this scene ({e}); `elastocap solve` gives the FE result with its error estimates"
                 ),
             );
         }
@@ -406,15 +409,16 @@ struct GeneralVerification<'a> {
     fe: &'a Report,
     /// the general-membrane shooting's numbers (its report is not a `Report`)
     shooting_method: &'static str,
+    shooting_omega2: f64,
     comparison: Vec<Row>,
     fe_contact_residual: f64,
     shooting_contact_residual: f64,
     all_pass: bool,
 }
 
-/// `verify` of a general (or swollen) membrane at zero gravity: the FE
-/// against the shooting of the membrane equations (2.3) with the same laws
-/// (`elastocap_shoot::general::zero_gravity`), quantity by quantity.
+/// `verify` of a general (or swollen) membrane: the FE against the
+/// shooting of the membrane equations (2.3) with the same laws and gravity
+/// (`elastocap_shoot::general`), quantity by quantity.
 fn verify_general(
     scene: &Scene,
     general: Result<GeneralReport, ShootError>,
@@ -448,16 +452,27 @@ fn verify_general(
     if json {
         output::print(&output::json(&GeneralVerification {
             fe: &fe,
-            shooting_method: "general-membrane shooting at zero gravity, (2.3) with (5.9)",
+            shooting_method: if g.omega2 == 0.0 {
+                "general-membrane shooting at zero gravity, (2.3) with (5.9)"
+            } else {
+                "general-membrane shooting with gravity, (2.3) with the hydrostatic load and (5.9), continued in omega2 from zero gravity"
+            },
+            shooting_omega2: g.omega2,
             fe_contact_residual: fe.contact_residual,
             shooting_contact_residual: g.contact_invariant_residual,
             comparison: rows,
             all_pass,
         }));
     } else {
-        output::println(
-            "shooting: the general-membrane equations (2.3) at zero gravity, the same wet and dry laws",
-        );
+        output::println(&if g.omega2 == 0.0 {
+            "shooting: the general-membrane equations (2.3) at zero gravity, the same wet and dry laws"
+                .to_string()
+        } else {
+            format!(
+                "shooting: the general-membrane equations (2.3) with gravity omega2 = {}, the same wet and dry laws",
+                g.omega2
+            )
+        });
         print_rows(&rows);
         print_allowed(
             &fe,
