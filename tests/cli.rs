@@ -414,9 +414,9 @@ fn verify_passes_on_every_shipped_scene_with_an_equilibrium() {
 
 /// Issue 11 on the command line: a rigid substrate's profile is the drop
 /// alone with its arc length; verify of a general membrane with gravity
-/// says there is no cross-check (exit 2), not that the solvers disagree.
+/// compares the FE against the general-membrane shooting with gravity.
 #[test]
-fn rigid_profile_and_general_verify_without_a_cross_check() {
+fn rigid_profile_and_general_verify_with_gravity() {
     let dir = scratch_dir("issue11");
     let out = elastocap()
         .args(["solve", &data("rigid.toml"), "--profile"])
