@@ -1,16 +1,20 @@
 //! The general membrane with gravity: the zero-gravity equilibrium of
 //! [`super::zero_gravity`] (same laws, same volume) is the start, and the
-//! workspace's path follower moves omega2 from 0 to the requested value,
-//! Newton on the seven unknowns of `gravity.rs` at each step.
+//! workspace's path follower moves omega2 from 0 to the requested value by
+//! pseudo-arclength, Newton on the seven unknowns of `gravity.rs` (and
+//! omega2 on the arclength plane) at each step. A turning point of omega2
+//! before the requested value is a fold: at this volume no equilibrium on
+//! the branch from zero gravity exists past omega2_max (for a pendent drop
+//! it detaches; the FE finds the same fold as V_max at fixed omega2).
 
 use std::time::Instant;
 
 use elastocap_model::{Kind, MembraneLaw, NoEquilibrium, Parameter};
-use elastocap_path::{follow_natural, Branch, End};
+use elastocap_path::{follow_arclength, Branch, End, Fold, OnPlane, Plane};
 
 use super::gravity::{from_cap, MG};
 use super::{
-    acceptance, estimate, params, path_options, report, solve_zero, tolerance,
+    acceptance, estimate, params, report, solve_zero, tolerance,
     unshootable, validate, GeneralReport, GeneralSettings, Params,
 };
 use crate::branch::coord;
@@ -85,6 +89,45 @@ impl<LW: MembraneLaw, LD: MembraneLaw> Branch for Gravity<'_, LW, LD> {
         x
     }
 
+    /// Newton on the seven residuals and the plane, omega2 the eighth unknown.
+    fn solve_on(
+        &mut self,
+        plane: &Plane,
+        guess: &[f64; MG],
+        omega2_guess: f64,
+    ) -> OnPlane<[f64; MG], NewtonFailure> {
+        // a plane omega2 = const is a natural corrector
+        if plane.normal.iter().all(|&n| n == 0.0) {
+            let w = plane.point_lambda;
+            return Some(self.solve_at(w, guess).map(|x| (x, w)));
+        }
+        let mut u0 = guess.to_vec();
+        u0.push(omega2_guess);
+        let (p, (wet, dry), tol) = (self.p, self.laws, self.tol);
+        let f = |u: &[f64]| {
+            let x = array(u);
+            let at = Params { omega2: u[MG], ..p };
+            let mut r = at.system(wet, dry, tol).gravity_residual(&x)?.to_vec();
+            let y: Vec<f64> = x.iter().map(|&v| coord(v)).collect();
+            r.push(plane.distance(&y, u[MG]));
+            Ok(r)
+        };
+        let out = newton::solve(f, &u0, &self.prm);
+        let it = match &out {
+            Ok(s) => s.iterations,
+            Err(e) => e.iterations,
+        };
+        self.iterations += it;
+        self.last = it;
+        Some(match out {
+            Ok(s) => Ok((array(&s.x), s.x[MG])),
+            Err(e) => {
+                self.failure = Some(e);
+                Err(e)
+            }
+        })
+    }
+
     fn last_iterations(&self) -> usize {
         self.last
     }
@@ -146,11 +189,15 @@ pub fn with_gravity<LW: MembraneLaw, LD: MembraneLaw>(
             last: 0,
             failure: None,
         };
-        let path = follow_natural(&mut b, x0, 0.0, &[omega2], &path_options(st), true);
+        let opts = crate::solve::options(st, 0.25);
+        let path = follow_arclength(&mut b, x0, 0.0, &[omega2], &opts, false);
         iterations += b.iterations;
         steps += path.steps;
         match (&path.end, path.last()) {
             (End::Reached, Some(pt)) => pt.state,
+            (End::Fold, _) if !path.folds.is_empty() => {
+                return Err(at_fold(&p, laws, tol, &path.folds[0]));
+            }
             (end, last) => {
                 let (w, xl) = last.map_or((0.0, x0), |pt| (pt.lambda, pt.state));
                 let stall = match end {
@@ -186,6 +233,55 @@ pub fn with_gravity<LW: MembraneLaw, LD: MembraneLaw>(
     r.solve_ms = clock.elapsed().as_secs_f64() * 1e3;
     Ok(r)
 }
+
+/// The branch from zero gravity turns back at omega2_max < omega2: a fold,
+/// its mechanism by the rule of `classify.rs` (the membrane wraps the
+/// liquid: Engulfs; else a pendent drop Detaches, a sessile one Sinks).
+fn at_fold<LW: MembraneLaw, LD: MembraneLaw>(
+    p: &Params,
+    (wet, dry): (&LW, &LD),
+    tol: Tolerance,
+    fold: &Fold<[f64; MG]>,
+) -> ShootError {
+    let at = Params {
+        omega2: fold.lambda,
+        ..*p
+    };
+    let shape = at.system(wet, dry, tol).gravity_shape(&fold.state);
+    let (wrapped, detail) = match &shape {
+        Ok(s) => (
+            p.j * s.theta_wm > WRAP && s.theta_d + p.j * s.theta_wm > WEDGE,
+            format!(
+                "general membrane with gravity at V = {}: the branch from zero gravity turns \
+                 back at omega2 = {:.9} (theta_d = {:.3} deg, theta_wm = {:.3} deg, a = {:.4})",
+                p.volume,
+                fold.lambda,
+                s.theta_d.to_degrees(),
+                s.theta_wm.to_degrees(),
+                s.a
+            ),
+        ),
+        Err(e) => (false, format!("at the fold omega2 = {}: {e}", fold.lambda)),
+    };
+    let kind = if p.j > 0.0 {
+        Kind::Sessile
+    } else {
+        Kind::Pendent
+    };
+    ShootError::NoEquilibrium {
+        reason: NoEquilibrium::Fold {
+            parameter: Parameter::Omega2,
+            limit: fold.lambda,
+            requested: p.omega2,
+            mechanism: NoEquilibrium::fold_mechanism(kind, wrapped),
+        },
+        detail,
+    }
+}
+
+/// The Engulfs rule's angles (`membrane.rs`).
+const WRAP: f64 = std::f64::consts::FRAC_PI_2;
+const WEDGE: f64 = 150.0 * std::f64::consts::PI / 180.0;
 
 /// Why the continuation in omega2 ended short, from the last converged
 /// state (at omega2 = w) and the failure there (the rules of
