@@ -90,3 +90,36 @@ fn general_membranes_with_gravity_match_the_general_shooting() {
     }
     println!("lowest observed order: {worst_order:.3}");
 }
+
+/// The same fold seen from both sides: the FE's V_max of a pendent drop
+/// at omega2 = 10 (continuation in V) is where the shooting's branch in
+/// omega2 at that volume turns back at omega2_max = 10, to the FE's
+/// accuracy; `verify` calls both "fold" (the same physical reason).
+#[test]
+fn pendent_fold_in_volume_is_the_fold_in_gravity() {
+    use elastocap_model::NoEquilibrium;
+    let text = |v: f64| {
+        format!(
+            "kind = \"pendent\"\n[drop]\nvolume = {v}\n[membrane]\npretension = 1.5\n{}\n{YOUNG75}[gravity]\nomega2 = 10\n[mesh]\nelements = 400\n",
+            MATERIALS[0]
+        )
+    };
+    let too_big = scene(&text(0.15));
+    let (sol, _) = elastocap_fe::solve(&too_big).unwrap();
+    assert!(!sol.converged());
+    let Some(NoEquilibrium::Fold { limit: v_max, .. }) = sol.reason else {
+        panic!("{:?}", sol.reason)
+    };
+    let fold = |v: f64| match elastocap::compare::general_reference(&scene(&text(v))) {
+        Some(Err(e)) => match e.reason() {
+            Some(NoEquilibrium::Fold { limit, .. }) => *limit,
+            _ => panic!("{e}"),
+        },
+        other => panic!("{v}: {other:?}"),
+    };
+    assert!(fold(0.15) < 10.0);
+    // at V slightly above V_max the shooting's omega2_max is slightly below 10
+    let w = fold(v_max * (1.0 + 1e-4));
+    println!("FE V_max = {v_max:.9} at omega2 = 10; shooting omega2_max(1.0001 V_max) = {w:.9}");
+    assert!(w < 10.0 && w > 9.99, "{w}");
+}

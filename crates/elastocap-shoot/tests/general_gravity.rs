@@ -201,3 +201,34 @@ fn negative_or_infinite_gravity_is_refused() {
     }
 }
 
+
+/// A pendent drop too heavy for its contact line: switching gravity on,
+/// the branch from zero gravity turns back at omega2_max < omega2, a typed
+/// fold (the drop detaches); a drop just lighter converges.
+#[test]
+fn too_heavy_a_pendent_drop_is_a_fold_in_omega2() {
+    use elastocap_model::{FoldMechanism, NoEquilibrium, Parameter};
+    let st = GeneralSettings::default();
+    let sc = scene("pendent", 0.15, MATERIALS[0], 10.0);
+    match solve(&sc, 10.0, &st) {
+        Err(ShootError::NoEquilibrium {
+            reason:
+                NoEquilibrium::Fold {
+                    parameter,
+                    limit,
+                    requested,
+                    mechanism,
+                },
+            ..
+        }) => {
+            assert_eq!(parameter, Parameter::Omega2);
+            assert_eq!(mechanism, FoldMechanism::Detaches);
+            assert_eq!(requested, 10.0);
+            assert!(limit > 9.0 && limit < 10.0, "omega2_max {limit}");
+            // just below the fold the drop hangs
+            let g = solve(&sc, 0.999 * limit, &st).unwrap();
+            assert!(g.shooting_residual < 1e-10);
+        }
+        other => panic!("{other:?}"),
+    }
+}
