@@ -21,7 +21,8 @@
 //! Quadratures: the integral of r ds (area / 2 pi), of pi r^2 dz (volume by
 //! discs, (B4)), of R W dR (strain energy / 2 pi), of pi r^2 z dz (first
 //! moment, gravity energy) and of q r dr (the vertical load / 2 pi: the
-//! first integral r T_s sin psi of (2.3b)).
+//! first integral r T_s sin psi of (2.3b)); the last two only under a
+//! hydrostatic load (`integrate`).
 
 use std::f64::consts::PI;
 
@@ -243,6 +244,12 @@ fn guard(y: &[f64; N], clamp: bool) -> Option<Crossing> {
     }
 }
 
+/// The components integrated without a hydrostatic load: the gravity
+/// quadratures MOM and LOAD are then not needed (no gravity energy; LOAD is
+/// q r^2 / 2 in closed form), and leaving them out keeps the zero-gravity
+/// shots' step sequence (the error norm averages over the components).
+const PLAIN: usize = 7;
+
 /// Integrate `part` from (R0, y0) to R1.
 pub fn integrate<L: MembraneLaw>(
     part: &Part<'_, L>,
@@ -252,13 +259,42 @@ pub fn integrate<L: MembraneLaw>(
     tol: &Tolerance,
     clamp: bool,
 ) -> Result<Outcome<N>, RkError> {
-    let f = |rr: f64, y: &[f64; N]| part.rhs(rr, y);
-    let g = |y: &[f64; N]| guard(y, clamp);
+    if part.slope != 0.0 {
+        let f = |rr: f64, y: &[f64; N]| part.rhs(rr, y);
+        let g = |y: &[f64; N]| guard(y, clamp);
+        let watch = Watch {
+            guard: Some(&g),
+            ..Watch::default()
+        };
+        return rk::integrate(&f, r0, y0, r1, tol, &watch);
+    }
+    let widen = |y: &[f64; PLAIN]| {
+        let mut w = [0.0; N];
+        w[..PLAIN].copy_from_slice(y);
+        w
+    };
+    let f = |rr: f64, y: &[f64; PLAIN]| {
+        let d = part.rhs(rr, &widen(y));
+        let mut out = [0.0; PLAIN];
+        out.copy_from_slice(&d[..PLAIN]);
+        out
+    };
+    let g = |y: &[f64; PLAIN]| guard(&widen(y), clamp);
     let watch = Watch {
         guard: Some(&g),
         ..Watch::default()
     };
-    rk::integrate(&f, r0, y0, r1, tol, &watch)
+    let mut start = [0.0; PLAIN];
+    start.copy_from_slice(&y0[..PLAIN]);
+    let out = rk::integrate(&f, r0, start, r1, tol, &watch)?;
+    let mut y = widen(&out.y);
+    y[MOM] = y0[MOM];
+    y[LOAD] = y0[LOAD] + 0.5 * part.load * (y[R] * y[R] - y0[R] * y0[R]);
+    Ok(Outcome {
+        s: out.s,
+        y,
+        steps: out.steps,
+    })
 }
 
 #[cfg(test)]
