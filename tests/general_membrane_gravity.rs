@@ -29,7 +29,9 @@ fn distances(r: &elastocap_model::Report, g: &elastocap_shoot::general::GeneralR
     ]
 }
 
-const NAMES: [&str; 7] = ["theta_d", "theta_wm", "theta_dm", "T_wm", "T_dm", "a", "apex"];
+const NAMES: [&str; 7] = [
+    "theta_d", "theta_wm", "theta_dm", "T_wm", "T_dm", "a", "apex",
+];
 
 #[test]
 fn general_membranes_with_gravity_match_the_general_shooting() {
@@ -83,7 +85,10 @@ fn general_membranes_with_gravity_match_the_general_shooting() {
                     })
                     .collect();
                 let o = orders(&big);
-                println!("{tag}: largest distance {:.2e} {:.2e} {:.2e} (orders {o:.3?})", big[0], big[1], big[2]);
+                println!(
+                    "{tag}: largest distance {:.2e} {:.2e} {:.2e} (orders {o:.3?})",
+                    big[0], big[1], big[2]
+                );
                 assert!(o.iter().all(|&o| (o - 2.0).abs() < 0.1), "{tag}: {big:?}");
             }
         }

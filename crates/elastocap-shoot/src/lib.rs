@@ -18,7 +18,8 @@
 //! (`estimate.rs`; `None` only if its re-solve fails).
 //! [`general::zero_gravity`] solves the zero-gravity drop on any
 //! hyperelastic membrane law (T_s != T_phi) by shooting (2.3) in the
-//! pre-stretched radius.
+//! pre-stretched radius, and [`general::with_gravity`] the drop with
+//! gravity on such a membrane.
 //! See docs/shooting.md.
 
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.

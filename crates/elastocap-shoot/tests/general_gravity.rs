@@ -172,7 +172,8 @@ fn general_laws_with_gravity() {
                 }
                 // the sessile drop is flattened, the pendent one elongated:
                 // the apex' distance from the contact line's plane
-                let rise = |r: &GeneralReport| (r.apex_height - r.wet_profile.last().unwrap().z).abs();
+                let rise =
+                    |r: &GeneralReport| (r.apex_height - r.wet_profile.last().unwrap().z).abs();
                 let flatter = rise(&g) < rise(&zero);
                 assert_eq!(flatter, kind == "sessile", "{tag}");
                 let t = solve(&sc, omega2, &tight).unwrap();
@@ -200,7 +201,6 @@ fn negative_or_infinite_gravity_is_refused() {
         }
     }
 }
-
 
 /// A pendent drop too heavy for its contact line: switching gravity on,
 /// the branch from zero gravity turns back at omega2_max < omega2, a typed

@@ -13,6 +13,11 @@
 //! that I2 law to the given ones, W_t = (1 - t) W_I2 + t W. Laws must be
 //! isotropic (W symmetric), stretches measured from the pre-stretched
 //! state, as `MembraneLaw` says. See docs/shooting.md, "General membranes".
+//!
+//! With gravity ([`with_gravity`]) the drop is the Young–Laplace meridian
+//! and the wet membrane carries its hydrostatic pressure (`gravity.rs`,
+//! seven unknowns), continued in omega2 from this zero-gravity state
+//! (`with_gravity.rs`).
 
 mod gravity;
 mod law;
@@ -420,7 +425,9 @@ pub fn zero_gravity<LW: MembraneLaw, LD: MembraneLaw>(
 ) -> Result<GeneralReport, ShootError> {
     let clock = Instant::now();
     let st = &settings.shoot;
-    let (p, t0m) = validate(kind, volume, 0.0, gamma_sv, gamma_sl, wet_law, dry_law, settings)?;
+    let (p, t0m) = validate(
+        kind, volume, 0.0, gamma_sv, gamma_sl, wet_law, dry_law, settings,
+    )?;
     let tol = tolerance(st);
     let z = solve_zero(&p, kind, t0m, wet_law, dry_law, st)?;
     let sys = p.system(wet_law, dry_law, tol);

@@ -376,11 +376,7 @@ mod tests {
             };
             let r0 = c.r_start(0.5);
             let base = end(&c, r0);
-            let gap = |y: [f64; N]| {
-                (0..N)
-                    .map(|i| (y[i] - base[i]).abs())
-                    .fold(0.0, f64::max)
-            };
+            let gap = |y: [f64; N]| (0..N).map(|i| (y[i] - base[i]).abs()).fold(0.0, f64::max);
             // (the O(R0^4) remainder at 10 R0 is 3e-13 without the load, 1.3e-12 with it)
             for (f, allowed) in [(10.0, 2e-12), (1.0 / 30.0, 1e-13)] {
                 let g = gap(end(&c, f * r0));

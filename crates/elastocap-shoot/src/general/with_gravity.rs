@@ -14,8 +14,8 @@ use elastocap_path::{follow_arclength, Branch, End, Fold, OnPlane, Plane};
 
 use super::gravity::{from_cap, MG};
 use super::{
-    acceptance, estimate, params, report, solve_zero, tolerance,
-    unshootable, validate, GeneralReport, GeneralSettings, Params,
+    acceptance, estimate, params, report, solve_zero, tolerance, unshootable, validate,
+    GeneralReport, GeneralSettings, Params,
 };
 use crate::branch::coord;
 use crate::newton::{self, Cause, NewtonFailure, NewtonParams};
@@ -170,10 +170,12 @@ pub fn with_gravity<LW: MembraneLaw, LD: MembraneLaw>(
         .shape(&z.x)
         .map_err(|_| unshootable())?;
     // the zero-gravity state in the gravity unknowns, polished there
-    let (x0, it0) = solve_at(&p0, laws, tol, &from_cap(&cap), &params(st, st.max_newton))
-        .map_err(|e| ShootError::NoConvergence {
-            residual: e.residual,
-            iterations: z.iterations + e.iterations,
+    let (x0, it0) =
+        solve_at(&p0, laws, tol, &from_cap(&cap), &params(st, st.max_newton)).map_err(|e| {
+            ShootError::NoConvergence {
+                residual: e.residual,
+                iterations: z.iterations + e.iterations,
+            }
         })?;
     let mut iterations = z.iterations + it0;
     let mut steps = z.steps;
