@@ -191,7 +191,13 @@ pub fn with_gravity<LW: MembraneLaw, LD: MembraneLaw>(
             last: 0,
             failure: None,
         };
-        let opts = crate::solve::options(st, 0.25);
+        // steps in scaled coordinates up to 0.5 (the crate's 0.15 is for
+        // the volume path's sharper folds)
+        let opts = elastocap_path::Options {
+            max_step: 0.5,
+            grow: 2.0,
+            ..crate::solve::options(st, 0.25)
+        };
         let path = follow_arclength(&mut b, x0, 0.0, &[omega2], &opts, false);
         iterations += b.iterations;
         steps += path.steps;
