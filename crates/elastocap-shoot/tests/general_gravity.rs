@@ -232,3 +232,38 @@ fn too_heavy_a_pendent_drop_is_a_fold_in_omega2() {
         other => panic!("{other:?}"),
     }
 }
+
+/// With gravity the reported pressure (the liquid's at the clamp plane,
+/// P(z) = p - omega2 z) is dH_T/dV, H_T with omega2 times the liquid's
+/// first moment about that plane: the state is a stationary point of
+/// H_T - p (V - V0) in every unknown, so the drop's Young–Laplace equation,
+/// the hydrostatic load on the wet membrane, (2.27) and (5.9) are the
+/// Euler–Lagrange equations of the energy the report sums.
+#[test]
+fn pressure_is_the_volume_derivative_of_the_energy_with_gravity() {
+    let st = GeneralSettings {
+        estimate: false,
+        ..GeneralSettings::default()
+    };
+    for kind in ["sessile", "pendent"] {
+        for material in [MATERIALS[0], MATERIALS[2]] {
+            let at = |v: f64| solve(&scene(kind, v, material, 10.0), 10.0, &st).unwrap();
+            let v = 0.05;
+            let g = at(v);
+            let d = |dv: f64| (at(v + dv).energy - at(v - dv).energy) / (2.0 * dv);
+            // Richardson on the centred differences: O(dv^4)
+            let slope = (4.0 * d(5e-4) - d(1e-3)) / 3.0;
+            println!(
+                "{kind} {material:?}: dH/dV {slope:.10} vs p {:.10}",
+                g.pressure
+            );
+            assert!(
+                (slope - g.pressure).abs() < 2e-8 * g.pressure.abs(),
+                "{kind} {material:?}: dH/dV {slope} vs p {}",
+                g.pressure
+            );
+            // not the pressure at the apex or at the wet centre
+            assert!((g.pressure - 2.0 * g.apex_curvature).abs() > 1e-2);
+        }
+    }
+}
