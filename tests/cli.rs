@@ -414,9 +414,9 @@ fn verify_passes_on_every_shipped_scene_with_an_equilibrium() {
 
 /// Issue 11 on the command line: a rigid substrate's profile is the drop
 /// alone with its arc length; verify of a general membrane with gravity
-/// says there is no cross-check (exit 2), not that the solvers disagree.
+/// compares the FE against the general-membrane shooting with gravity.
 #[test]
-fn rigid_profile_and_general_verify_without_a_cross_check() {
+fn rigid_profile_and_general_verify_with_gravity() {
     let dir = scratch_dir("issue11");
     let out = elastocap()
         .args(["solve", &data("rigid.toml"), "--profile"])
@@ -447,11 +447,18 @@ fn rigid_profile_and_general_verify_without_a_cross_check() {
         "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\nmaterial = \"neo-hookean\"\nalpha0 = 2\n[gravity]\nomega2 = 10\n",
     )
     .unwrap();
+    // a general membrane with gravity: verified against the general shooting
     let out = elastocap().arg("verify").arg(&scene).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let text = String::from_utf8_lossy(&out.stdout);
     assert!(
-        err.contains("no shooting cross-check") && err.contains("zero gravity"),
-        "{err}"
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("(2.3) with gravity omega2 = 10")
+            && text.contains("apex_height")
+            && text.contains("all quantities agree within the error estimates"),
+        "{text}"
     );
 }

@@ -15,8 +15,14 @@
 //! For I2 (W = (T0^m/2)(lambda_s lambda_phi)^2) the last line is
 //! (lambda_s lambda_phi)' = 0: T_s = T_phi uniform, (2.12).
 //!
+//! The wet load is the drop's hydrostatic pressure at the membrane's own
+//! height, q(z) = j (p_c - omega2 z) (z, p_c from the wet centre; dry: 0).
+//!
 //! Quadratures: the integral of r ds (area / 2 pi), of pi r^2 dz (volume by
-//! discs, (B4)) and of R W dR (strain energy / 2 pi).
+//! discs, (B4)), of R W dR (strain energy / 2 pi), of pi r^2 z dz (first
+//! moment, gravity energy) and of q r dr (the vertical load / 2 pi: the
+//! first integral r T_s sin psi of (2.3b)); the last two only under a
+//! hydrostatic load (`integrate`).
 
 use std::f64::consts::PI;
 
@@ -32,15 +38,19 @@ pub const LS: usize = 3;
 pub const AREA: usize = 4;
 pub const VOL: usize = 5;
 pub const STRAIN: usize = 6;
-pub const N: usize = 7;
+pub const MOM: usize = 7;
+pub const LOAD: usize = 8;
+pub const N: usize = 9;
 
 /// One part of the membrane: its law, its surface tension (gamma_sl +
-/// gamma_sv wet, 2 gamma_sv dry) and its normal load q.
+/// gamma_sv wet, 2 gamma_sv dry) and its normal load q(z) = load +
+/// slope z (wet: load = j p_c, slope = -j omega2; dry: 0, 0).
 #[derive(Debug, Clone, Copy)]
 pub struct Part<'a, L> {
     pub law: &'a L,
     pub gamma: f64,
     pub load: f64,
+    pub slope: f64,
 }
 
 /// Tensions and curvatures at one point.
@@ -60,6 +70,11 @@ pub struct Local {
 
 impl<L: MembraneLaw> Part<'_, L> {
     /// Tensions and curvatures at R (> 0) in state y.
+    /// q at height z.
+    pub fn load_at(&self, z: f64) -> f64 {
+        self.load + self.slope * z
+    }
+
     pub fn local(&self, rr: f64, y: &[f64; N]) -> Local {
         let (r, psi, ls) = (y[R], y[PSI], y[LS]);
         let lp = r / rr;
@@ -73,7 +88,7 @@ impl<L: MembraneLaw> Part<'_, L> {
             t_phi_m,
             t_s,
             t_phi,
-            kappa_s: (self.load - t_phi * kappa_phi) / t_s,
+            kappa_s: (self.load_at(y[Z]) - t_phi * kappa_phi) / t_s,
             kappa_phi,
             d,
         }
@@ -104,6 +119,8 @@ impl<L: MembraneLaw> Part<'_, L> {
             r * ls,
             PI * r * r * dz,
             rr * c.d.w,
+            PI * r * r * y[Z] * dz,
+            self.load_at(y[Z]) * r * dr,
         ]
     }
 }
@@ -123,6 +140,8 @@ pub struct Centre {
     /// total tension at the centre
     pub t_c: f64,
     pub w_c: f64,
+    /// the load at the centre
+    pub q_c: f64,
 }
 
 /// Why the centre series cannot be formed.
@@ -159,14 +178,16 @@ impl Centre {
         if !(t_c > 0.0) || !(den.abs() > 0.0) || !den.is_finite() {
             return Err(CentreError::Degenerate);
         }
-        let c1 = l * part.load / (2.0 * t_c);
+        let q_c = part.load_at(z_c);
+        let c1 = l * q_c / (2.0 * t_c);
         let q = 0.5 * l * c1 * c1;
         // (2.3a) at O(R): a2 (3 A_s - A_p) + b2 (3 B_s - B_p) = 0, a2 = 3 b2 + q
         let b2 = -q * (3.0 * a_s - a_p) / den;
         let a2 = 3.0 * b2 + q;
-        // (2.3b) at O(R^2)
+        // (2.3b) at O(R^2); the load's own O(R^2) term is slope l c1 R^2 / 2
         let dt = (a_s + a_p) * a2 + (b_s + b_p) * b2;
-        let c3 = 0.25 * (c1 * (a2 + b2) / l + c1.powi(3) / 6.0 - c1 * dt / t_c);
+        let q2 = 0.5 * part.slope * l * c1;
+        let c3 = 0.25 * (c1 * (a2 + b2) / l + c1.powi(3) / 6.0 - c1 * dt / t_c + l * q2 / t_c);
         Ok(Centre {
             lambda_c: l,
             z_c,
@@ -176,6 +197,7 @@ impl Centre {
             b2,
             t_c,
             w_c: d.w,
+            q_c,
         })
     }
 
@@ -193,14 +215,17 @@ impl Centre {
         let (l, c1, c3) = (self.lambda_c, self.c1, self.c3);
         let r2 = rr * rr;
         let z4 = l * (c3 - c1.powi(3) / 6.0) + self.a2 * c1;
+        let vol = 0.25 * PI * l * l * l * c1 * r2 * r2;
         [
             l * rr + self.b2 * rr * r2,
             self.z_c + 0.5 * l * c1 * r2 + 0.25 * z4 * r2 * r2,
             c1 * rr + c3 * rr * r2,
             l + self.a2 * r2,
             0.5 * l * l * r2,
-            0.25 * PI * l * l * l * c1 * r2 * r2,
+            vol,
             0.5 * self.w_c * r2,
+            self.z_c * vol,
+            0.5 * self.q_c * l * l * r2,
         ]
     }
 }
@@ -219,6 +244,12 @@ fn guard(y: &[f64; N], clamp: bool) -> Option<Crossing> {
     }
 }
 
+/// The components integrated without a hydrostatic load: the gravity
+/// quadratures MOM and LOAD are then not needed (no gravity energy; LOAD is
+/// q r^2 / 2 in closed form), and leaving them out keeps the zero-gravity
+/// shots' step sequence (the error norm averages over the components).
+const PLAIN: usize = 7;
+
 /// Integrate `part` from (R0, y0) to R1.
 pub fn integrate<L: MembraneLaw>(
     part: &Part<'_, L>,
@@ -228,13 +259,42 @@ pub fn integrate<L: MembraneLaw>(
     tol: &Tolerance,
     clamp: bool,
 ) -> Result<Outcome<N>, RkError> {
-    let f = |rr: f64, y: &[f64; N]| part.rhs(rr, y);
-    let g = |y: &[f64; N]| guard(y, clamp);
+    if part.slope != 0.0 {
+        let f = |rr: f64, y: &[f64; N]| part.rhs(rr, y);
+        let g = |y: &[f64; N]| guard(y, clamp);
+        let watch = Watch {
+            guard: Some(&g),
+            ..Watch::default()
+        };
+        return rk::integrate(&f, r0, y0, r1, tol, &watch);
+    }
+    let widen = |y: &[f64; PLAIN]| {
+        let mut w = [0.0; N];
+        w[..PLAIN].copy_from_slice(y);
+        w
+    };
+    let f = |rr: f64, y: &[f64; PLAIN]| {
+        let d = part.rhs(rr, &widen(y));
+        let mut out = [0.0; PLAIN];
+        out.copy_from_slice(&d[..PLAIN]);
+        out
+    };
+    let g = |y: &[f64; PLAIN]| guard(&widen(y), clamp);
     let watch = Watch {
         guard: Some(&g),
         ..Watch::default()
     };
-    rk::integrate(&f, r0, y0, r1, tol, &watch)
+    let mut start = [0.0; PLAIN];
+    start.copy_from_slice(&y0[..PLAIN]);
+    let out = rk::integrate(&f, r0, start, r1, tol, &watch)?;
+    let mut y = widen(&out.y);
+    y[MOM] = y0[MOM];
+    y[LOAD] = y0[LOAD] + 0.5 * part.load * (y[R] * y[R] - y0[R] * y0[R]);
+    Ok(Outcome {
+        s: out.s,
+        y,
+        steps: out.steps,
+    })
 }
 
 #[cfg(test)]
@@ -256,6 +316,7 @@ mod tests {
             law: &law,
             gamma: 0.3,
             load: 2.5,
+            slope: 0.0,
         };
         let lc = 1.2;
         let c = Centre::new(&part, lc, 0.0).unwrap();
@@ -285,48 +346,51 @@ mod tests {
         }
     }
 
-    /// The centre series is right to O(R^4): the end state does not depend
-    /// on where the integration starts. (Start errors off the regular
-    /// solution decay like R0 / R, the axis' singular mode, so the
-    /// start is forgiving; (100/30)^4 = 123.)
+    /// The centre series is right to O(R^4), with and without a
+    /// hydrostatic load (slope): the end state does not depend on where the
+    /// integration starts. (Start errors off the regular solution decay
+    /// like R0 / R, the axis' singular mode, so the start is forgiving;
+    /// (100/30)^4 = 123, where a wrong R^3 term would give 37.)
     #[test]
     fn end_state_is_independent_of_the_start_radius() {
-        let part = Part {
-            law: &Test,
-            gamma: 0.2,
-            load: 3.0,
-        };
-        let c = Centre::new(&part, 1.1, 0.0).unwrap();
-        assert!(
-            c.b2 != -0.25 * (0.5 * 1.1 * c.c1 * c.c1),
-            "not the I2 series"
-        );
-        let tight = Tolerance {
-            rtol: 1e-14,
-            atol: 1e-14,
-        };
-        let end = |c: &Centre, r0: f64| {
-            integrate(&part, r0, c.state(r0), 0.5, &tight, true)
-                .unwrap()
-                .y
-        };
-        let r0 = c.r_start(0.5);
-        let base = end(&c, r0);
-        let gap = |y: [f64; N]| {
-            [R, Z, PSI, LS, AREA, VOL, STRAIN]
-                .iter()
-                .map(|&i| (y[i] - base[i]).abs())
-                .fold(0.0, f64::max)
-        };
-        for f in [10.0, 1.0 / 30.0] {
-            let g = gap(end(&c, f * r0));
-            assert!(g < 2e-13, "R0 x {f}: {g}");
+        for slope in [0.0, -8.0] {
+            let part = Part {
+                law: &Test,
+                gamma: 0.2,
+                load: 3.0,
+                slope,
+            };
+            let c = Centre::new(&part, 1.1, 0.0).unwrap();
+            assert!(
+                c.b2 != -0.25 * (0.5 * 1.1 * c.c1 * c.c1),
+                "not the I2 series"
+            );
+            let tight = Tolerance {
+                rtol: 1e-14,
+                atol: 1e-14,
+            };
+            let end = |c: &Centre, r0: f64| {
+                integrate(&part, r0, c.state(r0), 0.5, &tight, true)
+                    .unwrap()
+                    .y
+            };
+            let r0 = c.r_start(0.5);
+            let base = end(&c, r0);
+            let gap = |y: [f64; N]| (0..N).map(|i| (y[i] - base[i]).abs()).fold(0.0, f64::max);
+            // (the O(R0^4) remainder at 10 R0 is 3e-13 without the load, 1.3e-12 with it)
+            for (f, allowed) in [(10.0, 2e-12), (1.0 / 30.0, 1e-13)] {
+                let g = gap(end(&c, f * r0));
+                assert!(g < allowed, "slope {slope}, R0 x {f}: {g}");
+            }
+            // what is left from a late start is the neglected O(R0^4) term
+            let ratio = gap(end(&c, 100.0 * r0)) / gap(end(&c, 30.0 * r0));
+            assert!(ratio > 80.0 && ratio < 200.0, "slope {slope}: {ratio}");
+            // the end state is not equibiaxial: the law does differ from I2 there
+            let l = part.local(0.5, &base);
+            assert!((l.t_s_m - l.t_phi_m).abs() > 1e-3);
+            // the first integral of (2.3b): r T_s sin psi = integral of q r dr
+            let first = base[R] * l.t_s * base[PSI].sin();
+            assert!((first - base[LOAD]).abs() < 1e-12, "{first} {}", base[LOAD]);
         }
-        // what is left from a late start is the neglected O(R0^4) term
-        let ratio = gap(end(&c, 100.0 * r0)) / gap(end(&c, 30.0 * r0));
-        assert!(ratio > 80.0 && ratio < 200.0, "{ratio}");
-        // the end state is not equibiaxial: the law does differ from I2 there
-        let l = part.local(0.5, &base);
-        assert!((l.t_s_m - l.t_phi_m).abs() > 1e-3);
     }
 }
