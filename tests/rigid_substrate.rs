@@ -3,8 +3,9 @@
 //! plate, contact radius free, Young's law emerging from the minimization;
 //! against the shooting crate's rigid-plane solver at Young angles 30, 90
 //! and 150 deg, at 1e-6 relative accuracy at the default mesh (the
-//! Richardson-extrapolated values with their own estimates), and as the
-//! T0 -> infinity limit of the membrane scenes.
+//! Richardson-extrapolated values with their own estimates), against the
+//! spherical cap at order 2 without gravity, and as the T0 -> infinity
+//! limit of the membrane scenes.
 
 mod common;
 use common::*;
@@ -27,26 +28,42 @@ fn extrapolated(r: &Report, q: &str) -> (f64, f64) {
     )
 }
 
-/// Sessile and pendent drops at Young 30, 90, 150 deg with gravity: the FE
-/// at the default 400 elements against `rigid_plane`: every `verify` row
-/// within the error estimates, Young's law, the contact radius to 1e-7
-/// relative and the apex height to 3e-6 (extrapolated; 1e-6 is not met for
-/// the apex), the volume exact.
+/// Sessile and pendent drops at Young 30, 90, 150 deg with gravity, and the
+/// shipped data/scenes/rigid.toml, at the default settings (400 elements):
+/// the FE against `rigid_plane` (its own estimates ~1e-12): every `verify`
+/// row within the error estimates, Young's law, the volume exact, and the
+/// apex height and contact radius to 1e-6 relative (the report's
+/// Richardson-extrapolated values, each inside its own estimate; the raw
+/// values inside theirs).
 #[test]
 fn rigid_drops_match_the_shooting_at_young_30_90_150() {
     let st = ShootSettings::default();
     // (the 150 deg pendent drop detaches above V ~ 0.0042 at omega2 = 10)
-    for (kind, young, v) in [
+    let mut scenes: Vec<(String, Scene)> = [
         ("sessile", 30.0, 0.05),
         ("sessile", 90.0, 0.05),
         ("sessile", 150.0, 0.05),
         ("pendent", 30.0, 0.05),
         ("pendent", 90.0, 0.05),
         ("pendent", 150.0, 0.002),
-    ] {
-        let s = rigid(kind, v, young, Some(10.0), 400);
-        let (sol, fe) = solve_n(&s, 400);
-        let sh = rigid_plane(&s, &st).unwrap();
+    ]
+    .iter()
+    .map(|&(kind, young, v)| {
+        (
+            format!("{kind} {young}"),
+            rigid(kind, v, young, Some(10.0), 400),
+        )
+    })
+    .collect();
+    let shipped = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/scenes/rigid.toml");
+    scenes.push((
+        "rigid.toml".into(),
+        Scene::from_file(std::path::Path::new(shipped)).unwrap(),
+    ));
+    for (name, s) in &scenes {
+        assert_eq!(s.elements(), 400, "the default mesh");
+        let (sol, fe) = solve_n(s, s.elements());
+        let sh = rigid_plane(s, &st).unwrap();
         assert!(
             fe.status.converged() && fe.checks_failed.is_empty(),
             "{fe:?}"
@@ -61,32 +78,33 @@ fn rigid_drops_match_the_shooting_at_young_30_90_150() {
             ]
         );
         for row in elastocap::compare::compare(&fe, &sh) {
-            assert!(row.pass, "{kind} {young}: {row:?}");
+            assert!(row.pass, "{name}: {row:?}");
         }
-        // Young's law emerges: theta_d = theta_Y within the FE's estimate
         let e = fe.errors.as_ref().unwrap();
-        assert!((fe.theta_d_deg - young).abs() <= 3.0 * e.of("theta_d_deg") + 1e-9);
+        assert!(e.asymptotic, "{name}: {e:?}");
+        // Young's law emerges: theta_d = theta_Y within the FE's estimate
+        let young = s.surface().unwrap().young_angle().to_degrees();
+        assert!((fe.theta_d_deg - young).abs() <= 1.1 * e.of("theta_d_deg") + 1e-9);
         let mut worst: f64 = 0.0;
         for q in ["apex_height", "contact_radius"] {
-            let (x, ex) = extrapolated(&fe, q);
             let y = sh.quantity(q).unwrap();
+            let (x, ex) = extrapolated(&fe, q);
             let rel = (x - y).abs() / y.abs();
-            if q == "contact_radius" {
-                // 1e-11 .. 4e-8, inside its own estimate
-                assert!(
-                    rel < 1e-7 && (x - y).abs() <= 3.0 * ex + 1e-12,
-                    "{kind} {young} a: {x} vs {y}"
-                );
-            } else {
-                // the apex height converges a little slower than h^2 at
-                // 400 elements (observed order ~1.85), so its
-                // extrapolation reaches 1.2e-6 .. 2.6e-6, not 1e-6, and its
-                // own extrapolated estimate is ~2.3x low (docs/theory.md §11)
-                assert!(rel < 3e-6, "{kind} {young} z_apex: {x} vs {y} ({rel:.1e})");
-            }
+            assert!(
+                rel < 1e-6 && (x - y).abs() <= ex,
+                "{name} {q}: extrapolated {x} +- {ex:.1e} vs {y} ({rel:.1e})"
+            );
+            // the raw value inside its own estimate (order 2 exactly)
+            let raw = fe.quantity(q).unwrap();
+            assert!(
+                (raw - y).abs() <= 1.1 * e.of(q),
+                "{name} {q}: raw {raw} +- {:.1e} vs {y}",
+                e.of(q)
+            );
             worst = worst.max(rel);
         }
         // the volume constraint holds to round-off
+        let v = s.volume();
         let vol: f64 = sol
             .problem
             .volume_term()
@@ -95,9 +113,10 @@ fn rigid_drops_match_the_shooting_at_young_30_90_150() {
             .sum();
         assert!((vol - v).abs() <= 1e-12 * v, "{vol} vs {v}");
         println!(
-            "{kind} {young} deg: raw |a - a_sh| {:.1e}, |z_apex - z_sh| {:.1e}; extrapolated worst relative {worst:.1e}; {} Newton iterations, {:.1} ms",
-            (fe.contact_radius - sh.contact_radius).abs(),
-            (fe.apex_height - sh.apex_height).abs(),
+            "{name} deg: raw relative a {:.1e}, z_apex {:.1e}; extrapolated worst relative {worst:.1e}; observed order {:.3}; {} Newton iterations, {:.1} ms",
+            (fe.contact_radius - sh.contact_radius).abs() / sh.contact_radius,
+            (fe.apex_height - sh.apex_height).abs() / sh.apex_height.abs(),
+            e.observed_order.unwrap(),
             fe.newton_iterations,
             fe.solve_ms
         );
@@ -105,8 +124,11 @@ fn rigid_drops_match_the_shooting_at_young_30_90_150() {
     }
 }
 
-/// Without gravity the drop is the spherical cap at the Young angle: the
-/// FE converges to the closed form at O(h^2), and its estimate sees order 2.
+/// Without gravity the drop is the spherical cap at the Young angle: apex
+/// height, contact radius and apex curvature converge to the closed form at
+/// order 2 +- 0.05 in the drop's element count (100 .. 800 drop elements;
+/// the plane keeps 4 + 4), and at the default 400 elements the
+/// extrapolated values are within 1e-6 relative and their own estimates.
 #[test]
 fn rigid_zero_gravity_drop_is_the_cap_at_order_two() {
     for (kind, young) in [("sessile", 60.0f64), ("pendent", 120.0)] {
@@ -114,24 +136,40 @@ fn rigid_zero_gravity_drop_is_the_cap_at_order_two() {
         let a = (0.05 / (std::f64::consts::PI * zero_gravity::cap_volume_factor(th))).cbrt();
         let radius = a / th.sin();
         let h = if kind == "sessile" { 1.0 } else { -1.0 } * radius * (1.0 - th.cos());
-        let errs: Vec<f64> = [100, 200, 400, 800]
-            .iter()
-            .map(|&n| {
-                let (_, r) = solve_n(&rigid(kind, 0.05, young, None, n), n);
-                (r.contact_radius - a)
-                    .abs()
-                    .max((r.apex_height - h).abs())
-                    .max((r.apex_curvature - 1.0 / radius).abs() * a)
-            })
-            .collect();
-        println!(
-            "{kind} {young}: error vs the cap {errs:?} (orders {:.2?})",
-            orders(&errs)
-        );
-        assert!(
-            orders(&errs).iter().all(|&o| (o - 2.0).abs() < 0.2),
-            "{errs:?}"
-        );
+        let exact = [
+            ("apex_height", h),
+            ("contact_radius", a),
+            ("apex_curvature", 1.0 / radius),
+        ];
+        let mut errs = vec![Vec::new(); 3];
+        for n_drop in [100, 200, 400, 800] {
+            let (sol, r) = solve_n(&rigid(kind, 0.05, young, None, n_drop + 8), n_drop + 8);
+            assert_eq!(sol.mesh.layout.n_drop, n_drop);
+            for (k, (q, x)) in exact.iter().enumerate() {
+                errs[k].push((r.quantity(q).unwrap() - x).abs() / x.abs());
+            }
+        }
+        for (k, (q, _)) in exact.iter().enumerate() {
+            let o = orders(&errs[k]);
+            println!(
+                "{kind} {young} {q}: relative error vs the cap {:.2e?} (orders {o:.3?})",
+                errs[k]
+            );
+            assert!(
+                o.iter().all(|&o| (o - 2.0).abs() < 0.05),
+                "{q}: {:?}",
+                errs[k]
+            );
+        }
+        let (_, r) = solve_n(&rigid(kind, 0.05, young, None, 400), 400);
+        for (q, x) in exact {
+            let (y, ey) = extrapolated(&r, q);
+            println!("{kind} {young} {q}: extrapolated at 400 elements, relative error {:.1e} (estimate {:.1e})", (y - x).abs() / x.abs(), ey / x.abs());
+            assert!(
+                (y - x).abs() <= 1e-6 * x.abs() && (y - x).abs() <= ey,
+                "{q}: {y} +- {ey:.1e} vs {x}"
+            );
+        }
     }
 }
 

@@ -11,7 +11,6 @@ use elastocap_model::{Check, CheckFailure, MembraneLaw};
 
 use elastocap_model::Report;
 
-use crate::energy::EnergyTerm;
 use crate::mesh_quality::valid_with;
 use crate::solution::Solution;
 

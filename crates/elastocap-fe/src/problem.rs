@@ -10,7 +10,7 @@ use crate::assembly::{Assembly, HessianPattern, Order};
 use crate::energy::rigid_plane::FLAT_PLANE;
 use crate::energy::{
     DropSurface, EnergyTerm, FlatPlane, Gravity, HyperelasticStrain, I2Strain, MembraneSurface,
-    SubstrateSurface, Volume,
+    MidpointGravity, MidpointVolume, SubstrateSurface, Volume,
 };
 use crate::mesh::{Mesh, Part};
 
@@ -51,7 +51,9 @@ pub struct Problem {
     /// j = +1 sessile, -1 pendent
     pub j: f64,
     pub(crate) terms: Vec<Box<dyn EnergyTerm>>,
-    pub(crate) volume: Volume,
+    /// the liquid's volume: the polyline's exact integral on a membrane,
+    /// the midpoint rule on a rigid substrate (`energy/axis_consistent_liquid.rs`)
+    pub(crate) volume: Box<dyn EnergyTerm>,
     pub target_volume: f64,
     /// the membrane (`None` on a rigid substrate)
     pub membrane: Option<MembraneModel>,
@@ -103,7 +105,8 @@ impl Problem {
                 uniform: law.equibiaxial() && !m.swollen(),
             }
         });
-        if membrane.is_none() {
+        let rigid = membrane.is_none();
+        if rigid {
             // a rigid substrate: the wetted disc's energy, and the plane's
             // nodes held flat (`energy/rigid_plane.rs`)
             if scene.surface().is_some() {
@@ -113,9 +116,21 @@ impl Problem {
             }
             terms.push(Box::new(FlatPlane));
         }
+        // the liquid's integrals: by the midpoint rule on a rigid substrate,
+        // whose discrete cap balance has no h^2 / r error at the axis
+        // (`energy/axis_consistent_liquid.rs`)
         if let Some(omega2) = scene.omega2() {
-            terms.push(Box::new(Gravity { omega2, j }));
+            if rigid {
+                terms.push(Box::new(MidpointGravity { omega2, j }));
+            } else {
+                terms.push(Box::new(Gravity { omega2, j }));
+            }
         }
+        let volume: Box<dyn EnergyTerm> = if rigid {
+            Box::new(MidpointVolume { j })
+        } else {
+            Box::new(Volume { j })
+        };
         let default_angle = scene
             .surface()
             .map_or(std::f64::consts::FRAC_PI_2, |s| s.young_angle());
@@ -123,7 +138,7 @@ impl Problem {
             scene: scene.clone(),
             j,
             terms,
-            volume: Volume { j },
+            volume,
             target_volume: scene.volume(),
             membrane,
             omega2: scene.gravity(),
@@ -165,8 +180,8 @@ impl Problem {
     }
 
     /// The volume of the constraint (5.2), as a term.
-    pub fn volume_term(&self) -> &Volume {
-        &self.volume
+    pub fn volume_term(&self) -> &dyn EnergyTerm {
+        self.volume.as_ref()
     }
 
     /// E (all energy terms) at u.

@@ -19,7 +19,6 @@ use elastocap_model::Parameter;
 
 use crate::assembly::{Assembly, Order};
 use crate::energy::add_terms;
-use crate::energy::EnergyTerm;
 use crate::newton::{bordered_inertia, kkt_point, Cache};
 use crate::problem::Problem;
 use crate::solution::{Solution, SolveError};

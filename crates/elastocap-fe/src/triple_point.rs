@@ -157,6 +157,11 @@ fn reaction(
         let sigma = crate::energy::liquid_side(e.part, problem.j);
         let omega2 = problem.omega2;
         let (xa, xb) = ([local[0], local[1]], [local[2], local[3]]);
+        if problem.membrane.is_none() {
+            // a rigid substrate: the load of its midpoint-rule liquid terms
+            let load = crate::energy::axis_consistent_liquid::node_b_load(xa, xb, p, omega2, sigma);
+            return [f[0] + load[0], f[1] + load[1]];
+        }
         let (dr, dz) = (xb[0] - xa[0], xb[1] - xa[1]);
         let l = dr.hypot(dz);
         let nu = [-dz / l, dr / l];

@@ -6,7 +6,7 @@
 use elastocap_fe::internals::assembly::{Assembly, HessianPattern, Order};
 use elastocap_fe::internals::energy::{
     AutoDiff, DropSurface, EnergyTerm, FlatPlane, Gravity, HyperelasticStrain, I2Strain,
-    MembraneSurface, SubstrateSurface, Volume,
+    MembraneSurface, MidpointGravity, MidpointVolume, SubstrateSurface, Volume,
 };
 use elastocap_fe::internals::initial_guess::cap_state;
 use elastocap_fe::internals::mesh::{Layout, Mesh};
@@ -272,5 +272,11 @@ fn rigid_substrate_derivatives() {
         let j = if kind == "rigid-sessile" { 1.0 } else { -1.0 };
         check(&Gravity { omega2: 10.0, j }, kind);
         check(&Volume { j }, kind);
+        // the midpoint-rule liquid terms of a rigid substrate: closed forms
+        // and num-dual
+        check(&MidpointVolume { j }, kind);
+        check(&AutoDiff(MidpointVolume { j }), kind);
+        check(&MidpointGravity { omega2: 10.0, j }, kind);
+        check(&AutoDiff(MidpointGravity { omega2: 10.0, j }), kind);
     }
 }

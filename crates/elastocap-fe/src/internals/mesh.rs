@@ -76,32 +76,47 @@ impl Layout {
     }
 
     /// The same layout on a rigid substrate (`rigid`) or on a membrane. On
-    /// a rigid substrate the plane's nodes carry no physics: 8 % of the
-    /// elements each (at least 8, multiples of 4 from 96 elements on, so
-    /// that every part still halves exactly), the rest to the drop.
+    /// a rigid substrate the plane's elements carry no physics: the wetted
+    /// disc and the bare plane get [`Layout::rigid_plane_elements`] each
+    /// and the drop all the rest, rounded down to a multiple of 4 from 96
+    /// elements on (the rounding's remainder goes to the bare plane), so
+    /// that the two coarser levels of the error estimate halve every part,
+    /// and so the total, exactly.
     pub fn on_rigid(self, rigid: bool) -> Layout {
         if !rigid {
             return Layout { rigid, ..self };
         }
         let elements = self.elements();
-        let q = if elements >= 96 { 4.0 } else { 1.0 };
-        let plane = (((0.08 * elements as f64) / q).round() * q).max(8.0) as usize;
+        let plane = Layout::rigid_plane_elements(elements);
+        let q = if elements >= 96 { 4 } else { 1 };
+        let n_drop = (elements.saturating_sub(2 * plane) / q * q).max(8);
         Layout {
-            n_drop: elements.saturating_sub(2 * plane).max(8),
+            n_drop,
             n_wet: plane,
-            n_dry: plane,
+            n_dry: elements.saturating_sub(n_drop + plane).max(plane),
             rigid,
         }
     }
 
-    /// The layout with half the elements in every part (rounded up, at
-    /// least 8 per part).
+    /// Elements of each part of a rigid plane at `elements` in all: 4 from
+    /// 96 elements on (halved exactly twice: 4, 2, 1), 1 below.
+    pub fn rigid_plane_elements(elements: usize) -> usize {
+        if elements >= 96 {
+            4
+        } else {
+            1
+        }
+    }
+
+    /// The layout with half the elements in every part (rounded up; at
+    /// least 8 per part on a membrane, 1 per part of a rigid plane).
     pub fn halved(&self) -> Layout {
         let h = |n: usize| n.div_ceil(2).max(8);
+        let plane = |n: usize| if self.rigid { n.div_ceil(2) } else { h(n) };
         Layout {
             n_drop: h(self.n_drop),
-            n_wet: h(self.n_wet),
-            n_dry: h(self.n_dry),
+            n_wet: plane(self.n_wet),
+            n_dry: plane(self.n_dry),
             rigid: self.rigid,
         }
     }

@@ -16,6 +16,7 @@
 //! forms against num-dual and a quadrature reference in tests.
 
 pub mod autodiff;
+pub mod axis_consistent_liquid;
 pub mod drop_surface;
 pub mod fused;
 pub mod gravity;
@@ -34,6 +35,7 @@ use crate::assembly::{Assembly, HessianPattern, Order};
 use crate::mesh::{Element, Geometry, Mesh, Part, LOCAL, NONE};
 
 pub use autodiff::AutoDiff;
+pub use axis_consistent_liquid::{MidpointGravity, MidpointVolume};
 pub use drop_surface::DropSurface;
 pub use fused::{add_lagrangian, add_terms};
 pub use gravity::Gravity;
