@@ -9,7 +9,6 @@
 
 mod common;
 use common::*;
-use elastocap_fe::EnergyTerm;
 use elastocap_model::{zero_gravity, Report, Scene};
 use elastocap_shoot::{rigid_plane, ShootSettings};
 
@@ -113,7 +112,7 @@ fn rigid_drops_match_the_shooting_at_young_30_90_150() {
             .sum();
         assert!((vol - v).abs() <= 1e-12 * v, "{vol} vs {v}");
         println!(
-            "{name} deg: raw relative a {:.1e}, z_apex {:.1e}; extrapolated worst relative {worst:.1e}; observed order {:.3}; {} Newton iterations, {:.1} ms",
+            "{name}: raw relative a {:.1e}, z_apex {:.1e}; extrapolated worst relative {worst:.1e}; observed order {:.3}; {} Newton iterations, {:.1} ms",
             (fe.contact_radius - sh.contact_radius).abs() / sh.contact_radius,
             (fe.apex_height - sh.apex_height).abs() / sh.apex_height.abs(),
             e.observed_order.unwrap(),
@@ -151,10 +150,8 @@ fn rigid_zero_gravity_drop_is_the_cap_at_order_two() {
         }
         for (k, (q, _)) in exact.iter().enumerate() {
             let o = orders(&errs[k]);
-            println!(
-                "{kind} {young} {q}: relative error vs the cap {:.2e?} (orders {o:.3?})",
-                errs[k]
-            );
+            let shown: Vec<String> = errs[k].iter().map(|x| format!("{x:.2e}")).collect();
+            println!("{kind} {young} {q}: relative error vs the cap {shown:?} (orders {o:.3?})");
             assert!(
                 o.iter().all(|&o| (o - 2.0).abs() < 0.05),
                 "{q}: {:?}",

@@ -841,6 +841,40 @@ mod tests {
     }
 
     #[test]
+    fn rigid_layout_gives_the_drop_all_but_the_plane_and_halves_exactly() {
+        // the default mesh: 392 drop elements, 4 + 4 on the plane; the two
+        // coarser levels halve every part and the total (the estimate's
+        // mesh ratio is the drop's), the plane never below 1 per part
+        let l = Layout::split(400, 0.45).on_rigid(true);
+        assert_eq!((l.n_drop, l.n_wet, l.n_dry, l.elements()), (392, 4, 4, 400));
+        let (h, hh) = (l.halved(), l.halved().halved());
+        assert_eq!((h.n_drop, h.n_wet, h.n_dry, h.elements()), (196, 2, 2, 200));
+        assert_eq!(
+            (hh.n_drop, hh.n_wet, hh.n_dry, hh.elements()),
+            (98, 1, 1, 100)
+        );
+        assert_eq!((hh.halved().n_wet, hh.halved().n_dry), (1, 1));
+        for n in [24, 95, 96, 128, 401, 1000, 1_000_000] {
+            let m = Layout::from_total(n);
+            let l = m.on_rigid(true);
+            let plane = Layout::rigid_plane_elements(m.elements());
+            assert!(
+                l.rigid && l.n_wet == plane && l.n_dry >= plane,
+                "{n}: {l:?}"
+            );
+            assert_eq!(l.elements(), m.elements(), "{l:?}");
+            if n >= 96 {
+                assert_eq!(l.n_drop % 4, 0, "{l:?}");
+                assert_eq!(l.halved().halved().n_drop * 4, l.n_drop);
+            }
+        }
+        // a membrane's layout is not touched
+        let m = Layout::split(400, 0.45);
+        assert_eq!(m.on_rigid(false), m);
+        assert_eq!(m.halved().n_wet, m.n_wet.div_ceil(2).max(8));
+    }
+
+    #[test]
     fn grading_is_monotone_and_matches_first_element() {
         let xi = dry_grading(100, grading_exponent(100, 0.05, 0.05 / 75.0));
         assert!((xi[0]).abs() < 1e-15 && (xi[100] - 1.0).abs() < 1e-12);

@@ -7,9 +7,14 @@
 //! continuity does on a membrane. The plane's energy is that of the wetted
 //! disc, (gamma_sl - gamma_sv) pi a^2 ([`SubstrateSurface`]).
 //!
+//! The liquid's volume and weight are the drop's midpoint-rule integrals
+//! (`axis_consistent_liquid.rs`: order 2 exactly, no h^2 ln h at the axis).
+//!
 //! The mesh keeps the membrane's unknowns (one layout, one nested
-//! iteration for both supports); on a rigid substrate they only place the
-//! plane's nodes at z = 0, r = R, with A = a ([`FlatPlane`]). That term is
+//! iteration for both supports) on 4 + 4 plane elements (`Layout::on_rigid`;
+//! the drop gets the rest, 392 of the default 400); on a rigid substrate
+//! they only place the plane's nodes at z = 0, r = R, with A = a
+//! ([`FlatPlane`]). That term is
 //! zero at its minimum whatever the drop does and its minimum over those
 //! unknowns is zero for every r_T, so it changes neither the equilibrium
 //! nor the reduced Hessian of the drop (it only adds positive eigenvalues).
