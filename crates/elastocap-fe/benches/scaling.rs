@@ -14,7 +14,7 @@ use std::time::Duration;
 
 use criterion::{BenchmarkGroup, BenchmarkId, Criterion};
 use elastocap_fe::internals::assembly::{Assembly, HessianPattern, Order};
-use elastocap_fe::internals::energy::{add_terms, EnergyTerm};
+use elastocap_fe::internals::energy::add_terms;
 use elastocap_fe::internals::initial_guess::cap_state;
 use elastocap_fe::internals::linear::Ldlt;
 use elastocap_fe::internals::mesh::{Layout, Mesh};
