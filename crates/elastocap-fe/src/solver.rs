@@ -453,7 +453,7 @@ impl Solver {
         let (mut mesh, mut u, mut p) = (sol.mesh.clone(), sol.u.clone(), sol.p);
         for k in 0..2 {
             let layout = mesh.layout.halved();
-            if layout == mesh.layout || layout.elements() < elastocap_model::scene::MIN_ELEMENTS {
+            if layout == mesh.layout || !layout.is_level() {
                 break;
             }
             let (m, v) = crate::mesh::prolongate(&mesh, &u, layout);
@@ -508,7 +508,7 @@ impl Solver {
                 let want = last.elements() > COARSE_ELEMENTS
                     || (self.settings.error_estimate() && levels.len() < 3);
                 let h = last.halved();
-                if !want || h == last || h.elements() < elastocap_model::scene::MIN_ELEMENTS {
+                if !want || h == last || !h.is_level() {
                     break;
                 }
                 levels.push(h);

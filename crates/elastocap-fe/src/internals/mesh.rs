@@ -88,7 +88,8 @@ impl Layout {
         }
         let elements = self.elements();
         let plane = Layout::rigid_plane_elements(elements);
-        let q = if elements >= 96 { 4 } else { 1 };
+        // the drop halves as often as the plane does
+        let q = plane;
         let n_drop = (elements.saturating_sub(2 * plane) / q * q).max(8);
         Layout {
             n_drop,
@@ -99,12 +100,25 @@ impl Layout {
     }
 
     /// Elements of each part of a rigid plane at `elements` in all: 4 from
-    /// 96 elements on (halved exactly twice: 4, 2, 1), 1 below.
+    /// 96 elements on (halved exactly twice: 4, 2, 1), 2 from 48 (once), 1
+    /// below.
     pub fn rigid_plane_elements(elements: usize) -> usize {
-        if elements >= 96 {
-            4
+        match elements {
+            96.. => 4,
+            48..96 => 2,
+            _ => 1,
+        }
+    }
+
+    /// Whether this layout may be a coarser level of a nested iteration or
+    /// an error estimate: at least the scene's smallest element count on a
+    /// membrane; on a rigid substrate a drop of at least 8 elements (the
+    /// plane's few carry no physics).
+    pub fn is_level(&self) -> bool {
+        if self.rigid {
+            self.n_drop >= 8
         } else {
-            1
+            self.elements() >= elastocap_model::scene::MIN_ELEMENTS
         }
     }
 
@@ -863,10 +877,12 @@ mod tests {
                 "{n}: {l:?}"
             );
             assert_eq!(l.elements(), m.elements(), "{l:?}");
-            if n >= 96 {
+            if m.elements() >= 96 {
                 assert_eq!(l.n_drop % 4, 0, "{l:?}");
                 assert_eq!(l.halved().halved().n_drop * 4, l.n_drop);
             }
+            // a small rigid mesh still has a coarser level for its estimate
+            assert!(l.halved().is_level(), "{l:?}");
         }
         // a membrane's layout is not touched
         let m = Layout::split(400, 0.45);
