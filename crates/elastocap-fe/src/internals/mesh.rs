@@ -76,32 +76,61 @@ impl Layout {
     }
 
     /// The same layout on a rigid substrate (`rigid`) or on a membrane. On
-    /// a rigid substrate the plane's nodes carry no physics: 8 % of the
-    /// elements each (at least 8, multiples of 4 from 96 elements on, so
-    /// that every part still halves exactly), the rest to the drop.
+    /// a rigid substrate the plane's elements carry no physics: the wetted
+    /// disc and the bare plane get [`Layout::rigid_plane_elements`] each
+    /// and the drop all the rest, rounded down to a multiple of 4 from 96
+    /// elements on (the rounding's remainder goes to the bare plane), so
+    /// that the two coarser levels of the error estimate halve every part,
+    /// and so the total, exactly.
     pub fn on_rigid(self, rigid: bool) -> Layout {
         if !rigid {
             return Layout { rigid, ..self };
         }
         let elements = self.elements();
-        let q = if elements >= 96 { 4.0 } else { 1.0 };
-        let plane = (((0.08 * elements as f64) / q).round() * q).max(8.0) as usize;
+        let plane = Layout::rigid_plane_elements(elements);
+        // the drop halves as often as the plane does
+        let q = plane;
+        let n_drop = (elements.saturating_sub(2 * plane) / q * q).max(8);
         Layout {
-            n_drop: elements.saturating_sub(2 * plane).max(8),
+            n_drop,
             n_wet: plane,
-            n_dry: plane,
+            n_dry: elements.saturating_sub(n_drop + plane).max(plane),
             rigid,
         }
     }
 
-    /// The layout with half the elements in every part (rounded up, at
-    /// least 8 per part).
+    /// Elements of each part of a rigid plane at `elements` in all: 4 from
+    /// 96 elements on (halved exactly twice: 4, 2, 1), 2 from 48 (once), 1
+    /// below.
+    pub fn rigid_plane_elements(elements: usize) -> usize {
+        match elements {
+            96.. => 4,
+            48..96 => 2,
+            _ => 1,
+        }
+    }
+
+    /// Whether this layout may be a coarser level of a nested iteration or
+    /// an error estimate: at least the scene's smallest element count on a
+    /// membrane; on a rigid substrate a drop of at least 8 elements (the
+    /// plane's few carry no physics).
+    pub fn is_level(&self) -> bool {
+        if self.rigid {
+            self.n_drop >= 8
+        } else {
+            self.elements() >= elastocap_model::scene::MIN_ELEMENTS
+        }
+    }
+
+    /// The layout with half the elements in every part (rounded up; at
+    /// least 8 per part on a membrane, 1 per part of a rigid plane).
     pub fn halved(&self) -> Layout {
         let h = |n: usize| n.div_ceil(2).max(8);
+        let plane = |n: usize| if self.rigid { n.div_ceil(2) } else { h(n) };
         Layout {
             n_drop: h(self.n_drop),
-            n_wet: h(self.n_wet),
-            n_dry: h(self.n_dry),
+            n_wet: plane(self.n_wet),
+            n_dry: plane(self.n_dry),
             rigid: self.rigid,
         }
     }
@@ -823,6 +852,42 @@ mod tests {
         }
         seen[l.contact_reference()] += 1;
         assert!(seen.iter().all(|&c| c == 1));
+    }
+
+    #[test]
+    fn rigid_layout_gives_the_drop_all_but_the_plane_and_halves_exactly() {
+        // the default mesh: 392 drop elements, 4 + 4 on the plane; the two
+        // coarser levels halve every part and the total (the estimate's
+        // mesh ratio is the drop's), the plane never below 1 per part
+        let l = Layout::split(400, 0.45).on_rigid(true);
+        assert_eq!((l.n_drop, l.n_wet, l.n_dry, l.elements()), (392, 4, 4, 400));
+        let (h, hh) = (l.halved(), l.halved().halved());
+        assert_eq!((h.n_drop, h.n_wet, h.n_dry, h.elements()), (196, 2, 2, 200));
+        assert_eq!(
+            (hh.n_drop, hh.n_wet, hh.n_dry, hh.elements()),
+            (98, 1, 1, 100)
+        );
+        assert_eq!((hh.halved().n_wet, hh.halved().n_dry), (1, 1));
+        for n in [24, 95, 96, 128, 401, 1000, 1_000_000] {
+            let m = Layout::from_total(n);
+            let l = m.on_rigid(true);
+            let plane = Layout::rigid_plane_elements(m.elements());
+            assert!(
+                l.rigid && l.n_wet == plane && l.n_dry >= plane,
+                "{n}: {l:?}"
+            );
+            assert_eq!(l.elements(), m.elements(), "{l:?}");
+            if m.elements() >= 96 {
+                assert_eq!(l.n_drop % 4, 0, "{l:?}");
+                assert_eq!(l.halved().halved().n_drop * 4, l.n_drop);
+            }
+            // a small rigid mesh still has a coarser level for its estimate
+            assert!(l.halved().is_level(), "{l:?}");
+        }
+        // a membrane's layout is not touched
+        let m = Layout::split(400, 0.45);
+        assert_eq!(m.on_rigid(false), m);
+        assert_eq!(m.halved().n_wet, m.n_wet.div_ceil(2).max(8));
     }
 
     #[test]
