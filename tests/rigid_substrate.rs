@@ -31,9 +31,9 @@ fn extrapolated(r: &Report, q: &str) -> (f64, f64) {
 /// shipped data/scenes/rigid.toml, at the default settings (400 elements):
 /// the FE against `rigid_plane` (its own estimates ~1e-12): every `verify`
 /// row within the error estimates, Young's law, the volume exact, and the
-/// apex height and contact radius to 1e-6 relative (the report's
-/// Richardson-extrapolated values, each inside its own estimate; the raw
-/// values inside theirs).
+/// apex height and contact radius to 1e-6 relative in the report itself
+/// (a rigid report gives the Richardson-extrapolated values, each inside
+/// its own estimate).
 #[test]
 fn rigid_drops_match_the_shooting_at_young_30_90_150() {
     let st = ShootSettings::default();
@@ -93,11 +93,12 @@ fn rigid_drops_match_the_shooting_at_young_30_90_150() {
                 rel < 1e-6 && (x - y).abs() <= ex,
                 "{name} {q}: extrapolated {x} +- {ex:.1e} vs {y} ({rel:.1e})"
             );
-            // the raw value inside its own estimate (order 2 exactly)
-            let raw = fe.quantity(q).unwrap();
+            // the report's value is the extrapolated one, with its estimate
+            assert!(fe.extrapolated, "{name}: a rigid report is extrapolated");
+            let reported = fe.quantity(q).unwrap();
             assert!(
-                (raw - y).abs() <= 1.1 * e.of(q),
-                "{name} {q}: raw {raw} +- {:.1e} vs {y}",
+                (reported - x).abs() <= 1e-15 * x.abs() && e.of(q) == ex,
+                "{name} {q}: reported {reported} +- {:.1e}",
                 e.of(q)
             );
             worst = worst.max(rel);
@@ -142,8 +143,12 @@ fn rigid_zero_gravity_drop_is_the_cap_at_order_two() {
         ];
         let mut errs = vec![Vec::new(); 3];
         for n_drop in [100, 200, 400, 800] {
-            let (sol, r) = solve_n(&rigid(kind, 0.05, young, None, n_drop + 8), n_drop + 8);
+            let (mut sol, _) = solve_n(&rigid(kind, 0.05, young, None, n_drop + 8), n_drop + 8);
             assert_eq!(sol.mesh.layout.n_drop, n_drop);
+            // the discrete values themselves (a rigid report is extrapolated)
+            assert!(sol.extrapolated);
+            sol.extrapolated = false;
+            let r = elastocap_fe::report::report(&sol);
             for (k, (q, x)) in exact.iter().enumerate() {
                 errs[k].push((r.quantity(q).unwrap() - x).abs() / x.abs());
             }

@@ -715,6 +715,15 @@ impl Solver {
             sol.status = Status::Rejected;
             sol.checks_failed = failed;
         }
+        // a rigid substrate converges at a clean order 2 in every quantity
+        // (docs/theory.md §11): its report gives the Richardson-extrapolated
+        // values with their own estimates, as a solve to a tolerance does
+        if sol.problem.membrane.is_none()
+            && sol.converged()
+            && sol.errors.as_ref().is_some_and(|e| e.asymptotic)
+        {
+            sol.extrapolated = true;
+        }
         sol
     }
 }
