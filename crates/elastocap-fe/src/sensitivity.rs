@@ -6,7 +6,9 @@
 //! solved by block elimination with one factorization of W at the
 //! solution: du/dl = -W^-1 F_l + W^-1 g dp/dl, dp/dl = (V0' + g^T W^-1 F_l)
 //! / (g^T W^-1 g). F_l = d(grad L)/dl by central differences in lambda (the
-//! energy is linear in every parameter but the Young angle). The reported
+//! energy is linear in every parameter but the Young angle and a
+//! Mooney–Rivlin membrane's alpha0 and T0, which reach W through the
+//! pre-stretch lambda0 of (3.1); second order in the step for all). The reported
 //! quantities' derivatives follow by central differences of the report
 //! along the tangent (u, p, lambda) +- eps (du, dp, 1). At a bound of the
 //! parameter (gamma_sv = 0, T0 = 2 gamma_sv) the differences are one-sided.

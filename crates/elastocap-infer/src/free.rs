@@ -9,12 +9,17 @@
 //! * T0 - 2 gamma_sv > 0 (no compression, (3.14)): linear in (T0, gamma_sv);
 //! * |gamma_sv - gamma_sl| < 1 (partial wetting): two linear inequalities
 //!   (0 < theta_Y < 180 in the Young form);
-//! * volume > 0, omega2 >= 0.
+//! * volume > 0, omega2 >= 0;
+//! * alpha0 > 0, and for a neo-Hookean membrane (c1 = 1) T0 - 2 gamma_sv <
+//!   alpha0: the exact equibiaxial relation T0 - 2 gamma_sv = alpha0 (1 -
+//!   lambda0^-6)(c1 + (1 - c1) lambda0^2) of (3.1) reaches every pre-tension
+//!   for c1 < 1 but stays below alpha0 for c1 = 1 (linear in (alpha0, T0,
+//!   gamma_sv)).
 //!
 //! Strict inequalities are kept with a margin of [`MARGIN`].
 
 use elastocap_model::scene::{cos_deg, MIN_VOLUME};
-use elastocap_model::{Parameter, Scene, SceneError};
+use elastocap_model::{Material, Parameter, Scene, SceneError};
 
 use crate::measured::{Measured, Override};
 use crate::InferError;
@@ -98,6 +103,35 @@ pub fn with_values(scene: &Scene, values: &[(Parameter, f64)]) -> Result<Scene, 
     Scene::from_toml_str(&toml::to_string(&t).expect("serializes"))
 }
 
+/// alpha0 as an unknown of experiment `e`'s scene: only a non-I2 membrane's
+/// shape depends on it (for I2 it fixes the pre-stretch alone, (3.14)).
+fn alpha0_identifiable(scene: &Scene, e: usize) -> Result<(), InferError> {
+    let field = format!("free.\"{}\"", Parameter::Alpha0.field());
+    match scene.membrane().map(|m| *m.material()) {
+        None => Err(InferError::Setup {
+            field,
+            message: format!(
+                "membrane.alpha0 is free but experiment {}'s drop sits on a rigid [substrate]: \
+                 there is no membrane, so no data depend on it; remove it from [free]",
+                e + 1
+            ),
+        }),
+        Some(Material::I2 { .. }) => Err(InferError::Setup {
+            field,
+            message: format!(
+                "membrane.alpha0 cannot be identified on experiment {}'s I2 membrane: its \
+                 energy (3.2) depends on the stretches only through T0 - 2 gamma_sv, so \
+                 alpha0 = mu t0 / gamma changes the reported pre-stretch lambda0 (3.14) but not \
+                 the shape, and no measurement of the drop can determine it; remove it from \
+                 [free], or use material = \"mooney-rivlin\" or \"neo-hookean\", whose shape \
+                 depends on alpha0",
+                e + 1
+            ),
+        }),
+        Some(_) => Ok(()),
+    }
+}
+
 /// The surface form of a scene.
 fn form_of(s: &Scene) -> SurfaceForm {
     match s.surface() {
@@ -177,11 +211,18 @@ impl Setup {
                 None => (0..scenes.len()).collect(),
             };
             for &e in &targets {
+                if p == Parameter::Alpha0 {
+                    alpha0_identifiable(&scenes[e], e)?;
+                }
                 if scenes[e].parameter(p).is_none() {
                     let (table, hint) = match p {
                         Parameter::Omega2 => (
                             "[gravity]",
                             "add [gravity] with a starting omega2 (or [units] with rho_kg_m3)",
+                        ),
+                        Parameter::Pretension | Parameter::Alpha0 => (
+                            "[membrane]",
+                            "a drop on a rigid [substrate] has no membrane to fit",
                         ),
                         _ => (
                             "[surface]",
@@ -303,6 +344,9 @@ impl Setup {
                 Parameter::GammaSv | Parameter::GammaSl => 1.0,
                 Parameter::YoungAngleDeg => 180.0,
                 Parameter::Volume => v.abs().max(MIN_VOLUME),
+                // a modulus: judged relative to itself (a small alpha0 is
+                // the near-I2 limit, where it matters least)
+                Parameter::Alpha0 => v.abs().max(MARGIN),
                 Parameter::Pretension | Parameter::Omega2 => v.abs().max(1.0),
             })
             .collect()
@@ -365,6 +409,28 @@ impl Setup {
                 val(Omega2),
                 terms(&[(Omega2, 1.0)]),
             ));
+            add(Constraint::new(
+                format!("{} > 0", name(Alpha0)),
+                val(Alpha0) - MARGIN,
+                terms(&[(Alpha0, 1.0)]),
+            ));
+            // (3.1) with c1 = 1: T0 - 2 gamma_sv = alpha0 (1 - lambda0^-6) < alpha0
+            if s
+                .membrane()
+                .and_then(|m| m.material().c1())
+                .is_some_and(|c1| c1 >= 1.0)
+            {
+                add(Constraint::new(
+                    format!(
+                        "{} > {} - 2 {} (neo-Hookean reach)",
+                        name(Alpha0),
+                        name(Pretension),
+                        name(GammaSv)
+                    ),
+                    val(Alpha0) - val(Pretension) + 2.0 * val(GammaSv) - MARGIN,
+                    terms(&[(Alpha0, 1.0), (Pretension, -1.0), (GammaSv, 2.0)]),
+                ));
+            }
             if self.form == SurfaceForm::None {
                 add(Constraint::new(
                     format!("{} > 0", name(Pretension)),

@@ -184,13 +184,13 @@ pub enum MeasuredError {
 }
 
 const ALLOWED_TOP: &str = "[[experiment]] (one per drop) and [free]";
-const ALLOWED_EXPERIMENT: &str = "name, kind, volume, pretension, gamma_sv, gamma_sl, \
+const ALLOWED_EXPERIMENT: &str = "name, kind, volume, pretension, alpha0, gamma_sv, gamma_sl, \
      young_angle_deg, omega2, elements, theta_d_deg, theta_wm_deg, theta_dm_deg, \
      contact_radius, apex_height, centre_deflection, profile, profile_sd; with a scene's \
      [units] also volume_ul, pretension_n_m, gamma_sv_n_m, gamma_sl_n_m, contact_radius_mm, \
      apex_height_mm, centre_deflection_mm, profile_sd_mm";
-const ALLOWED_FREE: &str = "drop.volume, membrane.pretension, surface.gamma_sv, \
-     surface.gamma_sl, surface.young_angle_deg, gravity.omega2, each optionally with \
+const ALLOWED_FREE: &str = "drop.volume, membrane.pretension, membrane.alpha0 (non-I2 \
+     materials), surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2, each optionally with \
      [k] for experiment k's own value, = [] or [min, max]";
 const ALLOWED_MEASUREMENT: &str = "[value, sd] with a finite value and sd > 0";
 /// Largest measured profile read (points).
@@ -635,15 +635,6 @@ fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredEr
                 }
             }
         };
-        if name == "membrane.alpha0" {
-            return Err(MeasuredError::Invalid {
-                field: f,
-                message: "alpha0 = mu t0 / gamma does not change the shape of an I2 membrane \
-                          (only its pre-stretch, (3.14), §6), so no measurement of the drop can \
-                          determine it; remove it from [free]"
-                    .into(),
-            });
-        }
         let parameter: Parameter = name.parse().map_err(|_| MeasuredError::UnknownField {
             field: f.clone(),
             value: show(v),

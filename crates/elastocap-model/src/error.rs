@@ -40,7 +40,7 @@ pub enum SceneError {
     /// A parameter name (as a sweep or fit gives it) that names no scalar scene field.
     #[error(
         "{name:?} is not a scene parameter; allowed: drop.volume, membrane.pretension, \
-         surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2"
+         membrane.alpha0, surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2"
     )]
     UnknownParameter { name: String },
     /// A key the scene format does not have.

@@ -69,13 +69,18 @@ pub enum Parameter {
     YoungAngleDeg,
     #[serde(rename = "gravity.omega2")]
     Omega2,
+    /// alpha0 = mu t0 / gamma (3.1): shapes a Mooney–Rivlin or neo-Hookean
+    /// membrane; for I2 it only fixes the reported pre-stretch (3.14)
+    #[serde(rename = "membrane.alpha0")]
+    Alpha0,
 }
 
 impl Parameter {
     /// Every parameter, in file order.
-    pub const ALL: [Parameter; 6] = [
+    pub const ALL: [Parameter; 7] = [
         Parameter::Volume,
         Parameter::Pretension,
+        Parameter::Alpha0,
         Parameter::GammaSv,
         Parameter::GammaSl,
         Parameter::YoungAngleDeg,
@@ -91,6 +96,7 @@ impl Parameter {
             Parameter::GammaSl => "surface.gamma_sl",
             Parameter::YoungAngleDeg => "surface.young_angle_deg",
             Parameter::Omega2 => "gravity.omega2",
+            Parameter::Alpha0 => "membrane.alpha0",
         }
     }
 
@@ -103,6 +109,7 @@ impl Parameter {
             Parameter::GammaSl => "gamma_sl",
             Parameter::YoungAngleDeg => "theta_Y [deg]",
             Parameter::Omega2 => "omega^2",
+            Parameter::Alpha0 => "alpha0",
         }
     }
 }
@@ -597,6 +604,7 @@ impl Scene {
             Parameter::GammaSl => self.surface.map(|s| s.gamma_sl),
             Parameter::YoungAngleDeg => self.surface.map(|s| s.young_angle().to_degrees()),
             Parameter::Omega2 => self.omega2,
+            Parameter::Alpha0 => self.membrane().and_then(|m| m.material.alpha0()),
         }
     }
 
@@ -633,6 +641,17 @@ impl Scene {
                 s.gamma_sl = None;
             }
             Parameter::Omega2 => raw.gravity = Some(RawGravity { omega2: value }),
+            // validated with the pre-tension: a neo-Hookean membrane needs
+            // T0 - 2 gamma_sv < alpha0 (the equibiaxial relation of (3.1))
+            Parameter::Alpha0 => match raw.membrane.as_mut() {
+                Some(m) => m.alpha0 = Some(value),
+                None => {
+                    return Err(SceneError::NoMembrane {
+                        field: "membrane.alpha0",
+                        value,
+                    })
+                }
+            },
         }
         Scene::from_raw(raw)
     }

@@ -183,10 +183,10 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
             parameter.field(),
             Num(reached),
             Num(requested),
-            if parameter == Parameter::Omega2 {
-                " or weaker gravity"
-            } else {
-                " or a higher pretension"
+            match parameter {
+                Parameter::Omega2 => " or weaker gravity",
+                Parameter::Alpha0 => " or a stiffer membrane (a larger alpha0)",
+                _ => " or a higher pretension",
             }
         ),
         NoEquilibrium::NeumannOpen { t_wm, t_dm } => format!(

@@ -47,7 +47,7 @@ pub struct Args {
         long,
         value_name = "FIELD=START:END:COUNT",
         help = "FIELD=START:END:COUNT[:log] (FIELD: drop.volume, membrane.pretension, \
-                surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2); \
+                membrane.alpha0, surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2); \
                 twice for a grid: the path parameter first, then the lines' parameter"
     )]
     pub vary: Vec<String>,

@@ -89,6 +89,7 @@ pub fn symbol(p: Parameter) -> &'static str {
         Parameter::GammaSl => "γ̄_sl",
         Parameter::YoungAngleDeg => "θ_Y [°]",
         Parameter::Omega2 => "ω^2",
+        Parameter::Alpha0 => "α₀",
     }
 }
 
