@@ -39,6 +39,8 @@ pub struct Unknown {
     pub lower: Option<f64>,
     pub upper: Option<f64>,
     pub start: f64,
+    /// its bounds were given in SI (reported in SI)
+    pub si: bool,
 }
 
 impl Unknown {
@@ -255,6 +257,7 @@ impl Setup {
                         lower: f.lower,
                         upper: f.upper,
                         start: scenes[e].parameter(p).expect("checked"),
+                        si: f.si,
                     });
                 }
             } else {
@@ -282,6 +285,7 @@ impl Setup {
                     lower: f.lower,
                     upper: f.upper,
                     start: starts[0],
+                    si: f.si,
                 });
             }
         }
@@ -292,11 +296,16 @@ impl Setup {
                 return Err(InferError::Setup {
                     field: format!("free.\"{}\"", u.name),
                     message: format!(
-                        "the starting value {} lies outside the bounds [{}, {}]; change the \
+                        "the starting value {} lies outside the bounds [{}, {}]{}; change the \
                          scene's (or the experiment's) value or the bounds",
                         u.start,
                         u.lower.unwrap_or(f64::NEG_INFINITY),
-                        u.upper.unwrap_or(f64::INFINITY)
+                        u.upper.unwrap_or(f64::INFINITY),
+                        if u.si {
+                            " (nondimensional here: the SI bounds divided by the scene's scales)"
+                        } else {
+                            ""
+                        }
                     ),
                 });
             }
@@ -415,8 +424,7 @@ impl Setup {
                 terms(&[(Alpha0, 1.0)]),
             ));
             // (3.1) with c1 = 1: T0 - 2 gamma_sv = alpha0 (1 - lambda0^-6) < alpha0
-            if s
-                .membrane()
+            if s.membrane()
                 .and_then(|m| m.material().c1())
                 .is_some_and(|c1| c1 >= 1.0)
             {

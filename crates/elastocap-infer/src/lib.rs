@@ -13,7 +13,8 @@
 //! - [`residuals`], [`jacobian`], [`profile_fit`]: the model and its derivatives;
 //! - [`step`], [`lm`]: the QP step and the outer loop;
 //! - [`covariance`], [`identifiability`], [`report`]: what the data determine;
-//! - [`discretization`]: the estimates' discretization error and its check.
+//! - [`discretization`]: the estimates' discretization error and its check;
+//! - [`si`]: SI names, bounds and values for a scene with `[units]`.
 //!
 //! docs/inverse.md describes the method and the file format.
 
@@ -32,6 +33,7 @@ pub mod measured;
 pub mod profile_fit;
 pub mod report;
 pub mod residuals;
+pub mod si;
 pub mod step;
 
 use std::time::Instant;

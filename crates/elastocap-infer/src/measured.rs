@@ -135,8 +135,11 @@ pub struct FreeSpec {
     /// `Some(k)`: experiment k's own value (1-based); `None`: shared by all
     /// experiments (for `drop.volume`: one unknown per experiment)
     pub experiment: Option<usize>,
+    /// bounds, nondimensional (converted from SI when `si`)
     pub lower: Option<f64>,
     pub upper: Option<f64>,
+    /// given by its SI name (`"surface.gamma_sv_n_m"`, a scene with `[units]`)
+    pub si: bool,
 }
 
 /// The measured file.
@@ -191,7 +194,9 @@ const ALLOWED_EXPERIMENT: &str = "name, kind, volume, pretension, alpha0, gamma_
      apex_height_mm, centre_deflection_mm, profile_sd_mm";
 const ALLOWED_FREE: &str = "drop.volume, membrane.pretension, membrane.alpha0 (non-I2 \
      materials), surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2, each optionally with \
-     [k] for experiment k's own value, = [] or [min, max]";
+     [k] for experiment k's own value, = [] or [min, max]; with a scene's [units] the SI \
+     names drop.volume_ul, membrane.pretension_n_m, membrane.mu_t0_n_m, surface.gamma_sv_n_m, \
+     surface.gamma_sl_n_m with bounds in their units";
 const ALLOWED_MEASUREMENT: &str = "[value, sd] with a finite value and sd > 0";
 /// Largest measured profile read (points).
 pub const MAX_PROFILE_POINTS: usize = 100_000;
@@ -325,7 +330,7 @@ impl Measured {
                            \"surface.gamma_sl\" = [] (physical bounds only)",
                 })
             }
-            Some(toml::Value::Table(f)) => free(f, experiments.len())?,
+            Some(toml::Value::Table(f)) => free(f, experiments.len(), units)?,
             Some(v) => {
                 return Err(MeasuredError::WrongType {
                     field: "free".into(),
@@ -611,7 +616,11 @@ fn measurement(
     })
 }
 
-fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredError> {
+fn free(
+    t: &toml::Table,
+    experiments: usize,
+    units: Option<&Units>,
+) -> Result<Vec<FreeSpec>, MeasuredError> {
     let mut out: Vec<FreeSpec> = Vec::new();
     for (k, v) in t {
         let f = format!("free.\"{k}\"");
@@ -635,12 +644,20 @@ fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredEr
                 }
             }
         };
-        let parameter: Parameter = name.parse().map_err(|_| MeasuredError::UnknownField {
-            field: f.clone(),
-            value: show(v),
-            allowed: ALLOWED_FREE,
-        })?;
-        let bounds = match v {
+        // an SI name ("surface.gamma_sv_n_m"): bounds in its unit
+        let si_parameter = crate::si::parameter(name);
+        if si_parameter.is_some() && units.is_none() {
+            return Err(needs_units(f));
+        }
+        let parameter: Parameter = match si_parameter {
+            Some(p) => p,
+            None => name.parse().map_err(|_| MeasuredError::UnknownField {
+                field: f.clone(),
+                value: show(v),
+                allowed: ALLOWED_FREE,
+            })?,
+        };
+        let mut bounds = match v {
             toml::Value::Array(a) if a.is_empty() => (None, None),
             toml::Value::Array(a) if a.len() == 2 => {
                 let lo = num(&f, &a[0], "[min, max] with min < max")?;
@@ -666,6 +683,28 @@ fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredEr
                 })
             }
         };
+        let si = si_parameter.is_some();
+        if let (Some(u), true, Some(lo), Some(hi)) = (units, si, bounds.0, bounds.1) {
+            bounds = (
+                Some(crate::si::from_si(u, parameter, lo)),
+                Some(crate::si::from_si(u, parameter, hi)),
+            );
+        }
+        // with [units], dimensional bounds only in SI: a bare number would
+        // be read by gamma (or r0^3), silently 14x off for water
+        if let (Some(_), false, Some((si_name, unit)), Some(_)) =
+            (units, si, crate::si::field(parameter), bounds.0)
+        {
+            let k_suffix = experiment.map_or(String::new(), |i| format!("[{i}]"));
+            return Err(MeasuredError::Invalid {
+                field: f,
+                message: format!(
+                    "the scene has [units], so bounds on {name} are given in SI: write \
+                     \"{si_name}{k_suffix}\" = [min, max] in {unit} (or \"{name}{k_suffix}\" = [] \
+                     for the physical bounds only)"
+                ),
+            });
+        }
         if out.iter().any(|o| {
             o.parameter == parameter
                 && (o.experiment.is_none() || experiment.is_none() || o.experiment == experiment)
@@ -683,6 +722,7 @@ fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredEr
             experiment,
             lower: bounds.0,
             upper: bounds.1,
+            si,
         });
     }
     let has = |p: Parameter| out.iter().any(|o| o.parameter == p);
@@ -875,10 +915,11 @@ contact_radius = [0.321, 0.002]
                 "\"surface.young_angle_deg\" = []",
                 "two names",
             ),
+            // (alpha0 is judged against the scene's material: tests/alpha0.rs)
             (
                 "\"surface.gamma_sv\" = []",
-                "\"membrane.alpha0\" = []",
-                "alpha0",
+                "\"surface.gamma_sv_n_m\" = []",
+                "needs a scene with a [units] table",
             ),
             (
                 "pretension = 1.5",

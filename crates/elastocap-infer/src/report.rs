@@ -34,9 +34,22 @@ pub struct Estimate {
 /// An estimate in SI (a scene with `[units]`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SiValue {
+    /// the SI name, e.g. "surface.gamma_sv_n_m" (alpha0: "membrane.mu_t0_n_m")
+    pub name: String,
     pub value: f64,
     pub std_error: Option<f64>,
+    pub std_error_scaled: Option<f64>,
     pub discretization_error: Option<f64>,
+    pub start: f64,
+    pub unit: &'static str,
+}
+
+/// A length residual in SI (mm; a scene with `[units]`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SiResidual {
+    pub measured: f64,
+    pub fitted: f64,
+    pub sd: f64,
     pub unit: &'static str,
 }
 
@@ -52,6 +65,9 @@ pub struct Residual {
     pub sd: f64,
     /// (fitted - measured) / sd
     pub normalized: f64,
+    /// lengths (contact radius, heights, profile distances) in mm
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub si: Option<SiResidual>,
 }
 
 /// A constraint active at the solution.
@@ -60,6 +76,9 @@ pub struct ActiveConstraint {
     pub constraint: String,
     /// the KKT multiplier, d(chi^2 / 2) per unit relaxation (> 0)
     pub multiplier: f64,
+    /// a bound given in SI, as given (e.g. "surface.gamma_sv_n_m >= 0.025 N/m")
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub si: Option<String>,
 }
 
 /// The fit's report.
@@ -136,16 +155,15 @@ impl InferReport {
                 .as_ref()
                 .and_then(|d| d.errors.get(&u.name).copied());
             let si = units.and_then(|un| {
-                use elastocap_model::Parameter::*;
-                let (f, unit): (Box<dyn Fn(f64) -> f64>, &'static str) = match u.parameter {
-                    Volume => (Box::new(|v| un.volume_ul(v)), "uL"),
-                    Pretension | GammaSv | GammaSl => (Box::new(|v| un.tension_n_m(v)), "N/m"),
-                    _ => return None,
-                };
+                let (_, unit) = crate::si::field(u.parameter)?;
+                let f = |v: f64| crate::si::to_si(un, u.parameter, v);
                 Some(SiValue {
+                    name: crate::si::name(&u.name, u.parameter),
                     value: f(x[k]),
-                    std_error: se.map(&f),
-                    discretization_error: de.map(&f),
+                    std_error: se.map(f),
+                    std_error_scaled: se.map(|s| f(s * inflate)),
+                    discretization_error: de.map(f),
+                    start: f(u.start),
                     unit,
                 })
             });
@@ -185,6 +203,12 @@ impl InferReport {
                     fitted: s.fitted[i],
                     sd: row.sd,
                     normalized: s.r[i],
+                    si: units.filter(|_| is_length(&row.kind)).map(|un| SiResidual {
+                        measured: un.length_mm(row.measured),
+                        fitted: un.length_mm(s.fitted[i]),
+                        sd: un.length_mm(row.sd),
+                        unit: "mm",
+                    }),
                 })
                 .collect(),
         };
@@ -204,6 +228,7 @@ impl InferReport {
                 .map(|(c, l)| ActiveConstraint {
                     constraint: c.label.clone(),
                     multiplier: *l,
+                    si: units.and_then(|un| si_bound(un, unknowns, c)),
                 })
                 .collect(),
             std_error_kind: STD_ERROR_KIND,
@@ -240,11 +265,13 @@ impl InferReport {
             ));
             if let Some(si) = &e.si {
                 s.push_str(&format!(
-                    "{:<28} {:>16.8e} {:>12} {:>12} {}\n",
-                    "",
+                    "{:<28} {:>16.8e} {:>12} {:>12} {:>9}  {:.6e} {}\n",
+                    format!("  {}", si.name),
                     si.value,
                     num(si.std_error),
                     num(si.discretization_error),
+                    "",
+                    si.start,
                     si.unit
                 ));
             }
@@ -271,8 +298,11 @@ impl InferReport {
         }
         for c in &self.active_constraints {
             s.push_str(&format!(
-                "active bound               {} (multiplier {:.3e})\n",
-                c.constraint, c.multiplier
+                "active bound               {}{} (multiplier {:.3e})\n",
+                c.constraint,
+                c.si.as_ref()
+                    .map_or(String::new(), |si| format!(", i.e. {si}")),
+                c.multiplier
             ));
         }
         s.push_str(&format!(
@@ -302,6 +332,17 @@ impl InferReport {
                 "{:<4} {:<18} {:>14.6} {:>14.6} {:>10.2e} {:>10.3}\n",
                 r.experiment, r.quantity, r.measured, r.fitted, r.sd, r.normalized
             ));
+            if let Some(si) = &r.si {
+                s.push_str(&format!(
+                    "{:<4} {:<18} {:>14.6} {:>14.6} {:>10.2e} {:>10}\n",
+                    "",
+                    format!("  in {}", si.unit),
+                    si.measured,
+                    si.fitted,
+                    si.sd,
+                    ""
+                ));
+            }
         }
         if profile_rows > 0 {
             let rms = (self
@@ -326,6 +367,35 @@ impl InferReport {
         ));
         s
     }
+}
+
+/// A residual in r0 units: the contact radius, the heights, a profile
+/// point's distance.
+fn is_length(kind: &RowKind) -> bool {
+    use crate::measured::Observable::*;
+    match kind {
+        RowKind::Quantity(o) => matches!(o, ContactRadius | ApexHeight | CentreDeflection),
+        RowKind::ProfilePoint(..) => true,
+    }
+}
+
+/// A user bound given in SI, in SI: "surface.gamma_sv_n_m >= 0.025 N/m".
+fn si_bound(
+    un: &elastocap_model::units::Units,
+    unknowns: &[crate::free::Unknown],
+    c: &crate::free::Constraint,
+) -> Option<String> {
+    let (&[(k, sign)], Some(at)) = (c.coeffs.as_slice(), c.at) else {
+        return None;
+    };
+    let u = &unknowns[k];
+    let (_, unit) = crate::si::field(u.parameter).filter(|_| u.si)?;
+    Some(format!(
+        "{} {} {} {unit}",
+        crate::si::name(&u.name, u.parameter),
+        if sign > 0.0 { ">=" } else { "<=" },
+        elastocap_model::error::Num(crate::si::to_si(un, u.parameter, at))
+    ))
 }
 
 /// The residual rows of the measured quantities (for plots).

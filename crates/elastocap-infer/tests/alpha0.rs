@@ -162,7 +162,9 @@ fn alpha0_coverage_in_200_seeded_trials() {
         within as f64 / checks as f64,
         within1 as f64 / checks as f64,
     );
-    println!("coverage: {within}/{checks} = {c3:.4} within 3 se, {within1}/{checks} = {c1:.4} within 1");
+    println!(
+        "coverage: {within}/{checks} = {c3:.4} within 3 se, {within1}/{checks} = {c1:.4} within 1"
+    );
     assert!(c3 >= 0.95);
     // the two estimates are -0.976 correlated: ~200 independent checks
     assert!((0.58..=0.78).contains(&c1), "{c1}");
@@ -283,7 +285,12 @@ fn the_alpha0_column_of_the_jacobian_matches_central_differences_of_re_solves() 
                 model.rows[i].label(),
                 j[(i, k)]
             );
-            assert!(rel <= 1.0, "{}: {} vs {fd}", model.rows[i].label(), j[(i, k)]);
+            assert!(
+                rel <= 1.0,
+                "{}: {} vs {fd}",
+                model.rows[i].label(),
+                j[(i, k)]
+            );
         }
     }
 }
