@@ -252,6 +252,14 @@ fn an_si_scene_is_fitted_from_si_measurements_with_si_estimates() {
         .unwrap();
     assert!((a["measured"].as_f64().unwrap() - 0.254).abs() < 1e-15);
     assert!((a["sd"].as_f64().unwrap() - 0.001).abs() < 1e-15);
+    // and back in the file's mm, with the SI names of the unknowns
+    assert_eq!(a["si"]["unit"], "mm");
+    assert!((a["si"]["measured"].as_f64().unwrap() - 1.270).abs() < 1e-15);
+    assert_eq!(
+        v["estimates"]["surface.gamma_sv"]["si"]["name"],
+        "surface.gamma_sv_n_m"
+    );
+    assert!(v["residuals"][0]["si"].is_null(), "an angle has no SI form");
     assert!(v["discretization"]["method"]
         .as_str()
         .unwrap()

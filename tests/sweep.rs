@@ -471,3 +471,63 @@ fn figures_are_written_and_not_blank() {
     let var = elastocap_plot::check::png_pixel_variance(&grid.join("tensions.png")).unwrap();
     assert!(var > 50.0);
 }
+
+/// membrane.alpha0 sweeps a Mooney–Rivlin membrane's stiffness at fixed T0
+/// (the pre-stretch follows from (3.1)): the path equals cold solves, and
+/// a neo-Hookean sweep into T0 - 2 gamma_sv >= alpha0 is refused up front
+/// with the reachable limit.
+#[test]
+fn a_path_in_alpha0_equals_cold_solves() {
+    let mr = Scene::from_toml_str(
+        "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n\
+         material = \"mooney-rivlin\"\nc1 = 0.3\nalpha0 = 0.5\n[surface]\ngamma_sv = 0.5\n\
+         young_angle_deg = 75\n[gravity]\nomega2 = 5.0\n[mesh]\nelements = 120\n",
+    )
+    .unwrap();
+    let inner = Vary::parse("membrane.alpha0=0.3:3:6:log", false).unwrap();
+    assert_eq!(inner.parameter, Parameter::Alpha0);
+    inner.validate_on(&mr).unwrap();
+    let plan = Plan {
+        inner,
+        outer: None,
+        through_folds: false,
+    };
+    let lines = compute(&mr, &plan, None, 1, false).unwrap();
+    let points = &lines[0].points;
+    assert_eq!(points.len(), 6);
+    let mut angles = Vec::new();
+    for p in points {
+        assert!(p.converged(), "alpha0 = {}", p.inner);
+        let r = p.report.as_ref().unwrap();
+        let s = mr.with(Parameter::Alpha0, p.inner).unwrap();
+        let (_, cold) = elastocap_fe::solve(&s).unwrap();
+        assert!(
+            (r.theta_d_deg - cold.theta_d_deg).abs() < 1e-6
+                && (r.contact_radius - cold.contact_radius).abs() < 1e-8,
+            "alpha0 = {}: {} vs {}",
+            p.inner,
+            r.theta_d_deg,
+            cold.theta_d_deg
+        );
+        angles.push(r.theta_wm_deg);
+    }
+    // a stiffer membrane (at the same T0) deflects less: theta_wm falls
+    assert!(angles.windows(2).all(|w| w[1] < w[0]), "{angles:?}");
+    // neo-Hookean: T0 - 2 gamma_sv = 0.5 needs alpha0 > 0.5
+    let nh = Scene::from_toml_str(
+        &mr.to_toml_string()
+            .replace("material = \"mooney-rivlin\"", "material = \"neo-hookean\"")
+            .replace("c1 = 0.3\n", "")
+            .replace("alpha0 = 0.5", "alpha0 = 2.0"),
+    )
+    .unwrap();
+    let err = Vary::parse("membrane.alpha0=0.4:2:5", false)
+        .unwrap()
+        .validate_on(&nh)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("membrane.alpha0") && err.contains("alpha0 + 2 gamma_sv"),
+        "{err}"
+    );
+}

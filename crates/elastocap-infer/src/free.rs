@@ -453,11 +453,14 @@ impl Setup {
                 gsv,
                 terms(&[(GammaSv, 1.0)]),
             ));
-            add(Constraint::new(
-                format!("{} > 2 {}", name(Pretension), name(GammaSv)),
-                t0 - 2.0 * gsv - MARGIN,
-                terms(&[(Pretension, 1.0), (GammaSv, -2.0)]),
-            ));
+            // no compression (3.14); a rigid substrate has no membrane
+            if s.membrane().is_some() {
+                add(Constraint::new(
+                    format!("{} > 2 {}", name(Pretension), name(GammaSv)),
+                    t0 - 2.0 * gsv - MARGIN,
+                    terms(&[(Pretension, 1.0), (GammaSv, -2.0)]),
+                ));
+            }
             match self.form {
                 SurfaceForm::Energies => {
                     let gsl = val(GammaSl);
