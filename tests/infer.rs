@@ -88,6 +88,11 @@ fn a_bad_measured_file_is_one_line_naming_the_field_exit_2() {
             "[[experiment]]\npretension = 0.5\ntheta_d_deg = [46.1, 0.1]\n[free]\n\"surface.gamma_sv\" = []\n",
             "experiment[1]",
         ),
+        // the default scene's I2 membrane: alpha0 does not shape the drop
+        (
+            "[[experiment]]\ntheta_d_deg = [46.1, 0.1]\n[free]\n\"membrane.alpha0\" = []\n",
+            "membrane.alpha0 cannot be identified on experiment 1's I2 membrane",
+        ),
     ] {
         let path = dir.join("m.toml");
         std::fs::write(&path, text).unwrap();

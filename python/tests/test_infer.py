@@ -47,3 +47,20 @@ def test_bad_measured_file_is_an_infer_error(tmp_path):
     assert str(e.value) and "\n" not in str(e.value)
     with pytest.raises(elastocap.InferError):
         elastocap.infer(SCENES / "default.toml", tmp_path / "missing.toml")
+
+
+def test_alpha0_of_an_i2_membrane_is_refused_with_the_reason(tmp_path):
+    m = tmp_path / "alpha0.toml"
+    m.write_text('[[experiment]]\ntheta_d_deg = [70.0, 0.1]\n[free]\n"membrane.alpha0" = []\n')
+    with pytest.raises(elastocap.InferError) as e:
+        elastocap.infer(SCENES / "default.toml", m)
+    assert "cannot be identified" in str(e.value) and "I2 membrane" in str(e.value)
+
+
+def test_si_bounds_by_si_names(tmp_path):
+    scene = SCENES / "si" / "water-pdms.toml"
+    bare = tmp_path / "bare.toml"
+    bare.write_text('[[experiment]]\ntheta_d_deg = [100.0, 0.1]\n[free]\n"surface.gamma_sv" = [0.0, 0.05]\n')
+    with pytest.raises(elastocap.InferError) as e:
+        elastocap.infer(str(scene), bare)
+    assert '"surface.gamma_sv_n_m" = [min, max] in N/m' in str(e.value)

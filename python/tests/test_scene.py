@@ -42,6 +42,10 @@ def test_the_ways_in_give_the_same_scene():
     assert a.elements == 400 and a.tolerance is None and a.material == "i2"
     assert a.parameter("gravity.omega2") == 10.0
     assert "gravity" in a.effects
+    # alpha0 is a parameter: absent on this I2 scene, given on a Mooney-Rivlin one
+    assert a.parameter("membrane.alpha0") is None
+    mr = elastocap.Scene(SCENES / "mooney-rivlin.toml")
+    assert mr.parameter("membrane.alpha0") == 0.5 == mr.alpha0
 
 
 def test_replace_validates_once_and_keeps_the_other_fields():
