@@ -190,7 +190,7 @@ const ALLOWED_TOP: &str = "[[experiment]] (one per drop) and [free]";
 const ALLOWED_EXPERIMENT: &str = "name, kind, volume, pretension, alpha0, gamma_sv, gamma_sl, \
      young_angle_deg, omega2, elements, theta_d_deg, theta_wm_deg, theta_dm_deg, \
      contact_radius, apex_height, centre_deflection, profile, profile_sd; with a scene's \
-     [units] also volume_ul, pretension_n_m, gamma_sv_n_m, gamma_sl_n_m, contact_radius_mm, \
+     [units] also volume_ul, pretension_n_m, mu_t0_n_m, gamma_sv_n_m, gamma_sl_n_m, contact_radius_mm, \
      apex_height_mm, centre_deflection_mm, profile_sd_mm";
 const ALLOWED_FREE: &str = "drop.volume, membrane.pretension, membrane.alpha0 (non-I2 \
      materials), surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2, each optionally with \
@@ -371,6 +371,8 @@ fn si_key(k: &str) -> Option<Si> {
         "pretension_n_m" => Si::Field(Parameter::Pretension),
         "gamma_sv_n_m" => Si::Field(Parameter::GammaSv),
         "gamma_sl_n_m" => Si::Field(Parameter::GammaSl),
+        // alpha0 gamma = mu t0 (3.5b)
+        "mu_t0_n_m" => Si::Field(Parameter::Alpha0),
         "profile_sd_mm" => Si::ProfileSd,
         _ => return None,
     })
@@ -942,7 +944,7 @@ contact_radius = [0.321, 0.002]
     fn si_keys_are_converted_by_the_scene_units() {
         let u = Units::new(0.005, 0.072, Some(997.0), 9.81);
         let text = "[[experiment]]\nvolume_ul = 5\npretension_n_m = 0.08\n\
-                    gamma_sv_n_m = 0.018\ncontact_radius_mm = [1.27, 0.005]\n\
+                    mu_t0_n_m = 0.036\ngamma_sv_n_m = 0.018\ncontact_radius_mm = [1.27, 0.005]\n\
                     apex_height_mm = [0.95, 0.01]\n[free]\n\"surface.gamma_sl\" = []\n";
         let m = Measured::from_toml_str_in(text, Path::new("."), Some(&u)).unwrap();
         let e = &m.experiments[0];
@@ -959,6 +961,7 @@ contact_radius = [0.321, 0.002]
         assert!(close(over(Parameter::Volume), 0.04));
         assert!(close(over(Parameter::Pretension), 0.08 / 0.072));
         assert!(close(over(Parameter::GammaSv), 0.25));
+        assert!(close(over(Parameter::Alpha0), 0.5));
         let a = e
             .measurements
             .iter()
