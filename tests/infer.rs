@@ -88,6 +88,11 @@ fn a_bad_measured_file_is_one_line_naming_the_field_exit_2() {
             "[[experiment]]\npretension = 0.5\ntheta_d_deg = [46.1, 0.1]\n[free]\n\"surface.gamma_sv\" = []\n",
             "experiment[1]",
         ),
+        // the default scene's I2 membrane: alpha0 does not shape the drop
+        (
+            "[[experiment]]\ntheta_d_deg = [46.1, 0.1]\n[free]\n\"membrane.alpha0\" = []\n",
+            "membrane.alpha0 cannot be identified on experiment 1's I2 membrane",
+        ),
     ] {
         let path = dir.join("m.toml");
         std::fs::write(&path, text).unwrap();
@@ -252,6 +257,14 @@ fn an_si_scene_is_fitted_from_si_measurements_with_si_estimates() {
         .unwrap();
     assert!((a["measured"].as_f64().unwrap() - 0.254).abs() < 1e-15);
     assert!((a["sd"].as_f64().unwrap() - 0.001).abs() < 1e-15);
+    // and back in the file's mm, with the SI names of the unknowns
+    assert_eq!(a["si"]["unit"], "mm");
+    assert!((a["si"]["measured"].as_f64().unwrap() - 1.270).abs() < 1e-15);
+    assert_eq!(
+        v["estimates"]["surface.gamma_sv"]["si"]["name"],
+        "surface.gamma_sv_n_m"
+    );
+    assert!(v["residuals"][0]["si"].is_null(), "an angle has no SI form");
     assert!(v["discretization"]["method"]
         .as_str()
         .unwrap()

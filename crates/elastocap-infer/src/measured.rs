@@ -135,8 +135,11 @@ pub struct FreeSpec {
     /// `Some(k)`: experiment k's own value (1-based); `None`: shared by all
     /// experiments (for `drop.volume`: one unknown per experiment)
     pub experiment: Option<usize>,
+    /// bounds, nondimensional (converted from SI when `si`)
     pub lower: Option<f64>,
     pub upper: Option<f64>,
+    /// given by its SI name (`"surface.gamma_sv_n_m"`, a scene with `[units]`)
+    pub si: bool,
 }
 
 /// The measured file.
@@ -184,14 +187,16 @@ pub enum MeasuredError {
 }
 
 const ALLOWED_TOP: &str = "[[experiment]] (one per drop) and [free]";
-const ALLOWED_EXPERIMENT: &str = "name, kind, volume, pretension, gamma_sv, gamma_sl, \
+const ALLOWED_EXPERIMENT: &str = "name, kind, volume, pretension, alpha0, gamma_sv, gamma_sl, \
      young_angle_deg, omega2, elements, theta_d_deg, theta_wm_deg, theta_dm_deg, \
      contact_radius, apex_height, centre_deflection, profile, profile_sd; with a scene's \
-     [units] also volume_ul, pretension_n_m, gamma_sv_n_m, gamma_sl_n_m, contact_radius_mm, \
+     [units] also volume_ul, pretension_n_m, mu_t0_n_m, gamma_sv_n_m, gamma_sl_n_m, contact_radius_mm, \
      apex_height_mm, centre_deflection_mm, profile_sd_mm";
-const ALLOWED_FREE: &str = "drop.volume, membrane.pretension, surface.gamma_sv, \
-     surface.gamma_sl, surface.young_angle_deg, gravity.omega2, each optionally with \
-     [k] for experiment k's own value, = [] or [min, max]";
+const ALLOWED_FREE: &str = "drop.volume, membrane.pretension, membrane.alpha0 (non-I2 \
+     materials), surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2, each optionally with \
+     [k] for experiment k's own value, = [] or [min, max]; with a scene's [units] the SI \
+     names drop.volume_ul, membrane.pretension_n_m, membrane.mu_t0_n_m, surface.gamma_sv_n_m, \
+     surface.gamma_sl_n_m with bounds in their units";
 const ALLOWED_MEASUREMENT: &str = "[value, sd] with a finite value and sd > 0";
 /// Largest measured profile read (points).
 pub const MAX_PROFILE_POINTS: usize = 100_000;
@@ -325,7 +330,7 @@ impl Measured {
                            \"surface.gamma_sl\" = [] (physical bounds only)",
                 })
             }
-            Some(toml::Value::Table(f)) => free(f, experiments.len())?,
+            Some(toml::Value::Table(f)) => free(f, experiments.len(), units)?,
             Some(v) => {
                 return Err(MeasuredError::WrongType {
                     field: "free".into(),
@@ -366,6 +371,8 @@ fn si_key(k: &str) -> Option<Si> {
         "pretension_n_m" => Si::Field(Parameter::Pretension),
         "gamma_sv_n_m" => Si::Field(Parameter::GammaSv),
         "gamma_sl_n_m" => Si::Field(Parameter::GammaSl),
+        // alpha0 gamma = mu t0 (3.5b)
+        "mu_t0_n_m" => Si::Field(Parameter::Alpha0),
         "profile_sd_mm" => Si::ProfileSd,
         _ => return None,
     })
@@ -611,7 +618,11 @@ fn measurement(
     })
 }
 
-fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredError> {
+fn free(
+    t: &toml::Table,
+    experiments: usize,
+    units: Option<&Units>,
+) -> Result<Vec<FreeSpec>, MeasuredError> {
     let mut out: Vec<FreeSpec> = Vec::new();
     for (k, v) in t {
         let f = format!("free.\"{k}\"");
@@ -635,21 +646,20 @@ fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredEr
                 }
             }
         };
-        if name == "membrane.alpha0" {
-            return Err(MeasuredError::Invalid {
-                field: f,
-                message: "alpha0 = mu t0 / gamma does not change the shape of an I2 membrane \
-                          (only its pre-stretch, (3.14), §6), so no measurement of the drop can \
-                          determine it; remove it from [free]"
-                    .into(),
-            });
+        // an SI name ("surface.gamma_sv_n_m"): bounds in its unit
+        let si_parameter = crate::si::parameter(name);
+        if si_parameter.is_some() && units.is_none() {
+            return Err(needs_units(f));
         }
-        let parameter: Parameter = name.parse().map_err(|_| MeasuredError::UnknownField {
-            field: f.clone(),
-            value: show(v),
-            allowed: ALLOWED_FREE,
-        })?;
-        let bounds = match v {
+        let parameter: Parameter = match si_parameter {
+            Some(p) => p,
+            None => name.parse().map_err(|_| MeasuredError::UnknownField {
+                field: f.clone(),
+                value: show(v),
+                allowed: ALLOWED_FREE,
+            })?,
+        };
+        let mut bounds = match v {
             toml::Value::Array(a) if a.is_empty() => (None, None),
             toml::Value::Array(a) if a.len() == 2 => {
                 let lo = num(&f, &a[0], "[min, max] with min < max")?;
@@ -675,6 +685,28 @@ fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredEr
                 })
             }
         };
+        let si = si_parameter.is_some();
+        if let (Some(u), true, Some(lo), Some(hi)) = (units, si, bounds.0, bounds.1) {
+            bounds = (
+                Some(crate::si::from_si(u, parameter, lo)),
+                Some(crate::si::from_si(u, parameter, hi)),
+            );
+        }
+        // with [units], dimensional bounds only in SI: a bare number would
+        // be read by gamma (or r0^3), silently 14x off for water
+        if let (Some(_), false, Some((si_name, unit)), Some(_)) =
+            (units, si, crate::si::field(parameter), bounds.0)
+        {
+            let k_suffix = experiment.map_or(String::new(), |i| format!("[{i}]"));
+            return Err(MeasuredError::Invalid {
+                field: f,
+                message: format!(
+                    "the scene has [units], so bounds on {name} are given in SI: write \
+                     \"{si_name}{k_suffix}\" = [min, max] in {unit} (or \"{name}{k_suffix}\" = [] \
+                     for the physical bounds only)"
+                ),
+            });
+        }
         if out.iter().any(|o| {
             o.parameter == parameter
                 && (o.experiment.is_none() || experiment.is_none() || o.experiment == experiment)
@@ -692,6 +724,7 @@ fn free(t: &toml::Table, experiments: usize) -> Result<Vec<FreeSpec>, MeasuredEr
             experiment,
             lower: bounds.0,
             upper: bounds.1,
+            si,
         });
     }
     let has = |p: Parameter| out.iter().any(|o| o.parameter == p);
@@ -884,10 +917,11 @@ contact_radius = [0.321, 0.002]
                 "\"surface.young_angle_deg\" = []",
                 "two names",
             ),
+            // (alpha0 is judged against the scene's material: tests/alpha0.rs)
             (
                 "\"surface.gamma_sv\" = []",
-                "\"membrane.alpha0\" = []",
-                "alpha0",
+                "\"surface.gamma_sv_n_m\" = []",
+                "needs a scene with a [units] table",
             ),
             (
                 "pretension = 1.5",
@@ -910,7 +944,7 @@ contact_radius = [0.321, 0.002]
     fn si_keys_are_converted_by_the_scene_units() {
         let u = Units::new(0.005, 0.072, Some(997.0), 9.81);
         let text = "[[experiment]]\nvolume_ul = 5\npretension_n_m = 0.08\n\
-                    gamma_sv_n_m = 0.018\ncontact_radius_mm = [1.27, 0.005]\n\
+                    mu_t0_n_m = 0.036\ngamma_sv_n_m = 0.018\ncontact_radius_mm = [1.27, 0.005]\n\
                     apex_height_mm = [0.95, 0.01]\n[free]\n\"surface.gamma_sl\" = []\n";
         let m = Measured::from_toml_str_in(text, Path::new("."), Some(&u)).unwrap();
         let e = &m.experiments[0];
@@ -927,6 +961,7 @@ contact_radius = [0.321, 0.002]
         assert!(close(over(Parameter::Volume), 0.04));
         assert!(close(over(Parameter::Pretension), 0.08 / 0.072));
         assert!(close(over(Parameter::GammaSv), 0.25));
+        assert!(close(over(Parameter::Alpha0), 0.5));
         let a = e
             .measurements
             .iter()
