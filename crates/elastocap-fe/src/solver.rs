@@ -517,7 +517,7 @@ impl Solver {
         levels.reverse();
         // the last level solved, and the summaries of the levels below it
         // (only the summaries are kept: a coarse mesh is dropped once the next
-        // level starts from it)
+        // level has its start)
         let mut prev: Option<Solution> = None;
         let mut below: Vec<Level> = Vec::new();
         for (k, &layout) in levels.iter().enumerate() {
@@ -528,12 +528,18 @@ impl Solver {
                 None
             };
             let mut analyses = 0;
-            let start = match prev.as_ref() {
+            // the level below: its start for this level, and its summary for
+            // the error estimate (its mesh is freed before this level runs)
+            let (start, summary) = match prev.take() {
                 Some(prev) => {
                     let (m, v) = crate::mesh::prolongate(&prev.mesh, &prev.u, layout);
-                    Some((m, v, prev.p))
+                    let summary = self.settings.error_estimate().then(|| level(&prev));
+                    (Some((m, v, prev.p)), summary)
                 }
-                None => initial_guess::spherical_cap(&problem, layout, family, angle).ok(),
+                None => (
+                    initial_guess::spherical_cap(&problem, layout, family, angle).ok(),
+                    None,
+                ),
             };
             let mut sol = None;
             if let Some((m, v, p)) = start {
@@ -580,11 +586,9 @@ impl Solver {
                 self.cache = slot;
             }
             let converged = sol.converged();
-            if let Some(p) = prev.take() {
-                if converged && self.settings.error_estimate() {
-                    below.insert(0, level(&p));
-                    below.truncate(2);
-                }
+            if let (Some(s), true) = (summary, converged) {
+                below.insert(0, s);
+                below.truncate(2);
             }
             prev = Some(sol);
             if !converged {

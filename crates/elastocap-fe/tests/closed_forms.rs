@@ -39,8 +39,7 @@ struct Target {
 /// with a random affine map: dense (every slot moves every coordinate, as
 /// the drop's guide does) or a membrane-like map (own coordinates, A in slot 4).
 fn element(part: Part, t: &Target, dense: bool, rng: &mut Rng) -> (Element, [f64; LOCAL]) {
-    let mut e = Element::cartesian(part, 1, (0.0, 0.0), t.on_axis);
-    e.dofs = [10, 11, 12, 13, 14];
+    let mut e = Element::cartesian(part, 1, (0.0, 0.0), t.on_axis).map();
     let mut l = [0.0; LOCAL];
     for v in l.iter_mut() {
         *v = rng.sym();
@@ -71,7 +70,8 @@ fn element(part: Part, t: &Target, dense: bool, rng: &mut Rng) -> (Element, [f64
         e.xa0[0] = 0.0;
         e.ra0 = 0.0;
     }
-    (e, l)
+    let dofs = [10, 11, 12, 13, 14];
+    (Element::with_map(part, 1, dofs, &e, t.on_axis, false), l)
 }
 
 fn targets(rng: &mut Rng) -> Vec<Target> {

@@ -247,14 +247,11 @@ pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
 }
 
-/// One element: its unknowns and its two end nodes (and reference radii) as
-/// affine functions of them.
-#[derive(Debug, Clone)]
-pub struct Element {
-    pub part: Part,
-    /// index of the element within its part (0 = first from the axis, or the triple point for dry)
-    pub index: usize,
-    pub dofs: [usize; LOCAL],
+/// An element's two end nodes (and reference radii, and for the apex
+/// element node c) as dense affine maps of its local unknowns l:
+/// x_a = xa0 + sum_s xa[s] l_s, and so on (the kernels' form, docs/theory.md §3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AffineMap {
     pub xa0: [f64; 2],
     pub xa: [[f64; 2]; LOCAL],
     pub xb0: [f64; 2],
@@ -264,13 +261,124 @@ pub struct Element {
     pub ra: [f64; LOCAL],
     pub rb0: f64,
     pub rb: [f64; LOCAL],
+    /// node c (the apex element only)
+    pub xc0: [f64; 2],
+    pub xc: [[f64; 2]; LOCAL],
+}
+
+impl AffineMap {
+    pub const ZERO: AffineMap = AffineMap {
+        xa0: [0.0; 2],
+        xa: [[0.0; 2]; LOCAL],
+        xb0: [0.0; 2],
+        xb: [[0.0; 2]; LOCAL],
+        ra0: 0.0,
+        ra: [0.0; LOCAL],
+        rb0: 0.0,
+        rb: [0.0; LOCAL],
+        xc0: [0.0; 2],
+        xc: [[0.0; 2]; LOCAL],
+    };
+}
+
+/// What a coefficient moves: r_a, z_a, r_b, z_b, R_a, R_b.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    Ra,
+    Za,
+    Rb,
+    Zb,
+    RefA,
+    RefB,
+}
+
+const TARGETS: [Target; 6] = [
+    Target::Ra,
+    Target::Za,
+    Target::Rb,
+    Target::Zb,
+    Target::RefA,
+    Target::RefB,
+];
+
+/// Nonzero coefficients an element keeps inline: every mesh element but the
+/// apex one has at most 8 (a drop node: normal and guide weight to r_T and
+/// z_T; a membrane node: its own r and z; R_a and R_b: A).
+const INLINE: usize = 8;
+/// `at` after the last inline coefficient.
+const END: u8 = u8::MAX;
+
+/// An element's affine map, compact: the bases and the nonzero
+/// coefficients (slot ascending), or the dense map when it has more.
+#[derive(Debug, Clone)]
+struct Coefficients {
+    /// xa0, xb0, ra0, rb0
+    base: [f64; 6],
+    coef: [f64; INLINE],
+    /// slot * 6 + target of each coefficient, [`END`] after the last
+    at: [u8; INLINE],
+    /// a map with node c or more than [`INLINE`] nonzeros
+    dense: Option<Box<AffineMap>>,
+}
+
+impl Coefficients {
+    fn new(m: &AffineMap) -> Coefficients {
+        let mut c = Coefficients {
+            base: [m.xa0[0], m.xa0[1], m.xb0[0], m.xb0[1], m.ra0, m.rb0],
+            coef: [0.0; INLINE],
+            at: [END; INLINE],
+            dense: None,
+        };
+        let mut n = 0;
+        for s in 0..LOCAL {
+            for (t, v) in dense_row(m, s).into_iter().enumerate() {
+                // (a -0.0 is kept: the dense map is reproduced bit for bit)
+                if v.to_bits() == 0 {
+                    continue;
+                }
+                if n == INLINE {
+                    c.dense = Some(Box::new(*m));
+                    return c;
+                }
+                c.coef[n] = v;
+                c.at[n] = (s * 6 + t) as u8;
+                n += 1;
+            }
+        }
+        let no_c = AffineMap {
+            xc0: [0.0; 2],
+            xc: [[0.0; 2]; LOCAL],
+            ..*m
+        };
+        if *m != no_c {
+            c.dense = Some(Box::new(*m));
+        }
+        c
+    }
+}
+
+/// The coefficients of slot s in [`TARGETS`] order.
+fn dense_row(m: &AffineMap, s: usize) -> [f64; 6] {
+    [
+        m.xa[s][0], m.xa[s][1], m.xb[s][0], m.xb[s][1], m.ra[s], m.rb[s],
+    ]
+}
+
+/// One element: its unknowns and its two end nodes (and reference radii) as
+/// affine functions of them, stored compactly (about 180 bytes, not the
+/// 456 of the dense [`AffineMap`]).
+#[derive(Debug, Clone)]
+pub struct Element {
+    pub part: Part,
     /// first wet element: R_a = 0 and r_a = 0 identically
     pub on_axis: bool,
     /// first drop element: node a is the apex, the parabola's vertex through
     /// node b (drop node 1) and node c (drop node 2)
     pub apex: bool,
-    pub xc0: [f64; 2],
-    pub xc: [[f64; 2]; LOCAL],
+    /// index of the element within its part (0 = first from the axis, or the triple point for dry)
+    pub index: u32,
+    pub dofs: [usize; LOCAL],
+    coefficients: Coefficients,
 }
 
 /// Element geometry in terms of (possibly dual) numbers.
@@ -282,6 +390,29 @@ pub struct Geometry<D> {
 }
 
 impl Element {
+    /// An element with the given unknowns and dense map (kept compact
+    /// where it allows). An apex element needs node c of `map`.
+    pub fn with_map(
+        part: Part,
+        index: usize,
+        dofs: [usize; LOCAL],
+        map: &AffineMap,
+        on_axis: bool,
+        apex: bool,
+    ) -> Element {
+        Element {
+            part,
+            on_axis,
+            apex,
+            index: u32::try_from(index).expect("fewer than 4e9 elements per part"),
+            dofs,
+            coefficients: Coefficients::new(map),
+        }
+    }
+
+    /// An element of `part` from node a to node b with reference radii
+    /// (constant, coefficient of A = unknown `a_dof`).
+    #[allow(clippy::too_many_arguments)]
     fn new(
         part: Part,
         index: usize,
@@ -290,24 +421,28 @@ impl Element {
         ra: (f64, f64),
         rb: (f64, f64),
         a_dof: usize,
+        on_axis: bool,
     ) -> Element {
+        let (map, dofs) = Element::dense(part, a, b, ra, rb, a_dof);
+        Element::with_map(part, index, dofs, &map, on_axis, false)
+    }
+
+    /// The dense map of [`Element::new`] and its unknowns.
+    fn dense(
+        part: Part,
+        a: NodeMap,
+        b: NodeMap,
+        ra: (f64, f64),
+        rb: (f64, f64),
+        a_dof: usize,
+    ) -> (AffineMap, [usize; LOCAL]) {
         let mut dofs = [NONE; LOCAL];
-        let mut e = Element {
-            part,
-            index,
-            dofs,
+        let mut e = AffineMap {
             xa0: a.base,
-            xa: [[0.0; 2]; LOCAL],
             xb0: b.base,
-            xb: [[0.0; 2]; LOCAL],
             ra0: ra.0,
-            ra: [0.0; LOCAL],
             rb0: rb.0,
-            rb: [0.0; LOCAL],
-            on_axis: false,
-            apex: false,
-            xc0: [0.0; 2],
-            xc: [[0.0; 2]; LOCAL],
+            ..AffineMap::ZERO
         };
         for &(k, c) in &a.terms {
             if k != NONE {
@@ -328,51 +463,35 @@ impl Element {
             e.ra[s] = ra.1;
             e.rb[s] = rb.1;
         }
-        e.dofs = dofs;
-        e
+        (e, dofs)
     }
 
     /// An element whose local unknowns are its end points' Cartesian
     /// coordinates (r_a, z_a, r_b, z_b) with fixed reference radii: used to
     /// take derivatives with respect to one node alone (reactions).
     pub fn cartesian(part: Part, index: usize, r_ref: (f64, f64), on_axis: bool) -> Element {
-        let mut xa = [[0.0; 2]; LOCAL];
-        let mut xb = [[0.0; 2]; LOCAL];
-        xa[0] = [1.0, 0.0];
-        xa[1] = [0.0, 1.0];
-        xb[2] = [1.0, 0.0];
-        xb[3] = [0.0, 1.0];
-        Element {
-            part,
-            index,
-            dofs: [0, 1, 2, 3, NONE],
-            xa0: [0.0; 2],
-            xa,
-            xb0: [0.0; 2],
-            xb,
+        let mut m = AffineMap {
             ra0: r_ref.0,
-            ra: [0.0; LOCAL],
             rb0: r_ref.1,
-            rb: [0.0; LOCAL],
-            on_axis,
-            apex: false,
-            xc0: [0.0; 2],
-            xc: [[0.0; 2]; LOCAL],
-        }
+            ..AffineMap::ZERO
+        };
+        m.xa[0] = [1.0, 0.0];
+        m.xa[1] = [0.0, 1.0];
+        m.xb[2] = [1.0, 0.0];
+        m.xb[3] = [0.0, 1.0];
+        Element::with_map(part, index, [0, 1, 2, 3, NONE], &m, on_axis, false)
     }
 
     /// The first drop element: apex (dependent) to node 1, with node 2's map.
     fn drop_apex(b: NodeMap, c: NodeMap) -> Element {
-        let mut e = Element::new(
+        let (mut e, mut dofs) = Element::dense(
             Part::Drop,
-            0,
             NodeMap::fixed([0.0; 2]),
             b,
             (0.0, 0.0),
             (0.0, 0.0),
             NONE,
         );
-        let mut dofs = e.dofs;
         for &(k, coef) in &c.terms {
             if k != NONE {
                 let sl = slot(k, &mut dofs);
@@ -380,10 +499,75 @@ impl Element {
                 e.xc[sl][1] += coef[1];
             }
         }
-        e.dofs = dofs;
         e.xc0 = c.base;
-        e.apex = true;
-        e
+        Element::with_map(Part::Drop, 0, dofs, &e, false, true)
+    }
+
+    /// The element's dense map.
+    pub fn map(&self) -> AffineMap {
+        let c = &self.coefficients;
+        if let Some(d) = &c.dense {
+            return **d;
+        }
+        let mut m = AffineMap {
+            xa0: [c.base[0], c.base[1]],
+            xb0: [c.base[2], c.base[3]],
+            ra0: c.base[4],
+            rb0: c.base[5],
+            ..AffineMap::ZERO
+        };
+        self.for_each_coefficient(|s, t, v| match t {
+            Target::Ra => m.xa[s][0] = v,
+            Target::Za => m.xa[s][1] = v,
+            Target::Rb => m.xb[s][0] = v,
+            Target::Zb => m.xb[s][1] = v,
+            Target::RefA => m.ra[s] = v,
+            Target::RefB => m.rb[s] = v,
+        });
+        m
+    }
+
+    /// The bases (r_a, z_a), (r_b, z_b), R_a, R_b of the map (node c's aside).
+    pub fn base(&self) -> ([f64; 2], [f64; 2], f64, f64) {
+        let c = &self.coefficients;
+        match &c.dense {
+            Some(d) => (d.xa0, d.xb0, d.ra0, d.rb0),
+            None => (
+                [c.base[0], c.base[1]],
+                [c.base[2], c.base[3]],
+                c.base[4],
+                c.base[5],
+            ),
+        }
+    }
+
+    /// Every nonzero coefficient of nodes a, b and the reference radii
+    /// (node c's aside) as (slot, target, value), slots ascending and in
+    /// [`TARGETS`] order within a slot: the order the dense map's sums take.
+    #[inline]
+    pub fn for_each_coefficient(&self, mut f: impl FnMut(usize, Target, f64)) {
+        let c = &self.coefficients;
+        match &c.dense {
+            Some(d) => {
+                for s in 0..LOCAL {
+                    for (t, v) in dense_row(d, s).into_iter().enumerate() {
+                        if v.to_bits() != 0 {
+                            f(s, TARGETS[t], v);
+                        }
+                    }
+                }
+            }
+            None => {
+                for k in 0..INLINE {
+                    let at = c.at[k];
+                    if at == END {
+                        break;
+                    }
+                    let (s, t) = ((at / 6) as usize, (at % 6) as usize);
+                    f(s, TARGETS[t], c.coef[k]);
+                }
+            }
+        }
     }
 
     /// Local unknown values gathered from the global vector.
@@ -402,11 +586,45 @@ impl Element {
         &self,
         l: &[D; LOCAL],
     ) -> Geometry<D> {
-        let mut xa = [D::from(self.xa0[0]), D::from(self.xa0[1])];
-        let mut xb = [D::from(self.xb0[0]), D::from(self.xb0[1])];
-        let mut ra = D::from(self.ra0);
-        let mut rb = D::from(self.rb0);
-        let mut xc = [D::from(self.xc0[0]), D::from(self.xc0[1])];
+        if let Some(m) = &self.coefficients.dense {
+            return self.dense_geometry(m, l);
+        }
+        let (xa0, xb0, ra0, rb0) = self.base();
+        let mut g = Geometry {
+            xa: [D::from(xa0[0]), D::from(xa0[1])],
+            xb: [D::from(xb0[0]), D::from(xb0[1])],
+            ra: D::from(ra0),
+            rb: D::from(rb0),
+        };
+        self.for_each_coefficient(|s, t, v| {
+            // (as the dense sums: zero coefficients skipped)
+            if self.dofs[s] == NONE || v == 0.0 {
+                return;
+            }
+            let x = l[s] * v;
+            match t {
+                Target::Ra => g.xa[0] += x,
+                Target::Za => g.xa[1] += x,
+                Target::Rb => g.xb[0] += x,
+                Target::Zb => g.xb[1] += x,
+                Target::RefA => g.ra += x,
+                Target::RefB => g.rb += x,
+            }
+        });
+        g
+    }
+
+    /// [`Element::geometry`] of a dense map (the apex element's, with node c).
+    fn dense_geometry<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        m: &AffineMap,
+        l: &[D; LOCAL],
+    ) -> Geometry<D> {
+        let mut xa = [D::from(m.xa0[0]), D::from(m.xa0[1])];
+        let mut xb = [D::from(m.xb0[0]), D::from(m.xb0[1])];
+        let mut ra = D::from(m.ra0);
+        let mut rb = D::from(m.rb0);
+        let mut xc = [D::from(m.xc0[0]), D::from(m.xc0[1])];
         for s in 0..LOCAL {
             if self.dofs[s] == NONE {
                 continue;
@@ -414,24 +632,24 @@ impl Element {
             let v = l[s];
             if self.apex {
                 for c in 0..2 {
-                    if self.xc[s][c] != 0.0 {
-                        xc[c] += v * self.xc[s][c];
+                    if m.xc[s][c] != 0.0 {
+                        xc[c] += v * m.xc[s][c];
                     }
                 }
             }
             for c in 0..2 {
-                if self.xa[s][c] != 0.0 {
-                    xa[c] += v * self.xa[s][c];
+                if m.xa[s][c] != 0.0 {
+                    xa[c] += v * m.xa[s][c];
                 }
-                if self.xb[s][c] != 0.0 {
-                    xb[c] += v * self.xb[s][c];
+                if m.xb[s][c] != 0.0 {
+                    xb[c] += v * m.xb[s][c];
                 }
             }
-            if self.ra[s] != 0.0 {
-                ra += v * self.ra[s];
+            if m.ra[s] != 0.0 {
+                ra += v * m.ra[s];
             }
-            if self.rb[s] != 0.0 {
-                rb += v * self.rb[s];
+            if m.rb[s] != 0.0 {
+                rb += v * m.rb[s];
             }
         }
         if self.apex {
@@ -597,6 +815,7 @@ impl Mesh {
                 (0.0, 0.0),
                 (0.0, 0.0),
                 a,
+                false,
             ));
         }
         let (wet, dry) = if l.rigid {
@@ -605,7 +824,7 @@ impl Mesh {
             (Part::Wet, Part::Dry)
         };
         for i in 0..l.n_wet {
-            let mut e = Element::new(
+            els.push(Element::new(
                 wet,
                 i,
                 self.wet_node(i),
@@ -613,9 +832,8 @@ impl Mesh {
                 self.wet_reference(i),
                 self.wet_reference(i + 1),
                 a,
-            );
-            e.on_axis = i == 0;
-            els.push(e);
+                i == 0,
+            ));
         }
         for j in 0..l.n_dry {
             els.push(Element::new(
@@ -626,6 +844,7 @@ impl Mesh {
                 self.dry_reference(j),
                 self.dry_reference(j + 1),
                 a,
+                false,
             ));
         }
         self.elements = std::sync::Arc::new(els);
@@ -823,6 +1042,110 @@ mod tests {
         }
         seen[l.contact_reference()] += 1;
         assert!(seen.iter().all(|&c| c == 1));
+    }
+
+    /// The bits of every number of a dense map.
+    fn bits(m: &AffineMap) -> Vec<u64> {
+        let mut v = vec![];
+        v.extend(
+            m.xa0
+                .iter()
+                .chain(&m.xb0)
+                .chain(&m.xc0)
+                .map(|x| x.to_bits()),
+        );
+        for s in 0..LOCAL {
+            let row = [m.xa[s], m.xb[s], m.xc[s], [m.ra[s], m.rb[s]]];
+            v.extend(row.iter().flatten().map(|x| x.to_bits()));
+        }
+        v.extend([m.ra0.to_bits(), m.rb0.to_bits()]);
+        v
+    }
+
+    #[test]
+    fn compact_elements_keep_their_dense_maps_bit_for_bit() {
+        // a mesh's elements: inline but for the apex one, each the dense map
+        // its node maps give
+        for rigid in [false, true] {
+            let layout = Layout::from_total(40).on_rigid(rigid);
+            let cap = [[0.0, 0.3], [0.2, 0.25], [0.35, 0.0]];
+            let guide = DropGuide::equal_arc_length(&cap, layout.n_drop);
+            let mesh = Mesh::new(layout, guide, MeshFamily::new(layout, 0.35));
+            let a = layout.contact_reference();
+            for e in mesh.elements.iter() {
+                assert_eq!(e.coefficients.dense.is_some(), e.apex);
+                let i = e.index as usize;
+                let (map, dofs) = match e.part {
+                    _ if e.apex => continue,
+                    Part::Drop => {
+                        let nodes = (mesh.drop_node(i), mesh.drop_node(i + 1));
+                        Element::dense(e.part, nodes.0, nodes.1, (0.0, 0.0), (0.0, 0.0), a)
+                    }
+                    Part::Wet | Part::Plane => Element::dense(
+                        e.part,
+                        mesh.wet_node(i),
+                        mesh.wet_node(i + 1),
+                        mesh.wet_reference(i),
+                        mesh.wet_reference(i + 1),
+                        a,
+                    ),
+                    Part::Dry | Part::Bare => Element::dense(
+                        e.part,
+                        mesh.dry_node(i),
+                        mesh.dry_node(i + 1),
+                        mesh.dry_reference(i),
+                        mesh.dry_reference(i + 1),
+                        a,
+                    ),
+                };
+                assert_eq!(dofs, e.dofs);
+                assert_eq!(bits(&map), bits(&e.map()));
+            }
+        }
+        // any map: 8 nonzeros (one a -0.0) inline, 9 and node c boxed
+        let mut m = AffineMap::ZERO;
+        m.xa0 = [0.25, -1.5];
+        m.rb0 = 3.0;
+        let cells = [
+            (0, 0),
+            (0, 3),
+            (1, 1),
+            (2, 4),
+            (2, 5),
+            (3, 2),
+            (4, 0),
+            (4, 5),
+        ];
+        for (k, &(s, t)) in cells.iter().enumerate() {
+            let v = if k == 3 { -0.0 } else { 0.1 * (k as f64 + 1.0) };
+            match t {
+                0 => m.xa[s][0] = v,
+                1 => m.xa[s][1] = v,
+                2 => m.xb[s][0] = v,
+                3 => m.xb[s][1] = v,
+                4 => m.ra[s] = v,
+                _ => m.rb[s] = v,
+            }
+        }
+        let dofs = [4, 7, 9, 11, 12];
+        let e = Element::with_map(Part::Dry, 2, dofs, &m, false, false);
+        assert!(e.coefficients.dense.is_none());
+        assert_eq!(bits(&e.map()), bits(&m));
+        let mut order = vec![];
+        e.for_each_coefficient(|s, t, _| order.push((s, t)));
+        assert_eq!(order.len(), 8);
+        assert!(order.windows(2).all(|w| w[0].0 <= w[1].0));
+        m.xb[1][1] = 2.0;
+        let e = Element::with_map(Part::Dry, 2, dofs, &m, false, false);
+        assert!(e.coefficients.dense.is_some());
+        assert_eq!(bits(&e.map()), bits(&m));
+        m.xb[1][1] = 0.0;
+        m.xc[0] = [1.0, 0.0];
+        let e = Element::with_map(Part::Drop, 0, dofs, &m, false, true);
+        assert!(e.coefficients.dense.is_some());
+        assert_eq!(bits(&e.map()), bits(&m));
+        // a third of the dense form
+        assert!(std::mem::size_of::<Element>() <= 184);
     }
 
     #[test]

@@ -13,7 +13,7 @@
 //! (R/dR)^2 in the Hessian.
 
 use crate::assembly::Order;
-use crate::mesh::{Element, Geometry, LOCAL};
+use crate::mesh::{Element, Geometry, Target, LOCAL};
 
 /// Number of geometric variables: r_a, z_a, dr, dz, R_a, dR.
 pub const GEO: usize = 6;
@@ -98,26 +98,24 @@ impl GeoJet {
 }
 
 /// `Element::geometry` in f64 for an element whose nodes are affine in its
-/// unknowns (not the apex element), without branches: the skipped terms
-/// are exact zeros (zero coefficients), so for finite unknowns every
-/// coordinate is the same number (up to the sign of a zero).
+/// unknowns (not the apex element), over its nonzero coefficients: the
+/// terms `Element::geometry` skips are exact zeros, so for finite unknowns
+/// every coordinate is the same number (up to the sign of a zero).
 pub fn affine_geometry(e: &Element, l: &[f64; LOCAL]) -> Geometry<f64> {
     debug_assert!(!e.apex);
-    let mut g = Geometry {
-        xa: e.xa0,
-        xb: e.xb0,
-        ra: e.ra0,
-        rb: e.rb0,
-    };
-    for s in 0..LOCAL {
-        let v = l[s];
-        for c in 0..2 {
-            g.xa[c] += v * e.xa[s][c];
-            g.xb[c] += v * e.xb[s][c];
+    let (xa, xb, ra, rb) = e.base();
+    let mut g = Geometry { xa, xb, ra, rb };
+    e.for_each_coefficient(|s, t, c| {
+        let x = l[s] * c;
+        match t {
+            Target::Ra => g.xa[0] += x,
+            Target::Za => g.xa[1] += x,
+            Target::Rb => g.xb[0] += x,
+            Target::Zb => g.xb[1] += x,
+            Target::RefA => g.ra += x,
+            Target::RefB => g.rb += x,
         }
-        g.ra += v * e.ra[s];
-        g.rb += v * e.rb[s];
-    }
+    });
     g
 }
 
@@ -148,18 +146,28 @@ pub struct Jacobian {
 
 impl Jacobian {
     pub fn new(e: &Element) -> Jacobian {
-        Jacobian {
-            jt: std::array::from_fn(|s| {
-                [
-                    e.xa[s][0],
-                    e.xa[s][1],
-                    e.xb[s][0] - e.xa[s][0],
-                    e.xb[s][1] - e.xa[s][1],
-                    e.ra[s],
-                    e.rb[s] - e.ra[s],
-                ]
-            }),
-        }
+        // row s: (r_a, z_a, r_b - r_a, z_b - z_a, R_a, R_b - R_a) of slot s;
+        // a slot's a-coefficients come first, so a difference is (0 - a) + b,
+        // the same number as b - a
+        let mut jt = [[0.0; GEO]; LOCAL];
+        e.for_each_coefficient(|s, t, c| match t {
+            Target::Ra => {
+                jt[s][0] = c;
+                jt[s][2] -= c;
+            }
+            Target::Za => {
+                jt[s][1] = c;
+                jt[s][3] -= c;
+            }
+            Target::Rb => jt[s][2] += c,
+            Target::Zb => jt[s][3] += c,
+            Target::RefA => {
+                jt[s][4] = c;
+                jt[s][5] -= c;
+            }
+            Target::RefB => jt[s][5] += c,
+        });
+        Jacobian { jt }
     }
 
     /// J^T grad over the first `vars` geometric variables.
