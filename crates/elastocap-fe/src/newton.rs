@@ -225,8 +225,8 @@ impl Point {
             self.v.grad[k] = 0.0;
             if self.full {
                 for col in 0..pat.n {
-                    for idx in pat.col_ptr[col]..pat.col_ptr[col + 1] {
-                        let row = pat.row_idx[idx];
+                    for idx in pat.col(col) {
+                        let row = pat.row_idx[idx] as usize;
                         if row == k || col == k {
                             self.w[idx] = if row == col { 1.0 } else { 0.0 };
                         }
@@ -270,7 +270,6 @@ struct Work {
     pt: Point,
     /// w = (W + delta I)^-1 g
     wg: Vec<f64>,
-    u1: Vec<f64>,
     dx: Vec<f64>,
     trial: Vec<f64>,
     base: Vec<f64>,
@@ -375,7 +374,12 @@ impl Run<'_> {
     fn factor(&mut self, work: &mut Work) -> Result<Factored, Status> {
         let pat = &self.cache.pattern;
         let n = pat.n;
-        let mean_diag = pat.diag.iter().map(|&d| work.pt.w[d].abs()).sum::<f64>() / n as f64;
+        let mean_diag = pat
+            .diag
+            .iter()
+            .map(|&d| work.pt.w[d as usize].abs())
+            .sum::<f64>()
+            / n as f64;
         let scale = mean_diag.max(1e-12);
         let mut delta = 0.0;
         let mut tries = 0;
@@ -383,7 +387,7 @@ impl Run<'_> {
             // W + delta I in place (the shift is taken off again at once)
             if delta > 0.0 {
                 for &d in &pat.diag {
-                    work.pt.w[d] += delta;
+                    work.pt.w[d as usize] += delta;
                 }
             }
             let f = bordered_inertia_into(
@@ -395,7 +399,7 @@ impl Run<'_> {
             );
             if delta > 0.0 {
                 for &d in &pat.diag {
-                    work.pt.w[d] -= delta;
+                    work.pt.w[d as usize] -= delta;
                 }
             }
             if let Some((s, inertia)) = f {
@@ -442,7 +446,6 @@ impl Run<'_> {
         let mut work = Work {
             pt: Point::empty(&self.cache.pattern),
             wg: vec![0.0; n],
-            u1: vec![0.0; n],
             dx: vec![0.0; n],
             trial: Vec::with_capacity(n),
             base: Vec::with_capacity(n),
@@ -501,23 +504,23 @@ impl Run<'_> {
                 }
             };
             last_inertia = (f.delta == 0.0).then_some((f.inertia, work.pt.residual));
-            // step: dx = u1 + dp w, u1 = -(W + delta I)^-1 grad L
-            for (a, g) in work.u1.iter_mut().zip(&work.pt.grad_l) {
+            // step: dx = u1 + dp w, u1 = -(W + delta I)^-1 grad L (u1 in dx)
+            for (a, g) in work.dx.iter_mut().zip(&work.pt.grad_l) {
                 *a = -g;
             }
-            self.cache.ldlt.solve(&mut work.u1);
+            self.cache.ldlt.solve(&mut work.dx);
             let c = work.pt.v.value - self.problem.target_volume;
             let gu1: f64 = work
                 .pt
                 .v
                 .grad
                 .iter()
-                .zip(&work.u1)
+                .zip(&work.dx)
                 .map(|(a, b)| a * b)
                 .sum();
             let dp = if f.s != 0.0 { (-c - gu1) / f.s } else { 0.0 };
             for k in 0..n {
-                work.dx[k] = work.u1[k] + dp * work.wg[k];
+                work.dx[k] += dp * work.wg[k];
             }
             // quadratic convergence: from a residual below 1e-4 the next one
             // is likely below the tolerance, and its Hessian not needed

@@ -135,8 +135,8 @@ fn check_at_step(term: &dyn EnergyTerm, kind: &str, which: State, fine_step: Opt
         // column k of the Hessian from the symmetric upper storage
         let mut col = vec![0.0; n];
         for c in 0..n {
-            for idx in pat.col_ptr[c]..pat.col_ptr[c + 1] {
-                let r = pat.row_idx[idx];
+            for idx in pat.col(c) {
+                let r = pat.row_idx[idx] as usize;
                 if c == k {
                     col[r] = full.hess[idx];
                 }

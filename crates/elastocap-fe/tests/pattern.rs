@@ -56,7 +56,7 @@ fn orderings_agree_on_inertia_and_solution() {
     for shift in [0.0, -0.5, -3.0] {
         let mut w: Vec<f64> = e.hess.iter().zip(&v.hess).map(|(a, b)| a - p * b).collect();
         for &d in &pat.diag {
-            w[d] += shift;
+            w[d as usize] += shift;
         }
         let x: Vec<f64> = (0..pat.n).map(|i| (i as f64 * 0.37).cos()).collect();
         let b = pat.sym_mul(&w, &x);

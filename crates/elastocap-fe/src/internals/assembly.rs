@@ -7,6 +7,18 @@ use crate::mesh::{Mesh, LOCAL, NONE};
 pub type Slot = u32;
 /// The slot of a pair an element does not have.
 pub const NO_SLOT: Slot = Slot::MAX;
+/// A row or column index, or an offset, of the pattern (and of the
+/// factorization: u32 halves the index memory of usize at a million
+/// elements).
+pub type Idx = u32;
+/// Unordered local pairs {s, t} of an element.
+pub const PAIRS: usize = LOCAL * (LOCAL + 1) / 2;
+
+/// The index of the local pair {s, t}, s <= t, in an element's slots.
+#[inline]
+pub const fn pair(s: usize, t: usize) -> usize {
+    s * LOCAL - s * (s + 1) / 2 + t
+}
 
 /// How much of a term to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,18 +32,18 @@ pub enum Order {
 }
 
 /// The Hessian's sparsity pattern (upper triangle, CSC) with, for every
-/// element, the value slot of each local pair `(s, t)` with `dofs[s] <= dofs[t]`.
+/// element, the value slot of each unordered local pair {s, t}.
 #[derive(Debug, Clone)]
 pub struct HessianPattern {
     pub n: usize,
-    pub col_ptr: Vec<usize>,
-    pub row_idx: Vec<usize>,
-    /// per element, the value slot of each local pair (s, t) with
-    /// dofs\[s\] <= dofs\[t\], or [`NO_SLOT`] (u32: half the memory of usize at
-    /// a million elements)
-    pub element_slots: Vec<[[Slot; LOCAL]; LOCAL]>,
+    pub col_ptr: Vec<Idx>,
+    pub row_idx: Vec<Idx>,
+    /// per element, the value slot of the entry (min, max) of each local
+    /// pair {s, t} of used slots, by [`pair`], or [`NO_SLOT`] (u32, and 15
+    /// pairs, not 25 ordered ones: 60 bytes per element)
+    pub element_slots: Vec<[Slot; PAIRS]>,
     /// value slot of each diagonal entry
-    pub diag: Vec<usize>,
+    pub diag: Vec<Idx>,
 }
 
 impl HessianPattern {
@@ -78,34 +90,37 @@ impl HessianPattern {
         for k in 0..n {
             col_ptr[k + 1] += col_ptr[k];
         }
-        // pass 2: fill rows; the current entry of column b is (a, b)
-        let mut row_idx = vec![0usize; col_ptr[n]];
-        let mut element_slots = vec![[[NO_SLOT; LOCAL]; LOCAL]; mesh.elements.len()];
-        let mut diag = vec![NONE; n];
-        let mut fill = col_ptr[..n].to_vec();
-        let mut current = vec![NONE; n];
-        last.fill(NONE);
-        for a in 0..n {
-            row_entries(&dofs, &at[at_ptr[a]..at_ptr[a + 1]], a, |b, pair| {
-                if last[b] != a {
-                    last[b] = a;
-                    current[b] = fill[b];
-                    row_idx[fill[b]] = a;
-                    fill[b] += 1;
-                }
-                match pair {
-                    Some((ei, s, t)) => element_slots[ei][s][t] = current[b] as Slot,
-                    None => diag[a] = current[b],
-                }
-            });
-        }
         assert!(
             col_ptr[n] < NO_SLOT as usize,
             "a Hessian of more than 4e9 entries"
         );
+        // pass 2: fill rows; the current entry of column b is (a, b)
+        let mut row_idx: Vec<Idx> = vec![0; col_ptr[n]];
+        let mut element_slots = vec![[NO_SLOT; PAIRS]; mesh.elements.len()];
+        let mut diag: Vec<Idx> = vec![0; n];
+        let mut fill = col_ptr[..n].to_vec();
+        let mut current = vec![NONE; n];
+        last.fill(NONE);
+        for a in 0..n {
+            row_entries(&dofs, &at[at_ptr[a]..at_ptr[a + 1]], a, |b, at| {
+                if last[b] != a {
+                    last[b] = a;
+                    current[b] = fill[b];
+                    row_idx[fill[b]] = a as Idx;
+                    fill[b] += 1;
+                }
+                match at {
+                    Some((ei, s, t)) => {
+                        element_slots[ei][pair(s.min(t), s.max(t))] = current[b] as Slot
+                    }
+                    None => diag[a] = current[b] as Idx,
+                }
+            });
+        }
+        drop((at, at_ptr, next, last, current, fill, dofs));
         HessianPattern {
             n,
-            col_ptr,
+            col_ptr: col_ptr.into_iter().map(|x| x as Idx).collect(),
             row_idx,
             element_slots,
             diag,
@@ -116,12 +131,17 @@ impl HessianPattern {
         self.row_idx.len()
     }
 
+    /// The value slots of column `col`.
+    pub fn col(&self, col: usize) -> std::ops::Range<usize> {
+        self.col_ptr[col] as usize..self.col_ptr[col + 1] as usize
+    }
+
     /// y = H x for the symmetric matrix stored by its upper triangle.
     pub fn sym_mul(&self, values: &[f64], x: &[f64]) -> Vec<f64> {
         let mut y = vec![0.0; self.n];
         for col in 0..self.n {
-            for idx in self.col_ptr[col]..self.col_ptr[col + 1] {
-                let row = self.row_idx[idx];
+            for idx in self.col(col) {
+                let row = self.row_idx[idx] as usize;
                 let v = values[idx];
                 y[row] += v * x[col];
                 if row != col {

@@ -25,7 +25,7 @@ use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 
-use crate::assembly::HessianPattern;
+use crate::assembly::{HessianPattern, Idx};
 
 /// Counts of positive, negative and zero pivots.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -56,8 +56,8 @@ pub enum Ordering {
 
 /// A reusable LDL^T factorization of matrices with one fixed pattern.
 pub struct Ldlt {
-    symbolic: SymbolicCholesky<usize>,
-    l_col_ptr: Vec<usize>,
+    /// (simplicial: L's column pointers are read from it)
+    symbolic: SymbolicCholesky<Idx>,
     values: Vec<f64>,
     mem: MemBuffer,
     n: usize,
@@ -86,14 +86,11 @@ impl Ldlt {
         };
         let symbolic = factorize_symbolic_cholesky(sym, Side::Upper, ord, params)
             .map_err(|e| LinearError::Symbolic(format!("{e:?}")))?;
-        let l_col_ptr = match symbolic.raw() {
-            SymbolicCholeskyRaw::Simplicial(s) => s.col_ptr().to_vec(),
-            SymbolicCholeskyRaw::Supernodal(_) => {
-                return Err(LinearError::Symbolic(
-                    "expected a simplicial factorization".into(),
-                ))
-            }
-        };
+        if let SymbolicCholeskyRaw::Supernodal(_) = symbolic.raw() {
+            return Err(LinearError::Symbolic(
+                "expected a simplicial factorization".into(),
+            ));
+        }
         let req = StackReq::any_of(&[
             symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
@@ -102,7 +99,6 @@ impl Ldlt {
         let values = vec![0.0; symbolic.len_val()];
         Ok(Ldlt {
             symbolic,
-            l_col_ptr,
             values,
             mem,
             n,
@@ -115,9 +111,17 @@ impl Ldlt {
         self.ordering
     }
 
+    /// L's column pointers (the diagonal first in each column).
+    fn l_col_ptr(&self) -> &[Idx] {
+        match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) => s.col_ptr(),
+            SymbolicCholeskyRaw::Supernodal(_) => unreachable!("analyzed as simplicial"),
+        }
+    }
+
     /// Stored entries of L (diagonal included): the fill of the ordering.
     pub fn nnz_l(&self) -> usize {
-        self.l_col_ptr[self.n]
+        self.l_col_ptr()[self.n] as usize
     }
 
     /// Numeric factorization of the matrix with `values` on `pattern`'s
@@ -149,8 +153,12 @@ impl Ldlt {
                 }
             })?;
         let mut inertia = Inertia::default();
+        let l_col_ptr = match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(s) => s.col_ptr(),
+            SymbolicCholeskyRaw::Supernodal(_) => unreachable!("analyzed as simplicial"),
+        };
         for k in 0..n {
-            let d = self.values[self.l_col_ptr[k]];
+            let d = self.values[l_col_ptr[k] as usize];
             if !d.is_finite() {
                 return Err(LinearError::ZeroPivot(k));
             }
@@ -185,17 +193,17 @@ mod tests {
     #[test]
     fn inertia_and_solve_on_a_small_indefinite_matrix() {
         let n = 6;
-        let mut col_ptr = vec![0];
-        let mut row_idx = vec![];
+        let mut col_ptr: Vec<Idx> = vec![0];
+        let mut row_idx: Vec<Idx> = vec![];
         let mut vals = vec![];
         for c in 0..n {
             if c > 0 {
-                row_idx.push(c - 1);
+                row_idx.push(c as Idx - 1);
                 vals.push(1.0);
             }
-            row_idx.push(c);
+            row_idx.push(c as Idx);
             vals.push(if c == 2 { -3.0 } else { 4.0 });
-            col_ptr.push(row_idx.len());
+            col_ptr.push(row_idx.len() as Idx);
         }
         let pattern = HessianPattern {
             n,

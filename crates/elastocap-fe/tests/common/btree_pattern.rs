@@ -3,10 +3,10 @@
 
 use std::collections::BTreeSet;
 
-use elastocap_fe::internals::assembly::HessianPattern;
+use elastocap_fe::internals::assembly::{pair, HessianPattern, Idx, Slot, NO_SLOT, PAIRS};
 use elastocap_fe::internals::mesh::{Mesh, LOCAL, NONE};
 
-// element slots are indexed by local pairs (s, t), as in the library
+// element slots are indexed by unordered local pairs {s, t}, as in the library
 #[allow(clippy::needless_range_loop)]
 pub fn btree_pattern(mesh: &Mesh) -> HessianPattern {
     let n = mesh.layout.n_unknowns();
@@ -38,23 +38,23 @@ pub fn btree_pattern(mesh: &Mesh) -> HessianPattern {
         .elements
         .iter()
         .map(|e| {
-            let mut sl = [[elastocap_fe::internals::assembly::NO_SLOT; LOCAL]; LOCAL];
+            let mut sl = [NO_SLOT; PAIRS];
             for s in 0..LOCAL {
-                for t in 0..LOCAL {
+                for t in s..LOCAL {
                     let (a, b) = (e.dofs[s], e.dofs[t]);
-                    if a != NONE && b != NONE && a <= b {
-                        sl[s][t] = find(a, b) as elastocap_fe::internals::assembly::Slot;
+                    if a != NONE && b != NONE {
+                        sl[pair(s, t)] = find(a.min(b), a.max(b)) as Slot;
                     }
                 }
             }
             sl
         })
         .collect();
-    let diag = (0..n).map(|k| find(k, k)).collect();
+    let diag = (0..n).map(|k| find(k, k) as Idx).collect();
     HessianPattern {
         n,
-        col_ptr,
-        row_idx,
+        col_ptr: col_ptr.iter().map(|&x| x as Idx).collect(),
+        row_idx: row_idx.iter().map(|&x| x as Idx).collect(),
         element_slots,
         diag,
     }

@@ -8,7 +8,7 @@
 
 use super::jet::{Jacobian, GEO};
 use super::EnergyTerm;
-use crate::assembly::{Assembly, HessianPattern, Order, Slot, NO_SLOT};
+use crate::assembly::{pair, Assembly, HessianPattern, Order, Slot, NO_SLOT, PAIRS};
 use crate::mesh::{Mesh, LOCAL, NONE};
 
 /// Add `terms` at `u` into `asm` (of any order).
@@ -87,7 +87,7 @@ fn one_term(
     scale: f64,
     hess: &mut [[f64; GEO]; GEO],
     vars: &mut usize,
-    slots: &[[Slot; LOCAL]; LOCAL],
+    slots: &[Slot; PAIRS],
     w: &mut Assembly,
 ) -> (f64, [f64; LOCAL]) {
     match t.element_geometric(el, g, order) {
@@ -194,10 +194,11 @@ pub fn add_lagrangian(
     }
 }
 
-/// Add a local Hessian to the upper-triangle values.
+/// Add a local Hessian to the upper-triangle values: each unordered pair
+/// {s, t} once, as the entry (dofs[s], dofs[t]) with dofs[s] <= dofs[t].
 pub(crate) fn scatter_hessian(
     dofs: [usize; LOCAL],
-    slots: &[[Slot; LOCAL]; LOCAL],
+    slots: &[Slot; PAIRS],
     h: &[[f64; LOCAL]; LOCAL],
     asm: &mut Assembly,
 ) {
@@ -205,10 +206,11 @@ pub(crate) fn scatter_hessian(
         if dofs[s] == NONE {
             continue;
         }
-        for t in 0..LOCAL {
-            let idx = slots[s][t];
+        for t in s..LOCAL {
+            let idx = slots[pair(s, t)];
             if idx != NO_SLOT {
-                asm.hess[idx as usize] += h[s][t];
+                let v = if dofs[s] <= dofs[t] { h[s][t] } else { h[t][s] };
+                asm.hess[idx as usize] += v;
             }
         }
     }
