@@ -606,7 +606,7 @@ fn assembled_terms_match_num_dual() {
     let e = &mesh.elements[mesh.elements.len() - 1];
     let j = I2Strain { t0m: 0.5 }.element_jet(e, &e.gather(&u), Order::Full);
     for s in 0..LOCAL {
-        if e.dofs[s] == NONE {
+        if e.dofs()[s] == NONE {
             assert_eq!(j.grad[s], 0.0);
             assert!(j.hess[s].iter().all(|&h| h == 0.0));
         }

@@ -54,7 +54,7 @@ impl HessianPattern {
     pub fn new(mesh: &Mesh) -> HessianPattern {
         let n = mesh.layout.n_unknowns();
         // the elements' unknowns, compact (the walks below touch only these)
-        let dofs: Vec<[usize; LOCAL]> = mesh.elements.iter().map(|e| e.dofs).collect();
+        let dofs: Vec<[usize; LOCAL]> = mesh.elements.iter().map(|e| e.dofs()).collect();
         // the (element, slot) pairs of each unknown, as element * LOCAL + slot,
         // elements ascending
         let mut at_ptr = vec![0usize; n + 1];

@@ -365,8 +365,8 @@ fn dense_row(m: &AffineMap, s: usize) -> [f64; 6] {
 }
 
 /// One element: its unknowns and its two end nodes (and reference radii) as
-/// affine functions of them, stored compactly (about 180 bytes, not the
-/// 456 of the dense [`AffineMap`]).
+/// affine functions of them, stored compactly (156 bytes, not the 456 of
+/// the dense [`AffineMap`]).
 #[derive(Debug, Clone)]
 pub struct Element {
     pub part: Part,
@@ -377,7 +377,8 @@ pub struct Element {
     pub apex: bool,
     /// index of the element within its part (0 = first from the axis, or the triple point for dry)
     pub index: u32,
-    pub dofs: [usize; LOCAL],
+    /// the unknowns of the local slots ([`Element::dofs`]), u32::MAX for [`NONE`]
+    dofs: [u32; LOCAL],
     coefficients: Coefficients,
 }
 
@@ -405,9 +406,22 @@ impl Element {
             on_axis,
             apex,
             index: u32::try_from(index).expect("fewer than 4e9 elements per part"),
-            dofs,
+            dofs: dofs.map(|k| match k {
+                NONE => u32::MAX,
+                k => u32::try_from(k)
+                    .ok()
+                    .filter(|&k| k != u32::MAX)
+                    .expect("fewer than 4e9 unknowns"),
+            }),
             coefficients: Coefficients::new(map),
         }
+    }
+
+    /// The unknown of each local slot ([`NONE`]: unused).
+    #[inline]
+    pub fn dofs(&self) -> [usize; LOCAL] {
+        self.dofs
+            .map(|k| if k == u32::MAX { NONE } else { k as usize })
     }
 
     /// An element of `part` from node a to node b with reference radii
@@ -573,7 +587,7 @@ impl Element {
     /// Local unknown values gathered from the global vector.
     pub fn gather(&self, u: &[f64]) -> [f64; LOCAL] {
         let mut l = [0.0; LOCAL];
-        for (s, &k) in self.dofs.iter().enumerate() {
+        for (s, k) in self.dofs().into_iter().enumerate() {
             if k != NONE {
                 l[s] = u[k];
             }
@@ -598,7 +612,7 @@ impl Element {
         };
         self.for_each_coefficient(|s, t, v| {
             // (as the dense sums: zero coefficients skipped)
-            if self.dofs[s] == NONE || v == 0.0 {
+            if self.dofs[s] == u32::MAX || v == 0.0 {
                 return;
             }
             let x = l[s] * v;
@@ -626,7 +640,7 @@ impl Element {
         let mut rb = D::from(m.rb0);
         let mut xc = [D::from(m.xc0[0]), D::from(m.xc0[1])];
         for s in 0..LOCAL {
-            if self.dofs[s] == NONE {
+            if self.dofs[s] == u32::MAX {
                 continue;
             }
             let v = l[s];
@@ -1098,7 +1112,7 @@ mod tests {
                         a,
                     ),
                 };
-                assert_eq!(dofs, e.dofs);
+                assert_eq!(dofs, e.dofs());
                 assert_eq!(bits(&map), bits(&e.map()));
             }
         }
@@ -1145,7 +1159,7 @@ mod tests {
         assert!(e.coefficients.dense.is_some());
         assert_eq!(bits(&e.map()), bits(&m));
         // a third of the dense form
-        assert!(std::mem::size_of::<Element>() <= 184);
+        assert!(std::mem::size_of::<Element>() <= 160);
     }
 
     #[test]

@@ -15,8 +15,8 @@ pub fn btree_pattern(mesh: &Mesh) -> HessianPattern {
         c.insert(k);
     }
     for e in mesh.elements.iter() {
-        for &a in &e.dofs {
-            for &b in &e.dofs {
+        for a in e.dofs() {
+            for b in e.dofs() {
                 if a != NONE && b != NONE && a <= b {
                     cols[b].insert(a);
                 }
@@ -41,7 +41,7 @@ pub fn btree_pattern(mesh: &Mesh) -> HessianPattern {
             let mut sl = [NO_SLOT; PAIRS];
             for s in 0..LOCAL {
                 for t in s..LOCAL {
-                    let (a, b) = (e.dofs[s], e.dofs[t]);
+                    let (a, b) = (e.dofs()[s], e.dofs()[t]);
                     if a != NONE && b != NONE {
                         sl[pair(s, t)] = find(a.min(b), a.max(b)) as Slot;
                     }

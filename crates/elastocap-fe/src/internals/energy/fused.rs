@@ -27,6 +27,7 @@ pub fn add_terms(
         return;
     }
     for (ei, e) in mesh.elements.iter().enumerate() {
+        let dofs = e.dofs();
         let local = e.gather(u);
         let g = if e.apex {
             e.geometry(&local)
@@ -53,14 +54,14 @@ pub fn add_terms(
                 None => {
                     let d = t.element_jet(e, &local, order);
                     if order == Order::Full {
-                        scatter_hessian(e.dofs, slots, &d.hess, asm);
+                        scatter_hessian(dofs, slots, &d.hess, asm);
                     }
                     (d.value, d.grad)
                 }
             };
             asm.value += value;
             for s in 0..LOCAL {
-                let k = e.dofs[s];
+                let k = dofs[s];
                 if k != NONE {
                     asm.grad[k] += grad[s];
                     asm.gross[k] += grad[s].abs();
@@ -68,7 +69,7 @@ pub fn add_terms(
             }
         }
         if order == Order::Full && vars > 0 {
-            scatter_hessian(e.dofs, slots, &jac.hessian(&hess, vars), asm);
+            scatter_hessian(dofs, slots, &jac.hessian(&hess, vars), asm);
         }
     }
 }
@@ -111,7 +112,7 @@ fn one_term(
                         *x *= scale;
                     }
                 }
-                scatter_hessian(el.dofs, slots, &h, w);
+                scatter_hessian(el.dofs(), slots, &h, w);
             }
             (d.value, d.grad)
         }
@@ -156,6 +157,7 @@ pub fn add_lagrangian(
         return;
     }
     for (ei, el) in mesh.elements.iter().enumerate() {
+        let dofs = el.dofs();
         let local = el.gather(u);
         let g = if el.apex {
             el.geometry(&local)
@@ -180,16 +182,16 @@ pub fn add_lagrangian(
                 slots,
                 e,
             );
-            accumulate(e, &el.dofs, value, &grad);
+            accumulate(e, &dofs, value, &grad);
         }
         if volume.applies_to(el.part) {
             let (value, grad) = one_term(
                 volume, el, &g, &local, &jac, order, -p, &mut hess, &mut vars, slots, e,
             );
-            accumulate(v, &el.dofs, value, &grad);
+            accumulate(v, &dofs, value, &grad);
         }
         if order == Order::Full && vars > 0 {
-            scatter_hessian(el.dofs, slots, &jac.hessian(&hess, vars), e);
+            scatter_hessian(dofs, slots, &jac.hessian(&hess, vars), e);
         }
     }
 }

@@ -115,15 +115,16 @@ impl<T: Density + Send + Sync> EnergyTerm for T {
             if order == Order::Value {
                 continue;
             }
+            let dofs = e.dofs();
             for s in 0..LOCAL {
-                let k = e.dofs[s];
+                let k = dofs[s];
                 if k != NONE {
                     asm.grad[k] += d.grad[s];
                     asm.gross[k] += d.grad[s].abs();
                 }
             }
             if order == Order::Full {
-                fused::scatter_hessian(e.dofs, &pattern.element_slots[ei], &d.hess, asm);
+                fused::scatter_hessian(dofs, &pattern.element_slots[ei], &d.hess, asm);
             }
         }
     }
