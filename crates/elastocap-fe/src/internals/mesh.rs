@@ -365,7 +365,7 @@ fn dense_row(m: &AffineMap, s: usize) -> [f64; 6] {
 }
 
 /// One element: its unknowns and its two end nodes (and reference radii) as
-/// affine functions of them, stored compactly (156 bytes, not the 456 of
+/// affine functions of them, stored compactly (160 bytes, not the 456 of
 /// the dense [`AffineMap`]).
 #[derive(Debug, Clone)]
 pub struct Element {
