@@ -39,6 +39,11 @@ fn newton_iterations_do_not_allocate() {
         .with_max_reguides(0);
     let mut solver = Solver::new(settings).unwrap();
     let base = solver.solve(&scene).unwrap();
+    // one re-solve first: one-time lazy set-ups (the first use of a
+    // code path, a thread-local) are not the Newton loop's
+    let s = scene.with_volume(0.05 * (1.0 + 1e-4)).unwrap();
+    let warm = solver.solve_request(&Request::new(&s).with_start(&base));
+    assert!(warm.unwrap().converged());
     let mut counts = Vec::new();
     for dv in [1e-6, 1e-3, 2e-2] {
         let s = scene.with_volume(0.05 * (1.0 + dv)).unwrap();
