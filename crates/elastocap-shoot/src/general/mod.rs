@@ -598,12 +598,8 @@ fn unshootable() -> ShootError {
 }
 
 /// Why the continuation from I2 to the given laws ended short of t = 1,
-/// typed from the last converged state (at t) and the failure there, with
-/// the rules of `classify.rs`: the contact circle at the clamp (a >= 0.98,
-/// or the failing shots cross r = 1) is `ReachesClamp`; Neumann's triangle
-/// at its closing edge (theta_d < 1 deg, or the failing shots have
-/// theta_d <= 0 or an open triangle: T_dm - T_wm -> 1, the liquid spreads
-/// into a film) is `NeumannOpen`; else `NoConvergence`.
+/// typed from the last converged state (at t) and the failure there
+/// ([`end_of_path`]; else `NoConvergence`).
 fn classify<LW: MembraneLaw, LD: MembraneLaw>(
     p: &Params,
     (wet, dry, i2): (&LW, &LD, I2Law),
@@ -622,15 +618,41 @@ fn classify<LW: MembraneLaw, LD: MembraneLaw>(
             iterations,
         };
     };
+    end_of_path(
+        &s,
+        p.volume,
+        format!("general membrane, law blend t = {t:.4} from I2"),
+        shot,
+        (Parameter::Volume, p.volume, p.volume),
+        ShootError::NoConvergence {
+            residual,
+            iterations,
+        },
+    )
+}
+
+/// The typed end of a continuation at the last converged shape `s`, with
+/// the failing shot there (the rules of `classify.rs`): the contact circle
+/// at the clamp (a >= 0.98, or the failing shots cross r = 1) is
+/// `ReachesClamp` in `clamp` = (parameter, reached, requested); Neumann's
+/// triangle at its closing edge (theta_d < 1 deg, or an open triangle or
+/// theta_d <= 0 in the failing shots) is `NeumannOpen`; else `otherwise`.
+fn end_of_path(
+    s: &Shape,
+    volume: f64,
+    what: String,
+    shot: Option<Shot>,
+    (parameter, reached, requested): (Parameter, f64, f64),
+    otherwise: ShootError,
+) -> ShootError {
     let detail = format!(
-        "general membrane, law blend t = {t:.4} from I2: theta_d = {:.3} deg, theta_wm = {:.3} \
-         deg, T_wm = {:.5}, T_dm = {:.5}, a = {:.4}, V = {}",
+        "{what}: theta_d = {:.3} deg, theta_wm = {:.3} deg, T_wm = {:.5}, T_dm = {:.5}, a = \
+         {:.4}, V = {volume}",
         s.theta_d.to_degrees(),
         s.theta_wm.to_degrees(),
         s.wet.t_s,
         s.dry.t_s,
         s.a,
-        p.volume
     );
     let clamp = s.a >= 0.98 || shot.is_some_and(|f| f.reaches_clamp());
     let edge = s.theta_d < 1f64.to_radians()
@@ -641,9 +663,9 @@ fn classify<LW: MembraneLaw, LD: MembraneLaw>(
     if clamp {
         ShootError::NoEquilibrium {
             reason: NoEquilibrium::ReachesClamp {
-                parameter: Parameter::Volume,
-                reached: p.volume,
-                requested: p.volume,
+                parameter,
+                reached,
+                requested,
                 contact_radius: s.a,
             },
             detail,
@@ -657,10 +679,7 @@ fn classify<LW: MembraneLaw, LD: MembraneLaw>(
             detail,
         }
     } else {
-        ShootError::NoConvergence {
-            residual,
-            iterations,
-        }
+        otherwise
     }
 }
 

@@ -14,14 +14,13 @@ use elastocap_path::{follow_arclength, Branch, End, Fold, OnPlane, Plane};
 
 use super::gravity::{from_cap, MG};
 use super::{
-    acceptance, estimate, params, report, solve_zero, tolerance, unshootable, validate,
-    GeneralReport, GeneralSettings, Params,
+    acceptance, end_of_path, estimate, params, report, solve_zero, tolerance, unshootable,
+    validate, GeneralReport, GeneralSettings, Params,
 };
 use crate::branch::coord;
 use crate::newton::{self, Cause, NewtonFailure, NewtonParams};
 use crate::rk::Tolerance;
 use crate::settings::ShootSettings;
-use crate::shape::Shot;
 use crate::{ShootError, Stall};
 
 fn array(v: &[f64]) -> [f64; MG] {
@@ -313,44 +312,17 @@ fn classify<LW: MembraneLaw, LD: MembraneLaw>(
     let Ok(s) = at.system(wet, dry, tol).gravity_shape(x) else {
         return stalled;
     };
-    let detail = format!(
-        "general membrane with gravity, omega2 = {w:.6} of {}: theta_d = {:.3} deg, theta_wm = \
-         {:.3} deg, T_wm = {:.5}, T_dm = {:.5}, a = {:.4}, V = {}",
-        p.omega2,
-        s.theta_d.to_degrees(),
-        s.theta_wm.to_degrees(),
-        s.wet.t_s,
-        s.dry.t_s,
-        s.a,
-        p.volume
-    );
-    let clamp = s.a >= 0.98 || shot.is_some_and(|f| f.reaches_clamp());
-    let edge = s.theta_d < 1f64.to_radians()
-        || matches!(
-            shot,
-            Some(Shot::TriangleOpen { .. }) | Some(Shot::DropAngle { .. })
-        );
-    if clamp {
-        ShootError::NoEquilibrium {
-            reason: NoEquilibrium::ReachesClamp {
-                parameter: Parameter::Omega2,
-                reached: w,
-                requested: p.omega2,
-                contact_radius: s.a,
-            },
-            detail,
-        }
-    } else if edge {
-        ShootError::NoEquilibrium {
-            reason: NoEquilibrium::NeumannOpen {
-                t_wm: s.wet.t_s,
-                t_dm: s.dry.t_s,
-            },
-            detail,
-        }
-    } else {
-        stalled
-    }
+    end_of_path(
+        &s,
+        p.volume,
+        format!(
+            "general membrane with gravity, omega2 = {w:.6} of {}",
+            p.omega2
+        ),
+        shot,
+        (Parameter::Omega2, w, p.omega2),
+        stalled,
+    )
 }
 
 /// The estimate of `super::estimate` on the seven-unknown system.
