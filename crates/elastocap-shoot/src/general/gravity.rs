@@ -17,8 +17,8 @@ use std::f64::consts::PI;
 
 use elastocap_model::MembraneLaw;
 
-use super::ode::{self, Centre, AREA, LS, MOM, PSI, R, STRAIN, VOL, Z};
-use super::shot::{dry_start, max_norm, Shape, System, M};
+use super::ode::{AREA, LS, MOM, PSI, STRAIN, VOL, Z};
+use super::shot::{max_norm, Membrane, Shape, System, M};
 use crate::meridian;
 use crate::shape::Shot;
 
@@ -63,25 +63,16 @@ impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
         }
         // the pressure at the wet centre (z = 0 of this frame)
         let p_centre = 2.0 * beta + w2 * z_ap;
-        let wet = self.wet_part(p_centre);
-        let centre = Centre::new(&wet, lc, 0.0).map_err(|_| Shot::Tension)?;
-        let r0 = centre.r_start(aa);
-        let we = ode::integrate(&wet, r0, centre.state(r0), aa, &self.tol, true)
-            .map_err(Shot::Wet)?
-            .y;
-        let lp = we[R] / aa;
-        let dry = self.dry_part();
-        let y0 = dry_start(&we, theta_dm, ls_d);
-        let de = ode::integrate(&dry, aa, y0, 1.0, &self.tol, false)
-            .map_err(Shot::Wet)?
-            .y;
-        let lw = wet.local(aa, &we);
-        let ld = dry.local(aa, &y0);
-        if !(lw.t_s > 0.0 && ld.t_s > 0.0) {
-            return Err(Shot::Tension);
-        }
-        let q = |d: &super::law::Derivs, ls: f64| d.w / lp - d.t_s(lp) * ls;
-        let (inv_w, inv_d) = (q(&lw.d, we[LS]), q(&ld.d, ls_d));
+        let Membrane {
+            centre,
+            we,
+            de,
+            lp,
+            lw,
+            ld,
+            inv_w,
+            inv_d,
+        } = self.membrane(p_centre, lc, aa, theta_dm, ls_d)?;
         // (B4) by discs along the closed meridian drop + wet membrane
         let volume = j * (we[VOL] - d.y[meridian::VOL]);
         // the first moment of the liquid about the clamp plane

@@ -132,25 +132,16 @@ impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
             return Err(Shot::Length);
         }
         let pressure = 2.0 * beta;
-        let wet = self.wet_part(pressure);
-        let centre = Centre::new(&wet, lc, 0.0).map_err(|_| Shot::Tension)?;
-        let r0 = centre.r_start(aa);
-        let we = ode::integrate(&wet, r0, centre.state(r0), aa, &self.tol, true)
-            .map_err(Shot::Wet)?
-            .y;
-        let lp = we[R] / aa;
-        let dry = self.dry_part();
-        let y0 = dry_start(&we, theta_dm, ls_d);
-        let de = ode::integrate(&dry, aa, y0, 1.0, &self.tol, false)
-            .map_err(Shot::Wet)?
-            .y;
-        let lw = wet.local(aa, &we);
-        let ld = dry.local(aa, &y0);
-        if !(lw.t_s > 0.0 && ld.t_s > 0.0) {
-            return Err(Shot::Tension);
-        }
-        let q = |d: &super::law::Derivs, ls: f64| d.w / lp - d.t_s(lp) * ls;
-        let (inv_w, inv_d) = (q(&lw.d, we[LS]), q(&ld.d, ls_d));
+        let Membrane {
+            centre,
+            we,
+            de,
+            lp,
+            lw,
+            ld,
+            inv_w,
+            inv_d,
+        } = self.membrane(pressure, lc, aa, theta_dm, ls_d)?;
         // the cap: height h = (1 - cos theta_d)/beta = 2 sin^2(theta_d/2)/beta
         let h = 2.0 * (0.5 * theta_d).sin().powi(2) / beta;
         let rho = 1.0 / beta;
@@ -195,6 +186,49 @@ impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
         Ok(s)
     }
 
+    /// The membrane's shot, common to the cap and the gravity shots: the wet
+    /// part from its centre (stretch `lc`, pressure `p_centre` there) to
+    /// R = A, the dry part from the triple point (angle `theta_dm`, stretch
+    /// `ls_d`) to the clamp, and the (5.9) invariant of each side.
+    pub fn membrane(
+        &self,
+        p_centre: f64,
+        lc: f64,
+        aa: f64,
+        theta_dm: f64,
+        ls_d: f64,
+    ) -> Result<Membrane, Shot> {
+        let wet = self.wet_part(p_centre);
+        let centre = Centre::new(&wet, lc, 0.0).map_err(|_| Shot::Tension)?;
+        let r0 = centre.r_start(aa);
+        let we = ode::integrate(&wet, r0, centre.state(r0), aa, &self.tol, true)
+            .map_err(Shot::Wet)?
+            .y;
+        let lp = we[R] / aa;
+        let dry = self.dry_part();
+        let y0 = dry_start(&we, theta_dm, ls_d);
+        let de = ode::integrate(&dry, aa, y0, 1.0, &self.tol, false)
+            .map_err(Shot::Wet)?
+            .y;
+        let lw = wet.local(aa, &we);
+        let ld = dry.local(aa, &y0);
+        if !(lw.t_s > 0.0 && ld.t_s > 0.0) {
+            return Err(Shot::Tension);
+        }
+        let q = |d: &super::law::Derivs, ls: f64| d.w / lp - d.t_s(lp) * ls;
+        let (inv_w, inv_d) = (q(&lw.d, we[LS]), q(&ld.d, ls_d));
+        Ok(Membrane {
+            centre,
+            we,
+            de,
+            lp,
+            lw,
+            ld,
+            inv_w,
+            inv_d,
+        })
+    }
+
     /// Residuals 1-6 of the module header (common to the gravity shot).
     pub fn residual_of(&self, s: &Shape) -> [f64; M] {
         let (tw, td) = (s.wet.t_s, s.dry.t_s);
@@ -216,6 +250,22 @@ impl<LW: MembraneLaw, LD: MembraneLaw> System<'_, LW, LD> {
 
 /// The dry part's start at R = A: the wet end's r, z, the dry angle and
 /// stretch, the quadratures at zero.
+/// The membrane's shot ([`System::membrane`]).
+pub struct Membrane {
+    pub centre: Centre,
+    /// the wet part's state at R = A, the dry part's at the clamp
+    pub we: [f64; N],
+    pub de: [f64; N],
+    /// lambda_phi at the triple point
+    pub lp: f64,
+    /// the wet and dry sides' local state at the triple point
+    pub lw: ode::Local,
+    pub ld: ode::Local,
+    /// the (5.9) invariant W/lambda_phi - T_s lambda_s of each side
+    pub inv_w: f64,
+    pub inv_d: f64,
+}
+
 pub fn dry_start(wet_end: &[f64; N], theta_dm: f64, ls_dry: f64) -> [f64; N] {
     let mut y = [0.0; N];
     y[R] = wet_end[R];
