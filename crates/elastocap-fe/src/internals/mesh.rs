@@ -419,6 +419,20 @@ pub struct Geometry<D> {
     pub rb: D,
 }
 
+impl<D: std::ops::AddAssign> Geometry<D> {
+    /// Add `x` to the coordinate that `t` moves.
+    pub fn add(&mut self, t: Target, x: D) {
+        match t {
+            Target::Ra => self.xa[0] += x,
+            Target::Za => self.xa[1] += x,
+            Target::Rb => self.xb[0] += x,
+            Target::Zb => self.xb[1] += x,
+            Target::RefA => self.ra += x,
+            Target::RefB => self.rb += x,
+        }
+    }
+}
+
 impl Element {
     /// An element with the given unknowns and dense map (kept compact
     /// where it allows). An apex element needs node c of `map`.
@@ -644,15 +658,7 @@ impl Element {
             if self.dofs[s] == u32::MAX || v == 0.0 {
                 return;
             }
-            let x = l[s] * v;
-            match t {
-                Target::Ra => g.xa[0] += x,
-                Target::Za => g.xa[1] += x,
-                Target::Rb => g.xb[0] += x,
-                Target::Zb => g.xb[1] += x,
-                Target::RefA => g.ra += x,
-                Target::RefB => g.rb += x,
-            }
+            g.add(t, l[s] * v);
         });
         g
     }

@@ -105,17 +105,7 @@ pub fn affine_geometry(e: &Element, l: &[f64; LOCAL]) -> Geometry<f64> {
     debug_assert!(!e.apex);
     let (xa, xb, ra, rb) = e.base();
     let mut g = Geometry { xa, xb, ra, rb };
-    e.for_each_coefficient(|s, t, c| {
-        let x = l[s] * c;
-        match t {
-            Target::Ra => g.xa[0] += x,
-            Target::Za => g.xa[1] += x,
-            Target::Rb => g.xb[0] += x,
-            Target::Zb => g.xb[1] += x,
-            Target::RefA => g.ra += x,
-            Target::RefB => g.rb += x,
-        }
-    });
+    e.for_each_coefficient(|s, t, c| g.add(t, l[s] * c));
     g
 }
 
