@@ -278,7 +278,7 @@ pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
 
 /// An element's two end nodes (and reference radii, and for the apex
 /// element node c) as dense affine maps of its local unknowns l:
-/// x_a = xa0 + sum_s xa[s] l_s, and so on (the kernels' form, docs/theory.md §3).
+/// x_a = xa0 + sum_s xa_s l_s, and so on (the kernels' form, docs/theory.md §3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AffineMap {
     pub xa0: [f64; 2],
@@ -600,7 +600,7 @@ impl Element {
 
     /// Every nonzero coefficient of nodes a, b and the reference radii
     /// (node c's aside) as (slot, target, value), slots ascending and in
-    /// [`TARGETS`] order within a slot: the order the dense map's sums take.
+    /// `TARGETS` order within a slot: the order the dense map's sums take.
     #[inline]
     pub fn for_each_coefficient(&self, mut f: impl FnMut(usize, Target, f64)) {
         let c = &self.coefficients;

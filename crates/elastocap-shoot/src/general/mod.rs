@@ -77,7 +77,7 @@ pub struct MembranePoint {
 pub struct GeneralReport {
     pub kind: Kind,
     pub volume: f64,
-    /// the Bond number omega^2 (0: [`zero_gravity`])
+    /// the Bond number omega^2 (0: [`zero_gravity()`])
     pub omega2: f64,
     pub gamma_sv: f64,
     pub gamma_sl: f64,

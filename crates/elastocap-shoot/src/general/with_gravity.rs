@@ -135,7 +135,7 @@ impl<LW: MembraneLaw, LD: MembraneLaw> Branch for Gravity<'_, LW, LD> {
 /// The equilibrium of a drop of volume `volume` at Bond number `omega2`
 /// (>= 0; the drop hangs below the membrane for `Kind::Pendent`) on a
 /// membrane whose wet part follows `wet_law` and dry part `dry_law`; the
-/// other arguments and the errors as for [`super::zero_gravity`], plus a
+/// other arguments and the errors as for [`super::zero_gravity()`], plus a
 /// continuation in omega2 that stops short (`NoEquilibrium` when the
 /// contact circle reaches the clamp or Neumann's triangle opens on the
 /// way, else `Stalled` with the omega2 reached). Heights are from the
