@@ -25,6 +25,20 @@ fn uncoord(y: f64) -> f64 {
     FLOOR * y.sinh()
 }
 
+/// [`coord`] of every unknown (the path follower's coordinates).
+pub fn coords<const N: usize>(x: &[f64; N]) -> Vec<f64> {
+    x.iter().map(|&v| coord(v)).collect()
+}
+
+/// The unknowns `base` moved by `dy` in [`coord`] space (the predictor).
+pub fn step_in_coords<const N: usize>(base: &[f64; N], dy: &[f64]) -> [f64; N] {
+    let mut x = *base;
+    for (xi, d) in x.iter_mut().zip(dy) {
+        *xi = uncoord(coord(*xi) + d);
+    }
+    x
+}
+
 /// The shooting system `system` followed by the path follower.
 pub struct ShootBranch<'w, S, const N: usize> {
     pub system: S,
@@ -87,7 +101,8 @@ where
     }
 }
 
-fn array<const N: usize>(v: &[f64]) -> [f64; N] {
+/// The first N entries of `v` as an array.
+pub(crate) fn array<const N: usize>(v: &[f64]) -> [f64; N] {
     let mut x = [0.0; N];
     x.copy_from_slice(&v[..N]);
     x
@@ -105,15 +120,11 @@ impl<S: Shooting<N>, const N: usize> Branch for ShootBranch<'_, S, N> {
     }
 
     fn coords(&self, x: &[f64; N]) -> Vec<f64> {
-        x.iter().map(|&v| coord(v)).collect()
+        coords(x)
     }
 
     fn predict(&self, base: &[f64; N], dy: &[f64]) -> [f64; N] {
-        let mut x = *base;
-        for (xi, d) in x.iter_mut().zip(dy) {
-            *xi = uncoord(coord(*xi) + d);
-        }
-        x
+        step_in_coords(base, dy)
     }
 
     fn solve_on(
@@ -133,7 +144,7 @@ impl<S: Shooting<N>, const N: usize> Branch for ShootBranch<'_, S, N> {
         let f = |u: &[f64]| {
             let x: [f64; N] = array(u);
             let mut r = sys.residual(u[N], &x)?.to_vec();
-            let y: Vec<f64> = x.iter().map(|&v| coord(v)).collect();
+            let y = coords(&x);
             r.push(plane.distance(&y, u[N]));
             Ok(r)
         };

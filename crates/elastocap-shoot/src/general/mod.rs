@@ -38,7 +38,7 @@ use elastocap_model::{
 };
 use elastocap_path::{follow_natural, Branch, End, Options};
 
-use crate::branch::coord;
+use crate::branch::{array, coords, step_in_coords};
 use crate::newton::{self, NewtonFailure, NewtonParams};
 use crate::rk::Tolerance;
 use crate::settings::ShootSettings;
@@ -298,12 +298,6 @@ fn solve_blended<LW: MembraneLaw, LD: MembraneLaw>(
     newton::solve(f, x0, prm).map(|s| (array(&s.x), s.iterations))
 }
 
-fn array(v: &[f64]) -> [f64; M] {
-    let mut x = [0.0; M];
-    x.copy_from_slice(&v[..M]);
-    x
-}
-
 /// The blend t from the I2 law to the given ones, as a path-follower branch.
 struct Blending<'a, LW, LD> {
     p: Params,
@@ -336,16 +330,11 @@ impl<LW: MembraneLaw, LD: MembraneLaw> Branch for Blending<'_, LW, LD> {
     }
 
     fn coords(&self, x: &[f64; M]) -> Vec<f64> {
-        x.iter().map(|&v| coord(v)).collect()
+        coords(x)
     }
 
     fn predict(&self, base: &[f64; M], dy: &[f64]) -> [f64; M] {
-        let mut x = *base;
-        for (xi, d) in x.iter_mut().zip(dy) {
-            // the inverse of `coord` (branch.rs): x = 0.05 sinh(y)
-            *xi = 0.05 * (coord(*xi) + d).sinh();
-        }
-        x
+        step_in_coords(base, dy)
     }
 
     fn last_iterations(&self) -> usize {
@@ -947,13 +936,29 @@ fn zero_gravity_estimate<LW: MembraneLaw, LD: MembraneLaw>(
         report(&sys, kind, t0m, &sys.shape(&xl).ok()?, 0)
     };
     let sys = p.system(wet, dry, tolerance(st));
-    let f = |u: &[f64]| sys.residual(&array(u)).map(|r| r.to_vec());
-    let corrected = newton::correction(f, x, &params(st, 1)).and_then(|d| {
+    let corrected = corrected(
+        x,
+        st,
+        |y| sys.residual(y),
+        |y| report(&sys, kind, t0m, &sys.shape(y).ok()?, 0),
+    );
+    estimate(base, st, resolve, corrected)
+}
+
+/// The report at `x` after one more Newton correction of `residual` (the
+/// estimate's measure of what the solve's own convergence leaves).
+fn corrected<const K: usize>(
+    x: &[f64; K],
+    st: &ShootSettings,
+    residual: impl Fn(&[f64; K]) -> Result<[f64; K], Shot>,
+    reported: impl Fn(&[f64; K]) -> Option<GeneralReport>,
+) -> Option<GeneralReport> {
+    let f = |u: &[f64]| residual(&array(u)).map(|r| r.to_vec());
+    newton::correction(f, x, &params(st, 1)).and_then(|d| {
         let mut y = *x;
         for (a, b) in y.iter_mut().zip(&d) {
             *a += b;
         }
-        report(&sys, kind, t0m, &sys.shape(&y).ok()?, 0)
-    });
-    estimate(base, st, resolve, corrected)
+        reported(&y)
+    })
 }

@@ -14,20 +14,14 @@ use elastocap_path::{follow_arclength, Branch, End, Fold, OnPlane, Plane};
 
 use super::gravity::{from_cap, MG};
 use super::{
-    acceptance, end_of_path, estimate, params, report, solve_zero, tolerance, unshootable,
-    validate, GeneralReport, GeneralSettings, Params,
+    acceptance, corrected, end_of_path, estimate, params, report, solve_zero, tolerance,
+    unshootable, validate, GeneralReport, GeneralSettings, Params,
 };
-use crate::branch::coord;
+use crate::branch::{array, coords, step_in_coords};
 use crate::newton::{self, Cause, NewtonFailure, NewtonParams};
 use crate::rk::Tolerance;
 use crate::settings::ShootSettings;
 use crate::{ShootError, Stall};
-
-fn array(v: &[f64]) -> [f64; MG] {
-    let mut x = [0.0; MG];
-    x.copy_from_slice(&v[..MG]);
-    x
-}
 
 /// Newton on the gravity system of `p` (its omega2).
 fn solve_at<LW: MembraneLaw, LD: MembraneLaw>(
@@ -76,16 +70,11 @@ impl<LW: MembraneLaw, LD: MembraneLaw> Branch for Gravity<'_, LW, LD> {
     }
 
     fn coords(&self, x: &[f64; MG]) -> Vec<f64> {
-        x.iter().map(|&v| coord(v)).collect()
+        coords(x)
     }
 
     fn predict(&self, base: &[f64; MG], dy: &[f64]) -> [f64; MG] {
-        let mut x = *base;
-        for (xi, d) in x.iter_mut().zip(dy) {
-            // the inverse of `coord` (branch.rs): x = 0.05 sinh(y)
-            *xi = 0.05 * (coord(*xi) + d).sinh();
-        }
-        x
+        step_in_coords(base, dy)
     }
 
     /// Newton on the seven residuals and the plane, omega2 the eighth unknown.
@@ -107,7 +96,7 @@ impl<LW: MembraneLaw, LD: MembraneLaw> Branch for Gravity<'_, LW, LD> {
             let x = array(u);
             let at = Params { omega2: u[MG], ..p };
             let mut r = at.system(wet, dry, tol).gravity_residual(&x)?.to_vec();
-            let y: Vec<f64> = x.iter().map(|&v| coord(v)).collect();
+            let y = coords(&x);
             r.push(plane.distance(&y, u[MG]));
             Ok(r)
         };
@@ -346,13 +335,11 @@ fn gravity_estimate<LW: MembraneLaw, LD: MembraneLaw>(
         report(&sys, kind, t0m, &sys.gravity_shape(&xl).ok()?, 0)
     };
     let sys = p.system(wet, dry, tolerance(st));
-    let f = |u: &[f64]| sys.gravity_residual(&array(u)).map(|r| r.to_vec());
-    let corrected = newton::correction(f, x, &params(st, 1)).and_then(|d| {
-        let mut y = *x;
-        for (a, b) in y.iter_mut().zip(&d) {
-            *a += b;
-        }
-        report(&sys, kind, t0m, &sys.gravity_shape(&y).ok()?, 0)
-    });
+    let corrected = corrected(
+        x,
+        st,
+        |y| sys.gravity_residual(y),
+        |y| report(&sys, kind, t0m, &sys.gravity_shape(y).ok()?, 0),
+    );
     estimate(base, st, resolve, corrected)
 }
