@@ -1,17 +1,7 @@
 //! The command line: the default scene, JSON fields, bad input.
 
-use std::process::Command;
-
-fn elastocap() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_elastocap"))
-}
-
-/// A fresh scratch folder for one test.
-fn scratch_dir(tag: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("elastocap-cli-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+mod common;
+use common::{elastocap, scratch_dir};
 
 /// A file under data/scenes/.
 fn data(path: &str) -> String {

@@ -1,6 +1,9 @@
 //! Helpers shared by the top-level tests.
 #![allow(dead_code)]
 
+use std::path::PathBuf;
+use std::process::Command;
+
 use elastocap_fe::{Settings, Solution, Solver};
 use elastocap_model::{Report, Scene};
 
@@ -146,4 +149,18 @@ pub fn solvers_agree(scene: &Scene) -> Result<String, String> {
             sol.status, sol.reason, sol.checks_failed
         )),
     }
+}
+
+/// The package's `elastocap` binary.
+pub fn elastocap() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_elastocap"))
+}
+
+/// A fresh, empty scratch folder for one test (`tag` unique within the
+/// test binary; the process id keeps binaries apart).
+pub fn scratch_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("elastocap-test-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
 }

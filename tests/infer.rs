@@ -3,21 +3,11 @@
 //! one-line errors naming the field, the plot, and `solve` on the shipped
 //! SI scenes.
 
-use std::process::Command;
-
-fn elastocap() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_elastocap"))
-}
+mod common;
+use common::{elastocap, scratch_dir};
 
 fn data(path: &str) -> String {
     format!("{}/../../data/{path}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn scratch_dir(tag: &str) -> std::path::PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("elastocap-infer-cli-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 #[test]

@@ -6,14 +6,10 @@ mod common;
 use common::*;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use elastocap::sweep::{compute, Plan, Vary, TIMING_COLUMN};
 use elastocap_model::{Parameter, Scene};
-
-fn elastocap() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_elastocap"))
-}
 
 fn run(args: &[&str]) -> Output {
     elastocap().args(args).output().unwrap()
@@ -21,14 +17,6 @@ fn run(args: &[&str]) -> Output {
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A fresh scratch folder for one test.
-fn scratch(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("elastocap-sweep-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 fn s(p: &Path) -> &str {
@@ -117,7 +105,7 @@ fn a_path_of_30_points_equals_cold_solves() {
 
 #[test]
 fn the_pendent_fold_is_located_and_points_past_it_say_so() {
-    let dir = scratch("fold");
+    let dir = scratch_dir("fold");
     let scene = write_scene(&dir, &pendent(200));
     let out = dir.join("out");
     let o = run(&[
@@ -204,7 +192,7 @@ fn through_folds_comes_back_on_the_far_branch() {
 
 #[test]
 fn shards_merged_equal_the_whole_run() {
-    let dir = scratch("shard");
+    let dir = scratch_dir("shard");
     let scene = write_scene(&dir, &Scene::default_scene().with_elements(100).unwrap());
     let grid = [
         "sweep",
@@ -296,7 +284,7 @@ fn shards_merged_equal_the_whole_run() {
 
 #[test]
 fn a_failed_line_keeps_its_rows_and_the_others_run() {
-    let dir = scratch("failed");
+    let dir = scratch_dir("failed");
     let scene = write_scene(&dir, &Scene::default_scene().with_elements(100).unwrap());
     let out = dir.join("out");
     // T0 = 0.9 <= 2 gamma_sv: the membrane is in compression on line 0
@@ -353,7 +341,7 @@ fn a_failed_line_keeps_its_rows_and_the_others_run() {
 
 #[test]
 fn exit_codes_and_one_line_refusals() {
-    let dir = scratch("codes");
+    let dir = scratch_dir("codes");
     let out = dir.join("ok");
     let o = run(&[
         "sweep",
@@ -411,7 +399,7 @@ fn exit_codes_and_one_line_refusals() {
 
 #[test]
 fn figures_are_written_and_not_blank() {
-    let dir = scratch("plot");
+    let dir = scratch_dir("plot");
     let scene = write_scene(&dir, &pendent(100));
     let figs = dir.join("figs");
     let o = elastocap()

@@ -1,19 +1,16 @@
 //! `elastocap work-precision`: the diagram and its JSON on a small ladder.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 
 use serde_json::Value;
 
-fn scratch_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("elastocap-wp-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+mod common;
+use common::{elastocap, scratch_dir};
 
 /// A 3-rung ladder at small meshes, 3 shooting tolerances, one run each.
 fn work_precision(plot: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_elastocap"))
+    elastocap()
         .args([
             "work-precision",
             "--meshes",
@@ -122,7 +119,7 @@ fn svg_diagram_contains_its_labels() {
 #[test]
 fn markdown_tables_and_bad_arguments() {
     let run = |args: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_elastocap"))
+        elastocap()
             .arg("work-precision")
             .args(args)
             .output()
