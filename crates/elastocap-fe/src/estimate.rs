@@ -127,7 +127,12 @@ fn one(q: &str, a: f64, b: f64, c: Option<f64>, r2: f64, rho2: f64, tol: f64) ->
     }
 }
 
-/// The error of the order-2 extrapolated value ext = q_h + (q_h - q_2h)/(r2 - 1).
+/// The order-2 Richardson value of q_h and q_2h, mesh ratio squared `r2`.
+fn extrapolate(q_h: f64, q_2h: f64, r2: f64) -> f64 {
+    q_h + (q_h - q_2h) / (r2 - 1.0)
+}
+
+/// The error of the order-2 extrapolated value ext of q_h (`a`).
 /// With a fourth mesh (8h) the extrapolations of (h, 2h), (2h, 4h) and
 /// (4h, 8h) give the extrapolated sequence's own observed order p_e, and
 /// the error is |ext - ext_2h| / (2^p_e - 1) with p_e clamped to [1, 4]
@@ -138,12 +143,11 @@ fn one(q: &str, a: f64, b: f64, c: Option<f64>, r2: f64, rho2: f64, tol: f64) ->
 /// that estimate only with a margin (`Solver::refine`).
 fn extrapolated_error(
     one: &One,
-    (a, b): (f64, f64),
+    (a, ext): (f64, f64),
     (ext_2h, ext_4h): (Option<f64>, Option<f64>),
     (r2, rho2): (f64, f64),
     fl: f64,
 ) -> f64 {
-    let ext = a + (a - b) / (r2 - 1.0);
     let fallback = one.error + (ext - a).abs();
     let Some(ext_2h) = ext_2h.filter(|_| one.asymptotic) else {
         return fallback;
@@ -166,61 +170,55 @@ fn extrapolated_error(
 /// The estimate of a converged solution with its coarser levels, solved to
 /// the scaled KKT tolerance `newton_tolerance`.
 pub fn richardson(sol: &Solution, fine: &Report, newton_tolerance: f64) -> Errors {
-    let levels: Vec<&Report> = sol.coarser.iter().map(|c| &c.report).collect();
-    let coarse = levels[0];
-    let n_f = sol.elements() as f64;
-    let n_c = sol.coarser[0].elements as f64;
-    let r2 = (n_f / n_c).powi(2);
+    let reports: Vec<&Report> = std::iter::once(fine)
+        .chain(sol.coarser.iter().map(|c| &c.report))
+        .collect();
+    let elements: Vec<usize> = std::iter::once(sol.elements())
+        .chain(sol.coarser.iter().map(|c| c.elements))
+        .collect();
+    // the mesh ratio squared between each level and the next coarser one
+    let r2s: Vec<f64> = elements
+        .windows(2)
+        .map(|w| (w[0] as f64 / w[1] as f64).powi(2))
+        .collect();
+    let r2 = r2s[0];
+    let rho2 = r2s.get(1).map_or(2.0, |r| r.sqrt());
     let mut orders: Vec<f64> = Vec::new();
-    let mut all_asymptotic = levels.len() > 1;
-    let r2c = sol
-        .coarser
-        .get(1)
-        .map(|cc| (n_c / cc.elements as f64).powi(2));
-    let rho2 = r2c.map_or(2.0, f64::sqrt);
-    let r2cc = sol
-        .coarser
-        .get(1)
-        .zip(sol.coarser.get(2))
-        .map(|(c, cc)| (c.elements as f64 / cc.elements as f64).powi(2));
+    let mut all_asymptotic = reports.len() > 2;
     let mut estimates = BTreeMap::new();
     let mut extrapolated = BTreeMap::new();
     let mut extrapolated_errors = BTreeMap::new();
     for q in present_quantities(&sol.problem) {
-        let get = |r: &Report| r.quantity(q).unwrap_or(f64::NAN);
-        let (a, b) = (get(fine), get(coarse));
-        let c = levels.get(1).map(|r| get(r));
-        let o = one(q, a, b, c, r2, rho2, newton_tolerance);
+        let v: Vec<f64> = reports
+            .iter()
+            .map(|r| r.quantity(q).unwrap_or(f64::NAN))
+            .collect();
+        // ext[k]: the extrapolation of levels k and k + 1
+        let ext: Vec<f64> = (0..r2s.len())
+            .map(|k| extrapolate(v[k], v[k + 1], r2s[k]))
+            .collect();
+        let o = one(q, v[0], v[1], v.get(2).copied(), r2, rho2, newton_tolerance);
         if let Some(p) = o.order {
             orders.push(p);
         }
         all_asymptotic &= o.asymptotic;
         estimates.insert(q.to_string(), o.error);
-        extrapolated.insert(q.to_string(), a + (a - b) / (r2 - 1.0));
-        let ext_2h = c.zip(r2c).map(|(c, r2c)| b + (b - c) / (r2c - 1.0));
-        let d = levels.get(2).map(|r| get(r));
-        let ext_4h = c
-            .zip(d)
-            .zip(r2cc)
-            .map(|((c, d), r2cc)| c + (c - d) / (r2cc - 1.0));
-        let fl = floor(q, a, newton_tolerance);
-        extrapolated_errors.insert(
-            q.to_string(),
-            extrapolated_error(&o, (a, b), (ext_2h, ext_4h), (r2, rho2), fl),
+        extrapolated.insert(q.to_string(), ext[0]);
+        let fl = floor(q, v[0], newton_tolerance);
+        let e = extrapolated_error(
+            &o,
+            (v[0], ext[0]),
+            (ext.get(1).copied(), ext.get(2).copied()),
+            (r2, rho2),
+            fl,
         );
+        extrapolated_errors.insert(q.to_string(), e);
     }
     orders.sort_by(f64::total_cmp);
     let observed = (!orders.is_empty()).then(|| orders[orders.len() / 2]);
+    let counts: Vec<String> = elements.iter().map(usize::to_string).collect();
     Errors {
-        method: format!(
-            "richardson {}/{}{} elements",
-            sol.elements(),
-            sol.coarser[0].elements,
-            sol.coarser[1..]
-                .iter()
-                .map(|c| format!("/{}", c.elements))
-                .collect::<String>()
-        ),
+        method: format!("richardson {} elements", counts.join("/")),
         estimates,
         observed_order: observed,
         asymptotic: all_asymptotic,
@@ -241,9 +239,12 @@ mod tests {
         let o = one("x", a, b, Some(c), 4.0, 2.0, 1e-30);
         let fl = floor("x", a, 1e-30);
         let d = q(8.0 * h);
-        let (ext_2h, ext_4h) = (b + (b - c) / 3.0, c + (c - d) / 3.0);
-        let e_ext = extrapolated_error(&o, (a, b), (Some(ext_2h), Some(ext_4h)), (4.0, 2.0), fl);
-        let ext = a + (a - b) / 3.0;
+        let (ext, ext_2h, ext_4h) = (
+            extrapolate(a, b, 4.0),
+            extrapolate(b, c, 4.0),
+            extrapolate(c, d, 4.0),
+        );
+        let e_ext = extrapolated_error(&o, (a, ext), (Some(ext_2h), Some(ext_4h)), (4.0, 2.0), fl);
         ((a - 1.0).abs() / o.error, (ext - 1.0).abs() / e_ext, o)
     }
 
