@@ -20,7 +20,8 @@ and CPU, start-up included). Ratios are peer / elastocap.
 
     python3 scripts/peers/side_by_side.py            # print the table
     python3 scripts/peers/side_by_side.py --write    # and put it in docs/performance.md
-    python3 scripts/peers/side_by_side.py --se-levels 6   # SE to 327680 facets (~2 min a run)
+    python3 scripts/peers/side_by_side.py --se-levels 7   # SE to 327680 facets (~1.5 min CPU a run)
+    python3 scripts/peers/side_by_side.py --json F; ... --from-json F --write   # measure, then write
 
 Needs: the release binary (built when missing), Surface Evolver (`apt-get
 install -y evolver-nox`), numpy and scipy in target/peers-venv (made from
@@ -52,7 +53,7 @@ FE = os.path.join(HERE, "rigid_drop.fe")
 DOC = os.path.join(ROOT, "docs", "performance.md")
 TOLERANCE = "1e-6"
 # elastocap runs offered for matching an Evolver level on the rigid drop
-RIGID_ELEMENTS = [24, 32, 48, 64, 96, 128, 200, 400]
+RIGID_ELEMENTS = [24, 32, 48, 64, 96, 128, 200, 400, 800, 1600]
 
 
 def log(msg):
@@ -219,7 +220,8 @@ def measure(args):
     }
 
 
-def table(m, load):
+def table(m):
+    load = m["load"]
     lines = []
     f5 = m["fig5"]
     e, s = f5["elastocap"], f5["scipy"]
@@ -284,8 +286,7 @@ def table(m, load):
         )
         lines.append(f"| | — against elastocap {vs} | | | | | |")
     head = (
-        f"Medians of {m['runs']} runs; commit `{git('rev-parse', '--short', 'HEAD')}`, "
-        f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC, {cpu_name()}, "
+        f"Medians of {m['runs']} runs; commit `{m['commit']}`, {m['date']}, {cpu_name()}, "
         f"load average {load[0]} at the start, {load[1]} at the end; {m['evolver']}; "
         f"scipy {scipy_version()}. Accuracy against `elastocap shoot` (rtol 1e-12, its estimate "
         f"{max(ref['errors']['theta_d_deg'] for ref in m['refs'].values()) * 3.14159 / 180:.0e} rad, "
@@ -337,15 +338,23 @@ def write_doc(text):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=5, help="runs of each program (medians; default 5)")
-    ap.add_argument("--se-levels", type=int, default=5, help="Surface Evolver levels 1..K (default 5: 20480 facets)")
+    ap.add_argument("--se-levels", type=int, default=6, help="Surface Evolver levels 1..K (default 6: 81920 facets; level k has 80 * 4^(k-1))")
     ap.add_argument("--evolver", default="evolver", help="the Surface Evolver binary (default: evolver)")
     ap.add_argument("--write", action="store_true", help="write the table into docs/performance.md")
     ap.add_argument("--json", metavar="FILE", help="also save every measurement as JSON")
+    ap.add_argument("--from-json", metavar="FILE", help="no runs: the table of a saved --json")
     args = ap.parse_args()
-    load0 = f"{os.getloadavg()[0]:.2f}"
-    m = measure(args)
-    load1 = f"{os.getloadavg()[0]:.2f}"
-    text = table(m, (load0, load1))
+    if args.from_json:
+        with open(args.from_json) as f:
+            m = json.load(f)
+        m["rigid"]["se"] = {int(k): v for k, v in m["rigid"]["se"].items()}
+    else:
+        load0 = f"{os.getloadavg()[0]:.2f}"
+        m = measure(args)
+        m["load"] = (load0, f"{os.getloadavg()[0]:.2f}")
+        m["commit"] = git("rev-parse", "--short", "HEAD")
+        m["date"] = f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC"
+    text = table(m)
     print(text)
     if args.json:
         with open(args.json, "w") as f:
