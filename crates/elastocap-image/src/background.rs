@@ -1,0 +1,173 @@
+//! Background flattening and the automatic threshold.
+//!
+//! A backlit side view is a dark silhouette on a bright, often unevenly lit
+//! background. The background is modelled as a quadratic surface in x and
+//! y, fitted by least squares (with outlier rejection) to grid samples that
+//! lie well inside the bright class of a first Otsu split; the frame is
+//! divided by it, so the background reads 1 everywhere and a shadow keeps
+//! its transmission. Otsu's threshold of the flattened frame separates
+//! background from drop.
+
+/// Otsu's threshold of `values` over a 256-bin histogram between their
+/// minimum and maximum: the level that maximises the between-class variance.
+/// Returns `(threshold, mean below, mean above)`.
+pub fn otsu(values: impl Iterator<Item = f32> + Clone) -> (f32, f32, f32) {
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for v in values.clone() {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !(hi > lo) {
+        return (lo, lo, lo);
+    }
+    const BINS: usize = 256;
+    let mut hist = [0u64; BINS];
+    let mut sums = [0f64; BINS];
+    let scale = (BINS as f32 - 1e-3) / (hi - lo);
+    for v in values {
+        let b = (((v - lo) * scale) as usize).min(BINS - 1);
+        hist[b] += 1;
+        sums[b] += v as f64;
+    }
+    let total: u64 = hist.iter().sum();
+    let sum_all: f64 = sums.iter().sum();
+    let (mut w0, mut s0) = (0u64, 0f64);
+    let (mut best, mut best_k) = (-1.0f64, 0usize);
+    for k in 0..BINS - 1 {
+        w0 += hist[k];
+        s0 += sums[k];
+        let w1 = total - w0;
+        if w0 == 0 || w1 == 0 {
+            continue;
+        }
+        let m0 = s0 / w0 as f64;
+        let m1 = (sum_all - s0) / w1 as f64;
+        let between = w0 as f64 * w1 as f64 * (m1 - m0).powi(2);
+        if between > best {
+            best = between;
+            best_k = k;
+        }
+    }
+    let t = lo + (best_k as f32 + 1.0) / scale;
+    let (mut n0, mut a0, mut n1, mut a1) = (0u64, 0f64, 0u64, 0f64);
+    for (k, (&h, &s)) in hist.iter().zip(sums.iter()).enumerate() {
+        if k <= best_k {
+            n0 += h;
+            a0 += s;
+        } else {
+            n1 += h;
+            a1 += s;
+        }
+    }
+    let m0 = if n0 > 0 { (a0 / n0 as f64) as f32 } else { lo };
+    let m1 = if n1 > 0 { (a1 / n1 as f64) as f32 } else { hi };
+    (t, m0, m1)
+}
+
+/// The fitted background surface `c0 + c1 u + c2 v + c3 u^2 + c4 u v + c5 v^2`
+/// with `u = x / width - 1/2`, `v = y / height - 1/2`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Background {
+    /// The six coefficients.
+    pub coefficients: [f64; 6],
+    /// Grid samples used.
+    pub samples: usize,
+    /// Relative peak-to-peak variation of the surface over the frame.
+    pub variation: f64,
+}
+
+impl Background {
+    fn eval(&self, u: f64, v: f64) -> f64 {
+        let c = &self.coefficients;
+        c[0] + c[1] * u + c[2] * v + c[3] * u * u + c[4] * u * v + c[5] * v * v
+    }
+}
+
+/// Fit the background of a `w x h` frame and divide it out. Returns the
+/// flattened intensities (background ~ 1) and the surface.
+pub fn flatten(data: &[f32], w: usize, h: usize) -> (Vec<f32>, Background) {
+    let (t0, _, _) = otsu(data.iter().copied());
+    let step = (w.min(h) / 64).clamp(2, 16);
+    let gap = 3usize;
+    let mut samples: Vec<(f64, f64, f64)> = Vec::new();
+    let at = |i: usize, j: usize| data[j * w + i];
+    let mut j = gap;
+    while j + gap < h {
+        let mut i = gap;
+        while i + gap < w {
+            let v = at(i, j);
+            if v > t0 && at(i - gap, j) > t0 && at(i + gap, j) > t0 && at(i, j - gap) > t0 && at(i, j + gap) > t0 {
+                samples.push((i as f64 / w as f64 - 0.5, j as f64 / h as f64 - 0.5, v as f64));
+            }
+            i += step;
+        }
+        j += step;
+    }
+    let mut coef = [0.0f64; 6];
+    let mut used = samples.len();
+    let level = |s: &[(f64, f64, f64)]| -> f64 {
+        let mut v: Vec<f64> = s.iter().map(|p| p.2).collect();
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(1.0)
+    };
+    coef[0] = level(&samples).max(1e-6);
+    if samples.len() >= 30 {
+        let mut keep = vec![true; samples.len()];
+        for _round in 0..3 {
+            let mut a = [0.0f64; 36];
+            let mut b = [0.0f64; 6];
+            for (s, k) in samples.iter().zip(&keep) {
+                if !k {
+                    continue;
+                }
+                let f = [1.0, s.0, s.1, s.0 * s.0, s.0 * s.1, s.1 * s.1];
+                for r in 0..6 {
+                    b[r] += f[r] * s.2;
+                    for c in 0..6 {
+                        a[r * 6 + c] += f[r] * f[c];
+                    }
+                }
+            }
+            let Some(c) = crate::geometry::solve(&mut a, &mut b, 6) else { break };
+            coef.copy_from_slice(&c);
+            let bg = Background { coefficients: coef, samples: 0, variation: 0.0 };
+            let mut res: Vec<f64> = samples.iter().map(|s| s.2 - bg.eval(s.0, s.1)).collect();
+            let mut abs: Vec<f64> = res.iter().map(|r| r.abs()).collect();
+            abs.sort_by(f64::total_cmp);
+            let mad = abs[abs.len() / 2].max(1e-6) * 1.4826;
+            used = 0;
+            for (k, r) in keep.iter_mut().zip(res.iter_mut()) {
+                *k = r.abs() < 3.0 * mad;
+                used += *k as usize;
+            }
+            if used < 30 {
+                break;
+            }
+        }
+    }
+    let mut bg = Background { coefficients: coef, samples: used, variation: 0.0 };
+    // the surface must stay positive over the frame; else a constant
+    let corners = [(-0.5, -0.5), (0.5, -0.5), (-0.5, 0.5), (0.5, 0.5), (0.0, 0.0)];
+    let vals: Vec<f64> = corners.iter().map(|&(u, v)| bg.eval(u, v)).collect();
+    let (mn, mx) = vals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    if !(mn > 0.2 * mx) {
+        bg.coefficients = [level(&samples).max(1e-6), 0.0, 0.0, 0.0, 0.0, 0.0];
+    }
+    bg.variation = if mx > 0.0 && mn > 0.2 * mx { (mx - mn) / mx } else { 0.0 };
+    let mut out = vec![0f32; w * h];
+    for j in 0..h {
+        let v = j as f64 / h as f64 - 0.5;
+        let c = &bg.coefficients;
+        // the row's polynomial in u: a0 + a1 u + a2 u^2
+        let a0 = c[0] + c[2] * v + c[5] * v * v;
+        let a1 = c[1] + c[4] * v;
+        let a2 = c[3];
+        let row = &data[j * w..(j + 1) * w];
+        for (i, (o, &x)) in out[j * w..(j + 1) * w].iter_mut().zip(row).enumerate() {
+            let u = i as f64 / w as f64 - 0.5;
+            let b = (a0 + u * (a1 + u * a2)).max(1e-6);
+            *o = (x as f64 / b) as f32;
+        }
+    }
+    (out, bg)
+}

@@ -1,0 +1,76 @@
+//! Corners along a chain (where the drop meets the needle, the substrate,
+//! its mirror image or the membrane) and the extrapolation of a branch up
+//! to a line: a corner's sub-pixel position comes from the smooth parts on
+//! either side of it, never from the blurred corner itself.
+
+use crate::edges::Edge;
+use crate::geometry::{fit_poly, Line, Point};
+
+/// Index of the first edge with arclength >= `s` (or the length).
+pub(crate) fn index_at(edges: &[Edge], s: f64) -> usize {
+    edges.partition_point(|e| e.s < s)
+}
+
+/// The signed turning angle at `k` (rad) between the chord from arclength
+/// `s_k - len` to `s_k` and the chord from `s_k` to `s_k + len`; positive
+/// where the outline turns like a convex object's. 0 near the chain's ends.
+pub(crate) fn turning(edges: &[Edge], k: usize, len: f64) -> f64 {
+    let s = edges[k].s;
+    if s - len < edges[0].s || s + len > edges[edges.len() - 1].s {
+        return 0.0;
+    }
+    let a = edges[index_at(edges, s - len).min(k)].p;
+    let b = edges[index_at(edges, s + len).min(edges.len() - 1)].p;
+    let p = edges[k].p;
+    let (u, v) = (p.sub(a), b.sub(p));
+    // with the outward normal n = (t.y, -t.x), a convex turn has u x v > 0
+    u.cross(v).atan2(u.dot(v))
+}
+
+/// Indices of corners: local maxima of |turning| over `len` above
+/// `min_angle` (rad), at least `2 len` apart, in chain order.
+pub(crate) fn corners(edges: &[Edge], len: f64, min_angle: f64) -> Vec<usize> {
+    let turn: Vec<f64> = (0..edges.len()).map(|k| turning(edges, k, len)).collect();
+    let mut cand: Vec<usize> = (0..edges.len()).filter(|&k| turn[k].abs() > min_angle).collect();
+    cand.sort_by(|&a, &b| turn[b].abs().total_cmp(&turn[a].abs()));
+    let mut kept: Vec<usize> = Vec::new();
+    for k in cand {
+        if kept.iter().all(|&j| (edges[j].s - edges[k].s).abs() > 2.0 * len) {
+            kept.push(k);
+        }
+    }
+    kept.sort();
+    kept
+}
+
+/// Extrapolate the branch `edges` (in order, ending or starting at the
+/// corner) by quadratics in arclength to where it meets `line`; `from_end`
+/// says the corner lies past the last point (else before the first).
+pub(crate) fn extrapolate_to_line(edges: &[Edge], line: &Line, from_end: bool) -> Option<Point> {
+    if edges.len() < 4 {
+        return None;
+    }
+    let s: Vec<f64> = edges.iter().map(|e| e.s).collect();
+    let xs: Vec<f64> = edges.iter().map(|e| e.p.x).collect();
+    let ys: Vec<f64> = edges.iter().map(|e| e.p.y).collect();
+    let deg = if s[s.len() - 1] - s[0] > 6.0 { 2 } else { 1 };
+    let px = fit_poly(&s, &xs, deg)?;
+    let py = fit_poly(&s, &ys, deg)?;
+    let at = |t: f64| Point::new(px.eval(t), py.eval(t));
+    let mut t = if from_end { s[s.len() - 1] } else { s[0] };
+    for _ in 0..30 {
+        let f = line.offset(at(t));
+        let d = Point::new(px.slope(t), py.slope(t)).dot(line.dir.perp());
+        if d.abs() < 1e-9 {
+            return None;
+        }
+        let dt = (-f / d).clamp(-3.0, 3.0);
+        t += dt;
+        if dt.abs() < 1e-10 {
+            break;
+        }
+    }
+    let span = s[s.len() - 1] - s[0];
+    let reach = if from_end { t - s[s.len() - 1] } else { s[0] - t };
+    (reach > -0.5 * span && reach < 3.0 * span.max(4.0) && line.offset(at(t)).abs() < 1e-6).then(|| at(t))
+}

@@ -1,0 +1,239 @@
+//! Sub-pixel edges: the blurred-step model fitted along the edge normal.
+//!
+//! Near an edge point `c` with outward unit normal `n`, tangent `t` and
+//! curvature `kappa` (positive where the object is convex), every pixel
+//! centre `p` within `|t.(p-c)| <= half_along` and `|d| <= half_across` has
+//! the signed distance `d = n.(p-c) + kappa (t.(p-c))^2 / 2` to the locally
+//! curved edge. The pixel values of the flattened frame are fitted by
+//! least squares (Levenberg–Marquardt, 4 unknowns) to the image of a straight
+//! step seen through a Gaussian point-spread function and the pixel's area,
+//!
+//!   I(d) = a + b Phi((d - s) / w),
+//!
+//! `a` the drop's level, `b` the contrast, `w` the blur, `s` the edge's
+//! offset along `n`. A Gaussian blur moves the half level of a curved edge
+//! inward by `kappa w^2 / 2` (curve-shortening by the heat flow); that is
+//! added back. No interpolation: only measured pixel values enter the fit.
+
+use crate::geometry::Point;
+
+/// What the step fit gives at one edge point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepFit {
+    /// Edge offset along the normal from the start point, px (curvature bias corrected).
+    pub offset: f64,
+    /// Blur width (Gaussian sigma of the step's profile, pixel area included), px.
+    pub width: f64,
+    /// The level on the inside (drop).
+    pub low: f64,
+    /// The contrast (outside minus inside level).
+    pub contrast: f64,
+    /// Standard error of `offset`, px.
+    pub offset_error: f64,
+    /// RMS of the fit's residuals (intensity units).
+    pub rms: f64,
+    /// Pixels fitted.
+    pub n: usize,
+}
+
+/// The fit window and its acceptance limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepSettings {
+    /// Half-length of the window along the edge, px. Default 2.0.
+    pub half_along: f64,
+    /// Half-length across the edge, px. Default 5.0 (covers a blur sigma up to ~2.5 px).
+    pub half_across: f64,
+    /// Largest accepted blur sigma, px. Default 4.0.
+    pub max_width: f64,
+    /// Largest accepted correction of the start point, px. Default 2.5.
+    pub max_offset: f64,
+    /// Least accepted contrast (flattened units: background 1). Default 0.15.
+    pub min_contrast: f64,
+}
+
+impl Default for StepSettings {
+    fn default() -> StepSettings {
+        StepSettings {
+            half_along: 2.0,
+            half_across: 5.0,
+            max_width: 4.0,
+            max_offset: 2.5,
+            min_contrast: 0.15,
+        }
+    }
+}
+
+/// Fit the step at `c` along `n` (unit, outward) with curvature `kappa`.
+/// None where the window does not look like one clean step (a corner, a
+/// second edge, the frame's border, too little contrast).
+pub fn fit_step(
+    img: &[f32],
+    w: usize,
+    h: usize,
+    c: Point,
+    n: Point,
+    kappa: f64,
+    s: &StepSettings,
+) -> Option<StepFit> {
+    let t = n.perp();
+    let r = s.half_along.hypot(s.half_across);
+    let (i0, i1) = ((c.x - r).floor().max(0.0) as usize, (c.x + r).ceil().min(w as f64 - 1.0) as usize);
+    let (j0, j1) = ((c.y - r).floor().max(0.0) as usize, (c.y + r).ceil().min(h as f64 - 1.0) as usize);
+    if c.x - r < 0.0 || c.y - r < 0.0 || c.x + r > (w - 1) as f64 || c.y + r > (h - 1) as f64 {
+        return None;
+    }
+    let kappa = kappa.clamp(-0.5, 0.5);
+    let mut ds: [f64; 256] = [0.0; 256];
+    let mut vs: [f64; 256] = [0.0; 256];
+    let mut m = 0;
+    for j in j0..=j1 {
+        for i in i0..=i1 {
+            let q = Point::new(i as f64, j as f64).sub(c);
+            let along = q.dot(t);
+            if along.abs() > s.half_along {
+                continue;
+            }
+            let d = q.dot(n) + 0.5 * kappa * along * along;
+            if d.abs() > s.half_across || m == ds.len() {
+                continue;
+            }
+            ds[m] = d;
+            vs[m] = img[j * w + i] as f64;
+            m += 1;
+        }
+    }
+    let (ds, vs) = (&ds[..m], &vs[..m]);
+    if m < 12 {
+        return None;
+    }
+    // start: the plateaus and the half-level crossing
+    let (mut lo, mut nlo, mut hi, mut nhi) = (0.0, 0, 0.0, 0);
+    for (&d, &v) in ds.iter().zip(vs) {
+        if d < -0.6 * s.half_across {
+            lo += v;
+            nlo += 1;
+        } else if d > 0.6 * s.half_across {
+            hi += v;
+            nhi += 1;
+        }
+    }
+    if nlo == 0 || nhi == 0 {
+        return None;
+    }
+    let (a0, b0) = (lo / nlo as f64, hi / nhi as f64 - lo / nlo as f64);
+    if b0 < s.min_contrast {
+        return None;
+    }
+    let mut p = [a0, b0, 0.0, 1.0];
+    let cost = |p: &[f64; 4]| -> f64 {
+        ds.iter()
+            .zip(vs)
+            .map(|(&d, &v)| {
+                let z = (d - p[2]) / p[3];
+                (v - p[0] - p[1] * phi(z)).powi(2)
+            })
+            .sum()
+    };
+    let mut f = cost(&p);
+    let mut lambda = 1e-3;
+    let mut jtj = [0.0f64; 16];
+    for _ in 0..30 {
+        jtj = [0.0; 16];
+        let mut jtr = [0.0f64; 4];
+        for (&d, &v) in ds.iter().zip(vs) {
+            let z = (d - p[2]) / p[3];
+            let (cdf, pdf) = (phi(z), pdf(z));
+            let r = v - p[0] - p[1] * cdf;
+            let g = [1.0, cdf, -p[1] * pdf / p[3], -p[1] * pdf * z / p[3]];
+            for a in 0..4 {
+                jtr[a] += g[a] * r;
+                for b in 0..4 {
+                    jtj[a * 4 + b] += g[a] * g[b];
+                }
+            }
+        }
+        let mut improved = false;
+        for _ in 0..8 {
+            let mut a = jtj;
+            for k in 0..4 {
+                a[k * 5] *= 1.0 + lambda;
+                a[k * 5] += 1e-12;
+            }
+            let mut b = jtr;
+            let Some(dp) = crate::geometry::solve(&mut a, &mut b, 4) else { return None };
+            let mut q = p;
+            for k in 0..4 {
+                q[k] += dp[k];
+            }
+            q[3] = q[3].clamp(0.1, 2.0 * s.max_width);
+            let fq = cost(&q);
+            if fq < f {
+                let step = (q[2] - p[2]).abs();
+                p = q;
+                f = fq;
+                lambda = (lambda * 0.3).max(1e-9);
+                improved = true;
+                if step < 1e-6 {
+                    break;
+                }
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved || lambda > 1e6 {
+            break;
+        }
+    }
+    let dof = (m - 4) as f64;
+    let s2 = f / dof;
+    // covariance of the offset: (J^T J)^-1 [2][2] s2
+    let mut a = jtj;
+    let mut e = [0.0, 0.0, 1.0, 0.0];
+    let var = crate::geometry::solve(&mut a, &mut e, 4).map(|x| x[2] * s2)?;
+    let (width, contrast) = (p[3], p[1]);
+    let rms = s2.sqrt();
+    let ok = contrast >= s.min_contrast
+        && width > 0.2
+        && width <= s.max_width
+        && p[2].abs() <= s.max_offset
+        && rms < 0.2 * contrast
+        && var.is_finite()
+        && var >= 0.0;
+    ok.then(|| StepFit {
+        offset: p[2] + 0.5 * kappa * width * width,
+        width,
+        low: p[0],
+        contrast,
+        offset_error: var.sqrt(),
+        rms,
+        n: m,
+    })
+}
+
+/// The standard normal distribution function.
+pub fn phi(z: f64) -> f64 {
+    0.5 * erfc(-z * std::f64::consts::FRAC_1_SQRT_2)
+}
+
+fn pdf(z: f64) -> f64 {
+    (-0.5 * z * z).exp() * 0.398_942_280_401_432_7
+}
+
+/// The complementary error function (Chebyshev fit, relative error < 1.2e-7).
+pub fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let r = t * (-z * z - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98 + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
+        .exp();
+    if x >= 0.0 {
+        r
+    } else {
+        2.0 - r
+    }
+}
