@@ -230,6 +230,13 @@ impl Ctx<'_> {
         }
     }
 
+    fn no_baseline(&self) -> ImageError {
+        ImageError::NoBaseline {
+            image: self.name.to_string(),
+            detail: "the outline shows no corner (contact point) on both sides of the drop: neither a substrate line nor a mirror image".into(),
+        }
+    }
+
     fn too_few(&self, found: usize) -> ImageError {
         ImageError::TooFewEdgePoints { image: self.name.to_string(), found, min: self.s.min_drop_points }
     }
@@ -303,7 +310,7 @@ impl Ctx<'_> {
             return Err(self.too_few(d1.saturating_sub(d0)));
         }
         // contact points: each wall line met by its side of the drop
-        let span = 12.0;
+        let span = 24.0;
         let ca = extrapolate_to_line(&e[d0..index_at(e, sa + ex + span)], &la, false).unwrap_or(e[na - 1].p);
         let cb = extrapolate_to_line(&e[index_at(e, sb - ex - span)..d1], &lb, true).unwrap_or(e[ib].p);
         let dir = la.dir.add(lb.dir).unit();
@@ -344,7 +351,7 @@ impl Ctx<'_> {
                 Some(wall_a)
             } else if k >= ib + ex_count(e, k, ib, false, ex) {
                 Some(wall_b)
-            } else if k >= d0 && k < d1 {
+            } else if k >= d0 && k < d1 && !x.crowded {
                 Some(side_of(&axis, x.p))
             } else {
                 near += 1;
@@ -385,53 +392,63 @@ impl Ctx<'_> {
             image: self.name.to_string(),
             detail: "every outline reaches the top edge: no drop resting on a substrate".into(),
         })?;
-        let e = &chain.edges;
+        let rotated;
+        let e = if chain.closed {
+            // a closed outline (drop and mirror image): start at its lowest point
+            rotated = rotate_to_lowest(&chain.edges);
+            &rotated
+        } else {
+            &chain.edges
+        };
         // the apex: topmost point (the image's up, refined after the baseline is known)
         let top = (0..e.len()).min_by(|&a, &b| e[a].p.y.total_cmp(&e[b].p.y)).expect("non-empty");
         let cs = corners(e, self.s.corner_window_px, self.s.corner_deg.to_radians());
         let before = cs.iter().copied().filter(|&k| k < top).max();
         let after = cs.iter().copied().filter(|&k| k > top).min();
-        let (Some(ka), Some(kb)) = (before, after) else {
-            return Err(ImageError::NoBaseline {
-                image: self.name.to_string(),
-                detail: "the outline shows no corner (contact point) on both sides of the drop: neither a substrate line nor a mirror image".into(),
-            });
+        let (ka, kb) = match (before, after) {
+            (Some(a), Some(b)) => (a, b),
+            _ if chain.closed => {
+                // no corners (a contact angle near 90 deg above its mirror image):
+                // the mirror plane halfway between the apex and the image's apex
+                let low = e[0].p;
+                let dir = e[top].p.sub(low).perp().unit();
+                let l = Line { point: e[top].p.add(low).scale(0.5), dir };
+                let cross = |r: std::ops::Range<usize>| r.clone().find(|&k| k + 1 < e.len() && (l.offset(e[k].p) > 0.0) != (l.offset(e[k + 1].p) > 0.0));
+                match (cross(0..top), cross(top..e.len())) {
+                    (Some(a), Some(b)) => (a, b),
+                    _ => return Err(self.no_baseline()),
+                }
+            }
+            _ => return Err(self.no_baseline()),
         };
         let ex = self.s.corner_exclusion_px;
-        let span = 12.0;
+        let span = 24.0;
         let (sa, sb) = (e[ka].s, e[kb].s);
-        let drop_a = &e[index_at(e, sa + ex)..index_at(e, sa + ex + span)];
-        let drop_b = &e[index_at(e, sb - ex - span)..index_at(e, sb - ex)];
-        let out_a = &e[index_at(e, (sa - ex - span).max(0.0))..index_at(e, sa - ex)];
-        let out_b = &e[index_at(e, sb + ex)..index_at(e, sb + ex + span)];
+        let d0 = index_at(e, sa + ex);
+        let d1 = index_at(e, sb - ex);
+        let drop_a = clean_run(&e[d0..d1], span, false);
+        let drop_b = clean_run(&e[d0..d1], span, true);
+        let (drop_a, drop_b) = (&drop_a[..], &drop_b[..]);
         // substrate points: the chain beyond the corners, if straight and level with them
         let raw = Line { point: e[ka].p, dir: e[kb].p.sub(e[ka].p).unit() };
-        let beyond_a: Vec<Point> = e[..index_at(e, sa - ex)].iter().map(|x| x.p).collect();
-        let beyond_b: Vec<Point> = e[index_at(e, sb + ex)..].iter().map(|x| x.p).collect();
+        let beyond_a: Vec<Point> = e[..index_at(e, sa - ex)].iter().filter(|x| !x.crowded).map(|x| x.p).collect();
+        let beyond_b: Vec<Point> = e[index_at(e, sb + ex)..].iter().filter(|x| !x.crowded).map(|x| x.p).collect();
         let flat = |pts: &[Point]| pts.len() >= 8 && pts.iter().all(|p| raw.offset(*p).abs() < 2.0 + 0.02 * p.sub(raw.point).norm());
-        let substrate = flat(&beyond_a) && flat(&beyond_b);
+        let substrate = !chain.closed && flat(&beyond_a) && flat(&beyond_b);
         let mut base = if substrate {
             let all: Vec<Point> = beyond_a.iter().chain(beyond_b.iter()).copied().collect();
             fit_line(&all, raw.dir).map(|f| f.line).unwrap_or(raw)
         } else {
-            raw
+            // the mirror plane: the line across which the image matches the drop
+            let drop: Vec<Point> = e[d0..d1].iter().filter(|x| !x.crowded).map(|x| x.p).collect();
+            let mirror: Vec<Point> = beyond_a.iter().rev().chain(beyond_b.iter()).copied().collect();
+            mirror_plane(&drop, &mirror, raw)
         };
-        let (mut ca, mut cb) = (e[ka].p, e[kb].p);
-        for _ in 0..3 {
-            let a1 = extrapolate_to_line(drop_a, &base, false).unwrap_or(ca);
-            let b1 = extrapolate_to_line(drop_b, &base, true).unwrap_or(cb);
-            if substrate {
-                ca = a1;
-                cb = b1;
-            } else {
-                // mirror: the drop's and the image's branches meet on the baseline
-                let a2 = extrapolate_to_line(out_a, &base, true).unwrap_or(a1);
-                let b2 = extrapolate_to_line(out_b, &base, false).unwrap_or(b1);
-                ca = a1.add(a2).scale(0.5);
-                cb = b1.add(b2).scale(0.5);
-                base = Line { point: ca, dir: cb.sub(ca).unit() };
-            }
+        if base.dir.x < 0.0 {
+            base.dir = base.dir.scale(-1.0);
         }
+        let ca = extrapolate_to_line(drop_a, &base, false).unwrap_or(e[ka].p);
+        let cb = extrapolate_to_line(drop_b, &base, true).unwrap_or(e[kb].p);
         if base.dir.x < 0.0 {
             base.dir = base.dir.scale(-1.0);
         }
@@ -439,19 +456,17 @@ impl Ctx<'_> {
         let down = Point::new(-base.dir.y, base.dir.x); // base.dir turned +90 in image axes: (1,0)->(0,1)
         let mid = cl.add(cr).scale(0.5);
         let pre = Axis { origin: mid, down };
-        let d0 = index_at(e, sa + ex);
-        let d1 = index_at(e, sb - ex);
         if d1 <= d0 + self.s.min_drop_points {
             return Err(self.too_few(d1.saturating_sub(d0)));
         }
         let apex = apex_along(&e[d0..d1], &pre, -1.0).ok_or_else(|| self.too_few(d1 - d0))?;
         let axis = Axis { origin: apex, down };
-        let below = |p: Point| base.offset(p) < 0.0; // the dir.perp side is up
-        let _ = below;
         let mut points = Vec::with_capacity(e.len());
         let mut near = 0;
         for (k, x) in e.iter().enumerate() {
-            let b = if k >= d0 && k < d1 {
+            let b = if x.crowded {
+                None
+            } else if k >= d0 && k < d1 {
                 Some(side_of(&axis, x.p))
             } else if (x.s - sa).abs() < ex || (x.s - sb).abs() < ex {
                 None
@@ -529,7 +544,7 @@ impl Ctx<'_> {
             });
         };
         let ex = self.s.corner_exclusion_px;
-        let span = 12.0;
+        let span = 24.0;
         let (sa, sb) = (e[ka].s, e[kb].s);
         let raw = Line { point: e[ka].p, dir: e[kb].p.sub(e[ka].p).unit() };
         let drop_a = &e[index_at(e, sa + ex)..index_at(e, sa + ex + span)];
@@ -572,6 +587,8 @@ impl Ctx<'_> {
             for (k, x) in c.edges.iter().enumerate() {
                 let b = if ch_i != ci {
                     Some(Branch::Membrane)
+                } else if x.crowded && k >= d0 && k < d1 {
+                    None
                 } else if k >= d0 && k < d1 {
                     Some(side_of(&axis, x.p))
                 } else if (x.s - sa).abs() < ex || (x.s - sb).abs() < ex {
@@ -648,6 +665,38 @@ impl Ctx<'_> {
             wall_length_px: [wall_len(&fwd[..na]), wall_len(&rev[..nb])],
         })
     }
+}
+
+/// The first (or, `from_end`, the last) `span` px of uncrowded points of `e`.
+fn clean_run(e: &[Edge], span: f64, from_end: bool) -> Vec<Edge> {
+    let it: Box<dyn Iterator<Item = &Edge>> = if from_end { Box::new(e.iter().rev()) } else { Box::new(e.iter()) };
+    let mut out: Vec<Edge> = Vec::new();
+    for x in it.filter(|x| !x.crowded) {
+        if let Some(f) = out.first() {
+            if (x.s - f.s).abs() > span {
+                break;
+            }
+        }
+        out.push(*x);
+    }
+    if from_end {
+        out.reverse();
+    }
+    out
+}
+
+/// The closed chain `e` started at its lowest point, arclength recomputed.
+fn rotate_to_lowest(e: &[Edge]) -> Vec<Edge> {
+    let k0 = (0..e.len()).max_by(|&a, &b| e[a].p.y.total_cmp(&e[b].p.y)).unwrap_or(0);
+    let mut out: Vec<Edge> = e[k0..].iter().chain(e[..k0].iter()).copied().collect();
+    let mut s = 0.0;
+    for k in 0..out.len() {
+        if k > 0 {
+            s += out[k].p.sub(out[k - 1].p).norm();
+        }
+        out[k].s = s;
+    }
+    out
 }
 
 /// How many indices before (wall end, `before`) or after the boundary `at`
@@ -790,4 +839,72 @@ fn translate(o: &mut Outline, d: Point) {
         mv(&mut b.contact_left);
         mv(&mut b.contact_right);
     }
+}
+
+/// The mirror plane: the line across which the reflected `mirror` points
+/// fall on the polyline `drop` (least squares, Gauss–Newton in the line's
+/// offset and angle from `init`; points more than 3 px off after the first
+/// round are left out: a reflection is often dimmer or partly hidden).
+fn mirror_plane(drop: &[Point], mirror: &[Point], init: Line) -> Line {
+    if drop.len() < 8 || mirror.len() < 8 {
+        return init;
+    }
+    let reflect = |l: &Line, p: Point| {
+        let n = l.dir.perp();
+        p.sub(n.scale(2.0 * l.offset(p)))
+    };
+    let dist = |p: Point| -> f64 {
+        let mut best = f64::INFINITY;
+        for w in drop.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let v = b.sub(a);
+            let t = (p.sub(a).dot(v) / v.dot(v).max(1e-12)).clamp(0.0, 1.0);
+            best = best.min(p.sub(a.add(v.scale(t))).norm());
+        }
+        best
+    };
+    let line_of = |q: [f64; 2]| {
+        let dir = Point::new(q[1].cos(), q[1].sin());
+        Line { point: init.point.add(init.dir.perp().scale(q[0])), dir }
+    };
+    let mut q = [0.0, init.dir.y.atan2(init.dir.x)];
+    let mut cut = f64::INFINITY;
+    for round in 0..12 {
+        let l = line_of(q);
+        let r0: Vec<f64> = mirror.iter().map(|&p| dist(reflect(&l, p))).collect();
+        let use_: Vec<bool> = r0.iter().map(|&r| r < cut).collect();
+        let h = [1e-3, 1e-5];
+        let mut jac = [[0.0; 2]; 2];
+        let mut g = [0.0; 2];
+        let mut cols = Vec::new();
+        for (a, ha) in h.iter().enumerate() {
+            let mut qa = q;
+            qa[a] += ha;
+            let la = line_of(qa);
+            cols.push(mirror.iter().map(|&p| (dist(reflect(&la, p)) - dist(reflect(&l, p))) / ha).collect::<Vec<f64>>());
+        }
+        for k in 0..mirror.len() {
+            if !use_[k] {
+                continue;
+            }
+            for a in 0..2 {
+                g[a] += cols[a][k] * r0[k];
+                for b in 0..2 {
+                    jac[a][b] += cols[a][k] * cols[b][k];
+                }
+            }
+        }
+        let mut m = [jac[0][0] * (1.0 + 1e-6), jac[0][1], jac[1][0], jac[1][1] * (1.0 + 1e-6)];
+        let mut rhs = [-g[0], -g[1]];
+        let Some(dq) = crate::geometry::solve(&mut m, &mut rhs, 2) else { break };
+        q[0] += dq[0].clamp(-3.0, 3.0);
+        q[1] += dq[1].clamp(-0.02, 0.02);
+        if round == 0 {
+            cut = 3.0;
+        }
+        if dq[0].abs() < 1e-5 && dq[1].abs() < 1e-7 && round > 1 {
+            break;
+        }
+    }
+    line_of(q)
 }

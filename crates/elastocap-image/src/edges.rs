@@ -26,6 +26,9 @@ pub struct Edge {
     pub error: f64,
     /// Arclength along the chain from its first point, px.
     pub s: f64,
+    /// Another part of the outline lies within reach of this point's fit
+    /// window (near a corner, a wedge or a neck): its position may be biased.
+    pub crowded: bool,
 }
 
 /// A chain of refined edge points in boundary order.
@@ -100,6 +103,8 @@ pub fn find_edges(frame: &Frame, step: &StepSettings, min_contrast: f64) -> Resu
         }
     }
     out.sort_by(|a, b| b.edges.len().cmp(&a.edges.len()));
+    let reach = step.half_along.hypot(step.half_across) + 2.0 * median_of(&blurs);
+    mark_crowded(&mut out, reach);
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
         v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
@@ -156,7 +161,7 @@ fn refine_chain(
     let mut edges: Vec<Edge> = Vec::with_capacity(cur.len());
     for (p, n, kappa, blur, error) in cur.iter().flatten().copied() {
         let s = edges.last().map_or(0.0, |e: &Edge| e.s + e.p.sub(p).norm());
-        edges.push(Edge { p, n, curvature: kappa, blur, error, s });
+        edges.push(Edge { p, n, curvature: kappa, blur, error, s, crowded: false });
     }
     let rejected = pts.len() - edges.len();
     (
@@ -189,4 +194,61 @@ pub(crate) fn local_frame(p: &[Point], k: usize, closed: bool, a: usize, b: usiz
     let q = l.add(r).scale(0.5).sub(p[k]);
     let kappa = if half > 0.5 { -2.0 * q.dot(normal) / (half * half + q.dot(q)) } else { 0.0 };
     (normal, kappa)
+}
+
+fn median_of(v: &[f64]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(1.0)
+}
+
+/// Flag the points that have another part of the outline (another chain, or
+/// a part of the same chain much farther along it than across) within `reach` px.
+fn mark_crowded(chains: &mut [EdgeChain], reach: f64) {
+    use std::collections::HashMap;
+    let cell = reach.max(1.0);
+    let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<(usize, usize)>> = HashMap::new();
+    for (c, ch) in chains.iter().enumerate() {
+        for (k, e) in ch.edges.iter().enumerate() {
+            grid.entry(key(e.p)).or_default().push((c, k));
+        }
+    }
+    let mut flags: Vec<Vec<bool>> = chains.iter().map(|c| vec![false; c.edges.len()]).collect();
+    for (c, ch) in chains.iter().enumerate() {
+        let total = ch.edges.last().map_or(0.0, |e| e.s);
+        for (k, e) in ch.edges.iter().enumerate() {
+            let (gi, gj) = key(e.p);
+            'search: for di in -1..=1 {
+                for dj in -1..=1 {
+                    let Some(v) = grid.get(&(gi + di, gj + dj)) else { continue };
+                    for &(c2, k2) in v {
+                        let o = &chains[c2].edges[k2];
+                        if o.p.sub(e.p).norm() >= reach {
+                            continue;
+                        }
+                        let far = if c2 != c {
+                            true
+                        } else {
+                            let mut ds = (o.s - e.s).abs();
+                            if ch.closed {
+                                ds = ds.min(total - ds);
+                            }
+                            // topologically far, geometrically near: a fold of the outline
+                            ds > 1.25 * o.p.sub(e.p).norm() + 2.0
+                        };
+                        if far {
+                            flags[c][k] = true;
+                            break 'search;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    for (ch, f) in chains.iter_mut().zip(flags) {
+        for (e, f) in ch.edges.iter_mut().zip(f) {
+            e.crowded = f;
+        }
+    }
 }

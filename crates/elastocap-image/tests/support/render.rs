@@ -147,7 +147,7 @@ pub fn render_sessile(bond: f64, theta_deg: f64, place: Place, look: &Look, mirr
             layers.push((coverage(&m, look.width, look.height), t));
         }
     }
-    let values = shade(&layers, look, Some(place.to_px(0.0, 0.45 * zc * b)), 0.15 * b.min(xc));
+    let values = shade(&layers, look, Some(place.to_px(0.0, 0.5 * zc * b)), 0.12 * xc.min(zc * b));
     let frame = Frame::from_luma(name, look.width, look.height, values.clone()).unwrap();
     Rendered {
         frame,
