@@ -32,7 +32,7 @@ pub fn otsu(values: impl Iterator<Item = f32> + Clone) -> (f32, f32, f32) {
     let total: u64 = hist.iter().sum();
     let sum_all: f64 = sums.iter().sum();
     let (mut w0, mut s0) = (0u64, 0f64);
-    let (mut best, mut best_k) = (-1.0f64, 0usize);
+    let (mut best, mut best_k, mut last_k) = (-1.0f64, 0usize, 0usize);
     for k in 0..BINS - 1 {
         w0 += hist[k];
         s0 += sums[k];
@@ -43,11 +43,16 @@ pub fn otsu(values: impl Iterator<Item = f32> + Clone) -> (f32, f32, f32) {
         let m0 = s0 / w0 as f64;
         let m1 = (sum_all - s0) / w1 as f64;
         let between = w0 as f64 * w1 as f64 * (m1 - m0).powi(2);
-        if between > best {
+        if between > best * (1.0 + 1e-12) {
             best = between;
             best_k = k;
+            last_k = k;
+        } else if between >= best * (1.0 - 1e-12) {
+            last_k = k;
         }
     }
+    // a plateau of equal variance (empty bins between two modes): its middle
+    let best_k = (best_k + last_k) / 2;
     let t = lo + (best_k as f32 + 1.0) / scale;
     let (mut n0, mut a0, mut n1, mut a1) = (0u64, 0f64, 0u64, 0f64);
     for (k, (&h, &s)) in hist.iter().zip(sums.iter()).enumerate() {

@@ -309,6 +309,17 @@ impl Ctx<'_> {
         if d1 <= d0 + self.s.min_drop_points {
             return Err(self.too_few(d1.saturating_sub(d0)));
         }
+        // a needle with nothing hanging from it: the part between the walls is flat
+        {
+            let chord = Line { point: e[d0].p, dir: e[d1 - 1].p.sub(e[d0].p).unit() };
+            let bulge = e[d0..d1].iter().map(|x| chord.offset(x.p).abs()).fold(0.0, f64::max);
+            if bulge < 3.0 {
+                return Err(ImageError::NoDrop {
+                    image: self.name.to_string(),
+                    detail: format!("the needle's end bulges only {bulge:.1} px: a needle with no drop hanging from it"),
+                });
+            }
+        }
         // contact points: each wall line met by its side of the drop
         let span = 24.0;
         let ca = extrapolate_to_line(&e[d0..index_at(e, sa + ex + span)], &la, false).unwrap_or(e[na - 1].p);

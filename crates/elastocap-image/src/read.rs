@@ -150,9 +150,15 @@ pub fn decode_frame(
 fn convert(e: image::ImageError, name: &str, format: &str, limits: &ReadLimits) -> ImageError {
     use image::ImageError as E;
     match e {
-        E::Limits(l) => ImageError::TooLarge {
+        E::Limits(_) => ImageError::TooLarge {
             image: name.to_string(),
-            detail: format!("the declared size ({l})"),
+            detail: "the declared image size".to_string(),
+            limits: limits.describe(),
+        },
+        // decoders with a hard limit of their own (BMP: 65535 px a side)
+        E::Decoding(d) if d.to_string().to_lowercase().contains("too large") => ImageError::TooLarge {
+            image: name.to_string(),
+            detail: format!("the declared image size ({})", one_line(&d.to_string())),
             limits: limits.describe(),
         },
         E::Unsupported(u) => ImageError::Corrupt {

@@ -165,7 +165,7 @@ pub fn fit_step(
             for k in 0..4 {
                 q[k] += dp[k];
             }
-            q[3] = q[3].clamp(0.1, 2.0 * s.max_width);
+            q[3] = q[3].clamp(0.08, 2.0 * s.max_width);
             let fq = cost(&q);
             if fq < f {
                 let step = (q[2] - p[2]).abs();
@@ -186,19 +186,30 @@ pub fn fit_step(
     }
     let dof = (m - 4) as f64;
     let s2 = f / dof;
+    let (width, contrast) = (p[3], p[1]);
+    let rms = s2.sqrt();
+    if contrast < s.min_contrast || rms >= 0.2 * contrast {
+        return None;
+    }
+    if width < 0.25 {
+        // a step sharper than the pixel grid (a binarised or synthetic
+        // frame): the edge lies between two pixel centres, known to the
+        // grid's uniform error 1/sqrt(12) px
+        return (p[2].abs() <= s.max_offset).then(|| StepFit {
+            offset: p[2],
+            width,
+            low: p[0],
+            contrast,
+            offset_error: 12f64.sqrt().recip(),
+            rms,
+            n: m,
+        });
+    }
     // covariance of the offset: (J^T J)^-1 [2][2] s2
     let mut a = jtj;
     let mut e = [0.0, 0.0, 1.0, 0.0];
     let var = crate::geometry::solve(&mut a, &mut e, 4).map(|x| x[2] * s2)?;
-    let (width, contrast) = (p[3], p[1]);
-    let rms = s2.sqrt();
-    let ok = contrast >= s.min_contrast
-        && width > 0.2
-        && width <= s.max_width
-        && p[2].abs() <= s.max_offset
-        && rms < 0.2 * contrast
-        && var.is_finite()
-        && var >= 0.0;
+    let ok = width <= s.max_width && p[2].abs() <= s.max_offset && var.is_finite() && var >= 0.0;
     ok.then(|| StepFit {
         offset: p[2] + 0.5 * kappa * width * width,
         width,
