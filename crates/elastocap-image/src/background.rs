@@ -69,6 +69,17 @@ pub fn otsu(values: impl Iterator<Item = f32> + Clone) -> (f32, f32, f32) {
     (t, m0, m1)
 }
 
+/// Every second pixel of every second row: enough for a histogram.
+pub fn subsample(data: &[f32], w: usize) -> Vec<f32> {
+    let h = data.len() / w.max(1);
+    let mut out = Vec::with_capacity(data.len() / 4 + w);
+    for j in (0..h).step_by(2) {
+        let row = &data[j * w..(j + 1) * w];
+        out.extend((0..w).step_by(2).map(|i| row[i]));
+    }
+    out
+}
+
 /// The fitted background surface `c0 + c1 u + c2 v + c3 u^2 + c4 u v + c5 v^2`
 /// with `u = x / width - 1/2`, `v = y / height - 1/2`.
 #[derive(Clone, Debug, PartialEq)]
@@ -91,7 +102,7 @@ impl Background {
 /// Fit the background of a `w x h` frame and divide it out. Returns the
 /// flattened intensities (background ~ 1) and the surface.
 pub fn flatten(data: &[f32], w: usize, h: usize) -> (Vec<f32>, Background) {
-    let (t0, _, _) = otsu(data.iter().copied());
+    let (t0, _, _) = otsu(subsample(data, w).into_iter());
     let step = (w.min(h) / 64).clamp(2, 16);
     let gap = 3usize;
     let mut samples: Vec<(f64, f64, f64)> = Vec::new();

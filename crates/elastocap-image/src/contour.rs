@@ -37,10 +37,12 @@ pub struct Chain {
 pub fn chains(mask: &[u8], w: usize, h: usize, margin: f64) -> Vec<Chain> {
     let wp = w + 2;
     let hp = h + 2;
-    let inside = |i: usize, j: usize| -> bool {
-        // padded coordinates
-        i >= 1 && j >= 1 && i <= w && j <= h && mask[(j - 1) * w + (i - 1)] == 1
-    };
+    // the mask padded with one pixel of background all round
+    let mut pad = vec![0u8; wp * hp];
+    for j in 0..h {
+        pad[(j + 1) * wp + 1..(j + 1) * wp + 1 + w].copy_from_slice(&mask[j * w..(j + 1) * w]);
+    }
+    let inside = |i: usize, j: usize| -> bool { pad[j * wp + i] == 1 };
     // crack ids: 2p (p, p+1) horizontal neighbours, 2p+1 (p, p+wp) vertical
     let mut order: Vec<usize> = Vec::new();
     let mut adj: HashMap<usize, [usize; 2]> = HashMap::new();
@@ -58,8 +60,14 @@ pub fn chains(mask: &[u8], w: usize, h: usize, margin: f64) -> Vec<Chain> {
         }
     };
     for j in 0..hp - 1 {
-        // skip rows without any inside pixel in j or j+1
+        let (r0, r1) = (&pad[j * wp..(j + 1) * wp], &pad[(j + 1) * wp..(j + 2) * wp]);
+        if r0 == r1 && r0.windows(2).all(|p| p[0] == p[1]) {
+            continue;
+        }
         for i in 0..wp - 1 {
+            if r0[i] == r0[i + 1] && r1[i] == r1[i + 1] && r0[i] == r1[i] {
+                continue;
+            }
             let a = inside(i, j);
             let b = inside(i + 1, j);
             let c = inside(i + 1, j + 1);

@@ -3,12 +3,12 @@
 //! refine each crossing by the step fit along its normal, twice (the
 //! second time with the normal and curvature of the refined chain).
 
-use crate::background::{flatten, otsu, Background};
+use crate::background::{flatten, otsu, subsample, Background};
 use crate::contour::{chains, Chain};
 use crate::error::ImageError;
 use crate::frame::Frame;
 use crate::geometry::Point;
-use crate::refine::{fit_step, StepSettings};
+use crate::refine::{fit_step, StepFit, StepSettings};
 use crate::silhouette::{silhouette, Piece};
 
 /// One sub-pixel edge point.
@@ -73,7 +73,7 @@ pub struct EdgeMap {
 pub fn find_edges(frame: &Frame, step: &StepSettings, min_contrast: f64) -> Result<EdgeMap, ImageError> {
     let (w, h) = (frame.width(), frame.height());
     let (flat, background) = flatten(frame.data(), w, h);
-    let (t, m0, m1) = otsu(flat.iter().copied());
+    let (t, m0, m1) = otsu(subsample(&flat, w).into_iter());
     let contrast = if m1 > 0.0 { ((m1 - m0) / m1) as f64 } else { 0.0 };
     if !(contrast >= min_contrast) {
         return Err(ImageError::NoContrast {
@@ -136,11 +136,11 @@ fn refine_chain(
     let pts: Vec<Point> = ch.points.iter().map(|c| c.p).collect();
     let crack_n: Vec<Point> = ch.points.iter().map(|c| c.n).collect();
     // pass 1: normals and curvature of the pixel-level chain
-    let mut cur: Vec<Option<(Point, Point, f64, f64, f64)>> = (0..pts.len())
+    let cur: Vec<Option<(Point, Point, f64, StepFit)>> = (0..pts.len())
         .map(|k| {
             let (n, kappa) = local_frame(&pts, k, ch.closed, 3, 6);
             let n = if n.dot(crack_n[k]) > 0.0 { n } else { crack_n[k] };
-            fit_step(img, w, h, pts[k], n, kappa, step).map(|f| (pts[k].add(n.scale(f.offset)), n, kappa, f.width, f.offset_error))
+            fit_step(img, w, h, pts[k], n, kappa, step, None).map(|f| (pts[k].add(n.scale(f.offset)), n, kappa, f))
         })
         .collect();
     // pass 2: normals and curvature of the refined chain
@@ -151,13 +151,15 @@ fn refine_chain(
         let (n, kappa) = local_frame(&refined, m, ch.closed, 3, 6);
         let n0 = cur[k].expect("kept").1;
         let n = if n.dot(n0) > 0.5 { n } else { n0 };
-        next[k] = fit_step(img, w, h, refined[m], n, kappa, step).map(|f| {
+        let prev = cur[k].expect("kept").3;
+        let start = StepFit { offset: 0.0, ..prev };
+        next[k] = fit_step(img, w, h, refined[m], n, kappa, step, Some(&start)).map(|f| {
             blurs.push(f.width);
             noises.push(f.rms);
             (refined[m].add(n.scale(f.offset)), n, kappa, f.width, f.offset_error)
         });
     }
-    cur = next;
+    let cur = next;
     let mut edges: Vec<Edge> = Vec::with_capacity(cur.len());
     for (p, n, kappa, blur, error) in cur.iter().flatten().copied() {
         let s = edges.last().map_or(0.0, |e: &Edge| e.s + e.p.sub(p).norm());

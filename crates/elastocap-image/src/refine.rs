@@ -63,7 +63,8 @@ impl Default for StepSettings {
     }
 }
 
-/// Fit the step at `c` along `n` (unit, outward) with curvature `kappa`.
+/// Fit the step at `c` along `n` (unit, outward) with curvature `kappa`,
+/// from `start` (a nearby fit's levels, offset and blur) if given.
 /// None where the window does not look like one clean step (a corner, a
 /// second edge, the frame's border, too little contrast).
 pub fn fit_step(
@@ -74,6 +75,7 @@ pub fn fit_step(
     n: Point,
     kappa: f64,
     s: &StepSettings,
+    start: Option<&StepFit>,
 ) -> Option<StepFit> {
     let t = n.perp();
     let r = s.half_along.hypot(s.half_across);
@@ -124,64 +126,64 @@ pub fn fit_step(
     if b0 < s.min_contrast {
         return None;
     }
-    let mut p = [a0, b0, 0.0, 1.0];
-    let cost = |p: &[f64; 4]| -> f64 {
-        ds.iter()
-            .zip(vs)
-            .map(|(&d, &v)| {
-                let z = (d - p[2]) / p[3];
-                (v - p[0] - p[1] * phi(z)).powi(2)
-            })
-            .sum()
-    };
-    let mut f = cost(&p);
-    let mut lambda = 1e-3;
-    let mut jtj = [0.0f64; 16];
-    for _ in 0..30 {
-        jtj = [0.0; 16];
-        let mut jtr = [0.0f64; 4];
+    // the offset from the bright fraction of the window (uniform in d over +-half_across)
+    let bright = vs.iter().map(|&v| ((v - a0) / b0).clamp(0.0, 1.0)).sum::<f64>() / m as f64;
+    let s0 = (s.half_across * (1.0 - 2.0 * bright)).clamp(-1.5, 1.5);
+    let mut p = start.map_or([a0, b0, s0, 1.0], |g| [g.low, g.contrast, g.offset, g.width]);
+    // cost, J^T J and J^T r at p, in one pass
+    let eval = |p: &[f64; 4]| -> (f64, [f64; 16], [f64; 4]) {
+        let (mut f, mut jtj, mut jtr) = (0.0, [0.0f64; 16], [0.0f64; 4]);
+        let iw = 1.0 / p[3];
         for (&d, &v) in ds.iter().zip(vs) {
-            let z = (d - p[2]) / p[3];
-            let (cdf, pdf) = (phi(z), pdf(z));
+            let z = (d - p[2]) * iw;
+            let (cdf, pdf) = phi_pdf(z);
             let r = v - p[0] - p[1] * cdf;
-            let g = [1.0, cdf, -p[1] * pdf / p[3], -p[1] * pdf * z / p[3]];
+            f += r * r;
+            let gs = -p[1] * pdf * iw;
+            let g = [1.0, cdf, gs, gs * z];
             for a in 0..4 {
                 jtr[a] += g[a] * r;
-                for b in 0..4 {
+                for b in a..4 {
                     jtj[a * 4 + b] += g[a] * g[b];
                 }
             }
         }
-        let mut improved = false;
-        for _ in 0..8 {
+        for a in 0..4 {
+            for b in 0..a {
+                jtj[a * 4 + b] = jtj[b * 4 + a];
+            }
+        }
+        (f, jtj, jtr)
+    };
+    let (mut f, mut jtj, mut jtr) = eval(&p);
+    let mut lambda = 1e-3;
+    for _ in 0..40 {
+        let mut moved = None;
+        for _ in 0..10 {
             let mut a = jtj;
             for k in 0..4 {
                 a[k * 5] *= 1.0 + lambda;
                 a[k * 5] += 1e-12;
             }
             let mut b = jtr;
-            let Some(dp) = crate::geometry::solve(&mut a, &mut b, 4) else { return None };
+            let dp = crate::geometry::solve(&mut a, &mut b, 4)?;
             let mut q = p;
             for k in 0..4 {
                 q[k] += dp[k];
             }
             q[3] = q[3].clamp(0.08, 2.0 * s.max_width);
-            let fq = cost(&q);
-            if fq < f {
-                let step = (q[2] - p[2]).abs();
-                p = q;
-                f = fq;
-                lambda = (lambda * 0.3).max(1e-9);
-                improved = true;
-                if step < 1e-6 {
-                    break;
-                }
+            let (fq, jq, rq) = eval(&q);
+            if fq <= f {
+                moved = Some((q[2] - p[2]).abs().max((q[3] - p[3]).abs()));
+                (p, f, jtj, jtr) = (q, fq, jq, rq);
+                lambda = (lambda * 0.2).max(1e-9);
                 break;
             }
-            lambda *= 10.0;
+            lambda *= 8.0;
         }
-        if !improved || lambda > 1e6 {
-            break;
+        match moved {
+            Some(step) if step > 1e-4 => {}
+            _ => break,
         }
     }
     let dof = (m - 4) as f64;
@@ -221,13 +223,18 @@ pub fn fit_step(
     })
 }
 
+/// The standard normal distribution function and density at `z`, with one
+/// exponential (Abramowitz & Stegun 26.2.17, absolute error < 7.5e-8).
+fn phi_pdf(z: f64) -> (f64, f64) {
+    let pdf = (-0.5 * z * z).exp() * 0.398_942_280_401_432_7;
+    let t = 1.0 / (1.0 + 0.231_641_9 * z.abs());
+    let tail = pdf * t * (0.319_381_530 + t * (-0.356_563_782 + t * (1.781_477_937 + t * (-1.821_255_978 + t * 1.330_274_429))));
+    (if z >= 0.0 { 1.0 - tail } else { tail }, pdf)
+}
+
 /// The standard normal distribution function.
 pub fn phi(z: f64) -> f64 {
     0.5 * erfc(-z * std::f64::consts::FRAC_1_SQRT_2)
-}
-
-fn pdf(z: f64) -> f64 {
-    (-0.5 * z * z).exp() * 0.398_942_280_401_432_7
 }
 
 /// The complementary error function (Chebyshev fit, relative error < 1.2e-7).

@@ -35,57 +35,147 @@ const MIN_AREA: usize = 40;
 /// The silhouette of the pixels of `img` (flattened) below `threshold`.
 pub fn silhouette(img: &[f32], w: usize, h: usize, threshold: f32) -> Silhouette {
     let smooth = binomial3(img, w, h);
-    let dark: Vec<bool> = smooth.iter().map(|&v| v < threshold).collect();
-    // 4-connected dark pieces
-    let mut label = vec![u32::MAX; w * h];
-    let mut areas: Vec<usize> = Vec::new();
-    let mut stack = Vec::new();
-    for start in 0..w * h {
-        if !dark[start] || label[start] != u32::MAX {
-            continue;
-        }
-        let id = areas.len() as u32;
-        let mut area = 0;
-        label[start] = id;
-        stack.push(start);
-        while let Some(p) = stack.pop() {
-            area += 1;
-            let (i, j) = (p % w, p / w);
-            let mut visit = |q: usize| {
-                if dark[q] && label[q] == u32::MAX {
-                    label[q] = id;
-                    stack.push(q);
+    // runs of dark pixels, row by row
+    let mut dark = Runs::new(h);
+    for j in 0..h {
+        let row = &smooth[j * w..(j + 1) * w];
+        let mut i = 0;
+        while i < w {
+            if row[i] < threshold {
+                let s = i;
+                while i < w && row[i] < threshold {
+                    i += 1;
                 }
-            };
-            if i > 0 {
-                visit(p - 1);
-            }
-            if i + 1 < w {
-                visit(p + 1);
-            }
-            if j > 0 {
-                visit(p - w);
-            }
-            if j + 1 < h {
-                visit(p + w);
+                dark.push(j, s, i);
+            } else {
+                i += 1;
             }
         }
-        areas.push(area);
+        dark.end_row();
     }
-    let largest = areas.iter().copied().max().unwrap_or(0);
+    // 4-connected dark pieces; keep the large ones
+    let (dl, count) = dark.label(false);
+    let mut pieces: Vec<Piece> = (0..count).map(|_| Piece { area: 0, bbox: [usize::MAX, 0, usize::MAX, 0], touches: [false; 4] }).collect();
+    for (r, &l) in dark.runs.iter().zip(&dl) {
+        let p = &mut pieces[l as usize];
+        p.area += r.2 - r.1;
+        p.bbox = [p.bbox[0].min(r.1), p.bbox[1].max(r.2 - 1), p.bbox[2].min(r.0), p.bbox[3].max(r.0)];
+    }
+    let largest = pieces.iter().map(|p| p.area).max().unwrap_or(0);
     let min_area = MIN_AREA.max((MIN_FRACTION * largest as f64) as usize);
-    let keep: Vec<bool> = areas.iter().map(|&a| a >= min_area).collect();
-    let mut mask: Vec<u8> = label
-        .iter()
-        .map(|&l| (l != u32::MAX && keep[l as usize]) as u8)
-        .collect();
-    fill_holes(&mut mask, w, h);
-    let pieces = pieces(&mask, w, h);
-    Silhouette {
-        mask,
-        width: w,
-        height: h,
-        pieces,
+    let keep: Vec<bool> = pieces.iter().map(|p| p.area >= min_area).collect();
+    let mut mask = vec![0u8; w * h];
+    let mut kept = Runs::new(h);
+    for j in 0..h {
+        for (k, r) in dark.row(j) {
+            if keep[dl[k] as usize] {
+                kept.push(j, r.1, r.2);
+                mask[j * w + r.1..j * w + r.2].fill(1);
+            }
+        }
+        kept.end_row();
+    }
+    // holes: background pieces (8-connected) that do not reach the border
+    let mut back = Runs::new(h);
+    for j in 0..h {
+        let mut i = 0;
+        for (_, r) in kept.row(j) {
+            if r.1 > i {
+                back.push(j, i, r.1);
+            }
+            i = r.2;
+        }
+        if i < w {
+            back.push(j, i, w);
+        }
+        back.end_row();
+    }
+    let (bl, bcount) = back.label(true);
+    let mut outside = vec![false; bcount];
+    for (r, &l) in back.runs.iter().zip(&bl) {
+        if r.0 == 0 || r.0 == h - 1 || r.1 == 0 || r.2 == w {
+            outside[l as usize] = true;
+        }
+    }
+    for (r, &l) in back.runs.iter().zip(&bl) {
+        if !outside[l as usize] {
+            mask[r.0 * w + r.1..r.0 * w + r.2].fill(1);
+        }
+    }
+    let mut pieces: Vec<Piece> = pieces.into_iter().zip(&keep).filter(|(_, k)| **k).map(|(p, _)| p).collect();
+    for p in &mut pieces {
+        p.touches = [p.bbox[2] == 0, p.bbox[3] == h - 1, p.bbox[0] == 0, p.bbox[1] == w - 1];
+    }
+    pieces.sort_by(|a, b| b.area.cmp(&a.area).then(a.bbox.cmp(&b.bbox)));
+    Silhouette { mask, width: w, height: h, pieces }
+}
+
+/// Runs of pixels `(row, first column, end column)`, by row.
+struct Runs {
+    runs: Vec<(usize, usize, usize)>,
+    /// Index of each row's first run (and one past the last row's).
+    starts: Vec<usize>,
+}
+
+impl Runs {
+    fn new(h: usize) -> Runs {
+        let mut starts = Vec::with_capacity(h + 1);
+        starts.push(0);
+        Runs { runs: Vec::new(), starts }
+    }
+    fn push(&mut self, j: usize, a: usize, b: usize) {
+        self.runs.push((j, a, b));
+    }
+    fn end_row(&mut self) {
+        self.starts.push(self.runs.len());
+    }
+    fn row(&self, j: usize) -> impl Iterator<Item = (usize, &(usize, usize, usize))> {
+        (self.starts[j]..self.starts[j + 1]).map(move |k| (k, &self.runs[k]))
+    }
+    /// Label the runs' connected pieces (4- or, `eight`, 8-connected) by
+    /// union–find over overlapping runs of adjacent rows.
+    fn label(&self, eight: bool) -> (Vec<u32>, usize) {
+        let n = self.runs.len();
+        let mut parent: Vec<u32> = (0..n as u32).collect();
+        fn find(parent: &mut [u32], mut x: u32) -> u32 {
+            while parent[x as usize] != x {
+                let p = parent[x as usize];
+                parent[x as usize] = parent[p as usize];
+                x = p;
+            }
+            x
+        }
+        let grow = eight as usize;
+        for j in 1..self.starts.len() - 1 {
+            let (mut a, a_end) = (self.starts[j - 1], self.starts[j]);
+            for k in self.starts[j]..self.starts[j + 1] {
+                let r = self.runs[k];
+                // runs of the row above that overlap [r.1 - grow, r.2 + grow)
+                while a < a_end && self.runs[a].2 + grow <= r.1 {
+                    a += 1;
+                }
+                let mut b = a;
+                while b < a_end && self.runs[b].1 < r.2 + grow {
+                    let (x, y) = (find(&mut parent, k as u32), find(&mut parent, b as u32));
+                    if x != y {
+                        let (lo, hi) = if x < y { (x, y) } else { (y, x) };
+                        parent[hi as usize] = lo;
+                    }
+                    b += 1;
+                }
+            }
+        }
+        let mut lab = vec![u32::MAX; n];
+        let mut count = 0u32;
+        for k in 0..n {
+            let r = find(&mut parent, k as u32) as usize;
+            if lab[r] == u32::MAX {
+                lab[r] = count;
+                count += 1;
+            }
+            lab[k] = lab[r];
+        }
+        (lab, count as usize)
     }
 }
 
@@ -113,86 +203,3 @@ fn binomial3(img: &[f32], w: usize, h: usize) -> Vec<f32> {
     out
 }
 
-/// Set to 1 every background pixel not 8-connected to the frame's border.
-fn fill_holes(mask: &mut [u8], w: usize, h: usize) {
-    let mut outside = vec![false; w * h];
-    let mut stack = Vec::new();
-    for i in 0..w {
-        for j in [0, h - 1] {
-            stack.push(j * w + i);
-        }
-    }
-    for j in 0..h {
-        for i in [0, w - 1] {
-            stack.push(j * w + i);
-        }
-    }
-    while let Some(p) = stack.pop() {
-        if mask[p] == 1 || outside[p] {
-            continue;
-        }
-        outside[p] = true;
-        let (i, j) = ((p % w) as isize, (p / w) as isize);
-        for dj in -1..=1isize {
-            for di in -1..=1isize {
-                let (a, b) = (i + di, j + dj);
-                if a >= 0 && b >= 0 && (a as usize) < w && (b as usize) < h {
-                    let q = b as usize * w + a as usize;
-                    if mask[q] == 0 && !outside[q] {
-                        stack.push(q);
-                    }
-                }
-            }
-        }
-    }
-    for (m, o) in mask.iter_mut().zip(&outside) {
-        if !o {
-            *m = 1;
-        }
-    }
-}
-
-fn pieces(mask: &[u8], w: usize, h: usize) -> Vec<Piece> {
-    let mut seen = vec![false; w * h];
-    let mut out = Vec::new();
-    let mut stack = Vec::new();
-    for start in 0..w * h {
-        if mask[start] == 0 || seen[start] {
-            continue;
-        }
-        let mut p = Piece {
-            area: 0,
-            bbox: [usize::MAX, 0, usize::MAX, 0],
-            touches: [false; 4],
-        };
-        seen[start] = true;
-        stack.push(start);
-        while let Some(q) = stack.pop() {
-            let (i, j) = (q % w, q / w);
-            p.area += 1;
-            p.bbox = [p.bbox[0].min(i), p.bbox[1].max(i), p.bbox[2].min(j), p.bbox[3].max(j)];
-            let mut visit = |r: usize| {
-                if mask[r] == 1 && !seen[r] {
-                    seen[r] = true;
-                    stack.push(r);
-                }
-            };
-            if i > 0 {
-                visit(q - 1);
-            }
-            if i + 1 < w {
-                visit(q + 1);
-            }
-            if j > 0 {
-                visit(q - w);
-            }
-            if j + 1 < h {
-                visit(q + w);
-            }
-        }
-        p.touches = [p.bbox[2] == 0, p.bbox[3] == h - 1, p.bbox[0] == 0, p.bbox[1] == w - 1];
-        out.push(p);
-    }
-    out.sort_by(|a, b| b.area.cmp(&a.area));
-    out
-}
