@@ -27,10 +27,13 @@ pub(crate) fn turning(edges: &[Edge], k: usize, len: f64) -> f64 {
     u.cross(v).atan2(u.dot(v))
 }
 
-/// Indices of corners: local maxima of |turning| over `len` above
-/// `min_angle` (rad), at least `2 len` apart, in chain order.
+/// Indices of corners: local maxima of the corner strength above
+/// `min_angle` (rad), at least `2 len` apart, in chain order. The strength
+/// `2 turning(len) - turning(2 len)` is the kink: a smooth arc turns in
+/// proportion to the chord (strength 0, however curved), a corner by its
+/// angle at either scale.
 pub(crate) fn corners(edges: &[Edge], len: f64, min_angle: f64) -> Vec<usize> {
-    let turn: Vec<f64> = (0..edges.len()).map(|k| turning(edges, k, len)).collect();
+    let turn: Vec<f64> = (0..edges.len()).map(|k| 2.0 * turning(edges, k, len) - turning(edges, k, 2.0 * len)).collect();
     let mut cand: Vec<usize> = (0..edges.len()).filter(|&k| turn[k].abs() > min_angle).collect();
     cand.sort_by(|&a, &b| turn[b].abs().total_cmp(&turn[a].abs()));
     let mut kept: Vec<usize> = Vec::new();

@@ -236,6 +236,54 @@ impl Outline {
                 .collect(),
         )
     }
+    /// The drop's own axis of symmetry, from the midpoints of its left and
+    /// right branches at equal heights along [`Outline::axis`] (where both
+    /// branches are steeper than 30 degrees from the axis' normal): an
+    /// estimate of the direction of gravity that does not assume the needle
+    /// or the substrate is true. None with too few such heights.
+    pub fn symmetry_axis(&self) -> Option<Line> {
+        let side = |b: Branch| -> Vec<(f64, f64)> {
+            let mut v: Vec<(f64, f64)> = self.branch(b).map(|p| self.axis.to_axis_frame(p.point())).map(|(u, v)| (v, u)).collect();
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+            v
+        };
+        let (l, r) = (side(Branch::DropLeft), side(Branch::DropRight));
+        if l.len() < 10 || r.len() < 10 {
+            return None;
+        }
+        let interp = |s: &[(f64, f64)], v: f64| -> Option<(f64, f64)> {
+            let k = s.partition_point(|p| p.0 < v);
+            if k == 0 || k >= s.len() {
+                return None;
+            }
+            let (a, b) = (s[k - 1], s[k]);
+            let dv = b.0 - a.0;
+            if dv <= 1e-9 || dv > 3.0 {
+                return None;
+            }
+            let t = (v - a.0) / dv;
+            Some((a.1 + t * (b.1 - a.1), (b.1 - a.1) / dv))
+        };
+        let (mut vs, mut us) = (Vec::new(), Vec::new());
+        for &(v, _) in &l {
+            if let (Some((ul, sl)), Some((ur, sr))) = (interp(&l, v), interp(&r, v)) {
+                if sl.abs() < 1.7 && sr.abs() < 1.7 {
+                    vs.push(v);
+                    us.push(0.5 * (ul + ur));
+                }
+            }
+        }
+        if vs.len() < 10 {
+            return None;
+        }
+        let line = crate::geometry::fit_poly(&vs, &us, 1)?;
+        let slope = line.slope(0.0);
+        let origin = self.axis.from_axis_frame(line.eval(0.0), 0.0);
+        let right = Point::new(self.axis.down.y, -self.axis.down.x);
+        let dir = self.axis.down.add(right.scale(slope)).unit();
+        Some(Line { point: origin, dir })
+    }
+
     /// The drop's apex radius of curvature estimated from the points near the apex, px
     /// (a starting value for a fit).
     pub fn apex_radius_px(&self) -> Option<f64> {

@@ -74,6 +74,11 @@ fn pendant_real_noise_tilt_spot_uneven_light() {
             assert!(o.branch(b).count() > 30, "{b:?}");
         }
         assert!(o.points.iter().all(|p| !matches!(p.branch, Branch::Mirror | Branch::Substrate | Branch::Membrane)));
+        // the drop's own symmetry axis: the same tilt without the needle
+        let sym = o.symmetry_axis().unwrap();
+        let sym_tilt = sym.dir.x.atan2(sym.dir.y).to_degrees();
+        eprintln!("  symmetry-axis tilt {sym_tilt:.4} deg");
+        assert!((sym_tilt - tilt).abs() < 0.1, "symmetry tilt {sym_tilt} vs {tilt}");
         // the apex-radius starting value
         let b0 = o.apex_radius_px().unwrap();
         assert!((b0 / 150.0 - 1.0).abs() < 0.05, "apex radius {b0}");
