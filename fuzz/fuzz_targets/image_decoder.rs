@@ -8,12 +8,21 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     // limits small enough for the fuzzer's memory cap
-    let limits = ReadLimits { max_width: 2048, max_height: 2048, max_pixels: 1 << 22, max_alloc_bytes: 64 << 20, max_file_bytes: 1 << 24 };
+    let limits = ReadLimits {
+        max_width: 2048,
+        max_height: 2048,
+        max_pixels: 1 << 22,
+        max_alloc_bytes: 64 << 20,
+        max_file_bytes: 1 << 24,
+    };
     let frame = match decode_frame("fuzz.img", data, &limits) {
         Ok(f) => f,
         Err(e) => {
             let msg = e.to_string();
-            assert!(msg.starts_with("fuzz.img: ") && !msg.contains('\n'), "{msg:?}");
+            assert!(
+                msg.starts_with("fuzz.img: ") && !msg.contains('\n'),
+                "{msg:?}"
+            );
             return;
         }
     };
@@ -21,10 +30,16 @@ fuzz_target!(|data: &[u8]| {
     match find_outline(&frame, &OutlineSettings::default()) {
         Err(e) => {
             let msg = e.to_string();
-            assert!(msg.starts_with("fuzz.img: ") && !msg.contains('\n'), "{msg:?}");
+            assert!(
+                msg.starts_with("fuzz.img: ") && !msg.contains('\n'),
+                "{msg:?}"
+            );
         }
         Ok(o) => {
-            assert!(o.points.iter().all(|p| p.x.is_finite() && p.y.is_finite() && p.sigma.is_finite()));
+            assert!(o
+                .points
+                .iter()
+                .all(|p| p.x.is_finite() && p.y.is_finite() && p.sigma.is_finite()));
             assert!(o.apex.x.is_finite() && o.apex.y.is_finite() && o.tilt_deg.is_finite());
         }
     }

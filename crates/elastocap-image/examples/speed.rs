@@ -14,7 +14,11 @@ use elastocap_image::{decode_frame, find_outline, OutlineSettings, ReadLimits};
 fn cpu_now(wall: Instant) -> f64 {
     std::fs::read_to_string("/proc/thread-self/schedstat")
         .ok()
-        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse::<f64>().ok()))
+        .and_then(|s| {
+            s.split_whitespace()
+                .next()
+                .and_then(|v| v.parse::<f64>().ok())
+        })
         .map_or_else(|| wall.elapsed().as_secs_f64(), |ns| ns * 1e-9)
 }
 use support::render::{render_pendant, Look, Place};
@@ -22,14 +26,30 @@ use support::render::{render_pendant, Look, Place};
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let frames: Vec<(String, Vec<u8>)> = if args.is_empty() {
-        let r = render_pendant(0.3, 0.55, Place { apex: (640.3, 900.6), b_px: 260.0, tilt_deg: 0.8 }, &Look::real(1280, 1024, 1.5, 3), "synthetic");
-        let v8: Vec<u8> = r.values.iter().map(|&v| (v * 255.0).round() as u8).collect();
+        let r = render_pendant(
+            0.3,
+            0.55,
+            Place {
+                apex: (640.3, 900.6),
+                b_px: 260.0,
+                tilt_deg: 0.8,
+            },
+            &Look::real(1280, 1024, 1.5, 3),
+            "synthetic",
+        );
+        let v8: Vec<u8> = r
+            .values
+            .iter()
+            .map(|&v| (v * 255.0).round() as u8)
+            .collect();
         let img = image::GrayImage::from_raw(1280, 1024, v8).unwrap();
         let mut out = std::io::Cursor::new(Vec::new());
         img.write_to(&mut out, image::ImageFormat::Png).unwrap();
         vec![("synthetic 1280x1024.png".into(), out.into_inner())]
     } else {
-        args.iter().map(|a| (a.clone(), std::fs::read(a).expect("readable frame"))).collect()
+        args.iter()
+            .map(|a| (a.clone(), std::fs::read(a).expect("readable frame")))
+            .collect()
     };
     let limits = ReadLimits::default();
     let settings = OutlineSettings::default();

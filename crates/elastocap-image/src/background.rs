@@ -112,8 +112,17 @@ pub fn flatten(data: &[f32], w: usize, h: usize) -> (Vec<f32>, Background) {
         let mut i = gap;
         while i + gap < w {
             let v = at(i, j);
-            if v > t0 && at(i - gap, j) > t0 && at(i + gap, j) > t0 && at(i, j - gap) > t0 && at(i, j + gap) > t0 {
-                samples.push((i as f64 / w as f64 - 0.5, j as f64 / h as f64 - 0.5, v as f64));
+            if v > t0
+                && at(i - gap, j) > t0
+                && at(i + gap, j) > t0
+                && at(i, j - gap) > t0
+                && at(i, j + gap) > t0
+            {
+                samples.push((
+                    i as f64 / w as f64 - 0.5,
+                    j as f64 / h as f64 - 0.5,
+                    v as f64,
+                ));
             }
             i += step;
         }
@@ -144,9 +153,15 @@ pub fn flatten(data: &[f32], w: usize, h: usize) -> (Vec<f32>, Background) {
                     }
                 }
             }
-            let Some(c) = crate::geometry::solve(&mut a, &mut b, 6) else { break };
+            let Some(c) = crate::geometry::solve(&mut a, &mut b, 6) else {
+                break;
+            };
             coef.copy_from_slice(&c);
-            let bg = Background { coefficients: coef, samples: 0, variation: 0.0 };
+            let bg = Background {
+                coefficients: coef,
+                samples: 0,
+                variation: 0.0,
+            };
             let mut res: Vec<f64> = samples.iter().map(|s| s.2 - bg.eval(s.0, s.1)).collect();
             let mut abs: Vec<f64> = res.iter().map(|r| r.abs()).collect();
             abs.sort_by(f64::total_cmp);
@@ -161,15 +176,33 @@ pub fn flatten(data: &[f32], w: usize, h: usize) -> (Vec<f32>, Background) {
             }
         }
     }
-    let mut bg = Background { coefficients: coef, samples: used, variation: 0.0 };
+    let mut bg = Background {
+        coefficients: coef,
+        samples: used,
+        variation: 0.0,
+    };
     // the surface must stay positive over the frame; else a constant
-    let corners = [(-0.5, -0.5), (0.5, -0.5), (-0.5, 0.5), (0.5, 0.5), (0.0, 0.0)];
+    let corners = [
+        (-0.5, -0.5),
+        (0.5, -0.5),
+        (-0.5, 0.5),
+        (0.5, 0.5),
+        (0.0, 0.0),
+    ];
     let vals: Vec<f64> = corners.iter().map(|&(u, v)| bg.eval(u, v)).collect();
-    let (mn, mx) = vals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let (mn, mx) = vals
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     if !(mn > 0.2 * mx) {
         bg.coefficients = [level(&samples).max(1e-6), 0.0, 0.0, 0.0, 0.0, 0.0];
     }
-    bg.variation = if mx > 0.0 && mn > 0.2 * mx { (mx - mn) / mx } else { 0.0 };
+    bg.variation = if mx > 0.0 && mn > 0.2 * mx {
+        (mx - mn) / mx
+    } else {
+        0.0
+    };
     let mut out = vec![0f32; w * h];
     for j in 0..h {
         let v = j as f64 / h as f64 - 0.5;

@@ -9,6 +9,7 @@
 //! the object, not an edge: they split a loop into open chains.
 
 use std::collections::HashMap;
+use std::ops::Sub;
 
 use crate::geometry::Point;
 
@@ -102,7 +103,11 @@ pub fn chains(mask: &[u8], w: usize, h: usize, margin: f64) -> Vec<Chain> {
     let crossing = |id: usize| -> (Crossing, bool) {
         let p = id / 2;
         let (i, j) = (p % wp, p / wp);
-        let (i2, j2) = if id % 2 == 0 { (i + 1, j) } else { (i, j + 1) };
+        let (i2, j2) = if id.is_multiple_of(2) {
+            (i + 1, j)
+        } else {
+            (i, j + 1)
+        };
         let pad = |i: usize, j: usize| i == 0 || j == 0 || i > w || j > h;
         let border = pad(i, j) || pad(i2, j2);
         let first_in = inside(i, j);
@@ -132,12 +137,15 @@ pub fn chains(mask: &[u8], w: usize, h: usize, margin: f64) -> Vec<Chain> {
         }
         orient(&mut ring);
         let near = |p: Point| {
-            p.x < margin || p.y < margin || p.x > w as f64 - 1.0 - margin || p.y > h as f64 - 1.0 - margin
+            p.x < margin
+                || p.y < margin
+                || p.x > w as f64 - 1.0 - margin
+                || p.y > h as f64 - 1.0 - margin
         };
         let cut: Vec<bool> = ring.iter().map(|(c, b)| *b || near(c.p)).collect();
         split(&ring, &cut, &mut out);
     }
-    out.sort_by(|a, b| b.points.len().cmp(&a.points.len()));
+    out.sort_by_key(|c| std::cmp::Reverse(c.points.len()));
     out
 }
 
@@ -182,7 +190,10 @@ fn split(ring: &[(Crossing, bool)], cut: &[bool], out: &mut Vec<Chain>) {
                 }
             }
             if !cur.is_empty() {
-                out.push(Chain { points: cur, closed: false });
+                out.push(Chain {
+                    points: cur,
+                    closed: false,
+                });
             }
         }
     }

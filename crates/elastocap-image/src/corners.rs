@@ -2,6 +2,7 @@
 //! its mirror image or the membrane) and the extrapolation of a branch up
 //! to a line: a corner's sub-pixel position comes from the smooth parts on
 //! either side of it, never from the blurred corner itself.
+use std::ops::Sub;
 
 use crate::edges::Edge;
 use crate::geometry::{fit_poly, Line, Point};
@@ -33,12 +34,19 @@ pub(crate) fn turning(edges: &[Edge], k: usize, len: f64) -> f64 {
 /// proportion to the chord (strength 0, however curved), a corner by its
 /// angle at either scale.
 pub(crate) fn corners(edges: &[Edge], len: f64, min_angle: f64) -> Vec<usize> {
-    let turn: Vec<f64> = (0..edges.len()).map(|k| 2.0 * turning(edges, k, len) - turning(edges, k, 2.0 * len)).collect();
-    let mut cand: Vec<usize> = (0..edges.len()).filter(|&k| turn[k].abs() > min_angle).collect();
+    let turn: Vec<f64> = (0..edges.len())
+        .map(|k| 2.0 * turning(edges, k, len) - turning(edges, k, 2.0 * len))
+        .collect();
+    let mut cand: Vec<usize> = (0..edges.len())
+        .filter(|&k| turn[k].abs() > min_angle)
+        .collect();
     cand.sort_by(|&a, &b| turn[b].abs().total_cmp(&turn[a].abs()));
     let mut kept: Vec<usize> = Vec::new();
     for k in cand {
-        if kept.iter().all(|&j| (edges[j].s - edges[k].s).abs() > 2.0 * len) {
+        if kept
+            .iter()
+            .all(|&j| (edges[j].s - edges[k].s).abs() > 2.0 * len)
+        {
             kept.push(k);
         }
     }
@@ -74,6 +82,11 @@ pub(crate) fn extrapolate_to_line(edges: &[Edge], line: &Line, from_end: bool) -
         }
     }
     let span = s[s.len() - 1] - s[0];
-    let reach = if from_end { t - s[s.len() - 1] } else { s[0] - t };
-    (reach > -0.5 * span && reach < 3.0 * span.max(4.0) && line.offset(at(t)).abs() < 1e-6).then(|| at(t))
+    let reach = if from_end {
+        t - s[s.len() - 1]
+    } else {
+        s[0] - t
+    };
+    (reach > -0.5 * span && reach < 3.0 * span.max(4.0) && line.offset(at(t)).abs() < 1e-6)
+        .then(|| at(t))
 }

@@ -1,6 +1,7 @@
 //! Finding the outline: the settings, the choice of what the frame shows,
 //! and the assembly of the typed [`Outline`].
 
+use std::ops::{Add, Sub};
 use std::path::Path;
 
 use crate::corners::{corners, extrapolate_to_line, index_at};
@@ -8,7 +9,9 @@ use crate::edges::{find_edges, Edge, EdgeChain, EdgeMap};
 use crate::error::ImageError;
 use crate::frame::Frame;
 use crate::geometry::{fit_line, fit_poly, Line, Point};
-use crate::outline::{Axis, Baseline, Branch, DropKind, EdgePoint, EdgeStats, Needle, Outline, Scale, ScaleSource};
+use crate::outline::{
+    Axis, Baseline, Branch, DropKind, EdgePoint, EdgeStats, Needle, Outline, Scale, ScaleSource,
+};
 use crate::read::{read_frame, ReadLimits};
 use crate::refine::StepSettings;
 use crate::roi::Roi;
@@ -86,7 +89,11 @@ impl OutlineSettings {
         };
         if let Some(d) = self.needle_diameter_mm {
             if !(d > 0.0 && d < 1e3) {
-                return Err(bad("needle_diameter_mm", d, "a diameter in mm, 0 < d < 1000"));
+                return Err(bad(
+                    "needle_diameter_mm",
+                    d,
+                    "a diameter in mm, 0 < d < 1000",
+                ));
             }
         }
         if let Some(s) = self.px_per_mm {
@@ -94,7 +101,11 @@ impl OutlineSettings {
                 return Err(bad("px_per_mm", s, "a scale in px/mm, 0 < s < 1e7"));
             }
             if self.needle_diameter_mm.is_some() {
-                return Err(bad("px_per_mm", s, "give either px_per_mm or needle_diameter_mm, not both"));
+                return Err(bad(
+                    "px_per_mm",
+                    s,
+                    "give either px_per_mm or needle_diameter_mm, not both",
+                ));
             }
         }
         let checks: [(&'static str, f64, f64, f64); 8] = [
@@ -117,7 +128,11 @@ impl OutlineSettings {
 }
 
 /// Read `path` and find its outline.
-pub fn read_outline(path: impl AsRef<Path>, limits: &ReadLimits, settings: &OutlineSettings) -> Result<Outline, ImageError> {
+pub fn read_outline(
+    path: impl AsRef<Path>,
+    limits: &ReadLimits,
+    settings: &OutlineSettings,
+) -> Result<Outline, ImageError> {
     let frame = read_frame(path, limits)?;
     find_outline(&frame, settings)
 }
@@ -141,7 +156,11 @@ pub fn find_outline(frame: &Frame, settings: &OutlineSettings) -> Result<Outline
         Expect::Membrane => DropKind::Membrane,
         Expect::Auto => auto_kind(&map, &name)?,
     };
-    let ctx = Ctx { s: settings, name: &name, map: &map };
+    let ctx = Ctx {
+        s: settings,
+        name: &name,
+        map: &map,
+    };
     let mut out = match kind {
         DropKind::Pendant => ctx.pendant()?,
         DropKind::Sessile => ctx.sessile()?,
@@ -179,8 +198,19 @@ fn auto_kind(map: &EdgeMap, name: &str) -> Result<DropKind, ImageError> {
         (_, false, true, true) => DropKind::Membrane,
         (false, false, false, false) => DropKind::Sessile,
         _ => {
-            let side = if bottom { "bottom" } else if left { "left" } else if right { "right" } else { "top" };
-            return Err(ImageError::DropCut { image: name.to_string(), side });
+            let side = if bottom {
+                "bottom"
+            } else if left {
+                "left"
+            } else if right {
+                "right"
+            } else {
+                "top"
+            };
+            return Err(ImageError::DropCut {
+                image: name.to_string(),
+                side,
+            });
         }
     })
 }
@@ -215,7 +245,11 @@ impl Ctx<'_> {
     }
 
     fn stats(&self, points: &[EdgePoint], near_corners: usize) -> EdgeStats {
-        let mut sig: Vec<f64> = points.iter().filter(|p| p.branch.is_drop()).map(|p| p.sigma).collect();
+        let mut sig: Vec<f64> = points
+            .iter()
+            .filter(|p| p.branch.is_drop())
+            .map(|p| p.sigma)
+            .collect();
         sig.sort_by(f64::total_cmp);
         EdgeStats {
             threshold: self.map.threshold,
@@ -238,7 +272,11 @@ impl Ctx<'_> {
     }
 
     fn too_few(&self, found: usize) -> ImageError {
-        ImageError::TooFewEdgePoints { image: self.name.to_string(), found, min: self.s.min_drop_points }
+        ImageError::TooFewEdgePoints {
+            image: self.name.to_string(),
+            found,
+            min: self.s.min_drop_points,
+        }
     }
 
     /// A pendant drop: one chain enters and leaves at the top edge.
@@ -263,7 +301,10 @@ impl Ctx<'_> {
                     for e in [c.edges[0].p, c.edges[c.edges.len() - 1].p] {
                         if let Some(side) = edge_of(e, w, h, tol) {
                             if side != "top" {
-                                return ImageError::DropCut { image: self.name.to_string(), side };
+                                return ImageError::DropCut {
+                                    image: self.name.to_string(),
+                                    side,
+                                };
                             }
                         }
                     }
@@ -281,8 +322,10 @@ impl Ctx<'_> {
             image: self.name.to_string(),
             detail: format!("the {which} end of the outline shows no straight wall of >= 12 px"),
         };
-        let (na, fa) = grow_wall(&fwd, self.s.wall_tolerance_px, self.s.corner_exclusion_px).ok_or_else(|| no_wall("first"))?;
-        let (nb, fb) = grow_wall(&rev, self.s.wall_tolerance_px, self.s.corner_exclusion_px).ok_or_else(|| no_wall("last"))?;
+        let (na, fa) = grow_wall(&fwd, self.s.wall_tolerance_px, self.s.corner_exclusion_px)
+            .ok_or_else(|| no_wall("first"))?;
+        let (nb, fb) = grow_wall(&rev, self.s.wall_tolerance_px, self.s.corner_exclusion_px)
+            .ok_or_else(|| no_wall("last"))?;
         let ib = e.len() - nb; // first index of the second wall
         if na + 10 >= ib {
             return Err(ImageError::NoDrop {
@@ -291,8 +334,16 @@ impl Ctx<'_> {
             });
         }
         let (mut la, mut lb) = (fa.line, fb.line);
-        la.dir = if la.dir.dot(down) < 0.0 { la.dir.scale(-1.0) } else { la.dir };
-        lb.dir = if lb.dir.dot(down) < 0.0 { lb.dir.scale(-1.0) } else { lb.dir };
+        la.dir = if la.dir.dot(down) < 0.0 {
+            la.dir.scale(-1.0)
+        } else {
+            la.dir
+        };
+        lb.dir = if lb.dir.dot(down) < 0.0 {
+            lb.dir.scale(-1.0)
+        } else {
+            lb.dir
+        };
         let wall_angle = la.dir.cross(lb.dir).asin().to_degrees();
         if wall_angle.abs() > 1.5 {
             return Err(ImageError::NoNeedle {
@@ -311,8 +362,14 @@ impl Ctx<'_> {
         }
         // a needle with nothing hanging from it: the part between the walls is flat
         {
-            let chord = Line { point: e[d0].p, dir: e[d1 - 1].p.sub(e[d0].p).unit() };
-            let bulge = e[d0..d1].iter().map(|x| chord.offset(x.p).abs()).fold(0.0, f64::max);
+            let chord = Line {
+                point: e[d0].p,
+                dir: e[d1 - 1].p.sub(e[d0].p).unit(),
+            };
+            let bulge = e[d0..d1]
+                .iter()
+                .map(|x| chord.offset(x.p).abs())
+                .fold(0.0, f64::max);
             if bulge < 3.0 {
                 return Err(ImageError::NoDrop {
                     image: self.name.to_string(),
@@ -322,8 +379,10 @@ impl Ctx<'_> {
         }
         // contact points: each wall line met by its side of the drop
         let span = 24.0;
-        let ca = extrapolate_to_line(&e[d0..index_at(e, sa + ex + span)], &la, false).unwrap_or(e[na - 1].p);
-        let cb = extrapolate_to_line(&e[index_at(e, sb - ex - span)..d1], &lb, true).unwrap_or(e[ib].p);
+        let ca = extrapolate_to_line(&e[d0..index_at(e, sa + ex + span)], &la, false)
+            .unwrap_or(e[na - 1].p);
+        let cb =
+            extrapolate_to_line(&e[index_at(e, sb - ex - span)..d1], &lb, true).unwrap_or(e[ib].p);
         let dir = la.dir.add(lb.dir).unit();
         let mid = la.point.add(lb.point).scale(0.5);
         let axis_line = Line { point: mid, dir };
@@ -350,12 +409,26 @@ impl Ctx<'_> {
         };
         // the apex: the drop's extreme point along the axis
         let drop = &e[d0..d1];
-        let pre_axis = Axis { origin: tip, down: dir };
+        let pre_axis = Axis {
+            origin: tip,
+            down: dir,
+        };
         let apex = apex_along(drop, &pre_axis, 1.0).ok_or_else(|| self.too_few(drop.len()))?;
-        let axis = Axis { origin: apex, down: dir };
+        let axis = Axis {
+            origin: apex,
+            down: dir,
+        };
         let mut points = Vec::with_capacity(e.len());
-        let wall_a = if a_is_left { Branch::NeedleLeft } else { Branch::NeedleRight };
-        let wall_b = if a_is_left { Branch::NeedleRight } else { Branch::NeedleLeft };
+        let wall_a = if a_is_left {
+            Branch::NeedleLeft
+        } else {
+            Branch::NeedleRight
+        };
+        let wall_b = if a_is_left {
+            Branch::NeedleRight
+        } else {
+            Branch::NeedleLeft
+        };
         let mut near = 0;
         for (k, x) in e.iter().enumerate() {
             let branch = if k + ex_count(e, k, na, true, ex) < na {
@@ -399,10 +472,15 @@ impl Ctx<'_> {
                 && (edge_of(c.edges[0].p, w, h, tol) == Some("top")
                     || edge_of(c.edges[c.edges.len() - 1].p, w, h, tol) == Some("top"))
         };
-        let chain = self.map.chains.iter().find(|c| !touches_top(c)).ok_or_else(|| ImageError::NoDrop {
-            image: self.name.to_string(),
-            detail: "every outline reaches the top edge: no drop resting on a substrate".into(),
-        })?;
+        let chain = self
+            .map
+            .chains
+            .iter()
+            .find(|c| !touches_top(c))
+            .ok_or_else(|| ImageError::NoDrop {
+                image: self.name.to_string(),
+                detail: "every outline reaches the top edge: no drop resting on a substrate".into(),
+            })?;
         let rotated;
         let e = if chain.closed {
             // a closed outline (drop and mirror image): start at its lowest point
@@ -412,7 +490,9 @@ impl Ctx<'_> {
             &chain.edges
         };
         // the apex: topmost point (the image's up, refined after the baseline is known)
-        let top = (0..e.len()).min_by(|&a, &b| e[a].p.y.total_cmp(&e[b].p.y)).expect("non-empty");
+        let top = (0..e.len())
+            .min_by(|&a, &b| e[a].p.y.total_cmp(&e[b].p.y))
+            .expect("non-empty");
         let cs = corners(e, self.s.corner_window_px, self.s.corner_deg.to_radians());
         let before = cs.iter().copied().filter(|&k| k < top).max();
         let after = cs.iter().copied().filter(|&k| k > top).min();
@@ -423,8 +503,15 @@ impl Ctx<'_> {
                 // the mirror plane halfway between the apex and the image's apex
                 let low = e[0].p;
                 let dir = e[top].p.sub(low).perp().unit();
-                let l = Line { point: e[top].p.add(low).scale(0.5), dir };
-                let cross = |r: std::ops::Range<usize>| r.clone().find(|&k| k + 1 < e.len() && (l.offset(e[k].p) > 0.0) != (l.offset(e[k + 1].p) > 0.0));
+                let l = Line {
+                    point: e[top].p.add(low).scale(0.5),
+                    dir,
+                };
+                let cross = |r: std::ops::Range<usize>| {
+                    r.clone().find(|&k| {
+                        k + 1 < e.len() && (l.offset(e[k].p) > 0.0) != (l.offset(e[k + 1].p) > 0.0)
+                    })
+                };
                 match (cross(0..top), cross(top..e.len())) {
                     (Some(a), Some(b)) => (a, b),
                     _ => return Err(self.no_baseline()),
@@ -441,18 +528,43 @@ impl Ctx<'_> {
         let drop_b = clean_run(&e[d0..d1], span, true);
         let (drop_a, drop_b) = (&drop_a[..], &drop_b[..]);
         // substrate points: the chain beyond the corners, if straight and level with them
-        let raw = Line { point: e[ka].p, dir: e[kb].p.sub(e[ka].p).unit() };
-        let beyond_a: Vec<Point> = e[..index_at(e, sa - ex)].iter().filter(|x| !x.crowded).map(|x| x.p).collect();
-        let beyond_b: Vec<Point> = e[index_at(e, sb + ex)..].iter().filter(|x| !x.crowded).map(|x| x.p).collect();
-        let flat = |pts: &[Point]| pts.len() >= 8 && pts.iter().all(|p| raw.offset(*p).abs() < 2.0 + 0.02 * p.sub(raw.point).norm());
+        let raw = Line {
+            point: e[ka].p,
+            dir: e[kb].p.sub(e[ka].p).unit(),
+        };
+        let beyond_a: Vec<Point> = e[..index_at(e, sa - ex)]
+            .iter()
+            .filter(|x| !x.crowded)
+            .map(|x| x.p)
+            .collect();
+        let beyond_b: Vec<Point> = e[index_at(e, sb + ex)..]
+            .iter()
+            .filter(|x| !x.crowded)
+            .map(|x| x.p)
+            .collect();
+        let flat = |pts: &[Point]| {
+            pts.len() >= 8
+                && pts
+                    .iter()
+                    .all(|p| raw.offset(*p).abs() < 2.0 + 0.02 * p.sub(raw.point).norm())
+        };
         let substrate = !chain.closed && flat(&beyond_a) && flat(&beyond_b);
         let mut base = if substrate {
             let all: Vec<Point> = beyond_a.iter().chain(beyond_b.iter()).copied().collect();
             fit_line(&all, raw.dir).map(|f| f.line).unwrap_or(raw)
         } else {
             // the mirror plane: the line across which the image matches the drop
-            let drop: Vec<Point> = e[d0..d1].iter().filter(|x| !x.crowded).map(|x| x.p).collect();
-            let mirror: Vec<Point> = beyond_a.iter().rev().chain(beyond_b.iter()).copied().collect();
+            let drop: Vec<Point> = e[d0..d1]
+                .iter()
+                .filter(|x| !x.crowded)
+                .map(|x| x.p)
+                .collect();
+            let mirror: Vec<Point> = beyond_a
+                .iter()
+                .rev()
+                .chain(beyond_b.iter())
+                .copied()
+                .collect();
             mirror_plane(&drop, &mirror, raw)
         };
         if base.dir.x < 0.0 {
@@ -492,7 +604,13 @@ impl Ctx<'_> {
             }
         }
         let tilt = down.x.atan2(down.y).to_degrees();
-        let baseline = Baseline { line: base, contact_left: cl, contact_right: cr, mirror: !substrate, substrate };
+        let baseline = Baseline {
+            line: base,
+            contact_left: cl,
+            contact_right: cr,
+            mirror: !substrate,
+            substrate,
+        };
         let needle = self.dosing_needle(chain);
         Ok(Outline {
             image: self.name.to_string(),
@@ -524,21 +642,30 @@ impl Ctx<'_> {
                 !c.closed && {
                     let a = edge_of(c.edges[0].p, w, h, tol);
                     let b = edge_of(c.edges[c.edges.len() - 1].p, w, h, tol);
-                    matches!((a, b), (Some("left"), Some("right")) | (Some("right"), Some("left")))
+                    matches!(
+                        (a, b),
+                        (Some("left"), Some("right")) | (Some("right"), Some("left"))
+                    )
                 }
             })
             .collect();
         if spans.is_empty() {
             return Err(ImageError::NoBaseline {
                 image: self.name.to_string(),
-                detail: "no membrane silhouette spans the frame from the left to the right edge".into(),
+                detail: "no membrane silhouette spans the frame from the left to the right edge"
+                    .into(),
             });
         }
         // the bump: the largest departure from the line through the chain's ends
         let bump = |c: &EdgeChain| -> (f64, usize) {
             let e = &c.edges;
-            let l = Line { point: e[0].p, dir: e[e.len() - 1].p.sub(e[0].p).unit() };
-            (0..e.len()).map(|k| (l.offset(e[k].p).abs(), k)).fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
+            let l = Line {
+                point: e[0].p,
+                dir: e[e.len() - 1].p.sub(e[0].p).unit(),
+            };
+            (0..e.len())
+                .map(|k| (l.offset(e[k].p).abs(), k))
+                .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
         };
         let (ci, (_, top)) = spans
             .iter()
@@ -548,7 +675,10 @@ impl Ctx<'_> {
         let chain = spans[ci];
         let e = &chain.edges;
         let cs = corners(e, self.s.corner_window_px, self.s.corner_deg.to_radians());
-        let (Some(ka), Some(kb)) = (cs.iter().copied().filter(|&k| k < top).max(), cs.iter().copied().filter(|&k| k > top).min()) else {
+        let (Some(ka), Some(kb)) = (
+            cs.iter().copied().filter(|&k| k < top).max(),
+            cs.iter().copied().filter(|&k| k > top).min(),
+        ) else {
             return Err(ImageError::NoDrop {
                 image: self.name.to_string(),
                 detail: "the membrane's silhouette shows no drop (no pair of contact corners around a bump)".into(),
@@ -557,14 +687,19 @@ impl Ctx<'_> {
         let ex = self.s.corner_exclusion_px;
         let span = 24.0;
         let (sa, sb) = (e[ka].s, e[kb].s);
-        let raw = Line { point: e[ka].p, dir: e[kb].p.sub(e[ka].p).unit() };
+        let raw = Line {
+            point: e[ka].p,
+            dir: e[kb].p.sub(e[ka].p).unit(),
+        };
         let drop_a = &e[index_at(e, sa + ex)..index_at(e, sa + ex + span)];
         let drop_b = &e[index_at(e, sb - ex - span)..index_at(e, sb - ex)];
         let out_a = &e[index_at(e, (sa - ex - span).max(0.0))..index_at(e, sa - ex)];
         let out_b = &e[index_at(e, sb + ex)..index_at(e, sb + ex + span)];
         let meet = |d: &[Edge], o: &[Edge], d_end: bool, fallback: Point| -> Point {
             // intersect the two branches' tangent extensions
-            let fl = |x: &[Edge]| fit_line(&x.iter().map(|q| q.p).collect::<Vec<_>>(), raw.dir).map(|f| f.line);
+            let fl = |x: &[Edge]| {
+                fit_line(&x.iter().map(|q| q.p).collect::<Vec<_>>(), raw.dir).map(|f| f.line)
+            };
             match (fl(o), extrapolate_to_line(d, &fl(o).unwrap_or(raw), d_end)) {
                 (Some(_), Some(p)) => p,
                 _ => fallback,
@@ -573,7 +708,10 @@ impl Ctx<'_> {
         let ca = meet(drop_a, out_a, false, e[ka].p);
         let cb = meet(drop_b, out_b, true, e[kb].p);
         let (cl, cr) = if ca.x < cb.x { (ca, cb) } else { (cb, ca) };
-        let mut line = Line { point: cl, dir: cr.sub(cl).unit() };
+        let mut line = Line {
+            point: cl,
+            dir: cr.sub(cl).unit(),
+        };
         if line.dir.x < 0.0 {
             line.dir = line.dir.scale(-1.0);
         }
@@ -587,7 +725,8 @@ impl Ctx<'_> {
         if d1 <= d0 + self.s.min_drop_points {
             return Err(self.too_few(d1.saturating_sub(d0)));
         }
-        let apex = apex_along(&e[d0..d1], &Axis { origin: mid, down }, sign).ok_or_else(|| self.too_few(d1 - d0))?;
+        let apex = apex_along(&e[d0..d1], &Axis { origin: mid, down }, sign)
+            .ok_or_else(|| self.too_few(d1 - d0))?;
         if down.y < 0.0 {
             down = down.scale(-1.0);
         }
@@ -625,7 +764,13 @@ impl Ctx<'_> {
             tilt_deg: down.x.atan2(down.y).to_degrees(),
             apex,
             needle,
-            baseline: Some(Baseline { line, contact_left: cl, contact_right: cr, mirror: false, substrate: false }),
+            baseline: Some(Baseline {
+                line,
+                contact_left: cl,
+                contact_right: cr,
+                mirror: false,
+                substrate: false,
+            }),
             scale: None,
         })
     }
@@ -657,9 +802,16 @@ impl Ctx<'_> {
         if ang.abs() > 1.5 {
             return None;
         }
-        let (left, right) = if la.point.x < lb.point.x { (la, lb) } else { (lb, la) };
+        let (left, right) = if la.point.x < lb.point.x {
+            (la, lb)
+        } else {
+            (lb, la)
+        };
         let dir = la.dir.add(lb.dir).unit();
-        let axis = Line { point: la.point.add(lb.point).scale(0.5), dir };
+        let axis = Line {
+            point: la.point.add(lb.point).scale(0.5),
+            dir,
+        };
         let ea = fwd[na - 1];
         let eb = rev[nb - 1];
         let tip = axis.at(0.5 * (ea.sub(axis.point).dot(dir) + eb.sub(axis.point).dot(dir)));
@@ -680,7 +832,11 @@ impl Ctx<'_> {
 
 /// The first (or, `from_end`, the last) `span` px of uncrowded points of `e`.
 fn clean_run(e: &[Edge], span: f64, from_end: bool) -> Vec<Edge> {
-    let it: Box<dyn Iterator<Item = &Edge>> = if from_end { Box::new(e.iter().rev()) } else { Box::new(e.iter()) };
+    let it: Box<dyn Iterator<Item = &Edge>> = if from_end {
+        Box::new(e.iter().rev())
+    } else {
+        Box::new(e.iter())
+    };
     let mut out: Vec<Edge> = Vec::new();
     for x in it.filter(|x| !x.crowded) {
         if let Some(f) = out.first() {
@@ -698,7 +854,9 @@ fn clean_run(e: &[Edge], span: f64, from_end: bool) -> Vec<Edge> {
 
 /// The closed chain `e` started at its lowest point, arclength recomputed.
 fn rotate_to_lowest(e: &[Edge]) -> Vec<Edge> {
-    let k0 = (0..e.len()).max_by(|&a, &b| e[a].p.y.total_cmp(&e[b].p.y)).unwrap_or(0);
+    let k0 = (0..e.len())
+        .max_by(|&a, &b| e[a].p.y.total_cmp(&e[b].p.y))
+        .unwrap_or(0);
     let mut out: Vec<Edge> = e[k0..].iter().chain(e[..k0].iter()).copied().collect();
     let mut s = 0.0;
     for k in 0..out.len() {
@@ -724,7 +882,14 @@ fn ex_count(e: &[Edge], _k: usize, at: usize, before: bool, ex: f64) -> usize {
 }
 
 fn point(e: &Edge, branch: Branch) -> EdgePoint {
-    EdgePoint { x: e.p.x, y: e.p.y, nx: e.n.x, ny: e.n.y, sigma: e.error, branch }
+    EdgePoint {
+        x: e.p.x,
+        y: e.p.y,
+        nx: e.n.x,
+        ny: e.n.y,
+        sigma: e.error,
+        branch,
+    }
 }
 
 fn side_of(axis: &Axis, p: Point) -> Branch {
@@ -736,14 +901,20 @@ fn side_of(axis: &Axis, p: Point) -> Branch {
 }
 
 fn wall_len(p: &[Point]) -> f64 {
-    p.first().zip(p.last()).map_or(0.0, |(a, b)| a.sub(*b).norm())
+    p.first()
+        .zip(p.last())
+        .map_or(0.0, |(a, b)| a.sub(*b).norm())
 }
 
 /// Grow a straight wall from the start of `pts` (ordered away from the
 /// frame's edge) while the points stay within `tol` of the line fitted to
 /// them; returns how many points are on the wall and the line fitted to
 /// those `exclude` px (arclength) short of its end.
-pub(crate) fn grow_wall(pts: &[Point], tol: f64, exclude: f64) -> Option<(usize, crate::geometry::LineFit)> {
+pub(crate) fn grow_wall(
+    pts: &[Point],
+    tol: f64,
+    exclude: f64,
+) -> Option<(usize, crate::geometry::LineFit)> {
     let down = Point::new(0.0, 1.0);
     let mut n = 12.min(pts.len());
     if n < 12 {
@@ -800,11 +971,18 @@ pub(crate) fn grow_wall(pts: &[Point], tol: f64, exclude: f64) -> Option<(usize,
 /// by a parabola through the points near it in the axis frame.
 fn apex_along(drop: &[Edge], axis: &Axis, sign: f64) -> Option<Point> {
     let uv: Vec<(f64, f64)> = drop.iter().map(|e| axis.to_axis_frame(e.p)).collect();
-    let (k, &(u0, v0)) = uv.iter().enumerate().max_by(|a, b| (sign * a.1 .1).total_cmp(&(sign * b.1 .1)))?;
+    let (k, &(u0, v0)) = uv
+        .iter()
+        .enumerate()
+        .max_by(|a, b| (sign * a.1 .1).total_cmp(&(sign * b.1 .1)))?;
     let _ = k;
-    let width = uv.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max) - uv.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let width = uv.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max)
+        - uv.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
     let half = (0.12 * width).max(4.0);
-    let near: Vec<&(f64, f64)> = uv.iter().filter(|p| (p.0 - u0).abs() < half && sign * (v0 - p.1) < half).collect();
+    let near: Vec<&(f64, f64)> = uv
+        .iter()
+        .filter(|p| (p.0 - u0).abs() < half && sign * (v0 - p.1) < half)
+        .collect();
     let xs: Vec<f64> = near.iter().map(|p| p.0).collect();
     let ys: Vec<f64> = near.iter().map(|p| p.1).collect();
     let (u, v) = match fit_poly(&xs, &ys, 2) {
@@ -876,7 +1054,10 @@ fn mirror_plane(drop: &[Point], mirror: &[Point], init: Line) -> Line {
     };
     let line_of = |q: [f64; 2]| {
         let dir = Point::new(q[1].cos(), q[1].sin());
-        Line { point: init.point.add(init.dir.perp().scale(q[0])), dir }
+        Line {
+            point: init.point.add(init.dir.perp().scale(q[0])),
+            dir,
+        }
     };
     let mut q = [0.0, init.dir.y.atan2(init.dir.x)];
     let mut cut = f64::INFINITY;
@@ -892,7 +1073,12 @@ fn mirror_plane(drop: &[Point], mirror: &[Point], init: Line) -> Line {
             let mut qa = q;
             qa[a] += ha;
             let la = line_of(qa);
-            cols.push(mirror.iter().map(|&p| (dist(reflect(&la, p)) - dist(reflect(&l, p))) / ha).collect::<Vec<f64>>());
+            cols.push(
+                mirror
+                    .iter()
+                    .map(|&p| (dist(reflect(&la, p)) - dist(reflect(&l, p))) / ha)
+                    .collect::<Vec<f64>>(),
+            );
         }
         for k in 0..mirror.len() {
             if !use_[k] {
@@ -905,9 +1091,16 @@ fn mirror_plane(drop: &[Point], mirror: &[Point], init: Line) -> Line {
                 }
             }
         }
-        let mut m = [jac[0][0] * (1.0 + 1e-6), jac[0][1], jac[1][0], jac[1][1] * (1.0 + 1e-6)];
+        let mut m = [
+            jac[0][0] * (1.0 + 1e-6),
+            jac[0][1],
+            jac[1][0],
+            jac[1][1] * (1.0 + 1e-6),
+        ];
         let mut rhs = [-g[0], -g[1]];
-        let Some(dq) = crate::geometry::solve(&mut m, &mut rhs, 2) else { break };
+        let Some(dq) = crate::geometry::solve(&mut m, &mut rhs, 2) else {
+            break;
+        };
         q[0] += dq[0].clamp(-3.0, 3.0);
         q[1] += dq[1].clamp(-0.02, 0.02);
         if round == 0 {

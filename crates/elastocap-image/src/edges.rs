@@ -2,13 +2,14 @@
 //! background, threshold (Otsu), take the silhouette's outer boundary,
 //! refine each crossing by the step fit along its normal, twice (the
 //! second time with the normal and curvature of the refined chain).
+use std::ops::{Add, Sub};
 
 use crate::background::{flatten, otsu, subsample, Background};
 use crate::contour::{chains, Chain};
 use crate::error::ImageError;
 use crate::frame::Frame;
 use crate::geometry::Point;
-use crate::refine::{fit_step, StepFit, StepSettings};
+use crate::refine::{fit_step, Pixels, StepFit, StepSettings};
 use crate::silhouette::{silhouette, Piece};
 
 /// One sub-pixel edge point.
@@ -70,11 +71,19 @@ pub struct EdgeMap {
 }
 
 /// Find the edges of `frame` (already cropped to its ROI).
-pub fn find_edges(frame: &Frame, step: &StepSettings, min_contrast: f64) -> Result<EdgeMap, ImageError> {
+pub fn find_edges(
+    frame: &Frame,
+    step: &StepSettings,
+    min_contrast: f64,
+) -> Result<EdgeMap, ImageError> {
     let (w, h) = (frame.width(), frame.height());
     let (flat, background) = flatten(frame.data(), w, h);
     let (t, m0, m1) = otsu(subsample(&flat, w).into_iter());
-    let contrast = if m1 > 0.0 { ((m1 - m0) / m1) as f64 } else { 0.0 };
+    let contrast = if m1 > 0.0 {
+        ((m1 - m0) / m1) as f64
+    } else {
+        0.0
+    };
     if !(contrast >= min_contrast) {
         return Err(ImageError::NoContrast {
             image: frame.name().to_string(),
@@ -102,7 +111,7 @@ pub fn find_edges(frame: &Frame, step: &StepSettings, min_contrast: f64) -> Resu
             out.push(ec);
         }
     }
-    out.sort_by(|a, b| b.edges.len().cmp(&a.edges.len()));
+    out.sort_by_key(|c| std::cmp::Reverse(c.edges.len()));
     let reach = step.half_along.hypot(step.half_across) + 2.0 * median_of(&blurs);
     mark_crowded(&mut out, reach);
     let median = |v: &mut Vec<f64>| {
@@ -139,8 +148,24 @@ fn refine_chain(
     let cur: Vec<Option<(Point, Point, f64, StepFit)>> = (0..pts.len())
         .map(|k| {
             let (n, kappa) = local_frame(&pts, k, ch.closed, 3, 6);
-            let n = if n.dot(crack_n[k]) > 0.0 { n } else { crack_n[k] };
-            fit_step(img, w, h, pts[k], n, kappa, step, None).map(|f| (pts[k].add(n.scale(f.offset)), n, kappa, f))
+            let n = if n.dot(crack_n[k]) > 0.0 {
+                n
+            } else {
+                crack_n[k]
+            };
+            fit_step(
+                &Pixels {
+                    data: img,
+                    width: w,
+                    height: h,
+                },
+                pts[k],
+                n,
+                kappa,
+                step,
+                None,
+            )
+            .map(|f| (pts[k].add(n.scale(f.offset)), n, kappa, f))
         })
         .collect();
     // pass 2: normals and curvature of the refined chain
@@ -152,18 +177,47 @@ fn refine_chain(
         let n0 = cur[k].expect("kept").1;
         let n = if n.dot(n0) > 0.5 { n } else { n0 };
         let prev = cur[k].expect("kept").3;
-        let start = StepFit { offset: 0.0, ..prev };
-        next[k] = fit_step(img, w, h, refined[m], n, kappa, step, Some(&start)).map(|f| {
+        let start = StepFit {
+            offset: 0.0,
+            ..prev
+        };
+        next[k] = fit_step(
+            &Pixels {
+                data: img,
+                width: w,
+                height: h,
+            },
+            refined[m],
+            n,
+            kappa,
+            step,
+            Some(&start),
+        )
+        .map(|f| {
             blurs.push(f.width);
             noises.push(f.rms);
-            (refined[m].add(n.scale(f.offset)), n, kappa, f.width, f.offset_error)
+            (
+                refined[m].add(n.scale(f.offset)),
+                n,
+                kappa,
+                f.width,
+                f.offset_error,
+            )
         });
     }
     let cur = next;
     let mut edges: Vec<Edge> = Vec::with_capacity(cur.len());
     for (p, n, kappa, blur, error) in cur.iter().flatten().copied() {
         let s = edges.last().map_or(0.0, |e: &Edge| e.s + e.p.sub(p).norm());
-        edges.push(Edge { p, n, curvature: kappa, blur, error, s, crowded: false });
+        edges.push(Edge {
+            p,
+            n,
+            curvature: kappa,
+            blur,
+            error,
+            s,
+            crowded: false,
+        });
     }
     let rejected = pts.len() - edges.len();
     (
@@ -194,7 +248,11 @@ pub(crate) fn local_frame(p: &[Point], k: usize, closed: bool, a: usize, b: usiz
     let (l, r) = (at(-(b as isize)), at(b as isize));
     let half = r.sub(l).norm() * 0.5;
     let q = l.add(r).scale(0.5).sub(p[k]);
-    let kappa = if half > 0.5 { -2.0 * q.dot(normal) / (half * half + q.dot(q)) } else { 0.0 };
+    let kappa = if half > 0.5 {
+        -2.0 * q.dot(normal) / (half * half + q.dot(q))
+    } else {
+        0.0
+    };
     (normal, kappa)
 }
 
@@ -223,7 +281,9 @@ fn mark_crowded(chains: &mut [EdgeChain], reach: f64) {
             let (gi, gj) = key(e.p);
             'search: for di in -1..=1 {
                 for dj in -1..=1 {
-                    let Some(v) = grid.get(&(gi + di, gj + dj)) else { continue };
+                    let Some(v) = grid.get(&(gi + di, gj + dj)) else {
+                        continue;
+                    };
                     for &(c2, k2) in v {
                         let o = &chains[c2].edges[k2];
                         if o.p.sub(e.p).norm() >= reach {

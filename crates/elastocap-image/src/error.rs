@@ -35,7 +35,9 @@ pub enum ImageError {
         image: String,
     },
     /// Not a PNG, JPEG, TIFF or BMP file.
-    #[error("{image}: not a PNG, JPEG, TIFF or BMP image (format not recognised from its first bytes)")]
+    #[error(
+        "{image}: not a PNG, JPEG, TIFF or BMP image (format not recognised from its first bytes)"
+    )]
     UnknownFormat {
         /// The file.
         image: String,
@@ -62,7 +64,9 @@ pub enum ImageError {
         limits: String,
     },
     /// Too few pixels to hold a drop.
-    #[error("{image}: {width} x {height} px is too small to hold a drop (at least {min} x {min} px)")]
+    #[error(
+        "{image}: {width} x {height} px is too small to hold a drop (at least {min} x {min} px)"
+    )]
     TooSmall {
         /// The file.
         image: String,

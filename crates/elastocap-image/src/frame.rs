@@ -62,7 +62,13 @@ impl Frame {
         })
     }
 
-    pub(crate) fn from_parts(name: String, width: usize, height: usize, data: Vec<f32>, bits: u8) -> Frame {
+    pub(crate) fn from_parts(
+        name: String,
+        width: usize,
+        height: usize,
+        data: Vec<f32>,
+        bits: u8,
+    ) -> Frame {
         Frame {
             name,
             width,

@@ -1,6 +1,7 @@
 //! Points, lines and the small least-squares fits the detectors share.
 
 use serde::Serialize;
+use std::ops::{Add, Sub};
 
 /// A point (or a vector) in image px: x to the right, y down.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -28,14 +29,6 @@ impl Point {
     pub fn norm(self) -> f64 {
         self.x.hypot(self.y)
     }
-    /// `self - o`.
-    pub fn sub(self, o: Point) -> Point {
-        Point::new(self.x - o.x, self.y - o.y)
-    }
-    /// `self + o`.
-    pub fn add(self, o: Point) -> Point {
-        Point::new(self.x + o.x, self.y + o.y)
-    }
     /// `s * self`.
     pub fn scale(self, s: f64) -> Point {
         Point::new(self.x * s, self.y * s)
@@ -52,6 +45,20 @@ impl Point {
     /// `self` turned by +90 degrees in image axes: `(-y, x)`.
     pub fn perp(self) -> Point {
         Point::new(-self.y, self.x)
+    }
+}
+
+impl std::ops::Sub for Point {
+    type Output = Point;
+    fn sub(self, o: Point) -> Point {
+        Point::new(self.x - o.x, self.y - o.y)
+    }
+}
+
+impl std::ops::Add for Point {
+    type Output = Point;
+    fn add(self, o: Point) -> Point {
+        Point::new(self.x + o.x, self.y + o.y)
     }
 }
 
@@ -107,7 +114,10 @@ pub fn fit_line(pts: &[Point], hint: Point) -> Option<LineFit> {
         return None;
     }
     let nf = n as f64;
-    let c = pts.iter().fold(Point::new(0.0, 0.0), |a, p| a.add(*p)).scale(1.0 / nf);
+    let c = pts
+        .iter()
+        .fold(Point::new(0.0, 0.0), |a, p| a.add(*p))
+        .scale(1.0 / nf);
     let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
     for p in pts {
         let d = p.sub(c);
@@ -130,7 +140,11 @@ pub fn fit_line(pts: &[Point], hint: Point) -> Option<LineFit> {
         rms: (ss / nf).sqrt(),
         n,
         offset_error: (s2 / nf).sqrt(),
-        angle_error: if spread > 0.0 { (s2 / spread).sqrt() } else { f64::INFINITY },
+        angle_error: if spread > 0.0 {
+            (s2 / spread).sqrt()
+        } else {
+            f64::INFINITY
+        },
     })
 }
 
@@ -143,7 +157,11 @@ pub fn fit_poly(xs: &[f64], ys: &[f64], deg: usize) -> Option<Poly> {
         return None;
     }
     let x0 = xs.iter().sum::<f64>() / n as f64;
-    let sx = xs.iter().map(|x| (x - x0).abs()).fold(0.0, f64::max).max(1e-12);
+    let sx = xs
+        .iter()
+        .map(|x| (x - x0).abs())
+        .fold(0.0, f64::max)
+        .max(1e-12);
     let m = deg + 1;
     let mut a = vec![0.0; m * m];
     let mut b = vec![0.0; m];
@@ -193,7 +211,8 @@ impl Poly {
 /// partial pivoting (None if singular).
 pub fn solve(a: &mut [f64], b: &mut [f64], m: usize) -> Option<Vec<f64>> {
     for col in 0..m {
-        let piv = (col..m).max_by(|&i, &j| a[i * m + col].abs().total_cmp(&a[j * m + col].abs()))?;
+        let piv =
+            (col..m).max_by(|&i, &j| a[i * m + col].abs().total_cmp(&a[j * m + col].abs()))?;
         if a[piv * m + col].abs() < 1e-300 || !a[piv * m + col].is_finite() {
             return None;
         }

@@ -16,7 +16,7 @@
 //!
 //! - [`read`]: decoding and its typed refusals; [`frame`]: the grey frame; [`roi`];
 //! - [`background`]: flattening and Otsu; [`silhouette`]; [`contour`]: pixel-level boundary;
-//! - [`refine`]: the step-profile fit; [`edges`]: the refined chains; [`corners`];
+//! - [`refine`]: the step-profile fit; [`edges`]: the refined chains; `corners`: kinks;
 //! - [`detect`]: settings and the scene's parts; [`outline`]: the result types.
 //!
 //! docs/image.md describes the method and what a frame must show.
@@ -45,6 +45,8 @@ pub use detect::{find_outline, read_outline, Expect, OutlineSettings};
 pub use error::ImageError;
 pub use frame::Frame;
 pub use geometry::{Line, Point};
-pub use outline::{Axis, Baseline, Branch, DropKind, EdgePoint, EdgeStats, Needle, Outline, Scale, ScaleSource};
+pub use outline::{
+    Axis, Baseline, Branch, DropKind, EdgePoint, EdgeStats, Needle, Outline, Scale, ScaleSource,
+};
 pub use read::{decode_frame, read_frame, ReadLimits};
 pub use roi::Roi;

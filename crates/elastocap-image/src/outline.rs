@@ -1,6 +1,7 @@
 //! The typed result: the outline a profile fit consumes.
 
 use serde::Serialize;
+use std::ops::{Add, Sub};
 
 use crate::geometry::{Line, Point};
 use crate::roi::Roi;
@@ -89,7 +90,9 @@ impl Axis {
     /// The inverse of [`Axis::to_axis_frame`].
     pub fn from_axis_frame(&self, lateral: f64, along: f64) -> Point {
         let right = Point::new(self.down.y, -self.down.x);
-        self.origin.add(right.scale(lateral)).add(self.down.scale(along))
+        self.origin
+            .add(right.scale(lateral))
+            .add(self.down.scale(along))
     }
 }
 
@@ -243,7 +246,11 @@ impl Outline {
     /// or the substrate is true. None with too few such heights.
     pub fn symmetry_axis(&self) -> Option<Line> {
         let side = |b: Branch| -> Vec<(f64, f64)> {
-            let mut v: Vec<(f64, f64)> = self.branch(b).map(|p| self.axis.to_axis_frame(p.point())).map(|(u, v)| (v, u)).collect();
+            let mut v: Vec<(f64, f64)> = self
+                .branch(b)
+                .map(|p| self.axis.to_axis_frame(p.point()))
+                .map(|(u, v)| (v, u))
+                .collect();
             v.sort_by(|a, b| a.0.total_cmp(&b.0));
             v
         };
@@ -287,7 +294,10 @@ impl Outline {
     /// The drop's apex radius of curvature estimated from the points near the apex, px
     /// (a starting value for a fit).
     pub fn apex_radius_px(&self) -> Option<f64> {
-        let pts: Vec<(f64, f64)> = self.drop_points().map(|p| self.axis.to_axis_frame(p.point())).collect();
+        let pts: Vec<(f64, f64)> = self
+            .drop_points()
+            .map(|p| self.axis.to_axis_frame(p.point()))
+            .collect();
         let width = pts.iter().map(|p| p.0.abs()).fold(0.0, f64::max);
         let near: Vec<&(f64, f64)> = pts.iter().filter(|p| p.0.abs() < 0.3 * width).collect();
         let xs: Vec<f64> = near.iter().map(|p| p.0).collect();

@@ -156,11 +156,13 @@ fn convert(e: image::ImageError, name: &str, format: &str, limits: &ReadLimits) 
             limits: limits.describe(),
         },
         // decoders with a hard limit of their own (BMP: 65535 px a side)
-        E::Decoding(d) if d.to_string().to_lowercase().contains("too large") => ImageError::TooLarge {
-            image: name.to_string(),
-            detail: format!("the declared image size ({})", one_line(&d.to_string())),
-            limits: limits.describe(),
-        },
+        E::Decoding(d) if d.to_string().to_lowercase().contains("too large") => {
+            ImageError::TooLarge {
+                image: name.to_string(),
+                detail: format!("the declared image size ({})", one_line(&d.to_string())),
+                limits: limits.describe(),
+            }
+        }
         E::Unsupported(u) => ImageError::Corrupt {
             image: name.to_string(),
             format: format.to_string(),
@@ -194,21 +196,79 @@ fn to_frame(name: String, img: DynamicImage) -> Result<Frame, ImageError> {
     let (data, bits): (Vec<f32>, u8) = match img {
         DynamicImage::ImageLuma8(b) => {
             let lut: Vec<f32> = (0..256).map(|v| v as f32 * s8).collect();
-            (b.into_raw().into_iter().map(|v| lut[v as usize]).collect(), 8)
+            (
+                b.into_raw().into_iter().map(|v| lut[v as usize]).collect(),
+                8,
+            )
         }
-        DynamicImage::ImageLumaA8(b) => (b.into_raw().chunks_exact(2).map(|p| p[0] as f32 * s8).collect(), 8),
-        DynamicImage::ImageRgb8(b) => (b.into_raw().chunks_exact(3).map(|p| rgb(p[0] as f32, p[1] as f32, p[2] as f32) * s8).collect(), 8),
-        DynamicImage::ImageRgba8(b) => (b.into_raw().chunks_exact(4).map(|p| rgb(p[0] as f32, p[1] as f32, p[2] as f32) * s8).collect(), 8),
-        DynamicImage::ImageLuma16(b) => (b.into_raw().into_iter().map(|v| v as f32 * s16).collect(), 16),
-        DynamicImage::ImageLumaA16(b) => (b.into_raw().chunks_exact(2).map(|p| p[0] as f32 * s16).collect(), 16),
-        DynamicImage::ImageRgb16(b) => (b.into_raw().chunks_exact(3).map(|p| rgb(p[0] as f32, p[1] as f32, p[2] as f32) * s16).collect(), 16),
-        DynamicImage::ImageRgba16(b) => (b.into_raw().chunks_exact(4).map(|p| rgb(p[0] as f32, p[1] as f32, p[2] as f32) * s16).collect(), 16),
-        DynamicImage::ImageRgb32F(b) => (b.into_raw().chunks_exact(3).map(|p| rgb(p[0], p[1], p[2])).collect(), 32),
-        DynamicImage::ImageRgba32F(b) => (b.into_raw().chunks_exact(4).map(|p| rgb(p[0], p[1], p[2])).collect(), 32),
+        DynamicImage::ImageLumaA8(b) => (
+            b.into_raw()
+                .chunks_exact(2)
+                .map(|p| p[0] as f32 * s8)
+                .collect(),
+            8,
+        ),
+        DynamicImage::ImageRgb8(b) => (
+            b.into_raw()
+                .chunks_exact(3)
+                .map(|p| rgb(p[0] as f32, p[1] as f32, p[2] as f32) * s8)
+                .collect(),
+            8,
+        ),
+        DynamicImage::ImageRgba8(b) => (
+            b.into_raw()
+                .chunks_exact(4)
+                .map(|p| rgb(p[0] as f32, p[1] as f32, p[2] as f32) * s8)
+                .collect(),
+            8,
+        ),
+        DynamicImage::ImageLuma16(b) => (
+            b.into_raw().into_iter().map(|v| v as f32 * s16).collect(),
+            16,
+        ),
+        DynamicImage::ImageLumaA16(b) => (
+            b.into_raw()
+                .chunks_exact(2)
+                .map(|p| p[0] as f32 * s16)
+                .collect(),
+            16,
+        ),
+        DynamicImage::ImageRgb16(b) => (
+            b.into_raw()
+                .chunks_exact(3)
+                .map(|p| rgb(p[0] as f32, p[1] as f32, p[2] as f32) * s16)
+                .collect(),
+            16,
+        ),
+        DynamicImage::ImageRgba16(b) => (
+            b.into_raw()
+                .chunks_exact(4)
+                .map(|p| rgb(p[0] as f32, p[1] as f32, p[2] as f32) * s16)
+                .collect(),
+            16,
+        ),
+        DynamicImage::ImageRgb32F(b) => (
+            b.into_raw()
+                .chunks_exact(3)
+                .map(|p| rgb(p[0], p[1], p[2]))
+                .collect(),
+            32,
+        ),
+        DynamicImage::ImageRgba32F(b) => (
+            b.into_raw()
+                .chunks_exact(4)
+                .map(|p| rgb(p[0], p[1], p[2]))
+                .collect(),
+            32,
+        ),
         other => (other.to_luma32f().into_raw(), 32),
     };
     if let Some(k) = data.iter().position(|v| !v.is_finite()) {
-        return Err(ImageError::NotFinite { image: name, x: k % w, y: k / w });
+        return Err(ImageError::NotFinite {
+            image: name,
+            x: k % w,
+            y: k / w,
+        });
     }
     Ok(Frame::from_parts(name, w, h, data, bits))
 }

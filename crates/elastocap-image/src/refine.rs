@@ -14,8 +14,20 @@
 //! offset along `n`. A Gaussian blur moves the half level of a curved edge
 //! inward by `kappa w^2 / 2` (curve-shortening by the heat flow); that is
 //! added back. No interpolation: only measured pixel values enter the fit.
+use std::ops::Sub;
 
 use crate::geometry::Point;
+
+/// A frame's intensities, row-major, `width x height`.
+#[derive(Clone, Copy, Debug)]
+pub struct Pixels<'a> {
+    /// The values.
+    pub data: &'a [f32],
+    /// Width, px.
+    pub width: usize,
+    /// Height, px.
+    pub height: usize,
+}
 
 /// What the step fit gives at one edge point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,19 +80,24 @@ impl Default for StepSettings {
 /// None where the window does not look like one clean step (a corner, a
 /// second edge, the frame's border, too little contrast).
 pub fn fit_step(
-    img: &[f32],
-    w: usize,
-    h: usize,
+    px: &Pixels,
     c: Point,
     n: Point,
     kappa: f64,
     s: &StepSettings,
     start: Option<&StepFit>,
 ) -> Option<StepFit> {
+    let (img, w, h) = (px.data, px.width, px.height);
     let t = n.perp();
     let r = s.half_along.hypot(s.half_across);
-    let (i0, i1) = ((c.x - r).floor().max(0.0) as usize, (c.x + r).ceil().min(w as f64 - 1.0) as usize);
-    let (j0, j1) = ((c.y - r).floor().max(0.0) as usize, (c.y + r).ceil().min(h as f64 - 1.0) as usize);
+    let (i0, i1) = (
+        (c.x - r).floor().max(0.0) as usize,
+        (c.x + r).ceil().min(w as f64 - 1.0) as usize,
+    );
+    let (j0, j1) = (
+        (c.y - r).floor().max(0.0) as usize,
+        (c.y + r).ceil().min(h as f64 - 1.0) as usize,
+    );
     if c.x - r < 0.0 || c.y - r < 0.0 || c.x + r > (w - 1) as f64 || c.y + r > (h - 1) as f64 {
         return None;
     }
@@ -127,9 +144,15 @@ pub fn fit_step(
         return None;
     }
     // the offset from the bright fraction of the window (uniform in d over +-half_across)
-    let bright = vs.iter().map(|&v| ((v - a0) / b0).clamp(0.0, 1.0)).sum::<f64>() / m as f64;
+    let bright = vs
+        .iter()
+        .map(|&v| ((v - a0) / b0).clamp(0.0, 1.0))
+        .sum::<f64>()
+        / m as f64;
     let s0 = (s.half_across * (1.0 - 2.0 * bright)).clamp(-1.5, 1.5);
-    let mut p = start.map_or([a0, b0, s0, 1.0], |g| [g.low, g.contrast, g.offset, g.width]);
+    let mut p = start.map_or([a0, b0, s0, 1.0], |g| {
+        [g.low, g.contrast, g.offset, g.width]
+    });
     // cost, J^T J and J^T r at p, in one pass
     let eval = |p: &[f64; 4]| -> (f64, [f64; 16], [f64; 4]) {
         let (mut f, mut jtj, mut jtr) = (0.0, [0.0f64; 16], [0.0f64; 4]);
@@ -228,7 +251,11 @@ pub fn fit_step(
 fn phi_pdf(z: f64) -> (f64, f64) {
     let pdf = (-0.5 * z * z).exp() * 0.398_942_280_401_432_7;
     let t = 1.0 / (1.0 + 0.231_641_9 * z.abs());
-    let tail = pdf * t * (0.319_381_530 + t * (-0.356_563_782 + t * (1.781_477_937 + t * (-1.821_255_978 + t * 1.330_274_429))));
+    let tail = pdf
+        * t
+        * (0.319_381_530
+            + t * (-0.356_563_782
+                + t * (1.781_477_937 + t * (-1.821_255_978 + t * 1.330_274_429))));
     (if z >= 0.0 { 1.0 - tail } else { tail }, pdf)
 }
 
@@ -241,14 +268,17 @@ pub fn phi(z: f64) -> f64 {
 pub fn erfc(x: f64) -> f64 {
     let z = x.abs();
     let t = 1.0 / (1.0 + 0.5 * z);
-    let r = t * (-z * z - 1.265_512_23
-        + t * (1.000_023_68
-            + t * (0.374_091_96
-                + t * (0.096_784_18
-                    + t * (-0.186_288_06
-                        + t * (0.278_868_07
-                            + t * (-1.135_203_98 + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
-        .exp();
+    let r = t
+        * (-z * z - 1.265_512_23
+            + t * (1.000_023_68
+                + t * (0.374_091_96
+                    + t * (0.096_784_18
+                        + t * (-0.186_288_06
+                            + t * (0.278_868_07
+                                + t * (-1.135_203_98
+                                    + t * (1.488_515_87
+                                        + t * (-0.822_152_23 + t * 0.170_872_77)))))))))
+            .exp();
     if x >= 0.0 {
         r
     } else {

@@ -48,7 +48,9 @@ impl FromStr for Roi {
             .collect::<Result<_, _>>()
             .map_err(|_| err())?;
         match v[..] {
-            [x, y, w, h] if w >= MIN_SIDE as usize && h >= MIN_SIDE as usize => Ok(Roi { x, y, w, h }),
+            [x, y, w, h] if w >= MIN_SIDE as usize && h >= MIN_SIDE as usize => {
+                Ok(Roi { x, y, w, h })
+            }
             _ => Err(err()),
         }
     }
@@ -59,8 +61,14 @@ impl Roi {
     pub fn check(&self, frame: &Frame) -> Result<(), ImageError> {
         let fits = self.w >= MIN_SIDE as usize
             && self.h >= MIN_SIDE as usize
-            && self.x.checked_add(self.w).is_some_and(|e| e <= frame.width())
-            && self.y.checked_add(self.h).is_some_and(|e| e <= frame.height());
+            && self
+                .x
+                .checked_add(self.w)
+                .is_some_and(|e| e <= frame.width())
+            && self
+                .y
+                .checked_add(self.h)
+                .is_some_and(|e| e <= frame.height());
         if fits {
             Ok(())
         } else {

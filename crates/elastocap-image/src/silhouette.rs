@@ -55,11 +55,22 @@ pub fn silhouette(img: &[f32], w: usize, h: usize, threshold: f32) -> Silhouette
     }
     // 4-connected dark pieces; keep the large ones
     let (dl, count) = dark.label(false);
-    let mut pieces: Vec<Piece> = (0..count).map(|_| Piece { area: 0, bbox: [usize::MAX, 0, usize::MAX, 0], touches: [false; 4] }).collect();
+    let mut pieces: Vec<Piece> = (0..count)
+        .map(|_| Piece {
+            area: 0,
+            bbox: [usize::MAX, 0, usize::MAX, 0],
+            touches: [false; 4],
+        })
+        .collect();
     for (r, &l) in dark.runs.iter().zip(&dl) {
         let p = &mut pieces[l as usize];
         p.area += r.2 - r.1;
-        p.bbox = [p.bbox[0].min(r.1), p.bbox[1].max(r.2 - 1), p.bbox[2].min(r.0), p.bbox[3].max(r.0)];
+        p.bbox = [
+            p.bbox[0].min(r.1),
+            p.bbox[1].max(r.2 - 1),
+            p.bbox[2].min(r.0),
+            p.bbox[3].max(r.0),
+        ];
     }
     let largest = pieces.iter().map(|p| p.area).max().unwrap_or(0);
     let min_area = MIN_AREA.max((MIN_FRACTION * largest as f64) as usize);
@@ -102,12 +113,27 @@ pub fn silhouette(img: &[f32], w: usize, h: usize, threshold: f32) -> Silhouette
             mask[r.0 * w + r.1..r.0 * w + r.2].fill(1);
         }
     }
-    let mut pieces: Vec<Piece> = pieces.into_iter().zip(&keep).filter(|(_, k)| **k).map(|(p, _)| p).collect();
+    let mut pieces: Vec<Piece> = pieces
+        .into_iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(p, _)| p)
+        .collect();
     for p in &mut pieces {
-        p.touches = [p.bbox[2] == 0, p.bbox[3] == h - 1, p.bbox[0] == 0, p.bbox[1] == w - 1];
+        p.touches = [
+            p.bbox[2] == 0,
+            p.bbox[3] == h - 1,
+            p.bbox[0] == 0,
+            p.bbox[1] == w - 1,
+        ];
     }
     pieces.sort_by(|a, b| b.area.cmp(&a.area).then(a.bbox.cmp(&b.bbox)));
-    Silhouette { mask, width: w, height: h, pieces }
+    Silhouette {
+        mask,
+        width: w,
+        height: h,
+        pieces,
+    }
 }
 
 /// Runs of pixels `(row, first column, end column)`, by row.
@@ -121,7 +147,10 @@ impl Runs {
     fn new(h: usize) -> Runs {
         let mut starts = Vec::with_capacity(h + 1);
         starts.push(0);
-        Runs { runs: Vec::new(), starts }
+        Runs {
+            runs: Vec::new(),
+            starts,
+        }
     }
     fn push(&mut self, j: usize, a: usize, b: usize) {
         self.runs.push((j, a, b));
@@ -202,4 +231,3 @@ fn binomial3(img: &[f32], w: usize, h: usize) -> Vec<f32> {
     }
     out
 }
-

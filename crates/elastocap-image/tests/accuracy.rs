@@ -5,11 +5,16 @@
 mod support;
 
 use elastocap_image::{find_outline, Branch, DropKind, Expect, Outline, OutlineSettings, Roi};
-use support::render::{render_membrane, render_pendant, render_sessile, Look, Place, Rendered, Truth};
+use support::render::{
+    render_membrane, render_pendant, render_sessile, Look, Place, Rendered, Truth,
+};
 
 fn errors(o: &Outline, r: &Rendered) -> (f64, f64, usize) {
     let truth = Truth::new(&r.drop);
-    let d: Vec<f64> = o.drop_points().map(|p| truth.distance((p.x, p.y))).collect();
+    let d: Vec<f64> = o
+        .drop_points()
+        .map(|p| truth.distance((p.x, p.y)))
+        .collect();
     let rms = (d.iter().map(|v| v * v).sum::<f64>() / d.len() as f64).sqrt();
     let max = d.iter().copied().fold(0.0, f64::max);
     (rms, max, d.len())
@@ -25,21 +30,37 @@ fn report(tag: &str, o: &Outline, r: &Rendered) -> (f64, f64) {
 }
 
 fn pendant_place(tilt: f64, dx: f64) -> Place {
-    Place { apex: (320.3 + dx, 560.6), b_px: 150.0, tilt_deg: tilt }
+    Place {
+        apex: (320.3 + dx, 560.6),
+        b_px: 150.0,
+        tilt_deg: tilt,
+    }
 }
 
 #[test]
 fn pendant_clean_edges_within_0_05_px() {
     for blur in [1.0, 1.5, 2.0] {
-        let r = render_pendant(0.3, 0.55, pendant_place(0.0, 0.0), &Look::clean(640, 640, blur), "clean.png");
-        let s = OutlineSettings { needle_diameter_mm: Some(1.0), ..Default::default() };
+        let r = render_pendant(
+            0.3,
+            0.55,
+            pendant_place(0.0, 0.0),
+            &Look::clean(640, 640, blur),
+            "clean.png",
+        );
+        let s = OutlineSettings {
+            needle_diameter_mm: Some(1.0),
+            ..Default::default()
+        };
         let o = find_outline(&r.frame, &s).unwrap();
         assert_eq!(o.kind, DropKind::Pendant);
         let (rms, _) = report(&format!("pendant blur {blur}"), &o, &r);
         assert!(rms <= 0.05, "rms {rms}");
         let n = o.needle.unwrap();
         let derr = n.diameter_px - r.needle_diameter_px;
-        eprintln!("  diameter {:.4} px (true {:.4}), error {derr:.4}", n.diameter_px, r.needle_diameter_px);
+        eprintln!(
+            "  diameter {:.4} px (true {:.4}), error {derr:.4}",
+            n.diameter_px, r.needle_diameter_px
+        );
         assert!(derr.abs() < 0.05, "diameter error {derr}");
         assert!(o.tilt_deg.abs() < 0.01, "tilt {}", o.tilt_deg);
         let scale = o.scale.unwrap().px_per_mm;
@@ -51,34 +72,69 @@ fn pendant_clean_edges_within_0_05_px() {
 fn pendant_real_noise_tilt_spot_uneven_light() {
     // 8 bit, 1% noise, 25% uneven background, a bright spot, tilt, sub-pixel offsets
     for (seed, tilt, dx) in [(1u64, 1.5, 0.37), (2, -2.0, -0.81), (3, 0.7, 0.5)] {
-        let r = render_pendant(0.3, 0.55, pendant_place(tilt, dx), &Look::real(640, 640, 1.5, seed), "real.png");
-        let s = OutlineSettings { needle_diameter_mm: Some(1.0), ..Default::default() };
+        let r = render_pendant(
+            0.3,
+            0.55,
+            pendant_place(tilt, dx),
+            &Look::real(640, 640, 1.5, seed),
+            "real.png",
+        );
+        let s = OutlineSettings {
+            needle_diameter_mm: Some(1.0),
+            ..Default::default()
+        };
         let o = find_outline(&r.frame, &s).unwrap();
         let (rms, _) = report(&format!("pendant real tilt {tilt}"), &o, &r);
         assert!(rms <= 0.08, "rms {rms}");
-        assert!((o.tilt_deg - tilt).abs() < 0.02, "tilt {} vs {tilt}", o.tilt_deg);
+        assert!(
+            (o.tilt_deg - tilt).abs() < 0.02,
+            "tilt {} vs {tilt}",
+            o.tilt_deg
+        );
         let n = o.needle.unwrap();
         let derr = n.diameter_px - r.needle_diameter_px;
-        eprintln!("  diameter error {derr:.4} px (+- {:.4})", n.diameter_error_px);
+        eprintln!(
+            "  diameter error {derr:.4} px (+- {:.4})",
+            n.diameter_error_px
+        );
         assert!(derr.abs() < 0.1, "diameter error {derr}");
         // contact points on the rim, the apex on the outline
-        for (c, t) in [(n.contact_left, r.contacts[0]), (n.contact_right, r.contacts[1])] {
+        for (c, t) in [
+            (n.contact_left, r.contacts[0]),
+            (n.contact_right, r.contacts[1]),
+        ] {
             let e = (c.x - t.0).hypot(c.y - t.1);
             eprintln!("  contact error {e:.3} px");
             assert!(e < 0.5, "contact {c:?} vs {t:?}");
         }
         let (ax, ay) = r.place.apex;
-        assert!((o.apex.x - ax).hypot(o.apex.y - ay) < 0.5, "apex {:?} vs {:?}", o.apex, r.place.apex);
+        assert!(
+            (o.apex.x - ax).hypot(o.apex.y - ay) < 0.5,
+            "apex {:?} vs {:?}",
+            o.apex,
+            r.place.apex
+        );
         // the branches: both sides of the drop and both walls present, no stray branch
-        for b in [Branch::DropLeft, Branch::DropRight, Branch::NeedleLeft, Branch::NeedleRight] {
+        for b in [
+            Branch::DropLeft,
+            Branch::DropRight,
+            Branch::NeedleLeft,
+            Branch::NeedleRight,
+        ] {
             assert!(o.branch(b).count() > 30, "{b:?}");
         }
-        assert!(o.points.iter().all(|p| !matches!(p.branch, Branch::Mirror | Branch::Substrate | Branch::Membrane)));
+        assert!(o.points.iter().all(|p| !matches!(
+            p.branch,
+            Branch::Mirror | Branch::Substrate | Branch::Membrane
+        )));
         // the drop's own symmetry axis: the same tilt without the needle
         let sym = o.symmetry_axis().unwrap();
         let sym_tilt = sym.dir.x.atan2(sym.dir.y).to_degrees();
         eprintln!("  symmetry-axis tilt {sym_tilt:.4} deg");
-        assert!((sym_tilt - tilt).abs() < 0.1, "symmetry tilt {sym_tilt} vs {tilt}");
+        assert!(
+            (sym_tilt - tilt).abs() < 0.1,
+            "symmetry tilt {sym_tilt} vs {tilt}"
+        );
         // the apex-radius starting value
         let b0 = o.apex_radius_px().unwrap();
         assert!((b0 / 150.0 - 1.0).abs() < 0.05, "apex radius {b0}");
@@ -87,9 +143,23 @@ fn pendant_real_noise_tilt_spot_uneven_light() {
 
 #[test]
 fn roi_holding_the_drop_gives_the_same_outline() {
-    let r = render_pendant(0.3, 0.55, pendant_place(0.8, 0.2), &Look::real(640, 640, 1.2, 7), "roi.png");
+    let r = render_pendant(
+        0.3,
+        0.55,
+        pendant_place(0.8, 0.2),
+        &Look::real(640, 640, 1.2, 7),
+        "roi.png",
+    );
     let full = find_outline(&r.frame, &OutlineSettings::default()).unwrap();
-    let s = OutlineSettings { roi: Some(Roi { x: 100, y: 0, w: 440, h: 630 }), ..Default::default() };
+    let s = OutlineSettings {
+        roi: Some(Roi {
+            x: 100,
+            y: 0,
+            w: 440,
+            h: 630,
+        }),
+        ..Default::default()
+    };
     let part = find_outline(&r.frame, &s).unwrap();
     let (a, _) = report("full", &full, &r);
     let (b, _) = report("roi", &part, &r);
@@ -102,25 +172,43 @@ fn roi_holding_the_drop_gives_the_same_outline() {
 }
 
 fn sessile_place(tilt: f64) -> Place {
-    Place { apex: (320.4, 180.7), b_px: 170.0, tilt_deg: tilt }
+    Place {
+        apex: (320.4, 180.7),
+        b_px: 170.0,
+        tilt_deg: tilt,
+    }
 }
 
 #[test]
 fn sessile_on_a_dark_substrate() {
     for (theta, tilt, seed) in [(70.0, 0.0, 1u64), (120.0, 1.2, 2), (40.0, -1.0, 3)] {
-        let r = render_sessile(0.4, theta, sessile_place(tilt), &Look::real(640, 480, 1.5, seed), None, "sessile.png");
+        let r = render_sessile(
+            0.4,
+            theta,
+            sessile_place(tilt),
+            &Look::real(640, 480, 1.5, seed),
+            None,
+            "sessile.png",
+        );
         let o = find_outline(&r.frame, &OutlineSettings::default()).unwrap();
         assert_eq!(o.kind, DropKind::Sessile);
         let (rms, _) = report(&format!("sessile theta {theta}"), &o, &r);
         assert!(rms <= 0.08, "rms {rms}");
         let b = o.baseline.unwrap();
         assert!(b.substrate && !b.mirror);
-        for (c, t) in [(b.contact_left, r.contacts[0]), (b.contact_right, r.contacts[1])] {
+        for (c, t) in [
+            (b.contact_left, r.contacts[0]),
+            (b.contact_right, r.contacts[1]),
+        ] {
             let e = (c.x - t.0).hypot(c.y - t.1);
             eprintln!("  contact error {e:.3} px");
             assert!(e < 0.4, "contact {c:?} vs {t:?}");
         }
-        assert!((o.tilt_deg - tilt).abs() < 0.03, "tilt {} vs {tilt}", o.tilt_deg);
+        assert!(
+            (o.tilt_deg - tilt).abs() < 0.03,
+            "tilt {} vs {tilt}",
+            o.tilt_deg
+        );
         assert!(o.branch(Branch::Substrate).count() > 50);
     }
 }
@@ -130,7 +218,11 @@ fn sessile_with_its_mirror_image() {
     for (theta, tilt, seed) in [(100.0, 0.0, 4u64), (65.0, 1.5, 5), (140.0, -0.6, 6)] {
         let mut look = Look::real(640, 600, 1.5, seed);
         look.spot = 0.5;
-        let place = Place { apex: (320.4, 100.7), b_px: 130.0, tilt_deg: tilt };
+        let place = Place {
+            apex: (320.4, 100.7),
+            b_px: 130.0,
+            tilt_deg: tilt,
+        };
         let r = render_sessile(0.4, theta, place, &look, Some(0.3), "mirror.png");
         let o = find_outline(&r.frame, &OutlineSettings::default()).unwrap();
         assert_eq!(o.kind, DropKind::Sessile);
@@ -138,15 +230,25 @@ fn sessile_with_its_mirror_image() {
         assert!(rms <= 0.08, "rms {rms}");
         let b = o.baseline.unwrap();
         assert!(b.mirror && !b.substrate);
-        for (c, t) in [(b.contact_left, r.contacts[0]), (b.contact_right, r.contacts[1])] {
+        for (c, t) in [
+            (b.contact_left, r.contacts[0]),
+            (b.contact_right, r.contacts[1]),
+        ] {
             let e = (c.x - t.0).hypot(c.y - t.1);
             eprintln!("  contact error {e:.3} px");
             assert!(e < 0.4, "contact {c:?} vs {t:?}");
         }
-        assert!((o.tilt_deg - tilt).abs() < 0.1, "tilt {} vs {tilt}", o.tilt_deg);
+        assert!(
+            (o.tilt_deg - tilt).abs() < 0.1,
+            "tilt {} vs {tilt}",
+            o.tilt_deg
+        );
         // the mirror image is never taken for the drop
         // offset > 0 is below the baseline (its direction points right)
-        let below = o.drop_points().filter(|p| b.line.offset(p.point()) > 0.5).count();
+        let below = o
+            .drop_points()
+            .filter(|p| b.line.offset(p.point()) > 0.5)
+            .count();
         assert_eq!(below, 0, "drop points below the baseline");
         assert!(o.branch(Branch::Mirror).count() > 50);
     }
@@ -154,14 +256,29 @@ fn sessile_with_its_mirror_image() {
 
 #[test]
 fn drop_on_a_membrane() {
-    let place = Place { apex: (320.2, 150.4), b_px: 120.0, tilt_deg: 0.5 };
-    let r = render_membrane(0.3, 75.0, place, 8.0, 0.12, &Look::real(640, 400, 1.3, 9), "membrane.png");
+    let place = Place {
+        apex: (320.2, 150.4),
+        b_px: 120.0,
+        tilt_deg: 0.5,
+    };
+    let r = render_membrane(
+        0.3,
+        75.0,
+        place,
+        8.0,
+        0.12,
+        &Look::real(640, 400, 1.3, 9),
+        "membrane.png",
+    );
     let o = find_outline(&r.frame, &OutlineSettings::default()).unwrap();
     assert_eq!(o.kind, DropKind::Membrane);
     let (rms, _) = report("membrane", &o, &r);
     assert!(rms <= 0.08, "rms {rms}");
     let b = o.baseline.unwrap();
-    for (c, t) in [(b.contact_left, r.contacts[0]), (b.contact_right, r.contacts[1])] {
+    for (c, t) in [
+        (b.contact_left, r.contacts[0]),
+        (b.contact_right, r.contacts[1]),
+    ] {
         let e = (c.x - t.0).hypot(c.y - t.1);
         eprintln!("  contact error {e:.3} px");
         assert!(e < 0.5, "contact {c:?} vs {t:?}");

@@ -5,7 +5,10 @@ mod support;
 
 use std::path::PathBuf;
 
-use elastocap_image::{find_outline, read_frame, read_outline, Expect, Frame, ImageError, OutlineSettings, ReadLimits, Roi};
+use elastocap_image::{
+    find_outline, read_frame, read_outline, Expect, Frame, ImageError, OutlineSettings, ReadLimits,
+    Roi,
+};
 use image::{GrayImage, ImageBuffer, Luma};
 
 fn dir() -> PathBuf {
@@ -43,7 +46,11 @@ fn crc32(data: &[u8]) -> u32 {
     for &b in data {
         c ^= b as u32;
         for _ in 0..8 {
-            c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
         }
     }
     !c
@@ -66,7 +73,10 @@ fn png_declaring(w: u32, h: u32) -> Vec<u8> {
     ihdr.extend_from_slice(&[8, 0, 0, 0, 0]);
     v.extend(chunk(b"IHDR", &ihdr));
     // a zlib stream of zeros: deflates to far more than it holds
-    v.extend(chunk(b"IDAT", &[0x78, 0x9c, 0x63, 0x00, 0x00, 0x00, 0x01, 0x00, 0x01]));
+    v.extend(chunk(
+        b"IDAT",
+        &[0x78, 0x9c, 0x63, 0x00, 0x00, 0x00, 0x01, 0x00, 0x01],
+    ));
     v.extend(chunk(b"IEND", &[]));
     v
 }
@@ -131,7 +141,13 @@ fn truncated_and_corrupt_png() {
 
 #[test]
 fn truncated_jpeg_tiff_bmp() {
-    let img = GrayImage::from_fn(64, 64, |x, y| Luma([if (x as i32 - 32).pow(2) + (y as i32 - 32).pow(2) < 400 { 20 } else { 230 }]));
+    let img = GrayImage::from_fn(64, 64, |x, y| {
+        Luma([if (x as i32 - 32).pow(2) + (y as i32 - 32).pow(2) < 400 {
+            20
+        } else {
+            230
+        }])
+    });
     for ext in ["jpg", "tif", "bmp"] {
         let whole = dir().join(format!("whole.{ext}"));
         img.save(&whole).unwrap();
@@ -149,12 +165,25 @@ fn one_pixel_and_zero_size_images() {
     let p = dir().join("one_pixel.png");
     GrayImage::from_pixel(1, 1, Luma([128])).save(&p).unwrap();
     let e = read(&p);
-    assert!(matches!(e, ImageError::TooSmall { width: 1, height: 1, .. }), "{e:?}");
+    assert!(
+        matches!(
+            e,
+            ImageError::TooSmall {
+                width: 1,
+                height: 1,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     check(&e, &p.display().to_string());
     let p = dir().join("zero.png");
     std::fs::write(&p, png_declaring(0, 0)).unwrap();
     let e = read(&p);
-    assert!(matches!(e, ImageError::Corrupt { .. } | ImageError::TooSmall { .. }), "{e:?}");
+    assert!(
+        matches!(e, ImageError::Corrupt { .. } | ImageError::TooSmall { .. }),
+        "{e:?}"
+    );
     check(&e, &p.display().to_string());
 }
 
@@ -187,11 +216,17 @@ fn decompression_bombs_are_refused_before_allocating() {
     let p = dir().join("bomb.bmp");
     std::fs::write(&p, bmp).unwrap();
     let e = read(&p);
-    assert!(matches!(e, ImageError::TooLarge { .. } | ImageError::Corrupt { .. }), "{e:?}");
+    assert!(
+        matches!(e, ImageError::TooLarge { .. } | ImageError::Corrupt { .. }),
+        "{e:?}"
+    );
     check(&e, &p.display().to_string());
     // tighter limits refuse an ordinary frame
     let (p, _) = disk_png("ordinary.png");
-    let small = ReadLimits { max_width: 32, ..ReadLimits::default() };
+    let small = ReadLimits {
+        max_width: 32,
+        ..ReadLimits::default()
+    };
     let e = read_frame(&p, &small).unwrap_err();
     assert!(matches!(e, ImageError::TooLarge { .. }), "{e:?}");
     check(&e, &p.display().to_string());
@@ -209,7 +244,9 @@ fn uniform_frames_have_no_contrast() {
     // noise only
     let mut s = 1u64;
     let noisy = GrayImage::from_fn(320, 240, |_, _| {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         Luma([200 + (s >> 61) as u8])
     });
     let p = dir().join("noise.png");
@@ -228,7 +265,10 @@ fn frame_of(name: &str, w: u32, h: u32, dark: impl Fn(f64, f64) -> bool) -> Fram
             let mut c = 0;
             for a in 0..4 {
                 for b in 0..4 {
-                    c += dark(x as f64 + (a as f64 - 1.5) / 4.0, y as f64 + (b as f64 - 1.5) / 4.0) as u32;
+                    c += dark(
+                        x as f64 + (a as f64 - 1.5) / 4.0,
+                        y as f64 + (b as f64 - 1.5) / 4.0,
+                    ) as u32;
                 }
             }
             v[y * w + x] = 0.9 - 0.85 * c as f32 / 16.0;
@@ -254,49 +294,97 @@ fn frame_of(name: &str, w: u32, h: u32, dark: impl Fn(f64, f64) -> bool) -> Fram
 #[test]
 fn no_needle_no_drop_a_cut_drop() {
     // a drop floating in the middle, a needle asked for
-    let f = frame_of("floating.png", 320, 240, |x, y| (x - 160.0).hypot(y - 120.0) < 60.0);
-    let s = OutlineSettings { expect: Expect::Pendant, ..Default::default() };
+    let f = frame_of("floating.png", 320, 240, |x, y| {
+        (x - 160.0).hypot(y - 120.0) < 60.0
+    });
+    let s = OutlineSettings {
+        expect: Expect::Pendant,
+        ..Default::default()
+    };
     let e = find_outline(&f, &s).unwrap_err();
     assert!(matches!(e, ImageError::NoNeedle { .. }), "{e:?}");
     check(&e, "floating.png");
     // a needle with nothing hanging from it
-    let f = frame_of("needle_only.png", 320, 240, |x, y| (x - 160.0).abs() < 30.0 && y < 150.0);
+    let f = frame_of("needle_only.png", 320, 240, |x, y| {
+        (x - 160.0).abs() < 30.0 && y < 150.0
+    });
     let e = find_outline(&f, &OutlineSettings::default()).unwrap_err();
     assert!(matches!(e, ImageError::NoDrop { .. }), "{e:?}");
     check(&e, "needle_only.png");
     // a drop cut by the left edge
-    let f = frame_of("cut.png", 320, 240, |x, y| (x - 20.0).hypot(y - 120.0) < 60.0);
+    let f = frame_of("cut.png", 320, 240, |x, y| {
+        (x - 20.0).hypot(y - 120.0) < 60.0
+    });
     let e = find_outline(&f, &OutlineSettings::default()).unwrap_err();
-    assert!(matches!(e, ImageError::DropCut { side: "left", .. }), "{e:?}");
+    assert!(
+        matches!(e, ImageError::DropCut { side: "left", .. }),
+        "{e:?}"
+    );
     check(&e, "cut.png");
     // a pendant drop that runs out of the bottom of the frame
-    let f = frame_of("cut_bottom.png", 320, 240, |x, y| (x - 160.0).abs() < 30.0 || (x - 160.0).hypot(y - 220.0) < 70.0);
+    let f = frame_of("cut_bottom.png", 320, 240, |x, y| {
+        (x - 160.0).abs() < 30.0 || (x - 160.0).hypot(y - 220.0) < 70.0
+    });
     let e = find_outline(&f, &OutlineSettings::default()).unwrap_err();
     assert!(matches!(e, ImageError::DropCut { .. }), "{e:?}");
     check(&e, "cut_bottom.png");
     // a sessile drop asked for, a drop hanging from the top edge: no baseline
-    let f = frame_of("no_base.png", 320, 240, |x, y| (x - 160.0).abs() < 30.0 || (x - 160.0).hypot(y - 120.0) < 60.0);
-    let s = OutlineSettings { expect: Expect::Sessile, ..Default::default() };
+    let f = frame_of("no_base.png", 320, 240, |x, y| {
+        (x - 160.0).abs() < 30.0 || (x - 160.0).hypot(y - 120.0) < 60.0
+    });
+    let s = OutlineSettings {
+        expect: Expect::Sessile,
+        ..Default::default()
+    };
     let e = find_outline(&f, &s).unwrap_err();
-    assert!(matches!(e, ImageError::NoBaseline { .. } | ImageError::NoDrop { .. }), "{e:?}");
+    assert!(
+        matches!(e, ImageError::NoBaseline { .. } | ImageError::NoDrop { .. }),
+        "{e:?}"
+    );
     check(&e, "no_base.png");
 }
 
 #[test]
 fn bad_settings_and_roi() {
-    let f = frame_of("frame.png", 320, 240, |x, y| (x - 160.0).hypot(y - 120.0) < 60.0);
+    let f = frame_of("frame.png", 320, 240, |x, y| {
+        (x - 160.0).hypot(y - 120.0) < 60.0
+    });
     for s in [
-        OutlineSettings { needle_diameter_mm: Some(-1.0), ..Default::default() },
-        OutlineSettings { needle_diameter_mm: Some(f64::NAN), ..Default::default() },
-        OutlineSettings { px_per_mm: Some(0.0), ..Default::default() },
-        OutlineSettings { px_per_mm: Some(100.0), needle_diameter_mm: Some(0.7), ..Default::default() },
-        OutlineSettings { corner_deg: 0.0, ..Default::default() },
+        OutlineSettings {
+            needle_diameter_mm: Some(-1.0),
+            ..Default::default()
+        },
+        OutlineSettings {
+            needle_diameter_mm: Some(f64::NAN),
+            ..Default::default()
+        },
+        OutlineSettings {
+            px_per_mm: Some(0.0),
+            ..Default::default()
+        },
+        OutlineSettings {
+            px_per_mm: Some(100.0),
+            needle_diameter_mm: Some(0.7),
+            ..Default::default()
+        },
+        OutlineSettings {
+            corner_deg: 0.0,
+            ..Default::default()
+        },
     ] {
         let e = find_outline(&f, &s).unwrap_err();
         assert!(matches!(e, ImageError::Setting { .. }), "{e:?}");
         check(&e, "frame.png");
     }
-    let s = OutlineSettings { roi: Some(Roi { x: 300, y: 0, w: 100, h: 100 }), ..Default::default() };
+    let s = OutlineSettings {
+        roi: Some(Roi {
+            x: 300,
+            y: 0,
+            w: 100,
+            h: 100,
+        }),
+        ..Default::default()
+    };
     let e = find_outline(&f, &s).unwrap_err();
     assert!(matches!(e, ImageError::RoiOutside { .. }), "{e:?}");
     check(&e, "frame.png");
@@ -304,7 +392,15 @@ fn bad_settings_and_roi() {
         let e = bad.parse::<Roi>().unwrap_err();
         assert!(e.to_string().contains("x,y,w,h"), "{e}");
     }
-    assert_eq!("10, 20,300,200".parse::<Roi>().unwrap(), Roi { x: 10, y: 20, w: 300, h: 200 });
+    assert_eq!(
+        "10, 20,300,200".parse::<Roi>().unwrap(),
+        Roi {
+            x: 10,
+            y: 20,
+            w: 300,
+            h: 200
+        }
+    );
 }
 
 #[test]
@@ -315,7 +411,10 @@ fn bad_arrays() {
     let mut v = vec![0.5; 100];
     v[37] = f32::NAN;
     let e = Frame::from_luma("array", 10, 10, v).unwrap_err();
-    assert!(matches!(e, ImageError::NotFinite { x: 7, y: 3, .. }), "{e:?}");
+    assert!(
+        matches!(e, ImageError::NotFinite { x: 7, y: 3, .. }),
+        "{e:?}"
+    );
     check(&e, "array");
     let e = Frame::from_luma("array", 1, 1, vec![0.5]).unwrap_err();
     assert!(matches!(e, ImageError::TooSmall { .. }));

@@ -9,12 +9,25 @@ use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
 fn seeds() -> Vec<(String, Vec<u8>)> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fuzz/corpus/image_decoder");
+    let dir = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fuzz/corpus/image_decoder"
+    );
     let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
         .expect("the seed corpus")
         .map(|e| e.unwrap().path())
-        .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with("seed-"))
-        .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap()))
+        .filter(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("seed-")
+        })
+        .map(|p| {
+            (
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read(&p).unwrap(),
+            )
+        })
         .collect();
     v.sort();
     assert!(v.len() >= 5, "seed frames missing");
@@ -54,14 +67,27 @@ fn mutate(rng: &mut StdRng, mut b: Vec<u8>) -> Vec<u8> {
 
 #[test]
 fn mutated_frames_never_panic() {
-    let cases: usize = std::env::var("FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(600);
-    let limits = ReadLimits { max_width: 2048, max_height: 2048, max_pixels: 1 << 22, max_alloc_bytes: 64 << 20, max_file_bytes: 1 << 24 };
+    let cases: usize = std::env::var("FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(600);
+    let limits = ReadLimits {
+        max_width: 2048,
+        max_height: 2048,
+        max_pixels: 1 << 22,
+        max_alloc_bytes: 64 << 20,
+        max_file_bytes: 1 << 24,
+    };
     let seeds = seeds();
     let mut rng = StdRng::seed_from_u64(20261218);
     let (mut decoded, mut outlined) = (0, 0);
     for k in 0..cases {
         let (name, bytes) = &seeds[k % seeds.len()];
-        let data = if k < seeds.len() { bytes.clone() } else { mutate(&mut rng, bytes.clone()) };
+        let data = if k < seeds.len() {
+            bytes.clone()
+        } else {
+            mutate(&mut rng, bytes.clone())
+        };
         let res = decode_frame(name.as_str(), &data, &limits).and_then(|f| {
             decoded += 1;
             find_outline(&f, &OutlineSettings::default())
@@ -70,14 +96,25 @@ fn mutated_frames_never_panic() {
             Err(e) => {
                 assert!(k >= seeds.len(), "seed {name} gives no outline: {e}");
                 let msg = e.to_string();
-                assert!(msg.starts_with(&format!("{name}: ")) && !msg.contains('\n'), "case {k}: {msg:?}");
+                assert!(
+                    msg.starts_with(&format!("{name}: ")) && !msg.contains('\n'),
+                    "case {k}: {msg:?}"
+                );
             }
             Ok(o) => {
                 outlined += 1;
-                assert!(o.points.iter().all(|p| p.x.is_finite() && p.y.is_finite() && p.sigma.is_finite()), "case {k}");
+                assert!(
+                    o.points
+                        .iter()
+                        .all(|p| p.x.is_finite() && p.y.is_finite() && p.sigma.is_finite()),
+                    "case {k}"
+                );
             }
         }
     }
     eprintln!("{cases} cases: {decoded} decoded, {outlined} outlined");
-    assert!(outlined >= seeds.len(), "the unmutated seeds must give outlines");
+    assert!(
+        outlined >= seeds.len(),
+        "the unmutated seeds must give outlines"
+    );
 }

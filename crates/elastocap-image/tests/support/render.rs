@@ -33,10 +33,32 @@ pub struct Look {
 
 impl Look {
     pub fn clean(width: usize, height: usize, blur: f64) -> Look {
-        Look { width, height, blur, noise: 0.0, dark: 0.05, spot: 0.0, uneven: 0.0, level: 0.9, bits: 0, seed: 1 }
+        Look {
+            width,
+            height,
+            blur,
+            noise: 0.0,
+            dark: 0.05,
+            spot: 0.0,
+            uneven: 0.0,
+            level: 0.9,
+            bits: 0,
+            seed: 1,
+        }
     }
     pub fn real(width: usize, height: usize, blur: f64, seed: u64) -> Look {
-        Look { width, height, blur, noise: 0.01, dark: 0.08, spot: 0.7, uneven: 0.25, level: 0.85, bits: 8, seed }
+        Look {
+            width,
+            height,
+            blur,
+            noise: 0.01,
+            dark: 0.08,
+            spot: 0.7,
+            uneven: 0.25,
+            level: 0.85,
+            bits: 8,
+            seed,
+        }
     }
 }
 
@@ -57,7 +79,7 @@ impl Place {
         (t.sin(), t.cos())
     }
     /// Axis frame (lateral right, along down) -> frame px.
-    pub fn to_px(&self, u: f64, v: f64) -> (f64, f64) {
+    pub fn px_of(&self, u: f64, v: f64) -> (f64, f64) {
         let (dx, dy) = self.down();
         let (rx, ry) = (dy, -dx);
         (self.apex.0 + rx * u + dx * v, self.apex.1 + ry * u + dy * v)
@@ -96,13 +118,18 @@ pub fn render_pendant(bond: f64, rn: f64, place: Place, look: &Look, name: &str)
     let mut poly = Vec::new();
     let vt_l = place.v_at_row(-rn * b, -(M as f64) * 0.5);
     let vt_r = place.v_at_row(rn * b, -(M as f64) * 0.5);
-    poly.push(place.to_px(-rn * b, vt_l));
+    poly.push(place.px_of(-rn * b, vt_l));
     poly.extend(drop.iter().copied());
-    poly.push(place.to_px(rn * b, vt_r));
+    poly.push(place.px_of(rn * b, vt_r));
     let cl = *drop.first().unwrap();
     let cr = *drop.last().unwrap();
     let cov = coverage(&poly, look.width, look.height);
-    let values = shade(&[(cov, look.dark)], look, Some(place.to_px(0.0, -0.35 * zc * b)), 0.12 * b);
+    let values = shade(
+        &[(cov, look.dark)],
+        look,
+        Some(place.px_of(0.0, -0.35 * zc * b)),
+        0.12 * b,
+    );
     let frame = Frame::from_luma(name, look.width, look.height, values.clone()).unwrap();
     Rendered {
         frame,
@@ -110,15 +137,29 @@ pub fn render_pendant(bond: f64, rn: f64, place: Place, look: &Look, name: &str)
         drop,
         needle_diameter_px: 2.0 * rn * b,
         contacts: [cl, cr],
-        walls: vec![[place.to_px(-rn * b, vt_l), cl], [place.to_px(rn * b, vt_r), cr]],
+        walls: vec![
+            [place.px_of(-rn * b, vt_l), cl],
+            [place.px_of(rn * b, vt_r), cr],
+        ],
         place,
     }
 }
 
 /// A sessile drop (bond, contact angle in degrees) on a dark substrate, or
 /// above its mirror image (`mirror`, with its transmission).
-pub fn render_sessile(bond: f64, theta_deg: f64, place: Place, look: &Look, mirror: Option<f64>, name: &str) -> Rendered {
-    let prof = sessile(bond, theta_deg.to_radians(), 2e-4 / place.b_px.max(1.0) * 50.0);
+pub fn render_sessile(
+    bond: f64,
+    theta_deg: f64,
+    place: Place,
+    look: &Look,
+    mirror: Option<f64>,
+    name: &str,
+) -> Rendered {
+    let prof = sessile(
+        bond,
+        theta_deg.to_radians(),
+        2e-4 / place.b_px.max(1.0) * 50.0,
+    );
     let b = place.b_px;
     let zc = prof.pts.last().unwrap().1;
     let drop = side_profile(&prof, &place, 1.0);
@@ -131,23 +172,35 @@ pub fn render_sessile(bond: f64, theta_deg: f64, place: Place, look: &Look, mirr
         None => {
             let mut poly = drop.clone();
             // substrate band to the frame's sides and bottom (vertices in the margin)
-            let (ur, ul) = (lateral_at_col(&place, look.width as f64 + 4.0, zc * b), lateral_at_col(&place, -4.0, zc * b));
-            poly.push(place.to_px(ur, zc * b));
-            poly.push(place.to_px(ur, zc * b + far));
-            poly.push(place.to_px(ul, zc * b + far));
-            poly.push(place.to_px(ul, zc * b));
+            let (ur, ul) = (
+                lateral_at_col(&place, look.width as f64 + 4.0, zc * b),
+                lateral_at_col(&place, -4.0, zc * b),
+            );
+            poly.push(place.px_of(ur, zc * b));
+            poly.push(place.px_of(ur, zc * b + far));
+            poly.push(place.px_of(ul, zc * b + far));
+            poly.push(place.px_of(ul, zc * b));
             let poly = clamp_rows(poly, look.height);
             layers.push((coverage(&poly, look.width, look.height), look.dark));
         }
         Some(t) => {
             layers.push((coverage(&drop, look.width, look.height), look.dark));
-            let img: Vec<(f64, f64)> = prof.pts.iter().map(|&(x, z)| place.to_px(x * b, (2.0 * zc - z) * b)).collect();
+            let img: Vec<(f64, f64)> = prof
+                .pts
+                .iter()
+                .map(|&(x, z)| place.px_of(x * b, (2.0 * zc - z) * b))
+                .collect();
             let mut m: Vec<(f64, f64)> = img.iter().rev().map(|&p| mirror_x(p, &place)).collect();
             m.extend(img.iter().copied());
             layers.push((coverage(&m, look.width, look.height), t));
         }
     }
-    let values = shade(&layers, look, Some(place.to_px(0.0, 0.5 * zc * b)), 0.12 * xc.min(zc * b));
+    let values = shade(
+        &layers,
+        look,
+        Some(place.px_of(0.0, 0.5 * zc * b)),
+        0.12 * xc.min(zc * b),
+    );
     let frame = Frame::from_luma(name, look.width, look.height, values.clone()).unwrap();
     Rendered {
         frame,
@@ -162,8 +215,20 @@ pub fn render_sessile(bond: f64, theta_deg: f64, place: Place, look: &Look, mirr
 
 /// A sessile drop on a membrane band of `thickness` px whose top surface
 /// leaves the contact line at `slope` (down and out), sagging under the drop.
-pub fn render_membrane(bond: f64, theta_deg: f64, place: Place, thickness: f64, slope: f64, look: &Look, name: &str) -> Rendered {
-    let prof = sessile(bond, theta_deg.to_radians(), 2e-4 / place.b_px.max(1.0) * 50.0);
+pub fn render_membrane(
+    bond: f64,
+    theta_deg: f64,
+    place: Place,
+    thickness: f64,
+    slope: f64,
+    look: &Look,
+    name: &str,
+) -> Rendered {
+    let prof = sessile(
+        bond,
+        theta_deg.to_radians(),
+        2e-4 / place.b_px.max(1.0) * 50.0,
+    );
     let b = place.b_px;
     let zc = prof.pts.last().unwrap().1 * b;
     let xc = prof.pts.last().unwrap().0 * b;
@@ -184,19 +249,24 @@ pub fn render_membrane(bond: f64, theta_deg: f64, place: Place, thickness: f64, 
     let _ = (ul, ur);
     for k in 0..=n {
         let u = lo + (-xc - lo) * k as f64 / n as f64;
-        poly.push(place.to_px(u, top(u)));
+        poly.push(place.px_of(u, top(u)));
     }
     poly.extend(drop.iter().copied().skip(1).take(drop.len() - 2));
     for k in 0..=n {
         let u = xc + (hi - xc) * k as f64 / n as f64;
-        poly.push(place.to_px(u, top(u)));
+        poly.push(place.px_of(u, top(u)));
     }
     for k in 0..=2 * n {
         let u = hi + (lo - hi) * k as f64 / (2 * n) as f64;
-        poly.push(place.to_px(u, top(u) + thickness));
+        poly.push(place.px_of(u, top(u) + thickness));
     }
     let cov = coverage(&poly, look.width, look.height);
-    let values = shade(&[(cov, look.dark)], look, Some(place.to_px(0.0, 0.45 * zc)), 0.15 * b);
+    let values = shade(
+        &[(cov, look.dark)],
+        look,
+        Some(place.px_of(0.0, 0.45 * zc)),
+        0.15 * b,
+    );
     let frame = Frame::from_luma(name, look.width, look.height, values.clone()).unwrap();
     Rendered {
         frame,
@@ -228,15 +298,27 @@ fn mirror_x(p: (f64, f64), place: &Place) -> (f64, f64) {
 }
 
 fn clamp_rows(poly: Vec<(f64, f64)>, h: usize) -> Vec<(f64, f64)> {
-    poly.into_iter().map(|(x, y)| (x, y.min(h as f64 + 4.0))).collect()
+    poly.into_iter()
+        .map(|(x, y)| (x, y.min(h as f64 + 4.0)))
+        .collect()
 }
 
 /// The profile as px from the left contact over the apex to the right one.
 /// `sign` -1: z up (pendant), +1: z down (sessile).
 fn side_profile(prof: &Profile, place: &Place, sign: f64) -> Vec<(f64, f64)> {
     let b = place.b_px;
-    let mut out: Vec<(f64, f64)> = prof.pts.iter().rev().map(|&(x, z)| place.to_px(-x * b, sign * z * b)).collect();
-    out.extend(prof.pts.iter().skip(1).map(|&(x, z)| place.to_px(x * b, sign * z * b)));
+    let mut out: Vec<(f64, f64)> = prof
+        .pts
+        .iter()
+        .rev()
+        .map(|&(x, z)| place.px_of(-x * b, sign * z * b))
+        .collect();
+    out.extend(
+        prof.pts
+            .iter()
+            .skip(1)
+            .map(|&(x, z)| place.px_of(x * b, sign * z * b)),
+    );
     // thin to chords of ~0.03 px (exact enough, faster coverage)
     let mut thin = vec![out[0]];
     for p in &out[1..] {
@@ -263,7 +345,13 @@ pub fn coverage(poly: &[(f64, f64)], w: usize, h: usize) -> Vec<f64> {
         let a = poly[k];
         let b = poly[(k + 1) % n];
         let clampx = |x: f64| x.clamp(0.0, cw as f64 - 1e-9);
-        line(&mut acc, stride, ch, (clampx(a.0 + off), a.1 + off), (clampx(b.0 + off), b.1 + off));
+        line(
+            &mut acc,
+            stride,
+            ch,
+            (clampx(a.0 + off), a.1 + off),
+            (clampx(b.0 + off), b.1 + off),
+        );
     }
     let mut out = vec![0.0; w * h];
     for j in 0..h {
@@ -283,7 +371,11 @@ fn line(acc: &mut [f64], stride: usize, ch: usize, p0: (f64, f64), p1: (f64, f64
     if p0.1 == p1.1 {
         return;
     }
-    let (dir, a, b) = if p0.1 < p1.1 { (1.0, p0, p1) } else { (-1.0, p1, p0) };
+    let (dir, a, b) = if p0.1 < p1.1 {
+        (1.0, p0, p1)
+    } else {
+        (-1.0, p1, p0)
+    };
     let dxdy = (b.0 - a.0) / (b.1 - a.1);
     let y_lo = a.1.max(0.0);
     let y_hi = b.1.min(ch as f64);
@@ -326,7 +418,12 @@ fn line(acc: &mut [f64], stride: usize, ch: usize, p0: (f64, f64), p1: (f64, f64
 
 /// Intensities: background (uneven) times the layers' transmission, a
 /// bright spot, the PSF, noise, quantisation.
-fn shade(layers: &[(Vec<f64>, f64)], look: &Look, spot_at: Option<(f64, f64)>, spot_r: f64) -> Vec<f32> {
+fn shade(
+    layers: &[(Vec<f64>, f64)],
+    look: &Look,
+    spot_at: Option<(f64, f64)>,
+    spot_r: f64,
+) -> Vec<f32> {
     let (w, h) = (look.width, look.height);
     let mut img = vec![0.0f64; w * h];
     for j in 0..h {
@@ -342,7 +439,11 @@ fn shade(layers: &[(Vec<f64>, f64)], look: &Look, spot_at: Option<(f64, f64)>, s
             if let (Some(c), true) = (spot_at, look.spot > 0.0) {
                 let r2 = ((i as f64 - c.0).powi(2) + (j as f64 - c.1).powi(2)) / (spot_r * spot_r);
                 // the spot lives inside the drop only (its coverage weights it)
-                val += layers[0].0[j * w + i] * look.spot * bg * (-r2).exp().min(1.0) * (r2 < 9.0) as u8 as f64;
+                val += layers[0].0[j * w + i]
+                    * look.spot
+                    * bg
+                    * (-r2).exp().min(1.0)
+                    * (r2 < 9.0) as u8 as f64;
             }
             img[j * w + i] = val;
         }
@@ -354,7 +455,10 @@ fn shade(layers: &[(Vec<f64>, f64)], look: &Look, spot_at: Option<(f64, f64)>, s
             let mut v = v;
             if look.noise > 0.0 {
                 let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-300), rng.random::<f64>());
-                v += look.noise * look.level * (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+                v += look.noise
+                    * look.level
+                    * (-2.0 * u1.ln()).sqrt()
+                    * (2.0 * std::f64::consts::PI * u2).cos();
             }
             let v = v.clamp(0.0, 1.0);
             (match look.bits {
@@ -371,7 +475,9 @@ fn blur(img: &[f64], w: usize, h: usize, sigma: f64) -> Vec<f64> {
         return img.to_vec();
     }
     let r = (4.0 * sigma).ceil() as isize;
-    let k: Vec<f64> = (-r..=r).map(|d| (-(d * d) as f64 / (2.0 * sigma * sigma)).exp()).collect();
+    let k: Vec<f64> = (-r..=r)
+        .map(|d| (-(d * d) as f64 / (2.0 * sigma * sigma)).exp())
+        .collect();
     let s: f64 = k.iter().sum();
     let k: Vec<f64> = k.iter().map(|v| v / s).collect();
     let mut tmp = vec![0.0; w * h];
@@ -413,7 +519,10 @@ impl Truth {
         let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
         let segs: Vec<_> = poly.windows(2).map(|w| (w[0], w[1])).collect();
         for (k, s) in segs.iter().enumerate() {
-            let c = ((s.0 .0 / CELL).floor() as i64, (s.0 .1 / CELL).floor() as i64);
+            let c = (
+                (s.0 .0 / CELL).floor() as i64,
+                (s.0 .1 / CELL).floor() as i64,
+            );
             grid.entry(c).or_default().push(k);
         }
         Truth { segs, grid }
@@ -438,6 +547,10 @@ fn seg_dist(p: (f64, f64), s: ((f64, f64), (f64, f64))) -> f64 {
     let (a, b) = s;
     let (vx, vy) = (b.0 - a.0, b.1 - a.1);
     let l2 = vx * vx + vy * vy;
-    let t = if l2 > 0.0 { (((p.0 - a.0) * vx + (p.1 - a.1) * vy) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if l2 > 0.0 {
+        (((p.0 - a.0) * vx + (p.1 - a.1) * vy) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     ((p.0 - a.0 - t * vx).powi(2) + (p.1 - a.1 - t * vy).powi(2)).sqrt()
 }

@@ -22,7 +22,13 @@ fn rhs(y: [f64; 3], sign: f64, bond: f64) -> [f64; 3] {
 }
 
 /// Integrate from the apex while `go(x, z, phi)` holds (at most `s_max`).
-pub fn integrate(sign: f64, bond: f64, h: f64, s_max: f64, mut go: impl FnMut(f64, f64, f64) -> bool) -> Profile {
+pub fn integrate(
+    sign: f64,
+    bond: f64,
+    h: f64,
+    s_max: f64,
+    mut go: impl FnMut(f64, f64, f64) -> bool,
+) -> Profile {
     let mut y = [0.0, 0.0, 0.0];
     let mut pts = vec![(0.0, 0.0)];
     let mut phi = vec![0.0];
@@ -58,7 +64,10 @@ pub fn pendant(bond: f64, rn: f64, h: f64) -> Profile {
     // cut exactly at x = rn by linear interpolation of the last step
     let n = p.pts.len();
     let (a, b) = (p.pts[n - 2], p.pts[n - 1]);
-    assert!(b.0 <= rn && a.0 > rn, "the profile did not come back to the needle radius");
+    assert!(
+        b.0 <= rn && a.0 > rn,
+        "the profile did not come back to the needle radius"
+    );
     let t = (a.0 - rn) / (a.0 - b.0);
     p.pts[n - 1] = (rn, a.1 + t * (b.1 - a.1));
     p
