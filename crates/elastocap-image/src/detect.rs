@@ -456,6 +456,7 @@ impl Ctx<'_> {
             axis,
             tilt_deg: tilt,
             apex,
+            apex_visible: true,
             needle: Some(needle),
             baseline: None,
             scale: None,
@@ -472,6 +473,9 @@ impl Ctx<'_> {
                 && (edge_of(c.edges[0].p, w, h, tol) == Some("top")
                     || edge_of(c.edges[c.edges.len() - 1].p, w, h, tol) == Some("top"))
         };
+        if let Some(halves) = self.needle_halves() {
+            return self.sessile_needle_in(halves);
+        }
         let chain = self
             .map
             .chains
@@ -622,8 +626,219 @@ impl Ctx<'_> {
             axis,
             tilt_deg: tilt,
             apex,
+            apex_visible: true,
             needle,
             baseline: Some(baseline),
+            scale: None,
+        })
+    }
+
+    /// A needle dipped into a sessile drop cuts its outline in two: chains
+    /// from the left and the right edge (the substrate) to the top edge (the
+    /// needle). Each is returned oriented from its side edge.
+    fn needle_halves(&self) -> Option<[Vec<Edge>; 2]> {
+        let (w, h) = (self.map.width, self.map.height);
+        let tol = self.end_tol();
+        let mut found: Vec<(&'static str, Vec<Edge>)> = Vec::new();
+        for c in self.map.chains.iter().filter(|c| !c.closed) {
+            let (a, b) = (c.edges[0].p, c.edges[c.edges.len() - 1].p);
+            let side = match (edge_of(a, w, h, tol), edge_of(b, w, h, tol)) {
+                (Some(s @ ("left" | "right")), Some("top")) => Some((s, false)),
+                (Some("top"), Some(s @ ("left" | "right"))) => Some((s, true)),
+                _ => None,
+            };
+            if let Some((s, rev)) = side {
+                if found.iter().all(|f| f.0 != s) {
+                    let e = if rev {
+                        reversed(&c.edges)
+                    } else {
+                        c.edges.clone()
+                    };
+                    found.push((s, e));
+                }
+            }
+        }
+        if found.len() != 2 {
+            return None;
+        }
+        found.sort_by_key(|f| f.0 != "left");
+        let r = found.pop()?.1;
+        let l = found.pop()?.1;
+        Some([l, r])
+    }
+
+    /// A sessile drop with the needle in it: per half, the substrate from
+    /// the side edge to the contact corner, the drop up to where it meets
+    /// the needle, the needle's wall up to the top edge. The apex is hidden.
+    fn sessile_needle_in(&self, halves: [Vec<Edge>; 2]) -> Result<Outline, ImageError> {
+        let (w, h) = (self.map.width, self.map.height);
+        let ex = self.s.corner_exclusion_px;
+        let span = 24.0;
+        let up = Point::new(0.0, -1.0);
+        struct Half {
+            e: Vec<Edge>,
+            contact: usize,
+            junction: usize,
+            wall: crate::geometry::LineFit,
+        }
+        let mut parts = Vec::new();
+        for e in halves {
+            // the wall, grown from the top edge down
+            let from_top: Vec<Point> = e.iter().rev().map(|x| x.p).collect();
+            let (nw, wall) =
+                grow_wall(&from_top, self.s.wall_tolerance_px, ex).ok_or_else(|| {
+                    ImageError::NoNeedle {
+                        image: self.name.to_string(),
+                        detail: "the needle in the drop shows no straight wall of >= 12 px".into(),
+                    }
+                })?;
+            let junction = e.len() - nw;
+            let cs = corners(&e, self.s.corner_window_px, self.s.corner_deg.to_radians());
+            let contact = cs
+                .iter()
+                .copied()
+                .find(|&k| e[k].s + 2.0 * ex < e[junction].s)
+                .ok_or_else(|| self.no_baseline())?;
+            parts.push(Half {
+                e,
+                contact,
+                junction,
+                wall,
+            });
+        }
+        // the baseline: the substrate lines of both halves
+        let mut sub: Vec<Point> = Vec::new();
+        for p in &parts {
+            let end = index_at(&p.e, p.e[p.contact].s - ex);
+            sub.extend(p.e[..end].iter().filter(|x| !x.crowded).map(|x| x.p));
+        }
+        let guess = parts[1].e[parts[1].contact].p - parts[0].e[parts[0].contact].p;
+        let mut base = fit_line(&sub, guess.unit())
+            .filter(|f| f.n >= 16)
+            .map(|f| f.line)
+            .ok_or_else(|| self.no_baseline())?;
+        if base.dir.x < 0.0 {
+            base.dir = base.dir.scale(-1.0);
+        }
+        let down = Point::new(-base.dir.y, base.dir.x);
+        let mut contacts = Vec::new();
+        let mut drops = Vec::new();
+        for p in &parts {
+            let (d0, d1) = (
+                index_at(&p.e, p.e[p.contact].s + ex),
+                index_at(&p.e, p.e[p.junction].s - ex),
+            );
+            if d1 <= d0 + self.s.min_drop_points / 2 {
+                return Err(self.too_few(d1.saturating_sub(d0)));
+            }
+            let run = clean_run(&p.e[d0..d1], span, false);
+            contacts.push(extrapolate_to_line(&run, &base, false).unwrap_or(p.e[p.contact].p));
+            drops.push((d0, d1));
+        }
+        let (cl, cr) = (contacts[0], contacts[1]);
+        let mid = cl.add(cr).scale(0.5);
+        // the needle
+        let fix = |mut l: Line| {
+            if l.dir.dot(up) > 0.0 {
+                l.dir = l.dir.scale(-1.0);
+            }
+            l
+        };
+        let (ll, lr) = (fix(parts[0].wall.line), fix(parts[1].wall.line));
+        let wall_angle = ll.dir.cross(lr.dir).asin().to_degrees();
+        if wall_angle.abs() > 1.5 {
+            return Err(ImageError::NoNeedle {
+                image: self.name.to_string(),
+                detail: format!("the two walls are {wall_angle:.2} deg apart, not parallel (a needle's walls are)"),
+            });
+        }
+        let ndir = ll.dir.add(lr.dir).unit();
+        let naxis = Line {
+            point: ll.point.add(lr.point).scale(0.5),
+            dir: ndir,
+        };
+        let (jl, jr) = (
+            parts[0].e[parts[0].junction].p,
+            parts[1].e[parts[1].junction].p,
+        );
+        let tip = naxis.at(0.5 * (jl.sub(naxis.point).dot(ndir) + jr.sub(naxis.point).dot(ndir)));
+        let needle = Needle {
+            left: ll,
+            right: lr,
+            axis: naxis,
+            diameter_px: 0.5 * (ll.offset(lr.point).abs() + lr.offset(ll.point).abs()),
+            diameter_error_px: parts[0].wall.offset_error.hypot(parts[1].wall.offset_error),
+            wall_angle_deg: wall_angle,
+            contact_left: jl,
+            contact_right: jr,
+            tip,
+            wall_length_px: [
+                wall_len(
+                    &parts[0].e[parts[0].junction..]
+                        .iter()
+                        .map(|x| x.p)
+                        .collect::<Vec<_>>(),
+                ),
+                wall_len(
+                    &parts[1].e[parts[1].junction..]
+                        .iter()
+                        .map(|x| x.p)
+                        .collect::<Vec<_>>(),
+                ),
+            ],
+        };
+        // the apex is behind the needle: the axis point level with the junctions
+        let axis0 = Axis { origin: mid, down };
+        let along = 0.5 * (axis0.to_axis_frame(jl).1 + axis0.to_axis_frame(jr).1);
+        let apex = axis0.from_axis_frame(0.0, along);
+        let axis = Axis { origin: apex, down };
+        let mut points = Vec::new();
+        let mut near = 0;
+        for (i, p) in parts.iter().enumerate() {
+            let (d0, d1) = drops[i];
+            let (sc, sj) = (p.e[p.contact].s, p.e[p.junction].s);
+            let wall = if i == 0 {
+                Branch::NeedleLeft
+            } else {
+                Branch::NeedleRight
+            };
+            for (k, x) in p.e.iter().enumerate() {
+                let b = if x.crowded {
+                    None
+                } else if k >= d0 && k < d1 {
+                    Some(side_of(&axis, x.p))
+                } else if x.s < sc - ex {
+                    Some(Branch::Substrate)
+                } else if x.s > sj + ex {
+                    Some(wall)
+                } else {
+                    None
+                };
+                match b {
+                    Some(b) => points.push(point(x, b)),
+                    None => near += 1,
+                }
+            }
+        }
+        Ok(Outline {
+            image: self.name.to_string(),
+            frame_size: [w, h],
+            roi: None,
+            kind: DropKind::Sessile,
+            stats: self.stats(&points, near),
+            points,
+            axis,
+            tilt_deg: down.x.atan2(down.y).to_degrees(),
+            apex,
+            apex_visible: false,
+            needle: Some(needle),
+            baseline: Some(Baseline {
+                line: base,
+                contact_left: cl,
+                contact_right: cr,
+                mirror: false,
+                substrate: true,
+            }),
             scale: None,
         })
     }
@@ -763,6 +978,7 @@ impl Ctx<'_> {
             axis,
             tilt_deg: down.x.atan2(down.y).to_degrees(),
             apex,
+            apex_visible: true,
             needle,
             baseline: Some(Baseline {
                 line,
@@ -848,6 +1064,19 @@ fn clean_run(e: &[Edge], span: f64, from_end: bool) -> Vec<Edge> {
     }
     if from_end {
         out.reverse();
+    }
+    out
+}
+
+/// `e` walked backwards, arclength recomputed.
+fn reversed(e: &[Edge]) -> Vec<Edge> {
+    let mut out: Vec<Edge> = e.iter().rev().copied().collect();
+    let mut s = 0.0;
+    for k in 0..out.len() {
+        if k > 0 {
+            s += out[k].p.sub(out[k - 1].p).norm();
+        }
+        out[k].s = s;
     }
     out
 }

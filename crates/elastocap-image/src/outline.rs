@@ -207,6 +207,10 @@ pub struct Outline {
     /// The drop's apex (its extreme point along the axis: lowest for a
     /// pendant drop, highest for a sessile one).
     pub apex: Point,
+    /// Whether the apex is seen (false when a needle dipped into a sessile
+    /// drop hides it: `apex` is then the axis point level with where the
+    /// drop meets the needle).
+    pub apex_visible: bool,
     /// The needle, when one was found.
     pub needle: Option<Needle>,
     /// The baseline of a sessile drop (or the membrane's contact line).

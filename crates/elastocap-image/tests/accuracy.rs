@@ -6,7 +6,8 @@ mod support;
 
 use elastocap_image::{find_outline, Branch, DropKind, Expect, Outline, OutlineSettings, Roi};
 use support::render::{
-    render_membrane, render_pendant, render_sessile, Look, Place, Rendered, Truth,
+    render_membrane, render_pendant, render_sessile, render_sessile_needle, Look, Place, Rendered,
+    Truth,
 };
 
 fn errors(o: &Outline, r: &Rendered) -> (f64, f64, usize) {
@@ -286,4 +287,58 @@ fn drop_on_a_membrane() {
     assert!(o.branch(Branch::Membrane).count() > 500);
     assert!(o.drop_points().count() > 300);
     let _ = Expect::Membrane;
+}
+
+#[test]
+fn sessile_with_the_needle_in_it() {
+    for (theta, tilt, seed) in [(80.0, 0.0, 21u64), (110.0, 1.0, 22)] {
+        let look = Look::real(640, 480, 1.5, seed);
+        let r = render_sessile_needle(
+            0.4,
+            theta,
+            sessile_place(tilt),
+            30.0,
+            &look,
+            "needle-in.png",
+        );
+        let s = OutlineSettings {
+            needle_diameter_mm: Some(0.5),
+            ..Default::default()
+        };
+        let o = find_outline(&r.frame, &s).unwrap();
+        assert_eq!(o.kind, DropKind::Sessile);
+        assert!(!o.apex_visible);
+        let (rms, _) = report(&format!("needle in, theta {theta}"), &o, &r);
+        assert!(rms <= 0.08, "rms {rms}");
+        let b = o.baseline.unwrap();
+        for (c, t) in [
+            (b.contact_left, r.contacts[0]),
+            (b.contact_right, r.contacts[1]),
+        ] {
+            let e = (c.x - t.0).hypot(c.y - t.1);
+            eprintln!("  contact error {e:.3} px");
+            assert!(e < 0.4, "contact {c:?} vs {t:?}");
+        }
+        assert!(
+            (o.tilt_deg - tilt).abs() < 0.03,
+            "tilt {} vs {tilt}",
+            o.tilt_deg
+        );
+        let n = o.needle.unwrap();
+        assert!(
+            (n.diameter_px - 60.0).abs() < 0.05,
+            "needle {}",
+            n.diameter_px
+        );
+        assert!((o.scale.unwrap().px_per_mm - 120.0).abs() < 0.1);
+        for br in [
+            Branch::DropLeft,
+            Branch::DropRight,
+            Branch::NeedleLeft,
+            Branch::NeedleRight,
+            Branch::Substrate,
+        ] {
+            assert!(o.branch(br).count() > 30, "{br:?}");
+        }
+    }
 }

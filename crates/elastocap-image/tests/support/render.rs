@@ -213,6 +213,80 @@ pub fn render_sessile(
     }
 }
 
+/// A sessile drop on a dark substrate with a needle of radius `rn_px`
+/// dipped into it from the top (the profile cut where it meets the needle).
+pub fn render_sessile_needle(
+    bond: f64,
+    theta_deg: f64,
+    place: Place,
+    rn_px: f64,
+    look: &Look,
+    name: &str,
+) -> Rendered {
+    let prof = sessile(
+        bond,
+        theta_deg.to_radians(),
+        2e-4 / place.b_px.max(1.0) * 50.0,
+    );
+    let b = place.b_px;
+    let zc = prof.pts.last().unwrap().1 * b;
+    let full = side_profile(&prof, &place, 1.0);
+    // the drop's points outside the needle, each side
+    let lateral = |p: &(f64, f64)| {
+        let t = place.tilt_deg.to_radians();
+        let (dx, dy) = (t.sin(), t.cos());
+        (p.0 - place.apex.0) * dy + (p.1 - place.apex.1) * -dx
+    };
+    let left: Vec<(f64, f64)> = full
+        .iter()
+        .copied()
+        .take_while(|p| lateral(p) <= -rn_px)
+        .collect();
+    let right: Vec<(f64, f64)> = full
+        .iter()
+        .copied()
+        .rev()
+        .take_while(|p| lateral(p) >= rn_px)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
+    let (vl, vr) = (
+        place.v_at_row(-rn_px, -(M as f64) * 0.5),
+        place.v_at_row(rn_px, -(M as f64) * 0.5),
+    );
+    let mut poly = Vec::new();
+    let (ur, ul) = (
+        lateral_at_col(&place, look.width as f64 + 4.0, zc),
+        lateral_at_col(&place, -4.0, zc),
+    );
+    let far = look.height as f64;
+    poly.push(place.px_of(ul, zc + far));
+    poly.push(place.px_of(ul, zc));
+    poly.extend(left.iter().copied());
+    poly.push(place.px_of(-rn_px, vl));
+    poly.push(place.px_of(rn_px, vr));
+    poly.extend(right.iter().copied());
+    poly.push(place.px_of(ur, zc));
+    poly.push(place.px_of(ur, zc + far));
+    let poly = clamp_rows(poly, look.height);
+    let cov = coverage(&poly, look.width, look.height);
+    let values = shade(&[(cov, look.dark)], look, None, 1.0);
+    let frame = Frame::from_luma(name, look.width, look.height, values.clone()).unwrap();
+    let mut drop = left.clone();
+    drop.push((f64::NAN, f64::NAN));
+    drop.extend(right.iter().copied());
+    Rendered {
+        frame,
+        values,
+        drop,
+        needle_diameter_px: 2.0 * rn_px,
+        contacts: [full[0], *full.last().unwrap()],
+        walls: vec![],
+        place,
+    }
+}
+
 /// A sessile drop on a membrane band of `thickness` px whose top surface
 /// leaves the contact line at `slope` (down and out), sagging under the drop.
 pub fn render_membrane(
@@ -517,7 +591,11 @@ const CELL: f64 = 3.0;
 impl Truth {
     pub fn new(poly: &[(f64, f64)]) -> Truth {
         let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
-        let segs: Vec<_> = poly.windows(2).map(|w| (w[0], w[1])).collect();
+        let segs: Vec<_> = poly
+            .windows(2)
+            .filter(|w| w[0].0.is_finite() && w[1].0.is_finite())
+            .map(|w| (w[0], w[1]))
+            .collect();
         for (k, s) in segs.iter().enumerate() {
             let c = (
                 (s.0 .0 / CELL).floor() as i64,
