@@ -220,3 +220,47 @@ pub fn flatten(data: &[f32], w: usize, h: usize) -> (Vec<f32>, Background) {
     }
     (out, bg)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn otsu_splits_two_levels_in_the_middle() {
+        let v: Vec<f32> = (0..1000)
+            .map(|k| if k % 3 == 0 { 0.1 } else { 0.9 })
+            .collect();
+        let (t, m0, m1) = otsu(v.iter().copied());
+        assert!((t - 0.5).abs() < 0.01, "threshold {t}");
+        assert!((m0 - 0.1).abs() < 1e-6 && (m1 - 0.9).abs() < 1e-6);
+        let (t, _, _) = otsu([0.3f32; 10].into_iter());
+        assert_eq!(t, 0.3);
+    }
+
+    #[test]
+    fn flattening_removes_a_quadratic_light() {
+        let (w, h) = (120, 90);
+        let light = |i: usize, j: usize| {
+            let (u, v) = (i as f64 / w as f64 - 0.5, j as f64 / h as f64 - 0.5);
+            0.8 * (1.0 - 0.4 * u + 0.2 * v - 0.5 * (u * u + v * v))
+        };
+        let data: Vec<f32> = (0..w * h)
+            .map(|k| {
+                let (i, j) = (k % w, k / w);
+                let dark = (i as f64 - 60.0).hypot(j as f64 - 45.0) < 20.0;
+                (light(i, j) * if dark { 0.05 } else { 1.0 }) as f32
+            })
+            .collect();
+        let (flat, bg) = flatten(&data, w, h);
+        assert!(bg.variation > 0.3);
+        for (k, &f) in flat.iter().enumerate() {
+            let (i, j) = (k % w, k / w);
+            let want = if (i as f64 - 60.0).hypot(j as f64 - 45.0) < 20.0 {
+                0.05
+            } else {
+                1.0
+            };
+            assert!((f as f64 - want).abs() < 1e-3, "({i},{j}): {f} vs {want}");
+        }
+    }
+}

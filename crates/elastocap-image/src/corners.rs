@@ -14,18 +14,18 @@ pub(crate) fn index_at(edges: &[Edge], s: f64) -> usize {
 
 /// The signed turning angle at `k` (rad) between the chord from arclength
 /// `s_k - len` to `s_k` and the chord from `s_k` to `s_k + len`; positive
-/// where the outline turns like a convex object's. 0 near the chain's ends.
-pub(crate) fn turning(edges: &[Edge], k: usize, len: f64) -> f64 {
+/// where the outline turns like a convex object's. None near the chain's ends.
+pub(crate) fn turning(edges: &[Edge], k: usize, len: f64) -> Option<f64> {
     let s = edges[k].s;
     if s - len < edges[0].s || s + len > edges[edges.len() - 1].s {
-        return 0.0;
+        return None;
     }
     let a = edges[index_at(edges, s - len).min(k)].p;
     let b = edges[index_at(edges, s + len).min(edges.len() - 1)].p;
     let p = edges[k].p;
     let (u, v) = (p.sub(a), b.sub(p));
     // with the outward normal n = (t.y, -t.x), a convex turn has u x v > 0
-    u.cross(v).atan2(u.dot(v))
+    Some(u.cross(v).atan2(u.dot(v)))
 }
 
 /// Indices of corners: local maxima of the corner strength above
@@ -35,7 +35,12 @@ pub(crate) fn turning(edges: &[Edge], k: usize, len: f64) -> f64 {
 /// angle at either scale.
 pub(crate) fn corners(edges: &[Edge], len: f64, min_angle: f64) -> Vec<usize> {
     let turn: Vec<f64> = (0..edges.len())
-        .map(|k| 2.0 * turning(edges, k, len) - turning(edges, k, 2.0 * len))
+        .map(
+            |k| match (turning(edges, k, len), turning(edges, k, 2.0 * len)) {
+                (Some(a), Some(b)) => 2.0 * a - b,
+                _ => 0.0,
+            },
+        )
         .collect();
     let mut cand: Vec<usize> = (0..edges.len())
         .filter(|&k| turn[k].abs() > min_angle)
@@ -89,4 +94,58 @@ pub(crate) fn extrapolate_to_line(edges: &[Edge], line: &Line, from_end: bool) -
     };
     (reach > -0.5 * span && reach < 3.0 * span.max(4.0) && line.offset(at(t)).abs() < 1e-6)
         .then(|| at(t))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Point;
+
+    fn chain(pts: &[Point]) -> Vec<Edge> {
+        let mut s = 0.0;
+        pts.iter()
+            .enumerate()
+            .map(|(k, &p)| {
+                if k > 0 {
+                    s += p.sub(pts[k - 1]).norm();
+                }
+                Edge {
+                    p,
+                    n: Point::new(0.0, 0.0),
+                    curvature: 0.0,
+                    blur: 1.0,
+                    error: 0.01,
+                    s,
+                    crowded: false,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_tight_arc_is_no_corner_a_kink_is() {
+        // an arc of radius 25 px (turning 14 deg over 6 px chords): no corner
+        let arc: Vec<Point> = (0..200)
+            .map(|k| {
+                let a = k as f64 * 0.02;
+                Point::new(25.0 * a.cos(), 25.0 * a.sin())
+            })
+            .collect();
+        assert!(corners(&chain(&arc), 6.0, 8f64.to_radians()).is_empty());
+        // two straight arms meeting at 30 deg: one corner at the kink
+        let mut kink: Vec<Point> = (0..60).map(|k| Point::new(k as f64 * 0.5, 0.0)).collect();
+        let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+        kink.extend((1..60).map(|k| Point::new(29.5 + k as f64 * 0.5 * c, k as f64 * 0.5 * s)));
+        let e = chain(&kink);
+        let found = corners(&e, 6.0, 8f64.to_radians());
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert!((e[found[0]].p.x - 29.5).abs() < 1.0);
+        // a line met by a branch: the extrapolation lands on the kink
+        let line = Line {
+            point: Point::new(29.5, 0.0),
+            dir: Point::new(0.0, 1.0).perp(),
+        };
+        let p = extrapolate_to_line(&e[70..100], &line, false).unwrap();
+        assert!((p.x - 29.5).abs() < 1e-6 && p.y.abs() < 1e-6, "{p:?}");
+    }
 }

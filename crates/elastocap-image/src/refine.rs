@@ -285,3 +285,90 @@ pub fn erfc(x: f64) -> f64 {
         2.0 - r
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normal_distribution_functions() {
+        // reference values of Phi
+        for (z, want) in [
+            (0.0, 0.5),
+            (1.0, 0.841_344_746_068_543),
+            (-1.0, 0.158_655_253_931_457),
+            (2.5, 0.993_790_334_674_224),
+            (-3.7, 1.077_997_334_773e-4),
+        ] {
+            assert!((phi(z) - want).abs() < 1e-7, "phi({z}) = {}", phi(z));
+            assert!((phi_pdf(z).0 - want).abs() < 1e-7, "phi_pdf({z})");
+        }
+        // the density is the derivative of the distribution
+        for z in [-2.0, -0.3, 0.0, 0.7, 1.9] {
+            let fd = (phi_pdf(z + 1e-5).0 - phi_pdf(z - 1e-5).0) / 2e-5;
+            assert!(
+                (fd - phi_pdf(z).1).abs() < 1e-4,
+                "z {z}: {fd} vs {}",
+                phi_pdf(z).1
+            );
+        }
+    }
+
+    #[test]
+    fn a_blurred_straight_edge_is_found_to_1e_3_px() {
+        // an edge at x = 20.37 seen through a Gaussian of sigma 1.3 (area-sampled by quadrature)
+        let (w, h) = (40, 20);
+        let (x0, sig) = (20.37, 1.3);
+        let data: Vec<f32> = (0..w * h)
+            .map(|k| {
+                let x = (k % w) as f64;
+                let v: f64 = (0..20)
+                    .map(|q| phi((x - 0.5 + (q as f64 + 0.5) / 20.0 - x0) / sig))
+                    .sum::<f64>()
+                    / 20.0;
+                (0.1 + 0.8 * v) as f32
+            })
+            .collect();
+        let px = Pixels {
+            data: &data,
+            width: w,
+            height: h,
+        };
+        let f = fit_step(
+            &px,
+            Point::new(20.5, 10.0),
+            Point::new(1.0, 0.0),
+            0.0,
+            &StepSettings::default(),
+            None,
+        )
+        .unwrap();
+        assert!(
+            (20.5 + f.offset - x0).abs() < 1e-3,
+            "edge at {}",
+            20.5 + f.offset
+        );
+        assert!(
+            (f.width - (sig * sig + 1.0 / 12.0).sqrt()).abs() < 0.02,
+            "width {}",
+            f.width
+        );
+        assert!((f.contrast - 0.8).abs() < 1e-3 && (f.low - 0.1).abs() < 1e-3);
+        // no step: rejected
+        let flat = vec![0.5f32; w * h];
+        let px = Pixels {
+            data: &flat,
+            width: w,
+            height: h,
+        };
+        assert!(fit_step(
+            &px,
+            Point::new(20.5, 10.0),
+            Point::new(1.0, 0.0),
+            0.0,
+            &StepSettings::default(),
+            None
+        )
+        .is_none());
+    }
+}

@@ -21,8 +21,23 @@ fn errors(o: &Outline, r: &Rendered) -> (f64, f64, usize) {
     (rms, max, d.len())
 }
 
+/// RMS of the drop points' distances to the truth over their own sigma.
+fn z_rms(o: &Outline, r: &Rendered) -> f64 {
+    let truth = Truth::new(&r.drop);
+    let z: Vec<f64> = o
+        .drop_points()
+        .map(|p| truth.distance((p.x, p.y)) / p.sigma)
+        .collect();
+    (z.iter().map(|v| v * v).sum::<f64>() / z.len() as f64).sqrt()
+}
+
 fn report(tag: &str, o: &Outline, r: &Rendered) -> (f64, f64) {
     let (rms, max, n) = errors(o, r);
+    eprintln!(
+        "{tag}: median sigma {:.4} px, rms(error/sigma) {:.2}",
+        o.stats.median_sigma_px,
+        z_rms(o, r)
+    );
     eprintln!(
         "{tag}: {n} drop points, rms {rms:.4} px, max {max:.4} px, blur {:.2}, tilt {:.4} deg (true {:.4}), near corners {}, rejected {}",
         o.stats.blur_px, o.tilt_deg, r.place.tilt_deg, o.stats.near_corners, o.stats.rejected
@@ -341,4 +356,27 @@ fn sessile_with_the_needle_in_it() {
             assert!(o.branch(br).count() > 30, "{br:?}");
         }
     }
+}
+
+#[test]
+fn pendant_hard_light_noise_and_blur() {
+    // 3% noise, a 50% light gradient with vignetting, blur 2 px, 8 bit
+    let mut look = Look::real(640, 640, 2.0, 31);
+    look.noise = 0.03;
+    look.uneven = 0.5;
+    let r = render_pendant(0.3, 0.55, pendant_place(-1.2, 0.3), &look, "hard.png");
+    let s = OutlineSettings {
+        needle_diameter_mm: Some(1.0),
+        ..Default::default()
+    };
+    let o = find_outline(&r.frame, &s).unwrap();
+    let (rms, _) = report("pendant hard", &o, &r);
+    assert!(rms <= 0.12, "rms {rms}");
+    assert!(
+        o.stats.background_variation > 0.3,
+        "the gradient was flattened out"
+    );
+    assert!((o.tilt_deg + 1.2).abs() < 0.03, "tilt {}", o.tilt_deg);
+    let n = o.needle.unwrap();
+    assert!((n.diameter_px - r.needle_diameter_px).abs() < 0.1);
 }
