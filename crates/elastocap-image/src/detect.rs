@@ -528,6 +528,9 @@ impl Ctx<'_> {
         let (sa, sb) = (e[ka].s, e[kb].s);
         let d0 = index_at(e, sa + ex);
         let d1 = index_at(e, sb - ex);
+        if d1 <= d0 + self.s.min_drop_points {
+            return Err(self.too_few(d1.saturating_sub(d0)));
+        }
         let drop_a = clean_run(&e[d0..d1], span, false);
         let drop_b = clean_run(&e[d0..d1], span, true);
         let (drop_a, drop_b) = (&drop_a[..], &drop_b[..]);
@@ -583,9 +586,6 @@ impl Ctx<'_> {
         let down = Point::new(-base.dir.y, base.dir.x); // base.dir turned +90 in image axes: (1,0)->(0,1)
         let mid = cl.add(cr).scale(0.5);
         let pre = Axis { origin: mid, down };
-        if d1 <= d0 + self.s.min_drop_points {
-            return Err(self.too_few(d1.saturating_sub(d0)));
-        }
         let apex = apex_along(&e[d0..d1], &pre, -1.0).ok_or_else(|| self.too_few(d1 - d0))?;
         let axis = Axis { origin: apex, down };
         let mut points = Vec::with_capacity(e.len());

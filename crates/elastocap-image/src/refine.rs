@@ -102,8 +102,8 @@ pub fn fit_step(
         return None;
     }
     let kappa = kappa.clamp(-0.5, 0.5);
-    let mut ds: [f64; 256] = [0.0; 256];
-    let mut vs: [f64; 256] = [0.0; 256];
+    let mut ds = [0.0f64; 1024];
+    let mut vs = [0.0f64; 1024];
     let mut m = 0;
     for j in j0..=j1 {
         for i in i0..=i1 {

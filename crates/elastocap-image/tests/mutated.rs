@@ -118,3 +118,30 @@ fn mutated_frames_never_panic() {
         "the unmutated seeds must give outlines"
     );
 }
+
+/// Inputs the fuzzer once crashed on (tests/data/fuzz-*): typed outcomes now.
+#[test]
+fn fuzz_reproducers() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
+    let limits = ReadLimits::default();
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        if !name.starts_with("fuzz-") {
+            continue;
+        }
+        n += 1;
+        let bytes = std::fs::read(&p).unwrap();
+        let res = decode_frame(name.as_str(), &bytes, &limits)
+            .and_then(|f| find_outline(&f, &OutlineSettings::default()));
+        if let Err(e) = res {
+            let msg = e.to_string();
+            assert!(
+                msg.starts_with(&format!("{name}: ")) && !msg.contains('\n'),
+                "{msg:?}"
+            );
+        }
+    }
+    assert!(n >= 1);
+}
