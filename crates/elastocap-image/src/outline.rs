@@ -249,10 +249,31 @@ impl Outline {
     /// estimate of the direction of gravity that does not assume the needle
     /// or the substrate is true. None with too few such heights.
     pub fn symmetry_axis(&self) -> Option<Line> {
+        // chords perpendicular to the current axis; their midpoints give the
+        // next; at the fixed point the chords are perpendicular to the drop's
+        // own axis (a tilted chord's midpoint is off a symmetric shape's axis)
+        let mut axis = self.axis;
+        let mut line = None;
+        for _ in 0..20 {
+            let l = self.midline(&axis)?;
+            let turn = l.dir.cross(axis.down).abs();
+            axis = Axis {
+                origin: l.point,
+                down: l.dir,
+            };
+            line = Some(l);
+            if turn < 1e-9 {
+                break;
+            }
+        }
+        line
+    }
+
+    fn midline(&self, axis: &Axis) -> Option<Line> {
         let side = |b: Branch| -> Vec<(f64, f64)> {
             let mut v: Vec<(f64, f64)> = self
                 .branch(b)
-                .map(|p| self.axis.to_axis_frame(p.point()))
+                .map(|p| axis.to_axis_frame(p.point()))
                 .map(|(u, v)| (v, u))
                 .collect();
             v.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -287,11 +308,11 @@ impl Outline {
         if vs.len() < 10 {
             return None;
         }
-        let line = crate::geometry::fit_poly(&vs, &us, 1)?;
-        let slope = line.slope(0.0);
-        let origin = self.axis.from_axis_frame(line.eval(0.0), 0.0);
-        let right = Point::new(self.axis.down.y, -self.axis.down.x);
-        let dir = self.axis.down.add(right.scale(slope)).unit();
+        let fit = crate::geometry::fit_poly(&vs, &us, 1)?;
+        let slope = fit.slope(0.0);
+        let origin = axis.from_axis_frame(fit.eval(0.0), 0.0);
+        let right = Point::new(axis.down.y, -axis.down.x);
+        let dir = axis.down.add(right.scale(slope)).unit();
         Some(Line { point: origin, dir })
     }
 

@@ -6,8 +6,8 @@ mod support;
 
 use elastocap_image::{find_outline, Branch, DropKind, Expect, Outline, OutlineSettings, Roi};
 use support::render::{
-    render_membrane, render_pendant, render_sessile, render_sessile_needle, Look, Place, Rendered,
-    Truth,
+    render_membrane, render_pendant, render_pendant_bent, render_sessile, render_sessile_needle,
+    Look, Place, Rendered, Truth,
 };
 
 fn errors(o: &Outline, r: &Rendered) -> (f64, f64, usize) {
@@ -379,4 +379,34 @@ fn pendant_hard_light_noise_and_blur() {
     assert!((o.tilt_deg + 1.2).abs() < 0.03, "tilt {}", o.tilt_deg);
     let n = o.needle.unwrap();
     assert!((n.diameter_px - r.needle_diameter_px).abs() < 0.1);
+}
+
+#[test]
+fn a_needle_that_is_not_vertical() {
+    // a level camera, the needle leaning 1.5 deg: the walls give the needle's
+    // direction, the drop's symmetry axis gravity's
+    let r = render_pendant_bent(
+        0.3,
+        0.55,
+        pendant_place(0.0, 0.2),
+        1.5,
+        &Look::real(640, 640, 1.5, 41),
+        "bent.png",
+    );
+    let o = find_outline(&r.frame, &OutlineSettings::default()).unwrap();
+    let (rms, _) = report("bent needle", &o, &r);
+    assert!(rms <= 0.08, "rms {rms}");
+    assert!(
+        (o.tilt_deg - 1.5).abs() < 0.03,
+        "needle direction {}",
+        o.tilt_deg
+    );
+    let sym = o.symmetry_axis().unwrap();
+    let sym_tilt = sym.dir.x.atan2(sym.dir.y).to_degrees();
+    eprintln!(
+        "  needle {:.4} deg, symmetry axis {sym_tilt:.4} deg",
+        o.tilt_deg
+    );
+    assert!(sym_tilt.abs() < 0.1, "symmetry axis {sym_tilt}");
+    assert!((o.needle.unwrap().diameter_px - r.needle_diameter_px).abs() < 0.1);
 }

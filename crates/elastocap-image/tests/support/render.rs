@@ -111,18 +111,34 @@ const M: usize = 16;
 
 /// A pendant drop (bond, needle radius in units of b).
 pub fn render_pendant(bond: f64, rn: f64, place: Place, look: &Look, name: &str) -> Rendered {
+    render_pendant_bent(bond, rn, place, 0.0, look, name)
+}
+
+/// A pendant drop whose needle leans `needle_extra_deg` away from the
+/// drop's axis (gravity): a needle that is not vertical in a level camera.
+pub fn render_pendant_bent(
+    bond: f64,
+    rn: f64,
+    place: Place,
+    needle_extra_deg: f64,
+    look: &Look,
+    name: &str,
+) -> Rendered {
     let prof = pendant(bond, rn, 2e-4 / place.b_px.max(1.0) * 50.0);
     let b = place.b_px;
     let zc = prof.pts.last().unwrap().1;
     let drop = side_profile(&prof, &place, -1.0);
-    let mut poly = Vec::new();
-    let vt_l = place.v_at_row(-rn * b, -(M as f64) * 0.5);
-    let vt_r = place.v_at_row(rn * b, -(M as f64) * 0.5);
-    poly.push(place.px_of(-rn * b, vt_l));
-    poly.extend(drop.iter().copied());
-    poly.push(place.px_of(rn * b, vt_r));
     let cl = *drop.first().unwrap();
     let cr = *drop.last().unwrap();
+    let a = (place.tilt_deg + needle_extra_deg).to_radians();
+    let (nx, ny) = (a.sin(), a.cos());
+    let top = |c: (f64, f64)| {
+        let l = (c.1 + M as f64 * 0.5) / ny;
+        (c.0 - l * nx, c.1 - l * ny)
+    };
+    let mut poly = vec![top(cl)];
+    poly.extend(drop.iter().copied());
+    poly.push(top(cr));
     let cov = coverage(&poly, look.width, look.height);
     let values = shade(
         &[(cov, look.dark)],
@@ -135,12 +151,9 @@ pub fn render_pendant(bond: f64, rn: f64, place: Place, look: &Look, name: &str)
         frame,
         values,
         drop,
-        needle_diameter_px: 2.0 * rn * b,
+        needle_diameter_px: 2.0 * rn * b * (needle_extra_deg.to_radians()).cos(),
         contacts: [cl, cr],
-        walls: vec![
-            [place.px_of(-rn * b, vt_l), cl],
-            [place.px_of(rn * b, vt_r), cr],
-        ],
+        walls: vec![[top(cl), cl], [top(cr), cr]],
         place,
     }
 }
