@@ -232,3 +232,28 @@ fn membranes_approach_the_rigid_plane_as_pretension_grows() {
         );
     }
 }
+
+/// Issue 18 (7): a rigid plane has no pre-tension, so the continuation
+/// line of a pendent drop past its fold names volumes only — in the table
+/// and in the JSON (`../shared/repro/rigid_pend_big.toml`).
+#[test]
+fn a_rigid_continuation_line_has_no_nan_pretension() {
+    let s = scene(
+        "kind = \"pendent\"\n[drop]\nvolume = 2\n[substrate]\nrigid = true\n[surface]\n\
+         gamma_sv = 0.5\nyoung_angle_deg = 100\n[gravity]\nomega2 = 10\n",
+    );
+    let (sol, rep) = elastocap_fe::solve(&s).unwrap();
+    assert_eq!(sol.status, elastocap_model::Status::NoEquilibrium);
+    let c = sol
+        .continuation
+        .as_ref()
+        .expect("continued from a smaller drop");
+    let line = c.describe();
+    println!("{line}");
+    assert!(!line.contains("nan") && !line.contains("T0"), "{line}");
+    assert!(line.contains("(target V = 2)"), "{line}");
+    let json = elastocap::solve::report_json(&sol, &rep);
+    assert_eq!(json["continuation"].as_str(), Some(line.as_str()));
+    let why = elastocap::solve::why_not(&sol, &rep);
+    assert!(!why.contains("nan"), "{why}");
+}

@@ -67,17 +67,23 @@ pub struct Continuation {
 }
 
 impl Continuation {
-    /// One line for the output.
+    /// One line for the output. A rigid substrate has no pre-tension (NaN
+    /// here): the line then names the volumes only.
     pub fn describe(&self) -> String {
+        use elastocap_model::error::Num;
+        let at = |v: f64, t: f64| {
+            if t.is_nan() {
+                format!("V = {}", Num(v))
+            } else {
+                format!("V = {}, T0 = {}", Num(v), Num(t))
+            }
+        };
         format!(
-            "continued from V = {}, T0 = {} to V = {}, T0 = {} in {} steps (target V = {}, T0 = {})",
-            elastocap_model::error::Num(self.from_volume),
-            elastocap_model::error::Num(self.from_pretension),
-            elastocap_model::error::Num(self.reached_volume),
-            elastocap_model::error::Num(self.reached_pretension),
+            "continued from {} to {} in {} steps (target {})",
+            at(self.from_volume, self.from_pretension),
+            at(self.reached_volume, self.reached_pretension),
             self.steps,
-            elastocap_model::error::Num(self.target_volume),
-            elastocap_model::error::Num(self.target_pretension)
+            at(self.target_volume, self.target_pretension)
         )
     }
     /// True when the path reached the requested scene (the pre-tension is
@@ -156,5 +162,35 @@ impl Solution {
     /// Names of the energy terms assembled.
     pub fn effects(&self) -> Vec<String> {
         self.problem.effects()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rigid_substrate_continuation_names_no_pretension() {
+        let mut c = Continuation {
+            from_volume: 0.0625,
+            from_pretension: f64::NAN,
+            reached_volume: 0.0755,
+            reached_pretension: f64::NAN,
+            target_volume: 2.0,
+            target_pretension: f64::NAN,
+            steps: 2,
+        };
+        let line = c.describe();
+        assert_eq!(
+            line,
+            "continued from V = 0.0625 to V = 0.0755 in 2 steps (target V = 2)"
+        );
+        c.from_pretension = 3.0;
+        c.reached_pretension = 2.0;
+        c.target_pretension = 1.5;
+        assert!(c
+            .describe()
+            .contains("V = 0.0625, T0 = 3 to V = 0.0755, T0 = 2"));
+        assert!(!c.describe().contains("nan"));
     }
 }
