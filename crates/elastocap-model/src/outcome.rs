@@ -144,23 +144,31 @@ impl fmt::Display for NoEquilibrium {
                 requested,
                 mechanism,
             } => {
+                // the side of the fold the requested value lies on: a branch
+                // followed down in a parameter (a pre-tension lowered) turns
+                // back at a minimum, and the requested value lies below it
+                let below = requested < limit;
                 if parameter == Parameter::Volume {
                     write!(
                         f,
-                        "the branch of equilibria from small drops turns back at its maximum \
-                         volume V_max = {} (a fold), so the requested V = {} has no equilibrium \
+                        "the branch of equilibria from small drops turns back at its {} \
+                         volume {} = {} (a fold), so the requested V = {} has no equilibrium \
                          on it; ",
+                        if below { "minimum" } else { "maximum" },
+                        if below { "V_min" } else { "V_max" },
                         Num(limit),
                         Num(requested)
                     )?;
                 } else {
                     write!(
                         f,
-                        "the branch of equilibria turns back at a fold in {}: no equilibrium \
-                         beyond {} = {} ({} requested); ",
+                        "the branch of equilibria turns back at a fold in {} (its {} {} = {}): \
+                         no equilibrium {} it ({} requested); ",
                         parameter.field(),
+                        if below { "minimum" } else { "maximum" },
                         parameter.symbol(),
                         Num(limit),
+                        if below { "below" } else { "above" },
                         Num(requested)
                     )?;
                 }
@@ -271,5 +279,36 @@ impl fmt::Display for CheckFailure {
             Num(self.value),
             Num(self.allowed)
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fold(parameter: Parameter, limit: f64, requested: f64) -> String {
+        NoEquilibrium::Fold {
+            parameter,
+            limit,
+            requested,
+            mechanism: FoldMechanism::Sinks,
+        }
+        .to_string()
+    }
+
+    #[test]
+    fn a_fold_message_says_on_which_side_the_request_lies() {
+        // a pre-tension lowered to 1.2 past the branch's minimum 1.2059
+        let m = fold(Parameter::Pretension, 1.2059, 1.2);
+        assert!(m.contains("minimum T0 = 1.2059"), "{m}");
+        assert!(m.contains("no equilibrium below it (1.2 requested)"), "{m}");
+        assert!(!m.contains("beyond") && !m.contains("above"), "{m}");
+        let m = fold(Parameter::Omega2, 12.5, 20.0);
+        assert!(m.contains("maximum omega^2 = 12.5"), "{m}");
+        assert!(m.contains("no equilibrium above it (20 requested)"), "{m}");
+        let m = fold(Parameter::Volume, 0.142, 0.15);
+        assert!(m.contains("maximum volume V_max = 0.142"), "{m}");
+        let m = fold(Parameter::Volume, 0.03, 0.01);
+        assert!(m.contains("minimum volume V_min = 0.03"), "{m}");
     }
 }

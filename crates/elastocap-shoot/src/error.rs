@@ -154,9 +154,14 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
                      threshold) or use a smaller volume or weaker gravity",
                 ),
             };
-            let how = match parameter {
-                Parameter::Volume => "V_max",
-                Parameter::Omega2 => "omega2_max",
+            // the side of the fold the requested value lies on (a branch
+            // followed down in a parameter turns back at a minimum)
+            let below = requested < limit;
+            let how = match (parameter, below) {
+                (Parameter::Volume, false) => "V_max",
+                (Parameter::Volume, true) => "V_min",
+                (Parameter::Omega2, false) => "omega2_max",
+                (Parameter::Omega2, true) => "omega2_min",
                 _ => parameter.symbol(),
             };
             let path = match parameter {
@@ -164,8 +169,9 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
                 _ => "the branch from small drops",
             };
             format!(
-                "no equilibrium above {how} = {} ({} = {} requested): {path} turns back at a \
+                "no equilibrium {} {how} = {} ({} = {} requested): {path} turns back at a \
                  fold there; {mech}; {advice}",
+                if below { "below" } else { "above" },
                 Num(limit),
                 parameter.field(),
                 Num(requested)
@@ -205,5 +211,32 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
         what
     } else {
         format!("{what} [{detail}]")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_fold_message_says_on_which_side_the_request_lies() {
+        let e = |parameter, limit, requested| {
+            ShootError::NoEquilibrium {
+                reason: NoEquilibrium::Fold {
+                    parameter,
+                    limit,
+                    requested,
+                    mechanism: FoldMechanism::Detaches,
+                },
+                detail: String::new(),
+            }
+            .to_string()
+        };
+        let m = e(Parameter::Pretension, 1.2059, 1.2);
+        assert!(m.starts_with("no equilibrium below T0 = 1.2059"), "{m}");
+        let m = e(Parameter::Volume, 0.0759, 2.0);
+        assert!(m.starts_with("no equilibrium above V_max = 0.0759"), "{m}");
+        let m = e(Parameter::Omega2, 3.0, 1.0);
+        assert!(m.starts_with("no equilibrium below omega2_min = 3"), "{m}");
     }
 }
