@@ -163,6 +163,16 @@ pub enum SceneError {
         Num(*pretension)
     )]
     BothSupports { pretension: f64 },
+    /// A field `[units]` derived is invalid: the message names the
+    /// `[units]` fields and values it came from.
+    #[error("{message}")]
+    FromUnits {
+        message: String,
+        /// the `[units]` fields (and values) the invalid value came from
+        written: Vec<(&'static str, f64)>,
+        /// the error as the nondimensional scene gave it
+        inner: Box<SceneError>,
+    },
     /// A membrane parameter set on a scene whose drop sits on a rigid substrate.
     #[error(
         "{field} = {} cannot be set: the scene has a rigid [substrate] and no membrane; allowed: \
@@ -187,6 +197,7 @@ impl SceneError {
             SceneError::CompleteWetting { gamma_sv, gamma_sl } => {
                 Some(crate::NoEquilibrium::CompleteWetting { gamma_sv, gamma_sl })
             }
+            SceneError::FromUnits { ref inner, .. } => inner.no_equilibrium(),
             _ => None,
         }
     }

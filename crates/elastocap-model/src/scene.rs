@@ -366,8 +366,9 @@ impl Scene {
     pub fn from_toml_str(text: &str) -> Result<Scene, SceneError> {
         let mut table: toml::Table = text.parse().map_err(|e| syntax_error(text, &e))?;
         // an SI `[units]` table becomes the nondimensional fields (units.rs)
-        crate::units::apply(&mut table)?;
-        Scene::from_raw(RawScene::from_table(&table)?)
+        let conversion = crate::units::apply(&mut table)?;
+        let blame = |e| crate::units::blame(conversion.as_ref(), e);
+        Scene::from_raw(RawScene::from_table(&table).map_err(blame)?).map_err(blame)
     }
 
     /// Read, parse and validate a scene file (at most [`MAX_FILE_BYTES`]).

@@ -195,6 +195,93 @@ pub struct Converted {
     pub value: f64,
     /// the formula with the SI values, e.g. "rho g r0^2 / gamma"
     pub from: String,
+    /// the formula alone, e.g. "V / r0^3"
+    #[serde(skip)]
+    pub formula: &'static str,
+    /// the `[units]` fields the file wrote that this value comes from
+    #[serde(skip)]
+    pub sources: Vec<(&'static str, f64)>,
+}
+
+impl Converted {
+    /// "units.volume_ul = 5 and units.r0_m = 1e-300".
+    fn written(&self) -> String {
+        let parts: Vec<String> = self
+            .sources
+            .iter()
+            .map(|(f, v)| format!("{f} = {}", Num(*v)))
+            .collect();
+        match parts.as_slice() {
+            [] => String::new(),
+            [one] => one.clone(),
+            [init @ .., last] => format!("{} and {last}", init.join(", ")),
+        }
+    }
+    /// "units.volume_ul or units.r0_m".
+    fn fields(&self) -> String {
+        let f: Vec<&str> = self.sources.iter().map(|(f, _)| *f).collect();
+        match f.as_slice() {
+            [] => String::new(),
+            [one] => one.to_string(),
+            [init @ .., last] => format!("{} or {last}", init.join(", ")),
+        }
+    }
+}
+
+/// A validation error of the nondimensional scene told in the fields the
+/// user wrote: where it names a field `[units]` derived, the `[units]`
+/// fields and values it came from lead (a `drop.volume = inf` the file
+/// never wrote is `units.volume_ul = 5 and units.r0_m = 1e-300 give ...`).
+pub(crate) fn blame(conversion: Option<&Conversion>, e: SceneError) -> SceneError {
+    let Some(c) = conversion else {
+        return e;
+    };
+    let single = match &e {
+        SceneError::NotFinite {
+            field,
+            value,
+            allowed,
+        } => Some((*field, *value, "not a finite number", *allowed)),
+        SceneError::OutOfRange {
+            field,
+            value,
+            allowed,
+        } => Some((*field, *value, "out of range", *allowed)),
+        _ => None,
+    };
+    if let Some((field, value, what, allowed)) = single {
+        if let Some(k) = c.converted.iter().find(|k| k.field == field) {
+            return SceneError::FromUnits {
+                message: format!(
+                    "{} give {field} = {} = {}, {what}; allowed: {allowed}; change {}",
+                    k.written(),
+                    k.formula,
+                    Num(value),
+                    k.fields()
+                ),
+                written: k.sources.clone(),
+                inner: Box::new(e),
+            };
+        }
+    }
+    let text = e.to_string();
+    let named: Vec<&Converted> = c
+        .converted
+        .iter()
+        .filter(|k| text.contains(k.field))
+        .collect();
+    if named.is_empty() {
+        return e;
+    }
+    let from: Vec<String> = named
+        .iter()
+        .map(|k| format!("{} = {} from {}", k.field, k.formula, k.written()))
+        .collect();
+    SceneError::FromUnits {
+        message: format!("{text} ([units]: {})", from.join("; ")),
+        written: named.iter().flat_map(|k| k.sources.clone()).collect(),
+        inner: Box::new(e),
+    }
 }
 
 /// What a `[units]` table did: its scales and each converted field.
@@ -350,8 +437,18 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
     };
     let units = Units::new(r0, gamma, rho, g);
     let mut converted = Vec::new();
-    let mut record = |field: &'static str, value: f64, from: String| {
-        converted.push(Converted { field, value, from });
+    let mut record = |field: &'static str,
+                      value: f64,
+                      formula: &'static str,
+                      sources: Vec<(&'static str, f64)>,
+                      from: String| {
+        converted.push(Converted {
+            field,
+            value,
+            from,
+            formula,
+            sources,
+        });
     };
 
     if let (Some(rho), Some(w)) = (rho, units.omega2()) {
@@ -364,9 +461,16 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
             rho,
             w,
         )?;
+        let mut sources = vec![("units.rho_kg_m3", rho)];
+        if u.contains_key("g_m_s2") {
+            sources.push(("units.g_m_s2", g));
+        }
+        sources.extend([("units.r0_m", r0), ("units.gamma_n_m", gamma)]);
         record(
             "gravity.omega2",
             w,
+            "rho g r0^2 / gamma",
+            sources,
             format!(
                 "rho g r0^2 / gamma = {} * {} * {}^2 / {}",
                 Num(rho),
@@ -383,6 +487,8 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
         record(
             "drop.volume",
             nd,
+            "V / r0^3",
+            vec![("units.volume_ul", v), ("units.r0_m", r0)],
             format!("V / r0^3 = {} uL / ({} m)^3", Num(v), Num(r0)),
         );
     }
@@ -407,6 +513,12 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
             record(
                 nd_field,
                 nd,
+                if nd_key == "gamma_sv" {
+                    "gamma_sv / gamma"
+                } else {
+                    "gamma_sl / gamma"
+                },
+                vec![(si_field, x), ("units.gamma_n_m", gamma)],
                 format!("{key} / gamma = {} / {}", Num(x), Num(gamma)),
             );
         }
@@ -443,6 +555,8 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
         record(
             "membrane.pretension",
             nd,
+            "T0 / gamma",
+            vec![("units.pretension_n_m", tp), ("units.gamma_n_m", gamma)],
             format!("T0 / gamma = {} / {}", Num(tp), Num(gamma)),
         );
     }
@@ -483,6 +597,12 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
             record(
                 "membrane.alpha0",
                 alpha0,
+                "mu t0 / gamma",
+                vec![
+                    ("units.mu_pa", mu),
+                    ("units.t0_m", t0),
+                    ("units.gamma_n_m", gamma),
+                ],
                 format!(
                     "mu t0 / gamma = {} Pa * {} m / {}",
                     Num(mu),
@@ -519,6 +639,17 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
                 record(
                     "membrane.pretension",
                     nd,
+                    if material == "i2" {
+                        "alpha0 lambda0^2 + 2 gamma_sv (3.14)"
+                    } else {
+                        "alpha0 (1 - lambda0^-6)(c1 + (1 - c1) lambda0^2) + 2 gamma_sv"
+                    },
+                    vec![
+                        ("units.mu_pa", mu),
+                        ("units.t0_m", t0),
+                        ("units.lambda0", l),
+                        ("units.gamma_n_m", gamma),
+                    ],
                     if material == "i2" {
                         format!(
                             "alpha0 lambda0^2 + 2 gamma_sv (3.14) = {} * {}^2 + 2 * {}",
@@ -719,5 +850,43 @@ gamma_sl_n_m = 0.04
             e.contains("units.volume_ul") && e.contains("drop.volume"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_derived_field_out_of_range_names_the_si_fields_written() {
+        // r0^3 underflows: the volume the file never wrote would be inf
+        let e = Scene::from_toml_str(&WATER.replace("r0_m = 0.005", "r0_m = 1e-300"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(
+                "units.volume_ul = 5 and units.r0_m = 1e-300 give drop.volume = V / r0^3 = inf"
+            ),
+            "{e}"
+        );
+        assert!(e.contains("change units.volume_ul or units.r0_m"), "{e}");
+        assert!(!e.contains('\n'), "{e}");
+        // a pre-tension out of range by a tiny gamma
+        let e = Scene::from_toml_str(&WATER.replace("gamma_n_m = 0.072", "gamma_n_m = 1e-300"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("units.gamma_n_m = 1e-300"), "{e}");
+        // a cross-field refusal (compression) keeps its physics and says
+        // where its numbers came from
+        let text = WATER.replace("pretension_n_m = 0.1", "pretension_n_m = 0.03");
+        let err = Scene::from_toml_str(&text).unwrap_err();
+        let e = err.to_string();
+        assert!(e.contains("compression"), "{e}");
+        assert!(
+            e.contains("membrane.pretension = T0 / gamma from units.pretension_n_m = 0.03"),
+            "{e}"
+        );
+        assert!(e.contains("units.gamma_sv_n_m = 0.02"), "{e}");
+        assert!(err.no_equilibrium().is_some());
+        // a field the file wrote itself is named as before
+        let e = Scene::from_toml_str(&format!("{WATER}[mesh]\nelements = 3\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(!e.contains("[units]"), "{e}");
     }
 }

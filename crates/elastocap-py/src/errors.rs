@@ -73,6 +73,12 @@ pub fn scene_error(py: Python<'_>, e: &SceneError) -> PyErr {
     let (kind, field, value, allowed): (&str, Option<String>, Bound<PyAny>, Option<&str>) = match e
     {
         E::Io { path, .. } => ("io", None, obj(py, path.as_str()), None),
+        E::FromUnits { written, .. } => (
+            "from_units",
+            written.first().map(|(f, _)| f.to_string()),
+            written.first().map_or_else(none, |(_, v)| obj(py, *v)),
+            None,
+        ),
         E::Parse { .. } => ("parse", None, none(), None),
         E::UnknownParameter { name } => ("unknown_parameter", Some(name.clone()), none(), None),
         E::UnknownField {
