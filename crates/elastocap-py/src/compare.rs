@@ -1,7 +1,7 @@
 //! `elastocap.shoot`, `elastocap.verify` and the force-only family: the
 //! CLI's own functions, their JSON the CLI's.
 
-use elastocap::compare::{shooting_report, verification};
+use elastocap::compare::{shooting_any, verification};
 use elastocap::family::{members, A_RANGE, MAX_MEMBERS};
 use pyo3::prelude::*;
 
@@ -12,13 +12,14 @@ use crate::scene::scene_of;
 use crate::solver::{detached, with_overrides};
 
 /// Solve a scene by shooting the ODEs of Appendix C (the cross-check, as
-/// `elastocap shoot`). No equilibrium raises `NoEquilibrium` (method
-/// "shooting") with the same typed reason as the FE's.
+/// `elastocap shoot`; a Mooney-Rivlin, neo-Hookean or swollen membrane by
+/// the general-membrane equations (2.3)). No equilibrium raises
+/// `NoEquilibrium` with the same typed reason as the FE's.
 #[pyfunction]
 #[pyo3(signature = (scene=None))]
 pub fn shoot(py: Python<'_>, scene: Option<&Bound<'_, PyAny>>) -> PyResult<Py<PyRes>> {
     let scene = scene_of(scene)?;
-    match detached(py, "shoot", || shooting_report(&scene))? {
+    match detached(py, "shoot", || shooting_any(&scene))? {
         Ok(rep) => Py::new(py, PyRes::shooting(rep)),
         Err(e) => Err(shoot_error(py, &e)),
     }

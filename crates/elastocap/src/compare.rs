@@ -9,7 +9,7 @@ use elastocap_shoot::general::{GeneralReport, GeneralSettings};
 use elastocap_shoot::{ShootError, ShootSettings};
 use serde::Serialize;
 
-use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::output::{self, fail, BAD_INPUT, INCONCLUSIVE, NO_EQUILIBRIUM};
 
 /// One compared quantity.
 #[derive(Debug, Serialize)]
@@ -156,9 +156,183 @@ fn shoot_code(e: &ShootError) -> u8 {
     }
 }
 
-/// `elastocap shoot`.
+/// The shooting of any scene as a [`Report`]: Appendix C for a uniform
+/// (I2) tension, the general-membrane shooting of (2.3) otherwise (as
+/// `verify` uses).
+pub fn shooting_any(scene: &Scene) -> Result<Report, ShootError> {
+    match general_reference(scene) {
+        Some(g) => g.map(|g| general_as_report(scene, &g)),
+        None => shooting_report(scene),
+    }
+}
+
+/// A report with no state: the scene's identity, how the solve ended and
+/// why, every quantity NaN (JSON `null`): the shape `solve --json` prints.
+pub fn unsolved_report(
+    method: &str,
+    scene: &Scene,
+    status: elastocap_model::Status,
+    reason: Option<elastocap_model::NoEquilibrium>,
+) -> Report {
+    let nan = f64::NAN;
+    Report {
+        method: method.into(),
+        status,
+        reason,
+        checks_failed: Vec::new(),
+        kind: scene.kind().name().into(),
+        volume: scene.volume(),
+        pretension: scene.pretension(),
+        theta_d_deg: nan,
+        theta_wm_deg: nan,
+        theta_dm_deg: nan,
+        t_wm: nan,
+        t_dm: nan,
+        t_m: nan,
+        contact_radius: nan,
+        contact_reference: nan,
+        apex_height: nan,
+        apex_curvature: nan,
+        pressure: nan,
+        energy: nan,
+        stretch_s_wet: nan,
+        stretch_s_dry: nan,
+        stretch_jump: nan,
+        force_balance_residual: nan,
+        tm_variation: nan,
+        pretension_residual: nan,
+        lambda0: scene.pre_stretch(),
+        contact_line: None,
+        contact_residual: nan,
+        meridional_residual: nan,
+        newton_iterations: 0,
+        kkt_residual: nan,
+        stable: false,
+        kkt_negative_eigenvalues: None,
+        elements: None,
+        effects: scene.effects(),
+        errors: None,
+        solve_ms: 0.0,
+        extrapolated: false,
+    }
+}
+
+/// The report of a shooting that returned no state (`None`: bad input,
+/// nothing was solved).
+pub fn shooting_refusal(scene: &Scene, e: &ShootError) -> Option<Report> {
+    let status = e.status()?;
+    let mut rep = unsolved_report(
+        if general_reference(scene).is_some() {
+            GENERAL_METHOD
+        } else {
+            "shooting"
+        },
+        scene,
+        status,
+        e.reason().cloned(),
+    );
+    if let ShootError::Rejected { checks } = e {
+        rep.checks_failed = checks.clone();
+    }
+    Some(rep)
+}
+
+/// `method` of a report from the general-membrane shooting.
+pub const GENERAL_METHOD: &str = "general-membrane shooting";
+
+/// The general-membrane shooting's numbers as a [`Report`]: the
+/// meridional total tensions T_s for t_wm and t_dm, the mean of the two
+/// sides' T_s^m for t_m (as the FE reports it), both sides of the contact
+/// line in `contact_line`, and (5.9)'s residual in `contact_residual`.
+pub fn general_as_report(scene: &Scene, g: &GeneralReport) -> Report {
+    let nan = f64::NAN;
+    let side = |wet: bool| elastocap_model::report::MembraneSide {
+        stretch_s: if wet {
+            g.stretch_s_wet
+        } else {
+            g.stretch_s_dry
+        },
+        stretch_phi: g.stretch_phi,
+        stretch_s_total: scene.pre_stretch().map(|l| {
+            l * if wet {
+                g.stretch_s_wet
+            } else {
+                g.stretch_s_dry
+            }
+        }),
+        stretch_phi_total: scene.pre_stretch().map(|l| l * g.stretch_phi),
+        t_s_m: if wet { g.t_s_m_wet } else { g.t_s_m_dry },
+        t_phi_m: if wet { g.t_phi_m_wet } else { g.t_phi_m_dry },
+        t_s: if wet { g.t_s_wet } else { g.t_s_dry },
+        t_phi: if wet { g.t_phi_wet } else { g.t_phi_dry },
+    };
+    let errors = g.errors.as_ref().map(|e| {
+        let mut estimates = std::collections::BTreeMap::new();
+        for (q, gq) in COMPARED_GENERAL {
+            if let Some(&x) = e.estimates.get(gq) {
+                estimates.insert(q.to_string(), x);
+            }
+        }
+        estimates.insert("t_m".into(), 0.5 * (e.of("t_s_m_wet") + e.of("t_s_m_dry")));
+        elastocap_model::Errors {
+            estimates,
+            ..e.clone()
+        }
+    });
+    Report {
+        method: GENERAL_METHOD.into(),
+        status: elastocap_model::Status::Converged,
+        reason: None,
+        checks_failed: Vec::new(),
+        kind: scene.kind().name().into(),
+        volume: g.volume,
+        pretension: g.pretension,
+        theta_d_deg: g.theta_d_deg,
+        theta_wm_deg: g.theta_wm_deg,
+        theta_dm_deg: g.theta_dm_deg,
+        t_wm: g.t_s_wet,
+        t_dm: g.t_s_dry,
+        t_m: 0.5 * (g.t_s_m_wet + g.t_s_m_dry),
+        contact_radius: g.contact_radius,
+        contact_reference: g.contact_reference,
+        apex_height: g.apex_height,
+        apex_curvature: g.apex_curvature,
+        pressure: g.pressure,
+        energy: g.energy,
+        stretch_s_wet: g.stretch_s_wet,
+        stretch_s_dry: g.stretch_s_dry,
+        stretch_jump: g.stretch_jump,
+        force_balance_residual: g.force_balance_residual,
+        // I2-only checks
+        tm_variation: nan,
+        pretension_residual: nan,
+        lambda0: scene.pre_stretch(),
+        contact_line: Some(elastocap_model::report::ContactLine {
+            wet: side(true),
+            dry: side(false),
+        }),
+        contact_residual: g.contact_invariant_residual,
+        meridional_residual: nan,
+        newton_iterations: g.newton_iterations,
+        kkt_residual: g.shooting_residual,
+        // the branch from the zero-gravity drop, ended at its first fold
+        // in omega2 (with_gravity.rs), as Appendix C's shooting is
+        stable: true,
+        kkt_negative_eigenvalues: None,
+        elements: None,
+        effects: scene.effects(),
+        errors,
+        solve_ms: g.solve_ms,
+        extrapolated: false,
+    }
+}
+
+/// `elastocap shoot`: every scene with a membrane law the shooting
+/// describes (Appendix C for I2, the general-membrane equations (2.3)
+/// otherwise). A refusal prints, with `--json`, the shape of `solve --json`:
+/// the status, the typed reason and `null` quantities.
 pub fn shoot(scene: &Scene, json: bool) -> ExitCode {
-    match shooting_report(scene) {
+    match shooting_any(scene) {
         Ok(rep) => {
             if json {
                 output::print(&output::json(&rep));
@@ -167,12 +341,130 @@ pub fn shoot(scene: &Scene, json: bool) -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Err(e) => fail(shoot_code(&e), format!("shooting: {e}")),
+        Err(e) => {
+            if json {
+                if let Some(rep) = shooting_refusal(scene, &e) {
+                    output::print(&output::json(&rep));
+                }
+            }
+            fail(shoot_code(&e), format!("shooting: {e}"))
+        }
+    }
+}
+
+/// How one solver's attempt ended, as `verify` judges it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Ended {
+    Equilibrium,
+    /// no equilibrium, for a typed physical reason
+    NoEquilibrium,
+    /// the iteration or time budget ran out
+    OutOfBudget,
+    /// neither an equilibrium nor a physical reason (stalled, rejected, ...)
+    Failed,
+}
+
+fn fe_ended(sol: &Solution) -> Ended {
+    if sol.converged() {
+        Ended::Equilibrium
+    } else if sol.status == elastocap_model::Status::NoEquilibrium && sol.reason.is_some() {
+        Ended::NoEquilibrium
+    } else if sol.status.budget_spent() {
+        Ended::OutOfBudget
+    } else {
+        Ended::Failed
+    }
+}
+
+fn shooting_ended<T>(sh: &Result<T, ShootError>) -> Ended {
+    match sh {
+        Ok(_) => Ended::Equilibrium,
+        Err(e) if e.reason().is_some() => Ended::NoEquilibrium,
+        Err(e) if e.budget_spent() => Ended::OutOfBudget,
+        Err(_) => Ended::Failed,
+    }
+}
+
+/// What `verify` concludes (the JSON `outcome`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// both found an equilibrium; every quantity agrees within the estimates (exit 0)
+    Agree,
+    /// both found an equilibrium; some quantity differs beyond them (exit 1)
+    QuantitiesDiffer,
+    /// neither found an equilibrium, for the same physical reason (exit 1)
+    SameReason,
+    /// they disagree on whether, or why, an equilibrium exists (exit 1)
+    Disagree,
+    /// both ran out of their budget ([solver] max_iterations or
+    /// time_limit_s): no verdict (exit 3)
+    BothOutOfBudget,
+    /// neither reached an equilibrium or a physical reason for none (out
+    /// of budget, stalled, rejected): no verdict (exit 3)
+    BothFailed,
+    /// the FE failed so (the shooting did not): nothing to compare against (exit 3)
+    FeFailed,
+    /// the shooting failed so (the FE did not): nothing to compare against (exit 3)
+    ShootingFailed,
+}
+
+impl Outcome {
+    /// The outcome of two attempts (`all_pass` when both found an equilibrium).
+    fn of(fe: Ended, sh: Ended, same_reason: bool, all_pass: bool) -> Outcome {
+        use Ended::*;
+        let failed = |e| matches!(e, OutOfBudget | Failed);
+        match (fe, sh) {
+            (Equilibrium, Equilibrium) if all_pass => Outcome::Agree,
+            (Equilibrium, Equilibrium) => Outcome::QuantitiesDiffer,
+            (NoEquilibrium, NoEquilibrium) if same_reason => Outcome::SameReason,
+            (OutOfBudget, OutOfBudget) => Outcome::BothOutOfBudget,
+            (a, b) if failed(a) && failed(b) => Outcome::BothFailed,
+            (a, _) if failed(a) => Outcome::FeFailed,
+            (_, b) if failed(b) => Outcome::ShootingFailed,
+            _ => Outcome::Disagree,
+        }
+    }
+
+    /// The exit code: 0 agree, 1 a verdict against, 3 no verdict.
+    pub fn code(self) -> u8 {
+        match self {
+            Outcome::Agree => 0,
+            Outcome::QuantitiesDiffer | Outcome::SameReason | Outcome::Disagree => NO_EQUILIBRIUM,
+            _ => INCONCLUSIVE,
+        }
+    }
+
+    /// The last line of `verify`'s text output.
+    pub fn line(self) -> &'static str {
+        match self {
+            Outcome::Agree => "all quantities agree within the error estimates",
+            Outcome::QuantitiesDiffer => "SOME QUANTITIES DISAGREE",
+            Outcome::SameReason => "no equilibrium: both solvers give the same physical reason",
+            Outcome::Disagree => "THE SOLVERS DISAGREE on whether (or why) an equilibrium exists",
+            Outcome::BothOutOfBudget => {
+                "no verdict: both solvers ran out of budget before an answer; raise [solver] \
+                 max_iterations (or time_limit_s) and verify again"
+            }
+            Outcome::BothFailed => {
+                "no verdict: both solvers failed (neither reached an equilibrium nor a \
+                 physical reason for none)"
+            }
+            Outcome::FeFailed => {
+                "no verdict: the FE failed (no equilibrium and no physical reason), so there \
+                 is nothing to compare the shooting against"
+            }
+            Outcome::ShootingFailed => {
+                "no verdict: the shooting failed (no equilibrium and no physical reason), so \
+                 there is nothing to compare the FE against"
+            }
+        }
     }
 }
 
 #[derive(Debug, Serialize)]
 struct Verification<'a> {
+    outcome: Outcome,
     fe: &'a Report,
     shooting: &'a Report,
     comparison: &'a [Row],
@@ -204,6 +496,16 @@ impl Verified {
         same_reason(&self.fe_solution, &self.shooting)
     }
 
+    /// What the comparison concludes.
+    pub fn outcome(&self) -> Outcome {
+        Outcome::of(
+            fe_ended(&self.fe_solution),
+            shooting_ended(&self.shooting),
+            self.same_reason(),
+            self.all_pass(),
+        )
+    }
+
     /// The FE's outcome in one line ("an equilibrium" or why not).
     pub fn fe_line(&self) -> String {
         fe_outcome(&self.fe_solution, &self.fe)
@@ -219,6 +521,7 @@ impl Verified {
     fn both(&self) -> Option<Verification<'_>> {
         match (&self.comparison, &self.shooting) {
             (Some(rows), Ok(sh)) => Some(Verification {
+                outcome: self.outcome(),
                 fe: &self.fe,
                 shooting: sh,
                 fe_stretch_jump: self.fe.stretch_jump,
@@ -235,6 +538,7 @@ impl Verified {
         match self.both() {
             Some(v) => serde_json::to_value(v).expect("serializes"),
             None => serde_json::json!({
+                "outcome": self.outcome(),
                 "fe": self.fe_line(),
                 "shooting": self.shooting_line(),
                 "fe_reason": self.fe_solution.reason,
@@ -286,20 +590,15 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
         }
     }
     let fe = &v.fe;
+    let outcome = v.outcome();
     let Some(rows) = &v.comparison else {
         if json {
             output::print(&output::json(&v.to_json()));
         } else {
-            print_no_equilibrium(
-                "shooting",
-                &v.fe_line(),
-                &v.shooting_line(),
-                v.same_reason(),
-            );
+            print_outcomes("shooting", &v.fe_line(), &v.shooting_line(), outcome);
         }
-        return ExitCode::from(NO_EQUILIBRIUM);
+        return ExitCode::from(outcome.code());
     };
-    let all_pass = v.all_pass();
     if json {
         output::print(&output::json(&v.both()));
     } else {
@@ -318,7 +617,7 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
             fe.stable
         ));
     }
-    verdict(all_pass, json)
+    verdict(outcome, json)
 }
 
 /// The FE's outcome in one line ("an equilibrium" or why not).
@@ -346,33 +645,21 @@ fn same_reason<T>(fe: &Solution, sh: &Result<T, ShootError>) -> bool {
     }
 }
 
-/// `verify` without an equilibrium: both outcomes, aligned after their
-/// labels, and whether the physical reasons agree.
-fn print_no_equilibrium(shooting_label: &str, fe_line: &str, sh_line: &str, same: bool) {
+/// `verify` without two equilibria: both outcomes, aligned after their
+/// labels, and what they conclude.
+fn print_outcomes(shooting_label: &str, fe_line: &str, sh_line: &str, outcome: Outcome) {
     let w = shooting_label.len() + 2;
     output::println(&format!("{:<w$}{fe_line}", "FE:"));
     output::println(&format!("{:<w$}{sh_line}", format!("{shooting_label}:")));
-    output::println(if same {
-        "no equilibrium: both solvers give the same physical reason"
-    } else {
-        "THE SOLVERS DISAGREE on whether (or why) an equilibrium exists"
-    });
+    output::println(outcome.line());
 }
 
 /// The last line of `verify` (text) and its exit code.
-fn verdict(all_pass: bool, json: bool) -> ExitCode {
+fn verdict(outcome: Outcome, json: bool) -> ExitCode {
     if !json {
-        output::println(if all_pass {
-            "all quantities agree within the error estimates"
-        } else {
-            "SOME QUANTITIES DISAGREE"
-        });
+        output::println(outcome.line());
     }
-    if all_pass {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(NO_EQUILIBRIUM)
-    }
+    ExitCode::from(outcome.code())
 }
 
 /// What the comparison table's `allowed` column means, and the FE mesh.
@@ -406,6 +693,7 @@ fn print_rows(rows: &[Row]) {
 
 #[derive(Debug, Serialize)]
 struct GeneralVerification<'a> {
+    outcome: Outcome,
     fe: &'a Report,
     /// the general-membrane shooting's numbers (its report is not a `Report`)
     shooting_method: &'static str,
@@ -434,23 +722,27 @@ fn verify_general(
             let fe_line = fe_outcome(&fe_sol, &fe);
             let sh_line = shooting_outcome(&general);
             let same = same_reason(&fe_sol, &general);
+            let outcome = Outcome::of(fe_ended(&fe_sol), shooting_ended(&general), same, false);
             if json {
                 output::print(&output::json(&serde_json::json!({
+                    "outcome": outcome,
                     "fe": fe_line,
                     "shooting": sh_line,
                     "same_reason": same,
                     "all_pass": false,
                 })));
             } else {
-                print_no_equilibrium("general-membrane shooting", &fe_line, &sh_line, same);
+                print_outcomes("general-membrane shooting", &fe_line, &sh_line, outcome);
             }
-            return ExitCode::from(NO_EQUILIBRIUM);
+            return ExitCode::from(outcome.code());
         }
     };
     let rows = compare_general(&fe, &g);
     let all_pass = rows.iter().all(|r| r.pass);
+    let outcome = Outcome::of(Ended::Equilibrium, Ended::Equilibrium, false, all_pass);
     if json {
         output::print(&output::json(&GeneralVerification {
+            outcome,
             fe: &fe,
             shooting_method: if g.omega2 == 0.0 {
                 "general-membrane shooting at zero gravity, (2.3) with (5.9)"
@@ -483,5 +775,55 @@ fn verify_general(
             fe.contact_residual, g.contact_invariant_residual, fe.stretch_jump, g.stretch_jump
         ));
     }
-    verdict(all_pass, json)
+    verdict(outcome, json)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outcomes_say_what_happened() {
+        use Ended::*;
+        let of = |fe, sh, same| Outcome::of(fe, sh, same, true);
+        assert_eq!(of(Equilibrium, Equilibrium, false), Outcome::Agree);
+        assert_eq!(
+            Outcome::of(Equilibrium, Equilibrium, false, false),
+            Outcome::QuantitiesDiffer
+        );
+        assert_eq!(of(NoEquilibrium, NoEquilibrium, true), Outcome::SameReason);
+        assert_eq!(of(NoEquilibrium, NoEquilibrium, false), Outcome::Disagree);
+        assert_eq!(of(Equilibrium, NoEquilibrium, false), Outcome::Disagree);
+        assert_eq!(of(NoEquilibrium, Equilibrium, false), Outcome::Disagree);
+        assert_eq!(
+            of(OutOfBudget, OutOfBudget, false),
+            Outcome::BothOutOfBudget
+        );
+        assert_eq!(of(Failed, Failed, false), Outcome::BothFailed);
+        assert_eq!(of(OutOfBudget, Failed, false), Outcome::BothFailed);
+        assert_eq!(of(Failed, Equilibrium, false), Outcome::FeFailed);
+        assert_eq!(
+            of(NoEquilibrium, OutOfBudget, false),
+            Outcome::ShootingFailed
+        );
+        // exit codes: a verdict 0 or 1, no verdict 3
+        assert_eq!(Outcome::Agree.code(), 0);
+        for o in [
+            Outcome::SameReason,
+            Outcome::Disagree,
+            Outcome::QuantitiesDiffer,
+        ] {
+            assert_eq!(o.code(), 1);
+        }
+        for o in [
+            Outcome::BothOutOfBudget,
+            Outcome::BothFailed,
+            Outcome::FeFailed,
+            Outcome::ShootingFailed,
+        ] {
+            assert_eq!(o.code(), 3);
+            assert!(o.line().starts_with("no verdict"), "{o:?}");
+            assert!(!o.line().contains("DISAGREE"));
+        }
+    }
 }

@@ -4,9 +4,12 @@
 use std::io::Write;
 use std::process::ExitCode;
 
-/// Exit codes: 0 converged, 1 no equilibrium / not converged, 2 bad input.
+/// Exit codes: 0 converged, 1 no equilibrium / not converged, 2 bad input,
+/// 3 no verdict (`verify`: a solver ran out of budget or failed, so there
+/// is nothing to compare).
 pub const NO_EQUILIBRIUM: u8 = 1;
 pub const BAD_INPUT: u8 = 2;
+pub const INCONCLUSIVE: u8 = 3;
 
 /// Print to stdout; a closed pipe ends the program quietly (exit 0), as
 /// `head` expects, instead of a panic.
