@@ -452,3 +452,148 @@ fn rigid_profile_and_general_verify_with_gravity() {
         "{text}"
     );
 }
+
+/// Issue 18 (7): `shoot` shoots a general membrane as `verify` does (the
+/// general-membrane equations (2.3)), and a refusal with `--json` prints
+/// the shape `solve --json` prints: the status, the typed reason and
+/// `null` quantities.
+#[test]
+fn shoot_takes_general_membranes_and_a_json_refusal_has_the_solve_shape() {
+    for f in ["mooney-rivlin.toml", "mooney-rivlin-gravity.toml"] {
+        let out = elastocap()
+            .args(["shoot", "--json", &data(f)])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{f}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["method"], "general-membrane shooting", "{f}");
+        assert_eq!(v["status"], "converged");
+        let theta = v["theta_d_deg"].as_f64().unwrap();
+        assert!(theta > 0.0 && theta < 180.0, "{f}: {theta}");
+        assert!(v["contact_line"]["wet"]["t_s"].is_number(), "{f}");
+        assert!(v["errors"]["theta_d_deg"].is_number(), "{f}");
+        // the same numbers as verify's shooting column
+        let out = elastocap()
+            .args(["verify", "--json", &data(f)])
+            .output()
+            .unwrap();
+        let w: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let row = w["comparison"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["quantity"] == "theta_d_deg")
+            .unwrap()
+            .clone();
+        assert_eq!(row["shooting"].as_f64().unwrap(), theta, "{f}");
+        let text = elastocap().args(["shoot", &data(f)]).output().unwrap();
+        assert!(text.status.success());
+        assert!(String::from_utf8_lossy(&text.stdout).contains("general-membrane shooting"));
+    }
+    // no equilibrium: the same keys as solve --json, the same reason
+    let scene = data("hard/pendent-too-large.toml");
+    let sh = elastocap()
+        .args(["shoot", "--json", &scene])
+        .output()
+        .unwrap();
+    assert_eq!(sh.status.code(), Some(1));
+    let s: serde_json::Value = serde_json::from_slice(&sh.stdout).expect("a JSON object");
+    let fe = elastocap()
+        .args(["solve", "--json", &scene])
+        .output()
+        .unwrap();
+    let f: serde_json::Value = serde_json::from_slice(&fe.stdout).unwrap();
+    assert_eq!(s["status"], "no equilibrium");
+    assert_eq!(s["status"], f["status"]);
+    assert_eq!(s["reason"]["reason"], f["reason"]["reason"]);
+    assert_eq!(s["method"], "shooting");
+    assert!(s["theta_d_deg"].is_null());
+    let keys = |v: &serde_json::Value| {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.retain(|k| k != "continuation" && k != "errors");
+        k.sort();
+        k
+    };
+    assert_eq!(keys(&s), keys(&f));
+    assert!(String::from_utf8_lossy(&sh.stderr).starts_with("error: shooting: "));
+}
+
+/// Issue 18 (7): two solvers that both ran out of budget do not
+/// "disagree": `verify` says what happened, with its own outcome and exit 3.
+#[test]
+fn verify_says_both_ran_out_of_budget() {
+    let dir = scratch_dir("verify-budget");
+    let path = dir.join("budget.toml");
+    std::fs::write(
+        &path,
+        "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n[surface]\n\
+         gamma_sv = 0.5\nyoung_angle_deg = 75\n[gravity]\nomega2 = 10\n[solver]\nmax_iterations = 1\n",
+    )
+    .unwrap();
+    let out = elastocap().arg("verify").arg(&path).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    println!("{text}");
+    assert_eq!(out.status.code(), Some(3), "{text}");
+    assert!(!text.contains("DISAGREE"), "{text}");
+    assert!(text.contains("both solvers ran out of budget"), "{text}");
+    let out = elastocap()
+        .args(["verify", "--json"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["outcome"], "both_out_of_budget", "{v}");
+    // an agreement has its outcome too
+    let out = elastocap().args(["verify", "--json"]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["outcome"], "agree");
+}
+
+/// Issue 18 (7): `--profile` and `--plot` into a folder that does not
+/// exist are refused before the solve (no report printed, exit 2).
+#[test]
+fn output_paths_are_checked_before_the_solve() {
+    for (flag, file) in [
+        ("--profile", "/nonexistent/p.csv"),
+        ("--plot", "/nonexistent/p.png"),
+    ] {
+        let t = std::time::Instant::now();
+        let out = elastocap().args(["solve", flag, file]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{flag}: {err}");
+        assert!(out.stdout.is_empty(), "{flag}: solved first");
+        assert!(
+            err.contains(flag) && err.contains("/nonexistent") && err.contains("does not exist"),
+            "{err}"
+        );
+        assert_eq!(err.lines().count(), 1, "{err}");
+        println!("{err} ({:.2} s)", t.elapsed().as_secs_f64());
+    }
+    // a folder given as the file
+    let dir = scratch_dir("profile-dir");
+    let out = elastocap()
+        .args(["solve", "--profile"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    // a good path still works and the check leaves nothing behind
+    let p = dir.join("p.csv");
+    let out = elastocap()
+        .args(["solve", "--profile"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("p.csv")]);
+}

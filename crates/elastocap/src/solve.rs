@@ -83,8 +83,61 @@ pub fn shape_plot(sol: &Solution, rep: &Report, path: &Path) -> Result<(), Strin
     elastocap_plot::render(&fig, path).map_err(|e| e.to_string())
 }
 
+/// Why `path` cannot be written (checked before a solve, so that a long
+/// solve is not wasted on a typo): its folder must exist and take a new
+/// file, and `path` must not be a folder or a read-only file. Nothing is
+/// left behind.
+pub fn writable(path: &Path) -> Result<(), String> {
+    if path.is_dir() {
+        return Err("it is a folder; give a file name".into());
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !dir.is_dir() {
+        return Err(format!(
+            "its folder {} does not exist; create it or write elsewhere",
+            dir.display()
+        ));
+    }
+    if path.exists() {
+        // opening for writing without truncating changes nothing
+        return std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map(|_| ())
+            .map_err(|e| e.to_string());
+    }
+    let probe = dir.join(format!(".elastocap-write-check-{}", std::process::id()));
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(format!(
+            "its folder {} takes no new file: {e}",
+            dir.display()
+        )),
+    }
+}
+
 /// Solve and write everything asked for.
 pub fn run(scene: &Scene, out: &Outputs) -> ExitCode {
+    for (flag, path) in [("--profile", &out.profile), ("--plot", &out.plot)] {
+        if let Some(p) = path {
+            if let Err(why) = writable(p) {
+                return fail(
+                    BAD_INPUT,
+                    format!("{flag} {}: cannot write there: {why}", p.display()),
+                );
+            }
+        }
+    }
     let (sol, rep) = match elastocap_fe::solve(scene) {
         Ok(x) => x,
         Err(e @ SolveError::Request { .. }) => return fail(BAD_INPUT, e),
