@@ -23,6 +23,11 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
+/// A file under data/scenes/.
+fn data_scene(path: &str) -> String {
+    format!("{}/../../data/scenes/{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
 /// The paper's pendent setting (T0 1.5, gamma_sv 0.5, Young 75, omega2 10).
 fn pendent(elements: usize) -> Scene {
     scene_with("pendent", 0.1, 1.5, YOUNG75, Some(10.0))
@@ -518,4 +523,103 @@ fn a_path_in_alpha0_equals_cold_solves() {
         err.contains("membrane.alpha0") && err.contains("alpha0 + 2 gamma_sv"),
         "{err}"
     );
+}
+
+/// Issue 18 (7): the paper's pendent drop through its V_max and back: the
+/// far branch ends before V = 0.01 (its contact circle narrows towards a
+/// neck the mesh cannot follow), and the sweep says why — a typed `end`
+/// per line in sweep.json, the sentence in the output, a `not reached`
+/// row for each value met on the near side only.
+#[test]
+fn a_far_branch_that_ends_early_says_why() {
+    let dir = scratch_dir("far-end");
+    let out_dir = dir.join("out");
+    let o = run(&[
+        "sweep",
+        &data_scene("pendent.toml"),
+        "--vary",
+        "drop.volume=0.01:0.15:15",
+        "--through-folds",
+        "--out",
+        s(&out_dir),
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    println!("{text}");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let rec = json(&out_dir.join("sweep.json"));
+    let line = &rec["lines"][0];
+    let end = &line["end"];
+    assert_ne!(end["end"], "complete", "{line}");
+    let at = end["value"].as_f64().unwrap();
+    assert!(at > 0.01 && at < 0.142, "{end}");
+    let msg = line["end_message"].as_str().unwrap();
+    assert!(
+        msg.contains("drop.volume") && msg.contains("contact radius"),
+        "{msg}"
+    );
+    assert!(text.contains("path end: ") && text.contains(msg), "{text}");
+    // the values below the end: met on the near side, not on the far one
+    let csv = std::fs::read_to_string(out_dir.join("sweep.csv")).unwrap();
+    let not_reached: Vec<f64> = csv
+        .lines()
+        .filter(|l| l.contains(",not reached,"))
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(!not_reached.is_empty(), "{csv}");
+    assert!(
+        not_reached.iter().all(|&v| v < at),
+        "{not_reached:?} vs {at}"
+    );
+    for l in csv.lines().filter(|l| l.contains(",not reached,")) {
+        assert!(
+            l.contains(&format!(",{},", end["end"].as_str().unwrap())),
+            "{l}"
+        );
+        assert!(l.contains(",true,"), "past_fold: {l}");
+    }
+    let failures = rec["failures"].as_array().unwrap();
+    assert!(failures
+        .iter()
+        .any(|f| f["status"] == "not reached" && f["message"].as_str().unwrap().contains(msg)));
+    // settings.solver is the solver's settings as JSON, not a debug string
+    let solver = &rec["settings"]["solver"];
+    assert_eq!(solver["tolerance"].as_f64(), Some(1e-10), "{solver}");
+    assert_eq!(solver["error_estimate"], true);
+}
+
+/// Issue 18 (7): gamma_sl and the Young angle are one number written two
+/// ways; varying the one the scene does not give would silently replace
+/// the scene's: refused (one line naming both, exit 2) unless the scene
+/// gives the varied field itself.
+#[test]
+fn varying_gamma_sl_on_a_young_angle_scene_is_refused() {
+    let dir = scratch_dir("gsl-young");
+    let o = run(&[
+        "sweep",
+        "--vary",
+        "surface.gamma_sl=0.1:0.3:3",
+        "--out",
+        s(&dir),
+    ]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(
+        e.contains("surface.gamma_sl") && e.contains("surface.young_angle_deg = 75"),
+        "{e}"
+    );
+    assert!(!dir.join("sweep.csv").exists());
+    let default = Scene::default_scene();
+    let gsl = vary(Parameter::GammaSl, 0.1, 0.3, 3);
+    assert!(gsl.validate_on(&default).is_err());
+    // the scene written with gamma_sl: varied as it says
+    let energies = scene(
+        "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n[surface]\n\
+         gamma_sv = 0.5\ngamma_sl = 0.25\n",
+    );
+    assert!(gsl.validate_on(&energies).is_ok());
+    let young = vary(Parameter::YoungAngleDeg, 60.0, 80.0, 3);
+    assert!(young.validate_on(&default).is_ok());
+    let e = young.validate_on(&energies).unwrap_err().to_string();
+    assert!(e.contains("surface.gamma_sl = 0.25"), "{e}");
 }

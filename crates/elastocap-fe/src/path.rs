@@ -62,11 +62,83 @@ pub struct PathFold {
     pub stable_after: Option<bool>,
 }
 
+/// Why a path stopped following its branch (typed: a sweep records it).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "end", rename_all = "snake_case")]
+pub enum PathEnd {
+    /// every requested value was reached (with `through_folds`: the branch
+    /// came back out of the requested range)
+    Complete,
+    /// the branch turns back at a fold at `value` (without
+    /// `through_folds`): no equilibrium on it beyond
+    Fold { value: f64 },
+    /// the corrector failed at every step down to the smallest one: the
+    /// branch could not be followed past `value`; `status` is how the last
+    /// corrector ended
+    Stalled { value: f64, status: Status },
+    /// `steps` pseudo-arclength steps were taken (the follower's limit)
+    /// without reaching the end, last at `value`
+    MaxSteps { value: f64, steps: usize },
+    /// the scene's `[solver]` budget ran out at `value`
+    Budget { value: f64 },
+}
+
+impl PathEnd {
+    /// The parameter value where the branch was left (`None`: complete).
+    pub fn value(&self) -> Option<f64> {
+        match *self {
+            PathEnd::Complete => None,
+            PathEnd::Fold { value }
+            | PathEnd::Stalled { value, .. }
+            | PathEnd::MaxSteps { value, .. }
+            | PathEnd::Budget { value } => Some(value),
+        }
+    }
+    /// The JSON `end` name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PathEnd::Complete => "complete",
+            PathEnd::Fold { .. } => "fold",
+            PathEnd::Stalled { .. } => "stalled",
+            PathEnd::MaxSteps { .. } => "max_steps",
+            PathEnd::Budget { .. } => "budget",
+        }
+    }
+    /// One line: why the branch was left, for `parameter` (`None` when complete).
+    pub fn describe(&self, parameter: Parameter) -> Option<String> {
+        let f = parameter.field();
+        let n = |x: f64| elastocap_model::error::Num(x);
+        Some(match *self {
+            PathEnd::Complete => return None,
+            PathEnd::Fold { value } => format!(
+                "the branch turns back at a fold at {f} = {}: no equilibrium on it beyond",
+                n(value)
+            ),
+            PathEnd::Stalled { value, status } => format!(
+                "the branch could not be followed past {f} = {}: the corrector failed ({status}) \
+                 at every step down to the smallest; a finer mesh (--elements) may follow it \
+                 further",
+                n(value)
+            ),
+            PathEnd::MaxSteps { value, steps } => format!(
+                "the path took its {steps} steps and stopped at {f} = {}",
+                n(value)
+            ),
+            PathEnd::Budget { value } => format!(
+                "the scene's [solver] budget (max_iterations, time_limit_s) ran out at {f} = {}",
+                n(value)
+            ),
+        })
+    }
+}
+
 /// The followed path.
 #[derive(Debug, Clone)]
 pub struct Path {
     pub points: Vec<PathPoint>,
     pub folds: Vec<PathFold>,
+    /// why the path stopped following the branch
+    pub end: PathEnd,
 }
 
 impl Solver {
@@ -76,6 +148,7 @@ impl Solver {
         let mut path = Path {
             points: Vec::new(),
             folds: Vec::new(),
+            end: PathEnd::Complete,
         };
         let Some(&v0) = request.values.first() else {
             return Ok(path);
@@ -159,8 +232,14 @@ impl Solver {
                     }
                     path.folds.extend(arc.folds);
                     if request.through_folds {
+                        path.end = arc.end;
                         path.points.extend(arc.points);
                         return Ok(path);
+                    }
+                    // without through_folds the walk goes on after a stall
+                    // (warm or cold at the next value); a fold ends the branch
+                    if matches!(arc.end, PathEnd::Fold { .. }) {
+                        path.end = arc.end;
                     }
                     // the targets the arclength path landed on before the fold
                     let landed = arc.points.len();
@@ -298,9 +377,31 @@ impl Solver {
         self.put_cache(cache);
         // the arclength walk's time, shared evenly by the points it landed on
         let share = t_path.elapsed() / found.points.len().max(1) as u32;
+        let last_lambda = found.points.last().map_or(last.lambda, |q| q.lambda);
+        let end = match found.end {
+            End::Reached => PathEnd::Complete,
+            End::Fold => PathEnd::Fold {
+                value: found
+                    .folds
+                    .last()
+                    .map_or(from_internal(last_lambda), |f| from_internal(f.lambda)),
+            },
+            End::Stalled { failure, lambda } => PathEnd::Stalled {
+                value: from_internal(lambda),
+                status: failure.unwrap_or(Status::ContinuationStalled),
+            },
+            End::MaxSteps => PathEnd::MaxSteps {
+                value: from_internal(last_lambda),
+                steps: found.steps,
+            },
+            End::Expired => PathEnd::Budget {
+                value: from_internal(last_lambda),
+            },
+        };
         let mut out = Path {
             points: Vec::new(),
             folds: Vec::new(),
+            end,
         };
         let mut folds_passed = 0;
         let mut fold_at: Vec<f64> = Vec::new();

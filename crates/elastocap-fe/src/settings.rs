@@ -17,8 +17,9 @@ pub enum SettingsError {
 
 /// FE solver settings. Build with `Settings::default()` and the `with_*`
 /// methods; [`crate::Solver::new`] and [`crate::Solver::update_settings`]
-/// validate them.
-#[derive(Debug, Clone, PartialEq)]
+/// validate them. Serialized as an object of its fields (a sweep records
+/// them in sweep.json).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Settings {
     tolerance: f64,
     max_newton_iterations: usize,

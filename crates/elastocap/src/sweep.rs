@@ -27,11 +27,13 @@ use rayon::prelude::*;
 
 use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
 
-pub use line::{refusal_name, Fold, Line, LineJob, Point, INVALID_SCENE, SOLVE_ERROR};
+pub use line::{refusal_name, Fold, Line, LineJob, Point, INVALID_SCENE, NOT_REACHED, SOLVE_ERROR};
 pub use merge::merge;
 pub use plot::{short, symbol, PlotFormat};
 pub use record::{shell_line, Failure, LineSummary, Plan, Record, RunSettings, Summary, FORMAT};
-pub use spec::{check_pair, Shard, SweepError, Vary, MAX_COUNT, MAX_POINTS, MAX_THREADS};
+pub use spec::{
+    check_pair, replaced_field, Shard, SweepError, Vary, MAX_COUNT, MAX_POINTS, MAX_THREADS,
+};
 pub use table::{header, row, Table, REPORT_COLUMNS, TIMING_COLUMN};
 
 /// Where a sweep writes when neither `--out` nor `--json` is given.
@@ -176,7 +178,8 @@ fn execute(args: &Args, argv: &[String]) -> Result<ExitCode, SweepError> {
         threads,
         shard,
         elements: scene.elements(),
-        solver: format!("{:?}", elastocap_fe::Settings::default()),
+        solver: serde_json::to_value(elastocap_fe::Settings::default())
+            .expect("settings serialize"),
     };
     let record = Record::new(
         argv,
@@ -416,6 +419,28 @@ fn summary(r: &Record, out: Option<&Path>, plot: Option<&Path>, figures: usize) 
             st(f.stable_before),
             st(f.stable_after)
         ));
+    }
+    for l in &r.lines {
+        if let Some(m) = &l.end_message {
+            let not_reached = r
+                .failures
+                .iter()
+                .filter(|f| f.line == l.line && f.status == NOT_REACHED)
+                .count();
+            text.push_str(&format!(
+                "path end{}: {m}{}\n",
+                l.outer_value.map_or(String::new(), |v| format!(
+                    " (line {}, {} = {v})",
+                    l.line,
+                    r.sweep.outer.map_or("", |o| o.parameter.field())
+                )),
+                if not_reached > 0 {
+                    format!(" ({not_reached} requested values not reached on the far side)")
+                } else {
+                    String::new()
+                }
+            ));
+        }
     }
     if let Some(d) = out {
         text.push_str(&format!(

@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use elastocap_fe::path::{PathPoint, PathRequest};
+use elastocap_fe::path::{PathEnd, PathPoint, PathRequest};
 use elastocap_fe::{Request, Settings, Solution, Solver};
 use elastocap_model::{NoEquilibrium, Parameter, Report, Scene, SceneError, Status};
 use serde::{Deserialize, Serialize};
@@ -15,6 +15,10 @@ use serde::{Deserialize, Serialize};
 pub const INVALID_SCENE: &str = "invalid scene";
 /// Status of a point whose solve could not start (a linear-algebra failure).
 pub const SOLVE_ERROR: &str = "solve error";
+/// Status of a requested value that the path, through a fold, met on the
+/// near side of the branch but not again on the far side: the branch
+/// ended first (its `reason` is the end's name, [`PathEnd::name`]).
+pub const NOT_REACHED: &str = "not reached";
 
 /// The `reason` of an "invalid scene" point.
 pub fn refusal_name(e: &SceneError) -> &'static str {
@@ -86,6 +90,11 @@ pub struct Line {
     /// `follow` calls (more than one when refused values split the line)
     pub follows: usize,
     pub notes: Vec<String>,
+    /// why the line's path stopped following its branch: the last
+    /// `follow`'s end that was not complete (`Complete` otherwise)
+    pub end: PathEnd,
+    /// the end in words, with the last point reached on the branch
+    pub end_message: Option<String>,
     pub wall_ms: f64,
 }
 
@@ -115,6 +124,8 @@ impl LineJob<'_> {
             symbolic_analyses: 0,
             follows: 0,
             notes: Vec::new(),
+            end: PathEnd::Complete,
+            end_message: None,
             wall_ms: 0.0,
         };
         let values = self.values.iter().copied();
@@ -232,6 +243,61 @@ impl LineJob<'_> {
             reached.insert(q.value.to_bits());
             let p = self.path_point(q);
             self.push(line, p);
+        }
+        if path.end != PathEnd::Complete {
+            line.end = path.end.clone();
+            // the last state on the branch: how far it got (a pendent drop's
+            // far branch narrows its contact circle towards a neck)
+            let last = path.points.iter().rev().find_map(|q| {
+                q.solution
+                    .as_ref()
+                    .filter(|s| s.converged())
+                    .map(|s| (q.value, s))
+            });
+            line.end_message = path.end.describe(self.parameter).map(|why| match last {
+                Some((v, sol)) => format!(
+                    "{why}; the last point on the branch, {} = {}{}, has contact radius a = {}",
+                    self.parameter.field(),
+                    elastocap_model::error::Num(v),
+                    if path.points.iter().any(|q| q.past_fold && q.value == v) {
+                        " (past the fold)"
+                    } else {
+                        ""
+                    },
+                    elastocap_model::error::Num(elastocap_fe::report::report(sol).contact_radius)
+                ),
+                None => why,
+            });
+        }
+        // through folds: the requested values the far side of the branch
+        // did not come back to because the branch ended first
+        if let (true, Some(at), Some(why)) = (
+            self.through_folds && !path.folds.is_empty(),
+            path.end.value(),
+            line.end_message.clone(),
+        ) {
+            let start_dir = (values[values.len() - 1] - values[0]).signum();
+            let dir = if path.folds.len() % 2 == 1 {
+                -start_dir
+            } else {
+                start_dir
+            };
+            let mut met_after: std::collections::HashSet<u64> = std::collections::HashSet::new();
+            for q in path.points.iter().filter(|q| q.past_fold) {
+                met_after.insert(q.value.to_bits());
+            }
+            for &v in &values {
+                if reached.contains(&v.to_bits())
+                    && !met_after.contains(&v.to_bits())
+                    && dir * (v - at) > 0.0
+                {
+                    let mut p = self.bare(v, NOT_REACHED);
+                    p.reason = Some(path.end.name());
+                    p.past_fold = true;
+                    p.message = Some(format!("not reached on the far side of the fold: {why}"));
+                    self.push(line, p);
+                }
+            }
         }
         // requested values the path never met (beyond a fold it went around)
         for &v in &values {

@@ -7,6 +7,8 @@ use std::path::Path;
 use elastocap_model::Scene;
 use serde::{Deserialize, Serialize};
 
+use elastocap_fe::path::PathEnd;
+
 use super::line::{Fold, Line};
 use super::spec::{check_pair, Shard, SweepError, Vary};
 
@@ -41,8 +43,9 @@ pub struct RunSettings {
     /// this run's part of the grid's lines; `None`: every line
     pub shard: Option<Shard>,
     pub elements: usize,
-    /// the FE solver's settings
-    pub solver: String,
+    /// the FE solver's settings, field by field (`elastocap_fe::Settings`;
+    /// records older than this field's structure hold a text)
+    pub solver: serde_json::Value,
 }
 
 /// A line's summary.
@@ -62,6 +65,17 @@ pub struct LineSummary {
     pub wall_ms: f64,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
+    /// why the line's path stopped following its branch (typed; `end`:
+    /// "complete", "fold", "stalled", "max_steps", "budget")
+    #[serde(default = "complete")]
+    pub end: PathEnd,
+    /// the same in words (`null` when complete)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_message: Option<String>,
+}
+
+fn complete() -> PathEnd {
+    PathEnd::Complete
 }
 
 /// A failed point and why, in words.
@@ -160,6 +174,8 @@ impl Record {
                 follows: l.follows,
                 wall_ms: l.wall_ms,
                 notes: l.notes.clone(),
+                end: l.end.clone(),
+                end_message: l.end_message.clone(),
             });
             r.folds.extend(l.folds.iter().cloned());
             for p in l.points.iter().filter(|p| !p.converged()) {

@@ -53,6 +53,17 @@ pub enum SweepError {
     SameParameter { field: &'static str },
     #[error("--vary surface.gamma_sl and --vary surface.young_angle_deg set the same number (gamma_sl = gamma_sv - cos theta_Y); allowed: vary one of them")]
     SameNumber,
+    #[error(
+        "--vary {varied} would replace the scene's {given} = {} (one number written two ways, \
+         gamma_sl = gamma_sv - cos theta_Y (6.1)); allowed: vary {given}, or write the scene \
+         with {varied} in place of {given}",
+        Num(*value)
+    )]
+    ReplacesScene {
+        varied: &'static str,
+        given: &'static str,
+        value: f64,
+    },
     #[error("the grid has {points} points; allowed: at most {MAX_POINTS} (split it into several sweeps)")]
     TooLarge { points: usize },
     #[error("--shard {text:?} is not valid; allowed: K/N with 1 <= K <= N <= {lines} (N at most the grid's {lines} lines)")]
@@ -211,6 +222,13 @@ impl Vary {
     /// physics (compression, complete wetting): that point is computed as
     /// "no equilibrium" with its reason instead.
     pub fn validate_on(&self, base: &Scene) -> Result<(), SweepError> {
+        if let Some((given, value)) = replaced_field(base, self.parameter) {
+            return Err(SweepError::ReplacesScene {
+                varied: self.parameter.field(),
+                given,
+                value,
+            });
+        }
         for v in self.values() {
             if let Err(source) = base.with(self.parameter, v) {
                 if source.no_equilibrium().is_none() {
@@ -223,6 +241,19 @@ impl Vary {
             }
         }
         Ok(())
+    }
+}
+
+/// The field of `scene` that setting `p` would silently replace:
+/// surface.gamma_sl and surface.young_angle_deg are one number written two
+/// ways, and the scene gives the other one (`None`: the scene writes `p`
+/// itself, or has no [surface]).
+pub fn replaced_field(scene: &Scene, p: Parameter) -> Option<(&'static str, f64)> {
+    let s = scene.surface()?;
+    match (p, s.young_angle_deg) {
+        (Parameter::GammaSl, Some(deg)) => Some((Parameter::YoungAngleDeg.field(), deg)),
+        (Parameter::YoungAngleDeg, None) => Some((Parameter::GammaSl.field(), s.gamma_sl)),
+        _ => None,
     }
 }
 
