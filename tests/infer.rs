@@ -304,3 +304,51 @@ fn a_profile_from_solve_is_fitted_and_plotted_on_the_shape() {
     assert!(v["residuals"].as_array().unwrap().len() > 300);
     assert!(std::fs::metadata(&png).unwrap().len() > 1000);
 }
+
+/// Issue 18 (8): data the model cannot explain are said so — a `poor
+/// fit` with its chi^2 p-value and exit 1 — and the docs' example of the
+/// measured file is a good fit (the same numbers as the shipped file).
+#[test]
+fn a_poor_fit_is_said_so_and_the_docs_example_fits() {
+    let out = elastocap()
+        .args(["infer", "--json", "--measured"])
+        .arg(data("measured/inconsistent.toml"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "poor fit", "{v}");
+    let p = v["chi2_p_value"].as_f64().unwrap();
+    assert!(p < 1e-3, "{p}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("p-value") && err.contains("+10.3 sd"), "{err}");
+    // estimates are still reported
+    assert!(v["estimates"]["surface.gamma_sv"]["value"].is_f64());
+    // the example of docs/inverse.md's "The measured file"
+    let docs = std::fs::read_to_string(format!(
+        "{}/../../docs/inverse.md",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let section = docs.split("## The measured file").nth(1).unwrap();
+    let example = section
+        .split("```toml\n")
+        .nth(1)
+        .and_then(|t| t.split("```").next())
+        .unwrap();
+    let dir = scratch_dir("docs-example");
+    let path = dir.join("m.toml");
+    std::fs::write(&path, example).unwrap();
+    let out = elastocap()
+        .args(["infer", "--json", "--measured"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(out.status.code(), Some(0), "{v}");
+    assert_eq!(v["status"], "converged");
+    assert!(v["chi2_p_value"].as_f64().unwrap() > 0.05, "{v}");
+    for r in v["residuals"].as_array().unwrap() {
+        assert!(r["normalized"].as_f64().unwrap().abs() < 3.0, "{r}");
+    }
+}

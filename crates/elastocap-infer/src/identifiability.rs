@@ -42,7 +42,54 @@ pub struct Unidentifiable {
     pub singular_ratio: f64,
     /// the best-determined combination, when there are two parameters
     pub determined: Option<Vec<(String, f64)>>,
+    /// what the data cannot determine and why
+    pub diagnosis: String,
+    /// what would separate the parameters ([`crate::separation`]: from the
+    /// sensitivities; a generic hint until the fit derives it)
+    pub advice: String,
+    /// the diagnosis and the advice, one line
     pub message: String,
+}
+
+impl Unidentifiable {
+    /// The same refusal with `advice` in place of the hint.
+    pub fn with_advice(mut self, advice: String) -> Unidentifiable {
+        self.message = format!("{}; {advice}", self.diagnosis);
+        self.advice = advice;
+        self
+    }
+}
+
+/// (1 / s_min, s_min / s_max) of the columns `cols` of `j` scaled by
+/// `ranges` (per column of `j`): the standard error of the
+/// worst-determined combination in range units, and the singular-value
+/// ratio.
+pub fn judge(j: &DMatrix<f64>, cols: &[usize], ranges: &[f64]) -> (f64, f64) {
+    let s = scaled(j, cols, ranges).singular_values();
+    let smin = s.iter().copied().fold(f64::INFINITY, f64::min);
+    let smax = s.iter().copied().fold(0.0, f64::max);
+    let ratio = if smax > 0.0 { smin / smax } else { 0.0 };
+    (
+        if smin > 0.0 {
+            1.0 / smin
+        } else {
+            f64::INFINITY
+        },
+        ratio,
+    )
+}
+
+/// J diag(R) on the columns `cols` (at least as many rows as columns).
+fn scaled(j: &DMatrix<f64>, cols: &[usize], ranges: &[f64]) -> DMatrix<f64> {
+    let m = j.nrows();
+    let n = cols.len();
+    let mut jr = DMatrix::zeros(m.max(n), n);
+    for (c, &k) in cols.iter().enumerate() {
+        for i in 0..m {
+            jr[(i, c)] = j[(i, k)] * ranges[k];
+        }
+    }
+    jr
 }
 
 /// "0.71 surface.gamma_sv + 0.71 surface.gamma_sl".
@@ -89,14 +136,8 @@ pub fn check(
     if cols.is_empty() {
         return Ok(());
     }
-    let m = j.nrows();
     let n = cols.len();
-    let mut jr = DMatrix::zeros(m.max(n), n);
-    for (c, &k) in cols.iter().enumerate() {
-        for i in 0..m {
-            jr[(i, c)] = j[(i, k)] * ranges[k];
-        }
-    }
+    let jr = scaled(j, cols, ranges);
     let names: Vec<String> = cols.iter().map(|&k| names[k].clone()).collect();
     let svd = jr.clone().svd(false, true);
     let vt = svd.v_t.as_ref().expect("asked for V");
@@ -127,22 +168,9 @@ pub fn check(
         let v: Vec<f64> = (0..n).map(|c| vt[(imax, c)] / ranges[cols[c]]).collect();
         unit(&names, &v)
     });
-    let heavy = |name: &str| {
-        combination
-            .iter()
-            .any(|(n, v)| n.starts_with(name) && v.abs() > 0.2)
-    };
-    let hint = if heavy("surface.gamma_sv")
-        && (heavy("surface.gamma_sl") || heavy("surface.young_angle_deg"))
-    {
-        "add a drop at a second (lower) pre-tension, or measure the membrane angles \
-         (theta_wm_deg, theta_dm_deg) or the contact radius, or fix one of them (remove it \
-         from [free])"
-    } else {
-        "add measurements that change this combination (another pre-tension or volume, \
-         the membrane angles, the contact radius, a profile), or fix one of its parameters \
-         (remove it from [free])"
-    };
+    // the fit replaces this with advice from the sensitivities (separation.rs)
+    let hint = "add measurements or drops that change this combination, or fix one of its \
+                parameters (remove it from [free])";
     let why = format!(
         "its standard error is {std_error:.3e} in units of the parameters' physical ranges \
          (surface energies by the liquid's tension; refused above {MAX_WEAK_STD}: not pinned \
@@ -164,8 +192,8 @@ pub fn check(
         ),
         None => String::new(),
     };
-    let message = format!(
-        "unidentifiable: the data cannot determine the combination {} — {why}{only}; {hint}",
+    let diagnosis = format!(
+        "unidentifiable: the data cannot determine the combination {} — {why}{only}",
         combination_text(&combination)
     );
     Err(Unidentifiable {
@@ -173,7 +201,9 @@ pub fn check(
         std_error,
         singular_ratio: ratio,
         determined,
-        message,
+        message: format!("{diagnosis}; {hint}"),
+        diagnosis,
+        advice: hint.into(),
     })
 }
 
@@ -202,11 +232,9 @@ mod tests {
             "{}",
             e.message
         );
-        assert!(
-            e.message.contains("second (lower) pre-tension"),
-            "{}",
-            e.message
-        );
+        assert!(e.message.ends_with(&e.advice), "{}", e.message);
+        let e = e.with_advice("measure x".into());
+        assert!(e.message.ends_with("; measure x") && e.message.starts_with(&e.diagnosis));
         // well-determined data pass
         let j = DMatrix::from_row_slice(2, 2, &[10.0, -10.0, 20.0, 5.0]);
         assert!(check(&j, &[0, 1], &names, &[1.0, 1.0]).is_ok());

@@ -13,6 +13,9 @@
 //! - [`residuals`], [`jacobian`], [`profile_fit`]: the model and its derivatives;
 //! - [`step`], [`lm`]: the QP step and the outer loop;
 //! - [`covariance`], [`identifiability`], [`report`]: what the data determine;
+//! - [`separation`]: for an unidentifiable set-up, which added measurement
+//!   or drop would separate the parameters (from the sensitivities);
+//! - [`goodness`]: the chi^2 test (a `poor fit` when the data contradict the model);
 //! - [`discretization`]: the estimates' discretization error and its check;
 //! - [`si`]: SI names, bounds and values for a scene with `[units]`.
 //!
@@ -26,6 +29,7 @@
 pub mod covariance;
 pub mod discretization;
 pub mod free;
+pub mod goodness;
 pub mod identifiability;
 pub mod jacobian;
 pub mod lm;
@@ -33,6 +37,7 @@ pub mod measured;
 pub mod profile_fit;
 pub mod report;
 pub mod residuals;
+pub mod separation;
 pub mod si;
 pub mod step;
 
@@ -83,8 +88,42 @@ pub fn infer(
     let mut model = Model::new(setup, measured);
     let mut fit = lm::fit(&mut model, options);
     let disc = discretization_check(&model, &mut fit);
+    goodness_check(&model, &mut fit);
     let report = InferReport::new(&model, &fit, disc, units, t0.elapsed().as_secs_f64());
     Ok(Inference { report, model, fit })
+}
+
+/// A converged fit whose chi^2 p-value is below
+/// [`goodness::MIN_P_VALUE`] is a poor fit: the data contradict the model.
+fn goodness_check(model: &Model, fit: &mut Fit) {
+    if fit.status != FitStatus::Converged {
+        return;
+    }
+    let (Some(g), Some(state)) = (goodness::goodness(model, fit), &fit.state) else {
+        return;
+    };
+    let Some(p_value) = g.p_value.filter(|&p| p < goodness::MIN_P_VALUE) else {
+        return;
+    };
+    let mut order: Vec<usize> = (0..state.r.len()).collect();
+    order.sort_by(|&a, &b| state.r[b].abs().total_cmp(&state.r[a].abs()));
+    let worst = order
+        .iter()
+        .take(3)
+        .map(|&i| {
+            let row = &model.rows[i];
+            (
+                format!("experiment {} {}", row.experiment + 1, row.label()),
+                state.r[i],
+            )
+        })
+        .collect();
+    fit.status = FitStatus::PoorFit {
+        chi2: g.chi2,
+        degrees_of_freedom: g.degrees_of_freedom,
+        p_value,
+        worst,
+    };
 }
 
 /// The estimates' discretization error of a converged fit; a fit whose

@@ -42,6 +42,15 @@ pub enum FitStatus {
     MeshTooCoarse {
         reason: String,
     },
+    /// converged, but the data contradict the model: the chi^2 p-value is
+    /// below [`crate::goodness::MIN_P_VALUE`] (`worst`: the largest
+    /// normalized residuals, labelled "experiment k quantity")
+    PoorFit {
+        chi2: f64,
+        degrees_of_freedom: i64,
+        p_value: f64,
+        worst: Vec<(String, f64)>,
+    },
 }
 
 impl FitStatus {
@@ -54,6 +63,7 @@ impl FitStatus {
             FitStatus::StepFailed { .. } => "step failed",
             FitStatus::Unidentifiable(_) => "unidentifiable",
             FitStatus::MeshTooCoarse { .. } => "mesh too coarse",
+            FitStatus::PoorFit { .. } => "poor fit",
         }
     }
     /// One line saying why the fit did not converge (`None` when it did).
@@ -72,6 +82,24 @@ impl FitStatus {
             FitStatus::StepFailed { reason } => Some(reason.clone()),
             FitStatus::Unidentifiable(u) => Some(u.message.clone()),
             FitStatus::MeshTooCoarse { reason } => Some(reason.clone()),
+            FitStatus::PoorFit {
+                chi2,
+                degrees_of_freedom,
+                p_value,
+                worst,
+            } => Some(format!(
+                "poor fit: chi^2 = {chi2:.4} with {degrees_of_freedom} degrees of freedom has \
+                 p-value {p_value:.2e} < {:.0e}: the model cannot explain the data within \
+                 their stated sd (largest residuals: {}); check the measurements and their sd, \
+                 the scene's fixed values (volume, gravity, kind, material), or free more \
+                 parameters; the estimates and std errors it reports do not hold as measurements",
+                crate::goodness::MIN_P_VALUE,
+                worst
+                    .iter()
+                    .map(|(label, r)| format!("{label} {r:+.1} sd"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )),
         }
     }
 }
@@ -111,13 +139,16 @@ fn column_norms(j: &DMatrix<f64>) -> Vec<f64> {
     (0..j.ncols()).map(|k| j.column(k).norm()).collect()
 }
 
-/// The identifiability check on the unknowns not fixed by an active simple bound.
+/// The identifiability check on the unknowns not fixed by an active simple
+/// bound; a refusal carries advice derived from the sensitivities at
+/// `state` (what addition would separate the parameters, separation.rs).
 fn identifiable(
-    model: &Model,
+    model: &mut Model,
     j: &DMatrix<f64>,
-    x: &[f64],
+    state: &State,
     fixed: &[usize],
 ) -> Result<(), Unidentifiable> {
+    let x = &state.x;
     let names: Vec<String> = model
         .setup
         .unknowns
@@ -125,7 +156,10 @@ fn identifiable(
         .map(|u| u.name.clone())
         .collect();
     let cols: Vec<usize> = (0..x.len()).filter(|k| !fixed.contains(k)).collect();
-    check(j, &cols, &names, &model.setup.ranges(x))
+    check(j, &cols, &names, &model.setup.ranges(x)).map_err(|u| {
+        let found = crate::separation::candidates(model, state, j, &cols);
+        u.with_advice(crate::separation::advice(&found))
+    })
 }
 
 /// Fit the model from the setup's start.
@@ -161,7 +195,7 @@ pub fn fit(model: &mut Model, options: &FitOptions) -> Fit {
         }
     };
     out.history.push(state.cost());
-    if let Err(u) = identifiable(model, &j, &state.x, &[]) {
+    if let Err(u) = identifiable(model, &j, &state, &[]) {
         out.status = FitStatus::Unidentifiable(u);
         out.state = Some(state);
         out.jacobian = Some(j);
@@ -302,7 +336,7 @@ pub fn fit(model: &mut Model, options: &FitOptions) -> Fit {
             .iter()
             .filter_map(|(c, _)| c.boundary(&state.x).map(|(k, _)| k))
             .collect();
-        if let Err(u) = identifiable(model, &j, &state.x, &fixed) {
+        if let Err(u) = identifiable(model, &j, &state, &fixed) {
             out.status = FitStatus::Unidentifiable(u);
         }
     }

@@ -85,7 +85,7 @@ pub struct ActiveConstraint {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct InferReport {
     /// "converged", "maximum iterations reached", "forward solve failed",
-    /// "step failed", "unidentifiable"
+    /// "step failed", "unidentifiable", "mesh too coarse", "poor fit"
     pub status: String,
     /// why the fit did not converge (`null` when it did)
     pub message: Option<String>,
@@ -98,6 +98,9 @@ pub struct InferReport {
     /// chi^2 / (data - free parameters); `null` without degrees of freedom
     pub chi2_reduced: Option<f64>,
     pub degrees_of_freedom: i64,
+    /// P(X >= chi2) for X ~ chi^2(degrees_of_freedom): below 1e-3 the fit
+    /// is a `poor fit` (goodness.rs); `null` without degrees of freedom
+    pub chi2_p_value: Option<f64>,
     pub residuals: Vec<Residual>,
     pub active_constraints: Vec<ActiveConstraint>,
     /// what the standard errors mean
@@ -134,14 +137,10 @@ impl InferReport {
             .as_ref()
             .filter(|_| identifiable)
             .and_then(|j| covariance(j, &active_rows));
+        let g = crate::goodness::goodness(model, fit);
         let m = model.rows.len();
-        let n_fixed = fit
-            .active
-            .iter()
-            .filter(|(c, _)| c.boundary(&x).is_some())
-            .count();
-        let dof = m as i64 - (n - n_fixed.min(n)) as i64;
-        let chi2 = fit.state.as_ref().map(|s| 2.0 * s.cost());
+        let dof = g.map_or(m as i64 - n as i64, |g| g.degrees_of_freedom);
+        let chi2 = g.map(|g| g.chi2);
         let chi2_reduced = chi2.filter(|_| dof > 0).map(|c| c / dof as f64);
         let inflate = chi2_reduced.map_or(1.0, |c| c.max(1.0).sqrt());
         let mut estimates = BTreeMap::new();
@@ -221,6 +220,7 @@ impl InferReport {
             discretization,
             chi2_reduced,
             degrees_of_freedom: dof,
+            chi2_p_value: g.and_then(|g| g.p_value),
             residuals,
             active_constraints: fit
                 .active
@@ -313,6 +313,17 @@ impl InferReport {
             "chi2 reduced               {} ({} degrees of freedom)\n",
             self.chi2_reduced.map_or("-".into(), |c| format!("{c:.4}")),
             self.degrees_of_freedom
+        ));
+        s.push_str(&format!(
+            "chi2 p-value               {}\n",
+            self.chi2_p_value.map_or("-".into(), |p| format!(
+                "{p:.3e}{}",
+                if p < crate::goodness::MIN_P_VALUE {
+                    " (poor fit: below 1e-3)"
+                } else {
+                    ""
+                }
+            ))
         ));
         let profile_rows = self
             .residuals

@@ -143,13 +143,20 @@ fn alpha0_coverage_in_200_seeded_trials() {
     let reports: Vec<Report> = VOLUMES.iter().map(|&v| forward(&truth, v)).collect();
     let start = scene(MOONEY_RIVLIN, 1.2 * ALPHA0, 0.95 * T0);
     let mut rng = StdRng::seed_from_u64(11);
-    let (mut within, mut within1, mut checks) = (0, 0, 0);
+    let (mut within, mut within1, mut checks, mut poor) = (0, 0, 0, 0);
     for trial in 0..200 {
         let m = measured(&reports, &mut rng, 1.0, FREE);
         let r = infer(&start, &m, None, &FitOptions::default())
             .unwrap()
             .report;
-        assert_eq!(r.status, "converged", "trial {trial}: {:?}", r.message);
+        // a poor fit (p < 1e-3) is 1 in 1000 with the stated noise; it
+        // keeps its estimates
+        assert!(
+            r.status == "converged" || r.status == "poor fit",
+            "trial {trial}: {:?}",
+            r.message
+        );
+        poor += (r.status == "poor fit") as usize;
         for (k, t) in [("membrane.alpha0", ALPHA0), ("membrane.pretension", T0)] {
             let e = &r.estimates[k];
             let z = (e.value - t).abs() / e.std_error.expect("a std error");
@@ -166,6 +173,7 @@ fn alpha0_coverage_in_200_seeded_trials() {
         "coverage: {within}/{checks} = {c3:.4} within 3 se, {within1}/{checks} = {c1:.4} within 1"
     );
     assert!(c3 >= 0.95);
+    assert!(poor <= 2, "{poor} poor fits");
     // the two estimates are -0.976 correlated: ~200 independent checks
     assert!((0.58..=0.78).contains(&c1), "{c1}");
 }

@@ -145,13 +145,22 @@ fn coverage_of_three_standard_errors_in_200_seeded_trials() {
     let start = scene(0.4, 0.3);
     let mut rng = StdRng::seed_from_u64(7);
     let (mut within, mut within1, mut checks) = (0, 0, 0);
+    let (mut poor, mut p05) = (0, 0);
     let t = std::time::Instant::now();
     for trial in 0..200 {
         let m = p.measured(&mut rng, 1.0, FREE_ENERGIES);
         let r = infer(&start, &m, None, &FitOptions::default())
             .unwrap()
             .report;
-        assert_eq!(r.status, "converged", "trial {trial}: {:?}", r.message);
+        // data with the stated noise are a poor fit (p < 1e-3) in 1 of
+        // 1000 fits: a poor fit keeps its estimates, and counts
+        assert!(
+            r.status == "converged" || r.status == "poor fit",
+            "trial {trial}: {:?}",
+            r.message
+        );
+        poor += (r.status == "poor fit") as usize;
+        p05 += (r.chi2_p_value.unwrap() < 0.05) as usize;
         for (k, t) in [("surface.gamma_sv", 0.5), ("surface.gamma_sl", 0.25)] {
             let e = &r.estimates[k];
             let z = (e.value - t).abs() / e.std_error.unwrap();
@@ -162,11 +171,16 @@ fn coverage_of_three_standard_errors_in_200_seeded_trials() {
     }
     let cover = within as f64 / checks as f64;
     println!(
-        "coverage: {within}/{checks} = {cover:.4} within 3 se, {within1}/{checks} = {:.4} within 1 se; {:.1} s",
+        "coverage: {within}/{checks} = {cover:.4} within 3 se, {within1}/{checks} = {:.4} within 1 se; \
+         {p05}/200 with p < 0.05, {poor} poor fits; {:.1} s",
         within1 as f64 / checks as f64,
         t.elapsed().as_secs_f64()
     );
     assert!(cover >= 0.95);
+    // the p-value is calibrated: 10 of 200 expected below 0.05 (sd 3.1),
+    // 0.2 below 1e-3
+    assert!((3..=20).contains(&p05), "{p05}/200 with p < 0.05");
+    assert!(poor <= 2, "{poor} poor fits");
     // and the std errors are not inflated: 68.3 % within 1 se (the two
     // estimates are 0.9996 correlated: ~200 independent checks, sd 0.033)
     let one = within1 as f64 / checks as f64;
@@ -253,9 +267,66 @@ fn one_drop_at_high_pretension_cannot_separate_the_energies() {
         "{msg}"
     );
     assert!(msg.contains("determine only"), "{msg}");
-    assert!(msg.contains("second (lower) pre-tension"), "{msg}");
-    // it refuses at the start: a handful of solves
-    assert!(r.forward_solves <= 2, "{}", r.forward_solves);
+    // issue 18 (8): the advice comes from the sensitivities: this drop
+    // already measures the membrane angles and the contact radius, so
+    // those are not suggested; what separates the energies is a drop at a
+    // low pre-tension (the paper's protocol), the lowest best
+    assert!(msg.contains("what would separate them"), "{msg}");
+    for measured in [
+        "theta_wm_deg",
+        "theta_dm_deg",
+        "contact_radius",
+        "theta_d_deg",
+    ] {
+        assert!(!msg.contains(&format!("measure {measured}")), "{msg}");
+    }
+    let advice = &u.advice;
+    let first = advice
+        .split("membrane.pretension = ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse::<f64>().ok())
+        .expect("a drop at another pre-tension advised");
+    assert!(first < 20.0 / 4.0, "{advice}");
+    // it refuses at the start: two solves, and one per candidate drop
+    assert!(r.forward_solves <= 2 + 8, "{}", r.forward_solves);
+}
+
+/// Issue 18 (8): the advice depends on the set-up. One slack drop whose
+/// angle alone is measured cannot give two energies; a second measured
+/// quantity of the same drop can.
+#[test]
+fn the_advice_names_the_measurement_that_separates_the_parameters() {
+    let truth = scene(0.5, 0.25);
+    let rep = forward(&truth, 1.5);
+    let text = format!(
+        "[[experiment]]\npretension = 1.5\ntheta_d_deg = [{}, {SD_ANGLE}]\n[free]\n{FREE_ENERGIES}\n",
+        rep.theta_d_deg
+    );
+    let m = Measured::from_toml_str(&text, Path::new(".")).unwrap();
+    let inf = infer(&truth, &m, None, &FitOptions::default()).unwrap();
+    assert_eq!(inf.report.status, "unidentifiable");
+    let FitStatus::Unidentifiable(u) = &inf.fit.status else {
+        unreachable!()
+    };
+    println!("{}", u.advice);
+    assert!(
+        u.advice.starts_with("what would separate them"),
+        "{}",
+        u.advice
+    );
+    assert!(
+        [
+            "theta_wm_deg",
+            "theta_dm_deg",
+            "contact_radius",
+            "apex_height"
+        ]
+        .iter()
+        .any(|q| u.advice.contains(&format!("measure {q} in experiment 1"))),
+        "{}",
+        u.advice
+    );
 }
 
 #[test]

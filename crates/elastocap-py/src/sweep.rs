@@ -91,6 +91,14 @@ fn axis(py: Python<'_>, name: &str, spec: &Bound<'_, PyAny>, log: bool) -> PyRes
 /// Every value must make a scene of `base`, unless the refusal is physics
 /// (then that point is "no equilibrium" with its reason), as the CLI's.
 fn validate_on(py: Python<'_>, a: &Axis, base: &Scene) -> PyResult<()> {
+    if let Some((given, value)) = cli::replaced_field(base, a.parameter) {
+        let e = SweepError::ReplacesScene {
+            varied: a.parameter.field(),
+            given,
+            value,
+        };
+        return Err(bad_vary(py, value, e.to_string()));
+    }
     for &v in &a.values {
         if let Err(e) = base.with(a.parameter, v) {
             if e.no_equilibrium().is_none() {
