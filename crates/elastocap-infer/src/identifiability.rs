@@ -31,7 +31,7 @@ pub const MIN_SINGULAR_RATIO: f64 = 1e-6;
 
 /// A set-up whose data cannot determine the free parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{message}")]
+#[error("{diagnosis}; {advice}")]
 pub struct Unidentifiable {
     /// the worst-determined combination (unit vector in the parameters'
     /// own units; names and coefficients)
@@ -47,16 +47,17 @@ pub struct Unidentifiable {
     /// what would separate the parameters ([`crate::separation`]: from the
     /// sensitivities; a generic hint until the fit derives it)
     pub advice: String,
-    /// the diagnosis and the advice, one line
-    pub message: String,
 }
 
 impl Unidentifiable {
     /// The same refusal with `advice` in place of the hint.
     pub fn with_advice(mut self, advice: String) -> Unidentifiable {
-        self.message = format!("{}; {advice}", self.diagnosis);
         self.advice = advice;
         self
+    }
+    /// The diagnosis and the advice, one line.
+    pub fn message(&self) -> String {
+        self.to_string()
     }
 }
 
@@ -201,7 +202,6 @@ pub fn check(
         std_error,
         singular_ratio: ratio,
         determined,
-        message: format!("{diagnosis}; {hint}"),
         diagnosis,
         advice: hint.into(),
     })
@@ -221,20 +221,20 @@ mod tests {
         ];
         let e = check(&j, &[0, 1], &names, &[1.0, 1.0]).unwrap_err();
         assert!(
-            e.message
+            e.message()
                 .contains("0.71 surface.gamma_sv + 0.71 surface.gamma_sl"),
             "{}",
-            e.message
+            e.message()
         );
         assert!(
-            e.message
+            e.message()
                 .contains("determine only 0.71 surface.gamma_sv - 0.71 surface.gamma_sl"),
             "{}",
-            e.message
+            e.message()
         );
-        assert!(e.message.ends_with(&e.advice), "{}", e.message);
+        assert!(e.message().ends_with(&e.advice), "{}", e.message());
         let e = e.with_advice("measure x".into());
-        assert!(e.message.ends_with("; measure x") && e.message.starts_with(&e.diagnosis));
+        assert!(e.message().ends_with("; measure x") && e.message().starts_with(&e.diagnosis));
         // well-determined data pass
         let j = DMatrix::from_row_slice(2, 2, &[10.0, -10.0, 20.0, 5.0]);
         assert!(check(&j, &[0, 1], &names, &[1.0, 1.0]).is_ok());

@@ -80,7 +80,7 @@ impl FitStatus {
                  values with an equilibrium or narrow the bounds in [free]"
             )),
             FitStatus::StepFailed { reason } => Some(reason.clone()),
-            FitStatus::Unidentifiable(u) => Some(u.message.clone()),
+            FitStatus::Unidentifiable(u) => Some(u.message()),
             FitStatus::MeshTooCoarse { reason } => Some(reason.clone()),
             FitStatus::PoorFit {
                 chi2,
