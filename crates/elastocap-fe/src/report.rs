@@ -160,6 +160,7 @@ pub fn report(sol: &Solution) -> Report {
         errors: sol.errors.clone(),
         solve_ms: sol.elapsed.as_secs_f64() * 1e3,
         extrapolated: false,
+        contact: None,
     };
     if sol.extrapolated {
         use_extrapolated(&mut rep);

@@ -173,6 +173,34 @@ pub enum SceneError {
         /// the error as the nondimensional scene gave it
         inner: Box<SceneError>,
     },
+    /// A field (or table) that does not go with another part of the scene
+    /// (a needle with a membrane, a plane's contact radius on a membrane, ...).
+    #[error("{field} = {value} does not go with {with}; allowed: {allowed}")]
+    Incompatible {
+        field: &'static str,
+        value: String,
+        with: &'static str,
+        allowed: &'static str,
+    },
+    /// The receding angle above the advancing one.
+    #[error(
+        "contact.receding_angle_deg = {} > contact.advancing_angle_deg = {}: a line recedes at \
+         a smaller angle than it advances at; allowed: receding_angle_deg <= advancing_angle_deg",
+        Num(*receding), Num(*advancing)
+    )]
+    HysteresisOrder { receding: f64, advancing: f64 },
+    /// The Young angle outside [receding, advancing].
+    #[error(
+        "the Young angle {} deg (of [surface]; 90 without it) lies outside [contact.receding_angle_deg, \
+         contact.advancing_angle_deg] = [{}, {}]: the free line would not be at rest; allowed: \
+         receding <= Young <= advancing",
+        Num(*young), Num(*receding), Num(*advancing)
+    )]
+    YoungOutsideHysteresis {
+        young: f64,
+        receding: f64,
+        advancing: f64,
+    },
     /// A membrane parameter set on a scene whose drop sits on a rigid substrate.
     #[error(
         "{field} = {} cannot be set: the scene has a rigid [substrate] and no membrane; allowed: \

@@ -3,6 +3,8 @@
 //! (`elastocap-shoot`). No solver lives here.
 //!
 //! - [`scene`]: scene files and their validation into a [`Scene`];
+//! - [`contact`], [`hysteresis`]: pinned contact lines, hysteresis angles,
+//!   the line's state and the stick-slide rule of a path;
 //! - [`material`]: the membrane laws W(lambda_s, lambda_phi) ([`MembraneLaw`]):
 //!   I2, Mooney–Rivlin, neo-Hookean;
 //! - [`outcome`]: how a solve ends ([`Status`], [`NoEquilibrium`]);
@@ -10,8 +12,10 @@
 //! - [`units`]: SI-unit scenes (`[units]`) and SI results;
 //! - [`neumann`], [`zero_gravity`]: the triple-point balance and the closed form.
 
+pub mod contact;
 pub mod error;
 mod field;
+pub mod hysteresis;
 pub mod material;
 pub mod neumann;
 pub mod outcome;
@@ -21,9 +25,11 @@ pub mod scene;
 pub mod units;
 pub mod zero_gravity;
 
+pub use contact::Contact;
 pub use error::SceneError;
+pub use hysteresis::{ContactState, Hysteresis, Pin, StickSlide};
 pub use material::{Law, Material, MembraneLaw};
 pub use outcome::{Check, CheckFailure, FoldMechanism, NoEquilibrium, Status};
 pub use profile::{Curve, Profile, ProfileRow};
-pub use report::{ContactLine, Errors, MembraneSide, Report};
+pub use report::{ContactLine, ContactReport, Errors, MembraneSide, Report};
 pub use scene::{Budget, Kind, Membrane, MeshSpec, Parameter, Scene, Support, Surface};

@@ -9,6 +9,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Deserializer, Serialize};
 
+use crate::hysteresis::ContactState;
 use crate::outcome::{CheckFailure, NoEquilibrium, Status};
 
 /// An f64 field that may be NaN (written as `null` by serde_json): `null` reads as NaN.
@@ -43,6 +44,57 @@ pub struct ContactLine {
     pub wet: MembraneSide,
     pub dry: MembraneSide,
 }
+
+/// The contact line of a pinned or needle scene (absent from a free
+/// line's report: its state is free and its force 0). NaN (JSON `null`)
+/// where a number does not apply.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactReport {
+    /// free, pinned, receding or advancing
+    pub contact_state: ContactState,
+    /// the multiplier of the pin divided by 2 pi a, positive when the line
+    /// would advance (docs/theory.md §12); on a plane cos theta_Y - cos
+    /// theta_d; at a bound its value there; NaN at a needle's rim
+    #[serde(deserialize_with = "nan_if_null")]
+    pub pinning_force: f64,
+    /// (lambda_s,wet - lambda_s,dry) / lambda_s,dry at the line (membranes)
+    #[serde(deserialize_with = "nan_if_null")]
+    pub stretch_jump_signed: f64,
+    /// needle: Wo = delta_rho g V / (pi gamma D) = V omega2 / (2 pi)
+    #[serde(deserialize_with = "nan_if_null")]
+    pub worthington: f64,
+    /// needle: the largest volume it holds (the fold of V along the
+    /// branch from small drops; NaN without gravity: none)
+    #[serde(deserialize_with = "nan_if_null")]
+    pub max_volume: f64,
+    /// the liquid-air area of the drop
+    #[serde(deserialize_with = "nan_if_null")]
+    pub drop_area: f64,
+}
+
+impl ContactReport {
+    /// Every number NaN, in `state`.
+    pub fn empty(state: ContactState) -> ContactReport {
+        ContactReport {
+            contact_state: state,
+            pinning_force: f64::NAN,
+            stretch_jump_signed: f64::NAN,
+            worthington: f64::NAN,
+            max_volume: f64::NAN,
+            drop_area: f64::NAN,
+        }
+    }
+}
+
+/// Names of the [`ContactReport`] quantities that carry an error estimate
+/// (when they apply).
+pub const CONTACT_QUANTITIES: [&str; 5] = [
+    "pinning_force",
+    "stretch_jump_signed",
+    "worthington",
+    "max_volume",
+    "drop_area",
+];
 
 /// One equilibrium. Angles in degrees as in the paper (Fig 2, signs of §6:
 /// theta_wm < 0 is a bulge); tensions total (mechanical + surface) unless
@@ -162,6 +214,10 @@ pub struct Report {
     /// extrapolated values; false: the discrete solution's own values
     #[serde(default)]
     pub extrapolated: bool,
+    /// the contact line of a pinned or needle scene (`None`, and no JSON
+    /// fields, for a free line)
+    #[serde(flatten, default, skip_serializing_if = "Option::is_none")]
+    pub contact: Option<ContactReport>,
 }
 
 /// Names of the reported physical quantities that carry an error estimate.
@@ -285,8 +341,23 @@ impl Report {
             "contact_residual" => self.contact_residual,
             "meridional_residual" => self.meridional_residual,
             "kkt_residual" => self.kkt_residual,
+            "pinning_force" => self.contact?.pinning_force,
+            "stretch_jump_signed" => self.contact?.stretch_jump_signed,
+            "worthington" => self.contact?.worthington,
+            "max_volume" => self.contact?.max_volume,
+            "drop_area" => self.contact?.drop_area,
             _ => return None,
         })
+    }
+
+    /// The contact line's state (free without a [`ContactReport`]).
+    pub fn contact_state(&self) -> ContactState {
+        self.contact.map_or(ContactState::Free, |c| c.contact_state)
+    }
+
+    /// A needle scene's report (its rim pin and Worthington number).
+    pub fn is_needle(&self) -> bool {
+        self.contact.is_some_and(|c| !c.worthington.is_nan())
     }
 
     /// The error estimate of a quantity (NaN when there is none).
@@ -312,7 +383,12 @@ impl Report {
         }
         row("kind", self.kind.clone());
         row("volume V", format!("{}", self.volume));
-        if self.pretension.is_nan() {
+        if self.is_needle() {
+            row(
+                "support",
+                "needle (lengths by its outer radius)".to_string(),
+            );
+        } else if self.pretension.is_nan() {
             row("support", "rigid plane (no membrane)".to_string());
         } else {
             row("pretension T0", format!("{}", self.pretension));
@@ -328,7 +404,11 @@ impl Report {
             let e = errors.map_or(String::new(), |e| format!("  +- {:.1e}", e.of(name)));
             row(label, format!("{v:<20.digits$}{e}"));
         };
-        q("theta_d [deg]", "theta_d_deg", 8);
+        if self.is_needle() {
+            q("angle at the rim [deg]", "theta_d_deg", 8);
+        } else {
+            q("theta_d [deg]", "theta_d_deg", 8);
+        }
         q("theta_wm [deg]", "theta_wm_deg", 8);
         q("theta_dm [deg]", "theta_dm_deg", 8);
         q("T_wm", "t_wm", 10);
@@ -342,6 +422,23 @@ impl Report {
         q("energy H_T", "energy", 12);
         q("stretch_s wet", "stretch_s_wet", 10);
         q("stretch_s dry", "stretch_s_dry", 10);
+        if self.contact.is_some() {
+            // the numbers that apply
+            for (label, name, digits) in [
+                ("pinning force f", "pinning_force", 10),
+                ("stretch jump (signed)", "stretch_jump_signed", 10),
+                ("Worthington number Wo", "worthington", 10),
+                ("max volume V_max", "max_volume", 10),
+                ("drop area", "drop_area", 10),
+            ] {
+                if !self.quantity(name).unwrap_or(f64::NAN).is_nan() {
+                    q(label, name, digits);
+                }
+            }
+        }
+        if let Some(c) = self.contact {
+            row("contact state", c.contact_state.to_string());
+        }
         if let Some(e) = errors {
             row(
                 "error estimate",
@@ -424,5 +521,60 @@ impl Report {
         row("effects", self.effects.join(", "));
         row("solve time [ms]", format!("{:.3}", self.solve_ms));
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn report(contact: Option<ContactReport>) -> Report {
+        let text = r#"{"method":"shooting","status":"converged","kind":"pendent","volume":1.0,
+            "pretension":null,"theta_d_deg":30.0,"theta_wm_deg":null,"theta_dm_deg":null,
+            "t_wm":null,"t_dm":null,"t_m":null,"contact_radius":1.0,"contact_reference":null,
+            "apex_height":-0.5,"apex_curvature":0.5,"pressure":1.0,"energy":3.0,
+            "stretch_s_wet":null,"stretch_s_dry":null,"stretch_jump":null,
+            "force_balance_residual":0.0,"tm_variation":null,"pretension_residual":null,
+            "newton_iterations":3,"kkt_residual":1e-13,"stable":true,
+            "kkt_negative_eigenvalues":null,"elements":null,"effects":[]}"#;
+        let mut r: Report = serde_json::from_str(text).unwrap();
+        r.contact = contact;
+        r
+    }
+
+    /// A free line's report has no contact fields (its JSON is as before
+    /// the pinned scenes); a pinned one has them, flat, and reads back.
+    #[test]
+    fn contact_fields_are_flat_and_only_where_they_apply() {
+        let free = report(None);
+        assert_eq!(free.contact_state(), ContactState::Free);
+        let v = serde_json::to_value(&free).unwrap();
+        assert!(v.get("contact_state").is_none() && v.get("pinning_force").is_none());
+        let back: Report = serde_json::from_value(v).unwrap();
+        assert!(back.contact.is_none());
+        let c = ContactReport {
+            pinning_force: -0.125,
+            worthington: 0.5,
+            ..ContactReport::empty(ContactState::Receding)
+        };
+        let r = report(Some(c));
+        let v = serde_json::to_value(&r).unwrap();
+        assert_eq!(v["contact_state"], "receding");
+        assert_eq!(v["pinning_force"], -0.125);
+        assert!(v["max_volume"].is_null());
+        let back: Report = serde_json::from_value(v).unwrap();
+        let bc = back.contact.unwrap();
+        assert_eq!(bc.contact_state, ContactState::Receding);
+        assert_eq!(bc.pinning_force, -0.125);
+        assert!(bc.max_volume.is_nan());
+        assert_eq!(back.quantity("worthington"), Some(0.5));
+        assert!(back.is_needle());
+        let table = r.to_table();
+        assert!(
+            table.contains("contact state              receding"),
+            "{table}"
+        );
+        assert!(table.contains("angle at the rim [deg]"), "{table}");
+        assert!(!table.contains("max volume"), "{table}");
     }
 }

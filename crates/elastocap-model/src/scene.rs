@@ -17,11 +17,13 @@ use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
+use crate::contact::{Contact, RawContact};
 use crate::error::SceneError;
 use crate::field::{
     checked, get_bool, get_count, get_f64, get_str, get_table, one_line, only_keys, syntax_error,
     unknown_value,
 };
+use crate::hysteresis::{Hysteresis, Pin};
 use crate::material::{Law, Material};
 
 /// Smallest total element count a scene may ask for.
@@ -218,6 +220,7 @@ struct RawScene {
     drop: RawDrop,
     membrane: Option<RawMembrane>,
     substrate: Option<RawSubstrate>,
+    contact: Option<RawContact>,
     surface: Option<RawSurface>,
     gravity: Option<RawGravity>,
     mesh: Option<RawMesh>,
@@ -243,7 +246,10 @@ struct RawMembrane {
 
 #[derive(Debug, Clone, Serialize)]
 struct RawSubstrate {
-    rigid: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rigid: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    needle: Option<bool>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -289,6 +295,10 @@ pub enum Support {
     /// a rigid plane at z = 0, the clamp plane (`[substrate] rigid = true`):
     /// the classical sessile or pendent drop with Young's contact angle
     Rigid,
+    /// a rigid needle (`[substrate] needle = true`): a pendent drop whose
+    /// contact line is pinned at the rim of the tip, r = 1, z = 0, lengths
+    /// by the needle's outer radius (pendant-drop tensiometry)
+    Needle,
 }
 
 /// A validated `[membrane]` table.
@@ -348,6 +358,8 @@ pub struct Scene {
     kind: Kind,
     volume: f64,
     support: Support,
+    /// `[contact]`: a pinned line and its hysteresis angles
+    contact: Option<Contact>,
     surface: Option<Surface>,
     omega2: Option<f64>,
     mesh: MeshSpec,
@@ -402,6 +414,13 @@ impl Scene {
         let volume = checked("drop.volume", raw.drop.volume, ALLOWED_VOLUME, |v| {
             (MIN_VOLUME..=MAX_VOLUME).contains(&v)
         })?;
+        let needle = raw
+            .substrate
+            .as_ref()
+            .is_some_and(|s| s.needle == Some(true));
+        if needle {
+            needle_checks(&raw)?;
+        }
         let pretension = match (&raw.membrane, &raw.substrate) {
             (Some(m), Some(_)) => {
                 return Err(SceneError::BothSupports {
@@ -426,7 +445,16 @@ impl Scene {
             (Some(pretension), Some(m)) => {
                 Support::Membrane(validated_membrane(m, pretension, gsv)?)
             }
+            _ if needle => Support::Needle,
             _ => Support::Rigid,
+        };
+        let contact = match &raw.contact {
+            None => None,
+            Some(c) => {
+                let young = surface.map_or(90.0, |s| s.young_angle().to_degrees());
+                let membrane = matches!(support, Support::Membrane(_));
+                Some(Contact::validated(c, membrane, young)?)
+            }
         };
         let omega2 = match raw.gravity {
             None => None,
@@ -469,6 +497,7 @@ impl Scene {
             kind: raw.kind,
             volume,
             support,
+            contact,
             surface,
             omega2,
             mesh: MeshSpec {
@@ -493,7 +522,18 @@ impl Scene {
                 alpha0: m.material.alpha0(),
                 wet_alpha0_ratio: m.swollen().then_some(m.wet_alpha0_ratio),
             }),
-            substrate: self.is_rigid().then_some(RawSubstrate { rigid: true }),
+            substrate: match self.support {
+                Support::Membrane(_) => None,
+                Support::Rigid => Some(RawSubstrate {
+                    rigid: Some(true),
+                    needle: None,
+                }),
+                Support::Needle => Some(RawSubstrate {
+                    rigid: None,
+                    needle: Some(true),
+                }),
+            },
+            contact: self.contact.map(|c| c.to_raw()),
             surface: self.surface.map(|s| RawSurface {
                 gamma_sv: s.gamma_sv,
                 gamma_sl: s.young_angle_deg.is_none().then_some(s.gamma_sl),
@@ -525,16 +565,37 @@ impl Scene {
     pub fn support(&self) -> &Support {
         &self.support
     }
-    /// The membrane (`None` on a rigid substrate).
+    /// The membrane (`None` on a rigid substrate or a needle).
     pub fn membrane(&self) -> Option<&Membrane> {
         match &self.support {
             Support::Membrane(m) => Some(m),
-            Support::Rigid => None,
+            Support::Rigid | Support::Needle => None,
         }
     }
-    /// The drop sits on a rigid substrate (no membrane).
+    /// The drop sits on a rigid plane (no membrane).
     pub fn is_rigid(&self) -> bool {
         self.support == Support::Rigid
+    }
+    /// The drop hangs from a needle's rim (lengths by its outer radius).
+    pub fn is_needle(&self) -> bool {
+        self.support == Support::Needle
+    }
+    /// The `[contact]` table (`None`: a free line without hysteresis).
+    pub fn contact(&self) -> Option<&Contact> {
+        self.contact.as_ref()
+    }
+    /// Where the contact line is pinned: `[contact]`'s radius, the rim of
+    /// a needle, `None` for a free line.
+    pub fn pin(&self) -> Option<Pin> {
+        if self.is_needle() {
+            return Some(Pin::Rim);
+        }
+        self.contact.and_then(|c| c.pin)
+    }
+    /// The line's receding and advancing bounds (`None` without `[contact]`).
+    pub fn hysteresis(&self) -> Option<Hysteresis> {
+        let cos_young = self.surface.map_or(0.0, |s| s.cos_young());
+        self.contact.map(|c| c.hysteresis(cos_young))
     }
     /// T0: total tension of the flat pre-stretched membrane (3.14); NaN on
     /// a rigid substrate (no membrane: reported as absent).
@@ -713,11 +774,22 @@ impl Scene {
                     e.push("substrate_surface".to_string());
                 }
             }
+            Support::Needle => {}
         }
         if self.omega2.is_some() {
             e.push("gravity".to_string());
         }
         e.push("volume_constraint".to_string());
+        if self.pin().is_some() {
+            e.push(
+                if self.is_needle() {
+                    "needle_rim"
+                } else {
+                    "pinned_contact_line"
+                }
+                .to_string(),
+            );
+        }
         e
     }
 
@@ -751,6 +823,50 @@ const MISSING_SUPPORT: SceneError = SceneError::Missing {
     hint: "allowed: a table [membrane] with pretension = T0 (> 0), or [substrate] with \
            rigid = true for a rigid plane",
 };
+
+/// A needle holds a pendent drop by its rim, alone: no sessile kind, no
+/// membrane, no rigid plane, no `[contact]`.
+fn needle_checks(raw: &RawScene) -> Result<(), SceneError> {
+    let clash = |field, value: &str, allowed| {
+        Err(SceneError::Incompatible {
+            field,
+            value: value.to_string(),
+            with: "substrate.needle = true",
+            allowed,
+        })
+    };
+    if raw.kind == Kind::Sessile {
+        return clash(
+            "kind",
+            "\"sessile\"",
+            "kind = \"pendent\": a drop hangs from a needle (a drop sitting on a needle's tip \
+             is not modelled)",
+        );
+    }
+    if raw.substrate.as_ref().is_some_and(|s| s.rigid.is_some()) {
+        return clash(
+            "substrate.rigid",
+            "true",
+            "one support: rigid = true (a plane) or needle = true (a needle's rim)",
+        );
+    }
+    if let Some(m) = &raw.membrane {
+        return clash(
+            "membrane.pretension",
+            &crate::error::Num(m.pretension).to_string(),
+            "no [membrane]: the needle is the drop's only support",
+        );
+    }
+    if raw.contact.is_some() {
+        return clash(
+            "contact",
+            "(a table)",
+            "no [contact]: a needle pins the contact line at its rim r = 1 (the angle there is \
+             free)",
+        );
+    }
+    Ok(())
+}
 
 /// The membrane table's physical checks: no compression, the material's
 /// parameters, a pre-tension the material can reach.
@@ -884,8 +1000,8 @@ elements = 400
 // allowed in one line (serde's messages carry neither the path nor a
 // single-line form).
 
-const ALLOWED_TOP: &str =
-    "kind, [drop], [membrane] or [substrate], [surface], [gravity], [mesh], [solver], [units]";
+const ALLOWED_TOP: &str = "kind, [drop], [membrane] or [substrate], [contact], [surface], \
+                           [gravity], [mesh], [solver], [units]";
 const ALLOWED_KIND: &str = "\"sessile\" or \"pendent\"";
 const ALLOWED_VOLUME: &str =
     "a drop volume 1e-12 <= V/r0^3 <= 1e6 (below 1e-12 the contact radius is under 1e-4 r0)";
@@ -899,6 +1015,8 @@ const ALLOWED_WET_RATIO: &str =
 const ALLOWED_MEMBRANE_KEYS: &str = "pretension, material, c1, alpha0, wet_alpha0_ratio";
 const ALLOWED_RIGID: &str =
     "rigid = true (a rigid plane; a deformable support is a [membrane] table instead)";
+const ALLOWED_NEEDLE: &str =
+    "needle = true (a drop hanging from a needle's rim; lengths by its outer radius)";
 const ALLOWED_TOLERANCE: &str =
     "an angle tolerance 1e-12 <= tolerance <= 0.1 (radians) for the estimated discretization error";
 const ALLOWED_GAMMA_SV: &str = "a membrane-air surface energy 0 <= gamma_sv <= 1e6";
@@ -936,6 +1054,7 @@ impl RawScene {
                 "drop",
                 "membrane",
                 "substrate",
+                "contact",
                 "surface",
                 "gravity",
                 "mesh",
@@ -1019,24 +1138,38 @@ impl RawScene {
         )? {
             None => None,
             Some(sb) => {
-                only_keys(sb, "substrate.", &["rigid"], "rigid")?;
-                match get_bool(sb, "rigid", "substrate.rigid", ALLOWED_RIGID)? {
-                    None => {
-                        return Err(SceneError::Missing {
-                            field: "substrate.rigid",
-                            hint: "allowed: rigid = true (a rigid plane)",
-                        })
-                    }
-                    Some(false) => {
+                only_keys(sb, "substrate.", &["rigid", "needle"], "rigid, needle")?;
+                let rigid = get_bool(sb, "rigid", "substrate.rigid", ALLOWED_RIGID)?;
+                let needle = get_bool(sb, "needle", "substrate.needle", ALLOWED_NEEDLE)?;
+                for (field, value, allowed) in [
+                    ("substrate.rigid", rigid, ALLOWED_RIGID),
+                    ("substrate.needle", needle, ALLOWED_NEEDLE),
+                ] {
+                    if value == Some(false) {
                         return Err(SceneError::UnknownValue {
-                            field: "substrate.rigid",
+                            field,
                             value: "false".into(),
-                            allowed: ALLOWED_RIGID,
-                        })
+                            allowed,
+                        });
                     }
-                    Some(true) => Some(RawSubstrate { rigid: true }),
                 }
+                if rigid.is_none() && needle.is_none() {
+                    return Err(SceneError::Missing {
+                        field: "substrate.rigid",
+                        hint: "allowed: rigid = true (a rigid plane) or needle = true (a needle)",
+                    });
+                }
+                Some(RawSubstrate { rigid, needle })
             }
+        };
+        let contact = match get_table(
+            t,
+            "contact",
+            "contact",
+            "a table [contact] with pinned = true and the line's radius",
+        )? {
+            None => None,
+            Some(c) => Some(RawContact::from_table(c)?),
         };
         if membrane.is_none() && substrate.is_none() {
             return Err(MISSING_SUPPORT);
@@ -1140,6 +1273,7 @@ impl RawScene {
             drop: RawDrop { volume },
             membrane,
             substrate,
+            contact,
             surface,
             gravity,
             mesh,
@@ -1419,6 +1553,180 @@ mod tests {
             for n in needles {
                 assert!(e.contains(n), "{text:?}: {n:?} not in {e}");
             }
+        }
+    }
+
+    const NEEDLE: &str =
+        "kind = \"pendent\"\n[drop]\nvolume = 180.0\n[substrate]\nneedle = true\n[gravity]\nomega2 = 0.0175\n";
+
+    #[test]
+    fn a_needle_scene_is_read_and_round_trips() {
+        let s = Scene::from_toml_str(NEEDLE).unwrap();
+        assert!(s.is_needle() && !s.is_rigid() && s.membrane().is_none());
+        assert_eq!(s.pin(), Some(Pin::Rim));
+        assert!(s.contact().is_none() && s.hysteresis().is_none());
+        assert!(s.pretension().is_nan());
+        assert_eq!(
+            s.effects(),
+            vec!["drop_surface", "gravity", "volume_constraint", "needle_rim"]
+        );
+        let text = s.to_toml_string();
+        assert!(
+            text.contains("needle = true") && !text.contains("rigid"),
+            "{text}"
+        );
+        assert_eq!(Scene::from_toml_str(&text).unwrap(), s);
+        assert_eq!(s.with_volume(100.0).unwrap().volume(), 100.0);
+        // the needle's wettability (Gibbs' criterion at the rim) is optional
+        let w = Scene::from_toml_str(&format!(
+            "{NEEDLE}[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 60\n"
+        ))
+        .unwrap();
+        assert_eq!(Scene::from_toml_str(&w.to_toml_string()).unwrap(), w);
+        for (text, needles) in [
+            (
+                NEEDLE.replace("pendent", "sessile"),
+                &["kind = \"sessile\"", "substrate.needle = true", "pendent"][..],
+            ),
+            (
+                format!("{NEEDLE}[membrane]\npretension = 2\n"),
+                &["membrane.pretension = 2", "needle", "only support"],
+            ),
+            (
+                NEEDLE.replace("needle = true", "needle = true\nrigid = true"),
+                &["substrate.rigid", "one support"],
+            ),
+            (
+                format!("{NEEDLE}[contact]\nreceding_angle_deg = 30\n"),
+                &["contact = (a table)", "rim"],
+            ),
+            (
+                NEEDLE.replace("needle = true", "needle = false"),
+                &["substrate.needle = false", "needle = true"],
+            ),
+            (
+                NEEDLE.replace("needle = true", "needle = 1"),
+                &["substrate.needle = 1", "wrong type"],
+            ),
+            (
+                NEEDLE.replace("needle = true", "pointy = true"),
+                &["substrate.pointy", "rigid, needle"],
+            ),
+        ] {
+            let e = err(&text);
+            for n in needles {
+                assert!(e.contains(n), "{text:?}: {n:?} not in {e}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_pinned_contact_line_is_read_and_checked() {
+        let text = format!(
+            "{MR}[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 75\n[contact]\npinned = true\n\
+             contact_reference = 0.35\nreceding_angle_deg = 55\nadvancing_angle_deg = 95\n"
+        );
+        let s = Scene::from_toml_str(&text).unwrap();
+        assert_eq!(s.pin(), Some(Pin::Reference(0.35)));
+        let h = s.hysteresis().unwrap();
+        assert_eq!(h.receding_angle_deg, Some(55.0));
+        assert!((h.cos_young - 75f64.to_radians().cos()).abs() < 1e-15);
+        assert_eq!(s.effects().last().unwrap(), "pinned_contact_line");
+        assert_eq!(Scene::from_toml_str(&s.to_toml_string()).unwrap(), s);
+        assert_eq!(
+            s.with_volume(0.1).unwrap().pin(),
+            Some(Pin::Reference(0.35))
+        );
+        // a rigid plane is pinned by its contact radius
+        let rigid = "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[substrate]\nrigid = true\n\
+                     [contact]\npinned = true\ncontact_radius = 0.3\n";
+        let r = Scene::from_toml_str(rigid).unwrap();
+        assert_eq!(r.pin(), Some(Pin::Radius(0.3)));
+        assert_eq!(Scene::from_toml_str(&r.to_toml_string()).unwrap(), r);
+        // angles alone: a free line with hysteresis
+        let free =
+            Scene::from_toml_str(&format!("{MR}[contact]\nadvancing_angle_deg = 120\n")).unwrap();
+        assert_eq!(free.pin(), None);
+        assert_eq!(
+            free.hysteresis().unwrap().receding_force(),
+            f64::NEG_INFINITY
+        );
+        let base = format!("{MR}[contact]\npinned = true\n");
+        for (extra, needles) in [
+            (
+                "contact_reference = 1.2\n",
+                &[
+                    "contact.contact_reference = 1.2",
+                    "out of range",
+                    "inside the clamp",
+                ][..],
+            ),
+            (
+                "contact_reference = 0\n",
+                &["contact.contact_reference = 0", "0 < contact_reference < 1"],
+            ),
+            ("", &["contact.contact_reference is missing"]),
+            (
+                "contact_radius = 0.3\n",
+                &[
+                    "contact.contact_radius = 0.3",
+                    "membrane",
+                    "contact_reference",
+                ],
+            ),
+            (
+                "contact_reference = 0.3\nreceding_angle_deg = 100\nadvancing_angle_deg = 60\n",
+                &[
+                    "receding_angle_deg = 100 > contact.advancing_angle_deg = 60",
+                    "receding_angle_deg <= advancing_angle_deg",
+                ],
+            ),
+            (
+                "contact_reference = 0.3\nreceding_angle_deg = 100\n",
+                &[
+                    "Young angle 90 deg",
+                    "[100, 180]",
+                    "receding <= Young <= advancing",
+                ],
+            ),
+            (
+                "contact_reference = 0.3\nadvancing_angle_deg = 180\n",
+                &["contact.advancing_angle_deg = 180", "between 0 and 180"],
+            ),
+            (
+                "contact_reference = 0.3\nslip = 1\n",
+                &["contact.slip = 1", "not a known field"],
+            ),
+            (
+                "contact_reference = \"x\"\n",
+                &["contact.contact_reference = \"x\"", "wrong type"],
+            ),
+        ] {
+            let e = err(&format!("{base}{extra}"));
+            for n in needles {
+                assert!(e.contains(n), "{extra:?}: {n:?} not in {e}");
+            }
+        }
+        for (text, needle) in [
+            (
+                format!("{MR}[contact]\npinned = false\n"),
+                "contact.pinned is missing",
+            ),
+            (
+                format!("{MR}[contact]\ncontact_reference = 0.3\n"),
+                "free contact line",
+            ),
+            (
+                rigid.replace("contact_radius", "contact_reference"),
+                "contact.contact_reference = 0.3 does not go with a rigid [substrate]",
+            ),
+            (
+                rigid.replace("0.3", "1"),
+                "contact.contact_radius = 1 is out of range",
+            ),
+        ] {
+            let e = err(&text);
+            assert!(e.contains(needle), "{needle:?} not in {e}");
         }
     }
 

@@ -14,6 +14,12 @@
 //! | `membrane.alpha0` | mu t0 / gamma (3.5b) |
 //! | `surface.gamma_sv`, `surface.gamma_sl` | gamma_sv / gamma, gamma_sl / gamma (3.5c,d) |
 //!
+//! A needle scene (`[substrate] needle = true`) has the needle's outer
+//! radius R = D / 2 as its length scale (`needle_diameter_m` = D in place
+//! of `r0_m`), so omega2 = delta_rho g R^2 / gamma and V / R^3. With
+//! `rho_ambient_kg_m3` (the surrounding phase: air, or another liquid)
+//! the density in omega2 is the difference delta_rho = rho - rho_ambient.
+//!
 //! Each conversion is one multiplication or division by a scale computed
 //! once ([`Units`]), and the way back uses the same scale, so SI -> nondim
 //! -> SI is exact to one rounding (<= 1 ulp).
@@ -25,8 +31,10 @@ use crate::field::{checked, get_f64, get_str, only_keys};
 use crate::report::Report;
 
 /// The keys of `[units]`.
-pub const UNIT_KEYS: [&str; 11] = [
+pub const UNIT_KEYS: [&str; 13] = [
     "r0_m",
+    "needle_diameter_m",
+    "rho_ambient_kg_m3",
     "gamma_n_m",
     "rho_kg_m3",
     "g_m_s2",
@@ -38,8 +46,14 @@ pub const UNIT_KEYS: [&str; 11] = [
     "gamma_sv_n_m",
     "gamma_sl_n_m",
 ];
-const ALLOWED_UNITS: &str = "r0_m, gamma_n_m, rho_kg_m3, g_m_s2, volume_ul, pretension_n_m, \
-                             mu_pa, t0_m, lambda0, gamma_sv_n_m, gamma_sl_n_m";
+const ALLOWED_UNITS: &str = "r0_m, needle_diameter_m, gamma_n_m, rho_kg_m3, rho_ambient_kg_m3, \
+                             g_m_s2, volume_ul, pretension_n_m, mu_pa, t0_m, lambda0, \
+                             gamma_sv_n_m, gamma_sl_n_m";
+const ALLOWED_NEEDLE_D: &str =
+    "a needle's outer diameter 0 < needle_diameter_m <= 1 (metres; its half is the length scale)";
+const ALLOWED_RHO_AMBIENT: &str = "an ambient-phase density 0 <= rho_ambient_kg_m3 <= rho_kg_m3 \
+                                   (kg/m^3; air 1.2; a drop lighter than its surroundings rises: \
+                                   not modelled)";
 const ALLOWED_R0: &str = "a clamp radius 0 < r0_m <= 1000 (metres)";
 const ALLOWED_GAMMA: &str = "a liquid-air tension 0 < gamma_n_m <= 10 (N/m; water 0.072)";
 const ALLOWED_RHO: &str =
@@ -68,6 +82,12 @@ pub struct Units {
     pub g_m_s2: f64,
     /// microlitres per nondimensional volume unit: r0^3 / 1e-9 m^3
     volume_scale_ul: f64,
+    /// the surrounding phase's density [kg/m^3] (`None`: 0, as air is taken)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rho_ambient_kg_m3: Option<f64>,
+    /// the length scale `r0_m` is a needle's outer radius D / 2
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub needle: bool,
 }
 
 impl Units {
@@ -79,17 +99,38 @@ impl Units {
             rho_kg_m3,
             g_m_s2,
             volume_scale_ul: r0_m * r0_m * r0_m * 1e9,
+            rho_ambient_kg_m3: None,
+            needle: false,
         }
     }
 
-    /// omega^2 = rho g r0^2 / gamma (2.21), when the density is given.
-    pub fn omega2(&self) -> Option<f64> {
+    /// These scales with the surrounding phase's density.
+    pub fn with_ambient(self, rho_ambient_kg_m3: Option<f64>) -> Units {
+        Units {
+            rho_ambient_kg_m3,
+            ..self
+        }
+    }
+
+    /// These scales for a needle of outer diameter `2 r0_m`.
+    pub fn for_needle(self, needle: bool) -> Units {
+        Units { needle, ..self }
+    }
+
+    /// The density in omega^2: rho, less the ambient phase's when given.
+    fn delta_rho(&self) -> Option<f64> {
         self.rho_kg_m3
+            .map(|rho| self.rho_ambient_kg_m3.map_or(rho, |a| rho - a))
+    }
+
+    /// omega^2 = delta_rho g r0^2 / gamma (2.21), when the density is given.
+    pub fn omega2(&self) -> Option<f64> {
+        self.delta_rho()
             .map(|rho| rho * self.g_m_s2 * (self.r0_m * self.r0_m) / self.gamma_n_m)
     }
-    /// The capillary length l_c = sqrt(gamma / (rho g)) (m) (2.21).
+    /// The capillary length l_c = sqrt(gamma / (delta_rho g)) (m) (2.21).
     pub fn capillary_length_m(&self) -> Option<f64> {
-        self.rho_kg_m3
+        self.delta_rho()
             .map(|rho| (self.gamma_n_m / (rho * self.g_m_s2)).sqrt())
     }
 
@@ -144,6 +185,18 @@ impl Units {
             apex_curvature_per_mm: rep.apex_curvature / (self.r0_m * 1e3),
             pressure_pa: self.pressure_pa(rep.pressure),
             energy_j: self.energy_j(rep.energy),
+            pinning_force_n_m: rep
+                .quantity("pinning_force")
+                .filter(|f| !f.is_nan())
+                .map(|f| self.tension_n_m(f)),
+            max_volume_ul: rep
+                .quantity("max_volume")
+                .filter(|v| !v.is_nan())
+                .map(|v| self.volume_ul(v)),
+            drop_area_mm2: rep
+                .quantity("drop_area")
+                .filter(|v| !v.is_nan())
+                .map(|v| v * (self.r0_m * 1e3) * (self.r0_m * 1e3)),
         }
     }
 }
@@ -163,6 +216,15 @@ pub struct SiReport {
     pub apex_curvature_per_mm: f64,
     pub pressure_pa: f64,
     pub energy_j: f64,
+    /// a pinned line's force per length [N/m]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pinning_force_n_m: Option<f64>,
+    /// a needle's largest drop [uL]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_volume_ul: Option<f64>,
+    /// the drop's liquid-air area [mm^2]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drop_area_mm2: Option<f64>,
 }
 
 impl SiReport {
@@ -181,7 +243,14 @@ impl SiReport {
             ("pressure p [Pa]", self.pressure_pa),
             ("energy H_T [J]", self.energy_j),
         ];
+        let extra = [
+            ("pinning force f [N/m]", self.pinning_force_n_m),
+            ("max volume V_max [uL]", self.max_volume_ul),
+            ("drop area [mm^2]", self.drop_area_mm2),
+        ];
         rows.iter()
+            .copied()
+            .chain(extra.iter().filter_map(|(k, v)| v.map(|v| (*k, v))))
             .map(|(k, v)| format!("{k:<26} {v:.8e}\n"))
             .collect()
     }
@@ -304,17 +373,28 @@ impl Conversion {
     /// The short table `solve` prints.
     pub fn to_table(&self) -> String {
         let u = &self.units;
-        let mut s = format!(
-            "units: r0 = {} m, gamma = {} N/m",
-            Num(u.r0_m),
-            Num(u.gamma_n_m)
-        );
+        let mut s = if u.needle {
+            format!(
+                "units: needle radius R = D / 2 = {} m, gamma = {} N/m",
+                Num(u.r0_m),
+                Num(u.gamma_n_m)
+            )
+        } else {
+            format!(
+                "units: r0 = {} m, gamma = {} N/m",
+                Num(u.r0_m),
+                Num(u.gamma_n_m)
+            )
+        };
         if let Some(rho) = u.rho_kg_m3 {
             s.push_str(&format!(
                 ", rho = {} kg/m^3, g = {} m/s^2",
                 Num(rho),
                 Num(u.g_m_s2)
             ));
+        }
+        if let Some(a) = u.rho_ambient_kg_m3 {
+            s.push_str(&format!(", rho_ambient = {} kg/m^3", Num(a)));
         }
         s.push('\n');
         for c in &self.converted {
@@ -404,11 +484,65 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
     only_keys(u, "units.", &UNIT_KEYS, ALLOWED_UNITS)?;
     let num =
         |key: &str, field: &'static str, allowed: &'static str| get_f64(u, key, field, allowed);
-    let r0 = num("r0_m", "units.r0_m", ALLOWED_R0)?.ok_or(SceneError::Missing {
-        field: "units.r0_m",
-        hint: "allowed: the clamp radius in metres, e.g. r0_m = 0.005 (the length scale)",
-    })?;
-    let r0 = checked("units.r0_m", r0, ALLOWED_R0, |x| x > 0.0 && x <= 1e3)?;
+    let needle = t
+        .get("substrate")
+        .and_then(|s| s.as_table())
+        .and_then(|s| s.get("needle"))
+        .and_then(|v| v.as_bool())
+        == Some(true);
+    // the length scale: the clamp radius, or a needle's outer radius D / 2
+    let (length_field, length_value) = if needle {
+        if let Some(r) = num("r0_m", "units.r0_m", ALLOWED_R0)? {
+            return Err(SceneError::Incompatible {
+                field: "units.r0_m",
+                value: Num(r).to_string(),
+                with: "substrate.needle = true",
+                allowed: "a needle scene's length scale is its outer radius: give \
+                          units.needle_diameter_m (its half is the scale) instead of r0_m",
+            });
+        }
+        let d = num(
+            "needle_diameter_m",
+            "units.needle_diameter_m",
+            ALLOWED_NEEDLE_D,
+        )?
+        .ok_or(SceneError::Missing {
+            field: "units.needle_diameter_m",
+            hint: "allowed: the needle's outer diameter in metres, e.g. needle_diameter_m = \
+                   0.00072 (its half is the length scale)",
+        })?;
+        let d = checked("units.needle_diameter_m", d, ALLOWED_NEEDLE_D, |x| {
+            x > 0.0 && x <= 1.0
+        })?;
+        ("units.needle_diameter_m", d)
+    } else {
+        if let Some(d) = num(
+            "needle_diameter_m",
+            "units.needle_diameter_m",
+            ALLOWED_NEEDLE_D,
+        )? {
+            return Err(SceneError::Incompatible {
+                field: "units.needle_diameter_m",
+                value: Num(d).to_string(),
+                with: "a scene without a needle",
+                allowed: "a needle's diameter only with [substrate] needle = true; a clamp's \
+                          radius is units.r0_m",
+            });
+        }
+        let r0 = num("r0_m", "units.r0_m", ALLOWED_R0)?.ok_or(SceneError::Missing {
+            field: "units.r0_m",
+            hint: "allowed: the clamp radius in metres, e.g. r0_m = 0.005 (the length scale)",
+        })?;
+        (
+            "units.r0_m",
+            checked("units.r0_m", r0, ALLOWED_R0, |x| x > 0.0 && x <= 1e3)?,
+        )
+    };
+    let r0 = if needle {
+        0.5 * length_value
+    } else {
+        length_value
+    };
     let gamma = num("gamma_n_m", "units.gamma_n_m", ALLOWED_GAMMA)?.ok_or(SceneError::Missing {
         field: "units.gamma_n_m",
         hint: "allowed: the liquid-air tension in N/m, e.g. gamma_n_m = 0.072 (the tension scale)",
@@ -435,7 +569,31 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
             checked("units.g_m_s2", g, ALLOWED_G, |x| (0.0..=1e3).contains(&x))?
         }
     };
-    let units = Units::new(r0, gamma, rho, g);
+    let ambient = match num(
+        "rho_ambient_kg_m3",
+        "units.rho_ambient_kg_m3",
+        ALLOWED_RHO_AMBIENT,
+    )? {
+        None => None,
+        Some(a) => {
+            let Some(rho) = rho else {
+                return Err(SceneError::Missing {
+                    field: "units.rho_kg_m3",
+                    hint: "units.rho_ambient_kg_m3 is given without the drop's density: add \
+                           rho_kg_m3 (kg/m^3) or leave rho_ambient_kg_m3 out",
+                });
+            };
+            Some(checked(
+                "units.rho_ambient_kg_m3",
+                a,
+                ALLOWED_RHO_AMBIENT,
+                |x| (0.0..=rho).contains(&x),
+            )?)
+        }
+    };
+    let units = Units::new(r0, gamma, rho, g)
+        .with_ambient(ambient)
+        .for_needle(needle);
     let mut converted = Vec::new();
     let mut record = |field: &'static str,
                       value: f64,
@@ -462,23 +620,42 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
             w,
         )?;
         let mut sources = vec![("units.rho_kg_m3", rho)];
+        if let Some(a) = ambient {
+            sources.push(("units.rho_ambient_kg_m3", a));
+        }
         if u.contains_key("g_m_s2") {
             sources.push(("units.g_m_s2", g));
         }
-        sources.extend([("units.r0_m", r0), ("units.gamma_n_m", gamma)]);
-        record(
-            "gravity.omega2",
-            w,
-            "rho g r0^2 / gamma",
-            sources,
-            format!(
-                "rho g r0^2 / gamma = {} * {} * {}^2 / {}",
-                Num(rho),
-                Num(g),
-                Num(r0),
-                Num(gamma)
+        sources.extend([(length_field, length_value), ("units.gamma_n_m", gamma)]);
+        let (formula, from) = match (needle, ambient) {
+            (false, None) => (
+                "rho g r0^2 / gamma",
+                format!(
+                    "rho g r0^2 / gamma = {} * {} * {}^2 / {}",
+                    Num(rho),
+                    Num(g),
+                    Num(r0),
+                    Num(gamma)
+                ),
             ),
-        );
+            (needle, a) => (
+                if needle {
+                    "(rho - rho_ambient) g (D/2)^2 / gamma"
+                } else {
+                    "(rho - rho_ambient) g r0^2 / gamma"
+                },
+                format!(
+                    "(rho - rho_ambient) g {}^2 / gamma = ({} - {}) * {} * {}^2 / {}",
+                    if needle { "R" } else { "r0" },
+                    Num(rho),
+                    Num(a.unwrap_or(0.0)),
+                    Num(g),
+                    Num(r0),
+                    Num(gamma)
+                ),
+            ),
+        };
+        record("gravity.omega2", w, formula, sources, from);
     }
     if let Some(v) = num("volume_ul", "units.volume_ul", ALLOWED_VOLUME_UL)? {
         let v = checked("units.volume_ul", v, ALLOWED_VOLUME_UL, |x| x > 0.0)?;
@@ -487,9 +664,14 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
         record(
             "drop.volume",
             nd,
-            "V / r0^3",
-            vec![("units.volume_ul", v), ("units.r0_m", r0)],
-            format!("V / r0^3 = {} uL / ({} m)^3", Num(v), Num(r0)),
+            if needle { "V / (D/2)^3" } else { "V / r0^3" },
+            vec![("units.volume_ul", v), (length_field, length_value)],
+            format!(
+                "V / {}^3 = {} uL / ({} m)^3",
+                if needle { "R" } else { "r0" },
+                Num(v),
+                Num(r0)
+            ),
         );
     }
     for (key, si_field, nd_key, nd_field) in [
@@ -848,6 +1030,96 @@ gamma_sl_n_m = 0.04
             .to_string();
         assert!(
             e.contains("units.volume_ul") && e.contains("drop.volume"),
+            "{e}"
+        );
+    }
+
+    /// A water drop from a 0.72 mm needle: R = D / 2 the length scale,
+    /// omega2 = (rho - rho_ambient) g R^2 / gamma.
+    const NEEDLE: &str = r#"kind = "pendent"
+[substrate]
+needle = true
+[units]
+needle_diameter_m = 0.00072
+gamma_n_m = 0.072
+rho_kg_m3 = 997
+rho_ambient_kg_m3 = 1.2
+volume_ul = 5
+"#;
+
+    #[test]
+    fn a_needle_scene_is_scaled_by_the_needle_radius() {
+        let s = Scene::from_toml_str(NEEDLE).unwrap();
+        let r = 0.00036;
+        let w = (997.0 - 1.2) * 9.81 * r * r / 0.072;
+        assert!((s.gravity() - w).abs() <= 1e-15 * w, "{}", s.gravity());
+        assert!((s.volume() - 5e-9 / r.powi(3)).abs() <= 1e-13 * s.volume());
+        let c = Conversion::from_toml_str(NEEDLE).unwrap().unwrap();
+        assert!(c.units.needle && c.units.r0_m == r);
+        let table = c.to_table();
+        assert!(
+            table.contains("needle radius R = D / 2 = 0.00036 m"),
+            "{table}"
+        );
+        assert!(
+            table.contains("(rho - rho_ambient) g R^2 / gamma"),
+            "{table}"
+        );
+        assert!(ulps(c.units.volume_ul(s.volume()), 5.0) <= 1.0);
+        // Wo = delta_rho g V / (pi gamma D) = V omega2 / (2 pi)
+        let wo_si = (997.0 - 1.2) * 9.81 * 5e-9 / (std::f64::consts::PI * 0.072 * 0.00072);
+        let wo = s.volume() * s.gravity() / (2.0 * std::f64::consts::PI);
+        assert!((wo - wo_si).abs() < 1e-13 * wo_si, "{wo} {wo_si}");
+        // without a needle the JSON of the units is as before
+        let plain = Conversion::from_toml_str(WATER).unwrap().unwrap();
+        let v = serde_json::to_value(plain.units).unwrap();
+        assert!(v.get("needle").is_none() && v.get("rho_ambient_kg_m3").is_none());
+        for (from, to, needles) in [
+            (
+                "needle_diameter_m = 0.00072",
+                "r0_m = 0.005",
+                &[
+                    "units.r0_m = 0.005",
+                    "substrate.needle = true",
+                    "needle_diameter_m",
+                ][..],
+            ),
+            (
+                "needle_diameter_m = 0.00072\n",
+                "",
+                &["units.needle_diameter_m is missing"],
+            ),
+            (
+                "needle_diameter_m = 0.00072",
+                "needle_diameter_m = -1",
+                &["units.needle_diameter_m = -1", "out of range"],
+            ),
+            (
+                "rho_ambient_kg_m3 = 1.2",
+                "rho_ambient_kg_m3 = 1200",
+                &[
+                    "units.rho_ambient_kg_m3 = 1200",
+                    "lighter than its surroundings",
+                ],
+            ),
+            (
+                "rho_kg_m3 = 997\n",
+                "",
+                &["units.rho_kg_m3 is missing", "rho_ambient_kg_m3"],
+            ),
+        ] {
+            let text = NEEDLE.replace(from, to);
+            let e = Scene::from_toml_str(&text).unwrap_err().to_string();
+            for n in needles {
+                assert!(e.contains(n), "{to}: {n:?} not in {e}");
+            }
+            assert!(!e.contains('\n'), "{e}");
+        }
+        let e = Scene::from_toml_str(&format!("{WATER}needle_diameter_m = 0.001\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("units.needle_diameter_m = 0.001") && e.contains("without a needle"),
             "{e}"
         );
     }

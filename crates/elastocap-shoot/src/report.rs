@@ -67,6 +67,7 @@ pub fn fill(scene: &Scene, pb: &Problem, s: &Shape, iterations: usize) -> Report
         contact_line: None,
         contact_residual: f64::NAN,
         meridional_residual: f64::NAN,
+        contact: None,
     }
 }
 

@@ -341,6 +341,7 @@ fn plane_report(
         contact_line: None,
         contact_residual: f64::NAN,
         meridional_residual: f64::NAN,
+        contact: None,
     })
 }
 

@@ -214,6 +214,7 @@ pub fn unsolved_report(
         errors: None,
         solve_ms: 0.0,
         extrapolated: false,
+        contact: None,
     }
 }
 
@@ -324,6 +325,7 @@ pub fn general_as_report(scene: &Scene, g: &GeneralReport) -> Report {
         errors,
         solve_ms: g.solve_ms,
         extrapolated: false,
+        contact: None,
     }
 }
 
