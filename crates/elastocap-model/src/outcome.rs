@@ -111,6 +111,25 @@ pub enum NoEquilibrium {
     Compression { pretension: f64, gamma_sv: f64 },
     /// gamma_sv - gamma_sl >= 1: the liquid spreads into a film.
     CompleteWetting { gamma_sv: f64, gamma_sl: f64 },
+    /// The angle at a pinned line leaves what its pin allows: at a
+    /// needle's rim Gibbs' criterion [theta_Y, theta_Y + 90 deg] of its
+    /// sharp edge ([0, 270] deg for any wettability), on a rigid plane
+    /// (0, 180) deg. Above: the line would climb the needle's outer wall
+    /// (the liquid would overhang the plane); below: recede onto the tip.
+    LeavesPin {
+        angle_deg: f64,
+        min_deg: f64,
+        max_deg: f64,
+        /// the pin is a needle's rim (else a line on a rigid plane)
+        needle: bool,
+    },
+    /// The drop's surface would pass through itself or through the needle
+    /// it hangs from (a heavy drop under a wide tip sags around a raised
+    /// centre).
+    Touches {
+        /// the needle (else the surface itself)
+        needle: bool,
+    },
 }
 
 impl NoEquilibrium {
@@ -122,6 +141,8 @@ impl NoEquilibrium {
             NoEquilibrium::NeumannOpen { .. } => "neumann_open",
             NoEquilibrium::Compression { .. } => "compression",
             NoEquilibrium::CompleteWetting { .. } => "complete_wetting",
+            NoEquilibrium::LeavesPin { .. } => "leaves_pin",
+            NoEquilibrium::Touches { .. } => "touches",
         }
     }
 
@@ -224,6 +245,46 @@ impl fmt::Display for NoEquilibrium {
                 "complete wetting (gamma_sv - gamma_sl = {} >= 1): the liquid spreads into a \
                  film; lower gamma_sv or raise gamma_sl",
                 Num(gamma_sv - gamma_sl)
+            ),
+            NoEquilibrium::LeavesPin {
+                angle_deg,
+                min_deg,
+                max_deg,
+                needle,
+            } => {
+                let (what, advice) = match (needle, angle_deg > max_deg) {
+                    (true, true) => (
+                        "the line would climb the needle's outer wall (Gibbs' criterion at its \
+                         sharp rim; not modelled)",
+                        "use a smaller drop or a more wettable needle",
+                    ),
+                    (true, false) => (
+                        "the line would recede from the rim onto the tip face (not modelled)",
+                        "use a larger drop or a more wettable needle",
+                    ),
+                    (false, true) => (
+                        "the liquid would overhang the pinned line and touch the plane outside it",
+                        "use a smaller volume or a larger contact radius",
+                    ),
+                    (false, false) => (
+                        "the drop would lie flat on the plane",
+                        "use a larger volume or a smaller contact radius",
+                    ),
+                };
+                write!(
+                    f,
+                    "the angle at the pinned line would be {} deg, outside [{}, {}] deg: {what}; \
+                     {advice}",
+                    Num(angle_deg),
+                    Num(min_deg),
+                    Num(max_deg)
+                )
+            }
+            NoEquilibrium::Touches { needle } => write!(
+                f,
+                "the drop's surface would pass through {}: no such drop hangs there; use a \
+                 narrower needle (a smaller gravity.omega2) or another volume",
+                if needle { "the needle" } else { "itself" }
             ),
         }
     }

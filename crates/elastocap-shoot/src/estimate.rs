@@ -21,7 +21,7 @@
 
 use std::collections::BTreeMap;
 
-use elastocap_model::report::QUANTITIES;
+use elastocap_model::report::{CONTACT_QUANTITIES, QUANTITIES};
 use elastocap_model::{Budget, Errors, Report};
 use elastocap_path::{follow_arclength, Branch};
 
@@ -79,7 +79,11 @@ fn combine(
 ) -> Errors {
     let mut estimates = BTreeMap::new();
     let closure = (f64::EPSILON * base.t_wm.max(base.t_dm).max(1.0)).to_degrees();
-    for q in QUANTITIES {
+    // a pinned line's numbers where they apply (absent for a free line)
+    let contact = CONTACT_QUANTITIES
+        .into_iter()
+        .filter(|q| base.quantity(q).is_some_and(f64::is_finite));
+    for q in QUANTITIES.into_iter().chain(contact) {
         let Some(v) = base.quantity(q) else { continue };
         let angle = if q.starts_with("theta_") {
             closure

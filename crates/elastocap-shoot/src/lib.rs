@@ -37,7 +37,9 @@ pub mod general;
 mod max_volume;
 mod membrane;
 mod meridian;
+mod needle;
 mod newton;
+mod pinned_plane;
 mod report;
 mod rigid;
 mod rk;
@@ -45,6 +47,7 @@ mod settings;
 mod shape;
 mod solve;
 mod stage;
+mod touch;
 mod triple_point;
 mod wet_membrane;
 mod work;
@@ -52,9 +55,15 @@ mod work;
 pub use error::{ShootError, Stall};
 pub use family::{shoot_family_member, FamilyMember};
 pub use max_volume::{pendent_max_volume, MaxVolume};
+pub use needle::{
+    needle_branch, needle_drop, needle_max_volume, BranchEnd, BranchPoint, NeedleBranch,
+    NeedleMaxVolume,
+};
 pub use newton::Cause;
-pub use rigid::{rigid_plane, rigid_sessile_drop, RigidDrop};
+pub use pinned_plane::{pinned_cap_angle, pinned_plane, pinned_state};
+pub use rigid::{rigid_plane, rigid_plane_at, rigid_sessile_drop, RigidDrop};
 pub use rk::{Crossing, RkError};
 pub use settings::ShootSettings;
 pub use shape::Shot;
 pub use solve::shoot;
+pub use touch::Touch;

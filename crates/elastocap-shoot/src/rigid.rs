@@ -233,9 +233,19 @@ pub fn rigid_sessile_drop(
 /// 2 gamma_sv pi (1 - a^2). `force_balance_residual` is the Young
 /// condition's |theta_d - theta_Y| (the plate takes the vertical load).
 pub fn rigid_plane(scene: &Scene, settings: &ShootSettings) -> Result<Report, ShootError> {
+    let theta = scene.surface().map_or(PI / 2.0, |s| s.young_angle());
+    rigid_plane_at(scene, theta, settings)
+}
+
+/// [`rigid_plane`] with the contact angle `theta` (radians) in place of
+/// the Young angle: a line sliding at a receding or advancing angle.
+pub fn rigid_plane_at(
+    scene: &Scene,
+    theta: f64,
+    settings: &ShootSettings,
+) -> Result<Report, ShootError> {
     let clock = Instant::now();
     settings.validate()?;
-    let theta = scene.surface().map_or(PI / 2.0, |s| s.young_angle());
     let (v, w2) = (scene.volume(), scene.gravity());
     let sys = RigidPlane {
         j: scene.j(),

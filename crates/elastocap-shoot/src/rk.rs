@@ -196,6 +196,8 @@ pub enum Crossing {
     ClampRadius,
     /// the tangent angle passed 2 pi: the curve curls up
     Curl,
+    /// the curve went beyond any drop's size (r > 1000)
+    Far,
 }
 
 impl std::fmt::Display for Crossing {
@@ -204,6 +206,7 @@ impl std::fmt::Display for Crossing {
             Crossing::Axis => "the meridian crossed the axis",
             Crossing::ClampRadius => "the meridian crossed the clamp radius r = 1",
             Crossing::Curl => "the meridian curled up (tangent angle past 2 pi)",
+            Crossing::Far => "the meridian went beyond r = 1000",
         })
     }
 }

@@ -118,6 +118,8 @@ pub enum Shot {
     },
     /// |theta_dm| >= 175 deg: the dry membrane would fold flat onto itself
     DryFold,
+    /// the drop's meridian would touch itself or the needle (`touch.rs`)
+    Touches(crate::touch::Touch),
 }
 
 impl Shot {
@@ -157,6 +159,7 @@ impl fmt::Display for Shot {
             Shot::DryFold => {
                 f.write_str("the dry membrane would fold flat onto itself (|theta_dm| >= 175 deg)")
             }
+            Shot::Touches(t) => write!(f, "{t}"),
         }
     }
 }

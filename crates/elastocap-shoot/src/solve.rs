@@ -230,13 +230,35 @@ pub fn equilibrium<S: Shooting<N>, const N: usize>(
     Err(first)
 }
 
+/// A free line's contact report: none without `[contact]`; with its
+/// hysteresis angles the state free and the force 0.
+pub fn free_line(scene: &Scene) -> Option<elastocap_model::ContactReport> {
+    scene.contact().map(|_| elastocap_model::ContactReport {
+        pinning_force: 0.0,
+        stretch_jump_signed: if scene.membrane().is_some() {
+            0.0
+        } else {
+            f64::NAN
+        },
+        ..elastocap_model::ContactReport::empty(elastocap_model::ContactState::Free)
+    })
+}
+
 /// Solve the scene by shooting (Appendix C) and report the equilibrium,
 /// with an a-posteriori error estimate of every quantity (`estimate.rs`).
 pub fn shoot(scene: &Scene, settings: &ShootSettings) -> Result<Report, ShootError> {
     let clock = Instant::now();
     settings.validate()?;
+    if scene.is_needle() {
+        return crate::needle::needle_drop(scene, settings);
+    }
     if scene.is_rigid() {
-        return crate::rigid::rigid_plane(scene, settings);
+        if scene.pin().is_some() {
+            return crate::pinned_plane::pinned_plane(scene, settings);
+        }
+        let mut r = crate::rigid::rigid_plane(scene, settings)?;
+        r.contact = free_line(scene);
+        return Ok(r);
     }
     supported(scene)?;
     let mut work = Work::new(scene.budget());
