@@ -40,6 +40,7 @@ mod meridian;
 mod needle;
 mod newton;
 mod pinned_plane;
+mod pinning;
 mod report;
 mod rigid;
 mod rk;
@@ -61,6 +62,7 @@ pub use needle::{
 };
 pub use newton::Cause;
 pub use pinned_plane::{pinned_cap_angle, pinned_plane, pinned_state};
+pub use pinning::{pinned_at, pinned_membrane, pinning_force, sliding_at};
 pub use rigid::{rigid_plane, rigid_plane_at, rigid_sessile_drop, RigidDrop};
 pub use rk::{Crossing, RkError};
 pub use settings::ShootSettings;

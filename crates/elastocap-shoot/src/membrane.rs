@@ -19,12 +19,25 @@ use crate::ShootError;
 const WRAP: f64 = std::f64::consts::FRAC_PI_2;
 const WEDGE: f64 = 150.0 * std::f64::consts::PI / 180.0;
 
+/// The contact line of the gravity and volume stages.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Line {
+    /// stretch continuity (5.12): the equilibrium of a free line
+    Free,
+    /// pinned at the reference radius A
+    Pinned(f64),
+    /// sliding with the pinning force f held
+    Force(f64),
+}
+
 /// The membrane system of a scene over one stage.
 #[derive(Debug, Clone)]
 pub struct Membrane {
     pub scene: Scene,
     pub tol: Tolerance,
     pub stage: Stage,
+    /// the line of the gravity and volume stages (free for `new`)
+    pub line: Line,
 }
 
 impl Membrane {
@@ -33,6 +46,7 @@ impl Membrane {
             scene: scene.clone(),
             tol,
             stage,
+            line: Line::Free,
         }
     }
 
@@ -41,7 +55,13 @@ impl Membrane {
         let (omega2, volume) = self.stage.omega2_volume(lambda);
         let closure = match self.stage {
             Stage::Angle { .. } => Closure::Family { theta_d: lambda },
-            Stage::Gravity { .. } | Stage::Volume { .. } => Closure::Uniform,
+            Stage::Reference { .. } => Closure::Pinned { a_ref: lambda },
+            Stage::Force { .. } => Closure::Sliding { force: lambda },
+            Stage::Gravity { .. } | Stage::Volume { .. } => match self.line {
+                Line::Free => Closure::Uniform,
+                Line::Pinned(a_ref) => Closure::Pinned { a_ref },
+                Line::Force(force) => Closure::Sliding { force },
+            },
         };
         Problem::new(&self.scene, self.tol, omega2, volume, closure)
     }

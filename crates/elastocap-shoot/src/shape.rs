@@ -40,6 +40,11 @@ pub enum Closure {
     Uniform,
     /// §4: theta_d prescribed, T_dm^m from the force balance (stretch may jump).
     Family { theta_d: f64 },
+    /// a pinned line: A (3.7) prescribed, T_dm^m from the force balance.
+    Pinned { a_ref: f64 },
+    /// a line sliding with the pinning force f held (`pinning.rs`):
+    /// (T_wm^m)^2 - (T_dm^m)^2 = 2 T0^m lambda_phi f, angles from (C1a,b).
+    Sliding { force: f64 },
 }
 
 /// The physical parameters of one solve.
@@ -223,9 +228,22 @@ impl Problem {
                     .ok_or(Shot::TriangleOpen { t_wm, t_dm })?;
                 (wm_c, dm_c, t_wm_m, t_dm)
             }
-            Closure::Family { .. } => {
+            Closure::Family { .. } | Closure::Pinned { .. } => {
                 let (t_dm, dm) = triple_point::dry_from_balance(j, theta_d, theta_wm, t_wm);
                 (theta_wm, dm, t_dm - 2.0 * self.gamma_sv, t_dm)
+            }
+            Closure::Sliding { force } => {
+                let t0m = self.pretension - 2.0 * self.gamma_sv;
+                let a_ref = (2.0 * wm.y[AREA] * t0m / t_wm_m).sqrt();
+                let sq = t_wm_m * t_wm_m - 2.0 * t0m * (a / a_ref) * force;
+                if !(sq > 0.0) {
+                    return Err(Shot::Tension);
+                }
+                let t_dm_m = sq.sqrt();
+                let t_dm = t_dm_m + 2.0 * self.gamma_sv;
+                let (wm_c, dm_c) = triple_point::closure(j, theta_d, t_wm, t_dm)
+                    .ok_or(Shot::TriangleOpen { t_wm, t_dm })?;
+                (wm_c, dm_c, t_dm_m, t_dm)
             }
         };
         if !(t_dm_m > 0.0) {
@@ -268,8 +286,12 @@ impl Problem {
     /// The residuals of the shape (see the module header).
     pub fn residual_of(&self, s: &Shape) -> [f64; M] {
         let second = match self.closure {
-            Closure::Uniform => s.theta_wm - s.theta_wm_closure,
+            Closure::Uniform | Closure::Sliding { .. } => s.theta_wm - s.theta_wm_closure,
             Closure::Family { theta_d } => s.theta_d - theta_d,
+            Closure::Pinned { a_ref } => {
+                let t0m = self.pretension - 2.0 * self.gamma_sv;
+                (2.0 * s.omega_wm * t0m / s.t_wm_m).sqrt() - a_ref
+            }
         };
         [
             s.z_wm - s.z_t,

@@ -261,6 +261,9 @@ pub fn shoot(scene: &Scene, settings: &ShootSettings) -> Result<Report, ShootErr
         return Ok(r);
     }
     supported(scene)?;
+    if scene.pin().is_some() {
+        return crate::pinning::pinned_membrane(scene, settings);
+    }
     let mut work = Work::new(scene.budget());
     let (v, w2) = (scene.volume(), scene.gravity());
     let sys = Membrane::new(scene, tolerance(settings), Stage::Volume { omega2: w2 });
@@ -270,6 +273,7 @@ pub fn shoot(scene: &Scene, settings: &ShootSettings) -> Result<Report, ShootErr
     r.errors = estimate::natural(&at, w2, &x, settings, &r, |s, y| {
         estimate::membrane_report(s, w2, y)
     });
+    r.contact = free_line(scene);
     r.solve_ms = clock.elapsed().as_secs_f64() * 1e3;
     Ok(r)
 }

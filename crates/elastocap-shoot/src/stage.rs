@@ -18,6 +18,10 @@ pub enum Stage {
     Volume { omega2: f64 },
     /// the force-only family (§4) at fixed (omega2, V): lambda = theta_d
     Angle { omega2: f64, volume: f64 },
+    /// a pinned line moved at fixed (omega2, V): lambda = A (3.7)
+    Reference { omega2: f64, volume: f64 },
+    /// the pinning force held by a sliding line, at fixed (omega2, V): lambda = f
+    Force { omega2: f64, volume: f64 },
 }
 
 impl Stage {
@@ -26,7 +30,9 @@ impl Stage {
         match *self {
             Stage::Gravity { volume } => (lambda, volume),
             Stage::Volume { omega2 } => (omega2, lambda.exp()),
-            Stage::Angle { omega2, volume } => (omega2, volume),
+            Stage::Angle { omega2, volume }
+            | Stage::Reference { omega2, volume }
+            | Stage::Force { omega2, volume } => (omega2, volume),
         }
     }
 
@@ -35,7 +41,7 @@ impl Stage {
         match self {
             Stage::Gravity { .. } => Some(Parameter::Omega2),
             Stage::Volume { .. } => Some(Parameter::Volume),
-            Stage::Angle { .. } => None,
+            Stage::Angle { .. } | Stage::Reference { .. } | Stage::Force { .. } => None,
         }
     }
 
@@ -43,7 +49,10 @@ impl Stage {
     pub fn value(&self, lambda: f64) -> f64 {
         match self {
             Stage::Volume { .. } => lambda.exp(),
-            Stage::Gravity { .. } | Stage::Angle { .. } => lambda,
+            Stage::Gravity { .. }
+            | Stage::Angle { .. }
+            | Stage::Reference { .. }
+            | Stage::Force { .. } => lambda,
         }
     }
 }
