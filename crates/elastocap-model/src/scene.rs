@@ -733,6 +733,30 @@ impl Scene {
             ..self.clone()
         }
     }
+    /// This scene with its contact line pinned at `position` (A on a
+    /// membrane, a on a rigid plane), or free (`None`), its hysteresis
+    /// angles kept (validated).
+    pub fn with_pin(&self, position: Option<f64>) -> Result<Scene, SceneError> {
+        let mut raw = self.to_raw();
+        let c = raw.contact.get_or_insert(RawContact {
+            pinned: None,
+            contact_reference: None,
+            contact_radius: None,
+            receding_angle_deg: None,
+            advancing_angle_deg: None,
+        });
+        c.pinned = position.map(|_| true);
+        c.contact_reference = None;
+        c.contact_radius = None;
+        if let Some(x) = position {
+            if self.membrane().is_some() {
+                c.contact_reference = Some(x);
+            } else {
+                c.contact_radius = Some(x);
+            }
+        }
+        Scene::from_raw(raw)
+    }
     /// This scene with `n` elements (validated).
     pub fn with_elements(&self, n: usize) -> Result<Scene, SceneError> {
         let mut raw = self.to_raw();

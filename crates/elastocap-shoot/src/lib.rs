@@ -34,6 +34,7 @@ mod error;
 mod estimate;
 mod family;
 pub mod general;
+mod hysteresis_path;
 mod max_volume;
 mod membrane;
 mod meridian;
@@ -55,6 +56,7 @@ mod work;
 
 pub use error::{ShootError, Stall};
 pub use family::{shoot_family_member, FamilyMember};
+pub use hysteresis_path::{hysteresis_path, HysteresisPath};
 pub use max_volume::{pendent_max_volume, MaxVolume};
 pub use needle::{
     needle_branch, needle_drop, needle_max_volume, BranchEnd, BranchPoint, NeedleBranch,
