@@ -423,6 +423,83 @@ bad!(
 );
 bad!(empty_file, "", "kind is missing");
 
+// ---- pinned contact lines and needles (issue 20)
+const NEEDLE: &str =
+    "kind = \"pendent\"\n[drop]\nvolume = 180\n[substrate]\nneedle = true\n[gravity]\nomega2 = 0.0175\n";
+bad!(
+    pinned_reference_outside_the_clamp,
+    plus("[contact]\npinned = true\ncontact_reference = 1.2\n"),
+    "contact.contact_reference = 1.2",
+    "out of range",
+    "0 < contact_reference < 1"
+);
+bad!(
+    pinned_without_its_radius,
+    plus("[contact]\npinned = true\n"),
+    "contact.contact_reference is missing",
+    "pre-stretched state"
+);
+bad!(
+    pinned_plane_by_a_reference_radius,
+    "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[substrate]\nrigid = true\n[contact]\npinned = true\ncontact_reference = 0.3\n",
+    "contact.contact_reference = 0.3",
+    "rigid [substrate]",
+    "contact_radius"
+);
+bad!(
+    receding_above_advancing,
+    plus("[contact]\npinned = true\ncontact_reference = 0.3\nreceding_angle_deg = 95\nadvancing_angle_deg = 55\n"),
+    "contact.receding_angle_deg = 95 > contact.advancing_angle_deg = 55",
+    "receding_angle_deg <= advancing_angle_deg"
+);
+bad!(
+    young_angle_outside_the_hysteresis,
+    plus("[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 75\n[contact]\nreceding_angle_deg = 80\nadvancing_angle_deg = 95\n"),
+    "young angle 75 deg",
+    "[80, 95]",
+    "receding <= young <= advancing"
+);
+bad!(
+    needle_with_a_sessile_kind,
+    NEEDLE.replace("pendent", "sessile"),
+    "kind = \"sessile\"",
+    "substrate.needle = true",
+    "kind = \"pendent\""
+);
+bad!(
+    needle_with_a_membrane,
+    format!("{NEEDLE}[membrane]\npretension = 1.5\n"),
+    "membrane.pretension = 1.5",
+    "substrate.needle = true",
+    "no [membrane]"
+);
+bad!(
+    needle_with_rigid,
+    NEEDLE.replace("needle = true", "needle = true\nrigid = true"),
+    "substrate.rigid",
+    "substrate.needle = true",
+    "one support"
+);
+bad!(
+    needle_with_contact,
+    format!("{NEEDLE}[contact]\npinned = true\ncontact_radius = 0.5\n"),
+    "contact = (a table)",
+    "substrate.needle = true",
+    "rim"
+);
+bad!(
+    needle_scaled_by_a_clamp_radius,
+    "kind = \"pendent\"\n[substrate]\nneedle = true\n[units]\nr0_m = 0.001\ngamma_n_m = 0.072\nvolume_ul = 5\n",
+    "units.r0_m = 0.001",
+    "needle_diameter_m"
+);
+bad!(
+    a_drop_lighter_than_its_surroundings,
+    "kind = \"pendent\"\n[substrate]\nneedle = true\n[units]\nneedle_diameter_m = 0.001\ngamma_n_m = 0.072\nrho_kg_m3 = 800\nrho_ambient_kg_m3 = 1000\nvolume_ul = 5\n",
+    "units.rho_ambient_kg_m3 = 1000",
+    "lighter than its surroundings"
+);
+
 #[test]
 fn not_utf8_names_the_file() {
     let err = refused("not_utf8", b"kind = \"sess\xffile\"\n");

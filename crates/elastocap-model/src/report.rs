@@ -491,7 +491,18 @@ impl Report {
             }
         };
         row("stretch jump", small(self.stretch_jump));
-        row("(2.27) residual", small(self.force_balance_residual));
+        let pinned_on_a_plane = self.pretension.is_nan()
+            && self
+                .contact
+                .is_some_and(|c| c.contact_state == ContactState::Pinned);
+        if pinned_on_a_plane {
+            row(
+                "pin residual |a - a_pin|",
+                small(self.force_balance_residual),
+            );
+        } else {
+            row("(2.27) residual", small(self.force_balance_residual));
+        }
         row("T^m variation", small(self.tm_variation));
         row("(3.15) residual", small(self.pretension_residual));
         if !self.contact_residual.is_nan() {

@@ -592,6 +592,17 @@ impl Scene {
         }
         self.contact.and_then(|c| c.pin)
     }
+    /// The pinning effect of this scene the finite-element minimizer does
+    /// not solve yet (`Some`: the field that names it — a needle's rim, a
+    /// pinned line), so that it is refused, never solved as a free line.
+    /// The shooting solves these scenes.
+    pub fn fe_unsupported(&self) -> Option<&'static str> {
+        match self.pin() {
+            Some(Pin::Rim) => Some("substrate.needle = true"),
+            Some(_) => Some("contact.pinned = true"),
+            None => None,
+        }
+    }
     /// The line's receding and advancing bounds (`None` without `[contact]`).
     pub fn hysteresis(&self) -> Option<Hysteresis> {
         let cos_young = self.surface.map_or(0.0, |s| s.cos_young());

@@ -197,6 +197,7 @@ impl Units {
                 .quantity("drop_area")
                 .filter(|v| !v.is_nan())
                 .map(|v| v * (self.r0_m * 1e3) * (self.r0_m * 1e3)),
+            skip_absent: rep.contact.is_some(),
         }
     }
 }
@@ -225,6 +226,9 @@ pub struct SiReport {
     /// the drop's liquid-air area [mm^2]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drop_area_mm2: Option<f64>,
+    /// the text table leaves out quantities that do not exist (NaN)
+    #[serde(skip)]
+    pub skip_absent: bool,
 }
 
 impl SiReport {
@@ -251,6 +255,7 @@ impl SiReport {
         rows.iter()
             .copied()
             .chain(extra.iter().filter_map(|(k, v)| v.map(|v| (*k, v))))
+            .filter(|(_, v)| !(self.skip_absent && v.is_nan()))
             .map(|(k, v)| format!("{k:<26} {v:.8e}\n"))
             .collect()
     }
@@ -407,7 +412,12 @@ impl Conversion {
         }
         if let Some(l) = u.capillary_length_m() {
             s.push_str(&format!(
-                "  capillary length l_c = sqrt(gamma / (rho g)) = {} mm\n",
+                "  capillary length l_c = sqrt(gamma / ({} g)) = {} mm\n",
+                if u.rho_ambient_kg_m3.is_some() {
+                    "delta_rho"
+                } else {
+                    "rho"
+                },
                 Num(l * 1e3)
             ));
         }

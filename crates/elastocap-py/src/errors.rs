@@ -43,7 +43,11 @@ pub fn reason_attrs<'py>(py: Python<'py>, reason: &NoEquilibrium) -> Attrs<'py> 
             json_to_py(py, &v).unwrap_or_else(|_| py.None().into_bound(py)),
         ),
     ];
-    const FIELDS: [&str; 11] = [
+    const FIELDS: [&str; 15] = [
+        "angle_deg",
+        "min_deg",
+        "max_deg",
+        "needle",
         "parameter",
         "limit",
         "requested",
@@ -171,6 +175,29 @@ pub fn scene_error(py: Python<'_>, e: &SceneError) -> PyErr {
             "both_supports",
             Some("substrate".into()),
             obj(py, *pretension),
+            None,
+        ),
+        E::Incompatible {
+            field,
+            value,
+            allowed,
+            ..
+        } => (
+            "incompatible",
+            Some(field.to_string()),
+            obj(py, value.as_str()),
+            Some(allowed),
+        ),
+        E::HysteresisOrder { receding, .. } => (
+            "hysteresis_order",
+            Some("contact.receding_angle_deg".into()),
+            obj(py, *receding),
+            None,
+        ),
+        E::YoungOutsideHysteresis { young, .. } => (
+            "young_outside_hysteresis",
+            Some("surface.young_angle_deg".into()),
+            obj(py, *young),
             None,
         ),
         E::NoMembrane { field, value } => (

@@ -49,7 +49,7 @@ pub fn infer<'py>(
     max_iterations: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
     let units = units_of(py, scene)?;
-    let scene = scene_of(scene)?;
+    let scene = crate::scene::fe_scene(py, scene_of(scene)?, "infer")?;
     let path: PathBuf = if measured.hasattr("__fspath__")? {
         py.import("os")?
             .call_method1("fspath", (measured,))?

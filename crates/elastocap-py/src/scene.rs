@@ -22,6 +22,22 @@ pub struct PyScene {
 
 /// The scene a Python argument names (a Scene, a dict, TOML text or a path;
 /// None is the default scene).
+/// `scene` if the FE solves it; a needle's rim or a pinned line raises
+/// `SceneError` (kind "fe_unsupported") naming `elastocap.shoot`.
+pub fn fe_scene(py: Python<'_>, scene: Scene, command: &str) -> PyResult<Scene> {
+    match scene.fe_unsupported() {
+        None => Ok(scene),
+        Some(field) => Err(crate::errors::scene_input(
+            py,
+            "fe_unsupported",
+            field,
+            py.None().into_bound(py),
+            elastocap::load::fe_refusal(field, command)
+                .replace("`elastocap shoot SCENE`", "elastocap.shoot(scene)"),
+        )),
+    }
+}
+
 pub fn scene_of(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Scene> {
     let Some(obj) = obj else {
         return Ok(Scene::default_scene());

@@ -26,7 +26,7 @@ pub fn with_overrides(
     elements: Option<i64>,
     tolerance: Option<f64>,
 ) -> PyResult<Scene> {
-    let mut s = scene;
+    let mut s = crate::scene::fe_scene(py, scene, "solve")?;
     if let Some(n) = elements {
         let r = match usize::try_from(n) {
             Ok(n) => s.with_elements(n),

@@ -196,7 +196,7 @@ pub fn _sweep<'py>(
     through_folds: bool,
     threads: Option<i64>,
 ) -> PyResult<SweepOut<'py>> {
-    let base = scene_of(Some(scene))?;
+    let base = crate::scene::fe_scene(py, scene_of(Some(scene))?, "sweep")?;
     let (inner, outer) = axes(py, &base, vary, log)?;
     let outer_values: Vec<Option<f64>> = match &outer {
         Some(o) => o.values.iter().map(|&v| Some(v)).collect(),

@@ -333,13 +333,31 @@ pub fn general_as_report(scene: &Scene, g: &GeneralReport) -> Report {
 /// describes (Appendix C for I2, the general-membrane equations (2.3)
 /// otherwise). A refusal prints, with `--json`, the shape of `solve --json`:
 /// the status, the typed reason and `null` quantities.
-pub fn shoot(scene: &Scene, json: bool) -> ExitCode {
+pub fn shoot(
+    scene: &Scene,
+    json: bool,
+    units: Option<&elastocap_model::units::Conversion>,
+) -> ExitCode {
     match shooting_any(scene) {
         Ok(rep) => {
             if json {
-                output::print(&output::json(&rep));
+                match units {
+                    None => output::print(&output::json(&rep)),
+                    Some(c) => {
+                        let mut v = serde_json::to_value(&rep).expect("report serializes");
+                        v["units"] = serde_json::to_value(c).expect("serializes");
+                        v["si"] = serde_json::to_value(c.units.si(&rep)).expect("serializes");
+                        output::print(&output::json(&v));
+                    }
+                }
             } else {
+                if let Some(c) = units {
+                    output::print(&c.to_table());
+                }
                 output::print(&rep.to_table());
+                if let Some(c) = units {
+                    output::print(&c.units.si(&rep).to_table());
+                }
             }
             ExitCode::SUCCESS
         }

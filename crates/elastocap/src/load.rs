@@ -64,3 +64,20 @@ pub fn units(
     })?;
     elastocap_model::units::Conversion::from_toml_str(&text).map_err(|e| fail(BAD_INPUT, e))
 }
+
+/// Refuse a scene the FE minimizer does not solve yet (a needle's rim, a
+/// pinned contact line): one line, exit 2, naming the command that does.
+pub fn fe_supported(scene: &Scene, command: &str) -> Result<(), ExitCode> {
+    match scene.fe_unsupported() {
+        None => Ok(()),
+        Some(field) => Err(fail(BAD_INPUT, fe_refusal(field, command))),
+    }
+}
+
+/// The one-line refusal of [`fe_supported`].
+pub fn fe_refusal(field: &str, command: &str) -> String {
+    format!(
+        "{command}: {field}: the finite-element solver does not solve a needle's rim or a \
+         pinned contact line yet; allowed: `elastocap shoot SCENE` (the shooting solves it)"
+    )
+}

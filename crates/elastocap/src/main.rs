@@ -189,6 +189,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
         } => {
             let path = scene;
             let scene = load::scene(&path, mesh.into())?;
+            load::fe_supported(&scene, "solve")?;
             let units = load::units(&path)?;
             let out = solve::Outputs {
                 json,
@@ -212,6 +213,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
         } => {
             let path = scene;
             let scene = load::scene(&path, Overrides::default())?;
+            load::fe_supported(&scene, "infer")?;
             let units = load::units(&path)?;
             let args = infer::Args {
                 measured,
@@ -240,10 +242,19 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             figures::run(&opts)
         }
         Command::Shoot { scene, json } => {
-            compare::shoot(&load::scene(&scene, Overrides::default())?, json)
+            let path = scene;
+            let scene = load::scene(&path, Overrides::default())?;
+            // SI beside the results of the scenes only `shoot` solves yet
+            let units = match scene.fe_unsupported() {
+                Some(_) => load::units(&path)?,
+                None => None,
+            };
+            compare::shoot(&scene, json, units.as_ref())
         }
         Command::Verify { scene, mesh, json } => {
-            compare::verify(&load::scene(&scene, mesh.into())?, json)
+            let scene = load::scene(&scene, mesh.into())?;
+            load::fe_supported(&scene, "verify")?;
+            compare::verify(&scene, json)
         }
         Command::Family {
             scene,
@@ -251,6 +262,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             json,
         } => {
             let scene = load::scene(&scene, Overrides::default())?;
+            load::fe_supported(&scene, "family")?;
             match family::parse_range(&contact_reference) {
                 Ok(r) => family::run(&scene, r, json),
                 Err(e) => fail(BAD_INPUT, e),
@@ -268,6 +280,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             json,
         } => {
             let scene = load::scene(&scene, Overrides::default())?;
+            load::fe_supported(&scene, "work-precision")?;
             let (lo, hi) = (
                 elastocap_model::scene::MIN_ELEMENTS,
                 elastocap_model::scene::MAX_ELEMENTS,

@@ -210,6 +210,15 @@ fn load_scene(args: &Args) -> Result<Scene, SweepError> {
     if let Some(t) = s.mesh().tolerance {
         return Err(SweepError::Tolerance { value: t });
     }
+    if let Some(field) = s.fe_unsupported() {
+        return Err(SweepError::Record {
+            path: args
+                .scene
+                .as_ref()
+                .map_or("the default scene".into(), |p| p.display().to_string()),
+            message: crate::load::fe_refusal(field, "sweep"),
+        });
+    }
     Ok(s)
 }
 
