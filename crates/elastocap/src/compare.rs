@@ -329,6 +329,96 @@ pub fn general_as_report(scene: &Scene, g: &GeneralReport) -> Report {
     }
 }
 
+/// What `solve` says when it gives the shooting's result: the FE does not
+/// solve a needle's rim or a pinned line yet (docs/pinned.md).
+pub const DISPATCH_NOTE: &str =
+    "shooting: the finite elements solve no needle rim or pinned contact line yet \
+     (docs/pinned.md); the numbers and error estimates are the shooting's";
+
+/// The estimated error of the line's angle (radians) exceeds `tolerance`
+/// (`solve --tolerance` or `[mesh] tolerance`): `Some` says so in one line.
+pub fn missed_tolerance(rep: &Report, tolerance: Option<f64>) -> Option<String> {
+    let t = tolerance?;
+    let err = rep
+        .errors
+        .as_ref()
+        .map_or(f64::INFINITY, |e| e.of("theta_d_deg").to_radians());
+    (!(err <= t)).then(|| {
+        format!(
+            "the shooting's estimated angle error {err:.2e} rad exceeds the tolerance {t:.2e}; \
+             it is not reported as converged"
+        )
+    })
+}
+
+/// `elastocap solve` of a scene only the shooting solves
+/// ([`Scene::fe_unsupported`]): the shooting's report, printed as `shoot`
+/// prints it with `solver = "shooting"` and [`DISPATCH_NOTE`] (JSON) or a
+/// first `solver` row (table). `--elements`, `--profile`, `--plot` and
+/// `--all-branches` are refused before anything is solved.
+pub fn solve_by_shooting(
+    scene: &Scene,
+    json: bool,
+    units: Option<&elastocap_model::units::Conversion>,
+    refused_flags: &[(&str, bool)],
+) -> ExitCode {
+    if let Some((flag, _)) = refused_flags.iter().find(|f| f.1) {
+        return fail(
+            BAD_INPUT,
+            format!(
+                "solve {flag}: {} is solved by the shooting (the finite elements solve no \
+                 needle rim or pinned line yet), which has no mesh, profile or plot output; \
+                 allowed: solve without {flag} (docs/pinned.md)",
+                scene.fe_unsupported().unwrap_or("this scene")
+            ),
+        );
+    }
+    let mut rep = match shooting_any(scene) {
+        Ok(r) => r,
+        Err(e) => {
+            if json {
+                if let Some(rep) = shooting_refusal(scene, &e) {
+                    output::print(&output::json(&dispatched_json(&rep)));
+                }
+            }
+            return fail(shoot_code(&e), format!("shooting: {e}"));
+        }
+    };
+    let missed = missed_tolerance(&rep, scene.mesh().tolerance);
+    if missed.is_some() {
+        rep.status = elastocap_model::Status::Rejected;
+    }
+    if json {
+        let mut v = dispatched_json(&rep);
+        if let Some(c) = units {
+            v["units"] = serde_json::to_value(c).expect("serializes");
+            v["si"] = serde_json::to_value(c.units.si(&rep)).expect("serializes");
+        }
+        output::print(&output::json(&v));
+    } else {
+        output::println(&format!("{:<26} {DISPATCH_NOTE}", "solver"));
+        if let Some(c) = units {
+            output::print(&c.to_table());
+        }
+        output::print(&rep.to_table());
+        if let Some(c) = units {
+            output::print(&c.units.si(&rep).to_table());
+        }
+    }
+    match missed {
+        Some(m) => fail(NO_EQUILIBRIUM, m),
+        None => ExitCode::SUCCESS,
+    }
+}
+
+/// The JSON of a dispatched solve: the report, `solver` and `solver_note`.
+pub fn dispatched_json(rep: &Report) -> serde_json::Value {
+    let mut v = serde_json::to_value(rep).expect("report serializes");
+    v["solver"] = "shooting".into();
+    v["solver_note"] = DISPATCH_NOTE.into();
+    v
+}
+
 /// `elastocap shoot`: every scene with a membrane law the shooting
 /// describes (Appendix C for I2, the general-membrane equations (2.3)
 /// otherwise). A refusal prints, with `--json`, the shape of `solve --json`:
@@ -692,7 +782,7 @@ fn print_allowed(fe: &Report, extra: &str) {
 }
 
 /// The comparison table of `verify`.
-fn print_rows(rows: &[Row]) {
+pub(crate) fn print_rows(rows: &[Row]) {
     output::println(&format!(
         "{:<18} {:>20} {:>20} {:>11} {:>9} {:>9}  pass",
         "quantity", "FE", "shooting", "difference", "allowed", "FE error"

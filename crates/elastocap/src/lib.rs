@@ -10,4 +10,5 @@ pub mod load;
 pub mod output;
 pub mod solve;
 pub mod sweep;
+pub mod verify_pinned;
 pub mod work_precision;

@@ -189,8 +189,21 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
         } => {
             let path = scene;
             let scene = load::scene(&path, mesh.into())?;
-            load::fe_supported(&scene, "solve")?;
             let units = load::units(&path)?;
+            if scene.fe_unsupported().is_some() {
+                // the shooting's solution, said so (docs/pinned.md)
+                return Ok(compare::solve_by_shooting(
+                    &scene,
+                    json,
+                    units.as_ref(),
+                    &[
+                        ("--elements", mesh.elements.is_some()),
+                        ("--profile", profile.is_some()),
+                        ("--plot", plot.is_some()),
+                        ("--all-branches", all_branches),
+                    ],
+                ));
+            }
             let out = solve::Outputs {
                 json,
                 profile,
@@ -253,7 +266,9 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
         }
         Command::Verify { scene, mesh, json } => {
             let scene = load::scene(&scene, mesh.into())?;
-            load::fe_supported(&scene, "verify")?;
+            if scene.fe_unsupported().is_some() {
+                return Ok(elastocap::verify_pinned::verify_pinned(&scene, json));
+            }
             compare::verify(&scene, json)
         }
         Command::Family {
