@@ -41,6 +41,19 @@ impl PyRes {
         }
     }
 
+    /// `elastocap.solve` of a scene only the shooting solves: the report
+    /// with `solver = "shooting"` and its note (`elastocap solve --json`);
+    /// `why` when the tolerance was missed.
+    pub fn dispatched(rep: Report, why: Option<String>) -> PyRes {
+        PyRes {
+            json: elastocap::compare::dispatched_json(&rep),
+            report: rep,
+            solution: None,
+            why,
+            profile: OnceLock::new(),
+        }
+    }
+
     /// A shooting report (`elastocap shoot --json`).
     pub fn shooting(rep: Report) -> PyRes {
         PyRes {

@@ -217,13 +217,62 @@ pub fn solve(
     settings: Option<PyRef<'_, PySettings>>,
     check: bool,
 ) -> PyResult<Py<PyRes>> {
-    let scene = with_overrides(py, scene_of(scene)?, elements, tolerance)?;
+    let scene = scene_of(scene)?;
+    if scene.fe_unsupported().is_some() {
+        return solve_by_shooting(py, scene, elements, tolerance, check);
+    }
+    let scene = with_overrides(py, scene, elements, tolerance)?;
     let settings = settings_of(settings);
     let out = detached(py, "solve", || {
         let mut solver = Solver::new(settings)?;
         reported(solver.solve(&scene))
     })?;
     finish(py, out, check)
+}
+
+/// `solve` of a needle or pinned scene: the shooting's result, said so
+/// (`solver = "shooting"`, as `elastocap solve`); `elements` is refused,
+/// `tolerance` must be met by the estimate of the line's angle.
+fn solve_by_shooting(
+    py: Python<'_>,
+    scene: Scene,
+    elements: Option<i64>,
+    tolerance: Option<f64>,
+    check: bool,
+) -> PyResult<Py<PyRes>> {
+    if let Some(n) = elements {
+        return Err(crate::errors::invalid_argument(
+            py,
+            "elements",
+            n as f64,
+            "None: the shooting solves this scene (no mesh)",
+            format!(
+                "elements = {n}: {} is solved by the shooting (the finite elements solve no \
+                 needle rim or pinned line yet), which has no mesh; allowed: elements = None",
+                scene.fe_unsupported().unwrap_or("this scene")
+            ),
+        ));
+    }
+    let scene = match tolerance {
+        Some(t) => scene
+            .with_tolerance(Some(t))
+            .map_err(|e| scene_error(py, &e))?,
+        None => scene,
+    };
+    match detached(py, "solve", || elastocap::compare::shooting_any(&scene))? {
+        Ok(mut rep) => {
+            let why = elastocap::compare::missed_tolerance(&rep, scene.mesh().tolerance);
+            if why.is_some() {
+                rep.status = elastocap_model::Status::Rejected;
+            }
+            let res = Bound::new(py, PyRes::dispatched(rep, why))?;
+            if check && !res.get().converged() {
+                return Err(outcome_error(py, &res));
+            }
+            Ok(res.unbind())
+        }
+        Err(e) => Err(crate::errors::shoot_error(py, &e)),
+    }
 }
 
 /// An FE solver that keeps its mesh layout's symbolic factorization and

@@ -144,6 +144,14 @@ fn walk(
     if lambda0 == target {
         return Ok(x0);
     }
+    // a walk shorter than the follower's smallest step stalls (a pinned
+    // line at, to rounding, its free A): out past the target and back
+    const SHORT: f64 = 1e-3;
+    if (target - lambda0).abs() < SHORT {
+        let past = target + SHORT * (target - lambda0).signum();
+        let x = walk(sys, stage, work, st, (lambda0, x0), past)?;
+        return walk(sys, stage, work, st, (past, x), target);
+    }
     let mut b = corrector(sys.at(stage), work, st);
     let opts = Options {
         first_step: 0.25,

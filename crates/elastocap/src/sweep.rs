@@ -9,6 +9,7 @@
 //! Files: `sweep.csv` (module `table`), `sweep.json` (module `record`),
 //! figures (module `plot`).
 
+mod hysteresis;
 mod line;
 mod merge;
 mod plot;
@@ -27,6 +28,7 @@ use rayon::prelude::*;
 
 use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
 
+pub use hysteresis::volumes as hysteresis_volumes;
 pub use line::{refusal_name, Fold, Line, LineJob, Point, INVALID_SCENE, NOT_REACHED, SOLVE_ERROR};
 pub use merge::merge;
 pub use plot::{short, symbol, PlotFormat};
@@ -84,6 +86,10 @@ pub struct Args {
     /// repeat the sweep recorded in a sweep.json
     #[arg(long, value_name = "FILE")]
     pub rerun: Option<PathBuf>,
+    /// a volume path with contact-angle hysteresis (stick-slide) in the order given, segments
+    /// `drop.volume=A:B:N;B:C:M`; by the shooting (docs/pinned.md)
+    #[arg(long)]
+    pub hysteresis: bool,
     /// total element count (overrides the scene's `[mesh] elements`)
     #[arg(
         long,
@@ -94,6 +100,9 @@ pub struct Args {
 
 /// `elastocap sweep`: exit 0 when every point converged, 1 otherwise, 2 bad input.
 pub fn run(args: &Args, argv: &[String]) -> ExitCode {
+    if args.hysteresis {
+        return hysteresis::run(args);
+    }
     match execute(args, argv) {
         Ok(code) => code,
         Err(e) => fail(BAD_INPUT, e),

@@ -153,7 +153,11 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
         });
         let h = FORCE_STEP;
         if let (Some(hi), Some(lo)) = (solve(&mut solver, a + h), solve(&mut solver, a - h)) {
-            by_energy = Some(-(hi.0.energy - lo.0.energy) / (2.0 * h) / (2.0 * std::f64::consts::PI * fe.contact_radius));
+            by_energy = Some(
+                -(hi.0.energy - lo.0.energy)
+                    / (2.0 * h)
+                    / (2.0 * std::f64::consts::PI * fe.contact_radius),
+            );
         }
     }
     let all_pass = rows.iter().all(|r| r.pass);

@@ -1,0 +1,236 @@
+//! `sweep --hysteresis`: a drop's volume path with contact-angle hysteresis
+//! (stick-slide, issue 20), in the order the values are given — shrinking
+//! for evaporation, growing for inflation, a reversing path as segments
+//! `drop.volume=0.05:0.02:30;0.02:0.06:40`. The line stays pinned while its
+//! pinning force lies in [f_R, f_A] and slides at the bound it reaches;
+//! every row says `contact_state`. Solved by the shooting
+//! (`elastocap_shoot::hysteresis_path`) until the FE pins lines
+//! (docs/pinned.md); the output says `solver = "shooting"`.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use elastocap_model::{Report, Scene};
+use elastocap_shoot::{hysteresis_path, ShootSettings};
+
+use super::Args;
+use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+
+/// The volumes of `FIELD=SEG;SEG;...`, each SEG `START:END:COUNT`
+/// (linear, COUNT >= 2), a segment's first value dropped when it repeats
+/// the previous segment's last.
+pub fn volumes(spec: &str) -> Result<Vec<f64>, String> {
+    let Some(list) = spec.strip_prefix("drop.volume=") else {
+        return Err(format!(
+            "--vary {spec}: --hysteresis follows a volume path; allowed: \
+             --vary drop.volume=START:END:COUNT[;START:END:COUNT...]"
+        ));
+    };
+    let mut out: Vec<f64> = Vec::new();
+    for seg in list.split(';') {
+        let parts: Vec<&str> = seg.split(':').map(str::trim).collect();
+        let parsed = match parts.as_slice() {
+            [a, b, n] => a
+                .parse::<f64>()
+                .ok()
+                .zip(b.parse::<f64>().ok())
+                .zip(n.parse::<usize>().ok()),
+            _ => None,
+        };
+        let Some(((a, b), n)) = parsed.filter(|&((a, b), n)| {
+            a.is_finite()
+                && b.is_finite()
+                && a > 0.0
+                && b > 0.0
+                && (2..=super::MAX_COUNT).contains(&n)
+        }) else {
+            return Err(format!(
+                "--vary drop.volume={list}: segment `{seg}` is not START:END:COUNT with positive \
+                 volumes and 2 <= COUNT <= {}; allowed: e.g. drop.volume=0.05:0.02:30;0.02:0.06:40",
+                super::MAX_COUNT
+            ));
+        };
+        for k in 0..n {
+            let v = a + (b - a) * k as f64 / (n - 1) as f64;
+            if k == 0 && out.last().is_some_and(|&l| (l - v).abs() <= 1e-14 * v) {
+                continue;
+            }
+            out.push(v);
+        }
+    }
+    Ok(out)
+}
+
+/// The CSV columns of a hysteresis path.
+pub const COLUMNS: [&str; 9] = [
+    "volume",
+    "contact_state",
+    "theta_d_deg",
+    "contact_radius",
+    "contact_reference",
+    "pinning_force",
+    "stretch_jump_signed",
+    "energy",
+    "theta_d_deg_error",
+];
+
+fn cells(r: &Report) -> Vec<String> {
+    let q = |name: &str| r.quantity(name).unwrap_or(f64::NAN);
+    let c = r.contact;
+    let num = |x: f64| {
+        if x.is_nan() {
+            String::new()
+        } else {
+            format!("{x:.12e}")
+        }
+    };
+    vec![
+        num(r.volume),
+        r.contact_state().to_string(),
+        num(q("theta_d_deg")),
+        num(q("contact_radius")),
+        num(q("contact_reference")),
+        num(c.map_or(f64::NAN, |c| c.pinning_force)),
+        num(c.map_or(f64::NAN, |c| c.stretch_jump_signed)),
+        num(q("energy")),
+        num(r.error_of("theta_d_deg")),
+    ]
+}
+
+/// `sweep --hysteresis`: exit 0 when every volume was reached, 1 when the
+/// path ended early (the reason printed), 2 bad input.
+pub fn run(args: &Args) -> ExitCode {
+    let refused = [
+        ("--log", args.log),
+        ("--through-folds", args.through_folds),
+        ("--shard", args.shard.is_some()),
+        ("--merge", !args.merge.is_empty()),
+        ("--rerun", args.rerun.is_some()),
+        ("--plot", args.plot.is_some()),
+        ("--elements", args.elements.is_some()),
+        ("--threads", args.threads.is_some()),
+    ];
+    if let Some((flag, _)) = refused.iter().find(|f| f.1) {
+        return fail(
+            BAD_INPUT,
+            format!(
+                "sweep --hysteresis {flag}: a hysteresis path is one volume path by the shooting; \
+                 allowed with it: SCENE, one --vary drop.volume=..., --out, --json"
+            ),
+        );
+    }
+    let spec = match args.vary.as_slice() {
+        [one] => one,
+        _ => return fail(
+            BAD_INPUT,
+            "sweep --hysteresis: give one --vary drop.volume=START:END:COUNT[;...] (a grid has \
+                 no hysteresis path)",
+        ),
+    };
+    let vs = match volumes(spec) {
+        Ok(v) => v,
+        Err(e) => return fail(BAD_INPUT, e),
+    };
+    let scene = match crate::load::scene(&args.scene, crate::load::Overrides::default()) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    if scene.hysteresis().is_none() || scene.is_needle() {
+        return fail(
+            BAD_INPUT,
+            "sweep --hysteresis: the scene has no [contact] receding_angle_deg / \
+             advancing_angle_deg on a membrane or a rigid plane; allowed: such a scene \
+             (data/scenes/pinned/hysteresis-plane.toml)",
+        );
+    }
+    let path = match hysteresis_path(&scene, &vs, &ShootSettings::default()) {
+        Ok(p) => p,
+        Err(e) => {
+            let code = if e.status().is_none() {
+                BAD_INPUT
+            } else {
+                NO_EQUILIBRIUM
+            };
+            return fail(code, format!("sweep --hysteresis: shooting: {e}"));
+        }
+    };
+    let end = path.end.as_ref().map(|e| {
+        format!(
+            "the path ended after {} of {} volumes: {e}",
+            path.rows.len(),
+            vs.len()
+        )
+    });
+    let json = serde_json::json!({
+        "solver": "shooting",
+        "solver_note": crate::compare::DISPATCH_NOTE,
+        "hysteresis": true,
+        "vary": spec,
+        "scene": scene_text(&scene),
+        "volumes": vs,
+        "complete": end.is_none(),
+        "end_message": end,
+        "rows": path.rows,
+    });
+    let mut csv = COLUMNS.join(",") + "\n";
+    for r in &path.rows {
+        csv.push_str(&cells(r).join(","));
+        csv.push('\n');
+    }
+    let out_dir = match (&args.out, args.json) {
+        (Some(d), _) => Some(d.clone()),
+        (None, false) => Some(super::DEFAULT_OUT.into()),
+        (None, true) => None,
+    };
+    if let Some(dir) = &out_dir {
+        if let Err(e) = write(dir, &csv, &json) {
+            return fail(BAD_INPUT, format!("--out {}: {e}", dir.display()));
+        }
+    }
+    if args.json {
+        output::print(&output::json(&json));
+    } else {
+        output::println(&format!(
+            "{:<26} {}",
+            "solver",
+            crate::compare::DISPATCH_NOTE
+        ));
+        output::println(&format!(
+            "{:>14} {:>10} {:>14} {:>14} {:>14} {:>14} {:>14}",
+            "V", "state", "theta_d [deg]", "a", "A", "f", "jump (signed)"
+        ));
+        for r in &path.rows {
+            let c = r.contact;
+            output::println(&format!(
+                "{:>14.8} {:>10} {:>14.8} {:>14.10} {:>14.10} {:>14.8} {:>14.6e}",
+                r.volume,
+                r.contact_state().as_str(),
+                r.theta_d_deg,
+                r.contact_radius,
+                r.contact_reference,
+                c.map_or(f64::NAN, |c| c.pinning_force),
+                c.map_or(f64::NAN, |c| c.stretch_jump_signed),
+            ));
+        }
+        if let Some(dir) = &out_dir {
+            output::println(&format!(
+                "wrote {0}/sweep.csv and {0}/sweep.json",
+                dir.display()
+            ));
+        }
+    }
+    match end {
+        Some(m) => fail(NO_EQUILIBRIUM, m),
+        None => ExitCode::SUCCESS,
+    }
+}
+
+fn scene_text(scene: &Scene) -> serde_json::Value {
+    scene.to_toml_string().into()
+}
+
+fn write(dir: &Path, csv: &str, json: &serde_json::Value) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    std::fs::write(dir.join("sweep.csv"), csv)?;
+    std::fs::write(dir.join("sweep.json"), output::json(json))
+}
