@@ -29,21 +29,21 @@ pub fn auto_style(index: usize) -> Style {
         0 => Style {
             dash,
             color: Color::Grey(0.0),
-            width: 1.6,
+            width: 1.0,
             marker: None,
         },
         1 => Style {
             dash,
             color: Color::Grey(0.42),
-            width: 1.6,
+            width: 1.0,
             marker: Some(Marker::new(shape, false)),
         },
         _ => Style {
             dash,
             color: Color::Grey(0.0),
-            width: 1.3,
+            width: 0.9,
             marker: Some(Marker {
-                size: 6.0,
+                size: 3.2,
                 ..Marker::new(shape, true)
             }),
         },
@@ -58,7 +58,7 @@ mod tests {
     fn twelve_styles_are_distinct_without_colour() {
         let key = |s: &Style| {
             let m = s.marker.map(|m| (m.shape as u8, m.filled));
-            let grey = s.color.rgb()[0];
+            let grey = s.color.rgb(false)[0];
             (s.dash, m, grey)
         };
         let keys: Vec<_> = (0..CYCLE_LEN).map(|i| key(&auto_style(i))).collect();
@@ -69,7 +69,7 @@ mod tests {
         }
         // Every style is grey (R = G = B), so the cycle survives grey print.
         for i in 0..CYCLE_LEN {
-            let c = auto_style(i).color.rgb();
+            let c = auto_style(i).color.rgb(false);
             assert!(c[0] == c[1] && c[1] == c[2]);
         }
         assert_eq!(auto_style(CYCLE_LEN), auto_style(0));

@@ -5,8 +5,9 @@ use std::path::PathBuf;
 /// Everything that can go wrong while rendering a figure.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
-    /// The output path's extension is neither `png` nor `svg` (case-insensitive).
-    #[error("unsupported output file extension {0:?}: use .png or .svg")]
+    /// The output format (a path's extension, or a name) is not `png`, `svg`
+    /// or `pdf` (case-insensitive).
+    #[error("unsupported figure format {0:?}: use png, svg or pdf")]
     UnknownExtension(String),
 
     /// Reading or writing a file failed.
@@ -29,7 +30,7 @@ pub enum PlotError {
     #[error("invalid figure: {0}")]
     InvalidFigure(String),
 
-    /// The plotters drawing backend reported an error.
+    /// The SVG could not be rasterised or converted to PDF.
     #[error("drawing backend error: {0}")]
     Backend(String),
 

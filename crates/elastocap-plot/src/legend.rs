@@ -1,184 +1,172 @@
-//! The legend box: a line sample (with its dash pattern and marker) and the
-//! label of every labelled curve, placed in a corner of the plot box.
+//! The legend: a line sample (with its dash pattern and marker) and the
+//! label of every entry, in one or more columns, in a white box.
 
-use plotters::prelude::DrawingBackend;
-
-use crate::canvas::Canvas;
-use crate::model::{LegendPosition, Style};
-use crate::stroke;
+use crate::draw::{Drawing, Geom, Role, Stroke, TextKind};
+use crate::marker;
+use crate::model::Style;
 use crate::text::{HAlign, Layout, VAlign};
-use crate::PlotError;
 
-/// One legend line.
+/// One legend line: its label and the style of its sample (`None`: text only).
+#[derive(Debug, Clone)]
 pub(crate) struct Entry {
     pub label: Layout,
-    pub style: Style,
+    pub style: Option<Style>,
 }
 
-/// Legend geometry for `labels` at text size `em`.
+/// Legend geometry for a font size `size`.
+#[derive(Debug, Clone)]
 pub(crate) struct Geometry {
     pad: f64,
     sample: f64,
+    gap: f64,
     row: f64,
+    col_gap: f64,
+    /// Entries per column, and the columns' text widths.
+    rows: usize,
+    col_widths: Vec<f64>,
     /// Box width and height.
     pub size: [f64; 2],
-    /// Gap between the box and the plot frame.
-    pub margin: f64,
 }
 
 impl Geometry {
-    pub fn new<'a>(labels: impl Iterator<Item = &'a Layout>, em: f64) -> Geometry {
-        let pad = 0.45 * em;
-        let sample = 2.6 * em;
-        let row = 1.3 * em;
-        let (mut n, mut text_w) = (0usize, 0.0f64);
-        for l in labels {
-            n += 1;
-            text_w = text_w.max(l.width);
-        }
+    /// The box for `entries` in `columns` columns (filled column by column).
+    pub fn new(entries: &[Entry], size: f64, columns: usize) -> Geometry {
+        let pad = 0.3 * size;
+        let sample = 2.2 * size;
+        let gap = 0.4 * size;
+        let col_gap = 1.0 * size;
+        let row = entries
+            .iter()
+            .map(|e| e.label.height())
+            .fold(1.2 * size, |a, h| a.max(h + 0.25 * size));
+        let columns = columns.clamp(1, entries.len().max(1));
+        let rows = entries.len().div_ceil(columns);
+        let any_sample = entries.iter().any(|e| e.style.is_some());
+        let col_widths: Vec<f64> = (0..columns)
+            .map(|c| {
+                entries
+                    .iter()
+                    .skip(c * rows)
+                    .take(rows)
+                    .map(|e| {
+                        e.label.ink_width()
+                            + if e.style.is_some() || any_sample {
+                                sample + gap
+                            } else {
+                                0.0
+                            }
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        let w = 2.0 * pad
+            + col_widths.iter().sum::<f64>()
+            + col_gap * (columns.saturating_sub(1)) as f64;
+        let h = 2.0 * pad + row * rows as f64 - 0.1 * size;
         Geometry {
             pad,
             sample,
+            gap,
             row,
-            size: [
-                pad + sample + 0.5 * em + text_w + pad,
-                pad * 0.8 * 2.0 + row * n as f64,
-            ],
-            margin: 0.55 * em,
+            col_gap,
+            rows,
+            col_widths,
+            size: [w, h],
         }
     }
 
-    /// The box at a corner of `frame`.
-    pub fn corner(&self, frame: [f64; 4], p: LegendPosition) -> [f64; 4] {
-        let [w, h] = self.size;
-        let (left, top) = match p {
-            LegendPosition::UpperLeft => (true, true),
-            LegendPosition::LowerLeft => (true, false),
-            LegendPosition::LowerRight => (false, false),
-            _ => (false, true),
-        };
-        let x0 = if left {
-            frame[0] + self.margin
-        } else {
-            frame[2] - self.margin - w
-        };
-        let y0 = if top {
-            frame[1] + self.margin
-        } else {
-            frame[3] - self.margin - h
-        };
-        [x0, y0, x0 + w, y0 + h]
-    }
-
-    /// The box for `position`; for [`LegendPosition::Best`], the corner
-    /// covering the fewest `obstacles`, and how many it covers.
-    pub fn place(
-        &self,
-        frame: [f64; 4],
-        position: LegendPosition,
-        obstacles: &[Vec<[f64; 2]>],
-    ) -> ([f64; 4], usize) {
-        match position {
-            LegendPosition::Best => [
-                LegendPosition::UpperRight,
-                LegendPosition::UpperLeft,
-                LegendPosition::LowerRight,
-                LegendPosition::LowerLeft,
-            ]
-            .into_iter()
-            .map(|p| {
-                let r = self.corner(frame, p);
-                (r, coverage(r, obstacles))
-            })
-            .enumerate()
-            .min_by_key(|(i, (_, c))| (*c, *i))
-            .map(|(_, rc)| rc)
-            .unwrap_or((self.corner(frame, LegendPosition::UpperRight), 0)),
-            p => {
-                let r = self.corner(frame, p);
-                (r, coverage(r, obstacles))
+    /// The fewest columns (at most `max_columns`) that keep the box within `width`.
+    pub fn fitting(entries: &[Entry], size: f64, width: f64, max_columns: usize) -> Geometry {
+        let mut best = Geometry::new(entries, size, 1);
+        for c in 2..=max_columns.min(entries.len()).max(1) {
+            if best.size[0] <= width {
+                break;
+            }
+            best = Geometry::new(entries, size, c);
+        }
+        // as many columns as fit, to keep an outside legend low
+        for c in (best.col_widths.len() + 1)..=max_columns.min(entries.len()) {
+            let g = Geometry::new(entries, size, c);
+            if g.size[0] <= width {
+                best = g;
+            } else {
+                break;
             }
         }
+        best
     }
 }
 
-/// Draws the legend inside `frame` (screen rectangle `[x0, y0, x1, y1]`, y
-/// down). `obstacles` are the drawn curves in screen coordinates, used by
-/// [`LegendPosition::Best`] to find the emptiest corner.
-pub(crate) fn draw<DB: DrawingBackend>(
-    cv: &Canvas<DB>,
-    frame: [f64; 4],
-    position: LegendPosition,
+/// Draws the legend with its top left corner at `at`; returns its text box.
+pub(crate) fn draw(
+    d: &mut Drawing,
+    g: &Geometry,
     entries: &[Entry],
-    em: f64,
-    obstacles: &[Vec<[f64; 2]>],
-) -> Result<(), PlotError> {
-    if entries.is_empty() || position == LegendPosition::None {
-        return Ok(());
-    }
-    let g = Geometry::new(entries.iter().map(|e| &e.label), em);
-    let (pad, sample, row) = (g.pad, g.sample, g.row);
-    let (rect, _) = g.place(frame, position, obstacles);
-
-    cv.rect(rect, Some([255; 3]), Some(([90; 3], 0.8)))?;
-    for (i, e) in entries.iter().enumerate() {
-        let yc = rect[1] + pad * 0.8 + row * (i as f64 + 0.5);
-        let x0 = rect[0] + pad;
-        let color = e.style.color.rgb();
-        let line = [[x0, yc], [x0 + sample, yc]];
-        stroke::dashed(cv, &line, e.style.dash, color, e.style.width, rect)?;
-        if let Some(m) = &e.style.marker {
-            crate::marker::draw(cv, m, [x0 + sample / 2.0, yc], color)?;
-        }
-        cv.text(
-            &e.label,
-            [x0 + sample + 0.5 * em, yc],
-            HAlign::Left,
-            VAlign::Middle,
-            false,
-            [0; 3],
-        )?;
-    }
-    Ok(())
-}
-
-/// How much of the drawn curves a candidate legend rectangle would cover
-/// (number of 3-pixel samples along the curves that fall inside it).
-pub(crate) fn coverage(rect: [f64; 4], curves: &[Vec<[f64; 2]>]) -> usize {
-    let mut n = 0;
-    for line in curves {
-        for w in line.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
-            if !len.is_finite() {
-                continue;
-            }
-            let steps = ((len / 3.0).ceil() as usize).clamp(1, 10_000);
-            for k in 0..steps {
-                let t = k as f64 / steps as f64;
-                let p = [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t];
-                if crate::clip::inside(p, rect) {
-                    n += 1;
+    at: [f64; 2],
+    color: bool,
+    panel: Option<usize>,
+) -> usize {
+    let rect = [at[0], at[1], at[0] + g.size[0], at[1] + g.size[1]];
+    let what: Vec<String> = entries
+        .iter()
+        .map(|e| {
+            e.label
+                .runs
+                .iter()
+                .map(|r| r.text.as_str())
+                .collect::<String>()
+        })
+        .collect();
+    let group = d.open_box(rect, TextKind::Legend, &what.join(" | "), panel);
+    d.shape(
+        Geom::Polygon(vec![
+            [rect[0], rect[1]],
+            [rect[2], rect[1]],
+            [rect[2], rect[3]],
+            [rect[0], rect[3]],
+        ]),
+        Some(Stroke {
+            color: [150; 3],
+            width: 0.5,
+            dash: None,
+            round: false,
+        }),
+        Some([255; 3]),
+        Role::Inside { group },
+    );
+    let any_sample = entries.iter().any(|e| e.style.is_some());
+    let mut x0 = rect[0] + g.pad;
+    for (c, w) in g.col_widths.iter().enumerate() {
+        for (k, e) in entries.iter().skip(c * g.rows).take(g.rows).enumerate() {
+            let yc = rect[1] + g.pad + g.row * (k as f64 + 0.5) - 0.05 * e.label.size;
+            let mut tx = x0;
+            if let Some(style) = &e.style {
+                let rgb = style.color.rgb(color);
+                if style.width > 0.0 {
+                    let (dash, round) = style.dash.array(style.width);
+                    d.line(
+                        vec![[x0, yc], [x0 + g.sample, yc]],
+                        Stroke {
+                            color: rgb,
+                            width: style.width,
+                            dash,
+                            round,
+                        },
+                        Role::Inside { group },
+                    );
+                }
+                if let Some(m) = &style.marker {
+                    // one marker on the sample (two on a long dashed one)
+                    marker::draw(d, m, [x0 + g.sample / 2.0, yc], rgb, Role::Inside { group });
                 }
             }
-        }
-        if let Some(p) = line.last() {
-            if crate::clip::inside(*p, rect) {
-                n += 1;
+            if e.style.is_some() || any_sample {
+                tx += g.sample + g.gap;
             }
+            let [dx, dy] = e.label.origin_offset(HAlign::Left, VAlign::Middle);
+            d.text_in(e.label.clone(), [tx + dx, yc + dy], [0; 3], group);
         }
+        x0 += w + g.col_gap;
     }
-    n
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn coverage_counts_curve_samples_inside() {
-        let curve = vec![vec![[0.0, 0.0], [30.0, 0.0]]];
-        assert!(coverage([-1.0, -1.0, 10.0, 1.0], &curve) >= 3);
-        assert_eq!(coverage([50.0, 50.0, 60.0, 60.0], &curve), 0);
-    }
+    group
 }

@@ -1,43 +1,46 @@
-//! Publication-quality figures of drop–membrane equilibria, as PNG or SVG.
+//! Print-ready figures of drop–membrane equilibria, as SVG, PDF or PNG.
 //!
 //! The crate draws plain data: the solver crates (or a JSON file) fill a
-//! [`Figure`] of [`Axes`] panels holding [`Curve`]s, reference lines and
-//! annotations, and [`render`] writes it, the format chosen by the file
+//! [`Figure`] of [`Axes`] panels holding [`Curve`]s, reference lines, bands
+//! and annotations, and [`render`] writes it, the format chosen by the file
 //! extension. [`shape_axes`] turns computed equilibria ([`Shape`]) into a
-//! to-scale cross-section with the triple-point angles marked, and
-//! [`shape_figure`] wraps it in a figure sized to the shapes
-//! ([`Figure::fit_height`] does that for any equal-aspect figure).
+//! to-scale cross-section with the triple-point angles marked.
 //!
 //! ```no_run
 //! use elastocap_plot::{render, Axes, Curve, Figure, RefLine};
 //!
-//! let mut ax = Axes::new("V̄", "T̄_wm, T̄_dm");
-//! ax.curves.push(Curve::new("T̄_wm", vec![[0.01, 1.25], [0.05, 1.28], [0.1, 1.31]]));
-//! ax.curves.push(Curve::new("T̄_dm", vec![[0.01, 1.51], [0.05, 1.53], [0.1, 1.55]]));
-//! ax.ref_lines.push(RefLine::horizontal(1.5, "T̄_0 = 1.5"));
-//! render(&Figure::single(ax), "tensions.svg".as_ref()).unwrap();
+//! let mut ax = Axes::new("$V̄$", "$T̄_{wm}$, $T̄_{dm}$");
+//! ax.curves.push(Curve::new("$T̄_{wm}$", vec![[0.01, 1.25], [0.05, 1.28], [0.1, 1.31]]));
+//! ax.curves.push(Curve::new("$T̄_{dm}$", vec![[0.01, 1.51], [0.05, 1.53], [0.1, 1.55]]));
+//! ax.ref_lines.push(RefLine::horizontal(1.5, "$T̄_0$ = 1.5"));
+//! render(&Figure::single(ax), "tensions.pdf".as_ref()).unwrap();
 //! ```
 //!
 //! Design points:
-//! * Text uses a bundled DejaVu Sans ([`font`]); nothing links a system font
-//!   library. Labels accept `_`/`^` sub- and superscripts ([`text`]).
+//! * A figure is laid out at its printed size ([`Figure::width_cm`], 13.5 cm
+//!   by default; [`Figure::font_pt`], 8 pt): lengths are points, the SVG
+//!   carries its size in cm, PNGs are rendered at a DPI ([`render_png`]).
+//! * One drawing ([`layout`]) gives all formats: the SVG is written from
+//!   it, usvg's tree of that SVG is rasterised (resvg) or converted to PDF
+//!   with embedded fonts (svg2pdf).
+//! * Text uses the bundled STIX fonts ([`font`]), italic for mathematical
+//!   variables (`$…$`, [`text`]); nothing reads a system font library.
+//! * Labels, legends and insets go where they cover no curve, reference
+//!   line, frame or other text, with a leader line when they must sit
+//!   away from their point; a legend without room inside goes above the
+//!   axes. [`check`] measures this, and the print sizes, on the drawing.
 //! * Curves without a style cycle through styles that stay distinguishable
-//!   in grey print ([`cycle`]); dash patterns are laid out in screen space
-//!   ([`dash`]), so dash-dot exists and dense curves still look dashed.
+//!   in grey print ([`cycle`]); [`Color::Series`] adds a colour-blind-safe
+//!   colour in colour figures.
 //! * Non-finite points break a curve; points a log axis cannot show are
 //!   skipped; nothing here panics on bad data, errors are [`PlotError`]s.
-//! * Per-point stability draws unstable branches dashed ([`Curve::stable`]).
-//! * Bitmaps are drawn supersampled and averaged down; [`check`] decodes
-//!   PNGs for tests.
 
 #![warn(missing_docs)]
 
-mod annotate;
-mod canvas;
 pub mod check;
 mod clip;
 pub mod cycle;
-pub mod dash;
+pub mod draw;
 mod error;
 pub mod font;
 mod legend;
@@ -45,15 +48,20 @@ mod marker;
 mod model;
 mod panel;
 mod render;
+mod room;
 mod shape;
-mod stroke;
+mod svg;
 pub mod text;
 mod ticks;
 
+pub use draw::Drawing;
 pub use error::PlotError;
 pub use model::{
-    Annotation, Axes, Color, Curve, Dash, Figure, Inset, LegendPosition, Marker, MarkerShape,
-    Orientation, RefLine, Style,
+    Annotation, Axes, Band, Color, Curve, Dash, Figure, Inset, LegendPosition, Marker, MarkerShape,
+    Orientation, RefLine, Style, TickMark, COLUMN_WIDTH_CM, FONT_PT, PALETTE, TEXT_WIDTH_CM,
 };
-pub use render::{render, render_png, render_svg, Format};
+pub use render::{
+    layout, render, render_as, render_pdf, render_png, render_svg, Format, DEFAULT_DPI, DPI_RANGE,
+    FONT_PT_RANGE, WIDTH_CM_RANGE,
+};
 pub use shape::{shape_axes, shape_figure, Shape};

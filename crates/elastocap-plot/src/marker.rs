@@ -1,44 +1,14 @@
-//! Marker symbols: their outlines, where they go on a curve, and drawing them.
+//! Marker symbols: their outlines and where they go on a curve.
 
-use plotters::prelude::DrawingBackend;
-
-use crate::canvas::{Canvas, Rgb};
+use crate::draw::{Drawing, Geom, Rgb, Role, Stroke};
 use crate::model::{Marker, MarkerShape};
-use crate::PlotError;
 
-/// Closed outline of a filled-type marker centred on `c` (screen pixels, y down).
-fn outline(shape: MarkerShape, c: [f64; 2], size: f64) -> Vec<[f64; 2]> {
-    let r = size / 2.0;
-    let poly = |pts: &[(f64, f64)]| pts.iter().map(|(x, y)| [c[0] + x, c[1] + y]).collect();
-    match shape {
-        MarkerShape::Circle | MarkerShape::Cross | MarkerShape::Plus => (0..24)
-            .map(|i| {
-                let a = i as f64 * std::f64::consts::TAU / 24.0;
-                [c[0] + r * a.cos(), c[1] + r * a.sin()]
-            })
-            .collect(),
-        MarkerShape::Square => {
-            let s = r * 0.88;
-            poly(&[(-s, -s), (s, -s), (s, s), (-s, s)])
-        }
-        MarkerShape::Diamond => {
-            let s = r * 1.2;
-            poly(&[(0.0, -s), (s * 0.8, 0.0), (0.0, s), (-s * 0.8, 0.0)])
-        }
-        MarkerShape::TriangleUp => {
-            let s = r * 1.15;
-            poly(&[(0.0, -s), (s * 0.87, s * 0.5), (-s * 0.87, s * 0.5)])
-        }
-        MarkerShape::TriangleDown => {
-            let s = r * 1.15;
-            poly(&[(0.0, s), (s * 0.87, -s * 0.5), (-s * 0.87, -s * 0.5)])
-        }
-    }
-}
+/// Outline width of markers, points.
+pub(crate) const MARKER_STROKE: f64 = 0.6;
 
-/// Indices of the points of a screen polyline that get a marker: the first
-/// drawable point, then each point at least `every_px` from the last marked one.
-pub(crate) fn marked_points(points: &[[f64; 2]], every_px: f64) -> Vec<usize> {
+/// Indices of the points of a page polyline that get a marker: the first
+/// drawable point, then each point at least `every` points from the last marked one.
+pub(crate) fn marked_points(points: &[[f64; 2]], every: f64) -> Vec<usize> {
     let mut out = Vec::new();
     let mut last: Option<[f64; 2]> = None;
     for (i, p) in points.iter().enumerate() {
@@ -47,7 +17,7 @@ pub(crate) fn marked_points(points: &[[f64; 2]], every_px: f64) -> Vec<usize> {
         }
         let far = match last {
             None => true,
-            Some(q) => (p[0] - q[0]).hypot(p[1] - q[1]) >= every_px,
+            Some(q) => (p[0] - q[0]).hypot(p[1] - q[1]) >= every,
         };
         if far {
             out.push(i);
@@ -57,50 +27,78 @@ pub(crate) fn marked_points(points: &[[f64; 2]], every_px: f64) -> Vec<usize> {
     out
 }
 
-/// Draws one marker at `c` (logical pixels). Open markers are white inside,
-/// so they hide the line under them.
-pub(crate) fn draw<DB: DrawingBackend>(
-    canvas: &Canvas<DB>,
-    m: &Marker,
-    c: [f64; 2],
-    color: Rgb,
-) -> Result<(), PlotError> {
-    let size = if m.size.is_finite() && m.size > 0.0 {
-        m.size
-    } else {
-        return Ok(());
+/// Draws one marker centred on `c`. Open markers are white inside; crosses
+/// and pluses are strokes.
+pub(crate) fn draw(d: &mut Drawing, m: &Marker, c: [f64; 2], color: Rgb, role: Role) {
+    let r = m.size.max(1.0) / 2.0;
+    let stroke = Stroke {
+        color,
+        width: MARKER_STROKE,
+        dash: None,
+        round: false,
     };
-    let edge = (size / 6.0).clamp(0.8, 2.0);
-    let r = size / 2.0;
+    let fill = Some(if m.filled { color } else { [255; 3] });
+    let poly = |pts: &[(f64, f64)]| -> Vec<[f64; 2]> {
+        pts.iter()
+            .map(|(x, y)| [c[0] + x * r, c[1] + y * r])
+            .collect()
+    };
     match m.shape {
+        MarkerShape::Circle => d.shape(Geom::Circle { c, r }, Some(stroke), fill, role),
+        MarkerShape::Square => d.shape(
+            Geom::Polygon(poly(&[
+                (-0.88, -0.88),
+                (0.88, -0.88),
+                (0.88, 0.88),
+                (-0.88, 0.88),
+            ])),
+            Some(stroke),
+            fill,
+            role,
+        ),
+        MarkerShape::Diamond => d.shape(
+            Geom::Polygon(poly(&[(0.0, -1.2), (0.95, 0.0), (0.0, 1.2), (-0.95, 0.0)])),
+            Some(stroke),
+            fill,
+            role,
+        ),
+        MarkerShape::TriangleUp => d.shape(
+            Geom::Polygon(poly(&[(0.0, -1.15), (1.0, 0.58), (-1.0, 0.58)])),
+            Some(stroke),
+            fill,
+            role,
+        ),
+        MarkerShape::TriangleDown => d.shape(
+            Geom::Polygon(poly(&[(0.0, 1.15), (1.0, -0.58), (-1.0, -0.58)])),
+            Some(stroke),
+            fill,
+            role,
+        ),
         MarkerShape::Cross | MarkerShape::Plus => {
-            let d = if m.shape == MarkerShape::Cross {
-                r * 0.85
-            } else {
-                r * 1.1
+            let s = Stroke {
+                width: MARKER_STROKE.max(0.7),
+                ..stroke
             };
-            let (a, b) = if m.shape == MarkerShape::Cross {
-                ([[-d, -d], [d, d]], [[-d, d], [d, -d]])
+            let k = if m.shape == MarkerShape::Cross {
+                0.8
             } else {
-                ([[-d, 0.0], [d, 0.0]], [[0.0, -d], [0.0, d]])
+                1.0
             };
-            for seg in [a, b] {
-                let pts = [
-                    [c[0] + seg[0][0], c[1] + seg[0][1]],
-                    [c[0] + seg[1][0], c[1] + seg[1][1]],
-                ];
-                canvas.polyline(&pts, color, edge * 1.2)?;
+            let arms: [[(f64, f64); 2]; 2] = if m.shape == MarkerShape::Cross {
+                [[(-k, -k), (k, k)], [(-k, k), (k, -k)]]
+            } else {
+                [[(-k, 0.0), (k, 0.0)], [(0.0, -k), (0.0, k)]]
+            };
+            for arm in arms {
+                d.line(poly(&arm), s.clone(), role);
             }
-            Ok(())
-        }
-        shape => {
-            let mut pts = outline(shape, c, size);
-            canvas.polygon(&pts, if m.filled { color } else { [255; 3] })?;
-            pts.push(pts[0]);
-            pts.push(pts[1]);
-            canvas.polyline(&pts, color, edge)
         }
     }
+}
+
+/// Half the extent of a marker (for the room it takes).
+pub(crate) fn radius(m: &Marker) -> f64 {
+    m.size.max(1.0) / 2.0 * 1.2 + MARKER_STROKE / 2.0
 }
 
 #[cfg(test)]
@@ -108,28 +106,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn markers_are_spaced_on_screen() {
-        let line: Vec<[f64; 2]> = (0..=100).map(|i| [i as f64, 0.0]).collect();
-        assert_eq!(marked_points(&line, 25.0), vec![0, 25, 50, 75, 100]);
-        assert_eq!(marked_points(&line[..3], 0.0), vec![0, 1, 2]);
-        let gap = [[0.0, 0.0], [f64::NAN, 0.0], [100.0, 0.0]];
-        assert_eq!(marked_points(&gap, 10.0), vec![0, 2]);
-    }
-
-    #[test]
-    fn outlines_are_centred() {
-        for shape in [
-            MarkerShape::Circle,
-            MarkerShape::Square,
-            MarkerShape::Diamond,
-            MarkerShape::TriangleUp,
-            MarkerShape::TriangleDown,
-        ] {
-            let o = outline(shape, [10.0, 20.0], 8.0);
-            assert!(o.len() >= 3);
-            for p in &o {
-                assert!((p[0] - 10.0).abs() <= 6.0 && (p[1] - 20.0).abs() <= 6.0);
-            }
-        }
+    fn markers_are_spaced_and_skip_gaps() {
+        let pts = [
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [f64::NAN, 0.0],
+            [20.0, 0.0],
+            [21.0, 0.0],
+        ];
+        assert_eq!(marked_points(&pts, 10.0), vec![0, 3]);
+        assert_eq!(marked_points(&pts, 0.0), vec![0, 1, 3, 4]);
     }
 }

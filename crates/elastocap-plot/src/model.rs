@@ -2,15 +2,22 @@
 //! [`render`](crate::render).
 //!
 //! Every type here is `Serialize + Deserialize`, and every field that has a
-//! sensible default may be left out of a JSON/TOML description.
+//! sensible default may be left out of a JSON/TOML description. Lengths are
+//! in points (1/72 inch) at the figure's printed size.
 //!
-//! Text fields (titles, axis labels, legend labels, annotations) accept a
-//! small markup for sub- and superscripts, see [`crate::text`]:
-//! `"θ_d"`, `"T̄_{wm}"`, `"V̄^*"`, `"10^{-3}"`.
+//! Text fields (axis labels, legend labels, annotations) take the markup of
+//! [`crate::text`]: mathematics in `$…$` (`"$θ_d$ (deg)"`, `"$T̄_{wm}$"`).
 
 use serde::{Deserialize, Serialize};
 
-/// A figure: a grid of panels rendered into one image.
+/// A journal's full text width, cm.
+pub const TEXT_WIDTH_CM: f64 = 13.5;
+/// A journal's column width, cm.
+pub const COLUMN_WIDTH_CM: f64 = 8.5;
+/// The default font size, points.
+pub const FONT_PT: f64 = 8.0;
+
+/// A figure: a grid of panels drawn at a printed size.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Figure {
@@ -20,10 +27,22 @@ pub struct Figure {
     pub rows: usize,
     /// Number of grid columns.
     pub cols: usize,
-    /// Image size in pixels, `[width, height]` (SVG: user units).
-    pub size_px: [u32; 2],
-    /// Font size of axis labels in pixels (tick labels are drawn slightly smaller).
-    pub font_px: f64,
+    /// Printed width, cm (13.5: a journal's text width; 8.5: a column).
+    pub width_cm: f64,
+    /// Printed height, cm; `None` fits the panels (their plot boxes'
+    /// aspect, or the data's for equal-aspect panels).
+    pub height_cm: Option<f64>,
+    /// Size of the lettering, points (tick labels and legends are drawn at
+    /// 0.9 of it, scripts at 0.75 of their base).
+    pub font_pt: f64,
+    /// Draw [`Color::Series`] curves in a colour-blind-safe palette
+    /// ([`crate::PALETTE`]); grey print when off.
+    pub color: bool,
+    /// Label panels "(a)", "(b)", … at their top left (figures of more than one panel).
+    pub panel_labels: bool,
+    /// A key shared by all panels, drawn above them (curves without points:
+    /// only their label and style are used).
+    pub legend: Vec<Curve>,
 }
 
 impl Default for Figure {
@@ -32,14 +51,18 @@ impl Default for Figure {
             panels: Vec::new(),
             rows: 1,
             cols: 1,
-            size_px: [800, 600],
-            font_px: 16.0,
+            width_cm: TEXT_WIDTH_CM,
+            height_cm: None,
+            font_pt: FONT_PT,
+            color: false,
+            panel_labels: true,
+            legend: Vec::new(),
         }
     }
 }
 
 impl Figure {
-    /// A figure of one panel, 800 x 600 pixels.
+    /// A figure of one panel.
     pub fn single(axes: Axes) -> Self {
         Figure {
             panels: vec![axes],
@@ -47,13 +70,12 @@ impl Figure {
         }
     }
 
-    /// A `rows` x `cols` grid of panels (filled row by row) of the given size.
-    pub fn grid(panels: Vec<Axes>, rows: usize, cols: usize, size_px: [u32; 2]) -> Self {
+    /// A `rows` x `cols` grid of panels (filled row by row).
+    pub fn grid(panels: Vec<Axes>, rows: usize, cols: usize) -> Self {
         Figure {
             panels,
             rows,
             cols,
-            size_px,
             ..Figure::default()
         }
     }
@@ -63,8 +85,9 @@ impl Figure {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Axes {
-    /// Drawn centred above the plot box, e.g. `"(a)"`; empty for none.
-    pub title: String,
+    /// Drawn at the panel's top left; `None`: "(a)", "(b)", … by position
+    /// when the figure has several panels; `Some("")`: none.
+    pub panel_label: Option<String>,
     /// Label under the x axis.
     pub x_label: String,
     /// Label left of the y axis (drawn rotated).
@@ -77,17 +100,27 @@ pub struct Axes {
     pub x_range: Option<[f64; 2]>,
     /// Fixed y range `[min, max]`; `None` fits the data.
     pub y_range: Option<[f64; 2]>,
+    /// Labelled x ticks at these places instead of automatic ones (a
+    /// categorical axis: measurements, experiments).
+    pub x_ticks: Option<Vec<TickMark>>,
     /// One data unit has the same length on both axes. An automatic range is
-    /// widened to fill the box; if both ranges are fixed the box shrinks instead.
+    /// widened to fill the box; the figure's height fits the data.
     pub equal_aspect: bool,
+    /// Plot box height / width; `None`: 0.72 (ignored with equal aspect).
+    pub aspect: Option<f64>,
     /// The data curves, drawn in order.
     pub curves: Vec<Curve>,
-    /// Dashed horizontal/vertical reference lines (pre-tension, a fold, ...).
+    /// Reference lines (pre-tension, a fold, guide lines).
     pub ref_lines: Vec<RefLine>,
-    /// Marked points with a text label ("minimum", "fold", ...).
+    /// Shaded ranges behind the data.
+    pub bands: Vec<Band>,
+    /// Marked points and labels on the data.
     pub annotations: Vec<Annotation>,
     /// Where the legend goes (only curves with a non-empty label are listed).
     pub legend: LegendPosition,
+    /// Legend text for the dashed unstable parts of curves with a stability
+    /// mask; `None`: "unstable branch".
+    pub unstable_label: Option<String>,
     /// A small plot drawn inside this one.
     pub inset: Option<Inset>,
 }
@@ -103,6 +136,16 @@ impl Axes {
     }
 }
 
+/// An explicit tick: where, and its label.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TickMark {
+    /// Position, data units.
+    pub at: f64,
+    /// Label (markup allowed).
+    pub label: String,
+}
+
 /// A polyline of data points.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default)]
@@ -111,11 +154,12 @@ pub struct Curve {
     pub label: String,
     /// The points `[x, y]`. A non-finite point (NaN, inf) breaks the curve.
     /// In JSON a non-finite coordinate is written, and may be given, as `null`.
+    /// A curve without points is a legend entry only (a key).
     #[serde(deserialize_with = "points::deserialize")]
     pub points: Vec<[f64; 2]>,
     /// Per-point stability, same length as `points`. A segment whose two end
     /// points are both unstable is drawn with the curve's
-    /// [unstable dash](Dash::unstable_counterpart) (dashed for a solid curve).
+    /// [unstable dash](Dash::unstable_counterpart), and the legend says so.
     pub stable: Option<Vec<bool>>,
     /// `None` picks the next style of the grey-print cycle ([`crate::cycle`]).
     pub style: Option<Style>,
@@ -127,6 +171,15 @@ impl Curve {
         Curve {
             label: label.into(),
             points,
+            ..Curve::default()
+        }
+    }
+
+    /// A legend entry without data: `label` beside a sample of `style`.
+    pub fn key(label: impl Into<String>, style: Style) -> Self {
+        Curve {
+            label: label.into(),
+            style: Some(style),
             ..Curve::default()
         }
     }
@@ -152,7 +205,7 @@ pub struct Style {
     pub dash: Dash,
     /// Line (and marker) colour.
     pub color: Color,
-    /// Line width in pixels; `0` draws no line (markers only, e.g. experimental data).
+    /// Line width, points; `0` draws no line (markers only, e.g. measured data).
     pub width: f64,
     /// Marker drawn on (a subset of) the data points.
     pub marker: Option<Marker>,
@@ -163,14 +216,14 @@ impl Default for Style {
         Style {
             dash: Dash::Solid,
             color: Color::Grey(0.0),
-            width: 1.6,
+            width: 1.0,
             marker: None,
         }
     }
 }
 
 impl Style {
-    /// A line of the given pattern, grey level (0 black, 1 white) and width.
+    /// A line of the given pattern, grey level (0 black, 1 white) and width (points).
     pub fn line(dash: Dash, grey: f64, width: f64) -> Self {
         Style {
             dash,
@@ -180,15 +233,29 @@ impl Style {
         }
     }
 
+    /// Markers only (no line).
+    pub fn markers(marker: Marker) -> Self {
+        Style {
+            width: 0.0,
+            marker: Some(marker),
+            ..Style::default()
+        }
+    }
+
     /// The same style with a marker.
     pub fn with_marker(mut self, marker: Marker) -> Self {
         self.marker = Some(marker);
         self
     }
+
+    /// The same style in colour `color`.
+    pub fn with_color(mut self, color: Color) -> Self {
+        self.color = color;
+        self
+    }
 }
 
-/// Line dash pattern. Patterns are laid out along the curve in screen space,
-/// so they look the same at any zoom (see [`crate::dash`]).
+/// Line dash pattern (drawn as an SVG `stroke-dasharray`, scaled with the line width).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum Dash {
     /// Continuous line.
@@ -212,15 +279,45 @@ impl Dash {
             Dash::Dotted => Dash::Dashed,
         }
     }
+
+    /// The dash array in points for a line `width` points wide (`None`: solid),
+    /// and whether it wants round caps (dots).
+    pub fn array(self, width: f64) -> (Option<Vec<f64>>, bool) {
+        let w = width.max(0.5);
+        match self {
+            Dash::Solid => (None, false),
+            Dash::Dashed => (Some(vec![4.0 * w.sqrt(), 2.2 * w.sqrt()]), false),
+            Dash::DashDot => (
+                Some(vec![
+                    4.0 * w.sqrt(),
+                    1.6 * w.sqrt(),
+                    0.9 * w,
+                    1.6 * w.sqrt(),
+                ]),
+                false,
+            ),
+            Dash::Dotted => (Some(vec![0.01, 1.9 * w.max(0.8)]), true),
+        }
+    }
 }
 
-/// A colour: a grey level, or RGB for the occasional highlighted curve.
+/// A colour.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Color {
     /// Grey level: 0 black, 1 white (clamped to that range).
     Grey(f64),
     /// 8-bit sRGB.
     Rgb([u8; 3]),
+    /// The `index`-th colour of the palette when the figure is drawn in
+    /// colour ([`Figure::color`]), grey level `grey` in grey print. Use it
+    /// for curves that dashes or markers already tell apart: colour is
+    /// added, never the only difference.
+    Series {
+        /// Palette index (cycles).
+        index: usize,
+        /// Grey level in grey print.
+        grey: f64,
+    },
 }
 
 impl Default for Color {
@@ -229,20 +326,39 @@ impl Default for Color {
     }
 }
 
+/// The colour-blind-safe palette of colour figures (Okabe & Ito, 2008):
+/// blue, vermillion, bluish green, reddish purple, orange, sky blue, yellow-free.
+pub const PALETTE: [[u8; 3]; 6] = [
+    [0x00, 0x72, 0xB2],
+    [0xD5, 0x5E, 0x00],
+    [0x00, 0x9E, 0x73],
+    [0xCC, 0x79, 0xA7],
+    [0xE6, 0x9F, 0x00],
+    [0x56, 0xB4, 0xE9],
+];
+
 impl Color {
-    /// The colour as 8-bit RGB.
-    pub fn rgb(self) -> [u8; 3] {
+    /// The colour as 8-bit RGB, in colour (`color`) or grey print.
+    pub fn rgb(self, color: bool) -> [u8; 3] {
+        let grey = |g: f64| {
+            let g = if g.is_finite() {
+                g.clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let v = (g * 255.0).round() as u8;
+            [v, v, v]
+        };
         match self {
-            Color::Grey(g) => {
-                let g = if g.is_finite() {
-                    g.clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let v = (g * 255.0).round() as u8;
-                [v, v, v]
-            }
+            Color::Grey(g) => grey(g),
             Color::Rgb(c) => c,
+            Color::Series { index, grey: g } => {
+                if color {
+                    PALETTE[index % PALETTE.len()]
+                } else {
+                    grey(g)
+                }
+            }
         }
     }
 }
@@ -253,22 +369,22 @@ impl Color {
 pub struct Marker {
     /// Symbol shape.
     pub shape: MarkerShape,
-    /// Symbol size in pixels (about its diameter).
+    /// Symbol size, points (about its diameter).
     pub size: f64,
     /// Filled with the line colour, or open (white inside).
     pub filled: bool,
-    /// Minimum on-screen distance in pixels between successive markers of a
-    /// curve, so dense curves are not smothered; `0` marks every point.
-    pub every_px: f64,
+    /// Least distance in points between successive markers of a curve, so
+    /// dense curves are not smothered; `0` marks every point.
+    pub every_pt: f64,
 }
 
 impl Default for Marker {
     fn default() -> Self {
         Marker {
             shape: MarkerShape::Circle,
-            size: 7.0,
+            size: 3.6,
             filled: false,
-            every_px: 42.0,
+            every_pt: 14.0,
         }
     }
 }
@@ -285,7 +401,13 @@ impl Marker {
 
     /// The same marker on every data point (for sparse data such as experiments).
     pub fn on_every_point(mut self) -> Self {
-        self.every_px = 0.0;
+        self.every_pt = 0.0;
+        self
+    }
+
+    /// The same marker at `size` points.
+    pub fn sized(mut self, size: f64) -> Self {
+        self.size = size;
         self
     }
 }
@@ -310,7 +432,8 @@ pub enum MarkerShape {
     Plus,
 }
 
-/// A dashed reference line across the whole plot box, with a label.
+/// A reference line across the whole plot box, with a label placed clear of
+/// the data beside it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct RefLine {
@@ -318,7 +441,7 @@ pub struct RefLine {
     pub orientation: Orientation,
     /// Where the line is, in data units.
     pub value: f64,
-    /// Text next to the line (right end of a horizontal line, top of a vertical one).
+    /// Text beside the line; empty for none.
     pub label: String,
     /// `None`: thin dashed mid-grey.
     pub style: Option<Style>,
@@ -355,9 +478,15 @@ impl RefLine {
             style: None,
         }
     }
+
+    /// The same line drawn in `style`.
+    pub fn with_style(mut self, style: Style) -> Self {
+        self.style = Some(style);
+        self
+    }
 }
 
-/// Orientation of a [`RefLine`].
+/// Orientation of a [`RefLine`] or [`Band`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum Orientation {
     /// `y = value`.
@@ -367,7 +496,44 @@ pub enum Orientation {
     Vertical,
 }
 
-/// A marked point with a text label.
+/// A shaded range of one axis (behind the data), e.g. "within 15–20 % of T0".
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Band {
+    /// Horizontal (a y range) or vertical (an x range).
+    pub orientation: Orientation,
+    /// The range, data units.
+    pub from: f64,
+    /// The other end.
+    pub to: f64,
+    /// Grey level of the fill (default 0.9).
+    pub grey: f64,
+}
+
+impl Default for Band {
+    fn default() -> Self {
+        Band {
+            orientation: Orientation::Horizontal,
+            from: 0.0,
+            to: 0.0,
+            grey: 0.9,
+        }
+    }
+}
+
+impl Band {
+    /// A shaded y range.
+    pub fn horizontal(from: f64, to: f64) -> Self {
+        Band {
+            from,
+            to,
+            ..Band::default()
+        }
+    }
+}
+
+/// A marked point with a text label placed clear of the data: near the
+/// point if there is room, otherwise further away with a leader line.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Annotation {
@@ -375,17 +541,14 @@ pub struct Annotation {
     pub at: [f64; 2],
     /// The label.
     pub text: String,
-    /// Where the text goes relative to the point, in pixels, `y` up. The sign
-    /// of each component picks the side: `[6, 6]` puts the text up and to the right.
-    pub offset_px: [f64; 2],
+    /// Preferred place of the text relative to the point, points, `y` up;
+    /// its direction is tried first (and only, without `auto_place`).
+    pub offset_pt: [f64; 2],
     /// Symbol on the point; `None` for text only.
     pub marker: Option<Marker>,
     /// Colour of text and marker.
     pub color: Color,
-    /// Let the renderer pick the side of the point (eight directions at the
-    /// distance of `offset_px`) where the text covers the fewest curves and
-    /// other labels; `offset_px`'s direction wins ties. On by default;
-    /// [`Annotation::offset`] turns it off.
+    /// Let the renderer find a free place (near the preferred one); on by default.
     pub auto_place: bool,
 }
 
@@ -394,12 +557,12 @@ impl Default for Annotation {
         Annotation {
             at: [0.0, 0.0],
             text: String::new(),
-            offset_px: [7.0, 7.0],
+            offset_pt: [3.0, 3.0],
             marker: Some(Marker {
                 shape: MarkerShape::Circle,
-                size: 6.0,
+                size: 3.0,
                 filled: true,
-                every_px: 0.0,
+                every_pt: 0.0,
             }),
             color: Color::Grey(0.0),
             auto_place: true,
@@ -408,8 +571,7 @@ impl Default for Annotation {
 }
 
 impl Annotation {
-    /// A dot at `at` with `text` beside it, up and to the right unless that
-    /// covers a curve (see [`auto_place`](Annotation::auto_place)).
+    /// A dot at `at` with `text` beside it.
     pub fn new(at: [f64; 2], text: impl Into<String>) -> Self {
         Annotation {
             at,
@@ -418,35 +580,46 @@ impl Annotation {
         }
     }
 
-    /// The same annotation with the text at exactly this offset (pixels, `y` up).
-    pub fn offset(mut self, dx: f64, dy: f64) -> Self {
-        self.offset_px = [dx, dy];
-        self.auto_place = false;
+    /// A text naming the curve through `at` (no dot).
+    pub fn label(at: [f64; 2], text: impl Into<String>) -> Self {
+        Annotation {
+            marker: None,
+            ..Annotation::new(at, text)
+        }
+    }
+
+    /// The same annotation preferring the text at this offset (points, `y` up).
+    pub fn toward(mut self, dx: f64, dy: f64) -> Self {
+        self.offset_pt = [dx, dy];
         self
     }
 
-    /// The same annotation with its text placed clear of the curves.
-    pub fn auto_placed(mut self) -> Self {
-        self.auto_place = true;
+    /// The same annotation with the text at exactly this offset (points, `y` up).
+    pub fn offset(mut self, dx: f64, dy: f64) -> Self {
+        self.offset_pt = [dx, dy];
+        self.auto_place = false;
         self
     }
 }
 
-/// Where the legend is placed inside the plot box.
+/// Where the legend is placed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 pub enum LegendPosition {
     /// No legend.
     None,
-    /// The corner that covers the fewest curve points.
+    /// Inside the plot box where it covers nothing, corners first; above the
+    /// plot box when there is no such room.
     #[default]
     Best,
-    /// Top left corner.
+    /// Above the plot box, outside the axes.
+    Outside,
+    /// Top left corner (if free, else as [`LegendPosition::Best`]).
     UpperLeft,
-    /// Top right corner.
+    /// Top right corner (if free, else as `Best`).
     UpperRight,
-    /// Bottom left corner.
+    /// Bottom left corner (if free, else as `Best`).
     LowerLeft,
-    /// Bottom right corner.
+    /// Bottom right corner (if free, else as `Best`).
     LowerRight,
 }
 
@@ -455,8 +628,9 @@ pub enum LegendPosition {
 pub struct Inset {
     /// The inset's own axes (drawn with smaller text; its own inset is ignored).
     pub axes: Box<Axes>,
-    /// `[x0, y0, x1, y1]`: the region the inset occupies, tick labels
-    /// included, as fractions of the parent's plot box, origin lower left.
+    /// `[x0, y0, x1, y1]`: the preferred region the inset occupies, tick
+    /// labels included, as fractions of the parent's plot box, origin lower
+    /// left. If it would cover data the inset moves (same size) to free room.
     pub rect: [f64; 4],
 }
 

@@ -1,40 +1,53 @@
-//! Drawing one [`Axes`] into a rectangle of the image: ranges, layout of the
-//! plot box and its labels, ticks, curves, reference lines, annotations,
-//! legend and inset.
+//! One [`Axes`] laid out in a cell of the page: ranges, margins for the
+//! tick and axis labels, the plot box, bands, reference lines, curves,
+//! markers, then the texts on the data (reference-line labels, annotations,
+//! the legend, an inset) each placed where it covers nothing.
 
-use plotters::prelude::DrawingBackend;
-
-use crate::canvas::{Canvas, Rgb};
-use crate::clip::inside;
+use crate::clip::clip_polyline;
 use crate::cycle::auto_style;
-use crate::legend::{self, Entry};
+use crate::draw::{Drawing, Geom, Item, Rgb, Role, Stroke, TextKind};
+use crate::legend::{self, Entry, Geometry};
 use crate::marker;
 use crate::model::{Axes, Curve, Dash, LegendPosition, Orientation, Style};
-use crate::stroke;
+use crate::room::{self, grow, Room};
 use crate::text::{HAlign, Layout, VAlign};
-use crate::ticks::{Scale, Ticks};
+use crate::ticks::{Scale, Tick, Ticks};
 use crate::PlotError;
 
-/// Text sizes relative to the figure's font size.
-const TICK_TEXT: f64 = 0.85;
-const SMALL_TEXT: f64 = 0.85;
-/// Line widths of the frame and ticks.
-const FRAME_WIDTH: f64 = 1.0;
-const BLACK: Rgb = [0; 3];
-const WHITE: Rgb = [255; 3];
-
-/// The plot box on screen and the scales that map data into it.
+/// Sizes shared by the panels of a figure.
 #[derive(Debug, Clone, Copy)]
-struct Frame {
-    /// `[x0, y0, x1, y1]`, screen pixels, y down.
-    rect: [f64; 4],
-    x: Scale,
-    y: Scale,
+pub(crate) struct Sizes {
+    /// Axis labels and panel labels, points.
+    pub font: f64,
+    /// Tick labels, legends, labels on the data.
+    pub small: f64,
+    /// Colour figure.
+    pub color: bool,
+}
+
+/// Frame and tick line widths, tick lengths, points.
+pub(crate) const FRAME_WIDTH: f64 = 0.6;
+const TICK_WIDTH: f64 = 0.5;
+const MAJOR_TICK: f64 = 3.0;
+const MINOR_TICK: f64 = 1.6;
+/// Gap kept between a placed text and anything drawn, points.
+pub(crate) const CLEARANCE: f64 = 1.0;
+/// Default plot box height / width.
+const ASPECT: f64 = 0.72;
+const BLACK: Rgb = [0; 3];
+
+/// The plot box on the page and the scales that map data into it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Frame {
+    /// `[x0, y0, x1, y1]`, points, y down.
+    pub rect: [f64; 4],
+    pub x: Scale,
+    pub y: Scale,
 }
 
 impl Frame {
-    /// Data point to screen; NaN components for points the axes cannot show.
-    fn px(&self, p: [f64; 2]) -> [f64; 2] {
+    /// Data point to page; NaN components for points the axes cannot show.
+    pub fn px(&self, p: [f64; 2]) -> [f64; 2] {
         let [x0, y0, x1, y1] = self.rect;
         [
             x0 + self.x.unit(p[0]) * (x1 - x0),
@@ -43,200 +56,13 @@ impl Frame {
     }
 }
 
-/// The cell height at which `ax` (equal aspect, linear axes) fills a cell
-/// `width` wide exactly, its plot box matching the data's aspect ratio;
-/// `None` for axes without equal aspect. `guess` seeds the iteration (the
-/// y tick labels, and so the left margin, depend on the height).
-pub(crate) fn fitted_height(
-    ax: &Axes,
-    width: f64,
-    guess: f64,
-    em: f64,
-    what: &str,
-) -> Result<Option<f64>, PlotError> {
-    if !ax.equal_aspect || ax.log_x || ax.log_y {
-        return Ok(None);
-    }
-    let xs = scale(ax, 0, what)?;
-    let ys = scale(ax, 1, what)?;
-    let mut h = guess.max(8.0 * em);
-    for _ in 0..6 {
-        let m = margins(ax, [0.0, 0.0, width, h], em, &ys);
-        let box_w = width - m.left - m.right;
-        let room = legend_room(ax, em * SMALL_TEXT).unwrap_or(0.0);
-        let needed = box_w * (ys.hi - ys.lo) / (xs.hi - xs.lo) + m.top + m.bottom + room;
-        let done = (needed - h).abs() < 0.25;
-        h = needed.max(4.0 * em);
-        if done {
-            break;
-        }
-    }
-    Ok(Some(h))
-}
-
-/// Draws `ax` into `cell` (screen rectangle). `em` is the label font size;
-/// `what` names the panel in error messages; insets of insets are ignored.
-pub(crate) fn draw<DB: DrawingBackend>(
-    cv: &Canvas<DB>,
-    ax: &Axes,
-    cell: [f64; 4],
-    em: f64,
-    what: &str,
-    nested: bool,
-) -> Result<(), PlotError> {
-    for (i, c) in ax.curves.iter().enumerate() {
-        if let Some(s) = &c.stable {
-            if s.len() != c.points.len() {
-                return Err(PlotError::InvalidFigure(format!(
-                    "{what}, curve {i} ({:?}): {} stability flags for {} points",
-                    c.label,
-                    s.len(),
-                    c.points.len()
-                )));
-            }
-        }
-    }
-    let xs = scale(ax, 0, what)?;
-    let ys = scale(ax, 1, what)?;
-    let small = em * SMALL_TEXT;
-    let mut p = place(ax, cell, em, xs, ys, what)?;
-    if let Some(room) = legend_room(ax, small) {
-        // With an automatic y range, a legend that would cover data in every
-        // corner gets room of its own above the data.
-        let screen: Vec<Vec<[f64; 2]>> = ax
-            .curves
-            .iter()
-            .map(|c| c.points.iter().map(|&q| p.frame.px(q)).collect())
-            .collect();
-        let labels = legend_labels(ax, small);
-        let g = legend::Geometry::new(labels.iter(), small);
-        let (_, covered) = g.place(p.frame.rect, LegendPosition::Best, &screen);
-        let h = p.frame.rect[3] - p.frame.rect[1];
-        if covered > 0 && room < 0.6 * h {
-            p = place(ax, cell, em, xs, extend_top(ys, room / h), what)?;
-        }
-    }
-    let f = p.frame;
-
-    // Reference lines, behind the data. Everything drawn is remembered (in
-    // screen coordinates) so annotations and the legend can keep clear of it.
-    let mut drawn: Vec<Vec<[f64; 2]>> = Vec::new();
-    for r in &ax.ref_lines {
-        if let Some((line, label)) = draw_ref_line(cv, &f, r, small)? {
-            drawn.push(line);
-            drawn.push(box_outline(label));
-        }
-    }
-
-    // Curves.
-    let mut entries = Vec::new();
-    let mut auto = 0;
-    for c in &ax.curves {
-        let style = match &c.style {
-            Some(s) => s.clone(),
-            None => {
-                auto += 1;
-                auto_style(auto - 1)
-            }
-        };
-        let screen = draw_curve(cv, &f, c, &style)?;
-        if !c.label.trim().is_empty() {
-            entries.push(Entry {
-                label: Layout::new(&c.label, small),
-                style,
-            });
-        }
-        drawn.push(screen);
-    }
-
-    // Annotations, then the legend clear of curves and annotation texts.
-    let notes: Vec<_> = ax.annotations.iter().map(|a| (a, f.px(a.at))).collect();
-    let boxes = crate::annotate::draw(cv, f.rect, &notes, small, &drawn)?;
-    drawn.extend(boxes.into_iter().map(box_outline));
-
-    draw_frame(cv, &p, em)?;
-    legend::draw(cv, f.rect, ax.legend, &entries, small, &drawn)?;
-
-    if let (Some(inset), false) = (&ax.inset, nested) {
-        let [a, b, c, d] = inset.rect;
-        if [a, b, c, d].iter().all(|v| v.is_finite()) && c > a && d > b {
-            let [x0, y0, x1, y1] = f.rect;
-            let (w, h) = (x1 - x0, y1 - y0);
-            let r = [x0 + a * w, y1 - d * h, x0 + c * w, y1 - b * h];
-            cv.rect(r, Some(WHITE), None)?;
-            draw(cv, &inset.axes, r, em * 0.8, &format!("{what} inset"), true)?;
-        } else {
-            return Err(PlotError::InvalidFigure(format!(
-                "{what}: inset rectangle {:?} is not [x0, y0, x1, y1] with x0 < x1, y0 < y1",
-                inset.rect
-            )));
-        }
-    }
-    Ok(())
-}
-
-/// Layouts of the legend labels of `ax`.
-fn legend_labels(ax: &Axes, small: f64) -> Vec<Layout> {
-    ax.curves
-        .iter()
-        .filter(|c| !c.label.trim().is_empty())
-        .map(|c| Layout::new(&c.label, small))
-        .collect()
-}
-
-/// Height (pixels) a [`LegendPosition::Best`] legend needs above the data
-/// when the y range is automatic; `None` when no room is ever made.
-fn legend_room(ax: &Axes, small: f64) -> Option<f64> {
-    if ax.legend != LegendPosition::Best || ax.y_range.is_some() {
-        return None;
-    }
-    let labels = legend_labels(ax, small);
-    if labels.is_empty() {
-        return None;
-    }
-    let g = legend::Geometry::new(labels.iter(), small);
-    Some(g.size[1] + 2.0 * g.margin)
-}
-
-/// `s` with its upper end raised so the old range fills the lower
-/// `1 - frac` of the axis.
-fn extend_top(s: Scale, frac: f64) -> Scale {
-    let keep = (1.0 - frac).clamp(0.1, 1.0);
-    if s.log {
-        let (a, b) = (s.lo.log10(), s.hi.log10());
-        Scale {
-            hi: 10f64.powf(a + (b - a) / keep),
-            ..s
-        }
-    } else {
-        Scale {
-            hi: s.lo + (s.hi - s.lo) / keep,
-            ..s
-        }
-    }
-}
-
-/// A text box as a polyline for coverage counting: its outline and a line
-/// through its middle (so a box inside a candidate region counts too).
-fn box_outline(b: [f64; 4]) -> Vec<[f64; 2]> {
-    let ym = (b[1] + b[3]) / 2.0;
-    vec![
-        [b[0], b[1]],
-        [b[2], b[1]],
-        [b[2], b[3]],
-        [b[0], b[3]],
-        [b[0], ym],
-        [b[2], ym],
-    ]
-}
-
 /// Whether a point can be drawn on these axes (finite; positive on log axes).
 fn drawable(ax: &Axes, p: [f64; 2]) -> bool {
     p[0].is_finite() && p[1].is_finite() && (!ax.log_x || p[0] > 0.0) && (!ax.log_y || p[1] > 0.0)
 }
 
 /// The range of axis `k` (0 = x, 1 = y): explicit, or fitted to the data.
-fn scale(ax: &Axes, k: usize, what: &str) -> Result<Scale, PlotError> {
+pub(crate) fn scale(ax: &Axes, k: usize, what: &str) -> Result<Scale, PlotError> {
     let (explicit, log, name) = if k == 0 {
         (ax.x_range, ax.log_x, "x")
     } else {
@@ -255,8 +81,6 @@ fn scale(ax: &Axes, k: usize, what: &str) -> Result<Scale, PlotError> {
         }
         return Ok(Scale { log, lo, hi });
     }
-
-    // Data extent, limited to points within the other axis' fixed range.
     let other = if k == 0 { ax.y_range } else { ax.x_range };
     let in_other = |p: [f64; 2]| match other {
         Some([a, b]) => p[1 - k] >= a.min(b) && p[1 - k] <= a.max(b),
@@ -265,8 +89,10 @@ fn scale(ax: &Axes, k: usize, what: &str) -> Result<Scale, PlotError> {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     let mut add = |v: f64| {
-        lo = lo.min(v);
-        hi = hi.max(v);
+        if v.is_finite() && (!log || v > 0.0) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
     };
     for c in &ax.curves {
         for &p in &c.points {
@@ -280,13 +106,28 @@ fn scale(ax: &Axes, k: usize, what: &str) -> Result<Scale, PlotError> {
             add(a.at[k]);
         }
     }
-    for r in &ax.ref_lines {
-        let along = matches!(
-            (r.orientation, k),
+    let along = |o: Orientation| {
+        matches!(
+            (o, k),
             (Orientation::Vertical, 0) | (Orientation::Horizontal, 1)
-        );
-        if along && r.value.is_finite() && (!log || r.value > 0.0) {
+        )
+    };
+    for r in &ax.ref_lines {
+        if along(r.orientation) {
             add(r.value);
+        }
+    }
+    for b in &ax.bands {
+        if along(b.orientation) {
+            add(b.from);
+            add(b.to);
+        }
+    }
+    if k == 0 {
+        if let Some(t) = &ax.x_ticks {
+            for m in t {
+                add(m.at);
+            }
         }
     }
     if !(lo.is_finite() && hi.is_finite()) {
@@ -322,171 +163,976 @@ fn scale(ax: &Axes, k: usize, what: &str) -> Result<Scale, PlotError> {
     }
 }
 
-/// The laid-out panel: plot box, ticks and where the labels go.
+/// Ticks of an axis `len` points long.
+fn ticks(
+    s: &Scale,
+    len: f64,
+    horizontal: bool,
+    explicit: Option<&Vec<crate::model::TickMark>>,
+) -> Ticks {
+    if let Some(list) = explicit {
+        return Ticks {
+            major: list
+                .iter()
+                .map(|m| Tick {
+                    value: m.at,
+                    label: m.label.clone(),
+                })
+                .collect(),
+            minor: Vec::new(),
+        };
+    }
+    // about one label per 38 pt along x, per 22 pt along y
+    s.ticks(
+        len * if horizontal {
+            100.0 / 38.0
+        } else {
+            100.0 / 22.0
+        },
+    )
+}
+
+/// The legend entries of `ax` (the unstable-branch entry last).
+fn entries(ax: &Axes, small: f64) -> Vec<Entry> {
+    let mut out = Vec::new();
+    let mut auto = 0;
+    let mut unstable: Option<Style> = None;
+    for c in &ax.curves {
+        let style = resolve(c, &mut auto);
+        if unstable.is_none() && has_unstable(c) && style.width > 0.0 {
+            unstable = Some(Style {
+                dash: style.dash.unstable_counterpart(),
+                color: crate::model::Color::Grey(0.0),
+                width: style.width,
+                marker: None,
+            });
+        }
+        if !c.label.trim().is_empty() {
+            let sample = (style.width > 0.0 || style.marker.is_some()).then_some(style);
+            out.push(Entry {
+                label: Layout::new(&c.label, small),
+                style: sample,
+            });
+        }
+    }
+    if let Some(s) = unstable {
+        let text = ax
+            .unstable_label
+            .clone()
+            .unwrap_or_else(|| "unstable branch".into());
+        if !text.trim().is_empty() {
+            out.push(Entry {
+                label: Layout::new(&text, small),
+                style: Some(s),
+            });
+        }
+    }
+    out
+}
+
+/// A curve's style: its own (absurd sizes tamed), or the next of the automatic cycle.
+fn resolve(c: &Curve, auto: &mut usize) -> Style {
+    let mut s = match &c.style {
+        Some(s) => s.clone(),
+        None => {
+            *auto += 1;
+            auto_style(*auto - 1)
+        }
+    };
+    s.width = if s.width.is_finite() {
+        s.width.clamp(0.0, 12.0)
+    } else {
+        0.0
+    };
+    if let Some(m) = &mut s.marker {
+        m.size = if m.size.is_finite() {
+            m.size.clamp(0.5, 24.0)
+        } else {
+            3.6
+        };
+        m.every_pt = if m.every_pt.is_finite() {
+            m.every_pt.clamp(0.0, 1e4)
+        } else {
+            0.0
+        };
+    }
+    s
+}
+
+fn has_unstable(c: &Curve) -> bool {
+    c.stable
+        .as_ref()
+        .is_some_and(|s| s.windows(2).any(|w| !w[0] && !w[1]))
+}
+
+/// The laid-out panel: plot box, ticks, label layouts.
 struct Placed {
     frame: Frame,
     xt: Ticks,
     yt: Ticks,
-    title: Layout,
     x_label: Layout,
     y_label: Layout,
-    tick_em: f64,
+    panel_label: Option<Layout>,
     y_tick_width: f64,
     tick_height: f64,
+    /// Top of the outside legend (if any), below the panel label.
+    legend_top: f64,
+    /// The cell, and the plot box before an equal-aspect shrink.
+    cell: [f64; 4],
+    full: [f64; 4],
 }
 
-fn max_width(labels: &Ticks, em: f64) -> f64 {
-    labels
-        .major
+fn max_width(t: &Ticks, size: f64) -> f64 {
+    t.major
         .iter()
-        .map(|t| Layout::new(&t.label, em).width)
+        .map(|t| Layout::new(&t.label, size).ink_width())
         .fold(0.0, f64::max)
 }
 
-/// Space around the plot box for the tick labels, axis labels and title.
+/// Margins around the plot box: `[left, top, right, bottom]`.
 struct Margins {
-    left: f64,
-    top: f64,
-    right: f64,
-    bottom: f64,
+    m: [f64; 4],
     y_tick_width: f64,
     tick_height: f64,
-    tick_em: f64,
-    title: Layout,
-    x_label: Layout,
-    y_label: Layout,
+    legend_top: f64,
 }
 
-fn margins(ax: &Axes, cell: [f64; 4], em: f64, ys: &Scale) -> Margins {
-    let tick_em = em * TICK_TEXT;
-    let pad = 0.45 * em;
-    let title = Layout::new(&ax.title, em);
-    let x_label = Layout::new(&ax.x_label, em);
-    let y_label = Layout::new(&ax.y_label, em);
-    let tick_height = Layout::new("0", tick_em).height();
-    let top = pad
-        + if title.is_empty() {
-            0.35 * em
-        } else {
-            title.height() + 0.45 * em
-        };
-    let bottom = pad
-        + 0.45 * em
-        + tick_height
-        + if x_label.is_empty() {
-            0.0
-        } else {
-            0.35 * em + x_label.height()
-        };
-    let height = (cell[3] - cell[1]) - top - bottom;
-    let y_tick_width = max_width(&ys.ticks(height.max(1.0)), tick_em);
+fn margins(
+    ax: &Axes,
+    s: &Sizes,
+    yt: &Ticks,
+    xt: &Ticks,
+    panel_label: Option<&Layout>,
+    legend: Option<&Geometry>,
+    x_label: &Layout,
+    y_label: &Layout,
+) -> Margins {
+    let pad = 0.5;
+    let tick_height = xt
+        .major
+        .iter()
+        .map(|t| Layout::new(&t.label, s.small).height())
+        .fold(Layout::new("0123456789", s.small).height(), f64::max);
+    let y_tick_width = max_width(yt, s.small);
     let left =
         pad + if y_label.is_empty() {
             0.0
         } else {
-            y_label.height() + 0.4 * em
+            y_label.height() + 0.35 * s.font
         } + y_tick_width
-            + 0.4 * em;
-    let right = pad + 0.9 * em;
+            + 0.3 * s.font;
+    let mut top = pad;
+    if let Some(l) = panel_label {
+        top += l.height() + 0.3 * s.font;
+    }
+    let legend_top = top;
+    if let Some(g) = legend {
+        top += g.size[1] + 0.4 * s.font;
+    }
+    // the top y tick label reaches above the box
+    top = top.max(pad + tick_height / 2.0 + 0.5);
+    let bottom = 0.3 * s.font
+        + tick_height
+        + if x_label.is_empty() {
+            0.0
+        } else {
+            0.3 * s.font + x_label.height()
+        }
+        + pad;
+    let last_x = xt
+        .major
+        .last()
+        .map_or(0.0, |t| Layout::new(&t.label, s.small).ink_width() / 2.0);
+    let right = (last_x + pad).max(0.6 * s.font);
+    let _ = ax;
     Margins {
-        left,
-        top,
-        right,
-        bottom,
+        m: [left, top, right, bottom],
         y_tick_width,
         tick_height,
-        tick_em,
-        title,
-        x_label,
-        y_label,
+        legend_top,
     }
 }
 
-/// Lays out the panel: margins for the labels, the plot box, equal aspect.
-fn place(
-    ax: &Axes,
-    cell: [f64; 4],
-    em: f64,
-    mut xs: Scale,
-    mut ys: Scale,
-    what: &str,
-) -> Result<Placed, PlotError> {
-    let m = margins(ax, cell, em, &ys);
-    let too_small = || {
-        PlotError::InvalidFigure(format!(
-            "{what}: the panel is too small for its labels; enlarge size_px or reduce font_px"
-        ))
-    };
-    let height = (cell[3] - cell[1]) - m.top - m.bottom;
-    let width = (cell[2] - cell[0]) - m.left - m.right;
-    if height < 2.0 * em || width < 2.0 * em {
-        return Err(too_small());
+/// What a panel needs beyond its [`Axes`]: its label and the sizes.
+pub(crate) struct Setup<'a> {
+    pub sizes: Sizes,
+    /// "(a)", or `None`.
+    pub panel_label: Option<&'a str>,
+    /// Put the legend above the plot box.
+    pub legend_outside: bool,
+    /// Names the panel in errors.
+    pub what: String,
+}
+
+/// Equal-aspect adjustment of the ranges (automatic ranges widen; fixed ones shrink the box).
+fn equal_aspect(ax: &Axes, rect: &mut [f64; 4], xs: &mut Scale, ys: &mut Scale) {
+    if !ax.equal_aspect || xs.log || ys.log {
+        return;
     }
-    let Margins {
-        left,
-        top,
-        right,
-        bottom,
-        y_tick_width,
-        tick_height,
-        tick_em,
-        title,
+    let (width, height) = (rect[2] - rect[0], rect[3] - rect[1]);
+    let sx = width / (xs.hi - xs.lo);
+    let sy = height / (ys.hi - ys.lo);
+    if sx > sy * (1.0 + 1e-9) {
+        if ax.x_range.is_none() {
+            let (c, half) = ((xs.lo + xs.hi) / 2.0, width / sy / 2.0);
+            xs.lo = c - half;
+            xs.hi = c + half;
+        } else {
+            let w = (xs.hi - xs.lo) * sy;
+            let cx = (rect[0] + rect[2]) / 2.0;
+            rect[0] = cx - w / 2.0;
+            rect[2] = cx + w / 2.0;
+        }
+    } else if sy > sx * (1.0 + 1e-9) {
+        if ax.y_range.is_none() {
+            let (c, half) = ((ys.lo + ys.hi) / 2.0, height / sx / 2.0);
+            ys.lo = c - half;
+            ys.hi = c + half;
+        } else {
+            let h = (ys.hi - ys.lo) * sx;
+            let cy = (rect[1] + rect[3]) / 2.0;
+            rect[1] = cy - h / 2.0;
+            rect[3] = cy + h / 2.0;
+        }
+    }
+}
+
+/// The outside legend's geometry for a box `width` wide.
+fn outside_legend(ax: &Axes, s: &Sizes, width: f64) -> Option<Geometry> {
+    let e = entries(ax, s.small);
+    (!e.is_empty()).then(|| Geometry::fitting(&e, s.small, width, 4))
+}
+
+/// Lays out the panel in `cell`: margins, plot box, ticks.
+fn place(ax: &Axes, cell: [f64; 4], setup: &Setup) -> Result<Placed, PlotError> {
+    let s = &setup.sizes;
+    let what = &setup.what;
+    let mut xs = scale(ax, 0, what)?;
+    let mut ys = scale(ax, 1, what)?;
+    let x_label = Layout::new(&ax.x_label, s.font);
+    let y_label = Layout::new(&ax.y_label, s.font);
+    let panel_label = setup.panel_label.map(|l| Layout::new(l, s.font));
+    let (w, h) = (cell[2] - cell[0], cell[3] - cell[1]);
+    // two passes: tick labels depend on the box, the box on the margins
+    let mut xt = ticks(&xs, w * 0.8, true, ax.x_ticks.as_ref());
+    let mut yt = ticks(&ys, h * 0.7, false, None);
+    let mut rect = cell;
+    let mut full = cell;
+    let mut m = margins(
+        ax,
+        s,
+        &yt,
+        &xt,
+        panel_label.as_ref(),
+        None,
+        &x_label,
+        &y_label,
+    );
+    for _ in 0..3 {
+        let legend = if setup.legend_outside && ax.legend != LegendPosition::None {
+            outside_legend(ax, s, w - 1.0)
+        } else {
+            None
+        };
+        m = margins(
+            ax,
+            s,
+            &yt,
+            &xt,
+            panel_label.as_ref(),
+            legend.as_ref(),
+            &x_label,
+            &y_label,
+        );
+        rect = [
+            cell[0] + m.m[0],
+            cell[1] + m.m[1],
+            cell[2] - m.m[2],
+            cell[3] - m.m[3],
+        ];
+        if rect[2] - rect[0] < 2.0 * s.font || rect[3] - rect[1] < 2.0 * s.font {
+            return Err(PlotError::InvalidFigure(format!(
+                "{what}: the panel is too small for its labels; widen the figure (width_cm) or reduce font_pt"
+            )));
+        }
+        full = rect;
+        xs = scale(ax, 0, what)?;
+        ys = scale(ax, 1, what)?;
+        equal_aspect(ax, &mut rect, &mut xs, &mut ys);
+        xt = ticks(&xs, rect[2] - rect[0], true, ax.x_ticks.as_ref());
+        yt = ticks(&ys, rect[3] - rect[1], false, None);
+    }
+    Ok(Placed {
+        frame: Frame { rect, x: xs, y: ys },
+        y_tick_width: max_width(&yt, s.small).max(m.y_tick_width),
+        xt,
+        yt,
         x_label,
         y_label,
-    } = m;
-    let mut rect = [
-        cell[0] + left,
-        cell[1] + top,
-        cell[2] - right,
-        cell[3] - bottom,
-    ];
+        panel_label,
+        tick_height: m.tick_height,
+        legend_top: cell[1] + m.legend_top,
+        cell,
+        full,
+    })
+}
 
-    if ax.equal_aspect && !xs.log && !ys.log {
-        let sx = width / (xs.hi - xs.lo);
-        let sy = height / (ys.hi - ys.lo);
-        if sx > sy * (1.0 + 1e-9) {
-            if ax.x_range.is_none() {
-                let (c, half) = ((xs.lo + xs.hi) / 2.0, width / sy / 2.0);
-                xs = Scale {
-                    lo: c - half,
-                    hi: c + half,
-                    ..xs
-                };
-            } else {
-                let w = (xs.hi - xs.lo) * sy;
-                let cx = (rect[0] + rect[2]) / 2.0;
-                rect[0] = cx - w / 2.0;
-                rect[2] = cx + w / 2.0;
-            }
-        } else if sy > sx * (1.0 + 1e-9) {
-            if ax.y_range.is_none() {
-                let (c, half) = ((ys.lo + ys.hi) / 2.0, height / sx / 2.0);
-                ys = Scale {
-                    lo: c - half,
-                    hi: c + half,
-                    ..ys
-                };
-            } else {
-                let h = (ys.hi - ys.lo) * sx;
-                let cy = (rect[1] + rect[3]) / 2.0;
-                rect[1] = cy - h / 2.0;
-                rect[3] = cy + h / 2.0;
+/// The cell height at which `ax` gets its plot box aspect (or the data's,
+/// with equal aspect) in a cell `width` wide.
+pub(crate) fn needed_height(ax: &Axes, width: f64, setup: &Setup) -> Result<f64, PlotError> {
+    let mut h = width * 0.8;
+    for _ in 0..8 {
+        let p = place(ax, [0.0, 0.0, width, h], setup)?;
+        let [x0, y0, x1, y1] = p.full;
+        let box_w = x1 - x0;
+        let want = if ax.equal_aspect && !ax.log_x && !ax.log_y {
+            // the data's aspect at the full box width
+            let xs = scale(ax, 0, &setup.what)?;
+            let ys = scale(ax, 1, &setup.what)?;
+            box_w * (ys.hi - ys.lo) / (xs.hi - xs.lo)
+        } else {
+            box_w * ax.aspect.unwrap_or(ASPECT)
+        };
+        let needed = h - (y1 - y0) + want;
+        if (needed - h).abs() < 0.05 {
+            return Ok(needed);
+        }
+        h = needed.max(4.0 * setup.sizes.font);
+    }
+    Ok(h)
+}
+
+/// Stroke of a style on the page.
+fn stroke(style: &Style, dash: Dash, color: bool) -> Stroke {
+    let (d, round) = dash.array(style.width);
+    Stroke {
+        color: style.color.rgb(color),
+        width: style.width,
+        dash: d,
+        round,
+    }
+}
+
+/// Draws `ax` into `cell`; `panel` indexes its shapes. Returns false when a
+/// `Best` legend found no free room inside (draw again with it outside).
+pub(crate) fn draw(
+    d: &mut Drawing,
+    room: &mut Room,
+    ax: &Axes,
+    cell: [f64; 4],
+    setup: &Setup,
+    panel: usize,
+    next_panel: &mut usize,
+) -> Result<bool, PlotError> {
+    for (i, c) in ax.curves.iter().enumerate() {
+        if let Some(s) = &c.stable {
+            if s.len() != c.points.len() {
+                return Err(PlotError::InvalidFigure(format!(
+                    "{}, curve {i} ({:?}): {} stability flags for {} points",
+                    setup.what,
+                    c.label,
+                    s.len(),
+                    c.points.len()
+                )));
             }
         }
     }
-    let xt = xs.ticks(rect[2] - rect[0]);
-    let yt = ys.ticks(rect[3] - rect[1]);
-    Ok(Placed {
-        frame: Frame { rect, x: xs, y: ys },
-        y_tick_width: max_width(&yt, tick_em).max(y_tick_width),
-        xt,
-        yt,
-        title,
-        x_label,
-        y_label,
-        tick_em,
-        tick_height,
-    })
+    let s = setup.sizes;
+    let p = place(ax, cell, setup)?;
+    let f = p.frame;
+    let [x0, y0, x1, y1] = f.rect;
+
+    // Bands, behind everything.
+    for b in &ax.bands {
+        let (a, c) = (b.from.min(b.to), b.from.max(b.to));
+        let fill = crate::model::Color::Grey(b.grey).rgb(s.color);
+        let poly = match b.orientation {
+            Orientation::Horizontal => {
+                let (ya, yc) = (f.px([f.x.lo, a])[1], f.px([f.x.lo, c])[1]);
+                let (ya, yc) = (ya.clamp(y0, y1), yc.clamp(y0, y1));
+                vec![[x0, yc], [x1, yc], [x1, ya], [x0, ya]]
+            }
+            Orientation::Vertical => {
+                let (xa, xc) = (f.px([a, f.y.lo])[0], f.px([c, f.y.lo])[0]);
+                let (xa, xc) = (xa.clamp(x0, x1), xc.clamp(x0, x1));
+                vec![[xa, y0], [xc, y0], [xc, y1], [xa, y1]]
+            }
+        };
+        if poly.iter().all(|q| q[0].is_finite() && q[1].is_finite()) {
+            d.shape(Geom::Polygon(poly), None, Some(fill), Role::Fill);
+        }
+    }
+
+    // The frame and ticks are obstacles for texts inside the box.
+    room.rect([x0 - 0.5, y0 - 0.5, x1 + 0.5, y0 + MAJOR_TICK + 0.3]);
+    room.rect([x0 - 0.5, y1 - MAJOR_TICK - 0.3, x1 + 0.5, y1 + 0.5]);
+    room.rect([x0 - 0.5, y0 - 0.5, x0 + MAJOR_TICK + 0.3, y1 + 0.5]);
+    room.rect([x1 - MAJOR_TICK - 0.3, y0 - 0.5, x1 + 0.5, y1 + 0.5]);
+
+    // Reference lines.
+    let mut ref_lines = Vec::new();
+    for r in &ax.ref_lines {
+        let style = r
+            .style
+            .clone()
+            .unwrap_or_else(|| Style::line(Dash::Dashed, 0.45, 0.6));
+        let line = match r.orientation {
+            Orientation::Horizontal => {
+                let u = f.y.unit(r.value);
+                if !(0.0..=1.0).contains(&u) {
+                    continue;
+                }
+                let y = y1 - u * (y1 - y0);
+                vec![[x0, y], [x1, y]]
+            }
+            Orientation::Vertical => {
+                let u = f.x.unit(r.value);
+                if !(0.0..=1.0).contains(&u) {
+                    continue;
+                }
+                let x = x0 + u * (x1 - x0);
+                vec![[x, y1], [x, y0]]
+            }
+        };
+        room.polyline(&line, style.width / 2.0);
+        d.line(
+            line.clone(),
+            stroke(&style, style.dash, s.color),
+            Role::Reference { panel },
+        );
+        ref_lines.push((r, line, style));
+    }
+
+    // Curves, then their markers.
+    let mut auto = 0;
+    let mut styles = Vec::new();
+    for (ci, c) in ax.curves.iter().enumerate() {
+        let style = resolve(c, &mut auto);
+        let page: Vec<[f64; 2]> = c.points.iter().map(|&q| f.px(q)).collect();
+        if style.width > 0.0 {
+            // runs of one kind; a segment is unstable when both ends are
+            let mut runs: Vec<(bool, Vec<[f64; 2]>)> = Vec::new();
+            for i in 0..page.len().saturating_sub(1) {
+                let unstable = c.stable.as_ref().is_some_and(|st| !st[i] && !st[i + 1]);
+                match runs.last_mut() {
+                    Some((u, pts)) if *u == unstable => pts.push(page[i + 1]),
+                    _ => runs.push((unstable, vec![page[i], page[i + 1]])),
+                }
+            }
+            for (unstable, pts) in runs {
+                let dash = if unstable {
+                    style.dash.unstable_counterpart()
+                } else {
+                    style.dash
+                };
+                for piece in clip_polyline(&pts, f.rect) {
+                    room.polyline(&piece.points, style.width / 2.0);
+                    d.line(
+                        piece.points,
+                        stroke(&style, dash, s.color),
+                        Role::Data { panel, curve: ci },
+                    );
+                }
+            }
+        }
+        styles.push((page, style));
+    }
+    for (ci, (page, style)) in styles.iter().enumerate() {
+        if let Some(m) = &style.marker {
+            let visible: Vec<[f64; 2]> = page
+                .iter()
+                .map(|&q| {
+                    if crate::clip::inside(q, f.rect) {
+                        q
+                    } else {
+                        [f64::NAN; 2]
+                    }
+                })
+                .collect();
+            for i in marker::marked_points(&visible, m.every_pt.max(0.0)) {
+                let q = visible[i];
+                marker::draw(
+                    d,
+                    m,
+                    q,
+                    style.color.rgb(s.color),
+                    Role::Marker { panel, curve: ci },
+                );
+                room.segment(q, q, marker::radius(m));
+            }
+        }
+    }
+
+    // Annotation dots.
+    let mut notes = Vec::new();
+    for a in &ax.annotations {
+        let q = f.px(a.at);
+        if !crate::clip::inside(q, f.rect) {
+            continue;
+        }
+        let color = a.color.rgb(s.color);
+        let r = if let Some(m) = &a.marker {
+            marker::draw(
+                d,
+                m,
+                q,
+                color,
+                Role::Marker {
+                    panel,
+                    curve: usize::MAX,
+                },
+            );
+            room.segment(q, q, marker::radius(m));
+            marker::radius(m)
+        } else {
+            0.0
+        };
+        notes.push((a, q, color, r));
+    }
+
+    // Frame and ticks (drawn now; the room already holds them).
+    draw_frame(d, &p, &s, panel);
+
+    // Texts on the data, each where it covers nothing.
+    let inner = [
+        x0 + MAJOR_TICK + CLEARANCE,
+        y0 + MAJOR_TICK + CLEARANCE,
+        x1 - MAJOR_TICK - CLEARANCE,
+        y1 - MAJOR_TICK - CLEARANCE,
+    ];
+    let mut placed: Vec<[f64; 4]> = Vec::new();
+    for (r, line, style) in &ref_lines {
+        if r.label.trim().is_empty() {
+            continue;
+        }
+        let l = Layout::new(&r.label, s.small);
+        // the label darker than its (light) line, for print
+        let c = style.color.rgb(s.color);
+        let color = c.map(|v| (f64::from(v) * 0.55) as u8);
+        label_ref_line(
+            d,
+            room,
+            &mut placed,
+            inner,
+            r.orientation,
+            line,
+            l,
+            color,
+            panel,
+        )?;
+    }
+    for (a, q, color, r) in &notes {
+        if a.text.trim().is_empty() {
+            continue;
+        }
+        let l = Layout::new(&a.text, s.small);
+        let pref = a.offset_pt.map(|v| if v.is_finite() { v } else { 0.0 });
+        if a.auto_place {
+            place_label(
+                d,
+                room,
+                &mut placed,
+                inner,
+                l,
+                *q,
+                [pref[0], -pref[1]],
+                *r,
+                *color,
+                panel,
+            );
+        } else {
+            let (h, v) = anchor_for([pref[0], pref[1]]);
+            let at = [q[0] + pref[0], q[1] - pref[1]];
+            let [dx, dy] = l.origin_offset(h, v);
+            let g = d.text(
+                l,
+                [at[0] + dx, at[1] + dy],
+                false,
+                *color,
+                TextKind::Label,
+                Some(panel),
+                &a.text,
+            );
+            let b = d.boxes[g].rect;
+            room.rect(grow(b, CLEARANCE));
+            placed.push(b);
+        }
+    }
+
+    // The legend.
+    let list = entries(ax, s.small);
+    let mut fitted = true;
+    if !list.is_empty() && ax.legend != LegendPosition::None {
+        if setup.legend_outside {
+            let g = Geometry::fitting(&list, s.small, cell[2] - cell[0] - 1.0, 4);
+            let at = [
+                x0.min(cell[2] - 0.5 - g.size[0]).max(cell[0] + 0.5),
+                p.legend_top,
+            ];
+            legend::draw(d, &g, &list, at, s.color, Some(panel));
+        } else {
+            let g = Geometry::new(&list, s.small, 1);
+            let corner = match ax.legend {
+                LegendPosition::UpperLeft => Some(0),
+                LegendPosition::UpperRight => Some(1),
+                LegendPosition::LowerLeft => Some(2),
+                LegendPosition::LowerRight => Some(3),
+                _ => None,
+            };
+            match legend_spot(room, inner, g.size, corner) {
+                Some(at) => {
+                    let grp = legend::draw(d, &g, &list, at, s.color, Some(panel));
+                    room.rect(grow(d.boxes[grp].rect, CLEARANCE));
+                }
+                None => fitted = ax.legend == LegendPosition::Outside,
+            }
+            if ax.legend == LegendPosition::Outside {
+                fitted = false;
+            }
+        }
+    }
+
+    // The inset, where it covers nothing.
+    if let Some(inset) = &ax.inset {
+        let [a, b, c, e] = inset.rect;
+        if !([a, b, c, e].iter().all(|v| v.is_finite()) && c > a && e > b) {
+            return Err(PlotError::InvalidFigure(format!(
+                "{}: inset rectangle {:?} is not [x0, y0, x1, y1] with x0 < x1, y0 < y1",
+                setup.what, inset.rect
+            )));
+        }
+        let (w, h) = (x1 - x0, y1 - y0);
+        let pref = [x0 + a * w, y1 - e * h, x0 + c * w, y1 - b * h];
+        let size = [pref[2] - pref[0], pref[3] - pref[1]];
+        let spot = spot_near(room, inner, size, [pref[0], pref[1]]).unwrap_or([pref[0], pref[1]]);
+        let r = [spot[0], spot[1], spot[0] + size[0], spot[1] + size[1]];
+        let id = *next_panel;
+        *next_panel += 1;
+        let grp = d.open_box(
+            r,
+            TextKind::Inset,
+            &format!("inset of {}", setup.what),
+            Some(panel),
+        );
+        d.inset_of.push((grp, id));
+        d.shape(
+            Geom::Polygon(vec![[r[0], r[1]], [r[2], r[1]], [r[2], r[3]], [r[0], r[3]]]),
+            None,
+            Some([255; 3]),
+            Role::Fill,
+        );
+        let sub = Setup {
+            sizes: Sizes {
+                font: s.small,
+                small: s.small,
+                color: s.color,
+            },
+            panel_label: None,
+            legend_outside: false,
+            what: format!("{} inset", setup.what),
+        };
+        let mut inner_axes = (*inset.axes).clone();
+        inner_axes.inset = None;
+        let mut inner_room = Room::new(d.width, d.height);
+        draw(d, &mut inner_room, &inner_axes, r, &sub, id, next_panel)?;
+        room.rect(grow(r, CLEARANCE));
+    }
+    Ok(fitted)
+}
+
+/// Anchor of a text put on the side `dir` (x right, y up) of a point.
+fn anchor_for(dir: [f64; 2]) -> (HAlign, VAlign) {
+    let h = if dir[0] > 1e-9 {
+        HAlign::Left
+    } else if dir[0] < -1e-9 {
+        HAlign::Right
+    } else {
+        HAlign::Center
+    };
+    let v = if dir[1] >= -1e-9 {
+        VAlign::Bottom
+    } else {
+        VAlign::Top
+    };
+    (h, v)
+}
+
+/// The free spot (top left corner) for a box of `size` inside `region`
+/// nearest the corner `corner` (0 UL, 1 UR, 2 LL, 3 LR), or any corner.
+fn legend_spot(
+    room: &mut Room,
+    region: [f64; 4],
+    size: [f64; 2],
+    corner: Option<usize>,
+) -> Option<[f64; 2]> {
+    let [w, h] = size;
+    let c = CLEARANCE;
+    let (xa, xb) = (region[0] + c, region[2] - c - w);
+    let (ya, yb) = (region[1] + c, region[3] - c - h);
+    if xb < xa || yb < ya {
+        return None;
+    }
+    let corners = [[xa, ya], [xb, ya], [xa, yb], [xb, yb]];
+    // preference: upper right, upper left, lower right, lower left
+    let order = [1usize, 0, 3, 2];
+    let mut best: Option<(f64, [f64; 2])> = None;
+    let step = 1.0;
+    let nx = ((xb - xa) / step).floor() as usize;
+    let ny = ((yb - ya) / step).floor() as usize;
+    for j in 0..=ny {
+        for i in 0..=nx {
+            let x = (xa + i as f64 * step).min(xb);
+            let y = (ya + j as f64 * step).min(yb);
+            let score = match corner {
+                Some(k) => (x - corners[k][0]).hypot(y - corners[k][1]),
+                None => order
+                    .iter()
+                    .enumerate()
+                    .map(|(rank, &k)| {
+                        (x - corners[k][0]).hypot(y - corners[k][1]) + 4.0 * rank as f64
+                    })
+                    .fold(f64::INFINITY, f64::min),
+            };
+            if best.as_ref().is_some_and(|b| score >= b.0) {
+                continue;
+            }
+            if room.free([x - c, y - c, x + w + c, y + h + c]) {
+                best = Some((score, [x, y]));
+            }
+        }
+        // rows of x only: nothing nearer a corner below a row already beaten
+    }
+    best.map(|b| b.1)
+}
+
+/// The free spot for a box of `size` inside `region` nearest `pref` (its top left).
+fn spot_near(
+    room: &mut Room,
+    region: [f64; 4],
+    size: [f64; 2],
+    pref: [f64; 2],
+) -> Option<[f64; 2]> {
+    let [w, h] = size;
+    let (xa, xb) = (region[0], region[2] - w);
+    let (ya, yb) = (region[1], region[3] - h);
+    if xb < xa || yb < ya {
+        return None;
+    }
+    let mut best: Option<(f64, [f64; 2])> = None;
+    let nx = (xb - xa).floor() as usize;
+    let ny = (yb - ya).floor() as usize;
+    for j in 0..=ny {
+        for i in 0..=nx {
+            let x = (xa + i as f64).min(xb);
+            let y = (ya + j as f64).min(yb);
+            let score = (x - pref[0]).hypot(y - pref[1]);
+            if best.as_ref().is_some_and(|b| score >= b.0) {
+                continue;
+            }
+            if room.free([x, y, x + w, y + h]) {
+                best = Some((score, [x, y]));
+            }
+        }
+    }
+    best.map(|b| b.1)
+}
+
+/// Whether a segment crosses any of the boxes.
+fn crosses(a: [f64; 2], b: [f64; 2], boxes: &[[f64; 4]]) -> bool {
+    boxes
+        .iter()
+        .any(|r| crate::check::segment_hits(a, b, grow(*r, CLEARANCE)))
+}
+
+/// Places a label for the point `q` (marker radius `r`): the free spot
+/// nearest the point, toward `pref` (x right, y down) on ties; a leader line
+/// when it lands more than a few points away.
+#[allow(clippy::too_many_arguments)]
+fn place_label(
+    d: &mut Drawing,
+    room: &mut Room,
+    placed: &mut Vec<[f64; 4]>,
+    region: [f64; 4],
+    l: Layout,
+    q: [f64; 2],
+    pref: [f64; 2],
+    r: f64,
+    color: Rgb,
+    panel: usize,
+) {
+    let (w, h) = (l.ink_width(), l.height());
+    let c = CLEARANCE;
+    let plen = pref[0].hypot(pref[1]);
+    let dir = if plen > 0.0 {
+        [pref[0] / plen, pref[1] / plen]
+    } else {
+        [0.7, -0.7]
+    };
+    let mut best: Option<(f64, [f64; 4], bool)> = None;
+    // near the point first, then anywhere in the panel
+    for reach in [60.0, f64::INFINITY] {
+        let (xa, xb) = (
+            (q[0] - reach).max(region[0]),
+            (q[0] + reach).min(region[2] - w),
+        );
+        let (ya, yb) = (
+            (q[1] - reach).max(region[1]),
+            (q[1] + reach).min(region[3] - h),
+        );
+        if !(xb >= xa && yb >= ya) {
+            continue;
+        }
+        let nx = (xb - xa).floor() as usize;
+        let ny = (yb - ya).floor() as usize;
+        for j in 0..=ny {
+            for i in 0..=nx {
+                let x = (xa + i as f64).min(xb);
+                let y = (ya + j as f64).min(yb);
+                let b = [x, y, x + w, y + h];
+                let dist = room::distance(q, b);
+                let centre = [(b[0] + b[2]) / 2.0 - q[0], (b[1] + b[3]) / 2.0 - q[1]];
+                let cl = centre[0].hypot(centre[1]).max(1e-9);
+                let align = 1.0 - (centre[0] * dir[0] + centre[1] * dir[1]) / cl;
+                let score = dist + 2.0 * align;
+                if best.as_ref().is_some_and(|bb| score >= bb.0) {
+                    continue;
+                }
+                if !room.free(grow(b, c)) {
+                    continue;
+                }
+                let leader = dist > r + 4.0;
+                if leader {
+                    let end = room::nearest(q, b);
+                    if crosses(q, end, placed) {
+                        continue;
+                    }
+                }
+                best = Some((score, b, leader));
+            }
+        }
+        if best.is_some() {
+            break;
+        }
+    }
+    let (b, leader) = match best {
+        Some((_, b, leader)) => (b, leader),
+        // no free room within reach: beside the point, as asked
+        None => {
+            let at = [q[0] + dir[0] * (r + 2.0), q[1] + dir[1] * (r + 2.0)];
+            let (hh, vv) = anchor_for([dir[0], -dir[1]]);
+            let [dx, dy] = l.origin_offset(hh, vv);
+            let b = l.ink_box([at[0] + dx, at[1] + dy]);
+            (b, false)
+        }
+    };
+    let origin = [b[0] + l.overhang[0], b[1] + l.ascent];
+    let text = l.runs.iter().map(|r| r.text.as_str()).collect::<String>();
+    let g = d.text(l, origin, false, color, TextKind::Label, Some(panel), &text);
+    if leader {
+        let end = room::nearest(q, b);
+        let len = (end[0] - q[0]).hypot(end[1] - q[1]);
+        if len > r + 1.0 {
+            let u = [(end[0] - q[0]) / len, (end[1] - q[1]) / len];
+            let start = [q[0] + u[0] * (r + 0.3), q[1] + u[1] * (r + 0.3)];
+            let stop = [end[0] - u[0] * 0.8, end[1] - u[1] * 0.8];
+            let s = Stroke {
+                color: [90; 3],
+                width: 0.5,
+                dash: None,
+                round: true,
+            };
+            room.segment(start, stop, 0.25);
+            d.line(vec![start, stop], s, Role::Leader { group: g });
+        }
+    }
+    room.rect(grow(d.boxes[g].rect, c));
+    placed.push(d.boxes[g].rect);
+}
+
+/// Places a reference line's label beside the line (right end / top first),
+/// or, without room there, as a label with a leader to the line.
+#[allow(clippy::too_many_arguments)]
+fn label_ref_line(
+    d: &mut Drawing,
+    room: &mut Room,
+    placed: &mut Vec<[f64; 4]>,
+    region: [f64; 4],
+    o: Orientation,
+    line: &[[f64; 2]],
+    l: Layout,
+    color: Rgb,
+    panel: usize,
+) -> Result<(), PlotError> {
+    let (w, h) = (l.ink_width(), l.height());
+    let c = CLEARANCE;
+    let gap = 1.2;
+    let mut spot: Option<[f64; 4]> = None;
+    match o {
+        Orientation::Horizontal => {
+            let y = line[0][1];
+            'search: for (k, top) in [y - gap - h, y + gap].into_iter().enumerate() {
+                let _ = k;
+                if top < region[1] || top + h > region[3] {
+                    continue;
+                }
+                let mut x = region[2] - w;
+                while x >= region[0] {
+                    let b = [x, top, x + w, top + h];
+                    if room.free(grow(b, c)) {
+                        spot = Some(b);
+                        break 'search;
+                    }
+                    x -= 1.0;
+                }
+            }
+        }
+        Orientation::Vertical => {
+            let x = line[0][0];
+            'search: for left in [x + gap, x - gap - w] {
+                if left < region[0] || left + w > region[2] {
+                    continue;
+                }
+                let mut y = region[1];
+                while y + h <= region[3] {
+                    let b = [left, y, left + w, y + h];
+                    if room.free(grow(b, c)) {
+                        spot = Some(b);
+                        break 'search;
+                    }
+                    y += 1.0;
+                }
+            }
+        }
+    }
+    match spot {
+        Some(b) => {
+            let origin = [b[0] + l.overhang[0], b[1] + l.ascent];
+            let text = l.runs.iter().map(|r| r.text.as_str()).collect::<String>();
+            let g = d.text(l, origin, false, color, TextKind::Label, Some(panel), &text);
+            room.rect(grow(d.boxes[g].rect, c));
+            placed.push(d.boxes[g].rect);
+        }
+        None => {
+            // a leader to the line's far end (right / top)
+            let q = match o {
+                Orientation::Horizontal => [region[2] - 4.0, line[0][1]],
+                Orientation::Vertical => [line[0][0], region[1] + 4.0],
+            };
+            place_label(
+                d,
+                room,
+                placed,
+                region,
+                l,
+                q,
+                [-1.0, -1.0],
+                0.0,
+                color,
+                panel,
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Indices of the labels to keep so that neighbours do not overlap: every
@@ -504,16 +1150,19 @@ fn thin(pos: &[f64], size: &[f64], gap: f64) -> usize {
     pos.len().max(1)
 }
 
-/// Frame, inward ticks on all four sides, tick labels, axis labels, title.
-fn draw_frame<DB: DrawingBackend>(cv: &Canvas<DB>, p: &Placed, em: f64) -> Result<(), PlotError> {
+/// Frame, inward ticks on all four sides, tick labels, axis labels, panel label.
+fn draw_frame(d: &mut Drawing, p: &Placed, s: &Sizes, panel: usize) {
     let f = &p.frame;
     let [x0, y0, x1, y1] = f.rect;
-    let major = 0.42 * em;
-    let minor = 0.24 * em;
-    let tw = 0.85 * FRAME_WIDTH;
-    let within = |v: f64, a: f64, b: f64| v >= a - 0.5 && v <= b + 0.5;
+    let within = |v: f64, a: f64, b: f64| v >= a - 0.01 && v <= b + 0.01;
+    let tick = Stroke {
+        color: BLACK,
+        width: TICK_WIDTH,
+        dash: None,
+        round: false,
+    };
+    let role = Role::Tick { panel };
 
-    // X ticks.
     let mut xpos = Vec::new();
     let mut xlab = Vec::new();
     for t in &p.xt.major {
@@ -521,32 +1170,35 @@ fn draw_frame<DB: DrawingBackend>(cv: &Canvas<DB>, p: &Placed, em: f64) -> Resul
         if !within(x, x0, x1) {
             continue;
         }
-        cv.polyline(&[[x, y1], [x, y1 - major]], BLACK, tw)?;
-        cv.polyline(&[[x, y0], [x, y0 + major]], BLACK, tw)?;
+        d.line(vec![[x, y1], [x, y1 - MAJOR_TICK]], tick.clone(), role);
+        d.line(vec![[x, y0], [x, y0 + MAJOR_TICK]], tick.clone(), role);
         xpos.push(x);
-        xlab.push(Layout::new(&t.label, p.tick_em));
+        xlab.push(Layout::new(&t.label, s.small));
     }
     for &v in &p.xt.minor {
         let x = x0 + f.x.unit(v) * (x1 - x0);
         if within(x, x0, x1) {
-            cv.polyline(&[[x, y1], [x, y1 - minor]], BLACK, tw)?;
-            cv.polyline(&[[x, y0], [x, y0 + minor]], BLACK, tw)?;
+            d.line(vec![[x, y1], [x, y1 - MINOR_TICK]], tick.clone(), role);
+            d.line(vec![[x, y0], [x, y0 + MINOR_TICK]], tick.clone(), role);
         }
     }
-    let widths: Vec<f64> = xlab.iter().map(|l| l.width).collect();
-    let every = thin(&xpos, &widths, 0.6 * em);
+    let widths: Vec<f64> = xlab.iter().map(|l| l.ink_width()).collect();
+    let every = thin(&xpos, &widths, 0.5 * s.small);
     for i in (0..xpos.len()).step_by(every) {
-        cv.text(
-            &xlab[i],
-            [xpos[i], y1 + 0.45 * em],
-            HAlign::Center,
-            VAlign::Top,
+        let l = xlab[i].clone();
+        let [dx, dy] = l.origin_offset(HAlign::Center, VAlign::Top);
+        let what = p.xt.major.get(i).map_or(String::new(), |t| t.label.clone());
+        d.text(
+            l,
+            [xpos[i] + dx, y1 + 0.3 * s.font + dy],
             false,
             BLACK,
-        )?;
+            TextKind::Tick,
+            Some(panel),
+            &what,
+        );
     }
 
-    // Y ticks.
     let mut ypos = Vec::new();
     let mut ylab = Vec::new();
     for t in &p.yt.major {
@@ -554,189 +1206,89 @@ fn draw_frame<DB: DrawingBackend>(cv: &Canvas<DB>, p: &Placed, em: f64) -> Resul
         if !within(y, y0, y1) {
             continue;
         }
-        cv.polyline(&[[x0, y], [x0 + major, y]], BLACK, tw)?;
-        cv.polyline(&[[x1, y], [x1 - major, y]], BLACK, tw)?;
+        d.line(vec![[x0, y], [x0 + MAJOR_TICK, y]], tick.clone(), role);
+        d.line(vec![[x1, y], [x1 - MAJOR_TICK, y]], tick.clone(), role);
         ypos.push(y);
-        ylab.push(Layout::new(&t.label, p.tick_em));
+        ylab.push(Layout::new(&t.label, s.small));
     }
     for &v in &p.yt.minor {
         let y = y1 - f.y.unit(v) * (y1 - y0);
         if within(y, y0, y1) {
-            cv.polyline(&[[x0, y], [x0 + minor, y]], BLACK, tw)?;
-            cv.polyline(&[[x1, y], [x1 - minor, y]], BLACK, tw)?;
+            d.line(vec![[x0, y], [x0 + MINOR_TICK, y]], tick.clone(), role);
+            d.line(vec![[x1, y], [x1 - MINOR_TICK, y]], tick.clone(), role);
         }
     }
     let heights: Vec<f64> = ylab.iter().map(|l| l.height()).collect();
-    let every = thin(&ypos, &heights, 0.15 * em);
+    let every = thin(&ypos, &heights, 0.25 * s.small);
     for i in (0..ypos.len()).step_by(every) {
-        cv.text(
-            &ylab[i],
-            [x0 - 0.4 * em, ypos[i]],
-            HAlign::Right,
-            VAlign::Middle,
+        let l = ylab[i].clone();
+        let [dx, dy] = l.origin_offset(HAlign::Right, VAlign::Middle);
+        d.text(
+            l,
+            [x0 - 0.3 * s.font + dx, ypos[i] + dy],
             false,
             BLACK,
-        )?;
+            TextKind::Tick,
+            Some(panel),
+            "",
+        );
     }
 
-    cv.rect(f.rect, None, Some((BLACK, FRAME_WIDTH)))?;
+    d.items.push(Item::Shape(crate::draw::Shape {
+        geom: Geom::Polygon(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]),
+        stroke: Some(Stroke {
+            color: BLACK,
+            width: FRAME_WIDTH,
+            dash: None,
+            round: false,
+        }),
+        fill: None,
+        role: Role::Frame { panel },
+    }));
 
-    // Axis labels and title.
-    let xc = (x0 + x1) / 2.0;
-    let yc = (y0 + y1) / 2.0;
-    let xl_y = y1 + 0.45 * em + p.tick_height + 0.35 * em;
-    cv.text(
-        &p.x_label,
-        [xc, xl_y],
-        HAlign::Center,
-        VAlign::Top,
-        false,
-        BLACK,
-    )?;
-    let yl_x = x0 - 0.4 * em - p.y_tick_width - 0.4 * em - p.y_label.height();
-    cv.text(
-        &p.y_label,
-        [yl_x, yc],
-        HAlign::Center,
-        VAlign::Top,
-        true,
-        BLACK,
-    )?;
-    cv.text(
-        &p.title,
-        [xc, y0 - 0.45 * em],
-        HAlign::Center,
-        VAlign::Bottom,
-        false,
-        BLACK,
-    )?;
-    Ok(())
-}
-
-/// A drawn reference line (screen polyline) and its label's box.
-type DrawnRefLine = (Vec<[f64; 2]>, [f64; 4]);
-
-/// A dashed line across the box and its label; returns the line and the
-/// label's box (screen), or `None` if the line is outside the range.
-fn draw_ref_line<DB: DrawingBackend>(
-    cv: &Canvas<DB>,
-    f: &Frame,
-    r: &crate::model::RefLine,
-    em: f64,
-) -> Result<Option<DrawnRefLine>, PlotError> {
-    let style = r
-        .style
-        .clone()
-        .unwrap_or_else(|| Style::line(Dash::Dashed, 0.35, 1.1));
-    let [x0, y0, x1, y1] = f.rect;
-    let color = style.color.rgb();
-    let label = Layout::new(&r.label, em);
-    match r.orientation {
-        Orientation::Horizontal => {
-            let u = f.y.unit(r.value);
-            if !(0.0..=1.0).contains(&u) {
-                return Ok(None);
-            }
-            let y = y1 - u * (y1 - y0);
-            stroke::dashed(
-                cv,
-                &[[x0, y], [x1, y]],
-                style.dash,
-                color,
-                style.width,
-                f.rect,
-            )?;
-            // Above the line, at its right end; below it if there is no room.
-            let (ty, v) = if y - y0 > label.height() + 0.5 * em {
-                (y - 0.25 * em, VAlign::Bottom)
-            } else {
-                (y + 0.25 * em, VAlign::Top)
-            };
-            let at = [x1 - 0.8 * em, ty];
-            cv.text(&label, at, HAlign::Right, v, false, color)?;
-            Ok(Some((
-                vec![[x0, y], [x1, y]],
-                label.bbox(at, HAlign::Right, v),
-            )))
-        }
-        Orientation::Vertical => {
-            let u = f.x.unit(r.value);
-            if !(0.0..=1.0).contains(&u) {
-                return Ok(None);
-            }
-            let x = x0 + u * (x1 - x0);
-            stroke::dashed(
-                cv,
-                &[[x, y1], [x, y0]],
-                style.dash,
-                color,
-                style.width,
-                f.rect,
-            )?;
-            // Beside the line, clear of the frame's top edge and ticks.
-            let (tx, h) = if x1 - x > label.width + 1.2 * em {
-                (x + 0.4 * em, HAlign::Left)
-            } else {
-                (x - 0.4 * em, HAlign::Right)
-            };
-            let at = [tx, y0 + 0.8 * em];
-            cv.text(&label, at, h, VAlign::Top, false, color)?;
-            Ok(Some((
-                vec![[x, y1], [x, y0]],
-                label.bbox(at, h, VAlign::Top),
-            )))
-        }
+    // Axis labels.
+    if !p.x_label.is_empty() {
+        let l = p.x_label.clone();
+        let [dx, dy] = l.origin_offset(HAlign::Center, VAlign::Top);
+        let y = y1 + 0.3 * s.font + p.tick_height + 0.3 * s.font;
+        d.text(
+            l,
+            [(x0 + x1) / 2.0 + dx, y + dy],
+            false,
+            BLACK,
+            TextKind::AxisLabel,
+            Some(panel),
+            "x label",
+        );
     }
-}
-
-/// Draws a curve (line with stability dashes, then markers) and returns its
-/// visible screen polyline for legend placement.
-fn draw_curve<DB: DrawingBackend>(
-    cv: &Canvas<DB>,
-    f: &Frame,
-    c: &Curve,
-    style: &Style,
-) -> Result<Vec<[f64; 2]>, PlotError> {
-    let screen: Vec<[f64; 2]> = c.points.iter().map(|&p| f.px(p)).collect();
-    let color = style.color.rgb();
-    if style.width > 0.0 {
-        match &c.stable {
-            Some(stable) if stable.iter().any(|s| !s) => {
-                // Runs of segments of one kind; a segment is unstable when
-                // both of its end points are.
-                let mut runs: Vec<(bool, Vec<[f64; 2]>)> = Vec::new();
-                for i in 0..screen.len().saturating_sub(1) {
-                    let unstable = !stable[i] && !stable[i + 1];
-                    match runs.last_mut() {
-                        Some((u, pts)) if *u == unstable => pts.push(screen[i + 1]),
-                        _ => runs.push((unstable, vec![screen[i], screen[i + 1]])),
-                    }
-                }
-                for (unstable, pts) in runs {
-                    let dash = if unstable {
-                        style.dash.unstable_counterpart()
-                    } else {
-                        style.dash
-                    };
-                    stroke::dashed(cv, &pts, dash, color, style.width, f.rect)?;
-                }
-            }
-            _ => stroke::dashed(cv, &screen, style.dash, color, style.width, f.rect)?,
-        }
+    if !p.y_label.is_empty() {
+        let l = p.y_label.clone();
+        // rotated: its ink top faces left; the ink's right edge sits before the tick labels
+        let right = x0 - 0.3 * s.font - p.y_tick_width - 0.35 * s.font;
+        let ox = right - l.descent;
+        let oy = (y0 + y1) / 2.0 + l.width / 2.0;
+        d.text(
+            l,
+            [ox, oy],
+            true,
+            BLACK,
+            TextKind::AxisLabel,
+            Some(panel),
+            "y label",
+        );
     }
-    if let Some(m) = &style.marker {
-        let visible: Vec<[f64; 2]> = screen
-            .iter()
-            .map(|&p| if inside(p, f.rect) { p } else { [f64::NAN; 2] })
-            .collect();
-        for i in marker::marked_points(&visible, m.every_px.max(0.0)) {
-            marker::draw(cv, m, visible[i], color)?;
-        }
+    if let Some(l) = &p.panel_label {
+        let origin = [p.cell[0] + 0.5 + l.overhang[0], p.cell[1] + 0.5 + l.ascent];
+        d.text(
+            l.clone(),
+            origin,
+            false,
+            BLACK,
+            TextKind::PanelLabel,
+            Some(panel),
+            "panel label",
+        );
     }
-    Ok(screen
-        .into_iter()
-        .map(|p| if inside(p, f.rect) { p } else { [f64::NAN; 2] })
-        .collect())
 }
 
 #[cfg(test)]
@@ -749,41 +1301,6 @@ mod tests {
         assert_eq!(thin(&pos, &[4.0; 5], 1.0), 1);
         assert_eq!(thin(&pos, &[12.0; 5], 1.0), 2);
         assert_eq!(thin(&[], &[], 1.0), 1);
-    }
-
-    #[test]
-    fn fitted_height_gives_a_box_with_the_data_aspect() {
-        let shape = crate::Shape {
-            j: 1.0,
-            drop: vec![[0.0, 0.2], [0.3, 0.0]],
-            wet: vec![[0.0, -0.05], [0.3, 0.0]],
-            dry: vec![[0.3, 0.0], [1.0, 0.0]],
-            ..crate::Shape::default()
-        };
-        let mut ax = crate::shape_axes(&[shape], false);
-        ax.title = "(a)".into();
-        let em = 16.0;
-        let h = fitted_height(&ax, 800.0, 400.0, em, "t").unwrap().unwrap();
-        let xs = scale(&ax, 0, "t").unwrap();
-        let ys = scale(&ax, 1, "t").unwrap();
-        let p = place(&ax, [0.0, 0.0, 800.0, h], em, xs, ys, "t").unwrap();
-        let [x0, y0, x1, y1] = p.frame.rect;
-        let px_per_x = (x1 - x0) / (p.frame.x.hi - p.frame.x.lo);
-        let px_per_y = (y1 - y0) / (p.frame.y.hi - p.frame.y.lo);
-        assert!(
-            (px_per_x / px_per_y - 1.0).abs() < 1e-9,
-            "{px_per_x} {px_per_y}"
-        );
-        // The box fills the cell's width (less margins): nothing was shrunk.
-        assert!(x1 - x0 > 800.0 - 8.0 * em, "{x0} {x1}");
-        // Any cell size keeps the aspect, by shrinking the box or widening a range.
-        for (w, h) in [(800.0, 800.0), (900.0, 200.0)] {
-            let p = place(&ax, [0.0, 0.0, w, h], em, xs, ys, "t").unwrap();
-            let [x0, y0, x1, y1] = p.frame.rect;
-            let ax_ = (x1 - x0) / (p.frame.x.hi - p.frame.x.lo);
-            let ay_ = (y1 - y0) / (p.frame.y.hi - p.frame.y.lo);
-            assert!((ax_ / ay_ - 1.0).abs() < 1e-9);
-        }
     }
 
     #[test]

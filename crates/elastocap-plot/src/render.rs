@@ -1,186 +1,342 @@
-//! Rendering a [`Figure`] to PNG or SVG.
+//! A [`Figure`] laid out at its printed size and written as SVG (physical
+//! size, real text), PDF (vector, fonts embedded) or PNG (at a given DPI).
+//! All three come from one drawing: the SVG is written from it, and usvg's
+//! tree of that SVG is rasterised by resvg or converted by svg2pdf.
 
 use std::path::Path;
 
-use plotters::prelude::{BitMapBackend, IntoDrawingArea, SVGBackend};
+use resvg::tiny_skia;
+use resvg::usvg;
 
-use crate::canvas::{Canvas, Surface};
-use crate::model::Figure;
-use crate::{font, panel, PlotError};
+use crate::draw::Drawing;
+use crate::legend::{self, Entry, Geometry};
+use crate::model::{Figure, LegendPosition};
+use crate::panel::{self, Setup, Sizes};
+use crate::room::Room;
+use crate::text::Layout;
+use crate::{font, svg, PlotError};
 
 /// Output formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Format {
-    /// Portable Network Graphics, 8-bit RGB, anti-aliased.
+    /// Portable Network Graphics at a DPI, anti-aliased, with its physical size.
     Png,
-    /// Scalable Vector Graphics, text as `<text>` elements.
+    /// Scalable Vector Graphics, physical size, text as `<text>` elements.
     Svg,
+    /// PDF, vector, with the fonts embedded (subset).
+    Pdf,
 }
 
 impl Format {
-    /// The format named by a path's extension (`png` or `svg`, any case).
+    /// Every format, in the order `all` lists them.
+    pub const ALL: [Format; 3] = [Format::Png, Format::Svg, Format::Pdf];
+
+    /// The format named `png`, `svg` or `pdf` (any case).
+    pub fn from_name(name: &str) -> Result<Format, PlotError> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "png" => Ok(Format::Png),
+            "svg" => Ok(Format::Svg),
+            "pdf" => Ok(Format::Pdf),
+            other => Err(PlotError::UnknownExtension(other.to_string())),
+        }
+    }
+
+    /// The format named by a path's extension.
     pub fn from_path(path: &Path) -> Result<Format, PlotError> {
         let ext = path
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase())
             .unwrap_or_default();
-        match ext.as_str() {
-            "png" => Ok(Format::Png),
-            "svg" => Ok(Format::Svg),
-            _ => Err(PlotError::UnknownExtension(ext)),
+        Format::from_name(&ext)
+    }
+
+    /// A comma-separated list of formats (`png,svg`, `all`), each once, in order.
+    pub fn list(text: &str) -> Result<Vec<Format>, PlotError> {
+        let mut out = Vec::new();
+        for part in text.split(',') {
+            let part = part.trim();
+            let add: Vec<Format> = match part.to_ascii_lowercase().as_str() {
+                "all" => Format::ALL.to_vec(),
+                // the old name for png and svg
+                "both" => vec![Format::Png, Format::Svg],
+                _ => vec![Format::from_name(part)?],
+            };
+            for f in add {
+                if !out.contains(&f) {
+                    out.push(f);
+                }
+            }
+        }
+        if out.is_empty() {
+            return Err(PlotError::UnknownExtension(String::new()));
+        }
+        Ok(out)
+    }
+
+    /// The file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Png => "png",
+            Format::Svg => "svg",
+            Format::Pdf => "pdf",
         }
     }
 }
 
-/// Largest accepted image side, and area, in pixels.
-const MAX_SIDE: u32 = 16_384;
-const MAX_AREA: u64 = 50_000_000;
-/// SVG coordinates are written this many times finer than the nominal size
-/// (plotters rounds them to integers); the `viewBox` scales them back.
-const SVG_SCALE: u32 = 4;
+/// The default PNG resolution (dots per inch at the printed size).
+pub const DEFAULT_DPI: f64 = 600.0;
+/// Accepted ranges of the figure's width (cm), font size (pt) and PNG DPI.
+pub const WIDTH_CM_RANGE: (f64, f64) = (3.0, 60.0);
+/// Font sizes, points.
+pub const FONT_PT_RANGE: (f64, f64) = (5.0, 24.0);
+/// PNG resolutions, dots per inch.
+pub const DPI_RANGE: (f64, f64) = (50.0, 2400.0);
+/// Largest PNG, pixels.
+const MAX_AREA: f64 = 120e6;
 
-/// Renders `figure` to `path`; the extension (`.png` or `.svg`) picks the format.
-pub fn render(figure: &Figure, path: &Path) -> Result<(), PlotError> {
-    let bytes = match Format::from_path(path)? {
-        Format::Png => render_png(figure)?,
-        Format::Svg => render_svg(figure)?.into_bytes(),
-    };
-    std::fs::write(path, bytes).map_err(|e| PlotError::io(path, e))
-}
+const PT_PER_CM: f64 = 72.0 / 2.54;
 
-fn validate(figure: &Figure) -> Result<(), PlotError> {
-    let [w, h] = figure.size_px;
-    if figure.panels.is_empty() {
+fn validate(fig: &Figure) -> Result<(), PlotError> {
+    if fig.panels.is_empty() {
         return Err(PlotError::EmptyData("the figure has no panels".into()));
     }
-    if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE || u64::from(w) * u64::from(h) > MAX_AREA {
+    let (a, b) = WIDTH_CM_RANGE;
+    if !(fig.width_cm.is_finite() && (a..=b).contains(&fig.width_cm)) {
         return Err(PlotError::InvalidFigure(format!(
-            "size_px {w} x {h}: each side must be 1..={MAX_SIDE}, the area at most {MAX_AREA} pixels"
+            "width_cm {} must be from {a} to {b} cm",
+            fig.width_cm
         )));
     }
-    if figure.rows == 0 || figure.cols == 0 || figure.rows * figure.cols < figure.panels.len() {
+    if let Some(h) = fig.height_cm {
+        if !(h.is_finite() && (a..=b * 2.0).contains(&h)) {
+            return Err(PlotError::InvalidFigure(format!(
+                "height_cm {h} must be from {a} to {} cm",
+                b * 2.0
+            )));
+        }
+    }
+    let (a, b) = FONT_PT_RANGE;
+    if !(fig.font_pt.is_finite() && (a..=b).contains(&fig.font_pt)) {
+        return Err(PlotError::InvalidFigure(format!(
+            "font_pt {} must be from {a} to {b} pt",
+            fig.font_pt
+        )));
+    }
+    if fig.rows == 0 || fig.cols == 0 || fig.rows * fig.cols < fig.panels.len() {
         return Err(PlotError::InvalidFigure(format!(
             "a {} x {} grid cannot hold {} panels",
-            figure.rows,
-            figure.cols,
-            figure.panels.len()
-        )));
-    }
-    if !(figure.font_px.is_finite() && figure.font_px > 0.0) {
-        return Err(PlotError::InvalidFigure(format!(
-            "font_px {} must be positive",
-            figure.font_px
+            fig.rows,
+            fig.cols,
+            fig.panels.len()
         )));
     }
     Ok(())
 }
 
-impl Figure {
-    /// Sets the image height so that panels with
-    /// [`equal_aspect`](crate::Axes::equal_aspect) fill their cells exactly,
-    /// instead of leaving blank bands (all cells share one height: the
-    /// largest any such panel needs). The width is kept; figures without
-    /// equal-aspect panels are left alone.
-    pub fn fit_height(&mut self) -> Result<(), PlotError> {
-        validate(self)?;
-        let cw = f64::from(self.size_px[0]) / self.cols as f64;
-        let ch = f64::from(self.size_px[1]) / self.rows as f64;
-        let mut needed: Option<f64> = None;
-        for (i, ax) in self.panels.iter().enumerate() {
-            if let Some(h) = panel::fitted_height(ax, cw, ch, self.font_px, &format!("panel {i}"))?
-            {
-                needed = Some(needed.map_or(h, |n: f64| n.max(h)));
-            }
+/// The panel label of panel `i`: its own, or "(a)", "(b)", … when the
+/// figure labels panels and has several.
+fn panel_label(fig: &Figure, i: usize) -> Option<String> {
+    match &fig.panels[i].panel_label {
+        Some(l) if l.trim().is_empty() => None,
+        Some(l) => Some(l.clone()),
+        None if fig.panel_labels && fig.panels.len() > 1 => {
+            let letter = (b'a' + (i % 26) as u8) as char;
+            Some(format!("({letter})"))
         }
-        if let Some(h) = needed {
-            let total = (h * self.rows as f64)
-                .ceil()
-                .clamp(1.0, f64::from(MAX_SIDE));
-            self.size_px[1] = total as u32;
-        }
-        Ok(())
+        None => None,
     }
 }
 
-/// Draws every panel into its grid cell.
-fn draw_figure<DB: plotters::prelude::DrawingBackend>(
-    cv: &Canvas<DB>,
-    figure: &Figure,
-) -> Result<(), PlotError> {
-    cv.fill([255; 3])?;
-    let [w, h] = figure.size_px.map(f64::from);
-    let (cw, ch) = (w / figure.cols as f64, h / figure.rows as f64);
-    for (i, ax) in figure.panels.iter().enumerate() {
-        let (r, c) = ((i / figure.cols) as f64, (i % figure.cols) as f64);
-        let cell = [c * cw, r * ch, (c + 1.0) * cw, (r + 1.0) * ch];
-        panel::draw(cv, ax, cell, figure.font_px, &format!("panel {i}"), false)?;
-    }
-    cv.present()
-}
-
-/// Backend pixels per image pixel for a bitmap of `w x h` (anti-aliasing by
-/// supersampling, less of it for very large images).
-fn supersampling(w: u32, h: u32) -> u32 {
-    match u64::from(w) * u64::from(h) {
-        0..=4_000_000 => 3,
-        4_000_001..=12_000_000 => 2,
-        _ => 1,
-    }
-}
-
-/// Renders `figure` as PNG file contents.
-pub fn render_png(figure: &Figure) -> Result<Vec<u8>, PlotError> {
-    validate(figure)?;
-    font::register_with_plotters()?;
-    let [w, h] = figure.size_px;
-    let s = supersampling(w, h);
-    let (sw, sh) = (w * s, h * s);
-    let mut big = vec![255u8; sw as usize * sh as usize * 3];
-    {
-        let area = BitMapBackend::with_buffer(&mut big, (sw, sh)).into_drawing_area();
-        let cv = Canvas::new(area, f64::from(s), Surface::Bitmap);
-        draw_figure(&cv, figure)?;
-    }
-    let small = downsample(&big, sw as usize, sh as usize, s as usize);
-    encode_png(&small, w, h)
-}
-
-/// Box-filters an RGB image by an integer factor.
-fn downsample(rgb: &[u8], w: usize, h: usize, s: usize) -> Vec<u8> {
-    if s == 1 {
-        return rgb.to_vec();
-    }
-    let (ow, oh) = (w / s, h / s);
-    let mut out = vec![0u8; ow * oh * 3];
-    let n = (s * s) as u32;
-    for oy in 0..oh {
-        for ox in 0..ow {
-            let mut acc = [0u32; 3];
-            for dy in 0..s {
-                let row = (oy * s + dy) * w;
-                for dx in 0..s {
-                    let i = (row + ox * s + dx) * 3;
-                    acc[0] += u32::from(rgb[i]);
-                    acc[1] += u32::from(rgb[i + 1]);
-                    acc[2] += u32::from(rgb[i + 2]);
+/// Lays `fig` out at its printed size: the drawing every writer and check uses.
+pub fn layout(fig: &Figure) -> Result<Drawing, PlotError> {
+    validate(fig)?;
+    let width = fig.width_cm * PT_PER_CM;
+    let sizes = Sizes {
+        font: fig.font_pt,
+        small: 0.9 * fig.font_pt,
+        color: fig.color,
+    };
+    // the shared key, above the panels
+    let key: Vec<Entry> = fig
+        .legend
+        .iter()
+        .filter(|c| !c.label.trim().is_empty())
+        .map(|c| Entry {
+            label: Layout::new(&c.label, sizes.small),
+            style: c.style.clone(),
+        })
+        .collect();
+    let key_geom = (!key.is_empty()).then(|| Geometry::fitting(&key, sizes.small, width - 2.0, 6));
+    let top = key_geom.as_ref().map_or(0.0, |g| g.size[1] + 3.0);
+    let cw = width / fig.cols as f64;
+    let labels: Vec<Option<String>> = (0..fig.panels.len()).map(|i| panel_label(fig, i)).collect();
+    let setup = |i: usize, outside: bool| Setup {
+        sizes,
+        panel_label: labels[i].as_deref(),
+        legend_outside: outside,
+        what: format!("panel {i}"),
+    };
+    let mut outside: Vec<bool> = fig
+        .panels
+        .iter()
+        .map(|a| a.legend == LegendPosition::Outside)
+        .collect();
+    let mut heights = vec![0.0; fig.rows];
+    // row heights, then a trial drawing: a legend without room inside goes out
+    for _round in 0..2 {
+        heights = match fig.height_cm {
+            Some(h) => vec![((h * PT_PER_CM - top) / fig.rows as f64).max(1.0); fig.rows],
+            None => {
+                let mut hs = vec![0.0f64; fig.rows];
+                for (i, ax) in fig.panels.iter().enumerate() {
+                    let h = panel::needed_height(ax, cw, &setup(i, outside[i]))?;
+                    hs[i / fig.cols] = hs[i / fig.cols].max(h);
                 }
+                hs
             }
-            let o = (oy * ow + ox) * 3;
-            for k in 0..3 {
-                out[o + k] = ((acc[k] + n / 2) / n) as u8;
+        };
+        let mut changed = false;
+        let total: f64 = top + heights.iter().sum::<f64>();
+        let mut trial = Drawing {
+            width,
+            height: total,
+            ..Drawing::default()
+        };
+        let mut room = Room::new(width, total);
+        let mut next = fig.panels.len();
+        for (i, ax) in fig.panels.iter().enumerate() {
+            if outside[i] {
+                continue;
+            }
+            let cell = cell_of(fig, i, cw, top, &heights);
+            if !panel::draw(
+                &mut trial,
+                &mut room,
+                ax,
+                cell,
+                &setup(i, false),
+                i,
+                &mut next,
+            )? {
+                outside[i] = true;
+                changed = true;
             }
         }
+        if !changed {
+            break;
+        }
     }
-    out
+    let height: f64 = top + heights.iter().sum::<f64>();
+    let mut d = Drawing {
+        width,
+        height,
+        width_cm: fig.width_cm,
+        ..Drawing::default()
+    };
+    let mut room = Room::new(width, height);
+    if let (Some(g), false) = (&key_geom, key.is_empty()) {
+        let at = [((width - g.size[0]) / 2.0).max(0.5), 0.5];
+        legend::draw(&mut d, g, &key, at, sizes.color, None);
+    }
+    let mut next = fig.panels.len();
+    for (i, ax) in fig.panels.iter().enumerate() {
+        let cell = cell_of(fig, i, cw, top, &heights);
+        panel::draw(
+            &mut d,
+            &mut room,
+            ax,
+            cell,
+            &setup(i, outside[i]),
+            i,
+            &mut next,
+        )?;
+    }
+    Ok(d)
 }
 
-fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, PlotError> {
+fn cell_of(fig: &Figure, i: usize, cw: f64, top: f64, heights: &[f64]) -> [f64; 4] {
+    let (r, c) = (i / fig.cols, i % fig.cols);
+    let y0 = top + heights[..r].iter().sum::<f64>();
+    [c as f64 * cw, y0, (c + 1) as f64 * cw, y0 + heights[r]]
+}
+
+/// Renders `fig` as an SVG document.
+pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
+    Ok(svg::write(&layout(fig)?))
+}
+
+/// usvg's tree of an SVG written here, with the bundled fonts.
+fn tree(svg: &str) -> Result<usvg::Tree, PlotError> {
+    let opts = usvg::Options {
+        dpi: 72.0,
+        font_family: font::FAMILY.to_string(),
+        fontdb: font::database(),
+        ..usvg::Options::default()
+    };
+    usvg::Tree::from_str(svg, &opts).map_err(|e| PlotError::Backend(e.to_string()))
+}
+
+/// Renders `fig` as PDF file contents (vector, fonts embedded).
+pub fn render_pdf(fig: &Figure) -> Result<Vec<u8>, PlotError> {
+    let t = tree(&render_svg(fig)?)?;
+    svg2pdf::to_pdf(
+        &t,
+        svg2pdf::ConversionOptions::default(),
+        svg2pdf::PageOptions::default(),
+    )
+    .map_err(|e| PlotError::Backend(format!("PDF conversion: {e}")))
+}
+
+/// Renders `fig` as PNG file contents at `dpi` dots per inch of its printed size.
+pub fn render_png(fig: &Figure, dpi: f64) -> Result<Vec<u8>, PlotError> {
+    let (a, b) = DPI_RANGE;
+    if !(dpi.is_finite() && (a..=b).contains(&dpi)) {
+        return Err(PlotError::InvalidFigure(format!(
+            "dpi {dpi} must be from {a} to {b}"
+        )));
+    }
+    let d = layout(fig)?;
+    let t = tree(&svg::write(&d))?;
+    let scale = dpi / 72.0;
+    let (w, h) = ((d.width * scale).round(), (d.height * scale).round());
+    if w * h > MAX_AREA {
+        return Err(PlotError::InvalidFigure(format!(
+            "a {w} x {h} pixel image is too large: lower the dpi"
+        )));
+    }
+    let (w, h) = (w.max(1.0) as u32, h.max(1.0) as u32);
+    let mut pixmap = tiny_skia::Pixmap::new(w, h)
+        .ok_or_else(|| PlotError::Backend(format!("cannot allocate {w} x {h} pixels")))?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    let sx = w as f32 / t.size().width();
+    let sy = h as f32 / t.size().height();
+    resvg::render(
+        &t,
+        tiny_skia::Transform::from_scale(sx, sy),
+        &mut pixmap.as_mut(),
+    );
+    // opaque on white: premultiplied RGBA is plain RGB
+    let rgb: Vec<u8> = pixmap
+        .data()
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    encode_png(&rgb, w, h, dpi)
+}
+
+fn encode_png(rgb: &[u8], w: u32, h: u32, dpi: f64) -> Result<Vec<u8>, PlotError> {
     let png_err = |e: png::EncodingError| PlotError::Png(e.to_string());
     let mut out = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
+        let ppm = (dpi / 0.0254).round() as u32;
+        enc.set_pixel_dims(Some(png::PixelDimensions {
+            xppu: ppm,
+            yppu: ppm,
+            unit: png::Unit::Meter,
+        }));
         let mut writer = enc.write_header().map_err(png_err)?;
         writer.write_image_data(rgb).map_err(png_err)?;
         writer.finish().map_err(png_err)?;
@@ -188,36 +344,20 @@ fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, PlotError> {
     Ok(out)
 }
 
-/// Renders `figure` as an SVG document.
-pub fn render_svg(figure: &Figure) -> Result<String, PlotError> {
-    validate(figure)?;
-    font::register_with_plotters()?;
-    let [w, h] = figure.size_px;
-    let (sw, sh) = (w * SVG_SCALE, h * SVG_SCALE);
-    let mut svg = String::new();
-    {
-        let area = SVGBackend::with_string(&mut svg, (sw, sh)).into_drawing_area();
-        let cv = Canvas::new(area, f64::from(SVG_SCALE), Surface::Svg);
-        draw_figure(&cv, figure)?;
-    }
-    // Nominal size in the header; round joins for the polylines.
-    let header = format!("<svg width=\"{sw}\" height=\"{sh}\"");
-    let Some(start) = svg.find(&header) else {
-        return Err(PlotError::Backend(
-            "unexpected SVG header from plotters".into(),
-        ));
+/// Renders `fig` to `path` in `format` (PNG at `dpi`).
+pub fn render_as(fig: &Figure, path: &Path, format: Format, dpi: f64) -> Result<(), PlotError> {
+    let bytes = match format {
+        Format::Png => render_png(fig, dpi)?,
+        Format::Svg => render_svg(fig)?.into_bytes(),
+        Format::Pdf => render_pdf(fig)?,
     };
-    svg.replace_range(
-        start..start + header.len(),
-        &format!("<svg width=\"{w}\" height=\"{h}\""),
-    );
-    if let Some(end) = svg[start..].find('>') {
-        svg.insert_str(
-            start + end + 1,
-            "\n<style>polyline { stroke-linejoin: round; }</style>",
-        );
-    }
-    Ok(svg)
+    std::fs::write(path, bytes).map_err(|e| PlotError::io(path, e))
+}
+
+/// Renders `fig` to `path`; the extension (`.png`, `.svg`, `.pdf`) picks the
+/// format, PNGs at [`DEFAULT_DPI`].
+pub fn render(fig: &Figure, path: &Path) -> Result<(), PlotError> {
+    render_as(fig, path, Format::from_path(path)?, DEFAULT_DPI)
 }
 
 #[cfg(test)]
@@ -225,25 +365,23 @@ mod tests {
     use super::*;
 
     #[test]
-    fn format_from_extension() {
+    fn formats_from_names_lists_and_extensions() {
         assert_eq!(
             Format::from_path(Path::new("a/b.PNG")).unwrap(),
             Format::Png
         );
-        assert_eq!(Format::from_path(Path::new("b.svg")).unwrap(), Format::Svg);
+        assert_eq!(Format::from_path(Path::new("b.pdf")).unwrap(), Format::Pdf);
         assert!(matches!(
-            Format::from_path(Path::new("b.pdf")),
-            Err(PlotError::UnknownExtension(e)) if e == "pdf"
+            Format::from_path(Path::new("b.jpg")),
+            Err(PlotError::UnknownExtension(e)) if e == "jpg"
         ));
-        assert!(matches!(
-            Format::from_path(Path::new("noext")),
-            Err(PlotError::UnknownExtension(e)) if e.is_empty()
-        ));
-    }
-
-    #[test]
-    fn downsample_averages_blocks() {
-        let img = [0u8, 0, 0, 255, 255, 255, 255, 255, 255, 0, 0, 0];
-        assert_eq!(downsample(&img, 2, 2, 2), vec![128, 128, 128]);
+        assert!(Format::from_path(Path::new("noext")).is_err());
+        assert_eq!(
+            Format::list("svg, pdf").unwrap(),
+            [Format::Svg, Format::Pdf]
+        );
+        assert_eq!(Format::list("all").unwrap(), Format::ALL);
+        assert_eq!(Format::list("png,png").unwrap(), [Format::Png]);
+        assert!(Format::list("png,eps").is_err());
     }
 }

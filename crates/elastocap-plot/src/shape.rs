@@ -1,7 +1,8 @@
 //! Equilibrium shapes drawn to scale: the drop and the wet and dry membrane,
 //! mirrored to a full cross-section `r ∈ [−1, 1]`, with the flat
 //! pre-stretched membrane, the clamps, the triple point and (optionally) the
-//! three angles at the triple point (paper, figures 2, 3 and 5).
+//! three angles at the triple point (paper, figures 2, 3 and 5). A drop on a
+//! rigid plane is drawn on the plane, without membranes or clamps.
 
 use serde::{Deserialize, Serialize};
 
@@ -25,21 +26,26 @@ pub struct Shape {
     /// Dry membrane from the triple point to the clamp `(1, 0)`.
     #[serde(deserialize_with = "crate::model::points::deserialize")]
     pub dry: Vec<[f64; 2]>,
-    /// Drop angle with the horizontal at the triple point, degrees.
+    /// Drop angle at the triple point, degrees: between the horizontal
+    /// pointing into the drop and the drop's surface, through the liquid.
     pub theta_d_deg: f64,
     /// Wet membrane angle, degrees (positive: the membrane sags under a sessile drop).
     pub theta_wm_deg: f64,
     /// Dry membrane angle, degrees.
     pub theta_dm_deg: f64,
-    /// Legend text for this shape (e.g. `"V̄_1 = 0.0104"`).
+    /// Legend text for this shape (e.g. `"$V̄_1$ = 0.0104"`).
     pub label: String,
+    /// The drop sits on a rigid plane `z = 0`: no membrane, no clamps
+    /// (`wet` and `dry` are ignored, lengths are in the scene's unit).
+    pub rigid: bool,
 }
 
-/// Grey level of the membrane lines (wet, dry) for a drop line of grey `g`.
-fn lighter(c: Color, amount: f64) -> Color {
-    let g = f64::from(c.rgb()[0]) / 255.0;
-    Color::Grey(g + (1.0 - g) * amount)
-}
+/// Line widths, points.
+const DROP_WIDTH: f64 = 1.0;
+const MEMBRANE_WIDTH: f64 = 2.0;
+/// Grey levels of the wet and dry membrane.
+const WET_GREY: f64 = 0.35;
+const DRY_GREY: f64 = 0.68;
 
 /// `[r, z]` mirrored to `[−r, z]` in front of the original, so a half
 /// profile becomes a full cross-section. A profile that starts on the axis
@@ -59,53 +65,10 @@ fn mirrored(half: &[[f64; 2]]) -> Vec<[f64; 2]> {
     out
 }
 
-/// A one-panel figure of [`shape_axes`], `width_px` wide and as tall as the
-/// shapes need at equal aspect (so the plot box is not mostly empty), with
-/// room for the angle labels and, above the shapes, for the legend.
-/// After adding a title, call [`Figure::fit_height`] again.
-pub fn shape_figure(shapes: &[Shape], annotate_angles: bool, width_px: u32) -> Figure {
-    let mut axes = shape_axes(shapes, annotate_angles);
-    let (mut lo, mut hi) = (0.0f64, 0.0f64);
-    for s in shapes {
-        for p in s.drop.iter().chain(&s.wet).chain(&s.dry) {
-            if p[1].is_finite() {
-                lo = lo.min(p[1]);
-                hi = hi.max(p[1]);
-            }
-        }
-    }
-    let font = Figure::default().font_px;
-    // Plot box width: the figure less the panel's side margins (tick and axis labels).
-    let box_w = (f64::from(width_px) - 6.2 * font).max(50.0);
-    let px_per_unit = box_w / 2.16;
-    // Legend: rows of 1.3 (small) ems, padding, and its margin from the frame.
-    let rows = axes
-        .curves
-        .iter()
-        .filter(|c| !c.label.trim().is_empty())
-        .count() as f64;
-    let small = 0.85 * font;
-    let legend_px = if rows > 0.0 {
-        1.3 * small * rows + 1.3 * small
-    } else {
-        0.0
-    };
-    // Below and above the shapes: room for a line of angle labels.
-    let room = if annotate_angles {
-        2.2 * small
-    } else {
-        0.6 * small
-    } / px_per_unit;
-    let y0 = lo - room;
-    let y1 = hi + room + legend_px / px_per_unit;
-    axes.y_range = Some([y0, y1]);
-    let mut fig = Figure {
-        size_px: [width_px, (width_px / 2).max(1)],
-        ..Figure::single(axes)
-    };
-    // Errors (no data, absurd sizes) surface when the figure is rendered.
-    let _ = fig.fit_height();
-    fig
+/// A one-panel figure of [`shape_axes`], as tall as the shapes need at
+/// equal aspect (with room for the angle labels when `annotate_angles`).
+pub fn shape_figure(shapes: &[Shape], annotate_angles: bool) -> Figure {
+    Figure::single(shape_axes(shapes, annotate_angles))
 }
 
 /// Unit vector from `from` towards the first point of `towards` that is a
@@ -121,64 +84,96 @@ fn direction(from: [f64; 2], towards: impl Iterator<Item = [f64; 2]>) -> Option<
     None
 }
 
+/// The style of a wet or dry membrane line of shape `k` (the drop's dash, lighter).
+fn membrane(drop: &Style, grey: f64) -> Style {
+    Style {
+        dash: drop.dash,
+        color: Color::Grey(grey),
+        width: MEMBRANE_WIDTH,
+        marker: None,
+    }
+}
+
 /// Axes showing `shapes` to scale (equal aspect), full cross-section.
 ///
-/// One shape: the drop (thin black), the wet membrane (thick dark grey), the
-/// dry membrane (thick light grey), the flat pre-stretched membrane
-/// (dashed), each in the legend. Several shapes (paper, figure 5): each
-/// shape takes its own style from the grey-print cycle (dash pattern, then
-/// markers), its membranes drawn thicker and lighter in the same pattern;
-/// the legend lists the shapes' labels.
+/// One shape: the drop (black), the wet membrane (thick dark grey), the dry
+/// membrane (thick light grey), the flat pre-stretched membrane (dashed),
+/// each keyed in the legend. Several shapes (paper, figure 5): each drop
+/// takes its own style of the grey-print cycle, its membranes drawn thick
+/// and grey in the same dash; the legend lists the shapes' labels, then keys
+/// the wet and dry greys.
 ///
 /// With `annotate_angles`, the right-hand triple point of every shape gets a
 /// dotted horizontal and three short rays along the drop, wet and dry
-/// curves (the direction of their segment at the triple point), each with an
-/// arc from the horizontal and its label, e.g. `θ_d = 46.1°`. Rays follow the
-/// coordinates; the labels show the given angles.
+/// curves, each with an arc from the horizontal that spans the angle the
+/// label names: θ_d and θ_wm from the horizontal pointing into the drop,
+/// θ_dm from the one pointing out (an obtuse drop's arc spans its obtuse angle).
 pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
     let single = shapes.len() == 1;
+    let rigid = !shapes.is_empty() && shapes.iter().all(|s| s.rigid);
     let mut curves = Vec::new();
     let mut annotations = Vec::new();
+    let mut extent = 0.0f64;
 
     for (k, s) in shapes.iter().enumerate() {
-        let drop_style = auto_style(k);
-        let membrane = |amount: f64| Style {
-            dash: drop_style.dash,
-            color: lighter(drop_style.color, amount),
-            width: 2.6,
-            marker: None,
-        };
-        let (drop_label, wet_label, dry_label) = if single {
-            let d = if s.label.trim().is_empty() {
-                "drop".to_string()
-            } else {
-                s.label.clone()
+        let mut drop_style = auto_style(k);
+        drop_style.width = DROP_WIDTH;
+        if !single {
+            let grey = match drop_style.color {
+                Color::Grey(g) => g,
+                _ => 0.0,
             };
-            (d, "wet membrane".to_string(), "dry membrane".to_string())
+            drop_style.color = Color::Series { index: k, grey };
+        }
+        let drop_label = if single && s.label.trim().is_empty() {
+            "drop".to_string()
         } else {
-            (s.label.clone(), String::new(), String::new())
+            s.label.clone()
         };
+        for p in &s.drop {
+            if p[0].is_finite() {
+                extent = extent.max(p[0].abs());
+            }
+        }
         curves.push(Curve {
             label: drop_label,
             points: mirrored(&s.drop),
             stable: None,
-            style: Some(Style {
-                width: 1.5,
-                ..drop_style
-            }),
+            style: Some(drop_style.clone()),
         });
-        curves.push(Curve {
-            label: wet_label,
-            points: mirrored(&s.wet),
-            stable: None,
-            style: Some(membrane(0.35)),
-        });
-        curves.push(Curve {
-            label: dry_label,
-            points: mirrored(&s.dry),
-            stable: None,
-            style: Some(membrane(0.68)),
-        });
+        if !s.rigid {
+            let (w, dr) = if single {
+                (
+                    Style::line(Dash::Solid, WET_GREY, MEMBRANE_WIDTH),
+                    Style::line(Dash::Solid, DRY_GREY, MEMBRANE_WIDTH),
+                )
+            } else {
+                (
+                    membrane(&drop_style, WET_GREY),
+                    membrane(&drop_style, DRY_GREY),
+                )
+            };
+            curves.push(Curve {
+                label: if single {
+                    "wet membrane".into()
+                } else {
+                    String::new()
+                },
+                points: mirrored(&s.wet),
+                stable: None,
+                style: Some(w),
+            });
+            curves.push(Curve {
+                label: if single {
+                    "dry membrane".into()
+                } else {
+                    String::new()
+                },
+                points: mirrored(&s.dry),
+                stable: None,
+                style: Some(dr),
+            });
+        }
 
         // Triple points.
         if let Some(&t) = s.drop.last() {
@@ -186,14 +181,11 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
                 label: String::new(),
                 points: vec![[-t[0], t[1]], t],
                 stable: None,
-                style: Some(Style {
-                    width: 0.0,
-                    marker: Some(Marker {
-                        size: 5.5,
-                        ..Marker::new(MarkerShape::Circle, true).on_every_point()
-                    }),
-                    ..Style::default()
-                }),
+                style: Some(Style::markers(
+                    Marker::new(MarkerShape::Circle, true)
+                        .sized(2.6)
+                        .on_every_point(),
+                )),
             });
             if annotate_angles {
                 angle_marks(s, t, &mut curves, &mut annotations);
@@ -201,31 +193,65 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
         }
     }
 
-    // The flat, pre-stretched membrane (last in the legend), and the clamps.
+    if rigid {
+        let half = (extent * 1.3).max(1e-6);
+        curves.push(Curve {
+            label: "rigid substrate".into(),
+            points: vec![[-half, 0.0], [half, 0.0]],
+            stable: None,
+            style: Some(Style::line(Dash::Solid, WET_GREY, MEMBRANE_WIDTH)),
+        });
+        return Axes {
+            x_label: "$r$".into(),
+            y_label: "$z$".into(),
+            x_range: Some([-half, half]),
+            y_range: annotate_angles
+                .then(|| room_for_labels(&curves, 2.0 * half))
+                .flatten(),
+            equal_aspect: true,
+            curves,
+            annotations,
+            legend: LegendPosition::Best,
+            ..Axes::default()
+        };
+    }
+
+    // Keys of the membrane greys (several shapes), the flat pre-stretched
+    // membrane (last in the legend), and the clamps.
+    if !single {
+        curves.push(Curve::key(
+            "wet membrane",
+            Style::line(Dash::Solid, WET_GREY, MEMBRANE_WIDTH),
+        ));
+        curves.push(Curve::key(
+            "dry membrane",
+            Style::line(Dash::Solid, DRY_GREY, MEMBRANE_WIDTH),
+        ));
+    }
     curves.push(Curve {
         label: "pre-stretched membrane".into(),
         points: vec![[-1.0, 0.0], [1.0, 0.0]],
         stable: None,
-        style: Some(Style::line(Dash::Dashed, 0.5, 1.0)),
+        style: Some(Style::line(Dash::Dashed, 0.5, 0.6)),
     });
     curves.push(Curve {
-        label: String::new(),
+        label: "clamp".into(),
         points: vec![[-1.0, 0.0], [1.0, 0.0]],
         stable: None,
-        style: Some(Style {
-            width: 0.0,
-            marker: Some(Marker {
-                size: 7.0,
-                ..Marker::new(MarkerShape::Square, true).on_every_point()
-            }),
-            ..Style::default()
-        }),
+        style: Some(Style::markers(
+            Marker::new(MarkerShape::Square, true)
+                .sized(3.6)
+                .on_every_point(),
+        )),
     });
 
     Axes {
-        x_label: "r / r_0".into(),
-        y_label: "z / r_0".into(),
+        x_label: "$r/r_0$".into(),
+        y_label: "$z/r_0$".into(),
         x_range: Some([-1.08, 1.08]),
+        y_range: annotate_angles
+            .then(|| room_for_labels(&curves, 2.16))
+            .flatten(),
         equal_aspect: true,
         curves,
         annotations,
@@ -234,48 +260,98 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
     }
 }
 
+/// A y range around the curves at least 0.4 of the x span, so the angle
+/// labels find room beside the triple point.
+fn room_for_labels(curves: &[Curve], x_span: f64) -> Option<[f64; 2]> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for c in curves {
+        for p in &c.points {
+            if p[1].is_finite() {
+                lo = lo.min(p[1]);
+                hi = hi.max(p[1]);
+            }
+        }
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        return None;
+    }
+    let span = (hi - lo).max(0.4 * x_span);
+    let pad = (span - (hi - lo)) / 2.0 + 0.04 * span;
+    Some([lo - pad, hi + pad])
+}
+
+/// The arc's start (the reference horizontal) and sweep for a ray `d` from
+/// the triple point: from `reference` (0 or π), the short way round.
+fn arc_sweep(d: [f64; 2], reference: f64) -> f64 {
+    let phi = d[1].atan2(d[0]);
+    let mut sweep = phi - reference;
+    while sweep > std::f64::consts::PI {
+        sweep -= std::f64::consts::TAU;
+    }
+    while sweep < -std::f64::consts::PI {
+        sweep += std::f64::consts::TAU;
+    }
+    sweep
+}
+
+/// A number with one decimal, a true minus, no negative zero.
+fn deg(v: f64) -> String {
+    let r = (v * 10.0).round() / 10.0;
+    let r = if r == 0.0 { 0.0 } else { r };
+    format!("{r:.1}").replace('-', "\u{2212}")
+}
+
 /// Rays, arcs and labels of the three angles at the right triple point `t`.
 fn angle_marks(s: &Shape, t: [f64; 2], curves: &mut Vec<Curve>, notes: &mut Vec<Annotation>) {
     let a = t[0].abs();
     let len = (0.42 * a.min(1.0 - a)).clamp(0.05, 0.3);
-    let thin = Style::line(Dash::Solid, 0.0, 1.0);
+    let thin = Style::line(Dash::Solid, 0.0, 0.5);
+    let inward = if t[0] >= 0.0 {
+        std::f64::consts::PI
+    } else {
+        0.0
+    };
+    let outward = std::f64::consts::PI - inward;
 
-    // Directions away from the triple point along each curve.
-    let rays = [
-        (
-            direction(t, s.drop.iter().rev().copied()),
-            "θ_d",
-            s.theta_d_deg,
-            0.55,
-        ),
-        (
+    // Directions away from the triple point along each curve, and the
+    // horizontal each angle is measured from.
+    let mut rays = vec![(
+        direction(t, s.drop.iter().rev().copied()),
+        "$θ_d$",
+        s.theta_d_deg,
+        0.55,
+        inward,
+    )];
+    if !s.rigid {
+        rays.push((
             direction(t, s.wet.iter().rev().copied()),
-            "θ_wm",
+            "$θ_{wm}$",
             s.theta_wm_deg,
-            0.75,
-        ),
-        (
+            0.8,
+            inward,
+        ));
+        rays.push((
             direction(t, s.dry.iter().copied()),
-            "θ_dm",
+            "$θ_{dm}$",
             s.theta_dm_deg,
-            0.65,
-        ),
-    ];
-    let present: Vec<_> = rays.iter().filter(|r| r.0.is_some()).collect();
-    if present.is_empty() {
+            0.7,
+            outward,
+        ));
+    }
+    if rays.iter().all(|r| r.0.is_none()) {
         return;
     }
 
     // The horizontal the angles are measured from.
-    let reach = len * 1.25;
+    let reach = len * 1.2;
     curves.push(Curve {
         label: String::new(),
         points: vec![[t[0] - reach, t[1]], [t[0] + reach, t[1]]],
         stable: None,
-        style: Some(Style::line(Dash::Dotted, 0.25, 1.0)),
+        style: Some(Style::line(Dash::Dotted, 0.3, 0.6)),
     });
 
-    for &&(dir, name, value, arc_frac) in &present {
+    for (dir, name, value, arc_frac, reference) in rays {
         let Some(d) = dir else { continue };
         let tip = [t[0] + d[0] * len, t[1] + d[1] * len];
         curves.push(Curve {
@@ -284,20 +360,7 @@ fn angle_marks(s: &Shape, t: [f64; 2], curves: &mut Vec<Curve>, notes: &mut Vec<
             stable: None,
             style: Some(thin.clone()),
         });
-        // Arc from the horizontal on the ray's side to the ray.
-        let reference = if d[0] >= 0.0 {
-            0.0
-        } else {
-            std::f64::consts::PI
-        };
-        let phi = d[1].atan2(d[0]);
-        let mut sweep = phi - reference;
-        while sweep > std::f64::consts::PI {
-            sweep -= std::f64::consts::TAU;
-        }
-        while sweep < -std::f64::consts::PI {
-            sweep += std::f64::consts::TAU;
-        }
+        let sweep = arc_sweep(d, reference);
         let r = len * arc_frac;
         let arc: Vec<[f64; 2]> = (0..=24)
             .map(|i| {
@@ -305,6 +368,7 @@ fn angle_marks(s: &Shape, t: [f64; 2], curves: &mut Vec<Curve>, notes: &mut Vec<
                 [t[0] + r * ang.cos(), t[1] + r * ang.sin()]
             })
             .collect();
+        let mid = arc[12];
         curves.push(Curve {
             label: String::new(),
             points: arc,
@@ -312,17 +376,14 @@ fn angle_marks(s: &Shape, t: [f64; 2], curves: &mut Vec<Curve>, notes: &mut Vec<
             style: Some(thin.clone()),
         });
         let text = if value.is_finite() {
-            format!("{name} = {value:.1}°").replace('-', "\u{2212}")
+            format!("{name} = {}°", deg(value))
         } else {
             name.to_string()
         };
+        let out = [mid[0] - t[0], mid[1] - t[1]];
         notes.push(Annotation {
-            at: tip,
-            text,
-            offset_px: [5.0 * d[0], 5.0 * d[1]],
             marker: None,
-            color: Color::Grey(0.0),
-            auto_place: true,
+            ..Annotation::label(mid, text).toward(out[0], out[1])
         });
     }
 }
@@ -345,29 +406,69 @@ mod tests {
         assert!(mirrored(&[]).is_empty());
     }
 
+    /// The arc of each labelled angle spans that angle (within the
+    /// discretization of the rays): an obtuse drop's arc spans the obtuse angle.
     #[test]
-    fn rays_follow_the_curves_at_the_triple_point() {
-        let t = [0.4, -0.05];
-        // Drop going up-inward from t, wet going down-inward, dry going up-outward.
+    fn arcs_span_the_angles_their_labels_name() {
+        for theta in [46.0f64, 125.8] {
+            let t = [0.4, 0.0];
+            let th = theta.to_radians();
+            // the drop surface leaves t making theta with the inward horizontal
+            let dir = [-th.cos(), th.sin()];
+            let s = Shape {
+                j: 1.0,
+                drop: vec![[0.0, 0.3], [t[0] + 0.01 * dir[0], t[1] + 0.01 * dir[1]], t],
+                wet: vec![[0.0, -0.1], [0.39, -0.00176], t],
+                dry: vec![t, [0.41, 0.00087], [1.0, 0.0]],
+                theta_d_deg: theta,
+                theta_wm_deg: 10.0,
+                theta_dm_deg: 5.0,
+                ..Shape::default()
+            };
+            let ax = shape_axes(&[s], true);
+            let labels: Vec<&str> = ax.annotations.iter().map(|a| a.text.as_str()).collect();
+            assert_eq!(labels[0], format!("$θ_d$ = {theta:.1}°"));
+            // the first arc is the drop's: its sweep is theta
+            let arcs: Vec<&Curve> = ax.curves.iter().filter(|c| c.points.len() == 25).collect();
+            let a = &arcs[0].points;
+            let ang = |p: [f64; 2]| (p[1] - t[1]).atan2(p[0] - t[0]);
+            let mut swept = (ang(a[24]) - ang(a[0])).abs().to_degrees();
+            if swept > 180.0 {
+                swept = 360.0 - swept;
+            }
+            assert!(
+                (swept - theta).abs() < 0.5,
+                "theta {theta}: arc spans {swept}"
+            );
+            assert_eq!(labels[1], "$θ_{wm}$ = 10.0°");
+            assert_eq!(labels[2], "$θ_{dm}$ = 5.0°");
+        }
+    }
+
+    #[test]
+    fn a_rigid_plane_has_no_membranes_or_clamps() {
         let s = Shape {
             j: 1.0,
-            drop: vec![[0.0, 0.3], [0.39, -0.04], t],
-            wet: vec![[0.0, -0.12], [0.39, -0.052], t],
-            dry: vec![t, [0.41, -0.049], [1.0, 0.0]],
-            theta_d_deg: 45.0,
-            theta_wm_deg: 11.3,
-            theta_dm_deg: 5.7,
-            label: String::new(),
+            drop: vec![[0.0, 0.5], [0.5, 0.3], [0.8, 0.0]],
+            theta_d_deg: 70.0,
+            rigid: true,
+            ..Shape::default()
         };
         let ax = shape_axes(&[s], true);
-        let labels: Vec<&str> = ax.annotations.iter().map(|a| a.text.as_str()).collect();
-        assert_eq!(labels, ["θ_d = 45.0°", "θ_wm = 11.3°", "θ_dm = 5.7°"]);
-        let d = &ax.annotations[0];
-        assert!(d.at[0] < t[0] && d.at[1] > t[1], "drop ray up-inward");
-        let w = &ax.annotations[1];
-        assert!(w.at[0] < t[0] && w.at[1] < t[1], "wet ray down-inward");
-        let dm = &ax.annotations[2];
-        assert!(dm.at[0] > t[0] && dm.at[1] > t[1], "dry ray up-outward");
-        assert!(ax.equal_aspect);
+        let labels: Vec<&str> = ax
+            .curves
+            .iter()
+            .map(|c| c.label.as_str())
+            .filter(|l| !l.is_empty())
+            .collect();
+        assert_eq!(labels, ["drop", "rigid substrate"]);
+        assert_eq!(ax.annotations.len(), 1);
+        assert!(ax.x_range.unwrap()[1] < 1.1);
+    }
+
+    #[test]
+    fn no_negative_zero_in_angle_labels() {
+        assert_eq!(deg(-0.04), "0.0");
+        assert_eq!(deg(-1.25), "\u{2212}1.3");
     }
 }

@@ -1,38 +1,64 @@
-//! Every kind of figure rendered to PNG and SVG: the PNG must not be blank,
-//! the SVG must carry the labels.
+//! Every kind of figure rendered as SVG, PDF and PNG at print size: no text
+//! box overlaps a curve, a reference line, the frame or another text, no
+//! curve hides another, lettering >= 7 pt and lines >= 0.5 pt; the SVG has
+//! its physical size, real text, italic variables and dash arrays; the PNG
+//! its DPI; the PDF embedded fonts.
 
 mod common;
 
-use std::time::Instant;
-
 use common::{pendent_cap, sessile_cap, sweep, OutDir};
-use elastocap_plot::check::{png_pixel_variance, read_png};
+use elastocap_plot::check::{print_problems, read_png};
 use elastocap_plot::{
-    render, shape_axes, shape_figure, text, Annotation, Axes, Color, Curve, Dash, Figure, Inset,
-    LegendPosition, Marker, MarkerShape, PlotError, RefLine, Style,
+    render_as, shape_axes, shape_figure, text, Annotation, Axes, Band, Color, Curve, Dash, Figure,
+    Format, Inset, LegendPosition, Marker, MarkerShape, RefLine, Style, TickMark,
 };
 
-/// Renders `fig` as `name.png` and `name.svg`; checks the PNG has content
-/// and the SVG contains every string of `texts` (markup removed).
-fn render_both(out: &OutDir, name: &str, fig: &Figure, texts: &[&str]) -> String {
-    let png = out.file(&format!("{name}.png"));
+/// Writes `fig` as `name.svg`, `.pdf` and `.png` (150 dpi); checks the
+/// print problems, the SVG's text, size and markup, the PNG's size.
+fn render_all(out: &OutDir, name: &str, fig: &Figure, texts: &[&str]) -> String {
+    let problems = print_problems(fig).unwrap();
+    assert!(
+        problems.is_empty(),
+        "{name}: {}",
+        problems
+            .iter()
+            .map(|p| p.to_string())
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
     let svg = out.file(&format!("{name}.svg"));
-    render(fig, &png).unwrap();
-    render(fig, &svg).unwrap();
-    let img = read_png(&png).unwrap();
-    assert_eq!([img.width, img.height], fig.size_px);
-    let var = png_pixel_variance(&png).unwrap();
-    assert!(var > 100.0, "{name}.png looks blank (variance {var})");
+    render_as(fig, &svg, Format::Svg, 600.0).unwrap();
     let doc = std::fs::read_to_string(&svg).unwrap();
-    assert!(doc.starts_with("<svg") && doc.trim_end().ends_with("</svg>"));
+    assert!(
+        doc.contains(&format!("width=\"{}cm\"", fig.width_cm)),
+        "{name}: physical width"
+    );
+    assert!(doc.contains("viewBox=\"0 0 "));
     for t in texts {
         for span in text::spans(t) {
-            let s = span.text.trim();
+            let s: String = span
+                .text
+                .chars()
+                .filter(|c| !matches!(*c as u32, 0x0300..=0x036F))
+                .collect();
+            let s = s.trim();
             if !s.is_empty() {
                 assert!(doc.contains(s), "{name}.svg lacks {s:?} (from {t:?})");
             }
         }
     }
+    let png = out.file(&format!("{name}.png"));
+    render_as(fig, &png, Format::Png, 150.0).unwrap();
+    let img = read_png(&png).unwrap();
+    let want_w = (fig.width_cm / 2.54 * 150.0).round() as u32;
+    assert_eq!(img.width, want_w, "{name}.png width at 150 dpi");
+    assert!(img.variance() > 100.0, "{name}.png looks blank");
+    let pdf = out.file(&format!("{name}.pdf"));
+    render_as(fig, &pdf, Format::Pdf, 600.0).unwrap();
+    let bytes = std::fs::read(&pdf).unwrap();
+    assert!(bytes.starts_with(b"%PDF"));
+    let text = String::from_utf8_lossy(&bytes);
+    assert!(text.contains("/FontFile"), "{name}.pdf embeds its fonts");
     doc
 }
 
@@ -46,7 +72,7 @@ fn fig5_shapes() -> (Vec<elastocap_plot::Shape>, Vec<elastocap_plot::Shape>) {
                 -0.02 - 0.03 * k,
                 60.0 - 4.0 * k,
                 8.0 + 5.0 * k,
-                &format!("V̄_{} = {}", i + 1, vols[i]),
+                &format!("$V̄_{}$ = {}", i + 1, vols[i]),
             )
         })
         .collect();
@@ -59,7 +85,7 @@ fn fig5_shapes() -> (Vec<elastocap_plot::Shape>, Vec<elastocap_plot::Shape>) {
                 -0.015 - 0.02 * k,
                 40.0 + 8.0 * k,
                 14.0 - 3.0 * k,
-                &format!("V̄^*_{} = {}", i + 1, pvols[i]),
+                &format!("$V̄^*_{}$ = {}", i + 1, pvols[i]),
             )
         })
         .collect();
@@ -67,133 +93,232 @@ fn fig5_shapes() -> (Vec<elastocap_plot::Shape>, Vec<elastocap_plot::Shape>) {
 }
 
 #[test]
-fn single_sessile_shape_with_angles() {
+fn single_shapes_with_angles_acute_and_obtuse() {
     let out = OutDir::new("shape");
     let s = sessile_cap(0.42, -0.07, 46.1, 12.0, "");
-    let mut fig = shape_figure(std::slice::from_ref(&s), true, 900);
-    fig.panels[0].title = "Sessile drop, T̄_0 = 1.5".into();
-    fig.fit_height().unwrap();
-    let doc = render_both(
+    let doc = render_all(
         &out,
         "shape_sessile",
+        &shape_figure(std::slice::from_ref(&s), true),
+        &[
+            "$r/r_0$",
+            "$θ_d$ = 46.1°",
+            "$θ_{wm}$ = 12.0°",
+            "wet membrane",
+            "dry membrane",
+            "clamp",
+        ],
+    );
+    assert!(
+        doc.contains("font-style=\"italic\">θ</tspan>"),
+        "θ is an italic variable"
+    );
+    let obtuse = sessile_cap(0.3, -0.03, 125.8, 9.0, "");
+    render_all(
+        &out,
+        "shape_obtuse",
+        &shape_figure(&[obtuse], true),
+        &["125.8°"],
+    );
+    let mut rigid = sessile_cap(0.5, 0.0, 70.0, 5.0, "");
+    rigid.rigid = true;
+    let doc = render_all(
+        &out,
+        "shape_rigid",
+        &shape_figure(&[rigid], true),
+        &["rigid substrate"],
+    );
+    assert!(!doc.contains("membrane") && !doc.contains("nan"));
+}
+
+#[test]
+fn four_volumes_sessile_and_pendent_at_column_width() {
+    let out = OutDir::new("fig5");
+    let (sessile, pendent) = fig5_shapes();
+    let fig = Figure::grid(
+        vec![shape_axes(&sessile, false), shape_axes(&pendent, false)],
+        2,
+        1,
+    );
+    render_all(
+        &out,
+        "shape_four_volumes",
         &fig,
         &[
-            "r / r_0",
-            "z / r_0",
-            "θ_d = 46.1°",
-            "θ_wm = 12.0°",
-            "drop",
+            "(a)",
+            "(b)",
+            "$V̄_1$ = 0.0104",
+            "$V̄^*_4$ = 0.0911",
             "wet membrane",
             "dry membrane",
         ],
     );
-    assert!(doc.contains("46.1°"));
-}
-
-#[test]
-fn four_volumes_sessile_and_pendent() {
-    let out = OutDir::new("fig5");
-    let (sessile, pendent) = fig5_shapes();
-    let mut a = shape_axes(&sessile, false);
-    a.title = "(a)".into();
-    let mut b = shape_axes(&pendent, false);
-    b.title = "(b)".into();
-    let mut fig = Figure::grid(vec![a, b], 2, 1, [900, 900]);
-    fig.fit_height().unwrap();
-    assert!(
-        fig.size_px[1] < 900,
-        "fitted to the shapes: {:?}",
-        fig.size_px
-    );
-    render_both(
-        &out,
-        "shape_four_volumes",
-        &fig,
-        &["(a)", "(b)", "V̄_1 = 0.0104", "V̄^*_4 = 0.0911"],
-    );
-
-    render_both(
+    let narrow = Figure {
+        width_cm: 8.5,
+        ..fig
+    };
+    render_all(&out, "shape_four_volumes_column", &narrow, &["(a)"]);
+    render_all(
         &out,
         "shape_pendent",
-        &shape_figure(&pendent[2..3], true, 900),
-        &["θ_d", "θ_wm", "θ_dm"],
+        &shape_figure(&pendent[2..3], true),
+        &["$θ_d$"],
     );
 }
 
-/// Paper figures 6 and 7: angles and tensions against volume, with the
-/// pre-tension as a dashed reference line.
+fn angles(sign: f64) -> Axes {
+    let mut ax = Axes::new("$V̄$", "$θ_d$, $θ_{wm}$, $θ_{dm}$ (deg)");
+    ax.curves.push(Curve::new(
+        "$θ_d$",
+        sweep(200, 0.002, 0.11, |v| 75.0 - sign * 120.0 * v),
+    ));
+    ax.curves.push(Curve::new(
+        "$θ_{wm}$",
+        sweep(200, 0.002, 0.11, |v| sign * (8.0 + 260.0 * v)),
+    ));
+    ax.curves.push(Curve::new(
+        "$θ_{dm}$",
+        sweep(200, 0.002, 0.11, |v| 2.0 + 90.0 * v),
+    ));
+    ax
+}
+
+/// Paper figures 6 and 7: angles and tensions against volume; a fold, the
+/// pre-tension and guide bands.
 #[test]
 fn angle_and_tension_sweeps() {
     let out = OutDir::new("sweeps");
-    let angles = |sign: f64| {
-        let mut ax = Axes::new("V̄", "θ (deg)");
-        ax.curves.push(Curve::new(
-            "θ_d",
-            sweep(200, 0.002, 0.11, |v| 75.0 - sign * 120.0 * v),
-        ));
-        ax.curves.push(Curve::new(
-            "θ_wm",
-            sweep(200, 0.002, 0.11, |v| sign * (8.0 + 260.0 * v)),
-        ));
-        ax.curves.push(Curve::new(
-            "θ_dm",
-            sweep(200, 0.002, 0.11, |v| 2.0 + 90.0 * v),
-        ));
-        ax
-    };
-    let mut a = angles(1.0);
-    a.title = "(a)".into();
     let mut b = angles(-1.0);
-    b.title = "(b)".into();
-    render_both(
+    b.ref_lines
+        .push(RefLine::vertical(0.1, "$V̄_{\\mathrm{max}}$ = 0.1"));
+    render_all(
         &out,
         "angles_vs_volume",
-        &Figure::grid(vec![a, b], 1, 2, [1200, 480]),
-        &["θ_d", "θ_wm", "(deg)", "(a)"],
+        &Figure::grid(vec![angles(1.0), b], 1, 2),
+        &["$θ_d$", "(deg)", "(a)", "max"],
     );
 
-    let mut t = Axes::new("V̄", "T̄_wm, T̄_dm");
+    let mut t = Axes::new("$V̄$", "$T̄_{wm}$, $T̄_{dm}$");
     t.curves.push(Curve::new(
-        "T̄_wm",
+        "$T̄_{wm}$",
         sweep(200, 0.002, 0.11, |v| 1.24 + 0.6 * v),
     ));
     t.curves.push(Curve::new(
-        "T̄_dm",
+        "$T̄_{dm}$",
         sweep(200, 0.002, 0.11, |v| 1.50 + 0.5 * v),
     ));
-    t.ref_lines.push(RefLine::horizontal(1.5, "T̄_0 = 1.5"));
-    t.y_range = Some([1.1, 1.7]);
-    render_both(
+    t.ref_lines.push(RefLine::horizontal(1.5, "$T̄_0$ = 1.5"));
+    for (k, f) in [0.8f64, 0.85, 1.01, 1.05].into_iter().enumerate() {
+        t.ref_lines.push(
+            RefLine::horizontal(1.5 * f, format!("({}) {:.4}", k + 1, 1.5 * f))
+                .with_style(Style::line(Dash::Dotted, 0.4, 0.6)),
+        );
+    }
+    t.bands.push(Band::horizontal(1.2, 1.275));
+    t.bands.push(Band::horizontal(1.515, 1.575));
+    let doc = render_all(
         &out,
         "tensions_vs_volume",
-        &Figure {
-            size_px: [700, 500],
-            ..Figure::single(t)
-        },
-        &["T̄_wm", "T̄_0 = 1.5"],
+        &Figure::single(t),
+        &["$T̄_0$ = 1.5", "(3) 1.5150"],
+    );
+    assert!(doc.contains("stroke-dasharray"), "dashes are dash arrays");
+}
+
+/// A crowded panel: the legend has no free corner and goes above the axes;
+/// colour adds to dashes.
+#[test]
+fn crowded_panel_legend_goes_outside_and_colour_is_optional() {
+    let out = OutDir::new("crowded");
+    let mut ax = Axes::new("$T̄_0$", "$θ$ (deg)");
+    ax.log_x = true;
+    for k in 0..4 {
+        let g = k as f64;
+        let style = Style::line(
+            [Dash::Solid, Dash::Dashed, Dash::DashDot, Dash::Dotted][k],
+            0.0,
+            1.0,
+        )
+        .with_color(Color::Series {
+            index: k,
+            grey: 0.0,
+        });
+        ax.curves.push(
+            Curve::new(
+                format!("$γ̄_{{sl}}$ = {}", 0.25 * g),
+                sweep(120, 1.0, 20.0, move |t| {
+                    40.0 + 20.0 * g + 30.0 * (t.ln() / 3.0)
+                }),
+            )
+            .with_style(style.clone()),
+        );
+        ax.curves.push(
+            Curve::new("", sweep(120, 1.0, 20.0, move |t| 70.0 / t + 5.0 * g + 3.0))
+                .with_style(style.clone()),
+        );
+        ax.curves.push(
+            Curve::new(
+                "",
+                sweep(120, 1.0, 20.0, move |t| 150.0 - 40.0 / t - 3.0 * g),
+            )
+            .with_style(style),
+        );
+    }
+    ax.y_range = Some([0.0, 170.0]);
+    let mut fig = Figure::grid(vec![ax.clone(), ax], 1, 2);
+    let grey = render_all(&out, "crowded_grey", &fig, &["$γ̄_{sl}$ = 0.75"]);
+    assert!(!grey.contains("#0072b2"));
+    fig.color = true;
+    let colour = render_all(&out, "crowded_colour", &fig, &["$γ̄_{sl}$ = 0.75"]);
+    assert!(
+        colour.contains("#0072b2") && colour.contains("#d55e00"),
+        "Okabe-Ito colours"
+    );
+    let d = elastocap_plot::layout(&fig).unwrap();
+    let legend = d
+        .boxes
+        .iter()
+        .find(|b| b.kind == elastocap_plot::draw::TextKind::Legend)
+        .unwrap();
+    let frame_top = d
+        .shapes()
+        .filter(|s| matches!(s.role, elastocap_plot::draw::Role::Frame { panel: 0 }))
+        .map(|s| match &s.geom {
+            elastocap_plot::draw::Geom::Polygon(p) => p[0][1],
+            _ => f64::NAN,
+        })
+        .next()
+        .unwrap();
+    assert!(
+        legend.rect[3] < frame_top,
+        "legend above the axes: {:?} vs {frame_top}",
+        legend.rect
     );
 }
 
-/// Paper figure 9(b): angles against pre-tension, with an inset against T̄_wm.
+/// Paper figure 9(b): angles against pre-tension with an inset; labelled
+/// points with leader lines; a categorical axis.
 #[test]
-fn inset_figure() {
+fn inset_annotations_and_categories() {
     let out = OutDir::new("inset");
-    let mut ax = Axes::new("T̄_0", "θ (deg)");
+    let mut ax = Axes::new("$T̄_0$", "$θ$ (deg)");
     ax.curves.push(Curve::new(
-        "θ_d",
-        sweep(200, 0.6, 10.0, |t| 75.0 - 40.0 / (1.0 + t)),
+        "$θ_d$",
+        sweep(200, 1.1, 20.0, |t| 75.0 - 40.0 / (1.0 + t)),
     ));
     ax.curves.push(Curve::new(
-        "θ_wm",
-        sweep(200, 0.6, 10.0, |t| 50.0 / (1.0 + t * t)),
+        "$θ_{wm}$",
+        sweep(200, 1.1, 20.0, |t| 50.0 / (1.0 + t * t)),
     ));
     ax.curves.push(Curve::new(
-        "θ_dm",
-        sweep(200, 0.6, 10.0, |t| 10.0 / (1.0 + t)),
+        "$θ_{dm}$",
+        sweep(200, 1.1, 20.0, |t| 10.0 / (1.0 + t)),
     ));
-    ax.ref_lines.push(RefLine::horizontal(75.0, "θ_dY = 75°"));
-    ax.legend = LegendPosition::LowerRight;
-    let mut inner = Axes::new("T̄_wm", "θ (deg)");
+    ax.ref_lines
+        .push(RefLine::horizontal(75.0, "$θ_{dY}$ = 75°"));
+    ax.log_x = true;
+    ax.y_range = Some([0.0, 100.0]);
+    let mut inner = Axes::new("$T̄_{wm}$", "$θ$ (deg)");
     inner.curves.push(Curve::new(
         "",
         sweep(100, 0.3, 2.0, |t| 75.0 - 40.0 / (1.0 + t)),
@@ -202,324 +327,95 @@ fn inset_figure() {
         "",
         sweep(100, 0.3, 2.0, |t| 50.0 / (1.0 + t * t)),
     ));
-    inner
-        .curves
-        .push(Curve::new("", sweep(100, 0.3, 2.0, |t| 10.0 / (1.0 + t))));
     inner.legend = LegendPosition::None;
     ax.inset = Some(Inset {
         axes: Box::new(inner),
-        rect: [0.4, 0.3, 0.97, 0.8],
+        rect: [0.45, 0.25, 0.97, 0.62],
     });
-    render_both(
+    ax.annotations
+        .push(Annotation::new([3.0, 75.0 - 10.0], "minimum (2)").toward(0.0, 20.0));
+    let mut cat = Axes::new("measurement", "angle (deg)");
+    cat.curves.push(
+        Curve::new("measured ± sd", vec![[1.0, 40.0], [2.0, 12.0], [3.0, 8.0]]).with_style(
+            Style::markers(Marker::new(MarkerShape::Circle, true).on_every_point()),
+        ),
+    );
+    cat.curves.push(
+        Curve::new("fitted", vec![[1.2, 41.0], [2.2, 11.0], [3.2, 8.5]]).with_style(
+            Style::markers(Marker::new(MarkerShape::Square, false).on_every_point()),
+        ),
+    );
+    cat.x_ticks = Some(
+        ["$θ_d$ (1)", "$θ_{wm}$ (1)", "$θ_{dm}$ (1)"]
+            .iter()
+            .enumerate()
+            .map(|(i, l)| TickMark {
+                at: i as f64 + 1.0,
+                label: l.to_string(),
+            })
+            .collect(),
+    );
+    cat.x_range = Some([0.4, 3.6]);
+    render_all(
         &out,
         "inset",
-        &Figure {
-            size_px: [800, 600],
-            ..Figure::single(ax)
-        },
-        &["T̄_0", "T̄_wm", "θ_dY = 75°"],
+        &Figure::grid(vec![ax, cat], 1, 2),
+        &["$θ_{dY}$ = 75°", "minimum (2)", "fitted"],
     );
 }
 
-/// Volume-controlled branch with a fold: unstable part dashed, the fold
-/// marked and a vertical line at V_max; experimental points as markers only.
+/// Two curves that coincide: without markers the check says one is hidden.
 #[test]
-fn stability_fold_and_markers() {
-    let out = OutDir::new("fold");
-    let n = 200;
-    let pts: Vec<[f64; 2]> = (0..n)
-        .map(|i| {
-            let s = -1.0 + 2.0 * i as f64 / (n - 1) as f64;
-            [0.1 - 0.08 * s * s, 60.0 + 40.0 * s]
-        })
-        .collect();
-    let stable: Vec<bool> = pts.iter().map(|p| p[1] <= 60.0).collect();
-    let mut ax = Axes::new("V̄", "θ_d (deg)");
+fn a_hidden_curve_is_found() {
+    let mut ax = Axes::new("$x$", "$y$");
     ax.curves
-        .push(Curve::new("equilibria", pts).with_stability(stable));
-    ax.curves.push(
-        Curve::new("experiment", sweep(9, 0.03, 0.095, |v| 20.0 + 400.0 * v)).with_style(Style {
-            width: 0.0,
-            marker: Some(Marker::new(MarkerShape::Square, false).on_every_point()),
-            ..Style::default()
-        }),
-    );
-    ax.ref_lines.push(RefLine::vertical(0.1, "V̄_max"));
-    ax.annotations
-        .push(Annotation::new([0.1, 60.0], "fold").offset(-8.0, 6.0));
-    ax.annotations
-        .push(Annotation::new([0.02, 20.0], "minimum"));
-    render_both(
-        &out,
-        "stability_fold",
-        &Figure {
-            size_px: [700, 500],
-            ..Figure::single(ax)
-        },
-        &["fold", "minimum", "V̄_max", "experiment"],
-    );
+        .push(Curve::new("a", sweep(50, 0.0, 1.0, |x| x * x)));
+    ax.curves
+        .push(Curve::new("b", sweep(50, 0.0, 1.0, |x| x * x)));
+    let p = print_problems(&Figure::single(ax.clone())).unwrap();
+    assert!(p.iter().any(|p| p.message.contains("lies under")), "{p:?}");
+    ax.curves[0].style = Some(Style::default().with_marker(Marker::default()));
+    let p = print_problems(&Figure::single(ax)).unwrap();
+    assert!(p.iter().all(|p| !p.message.contains("lies under")), "{p:?}");
 }
 
-/// The paper's figure 10 convention: four values of a parameter drawn
-/// solid, dashed, dash-dot, dotted, plus explicit colours and all markers.
+/// The text boxes the layout reserves hold the ink resvg draws.
 #[test]
-fn dash_patterns_and_marker_gallery() {
-    let out = OutDir::new("gallery");
-    let mut ax = Axes::new("T̄_0", "ā");
-    for (i, g) in ["0", "0.25", "0.5", "0.75"].iter().enumerate() {
-        let k = i as f64;
-        ax.curves.push(Curve::new(
-            format!("γ_sl/γ = {g}"),
-            sweep(200, 0.5, 10.0, |t| 0.3 + 0.05 * k + 0.1 / t),
-        ));
-    }
-    let mut b = Axes::new("x", "y");
-    let shapes = [
-        MarkerShape::Circle,
-        MarkerShape::Square,
-        MarkerShape::TriangleUp,
-        MarkerShape::TriangleDown,
-        MarkerShape::Diamond,
-        MarkerShape::Cross,
-        MarkerShape::Plus,
-    ];
-    for (i, m) in shapes.iter().enumerate() {
-        let k = i as f64;
-        b.curves.push(
-            Curve::new(format!("{m:?}"), sweep(30, 0.0, 1.0, |x| k + 0.3 * x)).with_style(Style {
-                dash: Dash::Solid,
-                color: if i == 0 {
-                    Color::Rgb([200, 30, 30])
-                } else {
-                    Color::Grey(0.1 * k)
-                },
-                width: 1.0,
-                marker: Some(Marker {
-                    filled: i % 2 == 0,
-                    ..Marker::new(*m, false)
-                }),
-            }),
-        );
-    }
-    b.legend = LegendPosition::UpperLeft;
-    render_both(
-        &out,
-        "dash_gallery",
-        &Figure::grid(vec![ax, b], 1, 2, [1200, 480]),
-        &["γ_sl/γ = 0.25", "Diamond"],
-    );
-}
-
-#[test]
-fn log_axes_with_zero_and_negative_values_do_not_panic() {
-    let out = OutDir::new("log");
-    let mut ax = Axes::new("V̄", "E");
-    ax.log_x = true;
-    ax.log_y = true;
-    ax.curves.push(Curve::new(
-        "energy",
-        vec![
-            [0.0, 1.0],
-            [1e-3, 0.0],
-            [1e-2, 1e-2],
-            [1e-1, 1.0],
-            [1.0, -3.0],
-            [10.0, 100.0],
-        ],
-    ));
-    ax.curves.push(Curve::new(
-        "gap",
-        vec![
-            [1e-3, 1e-3],
-            [f64::NAN, 1.0],
-            [1.0, f64::INFINITY],
-            [5.0, 5.0],
-            [8.0, 9.0],
-        ],
-    ));
-    ax.ref_lines.push(RefLine::horizontal(0.0, "skipped"));
-    ax.ref_lines.push(RefLine::horizontal(1.0, "E = 1"));
-    render_both(
-        &out,
-        "log_axes",
-        &Figure::single(ax.clone()),
-        &["energy", "E = 1", "10"],
-    );
-
-    // A log axis that can show nothing is an error, not a panic.
-    let mut empty = Axes::new("x", "y");
-    empty.log_y = true;
-    empty
-        .curves
-        .push(Curve::new("", vec![[1.0, 0.0], [2.0, -1.0]]));
-    let err = render(&Figure::single(empty), &out.file("nothing.png")).unwrap_err();
-    assert!(matches!(err, PlotError::EmptyData(_)), "{err}");
-
-    // And so is a non-positive explicit log range.
-    ax.y_range = Some([0.0, 10.0]);
-    let err = render(&Figure::single(ax), &out.file("bad_range.svg")).unwrap_err();
-    assert!(matches!(err, PlotError::InvalidFigure(_)), "{err}");
-}
-
-#[test]
-fn errors_are_typed() {
-    let out = OutDir::new("errors");
-    let ax = Axes {
-        curves: vec![Curve::new("a", vec![[0.0, 0.0], [1.0, 1.0]])],
-        ..Axes::default()
-    };
-    let fig = Figure::single(ax.clone());
-    for bad in ["figure.pdf", "figure.jpeg", "figure"] {
-        let err = render(&fig, &out.file(bad)).unwrap_err();
-        assert!(
-            matches!(err, PlotError::UnknownExtension(_)),
-            "{bad}: {err}"
-        );
-        assert!(!out.file(bad).exists());
-    }
-    let err = render(&Figure::default(), &out.file("none.png")).unwrap_err();
-    assert!(matches!(err, PlotError::EmptyData(_)));
-    let err = render(&Figure::single(Axes::default()), &out.file("empty.png")).unwrap_err();
-    assert!(matches!(err, PlotError::EmptyData(_)));
-    let err = render(
-        &Figure::single(ax.clone()),
-        &out.path().join("no/such/dir/f.png"),
-    )
-    .unwrap_err();
-    assert!(matches!(err, PlotError::Io { .. }), "{err}");
-    let err = render(
-        &Figure::grid(vec![ax.clone(); 3], 1, 2, [800, 400]),
-        &out.file("g.png"),
-    )
-    .unwrap_err();
-    assert!(matches!(err, PlotError::InvalidFigure(_)));
-    let mut wrong = ax.clone();
-    wrong.curves[0].stable = Some(vec![true]);
-    let err = render(&Figure::single(wrong), &out.file("s.png")).unwrap_err();
-    assert!(matches!(err, PlotError::InvalidFigure(_)));
-    let tiny = Figure {
-        size_px: [40, 30],
-        ..Figure::single(ax)
-    };
-    let err = render(&tiny, &out.file("tiny.png")).unwrap_err();
-    assert!(matches!(err, PlotError::InvalidFigure(_)));
-}
-
-/// Greek letters, sub/superscripts and combining bars really produce ink in
-/// the bitmap, at the label's place.
-#[test]
-fn greek_and_script_labels_render() {
-    let out = OutDir::new("greek");
-    let base = |ylabel: &str, xlabel: &str| {
-        let mut ax = Axes::new(xlabel, ylabel);
-        ax.curves.push(Curve::new("", vec![[0.0, 0.0], [1.0, 1.0]]));
-        ax.legend = LegendPosition::None;
-        Figure {
-            size_px: [500, 400],
-            ..Figure::single(ax)
-        }
-    };
-    let plain = base("", "");
-    let labelled = base("θ_d, θ_wm, λ_s, γ, ω", "T̄_wm / T̄_0");
-    render(&plain, &out.file("label_none.png")).unwrap();
-    render(&labelled, &out.file("label_greek.png")).unwrap();
-    let a = read_png(&out.file("label_none.png")).unwrap();
-    let b = read_png(&out.file("label_greek.png")).unwrap();
-    // Ink in the left margin (y label) and the bottom margin (x label).
-    let ink = |img: &elastocap_plot::check::RgbImage, x0: u32, x1: u32, y0: u32, y1: u32| {
-        let mut n = 0;
-        for y in y0..y1 {
-            for x in x0..x1 {
-                if img.pixel(x, y)[0] < 128 {
-                    n += 1;
-                }
-            }
-        }
-        n
-    };
-    // Without labels the outer margins are empty; with them, the left strip
-    // holds only the rotated y label and the bottom strip only the x label.
-    assert_eq!(ink(&a, 0, 6, 0, 400), 0);
-    assert!(
-        ink(&b, 0, 26, 50, 350) > 150,
-        "rotated Greek y label missing"
-    );
-    assert!(ink(&b, 100, 400, 368, 400) > 150, "x label with T̄ missing");
-    let svg = render_both(
-        &out,
-        "label_greek",
-        &labelled,
-        &["θ_d, θ_wm, λ_s, γ, ω", "T̄_wm / T̄_0"],
-    );
-    assert!(svg.contains("T\u{0304}") && svg.contains("wm") && svg.contains("λ"));
-    assert!(svg.contains("DejaVu Sans"));
-}
-
-/// Twelve automatically styled curves of 200 points: all distinct, and fast.
-#[test]
-fn twelve_curves_render_quickly() {
-    let out = OutDir::new("speed");
-    let mut ax = Axes::new("x", "y");
-    for k in 0..12 {
-        let kf = k as f64;
-        ax.curves.push(Curve::new(
-            format!("curve {k}"),
-            sweep(200, 0.0, 10.0, |x| (x + kf * 0.4).sin() + kf * 0.5),
-        ));
-    }
-    ax.legend = LegendPosition::UpperLeft;
+fn measured_text_boxes_hold_the_drawn_ink() {
+    let mut ax = Axes::new("$T̄_{wm}^{m}$, $θ_{d,\\mathrm{ref}}$ (deg)", "");
+    ax.curves.push(Curve::new("", vec![[0.0, 0.0], [1.0, 1.0]]));
+    ax.legend = LegendPosition::None;
     let fig = Figure {
-        size_px: [1000, 700],
+        width_cm: 8.0,
         ..Figure::single(ax)
     };
-    render_both(&out, "twelve_curves", &fig, &["curve 11"]);
-    for ext in ["png", "svg"] {
-        let path = out.file(&format!("twelve_curves_timed.{ext}"));
-        let t = Instant::now();
-        render(&fig, &path).unwrap();
-        let dt = t.elapsed();
-        eprintln!("12 curves x 200 points, 1000 x 700 {ext}: {dt:?}");
-        // Loose bound (debug builds, a loaded CI machine); typically ~0.1 s.
-        assert!(dt.as_secs_f64() < 3.0, "{ext} took {dt:?}");
+    let d = elastocap_plot::layout(&fig).unwrap();
+    let b = d
+        .boxes
+        .iter()
+        .find(|b| b.kind == elastocap_plot::draw::TextKind::AxisLabel)
+        .unwrap()
+        .rect;
+    let dpi = 600.0;
+    let img =
+        elastocap_plot::check::decode_png(&elastocap_plot::render_png(&fig, dpi).unwrap()).unwrap();
+    let s = dpi / 72.0;
+    let px = |v: f64| (v * s).max(0.0) as u32;
+    let region = [
+        px(b[0] - 1.5),
+        px(b[1] - 1.5),
+        px(b[2] + 1.5),
+        px(b[3] + 1.5),
+    ];
+    let ink = img.ink_box(region, 160).unwrap();
+    let ink_pt = ink.map(|v| f64::from(v) / s);
+    for k in 0..2 {
+        assert!(ink_pt[k] >= b[k] - 0.4, "ink {ink_pt:?} box {b:?}");
+        assert!(ink_pt[k + 2] <= b[k + 2] + 0.4, "ink {ink_pt:?} box {b:?}");
     }
-}
-
-#[test]
-fn figures_round_trip_through_json() {
-    let (sessile, _) = fig5_shapes();
-    let fig = Figure::grid(
-        vec![shape_axes(&sessile, true), Axes::new("a", "b")],
-        1,
-        2,
-        [1000, 400],
+    // and the box is tight: within a point of the ink
+    assert!(
+        (ink_pt[0] - b[0]).abs() < 1.0 && (ink_pt[2] - b[2]).abs() < 1.0,
+        "{ink_pt:?} {b:?}"
     );
-    let json = serde_json::to_string(&fig).unwrap();
-    let back: Figure = serde_json::from_str(&json).unwrap();
-    assert_eq!(back.panels.len(), 2);
-    // Gaps (NaN, written as null) come back as gaps.
-    let gaps = |f: &Figure| {
-        f.panels[0]
-            .curves
-            .iter()
-            .flat_map(|c| c.points.iter())
-            .filter(|p| p[0].is_nan())
-            .count()
-    };
-    assert!(gaps(&fig) > 0);
-    assert_eq!(gaps(&back), gaps(&fig));
-    assert_eq!(back.panels[0].curves.len(), fig.panels[0].curves.len());
-    let shape_json = serde_json::to_string(&sessile[0]).unwrap();
-    let shape: elastocap_plot::Shape = serde_json::from_str(&shape_json).unwrap();
-    assert_eq!(shape.label, sessile[0].label);
-    assert_eq!(shape.drop.len(), sessile[0].drop.len());
-    for (a, b) in shape.dry.iter().zip(&sessile[0].dry) {
-        assert!((a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12);
-    }
-    // Everything has defaults: a minimal description is enough.
-    let min: Figure = serde_json::from_str(
-        r#"{"panels": [{"x_label": "V̄", "curves": [{"label": "θ_d", "points": [[0, 1], [1, 2]]}]}]}"#,
-    )
-    .unwrap();
-    assert_eq!(min.size_px, [800, 600]);
-    assert_eq!(min.panels[0].curves[0].points.len(), 2);
 }

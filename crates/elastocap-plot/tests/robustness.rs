@@ -1,19 +1,18 @@
-//! Rendered dash patterns have the right on/off lengths, and hostile data
-//! never panics.
+//! Dash patterns come out as dash arrays of the right lengths in every
+//! format, and hostile data never panics.
 
 mod common;
 
 use common::OutDir;
-use elastocap_plot::check::{decode_png, RgbImage};
+use elastocap_plot::check::decode_png;
 use elastocap_plot::{
-    dash, render, render_png, render_svg, Annotation, Axes, Curve, Dash, Figure, Inset,
-    LegendPosition, Marker, PlotError, RefLine, Style,
+    render, render_png, render_svg, Annotation, Axes, Curve, Dash, Figure, Inset, LegendPosition,
+    Marker, PlotError, RefLine, Style,
 };
 
 /// A figure with one horizontal line of the given pattern across y = 0.5.
 fn line_figure(d: Dash, width: f64) -> Figure {
     let mut ax = Axes::new("", "");
-    // 300 points: the pattern must run across the data points.
     let pts = (0..300).map(|i| [i as f64 / 299.0, 0.5]).collect();
     ax.curves
         .push(Curve::new("", pts).with_style(Style::line(d, 0.0, width)));
@@ -21,89 +20,84 @@ fn line_figure(d: Dash, width: f64) -> Figure {
     ax.y_range = Some([0.0, 1.0]);
     ax.legend = LegendPosition::None;
     Figure {
-        size_px: [600, 300],
+        width_cm: 8.0,
         ..Figure::single(ax)
     }
 }
 
-/// Lengths of the dark and light runs along the darkest row near the middle.
-fn runs(img: &RgbImage) -> (Vec<usize>, Vec<usize>) {
+/// Lengths (pixels) of the dark runs along the darkest row near the middle.
+fn dark_runs(png: &[u8]) -> Vec<usize> {
+    let img = decode_png(png).unwrap();
     let dark = |x: u32, y: u32| img.pixel(x, y)[0] < 128;
     let y = (img.height / 4..img.height * 3 / 4)
         .max_by_key(|&y| (0..img.width).filter(|&x| dark(x, y)).count())
         .unwrap();
-    let (mut on, mut off) = (Vec::new(), Vec::new());
-    let (x0, x1) = (img.width / 5, img.width * 4 / 5);
-    let mut cur = dark(x0, y);
-    let mut n = 0;
-    for x in x0..x1 {
-        if dark(x, y) == cur {
+    let (mut on, mut n) = (Vec::new(), 0);
+    for x in img.width / 4..img.width * 3 / 4 {
+        if dark(x, y) {
             n += 1;
-        } else {
-            if cur {
-                on.push(n)
-            } else {
-                off.push(n)
-            }
-            cur = !cur;
-            n = 1;
+        } else if n > 0 {
+            on.push(n);
+            n = 0;
         }
     }
-    (on, off)
-}
-
-fn close(values: &[usize], want: f64, tol: f64) -> bool {
-    values.iter().all(|&v| (v as f64 - want).abs() <= tol)
+    on
 }
 
 #[test]
-fn rendered_dashes_have_the_pattern_lengths() {
-    let w = 2.0;
-    for d in [Dash::Dashed, Dash::DashDot] {
-        let img = decode_png(&render_png(&line_figure(d, w)).unwrap()).unwrap();
-        let (on, off) = runs(&img);
-        let p = dash::pattern(d, w);
-        assert!(on.len() > 10, "{d:?}: {on:?}");
-        let inner_on = &on[1..on.len() - 1];
-        let inner_off = &off[1..off.len() - 1];
+fn dashes_are_dash_arrays_drawn_at_their_lengths() {
+    let dpi = 288.0; // 4 pixels per point
+    let w = 1.0;
+    for d in [Dash::Dashed, Dash::DashDot, Dash::Dotted] {
+        let fig = line_figure(d, w);
+        let svg = render_svg(&fig).unwrap();
+        let (array, _) = d.array(w);
+        let array = array.unwrap();
+        let want = array
+            .iter()
+            .map(|v| elastocap_plot_num(*v))
+            .collect::<Vec<_>>()
+            .join(" ");
+        assert!(
+            svg.contains(&format!("stroke-dasharray=\"{want}\"")),
+            "{d:?}: {want}"
+        );
+        let on = dark_runs(&render_png(&fig, dpi).unwrap());
+        assert!(on.len() > 5, "{d:?}: {on:?}");
+        let inner = &on[1..on.len() - 1];
+        let px = |pt: f64| pt * dpi / 72.0;
         match d {
-            Dash::Dashed => {
+            Dash::Dashed => assert!(
+                inner
+                    .iter()
+                    .all(|&v| (v as f64 - px(array[0])).abs() <= 2.0),
+                "{inner:?} vs {}",
+                px(array[0])
+            ),
+            Dash::DashDot => {
+                let long = inner
+                    .iter()
+                    .filter(|&&v| (v as f64 - px(array[0])).abs() <= 2.0)
+                    .count();
                 assert!(
-                    close(inner_on, p[0], 1.5),
-                    "{d:?} on {inner_on:?} vs {}",
-                    p[0]
-                );
-                assert!(
-                    close(inner_off, p[1], 1.5),
-                    "{d:?} off {inner_off:?} vs {}",
-                    p[1]
+                    long >= inner.len() / 2 - 1 && long < inner.len(),
+                    "{inner:?}"
                 );
             }
-            _ => {
-                // Long dashes and dots alternate.
-                let long = inner_on
-                    .iter()
-                    .filter(|&&v| (v as f64 - p[0]).abs() <= 1.5)
-                    .count();
-                let short = inner_on
-                    .iter()
-                    .filter(|&&v| (v as f64 - p[2]).abs() <= 1.5)
-                    .count();
-                assert!(long + short == inner_on.len(), "{inner_on:?} vs {p:?}");
-                assert!(long.abs_diff(short) <= 1, "{inner_on:?}");
-                assert!(close(inner_off, p[1], 1.5), "{inner_off:?} vs {p:?}");
-            }
+            _ => assert!(
+                inner.iter().all(|&v| (v as f64) < px(1.5)),
+                "dots: {inner:?}"
+            ),
         }
     }
-    // Solid: one unbroken run (the first and last runs above are cut by
-    // the sampled stretch, hence the inner slices).
-    let img = decode_png(&render_png(&line_figure(Dash::Solid, w)).unwrap()).unwrap();
-    let (on, off) = runs(&img);
-    assert_eq!((on.len(), off.len()), (0, 0), "{on:?} {off:?}");
-    // Dotted: many short dots.
-    let img = decode_png(&render_png(&line_figure(Dash::Dotted, w)).unwrap()).unwrap();
-    let (on, _) = runs(&img);
-    assert!(on.len() > 40 && on.iter().all(|&v| v <= 4), "{on:?}");
+    let solid = dark_runs(&render_png(&line_figure(Dash::Solid, w), dpi).unwrap());
+    assert_eq!(solid.len(), 0, "one unbroken run: {solid:?}");
+}
+
+/// The SVG writer's number format (two decimals, no trailing zeros).
+fn elastocap_plot_num(v: f64) -> String {
+    let s = format!("{:.2}", (v * 100.0).round() / 100.0);
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 #[test]
@@ -128,7 +122,7 @@ fn hostile_data_never_panics() {
             width: f64::NAN,
             marker: Some(Marker {
                 size: f64::INFINITY,
-                every_px: f64::NAN,
+                every_pt: f64::NAN,
                 ..Marker::default()
             }),
             ..Style::default()
@@ -140,18 +134,17 @@ fn hostile_data_never_panics() {
         .push(Annotation::new([f64::NAN, 0.0], "nowhere"));
     ax.annotations
         .push(Annotation::new([0.5, 0.5], "").offset(f64::NAN, f64::INFINITY));
-    ax.annotations
-        .push(Annotation::new([0.5, 0.5], "auto").auto_placed());
-    ax.title = "_{unclosed ^ \\".into();
+    ax.annotations.push(Annotation::new([0.5, 0.5], "auto"));
+    ax.panel_label = Some("_{unclosed ^ \\ $".into());
     let fig = Figure::single(ax.clone());
-    for ext in ["png", "svg"] {
+    for ext in ["png", "svg", "pdf"] {
         render(&fig, &out.file(&format!("hostile.{ext}"))).unwrap();
     }
     // Degenerate ranges are widened, not divided by.
     let mut flat = Axes::new("x", "y");
     flat.curves
         .push(Curve::new("", vec![[2.0, 3.0], [2.0, 3.0]]));
-    render_png(&Figure::single(flat.clone())).unwrap();
+    render_png(&Figure::single(flat.clone()), 100.0).unwrap();
     flat.log_x = true;
     flat.log_y = true;
     render_svg(&Figure::single(flat)).unwrap();
@@ -159,7 +152,7 @@ fn hostile_data_never_panics() {
     let mut bad = ax.clone();
     bad.x_range = Some([1.0, 1.0]);
     assert!(matches!(
-        render_png(&Figure::single(bad)),
+        render_svg(&Figure::single(bad)),
         Err(PlotError::InvalidFigure(_))
     ));
     let mut bad = ax.clone();
@@ -174,7 +167,7 @@ fn hostile_data_never_panics() {
         rect: [0.5, 0.5, 0.2, 0.9],
     });
     assert!(matches!(
-        render_png(&Figure::single(bad)),
+        render_svg(&Figure::single(bad)),
         Err(PlotError::InvalidFigure(_))
     ));
     let mut bad = ax.clone();
@@ -183,27 +176,34 @@ fn hostile_data_never_panics() {
         rect: [0.5, 0.5, 0.9, 0.9],
     });
     assert!(matches!(
-        render_png(&Figure::single(bad)),
+        render_svg(&Figure::single(bad)),
         Err(PlotError::EmptyData(_))
     ));
-    for size in [[0, 100], [100_000, 10], [10_000, 10_000]] {
+    for w in [0.0, f64::NAN, 1000.0] {
         let f = Figure {
-            size_px: size,
+            width_cm: w,
             ..Figure::single(ax.clone())
         };
         assert!(
-            matches!(render_png(&f), Err(PlotError::InvalidFigure(_))),
-            "{size:?}"
+            matches!(render_svg(&f), Err(PlotError::InvalidFigure(_))),
+            "{w}"
         );
     }
-    let f = Figure {
-        font_px: f64::NAN,
-        ..Figure::single(ax.clone())
-    };
-    assert!(matches!(render_svg(&f), Err(PlotError::InvalidFigure(_))));
-    let f = Figure {
-        font_px: 400.0,
-        ..Figure::single(ax)
-    };
-    assert!(matches!(render_png(&f), Err(PlotError::InvalidFigure(_))));
+    for pt in [f64::NAN, 400.0, 1.0] {
+        let f = Figure {
+            font_pt: pt,
+            ..Figure::single(ax.clone())
+        };
+        assert!(
+            matches!(render_svg(&f), Err(PlotError::InvalidFigure(_))),
+            "{pt}"
+        );
+    }
+    let f = Figure::single(ax);
+    for dpi in [0.0, f64::NAN, 1e6] {
+        assert!(
+            matches!(render_png(&f, dpi), Err(PlotError::InvalidFigure(_))),
+            "{dpi}"
+        );
+    }
 }

@@ -57,11 +57,13 @@ fn linspace(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
 /// The triple point is at `(a, z_tp)`, `z_tp < 0`.
 pub fn sessile_cap(a: f64, z_tp: f64, theta_d_deg: f64, theta_wm_deg: f64, label: &str) -> Shape {
     let (td, tw) = (theta_d_deg.to_radians(), theta_wm_deg.to_radians());
-    // Drop: upper arc of a circle through (a, z_tp) with slope -tan(td) there.
+    // Drop: a circular arc through (a, z_tp) meeting the horizontal at td
+    // (parametrized by the tangent angle from the apex, so obtuse drops
+    // bulge beyond their contact line).
     let rd = a / td.sin();
     let zc = z_tp - rd * td.cos();
-    let drop: Vec<[f64; 2]> = linspace(0.0, a, 120)
-        .map(|r| [r, zc + (rd * rd - r * r).max(0.0).sqrt()])
+    let drop: Vec<[f64; 2]> = linspace(0.0, td, 120)
+        .map(|psi| [rd * psi.sin(), zc + rd * psi.cos()])
         .collect();
     // Wet membrane: lower arc with slope +tan(tw) at the triple point.
     let rw = a / tw.sin();
@@ -83,6 +85,7 @@ pub fn sessile_cap(a: f64, z_tp: f64, theta_d_deg: f64, theta_wm_deg: f64, label
         theta_wm_deg,
         theta_dm_deg: theta_dm,
         label: label.to_string(),
+        rigid: false,
     }
 }
 
