@@ -9,7 +9,7 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let [input, output] = args.as_slice() else {
-        eprintln!("usage: render_json FIGURE.json OUTPUT.(png|svg)");
+        eprintln!("usage: render_json FIGURE.json OUTPUT.(svg|pdf|png)");
         return ExitCode::from(2);
     };
     let text = match std::fs::read_to_string(input) {

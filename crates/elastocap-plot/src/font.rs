@@ -74,6 +74,11 @@ pub fn database() -> Arc<fontdb::Database> {
     .clone()
 }
 
+/// Whether the bundled italic font has a glyph for `c`.
+pub fn has_italic_glyph(c: char) -> bool {
+    face(true).face.glyph_index(c).is_some()
+}
+
 /// Whether the bundled upright font has a glyph for `c`.
 pub fn has_glyph(c: char) -> bool {
     face(false).face.glyph_index(c).is_some()

@@ -759,6 +759,59 @@ pub(crate) fn draw(
         }
     }
 
+    // The inset, where it covers nothing.
+    if let Some(inset) = &ax.inset {
+        let [a, b, c, e] = inset.rect;
+        if !([a, b, c, e].iter().all(|v| v.is_finite()) && c > a && e > b) {
+            return Err(PlotError::InvalidFigure(format!(
+                "{}: inset rectangle {:?} is not [x0, y0, x1, y1] with x0 < x1, y0 < y1",
+                setup.what, inset.rect
+            )));
+        }
+        let (w, h) = (x1 - x0, y1 - y0);
+        let pref = [x0 + a * w, y1 - e * h, x0 + c * w, y1 - b * h];
+        // the asked size where it is free, else smaller (down to half)
+        let full = [pref[2] - pref[0], pref[3] - pref[1]];
+        let mut found = None;
+        for shrink in [1.0, 0.9, 0.8, 0.7, 0.6, 0.5] {
+            let size = [full[0] * shrink, full[1] * shrink];
+            if let Some(spot) = spot_near(room, inner, size, [pref[0], pref[1]]) {
+                found = Some([spot[0], spot[1], spot[0] + size[0], spot[1] + size[1]]);
+                break;
+            }
+        }
+        let r = found.unwrap_or(pref);
+        let id = *next_panel;
+        *next_panel += 1;
+        let grp = d.open_box(
+            r,
+            TextKind::Inset,
+            &format!("inset of {}", setup.what),
+            Some(panel),
+        );
+        d.inset_of.push((grp, id));
+        d.shape(
+            Geom::Polygon(vec![[r[0], r[1]], [r[2], r[1]], [r[2], r[3]], [r[0], r[3]]]),
+            None,
+            Some([255; 3]),
+            Role::Fill,
+        );
+        let sub = Setup {
+            sizes: Sizes {
+                font: s.small,
+                small: s.small,
+                color: s.color,
+            },
+            panel_label: None,
+            legend_outside: false,
+            what: format!("{} inset", setup.what),
+        };
+        let mut inner_axes = (*inset.axes).clone();
+        inner_axes.inset = None;
+        let mut inner_room = Room::new(d.width, d.height);
+        draw(d, &mut inner_room, &inner_axes, r, &sub, id, next_panel)?;
+        room.rect(grow(r, CLEARANCE));
+    }
     // The legend.
     let list = entries(ax, s.small);
     let mut fitted = true;
@@ -792,51 +845,6 @@ pub(crate) fn draw(
         }
     }
 
-    // The inset, where it covers nothing.
-    if let Some(inset) = &ax.inset {
-        let [a, b, c, e] = inset.rect;
-        if !([a, b, c, e].iter().all(|v| v.is_finite()) && c > a && e > b) {
-            return Err(PlotError::InvalidFigure(format!(
-                "{}: inset rectangle {:?} is not [x0, y0, x1, y1] with x0 < x1, y0 < y1",
-                setup.what, inset.rect
-            )));
-        }
-        let (w, h) = (x1 - x0, y1 - y0);
-        let pref = [x0 + a * w, y1 - e * h, x0 + c * w, y1 - b * h];
-        let size = [pref[2] - pref[0], pref[3] - pref[1]];
-        let spot = spot_near(room, inner, size, [pref[0], pref[1]]).unwrap_or([pref[0], pref[1]]);
-        let r = [spot[0], spot[1], spot[0] + size[0], spot[1] + size[1]];
-        let id = *next_panel;
-        *next_panel += 1;
-        let grp = d.open_box(
-            r,
-            TextKind::Inset,
-            &format!("inset of {}", setup.what),
-            Some(panel),
-        );
-        d.inset_of.push((grp, id));
-        d.shape(
-            Geom::Polygon(vec![[r[0], r[1]], [r[2], r[1]], [r[2], r[3]], [r[0], r[3]]]),
-            None,
-            Some([255; 3]),
-            Role::Fill,
-        );
-        let sub = Setup {
-            sizes: Sizes {
-                font: s.small,
-                small: s.small,
-                color: s.color,
-            },
-            panel_label: None,
-            legend_outside: false,
-            what: format!("{} inset", setup.what),
-        };
-        let mut inner_axes = (*inset.axes).clone();
-        inner_axes.inset = None;
-        let mut inner_room = Room::new(d.width, d.height);
-        draw(d, &mut inner_room, &inner_axes, r, &sub, id, next_panel)?;
-        room.rect(grow(r, CLEARANCE));
-    }
     Ok(fitted)
 }
 
@@ -1065,7 +1073,8 @@ fn label_ref_line(
 ) -> Result<(), PlotError> {
     let (w, h) = (l.ink_width(), l.height());
     let c = CLEARANCE;
-    let gap = 1.2;
+    // clear of the line's marked cells once grown by the clearance
+    let gap = 2.2;
     let mut spot: Option<[f64; 4]> = None;
     match o {
         Orientation::Horizontal => {

@@ -42,9 +42,12 @@ pub struct Span {
     pub italic: bool,
 }
 
-/// Whether a letter is set italic inside mathematics.
+/// Whether a letter is set italic inside mathematics (accented Latin
+/// letters such as ā too, where the italic face has them).
 fn math_italic(c: char) -> bool {
-    c.is_ascii_alphabetic() || matches!(c, 'α'..='ω' | 'ϑ' | 'ϕ' | 'ϵ' | 'ϱ')
+    c.is_ascii_alphabetic()
+        || matches!(c, 'α'..='ω' | 'ϑ' | 'ϕ' | 'ϵ' | 'ϱ')
+        || (matches!(c as u32, 0xC0..=0x24F) && c.is_alphabetic() && font::has_italic_glyph(c))
 }
 
 fn is_combining(c: char) -> bool {

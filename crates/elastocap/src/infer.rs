@@ -2,7 +2,7 @@
 //! parameters to the measured drops (elastocap-infer), print the estimates
 //! (table or JSON) and plot data vs fit.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use elastocap_infer::measured::Observable;
@@ -10,7 +10,7 @@ use elastocap_infer::residuals::RowKind;
 use elastocap_infer::{FitOptions, Inference, Measured};
 use elastocap_model::units::Conversion;
 use elastocap_model::{Curve as Part, Scene};
-use elastocap_plot::{Axes, Curve, Dash, Figure, Marker, MarkerShape, Style};
+use elastocap_plot::{Axes, Curve, Dash, Figure, Marker, MarkerShape, Style, TickMark};
 
 use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
 
@@ -20,6 +20,8 @@ pub struct Args {
     pub measured: PathBuf,
     pub json: bool,
     pub plot: Option<PathBuf>,
+    /// the figure options of `--plot` (checked before the fit)
+    pub plot_spec: crate::plot_args::PlotSpec,
     pub max_iterations: usize,
     pub verbose: bool,
 }
@@ -47,7 +49,7 @@ pub fn run(scene: &Scene, units: Option<&Conversion>, args: &Args) -> ExitCode {
         output::print(&inf.report.to_table());
     }
     if let Some(path) = &args.plot {
-        if let Err(e) = plot(&inf, path) {
+        if let Err(e) = figure(&inf).and_then(|f| args.plot_spec.write_file(&f, path)) {
             return fail(BAD_INPUT, format!("cannot plot {}: {e}", path.display()));
         }
     }
@@ -60,22 +62,40 @@ pub fn run(scene: &Scene, units: Option<&Conversion>, args: &Args) -> ExitCode {
 /// The plot label of a measured quantity.
 fn symbol(kind: &RowKind) -> &'static str {
     match kind {
-        RowKind::Quantity(Observable::ThetaD) => "θ_d",
-        RowKind::Quantity(Observable::ThetaWm) => "θ_{wm}",
-        RowKind::Quantity(Observable::ThetaDm) => "θ_{dm}",
-        RowKind::Quantity(Observable::ContactRadius) => "a",
-        RowKind::Quantity(Observable::ApexHeight) => "z_{apex}",
-        RowKind::Quantity(Observable::CentreDeflection) => "z_{centre}",
+        RowKind::Quantity(Observable::ThetaD) => "$θ_d$",
+        RowKind::Quantity(Observable::ThetaWm) => "$θ_{wm}$",
+        RowKind::Quantity(Observable::ThetaDm) => "$θ_{dm}$",
+        RowKind::Quantity(Observable::ContactRadius) => "$a$",
+        RowKind::Quantity(Observable::ApexHeight) => "$z_{\\mathrm{apex}}$",
+        RowKind::Quantity(Observable::CentreDeflection) => "$z_{\\mathrm{centre}}$",
         RowKind::ProfilePoint(..) => "profile",
     }
 }
 
 fn markers(shape: MarkerShape, filled: bool) -> Style {
-    Style {
-        width: 0.0,
-        ..Style::default()
-    }
-    .with_marker(Marker::new(shape, filled).on_every_point())
+    Style::markers(Marker::new(shape, filled).on_every_point())
+}
+
+/// The fitted parameters as legend lines: `$T̄_0$ = 1.52 ± 0.03`.
+fn fitted_values(inf: &Inference) -> Vec<Curve> {
+    inf.report
+        .estimates
+        .iter()
+        .map(|(name, e)| {
+            let sym = name
+                .parse::<elastocap_model::Parameter>()
+                .map_or(name.clone(), |p| crate::sweep::symbol(p).to_string());
+            let num = |x: f64| format!("{:.4}", x).trim_end_matches('0').trim_end_matches('.').to_string();
+            let value = match e.std_error {
+                Some(se) => format!("{} ± {}", num(e.value), elastocap_model::error::Num(se)),
+                None => num(e.value),
+            };
+            Curve::key(format!("fit: {sym} = {value}").replace('-', "\u{2212}"), Style {
+                width: 0.0,
+                ..Style::default()
+            })
+        })
+        .collect()
 }
 
 /// The fitted shapes of every experiment with the measured points on them:
@@ -95,7 +115,12 @@ fn shape_panel(inf: &Inference, state: &elastocap_infer::residuals::State) -> Ax
             theta_d_deg: rep.theta_d_deg,
             theta_wm_deg: rep.theta_wm_deg,
             theta_dm_deg: rep.theta_dm_deg,
-            label: format!("fit, experiment {}", e + 1),
+            label: if state.solutions.len() == 1 {
+                "fitted drop".into()
+            } else {
+                format!("fit, experiment {}", e + 1)
+            },
+            rigid: sol.scene().is_rigid(),
         });
     }
     let mut ax = elastocap_plot::shape_axes(&shapes, false);
@@ -142,26 +167,34 @@ fn shape_panel(inf: &Inference, state: &elastocap_infer::residuals::State) -> Ax
             );
         }
     }
+    ax.curves.extend(fitted_values(inf));
     ax
 }
 
-/// Data vs fit: the fitted shapes with the measured points on them, the
-/// measured quantities with their error bars beside the fitted values, and
-/// the normalized residuals.
-pub fn plot(inf: &Inference, path: &Path) -> Result<(), String> {
+/// Data vs fit: the fitted shapes with the measured points on them (and the
+/// fitted parameters), the measured quantities with their error bars beside
+/// the fitted values, and the normalized residuals, one labelled tick per
+/// measurement.
+pub fn figure(inf: &Inference) -> Result<Figure, String> {
     let Some(state) = &inf.fit.state else {
         return Err("no fitted state to plot (the start had no equilibrium)".into());
     };
     let rows = &inf.model.rows;
     let mut panels = vec![shape_panel(inf, state)];
     if !rows.iter().any(|r| matches!(r.kind, RowKind::Quantity(_))) {
-        let mut fig = Figure::single(panels.remove(0));
-        fig.size_px = [1200, 700];
-        fig.fit_height().map_err(|e| e.to_string())?;
-        return elastocap_plot::render(&fig, path).map_err(|e| e.to_string());
+        return Ok(Figure::single(panels.remove(0)));
     }
+    let several = rows.iter().any(|r| r.experiment > 0);
+    let tick = |n: usize, r: &elastocap_infer::residuals::Row| TickMark {
+        at: n as f64 + 1.0,
+        label: if several {
+            format!("{} ({})", symbol(&r.kind), r.experiment + 1)
+        } else {
+            symbol(&r.kind).to_string()
+        },
+    };
     // the measured quantities: angles in one panel, lengths in another
-    for (angles, y_label) in [(true, "angle [°]"), (false, "length / r₀")] {
+    for (angles, y_label) in [(true, "angle (deg)"), (false, "length ($r_0$)")] {
         let idx: Vec<usize> = rows
             .iter()
             .enumerate()
@@ -183,57 +216,43 @@ pub fn plot(inf: &Inference, path: &Path) -> Result<(), String> {
         let mut measured = Vec::new();
         let mut bars = Vec::new();
         let mut fitted = Vec::new();
+        let mut ticks = Vec::new();
         for (n, &i) in idx.iter().enumerate() {
             let x = n as f64 + 1.0;
             let r = &rows[i];
-            measured.push([x, r.measured]);
+            measured.push([x - 0.12, r.measured]);
             bars.extend([
-                [x, r.measured - r.sd],
-                [x, r.measured + r.sd],
+                [x - 0.12, r.measured - r.sd],
+                [x - 0.12, r.measured + r.sd],
                 [f64::NAN, f64::NAN],
             ]);
-            fitted.push([x + 0.15, state.fitted[i]]);
-            ax.annotations.push(
-                elastocap_plot::Annotation::new(
-                    [x, r.measured],
-                    format!("{}: {}", r.experiment + 1, symbol(&r.kind)),
-                )
-                .auto_placed(),
-            );
+            fitted.push([x + 0.12, state.fitted[i]]);
+            ticks.push(tick(n, r));
         }
         ax.curves.push(
             Curve::new("measured ± sd", measured).with_style(markers(MarkerShape::Circle, true)),
         );
         ax.curves
-            .push(Curve::new("", bars).with_style(Style::line(Dash::Solid, 0.0, 1.4)));
+            .push(Curve::new("", bars).with_style(Style::line(Dash::Solid, 0.0, 0.8)));
         ax.curves
             .push(Curve::new("fitted", fitted).with_style(markers(MarkerShape::Square, false)));
-        ax.x_range = Some([0.3, idx.len() as f64 + 0.7]);
+        ax.x_range = Some([0.4, idx.len() as f64 + 0.6]);
+        ax.x_ticks = Some(ticks);
         panels.push(ax);
     }
-    // every measurement's normalized residual, with the +-1 sd band
+    // every measurement's normalized residual, with the +-1 sd lines
     let mut ax = Axes::new("measurement", "(fitted − measured) / sd");
-    let pts: Vec<[f64; 2]> = rows
+    let quantities: Vec<(usize, &elastocap_infer::residuals::Row)> = rows
         .iter()
         .enumerate()
         .filter(|(_, r)| matches!(r.kind, RowKind::Quantity(_)))
-        .enumerate()
-        .map(|(n, (i, _))| [n as f64 + 1.0, state.r[i]])
         .collect();
-    for (n, (i, r)) in rows
+    let pts: Vec<[f64; 2]> = quantities
         .iter()
         .enumerate()
-        .filter(|(_, r)| matches!(r.kind, RowKind::Quantity(_)))
-        .enumerate()
-    {
-        ax.annotations.push(
-            elastocap_plot::Annotation::new(
-                [n as f64 + 1.0, state.r[i]],
-                format!("{}: {}", r.experiment + 1, symbol(&r.kind)),
-            )
-            .auto_placed(),
-        );
-    }
+        .map(|(n, (i, _))| [n as f64 + 1.0, state.r[*i]])
+        .collect();
+    ax.x_ticks = Some(quantities.iter().enumerate().map(|(n, (_, r))| tick(n, r)).collect());
     let count = pts.len();
     ax.curves.push(
         Curve::new("normalized residual", pts).with_style(markers(MarkerShape::Circle, true)),
@@ -242,9 +261,12 @@ pub fn plot(inf: &Inference, path: &Path) -> Result<(), String> {
         ax.ref_lines
             .push(elastocap_plot::RefLine::horizontal(y, ""));
     }
-    ax.x_range = Some([0.3, count as f64 + 0.7]);
+    ax.x_range = Some([0.4, count as f64 + 0.6]);
     panels.push(ax);
-    let cols = panels.len().max(1);
-    let fig = Figure::grid(panels, 1, cols, [700 * cols as u32, 600]);
-    elastocap_plot::render(&fig, path).map_err(|e| e.to_string())
+    // one column: the shape on top, the measurement panels low and wide below it
+    for ax in panels.iter_mut().skip(1) {
+        ax.aspect = Some(0.36);
+    }
+    let n = panels.len();
+    Ok(Figure::grid(panels, n, 1))
 }

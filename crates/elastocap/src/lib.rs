@@ -8,6 +8,7 @@ pub mod figures;
 pub mod infer;
 pub mod load;
 pub mod output;
+pub mod plot_args;
 pub mod solve;
 pub mod sweep;
 pub mod work_precision;

@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use elastocap::load::{self, Overrides};
 use elastocap::output::{fail, BAD_INPUT};
+use elastocap::plot_args::PlotArgs;
 use elastocap::{compare, family, figures, infer, solve, sweep, work_precision};
 
 #[derive(Parser)]
@@ -55,9 +56,11 @@ enum Command {
         /// write the drop, wet and dry curves as CSV
         #[arg(long, value_name = "FILE.csv")]
         profile: Option<PathBuf>,
-        /// draw the equilibrium to scale (PNG or SVG by the extension)
-        #[arg(long, value_name = "FILE.png|FILE.svg")]
+        /// draw the equilibrium to scale (PNG, SVG or PDF by the extension)
+        #[arg(long, value_name = "FILE.pdf|FILE.svg|FILE.png")]
         plot: Option<PathBuf>,
+        #[command(flatten)]
+        figure: PlotArgs,
         /// list the stationary points found from a spread of starts, lowest energy first
         #[arg(long)]
         all_branches: bool,
@@ -109,9 +112,11 @@ enum Command {
         /// skip the `--tolerance` solves of the "needed" table
         #[arg(long)]
         no_tolerance_route: bool,
-        /// draw the diagram (PNG or SVG by the extension; may be repeated)
-        #[arg(long, value_name = "FILE.png|FILE.svg")]
+        /// draw the diagram (PNG, SVG or PDF by the extension; may be repeated)
+        #[arg(long, value_name = "FILE.pdf|FILE.svg|FILE.png")]
         plot: Vec<PathBuf>,
+        #[command(flatten)]
+        figure: PlotArgs,
         /// also write every point as JSON to this file
         #[arg(long, value_name = "FILE.json")]
         save_json: Option<PathBuf>,
@@ -128,9 +133,11 @@ enum Command {
         measured: PathBuf,
         #[arg(long)]
         json: bool,
-        /// draw data vs fit (PNG or SVG by the extension)
-        #[arg(long, value_name = "FILE.png|FILE.svg")]
+        /// draw data vs fit (PNG, SVG or PDF by the extension)
+        #[arg(long, value_name = "FILE.pdf|FILE.svg|FILE.png")]
         plot: Option<PathBuf>,
+        #[command(flatten)]
+        figure: PlotArgs,
         /// Gauss-Newton iterations at most
         #[arg(long, default_value_t = 50)]
         max_iterations: usize,
@@ -148,8 +155,11 @@ enum Command {
         /// output folder
         #[arg(long, default_value = "docs/figures")]
         out: PathBuf,
-        #[arg(long, value_enum, default_value_t = figures::Format::Png)]
-        format: figures::Format,
+        #[command(flatten)]
+        figure: PlotArgs,
+        /// draw the tensions of Figs 9(a) and 10(b) as T / T0 (the paper draws T)
+        #[arg(long)]
+        normalize: bool,
         /// elements of every solve (default 400)
         #[arg(long)]
         elements: Option<usize>,
@@ -185,8 +195,12 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             json,
             profile,
             plot,
+            figure,
             all_branches,
         } => {
+            let plot_spec = figure
+                .spec_for_files(plot.as_slice())
+                .map_err(|e| fail(BAD_INPUT, e))?;
             let path = scene;
             let scene = load::scene(&path, mesh.into())?;
             let units = load::units(&path)?;
@@ -194,6 +208,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 json,
                 profile,
                 plot,
+                plot_spec,
                 units,
             };
             if all_branches {
@@ -207,9 +222,13 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             measured,
             json,
             plot,
+            figure,
             max_iterations,
             verbose,
         } => {
+            let plot_spec = figure
+                .spec_for_files(plot.as_slice())
+                .map_err(|e| fail(BAD_INPUT, e))?;
             let path = scene;
             let scene = load::scene(&path, Overrides::default())?;
             let units = load::units(&path)?;
@@ -217,6 +236,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 measured,
                 json,
                 plot,
+                plot_spec,
                 max_iterations,
                 verbose,
             };
@@ -225,12 +245,17 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
         Command::Sweep(args) => sweep::run(&args, &std::env::args().collect::<Vec<_>>()),
         Command::Figures {
             out,
-            format,
+            figure,
+            normalize,
             elements,
             scenes,
         } => {
             let mut opts = figures::Options::new(out);
-            opts.format = format;
+            opts.plot = figure
+                .spec_for_dir(&[elastocap_plot::Format::Svg, elastocap_plot::Format::Png])
+                .map_err(|e| fail(BAD_INPUT, e))?;
+            elastocap::plot_args::check_dir("--out", &opts.out).map_err(|e| fail(BAD_INPUT, e))?;
+            opts.normalize = normalize;
             if let Some(n) = elements {
                 opts.elements = n;
             }
@@ -264,9 +289,11 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             repeats,
             no_tolerance_route,
             plot,
+            figure,
             save_json,
             json,
         } => {
+            let plot_spec = figure.spec_for_files(&plot).map_err(|e| fail(BAD_INPUT, e))?;
             let scene = load::scene(&scene, Overrides::default())?;
             let (lo, hi) = (
                 elastocap_model::scene::MIN_ELEMENTS,
@@ -310,6 +337,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             };
             let out = work_precision::Outputs {
                 plots: plot,
+                plot_spec,
                 json_file: save_json,
                 json,
             };

@@ -17,6 +17,8 @@ pub struct Outputs {
     pub json: bool,
     pub profile: Option<PathBuf>,
     pub plot: Option<PathBuf>,
+    /// the figure options of `--plot` (checked before the solve)
+    pub plot_spec: crate::plot_args::PlotSpec,
     /// the scene's `[units]` conversion: printed, and SI values beside the results
     pub units: Option<elastocap_model::units::Conversion>,
 }
@@ -61,8 +63,30 @@ pub fn report_json(sol: &Solution, rep: &Report) -> serde_json::Value {
     v
 }
 
+/// The legend text of a solved drop: kind, volume, the membrane's
+/// pre-tension and material (a rigid plane has neither).
+pub fn shape_label(sol: &Solution, rep: &Report) -> String {
+    let scene = sol.scene();
+    let num = |x: f64| elastocap_model::error::Num(x).to_string();
+    let mut label = format!("{} drop, $V̄$ = {}", rep.kind, num(rep.volume));
+    if let Some(m) = scene.material().filter(|_| !scene.is_rigid()) {
+        label.push_str(&format!(", $T̄_0$ = {}, {}", num(rep.pretension), material_name(m.name())));
+    }
+    label
+}
+
+/// A material's name in words.
+fn material_name(name: &str) -> &str {
+    match name {
+        "i2" => "I2 membrane",
+        "mooney-rivlin" => "Mooney–Rivlin membrane",
+        "neo-hookean" => "neo-Hookean membrane",
+        other => other,
+    }
+}
+
 /// The equilibrium to scale as a figure.
-pub fn shape_plot(sol: &Solution, rep: &Report, path: &Path) -> Result<(), String> {
+pub fn shape_figure(sol: &Solution, rep: &Report) -> elastocap_plot::Figure {
     let prof = elastocap_fe::profile::profile(sol);
     let shape = elastocap_plot::Shape {
         j: prof.j,
@@ -72,15 +96,15 @@ pub fn shape_plot(sol: &Solution, rep: &Report, path: &Path) -> Result<(), Strin
         theta_d_deg: rep.theta_d_deg,
         theta_wm_deg: rep.theta_wm_deg,
         theta_dm_deg: rep.theta_dm_deg,
-        label: format!(
-            "{} drop, V̄ = {}, T̄₀ = {}",
-            rep.kind,
-            elastocap_model::error::Num(rep.volume),
-            elastocap_model::error::Num(rep.pretension)
-        ),
+        label: shape_label(sol, rep),
+        rigid: sol.scene().is_rigid(),
     };
-    let fig = elastocap_plot::shape_figure(&[shape], true, 1200);
-    elastocap_plot::render(&fig, path).map_err(|e| e.to_string())
+    elastocap_plot::shape_figure(&[shape], true)
+}
+
+/// The equilibrium to scale, written to `path`.
+pub fn shape_plot(sol: &Solution, rep: &Report, path: &Path, spec: &crate::plot_args::PlotSpec) -> Result<(), String> {
+    spec.write_file(&shape_figure(sol, rep), path)
 }
 
 /// Solve and write everything asked for.
@@ -121,7 +145,7 @@ pub fn run(scene: &Scene, out: &Outputs) -> ExitCode {
         }
     }
     if let Some(path) = &out.plot {
-        if let Err(e) = shape_plot(&sol, &rep, path) {
+        if let Err(e) = shape_plot(&sol, &rep, path, &out.plot_spec) {
             return fail(BAD_INPUT, format!("cannot plot {}: {e}", path.display()));
         }
     }

@@ -29,7 +29,7 @@ use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
 
 pub use line::{refusal_name, Fold, Line, LineJob, Point, INVALID_SCENE, SOLVE_ERROR};
 pub use merge::merge;
-pub use plot::{short, symbol, PlotFormat};
+pub use plot::{figures, short, symbol};
 pub use record::{shell_line, Failure, LineSummary, Plan, Record, RunSettings, Summary, FORMAT};
 pub use spec::{check_pair, Shard, SweepError, Vary, MAX_COUNT, MAX_POINTS, MAX_THREADS};
 pub use table::{header, row, Table, REPORT_COLUMNS, TIMING_COLUMN};
@@ -73,9 +73,10 @@ pub struct Args {
     /// draw each quantity against the path parameter into DIR
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
-    /// figure files of --plot
-    #[arg(long, value_enum, default_value_t = PlotFormat::Png)]
-    pub plot_format: PlotFormat,
+    /// the figures' size, lettering, colours and formats (--format png by default;
+    /// --plot-format is the old name of --format)
+    #[command(flatten)]
+    pub figure: crate::plot_args::PlotArgs,
     /// join the folders of the parts of a sharded grid (each holding sweep.csv and sweep.json)
     #[arg(long, value_name = "DIR", num_args = 1..)]
     pub merge: Vec<PathBuf>,
@@ -113,7 +114,24 @@ fn conflict(
     }
 }
 
+/// The checked options of `--plot DIR` (before any solve).
+fn plot_spec(args: &Args) -> Result<Option<crate::plot_args::PlotSpec>, SweepError> {
+    let Some(dir) = &args.plot else {
+        return Ok(None);
+    };
+    let bad = |message: String| SweepError::Plot {
+        path: dir.display().to_string(),
+        message,
+    };
+    crate::plot_args::check_dir("--plot", dir).map_err(bad)?;
+    args.figure
+        .spec_for_dir(&[elastocap_plot::Format::Png])
+        .map(Some)
+        .map_err(bad)
+}
+
 fn execute(args: &Args, argv: &[String]) -> Result<ExitCode, SweepError> {
+    plot_spec(args)?;
     let defines = [
         ("SCENE", args.scene.is_some()),
         ("--vary", !args.vary.is_empty()),
@@ -350,7 +368,10 @@ fn finish(args: &Args, mut record: Record, table: Table) -> Result<ExitCode, Swe
         write(&dir.join("sweep.json"), &output::json(&record))?;
     }
     let figures = match &args.plot {
-        Some(dir) => plot::write(&record, &table, dir, args.plot_format)?,
+        Some(dir) => match plot_spec(args)? {
+            Some(spec) => plot::write(&record, &table, dir, &spec)?,
+            None => Vec::new(),
+        },
         None => Vec::new(),
     };
     if args.json {

@@ -508,13 +508,11 @@ pub fn measure(scene: &Scene, opts: &Options) -> Result<WorkPrecision, String> {
 }
 
 /// Panel titles and y labels of the three quantities.
-const PANELS: [(&str, &str); 3] = [
-    ("(a) drop angle θ_d", "|θ_d − θ_d,ref| [rad]"),
-    (
-        "(b) wet-membrane tension T̄_wm",
-        "|T̄_wm − T̄_wm,ref| / T̄_wm,ref",
-    ),
-    ("(c) contact radius a", "|a − a_ref| / a_ref"),
+/// Each panel's y label: the error of one quantity against the reference.
+const PANELS: [&str; 3] = [
+    "$|θ_d − θ_{d,\\mathrm{ref}}|$ (rad)",
+    "$|T̄_{wm} − T̄_{wm,\\mathrm{ref}}| / T̄_{wm,\\mathrm{ref}}$",
+    "$|a − a_{\\mathrm{ref}}| / a_{\\mathrm{ref}}$",
 ];
 
 fn style(dash: Dash, grey: f64, shape: MarkerShape, filled: bool, size: f64, width: f64) -> Style {
@@ -534,12 +532,7 @@ pub fn figure(wp: &WorkPrecision) -> Figure {
     };
     let mut panels = Vec::new();
     for (k, (_, name, _)) in QUANTITIES.iter().enumerate() {
-        let mut ax = Axes::new("solve time [ms]", PANELS[k].1);
-        ax.title = if k == 0 {
-            format!("{}   —   {}", PANELS[k].0, wp.scene)
-        } else {
-            PANELS[k].0.to_string()
-        };
+        let mut ax = Axes::new("solve time (ms)", PANELS[k]);
         ax.log_x = true;
         ax.log_y = true;
         ax.legend = if k == 0 {
@@ -557,32 +550,32 @@ pub fn figure(wp: &WorkPrecision) -> Figure {
             (
                 "FE",
                 fe(&|p| p.raw.get(name).error),
-                style(Dash::Solid, 0.0, MarkerShape::Circle, true, 6.0, 1.6),
+                style(Dash::Solid, 0.0, MarkerShape::Circle, true, 3.2, 1.0),
             ),
             (
                 "FE, its estimate",
                 fe(&|p| p.raw.get(name).estimate),
-                style(Dash::Solid, 0.0, MarkerShape::Circle, false, 12.0, 0.0),
+                style(Dash::Solid, 0.0, MarkerShape::Circle, false, 5.5, 0.0),
             ),
             (
                 "FE extrapolated",
                 fe(&|p| p.extrapolated.get(name).error),
-                style(Dash::Dashed, 0.35, MarkerShape::Square, true, 6.0, 1.6),
+                style(Dash::Dashed, 0.35, MarkerShape::Square, true, 3.2, 1.0),
             ),
             (
                 "FE extrapolated, its estimate",
                 fe(&|p| p.extrapolated.get(name).estimate),
-                style(Dash::Solid, 0.35, MarkerShape::Square, false, 12.0, 0.0),
+                style(Dash::Solid, 0.35, MarkerShape::Square, false, 5.5, 0.0),
             ),
             (
                 shooting_label.as_str(),
                 sh(&|p| p.values.get(name).error),
-                style(Dash::DashDot, 0.55, MarkerShape::TriangleUp, true, 7.0, 1.6),
+                style(Dash::DashDot, 0.55, MarkerShape::TriangleUp, true, 3.6, 1.0),
             ),
             (
                 "shooting, its estimate",
                 sh(&|p| p.values.get(name).estimate),
-                style(Dash::Solid, 0.55, MarkerShape::TriangleUp, false, 13.0, 0.0),
+                style(Dash::Solid, 0.55, MarkerShape::TriangleUp, false, 6.0, 0.0),
             ),
         ];
         for (label, points, st) in series {
@@ -595,14 +588,13 @@ pub fn figure(wp: &WorkPrecision) -> Figure {
         }
         panels.push(ax);
     }
-    let mut fig = Figure::grid(panels, 1, 3, [1950, 680]);
-    fig.font_px = 17.0;
-    fig
+    // one column: three log-log panels side by side are too small at print size
+    Figure::grid(panels, 3, 1)
 }
 
-/// Write the diagram (PNG or SVG by the extension).
-pub fn plot(wp: &WorkPrecision, path: &Path) -> Result<(), String> {
-    elastocap_plot::render(&figure(wp), path).map_err(|e| e.to_string())
+/// Write the diagram (the format from the extension).
+pub fn plot(wp: &WorkPrecision, path: &Path, spec: &crate::plot_args::PlotSpec) -> Result<(), String> {
+    spec.write_file(&figure(wp), path)
 }
 
 fn e(x: f64) -> String {
@@ -733,8 +725,10 @@ pub fn markdown(wp: &WorkPrecision) -> String {
 /// Where `run` writes besides stdout.
 #[derive(Debug, Clone, Default)]
 pub struct Outputs {
-    /// diagrams (PNG or SVG by the extension)
+    /// diagrams (PNG, SVG or PDF by the extension)
     pub plots: Vec<PathBuf>,
+    /// their size, lettering and colours (checked before the run)
+    pub plot_spec: crate::plot_args::PlotSpec,
     /// the JSON, also when stdout gets the Markdown tables
     pub json_file: Option<PathBuf>,
     /// stdout gets the JSON instead of the Markdown tables
@@ -743,17 +737,12 @@ pub struct Outputs {
 
 /// `elastocap work-precision`.
 pub fn run(scene: &Scene, opts: &Options, out: &Outputs) -> ExitCode {
-    for p in &out.plots {
-        if let Err(e) = elastocap_plot::Format::from_path(p) {
-            return fail(BAD_INPUT, format!("--plot {}: {e}", p.display()));
-        }
-    }
     let wp = match measure(scene, opts) {
         Ok(wp) => wp,
         Err(e) => return fail(NO_EQUILIBRIUM, e),
     };
     for p in &out.plots {
-        if let Err(e) = plot(&wp, p) {
+        if let Err(e) = plot(&wp, p, &out.plot_spec) {
             return fail(BAD_INPUT, format!("cannot plot {}: {e}", p.display()));
         }
     }

@@ -6,7 +6,6 @@ use std::path::PathBuf;
 
 use elastocap_fe::SolveError;
 use elastocap_model::SceneError;
-use elastocap_plot::PlotError;
 
 /// Why the figures could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -41,8 +40,8 @@ pub enum FigureError {
         source: std::io::Error,
     },
     /// Rendering a figure failed.
-    #[error("cannot plot {}: {source}", path.display())]
-    Plot { path: PathBuf, source: PlotError },
+    #[error("cannot plot {}: {message}", path.display())]
+    Plot { path: PathBuf, message: String },
 }
 
 impl FigureError {

@@ -4,7 +4,7 @@
 //! (c) contact radius.
 
 use elastocap_model::Parameter;
-use elastocap_plot::{Annotation, Axes, Curve, Figure, LegendPosition};
+use elastocap_plot::{Axes, Curve, Dash, Figure, LegendPosition, Marker, MarkerShape, Style};
 use serde_json::json;
 
 use super::curve::{logspace, with_values, Traced};
@@ -22,7 +22,7 @@ pub const PAPER_CHANGE_DEG: f64 = 40.0;
 const CHECKED_PRETENSION: f64 = 2.0;
 
 /// Grey levels of the three angles (the dash tells gamma_sl).
-const GREYS: [f64; 3] = [0.0, 0.35, 0.6];
+const GREYS: [f64; 3] = [0.0, 0.4, 0.62];
 
 pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     let base = ctx.scenes.surface_energies.clone();
@@ -54,77 +54,96 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         traced.push((g, t));
     }
 
+    let normalize = ctx.opts.normalize;
     let mut a = Axes::new(labels::T0, labels::ANGLES);
-    let mut b = Axes::new(labels::T0, labels::TENSIONS_OVER_T0);
+    let mut b = Axes::new(
+        labels::T0,
+        if normalize { labels::TENSIONS_OVER_T0 } else { labels::TENSIONS },
+    );
     let mut c = Axes::new(labels::T0, labels::A);
-    for (ax, title) in [(&mut a, "(a)"), (&mut b, "(b)"), (&mut c, "(c)")] {
-        ax.title = title.into();
+    for ax in [&mut a, &mut b, &mut c] {
         ax.log_x = true;
     }
+    // T spans the 20-fold range of T0: log-log, as T / T0 is linear
+    b.log_y = !normalize;
+    // the three angles told apart by grey and marker, gamma_sl by the dash
+    let angle_marks = [
+        None,
+        Some(Marker::new(MarkerShape::Circle, false).sized(2.8)),
+        Some(Marker::new(MarkerShape::TriangleUp, true).sized(2.8)),
+    ];
+    let with_mark = |st: Style, m: Option<Marker>| match m {
+        Some(m) => st.with_marker(Marker { every_pt: 18.0, ..m }),
+        None => st,
+    };
     for (k, (g, t)) in traced.iter().enumerate() {
-        let legend = format!("γ̄_{{sl}} = {}", num(*g));
         for (i, q) in ["theta_d_deg", "theta_wm_deg", "theta_dm_deg"]
             .into_iter()
             .enumerate()
         {
-            let label = if i == 0 {
-                legend.clone()
-            } else {
-                String::new()
-            };
-            a.curves
-                .push(Curve::new(label, t.series(q)).with_style(line(k, GREYS[i])));
+            a.curves.push(
+                Curve::new("", t.series(q))
+                    .with_style(with_mark(line(k, GREYS[i]), angle_marks[i])),
+            );
         }
-        let ratio = |q: &'static str| {
-            t.xy(move |p| [p.value, p.report.quantity(q).unwrap_or(f64::NAN) / p.value])
+        let tension = |q: &'static str| {
+            t.xy(move |p| {
+                let v = p.report.quantity(q).unwrap_or(f64::NAN);
+                [p.value, if normalize { v / p.value } else { v }]
+            })
         };
         b.curves
-            .push(Curve::new(legend.clone(), ratio("t_wm")).with_style(line(k, 0.0)));
-        b.curves
-            .push(Curve::new("", ratio("t_dm")).with_style(line(k, 0.6)));
+            .push(Curve::new("", tension("t_wm")).with_style(line(k, 0.0)));
+        // with gamma_sv = gamma_sl = 0 the two tensions are equal (T_dm - T_wm
+        // = gamma_sv - gamma_sl): the dry one gets markers so both show
+        let dry = if *g == 0.0 && base.gamma_sv() == 0.0 {
+            line(k, 0.55).with_marker(Marker {
+                every_pt: 12.0,
+                ..Marker::new(MarkerShape::Circle, false).sized(2.8)
+            })
+        } else {
+            line(k, 0.55)
+        };
+        b.curves.push(Curve::new("", tension("t_dm")).with_style(dry));
         c.curves
-            .push(Curve::new(legend, t.series("contact_radius")).with_style(line(k, 0.0)));
+            .push(Curve::new("", t.series("contact_radius")).with_style(line(k, 0.0)));
     }
-    // name the groups of curves where they are apart: above the topmost of each group
-    let label_at = |i: usize, t0: f64, q: &str, name: &str, dy: f64| -> Option<Annotation> {
-        let p = traced[i].1.nearest(t0)?;
-        let y = p.report.quantity(q)? / if q.starts_with("t_") { p.value } else { 1.0 };
-        Some(
-            Annotation {
-                marker: None,
-                ..Annotation::new([p.value, y], name)
-            }
-            .offset(4.0, dy),
-        )
-    };
-    let last = traced.len() - 1;
-    a.annotations.extend(
-        [
-            label_at(last, 3.0, "theta_d_deg", labels::THETA_D, 10.0),
-            label_at(0, 3.0, "theta_wm_deg", labels::THETA_WM, 8.0),
-            label_at(last, 1.6, "theta_dm_deg", labels::THETA_DM, 8.0),
-        ]
-        .into_iter()
-        .flatten(),
-    );
-    b.annotations.extend(
-        [
-            label_at(last, 1.6, "t_wm", "T̄_{wm} / T̄_0", 8.0),
-            label_at(0, 3.0, "t_dm", "T̄_{dm} / T̄_0 (grey)", -16.0),
-        ]
-        .into_iter()
-        .flatten(),
-    );
+    // the keys: angles and tensions by grey and marker
+    let key = |label: &str, st: Style| Curve::key(label, st);
+    for (i, name) in [labels::THETA_D, labels::THETA_WM, labels::THETA_DM].iter().enumerate() {
+        a.curves.push(key(
+            name,
+            with_mark(elastocap_plot::Style::line(Dash::Solid, GREYS[i], 1.0), angle_marks[i]),
+        ));
+    }
+    b.curves.push(key(labels::T_WM, elastocap_plot::Style::line(Dash::Solid, 0.0, 1.0)));
+    b.curves.push(key(labels::T_DM, elastocap_plot::Style::line(Dash::Solid, 0.55, 1.0)));
+    if base.gamma_sv() == 0.0 && GAMMA_SL.contains(&0.0) {
+        b.curves.push(key(
+            "$T̄_{dm} = T̄_{wm}$ at $γ̄_{sl}$ = 0",
+            Style::markers(Marker::new(MarkerShape::Circle, false).sized(2.8)),
+        ));
+    }
     a.y_range = Some([0.0, 170.0]);
-    a.legend = LegendPosition::UpperLeft;
-    b.legend = LegendPosition::UpperRight;
-    b.y_range = Some([0.94, 1.8]);
-    c.legend = LegendPosition::Best;
-
+    c.legend = LegendPosition::None;
+    let mut fig = Figure::grid(vec![a, b, c], 1, 3);
+    // the dash of each gamma_sl, shared by the three panels
+    fig.legend = traced
+        .iter()
+        .enumerate()
+        .map(|(k, (g, _))| Curve::key(format!("$γ̄_{{sl}}$ = {}", num(*g)), line(k, 0.0)))
+        .collect();
+    let caption = format!(
+        "The membrane's surface energies: $γ̄_{{sv}}$ = {} and $γ̄_{{sl}}$ = {} (solid, dashed, dash-dot, dotted, the paper's convention), a sessile drop of $V̄$ = {}, against the pre-tension $T̄_0$: (a) the drop angle $θ_d$ (black) and the membrane angles $θ_{{wm}}$ (grey, open circles), $θ_{{dm}}$ (light grey, triangles); (b) the wet (black) and dry (grey) membrane tensions{}; at $γ̄_{{sl}}$ = 0 they are equal ($T̄_{{dm}} − T̄_{{wm}} = γ̄_{{sv}} − γ̄_{{sl}}$), the dry one drawn with circles on the wet one; (c) the contact radius $ā$.",
+        num(base.gamma_sv()),
+        GAMMA_SL.iter().map(|g| num(*g)).collect::<Vec<_>>().join(", "),
+        num(base.volume()),
+        if normalize { " relative to $T̄_0$" } else { "" }
+    );
     let (values, summary) = key_values(&traced, &grid, base.gamma_sv());
     Ok(Made {
         name: "fig10",
-        figures: vec![("fig10", Figure::grid(vec![a, b, c], 1, 3, [1800, 580]))],
+        figures: vec![("fig10", fig, caption)],
         values,
         summary,
     })

@@ -91,7 +91,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         &star_sol,
         &star_rep,
         format!(
-            "(2) θ_d = {}°, no jump: the minimum",
+            "(2) $θ_d$ = {}°, no jump: the minimum",
             labels::fixed(star_rep.theta_d_deg, 1)
         ),
     ));
@@ -104,21 +104,10 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         .into_iter()
         .map(|(sol, rep, label)| shape(sol, rep, label))
         .collect();
-    let mut fa = shape_figure(&shapes, false, 1100);
-    fa.panels[0].title = format!(
-        "(a) force-balanced equilibria, V̄ = {}, T̄_0 = {}, γ̄_{{sv}} = γ̄_{{sl}} = {}",
-        num(v),
-        num(scene.pretension()),
-        num(scene.gamma_sv())
-    );
-    fa.fit_height().map_err(|source| FigureError::Plot {
-        path: "fig3a".into(),
-        source,
-    })?;
+    let fa = shape_figure(&shapes, false);
 
     // (b) energy and (c) stretch jump along the family
-    let mut e = Axes::new(labels::THETA_D.to_string() + " (°)", "H_T − H_T^*");
-    e.title = "(b)".into();
+    let mut e = Axes::new(labels::THETA_D.to_string() + " (deg)", "$H_T − H_T^*$");
     e.curves.push(
         Curve::new(
             "",
@@ -133,11 +122,11 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         Annotation::new(
             [star_rep.theta_d_deg, 0.0],
             format!(
-                "minimum (2): θ_d = {}°",
+                "minimum (2): $θ_d$ = {}°",
                 labels::fixed(star_rep.theta_d_deg, 2)
             ),
         )
-        .offset(0.0, 150.0),
+        .toward(0.0, 30.0),
     );
     for (k, m) in [(1, &shown[0]), (3, &shown[1])] {
         e.annotations.push(
@@ -145,15 +134,14 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
                 [m.report.theta_d_deg, m.report.energy - h_star],
                 format!("({k})"),
             )
-            .offset(8.0, 8.0),
+            .toward(6.0, 6.0),
         );
     }
     e.legend = LegendPosition::None;
     let mut j = Axes::new(
-        labels::THETA_D.to_string() + " (°)",
-        "(λ_s^{wet} − λ_s^{dry}) / λ_s^{dry} (%)",
+        labels::THETA_D.to_string() + " (deg)",
+        "$(λ_s^{\\mathrm{wet}} − λ_s^{\\mathrm{dry}}) / λ_s^{\\mathrm{dry}}$ (%)",
     );
-    j.title = "(c)".into();
     j.curves.push(
         Curve::new(
             "",
@@ -166,15 +154,15 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     );
     j.ref_lines.push(RefLine::horizontal(0.0, ""));
     j.annotations
-        .push(Annotation::new([star_rep.theta_d_deg, 0.0], "(2)").offset(8.0, 10.0));
+        .push(Annotation::new([star_rep.theta_d_deg, 0.0], "(2)").toward(6.0, 8.0));
     for (k, m) in [(1, &shown[0]), (3, &shown[1])] {
         j.annotations.push(
             Annotation::new([m.report.theta_d_deg, m.jump_percent()], format!("({k})"))
-                .offset(8.0, 8.0),
+                .toward(6.0, 6.0),
         );
     }
     j.legend = LegendPosition::None;
-    let fb = Figure::grid(vec![e, j], 1, 2, [1400, 540]);
+    let fb = Figure::grid(vec![e, j], 1, 2);
 
     let (values, summary) = key_values(
         &scene,
@@ -184,9 +172,33 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         stated,
         ctx.opts.cross_check,
     );
+    let setting = format!(
+        "$V̄$ = {}, $T̄_0$ = {}, $γ̄_{{sv}}$ = $γ̄_{{sl}}$ = {}",
+        num(v),
+        num(scene.pretension()),
+        num(scene.gamma_sv())
+    );
+    let stated_note = match values["stated_setting"]["fe_v_max"].as_f64() {
+        Some(vm) => format!(
+            " The caption's $V̄$ = {} has no equilibrium at this pre-tension (the branch folds at $V̄_{{\\mathrm{{max}}}}$ = {vm:.4}); $V̄$ = {} is drawn.",
+            num(values["stated_setting"]["volume"].as_f64().unwrap_or(f64::NAN)),
+            num(v)
+        ),
+        None => String::new(),
+    };
+    let ca = format!(
+        "Force-balanced equilibria of a sessile drop at {setting}, the contact line's reference radius $A$ held at {} (1), free (2, the equilibrium: no stretch jump at the triple point) and {} (3); the legend gives each drop angle and stretch jump.{stated_note}",
+        SHOWN_A[0], SHOWN_A[1]
+    );
+    let cb = format!(
+        "The force-only family at {setting} ({} members, $A$ from {} to {}): (a) the energy $H_T$ above the equilibrium's $H_T^*$ and (b) the jump of the meridional stretch at the triple point, against the drop angle. The energy is lowest where the jump vanishes, (5.12).",
+        members.len(),
+        FAMILY_A.0,
+        FAMILY_A.1
+    );
     Ok(Made {
         name: "fig3",
-        figures: vec![("fig3a", fa), ("fig3b", fb)],
+        figures: vec![("fig3a", fa, ca), ("fig3b", fb, cb)],
         values,
         summary,
     })
@@ -194,9 +206,9 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
 
 fn member_label(k: usize, m: &Member) -> String {
     format!(
-        "({k}) θ_d = {}°, stretch jump {}{} %",
+        "({k}) $θ_d$ = {}°, stretch jump {}{} %",
         labels::fixed(m.report.theta_d_deg, 1),
-        if m.jump_percent() >= 0.0 { "+" } else { "" },
+        if labels::fixed(m.jump_percent(), 1).starts_with('\u{2212}') { "" } else { "+" },
         labels::fixed(m.jump_percent(), 1)
     )
 }

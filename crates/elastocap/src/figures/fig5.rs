@@ -19,10 +19,11 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     let mut out = serde_json::Map::new();
     let mut summary = Vec::new();
     let sets = [
-        (ctx.scenes.sessile.clone(), SESSILE, "(a)", "V̄"),
-        (ctx.scenes.pendent.clone(), PENDENT, "(b)", "V̄^*"),
+        (ctx.scenes.sessile.clone(), SESSILE, "$V̄"),
+        (ctx.scenes.pendent.clone(), PENDENT, "$V̄^*"),
     ];
-    for (scene, volumes, title, symbol) in sets {
+    let t0 = ctx.scenes.sessile.pretension();
+    for (scene, volumes, symbol) in sets {
         let kind = scene.kind().name();
         let t = ctx.trace("fig5", kind, &scene, Parameter::Volume, &volumes, false)?;
         let mut shapes = Vec::new();
@@ -40,7 +41,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
             shapes.push(shape(
                 &p.solution,
                 r,
-                format!("{symbol}_{} = {}", i + 1, num(v)),
+                format!("{symbol}_{}$ = {}", i + 1, num(v)),
             ));
             rows.push(json!({
                 "volume": v,
@@ -90,18 +91,16 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
             );
         }
         out.insert(kind.to_string(), json!(rows));
-        let mut ax = shape_axes(&shapes, false);
-        ax.title = title.into();
-        panels.push(ax);
+        panels.push(shape_axes(&shapes, false));
     }
-    let mut fig = Figure::grid(panels, 2, 1, [1100, 900]);
-    fig.fit_height().map_err(|source| FigureError::Plot {
-        path: "fig5".into(),
-        source,
-    })?;
+    let fig = Figure::grid(panels, 2, 1);
+    let caption = format!(
+        "Equilibrium shapes, to scale, of (a) sessile drops of the paper's volumes $V̄_1$ … $V̄_4$ and (b) pendent drops $V̄^*_1$ … $V̄^*_4$ on a membrane of pre-tension $T̄_0$ = {}: the drop (black, one dash per volume), the wet membrane (thick dark grey) and the dry membrane (thick light grey) in the drop's dash; dots mark the triple points, squares the clamps.",
+        num(t0)
+    );
     Ok(Made {
         name: "fig5",
-        figures: vec![("fig5", fig)],
+        figures: vec![("fig5", fig, caption)],
         values: serde_json::Value::Object(out),
         summary,
     })

@@ -28,9 +28,9 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     let lambda0 = scene.pre_stretch();
     let scale = lambda0.unwrap_or(1.0);
     let (s_name, phi_name) = if lambda0.is_some() {
-        ("λ̂_s", "λ̂_φ")
+        ("$λ̂_s$", "$λ̂_φ$")
     } else {
-        ("λ_s", "λ_φ")
+        ("$λ_s$", "$λ_φ$")
     };
     let series = |f: fn(&elastocap_model::ProfileRow) -> Option<f64>| -> Vec<[f64; 2]> {
         let mut pts = Vec::new();
@@ -51,20 +51,20 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         .zip(&lphi)
         .map(|(a, b)| [a[0], a[1] * b[1] / (scale * scale)])
         .collect();
-    let mut ax = Axes::new("r̄ = r / r_0", format!("{s_name}, {phi_name}"));
+    let mut ax = Axes::new("$r/r_0$", format!("{s_name}, {phi_name}"));
     ax.curves
         .push(Curve::new(s_name, ls.clone()).with_style(line(0, 0.0)));
     ax.curves
         .push(Curve::new(phi_name, lphi.clone()).with_style(line(1, 0.0)));
     ax.curves
-        .push(Curve::new("λ_s λ_φ = T̄^m / T̄_0^m", product.clone()).with_style(line(3, 0.35)));
+        .push(Curve::new("$λ_s λ_φ = T̄^m / T̄_0^m$", product.clone()).with_style(line(3, 0.35)));
     let a = p.report.contact_radius;
     ax.ref_lines.push(RefLine::vertical(
         a,
         format!("{} = {}", labels::A, labels::fixed(a, 4)),
     ));
     ax.x_range = Some([0.0, 1.0]);
-    ax.legend = LegendPosition::UpperRight;
+    ax.legend = LegendPosition::Best;
 
     // stretch at the triple point against the volume: where 15 % is reached
     let vols = logspace(VOLUMES.0, VOLUMES.1, VOLUMES.2);
@@ -133,13 +133,16 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         alpha0_for_paper,
         reach.map_or("(not in range)".to_string(), |x| format!("{x:.4}")),
     )];
-    let fig = Figure {
-        size_px: [900, 600],
-        ..Figure::single(ax)
-    };
+    let fig = Figure::single(ax);
+    let caption = format!(
+        "The meridional and circumferential stretches {s_name}, {phi_name} along the wet ($r < ā$) and dry membrane under a sessile drop of $V̄$ = {} on a membrane of pre-tension $T̄_0$ = {}, {}; the dotted curve is their product, the mechanical tension relative to the pre-stretched state. The dashed vertical line marks the contact radius $ā$.",
+        num(v),
+        num(scene.pretension()),
+        if lambda0.is_some() { "from the unstretched state (the paper's hats)" } else { "from the pre-stretched state" }
+    );
     Ok(Made {
         name: "fig8",
-        figures: vec![("fig8", fig)],
+        figures: vec![("fig8", fig, caption)],
         values,
         summary,
     })

@@ -49,24 +49,35 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         .surface()
         .map_or(90.0, |s| s.young_angle().to_degrees());
 
-    // (a) tensions, relative to T0 (T0 itself grows 20-fold)
-    let mut a = Axes::new(labels::T0, labels::TENSIONS_OVER_T0);
-    a.title = "(a)".into();
-    let ratio = |q: &'static str| {
-        t.xy(move |p| [p.value, p.report.quantity(q).unwrap_or(f64::NAN) / p.value])
+    // (a) tensions: T as the paper draws it (log-log: T0 grows 20-fold),
+    // or T / T0 with --normalize
+    let normalize = ctx.opts.normalize;
+    let mut a = Axes::new(
+        labels::T0,
+        if normalize { labels::TENSIONS_OVER_T0 } else { labels::TENSIONS },
+    );
+    let tension = |q: &'static str| {
+        t.xy(move |p| {
+            let v = p.report.quantity(q).unwrap_or(f64::NAN);
+            [p.value, if normalize { v / p.value } else { v }]
+        })
     };
     a.curves
-        .push(Curve::new(labels::T_WM, ratio("t_wm")).with_style(line(0, 0.0)));
+        .push(Curve::new(labels::T_WM, tension("t_wm")).with_style(line(0, 0.0)));
     a.curves
-        .push(Curve::new(labels::T_DM, ratio("t_dm")).with_style(line(1, 0.0)));
-    a.ref_lines.push(RefLine::horizontal(1.0, "T̄ = T̄_0"));
+        .push(Curve::new(labels::T_DM, tension("t_dm")).with_style(line(1, 0.0)));
+    if normalize {
+        a.ref_lines.push(RefLine::horizontal(1.0, "$T̄ = T̄_0$"));
+    } else {
+        // T grows with T0 twenty-fold: log-log (T_dm lies within 1-5 % of T0)
+        a.log_y = true;
+    }
     a.log_x = true;
-    a.legend = LegendPosition::LowerRight;
+    a.legend = LegendPosition::Best;
 
     // (b) angles, inset against T_wm
     let mut b = Axes::new(labels::T0, labels::ANGLES);
-    b.title = "(b)".into();
-    let mut inset = Axes::new(labels::T_WM, "θ (°)");
+    let mut inset = Axes::new(labels::T_WM, "$θ$ (deg)");
     let names = [
         ("theta_d_deg", labels::THETA_D),
         ("theta_wm_deg", labels::THETA_WM),
@@ -88,23 +99,31 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     }
     b.ref_lines.push(RefLine::horizontal(
         young,
-        format!("θ_{{dY}} = {}°", num(young)),
+        format!("$θ_{{dY}}$ = {}°", num(young)),
     ));
     b.log_x = true;
     b.y_range = Some([0.0, 100.0]);
-    b.legend = LegendPosition::UpperLeft;
+    b.legend = LegendPosition::Best;
     inset.legend = LegendPosition::None;
     inset.y_range = Some([0.0, 80.0]);
     // between theta_d (above) and theta_wm, theta_dm (below)
     b.inset = Some(Inset {
         axes: Box::new(inset),
-        rect: [0.42, 0.22, 0.97, 0.61],
+        rect: [0.45, 0.2, 0.98, 0.6],
     });
 
     let (values, summary) = key_values(&t, &lim, young, scene.pretension());
+    let caption = format!(
+        "A sessile drop of $V̄$ = {} against the membrane pre-tension $T̄_0$: (a) the wet and dry membrane tensions {}, (b) the drop angle $θ_d$ and the membrane angles $θ_{{wm}}$, $θ_{{dm}}$, with the inset plotting them against $T̄_{{wm}}$. As $T̄_0$ grows the rigid substrate is recovered: $θ_d$ tends to the Young angle $θ_{{dY}}$ = {}° (dashed), the membrane angles to 0. $γ̄_{{sv}}$ = {}, $γ̄_{{sl}}$ = {}.",
+        num(scene.volume()),
+        if normalize { "relative to $T̄_0$ (dashed: $T̄ = T̄_0$)" } else { "($T̄_{dm}$ within a few per cent of $T̄_0$)" },
+        num(young),
+        num(scene.gamma_sv()),
+        num(scene.gamma_sl())
+    );
     Ok(Made {
         name: "fig9",
-        figures: vec![("fig9", Figure::grid(vec![a, b], 1, 2, [1400, 580]))],
+        figures: vec![("fig9", Figure::grid(vec![a, b], 1, 2), caption)],
         values,
         summary,
     })

@@ -1,8 +1,9 @@
 //! `elastocap figures`: the paper's figures 3 and 5–10 regenerated from the
 //! scene files in `data/scenes/paper/`, with no hand steps. Every curve is a
-//! warm-started FE path (`curve.rs`); each figure is written as PNG and/or
-//! SVG, and the key values docs/validation.md quotes go to `values.json`,
-//! with FE–shooting cross-checks of selected points.
+//! warm-started FE path (`curve.rs`); each figure is written at print size
+//! (SVG, PDF and/or PNG), its caption (with the parameters) to
+//! `captions.md`, and the key values docs/validation.md quotes go to
+//! `values.json`, with FE–shooting cross-checks of selected points.
 
 mod crosscheck;
 mod curve;
@@ -30,30 +31,13 @@ pub use error::FigureError;
 pub use scenes::{default_dir, PaperScenes, FILES};
 
 use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::plot_args::PlotSpec;
 use curve::{Point, Traced};
 
 /// Points per curve of the command (the paper's curves are smooth at this density).
 pub const DEFAULT_POINTS: usize = 60;
 /// Allowed points per curve.
 pub const POINTS_RANGE: (usize, usize) = (4, 400);
-
-/// Which files to write.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Format {
-    Png,
-    Svg,
-    Both,
-}
-
-impl Format {
-    fn extensions(self) -> &'static [&'static str] {
-        match self {
-            Format::Png => &["png"],
-            Format::Svg => &["svg"],
-            Format::Both => &["png", "svg"],
-        }
-    }
-}
 
 /// What to generate, and where.
 #[derive(Debug, Clone)]
@@ -62,7 +46,10 @@ pub struct Options {
     pub out: PathBuf,
     /// folder of the paper scene files
     pub scenes: PathBuf,
-    pub format: Format,
+    /// size, lettering, colours and formats of the figures
+    pub plot: PlotSpec,
+    /// tensions of Figs 9(a) and 10(b) as T / T0 (the paper draws T)
+    pub normalize: bool,
     /// elements of every solve
     pub elements: usize,
     /// points per curve: [`DEFAULT_POINTS`] for the command, fewer in tests
@@ -77,7 +64,8 @@ impl Options {
         Options {
             out: out.into(),
             scenes: default_dir(),
-            format: Format::Png,
+            plot: PlotSpec::default(),
+            normalize: false,
             elements: elastocap_model::scene::DEFAULT_ELEMENTS,
             points: DEFAULT_POINTS,
             cross_check: true,
@@ -127,13 +115,15 @@ pub struct Generated {
     pub samples: Vec<Sample>,
     /// one line per checked statement
     pub summary: Vec<String>,
+    /// every figure drawn (file stem, figure), at the default print size
+    pub figures: Vec<(&'static str, Figure)>,
     pub seconds: f64,
 }
 
-/// What one figure made: images (file stem, figure), key values, summary lines.
+/// What one figure made: images (file stem, figure, caption), key values, summary lines.
 struct Made {
     name: &'static str,
-    figures: Vec<(&'static str, Figure)>,
+    figures: Vec<(&'static str, Figure, String)>,
     values: serde_json::Value,
     summary: Vec<String>,
 }
@@ -213,30 +203,31 @@ pub fn generate(opts: &Options) -> Result<Generated, FigureError> {
     ];
     let mut values = serde_json::Map::new();
     let (mut files, mut summary, mut timing) = (Vec::new(), Vec::new(), Vec::new());
+    let mut captions = String::from(CAPTIONS_HEAD);
+    let mut figures = Vec::new();
     for make in makers {
         let t = Instant::now();
         let made = make(&mut ctx)?;
         let solved = t.elapsed().as_secs_f64();
-        let mut stems = Vec::new();
-        for (stem, fig) in &made.figures {
-            files.extend(write(fig, &opts.out, stem, opts.format)?);
-            stems.push(*stem);
+        for (stem, fig, caption) in &made.figures {
+            files.extend(write(fig, &opts.out, stem, &opts.plot)?);
+            captions.push_str(&format!("**{stem}.** {caption}\n\n"));
+            figures.push((*stem, fig.clone()));
         }
-        timing.push(json!({
-            "figure": made.name,
-            "files": stems,
-            "solve_seconds": solved,
-            "seconds": t.elapsed().as_secs_f64(),
-        }));
+        timing.push(format!(
+            "{}: {:.2} s ({:.2} s solving)",
+            made.name,
+            t.elapsed().as_secs_f64(),
+            solved
+        ));
         summary.extend(made.summary);
         values.insert(made.name.to_string(), made.values);
     }
     let t = Instant::now();
     let checks = crosscheck::run(&ctx.checks);
     summary.push(crosscheck::summary(&checks));
-    timing.push(json!({"figure": "cross_checks", "seconds": t.elapsed().as_secs_f64()}));
+    timing.push(format!("cross-checks: {:.2} s", t.elapsed().as_secs_f64()));
     values.insert("cross_checks".into(), checks);
-    let seconds = clock.elapsed().as_secs_f64();
     values.insert(
         "settings".into(),
         json!({
@@ -244,15 +235,19 @@ pub fn generate(opts: &Options) -> Result<Generated, FigureError> {
             "points_per_curve": opts.points,
             "omega2_gamma_sv_young": "omega2 = 10, gamma_sv = 0.5, Young angle 75 deg unless a scene says otherwise",
             "scene_files": FILES,
+            "tensions": if opts.normalize { "T / T0" } else { "T" },
         }),
     );
-    values.insert(
-        "timing".into(),
-        json!({"total_seconds": seconds, "figures": timing}),
-    );
+    summary.push(format!("timing: {}", timing.join("; ")));
     let values = serde_json::Value::Object(values);
     let path = opts.out.join("values.json");
     std::fs::write(&path, output::json(&values)).map_err(|source| FigureError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    files.push(path);
+    let path = opts.out.join("captions.md");
+    std::fs::write(&path, captions).map_err(|source| FigureError::Io {
         path: path.clone(),
         source,
     })?;
@@ -262,27 +257,21 @@ pub fn generate(opts: &Options) -> Result<Generated, FigureError> {
         values,
         samples: ctx.samples,
         summary,
+        figures,
         seconds: clock.elapsed().as_secs_f64(),
     })
 }
 
-/// Render `fig` as `out/stem.ext` for each extension of `format`.
-fn write(
-    fig: &Figure,
-    out: &Path,
-    stem: &str,
-    format: Format,
-) -> Result<Vec<PathBuf>, FigureError> {
-    let mut written = Vec::new();
-    for ext in format.extensions() {
-        let path = out.join(format!("{stem}.{ext}"));
-        elastocap_plot::render(fig, &path).map_err(|source| FigureError::Plot {
-            path: path.clone(),
-            source,
-        })?;
-        written.push(path);
-    }
-    Ok(written)
+/// The head of captions.md.
+const CAPTIONS_HEAD: &str = "# Captions\n\nWritten by `elastocap figures` with the figures beside this file; the \
+parameters of each figure are here, not in the figure. Lengths in units of the clamp radius \
+r0, tensions and surface energies in units of the drop's surface tension gamma (the paper's \
+bars), angles in degrees.\n\n";
+
+/// Render `fig` as `out/stem.ext` for each format of `spec`.
+fn write(fig: &Figure, out: &Path, stem: &str, spec: &PlotSpec) -> Result<Vec<PathBuf>, FigureError> {
+    spec.write_all(fig, out, stem)
+        .map_err(|(path, message)| FigureError::Plot { path, message })
 }
 
 /// `elastocap figures`.

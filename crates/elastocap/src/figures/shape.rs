@@ -16,5 +16,6 @@ pub fn shape(solution: &Solution, report: &Report, label: String) -> Shape {
         theta_wm_deg: report.theta_wm_deg,
         theta_dm_deg: report.theta_dm_deg,
         label,
+        rigid: solution.scene().is_rigid(),
     }
 }

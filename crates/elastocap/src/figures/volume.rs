@@ -3,7 +3,7 @@
 //! pendent branch ends at its fold V_max (the drop detaches), marked.
 
 use elastocap_model::{Kind, Parameter, Scene};
-use elastocap_plot::{Axes, Curve, Figure, LegendPosition, RefLine};
+use elastocap_plot::{Axes, Band, Curve, Dash, Figure, LegendPosition, RefLine, Style};
 use serde_json::json;
 
 use super::curve::{linspace, Traced};
@@ -14,8 +14,11 @@ use super::{Ctx, FigureError, Made};
 pub const VOLUMES: (f64, f64) = (0.0025, 0.15);
 /// The drawn volume axis (room for the fold's label).
 const AXIS: [f64; 2] = [0.0, 0.16];
-/// Tension axis of both panels of Fig 7.
-const TENSION_AXIS: [f64; 2] = [1.2, 1.6];
+/// Tension axis of both panels of Fig 7 (the 20 % guide line inside).
+const TENSION_AXIS: [f64; 2] = [1.15, 1.6];
+/// The paper's guide lines of Fig 7 as fractions of T0: T_wm within
+/// 15–20 % below T0, T_dm within 1–5 % above it (§6.1).
+pub const GUIDES: [f64; 4] = [0.80, 0.85, 1.01, 1.05];
 
 /// Points between the last one before a fold and the fold, so the curve
 /// ends at V_max: each closes 60 % of the remaining gap.
@@ -68,9 +71,9 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         if let Some(p) = t.nearest(0.05) {
             ctx.cross_check(format!("fig6-7 {kind} V = {}", num(p.value)), p);
         }
-        let title = if k == 0 { "(a)" } else { "(b)" };
-        angle_panels.push(angles(&t, scene, title));
-        tension_panels.push(tensions(&t, scene, title));
+        let _ = k;
+        angle_panels.push(angles(&t, scene));
+        tension_panels.push(tensions(&t, scene));
         let mut v = key_values(&t, scene);
         if scene.kind() == Kind::Pendent && ctx.opts.cross_check {
             let sh = elastocap_shoot::pendent_max_volume(scene, &Default::default());
@@ -86,11 +89,26 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         ));
         out.insert(kind.to_string(), v);
     }
+    let t0 = ctx.scenes.sessile.pretension();
+    let fold = out
+        .get("pendent")
+        .and_then(|v| v["fold_v_max"].as_f64())
+        .map_or(String::new(), |f| {
+            format!(" The pendent branch ends at its fold $V̄_{{\\mathrm{{max}}}}$ = {f:.4} (dashed vertical line): a larger pendent drop has no equilibrium.")
+        });
+    let c6 = format!(
+        "The drop angle $θ_d$ and the wet and dry membrane angles $θ_{{wm}}$, $θ_{{dm}}$ against the drop volume $V̄$ for (a) a sessile and (b) a pendent drop; membrane pre-tension $T̄_0$ = {}.{fold}",
+        num(t0)
+    );
+    let c7 = format!(
+        "The wet and dry membrane tensions $T̄_{{wm}}$, $T̄_{{dm}}$ against the drop volume $V̄$ for (a) a sessile and (b) a pendent drop; $T̄_0$ = {t}. The numbered dotted guide lines are (1) 0.80 $T̄_0$, (2) 0.85 $T̄_0$, (3) 1.01 $T̄_0$ and (4) 1.05 $T̄_0$: the grey bands are the paper's \"within 15–20 % of $T̄_0$\" for $T̄_{{wm}}$ and \"within 1–5 %\" for $T̄_{{dm}}$.{fold}",
+        t = num(t0)
+    );
     Ok(Made {
         name: "fig6_fig7",
         figures: vec![
-            ("fig6", Figure::grid(angle_panels, 1, 2, [1400, 560])),
-            ("fig7", Figure::grid(tension_panels, 1, 2, [1400, 560])),
+            ("fig6", Figure::grid(angle_panels, 1, 2), c6),
+            ("fig7", Figure::grid(tension_panels, 1, 2), c7),
         ],
         values: serde_json::Value::Object(out),
         summary,
@@ -102,15 +120,14 @@ fn fold_line(ax: &mut Axes, t: &Traced) {
     if let Some(f) = t.fold {
         ax.ref_lines.push(RefLine::vertical(
             f,
-            format!("V̄_{{max}} = {}", labels::fixed(f, 4)),
+            format!("$V̄_{{\\mathrm{{max}}}}$ = {}", labels::fixed(f, 4)),
         ));
     }
     ax.x_range = Some(AXIS);
 }
 
-fn angles(t: &Traced, scene: &Scene, title: &str) -> Axes {
+fn angles(t: &Traced, scene: &Scene) -> Axes {
     let mut ax = Axes::new(labels::V, labels::ANGLES);
-    ax.title = title.into();
     for (k, (q, name)) in [
         ("theta_d_deg", labels::THETA_D),
         ("theta_wm_deg", labels::THETA_WM),
@@ -130,9 +147,8 @@ fn angles(t: &Traced, scene: &Scene, title: &str) -> Axes {
     ax
 }
 
-fn tensions(t: &Traced, scene: &Scene, title: &str) -> Axes {
+fn tensions(t: &Traced, scene: &Scene) -> Axes {
     let mut ax = Axes::new(labels::V, labels::TENSIONS);
-    ax.title = title.into();
     ax.curves
         .push(Curve::new(labels::T_WM, t.series("t_wm")).with_style(line(0, 0.0)));
     ax.curves
@@ -142,6 +158,15 @@ fn tensions(t: &Traced, scene: &Scene, title: &str) -> Axes {
         t0,
         format!("{} = {}", labels::T0, num(t0)),
     ));
+    // the paper's numbered guide lines and the bands between them
+    for (k, f) in GUIDES.into_iter().enumerate() {
+        ax.ref_lines.push(
+            RefLine::horizontal(f * t0, format!("({}) {}", k + 1, labels::fixed(f * t0, 3)))
+                .with_style(Style::line(Dash::Dotted, 0.3, 0.6)),
+        );
+    }
+    ax.bands.push(Band::horizontal(GUIDES[0] * t0, GUIDES[1] * t0));
+    ax.bands.push(Band::horizontal(GUIDES[2] * t0, GUIDES[3] * t0));
     fold_line(&mut ax, t);
     ax.y_range = Some(TENSION_AXIS);
     ax

@@ -6,30 +6,12 @@
 use std::path::{Path, PathBuf};
 
 use elastocap_model::Parameter;
-use elastocap_plot::{Axes, Curve, Dash, Figure, Marker, MarkerShape, RefLine, Style};
+use elastocap_plot::{Annotation, Axes, Curve, Dash, Figure, Marker, MarkerShape, RefLine, Style};
 
 use super::record::Record;
 use super::spec::SweepError;
 use super::table::Table;
-
-/// Which files `--plot` writes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum PlotFormat {
-    #[default]
-    Png,
-    Svg,
-    Both,
-}
-
-impl PlotFormat {
-    fn extensions(self) -> &'static [&'static str] {
-        match self {
-            PlotFormat::Png => &["png"],
-            PlotFormat::Svg => &["svg"],
-            PlotFormat::Both => &["png", "svg"],
-        }
-    }
-}
+use crate::plot_args::PlotSpec;
 
 /// One figure: its file stem, y label and the (column, symbol) curves.
 struct Quantity {
@@ -41,56 +23,69 @@ struct Quantity {
 const FIGURES: [Quantity; 7] = [
     Quantity {
         file: "angles",
-        y_label: "θ [°]",
+        y_label: "$θ$ (deg)",
         curves: &[
-            ("theta_d_deg", "θ_d"),
-            ("theta_wm_deg", "θ_wm"),
-            ("theta_dm_deg", "θ_dm"),
+            ("theta_d_deg", "$θ_d$"),
+            ("theta_wm_deg", "$θ_{wm}$"),
+            ("theta_dm_deg", "$θ_{dm}$"),
         ],
     },
     Quantity {
         file: "tensions",
-        y_label: "T̄",
-        curves: &[("t_wm", "T̄_wm"), ("t_dm", "T̄_dm"), ("t_m", "T̄^m")],
+        y_label: "$T̄$",
+        curves: &[("t_wm", "$T̄_{wm}$"), ("t_dm", "$T̄_{dm}$"), ("t_m", "$T̄^m$")],
     },
     Quantity {
         file: "contact_radius",
-        y_label: "ā",
-        curves: &[("contact_radius", "ā")],
+        y_label: "$ā$",
+        curves: &[("contact_radius", "$ā$")],
     },
     Quantity {
         file: "apex_height",
-        y_label: "z̄_apex",
-        curves: &[("apex_height", "z̄_apex")],
+        y_label: "$z̄_{\\mathrm{apex}}$",
+        curves: &[("apex_height", "$z̄_{\\mathrm{apex}}$")],
     },
     Quantity {
         file: "pressure",
-        y_label: "p̄",
-        curves: &[("pressure", "p̄")],
+        y_label: "$p̄$",
+        curves: &[("pressure", "$p̄$")],
     },
     Quantity {
         file: "energy",
-        y_label: "H̄_T",
-        curves: &[("energy", "H̄_T")],
+        y_label: "$H̄_T$",
+        curves: &[("energy", "$H̄_T$")],
     },
     Quantity {
         file: "stretches",
-        y_label: "λ_s",
-        curves: &[("stretch_s_wet", "λ_s wet"), ("stretch_s_dry", "λ_s dry")],
+        y_label: "$λ_s$",
+        curves: &[("stretch_s_wet", "$λ_s$ wet"), ("stretch_s_dry", "$λ_s$ dry")],
     },
 ];
 
-/// The paper's symbol of a parameter, for axis labels and legends.
+/// The paper's symbol of a parameter (plot markup), for legends.
 pub fn symbol(p: Parameter) -> &'static str {
     match p {
-        Parameter::Volume => "V̄",
-        Parameter::Pretension => "T̄₀",
-        Parameter::GammaSv => "γ̄_sv",
-        Parameter::GammaSl => "γ̄_sl",
-        Parameter::YoungAngleDeg => "θ_Y [°]",
-        Parameter::Omega2 => "ω^2",
-        Parameter::Alpha0 => "α₀",
+        Parameter::Volume => "$V̄$",
+        Parameter::Pretension => "$T̄_0$",
+        Parameter::GammaSv => "$γ̄_{sv}$",
+        Parameter::GammaSl => "$γ̄_{sl}$",
+        Parameter::YoungAngleDeg => "$θ_Y$",
+        Parameter::Omega2 => "$ω^2$",
+        Parameter::Alpha0 => "$α_0$",
     }
+}
+
+/// A parameter's axis label: its symbol and unit.
+pub fn axis_label(p: Parameter) -> String {
+    match p {
+        Parameter::YoungAngleDeg => "$θ_Y$ (deg)".into(),
+        p => symbol(p).into(),
+    }
+}
+
+/// A number for a label with a true minus sign.
+fn signed(x: f64) -> String {
+    short(x).replace('-', "\u{2212}")
 }
 
 /// A number for a label: four significant digits, no trailing zeros.
@@ -127,7 +122,7 @@ fn style(k: usize) -> Style {
         Some((Circle, true)),
     ];
     let grey = [0.0, 0.45][(k / MARKS.len()) % 2];
-    let s = Style::line(Dash::Solid, grey, 1.6);
+    let s = Style::line(Dash::Solid, grey, 1.0).with_color(elastocap_plot::Color::Series { index: k, grey });
     match MARKS[k % MARKS.len()] {
         Some((shape, filled)) => s.with_marker(Marker::new(shape, filled)),
         None => s,
@@ -145,13 +140,25 @@ pub fn write(
     record: &Record,
     table: &Table,
     dir: &Path,
-    format: PlotFormat,
+    spec: &PlotSpec,
 ) -> Result<Vec<PathBuf>, SweepError> {
     let bad = |path: &Path, message: String| SweepError::Plot {
         path: path.display().to_string(),
         message,
     };
     std::fs::create_dir_all(dir).map_err(|e| bad(dir, e.to_string()))?;
+    let mut written = Vec::new();
+    for (stem, figure) in figures(record, table).map_err(|m| bad(dir, m))? {
+        let files = spec
+            .write_all(&figure, dir, stem)
+            .map_err(|(path, e)| bad(&path, e))?;
+        written.extend(files);
+    }
+    Ok(written)
+}
+
+/// Every figure of a sweep (file stem, figure), from its record and table.
+pub fn figures(record: &Record, table: &Table) -> Result<Vec<(&'static str, Figure)>, String> {
     let plan = &record.sweep;
     let inner = plan.inner.parameter;
     let outer = plan.outer.map(|o| o.parameter);
@@ -177,14 +184,14 @@ pub fn write(
         }
     }
     if series.is_empty() {
-        return Err(bad(dir, "the sweep has no points".into()));
+        return Err("the sweep has no points".into());
     }
     // the fixed pre-tension, a reference line for the tensions
     let t0 = (inner != Parameter::Pretension && outer != Some(Parameter::Pretension))
         .then(|| record.base_scene().ok().map(|s| s.pretension()))
         .flatten();
     let outer_label = |v: Option<f64>| match (outer, v) {
-        (Some(o), Some(v)) => format!("{} = {}", symbol(o), short(v)),
+        (Some(o), Some(v)) => format!("{} = {}", symbol(o), signed(v)),
         _ => String::new(),
     };
     let fold_lines: Vec<RefLine> = record
@@ -192,21 +199,25 @@ pub fn write(
         .iter()
         .map(|f| {
             let name = if inner == Parameter::Volume {
-                "V̄_max".to_string()
+                "$V̄_{\\mathrm{max}}$".to_string()
             } else {
                 format!("{} (fold)", symbol(inner))
             };
-            let mut label = format!("{name} = {}", short(f.value));
+            let mut label = format!("{name} = {}", signed(f.value));
             if outer.is_some() {
                 label = format!("{label}, {}", outer_label(f.outer_value));
             }
             RefLine::vertical(f.value, label)
         })
         .collect();
+    let ends = branch_ends(record, &series, &x);
     let axes = |y_label: &str| {
-        let mut ax = Axes::new(symbol(inner), y_label);
+        let mut ax = Axes::new(axis_label(inner), y_label);
         ax.log_x = plan.inner.log;
         ax.ref_lines.extend(fold_lines.iter().cloned());
+        if plan.through_folds {
+            ax.unstable_label = Some("unstable branch (beyond the fold)".into());
+        }
         ax
     };
     let curve = |k: usize, label: String, rows: &[usize], column: &str| {
@@ -216,7 +227,7 @@ pub fn write(
             .with_stability(rows.iter().map(|&i| stable[i]).collect())
             .with_style(style(k))
     };
-    let mut written = Vec::new();
+    let mut out = Vec::new();
     for q in &FIGURES {
         let figure = if outer.is_none() {
             let mut ax = axes(q.y_label);
@@ -229,10 +240,11 @@ pub fn write(
                 };
                 ax.curves.push(curve(k, label, rows, c));
             }
+            mark_ends(&mut ax, &ends, &x, &table.numbers(q.curves[0].0));
             if q.file == "tensions" {
                 if let Some(t0) = t0 {
                     ax.ref_lines
-                        .push(RefLine::horizontal(t0, format!("T̄₀ = {}", short(t0))));
+                        .push(RefLine::horizontal(t0, format!("$T̄_0$ = {}", signed(t0))));
                 }
             }
             Figure::single(ax)
@@ -248,22 +260,90 @@ pub fn write(
                     if q.file == "tensions" {
                         if let Some(t0) = t0 {
                             ax.ref_lines
-                                .push(RefLine::horizontal(t0, format!("T̄₀ = {}", short(t0))));
+                                .push(RefLine::horizontal(t0, format!("$T̄_0$ = {}", signed(t0))));
                         }
                     }
+                    mark_ends(&mut ax, &ends, &x, &table.numbers(c));
                     ax
                 })
                 .collect();
-            let n = panels.len() as u32;
-            Figure::grid(panels, 1, n as usize, [560 * n, 480])
+            let n = panels.len();
+            // more than two panels: one column, so each stays readable at print size
+            if n > 2 {
+                Figure::grid(panels, n, 1)
+            } else {
+                Figure::grid(panels, 1, n)
+            }
         };
-        for ext in format.extensions() {
-            let path = dir.join(format!("{}.{ext}", q.file));
-            elastocap_plot::render(&figure, &path).map_err(|e| bad(&path, e.to_string()))?;
-            written.push(path);
+        out.push((q.file, figure));
+    }
+    Ok(out)
+}
+
+/// Where a line of a through-folds sweep ends before its last requested
+/// value: the row of its last converged point and why the path stopped.
+struct End {
+    row: usize,
+    why: String,
+}
+
+/// The ends of the lines that stop early. The reason is the first failure
+/// recorded after the line's last converged point, or the line's notes.
+// HOOK(branch end): when the sweep record carries a typed end reason per
+// line (the data side of issue 18, branch `small`), read it here instead.
+fn branch_ends(record: &Record, series: &[Series], x: &[f64]) -> Vec<End> {
+    if !record.sweep.through_folds {
+        return Vec::new();
+    }
+    let mut out = Vec::new();
+    for (k, s) in series.iter().enumerate() {
+        let Some(&last) = s.rows.iter().rev().find(|&&i| x[i].is_finite()) else {
+            continue;
+        };
+        let line = record.lines.get(k);
+        // the last failure of the line along its path
+        let failure = record
+            .failures
+            .iter()
+            .filter(|f| line.is_none_or(|l| f.line == l.line))
+            .max_by_key(|f| f.point);
+        let note = line.and_then(|l| l.notes.last());
+        let why = match (failure, note) {
+            (Some(f), _) => f.reason.clone().unwrap_or_else(|| f.status.clone()),
+            (None, Some(n)) => n.clone(),
+            (None, None) => continue,
+        };
+        out.push(End { row: last, why });
+    }
+    out
+}
+
+/// Marks each early end on `ax`: a point and why the branch ends there.
+fn mark_ends(ax: &mut Axes, ends: &[End], x: &[f64], y: &[f64]) {
+    for e in ends {
+        let (Some(&xv), Some(&yv)) = (x.get(e.row), y.get(e.row)) else {
+            continue;
+        };
+        if xv.is_finite() && yv.is_finite() {
+            ax.annotations.push(
+                Annotation {
+                    marker: Some(Marker::new(MarkerShape::Diamond, false).sized(4.0)),
+                    ..Annotation::new([xv, yv], format!("branch ends: {}", short_reason(&e.why)))
+                }
+                .toward(-10.0, 10.0),
+            );
         }
     }
-    Ok(written)
+}
+
+/// A failure reason short enough for a label.
+fn short_reason(why: &str) -> String {
+    let w = why.trim();
+    if w.chars().count() <= 48 {
+        w.to_string()
+    } else {
+        format!("{}…", w.chars().take(47).collect::<String>())
+    }
 }
 
 #[cfg(test)]
