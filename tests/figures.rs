@@ -262,6 +262,22 @@ fn every_other_figure_passes_the_print_checks() {
         }
         all.extend(problems(name, &fig));
     }
+    // data vs fit of `infer --plot`
+    let measured = elastocap_infer::Measured::from_file_in(
+        &root.join("../measured/two-pretensions.toml"),
+        None,
+    )
+    .unwrap();
+    let scene = elastocap_model::Scene::from_file(&root.join("default.toml")).unwrap();
+    let inf = elastocap_infer::infer(&scene, &measured, None, &Default::default()).unwrap();
+    let fig = elastocap::infer::figure(&inf).unwrap();
+    let keys: Vec<&str> = fig.panels[0].curves.iter().map(|c| c.label.as_str()).collect();
+    assert!(keys.iter().any(|k| k.starts_with("fit: ")), "fitted values on the plot: {keys:?}");
+    for ax in &fig.panels[1..] {
+        let ticks = ax.x_ticks.as_ref().expect("one labelled tick per measurement");
+        assert!(ticks.iter().all(|t| t.at.fract() == 0.0));
+    }
+    all.extend(problems("infer", &fig));
     // a pendent drop followed through its fold: the unstable branch keyed
     let dir = common::scratch_dir("figures-sweep");
     let o = common::elastocap()

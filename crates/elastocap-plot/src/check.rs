@@ -244,8 +244,9 @@ pub fn hidden_curves(d: &Drawing) -> Vec<Problem> {
                     }
                 }
             }
-            // a curve drawn before the other is hidden by it
-            if total > 4 && under as f64 >= 0.9 * total as f64 && a.1 < b.1 {
+            // a curve drawn before the other is hidden by it, unless it is
+            // wider (a thick line shows around a thin one)
+            if total > 4 && under as f64 >= 0.9 * total as f64 && a.1 < b.1 && *wb >= 0.75 * wa {
                 out.push(Problem {
                     message: format!(
                         "panel {}: curve {} lies under curve {} over {:.0} % of its length with no markers to tell them apart",

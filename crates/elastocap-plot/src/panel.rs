@@ -1193,19 +1193,14 @@ fn draw_frame(d: &mut Drawing, p: &Placed, s: &Sizes, panel: usize) {
     }
     let widths: Vec<f64> = xlab.iter().map(|l| l.ink_width()).collect();
     let every = thin(&xpos, &widths, 0.5 * s.small);
+    let mut x_boxes = Vec::new();
     for i in (0..xpos.len()).step_by(every) {
         let l = xlab[i].clone();
         let [dx, dy] = l.origin_offset(HAlign::Center, VAlign::Top);
         let what = p.xt.major.get(i).map_or(String::new(), |t| t.label.clone());
-        d.text(
-            l,
-            [xpos[i] + dx, y1 + 0.3 * s.font + dy],
-            false,
-            BLACK,
-            TextKind::Tick,
-            Some(panel),
-            &what,
-        );
+        let origin = [xpos[i] + dx, y1 + 0.3 * s.font + dy];
+        let g = d.text(l, origin, false, BLACK, TextKind::Tick, Some(panel), &what);
+        x_boxes.push(d.boxes[g].rect);
     }
 
     let mut ypos = Vec::new();
@@ -1232,15 +1227,14 @@ fn draw_frame(d: &mut Drawing, p: &Placed, s: &Sizes, panel: usize) {
     for i in (0..ypos.len()).step_by(every) {
         let l = ylab[i].clone();
         let [dx, dy] = l.origin_offset(HAlign::Right, VAlign::Middle);
-        d.text(
-            l,
-            [x0 - 0.3 * s.font + dx, ypos[i] + dy],
-            false,
-            BLACK,
-            TextKind::Tick,
-            Some(panel),
-            "",
-        );
+        let origin = [x0 - 0.3 * s.font + dx, ypos[i] + dy];
+        // the corner: a y label meeting the first x label gives way
+        let b = grow(l.ink_box(origin), 0.5);
+        if x_boxes.iter().any(|x| room::overlaps(b, *x)) {
+            continue;
+        }
+        let what = p.yt.major.get(i).map_or(String::new(), |t| t.label.clone());
+        d.text(l, origin, false, BLACK, TextKind::Tick, Some(panel), &what);
     }
 
     d.items.push(Item::Shape(crate::draw::Shape {

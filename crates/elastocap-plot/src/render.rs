@@ -147,9 +147,45 @@ fn panel_label(fig: &Figure, i: usize) -> Option<String> {
     }
 }
 
+/// The least width, in ems of the lettering, a panel needs to be read at
+/// print size: more with an inset or many labelled reference lines.
+fn min_cell_ems(ax: &crate::Axes) -> f64 {
+    let labelled = ax.ref_lines.iter().filter(|r| !r.label.trim().is_empty()).count();
+    if ax.inset.is_some() || labelled >= 4 {
+        22.0
+    } else {
+        15.0
+    }
+}
+
+/// `fig` with its grid re-flowed to fewer columns (more rows, same order)
+/// when its panels would be too narrow at the printed width (a row of
+/// panels at a column's width stacks).
+fn reflowed(fig: &Figure) -> Figure {
+    let width = fig.width_cm * PT_PER_CM;
+    let need = fig
+        .panels
+        .iter()
+        .map(min_cell_ems)
+        .fold(0.0, f64::max)
+        * fig.font_pt;
+    let fit = ((width / need).floor() as usize).max(1);
+    if fit >= fig.cols {
+        return fig.clone();
+    }
+    let cols = fit;
+    let rows = fig.panels.len().div_ceil(cols).max(1);
+    Figure {
+        rows,
+        cols,
+        ..fig.clone()
+    }
+}
+
 /// Lays `fig` out at its printed size: the drawing every writer and check uses.
 pub fn layout(fig: &Figure) -> Result<Drawing, PlotError> {
     validate(fig)?;
+    let fig = &reflowed(fig);
     let width = fig.width_cm * PT_PER_CM;
     let sizes = Sizes {
         font: fig.font_pt,

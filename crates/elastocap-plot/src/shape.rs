@@ -354,14 +354,27 @@ fn angle_marks(s: &Shape, t: [f64; 2], curves: &mut Vec<Curve>, notes: &mut Vec<
     for (dir, name, value, arc_frac, reference) in rays {
         let Some(d) = dir else { continue };
         let tip = [t[0] + d[0] * len, t[1] + d[1] * len];
+        let sweep = arc_sweep(d, reference);
+        let r = len * arc_frac;
+        let text = if value.is_finite() {
+            format!("{name} = {}°", deg(value))
+        } else {
+            name.to_string()
+        };
+        if sweep.abs() < 2f64.to_radians() {
+            // a ray along the horizontal: no ray, no arc; the value beside the point
+            notes.push(Annotation {
+                marker: None,
+                ..Annotation::label(tip, text).toward(d[0], 1.0)
+            });
+            continue;
+        }
         curves.push(Curve {
             label: String::new(),
             points: vec![t, tip],
             stable: None,
             style: Some(thin.clone()),
         });
-        let sweep = arc_sweep(d, reference);
-        let r = len * arc_frac;
         let arc: Vec<[f64; 2]> = (0..=24)
             .map(|i| {
                 let ang = reference + sweep * i as f64 / 24.0;
@@ -375,11 +388,6 @@ fn angle_marks(s: &Shape, t: [f64; 2], curves: &mut Vec<Curve>, notes: &mut Vec<
             stable: None,
             style: Some(thin.clone()),
         });
-        let text = if value.is_finite() {
-            format!("{name} = {}°", deg(value))
-        } else {
-            name.to_string()
-        };
         let out = [mid[0] - t[0], mid[1] - t[1]];
         notes.push(Annotation {
             marker: None,

@@ -21,6 +21,14 @@ pub const PAPER_CHANGE_DEG: f64 = 40.0;
 /// The pre-tension of the cross-checked point (on the grid).
 const CHECKED_PRETENSION: f64 = 2.0;
 
+/// Markers of the gamma_sl series in (b) when drawn in T.
+const SERIES_MARKS: [Option<MarkerShape>; 4] = [
+    None,
+    Some(MarkerShape::Square),
+    Some(MarkerShape::TriangleUp),
+    Some(MarkerShape::Diamond),
+];
+
 /// Grey levels of the three angles (the dash tells gamma_sl).
 const GREYS: [f64; 3] = [0.0, 0.4, 0.62];
 
@@ -92,8 +100,17 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
                 [p.value, if normalize { v / p.value } else { v }]
             })
         };
+        // in T (not T / T0) the curves of the four gamma_sl merge at large
+        // T0: each gets its own marker as well as its dash
+        let series = |st: Style| match (normalize, SERIES_MARKS[k % SERIES_MARKS.len()]) {
+            (false, Some(m)) => st.with_marker(Marker {
+                every_pt: 16.0,
+                ..Marker::new(m, true).sized(2.6)
+            }),
+            _ => st,
+        };
         b.curves
-            .push(Curve::new("", tension("t_wm")).with_style(line(k, 0.0)));
+            .push(Curve::new("", tension("t_wm")).with_style(series(line(k, 0.0))));
         // with gamma_sv = gamma_sl = 0 the two tensions are equal (T_dm - T_wm
         // = gamma_sv - gamma_sl): the dry one gets markers so both show
         let dry = if *g == 0.0 && base.gamma_sv() == 0.0 {
@@ -102,7 +119,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
                 ..Marker::new(MarkerShape::Circle, false).sized(2.8)
             })
         } else {
-            line(k, 0.55)
+            series(line(k, 0.55))
         };
         b.curves.push(Curve::new("", tension("t_dm")).with_style(dry));
         c.curves
@@ -138,7 +155,11 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         num(base.gamma_sv()),
         GAMMA_SL.iter().map(|g| num(*g)).collect::<Vec<_>>().join(", "),
         num(base.volume()),
-        if normalize { " relative to $T̄_0$" } else { "" }
+        if normalize {
+            " relative to $T̄_0$"
+        } else {
+            ", where the curves of the four $γ̄_{sl}$ merge as $T̄_0$ grows, with filled markers as well (none, squares, triangles, diamonds for $γ̄_{sl}$ = 0 … 0.75)"
+        }
     );
     let (values, summary) = key_values(&traced, &grid, base.gamma_sv());
     Ok(Made {

@@ -119,7 +119,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         if normalize { "relative to $T̄_0$ (dashed: $T̄ = T̄_0$)" } else { "($T̄_{dm}$ within a few per cent of $T̄_0$)" },
         num(young),
         num(scene.gamma_sv()),
-        num(scene.gamma_sl())
+        labels::fixed(scene.gamma_sl(), 4)
     );
     Ok(Made {
         name: "fig9",
