@@ -144,23 +144,35 @@ fn check_contents(g: &Generated) {
     let f7 = fig("fig7");
     for ax in &f7.panels {
         assert_eq!(ax.bands.len(), 2);
-        let numbered = ax.ref_lines.iter().filter(|r| r.label.starts_with('(')).count();
+        let numbered = ax
+            .ref_lines
+            .iter()
+            .filter(|r| r.label.starts_with('('))
+            .count();
         assert_eq!(numbered, 4);
     }
     // Figs 9(a), 10(b) in T (not T / T0) by default
     assert!(!fig("fig9").panels[0].y_label.contains("/T̄_0"));
     assert!(!fig("fig10").panels[1].y_label.contains("/T̄_0"));
     // Fig 10(b): the coinciding tensions are both visible and the legend says so
-    assert!(labels(fig("fig10")).iter().any(|l| l.contains("T̄_{dm} = T̄_{wm}")));
+    assert!(labels(fig("fig10"))
+        .iter()
+        .any(|l| l.contains("T̄_{dm} = T̄_{wm}")));
     // wet and dry greys keyed on the shapes
     for stem in ["fig3a", "fig5"] {
         let l = labels(fig(stem));
-        assert!(l.iter().any(|x| x == "wet membrane") && l.iter().any(|x| x == "dry membrane"), "{stem}: {l:?}");
+        assert!(
+            l.iter().any(|x| x == "wet membrane") && l.iter().any(|x| x == "dry membrane"),
+            "{stem}: {l:?}"
+        );
     }
     // no parameters in the figures: they are in the captions
     for (stem, f) in &g.figures {
         for ax in &f.panels {
-            assert!(ax.panel_label.is_none(), "{stem}: panels are labelled (a), (b) by position");
+            assert!(
+                ax.panel_label.is_none(),
+                "{stem}: panels are labelled (a), (b) by position"
+            );
         }
     }
 }
@@ -194,20 +206,37 @@ fn every_figure_is_written_and_its_points_equal_cold_solves() {
     let g = generate(&opts).expect("the figures are made");
     for stem in FIGURES {
         for ext in ["png", "svg", "pdf"] {
-            assert!(g.files.contains(&opts.out.join(format!("{stem}.{ext}"))), "{stem}.{ext}");
+            assert!(
+                g.files.contains(&opts.out.join(format!("{stem}.{ext}"))),
+                "{stem}.{ext}"
+            );
         }
-        let var = elastocap_plot::check::png_pixel_variance(&opts.out.join(format!("{stem}.png"))).unwrap();
+        let var = elastocap_plot::check::png_pixel_variance(&opts.out.join(format!("{stem}.png")))
+            .unwrap();
         assert!(var > 100.0, "{stem}.png looks blank (variance {var})");
     }
     // --normalize draws T / T0
     let f10 = &g.figures.iter().find(|f| f.0 == "fig10").unwrap().1;
     assert!(f10.panels[1].y_label.contains("/T̄_0"));
     let values: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(opts.out.join("values.json")).unwrap()).unwrap();
-    for key in ["fig3", "fig5", "fig6_fig7", "fig8", "fig9", "fig10", "cross_checks", "settings"] {
+        serde_json::from_str(&std::fs::read_to_string(opts.out.join("values.json")).unwrap())
+            .unwrap();
+    for key in [
+        "fig3",
+        "fig5",
+        "fig6_fig7",
+        "fig8",
+        "fig9",
+        "fig10",
+        "cross_checks",
+        "settings",
+    ] {
         assert!(values.get(key).is_some(), "values.json lacks {key}");
     }
-    assert!(values.get("timing").is_none(), "values.json holds no timings (they change every run)");
+    assert!(
+        values.get("timing").is_none(),
+        "values.json holds no timings (they change every run)"
+    );
 
     // every point of every curve against its cold solve
     let mut per_curve: BTreeMap<(String, String), usize> = BTreeMap::new();
@@ -228,16 +257,26 @@ fn every_figure_is_written_and_its_points_equal_cold_solves() {
                 s.scene.volume()
             );
         }
-        *per_curve.entry((s.figure.to_string(), s.curve.clone())).or_default() += 1;
+        *per_curve
+            .entry((s.figure.to_string(), s.curve.clone()))
+            .or_default() += 1;
     }
     println!("{per_curve:?}; largest difference / tolerance {worst:.3}");
     assert!(per_curve.len() >= 12, "curves: {per_curve:?}");
-    let fold = values["fig6_fig7"]["pendent"]["fold_v_max"].as_f64().unwrap();
-    let shot = values["fig6_fig7"]["pendent"]["fold_v_max_shooting"].as_f64().unwrap();
+    let fold = values["fig6_fig7"]["pendent"]["fold_v_max"]
+        .as_f64()
+        .unwrap();
+    let shot = values["fig6_fig7"]["pendent"]["fold_v_max_shooting"]
+        .as_f64()
+        .unwrap();
     assert!((fold - shot).abs() < 1e-2 * shot, "V_max {fold} vs {shot}");
     let stated = &values["fig3"]["stated_setting"];
     assert_eq!(stated["fe_status"], "no equilibrium");
-    assert!(values["cross_checks"].as_array().unwrap().iter().all(|c| c["all_pass"] == true));
+    assert!(values["cross_checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|c| c["all_pass"] == true));
 }
 
 /// The other commands' figures: `solve --plot` on the shipped scenes
@@ -247,7 +286,13 @@ fn every_figure_is_written_and_its_points_equal_cold_solves() {
 fn every_other_figure_passes_the_print_checks() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenes");
     let mut all = Vec::new();
-    for name in ["default.toml", "obtuse.toml", "pendent.toml", "rigid.toml", "mooney-rivlin.toml"] {
+    for name in [
+        "default.toml",
+        "obtuse.toml",
+        "pendent.toml",
+        "rigid.toml",
+        "mooney-rivlin.toml",
+    ] {
         let scene = elastocap_model::Scene::from_file(&root.join(name)).unwrap();
         let (sol, rep) = elastocap_fe::solve(&scene).unwrap();
         assert!(sol.converged(), "{name}");
@@ -255,7 +300,10 @@ fn every_other_figure_passes_the_print_checks() {
         let label = &fig.panels[0].curves[0].label;
         assert!(!label.contains("nan"), "{name}: {label}");
         if scene.is_rigid() {
-            assert!(fig.panels[0].curves.iter().all(|c| !c.label.contains("membrane") && c.label != "clamp"));
+            assert!(fig.panels[0]
+                .curves
+                .iter()
+                .all(|c| !c.label.contains("membrane") && c.label != "clamp"));
         }
         if name.starts_with("mooney") {
             assert!(label.contains("Mooney–Rivlin"), "{label}");
@@ -271,10 +319,20 @@ fn every_other_figure_passes_the_print_checks() {
     let scene = elastocap_model::Scene::from_file(&root.join("default.toml")).unwrap();
     let inf = elastocap_infer::infer(&scene, &measured, None, &Default::default()).unwrap();
     let fig = elastocap::infer::figure(&inf).unwrap();
-    let keys: Vec<&str> = fig.panels[0].curves.iter().map(|c| c.label.as_str()).collect();
-    assert!(keys.iter().any(|k| k.starts_with("fit: ")), "fitted values on the plot: {keys:?}");
+    let keys: Vec<&str> = fig.panels[0]
+        .curves
+        .iter()
+        .map(|c| c.label.as_str())
+        .collect();
+    assert!(
+        keys.iter().any(|k| k.starts_with("fit: ")),
+        "fitted values on the plot: {keys:?}"
+    );
     for ax in &fig.panels[1..] {
-        let ticks = ax.x_ticks.as_ref().expect("one labelled tick per measurement");
+        let ticks = ax
+            .x_ticks
+            .as_ref()
+            .expect("one labelled tick per measurement");
         assert!(ticks.iter().all(|t| t.at.fract() == 0.0));
     }
     all.extend(problems("infer", &fig));
@@ -284,18 +342,191 @@ fn every_other_figure_passes_the_print_checks() {
         .current_dir(&dir)
         .args(["sweep"])
         .arg(root.join("pendent.toml"))
-        .args(["--vary", "drop.volume=0.02:0.15:12", "--through-folds", "--elements", "120", "--out", "out"])
+        .args([
+            "--vary",
+            "drop.volume=0.02:0.15:12",
+            "--through-folds",
+            "--elements",
+            "120",
+            "--out",
+            "out",
+        ])
         .output()
         .unwrap();
-    assert!(o.status.code().is_some_and(|c| c <= 1), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.code().is_some_and(|c| c <= 1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let record = elastocap::sweep::Record::read(&dir.join("out/sweep.json")).unwrap();
-    let table =
-        elastocap::sweep::Table::from_csv(&std::fs::read_to_string(dir.join("out/sweep.csv")).unwrap()).unwrap();
+    let table = elastocap::sweep::Table::from_csv(
+        &std::fs::read_to_string(dir.join("out/sweep.csv")).unwrap(),
+    )
+    .unwrap();
     let figs = elastocap::sweep::figures(&record, &table).unwrap();
     let angles = &figs.iter().find(|f| f.0 == "angles").unwrap().1;
-    assert!(angles.panels[0].ref_lines.iter().any(|r| r.label.contains("max")), "the fold is marked");
+    assert!(
+        angles.panels[0]
+            .ref_lines
+            .iter()
+            .any(|r| r.label.contains("max")),
+        "the fold is marked"
+    );
     for (stem, fig) in &figs {
         all.extend(problems(&format!("sweep {stem}"), fig));
     }
     assert!(all.is_empty(), "{}", all.join("\n"));
+}
+
+/// The committed PNGs (600 dpi at 13.5 cm) are what the code renders: same
+/// size, and within 1 % of the pixels differing by more than a quarter of
+/// the grey range (anti-aliasing may shift by a rounding). Slow (every PNG
+/// at print resolution): `cargo test --test figures -- --ignored`.
+#[test]
+#[ignore]
+fn committed_pngs_are_what_the_code_renders() {
+    let opts = options("figures-png", vec![Format::Png]);
+    generate(&opts).expect("the figures are made");
+    for stem in FIGURES {
+        let new = elastocap_plot::check::read_png(&opts.out.join(format!("{stem}.png"))).unwrap();
+        let old = elastocap_plot::check::read_png(&docs().join(format!("{stem}.png"))).unwrap();
+        assert_eq!(
+            (new.width, new.height),
+            (old.width, old.height),
+            "{stem}.png size"
+        );
+        let differ = new
+            .data
+            .chunks_exact(3)
+            .zip(old.data.chunks_exact(3))
+            .filter(|(a, b)| a.iter().zip(b.iter()).any(|(x, y)| x.abs_diff(*y) > 64))
+            .count();
+        let frac = differ as f64 / (new.width as f64 * new.height as f64);
+        assert!(
+            frac < 0.01,
+            "{stem}.png: {:.3} % of the pixels differ",
+            100.0 * frac
+        );
+    }
+}
+
+/// Figure options and paths are checked before any solve: one line, exit 2.
+#[test]
+fn figure_options_and_paths_are_refused_before_the_solve() {
+    let dir = common::scratch_dir("figure-options");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenes/default.toml");
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                "solve".into(),
+                scene.display().to_string(),
+                "--plot".into(),
+                "/nonexistent-dir/x.png".into(),
+            ],
+            "does not exist",
+        ),
+        (
+            vec![
+                "solve".into(),
+                scene.display().to_string(),
+                "--plot".into(),
+                "x.xyz".into(),
+            ],
+            "allowed: .png, .svg, .pdf",
+        ),
+        (
+            vec![
+                "solve".into(),
+                scene.display().to_string(),
+                "--plot".into(),
+                "x.png".into(),
+                "--format".into(),
+                "svg".into(),
+            ],
+            "--format asks for svg",
+        ),
+        (
+            vec![
+                "solve".into(),
+                scene.display().to_string(),
+                "--plot".into(),
+                "x.pdf".into(),
+                "--width-cm".into(),
+                "100".into(),
+            ],
+            "--width-cm = 100",
+        ),
+        (
+            vec![
+                "figures".into(),
+                "--out".into(),
+                dir.join("f").display().to_string(),
+                "--format".into(),
+                "png,eps".into(),
+            ],
+            "--format",
+        ),
+        (
+            vec![
+                "figures".into(),
+                "--out".into(),
+                "/nonexistent-dir/a/b".into(),
+            ],
+            "does not exist",
+        ),
+        (
+            vec![
+                "sweep".into(),
+                scene.display().to_string(),
+                "--vary".into(),
+                "drop.volume=0.01:0.02:3".into(),
+                "--plot".into(),
+                "/nonexistent-dir/a/b".into(),
+            ],
+            "does not exist",
+        ),
+        (
+            vec![
+                "sweep".into(),
+                scene.display().to_string(),
+                "--vary".into(),
+                "drop.volume=0.01:0.02:3".into(),
+                "--plot".into(),
+                "p".into(),
+                "--plot-format".into(),
+                "gif".into(),
+            ],
+            "--format",
+        ),
+    ];
+    for (args, want) in cases {
+        let t = std::time::Instant::now();
+        let o = common::elastocap()
+            .current_dir(&dir)
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(want) && err.lines().count() == 1,
+            "{args:?}: {err}"
+        );
+        assert!(
+            t.elapsed().as_secs_f64() < 2.0,
+            "{args:?}: refused before any solve"
+        );
+        assert!(!dir.join("x.png").exists() && !dir.join("p").exists());
+    }
+    // a PDF from solve --plot, at a column's width
+    let o = common::elastocap()
+        .current_dir(&dir)
+        .args(["solve"])
+        .arg(&scene)
+        .args(["--plot", "shape.pdf", "--width-cm", "8.5", "--color"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let pdf = std::fs::read(dir.join("shape.pdf")).unwrap();
+    assert!(pdf.starts_with(b"%PDF") && String::from_utf8_lossy(&pdf).contains("/FontFile"));
 }

@@ -202,7 +202,8 @@ pub fn sizes(d: &Drawing, min_text: f64, min_script: f64, min_line: f64) -> Vec<
 /// panel over most of their length: a reader sees one curve.
 pub fn hidden_curves(d: &Drawing) -> Vec<Problem> {
     use std::collections::BTreeMap;
-    let mut lines: BTreeMap<(usize, usize), (Vec<[[f64; 2]; 2]>, f64)> = BTreeMap::new();
+    type Segments = (Vec<[[f64; 2]; 2]>, f64);
+    let mut lines: BTreeMap<(usize, usize), Segments> = BTreeMap::new();
     let mut marked: std::collections::BTreeSet<(usize, usize)> = Default::default();
     for s in d.shapes() {
         match s.role {

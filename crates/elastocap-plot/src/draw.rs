@@ -270,6 +270,7 @@ impl Drawing {
     }
 
     /// Adds a text as a box of its own; returns the group.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn text(
         &mut self,
         layout: Layout,

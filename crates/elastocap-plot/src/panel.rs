@@ -297,6 +297,7 @@ struct Margins {
     legend_top: f64,
 }
 
+#[allow(clippy::too_many_arguments)]
 fn margins(
     ax: &Axes,
     s: &Sizes,

@@ -150,7 +150,11 @@ fn panel_label(fig: &Figure, i: usize) -> Option<String> {
 /// The least width, in ems of the lettering, a panel needs to be read at
 /// print size: more with an inset or many labelled reference lines.
 fn min_cell_ems(ax: &crate::Axes) -> f64 {
-    let labelled = ax.ref_lines.iter().filter(|r| !r.label.trim().is_empty()).count();
+    let labelled = ax
+        .ref_lines
+        .iter()
+        .filter(|r| !r.label.trim().is_empty())
+        .count();
     if ax.inset.is_some() || labelled >= 4 {
         22.0
     } else {
@@ -163,12 +167,7 @@ fn min_cell_ems(ax: &crate::Axes) -> f64 {
 /// panels at a column's width stacks).
 fn reflowed(fig: &Figure) -> Figure {
     let width = fig.width_cm * PT_PER_CM;
-    let need = fig
-        .panels
-        .iter()
-        .map(min_cell_ems)
-        .fold(0.0, f64::max)
-        * fig.font_pt;
+    let need = fig.panels.iter().map(min_cell_ems).fold(0.0, f64::max) * fig.font_pt;
     let fit = ((width / need).floor() as usize).max(1);
     if fit >= fig.cols {
         return fig.clone();

@@ -102,9 +102,15 @@ fn text(out: &mut String, t: &Text) {
     } else {
         String::new()
     };
+    // accents are strokes: the label names the text with them
+    let label = if t.layout.accents.is_empty() {
+        String::new()
+    } else {
+        format!(" aria-label=\"{}\"", escape(&t.layout.plain))
+    };
     let _ = write!(
         out,
-        "<text xml:space=\"preserve\" font-size=\"{}\" fill=\"{}\"{rot}>",
+        "<text xml:space=\"preserve\" font-size=\"{}\" fill=\"{}\"{rot}{label}>",
         num(t.layout.size),
         hex(t.color)
     );

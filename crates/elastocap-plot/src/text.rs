@@ -272,6 +272,9 @@ pub(crate) struct Layout {
     pub overhang: [f64; 2],
     /// Base size, points.
     pub size: f64,
+    /// The text without markup, accents kept as combining marks (`T̄wm`):
+    /// the SVG's `aria-label`, so accented symbols can be read and searched.
+    pub plain: String,
 }
 
 /// Horizontal anchor of a text.
@@ -473,6 +476,7 @@ impl Layout {
                 },
             ],
             size,
+            plain: list.iter().map(|s| s.text.as_str()).collect(),
         }
     }
 

@@ -85,15 +85,23 @@ fn fitted_values(inf: &Inference) -> Vec<Curve> {
             let sym = name
                 .parse::<elastocap_model::Parameter>()
                 .map_or(name.clone(), |p| crate::sweep::symbol(p).to_string());
-            let num = |x: f64| format!("{:.4}", x).trim_end_matches('0').trim_end_matches('.').to_string();
+            let num = |x: f64| {
+                format!("{:.4}", x)
+                    .trim_end_matches('0')
+                    .trim_end_matches('.')
+                    .to_string()
+            };
             let value = match e.std_error {
                 Some(se) => format!("{} ± {}", num(e.value), elastocap_model::error::Num(se)),
                 None => num(e.value),
             };
-            Curve::key(format!("fit: {sym} = {value}").replace('-', "\u{2212}"), Style {
-                width: 0.0,
-                ..Style::default()
-            })
+            Curve::key(
+                format!("fit: {sym} = {value}").replace('-', "\u{2212}"),
+                Style {
+                    width: 0.0,
+                    ..Style::default()
+                },
+            )
         })
         .collect()
 }
@@ -252,7 +260,13 @@ pub fn figure(inf: &Inference) -> Result<Figure, String> {
         .enumerate()
         .map(|(n, (i, _))| [n as f64 + 1.0, state.r[*i]])
         .collect();
-    ax.x_ticks = Some(quantities.iter().enumerate().map(|(n, (_, r))| tick(n, r)).collect());
+    ax.x_ticks = Some(
+        quantities
+            .iter()
+            .enumerate()
+            .map(|(n, (_, r))| tick(n, r))
+            .collect(),
+    );
     let count = pts.len();
     ax.curves.push(
         Curve::new("normalized residual", pts).with_style(markers(MarkerShape::Circle, true)),

@@ -293,7 +293,9 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             save_json,
             json,
         } => {
-            let plot_spec = figure.spec_for_files(&plot).map_err(|e| fail(BAD_INPUT, e))?;
+            let plot_spec = figure
+                .spec_for_files(&plot)
+                .map_err(|e| fail(BAD_INPUT, e))?;
             let scene = load::scene(&scene, Overrides::default())?;
             let (lo, hi) = (
                 elastocap_model::scene::MIN_ELEMENTS,

@@ -5,8 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use elastocap_plot::{
-    Figure, Format, DEFAULT_DPI, DPI_RANGE, FONT_PT, FONT_PT_RANGE,
-    TEXT_WIDTH_CM, WIDTH_CM_RANGE,
+    Figure, Format, DEFAULT_DPI, DPI_RANGE, FONT_PT, FONT_PT_RANGE, TEXT_WIDTH_CM, WIDTH_CM_RANGE,
 };
 
 /// The figure options of a command.
@@ -111,11 +110,31 @@ impl PlotArgs {
     }
 
     /// The options with formats `format` (a list; `None`: `default`).
-    fn spec(&self, format: Option<&str>, option: &str, default: &[Format]) -> Result<PlotSpec, String> {
+    fn spec(
+        &self,
+        format: Option<&str>,
+        option: &str,
+        default: &[Format],
+    ) -> Result<PlotSpec, String> {
         Ok(PlotSpec {
-            width_cm: range("--width-cm", self.width_cm.unwrap_or(TEXT_WIDTH_CM), WIDTH_CM_RANGE, "cm")?,
-            font_pt: range("--font-pt", self.font_pt.unwrap_or(FONT_PT), FONT_PT_RANGE, "pt")?,
-            dpi: range("--dpi", self.dpi.unwrap_or(DEFAULT_DPI), DPI_RANGE, "dots per inch")?,
+            width_cm: range(
+                "--width-cm",
+                self.width_cm.unwrap_or(TEXT_WIDTH_CM),
+                WIDTH_CM_RANGE,
+                "cm",
+            )?,
+            font_pt: range(
+                "--font-pt",
+                self.font_pt.unwrap_or(FONT_PT),
+                FONT_PT_RANGE,
+                "pt",
+            )?,
+            dpi: range(
+                "--dpi",
+                self.dpi.unwrap_or(DEFAULT_DPI),
+                DPI_RANGE,
+                "dots per inch",
+            )?,
             color: self.color,
             formats: match format {
                 Some(f) => formats(option, f)?,
@@ -128,7 +147,11 @@ impl PlotArgs {
     /// its extension); a `--format` that names another format is refused.
     pub fn spec_for_files(&self, paths: &[PathBuf]) -> Result<PlotSpec, String> {
         let mut spec = self.spec(None, "--format", &[])?;
-        let wanted = self.format.as_deref().map(|f| formats("--format", f)).transpose()?;
+        let wanted = self
+            .format
+            .as_deref()
+            .map(|f| formats("--format", f))
+            .transpose()?;
         for p in paths {
             let f = Format::from_path(p).map_err(|_| {
                 format!(
@@ -175,7 +198,12 @@ impl PlotSpec {
     }
 
     /// Writes `fig` as `dir/stem.EXT` for every format; returns the files.
-    pub fn write_all(&self, fig: &Figure, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, (PathBuf, String)> {
+    pub fn write_all(
+        &self,
+        fig: &Figure,
+        dir: &Path,
+        stem: &str,
+    ) -> Result<Vec<PathBuf>, (PathBuf, String)> {
         let mut out = Vec::new();
         for &f in &self.formats {
             let path = dir.join(format!("{stem}.{}", f.extension()));
@@ -216,7 +244,10 @@ mod tests {
             width_cm: Some(100.0),
             ..PlotArgs::default()
         };
-        assert!(wide.spec(None, "--format", &[]).unwrap_err().contains("--width-cm = 100"));
+        assert!(wide
+            .spec(None, "--format", &[])
+            .unwrap_err()
+            .contains("--width-cm = 100"));
         let dpi = PlotArgs {
             dpi: Some(300.0),
             ..PlotArgs::default()

@@ -70,7 +70,11 @@ pub fn shape_label(sol: &Solution, rep: &Report) -> String {
     let num = |x: f64| elastocap_model::error::Num(x).to_string();
     let mut label = format!("{} drop, $V̄$ = {}", rep.kind, num(rep.volume));
     if let Some(m) = scene.material().filter(|_| !scene.is_rigid()) {
-        label.push_str(&format!(", $T̄_0$ = {}, {}", num(rep.pretension), material_name(m.name())));
+        label.push_str(&format!(
+            ", $T̄_0$ = {}, {}",
+            num(rep.pretension),
+            material_name(m.name())
+        ));
     }
     label
 }
@@ -103,7 +107,12 @@ pub fn shape_figure(sol: &Solution, rep: &Report) -> elastocap_plot::Figure {
 }
 
 /// The equilibrium to scale, written to `path`.
-pub fn shape_plot(sol: &Solution, rep: &Report, path: &Path, spec: &crate::plot_args::PlotSpec) -> Result<(), String> {
+pub fn shape_plot(
+    sol: &Solution,
+    rep: &Report,
+    path: &Path,
+    spec: &crate::plot_args::PlotSpec,
+) -> Result<(), String> {
     spec.write_file(&shape_figure(sol, rep), path)
 }
 

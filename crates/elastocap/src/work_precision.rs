@@ -593,7 +593,11 @@ pub fn figure(wp: &WorkPrecision) -> Figure {
 }
 
 /// Write the diagram (the format from the extension).
-pub fn plot(wp: &WorkPrecision, path: &Path, spec: &crate::plot_args::PlotSpec) -> Result<(), String> {
+pub fn plot(
+    wp: &WorkPrecision,
+    path: &Path,
+    spec: &crate::plot_args::PlotSpec,
+) -> Result<(), String> {
     spec.write_file(&figure(wp), path)
 }
 

@@ -66,7 +66,11 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     let mut a = Axes::new(labels::T0, labels::ANGLES);
     let mut b = Axes::new(
         labels::T0,
-        if normalize { labels::TENSIONS_OVER_T0 } else { labels::TENSIONS },
+        if normalize {
+            labels::TENSIONS_OVER_T0
+        } else {
+            labels::TENSIONS
+        },
     );
     let mut c = Axes::new(labels::T0, labels::A);
     for ax in [&mut a, &mut b, &mut c] {
@@ -81,7 +85,10 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         Some(Marker::new(MarkerShape::TriangleUp, true).sized(2.8)),
     ];
     let with_mark = |st: Style, m: Option<Marker>| match m {
-        Some(m) => st.with_marker(Marker { every_pt: 18.0, ..m }),
+        Some(m) => st.with_marker(Marker {
+            every_pt: 18.0,
+            ..m
+        }),
         None => st,
     };
     for (k, (g, t)) in traced.iter().enumerate() {
@@ -121,20 +128,33 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         } else {
             series(line(k, 0.55))
         };
-        b.curves.push(Curve::new("", tension("t_dm")).with_style(dry));
+        b.curves
+            .push(Curve::new("", tension("t_dm")).with_style(dry));
         c.curves
             .push(Curve::new("", t.series("contact_radius")).with_style(line(k, 0.0)));
     }
     // the keys: angles and tensions by grey and marker
     let key = |label: &str, st: Style| Curve::key(label, st);
-    for (i, name) in [labels::THETA_D, labels::THETA_WM, labels::THETA_DM].iter().enumerate() {
+    for (i, name) in [labels::THETA_D, labels::THETA_WM, labels::THETA_DM]
+        .iter()
+        .enumerate()
+    {
         a.curves.push(key(
             name,
-            with_mark(elastocap_plot::Style::line(Dash::Solid, GREYS[i], 1.0), angle_marks[i]),
+            with_mark(
+                elastocap_plot::Style::line(Dash::Solid, GREYS[i], 1.0),
+                angle_marks[i],
+            ),
         ));
     }
-    b.curves.push(key(labels::T_WM, elastocap_plot::Style::line(Dash::Solid, 0.0, 1.0)));
-    b.curves.push(key(labels::T_DM, elastocap_plot::Style::line(Dash::Solid, 0.55, 1.0)));
+    b.curves.push(key(
+        labels::T_WM,
+        elastocap_plot::Style::line(Dash::Solid, 0.0, 1.0),
+    ));
+    b.curves.push(key(
+        labels::T_DM,
+        elastocap_plot::Style::line(Dash::Solid, 0.55, 1.0),
+    ));
     if base.gamma_sv() == 0.0 && GAMMA_SL.contains(&0.0) {
         b.curves.push(key(
             "$T̄_{dm} = T̄_{wm}$ at $γ̄_{sl}$ = 0",

@@ -208,7 +208,11 @@ fn member_label(k: usize, m: &Member) -> String {
     format!(
         "({k}) $θ_d$ = {}°, stretch jump {}{} %",
         labels::fixed(m.report.theta_d_deg, 1),
-        if labels::fixed(m.jump_percent(), 1).starts_with('\u{2212}') { "" } else { "+" },
+        if labels::fixed(m.jump_percent(), 1).starts_with('\u{2212}') {
+            ""
+        } else {
+            "+"
+        },
         labels::fixed(m.jump_percent(), 1)
     )
 }

@@ -54,7 +54,11 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     let normalize = ctx.opts.normalize;
     let mut a = Axes::new(
         labels::T0,
-        if normalize { labels::TENSIONS_OVER_T0 } else { labels::TENSIONS },
+        if normalize {
+            labels::TENSIONS_OVER_T0
+        } else {
+            labels::TENSIONS
+        },
     );
     let tension = |q: &'static str| {
         t.xy(move |p| {

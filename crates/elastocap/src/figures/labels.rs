@@ -23,8 +23,15 @@ pub fn num(x: f64) -> String {
 /// A number with `d` decimals, a true minus sign and no negative zero.
 pub fn fixed(x: f64, d: usize) -> String {
     let s = format!("{x:.d$}");
-    let zero = s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.');
-    let s = if zero { s.trim_start_matches('-').to_string() } else { s };
+    let zero = s
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.');
+    let s = if zero {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    };
     s.replace('-', "\u{2212}")
 }
 

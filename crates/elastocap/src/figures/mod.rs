@@ -263,13 +263,19 @@ pub fn generate(opts: &Options) -> Result<Generated, FigureError> {
 }
 
 /// The head of captions.md.
-const CAPTIONS_HEAD: &str = "# Captions\n\nWritten by `elastocap figures` with the figures beside this file; the \
+const CAPTIONS_HEAD: &str =
+    "# Captions\n\nWritten by `elastocap figures` with the figures beside this file; the \
 parameters of each figure are here, not in the figure. Lengths in units of the clamp radius \
 r0, tensions and surface energies in units of the drop's surface tension gamma (the paper's \
 bars), angles in degrees.\n\n";
 
 /// Render `fig` as `out/stem.ext` for each format of `spec`.
-fn write(fig: &Figure, out: &Path, stem: &str, spec: &PlotSpec) -> Result<Vec<PathBuf>, FigureError> {
+fn write(
+    fig: &Figure,
+    out: &Path,
+    stem: &str,
+    spec: &PlotSpec,
+) -> Result<Vec<PathBuf>, FigureError> {
     spec.write_all(fig, out, stem)
         .map_err(|(path, message)| FigureError::Plot { path, message })
 }

@@ -165,8 +165,10 @@ fn tensions(t: &Traced, scene: &Scene) -> Axes {
                 .with_style(Style::line(Dash::Dotted, 0.3, 0.6)),
         );
     }
-    ax.bands.push(Band::horizontal(GUIDES[0] * t0, GUIDES[1] * t0));
-    ax.bands.push(Band::horizontal(GUIDES[2] * t0, GUIDES[3] * t0));
+    ax.bands
+        .push(Band::horizontal(GUIDES[0] * t0, GUIDES[1] * t0));
+    ax.bands
+        .push(Band::horizontal(GUIDES[2] * t0, GUIDES[3] * t0));
     fold_line(&mut ax, t);
     ax.y_range = Some(TENSION_AXIS);
     ax

@@ -58,7 +58,10 @@ const FIGURES: [Quantity; 7] = [
     Quantity {
         file: "stretches",
         y_label: "$λ_s$",
-        curves: &[("stretch_s_wet", "$λ_s$ wet"), ("stretch_s_dry", "$λ_s$ dry")],
+        curves: &[
+            ("stretch_s_wet", "$λ_s$ wet"),
+            ("stretch_s_dry", "$λ_s$ dry"),
+        ],
     },
 ];
 
@@ -122,7 +125,8 @@ fn style(k: usize) -> Style {
         Some((Circle, true)),
     ];
     let grey = [0.0, 0.45][(k / MARKS.len()) % 2];
-    let s = Style::line(Dash::Solid, grey, 1.0).with_color(elastocap_plot::Color::Series { index: k, grey });
+    let s = Style::line(Dash::Solid, grey, 1.0)
+        .with_color(elastocap_plot::Color::Series { index: k, grey });
     match MARKS[k % MARKS.len()] {
         Some((shape, filled)) => s.with_marker(Marker::new(shape, filled)),
         None => s,
