@@ -103,12 +103,14 @@ fn svg_diagram_contains_its_labels() {
     );
     let text = std::fs::read_to_string(&svg).unwrap();
     for label in [
-        "solve time [ms]",
+        "solve time (ms)",
         "FE extrapolated",
         "its estimate",
         "shooting, rtol",
-        "contact radius",
-        "reference",
+        "reference's own estimate",
+        // the three panels' y labels, the accented one by its aria-label
+        "θ",
+        "aria-label=\"|T̄wm − T̄wm,ref| / T̄wm,ref\"",
     ] {
         assert!(text.contains(label), "SVG lacks {label:?}");
     }

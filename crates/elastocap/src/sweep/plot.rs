@@ -291,10 +291,9 @@ struct End {
     why: String,
 }
 
-/// The ends of the lines that stop early. The reason is the first failure
-/// recorded after the line's last converged point, or the line's notes.
-// HOOK(branch end): when the sweep record carries a typed end reason per
-// line (the data side of issue 18, branch `small`), read it here instead.
+/// The ends of the lines that stop early: the row of the line's last
+/// converged point and the typed reason its path ended (`end_message`),
+/// else the first failure recorded after that point, else the line's notes.
 fn branch_ends(record: &Record, series: &[Series], x: &[f64]) -> Vec<End> {
     if !record.sweep.through_folds {
         return Vec::new();
@@ -305,6 +304,7 @@ fn branch_ends(record: &Record, series: &[Series], x: &[f64]) -> Vec<End> {
             continue;
         };
         let line = record.lines.get(k);
+        let typed = line.and_then(|l| l.end_message.clone());
         // the last failure of the line along its path
         let failure = record
             .failures
@@ -312,10 +312,11 @@ fn branch_ends(record: &Record, series: &[Series], x: &[f64]) -> Vec<End> {
             .filter(|f| line.is_none_or(|l| f.line == l.line))
             .max_by_key(|f| f.point);
         let note = line.and_then(|l| l.notes.last());
-        let why = match (failure, note) {
-            (Some(f), _) => f.reason.clone().unwrap_or_else(|| f.status.clone()),
-            (None, Some(n)) => n.clone(),
-            (None, None) => continue,
+        let why = match (typed, failure, note) {
+            (Some(t), _, _) => t,
+            (None, Some(f), _) => f.reason.clone().unwrap_or_else(|| f.status.clone()),
+            (None, None, Some(n)) => n.clone(),
+            (None, None, None) => continue,
         };
         out.push(End { row: last, why });
     }
