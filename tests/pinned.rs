@@ -69,18 +69,31 @@ fn shoot_solves_the_shipped_pinned_scenes() {
 
 #[test]
 fn solve_gives_the_shooting_said_so() {
-    let out = elastocap().args(["solve", &data("pinned/needle.toml"), "--json"]).output().unwrap();
+    let out = elastocap()
+        .args(["solve", &data("pinned/needle.toml"), "--json"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(0));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let (_, s, _) = shoot_json(&data("pinned/needle.toml"));
     assert_eq!(v["solver"], "shooting");
-    assert!(v["solver_note"].as_str().unwrap().contains("docs/pinned.md"));
+    assert!(v["solver_note"]
+        .as_str()
+        .unwrap()
+        .contains("docs/pinned.md"));
     assert_eq!(v["apex_curvature"], s["apex_curvature"]);
     assert!(s.get("solver").is_none());
-    let text = elastocap().args(["solve", &data("pinned/membrane.toml")]).output().unwrap();
+    let text = elastocap()
+        .args(["solve", &data("pinned/membrane.toml")])
+        .output()
+        .unwrap();
     assert!(String::from_utf8_lossy(&text.stdout).starts_with("solver"));
     // what the shooting has no counterpart of: refused before solving
-    for flag in [vec!["--elements", "400"], vec!["--plot", "x.png"], vec!["--all-branches"]] {
+    for flag in [
+        vec!["--elements", "400"],
+        vec!["--plot", "x.png"],
+        vec!["--all-branches"],
+    ] {
         let out = elastocap()
             .arg("solve")
             .arg(data("pinned/needle.toml"))
@@ -102,20 +115,33 @@ fn solve_gives_the_shooting_said_so() {
 #[test]
 fn verify_compares_the_pinned_states_the_fe_has() {
     let run = |p: &str| {
-        let out = elastocap().args(["verify", &data(p), "--json"]).output().unwrap();
+        let out = elastocap()
+            .args(["verify", &data(p), "--json"])
+            .output()
+            .unwrap();
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap_or_default();
-        (out.status.code(), v, String::from_utf8_lossy(&out.stderr).to_string())
+        (
+            out.status.code(),
+            v,
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        )
     };
     // pinned on a membrane: the FE's family member at the same A
     let (code, v, err) = run("pinned/membrane.toml");
     assert_eq!(code, Some(0), "{err}");
     assert_eq!(v["outcome"], "agree");
     let rows = v["comparison"].as_array().unwrap();
-    let f = rows.iter().find(|r| r["quantity"] == "pinning_force").unwrap();
+    let f = rows
+        .iter()
+        .find(|r| r["quantity"] == "pinning_force")
+        .unwrap();
     assert!(f["pass"].as_bool().unwrap() && f["difference"].as_f64().unwrap() < 1e-5);
     // the multiplier: -(dH_T/dA)/(2 pi a) of the FE family, beside f
     let by_h = v["fe_energy_derivative_force"].as_f64().unwrap();
-    assert!((by_h - f["shooting"].as_f64().unwrap()).abs() < 1e-4, "{by_h}");
+    assert!(
+        (by_h - f["shooting"].as_f64().unwrap()).abs() < 1e-4,
+        "{by_h}"
+    );
     // sliding on a plane: the FE's free drop at the bound angle
     let (code, v, err) = run("pinned/plane.toml");
     assert_eq!(code, Some(0), "{err}");
@@ -123,26 +149,49 @@ fn verify_compares_the_pinned_states_the_fe_has() {
     // a needle: no FE counterpart yet, refused naming shoot
     let (code, _, err) = run("pinned/needle.toml");
     assert_eq!(code, Some(2));
-    assert!(err.contains("elastocap shoot") && err.lines().count() == 1, "{err}");
+    assert!(
+        err.contains("elastocap shoot") && err.lines().count() == 1,
+        "{err}"
+    );
 }
 
 #[test]
 fn a_hysteresis_cycle_sticks_and_slides() {
     let dir = scratch_dir("pinned-cycle");
     let out = elastocap()
-        .args(["sweep", &data("pinned/hysteresis-plane.toml"), "--hysteresis"])
-        .args(["--vary", "drop.volume=0.05:0.02:31;0.02:0.06:41", "--json", "--out"])
+        .args([
+            "sweep",
+            &data("pinned/hysteresis-plane.toml"),
+            "--hysteresis",
+        ])
+        .args([
+            "--vary",
+            "drop.volume=0.05:0.02:31;0.02:0.06:41",
+            "--json",
+            "--out",
+        ])
         .arg(&dir)
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["solver"], "shooting");
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 71); // the turning volume once
-    let mut stages: Vec<&str> = rows.iter().map(|r| r["contact_state"].as_str().unwrap()).collect();
+    let mut stages: Vec<&str> = rows
+        .iter()
+        .map(|r| r["contact_state"].as_str().unwrap())
+        .collect();
     stages.dedup();
-    assert_eq!(stages, ["free", "pinned", "receding", "pinned", "advancing"]);
+    assert_eq!(
+        stages,
+        ["free", "pinned", "receding", "pinned", "advancing"]
+    );
     for r in rows {
         let th = r["theta_d_deg"].as_f64().unwrap();
         match r["contact_state"].as_str().unwrap() {
@@ -158,16 +207,31 @@ fn a_hysteresis_cycle_sticks_and_slides() {
     // a membrane's cycle: pinned, receding, pinned, advancing; the signed
     // stretch jump changes sign where the pinned path passes the free A
     let out = elastocap()
-        .args(["sweep", &data("pinned/hysteresis-membrane.toml"), "--hysteresis"])
+        .args([
+            "sweep",
+            &data("pinned/hysteresis-membrane.toml"),
+            "--hysteresis",
+        ])
         .args(["--vary", "drop.volume=0.05:0.02:16;0.02:0.06:21", "--json"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = v["rows"].as_array().unwrap();
-    let mut stages: Vec<&str> = rows.iter().map(|r| r["contact_state"].as_str().unwrap()).collect();
+    let mut stages: Vec<&str> = rows
+        .iter()
+        .map(|r| r["contact_state"].as_str().unwrap())
+        .collect();
     stages.dedup();
-    assert_eq!(stages, ["free", "pinned", "receding", "pinned", "advancing"]);
+    assert_eq!(
+        stages,
+        ["free", "pinned", "receding", "pinned", "advancing"]
+    );
     let jumps: Vec<f64> = rows
         .iter()
         .filter(|r| r["contact_state"] == "pinned")
@@ -181,7 +245,12 @@ fn a_hysteresis_cycle_sticks_and_slides() {
         vec!["--vary", "drop.volume=0.05:0.02:3", "--through-folds"],
     ] {
         let out = elastocap()
-            .args(["sweep", &data("pinned/hysteresis-plane.toml"), "--hysteresis", "--json"])
+            .args([
+                "sweep",
+                &data("pinned/hysteresis-plane.toml"),
+                "--hysteresis",
+                "--json",
+            ])
             .args(&extra)
             .output()
             .unwrap();
@@ -213,7 +282,12 @@ fn the_fe_commands_refuse_what_only_the_shooting_solves() {
         );
     }
     let out = elastocap()
-        .args(["family", &data("pinned/membrane.toml"), "--contact-reference", "0.1:0.3:3"])
+        .args([
+            "family",
+            &data("pinned/membrane.toml"),
+            "--contact-reference",
+            "0.1:0.3:3",
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
