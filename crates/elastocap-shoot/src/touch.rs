@@ -102,10 +102,11 @@ mod tests {
             })
             .collect();
         assert_eq!(touch(&arc, arc[100][1], true), None);
-        // a loop: the curve crosses itself
+        // a drifting circle (a prolate trochoid): it crosses itself where
+        // t = 3 pi / 2 -+ 3.43 (1.28 and 8.14), so t runs to 9
         let lp: Vec<[f64; 2]> = (0..=200)
             .map(|k| {
-                let t = 7.0 * k as f64 / 200.0;
+                let t = 9.0 * k as f64 / 200.0;
                 [1.0 + 0.5 * t.cos() + 0.05 * t, 0.5 * t.sin()]
             })
             .collect();
