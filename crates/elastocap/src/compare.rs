@@ -343,7 +343,7 @@ pub fn missed_tolerance(rep: &Report, tolerance: Option<f64>) -> Option<String> 
         .errors
         .as_ref()
         .map_or(f64::INFINITY, |e| e.of("theta_d_deg").to_radians());
-    (!(err <= t)).then(|| {
+    (err.is_nan() || err > t).then(|| {
         format!(
             "the shooting's estimated angle error {err:.2e} rad exceeds the tolerance {t:.2e}; \
              it is not reported as converged"
