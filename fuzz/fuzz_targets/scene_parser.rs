@@ -15,9 +15,12 @@ fuzz_target!(|data: &[u8]| {
             assert!(!msg.is_empty() && !msg.contains('\n') && !msg.contains('\r'));
         }
         Ok(s) => {
-            assert!(s.volume.is_finite() && s.volume > 0.0);
-            assert!(s.mechanical_pretension() > 0.0);
-            assert!(s.elements >= elastocap_model::scene::MIN_ELEMENTS);
+            assert!(s.volume().is_finite() && s.volume() > 0.0);
+            // a membrane is in tension (a rigid plane has none)
+            if s.membrane().is_some() {
+                assert!(s.mechanical_pretension() > 0.0);
+            }
+            assert!(s.elements() >= elastocap_model::scene::MIN_ELEMENTS);
             assert_eq!(Scene::from_toml_str(&s.to_toml_string()).as_ref(), Ok(&s));
         }
     }
