@@ -213,11 +213,19 @@ pub(crate) struct Walk {
     pub steps: usize,
 }
 
-/// Options of a continuation stage.
-fn stage_options() -> Options {
+/// Options of a continuation stage in `param`. The volume's natural walk
+/// stops at its first failed step (min_step above half of max_step):
+/// near a fold the halved natural steps land on spurious stationary points
+/// past it (the discrete energy is flat there), so pseudo-arclength takes
+/// over from the last state reached without a failure (docs/theory.md §7).
+fn stage_options(param: Parameter) -> Options {
     Options {
         first_step: 0.25,
-        min_step: 2e-3,
+        min_step: if param == Parameter::Volume {
+            0.26
+        } else {
+            2e-3
+        },
         max_step: 0.5,
         grow: 1.5,
         ..Options::default()
@@ -269,10 +277,54 @@ fn fold_estimate(trail: &[(f64, f64)]) -> Option<f64> {
     (top.is_finite() && (top - y2) * (y2 - y0).signum() >= 0.0).then_some(top)
 }
 
+/// Walks of one stage give up after this many remeshed restarts.
+const MAX_SEGMENTS: usize = 12;
+
+/// The state `s` (a minimum at `scene`) on a mesh family built for its own
+/// contact radius when its mesh was built for one more than a factor 2
+/// away ([`initial_guess::family_drifted`]), re-solved there; `None` when
+/// it needs no remeshing or the re-solve is not a minimum.
+fn remeshed(
+    settings: &Settings,
+    cache: &mut Cache,
+    clock: &Clock,
+    scene: &Scene,
+    s: &FeState,
+) -> Option<FeState> {
+    let a = contact_radius(&s.mesh, &s.u);
+    if !initial_guess::family_drifted(&s.mesh.family, a) || clock.spent() {
+        return None;
+    }
+    let family = MeshFamily::new(s.mesh.layout, a);
+    let (mesh, u) = crate::mesh::remesh(&s.mesh, &s.u, family);
+    let problem = Problem::new(scene);
+    let out = run(settings, &problem, cache, clock, None, mesh, u, s.p);
+    if settings.verbose() {
+        eprintln!(
+            "remesh for a = {a:.4e} (family built for {:.4e}): {} after {} its, stable {}",
+            s.mesh.family.a_ref, out.status, out.iterations, out.stable
+        );
+    }
+    (out.status == Status::Converged && out.stable).then(|| FeState {
+        mesh: out.mesh,
+        u: out.u,
+        p: out.p,
+        lambda: s.lambda,
+        stable: true,
+        inertia: out.kkt_inertia,
+        energy: out.energy,
+        kkt_residual: out.kkt_residual,
+        iterations: out.iterations,
+    })
+}
+
 /// Walk parameter `param` (in ln) from `start` (solved at `from`) to `to`
 /// with the other scene data of `base`; where the natural path stalls,
 /// pseudo-arclength confirms and locates the fold, or the contact radius
-/// says the drop reached the clamp.
+/// says the drop reached the clamp. A state whose contact radius has left
+/// the range its mesh was built for is remeshed for it and the walk goes
+/// on from there (segments of one walk; the layout, and so the symbolic
+/// factorization, is kept).
 #[allow(clippy::too_many_arguments)]
 fn walk(
     settings: &Settings,
@@ -290,186 +342,227 @@ fn walk(
         _ => l.exp(),
     };
     let scene_at = |l: f64| base.with(param, value(l)).ok();
-    let mut branch = FeBranch {
-        settings,
-        cache,
-        clock,
-        scene_at: &scene_at,
-        coords: BranchCoords::at(&start.mesh, &start.u, start.p),
-        require_stable: true,
-        last_iterations: 0,
-    };
+    let scene_of = |l: f64| scene_at(l).unwrap_or_else(|| base.clone());
     let (l0, l1) = (from.ln(), to.ln());
-    let start = FeState {
+    let requested = value(l1);
+    let mut cur = FeState {
         lambda: l0,
         ..start
     };
-    let path = elastocap_path::follow_natural(
-        &mut branch,
-        start.clone(),
-        l0,
-        &[l1],
-        &stage_options(),
-        true,
-    );
-    let steps = path.points.len();
     // (p, parameter) of the accepted states, for the fold's fallback estimate
-    let trail: Vec<(f64, f64)> = std::iter::once(&start)
-        .chain(path.points.iter().map(|q| &q.state))
-        .map(|st| (st.p, value(st.lambda)))
-        .collect();
-    let last = path.points.last().map(|p| p.state.clone()).unwrap_or(start);
-    let scene_of = |l: f64| scene_at(l).unwrap_or_else(|| base.clone());
-    match path.end {
-        End::Reached => Walk {
-            scene: scene_of(l1),
-            state: last,
-            reason: None,
-            status: Status::Converged,
-            steps,
+    let mut trail: Vec<(f64, f64)> = vec![(cur.p, value(cur.lambda))];
+    let mut steps = 0;
+    let expired = |last: FeState, steps: usize| Walk {
+        scene: scene_of(last.lambda),
+        status: if clock.left() == 0 {
+            Status::MaxIterations
+        } else {
+            Status::TimeLimit
         },
-        End::Expired => Walk {
-            scene: scene_of(last.lambda),
-            status: if clock.left() == 0 {
-                Status::MaxIterations
-            } else {
-                Status::TimeLimit
-            },
-            state: last,
-            reason: None,
-            steps,
-        },
-        _ => {
-            // the natural path stalled: the clamp, or a fold located by pseudo-arclength
-            let requested = value(l1);
-            let reached = value(last.lambda);
-            let a = contact_radius(&last.mesh, &last.u);
-            let clamp = NoEquilibrium::ReachesClamp {
-                parameter: param,
-                reached,
-                requested,
-                contact_radius: a,
-            };
-            if a >= 0.95 {
+        state: last,
+        reason: None,
+        steps,
+    };
+    for segment in 0..MAX_SEGMENTS {
+        let mut branch = FeBranch {
+            settings,
+            cache: &mut *cache,
+            clock,
+            scene_at: &scene_at,
+            coords: BranchCoords::at(&cur.mesh, &cur.u, cur.p),
+            require_stable: true,
+            last_iterations: 0,
+        };
+        let path = elastocap_path::follow_natural(
+            &mut branch,
+            cur.clone(),
+            cur.lambda,
+            &[l1],
+            &stage_options(param),
+            true,
+        );
+        steps += path.points.len();
+        trail.extend(
+            path.points
+                .iter()
+                .map(|q| (q.state.p, value(q.state.lambda))),
+        );
+        let last = path.points.last().map_or(cur.clone(), |p| p.state.clone());
+        match path.end {
+            End::Reached => {
+                let state =
+                    remeshed(settings, branch.cache, clock, &scene_of(l1), &last).unwrap_or(last);
                 return Walk {
-                    scene: scene_of(last.lambda),
-                    state: last,
-                    reason: Some(clamp),
-                    status: Status::NoEquilibrium,
+                    scene: scene_of(l1),
+                    state,
+                    reason: None,
+                    status: Status::Converged,
                     steps,
                 };
             }
-            let opts = Options {
-                first_step: 0.02,
-                min_step: 1e-7,
-                max_step: 0.1,
-                grow: 1.5,
-                cheap_iterations: 6,
-                max_steps: 400,
-                ..Options::default()
-            };
-            branch.require_stable = false;
-            let arc = elastocap_path::follow_arclength(
-                &mut branch,
-                last.clone(),
-                last.lambda,
-                &[l1],
-                &opts,
-                false,
-            );
-            if settings.verbose() {
-                eprintln!(
-                    "arclength from {param} = {}: {:?} after {} steps, {} points, {} folds",
-                    value(last.lambda),
-                    arc.end,
-                    arc.steps,
-                    arc.points.len(),
-                    arc.folds.len()
-                );
-            }
-            if let Some(f) = arc.folds.first() {
-                let problem = Problem::new(&scene_of(f.lambda));
-                let mechanism = NoEquilibrium::fold_mechanism(
-                    base.kind(),
-                    wrapped(&problem, &f.state.mesh, &f.state.u, f.state.p),
-                );
-                return Walk {
-                    scene: scene_of(last.lambda),
-                    state: last,
-                    reason: Some(NoEquilibrium::Fold {
-                        parameter: param,
-                        limit: value(f.lambda),
-                        requested,
-                        mechanism,
-                    }),
-                    status: Status::NoEquilibrium,
-                    steps,
-                };
-            }
-            if arc.reached() {
-                if let Some(q) = arc.points.last() {
-                    if q.stable == Some(true) {
-                        return Walk {
-                            scene: scene_of(l1),
-                            state: q.state.clone(),
-                            reason: None,
-                            status: Status::Converged,
-                            steps: steps + arc.points.len(),
-                        };
-                    }
-                }
-            }
-            let a_end = arc
-                .points
-                .last()
-                .map_or(a, |q| contact_radius(&q.state.mesh, &q.state.u));
-            if a_end >= 0.9 {
-                return Walk {
-                    scene: scene_of(last.lambda),
-                    state: last,
-                    reason: Some(NoEquilibrium::ReachesClamp {
-                        parameter: param,
-                        reached,
-                        requested,
-                        contact_radius: a_end,
-                    }),
-                    status: Status::NoEquilibrium,
-                    steps,
-                };
-            }
-            // the arclength corrector could not go on: the natural path's own
-            // evidence of a turning point, d(parameter)/dp -> 0
-            if let Some(limit) = fold_estimate(&trail) {
-                let problem = Problem::new(&scene_of(last.lambda));
-                let mechanism = NoEquilibrium::fold_mechanism(
-                    base.kind(),
-                    wrapped(&problem, &last.mesh, &last.u, last.p),
-                );
-                return Walk {
-                    scene: scene_of(last.lambda),
-                    state: last,
-                    reason: Some(NoEquilibrium::Fold {
-                        parameter: param,
-                        limit,
-                        requested,
-                        mechanism,
-                    }),
-                    status: Status::NoEquilibrium,
-                    steps,
-                };
-            }
-            Walk {
-                scene: scene_of(last.lambda),
-                state: last,
-                reason: None,
-                status: if clock.spent() {
-                    Status::TimeLimit
-                } else {
-                    Status::ContinuationStalled
-                },
-                steps,
+            End::Expired => return expired(last, steps),
+            _ => {}
+        }
+        // the natural path stalled: on a mesh built for another contact
+        // radius, remeshed and resumed; else the clamp, or a fold located
+        // by pseudo-arclength
+        let progressed = last.lambda != cur.lambda || segment == 0;
+        if progressed {
+            if let Some(s) = remeshed(settings, branch.cache, clock, &scene_of(last.lambda), &last)
+            {
+                cur = s;
+                continue;
             }
         }
+        let reached = value(last.lambda);
+        let a = contact_radius(&last.mesh, &last.u);
+        if a >= 0.95 {
+            return Walk {
+                scene: scene_of(last.lambda),
+                state: last,
+                reason: Some(NoEquilibrium::ReachesClamp {
+                    parameter: param,
+                    reached,
+                    requested,
+                    contact_radius: a,
+                }),
+                status: Status::NoEquilibrium,
+                steps,
+            };
+        }
+        let opts = Options {
+            first_step: 0.02,
+            min_step: 1e-7,
+            max_step: 0.1,
+            grow: 1.5,
+            cheap_iterations: 6,
+            max_steps: 150,
+            ..Options::default()
+        };
+        branch.require_stable = false;
+        let arc = elastocap_path::follow_arclength(
+            &mut branch,
+            last.clone(),
+            last.lambda,
+            &[l1],
+            &opts,
+            true,
+        );
+        if settings.verbose() {
+            eprintln!(
+                "arclength from {param} = {}: {:?} after {} steps, {} points, {} folds",
+                value(last.lambda),
+                arc.end,
+                arc.steps,
+                arc.points.len(),
+                arc.folds.len()
+            );
+        }
+        if let Some(f) = arc.folds.first() {
+            let problem = Problem::new(&scene_of(f.lambda));
+            let mechanism = NoEquilibrium::fold_mechanism(
+                base.kind(),
+                wrapped(&problem, &f.state.mesh, &f.state.u, f.state.p),
+            );
+            return Walk {
+                scene: scene_of(last.lambda),
+                state: last,
+                reason: Some(NoEquilibrium::Fold {
+                    parameter: param,
+                    limit: value(f.lambda),
+                    requested,
+                    mechanism,
+                }),
+                status: Status::NoEquilibrium,
+                steps,
+            };
+        }
+        let end = arc.points.last();
+        if arc.reached() {
+            if let Some(q) = end.filter(|q| q.stable == Some(true)) {
+                let state = remeshed(settings, branch.cache, clock, &scene_of(l1), &q.state)
+                    .unwrap_or_else(|| q.state.clone());
+                return Walk {
+                    scene: scene_of(l1),
+                    state,
+                    reason: None,
+                    status: Status::Converged,
+                    steps: steps + arc.points.len(),
+                };
+            }
+        }
+        if matches!(arc.end, End::Expired) {
+            return expired(last, steps);
+        }
+        let a_end = end.map_or(a, |q| contact_radius(&q.state.mesh, &q.state.u));
+        if a_end >= 0.9 {
+            return Walk {
+                scene: scene_of(last.lambda),
+                state: last,
+                reason: Some(NoEquilibrium::ReachesClamp {
+                    parameter: param,
+                    reached,
+                    requested,
+                    contact_radius: a_end,
+                }),
+                status: Status::NoEquilibrium,
+                steps,
+            };
+        }
+        // the arclength went some way on a minimum without turning: go on
+        // from its last minimum (remeshed where it drifted)
+        let ahead = end.filter(|q| {
+            q.stable == Some(true) && (q.lambda - last.lambda) * (l1 - last.lambda) > 0.0
+        });
+        if let Some(q) = ahead {
+            steps += arc.points.len();
+            trail.push((q.state.p, value(q.lambda)));
+            let s = FeState {
+                lambda: q.lambda,
+                ..q.state.clone()
+            };
+            cur = remeshed(settings, branch.cache, clock, &scene_of(q.lambda), &s).unwrap_or(s);
+            continue;
+        }
+        // the arclength corrector could not go on: the natural path's own
+        // evidence of a turning point, d(parameter)/dp -> 0
+        if let Some(limit) = fold_estimate(&trail) {
+            let problem = Problem::new(&scene_of(last.lambda));
+            let mechanism = NoEquilibrium::fold_mechanism(
+                base.kind(),
+                wrapped(&problem, &last.mesh, &last.u, last.p),
+            );
+            return Walk {
+                scene: scene_of(last.lambda),
+                state: last,
+                reason: Some(NoEquilibrium::Fold {
+                    parameter: param,
+                    limit,
+                    requested,
+                    mechanism,
+                }),
+                status: Status::NoEquilibrium,
+                steps,
+            };
+        }
+        return Walk {
+            scene: scene_of(last.lambda),
+            state: last,
+            reason: None,
+            status: if clock.spent() {
+                Status::TimeLimit
+            } else {
+                Status::ContinuationStalled
+            },
+            steps,
+        };
+    }
+    Walk {
+        scene: scene_of(cur.lambda),
+        state: cur,
+        reason: None,
+        status: Status::ContinuationStalled,
+        steps,
     }
 }
 

@@ -14,7 +14,7 @@ use crate::budget::Clock;
 use crate::continuation;
 use crate::estimate;
 use crate::initial_guess;
-use crate::mesh::{Mesh, MeshFamily};
+use crate::mesh::{remesh, Mesh};
 use crate::newton::{run, run_warm, solution, Cache};
 use crate::problem::Problem;
 use crate::settings::{Settings, SettingsError};
@@ -419,7 +419,7 @@ impl Solver {
         frozen: Option<f64>,
     ) -> Result<Solution, SolveError> {
         let clock = Clock::new(problem.scene().budget());
-        let family = MeshFamily::new(start.mesh.layout, initial_guess::reference_radius(&problem));
+        let family = initial_guess::family(&problem, start.mesh.layout);
         let (mesh, u) = remesh(&start.mesh, &start.u, family);
         let mut cache = self.cache_for(&mesh)?;
         let out = run_warm(
@@ -501,7 +501,7 @@ impl Solver {
     ) -> Result<Solution, SolveError> {
         let clock = Clock::new(problem.scene().budget());
         let finest = initial_guess::layout(&problem, elements);
-        let family = MeshFamily::new(finest, initial_guess::reference_radius(&problem));
+        let family = initial_guess::family(&problem, finest);
         // levels from the finest down: halve while above COARSE_ELEMENTS,
         // and at least two coarser levels for the error estimate
         let mut levels = vec![finest];
@@ -554,7 +554,12 @@ impl Solver {
                 let out = run(&self.settings, &problem, cache, &clock, frozen, m, v, p);
                 sol = Some(solution(problem.clone(), out, frozen));
             }
-            let failed = sol.as_ref().is_none_or(|s| !s.converged());
+            // a saddle (a KKT inertia other than a minimum's) is not the
+            // equilibrium a plain solve asks for: the branch from small drops
+            // decides (its minimum, or the fold it turns back at)
+            let failed = sol
+                .as_ref()
+                .is_none_or(|s| !s.converged() || (!s.stable && frozen.is_none()));
             let may_continue = failed
                 && !clock.spent()
                 && self.settings.continuation()
@@ -738,15 +743,4 @@ fn level(s: &Solution) -> Level {
         elements: s.elements(),
         report: crate::report::report(s),
     }
-}
-
-/// The state on a mesh of the same layout in `family` (the membrane nodes
-/// interpolated in R, the drop re-guided at equal arc length).
-fn remesh(mesh: &Mesh, u: &[f64], family: MeshFamily) -> (Mesh, Vec<f64>) {
-    if mesh.family == family {
-        return (mesh.clone(), u.to_vec());
-    }
-    let mut m = mesh.clone();
-    m.family = family;
-    crate::mesh::prolongate(&m, u, mesh.layout)
 }

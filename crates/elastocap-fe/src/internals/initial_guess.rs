@@ -72,6 +72,25 @@ pub fn reference_radius(problem: &Problem) -> f64 {
     cap_angle(v, problem.default_angle).map_or(A_MAX, |th| cap_radius(v, th))
 }
 
+/// The mesh family of `problem` whose finest layout is `finest`: graded
+/// for the default cap's contact radius ([`reference_radius`]).
+pub fn family(problem: &Problem, finest: Layout) -> MeshFamily {
+    MeshFamily::new(finest, reference_radius(problem))
+}
+
+/// How far (a factor either way) the contact radius of a state may be from
+/// the one its mesh family was built for before it is better remeshed.
+pub const FAMILY_DRIFT: f64 = 2.0;
+
+/// Whether a state of contact radius `a` lies outside the range its mesh
+/// family was built for ([`FAMILY_DRIFT`]): the dry grading's first
+/// element then no longer matches the wet ones (it was a / n_wet at
+/// `family.a_ref`).
+pub fn family_drifted(family: &MeshFamily, a: f64) -> bool {
+    let q = a / family.a_ref;
+    !(q >= 1.0 / FAMILY_DRIFT && q <= FAMILY_DRIFT)
+}
+
 /// Mesh, unknowns and multiplier of the cap guess at the problem's volume.
 /// `angle` (radians) defaults to the problem's; the mesh belongs to
 /// `family` (the nested iteration's grading).
@@ -119,6 +138,6 @@ pub fn spherical_cap(
 /// starting point tests and benchmarks differentiate and time at.
 pub fn cap_state(scene: &elastocap_model::Scene, layout: Layout) -> (Mesh, Vec<f64>, f64) {
     let problem = Problem::new(scene);
-    let family = MeshFamily::new(layout, reference_radius(&problem));
+    let family = self::family(&problem, layout);
     spherical_cap(&problem, layout, family, None).expect("the scene's cap fits")
 }

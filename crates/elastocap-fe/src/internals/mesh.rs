@@ -1013,6 +1013,17 @@ pub fn prolongate(coarse: &Mesh, u: &[f64], layout: Layout) -> (Mesh, Vec<f64>) 
     (fine, v)
 }
 
+/// The state on a mesh of the same layout in `family` (the membrane nodes
+/// interpolated in R, the drop re-guided at equal arc length).
+pub fn remesh(mesh: &Mesh, u: &[f64], family: MeshFamily) -> (Mesh, Vec<f64>) {
+    if mesh.family == family {
+        return (mesh.clone(), u.to_vec());
+    }
+    let mut m = mesh.clone();
+    m.family = family;
+    prolongate(&m, u, mesh.layout)
+}
+
 /// The three discrete curves of a state.
 #[derive(Debug, Clone, Default)]
 pub struct Curves {
