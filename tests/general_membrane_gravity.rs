@@ -33,6 +33,17 @@ const NAMES: [&str; 7] = [
     "theta_d", "theta_wm", "theta_dm", "T_wm", "T_dm", "a", "apex",
 ];
 
+/// The same quantities in the shooting report.
+const SHOOT_NAMES: [&str; 7] = [
+    "theta_d_deg",
+    "theta_wm_deg",
+    "theta_dm_deg",
+    "t_s_wet",
+    "t_s_dry",
+    "contact_radius",
+    "apex_height",
+];
+
 #[test]
 fn general_membranes_with_gravity_match_the_general_shooting() {
     let mut worst_order = f64::INFINITY;
@@ -63,6 +74,18 @@ fn general_membranes_with_gravity_match_the_general_shooting() {
                 }
                 for (q, name) in NAMES.iter().enumerate() {
                     let d: Vec<f64> = dist.iter().map(|x| x[q]).collect();
+                    // a distance at the solvers' accuracy (3 times the
+                    // shooting's estimate, or the FE's Newton floor of 1e-7
+                    // deg, 1e-9 relative) carries no order: the membrane
+                    // FE's theta_dm reaches it by 1600 elements
+                    let value = g.quantity(SHOOT_NAMES[q]).unwrap_or(1.0).abs().max(1.0);
+                    let newton = if q < 3 { 1e-7 } else { 1e-9 * value };
+                    let floor = (3.0 * g.error_of(SHOOT_NAMES[q])).max(newton);
+                    let d: Vec<f64> = d.into_iter().take_while(|&x| !(x <= floor)).collect();
+                    if d.len() < 3 {
+                        println!("{tag}: {name} at the shooting's accuracy ({floor:.1e}) by 1600 elements");
+                        continue;
+                    }
                     let o = orders(&d);
                     println!(
                         "{tag}: {name} |FE - shooting| {:.2e} {:.2e} {:.2e} (orders {o:.2?})",

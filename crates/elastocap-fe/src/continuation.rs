@@ -213,19 +213,32 @@ pub(crate) struct Walk {
     pub steps: usize,
 }
 
-/// Options of a continuation stage in `param`. The volume's natural walk
-/// stops at its first failed step (min_step above half of max_step):
-/// near a fold the halved natural steps land on spurious stationary points
-/// past it (the discrete energy is flat there), so pseudo-arclength takes
-/// over from the last state reached without a failure (docs/theory.md §7).
-fn stage_options(param: Parameter) -> Options {
+/// Largest natural step of the volume walk in ln V (a factor 2), and its
+/// first one (a factor 1.4).
+const VOLUME_STEP: f64 = std::f64::consts::LN_2;
+const VOLUME_FIRST_STEP: f64 = 0.35;
+
+/// Options of a continuation stage in `param` over a range of `range` (in
+/// ln). The volume's natural walk takes steps of at most a factor 2 and
+/// stops at its first failed one (min_step above half of max_step): near a
+/// fold the halved natural steps land on spurious stationary points past
+/// it (the discrete energy is flat there), so pseudo-arclength takes over
+/// from the last state reached without a failure (docs/theory.md §7).
+fn stage_options(param: Parameter, range: f64) -> Options {
+    if param == Parameter::Volume {
+        let range = range.abs().max(f64::MIN_POSITIVE);
+        let max_step = (VOLUME_STEP / range).min(0.5);
+        return Options {
+            first_step: (VOLUME_FIRST_STEP / range).min(0.25),
+            min_step: 0.51 * max_step,
+            max_step,
+            grow: 1.5,
+            ..Options::default()
+        };
+    }
     Options {
         first_step: 0.25,
-        min_step: if param == Parameter::Volume {
-            0.26
-        } else {
-            2e-3
-        },
+        min_step: 2e-3,
         max_step: 0.5,
         grow: 1.5,
         ..Options::default()
@@ -378,7 +391,7 @@ fn walk(
             cur.clone(),
             cur.lambda,
             &[l1],
-            &stage_options(param),
+            &stage_options(param, l1 - cur.lambda),
             true,
         );
         steps += path.points.len();

@@ -1,6 +1,8 @@
 //! Coordinates of an FE state for the path follower: the node positions
-//! (r, z) of the drop, wet and dry membrane, the contact reference A and
-//! the scaled multiplier p. They do not depend on the drop's guide, so a
+//! (r, z) of the drop, wet and dry membrane, the membrane nodes' labels R,
+//! the contact reference A and the scaled multiplier p (a secant then
+//! moves the labels with the nodes: a predictor that moved the nodes alone
+//! would strain the membrane by an energy of order T0). They do not depend on the drop's guide, so a
 //! secant between two states stays meaningful across re-guiding; they are
 //! affine in the unknowns, so a plane in them is a linear constraint.
 
@@ -45,11 +47,19 @@ fn nodes(mesh: &Mesh) -> Vec<(NodeMap, bool)> {
     v
 }
 
+/// The unknowns of the membrane's interior labels, wet then dry.
+fn labels(mesh: &Mesh) -> impl Iterator<Item = usize> {
+    let l = mesh.layout;
+    (1..l.n_wet)
+        .map(move |i| l.wet_ref(i))
+        .chain((1..l.n_dry).map(move |j| l.dry_ref(j)))
+}
+
 impl BranchCoords {
     /// The coordinates of (u, p).
     pub fn of(&self, mesh: &Mesh, u: &[f64], p: f64) -> Vec<f64> {
         let l = self.length_scale;
-        let mut y = Vec::with_capacity(2 * mesh.layout.elements() + 2);
+        let mut y = Vec::with_capacity(3 * mesh.layout.elements() + 2);
         for (m, centre) in nodes(mesh) {
             let x = m.eval(u);
             if !centre {
@@ -57,6 +67,7 @@ impl BranchCoords {
             }
             y.push(x[1] / l);
         }
+        y.extend(labels(mesh).map(|k| u[k] / l));
         y.push(u[mesh.layout.contact_reference()] / l);
         y.push(p / self.p_scale);
         y
@@ -80,13 +91,17 @@ impl BranchCoords {
                 }
             }
         }
+        for k in labels(mesh) {
+            g[k] += n[c] / l;
+            c += 1;
+        }
         g[mesh.layout.contact_reference()] += n[c] / l;
         (g, n[c + 1] / self.p_scale)
     }
 
-    /// (u, p) moved by `dy` in coordinates: membrane nodes, the triple
-    /// point, A and p directly; interior drop nodes along their normals
-    /// (the tangential part of a drop node's move is a re-spacing).
+    /// (u, p) moved by `dy` in coordinates: the triple point, A and p
+    /// directly; interior drop and membrane nodes along their normals (the
+    /// tangential part of a node's move is a re-spacing).
     pub fn shift(&self, mesh: &Mesh, u: &[f64], p: f64, dy: &[f64]) -> (Vec<f64>, f64) {
         let scaled: Vec<f64> = dy.iter().map(|d| d * self.length_scale).collect();
         let dy = &scaled[..];
@@ -105,15 +120,21 @@ impl BranchCoords {
         let mut c = 2 * l.n_drop;
         v[l.z_centre()] += dy[c];
         c += 1;
+        // membrane nodes along their normals, net of their guide's drag
+        // (the tangential part is a re-spacing; the labels R_i stay)
         for i in 1..l.n_wet {
-            v[l.wet_r(i)] += dy[c];
-            v[l.wet_r(i) + 1] += dy[c + 1];
+            let (w, n) = (mesh.wet_guide.w[i], mesh.wet_guide.normal[i]);
+            v[l.wet_h(i)] += n[0] * (dy[c] - w * d_t[0]) + n[1] * (dy[c + 1] - w * d_t[1]);
             c += 2;
         }
         for j in 1..l.n_dry {
-            v[l.dry_r(j)] += dy[c];
-            v[l.dry_r(j) + 1] += dy[c + 1];
+            let (w, n) = (1.0 - mesh.dry_guide.w[j], mesh.dry_guide.normal[j]);
+            v[l.dry_h(j)] += n[0] * (dy[c] - w * d_t[0]) + n[1] * (dy[c + 1] - w * d_t[1]);
             c += 2;
+        }
+        for k in labels(mesh) {
+            v[k] += dy[c];
+            c += 1;
         }
         v[l.contact_reference()] += dy[c];
         (v, p + dy[c + 1] / self.length_scale * self.p_scale)

@@ -93,7 +93,10 @@ impl Checker {
         membrane_ok(&c.wet, &c.wet_reference) && membrane_ok(&c.dry, &c.dry_reference)
     }
 
-    /// [`drop_spacing_spread`] with these buffers.
+    /// How far the nodes drifted from what re-guiding would make of them:
+    /// the larger of the drop's element-length spread, (max - min) / mean,
+    /// and the membrane labels' largest distance from the family's, over
+    /// the local label spacing.
     pub fn spacing_spread(&mut self, mesh: &Mesh, u: &[f64]) -> f64 {
         mesh.curves_into(u, &mut self.curves);
         let d = &self.curves.drop;
@@ -105,7 +108,20 @@ impl Checker {
             mx = mx.max(l);
             sum += l;
         }
-        (mx - mn) / (sum / n as f64)
+        let drop = (mx - mn) / (sum / n as f64);
+        let a = u[mesh.layout.contact_reference()];
+        let drift = |refs: &[f64], label: &dyn Fn(usize) -> f64| {
+            (1..refs.len() - 1)
+                .map(|i| {
+                    let spacing = 0.5 * (label(i + 1) - label(i - 1));
+                    (refs[i] - label(i)).abs() / spacing
+                })
+                .fold(0.0f64, f64::max)
+        };
+        let c = &self.curves;
+        let wet = drift(&c.wet_reference, &|i| mesh.wet_label(i, a));
+        let dry = drift(&c.dry_reference, &|j| mesh.dry_label(j, a));
+        drop.max(wet).max(dry)
     }
 }
 

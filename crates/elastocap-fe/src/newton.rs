@@ -15,7 +15,7 @@ use std::time::Instant;
 
 use crate::assembly::{Assembly, HessianPattern, Order};
 use crate::linear::{Inertia, Ldlt, LinearError};
-use crate::mesh::{DropGuide, Layout, Mesh};
+use crate::mesh::{Layout, Mesh};
 use crate::mesh_quality::{Checker, MAX_TURN_COS};
 use crate::problem::Problem;
 use crate::settings::Settings;
@@ -356,6 +356,13 @@ impl Run<'_> {
         let mut v = self
             .problem
             .liquid_volume(mesh, u, &self.cache.pattern, Order::Gradient);
+        // along the drop's offsets only: moving the triple point or a
+        // membrane node without its label would strain the membrane (an
+        // energy of order T0 the first steps would have to undo)
+        let drop = mesh.layout.n_drop - 1;
+        if v.grad[..drop].iter().any(|g| *g != 0.0) {
+            v.grad[drop..].iter_mut().for_each(|g| *g = 0.0);
+        }
         let slope: f64 = v.grad.iter().map(|g| g * g).sum();
         let dir = std::mem::take(&mut v.grad);
         work.trial.clear();
@@ -644,7 +651,7 @@ impl Run<'_> {
         let local = delta == 0.0 && pt.residual < 1e-6;
         let plain = !self.settings.inertia_correction();
         let turn = if plain { -1.0 } else { MAX_TURN_COS };
-        let mut alpha = 1.0;
+        let mut alpha = contact_step_cap(mesh, u, &work.dx);
         let mut base = std::mem::take(&mut work.base);
         let mut found = None;
         for _ in 0..50 {
@@ -675,18 +682,40 @@ impl Run<'_> {
         found
     }
 
-    /// New drop guide through the current drop nodes, at equal arc length;
+    /// New guides through the current nodes (`mesh::reguided`): the drop
+    /// at equal arc length, the membrane nodes at their family labels;
     /// offsets reset to zero (the shape is kept, nodes are redistributed).
     fn reguide(&self, work: &mut Work, mesh: &mut Mesh, u: &mut [f64]) {
-        let l = mesh.layout;
-        let curves = mesh.curves(u);
-        let guide = DropGuide::equal_arc_length(&curves.drop, l.n_drop);
-        mesh.set_guide(guide);
-        for i in 1..l.n_drop {
-            u[l.h(i)] = 0.0;
-        }
+        let (m, v) = crate::mesh::reguided(mesh, u);
+        *mesh = m;
+        u.copy_from_slice(&v);
         self.project_start(work, mesh, u);
     }
+}
+
+/// Largest relative change of the contact radius r_T and of its label A
+/// one step may make. The contact line's motion is a soft mode (the
+/// membrane's nodes and labels follow it at no strain), so a full Newton
+/// step from a poor start can overshoot past the saddle between the
+/// attached and the detached drop; capping it keeps the iteration in the
+/// basin of the minimum.
+const CONTACT_STEP: f64 = 0.3;
+
+/// The step length (at most 1) that keeps r_T and A within [`CONTACT_STEP`]
+/// of their current values.
+fn contact_step_cap(mesh: &Mesh, u: &[f64], dx: &[f64]) -> f64 {
+    let l = mesh.layout;
+    [l.r_t(), l.contact_reference()]
+        .iter()
+        .map(|&k| {
+            let d = dx[k].abs();
+            if d > CONTACT_STEP * u[k].abs() {
+                CONTACT_STEP * u[k].abs() / d
+            } else {
+                1.0
+            }
+        })
+        .fold(1.0, f64::min)
 }
 
 /// [`bordered_inertia`] with `w` written into a given buffer: returns

@@ -200,7 +200,13 @@ pub fn analyze_state(problem: &Problem, mesh: &Mesh, u: &[f64], p: f64) -> Tripl
     // drop: last element, triple point is node b
     let d0 = c.drop[l.n_drop - 1];
     let e = Element::cartesian(Part::Drop, l.n_drop - 1, (0.0, 0.0), false);
-    let fd = reaction(problem, &e, &[d0[0], d0[1], xt[0], xt[1], 0.0], true, p);
+    let fd = reaction(
+        problem,
+        &e,
+        &[d0[0], d0[1], xt[0], xt[1], 0.0, 0.0],
+        true,
+        p,
+    );
     let td = [-fd[0] / two_pi_a, -fd[1] / two_pi_a];
     // drop tension along (-cos th_d, j sin th_d) (Fig 2, (2.27))
     let theta_d = (j * td[1]).atan2(-td[0]);
@@ -227,11 +233,23 @@ pub fn analyze_state(problem: &Problem, mesh: &Mesh, u: &[f64], p: f64) -> Tripl
         (c.wet_reference[l.n_wet - 1], a_ref),
         l.n_wet == 1,
     );
-    let fw = reaction(problem, &e, &[w0[0], w0[1], xt[0], xt[1], 0.0], true, p);
+    let fw = reaction(
+        problem,
+        &e,
+        &[w0[0], w0[1], xt[0], xt[1], 0.0, 0.0],
+        true,
+        p,
+    );
     // dry: first element, triple point is node a
     let y1 = c.dry[1];
     let e = Element::cartesian(Part::Dry, 0, (a_ref, c.dry_reference[1]), false);
-    let fy = reaction(problem, &e, &[xt[0], xt[1], y1[0], y1[1], 0.0], false, p);
+    let fy = reaction(
+        problem,
+        &e,
+        &[xt[0], xt[1], y1[0], y1[1], 0.0, 0.0],
+        false,
+        p,
+    );
     let tw = [-fw[0] / two_pi_a, -fw[1] / two_pi_a];
     let ty = [-fy[0] / two_pi_a, -fy[1] / two_pi_a];
     // wet along (-cos th_wm, -sin th_wm); dry along (cos th_dm, sin th_dm) (Fig 2, (2.27))

@@ -37,7 +37,8 @@ struct Target {
 
 /// An element of `part` whose geometry at the local unknowns `l` is `t`,
 /// with a random affine map: dense (every slot moves every coordinate, as
-/// the drop's guide does) or a membrane-like map (own coordinates, A in slot 4).
+/// the guides do) or a membrane-like map (own coordinates; the reference
+/// radii R_a, R_b, the nodes' labels, in slots 4 and 5).
 fn element(part: Part, t: &Target, dense: bool, rng: &mut Rng) -> (Element, [f64; LOCAL]) {
     let mut e = Element::cartesian(part, 1, (0.0, 0.0), t.on_axis).map();
     let mut l = [0.0; LOCAL];
@@ -50,10 +51,10 @@ fn element(part: Part, t: &Target, dense: bool, rng: &mut Rng) -> (Element, [f64
             e.xb[s] = [0.5 * rng.sym(), 0.5 * rng.sym()];
         }
     }
-    // reference radii move with slot 4 (A): R = R0 + c A
+    // reference radii move with slots 4 and 5: R = R0 + c u
     let (ca, cb) = (0.2 + 0.8 * rng.next(), 0.2 + 0.8 * rng.next());
     e.ra[4] = ca;
-    e.rb[4] = cb;
+    e.rb[5] = cb;
     if t.on_axis {
         // r_a = 0 and R_a = 0 identically
         for s in 0..LOCAL {
@@ -65,12 +66,12 @@ fn element(part: Part, t: &Target, dense: bool, rng: &mut Rng) -> (Element, [f64
     e.xa0 = [t.x[0] - dot(&e.xa, 0), t.x[1] - dot(&e.xa, 1)];
     e.xb0 = [t.x[2] - dot(&e.xb, 0), t.x[3] - dot(&e.xb, 1)];
     e.ra0 = t.x[4] - e.ra[4] * l[4];
-    e.rb0 = t.x[5] - e.rb[4] * l[4];
+    e.rb0 = t.x[5] - e.rb[5] * l[5];
     if t.on_axis {
         e.xa0[0] = 0.0;
         e.ra0 = 0.0;
     }
-    let dofs = [10, 11, 12, 13, 14];
+    let dofs = [10, 11, 12, 13, 14, 15];
     (Element::with_map(part, 1, dofs, &e, t.on_axis, false), l)
 }
 

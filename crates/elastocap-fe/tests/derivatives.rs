@@ -49,14 +49,15 @@ fn state(kind: &str, which: State) -> (Mesh, Vec<f64>) {
         State::Fine => 1e-5,
     };
     if matches!(which, State::NearUniformStretch) {
-        // the flat guess has r = R; stretch it uniformly (r and r_T together)
+        // the flat guess has r = R; stretch it uniformly (the labels R and
+        // A together)
         for i in 1..l.n_wet {
-            u[l.wet_r(i)] *= 1.05;
+            u[l.wet_ref(i)] /= 1.05;
         }
         for j in 1..l.n_dry {
-            u[l.dry_r(j)] *= 1.05;
+            u[l.dry_ref(j)] /= 1.05;
         }
-        u[l.r_t()] *= 1.05;
+        u[l.contact_reference()] /= 1.05;
     }
     // deterministic, smooth-ish perturbation of every unknown
     for (k, x) in u.iter_mut().enumerate() {

@@ -59,10 +59,12 @@ fn a_failed_continuation_leaves_the_settings_alone() {
     assert_eq!(solver.settings(), &Settings::default());
     assert_eq!(solver.settings().max_newton_iterations(), 200);
     // a Newton run that needs more than 30 iterations: plain Newton on the
-    // pendent drop from a 125 deg cap runs to the per-run cap of 200
+    // pendent drop held to a tolerance below its rounding floor runs to the
+    // per-run cap of 200
     let plain = Settings::default()
         .with_inertia_correction(false)
-        .with_continuation(false);
+        .with_continuation(false)
+        .with_tolerance(1e-15);
     solver.update_settings(plain).unwrap();
     let pendent = Scene::default_scene().with_kind(elastocap_model::Kind::Pendent);
     let sol = solver

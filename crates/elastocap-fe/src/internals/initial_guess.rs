@@ -3,7 +3,7 @@
 
 use elastocap_model::zero_gravity::cap_volume_factor;
 
-use crate::mesh::{DropGuide, Layout, Mesh, MeshFamily};
+use crate::mesh::{Guide, Layout, Mesh, MeshFamily};
 use crate::problem::Problem;
 
 /// Largest contact radius the flat-membrane guess may have.
@@ -115,17 +115,25 @@ pub fn spherical_cap(
     pts[0][0] = 0.0;
     pts[n] = [a, 0.0];
     let z_apex = pts[0][1];
-    let mesh = Mesh::new(layout, DropGuide::through(pts), family);
+    // the flat membrane, each node at its label
+    let (xi_wet, xi_dry) = family.labels(layout);
+    let wet: Vec<[f64; 2]> = xi_wet.iter().map(|xi| [a * xi, 0.0]).collect();
+    let dry: Vec<[f64; 2]> = xi_dry.iter().map(|xi| [xi + (1.0 - xi) * a, 0.0]).collect();
+    let guides = [
+        Guide::through(pts),
+        Guide::through(wet.clone()),
+        Guide::through(dry.clone()),
+    ];
+    let mesh = Mesh::new(layout, guides, family);
     let mut u = vec![0.0; layout.n_unknowns()];
     u[layout.r_t()] = a;
     u[layout.z_t()] = 0.0;
     u[layout.z_centre()] = 0.0;
     for i in 1..layout.n_wet {
-        u[layout.wet_r(i)] = a * mesh.xi_wet[i];
+        u[layout.wet_ref(i)] = wet[i][0];
     }
     for jn in 1..layout.n_dry {
-        let (c, k) = mesh.dry_reference(jn);
-        u[layout.dry_r(jn)] = c + k * a;
+        u[layout.dry_ref(jn)] = dry[jn][0];
     }
     u[layout.contact_reference()] = a;
     // pressure at z = 0: Laplace pressure at the apex plus the hydrostatic head

@@ -7,12 +7,12 @@
 //! whatever the ordering.
 //!
 //! Ordering. The unknowns are numbered along the three chains (drop, wet,
-//! dry), with the triple point after the drop offsets (it couples to every
-//! drop node) and A last (it couples to every membrane element). In that
-//! natural order eliminating a drop offset creates no fill (its neighbours
-//! h_{i+1}, r_T, z_T are already coupled), the chains fill nothing, and the
-//! two arrow columns are eliminated when their remaining neighbours are few:
-//! L has about nnz(A) entries, as with AMD, and no ordering work is needed
+//! dry), with the triple point's r and z and A last (every guide is dragged
+//! with the triple point, and A is the label of the contact line). In that
+//! natural order eliminating a chain unknown creates no fill (its
+//! neighbours further on and the arrow columns r_T, z_T, A are already
+//! coupled), and the arrow columns are eliminated last: L has about
+//! nnz(A) entries, as with AMD, and no ordering work is needed
 //! (`examples/kernels.rs` measures both). Natural is the default.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};

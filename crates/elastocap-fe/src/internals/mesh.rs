@@ -11,10 +11,16 @@
 //!   parabola z = c0 + c2 r^2 through nodes 1 and 2, so the meridian meets
 //!   the axis horizontally by construction (no spike or dimple mode).
 //! - the triple point x_T = (r_T, z_T), shared by drop, wet and dry membrane;
-//! - wet membrane nodes 0 (centre, r = 0) .. n_wet (triple point): z_c and
-//!   (r_i, z_i), at reference radii R_i = A xi_i;
-//! - dry membrane nodes 0 (triple point) .. n_dry (clamp, fixed at (1, 0)):
-//!   (r_j, z_j) at R_j = A + (1 - A) xi_j;
+//! - wet membrane nodes 0 (centre, r = 0) .. n_wet (triple point): z_c,
+//!   and for each interior node i a normal offset h_i from a guide
+//!   polyline (dragged with the triple point as the drop's is) and its
+//!   reference radius R_i: the node's place on the curve and its material
+//!   label are separate unknowns (arbitrary Lagrangian-Eulerian). The
+//!   surface energies (per current area) see only the geometry, the
+//!   strain energy fixes the labels; re-guiding puts the nodes back at the
+//!   material points R = A xi_i of the mesh family;
+//! - dry membrane nodes 0 (triple point) .. n_dry (clamp, fixed at (1, 0),
+//!   R = 1): (h_j, R_j), the family's labels R = A + (1 - A) xi_j;
 //! - A, the reference radius of the contact circle: a free unknown, so
 //!   stretch continuity (5.12) emerges from dH/dA = 0.
 
@@ -46,8 +52,9 @@ pub struct Layout {
 
 /// Slot that an element does not use.
 pub const NONE: usize = usize::MAX;
-/// Unknowns an element depends on, at most.
-pub const LOCAL: usize = 5;
+/// Unknowns an element depends on, at most (an interior membrane element:
+/// two offsets, two reference radii and the triple point's r, z).
+pub const LOCAL: usize = 6;
 
 impl Layout {
     /// Split a total element count over drop : wet : dry as 0.4 : 0.3 : 0.3.
@@ -142,27 +149,40 @@ impl Layout {
         debug_assert!(i >= 1 && i < self.n_drop);
         i - 1
     }
-    pub fn r_t(&self) -> usize {
+    /// Unknowns in order: the drop's offsets, the wet centre's z, the wet
+    /// and the dry nodes' (offset, label) pairs, then the triple point's r
+    /// and z and A last: the three couple to every node their guides drag
+    /// (or, A, to every membrane element's label), so that eliminating the
+    /// chains in this order creates no fill (`linear.rs`).
+    pub fn z_centre(&self) -> usize {
         self.n_drop - 1
     }
-    pub fn z_t(&self) -> usize {
-        self.n_drop
-    }
-    pub fn z_centre(&self) -> usize {
-        self.n_drop + 1
-    }
-    /// r of interior wet node i (1 <= i < n_wet); z is the next index.
-    pub fn wet_r(&self, i: usize) -> usize {
+    /// Normal offset of interior wet node i (1 <= i < n_wet).
+    pub fn wet_h(&self, i: usize) -> usize {
         debug_assert!(i >= 1 && i < self.n_wet);
-        self.n_drop + 2 + 2 * (i - 1)
+        self.n_drop + 2 * (i - 1)
     }
-    /// r of interior dry node j (1 <= j < n_dry); z is the next index.
-    pub fn dry_r(&self, j: usize) -> usize {
+    /// Reference radius R_i of interior wet node i (1 <= i < n_wet).
+    pub fn wet_ref(&self, i: usize) -> usize {
+        self.wet_h(i) + 1
+    }
+    /// Normal offset of interior dry node j (1 <= j < n_dry).
+    pub fn dry_h(&self, j: usize) -> usize {
         debug_assert!(j >= 1 && j < self.n_dry);
-        self.n_drop + 2 + 2 * (self.n_wet - 1) + 2 * (j - 1)
+        self.n_drop + 2 * (self.n_wet - 1) + 2 * (j - 1)
+    }
+    /// Reference radius R_j of interior dry node j (1 <= j < n_dry).
+    pub fn dry_ref(&self, j: usize) -> usize {
+        self.dry_h(j) + 1
+    }
+    pub fn r_t(&self) -> usize {
+        self.n_drop + 2 * (self.n_wet - 1) + 2 * (self.n_dry - 1)
+    }
+    pub fn z_t(&self) -> usize {
+        self.r_t() + 1
     }
     pub fn contact_reference(&self) -> usize {
-        self.n_drop + 2 + 2 * (self.n_wet - 1) + 2 * (self.n_dry - 1)
+        self.r_t() + 2
     }
     /// Number of primal unknowns (the multiplier p is kept apart).
     pub fn n_unknowns(&self) -> usize {
@@ -200,20 +220,80 @@ impl NodeMap {
         }
         x
     }
+
+    /// The node of a guide: guide node i at offset `h` along its normal,
+    /// the guide moved by `drag` times the triple point's displacement from
+    /// the guide's node `at_tp` (`z_t` NONE: on a rigid plane, r only).
+    fn on_guide(
+        g: &Guide,
+        i: usize,
+        h: usize,
+        drag: f64,
+        at_tp: usize,
+        r_t: usize,
+        z_t: usize,
+    ) -> NodeMap {
+        let (pt, pi) = (g.p[at_tp], g.p[i]);
+        let ptz = if z_t == NONE { 0.0 } else { pt[1] };
+        NodeMap {
+            base: [pi[0] - drag * pt[0], pi[1] - drag * ptz],
+            terms: [
+                (h, g.normal[i]),
+                (r_t, [drag, 0.0]),
+                (z_t, [0.0, drag]),
+                (NONE, [0.0; 2]),
+            ],
+        }
+    }
 }
 
-/// The drop's guide polyline: node i sits at offset h_i along normal n_i.
+/// A node's reference radius R as an affine function of at most one
+/// unknown: `base + coef u[dof]`.
+#[derive(Debug, Clone, Copy)]
+pub struct RefMap {
+    pub base: f64,
+    pub dof: usize,
+    pub coef: f64,
+}
+
+impl RefMap {
+    fn fixed(r: f64) -> RefMap {
+        RefMap {
+            base: r,
+            dof: NONE,
+            coef: 0.0,
+        }
+    }
+    fn free(dof: usize) -> RefMap {
+        RefMap {
+            base: 0.0,
+            dof,
+            coef: 1.0,
+        }
+    }
+    pub fn eval(&self, u: &[f64]) -> f64 {
+        if self.dof == NONE {
+            self.base
+        } else {
+            self.base + self.coef * u[self.dof]
+        }
+    }
+}
+
+/// A guide polyline (the drop's, the wet or the dry membrane's): node i
+/// sits at offset h_i along normal n_i of the guide, dragged with the
+/// triple point.
 #[derive(Debug, Clone)]
-pub struct DropGuide {
+pub struct Guide {
     pub p: Vec<[f64; 2]>,
     pub normal: Vec<[f64; 2]>,
     /// arc-length fraction of each guide node
     pub w: Vec<f64>,
 }
 
-impl DropGuide {
+impl Guide {
     /// Guide through `nodes` resampled to equal arc length along the polyline.
-    pub fn equal_arc_length(nodes: &[[f64; 2]], n: usize) -> DropGuide {
+    pub fn equal_arc_length(nodes: &[[f64; 2]], n: usize) -> Guide {
         let mut s = vec![0.0; nodes.len()];
         for i in 1..nodes.len() {
             s[i] = s[i - 1] + dist(nodes[i - 1], nodes[i]);
@@ -235,11 +315,11 @@ impl DropGuide {
         }
         p[0] = [0.0, nodes[0][1]];
         p[n] = nodes[nodes.len() - 1];
-        DropGuide::through(p)
+        Guide::through(p)
     }
 
     /// Guide with the given nodes, normals from central differences.
-    pub fn through(p: Vec<[f64; 2]>) -> DropGuide {
+    pub fn through(p: Vec<[f64; 2]>) -> Guide {
         let n = p.len() - 1;
         let mut s = vec![0.0; n + 1];
         for i in 1..=n {
@@ -255,7 +335,7 @@ impl DropGuide {
                 [tz / l, -tr / l]
             })
             .collect();
-        DropGuide { p, normal, w }
+        Guide { p, normal, w }
     }
 }
 
@@ -331,9 +411,9 @@ const TARGETS: [Target; 6] = [
 ];
 
 /// Nonzero coefficients an element keeps inline: every mesh element but the
-/// apex one has at most 8 (a drop node: normal and guide weight to r_T and
-/// z_T; a membrane node: its own r and z; R_a and R_b: A).
-const INLINE: usize = 8;
+/// apex one has at most 10 (a drop or membrane node: its normal and its
+/// guide weight to r_T and z_T; R_a and R_b: one each).
+const INLINE: usize = 10;
 /// `at` after the last inline coefficient.
 const END: u8 = u8::MAX;
 
@@ -467,20 +547,17 @@ impl Element {
             .map(|k| if k == u32::MAX { NONE } else { k as usize })
     }
 
-    /// An element of `part` from node a to node b with reference radii
-    /// (constant, coefficient of A = unknown `a_dof`).
-    #[allow(clippy::too_many_arguments)]
+    /// An element of `part` from node a to node b with reference radii `ra`, `rb`.
     fn new(
         part: Part,
         index: usize,
         a: NodeMap,
         b: NodeMap,
-        ra: (f64, f64),
-        rb: (f64, f64),
-        a_dof: usize,
+        ra: RefMap,
+        rb: RefMap,
         on_axis: bool,
     ) -> Element {
-        let (map, dofs) = Element::dense(part, a, b, ra, rb, a_dof);
+        let (map, dofs) = Element::dense(part, a, b, ra, rb);
         Element::with_map(part, index, dofs, &map, on_axis, false)
     }
 
@@ -489,16 +566,15 @@ impl Element {
         part: Part,
         a: NodeMap,
         b: NodeMap,
-        ra: (f64, f64),
-        rb: (f64, f64),
-        a_dof: usize,
+        ra: RefMap,
+        rb: RefMap,
     ) -> (AffineMap, [usize; LOCAL]) {
         let mut dofs = [NONE; LOCAL];
         let mut e = AffineMap {
             xa0: a.base,
             xb0: b.base,
-            ra0: ra.0,
-            rb0: rb.0,
+            ra0: ra.base,
+            rb0: rb.base,
             ..AffineMap::ZERO
         };
         for &(k, c) in &a.terms {
@@ -515,10 +591,15 @@ impl Element {
                 e.xb[s][1] += c[1];
             }
         }
-        if part != Part::Drop && (ra.1 != 0.0 || rb.1 != 0.0) {
-            let s = slot(a_dof, &mut dofs);
-            e.ra[s] = ra.1;
-            e.rb[s] = rb.1;
+        if part != Part::Drop {
+            if ra.dof != NONE {
+                let s = slot(ra.dof, &mut dofs);
+                e.ra[s] += ra.coef;
+            }
+            if rb.dof != NONE {
+                let s = slot(rb.dof, &mut dofs);
+                e.rb[s] += rb.coef;
+            }
         }
         (e, dofs)
     }
@@ -536,7 +617,7 @@ impl Element {
         m.xa[1] = [0.0, 1.0];
         m.xb[2] = [1.0, 0.0];
         m.xb[3] = [0.0, 1.0];
-        Element::with_map(part, index, [0, 1, 2, 3, NONE], &m, on_axis, false)
+        Element::with_map(part, index, [0, 1, 2, 3, NONE, NONE], &m, on_axis, false)
     }
 
     /// The first drop element: apex (dependent) to node 1, with node 2's map.
@@ -545,9 +626,8 @@ impl Element {
             Part::Drop,
             NodeMap::fixed([0.0; 2]),
             b,
-            (0.0, 0.0),
-            (0.0, 0.0),
-            NONE,
+            RefMap::fixed(0.0),
+            RefMap::fixed(0.0),
         );
         for &(k, coef) in &c.terms {
             if k != NONE {
@@ -743,16 +823,30 @@ impl MeshFamily {
             k: grading_exponent(finest.n_dry, a_ref, a_ref / finest.n_wet as f64),
         }
     }
+
+    /// The wet and dry label fractions xi of `layout` in this family.
+    pub fn labels(&self, layout: Layout) -> (Vec<f64>, Vec<f64>) {
+        let xi_wet = (0..=layout.n_wet)
+            .map(|i| i as f64 / layout.n_wet as f64)
+            .collect();
+        (xi_wet, dry_grading(layout.n_dry, self.k))
+    }
 }
 
 /// The whole mesh: layout, drop guide and membrane reference parameters.
 #[derive(Debug, Clone)]
 pub struct Mesh {
     pub layout: Layout,
-    pub guide: DropGuide,
-    /// wet nodes at R = A xi (xi in [0, 1])
+    /// the drop's guide, apex to triple point
+    pub guide: Guide,
+    /// the wet membrane's guide, centre to triple point
+    pub wet_guide: Guide,
+    /// the dry membrane's guide, triple point to clamp
+    pub dry_guide: Guide,
+    /// the family's wet labels: R = A xi (xi in [0, 1]), where re-guiding
+    /// puts the wet nodes
     pub xi_wet: Vec<f64>,
-    /// dry nodes at R = A + (1 - A) xi
+    /// the family's dry labels: R = A + (1 - A) xi
     pub xi_dry: Vec<f64>,
     pub family: MeshFamily,
     /// shared between clones (rebuilt, not changed, when the guide changes)
@@ -760,16 +854,17 @@ pub struct Mesh {
 }
 
 impl Mesh {
-    /// A mesh with uniform wet nodes and dry nodes graded geometrically
-    /// from the triple point (the family's grading).
-    pub fn new(layout: Layout, guide: DropGuide, family: MeshFamily) -> Mesh {
-        let xi_wet = (0..=layout.n_wet)
-            .map(|i| i as f64 / layout.n_wet as f64)
-            .collect();
-        let xi_dry = dry_grading(layout.n_dry, family.k);
+    /// A mesh on the given guides (drop, wet and dry membrane), with the
+    /// family's labels: uniform wet ones and dry ones graded geometrically
+    /// from the triple point.
+    pub fn new(layout: Layout, guides: [Guide; 3], family: MeshFamily) -> Mesh {
+        let (xi_wet, xi_dry) = family.labels(layout);
+        let [guide, wet_guide, dry_guide] = guides;
         let mut m = Mesh {
             layout,
             guide,
+            wet_guide,
+            dry_guide,
             xi_wet,
             xi_dry,
             family,
@@ -777,12 +872,6 @@ impl Mesh {
         };
         m.build_elements();
         m
-    }
-
-    /// Replace the drop guide (re-guiding), keeping the layout.
-    pub fn set_guide(&mut self, guide: DropGuide) {
-        self.guide = guide;
-        self.build_elements();
     }
 
     pub fn drop_node(&self, i: usize) -> NodeMap {
@@ -825,7 +914,11 @@ impl Mesh {
         } else if i == l.n_wet {
             NodeMap::free(l.r_t(), l.z_t())
         } else {
-            NodeMap::free(l.wet_r(i), l.wet_r(i) + 1)
+            // x_i = P_i + w_i (x_T - P_n) + h_i n_i, w_i the arc-length
+            // fraction from the centre
+            let z_t = if l.rigid { NONE } else { l.z_t() };
+            let g = &self.wet_guide;
+            NodeMap::on_guide(g, i, l.wet_h(i), g.w[i], l.n_wet, l.r_t(), z_t)
         }
     }
 
@@ -836,23 +929,49 @@ impl Mesh {
         } else if j == l.n_dry {
             NodeMap::fixed([1.0, 0.0])
         } else {
-            NodeMap::free(l.dry_r(j), l.dry_r(j) + 1)
+            // dragged by the arc-length fraction from the clamp
+            let z_t = if l.rigid { NONE } else { l.z_t() };
+            let g = &self.dry_guide;
+            NodeMap::on_guide(g, j, l.dry_h(j), 1.0 - g.w[j], 0, l.r_t(), z_t)
         }
     }
 
-    /// Reference radius of wet node i as (constant, coefficient of A).
-    pub fn wet_reference(&self, i: usize) -> (f64, f64) {
-        (0.0, self.xi_wet[i])
+    /// Reference radius of wet node i: 0 at the centre, A at the triple
+    /// point, the unknown R_i between.
+    pub fn wet_reference(&self, i: usize) -> RefMap {
+        let l = &self.layout;
+        if i == 0 {
+            RefMap::fixed(0.0)
+        } else if i == l.n_wet {
+            RefMap::free(l.contact_reference())
+        } else {
+            RefMap::free(l.wet_ref(i))
+        }
     }
-    /// Reference radius of dry node j as (constant, coefficient of A).
-    pub fn dry_reference(&self, j: usize) -> (f64, f64) {
+    /// Reference radius of dry node j: A at the triple point, 1 at the
+    /// clamp, the unknown R_j between.
+    pub fn dry_reference(&self, j: usize) -> RefMap {
+        let l = &self.layout;
+        if j == 0 {
+            RefMap::free(l.contact_reference())
+        } else if j == l.n_dry {
+            RefMap::fixed(1.0)
+        } else {
+            RefMap::free(l.dry_ref(j))
+        }
+    }
+    /// The family's label of wet node i at contact reference `a`.
+    pub fn wet_label(&self, i: usize, a: f64) -> f64 {
+        a * self.xi_wet[i]
+    }
+    /// The family's label of dry node j at contact reference `a`.
+    pub fn dry_label(&self, j: usize, a: f64) -> f64 {
         let xi = self.xi_dry[j];
-        (xi, 1.0 - xi)
+        xi + (1.0 - xi) * a
     }
 
     fn build_elements(&mut self) {
         let l = self.layout;
-        let a = l.contact_reference();
         let mut els = Vec::with_capacity(l.elements());
         els.push(Element::drop_apex(self.drop_node(1), self.drop_node(2)));
         for i in 1..l.n_drop {
@@ -861,9 +980,8 @@ impl Mesh {
                 i,
                 self.drop_node(i),
                 self.drop_node(i + 1),
-                (0.0, 0.0),
-                (0.0, 0.0),
-                a,
+                RefMap::fixed(0.0),
+                RefMap::fixed(0.0),
                 false,
             ));
         }
@@ -880,7 +998,6 @@ impl Mesh {
                 self.wet_node(i + 1),
                 self.wet_reference(i),
                 self.wet_reference(i + 1),
-                a,
                 i == 0,
             ));
         }
@@ -892,7 +1009,6 @@ impl Mesh {
                 self.dry_node(j + 1),
                 self.dry_reference(j),
                 self.dry_reference(j + 1),
-                a,
                 false,
             ));
         }
@@ -903,7 +1019,6 @@ impl Mesh {
     /// have the capacity).
     pub fn curves_into(&self, u: &[f64], c: &mut Curves) {
         let l = &self.layout;
-        let a = u[l.contact_reference()];
         c.drop.clear();
         c.drop.push([0.0; 2]);
         for i in 1..=l.n_drop {
@@ -917,12 +1032,11 @@ impl Mesh {
         c.dry
             .extend((0..=l.n_dry).map(|j| self.dry_node(j).eval(u)));
         c.wet_reference.clear();
-        c.wet_reference.extend(self.xi_wet.iter().map(|xi| xi * a));
+        c.wet_reference
+            .extend((0..=l.n_wet).map(|i| self.wet_reference(i).eval(u)));
         c.dry_reference.clear();
-        c.dry_reference.extend((0..=l.n_dry).map(|j| {
-            let (c0, k) = self.dry_reference(j);
-            c0 + k * a
-        }));
+        c.dry_reference
+            .extend((0..=l.n_dry).map(|j| self.dry_reference(j).eval(u)));
     }
 
     /// Node positions of the three curves (drop apex→TP, wet centre→TP, dry TP→clamp).
@@ -943,32 +1057,27 @@ impl Mesh {
             wet: (0..=l.n_wet).map(|i| self.wet_node(i).eval(u)).collect(),
             dry: (0..=l.n_dry).map(|j| self.dry_node(j).eval(u)).collect(),
             wet_reference: (0..=l.n_wet)
-                .map(|i| self.xi_wet[i] * u[l.contact_reference()])
+                .map(|i| self.wet_reference(i).eval(u))
                 .collect(),
             dry_reference: (0..=l.n_dry)
-                .map(|j| {
-                    let (c, k) = self.dry_reference(j);
-                    c + k * u[l.contact_reference()]
-                })
+                .map(|j| self.dry_reference(j).eval(u))
                 .collect(),
         }
     }
 }
 
-/// Interpolate a state onto a mesh of another layout (nested iteration):
-/// the drop resampled at equal arc length, membrane positions linear in R.
-/// Linear in the node counts (one merge-like pass per curve).
+/// Interpolate a state onto a mesh of another layout (nested iteration),
+/// or of the same one (re-guiding): the drop resampled at equal arc
+/// length, each membrane node placed at the material point of its family
+/// label (positions linear in R along the membrane), with offset 0 and
+/// that label as its reference radius. Linear in the node counts (one
+/// merge-like pass per curve).
 pub fn prolongate(coarse: &Mesh, u: &[f64], layout: Layout) -> (Mesh, Vec<f64>) {
     let c = coarse.curves(u);
     let lc = coarse.layout;
     let a = u[lc.contact_reference()];
-    let guide = DropGuide::equal_arc_length(&c.drop, layout.n_drop);
-    let fine = Mesh::new(layout, guide, coarse.family);
-    let mut v = vec![0.0; layout.n_unknowns()];
-    v[layout.r_t()] = u[lc.r_t()];
-    v[layout.z_t()] = u[lc.z_t()];
-    v[layout.z_centre()] = u[lc.z_centre()];
-    v[layout.contact_reference()] = a;
+    let family = coarse.family;
+    let (xi_wet, xi_dry) = family.labels(layout);
     // a cursor that only moves forward: the fine radii increase
     struct Cursor<'a> {
         refs: &'a [f64],
@@ -994,23 +1103,49 @@ pub fn prolongate(coarse: &Mesh, u: &[f64], layout: Layout) -> (Mesh, Vec<f64>) 
         pts: &c.wet,
         k: 0,
     };
-    for i in 1..layout.n_wet {
-        let x = wet.at(a * fine.xi_wet[i]);
-        v[layout.wet_r(i)] = x[0];
-        v[layout.wet_r(i) + 1] = x[1];
+    let wet_labels: Vec<f64> = xi_wet.iter().map(|xi| a * xi).collect();
+    let mut wet_pts = Vec::with_capacity(layout.n_wet + 1);
+    wet_pts.push(c.wet[0]);
+    for &r in &wet_labels[1..layout.n_wet] {
+        wet_pts.push(wet.at(r));
     }
+    wet_pts.push(c.wet[lc.n_wet]);
     let mut dry = Cursor {
         refs: &c.dry_reference,
         pts: &c.dry,
         k: 0,
     };
+    let dry_labels: Vec<f64> = xi_dry.iter().map(|xi| xi + (1.0 - xi) * a).collect();
+    let mut dry_pts = Vec::with_capacity(layout.n_dry + 1);
+    dry_pts.push(c.dry[0]);
+    for &r in &dry_labels[1..layout.n_dry] {
+        dry_pts.push(dry.at(r));
+    }
+    dry_pts.push(c.dry[lc.n_dry]);
+    let guides = [
+        Guide::equal_arc_length(&c.drop, layout.n_drop),
+        Guide::through(wet_pts),
+        Guide::through(dry_pts),
+    ];
+    let fine = Mesh::new(layout, guides, family);
+    let mut v = vec![0.0; layout.n_unknowns()];
+    v[layout.r_t()] = u[lc.r_t()];
+    v[layout.z_t()] = u[lc.z_t()];
+    v[layout.z_centre()] = u[lc.z_centre()];
+    v[layout.contact_reference()] = a;
+    for i in 1..layout.n_wet {
+        v[layout.wet_ref(i)] = wet_labels[i];
+    }
     for j in 1..layout.n_dry {
-        let (c0, k) = fine.dry_reference(j);
-        let x = dry.at(c0 + k * a);
-        v[layout.dry_r(j)] = x[0];
-        v[layout.dry_r(j) + 1] = x[1];
+        v[layout.dry_ref(j)] = dry_labels[j];
     }
     (fine, v)
+}
+
+/// The state re-guided on its own layout and family ([`prolongate`]): the
+/// drop at equal arc length, the membrane nodes back at their labels.
+pub fn reguided(mesh: &Mesh, u: &[f64]) -> (Mesh, Vec<f64>) {
+    prolongate(mesh, u, mesh.layout)
 }
 
 /// The state on a mesh of the same layout in `family` (the membrane nodes
@@ -1093,12 +1228,12 @@ mod tests {
         seen[l.z_t()] += 1;
         seen[l.z_centre()] += 1;
         for i in 1..l.n_wet {
-            seen[l.wet_r(i)] += 1;
-            seen[l.wet_r(i) + 1] += 1;
+            seen[l.wet_h(i)] += 1;
+            seen[l.wet_ref(i)] += 1;
         }
         for j in 1..l.n_dry {
-            seen[l.dry_r(j)] += 1;
-            seen[l.dry_r(j) + 1] += 1;
+            seen[l.dry_h(j)] += 1;
+            seen[l.dry_ref(j)] += 1;
         }
         seen[l.contact_reference()] += 1;
         assert!(seen.iter().all(|&c| c == 1));
@@ -1129,9 +1264,20 @@ mod tests {
         for rigid in [false, true] {
             let layout = Layout::from_total(40).on_rigid(rigid);
             let cap = [[0.0, 0.3], [0.2, 0.25], [0.35, 0.0]];
-            let guide = DropGuide::equal_arc_length(&cap, layout.n_drop);
-            let mesh = Mesh::new(layout, guide, MeshFamily::new(layout, 0.35));
-            let a = layout.contact_reference();
+            let guide = Guide::equal_arc_length(&cap, layout.n_drop);
+            let flat = |n: usize, r0: f64, r1: f64| {
+                Guide::through(
+                    (0..=n)
+                        .map(|i| [r0 + (r1 - r0) * i as f64 / n as f64, 0.0])
+                        .collect(),
+                )
+            };
+            let guides = [
+                guide,
+                flat(layout.n_wet, 0.0, 0.35),
+                flat(layout.n_dry, 0.35, 1.0),
+            ];
+            let mesh = Mesh::new(layout, guides, MeshFamily::new(layout, 0.35));
             for e in mesh.elements.iter() {
                 assert_eq!(e.coefficients.dense.is_some(), e.apex);
                 let i = e.index as usize;
@@ -1139,7 +1285,8 @@ mod tests {
                     _ if e.apex => continue,
                     Part::Drop => {
                         let nodes = (mesh.drop_node(i), mesh.drop_node(i + 1));
-                        Element::dense(e.part, nodes.0, nodes.1, (0.0, 0.0), (0.0, 0.0), a)
+                        let zero = RefMap::fixed(0.0);
+                        Element::dense(e.part, nodes.0, nodes.1, zero, zero)
                     }
                     Part::Wet | Part::Plane => Element::dense(
                         e.part,
@@ -1147,7 +1294,6 @@ mod tests {
                         mesh.wet_node(i + 1),
                         mesh.wet_reference(i),
                         mesh.wet_reference(i + 1),
-                        a,
                     ),
                     Part::Dry | Part::Bare => Element::dense(
                         e.part,
@@ -1155,14 +1301,13 @@ mod tests {
                         mesh.dry_node(i + 1),
                         mesh.dry_reference(i),
                         mesh.dry_reference(i + 1),
-                        a,
                     ),
                 };
                 assert_eq!(dofs, e.dofs());
                 assert_eq!(bits(&map), bits(&e.map()));
             }
         }
-        // any map: 8 nonzeros (one a -0.0) inline, 9 and node c boxed
+        // any map: 10 nonzeros (one a -0.0) inline, 11 and node c boxed
         let mut m = AffineMap::ZERO;
         m.xa0 = [0.25, -1.5];
         m.rb0 = 3.0;
@@ -1175,6 +1320,8 @@ mod tests {
             (3, 2),
             (4, 0),
             (4, 5),
+            (5, 1),
+            (5, 4),
         ];
         for (k, &(s, t)) in cells.iter().enumerate() {
             let v = if k == 3 { -0.0 } else { 0.1 * (k as f64 + 1.0) };
@@ -1187,13 +1334,13 @@ mod tests {
                 _ => m.rb[s] = v,
             }
         }
-        let dofs = [4, 7, 9, 11, 12];
+        let dofs = [4, 7, 9, 11, 12, 13];
         let e = Element::with_map(Part::Dry, 2, dofs, &m, false, false);
         assert!(e.coefficients.dense.is_none());
         assert_eq!(bits(&e.map()), bits(&m));
         let mut order = vec![];
         e.for_each_coefficient(|s, t, _| order.push((s, t)));
-        assert_eq!(order.len(), 8);
+        assert_eq!(order.len(), 10);
         assert!(order.windows(2).all(|w| w[0].0 <= w[1].0));
         m.xb[1][1] = 2.0;
         let e = Element::with_map(Part::Dry, 2, dofs, &m, false, false);
@@ -1204,8 +1351,8 @@ mod tests {
         let e = Element::with_map(Part::Drop, 0, dofs, &m, false, true);
         assert!(e.coefficients.dense.is_some());
         assert_eq!(bits(&e.map()), bits(&m));
-        // a third of the dense form
-        assert!(std::mem::size_of::<Element>() <= 160);
+        // about a third of the dense form
+        assert!(std::mem::size_of::<Element>() <= 192);
     }
 
     #[test]

@@ -151,7 +151,7 @@ mod tests {
             let (v, g) = (MidpointVolume { j }, MidpointGravity { omega2, j });
             let e = Element::cartesian(Part::Drop, 3, (0.0, 0.0), false);
             let value = |b: [f64; 2]| {
-                let l = [xa[0], xa[1], b[0], b[1], 0.0];
+                let l = [xa[0], xa[1], b[0], b[1], 0.0, 0.0];
                 let geo = e.geometry(&l);
                 g.element(&e, &geo) - p * v.element(&e, &geo)
             };
