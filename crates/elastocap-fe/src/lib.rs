@@ -60,6 +60,7 @@ mod settings;
 mod solution;
 mod solver;
 pub mod triple_point;
+mod wrinkling;
 
 pub mod internals;
 pub(crate) use internals::{assembly, energy, initial_guess, linear, mesh};

@@ -713,6 +713,12 @@ impl Solver {
             sol.reason = Some(NoEquilibrium::NeumannOpen { t_wm, t_dm });
             return sol;
         }
+        // a compressive total tension: the membrane would wrinkle
+        if let Some(w) = crate::wrinkling::compressed(&sol) {
+            sol.status = Status::NoEquilibrium;
+            sol.reason = Some(w);
+            return sol;
+        }
         if self.settings.error_estimate() && !sol.coarser.is_empty() {
             sol.errors = Some(estimate::richardson(&sol, &rep, self.settings.tolerance()));
         }

@@ -109,6 +109,19 @@ pub enum NoEquilibrium {
     NeumannOpen { t_wm: f64, t_dm: f64 },
     /// The membrane would be in compression (T0 <= 2 gamma_sv): it wrinkles.
     Compression { pretension: f64, gamma_sv: f64 },
+    /// An equilibrium of the axisymmetric membrane equations would carry a
+    /// compressive total tension (a law with T_s != T_phi, e.g. a swollen
+    /// wet part): a membrane cannot, it wrinkles, and the tension-only
+    /// model has no equilibrium. `tension` is the most compressive total
+    /// principal tension (by gamma), at current radius `radius`, on the
+    /// wet side or the dry one, in the hoop (phi) or the meridional (s)
+    /// direction.
+    Wrinkles {
+        tension: f64,
+        radius: f64,
+        wet: bool,
+        hoop: bool,
+    },
     /// gamma_sv - gamma_sl >= 1: the liquid spreads into a film.
     CompleteWetting { gamma_sv: f64, gamma_sl: f64 },
 }
@@ -121,6 +134,7 @@ impl NoEquilibrium {
             NoEquilibrium::ReachesClamp { .. } => "reaches_clamp",
             NoEquilibrium::NeumannOpen { .. } => "neumann_open",
             NoEquilibrium::Compression { .. } => "compression",
+            NoEquilibrium::Wrinkles { .. } => "wrinkles",
             NoEquilibrium::CompleteWetting { .. } => "complete_wetting",
         }
     }
@@ -210,6 +224,23 @@ impl fmt::Display for NoEquilibrium {
                  raise membrane.pretension",
                 Num(pretension),
                 Num(2.0 * gamma_sv)
+            ),
+            NoEquilibrium::Wrinkles {
+                tension,
+                radius,
+                wet,
+                hoop,
+            } => write!(
+                f,
+                "the membrane's {} total tension would be compressive ({} = {} on the {} side \
+                 at r = {}): a membrane carries no compression, it wrinkles, and this \
+                 axisymmetric model has no equilibrium; lower the contrast \
+                 membrane.wet_alpha0_ratio, or raise membrane.pretension",
+                if hoop { "hoop" } else { "meridional" },
+                if hoop { "T_phi" } else { "T_s" },
+                Num(tension),
+                if wet { "wet" } else { "dry" },
+                Num(radius)
             ),
             NoEquilibrium::CompleteWetting { gamma_sv, gamma_sl } => write!(
                 f,

@@ -197,9 +197,9 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
             Num(t_wm),
             Num(t_dm)
         ),
-        NoEquilibrium::Compression { .. } | NoEquilibrium::CompleteWetting { .. } => {
-            reason.to_string()
-        }
+        NoEquilibrium::Compression { .. }
+        | NoEquilibrium::CompleteWetting { .. }
+        | NoEquilibrium::Wrinkles { .. } => reason.to_string(),
     };
     if detail.is_empty() {
         what

@@ -422,6 +422,7 @@ pub fn zero_gravity<LW: MembraneLaw, LD: MembraneLaw>(
     let sys = p.system(wet_law, dry_law, tol);
     let s = sys.shape(&z.x).map_err(|_| unshootable())?;
     let mut r = report(&sys, kind, t0m, &s, settings.profile_points).ok_or_else(unshootable)?;
+    wrinkle_free(&r, "general membrane without gravity")?;
     r.newton_iterations = z.iterations;
     r.continuation_steps = z.steps;
     let checks = acceptance(&r, st);
@@ -433,6 +434,39 @@ pub fn zero_gravity<LW: MembraneLaw, LD: MembraneLaw>(
     }
     r.solve_ms = clock.elapsed().as_secs_f64() * 1e3;
     Ok(r)
+}
+
+/// The most compressive total principal tension along the shot profiles,
+/// when one is negative: a membrane carries no compression, it would
+/// wrinkle ([`NoEquilibrium::Wrinkles`], the FE's reason for the same state).
+pub(crate) fn wrinkles(r: &GeneralReport) -> Option<NoEquilibrium> {
+    let mut worst: Option<(f64, f64, bool, bool)> = None;
+    for (wet, profile) in [(true, &r.wet_profile), (false, &r.dry_profile)] {
+        for pt in profile {
+            for (t, hoop) in [(pt.t_phi, true), (pt.t_s, false)] {
+                if t < 0.0 && worst.is_none_or(|w| t < w.0) {
+                    worst = Some((t, pt.r, wet, hoop));
+                }
+            }
+        }
+    }
+    worst.map(|(tension, radius, wet, hoop)| NoEquilibrium::Wrinkles {
+        tension,
+        radius,
+        wet,
+        hoop,
+    })
+}
+
+/// `Err` with [`wrinkles`] when the state would wrinkle.
+pub(crate) fn wrinkle_free(r: &GeneralReport, what: &str) -> Result<(), ShootError> {
+    match wrinkles(r) {
+        Some(reason) => Err(ShootError::NoEquilibrium {
+            reason,
+            detail: format!("{what} at V = {}", r.volume),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Refuse input the shooting cannot honour; the problem and the dry law's

@@ -207,6 +207,7 @@ pub fn with_gravity<LW: MembraneLaw, LD: MembraneLaw>(
     let sys = p.system(wet_law, dry_law, tol);
     let s = sys.gravity_shape(&x).map_err(|_| unshootable())?;
     let mut r = report(&sys, kind, t0m, &s, settings.profile_points).ok_or_else(unshootable)?;
+    super::wrinkle_free(&r, "general membrane with gravity")?;
     r.newton_iterations = iterations;
     r.continuation_steps = steps;
     let mut checks = acceptance(&r, st);
