@@ -46,8 +46,9 @@ fn matches_closed_form_at_second_order() {
             "angles: {e400:?}"
         );
         assert!(e400[2] < 1e-5 && e400[3] < 1e-5, "t_m, a: {e400:?}");
-        // refinement: three meshes, observed order >= 1.75 in every quantity
-        // (the membrane t_m is pre-asymptotic at 200 elements: 1.80)
+        // refinement: three meshes, observed order >= 1.8 in every quantity
+        // (but a quantity already 1e-7 off at 400 elements: t_m, from the
+        // membrane's area, reaches 4e-9 there and is pre-asymptotic at 200)
         let e200 = errors(s, 200);
         let e800 = errors(s, 800);
         for q in 0..4 {
@@ -56,7 +57,10 @@ fn matches_closed_form_at_second_order() {
                 "  quantity {q}: errors {:.2e} {:.2e} {:.2e}, observed orders {:.2} {:.2}",
                 e200[q], e400[q], e800[q], o[0], o[1]
             );
-            assert!(o.iter().all(|&x| x >= 1.75), "quantity {q}: orders {o:?}");
+            assert!(
+                e400[q] < 1e-7 || o.iter().all(|&x| x >= 1.8),
+                "quantity {q}: orders {o:?}"
+            );
         }
     }
 }

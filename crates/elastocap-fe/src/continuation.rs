@@ -485,6 +485,7 @@ fn walk(
                     limit: value(f.lambda),
                     requested,
                     mechanism,
+                    limit_error: None,
                 }),
                 status: Status::NoEquilibrium,
                 steps,
@@ -553,6 +554,7 @@ fn walk(
                     limit,
                     requested,
                     mechanism,
+                    limit_error: None,
                 }),
                 status: Status::NoEquilibrium,
                 steps,
@@ -730,6 +732,78 @@ pub(crate) fn resume(
         start.scene().clone(),
         record,
     )
+}
+
+/// How far past a fold (in ln of the parameter) the walk of
+/// [`coarser_fold`] aims at least.
+const COARSER_FOLD_REACH: f64 = 0.2;
+
+/// The fold of a walk that stopped at one (`sol`: the last state reached,
+/// its reason the fold) located again on the next coarser level of its
+/// mesh family: `sol` restricted there, re-solved at its own scene and
+/// walked on towards the requested value. The limit there, or `None`
+/// (the restricted state lies past the coarser fold, or no fold was met).
+pub(crate) fn coarser_fold(settings: &Settings, clock: &Clock, sol: &Solution) -> Option<f64> {
+    let Some(NoEquilibrium::Fold {
+        parameter,
+        requested,
+        limit,
+        ..
+    }) = sol.reason
+    else {
+        return None;
+    };
+    let layout = sol.mesh.layout.halved();
+    if layout == sol.mesh.layout || !layout.is_level() || clock.spent() {
+        return None;
+    }
+    let (mesh, u) = crate::mesh::prolongate(&sol.mesh, &sol.u, layout);
+    let mut cache = Cache::new(&mesh).ok()?;
+    let at = sol.scene().clone();
+    let out = run(
+        settings,
+        &Problem::new(&at),
+        &mut cache,
+        clock,
+        None,
+        mesh,
+        u,
+        sol.p,
+    );
+    if !(out.status == Status::Converged && out.stable) {
+        return None;
+    }
+    let state = FeState {
+        mesh: out.mesh,
+        u: out.u,
+        p: out.p,
+        lambda: 0.0,
+        stable: true,
+        inertia: out.kkt_inertia,
+        energy: out.energy,
+        kkt_residual: out.kkt_residual,
+        iterations: out.iterations,
+    };
+    // towards the requested value, and at least 20 % (in ln) past the
+    // finer level's limit: the coarser fold lies further out
+    let gsv = at.gamma_sv();
+    let shift = |x: f64| match parameter {
+        Parameter::Pretension => x - 2.0 * gsv,
+        _ => x,
+    };
+    let from = shift(at.parameter(parameter)?);
+    let (limit, requested) = (shift(limit), shift(requested));
+    let beyond = (requested / limit).ln();
+    let to = if beyond.abs() >= COARSER_FOLD_REACH {
+        requested
+    } else {
+        limit * (COARSER_FOLD_REACH * beyond.signum()).exp()
+    };
+    let w = walk(settings, &mut cache, clock, &at, parameter, state, from, to);
+    match w.reason {
+        Some(NoEquilibrium::Fold { limit, .. }) => Some(limit),
+        _ => None,
+    }
 }
 
 /// Walk from `state` at scene `at` to `problem`'s scene: the pre-tension

@@ -9,6 +9,13 @@ use crate::mesh::{Curves, Mesh};
 /// step may create (the line search's guard against folds): 60 deg.
 pub const MAX_TURN_COS: f64 = 0.5;
 
+/// The membrane labels' drift counts this many times the drop's spacing
+/// spread: re-guiding at convergence keeps the labels within a tenth of
+/// the drop's tolerance of the family's, so that a warm-started re-solve
+/// equals a cold solve (t_wm to 2e-10 on the 30-point volume path of
+/// `tests/sweep.rs`, 1.3e-7 with the drop's tolerance).
+const MEMBRANE_DRIFT_WEIGHT: f64 = 10.0;
+
 /// Reusable buffers for state checks.
 #[derive(Debug, Default)]
 pub(crate) struct Checker {
@@ -95,8 +102,8 @@ impl Checker {
 
     /// How far the nodes drifted from what re-guiding would make of them:
     /// the larger of the drop's element-length spread, (max - min) / mean,
-    /// and the membrane labels' largest distance from the family's, over
-    /// the local label spacing.
+    /// and [`MEMBRANE_DRIFT_WEIGHT`] times the membrane labels' largest
+    /// distance from the family's, over the local label spacing.
     pub fn spacing_spread(&mut self, mesh: &Mesh, u: &[f64]) -> f64 {
         mesh.curves_into(u, &mut self.curves);
         let d = &self.curves.drop;
@@ -121,7 +128,7 @@ impl Checker {
         let c = &self.curves;
         let wet = drift(&c.wet_reference, &|i| mesh.wet_label(i, a));
         let dry = drift(&c.dry_reference, &|j| mesh.dry_label(j, a));
-        drop.max(wet).max(dry)
+        drop.max(MEMBRANE_DRIFT_WEIGHT * wet.max(dry))
     }
 }
 

@@ -154,6 +154,7 @@ impl Solver {
                             limit: f.value,
                             requested: v,
                             mechanism: NoEquilibrium::fold_mechanism(scene.kind(), false),
+                            limit_error: None,
                         };
                         fold_limit = Some((f.value, reason));
                     }

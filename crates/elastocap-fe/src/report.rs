@@ -56,13 +56,24 @@ fn membrane_numbers(
     };
     let equibiaxial = model.law.equibiaxial();
     let (ow, od) = membrane_areas(sol);
+    // one uniform I2 tension: T^m = T0^m (current area) / (pre-stretched
+    // area) (ERRATA item 6, (3.15) restated) is the reported T^m, from the
+    // frustum areas: at 100 elements 1e-10 off where the contact line's
+    // extrapolated stretches are 1e-7 off; (3.15) checks the latter
+    let t_m_local = t_m;
+    // (not on a member of the force-only family: its frozen A makes T^m jump)
+    let t_m = if model.uniform && sol.frozen_contact_reference.is_none() {
+        2.0 * model.t0m * (ow + od)
+    } else {
+        t_m
+    };
     let (tm_variation, t0_pred) = if model.uniform {
-        // (2.12): one uniform T^m over the whole membrane; (3.15) with it:
-        // T0 = T^m / (2 (Omega_wm + Omega_dm)) + 2 gamma_sv
+        // (2.12): one uniform T^m over the whole membrane; (3.15) with the
+        // contact line's: T0 = T^m / (2 (Omega_wm + Omega_dm)) + 2 gamma_sv
         let (mn, mx, _) = spread(None);
         (
             (mx - mn) / t_m,
-            t_m / (2.0 * (ow + od)) + 2.0 * s.gamma_sv(),
+            t_m_local / (2.0 * (ow + od)) + 2.0 * s.gamma_sv(),
         )
     } else if equibiaxial {
         // a swollen I2 membrane: T^m uniform on each side; (3.7) and (3.10)

@@ -609,6 +609,9 @@ impl Solver {
         if sol.converged() && sol.mesh.layout == finest {
             sol.coarser = below;
         }
+        if sol.mesh.layout == finest {
+            fold_estimate(&self.settings, &clock, &mut sol);
+        }
         sol.iterations = clock.used();
         Ok(self.finish(sol))
     }
@@ -740,6 +743,25 @@ impl Solver {
             sol.extrapolated = true;
         }
         sol
+    }
+}
+
+/// A fold located on the finest level, located again on the next coarser
+/// one (`continuation::coarser_fold`): the limit becomes the Richardson
+/// value at order 2, L_h + (L_h - L_2h) / 3, its error estimate
+/// |L_h - L_2h| / 3 (the discrete limit's; the fold converges at order 2,
+/// docs/theory.md §7).
+fn fold_estimate(settings: &Settings, clock: &Clock, sol: &mut Solution) {
+    let Some(coarse) = continuation::coarser_fold(settings, clock, sol) else {
+        return;
+    };
+    if let Some(NoEquilibrium::Fold {
+        limit, limit_error, ..
+    }) = sol.reason.as_mut()
+    {
+        let d = *limit - coarse;
+        *limit += d / 3.0;
+        *limit_error = Some(d.abs() / 3.0);
     }
 }
 

@@ -94,6 +94,10 @@ pub enum NoEquilibrium {
         limit: f64,
         requested: f64,
         mechanism: FoldMechanism,
+        /// the estimated error of `limit` (the FE: Richardson from the fold
+        /// located on two nested meshes; `None` where none was made)
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        limit_error: Option<f64>,
     },
     /// The contact circle reaches the clamp (a -> 1): the liquid would
     /// spill over the clamped edge.
@@ -157,13 +161,15 @@ impl fmt::Display for NoEquilibrium {
                 limit,
                 requested,
                 mechanism,
+                limit_error,
             } => {
+                let pm = limit_error.map_or(String::new(), |e| format!(" +- {e:.1e}"));
                 if parameter == Parameter::Volume {
                     write!(
                         f,
                         "the branch of equilibria from small drops turns back at its maximum \
-                         volume V_max = {} (a fold), so the requested V = {} has no equilibrium \
-                         on it; ",
+                         volume V_max = {}{pm} (a fold), so the requested V = {} has no \
+                         equilibrium on it; ",
                         Num(limit),
                         Num(requested)
                     )?;

@@ -106,6 +106,7 @@ pub fn at_fold<S: Shooting<N>, const N: usize>(
             limit: stage.value(l),
             requested: stage.value(target),
             mechanism: NoEquilibrium::fold_mechanism(sys.kind(), sys.wrapped(l, x)),
+            limit_error: None,
         }
     };
     ShootError::NoEquilibrium { reason, detail }

@@ -136,6 +136,7 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
             limit,
             requested,
             mechanism,
+            ..
         } => {
             let (mech, advice) = match mechanism {
                 FoldMechanism::Detaches => (

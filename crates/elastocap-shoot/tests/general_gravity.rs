@@ -218,6 +218,7 @@ fn too_heavy_a_pendent_drop_is_a_fold_in_omega2() {
                     limit,
                     requested,
                     mechanism,
+                    ..
                 },
             ..
         }) => {

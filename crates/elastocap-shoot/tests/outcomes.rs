@@ -45,6 +45,7 @@ fn a_pendent_drop_past_its_largest_volume_detaches() {
             limit,
             requested,
             mechanism: FoldMechanism::Detaches,
+            ..
         } => {
             // the same fold, located along two different paths
             assert!((limit - vmax).abs() < 1e-10, "{limit} vs {vmax}");
@@ -77,6 +78,7 @@ fn switching_gravity_on_at_the_closing_edge_engulfs() {
             limit,
             requested,
             mechanism: FoldMechanism::Engulfs,
+            ..
         } => {
             assert!(limit > 2.5 && limit < 2.6, "omega2_max {limit}");
             assert_eq!(requested, 10.0);

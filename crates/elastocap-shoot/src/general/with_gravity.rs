@@ -271,6 +271,7 @@ fn at_fold<LW: MembraneLaw, LD: MembraneLaw>(
             limit: fold.lambda,
             requested: p.omega2,
             mechanism: NoEquilibrium::fold_mechanism(kind, wrapped),
+            limit_error: None,
         },
         detail,
     }

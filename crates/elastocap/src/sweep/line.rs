@@ -245,6 +245,7 @@ impl LineJob<'_> {
                         limit,
                         requested: v,
                         mechanism: NoEquilibrium::fold_mechanism(scene.kind(), false),
+                        limit_error: None,
                     };
                     let mut p = self.bare(v, Status::NoEquilibrium.as_str());
                     p.reason = Some(r.name());
