@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use elastocap_fe::{Settings, Solution, Solver};
+use elastocap_fe::{Settings, Solution, Solver, Status};
 use elastocap_model::{Report, Scene};
 
 pub fn scene(text: &str) -> Scene {
@@ -163,4 +163,75 @@ pub fn scratch_dir(tag: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// The FE on the scene's mesh with a Newton tolerance of 1e-12 on I2
+/// membranes (issue 18's corners: see tests/extreme_grid.rs), 1e-10 on
+/// the others.
+pub fn fe_tight(scene: &Scene) -> Result<(Solution, Report), String> {
+    let general = elastocap::compare::general_reference_needed(scene);
+    let newton = if general { 1e-10 } else { 1e-12 };
+    let mut solver =
+        Solver::new(Settings::default().with_tolerance(newton)).map_err(|e| e.to_string())?;
+    let sol = solver.solve(scene).map_err(|e| format!("FE error {e}"))?;
+    let rep = elastocap_fe::report::report(&sol);
+    Ok((sol, rep))
+}
+
+/// Both outcomes agree: equilibria within the estimates, or the same
+/// typed refusal (`elastocap::compare`'s rows; the same rule as
+/// `common::solvers_agree`).
+pub fn outcomes_agree(
+    sol: &Solution,
+    rows: Option<Result<Vec<elastocap::compare::Row>, elastocap_shoot::ShootError>>,
+) -> Result<String, String> {
+    let Some(rows) = rows else {
+        return Err("no shooting reference".into());
+    };
+    match (sol.converged(), rows) {
+        (true, Ok(rows)) => {
+            let bad: Vec<String> = rows
+                .iter()
+                .filter(|r| !r.pass)
+                .map(|r| {
+                    format!(
+                        "{}: |d| {:.2e} > {:.2e}",
+                        r.quantity, r.difference, r.allowed
+                    )
+                })
+                .collect();
+            if bad.is_empty() {
+                Ok("both converged and agree".into())
+            } else {
+                Err(bad.join("; "))
+            }
+        }
+        (false, Err(e)) => match (
+            sol.reason.as_ref().map(|r| r.name()),
+            e.reason().map(|r| r.name()),
+        ) {
+            (Some(x), Some(y)) if x == y => Ok(format!("both refuse: {x}")),
+            (a, b) => Err(format!("FE {} {a:?} vs shooting {b:?} ({e})", sol.status)),
+        },
+        (true, Err(e)) => Err(format!("only the FE converged; shooting: {e}")),
+        (false, Ok(_)) => Err(format!(
+            "only the shooting converged; FE: {} {:?} {:?}",
+            sol.status, sol.reason, sol.checks_failed
+        )),
+    }
+}
+
+/// Both solvers on `scene`: the general-membrane shooting for a swollen
+/// or non-I2 membrane, Appendix C's otherwise.
+pub fn agree_tight(scene: &Scene) -> Result<String, String> {
+    let (sol, rep) = fe_tight(scene)?;
+    if sol.status == Status::ContinuationStalled {
+        return Err("continuation stalled".into());
+    }
+    let rows = match elastocap::compare::general_reference(scene) {
+        Some(g) => g.map(|g| elastocap::compare::compare_general(&rep, &g)),
+        None => elastocap::compare::shooting_report(scene)
+            .map(|sh| elastocap::compare::compare(&rep, &sh)),
+    };
+    outcomes_agree(&sol, Some(rows))
 }

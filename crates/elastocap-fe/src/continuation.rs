@@ -470,6 +470,13 @@ fn walk(
                 arc.points.len(),
                 arc.folds.len()
             );
+            if let Some(q) = arc.points.last() {
+                eprintln!(
+                    "  its last point: {param} = {}, stable {:?}",
+                    value(q.lambda),
+                    q.stable
+                );
+            }
         }
         if let Some(f) = arc.folds.first() {
             let problem = Problem::new(&scene_of(f.lambda));
@@ -754,7 +761,52 @@ pub(crate) fn coarser_fold(settings: &Settings, clock: &Clock, sol: &Solution) -
         return None;
     };
     let layout = sol.mesh.layout.halved();
-    if layout == sol.mesh.layout || !layout.is_level() || clock.spent() {
+    if layout == sol.mesh.layout || !layout.is_level() {
+        return None;
+    }
+    fold_on(settings, clock, sol, layout, parameter, limit, requested)
+}
+
+/// The fold a converged state `sol` lies before in `parameter`, on its own
+/// layout and on the next coarser one: `(L_h, L_2h)`, walked from `sol`
+/// towards larger values; `None` where either walk meets none.
+pub(crate) fn fold_ahead(
+    settings: &Settings,
+    clock: &Clock,
+    sol: &Solution,
+    parameter: Parameter,
+) -> Option<(f64, f64)> {
+    let at = sol.scene().parameter(parameter)?;
+    let fine = fold_on(
+        settings,
+        clock,
+        sol,
+        sol.mesh.layout,
+        parameter,
+        at,
+        2.0 * at,
+    )?;
+    let layout = sol.mesh.layout.halved();
+    if layout == sol.mesh.layout || !layout.is_level() {
+        return None;
+    }
+    let coarse = fold_on(settings, clock, sol, layout, parameter, fine, 2.0 * at)?;
+    Some((fine, coarse))
+}
+
+/// The fold met walking from `sol` (restricted to `layout`, re-solved at
+/// its own scene) in `parameter` towards `requested`, and at least 20 %
+/// (in ln) past `limit`; `None` when the walk meets none.
+fn fold_on(
+    settings: &Settings,
+    clock: &Clock,
+    sol: &Solution,
+    layout: Layout,
+    parameter: Parameter,
+    limit: f64,
+    requested: f64,
+) -> Option<f64> {
+    if clock.spent() {
         return None;
     }
     let (mesh, u) = crate::mesh::prolongate(&sol.mesh, &sol.u, layout);
@@ -784,8 +836,6 @@ pub(crate) fn coarser_fold(settings: &Settings, clock: &Clock, sol: &Solution) -
         kkt_residual: out.kkt_residual,
         iterations: out.iterations,
     };
-    // towards the requested value, and at least 20 % (in ln) past the
-    // finer level's limit: the coarser fold lies further out
     let gsv = at.gamma_sv();
     let shift = |x: f64| match parameter {
         Parameter::Pretension => x - 2.0 * gsv,

@@ -2,11 +2,16 @@
 //! (r, z) of the drop, wet and dry membrane, the membrane nodes' labels R,
 //! the contact reference A and the scaled multiplier p (a secant then
 //! moves the labels with the nodes: a predictor that moved the nodes alone
-//! would strain the membrane by an energy of order T0). They do not depend on the drop's guide, so a
-//! secant between two states stays meaningful across re-guiding; they are
-//! affine in the unknowns, so a plane in them is a linear constraint.
+//! would strain the membrane by an energy of order T0). They do not depend
+//! on the drop's guide, so a secant between two states stays meaningful
+//! across re-guiding; they are affine in the unknowns, so a plane in them
+//! is a linear constraint.
 
 use crate::mesh::{Mesh, NodeMap, NONE};
+
+/// The element count whose coordinate distances the path follower's step
+/// sizes were set on.
+const REFERENCE_ELEMENTS: f64 = 400.0;
 
 /// How node positions and p enter the coordinate vector: both scaled to
 /// order one, so that a secant sees the shape change as well as the
@@ -20,11 +25,16 @@ pub(crate) struct BranchCoords {
 }
 
 impl BranchCoords {
-    /// The scales of a branch through the state (u, p) on `mesh`.
+    /// The scales of a branch through the state (u, p) on `mesh`. Lengths
+    /// also by sqrt(elements / 400): a distance sums over every node, so
+    /// that a step of the path follower is the same change of shape on
+    /// every mesh (the 400-element one's); at 6400 elements the steps of
+    /// the Young 178 deg pendent drop towards its fold were 4 times shorter.
     pub fn at(mesh: &Mesh, u: &[f64], p: f64) -> BranchCoords {
+        let nodes = (mesh.layout.elements() as f64 / REFERENCE_ELEMENTS).sqrt();
         BranchCoords {
             p_scale: p.abs().max(1e-6),
-            length_scale: u[mesh.layout.r_t()].abs().clamp(1e-4, 1.0),
+            length_scale: u[mesh.layout.r_t()].abs().clamp(1e-4, 1.0) * nodes.max(1.0),
         }
     }
 }

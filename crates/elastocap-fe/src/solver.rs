@@ -132,6 +132,9 @@ pub struct Solver {
     analyses: usize,
     last: Option<Solution>,
     companions: Vec<CompanionCache>,
+    /// the next cold solve walks from small drops whatever its direct solve
+    /// gives ([`Solver::from_small_drops`])
+    walk_from_small: bool,
 }
 
 impl Solver {
@@ -144,6 +147,7 @@ impl Solver {
             analyses: 0,
             last: None,
             companions: Vec::new(),
+            walk_from_small: false,
         })
     }
 
@@ -240,6 +244,9 @@ impl Solver {
                     req.initial_angle_deg.map(f64::to_radians),
                     req.frozen_contact_reference,
                 )?;
+                if req.frozen_contact_reference.is_none() {
+                    sol = self.from_small_drops(&problem, sol, elements, req)?;
+                }
                 if let (Some(a), false) = (req.frozen_contact_reference, sol.converged()) {
                     if let Some(walked) = self.frozen_from_free(&problem, elements, a, req)? {
                         sol = walked;
@@ -254,6 +261,98 @@ impl Solver {
         sol.elapsed = t0.elapsed();
         self.last = Some(sol.clone());
         Ok(sol)
+    }
+
+    /// A converged state whose error estimate is not asymptotic, checked
+    /// against the branch from small drops (the continuation of
+    /// `continuation::from_easier`, walked whatever the direct solve gave):
+    /// past a fold the discrete energy is flat, and a direct solve can land
+    /// on a spurious stationary point of it (Young 170 deg, T0 1e4, at 1.03
+    /// V_max: a stable state at 400 elements where the branch turns back at
+    /// V_max). The walk's outcome is kept when it is no equilibrium, or an
+    /// equilibrium other than `sol` (theta_d apart by more than three
+    /// times the estimates); `sol` otherwise.
+    fn from_small_drops(
+        &mut self,
+        problem: &Arc<Problem>,
+        sol: Solution,
+        elements: usize,
+        req: &Request,
+    ) -> Result<Solution, SolveError> {
+        let suspect = sol.converged()
+            && sol.errors.as_ref().is_some_and(|e| !e.asymptotic)
+            && sol.continuation.is_none()
+            && self.settings.continuation()
+            && self.settings.inertia_correction();
+        if !suspect {
+            return Ok(sol);
+        }
+        self.walk_from_small = true;
+        let walked = self.cold(
+            problem.clone(),
+            elements,
+            req.initial_angle_deg.map(f64::to_radians),
+            None,
+        );
+        self.walk_from_small = false;
+        let walked = walked?;
+        // the branch reaches the scene on this mesh: is that within the
+        // fold's discretization error? The fold ahead on this and the next
+        // coarser level, extrapolated (order 2): a scene more than three
+        // estimates past it has no equilibrium, whatever this mesh says
+        if walked.converged() {
+            if let Some(fold) = self.fold_ahead(&walked) {
+                return Ok(fold);
+            }
+        }
+        let keep_walk = match walked.status {
+            Status::NoEquilibrium => true,
+            Status::Converged => {
+                let (a, b) = (crate::report::report(&sol), crate::report::report(&walked));
+                let allowed = 3.0 * (a.error_of("theta_d_deg") + b.error_of("theta_d_deg"));
+                !((a.theta_d_deg - b.theta_d_deg).abs() <= allowed)
+            }
+            _ => false,
+        };
+        if self.settings.verbose() {
+            eprintln!(
+                "from small drops: {} {:?} (direct: converged, not asymptotic); keep the walk: {keep_walk}",
+                walked.status, walked.reason
+            );
+        }
+        Ok(if keep_walk { walked } else { sol })
+    }
+
+    /// `sol` (converged) past the Richardson-extrapolated fold in volume
+    /// ahead of it by more than three times its estimate: the fold as the
+    /// outcome (`sol` as its last state); `None` otherwise.
+    fn fold_ahead(&self, sol: &Solution) -> Option<Solution> {
+        let clock = Clock::new(sol.problem.scene().budget());
+        let param = elastocap_model::Parameter::Volume;
+        let (fine, coarse) = continuation::fold_ahead(&self.settings, &clock, sol, param)?;
+        let (limit, error) = (fine + (fine - coarse) / 3.0, (fine - coarse).abs() / 3.0);
+        let v = sol.problem.target_volume;
+        if self.settings.verbose() {
+            eprintln!(
+                "fold ahead: V_max {fine} (h), {coarse} (2h), {limit} +- {error:.1e} for V = {v}"
+            );
+        }
+        if !(v > limit + 3.0 * error) {
+            return None;
+        }
+        let mut out = sol.clone();
+        out.status = Status::NoEquilibrium;
+        out.errors = None;
+        out.coarser = Vec::new();
+        let problem = &sol.problem;
+        out.reason = Some(NoEquilibrium::Fold {
+            parameter: param,
+            limit,
+            requested: v,
+            mechanism: NoEquilibrium::fold_mechanism(problem.scene().kind(), false),
+            limit_error: Some(error),
+        });
+        Some(out)
     }
 
     /// A frozen-A member that failed from the spherical-cap start, reached
@@ -557,9 +656,10 @@ impl Solver {
             // a saddle (a KKT inertia other than a minimum's) is not the
             // equilibrium a plain solve asks for: the branch from small drops
             // decides (its minimum, or the fold it turns back at)
-            let failed = sol
-                .as_ref()
-                .is_none_or(|s| !s.converged() || (!s.stable && frozen.is_none()));
+            let failed = (k == 0 && self.walk_from_small)
+                || sol
+                    .as_ref()
+                    .is_none_or(|s| !s.converged() || (!s.stable && frozen.is_none()));
             let may_continue = failed
                 && !clock.spent()
                 && self.settings.continuation()

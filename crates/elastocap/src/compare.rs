@@ -124,11 +124,10 @@ pub fn compare_general(fe: &Report, g: &GeneralReport) -> Vec<Row> {
 /// `general::zero_gravity`, else `general::with_gravity`, continued in
 /// omega2 from it), `None` for every other scene.
 pub fn general_reference(scene: &Scene) -> Option<Result<GeneralReport, ShootError>> {
-    let m = scene.membrane()?;
-    let general = m.swollen() || !matches!(m.material(), Material::I2 { .. });
-    if !general {
+    if !general_reference_needed(scene) {
         return None;
     }
+    let m = scene.membrane()?;
     let (wet, dry, st) = (m.wet_law(), m.law(), GeneralSettings::default());
     let (kind, v, gsv, gsl) = (
         scene.kind(),
@@ -140,6 +139,14 @@ pub fn general_reference(scene: &Scene) -> Option<Result<GeneralReport, ShootErr
         None => elastocap_shoot::general::zero_gravity(kind, v, gsv, gsl, &wet, &dry, &st),
         Some(w) => elastocap_shoot::general::with_gravity(kind, v, w, gsv, gsl, &wet, &dry, &st),
     })
+}
+
+/// Whether `scene`'s membrane is one only the general-membrane shooting
+/// describes (T_s != T_phi, or a swollen wet part).
+pub fn general_reference_needed(scene: &Scene) -> bool {
+    scene
+        .membrane()
+        .is_some_and(|m| m.swollen() || !matches!(m.material(), Material::I2 { .. }))
 }
 
 /// The shooting solution (Appendix C).

@@ -1,0 +1,174 @@
+//! Issue 18's acceptance grid at the extremes: obtuse pendent drops at 0.5
+//! and 1.03 of their V_max (Young 150-178 deg, T0 1e2-1e6), sessile drops
+//! at Young 170-179.9 deg, T0 1e5-1e6, T0 - 2 gamma_sv 1e-9..1e-3 (I2) and
+//! swelling ratios 0.01-100. Every scene is either an equilibrium of both
+//! solvers within the error estimates (the `verify` rows: the Appendix C
+//! shooting, or the general-membrane shooting for a swollen or non-I2
+//! membrane), or refused by both with the same typed physical reason; no
+//! final answer is "continuation stalled". A seeded sample runs in `cargo
+//! test`, the whole grid with `--ignored`.
+//!
+//! Meshes: 1600 elements, 6400 for the Young 178 deg pendent drops (a
+//! contact radius of 1e-4 of the clamp: at 400 and 1600 elements their
+//! discrete fold lies past 1.03 V_max; a solve that refines until it is
+//! resolved picks these). Newton tolerance 1e-12 on I2 membranes: where
+//! the drop's forces are 1e-3 of the membrane's or less (T0 >= 1e3, or a
+//! contact radius of 1e-4), the default 1e-10 of the largest force leaves
+//! the contact line where the spurious stationary points past a fold live
+//! (the stopping test at each unknown's own scale is the proper fix; with
+//! it, the defaults).
+
+mod common;
+use common::*;
+
+use elastocap_model::Scene;
+
+/// The grid's mesh.
+const ELEMENTS: usize = 1600;
+/// The mesh of the Young 178 deg pendent drops.
+const ELEMENTS_178: usize = 6400;
+
+/// One scene of the grid, with its label.
+type Case = (String, Scene);
+
+const OMEGA2: f64 = 10.0;
+const GAMMA_SV: f64 = 0.5;
+
+fn surface(young: f64) -> String {
+    format!("[surface]\ngamma_sv = {GAMMA_SV}\nyoung_angle_deg = {young}\n")
+}
+
+/// The pendent drops at `fraction` of the shooting's V_max.
+fn pendent_at(young: f64, t0: f64, fraction: f64) -> Case {
+    let probe = scene_with("pendent", 1e-4, t0, &surface(young), Some(OMEGA2));
+    // (a probe volume past the fold: the shooting names V_max in its refusal)
+    let v_max = match elastocap_shoot::pendent_max_volume(&probe, &Default::default()) {
+        Ok(m) => m.volume,
+        Err(e) => match e.reason() {
+            Some(elastocap_model::NoEquilibrium::Fold { limit, .. }) => *limit,
+            _ => panic!("V_max of Young {young}, T0 {t0}: {e}"),
+        },
+    };
+    let v = fraction * v_max;
+    let n = if young >= 175.0 {
+        ELEMENTS_178
+    } else {
+        ELEMENTS
+    };
+    (
+        format!("pendent Young {young} T0 {t0:e} V = {fraction} V_max = {v:.4e}, {n} elements"),
+        scene_with("pendent", v, t0, &surface(young), Some(OMEGA2))
+            .with_elements(n)
+            .unwrap(),
+    )
+}
+
+/// The whole grid.
+fn grid() -> Vec<Case> {
+    let mut out = Vec::new();
+    for young in [150.0, 160.0, 170.0, 178.0] {
+        for t0 in [1e2, 1e4, 1e6] {
+            for fraction in [0.5, 1.03] {
+                out.push(pendent_at(young, t0, fraction));
+            }
+        }
+    }
+    for young in [170.0, 175.0, 179.0, 179.9] {
+        for (v, t0) in [(0.01, 2.0), (0.05, 2.0), (0.05, 10.0)] {
+            out.push((
+                format!("sessile Young {young} V {v} T0 {t0}"),
+                scene_with("sessile", v, t0, &surface(young), Some(OMEGA2))
+                    .with_elements(ELEMENTS)
+                    .unwrap(),
+            ));
+        }
+    }
+    for t0 in [1e5, 1e6] {
+        for (kind, v, young) in [("sessile", 0.05, 75.0), ("pendent", 0.02, 120.0)] {
+            out.push((
+                format!("{kind} T0 {t0:e} V {v} Young {young}"),
+                scene_with(kind, v, t0, &surface(young), Some(OMEGA2))
+                    .with_elements(ELEMENTS)
+                    .unwrap(),
+            ));
+        }
+    }
+    for d in [1e-9, 1e-6, 1e-3] {
+        for (kind, young) in [("sessile", 75.0), ("pendent", 100.0)] {
+            out.push((
+                format!("{kind} T0 - 2 gamma_sv = {d:e} Young {young}"),
+                scene_with(
+                    kind,
+                    0.05,
+                    2.0 * GAMMA_SV + d,
+                    &surface(young),
+                    Some(OMEGA2),
+                ),
+            ));
+        }
+    }
+    for q in [0.01, 0.1, 10.0, 100.0] {
+        for (kind, material) in [
+            ("sessile", "material = \"neo-hookean\"\nalpha0 = 2.0"),
+            (
+                "pendent",
+                "material = \"mooney-rivlin\"\nc1 = 0.3\nalpha0 = 0.5",
+            ),
+        ] {
+            let text = format!(
+                "kind = \"{kind}\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n\
+                 {material}\nwet_alpha0_ratio = {q}\n{}[gravity]\nomega2 = {OMEGA2}\n",
+                surface(75.0)
+            );
+            out.push((
+                format!("{kind} {material:?} swollen {q}"),
+                scene(&text).with_elements(ELEMENTS).unwrap(),
+            ));
+        }
+    }
+    out
+}
+
+/// Every case agrees, and none ends stalled.
+fn check(cases: &[Case]) {
+    let mut bad = Vec::new();
+    for (label, s) in cases {
+        let t = std::time::Instant::now();
+        let r = agree_tight(s);
+        println!("{label}: {r:?} ({:.0} ms)", t.elapsed().as_secs_f64() * 1e3);
+        if let Err(e) = r {
+            bad.push(format!("{label}: {e}"));
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "{} of {}:\n{}",
+        bad.len(),
+        cases.len(),
+        bad.join("\n")
+    );
+}
+
+/// A seeded sample of the grid, one scene of every family at least.
+#[test]
+fn a_seeded_sample_of_the_extreme_grid_agrees() {
+    let all = grid();
+    let mut rng = Lcg(20261218);
+    let mut pick: Vec<Case> = Vec::new();
+    // the grid is in blocks: pendent (24, of them 18 at Young 150-170 on
+    // 1600 elements; the 6400-element Young 178 ones only in the whole
+    // grid), sessile (12), T0 (4), near compression (6), swelling (8)
+    for (start, len, n) in [(0, 18, 4), (24, 12, 3), (36, 4, 1), (40, 6, 2), (46, 8, 2)] {
+        for _ in 0..n {
+            pick.push(all[start + (rng.next() as usize) % len].clone());
+        }
+    }
+    check(&pick);
+}
+
+/// The whole grid (run with --ignored).
+#[test]
+#[ignore]
+fn the_extreme_grid_agrees() {
+    check(&grid());
+}
