@@ -318,7 +318,7 @@ fn remeshed(
             s.mesh.family.a_ref, out.status, out.iterations, out.stable
         );
     }
-    (out.status == Status::Converged && out.stable).then(|| FeState {
+    (out.status == Status::Converged && out.stable).then_some(FeState {
         mesh: out.mesh,
         u: out.u,
         p: out.p,

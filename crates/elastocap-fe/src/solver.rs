@@ -133,7 +133,7 @@ pub struct Solver {
     last: Option<Solution>,
     companions: Vec<CompanionCache>,
     /// the next cold solve walks from small drops whatever its direct solve
-    /// gives ([`Solver::from_small_drops`])
+    /// gives ([`Solver::check_from_small_drops`])
     walk_from_small: bool,
 }
 
@@ -245,7 +245,7 @@ impl Solver {
                     req.frozen_contact_reference,
                 )?;
                 if req.frozen_contact_reference.is_none() {
-                    sol = self.from_small_drops(&problem, sol, elements, req)?;
+                    sol = self.check_from_small_drops(&problem, sol, elements, req)?;
                 }
                 if let (Some(a), false) = (req.frozen_contact_reference, sol.converged()) {
                     if let Some(walked) = self.frozen_from_free(&problem, elements, a, req)? {
@@ -272,7 +272,7 @@ impl Solver {
     /// V_max). The walk's outcome is kept when it is no equilibrium, or an
     /// equilibrium other than `sol` (theta_d apart by more than three
     /// times the estimates); `sol` otherwise.
-    fn from_small_drops(
+    fn check_from_small_drops(
         &mut self,
         problem: &Arc<Problem>,
         sol: Solution,

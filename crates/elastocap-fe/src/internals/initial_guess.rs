@@ -88,7 +88,7 @@ pub const FAMILY_DRIFT: f64 = 2.0;
 /// `family.a_ref`).
 pub fn family_drifted(family: &MeshFamily, a: f64) -> bool {
     let q = a / family.a_ref;
-    !(q >= 1.0 / FAMILY_DRIFT && q <= FAMILY_DRIFT)
+    !(1.0 / FAMILY_DRIFT..=FAMILY_DRIFT).contains(&q)
 }
 
 /// Mesh, unknowns and multiplier of the cap guess at the problem's volume.
