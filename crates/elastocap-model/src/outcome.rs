@@ -182,12 +182,12 @@ impl fmt::Display for NoEquilibrium {
                 } else {
                     write!(
                         f,
-                        "the branch of equilibria turns back at a fold in {} (its {} {} = {}): \
+                        "the branch of equilibria turns back at a fold in {} (its {} {} = {}{pm}): \
                          no equilibrium {} it ({} requested); ",
                         parameter.field(),
                         if below { "minimum" } else { "maximum" },
                         parameter.symbol(),
-                        format!("{}{pm}", Num(limit)),
+                        Num(limit),
                         if below { "below" } else { "above" },
                         Num(requested)
                     )?;
