@@ -81,7 +81,10 @@ fn general_membranes_with_gravity_match_the_general_shooting() {
                     let value = g.quantity(SHOOT_NAMES[q]).unwrap_or(1.0).abs().max(1.0);
                     let newton = if q < 3 { 1e-7 } else { 1e-9 * value };
                     let floor = (3.0 * g.error_of(SHOOT_NAMES[q])).max(newton);
-                    let d: Vec<f64> = d.into_iter().take_while(|&x| !(x <= floor)).collect();
+                    let d: Vec<f64> = d
+                        .into_iter()
+                        .take_while(|&x| x > floor || x.is_nan())
+                        .collect();
                     if d.len() < 3 {
                         println!("{tag}: {name} at the shooting's accuracy ({floor:.1e}) by 1600 elements");
                         continue;
