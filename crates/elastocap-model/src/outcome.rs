@@ -94,6 +94,10 @@ pub enum NoEquilibrium {
         limit: f64,
         requested: f64,
         mechanism: FoldMechanism,
+        /// the estimated error of `limit` (the FE: Richardson from the fold
+        /// located on two nested meshes; `None` where none was made)
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        limit_error: Option<f64>,
     },
     /// The contact circle reaches the clamp (a -> 1): the liquid would
     /// spill over the clamped edge.
@@ -109,6 +113,19 @@ pub enum NoEquilibrium {
     NeumannOpen { t_wm: f64, t_dm: f64 },
     /// The membrane would be in compression (T0 <= 2 gamma_sv): it wrinkles.
     Compression { pretension: f64, gamma_sv: f64 },
+    /// An equilibrium of the axisymmetric membrane equations would carry a
+    /// compressive total tension (a law with T_s != T_phi, e.g. a swollen
+    /// wet part): a membrane cannot, it wrinkles, and the tension-only
+    /// model has no equilibrium. `tension` is the most compressive total
+    /// principal tension (by gamma), at current radius `radius`, on the
+    /// wet side or the dry one, in the hoop (phi) or the meridional (s)
+    /// direction.
+    Wrinkles {
+        tension: f64,
+        radius: f64,
+        wet: bool,
+        hoop: bool,
+    },
     /// gamma_sv - gamma_sl >= 1: the liquid spreads into a film.
     CompleteWetting { gamma_sv: f64, gamma_sl: f64 },
 }
@@ -121,6 +138,7 @@ impl NoEquilibrium {
             NoEquilibrium::ReachesClamp { .. } => "reaches_clamp",
             NoEquilibrium::NeumannOpen { .. } => "neumann_open",
             NoEquilibrium::Compression { .. } => "compression",
+            NoEquilibrium::Wrinkles { .. } => "wrinkles",
             NoEquilibrium::CompleteWetting { .. } => "complete_wetting",
         }
     }
@@ -143,7 +161,9 @@ impl fmt::Display for NoEquilibrium {
                 limit,
                 requested,
                 mechanism,
+                limit_error,
             } => {
+                let pm = limit_error.map_or(String::new(), |e| format!(" +- {e:.1e}"));
                 // the side of the fold the requested value lies on: a branch
                 // followed down in a parameter (a pre-tension lowered) turns
                 // back at a minimum, and the requested value lies below it
@@ -152,8 +172,8 @@ impl fmt::Display for NoEquilibrium {
                     write!(
                         f,
                         "the branch of equilibria from small drops turns back at its {} \
-                         volume {} = {} (a fold), so the requested V = {} has no equilibrium \
-                         on it; ",
+                         volume {} = {}{pm} (a fold), so the requested V = {} has no \
+                         equilibrium on it; ",
                         if below { "minimum" } else { "maximum" },
                         if below { "V_min" } else { "V_max" },
                         Num(limit),
@@ -162,7 +182,7 @@ impl fmt::Display for NoEquilibrium {
                 } else {
                     write!(
                         f,
-                        "the branch of equilibria turns back at a fold in {} (its {} {} = {}): \
+                        "the branch of equilibria turns back at a fold in {} (its {} {} = {}{pm}): \
                          no equilibrium {} it ({} requested); ",
                         parameter.field(),
                         if below { "minimum" } else { "maximum" },
@@ -218,6 +238,23 @@ impl fmt::Display for NoEquilibrium {
                  raise membrane.pretension",
                 Num(pretension),
                 Num(2.0 * gamma_sv)
+            ),
+            NoEquilibrium::Wrinkles {
+                tension,
+                radius,
+                wet,
+                hoop,
+            } => write!(
+                f,
+                "the membrane's {} total tension would be compressive ({} = {} on the {} side \
+                 at r = {}): a membrane carries no compression, it wrinkles, and this \
+                 axisymmetric model has no equilibrium; lower the contrast \
+                 membrane.wet_alpha0_ratio, or raise membrane.pretension",
+                if hoop { "hoop" } else { "meridional" },
+                if hoop { "T_phi" } else { "T_s" },
+                Num(tension),
+                if wet { "wet" } else { "dry" },
+                Num(radius)
             ),
             NoEquilibrium::CompleteWetting { gamma_sv, gamma_sl } => write!(
                 f,
@@ -292,6 +329,7 @@ mod tests {
             limit,
             requested,
             mechanism: FoldMechanism::Sinks,
+            limit_error: None,
         }
         .to_string()
     }
