@@ -106,7 +106,7 @@ pub(crate) fn newton_from(
     warm: bool,
 ) -> Outcome {
     if let Some(a) = frozen {
-        u[mesh.layout.contact_reference()] = a;
+        relabel(&mesh.layout, &mut u, a);
     }
     let mut run = Run {
         settings,
@@ -117,6 +117,25 @@ pub(crate) fn newton_from(
         warm,
     };
     run.newton(mesh, u, p)
+}
+
+/// Move the contact line's label to `a` with the membrane nodes where they
+/// are: their labels (unknowns of their own) are stretched with it, the wet
+/// ones in [0, A] and the dry ones in [A, 1], so that no element inverts in R
+/// when a frozen-A member starts from a state of another A.
+fn relabel(l: &Layout, u: &mut [f64], a: f64) {
+    let k = l.contact_reference();
+    let old = u[k];
+    if old > 0.0 && old < 1.0 && old != a {
+        for i in 1..l.n_wet {
+            u[l.wet_ref(i)] *= a / old;
+        }
+        for j in 1..l.n_dry {
+            let r = u[l.dry_ref(j)];
+            u[l.dry_ref(j)] = 1.0 - (1.0 - r) * (1.0 - a) / (1.0 - old);
+        }
+    }
+    u[k] = a;
 }
 
 /// Factor W and return w = W^-1 g, s = g^T w and the inertia of the bordered
