@@ -136,6 +136,7 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
             limit,
             requested,
             mechanism,
+            ..
         } => {
             let (mech, advice) = match mechanism {
                 FoldMechanism::Detaches => (
@@ -206,7 +207,8 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
         NoEquilibrium::Compression { .. }
         | NoEquilibrium::CompleteWetting { .. }
         | NoEquilibrium::LeavesPin { .. }
-        | NoEquilibrium::Touches { .. } => reason.to_string(),
+        | NoEquilibrium::Touches { .. }
+        | NoEquilibrium::Wrinkles { .. } => reason.to_string(),
     };
     if detail.is_empty() {
         what
@@ -228,6 +230,7 @@ mod tests {
                     limit,
                     requested,
                     mechanism: FoldMechanism::Detaches,
+                    limit_error: None,
                 },
                 detail: String::new(),
             }
