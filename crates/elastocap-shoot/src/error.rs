@@ -206,6 +206,8 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
         ),
         NoEquilibrium::Compression { .. }
         | NoEquilibrium::CompleteWetting { .. }
+        | NoEquilibrium::LeavesPin { .. }
+        | NoEquilibrium::Touches { .. }
         | NoEquilibrium::Wrinkles { .. } => reason.to_string(),
     };
     if detail.is_empty() {

@@ -11,4 +11,5 @@ pub mod output;
 pub mod plot_args;
 pub mod solve;
 pub mod sweep;
+pub mod verify_pinned;
 pub mod work_precision;

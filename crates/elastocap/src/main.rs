@@ -204,6 +204,20 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             let path = scene;
             let scene = load::scene(&path, mesh.into())?;
             let units = load::units(&path)?;
+            if scene.fe_unsupported().is_some() {
+                // the shooting's solution, said so (docs/pinned.md)
+                return Ok(compare::solve_by_shooting(
+                    &scene,
+                    json,
+                    units.as_ref(),
+                    &[
+                        ("--elements", mesh.elements.is_some()),
+                        ("--profile", profile.is_some()),
+                        ("--plot", plot.is_some()),
+                        ("--all-branches", all_branches),
+                    ],
+                ));
+            }
             let out = solve::Outputs {
                 json,
                 profile,
@@ -231,6 +245,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 .map_err(|e| fail(BAD_INPUT, e))?;
             let path = scene;
             let scene = load::scene(&path, Overrides::default())?;
+            load::fe_supported(&scene, "infer")?;
             let units = load::units(&path)?;
             let args = infer::Args {
                 measured,
@@ -265,10 +280,21 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             figures::run(&opts)
         }
         Command::Shoot { scene, json } => {
-            compare::shoot(&load::scene(&scene, Overrides::default())?, json)
+            let path = scene;
+            let scene = load::scene(&path, Overrides::default())?;
+            // SI beside the results of the scenes only `shoot` solves yet
+            let units = match scene.fe_unsupported() {
+                Some(_) => load::units(&path)?,
+                None => None,
+            };
+            compare::shoot(&scene, json, units.as_ref())
         }
         Command::Verify { scene, mesh, json } => {
-            compare::verify(&load::scene(&scene, mesh.into())?, json)
+            let scene = load::scene(&scene, mesh.into())?;
+            if scene.fe_unsupported().is_some() {
+                return Ok(elastocap::verify_pinned::verify_pinned(&scene, json));
+            }
+            compare::verify(&scene, json)
         }
         Command::Family {
             scene,
@@ -276,6 +302,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             json,
         } => {
             let scene = load::scene(&scene, Overrides::default())?;
+            load::fe_supported(&scene, "family")?;
             match family::parse_range(&contact_reference) {
                 Ok(r) => family::run(&scene, r, json),
                 Err(e) => fail(BAD_INPUT, e),
@@ -297,6 +324,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 .spec_for_files(&plot)
                 .map_err(|e| fail(BAD_INPUT, e))?;
             let scene = load::scene(&scene, Overrides::default())?;
+            load::fe_supported(&scene, "work-precision")?;
             let (lo, hi) = (
                 elastocap_model::scene::MIN_ELEMENTS,
                 elastocap_model::scene::MAX_ELEMENTS,
