@@ -1,0 +1,128 @@
+//! Frames in order: each frame's start is the last converged frame's
+//! unknowns (of the same kind), the polish makes its result the cold fit's;
+//! a frame that fails is a row with its reason and never stops the batch.
+//! For a pendant drop growing toward detachment, the last frame before the
+//! fold is marked: the drop's volume grows frame by frame until the pinned
+//! family's largest stable volume (its fold, [`crate::fold`]) and the drop
+//! detaches; the frame of largest volume before a volume drop beyond its
+//! errors (or, at the end of the series, within 2% of the fold volume) is
+//! the last before the fold.
+
+use std::path::Path;
+use std::time::Instant;
+
+use elastocap_image::{find_outline, read_frame, Frame, OutlineSettings, ReadLimits};
+
+use crate::error::PhotoError;
+use crate::result::FrameResult;
+use crate::settings::PhotoSettings;
+use crate::{fit_outline, DropFit};
+
+/// What a batch needs.
+#[derive(Clone, Debug, Default)]
+pub struct BatchSettings {
+    /// The edge finder's settings (ROI, scale).
+    pub outline: OutlineSettings,
+    /// The fit's settings (densities, gravity, limits).
+    pub photo: PhotoSettings,
+    /// Decoder limits.
+    pub limits: ReadLimits,
+    /// Seconds between frames (the timeline's time), if known.
+    pub interval_s: Option<f64>,
+}
+
+/// Fit one decoded frame.
+pub fn fit_frame(
+    frame: &Frame,
+    settings: &BatchSettings,
+    guess: Option<&[f64]>,
+) -> Result<DropFit, PhotoError> {
+    let outline = find_outline(frame, &settings.outline)?;
+    fit_outline(&outline, &settings.photo, guess)
+}
+
+/// A failed frame's row.
+pub fn failed_row(image: &str, frame: usize, e: &PhotoError) -> FrameResult {
+    FrameResult {
+        image: image.to_string(),
+        frame,
+        status: if e.is_refusal() { "refused" } else { "failed" }.into(),
+        message: Some(e.to_string()),
+        ..Default::default()
+    }
+}
+
+/// Fit the files in order (frame numbers from `first`), calling `on_row`
+/// as each is done; returns the rows with the fold marked.
+pub fn fit_paths<P: AsRef<Path>>(
+    paths: &[P],
+    first: usize,
+    settings: &BatchSettings,
+    mut on_row: impl FnMut(&FrameResult),
+) -> Vec<FrameResult> {
+    let mut rows = Vec::with_capacity(paths.len());
+    let mut guess: Option<(String, Vec<f64>)> = None;
+    for (k, path) in paths.iter().enumerate() {
+        let t0 = Instant::now();
+        let name = path.as_ref().display().to_string();
+        let index = first + k;
+        let outcome = read_frame(path, &settings.limits)
+            .map_err(PhotoError::from)
+            .and_then(|frame| find_outline(&frame, &settings.outline).map_err(PhotoError::from))
+            .and_then(|outline| {
+                let kind = format!("{:?}", outline.kind);
+                let g = guess
+                    .as_ref()
+                    .filter(|(k, _)| *k == kind)
+                    .map(|(_, x)| x.as_slice());
+                let t1 = Instant::now();
+                fit_outline(&outline, &settings.photo, g)
+                    .map(|f| (f, kind, t1.elapsed().as_secs_f64() * 1e3))
+            });
+        let mut row = match outcome {
+            Ok((f, kind, fit_ms)) => {
+                guess = Some((kind, f.x.clone()));
+                let mut r = f.result;
+                r.fit_ms = fit_ms;
+                r
+            }
+            Err(e) => failed_row(&name, index, &e),
+        };
+        row.image = name;
+        row.frame = index;
+        row.time_s = settings.interval_s.map(|dt| dt * index as f64);
+        row.frame_ms = t0.elapsed().as_secs_f64() * 1e3;
+        on_row(&row);
+        rows.push(row);
+    }
+    mark_fold(&mut rows);
+    rows
+}
+
+/// Mark the last pendant frame before the fold (see the module's doc):
+/// `last_before_fold` is set on every converged pendant row, true on the
+/// frames after which the volume drops by more than 3 standard errors and
+/// 2% (a detachment), and on the last frame when it is within 2% of its
+/// fold volume.
+pub fn mark_fold(rows: &mut [FrameResult]) {
+    let idx: Vec<usize> = (0..rows.len())
+        .filter(|&i| {
+            rows[i].status == "converged"
+                && rows[i].kind.as_deref() == Some("pendant")
+                && rows[i].volume_ul.is_some()
+        })
+        .collect();
+    for (n, &i) in idx.iter().enumerate() {
+        let v = rows[i].volume_ul.expect("filtered");
+        let last = match idx.get(n + 1) {
+            Some(&j) => {
+                let w = rows[j].volume_ul.expect("filtered");
+                v.value - w.value > (3.0 * v.std_error.hypot(w.std_error)).max(0.02 * v.value)
+            }
+            None => rows[i]
+                .fold_volume_ul
+                .is_some_and(|vf| v.value >= 0.98 * vf),
+        };
+        rows[i].last_before_fold = Some(last);
+    }
+}
