@@ -10,7 +10,7 @@ use clap::{Parser, Subcommand};
 use elastocap::load::{self, Overrides};
 use elastocap::output::{fail, BAD_INPUT};
 use elastocap::plot_args::PlotArgs;
-use elastocap::{compare, family, figures, infer, solve, sweep, work_precision};
+use elastocap::{compare, family, figures, fit_image, infer, solve, sweep, work_precision};
 
 #[derive(Parser)]
 #[command(
@@ -167,6 +167,10 @@ enum Command {
         #[arg(long)]
         scenes: Option<PathBuf>,
     },
+    /// Fit side-view photographs of drops (pendant from a needle, sessile on a plane):
+    /// surface tension, volume, area, Bond and Worthington numbers, contact angle, each with
+    /// a standard error; frames in order, `--shard K/N` and `--merge` (docs/photographs.md).
+    FitImage(fit_image::Args),
     /// Print the built-in default scene file.
     DefaultScene,
 }
@@ -242,6 +246,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             };
             infer::run(&scene, units.as_ref(), &args)
         }
+        Command::FitImage(args) => fit_image::run(&args)?,
         Command::Sweep(args) => sweep::run(&args, &std::env::args().collect::<Vec<_>>()),
         Command::Figures {
             out,

@@ -1,0 +1,376 @@
+//! `elastocap fit-image`: side-view photographs to surface tension,
+//! volume and contact angle (elastocap-photo), one frame or a folder in
+//! order, with `--shard K/N` blocks, `--merge` of their parts and a
+//! `--timeline` CSV. A thin front-end: the fits, the warm starts and the
+//! fold live in the library.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use elastocap_image::{OutlineSettings, ReadLimits, Roi};
+use elastocap_photo::{fit_paths, mark_fold, BatchSettings, FrameResult, PhotoSettings};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::output::{fail, json, print, println, BAD_INPUT, NO_EQUILIBRIUM};
+
+/// The image files a folder holds (by extension, sorted by name).
+const EXTENSIONS: [&str; 6] = ["png", "jpg", "jpeg", "tif", "tiff", "bmp"];
+
+/// `fit-image`'s arguments.
+#[derive(clap::Args, Debug, Clone)]
+pub struct Args {
+    /// image files or folders of them (fitted in the order given, a folder's files by name)
+    pub images: Vec<PathBuf>,
+    /// the needle's outer diameter, mm (the scale from its walls)
+    #[arg(long, value_name = "MM")]
+    pub needle_diameter_mm: Option<f64>,
+    /// the scale, px per mm (instead of the needle)
+    #[arg(long, value_name = "PX")]
+    pub px_per_mm: Option<f64>,
+    /// the drop's density, kg/m^3 (needed for the surface tension)
+    #[arg(long, value_name = "KG_M3")]
+    pub density: Option<f64>,
+    /// the surrounding fluid's density, kg/m^3
+    #[arg(long, value_name = "KG_M3", default_value_t = 1.2)]
+    pub outer_density: f64,
+    /// gravity, m/s^2 (give the local value for < 0.05%)
+    #[arg(long, value_name = "M_S2", default_value_t = 9.80665)]
+    pub gravity: f64,
+    /// search only this region of every frame: x,y,w,h px
+    #[arg(long, value_name = "X,Y,W,H")]
+    pub roi: Option<String>,
+    /// print a JSON array, one object per image
+    #[arg(long, conflicts_with = "jsonl")]
+    pub json: bool,
+    /// print one JSON object a line as each frame is done
+    #[arg(long)]
+    pub jsonl: bool,
+    /// write one CSV row per frame
+    #[arg(long, value_name = "FILE.csv")]
+    pub timeline: Option<PathBuf>,
+    /// seconds between frames (the timeline's time column)
+    #[arg(long, value_name = "S")]
+    pub interval_s: Option<f64>,
+    /// fit only the K-th of N contiguous blocks of the frames (1-based)
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// join the outputs (--json or --jsonl files) of the shards, in frame order
+    #[arg(long, value_name = "PART", num_args = 1..)]
+    pub merge: Vec<PathBuf>,
+    /// per frame the image with the fitted outline (not built yet)
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// a membrane scene to fit to the photograph (not built yet)
+    #[arg(long, value_name = "FILE.toml")]
+    pub scene: Option<PathBuf>,
+    /// the membrane form's measured file with its [free] table (not built yet)
+    #[arg(long, value_name = "FILE.toml")]
+    pub measured: Option<PathBuf>,
+}
+
+fn bad(message: impl std::fmt::Display) -> ExitCode {
+    fail(BAD_INPUT, message)
+}
+
+/// The frames named: files as given, folders expanded (sorted by name).
+fn expand(images: &[PathBuf]) -> Result<Vec<PathBuf>, ExitCode> {
+    let mut out = Vec::new();
+    for p in images {
+        if p.is_dir() {
+            let mut files: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| bad(format!("{}: cannot list the folder ({e})", p.display())))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| {
+                    f.is_file()
+                        && f.extension().and_then(|x| x.to_str()).is_some_and(|x| {
+                            EXTENSIONS.contains(&x.to_ascii_lowercase().as_str())
+                        })
+                })
+                .collect();
+            files.sort();
+            if files.is_empty() {
+                return Err(bad(format!(
+                    "{}: the folder holds no image files ({})",
+                    p.display(),
+                    EXTENSIONS.join(", ")
+                )));
+            }
+            out.extend(files);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// `K/N` -> the 0-based block [lo, hi) of `n` frames.
+fn shard(text: &str, n: usize) -> Result<(usize, usize), ExitCode> {
+    let parsed = text
+        .split_once('/')
+        .and_then(|(k, m)| Some((k.trim().parse::<usize>().ok()?, m.trim().parse::<usize>().ok()?)))
+        .filter(|&(k, m)| m >= 1 && (1..=m).contains(&k));
+    let (k, m) = parsed.ok_or_else(|| {
+        bad(format!(
+            "--shard = {text:?} is not valid; allowed: K/N with 1 <= K <= N (whole numbers)"
+        ))
+    })?;
+    Ok(((k - 1) * n / m, k * n / m))
+}
+
+/// Read the rows of `--json` (an array) or `--jsonl` files.
+fn read_parts(parts: &[PathBuf]) -> Result<Vec<FrameResult>, ExitCode> {
+    let mut rows: Vec<FrameResult> = Vec::new();
+    for p in parts {
+        let text = std::fs::read_to_string(p)
+            .map_err(|e| bad(format!("--merge {}: cannot read it ({e})", p.display())))?;
+        let parsed: Result<Vec<FrameResult>, String> = if text.trim_start().starts_with('[') {
+            serde_json::from_str(&text).map_err(|e| e.to_string())
+        } else {
+            text.lines()
+                .filter(|l| !l.trim().is_empty())
+                .map(|l| serde_json::from_str(l).map_err(|e| e.to_string()))
+                .collect()
+        };
+        rows.extend(parsed.map_err(|e| {
+            bad(format!(
+                "--merge {}: not the output of fit-image --json or --jsonl ({e})",
+                p.display()
+            ))
+        })?);
+    }
+    rows.sort_by_key(|r| r.frame);
+    if let Some(w) = rows.windows(2).find(|w| w[0].frame == w[1].frame) {
+        return Err(bad(format!(
+            "--merge: frame {} ({}) appears in two parts; give each shard's output once",
+            w[0].frame, w[0].image
+        )));
+    }
+    Ok(rows)
+}
+
+fn num(v: Option<f64>) -> String {
+    v.filter(|x| x.is_finite()).map_or(String::new(), |x| format!("{x}"))
+}
+
+fn csv_text(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The timeline: one row per frame.
+pub fn timeline(rows: &[FrameResult]) -> String {
+    let mut out = String::from(
+        "frame,image,time_s,status,kind,surface_tension_mn_m,surface_tension_std_error,volume_ul,volume_std_error,area_mm2,area_std_error,bond,bond_std_error,worthington,worthington_std_error,contact_angle_deg,contact_angle_std_error,tilt_deg,tilt_std_error,residual_rms_px,points,last_before_fold,fit_ms,message\n",
+    );
+    for r in rows {
+        let v = |e: Option<elastocap_photo::Estimate>| num(e.map(|e| e.value));
+        let s = |e: Option<elastocap_photo::Estimate>| num(e.map(|e| e.std_error));
+        out.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1},{}\n",
+            r.frame,
+            csv_text(&r.image),
+            num(r.time_s),
+            r.status,
+            r.kind.clone().unwrap_or_default(),
+            v(r.surface_tension_mn_m),
+            s(r.surface_tension_mn_m),
+            v(r.volume_ul),
+            s(r.volume_ul),
+            v(r.area_mm2),
+            s(r.area_mm2),
+            v(r.bond),
+            s(r.bond),
+            v(r.worthington),
+            s(r.worthington),
+            v(r.contact_angle_deg),
+            s(r.contact_angle_deg),
+            v(r.tilt_deg),
+            s(r.tilt_deg),
+            num(r.residual_rms_px),
+            r.points.map_or(String::new(), |p| p.to_string()),
+            r.last_before_fold.map_or(String::new(), |b| b.to_string()),
+            r.fit_ms,
+            csv_text(r.message.as_deref().unwrap_or("")),
+        ));
+    }
+    out
+}
+
+fn pm(e: Option<elastocap_photo::Estimate>, digits: usize) -> String {
+    e.map_or("-".into(), |e| {
+        format!("{:.d$} +- {:.d$}", e.value, e.std_error, d = digits)
+    })
+}
+
+/// One line of the table.
+fn line(r: &FrameResult) -> String {
+    if r.status != "converged" {
+        return format!(
+            "{:>5}  {}  {}: {}",
+            r.frame,
+            r.image,
+            r.status,
+            r.message.as_deref().unwrap_or("")
+        );
+    }
+    let shape = match r.kind.as_deref() {
+        Some("sessile") => format!("angle {} deg", pm(r.contact_angle_deg, 3)),
+        _ => format!("Wo {}", pm(r.worthington, 4)),
+    };
+    format!(
+        "{:>5}  {}  {}  gamma {} mN/m  V {} uL  Bond {}  {}  tilt {} deg  rms {:.4} px  {} pts  {:.0} ms{}{}",
+        r.frame,
+        r.image,
+        r.kind.as_deref().unwrap_or(""),
+        pm(r.surface_tension_mn_m, 4),
+        pm(r.volume_ul, 5),
+        pm(r.bond, 5),
+        shape,
+        pm(r.tilt_deg, 4),
+        r.residual_rms_px.unwrap_or(f64::NAN),
+        r.points.unwrap_or(0),
+        r.frame_ms,
+        if r.last_before_fold == Some(true) { "  LAST BEFORE THE FOLD" } else { "" },
+        r.message.as_deref().map_or(String::new(), |m| format!("  ({m})")),
+    )
+}
+
+fn write_file(path: &Path, text: &str, what: &str) -> Result<(), ExitCode> {
+    std::fs::File::create(path)
+        .and_then(|mut f| f.write_all(text.as_bytes()))
+        .map_err(|e| bad(format!("{what} {}: cannot write it ({e})", path.display())))
+}
+
+/// Run the command.
+pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
+    if args.scene.is_some() || args.measured.is_some() {
+        return Err(bad(
+            "--scene/--measured: fitting a membrane scene to a photograph is not built yet; \
+             fit pendant or sessile drops (without --scene), or use `elastocap infer` on measured angles",
+        ));
+    }
+    if args.plot.is_some() {
+        return Err(bad(
+            "--plot: the per-frame figure of the fitted outline is not built yet; use --json \
+             (apex, b0, beta, tilt give the outline) or --timeline",
+        ));
+    }
+    if let Some(dt) = args.interval_s {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(bad(format!("--interval-s = {dt} is not valid; allowed: seconds > 0")));
+        }
+    }
+    let rows = if !args.merge.is_empty() {
+        if !args.images.is_empty() || args.shard.is_some() {
+            return Err(bad(
+                "--merge joins the parts' outputs: give no images and no --shard with it",
+            ));
+        }
+        let mut rows = read_parts(&args.merge)?;
+        mark_fold(&mut rows);
+        if args.jsonl {
+            for r in &rows {
+                println(&serde_json::to_string(r).expect("rows serialize"));
+            }
+        }
+        rows
+    } else {
+        if args.images.is_empty() {
+            return Err(bad("fit-image: give at least one image (or --merge PART...)"));
+        }
+        let roi = match &args.roi {
+            Some(t) => Some(t.parse::<Roi>().map_err(|e| bad(format!("--roi: {e}")))?),
+            None => None,
+        };
+        let photo = PhotoSettings {
+            density_kg_m3: args.density,
+            outer_density_kg_m3: args.outer_density,
+            gravity_m_s2: args.gravity,
+            ..Default::default()
+        };
+        photo.check().map_err(bad)?;
+        let outline = OutlineSettings {
+            roi,
+            needle_diameter_mm: args.needle_diameter_mm,
+            px_per_mm: args.px_per_mm,
+            ..Default::default()
+        };
+        let settings = BatchSettings {
+            outline,
+            photo,
+            limits: ReadLimits::default(),
+            interval_s: args.interval_s,
+        };
+        let all = expand(&args.images)?;
+        let (lo, hi) = match &args.shard {
+            Some(s) => shard(s, all.len())?,
+            None => (0, all.len()),
+        };
+        let frames = &all[lo..hi];
+        let bar = if frames.len() > 1 && !args.jsonl {
+            let b = ProgressBar::new(frames.len() as u64);
+            if let Ok(s) =
+                ProgressStyle::with_template("{elapsed_precise} [{bar:32}] {pos}/{len} frames, eta {eta}")
+            {
+                b.set_style(s.progress_chars("=> "));
+            }
+            b
+        } else {
+            ProgressBar::hidden()
+        };
+        let jsonl = args.jsonl;
+        let rows = fit_paths(frames, lo, &settings, |r| {
+            bar.inc(1);
+            if jsonl {
+                println(&serde_json::to_string(r).expect("rows serialize"));
+            }
+        });
+        bar.finish_and_clear();
+        if rows.len() == 1 && rows[0].status != "converged" && !args.json && !args.jsonl {
+            // one frame: its reason is the one line
+            let r = &rows[0];
+            let code = if r.status == "failed" && is_input(r) { BAD_INPUT } else { NO_EQUILIBRIUM };
+            return Err(fail(code, r.message.as_deref().unwrap_or("failed")));
+        }
+        rows
+    };
+    if let Some(path) = &args.timeline {
+        write_file(path, &timeline(&rows), "--timeline")?;
+    }
+    if args.json {
+        print(&json(&rows));
+    } else if !args.jsonl {
+        for r in &rows {
+            println(&line(r));
+        }
+        if let Some(r) = rows.iter().find(|r| r.last_before_fold == Some(true)) {
+            println(&format!(
+                "the last frame before the fold (detachment): frame {} ({})",
+                r.frame, r.image
+            ));
+        }
+    }
+    for r in rows.iter().filter(|r| r.status != "converged") {
+        if args.json || args.jsonl {
+            eprintln!("{}", r.message.as_deref().unwrap_or(&r.status));
+        }
+    }
+    Ok(if rows.iter().any(|r| r.status == "failed" && is_input(r)) {
+        ExitCode::from(BAD_INPUT)
+    } else if rows.iter().all(|r| r.status == "converged") {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(NO_EQUILIBRIUM)
+    })
+}
+
+/// Whether a failed row's reason is the image itself (exit 2), not the fit.
+fn is_input(r: &FrameResult) -> bool {
+    r.message
+        .as_deref()
+        .is_some_and(|m| !m.contains("the profile fit failed"))
+}
