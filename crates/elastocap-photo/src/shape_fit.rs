@@ -5,10 +5,14 @@
 //!
 //!   C = c s^2 (J^T J)^-1,  s^2 = |r|^2 / (n - p),
 //!
-//! with c = max(1, L rho) the correlation inflation: adjacent edge points
-//! share pixels over the arclength L (`EdgeStats::correlation_length_px`,
-//! docs/image.md), so n points at rho points per px carry only about
-//! n / (L rho) independent errors.
+//! with c the correlation inflation: adjacent edge points share pixels over
+//! the arclength L (`EdgeStats::correlation_length_px`, docs/image.md), and
+//! what the profile cannot follow (uneven light, the edge model's error) is
+//! correlated over longer lengths, so n points carry fewer than n
+//! independent errors. c = 1 + 2 sum_k rho_k, the residuals' own
+//! autocorrelation along the outline at lags k = 1, 2, ... (Geyer's initial
+//! positive sequence: summed while positive, at most 4 L rho lags, rho
+//! points per px), the variance factor of a mean of correlated errors.
 
 use elastocap_image::Point;
 use nalgebra::DMatrix;
@@ -107,7 +111,8 @@ pub fn fit(
     let j = eval.j.as_ref().expect("polish evaluates the Jacobian");
     let ss: f64 = eval.r.iter().map(|v| v * v).sum();
     let s2 = ss / (n - UNKNOWNS) as f64;
-    let inflation = (correlation_px * density(&model.points)).max(1.0);
+    let max_lag = (4.0 * correlation_px * density(&model.points)).ceil().max(1.0) as usize;
+    let inflation = inflation(&model.points, &eval.r, max_lag);
     let inv = (j.transpose() * j)
         .cholesky()
         .ok_or_else(|| "the unknowns are not determined by the edge points (singular Jacobian)".to_string())?
@@ -124,6 +129,35 @@ pub fn fit(
         inflation,
         model,
     })
+}
+
+/// The variance inflation `1 + 2 sum_k rho_k` of residuals `r` at `points`
+/// (in outline order; pairs more than 3 px apart per step do not count).
+pub fn inflation(points: &[Point], r: &[f64], max_lag: usize) -> f64 {
+    let n = r.len();
+    let var = r.iter().map(|v| v * v).sum::<f64>() / n as f64;
+    if !(var > 0.0) {
+        return 1.0;
+    }
+    let mut sum = 0.0;
+    for k in 1..=max_lag.min(n / 4) {
+        let (mut c, mut m) = (0.0, 0usize);
+        for i in 0..n - k {
+            if (points[i + k] - points[i]).norm() <= 3.0 * k as f64 {
+                c += r[i] * r[i + k];
+                m += 1;
+            }
+        }
+        if m == 0 {
+            break;
+        }
+        let rho = c / m as f64 / var;
+        if rho <= 0.0 {
+            break;
+        }
+        sum += rho;
+    }
+    1.0 + 2.0 * sum
 }
 
 fn check(status: &LmStatus) -> Result<(), String> {

@@ -1,0 +1,96 @@
+//! Time the photograph fit on 1280 x 1024 pendant-drop frames, one core:
+//! `cargo run --release -p elastocap-photo --example speed [DIR]`
+//! renders a growing drop (ten frames on one needle, the last a new drop
+//! after detachment) as 8-bit PNGs into DIR (default: a temporary folder),
+//! then times decoding + edges + fit of the first frame cold and of every
+//! frame in a batch (CPU time of this thread). Time a fresh process with
+//! `time elastocap fit-image DIR/frame00.png --needle-diameter-mm 1 --density 1000`.
+
+#[path = "../../elastocap-image/tests/support/mod.rs"]
+mod support;
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use elastocap_image::OutlineSettings;
+use elastocap_photo::{fit_paths, BatchSettings, PhotoSettings};
+use support::render::{render_pendant, Look, Place};
+use support::young_laplace::pendant;
+
+fn cpu_now(wall: Instant) -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse::<f64>().ok()))
+        .map_or_else(|| wall.elapsed().as_secs_f64(), |ns| ns * 1e-9)
+}
+
+fn main() {
+    let dir = std::env::args()
+        .nth(1)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| std::env::temp_dir().join("elastocap-photo-speed"));
+    std::fs::create_dir_all(&dir).unwrap();
+    // one needle (radius 110 px), one liquid (capillary length 330 px): the
+    // pinned family b -> (beta = (b / l)^2, r_n / b)
+    let (rn_px, l_px, tip_y) = (110.0, 330.0, 60.0);
+    let bs = [150.0, 165.0, 180.0, 195.0, 205.0, 212.0, 218.0, 222.0, 225.0, 160.0];
+    let mut paths = Vec::new();
+    for (k, &b) in bs.iter().enumerate() {
+        let beta = (b / l_px) * (b / l_px);
+        let rn = rn_px / b;
+        let zc = pendant(beta, rn, 1e-3).pts.last().unwrap().1;
+        let place = Place {
+            apex: (640.3 + 0.1 * k as f64, tip_y + zc * b),
+            b_px: b,
+            tilt_deg: 0.8,
+        };
+        let r = render_pendant(beta, rn, place, &Look::real(1280, 1024, 1.5, k as u64), "f");
+        let v8: Vec<u8> = r.values.iter().map(|&v| (v * 255.0).round() as u8).collect();
+        let p = dir.join(format!("frame{k:02}.png"));
+        image::GrayImage::from_raw(1280, 1024, v8).unwrap().save(&p).unwrap();
+        paths.push(p);
+    }
+    let settings = BatchSettings {
+        outline: OutlineSettings {
+            needle_diameter_mm: Some(1.0),
+            ..Default::default()
+        },
+        photo: PhotoSettings {
+            density_kg_m3: Some(1000.0),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let wall = Instant::now();
+    let t0 = cpu_now(wall);
+    let cold = fit_paths(&paths[..1], 0, &settings, |_| {});
+    let t1 = cpu_now(wall);
+    let rows = fit_paths(&paths, 0, &settings, |_| {});
+    let t2 = cpu_now(wall);
+    println!(
+        "cold: frame00 decode + edges + fit {:.1} ms CPU ({} points, fit {:.1} ms)",
+        (t1 - t0) * 1e3,
+        cold[0].points.unwrap_or(0),
+        cold[0].fit_ms
+    );
+    println!(
+        "batch: {} frames, {:.1} ms CPU a frame",
+        rows.len(),
+        (t2 - t1) * 1e3 / rows.len() as f64
+    );
+    for r in &rows {
+        println!(
+            "{} {}: gamma {:?} V {:?} Wo {:?} fold V {:?} last before fold {:?} ({:.1} ms) {}",
+            r.image,
+            r.status,
+            r.surface_tension_mn_m.map(|e| e.value),
+            r.volume_ul.map(|e| e.value),
+            r.worthington.map(|e| e.value),
+            r.fold_volume_ul,
+            r.last_before_fold,
+            r.frame_ms,
+            r.message.as_deref().unwrap_or("")
+        );
+    }
+    println!("frames in {}", dir.display());
+}
