@@ -32,8 +32,22 @@ fn main() {
     std::fs::create_dir_all(&dir).unwrap();
     // one needle (radius 110 px), one liquid (capillary length 330 px): the
     // pinned family b -> (beta = (b / l)^2, r_n / b)
-    let (rn_px, l_px, tip_y) = (110.0, 330.0, 60.0);
-    let bs = [150.0, 165.0, 180.0, 195.0, 205.0, 212.0, 218.0, 222.0, 225.0, 160.0];
+    let (rn_px, l_px, tip_y): (f64, f64, f64) = (110.0, 330.0, 60.0);
+    // the family's members up to its fold (largest volume), from the library's
+    // fold module; nine frames toward the fold, then a new drop
+    let mut family = Vec::new();
+    let mut b = 1.02 * rn_px;
+    while let Some(v) = elastocap_photo::fold::member_volume((b / l_px).powi(2), rn_px / l_px) {
+        if family.last().is_some_and(|&(_, w)| v < w) {
+            break;
+        }
+        family.push((b, v));
+        b += 1.0;
+    }
+    let top = family.len() - 1;
+    let mut bs: Vec<f64> = (0..9).map(|k| family[top * (k + 1) / 10].0).collect();
+    bs.push(family[top / 3].0);
+    println!("family to the fold: b = {:.0}..{:.0} px", family[0].0, family[top].0);
     let mut paths = Vec::new();
     for (k, &b) in bs.iter().enumerate() {
         let beta = (b / l_px) * (b / l_px);
@@ -80,7 +94,7 @@ fn main() {
     );
     for r in &rows {
         println!(
-            "{} {}: gamma {:?} V {:?} Wo {:?} fold V {:?} last before fold {:?} ({:.1} ms) {}",
+            "{} {}: gamma {:?} V {:?} Wo {:?} fold V {:?} last before fold {:?} ({:.1} ms, fit {:.1} ms) {}",
             r.image,
             r.status,
             r.surface_tension_mn_m.map(|e| e.value),
@@ -89,6 +103,7 @@ fn main() {
             r.fold_volume_ul,
             r.last_before_fold,
             r.frame_ms,
+            r.fit_ms,
             r.message.as_deref().unwrap_or("")
         );
     }

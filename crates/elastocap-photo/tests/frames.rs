@@ -209,3 +209,50 @@ fn standard_errors_hold_full_study() {
     assert!((0.6..=0.76).contains(&c1), "{c1}");
     assert!(c2 >= 0.95, "{c2}");
 }
+
+#[test]
+fn a_growing_drop_marks_the_last_frame_before_the_fold() {
+    // one needle (radius 60 px), one liquid (capillary length 180 px): the
+    // pinned family's members b -> (beta = (b / l)^2, r_n / b) up to the fold
+    let (rn_px, l_px, tip_y): (f64, f64, f64) = (60.0, 180.0, 40.0);
+    let mut family = Vec::new();
+    let mut b = 1.02 * rn_px;
+    while let Some(v) = elastocap_photo::fold::member_volume((b / l_px).powi(2), rn_px / l_px) {
+        if family.last().is_some_and(|&(_, w)| v < w) {
+            break;
+        }
+        family.push((b, v));
+        b += 0.5;
+    }
+    let top = family.len() - 1;
+    let bs = [
+        family[top / 2].0,
+        family[3 * top / 4].0,
+        family[top - 2].0,
+        family[top / 2].0,
+    ];
+    let mut paths = Vec::new();
+    for (k, &b) in bs.iter().enumerate() {
+        let (beta, rn) = ((b / l_px).powi(2), rn_px / b);
+        let zc = support::young_laplace::pendant(beta, rn, 1e-3).pts.last().unwrap().1;
+        let place = Place {
+            apex: (320.3, tip_y + zc * b),
+            b_px: b,
+            tilt_deg: 0.3,
+        };
+        let r = render_pendant(beta, rn, place, &Look::real(640, 720, 1.5, 60 + k as u64), "g");
+        paths.push(png(&r, &format!("grow{k}.png")));
+    }
+    let rows = fit_paths(&paths, 0, &settings(), |_| {});
+    let marks: Vec<Option<bool>> = rows.iter().map(|r| r.last_before_fold).collect();
+    for r in &rows {
+        eprintln!(
+            "{}: V {:?} fold {:?} Wo {:?} {:?}",
+            r.image, r.volume_ul, r.fold_volume_ul, r.worthington, r.last_before_fold
+        );
+    }
+    assert_eq!(marks, [Some(false), Some(false), Some(true), Some(false)]);
+    // the fold volume is the family's largest: the frame near it holds less, but > 90% of it
+    let (v, vf) = (rows[2].volume_ul.unwrap().value, rows[2].fold_volume_ul.unwrap());
+    assert!(v < vf && v > 0.9 * vf, "{v} {vf}");
+}
