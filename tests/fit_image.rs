@@ -1,0 +1,133 @@
+//! `elastocap fit-image` end to end: a rendered pendant frame as a PNG, the
+//! JSON fields, a timeline, shards merged equal to one run, and bad input
+//! (a corrupt file, a missing one, the membrane form) as one line, exit 2.
+
+#[path = "../crates/elastocap-image/tests/support/mod.rs"]
+mod support;
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use support::render::{render_pendant, Look, Place};
+
+fn dir() -> PathBuf {
+    let d = std::env::temp_dir().join(format!("elastocap-fit-image-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn frame(name: &str, bond: f64, seed: u64) -> PathBuf {
+    let r = render_pendant(
+        bond,
+        0.6,
+        Place {
+            apex: (320.3, 600.6),
+            b_px: 150.0,
+            tilt_deg: 0.5,
+        },
+        &Look::real(640, 720, 1.5, seed),
+        name,
+    );
+    let v8: Vec<u8> = r.values.iter().map(|&v| (v * 255.0).round() as u8).collect();
+    let p = dir().join(name);
+    image::GrayImage::from_raw(640, 720, v8).unwrap().save(&p).unwrap();
+    p
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_elastocap"))
+        .arg("fit-image")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+const SCALE: [&str; 4] = ["--needle-diameter-mm", "1.0", "--density", "1000"];
+
+fn untimed(mut v: serde_json::Value) -> serde_json::Value {
+    for r in v.as_array_mut().unwrap() {
+        for k in ["fit_ms", "frame_ms", "iterations"] {
+            r[k] = serde_json::Value::Null;
+        }
+    }
+    v
+}
+
+#[test]
+fn frames_give_the_documented_json_and_shards_merge_to_one_run() {
+    let a = frame("a.png", 0.28, 1);
+    let b = frame("b.png", 0.32, 2);
+    let c = frame("c.png", 0.30, 3);
+    let paths: Vec<&str> = [&a, &b, &c].iter().map(|p| p.to_str().unwrap()).collect();
+    let timeline = dir().join("timeline.csv");
+    let mut args = paths.clone();
+    args.extend(SCALE);
+    args.extend(["--json", "--timeline", timeline.to_str().unwrap(), "--interval-s", "0.5"]);
+    let out = run(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    for r in rows {
+        assert_eq!(r["status"], "converged");
+        for k in ["image", "surface_tension_mn_m", "volume_ul", "area_mm2", "bond", "worthington", "tilt_deg", "residual_rms_px", "points", "fit_ms"] {
+            assert!(!r[k].is_null(), "{k} missing in {r}");
+        }
+        assert!(r["surface_tension_mn_m"]["std_error"].as_f64().unwrap() > 0.0);
+    }
+    assert_eq!(rows[2]["time_s"], 1.0);
+    let csv = std::fs::read_to_string(&timeline).unwrap();
+    assert_eq!(csv.lines().count(), 4);
+    assert!(csv.starts_with("frame,image,time_s,status,kind,surface_tension_mn_m"));
+    // shards 1/2 and 2/2 as JSON lines, merged: the one run's rows
+    let mut parts = Vec::new();
+    for k in ["1/2", "2/2"] {
+        let mut args = paths.clone();
+        args.extend(SCALE);
+        args.extend(["--jsonl", "--shard", k, "--interval-s", "0.5"]);
+        let out = run(&args);
+        assert!(out.status.success());
+        let p = dir().join(format!("part{}.jsonl", &k[..1]));
+        std::fs::write(&p, &out.stdout).unwrap();
+        parts.push(p);
+    }
+    let out = run(&["--merge", parts[0].to_str().unwrap(), parts[1].to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let merged: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(untimed(merged), untimed(v));
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_2() {
+    let d = dir();
+    let corrupt = d.join("corrupt.png");
+    std::fs::write(&corrupt, b"\x89PNG\r\n\x1a\n garbage").unwrap();
+    let missing = d.join("missing.png");
+    let membrane = ["--scene", "m.toml", "--measured", "f.toml"];
+    let cases: Vec<Vec<&str>> = vec![
+        vec![corrupt.to_str().unwrap()],
+        vec![missing.to_str().unwrap()],
+        vec![d.to_str().unwrap(), "--shard", "3/2"],
+        vec![corrupt.to_str().unwrap(), "--roi", "1,2,3"],
+        vec![corrupt.to_str().unwrap(), "--density=-5"],
+        [vec![corrupt.to_str().unwrap()], membrane.to_vec()].concat(),
+    ];
+    for args in cases {
+        let out = run(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        eprintln!("{args:?}: {err}");
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.starts_with("error: "), "{err}");
+    }
+    // a batch goes on past a bad frame: a failed row, exit 2
+    let good = frame("good.png", 0.3, 9);
+    let mut args = vec![corrupt.to_str().unwrap(), good.to_str().unwrap(), "--json"];
+    args.extend(SCALE);
+    let out = run(&args);
+    assert_eq!(out.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v[0]["status"], "failed");
+    assert!(v[0]["message"].as_str().unwrap().contains("corrupt.png"));
+    assert_eq!(v[1]["status"], "converged");
+}
