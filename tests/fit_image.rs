@@ -28,9 +28,16 @@ fn frame(name: &str, bond: f64, seed: u64) -> PathBuf {
         &Look::real(640, 720, 1.5, seed),
         name,
     );
-    let v8: Vec<u8> = r.values.iter().map(|&v| (v * 255.0).round() as u8).collect();
+    let v8: Vec<u8> = r
+        .values
+        .iter()
+        .map(|&v| (v * 255.0).round() as u8)
+        .collect();
     let p = dir().join(name);
-    image::GrayImage::from_raw(640, 720, v8).unwrap().save(&p).unwrap();
+    image::GrayImage::from_raw(640, 720, v8)
+        .unwrap()
+        .save(&p)
+        .unwrap();
     p
 }
 
@@ -62,15 +69,36 @@ fn frames_give_the_documented_json_and_shards_merge_to_one_run() {
     let timeline = dir().join("timeline.csv");
     let mut args = paths.clone();
     args.extend(SCALE);
-    args.extend(["--json", "--timeline", timeline.to_str().unwrap(), "--interval-s", "0.5"]);
+    args.extend([
+        "--json",
+        "--timeline",
+        timeline.to_str().unwrap(),
+        "--interval-s",
+        "0.5",
+    ]);
     let out = run(&args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = v.as_array().unwrap();
     assert_eq!(rows.len(), 3);
     for r in rows {
         assert_eq!(r["status"], "converged");
-        for k in ["image", "surface_tension_mn_m", "volume_ul", "area_mm2", "bond", "worthington", "tilt_deg", "residual_rms_px", "points", "fit_ms"] {
+        for k in [
+            "image",
+            "surface_tension_mn_m",
+            "volume_ul",
+            "area_mm2",
+            "bond",
+            "worthington",
+            "tilt_deg",
+            "residual_rms_px",
+            "points",
+            "fit_ms",
+        ] {
             assert!(!r[k].is_null(), "{k} missing in {r}");
         }
         assert!(r["surface_tension_mn_m"]["std_error"].as_f64().unwrap() > 0.0);
@@ -91,8 +119,17 @@ fn frames_give_the_documented_json_and_shards_merge_to_one_run() {
         std::fs::write(&p, &out.stdout).unwrap();
         parts.push(p);
     }
-    let out = run(&["--merge", parts[0].to_str().unwrap(), parts[1].to_str().unwrap(), "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = run(&[
+        "--merge",
+        parts[0].to_str().unwrap(),
+        parts[1].to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let merged: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(untimed(merged), untimed(v));
 }

@@ -20,7 +20,11 @@ use support::young_laplace::pendant;
 fn cpu_now(wall: Instant) -> f64 {
     std::fs::read_to_string("/proc/thread-self/schedstat")
         .ok()
-        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse::<f64>().ok()))
+        .and_then(|s| {
+            s.split_whitespace()
+                .next()
+                .and_then(|v| v.parse::<f64>().ok())
+        })
         .map_or_else(|| wall.elapsed().as_secs_f64(), |ns| ns * 1e-9)
 }
 
@@ -47,7 +51,10 @@ fn main() {
     let top = family.len() - 1;
     let mut bs: Vec<f64> = (0..9).map(|k| family[top * (k + 1) / 10].0).collect();
     bs.push(family[top / 3].0);
-    println!("family to the fold: b = {:.0}..{:.0} px", family[0].0, family[top].0);
+    println!(
+        "family to the fold: b = {:.0}..{:.0} px",
+        family[0].0, family[top].0
+    );
     let mut paths = Vec::new();
     for (k, &b) in bs.iter().enumerate() {
         let beta = (b / l_px) * (b / l_px);
@@ -59,9 +66,16 @@ fn main() {
             tilt_deg: 0.8,
         };
         let r = render_pendant(beta, rn, place, &Look::real(1280, 1024, 1.5, k as u64), "f");
-        let v8: Vec<u8> = r.values.iter().map(|&v| (v * 255.0).round() as u8).collect();
+        let v8: Vec<u8> = r
+            .values
+            .iter()
+            .map(|&v| (v * 255.0).round() as u8)
+            .collect();
         let p = dir.join(format!("frame{k:02}.png"));
-        image::GrayImage::from_raw(1280, 1024, v8).unwrap().save(&p).unwrap();
+        image::GrayImage::from_raw(1280, 1024, v8)
+            .unwrap()
+            .save(&p)
+            .unwrap();
         paths.push(p);
     }
     let settings = BatchSettings {

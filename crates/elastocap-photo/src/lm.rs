@@ -182,7 +182,12 @@ pub fn fit(model: &Model, x0: &[f64], bounds: &Bounds, max_iterations: usize) ->
             Ok(s) => s,
             Err(err) => {
                 if std::env::var("PHOTO_DEBUG").is_ok() {
-                    eprintln!("step failed at iteration {} x {:?} radius {radius} mu {mu} cost {}", out.iterations, x, cost(&e.r));
+                    eprintln!(
+                        "step failed at iteration {} x {:?} radius {radius} mu {mu} cost {}",
+                        out.iterations,
+                        x,
+                        cost(&e.r)
+                    );
                 }
                 out.status = LmStatus::StepFailed(err.to_string());
                 break;

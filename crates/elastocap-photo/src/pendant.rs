@@ -74,9 +74,7 @@ pub fn fit_pendant(
     let x0 = match guess {
         Some(g) => g.to_vec(),
         None => {
-            let b0 = outline
-                .apex_radius_px()
-                .unwrap_or(0.5 * needle.diameter_px);
+            let b0 = outline.apex_radius_px().unwrap_or(0.5 * needle.diameter_px);
             scan(&model, outline.apex, tilt, b0, &START_BETAS)
         }
     };
@@ -155,7 +153,10 @@ pub fn fit_pendant(
         let (vb, vbeta, cbb) = (f.cov[(2, 2)], f.cov[(3, 3)], f.cov[(2, 3)]);
         let rel2 = 4.0 * vb / (b0 * b0) + vbeta / (beta * beta) - 4.0 * cbb / (b0 * beta)
             + 4.0 * rel_scale * rel_scale;
-        r.surface_tension_mn_m = Some(Estimate::new(gamma * 1e3, gamma * 1e3 * rel2.max(0.0).sqrt()));
+        r.surface_tension_mn_m = Some(Estimate::new(
+            gamma * 1e3,
+            gamma * 1e3 * rel2.max(0.0).sqrt(),
+        ));
         if settings.fold && gamma > 0.0 && w > 0.0 {
             let l = (gamma / w).sqrt(); // m
             let rn = 0.5 * needle.diameter_px / ppm * 1e-3 / l;

@@ -34,7 +34,11 @@ pub enum Cut {
 /// The drop's axis frame from the unknowns.
 pub fn frame(x: &[f64]) -> (Point, Point, Point) {
     let (st, ct) = x[4].sin_cos();
-    (Point::new(x[0], x[1]), Point::new(st, ct), Point::new(ct, -st))
+    (
+        Point::new(x[0], x[1]),
+        Point::new(st, ct),
+        Point::new(ct, -st),
+    )
 }
 
 impl Cut {
@@ -105,10 +109,7 @@ impl Model {
         Some(Profile::integrate(
             self.side,
             x[3],
-            Stop {
-                z_max,
-                s_max: 25.0,
-            },
+            Stop { z_max, s_max: 25.0 },
         ))
     }
 

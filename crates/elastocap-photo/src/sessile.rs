@@ -46,14 +46,12 @@ pub fn fit_sessile(
         .baseline
         .ok_or_else(|| failed("a sessile drop without a baseline".into()))?;
     let cut = Cut::Baseline(baseline.line);
-    let size = (baseline.contact_right - baseline.contact_left)
-        .norm()
-        .max(
-            outline
-                .drop_points()
-                .map(|p| baseline.line.offset(p.point()).abs())
-                .fold(0.0, f64::max),
-        );
+    let size = (baseline.contact_right - baseline.contact_left).norm().max(
+        outline
+            .drop_points()
+            .map(|p| baseline.line.offset(p.point()).abs())
+            .fold(0.0, f64::max),
+    );
     if size < settings.min_drop_px {
         return Err(PhotoError::TooSmall {
             image,
@@ -96,11 +94,14 @@ pub fn fit_sessile(
     r.kind = Some("sessile".into());
     r.reference_tilt_deg = Some(outline.tilt_deg);
     let theta = node.phi.to_degrees();
-    let theta_se = delta_se(&f.cov, &f.x, &h_fd, |x| at_base(x).map(|n| n.phi.to_degrees()))
-        .unwrap_or(f64::NAN);
+    let theta_se = delta_se(&f.cov, &f.x, &h_fd, |x| {
+        at_base(x).map(|n| n.phi.to_degrees())
+    })
+    .unwrap_or(f64::NAN);
     r.contact_angle_deg = Some(Estimate::new(theta, theta_se));
     let rc = node.x * b0;
-    let rc_se = delta_se(&f.cov, &f.x, &h_fd, |x| at_base(x).map(|n| n.x * x[2])).unwrap_or(f64::NAN);
+    let rc_se =
+        delta_se(&f.cov, &f.x, &h_fd, |x| at_base(x).map(|n| n.x * x[2])).unwrap_or(f64::NAN);
     r.contact_radius_px = Some(Estimate::new(rc, rc_se));
     let mut notes = Vec::new();
     if let Some(s) = outline.scale {
@@ -109,10 +110,14 @@ pub fn fit_sessile(
         r.contact_radius_mm = Some(Estimate::new(rc / ppm, rc / ppm * (rc_se / rc).hypot(rel)));
         let v_px = node.volume * b0.powi(3);
         let a_px = node.area * b0 * b0;
-        let v_se = delta_se(&f.cov, &f.x, &h_fd, |x| at_base(x).map(|n| n.volume * x[2].powi(3)))
-            .unwrap_or(f64::NAN);
-        let a_se = delta_se(&f.cov, &f.x, &h_fd, |x| at_base(x).map(|n| n.area * x[2] * x[2]))
-            .unwrap_or(f64::NAN);
+        let v_se = delta_se(&f.cov, &f.x, &h_fd, |x| {
+            at_base(x).map(|n| n.volume * x[2].powi(3))
+        })
+        .unwrap_or(f64::NAN);
+        let a_se = delta_se(&f.cov, &f.x, &h_fd, |x| {
+            at_base(x).map(|n| n.area * x[2] * x[2])
+        })
+        .unwrap_or(f64::NAN);
         let v = v_px / ppm.powi(3);
         let a = a_px / (ppm * ppm);
         r.volume_ul = Some(Estimate::new(v, v * (v_se / v_px).hypot(3.0 * rel)));
@@ -136,7 +141,9 @@ pub fn fit_sessile(
             }
         }
     } else {
-        notes.push("no scale (--px-per-mm or a needle): volume, area and surface tension need it".into());
+        notes.push(
+            "no scale (--px-per-mm or a needle): volume, area and surface tension need it".into(),
+        );
     }
     if !notes.is_empty() {
         r.message = Some(notes.join("; "));

@@ -60,12 +60,20 @@ impl PhotoSettings {
             }
         }
         let o = self.outer_density_kg_m3;
-        if !(o >= 0.0 && o < 1e5) {
-            return Err(bad("--outer-density", o, "a density in kg/m^3, 0 <= rho < 100000"));
+        if !(0.0..1e5).contains(&o) {
+            return Err(bad(
+                "--outer-density",
+                o,
+                "a density in kg/m^3, 0 <= rho < 100000",
+            ));
         }
         let g = self.gravity_m_s2;
         if !(g > 0.0 && g < 1e3) {
-            return Err(bad("--gravity", g, "an acceleration in m/s^2, 0 < g < 1000"));
+            return Err(bad(
+                "--gravity",
+                g,
+                "an acceleration in m/s^2, 0 < g < 1000",
+            ));
         }
         if !(self.min_drop_px >= 20.0) {
             return Err(bad("min_drop_px", self.min_drop_px, ">= 20 px"));

@@ -111,11 +111,15 @@ pub fn fit(
     let j = eval.j.as_ref().expect("polish evaluates the Jacobian");
     let ss: f64 = eval.r.iter().map(|v| v * v).sum();
     let s2 = ss / (n - UNKNOWNS) as f64;
-    let max_lag = (4.0 * correlation_px * density(&model.points)).ceil().max(1.0) as usize;
+    let max_lag = (4.0 * correlation_px * density(&model.points))
+        .ceil()
+        .max(1.0) as usize;
     let inflation = inflation(&model.points, &eval.r, max_lag);
     let inv = (j.transpose() * j)
         .cholesky()
-        .ok_or_else(|| "the unknowns are not determined by the edge points (singular Jacobian)".to_string())?
+        .ok_or_else(|| {
+            "the unknowns are not determined by the edge points (singular Jacobian)".to_string()
+        })?
         .inverse();
     let cov = inv * (s2 * inflation);
     Ok(ShapeFit {
@@ -171,8 +175,13 @@ fn check(status: &LmStatus) -> Result<(), String> {
 
 /// The standard error of `f(x)` by the delta method (central differences
 /// with steps `h` per unknown).
-pub fn delta_se(cov: &DMatrix<f64>, x: &[f64], h: &[f64], f: impl Fn(&[f64]) -> Option<f64>) -> Option<f64> {
-    let mut g = vec![0.0; UNKNOWNS];
+pub fn delta_se(
+    cov: &DMatrix<f64>,
+    x: &[f64],
+    h: &[f64],
+    f: impl Fn(&[f64]) -> Option<f64>,
+) -> Option<f64> {
+    let mut g = [0.0; UNKNOWNS];
     for k in 0..UNKNOWNS {
         let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
         xp[k] += h[k];

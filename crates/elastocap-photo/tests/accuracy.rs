@@ -74,6 +74,24 @@ fn pendant_surface_tension_within_0_1_percent() {
         );
         assert!(res.worthington.unwrap().value >= 0.3);
         assert!(rel.abs() < 1e-3, "gamma error {rel}");
+        // the volume below the needle tip, by the trapezoid rule on the dense truth
+        let prof = support::young_laplace::pendant(bond, rn, 1e-4);
+        let v_b3: f64 = prof
+            .pts
+            .windows(2)
+            .map(|w| {
+                std::f64::consts::PI * 0.5 * (w[0].0 * w[0].0 + w[1].0 * w[1].0) * (w[1].1 - w[0].1)
+            })
+            .sum();
+        let v_true = v_b3 * (b / r.needle_diameter_px).powi(3);
+        let v = res.volume_ul.unwrap();
+        eprintln!(
+            "  volume {:.5} +- {:.5} uL (true {v_true:.5}, error {:.4}%)",
+            v.value,
+            v.std_error,
+            100.0 * (v.value - v_true) / v_true
+        );
+        assert!(((v.value - v_true) / v_true).abs() < 1e-3);
     }
 }
 
@@ -120,6 +138,10 @@ fn sessile_contact_angle_within_0_1_degree() {
             res.points.unwrap(),
             res.outliers.unwrap()
         );
-        assert!((a.value - theta).abs() < 0.1, "angle error {}", a.value - theta);
+        assert!(
+            (a.value - theta).abs() < 0.1,
+            "angle error {}",
+            a.value - theta
+        );
     }
 }

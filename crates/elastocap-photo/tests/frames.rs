@@ -10,7 +10,9 @@ mod support;
 use std::path::PathBuf;
 
 use elastocap_image::{find_outline, OutlineSettings, Roi};
-use elastocap_photo::{fit_outline, fit_paths, BatchSettings, FrameResult, PhotoError, PhotoSettings};
+use elastocap_photo::{
+    fit_outline, fit_paths, BatchSettings, FrameResult, PhotoError, PhotoSettings,
+};
 use support::render::{render_membrane, render_pendant, Look, Place, Rendered};
 
 fn dir() -> PathBuf {
@@ -22,8 +24,15 @@ fn dir() -> PathBuf {
 fn png(r: &Rendered, name: &str) -> PathBuf {
     let p = dir().join(name);
     let (w, h) = (r.frame.width() as u32, r.frame.height() as u32);
-    let v8: Vec<u8> = r.values.iter().map(|&v| (v * 255.0).round() as u8).collect();
-    image::GrayImage::from_raw(w, h, v8).unwrap().save(&p).unwrap();
+    let v8: Vec<u8> = r
+        .values
+        .iter()
+        .map(|&v| (v * 255.0).round() as u8)
+        .collect();
+    image::GrayImage::from_raw(w, h, v8)
+        .unwrap()
+        .save(&p)
+        .unwrap();
     p
 }
 
@@ -67,7 +76,7 @@ fn the_same_image_twice_and_a_warm_start_give_the_cold_bits() {
     let a = png(&pendant(0.27, 0.6, 150.0, 0.4, 0.0, 21), "a.png");
     let b = png(&pendant(0.33, 0.6, 150.0, -0.9, 3.3, 22), "b.png");
     let s = settings();
-    let cold = fit_paths(&[b.clone()], 0, &s, |_| {});
+    let cold = fit_paths(std::slice::from_ref(&b), 0, &s, |_| {});
     let batch = fit_paths(&[a.clone(), b.clone(), b.clone()], 0, &s, |_| {});
     assert_eq!(cold[0].status, "converged", "{:?}", cold[0].message);
     assert_eq!(batch[0].status, "converged");
@@ -100,7 +109,10 @@ fn an_roi_holding_the_drop_does_not_change_the_result() {
         cut.result.surface_tension_mn_m.unwrap(),
     );
     eprintln!("full {g0:?} roi {g1:?}");
-    assert!((g0.value - g1.value).abs() < 0.05 * g0.std_error, "{g0:?} {g1:?}");
+    assert!(
+        (g0.value - g1.value).abs() < 0.05 * g0.std_error,
+        "{g0:?} {g1:?}"
+    );
 }
 
 #[test]
@@ -112,9 +124,15 @@ fn bad_frames_are_rows_with_their_reasons_and_the_batch_goes_on() {
     let corrupt = d.join("corrupt.png");
     std::fs::write(&corrupt, b"\x89PNG\r\n\x1a\nnot really a png at all").unwrap();
     let one = d.join("one.png");
-    image::GrayImage::from_raw(1, 1, vec![200]).unwrap().save(&one).unwrap();
+    image::GrayImage::from_raw(1, 1, vec![200])
+        .unwrap()
+        .save(&one)
+        .unwrap();
     let blank = d.join("blank.png");
-    image::GrayImage::from_raw(200, 200, vec![220; 40000]).unwrap().save(&blank).unwrap();
+    image::GrayImage::from_raw(200, 200, vec![220; 40000])
+        .unwrap()
+        .save(&blank)
+        .unwrap();
     let good = png(&pendant(0.3, 0.55, 150.0, 0.0, 0.0, 41), "good.png");
     let paths = [missing, folder, corrupt, one, blank, good];
     let rows = fit_paths(&paths, 0, &settings(), |_| {});
@@ -174,7 +192,12 @@ fn coverage(trials: u64, first_seed: u64) -> (f64, f64, Vec<f64>) {
     for t in 0..trials {
         let seed = first_seed + t;
         let u = |k: u64| ((seed * 2654435761 + k * 40503) % 1000) as f64 / 1000.0;
-        let (bond, b, tilt, dx) = (0.26 + 0.1 * u(1), 140.0 + 20.0 * u(2), 4.0 * u(3) - 2.0, 3.0 * u(4));
+        let (bond, b, tilt, dx) = (
+            0.26 + 0.1 * u(1),
+            140.0 + 20.0 * u(2),
+            4.0 * u(3) - 2.0,
+            3.0 * u(4),
+        );
         let r = pendant(bond, 0.6, b, tilt, dx, seed);
         let o = find_outline(&r.frame, &s.outline).unwrap();
         let f = fit_outline(&o, &s.photo, None).unwrap();
@@ -205,7 +228,10 @@ fn standard_errors_hold_full_study() {
     let (c1, c2, z) = coverage(120, 1000);
     let mean = z.iter().sum::<f64>() / z.len() as f64;
     let sd = (z.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (z.len() - 1) as f64).sqrt();
-    eprintln!("coverage over {}: {c1:.3} within 1 se, {c2:.3} within 2 se; z mean {mean:.3}, sd {sd:.3}", z.len());
+    eprintln!(
+        "coverage over {}: {c1:.3} within 1 se, {c2:.3} within 2 se; z mean {mean:.3}, sd {sd:.3}",
+        z.len()
+    );
     assert!((0.6..=0.76).contains(&c1), "{c1}");
     assert!(c2 >= 0.95, "{c2}");
 }
@@ -234,13 +260,23 @@ fn a_growing_drop_marks_the_last_frame_before_the_fold() {
     let mut paths = Vec::new();
     for (k, &b) in bs.iter().enumerate() {
         let (beta, rn) = ((b / l_px).powi(2), rn_px / b);
-        let zc = support::young_laplace::pendant(beta, rn, 1e-3).pts.last().unwrap().1;
+        let zc = support::young_laplace::pendant(beta, rn, 1e-3)
+            .pts
+            .last()
+            .unwrap()
+            .1;
         let place = Place {
             apex: (320.3, tip_y + zc * b),
             b_px: b,
             tilt_deg: 0.3,
         };
-        let r = render_pendant(beta, rn, place, &Look::real(640, 720, 1.5, 60 + k as u64), "g");
+        let r = render_pendant(
+            beta,
+            rn,
+            place,
+            &Look::real(640, 720, 1.5, 60 + k as u64),
+            "g",
+        );
         paths.push(png(&r, &format!("grow{k}.png")));
     }
     let rows = fit_paths(&paths, 0, &settings(), |_| {});
@@ -253,6 +289,9 @@ fn a_growing_drop_marks_the_last_frame_before_the_fold() {
     }
     assert_eq!(marks, [Some(false), Some(false), Some(true), Some(false)]);
     // the fold volume is the family's largest: the frame near it holds less, but > 90% of it
-    let (v, vf) = (rows[2].volume_ul.unwrap().value, rows[2].fold_volume_ul.unwrap());
+    let (v, vf) = (
+        rows[2].volume_ul.unwrap().value,
+        rows[2].fold_volume_ul.unwrap(),
+    );
     assert!(v < vf && v > 0.9 * vf, "{v} {vf}");
 }

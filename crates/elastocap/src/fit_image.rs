@@ -83,9 +83,9 @@ fn expand(images: &[PathBuf]) -> Result<Vec<PathBuf>, ExitCode> {
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|f| {
                     f.is_file()
-                        && f.extension().and_then(|x| x.to_str()).is_some_and(|x| {
-                            EXTENSIONS.contains(&x.to_ascii_lowercase().as_str())
-                        })
+                        && f.extension()
+                            .and_then(|x| x.to_str())
+                            .is_some_and(|x| EXTENSIONS.contains(&x.to_ascii_lowercase().as_str()))
                 })
                 .collect();
             files.sort();
@@ -108,7 +108,12 @@ fn expand(images: &[PathBuf]) -> Result<Vec<PathBuf>, ExitCode> {
 fn shard(text: &str, n: usize) -> Result<(usize, usize), ExitCode> {
     let parsed = text
         .split_once('/')
-        .and_then(|(k, m)| Some((k.trim().parse::<usize>().ok()?, m.trim().parse::<usize>().ok()?)))
+        .and_then(|(k, m)| {
+            Some((
+                k.trim().parse::<usize>().ok()?,
+                m.trim().parse::<usize>().ok()?,
+            ))
+        })
         .filter(|&(k, m)| m >= 1 && (1..=m).contains(&k));
     let (k, m) = parsed.ok_or_else(|| {
         bad(format!(
@@ -150,7 +155,8 @@ fn read_parts(parts: &[PathBuf]) -> Result<Vec<FrameResult>, ExitCode> {
 }
 
 fn num(v: Option<f64>) -> String {
-    v.filter(|x| x.is_finite()).map_or(String::new(), |x| format!("{x}"))
+    v.filter(|x| x.is_finite())
+        .map_or(String::new(), |x| format!("{x}"))
 }
 
 fn csv_text(s: &str) -> String {
@@ -261,7 +267,9 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
     }
     if let Some(dt) = args.interval_s {
         if !(dt > 0.0 && dt.is_finite()) {
-            return Err(bad(format!("--interval-s = {dt} is not valid; allowed: seconds > 0")));
+            return Err(bad(format!(
+                "--interval-s = {dt} is not valid; allowed: seconds > 0"
+            )));
         }
     }
     let rows = if !args.merge.is_empty() {
@@ -280,7 +288,9 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
         rows
     } else {
         if args.images.is_empty() {
-            return Err(bad("fit-image: give at least one image (or --merge PART...)"));
+            return Err(bad(
+                "fit-image: give at least one image (or --merge PART...)",
+            ));
         }
         let roi = match &args.roi {
             Some(t) => Some(t.parse::<Roi>().map_err(|e| bad(format!("--roi: {e}")))?),
@@ -313,9 +323,9 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
         let frames = &all[lo..hi];
         let bar = if frames.len() > 1 && !args.jsonl {
             let b = ProgressBar::new(frames.len() as u64);
-            if let Ok(s) =
-                ProgressStyle::with_template("{elapsed_precise} [{bar:32}] {pos}/{len} frames, eta {eta}")
-            {
+            if let Ok(s) = ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:32}] {pos}/{len} frames, eta {eta}",
+            ) {
                 b.set_style(s.progress_chars("=> "));
             }
             b
@@ -333,7 +343,11 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
         if rows.len() == 1 && rows[0].status != "converged" && !args.json && !args.jsonl {
             // one frame: its reason is the one line
             let r = &rows[0];
-            let code = if r.status == "failed" && is_input(r) { BAD_INPUT } else { NO_EQUILIBRIUM };
+            let code = if r.status == "failed" && is_input(r) {
+                BAD_INPUT
+            } else {
+                NO_EQUILIBRIUM
+            };
             return Err(fail(code, r.message.as_deref().unwrap_or("failed")));
         }
         rows
@@ -359,13 +373,15 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
             eprintln!("{}", r.message.as_deref().unwrap_or(&r.status));
         }
     }
-    Ok(if rows.iter().any(|r| r.status == "failed" && is_input(r)) {
-        ExitCode::from(BAD_INPUT)
-    } else if rows.iter().all(|r| r.status == "converged") {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(NO_EQUILIBRIUM)
-    })
+    Ok(
+        if rows.iter().any(|r| r.status == "failed" && is_input(r)) {
+            ExitCode::from(BAD_INPUT)
+        } else if rows.iter().all(|r| r.status == "converged") {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(NO_EQUILIBRIUM)
+        },
+    )
 }
 
 /// Whether a failed row's reason is the image itself (exit 2), not the fit.
