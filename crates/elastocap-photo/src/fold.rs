@@ -63,7 +63,7 @@ pub fn member_volume(beta: f64, rn: f64) -> Option<f64> {
 /// Golden sections for the maximum of `f` on [lo, hi].
 fn golden(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> Option<f64>) -> Option<f64> {
     let g = 0.618_033_988_749_895;
-    for _ in 0..25 {
+    for _ in 0..18 {
         let m1 = hi - g * (hi - lo);
         let m2 = lo + g * (hi - lo);
         if f(m1)? < f(m2)? {
@@ -89,7 +89,7 @@ pub fn fold_volume(rn: f64) -> Option<f64> {
     let mut beta = rn * rn * 1.0001;
     let (mut prev, mut prev_beta, mut before) = (f1(beta)?, beta, beta);
     loop {
-        beta *= 1.02;
+        beta *= 1.06;
         if beta > 50.0 {
             return None;
         }
@@ -106,8 +106,8 @@ pub fn fold_volume(rn: f64) -> Option<f64> {
     // the members on the drop's side end where the neck narrows to the
     // needle (the meridian touches x = r_n): the family goes on through
     // that junction on the second crossing with b shrinking again
-    let (mut lo, mut hi) = (prev_beta, prev_beta * 1.02);
-    for _ in 0..40 {
+    let (mut lo, mut hi) = (prev_beta, prev_beta * 1.06);
+    for _ in 0..18 {
         let m = 0.5 * (lo + hi);
         if f1(m).is_some() {
             lo = m;

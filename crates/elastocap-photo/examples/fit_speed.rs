@@ -1,8 +1,8 @@
 //! Time the photograph fit on 1280 x 1024 pendant-drop frames, one core:
-//! `cargo run --release -p elastocap-photo --example speed [DIR]`
+//! `cargo run --release -p elastocap-photo --example fit_speed [DIR]`
 //! renders a growing drop (ten frames on one needle, the last a new drop
 //! after detachment) as 8-bit PNGs into DIR (default: a temporary folder),
-//! then times decoding + edges + fit of the first frame cold and of every
+//! then times decoding + edges + fit of one frame cold and of every
 //! frame in a batch (CPU time of this thread). Time a fresh process with
 //! `time elastocap fit-image DIR/frame00.png --needle-diameter-mm 1 --density 1000`.
 
@@ -91,12 +91,12 @@ fn main() {
     };
     let wall = Instant::now();
     let t0 = cpu_now(wall);
-    let cold = fit_paths(&paths[..1], 0, &settings, |_| {});
+    let cold = fit_paths(&paths[6..7], 0, &settings, |_| {});
     let t1 = cpu_now(wall);
     let rows = fit_paths(&paths, 0, &settings, |_| {});
     let t2 = cpu_now(wall);
     println!(
-        "cold: frame00 decode + edges + fit {:.1} ms CPU ({} points, fit {:.1} ms)",
+        "cold: frame06 decode + edges + fit {:.1} ms CPU ({} points, fit {:.1} ms)",
         (t1 - t0) * 1e3,
         cold[0].points.unwrap_or(0),
         cold[0].fit_ms
@@ -105,6 +105,15 @@ fn main() {
         "batch: {} frames, {:.1} ms CPU a frame",
         rows.len(),
         (t2 - t1) * 1e3 / rows.len() as f64
+    );
+    let mut no_fold = settings.clone();
+    no_fold.photo.fold = false;
+    let t3 = cpu_now(wall);
+    let _ = fit_paths(&paths, 0, &no_fold, |_| {});
+    let t4 = cpu_now(wall);
+    println!(
+        "batch without the fold volume: {:.1} ms CPU a frame",
+        (t4 - t3) * 1e3 / rows.len() as f64
     );
     for r in &rows {
         println!(
