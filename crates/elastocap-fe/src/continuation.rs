@@ -304,8 +304,10 @@ fn remeshed(
     scene: &Scene,
     s: &FeState,
 ) -> Option<FeState> {
+    // a rigid plane has no reference radius to grade for (its plane
+    // elements carry no physics; the drop is not graded): never remeshed
     let a = contact_radius(&s.mesh, &s.u);
-    if !initial_guess::family_drifted(&s.mesh.family, a) || clock.spent() {
+    if s.mesh.layout.rigid || !initial_guess::family_drifted(&s.mesh.family, a) || clock.spent() {
         return None;
     }
     let family = MeshFamily::new(s.mesh.layout, a);
@@ -667,7 +669,16 @@ pub(crate) fn from_easier(
                     ));
                     break;
                 }
-                last_failed = Some(out);
+                // a failure is reported as it was only with finite values
+                // (never an energy NaN in a report)
+                let finite = out
+                    .u
+                    .iter()
+                    .chain([&out.p, &out.energy])
+                    .all(|x| x.is_finite());
+                if finite {
+                    last_failed = Some(out);
+                }
             }
         }
         v *= 0.5;
