@@ -257,3 +257,48 @@ fn a_rigid_continuation_line_has_no_nan_pretension() {
     let why = elastocap::solve::why_not(&sol, &rep);
     assert!(!why.contains("nan"), "{why}");
 }
+
+/// The pendent drop of the test above past its fold for three requested
+/// volumes (just past, 1.3x, 26x V_max): the FE's walk from small drops
+/// locates the fold, the limit within 1e-4 of shooting's (0.0759040) and
+/// within 3 of its estimates of the others, whatever volume was requested;
+/// the reported state finite. (A rigid plane's walk is never remeshed:
+/// its one-element coarse plane gave a degenerate grading on the finer
+/// levels, and the walk stalled at a tiny drop with energy NaN.)
+#[test]
+fn a_rigid_pendent_fold_is_located_whatever_volume_was_requested() {
+    let at = |v: f64| {
+        scene(&format!(
+            "kind = \"pendent\"\n[drop]\nvolume = {v}\n[substrate]\nrigid = true\n[surface]\n\
+             gamma_sv = 0.5\nyoung_angle_deg = 100\n[gravity]\nomega2 = 10\n"
+        ))
+    };
+    let v_max = match rigid_plane(&at(2.0), &ShootSettings::default()) {
+        Err(e) => match e.reason() {
+            Some(elastocap_model::NoEquilibrium::Fold { limit, .. }) => *limit,
+            r => panic!("shooting: {r:?}"),
+        },
+        Ok(r) => panic!("shooting converged past the fold: V = {}", r.volume),
+    };
+    let mut limits = Vec::new();
+    for v in [0.08, 0.1, 2.0] {
+        let (sol, rep) = elastocap_fe::solve(&at(v)).unwrap();
+        assert_eq!(sol.status, elastocap_model::Status::NoEquilibrium, "V {v}");
+        let Some(elastocap_model::NoEquilibrium::Fold {
+            limit,
+            limit_error: Some(e),
+            ..
+        }) = sol.reason
+        else {
+            panic!("V {v}: {:?}", sol.reason);
+        };
+        println!("V {v}: V_max {limit:.7} +- {e:.1e} (shooting {v_max:.7})");
+        assert!((limit - v_max).abs() < 1e-4 * v_max, "{limit} vs {v_max}");
+        assert!(sol.energy.is_finite() && rep.energy.is_finite(), "V {v}");
+        limits.push((limit, e));
+    }
+    for w in limits.windows(2) {
+        let ((l0, e0), (l1, e1)) = (w[0], w[1]);
+        assert!((l0 - l1).abs() <= 3.0 * (e0 + e1) + 1e-9, "{limits:?}");
+    }
+}
