@@ -77,8 +77,12 @@ fn an_unreached_volume_is_never_converged() {
     if let Some(c) = &sol.continuation {
         assert!(c.reached_volume < 0.001);
     }
-    // a spent time budget is a status, not an equilibrium
-    let s = scene_of("pendent", 0.05, 3.0, &young(0.5, 120.0), Some(10.0))
+    // a spent time budget is a status, not an equilibrium (a volume below
+    // this drop's V_max = 0.03204, so that the only other answer would be
+    // the equilibrium itself: at V = 0.05 a coarse level's walk may reach
+    // the fold before the budget is spent, which made the outcome depend
+    // on the machine's speed)
+    let s = scene_of("pendent", 0.02, 3.0, &young(0.5, 120.0), Some(10.0))
         .with_elements(20_000)
         .unwrap()
         .with_budget(elastocap_model::Budget {
