@@ -429,6 +429,41 @@ fn walk(
                 continue;
             }
         }
+        let mut last = last;
+        if contact_radius(&last.mesh, &last.u) >= 0.95 {
+            // toward the clamp the natural steps may halve (no fold here
+            // whose spurious states past it they could land on): the walk
+            // gets as close to the clamp as its steps allow
+            let mut opts = stage_options(param, l1 - last.lambda);
+            opts.min_step = 2e-3 * opts.max_step;
+            let near = elastocap_path::follow_natural(
+                &mut branch,
+                last.clone(),
+                last.lambda,
+                &[l1],
+                &opts,
+                true,
+            );
+            steps += near.points.len();
+            if let Some(q) = near.points.last() {
+                last = q.state.clone();
+            }
+            match near.end {
+                End::Reached => {
+                    let state = remeshed(settings, branch.cache, clock, &scene_of(l1), &last)
+                        .unwrap_or(last);
+                    return Walk {
+                        scene: scene_of(l1),
+                        state,
+                        reason: None,
+                        status: Status::Converged,
+                        steps,
+                    };
+                }
+                End::Expired => return expired(last, steps),
+                _ => {}
+            }
+        }
         let reached = value(last.lambda);
         let a = contact_radius(&last.mesh, &last.u);
         if a >= 0.95 {
