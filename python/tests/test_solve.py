@@ -77,7 +77,11 @@ def test_the_clamp_and_neumann_reasons():
     assert e.value.contact_radius > 0.99 and e.value.reached < 0.2
     with pytest.raises(elastocap.NoEquilibrium) as e:
         elastocap.solve(HARD / "neumann-edge-open.toml")
-    assert e.value.reason == "neumann_open" and (e.value.t_wm, e.value.t_dm) == (0.45, 0.45)
+    # the total tensions of the state the FE reached: T^m = T0^m times the
+    # membrane's current / pre-stretched area (ERRATA 6), equal without
+    # surface energies and below the 1/2 that Neumann's triangle needs
+    assert e.value.reason == "neumann_open" and e.value.t_wm == e.value.t_dm
+    assert 0.45 <= e.value.t_wm < 0.5
 
 
 def test_check_false_returns_the_attempt():
