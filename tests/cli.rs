@@ -60,7 +60,7 @@ fn profile_csv_is_written() {
     let dir = scratch_dir("profile");
     let path = dir.join("profile.csv");
     let out = elastocap()
-        .args(["solve", "--elements", "100", "--profile"])
+        .args(["solve", "--elements", "400", "--profile"])
         .arg(&path)
         .output()
         .unwrap();
@@ -451,4 +451,31 @@ fn rigid_profile_and_general_verify_with_gravity() {
             && text.contains("all quantities agree within the error estimates"),
         "{text}"
     );
+}
+
+/// Issue 18: a given element count is solved as it is; a state it does not
+/// resolve is `not resolved` (exit 1) with the element count, the observed
+/// orders and what to change, in the JSON and on stderr.
+#[test]
+fn a_given_mesh_that_does_not_resolve_the_state_exits_1() {
+    let out = elastocap()
+        .args(["solve", "--elements", "48", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "not resolved");
+    assert_eq!(v["not_resolved"]["elements"], 48);
+    assert_eq!(v["not_resolved"]["cause"], "given_mesh");
+    assert_eq!(v["not_resolved"]["suggested_elements"], 96);
+    assert!(!v["not_resolved"]["quantities"].as_array().unwrap().is_empty());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("not resolved") && err.contains("--elements 96"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    // the plain solve of the same scene is resolved: exit 0
+    let out = elastocap().args(["solve", "--json"]).output().unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "converged");
+    assert_eq!(v["errors"]["asymptotic"], true);
 }

@@ -33,8 +33,11 @@ pub fn solve_n(scene: &Scene, elements: usize) -> (Solution, Report) {
         .expect("element count in range");
     let mut solver = Solver::new(Settings::default()).expect("default settings");
     let sol = solver.solve(&s).expect("solve starts");
+    // a given element count is solved as it is: an equilibrium of the
+    // discrete problem, resolved by the mesh or not (convergence studies
+    // go down to meshes too coarse for four levels)
     assert!(
-        sol.converged(),
+        sol.equilibrium(),
         "{elements} elements: {:?}, residual {:e}",
         sol.status,
         sol.kkt_residual
@@ -81,8 +84,10 @@ impl Lcg {
 
 /// The random grid of issue 8: kinds x V in {1e-4 .. 0.2} x T in {1.05 .. 1e3}
 /// x gamma_sv in {0 .. 2} x Young angle in {20 .. 160} x omega2 in {none, 1
-/// .. 100}, `n` valid scenes from `seed` at `elements` elements.
-pub fn random_grid(seed: u64, n: usize, elements: usize) -> Vec<(String, Scene)> {
+/// .. 100}, `n` valid scenes from `seed` at `elements` elements (`None`: no
+/// element count, the solve refines by itself until resolved).
+pub fn random_grid(seed: u64, n: usize, elements: Option<usize>) -> Vec<(String, Scene)> {
+    let mesh = elements.map_or(String::new(), |n| format!("[mesh]\nelements = {n}\n"));
     let mut rng = Lcg(seed);
     let mut out = Vec::with_capacity(n);
     while out.len() < n {
@@ -93,7 +98,7 @@ pub fn random_grid(seed: u64, n: usize, elements: usize) -> Vec<(String, Scene)>
         let y = rng.pick(&[20.0, 45.0, 75.0, 90.0, 120.0, 160.0]);
         let w = rng.pick(&[None, Some(1.0), Some(10.0), Some(30.0), Some(100.0)]);
         let mut text = format!(
-            "kind = \"{kind}\"\n[drop]\nvolume = {v}\n[membrane]\npretension = {t}\n[surface]\ngamma_sv = {g}\nyoung_angle_deg = {y}\n[mesh]\nelements = {elements}\n[solver]\ntime_limit_s = 30\n"
+            "kind = \"{kind}\"\n[drop]\nvolume = {v}\n[membrane]\npretension = {t}\n[surface]\ngamma_sv = {g}\nyoung_angle_deg = {y}\n{mesh}[solver]\ntime_limit_s = 30\n"
         );
         if let Some(w) = w {
             text.push_str(&format!("[gravity]\nomega2 = {w}\n"));
@@ -149,6 +154,31 @@ pub fn solvers_agree(scene: &Scene) -> Result<String, String> {
             sol.status, sol.reason, sol.checks_failed
         )),
     }
+}
+
+/// `solvers_agree` over `scenes` on two threads (the machine's cores):
+/// the labels and reasons of those that disagree.
+pub fn disagreements(scenes: &[(String, Scene)]) -> Vec<String> {
+    let half = scenes.len().div_ceil(2);
+    std::thread::scope(|t| {
+        let parts: Vec<_> = scenes
+            .chunks(half.max(1))
+            .map(|chunk| {
+                t.spawn(move || {
+                    chunk
+                        .iter()
+                        .filter_map(|(label, s)| {
+                            solvers_agree(s).err().map(|e| format!("{label}: {e}"))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        parts
+            .into_iter()
+            .flat_map(|p| p.join().expect("no panic"))
+            .collect()
+    })
 }
 
 /// The package's `elastocap` binary.

@@ -44,8 +44,9 @@ fn cold(s: &Sample) -> elastocap_model::Report {
         req = req.with_frozen_contact_reference(a);
     }
     let sol = solver.solve_request(&req).unwrap();
+    // (the figures' one mesh of 120 elements need not resolve a state)
     assert!(
-        sol.converged(),
+        sol.equilibrium(),
         "{} {} (A = {:?}): fresh solve {}",
         s.figure,
         s.curve,

@@ -189,7 +189,7 @@ fn membranes_approach_the_rigid_plane_as_pretension_grows() {
     };
     let (_, r) = solve_n(&scene(&text("[substrate]\nrigid = true\n")), 400);
     let qs = ["theta_d_deg", "contact_radius", "apex_height"];
-    let mut d = Vec::new();
+    let mut d: Vec<Vec<f64>> = Vec::new();
     for t0 in [1e2, 1e3, 1e4, 1e6] {
         let (_, m) = solve_n(
             &scene(&text(&format!("[membrane]\npretension = {t0:e}\n"))),
@@ -212,9 +212,18 @@ fn membranes_approach_the_rigid_plane_as_pretension_grows() {
             dq[0], dq[1], dq[2]
         );
         if t0 == 1e6 {
+            // the membrane effect continues at 1 / T0 from 1e4: a hundredth
+            // of it, within the estimates (at 1e6 it is ~3e-5 deg in
+            // theta_d, above the 400-element estimates of ~1e-5)
+            let at_1e4 = d.last().expect("T0 = 1e4 first").clone();
             for (k, q) in qs.iter().enumerate() {
-                let allowed = 3.0 * (m.error_of(q) + r.error_of(q));
-                assert!(dq[k] <= allowed, "T0 = 1e6 {q}: {} > {allowed}", dq[k]);
+                let expected = at_1e4[k] / 100.0;
+                let allowed = 3.0 * (m.error_of(q) + r.error_of(q)) + 0.2 * expected;
+                assert!(
+                    (dq[k] - expected).abs() <= allowed,
+                    "T0 = 1e6 {q}: {} vs {expected} +- {allowed}",
+                    dq[k]
+                );
             }
         } else {
             d.push(dq);

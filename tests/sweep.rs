@@ -67,7 +67,7 @@ fn json(path: &Path) -> serde_json::Value {
 
 #[test]
 fn a_path_of_30_points_equals_cold_solves() {
-    let scene = Scene::default_scene().with_elements(150).unwrap();
+    let scene = Scene::default_scene().with_elements(400).unwrap();
     let plan = Plan {
         inner: vary(Parameter::Volume, 0.02, 0.1, 30),
         outer: None,
@@ -106,7 +106,7 @@ fn a_path_of_30_points_equals_cold_solves() {
 #[test]
 fn the_pendent_fold_is_located_and_points_past_it_say_so() {
     let dir = scratch_dir("fold");
-    let scene = write_scene(&dir, &pendent(200));
+    let scene = write_scene(&dir, &pendent(400));
     let out = dir.join("out");
     let o = run(&[
         "sweep",
@@ -121,7 +121,7 @@ fn the_pendent_fold_is_located_and_points_past_it_say_so() {
     let folds = rec["folds"].as_array().unwrap();
     assert_eq!(folds.len(), 1, "{folds:?}");
     let v_fold = folds[0]["value"].as_f64().unwrap();
-    let vmax = elastocap_shoot::pendent_max_volume(&pendent(200), &Default::default())
+    let vmax = elastocap_shoot::pendent_max_volume(&pendent(400), &Default::default())
         .unwrap()
         .volume;
     println!("fold at V = {v_fold:.6}, shooting V_max = {vmax:.6}");
@@ -159,7 +159,7 @@ fn through_folds_comes_back_on_the_far_branch() {
         outer: None,
         through_folds: true,
     };
-    let lines = compute(&pendent(200), &plan, None, 1, false).unwrap();
+    let lines = compute(&pendent(400), &plan, None, 1, false).unwrap();
     let line = &lines[0];
     assert_eq!(line.folds.len(), 1);
     let f = &line.folds[0];
@@ -193,7 +193,7 @@ fn through_folds_comes_back_on_the_far_branch() {
 #[test]
 fn shards_merged_equal_the_whole_run() {
     let dir = scratch_dir("shard");
-    let scene = write_scene(&dir, &Scene::default_scene().with_elements(100).unwrap());
+    let scene = write_scene(&dir, &Scene::default_scene().with_elements(400).unwrap());
     let grid = [
         "sweep",
         s(&scene),
@@ -285,7 +285,7 @@ fn shards_merged_equal_the_whole_run() {
 #[test]
 fn a_failed_line_keeps_its_rows_and_the_others_run() {
     let dir = scratch_dir("failed");
-    let scene = write_scene(&dir, &Scene::default_scene().with_elements(100).unwrap());
+    let scene = write_scene(&dir, &Scene::default_scene().with_elements(400).unwrap());
     let out = dir.join("out");
     // T0 = 0.9 <= 2 gamma_sv: the membrane is in compression on line 0
     let o = run(&[
@@ -328,7 +328,7 @@ fn a_failed_line_keeps_its_rows_and_the_others_run() {
         outer: Some(vary(Parameter::GammaSv, 0.3, 0.5, 2)),
         through_folds: false,
     };
-    let base = Scene::default_scene().with_elements(100).unwrap();
+    let base = Scene::default_scene().with_elements(400).unwrap();
     let lines = compute(&base, &plan, None, 2, false).unwrap();
     let first = &lines[0].points;
     for p in &first[..2] {
@@ -346,7 +346,7 @@ fn exit_codes_and_one_line_refusals() {
     let o = run(&[
         "sweep",
         "--elements",
-        "100",
+        "400",
         "--vary",
         "drop.volume=0.01:0.05:5",
         "--log",
@@ -400,7 +400,7 @@ fn exit_codes_and_one_line_refusals() {
 #[test]
 fn figures_are_written_and_not_blank() {
     let dir = scratch_dir("plot");
-    let scene = write_scene(&dir, &pendent(100));
+    let scene = write_scene(&dir, &pendent(400));
     let figs = dir.join("figs");
     let o = elastocap()
         .current_dir(&dir)
@@ -446,7 +446,7 @@ fn figures_are_written_and_not_blank() {
     let o = run(&[
         "sweep",
         "--elements",
-        "100",
+        "400",
         "--vary",
         "drop.volume=0.02:0.06:4",
         "--vary",
@@ -469,7 +469,7 @@ fn a_path_in_alpha0_equals_cold_solves() {
     let mr = Scene::from_toml_str(
         "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n\
          material = \"mooney-rivlin\"\nc1 = 0.3\nalpha0 = 0.5\n[surface]\ngamma_sv = 0.5\n\
-         young_angle_deg = 75\n[gravity]\nomega2 = 5.0\n[mesh]\nelements = 120\n",
+         young_angle_deg = 75\n[gravity]\nomega2 = 5.0\n[mesh]\nelements = 400\n",
     )
     .unwrap();
     let inner = Vary::parse("membrane.alpha0=0.3:3:6:log", false).unwrap();

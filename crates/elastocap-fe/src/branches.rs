@@ -52,11 +52,14 @@ pub fn stationary_points(scene: &Scene) -> Vec<StationaryPoint> {
             let Ok(mut solver) = Solver::new(settings) else {
                 continue;
             };
-            let Ok(sol) = solver.solve_request(&Request::new(scene).with_initial_angle_deg(angle))
-            else {
+            // every start on the scene's one mesh (no refinement)
+            let request = Request::new(scene)
+                .with_initial_angle_deg(angle)
+                .with_elements(scene.elements());
+            let Ok(sol) = solver.solve_request(&request) else {
                 continue;
             };
-            if !sol.converged() {
+            if !sol.equilibrium() {
                 continue;
             }
             let label = format!(

@@ -733,6 +733,7 @@ fn unreached(
         u,
         p,
         status,
+        not_resolved: None,
         reason: None,
         checks_failed: Vec::new(),
         iterations: 0,
@@ -752,6 +753,7 @@ fn unreached(
         errors: None,
         coarser: Vec::new(),
         extrapolated: false,
+        correction: None,
     }
 }
 
@@ -760,6 +762,7 @@ pub(crate) fn solution_from_state(problem: Arc<Problem>, s: FeState) -> Solution
     solution(
         problem,
         Outcome {
+            correction: None,
             mesh: s.mesh,
             u: s.u,
             p: s.p,

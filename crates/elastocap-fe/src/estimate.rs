@@ -1,12 +1,22 @@
-//! A-posteriori error estimates by Richardson extrapolation: the scheme
-//! converges at order 2 (docs/theory.md §6), so with q_h on the mesh and
-//! q_2h on the mesh of half the elements, |q_h - q| ~ |q_h - q_2h| / 3.
-//! A third mesh (4h) gives each quantity's observed order p; where it is not
-//! close to 2 that quantity is not in the asymptotic range and gets the
-//! conservative max(|q_h - q_2h|, |q_2h - q_4h| / 4); `asymptotic` is
-//! true when every quantity converges at order 2. An observed order a
-//! little below 2 (the apex height converges as h^2 log h: the axis) is
-//! used as it is: |q_h - q| ~ |q_h - q_2h| / (2^p - 1).
+//! A-posteriori error estimates by Richardson extrapolation over the nested
+//! levels of a solve (h, 2h, 4h, 8h: the scheme converges at order 2,
+//! docs/theory.md §6 and §8), with the algebraic error of each level — how
+//! far one more Newton correction moves each quantity (`algebraic.rs`) —
+//! as the floor below which a difference between levels means nothing.
+//!
+//! A quantity is *resolved* when two consecutive observed orders (from the
+//! differences h-2h, 2h-4h and 4h-8h) lie in the band around 2, each order
+//! tested with its differences' uncertainty (the levels' floors); its
+//! estimate is Richardson's at the observed order (clamped to [1.5, 2]: an
+//! order a little below 2 is real, h^2 log h at the axis; one above 2 is a
+//! coarse level's h^4 content), plus its floor. Two rules give the
+//! conservative estimate (order-1 bounds from the two finest differences,
+//! max(|q_h - q_2h|, |q_2h - q_4h| / 2) at ratios 2) plus the floor instead:
+//! both orders at or above the band (faster than order 2 at these levels),
+//! and the finest difference at the floor with the next one at the floor
+//! too or converging at order 2 or faster. Anything else — an order below
+//! the band, an irregular sequence, too few levels — is not resolved, gets
+//! the conservative estimate, and makes the state `not resolved`.
 
 use std::collections::BTreeMap;
 
@@ -25,24 +35,41 @@ pub fn present_quantities(problem: &Problem) -> Vec<&'static str> {
         .collect()
 }
 
-/// Observed orders within this range count as asymptotic.
-pub const ASYMPTOTIC_ORDER: (f64, f64) = (1.6, 2.6);
+/// Quantities evaluated pointwise from others (the stretches and T^m
+/// extrapolated to the contact line from its two nearest elements, the apex
+/// curvature from p - omega^2 z_apex): their sequences over the levels are
+/// irregular where their errors are small next to the others' (measured:
+/// orders 0.2-1.5 at 400-6400 elements on scenes whose other quantities
+/// converge at 2.0). They get the conservative estimate when not resolved
+/// and are listed in `unresolved`, but do not make the state unresolved.
+pub const SECONDARY: [&str; 4] = ["t_m", "stretch_s_wet", "stretch_s_dry", "apex_curvature"];
 
-/// The floor of every estimate: what the Newton tolerance leaves in a
-/// quantity — at the default scaled KKT tolerance 1e-10, 1e-7 deg for
-/// angles and 1e-9 max(1, |q|) for the others, in proportion otherwise.
-fn floor(q: &str, value: f64, newton_tolerance: f64) -> f64 {
-    let k = newton_tolerance / 1e-10;
-    if q.ends_with("_deg") {
-        1e-7 * k
-    } else {
-        1e-9 * k * value.abs().max(1.0)
-    }
-}
+/// Observed orders within this range count as asymptotic. The lower edge
+/// leaves room for the apex height's h^2 log h (the axis): observed 1.55-1.8
+/// between 400 and 100 elements on pendent drops whose other quantities
+/// converge at 2.0.
+pub const ASYMPTOTIC_ORDER: (f64, f64) = (1.5, 2.6);
 
-/// The floor of the angle estimates in radians at a Newton tolerance.
+/// A difference between two levels within this multiple of the sum of
+/// their floors is at the floor: it says nothing about the discretization.
+pub const AT_FLOOR: f64 = 2.0;
+
+/// Observed orders of the extrapolated sequence that are trusted: a clean
+/// h^2 + h^4 remainder gives 4, the h^2 log h of the apex 2.
+pub const EXTRAPOLATED_ORDER: (f64, f64) = (1.0, 4.6);
+/// The most an extrapolated estimate divides by: order 3.5 (one observed
+/// order cannot show that 4 holds).
+const EXTRAPOLATED_ORDER_USED: f64 = 3.5;
+
+/// Levels the resolution test needs: three differences, two orders.
+pub const LEVELS: usize = 4;
+
+/// The angle floor (radians) a scaled KKT tolerance typically leaves on
+/// the default scenes: 1e-7 deg at 1e-10, in proportion otherwise. Only a
+/// guide for the Newton tolerance of a solve to a tolerance; the estimates'
+/// floors are each state's own (`algebraic.rs`).
 pub fn angle_floor_rad(newton_tolerance: f64) -> f64 {
-    floor("_deg", 0.0, newton_tolerance).to_radians()
+    (1e-7 * newton_tolerance / 1e-10).to_radians()
 }
 
 /// The order p of a sequence whose error is C h^p, from the ratio
@@ -76,53 +103,103 @@ fn observed_order(ratio: f64, rho1: f64, rho2: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// The estimate of one quantity from its values on the meshes h, 2h and
-/// (when there) 4h, with the mesh ratio squared `r2`. Each quantity is
-/// judged by its own order: a quantity still pre-asymptotic while the
-/// others converge (an apex curvature, a drop angle whose two coarse values
-/// agree by accident) gets the conservative estimate
-/// max(|q_h - q_2h|, |q_2h - q_4h| / r2).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The estimate of one quantity from its values `v` on the levels (finest
+/// first), their floors `fl` and the element ratios `rho` between
+/// consecutive levels.
+#[derive(Debug, Clone, PartialEq)]
 struct One {
-    /// the estimated error of q_h
+    /// the estimated error of q_h (discretization plus algebraic)
     error: f64,
-    /// the observed order (three meshes, differences above the floor)
-    order: Option<f64>,
-    asymptotic: bool,
-    /// the order the estimate uses: the observed one clamped to [1.6, 2]
-    /// when asymptotic, 2 otherwise
+    /// the observed orders from consecutive differences, finest first
+    /// (`None` where the finer difference is at the floor)
+    orders: Vec<Option<f64>>,
+    resolved: bool,
+    /// the order the estimate uses: the observed one clamped to [1.5, 2]
+    /// when resolved, 2 otherwise
     order_used: f64,
 }
 
-fn one(q: &str, a: f64, b: f64, c: Option<f64>, r2: f64, rho2: f64, tol: f64) -> One {
-    let d1 = (a - b).abs();
-    let fl = floor(q, a, tol);
-    let order2 = |error: f64, order, asymptotic| One {
-        error,
-        order,
-        asymptotic,
+/// The order of a difference ratio with the differences' uncertainties:
+/// the interval of orders that differences d_a +- n_a (finer) and
+/// d_b +- n_b (coarser) allow.
+fn order_interval(d: (f64, f64), n: (f64, f64), rho: (f64, f64)) -> (f64, f64) {
+    let (da, db) = d;
+    let (na, nb) = n;
+    let lo = observed_order((db - nb).max(0.0) / (da + na), rho.0, rho.1);
+    let hi = if da > na {
+        observed_order((db + nb) / (da - na), rho.0, rho.1)
+    } else {
+        12.0
+    };
+    (lo, hi)
+}
+
+fn in_band((lo, hi): (f64, f64)) -> bool {
+    lo <= ASYMPTOTIC_ORDER.1 && hi >= ASYMPTOTIC_ORDER.0
+}
+
+fn one(v: &[f64], fl: &[f64], rho: &[f64]) -> One {
+    let f0 = fl[0];
+    let d: Vec<f64> = v.windows(2).map(|w| (w[0] - w[1]).abs()).collect();
+    let n: Vec<f64> = fl.windows(2).map(|w| w[0] + w[1]).collect();
+    let at_floor = |k: usize| d[k] <= AT_FLOOR * n[k];
+    let orders: Vec<Option<f64>> = (0..d.len().saturating_sub(1))
+        .map(|k| {
+            (!at_floor(k)).then(|| observed_order(d[k + 1] / d[k], rho[k], rho[k + 1]))
+        })
+        .collect();
+    // the order-1 bounds from the finest difference and from the next one
+    // (its error at 2h by order 1, carried to h by order 1)
+    let order_one = (d[0] + n[0]) / (rho[0] - 1.0);
+    let conservative = match (d.get(1), rho.get(1)) {
+        (Some(&d1), Some(&rho1)) => order_one.max((d1 + n[1]) / ((rho1 - 1.0) * rho[0])) + f0,
+        _ => order_one + f0,
+    };
+    let unresolved = One {
+        error: conservative,
+        orders: orders.clone(),
+        resolved: false,
         order_used: 2.0,
     };
-    let Some(c) = c else {
-        return order2((d1 / (r2 - 1.0)).max(fl), None, false);
+    if d.len() < 2 {
+        return unresolved;
+    }
+    let interval = |k: usize| {
+        order_interval((d[k], d[k + 1]), (n[k], n[k + 1]), (rho[k], rho[k + 1]))
     };
-    let d2 = (b - c).abs();
-    if d1 <= fl && d2 <= 4.0 * fl {
-        // both differences at the level of the solver's tolerance
-        return order2(fl, None, true);
+    // at least the band's lower edge: converging at the scheme's order or faster
+    let fast = |k: usize| interval(k).1 >= ASYMPTOTIC_ORDER.0;
+    let conservatively = One {
+        error: conservative,
+        resolved: true,
+        ..unresolved.clone()
+    };
+    // the finest difference in the algebraic noise: resolved to the floor
+    // when the next one is in the noise too, or converges at order 2 or
+    // faster (a difference at the floor hides no larger error then)
+    if at_floor(0) {
+        let next = at_floor(1) || (d.len() >= 3 && fast(1));
+        return if next { conservatively } else { unresolved };
     }
-    let p = observed_order(d2 / d1, r2.sqrt(), rho2);
-    let asymptotic = p >= ASYMPTOTIC_ORDER.0 && p <= ASYMPTOTIC_ORDER.1;
-    if !asymptotic {
-        return order2(d1.max(d2 / r2).max(fl), p.is_finite().then_some(p), false);
+    if d.len() < 3 {
+        return unresolved;
     }
-    // an order above 2 is a coarse level's h^4 content, not faster
-    // convergence: never trusted beyond 2
-    let used = p.min(2.0);
+    // two consecutive orders, each in the band within its uncertainty
+    if !(in_band(interval(0)) && in_band(interval(1))) {
+        // both at or above the band (a coarse level's h^4 content): the
+        // conservative estimate bounds the error
+        let above = |k: usize| interval(k).0 >= ASYMPTOTIC_ORDER.0;
+        return if above(0) && above(1) {
+            conservatively
+        } else {
+            unresolved
+        };
+    }
+    let used = orders[0].unwrap_or(2.0).clamp(ASYMPTOTIC_ORDER.0, 2.0);
     One {
-        error: (d1 / (r2.powf(used / 2.0) - 1.0)).max(fl),
-        order: Some(p),
-        asymptotic,
+        error: (d[0] + n[0]) / (rho[0].powf(used) - 1.0) + f0,
+        orders,
+        resolved: true,
         order_used: used,
     }
 }
@@ -132,15 +209,16 @@ fn extrapolate(q_h: f64, q_2h: f64, r2: f64) -> f64 {
     q_h + (q_h - q_2h) / (r2 - 1.0)
 }
 
-/// The error of the order-2 extrapolated value ext of q_h (`a`).
-/// With a fourth mesh (8h) the extrapolations of (h, 2h), (2h, 4h) and
-/// (4h, 8h) give the extrapolated sequence's own observed order p_e, and
-/// the error is |ext - ext_2h| / (2^p_e - 1) with p_e clamped to [1, 4]
-/// (below 1 the sequence is not converging: the raw estimate plus the
-/// extrapolation's step). With three meshes p_e cannot be observed: the
-/// extrapolated values are taken to converge at order 3 or better,
-/// |ext - ext_2h| / 7 — an assumption, so a solve to a tolerance accepts
-/// that estimate only with a margin (`Solver::refine`).
+/// The error of the order-2 extrapolated value ext of q_h (`a`), with
+/// `fl` the extrapolated value's algebraic floor. With a fourth mesh (8h)
+/// the extrapolations of (h, 2h), (2h, 4h) and (4h, 8h) give the
+/// extrapolated sequence's own observed order p_e, and the error is
+/// |ext - ext_2h| / (2^p_e - 1) with p_e at most 3.5 when it lies in
+/// [`EXTRAPOLATED_ORDER`]; above it (a crossing of zero) |ext - ext_2h|;
+/// below (not converging) the raw estimate plus the extrapolation's step. With three meshes p_e cannot be observed: the extrapolated
+/// values are taken to converge at order 3 or better, |ext - ext_2h| / 7 —
+/// an assumption, so a solve to a tolerance accepts that estimate only
+/// with a margin (`Solver::refine`).
 fn extrapolated_error(
     one: &One,
     (a, ext): (f64, f64),
@@ -149,43 +227,66 @@ fn extrapolated_error(
     fl: f64,
 ) -> f64 {
     let fallback = one.error + (ext - a).abs();
-    let Some(ext_2h) = ext_2h.filter(|_| one.asymptotic) else {
+    let Some(ext_2h) = ext_2h.filter(|_| one.resolved) else {
         return fallback;
     };
     let d1 = (ext - ext_2h).abs();
     let Some(ext_4h) = ext_4h else {
-        return (d1 / 7.0).max(fl);
+        return d1 / 7.0 + fl;
     };
     let d2 = (ext_2h - ext_4h).abs();
-    if d1 <= fl && d2 <= 4.0 * fl {
-        return fl;
+    if d1 <= AT_FLOOR * fl && d2 <= 4.0 * AT_FLOOR * fl {
+        return d1 + fl;
     }
     let p = observed_order(d2 / d1, r2.sqrt(), rho2);
-    if !(p >= 1.0) {
-        return fallback.max(fl);
+    // below 1 not converging
+    if !(p >= EXTRAPOLATED_ORDER.0) {
+        return fallback;
     }
-    (d1 / (r2.powf(p.min(4.0) / 2.0) - 1.0)).max(fl)
+    // above the band: a crossing of zero between the coarser levels, or a
+    // coarsest level whose parts could not all be halved (measured:
+    // heldout18.toml at 256 elements, p_e 5.4 with the error 4.3 times
+    // |ext - ext_2h| / 15): only order 1 is assumed, the step itself
+    if p > EXTRAPOLATED_ORDER.1 {
+        return d1 + fl;
+    }
+    d1 / (r2.powf(p.min(EXTRAPOLATED_ORDER_USED) / 2.0) - 1.0) + fl
 }
 
-/// The estimate of a converged solution with its coarser levels, solved to
-/// the scaled KKT tolerance `newton_tolerance`.
-pub fn richardson(sol: &Solution, fine: &Report, newton_tolerance: f64) -> Errors {
+/// The estimate of a converged solution with its coarser levels: `fine` is
+/// its report, `floors[k]` the algebraic floors of level k (finest first,
+/// [`crate::algebraic::floors`]).
+///
+/// `spacing` is the largest relative spread of the drop's element lengths
+/// the levels may have (re-guiding stops at the spacing tolerance,
+/// docs/theory.md §3): the constant of the h^2 error varies between levels
+/// by about that fraction, which no extrapolation removes, so the
+/// extrapolated values' estimates carry spacing × the raw estimate.
+pub fn richardson(
+    sol: &Solution,
+    fine: &Report,
+    floors: &[&BTreeMap<String, f64>],
+    spacing: f64,
+) -> Errors {
     let reports: Vec<&Report> = std::iter::once(fine)
         .chain(sol.coarser.iter().map(|c| &c.report))
         .collect();
     let elements: Vec<usize> = std::iter::once(sol.elements())
         .chain(sol.coarser.iter().map(|c| c.elements))
         .collect();
-    // the mesh ratio squared between each level and the next coarser one
-    let r2s: Vec<f64> = elements
+    // the element ratio between each level and the next coarser one
+    let rho: Vec<f64> = elements
         .windows(2)
-        .map(|w| (w[0] as f64 / w[1] as f64).powi(2))
+        .map(|w| w[0] as f64 / w[1] as f64)
         .collect();
+    let r2s: Vec<f64> = rho.iter().map(|r| r * r).collect();
     let r2 = r2s[0];
-    let rho2 = r2s.get(1).map_or(2.0, |r| r.sqrt());
-    let mut orders: Vec<f64> = Vec::new();
-    let mut all_asymptotic = reports.len() > 2;
+    let rho2 = rho.get(1).copied().unwrap_or(2.0);
+    let mut medians: Vec<f64> = Vec::new();
+    let mut unresolved = Vec::new();
     let mut estimates = BTreeMap::new();
+    let mut orders = BTreeMap::new();
+    let mut algebraic = BTreeMap::new();
     let mut extrapolated = BTreeMap::new();
     let mut extrapolated_errors = BTreeMap::new();
     for q in present_quantities(&sol.problem) {
@@ -193,35 +294,57 @@ pub fn richardson(sol: &Solution, fine: &Report, newton_tolerance: f64) -> Error
             .iter()
             .map(|r| r.quantity(q).unwrap_or(f64::NAN))
             .collect();
+        let fl: Vec<f64> = (0..v.len())
+            .map(|k| {
+                let f = floors
+                    .get(k)
+                    .and_then(|m| m.get(q))
+                    .copied()
+                    .unwrap_or(f64::INFINITY);
+                if f.is_nan() {
+                    f64::INFINITY
+                } else {
+                    f
+                }
+            })
+            .collect();
         // ext[k]: the extrapolation of levels k and k + 1
         let ext: Vec<f64> = (0..r2s.len())
             .map(|k| extrapolate(v[k], v[k + 1], r2s[k]))
             .collect();
-        let o = one(q, v[0], v[1], v.get(2).copied(), r2, rho2, newton_tolerance);
-        if let Some(p) = o.order {
-            orders.push(p);
+        let o = one(&v, &fl, &rho);
+        if let Some(Some(p)) = o.orders.first() {
+            medians.push(*p);
         }
-        all_asymptotic &= o.asymptotic;
+        if !o.resolved {
+            unresolved.push(q.to_string());
+        }
         estimates.insert(q.to_string(), o.error);
         extrapolated.insert(q.to_string(), ext[0]);
-        let fl = floor(q, v[0], newton_tolerance);
+        // the extrapolation's own algebraic error
+        let fl_ext = (r2 * fl[0] + fl[1]) / (r2 - 1.0);
         let e = extrapolated_error(
             &o,
             (v[0], ext[0]),
             (ext.get(1).copied(), ext.get(2).copied()),
             (r2, rho2),
-            fl,
+            fl_ext,
         );
-        extrapolated_errors.insert(q.to_string(), e);
+        extrapolated_errors.insert(q.to_string(), e + spacing * o.error);
+        algebraic.insert(q.to_string(), fl[0]);
+        orders.insert(q.to_string(), o.orders);
     }
-    orders.sort_by(f64::total_cmp);
-    let observed = (!orders.is_empty()).then(|| orders[orders.len() / 2]);
+    medians.sort_by(f64::total_cmp);
+    let observed = (!medians.is_empty()).then(|| medians[medians.len() / 2]);
     let counts: Vec<String> = elements.iter().map(usize::to_string).collect();
     Errors {
         method: format!("richardson {} elements", counts.join("/")),
         estimates,
         observed_order: observed,
-        asymptotic: all_asymptotic,
+        asymptotic: unresolved.iter().all(|q| SECONDARY.contains(&q.as_str())),
+        orders,
+        algebraic,
+        unresolved,
         extrapolated: Some(extrapolated),
         extrapolated_errors: Some(extrapolated_errors),
     }
@@ -231,37 +354,49 @@ pub fn richardson(sol: &Solution, fine: &Report, newton_tolerance: f64) -> Error
 mod tests {
     use super::*;
 
-    /// q(h) = 1 + c2 h^2 + c3 h^2 ln h + c4 h^4 on h, 2h, 4h: the estimates
-    /// against the true errors of q_h and of its extrapolation.
-    fn ratios(c2: f64, c3: f64, c4: f64, h: f64) -> (f64, f64, One) {
-        let q = |h: f64| 1.0 + c2 * h * h + c3 * h * h * h.ln() + c4 * h.powi(4);
-        let (a, b, c) = (q(h), q(2.0 * h), q(4.0 * h));
-        let o = one("x", a, b, Some(c), 4.0, 2.0, 1e-30);
-        let fl = floor("x", a, 1e-30);
-        let d = q(8.0 * h);
-        let (ext, ext_2h, ext_4h) = (
-            extrapolate(a, b, 4.0),
-            extrapolate(b, c, 4.0),
-            extrapolate(c, d, 4.0),
+    /// q(h) = 1 + c2 h^2 + c3 h^2 ln h + c4 h^4 on h, 2h, 4h, 8h (floors
+    /// `fl`): the estimates against the true errors of q_h and of its
+    /// extrapolation.
+    fn ratios_with(q: impl Fn(f64) -> f64, h: f64, fl: f64) -> (f64, f64, One) {
+        let v = [q(h), q(2.0 * h), q(4.0 * h), q(8.0 * h)];
+        let o = one(&v, &[fl; 4], &[2.0; 3]);
+        let ext: Vec<f64> = (0..3).map(|k| extrapolate(v[k], v[k + 1], 4.0)).collect();
+        let e_ext = extrapolated_error(
+            &o,
+            (v[0], ext[0]),
+            (Some(ext[1]), Some(ext[2])),
+            (4.0, 2.0),
+            fl,
         );
-        let e_ext = extrapolated_error(&o, (a, ext), (Some(ext_2h), Some(ext_4h)), (4.0, 2.0), fl);
-        ((a - 1.0).abs() / o.error, (ext - 1.0).abs() / e_ext, o)
+        let exact = q(0.0);
+        ((v[0] - exact).abs() / o.error, (ext[0] - exact).abs() / e_ext, o)
+    }
+
+    fn ratios(c2: f64, c3: f64, c4: f64, h: f64) -> (f64, f64, One) {
+        let q = move |h: f64| {
+            let log = if h > 0.0 { h * h * h.ln() } else { 0.0 };
+            1.0 + c2 * h * h + c3 * log + c4 * h.powi(4)
+        };
+        ratios_with(q, h, 1e-30)
     }
 
     #[test]
     fn a_pure_order_two_sequence_is_estimated_exactly() {
         let (raw, _, o) = ratios(3.0, 0.0, 0.0, 1e-2);
         assert!((raw - 1.0).abs() < 1e-9, "{raw}");
-        assert!(o.asymptotic && (o.order.unwrap() - 2.0).abs() < 1e-9);
+        assert!(o.resolved);
+        for p in &o.orders {
+            assert!((p.unwrap() - 2.0).abs() < 1e-9, "{o:?}");
+        }
     }
 
     #[test]
     fn an_h2_log_h_sequence_is_estimated_within_a_factor_of_the_truth() {
         // the apex height of data/scenes/pendent.toml, fitted over 100 to
         // 1600 elements (h = 1/N): observed orders 1.65-1.8 from 200 on
-        for h in [5e-3, 2.5e-3, 1.25e-3, 6.25e-4] {
+        for h in [2.5e-3, 1.25e-3, 6.25e-4] {
             let (raw, ext, o) = ratios(0.24, 0.27, 0.0, h);
-            assert!(o.asymptotic && o.order_used < 2.0, "{o:?}");
+            assert!(o.resolved && o.order_used < 2.0, "{o:?}");
             assert!((0.8..1.25).contains(&raw), "raw {raw} at h = {h}");
             assert!(
                 (1.0 / 3.0..3.0).contains(&ext),
@@ -273,11 +408,54 @@ mod tests {
     #[test]
     fn an_h4_term_never_makes_the_estimate_smaller_than_order_two_gives() {
         // an observed order above 2 from a coarse level's h^4 content
-        let (raw, ext, o) = ratios(1.0, 0.0, 400.0, 1e-2);
-        assert!(o.order.unwrap() > 2.0 && o.order_used == 2.0, "{o:?}");
+        let (raw, _, o) = ratios(1.0, 0.0, 40.0, 1e-2);
+        assert!(o.orders[0].unwrap() > 2.0 && o.order_used == 2.0, "{o:?}");
+        assert!(o.resolved, "{o:?}");
         assert!(raw <= 1.0, "raw {raw}");
-        // a pure h^4 remainder: the four meshes see order 4 exactly
-        assert!((ext - 1.0).abs() < 1e-6, "extrapolated {ext}");
+    }
+
+    #[test]
+    fn one_order_in_the_band_is_not_enough() {
+        // the finest order is 2.0 but the next one is not: a sequence that
+        // changes its behaviour between 4h and 8h is not resolved
+        let v = [1.0 + 1e-4, 1.0 + 4e-4, 1.0 + 16e-4, 1.0 + 16.1e-4];
+        let o = one(&v, &[1e-14; 4], &[2.0; 3]);
+        assert!((o.orders[0].unwrap() - 2.0).abs() < 1e-9, "{o:?}");
+        assert!(!o.resolved, "{o:?}");
+        // the conservative estimate: the order-1 bounds, max(|q_h - q_2h|,
+        // |q_2h - q_4h| / 2) at ratios 2
+        assert!((o.error - 6e-4).abs() < 1e-9, "{}", o.error);
+    }
+
+    #[test]
+    fn a_slowly_converging_sequence_is_not_resolved() {
+        // order 0.28 (the pendent drop above its fold of issue 18)
+        let q = |h: f64| 1.0 + 0.3 * h.powf(0.28);
+        let (raw, _, o) = ratios_with(q, 1e-3, 1e-15);
+        assert!(!o.resolved && (o.orders[0].unwrap() - 0.28).abs() < 1e-6);
+        // its conservative estimate still falls short: the state is refused
+        assert!(raw > 1.0, "{raw}");
+    }
+
+    #[test]
+    fn differences_at_the_floor_are_resolved_to_the_floor() {
+        // every level within its algebraic error of the limit
+        let fl = 1e-9;
+        let v = [1.0 + 0.3e-9, 1.0 - 0.4e-9, 1.0 + 0.2e-9, 1.0 + 0.9e-9];
+        let o = one(&v, &[fl; 4], &[2.0; 3]);
+        assert!(o.resolved && o.orders.iter().all(|p| p.is_none()), "{o:?}");
+        assert!(o.error >= fl && o.error < 10.0 * fl, "{}", o.error);
+        // the same differences with a floor 1000 times smaller are noise
+        // the algebra does not explain: not resolved
+        let o = one(&v, &[fl / 1000.0; 4], &[2.0; 3]);
+        assert!(!o.resolved, "{o:?}");
+    }
+
+    #[test]
+    fn a_floor_above_the_differences_is_part_of_the_estimate() {
+        // a large algebraic error (a poorly converged state) dominates
+        let (_, _, o) = ratios_with(|h| 1.0 + h * h, 1e-3, 1e-4);
+        assert!(o.resolved && o.error >= 1e-4, "{o:?}");
     }
 
     #[test]

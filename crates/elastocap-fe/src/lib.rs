@@ -42,6 +42,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod acceptance;
+mod algebraic;
 pub mod branches;
 mod budget;
 mod continuation;
@@ -68,7 +69,9 @@ pub use elastocap_model::MembraneLaw;
 pub use energy::EnergyTerm;
 pub use problem::Problem;
 pub use settings::{Settings, SettingsError};
-pub use solution::{Continuation, IterationRecord, Level, Solution, SolveError, Status};
+pub use solution::{
+    Continuation, Correction, IterationRecord, Level, Solution, SolveError, Status,
+};
 pub use solver::{Request, Solver};
 
 use elastocap_model::{Report, Scene};

@@ -55,9 +55,20 @@ pub(crate) struct Limits {
     pub deadline: Instant,
 }
 
+/// One more Newton correction at a converged state: (du, dp) =
+/// -K^-1 (grad L, V - V0). Its first-order effect on a reported quantity is
+/// what the remaining residual still moves it by (`algebraic.rs`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Correction {
+    pub du: Vec<f64>,
+    pub dp: f64,
+}
+
 /// The end of one Newton run on one mesh layout.
 #[derive(Debug, Clone)]
 pub(crate) struct Outcome {
+    /// at a converged state: one more Newton correction
+    pub correction: Option<Correction>,
     pub mesh: Mesh,
     pub u: Vec<f64>,
     pub p: f64,
@@ -161,7 +172,8 @@ pub(crate) struct Point {
     pub grad_l: Vec<f64>,
     /// W = Hess E - p Hess V (empty until assembled: [`Point::full`])
     pub w: Vec<f64>,
-    /// scaled KKT residual: max |dL/du_k| / max gross_k, and |V - V0| / V0
+    /// scaled KKT residual, block by block ([`scaled_residual`]), and
+    /// |V - V0| / V0
     pub residual: f64,
     /// the Hessian W is assembled at this iterate
     pub full: bool,
@@ -234,18 +246,71 @@ impl Point {
                 }
             }
         }
-        let gross = self
-            .e
-            .gross
-            .iter()
-            .zip(&self.v.gross)
-            .map(|(a, b)| a + p.abs() * b)
-            .fold(0.0f64, f64::max)
-            .max(f64::MIN_POSITIVE);
-        let force = self.grad_l.iter().fold(0.0f64, |m, x| m.max(x.abs())) / gross;
-        let c = (self.v.value - problem.target_volume).abs() / problem.target_volume;
-        self.residual = force.max(c);
+        self.residual = scaled_residual(
+            &mesh.layout,
+            &self.grad_l,
+            &self.e.gross,
+            &self.v.gross,
+            p,
+            (self.v.value - problem.target_volume).abs() / problem.target_volume,
+        );
     }
+}
+
+/// Below this fraction of the largest gross force a block's own gross force
+/// no longer scales its residual (a guard against 0 / 0 only).
+const GROSS_GUARD: f64 = 1e-14;
+
+/// The blocks of unknowns whose residuals are scaled apart: the drop's
+/// offsets, the triple point, the membrane's nodes, and A. On a rigid
+/// plane there is one block: the drop is the only physics (the plane's few
+/// unknowns carry none, their forces are rounding).
+fn blocks(layout: &Layout) -> Vec<std::ops::Range<usize>> {
+    let n = layout.n_unknowns();
+    if layout.rigid {
+        return vec![0..n];
+    }
+    let tp = layout.r_t();
+    let a = layout.contact_reference();
+    vec![0..tp, tp..tp + 2, tp + 2..a, a..a + 1]
+}
+
+/// The scaled KKT residual: over the blocks B of unknowns (the drop, the
+/// triple point, the membrane, A), max_{k in B} |dL/du_k| / max_{k in B}
+/// gross_k, gross_k = sum of the magnitudes of the element contributions to
+/// component k of grad E + |p| grad V (the forces that cancel there), and
+/// the relative volume error `dv`. Each block is measured against its own
+/// forces, not the largest in the system: at T0 = 1e6 the membrane's forces
+/// would hide the drop's residual, near compression the drop's would hide
+/// that of the A equation (forces ~ T0^m). Within a block the largest
+/// force sets the scale: a single component's own gross force can lie far
+/// below the rounding its neighbours' forces leave in it (the z equation of
+/// a flat, stiff dry membrane). docs/theory.md §4.
+pub(crate) fn scaled_residual(
+    layout: &Layout,
+    grad_l: &[f64],
+    gross_e: &[f64],
+    gross_v: &[f64],
+    p: f64,
+    dv: f64,
+) -> f64 {
+    let gross = |k: usize| gross_e[k] + p.abs() * gross_v[k];
+    let n = grad_l.len();
+    let largest = (0..n)
+        .map(gross)
+        .fold(0.0f64, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let guard = GROSS_GUARD * largest;
+    let force = blocks(layout)
+        .into_iter()
+        .map(|b| {
+            let b = b.start.min(n)..b.end.min(n);
+            let r = b.clone().map(|k| grad_l[k].abs()).fold(0.0f64, f64::max);
+            let g = b.map(gross).fold(0.0f64, f64::max);
+            r / (g + guard)
+        })
+        .fold(0.0f64, f64::max);
+    force.max(dv)
 }
 
 /// The KKT quantities at (u, p): E and V with gradients and Hessians,
@@ -609,7 +674,14 @@ impl Run<'_> {
             }
         };
         let stable = kkt_inertia.negative == 1 && kkt_inertia.zero == 0;
+        // the one more Newton correction the remaining residual drives,
+        // with the factorization at hand (that of the inertia above: the
+        // last unshifted one, one short step before, or this state's own)
+        let correction = (status == Status::Converged)
+            .then(|| self.correction(&mut work))
+            .flatten();
         Outcome {
+            correction,
             energy: work.pt.e.value,
             kkt_residual: work.pt.residual,
             mesh,
@@ -622,6 +694,12 @@ impl Run<'_> {
             reguides,
             history,
         }
+    }
+
+    /// [`bordered_correction`] with the factorization in the cache.
+    fn correction(&mut self, work: &mut Work) -> Option<Correction> {
+        let c = work.pt.v.value - self.problem.target_volume;
+        bordered_correction(&mut self.cache.ldlt, &work.pt.grad_l, &work.pt.v.grad, c)
     }
 
     /// A step along `work.dx` (halved until acceptable) into `work.trial`;
@@ -687,6 +765,36 @@ impl Run<'_> {
         }
         self.project_start(work, mesh, u);
     }
+}
+
+/// One Newton correction (du, dp) = -K^-1 (grad L, c), c = V - V0, for the
+/// bordered K = [W, -g; -g^T, 0] by block elimination with the factored W
+/// in `ldlt`: du = u1 + dp W^-1 g, u1 = -W^-1 grad L,
+/// dp = (-c - g^T u1) / (g^T W^-1 g). `None` without a factorization or
+/// when g^T W^-1 g vanishes.
+pub(crate) fn bordered_correction(
+    ldlt: &mut Ldlt,
+    grad_l: &[f64],
+    g: &[f64],
+    c: f64,
+) -> Option<Correction> {
+    if !ldlt.is_factored() {
+        return None;
+    }
+    let mut w = g.to_vec();
+    ldlt.solve(&mut w);
+    let s: f64 = w.iter().zip(g).map(|(a, b)| a * b).sum();
+    if !(s != 0.0 && s.is_finite()) {
+        return None;
+    }
+    let mut du: Vec<f64> = grad_l.iter().map(|x| -x).collect();
+    ldlt.solve(&mut du);
+    let gu1: f64 = g.iter().zip(&du).map(|(a, b)| a * b).sum();
+    let dp = (-c - gu1) / s;
+    for (d, wk) in du.iter_mut().zip(&w) {
+        *d += dp * wk;
+    }
+    (du.iter().all(|x| x.is_finite()) && dp.is_finite()).then_some(Correction { du, dp })
 }
 
 /// [`bordered_inertia`] with `w` written into a given buffer: returns
@@ -769,6 +877,7 @@ pub(crate) fn solution(problem: Arc<Problem>, out: Outcome, frozen: Option<f64>)
         u: out.u,
         p: out.p,
         status,
+        not_resolved: None,
         reason: None,
         checks_failed: if finite {
             Vec::new()
@@ -792,5 +901,6 @@ pub(crate) fn solution(problem: Arc<Problem>, out: Outcome, frozen: Option<f64>)
         errors: None,
         coarser: Vec::new(),
         extrapolated: false,
+        correction: out.correction,
     }
 }

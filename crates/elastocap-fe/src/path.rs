@@ -82,8 +82,11 @@ impl Solver {
         };
         let to_internal = |v: f64| if request.log { v.ln() } else { v };
         let from_internal = |l: f64| if request.log { l.exp() } else { l };
-        let first = self.solve(&scene.with(p, v0)?)?;
-        let mut good = first.converged().then(|| first.clone());
+        // one layout for the whole path: the scene's element count, never refined
+        let first = self.solve_request(
+            &crate::solver::Request::new(&scene.with(p, v0)?).with_elements(scene.elements()),
+        )?;
+        let mut good = first.equilibrium().then(|| first.clone());
         path.points.push(point(v0, first, false));
         let mut fold_limit: Option<(f64, NoEquilibrium)> = None;
         let mut k = 1;
@@ -92,8 +95,10 @@ impl Solver {
             let v = request.values[k];
             let Some(cur) = good.clone() else {
                 // nothing converged yet: cold solves until one does
-                let s = self.solve(&scene.with(p, v)?)?;
-                if s.converged() {
+                let s = self.solve_request(
+                    &crate::solver::Request::new(&scene.with(p, v)?).with_elements(scene.elements()),
+                )?;
+                if s.equilibrium() {
                     good = Some(s.clone());
                 }
                 path.points.push(timed(point(v, s, false), t0));
@@ -118,7 +123,7 @@ impl Solver {
             let target = scene.with(p, v)?;
             // a direct warm step first, sub-steps by natural continuation if it fails
             let s = self.warm(Arc::new(Problem::new(&target)), &cur, None)?;
-            if s.converged() && s.stable {
+            if s.equilibrium() && s.stable {
                 good = Some(s.clone());
                 path.points.push(timed(point(v, s, false), t0));
                 k += 1;
@@ -130,7 +135,7 @@ impl Solver {
                     let problem = Arc::new(Problem::new(&target));
                     let start = solution_from_state(problem.clone(), state);
                     let s = self.warm(problem, &start, None)?;
-                    if s.converged() {
+                    if s.equilibrium() {
                         good = Some(s.clone());
                     }
                     path.points.push(timed(point(v, s, false), t0));
@@ -183,7 +188,7 @@ impl Solver {
                         k += 1;
                     }
                     if let Some(last) = path.points.iter().rev().find_map(|q| q.solution.clone()) {
-                        if last.converged() && last.stable {
+                        if last.equilibrium() && last.stable {
                             good = Some(last);
                         }
                     }

@@ -124,6 +124,7 @@ pub fn report(sol: &Solution) -> Report {
         status: sol.status,
         reason: sol.reason.clone(),
         checks_failed: sol.checks_failed.clone(),
+        not_resolved: sol.not_resolved.clone(),
         kind: s.kind().name().into(),
         volume: s.volume(),
         pretension: s.pretension(),

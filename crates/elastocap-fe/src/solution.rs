@@ -5,10 +5,11 @@
 use std::sync::Arc;
 use std::time::Duration;
 
-use elastocap_model::{CheckFailure, Errors, NoEquilibrium, Scene, SceneError};
+use elastocap_model::{CheckFailure, Errors, NoEquilibrium, NotResolved, Scene, SceneError};
 
 use crate::linear::{Inertia, LinearError};
 use crate::mesh::Mesh;
+pub use crate::newton::Correction;
 use crate::problem::Problem;
 use crate::settings::SettingsError;
 
@@ -89,11 +90,13 @@ impl Continuation {
     }
 }
 
-/// A coarser level of a solution: its element count and its report.
+/// A coarser level of a solution: its element count, its report and the
+/// algebraic floor of each quantity (`algebraic.rs`).
 #[derive(Debug, Clone)]
 pub struct Level {
     pub elements: usize,
     pub report: elastocap_model::Report,
+    pub floors: std::collections::BTreeMap<String, f64>,
 }
 
 /// The state a solve ends in.
@@ -111,6 +114,9 @@ pub struct Solution {
     pub reason: Option<NoEquilibrium>,
     /// acceptance checks the state failed (then `status` is `Rejected`)
     pub checks_failed: Vec<CheckFailure>,
+    /// when `status` is [`Status::NotResolved`]: what is not resolved and
+    /// what to change
+    pub not_resolved: Option<NotResolved>,
     pub iterations: usize,
     pub kkt_residual: f64,
     /// inertia of the KKT matrix at the returned state (no shift)
@@ -132,11 +138,20 @@ pub struct Solution {
     /// report the Richardson-extrapolated values (a solve to a tolerance
     /// that extrapolation met at fewer elements)
     pub extrapolated: bool,
+    /// one more Newton correction at the returned state, when Newton
+    /// converged there (the algebraic error of every reported number)
+    pub correction: Option<Correction>,
 }
 
 impl Solution {
+    /// A resolved equilibrium that passed every check.
     pub fn converged(&self) -> bool {
         self.status == Status::Converged
+    }
+    /// An equilibrium of the discrete problem, resolved or not (a start
+    /// for warm solves and continuation).
+    pub fn equilibrium(&self) -> bool {
+        self.status.equilibrium()
     }
     /// The scene solved.
     pub fn scene(&self) -> &Scene {

@@ -7,9 +7,10 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use elastocap_model::{NoEquilibrium, Scene};
+use elastocap_model::{NoEquilibrium, NotResolved, Scene, Unresolved, UnresolvedQuantity};
 
 use crate::acceptance;
+use crate::algebraic;
 use crate::budget::Clock;
 use crate::continuation;
 use crate::estimate;
@@ -25,6 +26,9 @@ use crate::solution::{Level, Solution, SolveError, Status};
 pub const COARSE_ELEMENTS: usize = 120;
 /// The first mesh of a solve to a tolerance (at most the scene's).
 pub const TOLERANCE_START: usize = 128;
+/// The most elements a plain solve (no element count given) refines to
+/// by itself before it refuses an unresolved state.
+pub const REFINE_MAX_ELEMENTS: usize = 6_400;
 
 /// What to solve and from where: the problem data of one solve (the
 /// numerics are the solver's [`Settings`]).
@@ -181,14 +185,20 @@ impl Solver {
     /// factorization are kept); a cold solve otherwise, or when the warm
     /// start does not converge.
     pub fn update_scene(&mut self, scene: &Scene) -> Result<Solution, SolveError> {
-        let warm = self.last.take().filter(|s| s.converged());
+        let warm = self.last.take().filter(|s| s.equilibrium());
         let sol = match &warm {
             Some(prev) => {
                 let problem = Arc::new(Problem::new(scene));
-                let layout = initial_guess::layout(&problem, scene.elements());
+                // a plain scene keeps the element count its first solve refined to
+                let n = if scene.elements_given() {
+                    scene.elements()
+                } else {
+                    prev.elements()
+                };
+                let layout = initial_guess::layout(&problem, n);
                 if layout == prev.mesh.layout {
                     let s = self.warm(problem, prev, None)?;
-                    if s.converged() {
+                    if s.equilibrium() {
                         Some(s)
                     } else {
                         None
@@ -240,13 +250,21 @@ impl Solver {
                     req.initial_angle_deg.map(f64::to_radians),
                     req.frozen_contact_reference,
                 )?;
-                if let (Some(a), false) = (req.frozen_contact_reference, sol.converged()) {
+                if let (Some(a), false) = (req.frozen_contact_reference, sol.equilibrium()) {
                     if let Some(walked) = self.frozen_from_free(&problem, elements, a, req)? {
                         sol = walked;
                     }
                 }
+                // a plain solve (no element count given) refines by itself
+                // until the state is resolved
+                let plain = req.elements.is_none()
+                    && !req.scene.elements_given()
+                    && req.frozen_contact_reference.is_none();
                 match req.scene.mesh().tolerance {
-                    Some(tol) if sol.converged() => self.refine(problem, sol, tol, req)?,
+                    Some(tol) if sol.equilibrium() => self.refine(problem, sol, tol, req)?,
+                    None if plain && sol.status == Status::NotResolved => {
+                        self.resolve(problem, sol, req, t0)?
+                    }
                     _ => sol,
                 }
             }
@@ -275,7 +293,7 @@ impl Solver {
             req.initial_angle_deg.map(f64::to_radians),
             None,
         )?;
-        if !free.converged() {
+        if !free.equilibrium() {
             return Ok(None);
         }
         let mut cur = free;
@@ -288,7 +306,7 @@ impl Solver {
                 a + step
             };
             let s = self.warm(problem.clone(), &cur, Some(next))?;
-            if s.converged() {
+            if s.equilibrium() {
                 if next == target {
                     return Ok(Some(s));
                 }
@@ -325,19 +343,21 @@ impl Solver {
             // asymptotic, so the test is on the estimates alone
             let raw = e.angle_error_rad();
             let ext = e.extrapolated_angle_error_rad();
+            let resolved = sol.converged();
             if self.settings.verbose() {
                 eprintln!(
                     "refine: {} elements, raw {raw:.2e}, extrapolated {ext:.2e}",
                     sol.elements()
                 );
             }
-            if raw <= tol {
+            // only a resolved state's estimates are trusted
+            if resolved && raw <= tol {
                 return Ok(sol);
             }
             // an extrapolated estimate from three meshes assumes the
             // extrapolated values' order (estimate.rs): accepted with a margin
             let margin = if sol.coarser.len() >= 3 { 1.0 } else { 3.0 };
-            if margin * ext <= tol {
+            if resolved && margin * ext <= tol {
                 sol.extrapolated = true;
                 return Ok(sol);
             }
@@ -348,11 +368,15 @@ impl Solver {
             } else {
                 f64::INFINITY
             };
-            let target = by_raw.min(by_ext).clamp(1.5 * n, 16.0 * n);
+            let target = if resolved {
+                by_raw.min(by_ext).clamp(1.5 * n, 16.0 * n)
+            } else {
+                2.0 * n
+            };
             let next =
                 ((target / 32.0).ceil() as usize * 32).min(elastocap_model::scene::MAX_ELEMENTS);
             if next <= sol.elements() {
-                return Ok(sol);
+                return Ok(refused(sol));
             }
             let s = self.cold(
                 problem.clone(),
@@ -360,8 +384,46 @@ impl Solver {
                 req.initial_angle_deg.map(f64::to_radians),
                 req.frozen_contact_reference,
             )?;
-            if !s.converged() {
+            if !s.equilibrium() {
                 return Ok(s);
+            }
+            sol = s;
+        }
+        Ok(refused(sol))
+    }
+
+    /// A plain solve's refinement: double the elements until the state is
+    /// resolved, within [`REFINE_MAX_ELEMENTS`] and the scene's time limit;
+    /// a state still unresolved then is refused (`not resolved`, its cause
+    /// the refinement budget).
+    fn resolve(
+        &mut self,
+        problem: Arc<Problem>,
+        mut sol: Solution,
+        req: &Request,
+        t0: Instant,
+    ) -> Result<Solution, SolveError> {
+        let limit = req.scene.budget().time_limit();
+        while sol.status == Status::NotResolved {
+            let next = 2 * sol.elements();
+            if next > REFINE_MAX_ELEMENTS || t0.elapsed() > limit / 2 {
+                return Ok(refused(sol));
+            }
+            if self.settings.verbose() {
+                eprintln!(
+                    "resolve: {} elements not resolved, refining to {next}",
+                    sol.elements()
+                );
+            }
+            let s = self.cold(
+                problem.clone(),
+                next,
+                req.initial_angle_deg.map(f64::to_radians),
+                None,
+            )?;
+            // a finer mesh that fails keeps the coarser, unresolved state
+            if !s.equilibrium() && s.status != Status::NoEquilibrium {
+                return Ok(refused(sol));
             }
             sol = s;
         }
@@ -441,29 +503,52 @@ impl Solver {
         Ok(self.finish(sol))
     }
 
-    /// The two coarser levels of a converged solution (for its error
-    /// estimate): restricted by interpolation onto the halved layouts of
-    /// its mesh family and re-solved there — inertia-controlled for a
-    /// minimum, plain Newton for a saddle (an unstable branch).
+    /// The coarser levels of a converged solution (for its error estimate,
+    /// [`level_layouts`]): each restricted by interpolation from the
+    /// solution, or from the level above it when that one halves into it,
+    /// and re-solved — inertia-controlled for a minimum, plain Newton for a
+    /// saddle (an unstable branch). Stops at the first level that fails.
     pub(crate) fn companions(
         &mut self,
         sol: &Solution,
         clock: &Clock,
         controlled: bool,
     ) -> Result<Vec<Level>, SolveError> {
+        let layouts = level_layouts(sol.mesh.layout);
+        self.levels_from(sol, &layouts, clock, controlled, true)
+    }
+
+    /// The levels `layouts` of `sol`, each started from the finest state
+    /// whose layout halves into it (else from `sol`) and re-solved; with
+    /// `keep`, the solver's companion caches serve them.
+    fn levels_from(
+        &mut self,
+        sol: &Solution,
+        layouts: &[crate::mesh::Layout],
+        clock: &Clock,
+        controlled: bool,
+        keep: bool,
+    ) -> Result<Vec<Level>, SolveError> {
         let settings = self.settings.clone().with_inertia_correction(controlled);
         let mut out: Vec<Level> = Vec::new();
-        let (mut mesh, mut u, mut p) = (sol.mesh.clone(), sol.u.clone(), sol.p);
-        for k in 0..2 {
-            let layout = mesh.layout.halved();
-            if layout == mesh.layout || !layout.is_level() {
-                break;
-            }
-            let (m, v) = crate::mesh::prolongate(&mesh, &u, layout);
-            if self.companions.len() <= k {
+        let mut solved: Vec<(Mesh, Vec<f64>, f64)> = vec![(sol.mesh.clone(), sol.u.clone(), sol.p)];
+        for (k, &layout) in layouts.iter().enumerate() {
+            let from = solved
+                .iter()
+                .rev()
+                .find(|(m, _, _)| m.layout.halved() == layout)
+                .unwrap_or(&solved[0]);
+            let (m, v) = crate::mesh::prolongate(&from.0, &from.1, layout);
+            let p = from.2;
+            if keep && self.companions.len() <= k {
                 self.companions.push(CompanionCache { cache: None });
             }
-            let mut cache = match self.companions[k].cache.take() {
+            let kept = if keep {
+                self.companions[k].cache.take()
+            } else {
+                None
+            };
+            let mut cache = match kept {
                 Some(c) if c.layout == layout => c,
                 _ => Cache::new(&m)?,
             };
@@ -477,13 +562,15 @@ impl Solver {
                 v,
                 p,
             );
-            self.companions[k].cache = Some(cache);
+            if keep {
+                self.companions[k].cache = Some(cache);
+            }
             let s = solution(sol.problem.clone(), o, sol.frozen_contact_reference);
             if !s.converged() {
                 break;
             }
             out.push(level(&s));
-            (mesh, u, p) = (s.mesh, s.u, s.p);
+            solved.push((s.mesh, s.u, s.p));
         }
         Ok(out)
     }
@@ -601,8 +688,24 @@ impl Solver {
             }
         }
         let mut sol = prev.expect("one level at least");
-        if sol.converged() && sol.mesh.layout == finest {
-            sol.coarser = below;
+        if sol.converged() && sol.mesh.layout == finest && self.settings.error_estimate() {
+            // the estimate's levels: the nested iteration's halvings where
+            // it has them, the others restricted from the finest and solved
+            let layouts = level_layouts(finest);
+            let nested: Vec<Level> = below
+                .into_iter()
+                .filter(|b| layouts.iter().any(|l| l.elements() == b.elements))
+                .collect();
+            let missing: Vec<_> = layouts
+                .iter()
+                .copied()
+                .filter(|l| !nested.iter().any(|b| b.elements == l.elements()))
+                .collect();
+            let controlled = self.settings.inertia_correction();
+            let mut all = self.levels_from(&sol, &missing, &clock, controlled, false)?;
+            all.extend(nested);
+            all.sort_by(|a, b| b.elements.cmp(&a.elements));
+            sol.coarser = all;
         }
         sol.iterations = clock.used();
         Ok(self.finish(sol))
@@ -709,7 +812,14 @@ impl Solver {
             return sol;
         }
         if self.settings.error_estimate() && !sol.coarser.is_empty() {
-            sol.errors = Some(estimate::richardson(&sol, &rep, self.settings.tolerance()));
+            let fine = algebraic::floors(&sol, &rep);
+            let floors: Vec<&std::collections::BTreeMap<String, f64>> = std::iter::once(&fine)
+                .chain(sol.coarser.iter().map(|c| &c.floors))
+                .collect();
+            let spacing = crate::mesh_quality::Checker::default()
+                .spacing_spread(&sol.mesh, &sol.u)
+                .max(self.settings.spacing_tolerance());
+            sol.errors = Some(estimate::richardson(&sol, &rep, &floors, spacing));
         }
         // the acceptance checks read the error estimate
         let mut rep = rep;
@@ -718,6 +828,15 @@ impl Solver {
         if !failed.is_empty() {
             sol.status = Status::Rejected;
             sol.checks_failed = failed;
+            return sol;
+        }
+        // converged means resolved: every quantity's estimate trusted
+        if self.settings.error_estimate() {
+            if let Some(n) = not_resolved(&sol) {
+                sol.status = Status::NotResolved;
+                sol.not_resolved = Some(n);
+                return sol;
+            }
         }
         // a rigid substrate converges at a clean order 2 in every quantity
         // (docs/theory.md §11): its report gives the Richardson-extrapolated
@@ -732,12 +851,86 @@ impl Solver {
     }
 }
 
+/// The coarser levels of the error estimate of a solution on `finest`:
+/// three quarters, half and a quarter of its elements (400: 300, 200,
+/// 100), every part scaled alike (parts are multiples of 4 from 96 elements
+/// on), all in the finest's mesh family. The three-quarter level keeps the
+/// coarsest at N/4, where the nested iteration already starts, instead of
+/// a pre-asymptotic N/8 (measured: at 400 elements a 51-element fourth
+/// level left a third of the random grid's states unresolved).
+pub(crate) fn level_layouts(finest: crate::mesh::Layout) -> Vec<crate::mesh::Layout> {
+    let three_quarters = |n: usize, floor: usize| (3 * n).div_ceil(4).max(floor);
+    let plane_floor = if finest.rigid { 1 } else { 8 };
+    let tq = crate::mesh::Layout {
+        n_drop: three_quarters(finest.n_drop, 8),
+        n_wet: three_quarters(finest.n_wet, plane_floor),
+        n_dry: three_quarters(finest.n_dry, plane_floor),
+        rigid: finest.rigid,
+    };
+    let half = finest.halved();
+    let quarter = half.halved();
+    let mut out: Vec<crate::mesh::Layout> = Vec::new();
+    let mut last = finest.elements();
+    for l in [tq, half, quarter] {
+        if l.is_level() && l.elements() < last {
+            out.push(l);
+            last = l.elements();
+        }
+    }
+    out
+}
+
 /// The summary of a coarser level.
 fn level(s: &Solution) -> Level {
+    let report = crate::report::report(s);
+    let floors = algebraic::floors(s, &report);
     Level {
         elements: s.elements(),
-        report: crate::report::report(s),
+        report,
+        floors,
     }
+}
+
+/// What is not resolved in a converged state with its estimate (`None`:
+/// everything is). Without four levels nothing can be shown resolved.
+fn not_resolved(sol: &Solution) -> Option<NotResolved> {
+    let e = sol.errors.as_ref();
+    if e.is_some_and(|e| e.asymptotic) {
+        return None;
+    }
+    let quantities: Vec<UnresolvedQuantity> = e.map_or(Vec::new(), |e| {
+        e.unresolved
+            .iter()
+            .filter(|q| !estimate::SECONDARY.contains(&q.as_str()))
+            .map(|q| UnresolvedQuantity {
+                quantity: q.clone(),
+                orders: e.orders.get(q).cloned().unwrap_or_default(),
+            })
+            .collect()
+    });
+    let levels = 1 + sol.coarser.len();
+    let cause = if levels < estimate::LEVELS && quantities.iter().all(|q| q.orders.len() < 2) {
+        Unresolved::TooFewLevels
+    } else {
+        Unresolved::GivenMesh
+    };
+    let next = (2 * sol.elements()).min(elastocap_model::scene::MAX_ELEMENTS);
+    Some(NotResolved {
+        elements: sol.elements(),
+        quantities,
+        band: estimate::ASYMPTOTIC_ORDER,
+        cause,
+        suggested_elements: (next > sol.elements()).then_some(next),
+    })
+}
+
+/// An unresolved state that refinement gave up on: refused for its budget.
+fn refused(mut sol: Solution) -> Solution {
+    if let Some(n) = sol.not_resolved.as_mut() {
+        n.cause = Unresolved::RefinementBudget;
+        n.suggested_elements = None;
+    }
+    sol
 }
 
 /// The state on a mesh of the same layout in `family` (the membrane nodes

@@ -23,7 +23,10 @@ pub mod zero_gravity;
 
 pub use error::SceneError;
 pub use material::{Law, Material, MembraneLaw};
-pub use outcome::{Check, CheckFailure, FoldMechanism, NoEquilibrium, Status};
+pub use outcome::{
+    Check, CheckFailure, FoldMechanism, NoEquilibrium, NotResolved, Status, Unresolved,
+    UnresolvedQuantity,
+};
 pub use profile::{Curve, Profile, ProfileRow};
 pub use report::{ContactLine, Errors, MembraneSide, Report};
 pub use scene::{Budget, Kind, Membrane, MeshSpec, Parameter, Scene, Support, Surface};

@@ -37,6 +37,10 @@ pub enum Status {
     /// a stationary state that failed an acceptance check ([`CheckFailure`])
     #[serde(rename = "acceptance checks failed")]
     Rejected,
+    /// an equilibrium of the discrete problem that the mesh does not
+    /// resolve: its error estimates cannot be trusted ([`NotResolved`])
+    #[serde(rename = "not resolved")]
+    NotResolved,
 }
 
 impl Status {
@@ -51,10 +55,18 @@ impl Status {
             Status::InertiaCorrectionFailed => "inertia correction failed",
             Status::ContinuationStalled => "continuation stalled",
             Status::Rejected => "acceptance checks failed",
+            Status::NotResolved => "not resolved",
         }
     }
+    /// A resolved equilibrium that passed every check: the only state
+    /// reported as an answer.
     pub fn converged(self) -> bool {
         self == Status::Converged
+    }
+    /// An equilibrium of the discrete problem that passed the acceptance
+    /// checks, resolved or not (a start for warm solves and continuation).
+    pub fn equilibrium(self) -> bool {
+        matches!(self, Status::Converged | Status::NotResolved)
     }
     /// The user's budget (iterations or time) ran out.
     pub fn budget_spent(self) -> bool {
@@ -217,6 +229,96 @@ impl fmt::Display for NoEquilibrium {
                  film; lower gamma_sv or raise gamma_sl",
                 Num(gamma_sv - gamma_sl)
             ),
+        }
+    }
+}
+
+/// Why an equilibrium of the discrete problem is not reported as converged:
+/// the observed orders of convergence of some reported quantities over the
+/// nested meshes are not the scheme's (docs/theory.md §8), so their error
+/// estimates would be guesses.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NotResolved {
+    /// the element count of the state
+    pub elements: usize,
+    /// the quantities that are not resolved, with their observed orders
+    /// (finest pair of levels first; `None` where a difference is at the
+    /// algebraic floor)
+    pub quantities: Vec<UnresolvedQuantity>,
+    /// the band of observed orders that counts as resolved
+    pub band: (f64, f64),
+    /// how the element count was chosen
+    pub cause: Unresolved,
+    /// the element count to try next (`None`: none would help within the budget)
+    pub suggested_elements: Option<usize>,
+}
+
+/// A quantity that is not resolved and its observed orders.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UnresolvedQuantity {
+    pub quantity: String,
+    pub orders: Vec<Option<f64>>,
+}
+
+/// Why the state stayed unresolved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Unresolved {
+    /// the element count was given (`--elements`, `[mesh] elements`, a
+    /// sweep's one layout, a fit): nothing is refined behind the user's back
+    GivenMesh,
+    /// the solve refined by itself up to its budget of elements
+    RefinementBudget,
+    /// the mesh has too few elements for the four nested levels the test needs
+    TooFewLevels,
+}
+
+impl fmt::Display for NotResolved {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let list: Vec<String> = self
+            .quantities
+            .iter()
+            .map(|q| {
+                let o: Vec<String> = q
+                    .orders
+                    .iter()
+                    .map(|o| o.map_or("-".into(), |p| format!("{p:.2}")))
+                    .collect();
+                format!("{} ({})", q.quantity, o.join(", "))
+            })
+            .collect();
+        write!(
+            f,
+            "the mesh does not resolve the state: at {} elements ",
+            self.elements
+        )?;
+        if self.cause == Unresolved::TooFewLevels {
+            f.write_str("there are too few nested levels to observe two orders of convergence")?;
+        } else {
+            write!(
+                f,
+                "the observed orders of convergence of {} are not the scheme's 2 (band {}-{}), so \
+                 their error estimates cannot be trusted",
+                list.join(", "),
+                self.band.0,
+                self.band.1
+            )?;
+        }
+        match (self.cause, self.suggested_elements) {
+            (Unresolved::RefinementBudget, _) => write!(
+                f,
+                "; the solve refined by itself up to {} elements, its budget, without resolving it \
+                 (a fold, a contact line near the axis or the clamp, or a membrane near \
+                 compression is a singular place): give more elements with --elements or \
+                 [mesh] elements, or a larger [solver] time_limit_s",
+                self.elements
+            ),
+            (_, Some(n)) => write!(
+                f,
+                "; use --elements {n} (or [mesh] elements = {n}), or leave the element count \
+                 out so that `solve` refines by itself"
+            ),
+            (_, None) => f.write_str("; use more elements"),
         }
     }
 }

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Deserializer, Serialize};
 
-use crate::outcome::{CheckFailure, NoEquilibrium, Status};
+use crate::outcome::{CheckFailure, NoEquilibrium, NotResolved, Status};
 
 /// An f64 field that may be NaN (written as `null` by serde_json): `null` reads as NaN.
 fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
@@ -60,6 +60,10 @@ pub struct Report {
     /// the acceptance checks the returned state failed (empty when converged)
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub checks_failed: Vec<CheckFailure>,
+    /// when the status is `not resolved`: which quantities, their observed
+    /// orders and what to change
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub not_resolved: Option<NotResolved>,
     pub kind: String,
     #[serde(deserialize_with = "nan_if_null")]
     pub volume: f64,
@@ -193,9 +197,24 @@ pub struct Errors {
     /// convergence order observed from three meshes (None with two)
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub observed_order: Option<f64>,
-    /// the observed order is close to the scheme's asymptotic order 2, so
-    /// the estimate can be trusted; false: the meshes are too coarse
+    /// the state is resolved: every quantity but the pointwise secondary
+    /// ones (stretches and T^m at the contact line, the apex curvature) has
+    /// two consecutive observed orders in the band around the scheme's
+    /// order 2, or its differences at the algebraic floor (docs/theory.md
+    /// §8), so the estimates can be trusted; false: the meshes are too
+    /// coarse. `unresolved` lists every quantity that is not resolved.
     pub asymptotic: bool,
+    /// the observed orders of each quantity, from the finest pair of
+    /// differences on (`None` where the differences are at the floor)
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub orders: BTreeMap<String, Vec<Option<f64>>>,
+    /// the algebraic part of each estimate: how far one more Newton
+    /// correction moves the quantity (plus its rounding)
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub algebraic: BTreeMap<String, f64>,
+    /// the quantities that are not resolved
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub unresolved: Vec<String>,
     /// the Richardson-extrapolated values (one order higher), when made
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub extrapolated: Option<BTreeMap<String, f64>>,
@@ -309,6 +328,9 @@ impl Report {
         }
         for c in &self.checks_failed {
             row("failed check", c.to_string());
+        }
+        if let Some(n) = &self.not_resolved {
+            row("not resolved", n.to_string());
         }
         row("kind", self.kind.clone());
         row("volume V", format!("{}", self.volume));

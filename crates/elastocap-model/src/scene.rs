@@ -180,6 +180,11 @@ pub struct MeshSpec {
     /// refine until the estimated discretization error of every angle is
     /// below this (radians); `None`: solve at `elements` only
     pub tolerance: Option<f64>,
+    /// the element count was given (`[mesh] elements`, `--elements`,
+    /// [`Scene::with_elements`]); false: the default, which a plain solve
+    /// refines by itself until the state is resolved
+    #[serde(default)]
+    pub given: bool,
 }
 
 /// The `[solver]` table: the work one solve may do, the same for the FE
@@ -433,11 +438,8 @@ impl Scene {
                 (0.0..=MAX_MAGNITUDE).contains(&w)
             })?),
         };
-        let elements = raw
-            .mesh
-            .as_ref()
-            .and_then(|m| m.elements)
-            .unwrap_or(DEFAULT_ELEMENTS);
+        let given = raw.mesh.as_ref().and_then(|m| m.elements);
+        let elements = given.unwrap_or(DEFAULT_ELEMENTS);
         if !(MIN_ELEMENTS..=MAX_ELEMENTS).contains(&elements) {
             return Err(SceneError::CountOutOfRange {
                 field: "mesh.elements",
@@ -473,6 +475,7 @@ impl Scene {
             mesh: MeshSpec {
                 elements,
                 tolerance,
+                given: given.is_some(),
             },
             budget,
         })
@@ -500,7 +503,7 @@ impl Scene {
             }),
             gravity: self.omega2.map(|w| RawGravity { omega2: w }),
             mesh: Some(RawMesh {
-                elements: Some(self.mesh.elements),
+                elements: self.mesh.given.then_some(self.mesh.elements),
                 tolerance: self.mesh.tolerance,
             }),
             solver: (self.budget != Budget::default()).then_some(self.budget),
@@ -564,6 +567,12 @@ impl Scene {
     /// Total element count over drop + wet + dry membrane.
     pub fn elements(&self) -> usize {
         self.mesh.elements
+    }
+    /// Whether the element count was given (the file's `[mesh] elements`,
+    /// `--elements`, [`Scene::with_elements`]) rather than the default:
+    /// a given count is solved as it is, never refined behind the user's back.
+    pub fn elements_given(&self) -> bool {
+        self.mesh.given
     }
     pub fn mesh(&self) -> MeshSpec {
         self.mesh
@@ -684,7 +693,7 @@ impl Scene {
     pub fn with_tolerance(&self, t: Option<f64>) -> Result<Scene, SceneError> {
         let mut raw = self.to_raw();
         raw.mesh = Some(RawMesh {
-            elements: Some(self.mesh.elements),
+            elements: self.mesh.given.then_some(self.mesh.elements),
             tolerance: t,
         });
         Scene::from_raw(raw)

@@ -115,6 +115,7 @@ fn combine(
         asymptotic: true,
         extrapolated: None,
         extrapolated_errors: None,
+        ..Default::default()
     }
 }
 

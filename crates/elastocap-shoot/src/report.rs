@@ -26,6 +26,7 @@ pub fn fill(scene: &Scene, pb: &Problem, s: &Shape, iterations: usize) -> Report
         status: Status::Converged,
         reason: None,
         checks_failed: Vec::new(),
+        not_resolved: None,
         kind: scene.kind().name().into(),
         volume: pb.volume,
         pretension: scene.pretension(),

@@ -305,6 +305,7 @@ fn plane_report(
         status: Status::Converged,
         reason: None,
         checks_failed: Vec::new(),
+        not_resolved: None,
         kind: scene.kind().name().into(),
         volume: v,
         pretension: scene.pretension(),

@@ -91,7 +91,7 @@ pub fn members(scene: &Scene, (a0, a1, n): (f64, f64, usize)) -> Vec<Member> {
     for k in 0..n {
         let a = a0 + (a1 - a0) * k as f64 / (n - 1) as f64;
         let mut req = Request::new(scene).with_frozen_contact_reference(a);
-        if let Some(p) = prev.as_ref().filter(|p| p.converged()) {
+        if let Some(p) = prev.as_ref().filter(|p| p.equilibrium()) {
             req = req.with_start(p);
         }
         let sol = solver.solve_request(&req);
@@ -111,7 +111,7 @@ pub fn members(scene: &Scene, (a0, a1, n): (f64, f64, usize)) -> Vec<Member> {
         };
         if let Ok(sol) = sol {
             m.status = sol.status;
-            if sol.converged() {
+            if sol.equilibrium() {
                 let rep = elastocap_fe::report::report(&sol);
                 m.theta_d_deg = Some(rep.theta_d_deg);
                 m.stretch_jump = Some(rep.stretch_jump);

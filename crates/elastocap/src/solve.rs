@@ -36,6 +36,10 @@ pub fn why_not(sol: &Solution, rep: &Report) -> String {
                 .collect::<Vec<_>>()
                 .join("; ")
         ),
+        Status::NotResolved => match &sol.not_resolved {
+            Some(n) => format!("not resolved: {n}"),
+            None => "not resolved: the mesh does not resolve the state".into(),
+        },
         Status::ContinuationStalled => format!(
             "the solve did not converge (continuation stalled{}) after {} Newton iterations; last scaled KKT residual {:.3e}",
             sol.continuation

@@ -337,7 +337,8 @@ fn extrapolated(reference: &Ref, sol: &Solution, rep: &Report) -> Quantities {
 /// A converged FE solve of `scene` (cold, a fresh solver).
 fn fe_solve(scene: &Scene) -> Result<((Solution, Report), f64), String> {
     match elastocap_fe::solve(scene) {
-        Ok((sol, rep)) if sol.converged() => {
+        // the error against the cost at every mesh of the ladder, resolved or not
+        Ok((sol, rep)) if sol.equilibrium() => {
             let ms = rep.solve_ms;
             Ok(((sol, rep), ms))
         }

@@ -174,6 +174,11 @@ impl Ldlt {
         Ok(inertia)
     }
 
+    /// Whether the last numeric factorization succeeded (a solve may follow).
+    pub fn is_factored(&self) -> bool {
+        self.factored
+    }
+
     /// Solve A x = rhs in place with the last factorization.
     pub fn solve(&mut self, rhs: &mut [f64]) {
         assert!(self.factored, "solve before a successful factorization");

@@ -912,6 +912,7 @@ fn estimate(
         asymptotic: true,
         extrapolated: None,
         extrapolated_errors: None,
+        ..Default::default()
     })
 }
 

@@ -83,7 +83,8 @@ pub fn trace(
     let entries = path
         .points
         .into_iter()
-        .map(|q| match q.solution.filter(|s| s.converged()) {
+        // every equilibrium of the path's one mesh, resolved by it or not
+        .map(|q| match q.solution.filter(|s| s.equilibrium()) {
             Some(solution) => {
                 let report = elastocap_fe::report::report(&solution);
                 Ok(Point {

@@ -221,7 +221,7 @@ fn walk(
                 figure: FIGURE,
                 source,
             })?;
-        if !sol.converged() {
+        if !sol.equilibrium() {
             continue;
         }
         let report = elastocap_fe::report::report(&sol);

@@ -44,7 +44,8 @@ pub struct Point {
     pub stable: Option<bool>,
     pub negatives: Option<usize>,
     pub past_fold: bool,
-    /// the report of a converged point (`None` for every failed one)
+    /// the report of an equilibrium, converged or not resolved (`None` for
+    /// every other point)
     pub report: Option<Report>,
     /// work of the attempt, also for a failed one that ran
     pub newton_iterations: Option<usize>,
@@ -270,17 +271,19 @@ impl LineJob<'_> {
             let target = scene
                 .with(self.parameter, v)
                 .expect("checked by the caller");
+            // one layout: the scene's element count, never refined
+            let cold = Request::new(&target).with_elements(scene.elements());
             let mut sol = match &good {
                 Some(g) => solver.solve_request(&Request::new(&target).with_start(g)),
-                None => solver.solve(&target),
+                None => solver.solve_request(&cold),
             };
-            if good.is_some() && sol.as_ref().map_or(true, |s| !s.converged()) {
-                sol = solver.solve(&target);
+            if good.is_some() && sol.as_ref().map_or(true, |s| !s.equilibrium()) {
+                sol = solver.solve_request(&cold);
             }
             let p = match sol {
                 Ok(sol) => {
                     let p = self.solved_point(v, &sol, false);
-                    if sol.converged() {
+                    if sol.equilibrium() {
                         good = Some(sol);
                     }
                     p
@@ -318,16 +321,19 @@ impl LineJob<'_> {
         p.newton_iterations = Some(sol.iterations);
         p.kkt_residual = Some(sol.kkt_residual).filter(|r| r.is_finite());
         p.solve_ms = Some(rep.solve_ms).filter(|&t| t > 0.0);
-        if sol.converged() {
+        if !sol.converged() {
+            p.reason = sol.reason.as_ref().map(NoEquilibrium::name);
+            p.message = Some(crate::solve::why_not(sol, &rep));
+        }
+        // a state the layout does not resolve keeps its numbers (with their
+        // conservative estimates); its status says so
+        if sol.equilibrium() {
             p.stable = Some(sol.stable);
             p.negatives = Some(sol.kkt_inertia.negative);
             p.report = Some(rep);
             if self.keep_solutions {
                 p.solution = Some(Box::new(sol.clone()));
             }
-        } else {
-            p.reason = sol.reason.as_ref().map(NoEquilibrium::name);
-            p.message = Some(crate::solve::why_not(sol, &rep));
         }
         p
     }

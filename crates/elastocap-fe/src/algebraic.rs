@@ -1,0 +1,140 @@
+//! The algebraic error of a converged state: how far the remaining KKT
+//! residual still moves each reported number. One more Newton correction
+//! (du, dp) = -K^-1 (grad L, V - V0), with the factorization the Newton run
+//! ended with, is the first-order distance to the exact discrete solution
+//! (Newton converges quadratically: what is left after it is of the order
+//! of its square). The change of a reported quantity under it is that
+//! quantity's algebraic error — sharp, per quantity, and set by the state's
+//! own conditioning (a norm bound |K^-1| |r| would be neither). To it is
+//! added what rounding costs: the change of the quantity when every
+//! unknown moves by a few units in its last place (positions known to
+//! eps |x| make element lengths, and the stretches and tensions from them,
+//! uncertain by eps |x| / h), and a few units in the last place of the
+//! quantity itself. The sum is the floor of every error estimate
+//! (`estimate.rs`).
+
+use std::collections::BTreeMap;
+
+use elastocap_model::Report;
+
+use crate::assembly::HessianPattern;
+use crate::linear::Ldlt;
+use crate::newton::{bordered_correction, kkt_point, Correction};
+use crate::solution::Solution;
+
+/// Units in the last place of a quantity that its last operations may cost.
+const ROUNDING_ULPS: f64 = 8.0;
+/// The rounding probe: every unknown moved by this many units in the last
+/// place of max(|u_k|, a), a the contact radius, alternately up and down.
+const PROBE_ULPS: f64 = 4.0;
+
+/// The last-place part of a quantity's floor: ROUNDING_ULPS units in the
+/// last place of max(|q|, 1).
+pub fn rounding(value: f64) -> f64 {
+    ROUNDING_ULPS * f64::EPSILON * value.abs().max(1.0)
+}
+
+/// One more Newton correction at `sol`: the one its Newton run left, else
+/// one from a fresh factorization at the state (a state reached by a path
+/// corrector). `None` when W is singular there.
+pub fn correction(sol: &Solution) -> Option<Correction> {
+    if let Some(c) = &sol.correction {
+        return Some(c.clone());
+    }
+    let pat = HessianPattern::new(&sol.mesh);
+    let frozen = sol
+        .frozen_contact_reference
+        .map(|_| sol.mesh.layout.contact_reference());
+    let pt = kkt_point(&sol.problem, &pat, &sol.mesh, &sol.u, sol.p, frozen);
+    let mut ldlt = Ldlt::analyze(&pat).ok()?;
+    ldlt.factor(&pat, &pt.w).ok()?;
+    let c = pt.v.value - sol.problem.target_volume;
+    bordered_correction(&mut ldlt, &pt.grad_l, &pt.v.grad, c)
+}
+
+/// The algebraic error of every present quantity of `sol` (report `rep`):
+/// |q(u + du, p + dp) - q(u, p)| plus the rounding of q. Without a
+/// correction (a singular W) every floor is infinite: nothing is known.
+pub fn floors(sol: &Solution, rep: &Report) -> BTreeMap<String, f64> {
+    let quantities = crate::estimate::present_quantities(&sol.problem);
+    let Some(c) = correction(sol) else {
+        return quantities
+            .into_iter()
+            .map(|q| (q.to_string(), f64::INFINITY))
+            .collect();
+    };
+    // the report's energy is the Newton run's: all three re-evaluated alike
+    let energy = |u: &[f64]| -> f64 {
+        sol.problem
+            .terms()
+            .iter()
+            .map(|t| t.element_values(&sol.mesh, u).iter().sum::<f64>())
+            .sum()
+    };
+    let mut base = rep.clone();
+    base.energy = energy(&sol.u);
+    let corrected = moved(sol, &c.du, c.dp);
+    let a = sol.mesh.layout.r_t();
+    let ell = sol.u.get(a).map_or(1.0, |x| x.abs());
+    let probe: Vec<f64> = sol
+        .u
+        .iter()
+        .enumerate()
+        .map(|(k, x)| {
+            let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+            s * PROBE_ULPS * f64::EPSILON * x.abs().max(ell)
+        })
+        .collect();
+    let rounded = moved(sol, &probe, PROBE_ULPS * f64::EPSILON * sol.p);
+    let [r1, r2] = [&corrected, &rounded].map(crate::report::report);
+    let r0 = base;
+    quantities
+        .into_iter()
+        .map(|q| {
+            let v = |r: &Report| r.quantity(q).unwrap_or(f64::NAN);
+            let d = (v(&r1) - v(&r0)).abs() + (v(&r2) - v(&r0)).abs();
+            let d = if d.is_nan() { f64::INFINITY } else { d };
+            (q.to_string(), d + rounding(rep.quantity(q).unwrap_or(0.0)))
+        })
+        .collect()
+}
+
+/// The state moved by (du, dp), its energy evaluated (the report's other
+/// numbers are computed from u and p).
+fn moved(sol: &Solution, du: &[f64], dp: f64) -> Solution {
+    let u: Vec<f64> = sol.u.iter().zip(du).map(|(a, b)| a + b).collect();
+    let energy = sol
+        .problem
+        .terms()
+        .iter()
+        .map(|t| t.element_values(&sol.mesh, &u).iter().sum::<f64>())
+        .sum();
+    moved_to(sol, u, dp, energy)
+}
+
+fn moved_to(sol: &Solution, u: Vec<f64>, dp: f64, energy: f64) -> Solution {
+    Solution {
+        problem: sol.problem.clone(),
+        mesh: sol.mesh.clone(),
+        u,
+        p: sol.p + dp,
+        status: sol.status,
+        not_resolved: None,
+        reason: None,
+        checks_failed: Vec::new(),
+        iterations: sol.iterations,
+        kkt_residual: sol.kkt_residual,
+        kkt_inertia: sol.kkt_inertia,
+        stable: sol.stable,
+        energy,
+        reguides: 0,
+        history: Vec::new(),
+        frozen_contact_reference: sol.frozen_contact_reference,
+        elapsed: sol.elapsed,
+        continuation: None,
+        errors: None,
+        coarser: Vec::new(),
+        extrapolated: false,
+        correction: None,
+    }
+}
