@@ -468,9 +468,15 @@ fn a_given_mesh_that_does_not_resolve_the_state_exits_1() {
     assert_eq!(v["not_resolved"]["elements"], 48);
     assert_eq!(v["not_resolved"]["cause"], "given_mesh");
     assert_eq!(v["not_resolved"]["suggested_elements"], 96);
-    assert!(!v["not_resolved"]["quantities"].as_array().unwrap().is_empty());
+    assert!(!v["not_resolved"]["quantities"]
+        .as_array()
+        .unwrap()
+        .is_empty());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("not resolved") && err.contains("--elements 96"), "{err}");
+    assert!(
+        err.contains("not resolved") && err.contains("--elements 96"),
+        "{err}"
+    );
     assert_eq!(err.lines().count(), 1, "{err}");
     // the plain solve of the same scene is resolved: exit 0
     let out = elastocap().args(["solve", "--json"]).output().unwrap();

@@ -210,7 +210,11 @@ fn a_pretension_of_a_million_converges_to_the_truth_within_its_estimate() {
     let sh = elastocap_shoot::shoot(&s, &Default::default()).unwrap();
     for q in ["theta_d_deg", "contact_radius", "apex_height"] {
         let d = (rep.quantity(q).unwrap() - sh.quantity(q).unwrap()).abs();
-        assert!(d <= 3.0 * e.of(q), "{q}: error {d:.3e}, estimate {:.3e}", e.of(q));
+        assert!(
+            d <= 3.0 * e.of(q),
+            "{q}: error {d:.3e}, estimate {:.3e}",
+            e.of(q)
+        );
     }
 }
 
@@ -254,7 +258,12 @@ fn an_obtuse_pendent_drop_above_its_fold_is_never_converged() {
     let s = repro("kind = \"pendent\"\n[drop]\nvolume = 1.9e-4\n[membrane]\npretension = 100000\n[surface]\ngamma_sv = 0.5\nyoung_angle_deg = 170\n[gravity]\nomega2 = 10\n");
     for n in [400, 1600] {
         let (sol, rep) = elastocap_fe::solve(&s.with_elements(n).unwrap()).unwrap();
-        assert!(!sol.converged(), "{n}: {} theta_d {}", sol.status, rep.theta_d_deg);
+        assert!(
+            !sol.converged(),
+            "{n}: {} theta_d {}",
+            sol.status,
+            rep.theta_d_deg
+        );
     }
 }
 
@@ -275,7 +284,12 @@ fn a_plain_solve_refines_until_resolved_and_a_given_mesh_is_kept() {
         let (given, _) = elastocap_fe::solve(&s.with_elements(400).unwrap()).unwrap();
         assert_eq!(given.elements(), 400);
         let (plain, rep) = elastocap_fe::solve(s).unwrap();
-        println!("{} -> {} at {}", given.status, plain.status, plain.elements());
+        println!(
+            "{} -> {} at {}",
+            given.status,
+            plain.status,
+            plain.elements()
+        );
         if given.status != Status::NotResolved {
             continue;
         }
@@ -287,12 +301,20 @@ fn a_plain_solve_refines_until_resolved_and_a_given_mesh_is_kept() {
             assert_eq!(n.suggested_elements, None);
             continue;
         }
-        assert!(plain.converged(), "{} {:?}", plain.status, plain.not_resolved);
+        assert!(
+            plain.converged(),
+            "{} {:?}",
+            plain.status,
+            plain.not_resolved
+        );
         assert!(rep.errors.as_ref().unwrap().asymptotic);
         let sh = elastocap_shoot::shoot(s, &Default::default()).unwrap();
         for q in ["theta_d_deg", "theta_wm_deg", "contact_radius", "t_wm"] {
             let d = (rep.quantity(q).unwrap() - sh.quantity(q).unwrap()).abs();
-            assert!(d <= 3.0 * rep.error_of(q) + 3.0 * sh.error_of(q), "{q}: {d:.2e}");
+            assert!(
+                d <= 3.0 * rep.error_of(q) + 3.0 * sh.error_of(q),
+                "{q}: {d:.2e}"
+            );
         }
     }
     assert!(refined > 0, "none of the candidates needed refinement");
@@ -353,7 +375,11 @@ fn solves_to_a_tolerance_are_within_three_times_their_estimates() {
     assert!(worst <= 3.0, "heldout18: error / estimate {worst:.2}");
     let (ratios, median) = calibration_ratios(&random_grid(31, 12, None), 1e-6);
     let over = ratios.iter().filter(|&&r| r > 3.0).count();
-    assert!(over as f64 <= 0.01 * ratios.len() as f64, "{over} of {}", ratios.len());
+    assert!(
+        over as f64 <= 0.01 * ratios.len() as f64,
+        "{over} of {}",
+        ratios.len()
+    );
     assert!(median <= 10.0, "median estimate / error {median:.2}");
 }
 
@@ -372,7 +398,11 @@ fn the_tolerance_calibration_grid() {
             "tolerance {tol:e}: {} samples, {over} above 3, median estimate / error {median:.2}",
             ratios.len()
         );
-        assert!(over as f64 <= 0.01 * ratios.len() as f64, "{over} of {}", ratios.len());
+        assert!(
+            over as f64 <= 0.01 * ratios.len() as f64,
+            "{over} of {}",
+            ratios.len()
+        );
         assert!(median <= 10.0, "{median}");
     }
 }

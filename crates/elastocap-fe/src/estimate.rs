@@ -144,9 +144,7 @@ fn one(v: &[f64], fl: &[f64], rho: &[f64]) -> One {
     let n: Vec<f64> = fl.windows(2).map(|w| w[0] + w[1]).collect();
     let at_floor = |k: usize| d[k] <= AT_FLOOR * n[k];
     let orders: Vec<Option<f64>> = (0..d.len().saturating_sub(1))
-        .map(|k| {
-            (!at_floor(k)).then(|| observed_order(d[k + 1] / d[k], rho[k], rho[k + 1]))
-        })
+        .map(|k| (!at_floor(k)).then(|| observed_order(d[k + 1] / d[k], rho[k], rho[k + 1])))
         .collect();
     // the order-1 bounds from the finest difference and from the next one
     // (its error at 2h by order 1, carried to h by order 1)
@@ -164,9 +162,8 @@ fn one(v: &[f64], fl: &[f64], rho: &[f64]) -> One {
     if d.len() < 2 {
         return unresolved;
     }
-    let interval = |k: usize| {
-        order_interval((d[k], d[k + 1]), (n[k], n[k + 1]), (rho[k], rho[k + 1]))
-    };
+    let interval =
+        |k: usize| order_interval((d[k], d[k + 1]), (n[k], n[k + 1]), (rho[k], rho[k + 1]));
     // at least the band's lower edge: converging at the scheme's order or faster
     let fast = |k: usize| interval(k).1 >= ASYMPTOTIC_ORDER.0;
     let conservatively = One {
@@ -369,7 +366,11 @@ mod tests {
             fl,
         );
         let exact = q(0.0);
-        ((v[0] - exact).abs() / o.error, (ext[0] - exact).abs() / e_ext, o)
+        (
+            (v[0] - exact).abs() / o.error,
+            (ext[0] - exact).abs() / e_ext,
+            o,
+        )
     }
 
     fn ratios(c2: f64, c3: f64, c4: f64, h: f64) -> (f64, f64, One) {

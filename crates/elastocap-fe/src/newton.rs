@@ -268,7 +268,7 @@ const GROSS_GUARD: f64 = 1e-14;
 fn blocks(layout: &Layout) -> Vec<std::ops::Range<usize>> {
     let n = layout.n_unknowns();
     if layout.rigid {
-        return vec![0..n];
+        return std::iter::once(0..n).collect();
     }
     let tp = layout.r_t();
     let a = layout.contact_reference();

@@ -96,7 +96,8 @@ impl Solver {
             let Some(cur) = good.clone() else {
                 // nothing converged yet: cold solves until one does
                 let s = self.solve_request(
-                    &crate::solver::Request::new(&scene.with(p, v)?).with_elements(scene.elements()),
+                    &crate::solver::Request::new(&scene.with(p, v)?)
+                        .with_elements(scene.elements()),
                 )?;
                 if s.equilibrium() {
                     good = Some(s.clone());

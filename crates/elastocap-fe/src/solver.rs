@@ -704,7 +704,7 @@ impl Solver {
             let controlled = self.settings.inertia_correction();
             let mut all = self.levels_from(&sol, &missing, &clock, controlled, false)?;
             all.extend(nested);
-            all.sort_by(|a, b| b.elements.cmp(&a.elements));
+            all.sort_by_key(|b| std::cmp::Reverse(b.elements));
             sol.coarser = all;
         }
         sol.iterations = clock.used();
