@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 use elastocap::sweep::{compute, Plan, Vary, TIMING_COLUMN};
-use elastocap_model::{Parameter, Scene};
+use elastocap_model::{Parameter, Scene, Status};
 
 fn run(args: &[&str]) -> Output {
     elastocap().args(args).output().unwrap()
@@ -137,7 +137,12 @@ fn the_pendent_fold_is_located_and_points_past_it_say_so() {
     for r in &rows {
         let v: f64 = r[0].parse().unwrap();
         if v < v_fold {
-            assert_eq!((r[3], r[4], r[5]), ("converged", "", "true"), "{r:?}");
+            // within a few percent of the fold the 400 elements of the
+            // sweep's one layout may not resolve the apex (issue 18): said
+            // so in the row, with the numbers and no refinement
+            let near = v > 0.95 * v_fold && r[3] == "not resolved";
+            let status = if near { "not resolved" } else { "converged" };
+            assert_eq!((r[3], r[4], r[5]), (status, "", "true"), "{r:?}");
         } else {
             assert_eq!((r[3], r[4]), ("no equilibrium", "fold"), "{r:?}");
             // no number for a point that has no equilibrium, and never NaN
@@ -146,10 +151,10 @@ fn the_pendent_fold_is_located_and_points_past_it_say_so() {
     }
     assert!(!csv.to_lowercase().contains("nan"));
     let fails = rec["failures"].as_array().unwrap();
-    assert!(fails[0]["message"]
+    assert!(fails.iter().any(|f| f["message"]
         .as_str()
         .unwrap()
-        .contains("maximum volume V_max"));
+        .contains("maximum volume V_max")));
 }
 
 #[test]
@@ -171,6 +176,13 @@ fn through_folds_comes_back_on_the_far_branch() {
             "V = {}: {} stable {:?} past fold {}",
             p.inner, p.status, p.stable, p.past_fold
         );
+        if p.status == Status::NotResolved.as_str() {
+            // near the fold 400 elements may not resolve the apex: said so,
+            // with the numbers (issue 18)
+            assert!((p.inner - f.value).abs() < 0.05 * f.value, "{}", p.inner);
+            assert!(p.report.is_some());
+            continue;
+        }
         if !p.converged() {
             // the requested values beyond V_max, after the path
             assert!(p.inner > f.value && p.reason == Some("fold"));

@@ -138,7 +138,51 @@ fn in_band((lo, hi): (f64, f64)) -> bool {
     lo <= ASYMPTOTIC_ORDER.1 && hi >= ASYMPTOTIC_ORDER.0
 }
 
+/// Quantities at the axis, whose discretization error is h^2 (a + b ln h)
+/// (the axis r = 0 of the axisymmetric elements): at 100-400 elements
+/// their observed orders drift below 1.5 where b is large (measured: the
+/// apex height of a pendent drop near its fold, orders 1.59 and 1.49 at
+/// 400/300/200/100 elements, its error 0.44 times the conservative
+/// estimate). They are resolved also when that form fits (`log_fit`).
+pub const AXIS: [&str; 2] = ["apex_height", "apex_curvature"];
+
+/// The fit of q* + a h^2 + b h^2 ln h through the three finest levels must
+/// predict the fourth within this fraction of the coarsest difference (plus
+/// the noise the levels' floors carry into the prediction). A pure power law
+/// h^p misses by 0.14 of it at p = 1.4, 0.49 at p = 1; h^2 with an h^4
+/// term of a tenth of it at 100 elements by 0.005 (levels 400/300/200/100).
+pub const LOG_FIT: f64 = 0.1;
+
+/// q* of the fit of q* + a h^2 + b h^2 ln h through the three finest of
+/// `v` (h_0 = 1, h_{k+1} = rho_k h_k) when it predicts the fourth within
+/// [`LOG_FIT`]; `None` otherwise.
+fn log_fit(v: &[f64], fl: &[f64], rho: &[f64]) -> Option<f64> {
+    if v.len() < 4 {
+        return None;
+    }
+    let h = [1.0, rho[0], rho[0] * rho[1], rho[0] * rho[1] * rho[2]];
+    let row = |x: f64| nalgebra::Vector3::new(1.0, x * x, x * x * x.ln());
+    let m = nalgebra::Matrix3::from_rows(&[
+        row(h[0]).transpose(),
+        row(h[1]).transpose(),
+        row(h[2]).transpose(),
+    ]);
+    let inv = m.try_inverse()?;
+    // the prediction at level 3 as weights on levels 0-2
+    let w = inv.transpose() * row(h[3]);
+    let c = inv * nalgebra::Vector3::new(v[0], v[1], v[2]);
+    let predicted = w[0] * v[0] + w[1] * v[1] + w[2] * v[2];
+    let noise = w[0].abs() * fl[0] + w[1].abs() * fl[1] + w[2].abs() * fl[2] + fl[3];
+    let miss = (predicted - v[3]).abs();
+    (miss <= LOG_FIT * (v[2] - v[3]).abs() + AT_FLOOR * noise && c[0].is_finite()).then_some(c[0])
+}
+
 fn one(v: &[f64], fl: &[f64], rho: &[f64]) -> One {
+    one_of(v, fl, rho, false)
+}
+
+/// [`one`] for a quantity at the axis (`axis`: [`AXIS`]) or not.
+fn one_of(v: &[f64], fl: &[f64], rho: &[f64], axis: bool) -> One {
     let f0 = fl[0];
     let d: Vec<f64> = v.windows(2).map(|w| (w[0] - w[1]).abs()).collect();
     let n: Vec<f64> = fl.windows(2).map(|w| w[0] + w[1]).collect();
@@ -183,6 +227,16 @@ fn one(v: &[f64], fl: &[f64], rho: &[f64]) -> One {
     }
     // two consecutive orders, each in the band within its uncertainty
     if !(in_band(interval(0)) && in_band(interval(1))) {
+        // at the axis: the h^2 log h form fits the four levels
+        if let Some(q) = axis.then(|| log_fit(v, fl, rho)).flatten() {
+            let at_edge = (d[0] + n[0]) / (rho[0].powf(ASYMPTOTIC_ORDER.0) - 1.0);
+            return One {
+                error: (v[0] - q).abs().max(at_edge) + f0,
+                resolved: true,
+                order_used: ASYMPTOTIC_ORDER.0,
+                ..unresolved
+            };
+        }
         // both at or above the band (a coarse level's h^4 content): the
         // conservative estimate bounds the error
         let above = |k: usize| interval(k).0 >= ASYMPTOTIC_ORDER.0;
@@ -309,7 +363,7 @@ pub fn richardson(
         let ext: Vec<f64> = (0..r2s.len())
             .map(|k| extrapolate(v[k], v[k + 1], r2s[k]))
             .collect();
-        let o = one(&v, &fl, &rho);
+        let o = one_of(&v, &fl, &rho, AXIS.contains(&q));
         if let Some(Some(p)) = o.orders.first() {
             medians.push(*p);
         }
@@ -413,6 +467,31 @@ mod tests {
         assert!(o.orders[0].unwrap() > 2.0 && o.order_used == 2.0, "{o:?}");
         assert!(o.resolved, "{o:?}");
         assert!(raw <= 1.0, "raw {raw}");
+    }
+
+    #[test]
+    fn an_axis_quantity_is_resolved_by_its_h2_log_h_form() {
+        // levels 400/300/200/100 of q = 3.5 h^2 + h^2 ln h: observed orders
+        // 1.39 and 1.11, below the band
+        let q = |n: f64| {
+            let h = 1.0 / n;
+            3.5 * h * h + h * h * h.ln()
+        };
+        let v = [400.0, 300.0, 200.0, 100.0].map(q);
+        let rho = [4.0 / 3.0, 1.5, 2.0];
+        let fl = [1e-16; 4];
+        let o = one_of(&v, &fl, &rho, true);
+        assert!(o.resolved, "{o:?}");
+        assert!(o.orders.iter().all(|p| p.unwrap() < 1.5), "{o:?}");
+        let r = v[0].abs() / o.error;
+        assert!((0.8..=1.0 + 1e-9).contains(&r), "error / estimate {r}");
+        // the same numbers for a quantity away from the axis: not resolved
+        assert!(!one_of(&v, &fl, &rho, false).resolved);
+        // a power law below the band does not fit the form: not resolved
+        for p in [0.28, 1.0, 1.2] {
+            let v = [400.0, 300.0, 200.0, 100.0].map(|n: f64| n.powf(-p));
+            assert!(!one_of(&v, &fl, &rho, true).resolved, "order {p}");
+        }
     }
 
     #[test]
