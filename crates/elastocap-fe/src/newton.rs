@@ -265,14 +265,16 @@ const GROSS_GUARD: f64 = 1e-14;
 /// offsets, the triple point, the membrane's nodes, and A. On a rigid
 /// plane there is one block: the drop is the only physics (the plane's few
 /// unknowns carry none, their forces are rounding).
-fn blocks(layout: &Layout) -> Vec<std::ops::Range<usize>> {
+/// (An array, empty ranges for a rigid plane: the Newton loop allocates
+/// nothing.)
+fn blocks(layout: &Layout) -> [std::ops::Range<usize>; 4] {
     let n = layout.n_unknowns();
     if layout.rigid {
-        return std::iter::once(0..n).collect();
+        return [0..n, n..n, n..n, n..n];
     }
     let tp = layout.r_t();
     let a = layout.contact_reference();
-    vec![0..tp, tp..tp + 2, tp + 2..a, a..a + 1]
+    [0..tp, tp..tp + 2, tp + 2..a, a..a + 1]
 }
 
 /// The scaled KKT residual: over the blocks B of unknowns (the drop, the
