@@ -177,6 +177,7 @@ fn log_fit(v: &[f64], fl: &[f64], rho: &[f64]) -> Option<f64> {
     (miss <= LOG_FIT * (v[2] - v[3]).abs() + AT_FLOOR * noise && c[0].is_finite()).then_some(c[0])
 }
 
+#[cfg(test)]
 fn one(v: &[f64], fl: &[f64], rho: &[f64]) -> One {
     one_of(v, fl, rho, false)
 }
