@@ -213,8 +213,29 @@ pub(crate) struct Walk {
     pub steps: usize,
 }
 
-/// Options of a continuation stage.
-fn stage_options() -> Options {
+/// Largest natural step of the volume walk in ln V (a factor 2), and its
+/// first one (a factor 1.4).
+const VOLUME_STEP: f64 = std::f64::consts::LN_2;
+const VOLUME_FIRST_STEP: f64 = 0.35;
+
+/// Options of a continuation stage in `param` over a range of `range` (in
+/// ln). The volume's natural walk takes steps of at most a factor 2 and
+/// stops at its first failed one (min_step above half of max_step): near a
+/// fold the halved natural steps land on spurious stationary points past
+/// it (the discrete energy is flat there), so pseudo-arclength takes over
+/// from the last state reached without a failure (docs/theory.md §7).
+fn stage_options(param: Parameter, range: f64) -> Options {
+    if param == Parameter::Volume {
+        let range = range.abs().max(f64::MIN_POSITIVE);
+        let max_step = (VOLUME_STEP / range).min(0.5);
+        return Options {
+            first_step: (VOLUME_FIRST_STEP / range).min(0.25),
+            min_step: 0.51 * max_step,
+            max_step,
+            grow: 1.5,
+            ..Options::default()
+        };
+    }
     Options {
         first_step: 0.25,
         min_step: 2e-3,
@@ -269,10 +290,54 @@ fn fold_estimate(trail: &[(f64, f64)]) -> Option<f64> {
     (top.is_finite() && (top - y2) * (y2 - y0).signum() >= 0.0).then_some(top)
 }
 
+/// Walks of one stage give up after this many remeshed restarts.
+const MAX_SEGMENTS: usize = 12;
+
+/// The state `s` (a minimum at `scene`) on a mesh family built for its own
+/// contact radius when its mesh was built for one more than a factor 2
+/// away ([`initial_guess::family_drifted`]), re-solved there; `None` when
+/// it needs no remeshing or the re-solve is not a minimum.
+fn remeshed(
+    settings: &Settings,
+    cache: &mut Cache,
+    clock: &Clock,
+    scene: &Scene,
+    s: &FeState,
+) -> Option<FeState> {
+    let a = contact_radius(&s.mesh, &s.u);
+    if !initial_guess::family_drifted(&s.mesh.family, a) || clock.spent() {
+        return None;
+    }
+    let family = MeshFamily::new(s.mesh.layout, a);
+    let (mesh, u) = crate::mesh::remesh(&s.mesh, &s.u, family);
+    let problem = Problem::new(scene);
+    let out = run(settings, &problem, cache, clock, None, mesh, u, s.p);
+    if settings.verbose() {
+        eprintln!(
+            "remesh for a = {a:.4e} (family built for {:.4e}): {} after {} its, stable {}",
+            s.mesh.family.a_ref, out.status, out.iterations, out.stable
+        );
+    }
+    (out.status == Status::Converged && out.stable).then_some(FeState {
+        mesh: out.mesh,
+        u: out.u,
+        p: out.p,
+        lambda: s.lambda,
+        stable: true,
+        inertia: out.kkt_inertia,
+        energy: out.energy,
+        kkt_residual: out.kkt_residual,
+        iterations: out.iterations,
+    })
+}
+
 /// Walk parameter `param` (in ln) from `start` (solved at `from`) to `to`
 /// with the other scene data of `base`; where the natural path stalls,
 /// pseudo-arclength confirms and locates the fold, or the contact radius
-/// says the drop reached the clamp.
+/// says the drop reached the clamp. A state whose contact radius has left
+/// the range its mesh was built for is remeshed for it and the walk goes
+/// on from there (segments of one walk; the layout, and so the symbolic
+/// factorization, is kept).
 #[allow(clippy::too_many_arguments)]
 fn walk(
     settings: &Settings,
@@ -290,186 +355,236 @@ fn walk(
         _ => l.exp(),
     };
     let scene_at = |l: f64| base.with(param, value(l)).ok();
-    let mut branch = FeBranch {
-        settings,
-        cache,
-        clock,
-        scene_at: &scene_at,
-        coords: BranchCoords::at(&start.mesh, &start.u, start.p),
-        require_stable: true,
-        last_iterations: 0,
-    };
+    let scene_of = |l: f64| scene_at(l).unwrap_or_else(|| base.clone());
     let (l0, l1) = (from.ln(), to.ln());
-    let start = FeState {
+    let requested = value(l1);
+    let mut cur = FeState {
         lambda: l0,
         ..start
     };
-    let path = elastocap_path::follow_natural(
-        &mut branch,
-        start.clone(),
-        l0,
-        &[l1],
-        &stage_options(),
-        true,
-    );
-    let steps = path.points.len();
     // (p, parameter) of the accepted states, for the fold's fallback estimate
-    let trail: Vec<(f64, f64)> = std::iter::once(&start)
-        .chain(path.points.iter().map(|q| &q.state))
-        .map(|st| (st.p, value(st.lambda)))
-        .collect();
-    let last = path.points.last().map(|p| p.state.clone()).unwrap_or(start);
-    let scene_of = |l: f64| scene_at(l).unwrap_or_else(|| base.clone());
-    match path.end {
-        End::Reached => Walk {
-            scene: scene_of(l1),
-            state: last,
-            reason: None,
-            status: Status::Converged,
-            steps,
+    let mut trail: Vec<(f64, f64)> = vec![(cur.p, value(cur.lambda))];
+    let mut steps = 0;
+    let expired = |last: FeState, steps: usize| Walk {
+        scene: scene_of(last.lambda),
+        status: if clock.left() == 0 {
+            Status::MaxIterations
+        } else {
+            Status::TimeLimit
         },
-        End::Expired => Walk {
-            scene: scene_of(last.lambda),
-            status: if clock.left() == 0 {
-                Status::MaxIterations
-            } else {
-                Status::TimeLimit
-            },
-            state: last,
-            reason: None,
-            steps,
-        },
-        _ => {
-            // the natural path stalled: the clamp, or a fold located by pseudo-arclength
-            let requested = value(l1);
-            let reached = value(last.lambda);
-            let a = contact_radius(&last.mesh, &last.u);
-            let clamp = NoEquilibrium::ReachesClamp {
-                parameter: param,
-                reached,
-                requested,
-                contact_radius: a,
-            };
-            if a >= 0.95 {
+        state: last,
+        reason: None,
+        steps,
+    };
+    for segment in 0..MAX_SEGMENTS {
+        let mut branch = FeBranch {
+            settings,
+            cache: &mut *cache,
+            clock,
+            scene_at: &scene_at,
+            coords: BranchCoords::at(&cur.mesh, &cur.u, cur.p),
+            require_stable: true,
+            last_iterations: 0,
+        };
+        let path = elastocap_path::follow_natural(
+            &mut branch,
+            cur.clone(),
+            cur.lambda,
+            &[l1],
+            &stage_options(param, l1 - cur.lambda),
+            true,
+        );
+        steps += path.points.len();
+        trail.extend(
+            path.points
+                .iter()
+                .map(|q| (q.state.p, value(q.state.lambda))),
+        );
+        let last = path.points.last().map_or(cur.clone(), |p| p.state.clone());
+        match path.end {
+            End::Reached => {
+                let state =
+                    remeshed(settings, branch.cache, clock, &scene_of(l1), &last).unwrap_or(last);
                 return Walk {
-                    scene: scene_of(last.lambda),
-                    state: last,
-                    reason: Some(clamp),
-                    status: Status::NoEquilibrium,
+                    scene: scene_of(l1),
+                    state,
+                    reason: None,
+                    status: Status::Converged,
                     steps,
                 };
             }
-            let opts = Options {
-                first_step: 0.02,
-                min_step: 1e-7,
-                max_step: 0.1,
-                grow: 1.5,
-                cheap_iterations: 6,
-                max_steps: 400,
-                ..Options::default()
-            };
-            branch.require_stable = false;
-            let arc = elastocap_path::follow_arclength(
-                &mut branch,
-                last.clone(),
-                last.lambda,
-                &[l1],
-                &opts,
-                false,
-            );
-            if settings.verbose() {
-                eprintln!(
-                    "arclength from {param} = {}: {:?} after {} steps, {} points, {} folds",
-                    value(last.lambda),
-                    arc.end,
-                    arc.steps,
-                    arc.points.len(),
-                    arc.folds.len()
-                );
-            }
-            if let Some(f) = arc.folds.first() {
-                let problem = Problem::new(&scene_of(f.lambda));
-                let mechanism = NoEquilibrium::fold_mechanism(
-                    base.kind(),
-                    wrapped(&problem, &f.state.mesh, &f.state.u, f.state.p),
-                );
-                return Walk {
-                    scene: scene_of(last.lambda),
-                    state: last,
-                    reason: Some(NoEquilibrium::Fold {
-                        parameter: param,
-                        limit: value(f.lambda),
-                        requested,
-                        mechanism,
-                    }),
-                    status: Status::NoEquilibrium,
-                    steps,
-                };
-            }
-            if arc.reached() {
-                if let Some(q) = arc.points.last() {
-                    if q.stable == Some(true) {
-                        return Walk {
-                            scene: scene_of(l1),
-                            state: q.state.clone(),
-                            reason: None,
-                            status: Status::Converged,
-                            steps: steps + arc.points.len(),
-                        };
-                    }
-                }
-            }
-            let a_end = arc
-                .points
-                .last()
-                .map_or(a, |q| contact_radius(&q.state.mesh, &q.state.u));
-            if a_end >= 0.9 {
-                return Walk {
-                    scene: scene_of(last.lambda),
-                    state: last,
-                    reason: Some(NoEquilibrium::ReachesClamp {
-                        parameter: param,
-                        reached,
-                        requested,
-                        contact_radius: a_end,
-                    }),
-                    status: Status::NoEquilibrium,
-                    steps,
-                };
-            }
-            // the arclength corrector could not go on: the natural path's own
-            // evidence of a turning point, d(parameter)/dp -> 0
-            if let Some(limit) = fold_estimate(&trail) {
-                let problem = Problem::new(&scene_of(last.lambda));
-                let mechanism = NoEquilibrium::fold_mechanism(
-                    base.kind(),
-                    wrapped(&problem, &last.mesh, &last.u, last.p),
-                );
-                return Walk {
-                    scene: scene_of(last.lambda),
-                    state: last,
-                    reason: Some(NoEquilibrium::Fold {
-                        parameter: param,
-                        limit,
-                        requested,
-                        mechanism,
-                    }),
-                    status: Status::NoEquilibrium,
-                    steps,
-                };
-            }
-            Walk {
-                scene: scene_of(last.lambda),
-                state: last,
-                reason: None,
-                status: if clock.spent() {
-                    Status::TimeLimit
-                } else {
-                    Status::ContinuationStalled
-                },
-                steps,
+            End::Expired => return expired(last, steps),
+            _ => {}
+        }
+        // the natural path stalled: on a mesh built for another contact
+        // radius, remeshed and resumed; else the clamp, or a fold located
+        // by pseudo-arclength
+        let progressed = last.lambda != cur.lambda || segment == 0;
+        if progressed {
+            if let Some(s) = remeshed(settings, branch.cache, clock, &scene_of(last.lambda), &last)
+            {
+                cur = s;
+                continue;
             }
         }
+        let reached = value(last.lambda);
+        let a = contact_radius(&last.mesh, &last.u);
+        if a >= 0.95 {
+            return Walk {
+                scene: scene_of(last.lambda),
+                state: last,
+                reason: Some(NoEquilibrium::ReachesClamp {
+                    parameter: param,
+                    reached,
+                    requested,
+                    contact_radius: a,
+                }),
+                status: Status::NoEquilibrium,
+                steps,
+            };
+        }
+        let opts = Options {
+            first_step: 0.02,
+            min_step: 1e-7,
+            max_step: 0.1,
+            grow: 1.5,
+            cheap_iterations: 6,
+            max_steps: 150,
+            ..Options::default()
+        };
+        branch.require_stable = false;
+        let arc = elastocap_path::follow_arclength(
+            &mut branch,
+            last.clone(),
+            last.lambda,
+            &[l1],
+            &opts,
+            true,
+        );
+        if settings.verbose() {
+            eprintln!(
+                "arclength from {param} = {}: {:?} after {} steps, {} points, {} folds",
+                value(last.lambda),
+                arc.end,
+                arc.steps,
+                arc.points.len(),
+                arc.folds.len()
+            );
+            if let Some(q) = arc.points.last() {
+                eprintln!(
+                    "  its last point: {param} = {}, stable {:?}",
+                    value(q.lambda),
+                    q.stable
+                );
+            }
+        }
+        if let Some(f) = arc.folds.first() {
+            let problem = Problem::new(&scene_of(f.lambda));
+            let mechanism = NoEquilibrium::fold_mechanism(
+                base.kind(),
+                wrapped(&problem, &f.state.mesh, &f.state.u, f.state.p),
+            );
+            return Walk {
+                scene: scene_of(last.lambda),
+                state: last,
+                reason: Some(NoEquilibrium::Fold {
+                    parameter: param,
+                    limit: value(f.lambda),
+                    requested,
+                    mechanism,
+                    limit_error: None,
+                }),
+                status: Status::NoEquilibrium,
+                steps,
+            };
+        }
+        let end = arc.points.last();
+        if arc.reached() {
+            if let Some(q) = end.filter(|q| q.stable == Some(true)) {
+                let state = remeshed(settings, branch.cache, clock, &scene_of(l1), &q.state)
+                    .unwrap_or_else(|| q.state.clone());
+                return Walk {
+                    scene: scene_of(l1),
+                    state,
+                    reason: None,
+                    status: Status::Converged,
+                    steps: steps + arc.points.len(),
+                };
+            }
+        }
+        if matches!(arc.end, End::Expired) {
+            return expired(last, steps);
+        }
+        let a_end = end.map_or(a, |q| contact_radius(&q.state.mesh, &q.state.u));
+        if a_end >= 0.9 {
+            return Walk {
+                scene: scene_of(last.lambda),
+                state: last,
+                reason: Some(NoEquilibrium::ReachesClamp {
+                    parameter: param,
+                    reached,
+                    requested,
+                    contact_radius: a_end,
+                }),
+                status: Status::NoEquilibrium,
+                steps,
+            };
+        }
+        // the arclength went some way on a minimum without turning: go on
+        // from its last minimum (remeshed where it drifted)
+        let ahead = end.filter(|q| {
+            q.stable == Some(true) && (q.lambda - last.lambda) * (l1 - last.lambda) > 0.0
+        });
+        if let Some(q) = ahead {
+            steps += arc.points.len();
+            trail.push((q.state.p, value(q.lambda)));
+            let s = FeState {
+                lambda: q.lambda,
+                ..q.state.clone()
+            };
+            cur = remeshed(settings, branch.cache, clock, &scene_of(q.lambda), &s).unwrap_or(s);
+            continue;
+        }
+        // the arclength corrector could not go on: the natural path's own
+        // evidence of a turning point, d(parameter)/dp -> 0
+        if let Some(limit) = fold_estimate(&trail) {
+            let problem = Problem::new(&scene_of(last.lambda));
+            let mechanism = NoEquilibrium::fold_mechanism(
+                base.kind(),
+                wrapped(&problem, &last.mesh, &last.u, last.p),
+            );
+            return Walk {
+                scene: scene_of(last.lambda),
+                state: last,
+                reason: Some(NoEquilibrium::Fold {
+                    parameter: param,
+                    limit,
+                    requested,
+                    mechanism,
+                    limit_error: None,
+                }),
+                status: Status::NoEquilibrium,
+                steps,
+            };
+        }
+        return Walk {
+            scene: scene_of(last.lambda),
+            state: last,
+            reason: None,
+            status: if clock.spent() {
+                Status::TimeLimit
+            } else {
+                Status::ContinuationStalled
+            },
+            steps,
+        };
+    }
+    Walk {
+        scene: scene_of(cur.lambda),
+        state: cur,
+        reason: None,
+        status: Status::ContinuationStalled,
+        steps,
     }
 }
 
@@ -624,6 +739,121 @@ pub(crate) fn resume(
         start.scene().clone(),
         record,
     )
+}
+
+/// How far past a fold (in ln of the parameter) the walk of
+/// [`coarser_fold`] aims at least.
+const COARSER_FOLD_REACH: f64 = 0.2;
+
+/// The fold of a walk that stopped at one (`sol`: the last state reached,
+/// its reason the fold) located again on the next coarser level of its
+/// mesh family: `sol` restricted there, re-solved at its own scene and
+/// walked on towards the requested value. The limit there, or `None`
+/// (the restricted state lies past the coarser fold, or no fold was met).
+pub(crate) fn coarser_fold(settings: &Settings, clock: &Clock, sol: &Solution) -> Option<f64> {
+    let Some(NoEquilibrium::Fold {
+        parameter,
+        requested,
+        limit,
+        ..
+    }) = sol.reason
+    else {
+        return None;
+    };
+    let layout = sol.mesh.layout.halved();
+    if layout == sol.mesh.layout || !layout.is_level() {
+        return None;
+    }
+    fold_on(settings, clock, sol, layout, parameter, limit, requested)
+}
+
+/// The fold a converged state `sol` lies before in `parameter`, on its own
+/// layout and on the next coarser one: `(L_h, L_2h)`, walked from `sol`
+/// towards larger values; `None` where either walk meets none.
+pub(crate) fn fold_ahead(
+    settings: &Settings,
+    clock: &Clock,
+    sol: &Solution,
+    parameter: Parameter,
+) -> Option<(f64, f64)> {
+    let at = sol.scene().parameter(parameter)?;
+    let fine = fold_on(
+        settings,
+        clock,
+        sol,
+        sol.mesh.layout,
+        parameter,
+        at,
+        2.0 * at,
+    )?;
+    let layout = sol.mesh.layout.halved();
+    if layout == sol.mesh.layout || !layout.is_level() {
+        return None;
+    }
+    let coarse = fold_on(settings, clock, sol, layout, parameter, fine, 2.0 * at)?;
+    Some((fine, coarse))
+}
+
+/// The fold met walking from `sol` (restricted to `layout`, re-solved at
+/// its own scene) in `parameter` towards `requested`, and at least 20 %
+/// (in ln) past `limit`; `None` when the walk meets none.
+fn fold_on(
+    settings: &Settings,
+    clock: &Clock,
+    sol: &Solution,
+    layout: Layout,
+    parameter: Parameter,
+    limit: f64,
+    requested: f64,
+) -> Option<f64> {
+    if clock.spent() {
+        return None;
+    }
+    let (mesh, u) = crate::mesh::prolongate(&sol.mesh, &sol.u, layout);
+    let mut cache = Cache::new(&mesh).ok()?;
+    let at = sol.scene().clone();
+    let out = run(
+        settings,
+        &Problem::new(&at),
+        &mut cache,
+        clock,
+        None,
+        mesh,
+        u,
+        sol.p,
+    );
+    if !(out.status == Status::Converged && out.stable) {
+        return None;
+    }
+    let state = FeState {
+        mesh: out.mesh,
+        u: out.u,
+        p: out.p,
+        lambda: 0.0,
+        stable: true,
+        inertia: out.kkt_inertia,
+        energy: out.energy,
+        kkt_residual: out.kkt_residual,
+        iterations: out.iterations,
+    };
+    let gsv = at.gamma_sv();
+    let shift = |x: f64| match parameter {
+        Parameter::Pretension => x - 2.0 * gsv,
+        _ => x,
+    };
+    let from = shift(at.parameter(parameter)?);
+    let (limit, requested) = (shift(limit), shift(requested));
+    let beyond = (requested / limit).ln();
+    let to = if beyond.abs() >= COARSER_FOLD_REACH {
+        requested
+    } else {
+        limit * (COARSER_FOLD_REACH * beyond.signum()).exp()
+    };
+    let w = walk(settings, &mut cache, clock, &at, parameter, state, from, to);
+    match w.reason {
+        Some(NoEquilibrium::Fold { limit, .. }) => Some(limit),
+        _ => None,
+    }
 }
 
 /// Walk from `state` at scene `at` to `problem`'s scene: the pre-tension

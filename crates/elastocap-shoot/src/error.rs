@@ -136,6 +136,7 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
             limit,
             requested,
             mechanism,
+            ..
         } => {
             let (mech, advice) = match mechanism {
                 FoldMechanism::Detaches => (
@@ -203,9 +204,9 @@ fn no_equilibrium_message(reason: &NoEquilibrium, detail: &str) -> String {
             Num(t_wm),
             Num(t_dm)
         ),
-        NoEquilibrium::Compression { .. } | NoEquilibrium::CompleteWetting { .. } => {
-            reason.to_string()
-        }
+        NoEquilibrium::Compression { .. }
+        | NoEquilibrium::CompleteWetting { .. }
+        | NoEquilibrium::Wrinkles { .. } => reason.to_string(),
     };
     if detail.is_empty() {
         what
@@ -227,6 +228,7 @@ mod tests {
                     limit,
                     requested,
                     mechanism: FoldMechanism::Detaches,
+                    limit_error: None,
                 },
                 detail: String::new(),
             }

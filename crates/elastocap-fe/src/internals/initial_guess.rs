@@ -3,7 +3,7 @@
 
 use elastocap_model::zero_gravity::cap_volume_factor;
 
-use crate::mesh::{DropGuide, Layout, Mesh, MeshFamily};
+use crate::mesh::{Guide, Layout, Mesh, MeshFamily};
 use crate::problem::Problem;
 
 /// Largest contact radius the flat-membrane guess may have.
@@ -72,6 +72,25 @@ pub fn reference_radius(problem: &Problem) -> f64 {
     cap_angle(v, problem.default_angle).map_or(A_MAX, |th| cap_radius(v, th))
 }
 
+/// The mesh family of `problem` whose finest layout is `finest`: graded
+/// for the default cap's contact radius ([`reference_radius`]).
+pub fn family(problem: &Problem, finest: Layout) -> MeshFamily {
+    MeshFamily::new(finest, reference_radius(problem))
+}
+
+/// How far (a factor either way) the contact radius of a state may be from
+/// the one its mesh family was built for before it is better remeshed.
+pub const FAMILY_DRIFT: f64 = 2.0;
+
+/// Whether a state of contact radius `a` lies outside the range its mesh
+/// family was built for ([`FAMILY_DRIFT`]): the dry grading's first
+/// element then no longer matches the wet ones (it was a / n_wet at
+/// `family.a_ref`).
+pub fn family_drifted(family: &MeshFamily, a: f64) -> bool {
+    let q = a / family.a_ref;
+    !(1.0 / FAMILY_DRIFT..=FAMILY_DRIFT).contains(&q)
+}
+
 /// Mesh, unknowns and multiplier of the cap guess at the problem's volume.
 /// `angle` (radians) defaults to the problem's; the mesh belongs to
 /// `family` (the nested iteration's grading).
@@ -96,17 +115,25 @@ pub fn spherical_cap(
     pts[0][0] = 0.0;
     pts[n] = [a, 0.0];
     let z_apex = pts[0][1];
-    let mesh = Mesh::new(layout, DropGuide::through(pts), family);
+    // the flat membrane, each node at its label
+    let (xi_wet, xi_dry) = family.labels(layout);
+    let wet: Vec<[f64; 2]> = xi_wet.iter().map(|xi| [a * xi, 0.0]).collect();
+    let dry: Vec<[f64; 2]> = xi_dry.iter().map(|xi| [xi + (1.0 - xi) * a, 0.0]).collect();
+    let guides = [
+        Guide::through(pts),
+        Guide::through(wet.clone()),
+        Guide::through(dry.clone()),
+    ];
+    let mesh = Mesh::new(layout, guides, family);
     let mut u = vec![0.0; layout.n_unknowns()];
     u[layout.r_t()] = a;
     u[layout.z_t()] = 0.0;
     u[layout.z_centre()] = 0.0;
     for i in 1..layout.n_wet {
-        u[layout.wet_r(i)] = a * mesh.xi_wet[i];
+        u[layout.wet_ref(i)] = wet[i][0];
     }
     for jn in 1..layout.n_dry {
-        let (c, k) = mesh.dry_reference(jn);
-        u[layout.dry_r(jn)] = c + k * a;
+        u[layout.dry_ref(jn)] = dry[jn][0];
     }
     u[layout.contact_reference()] = a;
     // pressure at z = 0: Laplace pressure at the apex plus the hydrostatic head
@@ -119,6 +146,6 @@ pub fn spherical_cap(
 /// starting point tests and benchmarks differentiate and time at.
 pub fn cap_state(scene: &elastocap_model::Scene, layout: Layout) -> (Mesh, Vec<f64>, f64) {
     let problem = Problem::new(scene);
-    let family = MeshFamily::new(layout, reference_radius(&problem));
+    let family = self::family(&problem, layout);
     spherical_cap(&problem, layout, family, None).expect("the scene's cap fits")
 }
