@@ -8,7 +8,8 @@
 //! final answer is "continuation stalled". A seeded sample runs in `cargo
 //! test`, the whole grid with `--ignored`.
 //!
-//! Meshes: 1600 elements, 6400 for the Young 178 deg pendent drops (a
+//! Meshes: the sessile drops at no given count (the solve refines until
+//! resolved); the others 1600 elements, 6400 for the Young 178 deg pendent drops (a
 //! contact radius of 1e-4 of the clamp: at 400 and 1600 elements their
 //! discrete fold lies past 1.03 V_max; a solve that refines until it is
 //! resolved picks these). Newton tolerance 1e-12 on I2 membranes: where
@@ -73,13 +74,15 @@ fn grid() -> Vec<Case> {
             }
         }
     }
+    // solved as a user solves them (no element count: the solve refines
+    // until resolved): near 180 deg the contact line's quantities converge
+    // at order 1.1 up to 1600 elements (Young 179.9, V 0.01), which a given
+    // count reports as `not resolved`; the plain solve resolves them at 6400
     for young in [170.0, 175.0, 179.0, 179.9] {
         for (v, t0) in [(0.01, 2.0), (0.05, 2.0), (0.05, 10.0)] {
             out.push((
                 format!("sessile Young {young} V {v} T0 {t0}"),
-                scene_with("sessile", v, t0, &surface(young), Some(OMEGA2))
-                    .with_elements(ELEMENTS)
-                    .unwrap(),
+                scene_with("sessile", v, t0, &surface(young), Some(OMEGA2)),
             ));
         }
     }

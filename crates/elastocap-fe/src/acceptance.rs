@@ -127,12 +127,16 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
 /// while 50 times the angle estimates allow 5.2e-4 and 3.3e-5: the soft
 /// wet side's stretches carry the surface tensions' O(h^2) at a mechanical
 /// tension 50 times smaller than theirs.
+/// With the next coarser level at an element ratio rho other than 2 (the
+/// three-quarter level of the estimate, `solver::level_layouts`) the
+/// estimate is |r_c - r_h| / (rho^2 - 1).
 fn converging(sol: &Solution, r_h: f64, of: impl Fn(&Report) -> f64) -> f64 {
     match sol.coarser.first() {
         Some(level) => {
-            let r_2h = of(&level.report);
-            if r_2h.is_finite() && r_h.is_finite() {
-                (r_2h - r_h).abs()
+            let r_c = of(&level.report);
+            let rho = sol.elements() as f64 / level.elements as f64;
+            if r_c.is_finite() && r_h.is_finite() && rho > 1.0 {
+                3.0 * (r_c - r_h).abs() / (rho * rho - 1.0)
             } else {
                 0.0
             }
