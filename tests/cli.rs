@@ -243,9 +243,10 @@ fn family_ranges_are_bounded_and_rows_carry_their_status() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for m in v.as_array().unwrap() {
         assert!(m["status"].is_string() && m["volume"].is_number());
-        let converged = m["status"] == "converged";
-        // a member that did not converge shows no numbers as if it had
-        assert_eq!(m["theta_d_deg"].is_number(), converged, "{m}");
+        // an equilibrium, resolved or not (the status says which), has
+        // numbers; a member that did not converge shows none as if it had
+        let equilibrium = m["status"] == "converged" || m["status"] == "not resolved";
+        assert_eq!(m["theta_d_deg"].is_number(), equilibrium, "{m}");
         // the shooting column is the member with the same A
         if let Some(a) = m["shooting_contact_reference"].as_f64() {
             assert!((a - m["contact_reference"].as_f64().unwrap()).abs() < 1e-8);

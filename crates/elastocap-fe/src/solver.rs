@@ -1067,4 +1067,3 @@ fn refused(mut sol: Solution) -> Solution {
     }
     sol
 }
-
