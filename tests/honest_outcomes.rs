@@ -278,6 +278,8 @@ fn a_plain_solve_refines_until_resolved_and_a_given_mesh_is_kept() {
         scene_of("pendent", 0.0001, 1.05, &young(0.0, 160.0), Some(30.0)),
         scene_of("pendent", 0.05, 1.05, &young(0.5, 120.0), Some(1.0)),
         scene_of("sessile", 0.05, 1.000001, &young(0.5, 75.0), Some(10.0)),
+        // contact-line orders 1.1 up to 1600 elements, resolved at 6400
+        scene_of("sessile", 0.01, 2.0, &young(0.5, 179.9), Some(10.0)),
     ];
     let mut refined = 0;
     for s in &candidates {
