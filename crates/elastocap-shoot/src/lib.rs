@@ -34,10 +34,14 @@ mod error;
 mod estimate;
 mod family;
 pub mod general;
+mod hysteresis_path;
 mod max_volume;
 mod membrane;
 mod meridian;
+mod needle;
 mod newton;
+mod pinned_plane;
+mod pinning;
 mod report;
 mod rigid;
 mod rk;
@@ -45,16 +49,25 @@ mod settings;
 mod shape;
 mod solve;
 mod stage;
+mod touch;
 mod triple_point;
 mod wet_membrane;
 mod work;
 
 pub use error::{ShootError, Stall};
 pub use family::{shoot_family_member, FamilyMember};
+pub use hysteresis_path::{hysteresis_path, HysteresisPath};
 pub use max_volume::{pendent_max_volume, MaxVolume};
+pub use needle::{
+    needle_branch, needle_drop, needle_max_volume, BranchEnd, BranchPoint, NeedleBranch,
+    NeedleMaxVolume,
+};
 pub use newton::Cause;
-pub use rigid::{rigid_plane, rigid_sessile_drop, RigidDrop};
+pub use pinned_plane::{pinned_cap_angle, pinned_plane, pinned_state};
+pub use pinning::{pinned_at, pinned_membrane, pinning_force, sliding_at};
+pub use rigid::{rigid_plane, rigid_plane_at, rigid_sessile_drop, RigidDrop};
 pub use rk::{Crossing, RkError};
 pub use settings::ShootSettings;
 pub use shape::Shot;
 pub use solve::shoot;
+pub use touch::Touch;

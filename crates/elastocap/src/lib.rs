@@ -5,10 +5,12 @@
 pub mod compare;
 pub mod family;
 pub mod figures;
+pub mod fit_image;
 pub mod infer;
 pub mod load;
 pub mod output;
 pub mod plot_args;
 pub mod solve;
 pub mod sweep;
+pub mod verify_pinned;
 pub mod work_precision;

@@ -10,7 +10,7 @@ use clap::{Parser, Subcommand};
 use elastocap::load::{self, Overrides};
 use elastocap::output::{fail, BAD_INPUT};
 use elastocap::plot_args::PlotArgs;
-use elastocap::{compare, family, figures, infer, solve, sweep, work_precision};
+use elastocap::{compare, family, figures, fit_image, infer, solve, sweep, work_precision};
 
 #[derive(Parser)]
 #[command(
@@ -167,6 +167,10 @@ enum Command {
         #[arg(long)]
         scenes: Option<PathBuf>,
     },
+    /// Fit side-view photographs of drops (pendant from a needle, sessile on a plane):
+    /// surface tension, volume, area, Bond and Worthington numbers, contact angle, each with
+    /// a standard error; frames in order, `--shard K/N` and `--merge` (docs/photographs.md).
+    FitImage(fit_image::Args),
     /// Print the built-in default scene file.
     DefaultScene,
 }
@@ -204,6 +208,20 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             let path = scene;
             let scene = load::scene(&path, mesh.into())?;
             let units = load::units(&path)?;
+            if scene.fe_unsupported().is_some() {
+                // the shooting's solution, said so (docs/pinned.md)
+                return Ok(compare::solve_by_shooting(
+                    &scene,
+                    json,
+                    units.as_ref(),
+                    &[
+                        ("--elements", mesh.elements.is_some()),
+                        ("--profile", profile.is_some()),
+                        ("--plot", plot.is_some()),
+                        ("--all-branches", all_branches),
+                    ],
+                ));
+            }
             let out = solve::Outputs {
                 json,
                 profile,
@@ -231,6 +249,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 .map_err(|e| fail(BAD_INPUT, e))?;
             let path = scene;
             let scene = load::scene(&path, Overrides::default())?;
+            load::fe_supported(&scene, "infer")?;
             let units = load::units(&path)?;
             let args = infer::Args {
                 measured,
@@ -242,6 +261,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             };
             infer::run(&scene, units.as_ref(), &args)
         }
+        Command::FitImage(args) => fit_image::run(&args)?,
         Command::Sweep(args) => sweep::run(&args, &std::env::args().collect::<Vec<_>>()),
         Command::Figures {
             out,
@@ -265,10 +285,21 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             figures::run(&opts)
         }
         Command::Shoot { scene, json } => {
-            compare::shoot(&load::scene(&scene, Overrides::default())?, json)
+            let path = scene;
+            let scene = load::scene(&path, Overrides::default())?;
+            // SI beside the results of the scenes only `shoot` solves yet
+            let units = match scene.fe_unsupported() {
+                Some(_) => load::units(&path)?,
+                None => None,
+            };
+            compare::shoot(&scene, json, units.as_ref())
         }
         Command::Verify { scene, mesh, json } => {
-            compare::verify(&load::scene(&scene, mesh.into())?, json)
+            let scene = load::scene(&scene, mesh.into())?;
+            if scene.fe_unsupported().is_some() {
+                return Ok(elastocap::verify_pinned::verify_pinned(&scene, json));
+            }
+            compare::verify(&scene, json)
         }
         Command::Family {
             scene,
@@ -276,6 +307,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             json,
         } => {
             let scene = load::scene(&scene, Overrides::default())?;
+            load::fe_supported(&scene, "family")?;
             match family::parse_range(&contact_reference) {
                 Ok(r) => family::run(&scene, r, json),
                 Err(e) => fail(BAD_INPUT, e),
@@ -297,6 +329,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 .spec_for_files(&plot)
                 .map_err(|e| fail(BAD_INPUT, e))?;
             let scene = load::scene(&scene, Overrides::default())?;
+            load::fe_supported(&scene, "work-precision")?;
             let (lo, hi) = (
                 elastocap_model::scene::MIN_ELEMENTS,
                 elastocap_model::scene::MAX_ELEMENTS,
