@@ -305,6 +305,39 @@ fn extrapolated_error(
     d1 / (r2.powf(p.min(EXTRAPOLATED_ORDER_USED) / 2.0) - 1.0) + fl
 }
 
+/// The quantities of the triple point's force balance (5.12)-(5.13), by
+/// unit: the three angles (deg), the membrane tensions. Each is a
+/// combination of the others, so their discretization errors share the
+/// same contributions (the drop's and the membrane's h^2 terms); near a
+/// volume where one quantity's combination cancels (theta_wm and T_wm of
+/// the default sessile scene at V 0.066, 1e-7 of theta_d's error at 400
+/// elements) what remains is the contributions' h^4 terms and the levels'
+/// spacing noise, and its orders say nothing (measured 1.60 and 0.16).
+pub const BALANCES: [&[&str]; 2] = [
+    &["theta_d_deg", "theta_wm_deg", "theta_dm_deg"],
+    &["t_wm", "t_dm", "t_m"],
+];
+
+/// The spacing noise of level `k` in a balance whose quantities take the
+/// values `siblings` (finest level first): the drop's nodes are re-guided
+/// until their lengths vary by at most the spacing tolerance, so each
+/// level's h^2 error constants vary by about that fraction (`spacing`) of
+/// the largest contribution, estimated by the balance's largest difference
+/// between level k and the next coarser one (the coarsest: the last
+/// difference). Below it a difference is at the floor.
+fn balance_noise(siblings: &[Vec<f64>], k: usize, spacing: f64) -> f64 {
+    siblings
+        .iter()
+        .filter(|v| v.len() >= 2)
+        .map(|v| {
+            let j = k.min(v.len() - 2);
+            (v[j] - v[j + 1]).abs()
+        })
+        .filter(|d| d.is_finite())
+        .fold(0.0, f64::max)
+        * spacing
+}
+
 /// The estimate of a converged solution with its coarser levels: `fine` is
 /// its report, `floors[k]` the algebraic floors of level k (finest first,
 /// [`crate::algebraic::floors`]).
@@ -341,12 +374,16 @@ pub fn richardson(
     let mut algebraic = BTreeMap::new();
     let mut extrapolated = BTreeMap::new();
     let mut extrapolated_errors = BTreeMap::new();
-    for q in present_quantities(&sol.problem) {
-        let v: Vec<f64> = reports
+    let values = |q: &str| -> Vec<f64> {
+        reports
             .iter()
             .map(|r| r.quantity(q).unwrap_or(f64::NAN))
-            .collect();
-        let fl: Vec<f64> = (0..v.len())
+            .collect()
+    };
+    let present = present_quantities(&sol.problem);
+    for &q in &present {
+        let v = values(q);
+        let algebraic_floor: Vec<f64> = (0..v.len())
             .map(|k| {
                 let f = floors
                     .get(k)
@@ -359,6 +396,23 @@ pub fn richardson(
                     f
                 }
             })
+            .collect();
+        // each level's floor: its algebraic error plus the spacing noise of
+        // the triple-point balance its quantity belongs to
+        let siblings: Vec<Vec<f64>> = BALANCES
+            .iter()
+            .find(|g| g.contains(&q))
+            .map(|g| {
+                g.iter()
+                    .filter(|p| present.contains(p))
+                    .map(|p| values(p))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let fl: Vec<f64> = algebraic_floor
+            .iter()
+            .enumerate()
+            .map(|(k, f)| f + balance_noise(&siblings, k, spacing))
             .collect();
         // ext[k]: the extrapolation of levels k and k + 1
         let ext: Vec<f64> = (0..r2s.len())
@@ -383,7 +437,7 @@ pub fn richardson(
             fl_ext,
         );
         extrapolated_errors.insert(q.to_string(), e + spacing * o.error);
-        algebraic.insert(q.to_string(), fl[0]);
+        algebraic.insert(q.to_string(), algebraic_floor[0]);
         orders.insert(q.to_string(), o.orders);
     }
     medians.sort_by(f64::total_cmp);
