@@ -594,6 +594,43 @@ mod tests {
     }
 
     #[test]
+    fn a_cancelling_balance_quantity_is_at_its_siblings_spacing_noise() {
+        // the default sessile scene at V 0.066, levels 400/300/200/100
+        // (deg): theta_wm's h^2 constant cancels, its orders 1.60 and 0.16
+        let theta_d = [
+            44.177544460924,
+            44.177686729656,
+            44.178093001538,
+            44.180282222469,
+        ];
+        let theta_wm = [
+            52.207628402766,
+            52.207628231560,
+            52.207627807723,
+            52.207627016987,
+        ];
+        let rho = [4.0 / 3.0, 1.5, 2.0];
+        let algebraic = [3.9e-11, 5.7e-12, 5.2e-10, 1.7e-12];
+        let alone = one_of(&theta_wm, &algebraic, &rho, false);
+        assert!(!alone.resolved, "{alone:?}");
+        let siblings = vec![theta_d.to_vec(), theta_wm.to_vec()];
+        let fl: Vec<f64> = (0..4)
+            .map(|k| algebraic[k] + balance_noise(&siblings, k, 0.002))
+            .collect();
+        let o = one_of(&theta_wm, &fl, &rho, false);
+        assert!(o.resolved && o.orders.iter().all(Option::is_none), "{o:?}");
+        // the truth: 52.2076286373 at 6400 elements, still moving by 1.2e-7
+        // per factor 4; the estimate bounds it and stays below theta_d's
+        let at_6400 = 52.207628637307;
+        assert!(o.error > 2.0 * (theta_wm[0] - at_6400).abs(), "{}", o.error);
+        let d = one_of(&theta_d, &algebraic, &rho, false);
+        assert!(o.error < 0.1 * d.error, "{} vs {}", o.error, d.error);
+        // theta_d itself keeps its orders and its estimate
+        let with = one_of(&theta_d, &fl, &rho, false);
+        assert!(with.resolved && (with.error / d.error - 1.0).abs() < 0.02);
+    }
+
+    #[test]
     fn the_observed_order_of_unequal_mesh_ratios() {
         // levels 128/64/35 (a part at its minimum of 8 elements)
         let (rho1, rho2): (f64, f64) = (2.0, 64.0 / 35.0);
