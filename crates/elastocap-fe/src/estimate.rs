@@ -320,8 +320,9 @@ pub const BALANCES: [&[&str]; 2] = [
 
 /// The spacing noise of level `k` in a balance whose quantities take the
 /// values `siblings` (finest level first): the drop's nodes are re-guided
-/// until their lengths vary by at most the spacing tolerance, so each
-/// level's h^2 error constants vary by about that fraction (`spacing`) of
+/// until their lengths vary by at most the spacing tolerance (`spacing`,
+/// the setting, not the measured spread), so each level's h^2 error
+/// constants vary by about that fraction of
 /// the largest contribution, estimated by the balance's largest difference
 /// between level k and the next coarser one (the coarsest: the last
 /// difference). Below it a difference is at the floor.
@@ -347,11 +348,15 @@ fn balance_noise(siblings: &[Vec<f64>], k: usize, spacing: f64) -> f64 {
 /// docs/theory.md §3): the constant of the h^2 error varies between levels
 /// by about that fraction, which no extrapolation removes, so the
 /// extrapolated values' estimates carry spacing × the raw estimate.
+/// `tolerance` is the spacing tolerance itself, the fraction of the
+/// triple-point balance's noise ([`BALANCES`]): the drop's lengths spread by
+/// at most it, whatever the membrane labels' drift adds to `spacing`.
 pub fn richardson(
     sol: &Solution,
     fine: &Report,
     floors: &[&BTreeMap<String, f64>],
     spacing: f64,
+    tolerance: f64,
 ) -> Errors {
     let reports: Vec<&Report> = std::iter::once(fine)
         .chain(sol.coarser.iter().map(|c| &c.report))
@@ -412,7 +417,7 @@ pub fn richardson(
         let fl: Vec<f64> = algebraic_floor
             .iter()
             .enumerate()
-            .map(|(k, f)| f + balance_noise(&siblings, k, spacing))
+            .map(|(k, f)| f + balance_noise(&siblings, k, tolerance))
             .collect();
         // ext[k]: the extrapolation of levels k and k + 1
         let ext: Vec<f64> = (0..r2s.len())

@@ -935,7 +935,13 @@ impl Solver {
             let spacing = crate::mesh_quality::Checker::default()
                 .spacing_spread(&sol.mesh, &sol.u)
                 .max(self.settings.spacing_tolerance());
-            sol.errors = Some(estimate::richardson(&sol, &rep, &floors, spacing));
+            sol.errors = Some(estimate::richardson(
+                &sol,
+                &rep,
+                &floors,
+                spacing,
+                self.settings.spacing_tolerance(),
+            ));
         }
         // the acceptance checks read the error estimate
         let mut rep = rep;
