@@ -432,8 +432,9 @@ pub fn richardson(
         }
         estimates.insert(q.to_string(), o.error);
         extrapolated.insert(q.to_string(), ext[0]);
-        // the extrapolation's own algebraic error
-        let fl_ext = (r2 * fl[0] + fl[1]) / (r2 - 1.0);
+        // the extrapolation's own algebraic error (the spacing noise is in
+        // spacing x the raw estimate below)
+        let fl_ext = (r2 * algebraic_floor[0] + algebraic_floor[1]) / (r2 - 1.0);
         let e = extrapolated_error(
             &o,
             (v[0], ext[0]),
