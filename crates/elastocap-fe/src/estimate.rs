@@ -402,8 +402,8 @@ pub fn richardson(
                 }
             })
             .collect();
-        // each level's floor: its algebraic error plus the spacing noise of
-        // the triple-point balance its quantity belongs to
+        // each level's floor with the spacing noise of the triple-point
+        // balance its quantity belongs to
         let siblings: Vec<Vec<f64>> = BALANCES
             .iter()
             .find(|g| g.contains(&q))
@@ -423,7 +423,14 @@ pub fn richardson(
         let ext: Vec<f64> = (0..r2s.len())
             .map(|k| extrapolate(v[k], v[k + 1], r2s[k]))
             .collect();
-        let o = one_of(&v, &fl, &rho, AXIS.contains(&q));
+        // the algebraic floors first; the balance's noise only for a
+        // quantity they leave unresolved (it never replaces a resolved
+        // quantity's Richardson estimate by the conservative one)
+        let axis = AXIS.contains(&q);
+        let o = match one_of(&v, &algebraic_floor, &rho, axis) {
+            o if o.resolved || siblings.is_empty() => o,
+            _ => one_of(&v, &fl, &rho, axis),
+        };
         if let Some(Some(p)) = o.orders.first() {
             medians.push(*p);
         }
