@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 use elastocap::sweep::{compute, Plan, Vary, TIMING_COLUMN};
-use elastocap_model::{Parameter, Scene};
+use elastocap_model::{Parameter, Scene, Status};
 
 fn run(args: &[&str]) -> Output {
     elastocap().args(args).output().unwrap()
@@ -72,7 +72,7 @@ fn json(path: &Path) -> serde_json::Value {
 
 #[test]
 fn a_path_of_30_points_equals_cold_solves() {
-    let scene = Scene::default_scene().with_elements(150).unwrap();
+    let scene = Scene::default_scene().with_elements(400).unwrap();
     let plan = Plan {
         inner: vary(Parameter::Volume, 0.02, 0.1, 30),
         outer: None,
@@ -111,7 +111,7 @@ fn a_path_of_30_points_equals_cold_solves() {
 #[test]
 fn the_pendent_fold_is_located_and_points_past_it_say_so() {
     let dir = scratch_dir("fold");
-    let scene = write_scene(&dir, &pendent(200));
+    let scene = write_scene(&dir, &pendent(400));
     let out = dir.join("out");
     let o = run(&[
         "sweep",
@@ -126,7 +126,7 @@ fn the_pendent_fold_is_located_and_points_past_it_say_so() {
     let folds = rec["folds"].as_array().unwrap();
     assert_eq!(folds.len(), 1, "{folds:?}");
     let v_fold = folds[0]["value"].as_f64().unwrap();
-    let vmax = elastocap_shoot::pendent_max_volume(&pendent(200), &Default::default())
+    let vmax = elastocap_shoot::pendent_max_volume(&pendent(400), &Default::default())
         .unwrap()
         .volume;
     println!("fold at V = {v_fold:.6}, shooting V_max = {vmax:.6}");
@@ -142,7 +142,12 @@ fn the_pendent_fold_is_located_and_points_past_it_say_so() {
     for r in &rows {
         let v: f64 = r[0].parse().unwrap();
         if v < v_fold {
-            assert_eq!((r[3], r[4], r[5]), ("converged", "", "true"), "{r:?}");
+            // within a few percent of the fold the 400 elements of the
+            // sweep's one layout may not resolve the apex (issue 18): said
+            // so in the row, with the numbers and no refinement
+            let near = v > 0.95 * v_fold && r[3] == "not resolved";
+            let status = if near { "not resolved" } else { "converged" };
+            assert_eq!((r[3], r[4], r[5]), (status, "", "true"), "{r:?}");
         } else {
             assert_eq!((r[3], r[4]), ("no equilibrium", "fold"), "{r:?}");
             // no number for a point that has no equilibrium, and never NaN
@@ -151,10 +156,10 @@ fn the_pendent_fold_is_located_and_points_past_it_say_so() {
     }
     assert!(!csv.to_lowercase().contains("nan"));
     let fails = rec["failures"].as_array().unwrap();
-    assert!(fails[0]["message"]
+    assert!(fails.iter().any(|f| f["message"]
         .as_str()
         .unwrap()
-        .contains("maximum volume V_max"));
+        .contains("maximum volume V_max")));
 }
 
 #[test]
@@ -164,7 +169,7 @@ fn through_folds_comes_back_on_the_far_branch() {
         outer: None,
         through_folds: true,
     };
-    let lines = compute(&pendent(200), &plan, None, 1, false).unwrap();
+    let lines = compute(&pendent(400), &plan, None, 1, false).unwrap();
     let line = &lines[0];
     assert_eq!(line.folds.len(), 1);
     let f = &line.folds[0];
@@ -176,6 +181,13 @@ fn through_folds_comes_back_on_the_far_branch() {
             "V = {}: {} stable {:?} past fold {}",
             p.inner, p.status, p.stable, p.past_fold
         );
+        if p.status == Status::NotResolved.as_str() {
+            // near the fold 400 elements may not resolve the apex: said so,
+            // with the numbers (issue 18)
+            assert!((p.inner - f.value).abs() < 0.05 * f.value, "{}", p.inner);
+            assert!(p.report.is_some());
+            continue;
+        }
         if !p.converged() {
             // the requested values beyond V_max, after the path
             assert!(p.inner > f.value && p.reason == Some("fold"));
@@ -198,7 +210,7 @@ fn through_folds_comes_back_on_the_far_branch() {
 #[test]
 fn shards_merged_equal_the_whole_run() {
     let dir = scratch_dir("shard");
-    let scene = write_scene(&dir, &Scene::default_scene().with_elements(100).unwrap());
+    let scene = write_scene(&dir, &Scene::default_scene().with_elements(400).unwrap());
     let grid = [
         "sweep",
         s(&scene),
@@ -290,7 +302,7 @@ fn shards_merged_equal_the_whole_run() {
 #[test]
 fn a_failed_line_keeps_its_rows_and_the_others_run() {
     let dir = scratch_dir("failed");
-    let scene = write_scene(&dir, &Scene::default_scene().with_elements(100).unwrap());
+    let scene = write_scene(&dir, &Scene::default_scene().with_elements(400).unwrap());
     let out = dir.join("out");
     // T0 = 0.9 <= 2 gamma_sv: the membrane is in compression on line 0
     let o = run(&[
@@ -333,7 +345,7 @@ fn a_failed_line_keeps_its_rows_and_the_others_run() {
         outer: Some(vary(Parameter::GammaSv, 0.3, 0.5, 2)),
         through_folds: false,
     };
-    let base = Scene::default_scene().with_elements(100).unwrap();
+    let base = Scene::default_scene().with_elements(400).unwrap();
     let lines = compute(&base, &plan, None, 2, false).unwrap();
     let first = &lines[0].points;
     for p in &first[..2] {
@@ -351,7 +363,7 @@ fn exit_codes_and_one_line_refusals() {
     let o = run(&[
         "sweep",
         "--elements",
-        "100",
+        "400",
         "--vary",
         "drop.volume=0.01:0.05:5",
         "--log",
@@ -405,7 +417,7 @@ fn exit_codes_and_one_line_refusals() {
 #[test]
 fn figures_are_written_and_not_blank() {
     let dir = scratch_dir("plot");
-    let scene = write_scene(&dir, &pendent(100));
+    let scene = write_scene(&dir, &pendent(400));
     let figs = dir.join("figs");
     let o = elastocap()
         .current_dir(&dir)
@@ -451,7 +463,7 @@ fn figures_are_written_and_not_blank() {
     let o = run(&[
         "sweep",
         "--elements",
-        "100",
+        "400",
         "--vary",
         "drop.volume=0.02:0.06:4",
         "--vary",
@@ -474,7 +486,7 @@ fn a_path_in_alpha0_equals_cold_solves() {
     let mr = Scene::from_toml_str(
         "kind = \"sessile\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n\
          material = \"mooney-rivlin\"\nc1 = 0.3\nalpha0 = 0.5\n[surface]\ngamma_sv = 0.5\n\
-         young_angle_deg = 75\n[gravity]\nomega2 = 5.0\n[mesh]\nelements = 120\n",
+         young_angle_deg = 75\n[gravity]\nomega2 = 5.0\n[mesh]\nelements = 400\n",
     )
     .unwrap();
     let inner = Vary::parse("membrane.alpha0=0.3:3:6:log", false).unwrap();

@@ -1009,6 +1009,7 @@ fn unreached(
         u,
         p,
         status,
+        not_resolved: None,
         reason: None,
         checks_failed: Vec::new(),
         iterations: 0,
@@ -1028,6 +1029,7 @@ fn unreached(
         errors: None,
         coarser: Vec::new(),
         extrapolated: false,
+        correction: None,
     }
 }
 
@@ -1036,6 +1038,7 @@ pub(crate) fn solution_from_state(problem: Arc<Problem>, s: FeState) -> Solution
     solution(
         problem,
         Outcome {
+            correction: None,
             mesh: s.mesh,
             u: s.u,
             p: s.p,

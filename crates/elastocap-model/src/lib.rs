@@ -29,7 +29,10 @@ pub use contact::Contact;
 pub use error::SceneError;
 pub use hysteresis::{ContactState, Hysteresis, Pin, StickSlide};
 pub use material::{Law, Material, MembraneLaw};
-pub use outcome::{Check, CheckFailure, FoldMechanism, NoEquilibrium, Status};
+pub use outcome::{
+    Check, CheckFailure, FoldMechanism, NoEquilibrium, NotResolved, Status, Unresolved,
+    UnresolvedQuantity,
+};
 pub use profile::{Curve, Profile, ProfileRow};
 pub use report::{ContactLine, ContactReport, Errors, MembraneSide, Report};
 pub use scene::{Budget, Kind, Membrane, MeshSpec, Parameter, Scene, Support, Surface};

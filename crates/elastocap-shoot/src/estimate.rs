@@ -119,6 +119,7 @@ fn combine(
         asymptotic: true,
         extrapolated: None,
         extrapolated_errors: None,
+        ..Default::default()
     }
 }
 

@@ -252,6 +252,7 @@ pub fn pinned_report(
         status: Status::Converged,
         reason: None,
         checks_failed: Vec::new(),
+        not_resolved: None,
         kind: scene.kind().name().into(),
         volume: v,
         pretension: nan,
