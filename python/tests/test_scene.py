@@ -34,7 +34,11 @@ def test_the_ways_in_give_the_same_scene():
     assert a == elastocap.Scene(str(path)) == elastocap.Scene.from_file(path)
     assert a == elastocap.Scene(path.read_text()) == elastocap.Scene.from_toml(path.read_text())
     assert a == elastocap.Scene() == elastocap.Scene.default()
-    assert a == elastocap.Scene(BASE) == elastocap.Scene.from_dict(BASE)
+    # default.toml gives its element count; a scene that gives none is
+    # another scene (a plain solve of it refines until it is resolved)
+    given = {**BASE, "mesh": {"elements": 400}}
+    assert a == elastocap.Scene(given) == elastocap.Scene.from_dict(given)
+    assert elastocap.Scene(BASE) == elastocap.Scene.from_dict(BASE) != a
     assert a == elastocap.Scene(a.to_dict()) == elastocap.Scene.from_toml(a.to_toml())
     assert (a.kind, a.volume, a.pretension, a.gamma_sv, a.young_angle_deg, a.omega2) == (
         "sessile", 0.05, 1.5, 0.5, 75.0, 10.0)
