@@ -118,9 +118,12 @@ impl Branch for FeBranch<'_> {
         self.clock.spend(out.iterations);
         self.last_iterations = out.iterations;
         if self.settings.verbose() {
-            eprintln!(
+            log::info!(
                 "continuation lambda = {lambda:.6}: {} after {} its, residual {:.2e}, stable {}",
-                out.status, out.iterations, out.kkt_residual, out.stable
+                out.status,
+                out.iterations,
+                out.kkt_residual,
+                out.stable
             );
         }
         if out.status == Status::Converged && (out.stable || !self.require_stable) {
@@ -182,7 +185,7 @@ impl Branch for FeBranch<'_> {
             }
             Err(f) => {
                 if self.settings.verbose() {
-                    eprintln!("arclength corrector at lambda ~ {lambda_guess:.6}: {f:?}");
+                    log::info!("arclength corrector at lambda ~ {lambda_guess:.6}: {f:?}");
                 }
                 Err(Status::ContinuationStalled)
             }
@@ -315,9 +318,12 @@ fn remeshed(
     let problem = Problem::new(scene);
     let out = run(settings, &problem, cache, clock, None, mesh, u, s.p);
     if settings.verbose() {
-        eprintln!(
+        log::info!(
             "remesh for a = {a:.4e} (family built for {:.4e}): {} after {} its, stable {}",
-            s.mesh.family.a_ref, out.status, out.iterations, out.stable
+            s.mesh.family.a_ref,
+            out.status,
+            out.iterations,
+            out.stable
         );
     }
     (out.status == Status::Converged && out.stable).then_some(FeState {
@@ -378,6 +384,14 @@ fn walk(
         reason: None,
         steps,
     };
+    // the requested value reached: the state on the mesh built for it
+    let arrived = |cache: &mut Cache, state: FeState, steps: usize| Walk {
+        scene: scene_of(l1),
+        state: remeshed(settings, cache, clock, &scene_of(l1), &state).unwrap_or(state),
+        reason: None,
+        status: Status::Converged,
+        steps,
+    };
     for segment in 0..MAX_SEGMENTS {
         let mut branch = FeBranch {
             settings,
@@ -404,17 +418,7 @@ fn walk(
         );
         let last = path.points.last().map_or(cur.clone(), |p| p.state.clone());
         match path.end {
-            End::Reached => {
-                let state =
-                    remeshed(settings, branch.cache, clock, &scene_of(l1), &last).unwrap_or(last);
-                return Walk {
-                    scene: scene_of(l1),
-                    state,
-                    reason: None,
-                    status: Status::Converged,
-                    steps,
-                };
-            }
+            End::Reached => return arrived(branch.cache, last, steps),
             End::Expired => return expired(last, steps),
             _ => {}
         }
@@ -449,17 +453,7 @@ fn walk(
                 last = q.state.clone();
             }
             match near.end {
-                End::Reached => {
-                    let state = remeshed(settings, branch.cache, clock, &scene_of(l1), &last)
-                        .unwrap_or(last);
-                    return Walk {
-                        scene: scene_of(l1),
-                        state,
-                        reason: None,
-                        status: Status::Converged,
-                        steps,
-                    };
-                }
+                End::Reached => return arrived(branch.cache, last, steps),
                 End::Expired => return expired(last, steps),
                 _ => {}
             }
@@ -499,7 +493,7 @@ fn walk(
             true,
         );
         if settings.verbose() {
-            eprintln!(
+            log::info!(
                 "arclength from {param} = {}: {:?} after {} steps, {} points, {} folds",
                 value(last.lambda),
                 arc.end,
@@ -508,7 +502,7 @@ fn walk(
                 arc.folds.len()
             );
             if let Some(q) = arc.points.last() {
-                eprintln!(
+                log::info!(
                     "  its last point: {param} = {}, stable {:?}",
                     value(q.lambda),
                     q.stable
@@ -538,15 +532,7 @@ fn walk(
         let end = arc.points.last();
         if arc.reached() {
             if let Some(q) = end.filter(|q| q.stable == Some(true)) {
-                let state = remeshed(settings, branch.cache, clock, &scene_of(l1), &q.state)
-                    .unwrap_or_else(|| q.state.clone());
-                return Walk {
-                    scene: scene_of(l1),
-                    state,
-                    reason: None,
-                    status: Status::Converged,
-                    steps: steps + arc.points.len(),
-                };
+                return arrived(branch.cache, q.state.clone(), steps + arc.points.len());
             }
         }
         if matches!(arc.end, End::Expired) {
