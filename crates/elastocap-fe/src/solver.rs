@@ -334,9 +334,10 @@ impl Solver {
             _ => false,
         };
         if self.settings.verbose() {
-            eprintln!(
+            log::info!(
                 "from small drops: {} {:?} (direct: not resolved); keep the walk: {keep_walk}",
-                walked.status, walked.reason
+                walked.status,
+                walked.reason
             );
         }
         Ok(if keep_walk { walked } else { sol })
@@ -352,7 +353,7 @@ impl Solver {
         let (limit, error) = (fine + (fine - coarse) / 3.0, (fine - coarse).abs() / 3.0);
         let v = sol.problem.target_volume;
         if self.settings.verbose() {
-            eprintln!(
+            log::info!(
                 "fold ahead: V_max {fine} (h), {coarse} (2h), {limit} +- {error:.1e} for V = {v}"
             );
         }
@@ -446,7 +447,7 @@ impl Solver {
             let ext = e.extrapolated_angle_error_rad();
             let resolved = sol.converged();
             if self.settings.verbose() {
-                eprintln!(
+                log::info!(
                     "refine: {} elements, raw {raw:.2e}, extrapolated {ext:.2e}",
                     sol.elements()
                 );
@@ -511,7 +512,7 @@ impl Solver {
                 return Ok(refused(sol));
             }
             if self.settings.verbose() {
-                eprintln!(
+                log::info!(
                     "resolve: {} elements not resolved, refining to {next}",
                     sol.elements()
                 );

@@ -246,7 +246,7 @@ pub fn fit(model: &mut Model, options: &FitOptions) -> Fit {
         });
         let cost = state.cost();
         if options.verbose {
-            eprintln!(
+            log::info!(
                 "infer: iteration {}, chi2 {:.6e}, x {:?}, step {:?}, predicted {:.3e}, radius {:.3e}",
                 out.iterations,
                 2.0 * cost,

@@ -8,6 +8,7 @@ pub mod figures;
 pub mod fit_image;
 pub mod infer;
 pub mod load;
+pub mod log_sink;
 pub mod output;
 pub mod plot_args;
 pub mod solve;

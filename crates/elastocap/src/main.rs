@@ -176,6 +176,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    elastocap::log_sink::install();
     match run(Cli::parse().command) {
         Ok(code) | Err(code) => code,
     }
