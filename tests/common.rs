@@ -195,14 +195,12 @@ pub fn scratch_dir(tag: &str) -> PathBuf {
     dir
 }
 
-/// The FE on the scene's mesh with a Newton tolerance of 1e-12 on I2
-/// membranes (issue 18's corners: see tests/extreme_grid.rs), 1e-10 on
-/// the others.
+/// The FE on the scene's mesh with the default settings (issue 18's
+/// corners: see tests/extreme_grid.rs; they once needed a Newton tolerance
+/// of 1e-12 on I2 membranes, until the stopping test measured the drop's
+/// residual against the drop's own forces again).
 pub fn fe_tight(scene: &Scene) -> Result<(Solution, Report), String> {
-    let general = elastocap::compare::general_reference_needed(scene);
-    let newton = if general { 1e-10 } else { 1e-12 };
-    let mut solver =
-        Solver::new(Settings::default().with_tolerance(newton)).map_err(|e| e.to_string())?;
+    let mut solver = Solver::new(Settings::default()).map_err(|e| e.to_string())?;
     let sol = solver.solve(scene).map_err(|e| format!("FE error {e}"))?;
     let rep = elastocap_fe::report::report(&sol);
     Ok((sol, rep))

@@ -12,12 +12,12 @@
 //! resolved); the others 1600 elements, 6400 for the Young 178 deg pendent drops (a
 //! contact radius of 1e-4 of the clamp: at 400 and 1600 elements their
 //! discrete fold lies past 1.03 V_max; a solve that refines until it is
-//! resolved picks these). Newton tolerance 1e-12 on I2 membranes: where
-//! the drop's forces are 1e-3 of the membrane's or less (T0 >= 1e3, or a
-//! contact radius of 1e-4), the default 1e-10 of the largest force leaves
-//! the contact line where the spurious stationary points past a fold live
-//! (the stopping test at each unknown's own scale is the proper fix; with
-//! it, the defaults).
+//! resolved picks these). Default settings throughout: the Newton
+//! stopping test measures each block of unknowns (the drop, the triple
+//! point, the membrane, A) against its own forces; when the drop's block
+//! was measured against the membrane's forces (T0 >= 1e3, or a contact
+//! radius of 1e-4, make the drop's forces 1e-3 of the membrane's or less),
+//! Newton stopped where the spurious stationary points past a fold live.
 
 mod common;
 use common::*;

@@ -92,6 +92,25 @@ fn an_unreached_volume_is_never_converged() {
         .unwrap();
     let (sol, _) = elastocap_fe::solve(&s).unwrap();
     assert_eq!(sol.status, Status::TimeLimit);
+    // past the fold under the same budget: the budget's outcome, or the
+    // fold with its estimate; never a coarse level's fold without one
+    // (V_max 0.03209 was reported so, the resolved 0.0320400 +- 2.1e-6)
+    let s = scene_of("pendent", 0.05, 3.0, &young(0.5, 120.0), Some(10.0))
+        .with_elements(20_000)
+        .unwrap()
+        .with_budget(elastocap_model::Budget {
+            max_iterations: None,
+            time_limit_s: Some(0.05),
+        })
+        .unwrap();
+    let (sol, _) = elastocap_fe::solve(&s).unwrap();
+    match (&sol.status, &sol.reason) {
+        (Status::TimeLimit, None) => {}
+        (Status::NoEquilibrium, Some(NoEquilibrium::Fold { limit_error, .. })) => {
+            assert!(limit_error.is_some(), "a fold without its estimate")
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 /// Issue item 2: exact Young angles are accepted (gamma_sl exactly 0).
@@ -268,6 +287,56 @@ fn an_obtuse_pendent_drop_above_its_fold_is_never_converged() {
             sol.status,
             rep.theta_d_deg
         );
+    }
+}
+
+/// Issue 18 items 1 and 4 (`../shared/repro/pend170_*`): just above the
+/// fold (V 1.65e-4, shooting's V_max 1.6113e-4) and far above it (V 2e-3)
+/// the drop's residual was measured against the membrane's forces (T0 =
+/// 1e5): Newton stopped on spurious states past the fold (`converged`,
+/// theta_d 169.83 +- 1.1 with one more correction moving it by 0.12 deg)
+/// or the walk stalled. Both now name the fold, one V_max within its
+/// estimate of the shooting's, whatever V is requested; no given mesh
+/// calls the state above it converged.
+#[test]
+fn an_obtuse_pendent_drop_past_its_fold_names_one_v_max() {
+    let text = |v: f64| {
+        format!(
+            "kind = \"pendent\"\n[drop]\nvolume = {v:e}\n[membrane]\npretension = 100000\n\
+             [surface]\ngamma_sv = 0.5\nyoung_angle_deg = 170\n[gravity]\nomega2 = 10\n"
+        )
+    };
+    let shooting = match elastocap_shoot::shoot(&repro(&text(1.65e-4)), &Default::default()) {
+        Err(e) => match e.reason() {
+            Some(NoEquilibrium::Fold { limit, .. }) => *limit,
+            r => panic!("shooting: {r:?}"),
+        },
+        Ok(_) => panic!("the shooting finds no equilibrium above V_max"),
+    };
+    assert!((shooting - 1.6113e-4).abs() < 1e-8, "{shooting:e}");
+    let mut limits = Vec::new();
+    for v in [1.65e-4, 2e-3] {
+        let (sol, _) = elastocap_fe::solve(&repro(&text(v))).unwrap();
+        match sol.reason {
+            Some(NoEquilibrium::Fold {
+                limit,
+                limit_error: Some(e),
+                ..
+            }) => {
+                assert!((limit - shooting).abs() <= e, "V {v:e}: {limit:e} +- {e:e}");
+                limits.push(limit);
+            }
+            r => panic!("V {v:e}: {} {r:?}", sol.status),
+        }
+    }
+    assert!(
+        (limits[0] - limits[1]).abs() < 1e-3 * shooting,
+        "{limits:?}"
+    );
+    for n in [400, 1600] {
+        let s = repro(&text(1.65e-4)).with_elements(n).unwrap();
+        let (sol, rep) = elastocap_fe::solve(&s).unwrap();
+        assert!(!sol.converged(), "{n}: {} {}", sol.status, rep.theta_d_deg);
     }
 }
 

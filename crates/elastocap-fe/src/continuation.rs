@@ -569,8 +569,9 @@ fn walk(
             continue;
         }
         // the arclength corrector could not go on: the natural path's own
-        // evidence of a turning point, d(parameter)/dp -> 0
-        if let Some(limit) = fold_estimate(&trail) {
+        // evidence of a turning point, d(parameter)/dp -> 0 (not when the
+        // budget stopped it)
+        if let Some(limit) = fold_estimate(&trail).filter(|_| !clock.spent()) {
             let problem = Problem::new(&scene_of(last.lambda));
             let mechanism = NoEquilibrium::fold_mechanism(
                 base.kind(),

@@ -291,9 +291,12 @@ fn blocks(layout: &Layout) -> [std::ops::Range<usize>; 4] {
     if layout.rigid {
         return [0..n, n..n, n..n, n..n];
     }
+    // the order of `Layout`: drop offsets, the wet centre's z and the
+    // membrane nodes, the triple point, A
+    let drop = layout.z_centre();
     let tp = layout.r_t();
     let a = layout.contact_reference();
-    [0..tp, tp..tp + 2, tp + 2..a, a..a + 1]
+    [0..drop, tp..tp + 2, drop..tp, a..a + 1]
 }
 
 /// The scaled KKT residual: over the blocks B of unknowns (the drop, the
@@ -952,5 +955,33 @@ pub(crate) fn solution(problem: Arc<Problem>, out: Outcome, frozen: Option<f64>)
         coarser: Vec::new(),
         extrapolated: false,
         correction: out.correction,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The blocks follow `Layout`'s order: the drop's block holds the
+    /// drop's offsets and nothing of the membrane (once the membrane's
+    /// nodes moved before the triple point, the drop's residual was
+    /// measured against the membrane's forces: issue 18's T0 = 1e5 folds).
+    #[test]
+    fn the_blocks_are_the_drop_the_triple_point_the_membrane_and_a() {
+        let l = Layout {
+            n_drop: 12,
+            n_wet: 5,
+            n_dry: 7,
+            rigid: false,
+        };
+        let [drop, tp, membrane, a] = blocks(&l);
+        assert_eq!(drop, l.h(1)..l.h(l.n_drop - 1) + 1);
+        assert_eq!(tp, l.r_t()..l.z_t() + 1);
+        assert_eq!(a, l.contact_reference()..l.n_unknowns());
+        assert_eq!(membrane.start, l.z_centre());
+        assert!(membrane.contains(&l.wet_h(1)) && membrane.contains(&l.dry_ref(l.n_dry - 1)));
+        assert_eq!(membrane.end, l.r_t());
+        let covered = drop.len() + tp.len() + membrane.len() + a.len();
+        assert_eq!(covered, l.n_unknowns(), "every unknown in one block");
     }
 }

@@ -818,6 +818,21 @@ impl Solver {
         if sol.mesh.layout == finest {
             fold_estimate(&self.settings, &clock, &mut sol);
         }
+        // a fold still without its estimate under a spent budget (a coarse
+        // level's, or its re-location on the coarser level cut short) is
+        // the budget's outcome, not the physics'
+        if clock.spent()
+            && matches!(
+                sol.reason,
+                Some(NoEquilibrium::Fold {
+                    limit_error: None,
+                    ..
+                })
+            )
+        {
+            sol.status = Status::TimeLimit;
+            sol.reason = None;
+        }
         sol.iterations = clock.used();
         Ok(self.finish(sol))
     }

@@ -39,7 +39,7 @@ from ._native import (
     verify,
     infer,
 )
-from . import _native
+from . import _cluster, _native
 from ._table import Sweep, Table
 
 # the report's numeric columns of a sweep, and the quantities with error estimates
@@ -66,6 +66,8 @@ def sweep(
     through_folds: bool = False,
     elements: Optional[int] = None,
     threads: Optional[int] = None,
+    client: Any = None,
+    shards: Optional[int] = None,
 ) -> Sweep:
     """Follow ``scene`` through the values of one parameter (a path) or two
     (a grid): ``elastocap sweep``, the same rows.
@@ -86,7 +88,13 @@ def sweep(
     Returns a ``Sweep``: one row per point with the columns of the CLI's
     sweep.csv (plus ``message``) as numpy arrays, ``results`` (a
     ``Result`` per converged row, with its profile), ``folds``, ``lines``
-    (per-line summaries) and ``to_pandas()``."""
+    (per-line summaries) and ``to_pandas()``.
+
+    ``client``: a ``dask.distributed.Client`` to spread a grid's lines over
+    (a LocalCluster, a SLURMCluster, ...), in ``shards`` tasks (default two
+    per worker) that interleave the lines as ``sweep --shard K/N`` does,
+    each line its own warm-started path: the merged result is the serial
+    call's, point for point (docs/cluster.md). A 1-D sweep is not split."""
     if not isinstance(vary, Mapping):
         raise TypeError("vary must be a dict {field: values}, e.g. {'drop.volume': [0.01, 0.02]}")
     pairs = []
@@ -101,7 +109,13 @@ def sweep(
     s = Scene(scene) if not isinstance(scene, Scene) else scene
     if elements is not None:
         s = s.replace(elements=elements)
-    rows, results, folds, lines = _native._sweep(s, pairs, log, through_folds, threads)
+    if client is not None:
+        rows, results, folds, lines, _ = _cluster.sweep_on_client(
+            client, s, pairs, log, through_folds, shards)
+    elif shards is not None:
+        raise ValueError("shards needs a client (the shards are tasks of a Dask cluster)")
+    else:
+        rows, results, folds, lines = _native._sweep(s, pairs, log, through_folds, threads)
     names = [p for p, _ in pairs]
     floats = names + list(_REPORT_COLUMNS) + ["kkt_residual", "solve_ms"] + [
         f"err_{q}" for q in _QUANTITIES

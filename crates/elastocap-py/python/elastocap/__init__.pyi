@@ -322,4 +322,6 @@ def sweep(
     through_folds: bool = False,
     elements: Optional[int] = None,
     threads: Optional[int] = None,
+    client: Any = None,
+    shards: Optional[int] = None,
 ) -> Sweep: ...
