@@ -44,7 +44,7 @@ pub fn correction(sol: &Solution) -> Option<Correction> {
     let pat = HessianPattern::new(&sol.mesh);
     let frozen = sol
         .frozen_contact_reference
-        .map(|_| sol.mesh.layout.contact_reference());
+        .map(|_| sol.mesh.layout.pinned_unknown());
     let pt = kkt_point(&sol.problem, &pat, &sol.mesh, &sol.u, sol.p, frozen);
     let mut ldlt = Ldlt::analyze(&pat).ok()?;
     ldlt.factor(&pat, &pt.w).ok()?;

@@ -29,10 +29,18 @@ use crate::solution::Solution;
 /// The quantities of [`QUANTITIES`] that exist for the problem's support
 /// (a rigid plane has no membrane angles, tensions or stretches).
 pub fn present_quantities(problem: &Problem) -> Vec<&'static str> {
-    QUANTITIES
+    let mut q: Vec<&'static str> = QUANTITIES
         .into_iter()
         .filter(|q| problem.membrane.is_some() || !MEMBRANE_QUANTITIES.contains(q))
-        .collect()
+        .collect();
+    // a pinned line's own (`pinning.rs`)
+    if problem.pin.is_some() {
+        q.extend(["pinning_force", "drop_area"]);
+        if problem.membrane.is_some() {
+            q.push("stretch_jump_signed");
+        }
+    }
+    q
 }
 
 /// Quantities evaluated pointwise from others (the stretches and T^m

@@ -52,6 +52,7 @@ mod estimate;
 mod mesh_quality;
 mod newton;
 pub mod path;
+pub mod pinning;
 mod plane_corrector;
 mod problem;
 pub mod profile;

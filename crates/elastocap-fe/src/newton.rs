@@ -133,9 +133,15 @@ pub(crate) fn newton_from(
 /// Move the contact line's label to `a` with the membrane nodes where they
 /// are: their labels (unknowns of their own) are stretched with it, the wet
 /// ones in [0, A] and the dry ones in [A, 1], so that no element inverts in R
-/// when a frozen-A member starts from a state of another A.
+/// when a frozen-A member starts from a state of another A. On a rigid
+/// plane `a` is the contact radius r_T: the plane's nodes, dragged by
+/// their guides with the triple point, and their labels move with it.
 fn relabel(l: &Layout, u: &mut [f64], a: f64) {
     let k = l.contact_reference();
+    if l.rigid {
+        u[k] = u[l.r_t()];
+        u[l.r_t()] = a;
+    }
     let old = u[k];
     if old > 0.0 && old < 1.0 && old != a {
         for i in 1..l.n_wet {
@@ -371,7 +377,7 @@ struct Factored {
 
 impl Run<'_> {
     fn frozen_index(&self) -> Option<usize> {
-        self.frozen.then(|| self.cache.layout.contact_reference())
+        self.frozen.then(|| self.cache.layout.pinned_unknown())
     }
 
     fn evaluate(&self, work: &mut Work, mesh: &Mesh, u: &[f64], p: f64, order: Order) {

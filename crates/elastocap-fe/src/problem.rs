@@ -4,7 +4,7 @@
 //! later stage reads (the solver never goes back to the scene).
 
 use elastocap_model::scene::strain_term_name;
-use elastocap_model::{Law, Material, MembraneLaw, Scene};
+use elastocap_model::{Law, Material, MembraneLaw, Pin, Scene};
 
 use crate::assembly::{Assembly, HessianPattern, Order};
 use crate::energy::rigid_plane::FLAT_PLANE;
@@ -65,6 +65,9 @@ pub struct Problem {
     /// the default cap angle of the initial guess: the Young angle, 90 deg
     /// without surface energies (radians)
     pub default_angle: f64,
+    /// a pinned contact line (`[contact] pinned = true`): the coordinate it
+    /// holds, A on a membrane, a on a rigid plane (`pinning.rs`)
+    pub pin: Option<f64>,
 }
 
 impl Problem {
@@ -145,6 +148,11 @@ impl Problem {
             gamma_wet: scene.gamma_wet(),
             gamma_dry: scene.gamma_dry(),
             default_angle,
+            pin: match scene.pin() {
+                Some(Pin::Reference(a) | Pin::Radius(a)) => Some(a),
+                // a needle's rim has no FE mesh yet (`Request::validate` refuses it)
+                Some(Pin::Rim) | None => None,
+            },
         }
     }
 

@@ -174,6 +174,13 @@ pub fn report(sol: &Solution) -> Report {
         extrapolated: false,
         contact: None,
     };
+    // a pinned line: its force, signed stretch jump and drop area
+    rep.contact = crate::pinning::contact_report(sol, &rep);
+    if let (Some(c), None) = (rep.contact, pb.membrane.as_ref()) {
+        let cos_young = pb.gamma_dry - pb.gamma_wet;
+        rep.force_balance_residual =
+            crate::pinning::plane_balance_residual(&rep, cos_young, c.pinning_force);
+    }
     if sol.extrapolated {
         use_extrapolated(&mut rep);
     }
@@ -206,6 +213,16 @@ fn use_extrapolated(rep: &mut Report) {
             "energy" => &mut rep.energy,
             "stretch_s_wet" => &mut rep.stretch_s_wet,
             "stretch_s_dry" => &mut rep.stretch_s_dry,
+            "pinning_force" | "stretch_jump_signed" | "drop_area" => {
+                if let Some(c) = rep.contact.as_mut() {
+                    match q.as_str() {
+                        "pinning_force" => c.pinning_force = *v,
+                        "stretch_jump_signed" => c.stretch_jump_signed = *v,
+                        _ => c.drop_area = *v,
+                    }
+                }
+                continue;
+            }
             _ => continue,
         };
         *slot = *v;

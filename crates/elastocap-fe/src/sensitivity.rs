@@ -56,7 +56,7 @@ fn gradient_l(problem: &Problem, cache: &Cache, sol: &Solution, u: &[f64], p: f6
     problem.volume_term().add_to(&sol.mesh, u, pat, &mut v);
     let mut g: Vec<f64> = e.grad.iter().zip(&v.grad).map(|(a, b)| a - p * b).collect();
     if sol.frozen_contact_reference.is_some() {
-        g[sol.mesh.layout.contact_reference()] = 0.0;
+        g[sol.mesh.layout.pinned_unknown()] = 0.0;
     }
     g
 }
@@ -108,7 +108,7 @@ pub(crate) fn sensitivity(
     }
     let frozen = sol
         .frozen_contact_reference
-        .map(|_| sol.mesh.layout.contact_reference());
+        .map(|_| sol.mesh.layout.pinned_unknown());
     let pt = kkt_point(
         &sol.problem,
         &cache.pattern,

@@ -82,7 +82,22 @@ impl<'a> Request<'a> {
                 allowed,
             })
         };
+        if let Some(elastocap_model::Pin::Rim) = self.scene.pin() {
+            return bad(
+                "substrate.needle",
+                1.0,
+                "a membrane or a rigid plane: the finite elements have no needle rim yet \
+                 (the shooting solves it, docs/pinned.md)",
+            );
+        }
         if let Some(a) = self.frozen_contact_reference {
+            if self.scene.pin().is_some() {
+                return bad(
+                    "frozen_contact_reference",
+                    a,
+                    "none on a scene with a pinned line ([contact] pinned = true holds it)",
+                );
+            }
             if self.scene.is_rigid() {
                 return bad(
                     "frozen_contact_reference",
@@ -254,16 +269,18 @@ impl Solver {
                     req.initial_angle_deg.map(f64::to_radians),
                     req.frozen_contact_reference,
                 )?;
-                if req.frozen_contact_reference.is_none() {
+                if req.frozen_contact_reference.is_none() && problem.pin.is_none() {
                     sol = self.check_from_small_drops(&problem, sol, elements, req)?;
                 }
-                if let (Some(a), false) = (req.frozen_contact_reference, sol.equilibrium()) {
+                let held = req.frozen_contact_reference.or(problem.pin);
+                if let (Some(a), false) = (held, sol.equilibrium()) {
                     if let Some(walked) = self.frozen_from_free(&problem, elements, a, req)? {
                         sol = walked;
                     }
                 }
                 // a plain solve (no element count given) refines by itself
-                // until the state is resolved
+                // until the state is resolved (a pinned scene's too; not a
+                // family member's)
                 let plain = req.elements.is_none()
                     && !req.scene.elements_given()
                     && req.frozen_contact_reference.is_none();
@@ -376,8 +393,9 @@ impl Solver {
         Some(out)
     }
 
-    /// A frozen-A member that failed from the spherical-cap start, reached
-    /// instead from the free equilibrium by warm steps in A (halved on
+    /// A frozen-A member (or a pinned line: A, or a on a rigid plane) that
+    /// failed from the spherical-cap start, reached instead from the free
+    /// equilibrium by warm steps in the held coordinate (halved on
     /// failure). `None` when the free solve or the walk fails.
     fn frozen_from_free(
         &mut self,
@@ -389,8 +407,13 @@ impl Solver {
         if !self.settings.continuation() {
             return Ok(None);
         }
+        // the free line of a pinned scene: the same energy without the pin
+        let unpinned = match problem.pin {
+            Some(_) => Arc::new(Problem::new(&problem.scene().with_pin(None)?)),
+            None => problem.clone(),
+        };
         let free = self.cold(
-            problem.clone(),
+            unpinned,
             elements,
             req.initial_angle_deg.map(f64::to_radians),
             None,
@@ -399,7 +422,7 @@ impl Solver {
             return Ok(None);
         }
         let mut cur = free;
-        let mut a = cur.contact_reference();
+        let mut a = cur.u[cur.mesh.layout.pinned_unknown()];
         let mut step = target - a;
         for _ in 0..60 {
             let next = if (target - a).abs() <= step.abs() {
@@ -582,6 +605,7 @@ impl Solver {
         start: &Solution,
         frozen: Option<f64>,
     ) -> Result<Solution, SolveError> {
+        let frozen = frozen.or(problem.pin);
         let clock = Clock::new(problem.scene().budget());
         let family = initial_guess::family(&problem, start.mesh.layout);
         let (mesh, u) = remesh(&start.mesh, &start.u, family);
@@ -688,6 +712,14 @@ impl Solver {
         angle: Option<f64>,
         frozen: Option<f64>,
     ) -> Result<Solution, SolveError> {
+        // a pinned line is held as a frozen A (a on a rigid plane), and its
+        // cap guess has the pinned radius
+        let frozen = frozen.or(problem.pin);
+        let angle = angle.or_else(|| {
+            problem
+                .pin
+                .and_then(|a| initial_guess::pinned_cap_angle(problem.target_volume, a))
+        });
         let clock = Clock::new(problem.scene().budget());
         let finest = initial_guess::layout(&problem, elements);
         let family = initial_guess::family(&problem, finest);
@@ -906,7 +938,8 @@ impl Solver {
         // uniform T^m (5.13), or the meridional tensions of each side
         let (gw, gd) = (sol.problem.gamma_wet, sol.problem.gamma_dry);
         let open = match (sol.problem.membrane.as_ref(), rep.contact_line.as_ref()) {
-            (Some(m), _) if m.uniform => {
+            // (a held line's T^m jumps: its two sides, below)
+            (Some(m), _) if m.uniform && sol.frozen_contact_reference.is_none() => {
                 elastocap_model::neumann::closure_cosines_uniform(rep.t_m, gw, gd)
                     .is_none()
                     .then_some((rep.t_m + gw, rep.t_m + gd))

@@ -57,6 +57,25 @@ pub fn cap_radius(v: f64, theta: f64) -> f64 {
     (v / (std::f64::consts::PI * cap_volume_factor(theta))).cbrt()
 }
 
+/// The angle of the spherical cap of volume `v` whose contact radius is
+/// `a` (a pinned line's start), by bisection in (0.5, 179) deg: the cap's
+/// radius falls with its angle. `None` when no cap in that range has it.
+pub fn pinned_cap_angle(v: f64, a: f64) -> Option<f64> {
+    let (mut lo, mut hi) = (0.5f64.to_radians(), 179f64.to_radians());
+    if !(cap_radius(v, hi) <= a && a <= cap_radius(v, lo)) {
+        return None;
+    }
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if cap_radius(v, mid) > a {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
 /// The largest volume a cap guess exists for (a 179 deg cap of contact radius 0.75).
 pub fn largest_cap_volume() -> f64 {
     let th = 179f64.to_radians();

@@ -184,6 +184,15 @@ impl Layout {
     pub fn contact_reference(&self) -> usize {
         self.r_t() + 2
     }
+    /// The unknown a pinned contact line holds: A on a membrane, the
+    /// contact radius a = r_T on a rigid plane (where A only follows r_T).
+    pub fn pinned_unknown(&self) -> usize {
+        if self.rigid {
+            self.r_t()
+        } else {
+            self.contact_reference()
+        }
+    }
     /// Number of primal unknowns (the multiplier p is kept apart).
     pub fn n_unknowns(&self) -> usize {
         self.contact_reference() + 1
