@@ -209,8 +209,27 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             let path = scene;
             let scene = load::scene(&path, mesh.into())?;
             let units = load::units(&path)?;
+            let out = solve::Outputs {
+                json,
+                profile,
+                plot,
+                plot_spec,
+                units,
+            };
             if scene.fe_unsupported().is_some() {
-                // the shooting's solution, said so (docs/pinned.md)
+                // a line pinned on a membrane or a plane: the FE's constrained minimum
+                if let Some(code) = solve::pinned(&scene, &out, all_branches) {
+                    return Ok(code);
+                }
+                // a needle's rim or a sliding line: the shooting's solution,
+                // said so (docs/pinned.md)
+                let solve::Outputs {
+                    json,
+                    profile,
+                    plot,
+                    units,
+                    ..
+                } = out;
                 return Ok(compare::solve_by_shooting(
                     &scene,
                     json,
@@ -223,13 +242,6 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                     ],
                 ));
             }
-            let out = solve::Outputs {
-                json,
-                profile,
-                plot,
-                plot_spec,
-                units,
-            };
             if all_branches {
                 solve::all_branches(&scene, &out)
             } else {

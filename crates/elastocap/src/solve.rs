@@ -180,6 +180,52 @@ pub fn run(scene: &Scene, out: &Outputs) -> ExitCode {
         Err(e @ SolveError::Request { .. }) => return fail(BAD_INPUT, e),
         Err(e) => return fail(NO_EQUILIBRIUM, e),
     };
+    emit(&sol, &rep, out)
+}
+
+/// `solve` of a scene with a pinned line on a membrane or a rigid plane:
+/// the FE's pinned solve (`elastocap_fe::pinning`), written as any FE
+/// solve. `None` where the FE has no such state (a needle's rim, a line
+/// whose force leaves its hysteresis range and slides): the caller gives
+/// the shooting's.
+pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<ExitCode> {
+    if matches!(scene.pin(), None | Some(elastocap_model::Pin::Rim)) {
+        return None;
+    }
+    if all_branches {
+        return Some(fail(
+            BAD_INPUT,
+            "solve --all-branches: its starts are free lines, not a pinned one; allowed: solve \
+             a pinned scene without --all-branches (docs/pinned.md)",
+        ));
+    }
+    for (flag, path) in [("--profile", &out.profile), ("--plot", &out.plot)] {
+        if let Some(p) = path {
+            if let Err(why) = writable(p) {
+                return Some(fail(
+                    BAD_INPUT,
+                    format!("{flag} {}: cannot write there: {why}", p.display()),
+                ));
+            }
+        }
+    }
+    let (sol, rep) = match elastocap_fe::solve(scene) {
+        Ok(x) => x,
+        Err(e @ SolveError::Request { .. }) => return Some(fail(BAD_INPUT, e)),
+        Err(e) => return Some(fail(NO_EQUILIBRIUM, e)),
+    };
+    // the line holds while its force is in range; a sliding line is the shooting's
+    let slides = match (scene.hysteresis(), rep.contact) {
+        (Some(h), Some(c)) if sol.converged() => h.state(c.pinning_force).sliding(),
+        _ => false,
+    };
+    (!slides).then(|| emit(&sol, &rep, out))
+}
+
+/// The report of a solve (table or JSON, with SI beside it), and its
+/// profile and plot when it converged.
+fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> ExitCode {
+    let (sol, rep) = (sol, rep.clone());
     if out.json {
         let mut v = report_json(&sol, &rep);
         if let Some(c) = &out.units {

@@ -1,19 +1,18 @@
-//! `elastocap verify` of a scene only the shooting solves (a needle's rim,
-//! a pinned line; issue 20): the FE has no pinned line yet, but two of
-//! the shooting's states are FE states too, and are compared as `verify`
+//! `elastocap verify` of a scene with a needle's rim or a pinned line
+//! (issue 20): the shooting's state against the FE's, compared as `verify`
 //! compares any scene:
-//! - a line that stays pinned on a membrane is the FE's force-only family
-//!   member at the same A (`Request::with_frozen_contact_reference`); its
-//!   pinning force f = (T0^m / 2) lambda_phi (lambda_s,wet^2 -
-//!   lambda_s,dry^2) (docs/pinned.md) is compared too, and the FE's
-//!   -(dH_T/dA) / (2 pi a) by a central difference of two more members is
-//!   printed beside it (the multiplier's meaning);
+//! - a line that stays pinned (on a membrane or a rigid plane) is the FE's
+//!   pinned solve of the scene itself (the constraint A = A_pin or a =
+//!   a_pin, `elastocap_fe::pinning`); its pinning force (the KKT
+//!   multiplier), signed stretch jump and drop area are compared too, and
+//!   the FE's -(dH_T/dA) / (2 pi a) by a central difference of two more
+//!   pinned solves is printed beside it (the multiplier's meaning);
 //! - a line sliding on a rigid plane is the free drop whose Young angle is
 //!   the bound reached.
 //!
-//! A needle's rim, a line pinned on a rigid plane or one sliding on a
-//! membrane have no FE counterpart yet: refused (one line, exit 2) naming
-//! `shoot`, as `verify` refuses scenes the shooting does not solve.
+//! A needle's rim or a line sliding on a membrane have no FE counterpart
+//! yet: refused (one line, exit 2) naming `shoot`, as `verify` refuses
+//! scenes the shooting does not solve.
 
 use std::process::ExitCode;
 
@@ -24,13 +23,13 @@ use serde::Serialize;
 use crate::compare::{compare, Outcome, Row, ESTIMATE_FACTOR};
 use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
 
-/// The step in A of the FE's central difference of H_T.
+/// The step in A (a on a plane) of the FE's central difference of H_T.
 pub const FORCE_STEP: f64 = 1e-3;
 
 /// The FE state that is the shooting's, or why there is none.
 enum Counterpart {
-    /// the family member at A_pin (the line pinned on a membrane)
-    Frozen(f64),
+    /// the FE's pinned solve at A_pin or a_pin
+    Pinned(f64),
     /// the free drop at Young angle `deg` (the line sliding on a plane)
     Young(f64),
 }
@@ -38,36 +37,50 @@ enum Counterpart {
 fn counterpart(scene: &Scene, sh: &Report) -> Result<Counterpart, String> {
     let state = sh.contact_state();
     match (scene.pin(), state) {
-        (Some(Pin::Reference(a)), ContactState::Pinned) => Ok(Counterpart::Frozen(a)),
+        (Some(Pin::Reference(a) | Pin::Radius(a)), ContactState::Pinned) => {
+            Ok(Counterpart::Pinned(a))
+        }
         (Some(Pin::Radius(_)), ContactState::Receding | ContactState::Advancing) => scene
             .hysteresis()
             .and_then(|h| h.bound_angle_deg(state))
             .map(Counterpart::Young)
             .ok_or_else(|| "the line's bound angle is missing".into()),
         (Some(Pin::Rim), _) => Err("a needle's rim".into()),
-        (Some(Pin::Radius(_)), _) => Err("a line pinned on a rigid plane".into()),
+        (Some(Pin::Radius(_)), s) => Err(format!("a line {s} on a rigid plane")),
         (Some(Pin::Reference(_)), s) => Err(format!("a line {s} on a membrane")),
         (None, _) => Err("a free line".into()),
     }
 }
 
-/// FE's pinning force from its stretches at the line (I2).
-fn fe_force(scene: &Scene, fe: &Report) -> (f64, f64) {
-    let Some(cl) = fe.contact_line else {
-        return (f64::NAN, f64::NAN);
-    };
-    let t0m = scene.mechanical_pretension();
-    let lp = cl.wet.stretch_phi;
-    let (lw, ld) = (cl.wet.stretch_s, cl.dry.stretch_s);
-    let f = 0.5 * t0m * lp * (lw * lw - ld * ld);
-    let e = t0m * lp * (lw * fe.error_of("stretch_s_wet") + ld * fe.error_of("stretch_s_dry"));
-    (f, e)
+/// The contact quantities compared beside [`compare`]'s (those both
+/// reports have).
+const CONTACT_COMPARED: [&str; 3] = ["pinning_force", "stretch_jump_signed", "drop_area"];
+
+/// One row of a contact quantity.
+fn contact_row(q: &'static str, fe: &Report, sh: &Report) -> Option<Row> {
+    let (a, b) = (fe.quantity(q)?, sh.quantity(q)?);
+    if a.is_nan() && b.is_nan() {
+        return None;
+    }
+    let est = |e: f64| if e.is_finite() { e } else { 0.0 };
+    let (ea, eb) = (fe.error_of(q), sh.error_of(q));
+    let allowed = ESTIMATE_FACTOR * (est(ea) + est(eb)) + 1e-8 * b.abs().max(1.0);
+    Some(Row {
+        quantity: q,
+        fe: a,
+        shooting: b,
+        difference: (a - b).abs(),
+        allowed,
+        fe_error_estimate: ea,
+        shooting_error_estimate: eb,
+        pass: (a - b).abs() <= allowed && ea.is_finite(),
+    })
 }
 
 #[derive(Serialize)]
 struct PinnedVerification<'a> {
     outcome: Outcome,
-    /// what the FE solved: the family member at A or the free drop at the bound angle
+    /// what the FE solved: the scene's pinned line or the free drop at the bound angle
     fe_counterpart: String,
     fe: &'a Report,
     shooting: &'a Report,
@@ -89,25 +102,30 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
             return fail(
                 BAD_INPUT,
                 format!(
-                    "verify: no FE counterpart of {what} yet (the finite elements solve no pinned \
-                     line); allowed: `elastocap shoot SCENE` or `elastocap solve SCENE` (the \
-                     shooting's result with its error estimates; docs/pinned.md)"
+                    "verify: no FE counterpart of {what} yet (the finite elements hold a pinned \
+                     line, but have no needle rim and no line sliding on a membrane); allowed: \
+                     `elastocap shoot SCENE` or `elastocap solve SCENE` (the shooting's result \
+                     with its error estimates; docs/pinned.md)"
                 ),
             )
         }
     };
     let free = scene.with_pin(None).unwrap_or_else(|_| scene.clone());
     let mut solver = Solver::new(Settings::default()).expect("default settings are valid");
-    let solve = |solver: &mut Solver, a: f64| {
+    // the scene pinned at x (its own mesh family: the default cap's)
+    let solve = |solver: &mut Solver, x: f64| {
+        let pinned = scene.with_pin(Some(x)).ok()?;
         solver
-            .solve_request(&Request::new(&free).with_frozen_contact_reference(a))
+            .solve_request(&Request::new(&pinned))
             .ok()
             .filter(|s| s.converged())
             .map(|s| (elastocap_fe::report::report(&s), s))
     };
     let (label, fe) = match cp {
-        Counterpart::Frozen(a) => (
-            format!("the force-only family member at A = {a}"),
+        Counterpart::Pinned(a) => (
+            format!("the FE's pinned line at {} = {a}", scene.pin().map_or("A", |p| {
+                if matches!(p, Pin::Radius(_)) { "a" } else { "A" }
+            })),
             solve(&mut solver, a).map(|x| x.0),
         ),
         Counterpart::Young(deg) => (
@@ -135,22 +153,8 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
     }
     let mut rows = compare(&fe, &sh);
     let mut by_energy = None;
-    if let Counterpart::Frozen(a) = cp {
-        let (f, e) = fe_force(scene, &fe);
-        let c = sh.contact.expect("a pinned report has its contact fields");
-        let sh_e = sh.error_of("pinning_force");
-        let allowed = ESTIMATE_FACTOR * (e + if sh_e.is_finite() { sh_e } else { 0.0 })
-            + 1e-8 * c.pinning_force.abs().max(1.0);
-        rows.push(Row {
-            quantity: "pinning_force",
-            fe: f,
-            shooting: c.pinning_force,
-            difference: (f - c.pinning_force).abs(),
-            allowed,
-            fe_error_estimate: e,
-            shooting_error_estimate: sh_e,
-            pass: (f - c.pinning_force).abs() <= allowed && e.is_finite(),
-        });
+    if let Counterpart::Pinned(a) = cp {
+        rows.extend(CONTACT_COMPARED.iter().filter_map(|q| contact_row(q, &fe, &sh)));
         let h = FORCE_STEP;
         if let (Some(hi), Some(lo)) = (solve(&mut solver, a + h), solve(&mut solver, a - h)) {
             by_energy = Some(
