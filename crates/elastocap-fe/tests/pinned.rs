@@ -1,0 +1,185 @@
+//! A pinned contact line as a constraint of the minimization (issue 20):
+//! the FE's pinned states against the shooting's (`elastocap-shoot`, the
+//! same shipped scenes), within the FE's own error estimates; the pinned
+//! solve is `family`'s member at the same A; the multiplier is the
+//! derivative of the constrained minimum energy in the pinned coordinate;
+//! on a plane it is cos theta_Y - cos theta_d.
+
+use elastocap_fe::{pinning, Request, Settings, Solution, SolveError, Solver};
+use elastocap_model::{Pin, Report, Scene};
+use elastocap_shoot::ShootSettings;
+
+fn data(path: &str) -> Scene {
+    let p = format!(
+        "{}/../../data/scenes/pinned/{path}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    Scene::from_toml_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+fn solve(scene: &Scene) -> (Solution, Report) {
+    let (sol, rep) = elastocap_fe::solve(scene).unwrap();
+    assert!(sol.converged(), "{} {:?}", sol.status, sol.not_resolved);
+    (sol, rep)
+}
+
+/// Every quantity of `names` within 3 (FE + shooting estimates) of the
+/// shooting's; each FE estimate below `largest` (so that a useless
+/// estimate cannot pass). Returns the largest difference / FE estimate.
+fn agree(fe: &Report, sh: &Report, names: &[&str], largest: f64) -> f64 {
+    let mut worst: f64 = 0.0;
+    for &q in names {
+        let (a, b) = (fe.quantity(q).unwrap(), sh.quantity(q).unwrap());
+        let (ea, eb) = (fe.error_of(q), sh.error_of(q));
+        let eb = if eb.is_finite() { eb } else { 0.0 };
+        println!("{q:>20} fe {a:.10} +- {ea:.2e}  shooting {b:.10} +- {eb:.1e}  diff {:.2e}", (a - b).abs());
+        assert!(ea.is_finite() && ea <= largest, "{q}: estimate {ea}");
+        assert!((a - b).abs() <= 3.0 * (ea + eb) + 1e-12, "{q}: {a} vs {b} (estimates {ea}, {eb})");
+        if ea > 0.0 {
+            worst = worst.max((a - b).abs() / ea);
+        }
+    }
+    worst
+}
+
+const MEMBRANE_PINNED: [&str; 11] = [
+    "theta_d_deg",
+    "theta_wm_deg",
+    "contact_radius",
+    "contact_reference",
+    "apex_height",
+    "pressure",
+    "energy",
+    "t_m",
+    "pinning_force",
+    "stretch_jump_signed",
+    "drop_area",
+];
+
+#[test]
+fn a_line_pinned_on_a_membrane_agrees_with_the_shooting() {
+    let scene = data("membrane.toml");
+    let (_sol, fe) = solve(&scene);
+    let e = fe.errors.as_ref().unwrap();
+    assert!(e.asymptotic, "{:?}", e.unresolved);
+    // the pin's own quantities are estimated over the levels like the rest
+    for q in ["pinning_force", "stretch_jump_signed", "drop_area"] {
+        assert!(e.estimates.contains_key(q) && e.orders.contains_key(q), "{q}");
+    }
+    let c = fe.contact.unwrap();
+    assert_eq!(c.contact_state, elastocap_model::ContactState::Pinned);
+    assert_eq!(fe.contact_reference, 0.30);
+    let (sh, a_free) = elastocap_shoot::pinned_at(&scene, 0.30, &ShootSettings::default()).unwrap();
+    // pinned inside the free line (A_free 0.354): it would advance, f > 0
+    assert!(a_free > 0.35 && c.pinning_force > 0.1 && c.stretch_jump_signed > 0.3);
+    let worst = agree(&fe, &sh, &MEMBRANE_PINNED, 1e-3);
+    println!("largest |FE - shooting| / FE estimate: {worst:.2}");
+}
+
+#[test]
+fn a_line_pinned_on_a_plane_agrees_with_the_shooting_and_its_angle() {
+    let scene = data("plane.toml");
+    let (_sol, fe) = solve(&scene);
+    let sh = elastocap_shoot::pinned_state(&scene, &ShootSettings::default()).unwrap();
+    let names = ["theta_d_deg", "contact_radius", "apex_height", "pressure", "energy", "pinning_force", "drop_area"];
+    agree(&fe, &sh, &names, 1e-4);
+    assert!(fe.theta_d_deg > 90.0, "pinned at 0.30 inside a = 0.43: steep");
+    // f = cos theta_Y - cos theta_d: the multiplier against the reaction's angle
+    let f = fe.contact.unwrap().pinning_force;
+    let cos_y = scene.surface().unwrap().cos_young();
+    let by_angle = cos_y - fe.theta_d_deg.to_radians().cos();
+    let allowed = fe.error_of("pinning_force")
+        + fe.error_of("theta_d_deg").to_radians() * fe.theta_d_deg.to_radians().sin();
+    println!("f {f:.12} cos_Y - cos theta_d {by_angle:.12} allowed {allowed:.1e}");
+    assert!((f - by_angle).abs() <= 3.0 * allowed, "{f} vs {by_angle}");
+    assert!(fe.force_balance_residual < 1e-6, "{}", fe.force_balance_residual);
+}
+
+/// `family`'s member at A (the free scene, A frozen) and the scene pinned
+/// at A are one state.
+#[test]
+fn a_pinned_line_is_the_family_member_at_its_reference_radius() {
+    let scene = data("membrane.toml");
+    for a in [0.30, 0.40] {
+        let pinned = scene.with_pin(Some(a)).unwrap();
+        let (_, p) = solve(&pinned);
+        let free = scene.with_pin(None).unwrap();
+        let mut solver = Solver::new(Settings::default()).unwrap();
+        let m = solver
+            .solve_request(&Request::new(&free).with_frozen_contact_reference(a))
+            .unwrap();
+        assert!(m.converged(), "{}", m.status);
+        let f = elastocap_fe::report::report(&m);
+        assert_eq!(f.elements, p.elements);
+        for q in ["theta_d_deg", "theta_wm_deg", "contact_radius", "apex_height", "energy", "t_wm", "t_dm", "stretch_s_wet", "stretch_s_dry"] {
+            let (x, y) = (p.quantity(q).unwrap(), f.quantity(q).unwrap());
+            println!("A {a} {q:>16} pinned {x:.12} family {y:.12} diff {:.1e} est {:.1e}", (x - y).abs(), p.error_of(q));
+            assert!((x - y).abs() <= 1e-3 * p.error_of(q) + 1e-11 * x.abs().max(1.0), "{q}: {x} vs {y}");
+        }
+        // the family member's report carries no contact fields (a free scene)
+        assert!(f.contact.is_none() && p.contact.is_some());
+        // and the force the family member's multiplier gives is the pinned one's
+        let mu = pinning::multiplier(&m).unwrap();
+        let fm = pinning::pinning_force(mu, f.contact_radius);
+        assert!((fm - p.contact.unwrap().pinning_force).abs() <= 1e-3 * p.error_of("pinning_force"));
+        if a > 0.354 {
+            // outside the free line: it would recede, the stretch jump negative
+            assert!(fm < 0.0 && p.contact.unwrap().stretch_jump_signed < 0.0);
+        }
+    }
+}
+
+/// The multiplier mu = dL/du_k is dH_T*/dx_pin, the derivative of the
+/// constrained minimum energy (the envelope theorem): a central difference
+/// of H_T* over pinned solves on one mesh (warm starts; the membrane's
+/// without re-guiding, one discrete problem; the plane's moved triple
+/// point drags the drop off its guide, which one re-guiding restores).
+#[test]
+fn the_multiplier_is_the_derivative_of_the_constrained_minimum_energy() {
+    for (name, x0) in [("membrane.toml", 0.30), ("plane.toml", 0.30)] {
+        let scene = data(name).with_elements(400).unwrap();
+        let mut solver = Solver::new(Settings::default().with_tolerance(1e-13)).unwrap();
+        let sol = solver.solve(&scene).unwrap();
+        assert!(sol.equilibrium(), "{}", sol.status);
+        let mu = pinning::multiplier(&sol).unwrap();
+        let reguides = if name == "plane.toml" { 1 } else { 0 };
+        let settings = Settings::default()
+            .with_tolerance(1e-13)
+            .with_max_reguides(reguides)
+            .with_error_estimate(false);
+        let energy = |x: f64| {
+            let s = scene.with_pin(Some(x)).unwrap();
+            let mut solver = Solver::new(settings.clone()).unwrap();
+            let out = solver.solve_request(&Request::new(&s).with_start(&sol)).unwrap();
+            assert!(out.equilibrium() && out.reguides <= reguides, "{}", out.status);
+            out.energy
+        };
+        // the difference's error falls as h^2 (1.7e-3 ... 1.7e-7 on the
+        // membrane for h = 1e-2 ... 1e-4) down to the solves' noise
+        let mut last = f64::INFINITY;
+        for h in [1e-3, 1e-4, 1e-5] {
+            let fd = (energy(x0 + h) - energy(x0 - h)) / (2.0 * h);
+            let rel = (fd - mu).abs() / mu.abs();
+            println!("{name}: mu {mu:.12} central difference (h = {h:e}) {fd:.12} rel {rel:.1e}");
+            assert!(rel < 3e-5 && (rel < 1e-6 || rel < 0.03 * last), "{name} h {h}: {fd} vs {mu}");
+            last = rel;
+        }
+        // one discrete problem: to the solves' noise; the plane's re-guided
+        // solves are each their own guide's (3e-7 measured)
+        let floor = if reguides == 0 { 1e-8 } else { 1e-6 };
+        assert!(last < floor, "{name}: {last}");
+    }
+}
+
+#[test]
+fn a_needle_and_a_frozen_request_on_a_pinned_scene_are_refused() {
+    let mut solver = Solver::new(Settings::default()).unwrap();
+    let e = solver.solve(&data("needle.toml")).unwrap_err();
+    assert!(matches!(e, SolveError::Request { field: "substrate.needle", .. }), "{e}");
+    let scene = data("membrane.toml");
+    assert!(matches!(scene.pin(), Some(Pin::Reference(_))));
+    let e = solver
+        .solve_request(&Request::new(&scene).with_frozen_contact_reference(0.3))
+        .unwrap_err();
+    assert!(e.to_string().contains("pinned"), "{e}");
+}
