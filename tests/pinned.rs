@@ -1,8 +1,9 @@
 //! Pinned contact lines and needle drops on the command line (issue 20,
 //! the shooting side): `shoot` solves them and reports the line's state,
 //! force and (needle) Worthington number and largest volume, in SI with
-//! `[units]`; `solve` gives the shooting's result said so; `verify`
-//! compares the states the FE has (a family member, a free drop at a
+//! `[units]`; `solve` gives the FE's pinned line where it holds and the
+//! shooting's result, said so, for a needle or a sliding line; `verify`
+//! compares the states the FE has (a pinned line, a free drop at a
 //! bound); `sweep --hysteresis` follows stick-slide paths; the other FE
 //! commands refuse them (one line, exit 2); a free scene's JSON carries no
 //! contact fields.
@@ -83,8 +84,9 @@ fn solve_gives_the_shooting_said_so() {
         .contains("docs/pinned.md"));
     assert_eq!(v["apex_curvature"], s["apex_curvature"]);
     assert!(s.get("solver").is_none());
+    // a line that slides (plane.toml advances) is the shooting's too
     let text = elastocap()
-        .args(["solve", &data("pinned/membrane.toml")])
+        .args(["solve", &data("pinned/plane.toml")])
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&text.stdout).starts_with("solver"));
@@ -112,6 +114,55 @@ fn solve_gives_the_shooting_said_so() {
     assert_eq!(out.status.code(), Some(1));
 }
 
+/// A line that holds (pinned on a membrane or a plane) is the FE's own
+/// constrained minimum, reported like any FE solve with its estimates.
+#[test]
+fn solve_gives_the_fe_s_pinned_line() {
+    let out = elastocap()
+        .args(["solve", &data("pinned/membrane.toml"), "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["method"], "fe");
+    assert!(v.get("solver").is_none());
+    assert_eq!(v["contact_state"], "pinned");
+    assert_eq!(v["contact_reference"], 0.3);
+    let (_, s, _) = shoot_json(&data("pinned/membrane.toml"));
+    for q in ["pinning_force", "stretch_jump_signed", "theta_d_deg", "contact_radius"] {
+        let (a, b) = (v[q].as_f64().unwrap(), s[q].as_f64().unwrap());
+        let e = v["errors"][q].as_f64().unwrap();
+        assert!((a - b).abs() <= 3.0 * e && e < 1e-3, "{q}: {a} vs {b} +- {e}");
+    }
+    // the plane pinned without its angles: the pinned state, f = cos theta_Y - cos theta_d
+    let dir = scratch_dir("pinned-plane");
+    let path = dir.join("plane.toml");
+    let text = std::fs::read_to_string(data("pinned/plane.toml")).unwrap();
+    let text: String = text
+        .lines()
+        .filter(|l| !l.contains("ing_angle_deg = "))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&path, text).unwrap();
+    let out = elastocap()
+        .args(["solve", path.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((v["method"].as_str(), v["contact_state"].as_str()), (Some("fe"), Some("pinned")));
+    let th = v["theta_d_deg"].as_f64().unwrap().to_radians();
+    let f = v["pinning_force"].as_f64().unwrap();
+    assert!((f - (45f64.to_radians().cos() - th.cos())).abs() < 1e-6, "{f}");
+    // --all-branches has no pinned starts: refused in one line
+    let out = elastocap()
+        .args(["solve", &data("pinned/membrane.toml"), "--all-branches"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
+}
+
 #[test]
 fn verify_compares_the_pinned_states_the_fe_has() {
     let run = |p: &str| {
@@ -126,7 +177,7 @@ fn verify_compares_the_pinned_states_the_fe_has() {
             String::from_utf8_lossy(&out.stderr).to_string(),
         )
     };
-    // pinned on a membrane: the FE's family member at the same A
+    // pinned on a membrane: the FE's pinned solve
     let (code, v, err) = run("pinned/membrane.toml");
     assert_eq!(code, Some(0), "{err}");
     assert_eq!(v["outcome"], "agree");
@@ -136,7 +187,7 @@ fn verify_compares_the_pinned_states_the_fe_has() {
         .find(|r| r["quantity"] == "pinning_force")
         .unwrap();
     assert!(f["pass"].as_bool().unwrap() && f["difference"].as_f64().unwrap() < 1e-5);
-    // the multiplier: -(dH_T/dA)/(2 pi a) of the FE family, beside f
+    // the multiplier: -(dH_T/dA)/(2 pi a) of the FE's pinned solves, beside f
     let by_h = v["fe_energy_derivative_force"].as_f64().unwrap();
     assert!(
         (by_h - f["shooting"].as_f64().unwrap()).abs() < 1e-4,
