@@ -130,6 +130,7 @@ fn moved_to(sol: &Solution, u: Vec<f64>, dp: f64, energy: f64) -> Solution {
         reguides: 0,
         history: Vec::new(),
         frozen_contact_reference: sol.frozen_contact_reference,
+        sliding: sol.sliding,
         elapsed: sol.elapsed,
         continuation: None,
         errors: None,

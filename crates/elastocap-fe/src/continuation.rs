@@ -1010,6 +1010,7 @@ fn unreached(
         reguides: 0,
         history: Vec::new(),
         frozen_contact_reference: None,
+        sliding: None,
         elapsed: std::time::Duration::ZERO,
         continuation: None,
         errors: None,

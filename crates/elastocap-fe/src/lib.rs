@@ -59,6 +59,7 @@ pub mod profile;
 pub mod report;
 pub mod sensitivity;
 mod settings;
+mod sliding;
 mod solution;
 mod solver;
 pub mod triple_point;

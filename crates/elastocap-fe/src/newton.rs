@@ -952,6 +952,7 @@ pub(crate) fn solution(problem: Arc<Problem>, out: Outcome, frozen: Option<f64>)
         reguides: out.reguides,
         history: out.history,
         frozen_contact_reference: frozen,
+        sliding: None,
         elapsed: Duration::ZERO,
         continuation: None,
         errors: None,

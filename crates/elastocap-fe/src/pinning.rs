@@ -71,7 +71,7 @@ pub fn contact_report(sol: &Solution, rep: &Report) -> Option<ContactReport> {
         pinning_force: pinning_force(mu, rep.contact_radius),
         stretch_jump_signed: jump,
         drop_area: drop_area(sol),
-        ..ContactReport::empty(ContactState::Pinned)
+        ..ContactReport::empty(sol.sliding.unwrap_or(ContactState::Pinned))
     })
 }
 

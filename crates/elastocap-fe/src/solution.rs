@@ -132,7 +132,12 @@ pub struct Solution {
     pub energy: f64,
     pub reguides: usize,
     pub history: Vec<IterationRecord>,
+    /// the pinned coordinate held: A on a membrane (`family`'s frozen A or
+    /// a pinned line), a on a rigid plane (a pinned line)
     pub frozen_contact_reference: Option<f64>,
+    /// a pinned line whose force passed a hysteresis bound: the state
+    /// sliding there (held where its force is the bound's, `sliding.rs`)
+    pub sliding: Option<elastocap_model::ContactState>,
     pub elapsed: Duration,
     /// set when the solve needed continuation from an easier scene
     pub continuation: Option<Continuation>,

@@ -237,8 +237,15 @@ impl Solver {
         }
     }
 
-    /// Solve one request.
+    /// Solve one request. A pinned line whose force passes a hysteresis
+    /// bound gives the state sliding there (`sliding.rs`).
     pub fn solve_request(&mut self, req: &Request) -> Result<Solution, SolveError> {
+        let sol = self.solve_held(req)?;
+        crate::sliding::slide(self, req, sol)
+    }
+
+    /// Solve one request with a pinned line held where the scene pins it.
+    pub(crate) fn solve_held(&mut self, req: &Request) -> Result<Solution, SolveError> {
         req.validate()?;
         let t0 = Instant::now();
         let problem = Arc::new(Problem::new(req.scene));
@@ -255,7 +262,7 @@ impl Solver {
                         let newton = (self.settings.tolerance() * tol / (3.0 * floor)).max(1e-13);
                         let saved = self.settings.clone();
                         self.settings = saved.clone().with_tolerance(newton);
-                        let r = self.solve_request(&Request {
+                        let r = self.solve_held(&Request {
                             start: None,
                             ..*req
                         });

@@ -17,6 +17,22 @@ fn data(path: &str) -> Scene {
     Scene::from_toml_str(&std::fs::read_to_string(p).unwrap()).unwrap()
 }
 
+/// plane.toml without its angles: the line pinned at a = 0.30 whatever
+/// its force (with them it advances).
+fn plane_pinned() -> Scene {
+    let text = std::fs::read_to_string(format!(
+        "{}/../../data/scenes/pinned/plane.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let kept: String = text
+        .lines()
+        .filter(|l| !l.contains("ing_angle_deg"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    Scene::from_toml_str(&kept).unwrap()
+}
+
 fn solve(scene: &Scene) -> (Solution, Report) {
     let (sol, rep) = elastocap_fe::solve(scene).unwrap();
     assert!(sol.converged(), "{} {:?}", sol.status, sol.not_resolved);
@@ -78,7 +94,7 @@ fn a_line_pinned_on_a_membrane_agrees_with_the_shooting() {
 
 #[test]
 fn a_line_pinned_on_a_plane_agrees_with_the_shooting_and_its_angle() {
-    let scene = data("plane.toml");
+    let scene = plane_pinned();
     let (_sol, fe) = solve(&scene);
     let sh = elastocap_shoot::pinned_state(&scene, &ShootSettings::default()).unwrap();
     let names = ["theta_d_deg", "contact_radius", "apex_height", "pressure", "energy", "pinning_force", "drop_area"];
@@ -137,7 +153,12 @@ fn a_pinned_line_is_the_family_member_at_its_reference_radius() {
 #[test]
 fn the_multiplier_is_the_derivative_of_the_constrained_minimum_energy() {
     for (name, x0) in [("membrane.toml", 0.30), ("plane.toml", 0.30)] {
-        let scene = data(name).with_elements(400).unwrap();
+        let scene = if name == "plane.toml" {
+            plane_pinned()
+        } else {
+            data(name)
+        };
+        let scene = scene.with_elements(400).unwrap();
         let mut solver = Solver::new(Settings::default().with_tolerance(1e-13)).unwrap();
         let sol = solver.solve(&scene).unwrap();
         assert!(sol.equilibrium(), "{}", sol.status);
@@ -182,4 +203,67 @@ fn a_needle_and_a_frozen_request_on_a_pinned_scene_are_refused() {
         .solve_request(&Request::new(&scene).with_frozen_contact_reference(0.3))
         .unwrap_err();
     assert!(e.to_string().contains("pinned"), "{e}");
+}
+
+fn text(path: &str) -> String {
+    let p = format!(
+        "{}/../../data/scenes/pinned/{path}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read_to_string(p).unwrap()
+}
+
+/// A line whose force passes a bound slides there: the FE's state held
+/// where its force is the bound's, against the shooting's sliding state
+/// (plane.toml advances at theta_A = 60 deg; the membrane scene pinned at
+/// A = 0.30 advances past theta_A = 85 deg, and pinned at 0.42 recedes
+/// past theta_R = 70 deg).
+#[test]
+fn a_line_past_its_bound_slides_as_the_shooting_s() {
+    use elastocap_model::ContactState::{Advancing, Receding};
+    let membrane = text("membrane.toml");
+    let cases = [
+        (data("plane.toml"), Advancing),
+        (
+            Scene::from_toml_str(&membrane.replace("advancing_angle_deg = 95", "advancing_angle_deg = 85"))
+                .unwrap(),
+            Advancing,
+        ),
+        (
+            Scene::from_toml_str(
+                &membrane
+                    .replace("contact_reference = 0.30", "contact_reference = 0.42")
+                    .replace("receding_angle_deg = 55", "receding_angle_deg = 70"),
+            )
+            .unwrap(),
+            Receding,
+        ),
+    ];
+    for (scene, state) in cases {
+        let (sol, fe) = solve(&scene);
+        let c = fe.contact.unwrap();
+        assert_eq!(c.contact_state, state);
+        assert_eq!(sol.sliding, Some(state));
+        let h = scene.hysteresis().unwrap();
+        let fb = h.bound_force(state).unwrap();
+        assert!((c.pinning_force - fb).abs() < 1e-10, "{} vs {fb}", c.pinning_force);
+        let st = ShootSettings::default();
+        let sh = if scene.is_rigid() {
+            elastocap_shoot::pinned_plane(&scene, &st)
+        } else {
+            elastocap_shoot::pinned_membrane(&scene, &st)
+        }
+        .unwrap();
+        assert_eq!(sh.contact.unwrap().contact_state, state);
+        let mut names = vec!["theta_d_deg", "contact_radius", "apex_height", "pressure", "energy", "pinning_force"];
+        if !scene.is_rigid() {
+            names.extend(["contact_reference", "theta_wm_deg", "stretch_jump_signed", "drop_area"]);
+            // the line moved: its A is no longer the pinned one
+            assert!((fe.contact_reference - scene.pin().unwrap().value()).abs() > 1e-3);
+        } else {
+            // the drop at the advancing angle
+            assert!((fe.theta_d_deg - 60.0).abs() <= 3.0 * fe.error_of("theta_d_deg"));
+        }
+        agree(&fe, &sh, &names, 1e-3);
+    }
 }
