@@ -84,12 +84,17 @@ fn solve_gives_the_shooting_said_so() {
         .contains("docs/pinned.md"));
     assert_eq!(v["apex_curvature"], s["apex_curvature"]);
     assert!(s.get("solver").is_none());
-    // a line that slides (plane.toml advances) is the shooting's too
-    let text = elastocap()
-        .args(["solve", &data("pinned/plane.toml")])
+    // a line that slides (plane.toml advances) is the FE's
+    let out = elastocap()
+        .args(["solve", &data("pinned/plane.toml"), "--json"])
         .output()
         .unwrap();
-    assert!(String::from_utf8_lossy(&text.stdout).starts_with("solver"));
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((v["method"].as_str(), v["contact_state"].as_str()), (Some("fe"), Some("advancing")));
+    let (_, s, _) = shoot_json(&data("pinned/plane.toml"));
+    let (a, b) = (v["theta_d_deg"].as_f64().unwrap(), s["theta_d_deg"].as_f64().unwrap());
+    assert!((a - b).abs() <= 3.0 * v["errors"]["theta_d_deg"].as_f64().unwrap(), "{a} vs {b}");
     // what the shooting has no counterpart of: refused before solving
     for flag in [
         vec!["--elements", "400"],
@@ -193,10 +198,11 @@ fn verify_compares_the_pinned_states_the_fe_has() {
         (by_h - f["shooting"].as_f64().unwrap()).abs() < 1e-4,
         "{by_h}"
     );
-    // sliding on a plane: the FE's free drop at the bound angle
+    // sliding on a plane: the FE's sliding state, the same state
     let (code, v, err) = run("pinned/plane.toml");
     assert_eq!(code, Some(0), "{err}");
     assert_eq!(v["shooting"]["contact_state"], "advancing");
+    assert_eq!(v["fe"]["contact_state"], "advancing");
     // a needle: no FE counterpart yet, refused naming shoot
     let (code, _, err) = run("pinned/needle.toml");
     assert_eq!(code, Some(2));

@@ -339,10 +339,10 @@ pub fn general_as_report(scene: &Scene, g: &GeneralReport) -> Report {
 }
 
 /// What `solve` says when it gives the shooting's result: the FE does not
-/// solve a needle's rim or a sliding line yet (docs/pinned.md).
+/// solve a needle's rim yet (docs/pinned.md).
 pub const DISPATCH_NOTE: &str =
-    "shooting: the finite elements solve no needle rim and no line sliding at a hysteresis \
-     bound yet (docs/pinned.md); the numbers and error estimates are the shooting's";
+    "shooting: the finite elements solve no needle rim yet (docs/pinned.md); the numbers and \
+     error estimates are the shooting's";
 
 /// The estimated error of the line's angle (radians) exceeds `tolerance`
 /// (`solve --tolerance` or `[mesh] tolerance`): `Some` says so in one line.
@@ -376,7 +376,7 @@ pub fn solve_by_shooting(
             BAD_INPUT,
             format!(
                 "solve {flag}: {} is solved by the shooting (the finite elements solve no \
-                 needle rim and no sliding line yet), which has no mesh, profile or plot output; \
+                 needle rim yet), which has no mesh, profile or plot output; \
                  allowed: solve without {flag} (docs/pinned.md)",
                 scene.fe_unsupported().unwrap_or("this scene")
             ),

@@ -221,8 +221,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 if let Some(code) = solve::pinned(&scene, &out, all_branches) {
                     return Ok(code);
                 }
-                // a needle's rim or a sliding line: the shooting's solution,
-                // said so (docs/pinned.md)
+                // a needle's rim: the shooting's solution, said so (docs/pinned.md)
                 let solve::Outputs {
                     json,
                     profile,

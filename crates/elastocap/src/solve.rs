@@ -184,10 +184,9 @@ pub fn run(scene: &Scene, out: &Outputs) -> ExitCode {
 }
 
 /// `solve` of a scene with a pinned line on a membrane or a rigid plane:
-/// the FE's pinned solve (`elastocap_fe::pinning`), written as any FE
-/// solve. `None` where the FE has no such state (a needle's rim, a line
-/// whose force leaves its hysteresis range and slides): the caller gives
-/// the shooting's.
+/// the FE's pinned solve (`elastocap_fe::pinning`; sliding at a hysteresis
+/// bound where its force passes one), written as any FE solve. `None` for
+/// a needle's rim (no FE mesh yet): the caller gives the shooting's.
 pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<ExitCode> {
     if matches!(scene.pin(), None | Some(elastocap_model::Pin::Rim)) {
         return None;
@@ -209,17 +208,11 @@ pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<ExitCo
             }
         }
     }
-    let (sol, rep) = match elastocap_fe::solve(scene) {
-        Ok(x) => x,
-        Err(e @ SolveError::Request { .. }) => return Some(fail(BAD_INPUT, e)),
-        Err(e) => return Some(fail(NO_EQUILIBRIUM, e)),
-    };
-    // the line holds while its force is in range; a sliding line is the shooting's
-    let slides = match (scene.hysteresis(), rep.contact) {
-        (Some(h), Some(c)) if sol.converged() => h.state(c.pinning_force).sliding(),
-        _ => false,
-    };
-    (!slides).then(|| emit(&sol, &rep, out))
+    Some(match elastocap_fe::solve(scene) {
+        Ok((sol, rep)) => emit(&sol, &rep, out),
+        Err(e @ SolveError::Request { .. }) => fail(BAD_INPUT, e),
+        Err(e) => fail(NO_EQUILIBRIUM, e),
+    })
 }
 
 /// The report of a solve (table or JSON, with SI beside it), and its
