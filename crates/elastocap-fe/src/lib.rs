@@ -51,6 +51,7 @@ pub mod curve_sensitivity;
 mod estimate;
 mod mesh_quality;
 mod newton;
+pub mod needle;
 pub mod path;
 pub mod pinning;
 mod plane_corrector;

@@ -267,3 +267,40 @@ fn a_line_past_its_bound_slides_as_the_shooting_s() {
         agree(&fe, &sh, &names, 1e-3);
     }
 }
+
+/// A needle drop by the FE (the plate pinned at the rim, lengths scaled,
+/// `needle.rs`) against the shooting's needle: the Wo = 0.50 scene
+/// and tensiometry drops at omega2 = 0.02 (Wo 0.3, 0.8), and a small drop
+/// before the equator (rim angle below 90 deg).
+#[test]
+fn a_needle_drop_by_the_fe_agrees_with_the_shooting() {
+    let needle = |v: f64, w: f64| {
+        Scene::from_toml_str(&format!(
+            "kind = \"pendent\"\n[drop]\nvolume = {v}\n[substrate]\nneedle = true\n[gravity]\nomega2 = {w}\n"
+        ))
+        .unwrap()
+    };
+    let tau = 2.0 * std::f64::consts::PI;
+    let cases = [
+        data("needle.toml"),
+        needle(0.3 * tau / 0.02, 0.02),
+        needle(0.8 * tau / 0.02, 0.02),
+        needle(1.0, 0.02),
+    ];
+    let names = ["theta_d_deg", "contact_radius", "apex_height", "apex_curvature", "pressure", "drop_area"];
+    for scene in cases {
+        let mut solver = Solver::new(Settings::default()).unwrap();
+        let (sol, fe) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
+        assert!(sol.converged(), "{} {:?}", sol.status, sol.not_resolved);
+        let sh = elastocap_shoot::shoot(&scene, &ShootSettings::default()).unwrap();
+        println!("V {} omega2 {}: rim angle {:.8}", scene.volume(), scene.gravity(), fe.theta_d_deg);
+        assert!((fe.contact_radius - 1.0).abs() < 1e-12);
+        agree(&fe, &sh, &names, 1e-2 * fe.quantity("drop_area").unwrap());
+        let c = fe.contact.unwrap();
+        assert!((c.worthington - sh.contact.unwrap().worthington).abs() < 1e-14);
+        assert!(c.pinning_force.is_nan() && fe.apex_height < 0.0);
+        if scene.volume() < 2.0 {
+            assert!(fe.theta_d_deg < 90.0);
+        }
+    }
+}

@@ -1,0 +1,112 @@
+//! A drop hanging from a needle's rim (`[substrate] needle = true`,
+//! docs/pinned.md) by the finite elements: a pendent drop under a rigid
+//! plate whose line is pinned at the rim (the flat tip carries no surface
+//! energy, the angle at the rim is free; `pinning.rs`).
+//!
+//! The needle scene's lengths are by the needle's outer radius R, and its
+//! drop reaches several R from the axis; the FE's plane ends at the clamp
+//! radius 1 (no drop node may pass it). So the FE solves the similar scene
+//! with every length times [`RIM_RADIUS`] s: the rim at a = s, volume
+//! V s^3, omega2 / s^2 (omega2 = delta_rho g L^2 / gamma with L = R / s);
+//! the report is scaled back (lengths / s, curvatures and pressures * s,
+//! areas and energies / s^2). The mesh is similar at every s: the result
+//! does not depend on it (0.15 and 0.2 give the same digits).
+//!
+//! What the FE does not give yet: the largest volume the needle holds (the
+//! fold), and Gibbs' criterion at the rim; the shooting does
+//! (`elastocap shoot`).
+
+use elastocap_model::{ContactReport, ContactState, Errors, Report, Scene, SceneError};
+
+use crate::solution::{Solution, SolveError};
+use crate::solver::{Request, Solver};
+
+/// The rim's radius in the FE's lengths: the drop of a tensiometry scene
+/// (Wo up to 0.9: a few R wide) stays inside the clamp radius 1.
+pub const RIM_RADIUS: f64 = 0.2;
+
+/// The FE's scene of a needle scene: the pendent drop under a plate,
+/// pinned at a = [`RIM_RADIUS`], lengths scaled by it.
+pub fn plate_scene(needle: &Scene) -> Result<Scene, SceneError> {
+    let s = RIM_RADIUS;
+    let mut toml = format!(
+        "kind = \"pendent\"\n[drop]\nvolume = {:e}\n[substrate]\nrigid = true\n",
+        needle.volume() * s * s * s
+    );
+    if let Some(w) = needle.omega2() {
+        toml.push_str(&format!("[gravity]\nomega2 = {:e}\n", w / (s * s)));
+    }
+    toml.push_str(&format!("[contact]\npinned = true\ncontact_radius = {s}\n"));
+    let plate = Scene::from_toml_str(&toml)?;
+    if needle.elements_given() {
+        plate.with_elements(needle.elements())
+    } else {
+        Ok(plate)
+    }
+}
+
+/// The power of the length scale in `q`'s unit (0: dimensionless).
+fn length_power(q: &str) -> Option<i32> {
+    Some(match q {
+        "contact_radius" | "apex_height" => 1,
+        "apex_curvature" | "pressure" => -1,
+        "energy" | "drop_area" => 2,
+        "volume" => 3,
+        "theta_d_deg" | "force_balance_residual" | "kkt_residual" => 0,
+        _ => return None,
+    })
+}
+
+/// `rep` of the plate scene in the needle's units (lengths by R).
+fn to_needle_units(mut rep: Report, needle: &Scene) -> Report {
+    let s = RIM_RADIUS;
+    let scale = |q: &str| length_power(q).map_or(1.0, |k| s.powi(-k));
+    for (q, slot) in [
+        ("contact_radius", &mut rep.contact_radius),
+        ("apex_height", &mut rep.apex_height),
+        ("apex_curvature", &mut rep.apex_curvature),
+        ("pressure", &mut rep.pressure),
+        ("energy", &mut rep.energy),
+    ] {
+        *slot *= scale(q);
+    }
+    rep.volume = needle.volume();
+    let area = rep.contact.map_or(f64::NAN, |c| c.drop_area) * scale("drop_area");
+    rep.contact = Some(ContactReport {
+        drop_area: area,
+        worthington: needle.volume() * needle.gravity() / (2.0 * std::f64::consts::PI),
+        ..ContactReport::empty(ContactState::Pinned)
+    });
+    if let Some(e) = rep.errors.as_mut() {
+        scale_errors(e, &scale);
+    }
+    rep.method = "fe (needle)".into();
+    rep
+}
+
+fn scale_errors(e: &mut Errors, scale: &dyn Fn(&str) -> f64) {
+    // the rim's force is no needle quantity (NaN, as the shooting's)
+    let maps = [
+        Some(&mut e.estimates),
+        Some(&mut e.algebraic),
+        e.extrapolated.as_mut(),
+        e.extrapolated_errors.as_mut(),
+    ];
+    for m in maps.into_iter().flatten() {
+        m.remove("pinning_force");
+        for (q, v) in m.iter_mut() {
+            *v *= scale(q);
+        }
+    }
+    e.orders.remove("pinning_force");
+    e.unresolved.retain(|q| q != "pinning_force");
+}
+
+/// Solve a needle scene: the FE's solution of its plate scene
+/// ([`plate_scene`]) and the report in the needle's units.
+pub fn solve(solver: &mut Solver, needle: &Scene) -> Result<(Solution, Report), SolveError> {
+    let plate = plate_scene(needle)?;
+    let sol = solver.solve_request(&Request::new(&plate))?;
+    let rep = to_needle_units(crate::report::report(&sol), needle);
+    Ok((sol, rep))
+}
