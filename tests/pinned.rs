@@ -3,8 +3,8 @@
 //! force and (needle) Worthington number and largest volume, in SI with
 //! `[units]`; `solve` gives the FE's pinned line where it holds and the
 //! shooting's result, said so, for a needle or a sliding line; `verify`
-//! compares the states the FE has (a pinned line, a free drop at a
-//! bound); `sweep --hysteresis` follows stick-slide paths; the other FE
+//! compares the FE's pinned line (held or sliding) and its needle drop
+//! with the shooting's; `sweep --hysteresis` follows stick-slide paths; the other FE
 //! commands refuse them (one line, exit 2); a free scene's JSON carries no
 //! contact fields.
 
@@ -203,13 +203,14 @@ fn verify_compares_the_pinned_states_the_fe_has() {
     assert_eq!(code, Some(0), "{err}");
     assert_eq!(v["shooting"]["contact_state"], "advancing");
     assert_eq!(v["fe"]["contact_state"], "advancing");
-    // a needle: no FE counterpart yet, refused naming shoot
-    let (code, _, err) = run("pinned/needle.toml");
-    assert_eq!(code, Some(2));
-    assert!(
-        err.contains("elastocap shoot") && err.lines().count() == 1,
-        "{err}"
-    );
+    // a needle: the FE's plate pinned at the rim against the shooting's needle
+    let (code, v, err) = run("pinned/needle.toml");
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(v["outcome"], "agree");
+    assert_eq!(v["fe"]["method"], "fe (needle)");
+    let rows = v["comparison"].as_array().unwrap();
+    let apex = rows.iter().find(|r| r["quantity"] == "apex_curvature").unwrap();
+    assert!(apex["difference"].as_f64().unwrap() < 1e-8, "{apex}");
 }
 
 #[test]

@@ -10,8 +10,8 @@
 //! - a line whose force passes a hysteresis bound is the FE's sliding
 //!   state (held where its force is the bound's), its state compared too.
 //!
-//! A needle's rim has no FE counterpart yet: refused (one line, exit 2)
-//! naming `shoot`, as `verify` refuses scenes the shooting does not solve.
+//! - a needle's drop is the FE's pendent drop under a plate pinned at the
+//!   rim (`elastocap_fe::needle`, lengths scaled into the FE's clamp).
 
 use std::process::ExitCode;
 
@@ -27,11 +27,12 @@ pub const FORCE_STEP: f64 = 1e-3;
 
 /// The FE's counterpart of the shooting's state: the scene's own pinned
 /// line (held, or sliding at the bound its force passed), at the pinned
-/// coordinate A or a; or why there is none.
-fn counterpart(scene: &Scene) -> Result<f64, String> {
+/// coordinate A or a (`None`: a needle's rim, the FE's plate pinned
+/// there); or why there is none.
+fn counterpart(scene: &Scene) -> Result<Option<f64>, String> {
     match scene.pin() {
-        Some(Pin::Reference(a) | Pin::Radius(a)) => Ok(a),
-        Some(Pin::Rim) => Err("a needle's rim".into()),
+        Some(Pin::Reference(a) | Pin::Radius(a)) => Ok(Some(a)),
+        Some(Pin::Rim) => Ok(None),
         None => Err("a free line".into()),
     }
 }
@@ -83,15 +84,14 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
         Err(e) => return fail(NO_EQUILIBRIUM, format!("shooting: {e}")),
     };
     let a = match counterpart(scene) {
-        Ok(a) => a,
+        Ok(Some(a)) => a,
+        Ok(None) => return verify_needle(scene, &sh, json),
         Err(what) => {
             return fail(
                 BAD_INPUT,
                 format!(
-                    "verify: no FE counterpart of {what} yet (the finite elements hold or slide \
-                     a pinned line, but have no needle rim); allowed: `elastocap shoot SCENE` \
-                     or `elastocap solve SCENE` (the shooting's result with its error \
-                     estimates; docs/pinned.md)"
+                    "verify: no FE counterpart of {what}; allowed: a scene with a pinned line \
+                     or a needle (docs/pinned.md)"
                 ),
             )
         }
@@ -163,6 +163,47 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
                  (the multiplier of A = A_pin per unit length)"
             ));
         }
+        output::println(outcome.line());
+    }
+    ExitCode::from(outcome.code())
+}
+
+/// `verify` of a needle scene: the FE's plate pinned at the rim
+/// (`elastocap_fe::needle`) against the shooting's needle.
+fn verify_needle(scene: &Scene, sh: &Report, json: bool) -> ExitCode {
+    let mut solver = Solver::new(Settings::default()).expect("default settings are valid");
+    let fe = match elastocap_fe::needle::solve(&mut solver, scene) {
+        Ok((s, r)) if s.converged() => r,
+        _ => {
+            return fail(
+                crate::output::INCONCLUSIVE,
+                "verify: no verdict: the FE found no equilibrium of the needle's drop",
+            )
+        }
+    };
+    let mut rows = compare(&fe, sh);
+    rows.extend(CONTACT_COMPARED.iter().filter_map(|q| contact_row(q, &fe, sh)));
+    let all_pass = rows.iter().all(|r| r.pass);
+    let outcome = if all_pass {
+        Outcome::Agree
+    } else {
+        Outcome::QuantitiesDiffer
+    };
+    let label = "the FE's plate pinned at the rim (lengths scaled into its clamp)".to_string();
+    if json {
+        let v = PinnedVerification {
+            outcome,
+            fe_counterpart: label,
+            fe: &fe,
+            shooting: sh,
+            comparison: &rows,
+            fe_energy_derivative_force: None,
+            all_pass,
+        };
+        output::print(&output::json(&v));
+    } else {
+        output::println(&format!("FE: {label}; shooting: the needle's drop"));
+        crate::compare::print_rows(&rows);
         output::println(outcome.line());
     }
     ExitCode::from(outcome.code())
