@@ -91,10 +91,19 @@ fn solve_gives_the_shooting_said_so() {
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!((v["method"].as_str(), v["contact_state"].as_str()), (Some("fe"), Some("advancing")));
+    assert_eq!(
+        (v["method"].as_str(), v["contact_state"].as_str()),
+        (Some("fe"), Some("advancing"))
+    );
     let (_, s, _) = shoot_json(&data("pinned/plane.toml"));
-    let (a, b) = (v["theta_d_deg"].as_f64().unwrap(), s["theta_d_deg"].as_f64().unwrap());
-    assert!((a - b).abs() <= 3.0 * v["errors"]["theta_d_deg"].as_f64().unwrap(), "{a} vs {b}");
+    let (a, b) = (
+        v["theta_d_deg"].as_f64().unwrap(),
+        s["theta_d_deg"].as_f64().unwrap(),
+    );
+    assert!(
+        (a - b).abs() <= 3.0 * v["errors"]["theta_d_deg"].as_f64().unwrap(),
+        "{a} vs {b}"
+    );
     // what the shooting has no counterpart of: refused before solving
     for flag in [
         vec!["--elements", "400"],
@@ -134,10 +143,18 @@ fn solve_gives_the_fe_s_pinned_line() {
     assert_eq!(v["contact_state"], "pinned");
     assert_eq!(v["contact_reference"], 0.3);
     let (_, s, _) = shoot_json(&data("pinned/membrane.toml"));
-    for q in ["pinning_force", "stretch_jump_signed", "theta_d_deg", "contact_radius"] {
+    for q in [
+        "pinning_force",
+        "stretch_jump_signed",
+        "theta_d_deg",
+        "contact_radius",
+    ] {
         let (a, b) = (v[q].as_f64().unwrap(), s[q].as_f64().unwrap());
         let e = v["errors"][q].as_f64().unwrap();
-        assert!((a - b).abs() <= 3.0 * e && e < 1e-3, "{q}: {a} vs {b} +- {e}");
+        assert!(
+            (a - b).abs() <= 3.0 * e && e < 1e-3,
+            "{q}: {a} vs {b} +- {e}"
+        );
     }
     // the plane pinned without its angles: the pinned state, f = cos theta_Y - cos theta_d
     let dir = scratch_dir("pinned-plane");
@@ -155,10 +172,16 @@ fn solve_gives_the_fe_s_pinned_line() {
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!((v["method"].as_str(), v["contact_state"].as_str()), (Some("fe"), Some("pinned")));
+    assert_eq!(
+        (v["method"].as_str(), v["contact_state"].as_str()),
+        (Some("fe"), Some("pinned"))
+    );
     let th = v["theta_d_deg"].as_f64().unwrap().to_radians();
     let f = v["pinning_force"].as_f64().unwrap();
-    assert!((f - (45f64.to_radians().cos() - th.cos())).abs() < 1e-6, "{f}");
+    assert!(
+        (f - (45f64.to_radians().cos() - th.cos())).abs() < 1e-6,
+        "{f}"
+    );
     // --all-branches has no pinned starts: refused in one line
     let out = elastocap()
         .args(["solve", &data("pinned/membrane.toml"), "--all-branches"])
@@ -209,7 +232,10 @@ fn verify_compares_the_pinned_states_the_fe_has() {
     assert_eq!(v["outcome"], "agree");
     assert_eq!(v["fe"]["method"], "fe (needle)");
     let rows = v["comparison"].as_array().unwrap();
-    let apex = rows.iter().find(|r| r["quantity"] == "apex_curvature").unwrap();
+    let apex = rows
+        .iter()
+        .find(|r| r["quantity"] == "apex_curvature")
+        .unwrap();
     assert!(apex["difference"].as_f64().unwrap() < 1e-8, "{apex}");
 }
 

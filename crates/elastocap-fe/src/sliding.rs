@@ -78,10 +78,7 @@ pub(crate) fn slide(
     out.sliding = Some(state);
     solver.update_settings(saved.clone().with_error_estimate(false))?;
     let dx = DIFFERENCE_STEP * x;
-    let (hi, lo) = (
-        held(solver, req, n, x + dx)?,
-        held(solver, req, n, x - dx)?,
-    );
+    let (hi, lo) = (held(solver, req, n, x + dx)?, held(solver, req, n, x - dx)?);
     solver.update_settings(saved)?;
     let (Some(hi), Some(lo)) = (hi, lo) else {
         out.status = Status::ContinuationStalled;

@@ -48,9 +48,15 @@ fn agree(fe: &Report, sh: &Report, names: &[&str], largest: f64) -> f64 {
         let (a, b) = (fe.quantity(q).unwrap(), sh.quantity(q).unwrap());
         let (ea, eb) = (fe.error_of(q), sh.error_of(q));
         let eb = if eb.is_finite() { eb } else { 0.0 };
-        println!("{q:>20} fe {a:.10} +- {ea:.2e}  shooting {b:.10} +- {eb:.1e}  diff {:.2e}", (a - b).abs());
+        println!(
+            "{q:>20} fe {a:.10} +- {ea:.2e}  shooting {b:.10} +- {eb:.1e}  diff {:.2e}",
+            (a - b).abs()
+        );
         assert!(ea.is_finite() && ea <= largest, "{q}: estimate {ea}");
-        assert!((a - b).abs() <= 3.0 * (ea + eb) + 1e-12, "{q}: {a} vs {b} (estimates {ea}, {eb})");
+        assert!(
+            (a - b).abs() <= 3.0 * (ea + eb) + 1e-12,
+            "{q}: {a} vs {b} (estimates {ea}, {eb})"
+        );
         if ea > 0.0 {
             worst = worst.max((a - b).abs() / ea);
         }
@@ -80,7 +86,10 @@ fn a_line_pinned_on_a_membrane_agrees_with_the_shooting() {
     assert!(e.asymptotic, "{:?}", e.unresolved);
     // the pin's own quantities are estimated over the levels like the rest
     for q in ["pinning_force", "stretch_jump_signed", "drop_area"] {
-        assert!(e.estimates.contains_key(q) && e.orders.contains_key(q), "{q}");
+        assert!(
+            e.estimates.contains_key(q) && e.orders.contains_key(q),
+            "{q}"
+        );
     }
     let c = fe.contact.unwrap();
     assert_eq!(c.contact_state, elastocap_model::ContactState::Pinned);
@@ -97,9 +106,20 @@ fn a_line_pinned_on_a_plane_agrees_with_the_shooting_and_its_angle() {
     let scene = plane_pinned();
     let (_sol, fe) = solve(&scene);
     let sh = elastocap_shoot::pinned_state(&scene, &ShootSettings::default()).unwrap();
-    let names = ["theta_d_deg", "contact_radius", "apex_height", "pressure", "energy", "pinning_force", "drop_area"];
+    let names = [
+        "theta_d_deg",
+        "contact_radius",
+        "apex_height",
+        "pressure",
+        "energy",
+        "pinning_force",
+        "drop_area",
+    ];
     agree(&fe, &sh, &names, 1e-4);
-    assert!(fe.theta_d_deg > 90.0, "pinned at 0.30 inside a = 0.43: steep");
+    assert!(
+        fe.theta_d_deg > 90.0,
+        "pinned at 0.30 inside a = 0.43: steep"
+    );
     // f = cos theta_Y - cos theta_d: the multiplier against the reaction's angle
     let f = fe.contact.unwrap().pinning_force;
     let cos_y = scene.surface().unwrap().cos_young();
@@ -108,7 +128,11 @@ fn a_line_pinned_on_a_plane_agrees_with_the_shooting_and_its_angle() {
         + fe.error_of("theta_d_deg").to_radians() * fe.theta_d_deg.to_radians().sin();
     println!("f {f:.12} cos_Y - cos theta_d {by_angle:.12} allowed {allowed:.1e}");
     assert!((f - by_angle).abs() <= 3.0 * allowed, "{f} vs {by_angle}");
-    assert!(fe.force_balance_residual < 1e-6, "{}", fe.force_balance_residual);
+    assert!(
+        fe.force_balance_residual < 1e-6,
+        "{}",
+        fe.force_balance_residual
+    );
 }
 
 /// `family`'s member at A (the free scene, A frozen) and the scene pinned
@@ -127,17 +151,36 @@ fn a_pinned_line_is_the_family_member_at_its_reference_radius() {
         assert!(m.converged(), "{}", m.status);
         let f = elastocap_fe::report::report(&m);
         assert_eq!(f.elements, p.elements);
-        for q in ["theta_d_deg", "theta_wm_deg", "contact_radius", "apex_height", "energy", "t_wm", "t_dm", "stretch_s_wet", "stretch_s_dry"] {
+        for q in [
+            "theta_d_deg",
+            "theta_wm_deg",
+            "contact_radius",
+            "apex_height",
+            "energy",
+            "t_wm",
+            "t_dm",
+            "stretch_s_wet",
+            "stretch_s_dry",
+        ] {
             let (x, y) = (p.quantity(q).unwrap(), f.quantity(q).unwrap());
-            println!("A {a} {q:>16} pinned {x:.12} family {y:.12} diff {:.1e} est {:.1e}", (x - y).abs(), p.error_of(q));
-            assert!((x - y).abs() <= 1e-3 * p.error_of(q) + 1e-11 * x.abs().max(1.0), "{q}: {x} vs {y}");
+            println!(
+                "A {a} {q:>16} pinned {x:.12} family {y:.12} diff {:.1e} est {:.1e}",
+                (x - y).abs(),
+                p.error_of(q)
+            );
+            assert!(
+                (x - y).abs() <= 1e-3 * p.error_of(q) + 1e-11 * x.abs().max(1.0),
+                "{q}: {x} vs {y}"
+            );
         }
         // the family member's report carries no contact fields (a free scene)
         assert!(f.contact.is_none() && p.contact.is_some());
         // and the force the family member's multiplier gives is the pinned one's
         let mu = pinning::multiplier(&m).unwrap();
         let fm = pinning::pinning_force(mu, f.contact_radius);
-        assert!((fm - p.contact.unwrap().pinning_force).abs() <= 1e-3 * p.error_of("pinning_force"));
+        assert!(
+            (fm - p.contact.unwrap().pinning_force).abs() <= 1e-3 * p.error_of("pinning_force")
+        );
         if a > 0.354 {
             // outside the free line: it would recede, the stretch jump negative
             assert!(fm < 0.0 && p.contact.unwrap().stretch_jump_signed < 0.0);
@@ -171,8 +214,14 @@ fn the_multiplier_is_the_derivative_of_the_constrained_minimum_energy() {
         let energy = |x: f64| {
             let s = scene.with_pin(Some(x)).unwrap();
             let mut solver = Solver::new(settings.clone()).unwrap();
-            let out = solver.solve_request(&Request::new(&s).with_start(&sol)).unwrap();
-            assert!(out.equilibrium() && out.reguides <= reguides, "{}", out.status);
+            let out = solver
+                .solve_request(&Request::new(&s).with_start(&sol))
+                .unwrap();
+            assert!(
+                out.equilibrium() && out.reguides <= reguides,
+                "{}",
+                out.status
+            );
             out.energy
         };
         // the difference's error falls as h^2 (1.7e-3 ... 1.7e-7 on the
@@ -182,7 +231,10 @@ fn the_multiplier_is_the_derivative_of_the_constrained_minimum_energy() {
             let fd = (energy(x0 + h) - energy(x0 - h)) / (2.0 * h);
             let rel = (fd - mu).abs() / mu.abs();
             println!("{name}: mu {mu:.12} central difference (h = {h:e}) {fd:.12} rel {rel:.1e}");
-            assert!(rel < 3e-5 && (rel < 1e-6 || rel < 0.03 * last), "{name} h {h}: {fd} vs {mu}");
+            assert!(
+                rel < 3e-5 && (rel < 1e-6 || rel < 0.03 * last),
+                "{name} h {h}: {fd} vs {mu}"
+            );
             last = rel;
         }
         // one discrete problem: to the solves' noise; the plane's re-guided
@@ -196,7 +248,16 @@ fn the_multiplier_is_the_derivative_of_the_constrained_minimum_energy() {
 fn a_needle_and_a_frozen_request_on_a_pinned_scene_are_refused() {
     let mut solver = Solver::new(Settings::default()).unwrap();
     let e = solver.solve(&data("needle.toml")).unwrap_err();
-    assert!(matches!(e, SolveError::Request { field: "substrate.needle", .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            SolveError::Request {
+                field: "substrate.needle",
+                ..
+            }
+        ),
+        "{e}"
+    );
     let scene = data("membrane.toml");
     assert!(matches!(scene.pin(), Some(Pin::Reference(_))));
     let e = solver
@@ -225,8 +286,10 @@ fn a_line_past_its_bound_slides_as_the_shooting_s() {
     let cases = [
         (data("plane.toml"), Advancing),
         (
-            Scene::from_toml_str(&membrane.replace("advancing_angle_deg = 95", "advancing_angle_deg = 85"))
-                .unwrap(),
+            Scene::from_toml_str(
+                &membrane.replace("advancing_angle_deg = 95", "advancing_angle_deg = 85"),
+            )
+            .unwrap(),
             Advancing,
         ),
         (
@@ -246,7 +309,11 @@ fn a_line_past_its_bound_slides_as_the_shooting_s() {
         assert_eq!(sol.sliding, Some(state));
         let h = scene.hysteresis().unwrap();
         let fb = h.bound_force(state).unwrap();
-        assert!((c.pinning_force - fb).abs() < 1e-10, "{} vs {fb}", c.pinning_force);
+        assert!(
+            (c.pinning_force - fb).abs() < 1e-10,
+            "{} vs {fb}",
+            c.pinning_force
+        );
         let st = ShootSettings::default();
         let sh = if scene.is_rigid() {
             elastocap_shoot::pinned_plane(&scene, &st)
@@ -255,9 +322,21 @@ fn a_line_past_its_bound_slides_as_the_shooting_s() {
         }
         .unwrap();
         assert_eq!(sh.contact.unwrap().contact_state, state);
-        let mut names = vec!["theta_d_deg", "contact_radius", "apex_height", "pressure", "energy", "pinning_force"];
+        let mut names = vec![
+            "theta_d_deg",
+            "contact_radius",
+            "apex_height",
+            "pressure",
+            "energy",
+            "pinning_force",
+        ];
         if !scene.is_rigid() {
-            names.extend(["contact_reference", "theta_wm_deg", "stretch_jump_signed", "drop_area"]);
+            names.extend([
+                "contact_reference",
+                "theta_wm_deg",
+                "stretch_jump_signed",
+                "drop_area",
+            ]);
             // the line moved: its A is no longer the pinned one
             assert!((fe.contact_reference - scene.pin().unwrap().value()).abs() > 1e-3);
         } else {
@@ -287,13 +366,25 @@ fn a_needle_drop_by_the_fe_agrees_with_the_shooting() {
         needle(0.8 * tau / 0.02, 0.02),
         needle(1.0, 0.02),
     ];
-    let names = ["theta_d_deg", "contact_radius", "apex_height", "apex_curvature", "pressure", "drop_area"];
+    let names = [
+        "theta_d_deg",
+        "contact_radius",
+        "apex_height",
+        "apex_curvature",
+        "pressure",
+        "drop_area",
+    ];
     for scene in cases {
         let mut solver = Solver::new(Settings::default()).unwrap();
         let (sol, fe) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
         assert!(sol.converged(), "{} {:?}", sol.status, sol.not_resolved);
         let sh = elastocap_shoot::shoot(&scene, &ShootSettings::default()).unwrap();
-        println!("V {} omega2 {}: rim angle {:.8}", scene.volume(), scene.gravity(), fe.theta_d_deg);
+        println!(
+            "V {} omega2 {}: rim angle {:.8}",
+            scene.volume(),
+            scene.gravity(),
+            fe.theta_d_deg
+        );
         assert!((fe.contact_radius - 1.0).abs() < 1e-12);
         agree(&fe, &sh, &names, 1e-2 * fe.quantity("drop_area").unwrap());
         let c = fe.contact.unwrap();

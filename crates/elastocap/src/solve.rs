@@ -218,12 +218,11 @@ pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<ExitCo
 /// The report of a solve (table or JSON, with SI beside it), and its
 /// profile and plot when it converged.
 fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> ExitCode {
-    let (sol, rep) = (sol, rep.clone());
     if out.json {
-        let mut v = report_json(&sol, &rep);
+        let mut v = report_json(sol, rep);
         if let Some(c) = &out.units {
             v["units"] = serde_json::to_value(c).expect("serializes");
-            v["si"] = serde_json::to_value(c.units.si(&rep)).expect("serializes");
+            v["si"] = serde_json::to_value(c.units.si(rep)).expect("serializes");
         }
         output::print(&output::json(&v));
     } else {
@@ -232,7 +231,7 @@ fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> ExitCode {
         }
         output::print(&rep.to_table());
         if let Some(c) = &out.units {
-            output::print(&c.units.si(&rep).to_table());
+            output::print(&c.units.si(rep).to_table());
         }
         if let Some(c) = &sol.continuation {
             output::println(&format!("{:<26} {}", "continuation", c.describe()));
@@ -242,15 +241,15 @@ fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> ExitCode {
         if out.profile.is_some() || out.plot.is_some() {
             eprintln!("note: no profile or plot written: the state is not an equilibrium");
         }
-        return fail(NO_EQUILIBRIUM, why_not(&sol, &rep));
+        return fail(NO_EQUILIBRIUM, why_not(sol, rep));
     }
     if let Some(path) = &out.profile {
-        if let Err(e) = std::fs::write(path, elastocap_fe::profile::csv(&sol)) {
+        if let Err(e) = std::fs::write(path, elastocap_fe::profile::csv(sol)) {
             return fail(BAD_INPUT, format!("cannot write {}: {e}", path.display()));
         }
     }
     if let Some(path) = &out.plot {
-        if let Err(e) = shape_plot(&sol, &rep, path, &out.plot_spec) {
+        if let Err(e) = shape_plot(sol, rep, path, &out.plot_spec) {
             return fail(BAD_INPUT, format!("cannot plot {}: {e}", path.display()));
         }
     }

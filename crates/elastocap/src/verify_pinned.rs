@@ -116,7 +116,11 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
     };
     let label = format!("{label}, {}", fe.contact_state());
     let mut rows = compare(&fe, &sh);
-    rows.extend(CONTACT_COMPARED.iter().filter_map(|q| contact_row(q, &fe, &sh)));
+    rows.extend(
+        CONTACT_COMPARED
+            .iter()
+            .filter_map(|q| contact_row(q, &fe, &sh)),
+    );
     // the multiplier's meaning: -(dH_T/dx) / (2 pi a) of two more held lines
     let mut by_energy = None;
     if fe.contact_state() == ContactState::Pinned {
@@ -154,7 +158,11 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
         output::println(&format!(
             "FE: {label}; shooting: contact_state = {}{}",
             sh.contact_state(),
-            if same_state { "" } else { " (the states differ)" }
+            if same_state {
+                ""
+            } else {
+                " (the states differ)"
+            }
         ));
         crate::compare::print_rows(&rows);
         if let Some(f) = by_energy {
@@ -182,7 +190,11 @@ fn verify_needle(scene: &Scene, sh: &Report, json: bool) -> ExitCode {
         }
     };
     let mut rows = compare(&fe, sh);
-    rows.extend(CONTACT_COMPARED.iter().filter_map(|q| contact_row(q, &fe, sh)));
+    rows.extend(
+        CONTACT_COMPARED
+            .iter()
+            .filter_map(|q| contact_row(q, &fe, sh)),
+    );
     let all_pass = rows.iter().all(|r| r.pass);
     let outcome = if all_pass {
         Outcome::Agree
