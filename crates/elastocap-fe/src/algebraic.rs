@@ -44,7 +44,7 @@ pub fn correction(sol: &Solution) -> Option<Correction> {
     let pat = HessianPattern::new(&sol.mesh);
     let frozen = sol
         .frozen_contact_reference
-        .map(|_| sol.mesh.layout.contact_reference());
+        .map(|_| sol.mesh.layout.pinned_unknown());
     let pt = kkt_point(&sol.problem, &pat, &sol.mesh, &sol.u, sol.p, frozen);
     let mut ldlt = Ldlt::analyze(&pat).ok()?;
     ldlt.factor(&pat, &pt.w).ok()?;
@@ -130,6 +130,7 @@ fn moved_to(sol: &Solution, u: Vec<f64>, dp: f64, energy: f64) -> Solution {
         reguides: 0,
         history: Vec::new(),
         frozen_contact_reference: sol.frozen_contact_reference,
+        sliding: sol.sliding,
         elapsed: sol.elapsed,
         continuation: None,
         errors: None,

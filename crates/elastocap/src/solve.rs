@@ -180,11 +180,49 @@ pub fn run(scene: &Scene, out: &Outputs) -> ExitCode {
         Err(e @ SolveError::Request { .. }) => return fail(BAD_INPUT, e),
         Err(e) => return fail(NO_EQUILIBRIUM, e),
     };
+    emit(&sol, &rep, out)
+}
+
+/// `solve` of a scene with a pinned line on a membrane or a rigid plane:
+/// the FE's pinned solve (`elastocap_fe::pinning`; sliding at a hysteresis
+/// bound where its force passes one), written as any FE solve. `None` for
+/// a needle's rim (no FE mesh yet): the caller gives the shooting's.
+pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<ExitCode> {
+    if matches!(scene.pin(), None | Some(elastocap_model::Pin::Rim)) {
+        return None;
+    }
+    if all_branches {
+        return Some(fail(
+            BAD_INPUT,
+            "solve --all-branches: its starts are free lines, not a pinned one; allowed: solve \
+             a pinned scene without --all-branches (docs/pinned.md)",
+        ));
+    }
+    for (flag, path) in [("--profile", &out.profile), ("--plot", &out.plot)] {
+        if let Some(p) = path {
+            if let Err(why) = writable(p) {
+                return Some(fail(
+                    BAD_INPUT,
+                    format!("{flag} {}: cannot write there: {why}", p.display()),
+                ));
+            }
+        }
+    }
+    Some(match elastocap_fe::solve(scene) {
+        Ok((sol, rep)) => emit(&sol, &rep, out),
+        Err(e @ SolveError::Request { .. }) => fail(BAD_INPUT, e),
+        Err(e) => fail(NO_EQUILIBRIUM, e),
+    })
+}
+
+/// The report of a solve (table or JSON, with SI beside it), and its
+/// profile and plot when it converged.
+fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> ExitCode {
     if out.json {
-        let mut v = report_json(&sol, &rep);
+        let mut v = report_json(sol, rep);
         if let Some(c) = &out.units {
             v["units"] = serde_json::to_value(c).expect("serializes");
-            v["si"] = serde_json::to_value(c.units.si(&rep)).expect("serializes");
+            v["si"] = serde_json::to_value(c.units.si(rep)).expect("serializes");
         }
         output::print(&output::json(&v));
     } else {
@@ -193,7 +231,7 @@ pub fn run(scene: &Scene, out: &Outputs) -> ExitCode {
         }
         output::print(&rep.to_table());
         if let Some(c) = &out.units {
-            output::print(&c.units.si(&rep).to_table());
+            output::print(&c.units.si(rep).to_table());
         }
         if let Some(c) = &sol.continuation {
             output::println(&format!("{:<26} {}", "continuation", c.describe()));
@@ -203,15 +241,15 @@ pub fn run(scene: &Scene, out: &Outputs) -> ExitCode {
         if out.profile.is_some() || out.plot.is_some() {
             eprintln!("note: no profile or plot written: the state is not an equilibrium");
         }
-        return fail(NO_EQUILIBRIUM, why_not(&sol, &rep));
+        return fail(NO_EQUILIBRIUM, why_not(sol, rep));
     }
     if let Some(path) = &out.profile {
-        if let Err(e) = std::fs::write(path, elastocap_fe::profile::csv(&sol)) {
+        if let Err(e) = std::fs::write(path, elastocap_fe::profile::csv(sol)) {
             return fail(BAD_INPUT, format!("cannot write {}: {e}", path.display()));
         }
     }
     if let Some(path) = &out.plot {
-        if let Err(e) = shape_plot(&sol, &rep, path, &out.plot_spec) {
+        if let Err(e) = shape_plot(sol, rep, path, &out.plot_spec) {
             return fail(BAD_INPUT, format!("cannot plot {}: {e}", path.display()));
         }
     }

@@ -1,73 +1,73 @@
-//! `elastocap verify` of a scene only the shooting solves (a needle's rim,
-//! a pinned line; issue 20): the FE has no pinned line yet, but two of
-//! the shooting's states are FE states too, and are compared as `verify`
+//! `elastocap verify` of a scene with a needle's rim or a pinned line
+//! (issue 20): the shooting's state against the FE's, compared as `verify`
 //! compares any scene:
-//! - a line that stays pinned on a membrane is the FE's force-only family
-//!   member at the same A (`Request::with_frozen_contact_reference`); its
-//!   pinning force f = (T0^m / 2) lambda_phi (lambda_s,wet^2 -
-//!   lambda_s,dry^2) (docs/pinned.md) is compared too, and the FE's
-//!   -(dH_T/dA) / (2 pi a) by a central difference of two more members is
-//!   printed beside it (the multiplier's meaning);
-//! - a line sliding on a rigid plane is the free drop whose Young angle is
-//!   the bound reached.
+//! - a line that stays pinned (on a membrane or a rigid plane) is the FE's
+//!   pinned solve of the scene itself (the constraint A = A_pin or a =
+//!   a_pin, `elastocap_fe::pinning`); its pinning force (the KKT
+//!   multiplier), signed stretch jump and drop area are compared too, and
+//!   the FE's -(dH_T/dA) / (2 pi a) by a central difference of two more
+//!   pinned solves is printed beside it (the multiplier's meaning);
+//! - a line whose force passes a hysteresis bound is the FE's sliding
+//!   state (held where its force is the bound's), its state compared too.
 //!
-//! A needle's rim, a line pinned on a rigid plane or one sliding on a
-//! membrane have no FE counterpart yet: refused (one line, exit 2) naming
-//! `shoot`, as `verify` refuses scenes the shooting does not solve.
+//! - a needle's drop is the FE's pendent drop under a plate pinned at the
+//!   rim (`elastocap_fe::needle`, lengths scaled into the FE's clamp).
 
 use std::process::ExitCode;
 
 use elastocap_fe::{Request, Settings, Solver};
-use elastocap_model::{ContactState, Parameter, Pin, Report, Scene};
+use elastocap_model::{ContactState, Pin, Report, Scene};
 use serde::Serialize;
 
 use crate::compare::{compare, Outcome, Row, ESTIMATE_FACTOR};
 use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
 
-/// The step in A of the FE's central difference of H_T.
+/// The step in A (a on a plane) of the FE's central difference of H_T.
 pub const FORCE_STEP: f64 = 1e-3;
 
-/// The FE state that is the shooting's, or why there is none.
-enum Counterpart {
-    /// the family member at A_pin (the line pinned on a membrane)
-    Frozen(f64),
-    /// the free drop at Young angle `deg` (the line sliding on a plane)
-    Young(f64),
-}
-
-fn counterpart(scene: &Scene, sh: &Report) -> Result<Counterpart, String> {
-    let state = sh.contact_state();
-    match (scene.pin(), state) {
-        (Some(Pin::Reference(a)), ContactState::Pinned) => Ok(Counterpart::Frozen(a)),
-        (Some(Pin::Radius(_)), ContactState::Receding | ContactState::Advancing) => scene
-            .hysteresis()
-            .and_then(|h| h.bound_angle_deg(state))
-            .map(Counterpart::Young)
-            .ok_or_else(|| "the line's bound angle is missing".into()),
-        (Some(Pin::Rim), _) => Err("a needle's rim".into()),
-        (Some(Pin::Radius(_)), _) => Err("a line pinned on a rigid plane".into()),
-        (Some(Pin::Reference(_)), s) => Err(format!("a line {s} on a membrane")),
-        (None, _) => Err("a free line".into()),
+/// The FE's counterpart of the shooting's state: the scene's own pinned
+/// line (held, or sliding at the bound its force passed), at the pinned
+/// coordinate A or a (`None`: a needle's rim, the FE's plate pinned
+/// there); or why there is none.
+fn counterpart(scene: &Scene) -> Result<Option<f64>, String> {
+    match scene.pin() {
+        Some(Pin::Reference(a) | Pin::Radius(a)) => Ok(Some(a)),
+        Some(Pin::Rim) => Ok(None),
+        None => Err("a free line".into()),
     }
 }
 
-/// FE's pinning force from its stretches at the line (I2).
-fn fe_force(scene: &Scene, fe: &Report) -> (f64, f64) {
-    let Some(cl) = fe.contact_line else {
-        return (f64::NAN, f64::NAN);
-    };
-    let t0m = scene.mechanical_pretension();
-    let lp = cl.wet.stretch_phi;
-    let (lw, ld) = (cl.wet.stretch_s, cl.dry.stretch_s);
-    let f = 0.5 * t0m * lp * (lw * lw - ld * ld);
-    let e = t0m * lp * (lw * fe.error_of("stretch_s_wet") + ld * fe.error_of("stretch_s_dry"));
-    (f, e)
+/// The contact quantities compared beside [`compare`]'s (those both
+/// reports have).
+const CONTACT_COMPARED: [&str; 3] = ["pinning_force", "stretch_jump_signed", "drop_area"];
+
+/// One row of a contact quantity.
+fn contact_row(q: &'static str, fe: &Report, sh: &Report) -> Option<Row> {
+    let (a, b) = (fe.quantity(q)?, sh.quantity(q)?);
+    // (a quantity one of them does not report: the shooting's sliding
+    // plane has no drop area)
+    if a.is_nan() || b.is_nan() {
+        return None;
+    }
+    let est = |e: f64| if e.is_finite() { e } else { 0.0 };
+    let (ea, eb) = (fe.error_of(q), sh.error_of(q));
+    let allowed = ESTIMATE_FACTOR * (est(ea) + est(eb)) + 1e-8 * b.abs().max(1.0);
+    Some(Row {
+        quantity: q,
+        fe: a,
+        shooting: b,
+        difference: (a - b).abs(),
+        allowed,
+        fe_error_estimate: ea,
+        shooting_error_estimate: eb,
+        pass: (a - b).abs() <= allowed && ea.is_finite(),
+    })
 }
 
 #[derive(Serialize)]
 struct PinnedVerification<'a> {
     outcome: Outcome,
-    /// what the FE solved: the family member at A or the free drop at the bound angle
+    /// what the FE solved: the scene's pinned line or the free drop at the bound angle
     fe_counterpart: String,
     fe: &'a Report,
     shooting: &'a Report,
@@ -83,84 +83,61 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
         Ok(r) => r,
         Err(e) => return fail(NO_EQUILIBRIUM, format!("shooting: {e}")),
     };
-    let cp = match counterpart(scene, &sh) {
-        Ok(c) => c,
+    let a = match counterpart(scene) {
+        Ok(Some(a)) => a,
+        Ok(None) => return verify_needle(scene, &sh, json),
         Err(what) => {
             return fail(
                 BAD_INPUT,
                 format!(
-                    "verify: no FE counterpart of {what} yet (the finite elements solve no pinned \
-                     line); allowed: `elastocap shoot SCENE` or `elastocap solve SCENE` (the \
-                     shooting's result with its error estimates; docs/pinned.md)"
+                    "verify: no FE counterpart of {what}; allowed: a scene with a pinned line \
+                     or a needle (docs/pinned.md)"
                 ),
             )
         }
     };
-    let free = scene.with_pin(None).unwrap_or_else(|_| scene.clone());
+    let coordinate = if scene.is_rigid() { "a" } else { "A" };
     let mut solver = Solver::new(Settings::default()).expect("default settings are valid");
-    let solve = |solver: &mut Solver, a: f64| {
+    // the scene pinned at x (its own mesh family: the default cap's)
+    let solve = |solver: &mut Solver, x: f64| {
+        let pinned = scene.with_pin(Some(x)).ok()?;
         solver
-            .solve_request(&Request::new(&free).with_frozen_contact_reference(a))
+            .solve_request(&Request::new(&pinned))
             .ok()
             .filter(|s| s.converged())
-            .map(|s| (elastocap_fe::report::report(&s), s))
+            .map(|s| elastocap_fe::report::report(&s))
     };
-    let (label, fe) = match cp {
-        Counterpart::Frozen(a) => (
-            format!("the force-only family member at A = {a}"),
-            solve(&mut solver, a).map(|x| x.0),
-        ),
-        Counterpart::Young(deg) => (
-            format!("the free drop at Young angle {deg} deg (the bound reached)"),
-            free.with(Parameter::YoungAngleDeg, deg)
-                .ok()
-                .and_then(|s| elastocap_fe::solve(&s).ok())
-                .filter(|(s, _)| s.converged())
-                .map(|x| x.1),
-        ),
-    };
-    let Some(fe) = fe else {
+    let label = format!("the FE's line pinned at {coordinate} = {a}");
+    let Some(fe) = solve(&mut solver, a) else {
         return fail(
             crate::output::INCONCLUSIVE,
             format!("verify: no verdict: the FE found no equilibrium as {label}"),
         );
     };
-    let mut fe = fe;
-    if let Counterpart::Young(deg) = cp {
-        // the FE drop wets at gamma_sl' = gamma_sv - cos theta_b: back to
-        // the scene's gamma_sl, H_T changes by (gamma_sl - gamma_sl') pi a^2
-        let cos_y = scene.surface().map_or(0.0, |s| s.cos_young());
-        let a = fe.contact_radius;
-        fe.energy -= (cos_y - deg.to_radians().cos()) * std::f64::consts::PI * a * a;
-    }
+    let label = format!("{label}, {}", fe.contact_state());
     let mut rows = compare(&fe, &sh);
+    rows.extend(
+        CONTACT_COMPARED
+            .iter()
+            .filter_map(|q| contact_row(q, &fe, &sh)),
+    );
+    // the multiplier's meaning: -(dH_T/dx) / (2 pi a) of two more held lines
     let mut by_energy = None;
-    if let Counterpart::Frozen(a) = cp {
-        let (f, e) = fe_force(scene, &fe);
-        let c = sh.contact.expect("a pinned report has its contact fields");
-        let sh_e = sh.error_of("pinning_force");
-        let allowed = ESTIMATE_FACTOR * (e + if sh_e.is_finite() { sh_e } else { 0.0 })
-            + 1e-8 * c.pinning_force.abs().max(1.0);
-        rows.push(Row {
-            quantity: "pinning_force",
-            fe: f,
-            shooting: c.pinning_force,
-            difference: (f - c.pinning_force).abs(),
-            allowed,
-            fe_error_estimate: e,
-            shooting_error_estimate: sh_e,
-            pass: (f - c.pinning_force).abs() <= allowed && e.is_finite(),
-        });
+    if fe.contact_state() == ContactState::Pinned {
         let h = FORCE_STEP;
         if let (Some(hi), Some(lo)) = (solve(&mut solver, a + h), solve(&mut solver, a - h)) {
-            by_energy = Some(
-                -(hi.0.energy - lo.0.energy)
-                    / (2.0 * h)
-                    / (2.0 * std::f64::consts::PI * fe.contact_radius),
-            );
+            let held = |r: &Report| r.contact_state() == ContactState::Pinned;
+            if held(&hi) && held(&lo) {
+                by_energy = Some(
+                    -(hi.energy - lo.energy)
+                        / (2.0 * h)
+                        / (2.0 * std::f64::consts::PI * fe.contact_radius),
+                );
+            }
         }
     }
-    let all_pass = rows.iter().all(|r| r.pass);
+    let same_state = fe.contact_state() == sh.contact_state();
+    let all_pass = same_state && rows.iter().all(|r| r.pass);
     let outcome = if all_pass {
         Outcome::Agree
     } else {
@@ -179,8 +156,13 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
         output::print(&output::json(&v));
     } else {
         output::println(&format!(
-            "FE: {label}; shooting: contact_state = {}",
-            sh.contact_state()
+            "FE: {label}; shooting: contact_state = {}{}",
+            sh.contact_state(),
+            if same_state {
+                ""
+            } else {
+                " (the states differ)"
+            }
         ));
         crate::compare::print_rows(&rows);
         if let Some(f) = by_energy {
@@ -189,6 +171,51 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
                  (the multiplier of A = A_pin per unit length)"
             ));
         }
+        output::println(outcome.line());
+    }
+    ExitCode::from(outcome.code())
+}
+
+/// `verify` of a needle scene: the FE's plate pinned at the rim
+/// (`elastocap_fe::needle`) against the shooting's needle.
+fn verify_needle(scene: &Scene, sh: &Report, json: bool) -> ExitCode {
+    let mut solver = Solver::new(Settings::default()).expect("default settings are valid");
+    let fe = match elastocap_fe::needle::solve(&mut solver, scene) {
+        Ok((s, r)) if s.converged() => r,
+        _ => {
+            return fail(
+                crate::output::INCONCLUSIVE,
+                "verify: no verdict: the FE found no equilibrium of the needle's drop",
+            )
+        }
+    };
+    let mut rows = compare(&fe, sh);
+    rows.extend(
+        CONTACT_COMPARED
+            .iter()
+            .filter_map(|q| contact_row(q, &fe, sh)),
+    );
+    let all_pass = rows.iter().all(|r| r.pass);
+    let outcome = if all_pass {
+        Outcome::Agree
+    } else {
+        Outcome::QuantitiesDiffer
+    };
+    let label = "the FE's plate pinned at the rim (lengths scaled into its clamp)".to_string();
+    if json {
+        let v = PinnedVerification {
+            outcome,
+            fe_counterpart: label,
+            fe: &fe,
+            shooting: sh,
+            comparison: &rows,
+            fe_energy_derivative_force: None,
+            all_pass,
+        };
+        output::print(&output::json(&v));
+    } else {
+        output::println(&format!("FE: {label}; shooting: the needle's drop"));
+        crate::compare::print_rows(&rows);
         output::println(outcome.line());
     }
     ExitCode::from(outcome.code())
