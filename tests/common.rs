@@ -119,7 +119,7 @@ pub fn solvers_agree(scene: &Scene) -> Result<String, String> {
     let sh = elastocap_shoot::shoot(scene, &elastocap_shoot::ShootSettings::default());
     match (sol.converged(), sh) {
         (true, Ok(sh)) => {
-            let bad: Vec<String> = elastocap::compare::compare(&fe, &sh)
+            let bad: Vec<String> = elastocap_app::compare::compare(&fe, &sh)
                 .iter()
                 .filter(|r| !r.pass)
                 .map(|r| {
@@ -199,7 +199,7 @@ pub fn scratch_dir(tag: &str) -> PathBuf {
 /// membranes (issue 18's corners: see tests/extreme_grid.rs), 1e-10 on
 /// the others.
 pub fn fe_tight(scene: &Scene) -> Result<(Solution, Report), String> {
-    let general = elastocap::compare::general_reference_needed(scene);
+    let general = elastocap_app::compare::general_reference_needed(scene);
     let newton = if general { 1e-10 } else { 1e-12 };
     let mut solver =
         Solver::new(Settings::default().with_tolerance(newton)).map_err(|e| e.to_string())?;
@@ -209,11 +209,11 @@ pub fn fe_tight(scene: &Scene) -> Result<(Solution, Report), String> {
 }
 
 /// Both outcomes agree: equilibria within the estimates, or the same
-/// typed refusal (`elastocap::compare`'s rows; the same rule as
+/// typed refusal (`elastocap_app::compare`'s rows; the same rule as
 /// `common::solvers_agree`).
 pub fn outcomes_agree(
     sol: &Solution,
-    rows: Option<Result<Vec<elastocap::compare::Row>, elastocap_shoot::ShootError>>,
+    rows: Option<Result<Vec<elastocap_app::compare::Row>, elastocap_shoot::ShootError>>,
 ) -> Result<String, String> {
     let Some(rows) = rows else {
         return Err("no shooting reference".into());
@@ -258,10 +258,10 @@ pub fn agree_tight(scene: &Scene) -> Result<String, String> {
     if sol.status == Status::ContinuationStalled {
         return Err("continuation stalled".into());
     }
-    let rows = match elastocap::compare::general_reference(scene) {
-        Some(g) => g.map(|g| elastocap::compare::compare_general(&rep, &g)),
-        None => elastocap::compare::shooting_report(scene)
-            .map(|sh| elastocap::compare::compare(&rep, &sh)),
+    let rows = match elastocap_app::compare::general_reference(scene) {
+        Some(g) => g.map(|g| elastocap_app::compare::compare_general(&rep, &g)),
+        None => elastocap_app::compare::shooting_report(scene)
+            .map(|sh| elastocap_app::compare::compare(&rep, &sh)),
     };
     outcomes_agree(&sol, Some(rows))
 }

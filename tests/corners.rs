@@ -38,7 +38,7 @@ fn near_compression_resolves_the_contact_line_reference() {
             "T0 {t0}: jump {}",
             rep.stretch_jump
         );
-        let sh = elastocap::compare::shooting_report(&s).unwrap();
+        let sh = elastocap_app::compare::shooting_report(&s).unwrap();
         let d = (rep.contact_reference - sh.contact_reference).abs();
         assert!(
             d < 1e-5,

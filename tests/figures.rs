@@ -10,8 +10,8 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use elastocap::figures::{generate, Generated, Options, Sample};
-use elastocap::plot_args::PlotSpec;
+use elastocap_app::figures::{generate, Generated, Options, Sample};
+use elastocap_app::plot_args::PlotSpec;
 use elastocap_fe::{Request, Settings, Solver};
 use elastocap_plot::check::print_problems;
 use elastocap_plot::{Figure, Format};
@@ -297,7 +297,7 @@ fn every_other_figure_passes_the_print_checks() {
         let scene = elastocap_model::Scene::from_file(&root.join(name)).unwrap();
         let (sol, rep) = elastocap_fe::solve(&scene).unwrap();
         assert!(sol.converged(), "{name}");
-        let fig = elastocap::solve::shape_figure(&sol, &rep);
+        let fig = elastocap_app::solve::shape_figure(&sol, &rep);
         let label = &fig.panels[0].curves[0].label;
         assert!(!label.contains("nan"), "{name}: {label}");
         if scene.is_rigid() {
@@ -319,7 +319,7 @@ fn every_other_figure_passes_the_print_checks() {
     .unwrap();
     let scene = elastocap_model::Scene::from_file(&root.join("default.toml")).unwrap();
     let inf = elastocap_infer::infer(&scene, &measured, None, &Default::default()).unwrap();
-    let fig = elastocap::infer::figure(&inf).unwrap();
+    let fig = elastocap_app::infer::figure(&inf).unwrap();
     let keys: Vec<&str> = fig.panels[0]
         .curves
         .iter()
@@ -359,12 +359,12 @@ fn every_other_figure_passes_the_print_checks() {
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
-    let record = elastocap::sweep::Record::read(&dir.join("out/sweep.json")).unwrap();
-    let table = elastocap::sweep::Table::from_csv(
+    let record = elastocap_app::sweep::Record::read(&dir.join("out/sweep.json")).unwrap();
+    let table = elastocap_app::sweep::Table::from_csv(
         &std::fs::read_to_string(dir.join("out/sweep.csv")).unwrap(),
     )
     .unwrap();
-    let figs = elastocap::sweep::figures(&record, &table).unwrap();
+    let figs = elastocap_app::sweep::figures(&record, &table).unwrap();
     let angles = &figs.iter().find(|f| f.0 == "angles").unwrap().1;
     assert!(
         angles.panels[0]

@@ -261,14 +261,14 @@ fn zero_gravity_general_membranes_match_the_general_shooting() {
                     "kind = \"{kind}\"\n[drop]\nvolume = 0.05\n[membrane]\npretension = 1.5\n{material}\n{YOUNG75}[mesh]\nelements = {n}\n"
                 )
             };
-            let g = elastocap::compare::general_reference(&scene(&text(400)))
+            let g = elastocap_app::compare::general_reference(&scene(&text(400)))
                 .expect("a general membrane at zero gravity")
                 .expect("the general shooting converges");
             assert!(g.wet_curvature_spread > 1e-4 || material.contains("i2"));
             let mut dist = Vec::new();
             for n in [200, 400, 800] {
                 let (_, r) = solve_n(&scene(&text(n)), n);
-                let rows = elastocap::compare::compare_general(&r, &g);
+                let rows = elastocap_app::compare::compare_general(&r, &g);
                 if n == 400 {
                     for row in &rows {
                         assert!(row.pass, "{kind} {material:?}: {row:?}");

@@ -56,7 +56,7 @@ fn general_membranes_with_gravity_match_the_general_shooting() {
                     )
                 };
                 let tag = format!("{kind} {material:?} omega2 = {omega2}");
-                let g = elastocap::compare::general_reference(&scene(&text(400)))
+                let g = elastocap_app::compare::general_reference(&scene(&text(400)))
                     .expect("a general membrane")
                     .unwrap_or_else(|e| panic!("{tag}: {e}"));
                 assert_eq!(g.omega2, omega2);
@@ -66,7 +66,7 @@ fn general_membranes_with_gravity_match_the_general_shooting() {
                 for n in [400, 800, 1600] {
                     let (_, r) = solve_n(&scene(&text(n)), n);
                     if n == 400 {
-                        for row in elastocap::compare::compare_general(&r, &g) {
+                        for row in elastocap_app::compare::compare_general(&r, &g) {
                             assert!(row.pass, "{tag}: {row:?}");
                         }
                     }
@@ -141,7 +141,7 @@ fn pendent_fold_in_volume_is_the_fold_in_gravity() {
     let Some(NoEquilibrium::Fold { limit: v_max, .. }) = sol.reason else {
         panic!("{:?}", sol.reason)
     };
-    let fold = |v: f64| match elastocap::compare::general_reference(&scene(&text(v))) {
+    let fold = |v: f64| match elastocap_app::compare::general_reference(&scene(&text(v))) {
         Some(Err(e)) => match e.reason() {
             Some(NoEquilibrium::Fold { limit, .. }) => *limit,
             _ => panic!("{e}"),

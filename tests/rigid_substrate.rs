@@ -76,7 +76,7 @@ fn rigid_drops_match_the_shooting_at_young_30_90_150() {
                 "volume_constraint"
             ]
         );
-        for row in elastocap::compare::compare(&fe, &sh) {
+        for row in elastocap_app::compare::compare(&fe, &sh) {
             assert!(row.pass, "{name}: {row:?}");
         }
         let e = fe.errors.as_ref().unwrap();
@@ -261,9 +261,9 @@ fn a_rigid_continuation_line_has_no_nan_pretension() {
     println!("{line}");
     assert!(!line.contains("nan") && !line.contains("T0"), "{line}");
     assert!(line.contains("(target V = 2)"), "{line}");
-    let json = elastocap::solve::report_json(&sol, &rep);
+    let json = elastocap_app::solve::report_json(&sol, &rep);
     assert_eq!(json["continuation"].as_str(), Some(line.as_str()));
-    let why = elastocap::solve::why_not(&sol, &rep);
+    let why = elastocap_app::solve::why_not(&sol, &rep);
     assert!(!why.contains("nan"), "{why}");
 }
 

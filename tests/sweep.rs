@@ -8,7 +8,7 @@ use common::*;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use elastocap::sweep::{compute, Plan, Vary, TIMING_COLUMN};
+use elastocap_app::sweep::{compute, Plan, Vary, TIMING_COLUMN};
 use elastocap_model::{Parameter, Scene, Status};
 
 fn run(args: &[&str]) -> Output {
@@ -349,7 +349,7 @@ fn a_failed_line_keeps_its_rows_and_the_others_run() {
     let lines = compute(&base, &plan, None, 2, false).unwrap();
     let first = &lines[0].points;
     for p in &first[..2] {
-        assert_eq!(p.status, elastocap::sweep::INVALID_SCENE);
+        assert_eq!(p.status, elastocap_app::sweep::INVALID_SCENE);
         assert_eq!(p.reason, Some("negative_gamma_sl"));
     }
     assert!(first[2..].iter().all(|p| p.converged()));

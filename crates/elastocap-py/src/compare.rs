@@ -1,8 +1,8 @@
 //! `elastocap.shoot`, `elastocap.verify` and the force-only family: the
 //! CLI's own functions, their JSON the CLI's.
 
-use elastocap::compare::{shooting_any, verification};
-use elastocap::family::{members, A_RANGE, MAX_MEMBERS};
+use elastocap_app::compare::{shooting_any, verification};
+use elastocap_app::family::{members, A_RANGE, MAX_MEMBERS};
 use pyo3::prelude::*;
 
 use crate::convert::json_to_py;

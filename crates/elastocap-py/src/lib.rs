@@ -17,7 +17,7 @@ mod sweep;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    elastocap::log_sink::install();
+    elastocap_app::log_sink::install();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<solver::PySettings>()?;

@@ -30,8 +30,8 @@ pub struct PyRes {
 impl PyRes {
     /// An FE result, reported as the CLI reports it.
     pub fn fe(sol: Solution, rep: Report) -> PyRes {
-        let json = elastocap::solve::report_json(&sol, &rep);
-        let why = (!sol.converged()).then(|| elastocap::solve::why_not(&sol, &rep));
+        let json = elastocap_app::solve::report_json(&sol, &rep);
+        let why = (!sol.converged()).then(|| elastocap_app::solve::why_not(&sol, &rep));
         PyRes {
             report: rep,
             json,
@@ -46,7 +46,7 @@ impl PyRes {
     /// `why` when the tolerance was missed.
     pub fn dispatched(rep: Report, why: Option<String>) -> PyRes {
         PyRes {
-            json: elastocap::compare::dispatched_json(&rep),
+            json: elastocap_app::compare::dispatched_json(&rep),
             report: rep,
             solution: None,
             why,

@@ -32,7 +32,7 @@ pub fn fe_scene(py: Python<'_>, scene: Scene, command: &str) -> PyResult<Scene> 
             "fe_unsupported",
             field,
             py.None().into_bound(py),
-            elastocap::load::fe_refusal(field, command)
+            elastocap_app::load::fe_refusal(field, command)
                 .replace("`elastocap shoot SCENE`", "elastocap.shoot(scene)"),
         )),
     }

@@ -259,9 +259,9 @@ fn solve_by_shooting(
             .map_err(|e| scene_error(py, &e))?,
         None => scene,
     };
-    match detached(py, "solve", || elastocap::compare::shooting_any(&scene))? {
+    match detached(py, "solve", || elastocap_app::compare::shooting_any(&scene))? {
         Ok(mut rep) => {
-            let why = elastocap::compare::missed_tolerance(&rep, scene.mesh().tolerance);
+            let why = elastocap_app::compare::missed_tolerance(&rep, scene.mesh().tolerance);
             if why.is_some() {
                 rep.status = elastocap_model::Status::Rejected;
             }

@@ -1,10 +1,10 @@
-//! `elastocap.sweep`: the CLI's sweep (`elastocap::sweep`): one parameter
+//! `elastocap.sweep`: the command line's sweep (`elastocap_app::sweep`): one parameter
 //! (a path) or two (a grid: one path per value of the second, a "line"),
 //! each line one `Solver::follow` on one mesh layout, folds located. The
 //! lines run on worker threads without the GIL; the rows are the CLI's
 //! `sweep --json` rows, and each converged row keeps its FE state.
 
-use elastocap::sweep::{self as cli, LineJob, SweepError, Vary, MAX_COUNT, MAX_POINTS};
+use elastocap_app::sweep::{self as cli, LineJob, SweepError, Vary, MAX_COUNT, MAX_POINTS};
 use elastocap_model::{Parameter, Scene, SceneError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};

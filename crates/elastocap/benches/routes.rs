@@ -11,7 +11,7 @@ mod common;
 use std::time::Duration;
 
 use criterion::Criterion;
-use elastocap::work_precision::extrapolation;
+use elastocap_app::work_precision::extrapolation;
 use elastocap_fe::{Settings, Solver};
 use elastocap_model::Scene;
 use elastocap_shoot::ShootSettings;

@@ -1,17 +1,11 @@
-//! The `elastocap` command line as a library: one module per command, each
-//! over the library crates (the FE minimizer, the shooting cross-check,
-//! the plots). `main.rs` only parses arguments.
+//! The `elastocap` command line: argument types (clap), progress bars, and
+//! `fit-image`; every other command's logic is `elastocap_app`. `main.rs`
+//! parses, calls and decides the exit code.
 
-pub mod compare;
-pub mod family;
-pub mod figures;
 pub mod fit_image;
-pub mod infer;
-pub mod load;
-pub mod log_sink;
-pub mod output;
 pub mod plot_args;
-pub mod solve;
-pub mod sweep;
-pub mod verify_pinned;
-pub mod work_precision;
+pub mod progress;
+pub mod sweep_args;
+
+/// Results are written through the application library's writer.
+pub use elastocap_app::output;

@@ -1,16 +1,20 @@
 //! `elastocap`: the command line.
 //!
+//! Parse -> call -> print: the commands' logic is `elastocap_app`.
+//!
 //! Exit codes: 0 converged; 1 no equilibrium or not converged (the reason is
-//! printed); 2 bad input (one line naming the field, the value and what is allowed).
+//! printed); 2 bad input (one line naming the field, the value and what is
+//! allowed), or the results could not be written; 3 no verdict (`verify`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use elastocap::load::{self, Overrides};
-use elastocap::output::{fail, BAD_INPUT};
 use elastocap::plot_args::PlotArgs;
-use elastocap::{compare, family, figures, fit_image, infer, solve, sweep, work_precision};
+use elastocap::{fit_image, progress, sweep_args};
+use elastocap_app::load::{self, Overrides};
+use elastocap_app::output::{fail, BAD_INPUT};
+use elastocap_app::{compare, family, figures, infer, solve, sweep, work_precision};
 
 #[derive(Parser)]
 #[command(
@@ -148,7 +152,7 @@ enum Command {
     /// Follow the scene through the values of one parameter (a path), or two (a grid of
     /// paths): sweep.csv, sweep.json and, with --plot, figures. `sweep --merge DIR...`
     /// joins the parts of a sharded grid; `sweep --rerun DIR/sweep.json` repeats a run.
-    Sweep(sweep::Args),
+    Sweep(sweep_args::Args),
     /// Regenerate the paper's figures 3 and 5-10 from the scene files in
     /// data/scenes/paper/ (warm-started paths), with values.json of the key values.
     Figures {
@@ -176,9 +180,19 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    elastocap::log_sink::install();
-    match run(Cli::parse().command) {
+    elastocap_app::log_sink::install();
+    let code = match run(Cli::parse().command) {
         Ok(code) | Err(code) => code,
+    };
+    // the exit code decided here: a closed pipe (`| head`) is quiet and
+    // not a failure; any other failed write of the results is
+    match elastocap_app::output::write_error() {
+        None => code,
+        Some((std::io::ErrorKind::BrokenPipe, _)) => ExitCode::SUCCESS,
+        Some((_, message)) => fail(
+            BAD_INPUT,
+            format!("cannot write the results to stdout: {message}"),
+        ),
     }
 }
 
@@ -191,7 +205,7 @@ fn list<T: std::str::FromStr>(text: &str) -> Option<Vec<T>> {
 fn run(command: Command) -> Result<ExitCode, ExitCode> {
     Ok(match command {
         Command::DefaultScene => {
-            elastocap::output::print(elastocap_model::scene::DEFAULT_SCENE_TOML);
+            elastocap_app::output::print(elastocap_model::scene::DEFAULT_SCENE_TOML);
             ExitCode::SUCCESS
         }
         Command::Solve {
@@ -263,7 +277,11 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             infer::run(&scene, units.as_ref(), &args)
         }
         Command::FitImage(args) => fit_image::run(&args)?,
-        Command::Sweep(args) => sweep::run(&args, &std::env::args().collect::<Vec<_>>()),
+        Command::Sweep(args) => sweep::run(
+            &(&args).into(),
+            &std::env::args().collect::<Vec<_>>(),
+            &progress::Bar::new(),
+        ),
         Command::Figures {
             out,
             figure,
@@ -275,7 +293,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             opts.plot = figure
                 .spec_for_dir(&[elastocap_plot::Format::Svg, elastocap_plot::Format::Png])
                 .map_err(|e| fail(BAD_INPUT, e))?;
-            elastocap::plot_args::check_dir("--out", &opts.out).map_err(|e| fail(BAD_INPUT, e))?;
+            elastocap_app::plot_args::check_dir("--out", &opts.out).map_err(|e| fail(BAD_INPUT, e))?;
             opts.normalize = normalize;
             if let Some(n) = elements {
                 opts.elements = n;
@@ -298,7 +316,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
         Command::Verify { scene, mesh, json } => {
             let scene = load::scene(&scene, mesh.into())?;
             if scene.fe_unsupported().is_some() {
-                return Ok(elastocap::verify_pinned::verify_pinned(&scene, json));
+                return Ok(elastocap_app::verify_pinned::verify_pinned(&scene, json));
             }
             compare::verify(&scene, json)
         }

@@ -17,13 +17,11 @@ mod record;
 mod spec;
 mod table;
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use elastocap_model::Scene;
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
@@ -42,69 +40,66 @@ pub use table::{header, row, Table, REPORT_COLUMNS, TIMING_COLUMN};
 pub const DEFAULT_OUT: &str = "sweep-out";
 
 /// The options of `elastocap sweep`.
-#[derive(clap::Args, Debug, Clone, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct Args {
     /// scene file (TOML; the built-in default scene without it)
     pub scene: Option<PathBuf>,
     /// `FIELD=START:END:COUNT[:log]`: the varied scene field and its values (see the help text)
-    #[arg(
-        long,
-        value_name = "FIELD=START:END:COUNT",
-        help = "FIELD=START:END:COUNT[:log] (FIELD: drop.volume, membrane.pretension, \
-                membrane.alpha0, surface.gamma_sv, surface.gamma_sl, surface.young_angle_deg, gravity.omega2); \
-                twice for a grid: the path parameter first, then the lines' parameter"
-    )]
     pub vary: Vec<String>,
     /// space the path parameter's values geometrically and step the path in ln
-    #[arg(long)]
     pub log: bool,
     /// write sweep.csv and sweep.json into DIR (default sweep-out; with --json and no --out,
     /// only stdout)
-    #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// print sweep.json with every row to stdout
-    #[arg(long)]
     pub json: bool,
     /// follow the branch around folds by pseudo-arclength (the far side is unstable)
-    #[arg(long)]
     pub through_folds: bool,
     /// worker threads for the lines of a grid (default: the machine's cores)
-    #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// run the K-th of N interleaved parts of a grid's lines (lines K, K+N, ...; 1-based)
-    #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
     /// draw each quantity against the path parameter into DIR
-    #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// the figures' size, lettering, colours and formats (--format png by default;
     /// --plot-format is the old name of --format)
-    #[command(flatten)]
     pub figure: crate::plot_args::PlotArgs,
     /// join the folders of the parts of a sharded grid (each holding sweep.csv and sweep.json)
-    #[arg(long, value_name = "DIR", num_args = 1..)]
     pub merge: Vec<PathBuf>,
     /// repeat the sweep recorded in a sweep.json
-    #[arg(long, value_name = "FILE")]
     pub rerun: Option<PathBuf>,
     /// a volume path with contact-angle hysteresis (stick-slide) in the order given, segments
     /// `drop.volume=A:B:N;B:C:M`; by the shooting (docs/pinned.md)
-    #[arg(long)]
     pub hysteresis: bool,
     /// total element count (overrides the scene's `[mesh] elements`)
-    #[arg(
-        long,
-        help = "total element count (overrides the scene's [mesh] elements)"
-    )]
     pub elements: Option<usize>,
 }
 
+/// What a running sweep reports (the command line draws a bar from it);
+/// every method does nothing by default.
+pub trait Progress: Sync {
+    /// The lines are about to run: `what` is the path parameter and its
+    /// count; `lines` of a grid (`None`: one path).
+    fn start(&self, what: &str, lines: Option<usize>) {
+        let _ = (what, lines);
+    }
+    /// One line is done (from any worker thread).
+    fn line_done(&self) {}
+    /// Every line is done.
+    fn finish(&self) {}
+}
+
+/// No progress reports.
+pub struct Silent;
+
+impl Progress for Silent {}
+
 /// `elastocap sweep`: exit 0 when every point converged, 1 otherwise, 2 bad input.
-pub fn run(args: &Args, argv: &[String]) -> ExitCode {
+pub fn run(args: &Args, argv: &[String], progress: &dyn Progress) -> ExitCode {
     if args.hysteresis {
         return hysteresis::run(args);
     }
-    match execute(args, argv) {
+    match execute(args, argv, progress) {
         Ok(code) => code,
         Err(e) => fail(BAD_INPUT, e),
     }
@@ -141,7 +136,7 @@ fn plot_spec(args: &Args) -> Result<Option<crate::plot_args::PlotSpec>, SweepErr
         .map_err(bad)
 }
 
-fn execute(args: &Args, argv: &[String]) -> Result<ExitCode, SweepError> {
+fn execute(args: &Args, argv: &[String], progress: &dyn Progress) -> Result<ExitCode, SweepError> {
     plot_spec(args)?;
     let defines = [
         ("SCENE", args.scene.is_some()),
@@ -194,13 +189,7 @@ fn execute(args: &Args, argv: &[String]) -> Result<ExitCode, SweepError> {
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let t0 = Instant::now();
-    let computed = compute(
-        &scene,
-        &plan,
-        shard,
-        threads,
-        std::io::stderr().is_terminal(),
-    )?;
+    let computed = compute(&scene, &plan, shard, threads, progress)?;
     let settings = RunSettings {
         threads,
         shard,
@@ -278,7 +267,7 @@ pub fn compute(
     plan: &Plan,
     shard: Option<Shard>,
     threads: usize,
-    progress: bool,
+    progress: &dyn Progress,
 ) -> Result<Vec<Line>, SweepError> {
     let outer = plan.outer_values();
     let values = plan.inner.values();
@@ -297,9 +286,14 @@ pub fn compute(
             keep_solutions: false,
         })
         .collect();
-    let bar = progress_bar(progress, plan, jobs.len());
-    let lines = run_jobs(&jobs, threads, || bar.inc(1));
-    bar.finish_and_clear();
+    let what = format!(
+        "{} ({} values)",
+        plan.inner.parameter.field(),
+        plan.inner.count
+    );
+    progress.start(&what, plan.outer.map(|_| jobs.len()));
+    let lines = run_jobs(&jobs, threads, || progress.line_done());
+    progress.finish();
     lines
 }
 
@@ -322,36 +316,6 @@ pub fn run_jobs(
             })
             .collect()
     }))
-}
-
-/// A bar over the lines of a grid, a spinner for one path; hidden off a terminal.
-fn progress_bar(show: bool, plan: &Plan, lines: usize) -> ProgressBar {
-    if !show {
-        return ProgressBar::hidden();
-    }
-    let what = format!(
-        "{} ({} values)",
-        plan.inner.parameter.field(),
-        plan.inner.count
-    );
-    let bar = if plan.outer.is_some() {
-        let b = ProgressBar::new(lines as u64);
-        if let Ok(s) = ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:32}] {pos}/{len} lines, {msg}, eta {eta}",
-        ) {
-            b.set_style(s.progress_chars("=> "));
-        }
-        b
-    } else {
-        let b = ProgressBar::new_spinner();
-        if let Ok(s) = ProgressStyle::with_template("{spinner} {elapsed_precise} following {msg}") {
-            b.set_style(s);
-        }
-        b.enable_steady_tick(Duration::from_millis(120));
-        b
-    };
-    bar.set_message(what);
-    bar
 }
 
 /// The CSV table of computed lines.
