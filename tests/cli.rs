@@ -631,3 +631,37 @@ fn output_paths_are_checked_before_the_solve() {
         .collect();
     assert_eq!(left, vec![std::ffi::OsString::from("p.csv")]);
 }
+
+#[test]
+fn a_failed_write_of_the_results_is_an_error_line_and_a_closed_pipe_is_quiet() {
+    // a full device: one line naming the failure, exit 2 (never a silent 0)
+    if let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") {
+        let out = elastocap()
+            .args(["solve", "--json"])
+            .stdout(full)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.starts_with("error: cannot write the results to stdout"),
+            "{err}"
+        );
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+    // a reader that closes early (`| head -1`): exit 0, nothing on stderr
+    let mut child = elastocap()
+        .args(["default-scene"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{:?}", out.status);
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -98,7 +98,13 @@ fn cases() -> Vec<Case> {
         case("default-scene", &["default-scene"], &[]),
         case(
             "solve-profile",
-            &["solve", "--elements", "200", "--profile", "{out}/profile.csv"],
+            &[
+                "solve",
+                "--elements",
+                "200",
+                "--profile",
+                "{out}/profile.csv",
+            ],
             &["profile.csv"],
         ),
         case("solve-all-branches", &["solve", "--all-branches"], &[]),
@@ -197,7 +203,12 @@ fn cases() -> Vec<Case> {
         ),
         case(
             "infer/two-pretensions-table",
-            &["infer", d, "--measured", "data/measured/two-pretensions.toml"],
+            &[
+                "infer",
+                d,
+                "--measured",
+                "data/measured/two-pretensions.toml",
+            ],
             &[],
         ),
         case(
@@ -289,9 +300,7 @@ fn mask_json_key(text: &str, key: &str) -> String {
         let spaces = tail.len() - tail.trim_start_matches(' ').len();
         out.push_str(&tail[..spaces]);
         let tail = &tail[spaces..];
-        let end = tail
-            .find(|c: char| matches!(c, ',' | '}' | ']' | '\n' | '\r'))
-            .unwrap_or(tail.len());
+        let end = tail.find([',', '}', ']', '\n', '\r']).unwrap_or(tail.len());
         out.push_str(&format!("\"{MASK}\""));
         rest = &tail[end..];
     }
@@ -535,7 +544,10 @@ fn masking_touches_only_wall_clock_fields() {
         "{\n  \"solve_ms\": \"<wall-clock>\",\n  \"solve_msx\": 1,\n  \"a\": {\"wall_s\": \"<wall-clock>\"}\n}"
     );
     let csv = "a,solve_ms,b\n1,2.5,\"x,y\"\n3,,4\n";
-    assert_eq!(mask(csv, true), "a,solve_ms,b\n1,<wall-clock>,\"x,y\"\n3,,4\n");
+    assert_eq!(
+        mask(csv, true),
+        "a,solve_ms,b\n1,<wall-clock>,\"x,y\"\n3,,4\n"
+    );
     assert_eq!(
         mask("solve time [ms]            34.358\nenergy   4.2\n", false),
         "solve time [ms]            <wall-clock>\nenergy   4.2\n"
@@ -549,7 +561,9 @@ fn masking_touches_only_wall_clock_fields() {
         "wrote 10 files to D in <wall-clock> (100 elements, 60 points per curve)"
     );
     assert_eq!(
-        mask_text_line("sweep of v (4 values): 4 points, 4 converged (0 unstable), 0 failed, 0.33 s"),
+        mask_text_line(
+            "sweep of v (4 values): 4 points, 4 converged (0 unstable), 0 failed, 0.33 s"
+        ),
         "sweep of v (4 values): 4 points, 4 converged (0 unstable), 0 failed, <wall-clock> s"
     );
 }

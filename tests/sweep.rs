@@ -78,7 +78,7 @@ fn a_path_of_30_points_equals_cold_solves() {
         outer: None,
         through_folds: false,
     };
-    let lines = compute(&scene, &plan, None, 1, false).unwrap();
+    let lines = compute(&scene, &plan, None, 1, &elastocap_app::sweep::Silent).unwrap();
     assert_eq!(lines.len(), 1);
     let line = &lines[0];
     assert_eq!(line.points.len(), 30);
@@ -169,7 +169,7 @@ fn through_folds_comes_back_on_the_far_branch() {
         outer: None,
         through_folds: true,
     };
-    let lines = compute(&pendent(400), &plan, None, 1, false).unwrap();
+    let lines = compute(&pendent(400), &plan, None, 1, &elastocap_app::sweep::Silent).unwrap();
     let line = &lines[0];
     assert_eq!(line.folds.len(), 1);
     let f = &line.folds[0];
@@ -346,7 +346,7 @@ fn a_failed_line_keeps_its_rows_and_the_others_run() {
         through_folds: false,
     };
     let base = Scene::default_scene().with_elements(400).unwrap();
-    let lines = compute(&base, &plan, None, 2, false).unwrap();
+    let lines = compute(&base, &plan, None, 2, &elastocap_app::sweep::Silent).unwrap();
     let first = &lines[0].points;
     for p in &first[..2] {
         assert_eq!(p.status, elastocap_app::sweep::INVALID_SCENE);
@@ -497,7 +497,7 @@ fn a_path_in_alpha0_equals_cold_solves() {
         outer: None,
         through_folds: false,
     };
-    let lines = compute(&mr, &plan, None, 1, false).unwrap();
+    let lines = compute(&mr, &plan, None, 1, &elastocap_app::sweep::Silent).unwrap();
     let points = &lines[0].points;
     assert_eq!(points.len(), 6);
     let mut angles = Vec::new();

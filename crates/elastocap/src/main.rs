@@ -293,7 +293,8 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             opts.plot = figure
                 .spec_for_dir(&[elastocap_plot::Format::Svg, elastocap_plot::Format::Png])
                 .map_err(|e| fail(BAD_INPUT, e))?;
-            elastocap_app::plot_args::check_dir("--out", &opts.out).map_err(|e| fail(BAD_INPUT, e))?;
+            elastocap_app::plot_args::check_dir("--out", &opts.out)
+                .map_err(|e| fail(BAD_INPUT, e))?;
             opts.normalize = normalize;
             if let Some(n) = elements {
                 opts.elements = n;
