@@ -17,6 +17,10 @@ use std::sync::Mutex;
 /// JSON keys and CSV columns that hold wall-clock time.
 const WALL_CLOCK_KEYS: &[&str] = &["solve_ms", "wall_ms", "wall_s", "time_s", "seconds"];
 
+/// JSON keys whose whole value is chosen by measured time (work-precision's
+/// cheapest route per target).
+const CHOSEN_BY_TIME_KEYS: &[&str] = &["needed"];
+
 /// The masked value of a wall-clock field.
 const MASK: &str = "<wall-clock>";
 
@@ -308,6 +312,35 @@ fn mask_json_key(text: &str, key: &str) -> String {
     out
 }
 
+/// `"key": [...]` or `"key": {...}` with the whole value replaced by [`MASK`].
+fn mask_json_block(text: &str, key: &str) -> String {
+    let pat = format!("\"{key}\": ");
+    let Some(i) = text.find(&pat) else {
+        return text.to_string();
+    };
+    let start = i + pat.len();
+    let (mut depth, mut quoted, mut end) = (0usize, false, text.len());
+    for (j, c) in text[start..].char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            '[' | '{' if !quoted => depth += 1,
+            ']' | '}' if !quoted => {
+                depth -= 1;
+                if depth == 0 {
+                    end = start + j + 1;
+                    break;
+                }
+            }
+            _ if depth == 0 => {
+                end = start + j;
+                break;
+            }
+            _ => {}
+        }
+    }
+    format!("{}\"{MASK}\"{}", &text[..start], &text[end..])
+}
+
 /// One CSV line split at the commas outside quotes.
 fn csv_cells(line: &str) -> Vec<&str> {
     let (mut cells, mut start, mut quoted) = (Vec::new(), 0, false);
@@ -398,6 +431,9 @@ fn mask(text: &str, is_csv: bool) -> String {
     let mut t = text.to_string();
     for key in WALL_CLOCK_KEYS {
         t = mask_json_key(&t, key);
+    }
+    for key in CHOSEN_BY_TIME_KEYS {
+        t = mask_json_block(&t, key);
     }
     t.split_inclusive('\n')
         .map(|l| {
@@ -498,11 +534,20 @@ fn outputs_are_byte_identical_to_the_baseline() {
         }
         match std::fs::read_to_string(&file) {
             Ok(want) if want == got => {}
-            Ok(want) => failures.push(format!(
-                "{}: {}",
-                cases[i].name,
-                first_difference(&want, &got)
-            )),
+            Ok(want) => {
+                // the output as it is now, beside the build, for a diff
+                let now = root()
+                    .join("target/baseline-now")
+                    .join(format!("{}.txt", cases[i].name));
+                let _ = std::fs::create_dir_all(now.parent().unwrap());
+                let _ = std::fs::write(&now, &got);
+                failures.push(format!(
+                    "{}: {} (now: {})",
+                    cases[i].name,
+                    first_difference(&want, &got),
+                    now.display()
+                ))
+            }
             Err(e) => failures.push(format!("{}: no baseline ({e})", cases[i].name)),
         }
     }
@@ -542,6 +587,13 @@ fn masking_touches_only_wall_clock_fields() {
     assert_eq!(
         mask(json, false),
         "{\n  \"solve_ms\": \"<wall-clock>\",\n  \"solve_msx\": 1,\n  \"a\": {\"wall_s\": \"<wall-clock>\"}\n}"
+    );
+    assert_eq!(
+        mask(
+            "{\n  \"needed\": [\n    {\"a\": \"x]\"}\n  ],\n  \"b\": 1\n}",
+            false
+        ),
+        "{\n  \"needed\": \"<wall-clock>\",\n  \"b\": 1\n}"
     );
     let csv = "a,solve_ms,b\n1,2.5,\"x,y\"\n3,,4\n";
     assert_eq!(
