@@ -11,7 +11,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use elastocap_image::{find_outline, read_frame, Frame, OutlineSettings, ReadLimits};
+use elastocap_image::{find_outline, read_frame, Frame, Outline, OutlineSettings, ReadLimits};
 
 use crate::error::PhotoError;
 use crate::result::FrameResult;
@@ -60,39 +60,68 @@ pub fn fit_paths<P: AsRef<Path>>(
     settings: &BatchSettings,
     mut on_row: impl FnMut(&FrameResult),
 ) -> Vec<FrameResult> {
+    fit_paths_with(paths, first, settings, |r, _| on_row(r))
+}
+
+/// What a frame showed, for a figure of it: the decoded frame, its
+/// outline when one was found, and the fit when it converged.
+pub struct FrameView<'a> {
+    /// The decoded frame.
+    pub frame: &'a Frame,
+    /// Its outline.
+    pub outline: Option<&'a Outline>,
+    /// The fit.
+    pub fit: Option<&'a DropFit>,
+}
+
+/// [`fit_paths`], also handing `on_frame` each decoded frame, its outline
+/// and fit (None for a frame that could not be decoded).
+pub fn fit_paths_with<P: AsRef<Path>>(
+    paths: &[P],
+    first: usize,
+    settings: &BatchSettings,
+    mut on_frame: impl FnMut(&FrameResult, Option<FrameView<'_>>),
+) -> Vec<FrameResult> {
     let mut rows = Vec::with_capacity(paths.len());
     let mut guess: Option<(String, Vec<f64>)> = None;
     for (k, path) in paths.iter().enumerate() {
         let t0 = Instant::now();
         let name = path.as_ref().display().to_string();
         let index = first + k;
-        let outcome = read_frame(path, &settings.limits)
-            .map_err(PhotoError::from)
-            .and_then(|frame| find_outline(&frame, &settings.outline).map_err(PhotoError::from))
-            .and_then(|outline| {
-                let kind = format!("{:?}", outline.kind);
-                let g = guess
-                    .as_ref()
-                    .filter(|(k, _)| *k == kind)
-                    .map(|(_, x)| x.as_slice());
-                let t1 = Instant::now();
-                fit_outline(&outline, &settings.photo, g)
-                    .map(|f| (f, kind, t1.elapsed().as_secs_f64() * 1e3))
-            });
-        let mut row = match outcome {
+        let frame = read_frame(path, &settings.limits).map_err(PhotoError::from);
+        let outline = frame
+            .as_ref()
+            .map_err(Clone::clone)
+            .and_then(|f| find_outline(f, &settings.outline).map_err(PhotoError::from));
+        let outcome = outline.as_ref().map_err(Clone::clone).and_then(|outline| {
+            let kind = format!("{:?}", outline.kind);
+            let g = guess
+                .as_ref()
+                .filter(|(k, _)| *k == kind)
+                .map(|(_, x)| x.as_slice());
+            let t1 = Instant::now();
+            fit_outline(outline, &settings.photo, g)
+                .map(|f| (f, kind, t1.elapsed().as_secs_f64() * 1e3))
+        });
+        let (mut row, fit) = match outcome {
             Ok((f, kind, fit_ms)) => {
                 guess = Some((kind, f.x.clone()));
-                let mut r = f.result;
+                let mut r = f.result.clone();
                 r.fit_ms = fit_ms;
-                r
+                (r, Some(f))
             }
-            Err(e) => failed_row(&name, index, &e),
+            Err(e) => (failed_row(&name, index, &e), None),
         };
         row.image = name;
         row.frame = index;
         row.time_s = settings.interval_s.map(|dt| dt * index as f64);
         row.frame_ms = t0.elapsed().as_secs_f64() * 1e3;
-        on_row(&row);
+        let view = frame.as_ref().ok().map(|frame| FrameView {
+            frame,
+            outline: outline.as_ref().ok(),
+            fit: fit.as_ref(),
+        });
+        on_frame(&row, view);
         rows.push(row);
     }
     mark_fold(&mut rows);

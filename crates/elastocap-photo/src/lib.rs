@@ -16,7 +16,8 @@
 //! - [`start`]: the cold start; [`shape_fit`]: outliers and covariance;
 //! - [`pendant`], [`sessile`]: the two fits and their outputs;
 //! - [`fold`]: the needle's largest stable volume;
-//! - [`batch`]: frames in order, warm starts, the fold in a growing series.
+//! - [`batch`]: frames in order, warm starts, the fold in a growing series;
+//! - [`figure`]: the per-frame figure (photograph, edges, fit, residuals).
 //!
 //! docs/photographs.md describes the method and its measured accuracy.
 
@@ -29,6 +30,7 @@
 pub mod batch;
 pub mod distance;
 pub mod error;
+pub mod figure;
 pub mod fold;
 pub mod lm;
 pub mod pendant;
@@ -42,7 +44,7 @@ pub mod start;
 
 use elastocap_image::{DropKind, Outline, Point};
 
-pub use batch::{fit_frame, fit_paths, mark_fold, BatchSettings};
+pub use batch::{fit_frame, fit_paths, fit_paths_with, mark_fold, BatchSettings, FrameView};
 pub use error::PhotoError;
 pub use result::{Estimate, FrameResult};
 pub use settings::PhotoSettings;

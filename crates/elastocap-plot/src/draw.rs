@@ -205,11 +205,23 @@ impl Text {
     }
 }
 
+/// A picture placed on the page.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Picture {
+    /// The picture.
+    pub raster: crate::model::Raster,
+    /// Where its corners go, `[x0, y0, x1, y1]` points, y down (x0, y0 the top left).
+    pub rect: [f64; 4],
+    /// The plot box it is clipped to.
+    pub clip: [f64; 4],
+}
+
 /// One drawn item.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Item {
     Shape(Shape),
     Text(Text),
+    Picture(Box<Picture>),
 }
 
 /// A laid-out figure: page size and the items in drawing order.
@@ -308,6 +320,13 @@ impl Drawing {
     pub fn shapes(&self) -> impl Iterator<Item = &Shape> {
         self.items.iter().filter_map(|i| match i {
             Item::Shape(s) => Some(s),
+            _ => None,
+        })
+    }
+
+    pub(crate) fn pictures(&self) -> impl Iterator<Item = &Picture> {
+        self.items.iter().filter_map(|i| match i {
+            Item::Picture(p) => Some(p.as_ref()),
             _ => None,
         })
     }

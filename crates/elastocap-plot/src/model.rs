@@ -123,6 +123,26 @@ pub struct Axes {
     pub unstable_label: Option<String>,
     /// A small plot drawn inside this one.
     pub inset: Option<Inset>,
+    /// A greyscale picture (a photograph) behind the data.
+    pub image: Option<Raster>,
+}
+
+/// A greyscale picture drawn behind a panel's data, stretched over
+/// `extent` in data units (pixels as squares on equal-aspect axes). Written
+/// into SVG as an embedded PNG and composited under PNG figures; the PDF
+/// converter has no image support here, so a PDF of it is refused.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Raster {
+    /// Columns.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// Grey levels row by row from the top row (`width * height`, 0 black).
+    pub grey: Vec<u8>,
+    /// `[x0, y0, x1, y1]`: data coordinates of the picture's left edge,
+    /// bottom edge, right edge and top edge.
+    pub extent: [f64; 4],
 }
 
 impl Axes {

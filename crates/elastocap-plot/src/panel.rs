@@ -5,7 +5,7 @@
 
 use crate::clip::clip_polyline;
 use crate::cycle::auto_style;
-use crate::draw::{Drawing, Geom, Item, Rgb, Role, Stroke, TextKind};
+use crate::draw::{Drawing, Geom, Item, Picture, Rgb, Role, Stroke, TextKind};
 use crate::legend::{self, Entry, Geometry};
 use crate::marker;
 use crate::model::{Axes, Curve, Dash, LegendPosition, Orientation, Style};
@@ -122,6 +122,10 @@ pub(crate) fn scale(ax: &Axes, k: usize, what: &str) -> Result<Scale, PlotError>
             add(b.from);
             add(b.to);
         }
+    }
+    if let Some(r) = &ax.image {
+        add(r.extent[k]);
+        add(r.extent[k + 2]);
     }
     if k == 0 {
         if let Some(t) = &ax.x_ticks {
@@ -542,6 +546,19 @@ pub(crate) fn draw(
     let p = place(ax, cell, setup)?;
     let f = p.frame;
     let [x0, y0, x1, y1] = f.rect;
+
+    // The picture, behind everything.
+    if let Some(r) = &ax.image {
+        let [ex0, ey0, ex1, ey1] = r.extent;
+        let (a, b) = (f.px([ex0, ey1]), f.px([ex1, ey0]));
+        if a.iter().chain(&b).all(|v| v.is_finite()) {
+            d.items.push(Item::Picture(Box::new(Picture {
+                raster: r.clone(),
+                rect: [a[0], a[1], b[0], b[1]],
+                clip: f.rect,
+            })));
+        }
+    }
 
     // Bands, behind everything.
     for b in &ax.bands {

@@ -122,6 +122,26 @@ fn validate(fig: &Figure) -> Result<(), PlotError> {
             fig.font_pt
         )));
     }
+    for (i, ax) in fig.panels.iter().enumerate() {
+        if let Some(r) = &ax.image {
+            let [x0, y0, x1, y1] = r.extent;
+            if r.width == 0
+                || r.height == 0
+                || r.grey.len() != r.width * r.height
+                || r.width.max(r.height) > MAX_RASTER_SIDE
+                || !(x0.is_finite() && y0.is_finite() && x1.is_finite() && y1.is_finite())
+                || !(x0 < x1 && y0 < y1)
+            {
+                return Err(PlotError::InvalidFigure(format!(
+                    "panel {i}: the image must have width * height grey levels ({} x {} given, {} levels), \
+                     sides of at most {MAX_RASTER_SIDE} px and a finite extent with x0 < x1, y0 < y1",
+                    r.width,
+                    r.height,
+                    r.grey.len()
+                )));
+            }
+        }
+    }
     if fig.rows == 0 || fig.cols == 0 || fig.rows * fig.cols < fig.panels.len() {
         return Err(PlotError::InvalidFigure(format!(
             "a {} x {} grid cannot hold {} panels",
@@ -295,9 +315,12 @@ fn cell_of(fig: &Figure, i: usize, cw: f64, top: f64, heights: &[f64]) -> [f64; 
     [c as f64 * cw, y0, (c + 1) as f64 * cw, y0 + heights[r]]
 }
 
-/// Renders `fig` as an SVG document.
+/// The longest side of a panel's [`crate::Raster`], px.
+pub const MAX_RASTER_SIDE: usize = 8192;
+
+/// Renders `fig` as an SVG document (a panel's picture embedded as PNG).
 pub fn render_svg(fig: &Figure) -> Result<String, PlotError> {
-    Ok(svg::write(&layout(fig)?))
+    Ok(svg::write(&layout(fig)?, true))
 }
 
 /// usvg's tree of an SVG written here, with the bundled fonts.
@@ -313,6 +336,13 @@ fn tree(svg: &str) -> Result<usvg::Tree, PlotError> {
 
 /// Renders `fig` as PDF file contents (vector, fonts embedded).
 pub fn render_pdf(fig: &Figure) -> Result<Vec<u8>, PlotError> {
+    if fig.panels.iter().any(|a| a.image.is_some()) {
+        return Err(PlotError::InvalidFigure(
+            "a figure with a picture (a photograph) cannot be written as PDF here (the PDF \
+             converter is built without raster images): write it as png or svg"
+                .into(),
+        ));
+    }
     let t = tree(&render_svg(fig)?)?;
     svg2pdf::to_pdf(
         &t,
@@ -331,7 +361,9 @@ pub fn render_png(fig: &Figure, dpi: f64) -> Result<Vec<u8>, PlotError> {
         )));
     }
     let d = layout(fig)?;
-    let t = tree(&svg::write(&d))?;
+    // pictures are composited here, under the rest (resvg is built without
+    // raster images): the SVG for the raster has no background and no pictures
+    let t = tree(&svg::write(&d, false))?;
     let scale = dpi / 72.0;
     let (w, h) = ((d.width * scale).round(), (d.height * scale).round());
     if w * h > MAX_AREA {
@@ -345,6 +377,9 @@ pub fn render_png(fig: &Figure, dpi: f64) -> Result<Vec<u8>, PlotError> {
     pixmap.fill(tiny_skia::Color::WHITE);
     let sx = w as f32 / t.size().width();
     let sy = h as f32 / t.size().height();
+    for pic in d.pictures() {
+        composite(&mut pixmap, pic, sx, sy)?;
+    }
     resvg::render(
         &t,
         tiny_skia::Transform::from_scale(sx, sy),
@@ -357,6 +392,55 @@ pub fn render_png(fig: &Figure, dpi: f64) -> Result<Vec<u8>, PlotError> {
         .flat_map(|p| [p[0], p[1], p[2]])
         .collect();
     encode_png(&rgb, w, h, dpi)
+}
+
+/// Draws a picture into `pixmap` (page points scaled by `sx`, `sy`),
+/// clipped to its plot box, pixels interpolated bilinearly.
+fn composite(
+    pixmap: &mut tiny_skia::Pixmap,
+    pic: &crate::draw::Picture,
+    sx: f32,
+    sy: f32,
+) -> Result<(), PlotError> {
+    let r = &pic.raster;
+    let (w, h) = (r.width as u32, r.height as u32);
+    let mut src = tiny_skia::Pixmap::new(w, h)
+        .ok_or_else(|| PlotError::Backend(format!("cannot allocate {w} x {h} pixels")))?;
+    for (px, &g) in src.data_mut().chunks_exact_mut(4).zip(&r.grey) {
+        px.copy_from_slice(&[g, g, g, 255]);
+    }
+    let [x0, y0, x1, y1] = pic.rect;
+    let clip = pic.clip;
+    let transform = tiny_skia::Transform::from_row(
+        ((x1 - x0) / r.width as f64) as f32 * sx,
+        0.0,
+        0.0,
+        ((y1 - y0) / r.height as f64) as f32 * sy,
+        x0 as f32 * sx,
+        y0 as f32 * sy,
+    );
+    let mut mask = tiny_skia::Mask::new(pixmap.width(), pixmap.height())
+        .ok_or_else(|| PlotError::Backend("cannot allocate the clip mask".into()))?;
+    if let Some(rect) = tiny_skia::Rect::from_ltrb(
+        clip[0] as f32 * sx,
+        clip[1] as f32 * sy,
+        clip[2] as f32 * sx,
+        clip[3] as f32 * sy,
+    ) {
+        let path = tiny_skia::PathBuilder::from_rect(rect);
+        mask.fill_path(
+            &path,
+            tiny_skia::FillRule::Winding,
+            true,
+            tiny_skia::Transform::identity(),
+        );
+    }
+    let paint = tiny_skia::PixmapPaint {
+        quality: tiny_skia::FilterQuality::Bilinear,
+        ..tiny_skia::PixmapPaint::default()
+    };
+    pixmap.draw_pixmap(0, 0, src.as_ref(), &paint, transform, Some(&mask));
+    Ok(())
 }
 
 fn encode_png(rgb: &[u8], w: u32, h: u32, dpi: f64) -> Result<Vec<u8>, PlotError> {

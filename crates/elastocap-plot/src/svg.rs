@@ -5,7 +5,7 @@
 
 use std::fmt::Write;
 
-use crate::draw::{Drawing, Geom, Item, Rgb, Shape, Stroke, Text};
+use crate::draw::{Drawing, Geom, Item, Picture, Rgb, Shape, Stroke, Text};
 use crate::font::FONT_FAMILY;
 
 /// A coordinate or length: two decimals (1/7200 inch), no trailing zeros, no `-0`.
@@ -145,8 +145,62 @@ fn text(out: &mut String, t: &Text) {
     }
 }
 
-/// The drawing as an SVG document.
-pub(crate) fn write(d: &Drawing) -> String {
+/// Standard base64 (RFC 4648, padded).
+pub(crate) fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut o = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let n = (c[0] as u32) << 16 | (*c.get(1).unwrap_or(&0) as u32) << 8 | *c.get(2).unwrap_or(&0) as u32;
+        for k in 0..4 {
+            if k <= c.len() {
+                o.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                o.push('=');
+            }
+        }
+    }
+    o
+}
+
+/// A picture's grey levels as PNG file contents.
+pub(crate) fn grey_png(r: &crate::model::Raster) -> Vec<u8> {
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, r.width as u32, r.height as u32);
+    enc.set_color(png::ColorType::Grayscale);
+    enc.set_depth(png::BitDepth::Eight);
+    // a valid raster (checked by the layout) always encodes into memory
+    if let Ok(mut w) = enc.write_header() {
+        let _ = w.write_image_data(&r.grey);
+        let _ = w.finish();
+    }
+    out
+}
+
+fn picture(out: &mut String, p: &Picture, id: usize) {
+    let [x0, y0, x1, y1] = p.rect;
+    let [c0, c1, c2, c3] = p.clip;
+    let _ = writeln!(
+        out,
+        "<clipPath id=\"picture{id}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath>",
+        num(c0),
+        num(c1),
+        num(c2 - c0),
+        num(c3 - c1)
+    );
+    let _ = writeln!(
+        out,
+        "<image clip-path=\"url(#picture{id})\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" href=\"data:image/png;base64,{}\"/>",
+        num(x0),
+        num(y0),
+        num(x1 - x0),
+        num(y1 - y0),
+        base64(&grey_png(&p.raster))
+    );
+}
+
+/// The drawing as an SVG document; without `pictures` (the PNG path, which
+/// composites them itself) no background and no pictures.
+pub(crate) fn write(d: &Drawing, pictures: bool) -> String {
     let mut out = String::new();
     let height_cm = d.width_cm * d.height / d.width;
     let _ = writeln!(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
@@ -159,16 +213,25 @@ pub(crate) fn write(d: &Drawing) -> String {
         num(d.height),
         FONT_FAMILY
     );
-    let _ = writeln!(
-        out,
-        "<rect x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>",
-        num(d.width),
-        num(d.height)
-    );
+    if pictures {
+        let _ = writeln!(
+            out,
+            "<rect x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"#ffffff\"/>",
+            num(d.width),
+            num(d.height)
+        );
+    }
+    let mut n = 0;
     for item in &d.items {
         match item {
             Item::Shape(s) => shape(&mut out, s),
             Item::Text(t) => text(&mut out, t),
+            Item::Picture(p) => {
+                if pictures {
+                    picture(&mut out, p, n);
+                    n += 1;
+                }
+            }
         }
     }
     out.push_str("</svg>\n");
@@ -186,5 +249,10 @@ mod tests {
         assert_eq!(num(2.345_678), "2.35");
         assert_eq!(num(-3.5), "-3.5");
         assert_eq!(escape("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
+        assert_eq!(base64(b""), "");
+        assert_eq!(base64(b"f"), "Zg==");
+        assert_eq!(base64(b"fo"), "Zm8=");
+        assert_eq!(base64(b"foobar"), "Zm9vYmFy");
+        assert_eq!(base64(&[0xfb, 0xff]), "+/8=");
     }
 }
