@@ -1,6 +1,7 @@
 //! `elastocap fit-image` end to end: a rendered pendant frame as a PNG, the
 //! JSON fields, a timeline, shards merged equal to one run, and bad input
-//! (a corrupt file, a missing one, the membrane form) as one line, exit 2.
+//! (a corrupt file, a missing one, the membrane form) as one line, exit 2;
+//! `--plot DIR` figures.
 
 #[path = "../crates/elastocap-image/tests/support/mod.rs"]
 mod support;
@@ -167,4 +168,48 @@ fn bad_input_is_one_line_and_exit_2() {
     assert_eq!(v[0]["status"], "failed");
     assert!(v[0]["message"].as_str().unwrap().contains("corrupt.png"));
     assert_eq!(v[1]["status"], "converged");
+}
+
+#[test]
+fn plot_writes_a_figure_per_frame_and_refuses_pdf() {
+    let good = frame("plotted.png", 0.3, 5);
+    let out_dir = dir().join("figures");
+    let corrupt = dir().join("corrupt-plot.png");
+    std::fs::write(&corrupt, b"\x89PNG\r\n\x1a\n garbage").unwrap();
+    let mut args = vec![
+        good.to_str().unwrap(),
+        corrupt.to_str().unwrap(),
+        "--plot",
+        out_dir.to_str().unwrap(),
+        "--format",
+        "png,svg",
+        "--dpi",
+        "150",
+        "--json",
+    ];
+    args.extend(SCALE);
+    let out = run(&args);
+    // the corrupt frame is a failed row (exit 2) and has no figure
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    let png = out_dir.join("00000-plotted.png");
+    let svg = out_dir.join("00000-plotted.svg");
+    let img = image::open(&png).unwrap().to_rgb8();
+    assert!(img.width() > 500 && img.height() > 500);
+    // the photograph's dark silhouette and the fitted profile's blue
+    let dark = img.pixels().filter(|p| p.0.iter().all(|&v| v < 60)).count();
+    let blue = img
+        .pixels()
+        .filter(|p| (p.0[0] as i32) < 40 && (p.0[1] as i32 - 0x72).abs() < 40 && p.0[2] > 140)
+        .count();
+    assert!(dark > 10_000 && blue > 300, "dark {dark} blue {blue}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("mN/m") && text.contains("data:image/png;base64,"));
+    assert_eq!(std::fs::read_dir(&out_dir).unwrap().count(), 2);
+    // a PDF cannot hold the photograph: refused before any frame
+    let mut args = vec![good.to_str().unwrap(), "--plot", out_dir.to_str().unwrap(), "--format", "pdf"];
+    args.extend(SCALE);
+    let out = run(&args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("pdf") && err.trim().lines().count() == 1, "{err}");
 }

@@ -80,15 +80,28 @@ pub fn fit_paths_with<P: AsRef<Path>>(
     paths: &[P],
     first: usize,
     settings: &BatchSettings,
+    on_frame: impl FnMut(&FrameResult, Option<FrameView<'_>>),
+) -> Vec<FrameResult> {
+    let frames = paths.iter().map(|p| {
+        let name = p.as_ref().display().to_string();
+        (name, read_frame(p, &settings.limits).map_err(PhotoError::from))
+    });
+    fit_frames_with(frames, first, settings, on_frame)
+}
+
+/// Frames in order, each named and decoded (or the reason it could not
+/// be): the batch of [`fit_paths_with`] for frames from anywhere (arrays).
+pub fn fit_frames_with(
+    frames: impl IntoIterator<Item = (String, Result<Frame, PhotoError>)>,
+    first: usize,
+    settings: &BatchSettings,
     mut on_frame: impl FnMut(&FrameResult, Option<FrameView<'_>>),
 ) -> Vec<FrameResult> {
-    let mut rows = Vec::with_capacity(paths.len());
+    let mut rows = Vec::new();
     let mut guess: Option<(String, Vec<f64>)> = None;
-    for (k, path) in paths.iter().enumerate() {
-        let t0 = Instant::now();
-        let name = path.as_ref().display().to_string();
+    let mut t0 = Instant::now();
+    for (k, (name, frame)) in frames.into_iter().enumerate() {
         let index = first + k;
-        let frame = read_frame(path, &settings.limits).map_err(PhotoError::from);
         let outline = frame
             .as_ref()
             .map_err(Clone::clone)
@@ -115,6 +128,7 @@ pub fn fit_paths_with<P: AsRef<Path>>(
         row.image = name;
         row.frame = index;
         row.time_s = settings.interval_s.map(|dt| dt * index as f64);
+        // decoding (done by the iterator before this frame), edges and fit
         row.frame_ms = t0.elapsed().as_secs_f64() * 1e3;
         let view = frame.as_ref().ok().map(|frame| FrameView {
             frame,
@@ -123,6 +137,7 @@ pub fn fit_paths_with<P: AsRef<Path>>(
         });
         on_frame(&row, view);
         rows.push(row);
+        t0 = Instant::now();
     }
     mark_fold(&mut rows);
     rows

@@ -44,7 +44,9 @@ pub mod start;
 
 use elastocap_image::{DropKind, Outline, Point};
 
-pub use batch::{fit_frame, fit_paths, fit_paths_with, mark_fold, BatchSettings, FrameView};
+pub use batch::{
+    fit_frame, fit_frames_with, fit_paths, fit_paths_with, mark_fold, BatchSettings, FrameView,
+};
 pub use error::PhotoError;
 pub use result::{Estimate, FrameResult};
 pub use settings::PhotoSettings;

@@ -181,14 +181,12 @@ pub fn fit(model: &Model, x0: &[f64], bounds: &Bounds, max_iterations: usize) ->
         let step = match bounded_step(j, &e.r, &cons, &scale, &radii, mu) {
             Ok(s) => s,
             Err(err) => {
-                if std::env::var("PHOTO_DEBUG").is_ok() {
-                    eprintln!(
-                        "step failed at iteration {} x {:?} radius {radius} mu {mu} cost {}",
-                        out.iterations,
-                        x,
-                        cost(&e.r)
-                    );
-                }
+                log::debug!(
+                    "photo fit: step failed at iteration {} x {:?} radius {radius} mu {mu} cost {}: {err}",
+                    out.iterations,
+                    x,
+                    cost(&e.r)
+                );
                 out.status = LmStatus::StepFailed(err.to_string());
                 break;
             }

@@ -6,7 +6,7 @@
 //! profile's angle there. The surface tension is reported only where
 //! gravity deforms the drop enough to determine it.
 
-use elastocap_image::Outline;
+use elastocap_image::{Branch, Outline, Point};
 
 use crate::error::PhotoError;
 use crate::lm::Bounds;
@@ -15,7 +15,7 @@ use crate::profile::Side;
 use crate::residuals::{Cut, Model};
 use crate::result::Estimate;
 use crate::settings::PhotoSettings;
-use crate::shape_fit::{delta_se, fit};
+use crate::shape_fit::{delta_se, density, fit, inflation, ShapeFit};
 use crate::start::scan;
 use crate::DropFit;
 
@@ -83,25 +83,62 @@ pub fn fit_sessile(
     )
     .map_err(&failed)?;
     let (b0, beta) = (f.x[2], f.x[3]);
-    let at_base = |x: &[f64]| -> Option<crate::profile::Node> {
-        let p = f.model.profile(x)?;
-        p.at_height(cut.height_px(x) / x[2])
+    // the quantities at the baseline, as functions of the unknowns and of
+    // the baseline's offset (px, along its normal) and turn (rad) about
+    // the contacts' midpoint: the profile fit does not depend on the
+    // baseline, so the two uncertainties add
+    let mid = pivot(&baseline);
+    let moved = |q: [f64; 2]| {
+        if q == [0.0, 0.0] {
+            return cut;
+        }
+        let (d, n) = (baseline.line.dir, baseline.line.dir.perp());
+        let (sa, ca) = q[1].sin_cos();
+        Cut::Baseline(elastocap_image::Line {
+            point: mid + n.scale(q[0]),
+            dir: d.scale(ca) + n.scale(sa),
+        })
     };
+    let at = |x: &[f64], q: [f64; 2]| -> Option<crate::profile::Node> {
+        let p = f.model.profile(x)?;
+        p.at_height(moved(q).height_px(x) / x[2])
+    };
+    let at_base = |x: &[f64]| at(x, [0.0, 0.0]);
     let node = at_base(&f.x)
         .ok_or_else(|| failed("the fitted profile closes before it reaches the baseline".into()))?;
     let h_fd = [1e-3, 1e-3, 1e-5 * b0, 1e-6, 1e-6];
+    let base_cov = baseline_cov(outline, &f);
+    // delta-method standard error of g over the unknowns and the baseline
+    let se = |g: &dyn Fn(&crate::profile::Node, &[f64]) -> f64| -> f64 {
+        let fit_se = delta_se(&f.cov, &f.x, &h_fd, |x| at_base(x).map(|n| g(&n, x)))
+            .unwrap_or(f64::NAN);
+        let Some(c) = base_cov else {
+            return fit_se;
+        };
+        let hq = [1e-3, 1e-6];
+        let mut grad = [0.0; 2];
+        for k in 0..2 {
+            let (mut qp, mut qm) = ([0.0; 2], [0.0; 2]);
+            qp[k] = hq[k];
+            qm[k] = -hq[k];
+            match (at(&f.x, qp), at(&f.x, qm)) {
+                (Some(a), Some(b)) => grad[k] = (g(&a, &f.x) - g(&b, &f.x)) / (2.0 * hq[k]),
+                _ => return f64::NAN,
+            }
+        }
+        let v = grad[0] * grad[0] * c[0][0]
+            + 2.0 * grad[0] * grad[1] * c[0][1]
+            + grad[1] * grad[1] * c[1][1];
+        (fit_se * fit_se + v.max(0.0)).sqrt()
+    };
     let mut r = common(outline, &f, settings);
     r.kind = Some("sessile".into());
     r.reference_tilt_deg = Some(outline.tilt_deg);
     let theta = node.phi.to_degrees();
-    let theta_se = delta_se(&f.cov, &f.x, &h_fd, |x| {
-        at_base(x).map(|n| n.phi.to_degrees())
-    })
-    .unwrap_or(f64::NAN);
+    let theta_se = se(&|n, _| n.phi.to_degrees());
     r.contact_angle_deg = Some(Estimate::new(theta, theta_se));
     let rc = node.x * b0;
-    let rc_se =
-        delta_se(&f.cov, &f.x, &h_fd, |x| at_base(x).map(|n| n.x * x[2])).unwrap_or(f64::NAN);
+    let rc_se = se(&|n, x| n.x * x[2]);
     r.contact_radius_px = Some(Estimate::new(rc, rc_se));
     let mut notes = Vec::new();
     if let Some(s) = outline.scale {
@@ -110,14 +147,8 @@ pub fn fit_sessile(
         r.contact_radius_mm = Some(Estimate::new(rc / ppm, rc / ppm * (rc_se / rc).hypot(rel)));
         let v_px = node.volume * b0.powi(3);
         let a_px = node.area * b0 * b0;
-        let v_se = delta_se(&f.cov, &f.x, &h_fd, |x| {
-            at_base(x).map(|n| n.volume * x[2].powi(3))
-        })
-        .unwrap_or(f64::NAN);
-        let a_se = delta_se(&f.cov, &f.x, &h_fd, |x| {
-            at_base(x).map(|n| n.area * x[2] * x[2])
-        })
-        .unwrap_or(f64::NAN);
+        let v_se = se(&|n, x| n.volume * x[2].powi(3));
+        let a_se = se(&|n, x| n.area * x[2] * x[2]);
         let v = v_px / ppm.powi(3);
         let a = a_px / (ppm * ppm);
         r.volume_ul = Some(Estimate::new(v, v * (v_se / v_px).hypot(3.0 * rel)));
@@ -153,4 +184,127 @@ pub fn fit_sessile(
         x: f.x.clone(),
         fit: f,
     })
+}
+
+/// The baseline's point between the contacts (the contacts' midpoint
+/// projected onto it): the pivot of its turn.
+fn pivot(b: &elastocap_image::Baseline) -> Point {
+    let m = (b.contact_left + b.contact_right).scale(0.5);
+    b.line.point + b.line.dir.scale((m - b.line.point).dot(b.line.dir))
+}
+
+/// The baseline's covariance in (offset px along its normal, turn rad
+/// about the contacts' midpoint). A substrate line: the line fit to the
+/// substrate's edge points beside the drop. A mirror plane: the plane
+/// across which the mirror image's points fall on the fitted profile
+/// (their orthogonal distances, linearised in the two). Both scaled by
+/// the residual noise and inflated for the points' correlation along the
+/// edge, as the drop's fit is. None when too few points show it.
+pub fn baseline_cov(outline: &Outline, f: &ShapeFit) -> Option<[[f64; 2]; 2]> {
+    let b = outline.baseline?;
+    let mid = pivot(&b);
+    let (d, n) = (b.line.dir, b.line.dir.perp());
+    let branch = if b.substrate {
+        Branch::Substrate
+    } else {
+        Branch::Mirror
+    };
+    let pts: Vec<Point> = outline.branch(branch).map(|p| p.point()).collect();
+    if pts.len() < 10 {
+        return None;
+    }
+    // residuals r(q) and their Jacobian in q = (offset, turn) at q = 0
+    let (r, jac): (Vec<f64>, Vec<[f64; 2]>) = if b.substrate {
+        pts.iter()
+            .map(|&p| {
+                let q = p - mid;
+                (q.dot(n) - (b.line.point - mid).dot(n), [-1.0, -q.dot(d)])
+            })
+            .unzip()
+    } else {
+        let reflect = |q: [f64; 2]| -> Vec<Point> {
+            let (sa, ca) = q[1].sin_cos();
+            let dir = d.scale(ca) + n.scale(sa);
+            let nn = dir.perp();
+            let o = mid + n.scale(q[0]);
+            pts.iter()
+                .map(|&p| p - nn.scale(2.0 * (p - o).dot(nn)))
+                .collect()
+        };
+        let resid = |q: [f64; 2]| -> Option<Vec<f64>> {
+            let m = Model {
+                points: reflect(q),
+                ..f.model.clone()
+            };
+            Some(m.evaluate(&f.x, false)?.r)
+        };
+        let r0 = resid([0.0, 0.0])?;
+        let h = [1e-3, 1e-6];
+        let mut cols = Vec::new();
+        for k in 0..2 {
+            let (mut qp, mut qm) = ([0.0; 2], [0.0; 2]);
+            qp[k] = h[k];
+            qm[k] = -h[k];
+            let (a, c) = (resid(qp)?, resid(qm)?);
+            cols.push(
+                a.iter()
+                    .zip(&c)
+                    .map(|(a, c)| (a - c) / (2.0 * h[k]))
+                    .collect::<Vec<f64>>(),
+            );
+        }
+        (
+            r0.clone(),
+            (0..r0.len()).map(|i| [cols[0][i], cols[1][i]]).collect(),
+        )
+    };
+    // the mirror image's points that fall on the drop (not those beyond
+    // its seen outline, nor outliers): within 5 robust sd
+    let mut abs: Vec<f64> = r.iter().map(|v| v.abs()).collect();
+    abs.sort_by(f64::total_cmp);
+    let limit = (5.0 * 1.4826 * abs[abs.len() / 2]).max(0.05);
+    let keep: Vec<usize> = (0..r.len()).filter(|&i| r[i].abs() <= limit).collect();
+    if keep.len() < 10 {
+        return None;
+    }
+    let (mut a, mut g) = ([[0.0; 2]; 2], [0.0; 2]);
+    for &i in &keep {
+        for u in 0..2 {
+            g[u] += jac[i][u] * r[i];
+            for v in 0..2 {
+                a[u][v] += jac[i][u] * jac[i][v];
+            }
+        }
+    }
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    if !(det > 0.0) {
+        return None;
+    }
+    let inv = [
+        [a[1][1] / det, -a[0][1] / det],
+        [-a[1][0] / det, a[0][0] / det],
+    ];
+    // residuals about the best (h, turn): r - J dq
+    let dq = [
+        -(inv[0][0] * g[0] + inv[0][1] * g[1]),
+        -(inv[1][0] * g[0] + inv[1][1] * g[1]),
+    ];
+    let ss: f64 = keep
+        .iter()
+        .map(|&i| (r[i] + jac[i][0] * dq[0] + jac[i][1] * dq[1]).powi(2))
+        .sum();
+    let s2 = ss / (keep.len() - 2) as f64;
+    let kept: Vec<Point> = keep.iter().map(|&i| pts[i]).collect();
+    let rk: Vec<f64> = keep
+        .iter()
+        .map(|&i| r[i] + jac[i][0] * dq[0] + jac[i][1] * dq[1])
+        .collect();
+    let max_lag = (4.0 * outline.stats.correlation_length_px * density(&kept))
+        .ceil()
+        .max(1.0) as usize;
+    let c = s2 * inflation(&kept, &rk, max_lag);
+    Some([
+        [c * inv[0][0], c * inv[0][1]],
+        [c * inv[1][0], c * inv[1][1]],
+    ])
 }

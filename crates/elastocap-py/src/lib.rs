@@ -10,6 +10,7 @@ mod compare;
 mod convert;
 mod errors;
 mod infer;
+mod photo;
 mod result;
 mod scene;
 mod solver;
@@ -31,5 +32,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compare::_family, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(infer::infer, m)?)?;
+    m.add_function(wrap_pyfunction!(photo::_fit_image, m)?)?;
     Ok(())
 }

@@ -9,10 +9,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use elastocap_image::{OutlineSettings, ReadLimits, Roi};
-use elastocap_photo::{fit_paths, mark_fold, BatchSettings, FrameResult, PhotoSettings};
+use elastocap_photo::{
+    fit_paths_with, mark_fold, BatchSettings, FrameResult, FrameView, PhotoSettings,
+};
+use elastocap_plot::Format;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::output::{fail, json, print, println, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::plot_args::{check_dir, PlotSpec};
 
 /// The image files a folder holds (by extension, sorted by name).
 const EXTENSIONS: [&str; 6] = ["png", "jpg", "jpeg", "tif", "tiff", "bmp"];
@@ -58,9 +62,12 @@ pub struct Args {
     /// join the outputs (--json or --jsonl files) of the shards, in frame order
     #[arg(long, value_name = "PART", num_args = 1..)]
     pub merge: Vec<PathBuf>,
-    /// per frame the image with the fitted outline (not built yet)
+    /// per frame a figure in DIR: the image, edge points, fitted outline, needle or
+    /// baseline, residuals and the fitted numbers (png by default; svg too)
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figure: crate::plot_args::PlotArgs,
     /// a membrane scene to fit to the photograph (not built yet)
     #[arg(long, value_name = "FILE.toml")]
     pub scene: Option<PathBuf>,
@@ -259,12 +266,7 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
              fit pendant or sessile drops (without --scene), or use `elastocap infer` on measured angles",
         ));
     }
-    if args.plot.is_some() {
-        return Err(bad(
-            "--plot: the per-frame figure of the fitted outline is not built yet; use --json \
-             (apex, b0, beta, tilt give the outline) or --timeline",
-        ));
-    }
+    let plot = plot_spec(args)?;
     if let Some(dt) = args.interval_s {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(bad(format!(
@@ -333,13 +335,20 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
             ProgressBar::hidden()
         };
         let jsonl = args.jsonl;
-        let rows = fit_paths(frames, lo, &settings, |r| {
+        let mut plot_error = None;
+        let rows = fit_paths_with(frames, lo, &settings, |r, view| {
             bar.inc(1);
             if jsonl {
                 println(&serde_json::to_string(r).expect("rows serialize"));
             }
+            if let (Some((dir, spec)), Some(v), true) = (&plot, view, plot_error.is_none()) {
+                plot_error = plot_frame(dir, spec, r, &v).err();
+            }
         });
         bar.finish_and_clear();
+        if let Some(e) = plot_error {
+            return Err(bad(e));
+        }
         if rows.len() == 1 && rows[0].status != "converged" && !args.json && !args.jsonl {
             // one frame: its reason is the one line
             let r = &rows[0];
@@ -382,6 +391,41 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
             ExitCode::from(NO_EQUILIBRIUM)
         },
     )
+}
+
+/// `--plot DIR` and the figure options, checked before any frame.
+fn plot_spec(args: &Args) -> Result<Option<(PathBuf, PlotSpec)>, ExitCode> {
+    let Some(dir) = &args.plot else {
+        return Ok(None);
+    };
+    if !args.merge.is_empty() {
+        return Err(bad("--plot draws the frames fitted: it cannot go with --merge"));
+    }
+    check_dir("--plot", dir).map_err(bad)?;
+    let spec = args.figure.spec_for_dir(&[Format::Png]).map_err(bad)?;
+    if spec.formats.contains(&Format::Pdf) {
+        return Err(bad(
+            "--format pdf: a frame's figure holds the photograph, which the PDF writer cannot \
+             embed; allowed: png, svg",
+        ));
+    }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| bad(format!("--plot {}: cannot create it ({e})", dir.display())))?;
+    Ok(Some((dir.clone(), spec)))
+}
+
+/// One frame's figure, `DIR/NNNNN-STEM.EXT`.
+fn plot_frame(dir: &Path, spec: &PlotSpec, row: &FrameResult, v: &FrameView) -> Result<(), String> {
+    let Some(outline) = v.outline else {
+        return Ok(());
+    };
+    let fig = elastocap_photo::figure::frame_figure(v.frame, outline, v.fit, row);
+    let stem = Path::new(&row.image)
+        .file_stem()
+        .map_or("frame".into(), |s| s.to_string_lossy().into_owned());
+    spec.write_all(&fig, dir, &format!("{:05}-{stem}", row.frame))
+        .map(|_| ())
+        .map_err(|(p, e)| format!("--plot {}: {e}", p.display()))
 }
 
 /// Whether a failed row's reason is the image itself (exit 2), not the fit.

@@ -12,12 +12,14 @@ tensions and surface energies by the liquid-air tension, angles in
 degrees. See docs/python.md.
 """
 
+import os
 from typing import Any, Dict, Mapping, Optional, Sequence, Union
 
 import numpy as _np
 
 from ._errors import (
     ElastocapError,
+    ImageError,
     InferError,
     NoEquilibrium,
     NotConverged,
@@ -109,6 +111,142 @@ def sweep(
     return Sweep(rows, results, folds, lines, names, floats)
 
 
+class FitImageResult(dict):
+    """One frame's fit: the CLI's ``fit-image --json`` object (a dict:
+    ``status``, ``surface_tension_mn_m``, ``volume_ul``, ...), and
+    ``outline()``, the fitted profile in frame px."""
+
+    def __init__(self, row, outline):
+        super().__init__(row)
+        self._outline = outline
+
+    def outline(self):
+        """The fitted profile as an (n, 2) array of (x, y) frame px (y down,
+        pixel centres at whole numbers), from one contact (or the needle
+        tip) over the apex to the other, every px of arclength; None when
+        the frame has no fit."""
+        return None if self._outline is None else self._outline.copy()
+
+    def __reduce__(self):
+        return (FitImageResult, (dict(self), self._outline))
+
+
+def _grey(a, name):
+    """An image array as 2-D float32 grey levels in [0, 1] (colour reduced
+    to luma with the Rec. 709 weights, as files are; alpha ignored)."""
+    a = _np.asarray(a)
+    colour = a.ndim == 3 and a.shape[2] in (3, 4)
+    if a.ndim != 2 and not colour:
+        raise ImageError(
+            f"{name}: an image array must be 2-D (grey) or (h, w, 3|4) (colour); got shape {a.shape}",
+            image=name,
+        )
+    if a.dtype == _np.uint8:
+        g = a / 255.0
+    elif a.dtype == _np.uint16:
+        g = a / 65535.0
+    elif a.dtype == _np.bool_:
+        g = a.astype(float)
+    elif a.dtype.kind == "f":
+        g = a.astype(float)
+        if not _np.isfinite(g).all():
+            raise ImageError(f"{name}: the array holds NaN or infinite values", image=name)
+        if g.size and (g.min() < 0.0 or g.max() > 1.0):
+            raise ImageError(
+                f"{name}: a float image must hold grey levels in [0, 1] (got {g.min():g} to "
+                f"{g.max():g}); scale it, or give uint8 / uint16",
+                image=name,
+            )
+    else:
+        raise ImageError(
+            f"{name}: image arrays of dtype {a.dtype} are not supported; give uint8, uint16 "
+            "or float grey levels in [0, 1]",
+            image=name,
+        )
+    if colour:
+        g = g[..., :3] @ _np.array([0.2126, 0.7152, 0.0722])
+    return _np.ascontiguousarray(g, dtype=_np.float32)
+
+
+def _is_frame(x):
+    return isinstance(x, (str, os.PathLike)) or (
+        isinstance(x, _np.ndarray) and (x.ndim == 2 or (x.ndim == 3 and x.shape[2] in (3, 4)))
+    )
+
+
+def fit_image(
+    images,
+    *,
+    needle_diameter_mm: Optional[float] = None,
+    px_per_mm: Optional[float] = None,
+    density: Optional[float] = None,
+    outer_density: float = 1.2,
+    gravity: float = 9.80665,
+    roi: Optional[Union[str, Sequence[int]]] = None,
+    interval_s: Optional[float] = None,
+):
+    """Fit side-view photographs of drops as ``elastocap fit-image`` does:
+    a pendant drop from a needle (surface tension, volume, area, Bond and
+    Worthington numbers) or a sessile drop on a plane (contact angle,
+    contact radius, volume, and the surface tension where gravity shapes
+    it), every estimate with its standard error.
+
+    ``images``: a path, a numpy array (2-D grey, or (h, w, 3|4) colour;
+    uint8, uint16, or float grey levels in [0, 1]), or a list of them
+    (fitted in order, each frame warm-started from the last and polished,
+    so every row equals that frame's cold fit; a folder is not expanded
+    here: pass its files). Densities in kg/m^3, gravity in m/s^2; the
+    scale from the needle's walls (``needle_diameter_mm``, its outer
+    diameter) or ``px_per_mm``; ``roi`` "x,y,w,h" or (x, y, w, h).
+
+    Returns a ``FitImageResult`` (a dict equal to the CLI's ``--json``
+    object, plus ``outline()``) for one image, a list of them for a list.
+    A single image that cannot be read raises ``ImageError``; in a list it
+    is a row with ``status`` "failed". A drop the image cannot measure is
+    ``status`` "refused" with the reason in ``message``. Bad settings
+    raise ``SettingsError``."""
+    single = _is_frame(images)
+    if single:
+        items = [images]
+    elif isinstance(images, _np.ndarray) and images.ndim == 3:
+        items = list(images)
+    else:
+        try:
+            items = list(images)
+        except TypeError:
+            raise TypeError(
+                "images must be a path, a numpy array or a list of them"
+            ) from None
+    frames = []
+    for k, x in enumerate(items):
+        if isinstance(x, (str, os.PathLike)):
+            frames.append(os.fspath(x))
+        elif isinstance(x, _np.ndarray) or hasattr(x, "__array__"):
+            name = f"array[{k}]" if not single else "array"
+            frames.append((name, _grey(x, name)))
+        else:
+            raise TypeError(f"images[{k}]: a path or a numpy array, not {type(x).__name__}")
+    if roi is not None and not isinstance(roi, str):
+        roi = ",".join(str(int(v)) for v in roi)
+    rows = _native._fit_image(
+        frames,
+        needle_diameter_mm=needle_diameter_mm,
+        px_per_mm=px_per_mm,
+        density=density,
+        outer_density=outer_density,
+        gravity=gravity,
+        roi=roi,
+        interval_s=interval_s,
+    )
+    out = [FitImageResult(r, o) for r, o in rows]
+    if single:
+        r = out[0]
+        if r["status"] == "failed" and "the profile fit failed" not in (r["message"] or ""):
+            raise ImageError(r["message"], image=r["image"])
+        return r
+    return out
+
+
 def family(scene: SceneLike, start: float, end: float, count: int) -> Table:
     """The force-only family of §4 (``elastocap family``): the FE with the
     contact line's reference radius A frozen at ``count`` values from
@@ -129,6 +267,8 @@ def family(scene: SceneLike, start: float, end: float, count: int) -> Table:
 __all__ = [
     "ElastocapError",
     "Errors",
+    "FitImageResult",
+    "ImageError",
     "InferError",
     "NoEquilibrium",
     "NotConverged",
@@ -145,6 +285,7 @@ __all__ = [
     "Verification",
     "__version__",
     "family",
+    "fit_image",
     "infer",
     "shoot",
     "solve",

@@ -54,6 +54,12 @@ class SolveError(ElastocapError, RuntimeError):
 class InferError(ElastocapError, ValueError):
     path: Optional[str]
 
+class ImageError(ElastocapError, ValueError):
+    image: Optional[str]
+
+class FitImageResult(Dict[str, Any]):
+    def outline(self) -> Optional[npt.NDArray[np.float64]]: ...
+
 class Scene:
     def __init__(self, source: SceneLike = None) -> None: ...
     @classmethod
@@ -314,6 +320,17 @@ def family(scene: SceneLike, start: float, end: float, count: int) -> Table: ...
 def infer(
     scene: SceneLike, measured: Union[str, "os.PathLike[str]"], *, max_iterations: int = 50
 ) -> Dict[str, Any]: ...
+def fit_image(
+    images: Any,
+    *,
+    needle_diameter_mm: Optional[float] = None,
+    px_per_mm: Optional[float] = None,
+    density: Optional[float] = None,
+    outer_density: float = 1.2,
+    gravity: float = 9.80665,
+    roi: Optional[Union[str, Sequence[int]]] = None,
+    interval_s: Optional[float] = None,
+) -> Union[FitImageResult, List[FitImageResult]]: ...
 def sweep(
     scene: SceneLike,
     vary: Mapping[str, Union[str, Sequence[float]]],

@@ -99,3 +99,14 @@ class InferError(ElastocapError, ValueError):
     ``status`` and ``message`` say why."""
 
     path: Optional[str] = None
+
+
+class ImageError(ElastocapError, ValueError):
+    """A photograph that cannot be fitted as given: a missing, unreadable,
+    corrupt or empty file, an array of the wrong shape or values, a frame
+    with no drop or no needle in it. ``image`` names it. (In a list of
+    frames a bad frame is a row with ``status`` "failed" and its reason,
+    as in the CLI's batch; a drop too small or too round to determine the
+    surface tension is a row with ``status`` "refused".)"""
+
+    image: Optional[str] = None
