@@ -190,7 +190,12 @@ fn plot_writes_a_figure_per_frame_and_refuses_pdf() {
     args.extend(SCALE);
     let out = run(&args);
     // the corrupt frame is a failed row (exit 2) and has no figure
-    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let png = out_dir.join("00000-plotted.png");
     let svg = out_dir.join("00000-plotted.svg");
     let img = image::open(&png).unwrap().to_rgb8();
@@ -206,10 +211,19 @@ fn plot_writes_a_figure_per_frame_and_refuses_pdf() {
     assert!(text.contains("mN/m") && text.contains("data:image/png;base64,"));
     assert_eq!(std::fs::read_dir(&out_dir).unwrap().count(), 2);
     // a PDF cannot hold the photograph: refused before any frame
-    let mut args = vec![good.to_str().unwrap(), "--plot", out_dir.to_str().unwrap(), "--format", "pdf"];
+    let mut args = vec![
+        good.to_str().unwrap(),
+        "--plot",
+        out_dir.to_str().unwrap(),
+        "--format",
+        "pdf",
+    ];
     args.extend(SCALE);
     let out = run(&args);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("pdf") && err.trim().lines().count() == 1, "{err}");
+    assert!(
+        err.contains("pdf") && err.trim().lines().count() == 1,
+        "{err}"
+    );
 }

@@ -84,7 +84,10 @@ pub fn fit_paths_with<P: AsRef<Path>>(
 ) -> Vec<FrameResult> {
     let frames = paths.iter().map(|p| {
         let name = p.as_ref().display().to_string();
-        (name, read_frame(p, &settings.limits).map_err(PhotoError::from))
+        (
+            name,
+            read_frame(p, &settings.limits).map_err(PhotoError::from),
+        )
     });
     fit_frames_with(frames, first, settings, on_frame)
 }

@@ -96,8 +96,21 @@ pub fn picture(frame: &Frame, region: [usize; 4]) -> Raster {
     }
 }
 
+/// `value ± se`, both to the standard error's second significant digit
+/// (at least `digits` decimals).
 fn pm(e: Option<Estimate>, digits: usize) -> Option<String> {
-    e.map(|e| format!("{:.d$} ± {:.d$}", e.value, e.std_error, d = digits))
+    e.map(|e| {
+        if e.std_error == 0.0 {
+            return format!("{}", e.value);
+        }
+        let d = if e.std_error > 0.0 && e.std_error.is_finite() {
+            (1.0 - e.std_error.log10().floor()).clamp(0.0, 10.0) as usize
+        } else {
+            digits
+        };
+        let d = d.max(digits);
+        format!("{:.d$} ± {:.d$}", e.value, e.std_error)
+    })
 }
 
 /// The key's lines: the fitted numbers with their standard errors.
@@ -108,19 +121,16 @@ fn numbers(r: &FrameResult) -> Vec<String> {
             out.push(format!("{label} = {t}{unit}"));
         }
     };
-    add("$γ$", r.surface_tension_mn_m, 3, " mN/m");
-    add("$θ$", r.contact_angle_deg, 2, "°");
-    add("$V$", r.volume_ul, 4, " µL");
-    add("$A$", r.area_mm2, 3, " mm²");
-    add("Bond", r.bond, 4, "");
-    add("Wo", r.worthington, 4, "");
-    add("$b_0$", r.apex_radius_px, 2, " px");
-    add("tilt", r.tilt_deg, 3, "°");
-    if let Some(s) = r.px_per_mm {
-        out.push(format!(
-            "{:.3} ± {:.3} px/mm",
-            s.value, s.std_error
-        ));
+    add("$γ$", r.surface_tension_mn_m, 0, " mN/m");
+    add("$θ$", r.contact_angle_deg, 0, "°");
+    add("$V$", r.volume_ul, 0, " µL");
+    add("$A$", r.area_mm2, 0, " mm²");
+    add("Bond", r.bond, 0, "");
+    add("Wo", r.worthington, 0, "");
+    add("$b_0$", r.apex_radius_px, 0, " px");
+    add("tilt", r.tilt_deg, 0, "°");
+    if let Some(t) = pm(r.px_per_mm, 0) {
+        out.push(format!("scale {t} px/mm"));
     }
     if let Some(rms) = r.residual_rms_px {
         out.push(format!(
@@ -176,7 +186,7 @@ pub fn frame_figure(
             shape,
             size,
             filled: true,
-            every_pt: 1.5,
+            every_pt: 3.0,
         })
         .with_color(Color::Rgb(color))
     };
@@ -198,10 +208,13 @@ pub fn frame_figure(
     let mut legend = Vec::new();
     ax.curves.push(Curve {
         points: drop_pts,
-        style: Some(dot(EDGE, MarkerShape::Circle, 1.1)),
+        style: Some(dot(EDGE, MarkerShape::Circle, 0.9)),
         ..Curve::default()
     });
-    legend.push(Curve::key("edge points", dot(EDGE, MarkerShape::Circle, 2.0)));
+    legend.push(Curve::key(
+        "edge points",
+        dot(EDGE, MarkerShape::Circle, 2.0),
+    ));
     if !scene_pts.is_empty() {
         ax.curves.push(Curve {
             points: scene_pts,
@@ -235,10 +248,13 @@ pub fn frame_figure(
     }
     // the needle's walls over their visible length, its tip; the baseline
     let span = |line: &elastocap_image::Line, pts: &[Point]| -> Vec<[f64; 2]> {
-        let ts: Vec<f64> = pts.iter().map(|p| (*p - line.point).dot(line.dir)).collect();
-        let (a, b) = ts
+        let ts: Vec<f64> = pts
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |m, &t| (m.0.min(t), m.1.max(t)));
+            .map(|p| (*p - line.point).dot(line.dir))
+            .collect();
+        let (a, b) = ts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, &t| {
+            (m.0.min(t), m.1.max(t))
+        });
         if a.is_finite() && b > a {
             vec![up(fh, line.at(a)), up(fh, line.at(b))]
         } else {
@@ -247,7 +263,10 @@ pub fn frame_figure(
     };
     if let Some(n) = &outline.needle {
         let wall = Style::line(Dash::Dashed, 0.0, 0.8).with_color(Color::Rgb(NEEDLE));
-        for (line, b) in [(&n.left, Branch::NeedleLeft), (&n.right, Branch::NeedleRight)] {
+        for (line, b) in [
+            (&n.left, Branch::NeedleLeft),
+            (&n.right, Branch::NeedleRight),
+        ] {
             let pts: Vec<Point> = outline.branch(b).map(|p| p.point()).collect();
             let seg = span(line, &pts);
             if !seg.is_empty() {
@@ -267,7 +286,11 @@ pub fn frame_figure(
                 every_pt: 0.0,
             });
         ax.curves.push(Curve {
-            points: vec![up(fh, n.contact_left), up(fh, n.tip), up(fh, n.contact_right)],
+            points: vec![
+                up(fh, n.contact_left),
+                up(fh, n.tip),
+                up(fh, n.contact_right),
+            ],
             style: Some(tip),
             ..Curve::default()
         });

@@ -110,8 +110,8 @@ pub fn fit_sessile(
     let base_cov = baseline_cov(outline, &f);
     // delta-method standard error of g over the unknowns and the baseline
     let se = |g: &dyn Fn(&crate::profile::Node, &[f64]) -> f64| -> f64 {
-        let fit_se = delta_se(&f.cov, &f.x, &h_fd, |x| at_base(x).map(|n| g(&n, x)))
-            .unwrap_or(f64::NAN);
+        let fit_se =
+            delta_se(&f.cov, &f.x, &h_fd, |x| at_base(x).map(|n| g(&n, x))).unwrap_or(f64::NAN);
         let Some(c) = base_cov else {
             return fit_se;
         };

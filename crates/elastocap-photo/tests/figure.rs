@@ -52,7 +52,14 @@ fn a_pendant_frame_shows_photo_edges_fit_needle_and_numbers() {
     let fig = frame_figure(&r.frame, &o, Some(&f), &f.result);
     assert_eq!(fig.panels.len(), 2, "the photo and the residuals");
     let svg = render_svg(&fig).unwrap();
-    for t in ["mN/m", "µL", "Wo", "needle walls", "fitted profile", "converged"] {
+    for t in [
+        "mN/m",
+        "µL",
+        "Wo",
+        "needle walls",
+        "fitted profile",
+        "converged",
+    ] {
         assert!(svg.contains(t), "the key lacks {t:?}");
     }
     let png = decode_png(&render_png(&fig, 200.0).unwrap()).unwrap();
@@ -62,7 +69,10 @@ fn a_pendant_frame_shows_photo_edges_fit_needle_and_numbers() {
     let blue = count(&png, [0x00, 0x72, 0xB2]);
     let orange = count(&png, [0xE6, 0x9F, 0x00]);
     let green = count(&png, [0x00, 0x9E, 0x73]);
-    assert!(blue > 500 && orange > 200 && green > 100, "{blue} {orange} {green}");
+    assert!(
+        blue > 500 && orange > 200 && green > 100,
+        "{blue} {orange} {green}"
+    );
     // the residual panel's points: every drop point (inliers + outliers)
     let n = o.drop_points().count();
     let res_pts = fig.panels[1]
@@ -97,9 +107,15 @@ fn a_sessile_frame_shows_the_baseline_and_a_failed_one_its_reason() {
     let f = fit_outline(&o, &PhotoSettings::default(), None).unwrap();
     let fig = frame_figure(&r.frame, &o, Some(&f), &f.result);
     let svg = render_svg(&fig).unwrap();
-    assert!(svg.contains("baseline") && svg.contains("°"), "no baseline or angle");
+    assert!(
+        svg.contains("baseline") && svg.contains("°"),
+        "no baseline or angle"
+    );
     let png = decode_png(&render_png(&fig, 150.0).unwrap()).unwrap();
-    assert!(count(&png, [0xCC, 0x79, 0xA7]) > 50, "the baseline is drawn");
+    assert!(
+        count(&png, [0xCC, 0x79, 0xA7]) > 50,
+        "the baseline is drawn"
+    );
     // a refused frame: the outline, no fit, the reason in the key
     let row = FrameResult {
         image: "sessile.png".into(),

@@ -58,7 +58,8 @@ pub use draw::Drawing;
 pub use error::PlotError;
 pub use model::{
     Annotation, Axes, Band, Color, Curve, Dash, Figure, Inset, LegendPosition, Marker, MarkerShape,
-    Orientation, Raster, RefLine, Style, TickMark, COLUMN_WIDTH_CM, FONT_PT, PALETTE, TEXT_WIDTH_CM,
+    Orientation, Raster, RefLine, Style, TickMark, COLUMN_WIDTH_CM, FONT_PT, PALETTE,
+    TEXT_WIDTH_CM,
 };
 pub use render::{
     layout, render, render_as, render_pdf, render_png, render_svg, Format, DEFAULT_DPI, DPI_RANGE,

@@ -1,7 +1,6 @@
 //! A greyscale picture behind a panel's data: placed over its extent in
 //! PNG and SVG, clipped to the plot box, refused in PDF and when malformed.
 
-
 use elastocap_plot::check::{decode_png, print_problems};
 use elastocap_plot::{
     layout, render_pdf, render_png, render_svg, Axes, Curve, Figure, PlotError, Raster,
@@ -47,11 +46,24 @@ fn the_picture_is_drawn_where_its_extent_says() {
         .shapes()
         .filter(|sh| matches!(sh.role, elastocap_plot::draw::Role::Frame { .. }))
         .map(|sh| match &sh.geom {
-            elastocap_plot::draw::Geom::Line(p) | elastocap_plot::draw::Geom::Polygon(p) => p
-                .iter()
-                .fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, q| {
-                    [b[0].min(q[0]), b[1].min(q[1]), b[2].max(q[0]), b[3].max(q[1])]
-                }),
+            elastocap_plot::draw::Geom::Line(p) | elastocap_plot::draw::Geom::Polygon(p) => {
+                p.iter().fold(
+                    [
+                        f64::INFINITY,
+                        f64::INFINITY,
+                        f64::NEG_INFINITY,
+                        f64::NEG_INFINITY,
+                    ],
+                    |b, q| {
+                        [
+                            b[0].min(q[0]),
+                            b[1].min(q[1]),
+                            b[2].max(q[0]),
+                            b[3].max(q[1]),
+                        ]
+                    },
+                )
+            }
             _ => [f64::NAN; 4],
         })
         .next()

@@ -64,10 +64,18 @@ pub fn _fit_image<'py>(
     };
     if let Some(dt) = interval_s {
         if !(dt > 0.0 && dt.is_finite()) {
-            return Err(settings_error(py, "interval_s", dt.to_string(), "seconds > 0"));
+            return Err(settings_error(
+                py,
+                "interval_s",
+                dt.to_string(),
+                "seconds > 0",
+            ));
         }
     }
-    for (field, v) in [("needle_diameter_mm", needle_diameter_mm), ("px_per_mm", px_per_mm)] {
+    for (field, v) in [
+        ("needle_diameter_mm", needle_diameter_mm),
+        ("px_per_mm", px_per_mm),
+    ] {
         if let Some(v) = v {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(settings_error(py, field, v.to_string(), "a length > 0"));
@@ -128,10 +136,12 @@ pub fn _fit_image<'py>(
         });
         let mut outlines = Vec::new();
         let rows = fit_frames_with(frames, 0, &settings, |_, view| {
-            outlines.push(
-                view.and_then(|v| v.fit)
-                    .map(|f| f.outline_px(1.0).iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()),
-            );
+            outlines.push(view.and_then(|v| v.fit).map(|f| {
+                f.outline_px(1.0)
+                    .iter()
+                    .map(|p| [p.x, p.y])
+                    .collect::<Vec<_>>()
+            }));
         });
         (rows, outlines)
     })?;
@@ -142,9 +152,11 @@ pub fn _fit_image<'py>(
             .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
         let d = json_to_py(py, &json)?;
         let o = match outline {
-            Some(pts) => PyArray2::from_vec2(py, &pts.iter().map(|p| p.to_vec()).collect::<Vec<_>>())
-                .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?
-                .into_any(),
+            Some(pts) => {
+                PyArray2::from_vec2(py, &pts.iter().map(|p| p.to_vec()).collect::<Vec<_>>())
+                    .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?
+                    .into_any()
+            }
             None => py.None().into_bound(py),
         };
         out.append(PyTuple::new(py, [d, o])?)?;

@@ -399,7 +399,9 @@ fn plot_spec(args: &Args) -> Result<Option<(PathBuf, PlotSpec)>, ExitCode> {
         return Ok(None);
     };
     if !args.merge.is_empty() {
-        return Err(bad("--plot draws the frames fitted: it cannot go with --merge"));
+        return Err(bad(
+            "--plot draws the frames fitted: it cannot go with --merge",
+        ));
     }
     check_dir("--plot", dir).map_err(bad)?;
     let spec = args.figure.spec_for_dir(&[Format::Png]).map_err(bad)?;
