@@ -116,10 +116,14 @@ def test_arrays_and_lists_give_the_files_numbers(tmp_path, frame):
     from_float = elastocap.fit_image(frame / 255.0, needle_diameter_mm=1.0, density=RHO)
     from_rgb = elastocap.fit_image(np.repeat(frame[..., None], 3, axis=2), needle_diameter_mm=1.0, density=RHO)
     assert from_u8["image"] == "array"
-    for r in (from_u8, from_float, from_rgb):
-        a, b = untimed(r), untimed(from_file)
-        a.pop("image"), b.pop("image")
-        assert a == b
+    # a grey integer array is decoded as the file is: the same bits
+    a, b = untimed(from_u8), untimed(from_file)
+    a.pop("image"), b.pop("image")
+    assert a == b
+    # float and colour arrays round differently in a grey level's last bit
+    for r in (from_float, from_rgb):
+        g, h = r["surface_tension_mn_m"], from_file["surface_tension_mn_m"]
+        assert r["status"] == "converged" and abs(g["value"] - h["value"]) < 0.05 * h["std_error"]
     rows = elastocap.fit_image([path, frame], needle_diameter_mm=1.0, density=RHO, interval_s=0.5)
     assert isinstance(rows, list) and [r["frame"] for r in rows] == [0, 1]
     assert rows[1]["image"] == "array[1]" and rows[1]["time_s"] == 0.5
@@ -141,7 +145,7 @@ def test_bad_images_and_settings_are_typed_errors(tmp_path, frame):
     assert rows[0]["status"] == "failed" and "corrupt.png" in rows[0]["message"]
     assert rows[0].outline() is None and rows[1]["status"] == "converged"
     with pytest.raises(elastocap.ImageError):
-        elastocap.fit_image(np.zeros((4, 4, 2)))
+        elastocap.fit_image([np.zeros((4, 4, 2, 1))])
     with pytest.raises(elastocap.ImageError):
         elastocap.fit_image(frame * 2.0)
     with pytest.raises(elastocap.ImageError, match="no drop|no needle|drop"):

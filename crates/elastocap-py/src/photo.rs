@@ -116,14 +116,14 @@ pub fn _fit_image<'py>(
             let t = item.cast::<PyTuple>()?;
             let name: String = t.get_item(0)?.extract()?;
             let a: PyReadonlyArray2<f32> = t.get_item(1)?.extract()?;
-            let shape = a.shape();
-            let (h, w) = (shape[0], shape[1]);
-            let data = a.as_array().iter().copied().collect();
+            let view = a.as_array();
+            let (h, w) = view.dim();
+            let data = view.iter().copied().collect();
             sources.push(Source::Grey(name, w, h, data));
         }
     }
     let rows = detached(py, "fit_image", || {
-        let limits = settings.limits;
+        let limits = settings.limits.clone();
         let frames = sources.into_iter().map(|s| match s {
             Source::Path(p) => (
                 p.display().to_string(),

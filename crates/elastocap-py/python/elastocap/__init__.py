@@ -141,20 +141,23 @@ def _grey(a, name):
             f"{name}: an image array must be 2-D (grey) or (h, w, 3|4) (colour); got shape {a.shape}",
             image=name,
         )
+    f32 = _np.float32
+    # as files are decoded (f32 arithmetic in the same order), so that an
+    # integer array gives the same bits as the same image read from a file
     if a.dtype == _np.uint8:
-        g = a / 255.0
+        scale = f32(1.0) / f32(255.0)
     elif a.dtype == _np.uint16:
-        g = a / 65535.0
+        scale = f32(1.0) / f32(65535.0)
     elif a.dtype == _np.bool_:
-        g = a.astype(float)
+        scale = f32(1.0)
     elif a.dtype.kind == "f":
-        g = a.astype(float)
-        if not _np.isfinite(g).all():
+        scale = None
+        if not _np.isfinite(a).all():
             raise ImageError(f"{name}: the array holds NaN or infinite values", image=name)
-        if g.size and (g.min() < 0.0 or g.max() > 1.0):
+        if a.size and (a.min() < 0.0 or a.max() > 1.0):
             raise ImageError(
-                f"{name}: a float image must hold grey levels in [0, 1] (got {g.min():g} to "
-                f"{g.max():g}); scale it, or give uint8 / uint16",
+                f"{name}: a float image must hold grey levels in [0, 1] (got {a.min():g} to "
+                f"{a.max():g}); scale it, or give uint8 / uint16",
                 image=name,
             )
     else:
@@ -163,8 +166,10 @@ def _grey(a, name):
             "or float grey levels in [0, 1]",
             image=name,
         )
+    v = a.astype(f32)
     if colour:
-        g = g[..., :3] @ _np.array([0.2126, 0.7152, 0.0722])
+        v = f32(0.2126) * v[..., 0] + f32(0.7152) * v[..., 1] + f32(0.0722) * v[..., 2]
+    g = v if scale is None else v * scale
     return _np.ascontiguousarray(g, dtype=_np.float32)
 
 
