@@ -16,7 +16,7 @@ use elastocap_plot::Format;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::output::{fail, json, print, println, BAD_INPUT, NO_EQUILIBRIUM};
-use crate::plot_args::{check_dir, PlotSpec};
+use elastocap_app::plot_args::{check_dir, PlotSpec};
 
 /// The image files a folder holds (by extension, sorted by name).
 const EXTENSIONS: [&str; 6] = ["png", "jpg", "jpeg", "tif", "tiff", "bmp"];
