@@ -502,6 +502,59 @@ fn first_difference(want: &str, got: &str) -> String {
     "line endings or trailing bytes differ".to_string()
 }
 
+/// The SIMD level faer's kernels dispatch on (the baseline is byte for
+/// byte on a machine of the recording one's level).
+fn simd_level() -> String {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let mut v = vec!["x86_64"];
+        if std::arch::is_x86_feature_detected!("avx2") {
+            v.push("avx2");
+        }
+        if std::arch::is_x86_feature_detected!("fma") {
+            v.push("fma");
+        }
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            v.push("avx512f");
+        }
+        v.join(" ") + "\n"
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        std::env::consts::ARCH.to_string() + "\n"
+    }
+}
+
+/// The same text but for numbers that differ in their last bits (relative
+/// 1e-9, or 1e-12 absolute for values at rounding level).
+fn within_rounding(want: &str, got: &str) -> bool {
+    let split = |t: &str| -> Vec<String> {
+        t.split(|c: char| c.is_whitespace() || ",:[]{}\"()=|".contains(c))
+            .filter(|x| !x.is_empty())
+            .map(str::to_string)
+            .collect()
+    };
+    let (a, b) = (split(want), split(got));
+    a.len() == b.len()
+        && a.iter().zip(&b).all(|(x, y)| {
+            x == y
+                || match (x.parse::<f64>(), y.parse::<f64>()) {
+                    (Ok(u), Ok(v)) => (u - v).abs() <= 1e-9 * u.abs().max(v.abs()) + 1e-12,
+                    _ => false,
+                }
+        })
+}
+
+#[test]
+fn within_rounding_accepts_last_bits_only() {
+    assert!(within_rounding(
+        "a 1.0000000000001, b",
+        "a 1.0000000000002, b"
+    ));
+    assert!(!within_rounding("a 1.0001", "a 1.0002"));
+    assert!(!within_rounding("converged 1.0", "stalled 1.0"));
+}
+
 #[test]
 fn outputs_are_byte_identical_to_the_baseline() {
     let bless = std::env::var_os("ELASTOCAP_BLESS").is_some_and(|v| v == "1");
@@ -520,6 +573,12 @@ fn outputs_are_byte_identical_to_the_baseline() {
             });
         }
     });
+    let simd_file = base.join("simd.cpu");
+    if bless {
+        std::fs::create_dir_all(&base).unwrap();
+        std::fs::write(&simd_file, simd_level()).unwrap();
+    }
+    let same_machine = std::fs::read_to_string(&simd_file).is_ok_and(|t| t == simd_level());
     let mut results = results.into_inner().unwrap();
     results.sort_by_key(|r| r.0);
     let mut failures = Vec::new();
@@ -534,6 +593,9 @@ fn outputs_are_byte_identical_to_the_baseline() {
         }
         match std::fs::read_to_string(&file) {
             Ok(want) if want == got => {}
+            // another SIMD level than the recording machine's: faer picks its
+            // kernels at run time, so the last bits of sums may differ
+            Ok(want) if !same_machine && within_rounding(&want, &got) => {}
             Ok(want) => {
                 // the output as it is now, beside the build, for a diff
                 let now = root()
