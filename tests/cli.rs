@@ -665,3 +665,20 @@ fn a_failed_write_of_the_results_is_an_error_line_and_a_closed_pipe_is_quiet() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// Issue 18: `verify` on a state its mesh does not resolve (48 elements
+/// given) says so, with no verdict (exit 3), instead of "the FE failed".
+#[test]
+fn verify_of_an_unresolved_state_says_not_resolved() {
+    let out = elastocap()
+        .args(["verify", "--elements", "48"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let last = text.lines().last().unwrap_or_default();
+    assert!(
+        last.contains("not resolved by its mesh") && !last.contains("FE failed"),
+        "{text}"
+    );
+}

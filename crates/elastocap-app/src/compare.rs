@@ -481,11 +481,15 @@ enum Ended {
     OutOfBudget,
     /// neither an equilibrium nor a physical reason (stalled, rejected, ...)
     Failed,
+    /// an equilibrium of the FE's mesh that the mesh does not resolve
+    NotResolved,
 }
 
 fn fe_ended(sol: &Solution) -> Ended {
     if sol.converged() {
         Ended::Equilibrium
+    } else if sol.status == elastocap_model::Status::NotResolved {
+        Ended::NotResolved
     } else if sol.status == elastocap_model::Status::NoEquilibrium && sol.reason.is_some() {
         Ended::NoEquilibrium
     } else if sol.status.budget_spent() {
@@ -524,6 +528,9 @@ pub enum Outcome {
     BothFailed,
     /// the FE failed so (the shooting did not): nothing to compare against (exit 3)
     FeFailed,
+    /// the FE's state is not resolved by its mesh: its numbers carry no
+    /// trusted estimate to compare within (exit 3)
+    FeNotResolved,
     /// the shooting failed so (the FE did not): nothing to compare against (exit 3)
     ShootingFailed,
 }
@@ -538,6 +545,7 @@ impl Outcome {
             (Equilibrium, Equilibrium) => Outcome::QuantitiesDiffer,
             (NoEquilibrium, NoEquilibrium) if same_reason => Outcome::SameReason,
             (OutOfBudget, OutOfBudget) => Outcome::BothOutOfBudget,
+            (NotResolved, _) => Outcome::FeNotResolved,
             (a, b) if failed(a) && failed(b) => Outcome::BothFailed,
             (a, _) if failed(a) => Outcome::FeFailed,
             (_, b) if failed(b) => Outcome::ShootingFailed,
@@ -572,6 +580,11 @@ impl Outcome {
             Outcome::FeFailed => {
                 "no verdict: the FE failed (no equilibrium and no physical reason), so there \
                  is nothing to compare the shooting against"
+            }
+            Outcome::FeNotResolved => {
+                "no verdict: the FE's state is not resolved by its mesh (its estimates are not \
+                 trusted); give more elements (--elements N or [mesh] elements), or none (a \
+                 plain solve refines until resolved)"
             }
             Outcome::ShootingFailed => {
                 "no verdict: the shooting failed (no equilibrium and no physical reason), so \
@@ -921,6 +934,11 @@ mod tests {
         assert_eq!(of(Failed, Failed, false), Outcome::BothFailed);
         assert_eq!(of(OutOfBudget, Failed, false), Outcome::BothFailed);
         assert_eq!(of(Failed, Equilibrium, false), Outcome::FeFailed);
+        assert_eq!(of(NotResolved, Equilibrium, false), Outcome::FeNotResolved);
+        assert_eq!(
+            of(NotResolved, NoEquilibrium, false),
+            Outcome::FeNotResolved
+        );
         assert_eq!(
             of(NoEquilibrium, OutOfBudget, false),
             Outcome::ShootingFailed
@@ -938,6 +956,7 @@ mod tests {
             Outcome::BothOutOfBudget,
             Outcome::BothFailed,
             Outcome::FeFailed,
+            Outcome::FeNotResolved,
             Outcome::ShootingFailed,
         ] {
             assert_eq!(o.code(), 3);
