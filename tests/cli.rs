@@ -682,3 +682,20 @@ fn verify_of_an_unresolved_state_says_not_resolved() {
         "{text}"
     );
 }
+
+/// A state that is no equilibrium writes no profile, and says so on
+/// stderr (through the log facade, which the CLI sends to stderr).
+#[test]
+fn no_profile_is_written_for_a_state_that_is_no_equilibrium() {
+    let dir = scratch_dir("no-profile");
+    let csv = dir.join("p.csv");
+    let out = elastocap()
+        .args(["solve", &data("hard/pendent-too-large.toml"), "--profile"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("note: no profile or plot written"), "{err}");
+    assert!(!csv.exists());
+}

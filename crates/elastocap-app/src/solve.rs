@@ -239,7 +239,7 @@ fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> ExitCode {
     }
     if !sol.converged() {
         if out.profile.is_some() || out.plot.is_some() {
-            eprintln!("note: no profile or plot written: the state is not an equilibrium");
+            log::warn!("note: no profile or plot written: the state is not an equilibrium");
         }
         return fail(NO_EQUILIBRIUM, why_not(sol, rep));
     }
