@@ -635,3 +635,119 @@ fn varying_gamma_sl_on_a_young_angle_scene_is_refused() {
     let e = young.validate_on(&energies).unwrap_err().to_string();
     assert!(e.contains("surface.gamma_sl = 0.25"), "{e}");
 }
+
+/// Issue 23: a grid killed while it runs leaves whole lines in its folder
+/// (rows streamed to sweep.csv a line at a time); `--resume DIR` runs the
+/// rest and ends with the files of an uninterrupted run, row for row.
+#[test]
+fn a_killed_grid_resumes_to_the_uninterrupted_rows() {
+    let dir = scratch_dir("resume");
+    let scene = write_scene(&dir, &Scene::default_scene().with_elements(400).unwrap());
+    let grid = [
+        "sweep",
+        s(&scene),
+        "--vary",
+        "drop.volume=0.02:0.08:8",
+        "--vary",
+        "membrane.pretension=1.3:3:16",
+        "--threads",
+        "1",
+    ];
+    let whole = dir.join("whole");
+    let o = elastocap()
+        .args(grid)
+        .args(["--out", s(&whole)])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!whole.join("sweep.partial.json").exists());
+    assert!(!whole.join("sweep.lines.jsonl").exists());
+
+    // killed after its third line is written
+    let cut = dir.join("cut");
+    let mut child = elastocap()
+        .args(grid)
+        .args(["--out", s(&cut)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let lines = cut.join("sweep.lines.jsonl");
+    let t = std::time::Instant::now();
+    while std::fs::read_to_string(&lines).map_or(0, |t| t.lines().count()) < 3 {
+        assert!(t.elapsed().as_secs() < 120, "no line written in 120 s");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        cut.join("sweep.partial.json").exists() && !cut.join("sweep.json").exists(),
+        "the run ended before it was killed: make the grid larger"
+    );
+    let written = std::fs::read_to_string(&lines).unwrap().lines().count();
+    assert!(written < 16, "{written} lines written");
+    // a line cut off while it was written: half a row, half an entry
+    use std::io::Write;
+    let mut f = std::fs::OpenOptions::new()
+        .append(true)
+        .open(cut.join("sweep.csv"))
+        .unwrap();
+    f.write_all(b"0.02,1.3,15,0,conv").unwrap();
+    let mut f = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&lines)
+        .unwrap();
+    f.write_all(b"{\"summary\":{\"line\":").unwrap();
+
+    let o = run(&["sweep", "--resume", s(&cut), "--threads", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!cut.join("sweep.partial.json").exists());
+    assert!(!lines.exists());
+    assert_eq!(
+        csv_without_timing(&cut.join("sweep.csv")),
+        csv_without_timing(&whole.join("sweep.csv"))
+    );
+    let (r, w) = (
+        json(&cut.join("sweep.json")),
+        json(&whole.join("sweep.json")),
+    );
+    for k in ["scene", "sweep", "folds", "failures"] {
+        assert_eq!(r[k], w[k], "{k}");
+    }
+    for k in ["lines", "points", "converged", "unstable", "failed"] {
+        assert_eq!(r["summary"][k], w["summary"][k], "{k}");
+    }
+    let line_numbers = |v: &serde_json::Value| -> Vec<u64> {
+        v["lines"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l["line"].as_u64().unwrap())
+            .collect()
+    };
+    assert_eq!(line_numbers(&r), line_numbers(&w));
+
+    // a finished folder, an empty one, or --resume with a new definition: one line, exit 2
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    for (args, says) in [
+        (vec!["sweep", "--resume", s(&cut)], "is complete"),
+        (vec!["sweep", "--resume", s(&empty)], "no interrupted sweep"),
+        (
+            vec![
+                "sweep",
+                "--resume",
+                s(&cut),
+                "--vary",
+                "drop.volume=0.01:0.02:2",
+            ],
+            "cannot be combined with --vary",
+        ),
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = stderr(&o);
+        assert_eq!(e.lines().count(), 1, "{e}");
+        assert!(e.contains(says), "{e}");
+    }
+}

@@ -6,6 +6,10 @@
 # sweep the unsharded run writes.
 #
 #   sbatch --array=0-31 scripts/slurm/sweep-array.sh
+#
+# A task run again (`scontrol requeue`, or `sbatch --requeue` after a
+# preemption) resumes its part from the lines already written
+# (`sweep --resume`), so a time limit costs at most the lines in flight.
 #   sbatch --dependency=afterok:JOBID scripts/slurm/sweep-array.sh merge
 #
 # Settings by environment (sbatch --export): ELASTOCAP (the binary, default
@@ -40,6 +44,11 @@ k=$((SLURM_ARRAY_TASK_ID - ${SLURM_ARRAY_TASK_MIN:-0} + 1))
 mkdir -p "$out"
 # a sweep ends with exit 1 when a point has no equilibrium: a result, not a failure
 code=0
-"$bin" sweep "${scene[@]}" --vary "$vary1" --vary "$vary2" --elements "$elements" \
-  --threads "$threads" --shard "$k/$count" --out "$out/part-$k" || code=$?
+if [ -f "$out/part-$k/sweep.partial.json" ]; then
+  # a requeued task (preempted, or past its time limit): go on from the lines written
+  "$bin" sweep --resume "$out/part-$k" --threads "$threads" || code=$?
+else
+  "$bin" sweep "${scene[@]}" --vary "$vary1" --vary "$vary2" --elements "$elements" \
+    --threads "$threads" --shard "$k/$count" --out "$out/part-$k" || code=$?
+fi
 [ "$code" -le 1 ] || exit "$code"

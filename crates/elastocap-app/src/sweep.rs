@@ -12,28 +12,30 @@
 mod hysteresis;
 mod line;
 mod merge;
+mod partial;
 mod plot;
 mod record;
 mod spec;
+mod stream;
 mod table;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
 
 use elastocap_model::Scene;
-use rayon::prelude::*;
 
 use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
 
 pub use hysteresis::volumes as hysteresis_volumes;
 pub use line::{refusal_name, Fold, Line, LineJob, Point, INVALID_SCENE, NOT_REACHED, SOLVE_ERROR};
 pub use merge::merge;
+pub use partial::{LINES as PARTIAL_LINES, PARTIAL};
 pub use plot::{figures, short, symbol};
 pub use record::{shell_line, Failure, LineSummary, Plan, Record, RunSettings, Summary, FORMAT};
 pub use spec::{
     check_pair, replaced_field, Shard, SweepError, Vary, MAX_COUNT, MAX_POINTS, MAX_THREADS,
 };
+pub use stream::LinePart;
 pub use table::{header, row, Table, REPORT_COLUMNS, TIMING_COLUMN};
 
 /// Where a sweep writes when neither `--out` nor `--json` is given.
@@ -68,6 +70,8 @@ pub struct Args {
     pub merge: Vec<PathBuf>,
     /// repeat the sweep recorded in a sweep.json
     pub rerun: Option<PathBuf>,
+    /// continue the interrupted sweep in DIR (its --out folder) from the lines already written
+    pub resume: Option<PathBuf>,
     /// a volume path with contact-angle hysteresis (stick-slide) in the order given, segments
     /// `drop.volume=A:B:N;B:C:M`; by the shooting (docs/pinned.md)
     pub hysteresis: bool,
@@ -159,6 +163,35 @@ fn execute(args: &Args, argv: &[String], progress: &dyn Progress) -> Result<Exit
         let (record, table) = merge(&args.merge, argv)?;
         return finish(args, record, table);
     }
+    if let Some(dir) = &args.resume {
+        let mut others = defines.to_vec();
+        others.extend([
+            ("--rerun", args.rerun.is_some()),
+            ("--shard", args.shard.is_some()),
+            ("--out", args.out.is_some()),
+            ("--json", args.json),
+        ]);
+        conflict(
+            "--resume",
+            &others,
+            "it continues the run recorded in its folder; allowed with it: --threads, --plot and the figure options",
+        )?;
+        let (head, writer) = partial::resume(dir, |r| table_header(&r.sweep))?;
+        let scene = head.base_scene().expect("checked by Record::read");
+        let threads = threads_of(args, head.settings.threads)?;
+        let done = writer.parts().len();
+        let jobs: Vec<usize> = jobs_lines(&head).into_iter().skip(done).collect();
+        return run_streamed(
+            args,
+            &scene,
+            head,
+            writer,
+            &jobs,
+            threads,
+            progress,
+            Some(dir),
+        );
+    }
     let (scene, plan, recorded_shard) = match &args.rerun {
         Some(path) => {
             conflict(
@@ -183,13 +216,10 @@ fn execute(args: &Args, argv: &[String], progress: &dyn Progress) -> Result<Exit
         Some(text) => Some(Shard::parse(text, lines)?),
         None => recorded_shard,
     };
-    let threads = match args.threads {
-        Some(n) if !(1..=MAX_THREADS).contains(&n) => return Err(SweepError::Threads { value: n }),
-        Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
-    let t0 = Instant::now();
-    let computed = compute(&scene, &plan, shard, threads, progress)?;
+    let threads = threads_of(
+        args,
+        std::thread::available_parallelism().map_or(1, |n| n.get()),
+    )?;
     let settings = RunSettings {
         threads,
         shard,
@@ -197,16 +227,114 @@ fn execute(args: &Args, argv: &[String], progress: &dyn Progress) -> Result<Exit
         solver: serde_json::to_value(elastocap_fe::Settings::default())
             .expect("settings serialize"),
     };
-    let record = Record::new(
-        argv,
+    let head = Record::new(argv, &scene, &plan, settings, &[], 0.0);
+    let header = table_header(&plan);
+    let out = out_dir(args);
+    let writer = match &out {
+        Some(dir) => partial::Writer::create(dir, &head, header, plan.outer.is_some())?,
+        None => partial::Writer::memory(header, plan.outer.is_some()),
+    };
+    let jobs = jobs_lines(&head);
+    run_streamed(
+        args,
         &scene,
-        &plan,
-        settings,
-        &computed,
-        t0.elapsed().as_secs_f64(),
-    );
-    let table = table_of(&plan, &computed);
-    finish(args, record, table)
+        head,
+        writer,
+        &jobs,
+        threads,
+        progress,
+        out.as_deref(),
+    )
+}
+
+/// `--threads`, or `default`.
+fn threads_of(args: &Args, default: usize) -> Result<usize, SweepError> {
+    match args.threads {
+        Some(n) if !(1..=MAX_THREADS).contains(&n) => Err(SweepError::Threads { value: n }),
+        Some(n) => Ok(n),
+        None => Ok(default),
+    }
+}
+
+/// The folder a sweep writes into (`None`: `--json` alone, stdout only).
+fn out_dir(args: &Args) -> Option<PathBuf> {
+    match (&args.out, args.json) {
+        (Some(d), _) => Some(d.clone()),
+        (None, false) => Some(PathBuf::from(DEFAULT_OUT)),
+        (None, true) => None,
+    }
+}
+
+/// The CSV header of a plan.
+fn table_header(plan: &Plan) -> Vec<String> {
+    header(plan.inner.parameter, plan.outer.map(|o| o.parameter))
+}
+
+/// The lines a run covers (its shard's, or all), in the order they are written.
+pub(crate) fn jobs_lines(r: &Record) -> Vec<usize> {
+    let n = r.sweep.outer.map_or(1, |o| o.count);
+    (0..n)
+        .filter(|i| r.settings.shard.is_none_or(|s| s.has(*i)))
+        .collect()
+}
+
+/// The lines `lines` of `head`'s plan, run and written as they finish; then
+/// the record, the figures, the printed summary.
+#[allow(clippy::too_many_arguments)]
+fn run_streamed(
+    args: &Args,
+    scene: &Scene,
+    head: Record,
+    mut writer: partial::Writer,
+    lines: &[usize],
+    threads: usize,
+    progress: &dyn Progress,
+    out: Option<&Path>,
+) -> Result<ExitCode, SweepError> {
+    let plan = head.sweep.clone();
+    let values = plan.inner.values();
+    let outer = plan.outer_values();
+    let jobs = jobs_of(scene, &plan, &values, &outer, lines);
+    progress.start(&what_of(&plan), plan.outer.map(|_| jobs.len()));
+    stream::ordered(&jobs, threads, progress, |l| writer.line(l))?;
+    progress.finish();
+    let needs_table = args.json || args.plot.is_some();
+    let (record, table) = writer.finish(head, needs_table)?;
+    report(args, record, table, out)
+}
+
+/// What the progress bar names.
+fn what_of(plan: &Plan) -> String {
+    format!(
+        "{} ({} values)",
+        plan.inner.parameter.field(),
+        plan.inner.count
+    )
+}
+
+/// The jobs of the lines `lines` of `plan`.
+fn jobs_of<'a>(
+    scene: &'a Scene,
+    plan: &Plan,
+    values: &'a [f64],
+    outer: &[Option<f64>],
+    lines: &[usize],
+) -> Vec<LineJob<'a>> {
+    lines
+        .iter()
+        .map(|&i| LineJob {
+            base: scene,
+            parameter: plan.inner.parameter,
+            values,
+            log: plan.inner.log,
+            outer: plan
+                .outer
+                .map(|o| (o.parameter, outer[i].expect("a grid's line"))),
+            line: i,
+            through_folds: plan.through_folds,
+            keep_solutions: false,
+        })
+        .collect()
 }
 
 /// The scene of the command line, for a sweep.
@@ -271,30 +399,18 @@ pub fn compute(
 ) -> Result<Vec<Line>, SweepError> {
     let outer = plan.outer_values();
     let values = plan.inner.values();
-    let jobs: Vec<LineJob> = outer
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| shard.is_none_or(|s| s.has(*i)))
-        .map(|(i, v)| LineJob {
-            base: scene,
-            parameter: plan.inner.parameter,
-            values: &values,
-            log: plan.inner.log,
-            outer: plan.outer.map(|o| (o.parameter, v.expect("a grid's line"))),
-            line: i,
-            through_folds: plan.through_folds,
-            keep_solutions: false,
-        })
+    let lines: Vec<usize> = (0..outer.len())
+        .filter(|i| shard.is_none_or(|s| s.has(*i)))
         .collect();
-    let what = format!(
-        "{} ({} values)",
-        plan.inner.parameter.field(),
-        plan.inner.count
-    );
-    progress.start(&what, plan.outer.map(|_| jobs.len()));
-    let lines = run_jobs(&jobs, threads, || progress.line_done());
+    let jobs = jobs_of(scene, plan, &values, &outer, &lines);
+    progress.start(&what_of(plan), plan.outer.map(|_| jobs.len()));
+    let mut out = Vec::with_capacity(jobs.len());
+    stream::ordered(&jobs, threads, progress, |l| {
+        out.push(l);
+        Ok(())
+    })?;
     progress.finish();
-    lines
+    Ok(out)
 }
 
 /// Run `jobs` on `threads` worker threads, in line order; `done` after each line.
@@ -303,19 +419,21 @@ pub fn run_jobs(
     threads: usize,
     done: impl Fn() + Sync,
 ) -> Result<Vec<Line>, SweepError> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|_| SweepError::Threads { value: threads })?;
-    Ok(pool.install(|| {
-        jobs.par_iter()
-            .map(|j| {
-                let l = j.run();
-                done();
-                l
-            })
-            .collect()
-    }))
+    if !(1..=MAX_THREADS).contains(&threads) {
+        return Err(SweepError::Threads { value: threads });
+    }
+    struct Done<F>(F);
+    impl<F: Fn() + Sync> Progress for Done<F> {
+        fn line_done(&self) {
+            (self.0)()
+        }
+    }
+    let mut out = Vec::with_capacity(jobs.len());
+    stream::ordered(jobs, threads, &Done(done), |l| {
+        out.push(l);
+        Ok(())
+    })?;
+    Ok(out)
 }
 
 /// The CSV table of computed lines.
@@ -337,13 +455,9 @@ fn write(path: &Path, text: &str) -> Result<(), SweepError> {
     })
 }
 
-/// Write the files, print, plot; the exit code says whether every point converged.
-fn finish(args: &Args, mut record: Record, table: Table) -> Result<ExitCode, SweepError> {
-    let out = match (&args.out, args.json) {
-        (Some(d), _) => Some(d.clone()),
-        (None, false) => Some(PathBuf::from(DEFAULT_OUT)),
-        (None, true) => None,
-    };
+/// A joined sweep (`--merge`): write its files, then [`report`].
+fn finish(args: &Args, record: Record, table: Table) -> Result<ExitCode, SweepError> {
+    let out = out_dir(args);
     if let Some(dir) = &out {
         std::fs::create_dir_all(dir).map_err(|e| SweepError::Write {
             path: dir.display().to_string(),
@@ -352,23 +466,29 @@ fn finish(args: &Args, mut record: Record, table: Table) -> Result<ExitCode, Swe
         write(&dir.join("sweep.csv"), &table.to_csv())?;
         write(&dir.join("sweep.json"), &output::json(&record))?;
     }
-    let figures = match &args.plot {
-        Some(dir) => match plot_spec(args)? {
-            Some(spec) => plot::write(&record, &table, dir, &spec)?,
+    report(args, record, Some(table), out.as_deref())
+}
+
+/// Plot, print; the exit code says whether every point converged. `table`
+/// is there when `--json` or `--plot` needs it.
+fn report(
+    args: &Args,
+    mut record: Record,
+    table: Option<Table>,
+    out: Option<&Path>,
+) -> Result<ExitCode, SweepError> {
+    let figures = match (&args.plot, &table) {
+        (Some(dir), Some(table)) => match plot_spec(args)? {
+            Some(spec) => plot::write(&record, table, dir, &spec)?,
             None => Vec::new(),
         },
-        None => Vec::new(),
+        _ => Vec::new(),
     };
     if args.json {
-        record.points = Some(table.to_json());
+        record.points = table.as_ref().map(Table::to_json);
         output::print(&output::json(&record));
     } else {
-        output::print(&summary(
-            &record,
-            out.as_deref(),
-            args.plot.as_deref(),
-            figures.len(),
-        ));
+        output::print(&summary(&record, out, args.plot.as_deref(), figures.len()));
     }
     let s = &record.summary;
     Ok(if s.failed == 0 {

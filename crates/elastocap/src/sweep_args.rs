@@ -49,6 +49,9 @@ pub struct Args {
     /// repeat the sweep recorded in a sweep.json
     #[arg(long, value_name = "FILE")]
     pub rerun: Option<PathBuf>,
+    /// continue the interrupted sweep in DIR (its --out folder) from the lines already written
+    #[arg(long, value_name = "DIR")]
+    pub resume: Option<PathBuf>,
     /// a volume path with contact-angle hysteresis (stick-slide) in the order given, segments
     /// `drop.volume=A:B:N;B:C:M`; by the shooting (docs/pinned.md)
     #[arg(long)]
@@ -76,6 +79,7 @@ impl From<&Args> for elastocap_app::sweep::Args {
             figure: a.figure.options(),
             merge: a.merge.clone(),
             rerun: a.rerun.clone(),
+            resume: a.resume.clone(),
             hysteresis: a.hysteresis,
             elements: a.elements,
         }

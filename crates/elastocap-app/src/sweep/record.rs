@@ -157,38 +157,10 @@ impl Record {
             points: None,
         };
         for l in lines {
-            let converged = l.points.iter().filter(|p| p.converged()).count();
-            let unstable = l
-                .points
-                .iter()
-                .filter(|p| p.converged() && p.stable == Some(false))
-                .count();
-            r.lines.push(LineSummary {
-                line: l.line,
-                outer_value: l.outer_value,
-                points: l.points.len(),
-                converged,
-                unstable,
-                failed: l.points.len() - converged,
-                symbolic_analyses: l.symbolic_analyses,
-                follows: l.follows,
-                wall_ms: l.wall_ms,
-                notes: l.notes.clone(),
-                end: l.end.clone(),
-                end_message: l.end_message.clone(),
-            });
-            r.folds.extend(l.folds.iter().cloned());
-            for p in l.points.iter().filter(|p| !p.converged()) {
-                r.failures.push(Failure {
-                    line: p.line,
-                    point: p.index,
-                    value: p.inner,
-                    outer_value: p.outer,
-                    status: p.status.clone(),
-                    reason: p.reason.map(String::from),
-                    message: p.message.clone().unwrap_or_default(),
-                });
-            }
+            let part = super::stream::LinePart::of(l);
+            r.lines.push(part.summary);
+            r.folds.extend(part.folds);
+            r.failures.extend(part.failures);
         }
         r.total();
         r
