@@ -1,15 +1,13 @@
 //! `shoot` and `verify`: the shooting cross-check, and the FE and shooting
 //! solutions side by side, judged against their own error estimates.
 
-use std::process::ExitCode;
-
 use elastocap_fe::{Solution, SolveError};
 use elastocap_model::{Material, Report, Scene};
 use elastocap_shoot::general::{GeneralReport, GeneralSettings};
 use elastocap_shoot::{ShootError, ShootSettings};
 use serde::Serialize;
 
-use crate::output::{self, fail, BAD_INPUT, INCONCLUSIVE, NO_EQUILIBRIUM};
+use crate::output::{self, AppError, CommandResult, Exit, Output};
 
 /// One compared quantity.
 #[derive(Debug, Serialize)]
@@ -154,12 +152,12 @@ pub fn shooting_report(scene: &Scene) -> Result<Report, ShootError> {
     elastocap_shoot::shoot(scene, &ShootSettings::default())
 }
 
-/// Exit code of a shooting failure: 2 for bad input, 1 otherwise.
-fn shoot_code(e: &ShootError) -> u8 {
+/// Exit class of a shooting failure: bad input, or no equilibrium.
+pub fn shoot_exit(e: &ShootError) -> Exit {
     if e.status().is_none() {
-        BAD_INPUT
+        Exit::BadInput
     } else {
-        NO_EQUILIBRIUM
+        Exit::NoEquilibrium
     }
 }
 
@@ -370,27 +368,25 @@ pub fn solve_by_shooting(
     json: bool,
     units: Option<&elastocap_model::units::Conversion>,
     refused_flags: &[(&str, bool)],
-) -> ExitCode {
+) -> CommandResult {
     if let Some((flag, _)) = refused_flags.iter().find(|f| f.1) {
-        return fail(
-            BAD_INPUT,
-            format!(
-                "solve {flag}: {} is solved by the shooting (the finite elements solve no \
-                 needle rim yet), which has no mesh, profile or plot output; \
-                 allowed: solve without {flag} (docs/pinned.md)",
-                scene.fe_unsupported().unwrap_or("this scene")
-            ),
-        );
+        return Err(AppError::BadInput(format!(
+            "solve {flag}: {} is solved by the shooting (the finite elements solve no \
+             needle rim yet), which has no mesh, profile or plot output; \
+             allowed: solve without {flag} (docs/pinned.md)",
+            scene.fe_unsupported().unwrap_or("this scene")
+        )));
     }
+    let mut o = Output::new();
     let mut rep = match shooting_any(scene) {
         Ok(r) => r,
         Err(e) => {
             if json {
                 if let Some(rep) = shooting_refusal(scene, &e) {
-                    output::print(&output::json(&dispatched_json(&rep)));
+                    o.push(&output::json(&dispatched_json(&rep)));
                 }
             }
-            return fail(shoot_code(&e), format!("shooting: {e}"));
+            return Ok(o.ended(shoot_exit(&e), format!("shooting: {e}")));
         }
     };
     let missed = missed_tolerance(&rep, scene.mesh().tolerance);
@@ -403,21 +399,21 @@ pub fn solve_by_shooting(
             v["units"] = serde_json::to_value(c).expect("serializes");
             v["si"] = serde_json::to_value(c.units.si(&rep)).expect("serializes");
         }
-        output::print(&output::json(&v));
+        o.push(&output::json(&v));
     } else {
-        output::println(&format!("{:<26} {DISPATCH_NOTE}", "solver"));
+        o.line(&format!("{:<26} {DISPATCH_NOTE}", "solver"));
         if let Some(c) = units {
-            output::print(&c.to_table());
+            o.push(&c.to_table());
         }
-        output::print(&rep.to_table());
+        o.push(&rep.to_table());
         if let Some(c) = units {
-            output::print(&c.units.si(&rep).to_table());
+            o.push(&c.units.si(&rep).to_table());
         }
     }
-    match missed {
-        Some(m) => fail(NO_EQUILIBRIUM, m),
-        None => ExitCode::SUCCESS,
-    }
+    Ok(match missed {
+        Some(m) => o.ended(Exit::NoEquilibrium, m),
+        None => o,
+    })
 }
 
 /// The JSON of a dispatched solve: the report, `solver` and `solver_note`.
@@ -436,37 +432,38 @@ pub fn shoot(
     scene: &Scene,
     json: bool,
     units: Option<&elastocap_model::units::Conversion>,
-) -> ExitCode {
+) -> Output {
+    let mut o = Output::new();
     match shooting_any(scene) {
         Ok(rep) => {
             if json {
                 match units {
-                    None => output::print(&output::json(&rep)),
+                    None => o.push(&output::json(&rep)),
                     Some(c) => {
                         let mut v = serde_json::to_value(&rep).expect("report serializes");
                         v["units"] = serde_json::to_value(c).expect("serializes");
                         v["si"] = serde_json::to_value(c.units.si(&rep)).expect("serializes");
-                        output::print(&output::json(&v));
+                        o.push(&output::json(&v));
                     }
                 }
             } else {
                 if let Some(c) = units {
-                    output::print(&c.to_table());
+                    o.push(&c.to_table());
                 }
-                output::print(&rep.to_table());
+                o.push(&rep.to_table());
                 if let Some(c) = units {
-                    output::print(&c.units.si(&rep).to_table());
+                    o.push(&c.units.si(&rep).to_table());
                 }
             }
-            ExitCode::SUCCESS
+            o
         }
         Err(e) => {
             if json {
                 if let Some(rep) = shooting_refusal(scene, &e) {
-                    output::print(&output::json(&rep));
+                    o.push(&output::json(&rep));
                 }
             }
-            fail(shoot_code(&e), format!("shooting: {e}"))
+            o.ended(shoot_exit(&e), format!("shooting: {e}"))
         }
     }
 }
@@ -553,13 +550,21 @@ impl Outcome {
         }
     }
 
+    /// The exit class: success (agree), no equilibrium (a verdict
+    /// against), inconclusive (no verdict).
+    pub fn exit(self) -> Exit {
+        match self {
+            Outcome::Agree => Exit::Success,
+            Outcome::QuantitiesDiffer | Outcome::SameReason | Outcome::Disagree => {
+                Exit::NoEquilibrium
+            }
+            _ => Exit::Inconclusive,
+        }
+    }
+
     /// The exit code: 0 agree, 1 a verdict against, 3 no verdict.
     pub fn code(self) -> u8 {
-        match self {
-            Outcome::Agree => 0,
-            Outcome::QuantitiesDiffer | Outcome::SameReason | Outcome::Disagree => NO_EQUILIBRIUM,
-            _ => INCONCLUSIVE,
-        }
+        self.exit().code()
     }
 
     /// The last line of `verify`'s text output.
@@ -701,42 +706,37 @@ pub fn verification(scene: &Scene) -> Result<Verified, SolveError> {
 /// `elastocap verify`: both solvers, every quantity judged against the
 /// solvers' own error estimates; when neither finds an equilibrium, whether
 /// they give the same physical reason.
-pub fn verify(scene: &Scene, json: bool) -> ExitCode {
+pub fn verify(scene: &Scene, json: bool) -> CommandResult {
     if let Some(general) = general_reference(scene) {
         return verify_general(scene, general, json);
     }
-    let v = match verification(scene) {
-        Ok(v) => v,
-        Err(e) => return fail(NO_EQUILIBRIUM, format!("FE: {e}")),
-    };
+    let v = verification(scene).map_err(|e| AppError::Failed(format!("FE: {e}")))?;
     // a scene the shooting refuses: nothing to compare against, not a
     // disagreement
     if let Err(e) = &v.shooting {
         if e.status().is_none() {
-            return fail(
-                BAD_INPUT,
-                format!(
-                    "verify: no shooting cross-check for this scene ({e}); `elastocap solve` gives the FE result with its error estimates"
-                ),
-            );
+            return Err(AppError::BadInput(format!(
+                "verify: no shooting cross-check for this scene ({e}); `elastocap solve` gives the FE result with its error estimates"
+            )));
         }
     }
     let fe = &v.fe;
     let outcome = v.outcome();
+    let mut o = Output::new();
     let Some(rows) = &v.comparison else {
         if json {
-            output::print(&output::json(&v.to_json()));
+            o.push(&output::json(&v.to_json()));
         } else {
-            print_outcomes("shooting", &v.fe_line(), &v.shooting_line(), outcome);
+            print_outcomes(&mut o, "shooting", &v.fe_line(), &v.shooting_line(), outcome);
         }
-        return ExitCode::from(outcome.code());
+        return Ok(o.with_exit(outcome.exit()));
     };
     if json {
-        output::print(&output::json(&v.both()));
+        o.push(&output::json(&v.both()));
     } else {
-        print_rows(rows);
-        print_allowed(fe, "");
-        output::println(&format!(
+        print_rows(&mut o, rows);
+        print_allowed(&mut o, fe, "");
+        o.line(&format!(
             "{}FE (2.27) residual {:.2e}, FE KKT residual {:.2e}, stable {}",
             // a rigid substrate has no membrane stretch
             if fe.stretch_jump.is_nan() {
@@ -749,7 +749,7 @@ pub fn verify(scene: &Scene, json: bool) -> ExitCode {
             fe.stable
         ));
     }
-    verdict(outcome, json)
+    Ok(verdict(o, outcome, json))
 }
 
 /// The FE's outcome in one line ("an equilibrium" or why not).
@@ -779,24 +779,30 @@ fn same_reason<T>(fe: &Solution, sh: &Result<T, ShootError>) -> bool {
 
 /// `verify` without two equilibria: both outcomes, aligned after their
 /// labels, and what they conclude.
-fn print_outcomes(shooting_label: &str, fe_line: &str, sh_line: &str, outcome: Outcome) {
+fn print_outcomes(
+    o: &mut Output,
+    shooting_label: &str,
+    fe_line: &str,
+    sh_line: &str,
+    outcome: Outcome,
+) {
     let w = shooting_label.len() + 2;
-    output::println(&format!("{:<w$}{fe_line}", "FE:"));
-    output::println(&format!("{:<w$}{sh_line}", format!("{shooting_label}:")));
-    output::println(outcome.line());
+    o.line(&format!("{:<w$}{fe_line}", "FE:"));
+    o.line(&format!("{:<w$}{sh_line}", format!("{shooting_label}:")));
+    o.line(outcome.line());
 }
 
-/// The last line of `verify` (text) and its exit code.
-fn verdict(outcome: Outcome, json: bool) -> ExitCode {
+/// The last line of `verify` (text) and its exit class.
+fn verdict(mut o: Output, outcome: Outcome, json: bool) -> Output {
     if !json {
-        output::println(outcome.line());
+        o.line(outcome.line());
     }
-    ExitCode::from(outcome.code())
+    o.with_exit(outcome.exit())
 }
 
 /// What the comparison table's `allowed` column means, and the FE mesh.
-fn print_allowed(fe: &Report, extra: &str) {
-    output::println(&format!(
+fn print_allowed(o: &mut Output, fe: &Report, extra: &str) {
+    o.line(&format!(
         "(differences in the quantity's unit, degrees for angles; allowed = {ESTIMATE_FACTOR} x (FE + shooting error estimates) + 1e-8 max(1, |value|); FE at {} elements, {}{extra})",
         fe.elements.unwrap_or(0),
         fe.errors.as_ref().map_or("no estimate".to_string(), |e| e.method.clone())
@@ -804,13 +810,13 @@ fn print_allowed(fe: &Report, extra: &str) {
 }
 
 /// The comparison table of `verify`.
-pub(crate) fn print_rows(rows: &[Row]) {
-    output::println(&format!(
+pub(crate) fn print_rows(o: &mut Output, rows: &[Row]) {
+    o.line(&format!(
         "{:<18} {:>20} {:>20} {:>11} {:>9} {:>9}  pass",
         "quantity", "FE", "shooting", "difference", "allowed", "FE error"
     ));
     for r in rows {
-        output::println(&format!(
+        o.line(&format!(
             "{:<18} {:>20.12} {:>20.12} {:>11.2e} {:>9.1e} {:>9.1e}  {}",
             r.quantity,
             r.fe,
@@ -843,11 +849,10 @@ fn verify_general(
     scene: &Scene,
     general: Result<GeneralReport, ShootError>,
     json: bool,
-) -> ExitCode {
-    let (fe_sol, fe) = match elastocap_fe::solve(scene) {
-        Ok(x) => x,
-        Err(e) => return fail(NO_EQUILIBRIUM, format!("FE: {e}")),
-    };
+) -> CommandResult {
+    let (fe_sol, fe) =
+        elastocap_fe::solve(scene).map_err(|e| AppError::Failed(format!("FE: {e}")))?;
+    let mut o = Output::new();
     let g = match (fe_sol.converged(), general) {
         (true, Ok(g)) => g,
         (_, general) => {
@@ -856,7 +861,7 @@ fn verify_general(
             let same = same_reason(&fe_sol, &general);
             let outcome = Outcome::of(fe_ended(&fe_sol), shooting_ended(&general), same, false);
             if json {
-                output::print(&output::json(&serde_json::json!({
+                o.push(&output::json(&serde_json::json!({
                     "outcome": outcome,
                     "fe": fe_line,
                     "shooting": sh_line,
@@ -864,16 +869,22 @@ fn verify_general(
                     "all_pass": false,
                 })));
             } else {
-                print_outcomes("general-membrane shooting", &fe_line, &sh_line, outcome);
+                print_outcomes(
+                    &mut o,
+                    "general-membrane shooting",
+                    &fe_line,
+                    &sh_line,
+                    outcome,
+                );
             }
-            return ExitCode::from(outcome.code());
+            return Ok(o.with_exit(outcome.exit()));
         }
     };
     let rows = compare_general(&fe, &g);
     let all_pass = rows.iter().all(|r| r.pass);
     let outcome = Outcome::of(Ended::Equilibrium, Ended::Equilibrium, false, all_pass);
     if json {
-        output::print(&output::json(&GeneralVerification {
+        o.push(&output::json(&GeneralVerification {
             outcome,
             fe: &fe,
             shooting_method: if g.omega2 == 0.0 {
@@ -888,7 +899,7 @@ fn verify_general(
             all_pass,
         }));
     } else {
-        output::println(&if g.omega2 == 0.0 {
+        o.line(&if g.omega2 == 0.0 {
             "shooting: the general-membrane equations (2.3) at zero gravity, the same wet and dry laws"
                 .to_string()
         } else {
@@ -897,17 +908,18 @@ fn verify_general(
                 g.omega2
             )
         });
-        print_rows(&rows);
+        print_rows(&mut o, &rows);
         print_allowed(
+            &mut o,
             &fe,
             "; t_wm, t_dm against the meridional total tensions T_s",
         );
-        output::println(&format!(
+        o.line(&format!(
             "FE (5.9) residual {:.2e}, shooting (5.9) residual {:.2e}, FE stretch jump {:.2e}, shooting stretch jump {:.2e}",
             fe.contact_residual, g.contact_invariant_residual, fe.stretch_jump, g.stretch_jump
         ));
     }
-    verdict(outcome, json)
+    Ok(verdict(o, outcome, json))
 }
 
 #[cfg(test)]

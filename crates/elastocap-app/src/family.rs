@@ -4,14 +4,12 @@
 //! (3.10), (3.15)). The energy is lowest where the stretch jump vanishes:
 //! the natural boundary condition (5.12).
 
-use std::process::ExitCode;
-
 use elastocap_fe::{Request, Settings, Solution, Solver};
 use elastocap_model::{Scene, Status};
 use elastocap_shoot::{shoot_family_member, FamilyMember, ShootSettings};
 use serde::Serialize;
 
-use crate::output::{self, fail, NO_EQUILIBRIUM};
+use crate::output::{self, AppError, Exit, Output};
 
 /// Largest number of family members one command computes.
 pub const MAX_MEMBERS: usize = 1000;
@@ -19,12 +17,14 @@ pub const MAX_MEMBERS: usize = 1000;
 pub const A_RANGE: (f64, f64) = (1e-3, 0.999);
 
 /// Parse "A0:A1:N".
-pub fn parse_range(text: &str) -> Result<(f64, f64, usize), String> {
-    let bad = || {
-        format!(
-            "--contact-reference = {text:?} is not valid; allowed: A0:A1:N with {} <= A0 < A1 <= {} and 2 <= N <= {MAX_MEMBERS}",
+pub fn parse_range(text: &str) -> Result<(f64, f64, usize), AppError> {
+    let bad = || AppError::Invalid {
+        field: "--contact-reference".into(),
+        value: format!("{text:?}"),
+        allowed: format!(
+            "A0:A1:N with {} <= A0 < A1 <= {} and 2 <= N <= {MAX_MEMBERS}",
             A_RANGE.0, A_RANGE.1
-        )
+        ),
     };
     let parts: Vec<&str> = text.split(':').collect();
     if parts.len() != 3 {
@@ -134,13 +134,14 @@ pub fn members(scene: &Scene, (a0, a1, n): (f64, f64, usize)) -> Vec<Member> {
 }
 
 /// `elastocap family`.
-pub fn run(scene: &Scene, range: (f64, f64, usize), json: bool) -> ExitCode {
+pub fn run(scene: &Scene, range: (f64, f64, usize), json: bool) -> Output {
     let members = members(scene, range);
     let ok = members.iter().all(|m| m.status.converged());
+    let mut o = Output::new();
     if json {
-        output::print(&output::json(&members));
+        o.push(&output::json(&members));
     } else {
-        output::println(&format!(
+        o.line(&format!(
             "{:>10} {:>26} {:>14} {:>12} {:>18} {:>10} | {:>12} {:>18}",
             "A",
             "status",
@@ -161,7 +162,7 @@ pub fn run(scene: &Scene, range: (f64, f64, usize), json: bool) -> ExitCode {
             })
         };
         for m in &members {
-            output::println(&format!(
+            o.line(&format!(
                 "{:>10.6} {:>26} {:>14} {:>12} {:>18} {:>10} | {:>12} {:>18}",
                 m.contact_reference,
                 m.status.as_str(),
@@ -175,10 +176,10 @@ pub fn run(scene: &Scene, range: (f64, f64, usize), json: bool) -> ExitCode {
         }
     }
     if ok {
-        ExitCode::SUCCESS
+        o
     } else {
-        fail(
-            NO_EQUILIBRIUM,
+        o.ended(
+            Exit::NoEquilibrium,
             "some family members did not converge (see their status)",
         )
     }

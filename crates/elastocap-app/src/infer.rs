@@ -3,7 +3,6 @@
 //! (table or JSON) and plot data vs fit.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use elastocap_infer::measured::Observable;
 use elastocap_infer::residuals::RowKind;
@@ -12,7 +11,7 @@ use elastocap_model::units::Conversion;
 use elastocap_model::{Curve as Part, Scene};
 use elastocap_plot::{Axes, Curve, Dash, Figure, Marker, MarkerShape, Style, TickMark};
 
-use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::output::{self, AppError, CommandResult, Exit, Output};
 
 /// What `infer` reads and writes.
 #[derive(Debug, Clone)]
@@ -26,37 +25,36 @@ pub struct Args {
     pub verbose: bool,
 }
 
-/// Run a fit. Exit 0 converged, 1 not (the status and why), 2 bad input.
-pub fn run(scene: &Scene, units: Option<&Conversion>, args: &Args) -> ExitCode {
-    let measured = match Measured::from_file_in(&args.measured, units.map(|c| &c.units)) {
-        Ok(m) => m,
-        Err(e) => return fail(BAD_INPUT, e),
-    };
+/// Run a fit: converged, or not (the status and why); bad input.
+pub fn run(scene: &Scene, units: Option<&Conversion>, args: &Args) -> CommandResult {
+    let measured = Measured::from_file_in(&args.measured, units.map(|c| &c.units))
+        .map_err(elastocap_infer::InferError::from)?;
     let options = FitOptions {
         max_iterations: args.max_iterations,
         verbose: args.verbose,
     };
-    let inf = match elastocap_infer::infer(scene, &measured, units.map(|c| &c.units), &options) {
-        Ok(i) => i,
-        Err(e) => return fail(BAD_INPUT, e),
-    };
+    let inf = elastocap_infer::infer(scene, &measured, units.map(|c| &c.units), &options)?;
+    let mut o = Output::new();
     if args.json {
-        output::print(&output::json(&inf.report));
+        o.push(&output::json(&inf.report));
     } else {
         if let Some(c) = units {
-            output::print(&c.to_table());
+            o.push(&c.to_table());
         }
-        output::print(&inf.report.to_table());
+        o.push(&inf.report.to_table());
     }
     if let Some(path) = &args.plot {
-        if let Err(e) = figure(&inf).and_then(|f| args.plot_spec.write_file(&f, path)) {
-            return fail(BAD_INPUT, format!("cannot plot {}: {e}", path.display()));
+        if let Err(message) = figure(&inf).and_then(|f| args.plot_spec.write_file(&f, path)) {
+            return Ok(o.failed(AppError::Plot {
+                path: path.clone(),
+                message,
+            }));
         }
     }
-    match inf.report.message {
-        None => ExitCode::SUCCESS,
-        Some(m) => fail(NO_EQUILIBRIUM, m),
-    }
+    Ok(match inf.report.message {
+        None => o,
+        Some(m) => o.ended(Exit::NoEquilibrium, m),
+    })
 }
 
 /// The plot label of a measured quantity.

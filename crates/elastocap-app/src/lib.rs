@@ -4,16 +4,16 @@
 //! (crates/elastocap: argument parsing, progress bars, the exit code) and
 //! the Python module (crates/elastocap-py). No argument parser here.
 //!
-//! What a command prints goes through [`output`] (stdout and the one-line
-//! error of a failed command); a write error is recorded there, never an
-//! exit, and the front-end reports it.
+//! A command returns its [`output::Output`] (the text for stdout, its exit
+//! class, the one line of why it did not succeed) or an
+//! [`output::AppError`]; it prints nothing. The libraries' progress goes
+//! through the `log` facade; each front-end installs its own sink.
 
 pub mod compare;
 pub mod family;
 pub mod figures;
 pub mod infer;
 pub mod load;
-pub mod log_sink;
 pub mod output;
 pub mod plot_args;
 pub mod solve;

@@ -1,48 +1,182 @@
-//! Writing results: stdout whose write errors are recorded for the
-//! front-end (a closed pipe, `... | head`, stays quiet there),
-//! JSON without NaN, and the one-line error of a failed command.
+//! What a command gives its front-end: an [`Output`] (the text for stdout,
+//! how the command ended, the one line that says why it did not succeed)
+//! or an [`AppError`] (nothing to show but the error). The application
+//! library prints nothing; the command line writes the text and decides
+//! the exit code, the Python module raises its typed exceptions.
 
-use std::io::Write;
-use std::process::ExitCode;
-use std::sync::Mutex;
+use std::path::PathBuf;
 
-/// Exit codes: 0 converged, 1 no equilibrium / not converged, 2 bad input,
-/// 3 no verdict (`verify`: a solver ran out of budget or failed, so there
-/// is nothing to compare).
-pub const NO_EQUILIBRIUM: u8 = 1;
-pub const BAD_INPUT: u8 = 2;
-pub const INCONCLUSIVE: u8 = 3;
+use elastocap_model::SceneError;
 
-/// The first error writing stdout; later prints are skipped.
-static WRITE_ERROR: Mutex<Option<(std::io::ErrorKind, String)>> = Mutex::new(None);
+/// How a command ended: its exit class and code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Exit {
+    /// Converged (or, for `verify`, agree): exit 0.
+    Success,
+    /// No equilibrium, not converged, or a verdict against: exit 1.
+    NoEquilibrium,
+    /// Bad input, or a result that could not be written: exit 2.
+    BadInput,
+    /// No verdict (`verify`: a solver ran out of budget or failed, so there
+    /// is nothing to compare): exit 3.
+    Inconclusive,
+}
 
-/// Print to stdout. A failed write (a closed pipe, a full disk) is
-/// recorded, not an exit: later prints are skipped and the front-end asks
-/// [`write_error`] before it decides the exit code.
-pub fn print(text: &str) {
-    let mut failed = WRITE_ERROR.lock().unwrap_or_else(|e| e.into_inner());
-    if failed.is_some() {
-        return;
+impl Exit {
+    /// The process exit code.
+    pub fn code(self) -> u8 {
+        match self {
+            Exit::Success => 0,
+            Exit::NoEquilibrium => 1,
+            Exit::BadInput => 2,
+            Exit::Inconclusive => 3,
+        }
     }
-    let mut out = std::io::stdout().lock();
-    if let Err(e) = out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-        *failed = Some((e.kind(), e.to_string()));
+}
+
+/// What a command produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Output {
+    /// The text for stdout (a table, Markdown or JSON), complete.
+    pub text: String,
+    /// How the command ended.
+    pub exit: Exit,
+    /// Why it did not succeed, in one line (the front-end writes
+    /// `error: {message}` on stderr); `None` when the text says it (or it
+    /// succeeded).
+    pub message: Option<String>,
+}
+
+impl Output {
+    /// A command that succeeded with `text`.
+    pub fn success(text: impl Into<String>) -> Output {
+        Output {
+            text: text.into(),
+            exit: Exit::Success,
+            message: None,
+        }
+    }
+
+    /// Nothing written yet; it succeeded so far.
+    pub fn new() -> Output {
+        Output::success(String::new())
+    }
+
+    /// Append `text`.
+    pub fn push(&mut self, text: &str) {
+        self.text.push_str(text);
+    }
+
+    /// Append `text` and a newline.
+    pub fn line(&mut self, text: &str) {
+        self.text.push_str(text);
+        self.text.push('\n');
+    }
+
+    /// The text so far, ended as `exit` with `message` (a stderr line).
+    pub fn ended(mut self, exit: Exit, message: impl std::fmt::Display) -> Output {
+        self.exit = exit;
+        self.message = Some(message.to_string());
+        self
+    }
+
+    /// The text so far, then `error` (a file not written after the report
+    /// was shown): ended as the error's exit class with its line.
+    pub fn failed(self, error: AppError) -> Output {
+        let exit = error.exit();
+        self.ended(exit, error)
+    }
+
+    /// The text so far, ended as `exit` with no stderr line (the text says why).
+    pub fn with_exit(mut self, exit: Exit) -> Output {
+        self.exit = exit;
+        self
     }
 }
 
-/// The first error writing stdout, if any ([`print()`]): its kind and its
-/// message.
-pub fn write_error() -> Option<(std::io::ErrorKind, String)> {
-    WRITE_ERROR
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .clone()
+impl Default for Output {
+    fn default() -> Output {
+        Output::new()
+    }
 }
 
-/// [`print()`] with a newline.
-pub fn println(text: &str) {
-    print(&format!("{text}\n"));
+/// Why a command has nothing to show but an error: bad input names the
+/// field, the value and what is allowed; a failed solve says why.
+#[derive(Debug, thiserror::Error)]
+pub enum AppError {
+    /// A scene file (or its overrides) is invalid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// An option is out of range.
+    #[error("{field} = {value} is out of range; allowed: {allowed}")]
+    OutOfRange {
+        /// the option (`--elements`, ...)
+        field: String,
+        /// its value as given
+        value: String,
+        /// what is allowed
+        allowed: String,
+    },
+    /// An option does not parse, or an item of it is out of range.
+    #[error("{field} = {value} is not valid; allowed: {allowed}")]
+    Invalid {
+        /// the option
+        field: String,
+        /// its value as given
+        value: String,
+        /// what is allowed
+        allowed: String,
+    },
+    /// Any other bad input, said in one line (what to change included).
+    #[error("{0}")]
+    BadInput(String),
+    /// A result file could not be written.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// the file
+        path: PathBuf,
+        /// why
+        source: std::io::Error,
+    },
+    /// A figure could not be drawn or written.
+    #[error("cannot plot {}: {message}", path.display())]
+    Plot {
+        /// the figure file
+        path: PathBuf,
+        /// why
+        message: String,
+    },
+    /// The measurements or the free parameters of a fit.
+    #[error(transparent)]
+    Infer(#[from] elastocap_infer::InferError),
+    /// A sweep's options or files.
+    #[error(transparent)]
+    Sweep(#[from] crate::sweep::SweepError),
+    /// The paper's figures.
+    #[error(transparent)]
+    Figures(#[from] crate::figures::FigureError),
+    /// A solve failed before it had a state to report (exit 1).
+    #[error("{0}")]
+    Failed(String),
+    /// No verdict, and nothing to show (exit 3).
+    #[error("{0}")]
+    NoVerdict(String),
 }
+
+impl AppError {
+    /// The exit class of the error.
+    pub fn exit(&self) -> Exit {
+        match self {
+            AppError::Failed(_) => Exit::NoEquilibrium,
+            AppError::NoVerdict(_) => Exit::Inconclusive,
+            AppError::Figures(e) if !e.is_bad_input() => Exit::NoEquilibrium,
+            _ => Exit::BadInput,
+        }
+    }
+}
+
+/// A command's result.
+pub type CommandResult = Result<Output, AppError>;
 
 /// A JSON value, pretty, with a trailing newline (serde_json writes
 /// non-finite numbers as null).
@@ -51,10 +185,4 @@ pub fn json(v: &impl serde::Serialize) -> String {
         "{}\n",
         serde_json::to_string_pretty(v).expect("results serialize")
     )
-}
-
-/// One line on stderr and the exit code `code`.
-pub fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {message}");
-    ExitCode::from(code)
 }

@@ -4,12 +4,11 @@
 //! `--all-branches`.
 
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
 use elastocap_fe::{Solution, SolveError, Status};
 use elastocap_model::{Curve, Report, Scene};
 
-use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::output::{self, AppError, CommandResult, Exit, Output};
 
 /// What `solve` writes besides the report.
 #[derive(Debug, Clone, Default)]
@@ -163,108 +162,111 @@ pub fn writable(path: &Path) -> Result<(), String> {
     }
 }
 
-/// Solve and write everything asked for.
-pub fn run(scene: &Scene, out: &Outputs) -> ExitCode {
+/// `--profile` and `--plot` can be written (checked before the solve).
+fn check_files(out: &Outputs) -> Result<(), AppError> {
     for (flag, path) in [("--profile", &out.profile), ("--plot", &out.plot)] {
         if let Some(p) = path {
             if let Err(why) = writable(p) {
-                return fail(
-                    BAD_INPUT,
-                    format!("{flag} {}: cannot write there: {why}", p.display()),
-                );
+                return Err(AppError::BadInput(format!(
+                    "{flag} {}: cannot write there: {why}",
+                    p.display()
+                )));
             }
         }
     }
-    let (sol, rep) = match elastocap_fe::solve(scene) {
-        Ok(x) => x,
-        Err(e @ SolveError::Request { .. }) => return fail(BAD_INPUT, e),
-        Err(e) => return fail(NO_EQUILIBRIUM, e),
-    };
-    emit(&sol, &rep, out)
+    Ok(())
+}
+
+/// The FE solve of `scene`, its error typed (a bad request is bad input).
+fn fe_solve(scene: &Scene) -> Result<(Solution, Report), AppError> {
+    elastocap_fe::solve(scene).map_err(|e| match e {
+        e @ SolveError::Request { .. } => AppError::BadInput(e.to_string()),
+        e => AppError::Failed(e.to_string()),
+    })
+}
+
+/// Solve and write everything asked for.
+pub fn run(scene: &Scene, out: &Outputs) -> CommandResult {
+    check_files(out)?;
+    let (sol, rep) = fe_solve(scene)?;
+    Ok(emit(&sol, &rep, out))
 }
 
 /// `solve` of a scene with a pinned line on a membrane or a rigid plane:
 /// the FE's pinned solve (`elastocap_fe::pinning`; sliding at a hysteresis
 /// bound where its force passes one), written as any FE solve. `None` for
 /// a needle's rim (no FE mesh yet): the caller gives the shooting's.
-pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<ExitCode> {
+pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<CommandResult> {
     if matches!(scene.pin(), None | Some(elastocap_model::Pin::Rim)) {
         return None;
     }
     if all_branches {
-        return Some(fail(
-            BAD_INPUT,
+        return Some(Err(AppError::BadInput(
             "solve --all-branches: its starts are free lines, not a pinned one; allowed: solve \
-             a pinned scene without --all-branches (docs/pinned.md)",
-        ));
+             a pinned scene without --all-branches (docs/pinned.md)"
+                .into(),
+        )));
     }
-    for (flag, path) in [("--profile", &out.profile), ("--plot", &out.plot)] {
-        if let Some(p) = path {
-            if let Err(why) = writable(p) {
-                return Some(fail(
-                    BAD_INPUT,
-                    format!("{flag} {}: cannot write there: {why}", p.display()),
-                ));
-            }
-        }
-    }
-    Some(match elastocap_fe::solve(scene) {
-        Ok((sol, rep)) => emit(&sol, &rep, out),
-        Err(e @ SolveError::Request { .. }) => fail(BAD_INPUT, e),
-        Err(e) => fail(NO_EQUILIBRIUM, e),
-    })
+    Some(run(scene, out))
 }
 
 /// The report of a solve (table or JSON, with SI beside it), and its
 /// profile and plot when it converged.
-fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> ExitCode {
+fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> Output {
+    let mut o = Output::new();
     if out.json {
         let mut v = report_json(sol, rep);
         if let Some(c) = &out.units {
             v["units"] = serde_json::to_value(c).expect("serializes");
             v["si"] = serde_json::to_value(c.units.si(rep)).expect("serializes");
         }
-        output::print(&output::json(&v));
+        o.push(&output::json(&v));
     } else {
         if let Some(c) = &out.units {
-            output::print(&c.to_table());
+            o.push(&c.to_table());
         }
-        output::print(&rep.to_table());
+        o.push(&rep.to_table());
         if let Some(c) = &out.units {
-            output::print(&c.units.si(rep).to_table());
+            o.push(&c.units.si(rep).to_table());
         }
         if let Some(c) = &sol.continuation {
-            output::println(&format!("{:<26} {}", "continuation", c.describe()));
+            o.line(&format!("{:<26} {}", "continuation", c.describe()));
         }
     }
     if !sol.converged() {
         if out.profile.is_some() || out.plot.is_some() {
             log::warn!("note: no profile or plot written: the state is not an equilibrium");
         }
-        return fail(NO_EQUILIBRIUM, why_not(sol, rep));
+        return o.ended(Exit::NoEquilibrium, why_not(sol, rep));
     }
     if let Some(path) = &out.profile {
-        if let Err(e) = std::fs::write(path, elastocap_fe::profile::csv(sol)) {
-            return fail(BAD_INPUT, format!("cannot write {}: {e}", path.display()));
+        if let Err(source) = std::fs::write(path, elastocap_fe::profile::csv(sol)) {
+            return o.failed(AppError::Write {
+                path: path.clone(),
+                source,
+            });
         }
     }
     if let Some(path) = &out.plot {
-        if let Err(e) = shape_plot(sol, rep, path, &out.plot_spec) {
-            return fail(BAD_INPUT, format!("cannot plot {}: {e}", path.display()));
+        if let Err(message) = shape_plot(sol, rep, path, &out.plot_spec) {
+            return o.failed(AppError::Plot {
+                path: path.clone(),
+                message,
+            });
         }
     }
-    ExitCode::SUCCESS
+    o
 }
 
 /// `--all-branches`: the stationary points, lowest energy first.
-pub fn all_branches(scene: &Scene, out: &Outputs) -> ExitCode {
+pub fn all_branches(scene: &Scene, out: &Outputs) -> CommandResult {
     if out.profile.is_some() || out.plot.is_some() {
-        return fail(
-            BAD_INPUT,
-            "--profile and --plot write one solution; --all-branches lists several: use --json for every stationary point, or solve without --all-branches",
-        );
+        return Err(AppError::BadInput(
+            "--profile and --plot write one solution; --all-branches lists several: use --json for every stationary point, or solve without --all-branches".into(),
+        ));
     }
     let points = elastocap_fe::branches::stationary_points(scene);
+    let mut o = Output::new();
     if out.json {
         let v: Vec<serde_json::Value> = points
             .iter()
@@ -274,9 +276,9 @@ pub fn all_branches(scene: &Scene, out: &Outputs) -> ExitCode {
                 v
             })
             .collect();
-        output::print(&output::json(&v));
+        o.push(&output::json(&v));
     } else {
-        output::println(&format!(
+        o.line(&format!(
             "{:>3} {:>18} {:>14} {:>14} {:>14} {:>8} {:>7}  found from",
             "#",
             "energy H_T",
@@ -288,7 +290,7 @@ pub fn all_branches(scene: &Scene, out: &Outputs) -> ExitCode {
         ));
         for (i, p) in points.iter().enumerate() {
             let r = &p.report;
-            output::println(&format!(
+            o.line(&format!(
                 "{:>3} {:>18.12} {:>14.6} {:>14.6} {:>14.6} {:>8} {:>7}  {}",
                 i + 1,
                 r.energy,
@@ -302,9 +304,9 @@ pub fn all_branches(scene: &Scene, out: &Outputs) -> ExitCode {
             ));
         }
     }
-    if points.is_empty() {
-        fail(NO_EQUILIBRIUM, "no stationary point found from any start")
+    Ok(if points.is_empty() {
+        o.ended(Exit::NoEquilibrium, "no stationary point found from any start")
     } else {
-        ExitCode::SUCCESS
-    }
+        o
+    })
 }

@@ -18,13 +18,12 @@ mod spec;
 mod table;
 
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 use std::time::Instant;
 
 use elastocap_model::Scene;
 use rayon::prelude::*;
 
-use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::output::{self, CommandResult, Exit, Output};
 
 pub use hysteresis::volumes as hysteresis_volumes;
 pub use line::{refusal_name, Fold, Line, LineJob, Point, INVALID_SCENE, NOT_REACHED, SOLVE_ERROR};
@@ -94,15 +93,13 @@ pub struct Silent;
 
 impl Progress for Silent {}
 
-/// `elastocap sweep`: exit 0 when every point converged, 1 otherwise, 2 bad input.
-pub fn run(args: &Args, argv: &[String], progress: &dyn Progress) -> ExitCode {
+/// `elastocap sweep`: success when every point converged, no equilibrium
+/// otherwise; bad input as an error.
+pub fn run(args: &Args, argv: &[String], progress: &dyn Progress) -> CommandResult {
     if args.hysteresis {
         return hysteresis::run(args);
     }
-    match execute(args, argv, progress) {
-        Ok(code) => code,
-        Err(e) => fail(BAD_INPUT, e),
-    }
+    Ok(execute(args, argv, progress)?)
 }
 
 fn conflict(
@@ -136,7 +133,7 @@ fn plot_spec(args: &Args) -> Result<Option<crate::plot_args::PlotSpec>, SweepErr
         .map_err(bad)
 }
 
-fn execute(args: &Args, argv: &[String], progress: &dyn Progress) -> Result<ExitCode, SweepError> {
+fn execute(args: &Args, argv: &[String], progress: &dyn Progress) -> Result<Output, SweepError> {
     plot_spec(args)?;
     let defines = [
         ("SCENE", args.scene.is_some()),
@@ -337,8 +334,8 @@ fn write(path: &Path, text: &str) -> Result<(), SweepError> {
     })
 }
 
-/// Write the files, print, plot; the exit code says whether every point converged.
-fn finish(args: &Args, mut record: Record, table: Table) -> Result<ExitCode, SweepError> {
+/// Write the files and plot; the text and whether every point converged.
+fn finish(args: &Args, mut record: Record, table: Table) -> Result<Output, SweepError> {
     let out = match (&args.out, args.json) {
         (Some(d), _) => Some(d.clone()),
         (None, false) => Some(PathBuf::from(DEFAULT_OUT)),
@@ -359,23 +356,18 @@ fn finish(args: &Args, mut record: Record, table: Table) -> Result<ExitCode, Swe
         },
         None => Vec::new(),
     };
-    if args.json {
+    let o = Output::success(if args.json {
         record.points = Some(table.to_json());
-        output::print(&output::json(&record));
+        output::json(&record)
     } else {
-        output::print(&summary(
-            &record,
-            out.as_deref(),
-            args.plot.as_deref(),
-            figures.len(),
-        ));
-    }
+        summary(&record, out.as_deref(), args.plot.as_deref(), figures.len())
+    });
     let s = &record.summary;
     Ok(if s.failed == 0 {
-        ExitCode::SUCCESS
+        o
     } else {
-        fail(
-            NO_EQUILIBRIUM,
+        o.ended(
+            Exit::NoEquilibrium,
             format!(
                 "{} of {} points have no converged equilibrium (their status and reason are in sweep.csv, in words under \"failures\" in sweep.json)",
                 s.failed, s.points

@@ -13,14 +13,12 @@
 //! - a needle's drop is the FE's pendent drop under a plate pinned at the
 //!   rim (`elastocap_fe::needle`, lengths scaled into the FE's clamp).
 
-use std::process::ExitCode;
-
 use elastocap_fe::{Request, Settings, Solver};
 use elastocap_model::{ContactState, Pin, Report, Scene};
 use serde::Serialize;
 
 use crate::compare::{compare, Outcome, Row, ESTIMATE_FACTOR};
-use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::output::{self, AppError, CommandResult, Output};
 
 /// The step in A (a on a plane) of the FE's central difference of H_T.
 pub const FORCE_STEP: f64 = 1e-3;
@@ -78,22 +76,17 @@ struct PinnedVerification<'a> {
 }
 
 /// `verify` of a scene with [`Scene::fe_unsupported`].
-pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
-    let sh = match crate::compare::shooting_any(scene) {
-        Ok(r) => r,
-        Err(e) => return fail(NO_EQUILIBRIUM, format!("shooting: {e}")),
-    };
+pub fn verify_pinned(scene: &Scene, json: bool) -> CommandResult {
+    let sh = crate::compare::shooting_any(scene)
+        .map_err(|e| AppError::Failed(format!("shooting: {e}")))?;
     let a = match counterpart(scene) {
         Ok(Some(a)) => a,
         Ok(None) => return verify_needle(scene, &sh, json),
         Err(what) => {
-            return fail(
-                BAD_INPUT,
-                format!(
-                    "verify: no FE counterpart of {what}; allowed: a scene with a pinned line \
-                     or a needle (docs/pinned.md)"
-                ),
-            )
+            return Err(AppError::BadInput(format!(
+                "verify: no FE counterpart of {what}; allowed: a scene with a pinned line \
+                 or a needle (docs/pinned.md)"
+            )))
         }
     };
     let coordinate = if scene.is_rigid() { "a" } else { "A" };
@@ -109,10 +102,9 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
     };
     let label = format!("the FE's line pinned at {coordinate} = {a}");
     let Some(fe) = solve(&mut solver, a) else {
-        return fail(
-            crate::output::INCONCLUSIVE,
-            format!("verify: no verdict: the FE found no equilibrium as {label}"),
-        );
+        return Err(AppError::NoVerdict(format!(
+            "verify: no verdict: the FE found no equilibrium as {label}"
+        )));
     };
     let label = format!("{label}, {}", fe.contact_state());
     let mut rows = compare(&fe, &sh);
@@ -143,6 +135,7 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
     } else {
         Outcome::QuantitiesDiffer
     };
+    let mut o = Output::new();
     if json {
         let v = PinnedVerification {
             outcome,
@@ -153,9 +146,9 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
             fe_energy_derivative_force: by_energy,
             all_pass,
         };
-        output::print(&output::json(&v));
+        o.push(&output::json(&v));
     } else {
-        output::println(&format!(
+        o.line(&format!(
             "FE: {label}; shooting: contact_state = {}{}",
             sh.contact_state(),
             if same_state {
@@ -164,29 +157,28 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> ExitCode {
                 " (the states differ)"
             }
         ));
-        crate::compare::print_rows(&rows);
+        crate::compare::print_rows(&mut o, &rows);
         if let Some(f) = by_energy {
-            output::println(&format!(
+            o.line(&format!(
                 "FE -(dH_T/dA) / (2 pi a) by a central difference (dA = {FORCE_STEP}): {f:.8} \
                  (the multiplier of A = A_pin per unit length)"
             ));
         }
-        output::println(outcome.line());
+        o.line(outcome.line());
     }
-    ExitCode::from(outcome.code())
+    Ok(o.with_exit(outcome.exit()))
 }
 
 /// `verify` of a needle scene: the FE's plate pinned at the rim
 /// (`elastocap_fe::needle`) against the shooting's needle.
-fn verify_needle(scene: &Scene, sh: &Report, json: bool) -> ExitCode {
+fn verify_needle(scene: &Scene, sh: &Report, json: bool) -> CommandResult {
     let mut solver = Solver::new(Settings::default()).expect("default settings are valid");
     let fe = match elastocap_fe::needle::solve(&mut solver, scene) {
         Ok((s, r)) if s.converged() => r,
         _ => {
-            return fail(
-                crate::output::INCONCLUSIVE,
-                "verify: no verdict: the FE found no equilibrium of the needle's drop",
-            )
+            return Err(AppError::NoVerdict(
+                "verify: no verdict: the FE found no equilibrium of the needle's drop".into(),
+            ))
         }
     };
     let mut rows = compare(&fe, sh);
@@ -202,6 +194,7 @@ fn verify_needle(scene: &Scene, sh: &Report, json: bool) -> ExitCode {
         Outcome::QuantitiesDiffer
     };
     let label = "the FE's plate pinned at the rim (lengths scaled into its clamp)".to_string();
+    let mut o = Output::new();
     if json {
         let v = PinnedVerification {
             outcome,
@@ -212,11 +205,11 @@ fn verify_needle(scene: &Scene, sh: &Report, json: bool) -> ExitCode {
             fe_energy_derivative_force: None,
             all_pass,
         };
-        output::print(&output::json(&v));
+        o.push(&output::json(&v));
     } else {
-        output::println(&format!("FE: {label}; shooting: the needle's drop"));
-        crate::compare::print_rows(&rows);
-        output::println(outcome.line());
+        o.line(&format!("FE: {label}; shooting: the needle's drop"));
+        crate::compare::print_rows(&mut o, &rows);
+        o.line(outcome.line());
     }
-    ExitCode::from(outcome.code())
+    Ok(o.with_exit(outcome.exit()))
 }

@@ -8,7 +8,6 @@
 //! and 1e-9 rad in theta_d, and what it costs.
 
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
 use elastocap_fe::Solution;
 use elastocap_model::{Report, Scene};
@@ -18,7 +17,7 @@ use elastocap_plot::{
 use elastocap_shoot::ShootSettings;
 use serde::Serialize;
 
-use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::output::{self, AppError, CommandResult, Output};
 
 /// Default mesh ladder (element counts).
 pub const DEFAULT_MESHES: [usize; 10] = [50, 100, 200, 400, 800, 1600, 3200, 6400, 12800, 25600];
@@ -741,25 +740,23 @@ pub struct Outputs {
 }
 
 /// `elastocap work-precision`.
-pub fn run(scene: &Scene, opts: &Options, out: &Outputs) -> ExitCode {
-    let wp = match measure(scene, opts) {
-        Ok(wp) => wp,
-        Err(e) => return fail(NO_EQUILIBRIUM, e),
-    };
+pub fn run(scene: &Scene, opts: &Options, out: &Outputs) -> CommandResult {
+    let wp = measure(scene, opts).map_err(AppError::Failed)?;
     for p in &out.plots {
-        if let Err(e) = plot(&wp, p, &out.plot_spec) {
-            return fail(BAD_INPUT, format!("cannot plot {}: {e}", p.display()));
-        }
+        plot(&wp, p, &out.plot_spec).map_err(|message| AppError::Plot {
+            path: p.clone(),
+            message,
+        })?;
     }
     if let Some(p) = &out.json_file {
-        if let Err(e) = std::fs::write(p, output::json(&wp)) {
-            return fail(BAD_INPUT, format!("cannot write {}: {e}", p.display()));
-        }
+        std::fs::write(p, output::json(&wp)).map_err(|source| AppError::Write {
+            path: p.clone(),
+            source,
+        })?;
     }
-    if out.json {
-        output::print(&output::json(&wp));
+    Ok(Output::success(if out.json {
+        output::json(&wp)
     } else {
-        output::print(&markdown(&wp));
-    }
-    ExitCode::SUCCESS
+        markdown(&wp)
+    }))
 }

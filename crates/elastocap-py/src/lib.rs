@@ -2,7 +2,8 @@
 //! command line. The native module is `elastocap._native`; the package's
 //! `__init__.py` re-exports it and adds the pure-Python tables (sweeps,
 //! families, `.to_pandas()`). Every Rust error becomes a typed Python
-//! exception (`elastocap/_errors.py`); solves release the GIL.
+//! exception (`elastocap/_errors.py`); solves release the GIL. The
+//! libraries' log records go to Python's `logging` (logger "elastocap").
 
 use pyo3::prelude::*;
 
@@ -10,6 +11,7 @@ mod compare;
 mod convert;
 mod errors;
 mod infer;
+mod log_bridge;
 mod photo;
 mod result;
 mod scene;
@@ -18,7 +20,7 @@ mod sweep;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    elastocap_app::log_sink::install();
+    log_bridge::install();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<solver::PySettings>()?;

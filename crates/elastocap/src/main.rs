@@ -1,6 +1,8 @@
 //! `elastocap`: the command line.
 //!
-//! Parse -> call -> print: the commands' logic is `elastocap_app`.
+//! Parse -> call -> print: the commands' logic is `elastocap_app`, which
+//! returns each command's output (or error) as a value; only this file
+//! prints it and decides the exit code.
 //!
 //! Exit codes: 0 converged; 1 no equilibrium or not converged (the reason is
 //! printed); 2 bad input (one line naming the field, the value and what is
@@ -10,10 +12,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use elastocap::output::{self, fail, BAD_INPUT};
 use elastocap::plot_args::PlotArgs;
-use elastocap::{fit_image, progress, sweep_args};
+use elastocap::{fit_image, log_sink, progress, sweep_args};
 use elastocap_app::load::{self, Overrides};
-use elastocap_app::output::{fail, BAD_INPUT};
+use elastocap_app::output::{AppError, CommandResult, Output};
 use elastocap_app::{compare, family, figures, infer, solve, sweep, work_precision};
 
 #[derive(Parser)]
@@ -180,13 +183,16 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    elastocap_app::log_sink::install();
-    let code = match run(Cli::parse().command) {
-        Ok(code) | Err(code) => code,
+    log_sink::install();
+    let code = match Cli::parse().command {
+        Command::FitImage(args) => match fit_image::run(&args) {
+            Ok(code) | Err(code) => code,
+        },
+        command => output::show(run(command)),
     };
     // the exit code decided here: a closed pipe (`| head`) is quiet and
     // not a failure; any other failed write of the results is
-    match elastocap_app::output::write_error() {
+    match output::write_error() {
         None => code,
         Some((std::io::ErrorKind::BrokenPipe, _)) => ExitCode::SUCCESS,
         Some((_, message)) => fail(
@@ -201,13 +207,15 @@ fn list<T: std::str::FromStr>(text: &str) -> Option<Vec<T>> {
     text.split(',').map(|x| x.trim().parse().ok()).collect()
 }
 
-/// One command; an early `Err` is an exit code already explained on stderr.
-fn run(command: Command) -> Result<ExitCode, ExitCode> {
-    Ok(match command {
-        Command::DefaultScene => {
-            elastocap_app::output::print(elastocap_model::scene::DEFAULT_SCENE_TOML);
-            ExitCode::SUCCESS
-        }
+/// Bad input said in one line.
+fn bad(message: String) -> AppError {
+    AppError::BadInput(message)
+}
+
+/// One command (all but `fit-image`): its output or its error.
+fn run(command: Command) -> CommandResult {
+    match command {
+        Command::DefaultScene => Ok(Output::success(elastocap_model::scene::DEFAULT_SCENE_TOML)),
         Command::Solve {
             scene,
             mesh,
@@ -217,9 +225,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             figure,
             all_branches,
         } => {
-            let plot_spec = figure
-                .spec_for_files(plot.as_slice())
-                .map_err(|e| fail(BAD_INPUT, e))?;
+            let plot_spec = figure.spec_for_files(plot.as_slice()).map_err(bad)?;
             let path = scene;
             let scene = load::scene(&path, mesh.into())?;
             let units = load::units(&path)?;
@@ -232,8 +238,8 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             };
             if scene.fe_unsupported().is_some() {
                 // a line pinned on a membrane or a plane: the FE's constrained minimum
-                if let Some(code) = solve::pinned(&scene, &out, all_branches) {
-                    return Ok(code);
+                if let Some(result) = solve::pinned(&scene, &out, all_branches) {
+                    return result;
                 }
                 // a needle's rim: the shooting's solution, said so (docs/pinned.md)
                 let solve::Outputs {
@@ -243,7 +249,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                     units,
                     ..
                 } = out;
-                return Ok(compare::solve_by_shooting(
+                return compare::solve_by_shooting(
                     &scene,
                     json,
                     units.as_ref(),
@@ -253,7 +259,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                         ("--plot", plot.is_some()),
                         ("--all-branches", all_branches),
                     ],
-                ));
+                );
             }
             if all_branches {
                 solve::all_branches(&scene, &out)
@@ -270,9 +276,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             max_iterations,
             verbose,
         } => {
-            let plot_spec = figure
-                .spec_for_files(plot.as_slice())
-                .map_err(|e| fail(BAD_INPUT, e))?;
+            let plot_spec = figure.spec_for_files(plot.as_slice()).map_err(bad)?;
             let path = scene;
             let scene = load::scene(&path, Overrides::default())?;
             load::fe_supported(&scene, "infer")?;
@@ -287,7 +291,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             };
             infer::run(&scene, units.as_ref(), &args)
         }
-        Command::FitImage(args) => fit_image::run(&args)?,
+        Command::FitImage(_) => unreachable!("fit-image is run by main"),
         Command::Sweep(args) => sweep::run(
             &(&args).into(),
             &std::env::args().collect::<Vec<_>>(),
@@ -303,9 +307,8 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             let mut opts = figures::Options::new(out);
             opts.plot = figure
                 .spec_for_dir(&[elastocap_plot::Format::Svg, elastocap_plot::Format::Png])
-                .map_err(|e| fail(BAD_INPUT, e))?;
-            elastocap_app::plot_args::check_dir("--out", &opts.out)
-                .map_err(|e| fail(BAD_INPUT, e))?;
+                .map_err(bad)?;
+            elastocap_app::plot_args::check_dir("--out", &opts.out).map_err(bad)?;
             opts.normalize = normalize;
             if let Some(n) = elements {
                 opts.elements = n;
@@ -323,12 +326,12 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
                 Some(_) => load::units(&path)?,
                 None => None,
             };
-            compare::shoot(&scene, json, units.as_ref())
+            Ok(compare::shoot(&scene, json, units.as_ref()))
         }
         Command::Verify { scene, mesh, json } => {
             let scene = load::scene(&scene, mesh.into())?;
             if scene.fe_unsupported().is_some() {
-                return Ok(elastocap_app::verify_pinned::verify_pinned(&scene, json));
+                return elastocap_app::verify_pinned::verify_pinned(&scene, json);
             }
             compare::verify(&scene, json)
         }
@@ -339,10 +342,8 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
         } => {
             let scene = load::scene(&scene, Overrides::default())?;
             load::fe_supported(&scene, "family")?;
-            match family::parse_range(&contact_reference) {
-                Ok(r) => family::run(&scene, r, json),
-                Err(e) => fail(BAD_INPUT, e),
-            }
+            let range = family::parse_range(&contact_reference)?;
+            Ok(family::run(&scene, range, json))
         }
         Command::WorkPrecision {
             scene,
@@ -356,9 +357,7 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             save_json,
             json,
         } => {
-            let plot_spec = figure
-                .spec_for_files(&plot)
-                .map_err(|e| fail(BAD_INPUT, e))?;
+            let plot_spec = figure.spec_for_files(&plot).map_err(bad)?;
             let scene = load::scene(&scene, Overrides::default())?;
             load::fe_supported(&scene, "work-precision")?;
             let (lo, hi) = (
@@ -367,32 +366,32 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             );
             let meshes: Vec<usize> = list(&meshes)
                 .filter(|m| !m.is_empty() && m.iter().all(|n| (lo..=hi).contains(n)))
-                .ok_or_else(|| {
-                    fail(
-                        BAD_INPUT,
-                        format!("--meshes = {meshes:?} is not valid; allowed: comma-separated element counts from {lo} to {hi}"),
-                    )
+                .ok_or_else(|| AppError::Invalid {
+                    field: "--meshes".into(),
+                    value: format!("{meshes:?}"),
+                    allowed: format!("comma-separated element counts from {lo} to {hi}"),
                 })?;
             let tol_ok = |t: &f64| (1e-15..=1e-3).contains(t);
             let rtols: Vec<f64> = list(&rtols)
                 .filter(|r| !r.is_empty() && r.iter().all(tol_ok))
-                .ok_or_else(|| {
-                    fail(
-                        BAD_INPUT,
-                        format!("--rtols = {rtols:?} is not valid; allowed: comma-separated tolerances from 1e-15 to 1e-3"),
-                    )
+                .ok_or_else(|| AppError::Invalid {
+                    field: "--rtols".into(),
+                    value: format!("{rtols:?}"),
+                    allowed: "comma-separated tolerances from 1e-15 to 1e-3".into(),
                 })?;
             if !tol_ok(&reference_rtol) {
-                return Err(fail(
-                    BAD_INPUT,
-                    format!("--reference-rtol = {reference_rtol} is out of range; allowed: 1e-15 to 1e-3"),
-                ));
+                return Err(AppError::OutOfRange {
+                    field: "--reference-rtol".into(),
+                    value: reference_rtol.to_string(),
+                    allowed: "1e-15 to 1e-3".into(),
+                });
             }
             if !(1..=100).contains(&repeats) {
-                return Err(fail(
-                    BAD_INPUT,
-                    format!("--repeats = {repeats} is out of range; allowed: 1 to 100"),
-                ));
+                return Err(AppError::OutOfRange {
+                    field: "--repeats".into(),
+                    value: repeats.to_string(),
+                    allowed: "1 to 100".into(),
+                });
             }
             let opts = work_precision::Options {
                 meshes,
@@ -409,5 +408,5 @@ fn run(command: Command) -> Result<ExitCode, ExitCode> {
             };
             work_precision::run(&scene, &opts, &out)
         }
-    })
+    }
 }

@@ -19,7 +19,6 @@ mod shape;
 mod volume;
 
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 use std::time::Instant;
 
 use elastocap_fe::{Settings, Solver};
@@ -30,7 +29,7 @@ use serde_json::json;
 pub use error::FigureError;
 pub use scenes::{default_dir, PaperScenes, FILES};
 
-use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::output::{self, CommandResult, Output};
 use crate::plot_args::PlotSpec;
 use curve::{Point, Traced};
 
@@ -281,25 +280,21 @@ fn write(
 }
 
 /// `elastocap figures`.
-pub fn run(opts: &Options) -> ExitCode {
-    match generate(opts) {
-        Ok(g) => {
-            for line in &g.summary {
-                output::println(line);
-            }
-            output::println(&format!(
-                "wrote {} files to {} in {:.1} s ({} elements, {} points per curve)",
-                g.files.len(),
-                opts.out.display(),
-                g.seconds,
-                opts.elements,
-                opts.points
-            ));
-            ExitCode::SUCCESS
-        }
-        Err(e) if e.is_bad_input() => fail(BAD_INPUT, e),
-        Err(e) => fail(NO_EQUILIBRIUM, e),
+pub fn run(opts: &Options) -> CommandResult {
+    let g = generate(opts)?;
+    let mut o = Output::new();
+    for line in &g.summary {
+        o.line(line);
     }
+    o.line(&format!(
+        "wrote {} files to {} in {:.1} s ({} elements, {} points per curve)",
+        g.files.len(),
+        opts.out.display(),
+        g.seconds,
+        opts.elements,
+        opts.points
+    ));
+    Ok(o)
 }
 
 /// A missed point that a figure needs, as an error.

@@ -8,13 +8,12 @@
 //! (docs/pinned.md); the output says `solver = "shooting"`.
 
 use std::path::Path;
-use std::process::ExitCode;
 
 use elastocap_model::{Report, Scene};
 use elastocap_shoot::{hysteresis_path, ShootSettings};
 
 use super::Args;
-use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::output::{self, AppError, CommandResult, Exit, Output};
 
 /// The volumes of `FIELD=SEG;SEG;...`, each SEG `START:END:COUNT`
 /// (linear, COUNT >= 2), a segment's first value dropped when it repeats
@@ -97,9 +96,9 @@ fn cells(r: &Report) -> Vec<String> {
     ]
 }
 
-/// `sweep --hysteresis`: exit 0 when every volume was reached, 1 when the
-/// path ended early (the reason printed), 2 bad input.
-pub fn run(args: &Args) -> ExitCode {
+/// `sweep --hysteresis`: success when every volume was reached, no
+/// equilibrium when the path ended early (the reason said); bad input.
+pub fn run(args: &Args) -> CommandResult {
     let refused = [
         ("--log", args.log),
         ("--through-folds", args.through_folds),
@@ -111,47 +110,40 @@ pub fn run(args: &Args) -> ExitCode {
         ("--threads", args.threads.is_some()),
     ];
     if let Some((flag, _)) = refused.iter().find(|f| f.1) {
-        return fail(
-            BAD_INPUT,
-            format!(
-                "sweep --hysteresis {flag}: a hysteresis path is one volume path by the shooting; \
-                 allowed with it: SCENE, one --vary drop.volume=..., --out, --json"
-            ),
-        );
+        return Err(AppError::BadInput(format!(
+            "sweep --hysteresis {flag}: a hysteresis path is one volume path by the shooting; \
+             allowed with it: SCENE, one --vary drop.volume=..., --out, --json"
+        )));
     }
     let spec = match args.vary.as_slice() {
         [one] => one,
-        _ => return fail(
-            BAD_INPUT,
-            "sweep --hysteresis: give one --vary drop.volume=START:END:COUNT[;...] (a grid has \
-                 no hysteresis path)",
-        ),
+        _ => {
+            return Err(AppError::BadInput(
+                "sweep --hysteresis: give one --vary drop.volume=START:END:COUNT[;...] (a grid has \
+                 no hysteresis path)"
+                    .into(),
+            ))
+        }
     };
-    let vs = match volumes(spec) {
-        Ok(v) => v,
-        Err(e) => return fail(BAD_INPUT, e),
-    };
-    let scene = match crate::load::scene(&args.scene, crate::load::Overrides::default()) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
+    let vs = volumes(spec).map_err(AppError::BadInput)?;
+    let scene = crate::load::scene(&args.scene, crate::load::Overrides::default())?;
     if scene.hysteresis().is_none() || scene.is_needle() {
-        return fail(
-            BAD_INPUT,
+        return Err(AppError::BadInput(
             "sweep --hysteresis: the scene has no [contact] receding_angle_deg / \
              advancing_angle_deg on a membrane or a rigid plane; allowed: such a scene \
-             (data/scenes/pinned/hysteresis-plane.toml)",
-        );
+             (data/scenes/pinned/hysteresis-plane.toml)"
+                .into(),
+        ));
     }
     let path = match hysteresis_path(&scene, &vs, &ShootSettings::default()) {
         Ok(p) => p,
         Err(e) => {
-            let code = if e.status().is_none() {
-                BAD_INPUT
+            let message = format!("sweep --hysteresis: shooting: {e}");
+            return Err(if e.status().is_none() {
+                AppError::BadInput(message)
             } else {
-                NO_EQUILIBRIUM
-            };
-            return fail(code, format!("sweep --hysteresis: shooting: {e}"));
+                AppError::Failed(message)
+            });
         }
     };
     let end = path.end.as_ref().map(|e| {
@@ -184,24 +176,25 @@ pub fn run(args: &Args) -> ExitCode {
     };
     if let Some(dir) = &out_dir {
         if let Err(e) = write(dir, &csv, &json) {
-            return fail(BAD_INPUT, format!("--out {}: {e}", dir.display()));
+            return Err(AppError::BadInput(format!("--out {}: {e}", dir.display())));
         }
     }
+    let mut o = Output::new();
     if args.json {
-        output::print(&output::json(&json));
+        o.push(&output::json(&json));
     } else {
-        output::println(&format!(
+        o.line(&format!(
             "{:<26} {}",
             "solver",
             crate::compare::DISPATCH_NOTE
         ));
-        output::println(&format!(
+        o.line(&format!(
             "{:>14} {:>10} {:>14} {:>14} {:>14} {:>14} {:>14}",
             "V", "state", "theta_d [deg]", "a", "A", "f", "jump (signed)"
         ));
         for r in &path.rows {
             let c = r.contact;
-            output::println(&format!(
+            o.line(&format!(
                 "{:>14.8} {:>10} {:>14.8} {:>14.10} {:>14.10} {:>14.8} {:>14.6e}",
                 r.volume,
                 r.contact_state().as_str(),
@@ -213,16 +206,16 @@ pub fn run(args: &Args) -> ExitCode {
             ));
         }
         if let Some(dir) = &out_dir {
-            output::println(&format!(
+            o.line(&format!(
                 "wrote {0}/sweep.csv and {0}/sweep.json",
                 dir.display()
             ));
         }
     }
-    match end {
-        Some(m) => fail(NO_EQUILIBRIUM, m),
-        None => ExitCode::SUCCESS,
-    }
+    Ok(match end {
+        Some(m) => o.ended(Exit::NoEquilibrium, m),
+        None => o,
+    })
 }
 
 fn scene_text(scene: &Scene) -> serde_json::Value {

@@ -1,6 +1,7 @@
-//! Where the libraries' verbose progress goes: the solvers emit it through
-//! the `log` facade (only when `Settings::verbose` asks for it), and the
-//! front-ends install this sink, which writes each record to stderr.
+//! Where the libraries' verbose progress and notes go on the command line:
+//! they emit them through the `log` facade (progress only when
+//! `Settings::verbose` asks for it), and `main` installs this sink, which
+//! writes each record to stderr.
 
 struct Stderr;
 
