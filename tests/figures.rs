@@ -246,7 +246,7 @@ fn every_figure_is_written_and_its_points_equal_cold_solves() {
         let c = cold(s);
         for q in QUANTITIES {
             let (w, k) = (s.report.quantity(q).unwrap(), c.quantity(q).unwrap());
-            let e = c.error_of(q);
+            let e = c.error_of(q.parse().unwrap());
             let tol = (0.05 * if e.is_finite() { e } else { 0.0 }).max(2e-7 * k.abs().max(1.0));
             worst = worst.max((w - k).abs() / tol);
             assert!(

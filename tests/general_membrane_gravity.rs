@@ -80,7 +80,9 @@ fn general_membranes_with_gravity_match_the_general_shooting() {
                     // FE's theta_dm reaches it by 1600 elements
                     let value = g.quantity(SHOOT_NAMES[q]).unwrap_or(1.0).abs().max(1.0);
                     let newton = if q < 3 { 1e-7 } else { 1e-9 * value };
-                    let floor = (3.0 * g.error_of(SHOOT_NAMES[q])).max(newton);
+                    let floor = (3.0
+                        * g.errors.as_ref().map_or(f64::NAN, |e| e.of(SHOOT_NAMES[q])))
+                    .max(newton);
                     let d: Vec<f64> = d
                         .into_iter()
                         .take_while(|&x| x > floor || x.is_nan())

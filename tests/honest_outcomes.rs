@@ -57,7 +57,7 @@ fn the_issue_scenes_get_the_same_outcome_from_both_solvers() {
             let sh = elastocap_shoot::shoot(s, &Default::default()).unwrap();
             let d = (rep.theta_d_deg - sh.theta_d_deg).abs();
             assert!(
-                d < 3.0 * rep.error_of("theta_d_deg"),
+                d < 3.0 * rep.error_of(elastocap_model::Quantity::ThetaD),
                 "theta_d {d} vs estimate"
             );
             continue;
@@ -147,7 +147,7 @@ fn every_number_has_an_error_estimate() {
     let (_, rep) = elastocap_fe::solve(&s).unwrap();
     let e = rep.errors.as_ref().expect("errors");
     assert!(e.asymptotic);
-    for q in elastocap_model::report::QUANTITIES {
+    for q in elastocap_model::Quantity::ESTIMATED.map(elastocap_model::Quantity::name) {
         let v = e.of(q);
         assert!(v.is_finite() && v > 0.0, "{q}: {v}");
     }
@@ -387,7 +387,7 @@ fn a_plain_solve_refines_until_resolved_and_a_given_mesh_is_kept() {
         for q in ["theta_d_deg", "theta_wm_deg", "contact_radius", "t_wm"] {
             let d = (rep.quantity(q).unwrap() - sh.quantity(q).unwrap()).abs();
             assert!(
-                d <= 3.0 * rep.error_of(q) + 3.0 * sh.error_of(q),
+                d <= 3.0 * rep.error_of(q.parse().unwrap()) + 3.0 * sh.error_of(q.parse().unwrap()),
                 "{q}: {d:.2e}"
             );
         }
@@ -503,12 +503,16 @@ fn calibration_ratios(scenes: &[(String, Scene)], tol: f64) -> (Vec<f64>, f64) {
         if !sol.converged() {
             continue;
         }
-        for q in elastocap_model::report::QUANTITIES {
+        for q in elastocap_model::Quantity::ESTIMATED.map(elastocap_model::Quantity::name) {
             let (a, b) = (rep.quantity(q).unwrap(), sh.quantity(q).unwrap());
             if !(a.is_finite() && b.is_finite()) {
                 continue;
             }
-            let (err, est, e_sh) = ((a - b).abs(), rep.error_of(q), sh.error_of(q));
+            let (err, est, e_sh) = (
+                (a - b).abs(),
+                rep.error_of(q.parse().unwrap()),
+                sh.error_of(q.parse().unwrap()),
+            );
             let r = (err - e_sh).max(0.0) / est;
             if r > 3.0 {
                 println!("{label}: {q} error {err:.3e} estimate {est:.3e}");

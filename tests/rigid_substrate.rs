@@ -218,7 +218,9 @@ fn membranes_approach_the_rigid_plane_as_pretension_grows() {
             let at_1e4 = d.last().expect("T0 = 1e4 first").clone();
             for (k, q) in qs.iter().enumerate() {
                 let expected = at_1e4[k] / 100.0;
-                let allowed = 3.0 * (m.error_of(q) + r.error_of(q)) + 0.2 * expected;
+                let allowed = 3.0
+                    * (m.error_of(q.parse().unwrap()) + r.error_of(q.parse().unwrap()))
+                    + 0.2 * expected;
                 assert!(
                     (dq[k] - expected).abs() <= allowed,
                     "T0 = 1e6 {q}: {} vs {expected} +- {allowed}",

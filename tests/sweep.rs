@@ -101,7 +101,10 @@ fn a_path_of_30_points_equals_cold_solves() {
         }
         assert!((r.t_wm - cold.t_wm).abs() < 1e-8 && (r.energy - cold.energy).abs() < 1e-8);
         // the error estimate too (the coarse levels re-solved from the point)
-        let (e, c) = (r.error_of("theta_d_deg"), cold.error_of("theta_d_deg"));
+        let (e, c) = (
+            r.error_of(elastocap_model::Quantity::ThetaD),
+            cold.error_of(elastocap_model::Quantity::ThetaD),
+        );
         assert!((e - c).abs() <= 1e-2 * c.abs(), "{e} vs {c}");
     }
     println!("largest angle difference to cold solves: {worst:.2e} rad");

@@ -2,7 +2,7 @@
 //! solutions side by side, judged against their own error estimates.
 
 use elastocap_fe::{Solution, SolveError};
-use elastocap_model::{Material, Report, Scene};
+use elastocap_model::{Material, Quantity, Report, Scene};
 use elastocap_shoot::general::{GeneralReport, GeneralSettings};
 use elastocap_shoot::{ShootError, ShootSettings};
 use serde::Serialize;
@@ -12,7 +12,7 @@ use crate::output::{self, AppError, CommandResult, Exit, Output};
 /// One compared quantity.
 #[derive(Debug, Serialize)]
 pub struct Row {
-    pub quantity: &'static str,
+    pub quantity: Quantity,
     pub fe: f64,
     pub shooting: f64,
     /// |fe - shooting| in the quantity's unit (degrees for angles)
@@ -25,21 +25,13 @@ pub struct Row {
     pub pass: bool,
 }
 
-/// Quantities compared by `verify`.
-pub const COMPARED: [&str; 12] = [
-    "theta_d_deg",
-    "theta_wm_deg",
-    "theta_dm_deg",
-    "t_wm",
-    "t_dm",
-    "t_m",
-    "contact_radius",
-    "contact_reference",
-    "apex_height",
-    "apex_curvature",
-    "pressure",
-    "energy",
-];
+/// Quantities compared by `verify`: those with an estimate but the
+/// stretches (compared against the general-membrane shooting only).
+pub fn compared() -> impl Iterator<Item = Quantity> {
+    Quantity::ESTIMATED
+        .into_iter()
+        .filter(|q| !matches!(q, Quantity::StretchSWet | Quantity::StretchSDry))
+}
 
 /// Safety factor on the error estimates.
 pub const ESTIMATE_FACTOR: f64 = 3.0;
@@ -48,42 +40,24 @@ pub const ESTIMATE_FACTOR: f64 = 3.0;
 pub fn compare(fe: &Report, sh: &Report) -> Vec<Row> {
     // a rigid substrate has no membrane quantities (NaN in both reports)
     let rigid = fe.pretension.is_nan();
-    COMPARED
-        .iter()
-        .filter(|q| !(rigid && elastocap_model::report::MEMBRANE_QUANTITIES.contains(q)))
-        .map(|&q| {
-            row(
-                q,
-                fe.quantity(q).unwrap_or(f64::NAN),
-                sh.quantity(q).unwrap_or(f64::NAN),
-                fe.error_of(q),
-                sh.error_of(q),
-            )
-        })
+    compared()
+        .filter(|q| !(rigid && q.membrane_only()))
+        .map(|q| row(q, fe.value(q), sh.value(q), fe.error_of(q), sh.error_of(q)))
         .collect()
 }
 
-/// Quantities compared against the general-membrane shooting (FE report
-/// name, `GeneralReport` name): the meridional total tensions T_s stand for
-/// t_wm, t_dm.
-pub const COMPARED_GENERAL: [(&str, &str); 13] = [
-    ("theta_d_deg", "theta_d_deg"),
-    ("theta_wm_deg", "theta_wm_deg"),
-    ("theta_dm_deg", "theta_dm_deg"),
-    ("t_wm", "t_s_wet"),
-    ("t_dm", "t_s_dry"),
-    ("contact_radius", "contact_radius"),
-    ("contact_reference", "contact_reference"),
-    ("apex_height", "apex_height"),
-    ("apex_curvature", "apex_curvature"),
-    ("pressure", "pressure"),
-    ("energy", "energy"),
-    ("stretch_s_wet", "stretch_s_wet"),
-    ("stretch_s_dry", "stretch_s_dry"),
-];
+/// Quantities compared against the general-membrane shooting: those with
+/// an estimate but T^m (the general membrane's T_s^m and T_phi^m differ);
+/// the meridional total tensions T_s stand for t_wm, t_dm
+/// ([`GeneralReport::value`]).
+pub fn compared_general() -> impl Iterator<Item = Quantity> {
+    Quantity::ESTIMATED
+        .into_iter()
+        .filter(|&q| q != Quantity::TM)
+}
 
 /// One row from two values and their error estimates.
-fn row(quantity: &'static str, a: f64, b: f64, ea: f64, eb: f64) -> Row {
+fn row(quantity: Quantity, a: f64, b: f64, ea: f64, eb: f64) -> Row {
     let est = |e: f64| if e.is_finite() { e } else { 0.0 };
     let allowed = ESTIMATE_FACTOR * (est(ea) + est(eb)) + 1e-8 * b.abs().max(1.0);
     let difference = (a - b).abs();
@@ -102,17 +76,8 @@ fn row(quantity: &'static str, a: f64, b: f64, ea: f64, eb: f64) -> Row {
 /// The FE report against the general-membrane shooting, with or without
 /// gravity (issue 11, check (e)).
 pub fn compare_general(fe: &Report, g: &GeneralReport) -> Vec<Row> {
-    COMPARED_GENERAL
-        .iter()
-        .map(|&(q, gq)| {
-            row(
-                q,
-                fe.quantity(q).unwrap_or(f64::NAN),
-                g.quantity(gq).unwrap_or(f64::NAN),
-                fe.error_of(q),
-                g.error_of(gq),
-            )
-        })
+    compared_general()
+        .map(|q| row(q, fe.value(q), g.value(q), fe.error_of(q), g.error_of(q)))
         .collect()
 }
 
@@ -275,8 +240,8 @@ pub fn general_as_report(scene: &Scene, g: &GeneralReport) -> Report {
     };
     let errors = g.errors.as_ref().map(|e| {
         let mut estimates = std::collections::BTreeMap::new();
-        for (q, gq) in COMPARED_GENERAL {
-            if let Some(&x) = e.estimates.get(gq) {
+        for q in compared_general() {
+            if let Some(&x) = GeneralReport::name_of(q).and_then(|gq| e.estimates.get(gq)) {
                 estimates.insert(q.to_string(), x);
             }
         }
@@ -346,10 +311,9 @@ pub const DISPATCH_NOTE: &str =
 /// (`solve --tolerance` or `[mesh] tolerance`): `Some` says so in one line.
 pub fn missed_tolerance(rep: &Report, tolerance: Option<f64>) -> Option<String> {
     let t = tolerance?;
-    let err = rep
-        .errors
-        .as_ref()
-        .map_or(f64::INFINITY, |e| e.of("theta_d_deg").to_radians());
+    let err = rep.errors.as_ref().map_or(f64::INFINITY, |e| {
+        e.of(Quantity::ThetaD.name()).to_radians()
+    });
     (err.is_nan() || err > t).then(|| {
         format!(
             "the shooting's estimated angle error {err:.2e} rad exceeds the tolerance {t:.2e}; \
@@ -727,7 +691,13 @@ pub fn verify(scene: &Scene, json: bool) -> CommandResult {
         if json {
             o.push(&output::json(&v.to_json()));
         } else {
-            print_outcomes(&mut o, "shooting", &v.fe_line(), &v.shooting_line(), outcome);
+            print_outcomes(
+                &mut o,
+                "shooting",
+                &v.fe_line(),
+                &v.shooting_line(),
+                outcome,
+            );
         }
         return Ok(o.with_exit(outcome.exit()));
     };
@@ -925,6 +895,44 @@ fn verify_general(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_quantity_reads_the_report_field_its_name_is_the_json_key_of() {
+        let scene = Scene::default_scene();
+        let mut rep = unsolved_report("fe", &scene, elastocap_model::Status::Converged, None);
+        rep.contact = Some(elastocap_model::ContactReport::empty(
+            elastocap_model::ContactState::Pinned,
+        ));
+        let mut v = serde_json::to_value(&rep).unwrap();
+        for (k, q) in Quantity::ALL.iter().enumerate() {
+            assert!(v.get(q.name()).is_some(), "{q} is no JSON key of a report");
+            v[q.name()] = serde_json::json!(k as f64 + 0.5);
+        }
+        let rep: Report = serde_json::from_value(v).unwrap();
+        for (k, q) in Quantity::ALL.iter().enumerate() {
+            assert_eq!(q.of(&rep), k as f64 + 0.5, "{q}");
+            assert_eq!(rep.quantity(q.name()), Some(k as f64 + 0.5));
+        }
+        // verify's rows name their quantities as before
+        assert_eq!(
+            compared().map(Quantity::name).collect::<Vec<_>>(),
+            [
+                "theta_d_deg",
+                "theta_wm_deg",
+                "theta_dm_deg",
+                "t_wm",
+                "t_dm",
+                "t_m",
+                "contact_radius",
+                "contact_reference",
+                "apex_height",
+                "apex_curvature",
+                "pressure",
+                "energy"
+            ]
+        );
+        assert_eq!(format!("{:<14}|", Quantity::TWm), "t_wm          |");
+    }
 
     #[test]
     fn outcomes_say_what_happened() {

@@ -34,26 +34,29 @@ pub fn scene(path: &Option<PathBuf>, overrides: Overrides) -> Result<Scene, AppE
         })?;
     }
     if let Some(t) = overrides.tolerance {
-        s = s.with_tolerance(Some(t)).map_err(|_| AppError::OutOfRange {
-            field: "--tolerance".into(),
-            value: t.to_string(),
-            allowed: format!(
-                "{} <= tolerance <= {} (radians, the estimated angle error)",
-                elastocap_model::scene::MIN_TOLERANCE,
-                elastocap_model::scene::MAX_TOLERANCE
-            ),
-        })?;
+        s = s
+            .with_tolerance(Some(t))
+            .map_err(|_| AppError::OutOfRange {
+                field: "--tolerance".into(),
+                value: t.to_string(),
+                allowed: format!(
+                    "{} <= tolerance <= {} (radians, the estimated angle error)",
+                    elastocap_model::scene::MIN_TOLERANCE,
+                    elastocap_model::scene::MAX_TOLERANCE
+                ),
+            })?;
     }
     Ok(s)
 }
 
 /// The `[units]` conversion of the scene file (`None`: no file, or no
 /// `[units]`); the file was validated by [`scene`] already.
-pub fn units(path: &Option<PathBuf>) -> Result<Option<elastocap_model::units::Conversion>, AppError> {
+pub fn units(
+    path: &Option<PathBuf>,
+) -> Result<Option<elastocap_model::units::Conversion>, AppError> {
     let Some(p) = path else { return Ok(None) };
-    let text = std::fs::read_to_string(p).map_err(|e| {
-        AppError::BadInput(format!("cannot read scene file {}: {e}", p.display()))
-    })?;
+    let text = std::fs::read_to_string(p)
+        .map_err(|e| AppError::BadInput(format!("cannot read scene file {}: {e}", p.display())))?;
     Ok(elastocap_model::units::Conversion::from_toml_str(&text)?)
 }
 

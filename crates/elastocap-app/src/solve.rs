@@ -305,7 +305,10 @@ pub fn all_branches(scene: &Scene, out: &Outputs) -> CommandResult {
         }
     }
     Ok(if points.is_empty() {
-        o.ended(Exit::NoEquilibrium, "no stationary point found from any start")
+        o.ended(
+            Exit::NoEquilibrium,
+            "no stationary point found from any start",
+        )
     } else {
         o
     })

@@ -33,7 +33,7 @@ pub use record::{shell_line, Failure, LineSummary, Plan, Record, RunSettings, Su
 pub use spec::{
     check_pair, replaced_field, Shard, SweepError, Vary, MAX_COUNT, MAX_POINTS, MAX_THREADS,
 };
-pub use table::{header, row, Table, REPORT_COLUMNS, TIMING_COLUMN};
+pub use table::{header, report_columns, row, Table, TIMING_COLUMN};
 
 /// Where a sweep writes when neither `--out` nor `--json` is given.
 pub const DEFAULT_OUT: &str = "sweep-out";

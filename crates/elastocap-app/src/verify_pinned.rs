@@ -14,7 +14,7 @@
 //!   rim (`elastocap_fe::needle`, lengths scaled into the FE's clamp).
 
 use elastocap_fe::{Request, Settings, Solver};
-use elastocap_model::{ContactState, Pin, Report, Scene};
+use elastocap_model::{ContactState, Pin, Quantity, Report, Scene};
 use serde::Serialize;
 
 use crate::compare::{compare, Outcome, Row, ESTIMATE_FACTOR};
@@ -37,11 +37,15 @@ fn counterpart(scene: &Scene) -> Result<Option<f64>, String> {
 
 /// The contact quantities compared beside [`compare`]'s (those both
 /// reports have).
-const CONTACT_COMPARED: [&str; 3] = ["pinning_force", "stretch_jump_signed", "drop_area"];
+const CONTACT_COMPARED: [Quantity; 3] = [
+    Quantity::PinningForce,
+    Quantity::StretchJumpSigned,
+    Quantity::DropArea,
+];
 
 /// One row of a contact quantity.
-fn contact_row(q: &'static str, fe: &Report, sh: &Report) -> Option<Row> {
-    let (a, b) = (fe.quantity(q)?, sh.quantity(q)?);
+fn contact_row(q: Quantity, fe: &Report, sh: &Report) -> Option<Row> {
+    let (a, b) = (fe.value(q), sh.value(q));
     // (a quantity one of them does not report: the shooting's sliding
     // plane has no drop area)
     if a.is_nan() || b.is_nan() {
@@ -111,7 +115,7 @@ pub fn verify_pinned(scene: &Scene, json: bool) -> CommandResult {
     rows.extend(
         CONTACT_COMPARED
             .iter()
-            .filter_map(|q| contact_row(q, &fe, &sh)),
+            .filter_map(|&q| contact_row(q, &fe, &sh)),
     );
     // the multiplier's meaning: -(dH_T/dx) / (2 pi a) of two more held lines
     let mut by_energy = None;
@@ -185,7 +189,7 @@ fn verify_needle(scene: &Scene, sh: &Report, json: bool) -> CommandResult {
     rows.extend(
         CONTACT_COMPARED
             .iter()
-            .filter_map(|q| contact_row(q, &fe, sh)),
+            .filter_map(|&q| contact_row(q, &fe, sh)),
     );
     let all_pass = rows.iter().all(|r| r.pass);
     let outcome = if all_pass {

@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 
 use elastocap_fe::Solution;
-use elastocap_model::{Report, Scene};
+use elastocap_model::{Dimension, Quantity, Report, Scene};
 use elastocap_plot::{
     Axes, Curve, Dash, Figure, LegendPosition, Marker, MarkerShape, RefLine, Style,
 };
@@ -57,12 +57,22 @@ impl Default for Options {
     }
 }
 
-/// The quantities of the diagram: (report field, JSON name, absolute in rad).
-pub const QUANTITIES: [(&str, &str, bool); 3] = [
-    ("theta_d_deg", "theta_d", true),
-    ("t_wm", "t_wm", false),
-    ("contact_radius", "contact_radius", false),
-];
+/// The quantities of the diagram (an angle's error absolute in rad, the
+/// others' relative).
+pub const DIAGRAM: [Quantity; 3] = [Quantity::ThetaD, Quantity::TWm, Quantity::ContactRadius];
+
+/// The diagram's JSON name of a quantity (theta_d in rad, not degrees).
+fn key(q: Quantity) -> &'static str {
+    match q {
+        Quantity::ThetaD => "theta_d",
+        q => q.name(),
+    }
+}
+
+/// The diagram measures quantity `i` in radians (an angle), absolute.
+fn in_radians(i: usize) -> bool {
+    DIAGRAM[i].dimension() == Dimension::Angle
+}
 
 /// One quantity of one point, in the diagram's unit: rad for theta_d,
 /// relative to the reference for T_wm and a.
@@ -242,7 +252,7 @@ impl Ref {
     fn of(rep: &Report) -> Ref {
         let v = |i: usize| raw_value(rep, i);
         let values = [v(0), v(1), v(2)];
-        let est = |i: usize| scaled_estimate(rep.error_of(QUANTITIES[i].0), i, &values);
+        let est = |i: usize| scaled_estimate(rep.error_of(DIAGRAM[i]), i, &values);
         Ref {
             values,
             estimates: Estimates {
@@ -255,12 +265,12 @@ impl Ref {
 
     /// A value of quantity `i` (diagram units) with its estimate.
     fn value(&self, i: usize, value: f64, estimate: f64) -> Value {
-        let error = if QUANTITIES[i].2 {
+        let error = if in_radians(i) {
             (value - self.values[i]).abs()
         } else {
             (value - self.values[i]).abs() / self.values[i].abs()
         };
-        let r = self.estimates.get(QUANTITIES[i].1);
+        let r = self.estimates.get(key(DIAGRAM[i]));
         Value {
             value,
             error,
@@ -280,15 +290,15 @@ impl Ref {
     /// A report's values and own estimates.
     fn report(&self, rep: &Report) -> Quantities {
         let values = [0, 1, 2].map(|i| raw_value(rep, i));
-        let est = [0, 1, 2].map(|i| scaled_estimate(rep.error_of(QUANTITIES[i].0), i, &values));
+        let est = [0, 1, 2].map(|i| scaled_estimate(rep.error_of(DIAGRAM[i]), i, &values));
         self.quantities(values, est)
     }
 }
 
 /// Quantity `i` of a report (theta_d in rad).
 fn raw_value(rep: &Report, i: usize) -> f64 {
-    let v = rep.quantity(QUANTITIES[i].0).unwrap_or(f64::NAN);
-    if QUANTITIES[i].2 {
+    let v = rep.value(DIAGRAM[i]);
+    if in_radians(i) {
         v.to_radians()
     } else {
         v
@@ -297,7 +307,7 @@ fn raw_value(rep: &Report, i: usize) -> f64 {
 
 /// An estimate in the report's unit turned into diagram units.
 fn scaled_estimate(e: f64, i: usize, values: &[f64; 3]) -> f64 {
-    if QUANTITIES[i].2 {
+    if in_radians(i) {
         e.to_radians()
     } else {
         e / values[i].abs()
@@ -314,10 +324,16 @@ pub fn extrapolation(_sol: &Solution, rep: &Report) -> ([f64; 3], [f64; 3]) {
     let ee = errors.and_then(|e| e.extrapolated_errors.as_ref());
     let mut values = [f64::NAN; 3];
     let mut est = [f64::NAN; 3];
-    for (i, (q, _, rad)) in QUANTITIES.iter().enumerate() {
-        let x = ex.and_then(|m| m.get(*q)).copied().unwrap_or(f64::NAN);
-        let e = ee.and_then(|m| m.get(*q)).copied().unwrap_or(f64::NAN);
-        if *rad {
+    for (i, q) in DIAGRAM.iter().enumerate() {
+        let x = ex
+            .and_then(|m| m.get(q.name()))
+            .copied()
+            .unwrap_or(f64::NAN);
+        let e = ee
+            .and_then(|m| m.get(q.name()))
+            .copied()
+            .unwrap_or(f64::NAN);
+        if in_radians(i) {
             values[i] = x.to_radians();
             est[i] = e.to_radians();
         } else {
@@ -476,7 +492,7 @@ pub fn measure(scene: &Scene, opts: &Options) -> Result<WorkPrecision, String> {
         });
     }
     let mut worst: f64 = 0.0;
-    for (_, name, _) in QUANTITIES {
+    for name in DIAGRAM.map(key) {
         let r = reference.estimates.get(name);
         let errors = fe
             .iter()
@@ -531,7 +547,7 @@ pub fn figure(wp: &WorkPrecision) -> Figure {
         _ => "shooting".into(),
     };
     let mut panels = Vec::new();
-    for (k, (_, name, _)) in QUANTITIES.iter().enumerate() {
+    for (k, name) in DIAGRAM.map(key).into_iter().enumerate() {
         let mut ax = Axes::new("solve time (ms)", PANELS[k]);
         ax.log_x = true;
         ax.log_y = true;

@@ -9,7 +9,7 @@
 
 use elastocap_model::{Check, CheckFailure, MembraneLaw};
 
-use elastocap_model::Report;
+use elastocap_model::{Quantity, Report};
 
 use crate::mesh_quality::valid_with;
 use crate::solution::Solution;
@@ -50,7 +50,7 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
     }
     let finite = crate::estimate::present_quantities(pb)
         .iter()
-        .all(|q| rep.quantity(q).is_some_and(f64::is_finite));
+        .all(|q| q.of(rep).is_finite());
     if !finite {
         failed.push(CheckFailure {
             check: Check::Finite,
@@ -64,7 +64,8 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
     let allowed = match &sol.errors {
         Some(e) => {
             let angles = e.angle_error_rad();
-            let tensions = (e.of("t_wm") / rep.t_wm).max(e.of("t_dm") / rep.t_dm);
+            let tensions =
+                (e.of(Quantity::TWm.name()) / rep.t_wm).max(e.of(Quantity::TDm.name()) / rep.t_dm);
             let tensions = if tensions.is_nan() { 0.0 } else { tensions };
             (RESIDUAL_FACTOR * (angles + tensions)).max(RESIDUAL_FLOOR)
         }

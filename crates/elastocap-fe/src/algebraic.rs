@@ -91,10 +91,10 @@ pub fn floors(sol: &Solution, rep: &Report) -> BTreeMap<String, f64> {
     quantities
         .into_iter()
         .map(|q| {
-            let v = |r: &Report| r.quantity(q).unwrap_or(f64::NAN);
+            let v = |r: &Report| q.of(r);
             let d = (v(&r1) - v(&r0)).abs() + (v(&r2) - v(&r0)).abs();
             let d = if d.is_nan() { f64::INFINITY } else { d };
-            (q.to_string(), d + rounding(rep.quantity(q).unwrap_or(0.0)))
+            (q.to_string(), d + rounding(q.of(rep)))
         })
         .collect()
 }

@@ -8,7 +8,7 @@
 //! same mesh (the mesh depends on the scene only), so one stationary point
 //! found from several starts is recognized as one.
 
-use elastocap_model::{Report, Scene};
+use elastocap_model::{Quantity, Report, Scene};
 
 use crate::settings::Settings;
 use crate::solver::{Request, Solver};
@@ -28,8 +28,8 @@ pub const START_ANGLES: [f64; 9] = [20.0, 35.0, 50.0, 65.0, 80.0, 95.0, 110.0, 1
 /// 1e-3 deg (or 20 times its error estimate) and the energy within 1e-7
 /// relative (or 20 times its error estimate).
 fn same(a: &Report, b: &Report) -> bool {
-    let est = |q: &str| a.error_of(q).max(b.error_of(q));
-    let tol = |q: &str, floor: f64| {
+    let est = |q: Quantity| a.error_of(q).max(b.error_of(q));
+    let tol = |q: Quantity, floor: f64| {
         let e = est(q);
         if e.is_finite() {
             floor.max(20.0 * e)
@@ -37,8 +37,8 @@ fn same(a: &Report, b: &Report) -> bool {
             floor
         }
     };
-    (a.theta_d_deg - b.theta_d_deg).abs() <= tol("theta_d_deg", 1e-3)
-        && (a.energy - b.energy).abs() <= tol("energy", 1e-7 * a.energy.abs().max(1.0))
+    (a.theta_d_deg - b.theta_d_deg).abs() <= tol(Quantity::ThetaD, 1e-3)
+        && (a.energy - b.energy).abs() <= tol(Quantity::Energy, 1e-7 * a.energy.abs().max(1.0))
 }
 
 /// Stationary points of `scene` from caps at [`START_ANGLES`], with and without inertia control.

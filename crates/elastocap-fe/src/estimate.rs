@@ -20,24 +20,23 @@
 
 use std::collections::BTreeMap;
 
-use elastocap_model::report::{MEMBRANE_QUANTITIES, QUANTITIES};
-use elastocap_model::{Errors, Report};
+use elastocap_model::{Errors, Quantity, Report};
 
 use crate::problem::Problem;
 use crate::solution::Solution;
 
-/// The quantities of [`QUANTITIES`] that exist for the problem's support
-/// (a rigid plane has no membrane angles, tensions or stretches).
-pub fn present_quantities(problem: &Problem) -> Vec<&'static str> {
-    let mut q: Vec<&'static str> = QUANTITIES
+/// The quantities of [`Quantity::ESTIMATED`] that exist for the problem's
+/// support (a rigid plane has no membrane angles, tensions or stretches).
+pub fn present_quantities(problem: &Problem) -> Vec<Quantity> {
+    let mut q: Vec<Quantity> = Quantity::ESTIMATED
         .into_iter()
-        .filter(|q| problem.membrane.is_some() || !MEMBRANE_QUANTITIES.contains(q))
+        .filter(|q| problem.membrane.is_some() || !q.membrane_only())
         .collect();
     // a pinned line's own (`pinning.rs`)
     if problem.pin.is_some() {
-        q.extend(["pinning_force", "drop_area"]);
+        q.extend([Quantity::PinningForce, Quantity::DropArea]);
         if problem.membrane.is_some() {
-            q.push("stretch_jump_signed");
+            q.push(Quantity::StretchJumpSigned);
         }
     }
     q
@@ -152,7 +151,7 @@ fn in_band((lo, hi): (f64, f64)) -> bool {
 /// apex height of a pendent drop near its fold, orders 1.59 and 1.49 at
 /// 400/300/200/100 elements, its error 0.44 times the conservative
 /// estimate). They are resolved also when that form fits (`log_fit`).
-pub const AXIS: [&str; 2] = ["apex_height", "apex_curvature"];
+pub const AXIS: [Quantity; 2] = [Quantity::ApexHeight, Quantity::ApexCurvature];
 
 /// The fit of q* + a h^2 + b h^2 ln h through the three finest levels must
 /// predict the fourth within this fraction of the coarsest difference (plus
@@ -321,9 +320,9 @@ fn extrapolated_error(
 /// the default sessile scene at V 0.066, 1e-7 of theta_d's error at 400
 /// elements) what remains is the contributions' h^4 terms and the levels'
 /// spacing noise, and its orders say nothing (measured 1.60 and 0.16).
-pub const BALANCES: [&[&str]; 2] = [
-    &["theta_d_deg", "theta_wm_deg", "theta_dm_deg"],
-    &["t_wm", "t_dm", "t_m"],
+pub const BALANCES: [&[Quantity]; 2] = [
+    &Quantity::ANGLES,
+    &[Quantity::TWm, Quantity::TDm, Quantity::TM],
 ];
 
 /// The spacing noise of level `k` in a balance whose quantities take the
@@ -387,12 +386,7 @@ pub fn richardson(
     let mut algebraic = BTreeMap::new();
     let mut extrapolated = BTreeMap::new();
     let mut extrapolated_errors = BTreeMap::new();
-    let values = |q: &str| -> Vec<f64> {
-        reports
-            .iter()
-            .map(|r| r.quantity(q).unwrap_or(f64::NAN))
-            .collect()
-    };
+    let values = |q: Quantity| -> Vec<f64> { reports.iter().map(|r| q.of(r)).collect() };
     let present = present_quantities(&sol.problem);
     for &q in &present {
         let v = values(q);
@@ -400,7 +394,7 @@ pub fn richardson(
             .map(|k| {
                 let f = floors
                     .get(k)
-                    .and_then(|m| m.get(q))
+                    .and_then(|m| m.get(q.name()))
                     .copied()
                     .unwrap_or(f64::INFINITY);
                 if f.is_nan() {
@@ -418,7 +412,7 @@ pub fn richardson(
             .map(|g| {
                 g.iter()
                     .filter(|p| present.contains(p))
-                    .map(|p| values(p))
+                    .map(|&p| values(p))
                     .collect()
             })
             .unwrap_or_default();

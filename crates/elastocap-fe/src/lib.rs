@@ -15,7 +15,7 @@
 //! let (solution, report) = elastocap_fe::solve(&scene).unwrap();
 //! assert!(solution.converged());
 //! // theta_d with its estimated discretization error
-//! let e = report.error_of("theta_d_deg");
+//! let e = report.error_of(elastocap_model::Quantity::ThetaD);
 //! assert!(report.theta_d_deg > 40.0 && e < 1e-3);
 //! ```
 //!

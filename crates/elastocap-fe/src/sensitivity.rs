@@ -16,8 +16,7 @@
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use elastocap_model::report::QUANTITIES;
-use elastocap_model::Parameter;
+use elastocap_model::{Parameter, Quantity};
 
 use crate::assembly::{Assembly, Order};
 use crate::energy::add_terms;
@@ -31,7 +30,7 @@ use crate::solution::{Solution, SolveError};
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sensitivity {
     pub parameter: Parameter,
-    /// d q / d parameter, for every quantity of [`QUANTITIES`]
+    /// d q / d parameter, for every quantity of [`Quantity::ESTIMATED`] (by name)
     pub derivatives: BTreeMap<String, f64>,
     /// d p / d parameter (the volume multiplier)
     pub pressure: f64,
@@ -138,13 +137,14 @@ pub(crate) fn sensitivity(
         crate::report::report(&s)
     };
     let (offsets, weights) = stencil(value, h, &at);
-    let mut derivatives: BTreeMap<String, f64> =
-        QUANTITIES.iter().map(|q| (q.to_string(), 0.0)).collect();
+    let mut derivatives: BTreeMap<String, f64> = Quantity::ESTIMATED
+        .iter()
+        .map(|q| (q.to_string(), 0.0))
+        .collect();
     for (&o, &w) in offsets.iter().zip(&weights) {
         let rep = shifted(o, at(value + o * h)?);
-        for q in QUANTITIES {
-            *derivatives.get_mut(q).expect("inserted") +=
-                w * rep.quantity(q).unwrap_or(f64::NAN) / h;
+        for q in Quantity::ESTIMATED {
+            *derivatives.get_mut(q.name()).expect("inserted") += w * q.of(&rep) / h;
         }
     }
     Ok(Sensitivity {

@@ -23,7 +23,7 @@
 //! extrapolated values hold x* too, so a sliding state reports its raw
 //! values.
 
-use elastocap_model::{ContactState, Status};
+use elastocap_model::{ContactState, Quantity, Status};
 
 use crate::solution::{Solution, SolveError};
 use crate::solver::{Request, Solver};
@@ -196,27 +196,27 @@ fn propagate(out: &mut Solution, hi: &Solution, lo: &Solution, step: f64, fb: f6
     let Some(e) = out.errors.as_mut() else {
         return;
     };
-    let slope = |q: &str| {
-        let d = (rh.quantity(q).unwrap_or(f64::NAN) - rl.quantity(q).unwrap_or(f64::NAN)) / step;
+    let slope = |q: Quantity| {
+        let d = (q.of(&rh) - q.of(&rl)) / step;
         if d.is_finite() {
             d
         } else {
             0.0
         }
     };
-    let df = slope("pinning_force");
+    let df = slope(Quantity::PinningForce);
     let f = rep.contact.map_or(f64::NAN, |c| c.pinning_force);
     let e_x = e.of("pinning_force") / df.abs();
     let coordinate = if out.problem.membrane.is_some() {
-        "contact_reference"
+        Quantity::ContactReference.name()
     } else {
-        "contact_radius"
+        Quantity::ContactRadius.name()
     };
     for (q, v) in e.estimates.iter_mut() {
         *v = match q.as_str() {
             "pinning_force" => (f - fb).abs() + e.algebraic.get(q).copied().unwrap_or(0.0),
             q if q == coordinate => *v + e_x,
-            q => *v + slope(q).abs() * e_x,
+            q => *v + Quantity::from_name(q).map_or(0.0, slope).abs() * e_x,
         };
     }
     e.extrapolated = None;

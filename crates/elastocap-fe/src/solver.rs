@@ -7,7 +7,9 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use elastocap_model::{NoEquilibrium, NotResolved, Scene, Unresolved, UnresolvedQuantity};
+use elastocap_model::{
+    NoEquilibrium, NotResolved, Quantity, Scene, Unresolved, UnresolvedQuantity,
+};
 
 use crate::acceptance;
 use crate::algebraic;
@@ -352,7 +354,7 @@ impl Solver {
             Status::NoEquilibrium => true,
             Status::Converged | Status::NotResolved => {
                 let (a, b) = (crate::report::report(&sol), crate::report::report(&walked));
-                let allowed = 3.0 * (a.error_of("theta_d_deg") + b.error_of("theta_d_deg"));
+                let allowed = 3.0 * (a.error_of(Quantity::ThetaD) + b.error_of(Quantity::ThetaD));
                 !((a.theta_d_deg - b.theta_d_deg).abs() <= allowed)
             }
             _ => false,

@@ -46,7 +46,10 @@ fn agree(fe: &Report, sh: &Report, names: &[&str], largest: f64) -> f64 {
     let mut worst: f64 = 0.0;
     for &q in names {
         let (a, b) = (fe.quantity(q).unwrap(), sh.quantity(q).unwrap());
-        let (ea, eb) = (fe.error_of(q), sh.error_of(q));
+        let (ea, eb) = (
+            fe.error_of(q.parse().unwrap()),
+            sh.error_of(q.parse().unwrap()),
+        );
         let eb = if eb.is_finite() { eb } else { 0.0 };
         println!(
             "{q:>20} fe {a:.10} +- {ea:.2e}  shooting {b:.10} +- {eb:.1e}  diff {:.2e}",
@@ -124,8 +127,9 @@ fn a_line_pinned_on_a_plane_agrees_with_the_shooting_and_its_angle() {
     let f = fe.contact.unwrap().pinning_force;
     let cos_y = scene.surface().unwrap().cos_young();
     let by_angle = cos_y - fe.theta_d_deg.to_radians().cos();
-    let allowed = fe.error_of("pinning_force")
-        + fe.error_of("theta_d_deg").to_radians() * fe.theta_d_deg.to_radians().sin();
+    let allowed = fe.error_of(elastocap_model::Quantity::PinningForce)
+        + fe.error_of(elastocap_model::Quantity::ThetaD).to_radians()
+            * fe.theta_d_deg.to_radians().sin();
     println!("f {f:.12} cos_Y - cos theta_d {by_angle:.12} allowed {allowed:.1e}");
     assert!((f - by_angle).abs() <= 3.0 * allowed, "{f} vs {by_angle}");
     assert!(
@@ -166,10 +170,10 @@ fn a_pinned_line_is_the_family_member_at_its_reference_radius() {
             println!(
                 "A {a} {q:>16} pinned {x:.12} family {y:.12} diff {:.1e} est {:.1e}",
                 (x - y).abs(),
-                p.error_of(q)
+                p.error_of(q.parse().unwrap())
             );
             assert!(
-                (x - y).abs() <= 1e-3 * p.error_of(q) + 1e-11 * x.abs().max(1.0),
+                (x - y).abs() <= 1e-3 * p.error_of(q.parse().unwrap()) + 1e-11 * x.abs().max(1.0),
                 "{q}: {x} vs {y}"
             );
         }
@@ -179,7 +183,8 @@ fn a_pinned_line_is_the_family_member_at_its_reference_radius() {
         let mu = pinning::multiplier(&m).unwrap();
         let fm = pinning::pinning_force(mu, f.contact_radius);
         assert!(
-            (fm - p.contact.unwrap().pinning_force).abs() <= 1e-3 * p.error_of("pinning_force")
+            (fm - p.contact.unwrap().pinning_force).abs()
+                <= 1e-3 * p.error_of(elastocap_model::Quantity::PinningForce)
         );
         if a > 0.354 {
             // outside the free line: it would recede, the stretch jump negative
@@ -341,7 +346,10 @@ fn a_line_past_its_bound_slides_as_the_shooting_s() {
             assert!((fe.contact_reference - scene.pin().unwrap().value()).abs() > 1e-3);
         } else {
             // the drop at the advancing angle
-            assert!((fe.theta_d_deg - 60.0).abs() <= 3.0 * fe.error_of("theta_d_deg"));
+            assert!(
+                (fe.theta_d_deg - 60.0).abs()
+                    <= 3.0 * fe.error_of(elastocap_model::Quantity::ThetaD)
+            );
         }
         agree(&fe, &sh, &names, 1e-3);
     }

@@ -9,6 +9,8 @@
 //!   I2, Mooney–Rivlin, neo-Hookean;
 //! - [`outcome`]: how a solve ends ([`Status`], [`NoEquilibrium`]);
 //! - [`report`]: the reported numbers ([`Report`]) and their error estimates;
+//! - [`quantity`]: each reported quantity once ([`Quantity`]: name, symbol,
+//!   unit, error estimate, how to read it from a report);
 //! - [`units`]: SI-unit scenes (`[units]`) and SI results;
 //! - [`neumann`], [`zero_gravity`]: the triple-point balance and the closed form.
 
@@ -20,6 +22,7 @@ pub mod material;
 pub mod neumann;
 pub mod outcome;
 pub mod profile;
+pub mod quantity;
 pub mod report;
 pub mod scene;
 pub mod units;
@@ -34,5 +37,6 @@ pub use outcome::{
     UnresolvedQuantity,
 };
 pub use profile::{Curve, Profile, ProfileRow};
+pub use quantity::{Dimension, Quantity};
 pub use report::{ContactLine, ContactReport, Errors, MembraneSide, Report};
 pub use scene::{Budget, Kind, Membrane, MeshSpec, Parameter, Scene, Support, Surface};

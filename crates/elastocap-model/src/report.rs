@@ -11,6 +11,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::hysteresis::ContactState;
 use crate::outcome::{CheckFailure, NoEquilibrium, NotResolved, Status};
+use crate::quantity::Quantity;
 
 /// An f64 field that may be NaN (written as `null` by serde_json): `null` reads as NaN.
 fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
@@ -85,16 +86,6 @@ impl ContactReport {
         }
     }
 }
-
-/// Names of the [`ContactReport`] quantities that carry an error estimate
-/// (when they apply).
-pub const CONTACT_QUANTITIES: [&str; 5] = [
-    "pinning_force",
-    "stretch_jump_signed",
-    "worthington",
-    "max_volume",
-    "drop_area",
-];
 
 /// One equilibrium. Angles in degrees as in the paper (Fig 2, signs of §6:
 /// theta_wm < 0 is a bulge); tensions total (mechanical + surface) unless
@@ -224,24 +215,6 @@ pub struct Report {
     pub contact: Option<ContactReport>,
 }
 
-/// Names of the reported physical quantities that carry an error estimate.
-pub const QUANTITIES: [&str; 14] = [
-    "theta_d_deg",
-    "theta_wm_deg",
-    "theta_dm_deg",
-    "t_wm",
-    "t_dm",
-    "t_m",
-    "contact_radius",
-    "contact_reference",
-    "apex_height",
-    "apex_curvature",
-    "pressure",
-    "energy",
-    "stretch_s_wet",
-    "stretch_s_dry",
-];
-
 /// Error estimates of a report's quantities: `estimates[q]` is the
 /// estimated |value - exact| of quantity q, in q's unit (degrees for angles).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
@@ -295,10 +268,15 @@ impl Errors {
         let Some(e) = &self.extrapolated_errors else {
             return f64::INFINITY;
         };
-        let present: Vec<f64> = ["theta_d_deg", "theta_wm_deg", "theta_dm_deg"]
+        let present: Vec<f64> = Quantity::ANGLES
             .iter()
-            .filter(|q| self.estimates.contains_key(**q))
-            .map(|q| e.get(*q).copied().unwrap_or(f64::INFINITY).to_radians())
+            .filter(|q| self.estimates.contains_key(q.name()))
+            .map(|q| {
+                e.get(q.name())
+                    .copied()
+                    .unwrap_or(f64::INFINITY)
+                    .to_radians()
+            })
             .collect();
         if present.is_empty() {
             return f64::INFINITY;
@@ -308,9 +286,9 @@ impl Errors {
 
     /// The largest angle error estimate, in radians.
     pub fn angle_error_rad(&self) -> f64 {
-        ["theta_d_deg", "theta_wm_deg", "theta_dm_deg"]
+        Quantity::ANGLES
             .iter()
-            .map(|q| self.of(q).to_radians())
+            .map(|q| self.of(q.name()).to_radians())
             .fold(0.0, f64::max)
     }
 }
@@ -319,54 +297,16 @@ fn nan() -> f64 {
     f64::NAN
 }
 
-/// The quantities of [`QUANTITIES`] that exist only with a membrane (NaN on
-/// a rigid substrate).
-pub const MEMBRANE_QUANTITIES: [&str; 8] = [
-    "theta_wm_deg",
-    "theta_dm_deg",
-    "t_wm",
-    "t_dm",
-    "t_m",
-    "contact_reference",
-    "stretch_s_wet",
-    "stretch_s_dry",
-];
-
 impl Report {
-    /// The value of a quantity by name (one of [`QUANTITIES`], or the other
-    /// numeric fields: volume, pretension, residuals), `None` if unknown.
+    /// The value of a quantity by its name ([`Quantity::name`]), `None`
+    /// if no quantity has that name (the edges: files, JSON, Python).
     pub fn quantity(&self, name: &str) -> Option<f64> {
-        Some(match name {
-            "theta_d_deg" => self.theta_d_deg,
-            "theta_wm_deg" => self.theta_wm_deg,
-            "theta_dm_deg" => self.theta_dm_deg,
-            "t_wm" => self.t_wm,
-            "t_dm" => self.t_dm,
-            "t_m" => self.t_m,
-            "contact_radius" => self.contact_radius,
-            "contact_reference" => self.contact_reference,
-            "apex_height" => self.apex_height,
-            "apex_curvature" => self.apex_curvature,
-            "pressure" => self.pressure,
-            "energy" => self.energy,
-            "stretch_s_wet" => self.stretch_s_wet,
-            "stretch_s_dry" => self.stretch_s_dry,
-            "volume" => self.volume,
-            "pretension" => self.pretension,
-            "stretch_jump" => self.stretch_jump,
-            "force_balance_residual" => self.force_balance_residual,
-            "tm_variation" => self.tm_variation,
-            "pretension_residual" => self.pretension_residual,
-            "contact_residual" => self.contact_residual,
-            "meridional_residual" => self.meridional_residual,
-            "kkt_residual" => self.kkt_residual,
-            "pinning_force" => self.contact?.pinning_force,
-            "stretch_jump_signed" => self.contact?.stretch_jump_signed,
-            "worthington" => self.contact?.worthington,
-            "max_volume" => self.contact?.max_volume,
-            "drop_area" => self.contact?.drop_area,
-            _ => return None,
-        })
+        Quantity::from_name(name).map(|q| q.of(self))
+    }
+
+    /// The value of quantity `q` (NaN where it does not exist).
+    pub fn value(&self, q: Quantity) -> f64 {
+        q.of(self)
     }
 
     /// The contact line's state (free without a [`ContactReport`]).
@@ -379,9 +319,9 @@ impl Report {
         self.contact.is_some_and(|c| !c.worthington.is_nan())
     }
 
-    /// The error estimate of a quantity (NaN when there is none).
-    pub fn error_of(&self, q: &str) -> f64 {
-        self.errors.as_ref().map_or(f64::NAN, |e| e.of(q))
+    /// The error estimate of quantity `q` (NaN when there is none).
+    pub fn error_of(&self, q: Quantity) -> f64 {
+        q.error_in(self)
     }
 }
 
@@ -417,44 +357,44 @@ impl Report {
         }
         let errors = self.errors.as_ref();
         let rigid = self.pretension.is_nan();
-        let mut q = |label: &str, name: &str, digits: usize| {
+        let mut q = |label: &str, q: Quantity, digits: usize| {
             // a rigid substrate has no membrane quantities: no row
-            if rigid && MEMBRANE_QUANTITIES.contains(&name) {
+            if rigid && q.membrane_only() {
                 return;
             }
-            let v = self.quantity(name).unwrap_or(f64::NAN);
-            let e = errors.map_or(String::new(), |e| format!("  +- {:.1e}", e.of(name)));
+            let v = q.of(self);
+            let e = errors.map_or(String::new(), |e| format!("  +- {:.1e}", e.of(q.name())));
             row(label, format!("{v:<20.digits$}{e}"));
         };
         if self.is_needle() {
-            q("angle at the rim [deg]", "theta_d_deg", 8);
+            q("angle at the rim [deg]", Quantity::ThetaD, 8);
         } else {
-            q("theta_d [deg]", "theta_d_deg", 8);
+            q("theta_d [deg]", Quantity::ThetaD, 8);
         }
-        q("theta_wm [deg]", "theta_wm_deg", 8);
-        q("theta_dm [deg]", "theta_dm_deg", 8);
-        q("T_wm", "t_wm", 10);
-        q("T_dm", "t_dm", 10);
-        q("T^m", "t_m", 10);
-        q("contact radius a", "contact_radius", 10);
-        q("contact reference A", "contact_reference", 10);
-        q("apex height z_apex", "apex_height", 10);
-        q("apex curvature beta", "apex_curvature", 10);
-        q("pressure p", "pressure", 10);
-        q("energy H_T", "energy", 12);
-        q("stretch_s wet", "stretch_s_wet", 10);
-        q("stretch_s dry", "stretch_s_dry", 10);
+        q("theta_wm [deg]", Quantity::ThetaWm, 8);
+        q("theta_dm [deg]", Quantity::ThetaDm, 8);
+        q("T_wm", Quantity::TWm, 10);
+        q("T_dm", Quantity::TDm, 10);
+        q("T^m", Quantity::TM, 10);
+        q("contact radius a", Quantity::ContactRadius, 10);
+        q("contact reference A", Quantity::ContactReference, 10);
+        q("apex height z_apex", Quantity::ApexHeight, 10);
+        q("apex curvature beta", Quantity::ApexCurvature, 10);
+        q("pressure p", Quantity::Pressure, 10);
+        q("energy H_T", Quantity::Energy, 12);
+        q("stretch_s wet", Quantity::StretchSWet, 10);
+        q("stretch_s dry", Quantity::StretchSDry, 10);
         if self.contact.is_some() {
             // the numbers that apply
-            for (label, name, digits) in [
-                ("pinning force f", "pinning_force", 10),
-                ("stretch jump (signed)", "stretch_jump_signed", 10),
-                ("Worthington number Wo", "worthington", 10),
-                ("max volume V_max", "max_volume", 10),
-                ("drop area", "drop_area", 10),
+            for (label, quantity, digits) in [
+                ("pinning force f", Quantity::PinningForce, 10),
+                ("stretch jump (signed)", Quantity::StretchJumpSigned, 10),
+                ("Worthington number Wo", Quantity::Worthington, 10),
+                ("max volume V_max", Quantity::MaxVolume, 10),
+                ("drop area", Quantity::DropArea, 10),
             ] {
-                if !self.quantity(name).unwrap_or(f64::NAN).is_nan() {
-                    q(label, name, digits);
+                if !quantity.of(self).is_nan() {
+                    q(label, quantity, digits);
                 }
             }
         }

@@ -185,16 +185,13 @@ impl Units {
             apex_curvature_per_mm: rep.apex_curvature / (self.r0_m * 1e3),
             pressure_pa: self.pressure_pa(rep.pressure),
             energy_j: self.energy_j(rep.energy),
-            pinning_force_n_m: rep
-                .quantity("pinning_force")
+            pinning_force_n_m: Some(rep.value(crate::Quantity::PinningForce))
                 .filter(|f| !f.is_nan())
                 .map(|f| self.tension_n_m(f)),
-            max_volume_ul: rep
-                .quantity("max_volume")
+            max_volume_ul: Some(rep.value(crate::Quantity::MaxVolume))
                 .filter(|v| !v.is_nan())
                 .map(|v| self.volume_ul(v)),
-            drop_area_mm2: rep
-                .quantity("drop_area")
+            drop_area_mm2: Some(rep.value(crate::Quantity::DropArea))
                 .filter(|v| !v.is_nan())
                 .map(|v| v * (self.r0_m * 1e3) * (self.r0_m * 1e3)),
             skip_absent: rep.contact.is_some(),

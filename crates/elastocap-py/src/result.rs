@@ -198,9 +198,15 @@ impl PyRes {
         }
     }
 
-    /// The error estimate of quantity `q` (NaN when there is none).
-    fn error_of(&self, q: &str) -> f64 {
-        self.report.error_of(q)
+    /// The error estimate of quantity `q` (NaN when it has none); a name
+    /// that is no reported quantity raises KeyError (as `errors[q]`).
+    fn error_of(&self, q: &str) -> PyResult<f64> {
+        let q: elastocap_model::Quantity =
+            q.parse()
+                .map_err(|e: elastocap_model::quantity::UnknownQuantity| {
+                    pyo3::exceptions::PyKeyError::new_err(e.to_string())
+                })?;
+        Ok(self.report.error_of(q))
     }
 
     /// True for an equilibrium that passed every acceptance check.

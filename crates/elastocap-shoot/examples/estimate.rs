@@ -3,7 +3,6 @@
 //! quantity whose true error (against rtol = atol = 1e-14) is measurable.
 //! `cargo run -p elastocap-shoot --example estimate`.
 
-use elastocap_model::report::QUANTITIES;
 use elastocap_model::Scene;
 use elastocap_shoot::{pendent_max_volume, shoot, ShootSettings};
 
@@ -61,7 +60,7 @@ fn main() {
         for (sc, truth) in cases.iter().zip(&truths) {
             let r = shoot(sc, &settings(rtol)).unwrap();
             let e = r.errors.as_ref().unwrap();
-            for q in QUANTITIES {
+            for q in elastocap_model::Quantity::ESTIMATED.map(elastocap_model::Quantity::name) {
                 let v = r.quantity(q).unwrap();
                 let t = (v - truth.quantity(q).unwrap()).abs();
                 if t > 1e-13 * v.abs().max(1.0) {

@@ -75,7 +75,7 @@ fn main() {
             println!(
                 "  {q:<24} {:<20.12} +- {:.1e}",
                 g.quantity(q).unwrap(),
-                g.error_of(q)
+                g.errors.as_ref().map_or(f64::NAN, |e| e.of(q))
             );
         }
         println!(
@@ -110,8 +110,8 @@ fn main() {
                 let (v, e) = (g.quantity(q).unwrap(), exact.quantity(q).unwrap());
                 let truth = (v - e).abs();
                 largest = largest.max(truth / e.abs().max(1.0));
-                if truth > 1e2 * exact.error_of(q) + 1e-13 {
-                    f.push(g.error_of(q) / truth);
+                if truth > 1e2 * exact.errors.as_ref().map_or(f64::NAN, |e| e.of(q)) + 1e-13 {
+                    f.push(g.errors.as_ref().map_or(f64::NAN, |e| e.of(q)) / truth);
                 }
             }
             f.sort_by(f64::total_cmp);

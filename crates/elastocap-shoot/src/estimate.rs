@@ -21,8 +21,7 @@
 
 use std::collections::BTreeMap;
 
-use elastocap_model::report::{CONTACT_QUANTITIES, QUANTITIES};
-use elastocap_model::{Budget, Errors, Report};
+use elastocap_model::{Budget, Dimension, Errors, Quantity, Report};
 use elastocap_path::{follow_arclength, Branch};
 
 use crate::branch::ShootBranch;
@@ -80,17 +79,17 @@ fn combine(
     let mut estimates = BTreeMap::new();
     let closure = (f64::EPSILON * base.t_wm.max(base.t_dm).max(1.0)).to_degrees();
     // a pinned line's numbers where they apply (absent for a free line)
-    let contact = CONTACT_QUANTITIES
+    let contact = Quantity::CONTACT
         .into_iter()
-        .filter(|q| base.quantity(q).is_some_and(f64::is_finite));
-    for q in QUANTITIES.into_iter().chain(contact) {
-        let Some(v) = base.quantity(q) else { continue };
-        let angle = if q.starts_with("theta_") {
+        .filter(|q| q.of(base).is_finite());
+    for q in Quantity::ESTIMATED.into_iter().chain(contact) {
+        let v = q.of(base);
+        let angle = if q.dimension() == Dimension::Angle {
             closure
         } else {
             0.0
         };
-        let of = |r: &Report| r.quantity(q).map_or(f64::NAN, |w| (w - v).abs());
+        let of = |r: &Report| (q.of(r) - v).abs();
         let integrator = loose
             .iter()
             .map(|(lt, r)| of(r) / (lt / rtol - 1.0))

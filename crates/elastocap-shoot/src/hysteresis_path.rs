@@ -54,7 +54,7 @@ impl LineSolves for AtVolume<'_> {
         } else {
             crate::pinned_plane::pinned_state(&s, self.st)?
         };
-        let f = r.quantity("pinning_force").unwrap_or(f64::NAN);
+        let f = r.value(elastocap_model::Quantity::PinningForce);
         self.last = Some(r);
         Ok(f)
     }

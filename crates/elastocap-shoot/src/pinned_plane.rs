@@ -413,7 +413,7 @@ pub fn pinned_plane(scene: &Scene, settings: &ShootSettings) -> Result<Report, S
     let Some(h) = scene.hysteresis() else {
         return Ok(pinned);
     };
-    let f = pinned.quantity("pinning_force").unwrap_or(f64::NAN);
+    let f = pinned.value(elastocap_model::Quantity::PinningForce);
     let state = h.state(f);
     if !state.sliding() {
         return Ok(pinned);

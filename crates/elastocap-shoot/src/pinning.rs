@@ -249,7 +249,7 @@ pub fn pinned_membrane(scene: &Scene, st: &ShootSettings) -> Result<Report, Shoo
     };
     let (mut r, _) = pinned_at(scene, a_pin, st)?;
     if let Some(h) = scene.hysteresis() {
-        let f = r.quantity("pinning_force").unwrap_or(f64::NAN);
+        let f = r.value(elastocap_model::Quantity::PinningForce);
         let state = h.state(f);
         if let Some(fb) = h.bound_force(state) {
             r = sliding_at(scene, fb, state, st)?;

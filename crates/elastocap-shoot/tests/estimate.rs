@@ -1,7 +1,6 @@
 //! The a-posteriori error estimates against the true error, measured by a
 //! much tighter solve (rtol = atol = 1e-14): within a factor 10.
 
-use elastocap_model::report::QUANTITIES;
 use elastocap_model::{Report, Scene};
 use elastocap_shoot::{pendent_max_volume, rigid_plane, shoot, ShootSettings};
 
@@ -50,7 +49,8 @@ fn scenes() -> Vec<(&'static str, Scene)> {
 /// above the reference's own error).
 fn ratios(r: &Report, truth: &Report) -> Vec<(String, f64)> {
     let e = r.errors.as_ref().unwrap();
-    QUANTITIES
+    elastocap_model::Quantity::ESTIMATED
+        .map(elastocap_model::Quantity::name)
         .iter()
         .filter_map(|q| {
             let v = r.quantity(q)?;

@@ -316,10 +316,10 @@ fn results_converge_with_the_tolerance_and_the_estimate_holds() {
             let mut largest: f64 = 0.0;
             for q in GENERAL_QUANTITIES {
                 let truth = (g.quantity(q).unwrap() - exact.quantity(q).unwrap()).abs();
-                let est = g.error_of(q);
+                let est = g.errors.as_ref().map_or(f64::NAN, |e| e.of(q));
                 largest = largest.max(truth / exact.quantity(q).unwrap().abs().max(1.0));
                 // measurable: well above the reference's own error and roundoff
-                if truth > 10.0 * exact.error_of(q) + 1e-14 {
+                if truth > 10.0 * exact.errors.as_ref().map_or(f64::NAN, |e| e.of(q)) + 1e-14 {
                     let f = est / truth;
                     assert!(
                         f > 0.1 && f < 10.0,

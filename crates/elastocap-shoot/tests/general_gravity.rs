@@ -179,8 +179,11 @@ fn general_laws_with_gravity() {
                 let t = solve(&sc, omega2, &tight).unwrap();
                 for q in GENERAL_QUANTITIES {
                     let (a, b) = (g.quantity(q).unwrap(), t.quantity(q).unwrap());
-                    let (e, truth) = (g.error_of(q), (a - b).abs());
-                    if truth > 10.0 * t.error_of(q) + 1e-14 {
+                    let (e, truth) = (
+                        g.errors.as_ref().map_or(f64::NAN, |e| e.of(q)),
+                        (a - b).abs(),
+                    );
+                    if truth > 10.0 * t.errors.as_ref().map_or(f64::NAN, |e| e.of(q)) + 1e-14 {
                         assert!(e > 0.1 * truth, "{tag} {q}: est {e:e} true {truth:e}");
                     }
                     assert!(e < 1e-8 * b.abs().max(1.0), "{tag} {q}");

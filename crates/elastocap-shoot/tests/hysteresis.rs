@@ -50,7 +50,9 @@ fn a_drop_on_a_plane_sticks_and_slides() {
     // receding at theta_R within its estimate, the radius falling
     for r in &rows[rec..21] {
         assert_eq!(r.contact.unwrap().contact_state, Receding);
-        assert!((r.theta_d_deg - 55.0).abs() < 1e-7 + r.error_of("theta_d_deg"));
+        assert!(
+            (r.theta_d_deg - 55.0).abs() < 1e-7 + r.error_of(elastocap_model::Quantity::ThetaD)
+        );
     }
     assert!(rows[rec..21]
         .windows(2)

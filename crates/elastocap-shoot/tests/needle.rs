@@ -225,7 +225,12 @@ fn the_largest_volume_is_the_fold() {
     assert!(wo > 0.8 && wo < 0.85, "Wo at the fold {wo}");
     let below = needle_drop(&needle(0.999 * m.volume, Some(w2), ""), &st).unwrap();
     assert!(rel(below.contact.unwrap().max_volume, m.volume) < 1e-12);
-    assert!(rel(below.error_of("max_volume"), m.error) < 1e-12);
+    assert!(
+        rel(
+            below.error_of(elastocap_model::Quantity::MaxVolume),
+            m.error
+        ) < 1e-12
+    );
     match needle_drop(&needle(1.001 * m.volume, Some(w2), ""), &st) {
         Err(ShootError::NoEquilibrium {
             reason: NoEquilibrium::Fold { limit, .. },

@@ -2,7 +2,6 @@
 //! rules the FE follows too), the spent budget, a stalled path, and the
 //! report of a converged state. No outcome is told apart by its text.
 
-use elastocap_model::report::QUANTITIES;
 use elastocap_model::{
     zero_gravity, Budget, FoldMechanism, NoEquilibrium, Parameter, Scene, SceneError, Status,
 };
@@ -256,7 +255,7 @@ fn a_converged_report_is_honest() {
         assert!(r.stable && r.kkt_negative_eigenvalues.is_none() && r.elements.is_none());
         assert!(r.solve_ms > 0.0);
         let e = r.errors.as_ref().unwrap();
-        for q in QUANTITIES {
+        for q in elastocap_model::Quantity::ESTIMATED.map(elastocap_model::Quantity::name) {
             let x = e.of(q);
             assert!(x.is_finite() && x >= 0.0, "{q}: {x}");
         }

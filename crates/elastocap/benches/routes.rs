@@ -36,7 +36,7 @@ fn evaluate(r: &Route) -> (f64, f64, usize) {
     } else {
         (
             rep.theta_d_deg.to_radians(),
-            rep.error_of("theta_d_deg").to_radians(),
+            rep.error_of(elastocap_model::Quantity::ThetaD).to_radians(),
             sol.elements(),
         )
     }

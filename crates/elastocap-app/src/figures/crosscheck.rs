@@ -2,7 +2,7 @@
 //! FE–shooting difference beside both solvers' error estimates (the
 //! `verify` comparison).
 
-use elastocap_model::{Report, Scene};
+use elastocap_model::{Quantity, Report, Scene};
 use serde_json::json;
 
 use crate::compare::{compare, shooting_report};
@@ -16,13 +16,13 @@ pub struct Pending {
 }
 
 /// Quantities quoted per point.
-const QUOTED: [&str; 6] = [
-    "theta_d_deg",
-    "theta_wm_deg",
-    "theta_dm_deg",
-    "t_wm",
-    "t_dm",
-    "contact_radius",
+const QUOTED: [Quantity; 6] = [
+    Quantity::ThetaD,
+    Quantity::ThetaWm,
+    Quantity::ThetaDm,
+    Quantity::TWm,
+    Quantity::TDm,
+    Quantity::ContactRadius,
 ];
 
 /// Shoot every pending point and compare.

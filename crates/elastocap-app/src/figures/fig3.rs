@@ -350,7 +350,7 @@ fn key_values(
                 "force_balance_residual": m.report.force_balance_residual,
                 "shooting_contact_reference": sh.map(|s| s.contact_reference),
                 "shooting_energy_difference": sh.map(|s| s.energy - m.report.energy),
-                "fe_energy_error_estimate": m.report.error_of("energy"),
+                "fe_energy_error_estimate": m.report.error_of(elastocap_model::Quantity::Energy),
             })
         })
         .collect();

@@ -9,7 +9,7 @@
 
 use std::path::Path;
 
-use elastocap_model::{Report, Scene};
+use elastocap_model::{Quantity, Report, Scene};
 use elastocap_shoot::{hysteresis_path, ShootSettings};
 
 use super::Args;
@@ -74,7 +74,7 @@ pub const COLUMNS: [&str; 9] = [
 ];
 
 fn cells(r: &Report) -> Vec<String> {
-    let q = |name: &str| r.quantity(name).unwrap_or(f64::NAN);
+    let q = |q: Quantity| r.value(q);
     let c = r.contact;
     let num = |x: f64| {
         if x.is_nan() {
@@ -86,13 +86,13 @@ fn cells(r: &Report) -> Vec<String> {
     vec![
         num(r.volume),
         r.contact_state().to_string(),
-        num(q("theta_d_deg")),
-        num(q("contact_radius")),
-        num(q("contact_reference")),
+        num(q(Quantity::ThetaD)),
+        num(q(Quantity::ContactRadius)),
+        num(q(Quantity::ContactReference)),
         num(c.map_or(f64::NAN, |c| c.pinning_force)),
         num(c.map_or(f64::NAN, |c| c.stretch_jump_signed)),
-        num(q("energy")),
-        num(r.error_of("theta_d_deg")),
+        num(q(Quantity::Energy)),
+        num(r.error_of(Quantity::ThetaD)),
     ]
 }
 
@@ -117,13 +117,11 @@ pub fn run(args: &Args) -> CommandResult {
     }
     let spec = match args.vary.as_slice() {
         [one] => one,
-        _ => {
-            return Err(AppError::BadInput(
-                "sweep --hysteresis: give one --vary drop.volume=START:END:COUNT[;...] (a grid has \
+        _ => return Err(AppError::BadInput(
+            "sweep --hysteresis: give one --vary drop.volume=START:END:COUNT[;...] (a grid has \
                  no hysteresis path)"
-                    .into(),
-            ))
-        }
+                .into(),
+        )),
     };
     let vs = volumes(spec).map_err(AppError::BadInput)?;
     let scene = crate::load::scene(&args.scene, crate::load::Overrides::default())?;

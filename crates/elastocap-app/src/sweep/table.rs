@@ -3,35 +3,21 @@
 //! words); a value that does not exist (a failed point, a NaN) is an empty
 //! cell. `solve_ms` is the last column, the only one that depends on timing.
 
-use elastocap_model::report::QUANTITIES;
-use elastocap_model::Parameter;
+use elastocap_model::{Parameter, Quantity};
 
 use super::line::Point;
 
-/// The report's numeric fields, in `solve --json` order (after the
-/// identification columns).
-pub const REPORT_COLUMNS: [&str; 20] = [
-    "volume",
-    "pretension",
-    "theta_d_deg",
-    "theta_wm_deg",
-    "theta_dm_deg",
-    "t_wm",
-    "t_dm",
-    "t_m",
-    "contact_radius",
-    "contact_reference",
-    "apex_height",
-    "apex_curvature",
-    "pressure",
-    "energy",
-    "stretch_s_wet",
-    "stretch_s_dry",
-    "stretch_jump",
-    "force_balance_residual",
-    "tm_variation",
-    "pretension_residual",
-];
+/// The report's numeric columns, in `solve --json` order (after the
+/// identification columns): the scene's volume and pre-tension, the
+/// quantities with an estimate, the residuals of the triple point and the
+/// clamp ([`Quantity::ALL`] up to the pre-tension residual).
+pub fn report_columns() -> &'static [Quantity] {
+    let end = Quantity::ALL
+        .iter()
+        .position(|&q| q == Quantity::PretensionResidual)
+        .expect("listed");
+    &Quantity::ALL[..=end]
+}
 
 /// The timing column (excluded when runs are compared).
 pub const TIMING_COLUMN: &str = "solve_ms";
@@ -60,11 +46,11 @@ pub fn header(inner: Parameter, outer: Option<Parameter>) -> Vec<String> {
     ] {
         h.push(c.into());
     }
-    h.extend(REPORT_COLUMNS.iter().map(|c| c.to_string()));
+    h.extend(report_columns().iter().map(|c| c.to_string()));
     for c in ["newton_iterations", "kkt_residual", "elements"] {
         h.push(c.into());
     }
-    h.extend(QUANTITIES.iter().map(|q| format!("err_{q}")));
+    h.extend(Quantity::ESTIMATED.iter().map(|q| format!("err_{q}")));
     h.push("errors_asymptotic".into());
     h.push(TIMING_COLUMN.into());
     h
@@ -99,15 +85,15 @@ pub fn row(p: &Point, grid: bool) -> Vec<String> {
     r.push(opt(p.negatives));
     r.push(p.past_fold.to_string());
     let rep = p.report.as_ref();
-    for c in REPORT_COLUMNS {
-        r.push(rep.and_then(|r| r.quantity(c)).map_or(String::new(), num));
+    for &c in report_columns() {
+        r.push(rep.map_or(String::new(), |r| num(r.value(c))));
     }
     r.push(opt(p.newton_iterations));
     r.push(p.kkt_residual.map_or(String::new(), num));
     r.push(opt(rep.and_then(|r| r.elements)));
     let errors = rep.and_then(|r| r.errors.as_ref());
-    for q in QUANTITIES {
-        r.push(errors.map_or(String::new(), |e| num(e.of(q))));
+    for q in Quantity::ESTIMATED {
+        r.push(errors.map_or(String::new(), |e| num(e.of(q.name()))));
     }
     r.push(opt(errors.map(|e| e.asymptotic)));
     r.push(p.solve_ms.map_or(String::new(), num));

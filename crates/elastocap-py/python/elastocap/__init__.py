@@ -44,18 +44,10 @@ from ._native import (
 from . import _cluster, _native
 from ._table import Sweep, Table
 
-# the report's numeric columns of a sweep, and the quantities with error estimates
-_REPORT_COLUMNS = (
-    "volume", "pretension", "theta_d_deg", "theta_wm_deg", "theta_dm_deg", "t_wm", "t_dm",
-    "t_m", "contact_radius", "contact_reference", "apex_height", "apex_curvature",
-    "pressure", "energy", "stretch_s_wet", "stretch_s_dry", "stretch_jump",
-    "force_balance_residual", "tm_variation", "pretension_residual",
-)
-_QUANTITIES = (
-    "theta_d_deg", "theta_wm_deg", "theta_dm_deg", "t_wm", "t_dm", "t_m", "contact_radius",
-    "contact_reference", "apex_height", "apex_curvature", "pressure", "energy",
-    "stretch_s_wet", "stretch_s_dry",
-)
+# the report's numeric columns of a sweep, and the quantities with error
+# estimates (the Rust `Quantity`'s names)
+_REPORT_COLUMNS = tuple(_native._REPORT_COLUMNS)
+_QUANTITIES = tuple(_native._QUANTITIES)
 
 SceneLike = Union[Scene, Mapping[str, Any], str, Any, None]
 

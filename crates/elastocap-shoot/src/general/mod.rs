@@ -34,7 +34,7 @@ use elastocap_model::material::I2Law;
 use elastocap_model::scene::{MAX_VOLUME, MIN_VOLUME};
 use elastocap_model::zero_gravity::{self, ZeroGravityError};
 use elastocap_model::{
-    Check, CheckFailure, Errors, Kind, MembraneLaw, NoEquilibrium, Parameter, Scene,
+    Check, CheckFailure, Errors, Kind, MembraneLaw, NoEquilibrium, Parameter, Quantity, Scene,
 };
 use elastocap_path::{follow_natural, Branch, End, Options};
 
@@ -204,9 +204,32 @@ impl GeneralReport {
         })
     }
 
-    /// The error estimate of a quantity (NaN when none).
-    pub fn error_of(&self, q: &str) -> f64 {
-        self.errors.as_ref().map_or(f64::NAN, |e| e.of(q))
+    /// The name of the general membrane's counterpart of a report's
+    /// quantity (the meridional total tensions T_s for t_wm and t_dm);
+    /// `None` where it has none (T^m: T_s^m and T_phi^m differ).
+    pub fn name_of(q: Quantity) -> Option<&'static str> {
+        match q {
+            Quantity::TWm => Some("t_s_wet"),
+            Quantity::TDm => Some("t_s_dry"),
+            q if GENERAL_QUANTITIES.contains(&q.name()) => Some(q.name()),
+            _ => None,
+        }
+    }
+
+    /// The counterpart of a report's quantity ([`GeneralReport::name_of`];
+    /// NaN where there is none).
+    pub fn value(&self, q: Quantity) -> f64 {
+        GeneralReport::name_of(q)
+            .and_then(|n| self.quantity(n))
+            .unwrap_or(f64::NAN)
+    }
+
+    /// The error estimate of a report's quantity's counterpart (NaN when none).
+    pub fn error_of(&self, q: Quantity) -> f64 {
+        match (GeneralReport::name_of(q), &self.errors) {
+            (Some(n), Some(e)) => e.of(n),
+            _ => f64::NAN,
+        }
     }
 }
 
