@@ -20,11 +20,10 @@ mod stream;
 mod table;
 
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
 use elastocap_model::Scene;
 
-use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
+use crate::output::{self, CommandResult, Exit, Output};
 
 pub use hysteresis::volumes as hysteresis_volumes;
 pub use line::{refusal_name, Fold, Line, LineJob, Point, INVALID_SCENE, NOT_REACHED, SOLVE_ERROR};
@@ -36,7 +35,7 @@ pub use spec::{
     check_pair, replaced_field, Shard, SweepError, Vary, MAX_COUNT, MAX_POINTS, MAX_THREADS,
 };
 pub use stream::LinePart;
-pub use table::{header, row, Table, REPORT_COLUMNS, TIMING_COLUMN};
+pub use table::{header, report_columns, row, Table, TIMING_COLUMN};
 
 /// Where a sweep writes when neither `--out` nor `--json` is given.
 pub const DEFAULT_OUT: &str = "sweep-out";
@@ -98,15 +97,13 @@ pub struct Silent;
 
 impl Progress for Silent {}
 
-/// `elastocap sweep`: exit 0 when every point converged, 1 otherwise, 2 bad input.
-pub fn run(args: &Args, argv: &[String], progress: &dyn Progress) -> ExitCode {
+/// `elastocap sweep`: success when every point converged, no equilibrium
+/// otherwise; bad input as an error.
+pub fn run(args: &Args, argv: &[String], progress: &dyn Progress) -> CommandResult {
     if args.hysteresis {
         return hysteresis::run(args);
     }
-    match execute(args, argv, progress) {
-        Ok(code) => code,
-        Err(e) => fail(BAD_INPUT, e),
-    }
+    Ok(execute(args, argv, progress)?)
 }
 
 fn conflict(
@@ -140,7 +137,7 @@ fn plot_spec(args: &Args) -> Result<Option<crate::plot_args::PlotSpec>, SweepErr
         .map_err(bad)
 }
 
-fn execute(args: &Args, argv: &[String], progress: &dyn Progress) -> Result<ExitCode, SweepError> {
+fn execute(args: &Args, argv: &[String], progress: &dyn Progress) -> Result<Output, SweepError> {
     plot_spec(args)?;
     let defines = [
         ("SCENE", args.scene.is_some()),
@@ -290,7 +287,7 @@ fn run_streamed(
     threads: usize,
     progress: &dyn Progress,
     out: Option<&Path>,
-) -> Result<ExitCode, SweepError> {
+) -> Result<Output, SweepError> {
     let plan = head.sweep.clone();
     let values = plan.inner.values();
     let outer = plan.outer_values();
@@ -456,7 +453,7 @@ fn write(path: &Path, text: &str) -> Result<(), SweepError> {
 }
 
 /// A joined sweep (`--merge`): write its files, then [`report`].
-fn finish(args: &Args, record: Record, table: Table) -> Result<ExitCode, SweepError> {
+fn finish(args: &Args, record: Record, table: Table) -> Result<Output, SweepError> {
     let out = out_dir(args);
     if let Some(dir) = &out {
         std::fs::create_dir_all(dir).map_err(|e| SweepError::Write {
@@ -469,14 +466,14 @@ fn finish(args: &Args, record: Record, table: Table) -> Result<ExitCode, SweepEr
     report(args, record, Some(table), out.as_deref())
 }
 
-/// Plot, print; the exit code says whether every point converged. `table`
-/// is there when `--json` or `--plot` needs it.
+/// Plot; the text and whether every point converged. `table` is there
+/// when `--json` or `--plot` needs it.
 fn report(
     args: &Args,
     mut record: Record,
     table: Option<Table>,
     out: Option<&Path>,
-) -> Result<ExitCode, SweepError> {
+) -> Result<Output, SweepError> {
     let figures = match (&args.plot, &table) {
         (Some(dir), Some(table)) => match plot_spec(args)? {
             Some(spec) => plot::write(&record, table, dir, &spec)?,
@@ -484,18 +481,18 @@ fn report(
         },
         _ => Vec::new(),
     };
-    if args.json {
+    let o = Output::success(if args.json {
         record.points = table.as_ref().map(Table::to_json);
-        output::print(&output::json(&record));
+        output::json(&record)
     } else {
-        output::print(&summary(&record, out, args.plot.as_deref(), figures.len()));
-    }
+        summary(&record, out, args.plot.as_deref(), figures.len())
+    });
     let s = &record.summary;
     Ok(if s.failed == 0 {
-        ExitCode::SUCCESS
+        o
     } else {
-        fail(
-            NO_EQUILIBRIUM,
+        o.ended(
+            Exit::NoEquilibrium,
             format!(
                 "{} of {} points have no converged equilibrium (their status and reason are in sweep.csv, in words under \"failures\" in sweep.json)",
                 s.failed, s.points
