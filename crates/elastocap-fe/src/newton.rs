@@ -286,6 +286,13 @@ impl Point {
 /// no longer scales its residual (a guard against 0 / 0 only).
 const GROSS_GUARD: f64 = 1e-14;
 
+/// The rounding of a summed energy, in units of eps |E| sqrt(elements):
+/// below it a line search's energy test cannot tell a decrease from an
+/// increase (measured: a Young 178 deg pendent drop on a membrane at T0
+/// 1e6, E = 1.6e6, scattered by 7 units of the last place at 100
+/// elements while Newton's predicted decrease was 1e-10 to 1e-12).
+const ENERGY_NOISE: f64 = 16.0;
+
 /// The blocks of unknowns whose residuals are scaled apart: the drop's
 /// offsets, the triple point, the membrane's nodes, and A. On a rigid
 /// plane there is one block: the drop is the only physics (the plane's few
@@ -631,7 +638,7 @@ impl Run<'_> {
             } else {
                 Order::Full
             };
-            match self.line_search(&mut work, &mesh, &u, f.s, f.delta) {
+            match self.line_search(&mut work, &mesh, &u, p, dp, f.s, f.delta) {
                 Some(alpha) => {
                     std::mem::swap(&mut u, &mut work.trial);
                     p += alpha * dp;
@@ -741,11 +748,14 @@ impl Run<'_> {
 
     /// A step along `work.dx` (halved until acceptable) into `work.trial`;
     /// returns its length alpha.
+    #[allow(clippy::too_many_arguments)]
     fn line_search(
         &self,
         work: &mut Work,
         mesh: &Mesh,
         u: &[f64],
+        p: f64,
+        dp: f64,
         s: f64,
         delta: f64,
     ) -> Option<f64> {
@@ -757,6 +767,10 @@ impl Run<'_> {
         let phi0 = pt.e.value - pt.p * c;
         let dphi: f64 = pt.grad_l.iter().zip(&work.dx).map(|(a, b)| a * b).sum();
         let local = delta == 0.0 && pt.residual < 1e-6;
+        let residual = pt.residual;
+        // the energy's rounding: a change below it (a tiny drop's on a
+        // membrane of energy ~ pi T0) is no evidence either way
+        let noise = ENERGY_NOISE * (mesh.layout.elements() as f64).sqrt() * f64::EPSILON * phi0.abs();
         let plain = !self.settings.inertia_correction();
         let turn = if plain { -1.0 } else { MAX_TURN_COS };
         let mut alpha = contact_step_cap(mesh, u, &work.dx);
@@ -778,6 +792,17 @@ impl Run<'_> {
                     if e.is_finite() && (local || e <= phi0 + 1e-4 * alpha * dphi.min(0.0)) {
                         found = Some(alpha);
                         break;
+                    }
+                    // a decrease the energy cannot resolve: the step is
+                    // judged by the KKT residual it leaves instead
+                    if e.is_finite() && e <= phi0 + noise && alpha * dphi.abs() <= noise {
+                        let trial = std::mem::take(&mut work.trial);
+                        self.evaluate(work, mesh, &trial, p + alpha * dp, Order::Gradient);
+                        work.trial = trial;
+                        if work.pt.residual <= (1.0 - 1e-4 * alpha) * residual {
+                            found = Some(alpha);
+                            break;
+                        }
                     }
                 }
             }
