@@ -121,3 +121,26 @@ fn strong_swelling_contrast_agrees_with_the_general_shooting() {
         assert_eq!(sol.reason.as_ref().map(|r| r.name()), reason, "q {q}");
     }
 }
+
+#[test]
+fn a_young_178_pendent_drop_on_a_stiff_membrane_is_reached() {
+    // Young 178 deg, T0 1e6, half of V_max (shooting 1.29358e-6: a
+    // contact radius of 1.5e-4 under a drop of height 1e-2). E = 1.6e6
+    // rounds by 1e-9 while a Newton step lowers it by 1e-10..1e-12: the
+    // line search judged those steps by the energy alone, so the direct
+    // solve and every continuation step failed ("continuation stalled" on
+    // the 100-element level). Now steps below the energy's rounding are
+    // judged by the KKT residual: the 400-element state is an equilibrium
+    // (not resolved at this given mesh), within its estimate of the shooting.
+    let s = at("pendent", 0.5 * 1.293_575_039e-6, 1e6, 178.0)
+        .with_elements(400)
+        .unwrap();
+    let (sol, rep) = fe_tight(&s).unwrap();
+    assert!(sol.equilibrium(), "{} {:?}", sol.status, sol.reason);
+    let sh = elastocap_app::compare::shooting_report(&s).unwrap();
+    let (d, e) = (
+        (rep.theta_d_deg - sh.theta_d_deg).abs(),
+        rep.error_of("theta_d_deg"),
+    );
+    assert!(d <= e, "theta_d {} vs {}: {d:.2e} > {e:.2e}", rep.theta_d_deg, sh.theta_d_deg);
+}

@@ -12,6 +12,10 @@ use crate::mesh::{Mesh, NodeMap, NONE};
 /// The element count whose coordinate distances the path follower's step
 /// sizes were set on.
 const REFERENCE_ELEMENTS: f64 = 400.0;
+/// A drop whose extent (apex to triple point) passes this many contact
+/// radii is scaled by its extent / this (only near-180 deg necks: a cap
+/// of 170 deg has about 12).
+const NECK_RATIO: f64 = 32.0;
 
 /// How node positions and p enter the coordinate vector: both scaled to
 /// order one, so that a secant sees the shape change as well as the
@@ -32,9 +36,16 @@ impl BranchCoords {
     /// the Young 178 deg pendent drop towards its fold were 4 times shorter.
     pub fn at(mesh: &Mesh, u: &[f64], p: f64) -> BranchCoords {
         let nodes = (mesh.layout.elements() as f64 / REFERENCE_ELEMENTS).sqrt();
+        let l = mesh.layout;
+        let a = u[l.r_t()].abs();
+        // a drop hanging from a neck far narrower than itself (Young 178
+        // deg: a ~ 1/70 of its height) is measured by its size, not its neck
+        let apex = mesh.drop_node(1).eval(u);
+        let extent = crate::mesh::dist(apex, mesh.drop_node(l.n_drop).eval(u));
+        let size = a.max(extent / NECK_RATIO);
         BranchCoords {
             p_scale: p.abs().max(1e-6),
-            length_scale: u[mesh.layout.r_t()].abs().clamp(1e-4, 1.0) * nodes.max(1.0),
+            length_scale: size.clamp(1e-4, 1.0) * nodes.max(1.0),
         }
     }
 }
