@@ -142,5 +142,10 @@ fn a_young_178_pendent_drop_on_a_stiff_membrane_is_reached() {
         (rep.theta_d_deg - sh.theta_d_deg).abs(),
         rep.error_of("theta_d_deg"),
     );
-    assert!(d <= e, "theta_d {} vs {}: {d:.2e} > {e:.2e}", rep.theta_d_deg, sh.theta_d_deg);
+    assert!(
+        d <= e,
+        "theta_d {} vs {}: {d:.2e} > {e:.2e}",
+        rep.theta_d_deg,
+        sh.theta_d_deg
+    );
 }

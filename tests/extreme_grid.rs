@@ -8,11 +8,29 @@
 //! final answer is "continuation stalled". A seeded sample runs in `cargo
 //! test`, the whole grid with `--ignored`.
 //!
-//! Meshes: the sessile drops at no given count (the solve refines until
-//! resolved); the others 1600 elements, 6400 for the Young 178 deg pendent drops (a
-//! contact radius of 1e-4 of the clamp: at 400 and 1600 elements their
-//! discrete fold lies past 1.03 V_max; a solve that refines until it is
-//! resolved picks these). Default settings throughout: the Newton
+//! Meshes: the sessile drops and the Young 178 deg pendent drops at no
+//! given count (the solve refines until resolved); the others 1600
+//! elements. The Young 178 deg pendent drops (V_max 1.29358e-6, a contact
+//! radius of 1.5e-4 of the clamp under a drop of height 1e-2), plain solve
+//! (debug build, a loaded 2-core machine), against the shooting:
+//!
+//! | T0  | V/V_max | outcome | FE | shooting | time |
+//! | --- | --- | --- | --- | --- | --- |
+//! | 1e2 | 0.5  | converged, 3200 | theta_d 177.98375 +- 0.0105 | 177.99392 | 0.6 s |
+//! | 1e4 | 0.5  | converged, 3200 | theta_d 177.98981 +- 0.0107 | 177.99994 | 0.7 s |
+//! | 1e6 | 0.5  | converged, 3200 | theta_d 177.98993 +- 0.0254 | 177.99999 | 0.7 s |
+//! | 1e2 | 1.03 | fold | V_max 1.29364e-6 +- 3.1e-8 | 1.29358e-6 | 19 s |
+//! | 1e4 | 1.03 | fold | V_max 1.29368e-6 +- 3.1e-8 | 1.29358e-6 | 31 s |
+//! | 1e6 | 1.03 | not resolved (1600, budget) | theta_d orders 1.45, 1.39 | fold | 66 s |
+//!
+//! Before, they ended stalled (4), not resolved (1) and time limit (1) at
+//! 6400 given elements: the line search judged Newton steps by an energy
+//! (~ pi T0) whose rounding exceeded the drop's changes (docs/theory.md
+//! §4). At 6400 given elements now: T0 1e2 and 1e4 at 0.5 V_max
+//! converged (theta_d 177.99136 +- 0.0026, 177.99740 +- 0.0026), T0 1e6
+//! not resolved (theta_d orders -, 0.81; 62 s), T0 1e2 at 1.03 the fold
+//! (1.29362e-6 +- 7.8e-9, 13 s), T0 1e4 and 1e6 at 1.03 the time limit
+//! (60 s). Default settings throughout: the Newton
 //! stopping test measures each block of unknowns (the drop, the triple
 //! point, the membrane, A) against its own forces; when the drop's block
 //! was measured against the membrane's forces (T0 >= 1e3, or a contact
@@ -26,8 +44,6 @@ use elastocap_model::Scene;
 
 /// The grid's mesh.
 const ELEMENTS: usize = 1600;
-/// The mesh of the Young 178 deg pendent drops.
-const ELEMENTS_178: usize = 6400;
 
 /// One scene of the grid, with its label.
 type Case = (String, Scene);
@@ -51,16 +67,19 @@ fn pendent_at(young: f64, t0: f64, fraction: f64) -> Case {
         },
     };
     let v = fraction * v_max;
-    let n = if young >= 175.0 {
-        ELEMENTS_178
-    } else {
-        ELEMENTS
-    };
+    let s = scene_with("pendent", v, t0, &surface(young), Some(OMEGA2));
+    // the Young 178 deg drops as a user solves them (refined until resolved)
+    if young >= 175.0 {
+        return (
+            format!("pendent Young {young} T0 {t0:e} V = {fraction} V_max = {v:.4e}, plain solve"),
+            s,
+        );
+    }
     (
-        format!("pendent Young {young} T0 {t0:e} V = {fraction} V_max = {v:.4e}, {n} elements"),
-        scene_with("pendent", v, t0, &surface(young), Some(OMEGA2))
-            .with_elements(n)
-            .unwrap(),
+        format!(
+            "pendent Young {young} T0 {t0:e} V = {fraction} V_max = {v:.4e}, {ELEMENTS} elements"
+        ),
+        s.with_elements(ELEMENTS).unwrap(),
     )
 }
 
@@ -159,8 +178,8 @@ fn a_seeded_sample_of_the_extreme_grid_agrees() {
     let mut rng = Lcg(20261218);
     let mut pick: Vec<Case> = Vec::new();
     // the grid is in blocks: pendent (24, of them 18 at Young 150-170 on
-    // 1600 elements; the 6400-element Young 178 ones only in the whole
-    // grid), sessile (12), T0 (4), near compression (6), swelling (8)
+    // 1600 elements; the Young 178 ones, plain solves of up to a minute,
+    // only in the whole grid), sessile (12), T0 (4), near compression (6), swelling (8)
     for (start, len, n) in [(0, 18, 4), (24, 12, 3), (36, 4, 1), (40, 6, 2), (46, 8, 2)] {
         for _ in 0..n {
             pick.push(all[start + (rng.next() as usize) % len].clone());

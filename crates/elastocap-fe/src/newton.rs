@@ -770,7 +770,8 @@ impl Run<'_> {
         let residual = pt.residual;
         // the energy's rounding: a change below it (a tiny drop's on a
         // membrane of energy ~ pi T0) is no evidence either way
-        let noise = ENERGY_NOISE * (mesh.layout.elements() as f64).sqrt() * f64::EPSILON * phi0.abs();
+        let noise =
+            ENERGY_NOISE * (mesh.layout.elements() as f64).sqrt() * f64::EPSILON * phi0.abs();
         let plain = !self.settings.inertia_correction();
         let turn = if plain { -1.0 } else { MAX_TURN_COS };
         let mut alpha = contact_step_cap(mesh, u, &work.dx);
