@@ -28,9 +28,9 @@
 //! (~ pi T0) whose rounding exceeded the drop's changes (docs/theory.md
 //! §4). At 6400 given elements now: T0 1e2 and 1e4 at 0.5 V_max
 //! converged (theta_d 177.99136 +- 0.0026, 177.99740 +- 0.0026), T0 1e6
-//! not resolved (theta_d orders -, 0.81; 62 s), T0 1e2 at 1.03 the fold
-//! (1.29362e-6 +- 7.8e-9, 13 s), T0 1e4 and 1e6 at 1.03 the time limit
-//! (60 s). Default settings throughout: the Newton
+//! not resolved (theta_d orders -, 0.81; 62 s), T0 1e2 and 1e4 at 1.03
+//! the fold (1.29362e-6 +- 7.8e-9, 13 s; 1.29368e-6 +- 7.9e-9, 45 s), T0
+//! 1e6 at 1.03 the time limit (60 s). Default settings throughout: the Newton
 //! stopping test measures each block of unknowns (the drop, the triple
 //! point, the membrane, A) against its own forces; when the drop's block
 //! was measured against the membrane's forces (T0 >= 1e3, or a contact
