@@ -9,7 +9,7 @@
 mod common;
 use common::*;
 
-use elastocap_model::{NoEquilibrium, Scene};
+use elastocap_model::{NoEquilibrium, Quantity, Scene};
 
 const SURFACE: &str = "[surface]\ngamma_sv = 0.5\n";
 
@@ -140,7 +140,7 @@ fn a_young_178_pendent_drop_on_a_stiff_membrane_is_reached() {
     let sh = elastocap_app::compare::shooting_report(&s).unwrap();
     let (d, e) = (
         (rep.theta_d_deg - sh.theta_d_deg).abs(),
-        rep.error_of("theta_d_deg"),
+        rep.error_of(Quantity::ThetaD),
     );
     assert!(
         d <= e,
