@@ -279,6 +279,46 @@ impl Measured {
         dir: &Path,
         units: Option<&Units>,
     ) -> Result<Measured, MeasuredError> {
+        parse(text, dir, units, false)
+    }
+
+    /// Read the measured file of a photograph fit (`fit-image --measured`):
+    /// its `[free]` table as [`Measured::from_file_in`] reads it, and at most
+    /// one `[[experiment]]` holding only scene overrides (the photograph is
+    /// the measurement). Without `[[experiment]]` the scene is used as is.
+    pub fn for_image(path: &Path, units: Option<&Units>) -> Result<Measured, MeasuredError> {
+        let text = read_text(path)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        Measured::for_image_str(&text, dir, units)
+    }
+
+    /// [`Measured::for_image`] on a file's text.
+    pub fn for_image_str(
+        text: &str,
+        dir: &Path,
+        units: Option<&Units>,
+    ) -> Result<Measured, MeasuredError> {
+        parse(text, dir, units, true)
+    }
+
+    /// The number of measured values (profile points included).
+    pub fn data_count(&self) -> usize {
+        self.experiments
+            .iter()
+            .map(|e| e.measurements.len() + e.profile.as_ref().map_or(0, |p| p.points.len()))
+            .sum()
+    }
+}
+
+/// Parse a measured file; `image`: the photograph form (no measurements,
+/// one experiment at most, none needed).
+fn parse(
+    text: &str,
+    dir: &Path,
+    units: Option<&Units>,
+    image: bool,
+) -> Result<Measured, MeasuredError> {
+    {
         let t: toml::Table = text
             .parse()
             .map_err(|e: toml::de::Error| MeasuredError::Parse {
@@ -300,7 +340,22 @@ impl Measured {
                 allowed: ALLOWED_TOP,
             });
         }
+        let empty = toml::Value::Array(vec![toml::Value::Table(toml::Table::new())]);
         let experiments = match t.get("experiment") {
+            None if image => match &empty {
+                toml::Value::Array(a) => a,
+                _ => unreachable!("an array"),
+            },
+            Some(toml::Value::Array(a)) if image && a.len() > 1 => {
+                return Err(MeasuredError::Invalid {
+                    field: "experiment".into(),
+                    message: format!(
+                        "{} [[experiment]] tables, but a photograph shows one drop; give one \
+                         (its scene overrides) or none",
+                        a.len()
+                    ),
+                })
+            }
             None => {
                 return Err(MeasuredError::Missing {
                     field: "experiment".into(),
@@ -320,7 +375,7 @@ impl Measured {
         let experiments = experiments
             .iter()
             .enumerate()
-            .map(|(i, e)| experiment(i + 1, e, dir, units))
+            .map(|(i, e)| experiment(i + 1, e, dir, units, image))
             .collect::<Result<Vec<_>, _>>()?;
         let free = match t.get("free") {
             None => {
@@ -340,14 +395,6 @@ impl Measured {
             }
         };
         Ok(Measured { experiments, free })
-    }
-
-    /// The number of measured values (profile points included).
-    pub fn data_count(&self) -> usize {
-        self.experiments
-            .iter()
-            .map(|e| e.measurements.len() + e.profile.as_ref().map_or(0, |p| p.points.len()))
-            .sum()
     }
 }
 
@@ -393,6 +440,7 @@ fn experiment(
     v: &toml::Value,
     dir: &Path,
     units: Option<&Units>,
+    image: bool,
 ) -> Result<Experiment, MeasuredError> {
     let prefix = format!("experiment[{number}]");
     let toml::Value::Table(t) = v else {
@@ -564,6 +612,26 @@ fn experiment(
                 sd,
             });
         }
+    }
+    if image {
+        if let Some(m) = e.measurements.first() {
+            return Err(MeasuredError::Invalid {
+                field: field(m.observable.key()),
+                message: "fit-image's measured file holds the unknowns ([free]) and scene \
+                          overrides only: the photograph is the measurement; remove it (or fit \
+                          it with `elastocap infer`)"
+                    .into(),
+            });
+        }
+        if e.profile.is_some() {
+            return Err(MeasuredError::Invalid {
+                field: field("profile"),
+                message: "fit-image's measured file takes no profile: the photograph's edges \
+                          are the profile; remove it"
+                    .into(),
+            });
+        }
+        return Ok(e);
     }
     if e.measurements.is_empty() && e.profile.is_none() {
         return Err(MeasuredError::Missing {

@@ -14,6 +14,7 @@ use std::time::Instant;
 use elastocap_image::{find_outline, read_frame, Frame, Outline, OutlineSettings, ReadLimits};
 
 use crate::error::PhotoError;
+use crate::membrane::{fit_membrane, MembraneFit, MembraneSetup};
 use crate::result::FrameResult;
 use crate::settings::PhotoSettings;
 use crate::{fit_outline, DropFit};
@@ -29,6 +30,9 @@ pub struct BatchSettings {
     pub limits: ReadLimits,
     /// Seconds between frames (the timeline's time), if known.
     pub interval_s: Option<f64>,
+    /// The membrane form: every frame is a drop on this membrane scene
+    /// (the outline settings should expect a membrane). Default none.
+    pub membrane: Option<MembraneSetup>,
 }
 
 /// Fit one decoded frame.
@@ -72,6 +76,29 @@ pub struct FrameView<'a> {
     pub outline: Option<&'a Outline>,
     /// The fit.
     pub fit: Option<&'a DropFit>,
+    /// The membrane form's fit.
+    pub membrane: Option<&'a MembraneFit>,
+}
+
+/// A frame's fit of either form.
+enum Fitted {
+    Drop(DropFit),
+    Membrane(MembraneFit),
+}
+
+impl Fitted {
+    fn x(&self) -> &[f64] {
+        match self {
+            Fitted::Drop(f) => &f.x,
+            Fitted::Membrane(f) => &f.x,
+        }
+    }
+    fn result(&self) -> &FrameResult {
+        match self {
+            Fitted::Drop(f) => &f.result,
+            Fitted::Membrane(f) => &f.result,
+        }
+    }
 }
 
 /// [`fit_paths`], also handing `on_frame` each decoded frame, its outline
@@ -116,13 +143,16 @@ pub fn fit_frames_with(
                 .filter(|(k, _)| *k == kind)
                 .map(|(_, x)| x.as_slice());
             let t1 = Instant::now();
-            fit_outline(outline, &settings.photo, g)
-                .map(|f| (f, kind, t1.elapsed().as_secs_f64() * 1e3))
+            let fitted = match &settings.membrane {
+                Some(ms) => fit_membrane(outline, ms, g).map(Fitted::Membrane),
+                None => fit_outline(outline, &settings.photo, g).map(Fitted::Drop),
+            };
+            fitted.map(|f| (f, kind, t1.elapsed().as_secs_f64() * 1e3))
         });
         let (mut row, fit) = match outcome {
             Ok((f, kind, fit_ms)) => {
-                guess = Some((kind, f.x.clone()));
-                let mut r = f.result.clone();
+                guess = Some((kind, f.x().to_vec()));
+                let mut r = f.result().clone();
                 r.fit_ms = fit_ms;
                 (r, Some(f))
             }
@@ -136,7 +166,14 @@ pub fn fit_frames_with(
         let view = frame.as_ref().ok().map(|frame| FrameView {
             frame,
             outline: outline.as_ref().ok(),
-            fit: fit.as_ref(),
+            fit: match &fit {
+                Some(Fitted::Drop(f)) => Some(f),
+                _ => None,
+            },
+            membrane: match &fit {
+                Some(Fitted::Membrane(f)) => Some(f),
+                _ => None,
+            },
         });
         on_frame(&row, view);
         rows.push(row);

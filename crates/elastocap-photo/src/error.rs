@@ -65,15 +65,23 @@ pub enum PhotoError {
         /// Why.
         reason: String,
     },
-    /// The membrane form is not built yet.
+    /// A membrane frame without its scene.
     #[error(
-        "{image}: the frame shows a drop on a membrane; fitting a membrane scene to a photograph \
-         (--scene, --measured) is not built yet: crop the drop with --roi and fit it as a \
-         sessile drop, or use `elastocap infer` on measured angles"
+        "{image}: the frame shows a drop on a membrane; fitting it needs the membrane scene and \
+         its unknowns: give --scene SCENE.toml --measured FREE.toml --px-per-mm S (or crop the \
+         drop with --roi and fit it as a sessile drop)"
     )]
     MembraneNotBuilt {
         /// The image.
         image: String,
+    },
+    /// The photograph cannot determine the membrane scene's free parameters.
+    #[error("{image}: {message}")]
+    Unidentifiable {
+        /// The image.
+        image: String,
+        /// infer's diagnosis and what to change.
+        message: String,
     },
 }
 
@@ -83,7 +91,10 @@ impl PhotoError {
     pub fn is_refusal(&self) -> bool {
         matches!(
             self,
-            PhotoError::TooSmall { .. } | PhotoError::TooRound { .. } | PhotoError::NoScale { .. }
+            PhotoError::TooSmall { .. }
+                | PhotoError::TooRound { .. }
+                | PhotoError::NoScale { .. }
+                | PhotoError::Unidentifiable { .. }
         )
     }
 }

@@ -16,6 +16,8 @@
 //! - [`start`]: the cold start; [`shape_fit`]: outliers and covariance;
 //! - [`pendant`], [`sessile`]: the two fits and their outputs;
 //! - [`fold`]: the needle's largest stable volume;
+//! - [`membrane`], [`membrane_view`]: a drop on a membrane, its scene's
+//!   `[free]` parameters by the FE solver and the side view of its curves;
 //! - [`batch`]: frames in order, warm starts, the fold in a growing series;
 //! - [`figure`]: the per-frame figure (photograph, edges, fit, residuals).
 //!
@@ -33,6 +35,8 @@ pub mod error;
 pub mod figure;
 pub mod fold;
 pub mod lm;
+pub mod membrane;
+pub mod membrane_view;
 pub mod pendant;
 pub mod profile;
 pub mod residuals;
@@ -48,7 +52,8 @@ pub use batch::{
     fit_frame, fit_frames_with, fit_paths, fit_paths_with, mark_fold, BatchSettings, FrameView,
 };
 pub use error::PhotoError;
-pub use result::{Estimate, FrameResult};
+pub use membrane::{fit_membrane, MembraneFit, MembraneSetup};
+pub use result::{Estimate, FrameResult, FreeEstimate, SiEstimate};
 pub use settings::PhotoSettings;
 pub use shape_fit::ShapeFit;
 
@@ -93,8 +98,8 @@ impl DropFit {
     }
 }
 
-/// Fit one outline: a pendant or a sessile drop (a membrane is refused,
-/// not built yet). `guess`: the unknowns of a previous frame; the result
+/// Fit one outline: a pendant or a sessile drop (a membrane frame needs
+/// its scene: [`fit_membrane`]). `guess`: the unknowns of a previous frame; the result
 /// does not depend on it (the polish, [`lm::polish`]).
 pub fn fit_outline(
     outline: &Outline,

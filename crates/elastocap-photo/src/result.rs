@@ -1,6 +1,8 @@
 //! One frame's result: the estimates with their standard errors, units in
 //! the field names (`surface_tension_mn_m`, `volume_ul`, `area_mm2`).
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 /// A value and its standard error.
@@ -19,6 +21,35 @@ impl Estimate {
     }
 }
 
+/// A `[free]` parameter of the membrane form, as `infer` reports it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FreeEstimate {
+    /// The estimate (nondimensional, the scene's units).
+    pub value: f64,
+    /// Its standard error; `null` when a bound holds it.
+    pub std_error: Option<f64>,
+    /// An active bound or physical constraint holds it.
+    pub at_bound: bool,
+    /// The starting value (the scene's or the experiment's).
+    pub start: f64,
+    /// The estimate in SI (with the scene's `[units]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub si: Option<SiEstimate>,
+}
+
+/// An estimate in SI.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SiEstimate {
+    /// The SI name, e.g. `membrane.pretension_n_m`.
+    pub name: String,
+    /// The value.
+    pub value: f64,
+    /// Its standard error.
+    pub std_error: Option<f64>,
+    /// The unit.
+    pub unit: String,
+}
+
 /// A frame's fit, or its reason for having none.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct FrameResult {
@@ -32,7 +63,7 @@ pub struct FrameResult {
     pub status: String,
     /// Why it was refused or failed, or notes on a converged fit.
     pub message: Option<String>,
-    /// `pendant` or `sessile`.
+    /// `pendant`, `sessile` or `membrane`.
     pub kind: Option<String>,
     /// Surface tension, mN/m (= mJ/m^2).
     pub surface_tension_mn_m: Option<Estimate>,
@@ -86,6 +117,9 @@ pub struct FrameResult {
     /// The largest volume a drop of this surface tension can hold on this
     /// needle (the fold of the pinned drop's family, Wo_max), uL.
     pub fold_volume_ul: Option<f64>,
+    /// The membrane form: the scene's `[free]` parameters by `infer`'s names.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parameters: Option<BTreeMap<String, FreeEstimate>>,
     /// Time for the profile fit, ms.
     pub fit_ms: f64,
     /// Time for the whole frame (decoding, edges, fit), ms.

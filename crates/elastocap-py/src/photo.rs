@@ -107,6 +107,7 @@ pub fn _fit_image<'py>(
         photo,
         limits: ReadLimits::default(),
         interval_s,
+        membrane: None,
     };
     let mut sources = Vec::with_capacity(frames.len());
     for item in frames.iter() {

@@ -40,6 +40,7 @@ mod membrane;
 mod meridian;
 mod needle;
 mod newton;
+mod outline;
 mod pinned_plane;
 mod pinning;
 mod report;
@@ -63,6 +64,7 @@ pub use needle::{
     NeedleMaxVolume,
 };
 pub use newton::Cause;
+pub use outline::{membrane_outline, ShootOutline};
 pub use pinned_plane::{pinned_cap_angle, pinned_plane, pinned_state};
 pub use pinning::{pinned_at, pinned_membrane, pinning_force, sliding_at};
 pub use rigid::{rigid_plane, rigid_plane_at, rigid_sessile_drop, RigidDrop};

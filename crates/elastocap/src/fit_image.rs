@@ -8,9 +8,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use elastocap_image::{OutlineSettings, ReadLimits, Roi};
+use elastocap_image::{Expect, OutlineSettings, ReadLimits, Roi};
 use elastocap_photo::{
-    fit_paths_with, mark_fold, BatchSettings, FrameResult, FrameView, PhotoSettings,
+    fit_paths_with, mark_fold, BatchSettings, FrameResult, FrameView, MembraneSetup, PhotoSettings,
 };
 use elastocap_plot::Format;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -68,10 +68,12 @@ pub struct Args {
     pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub figure: crate::plot_args::PlotArgs,
-    /// a membrane scene to fit to the photograph (not built yet)
+    /// the membrane form: the membrane scene (with [units]) whose [free] parameters
+    /// the photograph determines (needs --measured and --px-per-mm)
     #[arg(long, value_name = "FILE.toml")]
     pub scene: Option<PathBuf>,
-    /// the membrane form's measured file with its [free] table (not built yet)
+    /// the membrane form's measured file: its [free] table (names and bounds as
+    /// `infer` reads them) and at most one [[experiment]] of scene overrides (the start)
     #[arg(long, value_name = "FILE.toml")]
     pub measured: Option<PathBuf>,
 }
@@ -230,6 +232,42 @@ fn line(r: &FrameResult) -> String {
             r.message.as_deref().unwrap_or("")
         );
     }
+    if let Some(params) = &r.parameters {
+        let free: Vec<String> = params
+            .iter()
+            .map(|(name, p)| match &p.si {
+                Some(si) => format!(
+                    "{} {} {}",
+                    si.name,
+                    pm(
+                        si.std_error
+                            .map(|e| elastocap_photo::Estimate::new(si.value, e)),
+                        6
+                    ),
+                    si.unit
+                ),
+                None => format!(
+                    "{name} {}",
+                    pm(
+                        p.std_error
+                            .map(|e| elastocap_photo::Estimate::new(p.value, e)),
+                        6
+                    )
+                ),
+            })
+            .collect();
+        return format!(
+            "{:>5}  {}  membrane  {}  theta_d {} deg  tilt {} deg  rms {:.4} px  {} pts  {:.0} ms",
+            r.frame,
+            r.image,
+            free.join("  "),
+            pm(r.contact_angle_deg, 3),
+            pm(r.tilt_deg, 4),
+            r.residual_rms_px.unwrap_or(f64::NAN),
+            r.points.unwrap_or(0),
+            r.frame_ms,
+        );
+    }
     let shape = match r.kind.as_deref() {
         Some("sessile") => format!("angle {} deg", pm(r.contact_angle_deg, 3)),
         _ => format!("Wo {}", pm(r.worthington, 4)),
@@ -258,14 +296,45 @@ fn write_file(path: &Path, text: &str, what: &str) -> Result<(), ExitCode> {
         .map_err(|e| bad(format!("{what} {}: cannot write it ({e})", path.display())))
 }
 
-/// Run the command.
-pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
-    if args.scene.is_some() || args.measured.is_some() {
+/// The membrane form's set-up from `--scene`, `--measured`, `--px-per-mm`.
+fn membrane_setup(args: &Args) -> Result<Option<MembraneSetup>, ExitCode> {
+    let (scene, measured) =
+        match (&args.scene, &args.measured) {
+            (None, None) => return Ok(None),
+            (Some(s), Some(m)) => (s, m),
+            (Some(_), None) => return Err(bad(
+                "--scene needs --measured FREE.toml: its [free] table names the parameters the \
+                 photograph determines (as `elastocap infer` reads it)",
+            )),
+            (None, Some(_)) => {
+                return Err(bad(
+                    "--measured needs --scene SCENE.toml: the membrane scene the photograph shows",
+                ))
+            }
+        };
+    if args.needle_diameter_mm.is_some() || args.density.is_some() {
         return Err(bad(
-            "--scene/--measured: fitting a membrane scene to a photograph is not built yet; \
-             fit pendant or sessile drops (without --scene), or use `elastocap infer` on measured angles",
+            "--needle-diameter-mm/--density: with --scene the scene's [units] give the densities \
+             and gravity, and --px-per-mm the scale; leave them out",
         ));
     }
+    let text = std::fs::read_to_string(scene)
+        .map_err(|e| bad(format!("--scene {}: cannot read it ({e})", scene.display())))?;
+    let sc = elastocap_model::Scene::from_toml_str(&text)
+        .map_err(|e| bad(format!("--scene {}: {e}", scene.display())))?;
+    let units = elastocap_model::units::Conversion::from_toml_str(&text)
+        .map_err(|e| bad(format!("--scene {}: {e}", scene.display())))?
+        .map(|c| c.units);
+    let m = elastocap_infer::measured::Measured::for_image(measured, units.as_ref())
+        .map_err(|e| bad(format!("--measured {}: {e}", measured.display())))?;
+    MembraneSetup::new(&sc, units.as_ref(), &m, args.px_per_mm)
+        .map(Some)
+        .map_err(bad)
+}
+
+/// Run the command.
+pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
+    let membrane = membrane_setup(args)?;
     let plot = plot_spec(args)?;
     if let Some(dt) = args.interval_s {
         if !(dt > 0.0 && dt.is_finite()) {
@@ -306,6 +375,11 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
         };
         photo.check().map_err(bad)?;
         let outline = OutlineSettings {
+            expect: if membrane.is_some() {
+                Expect::Membrane
+            } else {
+                Expect::Auto
+            },
             roi,
             needle_diameter_mm: args.needle_diameter_mm,
             px_per_mm: args.px_per_mm,
@@ -316,6 +390,7 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
             photo,
             limits: ReadLimits::default(),
             interval_s: args.interval_s,
+            membrane,
         };
         let all = expand(&args.images)?;
         let (lo, hi) = match &args.shard {

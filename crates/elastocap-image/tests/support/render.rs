@@ -366,6 +366,27 @@ pub fn render_membrane(
     }
 }
 
+/// A frame of the union of the closed polygons `polys` (frame px): the
+/// coverage is the largest of theirs (exact but where two edges meet), with
+/// a bright spot of radius `spot_r` px at `spot_at` (inside the union).
+pub fn render_union(
+    polys: &[Vec<(f64, f64)>],
+    look: &Look,
+    spot_at: Option<(f64, f64)>,
+    spot_r: f64,
+    name: &str,
+) -> (Frame, Vec<f32>) {
+    let mut cov = vec![0.0f64; look.width * look.height];
+    for p in polys {
+        for (c, v) in cov.iter_mut().zip(coverage(p, look.width, look.height)) {
+            *c = c.max(v);
+        }
+    }
+    let values = shade(&[(cov, look.dark)], look, spot_at, spot_r);
+    let frame = Frame::from_luma(name, look.width, look.height, values.clone()).unwrap();
+    (frame, values)
+}
+
 fn lateral_at_col(place: &Place, x: f64, v: f64) -> f64 {
     // solve x = apex.x + rx u + dx v for u
     let t = place.tilt_deg.to_radians();
