@@ -227,3 +227,113 @@ fn plot_writes_a_figure_per_frame_and_refuses_pdf() {
         "{err}"
     );
 }
+
+/// The membrane form end to end: a frame rendered from the shooting
+/// solver's outline, the scene and its [free] table from files.
+#[test]
+fn membrane_form_fits_the_free_parameters_and_refuses_what_the_image_cannot_tell() {
+    use elastocap_shoot::{membrane_outline, ShootSettings};
+    use support::render::{render_curves, Camera};
+    let d = dir();
+    let scene = r#"kind = "sessile"
+[units]
+r0_m = 0.005
+gamma_n_m = 0.072
+rho_kg_m3 = 997
+volume_ul = 5
+pretension_n_m = 0.15
+gamma_sv_n_m = 0.020
+gamma_sl_n_m = 0.0446
+[membrane]
+material = "i2"
+[mesh]
+elements = 400
+"#;
+    let truth = elastocap_model::Scene::from_toml_str(scene).unwrap();
+    let out = membrane_outline(&truth, &ShootSettings::default(), 3000).unwrap();
+    let cam = Camera {
+        px_per_mm: 110.0,
+        r0_mm: 5.0,
+        origin: (380.37, 230.61),
+        tilt_deg: 0.5,
+    };
+    let (_, values) = render_curves(
+        &out.drop,
+        &out.wet,
+        &out.dry,
+        &cam,
+        3.0,
+        &Look::real(760, 420, 1.5, 3),
+        "m.png",
+    );
+    let v8: Vec<u8> = values.iter().map(|&v| (v * 255.0).round() as u8).collect();
+    let png = d.join("membrane.png");
+    image::GrayImage::from_raw(760, 420, v8)
+        .unwrap()
+        .save(&png)
+        .unwrap();
+    let scene_path = d.join("membrane.toml");
+    std::fs::write(&scene_path, scene).unwrap();
+    let free = d.join("free.toml");
+    std::fs::write(
+        &free,
+        "[[experiment]]\nvolume_ul = 4.5\npretension_n_m = 0.18\n[free]\n\"drop.volume_ul\" = []\n\"membrane.pretension_n_m\" = []\n",
+    )
+    .unwrap();
+    let args = [
+        png.to_str().unwrap(),
+        "--scene",
+        scene_path.to_str().unwrap(),
+        "--measured",
+        free.to_str().unwrap(),
+        "--px-per-mm",
+        "110",
+        "--json",
+    ];
+    let first = run(&args);
+    let err = String::from_utf8_lossy(&first.stderr);
+    assert_eq!(first.status.code(), Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&first.stdout).unwrap();
+    let r = &v[0];
+    assert_eq!(r["kind"], "membrane");
+    let p = &r["parameters"];
+    for (name, si, truth) in [
+        ("drop.volume", "drop.volume_ul", 5.0),
+        ("membrane.pretension", "membrane.pretension_n_m", 0.15),
+    ] {
+        let e = &p[name]["si"];
+        assert_eq!(e["name"], si);
+        let (x, se) = (
+            e["value"].as_f64().unwrap(),
+            e["std_error"].as_f64().unwrap(),
+        );
+        assert!(
+            (x - truth).abs() < 4.0 * se,
+            "{name}: {x} +- {se} (true {truth})"
+        );
+    }
+    // the same frame twice: the same bits
+    let again = run(&args);
+    let w: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+    assert_eq!(untimed(v.clone()), untimed(w));
+    // the text form names the parameters
+    let text = run(&args[..7]);
+    let line = String::from_utf8_lossy(&text.stdout);
+    assert!(line.contains("membrane.pretension_n_m"), "{line}");
+    // a measurement in the measured file is refused: the photograph is the measurement
+    std::fs::write(
+        &free,
+        "[[experiment]]\ntheta_d_deg = [95.0, 0.1]\n[free]\n\"drop.volume_ul\" = []\n",
+    )
+    .unwrap();
+    let out = run(&args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("theta_d_deg"), "{err}");
+    // without the scale
+    std::fs::write(&free, "[free]\n\"drop.volume_ul\" = []\n").unwrap();
+    let out = run(&args[..5]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--px-per-mm"), "{err}");
+}

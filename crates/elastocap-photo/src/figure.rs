@@ -129,6 +129,16 @@ fn numbers(r: &FrameResult) -> Vec<String> {
     add("Wo", r.worthington, 0, "");
     add("$b_0$", r.apex_radius_px, 0, " px");
     add("tilt", r.tilt_deg, 0, "°");
+    for (name, p) in r.parameters.iter().flatten() {
+        let (name, value, se, unit) = match &p.si {
+            Some(si) => (si.name.as_str(), si.value, si.std_error, format!(" {}", si.unit)),
+            None => (name.as_str(), p.value, p.std_error, String::new()),
+        };
+        match se {
+            Some(e) => add(name, Some(Estimate::new(value, e)), 0, &unit),
+            None => out.push(format!("{name} = {value}{unit} (at a bound)")),
+        }
+    }
     if let Some(t) = pm(r.px_per_mm, 0) {
         out.push(format!("scale {t} px/mm"));
     }
@@ -337,6 +347,29 @@ pub fn frame_figure(
         panel_labels: n > 1,
         ..Figure::grid(panels, n, 1)
     }
+}
+
+/// The figure of a membrane frame: [`frame_figure`]'s photograph, edge
+/// points and key, with the fitted drop meridian and the band's two
+/// envelopes drawn over them.
+pub fn membrane_figure(
+    frame: &Frame,
+    outline: &Outline,
+    fit: &crate::membrane::MembraneFit,
+    result: &FrameResult,
+) -> Figure {
+    let mut fig = frame_figure(frame, outline, None, result);
+    let fh = frame.height();
+    let line = Style::line(Dash::Solid, 0.0, 0.8).with_color(Color::Rgb(FIT));
+    for c in &fit.curves_px {
+        fig.panels[0].curves.push(Curve {
+            points: c.iter().map(|p| up(fh, *p)).collect(),
+            style: Some(line.clone()),
+            ..Curve::default()
+        });
+    }
+    fig.legend.insert(1, Curve::key("fitted drop and membrane", line));
+    fig
 }
 
 /// The residual panel: every drop point's orthogonal distance to the

@@ -230,7 +230,10 @@ mod tests {
         let m = [[0.0, 0.5], [0.2, 0.2], [0.4, 0.3], [1.0, 0.0]];
         let top = envelope(&m, 1.0);
         assert_eq!(top.len(), 4);
-        assert!((top[2][0] - 0.2 * (1.0 - 1.0 / 3.0)).abs() < 1e-12, "{top:?}");
+        assert!(
+            (top[2][0] - 0.2 * (1.0 - 1.0 / 3.0)).abs() < 1e-12,
+            "{top:?}"
+        );
         assert!((top[2][1] - 0.3).abs() < 1e-15);
         assert_eq!(top[3], [0.0, 0.5]);
     }

@@ -19,7 +19,7 @@ use elastocap_model::units::Conversion;
 use elastocap_model::Scene;
 use elastocap_photo::{fit_membrane, MembraneFit, MembraneSetup};
 use elastocap_shoot::{membrane_outline, ShootOutline, ShootSettings};
-use support::render::{render_union, Look};
+use support::render::{render_curves, Camera, Look};
 
 /// A 5 uL water drop on a PDMS film clamped on r0 = 5 mm (data/scenes/si/water-pdms.toml).
 fn scene_text(kind: &str, volume_ul: f64, pretension_n_m: f64) -> String {
@@ -52,79 +52,15 @@ pretension_n_m = 0.19
 "membrane.pretension_n_m" = []
 "#;
 
-/// The camera: scale, where the axis meets the clamp plane, tilt.
-struct Camera {
-    px_per_mm: f64,
-    r0_mm: f64,
-    origin: (f64, f64),
-    tilt_deg: f64,
-}
-
-impl Camera {
-    fn s(&self) -> f64 {
-        self.px_per_mm * self.r0_mm
-    }
-    /// Scene (u lateral, z up) -> frame px (y down).
-    fn px(&self, u: f64, z: f64) -> (f64, f64) {
-        let t = self.tilt_deg.to_radians();
-        let (dx, dy) = (t.sin(), t.cos());
-        let (rx, ry) = (dy, -dx);
-        let s = self.s();
-        (
-            self.origin.0 + s * (u * rx - z * dx),
-            self.origin.1 + s * (u * ry - z * dy),
-        )
-    }
-}
-
-/// The frame of a shooting outline: the drop's body and the film's band
-/// (half-thickness `half_px`, a vertical offset of the envelopes).
+/// The frame of a shooting outline (the support's renderer).
 fn render(out: &ShootOutline, cam: &Camera, half_px: f64, look: &Look) -> Frame {
-    let mut body = Vec::new();
-    for p in out.drop.iter().rev() {
-        body.push(cam.px(-p[0], p[1]));
-    }
-    for p in out.drop.iter().skip(1) {
-        body.push(cam.px(p[0], p[1]));
-    }
-    for p in out.wet.iter().rev().skip(1) {
-        body.push(cam.px(p[0], p[1]));
-    }
-    for p in out.wet.iter().skip(1).take(out.wet.len() - 2) {
-        body.push(cam.px(-p[0], p[1]));
-    }
-    let mut m = out.wet.clone();
-    m.extend_from_slice(&out.dry[1..]);
-    let n = m.len();
-    let (mut top, mut bottom) = (vec![m[n - 1][1]; n], vec![m[n - 1][1]; n]);
-    for i in (0..n - 1).rev() {
-        top[i] = top[i + 1].max(m[i][1]);
-        bottom[i] = bottom[i + 1].min(m[i][1]);
-    }
-    let s = cam.s();
-    let reach = (cam.origin.0.max(look.width as f64 - cam.origin.0) + 60.0) / s;
-    let idx: Vec<usize> = (0..n).filter(|&i| m[i][0] <= reach.min(1.0)).collect();
-    let hz = half_px / s;
-    let mut band = Vec::new();
-    for &i in idx.iter().rev() {
-        band.push(cam.px(-m[i][0], top[i] + hz));
-    }
-    for &i in idx.iter().skip(1) {
-        band.push(cam.px(m[i][0], top[i] + hz));
-    }
-    for &i in idx.iter().rev() {
-        band.push(cam.px(m[i][0], bottom[i] - hz));
-    }
-    for &i in idx.iter().skip(1) {
-        band.push(cam.px(-m[i][0], bottom[i] - hz));
-    }
-    let a = out.drop.last().unwrap()[0];
-    let zc = 0.5 * (out.drop[0][1] + out.wet[0][1]);
-    render_union(
-        &[body, band],
+    render_curves(
+        &out.drop,
+        &out.wet,
+        &out.dry,
+        cam,
+        half_px,
         look,
-        Some(cam.px(0.0, zc)),
-        0.15 * a * s,
         "membrane.png",
     )
     .0

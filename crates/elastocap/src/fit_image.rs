@@ -235,25 +235,18 @@ fn line(r: &FrameResult) -> String {
     if let Some(params) = &r.parameters {
         let free: Vec<String> = params
             .iter()
-            .map(|(name, p)| match &p.si {
-                Some(si) => format!(
-                    "{} {} {}",
-                    si.name,
-                    pm(
-                        si.std_error
-                            .map(|e| elastocap_photo::Estimate::new(si.value, e)),
-                        6
+            .map(|(name, p)| {
+                let (name, value, se, unit) = match &p.si {
+                    Some(si) => (si.name.as_str(), si.value, si.std_error, si.unit.as_str()),
+                    None => (name.as_str(), p.value, p.std_error, ""),
+                };
+                match se {
+                    Some(e) => format!(
+                        "{name} {} {unit}",
+                        pm(Some(elastocap_photo::Estimate::new(value, e)), 6)
                     ),
-                    si.unit
-                ),
-                None => format!(
-                    "{name} {}",
-                    pm(
-                        p.std_error
-                            .map(|e| elastocap_photo::Estimate::new(p.value, e)),
-                        6
-                    )
-                ),
+                    None => format!("{name} {value} {unit} (at a bound)"),
+                }
             })
             .collect();
         return format!(
@@ -496,7 +489,10 @@ fn plot_frame(dir: &Path, spec: &PlotSpec, row: &FrameResult, v: &FrameView) -> 
     let Some(outline) = v.outline else {
         return Ok(());
     };
-    let fig = elastocap_photo::figure::frame_figure(v.frame, outline, v.fit, row);
+    let fig = match v.membrane {
+        Some(m) => elastocap_photo::figure::membrane_figure(v.frame, outline, m, row),
+        None => elastocap_photo::figure::frame_figure(v.frame, outline, v.fit, row),
+    };
     let stem = Path::new(&row.image)
         .file_stem()
         .map_or("frame".into(), |s| s.to_string_lossy().into_owned());

@@ -387,6 +387,93 @@ pub fn render_union(
     (frame, values)
 }
 
+/// The camera: scale, where the axis meets the clamp plane, tilt.
+pub struct Camera {
+    pub px_per_mm: f64,
+    pub r0_mm: f64,
+    pub origin: (f64, f64),
+    pub tilt_deg: f64,
+}
+
+impl Camera {
+    pub fn s(&self) -> f64 {
+        self.px_per_mm * self.r0_mm
+    }
+    /// Scene (u lateral, z up) -> frame px (y down).
+    pub fn px(&self, u: f64, z: f64) -> (f64, f64) {
+        let t = self.tilt_deg.to_radians();
+        let (dx, dy) = (t.sin(), t.cos());
+        let (rx, ry) = (dy, -dx);
+        let s = self.s();
+        (
+            self.origin.0 + s * (u * rx - z * dx),
+            self.origin.1 + s * (u * ry - z * dy),
+        )
+    }
+}
+
+/// The frame of a drop on a membrane from its curves (r, z by r0, z up: the
+/// drop apex -> triple point, the wet membrane centre -> triple point, the
+/// dry one triple point -> clamp): the drop's body and the film's band
+/// (its envelopes over r >= |u|, offset vertically by `half_px`).
+pub fn render_curves(
+    drop: &[[f64; 2]],
+    wet: &[[f64; 2]],
+    dry: &[[f64; 2]],
+    cam: &Camera,
+    half_px: f64,
+    look: &Look,
+    name: &str,
+) -> (Frame, Vec<f32>) {
+    let mut body = Vec::new();
+    for p in drop.iter().rev() {
+        body.push(cam.px(-p[0], p[1]));
+    }
+    for p in drop.iter().skip(1) {
+        body.push(cam.px(p[0], p[1]));
+    }
+    for p in wet.iter().rev().skip(1) {
+        body.push(cam.px(p[0], p[1]));
+    }
+    for p in wet.iter().skip(1).take(wet.len() - 2) {
+        body.push(cam.px(-p[0], p[1]));
+    }
+    let mut m = wet.to_vec();
+    m.extend_from_slice(&dry[1..]);
+    let n = m.len();
+    let (mut top, mut bottom) = (vec![m[n - 1][1]; n], vec![m[n - 1][1]; n]);
+    for i in (0..n - 1).rev() {
+        top[i] = top[i + 1].max(m[i][1]);
+        bottom[i] = bottom[i + 1].min(m[i][1]);
+    }
+    let s = cam.s();
+    let reach = (cam.origin.0.max(look.width as f64 - cam.origin.0) + 60.0) / s;
+    let idx: Vec<usize> = (0..n).filter(|&i| m[i][0] <= reach.min(1.0)).collect();
+    let hz = half_px / s;
+    let mut band = Vec::new();
+    for &i in idx.iter().rev() {
+        band.push(cam.px(-m[i][0], top[i] + hz));
+    }
+    for &i in idx.iter().skip(1) {
+        band.push(cam.px(m[i][0], top[i] + hz));
+    }
+    for &i in idx.iter().rev() {
+        band.push(cam.px(m[i][0], bottom[i] - hz));
+    }
+    for &i in idx.iter().skip(1) {
+        band.push(cam.px(-m[i][0], bottom[i] - hz));
+    }
+    let a = drop.last().unwrap()[0];
+    let zc = 0.5 * (drop[0][1] + wet[0][1]);
+    render_union(
+        &[body, band],
+        look,
+        Some(cam.px(0.0, zc)),
+        0.15 * a * s,
+        name,
+    )
+}
+
 fn lateral_at_col(place: &Place, x: f64, v: f64) -> f64 {
     // solve x = apex.x + rx u + dx v for u
     let t = place.tilt_deg.to_radians();
