@@ -129,16 +129,23 @@ fn numbers(r: &FrameResult) -> Vec<String> {
     add("Wo", r.worthington, 0, "");
     add("$b_0$", r.apex_radius_px, 0, " px");
     add("tilt", r.tilt_deg, 0, "°");
+    let mut held = Vec::new();
     for (name, p) in r.parameters.iter().flatten() {
         let (name, value, se, unit) = match &p.si {
-            Some(si) => (si.name.as_str(), si.value, si.std_error, format!(" {}", si.unit)),
+            Some(si) => (
+                si.name.as_str(),
+                si.value,
+                si.std_error,
+                format!(" {}", si.unit),
+            ),
             None => (name.as_str(), p.value, p.std_error, String::new()),
         };
         match se {
             Some(e) => add(name, Some(Estimate::new(value, e)), 0, &unit),
-            None => out.push(format!("{name} = {value}{unit} (at a bound)")),
+            None => held.push(format!("{name} = {value}{unit} (at a bound)")),
         }
     }
+    out.extend(held);
     if let Some(t) = pm(r.px_per_mm, 0) {
         out.push(format!("scale {t} px/mm"));
     }
@@ -368,7 +375,8 @@ pub fn membrane_figure(
             ..Curve::default()
         });
     }
-    fig.legend.insert(1, Curve::key("fitted drop and membrane", line));
+    fig.legend
+        .insert(1, Curve::key("fitted drop and membrane", line));
     fig
 }
 

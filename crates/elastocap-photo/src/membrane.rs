@@ -405,19 +405,22 @@ fn lm(
         let radii: Vec<f64> = (0..k)
             .map(|c| radius.min(frac * ranges[c] * scale[c]))
             .collect();
-        let step = solve_step(&j, &e.r, &cons, &scale, &radii, mu).map_err(|s| s.to_string())?;
+        let step = match solve_step(&j, &e.r, &cons, &scale, &radii, mu) {
+            Ok(s) => s,
+            // clarabel can stall on a badly scaled box: a smaller one, more damping
+            Err(err) if radius > 1e-8 => {
+                log::debug!("membrane fit: step QP failed ({err}); shrinking the trust region");
+                radius *= 0.25;
+                frac = (0.25 * frac).max(1e-6);
+                mu *= 4.0;
+                continue;
+            }
+            Err(err) => return Err(err.to_string()),
+        };
         let active: Vec<Vec<(usize, f64)>> = step
             .active
             .iter()
             .map(|&(i, _)| cons[i].coeffs.clone())
-            .collect();
-        let held: Vec<usize> = step
-            .active
-            .iter()
-            .filter_map(|&(i, _)| match cons[i].coeffs.as_slice() {
-                [(c, _)] => Some(*c),
-                _ => None,
-            })
             .collect();
         let sigma = std_errors(&j, &e.r, &active);
         let negligible = (0..k).all(|c| {
