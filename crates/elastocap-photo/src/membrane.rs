@@ -51,6 +51,8 @@ use crate::shape_fit::{density, inflation, OUTLIER_FLOOR_PX, OUTLIER_SD};
 pub const MAX_TILT: f64 = 0.35;
 /// Largest apparent film half-thickness, px.
 pub const MAX_HALF_PX: f64 = 25.0;
+/// A fit whose residual RMS exceeds this, px, misses the edges: failed.
+pub const MAX_RMS_PX: f64 = 1.0;
 /// Fewest edge points on each edge of the band for its thickness to be fitted.
 pub const MIN_EDGE_POINTS: usize = 30;
 /// A step smaller than this many standard errors in every unknown ends the fit.
@@ -519,14 +521,17 @@ pub struct MembraneFit {
     pub curves_px: Vec<Vec<Point>>,
 }
 
-/// The edge points of `outline` the model matches (drop and membrane).
+/// The edge points of `outline` the model matches: the drop's, and the
+/// membrane's by the band's edge their outward normal faces (up: the top).
 fn edge_points(outline: &Outline) -> Vec<(Point, Part)> {
+    let down = outline.axis.down;
     outline
         .points
         .iter()
         .filter_map(|p| match p.branch {
             Branch::DropLeft | Branch::DropRight => Some((p.point(), Part::Drop)),
-            Branch::Membrane => Some((p.point(), Part::Membrane)),
+            Branch::Membrane if p.nx * down.x + p.ny * down.y < 0.0 => Some((p.point(), Part::Top)),
+            Branch::Membrane => Some((p.point(), Part::Bottom)),
             _ => None,
         })
         .collect()
@@ -596,19 +601,8 @@ pub fn fit_membrane(
     let image_cols: Vec<usize> = (n..n + IMAGE_UNKNOWNS).collect();
     let pre = lm(&mut model, e, &image_cols, 100).map_err(failed)?;
     // the film's thickness needs both edges of the band
-    let place = model.placement(&pre.e.x);
-    let view = model.view(&pre.e.sol, &place);
-    let (mut top, mut bottom) = (0usize, 0usize);
-    for &(p, part) in &model.points {
-        if part == Part::Membrane {
-            let (u, z) = place.to_scene(p);
-            if view.nearer_top(u.abs(), z) {
-                top += 1;
-            } else {
-                bottom += 1;
-            }
-        }
-    }
+    let count = |part: Part| model.points.iter().filter(|p| p.1 == part).count();
+    let (top, bottom) = (count(Part::Top), count(Part::Bottom));
     let fit_half = top >= MIN_EDGE_POINTS && bottom >= MIN_EDGE_POINTS;
     let mut x = pre.e.x.clone();
     if !fit_half {
@@ -695,6 +689,15 @@ pub fn fit_membrane(
         return Err(failed(format!("only {np} edge points fit the model")));
     }
     let ss: f64 = e.r.iter().map(|v| v * v).sum();
+    let rms = (ss / np as f64).sqrt();
+    if rms > MAX_RMS_PX {
+        return Err(failed(format!(
+            "the fitted drop and membrane miss the edge points by {rms:.2} px rms (more than \
+             {MAX_RMS_PX} px): a local minimum or a scene that does not describe the frame; \
+             start closer (the measured file's [[experiment]] values) or check the scene \
+             (kind, volume, units) and --px-per-mm"
+        )));
+    }
     let s2 = ss / (np - cols.len()) as f64;
     let pts: Vec<Point> = model.points.iter().map(|p| p.0).collect();
     let max_lag = (4.0 * outline.stats.correlation_length_px * density(&pts))
@@ -820,7 +823,7 @@ pub fn fit_membrane(
             cov.std_error[tilt_k].unwrap_or(0.0).to_degrees(),
         )),
         px_per_mm: Some(Estimate::new(ms.px_per_mm, 0.0)),
-        residual_rms_px: Some((ss / np as f64).sqrt()),
+        residual_rms_px: Some(rms),
         points: Some(np),
         outliers: Some(outliers),
         correlation_inflation: Some(c),
@@ -890,8 +893,8 @@ elements = 200
         let mut points = Vec::new();
         for (c, part, off) in [
             (&view.drop, Part::Drop, 0.3),
-            (&view.top, Part::Membrane, -0.2),
-            (&view.bottom, Part::Membrane, 0.25),
+            (&view.top, Part::Top, -0.2),
+            (&view.bottom, Part::Bottom, 0.25),
         ] {
             for w in c.windows(2).step_by(3) {
                 let (a, z) = (0.5 * (w[0][0] + w[1][0]), 0.5 * (w[0][1] + w[1][1]));

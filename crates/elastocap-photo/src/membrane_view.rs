@@ -16,7 +16,7 @@
 //! out (the ridge circle seen edge-on). The drop hides the band's top
 //! behind a sessile drop, the bottom behind a pendent one: edge points of
 //! the drop are matched to its meridian, those of the membrane to the
-//! nearer envelope.
+//! top or the bottom envelope by their outward normal (up or down).
 //!
 //! The frame: scene lengths by r0 become px by `s = px_per_mm * r0_mm`;
 //! the axis point on the clamp plane sits at `origin`, gravity points
@@ -85,8 +85,11 @@ impl Placement {
 pub enum Part {
     /// The drop's meridian.
     Drop,
-    /// The membrane band's nearer envelope.
-    Membrane,
+    /// The membrane band's top edge (an edge point whose outward normal
+    /// points up, against gravity).
+    Top,
+    /// The band's bottom edge (outward normal down).
+    Bottom,
 }
 
 /// The visible curves in scene coordinates (a = |u| >= 0, z up), each a
@@ -155,22 +158,11 @@ impl View {
     pub fn distance(&self, part: Part, a: f64, z: f64) -> f64 {
         match part {
             Part::Drop => nearest(&self.drop, [a, z]),
-            Part::Membrane => {
-                // both edges run clamp -> axis: the outside lies right of
-                // the top (above it), left of the bottom (below it)
-                let (t, b) = (-nearest(&self.top, [a, z]), nearest(&self.bottom, [a, z]));
-                if t.abs() <= b.abs() {
-                    t
-                } else {
-                    b
-                }
-            }
+            // both edges run clamp -> axis: the outside lies right of the
+            // top (above it), left of the bottom (below it)
+            Part::Top => -nearest(&self.top, [a, z]),
+            Part::Bottom => nearest(&self.bottom, [a, z]),
         }
-    }
-
-    /// Whether the scene point (a, z) is nearer the band's top edge than its bottom.
-    pub fn nearer_top(&self, a: f64, z: f64) -> bool {
-        nearest(&self.top, [a, z]).abs() <= nearest(&self.bottom, [a, z]).abs()
     }
 
     /// The curves in frame px (both sides of the axis), for the figure:
@@ -247,10 +239,11 @@ mod tests {
         let m = [[0.0, -0.1], [0.5, -0.05], [1.0, 0.0]];
         let v = View::new(&[[0.0, 0.2], [0.3, 0.0]], &m, 0.01);
         // above the top edge at the axis: outside, positive
-        assert!((v.distance(Part::Membrane, 0.0, 0.05) - 0.04).abs() < 1e-12);
+        assert!((v.distance(Part::Top, 0.0, 0.05) - 0.04).abs() < 1e-12);
         // below the bottom edge under the centre: outside, positive
-        assert!((v.distance(Part::Membrane, 0.0, -0.15) - 0.04).abs() < 1e-12);
+        assert!((v.distance(Part::Bottom, 0.0, -0.15) - 0.04).abs() < 1e-12);
         // inside the band: negative
-        assert!(v.distance(Part::Membrane, 0.9, -0.005) < 0.0);
+        assert!(v.distance(Part::Top, 0.9, -0.005) < 0.0);
+        assert!(v.distance(Part::Bottom, 0.9, -0.005) < 0.0);
     }
 }

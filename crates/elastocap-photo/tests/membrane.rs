@@ -204,7 +204,7 @@ fn membrane_standard_errors_hold_over_seeded_frames() {
                 origin: (380.0 + 0.37 * q % 1.0, 230.0 + (0.61 * q) % 1.0),
                 tilt_deg: 1.5 * ((q * 0.77).sin()),
             },
-            half_px: 3.0,
+            half_px: 4.0,
             blur: 1.0 + (k % 4) as f64 / 3.0,
             seed: 100 + k as u64,
         };
