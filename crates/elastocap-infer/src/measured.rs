@@ -1081,4 +1081,39 @@ contact_radius = [0.321, 0.002]
         .to_string();
         assert!(e.contains("r_mm, z_mm need a scene with a [units]"), "{e}");
     }
+
+    #[test]
+    fn the_photograph_form_takes_free_and_overrides_only() {
+        let dir = Path::new(".");
+        let m = Measured::for_image_str("[free]\n\"drop.volume\" = []\n", dir, None).unwrap();
+        assert_eq!(m.experiments.len(), 1);
+        assert!(m.experiments[0].overrides.is_empty());
+        assert_eq!(m.free[0].parameter, Parameter::Volume);
+        let m = Measured::for_image_str(
+            "[[experiment]]\nvolume = 0.04\n[free]\n\"drop.volume\" = []\n",
+            dir,
+            None,
+        )
+        .unwrap();
+        assert_eq!(
+            m.experiments[0].overrides,
+            vec![Override::Parameter(Parameter::Volume, 0.04)]
+        );
+        for (text, says) in [
+            (
+                "[[experiment]]\ntheta_d_deg = [70.0, 0.1]\n[free]\n\"drop.volume\" = []\n",
+                "experiment[1].theta_d_deg",
+            ),
+            (
+                "[[experiment]]\nvolume = 0.04\n[[experiment]]\nvolume = 0.05\n[free]\n\"drop.volume\" = []\n",
+                "a photograph shows one drop",
+            ),
+            ("[[experiment]]\nvolume = 0.04\n", "free is missing"),
+        ] {
+            let e = Measured::for_image_str(text, dir, None).unwrap_err().to_string();
+            assert!(e.contains(says), "{e}");
+        }
+        // the infer form still needs measurements
+        assert!(Measured::from_toml_str("[free]\n\"drop.volume\" = []\n", dir).is_err());
+    }
 }

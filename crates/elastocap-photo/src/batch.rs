@@ -81,6 +81,7 @@ pub struct FrameView<'a> {
 }
 
 /// A frame's fit of either form.
+#[allow(clippy::large_enum_variant)]
 enum Fitted {
     Drop(DropFit),
     Membrane(MembraneFit),
