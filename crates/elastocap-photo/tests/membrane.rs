@@ -223,3 +223,59 @@ fn membrane_standard_errors_hold_over_seeded_frames() {
     );
     assert!(within(1.0) >= 0.55 && within(2.0) >= 0.9);
 }
+
+/// What one side view cannot separate is refused, naming the combination.
+#[test]
+fn surface_energies_with_the_pretension_free_are_refused_as_unidentifiable() {
+    let c = Case {
+        kind: "sessile",
+        volume_ul: 5.0,
+        pretension_n_m: 0.15,
+        cam: Camera {
+            px_per_mm: 110.0,
+            r0_mm: 5.0,
+            origin: (380.37, 230.61),
+            tilt_deg: 0.3,
+        },
+        half_px: 4.0,
+        blur: 1.2,
+        seed: 5,
+    };
+    let text = scene_text(c.kind, c.volume_ul, c.pretension_n_m);
+    let truth = Scene::from_toml_str(&text).unwrap();
+    let out = membrane_outline(&truth, &ShootSettings::default(), 3000).unwrap();
+    let frame = render(
+        &out,
+        &c.cam,
+        c.half_px,
+        &Look::real(760, 420, c.blur, c.seed),
+    );
+    let o = find_outline(
+        &frame,
+        &OutlineSettings {
+            expect: Expect::Membrane,
+            px_per_mm: Some(c.cam.px_per_mm),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let units = Conversion::from_toml_str(&text).unwrap().map(|c| c.units);
+    let measured = Measured::for_image_str(
+        "[free]\n\"drop.volume_ul\" = []\n\"membrane.pretension_n_m\" = []\n\"surface.gamma_sv_n_m\" = []\n\"surface.gamma_sl_n_m\" = []\n",
+        Path::new("."),
+        units.as_ref(),
+    )
+    .unwrap();
+    let ms = MembraneSetup::new(&truth, units.as_ref(), &measured, Some(110.0)).unwrap();
+    // the side view fixes the tensions' balance, not gamma_sv + gamma_sl
+    // apart from the pre-tension: infer's rule refuses, naming them
+    let e = fit_membrane(&o, &ms, None).unwrap_err();
+    eprintln!("refused: {e}");
+    assert!(e.is_refusal(), "{e}");
+    let text = e.to_string();
+    assert!(text.contains("unidentifiable"), "{text}");
+    assert!(
+        text.contains("surface.gamma_sv") && text.contains("surface.gamma_sl"),
+        "{text}"
+    );
+}
