@@ -185,11 +185,25 @@ pub fn run(scene: &Scene, out: &Outputs) -> ExitCode {
 
 /// `solve` of a scene with a pinned line on a membrane or a rigid plane:
 /// the FE's pinned solve (`elastocap_fe::pinning`; sliding at a hysteresis
-/// bound where its force passes one), written as any FE solve. `None` for
-/// a needle's rim (no FE mesh yet): the caller gives the shooting's.
+/// bound where its force passes one), written as any FE solve; a needle's
+/// drop by the FE's plate pinned at the rim (`elastocap_fe::needle`: the
+/// largest volume, Gibbs' criterion). `None` for a free line.
 pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<ExitCode> {
-    if matches!(scene.pin(), None | Some(elastocap_model::Pin::Rim)) {
-        return None;
+    let needle = matches!(scene.pin(), Some(elastocap_model::Pin::Rim));
+    scene.pin()?;
+    if needle {
+        let flag = [("--profile", out.profile.is_some()), ("--plot", out.plot.is_some())]
+            .into_iter()
+            .find(|f| f.1);
+        if let Some((flag, _)) = flag {
+            return Some(fail(
+                BAD_INPUT,
+                format!(
+                    "solve {flag}: a needle's drop has no profile or plot output yet; allowed: \
+                     solve without {flag} (docs/pinned.md)"
+                ),
+            ));
+        }
     }
     if all_branches {
         return Some(fail(

@@ -41,6 +41,9 @@ fn counterpart(scene: &Scene) -> Result<Option<f64>, String> {
 /// reports have).
 const CONTACT_COMPARED: [&str; 3] = ["pinning_force", "stretch_jump_signed", "drop_area"];
 
+/// A needle's quantities compared besides.
+const NEEDLE_COMPARED: [&str; 2] = ["max_volume", "worthington"];
+
 /// One row of a contact quantity.
 fn contact_row(q: &'static str, fe: &Report, sh: &Report) -> Option<Row> {
     let (a, b) = (fe.quantity(q)?, sh.quantity(q)?);
@@ -193,6 +196,7 @@ fn verify_needle(scene: &Scene, sh: &Report, json: bool) -> ExitCode {
     rows.extend(
         CONTACT_COMPARED
             .iter()
+            .chain(&NEEDLE_COMPARED)
             .filter_map(|q| contact_row(q, &fe, sh)),
     );
     let all_pass = rows.iter().all(|r| r.pass);

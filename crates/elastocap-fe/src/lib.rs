@@ -49,10 +49,12 @@ mod continuation;
 mod coords;
 pub mod curve_sensitivity;
 mod estimate;
+pub mod hysteresis_path;
 mod mesh_quality;
 pub mod needle;
 mod newton;
 pub mod path;
+pub mod pinned_fold;
 pub mod pinning;
 mod plane_corrector;
 mod problem;
@@ -80,9 +82,13 @@ pub use solver::{Request, Solver};
 
 use elastocap_model::{Report, Scene};
 
-/// Solve `scene` cold with default settings, and report it.
+/// Solve `scene` cold with default settings, and report it (a needle's
+/// drop by [`needle::solve`]: the report in the needle's units).
 pub fn solve(scene: &Scene) -> Result<(Solution, Report), SolveError> {
     let mut solver = Solver::new(Settings::default())?;
+    if let Some(elastocap_model::Pin::Rim) = scene.pin() {
+        return needle::solve(&mut solver, scene);
+    }
     let sol = solver.solve(scene)?;
     let rep = report::report(&sol);
     Ok((sol, rep))

@@ -12,11 +12,17 @@
 //! areas and energies / s^2). The mesh is similar at every s: the result
 //! does not depend on it (0.15 and 0.2 give the same digits).
 //!
-//! What the FE does not give yet: the largest volume the needle holds (the
-//! fold), and Gibbs' criterion at the rim; the shooting does
-//! (`elastocap shoot`).
+//! The largest volume the needle holds is the fold of the held branch
+//! (`pinned_fold.rs`, scaled back by s^3); past it the solve is that fold
+//! (`no equilibrium`, V_max with its estimate). Gibbs' criterion at the
+//! rim: the angle there within [theta_Y, theta_Y + 90 deg] of the needle's
+//! own Young angle (`[surface]`; [0, 270] without one); outside it the line
+//! would climb the needle's wall or recede onto its tip, which is not
+//! modelled: a typed `leaves_pin`.
 
-use elastocap_model::{ContactReport, ContactState, Errors, Report, Scene, SceneError};
+use elastocap_model::{
+    ContactReport, ContactState, Errors, NoEquilibrium, Report, Scene, SceneError, Status,
+};
 
 use crate::solution::{Solution, SolveError};
 use crate::solver::{Request, Solver};
@@ -37,11 +43,26 @@ pub fn plate_scene(needle: &Scene) -> Result<Scene, SceneError> {
         toml.push_str(&format!("[gravity]\nomega2 = {:e}\n", w / (s * s)));
     }
     toml.push_str(&format!("[contact]\npinned = true\ncontact_radius = {s}\n"));
-    let plate = Scene::from_toml_str(&toml)?;
+    let plate = Scene::from_toml_str(&toml)?
+        .with_tolerance(needle.mesh().tolerance)?
+        .with_budget(needle.budget())?;
     if needle.elements_given() {
         plate.with_elements(needle.elements())
     } else {
         Ok(plate)
+    }
+}
+
+/// Gibbs' range of the angle at a sharp rim (a flat tip meeting a vertical
+/// wall), degrees: [theta_Y, theta_Y + 90] for the needle's Young angle,
+/// [0, 270] for any wettability.
+pub fn rim_range_deg(needle: &Scene) -> (f64, f64) {
+    match needle.surface() {
+        Some(s) => {
+            let y = s.young_angle().to_degrees();
+            (y, y + 90.0)
+        }
+        None => (0.0, 270.0),
     }
 }
 
@@ -70,15 +91,24 @@ fn to_needle_units(mut rep: Report, needle: &Scene) -> Report {
     ] {
         *slot *= scale(q);
     }
-    rep.volume = needle.volume();
+    // (the state a fold's walk reached lies at a smaller volume)
+    rep.volume = if rep.status == Status::Converged {
+        needle.volume()
+    } else {
+        rep.volume * scale("volume")
+    };
     let area = rep.contact.map_or(f64::NAN, |c| c.drop_area) * scale("drop_area");
+    let worthington = rep.volume * needle.gravity() / (2.0 * std::f64::consts::PI);
     rep.contact = Some(ContactReport {
         drop_area: area,
-        worthington: needle.volume() * needle.gravity() / (2.0 * std::f64::consts::PI),
+        worthington,
         ..ContactReport::empty(ContactState::Pinned)
     });
     if let Some(e) = rep.errors.as_mut() {
         scale_errors(e, &scale);
+        // the volume is the scene's: Wo exact but for rounding
+        e.estimates
+            .insert("worthington".into(), 4.0 * f64::EPSILON * worthington);
     }
     rep.method = "fe (needle)".into();
     rep
@@ -102,11 +132,62 @@ fn scale_errors(e: &mut Errors, scale: &dyn Fn(&str) -> f64) {
     e.unresolved.retain(|q| q != "pinning_force");
 }
 
+/// A fold's volumes in the needle's units (the plate's / s^3).
+fn fold_to_needle_units(reason: &mut Option<NoEquilibrium>, needle: &Scene) {
+    let k = RIM_RADIUS.powi(-3);
+    if let Some(NoEquilibrium::Fold {
+        limit,
+        requested,
+        limit_error,
+        ..
+    }) = reason.as_mut()
+    {
+        *limit *= k;
+        *requested = needle.volume();
+        if let Some(e) = limit_error.as_mut() {
+            *e *= k;
+        }
+    }
+}
+
 /// Solve a needle scene: the FE's solution of its plate scene
-/// ([`plate_scene`]) and the report in the needle's units.
+/// ([`plate_scene`]) and the report in the needle's units, with the
+/// largest volume the needle holds (its estimate beside the others) and
+/// Gibbs' criterion at the rim checked. Past the largest volume the
+/// solution's status is `no equilibrium` with the fold (its limit in the
+/// needle's units); a rim angle outside [`rim_range_deg`] is `no
+/// equilibrium`, `leaves_pin`. The solution's state is the plate's (its
+/// lengths are the needle's times [`RIM_RADIUS`]); its `reason` is in the
+/// needle's units.
 pub fn solve(solver: &mut Solver, needle: &Scene) -> Result<(Solution, Report), SolveError> {
     let plate = plate_scene(needle)?;
-    let sol = solver.solve_request(&Request::new(&plate))?;
-    let rep = to_needle_units(crate::report::report(&sol), needle);
+    let mut sol = solver.solve_request(&Request::new(&plate))?;
+    fold_to_needle_units(&mut sol.reason, needle);
+    let mut max_volume = None;
+    if sol.converged() {
+        let angle = crate::report::report(&sol).theta_d_deg;
+        let (lo, hi) = rim_range_deg(needle);
+        if !(angle >= lo && angle <= hi) {
+            sol.status = Status::NoEquilibrium;
+            sol.reason = Some(NoEquilibrium::LeavesPin {
+                angle_deg: angle,
+                min_deg: lo,
+                max_deg: hi,
+                needle: true,
+            });
+            sol.errors = None;
+        } else if needle.gravity() > 0.0 {
+            let settings = solver.settings().clone();
+            max_volume = crate::pinned_fold::max_volume(&settings, &sol);
+        }
+    }
+    let mut rep = to_needle_units(crate::report::report(&sol), needle);
+    let k = RIM_RADIUS.powi(-3);
+    if let (Some(c), Some((v, e))) = (rep.contact.as_mut(), max_volume) {
+        c.max_volume = v * k;
+        if let Some(errs) = rep.errors.as_mut() {
+            errs.estimates.insert("max_volume".into(), e * k);
+        }
+    }
     Ok((sol, rep))
 }

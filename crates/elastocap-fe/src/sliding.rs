@@ -42,17 +42,35 @@ pub(crate) fn slide(
     req: &Request,
     sol: Solution,
 ) -> Result<Solution, SolveError> {
-    let (Some(h), Some(x0)) = (req.scene.hysteresis(), sol.problem.pin) else {
+    let (Some(h), Some(_)) = (req.scene.hysteresis(), sol.problem.pin) else {
         return Ok(sol);
     };
     if !sol.converged() || sol.frozen_contact_reference.is_none() {
         return Ok(sol);
     }
-    let f0 = force(&sol);
-    let state = h.state(f0);
+    let state = h.state(force(&sol));
+    if h.bound_force(state).is_none() {
+        return Ok(sol);
+    }
+    slide_to(solver, req, sol, state)
+}
+
+/// The state sliding at `state`'s bound from `sol`, the held state of
+/// `req` (converged; its scene has the bound): x* searched from the held
+/// position (a hysteresis path's sliding step, whatever `sol`'s own force).
+pub(crate) fn slide_to(
+    solver: &mut Solver,
+    req: &Request,
+    sol: Solution,
+    state: ContactState,
+) -> Result<Solution, SolveError> {
+    let (Some(h), Some(x0)) = (req.scene.hysteresis(), sol.problem.pin) else {
+        return Ok(sol);
+    };
     let Some(fb) = h.bound_force(state) else {
         return Ok(sol);
     };
+    let f0 = force(&sol);
     let n = sol.elements();
     let saved = solver.settings().clone();
     solver.update_settings(saved.clone().with_error_estimate(false))?;

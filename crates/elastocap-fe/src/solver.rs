@@ -285,6 +285,12 @@ impl Solver {
                         sol = walked;
                     }
                 }
+                // a pinned line past the largest volume it holds: the fold
+                if problem.pin.is_some() && !sol.equilibrium() {
+                    if let Some(fold) = self.held_fold(&problem, elements, req)? {
+                        sol = fold;
+                    }
+                }
                 // a plain solve (no element count given) refines by itself
                 // until the state is resolved (a pinned scene's too; not a
                 // family member's)
@@ -453,6 +459,76 @@ impl Solver {
             }
         }
         Ok(None)
+    }
+
+    /// A pinned scene whose held solve found no equilibrium, past the fold
+    /// of its held branch: a held minimum at a smaller volume (0.6^k of
+    /// it), the fold walked to from there (`pinned_fold.rs`), and the fold
+    /// as the outcome when the scene's volume lies past it (within three
+    /// of its estimates); that smaller state is the last one reached.
+    /// `None` when no start or no fold is found.
+    fn held_fold(
+        &mut self,
+        problem: &Arc<Problem>,
+        elements: usize,
+        req: &Request,
+    ) -> Result<Option<Solution>, SolveError> {
+        if !self.settings.continuation() || !self.settings.inertia_correction() {
+            return Ok(None);
+        }
+        let scene = problem.scene().clone();
+        let v = scene.volume();
+        let saved = self.settings.clone();
+        self.settings = saved.clone().with_error_estimate(false);
+        let mut start = None;
+        let mut vs = v;
+        for _ in 0..16 {
+            vs *= 0.6;
+            if vs < elastocap_model::scene::MIN_VOLUME {
+                break;
+            }
+            let small = match scene.with_volume(vs) {
+                Ok(s) => Arc::new(Problem::new(&s)),
+                Err(_) => break,
+            };
+            match self.cold(small, elements, req.initial_angle_deg.map(f64::to_radians), None) {
+                Ok(s) if s.equilibrium() && s.stable => {
+                    start = Some(s);
+                    break;
+                }
+                Ok(_) => {}
+                Err(e) => {
+                    self.settings = saved;
+                    return Err(e);
+                }
+            }
+        }
+        self.settings = saved;
+        let Some(start) = start else {
+            return Ok(None);
+        };
+        let Some((limit, error)) = crate::pinned_fold::max_volume(&self.settings, &start) else {
+            return Ok(None);
+        };
+        if self.settings.verbose() {
+            log::info!("held line: V_max {limit} +- {error:.1e} for V = {v}");
+        }
+        if !(v > limit - 3.0 * error) {
+            return Ok(None);
+        }
+        let mut out = start;
+        out.status = Status::NoEquilibrium;
+        out.not_resolved = None;
+        out.errors = None;
+        out.coarser = Vec::new();
+        out.reason = Some(NoEquilibrium::Fold {
+            parameter: elastocap_model::Parameter::Volume,
+            limit,
+            requested: v,
+            mechanism: NoEquilibrium::fold_mechanism(scene.kind(), false),
+            limit_error: Some(error),
+        });
+        Ok(Some(out))
     }
 
     /// Refine until the estimated angle error is below `tol` (radians): the

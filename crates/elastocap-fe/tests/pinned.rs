@@ -395,3 +395,169 @@ fn a_needle_drop_by_the_fe_agrees_with_the_shooting() {
         }
     }
 }
+
+fn needle_scene(v: f64, w: f64, extra: &str) -> Scene {
+    Scene::from_toml_str(&format!(
+        "kind = \"pendent\"\n[drop]\nvolume = {v}\n[substrate]\nneedle = true\n[gravity]\nomega2 = {w}\n{extra}"
+    ))
+    .unwrap()
+}
+
+/// The largest volume a needle holds by the FE (the fold of the held
+/// branch, Richardson over two layouts, `pinned_fold.rs`) against the
+/// shooting's (its fold located by the path follower), with the rest of
+/// the tensiometry-sized drops (omega2 = 0.02, Wo 0.5 and 0.9) and the
+/// issue's scene.
+#[test]
+fn a_needle_s_largest_volume_by_the_fe_agrees_with_the_shooting() {
+    let tau = 2.0 * std::f64::consts::PI;
+    for scene in [
+        data("needle.toml"),
+        needle_scene(0.5 * tau / 0.02, 0.02, ""),
+        needle_scene(0.9 * tau / 0.02, 0.02, ""),
+    ] {
+        let mut solver = Solver::new(Settings::default()).unwrap();
+        let t = std::time::Instant::now();
+        let (sol, fe) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
+        assert!(sol.converged(), "{} {:?}", sol.status, sol.reason);
+        let sh = elastocap_shoot::shoot(&scene, &ShootSettings::default()).unwrap();
+        println!(
+            "V {} omega2 {}: {:.2} s",
+            scene.volume(),
+            scene.gravity(),
+            t.elapsed().as_secs_f64()
+        );
+        let names = [
+            "theta_d_deg",
+            "apex_height",
+            "apex_curvature",
+            "drop_area",
+            "max_volume",
+        ];
+        agree(&fe, &sh, &names, 1e-2 * fe.quantity("max_volume").unwrap());
+        assert!(fe.volume < fe.quantity("max_volume").unwrap());
+    }
+}
+
+/// Past the largest volume the FE's needle solve is the fold: no
+/// equilibrium, V_max (in the needle's units) with its estimate, the
+/// shooting's within it; a pinned plate scene's too.
+#[test]
+fn a_needle_drop_past_its_largest_volume_is_a_typed_fold() {
+    let scene = needle_scene(400.0, 0.0175, "");
+    let mut solver = Solver::new(Settings::default()).unwrap();
+    let (sol, rep) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
+    assert_eq!(sol.status, elastocap_fe::Status::NoEquilibrium);
+    let Some(elastocap_model::NoEquilibrium::Fold {
+        limit,
+        limit_error: Some(e),
+        requested,
+        mechanism,
+        ..
+    }) = rep.reason.clone()
+    else {
+        panic!("{:?}", rep.reason)
+    };
+    let sh = elastocap_shoot::needle_max_volume(&scene, &ShootSettings::default()).unwrap();
+    println!("FE V_max {limit} +- {e:.2e}, shooting {}", sh.volume);
+    assert_eq!(requested, 400.0);
+    assert_eq!(mechanism, elastocap_model::FoldMechanism::Detaches);
+    assert!(e > 0.0 && e < 1e-2 * limit);
+    assert!((limit - sh.volume).abs() <= 3.0 * (e + sh.error), "{limit} vs {}", sh.volume);
+    assert_eq!(sol.reason, rep.reason);
+}
+
+/// Gibbs' criterion at the rim: with the needle's own Young angle 30 deg
+/// the rim's edge holds angles in [30, 120] deg; the drop (132 deg
+/// at the rim) would climb the needle's wall: a typed refusal.
+#[test]
+fn a_needle_drop_that_would_climb_the_wall_is_refused() {
+    let scene = needle_scene(
+        180.0,
+        0.0175,
+        "[surface]\ngamma_sv = 1.0\nyoung_angle_deg = 30\n",
+    );
+    let mut solver = Solver::new(Settings::default()).unwrap();
+    let (sol, rep) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
+    assert_eq!(sol.status, elastocap_fe::Status::NoEquilibrium);
+    match rep.reason {
+        Some(elastocap_model::NoEquilibrium::LeavesPin {
+            angle_deg,
+            min_deg,
+            max_deg,
+            needle: true,
+        }) => {
+            assert!((min_deg - 30.0).abs() < 1e-9 && (max_deg - 120.0).abs() < 1e-9);
+            assert!((angle_deg - 132.245).abs() < 1e-2, "{angle_deg}");
+        }
+        r => panic!("{r:?}"),
+    }
+    let sh = elastocap_shoot::shoot(&scene, &ShootSettings::default());
+    assert!(sh.is_err());
+}
+
+/// `sweep --hysteresis` by the FE: the plane's cycle (free, pinned while
+/// theta_d falls, receding at theta_R, pinned again, advancing at
+/// theta_A) and the membrane's (the signed stretch jump changing sign),
+/// row by row against the shooting's path: the same contact states, the
+/// angle and the line's position within the estimates.
+#[test]
+fn a_hysteresis_path_by_the_fe_sticks_and_slides_as_the_shooting_s() {
+    let plane_volumes: Vec<f64> = [0.05, 0.04, 0.03, 0.025, 0.02, 0.03, 0.045, 0.055].to_vec();
+    let membrane_volumes: Vec<f64> = [0.05, 0.04, 0.03, 0.025, 0.035, 0.05, 0.06].to_vec();
+    for (file, volumes) in [
+        ("hysteresis-plane.toml", plane_volumes),
+        ("hysteresis-membrane.toml", membrane_volumes),
+    ] {
+        let scene = data(file);
+        let mut solver = Solver::new(Settings::default()).unwrap();
+        let t = std::time::Instant::now();
+        let fe = elastocap_fe::hysteresis_path::hysteresis_path(&mut solver, &scene, &volumes)
+            .unwrap();
+        println!("{file}: {:.2} s", t.elapsed().as_secs_f64());
+        assert!(fe.end.is_none(), "{:?}", fe.end);
+        let sh = elastocap_shoot::hysteresis_path(&scene, &volumes, &ShootSettings::default())
+            .unwrap();
+        assert_eq!(fe.rows.len(), sh.rows.len());
+        let position = if scene.membrane().is_some() {
+            "contact_reference"
+        } else {
+            "contact_radius"
+        };
+        let mut states = Vec::new();
+        for (a, b) in fe.rows.iter().zip(&sh.rows) {
+            println!(
+                "V {:.4} {:>9} / {:>9}: theta_d {:.6} / {:.6}, {position} {:.6} / {:.6}, jump {:.5} / {:.5}",
+                a.volume,
+                a.contact_state(),
+                b.contact_state(),
+                a.theta_d_deg,
+                b.theta_d_deg,
+                a.quantity(position).unwrap(),
+                b.quantity(position).unwrap(),
+                a.contact.map_or(f64::NAN, |c| c.stretch_jump_signed),
+                b.contact.map_or(f64::NAN, |c| c.stretch_jump_signed),
+            );
+            assert_eq!(a.contact_state(), b.contact_state(), "V {}", a.volume);
+            states.push(a.contact_state());
+            for q in ["theta_d_deg", position] {
+                let (x, y) = (a.quantity(q).unwrap(), b.quantity(q).unwrap());
+                let e = a.error_of(q) + b.error_of(q).max(0.0);
+                assert!((x - y).abs() <= 3.0 * e + 1e-9, "V {} {q}: {x} vs {y} (+- {e})", a.volume);
+            }
+        }
+        use elastocap_model::ContactState::*;
+        for s in [Pinned, Receding, Advancing] {
+            assert!(states.contains(&s), "{file}: {states:?}");
+        }
+        if scene.membrane().is_some() {
+            let jumps: Vec<f64> = fe
+                .rows
+                .iter()
+                .filter(|r| r.contact_state() != Free)
+                .map(|r| r.contact.unwrap().stretch_jump_signed)
+                .collect();
+            assert!(jumps.iter().any(|&j| j < 0.0) && jumps.iter().any(|&j| j > 0.0));
+        }
+    }
+}

@@ -755,7 +755,7 @@ impl Scene {
     }
     /// This scene with its contact line pinned at `position` (A on a
     /// membrane, a on a rigid plane), or free (`None`), its hysteresis
-    /// angles kept (validated).
+    /// angles kept (validated; free without angles: no `[contact]`).
     pub fn with_pin(&self, position: Option<f64>) -> Result<Scene, SceneError> {
         let mut raw = self.to_raw();
         let c = raw.contact.get_or_insert(RawContact {
@@ -774,6 +774,11 @@ impl Scene {
             } else {
                 c.contact_radius = Some(x);
             }
+        }
+        // a free line without angles has no [contact] table
+        if position.is_none() && c.receding_angle_deg.is_none() && c.advancing_angle_deg.is_none()
+        {
+            raw.contact = None;
         }
         Scene::from_raw(raw)
     }

@@ -41,6 +41,16 @@ impl PyRes {
         }
     }
 
+    /// An FE needle drop (`elastocap_fe::needle::solve`): reported as the
+    /// CLI reports it; its state (the plate's, lengths scaled) is not kept,
+    /// so it has no profile and no warm start.
+    pub fn fe_needle(sol: Solution, rep: Report) -> PyRes {
+        PyRes {
+            solution: None,
+            ..PyRes::fe(sol, rep)
+        }
+    }
+
     /// `elastocap.solve` of a scene only the shooting solves: the report
     /// with `solver = "shooting"` and its note (`elastocap solve --json`);
     /// `why` when the tolerance was missed.

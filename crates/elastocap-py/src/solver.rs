@@ -218,8 +218,8 @@ pub fn solve(
     check: bool,
 ) -> PyResult<Py<PyRes>> {
     let scene = scene_of(scene)?;
-    if scene.fe_unsupported().is_some() {
-        return solve_by_shooting(py, scene, elements, tolerance, check);
+    if scene.pin().is_some() {
+        return solve_pinned(py, scene, elements, tolerance, settings_of(settings), check);
     }
     let scene = with_overrides(py, scene, elements, tolerance)?;
     let settings = settings_of(settings);
@@ -230,49 +230,50 @@ pub fn solve(
     finish(py, out, check)
 }
 
-/// `solve` of a needle or pinned scene: the shooting's result, said so
-/// (`solver = "shooting"`, as `elastocap solve`); `elements` is refused,
-/// `tolerance` must be met by the estimate of the line's angle.
-fn solve_by_shooting(
+/// `solve` of a needle or pinned scene by the FE, as `elastocap solve`:
+/// a pinned line held (or sliding at its bound), a needle's drop by the
+/// plate pinned at the rim (`elastocap_fe::needle`; no profile).
+fn solve_pinned(
     py: Python<'_>,
     scene: Scene,
     elements: Option<i64>,
     tolerance: Option<f64>,
+    settings: Settings,
     check: bool,
 ) -> PyResult<Py<PyRes>> {
+    let mut s = scene;
     if let Some(n) = elements {
-        return Err(crate::errors::invalid_argument(
-            py,
-            "elements",
-            n as f64,
-            "None: the shooting solves this scene (no mesh)",
-            format!(
-                "elements = {n}: {} is solved by the shooting (the finite elements solve no \
-                 needle rim or pinned line yet), which has no mesh; allowed: elements = None",
-                scene.fe_unsupported().unwrap_or("this scene")
-            ),
-        ));
+        let r = match usize::try_from(n) {
+            Ok(n) => s.with_elements(n),
+            Err(_) => Err(SceneError::CountOutOfRange {
+                field: "mesh.elements",
+                value: n,
+                allowed: "a whole number of elements from 24 to 1000000",
+            }),
+        };
+        s = r.map_err(|e| scene_error(py, &e))?;
     }
-    let scene = match tolerance {
-        Some(t) => scene
-            .with_tolerance(Some(t))
-            .map_err(|e| scene_error(py, &e))?,
-        None => scene,
-    };
-    match detached(py, "solve", || elastocap_app::compare::shooting_any(&scene))? {
-        Ok(mut rep) => {
-            let why = elastocap_app::compare::missed_tolerance(&rep, scene.mesh().tolerance);
-            if why.is_some() {
-                rep.status = elastocap_model::Status::Rejected;
-            }
-            let res = Bound::new(py, PyRes::dispatched(rep, why))?;
-            if check && !res.get().converged() {
-                return Err(outcome_error(py, &res));
-            }
-            Ok(res.unbind())
+    if let Some(t) = tolerance {
+        s = s.with_tolerance(Some(t)).map_err(|e| scene_error(py, &e))?;
+    }
+    let needle = s.is_needle();
+    let out = detached(py, "solve", || {
+        let mut solver = Solver::new(settings)?;
+        if needle {
+            elastocap_fe::needle::solve(&mut solver, &s)
+        } else {
+            reported(solver.solve(&s))
         }
-        Err(e) => Err(crate::errors::shoot_error(py, &e)),
+    })?;
+    if !needle {
+        return finish(py, out, check);
     }
+    let (sol, rep) = out.map_err(|e| solve_error(py, &e))?;
+    let res = Bound::new(py, PyRes::fe_needle(sol, rep))?;
+    if check && !res.get().converged() {
+        return Err(outcome_error(py, &res));
+    }
+    Ok(res.unbind())
 }
 
 /// An FE solver that keeps its mesh layout's symbolic factorization and

@@ -3,15 +3,17 @@
 //! for evaporation, growing for inflation, a reversing path as segments
 //! `drop.volume=0.05:0.02:30;0.02:0.06:40`. The line stays pinned while its
 //! pinning force lies in [f_R, f_A] and slides at the bound it reaches;
-//! every row says `contact_state`. Solved by the shooting
-//! (`elastocap_shoot::hysteresis_path`) until the FE pins lines
-//! (docs/pinned.md); the output says `solver = "shooting"`.
+//! every row says `contact_state`. Solved by the finite elements
+//! (`elastocap_fe::hysteresis_path`: the pin's multiplier, the sliding
+//! state held at the bound's force); the shooting's path is the
+//! cross-check in the tests (docs/pinned.md).
 
 use std::path::Path;
 use std::process::ExitCode;
 
 use elastocap_model::{Report, Scene};
-use elastocap_shoot::{hysteresis_path, ShootSettings};
+use elastocap_fe::hysteresis_path::hysteresis_path;
+use elastocap_fe::{Settings, SolveError, Solver};
 
 use super::Args;
 use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
@@ -114,7 +116,7 @@ pub fn run(args: &Args) -> ExitCode {
         return fail(
             BAD_INPUT,
             format!(
-                "sweep --hysteresis {flag}: a hysteresis path is one volume path by the shooting; \
+                "sweep --hysteresis {flag}: a hysteresis path is one volume path; \
                  allowed with it: SCENE, one --vary drop.volume=..., --out, --json"
             ),
         );
@@ -143,16 +145,13 @@ pub fn run(args: &Args) -> ExitCode {
              (data/scenes/pinned/hysteresis-plane.toml)",
         );
     }
-    let path = match hysteresis_path(&scene, &vs, &ShootSettings::default()) {
+    let mut solver = Solver::new(Settings::default()).expect("default settings are valid");
+    let path = match hysteresis_path(&mut solver, &scene, &vs) {
         Ok(p) => p,
-        Err(e) => {
-            let code = if e.status().is_none() {
-                BAD_INPUT
-            } else {
-                NO_EQUILIBRIUM
-            };
-            return fail(code, format!("sweep --hysteresis: shooting: {e}"));
+        Err(e @ SolveError::Request { .. }) => {
+            return fail(BAD_INPUT, format!("sweep --hysteresis: {e}"))
         }
+        Err(e) => return fail(NO_EQUILIBRIUM, format!("sweep --hysteresis: {e}")),
     };
     let end = path.end.as_ref().map(|e| {
         format!(
@@ -162,8 +161,7 @@ pub fn run(args: &Args) -> ExitCode {
         )
     });
     let json = serde_json::json!({
-        "solver": "shooting",
-        "solver_note": crate::compare::DISPATCH_NOTE,
+        "solver": "fe",
         "hysteresis": true,
         "vary": spec,
         "scene": scene_text(&scene),
@@ -190,11 +188,7 @@ pub fn run(args: &Args) -> ExitCode {
     if args.json {
         output::print(&output::json(&json));
     } else {
-        output::println(&format!(
-            "{:<26} {}",
-            "solver",
-            crate::compare::DISPATCH_NOTE
-        ));
+        output::println(&format!("{:<26} fe", "solver"));
         output::println(&format!(
             "{:>14} {:>10} {:>14} {:>14} {:>14} {:>14} {:>14}",
             "V", "state", "theta_d [deg]", "a", "A", "f", "jump (signed)"
