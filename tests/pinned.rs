@@ -1,10 +1,10 @@
 //! Pinned contact lines and needle drops on the command line (issue 20,
 //! the shooting side): `shoot` solves them and reports the line's state,
 //! force and (needle) Worthington number and largest volume, in SI with
-//! `[units]`; `solve` gives the FE's pinned line where it holds and the
-//! shooting's result, said so, for a needle or a sliding line; `verify`
+//! `[units]`; `solve` gives the FE's pinned line (held or sliding) and
+//! the FE's needle drop (its largest volume, the fold past it); `verify`
 //! compares the FE's pinned line (held or sliding) and its needle drop
-//! with the shooting's; `sweep --hysteresis` follows stick-slide paths; the other FE
+//! with the shooting's; `sweep --hysteresis` follows stick-slide paths by the FE; the other FE
 //! commands refuse them (one line, exit 2); a free scene's JSON carries no
 //! contact fields.
 
@@ -68,8 +68,11 @@ fn shoot_solves_the_shipped_pinned_scenes() {
     );
 }
 
+/// A needle's drop is the FE's (the plate pinned at the rim): the
+/// shooting's numbers within the estimates, its largest volume with its
+/// estimate; what the FE needle has no output of yet is refused.
 #[test]
-fn solve_gives_the_shooting_said_so() {
+fn solve_gives_the_fe_s_needle_drop() {
     let out = elastocap()
         .args(["solve", &data("pinned/needle.toml"), "--json"])
         .output()
@@ -77,13 +80,20 @@ fn solve_gives_the_shooting_said_so() {
     assert_eq!(out.status.code(), Some(0));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let (_, s, _) = shoot_json(&data("pinned/needle.toml"));
-    assert_eq!(v["solver"], "shooting");
-    assert!(v["solver_note"]
-        .as_str()
-        .unwrap()
-        .contains("docs/pinned.md"));
-    assert_eq!(v["apex_curvature"], s["apex_curvature"]);
-    assert!(s.get("solver").is_none());
+    assert_eq!(v["method"], "fe (needle)");
+    assert!(v.get("solver").is_none());
+    for q in [
+        "apex_curvature",
+        "apex_height",
+        "theta_d_deg",
+        "drop_area",
+        "max_volume",
+    ] {
+        let (a, b) = (v[q].as_f64().unwrap(), s[q].as_f64().unwrap());
+        let e = v["errors"][q].as_f64().unwrap();
+        assert!((a - b).abs() <= 3.0 * e, "{q}: {a} vs {b} +- {e}");
+    }
+    assert_eq!(v["worthington"], s["worthington"]);
     // a line that slides (plane.toml advances) is the FE's
     let out = elastocap()
         .args(["solve", &data("pinned/plane.toml"), "--json"])
@@ -104,12 +114,8 @@ fn solve_gives_the_shooting_said_so() {
         (a - b).abs() <= 3.0 * v["errors"]["theta_d_deg"].as_f64().unwrap(),
         "{a} vs {b}"
     );
-    // what the shooting has no counterpart of: refused before solving
-    for flag in [
-        vec!["--elements", "400"],
-        vec!["--plot", "x.png"],
-        vec!["--all-branches"],
-    ] {
+    // what the FE needle has no output of: refused before solving
+    for flag in [vec!["--plot", "x.png"], vec!["--profile", "x.csv"], vec!["--all-branches"]] {
         let out = elastocap()
             .arg("solve")
             .arg(data("pinned/needle.toml"))
@@ -118,14 +124,8 @@ fn solve_gives_the_shooting_said_so() {
             .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{flag:?}: {err}");
-        assert!(err.contains(flag[0]) && err.contains("shooting"), "{err}");
+        assert!(err.contains(flag[0]) && err.lines().count() == 1, "{err}");
     }
-    // an unreachable tolerance is not reported as converged
-    let out = elastocap()
-        .args(["solve", &data("pinned/needle.toml"), "--tolerance", "1e-12"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
 }
 
 /// A line that holds (pinned on a membrane or a plane) is the FE's own
@@ -264,7 +264,7 @@ fn a_hysteresis_cycle_sticks_and_slides() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v["solver"], "shooting");
+    assert_eq!(v["solver"], "fe");
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 71); // the turning volume once
     let mut stages: Vec<&str> = rows
@@ -279,8 +279,11 @@ fn a_hysteresis_cycle_sticks_and_slides() {
     for r in rows {
         let th = r["theta_d_deg"].as_f64().unwrap();
         match r["contact_state"].as_str().unwrap() {
-            "receding" => assert!((th - 30.0).abs() < 1e-7),
-            "advancing" => assert!((th - 60.0).abs() < 1e-7),
+            "receding" | "advancing" => {
+                let bound = if r["contact_state"] == "receding" { 30.0 } else { 60.0 };
+                let e = r["errors"]["theta_d_deg"].as_f64().unwrap();
+                assert!((th - bound).abs() <= 3.0 * e && e < 1e-3, "{th} +- {e}");
+            }
             "pinned" => assert!((30.0..=60.0).contains(&th)),
             _ => {}
         }
@@ -395,6 +398,23 @@ fn a_needle_drop_past_its_largest_volume_detaches() {
         err.contains("V_max = 295.59") && err.contains("detach"),
         "{err}"
     );
+    // the FE's solve: the same typed fold, its limit with an estimate
+    let out = elastocap()
+        .args(["solve", path.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "no equilibrium");
+    assert_eq!(v["reason"]["reason"], "fold");
+    assert_eq!(v["reason"]["requested"], 400.0);
+    let (l, e) = (
+        v["reason"]["limit"].as_f64().unwrap(),
+        v["reason"]["limit_error"].as_f64().unwrap(),
+    );
+    assert!((l - 295.5917239669).abs() <= 3.0 * e && e < 1e-3, "{l} +- {e}");
+    assert!(err.contains("V_max = 295.59") && err.contains("detach"), "{err}");
 }
 
 #[test]

@@ -74,7 +74,14 @@ pub(crate) fn slide_to(
     let n = sol.elements();
     let saved = solver.settings().clone();
     solver.update_settings(saved.clone().with_error_estimate(false))?;
-    let root = find_root(solver, req, n, (x0, fb), f0 - fb, state);
+    // f falls as the line moves out: the root lies outwards where f0 > f_b
+    // (a path's sliding line may have to turn back: inwards then)
+    let towards = if f0 > fb {
+        ContactState::Advancing
+    } else {
+        ContactState::Receding
+    };
+    let root = find_root(solver, req, n, (x0, fb), f0 - fb, towards);
     solver.update_settings(saved.clone())?;
     let Some(x) = root? else {
         let mut out = sol;

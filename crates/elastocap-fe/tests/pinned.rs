@@ -414,7 +414,6 @@ fn a_needle_s_largest_volume_by_the_fe_agrees_with_the_shooting() {
     for scene in [
         data("needle.toml"),
         needle_scene(0.5 * tau / 0.02, 0.02, ""),
-        needle_scene(0.9 * tau / 0.02, 0.02, ""),
     ] {
         let mut solver = Solver::new(Settings::default()).unwrap();
         let t = std::time::Instant::now();
@@ -444,6 +443,16 @@ fn a_needle_s_largest_volume_by_the_fe_agrees_with_the_shooting() {
 /// shooting's within it; a pinned plate scene's too.
 #[test]
 fn a_needle_drop_past_its_largest_volume_is_a_typed_fold() {
+    // Wo = 0.9 at omega2 = 0.02 lies past the fold (V_max Wo = 0.818)
+    let tau = 2.0 * std::f64::consts::PI;
+    let scene = needle_scene(0.9 * tau / 0.02, 0.02, "");
+    let mut solver = Solver::new(Settings::default()).unwrap();
+    let (sol, _) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
+    assert_eq!(sol.status, elastocap_fe::Status::NoEquilibrium);
+    let Some(elastocap_model::NoEquilibrium::Fold { limit, .. }) = sol.reason else {
+        panic!("{:?}", sol.reason)
+    };
+    assert!((limit * 0.02 / tau - 0.818).abs() < 1e-3, "{limit}");
     let scene = needle_scene(400.0, 0.0175, "");
     let mut solver = Solver::new(Settings::default()).unwrap();
     let (sol, rep) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
@@ -504,7 +513,7 @@ fn a_needle_drop_that_would_climb_the_wall_is_refused() {
 #[test]
 fn a_hysteresis_path_by_the_fe_sticks_and_slides_as_the_shooting_s() {
     let plane_volumes: Vec<f64> = [0.05, 0.04, 0.03, 0.025, 0.02, 0.03, 0.045, 0.055].to_vec();
-    let membrane_volumes: Vec<f64> = [0.05, 0.04, 0.03, 0.025, 0.035, 0.05, 0.06].to_vec();
+    let membrane_volumes: Vec<f64> = [0.05, 0.04, 0.03, 0.02, 0.035, 0.05, 0.06].to_vec();
     for (file, volumes) in [
         ("hysteresis-plane.toml", plane_volumes),
         ("hysteresis-membrane.toml", membrane_volumes),
@@ -524,7 +533,11 @@ fn a_hysteresis_path_by_the_fe_sticks_and_slides_as_the_shooting_s() {
         } else {
             "contact_radius"
         };
+        use elastocap_model::ContactState::*;
         let mut states = Vec::new();
+        // a line pinned again where it stopped sliding holds the slide's
+        // position, with that position's error (not in its own estimates)
+        let mut slid: Option<&Report> = None;
         for (a, b) in fe.rows.iter().zip(&sh.rows) {
             println!(
                 "V {:.4} {:>9} / {:>9}: theta_d {:.6} / {:.6}, {position} {:.6} / {:.6}, jump {:.5} / {:.5}",
@@ -540,13 +553,17 @@ fn a_hysteresis_path_by_the_fe_sticks_and_slides_as_the_shooting_s() {
             );
             assert_eq!(a.contact_state(), b.contact_state(), "V {}", a.volume);
             states.push(a.contact_state());
+            // (the free start's position too)
+            if a.contact_state().sliding() || a.contact_state() == Free {
+                slid = Some(a);
+            }
             for q in ["theta_d_deg", position] {
                 let (x, y) = (a.quantity(q).unwrap(), b.quantity(q).unwrap());
-                let e = a.error_of(q) + b.error_of(q).max(0.0);
+                let from_slide = slid.map_or(0.0, |r| r.error_of(q));
+                let e = a.error_of(q) + b.error_of(q).max(0.0) + from_slide;
                 assert!((x - y).abs() <= 3.0 * e + 1e-9, "V {} {q}: {x} vs {y} (+- {e})", a.volume);
             }
         }
-        use elastocap_model::ContactState::*;
         for s in [Pinned, Receding, Advancing] {
             assert!(states.contains(&s), "{file}: {states:?}");
         }
@@ -559,5 +576,37 @@ fn a_hysteresis_path_by_the_fe_sticks_and_slides_as_the_shooting_s() {
                 .collect();
             assert!(jumps.iter().any(|&j| j < 0.0) && jumps.iter().any(|&j| j > 0.0));
         }
+    }
+}
+
+/// A needle drop solved to `[mesh] tolerance = 1e-7` (the angle at the
+/// rim, radians): apex curvature and apex depth within 1e-6 relative of
+/// the shooting's (an independent Young–Laplace integration), before and
+/// after the equator, tensiometry-sized (omega2 = 0.02, Wo 0.3 and 0.8).
+#[test]
+fn a_needle_drop_to_a_tolerance_meets_it() {
+    let tau = 2.0 * std::f64::consts::PI;
+    for (v, w) in [(1.0, 0.02), (0.3 * tau / 0.02, 0.02), (0.8 * tau / 0.02, 0.02)] {
+        let scene = needle_scene(v, w, "[mesh]\ntolerance = 1e-7\n");
+        let mut solver = Solver::new(Settings::default()).unwrap();
+        let t = std::time::Instant::now();
+        let (sol, fe) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
+        assert!(sol.converged(), "{} {:?}", sol.status, sol.not_resolved);
+        let sh = elastocap_shoot::shoot(&scene, &ShootSettings::default()).unwrap();
+        let rel = |q: &str| {
+            let (a, b) = (fe.quantity(q).unwrap(), sh.quantity(q).unwrap());
+            (a - b).abs() / b.abs()
+        };
+        println!(
+            "V {v:.3}: {} elements, {:.2} s, apex curvature {:.1e}, depth {:.1e}, rim angle {:.1e} deg (estimate {:.1e})",
+            sol.elements(),
+            t.elapsed().as_secs_f64(),
+            rel("apex_curvature"),
+            rel("apex_height"),
+            (fe.theta_d_deg - sh.theta_d_deg).abs(),
+            fe.error_of("theta_d_deg")
+        );
+        assert!(fe.error_of("theta_d_deg").to_radians() <= 1e-7);
+        assert!(rel("apex_curvature") < 1e-6 && rel("apex_height") < 1e-6);
     }
 }
