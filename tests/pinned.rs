@@ -115,7 +115,11 @@ fn solve_gives_the_fe_s_needle_drop() {
         "{a} vs {b}"
     );
     // what the FE needle has no output of: refused before solving
-    for flag in [vec!["--plot", "x.png"], vec!["--profile", "x.csv"], vec!["--all-branches"]] {
+    for flag in [
+        vec!["--plot", "x.png"],
+        vec!["--profile", "x.csv"],
+        vec!["--all-branches"],
+    ] {
         let out = elastocap()
             .arg("solve")
             .arg(data("pinned/needle.toml"))
@@ -280,7 +284,11 @@ fn a_hysteresis_cycle_sticks_and_slides() {
         let th = r["theta_d_deg"].as_f64().unwrap();
         match r["contact_state"].as_str().unwrap() {
             "receding" | "advancing" => {
-                let bound = if r["contact_state"] == "receding" { 30.0 } else { 60.0 };
+                let bound = if r["contact_state"] == "receding" {
+                    30.0
+                } else {
+                    60.0
+                };
                 let e = r["errors"]["theta_d_deg"].as_f64().unwrap();
                 assert!((th - bound).abs() <= 3.0 * e && e < 1e-3, "{th} +- {e}");
             }
@@ -413,8 +421,14 @@ fn a_needle_drop_past_its_largest_volume_detaches() {
         v["reason"]["limit"].as_f64().unwrap(),
         v["reason"]["limit_error"].as_f64().unwrap(),
     );
-    assert!((l - 295.5917239669).abs() <= 3.0 * e && e < 1e-3, "{l} +- {e}");
-    assert!(err.contains("V_max = 295.59") && err.contains("detach"), "{err}");
+    assert!(
+        (l - 295.5917239669).abs() <= 3.0 * e && e < 1e-3,
+        "{l} +- {e}"
+    );
+    assert!(
+        err.contains("V_max = 295.59") && err.contains("detach"),
+        "{err}"
+    );
 }
 
 #[test]

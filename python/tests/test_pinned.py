@@ -1,6 +1,8 @@
-"""Needle and pinned scenes (issue 20): `solve` gives the shooting's result,
-said so (`solver == "shooting"`), as the CLI does; the FE-only functions
-refuse them, naming `elastocap.shoot`."""
+"""Needle and pinned scenes (issue 20): `solve` gives the FE's result, as
+the CLI does (a pinned line held or sliding; a needle's drop by the plate
+pinned at its rim, with the largest volume it holds and the fold past
+it); the FE-only functions not yet taught pinning refuse them, naming
+`elastocap.shoot`."""
 
 import pytest
 
@@ -10,18 +12,30 @@ from conftest import SCENES, without_timing
 PINNED = SCENES / "pinned"
 
 
-def test_solve_of_a_needle_drop_is_the_shooting_said_so(cli):
+def test_solve_of_a_needle_drop_is_the_fe_s(cli):
     path = PINNED / "needle.toml"
     r = elastocap.solve(path)
     code, out, _ = cli("solve", path, "--json")
-    assert code == 0 and out["solver"] == "shooting"
+    assert code == 0 and out["method"] == "fe (needle)"
     assert without_timing(r.to_dict()) == without_timing(out)
-    assert r.solver == "shooting" and r.method == "shooting (needle)"
-    assert r.contact_state == "pinned" and 295.0 < r.max_volume < 296.0
-    assert r.apex_height < 0.0 and r.errors["apex_curvature"] < 1e-9
-    # shoot gives the same numbers without the dispatch note
+    assert r.method == "fe (needle)" and r.contact_state == "pinned"
+    assert r.apex_height < 0.0 and r.errors["apex_curvature"] < 1e-7
+    # the shooting's numbers within the FE's estimates
     s = elastocap.shoot(path)
-    assert s.apex_curvature == r.apex_curvature and "solver" not in s.to_dict()
+    for q in ("apex_curvature", "apex_height", "theta_d_deg", "max_volume"):
+        assert abs(getattr(r, q) - getattr(s, q)) <= 3.0 * r.errors[q], q
+    assert 295.0 < r.max_volume < 296.0
+
+
+def test_a_needle_drop_past_its_largest_volume_is_a_fold():
+    scene = elastocap.Scene.from_toml(
+        'kind = "pendent"\n[drop]\nvolume = 400\n[substrate]\nneedle = true\n'
+        "[gravity]\nomega2 = 0.0175\n"
+    )
+    r = elastocap.solve(scene, check=False)
+    assert r.status == "no equilibrium"
+    reason = r.to_dict()["reason"]
+    assert reason["reason"] == "fold" and abs(reason["limit"] - 295.5917) < 1e-3
 
 
 def test_a_pinned_membrane_reports_its_force():
@@ -35,10 +49,9 @@ def test_a_pinned_plane_slides_at_its_advancing_angle():
     assert r.contact_state == "advancing" and abs(r.theta_d_deg - 60.0) < 1e-7
 
 
-def test_elements_are_refused_for_a_shooting_solve():
-    with pytest.raises(elastocap.SettingsError) as e:
-        elastocap.solve(PINNED / "needle.toml", elements=400)
-    assert "shooting" in str(e.value)
+def test_a_needle_drop_takes_an_element_count():
+    r = elastocap.solve(PINNED / "needle.toml", elements=200)
+    assert r.converged and r.elements == 200
 
 
 def test_the_fe_only_functions_refuse_naming_shoot():

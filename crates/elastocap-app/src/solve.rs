@@ -192,9 +192,12 @@ pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<ExitCo
     let needle = matches!(scene.pin(), Some(elastocap_model::Pin::Rim));
     scene.pin()?;
     if needle {
-        let flag = [("--profile", out.profile.is_some()), ("--plot", out.plot.is_some())]
-            .into_iter()
-            .find(|f| f.1);
+        let flag = [
+            ("--profile", out.profile.is_some()),
+            ("--plot", out.plot.is_some()),
+        ]
+        .into_iter()
+        .find(|f| f.1);
         if let Some((flag, _)) = flag {
             return Some(fail(
                 BAD_INPUT,

@@ -189,7 +189,13 @@ pub fn max_volume(settings: &Settings, sol: &Solution) -> Option<(f64, f64)> {
             break;
         }
         let (mesh, u) = crate::mesh::prolongate(&from.0, &from.1, layout);
-        let Some(l) = fold_on(settings, &clock, scene, (mesh.clone(), u.clone(), sol.p), pin) else {
+        let Some(l) = fold_on(
+            settings,
+            &clock,
+            scene,
+            (mesh.clone(), u.clone(), sol.p),
+            pin,
+        ) else {
             break;
         };
         limits.push(l);

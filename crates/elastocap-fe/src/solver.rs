@@ -491,7 +491,12 @@ impl Solver {
                 Ok(s) => Arc::new(Problem::new(&s)),
                 Err(_) => break,
             };
-            match self.cold(small, elements, req.initial_angle_deg.map(f64::to_radians), None) {
+            match self.cold(
+                small,
+                elements,
+                req.initial_angle_deg.map(f64::to_radians),
+                None,
+            ) {
                 Ok(s) if s.equilibrium() && s.stable => {
                     start = Some(s);
                     break;

@@ -472,7 +472,11 @@ fn a_needle_drop_past_its_largest_volume_is_a_typed_fold() {
     assert_eq!(requested, 400.0);
     assert_eq!(mechanism, elastocap_model::FoldMechanism::Detaches);
     assert!(e > 0.0 && e < 1e-2 * limit);
-    assert!((limit - sh.volume).abs() <= 3.0 * (e + sh.error), "{limit} vs {}", sh.volume);
+    assert!(
+        (limit - sh.volume).abs() <= 3.0 * (e + sh.error),
+        "{limit} vs {}",
+        sh.volume
+    );
     assert_eq!(sol.reason, rep.reason);
 }
 
@@ -521,12 +525,12 @@ fn a_hysteresis_path_by_the_fe_sticks_and_slides_as_the_shooting_s() {
         let scene = data(file);
         let mut solver = Solver::new(Settings::default()).unwrap();
         let t = std::time::Instant::now();
-        let fe = elastocap_fe::hysteresis_path::hysteresis_path(&mut solver, &scene, &volumes)
-            .unwrap();
+        let fe =
+            elastocap_fe::hysteresis_path::hysteresis_path(&mut solver, &scene, &volumes).unwrap();
         println!("{file}: {:.2} s", t.elapsed().as_secs_f64());
         assert!(fe.end.is_none(), "{:?}", fe.end);
-        let sh = elastocap_shoot::hysteresis_path(&scene, &volumes, &ShootSettings::default())
-            .unwrap();
+        let sh =
+            elastocap_shoot::hysteresis_path(&scene, &volumes, &ShootSettings::default()).unwrap();
         assert_eq!(fe.rows.len(), sh.rows.len());
         let position = if scene.membrane().is_some() {
             "contact_reference"
@@ -561,7 +565,11 @@ fn a_hysteresis_path_by_the_fe_sticks_and_slides_as_the_shooting_s() {
                 let (x, y) = (a.quantity(q).unwrap(), b.quantity(q).unwrap());
                 let from_slide = slid.map_or(0.0, |r| r.error_of(q));
                 let e = a.error_of(q) + b.error_of(q).max(0.0) + from_slide;
-                assert!((x - y).abs() <= 3.0 * e + 1e-9, "V {} {q}: {x} vs {y} (+- {e})", a.volume);
+                assert!(
+                    (x - y).abs() <= 3.0 * e + 1e-9,
+                    "V {} {q}: {x} vs {y} (+- {e})",
+                    a.volume
+                );
             }
         }
         for s in [Pinned, Receding, Advancing] {
@@ -586,7 +594,11 @@ fn a_hysteresis_path_by_the_fe_sticks_and_slides_as_the_shooting_s() {
 #[test]
 fn a_needle_drop_to_a_tolerance_meets_it() {
     let tau = 2.0 * std::f64::consts::PI;
-    for (v, w) in [(1.0, 0.02), (0.3 * tau / 0.02, 0.02), (0.8 * tau / 0.02, 0.02)] {
+    for (v, w) in [
+        (1.0, 0.02),
+        (0.3 * tau / 0.02, 0.02),
+        (0.8 * tau / 0.02, 0.02),
+    ] {
         let scene = needle_scene(v, w, "[mesh]\ntolerance = 1e-7\n");
         let mut solver = Solver::new(Settings::default()).unwrap();
         let t = std::time::Instant::now();

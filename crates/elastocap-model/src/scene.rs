@@ -776,8 +776,7 @@ impl Scene {
             }
         }
         // a free line without angles has no [contact] table
-        if position.is_none() && c.receding_angle_deg.is_none() && c.advancing_angle_deg.is_none()
-        {
+        if position.is_none() && c.receding_angle_deg.is_none() && c.advancing_angle_deg.is_none() {
             raw.contact = None;
         }
         Scene::from_raw(raw)

@@ -11,9 +11,9 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use elastocap_model::{Report, Scene};
 use elastocap_fe::hysteresis_path::hysteresis_path;
 use elastocap_fe::{Settings, SolveError, Solver};
+use elastocap_model::{Report, Scene};
 
 use super::Args;
 use crate::output::{self, fail, BAD_INPUT, NO_EQUILIBRIUM};
