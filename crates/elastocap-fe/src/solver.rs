@@ -86,8 +86,8 @@ impl<'a> Request<'a> {
             return bad(
                 "substrate.needle",
                 1.0,
-                "a membrane or a rigid plane: the finite elements have no needle rim yet \
-                 (the shooting solves it, docs/pinned.md)",
+                "a membrane or a rigid plane: a needle's drop is solved by \
+                 elastocap_fe::needle::solve (the plate pinned at its rim, docs/pinned.md)",
             );
         }
         if let Some(a) = self.frozen_contact_reference {
