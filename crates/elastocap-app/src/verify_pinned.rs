@@ -43,6 +43,9 @@ const CONTACT_COMPARED: [Quantity; 3] = [
     Quantity::DropArea,
 ];
 
+/// A needle's quantities compared besides.
+const NEEDLE_COMPARED: [Quantity; 2] = [Quantity::MaxVolume, Quantity::Worthington];
+
 /// One row of a contact quantity.
 fn contact_row(q: Quantity, fe: &Report, sh: &Report) -> Option<Row> {
     let (a, b) = (fe.value(q), sh.value(q));
@@ -189,6 +192,7 @@ fn verify_needle(scene: &Scene, sh: &Report, json: bool) -> CommandResult {
     rows.extend(
         CONTACT_COMPARED
             .iter()
+            .chain(&NEEDLE_COMPARED)
             .filter_map(|&q| contact_row(q, &fe, sh)),
     );
     let all_pass = rows.iter().all(|r| r.pass);

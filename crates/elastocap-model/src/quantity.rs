@@ -123,7 +123,7 @@ pub enum Quantity {
     PinningForce,
     /// (lambda_s,wet - lambda_s,dry) / lambda_s,dry, signed.
     StretchJumpSigned,
-    /// A needle drop's Worthington number V / V_max.
+    /// A needle drop's Worthington number Wo = delta_rho g V / (pi gamma D) = V omega2 / (2 pi) (Berry et al. 2015).
     Worthington,
     /// A needle's largest drop V_max.
     MaxVolume,

@@ -236,30 +236,10 @@ fn run(command: Command) -> CommandResult {
                 plot_spec,
                 units,
             };
-            if scene.fe_unsupported().is_some() {
-                // a line pinned on a membrane or a plane: the FE's constrained minimum
-                if let Some(result) = solve::pinned(&scene, &out, all_branches) {
-                    return result;
-                }
-                // a needle's rim: the shooting's solution, said so (docs/pinned.md)
-                let solve::Outputs {
-                    json,
-                    profile,
-                    plot,
-                    units,
-                    ..
-                } = out;
-                return compare::solve_by_shooting(
-                    &scene,
-                    json,
-                    units.as_ref(),
-                    &[
-                        ("--elements", mesh.elements.is_some()),
-                        ("--profile", profile.is_some()),
-                        ("--plot", plot.is_some()),
-                        ("--all-branches", all_branches),
-                    ],
-                );
+            // a pinned line (on a membrane, a plane, a needle's rim): the FE's
+            // constrained minimum
+            if let Some(result) = solve::pinned(&scene, &out, all_branches) {
+                return result;
             }
             if all_branches {
                 solve::all_branches(&scene, &out)

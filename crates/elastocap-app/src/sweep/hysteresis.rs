@@ -3,14 +3,16 @@
 //! for evaporation, growing for inflation, a reversing path as segments
 //! `drop.volume=0.05:0.02:30;0.02:0.06:40`. The line stays pinned while its
 //! pinning force lies in [f_R, f_A] and slides at the bound it reaches;
-//! every row says `contact_state`. Solved by the shooting
-//! (`elastocap_shoot::hysteresis_path`) until the FE pins lines
-//! (docs/pinned.md); the output says `solver = "shooting"`.
+//! every row says `contact_state`. Solved by the finite elements
+//! (`elastocap_fe::hysteresis_path`: the pin's multiplier, the sliding
+//! state held at the bound's force); the shooting's path is the
+//! cross-check in the tests (docs/pinned.md).
 
 use std::path::Path;
 
+use elastocap_fe::hysteresis_path::hysteresis_path;
+use elastocap_fe::{Settings, SolveError, Solver};
 use elastocap_model::{Quantity, Report, Scene};
-use elastocap_shoot::{hysteresis_path, ShootSettings};
 
 use super::Args;
 use crate::output::{self, AppError, CommandResult, Exit, Output};
@@ -111,7 +113,7 @@ pub fn run(args: &Args) -> CommandResult {
     ];
     if let Some((flag, _)) = refused.iter().find(|f| f.1) {
         return Err(AppError::BadInput(format!(
-            "sweep --hysteresis {flag}: a hysteresis path is one volume path by the shooting; \
+            "sweep --hysteresis {flag}: a hysteresis path is one volume path; \
              allowed with it: SCENE, one --vary drop.volume=..., --out, --json"
         )));
     }
@@ -133,16 +135,13 @@ pub fn run(args: &Args) -> CommandResult {
                 .into(),
         ));
     }
-    let path = match hysteresis_path(&scene, &vs, &ShootSettings::default()) {
+    let mut solver = Solver::new(Settings::default()).expect("default settings are valid");
+    let path = match hysteresis_path(&mut solver, &scene, &vs) {
         Ok(p) => p,
-        Err(e) => {
-            let message = format!("sweep --hysteresis: shooting: {e}");
-            return Err(if e.status().is_none() {
-                AppError::BadInput(message)
-            } else {
-                AppError::Failed(message)
-            });
+        Err(e @ SolveError::Request { .. }) => {
+            return Err(AppError::BadInput(format!("sweep --hysteresis: {e}")))
         }
+        Err(e) => return Err(AppError::Failed(format!("sweep --hysteresis: {e}"))),
     };
     let end = path.end.as_ref().map(|e| {
         format!(
@@ -152,8 +151,7 @@ pub fn run(args: &Args) -> CommandResult {
         )
     });
     let json = serde_json::json!({
-        "solver": "shooting",
-        "solver_note": crate::compare::DISPATCH_NOTE,
+        "solver": "fe",
         "hysteresis": true,
         "vary": spec,
         "scene": scene_text(&scene),
@@ -181,11 +179,7 @@ pub fn run(args: &Args) -> CommandResult {
     if args.json {
         o.push(&output::json(&json));
     } else {
-        o.line(&format!(
-            "{:<26} {}",
-            "solver",
-            crate::compare::DISPATCH_NOTE
-        ));
+        o.line(&format!("{:<26} fe", "solver"));
         o.line(&format!(
             "{:>14} {:>10} {:>14} {:>14} {:>14} {:>14} {:>14}",
             "V", "state", "theta_d [deg]", "a", "A", "f", "jump (signed)"
