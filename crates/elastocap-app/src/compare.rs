@@ -301,7 +301,6 @@ pub fn general_as_report(scene: &Scene, g: &GeneralReport) -> Report {
     }
 }
 
-
 /// `elastocap shoot`: every scene with a membrane law the shooting
 /// describes (Appendix C for I2, the general-membrane equations (2.3)
 /// otherwise). A refusal prints, with `--json`, the shape of `solve --json`:

@@ -242,15 +242,8 @@ pub fn resume(
     let csv_text =
         std::fs::read_to_string(&csv_path).map_err(|e| record_error(&csv_path, e.to_string()))?;
     let rows: usize = parts.iter().map(|p| p.summary.points).sum();
-    let mut cut = None;
-    let mut seen = 0;
-    for (at, _) in csv_text.match_indices('\n') {
-        if seen == rows {
-            cut = Some(at + 1);
-            break;
-        }
-        seen += 1;
-    }
+    // the newline that ends row `rows` (the header's is the 0th)
+    let cut = csv_text.match_indices('\n').nth(rows).map(|(at, _)| at + 1);
     let Some(cut) = cut else {
         return Err(record_error(
             &csv_path,
