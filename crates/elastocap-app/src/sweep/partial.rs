@@ -61,13 +61,18 @@ struct Files {
 impl Writer {
     /// Rows kept in memory, no files.
     pub fn memory(header: Vec<String>, grid: bool) -> Writer {
+        Writer::new(None, header, grid, Vec::new())
+    }
+
+    /// A writer to `files` that follows the lines `parts` already written.
+    fn new(files: Option<Files>, header: Vec<String>, grid: bool, parts: Vec<LinePart>) -> Writer {
         Writer {
-            files: None,
+            files,
             header,
             grid,
             kept: Vec::new(),
-            parts: Vec::new(),
-            before_s: 0.0,
+            before_s: parts.last().map_or(0.0, |p| p.elapsed_s),
+            parts,
             t0: Instant::now(),
         }
     }
@@ -93,19 +98,12 @@ impl Writer {
             .map_err(|e| write_error(&csv_path, e))?;
         let lines_path = dir.join(LINES);
         let lines = File::create(&lines_path).map_err(|e| write_error(&lines_path, e))?;
-        Ok(Writer {
-            files: Some(Files {
-                dir: dir.to_path_buf(),
-                csv,
-                lines,
-            }),
-            header,
-            grid,
-            kept: Vec::new(),
-            parts: Vec::new(),
-            before_s: 0.0,
-            t0: Instant::now(),
-        })
+        let files = Files {
+            dir: dir.to_path_buf(),
+            csv,
+            lines,
+        };
+        Ok(Writer::new(Some(files), header, grid, Vec::new()))
     }
 
     /// The lines written so far.
@@ -276,19 +274,11 @@ pub fn resume(
             .open(p)
             .map_err(|e| write_error(p, e))
     };
-    let before_s = parts.last().map_or(0.0, |p| p.elapsed_s);
-    let writer = Writer {
-        files: Some(Files {
-            dir: dir.to_path_buf(),
-            csv: BufWriter::new(append(&csv_path)?),
-            lines: append(&lines_path)?,
-        }),
-        header,
-        grid,
-        kept: Vec::new(),
-        parts,
-        before_s,
-        t0: Instant::now(),
+    let files = Files {
+        dir: dir.to_path_buf(),
+        csv: BufWriter::new(append(&csv_path)?),
+        lines: append(&lines_path)?,
     };
+    let writer = Writer::new(Some(files), header, grid, parts);
     Ok((head, writer))
 }
