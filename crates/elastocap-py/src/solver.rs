@@ -26,7 +26,18 @@ pub fn with_overrides(
     elements: Option<i64>,
     tolerance: Option<f64>,
 ) -> PyResult<Scene> {
-    let mut s = crate::scene::fe_scene(py, scene, "solve")?;
+    let s = crate::scene::fe_scene(py, scene, "solve")?;
+    mesh_overrides(py, s, elements, tolerance)
+}
+
+/// `s` with `elements` and `tolerance` set (the mesh's part of
+/// [`with_overrides`], for a scene already checked).
+fn mesh_overrides(
+    py: Python<'_>,
+    mut s: Scene,
+    elements: Option<i64>,
+    tolerance: Option<f64>,
+) -> PyResult<Scene> {
     if let Some(n) = elements {
         let r = match usize::try_from(n) {
             Ok(n) => s.with_elements(n),
@@ -241,21 +252,7 @@ fn solve_pinned(
     settings: Settings,
     check: bool,
 ) -> PyResult<Py<PyRes>> {
-    let mut s = scene;
-    if let Some(n) = elements {
-        let r = match usize::try_from(n) {
-            Ok(n) => s.with_elements(n),
-            Err(_) => Err(SceneError::CountOutOfRange {
-                field: "mesh.elements",
-                value: n,
-                allowed: "a whole number of elements from 24 to 1000000",
-            }),
-        };
-        s = r.map_err(|e| scene_error(py, &e))?;
-    }
-    if let Some(t) = tolerance {
-        s = s.with_tolerance(Some(t)).map_err(|e| scene_error(py, &e))?;
-    }
+    let s = mesh_overrides(py, scene, elements, tolerance)?;
     let needle = s.is_needle();
     let out = detached(py, "solve", || {
         let mut solver = Solver::new(settings)?;
