@@ -73,7 +73,10 @@ pub fn floors(sol: &Solution, rep: &Report) -> BTreeMap<String, f64> {
     };
     let mut base = rep.clone();
     base.energy = energy(&sol.u);
-    let corrected = moved(sol, &c.du, c.dp);
+    // one moved copy of the state serves both probes (at 1e6 elements a
+    // copy of the mesh is 160 MB)
+    let mut moved_state = moved(sol, &c.du, c.dp);
+    let r1 = crate::report::report(&moved_state);
     let a = sol.mesh.layout.r_t();
     let ell = sol.u.get(a).map_or(1.0, |x| x.abs());
     let probe: Vec<f64> = sol
@@ -85,8 +88,13 @@ pub fn floors(sol: &Solution, rep: &Report) -> BTreeMap<String, f64> {
             s * PROBE_ULPS * f64::EPSILON * x.abs().max(ell)
         })
         .collect();
-    let rounded = moved(sol, &probe, PROBE_ULPS * f64::EPSILON * sol.p);
-    let [r1, r2] = [&corrected, &rounded].map(crate::report::report);
+    move_to(
+        &mut moved_state,
+        sol,
+        &probe,
+        PROBE_ULPS * f64::EPSILON * sol.p,
+    );
+    let r2 = crate::report::report(&moved_state);
     let r0 = base;
     quantities
         .into_iter()
@@ -110,6 +118,21 @@ fn moved(sol: &Solution, du: &[f64], dp: f64) -> Solution {
         .map(|t| t.element_values(&sol.mesh, &u).iter().sum::<f64>())
         .sum();
     moved_to(sol, u, dp, energy)
+}
+
+/// `state` (a copy of `sol`) moved to `sol` + (du, dp), its energy
+/// evaluated: [`moved`] without another copy of the mesh.
+fn move_to(state: &mut Solution, sol: &Solution, du: &[f64], dp: f64) {
+    for ((x, a), b) in state.u.iter_mut().zip(&sol.u).zip(du) {
+        *x = a + b;
+    }
+    state.p = sol.p + dp;
+    state.energy = sol
+        .problem
+        .terms()
+        .iter()
+        .map(|t| t.element_values(&sol.mesh, &state.u).iter().sum::<f64>())
+        .sum();
 }
 
 fn moved_to(sol: &Solution, u: Vec<f64>, dp: f64, energy: f64) -> Solution {

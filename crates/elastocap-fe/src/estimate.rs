@@ -101,6 +101,10 @@ fn observed_order(ratio: f64, rho1: f64, rho2: f64) -> f64 {
     }
     for _ in 0..80 {
         let mid = 0.5 * (lo + hi);
+        // lo and hi adjacent: every further step leaves them as they are
+        if mid == lo || mid == hi {
+            break;
+        }
         if f(mid) < 0.0 {
             lo = mid;
         } else {

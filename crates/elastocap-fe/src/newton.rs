@@ -202,6 +202,11 @@ pub(crate) struct Point {
     pub residual: f64,
     /// the Hessian W is assembled at this iterate
     pub full: bool,
+    /// the rounding floor of `residual` ([`rounding_floor`]), from the last
+    /// assembled W
+    pub floor: f64,
+    /// scratch of [`rounding_floor`] (the Newton loop allocates nothing)
+    dg: Vec<f64>,
 }
 
 impl Point {
@@ -214,6 +219,8 @@ impl Point {
             w: Vec::new(),
             residual: f64::INFINITY,
             full: false,
+            floor: 0.0,
+            dg: Vec::new(),
         }
     }
 
@@ -279,12 +286,73 @@ impl Point {
             p,
             (self.v.value - problem.target_volume).abs() / problem.target_volume,
         );
+        if self.full {
+            let (e, v) = (&self.e.gross, &self.v.gross);
+            self.floor = rounding_floor(&mesh.layout, pat, &self.w, u, e, v, p, &mut self.dg);
+        }
     }
+}
+
+/// The scaled KKT residual's rounding floor at a state: the change of
+/// grad L when every unknown moves by one unit in the last place of
+/// max(|u_j|, r_T) (the node positions are known to that, and their
+/// elements' forces with them), |W| times that perturbation, measured block
+/// by block as [`scaled_residual`] measures grad L. It grows as eps N
+/// (forces ~ T r, their rounding ~ T r eps / h): at 1e6 elements the
+/// residual stagnates at 1.7e-10 to 2.4e-10, above the default tolerance
+/// 1e-10, while at 400 elements the floor is near 1e-13.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn rounding_floor(
+    layout: &Layout,
+    pat: &HessianPattern,
+    w: &[f64],
+    u: &[f64],
+    gross_e: &[f64],
+    gross_v: &[f64],
+    p: f64,
+    dg: &mut Vec<f64>,
+) -> f64 {
+    let n = pat.n.min(u.len());
+    let ell = u.get(layout.r_t()).map_or(1.0, |x| x.abs());
+    let scale = |j: usize| f64::EPSILON * u[j].abs().max(ell);
+    dg.clear();
+    dg.resize(n, 0.0);
+    for col in 0..n {
+        for idx in pat.col(col) {
+            let row = pat.row_idx[idx] as usize;
+            let a = w[idx].abs();
+            dg[row] += a * scale(col);
+            if row != col {
+                dg[col] += a * scale(row);
+            }
+        }
+    }
+    let gross = |k: usize| gross_e[k] + p.abs() * gross_v[k];
+    let largest = (0..n)
+        .map(gross)
+        .fold(0.0f64, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let guard = GROSS_GUARD * largest;
+    blocks(layout)
+        .into_iter()
+        .map(|b| {
+            let b = b.start.min(n)..b.end.min(n);
+            let r = b.clone().map(|k| dg[k]).fold(0.0f64, f64::max);
+            let g = b.map(gross).fold(0.0f64, f64::max);
+            r / (g + guard)
+        })
+        .fold(0.0f64, f64::max)
 }
 
 /// Below this fraction of the largest gross force a block's own gross force
 /// no longer scales its residual (a guard against 0 / 0 only).
 const GROSS_GUARD: f64 = 1e-14;
+
+/// A residual within this multiple of its rounding floor ([`rounding_floor`])
+/// that a full Newton step did not halve is converged: no step can reduce
+/// it further (the floor overestimates the stagnation by 1.3-3x: 1.7e-10 to
+/// 2.4e-10 against 3.0e-10 at 1e6 elements, 9e-15 against 3e-14 at 100).
+const STALL_FLOOR: f64 = 2.0;
 
 /// The rounding of a summed energy, in units of eps |E| sqrt(elements):
 /// below it a line search's energy test cannot tell a decrease from an
@@ -570,8 +638,16 @@ impl Run<'_> {
         self.evaluate(&mut work, &mesh, &u, p, Order::Full);
         // the unshifted inertia of the last factorization, and the residual it was taken at
         let mut last_inertia: Option<(Inertia, f64)> = None;
+        // the residual before the last full unshifted step (None after any other)
+        let mut stalled_residual: Option<f64> = None;
         loop {
-            if work.pt.residual <= self.settings.tolerance() {
+            // converged: at the tolerance, at the residual's rounding floor,
+            // or stalled near it (a full step that did not halve it there)
+            let r = work.pt.residual;
+            let stalled = stalled_residual
+                .is_some_and(|prev| r <= STALL_FLOOR * work.pt.floor && r > 0.5 * prev);
+            stalled_residual = None;
+            if r <= self.settings.tolerance() || r <= work.pt.floor || stalled {
                 // converged on this guide; re-guide the drop if its elements drifted apart
                 if reguides < self.settings.max_reguides()
                     && work.check.spacing_spread(&mesh, &u) > self.settings.spacing_tolerance()
@@ -579,7 +655,10 @@ impl Run<'_> {
                     self.reguide(&mut work, &mut mesh, &mut u);
                     reguides += 1;
                     last_inertia = None;
-                    self.evaluate(&mut work, &mesh, &u, p, Order::Gradient);
+                    // W is needed next either way: by the next iteration, or
+                    // by the inertia of the returned state (`last_inertia`
+                    // is gone with the old guide)
+                    self.evaluate(&mut work, &mesh, &u, p, Order::Full);
                     history.push(IterationRecord {
                         kkt_residual: work.pt.residual,
                         energy: work.pt.e.value,
@@ -638,6 +717,7 @@ impl Run<'_> {
             } else {
                 Order::Full
             };
+            let before = work.pt.residual;
             match self.line_search(&mut work, &mesh, &u, p, dp, f.s, f.delta) {
                 Some(alpha) => {
                     std::mem::swap(&mut u, &mut work.trial);
@@ -650,7 +730,10 @@ impl Run<'_> {
                         reguides += 1;
                         reguided = true;
                         last_inertia = None;
-                        self.evaluate(&mut work, &mesh, &u, p, Order::Gradient);
+                        self.evaluate(&mut work, &mesh, &u, p, Order::Full);
+                    }
+                    if alpha == 1.0 && f.delta == 0.0 && !reguided {
+                        stalled_residual = Some(before);
                     }
                     history.push(IterationRecord {
                         kkt_residual: work.pt.residual,
@@ -666,7 +749,7 @@ impl Run<'_> {
                         self.reguide(&mut work, &mut mesh, &mut u);
                         reguides += 1;
                         last_inertia = None;
-                        self.evaluate(&mut work, &mesh, &u, p, Order::Gradient);
+                        self.evaluate(&mut work, &mesh, &u, p, Order::Full);
                         history.push(IterationRecord {
                             kkt_residual: work.pt.residual,
                             energy: work.pt.e.value,

@@ -747,15 +747,16 @@ impl Solver {
     ) -> Result<Vec<Level>, SolveError> {
         let settings = self.settings.clone().with_inertia_correction(controlled);
         let mut out: Vec<Level> = Vec::new();
-        let mut solved: Vec<(Mesh, Vec<f64>, f64)> = vec![(sol.mesh.clone(), sol.u.clone(), sol.p)];
+        // the coarser levels solved (`sol` itself is not copied: at 1e6
+        // elements its mesh alone is 160 MB)
+        let mut solved: Vec<(Mesh, Vec<f64>, f64)> = Vec::new();
         for (k, &layout) in layouts.iter().enumerate() {
-            let from = solved
+            let (from_mesh, from_u, p) = solved
                 .iter()
                 .rev()
                 .find(|(m, _, _)| m.layout.halved() == layout)
-                .unwrap_or(&solved[0]);
-            let (m, v) = crate::mesh::prolongate(&from.0, &from.1, layout);
-            let p = from.2;
+                .map_or((&sol.mesh, &sol.u, sol.p), |(m, u, p)| (m, u, *p));
+            let (m, v) = crate::mesh::prolongate(from_mesh, from_u, layout);
             if keep && self.companions.len() <= k {
                 self.companions.push(CompanionCache { cache: None });
             }
