@@ -933,6 +933,10 @@ impl Solver {
                 .filter(|l| !nested.iter().any(|b| b.elements == l.elements()))
                 .collect();
             let controlled = self.settings.inertia_correction();
+            // the finest factor waits meanwhile: its memory is freed
+            if let Some(c) = self.cache.as_mut() {
+                c.ldlt.release();
+            }
             let mut all = self.levels_from(&sol, &missing, &clock, controlled, false)?;
             all.extend(nested);
             all.sort_by_key(|b| std::cmp::Reverse(b.elements));

@@ -91,11 +91,7 @@ impl Ldlt {
                 "expected a simplicial factorization".into(),
             ));
         }
-        let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
-        ]);
-        let mem = MemBuffer::new(req);
+        let mem = MemBuffer::new(scratch(&symbolic));
         let values = vec![0.0; symbolic.len_val()];
         Ok(Ldlt {
             symbolic,
@@ -105,6 +101,16 @@ impl Ldlt {
             factored: false,
             ordering,
         })
+    }
+
+    /// Free the numeric factor and the scratch (the symbolic analysis is
+    /// kept): a cache that waits while other layouts are solved (the
+    /// estimate's coarser levels) holds no more than its pattern. The next
+    /// [`Ldlt::factor`] allocates them again.
+    pub fn release(&mut self) {
+        self.values = Vec::new();
+        self.mem = MemBuffer::new(StackReq::EMPTY);
+        self.factored = false;
     }
 
     pub fn ordering(&self) -> Ordering {
@@ -132,6 +138,10 @@ impl Ldlt {
         values: &[f64],
     ) -> Result<Inertia, LinearError> {
         self.factored = false;
+        if self.values.is_empty() && self.symbolic.len_val() > 0 {
+            self.values = vec![0.0; self.symbolic.len_val()];
+            self.mem = MemBuffer::new(scratch(&self.symbolic));
+        }
         let n = self.n;
         let sym =
             SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
@@ -190,6 +200,14 @@ impl Ldlt {
     }
 }
 
+/// The scratch of one numeric factorization or one single-column solve.
+fn scratch(symbolic: &SymbolicCholesky<Idx>) -> StackReq {
+    StackReq::any_of(&[
+        symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
+        symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+    ])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -226,6 +244,15 @@ mod tests {
         f.solve(&mut b);
         for i in 0..n {
             assert!((b[i] - x[i]).abs() < 1e-12);
+        }
+        // released and factored again: the same solve
+        f.release();
+        assert!(!f.is_factored());
+        assert_eq!(f.factor(&pattern, &vals).unwrap(), inertia);
+        let mut c = pattern.sym_mul(&vals, &x);
+        f.solve(&mut c);
+        for i in 0..n {
+            assert!((c[i] - x[i]).abs() < 1e-12);
         }
     }
 }
