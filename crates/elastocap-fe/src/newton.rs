@@ -446,6 +446,21 @@ struct Work {
     check: Checker,
 }
 
+/// The state of one Newton run between its iterations.
+struct Iterate {
+    mesh: Mesh,
+    u: Vec<f64>,
+    p: f64,
+    history: Vec<IterationRecord>,
+    reguides: usize,
+    iterations: usize,
+    /// the unshifted inertia of the last factorization, and the residual
+    /// it was taken at
+    last_inertia: Option<(Inertia, f64)>,
+    /// the residual before the last full unshifted step (None after any other)
+    stalled_residual: Option<f64>,
+}
+
 /// The result of an inertia-controlled factorization.
 struct Factored {
     delta: f64,
@@ -613,12 +628,12 @@ impl Run<'_> {
         }
     }
 
-    fn newton(&mut self, mut mesh: Mesh, mut u: Vec<f64>, mut p: f64) -> Outcome {
+    /// Newton's method from (mesh, u, p): the start put on the constraint,
+    /// then iterations until the state is converged on a guide it keeps,
+    /// the budget is spent or a step fails; the returned state's inertia
+    /// and one more correction (`outcome`).
+    fn newton(&mut self, mesh: Mesh, mut u: Vec<f64>, p: f64) -> Outcome {
         // every buffer is sized here: the iterations allocate nothing
-        let mut history = Vec::with_capacity(self.limits.iterations.min(256) + 16);
-        let mut reguides = 0usize;
-        let status;
-        let mut iterations = 0;
         let n = self.cache.pattern.n;
         let mut work = Work {
             pt: Point::empty(&self.cache.pattern),
@@ -636,146 +651,205 @@ impl Run<'_> {
         }
         // the Hessian is assembled only when another iteration is needed
         self.evaluate(&mut work, &mesh, &u, p, Order::Full);
-        // the unshifted inertia of the last factorization, and the residual it was taken at
-        let mut last_inertia: Option<(Inertia, f64)> = None;
-        // the residual before the last full unshifted step (None after any other)
-        let mut stalled_residual: Option<f64> = None;
-        loop {
-            // converged: at the tolerance, at the residual's rounding floor,
-            // or stalled near it (a full step that did not halve it there)
-            let r = work.pt.residual;
-            let stalled = stalled_residual
-                .is_some_and(|prev| r <= STALL_FLOOR * work.pt.floor && r > 0.5 * prev);
-            stalled_residual = None;
-            if r <= self.settings.tolerance() || r <= work.pt.floor || stalled {
-                // converged on this guide; re-guide the drop if its elements drifted apart
-                if reguides < self.settings.max_reguides()
-                    && work.check.spacing_spread(&mesh, &u) > self.settings.spacing_tolerance()
-                {
-                    self.reguide(&mut work, &mut mesh, &mut u);
-                    reguides += 1;
-                    last_inertia = None;
-                    // W is needed next either way: by the next iteration, or
-                    // by the inertia of the returned state (`last_inertia`
-                    // is gone with the old guide)
-                    self.evaluate(&mut work, &mesh, &u, p, Order::Full);
-                    history.push(IterationRecord {
-                        kkt_residual: work.pt.residual,
-                        energy: work.pt.e.value,
-                        delta: 0.0,
-                        step: 0.0,
-                        reguided: true,
-                        spacing_spread: 0.0,
-                    });
+        let mut it = Iterate {
+            history: Vec::with_capacity(self.limits.iterations.min(256) + 16),
+            mesh,
+            u,
+            p,
+            reguides: 0,
+            iterations: 0,
+            last_inertia: None,
+            stalled_residual: None,
+        };
+        let status = loop {
+            if self.at_tolerance(&work, &mut it) {
+                if self.reguide_at_convergence(&mut work, &mut it) {
                     continue;
                 }
-                status = Status::Converged;
-                break;
+                break Status::Converged;
             }
-            if iterations >= self.limits.iterations {
-                status = Status::MaxIterations;
-                break;
+            if let Some(st) = self.out_of_budget(&it) {
+                break st;
             }
-            if Instant::now() > self.limits.deadline {
-                status = Status::TimeLimit;
-                break;
+            if let Err(st) = self.iteration(&mut work, &mut it) {
+                break st;
             }
-            iterations += 1;
-            if !work.pt.full {
-                self.evaluate(&mut work, &mesh, &u, p, Order::Full);
-            }
-            let f = match self.factor(&mut work) {
-                Ok(f) => f,
-                Err(st) => {
-                    status = st;
-                    break;
-                }
-            };
-            last_inertia = (f.delta == 0.0).then_some((f.inertia, work.pt.residual));
-            // step: dx = u1 + dp w, u1 = -(W + delta I)^-1 grad L (u1 in dx)
-            for (a, g) in work.dx.iter_mut().zip(&work.pt.grad_l) {
-                *a = -g;
-            }
-            self.cache.ldlt.solve(&mut work.dx);
-            let c = work.pt.v.value - self.problem.target_volume;
-            let gu1: f64 = work
-                .pt
-                .v
-                .grad
-                .iter()
-                .zip(&work.dx)
-                .map(|(a, b)| a * b)
-                .sum();
-            let dp = if f.s != 0.0 { (-c - gu1) / f.s } else { 0.0 };
-            for k in 0..n {
-                work.dx[k] += dp * work.wg[k];
-            }
-            // quadratic convergence: from a residual below 1e-4 the next one
-            // is likely below the tolerance, and its Hessian not needed
-            let next_order = if work.pt.residual < 1e-4 {
-                Order::Gradient
-            } else {
-                Order::Full
-            };
-            let before = work.pt.residual;
-            match self.line_search(&mut work, &mesh, &u, p, dp, f.s, f.delta) {
-                Some(alpha) => {
-                    std::mem::swap(&mut u, &mut work.trial);
-                    p += alpha * dp;
-                    self.evaluate(&mut work, &mesh, &u, p, next_order);
-                    let mut reguided = false;
-                    let spread = work.check.spacing_spread(&mesh, &u);
-                    if spread > 0.5 && reguides < 4 * self.settings.max_reguides() {
-                        self.reguide(&mut work, &mut mesh, &mut u);
-                        reguides += 1;
-                        reguided = true;
-                        last_inertia = None;
-                        self.evaluate(&mut work, &mesh, &u, p, Order::Full);
-                    }
-                    if alpha == 1.0 && f.delta == 0.0 && !reguided {
-                        stalled_residual = Some(before);
-                    }
-                    history.push(IterationRecord {
-                        kkt_residual: work.pt.residual,
-                        energy: work.pt.e.value,
-                        delta: f.delta,
-                        step: alpha,
-                        reguided,
-                        spacing_spread: spread,
-                    });
-                }
-                None => {
-                    if reguides < 4 * self.settings.max_reguides() {
-                        self.reguide(&mut work, &mut mesh, &mut u);
-                        reguides += 1;
-                        last_inertia = None;
-                        self.evaluate(&mut work, &mesh, &u, p, Order::Full);
-                        history.push(IterationRecord {
-                            kkt_residual: work.pt.residual,
-                            energy: work.pt.e.value,
-                            delta: f.delta,
-                            step: 0.0,
-                            reguided: true,
-                            spacing_spread: 0.0,
-                        });
-                        if history.len() >= 3
-                            && history[history.len() - 3..].iter().all(|h| h.step == 0.0)
-                        {
-                            status = Status::LineSearchFailed;
-                            break;
-                        }
-                        continue;
-                    }
-                    status = Status::LineSearchFailed;
-                    break;
-                }
-            }
+        };
+        self.outcome(work, it, status)
+    }
+
+    /// Converged on this guide: at the tolerance, at the residual's
+    /// rounding floor, or stalled near it (a full step that did not halve
+    /// it there).
+    fn at_tolerance(&self, work: &Work, it: &mut Iterate) -> bool {
+        let r = work.pt.residual;
+        let stalled = it
+            .stalled_residual
+            .is_some_and(|prev| r <= STALL_FLOOR * work.pt.floor && r > 0.5 * prev);
+        it.stalled_residual = None;
+        r <= self.settings.tolerance() || r <= work.pt.floor || stalled
+    }
+
+    /// At convergence, re-guide the drop if its elements drifted apart
+    /// (true: re-guided, iterate on).
+    fn reguide_at_convergence(&mut self, work: &mut Work, it: &mut Iterate) -> bool {
+        let drifted = it.reguides < self.settings.max_reguides()
+            && work.check.spacing_spread(&it.mesh, &it.u) > self.settings.spacing_tolerance();
+        if !drifted {
+            return false;
         }
+        self.reguide(work, &mut it.mesh, &mut it.u);
+        it.reguides += 1;
+        it.last_inertia = None;
+        // W is needed next either way: by the next iteration, or by the
+        // inertia of the returned state (`last_inertia` is gone with the
+        // old guide)
+        self.evaluate(work, &it.mesh, &it.u, it.p, Order::Full);
+        it.history.push(IterationRecord {
+            kkt_residual: work.pt.residual,
+            energy: work.pt.e.value,
+            delta: 0.0,
+            step: 0.0,
+            reguided: true,
+            spacing_spread: 0.0,
+        });
+        true
+    }
+
+    /// The iteration limit or the deadline reached.
+    fn out_of_budget(&self, it: &Iterate) -> Option<Status> {
+        if it.iterations >= self.limits.iterations {
+            Some(Status::MaxIterations)
+        } else if Instant::now() > self.limits.deadline {
+            Some(Status::TimeLimit)
+        } else {
+            None
+        }
+    }
+
+    /// One Newton iteration: W factored with the inertia control, the
+    /// step, its line search, and the state moved (or re-guided when no
+    /// step is acceptable).
+    fn iteration(&mut self, work: &mut Work, it: &mut Iterate) -> Result<(), Status> {
+        it.iterations += 1;
+        if !work.pt.full {
+            self.evaluate(work, &it.mesh, &it.u, it.p, Order::Full);
+        }
+        let f = self.factor(work)?;
+        it.last_inertia = (f.delta == 0.0).then_some((f.inertia, work.pt.residual));
+        let dp = self.step(work, &f);
+        // quadratic convergence: from a residual below 1e-4 the next one
+        // is likely below the tolerance, and its Hessian not needed
+        let next_order = if work.pt.residual < 1e-4 {
+            Order::Gradient
+        } else {
+            Order::Full
+        };
+        let before = work.pt.residual;
+        match self.line_search(work, &it.mesh, &it.u, it.p, dp, f.s, f.delta) {
+            Some(alpha) => {
+                self.accept(work, it, &f, alpha * dp, alpha, next_order, before);
+                Ok(())
+            }
+            None => self.recover(work, it, &f),
+        }
+    }
+
+    /// The bordered Newton step into `work.dx`: dx = u1 + dp w,
+    /// u1 = -(W + delta I)^-1 grad L, w = (W + delta I)^-1 g; returns dp.
+    fn step(&mut self, work: &mut Work, f: &Factored) -> f64 {
+        for (a, g) in work.dx.iter_mut().zip(&work.pt.grad_l) {
+            *a = -g;
+        }
+        self.cache.ldlt.solve(&mut work.dx);
+        let c = work.pt.v.value - self.problem.target_volume;
+        let gu1: f64 = work
+            .pt
+            .v
+            .grad
+            .iter()
+            .zip(&work.dx)
+            .map(|(a, b)| a * b)
+            .sum();
+        let dp = if f.s != 0.0 { (-c - gu1) / f.s } else { 0.0 };
+        for (d, w) in work.dx.iter_mut().zip(&work.wg) {
+            *d += dp * w;
+        }
+        dp
+    }
+
+    /// Move to the line search's point (`work.trial`, p + `dp`), evaluate
+    /// it, and re-guide when its spacing went far off.
+    #[allow(clippy::too_many_arguments)]
+    fn accept(
+        &mut self,
+        work: &mut Work,
+        it: &mut Iterate,
+        f: &Factored,
+        dp: f64,
+        alpha: f64,
+        order: Order,
+        before: f64,
+    ) {
+        std::mem::swap(&mut it.u, &mut work.trial);
+        it.p += dp;
+        self.evaluate(work, &it.mesh, &it.u, it.p, order);
+        let mut reguided = false;
+        let spread = work.check.spacing_spread(&it.mesh, &it.u);
+        if spread > 0.5 && it.reguides < 4 * self.settings.max_reguides() {
+            self.reguide(work, &mut it.mesh, &mut it.u);
+            it.reguides += 1;
+            reguided = true;
+            it.last_inertia = None;
+            self.evaluate(work, &it.mesh, &it.u, it.p, Order::Full);
+        }
+        if alpha == 1.0 && f.delta == 0.0 && !reguided {
+            it.stalled_residual = Some(before);
+        }
+        it.history.push(IterationRecord {
+            kkt_residual: work.pt.residual,
+            energy: work.pt.e.value,
+            delta: f.delta,
+            step: alpha,
+            reguided,
+            spacing_spread: spread,
+        });
+    }
+
+    /// No acceptable step: re-guide and try again, until three re-guides
+    /// in a row made no step or the re-guides are used up.
+    fn recover(&mut self, work: &mut Work, it: &mut Iterate, f: &Factored) -> Result<(), Status> {
+        if it.reguides >= 4 * self.settings.max_reguides() {
+            return Err(Status::LineSearchFailed);
+        }
+        self.reguide(work, &mut it.mesh, &mut it.u);
+        it.reguides += 1;
+        it.last_inertia = None;
+        self.evaluate(work, &it.mesh, &it.u, it.p, Order::Full);
+        it.history.push(IterationRecord {
+            kkt_residual: work.pt.residual,
+            energy: work.pt.e.value,
+            delta: f.delta,
+            step: 0.0,
+            reguided: true,
+            spacing_spread: 0.0,
+        });
+        let h = &it.history;
+        if h.len() >= 3 && h[h.len() - 3..].iter().all(|r| r.step == 0.0) {
+            return Err(Status::LineSearchFailed);
+        }
+        Ok(())
+    }
+
+    /// The end of a run: the KKT inertia at the returned state and, when
+    /// converged, one more Newton correction.
+    fn outcome(&mut self, mut work: Work, it: Iterate, status: Status) -> Outcome {
+        let n = self.cache.pattern.n;
         // the KKT inertia at the returned state: that of the last unshifted
         // factorization when it was taken one short Newton step before
         // (residual <= 1e-6: the states differ by the square of that), else
         // factored here
-        let reuse = match last_inertia {
+        let reuse = match it.last_inertia {
             Some((i, r)) if status == Status::Converged && r <= 1e-6 => Some(i),
             _ => None,
         };
@@ -783,7 +857,7 @@ impl Run<'_> {
             Some(i) => i,
             None => {
                 if !work.pt.full {
-                    self.evaluate(&mut work, &mesh, &u, p, Order::Full);
+                    self.evaluate(&mut work, &it.mesh, &it.u, it.p, Order::Full);
                 }
                 bordered_inertia_into(
                     &mut self.cache.ldlt,
@@ -811,15 +885,15 @@ impl Run<'_> {
             correction,
             energy: work.pt.e.value,
             kkt_residual: work.pt.residual,
-            mesh,
-            u,
-            p,
+            mesh: it.mesh,
+            u: it.u,
+            p: it.p,
             status,
-            iterations,
+            iterations: it.iterations,
             kkt_inertia,
             stable,
-            reguides,
-            history,
+            reguides: it.reguides,
+            history: it.history,
         }
     }
 

@@ -59,22 +59,26 @@ fn a_failed_continuation_leaves_the_settings_alone() {
     assert_eq!(solver.settings(), &Settings::default());
     assert_eq!(solver.settings().max_newton_iterations(), 200);
     // a Newton run that needs more than 30 iterations: plain Newton on the
-    // pendent drop held to a tolerance below its rounding floor runs to the
-    // per-run cap of 200
+    // pendent drop too large to hang (no equilibrium: it never converges)
+    // runs 142 iterations before its line search fails, where the
+    // continuation's cap of 30 would have stopped it (a tolerance below
+    // the rounding floor no longer runs long: it is met at the floor,
+    // tests/rounding_floor.rs)
     let plain = Settings::default()
         .with_inertia_correction(false)
         .with_continuation(false)
         .with_tolerance(1e-15);
     solver.update_settings(plain).unwrap();
-    let pendent = Scene::default_scene().with_kind(elastocap_model::Kind::Pendent);
+    let pendent = scene(PENDENT_TOO_LARGE);
     let sol = solver
         .solve_request(&Request::new(&pendent).with_initial_angle_deg(125.0))
         .unwrap();
     assert!(sol.iterations > 30, "{} iterations", sol.iterations);
     assert!(
-        sol.iterations > 150,
-        "the cap is 200, not 30: {}",
-        sol.iterations
+        sol.iterations > 100,
+        "the cap is 200, not 30: {} ({:?})",
+        sol.iterations,
+        sol.status
     );
 }
 
