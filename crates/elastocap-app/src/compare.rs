@@ -12,16 +12,22 @@ use crate::output::{self, AppError, CommandResult, Exit, Output};
 /// One compared quantity.
 #[derive(Debug, Serialize)]
 pub struct Row {
+    /// the quantity
     pub quantity: Quantity,
+    /// the FE's value
     pub fe: f64,
+    /// the shooting's value
     pub shooting: f64,
     /// |fe - shooting| in the quantity's unit (degrees for angles)
     pub difference: f64,
     /// what the solvers' own error estimates allow: 3 (e_fe + e_shooting)
     /// plus a floor of 1e-8 max(1, |value|) (for quantities near zero)
     pub allowed: f64,
+    /// the FE's own error estimate
     pub fe_error_estimate: f64,
+    /// the shooting's own error estimate
     pub shooting_error_estimate: f64,
+    /// the difference is within `allowed`
     pub pass: bool,
 }
 
@@ -490,8 +496,11 @@ struct Verification<'a> {
 /// Both solvers on one scene: what `verify` prints.
 #[derive(Debug)]
 pub struct Verified {
+    /// the FE solve
     pub fe_solution: Solution,
+    /// the FE's report
     pub fe: Report,
+    /// the shooting's report, or why it has none
     pub shooting: Result<Report, ShootError>,
     /// the quantity-by-quantity comparison when both found an equilibrium
     pub comparison: Option<Vec<Row>>,

@@ -43,19 +43,29 @@ pub fn parse_range(text: &str) -> Result<(f64, f64, usize), AppError> {
 /// member did not converge (its `status` says how it ended).
 #[derive(Debug, Serialize)]
 pub struct Member {
+    /// the frozen reference radius A of the contact line
     pub contact_reference: f64,
+    /// how the member's solve ended
     pub status: Status,
+    /// the drop volume V
     pub volume: f64,
+    /// the drop angle theta_d (deg)
     pub theta_d_deg: Option<f64>,
+    /// the stretch jump |lambda_s,wet - lambda_s,dry| at the triple point
     pub stretch_jump: Option<f64>,
     /// (lambda_s,wet - lambda_s,dry) / lambda_s,dry, signed
     pub stretch_jump_signed: Option<f64>,
+    /// the free energy H_T (5.1)
     pub energy: Option<f64>,
+    /// the residual of Neumann's triangle (2.27)
     pub force_balance_residual: Option<f64>,
     /// the shooting family member with the same A
     pub shooting_contact_reference: Option<f64>,
+    /// the shooting member's theta_d (deg)
     pub shooting_theta_d_deg: Option<f64>,
+    /// the shooting member's H_T
     pub shooting_energy: Option<f64>,
+    /// the shooting member's stretch jump
     pub shooting_stretch_jump: Option<f64>,
 }
 

@@ -16,12 +16,17 @@ use crate::output::{self, AppError, CommandResult, Exit, Output};
 /// What `infer` reads and writes.
 #[derive(Debug, Clone)]
 pub struct Args {
+    /// the measurements (TOML: the measured quantities and `[free]`)
     pub measured: PathBuf,
+    /// print the result as JSON
     pub json: bool,
+    /// draw the fit into this folder
     pub plot: Option<PathBuf>,
     /// the figure options of `--plot` (checked before the fit)
     pub plot_spec: crate::plot_args::PlotSpec,
+    /// the fit's iteration limit
     pub max_iterations: usize,
+    /// log one line per iteration
     pub verbose: bool,
 }
 

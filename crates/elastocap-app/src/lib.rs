@@ -9,6 +9,8 @@
 //! [`output::AppError`]; it prints nothing. The libraries' progress goes
 //! through the `log` facade; each front-end installs its own sink.
 
+#![warn(missing_docs)]
+
 pub mod compare;
 pub mod family;
 pub mod figures;

@@ -3,7 +3,8 @@
 
 use std::path::PathBuf;
 
-use elastocap_model::Scene;
+use elastocap_model::units::Conversion;
+use elastocap_model::{Scene, SceneFile};
 
 use crate::output::AppError;
 
@@ -18,10 +19,28 @@ pub struct Overrides {
 
 /// The scene file (or the built-in default) with `overrides`.
 pub fn scene(path: &Option<PathBuf>, overrides: Overrides) -> Result<Scene, AppError> {
-    let mut s = match path {
-        None => Scene::default_scene(),
-        Some(p) => Scene::from_file(p)?,
+    scene_file(path, overrides).map(|(scene, _)| scene)
+}
+
+/// The scene file (or the built-in default) with `overrides`, and the
+/// conversion of its `[units]` table (`None`: no file, or no `[units]`):
+/// the file read once.
+pub fn scene_file(
+    path: &Option<PathBuf>,
+    overrides: Overrides,
+) -> Result<(Scene, Option<Conversion>), AppError> {
+    let (s, units) = match path {
+        None => (Scene::default_scene(), None),
+        Some(p) => {
+            let f = SceneFile::read(p)?;
+            (f.scene, f.units)
+        }
     };
+    Ok((with_overrides(s, overrides)?, units))
+}
+
+/// `s` with the command line's mesh overrides, validated.
+fn with_overrides(mut s: Scene, overrides: Overrides) -> Result<Scene, AppError> {
     if let Some(n) = overrides.elements {
         s = s.with_elements(n).map_err(|_| AppError::OutOfRange {
             field: "--elements".into(),
@@ -47,17 +66,6 @@ pub fn scene(path: &Option<PathBuf>, overrides: Overrides) -> Result<Scene, AppE
             })?;
     }
     Ok(s)
-}
-
-/// The `[units]` conversion of the scene file (`None`: no file, or no
-/// `[units]`); the file was validated by [`scene`] already.
-pub fn units(
-    path: &Option<PathBuf>,
-) -> Result<Option<elastocap_model::units::Conversion>, AppError> {
-    let Some(p) = path else { return Ok(None) };
-    let text = std::fs::read_to_string(p)
-        .map_err(|e| AppError::BadInput(format!("cannot read scene file {}: {e}", p.display())))?;
-    Ok(elastocap_model::units::Conversion::from_toml_str(&text)?)
 }
 
 /// Refuse a scene the FE minimizer does not solve yet (a needle's rim, a

@@ -151,10 +151,10 @@ pub enum AppError {
     Infer(#[from] elastocap_infer::InferError),
     /// A sweep's options or files.
     #[error(transparent)]
-    Sweep(#[from] crate::sweep::SweepError),
+    Sweep(#[from] crate::sweep::spec::SweepError),
     /// The paper's figures.
     #[error(transparent)]
-    Figures(#[from] crate::figures::FigureError),
+    Figures(#[from] crate::figures::error::FigureError),
     /// A solve failed before it had a state to report (exit 1).
     #[error("{0}")]
     Failed(String),

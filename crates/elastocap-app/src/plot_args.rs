@@ -28,10 +28,15 @@ pub struct PlotArgs {
 /// Checked figure options.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlotSpec {
+    /// figure width (cm)
     pub width_cm: f64,
+    /// lettering size (pt)
     pub font_pt: f64,
+    /// raster resolution (dots per inch)
     pub dpi: f64,
+    /// in colour (grey otherwise)
     pub color: bool,
+    /// the image formats written
     pub formats: Vec<Format>,
 }
 

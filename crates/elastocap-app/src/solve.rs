@@ -13,8 +13,11 @@ use crate::output::{self, AppError, CommandResult, Exit, Output};
 /// What `solve` writes besides the report.
 #[derive(Debug, Clone, Default)]
 pub struct Outputs {
+    /// print the report as JSON
     pub json: bool,
+    /// write the profile (CSV) here
     pub profile: Option<PathBuf>,
+    /// draw the shape here
     pub plot: Option<PathBuf>,
     /// the figure options of `--plot` (checked before the solve)
     pub plot_spec: crate::plot_args::PlotSpec,

@@ -9,13 +9,16 @@
 //! Files: `sweep.csv` (module `table`), `sweep.json` (module `record`),
 //! figures (module `plot`).
 
+mod args;
 mod hysteresis;
 mod line;
+mod line_part;
 mod merge;
 mod partial;
 mod plot;
+mod progress;
 mod record;
-mod spec;
+pub(crate) mod spec;
 mod stream;
 mod table;
 
@@ -24,78 +27,21 @@ use std::path::{Path, PathBuf};
 use elastocap_model::Scene;
 
 use crate::output::{self, CommandResult, Exit, Output};
+use record::jobs_lines;
 
+pub use args::{Args, DEFAULT_OUT};
 pub use hysteresis::volumes as hysteresis_volumes;
 pub use line::{refusal_name, Fold, Line, LineJob, Point, INVALID_SCENE, NOT_REACHED, SOLVE_ERROR};
+pub use line_part::{Failure, LinePart, LineSummary};
 pub use merge::merge;
 pub use partial::{LINES as PARTIAL_LINES, PARTIAL};
 pub use plot::{figures, short, symbol};
-pub use record::{shell_line, Failure, LineSummary, Plan, Record, RunSettings, Summary, FORMAT};
+pub use progress::{Progress, Silent};
+pub use record::{shell_line, Plan, Record, RunSettings, Summary, FORMAT};
 pub use spec::{
     check_pair, replaced_field, Shard, SweepError, Vary, MAX_COUNT, MAX_POINTS, MAX_THREADS,
 };
-pub use stream::LinePart;
 pub use table::{header, report_columns, row, Table, TIMING_COLUMN};
-
-/// Where a sweep writes when neither `--out` nor `--json` is given.
-pub const DEFAULT_OUT: &str = "sweep-out";
-
-/// The options of `elastocap sweep`.
-#[derive(Debug, Clone, Default)]
-pub struct Args {
-    /// scene file (TOML; the built-in default scene without it)
-    pub scene: Option<PathBuf>,
-    /// `FIELD=START:END:COUNT[:log]`: the varied scene field and its values (see the help text)
-    pub vary: Vec<String>,
-    /// space the path parameter's values geometrically and step the path in ln
-    pub log: bool,
-    /// write sweep.csv and sweep.json into DIR (default sweep-out; with --json and no --out,
-    /// only stdout)
-    pub out: Option<PathBuf>,
-    /// print sweep.json with every row to stdout
-    pub json: bool,
-    /// follow the branch around folds by pseudo-arclength (the far side is unstable)
-    pub through_folds: bool,
-    /// worker threads for the lines of a grid (default: the machine's cores)
-    pub threads: Option<usize>,
-    /// run the K-th of N interleaved parts of a grid's lines (lines K, K+N, ...; 1-based)
-    pub shard: Option<String>,
-    /// draw each quantity against the path parameter into DIR
-    pub plot: Option<PathBuf>,
-    /// the figures' size, lettering, colours and formats (--format png by default;
-    /// --plot-format is the old name of --format)
-    pub figure: crate::plot_args::PlotArgs,
-    /// join the folders of the parts of a sharded grid (each holding sweep.csv and sweep.json)
-    pub merge: Vec<PathBuf>,
-    /// repeat the sweep recorded in a sweep.json
-    pub rerun: Option<PathBuf>,
-    /// continue the interrupted sweep in DIR (its --out folder) from the lines already written
-    pub resume: Option<PathBuf>,
-    /// a volume path with contact-angle hysteresis (stick-slide) in the order given, segments
-    /// `drop.volume=A:B:N;B:C:M`; by the shooting (docs/pinned.md)
-    pub hysteresis: bool,
-    /// total element count (overrides the scene's `[mesh] elements`)
-    pub elements: Option<usize>,
-}
-
-/// What a running sweep reports (the command line draws a bar from it);
-/// every method does nothing by default.
-pub trait Progress: Sync {
-    /// The lines are about to run: `what` is the path parameter and its
-    /// count; `lines` of a grid (`None`: one path).
-    fn start(&self, what: &str, lines: Option<usize>) {
-        let _ = (what, lines);
-    }
-    /// One line is done (from any worker thread).
-    fn line_done(&self) {}
-    /// Every line is done.
-    fn finish(&self) {}
-}
-
-/// No progress reports.
-pub struct Silent;
-
-impl Progress for Silent {}
 
 /// `elastocap sweep`: success when every point converged, no equilibrium
 /// otherwise; bad input as an error.
@@ -265,14 +211,6 @@ fn out_dir(args: &Args) -> Option<PathBuf> {
 /// The CSV header of a plan.
 fn table_header(plan: &Plan) -> Vec<String> {
     header(plan.inner.parameter, plan.outer.map(|o| o.parameter))
-}
-
-/// The lines a run covers (its shard's, or all), in the order they are written.
-pub(crate) fn jobs_lines(r: &Record) -> Vec<usize> {
-    let n = r.sweep.outer.map_or(1, |o| o.count);
-    (0..n)
-        .filter(|i| r.settings.shard.is_none_or(|s| s.has(*i)))
-        .collect()
 }
 
 /// The lines `lines` of `head`'s plan, run and written as they finish; then

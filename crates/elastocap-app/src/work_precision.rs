@@ -35,9 +35,11 @@ pub const REPEAT_BELOW_MS: f64 = 200.0;
 /// What to run.
 #[derive(Debug, Clone)]
 pub struct Options {
+    /// the FE's mesh ladder (element counts)
     pub meshes: Vec<usize>,
     /// shooting tolerances (rtol = atol)
     pub rtols: Vec<f64>,
+    /// the reference shooting solve's tolerance (rtol = atol)
     pub reference_rtol: f64,
     /// at most this many runs of a short solve (the median is kept)
     pub repeats: usize,
@@ -91,12 +93,16 @@ pub struct Value {
 /// theta_d, T_wm and a of one point.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Quantities {
+    /// the drop angle theta_d (rad, absolute)
     pub theta_d: Value,
+    /// the wet-membrane tension T_wm (relative)
     pub t_wm: Value,
+    /// the contact radius a (relative)
     pub contact_radius: Value,
 }
 
 impl Quantities {
+    /// The quantity of a diagram name (`theta_d`, `t_wm`, else a).
     pub fn get(&self, name: &str) -> &Value {
         match name {
             "theta_d" => &self.theta_d,
@@ -109,13 +115,17 @@ impl Quantities {
 /// One FE solve: its raw and its extrapolated values.
 #[derive(Debug, Clone, Serialize)]
 pub struct FePoint {
+    /// the element count
     pub elements: usize,
     /// median `solve_ms` of `repeats` cold solves
     pub solve_ms: f64,
+    /// how many solves the median is of
     pub repeats: usize,
+    /// Newton iterations of the solve
     pub newton_iterations: usize,
     /// every quantity converging at order 2 (`errors.asymptotic`)
     pub asymptotic: bool,
+    /// the discrete solution's own values
     pub raw: Quantities,
     /// `errors.extrapolated`; estimate |X_h - X_2h| / 15 with X_2h the
     /// extrapolation of the two coarser levels (order 4, measured) where
@@ -126,23 +136,36 @@ pub struct FePoint {
 /// One shooting solve.
 #[derive(Debug, Clone, Serialize)]
 pub struct ShootPoint {
+    /// the integrator's relative tolerance
     pub rtol: f64,
+    /// its absolute tolerance (= rtol)
     pub atol: f64,
+    /// median `solve_ms` of `repeats` solves
     pub solve_ms: f64,
+    /// how many solves the median is of
     pub repeats: usize,
+    /// Newton iterations of the solve
     pub newton_iterations: usize,
+    /// its values
     pub values: Quantities,
 }
 
 /// The reference solve and its own estimates (diagram units).
 #[derive(Debug, Clone, Serialize)]
 pub struct Reference {
+    /// the reference solver (`shooting`)
     pub method: &'static str,
+    /// its tolerance (rtol = atol)
     pub rtol: f64,
+    /// its solve time (ms)
     pub solve_ms: f64,
+    /// its theta_d (rad)
     pub theta_d_rad: f64,
+    /// its T_wm
     pub t_wm: f64,
+    /// its contact radius a
     pub contact_radius: f64,
+    /// its own error estimates (diagram units)
     pub estimates: Estimates,
     /// largest ratio reference estimate / plotted error over all points
     pub worst_ratio: f64,
@@ -150,10 +173,14 @@ pub struct Reference {
     pub far_below_every_error: bool,
 }
 
+/// The reference's own error estimates, in the diagram's units.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Estimates {
+    /// of theta_d (rad)
     pub theta_d: f64,
+    /// of T_wm (relative)
     pub t_wm: f64,
+    /// of a (relative)
     pub contact_radius: f64,
 }
 
@@ -170,7 +197,9 @@ impl Estimates {
 /// The cheapest setting of one method reaching a theta_d target.
 #[derive(Debug, Clone, Serialize)]
 pub struct Choice {
+    /// the setting ("400 elements", "rtol 1e-8", "--tolerance ...")
     pub setting: String,
+    /// its solve time (ms)
     pub solve_ms: f64,
     /// theta_d error against the reference (rad)
     pub error: f64,
@@ -181,6 +210,7 @@ pub struct Choice {
 /// What a user needs for one theta_d target.
 #[derive(Debug, Clone, Serialize)]
 pub struct Needed {
+    /// the theta_d target (rad)
     pub target_rad: f64,
     /// the cheapest ladder mesh whose raw theta_d is within the target
     pub fe_raw: Option<Choice>,
@@ -198,10 +228,15 @@ pub struct Needed {
 /// Everything the command measured.
 #[derive(Debug, Clone, Serialize)]
 pub struct WorkPrecision {
+    /// the scene, in one line
     pub scene: String,
+    /// the reference solve
     pub reference: Reference,
+    /// the FE points, by mesh
     pub fe: Vec<FePoint>,
+    /// the shooting points, by tolerance
     pub shooting: Vec<ShootPoint>,
+    /// what each target needs, by method
     pub needed: Vec<Needed>,
 }
 
@@ -389,121 +424,13 @@ pub fn measure(scene: &Scene, opts: &Options) -> Result<WorkPrecision, String> {
     let (ref_rep, ref_ms) = shoot_solve(scene, opts.reference_rtol)
         .map_err(|e| format!("reference (shooting, rtol {:e}): {e}", opts.reference_rtol))?;
     let reference = Ref::of(&ref_rep);
-    let mut fe = Vec::new();
-    for &n in &opts.meshes {
-        let s = scene.with_elements(n).map_err(|e| e.to_string())?;
-        let ((sol, rep), ms, repeats) =
-            timed(opts.repeats, || fe_solve(&s)).map_err(|e| format!("{n} elements: {e}"))?;
-        fe.push(FePoint {
-            elements: n,
-            solve_ms: ms,
-            repeats,
-            newton_iterations: rep.newton_iterations,
-            asymptotic: rep.errors.as_ref().is_some_and(|e| e.asymptotic),
-            raw: reference.report(&rep),
-            extrapolated: extrapolated(&reference, &sol, &rep),
-        });
-    }
-    let mut shooting = Vec::new();
-    for &rtol in &opts.rtols {
-        let (rep, ms, repeats) = timed(opts.repeats, || shoot_solve(scene, rtol))
-            .map_err(|e| format!("shooting at rtol {rtol:e}: {e}"))?;
-        shooting.push(ShootPoint {
-            rtol,
-            atol: rtol,
-            solve_ms: ms,
-            repeats,
-            newton_iterations: rep.newton_iterations,
-            values: reference.report(&rep),
-        });
-    }
-    let mut needed = Vec::new();
-    for &target in &TARGETS {
-        let by = |pts: Vec<(String, f64, Value)>, estimate: bool| {
-            pts.into_iter()
-                .filter(|(_, _, v)| {
-                    if estimate {
-                        v.estimate <= target
-                    } else {
-                        v.error <= target
-                    }
-                })
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .map(|(setting, solve_ms, v)| Choice {
-                    setting,
-                    solve_ms,
-                    error: v.error,
-                    estimate: v.estimate,
-                })
-        };
-        let raw: Vec<_> = fe
-            .iter()
-            .map(|p| {
-                (
-                    format!("{} elements", p.elements),
-                    p.solve_ms,
-                    p.raw.theta_d,
-                )
-            })
-            .collect();
-        let ex: Vec<_> = fe
-            .iter()
-            .map(|p| {
-                (
-                    format!("{} elements", p.elements),
-                    p.solve_ms,
-                    p.extrapolated.theta_d,
-                )
-            })
-            .collect();
-        let sh: Vec<_> = shooting
-            .iter()
-            .map(|p| (format!("rtol {:e}", p.rtol), p.solve_ms, p.values.theta_d))
-            .collect();
-        let fe_tolerance = if opts.tolerance_route {
-            let s = scene
-                .with_tolerance(Some(target))
-                .map_err(|e| e.to_string())?;
-            match timed(opts.repeats, || fe_solve(&s)) {
-                Ok(((_, rep), ms, _)) => {
-                    let q = reference.report(&rep);
-                    Some(Choice {
-                        setting: format!(
-                            "--tolerance {target:e} ({} elements)",
-                            rep.elements.unwrap_or(0)
-                        ),
-                        solve_ms: ms,
-                        error: q.theta_d.error,
-                        estimate: q.theta_d.estimate,
-                    })
-                }
-                Err(_) => None,
-            }
-        } else {
-            None
-        };
-        needed.push(Needed {
-            target_rad: target,
-            fe_raw: by(raw, false),
-            fe_tolerance,
-            fe_extrapolated: by(ex.clone(), false),
-            fe_extrapolated_by_estimate: by(ex, true),
-            shooting: by(sh, false),
-        });
-    }
-    let mut worst: f64 = 0.0;
-    for name in DIAGRAM.map(key) {
-        let r = reference.estimates.get(name);
-        let errors = fe
-            .iter()
-            .flat_map(|p| [p.raw.get(name).error, p.extrapolated.get(name).error])
-            .chain(shooting.iter().map(|p| p.values.get(name).error));
-        for e in errors {
-            if e > 0.0 {
-                worst = worst.max(r / e);
-            }
-        }
-    }
+    let fe = fe_points(scene, opts, &reference)?;
+    let shooting = shooting_points(scene, opts, &reference)?;
+    let needed = TARGETS
+        .iter()
+        .map(|&target| needed_for(target, (scene, opts), &reference, &fe, &shooting))
+        .collect::<Result<Vec<_>, _>>()?;
+    let worst = worst_ratio(&reference, &fe, &shooting);
     Ok(WorkPrecision {
         scene: label(scene, &ref_rep),
         reference: Reference {
@@ -521,6 +448,150 @@ pub fn measure(scene: &Scene, opts: &Options) -> Result<WorkPrecision, String> {
         shooting,
         needed,
     })
+}
+
+/// The FE solves at each element count of `opts.meshes`, timed.
+fn fe_points(scene: &Scene, opts: &Options, reference: &Ref) -> Result<Vec<FePoint>, String> {
+    let mut fe = Vec::new();
+    for &n in &opts.meshes {
+        let s = scene.with_elements(n).map_err(|e| e.to_string())?;
+        let ((sol, rep), ms, repeats) =
+            timed(opts.repeats, || fe_solve(&s)).map_err(|e| format!("{n} elements: {e}"))?;
+        fe.push(FePoint {
+            elements: n,
+            solve_ms: ms,
+            repeats,
+            newton_iterations: rep.newton_iterations,
+            asymptotic: rep.errors.as_ref().is_some_and(|e| e.asymptotic),
+            raw: reference.report(&rep),
+            extrapolated: extrapolated(reference, &sol, &rep),
+        });
+    }
+    Ok(fe)
+}
+
+/// The shooting solves at each tolerance of `opts.rtols`, timed.
+fn shooting_points(
+    scene: &Scene,
+    opts: &Options,
+    reference: &Ref,
+) -> Result<Vec<ShootPoint>, String> {
+    let mut shooting = Vec::new();
+    for &rtol in &opts.rtols {
+        let (rep, ms, repeats) = timed(opts.repeats, || shoot_solve(scene, rtol))
+            .map_err(|e| format!("shooting at rtol {rtol:e}: {e}"))?;
+        shooting.push(ShootPoint {
+            rtol,
+            atol: rtol,
+            solve_ms: ms,
+            repeats,
+            newton_iterations: rep.newton_iterations,
+            values: reference.report(&rep),
+        });
+    }
+    Ok(shooting)
+}
+
+/// The cheapest of `pts` (setting, time, theta_d) whose error (or, with
+/// `estimate`, whose own estimate) is at most `target`.
+fn cheapest(pts: Vec<(String, f64, Value)>, target: f64, estimate: bool) -> Option<Choice> {
+    pts.into_iter()
+        .filter(|(_, _, v)| {
+            if estimate {
+                v.estimate <= target
+            } else {
+                v.error <= target
+            }
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(setting, solve_ms, v)| Choice {
+            setting,
+            solve_ms,
+            error: v.error,
+            estimate: v.estimate,
+        })
+}
+
+/// What each route needs to reach the angle accuracy `target` (rad).
+fn needed_for(
+    target: f64,
+    (scene, opts): (&Scene, &Options),
+    reference: &Ref,
+    fe: &[FePoint],
+    shooting: &[ShootPoint],
+) -> Result<Needed, String> {
+    let elements = |p: &FePoint| format!("{} elements", p.elements);
+    let raw: Vec<_> = fe
+        .iter()
+        .map(|p| (elements(p), p.solve_ms, p.raw.theta_d))
+        .collect();
+    let ex: Vec<_> = fe
+        .iter()
+        .map(|p| (elements(p), p.solve_ms, p.extrapolated.theta_d))
+        .collect();
+    let sh: Vec<_> = shooting
+        .iter()
+        .map(|p| (format!("rtol {:e}", p.rtol), p.solve_ms, p.values.theta_d))
+        .collect();
+    let fe_tolerance = if opts.tolerance_route {
+        tolerance_route(scene, opts, reference, target)?
+    } else {
+        None
+    };
+    Ok(Needed {
+        target_rad: target,
+        fe_raw: cheapest(raw, target, false),
+        fe_tolerance,
+        fe_extrapolated: cheapest(ex.clone(), target, false),
+        fe_extrapolated_by_estimate: cheapest(ex, target, true),
+        shooting: cheapest(sh, target, false),
+    })
+}
+
+/// The FE refined by itself to `--tolerance target` (`None` if it fails).
+fn tolerance_route(
+    scene: &Scene,
+    opts: &Options,
+    reference: &Ref,
+    target: f64,
+) -> Result<Option<Choice>, String> {
+    let s = scene
+        .with_tolerance(Some(target))
+        .map_err(|e| e.to_string())?;
+    Ok(match timed(opts.repeats, || fe_solve(&s)) {
+        Ok(((_, rep), ms, _)) => {
+            let q = reference.report(&rep);
+            Some(Choice {
+                setting: format!(
+                    "--tolerance {target:e} ({} elements)",
+                    rep.elements.unwrap_or(0)
+                ),
+                solve_ms: ms,
+                error: q.theta_d.error,
+                estimate: q.theta_d.estimate,
+            })
+        }
+        Err(_) => None,
+    })
+}
+
+/// The largest ratio of the reference's own error estimate to an error it
+/// measures (the reference must lie far below every error).
+fn worst_ratio(reference: &Ref, fe: &[FePoint], shooting: &[ShootPoint]) -> f64 {
+    let mut worst: f64 = 0.0;
+    for name in DIAGRAM.map(key) {
+        let r = reference.estimates.get(name);
+        let errors = fe
+            .iter()
+            .flat_map(|p| [p.raw.get(name).error, p.extrapolated.get(name).error])
+            .chain(shooting.iter().map(|p| p.values.get(name).error));
+        for e in errors {
+            if e > 0.0 {
+                worst = worst.max(r / e);
+            }
+        }
+    }
+    worst
 }
 
 /// Panel titles and y labels of the three quantities.

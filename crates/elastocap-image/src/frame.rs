@@ -4,7 +4,6 @@
 //! [j-1/2, j+1/2]` (x to the right, y down, in px).
 
 use crate::error::ImageError;
-use crate::roi::Roi;
 
 /// The smallest frame side accepted: a drop needs room for an outline.
 pub const MIN_SIDE: u32 = 8;
@@ -101,23 +100,5 @@ impl Frame {
     /// The intensity of pixel `(i, j)`.
     pub fn at(&self, i: usize, j: usize) -> f32 {
         self.data[j * self.width + i]
-    }
-
-    /// The region `roi` as a frame of its own (coordinates then relative to
-    /// the region's corner), or an error if it does not fit.
-    pub fn crop(&self, roi: &Roi) -> Result<Frame, ImageError> {
-        roi.check(self)?;
-        let mut data = Vec::with_capacity(roi.w * roi.h);
-        for j in roi.y..roi.y + roi.h {
-            let row = j * self.width;
-            data.extend_from_slice(&self.data[row + roi.x..row + roi.x + roi.w]);
-        }
-        Ok(Frame {
-            name: self.name.clone(),
-            width: roi.w,
-            height: roi.h,
-            data,
-            bits: self.bits,
-        })
     }
 }

@@ -1,4 +1,5 @@
-//! The optional region of interest `x,y,w,h` (px, from the top-left corner).
+//! The optional region of interest `x,y,w,h` (px, from the top-left corner)
+//! and a frame cropped to it.
 
 use std::fmt;
 use std::str::FromStr;
@@ -79,5 +80,25 @@ impl Roi {
                 height: frame.height(),
             })
         }
+    }
+}
+
+impl Frame {
+    /// The region `roi` as a frame of its own (coordinates then relative to
+    /// the region's corner), or an error if it does not fit.
+    pub fn crop(&self, roi: &Roi) -> Result<Frame, ImageError> {
+        roi.check(self)?;
+        let mut data = Vec::with_capacity(roi.w * roi.h);
+        for j in roi.y..roi.y + roi.h {
+            let row = j * self.width();
+            data.extend_from_slice(&self.data()[row + roi.x..row + roi.x + roi.w]);
+        }
+        Ok(Frame::from_parts(
+            self.name().to_string(),
+            roi.w,
+            roi.h,
+            data,
+            self.bits(),
+        ))
     }
 }

@@ -10,8 +10,8 @@
 
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
-use crate::lm::Fit;
-use crate::residuals::Model;
+use crate::free::Constraint;
+use crate::residuals::{Model, State};
 
 /// A fit whose chi^2 p-value is below this is a poor fit: a misfit this
 /// large arises from the stated noise in fewer than 1 in 1000 fits.
@@ -37,12 +37,16 @@ pub fn p_value(chi2: f64, dof: i64) -> Option<f64> {
     Some(d.sf(chi2.max(0.0)))
 }
 
-/// The test at the fit's last state (`None` without one).
-pub fn goodness(model: &Model, fit: &Fit) -> Option<Goodness> {
-    let state = fit.state.as_ref()?;
+/// The test at a fit's last state (`None` without one), with the
+/// constraints `active` there.
+pub fn goodness(
+    model: &Model,
+    state: Option<&State>,
+    active: &[(Constraint, f64)],
+) -> Option<Goodness> {
+    let state = state?;
     let n = model.setup.unknowns.len();
-    let fixed = fit
-        .active
+    let fixed = active
         .iter()
         .filter(|(c, _)| c.boundary(&state.x).is_some())
         .count();

@@ -99,7 +99,10 @@ fn goodness_check(model: &Model, fit: &mut Fit) {
     if fit.status != FitStatus::Converged {
         return;
     }
-    let (Some(g), Some(state)) = (goodness::goodness(model, fit), &fit.state) else {
+    let (Some(g), Some(state)) = (
+        goodness::goodness(model, fit.state.as_ref(), &fit.active),
+        &fit.state,
+    ) else {
         return;
     };
     let Some(p_value) = g.p_value.filter(|&p| p < goodness::MIN_P_VALUE) else {

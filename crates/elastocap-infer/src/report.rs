@@ -137,7 +137,7 @@ impl InferReport {
             .as_ref()
             .filter(|_| identifiable)
             .and_then(|j| covariance(j, &active_rows));
-        let g = crate::goodness::goodness(model, fit);
+        let g = crate::goodness::goodness(model, fit.state.as_ref(), &fit.active);
         let m = model.rows.len();
         let dof = g.map_or(m as i64 - n as i64, |g| g.degrees_of_freedom);
         let chi2 = g.map(|g| g.chi2);

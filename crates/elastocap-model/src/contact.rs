@@ -45,8 +45,10 @@ pub(crate) struct RawContact {
     pub contact_reference: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact_radius: Option<f64>,
+    /// the receding contact angle theta_R in degrees (hysteresis)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub receding_angle_deg: Option<f64>,
+    /// the advancing contact angle theta_A in degrees (hysteresis)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub advancing_angle_deg: Option<f64>,
 }

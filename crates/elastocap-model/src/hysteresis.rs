@@ -13,7 +13,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::scene::cos_deg;
+use crate::angle::cos_deg;
 
 /// The state of a contact line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -154,6 +154,7 @@ pub trait LineSolves {
 /// pinned again where it stopped.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StickSlide {
+    /// the line's receding and advancing bounds
     pub hysteresis: Hysteresis,
     /// the line's current state
     pub state: ContactState,

@@ -313,7 +313,9 @@ impl MembraneLaw for MooneyRivlinLaw {
 /// Every law the solvers know, as one type (enum dispatch).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Law {
+    /// The paper's I2 membrane (3.1): uniform equibiaxial tension.
     I2(I2Law),
+    /// A Mooney–Rivlin membrane (neo-Hookean at c1 = 1).
     MooneyRivlin(MooneyRivlinLaw),
 }
 

@@ -7,8 +7,9 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::Num;
-use crate::scene::{Kind, Parameter};
+use crate::error::{Num, SceneError};
+use crate::kind::Kind;
+use crate::parameter::Parameter;
 
 /// How a solve ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -196,49 +197,8 @@ impl fmt::Display for NoEquilibrium {
                 mechanism,
                 limit_error,
             } => {
-                let pm = limit_error.map_or(String::new(), |e| format!(" +- {e:.1e}"));
-                // the side of the fold the requested value lies on: a branch
-                // followed down in a parameter (a pre-tension lowered) turns
-                // back at a minimum, and the requested value lies below it
-                let below = requested < limit;
-                if parameter == Parameter::Volume {
-                    write!(
-                        f,
-                        "the branch of equilibria from small drops turns back at its {} \
-                         volume {} = {}{pm} (a fold), so the requested V = {} has no \
-                         equilibrium on it; ",
-                        if below { "minimum" } else { "maximum" },
-                        if below { "V_min" } else { "V_max" },
-                        Num(limit),
-                        Num(requested)
-                    )?;
-                } else {
-                    write!(
-                        f,
-                        "the branch of equilibria turns back at a fold in {} (its {} {} = {}{pm}): \
-                         no equilibrium {} it ({} requested); ",
-                        parameter.field(),
-                        if below { "minimum" } else { "maximum" },
-                        parameter.symbol(),
-                        Num(limit),
-                        if below { "below" } else { "above" },
-                        Num(requested)
-                    )?;
-                }
-                f.write_str(match mechanism {
-                    FoldMechanism::Detaches => {
-                        "past it the pendent drop detaches (its weight exceeds what the contact \
-                         line holds); use a smaller drop or weaker gravity (on a membrane, also a stiffer one)"
-                    }
-                    FoldMechanism::Sinks => {
-                        "past it the sessile drop sinks into a pouch that closes over it; use a \
-                         smaller drop, a higher pre-tension or weaker gravity"
-                    }
-                    FoldMechanism::Engulfs => {
-                        "past it the membrane wraps the drop (Neumann's triangle at its closing \
-                         edge); raise the pre-tension or use a smaller drop"
-                    }
-                })
+                write_fold(f, parameter, limit, requested, limit_error)?;
+                f.write_str(mechanism.past_it())
             }
             NoEquilibrium::ReachesClamp {
                 parameter,
@@ -301,25 +261,7 @@ impl fmt::Display for NoEquilibrium {
                 max_deg,
                 needle,
             } => {
-                let (what, advice) = match (needle, angle_deg > max_deg) {
-                    (true, true) => (
-                        "the line would climb the needle's outer wall (Gibbs' criterion at its \
-                         sharp rim; not modelled)",
-                        "use a smaller drop or a more wettable needle",
-                    ),
-                    (true, false) => (
-                        "the line would recede from the rim onto the tip face (not modelled)",
-                        "use a larger drop or a more wettable needle",
-                    ),
-                    (false, true) => (
-                        "the liquid would overhang the pinned line and touch the plane outside it",
-                        "use a smaller volume or a larger contact radius",
-                    ),
-                    (false, false) => (
-                        "the drop would lie flat on the plane",
-                        "use a larger volume or a smaller contact radius",
-                    ),
-                };
+                let (what, advice) = leaves_pin(needle, angle_deg > max_deg);
                 write!(
                     f,
                     "the angle at the pinned line would be {} deg, outside [{}, {}] deg: {what}; \
@@ -335,6 +277,91 @@ impl fmt::Display for NoEquilibrium {
                  narrower needle (a smaller gravity.omega2) or another volume",
                 if needle { "the needle" } else { "itself" }
             ),
+        }
+    }
+}
+
+/// The first part of a fold's message: where the branch turns back, and on
+/// which side of it the requested value lies.
+fn write_fold(
+    f: &mut fmt::Formatter<'_>,
+    parameter: Parameter,
+    limit: f64,
+    requested: f64,
+    limit_error: Option<f64>,
+) -> fmt::Result {
+    let pm = limit_error.map_or(String::new(), |e| format!(" +- {e:.1e}"));
+    // the side of the fold the requested value lies on: a branch
+    // followed down in a parameter (a pre-tension lowered) turns
+    // back at a minimum, and the requested value lies below it
+    let below = requested < limit;
+    if parameter == Parameter::Volume {
+        write!(
+            f,
+            "the branch of equilibria from small drops turns back at its {} \
+             volume {} = {}{pm} (a fold), so the requested V = {} has no \
+             equilibrium on it; ",
+            if below { "minimum" } else { "maximum" },
+            if below { "V_min" } else { "V_max" },
+            Num(limit),
+            Num(requested)
+        )?;
+    } else {
+        write!(
+            f,
+            "the branch of equilibria turns back at a fold in {} (its {} {} = {}{pm}): \
+             no equilibrium {} it ({} requested); ",
+            parameter.field(),
+            if below { "minimum" } else { "maximum" },
+            parameter.symbol(),
+            Num(limit),
+            if below { "below" } else { "above" },
+            Num(requested)
+        )?;
+    }
+    Ok(())
+}
+
+/// What a line pinned at a needle's rim (`needle`) or on a plane would do
+/// with its angle above (`above`) or below its range, and what to change.
+fn leaves_pin(needle: bool, above: bool) -> (&'static str, &'static str) {
+    match (needle, above) {
+        (true, true) => (
+            "the line would climb the needle's outer wall (Gibbs' criterion at its \
+             sharp rim; not modelled)",
+            "use a smaller drop or a more wettable needle",
+        ),
+        (true, false) => (
+            "the line would recede from the rim onto the tip face (not modelled)",
+            "use a larger drop or a more wettable needle",
+        ),
+        (false, true) => (
+            "the liquid would overhang the pinned line and touch the plane outside it",
+            "use a smaller volume or a larger contact radius",
+        ),
+        (false, false) => (
+            "the drop would lie flat on the plane",
+            "use a larger volume or a smaller contact radius",
+        ),
+    }
+}
+
+impl FoldMechanism {
+    /// What happens past the fold, and what to change.
+    pub fn past_it(self) -> &'static str {
+        match self {
+            FoldMechanism::Detaches => {
+                "past it the pendent drop detaches (its weight exceeds what the contact \
+                 line holds); use a smaller drop or weaker gravity (on a membrane, also a stiffer one)"
+            }
+            FoldMechanism::Sinks => {
+                "past it the sessile drop sinks into a pouch that closes over it; use a \
+                 smaller drop, a higher pre-tension or weaker gravity"
+            }
+            FoldMechanism::Engulfs => {
+                "past it the membrane wraps the drop (Neumann's triangle at its closing \
+                 edge); raise the pre-tension or use a smaller drop"
+            }
         }
     }
 }
@@ -362,7 +389,9 @@ pub struct NotResolved {
 /// A quantity that is not resolved and its observed orders.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UnresolvedQuantity {
+    /// the quantity's name ([`crate::Quantity::name`])
     pub quantity: String,
+    /// the convergence orders observed between successive meshes
     pub orders: Vec<Option<f64>>,
 }
 
@@ -456,8 +485,11 @@ pub enum Check {
 /// A failed acceptance check: the measured value and what was allowed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CheckFailure {
+    /// the check that failed
     pub check: Check,
+    /// the value measured
     pub value: f64,
+    /// the largest value the check allows
     pub allowed: f64,
 }
 
@@ -479,6 +511,28 @@ impl fmt::Display for CheckFailure {
             Num(self.value),
             Num(self.allowed)
         )
+    }
+}
+
+/// A scene refused for a physical reason is a no-equilibrium outcome.
+impl SceneError {
+    /// The physical no-equilibrium reason behind a refused scene, when the
+    /// refusal is physics (compression, complete wetting), not a typo.
+    pub fn no_equilibrium(&self) -> Option<NoEquilibrium> {
+        match *self {
+            SceneError::Compression {
+                pretension,
+                gamma_sv,
+            } => Some(NoEquilibrium::Compression {
+                pretension,
+                gamma_sv,
+            }),
+            SceneError::CompleteWetting { gamma_sv, gamma_sl } => {
+                Some(NoEquilibrium::CompleteWetting { gamma_sv, gamma_sl })
+            }
+            SceneError::FromUnits { ref inner, .. } => inner.no_equilibrium(),
+            _ => None,
+        }
     }
 }
 

@@ -9,12 +9,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Curve {
+    /// The drop's liquid–air surface, apex to triple point.
     Drop,
+    /// The wet membrane under the drop, centre to triple point.
     Wet,
+    /// The dry membrane, triple point to clamp.
     Dry,
 }
 
 impl Curve {
+    /// The curve's name in `--profile` files: `drop`, `wet` or `dry`.
     pub fn name(self) -> &'static str {
         match self {
             Curve::Drop => "drop",
@@ -28,9 +32,11 @@ impl Curve {
 /// membrane rows on a rigid substrate).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ProfileRow {
+    /// the curve the node is on
     pub curve: Curve,
     /// arc length along the curve from its start (the apex, the centre, the triple point)
     pub s: f64,
+    /// radius, r / r0
     pub r: f64,
     /// height, z up from the clamp plane
     pub z: f64,
@@ -38,14 +44,17 @@ pub struct ProfileRow {
     pub r_ref: Option<f64>,
     /// stretches from the pre-stretched state
     pub lambda_s: Option<f64>,
+    /// circumferential stretch lambda_phi = r / R from the pre-stretched state
     pub lambda_phi: Option<f64>,
     /// mechanical tensions T_s^m, T_phi^m (2.6)
     pub t_s: Option<f64>,
+    /// circumferential mechanical tension T_phi^m (2.6)
     pub t_phi: Option<f64>,
     /// stretches from the unstretched state, lambda_0 lambda_s and
     /// lambda_0 lambda_phi (2.9), when lambda_0 is known
     #[serde(default)]
     pub lambda_s_total: Option<f64>,
+    /// lambda_0 lambda_phi, from the unstretched state (2.9)
     #[serde(default)]
     pub lambda_phi_total: Option<f64>,
 }
@@ -55,6 +64,7 @@ pub struct ProfileRow {
 pub struct Profile {
     /// +1 sessile, -1 pendent
     pub j: f64,
+    /// the nodes, drop first, then the wet and the dry membrane
     pub rows: Vec<ProfileRow>,
 }
 

@@ -7,8 +7,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::report::Report;
-
 /// What a quantity measures: its unit (nondimensional, as the paper's bars)
 /// and its SI unit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -307,49 +305,6 @@ impl Quantity {
                 | StretchSWet
                 | StretchSDry
         )
-    }
-
-    /// Its value in `rep` (NaN where it does not exist: a membrane
-    /// quantity on a rigid plane, a contact quantity of a free line).
-    pub fn of(self, rep: &Report) -> f64 {
-        use Quantity::*;
-        let contact =
-            |f: fn(&crate::report::ContactReport) -> f64| rep.contact.as_ref().map_or(f64::NAN, f);
-        match self {
-            Volume => rep.volume,
-            Pretension => rep.pretension,
-            ThetaD => rep.theta_d_deg,
-            ThetaWm => rep.theta_wm_deg,
-            ThetaDm => rep.theta_dm_deg,
-            TWm => rep.t_wm,
-            TDm => rep.t_dm,
-            TM => rep.t_m,
-            ContactRadius => rep.contact_radius,
-            ContactReference => rep.contact_reference,
-            ApexHeight => rep.apex_height,
-            ApexCurvature => rep.apex_curvature,
-            Pressure => rep.pressure,
-            Energy => rep.energy,
-            StretchSWet => rep.stretch_s_wet,
-            StretchSDry => rep.stretch_s_dry,
-            StretchJump => rep.stretch_jump,
-            ForceBalanceResidual => rep.force_balance_residual,
-            TmVariation => rep.tm_variation,
-            PretensionResidual => rep.pretension_residual,
-            ContactResidual => rep.contact_residual,
-            MeridionalResidual => rep.meridional_residual,
-            KktResidual => rep.kkt_residual,
-            PinningForce => contact(|c| c.pinning_force),
-            StretchJumpSigned => contact(|c| c.stretch_jump_signed),
-            Worthington => contact(|c| c.worthington),
-            MaxVolume => contact(|c| c.max_volume),
-            DropArea => contact(|c| c.drop_area),
-        }
-    }
-
-    /// Its error estimate in `rep`, in its unit (NaN when there is none).
-    pub fn error_in(self, rep: &Report) -> f64 {
-        rep.errors.as_ref().map_or(f64::NAN, |e| e.of(self.name()))
     }
 }
 

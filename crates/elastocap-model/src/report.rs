@@ -29,20 +29,25 @@ pub struct MembraneSide {
     /// the same from the unstretched state, lambda_0 lambda_s and
     /// lambda_0 lambda_phi (2.9) (`None` when lambda_0 is not known)
     pub stretch_s_total: Option<f64>,
+    /// lambda_0 lambda_phi, from the unstretched state (2.9)
     pub stretch_phi_total: Option<f64>,
     /// mechanical tensions T_s^m, T_phi^m (2.6)
     pub t_s_m: f64,
+    /// hoop mechanical tension T_phi^m (2.6)
     pub t_phi_m: f64,
     /// total tensions T_s, T_phi: mechanical plus the side's surface
     /// energies (gamma_sl + gamma_sv wet, 2 gamma_sv dry)
     pub t_s: f64,
+    /// hoop total tension T_phi
     pub t_phi: f64,
 }
 
 /// Both sides of the triple point.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ContactLine {
+    /// the wet membrane's side (under the drop)
     pub wet: MembraneSide,
+    /// the dry membrane's side (outside the drop)
     pub dry: MembraneSide,
 }
 
@@ -107,9 +112,12 @@ pub struct Report {
     /// orders and what to change
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub not_resolved: Option<NotResolved>,
+    /// `sessile` or `pendent`
     pub kind: String,
+    /// the drop volume V / r0^3
     #[serde(deserialize_with = "nan_if_null")]
     pub volume: f64,
+    /// the pre-tension T0 / gamma (NaN on a rigid substrate or a needle)
     #[serde(deserialize_with = "nan_if_null")]
     pub pretension: f64,
     /// drop angle with the horizontal at the triple point
@@ -183,6 +191,7 @@ pub struct Report {
     /// relative to T_s
     #[serde(default = "nan", deserialize_with = "nan_if_null")]
     pub meridional_residual: f64,
+    /// Newton iterations of the whole solve (every mesh level and step)
     pub newton_iterations: usize,
     /// scaled KKT residual at the returned state
     #[serde(deserialize_with = "nan_if_null")]
@@ -221,6 +230,7 @@ pub struct Report {
 pub struct Errors {
     /// how the estimate was made, e.g. "richardson 400/200 elements"
     pub method: String,
+    /// the estimated |value - exact| of each quantity, by its name
     #[serde(flatten)]
     pub estimates: BTreeMap<String, f64>,
     /// convergence order observed from three meshes (None with two)
@@ -297,6 +307,52 @@ fn nan() -> f64 {
     f64::NAN
 }
 
+/// Reading a quantity from a report (beside the report, so that the
+/// quantities know no report).
+impl Quantity {
+    /// Its value in `rep` (NaN where it does not exist: a membrane
+    /// quantity on a rigid plane, a contact quantity of a free line).
+    pub fn of(self, rep: &Report) -> f64 {
+        use Quantity::*;
+        let contact = |f: fn(&ContactReport) -> f64| rep.contact.as_ref().map_or(f64::NAN, f);
+        match self {
+            Volume => rep.volume,
+            Pretension => rep.pretension,
+            ThetaD => rep.theta_d_deg,
+            ThetaWm => rep.theta_wm_deg,
+            ThetaDm => rep.theta_dm_deg,
+            TWm => rep.t_wm,
+            TDm => rep.t_dm,
+            TM => rep.t_m,
+            ContactRadius => rep.contact_radius,
+            ContactReference => rep.contact_reference,
+            ApexHeight => rep.apex_height,
+            ApexCurvature => rep.apex_curvature,
+            Pressure => rep.pressure,
+            Energy => rep.energy,
+            StretchSWet => rep.stretch_s_wet,
+            StretchSDry => rep.stretch_s_dry,
+            StretchJump => rep.stretch_jump,
+            ForceBalanceResidual => rep.force_balance_residual,
+            TmVariation => rep.tm_variation,
+            PretensionResidual => rep.pretension_residual,
+            ContactResidual => rep.contact_residual,
+            MeridionalResidual => rep.meridional_residual,
+            KktResidual => rep.kkt_residual,
+            PinningForce => contact(|c| c.pinning_force),
+            StretchJumpSigned => contact(|c| c.stretch_jump_signed),
+            Worthington => contact(|c| c.worthington),
+            MaxVolume => contact(|c| c.max_volume),
+            DropArea => contact(|c| c.drop_area),
+        }
+    }
+
+    /// Its error estimate in `rep`, in its unit (NaN when there is none).
+    pub fn error_in(self, rep: &Report) -> f64 {
+        rep.errors.as_ref().map_or(f64::NAN, |e| e.of(self.name()))
+    }
+}
+
 impl Report {
     /// The value of a quantity by its name ([`Quantity::name`]), `None`
     /// if no quantity has that name (the edges: files, JSON, Python).
@@ -328,44 +384,59 @@ impl Report {
 impl Report {
     /// A readable table.
     pub fn to_table(&self) -> String {
-        let mut s = String::new();
-        let mut row = |k: &str, v: String| {
-            s.push_str(&format!("{k:<26} {v}\n"));
-        };
-        row("method", self.method.clone());
-        row("status", self.status.as_str().to_string());
+        let mut t = Rows(String::new());
+        self.outcome_rows(&mut t);
+        self.quantity_rows(&mut t);
+        self.line_rows(&mut t);
+        self.check_rows(&mut t);
+        t.0
+    }
+
+    /// How the solve ended, and the scene's kind, volume and support.
+    fn outcome_rows(&self, t: &mut Rows) {
+        t.row("method", self.method.clone());
+        t.row("status", self.status.as_str().to_string());
         if let Some(r) = &self.reason {
-            row("reason", r.to_string());
+            t.row("reason", r.to_string());
         }
         for c in &self.checks_failed {
-            row("failed check", c.to_string());
+            t.row("failed check", c.to_string());
         }
         if let Some(n) = &self.not_resolved {
-            row("not resolved", n.to_string());
+            t.row("not resolved", n.to_string());
         }
-        row("kind", self.kind.clone());
-        row("volume V", format!("{}", self.volume));
+        t.row("kind", self.kind.clone());
+        t.row("volume V", format!("{}", self.volume));
         if self.is_needle() {
-            row(
+            t.row(
                 "support",
                 "needle (lengths by its outer radius)".to_string(),
             );
         } else if self.pretension.is_nan() {
-            row("support", "rigid plane (no membrane)".to_string());
+            t.row("support", "rigid plane (no membrane)".to_string());
         } else {
-            row("pretension T0", format!("{}", self.pretension));
+            t.row("pretension T0", format!("{}", self.pretension));
         }
-        let errors = self.errors.as_ref();
-        let rigid = self.pretension.is_nan();
-        let mut q = |label: &str, q: Quantity, digits: usize| {
-            // a rigid substrate has no membrane quantities: no row
-            if rigid && q.membrane_only() {
-                return;
-            }
-            let v = q.of(self);
-            let e = errors.map_or(String::new(), |e| format!("  +- {:.1e}", e.of(q.name())));
-            row(label, format!("{v:<20.digits$}{e}"));
-        };
+    }
+
+    /// One quantity's row: its value and error estimate (none for a
+    /// membrane quantity on a rigid substrate).
+    fn quantity_row(&self, t: &mut Rows, label: &str, q: Quantity, digits: usize) {
+        if self.pretension.is_nan() && q.membrane_only() {
+            return;
+        }
+        let v = q.of(self);
+        let e = self
+            .errors
+            .as_ref()
+            .map_or(String::new(), |e| format!("  +- {:.1e}", e.of(q.name())));
+        t.row(label, format!("{v:<20.digits$}{e}"));
+    }
+
+    /// The reported quantities, with their error estimates.
+    fn quantity_rows(&self, t: &mut Rows) {
+        let mut q =
+            |label: &str, q: Quantity, digits: usize| self.quantity_row(t, label, q, digits);
         if self.is_needle() {
             q("angle at the rim [deg]", Quantity::ThetaD, 8);
         } else {
@@ -398,11 +469,16 @@ impl Report {
                 }
             }
         }
+    }
+
+    /// The contact line's state, the error estimate's method, the
+    /// pre-stretch and the stretches and tensions at the triple point.
+    fn line_rows(&self, t: &mut Rows) {
         if let Some(c) = self.contact {
-            row("contact state", c.contact_state.to_string());
+            t.row("contact state", c.contact_state.to_string());
         }
-        if let Some(e) = errors {
-            row(
+        if let Some(e) = &self.errors {
+            t.row(
                 "error estimate",
                 format!(
                     "{} (observed order {}, {})",
@@ -418,16 +494,16 @@ impl Report {
             );
         }
         if let Some(l0) = self.lambda0 {
-            row("pre-stretch lambda0", format!("{l0:.10}"));
+            t.row("pre-stretch lambda0", format!("{l0:.10}"));
         }
         if let Some(c) = &self.contact_line {
             for (side, m) in [("wet", &c.wet), ("dry", &c.dry)] {
                 let total = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.10}"));
-                row(
+                t.row(
                     &format!("{side}: lambda_s, lambda_phi"),
                     format!("{:.10}  {:.10}", m.stretch_s, m.stretch_phi),
                 );
-                row(
+                t.row(
                     &format!("{side}: hat lambda_s, _phi"),
                     format!(
                         "{}  {}",
@@ -435,16 +511,20 @@ impl Report {
                         total(m.stretch_phi_total)
                     ),
                 );
-                row(
+                t.row(
                     &format!("{side}: T_s^m, T_phi^m"),
                     format!("{:.10}  {:.10}", m.t_s_m, m.t_phi_m),
                 );
-                row(
+                t.row(
                     &format!("{side}: T_s, T_phi"),
                     format!("{:.10}  {:.10}", m.t_s, m.t_phi),
                 );
             }
         }
+    }
+
+    /// The equilibrium's own checks (residuals, stability) and the work.
+    fn check_rows(&self, t: &mut Rows) {
         let small = |x: f64| {
             if x.is_nan() {
                 "n/a".to_string()
@@ -452,35 +532,35 @@ impl Report {
                 format!("{x:.3e}")
             }
         };
-        row("stretch jump", small(self.stretch_jump));
+        t.row("stretch jump", small(self.stretch_jump));
         let pinned_on_a_plane = self.pretension.is_nan()
             && self
                 .contact
                 .is_some_and(|c| c.contact_state == ContactState::Pinned);
         if pinned_on_a_plane {
-            row(
+            t.row(
                 "pin residual |a - a_pin|",
                 small(self.force_balance_residual),
             );
         } else {
-            row("(2.27) residual", small(self.force_balance_residual));
+            t.row("(2.27) residual", small(self.force_balance_residual));
         }
-        row("T^m variation", small(self.tm_variation));
-        row("(3.15) residual", small(self.pretension_residual));
+        t.row("T^m variation", small(self.tm_variation));
+        t.row("(3.15) residual", small(self.pretension_residual));
         if !self.contact_residual.is_nan() {
-            row("(5.9) residual", small(self.contact_residual));
+            t.row("(5.9) residual", small(self.contact_residual));
         }
         if !self.meridional_residual.is_nan() {
-            row("(2.3a) residual", small(self.meridional_residual));
+            t.row("(2.3a) residual", small(self.meridional_residual));
         }
-        row("newton iterations", format!("{}", self.newton_iterations));
-        row("KKT residual", format!("{:.3e}", self.kkt_residual));
+        t.row("newton iterations", format!("{}", self.newton_iterations));
+        t.row("KKT residual", format!("{:.3e}", self.kkt_residual));
         match self.kkt_negative_eigenvalues {
-            Some(n) => row(
+            Some(n) => t.row(
                 "stable",
                 format!("{} (KKT negative eigenvalues: {n})", self.stable),
             ),
-            None => row(
+            None => t.row(
                 "stable",
                 format!(
                     "{} (the branch from small drops passed no fold)",
@@ -489,11 +569,19 @@ impl Report {
             ),
         }
         if let Some(n) = self.elements {
-            row("elements", format!("{n}"));
+            t.row("elements", format!("{n}"));
         }
-        row("effects", self.effects.join(", "));
-        row("solve time [ms]", format!("{:.3}", self.solve_ms));
-        s
+        t.row("effects", self.effects.join(", "));
+        t.row("solve time [ms]", format!("{:.3}", self.solve_ms));
+    }
+}
+
+/// A text table of `label value` rows.
+struct Rows(String);
+
+impl Rows {
+    fn row(&mut self, k: &str, v: String) {
+        self.0.push_str(&format!("{k:<26} {v}\n"));
     }
 }
 

@@ -28,7 +28,6 @@ use serde::Serialize;
 
 use crate::error::{Num, SceneError};
 use crate::field::{checked, get_f64, get_str, only_keys};
-use crate::report::Report;
 
 /// The keys of `[units]`.
 pub const UNIT_KEYS: [&str; 13] = [
@@ -170,99 +169,15 @@ impl Units {
     pub fn alpha0(&self, mu_pa: f64, t0_m: f64) -> f64 {
         mu_pa * t0_m / self.gamma_n_m
     }
-
-    /// A report's dimensional quantities in SI (lengths in mm).
-    pub fn si(&self, rep: &Report) -> SiReport {
-        SiReport {
-            volume_ul: self.volume_ul(rep.volume),
-            pretension_n_m: self.tension_n_m(rep.pretension),
-            t_wm_n_m: self.tension_n_m(rep.t_wm),
-            t_dm_n_m: self.tension_n_m(rep.t_dm),
-            t_m_n_m: self.tension_n_m(rep.t_m),
-            contact_radius_mm: self.length_mm(rep.contact_radius),
-            contact_reference_mm: self.length_mm(rep.contact_reference),
-            apex_height_mm: self.length_mm(rep.apex_height),
-            apex_curvature_per_mm: rep.apex_curvature / (self.r0_m * 1e3),
-            pressure_pa: self.pressure_pa(rep.pressure),
-            energy_j: self.energy_j(rep.energy),
-            pinning_force_n_m: Some(rep.value(crate::Quantity::PinningForce))
-                .filter(|f| !f.is_nan())
-                .map(|f| self.tension_n_m(f)),
-            max_volume_ul: Some(rep.value(crate::Quantity::MaxVolume))
-                .filter(|v| !v.is_nan())
-                .map(|v| self.volume_ul(v)),
-            drop_area_mm2: Some(rep.value(crate::Quantity::DropArea))
-                .filter(|v| !v.is_nan())
-                .map(|v| v * (self.r0_m * 1e3) * (self.r0_m * 1e3)),
-            skip_absent: rep.contact.is_some(),
-        }
-    }
-}
-
-/// A report's dimensional quantities in SI, beside the nondimensional ones
-/// (the `si` object of `--json`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct SiReport {
-    pub volume_ul: f64,
-    pub pretension_n_m: f64,
-    pub t_wm_n_m: f64,
-    pub t_dm_n_m: f64,
-    pub t_m_n_m: f64,
-    pub contact_radius_mm: f64,
-    pub contact_reference_mm: f64,
-    pub apex_height_mm: f64,
-    pub apex_curvature_per_mm: f64,
-    pub pressure_pa: f64,
-    pub energy_j: f64,
-    /// a pinned line's force per length [N/m]
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub pinning_force_n_m: Option<f64>,
-    /// a needle's largest drop [uL]
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub max_volume_ul: Option<f64>,
-    /// the drop's liquid-air area [mm^2]
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub drop_area_mm2: Option<f64>,
-    /// the text table leaves out quantities that do not exist (NaN)
-    #[serde(skip)]
-    pub skip_absent: bool,
-}
-
-impl SiReport {
-    /// Extra lines for the text report.
-    pub fn to_table(&self) -> String {
-        let rows = [
-            ("volume [uL]", self.volume_ul),
-            ("pretension T0 [N/m]", self.pretension_n_m),
-            ("T_wm [N/m]", self.t_wm_n_m),
-            ("T_dm [N/m]", self.t_dm_n_m),
-            ("T^m [N/m]", self.t_m_n_m),
-            ("contact radius a [mm]", self.contact_radius_mm),
-            ("contact reference A [mm]", self.contact_reference_mm),
-            ("apex height [mm]", self.apex_height_mm),
-            ("apex curvature [1/mm]", self.apex_curvature_per_mm),
-            ("pressure p [Pa]", self.pressure_pa),
-            ("energy H_T [J]", self.energy_j),
-        ];
-        let extra = [
-            ("pinning force f [N/m]", self.pinning_force_n_m),
-            ("max volume V_max [uL]", self.max_volume_ul),
-            ("drop area [mm^2]", self.drop_area_mm2),
-        ];
-        rows.iter()
-            .copied()
-            .chain(extra.iter().filter_map(|(k, v)| v.map(|v| (*k, v))))
-            .filter(|(_, v)| !(self.skip_absent && v.is_nan()))
-            .map(|(k, v)| format!("{k:<26} {v:.8e}\n"))
-            .collect()
-    }
 }
 
 /// One converted field: the nondimensional field written, its value, and
 /// where it came from.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Converted {
+    /// the nondimensional field written, e.g. `drop.volume`
     pub field: &'static str,
+    /// its value
     pub value: f64,
     /// the formula with the SI values, e.g. "rho g r0^2 / gamma"
     pub from: String,
@@ -358,7 +273,9 @@ pub(crate) fn blame(conversion: Option<&Conversion>, e: SceneError) -> SceneErro
 /// What a `[units]` table did: its scales and each converted field.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Conversion {
+    /// the scales
     pub units: Units,
+    /// every field written, in the order of the conversion
     pub converted: Vec<Converted>,
 }
 
@@ -489,17 +406,121 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
         ));
     };
     only_keys(u, "units.", &UNIT_KEYS, ALLOWED_UNITS)?;
-    let num =
-        |key: &str, field: &'static str, allowed: &'static str| get_f64(u, key, field, allowed);
     let needle = t
         .get("substrate")
         .and_then(|s| s.as_table())
         .and_then(|s| s.get("needle"))
         .and_then(|v| v.as_bool())
         == Some(true);
-    // the length scale: the clamp radius, or a needle's outer radius D / 2
-    let (length_field, length_value) = if needle {
-        if let Some(r) = num("r0_m", "units.r0_m", ALLOWED_R0)? {
+    let s = Scales::read(u, needle)?;
+    let units = Units::new(s.r0, s.gamma, s.rho, s.g)
+        .with_ambient(s.ambient)
+        .for_needle(needle);
+    let mut converted = Vec::new();
+    gravity(t, u, &s, &units, &mut converted)?;
+    volume(t, u, &s, &units, &mut converted)?;
+    surface_energies(t, u, &s, &units, &mut converted)?;
+    let mu = get_f64(u, "mu_pa", "units.mu_pa", ALLOWED_MU)?;
+    let t0 = get_f64(u, "t0_m", "units.t0_m", ALLOWED_T0)?;
+    let lambda0 = get_f64(u, "lambda0", "units.lambda0", ALLOWED_LAMBDA0)?;
+    pretension(t, u, (&s, &units), lambda0, &mut converted)?;
+    membrane_modulus(t, (mu, t0, lambda0), (&s, &units), &mut converted)?;
+    Ok(Some(Conversion { units, converted }))
+}
+
+/// The scales `[units]` gives: the length (a clamp radius, or a needle's
+/// outer radius D / 2), the liquid-air tension, the densities and gravity.
+struct Scales {
+    /// a needle's scene (lengths by D / 2)
+    needle: bool,
+    /// the field that gives the length scale, and its value (r0 or D, m)
+    length_field: &'static str,
+    length_value: f64,
+    /// the length scale, m
+    r0: f64,
+    /// the liquid-air tension, N/m
+    gamma: f64,
+    /// the drop's density, kg/m^3
+    rho: Option<f64>,
+    /// gravity, m/s^2 (the standard value unless given)
+    g: f64,
+    /// the ambient phase's density, kg/m^3
+    ambient: Option<f64>,
+}
+
+impl Scales {
+    /// Read and check the scales of `[units]` `u`.
+    fn read(u: &toml::Table, needle: bool) -> Result<Scales, SceneError> {
+        let (length_field, length_value) = length_scale(u, needle)?;
+        let gamma = get_f64(u, "gamma_n_m", "units.gamma_n_m", ALLOWED_GAMMA)?.ok_or(
+            SceneError::Missing {
+                field: "units.gamma_n_m",
+                hint: "allowed: the liquid-air tension in N/m, e.g. gamma_n_m = 0.072 (the \
+                       tension scale)",
+            },
+        )?;
+        let gamma = checked("units.gamma_n_m", gamma, ALLOWED_GAMMA, |x| {
+            x > 0.0 && x <= 10.0
+        })?;
+        let rho = match get_f64(u, "rho_kg_m3", "units.rho_kg_m3", ALLOWED_RHO)? {
+            None => None,
+            Some(r) => Some(checked("units.rho_kg_m3", r, ALLOWED_RHO, |x| {
+                (0.0..=1e5).contains(&x)
+            })?),
+        };
+        let g = match get_f64(u, "g_m_s2", "units.g_m_s2", ALLOWED_G)? {
+            None => STANDARD_GRAVITY,
+            Some(g) => {
+                if rho.is_none() {
+                    return Err(SceneError::Missing {
+                        field: "units.rho_kg_m3",
+                        hint: "units.g_m_s2 is given without the liquid density: add rho_kg_m3 \
+                               (kg/m^3) or leave g_m_s2 out",
+                    });
+                }
+                checked("units.g_m_s2", g, ALLOWED_G, |x| (0.0..=1e3).contains(&x))?
+            }
+        };
+        let ambient = ambient_density(u, rho)?;
+        Ok(Scales {
+            needle,
+            length_field,
+            length_value,
+            r0: if needle {
+                0.5 * length_value
+            } else {
+                length_value
+            },
+            gamma,
+            rho,
+            g,
+            ambient,
+        })
+    }
+
+    /// "R" for a needle's radius, "r0" for a clamp's.
+    fn length_symbol(&self) -> &'static str {
+        if self.needle {
+            "R"
+        } else {
+            "r0"
+        }
+    }
+}
+
+/// The length scale's field and value: a needle's outer diameter D (the
+/// scale is D / 2), or the clamp radius r0; the other one refused.
+fn length_scale(u: &toml::Table, needle: bool) -> Result<(&'static str, f64), SceneError> {
+    let diameter = || {
+        get_f64(
+            u,
+            "needle_diameter_m",
+            "units.needle_diameter_m",
+            ALLOWED_NEEDLE_D,
+        )
+    };
+    if needle {
+        if let Some(r) = get_f64(u, "r0_m", "units.r0_m", ALLOWED_R0)? {
             return Err(SceneError::Incompatible {
                 field: "units.r0_m",
                 value: Num(r).to_string(),
@@ -508,12 +529,7 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
                           units.needle_diameter_m (its half is the scale) instead of r0_m",
             });
         }
-        let d = num(
-            "needle_diameter_m",
-            "units.needle_diameter_m",
-            ALLOWED_NEEDLE_D,
-        )?
-        .ok_or(SceneError::Missing {
+        let d = diameter()?.ok_or(SceneError::Missing {
             field: "units.needle_diameter_m",
             hint: "allowed: the needle's outer diameter in metres, e.g. needle_diameter_m = \
                    0.00072 (its half is the length scale)",
@@ -521,166 +537,172 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
         let d = checked("units.needle_diameter_m", d, ALLOWED_NEEDLE_D, |x| {
             x > 0.0 && x <= 1.0
         })?;
-        ("units.needle_diameter_m", d)
-    } else {
-        if let Some(d) = num(
-            "needle_diameter_m",
-            "units.needle_diameter_m",
-            ALLOWED_NEEDLE_D,
-        )? {
-            return Err(SceneError::Incompatible {
-                field: "units.needle_diameter_m",
-                value: Num(d).to_string(),
-                with: "a scene without a needle",
-                allowed: "a needle's diameter only with [substrate] needle = true; a clamp's \
-                          radius is units.r0_m",
-            });
-        }
-        let r0 = num("r0_m", "units.r0_m", ALLOWED_R0)?.ok_or(SceneError::Missing {
-            field: "units.r0_m",
-            hint: "allowed: the clamp radius in metres, e.g. r0_m = 0.005 (the length scale)",
-        })?;
-        (
-            "units.r0_m",
-            checked("units.r0_m", r0, ALLOWED_R0, |x| x > 0.0 && x <= 1e3)?,
-        )
-    };
-    let r0 = if needle {
-        0.5 * length_value
-    } else {
-        length_value
-    };
-    let gamma = num("gamma_n_m", "units.gamma_n_m", ALLOWED_GAMMA)?.ok_or(SceneError::Missing {
-        field: "units.gamma_n_m",
-        hint: "allowed: the liquid-air tension in N/m, e.g. gamma_n_m = 0.072 (the tension scale)",
+        return Ok(("units.needle_diameter_m", d));
+    }
+    if let Some(d) = diameter()? {
+        return Err(SceneError::Incompatible {
+            field: "units.needle_diameter_m",
+            value: Num(d).to_string(),
+            with: "a scene without a needle",
+            allowed: "a needle's diameter only with [substrate] needle = true; a clamp's \
+                      radius is units.r0_m",
+        });
+    }
+    let r0 = get_f64(u, "r0_m", "units.r0_m", ALLOWED_R0)?.ok_or(SceneError::Missing {
+        field: "units.r0_m",
+        hint: "allowed: the clamp radius in metres, e.g. r0_m = 0.005 (the length scale)",
     })?;
-    let gamma = checked("units.gamma_n_m", gamma, ALLOWED_GAMMA, |x| {
-        x > 0.0 && x <= 10.0
-    })?;
-    let rho = match num("rho_kg_m3", "units.rho_kg_m3", ALLOWED_RHO)? {
-        None => None,
-        Some(r) => Some(checked("units.rho_kg_m3", r, ALLOWED_RHO, |x| {
-            (0.0..=1e5).contains(&x)
-        })?),
-    };
-    let g = match num("g_m_s2", "units.g_m_s2", ALLOWED_G)? {
-        None => STANDARD_GRAVITY,
-        Some(g) => {
-            if rho.is_none() {
-                return Err(SceneError::Missing {
-                    field: "units.rho_kg_m3",
-                    hint: "units.g_m_s2 is given without the liquid density: add rho_kg_m3 \
-                           (kg/m^3) or leave g_m_s2 out",
-                });
-            }
-            checked("units.g_m_s2", g, ALLOWED_G, |x| (0.0..=1e3).contains(&x))?
-        }
-    };
-    let ambient = match num(
+    Ok((
+        "units.r0_m",
+        checked("units.r0_m", r0, ALLOWED_R0, |x| x > 0.0 && x <= 1e3)?,
+    ))
+}
+
+/// The ambient phase's density (it needs the drop's, and is at most it).
+fn ambient_density(u: &toml::Table, rho: Option<f64>) -> Result<Option<f64>, SceneError> {
+    let Some(a) = get_f64(
+        u,
         "rho_ambient_kg_m3",
         "units.rho_ambient_kg_m3",
         ALLOWED_RHO_AMBIENT,
-    )? {
-        None => None,
-        Some(a) => {
-            let Some(rho) = rho else {
-                return Err(SceneError::Missing {
-                    field: "units.rho_kg_m3",
-                    hint: "units.rho_ambient_kg_m3 is given without the drop's density: add \
-                           rho_kg_m3 (kg/m^3) or leave rho_ambient_kg_m3 out",
-                });
-            };
-            Some(checked(
-                "units.rho_ambient_kg_m3",
-                a,
-                ALLOWED_RHO_AMBIENT,
-                |x| (0.0..=rho).contains(&x),
-            )?)
-        }
+    )?
+    else {
+        return Ok(None);
     };
-    let units = Units::new(r0, gamma, rho, g)
-        .with_ambient(ambient)
-        .for_needle(needle);
-    let mut converted = Vec::new();
-    let mut record = |field: &'static str,
-                      value: f64,
-                      formula: &'static str,
-                      sources: Vec<(&'static str, f64)>,
-                      from: String| {
-        converted.push(Converted {
-            field,
-            value,
-            from,
-            formula,
-            sources,
+    let Some(rho) = rho else {
+        return Err(SceneError::Missing {
+            field: "units.rho_kg_m3",
+            hint: "units.rho_ambient_kg_m3 is given without the drop's density: add \
+                   rho_kg_m3 (kg/m^3) or leave rho_ambient_kg_m3 out",
         });
     };
+    Ok(Some(checked(
+        "units.rho_ambient_kg_m3",
+        a,
+        ALLOWED_RHO_AMBIENT,
+        |x| (0.0..=rho).contains(&x),
+    )?))
+}
 
-    if let (Some(rho), Some(w)) = (rho, units.omega2()) {
-        put(
-            t,
-            "gravity",
-            "omega2",
-            "gravity.omega2",
-            "units.rho_kg_m3",
-            rho,
-            w,
-        )?;
-        let mut sources = vec![("units.rho_kg_m3", rho)];
-        if let Some(a) = ambient {
-            sources.push(("units.rho_ambient_kg_m3", a));
-        }
-        if u.contains_key("g_m_s2") {
-            sources.push(("units.g_m_s2", g));
-        }
-        sources.extend([(length_field, length_value), ("units.gamma_n_m", gamma)]);
-        let (formula, from) = match (needle, ambient) {
-            (false, None) => (
-                "rho g r0^2 / gamma",
-                format!(
-                    "rho g r0^2 / gamma = {} * {} * {}^2 / {}",
-                    Num(rho),
-                    Num(g),
-                    Num(r0),
-                    Num(gamma)
-                ),
-            ),
-            (needle, a) => (
-                if needle {
-                    "(rho - rho_ambient) g (D/2)^2 / gamma"
-                } else {
-                    "(rho - rho_ambient) g r0^2 / gamma"
-                },
-                format!(
-                    "(rho - rho_ambient) g {}^2 / gamma = ({} - {}) * {} * {}^2 / {}",
-                    if needle { "R" } else { "r0" },
-                    Num(rho),
-                    Num(a.unwrap_or(0.0)),
-                    Num(g),
-                    Num(r0),
-                    Num(gamma)
-                ),
-            ),
-        };
-        record("gravity.omega2", w, formula, sources, from);
+/// Keep how a nondimensional field was computed.
+fn record(
+    converted: &mut Vec<Converted>,
+    field: &'static str,
+    value: f64,
+    formula: &'static str,
+    sources: Vec<(&'static str, f64)>,
+    from: String,
+) {
+    converted.push(Converted {
+        field,
+        value,
+        from,
+        formula,
+        sources,
+    });
+}
+
+/// `gravity.omega2` = delta_rho g r0^2 / gamma (2.21), when a density is given.
+fn gravity(
+    t: &mut toml::Table,
+    u: &toml::Table,
+    s: &Scales,
+    units: &Units,
+    converted: &mut Vec<Converted>,
+) -> Result<(), SceneError> {
+    let (Some(rho), Some(w)) = (s.rho, units.omega2()) else {
+        return Ok(());
+    };
+    put(
+        t,
+        "gravity",
+        "omega2",
+        "gravity.omega2",
+        "units.rho_kg_m3",
+        rho,
+        w,
+    )?;
+    let mut sources = vec![("units.rho_kg_m3", rho)];
+    if let Some(a) = s.ambient {
+        sources.push(("units.rho_ambient_kg_m3", a));
     }
-    if let Some(v) = num("volume_ul", "units.volume_ul", ALLOWED_VOLUME_UL)? {
-        let v = checked("units.volume_ul", v, ALLOWED_VOLUME_UL, |x| x > 0.0)?;
-        let nd = units.volume_from_ul(v);
-        put(t, "drop", "volume", "drop.volume", "units.volume_ul", v, nd)?;
-        record(
-            "drop.volume",
-            nd,
-            if needle { "V / (D/2)^3" } else { "V / r0^3" },
-            vec![("units.volume_ul", v), (length_field, length_value)],
+    if u.contains_key("g_m_s2") {
+        sources.push(("units.g_m_s2", s.g));
+    }
+    sources.extend([
+        (s.length_field, s.length_value),
+        ("units.gamma_n_m", s.gamma),
+    ]);
+    let (formula, from) = match (s.needle, s.ambient) {
+        (false, None) => (
+            "rho g r0^2 / gamma",
             format!(
-                "V / {}^3 = {} uL / ({} m)^3",
-                if needle { "R" } else { "r0" },
-                Num(v),
-                Num(r0)
+                "rho g r0^2 / gamma = {} * {} * {}^2 / {}",
+                Num(rho),
+                Num(s.g),
+                Num(s.r0),
+                Num(s.gamma)
             ),
-        );
-    }
+        ),
+        (needle, a) => (
+            if needle {
+                "(rho - rho_ambient) g (D/2)^2 / gamma"
+            } else {
+                "(rho - rho_ambient) g r0^2 / gamma"
+            },
+            format!(
+                "(rho - rho_ambient) g {}^2 / gamma = ({} - {}) * {} * {}^2 / {}",
+                s.length_symbol(),
+                Num(rho),
+                Num(a.unwrap_or(0.0)),
+                Num(s.g),
+                Num(s.r0),
+                Num(s.gamma)
+            ),
+        ),
+    };
+    record(converted, "gravity.omega2", w, formula, sources, from);
+    Ok(())
+}
+
+/// `drop.volume` = V / r0^3 from `volume_ul`.
+fn volume(
+    t: &mut toml::Table,
+    u: &toml::Table,
+    s: &Scales,
+    units: &Units,
+    converted: &mut Vec<Converted>,
+) -> Result<(), SceneError> {
+    let Some(v) = get_f64(u, "volume_ul", "units.volume_ul", ALLOWED_VOLUME_UL)? else {
+        return Ok(());
+    };
+    let v = checked("units.volume_ul", v, ALLOWED_VOLUME_UL, |x| x > 0.0)?;
+    let nd = units.volume_from_ul(v);
+    put(t, "drop", "volume", "drop.volume", "units.volume_ul", v, nd)?;
+    record(
+        converted,
+        "drop.volume",
+        nd,
+        if s.needle { "V / (D/2)^3" } else { "V / r0^3" },
+        vec![("units.volume_ul", v), (s.length_field, s.length_value)],
+        format!(
+            "V / {}^3 = {} uL / ({} m)^3",
+            s.length_symbol(),
+            Num(v),
+            Num(s.r0)
+        ),
+    );
+    Ok(())
+}
+
+/// `surface.gamma_sv`, `surface.gamma_sl` = the SI energies / gamma (3.5c,d).
+fn surface_energies(
+    t: &mut toml::Table,
+    u: &toml::Table,
+    s: &Scales,
+    units: &Units,
+    converted: &mut Vec<Converted>,
+) -> Result<(), SceneError> {
     for (key, si_field, nd_key, nd_field) in [
         (
             "gamma_sv_n_m",
@@ -695,11 +717,12 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
             "surface.gamma_sl",
         ),
     ] {
-        if let Some(x) = num(key, si_field, ALLOWED_GAMMA_S)? {
+        if let Some(x) = get_f64(u, key, si_field, ALLOWED_GAMMA_S)? {
             let x = checked(si_field, x, ALLOWED_GAMMA_S, |x| x >= 0.0)?;
             let nd = units.tension_from_n_m(x);
             put(t, "surface", nd_key, nd_field, si_field, x, nd)?;
             record(
+                converted,
                 nd_field,
                 nd,
                 if nd_key == "gamma_sv" {
@@ -707,49 +730,73 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
                 } else {
                     "gamma_sl / gamma"
                 },
-                vec![(si_field, x), ("units.gamma_n_m", gamma)],
-                format!("{key} / gamma = {} / {}", Num(x), Num(gamma)),
+                vec![(si_field, x), ("units.gamma_n_m", s.gamma)],
+                format!("{key} / gamma = {} / {}", Num(x), Num(s.gamma)),
             );
         }
     }
-    let mu = num("mu_pa", "units.mu_pa", ALLOWED_MU)?;
-    let t0 = num("t0_m", "units.t0_m", ALLOWED_T0)?;
-    let lambda0 = num("lambda0", "units.lambda0", ALLOWED_LAMBDA0)?;
-    if let Some(tp) = num(
+    Ok(())
+}
+
+/// `membrane.pretension` = T0 / gamma from `pretension_n_m` (not with
+/// `lambda0`, which gives it by (3.14)).
+fn pretension(
+    t: &mut toml::Table,
+    u: &toml::Table,
+    (s, units): (&Scales, &Units),
+    lambda0: Option<f64>,
+    converted: &mut Vec<Converted>,
+) -> Result<(), SceneError> {
+    let Some(tp) = get_f64(
+        u,
         "pretension_n_m",
         "units.pretension_n_m",
         ALLOWED_PRETENSION_N_M,
-    )? {
-        let tp = checked("units.pretension_n_m", tp, ALLOWED_PRETENSION_N_M, |x| {
-            x > 0.0
-        })?;
-        if let Some(l) = lambda0 {
-            return Err(SceneError::Exclusive {
-                first: "units.pretension_n_m",
-                first_value: tp,
-                second: "units.lambda0",
-                second_value: l,
-            });
-        }
-        let nd = units.tension_from_n_m(tp);
-        put(
-            t,
-            "membrane",
-            "pretension",
-            "membrane.pretension",
-            "units.pretension_n_m",
-            tp,
-            nd,
-        )?;
-        record(
-            "membrane.pretension",
-            nd,
-            "T0 / gamma",
-            vec![("units.pretension_n_m", tp), ("units.gamma_n_m", gamma)],
-            format!("T0 / gamma = {} / {}", Num(tp), Num(gamma)),
-        );
+    )?
+    else {
+        return Ok(());
+    };
+    let tp = checked("units.pretension_n_m", tp, ALLOWED_PRETENSION_N_M, |x| {
+        x > 0.0
+    })?;
+    if let Some(l) = lambda0 {
+        return Err(SceneError::Exclusive {
+            first: "units.pretension_n_m",
+            first_value: tp,
+            second: "units.lambda0",
+            second_value: l,
+        });
     }
-    match (mu, t0) {
+    let nd = units.tension_from_n_m(tp);
+    put(
+        t,
+        "membrane",
+        "pretension",
+        "membrane.pretension",
+        "units.pretension_n_m",
+        tp,
+        nd,
+    )?;
+    record(
+        converted,
+        "membrane.pretension",
+        nd,
+        "T0 / gamma",
+        vec![("units.pretension_n_m", tp), ("units.gamma_n_m", s.gamma)],
+        format!("T0 / gamma = {} / {}", Num(tp), Num(s.gamma)),
+    );
+    Ok(())
+}
+
+/// `membrane.alpha0` = mu t0 / gamma (3.5b) from `mu_pa` and `t0_m`, and
+/// with `lambda0` the pre-tension it gives (3.14).
+fn membrane_modulus(
+    t: &mut toml::Table,
+    (mu, t0, lambda0): (Option<f64>, Option<f64>, Option<f64>),
+    (s, units): (&Scales, &Units),
+    converted: &mut Vec<Converted>,
+) -> Result<(), SceneError> {
+    let (mu, t0) = match (mu, t0) {
         (None, None) => {
             if lambda0.is_some() {
                 return Err(SceneError::Missing {
@@ -758,6 +805,7 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
                            thickness t0_m (the pre-tension follows from (3.14))",
                 });
             }
+            return Ok(());
         }
         (Some(_), None) | (None, Some(_)) => {
             return Err(SceneError::Missing {
@@ -770,96 +818,110 @@ pub(crate) fn apply(t: &mut toml::Table) -> Result<Option<Conversion>, SceneErro
                        t0_m (m): alpha0 = mu t0 / gamma",
             })
         }
-        (Some(mu), Some(t0)) => {
-            let mu = checked("units.mu_pa", mu, ALLOWED_MU, |x| x > 0.0)?;
-            let t0 = checked("units.t0_m", t0, ALLOWED_T0, |x| x > 0.0)?;
-            let alpha0 = units.alpha0(mu, t0);
-            put(
-                t,
-                "membrane",
-                "alpha0",
-                "membrane.alpha0",
-                "units.mu_pa",
-                mu,
-                alpha0,
-            )?;
-            record(
-                "membrane.alpha0",
-                alpha0,
-                "mu t0 / gamma",
-                vec![
-                    ("units.mu_pa", mu),
-                    ("units.t0_m", t0),
-                    ("units.gamma_n_m", gamma),
-                ],
-                format!(
-                    "mu t0 / gamma = {} Pa * {} m / {}",
-                    Num(mu),
-                    Num(t0),
-                    Num(gamma)
-                ),
-            );
-            if let Some(l) = lambda0 {
-                let l = checked("units.lambda0", l, ALLOWED_LAMBDA0, |x| x >= 1.0)?;
-                let gsv = given(t, "surface", "gamma_sv");
-                let material = t
-                    .get("membrane")
-                    .and_then(|m| m.as_table())
-                    .map(|m| get_str(m, "material", "membrane.material", ""))
-                    .transpose()?
-                    .flatten()
-                    .unwrap_or("i2")
-                    .to_string();
-                let c1 = t
-                    .get("membrane")
-                    .and_then(|m| m.as_table())
-                    .and_then(|m| m.get("c1"))
-                    .and_then(|v| v.as_float());
-                let nd = pretension_from_prestretch(&material, alpha0, c1, l, gsv)?;
-                put(
-                    t,
-                    "membrane",
-                    "pretension",
-                    "membrane.pretension",
-                    "units.lambda0",
-                    l,
-                    nd,
-                )?;
-                record(
-                    "membrane.pretension",
-                    nd,
-                    if material == "i2" {
-                        "alpha0 lambda0^2 + 2 gamma_sv (3.14)"
-                    } else {
-                        "alpha0 (1 - lambda0^-6)(c1 + (1 - c1) lambda0^2) + 2 gamma_sv"
-                    },
-                    vec![
-                        ("units.mu_pa", mu),
-                        ("units.t0_m", t0),
-                        ("units.lambda0", l),
-                        ("units.gamma_n_m", gamma),
-                    ],
-                    if material == "i2" {
-                        format!(
-                            "alpha0 lambda0^2 + 2 gamma_sv (3.14) = {} * {}^2 + 2 * {}",
-                            Num(alpha0),
-                            Num(l),
-                            Num(gsv)
-                        )
-                    } else {
-                        format!(
-                            "alpha0 (1 - lambda0^-6)(c1 + (1 - c1) lambda0^2) + 2 gamma_sv, \
-                             alpha0 = {}, lambda0 = {}, gamma_sv = {}",
-                            Num(alpha0),
-                            Num(l),
-                            Num(gsv)
-                        )
-                    },
-                );
-            }
-        }
+        (Some(mu), Some(t0)) => (mu, t0),
+    };
+    let mu = checked("units.mu_pa", mu, ALLOWED_MU, |x| x > 0.0)?;
+    let t0 = checked("units.t0_m", t0, ALLOWED_T0, |x| x > 0.0)?;
+    let alpha0 = units.alpha0(mu, t0);
+    put(
+        t,
+        "membrane",
+        "alpha0",
+        "membrane.alpha0",
+        "units.mu_pa",
+        mu,
+        alpha0,
+    )?;
+    record(
+        converted,
+        "membrane.alpha0",
+        alpha0,
+        "mu t0 / gamma",
+        vec![
+            ("units.mu_pa", mu),
+            ("units.t0_m", t0),
+            ("units.gamma_n_m", s.gamma),
+        ],
+        format!(
+            "mu t0 / gamma = {} Pa * {} m / {}",
+            Num(mu),
+            Num(t0),
+            Num(s.gamma)
+        ),
+    );
+    match lambda0 {
+        Some(l) => prestretch(t, (mu, t0, l, alpha0), s, converted),
+        None => Ok(()),
     }
-    Ok(Some(Conversion { units, converted }))
+}
+
+/// `membrane.pretension` from the pre-stretch `lambda0` of a membrane of
+/// modulus `mu` and thickness `t0` (alpha0 = mu t0 / gamma), by material.
+fn prestretch(
+    t: &mut toml::Table,
+    (mu, t0, l, alpha0): (f64, f64, f64, f64),
+    s: &Scales,
+    converted: &mut Vec<Converted>,
+) -> Result<(), SceneError> {
+    let l = checked("units.lambda0", l, ALLOWED_LAMBDA0, |x| x >= 1.0)?;
+    let gsv = given(t, "surface", "gamma_sv");
+    let material = t
+        .get("membrane")
+        .and_then(|m| m.as_table())
+        .map(|m| get_str(m, "material", "membrane.material", ""))
+        .transpose()?
+        .flatten()
+        .unwrap_or("i2")
+        .to_string();
+    let c1 = t
+        .get("membrane")
+        .and_then(|m| m.as_table())
+        .and_then(|m| m.get("c1"))
+        .and_then(|v| v.as_float());
+    let nd = pretension_from_prestretch(&material, alpha0, c1, l, gsv)?;
+    put(
+        t,
+        "membrane",
+        "pretension",
+        "membrane.pretension",
+        "units.lambda0",
+        l,
+        nd,
+    )?;
+    let i2 = material == "i2";
+    record(
+        converted,
+        "membrane.pretension",
+        nd,
+        if i2 {
+            "alpha0 lambda0^2 + 2 gamma_sv (3.14)"
+        } else {
+            "alpha0 (1 - lambda0^-6)(c1 + (1 - c1) lambda0^2) + 2 gamma_sv"
+        },
+        vec![
+            ("units.mu_pa", mu),
+            ("units.t0_m", t0),
+            ("units.lambda0", l),
+            ("units.gamma_n_m", s.gamma),
+        ],
+        if i2 {
+            format!(
+                "alpha0 lambda0^2 + 2 gamma_sv (3.14) = {} * {}^2 + 2 * {}",
+                Num(alpha0),
+                Num(l),
+                Num(gsv)
+            )
+        } else {
+            format!(
+                "alpha0 (1 - lambda0^-6)(c1 + (1 - c1) lambda0^2) + 2 gamma_sv, \
+                 alpha0 = {}, lambda0 = {}, gamma_sv = {}",
+                Num(alpha0),
+                Num(l),
+                Num(gsv)
+            )
+        },
+    );
+    Ok(())
 }
 
 /// The total pre-tension T0 of a flat membrane pre-stretched by lambda0,

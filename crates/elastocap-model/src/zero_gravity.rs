@@ -11,11 +11,17 @@ use crate::scene::Scene;
 /// The zero-gravity equilibrium.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZeroGravity {
+    /// drop angle theta_d (rad)
     pub theta_d: f64,
+    /// wet-membrane angle theta_wm at the triple point (rad)
     pub theta_wm: f64,
+    /// dry-membrane angle theta_dm (rad): 0, the dry membrane is flat
     pub theta_dm: f64,
+    /// uniform mechanical tension T^m, from (3.15)
     pub t_m: f64,
+    /// wet-membrane total tension T_wm = T^m + gamma_sl + gamma_sv (5.13)
     pub t_wm: f64,
+    /// dry-membrane total tension T_dm = T^m + 2 gamma_sv (5.13)
     pub t_dm: f64,
     /// contact radius a
     pub contact_radius: f64,

@@ -72,169 +72,9 @@ pub fn reason_attrs<'py>(py: Python<'py>, reason: &NoEquilibrium) -> Attrs<'py> 
 
 /// `SceneError` (or `UnphysicalScene` for a refusal that is physics).
 pub fn scene_error(py: Python<'_>, e: &SceneError) -> PyErr {
-    use SceneError as E;
-    let none = || py.None().into_bound(py);
-    let (kind, field, value, allowed): (&str, Option<String>, Bound<PyAny>, Option<&str>) = match e
-    {
-        E::Io { path, .. } => ("io", None, obj(py, path.as_str()), None),
-        E::FromUnits { written, .. } => (
-            "from_units",
-            written.first().map(|(f, _)| f.to_string()),
-            written.first().map_or_else(none, |(_, v)| obj(py, *v)),
-            None,
-        ),
-        E::Parse { .. } => ("parse", None, none(), None),
-        E::UnknownParameter { name } => ("unknown_parameter", Some(name.clone()), none(), None),
-        E::UnknownField {
-            field,
-            value,
-            allowed,
-        } => (
-            "unknown_field",
-            Some(field.clone()),
-            obj(py, value.as_str()),
-            Some(allowed),
-        ),
-        E::WrongType {
-            field,
-            value,
-            allowed,
-        } => (
-            "wrong_type",
-            Some(field.to_string()),
-            obj(py, value.as_str()),
-            Some(allowed),
-        ),
-        E::UnknownValue {
-            field,
-            value,
-            allowed,
-        } => (
-            "unknown_value",
-            Some(field.to_string()),
-            obj(py, value.trim_matches('"')),
-            Some(allowed),
-        ),
-        E::NotFinite {
-            field,
-            value,
-            allowed,
-        } => (
-            "not_finite",
-            Some(field.to_string()),
-            obj(py, *value),
-            Some(allowed),
-        ),
-        E::OutOfRange {
-            field,
-            value,
-            allowed,
-        } => (
-            "out_of_range",
-            Some(field.to_string()),
-            obj(py, *value),
-            Some(allowed),
-        ),
-        E::CountOutOfRange {
-            field,
-            value,
-            allowed,
-        } => (
-            "out_of_range",
-            Some(field.to_string()),
-            obj(py, *value),
-            Some(allowed),
-        ),
-        E::Exclusive {
-            first, first_value, ..
-        } => (
-            "exclusive",
-            Some(first.to_string()),
-            obj(py, *first_value),
-            None,
-        ),
-        E::Missing { field, .. } => ("missing", Some(field.to_string()), none(), None),
-        E::NotForMaterial {
-            field,
-            value,
-            allowed,
-            ..
-        } => (
-            "not_for_material",
-            Some(field.to_string()),
-            obj(py, *value),
-            Some(allowed),
-        ),
-        E::UnreachablePretension { pretension, .. } => (
-            "unreachable_pretension",
-            Some("membrane.pretension".into()),
-            obj(py, *pretension),
-            None,
-        ),
-        E::BothSupports { pretension } => (
-            "both_supports",
-            Some("substrate".into()),
-            obj(py, *pretension),
-            None,
-        ),
-        E::Incompatible {
-            field,
-            value,
-            allowed,
-            ..
-        } => (
-            "incompatible",
-            Some(field.to_string()),
-            obj(py, value.as_str()),
-            Some(allowed),
-        ),
-        E::HysteresisOrder { receding, .. } => (
-            "hysteresis_order",
-            Some("contact.receding_angle_deg".into()),
-            obj(py, *receding),
-            None,
-        ),
-        E::YoungOutsideHysteresis { young, .. } => (
-            "young_outside_hysteresis",
-            Some("surface.young_angle_deg".into()),
-            obj(py, *young),
-            None,
-        ),
-        E::NoMembrane { field, value } => (
-            "no_membrane",
-            Some(field.to_string()),
-            obj(py, *value),
-            None,
-        ),
-        E::Compression { pretension, .. } => (
-            "compression",
-            Some("membrane.pretension".into()),
-            obj(py, *pretension),
-            None,
-        ),
-        E::CompleteWetting { gamma_sv, .. } => (
-            "complete_wetting",
-            Some("surface.gamma_sv".into()),
-            obj(py, *gamma_sv),
-            None,
-        ),
-        E::CompleteDrying { gamma_sl, .. } => (
-            "complete_drying",
-            Some("surface.gamma_sl".into()),
-            obj(py, *gamma_sl),
-            None,
-        ),
-        E::NegativeGammaSl {
-            young_angle_deg, ..
-        } => (
-            "negative_gamma_sl",
-            Some("surface.young_angle_deg".into()),
-            obj(py, *young_angle_deg),
-            None,
-        ),
-    };
+    let (field, value, allowed) = offending(py, e);
     let mut attrs: Attrs = vec![
-        ("kind", obj(py, kind)),
+        ("kind", obj(py, scene_error_kind(e))),
         ("field", obj(py, field)),
         ("value", value),
         ("allowed", obj(py, allowed)),
@@ -245,6 +85,123 @@ pub fn scene_error(py: Python<'_>, e: &SceneError) -> PyErr {
             raise(py, "UnphysicalScene", e.to_string(), attrs)
         }
         None => raise(py, "SceneError", e.to_string(), attrs),
+    }
+}
+
+/// `SceneError.kind`: which check refused the scene.
+fn scene_error_kind(e: &SceneError) -> &'static str {
+    use SceneError as E;
+    match e {
+        E::Io { .. } => "io",
+        E::FromUnits { .. } => "from_units",
+        E::Parse { .. } => "parse",
+        E::UnknownParameter { .. } => "unknown_parameter",
+        E::UnknownField { .. } => "unknown_field",
+        E::WrongType { .. } => "wrong_type",
+        E::UnknownValue { .. } => "unknown_value",
+        E::NotFinite { .. } => "not_finite",
+        E::OutOfRange { .. } | E::CountOutOfRange { .. } => "out_of_range",
+        E::Exclusive { .. } => "exclusive",
+        E::Missing { .. } => "missing",
+        E::NotForMaterial { .. } => "not_for_material",
+        E::UnreachablePretension { .. } => "unreachable_pretension",
+        E::BothSupports { .. } => "both_supports",
+        E::Incompatible { .. } => "incompatible",
+        E::HysteresisOrder { .. } => "hysteresis_order",
+        E::YoungOutsideHysteresis { .. } => "young_outside_hysteresis",
+        E::NoMembrane { .. } => "no_membrane",
+        E::Compression { .. } => "compression",
+        E::CompleteWetting { .. } => "complete_wetting",
+        E::CompleteDrying { .. } => "complete_drying",
+        E::NegativeGammaSl { .. } => "negative_gamma_sl",
+    }
+}
+
+/// `SceneError.field`, `.value` and `.allowed`: the offending field (the
+/// first one written, for a field `[units]` derived), its value, and what
+/// is allowed where the check says so.
+fn offending<'py, 'e>(
+    py: Python<'py>,
+    e: &'e SceneError,
+) -> (Option<String>, Bound<'py, PyAny>, Option<&'e str>) {
+    use SceneError as E;
+    let none = || py.None().into_bound(py);
+    let f = |name: &str| Some(name.to_string());
+    match e {
+        E::Io { path, .. } => (None, obj(py, path.as_str()), None),
+        E::FromUnits { written, .. } => (
+            written.first().map(|(f, _)| f.to_string()),
+            written.first().map_or_else(none, |(_, v)| obj(py, *v)),
+            None,
+        ),
+        E::Parse { .. } => (None, none(), None),
+        E::UnknownParameter { name } => (f(name), none(), None),
+        E::UnknownField {
+            field,
+            value,
+            allowed,
+        } => (f(field), obj(py, value.as_str()), Some(allowed)),
+        E::WrongType {
+            field,
+            value,
+            allowed,
+        } => (f(field), obj(py, value.as_str()), Some(allowed)),
+        E::UnknownValue {
+            field,
+            value,
+            allowed,
+        } => (f(field), obj(py, value.trim_matches('"')), Some(allowed)),
+        E::NotFinite {
+            field,
+            value,
+            allowed,
+        }
+        | E::OutOfRange {
+            field,
+            value,
+            allowed,
+        } => (f(field), obj(py, *value), Some(allowed)),
+        E::CountOutOfRange {
+            field,
+            value,
+            allowed,
+        } => (f(field), obj(py, *value), Some(allowed)),
+        E::Exclusive {
+            first, first_value, ..
+        } => (f(first), obj(py, *first_value), None),
+        E::Missing { field, .. } => (f(field), none(), None),
+        E::NotForMaterial {
+            field,
+            value,
+            allowed,
+            ..
+        } => (f(field), obj(py, *value), Some(allowed)),
+        E::Incompatible {
+            field,
+            value,
+            allowed,
+            ..
+        } => (f(field), obj(py, value.as_str()), Some(allowed)),
+        E::NoMembrane { field, value } => (f(field), obj(py, *value), None),
+        E::UnreachablePretension { pretension, .. } | E::Compression { pretension, .. } => {
+            (f("membrane.pretension"), obj(py, *pretension), None)
+        }
+        E::BothSupports { pretension } => (f("substrate"), obj(py, *pretension), None),
+        E::HysteresisOrder { receding, .. } => {
+            (f("contact.receding_angle_deg"), obj(py, *receding), None)
+        }
+        E::YoungOutsideHysteresis { young, .. } => {
+            (f("surface.young_angle_deg"), obj(py, *young), None)
+        }
+        E::CompleteWetting { gamma_sv, .. } => (f("surface.gamma_sv"), obj(py, *gamma_sv), None),
+        E::CompleteDrying { gamma_sl, .. } => (f("surface.gamma_sl"), obj(py, *gamma_sl), None),
+        E::NegativeGammaSl {
+            young_angle_deg, ..
+        } => (
+            f("surface.young_angle_deg"),
+            obj(py, *young_angle_deg),
+            None,
+        ),
     }
 }
 

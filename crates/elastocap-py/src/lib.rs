@@ -17,6 +17,7 @@ mod result;
 mod scene;
 mod solver;
 mod sweep;
+mod table;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -5,8 +5,9 @@ use elastocap_model::Scene;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple, PyType};
 
-use crate::convert::{dict_to_table, json_to_py, py_to_toml};
+use crate::convert::json_to_py;
 use crate::errors::{scene_error, scene_input};
+use crate::table::{dict_to_table, py_to_toml};
 
 /// A validated scene (immutable; `replace` returns a changed copy).
 ///

@@ -1,5 +1,5 @@
 //! The equilibrium on the branch from small drops, for any [`Shooting`]
-//! system (the membrane and the rigid plane), and [`shoot`].
+//! system (the membrane and the rigid plane).
 //!
 //! Path: the zero-gravity start at V_s = min(V, start_volume) is polished
 //! by Newton; gravity omega2 is switched on at V_s; then ln V grows to the
@@ -10,20 +10,14 @@
 //! equilibrium: switch it on at the full volume, or at V_s / 30, V_s / 900
 //! (the largest drop of a branch can be smaller than V_s).
 
-use std::time::Instant;
-
 use elastocap_model::scene::MIN_VOLUME;
-use elastocap_model::{Material, Report, Scene};
+use elastocap_model::{Material, Scene};
 use elastocap_path::{follow_arclength, Branch, Options};
 
 use crate::branch::ShootBranch;
 use crate::classify;
-use crate::estimate;
-use crate::membrane::Membrane;
 use crate::newton::NewtonParams;
-use crate::report;
 use crate::rk::Tolerance;
-use crate::shape::M;
 use crate::stage::{Shooting, Stage};
 use crate::work::Work;
 use crate::{ShootError, ShootSettings};
@@ -230,58 +224,11 @@ pub fn equilibrium<S: Shooting<N>, const N: usize>(
     Err(first)
 }
 
-/// A free line's contact report: none without `[contact]`; with its
-/// hysteresis angles the state free and the force 0.
-pub fn free_line(scene: &Scene) -> Option<elastocap_model::ContactReport> {
-    scene.contact().map(|_| elastocap_model::ContactReport {
-        pinning_force: 0.0,
-        stretch_jump_signed: if scene.membrane().is_some() {
-            0.0
-        } else {
-            f64::NAN
-        },
-        ..elastocap_model::ContactReport::empty(elastocap_model::ContactState::Free)
-    })
-}
-
-/// Solve the scene by shooting (Appendix C) and report the equilibrium,
-/// with an a-posteriori error estimate of every quantity (`estimate.rs`).
-pub fn shoot(scene: &Scene, settings: &ShootSettings) -> Result<Report, ShootError> {
-    let clock = Instant::now();
-    settings.validate()?;
-    if scene.is_needle() {
-        return crate::needle::needle_drop(scene, settings);
-    }
-    if scene.is_rigid() {
-        if scene.pin().is_some() {
-            return crate::pinned_plane::pinned_plane(scene, settings);
-        }
-        let mut r = crate::rigid::rigid_plane(scene, settings)?;
-        r.contact = free_line(scene);
-        return Ok(r);
-    }
-    supported(scene)?;
-    if scene.pin().is_some() {
-        return crate::pinning::pinned_membrane(scene, settings);
-    }
-    let mut work = Work::new(scene.budget());
-    let (v, w2) = (scene.volume(), scene.gravity());
-    let sys = Membrane::new(scene, tolerance(settings), Stage::Volume { omega2: w2 });
-    let x: [f64; M] = equilibrium(&sys, &mut work, settings, v, w2)?;
-    let mut r = report::membrane(&sys, (w2, v), &x, settings, work.used)?;
-    let at = sys.at(Stage::Gravity { volume: v });
-    r.errors = estimate::natural(&at, w2, &x, settings, &r, |s, y| {
-        estimate::membrane_report(s, w2, y)
-    });
-    r.contact = free_line(scene);
-    r.solve_ms = clock.elapsed().as_secs_f64() * 1e3;
-    Ok(r)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shape::{Closure, Problem};
+    use crate::membrane::Membrane;
+    use crate::shape::{Closure, Problem, M};
     use elastocap_model::{Budget, Kind};
 
     pub fn solve_uniform(scene: &Scene, st: &ShootSettings) -> Result<[f64; M], ShootError> {

@@ -311,13 +311,15 @@ fn membrane_setup(args: &Args) -> Result<Option<MembraneSetup>, ExitCode> {
              and gravity, and --px-per-mm the scale; leave them out",
         ));
     }
-    let text = std::fs::read_to_string(scene)
-        .map_err(|e| bad(format!("--scene {}: cannot read it ({e})", scene.display())))?;
-    let sc = elastocap_model::Scene::from_toml_str(&text)
-        .map_err(|e| bad(format!("--scene {}: {e}", scene.display())))?;
-    let units = elastocap_model::units::Conversion::from_toml_str(&text)
-        .map_err(|e| bad(format!("--scene {}: {e}", scene.display())))?
-        .map(|c| c.units);
+    // read once (at most a scene file's size), the `[units]` beside the scene
+    let file = elastocap_model::SceneFile::read(scene).map_err(|e| match e {
+        elastocap_model::SceneError::Io { message, .. } => bad(format!(
+            "--scene {}: cannot read it ({message})",
+            scene.display()
+        )),
+        e => bad(format!("--scene {}: {e}", scene.display())),
+    })?;
+    let (sc, units) = (file.scene, file.units.map(|c| c.units));
     let m = elastocap_infer::measured::Measured::for_image(measured, units.as_ref())
         .map_err(|e| bad(format!("--measured {}: {e}", measured.display())))?;
     MembraneSetup::new(&sc, units.as_ref(), &m, args.px_per_mm)
@@ -337,97 +339,9 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
         }
     }
     let rows = if !args.merge.is_empty() {
-        if !args.images.is_empty() || args.shard.is_some() {
-            return Err(bad(
-                "--merge joins the parts' outputs: give no images and no --shard with it",
-            ));
-        }
-        let mut rows = read_parts(&args.merge)?;
-        mark_fold(&mut rows);
-        if args.jsonl {
-            for r in &rows {
-                println(&serde_json::to_string(r).expect("rows serialize"));
-            }
-        }
-        rows
+        merged_rows(args)?
     } else {
-        if args.images.is_empty() {
-            return Err(bad(
-                "fit-image: give at least one image (or --merge PART...)",
-            ));
-        }
-        let roi = match &args.roi {
-            Some(t) => Some(t.parse::<Roi>().map_err(|e| bad(format!("--roi: {e}")))?),
-            None => None,
-        };
-        let photo = PhotoSettings {
-            density_kg_m3: args.density,
-            outer_density_kg_m3: args.outer_density,
-            gravity_m_s2: args.gravity,
-            ..Default::default()
-        };
-        photo.check().map_err(bad)?;
-        let outline = OutlineSettings {
-            expect: if membrane.is_some() {
-                Expect::Membrane
-            } else {
-                Expect::Auto
-            },
-            roi,
-            needle_diameter_mm: args.needle_diameter_mm,
-            px_per_mm: args.px_per_mm,
-            ..Default::default()
-        };
-        let settings = BatchSettings {
-            outline,
-            photo,
-            limits: ReadLimits::default(),
-            interval_s: args.interval_s,
-            membrane,
-        };
-        let all = expand(&args.images)?;
-        let (lo, hi) = match &args.shard {
-            Some(s) => shard(s, all.len())?,
-            None => (0, all.len()),
-        };
-        let frames = &all[lo..hi];
-        let bar = if frames.len() > 1 && !args.jsonl {
-            let b = ProgressBar::new(frames.len() as u64);
-            if let Ok(s) = ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:32}] {pos}/{len} frames, eta {eta}",
-            ) {
-                b.set_style(s.progress_chars("=> "));
-            }
-            b
-        } else {
-            ProgressBar::hidden()
-        };
-        let jsonl = args.jsonl;
-        let mut plot_error = None;
-        let rows = fit_paths_with(frames, lo, &settings, |r, view| {
-            bar.inc(1);
-            if jsonl {
-                println(&serde_json::to_string(r).expect("rows serialize"));
-            }
-            if let (Some((dir, spec)), Some(v), true) = (&plot, view, plot_error.is_none()) {
-                plot_error = plot_frame(dir, spec, r, &v).err();
-            }
-        });
-        bar.finish_and_clear();
-        if let Some(e) = plot_error {
-            return Err(bad(e));
-        }
-        if rows.len() == 1 && rows[0].status != "converged" && !args.json && !args.jsonl {
-            // one frame: its reason is the one line
-            let r = &rows[0];
-            let code = if r.status == "failed" && is_input(r) {
-                BAD_INPUT
-            } else {
-                NO_EQUILIBRIUM
-            };
-            return Err(fail(code, r.message.as_deref().unwrap_or("failed")));
-        }
-        rows
+        fitted_rows(args, membrane, &plot)?
     };
     if let Some(path) = &args.timeline {
         write_file(path, &timeline(&rows), "--timeline")?;
@@ -459,6 +373,115 @@ pub fn run(args: &Args) -> Result<ExitCode, ExitCode> {
             ExitCode::from(NO_EQUILIBRIUM)
         },
     )
+}
+
+/// `--merge`: the parts' rows joined, the fold marked.
+fn merged_rows(args: &Args) -> Result<Vec<FrameResult>, ExitCode> {
+    if !args.images.is_empty() || args.shard.is_some() {
+        return Err(bad(
+            "--merge joins the parts' outputs: give no images and no --shard with it",
+        ));
+    }
+    let mut rows = read_parts(&args.merge)?;
+    mark_fold(&mut rows);
+    if args.jsonl {
+        for r in &rows {
+            println(&serde_json::to_string(r).expect("rows serialize"));
+        }
+    }
+    Ok(rows)
+}
+
+/// The rows of the images fitted (this shard's), written as they finish
+/// with `--jsonl`, each drawn with `--plot`.
+fn fitted_rows(
+    args: &Args,
+    membrane: Option<MembraneSetup>,
+    plot: &Option<(PathBuf, PlotSpec)>,
+) -> Result<Vec<FrameResult>, ExitCode> {
+    if args.images.is_empty() {
+        return Err(bad(
+            "fit-image: give at least one image (or --merge PART...)",
+        ));
+    }
+    let settings = batch_settings(args, membrane)?;
+    let all = expand(&args.images)?;
+    let (lo, hi) = match &args.shard {
+        Some(s) => shard(s, all.len())?,
+        None => (0, all.len()),
+    };
+    let frames = &all[lo..hi];
+    let bar = if frames.len() > 1 && !args.jsonl {
+        let b = ProgressBar::new(frames.len() as u64);
+        if let Ok(s) = ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:32}] {pos}/{len} frames, eta {eta}",
+        ) {
+            b.set_style(s.progress_chars("=> "));
+        }
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let jsonl = args.jsonl;
+    let mut plot_error = None;
+    let rows = fit_paths_with(frames, lo, &settings, |r, view| {
+        bar.inc(1);
+        if jsonl {
+            println(&serde_json::to_string(r).expect("rows serialize"));
+        }
+        if let (Some((dir, spec)), Some(v), true) = (plot, view, plot_error.is_none()) {
+            plot_error = plot_frame(dir, spec, r, &v).err();
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = plot_error {
+        return Err(bad(e));
+    }
+    if rows.len() == 1 && rows[0].status != "converged" && !args.json && !args.jsonl {
+        // one frame: its reason is the one line
+        let r = &rows[0];
+        let code = if r.status == "failed" && is_input(r) {
+            BAD_INPUT
+        } else {
+            NO_EQUILIBRIUM
+        };
+        return Err(fail(code, r.message.as_deref().unwrap_or("failed")));
+    }
+    Ok(rows)
+}
+
+/// The settings of a batch: the outline (`--roi`, the scale), the
+/// densities and gravity, the membrane form's set-up.
+fn batch_settings(args: &Args, membrane: Option<MembraneSetup>) -> Result<BatchSettings, ExitCode> {
+    let roi = match &args.roi {
+        Some(t) => Some(t.parse::<Roi>().map_err(|e| bad(format!("--roi: {e}")))?),
+        None => None,
+    };
+    let photo = PhotoSettings {
+        density_kg_m3: args.density,
+        outer_density_kg_m3: args.outer_density,
+        gravity_m_s2: args.gravity,
+        ..Default::default()
+    };
+    photo.check().map_err(bad)?;
+    let outline = OutlineSettings {
+        expect: if membrane.is_some() {
+            Expect::Membrane
+        } else {
+            Expect::Auto
+        },
+        roi,
+        needle_diameter_mm: args.needle_diameter_mm,
+        px_per_mm: args.px_per_mm,
+        ..Default::default()
+    };
+    Ok(BatchSettings {
+        outline,
+        photo,
+        limits: ReadLimits::default(),
+        interval_s: args.interval_s,
+        membrane,
+    })
 }
 
 /// `--plot DIR` and the figure options, checked before any frame.

@@ -226,9 +226,7 @@ fn run(command: Command) -> CommandResult {
             all_branches,
         } => {
             let plot_spec = figure.spec_for_files(plot.as_slice()).map_err(bad)?;
-            let path = scene;
-            let scene = load::scene(&path, mesh.into())?;
-            let units = load::units(&path)?;
+            let (scene, units) = load::scene_file(&scene, mesh.into())?;
             let out = solve::Outputs {
                 json,
                 profile,
@@ -236,16 +234,7 @@ fn run(command: Command) -> CommandResult {
                 plot_spec,
                 units,
             };
-            // a pinned line (on a membrane, a plane, a needle's rim): the FE's
-            // constrained minimum
-            if let Some(result) = solve::pinned(&scene, &out, all_branches) {
-                return result;
-            }
-            if all_branches {
-                solve::all_branches(&scene, &out)
-            } else {
-                solve::run(&scene, &out)
-            }
+            solve_scene(&scene, &out, all_branches)
         }
         Command::Infer {
             scene,
@@ -257,10 +246,8 @@ fn run(command: Command) -> CommandResult {
             verbose,
         } => {
             let plot_spec = figure.spec_for_files(plot.as_slice()).map_err(bad)?;
-            let path = scene;
-            let scene = load::scene(&path, Overrides::default())?;
+            let (scene, units) = load::scene_file(&scene, Overrides::default())?;
             load::fe_supported(&scene, "infer")?;
-            let units = load::units(&path)?;
             let args = infer::Args {
                 measured,
                 json,
@@ -290,22 +277,14 @@ fn run(command: Command) -> CommandResult {
                 .map_err(bad)?;
             elastocap_app::plot_args::check_dir("--out", &opts.out).map_err(bad)?;
             opts.normalize = normalize;
-            if let Some(n) = elements {
-                opts.elements = n;
-            }
-            if let Some(d) = scenes {
-                opts.scenes = d;
-            }
+            opts.elements = elements.unwrap_or(opts.elements);
+            opts.scenes = scenes.unwrap_or(opts.scenes);
             figures::run(&opts)
         }
         Command::Shoot { scene, json } => {
-            let path = scene;
-            let scene = load::scene(&path, Overrides::default())?;
+            let (scene, units) = load::scene_file(&scene, Overrides::default())?;
             // SI beside the results of the scenes only `shoot` solves yet
-            let units = match scene.fe_unsupported() {
-                Some(_) => load::units(&path)?,
-                None => None,
-            };
+            let units = units.filter(|_| scene.fe_unsupported().is_some());
             Ok(compare::shoot(&scene, json, units.as_ref()))
         }
         Command::Verify { scene, mesh, json } => {
@@ -340,46 +319,8 @@ fn run(command: Command) -> CommandResult {
             let plot_spec = figure.spec_for_files(&plot).map_err(bad)?;
             let scene = load::scene(&scene, Overrides::default())?;
             load::fe_supported(&scene, "work-precision")?;
-            let (lo, hi) = (
-                elastocap_model::scene::MIN_ELEMENTS,
-                elastocap_model::scene::MAX_ELEMENTS,
-            );
-            let meshes: Vec<usize> = list(&meshes)
-                .filter(|m| !m.is_empty() && m.iter().all(|n| (lo..=hi).contains(n)))
-                .ok_or_else(|| AppError::Invalid {
-                    field: "--meshes".into(),
-                    value: format!("{meshes:?}"),
-                    allowed: format!("comma-separated element counts from {lo} to {hi}"),
-                })?;
-            let tol_ok = |t: &f64| (1e-15..=1e-3).contains(t);
-            let rtols: Vec<f64> = list(&rtols)
-                .filter(|r| !r.is_empty() && r.iter().all(tol_ok))
-                .ok_or_else(|| AppError::Invalid {
-                    field: "--rtols".into(),
-                    value: format!("{rtols:?}"),
-                    allowed: "comma-separated tolerances from 1e-15 to 1e-3".into(),
-                })?;
-            if !tol_ok(&reference_rtol) {
-                return Err(AppError::OutOfRange {
-                    field: "--reference-rtol".into(),
-                    value: reference_rtol.to_string(),
-                    allowed: "1e-15 to 1e-3".into(),
-                });
-            }
-            if !(1..=100).contains(&repeats) {
-                return Err(AppError::OutOfRange {
-                    field: "--repeats".into(),
-                    value: repeats.to_string(),
-                    allowed: "1 to 100".into(),
-                });
-            }
-            let opts = work_precision::Options {
-                meshes,
-                rtols,
-                reference_rtol,
-                repeats,
-                tolerance_route: !no_tolerance_route,
-            };
+            let mut opts = work_precision_options(&meshes, &rtols, reference_rtol, repeats)?;
+            opts.tolerance_route = !no_tolerance_route;
             let out = work_precision::Outputs {
                 plots: plot,
                 plot_spec,
@@ -389,4 +330,72 @@ fn run(command: Command) -> CommandResult {
             work_precision::run(&scene, &opts, &out)
         }
     }
+}
+
+/// `solve`: a pinned line's constrained minimum, every branch, or the one
+/// from small drops.
+fn solve_scene(
+    scene: &elastocap_model::Scene,
+    out: &solve::Outputs,
+    all_branches: bool,
+) -> CommandResult {
+    // a pinned line (on a membrane, a plane, a needle's rim): the FE's
+    // constrained minimum
+    if let Some(result) = solve::pinned(scene, out, all_branches) {
+        return result;
+    }
+    if all_branches {
+        solve::all_branches(scene, out)
+    } else {
+        solve::run(scene, out)
+    }
+}
+
+/// The checked options of `work-precision` (the tolerance route on).
+fn work_precision_options(
+    meshes: &str,
+    rtols: &str,
+    reference_rtol: f64,
+    repeats: usize,
+) -> Result<work_precision::Options, AppError> {
+    let (lo, hi) = (
+        elastocap_model::scene::MIN_ELEMENTS,
+        elastocap_model::scene::MAX_ELEMENTS,
+    );
+    let meshes: Vec<usize> = list(meshes)
+        .filter(|m| !m.is_empty() && m.iter().all(|n| (lo..=hi).contains(n)))
+        .ok_or_else(|| AppError::Invalid {
+            field: "--meshes".into(),
+            value: format!("{meshes:?}"),
+            allowed: format!("comma-separated element counts from {lo} to {hi}"),
+        })?;
+    let tol_ok = |t: &f64| (1e-15..=1e-3).contains(t);
+    let rtols: Vec<f64> = list(rtols)
+        .filter(|r| !r.is_empty() && r.iter().all(tol_ok))
+        .ok_or_else(|| AppError::Invalid {
+            field: "--rtols".into(),
+            value: format!("{rtols:?}"),
+            allowed: "comma-separated tolerances from 1e-15 to 1e-3".into(),
+        })?;
+    if !tol_ok(&reference_rtol) {
+        return Err(AppError::OutOfRange {
+            field: "--reference-rtol".into(),
+            value: reference_rtol.to_string(),
+            allowed: "1e-15 to 1e-3".into(),
+        });
+    }
+    if !(1..=100).contains(&repeats) {
+        return Err(AppError::OutOfRange {
+            field: "--repeats".into(),
+            value: repeats.to_string(),
+            allowed: "1 to 100".into(),
+        });
+    }
+    Ok(work_precision::Options {
+        meshes,
+        rtols,
+        reference_rtol,
+        repeats,
+        tolerance_route: true,
+    })
 }

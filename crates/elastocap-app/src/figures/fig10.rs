@@ -3,13 +3,14 @@
 //! paper's convention), V = 0.05, against T0: (a) angles, (b) tensions,
 //! (c) contact radius.
 
-use elastocap_model::Parameter;
+use elastocap_model::{Parameter, Scene};
 use elastocap_plot::{Axes, Curve, Dash, Figure, LegendPosition, Marker, MarkerShape, Style};
 use serde_json::json;
 
+use super::context::{Ctx, Made};
 use super::curve::{logspace, with_values, Traced};
+use super::error::FigureError;
 use super::labels::{self, line, num};
-use super::{Ctx, FigureError, Made};
 
 /// The membrane–liquid energies of the figure.
 pub const GAMMA_SL: [f64; 4] = [0.0, 0.25, 0.5, 0.75];
@@ -38,6 +39,25 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         logspace(PRETENSIONS.0, PRETENSIONS.1, ctx.opts.points),
         &[CHECKED_PRETENSION],
     );
+    let traced = trace_curves(ctx, &base, &grid)?;
+    let normalize = ctx.opts.normalize;
+    let fig = drawn(&traced, base.gamma_sv(), normalize);
+    let caption = caption(&base, normalize);
+    let (values, summary) = key_values(&traced, &grid, base.gamma_sv());
+    Ok(Made {
+        name: "fig10",
+        figures: vec![("fig10", fig, caption)],
+        values,
+        summary,
+    })
+}
+
+/// One curve against T0 over `grid` for each gamma_sl of [`GAMMA_SL`].
+fn trace_curves(
+    ctx: &mut Ctx,
+    base: &Scene,
+    grid: &[f64],
+) -> Result<Vec<(f64, Traced)>, FigureError> {
     let mut traced = Vec::new();
     for g in GAMMA_SL {
         let scene = base
@@ -51,7 +71,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
             &format!("gamma_sl = {}", num(g)),
             &scene,
             Parameter::Pretension,
-            &grid,
+            grid,
             true,
         )?;
         if g == 0.75 {
@@ -61,8 +81,32 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         }
         traced.push((g, t));
     }
+    Ok(traced)
+}
 
-    let normalize = ctx.opts.normalize;
+/// The three angles told apart by grey and marker (gamma_sl by the dash).
+fn angle_marks() -> [Option<Marker>; 3] {
+    [
+        None,
+        Some(Marker::new(MarkerShape::Circle, false).sized(2.8)),
+        Some(Marker::new(MarkerShape::TriangleUp, true).sized(2.8)),
+    ]
+}
+
+/// `st` with marker `m` every 18 pt (none without one).
+fn with_mark(st: Style, m: Option<Marker>) -> Style {
+    match m {
+        Some(m) => st.with_marker(Marker {
+            every_pt: 18.0,
+            ..m
+        }),
+        None => st,
+    }
+}
+
+/// The figure: (a) angles, (b) tensions (in T, or T / T0 with
+/// `normalize`), (c) contact radius against T0, one dash per gamma_sl.
+fn drawn(traced: &[(f64, Traced)], gamma_sv: f64, normalize: bool) -> Figure {
     let mut a = Axes::new(labels::T0, labels::ANGLES);
     let mut b = Axes::new(
         labels::T0,
@@ -78,19 +122,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     }
     // T spans the 20-fold range of T0: log-log, as T / T0 is linear
     b.log_y = !normalize;
-    // the three angles told apart by grey and marker, gamma_sl by the dash
-    let angle_marks = [
-        None,
-        Some(Marker::new(MarkerShape::Circle, false).sized(2.8)),
-        Some(Marker::new(MarkerShape::TriangleUp, true).sized(2.8)),
-    ];
-    let with_mark = |st: Style, m: Option<Marker>| match m {
-        Some(m) => st.with_marker(Marker {
-            every_pt: 18.0,
-            ..m
-        }),
-        None => st,
-    };
+    let angle_marks = angle_marks();
     for (k, (g, t)) in traced.iter().enumerate() {
         for (i, q) in ["theta_d_deg", "theta_wm_deg", "theta_dm_deg"]
             .into_iter()
@@ -120,7 +152,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
             .push(Curve::new("", tension("t_wm")).with_style(series(line(k, 0.0))));
         // with gamma_sv = gamma_sl = 0 the two tensions are equal (T_dm - T_wm
         // = gamma_sv - gamma_sl): the dry one gets markers so both show
-        let dry = if *g == 0.0 && base.gamma_sv() == 0.0 {
+        let dry = if *g == 0.0 && gamma_sv == 0.0 {
             line(k, 0.55).with_marker(Marker {
                 every_pt: 12.0,
                 ..Marker::new(MarkerShape::Circle, false).sized(2.8)
@@ -133,7 +165,21 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         c.curves
             .push(Curve::new("", t.series("contact_radius")).with_style(line(k, 0.0)));
     }
-    // the keys: angles and tensions by grey and marker
+    keys(&mut a, &mut b, gamma_sv);
+    a.y_range = Some([0.0, 170.0]);
+    c.legend = LegendPosition::None;
+    let mut fig = Figure::grid(vec![a, b, c], 1, 3);
+    // the dash of each gamma_sl, shared by the three panels
+    fig.legend = traced
+        .iter()
+        .enumerate()
+        .map(|(k, (g, _))| Curve::key(format!("$γ̄_{{sl}}$ = {}", num(*g)), line(k, 0.0)))
+        .collect();
+    fig
+}
+
+/// The keys of (a) and (b): angles and tensions by grey and marker.
+fn keys(a: &mut Axes, b: &mut Axes, gamma_sv: f64) {
     let key = |label: &str, st: Style| Curve::key(label, st);
     for (i, name) in [labels::THETA_D, labels::THETA_WM, labels::THETA_DM]
         .iter()
@@ -143,7 +189,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
             name,
             with_mark(
                 elastocap_plot::Style::line(Dash::Solid, GREYS[i], 1.0),
-                angle_marks[i],
+                angle_marks()[i],
             ),
         ));
     }
@@ -155,22 +201,17 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         labels::T_DM,
         elastocap_plot::Style::line(Dash::Solid, 0.55, 1.0),
     ));
-    if base.gamma_sv() == 0.0 && GAMMA_SL.contains(&0.0) {
+    if gamma_sv == 0.0 && GAMMA_SL.contains(&0.0) {
         b.curves.push(key(
             "$T̄_{dm} = T̄_{wm}$ at $γ̄_{sl}$ = 0",
             Style::markers(Marker::new(MarkerShape::Circle, false).sized(2.8)),
         ));
     }
-    a.y_range = Some([0.0, 170.0]);
-    c.legend = LegendPosition::None;
-    let mut fig = Figure::grid(vec![a, b, c], 1, 3);
-    // the dash of each gamma_sl, shared by the three panels
-    fig.legend = traced
-        .iter()
-        .enumerate()
-        .map(|(k, (g, _))| Curve::key(format!("$γ̄_{{sl}}$ = {}", num(*g)), line(k, 0.0)))
-        .collect();
-    let caption = format!(
+}
+
+/// The figure's caption.
+fn caption(base: &Scene, normalize: bool) -> String {
+    format!(
         "The membrane's surface energies: $γ̄_{{sv}}$ = {} and $γ̄_{{sl}}$ = {} (solid, dashed, dash-dot, dotted, the paper's convention), a sessile drop of $V̄$ = {}, against the pre-tension $T̄_0$: (a) the drop angle $θ_d$ (black) and the membrane angles $θ_{{wm}}$ (grey, open circles), $θ_{{dm}}$ (light grey, triangles); (b) the wet (black) and dry (grey) membrane tensions{}; at $γ̄_{{sl}}$ = 0 they are equal ($T̄_{{dm}} − T̄_{{wm}} = γ̄_{{sv}} − γ̄_{{sl}}$), the dry one drawn with circles on the wet one; (c) the contact radius $ā$.",
         num(base.gamma_sv()),
         GAMMA_SL.iter().map(|g| num(*g)).collect::<Vec<_>>().join(", "),
@@ -180,14 +221,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         } else {
             ", where the curves of the four $γ̄_{sl}$ merge as $T̄_0$ grows, with filled markers as well (none, squares, triangles, diamonds for $γ̄_{sl}$ = 0 … 0.75)"
         }
-    );
-    let (values, summary) = key_values(&traced, &grid, base.gamma_sv());
-    Ok(Made {
-        name: "fig10",
-        figures: vec![("fig10", fig, caption)],
-        values,
-        summary,
-    })
+    )
 }
 
 /// Quantity `q` of the curve of `gamma_sl[i]` at pre-tension `t0`.

@@ -14,10 +14,11 @@ use elastocap_plot::{
 use elastocap_shoot::{shoot_family_member, ShootSettings};
 use serde_json::json;
 
+use super::context::{missing, Ctx, Made, Sample};
 use super::curve::linspace;
+use super::error::FigureError;
 use super::labels::{self, line, num};
 use super::shape::shape;
-use super::{missing, Ctx, FigureError, Made, Sample};
 
 /// The frozen reference radii of the family (the equilibrium's A is near 0.78).
 pub const FAMILY_A: (f64, f64) = (0.64, 0.94);
@@ -53,24 +54,50 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     )?;
     let star = eq.points().next().ok_or_else(|| missing(FIGURE, &eq, v))?;
     ctx.cross_check(format!("fig3 equilibrium V = {}", num(v)), star);
-    let a_star = star.report.contact_reference;
     let h_star = star.report.energy;
     let star_sol = star.solution.clone();
     let star_rep = star.report.clone();
+    let (members, shown) = family(ctx, &scene, &star_sol, star_rep.contact_reference)?;
+    let fa = three_shapes(&shown, &star_sol, &star_rep);
+    let fb = along_the_family(&members, &shown, &star_rep, h_star);
+    let (values, summary) = key_values(
+        &scene,
+        &star_rep,
+        &members,
+        &shown,
+        stated,
+        ctx.opts.cross_check,
+    );
+    let (ca, cb) = captions(&scene, &values, members.len());
+    Ok(Made {
+        name: "fig3",
+        figures: vec![("fig3a", fa, ca), ("fig3b", fb, cb)],
+        values,
+        summary,
+    })
+}
 
+/// The family walked outwards from the equilibrium (warm starts) over
+/// [`FAMILY_A`], sorted by A, and the two members [`SHOWN_A`].
+fn family(
+    ctx: &mut Ctx,
+    scene: &Scene,
+    star_sol: &Solution,
+    a_star: f64,
+) -> Result<(Vec<Member>, Vec<Member>), FigureError> {
     // the family, walked outwards from the equilibrium (warm starts)
     let grid = linspace(FAMILY_A.0, FAMILY_A.1, ctx.opts.points);
     let below: Vec<f64> = grid.iter().rev().copied().filter(|&a| a < a_star).collect();
     let above: Vec<f64> = grid.iter().copied().filter(|&a| a >= a_star).collect();
     let mut members = Vec::new();
     for side in [below, above] {
-        members.extend(walk(ctx, &scene, &star_sol, &side)?);
+        members.extend(walk(ctx, scene, star_sol, &side)?);
     }
     members.sort_by(|x, y| x.a.total_cmp(&y.a));
     let shown: Vec<Member> = SHOWN_A
         .iter()
         .map(|&a| {
-            walk(ctx, &scene, &star_sol, &[a])?
+            walk(ctx, scene, star_sol, &[a])?
                 .pop()
                 .ok_or_else(|| FigureError::Missing {
                     figure: FIGURE,
@@ -79,7 +106,11 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
                 })
         })
         .collect::<Result<_, _>>()?;
+    Ok((members, shown))
+}
 
+/// (a) three force-balanced shapes: A = 0.70, the equilibrium, A = 0.86.
+fn three_shapes(shown: &[Member], star_sol: &Solution, star_rep: &Report) -> Figure {
     // (a) three force-balanced shapes: A = 0.70, the equilibrium, A = 0.86
     let mut three: Vec<(&Solution, &Report, String)> = Vec::new();
     three.push((
@@ -88,8 +119,8 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         member_label(1, &shown[0]),
     ));
     three.push((
-        &star_sol,
-        &star_rep,
+        star_sol,
+        star_rep,
         format!(
             "(2) $θ_d$ = {}°, no jump: the minimum",
             labels::fixed(star_rep.theta_d_deg, 1)
@@ -104,8 +135,17 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         .into_iter()
         .map(|(sol, rep, label)| shape(sol, rep, label))
         .collect();
-    let fa = shape_figure(&shapes, false);
+    shape_figure(&shapes, false)
+}
 
+/// (b) the energy above the equilibrium's and (c) the stretch jump along
+/// the family, against the drop angle.
+fn along_the_family(
+    members: &[Member],
+    shown: &[Member],
+    star_rep: &Report,
+    h_star: f64,
+) -> Figure {
     // (b) energy and (c) stretch jump along the family
     let mut e = Axes::new(labels::THETA_D.to_string() + " (deg)", "$H_T − H_T^*$");
     e.curves.push(
@@ -162,16 +202,12 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         );
     }
     j.legend = LegendPosition::None;
-    let fb = Figure::grid(vec![e, j], 1, 2);
+    Figure::grid(vec![e, j], 1, 2)
+}
 
-    let (values, summary) = key_values(
-        &scene,
-        &star_rep,
-        &members,
-        &shown,
-        stated,
-        ctx.opts.cross_check,
-    );
+/// The captions of Fig 3a and 3b.
+fn captions(scene: &Scene, values: &serde_json::Value, members: usize) -> (String, String) {
+    let v = scene.volume();
     let setting = format!(
         "$V̄$ = {}, $T̄_0$ = {}, $γ̄_{{sv}}$ = $γ̄_{{sl}}$ = {}",
         num(v),
@@ -192,16 +228,11 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     );
     let cb = format!(
         "The force-only family at {setting} ({} members, $A$ from {} to {}): (a) the energy $H_T$ above the equilibrium's $H_T^*$ and (b) the jump of the meridional stretch at the triple point, against the drop angle. The energy is lowest where the jump vanishes, (5.12).",
-        members.len(),
+        members,
         FAMILY_A.0,
         FAMILY_A.1
     );
-    Ok(Made {
-        name: "fig3",
-        figures: vec![("fig3a", fa, ca), ("fig3b", fb, cb)],
-        values,
-        summary,
-    })
+    (ca, cb)
 }
 
 fn member_label(k: usize, m: &Member) -> String {

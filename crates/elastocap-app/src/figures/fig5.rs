@@ -6,9 +6,10 @@ use elastocap_model::{Curve as Part, Parameter, Profile};
 use elastocap_plot::{shape_axes, Figure};
 use serde_json::json;
 
+use super::context::{missing, Ctx, Made};
+use super::error::FigureError;
 use super::labels::num;
 use super::shape::shape;
-use super::{missing, Ctx, FigureError, Made};
 
 /// The paper's volumes (caption of Fig 5).
 pub const SESSILE: [f64; 4] = [0.0104, 0.0349, 0.0676, 0.1063];

@@ -5,13 +5,14 @@
 //! lambda-hat = lambda_0 lambda with lambda_0^2 = (T0 - 2 gamma_sv) / alpha0
 //! (3.14), and are drawn when the scene gives membrane.alpha0.
 
-use elastocap_model::{Curve as Part, Parameter};
+use elastocap_model::{Curve as Part, Parameter, Scene};
 use elastocap_plot::{Axes, Curve, Figure, LegendPosition, RefLine};
 use serde_json::json;
 
+use super::context::{missing, Ctx, Made};
 use super::curve::logspace;
+use super::error::FigureError;
 use super::labels::{self, line, num};
-use super::{missing, Ctx, FigureError, Made};
 
 /// The largest stretch the paper quotes (§6: "as large as 15%").
 pub const PAPER_STRETCH: f64 = 1.15;
@@ -51,39 +52,9 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         .zip(&lphi)
         .map(|(a, b)| [a[0], a[1] * b[1] / (scale * scale)])
         .collect();
-    let mut ax = Axes::new("$r/r_0$", format!("{s_name}, {phi_name}"));
-    ax.curves
-        .push(Curve::new(s_name, ls.clone()).with_style(line(0, 0.0)));
-    ax.curves
-        .push(Curve::new(phi_name, lphi.clone()).with_style(line(1, 0.0)));
-    ax.curves
-        .push(Curve::new("$λ_s λ_φ = T̄^m / T̄_0^m$", product.clone()).with_style(line(3, 0.35)));
     let a = p.report.contact_radius;
-    ax.ref_lines.push(RefLine::vertical(
-        a,
-        format!("{} = {}", labels::A, labels::fixed(a, 4)),
-    ));
-    ax.x_range = Some([0.0, 1.0]);
-    ax.legend = LegendPosition::Best;
-
-    // stretch at the triple point against the volume: where 15 % is reached
-    let vols = logspace(VOLUMES.0, VOLUMES.1, VOLUMES.2);
-    let tv = ctx.trace(
-        "fig8",
-        "triple point",
-        &scene,
-        Parameter::Volume,
-        &vols,
-        true,
-    )?;
-    let at_tp: Vec<[f64; 2]> = tv
-        .points()
-        .map(|q| [q.value, q.report.stretch_s_wet])
-        .collect();
-    let reach = at_tp
-        .windows(2)
-        .find(|w| w[0][1] < PAPER_STRETCH && w[1][1] >= PAPER_STRETCH)
-        .map(|w| w[0][0] + (PAPER_STRETCH - w[0][1]) * (w[1][0] - w[0][0]) / (w[1][1] - w[0][1]));
+    let ax = stretch_axes([&ls, &lphi, &product], (s_name, phi_name), a);
+    let (at_tp, reach) = triple_point_stretch(ctx, &scene)?;
 
     // the nodal values average the elements beside a node; the triple
     // point's own (one-sided) value is the largest
@@ -146,4 +117,54 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         values,
         summary,
     })
+}
+
+/// The stretches lambda_s, lambda_phi and their product along the
+/// membrane, the contact radius `a` marked.
+fn stretch_axes(
+    [ls, lphi, product]: [&[[f64; 2]]; 3],
+    (s_name, phi_name): (&str, &str),
+    a: f64,
+) -> Axes {
+    let mut ax = Axes::new("$r/r_0$", format!("{s_name}, {phi_name}"));
+    ax.curves
+        .push(Curve::new(s_name, ls.to_vec()).with_style(line(0, 0.0)));
+    ax.curves
+        .push(Curve::new(phi_name, lphi.to_vec()).with_style(line(1, 0.0)));
+    ax.curves
+        .push(Curve::new("$λ_s λ_φ = T̄^m / T̄_0^m$", product.to_vec()).with_style(line(3, 0.35)));
+    ax.ref_lines.push(RefLine::vertical(
+        a,
+        format!("{} = {}", labels::A, labels::fixed(a, 4)),
+    ));
+    ax.x_range = Some([0.0, 1.0]);
+    ax.legend = LegendPosition::Best;
+    ax
+}
+
+/// The stretch at the triple point against the volume, and the volume at
+/// which it reaches the paper's 15 %.
+fn triple_point_stretch(
+    ctx: &mut Ctx,
+    scene: &Scene,
+) -> Result<(Vec<[f64; 2]>, Option<f64>), FigureError> {
+    // stretch at the triple point against the volume: where 15 % is reached
+    let vols = logspace(VOLUMES.0, VOLUMES.1, VOLUMES.2);
+    let tv = ctx.trace(
+        "fig8",
+        "triple point",
+        scene,
+        Parameter::Volume,
+        &vols,
+        true,
+    )?;
+    let at_tp: Vec<[f64; 2]> = tv
+        .points()
+        .map(|q| [q.value, q.report.stretch_s_wet])
+        .collect();
+    let reach = at_tp
+        .windows(2)
+        .find(|w| w[0][1] < PAPER_STRETCH && w[1][1] >= PAPER_STRETCH)
+        .map(|w| w[0][0] + (PAPER_STRETCH - w[0][1]) * (w[1][0] - w[0][0]) / (w[1][1] - w[0][1]));
+    Ok((at_tp, reach))
 }

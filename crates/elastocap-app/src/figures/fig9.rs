@@ -7,9 +7,10 @@ use elastocap_model::Parameter;
 use elastocap_plot::{Axes, Curve, Figure, Inset, LegendPosition, RefLine};
 use serde_json::json;
 
+use super::context::{Ctx, Made};
 use super::curve::{logspace, with_values, Point, Traced};
+use super::error::FigureError;
 use super::labels::{self, line, num};
-use super::{Ctx, FigureError, Made};
 
 /// The pre-tension range of the figure (above 2 gamma_sv = 1).
 pub const PRETENSIONS: (f64, f64) = (1.1, 20.0);

@@ -5,15 +5,17 @@
 //! `captions.md`, and the key values docs/validation.md quotes go to
 //! `values.json`, with FE–shooting cross-checks of selected points.
 
+mod context;
 mod crosscheck;
 mod curve;
-mod error;
+pub(crate) mod error;
 mod fig10;
 mod fig3;
 mod fig5;
 mod fig8;
 mod fig9;
 mod labels;
+mod options;
 mod scenes;
 mod shape;
 mod volume;
@@ -22,156 +24,33 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use elastocap_fe::{Settings, Solver};
-use elastocap_model::{Parameter, Report, Scene};
 use elastocap_plot::Figure;
 use serde_json::json;
 
+pub use context::Sample;
 pub use error::FigureError;
+pub use options::{Options, DEFAULT_POINTS, POINTS_RANGE};
 pub use scenes::{default_dir, PaperScenes, FILES};
 
 use crate::output::{self, CommandResult, Output};
 use crate::plot_args::PlotSpec;
-use curve::{Point, Traced};
-
-/// Points per curve of the command (the paper's curves are smooth at this density).
-pub const DEFAULT_POINTS: usize = 60;
-/// Allowed points per curve.
-pub const POINTS_RANGE: (usize, usize) = (4, 400);
-
-/// What to generate, and where.
-#[derive(Debug, Clone)]
-pub struct Options {
-    /// output folder (figures and values.json)
-    pub out: PathBuf,
-    /// folder of the paper scene files
-    pub scenes: PathBuf,
-    /// size, lettering, colours and formats of the figures
-    pub plot: PlotSpec,
-    /// tensions of Figs 9(a) and 10(b) as T / T0 (the paper draws T)
-    pub normalize: bool,
-    /// elements of every solve
-    pub elements: usize,
-    /// points per curve: [`DEFAULT_POINTS`] for the command, fewer in tests
-    pub points: usize,
-    /// compare selected points with the shooting solver
-    pub cross_check: bool,
-}
-
-impl Options {
-    /// The command's defaults, writing to `out`.
-    pub fn new(out: impl Into<PathBuf>) -> Options {
-        Options {
-            out: out.into(),
-            scenes: default_dir(),
-            plot: PlotSpec::default(),
-            normalize: false,
-            elements: elastocap_model::scene::DEFAULT_ELEMENTS,
-            points: DEFAULT_POINTS,
-            cross_check: true,
-        }
-    }
-
-    fn validate(&self) -> Result<(), FigureError> {
-        use elastocap_model::scene::{MAX_ELEMENTS, MIN_ELEMENTS};
-        if !(MIN_ELEMENTS..=MAX_ELEMENTS).contains(&self.elements) {
-            return Err(FigureError::Option {
-                option: "--elements",
-                value: self.elements.to_string(),
-                allowed: format!(
-                    "a whole number of elements from {MIN_ELEMENTS} to {MAX_ELEMENTS}"
-                ),
-            });
-        }
-        if !(POINTS_RANGE.0..=POINTS_RANGE.1).contains(&self.points) {
-            return Err(FigureError::Option {
-                option: "points",
-                value: self.points.to_string(),
-                allowed: format!("{} to {} points per curve", POINTS_RANGE.0, POINTS_RANGE.1),
-            });
-        }
-        Ok(())
-    }
-}
-
-/// A point of a figure's data: its scene (with the element count) and
-/// report, to be checked against a cold solve.
-#[derive(Debug, Clone)]
-pub struct Sample {
-    pub figure: &'static str,
-    pub curve: String,
-    pub scene: Scene,
-    /// the force-only family members of Fig 3 hold A here
-    pub frozen_contact_reference: Option<f64>,
-    pub report: Report,
-}
+use context::{Ctx, Made};
 
 /// Everything `generate` made.
 #[derive(Debug, Clone)]
 pub struct Generated {
+    /// the files written
     pub files: Vec<PathBuf>,
     /// the contents of values.json
     pub values: serde_json::Value,
+    /// every point of every curve, for cold-solve checks
     pub samples: Vec<Sample>,
     /// one line per checked statement
     pub summary: Vec<String>,
     /// every figure drawn (file stem, figure), at the default print size
     pub figures: Vec<(&'static str, Figure)>,
+    /// wall time (s)
     pub seconds: f64,
-}
-
-/// What one figure made: images (file stem, figure, caption), key values, summary lines.
-struct Made {
-    name: &'static str,
-    figures: Vec<(&'static str, Figure, String)>,
-    values: serde_json::Value,
-    summary: Vec<String>,
-}
-
-/// Shared state of one run: the scenes, one solver (its symbolic
-/// factorizations reused across curves), the samples and pending checks.
-struct Ctx {
-    opts: Options,
-    scenes: PaperScenes,
-    solver: Solver,
-    samples: Vec<Sample>,
-    checks: Vec<crosscheck::Pending>,
-}
-
-impl Ctx {
-    /// Follow `scene` through `values` of `p`, keeping every point as a sample.
-    fn trace(
-        &mut self,
-        figure: &'static str,
-        curve: &str,
-        scene: &Scene,
-        p: Parameter,
-        values: &[f64],
-        log: bool,
-    ) -> Result<Traced, FigureError> {
-        let t = curve::trace(&mut self.solver, scene, p, values, log)
-            .map_err(|source| FigureError::Solve { figure, source })?;
-        for pt in t.points() {
-            self.samples.push(Sample {
-                figure,
-                curve: curve.to_string(),
-                scene: pt.solution.scene().clone(),
-                frozen_contact_reference: None,
-                report: pt.report.clone(),
-            });
-        }
-        Ok(t)
-    }
-
-    /// Compare `p` with the shooting solver at the end of the run.
-    fn cross_check(&mut self, label: impl Into<String>, p: &Point) {
-        if self.opts.cross_check {
-            self.checks.push(crosscheck::Pending {
-                label: label.into(),
-                scene: p.solution.scene().clone(),
-                fe: p.report.clone(),
-            });
-        }
-    }
 }
 
 type Maker = fn(&mut Ctx) -> Result<Made, FigureError>;
@@ -295,20 +174,4 @@ pub fn run(opts: &Options) -> CommandResult {
         opts.points
     ));
     Ok(o)
-}
-
-/// A missed point that a figure needs, as an error.
-fn missing(figure: &'static str, t: &Traced, value: f64) -> FigureError {
-    let why = t
-        .missed()
-        .find(|m| m.value == value)
-        .map_or("not reached".to_string(), |m| match &m.reason {
-            Some(r) => r.to_string(),
-            None => m.status.clone(),
-        });
-    FigureError::Missing {
-        figure,
-        at: format!("{} = {}", t.parameter, labels::num(value)),
-        why,
-    }
 }

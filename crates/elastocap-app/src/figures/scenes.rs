@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use elastocap_model::Scene;
 
-use super::FigureError;
+use super::error::FigureError;
 
 /// The scenes the figures start from.
 #[derive(Debug, Clone)]

@@ -6,9 +6,10 @@ use elastocap_model::{Kind, Parameter, Scene};
 use elastocap_plot::{Axes, Band, Curve, Dash, Figure, LegendPosition, RefLine, Style};
 use serde_json::json;
 
+use super::context::{Ctx, Made};
 use super::curve::{linspace, Traced};
+use super::error::FigureError;
 use super::labels::{self, line, num};
-use super::{Ctx, FigureError, Made};
 
 /// The volume range of Figs 6 and 7 (the pendent curves stop at the fold).
 pub const VOLUMES: (f64, f64) = (0.0025, 0.15);

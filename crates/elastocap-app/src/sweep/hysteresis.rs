@@ -14,7 +14,8 @@ use elastocap_fe::hysteresis_path::hysteresis_path;
 use elastocap_fe::{Settings, SolveError, Solver};
 use elastocap_model::{Quantity, Report, Scene};
 
-use super::Args;
+use super::args::{Args, DEFAULT_OUT};
+use super::spec::MAX_COUNT;
 use crate::output::{self, AppError, CommandResult, Exit, Output};
 
 /// The volumes of `FIELD=SEG;SEG;...`, each SEG `START:END:COUNT`
@@ -39,16 +40,12 @@ pub fn volumes(spec: &str) -> Result<Vec<f64>, String> {
             _ => None,
         };
         let Some(((a, b), n)) = parsed.filter(|&((a, b), n)| {
-            a.is_finite()
-                && b.is_finite()
-                && a > 0.0
-                && b > 0.0
-                && (2..=super::MAX_COUNT).contains(&n)
+            a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0 && (2..=MAX_COUNT).contains(&n)
         }) else {
             return Err(format!(
                 "--vary drop.volume={list}: segment `{seg}` is not START:END:COUNT with positive \
                  volumes and 2 <= COUNT <= {}; allowed: e.g. drop.volume=0.05:0.02:30;0.02:0.06:40",
-                super::MAX_COUNT
+                MAX_COUNT
             ));
         };
         for k in 0..n {
@@ -167,7 +164,7 @@ pub fn run(args: &Args) -> CommandResult {
     }
     let out_dir = match (&args.out, args.json) {
         (Some(d), _) => Some(d.clone()),
-        (None, false) => Some(super::DEFAULT_OUT.into()),
+        (None, false) => Some(DEFAULT_OUT.into()),
         (None, true) => None,
     };
     if let Some(dir) = &out_dir {

@@ -3,9 +3,10 @@
 //! per mesh layout), turned into points. A failed point keeps its place
 //! with its status and reason; nothing here stops the line.
 
+use std::collections::HashSet;
 use std::time::Instant;
 
-use elastocap_fe::path::{PathEnd, PathPoint, PathRequest};
+use elastocap_fe::path::{Path, PathEnd, PathPoint, PathRequest};
 use elastocap_fe::{Request, Settings, Solution, Solver};
 use elastocap_model::{NoEquilibrium, Parameter, Report, Scene, SceneError, Status};
 use serde::{Deserialize, Serialize};
@@ -35,8 +36,11 @@ pub fn refusal_name(e: &SceneError) -> &'static str {
 /// One point of a line, in path order.
 #[derive(Debug, Clone)]
 pub struct Point {
+    /// the path parameter's value
     pub inner: f64,
+    /// the grid line's value of the outer parameter (`None` for a path)
     pub outer: Option<f64>,
+    /// the line it is on (0-based)
     pub line: usize,
     /// position in the line's path order
     pub index: usize,
@@ -45,14 +49,18 @@ pub struct Point {
     /// the typed reason's `name()` (no equilibrium), or the refusal's
     /// ([`refusal_name`], an invalid scene)
     pub reason: Option<&'static str>,
+    /// a minimum of H_T at fixed volume (`None` without an equilibrium)
     pub stable: Option<bool>,
+    /// negative eigenvalues of the KKT matrix (1 at a minimum)
     pub negatives: Option<usize>,
+    /// on the far side of a fold (followed with `--through-folds`)
     pub past_fold: bool,
     /// the report of an equilibrium, converged or not resolved (`None` for
     /// every other point)
     pub report: Option<Report>,
     /// work of the attempt, also for a failed one that ran
     pub newton_iterations: Option<usize>,
+    /// the scaled KKT residual of the attempt
     pub kkt_residual: Option<f64>,
     /// the point's own solve time where the solver measured it
     pub solve_ms: Option<f64>,
@@ -63,6 +71,7 @@ pub struct Point {
 }
 
 impl Point {
+    /// The point's equilibrium converged.
     pub fn converged(&self) -> bool {
         self.status == Status::Converged.as_str()
     }
@@ -71,43 +80,60 @@ impl Point {
 /// A fold met by a line.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fold {
+    /// the line it is on
     pub line: usize,
+    /// the line's outer value (`None` for a path)
     pub outer_value: Option<f64>,
     /// the inner parameter's extreme value (V_max for the volume)
     pub value: f64,
+    /// the branch before the fold is stable
     pub stable_before: Option<bool>,
+    /// the branch after the fold is stable
     pub stable_after: Option<bool>,
 }
 
 /// A computed line.
 #[derive(Debug, Clone)]
 pub struct Line {
+    /// the line's index (0-based)
     pub line: usize,
+    /// its outer value (`None` for a path)
     pub outer_value: Option<f64>,
+    /// its points, in path order
     pub points: Vec<Point>,
+    /// the folds it met
     pub folds: Vec<Fold>,
     /// symbolic analyses of the line's solver (1: one layout, as asked)
     pub symbolic_analyses: usize,
     /// `follow` calls (more than one when refused values split the line)
     pub follows: usize,
+    /// what the line did besides following (a path split point by point, ...)
     pub notes: Vec<String>,
     /// why the line's path stopped following its branch: the last
     /// `follow`'s end that was not complete (`Complete` otherwise)
     pub end: PathEnd,
     /// the end in words, with the last point reached on the branch
     pub end_message: Option<String>,
+    /// wall time of the line (ms)
     pub wall_ms: f64,
 }
 
 /// What one line solves: the path parameter through `values` (stepped
 /// in ln with `log`) at the outer value.
 pub struct LineJob<'a> {
+    /// the scene the line starts from
     pub base: &'a Scene,
+    /// the path parameter
     pub parameter: Parameter,
+    /// its values, in path order
     pub values: &'a [f64],
+    /// step the path in ln
     pub log: bool,
+    /// the outer parameter and its value on this line (`None` for a path)
     pub outer: Option<(Parameter, f64)>,
+    /// the line's index (0-based)
     pub line: usize,
+    /// follow the branch around folds
     pub through_folds: bool,
     /// keep each converged point's FE solution (profiles, warm starts)
     pub keep_solutions: bool,
@@ -239,7 +265,7 @@ impl LineJob<'_> {
                 stable_after: f.stable_after,
             });
         }
-        let mut reached = std::collections::HashSet::new();
+        let mut reached = HashSet::new();
         for q in &path.points {
             reached.insert(q.value.to_bits());
             let p = self.path_point(q);
@@ -247,31 +273,47 @@ impl LineJob<'_> {
         }
         if path.end != PathEnd::Complete {
             line.end = path.end.clone();
-            // the last state on the branch: how far it got (a pendent drop's
-            // far branch narrows its contact circle towards a neck)
-            let last = path.points.iter().rev().find_map(|q| {
-                q.solution
-                    .as_ref()
-                    .filter(|s| s.converged())
-                    .map(|s| (q.value, s))
-            });
-            line.end_message = path.end.describe(self.parameter).map(|why| match last {
-                Some((v, sol)) => format!(
-                    "{why}; the last point on the branch, {} = {}{}, has contact radius a = {}",
-                    self.parameter.field(),
-                    elastocap_model::error::Num(v),
-                    if path.points.iter().any(|q| q.past_fold && q.value == v) {
-                        " (past the fold)"
-                    } else {
-                        ""
-                    },
-                    elastocap_model::error::Num(elastocap_fe::report::report(sol).contact_radius)
-                ),
-                None => why,
-            });
+            line.end_message = self.end_message(&path);
         }
-        // through folds: the requested values the far side of the branch
-        // did not come back to because the branch ended first
+        self.unreached_past_folds(&path, &values, &reached, line);
+        self.never_met(scene, &values, &reached, first_fold, line);
+    }
+
+    /// Why the path stopped, and the last point on the branch: how far it
+    /// got (a pendent drop's far branch narrows its contact circle towards
+    /// a neck).
+    fn end_message(&self, path: &Path) -> Option<String> {
+        let last = path.points.iter().rev().find_map(|q| {
+            q.solution
+                .as_ref()
+                .filter(|s| s.converged())
+                .map(|s| (q.value, s))
+        });
+        path.end.describe(self.parameter).map(|why| match last {
+            Some((v, sol)) => format!(
+                "{why}; the last point on the branch, {} = {}{}, has contact radius a = {}",
+                self.parameter.field(),
+                elastocap_model::error::Num(v),
+                if path.points.iter().any(|q| q.past_fold && q.value == v) {
+                    " (past the fold)"
+                } else {
+                    ""
+                },
+                elastocap_model::error::Num(elastocap_fe::report::report(sol).contact_radius)
+            ),
+            None => why,
+        })
+    }
+
+    /// Through folds: the requested values the far side of the branch did
+    /// not come back to because the branch ended first.
+    fn unreached_past_folds(
+        &self,
+        path: &Path,
+        values: &[f64],
+        reached: &HashSet<u64>,
+        line: &mut Line,
+    ) {
         if let (true, Some(at), Some(why)) = (
             self.through_folds && !path.folds.is_empty(),
             path.end.value(),
@@ -283,11 +325,11 @@ impl LineJob<'_> {
             } else {
                 start_dir
             };
-            let mut met_after: std::collections::HashSet<u64> = std::collections::HashSet::new();
+            let mut met_after: HashSet<u64> = HashSet::new();
             for q in path.points.iter().filter(|q| q.past_fold) {
                 met_after.insert(q.value.to_bits());
             }
-            for &v in &values {
+            for &v in values {
                 if reached.contains(&v.to_bits())
                     && !met_after.contains(&v.to_bits())
                     && dir * (v - at) > 0.0
@@ -300,8 +342,19 @@ impl LineJob<'_> {
                 }
             }
         }
-        // requested values the path never met (beyond a fold it went around)
-        for &v in &values {
+    }
+
+    /// The requested values the path never met (beyond a fold it went
+    /// around): no equilibrium there, or not reached.
+    fn never_met(
+        &self,
+        scene: &Scene,
+        values: &[f64],
+        reached: &HashSet<u64>,
+        first_fold: Option<f64>,
+        line: &mut Line,
+    ) {
+        for &v in values {
             if reached.contains(&v.to_bits()) {
                 continue;
             }

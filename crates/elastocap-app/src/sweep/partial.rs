@@ -14,9 +14,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::line::Line;
+use super::line_part::LinePart;
 use super::record::Record;
 use super::spec::SweepError;
-use super::stream::LinePart;
 use super::table::{row, Table};
 
 /// The record without results, while a sweep runs.
@@ -223,7 +223,7 @@ pub fn resume(
         }
         kept_bytes += l.len();
     }
-    let expected: Vec<usize> = super::jobs_lines(&head);
+    let expected: Vec<usize> = super::record::jobs_lines(&head);
     if let Some((i, p)) = parts
         .iter()
         .enumerate()

@@ -175,18 +175,7 @@ pub fn figures(record: &Record, table: &Table) -> Result<Vec<(&'static str, Figu
             .map(|r| c.is_none_or(|c| r[c] != "false"))
             .collect()
     };
-    let line_of = table.numbers("line");
-    let outer_of = outer.map(|o| table.numbers(o.field()));
-    let mut series: Vec<Series> = Vec::new();
-    for (i, l) in line_of.iter().enumerate() {
-        match series.last_mut() {
-            Some(s) if line_of[s.rows[0]] == *l => s.rows.push(i),
-            _ => series.push(Series {
-                outer: outer_of.as_ref().map(|o| o[i]),
-                rows: vec![i],
-            }),
-        }
-    }
+    let series = series_of(table, outer);
     if series.is_empty() {
         return Err("the sweep has no points".into());
     }
@@ -194,26 +183,7 @@ pub fn figures(record: &Record, table: &Table) -> Result<Vec<(&'static str, Figu
     let t0 = (inner != Parameter::Pretension && outer != Some(Parameter::Pretension))
         .then(|| record.base_scene().ok().map(|s| s.pretension()))
         .flatten();
-    let outer_label = |v: Option<f64>| match (outer, v) {
-        (Some(o), Some(v)) => format!("{} = {}", symbol(o), signed(v)),
-        _ => String::new(),
-    };
-    let fold_lines: Vec<RefLine> = record
-        .folds
-        .iter()
-        .map(|f| {
-            let name = if inner == Parameter::Volume {
-                "$V̄_{\\mathrm{max}}$".to_string()
-            } else {
-                format!("{} (fold)", symbol(inner))
-            };
-            let mut label = format!("{name} = {}", signed(f.value));
-            if outer.is_some() {
-                label = format!("{label}, {}", outer_label(f.outer_value));
-            }
-            RefLine::vertical(f.value, label)
-        })
-        .collect();
+    let fold_lines = fold_lines(record, inner, outer);
     let ends = branch_ends(record, &series, &x);
     let axes = |y_label: &str| {
         let mut ax = Axes::new(axis_label(inner), y_label);
@@ -259,7 +229,8 @@ pub fn figures(record: &Record, table: &Table) -> Result<Vec<(&'static str, Figu
                 .map(|(c, sym)| {
                     let mut ax = axes(sym);
                     for (k, s) in series.iter().enumerate() {
-                        ax.curves.push(curve(k, outer_label(s.outer), &s.rows, c));
+                        ax.curves
+                            .push(curve(k, outer_label(outer, s.outer), &s.rows, c));
                     }
                     if q.file == "tensions" {
                         if let Some(t0) = t0 {
@@ -282,6 +253,52 @@ pub fn figures(record: &Record, table: &Table) -> Result<Vec<(&'static str, Figu
         out.push((q.file, figure));
     }
     Ok(out)
+}
+
+/// The table's rows by line (a grid's line: one value of the outer
+/// parameter), in order.
+fn series_of(table: &Table, outer: Option<Parameter>) -> Vec<Series> {
+    let line_of = table.numbers("line");
+    let outer_of = outer.map(|o| table.numbers(o.field()));
+    let mut series: Vec<Series> = Vec::new();
+    for (i, l) in line_of.iter().enumerate() {
+        match series.last_mut() {
+            Some(s) if line_of[s.rows[0]] == *l => s.rows.push(i),
+            _ => series.push(Series {
+                outer: outer_of.as_ref().map(|o| o[i]),
+                rows: vec![i],
+            }),
+        }
+    }
+    series
+}
+
+/// "symbol = value" of the outer parameter (empty for a path).
+fn outer_label(outer: Option<Parameter>, v: Option<f64>) -> String {
+    match (outer, v) {
+        (Some(o), Some(v)) => format!("{} = {}", symbol(o), signed(v)),
+        _ => String::new(),
+    }
+}
+
+/// A vertical line at each fold the sweep found, labelled with its value.
+fn fold_lines(record: &Record, inner: Parameter, outer: Option<Parameter>) -> Vec<RefLine> {
+    record
+        .folds
+        .iter()
+        .map(|f| {
+            let name = if inner == Parameter::Volume {
+                "$V̄_{\\mathrm{max}}$".to_string()
+            } else {
+                format!("{} (fold)", symbol(inner))
+            };
+            let mut label = format!("{name} = {}", signed(f.value));
+            if outer.is_some() {
+                label = format!("{label}, {}", outer_label(outer, f.outer_value));
+            }
+            RefLine::vertical(f.value, label)
+        })
+        .collect()
 }
 
 /// Where a line of a through-folds sweep ends before its last requested

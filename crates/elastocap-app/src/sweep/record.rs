@@ -7,9 +7,8 @@ use std::path::Path;
 use elastocap_model::Scene;
 use serde::{Deserialize, Serialize};
 
-use elastocap_fe::path::PathEnd;
-
 use super::line::{Fold, Line};
+use super::line_part::{Failure, LinePart, LineSummary};
 use super::spec::{check_pair, Shard, SweepError, Vary};
 
 /// The `format` field of every sweep record.
@@ -23,6 +22,7 @@ pub struct Plan {
     pub inner: Vary,
     /// the lines' parameter (a grid), `None` for one path
     pub outer: Option<Vary>,
+    /// the branch followed around folds
     pub through_folds: bool,
 }
 
@@ -39,64 +39,29 @@ impl Plan {
 /// How the run was done (not part of the sweep's identity, except the shard).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSettings {
+    /// worker threads
     pub threads: usize,
     /// this run's part of the grid's lines; `None`: every line
     pub shard: Option<Shard>,
+    /// the element count of every solve
     pub elements: usize,
     /// the FE solver's settings, field by field (`elastocap_fe::Settings`;
     /// records older than this field's structure hold a text)
     pub solver: serde_json::Value,
 }
 
-/// A line's summary.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct LineSummary {
-    pub line: usize,
-    pub outer_value: Option<f64>,
-    pub points: usize,
-    pub converged: usize,
-    pub unstable: usize,
-    pub failed: usize,
-    /// symbolic analyses of the line's solver: 1 when the whole line ran
-    /// on one mesh layout
-    pub symbolic_analyses: usize,
-    /// `follow` calls (more than 1 when refused values split the line)
-    pub follows: usize,
-    pub wall_ms: f64,
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub notes: Vec<String>,
-    /// why the line's path stopped following its branch (typed; `end`:
-    /// "complete", "fold", "stalled", "max_steps", "budget")
-    #[serde(default = "complete")]
-    pub end: PathEnd,
-    /// the same in words (`null` when complete)
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub end_message: Option<String>,
-}
-
-fn complete() -> PathEnd {
-    PathEnd::Complete
-}
-
-/// A failed point and why, in words.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Failure {
-    pub line: usize,
-    pub point: usize,
-    pub value: f64,
-    pub outer_value: Option<f64>,
-    pub status: String,
-    pub reason: Option<String>,
-    pub message: String,
-}
-
 /// Totals over the run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// lines run
     pub lines: usize,
+    /// points solved
     pub points: usize,
+    /// points converged
     pub converged: usize,
+    /// converged points that are not minima
     pub unstable: usize,
+    /// points without a converged equilibrium
     pub failed: usize,
     /// wall time of the computation (a merge: the parts' sum)
     pub wall_s: f64,
@@ -105,17 +70,25 @@ pub struct Summary {
 /// The whole record.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Record {
+    /// [`FORMAT`]
     pub format: String,
     /// the command line, shell-quoted
     pub command: String,
+    /// the command line, word by word
     pub argv: Vec<String>,
     /// the base scene as a scene file (the varied fields are set per point)
     pub scene: String,
+    /// what was swept
     pub sweep: Plan,
+    /// how it was run
     pub settings: RunSettings,
+    /// each line's summary
     pub lines: Vec<LineSummary>,
+    /// every fold found
     pub folds: Vec<Fold>,
+    /// every failed point
     pub failures: Vec<Failure>,
+    /// totals over the run
     pub summary: Summary,
     /// the part folders a merge joined
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -157,7 +130,7 @@ impl Record {
             points: None,
         };
         for l in lines {
-            let part = super::stream::LinePart::of(l);
+            let part = LinePart::of(l);
             r.lines.push(part.summary);
             r.folds.extend(part.folds);
             r.failures.extend(part.failures);
@@ -218,4 +191,12 @@ pub fn shell_line(argv: &[String]) -> String {
         })
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// The lines a run covers (its shard's, or all), in the order they are written.
+pub(crate) fn jobs_lines(r: &Record) -> Vec<usize> {
+    let n = r.sweep.outer.map_or(1, |o| o.count);
+    (0..n)
+        .filter(|i| r.settings.shard.is_none_or(|s| s.has(*i)))
+        .collect()
 }

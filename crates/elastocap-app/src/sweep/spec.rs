@@ -15,44 +15,87 @@ pub const MAX_THREADS: usize = 1024;
 /// Bad sweep input: one line naming the option, the value and what is allowed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SweepError {
+    /// A `--vary` that is not `FIELD=START:END:COUNT`.
     #[error("--vary {text:?} is not valid; allowed: FIELD=START:END:COUNT[:log], e.g. drop.volume=0.001:0.12:60")]
-    Syntax { text: String },
+    Syntax {
+        /// the text given
+        text: String,
+    },
+    /// A `--vary` field that names no scene parameter.
     #[error("--vary {text:?}: {source}")]
-    Parameter { text: String, source: SceneError },
+    Parameter {
+        /// the text given
+        text: String,
+        /// why the scene refuses it
+        source: SceneError,
+    },
+    /// A `--vary` end that is not a finite number.
     #[error(
         "--vary {field}: {what} = {value:?} is not a finite number; allowed: finite START and END"
     )]
     NotFinite {
+        /// the varied field
         field: &'static str,
+        /// `START` or `END`
         what: &'static str,
+        /// the value given
         value: String,
     },
+    /// A `--vary` COUNT out of range.
     #[error("--vary {field}: COUNT = {value:?} is out of range; allowed: a whole number from 1 to {MAX_COUNT}")]
-    Count { field: &'static str, value: String },
+    Count {
+        /// the varied field
+        field: &'static str,
+        /// the value given
+        value: String,
+    },
+    /// Equal ends with more than one value.
     #[error("--vary {field}: START = END = {} with COUNT = {count}; allowed: different ends when COUNT > 1", Num(*value))]
     Degenerate {
+        /// the varied field
         field: &'static str,
+        /// the ends' value
         value: f64,
+        /// the COUNT given
         count: usize,
     },
+    /// An end that is not positive on a log scale.
     #[error("--vary {field} with --log: {what} = {} is not positive; allowed: positive ends on a log scale", Num(*value))]
     LogNotPositive {
+        /// the varied field
         field: &'static str,
+        /// `START` or `END`
         what: &'static str,
+        /// the value given
         value: f64,
     },
+    /// A varied value the scene refuses.
     #[error("--vary {field} = {}: {source}", Num(*value))]
     Value {
+        /// the varied field
         field: &'static str,
+        /// the value the scene refuses
         value: f64,
+        /// why the scene refuses it
         source: SceneError,
     },
+    /// `--vary` given other than once (a path) or twice (a grid).
     #[error("--vary is given {count} times; allowed: once (a path) or twice (a grid: the path parameter first, then the parameter of the lines)")]
-    VaryCount { count: usize },
+    VaryCount {
+        /// how many `--vary` are given
+        count: usize,
+    },
+    /// One parameter varied twice.
     #[error("--vary {field} is given twice; allowed: two different parameters")]
-    SameParameter { field: &'static str },
+    SameParameter {
+        /// the varied field
+        field: &'static str,
+    },
+    /// gamma_sl and the Young angle varied together: one number (6.1).
     #[error("--vary surface.gamma_sl and --vary surface.young_angle_deg set the same number (gamma_sl = gamma_sv - cos theta_Y); allowed: vary one of them")]
     SameNumber,
+    /// A varied field that would replace the scene's other form of the same
+    /// number (gamma_sl or the Young angle, (6.1)).
     #[error(
         "--vary {varied} would replace the scene's {given} = {} (one number written two ways, \
          gamma_sl = gamma_sv - cos theta_Y (6.1)); allowed: vary {given}, or write the scene \
@@ -60,54 +103,115 @@ pub enum SweepError {
         Num(*value)
     )]
     ReplacesScene {
+        /// the field varied
         varied: &'static str,
+        /// the field the scene gives
         given: &'static str,
+        /// the scene's value of `given`
         value: f64,
     },
+    /// A grid of more than [`MAX_POINTS`] points.
     #[error("the grid has {points} points; allowed: at most {MAX_POINTS} (split it into several sweeps)")]
-    TooLarge { points: usize },
+    TooLarge {
+        /// the grid's points
+        points: usize,
+    },
+    /// A `--shard` that is not K/N within the grid's lines.
     #[error("--shard {text:?} is not valid; allowed: K/N with 1 <= K <= N <= {lines} (N at most the grid's {lines} lines)")]
-    Shard { text: String, lines: usize },
+    Shard {
+        /// the text given
+        text: String,
+        /// the grid's lines
+        lines: usize,
+    },
+    /// `--shard` on a 1-D sweep: one path is not split.
     #[error("--shard {text:?}: a 1-D sweep is one path, each point warm-started from the one before (and a fold is only found walking up to it), so it is not split; allowed: --shard with two --vary (a grid, split by lines), or run the path whole")]
-    ShardPath { text: String },
+    ShardPath {
+        /// the text given
+        text: String,
+    },
+    /// `--threads` out of range.
     #[error("--threads = {value}; allowed: 1 to {MAX_THREADS}")]
-    Threads { value: usize },
+    Threads {
+        /// the value given
+        value: usize,
+    },
+    /// A scene with `[mesh] tolerance`: a sweep follows one mesh layout.
     #[error("mesh.tolerance = {} refines each solve on a mesh of its own; a sweep follows one mesh layout; allowed: no [mesh] tolerance (set mesh.elements or --elements instead)", Num(*value))]
-    Tolerance { value: f64 },
+    Tolerance {
+        /// the scene's `[mesh] tolerance`
+        value: f64,
+    },
+    /// `--elements` out of range.
     #[error(
         "--elements = {value} is out of range; allowed: a whole number of elements from {} to {}",
         elastocap_model::scene::MIN_ELEMENTS,
         elastocap_model::scene::MAX_ELEMENTS
     )]
-    Elements { value: usize },
+    Elements {
+        /// the value given
+        value: usize,
+    },
+    /// Two options that do not go together.
     #[error("{option} cannot be combined with {other}; {hint}")]
     Conflict {
+        /// the option
         option: &'static str,
+        /// the option it does not go with
         other: &'static str,
+        /// what to do instead
         hint: &'static str,
     },
+    /// Nothing to sweep.
     #[error(
         "sweep needs --vary FIELD=START:END:COUNT (or --rerun DIR/sweep.json, or --merge DIR...)"
     )]
     Nothing,
+    /// A `sweep.json` (or a part's file) that cannot be read or does not fit.
     #[error("{path}: {message}")]
-    Record { path: String, message: String },
+    Record {
+        /// the file
+        path: String,
+        /// why
+        message: String,
+    },
+    /// Parts that cannot be merged.
     #[error("--merge: {message}")]
-    Merge { message: String },
+    Merge {
+        /// why
+        message: String,
+    },
+    /// A result file that cannot be written.
     #[error("cannot write {path}: {message}")]
-    Write { path: String, message: String },
+    Write {
+        /// the file
+        path: String,
+        /// why
+        message: String,
+    },
+    /// A figure that cannot be drawn or written.
     #[error("cannot plot {path}: {message}")]
-    Plot { path: String, message: String },
+    Plot {
+        /// the file
+        path: String,
+        /// why
+        message: String,
+    },
 }
 
 /// One varied parameter: COUNT values from START to END (END included),
 /// evenly spaced, or geometrically with `log` (then the path steps in ln).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Vary {
+    /// the varied parameter
     pub parameter: Parameter,
+    /// the first value
     pub start: f64,
+    /// the last value (included)
     pub end: f64,
+    /// how many values
     pub count: usize,
+    /// geometric spacing (the path then steps in ln)
     pub log: bool,
 }
 
@@ -260,7 +364,9 @@ pub fn replaced_field(scene: &Scene, p: Parameter) -> Option<(&'static str, f64)
 /// The K-th (1-based) of N interleaved parts of a grid's lines.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
+    /// this part, 1-based
     pub k: usize,
+    /// the number of parts
     pub n: usize,
 }
 

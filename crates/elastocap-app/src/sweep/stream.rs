@@ -2,76 +2,18 @@
 //! so that a grid's rows go to `sweep.csv` while it runs: only the lines
 //! that wait for an earlier, slower one are held (at most a window of a
 //! few lines a thread), never the whole grid. What a finished line leaves
-//! for `sweep.json` is small ([`LinePart`]: its summary, folds, failures).
+//! for `sweep.json` is small ([`LinePart`](super::line_part::LinePart): its summary,
+//! folds, failures).
 
 use std::collections::BTreeMap;
 use std::sync::{Condvar, Mutex};
 
-use serde::{Deserialize, Serialize};
-
 use super::line::{Line, LineJob};
-use super::record::{Failure, LineSummary};
+use super::progress::Progress;
 use super::spec::SweepError;
-use super::Progress;
 
 /// Lines a worker may run ahead of the first unfinished one, per thread.
 const AHEAD_PER_THREAD: usize = 4;
-
-/// What a finished line leaves for `sweep.json` (also one line of
-/// `sweep.lines.jsonl` while a sweep runs, which `--resume` reads back).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct LinePart {
-    pub summary: LineSummary,
-    pub folds: Vec<super::line::Fold>,
-    pub failures: Vec<Failure>,
-    /// wall time of the computation when this line was written, s (summed
-    /// over the runs a resumed sweep took)
-    pub elapsed_s: f64,
-}
-
-impl LinePart {
-    /// The part of a computed line (`elapsed_s` 0: the writer sets it).
-    pub fn of(l: &Line) -> LinePart {
-        let converged = l.points.iter().filter(|p| p.converged()).count();
-        let unstable = l
-            .points
-            .iter()
-            .filter(|p| p.converged() && p.stable == Some(false))
-            .count();
-        LinePart {
-            summary: LineSummary {
-                line: l.line,
-                outer_value: l.outer_value,
-                points: l.points.len(),
-                converged,
-                unstable,
-                failed: l.points.len() - converged,
-                symbolic_analyses: l.symbolic_analyses,
-                follows: l.follows,
-                wall_ms: l.wall_ms,
-                notes: l.notes.clone(),
-                end: l.end.clone(),
-                end_message: l.end_message.clone(),
-            },
-            folds: l.folds.clone(),
-            failures: l
-                .points
-                .iter()
-                .filter(|p| !p.converged())
-                .map(|p| Failure {
-                    line: p.line,
-                    point: p.index,
-                    value: p.inner,
-                    outer_value: p.outer,
-                    status: p.status.clone(),
-                    reason: p.reason.map(String::from),
-                    message: p.message.clone().unwrap_or_default(),
-                })
-                .collect(),
-            elapsed_s: 0.0,
-        }
-    }
-}
 
 struct Shared<S> {
     /// finished lines waiting for an earlier one, by job index

@@ -25,7 +25,9 @@ pub const TIMING_COLUMN: &str = "solve_ms";
 /// A table of cells (the CSV as read or to be written).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
+    /// the column names
     pub header: Vec<String>,
+    /// the rows, cell by cell
     pub rows: Vec<Vec<String>>,
 }
 
