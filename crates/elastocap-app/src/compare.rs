@@ -400,7 +400,7 @@ pub enum Outcome {
     SameReason,
     /// they disagree on whether, or why, an equilibrium exists (exit 1)
     Disagree,
-    /// both ran out of their budget ([solver] max_iterations or
+    /// both ran out of their budget (`[solver]` max_iterations or
     /// time_limit_s): no verdict (exit 3)
     BothOutOfBudget,
     /// neither reached an equilibrium or a physical reason for none (out

@@ -91,7 +91,9 @@ impl RawContact {
 pub struct Contact {
     /// where the line is pinned (`None`: a free line with hysteresis angles)
     pub pin: Option<Pin>,
+    /// the receding contact angle theta_R in degrees (hysteresis)
     pub receding_angle_deg: Option<f64>,
+    /// the advancing contact angle theta_A in degrees (hysteresis)
     pub advancing_angle_deg: Option<f64>,
 }
 

@@ -139,6 +139,7 @@ impl Hysteresis {
 /// value: the pinned state at a line position, or the sliding state at a
 /// bound (the line's new position).
 pub trait LineSolves {
+    /// Why a solve failed.
     type Error;
     /// The pinned equilibrium with the line at `position` (A or a): its
     /// pinning force.

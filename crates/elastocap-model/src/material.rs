@@ -33,12 +33,23 @@ pub enum Material {
     /// W = W(I2) with I2 ~ (lambda_s lambda_phi)^2 (3.2): equibiaxial
     /// tension (2.11). `alpha0 = mu t0 / gamma` is optional: it only
     /// fixes the pre-stretch lambda_0 (3.14), which the shape does not need.
-    I2 { alpha0: Option<f64> },
+    I2 {
+        /// alpha0 = mu t0 / gamma, if known (3.5b)
+        alpha0: Option<f64>,
+    },
     /// W = (alpha0 / 2)[c1 (I1 - 3) + (1 - c1)(I2 - 3)] (3.1) with the full
     /// invariants (2.8) of the total stretches: T_s != T_phi.
-    MooneyRivlin { c1: f64, alpha0: f64 },
+    MooneyRivlin {
+        /// the Mooney–Rivlin constant c1 (3.1), 0 <= c1 <= 1
+        c1: f64,
+        /// alpha0 = mu t0 / gamma (3.5b)
+        alpha0: f64,
+    },
     /// Mooney–Rivlin with c1 = 1: W = (alpha0 / 2)(I1 - 3).
-    NeoHookean { alpha0: f64 },
+    NeoHookean {
+        /// alpha0 = mu t0 / gamma (3.5b)
+        alpha0: f64,
+    },
 }
 
 impl Material {

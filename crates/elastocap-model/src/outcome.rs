@@ -103,9 +103,13 @@ pub enum NoEquilibrium {
     /// `parameter`: no equilibrium on it beyond `limit` (for the volume,
     /// V_max) towards the requested value.
     Fold {
+        /// the parameter the branch folds in
         parameter: Parameter,
+        /// its value at the fold (V_max for the volume)
         limit: f64,
+        /// the value asked for
         requested: f64,
+        /// what the drop does past the fold
         mechanism: FoldMechanism,
         /// the estimated error of `limit` (the FE: Richardson from the fold
         /// located on two nested meshes; `None` where none was made)
@@ -115,17 +119,30 @@ pub enum NoEquilibrium {
     /// The contact circle reaches the clamp (a -> 1): the liquid would
     /// spill over the clamped edge.
     ReachesClamp {
+        /// the parameter followed
         parameter: Parameter,
         /// the parameter's value where the contact radius reached `contact_radius`
         reached: f64,
+        /// the value asked for
         requested: f64,
+        /// the contact radius a reached (about 1)
         contact_radius: f64,
     },
     /// The total tensions T_wm, T_dm and the liquid's 1 cannot form
     /// Neumann's triangle (2.27): the drop would engulf the membrane.
-    NeumannOpen { t_wm: f64, t_dm: f64 },
+    NeumannOpen {
+        /// the wet membrane's total tension T_wm
+        t_wm: f64,
+        /// the dry membrane's total tension T_dm
+        t_dm: f64,
+    },
     /// The membrane would be in compression (T0 <= 2 gamma_sv): it wrinkles.
-    Compression { pretension: f64, gamma_sv: f64 },
+    Compression {
+        /// the pre-tension T0
+        pretension: f64,
+        /// the membrane–air energy gamma_sv
+        gamma_sv: f64,
+    },
     /// An equilibrium of the axisymmetric membrane equations would carry a
     /// compressive total tension (a law with T_s != T_phi, e.g. a swollen
     /// wet part): a membrane cannot, it wrinkles, and the tension-only
@@ -134,21 +151,33 @@ pub enum NoEquilibrium {
     /// wet side or the dry one, in the hoop (phi) or the meridional (s)
     /// direction.
     Wrinkles {
+        /// the most compressive total principal tension (by gamma)
         tension: f64,
+        /// the current radius r where it is
         radius: f64,
+        /// on the wet side (else the dry one)
         wet: bool,
+        /// in the hoop direction (else the meridional one)
         hoop: bool,
     },
     /// gamma_sv - gamma_sl >= 1: the liquid spreads into a film.
-    CompleteWetting { gamma_sv: f64, gamma_sl: f64 },
+    CompleteWetting {
+        /// the membrane–air energy gamma_sv
+        gamma_sv: f64,
+        /// the membrane–liquid energy gamma_sl
+        gamma_sl: f64,
+    },
     /// The angle at a pinned line leaves what its pin allows: at a
     /// needle's rim Gibbs' criterion [theta_Y, theta_Y + 90 deg] of its
     /// sharp edge ([0, 270] deg for any wettability), on a rigid plane
     /// (0, 180) deg. Above: the line would climb the needle's outer wall
     /// (the liquid would overhang the plane); below: recede onto the tip.
     LeavesPin {
+        /// the angle the pinned line would have (deg)
         angle_deg: f64,
+        /// the least angle the pin allows (deg)
         min_deg: f64,
+        /// the largest angle the pin allows (deg)
         max_deg: f64,
         /// the pin is a needle's rim (else a line on a rigid plane)
         needle: bool,

@@ -2,7 +2,7 @@
 //! column, the Python attribute), its symbol in the paper, its unit (and
 //! the SI unit of `[units]` scenes), whether it carries an error estimate,
 //! whether it exists only with a membrane, and how to read it from a
-//! [`Report`]. String names stay at the edges (files, JSON, Python):
+//! [`Report`](crate::Report). String names stay at the edges (files, JSON, Python):
 //! [`Quantity::name`] and [`Quantity::from_name`] (`str::parse`).
 
 use serde::{Deserialize, Serialize};
@@ -64,7 +64,7 @@ impl Dimension {
     }
 }
 
-/// One reported quantity of a [`Report`].
+/// One reported quantity of a [`Report`](crate::Report).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Quantity {

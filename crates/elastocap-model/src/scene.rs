@@ -11,10 +11,11 @@
 //! change (`Scene::with`, `with_volume`, ...) goes through the same
 //! validation as the file.
 //!
-//! Files: [`parse`](self) reads the TOML table into raw tables (`raw.rs`),
-//! `validate.rs` checks them into a [`Scene`] (`validated.rs`), with the
-//! support, budget and limits beside; this file reads scene files and
-//! changes scenes.
+//! Files: `scene/parse.rs` reads the TOML table into the raw tables
+//! (`scene/raw.rs`), `scene/validate.rs` checks them into a [`Scene`]
+//! (`scene/validated.rs`), with what a drop sits on (`support.rs`), the
+//! work it allows (`budget.rs`) and the fields' ranges (`limits.rs`)
+//! beside; this file reads scene files ([`SceneFile`]) and changes scenes.
 
 mod budget;
 mod default;

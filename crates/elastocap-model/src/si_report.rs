@@ -41,35 +41,35 @@ impl Units {
 /// (the `si` object of `--json`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SiReport {
-    /// the drop volume [uL]
+    /// the drop volume (uL)
     pub volume_ul: f64,
-    /// the pre-tension T0 [N/m]
+    /// the pre-tension T0 (N/m)
     pub pretension_n_m: f64,
-    /// the wet membrane's total tension T_wm at the triple point [N/m]
+    /// the wet membrane's total tension T_wm at the triple point (N/m)
     pub t_wm_n_m: f64,
-    /// the dry membrane's total tension T_dm at the triple point [N/m]
+    /// the dry membrane's total tension T_dm at the triple point (N/m)
     pub t_dm_n_m: f64,
-    /// the mechanical tension T^m at the triple point [N/m]
+    /// the mechanical tension T^m at the triple point (N/m)
     pub t_m_n_m: f64,
-    /// the contact radius a [mm]
+    /// the contact radius a (mm)
     pub contact_radius_mm: f64,
-    /// the contact line's reference radius A [mm]
+    /// the contact line's reference radius A (mm)
     pub contact_reference_mm: f64,
-    /// the apex height [mm]
+    /// the apex height (mm)
     pub apex_height_mm: f64,
-    /// the apex curvature beta [1/mm]
+    /// the apex curvature beta (1/mm)
     pub apex_curvature_per_mm: f64,
-    /// the Laplace pressure p [Pa]
+    /// the Laplace pressure p (Pa)
     pub pressure_pa: f64,
-    /// the free energy H_T (5.1) [J]
+    /// the free energy H_T (5.1) (J)
     pub energy_j: f64,
-    /// a pinned line's force per length [N/m]
+    /// a pinned line's force per length (N/m)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pinning_force_n_m: Option<f64>,
-    /// a needle's largest drop [uL]
+    /// a needle's largest drop (uL)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_volume_ul: Option<f64>,
-    /// the drop's liquid-air area [mm^2]
+    /// the drop's liquid-air area (mm^2)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drop_area_mm2: Option<f64>,
     /// the text table leaves out quantities that do not exist (NaN)

@@ -12,36 +12,56 @@ use elastocap_model::SceneError;
 pub enum FigureError {
     /// A paper scene file is missing or invalid.
     #[error("{}: {source}", path.display())]
-    Scene { path: PathBuf, source: SceneError },
+    Scene {
+        /// the scene file
+        path: PathBuf,
+        /// why
+        source: SceneError,
+    },
     /// An option is out of range.
     #[error("{option} = {value} is out of range; allowed: {allowed}")]
     Option {
+        /// the option
         option: &'static str,
+        /// its value
         value: String,
+        /// what is allowed
         allowed: String,
     },
     /// A solve could not start.
     #[error("{figure}: {source}")]
     Solve {
+        /// the figure (`fig3`, ...)
         figure: &'static str,
+        /// why
         source: SolveError,
     },
     /// A point a figure cannot do without has no equilibrium.
     #[error("{figure}: no equilibrium at {at}: {why}")]
     Missing {
+        /// the figure (`fig3`, ...)
         figure: &'static str,
+        /// the parameter's value
         at: String,
+        /// why it has none
         why: String,
     },
     /// Writing an output file failed.
     #[error("cannot write {}: {source}", path.display())]
     Io {
+        /// the file
         path: PathBuf,
+        /// why
         source: std::io::Error,
     },
     /// Rendering a figure failed.
     #[error("cannot plot {}: {message}", path.display())]
-    Plot { path: PathBuf, message: String },
+    Plot {
+        /// the figure file
+        path: PathBuf,
+        /// why
+        message: String,
+    },
 }
 
 impl FigureError {

@@ -351,7 +351,7 @@ impl Vary {
 /// The field of `scene` that setting `p` would silently replace:
 /// surface.gamma_sl and surface.young_angle_deg are one number written two
 /// ways, and the scene gives the other one (`None`: the scene writes `p`
-/// itself, or has no [surface]).
+/// itself, or has no `[surface]`).
 pub fn replaced_field(scene: &Scene, p: Parameter) -> Option<(&'static str, f64)> {
     let s = scene.surface()?;
     match (p, s.young_angle_deg) {
@@ -385,6 +385,7 @@ impl Shard {
         Ok(s)
     }
 
+    /// The part is one of 1..=N, and N at most the grid's `lines`.
     pub fn check(&self, lines: usize) -> Result<(), SweepError> {
         if self.k >= 1 && self.k <= self.n && self.n <= lines {
             Ok(())
