@@ -14,7 +14,7 @@ use crate::covariance::covariance;
 use crate::free::Constraint;
 use crate::identifiability::{check, Unidentifiable};
 use crate::residuals::{Model, State};
-use crate::step::solve_step;
+use crate::step::{solve_step, Step};
 
 /// A step smaller than this many standard errors in every parameter ends the fit.
 pub const STEP_TOLERANCE: f64 = 1e-3;
@@ -172,51 +172,21 @@ pub fn fit(model: &mut Model, options: &FitOptions) -> Fit {
         iterations: 0,
         history: Vec::new(),
     };
-    let x0 = model.setup.start();
-    let mut state = match model.evaluate(&x0) {
-        Ok(s) => s,
-        Err(f) => {
-            out.status = FitStatus::ForwardSolveFailed {
-                experiment: f.experiment + 1,
-                reason: format!("at the start: {}", f.reason),
-            };
-            return out;
-        }
-    };
-    let mut j = match model.jacobian(&state) {
-        Ok(j) => j,
-        Err(f) => {
-            out.status = FitStatus::ForwardSolveFailed {
-                experiment: f.experiment + 1,
-                reason: f.reason,
-            };
-            out.state = Some(state);
-            return out;
-        }
-    };
-    out.history.push(state.cost());
-    if let Err(u) = identifiable(model, &j, &state, &[]) {
-        out.status = FitStatus::Unidentifiable(u);
-        out.state = Some(state);
-        out.jacobian = Some(j);
+    let Some((mut state, mut j)) = begin(model, &mut out) else {
         return out;
-    }
-    let n = x0.len();
+    };
+    let n = state.x.len();
     let mut scale: Vec<f64> = column_norms(&j).iter().map(|s| s.max(1e-12)).collect();
-    let mut radius = (0.5 * (2.0 * state.cost()).sqrt()).max(1.0);
-    let mut mu = 1e-6;
-    // the box also limits each step to `frac` of the parameters' physical
-    // ranges: 0.1 at first, up to 0.5 after very good steps
-    let mut frac = 0.1;
+    let mut trust = Trust::new(state.cost());
     loop {
         let x = state.x.clone();
         let cons = model.setup.constraints(&x);
         let ranges = model.setup.ranges(&x);
         // the box: the trust radius, and at most `frac` of a physical range per step
         let radii: Vec<f64> = (0..n)
-            .map(|k| radius.min(frac * ranges[k] * scale[k]))
+            .map(|k| trust.radius.min(trust.frac * ranges[k] * scale[k]))
             .collect();
-        let step = match solve_step(&j, &state.r, &cons, &scale, &radii, mu) {
+        let step = match solve_step(&j, &state.r, &cons, &scale, &radii, trust.mu) {
             Ok(s) => s,
             Err(e) => {
                 out.status = FitStatus::StepFailed {
@@ -235,26 +205,10 @@ pub fn fit(model: &mut Model, options: &FitOptions) -> Fit {
             .iter()
             .map(|&(i, l)| (cons[i].clone(), l))
             .collect();
-        let sigma = covariance(&j, &active_rows).map(|c| c.std_error);
-        let negligible = (0..n).all(|k| {
-            let s = sigma.as_ref().and_then(|s| s[k]);
-            let d = step.d[k].abs();
-            match s {
-                Some(s) => d <= STEP_TOLERANCE * s,
-                None => d <= 1e-12 * (1.0 + x[k].abs()),
-            }
-        });
+        let negligible = negligible(&j, &active_rows, &step.d, &x);
         let cost = state.cost();
         if options.verbose {
-            log::info!(
-                "infer: iteration {}, chi2 {:.6e}, x {:?}, step {:?}, predicted {:.3e}, radius {:.3e}",
-                out.iterations,
-                2.0 * cost,
-                x,
-                step.d,
-                step.predicted,
-                radius
-            );
+            log_iteration(out.iterations, cost, &x, &step, trust.radius);
         }
         if (negligible && !step.box_active) || step.predicted <= 1e-12 * (1.0 + cost) {
             out.status = FitStatus::Converged;
@@ -276,10 +230,8 @@ pub fn fit(model: &mut Model, options: &FitOptions) -> Fit {
         let dmax = (0..n).fold(0.0f64, |m, k| m.max((step.d[k] * scale[k]).abs()));
         match model.evaluate(&xn) {
             Err(f) => {
-                radius = 0.25 * dmax;
-                frac = (0.25 * frac).max(1e-6);
-                mu *= 4.0;
-                if radius < 1e-10 {
+                trust.reject(dmax);
+                if trust.radius < 1e-10 {
                     out.status = FitStatus::ForwardSolveFailed {
                         experiment: f.experiment + 1,
                         reason: f.reason,
@@ -308,28 +260,89 @@ pub fn fit(model: &mut Model, options: &FitOptions) -> Fit {
                     }
                     out.history.push(state.cost());
                     if rho > 0.75 {
-                        mu = (mu / 3.0).max(1e-12);
-                        if step.box_active {
-                            radius *= 2.0;
-                            frac = (2.0 * frac).min(0.5);
-                        }
+                        trust.widen(step.box_active);
                     } else if rho < 0.25 {
-                        radius = 0.25 * dmax;
-                        frac = (0.5 * frac).max(1e-6);
-                        mu *= 2.0;
+                        trust.shrink(dmax);
                     }
                 } else {
-                    radius = 0.25 * dmax;
-                    frac = (0.25 * frac).max(1e-6);
-                    mu *= 4.0;
+                    trust.reject(dmax);
                 }
-                if radius < 1e-12 {
+                if trust.radius < 1e-12 {
                     out.status = FitStatus::Converged;
                     break;
                 }
             }
         }
     }
+    finish(model, &mut out, state, j);
+    out
+}
+
+/// One line per iteration (`FitOptions::verbose`).
+fn log_iteration(iteration: usize, cost: f64, x: &[f64], step: &Step, radius: f64) {
+    log::info!(
+        "infer: iteration {}, chi2 {:.6e}, x {:?}, step {:?}, predicted {:.3e}, radius {:.3e}",
+        iteration,
+        2.0 * cost,
+        x,
+        step.d,
+        step.predicted,
+        radius
+    );
+}
+
+/// Every component of the step `d` from `x` is below [`STEP_TOLERANCE`] of
+/// its standard error (or, where there is none, at the rounding of `x`).
+fn negligible(j: &DMatrix<f64>, active_rows: &[Vec<(usize, f64)>], d: &[f64], x: &[f64]) -> bool {
+    let sigma = covariance(j, active_rows).map(|c| c.std_error);
+    (0..x.len()).all(|k| {
+        let s = sigma.as_ref().and_then(|s| s[k]);
+        let d = d[k].abs();
+        match s {
+            Some(s) => d <= STEP_TOLERANCE * s,
+            None => d <= 1e-12 * (1.0 + x[k].abs()),
+        }
+    })
+}
+
+/// The start: its state and Jacobian, and the check that the data
+/// determine the free parameters there (`None`: `out` says why not).
+fn begin(model: &mut Model, out: &mut Fit) -> Option<(State, DMatrix<f64>)> {
+    let x0 = model.setup.start();
+    let state = match model.evaluate(&x0) {
+        Ok(s) => s,
+        Err(f) => {
+            out.status = FitStatus::ForwardSolveFailed {
+                experiment: f.experiment + 1,
+                reason: format!("at the start: {}", f.reason),
+            };
+            return None;
+        }
+    };
+    let j = match model.jacobian(&state) {
+        Ok(j) => j,
+        Err(f) => {
+            out.status = FitStatus::ForwardSolveFailed {
+                experiment: f.experiment + 1,
+                reason: f.reason,
+            };
+            out.state = Some(state);
+            return None;
+        }
+    };
+    out.history.push(state.cost());
+    if let Err(u) = identifiable(model, &j, &state, &[]) {
+        out.status = FitStatus::Unidentifiable(u);
+        out.state = Some(state);
+        out.jacobian = Some(j);
+        return None;
+    }
+    Some((state, j))
+}
+
+/// The end: a converged fit is checked for identifiability with the
+/// parameters held by active bounds fixed; `out` keeps the last state.
+fn finish(model: &mut Model, out: &mut Fit, state: State, j: DMatrix<f64>) {
     if out.status == FitStatus::Converged {
         let fixed: Vec<usize> = out
             .active
@@ -342,5 +355,45 @@ pub fn fit(model: &mut Model, options: &FitOptions) -> Fit {
     }
     out.state = Some(state);
     out.jacobian = Some(j);
-    out
+}
+
+/// The trust region of the loop: its radius (in scaled parameters), the
+/// Levenberg–Marquardt damping `mu`, and `frac`, the largest part of a
+/// parameter's physical range one step may take (0.1 at first, up to 0.5
+/// after very good steps).
+struct Trust {
+    radius: f64,
+    mu: f64,
+    frac: f64,
+}
+
+impl Trust {
+    /// The start at a state of cost `cost` (1/2 chi^2).
+    fn new(cost: f64) -> Trust {
+        Trust {
+            radius: (0.5 * (2.0 * cost).sqrt()).max(1.0),
+            mu: 1e-6,
+            frac: 0.1,
+        }
+    }
+    /// A very good step: less damping; a step held by the box widens it.
+    fn widen(&mut self, box_active: bool) {
+        self.mu = (self.mu / 3.0).max(1e-12);
+        if box_active {
+            self.radius *= 2.0;
+            self.frac = (2.0 * self.frac).min(0.5);
+        }
+    }
+    /// A poor step (of largest scaled length `dmax`): a smaller region.
+    fn shrink(&mut self, dmax: f64) {
+        self.radius = 0.25 * dmax;
+        self.frac = (0.5 * self.frac).max(1e-6);
+        self.mu *= 2.0;
+    }
+    /// A step refused (no equilibrium there, or no decrease).
+    fn reject(&mut self, dmax: f64) {
+        self.radius = 0.25 * dmax;
+        self.frac = (0.25 * self.frac).max(1e-6);
+        self.mu *= 4.0;
+    }
 }

@@ -189,28 +189,7 @@ impl InferReport {
                 correlation.insert(unknowns[a].name.clone(), row);
             }
         }
-        let residuals = match &fit.state {
-            None => Vec::new(),
-            Some(s) => model
-                .rows
-                .iter()
-                .enumerate()
-                .map(|(i, row)| Residual {
-                    experiment: row.experiment + 1,
-                    quantity: row.label(),
-                    measured: row.measured,
-                    fitted: s.fitted[i],
-                    sd: row.sd,
-                    normalized: s.r[i],
-                    si: units.filter(|_| is_length(&row.kind)).map(|un| SiResidual {
-                        measured: un.length_mm(row.measured),
-                        fitted: un.length_mm(s.fitted[i]),
-                        sd: un.length_mm(row.sd),
-                        unit: "mm",
-                    }),
-                })
-                .collect(),
-        };
+        let residuals = residuals(model, fit, units);
         InferReport {
             status: fit.status.as_str().to_string(),
             message: fit.status.message(),
@@ -248,6 +227,22 @@ impl InferReport {
         if let Some(m) = &self.message {
             s.push_str(&format!("message                    {m}\n"));
         }
+        self.estimates_table(&mut s);
+        self.fit_table(&mut s);
+        self.residuals_table(&mut s);
+        s.push_str(&format!(
+            "iterations                 {} ({} forward solves, {:.2} s)\n",
+            self.iterations, self.forward_solves, self.time_s
+        ));
+        s.push_str(&format!(
+            "std errors                 {}\n",
+            self.std_error_kind
+        ));
+        s
+    }
+
+    /// The estimates, their std and discretization errors, in SI beside.
+    fn estimates_table(&self, s: &mut String) {
         let num = |x: Option<f64>| x.map_or("-".to_string(), |x| format!("{x:.2e}"));
         s.push_str(&format!(
             "{:<28} {:>16} {:>12} {:>12} {:>9}  start\n",
@@ -276,6 +271,11 @@ impl InferReport {
                 ));
             }
         }
+    }
+
+    /// How good the fit is: the discretization, the correlations, the
+    /// active bounds, chi^2 and its p-value.
+    fn fit_table(&self, s: &mut String) {
         if let Some(d) = &self.discretization {
             s.push_str(&format!(
                 "discretization             {}, {}; worst {} at {:.3} std errors\n",
@@ -325,6 +325,10 @@ impl InferReport {
                 }
             ))
         ));
+    }
+
+    /// The residuals of each experiment (the profile's summarized).
+    fn residuals_table(&self, s: &mut String) {
         let profile_rows = self
             .residuals
             .iter()
@@ -368,15 +372,37 @@ impl InferReport {
                 "profile                    {profile_rows} points, rms normalized distance {rms:.3}\n"
             ));
         }
-        s.push_str(&format!(
-            "iterations                 {} ({} forward solves, {:.2} s)\n",
-            self.iterations, self.forward_solves, self.time_s
-        ));
-        s.push_str(&format!(
-            "std errors                 {}\n",
-            self.std_error_kind
-        ));
-        s
+    }
+}
+
+/// Each row's measured and fitted value and its normalized residual (in
+/// mm beside, for a length of a `[units]` scene).
+fn residuals(
+    model: &Model,
+    fit: &Fit,
+    units: Option<&elastocap_model::units::Units>,
+) -> Vec<Residual> {
+    match &fit.state {
+        None => Vec::new(),
+        Some(s) => model
+            .rows
+            .iter()
+            .enumerate()
+            .map(|(i, row)| Residual {
+                experiment: row.experiment + 1,
+                quantity: row.label(),
+                measured: row.measured,
+                fitted: s.fitted[i],
+                sd: row.sd,
+                normalized: s.r[i],
+                si: units.filter(|_| is_length(&row.kind)).map(|un| SiResidual {
+                    measured: un.length_mm(row.measured),
+                    fitted: un.length_mm(s.fitted[i]),
+                    sd: un.length_mm(row.sd),
+                    unit: "mm",
+                }),
+            })
+            .collect(),
     }
 }
 

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use elastocap_infer::{FitOptions, Measured};
 use elastocap_model::units::Conversion;
+use elastocap_model::SceneFile;
 use pyo3::prelude::*;
 use pyo3::types::PyString;
 
@@ -17,20 +18,22 @@ use crate::solver::detached;
 /// a Scene object or a dict carries nondimensional values only).
 fn units_of(py: Python<'_>, scene: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Conversion>> {
     let Some(obj) = scene else { return Ok(None) };
-    let text = if let Ok(s) = obj.cast::<PyString>() {
+    let path = if let Ok(s) = obj.cast::<PyString>() {
         let t = s.to_cow()?.to_string();
         if t.contains('=') || t.contains('\n') {
-            t
-        } else {
-            std::fs::read_to_string(&t).unwrap_or_default()
+            return Conversion::from_toml_str(&t).map_err(|e| scene_error(py, &e));
         }
+        t
     } else if obj.hasattr("__fspath__")? {
         let p = py.import("os")?.call_method1("fspath", (obj,))?;
-        std::fs::read_to_string(p.str()?.to_string()).unwrap_or_default()
+        p.str()?.to_string()
     } else {
         return Ok(None);
     };
-    Conversion::from_toml_str(&text).map_err(|e| scene_error(py, &e))
+    // a file: read as the scene was (at most a scene file's size)
+    SceneFile::read(std::path::Path::new(&path))
+        .map(|f| f.units)
+        .map_err(|e| scene_error(py, &e))
 }
 
 /// Fit the `[free]` parameters of `scene` to the measured drops in the file
