@@ -13,7 +13,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::scene::cos_deg;
+use crate::angle::cos_deg;
 
 /// The state of a contact line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -139,6 +139,7 @@ impl Hysteresis {
 /// value: the pinned state at a line position, or the sliding state at a
 /// bound (the line's new position).
 pub trait LineSolves {
+    /// Why a solve failed.
     type Error;
     /// The pinned equilibrium with the line at `position` (A or a): its
     /// pinning force.
@@ -154,6 +155,7 @@ pub trait LineSolves {
 /// pinned again where it stopped.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StickSlide {
+    /// the line's receding and advancing bounds
     pub hysteresis: Hysteresis,
     /// the line's current state
     pub state: ContactState,

@@ -7,8 +7,9 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::Num;
-use crate::scene::{Kind, Parameter};
+use crate::error::{Num, SceneError};
+use crate::kind::Kind;
+use crate::parameter::Parameter;
 
 /// How a solve ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -102,9 +103,13 @@ pub enum NoEquilibrium {
     /// `parameter`: no equilibrium on it beyond `limit` (for the volume,
     /// V_max) towards the requested value.
     Fold {
+        /// the parameter the branch folds in
         parameter: Parameter,
+        /// its value at the fold (V_max for the volume)
         limit: f64,
+        /// the value asked for
         requested: f64,
+        /// what the drop does past the fold
         mechanism: FoldMechanism,
         /// the estimated error of `limit` (the FE: Richardson from the fold
         /// located on two nested meshes; `None` where none was made)
@@ -114,17 +119,30 @@ pub enum NoEquilibrium {
     /// The contact circle reaches the clamp (a -> 1): the liquid would
     /// spill over the clamped edge.
     ReachesClamp {
+        /// the parameter followed
         parameter: Parameter,
         /// the parameter's value where the contact radius reached `contact_radius`
         reached: f64,
+        /// the value asked for
         requested: f64,
+        /// the contact radius a reached (about 1)
         contact_radius: f64,
     },
     /// The total tensions T_wm, T_dm and the liquid's 1 cannot form
     /// Neumann's triangle (2.27): the drop would engulf the membrane.
-    NeumannOpen { t_wm: f64, t_dm: f64 },
+    NeumannOpen {
+        /// the wet membrane's total tension T_wm
+        t_wm: f64,
+        /// the dry membrane's total tension T_dm
+        t_dm: f64,
+    },
     /// The membrane would be in compression (T0 <= 2 gamma_sv): it wrinkles.
-    Compression { pretension: f64, gamma_sv: f64 },
+    Compression {
+        /// the pre-tension T0
+        pretension: f64,
+        /// the membrane–air energy gamma_sv
+        gamma_sv: f64,
+    },
     /// An equilibrium of the axisymmetric membrane equations would carry a
     /// compressive total tension (a law with T_s != T_phi, e.g. a swollen
     /// wet part): a membrane cannot, it wrinkles, and the tension-only
@@ -133,21 +151,33 @@ pub enum NoEquilibrium {
     /// wet side or the dry one, in the hoop (phi) or the meridional (s)
     /// direction.
     Wrinkles {
+        /// the most compressive total principal tension (by gamma)
         tension: f64,
+        /// the current radius r where it is
         radius: f64,
+        /// on the wet side (else the dry one)
         wet: bool,
+        /// in the hoop direction (else the meridional one)
         hoop: bool,
     },
     /// gamma_sv - gamma_sl >= 1: the liquid spreads into a film.
-    CompleteWetting { gamma_sv: f64, gamma_sl: f64 },
+    CompleteWetting {
+        /// the membrane–air energy gamma_sv
+        gamma_sv: f64,
+        /// the membrane–liquid energy gamma_sl
+        gamma_sl: f64,
+    },
     /// The angle at a pinned line leaves what its pin allows: at a
     /// needle's rim Gibbs' criterion [theta_Y, theta_Y + 90 deg] of its
     /// sharp edge ([0, 270] deg for any wettability), on a rigid plane
     /// (0, 180) deg. Above: the line would climb the needle's outer wall
     /// (the liquid would overhang the plane); below: recede onto the tip.
     LeavesPin {
+        /// the angle the pinned line would have (deg)
         angle_deg: f64,
+        /// the least angle the pin allows (deg)
         min_deg: f64,
+        /// the largest angle the pin allows (deg)
         max_deg: f64,
         /// the pin is a needle's rim (else a line on a rigid plane)
         needle: bool,
@@ -196,49 +226,8 @@ impl fmt::Display for NoEquilibrium {
                 mechanism,
                 limit_error,
             } => {
-                let pm = limit_error.map_or(String::new(), |e| format!(" +- {e:.1e}"));
-                // the side of the fold the requested value lies on: a branch
-                // followed down in a parameter (a pre-tension lowered) turns
-                // back at a minimum, and the requested value lies below it
-                let below = requested < limit;
-                if parameter == Parameter::Volume {
-                    write!(
-                        f,
-                        "the branch of equilibria from small drops turns back at its {} \
-                         volume {} = {}{pm} (a fold), so the requested V = {} has no \
-                         equilibrium on it; ",
-                        if below { "minimum" } else { "maximum" },
-                        if below { "V_min" } else { "V_max" },
-                        Num(limit),
-                        Num(requested)
-                    )?;
-                } else {
-                    write!(
-                        f,
-                        "the branch of equilibria turns back at a fold in {} (its {} {} = {}{pm}): \
-                         no equilibrium {} it ({} requested); ",
-                        parameter.field(),
-                        if below { "minimum" } else { "maximum" },
-                        parameter.symbol(),
-                        Num(limit),
-                        if below { "below" } else { "above" },
-                        Num(requested)
-                    )?;
-                }
-                f.write_str(match mechanism {
-                    FoldMechanism::Detaches => {
-                        "past it the pendent drop detaches (its weight exceeds what the contact \
-                         line holds); use a smaller drop or weaker gravity (on a membrane, also a stiffer one)"
-                    }
-                    FoldMechanism::Sinks => {
-                        "past it the sessile drop sinks into a pouch that closes over it; use a \
-                         smaller drop, a higher pre-tension or weaker gravity"
-                    }
-                    FoldMechanism::Engulfs => {
-                        "past it the membrane wraps the drop (Neumann's triangle at its closing \
-                         edge); raise the pre-tension or use a smaller drop"
-                    }
-                })
+                write_fold(f, parameter, limit, requested, limit_error)?;
+                f.write_str(mechanism.past_it())
             }
             NoEquilibrium::ReachesClamp {
                 parameter,
@@ -301,25 +290,7 @@ impl fmt::Display for NoEquilibrium {
                 max_deg,
                 needle,
             } => {
-                let (what, advice) = match (needle, angle_deg > max_deg) {
-                    (true, true) => (
-                        "the line would climb the needle's outer wall (Gibbs' criterion at its \
-                         sharp rim; not modelled)",
-                        "use a smaller drop or a more wettable needle",
-                    ),
-                    (true, false) => (
-                        "the line would recede from the rim onto the tip face (not modelled)",
-                        "use a larger drop or a more wettable needle",
-                    ),
-                    (false, true) => (
-                        "the liquid would overhang the pinned line and touch the plane outside it",
-                        "use a smaller volume or a larger contact radius",
-                    ),
-                    (false, false) => (
-                        "the drop would lie flat on the plane",
-                        "use a larger volume or a smaller contact radius",
-                    ),
-                };
+                let (what, advice) = leaves_pin(needle, angle_deg > max_deg);
                 write!(
                     f,
                     "the angle at the pinned line would be {} deg, outside [{}, {}] deg: {what}; \
@@ -335,6 +306,91 @@ impl fmt::Display for NoEquilibrium {
                  narrower needle (a smaller gravity.omega2) or another volume",
                 if needle { "the needle" } else { "itself" }
             ),
+        }
+    }
+}
+
+/// The first part of a fold's message: where the branch turns back, and on
+/// which side of it the requested value lies.
+fn write_fold(
+    f: &mut fmt::Formatter<'_>,
+    parameter: Parameter,
+    limit: f64,
+    requested: f64,
+    limit_error: Option<f64>,
+) -> fmt::Result {
+    let pm = limit_error.map_or(String::new(), |e| format!(" +- {e:.1e}"));
+    // the side of the fold the requested value lies on: a branch
+    // followed down in a parameter (a pre-tension lowered) turns
+    // back at a minimum, and the requested value lies below it
+    let below = requested < limit;
+    if parameter == Parameter::Volume {
+        write!(
+            f,
+            "the branch of equilibria from small drops turns back at its {} \
+             volume {} = {}{pm} (a fold), so the requested V = {} has no \
+             equilibrium on it; ",
+            if below { "minimum" } else { "maximum" },
+            if below { "V_min" } else { "V_max" },
+            Num(limit),
+            Num(requested)
+        )?;
+    } else {
+        write!(
+            f,
+            "the branch of equilibria turns back at a fold in {} (its {} {} = {}{pm}): \
+             no equilibrium {} it ({} requested); ",
+            parameter.field(),
+            if below { "minimum" } else { "maximum" },
+            parameter.symbol(),
+            Num(limit),
+            if below { "below" } else { "above" },
+            Num(requested)
+        )?;
+    }
+    Ok(())
+}
+
+/// What a line pinned at a needle's rim (`needle`) or on a plane would do
+/// with its angle above (`above`) or below its range, and what to change.
+fn leaves_pin(needle: bool, above: bool) -> (&'static str, &'static str) {
+    match (needle, above) {
+        (true, true) => (
+            "the line would climb the needle's outer wall (Gibbs' criterion at its \
+             sharp rim; not modelled)",
+            "use a smaller drop or a more wettable needle",
+        ),
+        (true, false) => (
+            "the line would recede from the rim onto the tip face (not modelled)",
+            "use a larger drop or a more wettable needle",
+        ),
+        (false, true) => (
+            "the liquid would overhang the pinned line and touch the plane outside it",
+            "use a smaller volume or a larger contact radius",
+        ),
+        (false, false) => (
+            "the drop would lie flat on the plane",
+            "use a larger volume or a smaller contact radius",
+        ),
+    }
+}
+
+impl FoldMechanism {
+    /// What happens past the fold, and what to change.
+    pub fn past_it(self) -> &'static str {
+        match self {
+            FoldMechanism::Detaches => {
+                "past it the pendent drop detaches (its weight exceeds what the contact \
+                 line holds); use a smaller drop or weaker gravity (on a membrane, also a stiffer one)"
+            }
+            FoldMechanism::Sinks => {
+                "past it the sessile drop sinks into a pouch that closes over it; use a \
+                 smaller drop, a higher pre-tension or weaker gravity"
+            }
+            FoldMechanism::Engulfs => {
+                "past it the membrane wraps the drop (Neumann's triangle at its closing \
+                 edge); raise the pre-tension or use a smaller drop"
+            }
         }
     }
 }
@@ -362,7 +418,9 @@ pub struct NotResolved {
 /// A quantity that is not resolved and its observed orders.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UnresolvedQuantity {
+    /// the quantity's name ([`crate::Quantity::name`])
     pub quantity: String,
+    /// the convergence orders observed between successive meshes
     pub orders: Vec<Option<f64>>,
 }
 
@@ -456,8 +514,11 @@ pub enum Check {
 /// A failed acceptance check: the measured value and what was allowed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CheckFailure {
+    /// the check that failed
     pub check: Check,
+    /// the value measured
     pub value: f64,
+    /// the largest value the check allows
     pub allowed: f64,
 }
 
@@ -479,6 +540,28 @@ impl fmt::Display for CheckFailure {
             Num(self.value),
             Num(self.allowed)
         )
+    }
+}
+
+/// A scene refused for a physical reason is a no-equilibrium outcome.
+impl SceneError {
+    /// The physical no-equilibrium reason behind a refused scene, when the
+    /// refusal is physics (compression, complete wetting), not a typo.
+    pub fn no_equilibrium(&self) -> Option<NoEquilibrium> {
+        match *self {
+            SceneError::Compression {
+                pretension,
+                gamma_sv,
+            } => Some(NoEquilibrium::Compression {
+                pretension,
+                gamma_sv,
+            }),
+            SceneError::CompleteWetting { gamma_sv, gamma_sl } => {
+                Some(NoEquilibrium::CompleteWetting { gamma_sv, gamma_sl })
+            }
+            SceneError::FromUnits { ref inner, .. } => inner.no_equilibrium(),
+            _ => None,
+        }
     }
 }
 

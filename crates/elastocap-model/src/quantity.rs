@@ -2,12 +2,10 @@
 //! column, the Python attribute), its symbol in the paper, its unit (and
 //! the SI unit of `[units]` scenes), whether it carries an error estimate,
 //! whether it exists only with a membrane, and how to read it from a
-//! [`Report`]. String names stay at the edges (files, JSON, Python):
+//! [`Report`](crate::Report). String names stay at the edges (files, JSON, Python):
 //! [`Quantity::name`] and [`Quantity::from_name`] (`str::parse`).
 
 use serde::{Deserialize, Serialize};
-
-use crate::report::Report;
 
 /// What a quantity measures: its unit (nondimensional, as the paper's bars)
 /// and its SI unit.
@@ -66,7 +64,7 @@ impl Dimension {
     }
 }
 
-/// One reported quantity of a [`Report`].
+/// One reported quantity of a [`Report`](crate::Report).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Quantity {
@@ -307,49 +305,6 @@ impl Quantity {
                 | StretchSWet
                 | StretchSDry
         )
-    }
-
-    /// Its value in `rep` (NaN where it does not exist: a membrane
-    /// quantity on a rigid plane, a contact quantity of a free line).
-    pub fn of(self, rep: &Report) -> f64 {
-        use Quantity::*;
-        let contact =
-            |f: fn(&crate::report::ContactReport) -> f64| rep.contact.as_ref().map_or(f64::NAN, f);
-        match self {
-            Volume => rep.volume,
-            Pretension => rep.pretension,
-            ThetaD => rep.theta_d_deg,
-            ThetaWm => rep.theta_wm_deg,
-            ThetaDm => rep.theta_dm_deg,
-            TWm => rep.t_wm,
-            TDm => rep.t_dm,
-            TM => rep.t_m,
-            ContactRadius => rep.contact_radius,
-            ContactReference => rep.contact_reference,
-            ApexHeight => rep.apex_height,
-            ApexCurvature => rep.apex_curvature,
-            Pressure => rep.pressure,
-            Energy => rep.energy,
-            StretchSWet => rep.stretch_s_wet,
-            StretchSDry => rep.stretch_s_dry,
-            StretchJump => rep.stretch_jump,
-            ForceBalanceResidual => rep.force_balance_residual,
-            TmVariation => rep.tm_variation,
-            PretensionResidual => rep.pretension_residual,
-            ContactResidual => rep.contact_residual,
-            MeridionalResidual => rep.meridional_residual,
-            KktResidual => rep.kkt_residual,
-            PinningForce => contact(|c| c.pinning_force),
-            StretchJumpSigned => contact(|c| c.stretch_jump_signed),
-            Worthington => contact(|c| c.worthington),
-            MaxVolume => contact(|c| c.max_volume),
-            DropArea => contact(|c| c.drop_area),
-        }
-    }
-
-    /// Its error estimate in `rep`, in its unit (NaN when there is none).
-    pub fn error_in(self, rep: &Report) -> f64 {
-        rep.errors.as_ref().map_or(f64::NAN, |e| e.of(self.name()))
     }
 }
 
