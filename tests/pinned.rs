@@ -70,7 +70,7 @@ fn shoot_solves_the_shipped_pinned_scenes() {
 
 /// A needle's drop is the FE's (the plate pinned at the rim): the
 /// shooting's numbers within the estimates, its largest volume with its
-/// estimate; what the FE needle has no output of yet is refused.
+/// estimate.
 #[test]
 fn solve_gives_the_fe_s_needle_drop() {
     let out = elastocap()
@@ -114,22 +114,83 @@ fn solve_gives_the_fe_s_needle_drop() {
         (a - b).abs() <= 3.0 * v["errors"]["theta_d_deg"].as_f64().unwrap(),
         "{a} vs {b}"
     );
-    // what the FE needle has no output of: refused before solving
-    for flag in [
-        vec!["--plot", "x.png"],
-        vec!["--profile", "x.csv"],
-        vec!["--all-branches"],
-    ] {
-        let out = elastocap()
-            .arg("solve")
-            .arg(data("pinned/needle.toml"))
-            .args(&flag)
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{flag:?}: {err}");
-        assert!(err.contains(flag[0]) && err.lines().count() == 1, "{err}");
-    }
+    // --all-branches (free lines' starts) is refused before solving
+    let out = elastocap()
+        .arg("solve")
+        .arg(data("pinned/needle.toml"))
+        .arg("--all-branches")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--all-branches") && err.lines().count() == 1,
+        "{err}"
+    );
+}
+
+/// A needle drop's profile and plot are in the needle's units: the rim at
+/// (1, 0), the apex at the reported apex height, the drop wider than the
+/// needle, and the volume the profile encloses the scene's.
+#[test]
+fn a_needle_drop_s_profile_hangs_from_the_rim_in_needle_units() {
+    let dir = std::env::temp_dir().join(format!("elastocap-needle-profile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, png) = (dir.join("p.csv"), dir.join("p.svg"));
+    let out = elastocap()
+        .arg("solve")
+        .arg(data("pinned/needle.toml"))
+        .arg("--json")
+        .arg("--profile")
+        .arg(&csv)
+        .arg("--plot")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (r, z) = (col("r"), col("z"));
+    let pts: Vec<[f64; 2]> = lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            [f[r].parse().unwrap(), f[z].parse().unwrap()]
+        })
+        .collect();
+    assert!(pts.len() > 100, "{} rows", pts.len());
+    let (apex, rim) = (pts[0], pts[pts.len() - 1]);
+    assert_eq!(apex[0], 0.0);
+    // (the report is extrapolated over the levels, the profile the mesh's)
+    let h = v["apex_height"].as_f64().unwrap();
+    assert!((apex[1] - h).abs() < 1e-4 * h.abs(), "{apex:?} vs {h}");
+    assert!(
+        (rim[0] - 1.0).abs() < 1e-12 && rim[1].abs() < 1e-12,
+        "{rim:?}"
+    );
+    let widest = pts.iter().map(|p| p[0]).fold(0.0, f64::max);
+    assert!(widest > 1.5, "widest {widest}");
+    // the enclosed volume: sum of pi r^2 dz over the profile (trapezoid)
+    let vol: f64 = pts
+        .windows(2)
+        .map(|w| {
+            std::f64::consts::PI * 0.5 * (w[0][0].powi(2) + w[1][0].powi(2)) * (w[1][1] - w[0][1])
+        })
+        .sum();
+    assert!((vol - 180.0).abs() < 0.05, "volume {vol}");
+    let svg = std::fs::read_to_string(&png).unwrap();
+    assert!(
+        svg.contains("needle") && svg.contains("Wo"),
+        "the plot names the needle"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A line that holds (pinned on a membrane or a plane) is the FE's own

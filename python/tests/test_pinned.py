@@ -25,6 +25,12 @@ def test_solve_of_a_needle_drop_is_the_fe_s(cli):
     for q in ("apex_curvature", "apex_height", "theta_d_deg", "max_volume"):
         assert abs(getattr(r, q) - getattr(s, q)) <= 3.0 * r.errors[q], q
     assert 295.0 < r.max_volume < 296.0
+    # its profile in the needle's units, as `solve --profile`: apex to rim
+    p = r.profile()
+    # (the report extrapolated over the levels, the profile the mesh's)
+    assert p["r"][0] == 0.0 and abs(p["z"][0] - r.apex_height) < 1e-4 * abs(r.apex_height)
+    assert abs(p["r"][-1] - 1.0) < 1e-12 and abs(p["z"][-1]) < 1e-12
+    assert set(p["part"]) == {"drop"}
 
 
 def test_a_needle_drop_past_its_largest_volume_is_a_fold():

@@ -8,7 +8,7 @@ use elastocap_infer::measured::Observable;
 use elastocap_infer::residuals::RowKind;
 use elastocap_infer::{FitOptions, Inference, Measured};
 use elastocap_model::units::Conversion;
-use elastocap_model::{Curve as Part, Scene};
+use elastocap_model::Scene;
 use elastocap_plot::{Axes, Curve, Dash, Figure, Marker, MarkerShape, Style, TickMark};
 
 use crate::output::{self, AppError, CommandResult, Exit, Output};
@@ -112,22 +112,12 @@ fn shape_panel(inf: &Inference, state: &elastocap_infer::residuals::State) -> Ax
     let mut shapes = Vec::new();
     for (e, sol) in state.solutions.iter().enumerate() {
         let rep = &state.reports[e];
-        let prof = elastocap_fe::profile::profile(sol);
-        shapes.push(elastocap_plot::Shape {
-            j: prof.j,
-            drop: prof.points(Part::Drop),
-            wet: prof.points(Part::Wet),
-            dry: prof.points(Part::Dry),
-            theta_d_deg: rep.theta_d_deg,
-            theta_wm_deg: rep.theta_wm_deg,
-            theta_dm_deg: rep.theta_dm_deg,
-            label: if state.solutions.len() == 1 {
-                "fitted drop".into()
-            } else {
-                format!("fit, experiment {}", e + 1)
-            },
-            rigid: sol.scene().is_rigid(),
-        });
+        let label = if state.solutions.len() == 1 {
+            "fitted drop".into()
+        } else {
+            format!("fit, experiment {}", e + 1)
+        };
+        shapes.push(crate::figures::shape::shape(sol, rep, label));
     }
     let mut ax = elastocap_plot::shape_axes(&shapes, false);
     for e in 0..state.solutions.len() {

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use elastocap_fe::{Solution, SolveError, Status};
-use elastocap_model::{Curve, Report, Scene};
+use elastocap_model::{Report, Scene};
 
 use crate::output::{self, AppError, CommandResult, Exit, Output};
 
@@ -92,31 +92,33 @@ fn material_name(name: &str) -> &str {
     }
 }
 
-/// The equilibrium to scale as a figure.
-pub fn shape_figure(sol: &Solution, rep: &Report) -> elastocap_plot::Figure {
-    let prof = elastocap_fe::profile::profile(sol);
-    let shape = elastocap_plot::Shape {
-        j: prof.j,
-        drop: prof.points(Curve::Drop),
-        wet: prof.points(Curve::Wet),
-        dry: prof.points(Curve::Dry),
-        theta_d_deg: rep.theta_d_deg,
-        theta_wm_deg: rep.theta_wm_deg,
-        theta_dm_deg: rep.theta_dm_deg,
-        label: shape_label(sol, rep),
-        rigid: sol.scene().is_rigid(),
+/// The equilibrium of `scene` to scale as a figure (a needle's drop in the
+/// needle's units under its tip and walls).
+pub fn shape_figure(scene: &Scene, sol: &Solution, rep: &Report) -> elastocap_plot::Figure {
+    let shape = if scene.is_needle() {
+        let wo = rep.contact.map_or(f64::NAN, |c| c.worthington);
+        let num = |x: f64| elastocap_model::error::Num(x).to_string();
+        let label = format!(
+            "drop from a needle, $V̄$ = {}, $Wo$ = {}",
+            num(rep.volume),
+            num((wo * 1e4).round() / 1e4)
+        );
+        crate::figures::shape::needle_shape(sol, rep, label)
+    } else {
+        crate::figures::shape::shape(sol, rep, shape_label(sol, rep))
     };
     elastocap_plot::shape_figure(&[shape], true)
 }
 
 /// The equilibrium to scale, written to `path`.
 pub fn shape_plot(
+    scene: &Scene,
     sol: &Solution,
     rep: &Report,
     path: &Path,
     spec: &crate::plot_args::PlotSpec,
 ) -> Result<(), String> {
-    spec.write_file(&shape_figure(sol, rep), path)
+    spec.write_file(&shape_figure(scene, sol, rep), path)
 }
 
 /// Why `path` cannot be written (checked before a solve, so that a long
@@ -189,31 +191,17 @@ fn fe_solve(scene: &Scene) -> Result<(Solution, Report), AppError> {
 pub fn run(scene: &Scene, out: &Outputs) -> CommandResult {
     check_files(out)?;
     let (sol, rep) = fe_solve(scene)?;
-    Ok(emit(&sol, &rep, out))
+    Ok(emit(scene, &sol, &rep, out))
 }
 
 /// `solve` of a scene with a pinned line on a membrane or a rigid plane:
 /// the FE's pinned solve (`elastocap_fe::pinning`; sliding at a hysteresis
 /// bound where its force passes one), written as any FE solve; a needle's
 /// drop by the FE's plate pinned at the rim (`elastocap_fe::needle`: the
-/// largest volume, Gibbs' criterion). `None` for a free line.
+/// largest volume, Gibbs' criterion; its profile and plot in the needle's
+/// units). `None` for a free line.
 pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<CommandResult> {
-    let needle = matches!(scene.pin(), Some(elastocap_model::Pin::Rim));
     scene.pin()?;
-    if needle {
-        let flag = [
-            ("--profile", out.profile.is_some()),
-            ("--plot", out.plot.is_some()),
-        ]
-        .into_iter()
-        .find(|f| f.1);
-        if let Some((flag, _)) = flag {
-            return Some(Err(AppError::BadInput(format!(
-                "solve {flag}: a needle's drop has no profile or plot output yet; allowed: \
-                 solve without {flag} (docs/pinned.md)"
-            ))));
-        }
-    }
     if all_branches {
         return Some(Err(AppError::BadInput(
             "solve --all-branches: its starts are free lines, not a pinned one; allowed: solve \
@@ -224,9 +212,9 @@ pub fn pinned(scene: &Scene, out: &Outputs, all_branches: bool) -> Option<Comman
     Some(run(scene, out))
 }
 
-/// The report of a solve (table or JSON, with SI beside it), and its
-/// profile and plot when it converged.
-fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> Output {
+/// The report of a solve of `scene` (table or JSON, with SI beside it),
+/// and its profile and plot when it converged.
+fn emit(scene: &Scene, sol: &Solution, rep: &Report, out: &Outputs) -> Output {
     let mut o = Output::new();
     if out.json {
         let mut v = report_json(sol, rep);
@@ -254,7 +242,7 @@ fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> Output {
         return o.ended(Exit::NoEquilibrium, why_not(sol, rep));
     }
     if let Some(path) = &out.profile {
-        if let Err(source) = std::fs::write(path, elastocap_fe::profile::csv(sol)) {
+        if let Err(source) = std::fs::write(path, elastocap_fe::profile_of(scene, sol).to_csv()) {
             return o.failed(AppError::Write {
                 path: path.clone(),
                 source,
@@ -262,7 +250,7 @@ fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> Output {
         }
     }
     if let Some(path) = &out.plot {
-        if let Err(message) = shape_plot(sol, rep, path, &out.plot_spec) {
+        if let Err(message) = shape_plot(scene, sol, rep, path, &out.plot_spec) {
             return o.failed(AppError::Plot {
                 path: path.clone(),
                 message,

@@ -93,3 +93,13 @@ pub fn solve(scene: &Scene) -> Result<(Solution, Report), SolveError> {
     let rep = report::report(&sol);
     Ok((sol, rep))
 }
+
+/// The profile of [`solve`]'s solution of `scene` (a needle's drop in the
+/// needle's units: [`needle::profile`]).
+pub fn profile_of(scene: &Scene, sol: &Solution) -> elastocap_model::Profile {
+    if scene.is_needle() {
+        needle::profile(sol)
+    } else {
+        profile::profile(sol)
+    }
+}

@@ -21,7 +21,7 @@
 //! modelled: a typed `leaves_pin`.
 
 use elastocap_model::{
-    ContactReport, ContactState, Errors, NoEquilibrium, Report, Scene, SceneError, Status,
+    ContactReport, ContactState, Errors, NoEquilibrium, Profile, Report, Scene, SceneError, Status,
 };
 
 use crate::solution::{Solution, SolveError};
@@ -148,6 +148,21 @@ fn fold_to_needle_units(reason: &mut Option<NoEquilibrium>, needle: &Scene) {
             *e *= k;
         }
     }
+}
+
+/// The drop's profile of a needle solve ([`solve`]'s solution: the plate's
+/// state) in the needle's units: r, z and the arc length by R, so the rim
+/// is at (1, 0) and the apex at z = the report's apex height. A plate has
+/// no membrane: the drop's curve alone.
+pub fn profile(sol: &Solution) -> Profile {
+    let mut p = crate::profile::profile(sol);
+    let k = 1.0 / RIM_RADIUS;
+    for row in &mut p.rows {
+        row.s *= k;
+        row.r *= k;
+        row.z *= k;
+    }
+    p
 }
 
 /// Solve a needle scene: the FE's solution of its plate scene

@@ -2,7 +2,8 @@
 //! mirrored to a full cross-section `r ∈ [−1, 1]`, with the flat
 //! pre-stretched membrane, the clamps, the triple point and (optionally) the
 //! three angles at the triple point (paper, figures 2, 3 and 5). A drop on a
-//! rigid plane is drawn on the plane, without membranes or clamps.
+//! rigid plane is drawn on the plane, without membranes or clamps; a drop
+//! hanging from a needle under the needle's tip and walls.
 
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +39,10 @@ pub struct Shape {
     /// The drop sits on a rigid plane `z = 0`: no membrane, no clamps
     /// (`wet` and `dry` are ignored, lengths are in the scene's unit).
     pub rigid: bool,
+    /// The drop hangs from a needle's rim (with `rigid`): lengths by the
+    /// needle's outer radius R, the rim at `(±1, 0)`; the needle's tip and
+    /// outer walls are drawn instead of a plane.
+    pub needle: bool,
 }
 
 /// Line widths, points.
@@ -193,6 +198,10 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
         }
     }
 
+    let needle = rigid && shapes.iter().all(|s| s.needle);
+    if needle {
+        return needle_axes(shapes, extent, annotate_angles, curves, annotations);
+    }
     if rigid {
         let half = (extent * 1.3).max(1e-6);
         curves.push(Curve {
@@ -260,6 +269,44 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
     }
 }
 
+/// Axes of drops hanging from a needle (lengths by its outer radius R):
+/// the needle's tip and outer walls above the rim `(±1, 0)`, up to a height
+/// of 0.3 of the deepest drop (at least 1 R), beside `curves`.
+fn needle_axes(
+    shapes: &[Shape],
+    extent: f64,
+    annotate_angles: bool,
+    mut curves: Vec<Curve>,
+    annotations: Vec<Annotation>,
+) -> Axes {
+    let depth = shapes
+        .iter()
+        .flat_map(|s| s.drop.iter())
+        .filter(|p| p[1].is_finite())
+        .fold(0.0f64, |d, p| d.max(-p[1]));
+    let top = (0.3 * depth).max(1.0);
+    curves.push(Curve {
+        label: "needle".into(),
+        points: vec![[-1.0, top], [-1.0, 0.0], [1.0, 0.0], [1.0, top]],
+        stable: None,
+        style: Some(Style::line(Dash::Solid, WET_GREY, MEMBRANE_WIDTH)),
+    });
+    let half = 1.3 * extent.max(1.0);
+    Axes {
+        x_label: "$r/R$".into(),
+        y_label: "$z/R$".into(),
+        x_range: Some([-half, half]),
+        y_range: annotate_angles
+            .then(|| room_for_labels(&curves, 2.0 * half))
+            .flatten(),
+        equal_aspect: true,
+        curves,
+        annotations,
+        legend: LegendPosition::Best,
+        ..Axes::default()
+    }
+}
+
 /// A y range around the curves at least 0.4 of the x span, so the angle
 /// labels find room beside the triple point.
 fn room_for_labels(curves: &[Curve], x_span: f64) -> Option<[f64; 2]> {
@@ -304,7 +351,12 @@ fn deg(v: f64) -> String {
 /// Rays, arcs and labels of the three angles at the right triple point `t`.
 fn angle_marks(s: &Shape, t: [f64; 2], curves: &mut Vec<Curve>, notes: &mut Vec<Annotation>) {
     let a = t[0].abs();
-    let len = (0.42 * a.min(1.0 - a)).clamp(0.05, 0.3);
+    // (a needle's rim at r = R = 1 starts a drop several R wide)
+    let len = if s.needle {
+        0.6
+    } else {
+        (0.42 * a.min(1.0 - a)).clamp(0.05, 0.3)
+    };
     let thin = Style::line(Dash::Solid, 0.0, 0.5);
     let inward = if t[0] >= 0.0 {
         std::f64::consts::PI
@@ -472,6 +524,37 @@ mod tests {
         assert_eq!(labels, ["drop", "rigid substrate"]);
         assert_eq!(ax.annotations.len(), 1);
         assert!(ax.x_range.unwrap()[1] < 1.1);
+    }
+
+    /// A needle's drop hangs under the needle's tip and walls (no plane,
+    /// no membranes or clamps), its angle marked at the rim.
+    #[test]
+    fn a_needle_drop_hangs_under_the_needle() {
+        let s = Shape {
+            j: -1.0,
+            drop: vec![[0.0, -5.0], [1.5, -2.0], [1.2, -0.3], [1.0, 0.0]],
+            theta_d_deg: 132.2,
+            rigid: true,
+            needle: true,
+            ..Shape::default()
+        };
+        let ax = shape_axes(&[s], true);
+        let labels: Vec<&str> = ax
+            .curves
+            .iter()
+            .map(|c| c.label.as_str())
+            .filter(|l| !l.is_empty())
+            .collect();
+        assert_eq!(labels, ["drop", "needle"]);
+        let n = ax.curves.iter().find(|c| c.label == "needle").unwrap();
+        assert_eq!(n.points[1], [-1.0, 0.0]);
+        assert_eq!(n.points[2], [1.0, 0.0]);
+        // its walls rise 0.3 of the drop's depth (at least R)
+        assert_eq!(n.points[0], [-1.0, 1.5]);
+        assert_eq!(ax.x_label, "$r/R$");
+        assert_eq!(ax.annotations[0].text, "$θ_d$ = 132.2°");
+        let x = ax.x_range.unwrap();
+        assert!(x[1] >= 1.5 && x[1] < 2.1, "{x:?}");
     }
 
     #[test]

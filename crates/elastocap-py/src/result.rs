@@ -42,11 +42,17 @@ impl PyRes {
     }
 
     /// An FE needle drop (`elastocap_fe::needle::solve`): reported as the
-    /// CLI reports it; its state (the plate's, lengths scaled) is not kept,
-    /// so it has no profile and no warm start.
+    /// CLI reports it, its profile in the needle's units (lengths by its
+    /// outer radius, as `solve --profile`); its state (the plate's, lengths
+    /// scaled) is not kept, so it gives no warm start.
     pub fn fe_needle(sol: Solution, rep: Report) -> PyRes {
+        let profile = OnceLock::new();
+        if sol.converged() {
+            let _ = profile.set(Some(elastocap_fe::needle::profile(&sol)));
+        }
         PyRes {
             solution: None,
+            profile,
             ..PyRes::fe(sol, rep)
         }
     }

@@ -243,7 +243,8 @@ pub fn solve(
 
 /// `solve` of a needle or pinned scene by the FE, as `elastocap solve`:
 /// a pinned line held (or sliding at its bound), a needle's drop by the
-/// plate pinned at the rim (`elastocap_fe::needle`; no profile).
+/// plate pinned at the rim (`elastocap_fe::needle`; its profile in the
+/// needle's units).
 fn solve_pinned(
     py: Python<'_>,
     scene: Scene,

@@ -15,7 +15,7 @@ mod fig8;
 mod fig9;
 mod labels;
 mod scenes;
-mod shape;
+pub(crate) mod shape;
 mod volume;
 
 use std::path::{Path, PathBuf};

@@ -17,5 +17,21 @@ pub fn shape(solution: &Solution, report: &Report, label: String) -> Shape {
         theta_dm_deg: report.theta_dm_deg,
         label,
         rigid: solution.scene().is_rigid(),
+        needle: false,
+    }
+}
+
+/// The drop of a needle solve (`elastocap_fe::needle::solve`) in the
+/// needle's units, hanging from the rim `(±1, 0)`, with its rim angle.
+pub fn needle_shape(solution: &Solution, report: &Report, label: String) -> Shape {
+    let prof = elastocap_fe::needle::profile(solution);
+    Shape {
+        j: prof.j,
+        drop: prof.points(Curve::Drop),
+        theta_d_deg: report.theta_d_deg,
+        label,
+        rigid: true,
+        needle: true,
+        ..Shape::default()
     }
 }

@@ -86,6 +86,7 @@ pub fn sessile_cap(a: f64, z_tp: f64, theta_d_deg: f64, theta_wm_deg: f64, label
         theta_dm_deg: theta_dm,
         label: label.to_string(),
         rigid: false,
+        needle: false,
     }
 }
 
