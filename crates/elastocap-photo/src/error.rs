@@ -75,6 +75,17 @@ pub enum PhotoError {
         /// The image.
         image: String,
     },
+    /// A file the membrane form reads (its scene, its measured file) cannot
+    /// be read or parsed.
+    #[error("{flag} {path}: {message}")]
+    Input {
+        /// The option naming the file (`--scene`, `--measured`).
+        flag: &'static str,
+        /// The file.
+        path: String,
+        /// What is wrong and what to change.
+        message: String,
+    },
     /// The photograph cannot determine the membrane scene's free parameters.
     #[error("{image}: {message}")]
     Unidentifiable {

@@ -80,6 +80,42 @@ pub struct MembraneSetup {
 }
 
 impl MembraneSetup {
+    /// The set-up from the files the membrane form names: `scene` (a
+    /// membrane scene with `[units]`, read once: its scene and its SI
+    /// scales) and `measured` (its `[free]`; [`Measured::for_image`]), at
+    /// `px_per_mm`. The CLI's `--scene`, `--measured`, `--px-per-mm` and
+    /// Python's `fit_image(scene=, measured=, px_per_mm=)`.
+    pub fn from_files(
+        scene: &std::path::Path,
+        measured: &std::path::Path,
+        px_per_mm: Option<f64>,
+    ) -> Result<MembraneSetup, PhotoError> {
+        let input = |flag: &'static str, path: &std::path::Path, message: String| {
+            PhotoError::Input {
+                flag,
+                path: path.display().to_string(),
+                message,
+            }
+        };
+        let text = std::fs::read_to_string(scene)
+            .map_err(|e| input("--scene", scene, format!("cannot read it ({e})")))?;
+        let cap = elastocap_model::scene::MAX_FILE_BYTES;
+        if text.len() as u64 > cap {
+            return Err(input(
+                "--scene",
+                scene,
+                format!("larger than {cap} bytes; a scene file is a short TOML text"),
+            ));
+        }
+        let sc = Scene::from_toml_str(&text).map_err(|e| input("--scene", scene, e.to_string()))?;
+        let units = elastocap_model::units::Conversion::from_toml_str(&text)
+            .map_err(|e| input("--scene", scene, e.to_string()))?
+            .map(|c| c.units);
+        let m = Measured::for_image(measured, units.as_ref())
+            .map_err(|e| input("--measured", measured, e.to_string()))?;
+        MembraneSetup::new(&sc, units.as_ref(), &m, px_per_mm)
+    }
+
     /// The set-up of `scene` (with its `[units]`: the scale needs r0 in
     /// metres) and `measured` (its `[free]`; see
     /// [`Measured::for_image`]), at `px_per_mm`.

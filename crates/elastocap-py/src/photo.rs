@@ -6,8 +6,8 @@
 
 use std::path::PathBuf;
 
-use elastocap_image::{Frame, OutlineSettings, ReadLimits, Roi};
-use elastocap_photo::{fit_frames_with, BatchSettings, PhotoError, PhotoSettings};
+use elastocap_image::{Expect, Frame, OutlineSettings, ReadLimits, Roi};
+use elastocap_photo::{fit_frames_with, BatchSettings, MembraneSetup, PhotoError, PhotoSettings};
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyString, PyTuple};
@@ -35,15 +35,83 @@ fn settings_error(py: Python<'_>, field: &str, value: String, allowed: &str) -> 
     )
 }
 
+/// The membrane form's set-up (`scene` and `measured` both given), as the
+/// CLI's `--scene`/`--measured`: the scale from `px_per_mm`, the densities
+/// from the scene's `[units]`.
+fn membrane_setup(
+    py: Python<'_>,
+    scene: Option<PathBuf>,
+    measured: Option<PathBuf>,
+    needle_diameter_mm: Option<f64>,
+    density: Option<f64>,
+    px_per_mm: Option<f64>,
+) -> PyResult<Option<MembraneSetup>> {
+    let (scene, measured) = match (scene, measured) {
+        (None, None) => return Ok(None),
+        (Some(s), Some(m)) => (s, m),
+        (Some(s), None) => {
+            return Err(settings_error(
+                py,
+                "measured",
+                "None".into(),
+                &format!(
+                    "with scene={}: a measured file whose [free] table names the parameters \
+                     the photograph determines",
+                    s.display()
+                ),
+            ))
+        }
+        (None, Some(_)) => {
+            return Err(settings_error(
+                py,
+                "scene",
+                "None".into(),
+                "with measured=: the membrane scene the photograph shows",
+            ))
+        }
+    };
+    for (field, given) in [
+        ("needle_diameter_mm", needle_diameter_mm.is_some()),
+        ("density", density.is_some()),
+    ] {
+        if given {
+            return Err(settings_error(
+                py,
+                field,
+                "given".into(),
+                "None with scene=: the scene's [units] give the densities and gravity, \
+                 px_per_mm the scale",
+            ));
+        }
+    }
+    MembraneSetup::from_files(&scene, &measured, px_per_mm).map(Some).map_err(|e| match e {
+        PhotoError::Setting {
+            field,
+            value,
+            allowed,
+        } => settings_error(
+            py,
+            &field.trim_start_matches("--").replace('-', "_"),
+            value,
+            allowed,
+        ),
+        e => raise(py, "SceneError", e.to_string(), vec![]),
+    })
+}
+
 /// Fit frames in order (the batch's warm starts and polish, so each row is
 /// the frame's cold fit); `frames` a list of paths (str) or `(name, array)`
 /// pairs, the array 2-D float32 grey levels in [0, 1]. Returns a list of
 /// `(row, outline)`: the row the CLI's `--json` object as a dict, the
-/// outline an (n, 2) array of the fitted profile in frame px (x, y down)
-/// or None. Bad settings raise `SettingsError`.
+/// outline an (n, 2) array of the fitted profile in frame px (x, y down;
+/// the membrane form: the drop's fitted outline) or None. `scene` and
+/// `measured` (paths, both or neither) select the membrane form, as the
+/// CLI's `--scene`/`--measured`. Bad settings raise `SettingsError`, an
+/// unreadable or invalid scene or measured file `SceneError`.
 #[pyfunction]
 #[pyo3(signature = (frames, *, needle_diameter_mm=None, px_per_mm=None, density=None,
-                    outer_density=1.2, gravity=9.80665, roi=None, interval_s=None))]
+                    outer_density=1.2, gravity=9.80665, roi=None, interval_s=None,
+                    scene=None, measured=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn _fit_image<'py>(
     py: Python<'py>,
@@ -55,6 +123,8 @@ pub fn _fit_image<'py>(
     gravity: f64,
     roi: Option<String>,
     interval_s: Option<f64>,
+    scene: Option<PathBuf>,
+    measured: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyList>> {
     let roi = match roi {
         Some(t) => Some(t.parse::<Roi>().map_err(|e| {
@@ -97,8 +167,14 @@ pub fn _fit_image<'py>(
         let field = field.trim_start_matches("--").replace('-', "_");
         return Err(settings_error(py, &field, value, allowed));
     }
+    let membrane = membrane_setup(py, scene, measured, needle_diameter_mm, density, px_per_mm)?;
     let settings = BatchSettings {
         outline: OutlineSettings {
+            expect: if membrane.is_some() {
+                Expect::Membrane
+            } else {
+                Expect::Auto
+            },
             roi,
             needle_diameter_mm,
             px_per_mm,
@@ -107,7 +183,7 @@ pub fn _fit_image<'py>(
         photo,
         limits: ReadLimits::default(),
         interval_s,
-        membrane: None,
+        membrane,
     };
     let mut sources = Vec::with_capacity(frames.len());
     for item in frames.iter() {
@@ -137,11 +213,13 @@ pub fn _fit_image<'py>(
         });
         let mut outlines = Vec::new();
         let rows = fit_frames_with(frames, 0, &settings, |_, view| {
-            outlines.push(view.and_then(|v| v.fit).map(|f| {
-                f.outline_px(1.0)
-                    .iter()
-                    .map(|p| [p.x, p.y])
-                    .collect::<Vec<_>>()
+            outlines.push(view.and_then(|v| {
+                let drop = match (v.fit, v.membrane) {
+                    (Some(f), _) => f.outline_px(1.0),
+                    (None, Some(m)) => m.curves_px.first()?.clone(),
+                    (None, None) => return None,
+                };
+                Some(drop.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>())
             }));
         });
         (rows, outlines)

@@ -311,16 +311,7 @@ fn membrane_setup(args: &Args) -> Result<Option<MembraneSetup>, ExitCode> {
              and gravity, and --px-per-mm the scale; leave them out",
         ));
     }
-    let text = std::fs::read_to_string(scene)
-        .map_err(|e| bad(format!("--scene {}: cannot read it ({e})", scene.display())))?;
-    let sc = elastocap_model::Scene::from_toml_str(&text)
-        .map_err(|e| bad(format!("--scene {}: {e}", scene.display())))?;
-    let units = elastocap_model::units::Conversion::from_toml_str(&text)
-        .map_err(|e| bad(format!("--scene {}: {e}", scene.display())))?
-        .map(|c| c.units);
-    let m = elastocap_infer::measured::Measured::for_image(measured, units.as_ref())
-        .map_err(|e| bad(format!("--measured {}: {e}", measured.display())))?;
-    MembraneSetup::new(&sc, units.as_ref(), &m, args.px_per_mm)
+    MembraneSetup::from_files(scene, measured, args.px_per_mm)
         .map(Some)
         .map_err(bad)
 }

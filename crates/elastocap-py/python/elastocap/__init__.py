@@ -195,12 +195,21 @@ def fit_image(
     gravity: float = 9.80665,
     roi: Optional[Union[str, Sequence[int]]] = None,
     interval_s: Optional[float] = None,
+    scene=None,
+    measured=None,
 ):
     """Fit side-view photographs of drops as ``elastocap fit-image`` does:
     a pendant drop from a needle (surface tension, volume, area, Bond and
     Worthington numbers) or a sessile drop on a plane (contact angle,
     contact radius, volume, and the surface tension where gravity shapes
     it), every estimate with its standard error.
+
+    The membrane form (``scene`` and ``measured``, paths, with
+    ``px_per_mm``; the CLI's ``--scene``/``--measured``): a drop on or
+    under a clamped membrane, the measured file's ``[free]`` parameters of
+    the scene (with ``[units]``) fitted to the photograph; the row's
+    ``parameters`` hold each with its SI value and standard error, and
+    ``outline()`` is the drop's fitted outline.
 
     ``images``: a path, a numpy array (2-D grey, or (h, w, 3|4) colour;
     uint8, uint16, or float grey levels in [0, 1]), or a list of them
@@ -248,6 +257,8 @@ def fit_image(
         gravity=gravity,
         roi=roi,
         interval_s=interval_s,
+        scene=None if scene is None else os.fspath(scene),
+        measured=None if measured is None else os.fspath(measured),
     )
     out = [FitImageResult(r, o) for r, o in rows]
     if single:

@@ -330,6 +330,8 @@ def fit_image(
     gravity: float = 9.80665,
     roi: Optional[Union[str, Sequence[int]]] = None,
     interval_s: Optional[float] = None,
+    scene: Optional[Union[str, os.PathLike[str]]] = None,
+    measured: Optional[Union[str, os.PathLike[str]]] = None,
 ) -> Union[FitImageResult, List[FitImageResult]]: ...
 def sweep(
     scene: SceneLike,
