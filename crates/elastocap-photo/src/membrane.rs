@@ -80,6 +80,35 @@ pub struct MembraneSetup {
 }
 
 impl MembraneSetup {
+    /// The set-up from the files the membrane form names: `scene` (a
+    /// membrane scene with `[units]`, read once: its scene and its SI
+    /// scales) and `measured` (its `[free]`; [`Measured::for_image`]), at
+    /// `px_per_mm`. The CLI's `--scene`, `--measured`, `--px-per-mm` and
+    /// Python's `fit_image(scene=, measured=, px_per_mm=)`.
+    pub fn from_files(
+        scene: &std::path::Path,
+        measured: &std::path::Path,
+        px_per_mm: Option<f64>,
+    ) -> Result<MembraneSetup, PhotoError> {
+        let input =
+            |flag: &'static str, path: &std::path::Path, message: String| PhotoError::Input {
+                flag,
+                path: path.display().to_string(),
+                message,
+            };
+        // read once (at most a scene file's size), the `[units]` beside the scene
+        let file = elastocap_model::SceneFile::read(scene).map_err(|e| match e {
+            elastocap_model::SceneError::Io { message, .. } => {
+                input("--scene", scene, format!("cannot read it ({message})"))
+            }
+            e => input("--scene", scene, e.to_string()),
+        })?;
+        let (sc, units) = (file.scene, file.units.map(|c| c.units));
+        let m = Measured::for_image(measured, units.as_ref())
+            .map_err(|e| input("--measured", measured, e.to_string()))?;
+        MembraneSetup::new(&sc, units.as_ref(), &m, px_per_mm)
+    }
+
     /// The set-up of `scene` (with its `[units]`: the scale needs r0 in
     /// metres) and `measured` (its `[free]`; see
     /// [`Measured::for_image`]), at `px_per_mm`.

@@ -311,18 +311,7 @@ fn membrane_setup(args: &Args) -> Result<Option<MembraneSetup>, ExitCode> {
              and gravity, and --px-per-mm the scale; leave them out",
         ));
     }
-    // read once (at most a scene file's size), the `[units]` beside the scene
-    let file = elastocap_model::SceneFile::read(scene).map_err(|e| match e {
-        elastocap_model::SceneError::Io { message, .. } => bad(format!(
-            "--scene {}: cannot read it ({message})",
-            scene.display()
-        )),
-        e => bad(format!("--scene {}: {e}", scene.display())),
-    })?;
-    let (sc, units) = (file.scene, file.units.map(|c| c.units));
-    let m = elastocap_infer::measured::Measured::for_image(measured, units.as_ref())
-        .map_err(|e| bad(format!("--measured {}: {e}", measured.display())))?;
-    MembraneSetup::new(&sc, units.as_ref(), &m, args.px_per_mm)
+    MembraneSetup::from_files(scene, measured, args.px_per_mm)
         .map(Some)
         .map_err(bad)
 }

@@ -17,7 +17,7 @@ mod fig9;
 mod labels;
 mod options;
 mod scenes;
-mod shape;
+pub(crate) mod shape;
 mod volume;
 
 use std::path::{Path, PathBuf};
