@@ -38,24 +38,31 @@ pretension_n_m = 0.19
 PX_PER_MM, R0_MM = 110.0, 5.0
 
 
-def fill(polys, w, h, ss=4):
+def fill(polys, w, h, ss=8):
     """Coverage of the union of polygons (px, x right, y down) on a w x h
-    frame, pixel centres on integers, ss x ss samples a pixel."""
-    ys = (np.arange(h * ss) + 0.5) / ss - 0.5
-    xs = (np.arange(w * ss) + 0.5) / ss - 0.5
-    inside = np.zeros((h * ss, w * ss), bool)
+    frame, pixel centres on integers: exact across each of ss sub-rows."""
+    cols = np.arange(w)
+    cov = np.zeros((h * ss, w))
+    edges = []
     for poly in polys:
         p = np.asarray(poly, float)
-        q = np.roll(p, -1, axis=0)
-        for i, y in enumerate(ys):
+        edges.append((p, np.roll(p, -1, axis=0)))
+    for i, y in enumerate((np.arange(h * ss) + 0.5) / ss - 0.5):
+        spans = []
+        for p, q in edges:
             m = (p[:, 1] <= y) != (q[:, 1] <= y)
-            if not m.any():
-                continue
-            x = p[m, 0] + (y - p[m, 1]) * (q[m, 0] - p[m, 0]) / (q[m, 1] - p[m, 1])
-            x.sort()
-            for a, b in zip(x[0::2], x[1::2]):
-                inside[i] |= (xs >= a) & (xs < b)
-    return inside.reshape(h, ss, w, ss).mean(axis=(1, 3))
+            if m.any():
+                x = np.sort(p[m, 0] + (y - p[m, 1]) * (q[m, 0] - p[m, 0]) / (q[m, 1] - p[m, 1]))
+                spans += list(zip(x[0::2], x[1::2]))
+        merged = []
+        for a, b in sorted(spans):
+            if merged and a <= merged[-1][1]:
+                merged[-1][1] = max(merged[-1][1], b)
+            else:
+                merged.append([a, b])
+        for a, b in merged:
+            cov[i] += np.clip(np.minimum(cols + 0.5, b) - np.maximum(cols - 0.5, a), 0.0, 1.0)
+    return cov.reshape(h, ss, w).mean(axis=1)
 
 
 def render(profile, origin=(380.37, 230.61), size=(760, 420), half_px=3.0, seed=7):
@@ -106,7 +113,7 @@ def files(tmp_path_factory):
 def test_the_membrane_form_recovers_volume_and_pretension(cli, files):
     d, frame, png = files
     r = elastocap.fit_image(frame, scene=d / "membrane.toml", measured=d / "free.toml", px_per_mm=PX_PER_MM)
-    assert r["status"] == "ok", r["message"]
+    assert r["status"] == "converged", r["message"]
     assert r["kind"] == "membrane"
     for key, truth, rel in [("drop.volume", 5.0, 0.01), ("membrane.pretension", 0.15, 0.05)]:
         si = r["parameters"][key]["si"]
@@ -116,13 +123,13 @@ def test_the_membrane_form_recovers_volume_and_pretension(cli, files):
     drop = r.outline()
     assert drop.ndim == 2 and drop.shape[1] == 2 and len(drop) > 50
     # the CLI's row of the same frame, its file
-    code, out, _ = cli(
+    code, out, err = cli(
         "fit-image", png, "--scene", d / "membrane.toml", "--measured", d / "free.toml",
         "--px-per-mm", str(PX_PER_MM), "--json",
     )
-    assert code == 0
+    assert code == 0, err
     from_file = elastocap.fit_image(png, scene=d / "membrane.toml", measured=d / "free.toml", px_per_mm=PX_PER_MM)
-    assert untimed(dict(from_file)) == untimed(out)
+    assert untimed(dict(from_file)) == untimed(out[0])
 
 
 def test_the_membrane_form_s_bad_combinations_are_typed_errors(files):
