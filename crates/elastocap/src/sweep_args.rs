@@ -53,7 +53,7 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     pub resume: Option<PathBuf>,
     /// a volume path with contact-angle hysteresis (stick-slide) in the order given, segments
-    /// `drop.volume=A:B:N;B:C:M`; by the shooting (docs/pinned.md)
+    /// `drop.volume=A:B:N;B:C:M`; by the FE (docs/pinned.md)
     #[arg(long)]
     pub hysteresis: bool,
     /// total element count (overrides the scene's `[mesh] elements`)
