@@ -24,6 +24,7 @@ pub struct Covariance {
     pub matrix: DMatrix<f64>,
     /// `None` for a parameter an active bound fixes
     pub std_error: Vec<Option<f64>>,
+    /// the correlation matrix of the estimates (n x n, unit diagonal)
     pub correlation: DMatrix<f64>,
 }
 

@@ -33,11 +33,15 @@ pub const MARGIN: f64 = 1e-6;
 pub struct Unknown {
     /// "surface.gamma_sv", or `"drop.volume[2]"` for experiment 2's own
     pub name: String,
+    /// the scene field it sets
     pub parameter: Parameter,
     /// `Some(e)`: experiment e's own (0-based); `None`: shared
     pub experiment: Option<usize>,
+    /// lower bound (nondimensional), `None`: the physical bounds only
     pub lower: Option<f64>,
+    /// upper bound (nondimensional), `None`: the physical bounds only
     pub upper: Option<f64>,
+    /// the start value (the scene's)
     pub start: f64,
     /// its bounds were given in SI (reported in SI)
     pub si: bool,
@@ -64,8 +68,11 @@ pub enum SurfaceForm {
 /// The unknowns and the experiments' scenes at the start.
 #[derive(Debug, Clone)]
 pub struct Setup {
+    /// each experiment's scene, in file order
     pub scenes: Vec<Scene>,
+    /// the unknowns, in the order of the parameter vector
     pub unknowns: Vec<Unknown>,
+    /// how the scenes give their surface energies
     pub form: SurfaceForm,
 }
 
@@ -513,6 +520,7 @@ impl Setup {
 /// A constraint on a step d: `value + coeffs . d >= 0`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Constraint {
+    /// what it bounds, e.g. "surface.gamma_sv >= 0"
     pub label: String,
     /// the constraint's value at the current point (>= 0 when feasible)
     pub value: f64,

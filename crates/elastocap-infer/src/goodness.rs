@@ -20,6 +20,7 @@ pub const MIN_P_VALUE: f64 = 1e-3;
 /// The chi^2 test of a fit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Goodness {
+    /// the sum of squared normalized residuals at the fit
     pub chi2: f64,
     /// data - parameters not held by an active bound (may be <= 0)
     pub degrees_of_freedom: i64,

@@ -53,26 +53,38 @@ pub use residuals::Model;
 /// Why a fit cannot start (bad input).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum InferError {
+    /// The measured file is refused.
     #[error(transparent)]
     Measured(#[from] MeasuredError),
+    /// The scene is refused.
     #[error(transparent)]
     Scene(#[from] SceneError),
     /// An experiment's overrides make an invalid scene.
     #[error("experiment[{experiment}]: {source}")]
     Experiment {
+        /// 1-based, in file order
         experiment: usize,
+        /// why its scene is refused
         source: SceneError,
     },
     /// The free parameters do not fit the scene.
     #[error("{field}: {message}")]
-    Setup { field: String, message: String },
+    Setup {
+        /// the `[free]` entry
+        field: String,
+        /// why, and what to change
+        message: String,
+    },
 }
 
 /// A finished fit: the report, the model (its solvers and rows) and the
 /// loop's outcome (the fitted state).
 pub struct Inference {
+    /// what the fit found (estimates, residuals, chi^2)
     pub report: InferReport,
+    /// the experiments' solvers and residual rows at the fit
     pub model: Model,
+    /// the loop's outcome and its last accepted state
     pub fit: Fit,
 }
 

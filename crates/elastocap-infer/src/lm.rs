@@ -22,33 +22,44 @@ pub const STEP_TOLERANCE: f64 = 1e-3;
 /// How a fit ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FitStatus {
+    /// the step fell below [`STEP_TOLERANCE`] standard errors in every
+    /// parameter (or the trust region vanished at a stationary point)
     Converged,
+    /// [`FitOptions::max_iterations`] spent
     MaxIterations,
     /// a forward solve found no equilibrium (at the start, or at every
     /// trial point down to a vanishing trust region)
     ForwardSolveFailed {
         /// 1-based
         experiment: usize,
+        /// the solve's status and reason, in words
         reason: String,
     },
     /// the step QP could not be solved
     StepFailed {
+        /// the QP's failure, in words
         reason: String,
     },
+    /// the data cannot determine the unknowns (the weak combination and what would separate it)
     Unidentifiable(Unidentifiable),
     /// converged, but an estimate's discretization error exceeds
     /// [`crate::discretization::MAX_BIAS`] of its standard error, or the
     /// error could not be estimated
     MeshTooCoarse {
+        /// which estimate, and the element count that would do
         reason: String,
     },
     /// converged, but the data contradict the model: the chi^2 p-value is
     /// below [`crate::goodness::MIN_P_VALUE`] (`worst`: the largest
     /// normalized residuals, labelled "experiment k quantity")
     PoorFit {
+        /// the sum of squared normalized residuals
         chi2: f64,
+        /// data - parameters not held by an active bound
         degrees_of_freedom: i64,
+        /// P(X >= chi^2), X ~ chi^2(degrees_of_freedom)
         p_value: f64,
+        /// the largest normalized residuals, largest first
         worst: Vec<(String, f64)>,
     },
 }
@@ -107,6 +118,7 @@ impl FitStatus {
 /// Options of a fit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FitOptions {
+    /// Gauss–Newton iterations at most (default 50)
     pub max_iterations: usize,
     /// print one line per iteration on stderr
     pub verbose: bool,
@@ -124,12 +136,15 @@ impl Default for FitOptions {
 /// The outcome of the loop.
 #[derive(Debug, Clone)]
 pub struct Fit {
+    /// how the fit ended
     pub status: FitStatus,
     /// the last accepted state (`None` when the start had no equilibrium)
     pub state: Option<State>,
+    /// d(normalized residual)/d(unknown) at the last state
     pub jacobian: Option<DMatrix<f64>>,
     /// the constraints active at the solution and their multipliers
     pub active: Vec<(Constraint, f64)>,
+    /// accepted Gauss–Newton steps
     pub iterations: usize,
     /// 1/2 chi^2 after each accepted step (the start first)
     pub history: Vec<f64>,

@@ -24,16 +24,22 @@ use thiserror::Error;
 /// A measured quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Observable {
+    /// the drop's angle theta_d at the triple point [deg]
     ThetaD,
+    /// the wet membrane's angle theta_wm [deg] (< 0: a bulge)
     ThetaWm,
+    /// the dry membrane's angle theta_dm [deg]
     ThetaDm,
+    /// the contact radius a (by r0)
     ContactRadius,
+    /// the apex's signed height above the clamp plane (by r0)
     ApexHeight,
     /// z of the membrane's centre (signed, z up; a sessile drop's sag is < 0)
     CentreDeflection,
 }
 
 impl Observable {
+    /// every observable, in the file's order of keys
     pub const ALL: [Observable; 6] = [
         Observable::ThetaD,
         Observable::ThetaWm,
@@ -79,15 +85,20 @@ impl Observable {
 /// One measurement with its standard deviation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Measurement {
+    /// what was measured
     pub observable: Observable,
+    /// the measured value (degrees for angles, r0 for lengths)
     pub value: f64,
+    /// its standard deviation (same unit)
     pub sd: f64,
 }
 
 /// Which curve a measured profile point lies on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ProfilePart {
+    /// the drop's meridian (apex to triple point)
     Drop,
+    /// the membrane (centre to triple point to clamp)
     Membrane,
 }
 
@@ -96,24 +107,31 @@ pub enum ProfilePart {
 pub struct ProfilePoint {
     /// `None`: matched to the nearest of drop and membrane
     pub part: Option<ProfilePart>,
+    /// radius (by r0)
     pub r: f64,
+    /// height above the clamp plane (by r0)
     pub z: f64,
 }
 
 /// A measured side-view profile.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeasuredProfile {
+    /// the file the points were read from
     pub path: PathBuf,
     /// standard deviation of each point's position normal to the curve
     pub sd: f64,
+    /// the points, in file order
     pub points: Vec<ProfilePoint>,
 }
 
 /// A scene field an experiment overrides.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Override {
+    /// a scene parameter set to a value (nondimensional)
     Parameter(Parameter, f64),
+    /// sessile or pendent
     Kind(Kind),
+    /// the mesh's element count
     Elements(usize),
 }
 
@@ -122,21 +140,27 @@ pub enum Override {
 pub struct Experiment {
     /// 1-based, in file order
     pub number: usize,
+    /// its `name`, if given
     pub name: Option<String>,
+    /// the scene fields this drop sets
     pub overrides: Vec<Override>,
+    /// its measured quantities
     pub measurements: Vec<Measurement>,
+    /// its measured side-view profile, if any
     pub profile: Option<MeasuredProfile>,
 }
 
 /// An unknown as `[free]` gives it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FreeSpec {
+    /// the scene field that is unknown
     pub parameter: Parameter,
     /// `Some(k)`: experiment k's own value (1-based); `None`: shared by all
     /// experiments (for `drop.volume`: one unknown per experiment)
     pub experiment: Option<usize>,
     /// bounds, nondimensional (converted from SI when `si`)
     pub lower: Option<f64>,
+    /// upper bound, nondimensional
     pub upper: Option<f64>,
     /// given by its SI name (`"surface.gamma_sv_n_m"`, a scene with `[units]`)
     pub si: bool,
@@ -145,43 +169,83 @@ pub struct FreeSpec {
 /// The measured file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Measured {
+    /// the drops, in file order
     pub experiments: Vec<Experiment>,
+    /// the `[free]` unknowns
     pub free: Vec<FreeSpec>,
 }
 
 /// Why a measured file is refused.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum MeasuredError {
+    /// The file cannot be read.
     #[error("cannot read {path}: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// the file
+        path: String,
+        /// the operating system's reason
+        message: String,
+    },
+    /// The file is not TOML.
     #[error("the measured file is not valid TOML: {message}")]
-    Parse { message: String },
+    Parse {
+        /// the TOML parser's message
+        message: String,
+    },
+    /// A field the file format does not have.
     #[error("{field} = {value} is not a known field; allowed here: {allowed}")]
     UnknownField {
+        /// the field's path in the file (`experiment[1].volum`)
         field: String,
+        /// its value as written
         value: String,
+        /// the fields allowed there
         allowed: &'static str,
     },
+    /// A field whose value has the wrong TOML type.
     #[error("{field} = {value} has the wrong type; allowed: {allowed}")]
     WrongType {
+        /// the field's path in the file
         field: String,
+        /// its value as written
         value: String,
+        /// the type expected
         allowed: &'static str,
     },
+    /// A number outside its range (or not finite).
     #[error("{field} = {} is out of range; allowed: {allowed}", Num(*value))]
     OutOfRange {
+        /// the field's path in the file
         field: String,
+        /// the value given
         value: f64,
+        /// the range allowed
         allowed: &'static str,
     },
+    /// A required field or table is absent.
     #[error("{field} is missing; {hint}")]
-    Missing { field: String, hint: &'static str },
+    Missing {
+        /// the field's path in the file
+        field: String,
+        /// what to add
+        hint: &'static str,
+    },
+    /// A field that is well-formed but cannot be used (with what to change).
     #[error("{field}: {message}")]
-    Invalid { field: String, message: String },
+    Invalid {
+        /// the field's path in the file
+        field: String,
+        /// why, and what to change
+        message: String,
+    },
+    /// A line of a measured profile's file that cannot be read.
     #[error("{path}, line {line}: {message}")]
     Profile {
+        /// the profile's file
         path: String,
+        /// 1-based line number
         line: usize,
+        /// what is wrong with it
         message: String,
     },
 }

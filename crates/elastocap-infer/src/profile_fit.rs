@@ -18,7 +18,9 @@ use crate::measured::{ProfilePart, ProfilePoint};
 /// and the membrane (centre -> triple point -> clamp).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Polylines {
+    /// (r, z) from the apex to the triple point
     pub drop: Vec<[f64; 2]>,
+    /// (r, z) from the centre through the triple point to the clamp
     pub membrane: Vec<[f64; 2]>,
 }
 
@@ -47,12 +49,16 @@ impl Polylines {
 /// The closest point of a polyline to a measured point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Closest {
+    /// the curve the point is closest to
     pub part: ProfilePart,
     /// the segment (nodes `segment`, `segment + 1`)
     pub segment: usize,
+    /// the distance to it (by r0), positive on the left of the segment's
+    /// direction (the sign convention of [`segment_distance`])
     pub signed_distance: f64,
     /// d s / d a and d s / d b (a, b the segment's nodes)
     pub grad_a: [f64; 2],
+    /// d s / d b (b: the segment's second node)
     pub grad_b: [f64; 2],
 }
 

@@ -14,6 +14,7 @@ use crate::residuals::{Model, RowKind};
 /// One estimated parameter.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Estimate {
+    /// the fitted value (nondimensional)
     pub value: f64,
     /// from (J^T W J)^-1 with the measured sd (not scaled by chi^2);
     /// `null` at an active bound (or without an identifiable fit)
@@ -26,7 +27,9 @@ pub struct Estimate {
     pub discretization_error: Option<f64>,
     /// an active constraint holds this parameter (at a bound)
     pub at_bound: bool,
+    /// the start value
     pub start: f64,
+    /// the same in SI (a scene with `[units]`)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub si: Option<SiValue>,
 }
@@ -36,20 +39,30 @@ pub struct Estimate {
 pub struct SiValue {
     /// the SI name, e.g. "surface.gamma_sv_n_m" (alpha0: "membrane.mu_t0_n_m")
     pub name: String,
+    /// the fitted value in `unit`
     pub value: f64,
+    /// its standard error in `unit`
     pub std_error: Option<f64>,
+    /// the scaled standard error in `unit`
     pub std_error_scaled: Option<f64>,
+    /// the discretization error in `unit`
     pub discretization_error: Option<f64>,
+    /// the start value in `unit`
     pub start: f64,
+    /// the SI unit ("N/m", ...)
     pub unit: &'static str,
 }
 
 /// A length residual in SI (mm; a scene with `[units]`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SiResidual {
+    /// the measured value [mm]
     pub measured: f64,
+    /// the model's value [mm]
     pub fitted: f64,
+    /// the standard deviation [mm]
     pub sd: f64,
+    /// "mm"
     pub unit: &'static str,
 }
 
@@ -60,8 +73,11 @@ pub struct Residual {
     pub experiment: usize,
     /// "theta_d_deg", ..., or `"profile[i]"` (measured 0: the distance to the curve)
     pub quantity: String,
+    /// the measured value (degrees for angles, r0 for lengths; 0 for a profile point)
     pub measured: f64,
+    /// the model's value (a profile point: its signed distance to the curve)
     pub fitted: f64,
+    /// the standard deviation (same unit)
     pub sd: f64,
     /// (fitted - measured) / sd
     pub normalized: f64,
@@ -73,6 +89,7 @@ pub struct Residual {
 /// A constraint active at the solution.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ActiveConstraint {
+    /// the constraint, e.g. "surface.gamma_sv >= 0"
     pub constraint: String,
     /// the KKT multiplier, d(chi^2 / 2) per unit relaxation (> 0)
     pub multiplier: f64,
@@ -89,24 +106,32 @@ pub struct InferReport {
     pub status: String,
     /// why the fit did not converge (`null` when it did)
     pub message: Option<String>,
+    /// each unknown's estimate by its name ("surface.gamma_sv")
     pub estimates: BTreeMap<String, Estimate>,
     /// `correlation[a][b]` of the estimates (free subspace)
     pub correlation: BTreeMap<String, BTreeMap<String, f64>>,
+    /// the sum of squared normalized residuals; `null` without a fitted state
     pub chi2: Option<f64>,
     /// the estimates' discretization errors and how they were made
     pub discretization: Option<Discretization>,
     /// chi^2 / (data - free parameters); `null` without degrees of freedom
     pub chi2_reduced: Option<f64>,
+    /// data - free parameters (may be <= 0)
     pub degrees_of_freedom: i64,
     /// P(X >= chi2) for X ~ chi^2(degrees_of_freedom): below 1e-3 the fit
     /// is a `poor fit` (goodness.rs); `null` without degrees of freedom
     pub chi2_p_value: Option<f64>,
+    /// every residual, experiment by experiment
     pub residuals: Vec<Residual>,
+    /// the constraints (bounds) active at the solution
     pub active_constraints: Vec<ActiveConstraint>,
     /// what the standard errors mean
     pub std_error_kind: &'static str,
+    /// accepted Gauss–Newton steps
     pub iterations: usize,
+    /// FE solves done (cold or warm)
     pub forward_solves: usize,
+    /// wall-clock time of the fit [s]
     pub time_s: f64,
 }
 
@@ -238,6 +263,7 @@ impl InferReport {
         }
     }
 
+    /// The fit converged (its status is "converged").
     pub fn converged(&self) -> bool {
         self.status == "converged"
     }

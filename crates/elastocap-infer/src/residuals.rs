@@ -12,6 +12,7 @@ use crate::profile_fit::{closest, Closest, Polylines};
 /// What one residual measures.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RowKind {
+    /// a measured quantity
     Quantity(Observable),
     /// a profile point (its index in the experiment's profile)
     ProfilePoint(usize, ProfilePoint),
@@ -22,9 +23,11 @@ pub enum RowKind {
 pub struct Row {
     /// 0-based
     pub experiment: usize,
+    /// what the row measures
     pub kind: RowKind,
     /// the measured value (0 for a profile point: its distance to the curve)
     pub measured: f64,
+    /// its standard deviation
     pub sd: f64,
 }
 
@@ -69,14 +72,18 @@ pub fn rows(measured: &Measured) -> Vec<Row> {
 pub struct ForwardFailure {
     /// 0-based
     pub experiment: usize,
+    /// the solve's status and reason, in words
     pub reason: String,
 }
 
 /// The model at one parameter vector.
 #[derive(Debug, Clone)]
 pub struct State {
+    /// the parameter vector (nondimensional, the unknowns' order)
     pub x: Vec<f64>,
+    /// each experiment's FE solution at `x`
     pub solutions: Vec<Solution>,
+    /// each experiment's report at `x`
     pub reports: Vec<Report>,
     /// the model's value of each row (signed distance for profile points)
     pub fitted: Vec<f64>,
@@ -95,7 +102,9 @@ impl State {
 
 /// The experiments' solvers and the residual rows.
 pub struct Model {
+    /// the unknowns and the experiments' scenes
     pub setup: Setup,
+    /// the residual rows, experiment by experiment
     pub rows: Vec<Row>,
     pub(crate) solvers: Vec<Solver>,
     /// forward solves done (each cold or warm FE solve)
@@ -121,6 +130,7 @@ pub fn polylines(sol: &Solution) -> Polylines {
 }
 
 impl Model {
+    /// The model of `setup` with the rows of `measured` (fresh solvers).
     pub fn new(setup: Setup, measured: &Measured) -> Model {
         Model::with_rows(setup, rows(measured))
     }

@@ -55,10 +55,12 @@ pub struct Candidate {
     pub what: String,
     /// the worst combination's standard error, in range units
     pub std_error: f64,
+    /// the smallest over the largest singular value of the augmented scaled Jacobian
     pub singular_ratio: f64,
 }
 
 impl Candidate {
+    /// Does this addition determine every combination well enough?
     pub fn separates(&self) -> bool {
         self.std_error <= MAX_WEAK_STD && self.singular_ratio >= MIN_SINGULAR_RATIO
     }

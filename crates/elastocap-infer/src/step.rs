@@ -38,8 +38,10 @@ pub struct Step {
 /// Why a step QP could not be solved.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StepError {
+    /// the bounds admit no step (the violated constraints' labels)
     #[error("the step QP is infeasible: the bounds at the current point admit no step ({0})")]
     Infeasible(String),
+    /// the QP solver failed (its status)
     #[error("the step QP solver failed: {0}")]
     Solver(String),
 }
