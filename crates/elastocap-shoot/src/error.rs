@@ -35,21 +35,35 @@ impl fmt::Display for Stall {
 /// Why no shooting solution was returned.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ShootError {
+    /// The scene's membrane law is not I2 (Appendix C assumes uniform
+    /// equibiaxial tension); the general-membrane shooting or the FE solves it.
     #[error(
         "membrane.material = {material}: the shooting solver handles I2 membranes only \
          (uniform equibiaxial tension, (2.11)); use material = \"i2\" or the FE solver"
     )]
-    UnsupportedMaterial { material: String },
+    UnsupportedMaterial {
+        /// the scene's `membrane.material`
+        material: String,
+    },
+    /// A [`crate::ShootSettings`] field out of its range.
     #[error("setting {field} = {value} is invalid; allowed: {allowed}")]
     InvalidSettings {
+        /// the settings field
         field: &'static str,
+        /// the value given
         value: f64,
+        /// its range
         allowed: &'static str,
     },
+    /// A function argument that is no valid scene value (the rigid plane's
+    /// volume or angle, the general membranes' arguments, V_max's scene).
     #[error("{field} = {value} is invalid; allowed: {allowed}")]
     InvalidScene {
+        /// the scene field the argument stands for
         field: &'static str,
+        /// the value given
         value: f64,
+        /// its range
         allowed: &'static str,
     },
     /// Newton did not converge in the iterations it was allowed: the whole
@@ -60,19 +74,30 @@ pub enum ShootError {
          iterations; raise [solver] max_iterations (or [solver] time_limit_s), or reach the \
          scene in smaller steps (solve a smaller drop.volume or gravity.omega2 first)"
     )]
-    NoConvergence { residual: f64, iterations: usize },
+    NoConvergence {
+        /// the max-norm of the last shooting residual
+        residual: f64,
+        /// Newton iterations used
+        iterations: usize,
+    },
     /// No equilibrium on the branch from small drops: the physical reason
     /// (typed, the same variant as the FE's) and the state for humans.
     #[error("{}", no_equilibrium_message(reason, detail))]
     NoEquilibrium {
+        /// the physical reason (fold, clamp, Neumann's triangle, wrinkles, ...)
         reason: NoEquilibrium,
+        /// the state where the branch ended, in words
         detail: String,
     },
+    /// The solve ran past `[solver] time_limit_s`.
     #[error(
         "the shooting solve exceeded [solver] time_limit_s = {seconds} s; raise \
          [solver] time_limit_s"
     )]
-    TimeLimit { seconds: f64 },
+    TimeLimit {
+        /// the limit [s]
+        seconds: f64,
+    },
     /// A continuation stopped without a physical reason. `parameter` is the
     /// scene parameter it varied (`None`: the family's drop angle theta_d).
     #[error(
@@ -82,9 +107,13 @@ pub enum ShootError {
         parameter.map_or("theta_d", |p| p.field()), Num(*reached), Num(*requested)
     )]
     Stalled {
+        /// the varied parameter (`None`: theta_d of the family)
         parameter: Option<Parameter>,
+        /// the value reached
         reached: f64,
+        /// the value requested
         requested: f64,
+        /// how the path follower stopped
         stall: Stall,
     },
     /// A converged state that failed an acceptance check.
@@ -92,7 +121,10 @@ pub enum ShootError {
         "the converged shooting state failed its acceptance checks: {}",
         checks.iter().map(|c| c.to_string()).collect::<Vec<_>>().join("; ")
     )]
-    Rejected { checks: Vec<CheckFailure> },
+    Rejected {
+        /// the checks that failed, with value and allowed
+        checks: Vec<CheckFailure>,
+    },
 }
 
 impl ShootError {

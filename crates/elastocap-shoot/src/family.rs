@@ -28,20 +28,26 @@ use crate::{ShootError, ShootSettings};
 pub struct FamilyMember {
     /// prescribed drop angle
     pub theta_d: f64,
+    /// the wet membrane's angle (< 0: a bulge)
     pub theta_wm: f64,
+    /// the dry membrane's angle, from the force balance (B1)–(B2)
     pub theta_dm: f64,
-    /// mechanical tensions of the wet and dry parts
+    /// mechanical tension of the wet part, T_wm^m
     pub t_wm_m: f64,
+    /// mechanical tension of the dry part, T_dm^m
     pub t_dm_m: f64,
-    /// total tensions
+    /// total tension of the wet part, T_wm^m + gamma_sl + gamma_sv
     pub t_wm: f64,
+    /// total tension of the dry part, T_dm^m + 2 gamma_sv
     pub t_dm: f64,
     /// a
     pub contact_radius: f64,
     /// A, reference (pre-stretched) radius of the contact circle, (3.7)
     pub contact_reference: f64,
-    /// meridional stretches either side of the triple point (pre-stretched reference)
+    /// meridional stretch on the wet side of the triple point (from the
+    /// pre-stretched state)
     pub stretch_s_wet: f64,
+    /// meridional stretch on the dry side of the triple point
     pub stretch_s_dry: f64,
     /// |lambda_s,wet - lambda_s,dry| / lambda_s,dry (0 only at the equilibrium (5.12))
     pub stretch_jump: f64,

@@ -16,6 +16,7 @@ use crate::{ShootError, ShootSettings};
 pub struct HysteresisPath {
     /// one report per volume reached, its `contact_state` the line's
     pub rows: Vec<Report>,
+    /// why the path stopped before its last volume (`None`: it did not)
     pub end: Option<ShootError>,
 }
 

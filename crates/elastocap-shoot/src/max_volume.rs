@@ -25,15 +25,21 @@ const FAR_VOLUME: f64 = 20.0;
 pub struct MaxVolume {
     /// V_max: above it no pendent equilibrium exists on the branch (the drop would detach)
     pub volume: f64,
+    /// the drop's angle at the fold [deg]
     pub theta_d_deg: f64,
+    /// the wet membrane's angle at the fold [deg]
     pub theta_wm_deg: f64,
+    /// the dry membrane's angle at the fold [deg]
     pub theta_dm_deg: f64,
     /// mechanical tension T^m
     pub t_m: f64,
+    /// the contact radius a (by r0)
     pub contact_radius: f64,
+    /// the apex curvature beta
     pub apex_curvature: f64,
     /// pressure at the clamp level
     pub pressure: f64,
+    /// H_T (5.1) at the fold
     pub energy: f64,
     /// the full report of the state at the fold (its `volume` is V_max;
     /// `errors` includes V_max's own estimate as "volume")

@@ -234,10 +234,13 @@ impl std::fmt::Display for BranchEnd {
 /// One state of the branch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BranchPoint {
+    /// the drop's volume
     pub volume: f64,
+    /// the apex curvature beta
     pub apex_curvature: f64,
     /// negative: below the tip
     pub apex_height: f64,
+    /// the meridian's angle at the rim [deg]
     pub rim_angle_deg: f64,
     /// the narrowest radius of a neck between the apex and the rim (NaN
     /// without a neck)
@@ -250,9 +253,11 @@ pub struct BranchPoint {
 /// volume and on, until it ends ([`BranchEnd`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct NeedleBranch {
+    /// the states, in path order
     pub points: Vec<BranchPoint>,
     /// the folds of V passed, in order (the first is the largest volume)
     pub folds: Vec<f64>,
+    /// why the branch ends
     pub end: BranchEnd,
 }
 

@@ -52,14 +52,18 @@ impl Cause {
 pub struct NewtonFailure {
     /// max-norm of the residual at the last iterate (inf if never shot)
     pub residual: f64,
+    /// iterations done
     pub iterations: usize,
+    /// why it stopped
     pub cause: Cause,
 }
 
 /// Newton parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonParams {
+    /// convergence: max |residual| <= tol
     pub tol: f64,
+    /// iterations at most
     pub max_iter: usize,
     /// relative forward-difference step
     pub fd_step: f64,
@@ -70,8 +74,11 @@ pub struct NewtonParams {
 /// Converged solution.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solved {
+    /// the unknowns
     pub x: Vec<f64>,
+    /// max-norm of the residual there
     pub residual: f64,
+    /// iterations done
     pub iterations: usize,
 }
 

@@ -46,6 +46,7 @@ pub struct RigidDrop {
     pub tangent: Vec<f64>,
     /// the contact angle reached (equals the Young angle)
     pub contact_angle: f64,
+    /// Newton iterations of the whole solve
     pub newton_iterations: usize,
 }
 

@@ -99,6 +99,7 @@ pub struct Shape {
 /// Why a shot is not a usable shape (typed: continuation classifies by it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Shot {
+    /// a number of the shot is not finite
     NonFinite,
     /// an arc length (drop or wet membrane) <= 0
     Length,
@@ -110,15 +111,19 @@ pub enum Shot {
     Wet(RkError),
     /// the drop ends outside 0 < a < 1
     ContactOutside {
+        /// the contact radius reached
         a: f64,
     },
     /// the drop angle left (-pi/2, pi)
     DropAngle {
+        /// the drop angle reached [rad]
         theta_d: f64,
     },
     /// 1, T_wm, T_dm cannot form Neumann's triangle (2.27)
     TriangleOpen {
+        /// the wet membrane's total tension
         t_wm: f64,
+        /// the dry membrane's total tension
         t_dm: f64,
     },
     /// |theta_dm| >= 175 deg: the dry membrane would fold flat onto itself

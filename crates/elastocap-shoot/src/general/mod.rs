@@ -53,19 +53,27 @@ use shot::{Shape, System, M};
 pub struct MembranePoint {
     /// pre-stretched radius R
     pub reference: f64,
+    /// radius r (by r0)
     pub r: f64,
+    /// height z above the clamp plane (by r0)
     pub z: f64,
     /// tangent angle from the outward radial direction
     pub psi: f64,
+    /// meridional stretch lambda_s
     pub lambda_s: f64,
+    /// hoop stretch lambda_phi = r / R
     pub lambda_phi: f64,
+    /// mechanical meridional tension T_s^m = W_1 / lambda_phi (2.6)
     pub t_s_m: f64,
+    /// mechanical hoop tension T_phi^m = W_2 / lambda_s (2.6)
     pub t_phi_m: f64,
-    /// total tensions (mechanical + surface)
+    /// total meridional tension (mechanical + surface)
     pub t_s: f64,
+    /// total hoop tension
     pub t_phi: f64,
-    /// principal curvatures dpsi/ds, sin(psi)/r
+    /// meridional curvature dpsi/ds
     pub kappa_s: f64,
+    /// hoop curvature sin(psi) / r
     pub kappa_phi: f64,
 }
 
@@ -75,24 +83,39 @@ pub struct MembranePoint {
 /// the contact line R = A.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeneralReport {
+    /// sessile or pendent
     pub kind: Kind,
+    /// the drop's volume V (by r0^3)
     pub volume: f64,
     /// the Bond number omega^2 (0: [`zero_gravity()`])
     pub omega2: f64,
+    /// solid–vapour surface energy (by gamma)
     pub gamma_sv: f64,
+    /// solid–liquid surface energy (by gamma)
     pub gamma_sl: f64,
     /// T0 = T0^m + 2 gamma_sv, T0^m = T_s^m(1, 1) of the dry law
     pub pretension: f64,
+    /// the drop's angle at the triple point [deg]
     pub theta_d_deg: f64,
+    /// the wet membrane's angle [deg] (< 0: a bulge)
     pub theta_wm_deg: f64,
+    /// the dry membrane's angle [deg]
     pub theta_dm_deg: f64,
+    /// total meridional tension at the contact line, wet side
     pub t_s_wet: f64,
+    /// total hoop tension at the contact line, wet side
     pub t_phi_wet: f64,
+    /// total meridional tension at the contact line, dry side
     pub t_s_dry: f64,
+    /// total hoop tension at the contact line, dry side
     pub t_phi_dry: f64,
+    /// mechanical meridional tension at the contact line, wet side
     pub t_s_m_wet: f64,
+    /// mechanical hoop tension at the contact line, wet side
     pub t_phi_m_wet: f64,
+    /// mechanical meridional tension at the contact line, dry side
     pub t_s_m_dry: f64,
+    /// mechanical hoop tension at the contact line, dry side
     pub t_phi_m_dry: f64,
     /// a
     pub contact_radius: f64,
@@ -102,6 +125,7 @@ pub struct GeneralReport {
     pub apex_height: f64,
     /// beta; the pressure is 2 beta
     pub apex_curvature: f64,
+    /// the liquid's pressure at the clamp level (2 beta without gravity)
     pub pressure: f64,
     /// height of the wet membrane's centre
     pub membrane_centre_height: f64,
@@ -109,7 +133,9 @@ pub struct GeneralReport {
     pub centre_stretch: f64,
     /// total tension at the centre (T_s = T_phi there)
     pub centre_tension: f64,
+    /// meridional stretch at the contact line, wet side
     pub stretch_s_wet: f64,
+    /// meridional stretch at the contact line, dry side
     pub stretch_s_dry: f64,
     /// lambda_phi = a / A (continuous)
     pub stretch_phi: f64,
@@ -134,15 +160,18 @@ pub struct GeneralReport {
     pub tension_anisotropy: f64,
     /// max-norm of the shooting residuals (six, or seven with gravity)
     pub shooting_residual: f64,
+    /// Newton iterations of the whole solve
     pub newton_iterations: usize,
     /// continuation steps in the blend parameter t (0: none needed)
     pub continuation_steps: usize,
     /// the wet membrane, centre to contact line, and the dry one, contact
     /// line to clamp ([`GeneralSettings::profile_points`] + 1 rows each)
     pub wet_profile: Vec<MembranePoint>,
+    /// the dry membrane, contact line to clamp
     pub dry_profile: Vec<MembranePoint>,
     /// a-posteriori error estimates of [`GENERAL_QUANTITIES`]
     pub errors: Option<Errors>,
+    /// wall-clock time of the solve [ms]
     pub solve_ms: f64,
 }
 
@@ -238,6 +267,7 @@ impl GeneralReport {
 /// used) and the profile's resolution.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeneralSettings {
+    /// integrator and Newton settings
     pub shoot: ShootSettings,
     /// intervals of each part's profile (default 100; at least 2)
     pub profile_points: usize,
