@@ -21,6 +21,7 @@
 //!
 //! docs/inverse.md describes the method and the file format.
 
+#![warn(missing_docs)]
 // Dense loops index several arrays with one counter.
 #![allow(clippy::needless_range_loop)]
 // `!(x > 0.0)` on purpose: a NaN fails the check.

@@ -24,11 +24,11 @@ use thiserror::Error;
 /// A measured quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Observable {
-    /// the drop's angle theta_d at the triple point [deg]
+    /// the drop's angle theta_d at the triple point (deg)
     ThetaD,
-    /// the wet membrane's angle theta_wm [deg] (< 0: a bulge)
+    /// the wet membrane's angle theta_wm (deg; < 0: a bulge)
     ThetaWm,
-    /// the dry membrane's angle theta_dm [deg]
+    /// the dry membrane's angle theta_dm (deg)
     ThetaDm,
     /// the contact radius a (by r0)
     ContactRadius,

@@ -56,11 +56,11 @@ pub struct SiValue {
 /// A length residual in SI (mm; a scene with `[units]`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SiResidual {
-    /// the measured value [mm]
+    /// the measured value (mm)
     pub measured: f64,
-    /// the model's value [mm]
+    /// the model's value (mm)
     pub fitted: f64,
-    /// the standard deviation [mm]
+    /// the standard deviation (mm)
     pub sd: f64,
     /// "mm"
     pub unit: &'static str,
@@ -131,7 +131,7 @@ pub struct InferReport {
     pub iterations: usize,
     /// FE solves done (cold or warm)
     pub forward_solves: usize,
-    /// wall-clock time of the fit [s]
+    /// wall-clock time of the fit (s)
     pub time_s: f64,
 }
 

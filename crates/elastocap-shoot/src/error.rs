@@ -17,7 +17,10 @@ pub enum Stall {
     /// the last corrector failed this way and the step shrank to nothing
     Corrector(Cause),
     /// the stage took `ShootSettings::max_continuation_steps` steps
-    Steps { steps: usize },
+    Steps {
+        /// the steps taken
+        steps: usize,
+    },
     /// two successive points coincide: the path has no direction
     Secant,
 }
@@ -95,7 +98,7 @@ pub enum ShootError {
          [solver] time_limit_s"
     )]
     TimeLimit {
-        /// the limit [s]
+        /// the limit (s)
         seconds: f64,
     },
     /// A continuation stopped without a physical reason. `parameter` is the

@@ -22,6 +22,7 @@
 //! gravity on such a membrane.
 //! See docs/shooting.md.
 
+#![warn(missing_docs)]
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 

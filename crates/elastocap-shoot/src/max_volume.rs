@@ -25,11 +25,11 @@ const FAR_VOLUME: f64 = 20.0;
 pub struct MaxVolume {
     /// V_max: above it no pendent equilibrium exists on the branch (the drop would detach)
     pub volume: f64,
-    /// the drop's angle at the fold [deg]
+    /// the drop's angle at the fold (deg)
     pub theta_d_deg: f64,
-    /// the wet membrane's angle at the fold [deg]
+    /// the wet membrane's angle at the fold (deg)
     pub theta_wm_deg: f64,
-    /// the dry membrane's angle at the fold [deg]
+    /// the dry membrane's angle at the fold (deg)
     pub theta_dm_deg: f64,
     /// mechanical tension T^m
     pub t_m: f64,

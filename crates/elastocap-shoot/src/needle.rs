@@ -188,18 +188,39 @@ pub fn needle_drop(scene: &Scene, st: &ShootSettings) -> Result<Report, ShootErr
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum BranchEnd {
     /// the profile would touch itself (a pinching neck, two lobes) or the needle
-    Touches { touch: Touch, volume: f64 },
+    Touches {
+        /// where it touches
+        touch: Touch,
+        /// the volume there
+        volume: f64,
+    },
     /// the angle at the rim leaves Gibbs' range (the line would climb the
     /// wall or recede onto the tip)
-    LeavesRim { angle_deg: f64, volume: f64 },
+    LeavesRim {
+        /// the angle at the rim (degrees)
+        angle_deg: f64,
+        /// the volume there
+        volume: f64,
+    },
     /// the requested number of folds of V was passed (the second fold is
     /// the smallest drop of the far branch: its neck narrowest)
-    Folds { folds: usize, volume: f64 },
+    Folds {
+        /// the folds passed
+        folds: usize,
+        /// the volume there
+        volume: f64,
+    },
     /// the volume left [1e-12, 1e6]
-    Window { volume: f64 },
+    Window {
+        /// the volume there
+        volume: f64,
+    },
     /// the continuation stopped for no geometric reason, or took its
     /// steps (`ShootSettings::max_continuation_steps`)
-    Stalled { volume: f64 },
+    Stalled {
+        /// the volume there
+        volume: f64,
+    },
 }
 
 impl std::fmt::Display for BranchEnd {
@@ -240,7 +261,7 @@ pub struct BranchPoint {
     pub apex_curvature: f64,
     /// negative: below the tip
     pub apex_height: f64,
-    /// the meridian's angle at the rim [deg]
+    /// the meridian's angle at the rim (deg)
     pub rim_angle_deg: f64,
     /// the narrowest radius of a neck between the apex and the rim (NaN
     /// without a neck)

@@ -17,7 +17,10 @@ pub enum Cause {
     Singular,
     /// no step along the Newton direction lowers the residual; `shot` is
     /// why the last trial state could not be shot, if it could not
-    LineSearch { shot: Option<Shot> },
+    LineSearch {
+        /// the last trial's shot failure (`None`: it was shot)
+        shot: Option<Shot>,
+    },
 }
 
 impl fmt::Display for Cause {

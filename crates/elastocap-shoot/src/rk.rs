@@ -18,15 +18,32 @@ pub struct Tolerance {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RkError {
     /// The right-hand side or the state became NaN/inf at `s`.
-    NonFinite { s: f64 },
+    NonFinite {
+        /// the independent variable reached (arc length s; R for a general membrane)
+        s: f64,
+    },
     /// The step size fell below roundoff at `s` (stiff or singular problem).
-    StepTooSmall { s: f64 },
+    StepTooSmall {
+        /// the independent variable reached (arc length s; R for a general membrane)
+        s: f64,
+    },
     /// More than the allowed number of steps.
-    TooManySteps { s: f64 },
+    TooManySteps {
+        /// the independent variable reached (arc length s; R for a general membrane)
+        s: f64,
+    },
     /// The caller's guard rejected the state at `s`.
-    Aborted { s: f64, reason: Crossing },
+    Aborted {
+        /// the independent variable reached (arc length s; R for a general membrane)
+        s: f64,
+        /// what the guard saw
+        reason: Crossing,
+    },
     /// The end was reached without the requested event.
-    NoEvent { s: f64 },
+    NoEvent {
+        /// the independent variable reached (arc length s; R for a general membrane)
+        s: f64,
+    },
 }
 
 impl std::fmt::Display for RkError {

@@ -116,7 +116,7 @@ pub enum Shot {
     },
     /// the drop angle left (-pi/2, pi)
     DropAngle {
-        /// the drop angle reached [rad]
+        /// the drop angle reached (rad)
         theta_d: f64,
     },
     /// 1, T_wm, T_dm cannot form Neumann's triangle (2.27)

@@ -95,11 +95,11 @@ pub struct GeneralReport {
     pub gamma_sl: f64,
     /// T0 = T0^m + 2 gamma_sv, T0^m = T_s^m(1, 1) of the dry law
     pub pretension: f64,
-    /// the drop's angle at the triple point [deg]
+    /// the drop's angle at the triple point (deg)
     pub theta_d_deg: f64,
-    /// the wet membrane's angle [deg] (< 0: a bulge)
+    /// the wet membrane's angle (deg; < 0: a bulge)
     pub theta_wm_deg: f64,
-    /// the dry membrane's angle [deg]
+    /// the dry membrane's angle (deg)
     pub theta_dm_deg: f64,
     /// total meridional tension at the contact line, wet side
     pub t_s_wet: f64,
@@ -171,7 +171,7 @@ pub struct GeneralReport {
     pub dry_profile: Vec<MembranePoint>,
     /// a-posteriori error estimates of [`GENERAL_QUANTITIES`]
     pub errors: Option<Errors>,
-    /// wall-clock time of the solve [ms]
+    /// wall-clock time of the solve (ms)
     pub solve_ms: f64,
 }
 
