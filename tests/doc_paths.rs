@@ -45,11 +45,9 @@ fn files(root: &Path, dir: &str, out: &mut Vec<String>) {
 /// punctuation delimiters, a trailing full stop dropped.
 fn words(text: &str) -> impl Iterator<Item = (usize, &str)> {
     text.lines().enumerate().flat_map(|(i, line)| {
-        line.split(|c: char| {
-            c.is_whitespace() || "`()[]{},;:\"'<>|*=!?".contains(c) && c != '.'
-        })
-        .map(move |w| (i + 1, w.trim_end_matches('.')))
-        .filter(|(_, w)| !w.is_empty())
+        line.split(|c: char| c.is_whitespace() || "`()[]{},;:\"'<>|*=!?".contains(c) && c != '.')
+            .map(move |w| (i + 1, w.trim_end_matches('.')))
+            .filter(|(_, w)| !w.is_empty())
     })
 }
 
@@ -57,7 +55,10 @@ fn is_placeholder(w: &str) -> bool {
     // FILE.toml, SCENE.toml, DIR/..., NNNNN-STEM.png, crash-<hash>
     w.split('/').any(|part| {
         let stem = part.split('.').next().unwrap_or("");
-        stem.len() > 1 && stem.chars().all(|c| c.is_ascii_uppercase() || c == '-' || c == '_')
+        stem.len() > 1
+            && stem
+                .chars()
+                .all(|c| c.is_ascii_uppercase() || c == '-' || c == '_')
     }) || w.ends_with('-')
         || w.contains("$")
 }
@@ -94,9 +95,7 @@ fn missing(root: &Path, doc: &str, all: &[String]) -> Vec<String> {
                 bad.push(format!("{doc}:{line}: {w}"));
             }
         } else if source_like(w) && !w.starts_with("../") {
-            let found = all
-                .iter()
-                .any(|f| f == w || f.ends_with(&format!("/{w}")));
+            let found = all.iter().any(|f| f == w || f.ends_with(&format!("/{w}")));
             if !found {
                 bad.push(format!("{doc}:{line}: {w} (no file ends so)"));
             }
@@ -116,9 +115,11 @@ fn every_path_the_docs_cite_exists() {
     let mut docs = vec!["README.md".to_string()];
     let mut in_docs = Vec::new();
     files(&root, "docs", &mut in_docs);
-    docs.extend(in_docs.into_iter().filter(|f| {
-        f.ends_with(".md") && !f.starts_with("docs/figures/")
-    }));
+    docs.extend(
+        in_docs
+            .into_iter()
+            .filter(|f| f.ends_with(".md") && !f.starts_with("docs/figures/")),
+    );
     assert!(docs.len() > 10, "{docs:?}");
     let bad: Vec<String> = docs.iter().flat_map(|d| missing(&root, d, &all)).collect();
     assert!(
@@ -130,7 +131,6 @@ fn every_path_the_docs_cite_exists() {
 
 #[test]
 fn the_checker_finds_a_missing_path() {
-    let root = repo();
     let all = vec!["crates/elastocap-fe/src/internals/energy/gravity.rs".to_string()];
     let dir = std::env::temp_dir().join(format!("doc-paths-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -141,12 +141,18 @@ fn the_checker_finds_a_missing_path() {
          `energy/levity.rs`, [x](missing.md), `SCENE.toml` and `Cargo.toml`.\n",
     )
     .unwrap();
-    let rel = doc.strip_prefix("/").unwrap().to_string_lossy().into_owned();
+    let rel = doc
+        .strip_prefix("/")
+        .unwrap()
+        .to_string_lossy()
+        .into_owned();
     let bad = missing(Path::new("/"), &rel, &all);
     std::fs::remove_dir_all(&dir).ok();
-    let _ = root;
     assert_eq!(bad.len(), 3, "{bad:?}");
     assert!(bad[0].contains("link missing.md"), "{bad:?}");
-    assert!(bad[1].ends_with("crates/elastocap-fe/src/nowhere.rs"), "{bad:?}");
+    assert!(
+        bad[1].ends_with("crates/elastocap-fe/src/nowhere.rs"),
+        "{bad:?}"
+    );
     assert!(bad[2].contains("energy/levity.rs"), "{bad:?}");
 }
