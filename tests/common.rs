@@ -39,10 +39,10 @@ pub fn solve_n(scene: &Scene, elements: usize) -> (Solution, Report) {
     assert!(
         sol.equilibrium(),
         "{elements} elements: {:?}, residual {:e}",
-        sol.status,
-        sol.kkt_residual
+        sol.status(),
+        sol.info().kkt_residual()
     );
-    assert!(sol.kkt_residual <= 1e-10);
+    assert!(sol.info().kkt_residual() <= 1e-10);
     let rep = elastocap_fe::report::report(&sol);
     (sol, rep)
 }
@@ -137,21 +137,25 @@ pub fn solvers_agree(scene: &Scene) -> Result<String, String> {
         }
         (false, Err(e)) => {
             let (a, b) = (
-                sol.reason.as_ref().map(|r| r.name()),
+                sol.outcome().reason().map(|r| r.name()),
                 e.reason().map(|r| r.name()),
             );
             match (a, b) {
                 (Some(x), Some(y)) if x == y => Ok(format!("both refuse: {x}")),
                 _ => Err(format!(
                     "FE {} {:?} vs shooting {:?} ({e})",
-                    sol.status, a, b
+                    sol.status(),
+                    a,
+                    b
                 )),
             }
         }
         (true, Err(e)) => Err(format!("only the FE converged; shooting: {e}")),
         (false, Ok(_)) => Err(format!(
             "only shooting converged; FE: {} {:?} {:?}",
-            sol.status, sol.reason, sol.checks_failed
+            sol.status(),
+            sol.outcome().reason(),
+            sol.outcome().checks_failed()
         )),
     }
 }
@@ -235,16 +239,18 @@ pub fn outcomes_agree(
             }
         }
         (false, Err(e)) => match (
-            sol.reason.as_ref().map(|r| r.name()),
+            sol.outcome().reason().map(|r| r.name()),
             e.reason().map(|r| r.name()),
         ) {
             (Some(x), Some(y)) if x == y => Ok(format!("both refuse: {x}")),
-            (a, b) => Err(format!("FE {} {a:?} vs shooting {b:?} ({e})", sol.status)),
+            (a, b) => Err(format!("FE {} {a:?} vs shooting {b:?} ({e})", sol.status())),
         },
         (true, Err(e)) => Err(format!("only the FE converged; shooting: {e}")),
         (false, Ok(_)) => Err(format!(
             "only the shooting converged; FE: {} {:?} {:?}",
-            sol.status, sol.reason, sol.checks_failed
+            sol.status(),
+            sol.outcome().reason(),
+            sol.outcome().checks_failed()
         )),
     }
 }
@@ -253,7 +259,7 @@ pub fn outcomes_agree(
 /// or non-I2 membrane, Appendix C's otherwise.
 pub fn agree_tight(scene: &Scene) -> Result<String, String> {
     let (sol, rep) = fe_tight(scene)?;
-    if sol.status == Status::ContinuationStalled {
+    if sol.status() == Status::ContinuationStalled {
         return Err("continuation stalled".into());
     }
     let rows = match elastocap_app::compare::general_reference(scene) {

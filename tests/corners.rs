@@ -86,9 +86,9 @@ fn obtuse_pendent_drops_past_their_fold_are_refused_with_its_limit() {
                 limit,
                 limit_error: Some(e),
                 ..
-            }) = sol.reason
+            }) = sol.outcome().reason().cloned()
             else {
-                panic!("Young {young} V {v}: {:?}", sol.reason);
+                panic!("Young {young} V {v}: {:?}", sol.outcome().reason());
             };
             println!(
                 "Young {young} T0 {t0} V {v}: V_max {limit:.7e} +- {e:.1e} (shooting {v_max:.7e})"
@@ -118,7 +118,7 @@ fn strong_swelling_contrast_agrees_with_the_general_shooting() {
         let r = agree_tight(&s);
         assert!(r.is_ok(), "q {q}: {r:?}");
         let (sol, _) = fe_tight(&s).unwrap();
-        assert_eq!(sol.reason.as_ref().map(|r| r.name()), reason, "q {q}");
+        assert_eq!(sol.outcome().reason().map(|r| r.name()), reason, "q {q}");
     }
 }
 
@@ -136,7 +136,12 @@ fn a_young_178_pendent_drop_on_a_stiff_membrane_is_reached() {
         .with_elements(400)
         .unwrap();
     let (sol, rep) = fe_tight(&s).unwrap();
-    assert!(sol.equilibrium(), "{} {:?}", sol.status, sol.reason);
+    assert!(
+        sol.equilibrium(),
+        "{} {:?}",
+        sol.status(),
+        sol.outcome().reason()
+    );
     let sh = elastocap_app::compare::shooting_report(&s).unwrap();
     let (d, e) = (
         (rep.theta_d_deg - sh.theta_d_deg).abs(),

@@ -192,7 +192,7 @@ fn cold(s: &Sample) -> elastocap_model::Report {
         s.figure,
         s.curve,
         s.frozen_contact_reference,
-        sol.status
+        sol.status()
     );
     elastocap_fe::report::report(&sol)
 }

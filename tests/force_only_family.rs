@@ -21,10 +21,10 @@ fn fe_and_shooting_families_agree_and_energy_is_minimal_at_zero_jump() {
             let a = a_star - 0.02 + 0.005 * k as f64;
             let mut req = Request::new(&s).with_frozen_contact_reference(a);
             if let Some(p) = prev.as_ref() {
-                req = req.with_start(p);
+                req = req.with_start(p.state());
             }
             let sol = solver.solve_request(&req).unwrap();
-            assert!(sol.converged(), "{kind} A = {a}: {:?}", sol.status);
+            assert!(sol.converged(), "{kind} A = {a}: {:?}", sol.status());
             let r = elastocap_fe::report::report(&sol);
             let sh = elastocap_shoot::shoot_family_member(
                 &s,
@@ -96,7 +96,7 @@ fn fe_and_shooting_families_agree_and_energy_is_minimal_at_zero_jump() {
         assert!(
             members
                 .iter()
-                .all(|m| m.3 >= free.energy - 1e-7 * free.energy.abs()),
+                .all(|m| m.3 >= free.info().energy() - 1e-7 * free.info().energy().abs()),
             "{kind}: the free minimum is lowest"
         );
         // the unconstrained minimizer's drop angle is the family's at A*

@@ -140,8 +140,8 @@ fn pendent_fold_in_volume_is_the_fold_in_gravity() {
     let too_big = scene(&text(0.15));
     let (sol, _) = elastocap_fe::solve(&too_big).unwrap();
     assert!(!sol.converged());
-    let Some(NoEquilibrium::Fold { limit: v_max, .. }) = sol.reason else {
-        panic!("{:?}", sol.reason)
+    let Some(NoEquilibrium::Fold { limit: v_max, .. }) = sol.outcome().reason() else {
+        panic!("{:?}", sol.outcome().reason())
     };
     let fold = |v: f64| match elastocap_app::compare::general_reference(&scene(&text(v))) {
         Some(Err(e)) => match e.reason() {

@@ -26,7 +26,7 @@ fn solve_at(scene: &Scene, elements: usize) -> Solution {
 
 /// V_max of a fold found by the solve (the typed reason's limit).
 fn fold_volume(sol: &Solution) -> Option<f64> {
-    match sol.reason {
+    match sol.outcome().reason().cloned() {
         Some(NoEquilibrium::Fold { limit, .. }) => Some(limit),
         _ => None,
     }
@@ -47,7 +47,7 @@ fn segments_cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
 
 /// No node beyond the clamp circle, no curve through itself or another.
 fn assert_geometry_sane(sol: &Solution, name: &str) {
-    let c = sol.mesh.curves(&sol.u);
+    let c = sol.mesh().curves(sol.u());
     let all: Vec<&Vec<[f64; 2]>> = vec![&c.drop, &c.wet, &c.dry];
     for curve in &all {
         assert!(
@@ -72,8 +72,11 @@ fn assert_geometry_sane(sol: &Solution, name: &str) {
 fn agree_with_shooting(name: &str, elements: usize) -> elastocap_model::Report {
     let s = hard(name).unwrap();
     let sol = solve_at(&s, elements);
-    assert!(sol.converged(), "{name}: {:?}", sol.status);
-    assert!(sol.kkt_residual <= 1e-10 && sol.stable, "{name}");
+    assert!(sol.converged(), "{name}: {:?}", sol.status());
+    assert!(
+        sol.info().kkt_residual() <= 1e-10 && sol.info().stable(),
+        "{name}"
+    );
     assert_geometry_sane(&sol, name);
     let fe = elastocap_fe::report::report(&sol);
     let sh = elastocap_shoot::shoot(&s, &elastocap_shoot::ShootSettings::default())
@@ -84,7 +87,7 @@ fn agree_with_shooting(name: &str, elements: usize) -> elastocap_model::Report {
         fe.theta_d_deg,
         fe.theta_wm_deg,
         fe.theta_dm_deg,
-        sol.continuation.as_ref().map_or("none".into(), |c| c.describe()),
+        sol.info().continuation().map_or("none".into(), |c| c.describe()),
         d.iter().map(|x| format!("{x:.1e}")).collect::<Vec<_>>()
     );
     assert!(d[..3].iter().all(|&x| x < 1e-4), "{name}: angles {d:?}");
@@ -154,7 +157,11 @@ fn neumann_triangle_at_the_edge_of_closing() {
     let mut errs = vec![];
     for n in [1600, 6400] {
         let sol = solve_at(&s, n);
-        assert!(sol.converged() && sol.stable, "{n}: {:?}", sol.status);
+        assert!(
+            sol.converged() && sol.info().stable(),
+            "{n}: {:?}",
+            sol.status()
+        );
         let r = elastocap_fe::report::report(&sol);
         errs.push((r.theta_d_deg.to_radians() - z.theta_d).abs());
         println!(
@@ -169,9 +176,9 @@ fn neumann_triangle_at_the_edge_of_closing() {
     let s = hard("neumann-edge-open").unwrap();
     assert!(elastocap_model::zero_gravity::solve(&s).is_err());
     let sol = solve_at(&s, 400);
-    assert_eq!(sol.status, Status::NoEquilibrium);
+    assert_eq!(sol.status(), Status::NoEquilibrium);
     assert!(matches!(
-        sol.reason,
+        sol.outcome().reason(),
         Some(NoEquilibrium::NeumannOpen { .. })
     ));
 }
@@ -185,8 +192,8 @@ fn past_the_maximum_volume_no_equilibrium_is_reported() {
     ] {
         let s = hard(name).unwrap();
         let sol = solve_at(&s, 400);
-        assert_eq!(sol.status, Status::NoEquilibrium, "{name}");
-        let c = sol.continuation.as_ref().unwrap();
+        assert_eq!(sol.status(), Status::NoEquilibrium, "{name}");
+        let c = sol.info().continuation().unwrap();
         let vmax = fold_volume(&sol).expect("a fold is detected");
         println!("{name}: {}", c.describe());
         assert!(
@@ -206,7 +213,7 @@ fn deep_pouch_before_the_fold_matches_the_paper() {
     // the Fig 3 setting at V = 0.94: the dry membrane leaves at about 51 deg, the drop angle about 29 deg
     let s = hard("pouch-2").unwrap().with_volume(0.94).unwrap();
     let sol = solve_at(&s, 400);
-    assert!(sol.converged() && sol.stable);
+    assert!(sol.converged() && sol.info().stable());
     assert_geometry_sane(&sol, "pouch at 0.94");
     let r = elastocap_fe::report::report(&sol);
     println!(
@@ -215,7 +222,7 @@ fn deep_pouch_before_the_fold_matches_the_paper() {
     );
     assert!((r.theta_dm_deg - 51.0).abs() < 1.0 && (r.theta_d_deg - 29.0).abs() < 1.0);
     // the membrane is no graph over r: the wet membrane's r decreases somewhere
-    let c = sol.mesh.curves(&sol.u);
+    let c = sol.mesh().curves(sol.u());
     let min_z = c.wet.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min);
     assert!(min_z < -0.5, "deep pouch: {min_z}");
     let _ = scene_with; // shared helpers
@@ -236,7 +243,7 @@ fn rigid_limit_drop_shape_is_the_bashforth_adams_drop() {
         &elastocap_shoot::ShootSettings::default(),
     )
     .unwrap();
-    let c = sol.mesh.curves(&sol.u);
+    let c = sol.mesh().curves(sol.u());
     let z_tp = c.drop[c.drop.len() - 1][1];
     let height = c.drop[0][1] - z_tp;
     println!(

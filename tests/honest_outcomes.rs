@@ -53,7 +53,7 @@ fn the_issue_scenes_get_the_same_outcome_from_both_solvers() {
         // under-resolved at 400 elements: its estimates are checked below
         if s.surface().unwrap().young_angle_deg == Some(175.0) {
             let (sol, rep) = elastocap_fe::solve(s).unwrap();
-            assert!(sol.converged(), "no false refusal: {}", sol.status);
+            assert!(sol.converged(), "no false refusal: {}", sol.status());
             let sh = elastocap_shoot::shoot(s, &Default::default()).unwrap();
             let d = (rep.theta_d_deg - sh.theta_d_deg).abs();
             assert!(
@@ -72,9 +72,9 @@ fn the_issue_scenes_get_the_same_outcome_from_both_solvers() {
 fn an_unreached_volume_is_never_converged() {
     let s = scene_of("pendent", 0.001, 1e5, &young(0.5, 175.0), Some(10.0));
     let (sol, rep) = elastocap_fe::solve(&s).unwrap();
-    assert!(!sol.converged(), "{}", sol.status);
+    assert!(!sol.converged(), "{}", sol.status());
     assert_ne!(rep.status, Status::Converged);
-    if let Some(c) = &sol.continuation {
+    if let Some(c) = &sol.info().continuation() {
         assert!(c.reached_volume < 0.001);
     }
     // a spent time budget is a status, not an equilibrium (a volume below
@@ -91,7 +91,7 @@ fn an_unreached_volume_is_never_converged() {
         })
         .unwrap();
     let (sol, _) = elastocap_fe::solve(&s).unwrap();
-    assert_eq!(sol.status, Status::TimeLimit);
+    assert_eq!(sol.status(), Status::TimeLimit);
     // past the fold under the same budget: the budget's outcome, or the
     // fold with its estimate; never a coarse level's fold without one
     // (V_max 0.03209 was reported so, the resolved 0.0320400 +- 2.1e-6)
@@ -104,7 +104,7 @@ fn an_unreached_volume_is_never_converged() {
         })
         .unwrap();
     let (sol, _) = elastocap_fe::solve(&s).unwrap();
-    match (&sol.status, &sol.reason) {
+    match (&sol.status(), &sol.outcome().reason()) {
         (Status::TimeLimit, None) => {}
         (Status::NoEquilibrium, Some(NoEquilibrium::Fold { limit_error, .. })) => {
             assert!(limit_error.is_some(), "a fold without its estimate")
@@ -131,11 +131,14 @@ fn large_tensions_close_the_triangle() {
         let s = scene_of("sessile", 1e-4, t, &young(0.5, 175.0), Some(10.0));
         let (sol, _) = elastocap_fe::solve(&s).unwrap();
         assert!(
-            !matches!(sol.reason, Some(NoEquilibrium::NeumannOpen { .. })),
+            !matches!(
+                sol.outcome().reason(),
+                Some(NoEquilibrium::NeumannOpen { .. })
+            ),
             "T0 = {t}: {:?}",
-            sol.reason
+            sol.outcome().reason()
         );
-        assert!(sol.converged(), "T0 = {t}: {}", sol.status);
+        assert!(sol.converged(), "T0 = {t}: {}", sol.status());
     }
 }
 
@@ -227,7 +230,12 @@ const T1E6: &str = "kind = \"pendent\"\n[drop]\nvolume = 0.05\n[membrane]\nprete
 fn a_pretension_of_a_million_converges_to_the_truth_within_its_estimate() {
     let s = repro(T1E6);
     let (sol, rep) = elastocap_fe::solve(&s).unwrap();
-    assert!(sol.converged(), "{} {:?}", sol.status, sol.not_resolved);
+    assert!(
+        sol.converged(),
+        "{} {:?}",
+        sol.status(),
+        sol.outcome().not_resolved()
+    );
     let e = rep.errors.as_ref().unwrap();
     assert!(e.asymptotic, "converged means resolved");
     let sh = elastocap_shoot::shoot(&s, &Default::default()).unwrap();
@@ -259,7 +267,7 @@ fn a_given_mesh_too_coarse_to_resolve_the_state_is_not_resolved() {
     // 48 elements: levels 48/36/27/24, far from asymptotic
     let coarse = s.with_elements(48).unwrap();
     let (sol, rep) = elastocap_fe::solve(&coarse).unwrap();
-    assert_eq!(sol.status, Status::NotResolved);
+    assert_eq!(sol.status(), Status::NotResolved);
     assert_eq!(rep.status, Status::NotResolved);
     assert!(sol.equilibrium() && !sol.converged());
     assert!(!rep.errors.as_ref().unwrap().asymptotic);
@@ -284,7 +292,7 @@ fn an_obtuse_pendent_drop_above_its_fold_is_never_converged() {
         assert!(
             !sol.converged(),
             "{n}: {} theta_d {}",
-            sol.status,
+            sol.status(),
             rep.theta_d_deg
         );
     }
@@ -317,7 +325,7 @@ fn an_obtuse_pendent_drop_past_its_fold_names_one_v_max() {
     let mut limits = Vec::new();
     for v in [1.65e-4, 2e-3] {
         let (sol, _) = elastocap_fe::solve(&repro(&text(v))).unwrap();
-        match sol.reason {
+        match sol.outcome().reason().cloned() {
             Some(NoEquilibrium::Fold {
                 limit,
                 limit_error: Some(e),
@@ -326,7 +334,7 @@ fn an_obtuse_pendent_drop_past_its_fold_names_one_v_max() {
                 assert!((limit - shooting).abs() <= e, "V {v:e}: {limit:e} +- {e:e}");
                 limits.push(limit);
             }
-            r => panic!("V {v:e}: {} {r:?}", sol.status),
+            r => panic!("V {v:e}: {} {r:?}", sol.status()),
         }
     }
     assert!(
@@ -336,7 +344,12 @@ fn an_obtuse_pendent_drop_past_its_fold_names_one_v_max() {
     for n in [400, 1600] {
         let s = repro(&text(1.65e-4)).with_elements(n).unwrap();
         let (sol, rep) = elastocap_fe::solve(&s).unwrap();
-        assert!(!sol.converged(), "{n}: {} {}", sol.status, rep.theta_d_deg);
+        assert!(
+            !sol.converged(),
+            "{n}: {} {}",
+            sol.status(),
+            rep.theta_d_deg
+        );
     }
 }
 
@@ -361,17 +374,17 @@ fn a_plain_solve_refines_until_resolved_and_a_given_mesh_is_kept() {
         let (plain, rep) = elastocap_fe::solve(s).unwrap();
         println!(
             "{} -> {} at {}",
-            given.status,
-            plain.status,
+            given.status(),
+            plain.status(),
             plain.elements()
         );
-        if given.status != Status::NotResolved {
+        if given.status() != Status::NotResolved {
             continue;
         }
         refined += 1;
         assert!(plain.elements() > 400, "{}", plain.elements());
-        if plain.status == Status::NotResolved {
-            let n = plain.not_resolved.as_ref().unwrap();
+        if plain.status() == Status::NotResolved {
+            let n = plain.outcome().not_resolved().unwrap();
             assert_eq!(n.cause, elastocap_model::Unresolved::RefinementBudget);
             assert_eq!(n.suggested_elements, None);
             continue;
@@ -379,8 +392,8 @@ fn a_plain_solve_refines_until_resolved_and_a_given_mesh_is_kept() {
         assert!(
             plain.converged(),
             "{} {:?}",
-            plain.status,
-            plain.not_resolved
+            plain.status(),
+            plain.outcome().not_resolved()
         );
         assert!(rep.errors.as_ref().unwrap().asymptotic);
         let sh = elastocap_shoot::shoot(s, &Default::default()).unwrap();

@@ -29,10 +29,10 @@ fn sessile_drop_beyond_ninety_degrees_converges() {
             s.pretension(), r.theta_d_deg, r.theta_wm_deg, r.theta_dm_deg, r.force_balance_residual, r.stretch_jump, r.newton_iterations
         );
         assert!(r.theta_d_deg > 90.0);
-        assert!(sol.stable);
+        assert!(sol.info().stable());
         assert!(r.force_balance_residual < 1e-4 && r.stretch_jump < 1e-3);
         // the meridian really folds back: some drop node lies outside the contact circle
-        let c = sol.mesh.curves(&sol.u);
+        let c = sol.mesh().curves(sol.u());
         let a = r.contact_radius;
         assert!(c.drop.iter().any(|x| x[0] > a * (1.0 + 1e-6)));
     }

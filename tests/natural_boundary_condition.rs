@@ -15,7 +15,8 @@ fn stretch_continuity_comes_from_varying_a() {
     let a_star = free.contact_reference();
     println!(
         "free: A = {a_star:.8}, stretch jump {:.2e}, energy {:.12}",
-        free_rep.stretch_jump, free.energy
+        free_rep.stretch_jump,
+        free.info().energy()
     );
     assert!(free_rep.stretch_jump < 1e-4);
     for da in [-0.03, -0.01, 0.01, 0.03] {
@@ -27,7 +28,7 @@ fn stretch_continuity_comes_from_varying_a() {
             sol.converged(),
             "frozen A = {}: {:?}",
             a_star + da,
-            sol.status
+            sol.status()
         );
         let rep = elastocap_fe::report::report(&sol);
         println!(
@@ -36,7 +37,7 @@ fn stretch_continuity_comes_from_varying_a() {
             rep.theta_d_deg,
             rep.stretch_jump,
             rep.force_balance_residual,
-            sol.energy
+            sol.info().energy()
         );
         assert!(
             (sol.contact_reference() - (a_star + da)).abs() < 1e-15,
@@ -51,7 +52,10 @@ fn stretch_continuity_comes_from_varying_a() {
             "jump {}",
             rep.stretch_jump
         );
-        assert!(sol.energy > free.energy, "the free A has the lowest energy");
+        assert!(
+            sol.info().energy() > free.info().energy(),
+            "the free A has the lowest energy"
+        );
         assert!(
             (rep.theta_d_deg - free_rep.theta_d_deg).abs() > 1e-3,
             "a different member of the family"

@@ -43,12 +43,13 @@ fn the_pendent_fold_is_passed_and_the_far_branch_followed() {
     let at = fold.solution.as_ref().expect("the fold's state");
     // (at the fold the fixed-volume problem is singular: an equilibrium the
     // mesh need not resolve)
-    assert!(at.equilibrium(), "fold state: {}", at.status);
+    assert!(at.equilibrium(), "fold state: {}", at.status());
     let rep = elastocap_fe::report::report(at);
     assert!((rep.volume - fold.value).abs() < 1e-9 * fold.value);
     println!(
         "at the fold: theta_d {:.4} deg, KKT negative eigenvalues {}",
-        rep.theta_d_deg, at.kkt_inertia.negative
+        rep.theta_d_deg,
+        at.info().kkt_inertia().negative
     );
     let mut far = 0;
     let mut crossed = false;
@@ -56,20 +57,28 @@ fn the_pendent_fold_is_passed_and_the_far_branch_followed() {
         let sol = q.solution.as_ref().expect("every point of the path solved");
         // every point an equilibrium of the path's one mesh (near the fold
         // the 200 elements need not resolve it)
-        assert!(sol.equilibrium(), "V = {}: {}", q.value, sol.status);
-        let neg = sol.kkt_inertia.negative;
+        assert!(sol.equilibrium(), "V = {}: {}", q.value, sol.status());
+        let neg = sol.info().kkt_inertia().negative;
         println!(
             "V = {:.4}: stable {}, KKT negative eigenvalues {neg}, past fold {}",
-            q.value, sol.stable, q.past_fold
+            q.value,
+            sol.info().stable(),
+            q.past_fold
         );
         if q.past_fold {
             crossed = true;
             far += 1;
             assert!(q.value < fold.value);
-            assert!(!sol.stable && neg == 2, "the far branch is unstable");
+            assert!(
+                !sol.info().stable() && neg == 2,
+                "the far branch is unstable"
+            );
         } else {
             assert!(!crossed, "the near branch comes first");
-            assert!(sol.stable && neg == 1, "the near branch is the minimum");
+            assert!(
+                sol.info().stable() && neg == 1,
+                "the near branch is the minimum"
+            );
         }
     }
     assert!(far >= 3, "back along the far branch: {far} points");

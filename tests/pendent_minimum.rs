@@ -19,18 +19,20 @@ fn same_stable_minimum_from_every_start() {
             .unwrap()
             .solve_request(&req)
             .unwrap();
-        assert!(sol.converged(), "start {angle}: {:?}", sol.status);
+        assert!(sol.converged(), "start {angle}: {:?}", sol.status());
         assert!(
-            sol.stable,
+            sol.info().stable(),
             "start {angle}: KKT inertia {:?}",
-            sol.kkt_inertia
+            sol.info().kkt_inertia()
         );
         let r = elastocap_fe::report::report(&sol);
         println!(
             "start {angle} deg: theta_d {:.6} deg, energy {:.12}, stable {}",
-            r.theta_d_deg, sol.energy, sol.stable
+            r.theta_d_deg,
+            sol.info().energy(),
+            sol.info().stable()
         );
-        minima.push((r.theta_d_deg, sol.energy));
+        minima.push((r.theta_d_deg, sol.info().energy()));
         let plain = Solver::new(Settings::default().with_inertia_correction(false))
             .unwrap()
             .solve_request(&req)
@@ -38,11 +40,11 @@ fn same_stable_minimum_from_every_start() {
         if plain.converged() {
             println!(
                 "  plain Newton from {angle} deg: energy {:.12}, stable {}, KKT negative eigenvalues {}",
-                plain.energy, plain.stable, plain.kkt_inertia.negative
+                plain.info().energy(), plain.info().stable(), plain.info().kkt_inertia().negative
             );
-            others.push(plain.energy);
+            others.push(plain.info().energy());
         } else {
-            println!("  plain Newton from {angle} deg: {:?}", plain.status);
+            println!("  plain Newton from {angle} deg: {:?}", plain.status());
         }
     }
     let (t0, e0) = minima[0];

@@ -280,8 +280,8 @@ fn solve_and_check(scene: Scene, text: &str) {
             "SOLVED status={:?} fb={:e} kkt={:e} it={} ms={:.1} | {}",
             rep.status,
             rep.force_balance_residual,
-            sol.kkt_residual,
-            sol.iterations,
+            sol.info().kkt_residual(),
+            sol.info().iterations(),
             start.elapsed().as_secs_f64() * 1e3,
             text.replace('\n', " | ")
         );
@@ -293,7 +293,9 @@ fn solve_and_check(scene: Scene, text: &str) {
         rep.status
     );
     require!(
-        sol.u.iter().all(|x| x.is_finite()) && sol.p.is_finite() && sol.energy.is_finite(),
+        sol.u().iter().all(|x| x.is_finite())
+            && sol.p().is_finite()
+            && sol.info().energy().is_finite(),
         "non-finite unknowns (status {}) for\n{text}",
         rep.status
     );
@@ -305,9 +307,9 @@ fn solve_and_check(scene: Scene, text: &str) {
     );
     if sol.converged() {
         require!(
-            sol.kkt_residual <= 1e-10,
+            sol.info().kkt_residual() <= 1e-10,
             "converged with KKT residual {:e} for\n{text}",
-            sol.kkt_residual
+            sol.info().kkt_residual()
         );
         require!(
             rep.force_balance_residual < FORCE_BALANCE_BOUND,

@@ -106,9 +106,9 @@ fn rigid_drops_match_the_shooting_at_young_30_90_150() {
         // the volume constraint holds to round-off
         let v = s.volume();
         let vol: f64 = sol
-            .problem
+            .problem()
             .volume_term()
-            .element_values(&sol.mesh, &sol.u)
+            .element_values(sol.mesh(), sol.u())
             .iter()
             .sum();
         assert!((vol - v).abs() <= 1e-12 * v, "{vol} vs {v}");
@@ -143,12 +143,11 @@ fn rigid_zero_gravity_drop_is_the_cap_at_order_two() {
         ];
         let mut errs = vec![Vec::new(); 3];
         for n_drop in [100, 200, 400, 800] {
-            let (mut sol, _) = solve_n(&rigid(kind, 0.05, young, None, n_drop + 8), n_drop + 8);
-            assert_eq!(sol.mesh.layout.n_drop, n_drop);
+            let (sol, _) = solve_n(&rigid(kind, 0.05, young, None, n_drop + 8), n_drop + 8);
+            assert_eq!(sol.mesh().layout.n_drop, n_drop);
             // the discrete values themselves (a rigid report is extrapolated)
-            assert!(sol.extrapolated);
-            sol.extrapolated = false;
-            let r = elastocap_fe::report::report(&sol);
+            assert!(sol.estimate().extrapolated());
+            let r = elastocap_fe::report::discrete_report(&sol);
             for (k, (q, x)) in exact.iter().enumerate() {
                 errs[k].push((r.quantity(q).unwrap() - x).abs() / x.abs());
             }
@@ -254,10 +253,10 @@ fn a_rigid_continuation_line_has_no_nan_pretension() {
          gamma_sv = 0.5\nyoung_angle_deg = 100\n[gravity]\nomega2 = 10\n",
     );
     let (sol, rep) = elastocap_fe::solve(&s).unwrap();
-    assert_eq!(sol.status, elastocap_model::Status::NoEquilibrium);
+    assert_eq!(sol.status(), elastocap_model::Status::NoEquilibrium);
     let c = sol
-        .continuation
-        .as_ref()
+        .info()
+        .continuation()
         .expect("continued from a smaller drop");
     let line = c.describe();
     println!("{line}");
@@ -294,18 +293,25 @@ fn a_rigid_pendent_fold_is_located_whatever_volume_was_requested() {
     let mut limits = Vec::new();
     for v in [0.08, 0.1, 2.0] {
         let (sol, rep) = elastocap_fe::solve(&at(v)).unwrap();
-        assert_eq!(sol.status, elastocap_model::Status::NoEquilibrium, "V {v}");
+        assert_eq!(
+            sol.status(),
+            elastocap_model::Status::NoEquilibrium,
+            "V {v}"
+        );
         let Some(elastocap_model::NoEquilibrium::Fold {
             limit,
             limit_error: Some(e),
             ..
-        }) = sol.reason
+        }) = sol.outcome().reason().cloned()
         else {
-            panic!("V {v}: {:?}", sol.reason);
+            panic!("V {v}: {:?}", sol.outcome().reason());
         };
         println!("V {v}: V_max {limit:.7} +- {e:.1e} (shooting {v_max:.7})");
         assert!((limit - v_max).abs() < 1e-4 * v_max, "{limit} vs {v_max}");
-        assert!(sol.energy.is_finite() && rep.energy.is_finite(), "V {v}");
+        assert!(
+            sol.info().energy().is_finite() && rep.energy.is_finite(),
+            "V {v}"
+        );
         limits.push((limit, e));
     }
     for w in limits.windows(2) {

@@ -362,11 +362,13 @@ enum Ended {
 fn fe_ended(sol: &Solution) -> Ended {
     if sol.converged() {
         Ended::Equilibrium
-    } else if sol.status == elastocap_model::Status::NotResolved {
+    } else if sol.status() == elastocap_model::Status::NotResolved {
         Ended::NotResolved
-    } else if sol.status == elastocap_model::Status::NoEquilibrium && sol.reason.is_some() {
+    } else if sol.status() == elastocap_model::Status::NoEquilibrium
+        && sol.outcome().reason().is_some()
+    {
         Ended::NoEquilibrium
-    } else if sol.status.budget_spent() {
+    } else if sol.status().budget_spent() {
         Ended::OutOfBudget
     } else {
         Ended::Failed
@@ -555,7 +557,7 @@ impl Verified {
                 "outcome": self.outcome(),
                 "fe": self.fe_line(),
                 "shooting": self.shooting_line(),
-                "fe_reason": self.fe_solution.reason,
+                "fe_reason": self.fe_solution.outcome().reason(),
                 "shooting_reason": self.shooting.as_ref().err().and_then(|e| e.reason()),
                 "same_reason": self.same_reason(),
                 "all_pass": false,
@@ -654,7 +656,10 @@ fn shooting_outcome<T>(sh: &Result<T, ShootError>) -> String {
 
 /// Neither solver found an equilibrium, for the same physical reason.
 fn same_reason<T>(fe: &Solution, sh: &Result<T, ShootError>) -> bool {
-    match (&fe.reason, sh.as_ref().err().and_then(|e| e.reason())) {
+    match (
+        &fe.outcome().reason(),
+        sh.as_ref().err().and_then(|e| e.reason()),
+    ) {
         (Some(a), Some(b)) => a.name() == b.name(),
         _ => false,
     }

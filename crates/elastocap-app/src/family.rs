@@ -92,7 +92,7 @@ pub fn members(scene: &Scene, (a0, a1, n): (f64, f64, usize)) -> Vec<Member> {
         let a = a0 + (a1 - a0) * k as f64 / (n - 1) as f64;
         let mut req = Request::new(scene).with_frozen_contact_reference(a);
         if let Some(p) = prev.as_ref().filter(|p| p.equilibrium()) {
-            req = req.with_start(p);
+            req = req.with_start(p.state());
         }
         let sol = solver.solve_request(&req);
         let mut m = Member {
@@ -110,7 +110,7 @@ pub fn members(scene: &Scene, (a0, a1, n): (f64, f64, usize)) -> Vec<Member> {
             shooting_stretch_jump: None,
         };
         if let Ok(sol) = sol {
-            m.status = sol.status;
+            m.status = sol.status();
             if sol.equilibrium() {
                 let rep = elastocap_fe::report::report(&sol);
                 m.theta_d_deg = Some(rep.theta_d_deg);

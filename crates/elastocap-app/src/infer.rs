@@ -147,8 +147,8 @@ fn shape_panel(inf: &Inference, state: &elastocap_infer::residuals::State) -> Ax
         }
         // the triple point's fitted height carries the measured radius
         let z_tp = state.solutions[e]
-            .mesh
-            .curves(&state.solutions[e].u)
+            .mesh()
+            .curves(state.solutions[e].u())
             .wet
             .last()
             .map_or(0.0, |p| p[1]);

@@ -24,8 +24,8 @@ pub struct Outputs {
 
 /// The one line that says why a solve is not an equilibrium.
 pub fn why_not(sol: &Solution, rep: &Report) -> String {
-    match sol.status {
-        Status::NoEquilibrium => match &sol.reason {
+    match sol.status() {
+        Status::NoEquilibrium => match &sol.outcome().reason() {
             Some(r) => format!("no equilibrium: {r}"),
             None => "no equilibrium".into(),
         },
@@ -37,21 +37,20 @@ pub fn why_not(sol: &Solution, rep: &Report) -> String {
                 .collect::<Vec<_>>()
                 .join("; ")
         ),
-        Status::NotResolved => match &sol.not_resolved {
+        Status::NotResolved => match &sol.outcome().not_resolved() {
             Some(n) => format!("not resolved: {n}"),
             None => "not resolved: the mesh does not resolve the state".into(),
         },
         Status::ContinuationStalled => format!(
             "the solve did not converge (continuation stalled{}) after {} Newton iterations; last scaled KKT residual {:.3e}",
-            sol.continuation
-                .as_ref()
+            sol.info().continuation()
                 .map_or(String::new(), |c| format!(": {}", c.describe())),
-            sol.iterations,
-            sol.kkt_residual
+            sol.info().iterations(),
+            sol.info().kkt_residual()
         ),
         s => format!(
             "the solve did not converge ({s}) after {} Newton iterations; last scaled KKT residual {:.3e}",
-            sol.iterations, sol.kkt_residual
+            sol.info().iterations(), sol.info().kkt_residual()
         ),
     }
 }
@@ -59,7 +58,7 @@ pub fn why_not(sol: &Solution, rep: &Report) -> String {
 /// The report as JSON with the continuation line.
 pub fn report_json(sol: &Solution, rep: &Report) -> serde_json::Value {
     let mut v = serde_json::to_value(rep).expect("report serializes");
-    v["continuation"] = match &sol.continuation {
+    v["continuation"] = match &sol.info().continuation() {
         Some(c) => serde_json::Value::String(c.describe()),
         None => serde_json::Value::Null,
     };
@@ -243,7 +242,7 @@ fn emit(sol: &Solution, rep: &Report, out: &Outputs) -> Output {
         if let Some(c) = &out.units {
             o.push(&c.units.si(rep).to_table());
         }
-        if let Some(c) = &sol.continuation {
+        if let Some(c) = &sol.info().continuation() {
             o.line(&format!("{:<26} {}", "continuation", c.describe()));
         }
     }

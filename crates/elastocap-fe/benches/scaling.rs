@@ -149,7 +149,7 @@ fn newton(c: &mut Criterion) {
                     next.set(1 - k);
                     let s = solver.update_scene(&scenes[k]).unwrap();
                     assert!(s.converged());
-                    its += s.iterations;
+                    its += s.info().iterations();
                 }
                 let t = clock.stop();
                 common::record(&format!("its/{n}"), its as f64 / iters as f64);

@@ -27,10 +27,10 @@ pub const RESIDUAL_UNESTIMATED: f64 = 5e-2;
 /// The failed checks of a converged state with its report `rep` (empty: accepted).
 pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
     let mut failed = Vec::new();
-    let pb = &sol.problem;
+    let pb = &sol.state.problem;
     let v: f64 = pb
         .volume_term()
-        .element_values(&sol.mesh, &sol.u)
+        .element_values(&sol.state.mesh, &sol.state.u)
         .iter()
         .sum();
     let dv = (v - pb.target_volume).abs() / pb.target_volume;
@@ -41,7 +41,7 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
             allowed: VOLUME_TOLERANCE,
         });
     }
-    if !valid_with(&sol.mesh, &sol.u, -1.0) {
+    if !valid_with(&sol.state.mesh, &sol.state.u, -1.0) {
         failed.push(CheckFailure {
             check: Check::Geometry,
             value: 1.0,
@@ -61,7 +61,7 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
     }
     // (max ignores the NaN tensions of a rigid plane)
     let scale = rep.t_wm.max(rep.t_dm).max(1.0);
-    let allowed = match &sol.errors {
+    let allowed = match &sol.estimate.errors {
         Some(e) => {
             let angles = e.angle_error_rad();
             let tensions =
@@ -81,7 +81,7 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
     }
     // (3.15) assumes one uniform mechanical tension (5.13): not on a member
     // of the force-only family, whose frozen A makes the tension jump
-    let uniform = sol.frozen_contact_reference.is_none();
+    let uniform = sol.state.frozen_contact_reference.is_none();
     if uniform && rep.pretension_residual.is_finite() && !(rep.pretension_residual <= allowed) {
         failed.push(CheckFailure {
             check: Check::Pretension,
@@ -104,7 +104,7 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
                 allowed: allowed_m,
             });
         }
-        let free = sol.frozen_contact_reference.is_none();
+        let free = sol.state.frozen_contact_reference.is_none();
         let contact = converging(sol, rep.contact_residual, |r| r.contact_residual);
         let allowed_c = allowed.max(contact);
         if free && !m.uniform && !(rep.contact_residual <= allowed_c) {
@@ -132,7 +132,7 @@ pub fn check(sol: &Solution, rep: &Report) -> Vec<CheckFailure> {
 /// three-quarter level of the estimate, `solver::level_layouts`) the
 /// estimate is |r_c - r_h| / (rho^2 - 1).
 fn converging(sol: &Solution, r_h: f64, of: impl Fn(&Report) -> f64) -> f64 {
-    match sol.coarser.first() {
+    match sol.estimate.coarser.first() {
         Some(level) => {
             let r_c = of(&level.report);
             let rho = sol.elements() as f64 / level.elements as f64;

@@ -20,7 +20,7 @@ use elastocap_model::Report;
 use crate::assembly::HessianPattern;
 use crate::linear::Ldlt;
 use crate::newton::{bordered_correction, kkt_point, Correction};
-use crate::solution::Solution;
+use crate::solution::{Estimate, Info, Solution, State};
 
 /// Units in the last place of a quantity that its last operations may cost.
 const ROUNDING_ULPS: f64 = 8.0;
@@ -38,17 +38,25 @@ pub fn rounding(value: f64) -> f64 {
 /// one from a fresh factorization at the state (a state reached by a path
 /// corrector). `None` when W is singular there.
 pub fn correction(sol: &Solution) -> Option<Correction> {
-    if let Some(c) = &sol.correction {
+    if let Some(c) = &sol.info.correction {
         return Some(c.clone());
     }
-    let pat = HessianPattern::new(&sol.mesh);
+    let pat = HessianPattern::new(&sol.state.mesh);
     let frozen = sol
+        .state
         .frozen_contact_reference
-        .map(|_| sol.mesh.layout.pinned_unknown());
-    let pt = kkt_point(&sol.problem, &pat, &sol.mesh, &sol.u, sol.p, frozen);
+        .map(|_| sol.state.mesh.layout.pinned_unknown());
+    let pt = kkt_point(
+        &sol.state.problem,
+        &pat,
+        &sol.state.mesh,
+        &sol.state.u,
+        sol.state.p,
+        frozen,
+    );
     let mut ldlt = Ldlt::analyze(&pat).ok()?;
     ldlt.factor(&pat, &pt.w).ok()?;
-    let c = pt.v.value - sol.problem.target_volume;
+    let c = pt.v.value - sol.state.problem.target_volume;
     bordered_correction(&mut ldlt, &pt.grad_l, &pt.v.grad, c)
 }
 
@@ -56,7 +64,7 @@ pub fn correction(sol: &Solution) -> Option<Correction> {
 /// |q(u + du, p + dp) - q(u, p)| plus the rounding of q. Without a
 /// correction (a singular W) every floor is infinite: nothing is known.
 pub fn floors(sol: &Solution, rep: &Report) -> BTreeMap<String, f64> {
-    let quantities = crate::estimate::present_quantities(&sol.problem);
+    let quantities = crate::estimate::present_quantities(&sol.state.problem);
     let Some(c) = correction(sol) else {
         return quantities
             .into_iter()
@@ -65,18 +73,20 @@ pub fn floors(sol: &Solution, rep: &Report) -> BTreeMap<String, f64> {
     };
     // the report's energy is the Newton run's: all three re-evaluated alike
     let energy = |u: &[f64]| -> f64 {
-        sol.problem
+        sol.state
+            .problem
             .terms()
             .iter()
-            .map(|t| t.element_values(&sol.mesh, u).iter().sum::<f64>())
+            .map(|t| t.element_values(&sol.state.mesh, u).iter().sum::<f64>())
             .sum()
     };
     let mut base = rep.clone();
-    base.energy = energy(&sol.u);
+    base.energy = energy(&sol.state.u);
     let corrected = moved(sol, &c.du, c.dp);
-    let a = sol.mesh.layout.r_t();
-    let ell = sol.u.get(a).map_or(1.0, |x| x.abs());
+    let a = sol.state.mesh.layout.r_t();
+    let ell = sol.state.u.get(a).map_or(1.0, |x| x.abs());
     let probe: Vec<f64> = sol
+        .state
         .u
         .iter()
         .enumerate()
@@ -85,7 +95,7 @@ pub fn floors(sol: &Solution, rep: &Report) -> BTreeMap<String, f64> {
             s * PROBE_ULPS * f64::EPSILON * x.abs().max(ell)
         })
         .collect();
-    let rounded = moved(sol, &probe, PROBE_ULPS * f64::EPSILON * sol.p);
+    let rounded = moved(sol, &probe, PROBE_ULPS * f64::EPSILON * sol.state.p);
     let [r1, r2] = [&corrected, &rounded].map(crate::report::report);
     let r0 = base;
     quantities
@@ -102,40 +112,39 @@ pub fn floors(sol: &Solution, rep: &Report) -> BTreeMap<String, f64> {
 /// The state moved by (du, dp), its energy evaluated (the report's other
 /// numbers are computed from u and p).
 fn moved(sol: &Solution, du: &[f64], dp: f64) -> Solution {
-    let u: Vec<f64> = sol.u.iter().zip(du).map(|(a, b)| a + b).collect();
+    let u: Vec<f64> = sol.state.u.iter().zip(du).map(|(a, b)| a + b).collect();
     let energy = sol
+        .state
         .problem
         .terms()
         .iter()
-        .map(|t| t.element_values(&sol.mesh, &u).iter().sum::<f64>())
+        .map(|t| t.element_values(&sol.state.mesh, &u).iter().sum::<f64>())
         .sum();
     moved_to(sol, u, dp, energy)
 }
 
 fn moved_to(sol: &Solution, u: Vec<f64>, dp: f64, energy: f64) -> Solution {
     Solution {
-        problem: sol.problem.clone(),
-        mesh: sol.mesh.clone(),
-        u,
-        p: sol.p + dp,
-        status: sol.status,
-        not_resolved: None,
-        reason: None,
-        checks_failed: Vec::new(),
-        iterations: sol.iterations,
-        kkt_residual: sol.kkt_residual,
-        kkt_inertia: sol.kkt_inertia,
-        stable: sol.stable,
-        energy,
-        reguides: 0,
-        history: Vec::new(),
-        frozen_contact_reference: sol.frozen_contact_reference,
-        sliding: sol.sliding,
-        elapsed: sol.elapsed,
-        continuation: None,
-        errors: None,
-        coarser: Vec::new(),
-        extrapolated: false,
-        correction: None,
+        state: State {
+            problem: sol.state.problem.clone(),
+            mesh: sol.state.mesh.clone(),
+            u,
+            p: sol.state.p + dp,
+            frozen_contact_reference: sol.state.frozen_contact_reference,
+        },
+        outcome: sol.outcome.clone(),
+        info: Info {
+            iterations: sol.info.iterations,
+            kkt_residual: sol.info.kkt_residual,
+            kkt_inertia: sol.info.kkt_inertia,
+            stable: sol.info.stable,
+            energy,
+            reguides: 0,
+            history: Vec::new(),
+            elapsed: sol.info.elapsed,
+            continuation: None,
+            correction: None,
+        },
+        estimate: Estimate::default(),
     }
 }

@@ -10,8 +10,9 @@
 
 use elastocap_model::{Quantity, Report, Scene};
 
+use crate::request::Request;
 use crate::settings::Settings;
-use crate::solver::{Request, Solver};
+use crate::solver::Solver;
 
 /// One stationary point.
 #[derive(Debug, Clone)]

@@ -16,11 +16,13 @@ use crate::coords::BranchCoords;
 use crate::initial_guess::{self, GuessError};
 use crate::linear::Inertia;
 use crate::mesh::{Layout, Mesh, MeshFamily};
-use crate::newton::{bordered_inertia, kkt_point, newton, run, solution, Cache, Limits, Outcome};
+use crate::newton::{
+    bordered_inertia, kkt_point, newton, run, solution, Cache, Limits, Outcome as Run,
+};
 use crate::plane_corrector;
 use crate::problem::Problem;
 use crate::settings::Settings;
-use crate::solution::{Continuation, Solution, SolveError, Status};
+use crate::solution::{Continuation, Estimate, Info, Outcome, Solution, SolveError, State, Status};
 
 /// Newton iterations one continuation step may take: more means the step
 /// is too long.
@@ -637,12 +639,11 @@ pub(crate) fn from_easier(
         if let Err(elastocap_model::zero_gravity::ZeroGravityError::TriangleOpen) =
             elastocap_model::zero_gravity::solve(&small)
         {
-            let mut sol = unreached(problem.clone(), layout, family, Status::NoEquilibrium);
-            sol.reason = Some(NoEquilibrium::NeumannOpen {
+            let open = Outcome::no_equilibrium(NoEquilibrium::NeumannOpen {
                 t_wm: m.t0m + problem.gamma_wet,
                 t_dm: m.t0m + problem.gamma_dry,
             });
-            return Ok(sol);
+            return Ok(unreached(problem.clone(), layout, family, open));
         }
     }
     // the easy scene: a mechanical pre-tension of at least 0.5 where the
@@ -716,10 +717,11 @@ pub(crate) fn from_easier(
         } else {
             Status::ContinuationStalled
         };
+        let status = Outcome::plain(status);
         return Ok(match last_failed {
             Some(out) => {
                 let mut s = solution(problem, out, None);
-                s.status = status;
+                s.outcome = status;
                 s
             }
             None => unreached(problem, layout, family, status),
@@ -753,14 +755,14 @@ pub(crate) fn resume(
     record: Continuation,
 ) -> Solution {
     let state = FeState {
-        mesh: start.mesh.clone(),
-        u: start.u.clone(),
-        p: start.p,
+        mesh: start.state.mesh.clone(),
+        u: start.state.u.clone(),
+        p: start.state.p,
         lambda: 0.0,
-        stable: start.stable,
-        inertia: start.kkt_inertia,
-        energy: start.energy,
-        kkt_residual: start.kkt_residual,
+        stable: start.info.stable,
+        inertia: start.info.kkt_inertia,
+        energy: start.info.energy,
+        kkt_residual: start.info.kkt_residual,
         iterations: 0,
     };
     walk_to(
@@ -789,12 +791,12 @@ pub(crate) fn coarser_fold(settings: &Settings, clock: &Clock, sol: &Solution) -
         requested,
         limit,
         ..
-    }) = sol.reason
+    }) = sol.outcome().reason().cloned()
     else {
         return None;
     };
-    let layout = sol.mesh.layout.halved();
-    if layout == sol.mesh.layout || !layout.is_level() {
+    let layout = sol.state.mesh.layout.halved();
+    if layout == sol.state.mesh.layout || !layout.is_level() {
         return None;
     }
     fold_on(settings, clock, sol, layout, parameter, limit, requested)
@@ -814,13 +816,13 @@ pub(crate) fn fold_ahead(
         settings,
         clock,
         sol,
-        sol.mesh.layout,
+        sol.state.mesh.layout,
         parameter,
         at,
         2.0 * at,
     )?;
-    let layout = sol.mesh.layout.halved();
-    if layout == sol.mesh.layout || !layout.is_level() {
+    let layout = sol.state.mesh.layout.halved();
+    if layout == sol.state.mesh.layout || !layout.is_level() {
         return None;
     }
     let coarse = fold_on(settings, clock, sol, layout, parameter, fine, 2.0 * at)?;
@@ -842,7 +844,7 @@ fn fold_on(
     if clock.spent() {
         return None;
     }
-    let (mesh, u) = crate::mesh::prolongate(&sol.mesh, &sol.u, layout);
+    let (mesh, u) = crate::mesh::prolongate(&sol.state.mesh, &sol.state.u, layout);
     let mut cache = Cache::new(&mesh).ok()?;
     let at = sol.scene().clone();
     let out = run(
@@ -853,7 +855,7 @@ fn fold_on(
         None,
         mesh,
         u,
-        sol.p,
+        sol.state.p,
     );
     if !(out.status == Status::Converged && out.stable) {
         return None;
@@ -956,17 +958,16 @@ fn walk_to(
     );
     let mut sol = solution(reached_problem, out, None);
     if status != Status::Converged || !sol.converged() {
-        sol.status = if status == Status::Converged {
-            Status::ContinuationStalled
-        } else {
-            status
+        sol.outcome = match reason {
+            Some(r) => Outcome::no_equilibrium(r),
+            None if status == Status::Converged => Outcome::plain(Status::ContinuationStalled),
+            None => Outcome::plain(status),
         };
     }
-    sol.reason = reason;
     record.reached_volume = at.volume();
     record.reached_pretension = at.pretension();
     record.steps += steps;
-    sol.continuation = Some(record);
+    sol.info.continuation = Some(record);
     sol
 }
 
@@ -976,7 +977,7 @@ fn unreached(
     problem: Arc<Problem>,
     layout: Layout,
     family: MeshFamily,
-    status: Status,
+    outcome: Outcome,
 ) -> Solution {
     let small = problem
         .scene()
@@ -991,33 +992,31 @@ fn unreached(
         .energy(&mesh, &u, &pattern, crate::assembly::Order::Value)
         .value;
     Solution {
-        problem,
-        mesh,
-        u,
-        p,
-        status,
-        not_resolved: None,
-        reason: None,
-        checks_failed: Vec::new(),
-        iterations: 0,
-        kkt_residual: 1.0,
-        kkt_inertia: Inertia {
-            positive: 0,
-            negative: 0,
-            zero: n + 1,
+        state: State {
+            problem,
+            mesh,
+            u,
+            p,
+            frozen_contact_reference: None,
         },
-        stable: false,
-        energy,
-        reguides: 0,
-        history: Vec::new(),
-        frozen_contact_reference: None,
-        sliding: None,
-        elapsed: std::time::Duration::ZERO,
-        continuation: None,
-        errors: None,
-        coarser: Vec::new(),
-        extrapolated: false,
-        correction: None,
+        outcome,
+        info: Info {
+            iterations: 0,
+            kkt_residual: 1.0,
+            kkt_inertia: Inertia {
+                positive: 0,
+                negative: 0,
+                zero: n + 1,
+            },
+            stable: false,
+            energy,
+            reguides: 0,
+            history: Vec::new(),
+            elapsed: std::time::Duration::ZERO,
+            continuation: None,
+            correction: None,
+        },
+        estimate: Estimate::default(),
     }
 }
 
@@ -1025,7 +1024,7 @@ fn unreached(
 pub(crate) fn solution_from_state(problem: Arc<Problem>, s: FeState) -> Solution {
     solution(
         problem,
-        Outcome {
+        Run {
             correction: None,
             mesh: s.mesh,
             u: s.u,

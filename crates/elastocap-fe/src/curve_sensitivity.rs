@@ -28,12 +28,13 @@ pub fn curve_derivatives(sol: &Solution, sens: &Sensitivity) -> CurveDerivatives
     let h = if size > 0.0 { 1e-6 / size } else { 1.0 };
     let at = |sign: f64| -> Curves {
         let u: Vec<f64> = sol
+            .state
             .u
             .iter()
             .zip(&sens.du)
             .map(|(x, d)| x + sign * h * d)
             .collect();
-        sol.mesh.curves(&u)
+        sol.state.mesh.curves(&u)
     };
     let (p, m) = (at(1.0), at(-1.0));
     let diff = |a: &[[f64; 2]], b: &[[f64; 2]]| -> Vec<[f64; 2]> {

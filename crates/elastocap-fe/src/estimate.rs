@@ -366,10 +366,10 @@ pub fn richardson(
     tolerance: f64,
 ) -> Errors {
     let reports: Vec<&Report> = std::iter::once(fine)
-        .chain(sol.coarser.iter().map(|c| &c.report))
+        .chain(sol.estimate.coarser.iter().map(|c| &c.report))
         .collect();
     let elements: Vec<usize> = std::iter::once(sol.elements())
-        .chain(sol.coarser.iter().map(|c| c.elements))
+        .chain(sol.estimate.coarser.iter().map(|c| c.elements))
         .collect();
     // the element ratio between each level and the next coarser one
     let rho: Vec<f64> = elements
@@ -387,7 +387,7 @@ pub fn richardson(
     let mut extrapolated = BTreeMap::new();
     let mut extrapolated_errors = BTreeMap::new();
     let values = |q: Quantity| -> Vec<f64> { reports.iter().map(|r| q.of(r)).collect() };
-    let present = present_quantities(&sol.problem);
+    let present = present_quantities(&sol.state.problem);
     for &q in &present {
         let v = values(q);
         let algebraic_floor: Vec<f64> = (0..v.len())

@@ -11,8 +11,9 @@
 use elastocap_model::hysteresis::LineSolves;
 use elastocap_model::{ContactState, NoEquilibrium, Report, Scene, StickSlide};
 
+use crate::request::Request;
 use crate::solution::{Solution, SolveError, Status};
-use crate::solver::{Request, Solver};
+use crate::solver::Solver;
 
 /// Why a path stopped before its last volume: the solve at `volume` was
 /// no equilibrium (its status and typed reason).
@@ -75,8 +76,8 @@ impl AtVolume<'_> {
     fn end(&self, sol: &Solution) -> Stop {
         Stop::End(PathEnd {
             volume: self.scene.volume(),
-            status: sol.status,
-            reason: sol.reason.clone(),
+            status: sol.status(),
+            reason: sol.outcome().reason().cloned(),
         })
     }
 

@@ -31,7 +31,7 @@
 //! for k in 1..=5 {
 //!     let next = scene.with_volume(0.05 + 0.002 * k as f64).unwrap();
 //!     let sol = solver.update_scene(&next).unwrap();
-//!     assert!(sol.converged() && sol.mesh.layout == first.mesh.layout);
+//!     assert!(sol.converged() && sol.mesh().layout == first.mesh().layout);
 //! }
 //! assert_eq!(solver.symbolic_analyses(), 1);
 //! ```
@@ -60,6 +60,7 @@ mod plane_corrector;
 mod problem;
 pub mod profile;
 pub mod report;
+mod request;
 pub mod sensitivity;
 mod settings;
 mod sliding;
@@ -74,11 +75,13 @@ pub(crate) use internals::{assembly, energy, initial_guess, linear, mesh};
 pub use elastocap_model::MembraneLaw;
 pub use energy::EnergyTerm;
 pub use problem::Problem;
+pub use request::Request;
 pub use settings::{Settings, SettingsError};
 pub use solution::{
-    Continuation, Correction, IterationRecord, Level, Solution, SolveError, Status,
+    Continuation, Correction, Estimate, Info, IterationRecord, Level, Outcome, Solution,
+    SolveError, State, Status,
 };
-pub use solver::{Request, Solver};
+pub use solver::Solver;
 
 use elastocap_model::{Report, Scene};
 

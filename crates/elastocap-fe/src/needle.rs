@@ -24,8 +24,9 @@ use elastocap_model::{
     ContactReport, ContactState, Errors, NoEquilibrium, Report, Scene, SceneError, Status,
 };
 
-use crate::solution::{Solution, SolveError};
-use crate::solver::{Request, Solver};
+use crate::request::Request;
+use crate::solution::{Outcome, Solution, SolveError};
+use crate::solver::Solver;
 
 /// The rim's radius in the FE's lengths: the drop of a tensiometry scene
 /// (Wo up to 0.9: a few R wide) stays inside the clamp radius 1.
@@ -133,14 +134,14 @@ fn scale_errors(e: &mut Errors, scale: &dyn Fn(&str) -> f64) {
 }
 
 /// A fold's volumes in the needle's units (the plate's / s^3).
-fn fold_to_needle_units(reason: &mut Option<NoEquilibrium>, needle: &Scene) {
+fn fold_to_needle_units(reason: Option<&mut NoEquilibrium>, needle: &Scene) {
     let k = RIM_RADIUS.powi(-3);
     if let Some(NoEquilibrium::Fold {
         limit,
         requested,
         limit_error,
         ..
-    }) = reason.as_mut()
+    }) = reason
     {
         *limit *= k;
         *requested = needle.volume();
@@ -162,20 +163,19 @@ fn fold_to_needle_units(reason: &mut Option<NoEquilibrium>, needle: &Scene) {
 pub fn solve(solver: &mut Solver, needle: &Scene) -> Result<(Solution, Report), SolveError> {
     let plate = plate_scene(needle)?;
     let mut sol = solver.solve_request(&Request::new(&plate))?;
-    fold_to_needle_units(&mut sol.reason, needle);
+    fold_to_needle_units(sol.outcome.reason_mut(), needle);
     let mut max_volume = None;
     if sol.converged() {
         let angle = crate::report::report(&sol).theta_d_deg;
         let (lo, hi) = rim_range_deg(needle);
         if !(angle >= lo && angle <= hi) {
-            sol.status = Status::NoEquilibrium;
-            sol.reason = Some(NoEquilibrium::LeavesPin {
+            sol.outcome = Outcome::no_equilibrium(NoEquilibrium::LeavesPin {
                 angle_deg: angle,
                 min_deg: lo,
                 max_deg: hi,
                 needle: true,
             });
-            sol.errors = None;
+            sol.estimate.errors = None;
         } else if needle.gravity() > 0.0 {
             let settings = solver.settings().clone();
             max_volume = crate::pinned_fold::max_volume(&settings, &sol);

@@ -23,7 +23,8 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use crate::budget::Clock;
-use crate::solution::{IterationRecord, Solution, Status};
+pub(crate) use crate::solution::Correction;
+use crate::solution::{Info, IterationRecord, Solution, State, Status};
 
 /// The sparsity pattern and symbolic factorization of one layout, reused
 /// by every Newton iteration, inertia retry and warm start on it.
@@ -53,15 +54,6 @@ impl Cache {
 pub(crate) struct Limits {
     pub iterations: usize,
     pub deadline: Instant,
-}
-
-/// One more Newton correction at a converged state: (du, dp) =
-/// -K^-1 (grad L, V - V0). Its first-order effect on a reported quantity is
-/// what the remaining residual still moves it by (`algebraic.rs`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Correction {
-    pub du: Vec<f64>,
-    pub dp: f64,
 }
 
 /// The end of one Newton run on one mesh layout.
@@ -950,29 +942,14 @@ pub(crate) fn run(
 
 /// A [`Solution`] from a Newton outcome.
 pub(crate) fn solution(problem: Arc<Problem>, out: Outcome, frozen: Option<f64>) -> Solution {
-    let finite = out
-        .u
-        .iter()
-        .chain([&out.p, &out.energy, &out.kkt_residual])
-        .all(|x| x.is_finite());
-    let status = if finite { out.status } else { Status::Rejected };
-    Solution {
+    let state = State {
         problem,
         mesh: out.mesh,
         u: out.u,
         p: out.p,
-        status,
-        not_resolved: None,
-        reason: None,
-        checks_failed: if finite {
-            Vec::new()
-        } else {
-            vec![elastocap_model::CheckFailure {
-                check: elastocap_model::Check::Finite,
-                value: f64::NAN,
-                allowed: 0.0,
-            }]
-        },
+        frozen_contact_reference: frozen,
+    };
+    let info = Info {
         iterations: out.iterations,
         kkt_residual: out.kkt_residual,
         kkt_inertia: out.kkt_inertia,
@@ -980,15 +957,11 @@ pub(crate) fn solution(problem: Arc<Problem>, out: Outcome, frozen: Option<f64>)
         energy: out.energy,
         reguides: out.reguides,
         history: out.history,
-        frozen_contact_reference: frozen,
-        sliding: None,
         elapsed: Duration::ZERO,
         continuation: None,
-        errors: None,
-        coarser: Vec::new(),
-        extrapolated: false,
         correction: out.correction,
-    }
+    };
+    Solution::from_run(state, out.status, info)
 }
 
 #[cfg(test)]

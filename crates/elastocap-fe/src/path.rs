@@ -157,7 +157,7 @@ impl Solver {
         let from_internal = |l: f64| if request.log { l.exp() } else { l };
         // one layout for the whole path: the scene's element count, never refined
         let first = self.solve_request(
-            &crate::solver::Request::new(&scene.with(p, v0)?).with_elements(scene.elements()),
+            &crate::request::Request::new(&scene.with(p, v0)?).with_elements(scene.elements()),
         )?;
         let mut good = first.equilibrium().then(|| first.clone());
         path.points.push(point(v0, first, false));
@@ -169,7 +169,7 @@ impl Solver {
             let Some(cur) = good.clone() else {
                 // nothing converged yet: cold solves until one does
                 let s = self.solve_request(
-                    &crate::solver::Request::new(&scene.with(p, v)?)
+                    &crate::request::Request::new(&scene.with(p, v)?)
                         .with_elements(scene.elements()),
                 )?;
                 if s.equilibrium() {
@@ -196,8 +196,8 @@ impl Solver {
             }
             let target = scene.with(p, v)?;
             // a direct warm step first, sub-steps by natural continuation if it fails
-            let s = self.warm(Arc::new(Problem::new(&target)), &cur, None)?;
-            if s.equilibrium() && s.stable {
+            let s = self.warm(Arc::new(Problem::new(&target)), &cur.state, None)?;
+            if s.equilibrium() && s.info.stable {
                 good = Some(s.clone());
                 path.points.push(timed(point(v, s, false), t0));
                 k += 1;
@@ -208,7 +208,7 @@ impl Solver {
                 Walked::Reached(state) => {
                     let problem = Arc::new(Problem::new(&target));
                     let start = solution_from_state(problem.clone(), state);
-                    let s = self.warm(problem, &start, None)?;
+                    let s = self.warm(problem, &start.state, None)?;
                     if s.equilibrium() {
                         good = Some(s.clone());
                     }
@@ -269,7 +269,7 @@ impl Solver {
                         k += 1;
                     }
                     if let Some(last) = path.points.iter().rev().find_map(|q| q.solution.clone()) {
-                        if last.equilibrium() && last.stable {
+                        if last.equilibrium() && last.info.stable {
                             good = Some(last);
                         }
                     }
@@ -291,7 +291,7 @@ impl Solver {
     ) -> Result<Walked, SolveError> {
         let clock = Clock::new(scene.budget());
         let scene_at = |l: f64| scene.with(p, from_internal(l)).ok();
-        let mut cache = self.take_cache(&cur.mesh)?;
+        let mut cache = self.take_cache(&cur.state.mesh)?;
         let l0 = to_internal(cur.scene().parameter(p).unwrap_or(v));
         let start = state_of(cur, l0);
         let settings = self.settings().clone();
@@ -300,7 +300,7 @@ impl Solver {
             cache: &mut cache,
             clock: &clock,
             scene_at: &scene_at,
-            coords: BranchCoords::at(&cur.mesh, &cur.u, cur.p),
+            coords: BranchCoords::at(&cur.state.mesh, &cur.state.u, cur.state.p),
             require_stable: true,
             last_iterations: 0,
         };
@@ -437,13 +437,12 @@ impl Solver {
             let t0 = Instant::now();
             let stable = q.state.stable;
             let mut sol = solution_from_state(problem, q.state);
-            sol.status = Status::Converged;
             let clock = Clock::new(scene.budget());
             if self.settings().error_estimate() {
-                sol.coarser = self.companions(&sol, &clock, stable)?;
+                sol.estimate.coarser = self.companions(&sol, &clock, stable)?;
             }
             let mut sol = self.finish_public(sol);
-            sol.elapsed = share + t0.elapsed();
+            sol.info.elapsed = share + t0.elapsed();
             out.points.push(point(v, sol, folds_passed > 0 || !stable));
         }
         Ok(out)
@@ -463,10 +462,9 @@ impl Solver {
         let problem = Arc::new(Problem::new(&scene.with(p, value).ok()?));
         let stable = state.stable;
         let mut sol = solution_from_state(problem, state);
-        sol.status = Status::Converged;
         if self.settings().error_estimate() {
             let clock = Clock::new(scene.budget());
-            sol.coarser = self.companions(&sol, &clock, stable).unwrap_or_default();
+            sol.estimate.coarser = self.companions(&sol, &clock, stable).unwrap_or_default();
         }
         Some(Box::new(self.finish_public(sol)))
     }
@@ -480,15 +478,15 @@ enum Walked {
 /// The branch state of a solution at internal parameter `lambda`.
 fn state_of(s: &Solution, lambda: f64) -> FeState {
     FeState {
-        mesh: s.mesh.clone(),
-        u: s.u.clone(),
-        p: s.p,
+        mesh: s.state.mesh.clone(),
+        u: s.state.u.clone(),
+        p: s.state.p,
         lambda,
-        stable: s.stable,
-        inertia: s.kkt_inertia,
-        energy: s.energy,
-        kkt_residual: s.kkt_residual,
-        iterations: s.iterations,
+        stable: s.info.stable,
+        inertia: s.info.kkt_inertia,
+        energy: s.info.energy,
+        kkt_residual: s.info.kkt_residual,
+        iterations: s.info.iterations,
     }
 }
 
@@ -496,7 +494,7 @@ fn state_of(s: &Solution, lambda: f64) -> FeState {
 /// whole attempt, sub-steps included).
 fn timed(mut pt: PathPoint, t0: Instant) -> PathPoint {
     if let Some(s) = pt.solution.as_mut() {
-        s.elapsed = t0.elapsed();
+        s.info.elapsed = t0.elapsed();
     }
     pt
 }
@@ -504,9 +502,9 @@ fn timed(mut pt: PathPoint, t0: Instant) -> PathPoint {
 fn point(value: f64, s: Solution, past_fold: bool) -> PathPoint {
     PathPoint {
         value,
-        status: s.status,
-        reason: s.reason.clone(),
-        stable: Some(s.stable),
+        status: s.status(),
+        reason: s.outcome().reason().cloned(),
+        stable: Some(s.info.stable),
         past_fold,
         solution: Some(s),
     }

@@ -169,20 +169,20 @@ fn fold_on(
 /// error), the fold on `sol`'s layout and the coarser ones extrapolated.
 /// `None` when either walk meets no fold (or the budget runs out).
 pub fn max_volume(settings: &Settings, sol: &Solution) -> Option<(f64, f64)> {
-    let pin = sol.frozen_contact_reference?;
-    sol.problem.pin?;
+    let pin = sol.state.frozen_contact_reference?;
+    sol.state.problem.pin?;
     let scene = sol.scene();
     let clock = Clock::new(scene.budget());
     let fine = fold_on(
         settings,
         &clock,
         scene,
-        (sol.mesh.clone(), sol.u.clone(), sol.p),
+        (sol.state.mesh.clone(), sol.state.u.clone(), sol.state.p),
         pin,
     )?;
     // the fold again on the halved layout, and on the quarter one
     let mut limits = vec![fine];
-    let mut from = (sol.mesh.clone(), sol.u.clone());
+    let mut from = (sol.state.mesh.clone(), sol.state.u.clone());
     for _ in 0..2 {
         let layout: Layout = from.0.layout.halved();
         if layout == from.0.layout || !layout.is_level() {
@@ -193,7 +193,7 @@ pub fn max_volume(settings: &Settings, sol: &Solution) -> Option<(f64, f64)> {
             settings,
             &clock,
             scene,
-            (mesh.clone(), u.clone(), sol.p),
+            (mesh.clone(), u.clone(), sol.state.p),
             pin,
         ) else {
             break;

@@ -34,13 +34,13 @@ use crate::solution::Solution;
 
 /// The pin's multiplier mu = dL/du_k at `sol` (`None` when no line is held).
 pub fn multiplier(sol: &Solution) -> Option<f64> {
-    sol.frozen_contact_reference?;
-    let pat = HessianPattern::new(&sol.mesh);
-    let pb = &sol.problem;
-    let e = pb.energy(&sol.mesh, &sol.u, &pat, Order::Gradient);
-    let v = pb.liquid_volume(&sol.mesh, &sol.u, &pat, Order::Gradient);
-    let k = sol.mesh.layout.pinned_unknown();
-    Some(e.grad[k] - sol.p * v.grad[k])
+    sol.state.frozen_contact_reference?;
+    let pat = HessianPattern::new(&sol.state.mesh);
+    let pb = &sol.state.problem;
+    let e = pb.energy(&sol.state.mesh, &sol.state.u, &pat, Order::Gradient);
+    let v = pb.liquid_volume(&sol.state.mesh, &sol.state.u, &pat, Order::Gradient);
+    let k = sol.state.mesh.layout.pinned_unknown();
+    Some(e.grad[k] - sol.state.p * v.grad[k])
 }
 
 /// f = -mu / (2 pi a), a the line's current radius.
@@ -50,12 +50,13 @@ pub fn pinning_force(mu: f64, contact_radius: f64) -> f64 {
 
 /// The liquid-air area of the drop: its frusta, pi (r_a + r_b) L each.
 pub fn drop_area(sol: &Solution) -> f64 {
-    sol.mesh
+    sol.state
+        .mesh
         .elements
         .iter()
         .filter(|e| e.part == Part::Drop)
         .map(|e| {
-            let g = e.geometry(&e.gather(&sol.u));
+            let g = e.geometry(&e.gather(&sol.state.u));
             std::f64::consts::PI * (g.xa[0] + g.xb[0]) * g.length()
         })
         .sum()
@@ -64,14 +65,14 @@ pub fn drop_area(sol: &Solution) -> f64 {
 /// The contact fields of a pinned scene's state (`rep` its report so far):
 /// `None` for a free line or a member of `family` (a free scene).
 pub fn contact_report(sol: &Solution, rep: &Report) -> Option<ContactReport> {
-    sol.problem.pin?;
+    sol.state.problem.pin?;
     let mu = multiplier(sol)?;
     let jump = (rep.stretch_s_wet - rep.stretch_s_dry) / rep.stretch_s_dry;
     Some(ContactReport {
         pinning_force: pinning_force(mu, rep.contact_radius),
         stretch_jump_signed: jump,
         drop_area: drop_area(sol),
-        ..ContactReport::empty(sol.sliding.unwrap_or(ContactState::Pinned))
+        ..ContactReport::empty(sol.outcome().sliding().unwrap_or(ContactState::Pinned))
     })
 }
 

@@ -13,7 +13,7 @@ use crate::triple_point::membrane_elements;
 
 /// The solution's profile.
 pub fn profile(sol: &Solution) -> Profile {
-    let c = sol.mesh.curves(&sol.u);
+    let c = sol.state.mesh.curves(&sol.state.u);
     let mut rows = Vec::with_capacity(c.drop.len() + c.wet.len() + c.dry.len());
     let arc = |pts: &[[f64; 2]]| -> Vec<f64> {
         let mut s = vec![0.0; pts.len()];
@@ -37,15 +37,15 @@ pub fn profile(sol: &Solution) -> Profile {
             lambda_phi_total: None,
         });
     }
-    let Some(model) = sol.problem.membrane.as_ref() else {
+    let Some(model) = sol.state.problem.membrane.as_ref() else {
         // a rigid substrate: the drop alone
         return Profile {
-            j: sol.problem.j,
+            j: sol.state.problem.j,
             rows,
         };
     };
     let total = |x: f64| model.lambda0.map(|l0| l0 * x);
-    let els = membrane_elements(&sol.problem, &sol.mesh, &sol.u);
+    let els = membrane_elements(&sol.state.problem, &sol.state.mesh, &sol.state.u);
     // (midpoint reference radius, lambda_s) of each element of a part
     let stretch = |part: Part| -> Vec<(f64, f64)> {
         els.iter()
@@ -108,7 +108,7 @@ pub fn profile(sol: &Solution) -> Profile {
         }
     }
     Profile {
-        j: sol.problem.j,
+        j: sol.state.problem.j,
         rows,
     }
 }

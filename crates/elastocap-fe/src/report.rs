@@ -10,11 +10,11 @@ use crate::triple_point::{analyze, membrane_elements, meridional_residual, Membr
 /// Areas / (2 pi) of the wet and dry membrane, (3.13).
 pub fn membrane_areas(sol: &Solution) -> (f64, f64) {
     let (mut wet, mut dry) = (0.0, 0.0);
-    for e in sol.mesh.elements.iter() {
+    for e in sol.state.mesh.elements.iter() {
         if !matches!(e.part, Part::Wet | Part::Dry) {
             continue;
         }
-        let g = e.geometry(&e.gather(&sol.u));
+        let g = e.geometry(&e.gather(&sol.state.u));
         let omega = 0.5 * (g.xa[0] + g.xb[0]) * g.length();
         if e.part == Part::Wet {
             wet += omega
@@ -40,10 +40,10 @@ fn membrane_numbers(
     mc: &MembraneContact,
     model: &MembraneModel,
 ) -> MembraneNumbers {
-    let pb = &sol.problem;
+    let pb = &sol.state.problem;
     let s = pb.scene();
     let t_m = 0.5 * (mc.wet.t_s_m + mc.dry.t_s_m);
-    let els = membrane_elements(pb, &sol.mesh, &sol.u);
+    let els = membrane_elements(pb, &sol.state.mesh, &sol.state.u);
     let spread = |part: Option<Part>| {
         let (mn, mx, sum, n) = els
             .iter()
@@ -62,7 +62,7 @@ fn membrane_numbers(
     // extrapolated stretches are 1e-7 off; (3.15) checks the latter
     let t_m_local = t_m;
     // (not on a member of the force-only family: its frozen A makes T^m jump)
-    let t_m = if model.uniform && sol.frozen_contact_reference.is_none() {
+    let t_m = if model.uniform && sol.state.frozen_contact_reference.is_none() {
         2.0 * model.t0m * (ow + od)
     } else {
         t_m
@@ -117,25 +117,36 @@ fn membrane_numbers(
 
 /// Build the report of a solution. Membrane quantities are NaN (JSON
 /// `null`) on a rigid substrate, the I2-only checks (`tm_variation`,
-/// `pretension_residual`) NaN for a law with T_s != T_phi.
+/// `pretension_residual`) NaN for a law with T_s != T_phi. A solution
+/// whose estimate says so reports the Richardson-extrapolated values.
 pub fn report(sol: &Solution) -> Report {
+    let mut rep = discrete_report(sol);
+    if sol.estimate.extrapolated {
+        use_extrapolated(&mut rep);
+    }
+    rep
+}
+
+/// [`report`] with the discrete solution's own values, never the
+/// Richardson-extrapolated ones.
+pub fn discrete_report(sol: &Solution) -> Report {
     let tp = analyze(sol);
-    let pb = &sol.problem;
+    let pb = &sol.state.problem;
     let s = pb.scene();
     let nan = f64::NAN;
     let membrane = match (tp.membrane.as_ref(), pb.membrane.as_ref()) {
         (Some(mc), Some(model)) => Some((mc, membrane_numbers(sol, mc, model))),
         _ => None,
     };
-    let z_apex = sol.mesh.curves(&sol.u).drop[0][1];
-    let beta = 0.5 * (sol.p - pb.omega2 * z_apex);
+    let z_apex = sol.state.mesh.curves(&sol.state.u).drop[0][1];
+    let beta = 0.5 * (sol.state.p - pb.omega2 * z_apex);
     let m = membrane.as_ref();
     let mut rep = Report {
         method: "fe".into(),
-        status: sol.status,
-        reason: sol.reason.clone(),
-        checks_failed: sol.checks_failed.clone(),
-        not_resolved: sol.not_resolved.clone(),
+        status: sol.status(),
+        reason: sol.outcome().reason().cloned(),
+        checks_failed: sol.outcome().checks_failed().to_vec(),
+        not_resolved: sol.outcome().not_resolved().cloned(),
         kind: s.kind().name().into(),
         volume: s.volume(),
         pretension: s.pretension(),
@@ -149,8 +160,8 @@ pub fn report(sol: &Solution) -> Report {
         contact_reference: m.map_or(nan, |(c, _)| c.contact_reference),
         apex_height: z_apex,
         apex_curvature: beta,
-        pressure: sol.p,
-        energy: sol.energy,
+        pressure: sol.state.p,
+        energy: sol.info.energy,
         stretch_s_wet: m.map_or(nan, |(c, _)| c.wet.stretch_s),
         stretch_s_dry: m.map_or(nan, |(c, _)| c.dry.stretch_s),
         stretch_jump: m.map_or(nan, |(c, _)| {
@@ -163,14 +174,14 @@ pub fn report(sol: &Solution) -> Report {
         contact_line: m.map(|(_, n)| n.contact_line),
         contact_residual: m.map_or(nan, |(c, _)| c.contact_residual),
         meridional_residual: m.map_or(nan, |(_, n)| n.meridional_residual),
-        newton_iterations: sol.iterations,
-        kkt_residual: sol.kkt_residual,
-        stable: sol.stable,
-        kkt_negative_eigenvalues: Some(sol.kkt_inertia.negative),
-        elements: Some(sol.mesh.layout.elements()),
+        newton_iterations: sol.info.iterations,
+        kkt_residual: sol.info.kkt_residual,
+        stable: sol.info.stable,
+        kkt_negative_eigenvalues: Some(sol.info.kkt_inertia.negative),
+        elements: Some(sol.state.mesh.layout.elements()),
         effects: sol.effects(),
-        errors: sol.errors.clone(),
-        solve_ms: sol.elapsed.as_secs_f64() * 1e3,
+        errors: sol.estimate.errors.clone(),
+        solve_ms: sol.info.elapsed.as_secs_f64() * 1e3,
         extrapolated: false,
         contact: None,
     };
@@ -180,9 +191,6 @@ pub fn report(sol: &Solution) -> Report {
         let cos_young = pb.gamma_dry - pb.gamma_wet;
         rep.force_balance_residual =
             crate::pinning::plane_balance_residual(&rep, cos_young, c.pinning_force);
-    }
-    if sol.extrapolated {
-        use_extrapolated(&mut rep);
     }
     rep
 }

@@ -50,12 +50,14 @@ impl Sensitivity {
 fn gradient_l(problem: &Problem, cache: &Cache, sol: &Solution, u: &[f64], p: f64) -> Vec<f64> {
     let pat = &cache.pattern;
     let mut e = Assembly::new(pat, Order::Gradient);
-    add_terms(problem.terms(), &sol.mesh, u, pat, &mut e);
+    add_terms(problem.terms(), &sol.state.mesh, u, pat, &mut e);
     let mut v = Assembly::new(pat, Order::Gradient);
-    problem.volume_term().add_to(&sol.mesh, u, pat, &mut v);
+    problem
+        .volume_term()
+        .add_to(&sol.state.mesh, u, pat, &mut v);
     let mut g: Vec<f64> = e.grad.iter().zip(&v.grad).map(|(a, b)| a - p * b).collect();
-    if sol.frozen_contact_reference.is_some() {
-        g[sol.mesh.layout.pinned_unknown()] = 0.0;
+    if sol.state.frozen_contact_reference.is_some() {
+        g[sol.state.mesh.layout.pinned_unknown()] = 0.0;
     }
     g
 }
@@ -95,25 +97,26 @@ pub(crate) fn sensitivity(
         Ok(Arc::new(Problem::new(&scene.with(parameter, l)?)))
     };
     let (offsets, weights) = stencil(value, eps, &at);
-    let mut f_l = vec![0.0; sol.u.len()];
+    let mut f_l = vec![0.0; sol.state.u.len()];
     let mut v0_l = 0.0;
     for (&o, &w) in offsets.iter().zip(&weights) {
         let pr = at(value + o * eps)?;
-        let g = gradient_l(&pr, cache, sol, &sol.u, sol.p);
+        let g = gradient_l(&pr, cache, sol, &sol.state.u, sol.state.p);
         for (f, gi) in f_l.iter_mut().zip(&g) {
             *f += w * gi / eps;
         }
         v0_l += w * pr.target_volume / eps;
     }
     let frozen = sol
+        .state
         .frozen_contact_reference
-        .map(|_| sol.mesh.layout.pinned_unknown());
+        .map(|_| sol.state.mesh.layout.pinned_unknown());
     let pt = kkt_point(
-        &sol.problem,
+        &sol.state.problem,
         &cache.pattern,
-        &sol.mesh,
-        &sol.u,
-        sol.p,
+        &sol.state.mesh,
+        &sol.state.u,
+        sol.state.p,
         frozen,
     );
     let (x1, s, _) = bordered_inertia(&mut cache.ldlt, &cache.pattern, &pt.w, &pt.v.grad)
@@ -127,13 +130,12 @@ pub(crate) fn sensitivity(
     let h = 1e-4;
     let shifted = |o: f64, problem: Arc<Problem>| {
         let mut s = sol.clone();
-        s.errors = None;
-        s.extrapolated = false;
-        s.problem = problem;
-        for (x, d) in s.u.iter_mut().zip(&du) {
+        s.estimate = Default::default();
+        s.state.problem = problem;
+        for (x, d) in s.state.u.iter_mut().zip(&du) {
             *x += o * h * d;
         }
-        s.p += o * h * dp;
+        s.state.p += o * h * dp;
         crate::report::report(&s)
     };
     let (offsets, weights) = stencil(value, h, &at);

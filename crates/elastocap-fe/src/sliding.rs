@@ -25,8 +25,16 @@
 
 use elastocap_model::{ContactState, Quantity, Status};
 
-use crate::solution::{Solution, SolveError};
-use crate::solver::{Request, Solver};
+use crate::request::Request;
+use crate::solution::{Outcome, Solution, SolveError};
+
+/// What sliding asks of a solver: the state of a request with its pinned
+/// line held where the scene pins it.
+pub(crate) trait HeldSolve {
+    /// The held state of `req`: with the solver's own error estimate, or
+    /// (`probe`) without one (a root search's step).
+    fn held(&mut self, req: &Request, probe: bool) -> Result<Solution, SolveError>;
+}
 
 /// Largest secant steps of the root search.
 const MAX_STEPS: usize = 60;
@@ -38,14 +46,14 @@ const DIFFERENCE_STEP: f64 = 1e-4;
 /// `sol` (the held state of `req`) when its line holds, else the state
 /// sliding at the bound its force passed.
 pub(crate) fn slide(
-    solver: &mut Solver,
+    solver: &mut impl HeldSolve,
     req: &Request,
     sol: Solution,
 ) -> Result<Solution, SolveError> {
-    let (Some(h), Some(_)) = (req.scene.hysteresis(), sol.problem.pin) else {
+    let (Some(h), Some(_)) = (req.scene.hysteresis(), sol.problem().pin) else {
         return Ok(sol);
     };
-    if !sol.converged() || sol.frozen_contact_reference.is_none() {
+    if !sol.converged() || sol.state().frozen_contact_reference().is_none() {
         return Ok(sol);
     }
     let state = h.state(force(&sol));
@@ -59,12 +67,12 @@ pub(crate) fn slide(
 /// `req` (converged; its scene has the bound): x* searched from the held
 /// position (a hysteresis path's sliding step, whatever `sol`'s own force).
 pub(crate) fn slide_to(
-    solver: &mut Solver,
+    solver: &mut impl HeldSolve,
     req: &Request,
     sol: Solution,
     state: ContactState,
 ) -> Result<Solution, SolveError> {
-    let (Some(h), Some(x0)) = (req.scene.hysteresis(), sol.problem.pin) else {
+    let (Some(h), Some(x0)) = (req.scene.hysteresis(), sol.problem().pin) else {
         return Ok(sol);
     };
     let Some(fb) = h.bound_force(state) else {
@@ -72,8 +80,6 @@ pub(crate) fn slide_to(
     };
     let f0 = force(&sol);
     let n = sol.elements();
-    let saved = solver.settings().clone();
-    solver.update_settings(saved.clone().with_error_estimate(false))?;
     // f falls as the line moves out: the root lies outwards where f0 > f_b
     // (a path's sliding line may have to turn back: inwards then)
     let towards = if f0 > fb {
@@ -81,32 +87,34 @@ pub(crate) fn slide_to(
     } else {
         ContactState::Receding
     };
-    let root = find_root(solver, req, n, (x0, fb), f0 - fb, towards);
-    solver.update_settings(saved.clone())?;
-    let Some(x) = root? else {
+    let Some(x) = find_root(solver, req, n, (x0, fb), f0 - fb, towards)? else {
         let mut out = sol;
-        out.status = Status::ContinuationStalled;
-        out.errors = None;
+        out.outcome = stalled();
+        out.estimate.errors = None;
         return Ok(out);
     };
     // the sliding state with its levels, and its force's slope in x
     let at = req.scene.with_pin(Some(x))?;
-    let mut out = solver.solve_held(&Request {
-        scene: &at,
-        start: None,
-        elements: Some(n),
-        ..*req
-    })?;
+    let mut out = solver.held(
+        &Request {
+            scene: &at,
+            start: None,
+            elements: Some(n),
+            ..*req
+        },
+        false,
+    )?;
     if !out.converged() {
         return Ok(out);
     }
-    out.sliding = Some(state);
-    solver.update_settings(saved.clone().with_error_estimate(false))?;
+    out.outcome = Outcome::converged().with_sliding(state);
     let dx = DIFFERENCE_STEP * x;
-    let (hi, lo) = (held(solver, req, n, x + dx)?, held(solver, req, n, x - dx)?);
-    solver.update_settings(saved)?;
+    let (hi, lo) = (
+        held_at(solver, req, n, x + dx)?,
+        held_at(solver, req, n, x - dx)?,
+    );
     let (Some(hi), Some(lo)) = (hi, lo) else {
-        out.status = Status::ContinuationStalled;
+        out.outcome = stalled().with_sliding(state);
         return Ok(out);
     };
     propagate(&mut out, &hi, &lo, 2.0 * dx, fb);
@@ -120,10 +128,15 @@ fn force(sol: &Solution) -> f64 {
         .map_or(f64::NAN, |c| c.pinning_force)
 }
 
+/// A continuation that stalled (the root search, or its slope).
+fn stalled() -> Outcome {
+    Outcome::plain(Status::ContinuationStalled)
+}
+
 /// The state held at x on `n` elements (no estimate), `None` when that
 /// solve finds no equilibrium.
-fn held(
-    solver: &mut Solver,
+fn held_at(
+    solver: &mut impl HeldSolve,
     req: &Request,
     n: usize,
     x: f64,
@@ -132,19 +145,22 @@ fn held(
         return Ok(None);
     }
     let at = req.scene.with_pin(Some(x))?;
-    let s = solver.solve_held(&Request {
-        scene: &at,
-        start: None,
-        elements: Some(n),
-        ..*req
-    })?;
+    let s = solver.held(
+        &Request {
+            scene: &at,
+            start: None,
+            elements: Some(n),
+            ..*req
+        },
+        true,
+    )?;
     Ok(s.equilibrium().then_some(s))
 }
 
 /// x* with f(x*) = f_b from (x0, g0 = f(x0) - f_b); `None` when the search
 /// leaves (0, 1) or a held solve fails.
 fn find_root(
-    solver: &mut Solver,
+    solver: &mut impl HeldSolve,
     req: &Request,
     n: usize,
     (x0, fb): (f64, f64),
@@ -162,7 +178,7 @@ fn find_root(
     // the bracket (x, g) pairs with g of opposite signs, once found
     let mut bracket: Option<((f64, f64), (f64, f64))> = None;
     for _ in 0..MAX_STEPS {
-        let Some(s) = held(solver, req, n, xb)? else {
+        let Some(s) = held_at(solver, req, n, xb)? else {
             return Ok(None);
         };
         let gb = force(&s) - fb;
@@ -215,10 +231,10 @@ fn find_root(
 /// `hi`, `lo`, `step` apart); the pinned coordinate's e_x; the force's
 /// the root's residual and its floor. Raw values only.
 fn propagate(out: &mut Solution, hi: &Solution, lo: &Solution, step: f64, fb: f64) {
-    out.extrapolated = false;
+    out.estimate.extrapolated = false;
     let rep = crate::report::report(out);
     let (rh, rl) = (crate::report::report(hi), crate::report::report(lo));
-    let Some(e) = out.errors.as_mut() else {
+    let Some(e) = out.estimate.errors.as_mut() else {
         return;
     };
     let slope = |q: Quantity| {
@@ -232,7 +248,7 @@ fn propagate(out: &mut Solution, hi: &Solution, lo: &Solution, step: f64, fb: f6
     let df = slope(Quantity::PinningForce);
     let f = rep.contact.map_or(f64::NAN, |c| c.pinning_force);
     let e_x = e.of("pinning_force") / df.abs();
-    let coordinate = if out.problem.membrane.is_some() {
+    let coordinate = if out.state.problem.membrane.is_some() {
         Quantity::ContactReference.name()
     } else {
         Quantity::ContactRadius.name()

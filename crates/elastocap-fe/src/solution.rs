@@ -9,7 +9,6 @@ use elastocap_model::{CheckFailure, Errors, NoEquilibrium, NotResolved, Scene, S
 
 use crate::linear::{Inertia, LinearError};
 use crate::mesh::Mesh;
-pub use crate::newton::Correction;
 use crate::problem::Problem;
 use crate::settings::SettingsError;
 
@@ -105,68 +104,53 @@ pub struct Level {
     pub floors: std::collections::BTreeMap<String, f64>,
 }
 
-/// The state a solve ends in.
-#[derive(Debug, Clone)]
-pub struct Solution {
-    /// the problem this state belongs to (its scene: [`Solution::scene`])
-    pub problem: Arc<Problem>,
-    pub mesh: Mesh,
-    /// primal unknowns (see [`crate::mesh::Layout`])
-    pub u: Vec<f64>,
-    /// the volume multiplier (pressure at the clamp level)
-    pub p: f64,
-    pub status: Status,
-    /// when `status` is [`Status::NoEquilibrium`]: the physical reason
-    pub reason: Option<NoEquilibrium>,
-    /// acceptance checks the state failed (then `status` is `Rejected`)
-    pub checks_failed: Vec<CheckFailure>,
-    /// when `status` is [`Status::NotResolved`]: what is not resolved and
-    /// what to change
-    pub not_resolved: Option<NotResolved>,
-    pub iterations: usize,
-    pub kkt_residual: f64,
-    /// inertia of the KKT matrix at the returned state (no shift)
-    pub kkt_inertia: Inertia,
-    /// the KKT inertia is right: a strict constrained minimum
-    pub stable: bool,
-    pub energy: f64,
-    pub reguides: usize,
-    pub history: Vec<IterationRecord>,
-    /// the pinned coordinate held: A on a membrane (`family`'s frozen A or
-    /// a pinned line), a on a rigid plane (a pinned line)
-    pub frozen_contact_reference: Option<f64>,
-    /// a pinned line whose force passed a hysteresis bound: the state
-    /// sliding there (held where its force is the bound's, `sliding.rs`)
-    pub sliding: Option<elastocap_model::ContactState>,
-    pub elapsed: Duration,
-    /// set when the solve needed continuation from an easier scene
-    pub continuation: Option<Continuation>,
-    /// discretization error estimates (Richardson against the half mesh)
-    pub errors: Option<Errors>,
-    /// the converged coarser levels of the nested iteration, finest first
-    /// (the error estimate compares with them)
-    pub coarser: Vec<Level>,
-    /// report the Richardson-extrapolated values (a solve to a tolerance
-    /// that extrapolation met at fewer elements)
-    pub extrapolated: bool,
-    /// one more Newton correction at the returned state, when Newton
-    /// converged there (the algebraic error of every reported number)
-    pub correction: Option<Correction>,
+/// One more Newton correction at a converged state: (du, dp) =
+/// -K^-1 (grad L, V - V0). Its first-order effect on a reported quantity is
+/// what the remaining residual still moves it by (`algebraic.rs`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Correction {
+    /// the correction of the primal unknowns
+    pub du: Vec<f64>,
+    /// the correction of the volume multiplier
+    pub dp: f64,
 }
 
-impl Solution {
-    /// A resolved equilibrium that passed every check.
-    pub fn converged(&self) -> bool {
-        self.status == Status::Converged
-    }
-    /// An equilibrium of the discrete problem, resolved or not (a start
-    /// for warm solves and continuation).
-    pub fn equilibrium(&self) -> bool {
-        self.status.equilibrium()
+/// The state a solve ends in: what a warm start needs (the problem, the
+/// mesh, the unknowns and the held contact coordinate).
+#[derive(Debug, Clone)]
+pub struct State {
+    pub(crate) problem: Arc<Problem>,
+    pub(crate) mesh: Mesh,
+    pub(crate) u: Vec<f64>,
+    pub(crate) p: f64,
+    pub(crate) frozen_contact_reference: Option<f64>,
+}
+
+impl State {
+    /// The problem this state belongs to.
+    pub fn problem(&self) -> &Arc<Problem> {
+        &self.problem
     }
     /// The scene solved.
     pub fn scene(&self) -> &Scene {
         self.problem.scene()
+    }
+    /// The mesh the unknowns live on.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+    /// The primal unknowns (see [`crate::mesh::Layout`]).
+    pub fn u(&self) -> &[f64] {
+        &self.u
+    }
+    /// The volume multiplier (the pressure at the clamp level).
+    pub fn p(&self) -> f64 {
+        self.p
+    }
+    /// The pinned coordinate held: A on a membrane (`family`'s frozen A
+    /// or a pinned line), a on a rigid plane (a pinned line).
+    pub fn frozen_contact_reference(&self) -> Option<f64> {
+        self.frozen_contact_reference
     }
     /// A, the contact line's reference radius (NaN on a rigid substrate).
     pub fn contact_reference(&self) -> f64 {
@@ -179,9 +163,325 @@ impl Solution {
     pub fn elements(&self) -> usize {
         self.mesh.layout.elements()
     }
+}
+
+/// What a [`Status`] carries.
+#[derive(Debug, Clone, PartialEq)]
+enum End {
+    /// a status that carries nothing more ([`Outcome::of`])
+    Plain(Status),
+    NoEquilibrium(NoEquilibrium),
+    Rejected(Vec<CheckFailure>),
+    NotResolved(NotResolved),
+}
+
+/// How a solve ended: its [`Status`], with the physical reason of
+/// `no equilibrium`, the checks a `rejected` state failed or what a `not
+/// resolved` one lacks — consistent by construction (no reason without
+/// `NoEquilibrium`, no failed check on a converged state) — and, for a
+/// pinned line past a hysteresis bound, the state it slides in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    end: End,
+    sliding: Option<elastocap_model::ContactState>,
+}
+
+impl Outcome {
+    /// A resolved equilibrium that passed every check.
+    pub fn converged() -> Outcome {
+        Outcome::plain(Status::Converged)
+    }
+    /// An outcome whose status carries nothing more (a budget spent, a
+    /// failed line search or inertia correction, a stalled continuation,
+    /// or converged); `None` for the statuses that need their payload
+    /// ([`Outcome::no_equilibrium`], [`Outcome::rejected`],
+    /// [`Outcome::not_resolved`]).
+    pub fn of(status: Status) -> Option<Outcome> {
+        match status {
+            Status::NoEquilibrium | Status::Rejected | Status::NotResolved => None,
+            _ => Some(Outcome {
+                end: End::Plain(status),
+                sliding: None,
+            }),
+        }
+    }
+    /// No equilibrium exists, for `reason`.
+    pub fn no_equilibrium(reason: NoEquilibrium) -> Outcome {
+        Outcome {
+            end: End::NoEquilibrium(reason),
+            sliding: None,
+        }
+    }
+    /// A stationary state that failed the acceptance checks `failed`;
+    /// `None` when none failed.
+    pub fn rejected(failed: Vec<CheckFailure>) -> Option<Outcome> {
+        (!failed.is_empty()).then_some(Outcome {
+            end: End::Rejected(failed),
+            sliding: None,
+        })
+    }
+    /// An equilibrium the mesh does not resolve, and what to change.
+    pub fn unresolved(what: NotResolved) -> Outcome {
+        Outcome {
+            end: End::NotResolved(what),
+            sliding: None,
+        }
+    }
+    /// This outcome, its line sliding in `state`.
+    pub fn with_sliding(mut self, state: elastocap_model::ContactState) -> Outcome {
+        self.sliding = Some(state);
+        self
+    }
+    /// An outcome of a status without payload (Newton's, a walk's, a
+    /// spent budget).
+    pub(crate) fn plain(status: Status) -> Outcome {
+        debug_assert!(Outcome::of(status).is_some());
+        Outcome {
+            end: End::Plain(status),
+            sliding: None,
+        }
+    }
+    /// The status.
+    pub fn status(&self) -> Status {
+        match &self.end {
+            End::Plain(s) => *s,
+            End::NoEquilibrium(_) => Status::NoEquilibrium,
+            End::Rejected(_) => Status::Rejected,
+            End::NotResolved(_) => Status::NotResolved,
+        }
+    }
+    /// When the status is [`Status::NoEquilibrium`]: the physical reason.
+    pub fn reason(&self) -> Option<&NoEquilibrium> {
+        match &self.end {
+            End::NoEquilibrium(r) => Some(r),
+            _ => None,
+        }
+    }
+    /// The acceptance checks the state failed (some exactly when the
+    /// status is [`Status::Rejected`]).
+    pub fn checks_failed(&self) -> &[CheckFailure] {
+        match &self.end {
+            End::Rejected(c) => c,
+            _ => &[],
+        }
+    }
+    /// When the status is [`Status::NotResolved`]: what is not resolved
+    /// and what to change.
+    pub fn not_resolved(&self) -> Option<&NotResolved> {
+        match &self.end {
+            End::NotResolved(n) => Some(n),
+            _ => None,
+        }
+    }
+    /// A pinned line whose force passed a hysteresis bound: the state
+    /// sliding there (held where its force is the bound's, `sliding.rs`).
+    pub fn sliding(&self) -> Option<elastocap_model::ContactState> {
+        self.sliding
+    }
+    /// The reason, to refine (a fold's limit extrapolated).
+    pub(crate) fn reason_mut(&mut self) -> Option<&mut NoEquilibrium> {
+        match &mut self.end {
+            End::NoEquilibrium(r) => Some(r),
+            _ => None,
+        }
+    }
+    /// What is not resolved, to amend (refinement's budget spent).
+    pub(crate) fn not_resolved_mut(&mut self) -> Option<&mut NotResolved> {
+        match &mut self.end {
+            End::NotResolved(n) => Some(n),
+            _ => None,
+        }
+    }
+}
+
+/// How a solve got there: Newton's iterations, residual and inertia, the
+/// energy, the iteration history, the time taken, the continuation it
+/// needed and the last Newton correction.
+#[derive(Debug, Clone)]
+pub struct Info {
+    pub(crate) iterations: usize,
+    pub(crate) kkt_residual: f64,
+    pub(crate) kkt_inertia: Inertia,
+    pub(crate) stable: bool,
+    pub(crate) energy: f64,
+    pub(crate) reguides: usize,
+    pub(crate) history: Vec<IterationRecord>,
+    pub(crate) elapsed: Duration,
+    pub(crate) continuation: Option<Continuation>,
+    pub(crate) correction: Option<Correction>,
+}
+
+impl Info {
+    /// Newton iterations spent (every level and continuation step).
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+    /// The scaled KKT residual at the returned state.
+    pub fn kkt_residual(&self) -> f64 {
+        self.kkt_residual
+    }
+    /// The inertia of the KKT matrix at the returned state (no shift).
+    pub fn kkt_inertia(&self) -> Inertia {
+        self.kkt_inertia
+    }
+    /// The KKT inertia is a minimum's: a strict constrained minimum.
+    pub fn stable(&self) -> bool {
+        self.stable
+    }
+    /// The free energy H_T at the returned state.
+    pub fn energy(&self) -> f64 {
+        self.energy
+    }
+    /// Newton steps after which the mesh was re-guided (its nodes
+    /// redistributed along the shape).
+    pub fn reguides(&self) -> usize {
+        self.reguides
+    }
+    /// The last Newton run's iterations, for diagnostics.
+    pub fn history(&self) -> &[IterationRecord] {
+        &self.history
+    }
+    /// The wall-clock time of the solve.
+    pub fn elapsed(&self) -> Duration {
+        self.elapsed
+    }
+    /// Set when the solve needed continuation from an easier scene.
+    pub fn continuation(&self) -> Option<&Continuation> {
+        self.continuation.as_ref()
+    }
+    /// One more Newton correction at the returned state, when Newton
+    /// converged there (the algebraic error of every reported number).
+    pub fn correction(&self) -> Option<&Correction> {
+        self.correction.as_ref()
+    }
+}
+
+/// The discretization error estimate of a solution: Richardson against
+/// its coarser levels.
+#[derive(Debug, Clone, Default)]
+pub struct Estimate {
+    pub(crate) errors: Option<Errors>,
+    pub(crate) coarser: Vec<Level>,
+    pub(crate) extrapolated: bool,
+}
+
+impl Estimate {
+    /// The estimates of every reported quantity (`None`: not estimated).
+    pub fn errors(&self) -> Option<&Errors> {
+        self.errors.as_ref()
+    }
+    /// The converged coarser levels the estimate compares with, finest first.
+    pub fn coarser(&self) -> &[Level] {
+        &self.coarser
+    }
+    /// The report gives the Richardson-extrapolated values (a solve to a
+    /// tolerance that extrapolation met at fewer elements, or a rigid plane).
+    pub fn extrapolated(&self) -> bool {
+        self.extrapolated
+    }
+}
+
+/// What a solve returns: the [`State`], its [`Outcome`], the [`Info`] of
+/// how it was reached and the error [`Estimate`].
+#[derive(Debug, Clone)]
+pub struct Solution {
+    pub(crate) state: State,
+    pub(crate) outcome: Outcome,
+    pub(crate) info: Info,
+    pub(crate) estimate: Estimate,
+}
+
+impl Solution {
+    /// A Newton run's end on `state`: its status (`rejected` by the check
+    /// [`elastocap_model::Check::Finite`] when a value is not finite), its
+    /// `info`, no estimate yet.
+    pub(crate) fn from_run(state: State, status: Status, info: Info) -> Solution {
+        let finite = state
+            .u
+            .iter()
+            .chain([&state.p, &info.energy, &info.kkt_residual])
+            .all(|x| x.is_finite());
+        let outcome = if finite {
+            Outcome::of(status)
+        } else {
+            Outcome::rejected(vec![CheckFailure {
+                check: elastocap_model::Check::Finite,
+                value: f64::NAN,
+                allowed: 0.0,
+            }])
+        };
+        Solution {
+            state,
+            // (a Newton run ends in a status without payload)
+            outcome: outcome.unwrap_or_else(|| Outcome::plain(Status::ContinuationStalled)),
+            info,
+            estimate: Estimate::default(),
+        }
+    }
+    /// The state (what a warm start needs).
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+    /// The state, the rest dropped.
+    pub fn into_state(self) -> State {
+        self.state
+    }
+    /// How the solve ended.
+    pub fn outcome(&self) -> &Outcome {
+        &self.outcome
+    }
+    /// How the solve got there.
+    pub fn info(&self) -> &Info {
+        &self.info
+    }
+    /// The discretization error estimate.
+    pub fn estimate(&self) -> &Estimate {
+        &self.estimate
+    }
+    /// The status (of [`Solution::outcome`]).
+    pub fn status(&self) -> Status {
+        self.outcome.status()
+    }
+    /// A resolved equilibrium that passed every check.
+    pub fn converged(&self) -> bool {
+        self.status() == Status::Converged
+    }
+    /// An equilibrium of the discrete problem, resolved or not (a start
+    /// for warm solves and continuation).
+    pub fn equilibrium(&self) -> bool {
+        self.status().equilibrium()
+    }
+    /// The problem solved (of [`Solution::state`]).
+    pub fn problem(&self) -> &Arc<Problem> {
+        &self.state.problem
+    }
+    /// The scene solved.
+    pub fn scene(&self) -> &Scene {
+        self.state.scene()
+    }
+    /// The mesh (of [`Solution::state`]).
+    pub fn mesh(&self) -> &Mesh {
+        &self.state.mesh
+    }
+    /// The primal unknowns (of [`Solution::state`]).
+    pub fn u(&self) -> &[f64] {
+        &self.state.u
+    }
+    /// The volume multiplier (of [`Solution::state`]).
+    pub fn p(&self) -> f64 {
+        self.state.p
+    }
+    /// A, the contact line's reference radius (NaN on a rigid substrate).
+    pub fn contact_reference(&self) -> f64 {
+        self.state.contact_reference()
+    }
+    /// Total element count.
+    pub fn elements(&self) -> usize {
+        self.state.elements()
+    }
     /// Names of the energy terms assembled.
     pub fn effects(&self) -> Vec<String> {
-        self.problem.effects()
+        self.state.problem.effects()
     }
 }
 

@@ -20,8 +20,10 @@ use crate::initial_guess;
 use crate::mesh::{remesh, Mesh};
 use crate::newton::{run, run_warm, solution, Cache};
 use crate::problem::Problem;
+use crate::request::Request;
 use crate::settings::{Settings, SettingsError};
-use crate::solution::{Level, Solution, SolveError, Status};
+use crate::sliding::HeldSolve;
+use crate::solution::{Level, Outcome, Solution, SolveError, State, Status};
 
 /// Meshes finer than this are started from the solution on a mesh of half
 /// the elements (nested iteration).
@@ -32,113 +34,6 @@ pub const TOLERANCE_START: usize = 128;
 /// by itself before it refuses an unresolved state.
 pub const REFINE_MAX_ELEMENTS: usize = 6_400;
 
-/// What to solve and from where: the problem data of one solve (the
-/// numerics are the solver's [`Settings`]).
-#[derive(Debug, Clone, Copy)]
-pub struct Request<'a> {
-    pub scene: &'a Scene,
-    /// warm start from this solution (its mesh is kept); `None`: the cap guess
-    pub start: Option<&'a Solution>,
-    /// the cap guess's angle in degrees (default: the Young angle, 90 without surface energies)
-    pub initial_angle_deg: Option<f64>,
-    /// hold the contact line's reference radius A at this value (a member
-    /// of the force-only family of §4); `None`: A is free and stretch
-    /// continuity emerges
-    pub frozen_contact_reference: Option<f64>,
-    /// total element count (default: the scene's)
-    pub elements: Option<usize>,
-}
-
-impl<'a> Request<'a> {
-    pub fn new(scene: &'a Scene) -> Request<'a> {
-        Request {
-            scene,
-            start: None,
-            initial_angle_deg: None,
-            frozen_contact_reference: None,
-            elements: None,
-        }
-    }
-    pub fn with_start(mut self, start: &'a Solution) -> Self {
-        self.start = Some(start);
-        self
-    }
-    pub fn with_initial_angle_deg(mut self, deg: f64) -> Self {
-        self.initial_angle_deg = Some(deg);
-        self
-    }
-    pub fn with_frozen_contact_reference(mut self, a: f64) -> Self {
-        self.frozen_contact_reference = Some(a);
-        self
-    }
-    pub fn with_elements(mut self, n: usize) -> Self {
-        self.elements = Some(n);
-        self
-    }
-
-    fn validate(&self) -> Result<(), SolveError> {
-        let bad = |field, value, allowed| {
-            Err(SolveError::Request {
-                field,
-                value,
-                allowed,
-            })
-        };
-        if let Some(elastocap_model::Pin::Rim) = self.scene.pin() {
-            return bad(
-                "substrate.needle",
-                1.0,
-                "a membrane or a rigid plane: a needle's drop is solved by \
-                 elastocap_fe::needle::solve (the plate pinned at its rim, docs/pinned.md)",
-            );
-        }
-        if let Some(a) = self.frozen_contact_reference {
-            if self.scene.pin().is_some() {
-                return bad(
-                    "frozen_contact_reference",
-                    a,
-                    "none on a scene with a pinned line ([contact] pinned = true holds it)",
-                );
-            }
-            if self.scene.is_rigid() {
-                return bad(
-                    "frozen_contact_reference",
-                    a,
-                    "none on a rigid [substrate] (no membrane, no reference radius A)",
-                );
-            }
-            if !(a > 0.0 && a < 1.0) {
-                return bad(
-                    "frozen_contact_reference",
-                    a,
-                    "a reference radius strictly between 0 and 1",
-                );
-            }
-        }
-        if let Some(d) = self.initial_angle_deg {
-            if !(d > 0.0 && d < 180.0) {
-                return bad(
-                    "initial_angle_deg",
-                    d,
-                    "an initial cap angle strictly between 0 and 180 degrees",
-                );
-            }
-        }
-        if let Some(n) = self.elements {
-            if !(elastocap_model::scene::MIN_ELEMENTS..=elastocap_model::scene::MAX_ELEMENTS)
-                .contains(&n)
-            {
-                return bad(
-                    "elements",
-                    n as f64,
-                    "a whole number of elements from 24 to 1000000",
-                );
-            }
-        }
-        Ok(())
-    }
-}
-
 /// The cache of a coarser level, kept for the error estimates of warm re-solves.
 struct CompanionCache {
     cache: Option<Cache>,
@@ -146,12 +41,14 @@ struct CompanionCache {
 
 /// The FE solver. Keeps the sparsity pattern and the symbolic
 /// factorization of the last mesh layout (one analysis per layout), and
-/// the last solution, from which [`Solver::update_scene`] warm-starts.
+/// the state of the last solution when it was an equilibrium, from which
+/// [`Solver::update_scene`] warm-starts.
 pub struct Solver {
     settings: Settings,
     cache: Option<Cache>,
     analyses: usize,
-    last: Option<Solution>,
+    /// the last solution's state, when it was an equilibrium
+    last: Option<State>,
     companions: Vec<CompanionCache>,
     /// the next cold solve walks from small drops whatever its direct solve
     /// gives ([`Solver::check_from_small_drops`])
@@ -190,8 +87,9 @@ impl Solver {
         self.analyses
     }
 
-    /// The last solution this solver returned.
-    pub fn last(&self) -> Option<&Solution> {
+    /// The state [`Solver::update_scene`] warm-starts from: the last
+    /// solution's, when it was an equilibrium.
+    pub fn warm_start(&self) -> Option<&State> {
         self.last.as_ref()
     }
 
@@ -206,7 +104,7 @@ impl Solver {
     /// factorization are kept); a cold solve otherwise, or when the warm
     /// start does not converge.
     pub fn update_scene(&mut self, scene: &Scene) -> Result<Solution, SolveError> {
-        let warm = self.last.take().filter(|s| s.equilibrium());
+        let warm = self.last.take();
         let sol = match &warm {
             Some(prev) => {
                 let problem = Arc::new(Problem::new(scene));
@@ -232,7 +130,7 @@ impl Solver {
         };
         match sol {
             Some(s) => {
-                self.last = Some(s.clone());
+                self.last = Some(s.state.clone());
                 Ok(s)
             }
             None => self.solve(scene),
@@ -301,15 +199,15 @@ impl Solver {
                     && req.frozen_contact_reference.is_none();
                 match req.scene.mesh().tolerance {
                     Some(tol) if sol.equilibrium() => self.refine(problem, sol, tol, req)?,
-                    None if plain && sol.status == Status::NotResolved => {
+                    None if plain && sol.status() == Status::NotResolved => {
                         self.resolve(problem, sol, req, t0)?
                     }
                     _ => sol,
                 }
             }
         };
-        sol.elapsed = t0.elapsed();
-        self.last = Some(sol.clone());
+        sol.info.elapsed = t0.elapsed();
+        self.last = sol.equilibrium().then(|| sol.state.clone());
         Ok(sol)
     }
 
@@ -330,9 +228,9 @@ impl Solver {
         elements: usize,
         req: &Request,
     ) -> Result<Solution, SolveError> {
-        let suspect = sol.status == Status::NotResolved
-            && sol.errors.as_ref().is_some_and(|e| !e.asymptotic)
-            && sol.continuation.is_none()
+        let suspect = sol.status() == Status::NotResolved
+            && sol.estimate.errors.as_ref().is_some_and(|e| !e.asymptotic)
+            && sol.info.continuation.is_none()
             && self.settings.continuation()
             && self.settings.inertia_correction();
         if !suspect {
@@ -356,7 +254,7 @@ impl Solver {
                 return Ok(fold);
             }
         }
-        let keep_walk = match walked.status {
+        let keep_walk = match walked.status() {
             Status::NoEquilibrium => true,
             Status::Converged | Status::NotResolved => {
                 let (a, b) = (crate::report::report(&sol), crate::report::report(&walked));
@@ -368,8 +266,8 @@ impl Solver {
         if self.settings.verbose() {
             log::info!(
                 "from small drops: {} {:?} (direct: not resolved); keep the walk: {keep_walk}",
-                walked.status,
-                walked.reason
+                walked.status(),
+                walked.outcome().reason()
             );
         }
         Ok(if keep_walk { walked } else { sol })
@@ -379,11 +277,11 @@ impl Solver {
     /// ahead of it by more than three times its estimate: the fold as the
     /// outcome (`sol` as its last state); `None` otherwise.
     fn fold_ahead(&self, sol: &Solution) -> Option<Solution> {
-        let clock = Clock::new(sol.problem.scene().budget());
+        let clock = Clock::new(sol.state.problem.scene().budget());
         let param = elastocap_model::Parameter::Volume;
         let (fine, coarse) = continuation::fold_ahead(&self.settings, &clock, sol, param)?;
         let (limit, error) = (fine + (fine - coarse) / 3.0, (fine - coarse).abs() / 3.0);
-        let v = sol.problem.target_volume;
+        let v = sol.state.problem.target_volume;
         if self.settings.verbose() {
             log::info!(
                 "fold ahead: V_max {fine} (h), {coarse} (2h), {limit} +- {error:.1e} for V = {v}"
@@ -393,16 +291,12 @@ impl Solver {
             return None;
         }
         let mut out = sol.clone();
-        out.status = Status::NoEquilibrium;
-        out.not_resolved = None;
-        out.errors = None;
-        out.coarser = Vec::new();
-        let problem = &sol.problem;
-        out.reason = Some(NoEquilibrium::Fold {
+        out.estimate = Default::default();
+        out.outcome = Outcome::no_equilibrium(NoEquilibrium::Fold {
             parameter: param,
             limit,
             requested: v,
-            mechanism: NoEquilibrium::fold_mechanism(problem.scene().kind(), false),
+            mechanism: NoEquilibrium::fold_mechanism(sol.scene().kind(), false),
             limit_error: Some(error),
         });
         Some(out)
@@ -437,7 +331,7 @@ impl Solver {
             return Ok(None);
         }
         let mut cur = free;
-        let mut a = cur.u[cur.mesh.layout.pinned_unknown()];
+        let mut a = cur.state.u[cur.state.mesh.layout.pinned_unknown()];
         let mut step = target - a;
         for _ in 0..60 {
             let next = if (target - a).abs() <= step.abs() {
@@ -445,7 +339,7 @@ impl Solver {
             } else {
                 a + step
             };
-            let s = self.warm(problem.clone(), &cur, Some(next))?;
+            let s = self.warm(problem.clone(), &cur.state, Some(next))?;
             if s.equilibrium() {
                 if next == target {
                     return Ok(Some(s));
@@ -499,7 +393,7 @@ impl Solver {
                 req.initial_angle_deg.map(f64::to_radians),
                 None,
             ) {
-                Ok(s) if s.equilibrium() && s.stable => {
+                Ok(s) if s.equilibrium() && s.info.stable => {
                     start = Some(s);
                     break;
                 }
@@ -524,11 +418,8 @@ impl Solver {
             return Ok(None);
         }
         let mut out = start;
-        out.status = Status::NoEquilibrium;
-        out.not_resolved = None;
-        out.errors = None;
-        out.coarser = Vec::new();
-        out.reason = Some(NoEquilibrium::Fold {
+        out.estimate = Default::default();
+        out.outcome = Outcome::no_equilibrium(NoEquilibrium::Fold {
             parameter: elastocap_model::Parameter::Volume,
             limit,
             requested: v,
@@ -551,7 +442,7 @@ impl Solver {
         req: &Request,
     ) -> Result<Solution, SolveError> {
         for _ in 0..8 {
-            let Some(e) = sol.errors.as_ref() else {
+            let Some(e) = sol.estimate.errors.as_ref() else {
                 return Ok(sol);
             };
             // each estimate is conservative where its quantity is not yet
@@ -571,9 +462,13 @@ impl Solver {
             }
             // an extrapolated estimate from three meshes assumes the
             // extrapolated values' order (estimate.rs): accepted with a margin
-            let margin = if sol.coarser.len() >= 3 { 1.0 } else { 3.0 };
+            let margin = if sol.estimate.coarser.len() >= 3 {
+                1.0
+            } else {
+                3.0
+            };
             if resolved && margin * ext <= tol {
-                sol.extrapolated = true;
+                sol.estimate.extrapolated = true;
                 return Ok(sol);
             }
             let n = sol.elements() as f64;
@@ -619,7 +514,7 @@ impl Solver {
         t0: Instant,
     ) -> Result<Solution, SolveError> {
         let limit = req.scene.budget().time_limit();
-        while sol.status == Status::NotResolved {
+        while sol.status() == Status::NotResolved {
             let next = 2 * sol.elements();
             if next > REFINE_MAX_ELEMENTS || t0.elapsed() > limit / 2 {
                 return Ok(refused(sol));
@@ -637,7 +532,7 @@ impl Solver {
                 None,
             )?;
             // a finer mesh that fails keeps the coarser, unresolved state
-            if !s.equilibrium() && s.status != Status::NoEquilibrium {
+            if !s.equilibrium() && s.status() != Status::NoEquilibrium {
                 return Ok(refused(sol));
             }
             sol = s;
@@ -654,7 +549,7 @@ impl Solver {
         sol: &Solution,
         parameter: elastocap_model::Parameter,
     ) -> Result<crate::sensitivity::Sensitivity, SolveError> {
-        let mut cache = self.take_cache(&sol.mesh)?;
+        let mut cache = self.take_cache(&sol.state.mesh)?;
         let r = crate::sensitivity::sensitivity(sol, parameter, &mut cache);
         self.put_cache(cache);
         r
@@ -692,7 +587,7 @@ impl Solver {
     pub(crate) fn warm(
         &mut self,
         problem: Arc<Problem>,
-        start: &Solution,
+        start: &State,
         frozen: Option<f64>,
     ) -> Result<Solution, SolveError> {
         let frozen = frozen.or(problem.pin);
@@ -712,9 +607,9 @@ impl Solver {
         );
         self.cache = Some(cache);
         let mut sol = solution(problem.clone(), out, frozen);
-        sol.iterations = clock.used();
+        sol.info.iterations = clock.used();
         if sol.converged() && self.settings.error_estimate() {
-            sol.coarser = self.companions(&sol, &clock, true)?;
+            sol.estimate.coarser = self.companions(&sol, &clock, true)?;
         }
         Ok(self.finish(sol))
     }
@@ -730,7 +625,7 @@ impl Solver {
         clock: &Clock,
         controlled: bool,
     ) -> Result<Vec<Level>, SolveError> {
-        let layouts = level_layouts(sol.mesh.layout);
+        let layouts = level_layouts(sol.state.mesh.layout);
         self.levels_from(sol, &layouts, clock, controlled, true)
     }
 
@@ -747,7 +642,8 @@ impl Solver {
     ) -> Result<Vec<Level>, SolveError> {
         let settings = self.settings.clone().with_inertia_correction(controlled);
         let mut out: Vec<Level> = Vec::new();
-        let mut solved: Vec<(Mesh, Vec<f64>, f64)> = vec![(sol.mesh.clone(), sol.u.clone(), sol.p)];
+        let mut solved: Vec<(Mesh, Vec<f64>, f64)> =
+            vec![(sol.state.mesh.clone(), sol.state.u.clone(), sol.state.p)];
         for (k, &layout) in layouts.iter().enumerate() {
             let from = solved
                 .iter()
@@ -770,10 +666,10 @@ impl Solver {
             };
             let o = run(
                 &settings,
-                &sol.problem,
+                &sol.state.problem,
                 &mut cache,
                 clock,
-                sol.frozen_contact_reference,
+                sol.state.frozen_contact_reference,
                 m,
                 v,
                 p,
@@ -781,12 +677,16 @@ impl Solver {
             if keep {
                 self.companions[k].cache = Some(cache);
             }
-            let s = solution(sol.problem.clone(), o, sol.frozen_contact_reference);
+            let s = solution(
+                sol.state.problem.clone(),
+                o,
+                sol.state.frozen_contact_reference,
+            );
             if !s.converged() {
                 break;
             }
             out.push(level(&s));
-            solved.push((s.mesh, s.u, s.p));
+            solved.push((s.state.mesh, s.state.u, s.state.p));
         }
         Ok(out)
     }
@@ -846,9 +746,9 @@ impl Solver {
             // the error estimate (its mesh is freed before this level runs)
             let (start, summary) = match prev.take() {
                 Some(prev) => {
-                    let (m, v) = crate::mesh::prolongate(&prev.mesh, &prev.u, layout);
+                    let (m, v) = crate::mesh::prolongate(&prev.state.mesh, &prev.state.u, layout);
                     let summary = self.settings.error_estimate().then(|| level(&prev));
-                    (Some((m, v, prev.p)), summary)
+                    (Some((m, v, prev.state.p)), summary)
                 }
                 None => (
                     initial_guess::spherical_cap(&problem, layout, family, angle).ok(),
@@ -871,7 +771,7 @@ impl Solver {
             let failed = (k == 0 && self.walk_from_small)
                 || sol
                     .as_ref()
-                    .is_none_or(|s| !s.converged() || (!s.stable && frozen.is_none()));
+                    .is_none_or(|s| !s.converged() || (!s.info.stable && frozen.is_none()));
             let may_continue = failed
                 && !clock.spent()
                 && self.settings.continuation()
@@ -892,7 +792,7 @@ impl Solver {
             // a fold or the clamp met on a coarse level: take the reached
             // state up to the finest mesh and decide (and locate) there
             let stopped_walk = matches!(
-                sol.reason,
+                sol.outcome().reason(),
                 Some(NoEquilibrium::Fold { .. } | NoEquilibrium::ReachesClamp { .. })
             );
             if !finest_level && stopped_walk && !clock.spent() {
@@ -918,7 +818,7 @@ impl Solver {
             }
         }
         let mut sol = prev.expect("one level at least");
-        if sol.converged() && sol.mesh.layout == finest && self.settings.error_estimate() {
+        if sol.converged() && sol.state.mesh.layout == finest && self.settings.error_estimate() {
             // the estimate's levels: the nested iteration's halvings where
             // it has them, the others restricted from the finest and solved
             let layouts = level_layouts(finest);
@@ -935,9 +835,9 @@ impl Solver {
             let mut all = self.levels_from(&sol, &missing, &clock, controlled, false)?;
             all.extend(nested);
             all.sort_by_key(|b| std::cmp::Reverse(b.elements));
-            sol.coarser = all;
+            sol.estimate.coarser = all;
         }
-        if sol.mesh.layout == finest {
+        if sol.state.mesh.layout == finest {
             fold_estimate(&self.settings, &clock, &mut sol);
         }
         // a fold still without its estimate under a spent budget (a coarse
@@ -945,17 +845,16 @@ impl Solver {
         // the budget's outcome, not the physics'
         if clock.spent()
             && matches!(
-                sol.reason,
+                sol.outcome().reason(),
                 Some(NoEquilibrium::Fold {
                     limit_error: None,
                     ..
                 })
             )
         {
-            sol.status = Status::TimeLimit;
-            sol.reason = None;
+            sol.outcome = Outcome::plain(Status::TimeLimit);
         }
-        sol.iterations = clock.used();
+        sol.info.iterations = clock.used();
         Ok(self.finish(sol))
     }
 
@@ -969,11 +868,11 @@ impl Solver {
         finer: &[crate::mesh::Layout],
         clock: &Clock,
     ) -> Result<Solution, SolveError> {
-        let record = coarse.continuation.clone().expect("a walk's record");
-        let reached = coarse.problem.clone();
+        let record = coarse.info.continuation.clone().expect("a walk's record");
+        let reached = coarse.state.problem.clone();
         let mut sol = coarse;
         for (i, &layout) in finer.iter().enumerate() {
-            let (m, v) = crate::mesh::prolongate(&sol.mesh, &sol.u, layout);
+            let (m, v) = crate::mesh::prolongate(&sol.state.mesh, &sol.state.u, layout);
             let mut cache = if i + 1 == finer.len() {
                 self.cache_for(&m)?
             } else {
@@ -987,7 +886,7 @@ impl Solver {
                 None,
                 m,
                 v,
-                sol.p,
+                sol.state.p,
             );
             let next = solution(reached.clone(), out, None);
             if !next.converged() {
@@ -1002,7 +901,7 @@ impl Solver {
                     &mut slot,
                     &mut n,
                     finest,
-                    sol.mesh.family,
+                    sol.state.mesh.family,
                     clock,
                 )?;
                 self.analyses += n;
@@ -1022,7 +921,7 @@ impl Solver {
                 );
                 self.cache = Some(cache);
                 if s.converged() && self.settings.error_estimate() {
-                    s.coarser = self.companions(&s, clock, true)?;
+                    s.estimate.coarser = self.companions(&s, clock, true)?;
                 }
                 return Ok(s);
             }
@@ -1041,10 +940,13 @@ impl Solver {
         let rep = crate::report::report(&sol);
         // Neumann's triangle with the constitutive total tensions: one
         // uniform T^m (5.13), or the meridional tensions of each side
-        let (gw, gd) = (sol.problem.gamma_wet, sol.problem.gamma_dry);
-        let open = match (sol.problem.membrane.as_ref(), rep.contact_line.as_ref()) {
+        let (gw, gd) = (sol.state.problem.gamma_wet, sol.state.problem.gamma_dry);
+        let open = match (
+            sol.state.problem.membrane.as_ref(),
+            rep.contact_line.as_ref(),
+        ) {
             // (a held line's T^m jumps: its two sides, below)
-            (Some(m), _) if m.uniform && sol.frozen_contact_reference.is_none() => {
+            (Some(m), _) if m.uniform && sol.state.frozen_contact_reference.is_none() => {
                 elastocap_model::neumann::closure_cosines_uniform(rep.t_m, gw, gd)
                     .is_none()
                     .then_some((rep.t_m + gw, rep.t_m + gd))
@@ -1056,25 +958,23 @@ impl Solver {
             _ => None,
         };
         if let Some((t_wm, t_dm)) = open {
-            sol.status = Status::NoEquilibrium;
-            sol.reason = Some(NoEquilibrium::NeumannOpen { t_wm, t_dm });
+            sol.outcome = Outcome::no_equilibrium(NoEquilibrium::NeumannOpen { t_wm, t_dm });
             return sol;
         }
         // a compressive total tension: the membrane would wrinkle
         if let Some(w) = crate::wrinkling::compressed(&sol) {
-            sol.status = Status::NoEquilibrium;
-            sol.reason = Some(w);
+            sol.outcome = Outcome::no_equilibrium(w);
             return sol;
         }
-        if self.settings.error_estimate() && !sol.coarser.is_empty() {
+        if self.settings.error_estimate() && !sol.estimate.coarser.is_empty() {
             let fine = algebraic::floors(&sol, &rep);
             let floors: Vec<&std::collections::BTreeMap<String, f64>> = std::iter::once(&fine)
-                .chain(sol.coarser.iter().map(|c| &c.floors))
+                .chain(sol.estimate.coarser.iter().map(|c| &c.floors))
                 .collect();
             let spacing = crate::mesh_quality::Checker::default()
-                .spacing_spread(&sol.mesh, &sol.u)
+                .spacing_spread(&sol.state.mesh, &sol.state.u)
                 .max(self.settings.spacing_tolerance());
-            sol.errors = Some(estimate::richardson(
+            sol.estimate.errors = Some(estimate::richardson(
                 &sol,
                 &rep,
                 &floors,
@@ -1084,31 +984,41 @@ impl Solver {
         }
         // the acceptance checks read the error estimate
         let mut rep = rep;
-        rep.errors = sol.errors.clone();
-        let failed = acceptance::check(&sol, &rep);
-        if !failed.is_empty() {
-            sol.status = Status::Rejected;
-            sol.checks_failed = failed;
+        rep.errors = sol.estimate.errors.clone();
+        if let Some(rejected) = Outcome::rejected(acceptance::check(&sol, &rep)) {
+            sol.outcome = rejected;
             return sol;
         }
         // converged means resolved: every quantity's estimate trusted
         if self.settings.error_estimate() {
             if let Some(n) = not_resolved(&sol) {
-                sol.status = Status::NotResolved;
-                sol.not_resolved = Some(n);
+                sol.outcome = Outcome::unresolved(n);
                 return sol;
             }
         }
         // a rigid substrate converges at a clean order 2 in every quantity
         // (docs/theory.md §11): its report gives the Richardson-extrapolated
         // values with their own estimates, as a solve to a tolerance does
-        if sol.problem.membrane.is_none()
+        if sol.state.problem.membrane.is_none()
             && sol.converged()
-            && sol.errors.as_ref().is_some_and(|e| e.asymptotic)
+            && sol.estimate.errors.as_ref().is_some_and(|e| e.asymptotic)
         {
-            sol.extrapolated = true;
+            sol.estimate.extrapolated = true;
         }
         sol
+    }
+}
+
+impl HeldSolve for Solver {
+    fn held(&mut self, req: &Request, probe: bool) -> Result<Solution, SolveError> {
+        if !probe {
+            return self.solve_held(req);
+        }
+        let saved = self.settings.clone();
+        self.settings = saved.clone().with_error_estimate(false);
+        let held = self.solve_held(req);
+        self.settings = saved;
+        held
     }
 }
 
@@ -1152,7 +1062,7 @@ fn fold_estimate(settings: &Settings, clock: &Clock, sol: &mut Solution) {
     };
     if let Some(NoEquilibrium::Fold {
         limit, limit_error, ..
-    }) = sol.reason.as_mut()
+    }) = sol.outcome.reason_mut()
     {
         let d = *limit - coarse;
         *limit += d / 3.0;
@@ -1174,7 +1084,7 @@ fn level(s: &Solution) -> Level {
 /// What is not resolved in a converged state with its estimate (`None`:
 /// everything is). Without four levels nothing can be shown resolved.
 fn not_resolved(sol: &Solution) -> Option<NotResolved> {
-    let e = sol.errors.as_ref();
+    let e = sol.estimate.errors.as_ref();
     if e.is_some_and(|e| e.asymptotic) {
         return None;
     }
@@ -1188,7 +1098,7 @@ fn not_resolved(sol: &Solution) -> Option<NotResolved> {
             })
             .collect()
     });
-    let levels = 1 + sol.coarser.len();
+    let levels = 1 + sol.estimate.coarser.len();
     let cause = if levels < estimate::LEVELS && quantities.iter().all(|q| q.orders.len() < 2) {
         Unresolved::TooFewLevels
     } else {
@@ -1206,7 +1116,7 @@ fn not_resolved(sol: &Solution) -> Option<NotResolved> {
 
 /// An unresolved state that refinement gave up on: refused for its budget.
 fn refused(mut sol: Solution) -> Solution {
-    if let Some(n) = sol.not_resolved.as_mut() {
+    if let Some(n) = sol.outcome.not_resolved_mut() {
         n.cause = Unresolved::RefinementBudget;
         n.suggested_elements = None;
     }

@@ -186,7 +186,12 @@ fn extrapolate(x1: f64, y1: f64, x2: f64, y2: f64, x: f64) -> f64 {
 
 /// Evaluate the triple point of a solution.
 pub fn analyze(sol: &Solution) -> TriplePoint {
-    analyze_state(&sol.problem, &sol.mesh, &sol.u, sol.p)
+    analyze_state(
+        &sol.state.problem,
+        &sol.state.mesh,
+        &sol.state.u,
+        sol.state.p,
+    )
 }
 
 /// Evaluate the triple point of the state (u, p) on `mesh`.

@@ -15,9 +15,9 @@ use crate::solution::Solution;
 /// The most compressive total principal tension of `sol`'s membrane,
 /// element by element (midpoint stretches), when one is negative.
 pub(crate) fn compressed(sol: &Solution) -> Option<NoEquilibrium> {
-    let pb = &sol.problem;
+    let pb = &sol.state.problem;
     let mut worst: Option<(f64, f64, bool, bool)> = None;
-    for e in crate::triple_point::membrane_elements(pb, &sol.mesh, &sol.u) {
+    for e in crate::triple_point::membrane_elements(pb, &sol.state.mesh, &sol.state.u) {
         let wet = e.part == Part::Wet;
         let gamma = if wet { pb.gamma_wet } else { pb.gamma_dry };
         for (t, hoop) in [(e.t_phi + gamma, true), (e.t_s + gamma, false)] {

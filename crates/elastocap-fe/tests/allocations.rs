@@ -42,19 +42,22 @@ fn newton_iterations_do_not_allocate() {
     // one re-solve first: one-time lazy set-ups (the first use of a
     // code path, a thread-local) are not the Newton loop's
     let s = scene.with_volume(0.05 * (1.0 + 1e-4)).unwrap();
-    let warm = solver.solve_request(&Request::new(&s).with_start(&base));
+    let warm = solver.solve_request(&Request::new(&s).with_start(base.state()));
     assert!(warm.unwrap().converged());
     let mut counts = Vec::new();
     for dv in [1e-6, 1e-3, 2e-2] {
         let s = scene.with_volume(0.05 * (1.0 + dv)).unwrap();
         let before = ALLOCATIONS.load(Ordering::Relaxed);
         let sol = solver
-            .solve_request(&Request::new(&s).with_start(&base))
+            .solve_request(&Request::new(&s).with_start(base.state()))
             .unwrap();
         let n = ALLOCATIONS.load(Ordering::Relaxed) - before;
-        assert!(sol.converged() && sol.reguides == 0);
-        println!("{} Newton iterations: {n} allocations", sol.iterations);
-        counts.push((sol.iterations, n));
+        assert!(sol.converged() && sol.info().reguides() == 0);
+        println!(
+            "{} Newton iterations: {n} allocations",
+            sol.info().iterations()
+        );
+        counts.push((sol.info().iterations(), n));
     }
     assert!(
         counts[0].0 < counts[2].0,

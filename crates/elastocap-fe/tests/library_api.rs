@@ -50,11 +50,11 @@ fn settings_are_validated_with_typed_errors() {
 fn a_failed_continuation_leaves_the_settings_alone() {
     let mut solver = Solver::new(Settings::default()).unwrap();
     let sol = solver.solve(&scene(PENDENT_TOO_LARGE)).unwrap();
-    assert_eq!(sol.status, Status::NoEquilibrium);
+    assert_eq!(sol.status(), Status::NoEquilibrium);
     assert!(
-        matches!(sol.reason, Some(NoEquilibrium::Fold { .. })),
+        matches!(sol.outcome().reason(), Some(NoEquilibrium::Fold { .. })),
         "{:?}",
-        sol.reason
+        sol.outcome().reason()
     );
     assert_eq!(solver.settings(), &Settings::default());
     assert_eq!(solver.settings().max_newton_iterations(), 200);
@@ -70,11 +70,15 @@ fn a_failed_continuation_leaves_the_settings_alone() {
     let sol = solver
         .solve_request(&Request::new(&pendent).with_initial_angle_deg(125.0))
         .unwrap();
-    assert!(sol.iterations > 30, "{} iterations", sol.iterations);
     assert!(
-        sol.iterations > 150,
+        sol.info().iterations() > 30,
+        "{} iterations",
+        sol.info().iterations()
+    );
+    assert!(
+        sol.info().iterations() > 150,
         "the cap is 200, not 30: {}",
-        sol.iterations
+        sol.info().iterations()
     );
 }
 
@@ -104,7 +108,11 @@ fn warm_started_volume_path_equals_cold_solves() {
     for (q, v) in path.points.iter().zip(&values) {
         assert_eq!(q.value, *v);
         let s = q.solution.as_ref().expect("every point solved");
-        assert!(s.converged() && s.stable, "V = {v}: {}", s.status);
+        assert!(
+            s.converged() && s.info().stable(),
+            "V = {v}: {}",
+            s.status()
+        );
         let warm = elastocap_fe::report::report(s);
         let (_, cold) = elastocap_fe::solve(&scene.with_volume(*v).unwrap()).unwrap();
         for (a, b) in [
@@ -124,18 +132,21 @@ fn update_scene_warm_starts_and_keeps_the_factorization() {
     let scene = Scene::default_scene();
     let mut solver = Solver::new(Settings::default()).unwrap();
     let first = solver.solve(&scene).unwrap();
-    let mut prev_iterations = first.iterations;
+    let mut prev_iterations = first.info().iterations();
     for t0 in [1.6, 1.8, 2.0, 2.5] {
         let s = solver
             .update_scene(&scene.with_pretension(t0).unwrap())
             .unwrap();
-        assert!(s.converged(), "{t0}: {}", s.status);
-        assert!(s.errors.is_some(), "a warm result has its error estimate");
-        prev_iterations = prev_iterations.min(s.iterations);
+        assert!(s.converged(), "{t0}: {}", s.status());
+        assert!(
+            s.estimate().errors().is_some(),
+            "a warm result has its error estimate"
+        );
+        prev_iterations = prev_iterations.min(s.info().iterations());
     }
     assert_eq!(solver.symbolic_analyses(), 1);
     assert!(
-        prev_iterations < first.iterations,
+        prev_iterations < first.info().iterations(),
         "warm starts are cheaper"
     );
 }

@@ -35,7 +35,12 @@ fn plane_pinned() -> Scene {
 
 fn solve(scene: &Scene) -> (Solution, Report) {
     let (sol, rep) = elastocap_fe::solve(scene).unwrap();
-    assert!(sol.converged(), "{} {:?}", sol.status, sol.not_resolved);
+    assert!(
+        sol.converged(),
+        "{} {:?}",
+        sol.status(),
+        sol.outcome().not_resolved()
+    );
     (sol, rep)
 }
 
@@ -152,7 +157,7 @@ fn a_pinned_line_is_the_family_member_at_its_reference_radius() {
         let m = solver
             .solve_request(&Request::new(&free).with_frozen_contact_reference(a))
             .unwrap();
-        assert!(m.converged(), "{}", m.status);
+        assert!(m.converged(), "{}", m.status());
         let f = elastocap_fe::report::report(&m);
         assert_eq!(f.elements, p.elements);
         for q in [
@@ -209,7 +214,7 @@ fn the_multiplier_is_the_derivative_of_the_constrained_minimum_energy() {
         let scene = scene.with_elements(400).unwrap();
         let mut solver = Solver::new(Settings::default().with_tolerance(1e-13)).unwrap();
         let sol = solver.solve(&scene).unwrap();
-        assert!(sol.equilibrium(), "{}", sol.status);
+        assert!(sol.equilibrium(), "{}", sol.status());
         let mu = pinning::multiplier(&sol).unwrap();
         let reguides = if name == "plane.toml" { 1 } else { 0 };
         let settings = Settings::default()
@@ -220,14 +225,14 @@ fn the_multiplier_is_the_derivative_of_the_constrained_minimum_energy() {
             let s = scene.with_pin(Some(x)).unwrap();
             let mut solver = Solver::new(settings.clone()).unwrap();
             let out = solver
-                .solve_request(&Request::new(&s).with_start(&sol))
+                .solve_request(&Request::new(&s).with_start(sol.state()))
                 .unwrap();
             assert!(
-                out.equilibrium() && out.reguides <= reguides,
+                out.equilibrium() && out.info().reguides() <= reguides,
                 "{}",
-                out.status
+                out.status()
             );
-            out.energy
+            out.info().energy()
         };
         // the difference's error falls as h^2 (1.7e-3 ... 1.7e-7 on the
         // membrane for h = 1e-2 ... 1e-4) down to the solves' noise
@@ -311,7 +316,7 @@ fn a_line_past_its_bound_slides_as_the_shooting_s() {
         let (sol, fe) = solve(&scene);
         let c = fe.contact.unwrap();
         assert_eq!(c.contact_state, state);
-        assert_eq!(sol.sliding, Some(state));
+        assert_eq!(sol.outcome().sliding(), Some(state));
         let h = scene.hysteresis().unwrap();
         let fb = h.bound_force(state).unwrap();
         assert!(
@@ -385,7 +390,12 @@ fn a_needle_drop_by_the_fe_agrees_with_the_shooting() {
     for scene in cases {
         let mut solver = Solver::new(Settings::default()).unwrap();
         let (sol, fe) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
-        assert!(sol.converged(), "{} {:?}", sol.status, sol.not_resolved);
+        assert!(
+            sol.converged(),
+            "{} {:?}",
+            sol.status(),
+            sol.outcome().not_resolved()
+        );
         let sh = elastocap_shoot::shoot(&scene, &ShootSettings::default()).unwrap();
         println!(
             "V {} omega2 {}: rim angle {:.8}",
@@ -426,7 +436,12 @@ fn a_needle_s_largest_volume_by_the_fe_agrees_with_the_shooting() {
         let mut solver = Solver::new(Settings::default()).unwrap();
         let t = std::time::Instant::now();
         let (sol, fe) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
-        assert!(sol.converged(), "{} {:?}", sol.status, sol.reason);
+        assert!(
+            sol.converged(),
+            "{} {:?}",
+            sol.status(),
+            sol.outcome().reason()
+        );
         let sh = elastocap_shoot::shoot(&scene, &ShootSettings::default()).unwrap();
         println!(
             "V {} omega2 {}: {:.2} s",
@@ -456,15 +471,15 @@ fn a_needle_drop_past_its_largest_volume_is_a_typed_fold() {
     let scene = needle_scene(0.9 * tau / 0.02, 0.02, "");
     let mut solver = Solver::new(Settings::default()).unwrap();
     let (sol, _) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
-    assert_eq!(sol.status, elastocap_fe::Status::NoEquilibrium);
-    let Some(elastocap_model::NoEquilibrium::Fold { limit, .. }) = sol.reason else {
-        panic!("{:?}", sol.reason)
+    assert_eq!(sol.status(), elastocap_fe::Status::NoEquilibrium);
+    let Some(elastocap_model::NoEquilibrium::Fold { limit, .. }) = sol.outcome().reason() else {
+        panic!("{:?}", sol.outcome().reason())
     };
     assert!((limit * 0.02 / tau - 0.818).abs() < 1e-3, "{limit}");
     let scene = needle_scene(400.0, 0.0175, "");
     let mut solver = Solver::new(Settings::default()).unwrap();
     let (sol, rep) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
-    assert_eq!(sol.status, elastocap_fe::Status::NoEquilibrium);
+    assert_eq!(sol.status(), elastocap_fe::Status::NoEquilibrium);
     let Some(elastocap_model::NoEquilibrium::Fold {
         limit,
         limit_error: Some(e),
@@ -485,7 +500,7 @@ fn a_needle_drop_past_its_largest_volume_is_a_typed_fold() {
         "{limit} vs {}",
         sh.volume
     );
-    assert_eq!(sol.reason, rep.reason);
+    assert_eq!(sol.outcome().reason(), rep.reason.as_ref());
 }
 
 /// Gibbs' criterion at the rim: with the needle's own Young angle 30 deg
@@ -500,7 +515,7 @@ fn a_needle_drop_that_would_climb_the_wall_is_refused() {
     );
     let mut solver = Solver::new(Settings::default()).unwrap();
     let (sol, rep) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
-    assert_eq!(sol.status, elastocap_fe::Status::NoEquilibrium);
+    assert_eq!(sol.status(), elastocap_fe::Status::NoEquilibrium);
     match rep.reason {
         Some(elastocap_model::NoEquilibrium::LeavesPin {
             angle_deg,
@@ -612,7 +627,12 @@ fn a_needle_drop_to_a_tolerance_meets_it() {
         let mut solver = Solver::new(Settings::default()).unwrap();
         let t = std::time::Instant::now();
         let (sol, fe) = elastocap_fe::needle::solve(&mut solver, &scene).unwrap();
-        assert!(sol.converged(), "{} {:?}", sol.status, sol.not_resolved);
+        assert!(
+            sol.converged(),
+            "{} {:?}",
+            sol.status(),
+            sol.outcome().not_resolved()
+        );
         let sh = elastocap_shoot::shoot(&scene, &ShootSettings::default()).unwrap();
         let rel = |q: &str| {
             let (a, b) = (fe.quantity(q).unwrap(), sh.quantity(q).unwrap());

@@ -111,12 +111,12 @@ pub fn settings() -> Settings {
 
 /// The centre of the membrane, z (the wet curve's first node).
 pub fn centre_deflection(sol: &Solution) -> f64 {
-    sol.mesh.curves(&sol.u).wet[0][1]
+    sol.mesh().curves(sol.u()).wet[0][1]
 }
 
 /// The solution's curves as polylines.
 pub fn polylines(sol: &Solution) -> Polylines {
-    let c = sol.mesh.curves(&sol.u);
+    let c = sol.mesh().curves(sol.u());
     Polylines::new(&c.drop, &c.wet, &c.dry)
 }
 
@@ -158,9 +158,9 @@ impl Model {
             if !sol.converged() {
                 return Err(ForwardFailure {
                     experiment: e,
-                    reason: match &sol.reason {
+                    reason: match &sol.outcome().reason() {
                         Some(r) => format!("no equilibrium: {r}"),
-                        None => format!("the forward solve ended {}", sol.status),
+                        None => format!("the forward solve ended {}", sol.status()),
                     },
                 });
             }

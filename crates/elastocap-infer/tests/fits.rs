@@ -401,7 +401,7 @@ fn a_free_surface_energy_needs_a_surface_table() {
 
 /// Points along the solution's curves (not at the nodes) with normal noise.
 fn profile_points(sol: &elastocap_fe::Solution, sd: f64, rng: &mut StdRng) -> String {
-    let c = sol.mesh.curves(&sol.u);
+    let c = sol.mesh().curves(sol.u());
     let mut out = String::from("part,r,z\n");
     for (part, pts) in [
         ("drop", &c.drop),

@@ -197,7 +197,7 @@ fn fe_settings() -> Settings {
 
 /// The drop and the membrane (centre -> clamp) of a solution.
 fn curves(sol: &Solution) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
-    let c = sol.mesh.curves(&sol.u);
+    let c = sol.mesh().curves(sol.u());
     let mut m = c.wet.clone();
     m.extend_from_slice(&c.dry[1..]);
     (c.drop, m)
@@ -225,9 +225,9 @@ impl Model<'_> {
             .update_scene(&scene)
             .map_err(|e| e.to_string())?;
         if !sol.converged() {
-            return Err(match &sol.reason {
+            return Err(match &sol.outcome().reason() {
                 Some(r) => format!("no equilibrium: {r}"),
-                None => format!("the forward solve ended {}", sol.status),
+                None => format!("the forward solve ended {}", sol.status()),
             });
         }
         let (_, m) = curves(&sol);

@@ -280,6 +280,8 @@ fn solve_pinned(
 pub struct PySolver {
     inner: Mutex<Solver>,
     settings: Settings,
+    /// the last Result this solver returned (whatever its status)
+    last: Mutex<Option<Py<PyRes>>>,
 }
 
 impl PySolver {
@@ -309,6 +311,22 @@ impl PySolver {
         })?
         .ok_or_else(|| internal(py, "Solver"))
     }
+
+    /// [`finish`], the Result kept as this solver's last.
+    fn finish(
+        &self,
+        py: Python<'_>,
+        out: Result<(Solution, Report), SolveError>,
+        check: bool,
+    ) -> PyResult<Py<PyRes>> {
+        let (sol, rep) = out.map_err(|e| solve_error(py, &e))?;
+        let res = Bound::new(py, PyRes::fe(sol, rep))?;
+        *self.last.lock().unwrap_or_else(|p| p.into_inner()) = Some(res.clone().unbind());
+        if check && !res.get().converged() {
+            return Err(outcome_error(py, &res));
+        }
+        Ok(res.unbind())
+    }
 }
 
 #[pymethods]
@@ -321,6 +339,7 @@ impl PySolver {
         Ok(PySolver {
             inner: Mutex::new(inner),
             settings,
+            last: Mutex::new(None),
         })
     }
 
@@ -357,7 +376,7 @@ impl PySolver {
         let out = self.run(py, |s| {
             let mut req = Request::new(&scene);
             if let Some(st) = start.as_deref() {
-                req = req.with_start(st);
+                req = req.with_start(st.state());
             }
             if let Some(d) = initial_angle_deg {
                 req = req.with_initial_angle_deg(d);
@@ -367,7 +386,7 @@ impl PySolver {
             }
             s.solve_request(&req)
         })?;
-        finish(py, out, check)
+        self.finish(py, out, check)
     }
 
     /// Re-solve for a changed scene, warm-started from this solver's last
@@ -377,7 +396,7 @@ impl PySolver {
     fn update(&self, py: Python<'_>, scene: &Bound<'_, PyAny>, check: bool) -> PyResult<Py<PyRes>> {
         let scene = scene_of(Some(scene))?;
         let out = self.run(py, |s| s.update_scene(&scene))?;
-        finish(py, out, check)
+        self.finish(py, out, check)
     }
 
     /// Symbolic analyses done (one per mesh layout).
@@ -388,12 +407,9 @@ impl PySolver {
 
     /// The last solution this solver returned, as a Result (None before the first).
     #[getter]
-    fn last(&self, py: Python<'_>) -> PyResult<Option<Py<PyRes>>> {
-        let last = py.detach(|| self.lock().last().cloned());
-        match last {
-            None => Ok(None),
-            Some(sol) => Ok(Some(finish(py, reported(Ok(sol)), false)?)),
-        }
+    fn last(&self, py: Python<'_>) -> Option<Py<PyRes>> {
+        let last = self.last.lock().unwrap_or_else(|p| p.into_inner());
+        last.as_ref().map(|r| r.clone_ref(py))
     }
 
     #[getter]

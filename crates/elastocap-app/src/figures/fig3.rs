@@ -229,7 +229,7 @@ fn walk(
     for &a in values {
         let req = Request::new(scene)
             .with_frozen_contact_reference(a)
-            .with_start(&prev);
+            .with_start(prev.state());
         let sol = ctx
             .solver
             .solve_request(&req)
@@ -272,7 +272,7 @@ fn stated(ctx: &mut Ctx) -> Result<serde_json::Value, FigureError> {
         Some(NoEquilibrium::Fold { limit, .. }) => Some(*limit),
         _ => None,
     };
-    let fe_v_max = limit(sol.reason.as_ref());
+    let fe_v_max = limit(sol.outcome().reason());
     let sh = ctx
         .opts
         .cross_check
@@ -287,8 +287,8 @@ fn stated(ctx: &mut Ctx) -> Result<serde_json::Value, FigureError> {
         "pretension": scene.pretension(),
         "gamma_sv": scene.gamma_sv(),
         "gamma_sl": scene.gamma_sl(),
-        "fe_status": sol.status.as_str(),
-        "fe_reason": sol.reason.as_ref().map(|r| r.to_string()),
+        "fe_status": sol.status().as_str(),
+        "fe_reason": sol.outcome().reason().map(|r| r.to_string()),
         "fe_v_max": fe_v_max,
         "shooting": sh_status,
         "shooting_v_max": sh_v_max,

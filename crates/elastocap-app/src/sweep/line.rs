@@ -341,7 +341,7 @@ impl LineJob<'_> {
             // one layout: the scene's element count, never refined
             let cold = Request::new(&target).with_elements(scene.elements());
             let mut sol = match &good {
-                Some(g) => solver.solve_request(&Request::new(&target).with_start(g)),
+                Some(g) => solver.solve_request(&Request::new(&target).with_start(g.state())),
                 None => solver.solve_request(&cold),
             };
             if good.is_some() && sol.as_ref().map_or(true, |s| !s.equilibrium()) {
@@ -383,20 +383,20 @@ impl LineJob<'_> {
 
     fn solved_point(&self, v: f64, sol: &Solution, past_fold: bool) -> Point {
         let rep = elastocap_fe::report::report(sol);
-        let mut p = self.bare(v, sol.status.as_str());
+        let mut p = self.bare(v, sol.status().as_str());
         p.past_fold = past_fold;
-        p.newton_iterations = Some(sol.iterations);
-        p.kkt_residual = Some(sol.kkt_residual).filter(|r| r.is_finite());
+        p.newton_iterations = Some(sol.info().iterations());
+        p.kkt_residual = Some(sol.info().kkt_residual()).filter(|r| r.is_finite());
         p.solve_ms = Some(rep.solve_ms).filter(|&t| t > 0.0);
         if !sol.converged() {
-            p.reason = sol.reason.as_ref().map(NoEquilibrium::name);
+            p.reason = sol.outcome().reason().map(NoEquilibrium::name);
             p.message = Some(crate::solve::why_not(sol, &rep));
         }
         // a state the layout does not resolve keeps its numbers (with their
         // conservative estimates); its status says so
         if sol.equilibrium() {
-            p.stable = Some(sol.stable);
-            p.negatives = Some(sol.kkt_inertia.negative);
+            p.stable = Some(sol.info().stable());
+            p.negatives = Some(sol.info().kkt_inertia().negative);
             p.report = Some(rep);
             if self.keep_solutions {
                 p.solution = Some(Box::new(sol.clone()));
