@@ -86,10 +86,21 @@ fn per_element<T: Density + Copy + Send + Sync>(
 
 fn main() {
     let scene = Scene::default_scene();
-    let problem = Problem::new(&scene);
+    per_element_costs(&scene);
+    sparse_setup(&scene);
+    let s = scene.with_elements(400).unwrap();
+    let solve = best(2.0, || elastocap_fe::solve(&s).unwrap());
+    println!(
+        "\nsolve of the default scene at 400 elements: {:.2} ms",
+        solve * 1e3
+    );
+}
 
+/// The per-element cost of each term at 10000 elements, num-dual against
+/// the closed forms, per order.
+fn per_element_costs(scene: &Scene) {
     println!("per-element cost [ns] at 10000 elements: num-dual -> closed form");
-    let (mesh, u) = perturbed(&scene, 10_000);
+    let (mesh, u) = perturbed(scene, 10_000);
     let pat = HessianPattern::new(&mesh);
     let omega2 = scene.omega2().unwrap_or(10.0);
     let j = scene.j();
@@ -137,7 +148,12 @@ fn main() {
             );
         }
     }
+}
 
+/// The sparse set-up's costs at N = 1e3 .. 1e6 elements, and their fitted
+/// exponents.
+fn sparse_setup(scene: &Scene) {
+    let problem = Problem::new(scene);
     let sizes = [1_000usize, 10_000, 100_000, 1_000_000];
     let names = [
         "pattern, ordered sets",
@@ -152,7 +168,7 @@ fn main() {
     let mut times = vec![vec![]; names.len()];
     println!("\nsparse set-up [ms] (nnz(L) natural / AMD):");
     for &n in &sizes {
-        let (mesh, u) = perturbed(&scene, n);
+        let (mesh, u) = perturbed(scene, n);
         let budget = if n >= 1_000_000 { 0.0 } else { 0.5 };
         let pat = HessianPattern::new(&mesh);
         let e = problem.energy(&mesh, &u, &pat, Order::Full);
@@ -203,11 +219,4 @@ fn main() {
             t[t.len() - 1] * 1e3
         );
     }
-
-    let s = scene.with_elements(400).unwrap();
-    let solve = best(2.0, || elastocap_fe::solve(&s).unwrap());
-    println!(
-        "\nsolve of the default scene at 400 elements: {:.2} ms",
-        solve * 1e3
-    );
 }

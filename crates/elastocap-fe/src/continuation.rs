@@ -49,6 +49,23 @@ pub(crate) struct FeState {
     pub iterations: usize,
 }
 
+impl FeState {
+    /// The branch state of a Newton run's end at `lambda`.
+    fn from_run(out: Run, lambda: f64) -> FeState {
+        FeState {
+            mesh: out.mesh,
+            u: out.u,
+            p: out.p,
+            lambda,
+            stable: out.stable,
+            inertia: out.kkt_inertia,
+            energy: out.energy,
+            kkt_residual: out.kkt_residual,
+            iterations: out.iterations,
+        }
+    }
+}
+
 /// The FE at fixed layout as a one-parameter family: `scene_at(lambda)`.
 pub(crate) struct FeBranch<'a> {
     pub settings: &'a Settings,
@@ -359,41 +376,22 @@ fn walk(
     from: f64,
     to: f64,
 ) -> Walk {
-    let gsv = base.gamma_sv();
-    let value = |l: f64| match param {
-        Parameter::Pretension => l.exp() + 2.0 * gsv,
-        _ => l.exp(),
+    let stage = Stage {
+        settings,
+        clock,
+        base,
+        param,
+        gsv: base.gamma_sv(),
+        l1: to.ln(),
     };
-    let scene_at = |l: f64| base.with(param, value(l)).ok();
-    let scene_of = |l: f64| scene_at(l).unwrap_or_else(|| base.clone());
-    let (l0, l1) = (from.ln(), to.ln());
-    let requested = value(l1);
+    let scene_at = |l: f64| stage.scene_at(l);
     let mut cur = FeState {
-        lambda: l0,
+        lambda: from.ln(),
         ..start
     };
     // (p, parameter) of the accepted states, for the fold's fallback estimate
-    let mut trail: Vec<(f64, f64)> = vec![(cur.p, value(cur.lambda))];
+    let mut trail: Vec<(f64, f64)> = vec![(cur.p, stage.value(cur.lambda))];
     let mut steps = 0;
-    let expired = |last: FeState, steps: usize| Walk {
-        scene: scene_of(last.lambda),
-        status: if clock.left() == 0 {
-            Status::MaxIterations
-        } else {
-            Status::TimeLimit
-        },
-        state: last,
-        reason: None,
-        steps,
-    };
-    // the requested value reached: the state on the mesh built for it
-    let arrived = |cache: &mut Cache, state: FeState, steps: usize| Walk {
-        scene: scene_of(l1),
-        state: remeshed(settings, cache, clock, &scene_of(l1), &state).unwrap_or(state),
-        reason: None,
-        status: Status::Converged,
-        steps,
-    };
     for segment in 0..MAX_SEGMENTS {
         let mut branch = FeBranch {
             settings,
@@ -408,20 +406,20 @@ fn walk(
             &mut branch,
             cur.clone(),
             cur.lambda,
-            &[l1],
-            &stage_options(param, l1 - cur.lambda),
+            &[stage.l1],
+            &stage_options(param, stage.l1 - cur.lambda),
             true,
         );
         steps += path.points.len();
         trail.extend(
             path.points
                 .iter()
-                .map(|q| (q.state.p, value(q.state.lambda))),
+                .map(|q| (q.state.p, stage.value(q.state.lambda))),
         );
         let last = path.points.last().map_or(cur.clone(), |p| p.state.clone());
         match path.end {
-            End::Reached => return arrived(branch.cache, last, steps),
-            End::Expired => return expired(last, steps),
+            End::Reached => return stage.arrived(branch.cache, last, steps),
+            End::Expired => return stage.expired(last, steps),
             _ => {}
         }
         // the natural path stalled: on a mesh built for another contact
@@ -429,53 +427,238 @@ fn walk(
         // by pseudo-arclength
         let progressed = last.lambda != cur.lambda || segment == 0;
         if progressed {
-            if let Some(s) = remeshed(settings, branch.cache, clock, &scene_of(last.lambda), &last)
-            {
+            let at = stage.scene_of(last.lambda);
+            if let Some(s) = remeshed(settings, branch.cache, clock, &at, &last) {
                 cur = s;
                 continue;
             }
         }
+        match stage.past_stall(&mut branch, last, &mut trail, &mut steps) {
+            Ok(end) => return end,
+            Err(resumed) => cur = resumed,
+        }
+    }
+    stage.stalled(cur, steps, Status::ContinuationStalled)
+}
+
+/// The fixed data of one walk: the scene it varies in `param` (walked in
+/// ln of the mechanical value), and the requested end `l1`.
+struct Stage<'a> {
+    settings: &'a Settings,
+    clock: &'a Clock,
+    base: &'a Scene,
+    param: Parameter,
+    /// gamma_sv of the base scene (the pre-tension's surface part)
+    gsv: f64,
+    l1: f64,
+}
+
+impl Stage<'_> {
+    /// The parameter's value at `l`.
+    fn value(&self, l: f64) -> f64 {
+        match self.param {
+            Parameter::Pretension => l.exp() + 2.0 * self.gsv,
+            _ => l.exp(),
+        }
+    }
+    /// The scene at `l` (`None` where it is invalid).
+    fn scene_at(&self, l: f64) -> Option<Scene> {
+        self.base.with(self.param, self.value(l)).ok()
+    }
+    /// The scene at `l`, the base scene where that is invalid.
+    fn scene_of(&self, l: f64) -> Scene {
+        self.scene_at(l).unwrap_or_else(|| self.base.clone())
+    }
+    /// The budget ran out at `last`.
+    fn expired(&self, last: FeState, steps: usize) -> Walk {
+        let status = if self.clock.left() == 0 {
+            Status::MaxIterations
+        } else {
+            Status::TimeLimit
+        };
+        self.stalled(last, steps, status)
+    }
+    /// The walk ended at `last` without reaching the requested value and
+    /// without a physical reason (`status`).
+    fn stalled(&self, last: FeState, steps: usize, status: Status) -> Walk {
+        Walk {
+            scene: self.scene_of(last.lambda),
+            state: last,
+            reason: None,
+            status,
+            steps,
+        }
+    }
+    /// The requested value reached: the state on the mesh built for it.
+    fn arrived(&self, cache: &mut Cache, state: FeState, steps: usize) -> Walk {
+        let at = self.scene_of(self.l1);
+        Walk {
+            state: remeshed(self.settings, cache, self.clock, &at, &state).unwrap_or(state),
+            scene: at,
+            reason: None,
+            status: Status::Converged,
+            steps,
+        }
+    }
+    /// The walk stopped at `last`, its contact circle at `contact_radius`
+    /// near the clamp.
+    fn clamp(&self, last: FeState, contact_radius: f64, steps: usize) -> Walk {
+        Walk {
+            scene: self.scene_of(last.lambda),
+            reason: Some(NoEquilibrium::ReachesClamp {
+                parameter: self.param,
+                reached: self.value(last.lambda),
+                requested: self.value(self.l1),
+                contact_radius,
+            }),
+            state: last,
+            status: Status::NoEquilibrium,
+            steps,
+        }
+    }
+    /// The walk stopped at `last` before a fold at `limit`; `shape` (at
+    /// `lambda`) names its mechanism.
+    fn fold(
+        &self,
+        last: FeState,
+        limit: f64,
+        (shape, lambda): (&FeState, f64),
+        steps: usize,
+    ) -> Walk {
+        let problem = Problem::new(&self.scene_of(lambda));
+        let mechanism = NoEquilibrium::fold_mechanism(
+            self.base.kind(),
+            wrapped(&problem, &shape.mesh, &shape.u, shape.p),
+        );
+        Walk {
+            scene: self.scene_of(last.lambda),
+            state: last,
+            reason: Some(NoEquilibrium::Fold {
+                parameter: self.param,
+                limit,
+                requested: self.value(self.l1),
+                mechanism,
+                limit_error: None,
+            }),
+            status: Status::NoEquilibrium,
+            steps,
+        }
+    }
+
+    /// After the natural path stalled at `last` (not remeshed): the walk
+    /// towards the clamp, the clamp, or pseudo-arclength — a fold it
+    /// locates, the requested value it reaches, or a minimum further on
+    /// to resume the natural walk from (`Err`); else the natural path's
+    /// own evidence of a fold, or a stall.
+    // (the state is moved once per stall, never copied)
+    #[allow(clippy::result_large_err)]
+    fn past_stall(
+        &self,
+        branch: &mut FeBranch,
+        last: FeState,
+        trail: &mut Vec<(f64, f64)>,
+        steps: &mut usize,
+    ) -> Result<Walk, FeState> {
         let mut last = last;
         if contact_radius(&last.mesh, &last.u) >= 0.95 {
-            // toward the clamp the natural steps may halve (no fold here
-            // whose spurious states past it they could land on): the walk
-            // gets as close to the clamp as its steps allow
-            let mut opts = stage_options(param, l1 - last.lambda);
-            opts.min_step = 2e-3 * opts.max_step;
-            let near = elastocap_path::follow_natural(
-                &mut branch,
-                last.clone(),
-                last.lambda,
-                &[l1],
-                &opts,
-                true,
-            );
-            steps += near.points.len();
-            if let Some(q) = near.points.last() {
-                last = q.state.clone();
-            }
-            match near.end {
-                End::Reached => return arrived(branch.cache, last, steps),
-                End::Expired => return expired(last, steps),
-                _ => {}
+            match self.toward_clamp(branch, last, steps) {
+                Ok(end) => return Ok(end),
+                Err(nearest) => last = nearest,
             }
         }
-        let reached = value(last.lambda);
         let a = contact_radius(&last.mesh, &last.u);
         if a >= 0.95 {
-            return Walk {
-                scene: scene_of(last.lambda),
-                state: last,
-                reason: Some(NoEquilibrium::ReachesClamp {
-                    parameter: param,
-                    reached,
-                    requested,
-                    contact_radius: a,
-                }),
-                status: Status::NoEquilibrium,
-                steps,
-            };
+            return Ok(self.clamp(last, a, *steps));
         }
+        let arc = self.arclength(branch, &last);
+        if let Some(f) = arc.folds.first() {
+            let limit = self.value(f.lambda);
+            return Ok(self.fold(last, limit, (&f.state, f.lambda), *steps));
+        }
+        let end = arc.points.last();
+        if arc.reached() {
+            if let Some(q) = end.filter(|q| q.stable == Some(true)) {
+                let steps = *steps + arc.points.len();
+                return Ok(self.arrived(branch.cache, q.state.clone(), steps));
+            }
+        }
+        if matches!(arc.end, End::Expired) {
+            return Ok(self.expired(last, *steps));
+        }
+        let a_end = end.map_or(a, |q| contact_radius(&q.state.mesh, &q.state.u));
+        if a_end >= 0.9 {
+            return Ok(self.clamp(last, a_end, *steps));
+        }
+        // the arclength went some way on a minimum without turning: go on
+        // from its last minimum (remeshed where it drifted)
+        let ahead = end.filter(|q| {
+            q.stable == Some(true) && (q.lambda - last.lambda) * (self.l1 - last.lambda) > 0.0
+        });
+        if let Some(q) = ahead {
+            *steps += arc.points.len();
+            trail.push((q.state.p, self.value(q.lambda)));
+            let s = FeState {
+                lambda: q.lambda,
+                ..q.state.clone()
+            };
+            let at = self.scene_of(q.lambda);
+            return Err(remeshed(self.settings, branch.cache, self.clock, &at, &s).unwrap_or(s));
+        }
+        // the arclength corrector could not go on: the natural path's own
+        // evidence of a turning point, d(parameter)/dp -> 0 (not when the
+        // budget stopped it)
+        if let Some(limit) = fold_estimate(trail).filter(|_| !self.clock.spent()) {
+            let lambda = last.lambda;
+            let shape = last.clone();
+            return Ok(self.fold(last, limit, (&shape, lambda), *steps));
+        }
+        let status = if self.clock.spent() {
+            Status::TimeLimit
+        } else {
+            Status::ContinuationStalled
+        };
+        Ok(self.stalled(last, *steps, status))
+    }
+
+    /// Toward the clamp from `last` the natural steps may halve (no fold
+    /// here whose spurious states past it they could land on): the walk
+    /// gets as close to the clamp as its steps allow. Its end when it
+    /// reached the requested value or the budget; else the state nearest
+    /// the clamp (`Err`).
+    // (the state is moved once per stall, never copied)
+    #[allow(clippy::result_large_err)]
+    fn toward_clamp(
+        &self,
+        branch: &mut FeBranch,
+        last: FeState,
+        steps: &mut usize,
+    ) -> Result<Walk, FeState> {
+        let mut opts = stage_options(self.param, self.l1 - last.lambda);
+        opts.min_step = 2e-3 * opts.max_step;
+        let near = elastocap_path::follow_natural(
+            branch,
+            last.clone(),
+            last.lambda,
+            &[self.l1],
+            &opts,
+            true,
+        );
+        *steps += near.points.len();
+        let last = near.points.last().map_or(last, |q| q.state.clone());
+        match near.end {
+            End::Reached => Ok(self.arrived(branch.cache, last, *steps)),
+            End::Expired => Ok(self.expired(last, *steps)),
+            _ => Err(last),
+        }
+    }
+
+    /// Pseudo-arclength from `last` (any converged state accepted) towards
+    /// the requested value.
+    fn arclength(
+        &self,
+        branch: &mut FeBranch,
+        last: &FeState,
+    ) -> elastocap_path::Path<FeState, Status> {
         let opts = Options {
             first_step: 0.02,
             min_step: 1e-7,
@@ -487,17 +670,18 @@ fn walk(
         };
         branch.require_stable = false;
         let arc = elastocap_path::follow_arclength(
-            &mut branch,
+            branch,
             last.clone(),
             last.lambda,
-            &[l1],
+            &[self.l1],
             &opts,
             true,
         );
-        if settings.verbose() {
+        if self.settings.verbose() {
+            let param = self.param;
             log::info!(
                 "arclength from {param} = {}: {:?} after {} steps, {} points, {} folds",
-                value(last.lambda),
+                self.value(last.lambda),
                 arc.end,
                 arc.steps,
                 arc.points.len(),
@@ -506,111 +690,12 @@ fn walk(
             if let Some(q) = arc.points.last() {
                 log::info!(
                     "  its last point: {param} = {}, stable {:?}",
-                    value(q.lambda),
+                    self.value(q.lambda),
                     q.stable
                 );
             }
         }
-        if let Some(f) = arc.folds.first() {
-            let problem = Problem::new(&scene_of(f.lambda));
-            let mechanism = NoEquilibrium::fold_mechanism(
-                base.kind(),
-                wrapped(&problem, &f.state.mesh, &f.state.u, f.state.p),
-            );
-            return Walk {
-                scene: scene_of(last.lambda),
-                state: last,
-                reason: Some(NoEquilibrium::Fold {
-                    parameter: param,
-                    limit: value(f.lambda),
-                    requested,
-                    mechanism,
-                    limit_error: None,
-                }),
-                status: Status::NoEquilibrium,
-                steps,
-            };
-        }
-        let end = arc.points.last();
-        if arc.reached() {
-            if let Some(q) = end.filter(|q| q.stable == Some(true)) {
-                return arrived(branch.cache, q.state.clone(), steps + arc.points.len());
-            }
-        }
-        if matches!(arc.end, End::Expired) {
-            return expired(last, steps);
-        }
-        let a_end = end.map_or(a, |q| contact_radius(&q.state.mesh, &q.state.u));
-        if a_end >= 0.9 {
-            return Walk {
-                scene: scene_of(last.lambda),
-                state: last,
-                reason: Some(NoEquilibrium::ReachesClamp {
-                    parameter: param,
-                    reached,
-                    requested,
-                    contact_radius: a_end,
-                }),
-                status: Status::NoEquilibrium,
-                steps,
-            };
-        }
-        // the arclength went some way on a minimum without turning: go on
-        // from its last minimum (remeshed where it drifted)
-        let ahead = end.filter(|q| {
-            q.stable == Some(true) && (q.lambda - last.lambda) * (l1 - last.lambda) > 0.0
-        });
-        if let Some(q) = ahead {
-            steps += arc.points.len();
-            trail.push((q.state.p, value(q.lambda)));
-            let s = FeState {
-                lambda: q.lambda,
-                ..q.state.clone()
-            };
-            cur = remeshed(settings, branch.cache, clock, &scene_of(q.lambda), &s).unwrap_or(s);
-            continue;
-        }
-        // the arclength corrector could not go on: the natural path's own
-        // evidence of a turning point, d(parameter)/dp -> 0 (not when the
-        // budget stopped it)
-        if let Some(limit) = fold_estimate(&trail).filter(|_| !clock.spent()) {
-            let problem = Problem::new(&scene_of(last.lambda));
-            let mechanism = NoEquilibrium::fold_mechanism(
-                base.kind(),
-                wrapped(&problem, &last.mesh, &last.u, last.p),
-            );
-            return Walk {
-                scene: scene_of(last.lambda),
-                state: last,
-                reason: Some(NoEquilibrium::Fold {
-                    parameter: param,
-                    limit,
-                    requested,
-                    mechanism,
-                    limit_error: None,
-                }),
-                status: Status::NoEquilibrium,
-                steps,
-            };
-        }
-        return Walk {
-            scene: scene_of(last.lambda),
-            state: last,
-            reason: None,
-            status: if clock.spent() {
-                Status::TimeLimit
-            } else {
-                Status::ContinuationStalled
-            },
-            steps,
-        };
-    }
-    Walk {
-        scene: scene_of(cur.lambda),
-        state: cur,
-        reason: None,
-        status: Status::ContinuationStalled,
-        steps,
+        arc
     }
 }
 
@@ -656,9 +741,78 @@ pub(crate) fn from_easier(
         None => scene.clone(),
     };
     let easy_pretension = easy_base.pretension();
-    let mut v = scene.volume();
+    let easy = easy_start(
+        settings,
+        &easy_base,
+        scene.volume(),
+        (slot, analyses),
+        layout,
+        family,
+        clock,
+    )?;
+    let (state, v_easy) = match easy {
+        EasyStart::Found(state, v) => (state, v),
+        EasyStart::Failed(last_failed) => {
+            // no easy start: report the last failure as it was
+            let status = if clock.spent() {
+                if clock.left() == 0 {
+                    Status::MaxIterations
+                } else {
+                    Status::TimeLimit
+                }
+            } else {
+                Status::ContinuationStalled
+            };
+            let status = Outcome::plain(status);
+            return Ok(match last_failed {
+                Some(out) => {
+                    let mut s = solution(problem, out, None);
+                    s.outcome = status;
+                    s
+                }
+                None => unreached(problem, layout, family, status),
+            });
+        }
+    };
+    let cache = slot.as_mut().expect("cache");
+    let easy_scene = easy_base.with_volume(v_easy)?;
+    let record = Continuation {
+        from_volume: v_easy,
+        from_pretension: easy_pretension,
+        reached_volume: v_easy,
+        reached_pretension: easy_pretension,
+        target_volume: scene.volume(),
+        target_pretension: scene.pretension(),
+        steps: 0,
+    };
+    Ok(walk_to(
+        settings, problem, cache, clock, state, easy_scene, record,
+    ))
+}
+
+/// How the search for an easy start ended.
+enum EasyStart {
+    /// a minimum, and the volume it was found at
+    Found(FeState, f64),
+    /// none: the last failure with finite values, if any
+    Failed(Option<Run>),
+}
+
+/// The easy start of a continuation: `easy_base` at `volume`, halved until
+/// a cheap direct solve from the cap on `layout` converges to a minimum
+/// (the cache in `slot` created for the layout, counted in `analyses`,
+/// when it holds none for it).
+fn easy_start(
+    settings: &Settings,
+    easy_base: &Scene,
+    volume: f64,
+    (slot, analyses): (&mut Option<Cache>, &mut usize),
+    layout: Layout,
+    family: MeshFamily,
+    clock: &Clock,
+) -> Result<EasyStart, SolveError> {
+    let mut v = volume;
     let mut attempts = 0;
-    let mut start: Option<(FeState, f64)> = None;
     let mut last_failed = None;
     while attempts < EASY_ATTEMPTS && v >= elastocap_model::scene::MIN_VOLUME && !clock.spent() {
         let easy = easy_base.with_volume(v)?;
@@ -676,21 +830,7 @@ pub(crate) fn from_easier(
                 let quick = settings.clone().with_max_newton_iterations(EASY_ITERATIONS);
                 let out = run(&quick, &ep, cache, clock, None, mesh, u, p);
                 if out.status == Status::Converged && out.stable {
-                    start = Some((
-                        FeState {
-                            mesh: out.mesh,
-                            u: out.u,
-                            p: out.p,
-                            lambda: 0.0,
-                            stable: true,
-                            inertia: out.kkt_inertia,
-                            energy: out.energy,
-                            kkt_residual: out.kkt_residual,
-                            iterations: out.iterations,
-                        },
-                        v,
-                    ));
-                    break;
+                    return Ok(EasyStart::Found(FeState::from_run(out, 0.0), v));
                 }
                 // a failure is reported as it was only with finite values
                 // (never an energy NaN in a report)
@@ -706,41 +846,7 @@ pub(crate) fn from_easier(
         }
         v *= 0.5;
     }
-    let Some((state, v_easy)) = start else {
-        // no easy start: report the last failure as it was
-        let status = if clock.spent() {
-            if clock.left() == 0 {
-                Status::MaxIterations
-            } else {
-                Status::TimeLimit
-            }
-        } else {
-            Status::ContinuationStalled
-        };
-        let status = Outcome::plain(status);
-        return Ok(match last_failed {
-            Some(out) => {
-                let mut s = solution(problem, out, None);
-                s.outcome = status;
-                s
-            }
-            None => unreached(problem, layout, family, status),
-        });
-    };
-    let cache = slot.as_mut().expect("cache");
-    let easy_scene = easy_base.with_volume(v_easy)?;
-    let record = Continuation {
-        from_volume: v_easy,
-        from_pretension: easy_pretension,
-        reached_volume: v_easy,
-        reached_pretension: easy_pretension,
-        target_volume: scene.volume(),
-        target_pretension: scene.pretension(),
-        steps: 0,
-    };
-    Ok(walk_to(
-        settings, problem, cache, clock, state, easy_scene, record,
-    ))
+    Ok(EasyStart::Failed(last_failed))
 }
 
 /// Resume a walk that stopped on a coarser mesh, from `start` (a minimum

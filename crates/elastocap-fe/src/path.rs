@@ -182,14 +182,7 @@ impl Solver {
             if let Some((limit, reason)) = &fold_limit {
                 let dir = (v - cur.scene().parameter(p).unwrap_or(v)).signum();
                 if dir * (v - limit) > 0.0 {
-                    path.points.push(PathPoint {
-                        value: v,
-                        solution: None,
-                        status: Status::NoEquilibrium,
-                        reason: Some(reason.clone()),
-                        stable: None,
-                        past_fold: false,
-                    });
+                    path.points.push(unsolved(v, Some(reason.clone())));
                     k += 1;
                     continue;
                 }
@@ -253,19 +246,8 @@ impl Solver {
                     path.points.extend(arc.points);
                     k += landed;
                     if landed == 0 {
-                        let reason = fold_limit.as_ref().map(|f| f.1.clone());
-                        path.points.push(PathPoint {
-                            value: v,
-                            solution: None,
-                            status: if reason.is_some() {
-                                Status::NoEquilibrium
-                            } else {
-                                Status::ContinuationStalled
-                            },
-                            reason,
-                            stable: None,
-                            past_fold: false,
-                        });
+                        path.points
+                            .push(unsolved(v, fold_limit.as_ref().map(|f| f.1.clone())));
                         k += 1;
                     }
                     if let Some(last) = path.points.iter().rev().find_map(|q| q.solution.clone()) {
@@ -385,26 +367,7 @@ impl Solver {
         // the arclength walk's time, shared evenly by the points it landed on
         let share = t_path.elapsed() / found.points.len().max(1) as u32;
         let last_lambda = found.points.last().map_or(last.lambda, |q| q.lambda);
-        let end = match found.end {
-            End::Reached => PathEnd::Complete,
-            End::Fold => PathEnd::Fold {
-                value: found
-                    .folds
-                    .last()
-                    .map_or(from_internal(last_lambda), |f| from_internal(f.lambda)),
-            },
-            End::Stalled { failure, lambda } => PathEnd::Stalled {
-                value: from_internal(lambda),
-                status: failure.unwrap_or(Status::ContinuationStalled),
-            },
-            End::MaxSteps => PathEnd::MaxSteps {
-                value: from_internal(last_lambda),
-                steps: found.steps,
-            },
-            End::Expired => PathEnd::Budget {
-                value: from_internal(last_lambda),
-            },
-        };
+        let end = path_end(&found, last_lambda, from_internal);
         let mut out = Path {
             points: Vec::new(),
             folds: Vec::new(),
@@ -470,6 +433,35 @@ impl Solver {
     }
 }
 
+/// Why an arclength path stopped, in the parameter's own values
+/// (`last_lambda`: the internal parameter of its last point).
+fn path_end(
+    found: &elastocap_path::Path<FeState, Status>,
+    last_lambda: f64,
+    from_internal: &dyn Fn(f64) -> f64,
+) -> PathEnd {
+    match found.end {
+        End::Reached => PathEnd::Complete,
+        End::Fold => PathEnd::Fold {
+            value: found
+                .folds
+                .last()
+                .map_or(from_internal(last_lambda), |f| from_internal(f.lambda)),
+        },
+        End::Stalled { failure, lambda } => PathEnd::Stalled {
+            value: from_internal(lambda),
+            status: failure.unwrap_or(Status::ContinuationStalled),
+        },
+        End::MaxSteps => PathEnd::MaxSteps {
+            value: from_internal(last_lambda),
+            steps: found.steps,
+        },
+        End::Expired => PathEnd::Budget {
+            value: from_internal(last_lambda),
+        },
+    }
+}
+
 enum Walked {
     Reached(FeState),
     Stalled(FeState),
@@ -497,6 +489,23 @@ fn timed(mut pt: PathPoint, t0: Instant) -> PathPoint {
         s.info.elapsed = t0.elapsed();
     }
     pt
+}
+
+/// A point without a solution: past the fold (`reason`), or where the
+/// path stalled.
+fn unsolved(value: f64, reason: Option<NoEquilibrium>) -> PathPoint {
+    PathPoint {
+        value,
+        solution: None,
+        status: if reason.is_some() {
+            Status::NoEquilibrium
+        } else {
+            Status::ContinuationStalled
+        },
+        reason,
+        stable: None,
+        past_fold: false,
+    }
 }
 
 fn point(value: f64, s: Solution, past_fold: bool) -> PathPoint {

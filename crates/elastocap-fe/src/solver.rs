@@ -713,22 +713,7 @@ impl Solver {
         let clock = Clock::new(problem.scene().budget());
         let finest = initial_guess::layout(&problem, elements);
         let family = initial_guess::family(&problem, finest);
-        // levels from the finest down: halve while above COARSE_ELEMENTS,
-        // and at least two coarser levels for the error estimate
-        let mut levels = vec![finest];
-        if self.settings.inertia_correction() {
-            loop {
-                let last = *levels.last().expect("a level");
-                let want = last.elements() > COARSE_ELEMENTS
-                    || (self.settings.error_estimate() && levels.len() < 3);
-                let h = last.halved();
-                if !want || h == last || !h.is_level() {
-                    break;
-                }
-                levels.push(h);
-            }
-        }
-        levels.reverse();
+        let levels = self.nested_levels(finest);
         // the last level solved, and the summaries of the levels below it
         // (only the summaries are kept: a coarse mesh is dropped once the next
         // level has its start)
@@ -757,11 +742,7 @@ impl Solver {
             };
             let mut sol = None;
             if let Some((m, v, p)) = start {
-                if slot.as_ref().is_none_or(|c| c.layout != layout) {
-                    slot = Some(Cache::new(&m)?);
-                    analyses += 1;
-                }
-                let cache = slot.as_mut().expect("cache");
+                let cache = cache_in(&mut slot, &mut analyses, &m)?;
                 let out = run(&self.settings, &problem, cache, &clock, frozen, m, v, p);
                 sol = Some(solution(problem.clone(), out, frozen));
             }
@@ -819,43 +800,62 @@ impl Solver {
         }
         let mut sol = prev.expect("one level at least");
         if sol.converged() && sol.state.mesh.layout == finest && self.settings.error_estimate() {
-            // the estimate's levels: the nested iteration's halvings where
-            // it has them, the others restricted from the finest and solved
-            let layouts = level_layouts(finest);
-            let nested: Vec<Level> = below
-                .into_iter()
-                .filter(|b| layouts.iter().any(|l| l.elements() == b.elements))
-                .collect();
-            let missing: Vec<_> = layouts
-                .iter()
-                .copied()
-                .filter(|l| !nested.iter().any(|b| b.elements == l.elements()))
-                .collect();
-            let controlled = self.settings.inertia_correction();
-            let mut all = self.levels_from(&sol, &missing, &clock, controlled, false)?;
-            all.extend(nested);
-            all.sort_by_key(|b| std::cmp::Reverse(b.elements));
-            sol.estimate.coarser = all;
+            sol.estimate.coarser = self.estimate_levels(&sol, below, &clock)?;
         }
         if sol.state.mesh.layout == finest {
             fold_estimate(&self.settings, &clock, &mut sol);
         }
-        // a fold still without its estimate under a spent budget (a coarse
-        // level's, or its re-location on the coarser level cut short) is
-        // the budget's outcome, not the physics'
-        if clock.spent()
-            && matches!(
-                sol.outcome().reason(),
-                Some(NoEquilibrium::Fold {
-                    limit_error: None,
-                    ..
-                })
-            )
-        {
-            sol.outcome = Outcome::plain(Status::TimeLimit);
-        }
+        spent_fold(&clock, &mut sol);
         sol.info.iterations = clock.used();
         Ok(self.finish(sol))
+    }
+
+    /// The nested iteration's layouts, coarsest first, up to `finest`:
+    /// halved while above [`COARSE_ELEMENTS`], and at least two coarser
+    /// levels for the error estimate (`finest` alone without inertia
+    /// correction).
+    fn nested_levels(&self, finest: crate::mesh::Layout) -> Vec<crate::mesh::Layout> {
+        let mut levels = vec![finest];
+        if self.settings.inertia_correction() {
+            loop {
+                let last = *levels.last().expect("a level");
+                let want = last.elements() > COARSE_ELEMENTS
+                    || (self.settings.error_estimate() && levels.len() < 3);
+                let h = last.halved();
+                if !want || h == last || !h.is_level() {
+                    break;
+                }
+                levels.push(h);
+            }
+        }
+        levels.reverse();
+        levels
+    }
+
+    /// The levels of `sol`'s error estimate ([`level_layouts`]), finest
+    /// first: the nested iteration's halvings (`below`) where it has them,
+    /// the others restricted from `sol` and solved.
+    fn estimate_levels(
+        &mut self,
+        sol: &Solution,
+        below: Vec<Level>,
+        clock: &Clock,
+    ) -> Result<Vec<Level>, SolveError> {
+        let layouts = level_layouts(sol.state.mesh.layout);
+        let nested: Vec<Level> = below
+            .into_iter()
+            .filter(|b| layouts.iter().any(|l| l.elements() == b.elements))
+            .collect();
+        let missing: Vec<_> = layouts
+            .iter()
+            .copied()
+            .filter(|l| !nested.iter().any(|b| b.elements == l.elements()))
+            .collect();
+        let controlled = self.settings.inertia_correction();
+        let mut all = self.levels_from(sol, &missing, clock, controlled, false)?;
+        all.extend(nested);
+        all.sort_by_key(|b| std::cmp::Reverse(b.elements));
+        Ok(all)
     }
 
     /// A walk that stopped on a coarse level (`coarse`, at the reached
@@ -1068,6 +1068,37 @@ fn fold_estimate(settings: &Settings, clock: &Clock, sol: &mut Solution) {
         *limit += d / 3.0;
         *limit_error = Some(d.abs() / 3.0);
     }
+}
+
+/// A fold still without its estimate under a spent budget (a coarse
+/// level's, or its re-location on the coarser level cut short) is the
+/// budget's outcome, not the physics'.
+fn spent_fold(clock: &Clock, sol: &mut Solution) {
+    if clock.spent()
+        && matches!(
+            sol.outcome().reason(),
+            Some(NoEquilibrium::Fold {
+                limit_error: None,
+                ..
+            })
+        )
+    {
+        sol.outcome = Outcome::plain(Status::TimeLimit);
+    }
+}
+
+/// The cache in `slot` when it is `mesh`'s layout's, else a new one there
+/// (counted in `analyses`).
+fn cache_in<'a>(
+    slot: &'a mut Option<Cache>,
+    analyses: &mut usize,
+    mesh: &Mesh,
+) -> Result<&'a mut Cache, SolveError> {
+    if slot.as_ref().is_none_or(|c| c.layout != mesh.layout) {
+        *slot = Some(Cache::new(mesh)?);
+        *analyses += 1;
+    }
+    Ok(slot.as_mut().expect("cache"))
 }
 
 /// The summary of a coarser level.

@@ -68,219 +68,282 @@ pub fn follow_arclength_revisiting<B: Branch>(
         .map(|t| (t - lambda0).abs())
         .fold(0.0, f64::max)
         .max(f64::MIN_POSITIVE);
-    let (lo, hi) = opts.window.unwrap_or_else(|| {
-        targets
-            .iter()
-            .fold((lambda0, lambda0), |(a, c), &t| (a.min(t), c.max(t)))
-    });
-    let mut dir = (last_target - lambda0).signum();
+    let dir = (last_target - lambda0).signum();
     // targets still to land on before the first fold, in order
     let mut pending: Vec<f64> = targets.to_vec();
     pending.retain(|&t| t != lambda0);
-
     // the first point: a short natural step
-    let mut dl = (opts.first_step * scale).min(
+    let dl = (opts.first_step * scale).min(
         pending
             .first()
             .map_or(f64::INFINITY, |t| (t - lambda0).abs()),
     ) * dir;
-    let mut p0 = Point {
+    let p0 = Point {
         y: b.coords(&start),
         lambda: lambda0,
         state: start,
     };
-    let p1 = loop {
-        path.steps += 1;
-        match b.solve_at(lambda0 + dl, &p0.state) {
-            Ok(s) => {
-                break Point {
-                    y: b.coords(&s),
-                    lambda: lambda0 + dl,
-                    state: s,
-                }
-            }
-            Err(f) => {
-                dl *= 0.25;
-                if dl.abs() < 1e-8 * scale || b.expired() {
-                    path.end = End::Stalled {
-                        failure: Some(f),
-                        lambda: lambda0,
-                    };
-                    return path;
-                }
-            }
+    let p1 = match first_point(b, &p0, dl, scale, &mut path.steps) {
+        Ok(p1) => p1,
+        Err(f) => {
+            path.end = End::Stalled {
+                failure: Some(f),
+                lambda: lambda0,
+            };
+            return path;
         }
     };
-    let mut p1 = p1;
     record(b, &mut path, &mut pending, &p1, keep_steps);
     if pending.is_empty() && !opts.through_folds {
         return path;
     }
-    let mut h = (2.0 * distance(&p0.y, p0.lambda, &p1.y, p1.lambda, scale))
-        .clamp(opts.min_step, opts.max_step);
+    let window = opts.window.unwrap_or_else(|| {
+        targets
+            .iter()
+            .fold((lambda0, lambda0), |(a, c), &t| (a.min(t), c.max(t)))
+    });
+    let mut walk = Walk {
+        b,
+        opts,
+        path,
+        pending,
+        targets,
+        revisit,
+        dir,
+        scale,
+        window,
+        keep: keep_steps,
+    };
+    walk.arclength(p0, p1);
+    walk.path
+}
+
+/// The first point of a path: a natural step `dl` from `p0`, quartered on
+/// each failure; the last failure once the step falls below 1e-8 of the
+/// scale or the budget is spent.
+fn first_point<B: Branch>(
+    b: &mut B,
+    p0: &Point<B::State>,
+    mut dl: f64,
+    scale: f64,
+    steps: &mut usize,
+) -> Result<Point<B::State>, B::Failure> {
     loop {
-        if b.expired() {
-            path.end = End::Expired;
-            return path;
+        *steps += 1;
+        match b.solve_at(p0.lambda + dl, &p0.state) {
+            Ok(s) => {
+                return Ok(Point {
+                    y: b.coords(&s),
+                    lambda: p0.lambda + dl,
+                    state: s,
+                })
+            }
+            Err(f) => {
+                dl *= 0.25;
+                if dl.abs() < 1e-8 * scale || b.expired() {
+                    return Err(f);
+                }
+            }
         }
-        if path.steps >= opts.max_steps {
-            path.end = End::MaxSteps;
-            return path;
-        }
-        path.steps += 1;
-        let d = distance(&p0.y, p0.lambda, &p1.y, p1.lambda, scale);
-        if d.is_nan() || d <= 0.0 {
-            path.end = End::Stalled {
-                failure: None,
-                lambda: p1.lambda,
-            };
-            return path;
-        }
-        let sec = Secant {
-            t: p1.y.iter().zip(&p0.y).map(|(a, c)| (a - c) / d).collect(),
-            t_lambda: (p1.lambda - p0.lambda) / scale / d,
-            base: p1.y.clone(),
-            base_lambda: p1.lambda,
-            scale,
-        };
-        let q = fold::sample(
-            b,
-            &sec,
-            h,
-            &[Sample {
+    }
+}
+
+/// The secant through `p0` and `p1` (`d` apart) in scaled coordinates,
+/// based at `p1`.
+fn secant<S>(p0: &Point<S>, p1: &Point<S>, d: f64, scale: f64) -> Secant {
+    Secant {
+        t: p1.y.iter().zip(&p0.y).map(|(a, c)| (a - c) / d).collect(),
+        t_lambda: (p1.lambda - p0.lambda) / scale / d,
+        base: p1.y.clone(),
+        base_lambda: p1.lambda,
+        scale,
+    }
+}
+
+/// One pseudo-arclength walk: the branch, the path so far, the targets
+/// still to land on and the direction lambda moves in.
+struct Walk<'a, B: Branch> {
+    b: &'a mut B,
+    opts: &'a Options,
+    path: Path<B::State, B::Failure>,
+    pending: Vec<f64>,
+    targets: &'a [f64],
+    revisit: &'a [f64],
+    dir: f64,
+    scale: f64,
+    /// the parameter window a path through folds stays in
+    window: (f64, f64),
+    keep: bool,
+}
+
+impl<B: Branch> Walk<'_, B> {
+    /// Secant steps from the last two points `p0`, `p1` until the path
+    /// ends (its end set in `self.path`).
+    fn arclength(&mut self, mut p0: Point<B::State>, mut p1: Point<B::State>) {
+        let opts = self.opts;
+        let mut h = (2.0 * distance(&p0.y, p0.lambda, &p1.y, p1.lambda, self.scale))
+            .clamp(opts.min_step, opts.max_step);
+        loop {
+            if self.b.expired() {
+                self.path.end = End::Expired;
+                return;
+            }
+            if self.path.steps >= opts.max_steps {
+                self.path.end = End::MaxSteps;
+                return;
+            }
+            self.path.steps += 1;
+            let d = distance(&p0.y, p0.lambda, &p1.y, p1.lambda, self.scale);
+            if d.is_nan() || d <= 0.0 {
+                self.path.end = End::Stalled {
+                    failure: None,
+                    lambda: p1.lambda,
+                };
+                return;
+            }
+            let sec = secant(&p0, &p1, d, self.scale);
+            let known = [Sample {
                 hh: 0.0,
                 lambda: p1.lambda,
                 state: p1.state.clone(),
-            }],
-        );
-        let q = match q {
-            Ok(q) => q,
-            Err(f) => {
-                h *= 0.5;
-                if h < opts.min_step {
-                    path.end = End::Stalled {
-                        failure: f,
-                        lambda: p1.lambda,
-                    };
-                    return path;
+            }];
+            let q = match fold::sample(self.b, &sec, h, &known) {
+                Ok(q) => q,
+                Err(f) => {
+                    h *= 0.5;
+                    if h < opts.min_step {
+                        self.path.end = End::Stalled {
+                            failure: f,
+                            lambda: p1.lambda,
+                        };
+                        return;
+                    }
+                    continue;
                 }
-                continue;
-            }
-        };
-        let cheap = b.last_iterations() <= opts.cheap_iterations;
-        let turned = dir * (q.lambda - p1.lambda) < 0.0;
-        if turned {
-            // the extreme of lambda lies between p0 and q
-            let tri = vec![
-                Sample {
-                    hh: -d,
-                    lambda: p0.lambda,
-                    state: p0.state.clone(),
-                },
-                Sample {
-                    hh: 0.0,
-                    lambda: p1.lambda,
-                    state: p1.state.clone(),
-                },
-                q.clone(),
-            ];
-            let top = fold::locate(b, &sec, dir, tri);
-            // targets under the top are reached on the near side first
-            land_between(
-                b,
-                &mut path,
-                &mut pending,
-                &p1,
-                &top,
-                dir,
-                scale,
-                keep_steps,
-            );
-            // the top may lie before p1 (lambda still grew to p1 past it)
-            let (stable_before, stable_after) = if top.hh < 0.0 {
-                (b.stable(&p0.state), b.stable(&p1.state))
+            };
+            let cheap = self.b.last_iterations() <= opts.cheap_iterations;
+            // a turn of lambda: the fold between p0 and q, the far side
+            // walked from its top
+            let top = if self.dir * (q.lambda - p1.lambda) < 0.0 {
+                match self.pass_fold(&sec, d, &p0, &p1, &q) {
+                    Some(top) => Some(top),
+                    None => return,
+                }
             } else {
-                (b.stable(&p1.state), b.stable(&q.state))
+                None
             };
-            path.folds.push(Fold {
-                lambda: top.lambda,
-                state: top.state.clone(),
-                direction: dir,
-                stable_before,
-                stable_after,
-            });
-            if !opts.through_folds {
-                path.end = if pending.is_empty() {
-                    End::Reached
-                } else {
-                    End::Fold
-                };
-                return path;
+            let qp = Point {
+                y: self.b.coords(&q.state),
+                lambda: q.lambda,
+                state: q.state,
+            };
+            let from = top.as_ref().unwrap_or(&p1);
+            land_between(
+                self.b,
+                &mut self.path,
+                &mut self.pending,
+                from,
+                &qp_as_sample(&qp),
+                self.dir,
+                self.scale,
+                self.keep,
+            );
+            record_step(self.b, &mut self.path, &qp, self.keep);
+            p0 = p1;
+            p1 = qp;
+            let (lo, hi) = self.window;
+            if !opts.through_folds && self.pending.is_empty() {
+                self.path.end = End::Reached;
+                return;
             }
-            // past the fold every target is met again, in the other direction
-            dir = -dir;
-            pending = targets
-                .iter()
-                .chain(revisit)
-                .copied()
-                .filter(|&v| dir * (v - top.lambda) > 0.0)
-                .collect();
-            pending.sort_by(|a, c| (dir * a).total_cmp(&(dir * c)));
-            pending.dedup();
-            let top_point = Point {
-                y: b.coords(&top.state),
-                lambda: top.lambda,
-                state: top.state,
-            };
-            let qp = Point {
-                y: b.coords(&q.state),
-                lambda: q.lambda,
-                state: q.state,
-            };
-            land_between(
-                b,
-                &mut path,
-                &mut pending,
-                &top_point,
-                &qp_as_sample(&qp),
-                dir,
-                scale,
-                keep_steps,
-            );
-            record_step(b, &mut path, &qp, keep_steps);
-            p0 = p1;
-            p1 = qp;
+            if opts.through_folds && (p1.lambda < lo || p1.lambda > hi) {
+                self.path.end = End::Reached;
+                return;
+            }
+            if cheap {
+                h = (h * opts.grow).min(opts.max_step);
+            }
+        }
+    }
+
+    /// A step from `p1` to `q` whose lambda turned back: the fold between
+    /// `p0` (`d` before `p1`) and `q` located, the targets under its top
+    /// landed on first and the fold recorded. Without `through_folds` the
+    /// path ends there (`None`); with it, the direction reverses, every
+    /// target (and revisited value) past the top is pending again, and the
+    /// top is returned as the far side's first point.
+    fn pass_fold(
+        &mut self,
+        sec: &Secant,
+        d: f64,
+        p0: &Point<B::State>,
+        p1: &Point<B::State>,
+        q: &Sample<B::State>,
+    ) -> Option<Point<B::State>> {
+        // the extreme of lambda lies between p0 and q
+        let tri = vec![
+            Sample {
+                hh: -d,
+                lambda: p0.lambda,
+                state: p0.state.clone(),
+            },
+            Sample {
+                hh: 0.0,
+                lambda: p1.lambda,
+                state: p1.state.clone(),
+            },
+            q.clone(),
+        ];
+        let top = fold::locate(self.b, sec, self.dir, tri);
+        // targets under the top are reached on the near side first
+        land_between(
+            self.b,
+            &mut self.path,
+            &mut self.pending,
+            p1,
+            &top,
+            self.dir,
+            self.scale,
+            self.keep,
+        );
+        // the top may lie before p1 (lambda still grew to p1 past it)
+        let (stable_before, stable_after) = if top.hh < 0.0 {
+            (self.b.stable(&p0.state), self.b.stable(&p1.state))
         } else {
-            let qp = Point {
-                y: b.coords(&q.state),
-                lambda: q.lambda,
-                state: q.state,
+            (self.b.stable(&p1.state), self.b.stable(&q.state))
+        };
+        self.path.folds.push(Fold {
+            lambda: top.lambda,
+            state: top.state.clone(),
+            direction: self.dir,
+            stable_before,
+            stable_after,
+        });
+        if !self.opts.through_folds {
+            self.path.end = if self.pending.is_empty() {
+                End::Reached
+            } else {
+                End::Fold
             };
-            land_between(
-                b,
-                &mut path,
-                &mut pending,
-                &p1,
-                &qp_as_sample(&qp),
-                dir,
-                scale,
-                keep_steps,
-            );
-            record_step(b, &mut path, &qp, keep_steps);
-            p0 = p1;
-            p1 = qp;
+            return None;
         }
-        if !opts.through_folds && pending.is_empty() {
-            path.end = End::Reached;
-            return path;
-        }
-        if opts.through_folds && (p1.lambda < lo || p1.lambda > hi) {
-            path.end = End::Reached;
-            return path;
-        }
-        if cheap {
-            h = (h * opts.grow).min(opts.max_step);
-        }
+        // past the fold every target is met again, in the other direction
+        let dir = -self.dir;
+        self.dir = dir;
+        self.pending = self
+            .targets
+            .iter()
+            .chain(self.revisit)
+            .copied()
+            .filter(|&v| dir * (v - top.lambda) > 0.0)
+            .collect();
+        self.pending.sort_by(|a, c| (dir * a).total_cmp(&(dir * c)));
+        self.pending.dedup();
+        Some(Point {
+            y: self.b.coords(&top.state),
+            lambda: top.lambda,
+            state: top.state,
+        })
     }
 }
 
