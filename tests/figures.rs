@@ -192,7 +192,7 @@ fn cold(s: &Sample) -> elastocap_model::Report {
         s.figure,
         s.curve,
         s.frozen_contact_reference,
-        sol.status
+        sol.status()
     );
     elastocap_fe::report::report(&sol)
 }
@@ -297,7 +297,7 @@ fn every_other_figure_passes_the_print_checks() {
         let scene = elastocap_model::Scene::from_file(&root.join(name)).unwrap();
         let (sol, rep) = elastocap_fe::solve(&scene).unwrap();
         assert!(sol.converged(), "{name}");
-        let fig = elastocap_app::solve::shape_figure(&sol, &rep);
+        let fig = elastocap_app::solve::shape_figure(&scene, &sol, &rep);
         let label = &fig.panels[0].curves[0].label;
         assert!(!label.contains("nan"), "{name}: {label}");
         if scene.is_rigid() {

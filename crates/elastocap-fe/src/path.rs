@@ -157,7 +157,7 @@ impl Solver {
         let from_internal = |l: f64| if request.log { l.exp() } else { l };
         // one layout for the whole path: the scene's element count, never refined
         let first = self.solve_request(
-            &crate::solver::Request::new(&scene.with(p, v0)?).with_elements(scene.elements()),
+            &crate::request::Request::new(&scene.with(p, v0)?).with_elements(scene.elements()),
         )?;
         let mut good = first.equilibrium().then(|| first.clone());
         path.points.push(point(v0, first, false));
@@ -169,7 +169,7 @@ impl Solver {
             let Some(cur) = good.clone() else {
                 // nothing converged yet: cold solves until one does
                 let s = self.solve_request(
-                    &crate::solver::Request::new(&scene.with(p, v)?)
+                    &crate::request::Request::new(&scene.with(p, v)?)
                         .with_elements(scene.elements()),
                 )?;
                 if s.equilibrium() {
@@ -182,22 +182,15 @@ impl Solver {
             if let Some((limit, reason)) = &fold_limit {
                 let dir = (v - cur.scene().parameter(p).unwrap_or(v)).signum();
                 if dir * (v - limit) > 0.0 {
-                    path.points.push(PathPoint {
-                        value: v,
-                        solution: None,
-                        status: Status::NoEquilibrium,
-                        reason: Some(reason.clone()),
-                        stable: None,
-                        past_fold: false,
-                    });
+                    path.points.push(unsolved(v, Some(reason.clone())));
                     k += 1;
                     continue;
                 }
             }
             let target = scene.with(p, v)?;
             // a direct warm step first, sub-steps by natural continuation if it fails
-            let s = self.warm(Arc::new(Problem::new(&target)), &cur, None)?;
-            if s.equilibrium() && s.stable {
+            let s = self.warm(Arc::new(Problem::new(&target)), &cur.state, None)?;
+            if s.equilibrium() && s.info.stable {
                 good = Some(s.clone());
                 path.points.push(timed(point(v, s, false), t0));
                 k += 1;
@@ -208,7 +201,7 @@ impl Solver {
                 Walked::Reached(state) => {
                     let problem = Arc::new(Problem::new(&target));
                     let start = solution_from_state(problem.clone(), state);
-                    let s = self.warm(problem, &start, None)?;
+                    let s = self.warm(problem, &start.state, None)?;
                     if s.equilibrium() {
                         good = Some(s.clone());
                     }
@@ -253,23 +246,12 @@ impl Solver {
                     path.points.extend(arc.points);
                     k += landed;
                     if landed == 0 {
-                        let reason = fold_limit.as_ref().map(|f| f.1.clone());
-                        path.points.push(PathPoint {
-                            value: v,
-                            solution: None,
-                            status: if reason.is_some() {
-                                Status::NoEquilibrium
-                            } else {
-                                Status::ContinuationStalled
-                            },
-                            reason,
-                            stable: None,
-                            past_fold: false,
-                        });
+                        path.points
+                            .push(unsolved(v, fold_limit.as_ref().map(|f| f.1.clone())));
                         k += 1;
                     }
                     if let Some(last) = path.points.iter().rev().find_map(|q| q.solution.clone()) {
-                        if last.equilibrium() && last.stable {
+                        if last.equilibrium() && last.info.stable {
                             good = Some(last);
                         }
                     }
@@ -291,7 +273,7 @@ impl Solver {
     ) -> Result<Walked, SolveError> {
         let clock = Clock::new(scene.budget());
         let scene_at = |l: f64| scene.with(p, from_internal(l)).ok();
-        let mut cache = self.take_cache(&cur.mesh)?;
+        let mut cache = self.take_cache(&cur.state.mesh)?;
         let l0 = to_internal(cur.scene().parameter(p).unwrap_or(v));
         let start = state_of(cur, l0);
         let settings = self.settings().clone();
@@ -300,7 +282,7 @@ impl Solver {
             cache: &mut cache,
             clock: &clock,
             scene_at: &scene_at,
-            coords: BranchCoords::at(&cur.mesh, &cur.u, cur.p),
+            coords: BranchCoords::at(&cur.state.mesh, &cur.state.u, cur.state.p),
             require_stable: true,
             last_iterations: 0,
         };
@@ -385,26 +367,7 @@ impl Solver {
         // the arclength walk's time, shared evenly by the points it landed on
         let share = t_path.elapsed() / found.points.len().max(1) as u32;
         let last_lambda = found.points.last().map_or(last.lambda, |q| q.lambda);
-        let end = match found.end {
-            End::Reached => PathEnd::Complete,
-            End::Fold => PathEnd::Fold {
-                value: found
-                    .folds
-                    .last()
-                    .map_or(from_internal(last_lambda), |f| from_internal(f.lambda)),
-            },
-            End::Stalled { failure, lambda } => PathEnd::Stalled {
-                value: from_internal(lambda),
-                status: failure.unwrap_or(Status::ContinuationStalled),
-            },
-            End::MaxSteps => PathEnd::MaxSteps {
-                value: from_internal(last_lambda),
-                steps: found.steps,
-            },
-            End::Expired => PathEnd::Budget {
-                value: from_internal(last_lambda),
-            },
-        };
+        let end = path_end(&found, last_lambda, from_internal);
         let mut out = Path {
             points: Vec::new(),
             folds: Vec::new(),
@@ -437,13 +400,12 @@ impl Solver {
             let t0 = Instant::now();
             let stable = q.state.stable;
             let mut sol = solution_from_state(problem, q.state);
-            sol.status = Status::Converged;
             let clock = Clock::new(scene.budget());
             if self.settings().error_estimate() {
-                sol.coarser = self.companions(&sol, &clock, stable)?;
+                sol.estimate.coarser = self.companions(&sol, &clock, stable)?;
             }
             let mut sol = self.finish_public(sol);
-            sol.elapsed = share + t0.elapsed();
+            sol.info.elapsed = share + t0.elapsed();
             out.points.push(point(v, sol, folds_passed > 0 || !stable));
         }
         Ok(out)
@@ -463,12 +425,40 @@ impl Solver {
         let problem = Arc::new(Problem::new(&scene.with(p, value).ok()?));
         let stable = state.stable;
         let mut sol = solution_from_state(problem, state);
-        sol.status = Status::Converged;
         if self.settings().error_estimate() {
             let clock = Clock::new(scene.budget());
-            sol.coarser = self.companions(&sol, &clock, stable).unwrap_or_default();
+            sol.estimate.coarser = self.companions(&sol, &clock, stable).unwrap_or_default();
         }
         Some(Box::new(self.finish_public(sol)))
+    }
+}
+
+/// Why an arclength path stopped, in the parameter's own values
+/// (`last_lambda`: the internal parameter of its last point).
+fn path_end(
+    found: &elastocap_path::Path<FeState, Status>,
+    last_lambda: f64,
+    from_internal: &dyn Fn(f64) -> f64,
+) -> PathEnd {
+    match found.end {
+        End::Reached => PathEnd::Complete,
+        End::Fold => PathEnd::Fold {
+            value: found
+                .folds
+                .last()
+                .map_or(from_internal(last_lambda), |f| from_internal(f.lambda)),
+        },
+        End::Stalled { failure, lambda } => PathEnd::Stalled {
+            value: from_internal(lambda),
+            status: failure.unwrap_or(Status::ContinuationStalled),
+        },
+        End::MaxSteps => PathEnd::MaxSteps {
+            value: from_internal(last_lambda),
+            steps: found.steps,
+        },
+        End::Expired => PathEnd::Budget {
+            value: from_internal(last_lambda),
+        },
     }
 }
 
@@ -480,15 +470,15 @@ enum Walked {
 /// The branch state of a solution at internal parameter `lambda`.
 fn state_of(s: &Solution, lambda: f64) -> FeState {
     FeState {
-        mesh: s.mesh.clone(),
-        u: s.u.clone(),
-        p: s.p,
+        mesh: s.state.mesh.clone(),
+        u: s.state.u.clone(),
+        p: s.state.p,
         lambda,
-        stable: s.stable,
-        inertia: s.kkt_inertia,
-        energy: s.energy,
-        kkt_residual: s.kkt_residual,
-        iterations: s.iterations,
+        stable: s.info.stable,
+        inertia: s.info.kkt_inertia,
+        energy: s.info.energy,
+        kkt_residual: s.info.kkt_residual,
+        iterations: s.info.iterations,
     }
 }
 
@@ -496,17 +486,34 @@ fn state_of(s: &Solution, lambda: f64) -> FeState {
 /// whole attempt, sub-steps included).
 fn timed(mut pt: PathPoint, t0: Instant) -> PathPoint {
     if let Some(s) = pt.solution.as_mut() {
-        s.elapsed = t0.elapsed();
+        s.info.elapsed = t0.elapsed();
     }
     pt
+}
+
+/// A point without a solution: past the fold (`reason`), or where the
+/// path stalled.
+fn unsolved(value: f64, reason: Option<NoEquilibrium>) -> PathPoint {
+    PathPoint {
+        value,
+        solution: None,
+        status: if reason.is_some() {
+            Status::NoEquilibrium
+        } else {
+            Status::ContinuationStalled
+        },
+        reason,
+        stable: None,
+        past_fold: false,
+    }
 }
 
 fn point(value: f64, s: Solution, past_fold: bool) -> PathPoint {
     PathPoint {
         value,
-        status: s.status,
-        reason: s.reason.clone(),
-        stable: Some(s.stable),
+        status: s.status(),
+        reason: s.outcome().reason().cloned(),
+        stable: Some(s.info.stable),
         past_fold,
         solution: Some(s),
     }

@@ -12,24 +12,27 @@ fn a_tolerance_below_the_rounding_floor_converges_at_the_floor() {
     let scene = Scene::default_scene().with_elements(400).unwrap();
     let mut plain = Solver::new(Settings::default()).unwrap();
     let reference = plain.solve(&scene).unwrap();
-    assert_eq!(reference.status, Status::Converged);
+    assert_eq!(reference.status(), Status::Converged);
     // 1e-15 is a valid setting, and two orders below the floor at 400
     // elements: before the floor it ran to the iteration limit
     let mut tight = Solver::new(Settings::default().with_tolerance(1e-15)).unwrap();
     let sol = tight.solve(&scene).unwrap();
-    assert_eq!(sol.status, Status::Converged, "{:?}", sol.status);
+    assert_eq!(sol.status(), Status::Converged, "{:?}", sol.status());
     assert!(
-        sol.kkt_residual > 1e-15 && sol.kkt_residual < 1e-12,
+        sol.info().kkt_residual() > 1e-15 && sol.info().kkt_residual() < 1e-12,
         "residual {:e}",
-        sol.kkt_residual
+        sol.info().kkt_residual()
     );
     // a few steps more than at the default tolerance, not the limit
     assert!(
-        sol.iterations <= reference.iterations + 12,
+        sol.info().iterations() <= reference.info().iterations() + 12,
         "{} iterations against {}",
-        sol.iterations,
-        reference.iterations
+        sol.info().iterations(),
+        reference.info().iterations()
     );
-    let d = (sol.energy - reference.energy).abs();
-    assert!(d <= 1e-9 * reference.energy.abs(), "energy moved by {d:e}");
+    let d = (sol.info().energy() - reference.info().energy()).abs();
+    assert!(
+        d <= 1e-9 * reference.info().energy().abs(),
+        "energy moved by {d:e}"
+    );
 }
