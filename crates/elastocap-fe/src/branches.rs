@@ -17,6 +17,7 @@ use crate::solver::Solver;
 /// One stationary point.
 #[derive(Debug, Clone)]
 pub struct StationaryPoint {
+    /// the stationary point's report (energy, shape quantities, stability)
     pub report: Report,
     /// initial cap angles (deg) and solver modes that reached it
     pub found_from: Vec<String>,

@@ -16,8 +16,11 @@ use crate::solution::Solution;
 /// triple point -> clamp).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CurveDerivatives {
+    /// d(r, z)/d parameter at the drop's nodes, apex first
     pub drop: Vec<[f64; 2]>,
+    /// d(r, z)/d parameter at the wet membrane's nodes, centre first
     pub wet: Vec<[f64; 2]>,
+    /// d(r, z)/d parameter at the dry membrane's nodes, triple point first
     pub dry: Vec<[f64; 2]>,
 }
 

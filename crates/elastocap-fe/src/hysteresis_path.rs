@@ -19,8 +19,11 @@ use crate::solver::Solver;
 /// no equilibrium (its status and typed reason).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PathEnd {
+    /// the volume V / r0^3 whose solve found no equilibrium
     pub volume: f64,
+    /// how that solve ended
     pub status: Status,
+    /// the typed reason there is no equilibrium, when known
     pub reason: Option<NoEquilibrium>,
 }
 
@@ -38,7 +41,9 @@ impl std::fmt::Display for PathEnd {
 /// the line's) and why it stopped early (`None`: every volume).
 #[derive(Debug, Clone)]
 pub struct HysteresisPath {
+    /// one report per volume reached, in the order given
     pub rows: Vec<Report>,
+    /// why the path stopped early; `None` when every volume was reached
     pub end: Option<PathEnd>,
 }
 

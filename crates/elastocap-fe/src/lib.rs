@@ -37,6 +37,7 @@
 //! ```
 
 // Element and sparse loops index several arrays with one counter.
+#![warn(missing_docs)]
 #![allow(clippy::needless_range_loop)]
 // `!(x <= allowed)` on purpose: a NaN fails the check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

@@ -23,6 +23,7 @@ use crate::solver::Solver;
 /// What to follow.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PathRequest {
+    /// the scene parameter stepped along the path
     pub parameter: Parameter,
     /// the requested values, in path order
     pub values: Vec<f64>,
@@ -36,11 +37,13 @@ pub struct PathRequest {
 /// One point of a path: a requested value and its solution (or why none).
 #[derive(Debug, Clone)]
 pub struct PathPoint {
+    /// the requested parameter value, in the parameter's own units
     pub value: f64,
     /// the solve result at `value`; `None` when no equilibrium was reached
     pub solution: Option<Solution>,
     /// when `solution` is `None`: how the attempt ended
     pub status: Status,
+    /// when `solution` is `None`: the typed reason there is no equilibrium, if known
     pub reason: Option<NoEquilibrium>,
     /// the KKT inertia says a minimum (volume-controlled stability)
     pub stable: Option<bool>,
@@ -57,8 +60,9 @@ pub struct PathFold {
     /// KKT matrix is singular there: `stable` is false and the error
     /// estimate is present only when the coarser levels turned too)
     pub solution: Option<Box<Solution>>,
-    /// the stability just before and just after the fold, as found
+    /// the stability just before the fold, as found
     pub stable_before: Option<bool>,
+    /// the stability just after the fold, as found
     pub stable_after: Option<bool>,
 }
 
@@ -71,16 +75,32 @@ pub enum PathEnd {
     Complete,
     /// the branch turns back at a fold at `value` (without
     /// `through_folds`): no equilibrium on it beyond
-    Fold { value: f64 },
+    Fold {
+        /// the parameter's extreme value at the fold
+        value: f64,
+    },
     /// the corrector failed at every step down to the smallest one: the
     /// branch could not be followed past `value`; `status` is how the last
     /// corrector ended
-    Stalled { value: f64, status: Status },
+    Stalled {
+        /// the last parameter value reached on the branch
+        value: f64,
+        /// how the last corrector ended
+        status: Status,
+    },
     /// `steps` pseudo-arclength steps were taken (the follower's limit)
     /// without reaching the end, last at `value`
-    MaxSteps { value: f64, steps: usize },
+    MaxSteps {
+        /// the parameter value of the last step
+        value: f64,
+        /// the number of steps taken
+        steps: usize,
+    },
     /// the scene's `[solver]` budget ran out at `value`
-    Budget { value: f64 },
+    Budget {
+        /// the parameter value reached when the budget ran out
+        value: f64,
+    },
 }
 
 impl PathEnd {
@@ -135,7 +155,9 @@ impl PathEnd {
 /// The followed path.
 #[derive(Debug, Clone)]
 pub struct Path {
+    /// the requested values in path order, solved or not
     pub points: Vec<PathPoint>,
+    /// the folds met, in path order
     pub folds: Vec<PathFold>,
     /// why the path stopped following the branch
     pub end: PathEnd,

@@ -54,13 +54,17 @@ pub struct Problem {
     /// the liquid's volume: the polyline's exact integral on a membrane,
     /// the midpoint rule on a rigid substrate (`energy/axis_consistent_liquid.rs`)
     pub(crate) volume: Box<dyn EnergyTerm>,
+    /// the drop volume V0 / r0^3 the constraint holds (eq. 5.2)
     pub target_volume: f64,
     /// the membrane (`None` on a rigid substrate)
     pub membrane: Option<MembraneModel>,
     /// omega^2 (0 without gravity)
     pub omega2: f64,
-    /// gamma_sl + gamma_sv and 2 gamma_sv (0 without surface energies)
+    /// the wet membrane's surface energy gamma_sl + gamma_sv, by the
+    /// liquid-air tension (eq. 5.1; 0 without surface energies)
     pub gamma_wet: f64,
+    /// the dry membrane's surface energy 2 gamma_sv, by the liquid-air
+    /// tension (eq. 5.1; 0 without surface energies)
     pub gamma_dry: f64,
     /// the default cap angle of the initial guess: the Young angle, 90 deg
     /// without surface energies (radians)

@@ -7,9 +7,10 @@ use elastocap_model::Scene;
 use crate::solution::{SolveError, State};
 
 /// What to solve and from where: the problem data of one solve (the
-/// numerics are the solver's [`Settings`]).
+/// numerics are the solver's [`crate::Settings`]).
 #[derive(Debug, Clone, Copy)]
 pub struct Request<'a> {
+    /// the scene to solve
     pub scene: &'a Scene,
     /// warm start from this state (its mesh is kept); `None`: the cap guess
     pub start: Option<&'a State>,
@@ -24,6 +25,8 @@ pub struct Request<'a> {
 }
 
 impl<'a> Request<'a> {
+    /// A request for `scene` with every option at its default: the cap
+    /// guess, the scene's element count, A free.
     pub fn new(scene: &'a Scene) -> Request<'a> {
         Request {
             scene,
@@ -33,18 +36,22 @@ impl<'a> Request<'a> {
             elements: None,
         }
     }
+    /// Warm-start from `start` (its mesh is kept).
     pub fn with_start(mut self, start: &'a State) -> Self {
         self.start = Some(start);
         self
     }
+    /// Use a cap guess of angle `deg` (degrees) instead of the default.
     pub fn with_initial_angle_deg(mut self, deg: f64) -> Self {
         self.initial_angle_deg = Some(deg);
         self
     }
+    /// Hold the contact line's reference radius A at `a` (by r0).
     pub fn with_frozen_contact_reference(mut self, a: f64) -> Self {
         self.frozen_contact_reference = Some(a);
         self
     }
+    /// Use `n` elements in total instead of the scene's count.
     pub fn with_elements(mut self, n: usize) -> Self {
         self.elements = Some(n);
         self

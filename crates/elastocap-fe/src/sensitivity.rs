@@ -29,6 +29,7 @@ use crate::solution::{Solution, SolveError};
 /// Young angle).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sensitivity {
+    /// the scene parameter differentiated against
     pub parameter: Parameter,
     /// d q / d parameter, for every quantity of [`Quantity::ESTIMATED`] (by name)
     pub derivatives: BTreeMap<String, f64>,

@@ -8,9 +8,13 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SettingsError {
     #[error("setting {field} = {value} is invalid; allowed: {allowed}")]
+    /// A setting's value lies outside its allowed range.
     Invalid {
+        /// the setting's name
         field: &'static str,
+        /// the rejected value (an integer setting as f64)
         value: f64,
+        /// the allowed range, as text
         allowed: &'static str,
     },
 }
@@ -89,34 +93,42 @@ impl Settings {
         self.verbose
     }
 
+    /// Set the tolerance on the scaled KKT residual (see [`Settings::tolerance`]).
     pub fn with_tolerance(mut self, t: f64) -> Settings {
         self.tolerance = t;
         self
     }
+    /// Set the Newton iterations per Newton run (see [`Settings::max_newton_iterations`]).
     pub fn with_max_newton_iterations(mut self, n: usize) -> Settings {
         self.max_newton_iterations = n;
         self
     }
+    /// Switch the inertia correction on or off (see [`Settings::inertia_correction`]).
     pub fn with_inertia_correction(mut self, on: bool) -> Settings {
         self.inertia_correction = on;
         self
     }
+    /// Switch the continuation fallback on or off (see [`Settings::continuation`]).
     pub fn with_continuation(mut self, on: bool) -> Settings {
         self.continuation = on;
         self
     }
+    /// Set the drop-mesh spacing tolerance, a fraction (see [`Settings::spacing_tolerance`]).
     pub fn with_spacing_tolerance(mut self, t: f64) -> Settings {
         self.spacing_tolerance = t;
         self
     }
+    /// Set the drop re-guidings per Newton run (see [`Settings::max_reguides`]).
     pub fn with_max_reguides(mut self, n: usize) -> Settings {
         self.max_reguides = n;
         self
     }
+    /// Switch the discretization error estimate on or off (see [`Settings::error_estimate`]).
     pub fn with_error_estimate(mut self, on: bool) -> Settings {
         self.error_estimate = on;
         self
     }
+    /// Switch printing of continuation steps on or off (see [`Settings::verbose`]).
     pub fn with_verbose(mut self, on: bool) -> Settings {
         self.verbose = on;
         self

@@ -20,32 +20,50 @@ pub use elastocap_model::Status;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolveError {
     #[error(transparent)]
+    /// The solver settings are out of range.
     Settings(#[from] SettingsError),
     /// A scene derived during the solve (continuation, a sweep) is invalid.
     #[error(transparent)]
     Scene(#[from] SceneError),
     #[error("{field} = {value} is invalid; allowed: {allowed}")]
+    /// An input of the request (or of a path, hysteresis or sensitivity
+    /// call) is out of range.
     Request {
+        /// the input's name
         field: &'static str,
+        /// the rejected value (NaN when the input is not a number)
         value: f64,
+        /// what is allowed, as text
         allowed: &'static str,
     },
     #[error("linear algebra: {0}")]
+    /// A sparse LDL^T factorization failed.
     Linear(#[from] LinearError),
     #[error(
         "the solve ended ({status}) in a state with non-finite values; the scene is outside \
          what the discretization can represent"
     )]
-    NonFinite { status: Status },
+    /// The solve ended in a state with non-finite values: the scene is
+    /// outside what the discretization can represent.
+    NonFinite {
+        /// how the solve ended
+        status: Status,
+    },
 }
 
 /// One Newton iteration, for diagnostics.
 #[derive(Debug, Clone, Copy)]
 pub struct IterationRecord {
+    /// the scaled KKT residual after the step
     pub kkt_residual: f64,
+    /// the energy E_T (eq. 5.1: H_T without the constraint term) after the step, by gamma r0^2
     pub energy: f64,
+    /// the Hessian shift delta of the inertia correction (0: none)
     pub delta: f64,
+    /// the line-search step length taken (1: a full Newton step; 0: a
+    /// re-guiding without a step)
     pub step: f64,
+    /// the drop mesh was re-guided at this iteration
     pub reguided: bool,
     /// (max - min)/mean of the drop's element lengths after the step
     pub spacing_spread: f64,
@@ -55,12 +73,17 @@ pub struct IterationRecord {
 /// easier scene (smaller volume, higher pre-tension) to the requested one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Continuation {
+    /// the volume V / r0^3 of the easier scene the path started from
     pub from_volume: f64,
+    /// the pre-tension T0 / gamma the path started from (NaN on a rigid substrate)
     pub from_pretension: f64,
     /// the scene the path reached (the requested one unless it stopped)
     pub reached_volume: f64,
+    /// the pre-tension T0 / gamma the path reached (NaN on a rigid substrate)
     pub reached_pretension: f64,
+    /// the requested volume V / r0^3
     pub target_volume: f64,
+    /// the requested pre-tension T0 / gamma (NaN on a rigid substrate)
     pub target_pretension: f64,
     /// accepted continuation steps
     pub steps: usize,
@@ -99,8 +122,11 @@ impl Continuation {
 /// algebraic floor of each quantity (`algebraic.rs`).
 #[derive(Debug, Clone)]
 pub struct Level {
+    /// the level's total element count
     pub elements: usize,
+    /// the level's report
     pub report: elastocap_model::Report,
+    /// the algebraic floor of each reported quantity, by quantity name
     pub floors: std::collections::BTreeMap<String, f64>,
 }
 

@@ -69,6 +69,7 @@ impl Solver {
         })
     }
 
+    /// The solver's settings.
     pub fn settings(&self) -> &Settings {
         &self.settings
     }

@@ -20,10 +20,13 @@ use crate::solution::Solution;
 /// Quantities at the contact line.
 #[derive(Debug, Clone, Copy)]
 pub struct TriplePoint {
+    /// the drop angle theta_d with the horizontal (radians; Fig 2, (2.27))
     pub theta_d: f64,
     /// |reaction| / (2 pi a) of the drop: 1 at convergence
     pub t_drop: f64,
+    /// the contact radius a, the triple point's r (by r0)
     pub contact_radius: f64,
+    /// the triple point's z (by r0)
     pub height: f64,
     /// on a membrane: norm of (2.27) with the drop's tension 1; on a rigid
     /// plane: |cos theta_d - cos theta_Y| (Young's law, the horizontal balance)
@@ -35,15 +38,25 @@ pub struct TriplePoint {
 /// The membrane at the contact line.
 #[derive(Debug, Clone, Copy)]
 pub struct MembraneContact {
+    /// the wet membrane's angle theta_wm at the triple point (radians;
+    /// Fig 2, (2.27))
     pub theta_wm: f64,
+    /// the dry membrane's angle theta_dm at the triple point (radians;
+    /// Fig 2, (2.27))
     pub theta_dm: f64,
-    /// |reaction| / (2 pi a) of the wet and dry membrane
+    /// |reaction| / (2 pi a) of the wet membrane: its total tension T_wm
+    /// there, by the liquid-air tension
     pub t_wm: f64,
+    /// |reaction| / (2 pi a) of the dry membrane: its total tension T_dm
+    /// there, by the liquid-air tension
     pub t_dm: f64,
+    /// the wet side at R = A
     pub wet: Side,
+    /// the dry side at R = A
     pub dry: Side,
     /// lambda_phi = a / A (continuous)
     pub stretch_phi: f64,
+    /// the contact line's reference radius A (by r0)
     pub contact_reference: f64,
     /// |Q_wet - Q_dry| / (T_s^m lambda_s)_dry, Q = W / lambda_phi - T_s^m
     /// lambda_s: the residual of (5.9)
@@ -54,9 +67,13 @@ pub struct MembraneContact {
 /// side's law there.
 #[derive(Debug, Clone, Copy)]
 pub struct Side {
+    /// the meridional stretch lambda_s from the pre-stretched state,
+    /// extrapolated to R = A (the two sides' values agree at a solution:
+    /// (5.12))
     pub stretch_s: f64,
-    /// meridional and hoop mechanical tensions (2.6)
+    /// meridional mechanical tension T_s^m (2.6), by the liquid-air tension
     pub t_s_m: f64,
+    /// hoop mechanical tension T_phi^m (2.6), by the liquid-air tension
     pub t_phi_m: f64,
     /// W / lambda_phi - T_s^m lambda_s, (5.9)
     pub contact_invariant: f64,
@@ -65,16 +82,20 @@ pub struct Side {
 /// One membrane element's midpoint data.
 #[derive(Debug, Clone, Copy)]
 pub struct MembraneElement {
+    /// the membrane part, wet or dry
     pub part: Part,
     /// midpoint reference radius
     pub r_ref: f64,
     /// midpoint current radius
     pub r: f64,
+    /// the element's meridional stretch lambda_s (constant on the element)
     pub lambda_s: f64,
     /// lambda_phi at the midpoint
     pub lambda_phi: f64,
-    /// mechanical tensions T_s^m, T_phi^m (2.6)
+    /// the meridional mechanical tension T_s^m (2.6), by the liquid-air
+    /// tension
     pub t_s: f64,
+    /// the hoop mechanical tension T_phi^m (2.6), by the liquid-air tension
     pub t_phi: f64,
 }
 

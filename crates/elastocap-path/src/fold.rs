@@ -10,8 +10,11 @@ use crate::{Branch, Plane};
 /// One sample of the branch along the secant.
 #[derive(Debug, Clone)]
 pub struct Sample<S> {
+    /// the distance along the secant direction t from the base point (in scaled coordinates)
     pub hh: f64,
+    /// the parameter value lambda at the sample
     pub lambda: f64,
+    /// the branch's solved state at the sample
     pub state: S,
 }
 
@@ -20,10 +23,15 @@ pub struct Sample<S> {
 /// t . (u - u_base) = hh.
 #[derive(Debug, Clone)]
 pub struct Secant {
+    /// the y part of the unit secant direction t
     pub t: Vec<f64>,
+    /// the lambda part of the unit secant direction (in scaled coordinates, lambda / scale)
     pub t_lambda: f64,
+    /// the base point's coordinates y
     pub base: Vec<f64>,
+    /// the base point's parameter value lambda
     pub base_lambda: f64,
+    /// the scale dividing lambda in the scaled coordinates u = (y, lambda / scale)
     pub scale: f64,
 }
 

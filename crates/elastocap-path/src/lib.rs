@@ -14,6 +14,8 @@
 //!   lambda is a fold, located to full precision ([`fold`]) and either the
 //!   end of the path or, with `through_folds`, passed.
 
+#![warn(missing_docs)]
+
 pub mod arclength;
 pub mod fold;
 pub mod natural;
@@ -85,10 +87,15 @@ pub type OnPlane<S, F> = Option<Result<(S, f64), F>>;
 /// in the branch's coordinates y, with n a unit vector together with n_lambda.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plane {
+    /// the n part of the unit normal, in the branch's coordinates y
     pub normal: Vec<f64>,
+    /// the lambda part of the unit normal (n_lambda)
     pub normal_lambda: f64,
+    /// the point y0 the plane passes through
     pub point: Vec<f64>,
+    /// the parameter value lambda0 at that point
     pub point_lambda: f64,
+    /// the scale dividing lambda - lambda0, so lambda and y compare in size
     pub lambda_scale: f64,
 }
 
@@ -146,7 +153,9 @@ impl Default for Options {
 /// A solved point of the path.
 #[derive(Debug, Clone)]
 pub struct PathPoint<S> {
+    /// the parameter value of the point
     pub lambda: f64,
+    /// the branch's solved state there
     pub state: S,
     /// the branch's stability verdict
     pub stable: Option<bool>,
@@ -164,8 +173,9 @@ pub struct Fold<S> {
     pub state: S,
     /// +1: lambda has a maximum there, -1: a minimum
     pub direction: f64,
-    /// stability just before and just after the fold, as found
+    /// stability just before the fold, as found
     pub stable_before: Option<bool>,
+    /// stability just after the fold, as found
     pub stable_after: Option<bool>,
 }
 
@@ -178,7 +188,14 @@ pub enum End<F> {
     /// lambda turned back before the next target (not passed)
     Fold,
     /// the step shrank below the minimum: the last corrector failure
-    Stalled { failure: Option<F>, lambda: f64 },
+    Stalled {
+        /// the corrector's last failure; `None` when the branch cannot do
+        /// arclength or the secant step came out zero or NaN
+        failure: Option<F>,
+        /// the parameter value of the last solved point, where the path
+        /// stopped
+        lambda: f64,
+    },
     /// `Options::max_steps` steps were taken
     MaxSteps,
     /// the branch's budget ran out
@@ -194,6 +211,7 @@ pub struct Path<S, F> {
     pub folds: Vec<Fold<S>>,
     /// targets the path crossed but could not land on (their corrector failed)
     pub missed: Vec<f64>,
+    /// how the path ended
     pub end: End<F>,
     /// steps taken, accepted or not
     pub steps: usize,

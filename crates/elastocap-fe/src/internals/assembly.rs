@@ -35,8 +35,11 @@ pub enum Order {
 /// element, the value slot of each unordered local pair {s, t}.
 #[derive(Debug, Clone)]
 pub struct HessianPattern {
+    /// the number of unknowns (the matrix is n x n)
     pub n: usize,
+    /// CSC column pointers: column c's entries are `col_ptr[c]..col_ptr[c + 1]`
     pub col_ptr: Vec<Idx>,
+    /// the row of each stored entry (upper triangle: row <= column)
     pub row_idx: Vec<Idx>,
     /// per element, the value slot of the entry (min, max) of each local
     /// pair {s, t} of used slots, by [`pair`], or [`NO_SLOT`] (u32, and 15
@@ -127,6 +130,7 @@ impl HessianPattern {
         }
     }
 
+    /// The number of stored entries (the upper triangle).
     pub fn nnz(&self) -> usize {
         self.row_idx.len()
     }
@@ -178,14 +182,21 @@ fn row_entries(
 /// scale of the forces that cancel at a node) and Hessian values.
 #[derive(Debug, Clone)]
 pub struct Assembly {
+    /// what is assembled: value, gradient, Hessian
     pub order: Order,
+    /// the assembled energy's value
     pub value: f64,
+    /// the gradient with respect to the unknowns (empty for `Order::Value`)
     pub grad: Vec<f64>,
+    /// the gross gradient, the sum of |element contributions| per unknown
+    /// (empty for `Order::Value`)
     pub gross: Vec<f64>,
+    /// the Hessian's values in the pattern's slots (empty unless `Order::Full`)
     pub hess: Vec<f64>,
 }
 
 impl Assembly {
+    /// Zeroed accumulators for an assembly of `order` on `pattern`.
     pub fn new(pattern: &HessianPattern, order: Order) -> Assembly {
         let mut a = Assembly {
             order,

@@ -14,7 +14,10 @@ const A_MAX: f64 = 0.75;
 pub enum GuessError {
     /// even a 179 deg cap of this volume reaches past r = 0.75: start from
     /// a smaller drop (continuation in volume)
-    TooLarge { volume: f64 },
+    TooLarge {
+        /// the drop volume V / r0^3 asked for
+        volume: f64,
+    },
 }
 
 /// The cap angle for `volume`: `angle` (or the problem's default), raised

@@ -30,8 +30,11 @@ use crate::assembly::{HessianPattern, Idx};
 /// Counts of positive, negative and zero pivots.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Inertia {
+    /// the number of positive pivots of D
     pub positive: usize,
+    /// the number of negative pivots of D
     pub negative: usize,
+    /// the number of zero pivots of D
     pub zero: usize,
 }
 
@@ -39,8 +42,10 @@ pub struct Inertia {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LinearError {
     #[error("symbolic analysis failed: {0}")]
+    /// The symbolic analysis (ordering, elimination tree) failed; faer's message.
     Symbolic(String),
     #[error("zero or non-finite pivot at position {0}")]
+    /// A pivot of D was zero or not finite; its position in the elimination order.
     ZeroPivot(usize),
 }
 
@@ -113,6 +118,7 @@ impl Ldlt {
         self.factored = false;
     }
 
+    /// The fill-reducing ordering the symbolic analysis used.
     pub fn ordering(&self) -> Ordering {
         self.ordering
     }

@@ -27,8 +27,11 @@
 /// Which curve an element belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Part {
+    /// the drop's meridian, apex to triple point
     Drop,
+    /// the wet membrane, under the drop: centre to triple point
     Wet,
+    /// the dry membrane, triple point to clamp
     Dry,
     /// a rigid substrate (`[substrate] rigid = true`): the wetted disc, axis
     /// to triple point, in place of the wet membrane
@@ -41,8 +44,11 @@ pub enum Part {
 /// Element counts of the three curves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Layout {
+    /// elements of the drop's meridian
     pub n_drop: usize,
+    /// elements of the wet membrane (or of the wetted disc on a rigid substrate)
     pub n_wet: usize,
+    /// elements of the dry membrane (or of the bare plane on a rigid substrate)
     pub n_dry: usize,
     /// a rigid substrate: the triple point stays on z = 0 (z_T is no drop
     /// unknown) and the membrane's unknowns only describe the flat plane
@@ -141,6 +147,7 @@ impl Layout {
             rigid: self.rigid,
         }
     }
+    /// The total element count, drop, wet and dry.
     pub fn elements(&self) -> usize {
         self.n_drop + self.n_wet + self.n_dry
     }
@@ -175,12 +182,15 @@ impl Layout {
     pub fn dry_ref(&self, j: usize) -> usize {
         self.dry_h(j) + 1
     }
+    /// The unknown r_T, the triple point's r (the contact radius a).
     pub fn r_t(&self) -> usize {
         self.n_drop + 2 * (self.n_wet - 1) + 2 * (self.n_dry - 1)
     }
+    /// The unknown z_T, the triple point's z.
     pub fn z_t(&self) -> usize {
         self.r_t() + 1
     }
+    /// The unknown A, the contact circle's reference radius (the last unknown).
     pub fn contact_reference(&self) -> usize {
         self.r_t() + 2
     }
@@ -202,7 +212,9 @@ impl Layout {
 /// A node position as an affine function of at most four unknowns.
 #[derive(Debug, Clone, Copy)]
 pub struct NodeMap {
+    /// the node's (r, z) where every unknown is zero (by r0)
     pub base: [f64; 2],
+    /// up to four (unknown, d(r, z)/d unknown) terms; unused ones have the unknown `NONE`
     pub terms: [(usize, [f64; 2]); 4],
 }
 
@@ -219,6 +231,7 @@ impl NodeMap {
         m.terms[1] = (z, [0.0, 1.0]);
         m
     }
+    /// The node's (r, z) at the unknowns `u` (by r0).
     pub fn eval(&self, u: &[f64]) -> [f64; 2] {
         let mut x = self.base;
         for &(k, c) in &self.terms {
@@ -260,8 +273,11 @@ impl NodeMap {
 /// unknown: `base + coef u[dof]`.
 #[derive(Debug, Clone, Copy)]
 pub struct RefMap {
+    /// R where the unknown is zero (by r0)
     pub base: f64,
+    /// the unknown R depends on, or `NONE` for a fixed R
     pub dof: usize,
+    /// dR / d unknown
     pub coef: f64,
 }
 
@@ -280,6 +296,7 @@ impl RefMap {
             coef: 1.0,
         }
     }
+    /// R at the unknowns `u` (by r0).
     pub fn eval(&self, u: &[f64]) -> f64 {
         if self.dof == NONE {
             self.base
@@ -294,7 +311,9 @@ impl RefMap {
 /// triple point.
 #[derive(Debug, Clone)]
 pub struct Guide {
+    /// the guide's nodes P_i, (r, z) by r0
     pub p: Vec<[f64; 2]>,
+    /// the unit normal n_i at each guide node, along which the offset h_i moves the node
     pub normal: Vec<[f64; 2]>,
     /// arc-length fraction of each guide node
     pub w: Vec<f64>,
@@ -370,21 +389,30 @@ pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// x_a = xa0 + sum_s xa_s l_s, and so on (the kernels' form, docs/theory.md §3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AffineMap {
+    /// x_a where the local unknowns are zero, (r, z) by r0
     pub xa0: [f64; 2],
+    /// d x_a / d l_s, by local slot s
     pub xa: [[f64; 2]; LOCAL],
+    /// x_b where the local unknowns are zero, (r, z) by r0
     pub xb0: [f64; 2],
+    /// d x_b / d l_s, by local slot s
     pub xb: [[f64; 2]; LOCAL],
     /// reference radius R = R0 + sum_k R_k u_k (membrane only)
     pub ra0: f64,
+    /// d R_a / d l_s, by local slot s
     pub ra: [f64; LOCAL],
+    /// R_b where the local unknowns are zero (membrane only)
     pub rb0: f64,
+    /// d R_b / d l_s, by local slot s
     pub rb: [f64; LOCAL],
     /// node c (the apex element only)
     pub xc0: [f64; 2],
+    /// d x_c / d l_s, by local slot s
     pub xc: [[f64; 2]; LOCAL],
 }
 
 impl AffineMap {
+    /// The map with every base and coefficient zero.
     pub const ZERO: AffineMap = AffineMap {
         xa0: [0.0; 2],
         xa: [[0.0; 2]; LOCAL],
@@ -402,11 +430,17 @@ impl AffineMap {
 /// What a coefficient moves: r_a, z_a, r_b, z_b, R_a, R_b.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Target {
+    /// r_a, node a's current radius
     Ra,
+    /// z_a, node a's height
     Za,
+    /// r_b, node b's current radius
     Rb,
+    /// z_b, node b's height
     Zb,
+    /// R_a, node a's reference radius
     RefA,
+    /// R_b, node b's reference radius
     RefB,
 }
 
@@ -487,6 +521,7 @@ fn dense_row(m: &AffineMap, s: usize) -> [f64; 6] {
 /// the dense [`AffineMap`]).
 #[derive(Debug, Clone)]
 pub struct Element {
+    /// the curve the element belongs to
     pub part: Part,
     /// first wet element: R_a = 0 and r_a = 0 identically
     pub on_axis: bool,
@@ -502,9 +537,13 @@ pub struct Element {
 
 /// Element geometry in terms of (possibly dual) numbers.
 pub struct Geometry<D> {
+    /// node a's (r, z)
     pub xa: [D; 2],
+    /// node b's (r, z)
     pub xb: [D; 2],
+    /// node a's reference radius R_a (membrane elements)
     pub ra: D,
+    /// node b's reference radius R_b (membrane elements)
     pub rb: D,
 }
 
@@ -818,6 +857,8 @@ pub fn apex_height<D: num_dual::DualNum<Primitive = f64> + Copy>(x1: [D; 2], x2:
 /// next finer level.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshFamily {
+    /// the contact circle's reference radius A the dry grading was built
+    /// for (by r0)
     pub a_ref: f64,
     /// dry nodes at xi = (e^{k s} - 1)/(e^k - 1), s = j / n_dry
     pub k: f64,
@@ -845,6 +886,7 @@ impl MeshFamily {
 /// The whole mesh: layout, drop guide and membrane reference parameters.
 #[derive(Debug, Clone)]
 pub struct Mesh {
+    /// the element counts of the three curves
     pub layout: Layout,
     /// the drop's guide, apex to triple point
     pub guide: Guide,
@@ -857,6 +899,7 @@ pub struct Mesh {
     pub xi_wet: Vec<f64>,
     /// the family's dry labels: R = A + (1 - A) xi
     pub xi_dry: Vec<f64>,
+    /// the family the labels belong to (shared by every level of a nested iteration)
     pub family: MeshFamily,
     /// shared between clones (rebuilt, not changed, when the guide changes)
     pub elements: std::sync::Arc<Vec<Element>>,
@@ -883,6 +926,9 @@ impl Mesh {
         m
     }
 
+    /// The map of drop node i (1 <= i <= n_drop; n_drop is the triple
+    /// point). Panics at the apex, i = 0: it depends on nodes 1 and 2 (see
+    /// [`Mesh::curves`]).
     pub fn drop_node(&self, i: usize) -> NodeMap {
         let l = &self.layout;
         let n = l.n_drop;
@@ -914,6 +960,7 @@ impl Mesh {
         }
     }
 
+    /// The map of wet node i, 0 (the centre, on the axis) ..= n_wet (the triple point).
     pub fn wet_node(&self, i: usize) -> NodeMap {
         let l = &self.layout;
         if i == 0 {
@@ -931,6 +978,7 @@ impl Mesh {
         }
     }
 
+    /// The map of dry node j, 0 (the triple point) ..= n_dry (the clamp, fixed at (1, 0)).
     pub fn dry_node(&self, j: usize) -> NodeMap {
         let l = &self.layout;
         if j == 0 {
@@ -1171,10 +1219,15 @@ pub fn remesh(mesh: &Mesh, u: &[f64], family: MeshFamily) -> (Mesh, Vec<f64>) {
 /// The three discrete curves of a state.
 #[derive(Debug, Clone, Default)]
 pub struct Curves {
+    /// the drop's nodes (r, z), apex to triple point (by r0)
     pub drop: Vec<[f64; 2]>,
+    /// the wet membrane's nodes (r, z), centre to triple point (by r0)
     pub wet: Vec<[f64; 2]>,
+    /// the dry membrane's nodes (r, z), triple point to clamp (by r0)
     pub dry: Vec<[f64; 2]>,
+    /// the wet nodes' reference radii R, centre to triple point (by r0)
     pub wet_reference: Vec<f64>,
+    /// the dry nodes' reference radii R, triple point to clamp (by r0)
     pub dry_reference: Vec<f64>,
 }
 

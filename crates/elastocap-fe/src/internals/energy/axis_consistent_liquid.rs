@@ -75,6 +75,7 @@ impl Density for MidpointVolume {
 /// [r_m, 0, r_m/2, 0]].
 #[derive(Debug, Clone, Copy)]
 pub struct MidpointGravity {
+    /// the gravity number omega^2 = rho g r0^2 / gamma (2.21)
     pub omega2: f64,
     /// j = +1 sessile, -1 pendent
     pub j: f64,

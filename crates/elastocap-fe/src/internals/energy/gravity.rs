@@ -23,6 +23,7 @@ fn gauss_nodes() -> [f64; 2] {
 /// d2F/dr_x dz_y = sum c_x c_y r_g.
 #[derive(Debug, Clone, Copy)]
 pub struct Gravity {
+    /// the gravity number omega^2 = rho g r0^2 / gamma (2.21)
     pub omega2: f64,
     /// j = +1 sessile, -1 pendent
     pub j: f64,

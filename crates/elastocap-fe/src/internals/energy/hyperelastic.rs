@@ -36,7 +36,9 @@ fn gauss3() -> [(f64, f64); GAUSS_POINTS] {
 /// are the laws of the two parts (equal unless the wet part is swollen).
 #[derive(Debug, Clone, Copy)]
 pub struct HyperelasticStrain {
+    /// the wet part's law
     pub wet: Law,
+    /// the dry part's law
     pub dry: Law,
     /// the name in `effects` (the material's)
     pub name: &'static str,

@@ -23,14 +23,20 @@ pub const GEO: usize = 6;
 /// that do not depend on the reference radii). Entries beyond `order` are zero.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeoJet {
+    /// the highest derivative order held
     pub order: Order,
+    /// the number of geometric variables used (at most `GEO`)
     pub vars: usize,
+    /// the term's value
     pub value: f64,
+    /// the gradient in the geometric variables (r_a, z_a, dr, dz, R_a, dR)
     pub grad: [f64; GEO],
+    /// the Hessian in the geometric variables, full symmetric storage
     pub hess: [[f64; GEO]; GEO],
 }
 
 impl GeoJet {
+    /// A zero jet of `order` in the first `vars` geometric variables.
     pub fn zero(order: Order, vars: usize) -> GeoJet {
         debug_assert!(vars <= GEO);
         GeoJet {
@@ -113,12 +119,16 @@ pub fn affine_geometry(e: &Element, l: &[f64; LOCAL]) -> Geometry<f64> {
 /// (entries of unused slots are zero).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LocalJet {
+    /// the term's value
     pub value: f64,
+    /// the gradient in the local unknowns, by slot
     pub grad: [f64; LOCAL],
+    /// the Hessian in the local unknowns, by slot pair (full symmetric storage)
     pub hess: [[f64; LOCAL]; LOCAL],
 }
 
 impl LocalJet {
+    /// A zero jet.
     pub fn zero() -> LocalJet {
         LocalJet {
             value: 0.0,
@@ -135,6 +145,7 @@ pub struct Jacobian {
 }
 
 impl Jacobian {
+    /// The Jacobian of the geometric variables with respect to `e`'s local unknowns.
     pub fn new(e: &Element) -> Jacobian {
         // row s: (r_a, z_a, r_b - r_a, z_b - z_a, R_a, R_b - R_a) of slot s;
         // a slot's a-coefficients come first, so a difference is (0 - a) + b,

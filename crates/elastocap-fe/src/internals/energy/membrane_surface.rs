@@ -8,6 +8,8 @@ use crate::assembly::Order;
 use crate::mesh::{Element, Geometry, Part};
 
 #[derive(Debug, Clone, Copy)]
+/// The membrane's surface energy per current area (fourth and fifth
+/// integrals of (5.1)), the tensions by the liquid-air tension.
 pub struct MembraneSurface {
     /// gamma_sl + gamma_sv
     pub gamma_wet: f64,

@@ -74,9 +74,14 @@ pub trait Density {
 
 /// Anything that adds value, gradient and Hessian entries to an assembly.
 pub trait EnergyTerm: Send + Sync {
+    /// The term's name (`Density::NAME` or its instance's label; the
+    /// output's `effects` lists the physical terms by it).
     fn name(&self) -> &'static str;
     /// See [`Density::LOCAL`].
     fn is_local(&self) -> bool;
+    /// Add the term's value, and its gradient and Hessian entries as
+    /// `asm.order` asks, at the unknowns `u` on `mesh` into `asm` (Hessian
+    /// values in `pattern`'s slots).
     fn add_to(&self, mesh: &Mesh, u: &[f64], pattern: &HessianPattern, asm: &mut Assembly);
     /// This term's part of the value, per element (for reports and tests).
     fn element_values(&self, mesh: &Mesh, u: &[f64]) -> Vec<f64>;
