@@ -146,17 +146,7 @@ impl Branch for FeBranch<'_> {
             );
         }
         if out.status == Status::Converged && (out.stable || !self.require_stable) {
-            Ok(FeState {
-                mesh: out.mesh,
-                u: out.u,
-                p: out.p,
-                lambda,
-                stable: out.stable,
-                inertia: out.kkt_inertia,
-                energy: out.energy,
-                kkt_residual: out.kkt_residual,
-                iterations: out.iterations,
-            })
+            Ok(FeState::from_run(out, lambda))
         } else if out.status == Status::Converged {
             Err(Status::Rejected)
         } else {

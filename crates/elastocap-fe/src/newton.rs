@@ -690,22 +690,28 @@ impl Run<'_> {
         if !drifted {
             return false;
         }
-        self.reguide(work, &mut it.mesh, &mut it.u);
-        it.reguides += 1;
-        it.last_inertia = None;
         // W is needed next either way: by the next iteration, or by the
         // inertia of the returned state (`last_inertia` is gone with the
         // old guide)
+        self.reguide_and_evaluate(work, it, 0.0);
+        true
+    }
+
+    /// Re-guide the drop, evaluate W at the new guide and record it as an
+    /// iteration without a step (`delta`: the last factorization's shift).
+    fn reguide_and_evaluate(&mut self, work: &mut Work, it: &mut Iterate, delta: f64) {
+        self.reguide(work, &mut it.mesh, &mut it.u);
+        it.reguides += 1;
+        it.last_inertia = None;
         self.evaluate(work, &it.mesh, &it.u, it.p, Order::Full);
         it.history.push(IterationRecord {
             kkt_residual: work.pt.residual,
             energy: work.pt.e.value,
-            delta: 0.0,
+            delta,
             step: 0.0,
             reguided: true,
             spacing_spread: 0.0,
         });
-        true
     }
 
     /// The iteration limit or the deadline reached.
@@ -814,18 +820,7 @@ impl Run<'_> {
         if it.reguides >= 4 * self.settings.max_reguides() {
             return Err(Status::LineSearchFailed);
         }
-        self.reguide(work, &mut it.mesh, &mut it.u);
-        it.reguides += 1;
-        it.last_inertia = None;
-        self.evaluate(work, &it.mesh, &it.u, it.p, Order::Full);
-        it.history.push(IterationRecord {
-            kkt_residual: work.pt.residual,
-            energy: work.pt.e.value,
-            delta: f.delta,
-            step: 0.0,
-            reguided: true,
-            spacing_spread: 0.0,
-        });
+        self.reguide_and_evaluate(work, it, f.delta);
         let h = &it.history;
         if h.len() >= 3 && h[h.len() - 3..].iter().all(|r| r.step == 0.0) {
             return Err(Status::LineSearchFailed);

@@ -210,19 +210,7 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
             stable: None,
             style: Some(Style::line(Dash::Solid, WET_GREY, MEMBRANE_WIDTH)),
         });
-        return Axes {
-            x_label: "$r$".into(),
-            y_label: "$z$".into(),
-            x_range: Some([-half, half]),
-            y_range: annotate_angles
-                .then(|| room_for_labels(&curves, 2.0 * half))
-                .flatten(),
-            equal_aspect: true,
-            curves,
-            annotations,
-            legend: LegendPosition::Best,
-            ..Axes::default()
-        };
+        return substrate_axes(["$r$", "$z$"], half, annotate_angles, curves, annotations);
     }
 
     // Keys of the membrane greys (several shapes), the flat pre-stretched
@@ -292,9 +280,21 @@ fn needle_axes(
         style: Some(Style::line(Dash::Solid, WET_GREY, MEMBRANE_WIDTH)),
     });
     let half = 1.3 * extent.max(1.0);
+    substrate_axes(["$r/R$", "$z/R$"], half, annotate_angles, curves, annotations)
+}
+
+/// Equal-aspect axes over `r in [-half, half]` for drops on a rigid
+/// substrate or a needle (`labels`: the r and z axes').
+fn substrate_axes(
+    labels: [&str; 2],
+    half: f64,
+    annotate_angles: bool,
+    curves: Vec<Curve>,
+    annotations: Vec<Annotation>,
+) -> Axes {
     Axes {
-        x_label: "$r/R$".into(),
-        y_label: "$z/R$".into(),
+        x_label: labels[0].into(),
+        y_label: labels[1].into(),
         x_range: Some([-half, half]),
         y_range: annotate_angles
             .then(|| room_for_labels(&curves, 2.0 * half))

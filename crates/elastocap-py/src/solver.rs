@@ -62,8 +62,19 @@ pub fn finish(
     out: Result<(Solution, Report), SolveError>,
     check: bool,
 ) -> PyResult<Py<PyRes>> {
+    finish_keeping(py, out, check, |_| ())
+}
+
+/// [`finish`], `keep` shown the Result before `check` raises.
+fn finish_keeping(
+    py: Python<'_>,
+    out: Result<(Solution, Report), SolveError>,
+    check: bool,
+    keep: impl FnOnce(&Bound<'_, PyRes>),
+) -> PyResult<Py<PyRes>> {
     let (sol, rep) = out.map_err(|e| solve_error(py, &e))?;
     let res = Bound::new(py, PyRes::fe(sol, rep))?;
+    keep(&res);
     if check && !res.get().converged() {
         return Err(outcome_error(py, &res));
     }
@@ -320,13 +331,9 @@ impl PySolver {
         out: Result<(Solution, Report), SolveError>,
         check: bool,
     ) -> PyResult<Py<PyRes>> {
-        let (sol, rep) = out.map_err(|e| solve_error(py, &e))?;
-        let res = Bound::new(py, PyRes::fe(sol, rep))?;
-        *self.last.lock().unwrap_or_else(|p| p.into_inner()) = Some(res.clone().unbind());
-        if check && !res.get().converged() {
-            return Err(outcome_error(py, &res));
-        }
-        Ok(res.unbind())
+        finish_keeping(py, out, check, |res| {
+            *self.last.lock().unwrap_or_else(|p| p.into_inner()) = Some(res.clone().unbind());
+        })
     }
 }
 
