@@ -280,7 +280,13 @@ fn needle_axes(
         style: Some(Style::line(Dash::Solid, WET_GREY, MEMBRANE_WIDTH)),
     });
     let half = 1.3 * extent.max(1.0);
-    substrate_axes(["$r/R$", "$z/R$"], half, annotate_angles, curves, annotations)
+    substrate_axes(
+        ["$r/R$", "$z/R$"],
+        half,
+        annotate_angles,
+        curves,
+        annotations,
+    )
 }
 
 /// Equal-aspect axes over `r in [-half, half]` for drops on a rigid
