@@ -3,6 +3,10 @@
 //! command's logic is `elastocap_app`. `main.rs` parses, calls, prints and
 //! decides the exit code.
 
+// The arguments' doc comments are clap's --help text, where `[units]`
+// names a TOML table, not an intra-doc link.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 pub mod fit_image;
 pub mod log_sink;
 pub mod output;
