@@ -21,7 +21,8 @@
 //! modelled: a typed `leaves_pin`.
 
 use elastocap_model::{
-    ContactReport, ContactState, Errors, NoEquilibrium, Profile, Report, Scene, SceneError, Status,
+    ContactReport, ContactState, Errors, NoEquilibrium, Profile, Quantity, Report, Scene,
+    SceneError, Status,
 };
 
 use crate::request::Request;
@@ -67,38 +68,28 @@ pub fn rim_range_deg(needle: &Scene) -> (f64, f64) {
     }
 }
 
-/// The power of the length scale in `q`'s unit (0: dimensionless).
-fn length_power(q: &str) -> Option<i32> {
-    Some(match q {
-        "contact_radius" | "apex_height" => 1,
-        "apex_curvature" | "pressure" => -1,
-        "energy" | "drop_area" => 2,
-        "volume" => 3,
-        "theta_d_deg" | "force_balance_residual" | "kkt_residual" => 0,
-        _ => return None,
-    })
-}
-
 /// `rep` of the plate scene in the needle's units (lengths by R).
 fn to_needle_units(mut rep: Report, needle: &Scene) -> Report {
     let s = RIM_RADIUS;
-    let scale = |q: &str| length_power(q).map_or(1.0, |k| s.powi(-k));
+    // a quantity's value scales back as s^-(the power of length in its unit)
+    let scale =
+        |q: &str| Quantity::from_name(q).map_or(1.0, |q| s.powi(-q.dimension().length_power()));
     for (q, slot) in [
-        ("contact_radius", &mut rep.contact_radius),
-        ("apex_height", &mut rep.apex_height),
-        ("apex_curvature", &mut rep.apex_curvature),
-        ("pressure", &mut rep.pressure),
-        ("energy", &mut rep.energy),
+        (Quantity::ContactRadius, &mut rep.contact_radius),
+        (Quantity::ApexHeight, &mut rep.apex_height),
+        (Quantity::ApexCurvature, &mut rep.apex_curvature),
+        (Quantity::Pressure, &mut rep.pressure),
+        (Quantity::Energy, &mut rep.energy),
     ] {
-        *slot *= scale(q);
+        *slot *= scale(q.name());
     }
     // (the state a fold's walk reached lies at a smaller volume)
     rep.volume = if rep.status == Status::Converged {
         needle.volume()
     } else {
-        rep.volume * scale("volume")
+        rep.volume * scale(Quantity::Volume.name())
     };
-    let area = rep.contact.map_or(f64::NAN, |c| c.drop_area) * scale("drop_area");
+    let area = rep.contact.map_or(f64::NAN, |c| c.drop_area) * scale(Quantity::DropArea.name());
     let worthington = rep.volume * needle.gravity() / (2.0 * std::f64::consts::PI);
     rep.contact = Some(ContactReport {
         drop_area: area,

@@ -47,6 +47,19 @@ impl Dimension {
         }
     }
 
+    /// The power of the length scale in the unit (lengths 1, curvatures and
+    /// pressures -1, areas and energies 2, volumes 3, others 0): how the
+    /// value scales when every length of a scene is scaled.
+    pub fn length_power(self) -> i32 {
+        match self {
+            Dimension::Length => 1,
+            Dimension::Curvature | Dimension::Pressure => -1,
+            Dimension::Energy | Dimension::Area => 2,
+            Dimension::Volume => 3,
+            Dimension::Angle | Dimension::Tension | Dimension::Ratio => 0,
+        }
+    }
+
     /// The SI unit of the value in a scene with `[units]` (lengths in mm,
     /// volumes in microlitres, as `SiReport` writes them).
     pub fn si_unit(self) -> &'static str {
@@ -336,6 +349,22 @@ impl std::str::FromStr for Quantity {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The length power is the power of r0 the unit names.
+    #[test]
+    fn length_powers_are_the_units_powers_of_r0() {
+        for q in Quantity::ALL {
+            let d = q.dimension();
+            let power = match d.unit() {
+                "r0" => 1,
+                "1/r0" | "gamma/r0" => -1,
+                "gamma r0^2" | "r0^2" => 2,
+                "r0^3" => 3,
+                _ => 0,
+            };
+            assert_eq!(d.length_power(), power, "{q:?}: {}", d.unit());
+        }
+    }
 
     #[test]
     fn names_round_trip_and_match_serde() {
