@@ -50,7 +50,12 @@ def render(beta=0.3, rn=0.6, b=150.0, apex=(320.3, 600.6), size=(640, 720), seed
     cols = np.arange(w)[None, :]
     lo, hi = apex[0] - half[:, None], apex[0] + half[:, None]
     cov = np.clip(np.minimum(cols + 0.5, hi) - np.maximum(cols - 0.5, lo), 0.0, 1.0)
-    cov = cov.reshape(hgt, 4, w).mean(axis=1)
+    return backlit(cov.reshape(hgt, 4, w).mean(axis=1), seed)
+
+
+def backlit(cov, seed):
+    """A backlit frame of coverage `cov` (dark where covered): 8-bit grey,
+    Gaussian blur 1.5 px, 1% noise."""
     img = 0.92 - 0.8 * cov
     k = np.arange(-6, 7)
     g = np.exp(-0.5 * (k / 1.5) ** 2)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import elastocap
-from test_fit_image import untimed, write_png
+from test_fit_image import backlit, untimed, write_png
 
 # A 5 uL water drop on a PDMS film clamped on r0 = 5 mm (as the photo crate's tests)
 SCENE = """kind = "sessile"
@@ -90,14 +90,7 @@ def render(profile, origin=(380.37, 230.61), size=(760, 420), half_px=3.0, seed=
     band = [px(-m[i, 0], top[i] + hz) for i in idx[::-1]] + [px(m[i, 0], top[i] + hz) for i in idx[1:]]
     band += [px(m[i, 0], bottom[i] - hz) for i in idx[::-1]]
     band += [px(-m[i, 0], bottom[i] - hz) for i in idx[1:]]
-    img = 0.92 - 0.8 * fill([body, band], *size)
-    k = np.arange(-6, 7)
-    g = np.exp(-0.5 * (k / 1.5) ** 2)
-    g /= g.sum()
-    img = np.apply_along_axis(lambda row: np.convolve(row, g, mode="same"), 1, np.pad(img, 6, mode="edge"))
-    img = np.apply_along_axis(lambda col: np.convolve(col, g, mode="same"), 0, img)[6:-6, 6:-6]
-    img += np.random.default_rng(seed).normal(0.0, 0.01, img.shape)
-    return np.clip(np.round(img * 255.0), 0, 255).astype(np.uint8)
+    return backlit(fill([body, band], *size), seed)
 
 
 @pytest.fixture(scope="module")
