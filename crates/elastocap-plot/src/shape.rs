@@ -511,6 +511,15 @@ mod tests {
         }
     }
 
+    /// The curves' legend labels, in order.
+    fn legend_labels(ax: &Axes) -> Vec<&str> {
+        ax.curves
+            .iter()
+            .map(|c| c.label.as_str())
+            .filter(|l| !l.is_empty())
+            .collect()
+    }
+
     #[test]
     fn a_rigid_plane_has_no_membranes_or_clamps() {
         let s = Shape {
@@ -521,12 +530,7 @@ mod tests {
             ..Shape::default()
         };
         let ax = shape_axes(&[s], true);
-        let labels: Vec<&str> = ax
-            .curves
-            .iter()
-            .map(|c| c.label.as_str())
-            .filter(|l| !l.is_empty())
-            .collect();
+        let labels = legend_labels(&ax);
         assert_eq!(labels, ["drop", "rigid substrate"]);
         assert_eq!(ax.annotations.len(), 1);
         assert!(ax.x_range.unwrap()[1] < 1.1);
@@ -545,12 +549,7 @@ mod tests {
             ..Shape::default()
         };
         let ax = shape_axes(&[s], true);
-        let labels: Vec<&str> = ax
-            .curves
-            .iter()
-            .map(|c| c.label.as_str())
-            .filter(|l| !l.is_empty())
-            .collect();
+        let labels = legend_labels(&ax);
         assert_eq!(labels, ["drop", "needle"]);
         let n = ax.curves.iter().find(|c| c.label == "needle").unwrap();
         assert_eq!(n.points[1], [-1.0, 0.0]);
