@@ -255,6 +255,31 @@ fn family_ranges_are_bounded_and_rows_carry_their_status() {
 }
 
 #[test]
+fn argument_errors_are_one_line_naming_what_is_allowed() {
+    let cases: [(&[&str], &str); 5] = [
+        (&["solve", "--elements", "-1"], "from 24 to 1000000"),
+        (&["sweep", "--elements", "many"], "from 24 to 1000000"),
+        (&["solve", "--bogus"], "`elastocap solve --help`"),
+        (&["fit-image", "a.png", "--threads", "0"], "1..=1024"),
+        (&["nonsense"], "`elastocap --help`"),
+    ];
+    for (args, says) in cases {
+        let out = elastocap().args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && err.contains(says),
+            "{args:?}: {err}"
+        );
+    }
+    // help is not an error
+    let out = elastocap().args(["solve", "--help"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("--elements"));
+}
+
+#[test]
 fn a_closed_pipe_ends_quietly() {
     use std::io::Read;
     use std::process::Stdio;

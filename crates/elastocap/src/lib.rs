@@ -7,6 +7,7 @@
 // names a TOML table, not an intra-doc link.
 #![allow(rustdoc::broken_intra_doc_links)]
 
+pub mod arg_values;
 pub mod fit_image;
 pub mod log_sink;
 pub mod output;

@@ -14,7 +14,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use elastocap::output::{self, fail, BAD_INPUT};
 use elastocap::plot_args::PlotArgs;
-use elastocap::{fit_image, log_sink, progress, sweep_args};
+use elastocap::{arg_values, fit_image, log_sink, progress, sweep_args};
 use elastocap_app::load::{self, Overrides};
 use elastocap_app::output::{AppError, CommandResult, Output};
 use elastocap_app::{compare, family, figures, infer, solve, sweep, work_precision};
@@ -33,7 +33,7 @@ struct Cli {
 #[derive(clap::Args, Clone, Copy)]
 struct MeshArgs {
     /// total element count (overrides the scene's [mesh] elements)
-    #[arg(long)]
+    #[arg(long, value_parser = arg_values::element_count)]
     elements: Option<usize>,
     /// refine until the estimated angle error is below this (radians; overrides [mesh] tolerance)
     #[arg(long)]
@@ -184,7 +184,11 @@ enum Command {
 
 fn main() -> ExitCode {
     log_sink::install();
-    let code = match Cli::parse().command {
+    let cli = match parse() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
+    let code = match cli.command {
         Command::FitImage(args) => match fit_image::run(&args) {
             Ok(code) | Err(code) => code,
         },
@@ -200,6 +204,43 @@ fn main() -> ExitCode {
             format!("cannot write the results to stdout: {message}"),
         ),
     }
+}
+
+/// The arguments, or their error in one line (exit 2): clap's message and
+/// where the options are listed. Help and version print as clap prints
+/// them; a negative number is a value (`--elements -1` is out of range,
+/// not an unknown argument).
+fn parse() -> Result<Cli, ExitCode> {
+    use clap::{CommandFactory, FromArgMatches};
+    let mut cmd = Cli::command();
+    let names: Vec<String> = cmd
+        .get_subcommands()
+        .map(|s| s.get_name().to_string())
+        .collect();
+    for name in &names {
+        cmd = cmd.mut_subcommand(name, |s| s.allow_negative_numbers(true));
+    }
+    let parsed = cmd
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m));
+    parsed.map_err(|e| {
+        if !e.use_stderr()
+            || e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+        {
+            e.exit()
+        }
+        let text = e.render().to_string();
+        let first = text.lines().next().unwrap_or("error: bad arguments");
+        let first = first.strip_prefix("error: ").unwrap_or(first);
+        let command = match std::env::args().nth(1) {
+            Some(c) if names.contains(&c) => format!("elastocap {c}"),
+            _ => "elastocap".to_string(),
+        };
+        fail(
+            BAD_INPUT,
+            format!("{first} (`{command} --help` lists the options)"),
+        )
+    })
 }
 
 /// A comma-separated list; `None` when an item does not parse.

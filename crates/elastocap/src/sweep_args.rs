@@ -59,7 +59,8 @@ pub struct Args {
     /// total element count (overrides the scene's `[mesh] elements`)
     #[arg(
         long,
-        help = "total element count (overrides the scene's [mesh] elements)"
+        help = "total element count (overrides the scene's [mesh] elements)",
+        value_parser = crate::arg_values::element_count
     )]
     pub elements: Option<usize>,
 }
