@@ -133,6 +133,17 @@ fn frames_give_the_documented_json_and_shards_merge_to_one_run() {
     );
     let merged: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(untimed(merged), untimed(v));
+    // nine frames on one thread and on two (chunks of four): the same rows
+    let nine: Vec<&str> = paths.iter().cycle().take(9).copied().collect();
+    let on = |threads: &str| {
+        let mut args = nine.clone();
+        args.extend(SCALE);
+        args.extend(["--json", "--threads", threads]);
+        let out = run(&args);
+        assert!(out.status.success());
+        untimed(serde_json::from_slice(&out.stdout).unwrap())
+    };
+    assert_eq!(on("1"), on("2"));
 }
 
 #[test]
@@ -148,6 +159,7 @@ fn bad_input_is_one_line_and_exit_2() {
         vec![d.to_str().unwrap(), "--shard", "3/2"],
         vec![corrupt.to_str().unwrap(), "--roi", "1,2,3"],
         vec![corrupt.to_str().unwrap(), "--density=-5"],
+        vec![corrupt.to_str().unwrap(), "--threads", "0"],
         [vec![corrupt.to_str().unwrap()], membrane.to_vec()].concat(),
     ];
     for args in cases {

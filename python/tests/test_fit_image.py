@@ -134,6 +134,15 @@ def test_arrays_and_lists_give_the_files_numbers(tmp_path, frame):
     assert rows[1]["image"] == "array[1]" and rows[1]["time_s"] == 0.5
     # the warm-started second frame is its cold fit (the polish)
     assert rows[1]["surface_tension_mn_m"] == from_u8["surface_tension_mn_m"]
+    # on one thread or several: the same rows, in frame order
+    many = [path, frame, frame / 255.0, path, frame, path]
+    one = elastocap.fit_image(many, needle_diameter_mm=1.0, density=RHO, threads=1)
+    two = elastocap.fit_image(many, needle_diameter_mm=1.0, density=RHO, threads=2)
+    assert [r["frame"] for r in two] == list(range(6))
+    # a chunk's first frame starts cold: only its iteration count may differ
+    strip = lambda r: {k: v for k, v in untimed(r).items() if k != "iterations"}  # noqa: E731
+    assert [strip(r) for r in one] == [strip(r) for r in two]
+    assert all(np.array_equal(a.outline(), b.outline()) for a, b in zip(one, two))
 
 
 def test_bad_images_and_settings_are_typed_errors(tmp_path, frame):
@@ -160,5 +169,8 @@ def test_bad_images_and_settings_are_typed_errors(tmp_path, frame):
     assert e.value.field == "density"
     with pytest.raises(elastocap.SettingsError):
         elastocap.fit_image(frame, roi="1,2,3")
+    with pytest.raises(elastocap.SettingsError) as e:
+        elastocap.fit_image(frame, needle_diameter_mm=1.0, density=RHO, threads=0)
+    assert e.value.field == "threads"
     with pytest.raises(TypeError):
         elastocap.fit_image(5)

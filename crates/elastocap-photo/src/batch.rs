@@ -6,7 +6,8 @@
 //! family's largest stable volume (its fold, [`crate::fold`]) and the drop
 //! detaches; the frame of largest volume before a volume drop beyond its
 //! errors (or, at the end of the series, within 2% of the fold volume) is
-//! the last before the fold.
+//! the last before the fold. Frames spread over threads in chunks of
+//! consecutive frames, each chunk warm within itself ([`fit_sources_with`]).
 
 use std::path::Path;
 use std::time::Instant;
@@ -33,6 +34,9 @@ pub struct BatchSettings {
     /// The membrane form: every frame is a drop on this membrane scene
     /// (the outline settings should expect a membrane). Default none.
     pub membrane: Option<MembraneSetup>,
+    /// Threads fitting frames at once; 0 or 1 (the default): in order on
+    /// the calling thread. The rows are the same bits for any count.
+    pub threads: usize,
 }
 
 /// Fit one decoded frame.
@@ -110,14 +114,13 @@ pub fn fit_paths_with<P: AsRef<Path>>(
     settings: &BatchSettings,
     on_frame: impl FnMut(&FrameResult, Option<FrameView<'_>>),
 ) -> Vec<FrameResult> {
-    let frames = paths.iter().map(|p| {
-        let name = p.as_ref().display().to_string();
-        (
-            name,
-            read_frame(p, &settings.limits).map_err(PhotoError::from),
-        )
+    let limits = &settings.limits;
+    let sources = paths.iter().map(|p| {
+        let path = p.as_ref();
+        let read = move || read_frame(path, limits).map_err(PhotoError::from);
+        (path.display().to_string(), read)
     });
-    fit_frames_with(frames, first, settings, on_frame)
+    fit_sources_with(sources, first, settings, on_frame)
 }
 
 /// Frames in order, each named and decoded (or the reason it could not
@@ -126,20 +129,171 @@ pub fn fit_frames_with(
     frames: impl IntoIterator<Item = (String, Result<Frame, PhotoError>)>,
     first: usize,
     settings: &BatchSettings,
-    mut on_frame: impl FnMut(&FrameResult, Option<FrameView<'_>>),
+    on_frame: impl FnMut(&FrameResult, Option<FrameView<'_>>),
 ) -> Vec<FrameResult> {
+    let sources = frames
+        .into_iter()
+        .map(|(name, frame)| (name, move || frame));
+    fit_sources_with(sources, first, settings, on_frame)
+}
+
+/// Frames in order, each named with the way to decode it (run on the
+/// thread that fits it): the batch behind [`fit_paths_with`] and
+/// [`fit_frames_with`]. With `settings.threads` > 1 the frames go to the
+/// threads in chunks of [`CHUNK`] consecutive frames, a window of chunks
+/// at a time (at most `threads * CHUNK` decoded frames alive); each chunk
+/// starts cold and is warm within itself. A warm start gives the cold
+/// fit's bits, so the rows are the same for any thread count; `on_frame`
+/// sees them in frame order on the calling thread.
+pub fn fit_sources_with<F>(
+    sources: impl IntoIterator<Item = (String, F)>,
+    first: usize,
+    settings: &BatchSettings,
+    mut on_frame: impl FnMut(&FrameResult, Option<FrameView<'_>>),
+) -> Vec<FrameResult>
+where
+    F: FnOnce() -> Result<Frame, PhotoError> + Send,
+{
     let mut rows = Vec::new();
-    let mut guess: Option<(String, Vec<f64>)> = None;
-    let mut t0 = Instant::now();
-    for (k, (name, frame)) in frames.into_iter().enumerate() {
-        let index = first + k;
+    let mut emit = |done: Done| {
+        on_frame(&done.row, done.view());
+        rows.push(done.row);
+    };
+    let threads = settings.threads.max(1);
+    let mut sources = sources.into_iter().enumerate();
+    if threads == 1 {
+        let mut chain = Chain::new(settings);
+        for (k, (name, load)) in sources {
+            emit(chain.fit(name, first + k, load));
+        }
+    } else {
+        loop {
+            let window: Vec<_> = sources.by_ref().take(threads * CHUNK).collect();
+            if window.is_empty() {
+                break;
+            }
+            for done in fit_window(window, first, threads, settings) {
+                emit(done);
+            }
+        }
+    }
+    mark_fold(&mut rows);
+    rows
+}
+
+/// Consecutive frames one thread fits with warm starts; a chunk's first
+/// frame is fitted cold (see [`fit_sources_with`]).
+pub const CHUNK: usize = 4;
+
+/// One window of frames (`(k, (name, load))`, k from 0 in the batch)
+/// fitted on `threads` scoped threads, chunk by chunk; the results in
+/// frame order.
+fn fit_window<F>(
+    window: Vec<(usize, (String, F))>,
+    first: usize,
+    threads: usize,
+    settings: &BatchSettings,
+) -> Vec<Done>
+where
+    F: FnOnce() -> Result<Frame, PhotoError> + Send,
+{
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    let mut chunks: Vec<Chunk<F>> = Vec::new();
+    for item in window {
+        match chunks.last_mut() {
+            Some(c) if c.len() < CHUNK => c.push(item),
+            _ => chunks.push(vec![item]),
+        }
+    }
+    let todo: Vec<Mutex<Option<Chunk<F>>>> =
+        chunks.into_iter().map(|c| Mutex::new(Some(c))).collect();
+    let done: Vec<Mutex<Vec<Done>>> = todo.iter().map(|_| Mutex::new(Vec::new())).collect();
+    let next = AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..threads.min(todo.len()) {
+            scope.spawn(|| loop {
+                let c = next.fetch_add(1, Ordering::Relaxed);
+                let Some(slot) = todo.get(c) else { break };
+                let chunk = slot.lock().map(|mut s| s.take()).ok().flatten();
+                let mut chain = Chain::new(settings);
+                let fitted: Vec<Done> = chunk
+                    .into_iter()
+                    .flatten()
+                    .map(|(k, (name, load))| chain.fit(name, first + k, load))
+                    .collect();
+                if let Ok(mut d) = done[c].lock() {
+                    *d = fitted;
+                }
+            });
+        }
+    });
+    done.into_iter()
+        .flat_map(|d| d.into_inner().unwrap_or_default())
+        .collect()
+}
+
+/// Consecutive frames for one thread: `(k, (name, load))`.
+type Chunk<F> = Vec<(usize, (String, F))>;
+
+/// A frame fitted: its row, and what a figure of it needs.
+struct Done {
+    row: FrameResult,
+    frame: Option<Frame>,
+    outline: Option<Outline>,
+    fit: Option<Fitted>,
+}
+
+impl Done {
+    fn view(&self) -> Option<FrameView<'_>> {
+        self.frame.as_ref().map(|frame| FrameView {
+            frame,
+            outline: self.outline.as_ref(),
+            fit: match &self.fit {
+                Some(Fitted::Drop(f)) => Some(f),
+                _ => None,
+            },
+            membrane: match &self.fit {
+                Some(Fitted::Membrane(f)) => Some(f),
+                _ => None,
+            },
+        })
+    }
+}
+
+/// Frames fitted in order, each started from the last converged fit of
+/// the same kind of outline.
+struct Chain<'s> {
+    settings: &'s BatchSettings,
+    guess: Option<(String, Vec<f64>)>,
+}
+
+impl<'s> Chain<'s> {
+    fn new(settings: &'s BatchSettings) -> Self {
+        Chain {
+            settings,
+            guess: None,
+        }
+    }
+
+    /// Decode (`load`), find the outline and fit frame `index`.
+    fn fit(
+        &mut self,
+        name: String,
+        index: usize,
+        load: impl FnOnce() -> Result<Frame, PhotoError>,
+    ) -> Done {
+        let t0 = Instant::now();
+        let settings = self.settings;
+        let frame = load();
         let outline = frame
             .as_ref()
             .map_err(Clone::clone)
             .and_then(|f| find_outline(f, &settings.outline).map_err(PhotoError::from));
         let outcome = outline.as_ref().map_err(Clone::clone).and_then(|outline| {
             let kind = format!("{:?}", outline.kind);
-            let g = guess
+            let g = self
+                .guess
                 .as_ref()
                 .filter(|(k, _)| *k == kind)
                 .map(|(_, x)| x.as_slice());
@@ -152,7 +306,7 @@ pub fn fit_frames_with(
         });
         let (mut row, fit) = match outcome {
             Ok((f, kind, fit_ms)) => {
-                guess = Some((kind, f.x().to_vec()));
+                self.guess = Some((kind, f.x().to_vec()));
                 let mut r = f.result().clone();
                 r.fit_ms = fit_ms;
                 (r, Some(f))
@@ -162,26 +316,15 @@ pub fn fit_frames_with(
         row.image = name;
         row.frame = index;
         row.time_s = settings.interval_s.map(|dt| dt * index as f64);
-        // decoding (done by the iterator before this frame), edges and fit
+        // decoding, edges and fit
         row.frame_ms = t0.elapsed().as_secs_f64() * 1e3;
-        let view = frame.as_ref().ok().map(|frame| FrameView {
-            frame,
-            outline: outline.as_ref().ok(),
-            fit: match &fit {
-                Some(Fitted::Drop(f)) => Some(f),
-                _ => None,
-            },
-            membrane: match &fit {
-                Some(Fitted::Membrane(f)) => Some(f),
-                _ => None,
-            },
-        });
-        on_frame(&row, view);
-        rows.push(row);
-        t0 = Instant::now();
+        Done {
+            row,
+            frame: frame.ok(),
+            outline: outline.ok(),
+            fit,
+        }
     }
-    mark_fold(&mut rows);
-    rows
 }
 
 /// Mark the last pendant frame before the fold (see the module's doc):

@@ -49,7 +49,8 @@ pub mod start;
 use elastocap_image::{DropKind, Outline, Point};
 
 pub use batch::{
-    fit_frame, fit_frames_with, fit_paths, fit_paths_with, mark_fold, BatchSettings, FrameView,
+    fit_frame, fit_frames_with, fit_paths, fit_paths_with, fit_sources_with, mark_fold,
+    BatchSettings, FrameView,
 };
 pub use error::PhotoError;
 pub use membrane::{fit_membrane, MembraneFit, MembraneSetup};

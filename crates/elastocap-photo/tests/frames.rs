@@ -90,6 +90,36 @@ fn the_same_image_twice_and_a_warm_start_give_the_cold_bits() {
 }
 
 #[test]
+fn threads_give_the_rows_of_one_thread_in_frame_order() {
+    let a = png(&pendant(0.27, 0.6, 150.0, 0.4, 0.0, 23), "ta.png");
+    let b = png(&pendant(0.33, 0.6, 150.0, -0.9, 3.3, 24), "tb.png");
+    let missing = dir().join("t-missing.png");
+    // two windows of two chunks on 2 threads (CHUNK = 4): a chunk's first frame cold
+    let paths = [&a, &b, &missing, &b, &a, &a, &b, &a, &b, &b]
+        .map(|p| p.to_path_buf())
+        .to_vec();
+    let one = settings();
+    let two = BatchSettings {
+        threads: 2,
+        ..settings()
+    };
+    let serial = fit_paths(&paths, 5, &one, |_| {});
+    let mut seen = Vec::new();
+    let parallel = fit_paths(&paths, 5, &two, |r| seen.push(r.frame));
+    assert_eq!(seen, (5..15).collect::<Vec<_>>(), "rows in frame order");
+    assert_eq!(serial.len(), parallel.len());
+    for (s, p) in serial.iter().zip(&parallel) {
+        assert_eq!(untimed(s), untimed(p));
+        assert_eq!((s.frame, s.last_before_fold), (p.frame, p.last_before_fold));
+    }
+    assert_eq!(parallel[2].status, "failed");
+    assert_eq!(
+        parallel.iter().filter(|r| r.status == "converged").count(),
+        9
+    );
+}
+
+#[test]
 fn an_roi_holding_the_drop_does_not_change_the_result() {
     let r = pendant(0.3, 0.55, 150.0, 0.6, 1.1, 31);
     let s = settings();

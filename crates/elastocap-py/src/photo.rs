@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 
 use elastocap_image::{Expect, Frame, OutlineSettings, ReadLimits, Roi};
-use elastocap_photo::{fit_frames_with, BatchSettings, MembraneSetup, PhotoError, PhotoSettings};
+use elastocap_photo::{fit_sources_with, BatchSettings, MembraneSetup, PhotoError, PhotoSettings};
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyString, PyTuple};
@@ -132,7 +132,7 @@ fn membrane_setup(
 #[pyfunction]
 #[pyo3(signature = (frames, *, needle_diameter_mm=None, px_per_mm=None, density=None,
                     outer_density=1.2, gravity=9.80665, roi=None, interval_s=None,
-                    scene=None, measured=None))]
+                    scene=None, measured=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn _fit_image<'py>(
     py: Python<'py>,
@@ -146,7 +146,15 @@ pub fn _fit_image<'py>(
     interval_s: Option<f64>,
     scene: Option<PathBuf>,
     measured: Option<PathBuf>,
+    threads: Option<i64>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let threads = match threads {
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        Some(n) => match usize::try_from(n) {
+            Ok(n) if (1..=1024).contains(&n) => n,
+            _ => return Err(settings_error(py, "threads", n.to_string(), "1 to 1024")),
+        },
+    };
     let roi = match roi {
         Some(t) => Some(t.parse::<Roi>().map_err(|e| {
             settings_error(py, "roi", format!("{t:?}"), &format!("x,y,w,h px ({e})"))
@@ -205,22 +213,29 @@ pub fn _fit_image<'py>(
         limits: ReadLimits::default(),
         interval_s,
         membrane,
+        threads,
     };
     let sources = sources(frames)?;
     let rows = detached(py, "fit_image", || {
-        let limits = settings.limits.clone();
+        let limits = &settings.limits;
         let frames = sources.into_iter().map(|s| match s {
-            Source::Path(p) => (
-                p.display().to_string(),
-                elastocap_image::read_frame(&p, &limits).map_err(PhotoError::from),
-            ),
-            Source::Grey(name, w, h, data) => (
-                name.clone(),
-                Frame::from_luma(name, w, h, data).map_err(PhotoError::from),
-            ),
+            Source::Path(p) => {
+                let name = p.display().to_string();
+                let read: Box<dyn FnOnce() -> Result<Frame, PhotoError> + Send> =
+                    Box::new(move || {
+                        elastocap_image::read_frame(&p, limits).map_err(PhotoError::from)
+                    });
+                (name, read)
+            }
+            Source::Grey(name, w, h, data) => {
+                let n = name.clone();
+                let read: Box<dyn FnOnce() -> Result<Frame, PhotoError> + Send> =
+                    Box::new(move || Frame::from_luma(n, w, h, data).map_err(PhotoError::from));
+                (name, read)
+            }
         });
         let mut outlines = Vec::new();
-        let rows = fit_frames_with(frames, 0, &settings, |_, view| {
+        let rows = fit_sources_with(frames, 0, &settings, |_, view| {
             outlines.push(view.and_then(|v| {
                 let drop = match (v.fit, v.membrane) {
                     (Some(f), _) => f.outline_px(1.0),

@@ -59,6 +59,10 @@ pub struct Args {
     /// fit only the K-th of N contiguous blocks of the frames (1-based)
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
+    /// threads fitting frames at once (default: the machine's cores; the rows are
+    /// the same for any count)
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
     /// join the outputs (--json or --jsonl files) of the shards, in frame order
     #[arg(long, value_name = "PART", num_args = 1..)]
     pub merge: Vec<PathBuf>,
@@ -470,6 +474,10 @@ fn batch_settings(args: &Args, membrane: Option<MembraneSetup>) -> Result<BatchS
         limits: ReadLimits::default(),
         interval_s: args.interval_s,
         membrane,
+        threads: args.threads.map_or_else(
+            || std::thread::available_parallelism().map_or(1, |n| n.get()),
+            |n| n as usize,
+        ),
     })
 }
 

@@ -197,6 +197,7 @@ def fit_image(
     interval_s: Optional[float] = None,
     scene=None,
     measured=None,
+    threads: Optional[int] = None,
 ):
     """Fit side-view photographs of drops as ``elastocap fit-image`` does:
     a pendant drop from a needle (surface tension, volume, area, Bond and
@@ -218,6 +219,8 @@ def fit_image(
     here: pass its files). Densities in kg/m^3, gravity in m/s^2; the
     scale from the needle's walls (``needle_diameter_mm``, its outer
     diameter) or ``px_per_mm``; ``roi`` "x,y,w,h" or (x, y, w, h).
+    ``threads``: frames fitted at once without the GIL (default: the
+    cores; the rows are the same for any count).
 
     Returns a ``FitImageResult`` (a dict equal to the CLI's ``--json``
     object, plus ``outline()``) for one image, a list of them for a list.
@@ -259,6 +262,7 @@ def fit_image(
         interval_s=interval_s,
         scene=None if scene is None else os.fspath(scene),
         measured=None if measured is None else os.fspath(measured),
+        threads=threads,
     )
     out = [FitImageResult(r, o) for r, o in rows]
     if single:

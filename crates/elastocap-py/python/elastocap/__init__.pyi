@@ -332,6 +332,7 @@ def fit_image(
     interval_s: Optional[float] = None,
     scene: Optional[Union[str, os.PathLike[str]]] = None,
     measured: Optional[Union[str, os.PathLike[str]]] = None,
+    threads: Optional[int] = None,
 ) -> Union[FitImageResult, List[FitImageResult]]: ...
 def sweep(
     scene: SceneLike,
