@@ -14,6 +14,7 @@
 pub mod compare;
 pub mod family;
 pub mod figures;
+pub mod fit_image;
 pub mod infer;
 pub mod load;
 pub mod output;

@@ -16,10 +16,8 @@ use elastocap_plot::Format;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::output::{fail, json, print, println, BAD_INPUT, NO_EQUILIBRIUM};
+use elastocap_app::fit_image::{frames, line, read_parts, shard, timeline};
 use elastocap_app::plot_args::{check_dir, PlotSpec};
-
-/// The image files a folder holds (by extension, sorted by name).
-const EXTENSIONS: [&str; 6] = ["png", "jpg", "jpeg", "tif", "tiff", "bmp"];
 
 /// `fit-image`'s arguments.
 #[derive(clap::Args, Debug, Clone)]
@@ -84,207 +82,6 @@ pub struct Args {
 
 fn bad(message: impl std::fmt::Display) -> ExitCode {
     fail(BAD_INPUT, message)
-}
-
-/// The frames named: files as given, folders expanded (sorted by name).
-fn expand(images: &[PathBuf]) -> Result<Vec<PathBuf>, ExitCode> {
-    let mut out = Vec::new();
-    for p in images {
-        if p.is_dir() {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| bad(format!("{}: cannot list the folder ({e})", p.display())))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| {
-                    f.is_file()
-                        && f.extension()
-                            .and_then(|x| x.to_str())
-                            .is_some_and(|x| EXTENSIONS.contains(&x.to_ascii_lowercase().as_str()))
-                })
-                .collect();
-            files.sort();
-            if files.is_empty() {
-                return Err(bad(format!(
-                    "{}: the folder holds no image files ({})",
-                    p.display(),
-                    EXTENSIONS.join(", ")
-                )));
-            }
-            out.extend(files);
-        } else {
-            out.push(p.clone());
-        }
-    }
-    Ok(out)
-}
-
-/// `K/N` -> the 0-based block [lo, hi) of `n` frames.
-fn shard(text: &str, n: usize) -> Result<(usize, usize), ExitCode> {
-    let parsed = text
-        .split_once('/')
-        .and_then(|(k, m)| {
-            Some((
-                k.trim().parse::<usize>().ok()?,
-                m.trim().parse::<usize>().ok()?,
-            ))
-        })
-        .filter(|&(k, m)| m >= 1 && (1..=m).contains(&k));
-    let (k, m) = parsed.ok_or_else(|| {
-        bad(format!(
-            "--shard = {text:?} is not valid; allowed: K/N with 1 <= K <= N (whole numbers)"
-        ))
-    })?;
-    Ok(((k - 1) * n / m, k * n / m))
-}
-
-/// Read the rows of `--json` (an array) or `--jsonl` files.
-fn read_parts(parts: &[PathBuf]) -> Result<Vec<FrameResult>, ExitCode> {
-    let mut rows: Vec<FrameResult> = Vec::new();
-    for p in parts {
-        let text = std::fs::read_to_string(p)
-            .map_err(|e| bad(format!("--merge {}: cannot read it ({e})", p.display())))?;
-        let parsed: Result<Vec<FrameResult>, String> = if text.trim_start().starts_with('[') {
-            serde_json::from_str(&text).map_err(|e| e.to_string())
-        } else {
-            text.lines()
-                .filter(|l| !l.trim().is_empty())
-                .map(|l| serde_json::from_str(l).map_err(|e| e.to_string()))
-                .collect()
-        };
-        rows.extend(parsed.map_err(|e| {
-            bad(format!(
-                "--merge {}: not the output of fit-image --json or --jsonl ({e})",
-                p.display()
-            ))
-        })?);
-    }
-    rows.sort_by_key(|r| r.frame);
-    if let Some(w) = rows.windows(2).find(|w| w[0].frame == w[1].frame) {
-        return Err(bad(format!(
-            "--merge: frame {} ({}) appears in two parts; give each shard's output once",
-            w[0].frame, w[0].image
-        )));
-    }
-    Ok(rows)
-}
-
-fn num(v: Option<f64>) -> String {
-    v.filter(|x| x.is_finite())
-        .map_or(String::new(), |x| format!("{x}"))
-}
-
-fn csv_text(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-/// The timeline: one row per frame.
-pub fn timeline(rows: &[FrameResult]) -> String {
-    let mut out = String::from(
-        "frame,image,time_s,status,kind,surface_tension_mn_m,surface_tension_std_error,volume_ul,volume_std_error,area_mm2,area_std_error,bond,bond_std_error,worthington,worthington_std_error,contact_angle_deg,contact_angle_std_error,tilt_deg,tilt_std_error,residual_rms_px,points,last_before_fold,fit_ms,message\n",
-    );
-    for r in rows {
-        let v = |e: Option<elastocap_photo::Estimate>| num(e.map(|e| e.value));
-        let s = |e: Option<elastocap_photo::Estimate>| num(e.map(|e| e.std_error));
-        out.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1},{}\n",
-            r.frame,
-            csv_text(&r.image),
-            num(r.time_s),
-            r.status,
-            r.kind.clone().unwrap_or_default(),
-            v(r.surface_tension_mn_m),
-            s(r.surface_tension_mn_m),
-            v(r.volume_ul),
-            s(r.volume_ul),
-            v(r.area_mm2),
-            s(r.area_mm2),
-            v(r.bond),
-            s(r.bond),
-            v(r.worthington),
-            s(r.worthington),
-            v(r.contact_angle_deg),
-            s(r.contact_angle_deg),
-            v(r.tilt_deg),
-            s(r.tilt_deg),
-            num(r.residual_rms_px),
-            r.points.map_or(String::new(), |p| p.to_string()),
-            r.last_before_fold.map_or(String::new(), |b| b.to_string()),
-            r.fit_ms,
-            csv_text(r.message.as_deref().unwrap_or("")),
-        ));
-    }
-    out
-}
-
-fn pm(e: Option<elastocap_photo::Estimate>, digits: usize) -> String {
-    e.map_or("-".into(), |e| {
-        format!("{:.d$} +- {:.d$}", e.value, e.std_error, d = digits)
-    })
-}
-
-/// One line of the table.
-fn line(r: &FrameResult) -> String {
-    if r.status != "converged" {
-        return format!(
-            "{:>5}  {}  {}: {}",
-            r.frame,
-            r.image,
-            r.status,
-            r.message.as_deref().unwrap_or("")
-        );
-    }
-    if let Some(params) = &r.parameters {
-        let free: Vec<String> = params
-            .iter()
-            .map(|(name, p)| {
-                let (name, value, se, unit) = match &p.si {
-                    Some(si) => (si.name.as_str(), si.value, si.std_error, si.unit.as_str()),
-                    None => (name.as_str(), p.value, p.std_error, ""),
-                };
-                match se {
-                    Some(e) => format!(
-                        "{name} {} {unit}",
-                        pm(Some(elastocap_photo::Estimate::new(value, e)), 6)
-                    ),
-                    None => format!("{name} {value} {unit} (at a bound)"),
-                }
-            })
-            .collect();
-        return format!(
-            "{:>5}  {}  membrane  {}  theta_d {} deg  tilt {} deg  rms {:.4} px  {} pts  {:.0} ms",
-            r.frame,
-            r.image,
-            free.join("  "),
-            pm(r.contact_angle_deg, 3),
-            pm(r.tilt_deg, 4),
-            r.residual_rms_px.unwrap_or(f64::NAN),
-            r.points.unwrap_or(0),
-            r.frame_ms,
-        );
-    }
-    let shape = match r.kind.as_deref() {
-        Some("sessile") => format!("angle {} deg", pm(r.contact_angle_deg, 3)),
-        _ => format!("Wo {}", pm(r.worthington, 4)),
-    };
-    format!(
-        "{:>5}  {}  {}  gamma {} mN/m  V {} uL  Bond {}  {}  tilt {} deg  rms {:.4} px  {} pts  {:.0} ms{}{}",
-        r.frame,
-        r.image,
-        r.kind.as_deref().unwrap_or(""),
-        pm(r.surface_tension_mn_m, 4),
-        pm(r.volume_ul, 5),
-        pm(r.bond, 5),
-        shape,
-        pm(r.tilt_deg, 4),
-        r.residual_rms_px.unwrap_or(f64::NAN),
-        r.points.unwrap_or(0),
-        r.frame_ms,
-        if r.last_before_fold == Some(true) { "  LAST BEFORE THE FOLD" } else { "" },
-        r.message.as_deref().map_or(String::new(), |m| format!("  ({m})")),
-    )
 }
 
 fn write_file(path: &Path, text: &str, what: &str) -> Result<(), ExitCode> {
@@ -375,7 +172,7 @@ fn merged_rows(args: &Args) -> Result<Vec<FrameResult>, ExitCode> {
             "--merge joins the parts' outputs: give no images and no --shard with it",
         ));
     }
-    let mut rows = read_parts(&args.merge)?;
+    let mut rows = read_parts(&args.merge).map_err(bad)?;
     mark_fold(&mut rows);
     if args.jsonl {
         for r in &rows {
@@ -398,9 +195,9 @@ fn fitted_rows(
         ));
     }
     let settings = batch_settings(args, membrane)?;
-    let all = expand(&args.images)?;
+    let all = frames(&args.images).map_err(bad)?;
     let (lo, hi) = match &args.shard {
-        Some(s) => shard(s, all.len())?,
+        Some(s) => shard(s, all.len()).map_err(bad)?,
         None => (0, all.len()),
     };
     let frames = &all[lo..hi];
