@@ -463,7 +463,8 @@ fn a_needle_s_largest_volume_by_the_fe_agrees_with_the_shooting() {
 
 /// Past the largest volume the FE's needle solve is the fold: no
 /// equilibrium, V_max (in the needle's units) with its estimate, the
-/// shooting's within it; a pinned plate scene's too.
+/// shooting's within it (pinned planes and membranes: the test after the
+/// last).
 #[test]
 fn a_needle_drop_past_its_largest_volume_is_a_typed_fold() {
     // Wo = 0.9 at omega2 = 0.02 lies past the fold (V_max Wo = 0.818)
@@ -650,4 +651,76 @@ fn a_needle_drop_to_a_tolerance_meets_it() {
         assert!(fe.error_of(Quantity::ThetaD).to_radians() <= 1e-7);
         assert!(rel("apex_curvature") < 1e-6 && rel("apex_height") < 1e-6);
     }
+}
+
+/// A pendent drop pinned at a = 0.3 on a plane, or at A = 0.3 on a
+/// membrane (I2), past its largest volume: the typed fold. On the plane
+/// V_max is the needle's, scaled (a needle of radius a: V_max =
+/// a^3 V_needle(omega2 a^2), the shooting's needle); on the membrane it
+/// tends to the plane's as 1/T0 (the membrane stiffens into the plane),
+/// and it does not depend on the volume requested.
+#[test]
+fn a_pinned_pendent_drop_past_its_largest_volume_is_a_fold_tending_to_the_plane_s() {
+    let (a, omega2) = (0.3_f64, 10.0);
+    let fold = |support: &str, v: f64| {
+        let scene = Scene::from_toml_str(&format!(
+            "kind = \"pendent\"\n[drop]\nvolume = {v}\n{support}\n[surface]\ngamma_sv = 1.0\n\
+             young_angle_deg = 45\n[gravity]\nomega2 = {omega2}\n"
+        ))
+        .unwrap();
+        let (sol, _) = elastocap_fe::solve(&scene).unwrap();
+        match sol.outcome().reason() {
+            Some(elastocap_model::NoEquilibrium::Fold {
+                limit,
+                limit_error: Some(e),
+                mechanism: elastocap_model::FoldMechanism::Detaches,
+                ..
+            }) => (*limit, *e),
+            other => panic!("{support}: {} {other:?}", sol.status()),
+        }
+    };
+    let needle = elastocap_shoot::needle_max_volume(
+        &needle_scene(1.0, omega2 * a * a, ""),
+        &ShootSettings::default(),
+    )
+    .unwrap();
+    let (vn, en) = (a.powi(3) * needle.volume, a.powi(3) * needle.error);
+    let (vp, ep) = fold(
+        "[substrate]\nrigid = true\n[contact]\npinned = true\ncontact_radius = 0.3",
+        0.5,
+    );
+    println!("plane V_max {vp} +- {ep:.1e}, scaled needle {vn} +- {en:.1e}");
+    assert!(
+        ep < 1e-5 * vp && (vp - vn).abs() <= 3.0 * (ep + en),
+        "{vp} {vn}"
+    );
+    let membrane = |t0: f64| {
+        format!(
+            "[membrane]\npretension = {t0}\nmaterial = \"i2\"\n[contact]\npinned = true\n\
+             contact_reference = 0.3"
+        )
+    };
+    let mut gaps = Vec::new();
+    for t0 in [1e2, 1e3, 1e4] {
+        let (vm, em) = fold(&membrane(t0), 0.5);
+        println!(
+            "T0 {t0}: V_max {vm} +- {em:.1e}, above the plane's by {:.3e}",
+            vm - vp
+        );
+        assert!(
+            vm - vp > 3.0 * (em + ep),
+            "T0 {t0}: {vm} vs the plane's {vp}"
+        );
+        gaps.push(((vm - vp) * t0, em));
+    }
+    // (V_max - V_plane) T0 settles: 1/T0 convergence
+    for w in gaps.windows(2) {
+        let ((g0, _), (g1, e1)) = (w[0], w[1]);
+        assert!((g1 / g0 - 1.0).abs() < 0.05, "{gaps:?}");
+        assert!(e1 * 1e4 < 0.1 * g1, "{gaps:?}");
+    }
+    // the same fold from another requested volume
+    let (v1, e1) = fold(&membrane(1e3), 0.5);
+    let (v2, e2) = fold(&membrane(1e3), 0.25);
+    assert!((v1 - v2).abs() <= 3.0 * (e1 + e2), "{v1} {v2}");
 }
