@@ -67,3 +67,4 @@ def test_the_fe_only_functions_refuse_naming_shoot():
         with pytest.raises(elastocap.SceneError) as e:
             f(PINNED / "needle.toml")
         assert e.value.kind == "fe_unsupported" and "elastocap.shoot(scene)" in str(e.value)
+        assert "elastocap.solve(scene)" in str(e.value)

@@ -68,8 +68,8 @@ fn with_overrides(mut s: Scene, overrides: Overrides) -> Result<Scene, AppError>
     Ok(s)
 }
 
-/// Refuse a scene the FE minimizer does not solve yet (a needle's rim, a
-/// pinned contact line), naming the command that does.
+/// Refuse a pinned scene (a needle's rim, a pinned contact line) in a
+/// command that does not take one yet, naming the commands that do.
 pub fn fe_supported(scene: &Scene, command: &str) -> Result<(), AppError> {
     match scene.fe_unsupported() {
         None => Ok(()),
@@ -80,7 +80,9 @@ pub fn fe_supported(scene: &Scene, command: &str) -> Result<(), AppError> {
 /// The one-line refusal of [`fe_supported`].
 pub fn fe_refusal(field: &str, command: &str) -> String {
     format!(
-        "{command}: {field}: the finite-element solver does not solve a needle's rim or a \
-         pinned contact line yet; allowed: `elastocap shoot SCENE` (the shooting solves it)"
+        "{command}: {field}: {command} does not take a needle's rim or a pinned contact line \
+         yet; allowed: `elastocap solve SCENE` (the pinned state by the FE), `elastocap sweep \
+         SCENE --hysteresis --vary drop.volume=...` (a volume path on a plane or a membrane), \
+         `elastocap shoot SCENE` (the shooting)"
     )
 }

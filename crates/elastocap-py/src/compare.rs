@@ -105,7 +105,7 @@ pub fn verify(
     elements: Option<i64>,
     tolerance: Option<f64>,
 ) -> PyResult<PyVerification> {
-    let scene = with_overrides(py, scene_of(scene)?, elements, tolerance)?;
+    let scene = with_overrides(py, scene_of(scene)?, elements, tolerance, "verify")?;
     let v = detached(py, "verify", || verification(&scene))?.map_err(|e| solve_error(py, &e))?;
     let json = v.to_json();
     let (fe_outcome, shooting_outcome) = (v.fe_line(), v.shooting_line());

@@ -23,8 +23,9 @@ pub struct PyScene {
 
 /// The scene a Python argument names (a Scene, a dict, TOML text or a path;
 /// None is the default scene).
-/// `scene` if the FE solves it; a needle's rim or a pinned line raises
-/// `SceneError` (kind "fe_unsupported") naming `elastocap.shoot`.
+/// `scene` if `command` takes it; a needle's rim or a pinned line raises
+/// `SceneError` (kind "fe_unsupported") naming `elastocap.solve` and
+/// `elastocap.shoot`.
 pub fn fe_scene(py: Python<'_>, scene: Scene, command: &str) -> PyResult<Scene> {
     match scene.fe_unsupported() {
         None => Ok(scene),
@@ -34,7 +35,8 @@ pub fn fe_scene(py: Python<'_>, scene: Scene, command: &str) -> PyResult<Scene> 
             field,
             py.None().into_bound(py),
             elastocap_app::load::fe_refusal(field, command)
-                .replace("`elastocap shoot SCENE`", "elastocap.shoot(scene)"),
+                .replace("`elastocap shoot SCENE`", "elastocap.shoot(scene)")
+                .replace("`elastocap solve SCENE`", "elastocap.solve(scene)"),
         )),
     }
 }

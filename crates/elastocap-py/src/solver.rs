@@ -19,14 +19,16 @@ pub fn detached<T: Send>(py: Python<'_>, what: &str, f: impl FnOnce() -> T + Sen
         .map_err(|_| internal(py, what))
 }
 
-/// `scene` with the CLI's `--elements` / `--tolerance` overrides.
+/// `scene` with the CLI's `--elements` / `--tolerance` overrides, if
+/// `command` takes it (not a pinned scene).
 pub fn with_overrides(
     py: Python<'_>,
     scene: Scene,
     elements: Option<i64>,
     tolerance: Option<f64>,
+    command: &str,
 ) -> PyResult<Scene> {
-    let s = crate::scene::fe_scene(py, scene, "solve")?;
+    let s = crate::scene::fe_scene(py, scene, command)?;
     mesh_overrides(py, s, elements, tolerance)
 }
 
@@ -243,7 +245,7 @@ pub fn solve(
     if scene.pin().is_some() {
         return solve_pinned(py, scene, elements, tolerance, settings_of(settings), check);
     }
-    let scene = with_overrides(py, scene, elements, tolerance)?;
+    let scene = with_overrides(py, scene, elements, tolerance, "solve")?;
     let settings = settings_of(settings);
     let out = detached(py, "solve", || {
         let mut solver = Solver::new(settings)?;
@@ -368,7 +370,7 @@ impl PySolver {
         frozen_contact_reference: Option<f64>,
         check: bool,
     ) -> PyResult<Py<PyRes>> {
-        let scene = with_overrides(py, scene_of(scene)?, elements, tolerance)?;
+        let scene = with_overrides(py, scene_of(scene)?, elements, tolerance, "Solver.solve")?;
         let start: Option<Arc<Solution>> = match start {
             None => None,
             Some(r) => Some(r.solution.clone().ok_or_else(|| {

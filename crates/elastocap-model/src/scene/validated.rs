@@ -70,10 +70,11 @@ impl Scene {
         }
         self.contact.and_then(|c| c.pin)
     }
-    /// The pinning effect of this scene the finite-element minimizer does
-    /// not solve yet (`Some`: the field that names it — a needle's rim, a
-    /// pinned line), so that it is refused, never solved as a free line.
-    /// The shooting solves these scenes.
+    /// The pinning effect of this scene (`Some`: the field that names it —
+    /// a needle's rim, a pinned line) that the commands built for free lines
+    /// (the sweep's path follower, `family`, `infer`, `work-precision`)
+    /// refuse, so that it is never solved as a free line. `solve`,
+    /// `sweep --hysteresis`, `verify` and `shoot` take it.
     pub fn fe_unsupported(&self) -> Option<&'static str> {
         match self.pin() {
             Some(Pin::Rim) => Some("substrate.needle = true"),
