@@ -3,7 +3,7 @@
 
 use elastocap_fe::{Solution, SolveError};
 use elastocap_model::{Material, Quantity, Report, Scene};
-use elastocap_shoot::general::{GeneralReport, GeneralSettings};
+use elastocap_shoot::general::{GeneralQuantity, GeneralReport, GeneralSettings};
 use elastocap_shoot::{ShootError, ShootSettings};
 use serde::Serialize;
 
@@ -247,11 +247,13 @@ pub fn general_as_report(scene: &Scene, g: &GeneralReport) -> Report {
     let errors = g.errors.as_ref().map(|e| {
         let mut estimates = std::collections::BTreeMap::new();
         for q in compared_general() {
-            if let Some(&x) = GeneralReport::name_of(q).and_then(|gq| e.estimates.get(gq)) {
+            let x = GeneralQuantity::counterpart(q).and_then(|g| e.estimates.get(g.name()));
+            if let Some(&x) = x {
                 estimates.insert(q.to_string(), x);
             }
         }
-        estimates.insert("t_m".into(), 0.5 * (e.of("t_s_m_wet") + e.of("t_s_m_dry")));
+        let t_m = 0.5 * (g.error(GeneralQuantity::TSMWet) + g.error(GeneralQuantity::TSMDry));
+        estimates.insert(Quantity::TM.to_string(), t_m);
         elastocap_model::Errors {
             estimates,
             ..e.clone()

@@ -63,14 +63,6 @@ impl Default for Options {
 /// others' relative).
 pub const DIAGRAM: [Quantity; 3] = [Quantity::ThetaD, Quantity::TWm, Quantity::ContactRadius];
 
-/// The diagram's JSON name of a quantity (theta_d in rad, not degrees).
-fn key(q: Quantity) -> &'static str {
-    match q {
-        Quantity::ThetaD => "theta_d",
-        q => q.name(),
-    }
-}
-
 /// The diagram measures quantity `i` in radians (an angle), absolute.
 fn in_radians(i: usize) -> bool {
     DIAGRAM[i].dimension() == Dimension::Angle
@@ -102,11 +94,11 @@ pub struct Quantities {
 }
 
 impl Quantities {
-    /// The quantity of a diagram name (`theta_d`, `t_wm`, else a).
-    pub fn get(&self, name: &str) -> &Value {
-        match name {
-            "theta_d" => &self.theta_d,
-            "t_wm" => &self.t_wm,
+    /// The value of a quantity of the [`DIAGRAM`] (theta_d, T_wm, else a).
+    pub fn get(&self, q: Quantity) -> &Value {
+        match q {
+            Quantity::ThetaD => &self.theta_d,
+            Quantity::TWm => &self.t_wm,
             _ => &self.contact_radius,
         }
     }
@@ -185,10 +177,10 @@ pub struct Estimates {
 }
 
 impl Estimates {
-    fn get(&self, name: &str) -> f64 {
-        match name {
-            "theta_d" => self.theta_d,
-            "t_wm" => self.t_wm,
+    fn get(&self, q: Quantity) -> f64 {
+        match q {
+            Quantity::ThetaD => self.theta_d,
+            Quantity::TWm => self.t_wm,
             _ => self.contact_radius,
         }
     }
@@ -305,7 +297,7 @@ impl Ref {
         } else {
             (value - self.values[i]).abs() / self.values[i].abs()
         };
-        let r = self.estimates.get(key(DIAGRAM[i]));
+        let r = self.estimates.get(DIAGRAM[i]);
         Value {
             value,
             error,
@@ -579,7 +571,7 @@ fn tolerance_route(
 /// measures (the reference must lie far below every error).
 fn worst_ratio(reference: &Ref, fe: &[FePoint], shooting: &[ShootPoint]) -> f64 {
     let mut worst: f64 = 0.0;
-    for name in DIAGRAM.map(key) {
+    for name in DIAGRAM {
         let r = reference.estimates.get(name);
         let errors = fe
             .iter()
@@ -618,7 +610,7 @@ pub fn figure(wp: &WorkPrecision) -> Figure {
         _ => "shooting".into(),
     };
     let mut panels = Vec::new();
-    for (k, name) in DIAGRAM.map(key).into_iter().enumerate() {
+    for (k, name) in DIAGRAM.into_iter().enumerate() {
         let mut ax = Axes::new("solve time (ms)", PANELS[k]);
         ax.log_x = true;
         ax.log_y = true;

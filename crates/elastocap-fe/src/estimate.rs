@@ -49,7 +49,17 @@ pub fn present_quantities(problem: &Problem) -> Vec<Quantity> {
 /// orders 0.2-1.5 at 400-6400 elements on scenes whose other quantities
 /// converge at 2.0). They get the conservative estimate when not resolved
 /// and are listed in `unresolved`, but do not make the state unresolved.
-pub const SECONDARY: [&str; 4] = ["t_m", "stretch_s_wet", "stretch_s_dry", "apex_curvature"];
+pub const SECONDARY: [Quantity; 4] = [
+    Quantity::TM,
+    Quantity::StretchSWet,
+    Quantity::StretchSDry,
+    Quantity::ApexCurvature,
+];
+
+/// `name` is a [`SECONDARY`] quantity's.
+pub fn is_secondary(name: &str) -> bool {
+    SECONDARY.iter().any(|q| q.name() == name)
+}
 
 /// Observed orders within this range count as asymptotic. The lower edge
 /// leaves room for the apex height's h^2 log h (the axis): observed 1.55-1.8
@@ -466,7 +476,7 @@ pub fn richardson(
         method: format!("richardson {} elements", counts.join("/")),
         estimates,
         observed_order: observed,
-        asymptotic: unresolved.iter().all(|q| SECONDARY.contains(&q.as_str())),
+        asymptotic: unresolved.iter().all(|q| is_secondary(q)),
         orders,
         algebraic,
         unresolved,

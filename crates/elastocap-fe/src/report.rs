@@ -1,6 +1,6 @@
 //! The user-facing result: an [`elastocap_model::Report`] from a [`Solution`].
 
-use elastocap_model::{ContactLine, MembraneLaw, MembraneSide, Report};
+use elastocap_model::{ContactLine, MembraneLaw, MembraneSide, Quantity, Report};
 
 use crate::mesh::Part;
 use crate::problem::MembraneModel;
@@ -198,44 +198,24 @@ pub fn discrete_report(sol: &Solution) -> Report {
 /// The report's quantities replaced by their Richardson-extrapolated
 /// values, and its error estimates by theirs.
 fn use_extrapolated(rep: &mut Report) {
-    let Some(e) = rep.errors.as_mut() else {
+    let Some(e) = rep.errors.as_ref() else {
         return;
     };
     let (Some(values), Some(errors)) = (e.extrapolated.clone(), e.extrapolated_errors.clone())
     else {
         return;
     };
-    for (q, v) in &values {
-        let slot = match q.as_str() {
-            "theta_d_deg" => &mut rep.theta_d_deg,
-            "theta_wm_deg" => &mut rep.theta_wm_deg,
-            "theta_dm_deg" => &mut rep.theta_dm_deg,
-            "t_wm" => &mut rep.t_wm,
-            "t_dm" => &mut rep.t_dm,
-            "t_m" => &mut rep.t_m,
-            "contact_radius" => &mut rep.contact_radius,
-            "contact_reference" => &mut rep.contact_reference,
-            "apex_height" => &mut rep.apex_height,
-            "apex_curvature" => &mut rep.apex_curvature,
-            "pressure" => &mut rep.pressure,
-            "energy" => &mut rep.energy,
-            "stretch_s_wet" => &mut rep.stretch_s_wet,
-            "stretch_s_dry" => &mut rep.stretch_s_dry,
-            "pinning_force" | "stretch_jump_signed" | "drop_area" => {
-                if let Some(c) = rep.contact.as_mut() {
-                    match q.as_str() {
-                        "pinning_force" => c.pinning_force = *v,
-                        "stretch_jump_signed" => c.stretch_jump_signed = *v,
-                        _ => c.drop_area = *v,
-                    }
-                }
-                continue;
-            }
-            _ => continue,
-        };
-        *slot = *v;
+    for (q, v) in values
+        .iter()
+        .filter_map(|(n, v)| Some((Quantity::from_name(n)?, *v)))
+    {
+        if q.has_estimate() {
+            rep.set(q, v);
+        }
     }
-    e.estimates = errors;
-    e.method = format!("extrapolated, {}", e.method);
+    if let Some(e) = rep.errors.as_mut() {
+        e.estimates = errors;
+        e.method = format!("extrapolated, {}", e.method);
+    }
     rep.extrapolated = true;
 }

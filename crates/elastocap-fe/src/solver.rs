@@ -1129,7 +1129,7 @@ fn not_resolved(sol: &Solution) -> Option<NotResolved> {
     let quantities: Vec<UnresolvedQuantity> = e.map_or(Vec::new(), |e| {
         e.unresolved
             .iter()
-            .filter(|q| !estimate::SECONDARY.contains(&q.as_str()))
+            .filter(|q| !estimate::is_secondary(q))
             .map(|q| UnresolvedQuantity {
                 quantity: q.clone(),
                 orders: e.orders.get(q).cloned().unwrap_or_default(),

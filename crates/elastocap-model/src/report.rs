@@ -365,6 +365,51 @@ impl Report {
         q.of(self)
     }
 
+    /// Sets quantity `q` to `v`; a contact quantity only where the report
+    /// has a [`ContactReport`] (else nothing changes).
+    pub fn set(&mut self, q: Quantity, v: f64) {
+        if let Some(slot) = self.slot(q) {
+            *slot = v;
+        }
+    }
+
+    /// Where quantity `q` is stored (`None`: a contact quantity of a
+    /// report without a [`ContactReport`]).
+    fn slot(&mut self, q: Quantity) -> Option<&mut f64> {
+        use Quantity::*;
+        let contact = self.contact.as_mut();
+        Some(match q {
+            Volume => &mut self.volume,
+            Pretension => &mut self.pretension,
+            ThetaD => &mut self.theta_d_deg,
+            ThetaWm => &mut self.theta_wm_deg,
+            ThetaDm => &mut self.theta_dm_deg,
+            TWm => &mut self.t_wm,
+            TDm => &mut self.t_dm,
+            TM => &mut self.t_m,
+            ContactRadius => &mut self.contact_radius,
+            ContactReference => &mut self.contact_reference,
+            ApexHeight => &mut self.apex_height,
+            ApexCurvature => &mut self.apex_curvature,
+            Pressure => &mut self.pressure,
+            Energy => &mut self.energy,
+            StretchSWet => &mut self.stretch_s_wet,
+            StretchSDry => &mut self.stretch_s_dry,
+            StretchJump => &mut self.stretch_jump,
+            ForceBalanceResidual => &mut self.force_balance_residual,
+            TmVariation => &mut self.tm_variation,
+            PretensionResidual => &mut self.pretension_residual,
+            ContactResidual => &mut self.contact_residual,
+            MeridionalResidual => &mut self.meridional_residual,
+            KktResidual => &mut self.kkt_residual,
+            PinningForce => &mut contact?.pinning_force,
+            StretchJumpSigned => &mut contact?.stretch_jump_signed,
+            Worthington => &mut contact?.worthington,
+            MaxVolume => &mut contact?.max_volume,
+            DropArea => &mut contact?.drop_area,
+        })
+    }
+
     /// The contact line's state (free without a [`ContactReport`]).
     pub fn contact_state(&self) -> ContactState {
         self.contact.map_or(ContactState::Free, |c| c.contact_state)
@@ -637,5 +682,24 @@ mod tests {
         );
         assert!(table.contains("angle at the rim [deg]"), "{table}");
         assert!(!table.contains("max volume"), "{table}");
+    }
+
+    /// `set` writes where `value` reads, for every quantity; a contact
+    /// quantity of a free line stays absent.
+    #[test]
+    fn set_and_value_agree_for_every_quantity() {
+        let mut r = report(Some(ContactReport::empty(ContactState::Receding)));
+        let mut free = report(None);
+        for (k, q) in Quantity::ALL.into_iter().enumerate() {
+            let v = 0.25 + k as f64;
+            r.set(q, v);
+            assert_eq!(r.value(q), v, "{q}");
+            free.set(q, v);
+            if Quantity::CONTACT.contains(&q) {
+                assert!(free.value(q).is_nan() && free.contact.is_none(), "{q}");
+            } else {
+                assert_eq!(free.value(q), v, "{q}");
+            }
+        }
     }
 }

@@ -74,8 +74,8 @@ fn main() {
         for q in GENERAL_QUANTITIES {
             println!(
                 "  {q:<24} {:<20.12} +- {:.1e}",
-                g.quantity(q).unwrap(),
-                g.errors.as_ref().map_or(f64::NAN, |e| e.of(q))
+                g.get(q),
+                g.errors.as_ref().map_or(f64::NAN, |e| e.of(q.name()))
             );
         }
         println!(
@@ -107,11 +107,12 @@ fn main() {
             let mut largest: f64 = 0.0;
             let mut f = vec![];
             for q in GENERAL_QUANTITIES {
-                let (v, e) = (g.quantity(q).unwrap(), exact.quantity(q).unwrap());
+                let (v, e) = (g.get(q), exact.get(q));
                 let truth = (v - e).abs();
                 largest = largest.max(truth / e.abs().max(1.0));
-                if truth > 1e2 * exact.errors.as_ref().map_or(f64::NAN, |e| e.of(q)) + 1e-13 {
-                    f.push(g.errors.as_ref().map_or(f64::NAN, |e| e.of(q)) / truth);
+                if truth > 1e2 * exact.errors.as_ref().map_or(f64::NAN, |e| e.of(q.name())) + 1e-13
+                {
+                    f.push(g.errors.as_ref().map_or(f64::NAN, |e| e.of(q.name())) / truth);
                 }
             }
             f.sort_by(f64::total_cmp);

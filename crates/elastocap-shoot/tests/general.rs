@@ -185,10 +185,10 @@ fn mooney_rivlin_wet_membrane_is_not_a_spherical_cap() {
     assert!((s.theta_wm_deg + p.theta_wm_deg).abs() < 1e-10);
     assert!((s.apex_height + p.apex_height).abs() < 1e-12);
     for q in GENERAL_QUANTITIES
-        .iter()
-        .filter(|q| !q.contains("wm") && !q.contains("height"))
+        .into_iter()
+        .filter(|q| !q.name().contains("wm") && !q.name().contains("height"))
     {
-        let (a, b) = (s.quantity(q).unwrap(), p.quantity(q).unwrap());
+        let (a, b) = (s.get(q), p.get(q));
         assert!((a - b).abs() < 1e-10 * a.abs().max(1.0), "{q}: {a} {b}");
     }
     // the reported (2.27) independently from the law's tensions
@@ -315,11 +315,12 @@ fn results_converge_with_the_tolerance_and_the_estimate_holds() {
             let g = solve(Kind::Sessile, 0.05, ratio, &with_rtol(rtol));
             let mut largest: f64 = 0.0;
             for q in GENERAL_QUANTITIES {
-                let truth = (g.quantity(q).unwrap() - exact.quantity(q).unwrap()).abs();
-                let est = g.errors.as_ref().map_or(f64::NAN, |e| e.of(q));
-                largest = largest.max(truth / exact.quantity(q).unwrap().abs().max(1.0));
+                let truth = (g.get(q) - exact.get(q)).abs();
+                let est = g.errors.as_ref().map_or(f64::NAN, |e| e.of(q.name()));
+                largest = largest.max(truth / exact.get(q).abs().max(1.0));
                 // measurable: well above the reference's own error and roundoff
-                if truth > 10.0 * exact.errors.as_ref().map_or(f64::NAN, |e| e.of(q)) + 1e-14 {
+                if truth > 10.0 * exact.errors.as_ref().map_or(f64::NAN, |e| e.of(q.name())) + 1e-14
+                {
                     let f = est / truth;
                     assert!(
                         f > 0.1 && f < 10.0,

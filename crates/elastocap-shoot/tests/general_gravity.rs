@@ -63,7 +63,7 @@ fn reduces_to_the_zero_gravity_shooting() {
             let g = solve(&sc, 0.0, &st).unwrap();
             assert_eq!(g.omega2, 0.0);
             for q in GENERAL_QUANTITIES {
-                let (a, b) = (g.quantity(q).unwrap(), z.quantity(q).unwrap());
+                let (a, b) = (g.get(q), z.get(q));
                 assert!(
                     (a - b).abs() < 1e-9 * b.abs().max(1.0),
                     "{kind} {material:?} {q}: {a} vs {b}"
@@ -178,12 +178,13 @@ fn general_laws_with_gravity() {
                 assert_eq!(flatter, kind == "sessile", "{tag}");
                 let t = solve(&sc, omega2, &tight).unwrap();
                 for q in GENERAL_QUANTITIES {
-                    let (a, b) = (g.quantity(q).unwrap(), t.quantity(q).unwrap());
+                    let (a, b) = (g.get(q), t.get(q));
                     let (e, truth) = (
-                        g.errors.as_ref().map_or(f64::NAN, |e| e.of(q)),
+                        g.errors.as_ref().map_or(f64::NAN, |e| e.of(q.name())),
                         (a - b).abs(),
                     );
-                    if truth > 10.0 * t.errors.as_ref().map_or(f64::NAN, |e| e.of(q)) + 1e-14 {
+                    if truth > 10.0 * t.errors.as_ref().map_or(f64::NAN, |e| e.of(q.name())) + 1e-14
+                    {
                         assert!(e > 0.1 * truth, "{tag} {q}: est {e:e} true {truth:e}");
                     }
                     assert!(e < 1e-8 * b.abs().max(1.0), "{tag} {q}");

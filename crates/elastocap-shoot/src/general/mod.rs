@@ -22,9 +22,11 @@
 mod gravity;
 mod law;
 mod ode;
+mod quantity;
 mod shot;
 mod with_gravity;
 
+pub use quantity::{GeneralQuantity, GENERAL_QUANTITIES};
 pub use with_gravity::with_gravity;
 
 use std::collections::BTreeMap;
@@ -175,90 +177,31 @@ pub struct GeneralReport {
     pub solve_ms: f64,
 }
 
-/// The reported quantities that carry an error estimate.
-pub const GENERAL_QUANTITIES: [&str; 23] = [
-    "theta_d_deg",
-    "theta_wm_deg",
-    "theta_dm_deg",
-    "t_s_wet",
-    "t_phi_wet",
-    "t_s_dry",
-    "t_phi_dry",
-    "t_s_m_wet",
-    "t_phi_m_wet",
-    "t_s_m_dry",
-    "t_phi_m_dry",
-    "contact_radius",
-    "contact_reference",
-    "apex_height",
-    "apex_curvature",
-    "pressure",
-    "membrane_centre_height",
-    "centre_stretch",
-    "centre_tension",
-    "stretch_s_wet",
-    "stretch_s_dry",
-    "stretch_phi",
-    "energy",
-];
-
 impl GeneralReport {
-    /// A quantity by name (those of [`GENERAL_QUANTITIES`]).
+    /// The value of quantity `q`.
+    pub fn get(&self, q: GeneralQuantity) -> f64 {
+        q.of(self)
+    }
+
+    /// A quantity by name (those of [`GENERAL_QUANTITIES`]; the edges).
     pub fn quantity(&self, name: &str) -> Option<f64> {
-        Some(match name {
-            "theta_d_deg" => self.theta_d_deg,
-            "theta_wm_deg" => self.theta_wm_deg,
-            "theta_dm_deg" => self.theta_dm_deg,
-            "t_s_wet" => self.t_s_wet,
-            "t_phi_wet" => self.t_phi_wet,
-            "t_s_dry" => self.t_s_dry,
-            "t_phi_dry" => self.t_phi_dry,
-            "t_s_m_wet" => self.t_s_m_wet,
-            "t_phi_m_wet" => self.t_phi_m_wet,
-            "t_s_m_dry" => self.t_s_m_dry,
-            "t_phi_m_dry" => self.t_phi_m_dry,
-            "contact_radius" => self.contact_radius,
-            "contact_reference" => self.contact_reference,
-            "apex_height" => self.apex_height,
-            "apex_curvature" => self.apex_curvature,
-            "pressure" => self.pressure,
-            "membrane_centre_height" => self.membrane_centre_height,
-            "centre_stretch" => self.centre_stretch,
-            "centre_tension" => self.centre_tension,
-            "stretch_s_wet" => self.stretch_s_wet,
-            "stretch_s_dry" => self.stretch_s_dry,
-            "stretch_phi" => self.stretch_phi,
-            "energy" => self.energy,
-            _ => return None,
-        })
+        GeneralQuantity::from_name(name).map(|q| q.of(self))
     }
 
-    /// The name of the general membrane's counterpart of a report's
-    /// quantity (the meridional total tensions T_s for t_wm and t_dm);
-    /// `None` where it has none (T^m: T_s^m and T_phi^m differ).
-    pub fn name_of(q: Quantity) -> Option<&'static str> {
-        match q {
-            Quantity::TWm => Some("t_s_wet"),
-            Quantity::TDm => Some("t_s_dry"),
-            q if GENERAL_QUANTITIES.contains(&q.name()) => Some(q.name()),
-            _ => None,
-        }
+    /// The error estimate of quantity `q` (NaN when none).
+    pub fn error(&self, q: GeneralQuantity) -> f64 {
+        self.errors.as_ref().map_or(f64::NAN, |e| e.of(q.name()))
     }
 
-    /// The counterpart of a report's quantity ([`GeneralReport::name_of`];
-    /// NaN where there is none).
+    /// The counterpart of a report's quantity
+    /// ([`GeneralQuantity::counterpart`]; NaN where there is none).
     pub fn value(&self, q: Quantity) -> f64 {
-        GeneralReport::name_of(q)
-            .and_then(|n| self.quantity(n))
-            .unwrap_or(f64::NAN)
+        GeneralQuantity::counterpart(q).map_or(f64::NAN, |g| self.get(g))
     }
 
     /// The error estimate of a report's quantity's counterpart (NaN when none).
     pub fn error_of(&self, q: Quantity) -> f64 {
-        match (GeneralReport::name_of(q), &self.errors) {
-            (Some(n), Some(e)) => e.of(n),
-            _ => f64::NAN,
-        }
+        GeneralQuantity::counterpart(q).map_or(f64::NAN, |g| self.error(g))
     }
 }
 
@@ -775,7 +718,7 @@ fn acceptance(r: &GeneralReport, st: &ShootSettings) -> Vec<CheckFailure> {
     };
     let bad = GENERAL_QUANTITIES
         .iter()
-        .filter(|q| !r.quantity(q).is_some_and(f64::is_finite))
+        .filter(|q| !r.get(**q).is_finite())
         .count();
     check(Check::Finite, bad as f64, 0.0);
     let scale = r.t_s_wet.max(r.t_s_dry).max(1.0);
@@ -972,18 +915,14 @@ fn estimate(
     let closure = (f64::EPSILON * base.t_s_wet.max(base.t_s_dry).max(1.0)).to_degrees();
     let mut estimates = BTreeMap::new();
     for q in GENERAL_QUANTITIES {
-        let v = base.quantity(q)?;
-        let of = |r: &GeneralReport| r.quantity(q).map_or(f64::NAN, |w| (w - v).abs());
+        let v = base.get(q);
+        let of = |r: &GeneralReport| (r.get(q) - v).abs();
         let integrator = loose
             .iter()
             .map(|(lt, r)| of(r) / (lt / tol.rtol - 1.0))
             .fold(0.0, f64::max);
         let newton = corrected.as_ref().map_or(0.0, of);
-        let angle = if q.starts_with("theta_") {
-            closure
-        } else {
-            0.0
-        };
+        let angle = if q.is_angle() { closure } else { 0.0 };
         estimates.insert(
             q.to_string(),
             integrator + newton + 4.0 * f64::EPSILON * v.abs() + angle,
