@@ -99,8 +99,7 @@ fn to_needle_units(mut rep: Report, needle: &Scene) -> Report {
     if let Some(e) = rep.errors.as_mut() {
         scale_errors(e, &scale);
         // the volume is the scene's: Wo exact but for rounding
-        e.estimates
-            .insert("worthington".into(), 4.0 * f64::EPSILON * worthington);
+        e.set(Quantity::Worthington, 4.0 * f64::EPSILON * worthington);
     }
     rep.method = "fe (needle)".into();
     rep
@@ -108,6 +107,7 @@ fn to_needle_units(mut rep: Report, needle: &Scene) -> Report {
 
 fn scale_errors(e: &mut Errors, scale: &dyn Fn(&str) -> f64) {
     // the rim's force is no needle quantity (NaN, as the shooting's)
+    e.remove(Quantity::PinningForce);
     let maps = [
         Some(&mut e.estimates),
         Some(&mut e.algebraic),
@@ -115,13 +115,10 @@ fn scale_errors(e: &mut Errors, scale: &dyn Fn(&str) -> f64) {
         e.extrapolated_errors.as_mut(),
     ];
     for m in maps.into_iter().flatten() {
-        m.remove("pinning_force");
         for (q, v) in m.iter_mut() {
             *v *= scale(q);
         }
     }
-    e.orders.remove("pinning_force");
-    e.unresolved.retain(|q| q != "pinning_force");
 }
 
 /// A fold's volumes in the needle's units (the plate's / s^3).
@@ -192,7 +189,7 @@ pub fn solve(solver: &mut Solver, needle: &Scene) -> Result<(Solution, Report), 
     if let (Some(c), Some((v, e))) = (rep.contact.as_mut(), max_volume) {
         c.max_volume = v * k;
         if let Some(errs) = rep.errors.as_mut() {
-            errs.estimates.insert("max_volume".into(), e * k);
+            errs.set(Quantity::MaxVolume, e * k);
         }
     }
     Ok((sol, rep))

@@ -247,17 +247,20 @@ fn propagate(out: &mut Solution, hi: &Solution, lo: &Solution, step: f64, fb: f6
     };
     let df = slope(Quantity::PinningForce);
     let f = rep.contact.map_or(f64::NAN, |c| c.pinning_force);
-    let e_x = e.of("pinning_force") / df.abs();
+    let e_x = e.get(Quantity::PinningForce) / df.abs();
     let coordinate = if out.state.problem.membrane.is_some() {
-        Quantity::ContactReference.name()
+        Quantity::ContactReference
     } else {
-        Quantity::ContactRadius.name()
+        Quantity::ContactRadius
     };
-    for (q, v) in e.estimates.iter_mut() {
-        *v = match q.as_str() {
-            "pinning_force" => (f - fb).abs() + e.algebraic.get(q).copied().unwrap_or(0.0),
-            q if q == coordinate => *v + e_x,
-            q => *v + Quantity::from_name(q).map_or(0.0, slope).abs() * e_x,
+    for (name, v) in e.estimates.iter_mut() {
+        let q = Quantity::from_name(name);
+        *v = if q == Some(Quantity::PinningForce) {
+            (f - fb).abs() + e.algebraic.get(name).copied().unwrap_or(0.0)
+        } else if q == Some(coordinate) {
+            *v + e_x
+        } else {
+            *v + q.map_or(0.0, slope).abs() * e_x
         };
     }
     e.extrapolated = None;

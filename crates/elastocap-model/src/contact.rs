@@ -17,11 +17,13 @@ use serde::Serialize;
 use crate::error::SceneError;
 use crate::field::{checked, get_bool, get_f64, only_keys};
 use crate::hysteresis::{Hysteresis, Pin};
+use crate::quantity::Quantity;
 
+/// The keys; a pin's position is named by its quantity.
 const KEYS: [&str; 5] = [
     "pinned",
-    "contact_reference",
-    "contact_radius",
+    Quantity::ContactReference.name(),
+    Quantity::ContactRadius.name(),
     "receding_angle_deg",
     "advancing_angle_deg",
 ];
@@ -60,13 +62,13 @@ impl RawContact {
             pinned: get_bool(c, "pinned", "contact.pinned", ALLOWED_PINNED)?,
             contact_reference: get_f64(
                 c,
-                "contact_reference",
+                Quantity::ContactReference.name(),
                 "contact.contact_reference",
                 ALLOWED_REFERENCE,
             )?,
             contact_radius: get_f64(
                 c,
-                "contact_radius",
+                Quantity::ContactRadius.name(),
                 "contact.contact_radius",
                 ALLOWED_RADIUS,
             )?,

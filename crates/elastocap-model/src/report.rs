@@ -266,9 +266,32 @@ pub struct Errors {
 }
 
 impl Errors {
-    /// The estimate for quantity `q` (NaN when none).
+    /// The estimate for quantity `q` by its name (NaN when none).
     pub fn of(&self, q: &str) -> f64 {
         self.estimates.get(q).copied().unwrap_or(f64::NAN)
+    }
+    /// The estimate for quantity `q` (NaN when none).
+    pub fn get(&self, q: Quantity) -> f64 {
+        self.of(q.name())
+    }
+    /// Sets the estimate for quantity `q`.
+    pub fn set(&mut self, q: Quantity, estimate: f64) {
+        self.estimates.insert(q.name().into(), estimate);
+    }
+    /// Removes quantity `q` from every map and list (a quantity the scene
+    /// does not have).
+    pub fn remove(&mut self, q: Quantity) {
+        let n = q.name();
+        self.estimates.remove(n);
+        self.algebraic.remove(n);
+        self.orders.remove(n);
+        self.unresolved.retain(|u| u != n);
+        for m in [&mut self.extrapolated, &mut self.extrapolated_errors]
+            .into_iter()
+            .flatten()
+        {
+            m.remove(n);
+        }
     }
     /// The largest error estimate of the extrapolated angles, in radians
     /// (infinite when there are none).
@@ -349,7 +372,7 @@ impl Quantity {
 
     /// Its error estimate in `rep`, in its unit (NaN when there is none).
     pub fn error_in(self, rep: &Report) -> f64 {
-        rep.errors.as_ref().map_or(f64::NAN, |e| e.of(self.name()))
+        rep.errors.as_ref().map_or(f64::NAN, |e| e.get(self))
     }
 }
 

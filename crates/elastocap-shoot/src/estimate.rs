@@ -206,8 +206,7 @@ pub fn fold(
         loose.push((lt.rtol, membrane_report(&at, omega2, &f.state)?));
     }
     let mut e = combine(base, &loose, None, tol.rtol);
-    e.estimates
-        .insert("volume".into(), volume + 4.0 * f64::EPSILON * vmax);
+    e.set(Quantity::Volume, volume + 4.0 * f64::EPSILON * vmax);
     // the fold's location along the branch
     let at = sys.at(Stage::Gravity {
         volume: before.0.exp(),
@@ -217,7 +216,8 @@ pub fn fold(
     if drop > 0.0 {
         let k = (4.0 * f64::EPSILON * lambda_f.abs().max(1.0) / drop).sqrt();
         // (V_max itself is stationary there: second order in the location)
-        for (q, est) in e.estimates.iter_mut().filter(|(q, _)| *q != "volume") {
+        let volume = Quantity::Volume.name();
+        for (q, est) in e.estimates.iter_mut().filter(|(q, _)| *q != volume) {
             if let (Some(a), Some(b)) = (base.quantity(q), prior.quantity(q)) {
                 *est += k * (a - b).abs();
             }

@@ -11,7 +11,7 @@
 
 use elastocap_model::error::Num;
 use elastocap_model::scene::{MAX_VOLUME, MIN_VOLUME};
-use elastocap_model::{Budget, Report, Scene};
+use elastocap_model::{Budget, Quantity, Report, Scene};
 use elastocap_path::{follow_arclength, Branch, End, Options};
 
 use crate::branch::ShootBranch;
@@ -177,7 +177,7 @@ pub fn needle_drop(scene: &Scene, st: &ShootSettings) -> Result<Report, ShootErr
             c.max_volume = m.volume;
         }
         if let Some(e) = r.errors.as_mut() {
-            e.estimates.insert("max_volume".into(), m.error);
+            e.set(Quantity::MaxVolume, m.error);
         }
     }
     r.solve_ms = clock.elapsed().as_secs_f64() * 1e3;

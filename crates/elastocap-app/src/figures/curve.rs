@@ -6,7 +6,7 @@
 
 use elastocap_fe::path::PathRequest;
 use elastocap_fe::{Solution, SolveError, Solver};
-use elastocap_model::{NoEquilibrium, Parameter, Report, Scene};
+use elastocap_model::{NoEquilibrium, Parameter, Quantity, Report, Scene};
 
 /// A converged point of a curve.
 #[derive(Debug, Clone)]
@@ -53,8 +53,8 @@ impl Traced {
             .collect()
     }
     /// Quantity `q` of the report against the followed parameter.
-    pub fn series(&self, q: &str) -> Vec<[f64; 2]> {
-        self.xy(|p| [p.value, p.report.quantity(q).unwrap_or(f64::NAN)])
+    pub fn series(&self, q: Quantity) -> Vec<[f64; 2]> {
+        self.xy(|p| [p.value, p.report.value(q)])
     }
     /// The point whose value is nearest `v`.
     pub fn nearest(&self, v: f64) -> Option<&Point> {

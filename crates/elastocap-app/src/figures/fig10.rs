@@ -3,7 +3,7 @@
 //! paper's convention), V = 0.05, against T0: (a) angles, (b) tensions,
 //! (c) contact radius.
 
-use elastocap_model::{Parameter, Scene};
+use elastocap_model::{Parameter, Quantity, Scene};
 use elastocap_plot::{Axes, Curve, Dash, Figure, LegendPosition, Marker, MarkerShape, Style};
 use serde_json::json;
 
@@ -124,18 +124,15 @@ fn drawn(traced: &[(f64, Traced)], gamma_sv: f64, normalize: bool) -> Figure {
     b.log_y = !normalize;
     let angle_marks = angle_marks();
     for (k, (g, t)) in traced.iter().enumerate() {
-        for (i, q) in ["theta_d_deg", "theta_wm_deg", "theta_dm_deg"]
-            .into_iter()
-            .enumerate()
-        {
+        for (i, q) in Quantity::ANGLES.into_iter().enumerate() {
             a.curves.push(
                 Curve::new("", t.series(q))
                     .with_style(with_mark(line(k, GREYS[i]), angle_marks[i])),
             );
         }
-        let tension = |q: &'static str| {
+        let tension = |q: Quantity| {
             t.xy(move |p| {
-                let v = p.report.quantity(q).unwrap_or(f64::NAN);
+                let v = p.report.value(q);
                 [p.value, if normalize { v / p.value } else { v }]
             })
         };
@@ -149,7 +146,7 @@ fn drawn(traced: &[(f64, Traced)], gamma_sv: f64, normalize: bool) -> Figure {
             _ => st,
         };
         b.curves
-            .push(Curve::new("", tension("t_wm")).with_style(series(line(k, 0.0))));
+            .push(Curve::new("", tension(Quantity::TWm)).with_style(series(line(k, 0.0))));
         // with gamma_sv = gamma_sl = 0 the two tensions are equal (T_dm - T_wm
         // = gamma_sv - gamma_sl): the dry one gets markers so both show
         let dry = if *g == 0.0 && gamma_sv == 0.0 {
@@ -161,9 +158,9 @@ fn drawn(traced: &[(f64, Traced)], gamma_sv: f64, normalize: bool) -> Figure {
             series(line(k, 0.55))
         };
         b.curves
-            .push(Curve::new("", tension("t_dm")).with_style(dry));
+            .push(Curve::new("", tension(Quantity::TDm)).with_style(dry));
         c.curves
-            .push(Curve::new("", t.series("contact_radius")).with_style(line(k, 0.0)));
+            .push(Curve::new("", t.series(Quantity::ContactRadius)).with_style(line(k, 0.0)));
     }
     keys(&mut a, &mut b, gamma_sv);
     a.y_range = Some([0.0, 170.0]);
@@ -225,12 +222,12 @@ fn caption(base: &Scene, normalize: bool) -> String {
 }
 
 /// Quantity `q` of the curve of `gamma_sl[i]` at pre-tension `t0`.
-fn at(traced: &[(f64, Traced)], i: usize, t0: f64, q: &str) -> Option<f64> {
+fn at(traced: &[(f64, Traced)], i: usize, t0: f64, q: Quantity) -> Option<f64> {
     traced[i]
         .1
         .points()
         .find(|p| p.value == t0)
-        .and_then(|p| p.report.quantity(q))
+        .map(|p| p.report.value(q))
 }
 
 fn key_values(
@@ -239,7 +236,7 @@ fn key_values(
     gamma_sv: f64,
 ) -> (serde_json::Value, Vec<String>) {
     let last = traced.len() - 1;
-    let change = |i: usize, j: usize, t0: f64, q: &str| -> Option<f64> {
+    let change = |i: usize, j: usize, t0: f64, q: Quantity| -> Option<f64> {
         Some(at(traced, j, t0, q)? - at(traced, i, t0, q)?)
     };
     let rows: Vec<serde_json::Value> = grid
@@ -247,14 +244,14 @@ fn key_values(
         .filter_map(|&k| {
             Some(json!({
                 "pretension": k,
-                "theta_d_change_0_to_075": change(0, last, k, "theta_d_deg")?,
-                "theta_d_change_0_to_05": change(0, 2, k, "theta_d_deg"),
-                "theta_d_change_025_to_075": change(1, last, k, "theta_d_deg"),
-                "theta_wm_change": change(0, last, k, "theta_wm_deg"),
-                "theta_dm_change": change(0, last, k, "theta_dm_deg"),
-                "t_wm_change_percent": Some(100.0 * change(0, last, k, "t_wm")? / at(traced, 0, k, "t_wm")?),
-                "t_dm_spread_percent": Some(100.0 * change(0, last, k, "t_dm")? / at(traced, 0, k, "t_dm")?),
-                "contact_radius_change": change(0, last, k, "contact_radius"),
+                "theta_d_change_0_to_075": change(0, last, k, Quantity::ThetaD)?,
+                "theta_d_change_0_to_05": change(0, 2, k, Quantity::ThetaD),
+                "theta_d_change_025_to_075": change(1, last, k, Quantity::ThetaD),
+                "theta_wm_change": change(0, last, k, Quantity::ThetaWm),
+                "theta_dm_change": change(0, last, k, Quantity::ThetaDm),
+                "t_wm_change_percent": Some(100.0 * change(0, last, k, Quantity::TWm)? / at(traced, 0, k, Quantity::TWm)?),
+                "t_dm_spread_percent": Some(100.0 * change(0, last, k, Quantity::TDm)? / at(traced, 0, k, Quantity::TDm)?),
+                "contact_radius_change": change(0, last, k, Quantity::ContactRadius),
             }))
         })
         .collect();

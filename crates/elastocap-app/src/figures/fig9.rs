@@ -3,7 +3,7 @@
 //! T_wm. As T0 grows the rigid substrate is recovered: theta_d -> Young
 //! angle, theta_wm, theta_dm -> 0 (checked on to T0 = 1000).
 
-use elastocap_model::Parameter;
+use elastocap_model::{Parameter, Quantity};
 use elastocap_plot::{Axes, Curve, Figure, Inset, LegendPosition, RefLine};
 use serde_json::json;
 
@@ -61,16 +61,16 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
             labels::TENSIONS
         },
     );
-    let tension = |q: &'static str| {
+    let tension = |q: Quantity| {
         t.xy(move |p| {
-            let v = p.report.quantity(q).unwrap_or(f64::NAN);
+            let v = p.report.value(q);
             [p.value, if normalize { v / p.value } else { v }]
         })
     };
     a.curves
-        .push(Curve::new(labels::T_WM, tension("t_wm")).with_style(line(0, 0.0)));
+        .push(Curve::new(labels::T_WM, tension(Quantity::TWm)).with_style(line(0, 0.0)));
     a.curves
-        .push(Curve::new(labels::T_DM, tension("t_dm")).with_style(line(1, 0.0)));
+        .push(Curve::new(labels::T_DM, tension(Quantity::TDm)).with_style(line(1, 0.0)));
     if normalize {
         a.ref_lines.push(RefLine::horizontal(1.0, "$T̄ = T̄_0$"));
     } else {
@@ -84,16 +84,16 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     let mut b = Axes::new(labels::T0, labels::ANGLES);
     let mut inset = Axes::new(labels::T_WM, "$θ$ (deg)");
     let names = [
-        ("theta_d_deg", labels::THETA_D),
-        ("theta_wm_deg", labels::THETA_WM),
-        ("theta_dm_deg", labels::THETA_DM),
+        (Quantity::ThetaD, labels::THETA_D),
+        (Quantity::ThetaWm, labels::THETA_WM),
+        (Quantity::ThetaDm, labels::THETA_DM),
     ];
     for (k, (q, name)) in names.into_iter().enumerate() {
         b.curves
             .push(Curve::new(name, t.series(q)).with_style(line(k, 0.0)));
         let pts = t.xy(|p| {
             if p.report.t_wm <= INSET_T_WM {
-                [p.report.t_wm, p.report.quantity(q).unwrap_or(f64::NAN)]
+                [p.report.t_wm, p.report.value(q)]
             } else {
                 [f64::NAN, f64::NAN]
             }

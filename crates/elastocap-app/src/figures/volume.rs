@@ -2,7 +2,7 @@
 //! against the drop volume at T0 = 1.5, sessile (a) and pendent (b). The
 //! pendent branch ends at its fold V_max (the drop detaches), marked.
 
-use elastocap_model::{Kind, Parameter, Scene};
+use elastocap_model::{Kind, Parameter, Quantity, Scene};
 use elastocap_plot::{Axes, Band, Curve, Dash, Figure, LegendPosition, RefLine, Style};
 use serde_json::json;
 
@@ -130,9 +130,9 @@ fn fold_line(ax: &mut Axes, t: &Traced) {
 fn angles(t: &Traced, scene: &Scene) -> Axes {
     let mut ax = Axes::new(labels::V, labels::ANGLES);
     for (k, (q, name)) in [
-        ("theta_d_deg", labels::THETA_D),
-        ("theta_wm_deg", labels::THETA_WM),
-        ("theta_dm_deg", labels::THETA_DM),
+        (Quantity::ThetaD, labels::THETA_D),
+        (Quantity::ThetaWm, labels::THETA_WM),
+        (Quantity::ThetaDm, labels::THETA_DM),
     ]
     .into_iter()
     .enumerate()
@@ -151,9 +151,9 @@ fn angles(t: &Traced, scene: &Scene) -> Axes {
 fn tensions(t: &Traced, scene: &Scene) -> Axes {
     let mut ax = Axes::new(labels::V, labels::TENSIONS);
     ax.curves
-        .push(Curve::new(labels::T_WM, t.series("t_wm")).with_style(line(0, 0.0)));
+        .push(Curve::new(labels::T_WM, t.series(Quantity::TWm)).with_style(line(0, 0.0)));
     ax.curves
-        .push(Curve::new(labels::T_DM, t.series("t_dm")).with_style(line(1, 0.0)));
+        .push(Curve::new(labels::T_DM, t.series(Quantity::TDm)).with_style(line(1, 0.0)));
     let t0 = scene.pretension();
     ax.ref_lines.push(RefLine::horizontal(
         t0,

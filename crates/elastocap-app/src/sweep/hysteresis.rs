@@ -59,40 +59,58 @@ pub fn volumes(spec: &str) -> Result<Vec<f64>, String> {
     Ok(out)
 }
 
-/// The CSV columns of a hysteresis path.
-pub const COLUMNS: [&str; 9] = [
-    "volume",
-    "contact_state",
-    "theta_d_deg",
-    "contact_radius",
-    "contact_reference",
-    "pinning_force",
-    "stretch_jump_signed",
-    "energy",
-    "theta_d_deg_error",
-];
+/// A column of a hysteresis path's CSV: a quantity, the contact line's
+/// state, or a quantity's error estimate (`<name>_error`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Column {
+    /// a report's quantity
+    Value(Quantity),
+    /// the contact line's state (pinned, receding, advancing)
+    ContactState,
+    /// a quantity's error estimate
+    Error(Quantity),
+}
 
-fn cells(r: &Report) -> Vec<String> {
-    let q = |q: Quantity| r.value(q);
-    let c = r.contact;
-    let num = |x: f64| {
+impl Column {
+    /// The CSV header.
+    pub fn name(self) -> String {
+        match self {
+            Column::Value(q) => q.name().into(),
+            Column::ContactState => "contact_state".into(),
+            Column::Error(q) => format!("{q}_error"),
+        }
+    }
+
+    /// The cell of report `r` (a NaN is an empty cell).
+    fn cell(self, r: &Report) -> String {
+        let x = match self {
+            Column::Value(q) => r.value(q),
+            Column::ContactState => return r.contact_state().to_string(),
+            Column::Error(q) => r.error_of(q),
+        };
         if x.is_nan() {
             String::new()
         } else {
             format!("{x:.12e}")
         }
-    };
-    vec![
-        num(r.volume),
-        r.contact_state().to_string(),
-        num(q(Quantity::ThetaD)),
-        num(q(Quantity::ContactRadius)),
-        num(q(Quantity::ContactReference)),
-        num(c.map_or(f64::NAN, |c| c.pinning_force)),
-        num(c.map_or(f64::NAN, |c| c.stretch_jump_signed)),
-        num(q(Quantity::Energy)),
-        num(r.error_of(Quantity::ThetaD)),
-    ]
+    }
+}
+
+/// The CSV columns of a hysteresis path.
+pub const COLUMNS: [Column; 9] = [
+    Column::Value(Quantity::Volume),
+    Column::ContactState,
+    Column::Value(Quantity::ThetaD),
+    Column::Value(Quantity::ContactRadius),
+    Column::Value(Quantity::ContactReference),
+    Column::Value(Quantity::PinningForce),
+    Column::Value(Quantity::StretchJumpSigned),
+    Column::Value(Quantity::Energy),
+    Column::Error(Quantity::ThetaD),
+];
+
+fn cells(r: &Report) -> Vec<String> {
+    COLUMNS.map(|c| c.cell(r)).to_vec()
 }
 
 /// `sweep --hysteresis`: success when every volume was reached, no
@@ -157,7 +175,7 @@ pub fn run(args: &Args) -> CommandResult {
         "end_message": end,
         "rows": path.rows,
     });
-    let mut csv = COLUMNS.join(",") + "\n";
+    let mut csv = COLUMNS.map(Column::name).join(",") + "\n";
     for r in &path.rows {
         csv.push_str(&cells(r).join(","));
         csv.push('\n');

@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use elastocap_model::Parameter;
+use elastocap_model::{Dimension, Parameter, Quantity};
 use elastocap_plot::{Annotation, Axes, Curve, Dash, Figure, Marker, MarkerShape, RefLine, Style};
 
 use super::record::Record;
@@ -13,54 +13,72 @@ use super::spec::SweepError;
 use super::table::Table;
 use crate::plot_args::PlotSpec;
 
-/// One figure: its file stem, y label and the (column, symbol) curves.
-struct Quantity {
-    file: &'static str,
+/// One figure: its y label and the (quantity, symbol) curves; a figure of
+/// several quantities has a `group` name for its file, one of a single
+/// quantity is named after it.
+struct QuantityFigure {
+    group: Option<&'static str>,
     y_label: &'static str,
-    curves: &'static [(&'static str, &'static str)],
+    curves: &'static [(Quantity, &'static str)],
 }
 
-const FIGURES: [Quantity; 7] = [
-    Quantity {
-        file: "angles",
+impl QuantityFigure {
+    /// The file stem.
+    fn file(&self) -> &'static str {
+        self.group.unwrap_or(self.curves[0].0.name())
+    }
+
+    /// Its quantities are tensions (T0 is a reference line).
+    fn tensions(&self) -> bool {
+        self.curves[0].0.dimension() == Dimension::Tension
+    }
+}
+
+const FIGURES: [QuantityFigure; 7] = [
+    QuantityFigure {
+        group: Some("angles"),
         y_label: "$θ$ (deg)",
         curves: &[
-            ("theta_d_deg", "$θ_d$"),
-            ("theta_wm_deg", "$θ_{wm}$"),
-            ("theta_dm_deg", "$θ_{dm}$"),
+            (Quantity::ThetaD, "$θ_d$"),
+            (Quantity::ThetaWm, "$θ_{wm}$"),
+            (Quantity::ThetaDm, "$θ_{dm}$"),
         ],
     },
-    Quantity {
-        file: "tensions",
+    QuantityFigure {
+        group: Some("tensions"),
         y_label: "$T̄$",
-        curves: &[("t_wm", "$T̄_{wm}$"), ("t_dm", "$T̄_{dm}$"), ("t_m", "$T̄^m$")],
+        curves: &[
+            (Quantity::TWm, "$T̄_{wm}$"),
+            (Quantity::TDm, "$T̄_{dm}$"),
+            (Quantity::TM, "$T̄^m$"),
+        ],
     },
-    Quantity {
-        file: "contact_radius",
+    QuantityFigure {
+        group: None,
         y_label: "$ā$",
-        curves: &[("contact_radius", "$ā$")],
+        curves: &[(Quantity::ContactRadius, "$ā$")],
     },
-    Quantity {
-        file: "apex_height",
+    QuantityFigure {
+        group: None,
         y_label: "$z̄_{\\mathrm{apex}}$",
-        curves: &[("apex_height", "$z̄_{\\mathrm{apex}}$")],
+        curves: &[(Quantity::ApexHeight, "$z̄_{\\mathrm{apex}}$")],
     },
-    Quantity {
-        file: "pressure",
+    QuantityFigure {
+        group: None,
         y_label: "$p̄$",
-        curves: &[("pressure", "$p̄$")],
+        curves: &[(Quantity::Pressure, "$p̄$")],
     },
-    Quantity {
-        file: "energy",
+    QuantityFigure {
+        group: None,
         y_label: "$H̄_T$",
-        curves: &[("energy", "$H̄_T$")],
+        curves: &[(Quantity::Energy, "$H̄_T$")],
     },
-    Quantity {
-        file: "stretches",
+    QuantityFigure {
+        group: Some("stretches"),
         y_label: "$λ_s$",
         curves: &[
-            ("stretch_s_wet", "$λ_s$ wet"),
-            ("stretch_s_dry", "$λ_s$ dry"),
+            (Quantity::StretchSWet, "$λ_s$ wet"),
+            (Quantity::StretchSDry, "$λ_s$ dry"),
         ],
     },
 ];
@@ -194,8 +212,8 @@ pub fn figures(record: &Record, table: &Table) -> Result<Vec<(&'static str, Figu
         }
         ax
     };
-    let curve = |k: usize, label: String, rows: &[usize], column: &str| {
-        let y = table.numbers(column);
+    let curve = |k: usize, label: String, rows: &[usize], q: Quantity| {
+        let y = table.numbers(q.name());
         let points = rows.iter().map(|&i| [x[i], y[i]]).collect();
         Curve::new(label, points)
             .with_stability(rows.iter().map(|&i| stable[i]).collect())
@@ -212,10 +230,10 @@ pub fn figures(record: &Record, table: &Table) -> Result<Vec<(&'static str, Figu
                 } else {
                     String::new()
                 };
-                ax.curves.push(curve(k, label, rows, c));
+                ax.curves.push(curve(k, label, rows, *c));
             }
-            mark_ends(&mut ax, &ends, &x, &table.numbers(q.curves[0].0));
-            if q.file == "tensions" {
+            mark_ends(&mut ax, &ends, &x, &table.numbers(q.curves[0].0.name()));
+            if q.tensions() {
                 if let Some(t0) = t0 {
                     ax.ref_lines
                         .push(RefLine::horizontal(t0, format!("$T̄_0$ = {}", signed(t0))));
@@ -230,15 +248,15 @@ pub fn figures(record: &Record, table: &Table) -> Result<Vec<(&'static str, Figu
                     let mut ax = axes(sym);
                     for (k, s) in series.iter().enumerate() {
                         ax.curves
-                            .push(curve(k, outer_label(outer, s.outer), &s.rows, c));
+                            .push(curve(k, outer_label(outer, s.outer), &s.rows, *c));
                     }
-                    if q.file == "tensions" {
+                    if q.tensions() {
                         if let Some(t0) = t0 {
                             ax.ref_lines
                                 .push(RefLine::horizontal(t0, format!("$T̄_0$ = {}", signed(t0))));
                         }
                     }
-                    mark_ends(&mut ax, &ends, &x, &table.numbers(c));
+                    mark_ends(&mut ax, &ends, &x, &table.numbers(c.name()));
                     ax
                 })
                 .collect();
@@ -250,7 +268,7 @@ pub fn figures(record: &Record, table: &Table) -> Result<Vec<(&'static str, Figu
                 Figure::grid(panels, 1, n)
             }
         };
-        out.push((q.file, figure));
+        out.push((q.file(), figure));
     }
     Ok(out)
 }

@@ -49,9 +49,9 @@ pub fn header(inner: Parameter, outer: Option<Parameter>) -> Vec<String> {
         h.push(c.into());
     }
     h.extend(report_columns().iter().map(|c| c.to_string()));
-    for c in ["newton_iterations", "kkt_residual", "elements"] {
-        h.push(c.into());
-    }
+    h.push("newton_iterations".into());
+    h.push(Quantity::KktResidual.to_string());
+    h.push("elements".into());
     h.extend(Quantity::ESTIMATED.iter().map(|q| format!("err_{q}")));
     h.push("errors_asymptotic".into());
     h.push(TIMING_COLUMN.into());
