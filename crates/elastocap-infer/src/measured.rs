@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 
 use elastocap_model::error::Num;
 use elastocap_model::units::Units;
-use elastocap_model::{Kind, Parameter};
+use elastocap_model::{Kind, Parameter, Quantity};
 use thiserror::Error;
 
 /// A measured quantity.
@@ -48,24 +48,26 @@ impl Observable {
         Observable::ApexHeight,
         Observable::CentreDeflection,
     ];
-    /// The key in the measured file.
+    /// The key in the measured file (a report quantity's name).
     pub fn key(self) -> &'static str {
-        match self {
-            Observable::ThetaD => "theta_d_deg",
-            Observable::ThetaWm => "theta_wm_deg",
-            Observable::ThetaDm => "theta_dm_deg",
-            Observable::ContactRadius => "contact_radius",
-            Observable::ApexHeight => "apex_height",
-            Observable::CentreDeflection => "centre_deflection",
-        }
+        self.report_quantity()
+            .map_or("centre_deflection", Quantity::name)
     }
     /// The [`elastocap_model::Report`] quantity it is (`None`: read from
     /// the profile).
-    pub fn quantity(self) -> Option<&'static str> {
+    pub fn report_quantity(self) -> Option<Quantity> {
         match self {
+            Observable::ThetaD => Some(Quantity::ThetaD),
+            Observable::ThetaWm => Some(Quantity::ThetaWm),
+            Observable::ThetaDm => Some(Quantity::ThetaDm),
+            Observable::ContactRadius => Some(Quantity::ContactRadius),
+            Observable::ApexHeight => Some(Quantity::ApexHeight),
             Observable::CentreDeflection => None,
-            o => Some(o.key()),
         }
+    }
+    /// The name of the report quantity it is ([`Observable::report_quantity`]).
+    pub fn quantity(self) -> Option<&'static str> {
+        self.report_quantity().map(Quantity::name)
     }
     /// Values a measurement may have.
     fn allowed(self) -> (&'static str, fn(f64) -> bool) {

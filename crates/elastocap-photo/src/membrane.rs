@@ -39,7 +39,7 @@ use elastocap_infer::identifiability;
 use elastocap_infer::measured::Measured;
 use elastocap_infer::step::solve_step;
 use elastocap_model::units::Units;
-use elastocap_model::{Parameter, Scene};
+use elastocap_model::{Parameter, Quantity, Scene};
 use nalgebra::DMatrix;
 
 use crate::error::PhotoError;
@@ -758,7 +758,7 @@ pub fn fit_membrane(
     // the report's derived quantities with their standard errors
     let rep = elastocap_fe::report::report(&e.sol);
     let mut grads: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
-    for q in ["theta_d_deg", "contact_radius"] {
+    for q in [Quantity::ThetaD, Quantity::ContactRadius].map(Quantity::name) {
         grads.insert(q, vec![0.0; cols.len()]);
     }
     for k in 0..n {
@@ -842,10 +842,13 @@ pub fn fit_membrane(
         message: Some(message.join("; ")),
         kind: Some("membrane".into()),
         volume_ul,
-        contact_angle_deg: Some(Estimate::new(rep.theta_d_deg, se_of(&grads["theta_d_deg"]))),
+        contact_angle_deg: Some(Estimate::new(
+            rep.theta_d_deg,
+            se_of(&grads[Quantity::ThetaD.name()]),
+        )),
         contact_radius_mm: Some(Estimate::new(
             u.length_mm(rep.contact_radius),
-            u.length_mm(se_of(&grads["contact_radius"])),
+            u.length_mm(se_of(&grads[Quantity::ContactRadius.name()])),
         )),
         tilt_deg: Some(Estimate::new(
             e.x[n + 2].to_degrees(),

@@ -3,6 +3,7 @@
 
 use elastocap_app::compare::{shooting_any, verification};
 use elastocap_app::family::{members, A_RANGE, MAX_MEMBERS};
+use elastocap_model::Quantity;
 use pyo3::prelude::*;
 
 use crate::convert::json_to_py;
@@ -140,7 +141,7 @@ pub fn _family<'py>(
     if !(start >= A_RANGE.0 && start < end && end <= A_RANGE.1 && (2..=MAX_MEMBERS).contains(&n)) {
         return Err(invalid_argument(
             py,
-            "contact_reference",
+            Quantity::ContactReference.name(),
             start,
             "A0 < A1 in [0.001, 0.999] and 2 <= N <= 1000",
             format!(

@@ -2,7 +2,7 @@
 //! `elastocap/_errors.py`), with the typed fields as attributes.
 
 use elastocap_fe::{SettingsError, SolveError};
-use elastocap_model::{NoEquilibrium, SceneError};
+use elastocap_model::{NoEquilibrium, Quantity, SceneError};
 use elastocap_shoot::ShootError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -53,10 +53,11 @@ pub fn reason_attrs<'py>(py: Python<'py>, reason: &NoEquilibrium) -> Attrs<'py> 
         "requested",
         "mechanism",
         "reached",
-        "contact_radius",
-        "t_wm",
-        "t_dm",
-        "pretension",
+        // a reason's values of report quantities, named as they are
+        Quantity::ContactRadius.name(),
+        Quantity::TWm.name(),
+        Quantity::TDm.name(),
+        Quantity::Pretension.name(),
         "gamma_sv",
         "gamma_sl",
     ];

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::sync::{Arc, OnceLock};
 
 use elastocap_fe::Solution;
-use elastocap_model::{Errors, Profile, Report, Status};
+use elastocap_model::{Errors, Profile, Quantity, Report, Status};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -204,11 +204,11 @@ impl PyRes {
     /// The error estimate of quantity `q` (NaN when it has none); a name
     /// that is no reported quantity raises KeyError (as `errors[q]`).
     fn error_of(&self, q: &str) -> PyResult<f64> {
-        let q: elastocap_model::Quantity =
-            q.parse()
-                .map_err(|e: elastocap_model::quantity::UnknownQuantity| {
-                    pyo3::exceptions::PyKeyError::new_err(e.to_string())
-                })?;
+        let q: Quantity = q
+            .parse()
+            .map_err(|e: elastocap_model::quantity::UnknownQuantity| {
+                pyo3::exceptions::PyKeyError::new_err(e.to_string())
+            })?;
         Ok(self.report.error_of(q))
     }
 
@@ -578,10 +578,11 @@ impl PyErrors {
     }
     fn __repr__(&self) -> String {
         format!(
-            "<Errors {} (asymptotic: {}), theta_d_deg {:.2e}>",
+            "<Errors {} (asymptotic: {}), {} {:.2e}>",
             self.inner.method,
             self.inner.asymptotic,
-            self.inner.of("theta_d_deg")
+            Quantity::ThetaD,
+            self.inner.get(Quantity::ThetaD)
         )
     }
 }

@@ -7,7 +7,7 @@
 //! scaling; that solve is recorded, and V = 0.9 is drawn.
 
 use elastocap_fe::{Request, Solution};
-use elastocap_model::{NoEquilibrium, Parameter, Report, Scene};
+use elastocap_model::{NoEquilibrium, Parameter, Quantity, Report, Scene};
 use elastocap_plot::{
     shape_figure, Annotation, Axes, Curve, Figure, LegendPosition, RefLine, Shape,
 };
@@ -19,6 +19,7 @@ use super::curve::linspace;
 use super::error::FigureError;
 use super::labels::{self, line, num};
 use super::shape::shape;
+use super::values::{of_report, with};
 
 /// The frozen reference radii of the family (the equilibrium's A is near 0.78).
 pub const FAMILY_A: (f64, f64) = (0.64, 0.94);
@@ -373,29 +374,29 @@ fn key_values(
             let sh = shoot
                 .then(|| shoot_family_member(scene, m.report.theta_d_deg.to_radians(), &st).ok())
                 .flatten();
-            json!({
-                "contact_reference": m.a,
-                "theta_d_deg": m.report.theta_d_deg,
+            let row = json!({
+                (Quantity::ContactReference.name()): m.a,
                 "stretch_jump_percent": m.jump_percent(),
                 "energy_above_minimum": m.report.energy - star.energy,
-                "force_balance_residual": m.report.force_balance_residual,
                 "shooting_contact_reference": sh.map(|s| s.contact_reference),
                 "shooting_energy_difference": sh.map(|s| s.energy - m.report.energy),
-                "fe_energy_error_estimate": m.report.error_of(elastocap_model::Quantity::Energy),
-            })
+                "fe_energy_error_estimate": m.report.error_of(Quantity::Energy),
+            });
+            let q = [Quantity::ThetaD, Quantity::ForceBalanceResidual];
+            with(row, of_report(&m.report, &q))
         })
         .collect();
     let values = json!({
         "stated_setting": stated,
         "drawn_setting": {"volume": scene.volume(), "pretension": scene.pretension(),
                           "gamma_sv": scene.gamma_sv(), "gamma_sl": scene.gamma_sl()},
-        "equilibrium": {
-            "theta_d_deg": star.theta_d_deg,
-            "contact_reference": star.contact_reference,
-            "contact_radius": star.contact_radius,
-            "energy": star.energy,
-            "stretch_jump": star.stretch_jump,
-        },
+        "equilibrium": of_report(star, &[
+            Quantity::ThetaD,
+            Quantity::ContactReference,
+            Quantity::ContactRadius,
+            Quantity::Energy,
+            Quantity::StretchJump,
+        ]),
         "family": {
             "contact_reference_range": [FAMILY_A.0, FAMILY_A.1],
             "members": members.len(),

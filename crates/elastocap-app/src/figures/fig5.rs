@@ -2,7 +2,7 @@
 //! volumes V1..V4 (a) and four pendent volumes V1*..V4* (b), to scale. The
 //! pendent membrane bulges upwards, less as the volume grows.
 
-use elastocap_model::{Curve as Part, Parameter, Profile};
+use elastocap_model::{Curve as Part, Parameter, Profile, Quantity};
 use elastocap_plot::{shape_axes, Figure};
 use serde_json::json;
 
@@ -10,6 +10,7 @@ use super::context::{missing, Ctx, Made};
 use super::error::FigureError;
 use super::labels::num;
 use super::shape::shape;
+use super::values::{of_report, with};
 
 /// The paper's volumes (caption of Fig 5).
 pub const SESSILE: [f64; 4] = [0.0104, 0.0349, 0.0676, 0.1063];
@@ -44,18 +45,21 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
                 r,
                 format!("{symbol}_{}$ = {}", i + 1, num(v)),
             ));
-            rows.push(json!({
+            let row = json!({
                 "volume": v,
-                "theta_d_deg": r.theta_d_deg,
-                "theta_wm_deg": r.theta_wm_deg,
-                "theta_dm_deg": r.theta_dm_deg,
-                "contact_radius": r.contact_radius,
-                "apex_height": r.apex_height,
                 "membrane_centre_height": centre_height(&prof),
                 "triple_point_height": triple_point_height(&prof),
                 "bulge_above_contact_line": centre_height(&prof) - triple_point_height(&prof),
                 "bulge_aspect": (centre_height(&prof) - triple_point_height(&prof)) / r.contact_radius,
-            }));
+            });
+            let q = [
+                Quantity::ThetaD,
+                Quantity::ThetaWm,
+                Quantity::ThetaDm,
+                Quantity::ContactRadius,
+                Quantity::ApexHeight,
+            ];
+            rows.push(with(row, of_report(r, &q)));
         }
         if scene.kind() == elastocap_model::Kind::Pendent {
             let b: Vec<f64> = rows
@@ -72,7 +76,12 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
                 .collect();
             let angle: Vec<f64> = rows
                 .iter()
-                .map(|r| r["theta_wm_deg"].as_f64().unwrap_or(f64::NAN).abs())
+                .map(|r| {
+                    r[Quantity::ThetaWm.name()]
+                        .as_f64()
+                        .unwrap_or(f64::NAN)
+                        .abs()
+                })
                 .collect();
             let falls = |x: &[f64]| x.windows(2).all(|w| w[1] < w[0]);
             summary.push(format!(

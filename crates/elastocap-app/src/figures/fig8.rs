@@ -5,7 +5,7 @@
 //! lambda-hat = lambda_0 lambda with lambda_0^2 = (T0 - 2 gamma_sv) / alpha0
 //! (3.14), and are drawn when the scene gives membrane.alpha0.
 
-use elastocap_model::{Curve as Part, Parameter, Scene};
+use elastocap_model::{Curve as Part, Parameter, Quantity, Scene};
 use elastocap_plot::{Axes, Curve, Figure, LegendPosition, RefLine};
 use serde_json::json;
 
@@ -81,7 +81,7 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
         "max_lambda_s_at_r": ls.iter().max_by(|a, b| a[1].total_cmp(&b[1])).map(|x| x[0]),
         "lambda_s_triple_point": p.report.stretch_s_wet * scale,
         "min_lambda_phi": min_phi,
-        "contact_radius": a,
+        (Quantity::ContactRadius.name()): a,
         "lambda_s_lambda_phi_range": [pmin, pmax],
         "t_m_over_t0m": p.report.t_m / scene.mechanical_pretension(),
         "element_t_m_variation": p.report.tm_variation,

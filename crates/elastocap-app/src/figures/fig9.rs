@@ -11,6 +11,7 @@ use super::context::{Ctx, Made};
 use super::curve::{logspace, with_values, Point, Traced};
 use super::error::FigureError;
 use super::labels::{self, line, num};
+use super::values::{of_report, with};
 
 /// The pre-tension range of the figure (above 2 gamma_sv = 1).
 pub const PRETENSIONS: (f64, f64) = (1.1, 20.0);
@@ -157,15 +158,13 @@ fn key_values(
     t0_scene: f64,
 ) -> (serde_json::Value, Vec<String>) {
     let row = |p: &Point| {
-        json!({
+        let row = json!({
             "pretension": p.value,
-            "theta_d_deg": p.report.theta_d_deg,
             "young_minus_theta_d_deg": young - p.report.theta_d_deg,
-            "theta_wm_deg": p.report.theta_wm_deg,
-            "theta_dm_deg": p.report.theta_dm_deg,
             "t_wm_below_t0_percent": 100.0 * (p.value - p.report.t_wm) / p.value,
             "t_dm_above_t0_percent": 100.0 * (p.report.t_dm - p.value) / p.value,
-        })
+        });
+        with(row, of_report(&p.report, &Quantity::ANGLES))
     };
     let low = t.points().next();
     let at_scene = t.nearest(t0_scene);
@@ -181,7 +180,7 @@ fn key_values(
         "at_scene_pretension": at_scene.filter(|p| p.value == t0_scene).map(row),
         "rigid_limit": limit_rows,
         "young_minus_theta_d_times_t0": far.map(|p| (young - p.report.theta_d_deg) * p.value),
-        "theta_wm_equals_theta_d_at": cross.map(|(t0, twm)| json!({"pretension": t0, "t_wm": twm})),
+        "theta_wm_equals_theta_d_at": cross.map(|(t0, twm)| json!({"pretension": t0, (Quantity::TWm.name()): twm})),
     });
     let mut summary = Vec::new();
     if let Some(p) = far {

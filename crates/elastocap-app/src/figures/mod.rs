@@ -18,6 +18,7 @@ mod labels;
 mod options;
 mod scenes;
 pub(crate) mod shape;
+mod values;
 mod volume;
 
 use std::path::{Path, PathBuf};

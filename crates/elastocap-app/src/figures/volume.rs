@@ -10,6 +10,7 @@ use super::context::{Ctx, Made};
 use super::curve::{linspace, Traced};
 use super::error::FigureError;
 use super::labels::{self, line, num};
+use super::values::{by_quantity, with};
 
 /// The volume range of Figs 6 and 7 (the pendent curves stop at the fold).
 pub const VOLUMES: (f64, f64) = (0.0025, 0.15);
@@ -202,7 +203,7 @@ fn key_values(t: &Traced, scene: &Scene) -> serde_json::Value {
     let t0 = scene.pretension();
     let first = t.points().next();
     let last = t.points().last();
-    json!({
+    let values = json!({
         "pretension": t0,
         "volumes": [VOLUMES.0, VOLUMES.1],
         "points": t.points().count(),
@@ -221,16 +222,19 @@ fn key_values(t: &Traced, scene: &Scene) -> serde_json::Value {
             .find(|p| (p.report.t_dm - t0) / t0 > 0.01)
             .map(|p| p.value),
         "cos_young": scene.surface().map(|s| s.cos_young()),
-        "theta_d_deg": [first.map(|p| p.report.theta_d_deg), last.map(|p| p.report.theta_d_deg)],
-        "theta_wm_deg": [first.map(|p| p.report.theta_wm_deg), last.map(|p| p.report.theta_wm_deg)],
-        "theta_dm_deg": [first.map(|p| p.report.theta_dm_deg), last.map(|p| p.report.theta_dm_deg)],
-        "monotone": {
+        "monotone": with(json!({
             "theta_d": monotone(t, |p| p.report.theta_d_deg),
             "theta_wm": monotone(t, |p| p.report.theta_wm_deg),
             "abs_theta_wm": monotone(t, |p| p.report.theta_wm_deg.abs()),
             "theta_dm": monotone(t, |p| p.report.theta_dm_deg),
-            "t_wm": monotone(t, |p| p.report.t_wm),
-            "t_dm": monotone(t, |p| p.report.t_dm),
-        },
-    })
+        }), by_quantity(&[Quantity::TWm, Quantity::TDm], |q| monotone(t, |p| p.report.value(q)))),
+    });
+    // the angles at the first and the last point
+    let ends = |q| {
+        [
+            first.map(|p| p.report.value(q)),
+            last.map(|p| p.report.value(q)),
+        ]
+    };
+    with(values, by_quantity(&Quantity::ANGLES, ends))
 }
