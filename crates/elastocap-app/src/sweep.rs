@@ -41,7 +41,7 @@ pub use record::{shell_line, Plan, Record, RunSettings, Summary, FORMAT};
 pub use spec::{
     check_pair, replaced_field, Shard, SweepError, Vary, MAX_COUNT, MAX_POINTS, MAX_THREADS,
 };
-pub use table::{header, report_columns, row, Table, TIMING_COLUMN};
+pub use table::{float_columns, header, report_columns, row, Table, TIMING_COLUMN};
 
 /// `elastocap sweep`: success when every point converged, no equilibrium
 /// otherwise; bad input as an error.

@@ -23,14 +23,8 @@ mod table;
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     log_bridge::install();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    // the names of a sweep's report columns and of the quantities with an
-    // error estimate (`Quantity`), for the pure-Python tables
-    let names = |qs: &[elastocap_model::Quantity]| qs.iter().map(|q| q.name()).collect::<Vec<_>>();
-    m.add(
-        "_REPORT_COLUMNS",
-        names(elastocap_app::sweep::report_columns()),
-    )?;
-    m.add("_QUANTITIES", names(&elastocap_model::Quantity::ESTIMATED))?;
+    // the float columns of a sweep (names from `Quantity`), for the pure-Python table
+    m.add("_SWEEP_FLOATS", elastocap_app::sweep::float_columns())?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<solver::PySettings>()?;
     m.add_class::<solver::PySolver>()?;

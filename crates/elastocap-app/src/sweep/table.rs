@@ -19,6 +19,16 @@ pub fn report_columns() -> &'static [Quantity] {
     &Quantity::ALL[..=end]
 }
 
+/// The float columns beside the parameters' (a table reader's): the
+/// report's, the KKT residual, the timing and the error estimates.
+pub fn float_columns() -> Vec<String> {
+    let mut c: Vec<String> = report_columns().iter().map(|q| q.to_string()).collect();
+    c.push(Quantity::KktResidual.to_string());
+    c.push(TIMING_COLUMN.into());
+    c.extend(Quantity::ESTIMATED.iter().map(|q| format!("err_{q}")));
+    c
+}
+
 /// The timing column (excluded when runs are compared).
 pub const TIMING_COLUMN: &str = "solve_ms";
 

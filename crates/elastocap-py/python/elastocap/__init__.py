@@ -44,10 +44,9 @@ from ._native import (
 from . import _cluster, _native
 from ._table import Sweep, Table
 
-# the report's numeric columns of a sweep, and the quantities with error
-# estimates (the Rust `Quantity`'s names)
-_REPORT_COLUMNS = tuple(_native._REPORT_COLUMNS)
-_QUANTITIES = tuple(_native._QUANTITIES)
+# the float columns of a sweep: the report's, the KKT residual, the timing and
+# the error estimates (the Rust `Quantity`'s names)
+_SWEEP_FLOATS = tuple(_native._SWEEP_FLOATS)
 
 SceneLike = Union[Scene, Mapping[str, Any], str, Any, None]
 
@@ -111,9 +110,7 @@ def sweep(
     else:
         rows, results, folds, lines = _native._sweep(s, pairs, log, through_folds, threads)
     names = [p for p, _ in pairs]
-    floats = names + list(_REPORT_COLUMNS) + ["kkt_residual", "solve_ms"] + [
-        f"err_{q}" for q in _QUANTITIES
-    ]
+    floats = names + list(_SWEEP_FLOATS)
     return Sweep(rows, results, folds, lines, names, floats)
 
 
