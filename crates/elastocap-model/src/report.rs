@@ -266,9 +266,32 @@ pub struct Errors {
 }
 
 impl Errors {
-    /// The estimate for quantity `q` (NaN when none).
+    /// The estimate for quantity `q` by its name (NaN when none).
     pub fn of(&self, q: &str) -> f64 {
         self.estimates.get(q).copied().unwrap_or(f64::NAN)
+    }
+    /// The estimate for quantity `q` (NaN when none).
+    pub fn get(&self, q: Quantity) -> f64 {
+        self.of(q.name())
+    }
+    /// Sets the estimate for quantity `q`.
+    pub fn set(&mut self, q: Quantity, estimate: f64) {
+        self.estimates.insert(q.name().into(), estimate);
+    }
+    /// Removes quantity `q` from every map and list (a quantity the scene
+    /// does not have).
+    pub fn remove(&mut self, q: Quantity) {
+        let n = q.name();
+        self.estimates.remove(n);
+        self.algebraic.remove(n);
+        self.orders.remove(n);
+        self.unresolved.retain(|u| u != n);
+        for m in [&mut self.extrapolated, &mut self.extrapolated_errors]
+            .into_iter()
+            .flatten()
+        {
+            m.remove(n);
+        }
     }
     /// The largest error estimate of the extrapolated angles, in radians
     /// (infinite when there are none).
@@ -349,7 +372,7 @@ impl Quantity {
 
     /// Its error estimate in `rep`, in its unit (NaN when there is none).
     pub fn error_in(self, rep: &Report) -> f64 {
-        rep.errors.as_ref().map_or(f64::NAN, |e| e.of(self.name()))
+        rep.errors.as_ref().map_or(f64::NAN, |e| e.get(self))
     }
 }
 
@@ -363,6 +386,51 @@ impl Report {
     /// The value of quantity `q` (NaN where it does not exist).
     pub fn value(&self, q: Quantity) -> f64 {
         q.of(self)
+    }
+
+    /// Sets quantity `q` to `v`; a contact quantity only where the report
+    /// has a [`ContactReport`] (else nothing changes).
+    pub fn set(&mut self, q: Quantity, v: f64) {
+        if let Some(slot) = self.slot(q) {
+            *slot = v;
+        }
+    }
+
+    /// Where quantity `q` is stored (`None`: a contact quantity of a
+    /// report without a [`ContactReport`]).
+    fn slot(&mut self, q: Quantity) -> Option<&mut f64> {
+        use Quantity::*;
+        let contact = self.contact.as_mut();
+        Some(match q {
+            Volume => &mut self.volume,
+            Pretension => &mut self.pretension,
+            ThetaD => &mut self.theta_d_deg,
+            ThetaWm => &mut self.theta_wm_deg,
+            ThetaDm => &mut self.theta_dm_deg,
+            TWm => &mut self.t_wm,
+            TDm => &mut self.t_dm,
+            TM => &mut self.t_m,
+            ContactRadius => &mut self.contact_radius,
+            ContactReference => &mut self.contact_reference,
+            ApexHeight => &mut self.apex_height,
+            ApexCurvature => &mut self.apex_curvature,
+            Pressure => &mut self.pressure,
+            Energy => &mut self.energy,
+            StretchSWet => &mut self.stretch_s_wet,
+            StretchSDry => &mut self.stretch_s_dry,
+            StretchJump => &mut self.stretch_jump,
+            ForceBalanceResidual => &mut self.force_balance_residual,
+            TmVariation => &mut self.tm_variation,
+            PretensionResidual => &mut self.pretension_residual,
+            ContactResidual => &mut self.contact_residual,
+            MeridionalResidual => &mut self.meridional_residual,
+            KktResidual => &mut self.kkt_residual,
+            PinningForce => &mut contact?.pinning_force,
+            StretchJumpSigned => &mut contact?.stretch_jump_signed,
+            Worthington => &mut contact?.worthington,
+            MaxVolume => &mut contact?.max_volume,
+            DropArea => &mut contact?.drop_area,
+        })
     }
 
     /// The contact line's state (free without a [`ContactReport`]).
@@ -637,5 +705,24 @@ mod tests {
         );
         assert!(table.contains("angle at the rim [deg]"), "{table}");
         assert!(!table.contains("max volume"), "{table}");
+    }
+
+    /// `set` writes where `value` reads, for every quantity; a contact
+    /// quantity of a free line stays absent.
+    #[test]
+    fn set_and_value_agree_for_every_quantity() {
+        let mut r = report(Some(ContactReport::empty(ContactState::Receding)));
+        let mut free = report(None);
+        for (k, q) in Quantity::ALL.into_iter().enumerate() {
+            let v = 0.25 + k as f64;
+            r.set(q, v);
+            assert_eq!(r.value(q), v, "{q}");
+            free.set(q, v);
+            if Quantity::CONTACT.contains(&q) {
+                assert!(free.value(q).is_nan() && free.contact.is_none(), "{q}");
+            } else {
+                assert_eq!(free.value(q), v, "{q}");
+            }
+        }
     }
 }

@@ -3,7 +3,7 @@
 //! T_wm. As T0 grows the rigid substrate is recovered: theta_d -> Young
 //! angle, theta_wm, theta_dm -> 0 (checked on to T0 = 1000).
 
-use elastocap_model::Parameter;
+use elastocap_model::{Parameter, Quantity};
 use elastocap_plot::{Axes, Curve, Figure, Inset, LegendPosition, RefLine};
 use serde_json::json;
 
@@ -11,6 +11,7 @@ use super::context::{Ctx, Made};
 use super::curve::{logspace, with_values, Point, Traced};
 use super::error::FigureError;
 use super::labels::{self, line, num};
+use super::values::{of_report, with};
 
 /// The pre-tension range of the figure (above 2 gamma_sv = 1).
 pub const PRETENSIONS: (f64, f64) = (1.1, 20.0);
@@ -61,16 +62,16 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
             labels::TENSIONS
         },
     );
-    let tension = |q: &'static str| {
+    let tension = |q: Quantity| {
         t.xy(move |p| {
-            let v = p.report.quantity(q).unwrap_or(f64::NAN);
+            let v = p.report.value(q);
             [p.value, if normalize { v / p.value } else { v }]
         })
     };
     a.curves
-        .push(Curve::new(labels::T_WM, tension("t_wm")).with_style(line(0, 0.0)));
+        .push(Curve::new(labels::T_WM, tension(Quantity::TWm)).with_style(line(0, 0.0)));
     a.curves
-        .push(Curve::new(labels::T_DM, tension("t_dm")).with_style(line(1, 0.0)));
+        .push(Curve::new(labels::T_DM, tension(Quantity::TDm)).with_style(line(1, 0.0)));
     if normalize {
         a.ref_lines.push(RefLine::horizontal(1.0, "$T̄ = T̄_0$"));
     } else {
@@ -84,16 +85,16 @@ pub fn make(ctx: &mut Ctx) -> Result<Made, FigureError> {
     let mut b = Axes::new(labels::T0, labels::ANGLES);
     let mut inset = Axes::new(labels::T_WM, "$θ$ (deg)");
     let names = [
-        ("theta_d_deg", labels::THETA_D),
-        ("theta_wm_deg", labels::THETA_WM),
-        ("theta_dm_deg", labels::THETA_DM),
+        (Quantity::ThetaD, labels::THETA_D),
+        (Quantity::ThetaWm, labels::THETA_WM),
+        (Quantity::ThetaDm, labels::THETA_DM),
     ];
     for (k, (q, name)) in names.into_iter().enumerate() {
         b.curves
             .push(Curve::new(name, t.series(q)).with_style(line(k, 0.0)));
         let pts = t.xy(|p| {
             if p.report.t_wm <= INSET_T_WM {
-                [p.report.t_wm, p.report.quantity(q).unwrap_or(f64::NAN)]
+                [p.report.t_wm, p.report.value(q)]
             } else {
                 [f64::NAN, f64::NAN]
             }
@@ -157,15 +158,13 @@ fn key_values(
     t0_scene: f64,
 ) -> (serde_json::Value, Vec<String>) {
     let row = |p: &Point| {
-        json!({
+        let row = json!({
             "pretension": p.value,
-            "theta_d_deg": p.report.theta_d_deg,
             "young_minus_theta_d_deg": young - p.report.theta_d_deg,
-            "theta_wm_deg": p.report.theta_wm_deg,
-            "theta_dm_deg": p.report.theta_dm_deg,
             "t_wm_below_t0_percent": 100.0 * (p.value - p.report.t_wm) / p.value,
             "t_dm_above_t0_percent": 100.0 * (p.report.t_dm - p.value) / p.value,
-        })
+        });
+        with(row, of_report(&p.report, &Quantity::ANGLES))
     };
     let low = t.points().next();
     let at_scene = t.nearest(t0_scene);
@@ -181,7 +180,7 @@ fn key_values(
         "at_scene_pretension": at_scene.filter(|p| p.value == t0_scene).map(row),
         "rigid_limit": limit_rows,
         "young_minus_theta_d_times_t0": far.map(|p| (young - p.report.theta_d_deg) * p.value),
-        "theta_wm_equals_theta_d_at": cross.map(|(t0, twm)| json!({"pretension": t0, "t_wm": twm})),
+        "theta_wm_equals_theta_d_at": cross.map(|(t0, twm)| json!({"pretension": t0, (Quantity::TWm.name()): twm})),
     });
     let mut summary = Vec::new();
     if let Some(p) = far {

@@ -2,7 +2,7 @@
 //! against the drop volume at T0 = 1.5, sessile (a) and pendent (b). The
 //! pendent branch ends at its fold V_max (the drop detaches), marked.
 
-use elastocap_model::{Kind, Parameter, Scene};
+use elastocap_model::{Kind, Parameter, Quantity, Scene};
 use elastocap_plot::{Axes, Band, Curve, Dash, Figure, LegendPosition, RefLine, Style};
 use serde_json::json;
 
@@ -10,6 +10,7 @@ use super::context::{Ctx, Made};
 use super::curve::{linspace, Traced};
 use super::error::FigureError;
 use super::labels::{self, line, num};
+use super::values::{by_quantity, with};
 
 /// The volume range of Figs 6 and 7 (the pendent curves stop at the fold).
 pub const VOLUMES: (f64, f64) = (0.0025, 0.15);
@@ -130,9 +131,9 @@ fn fold_line(ax: &mut Axes, t: &Traced) {
 fn angles(t: &Traced, scene: &Scene) -> Axes {
     let mut ax = Axes::new(labels::V, labels::ANGLES);
     for (k, (q, name)) in [
-        ("theta_d_deg", labels::THETA_D),
-        ("theta_wm_deg", labels::THETA_WM),
-        ("theta_dm_deg", labels::THETA_DM),
+        (Quantity::ThetaD, labels::THETA_D),
+        (Quantity::ThetaWm, labels::THETA_WM),
+        (Quantity::ThetaDm, labels::THETA_DM),
     ]
     .into_iter()
     .enumerate()
@@ -151,9 +152,9 @@ fn angles(t: &Traced, scene: &Scene) -> Axes {
 fn tensions(t: &Traced, scene: &Scene) -> Axes {
     let mut ax = Axes::new(labels::V, labels::TENSIONS);
     ax.curves
-        .push(Curve::new(labels::T_WM, t.series("t_wm")).with_style(line(0, 0.0)));
+        .push(Curve::new(labels::T_WM, t.series(Quantity::TWm)).with_style(line(0, 0.0)));
     ax.curves
-        .push(Curve::new(labels::T_DM, t.series("t_dm")).with_style(line(1, 0.0)));
+        .push(Curve::new(labels::T_DM, t.series(Quantity::TDm)).with_style(line(1, 0.0)));
     let t0 = scene.pretension();
     ax.ref_lines.push(RefLine::horizontal(
         t0,
@@ -202,7 +203,7 @@ fn key_values(t: &Traced, scene: &Scene) -> serde_json::Value {
     let t0 = scene.pretension();
     let first = t.points().next();
     let last = t.points().last();
-    json!({
+    let values = json!({
         "pretension": t0,
         "volumes": [VOLUMES.0, VOLUMES.1],
         "points": t.points().count(),
@@ -221,16 +222,19 @@ fn key_values(t: &Traced, scene: &Scene) -> serde_json::Value {
             .find(|p| (p.report.t_dm - t0) / t0 > 0.01)
             .map(|p| p.value),
         "cos_young": scene.surface().map(|s| s.cos_young()),
-        "theta_d_deg": [first.map(|p| p.report.theta_d_deg), last.map(|p| p.report.theta_d_deg)],
-        "theta_wm_deg": [first.map(|p| p.report.theta_wm_deg), last.map(|p| p.report.theta_wm_deg)],
-        "theta_dm_deg": [first.map(|p| p.report.theta_dm_deg), last.map(|p| p.report.theta_dm_deg)],
-        "monotone": {
+        "monotone": with(json!({
             "theta_d": monotone(t, |p| p.report.theta_d_deg),
             "theta_wm": monotone(t, |p| p.report.theta_wm_deg),
             "abs_theta_wm": monotone(t, |p| p.report.theta_wm_deg.abs()),
             "theta_dm": monotone(t, |p| p.report.theta_dm_deg),
-            "t_wm": monotone(t, |p| p.report.t_wm),
-            "t_dm": monotone(t, |p| p.report.t_dm),
-        },
-    })
+        }), by_quantity(&[Quantity::TWm, Quantity::TDm], |q| monotone(t, |p| p.report.value(q)))),
+    });
+    // the angles at the first and the last point
+    let ends = |q| {
+        [
+            first.map(|p| p.report.value(q)),
+            last.map(|p| p.report.value(q)),
+        ]
+    };
+    with(values, by_quantity(&Quantity::ANGLES, ends))
 }
