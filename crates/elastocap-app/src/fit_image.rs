@@ -6,6 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use elastocap_model::Quantity;
 use elastocap_photo::{Estimate, FrameResult};
 
 /// The image files a folder holds (by extension, sorted by name).
@@ -173,7 +174,9 @@ const ESTIMATES: [Column; 7] = [
     ("volume_ul", "volume_std_error", |r| r.volume_ul),
     ("area_mm2", "area_std_error", |r| r.area_mm2),
     ("bond", "bond_std_error", |r| r.bond),
-    ("worthington", "worthington_std_error", |r| r.worthington),
+    (Quantity::Worthington.name(), "worthington_std_error", |r| {
+        r.worthington
+    }),
     ("contact_angle_deg", "contact_angle_std_error", |r| {
         r.contact_angle_deg
     }),
