@@ -77,9 +77,6 @@ pub(crate) struct Outcome {
 /// Smallest and largest shift tried by the inertia correction, relative to
 /// the mean |diagonal| of W.
 const DELTA_FIRST: f64 = 1e-4;
-/// The KKT residual below which a drifted drop is re-guided at once
-/// (`Run::accept`), not after convergence.
-const REGUIDE_RESIDUAL: f64 = 1e-4;
 const DELTA_MAX: f64 = 1e12;
 
 /// Newton's method from (mesh, u, p) on the cached layout; A is held at
@@ -454,9 +451,6 @@ struct Iterate {
     last_inertia: Option<(Inertia, f64)>,
     /// the residual before the last full unshifted step (None after any other)
     stalled_residual: Option<f64>,
-    /// the drop was re-guided when the residual first fell below
-    /// [`REGUIDE_RESIDUAL`]
-    early_reguide: bool,
 }
 
 /// The result of an inertia-controlled factorization.
@@ -658,7 +652,6 @@ impl Run<'_> {
             iterations: 0,
             last_inertia: None,
             stalled_residual: None,
-            early_reguide: false,
         };
         let status = loop {
             if self.at_tolerance(&work, &mut it) {
@@ -801,19 +794,7 @@ impl Run<'_> {
         self.evaluate(work, &it.mesh, &it.u, it.p, order);
         let mut reguided = false;
         let spread = work.check.spacing_spread(&it.mesh, &it.u);
-        // near the answer (quadratic convergence from here), a drifted drop
-        // is re-guided now rather than after convergence: the steps that
-        // follow converge on the new guide (one step less than converging
-        // twice)
-        let early = !it.early_reguide
-            && work.pt.residual < REGUIDE_RESIDUAL
-            && work.pt.residual > self.settings.tolerance()
-            && it.reguides < self.settings.max_reguides()
-            && spread > self.settings.spacing_tolerance();
-        if early {
-            it.early_reguide = true;
-        }
-        if early || (spread > 0.5 && it.reguides < 4 * self.settings.max_reguides()) {
+        if spread > 0.5 && it.reguides < 4 * self.settings.max_reguides() {
             self.reguide(work, &mut it.mesh, &mut it.u);
             it.reguides += 1;
             reguided = true;
