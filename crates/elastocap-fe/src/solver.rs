@@ -820,26 +820,8 @@ impl Solver {
     /// The nested iteration's layouts, coarsest first, up to `finest`:
     /// halved while above [`COARSE_ELEMENTS`], and at least two coarser
     /// levels for the error estimate (`finest` alone without inertia
-    /// correction); with the estimate, its three-quarter level between
-    /// the half and the finest ([`level_layouts`]: N/4, N/2, 3N/4, N), so
-    /// that every level of the estimate is solved once, as a nested start.
+    /// correction).
     fn nested_levels(&self, finest: crate::mesh::Layout) -> Vec<crate::mesh::Layout> {
-        let mut levels = self.halvings(finest);
-        let half = finest.halved();
-        let tq = level_layouts(finest)
-            .into_iter()
-            .find(|l| l.elements() > half.elements());
-        if let (Some(tq), true) = (tq, self.settings.error_estimate()) {
-            let k = levels.len();
-            if k >= 2 && levels[k - 2] == half {
-                levels.insert(k - 1, tq);
-            }
-        }
-        levels
-    }
-
-    /// The halving chain of [`Solver::nested_levels`], coarsest first.
-    fn halvings(&self, finest: crate::mesh::Layout) -> Vec<crate::mesh::Layout> {
         let mut levels = vec![finest];
         if self.settings.inertia_correction() {
             loop {
