@@ -34,6 +34,11 @@ pub const TOLERANCE_START: usize = 128;
 /// by itself before it refuses an unresolved state.
 pub const REFINE_MAX_ELEMENTS: usize = 6_400;
 
+/// Above this many elements a cold solve drops its finest cache while the
+/// estimate's coarser levels run (the peak memory of a large solve), at the
+/// cost of one more symbolic analysis if the solver is used again on it.
+pub const KEEP_CACHE_ELEMENTS: usize = 100_000;
+
 /// The cache of a coarser level, kept for the error estimates of warm re-solves.
 struct CompanionCache {
     cache: Option<Cache>,
@@ -803,8 +808,13 @@ impl Solver {
         }
         let mut sol = prev.expect("one level at least");
         if sol.converged() && sol.state.mesh.layout == finest && self.settings.error_estimate() {
-            // the finest factor waits meanwhile: its memory is freed
-            if let Some(c) = self.cache.as_mut() {
+            // the finest factor waits meanwhile: its memory is freed; on a
+            // large mesh the whole cache (pattern and symbolic analysis, 130
+            // bytes an element) is dropped, and the next solve on this layout
+            // analyses it again
+            if finest.elements() > KEEP_CACHE_ELEMENTS {
+                self.cache = None;
+            } else if let Some(c) = self.cache.as_mut() {
                 c.ldlt.release();
             }
             sol.estimate.coarser = self.estimate_levels(&sol, below, &clock)?;
