@@ -8,7 +8,9 @@ use crate::cycle::auto_style;
 use crate::draw::{Drawing, Geom, Item, Picture, Rgb, Role, Stroke, TextKind};
 use crate::legend::{self, Entry, Geometry};
 use crate::marker;
-use crate::model::{Axes, Curve, Dash, LegendPosition, Orientation, Style};
+use crate::model::{
+    Annotation, Axes, Curve, Dash, LegendPosition, Marker, Orientation, RefLine, Style,
+};
 use crate::room::{self, grow, Room};
 use crate::text::{HAlign, Layout, VAlign};
 use crate::ticks::{Scale, Tick, Ticks};
@@ -529,6 +531,36 @@ pub(crate) fn draw(
     panel: usize,
     next_panel: &mut usize,
 ) -> Result<bool, PlotError> {
+    check_stability_flags(ax, setup)?;
+    let p = place(ax, cell, setup)?;
+    let mut pt = Painter {
+        d,
+        room,
+        ax,
+        setup,
+        s: setup.sizes,
+        f: p.frame,
+        panel,
+    };
+    pt.picture();
+    pt.bands();
+    pt.frame_obstacles();
+    let ref_lines = pt.ref_lines();
+    pt.curves();
+    let notes = pt.annotation_dots();
+    // Frame and ticks (drawn now; the room already holds them).
+    draw_frame(pt.d, &p, &pt.s, panel);
+    // Texts on the data, each where it covers nothing.
+    let inner = pt.inner();
+    let mut placed: Vec<[f64; 4]> = Vec::new();
+    pt.ref_line_labels(&ref_lines, inner, &mut placed)?;
+    pt.annotation_texts(&notes, inner, &mut placed);
+    pt.inset(inner, next_panel)?;
+    Ok(pt.legend(&p, inner))
+}
+
+/// A curve's stability flags, one per point (or none).
+fn check_stability_flags(ax: &Axes, setup: &Setup) -> Result<(), PlotError> {
     for (i, c) in ax.curves.iter().enumerate() {
         if let Some(s) = &c.stable {
             if s.len() != c.points.len() {
@@ -542,243 +574,317 @@ pub(crate) fn draw(
             }
         }
     }
-    let s = setup.sizes;
-    let p = place(ax, cell, setup)?;
-    let f = p.frame;
-    let [x0, y0, x1, y1] = f.rect;
+    Ok(())
+}
 
-    // The picture, behind everything.
-    if let Some(r) = &ax.image {
-        let [ex0, ey0, ex1, ey1] = r.extent;
-        let (a, b) = (f.px([ex0, ey1]), f.px([ex1, ey0]));
-        if a.iter().chain(&b).all(|v| v.is_finite()) {
-            d.items.push(Item::Picture(Box::new(Picture {
-                raster: r.clone(),
-                rect: [a[0], a[1], b[0], b[1]],
-                clip: f.rect,
-            })));
+/// A reference line drawn on the page, waiting for its label.
+type DrawnRefLine<'a> = (&'a RefLine, Vec<[f64; 2]>, Style);
+/// An annotation's dot on the page: the annotation, where, colour, dot radius.
+type Note<'a> = (&'a Annotation, [f64; 2], Rgb, f64);
+
+/// What the steps of [`draw`] share: the page, its free room, the axes and
+/// their plot box.
+struct Painter<'a, 'b> {
+    d: &'b mut Drawing,
+    room: &'b mut Room,
+    ax: &'a Axes,
+    setup: &'a Setup<'a>,
+    s: Sizes,
+    f: Frame,
+    panel: usize,
+}
+
+impl<'a> Painter<'a, '_> {
+    /// The picture, behind everything.
+    fn picture(&mut self) {
+        let f = self.f;
+        if let Some(r) = &self.ax.image {
+            let [ex0, ey0, ex1, ey1] = r.extent;
+            let (a, b) = (f.px([ex0, ey1]), f.px([ex1, ey0]));
+            if a.iter().chain(&b).all(|v| v.is_finite()) {
+                self.d.items.push(Item::Picture(Box::new(Picture {
+                    raster: r.clone(),
+                    rect: [a[0], a[1], b[0], b[1]],
+                    clip: f.rect,
+                })));
+            }
         }
     }
 
-    // Bands, behind everything.
-    for b in &ax.bands {
-        let (a, c) = (b.from.min(b.to), b.from.max(b.to));
-        let fill = crate::model::Color::Grey(b.grey).rgb(s.color);
-        let poly = match b.orientation {
-            Orientation::Horizontal => {
-                let (ya, yc) = (f.px([f.x.lo, a])[1], f.px([f.x.lo, c])[1]);
-                let (ya, yc) = (ya.clamp(y0, y1), yc.clamp(y0, y1));
-                vec![[x0, yc], [x1, yc], [x1, ya], [x0, ya]]
+    /// Bands, behind everything.
+    fn bands(&mut self) {
+        let f = self.f;
+        let [x0, y0, x1, y1] = f.rect;
+        for b in &self.ax.bands {
+            let (a, c) = (b.from.min(b.to), b.from.max(b.to));
+            let fill = crate::model::Color::Grey(b.grey).rgb(self.s.color);
+            let poly = match b.orientation {
+                Orientation::Horizontal => {
+                    let (ya, yc) = (f.px([f.x.lo, a])[1], f.px([f.x.lo, c])[1]);
+                    let (ya, yc) = (ya.clamp(y0, y1), yc.clamp(y0, y1));
+                    vec![[x0, yc], [x1, yc], [x1, ya], [x0, ya]]
+                }
+                Orientation::Vertical => {
+                    let (xa, xc) = (f.px([a, f.y.lo])[0], f.px([c, f.y.lo])[0]);
+                    let (xa, xc) = (xa.clamp(x0, x1), xc.clamp(x0, x1));
+                    vec![[xa, y0], [xc, y0], [xc, y1], [xa, y1]]
+                }
+            };
+            if poly.iter().all(|q| q[0].is_finite() && q[1].is_finite()) {
+                self.d
+                    .shape(Geom::Polygon(poly), None, Some(fill), Role::Fill);
             }
-            Orientation::Vertical => {
-                let (xa, xc) = (f.px([a, f.y.lo])[0], f.px([c, f.y.lo])[0]);
-                let (xa, xc) = (xa.clamp(x0, x1), xc.clamp(x0, x1));
-                vec![[xa, y0], [xc, y0], [xc, y1], [xa, y1]]
-            }
-        };
-        if poly.iter().all(|q| q[0].is_finite() && q[1].is_finite()) {
-            d.shape(Geom::Polygon(poly), None, Some(fill), Role::Fill);
         }
     }
 
-    // The frame and ticks are obstacles for texts inside the box.
-    room.rect([x0 - 0.5, y0 - 0.5, x1 + 0.5, y0 + MAJOR_TICK + 0.3]);
-    room.rect([x0 - 0.5, y1 - MAJOR_TICK - 0.3, x1 + 0.5, y1 + 0.5]);
-    room.rect([x0 - 0.5, y0 - 0.5, x0 + MAJOR_TICK + 0.3, y1 + 0.5]);
-    room.rect([x1 - MAJOR_TICK - 0.3, y0 - 0.5, x1 + 0.5, y1 + 0.5]);
-
-    // Reference lines.
-    let mut ref_lines = Vec::new();
-    for r in &ax.ref_lines {
-        let style = r
-            .style
-            .clone()
-            .unwrap_or_else(|| Style::line(Dash::Dashed, 0.45, 0.6));
-        let line = match r.orientation {
-            Orientation::Horizontal => {
-                let u = f.y.unit(r.value);
-                if !(0.0..=1.0).contains(&u) {
-                    continue;
-                }
-                let y = y1 - u * (y1 - y0);
-                vec![[x0, y], [x1, y]]
-            }
-            Orientation::Vertical => {
-                let u = f.x.unit(r.value);
-                if !(0.0..=1.0).contains(&u) {
-                    continue;
-                }
-                let x = x0 + u * (x1 - x0);
-                vec![[x, y1], [x, y0]]
-            }
-        };
-        room.polyline(&line, style.width / 2.0);
-        d.line(
-            line.clone(),
-            stroke(&style, style.dash, s.color),
-            Role::Reference { panel },
-        );
-        ref_lines.push((r, line, style));
+    /// The frame and ticks are obstacles for texts inside the box.
+    fn frame_obstacles(&mut self) {
+        let [x0, y0, x1, y1] = self.f.rect;
+        let room = &mut *self.room;
+        room.rect([x0 - 0.5, y0 - 0.5, x1 + 0.5, y0 + MAJOR_TICK + 0.3]);
+        room.rect([x0 - 0.5, y1 - MAJOR_TICK - 0.3, x1 + 0.5, y1 + 0.5]);
+        room.rect([x0 - 0.5, y0 - 0.5, x0 + MAJOR_TICK + 0.3, y1 + 0.5]);
+        room.rect([x1 - MAJOR_TICK - 0.3, y0 - 0.5, x1 + 0.5, y1 + 0.5]);
     }
 
-    // Curves, then their markers.
-    let mut auto = 0;
-    let mut styles = Vec::new();
-    for (ci, c) in ax.curves.iter().enumerate() {
-        let style = resolve(c, &mut auto);
-        let page: Vec<[f64; 2]> = c.points.iter().map(|&q| f.px(q)).collect();
-        if style.width > 0.0 {
-            // runs of one kind; a segment is unstable when both ends are
-            let mut runs: Vec<(bool, Vec<[f64; 2]>)> = Vec::new();
-            for i in 0..page.len().saturating_sub(1) {
-                let unstable = c.stable.as_ref().is_some_and(|st| !st[i] && !st[i + 1]);
-                match runs.last_mut() {
-                    Some((u, pts)) if *u == unstable => pts.push(page[i + 1]),
-                    _ => runs.push((unstable, vec![page[i], page[i + 1]])),
-                }
-            }
-            for (unstable, pts) in runs {
-                let dash = if unstable {
-                    style.dash.unstable_counterpart()
-                } else {
-                    style.dash
-                };
-                for piece in clip_polyline(&pts, f.rect) {
-                    room.polyline(&piece.points, style.width / 2.0);
-                    d.line(
-                        piece.points,
-                        stroke(&style, dash, s.color),
-                        Role::Data { panel, curve: ci },
-                    );
-                }
-            }
-        }
-        styles.push((page, style));
-    }
-    for (ci, (page, style)) in styles.iter().enumerate() {
-        if let Some(m) = &style.marker {
-            let visible: Vec<[f64; 2]> = page
-                .iter()
-                .map(|&q| {
-                    if crate::clip::inside(q, f.rect) {
-                        q
-                    } else {
-                        [f64::NAN; 2]
+    /// Reference lines (those inside the range), drawn.
+    fn ref_lines(&mut self) -> Vec<DrawnRefLine<'a>> {
+        let f = self.f;
+        let [x0, y0, x1, y1] = f.rect;
+        let mut ref_lines = Vec::new();
+        for r in &self.ax.ref_lines {
+            let style = r
+                .style
+                .clone()
+                .unwrap_or_else(|| Style::line(Dash::Dashed, 0.45, 0.6));
+            let line = match r.orientation {
+                Orientation::Horizontal => {
+                    let u = f.y.unit(r.value);
+                    if !(0.0..=1.0).contains(&u) {
+                        continue;
                     }
-                })
-                .collect();
-            for i in marker::marked_points(&visible, m.every_pt.max(0.0)) {
-                let q = visible[i];
-                marker::draw(
-                    d,
-                    m,
-                    q,
-                    style.color.rgb(s.color),
-                    Role::Marker { panel, curve: ci },
-                );
-                room.segment(q, q, marker::radius(m));
+                    let y = y1 - u * (y1 - y0);
+                    vec![[x0, y], [x1, y]]
+                }
+                Orientation::Vertical => {
+                    let u = f.x.unit(r.value);
+                    if !(0.0..=1.0).contains(&u) {
+                        continue;
+                    }
+                    let x = x0 + u * (x1 - x0);
+                    vec![[x, y1], [x, y0]]
+                }
+            };
+            self.room.polyline(&line, style.width / 2.0);
+            self.d.line(
+                line.clone(),
+                stroke(&style, style.dash, self.s.color),
+                Role::Reference { panel: self.panel },
+            );
+            ref_lines.push((r, line, style));
+        }
+        ref_lines
+    }
+
+    /// Curves, then their markers.
+    fn curves(&mut self) {
+        let f = self.f;
+        let panel = self.panel;
+        let mut auto = 0;
+        let mut styles = Vec::new();
+        for (ci, c) in self.ax.curves.iter().enumerate() {
+            let style = resolve(c, &mut auto);
+            let page: Vec<[f64; 2]> = c.points.iter().map(|&q| f.px(q)).collect();
+            if style.width > 0.0 {
+                // runs of one kind; a segment is unstable when both ends are
+                let mut runs: Vec<(bool, Vec<[f64; 2]>)> = Vec::new();
+                for i in 0..page.len().saturating_sub(1) {
+                    let unstable = c.stable.as_ref().is_some_and(|st| !st[i] && !st[i + 1]);
+                    match runs.last_mut() {
+                        Some((u, pts)) if *u == unstable => pts.push(page[i + 1]),
+                        _ => runs.push((unstable, vec![page[i], page[i + 1]])),
+                    }
+                }
+                for (unstable, pts) in runs {
+                    let dash = if unstable {
+                        style.dash.unstable_counterpart()
+                    } else {
+                        style.dash
+                    };
+                    for piece in clip_polyline(&pts, f.rect) {
+                        self.room.polyline(&piece.points, style.width / 2.0);
+                        self.d.line(
+                            piece.points,
+                            stroke(&style, dash, self.s.color),
+                            Role::Data { panel, curve: ci },
+                        );
+                    }
+                }
+            }
+            styles.push((page, style));
+        }
+        for (ci, (page, style)) in styles.iter().enumerate() {
+            if let Some(m) = &style.marker {
+                self.markers(ci, page, style, m);
             }
         }
     }
 
-    // Annotation dots.
-    let mut notes = Vec::new();
-    for a in &ax.annotations {
-        let q = f.px(a.at);
-        if !crate::clip::inside(q, f.rect) {
-            continue;
-        }
-        let color = a.color.rgb(s.color);
-        let r = if let Some(m) = &a.marker {
+    /// The markers `m` of curve `ci` (`page`: its points on the page).
+    fn markers(&mut self, ci: usize, page: &[[f64; 2]], style: &Style, m: &Marker) {
+        let f = self.f;
+        let visible: Vec<[f64; 2]> = page
+            .iter()
+            .map(|&q| {
+                if crate::clip::inside(q, f.rect) {
+                    q
+                } else {
+                    [f64::NAN; 2]
+                }
+            })
+            .collect();
+        for i in marker::marked_points(&visible, m.every_pt.max(0.0)) {
+            let q = visible[i];
             marker::draw(
-                d,
+                self.d,
                 m,
                 q,
-                color,
+                style.color.rgb(self.s.color),
                 Role::Marker {
-                    panel,
-                    curve: usize::MAX,
+                    panel: self.panel,
+                    curve: ci,
                 },
             );
-            room.segment(q, q, marker::radius(m));
-            marker::radius(m)
-        } else {
-            0.0
-        };
-        notes.push((a, q, color, r));
+            self.room.segment(q, q, marker::radius(m));
+        }
     }
 
-    // Frame and ticks (drawn now; the room already holds them).
-    draw_frame(d, &p, &s, panel);
-
-    // Texts on the data, each where it covers nothing.
-    let inner = [
-        x0 + MAJOR_TICK + CLEARANCE,
-        y0 + MAJOR_TICK + CLEARANCE,
-        x1 - MAJOR_TICK - CLEARANCE,
-        y1 - MAJOR_TICK - CLEARANCE,
-    ];
-    let mut placed: Vec<[f64; 4]> = Vec::new();
-    for (r, line, style) in &ref_lines {
-        if r.label.trim().is_empty() {
-            continue;
+    /// Annotation dots (those inside the box), drawn.
+    fn annotation_dots(&mut self) -> Vec<Note<'a>> {
+        let f = self.f;
+        let mut notes = Vec::new();
+        for a in &self.ax.annotations {
+            let q = f.px(a.at);
+            if !crate::clip::inside(q, f.rect) {
+                continue;
+            }
+            let color = a.color.rgb(self.s.color);
+            let r = if let Some(m) = &a.marker {
+                marker::draw(
+                    self.d,
+                    m,
+                    q,
+                    color,
+                    Role::Marker {
+                        panel: self.panel,
+                        curve: usize::MAX,
+                    },
+                );
+                self.room.segment(q, q, marker::radius(m));
+                marker::radius(m)
+            } else {
+                0.0
+            };
+            notes.push((a, q, color, r));
         }
-        let l = Layout::new(&r.label, s.small);
-        // the label darker than its (light) line, for print
-        let c = style.color.rgb(s.color);
-        let color = c.map(|v| (f64::from(v) * 0.55) as u8);
-        label_ref_line(
-            d,
-            room,
-            &mut placed,
-            inner,
-            r.orientation,
-            line,
-            l,
-            color,
-            panel,
-        )?;
+        notes
     }
-    for (a, q, color, r) in &notes {
-        if a.text.trim().is_empty() {
-            continue;
-        }
-        let l = Layout::new(&a.text, s.small);
-        let pref = a.offset_pt.map(|v| if v.is_finite() { v } else { 0.0 });
-        if a.auto_place {
-            place_label(
-                d,
-                room,
-                &mut placed,
+
+    /// The plot box inside its ticks and clearance: where texts go.
+    fn inner(&self) -> [f64; 4] {
+        let [x0, y0, x1, y1] = self.f.rect;
+        [
+            x0 + MAJOR_TICK + CLEARANCE,
+            y0 + MAJOR_TICK + CLEARANCE,
+            x1 - MAJOR_TICK - CLEARANCE,
+            y1 - MAJOR_TICK - CLEARANCE,
+        ]
+    }
+
+    /// The reference lines' labels.
+    fn ref_line_labels(
+        &mut self,
+        ref_lines: &[DrawnRefLine<'a>],
+        inner: [f64; 4],
+        placed: &mut Vec<[f64; 4]>,
+    ) -> Result<(), PlotError> {
+        for (r, line, style) in ref_lines {
+            if r.label.trim().is_empty() {
+                continue;
+            }
+            let l = Layout::new(&r.label, self.s.small);
+            // the label darker than its (light) line, for print
+            let c = style.color.rgb(self.s.color);
+            let color = c.map(|v| (f64::from(v) * 0.55) as u8);
+            label_ref_line(
+                self.d,
+                self.room,
+                placed,
                 inner,
+                r.orientation,
+                line,
                 l,
-                *q,
-                [pref[0], -pref[1]],
-                *r,
-                *color,
-                panel,
-            );
-        } else {
-            let (h, v) = anchor_for([pref[0], pref[1]]);
-            let at = [q[0] + pref[0], q[1] - pref[1]];
-            let [dx, dy] = l.origin_offset(h, v);
-            let g = d.text(
-                l,
-                [at[0] + dx, at[1] + dy],
-                false,
-                *color,
-                TextKind::Label,
-                Some(panel),
-                &a.text,
-            );
-            let b = d.boxes[g].rect;
-            room.rect(grow(b, CLEARANCE));
-            placed.push(b);
+                color,
+                self.panel,
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The annotations' texts: placed automatically, or at their offsets.
+    fn annotation_texts(
+        &mut self,
+        notes: &[Note<'a>],
+        inner: [f64; 4],
+        placed: &mut Vec<[f64; 4]>,
+    ) {
+        let panel = self.panel;
+        for (a, q, color, r) in notes {
+            if a.text.trim().is_empty() {
+                continue;
+            }
+            let l = Layout::new(&a.text, self.s.small);
+            let pref = a.offset_pt.map(|v| if v.is_finite() { v } else { 0.0 });
+            if a.auto_place {
+                place_label(
+                    self.d,
+                    self.room,
+                    placed,
+                    inner,
+                    l,
+                    *q,
+                    [pref[0], -pref[1]],
+                    *r,
+                    *color,
+                    panel,
+                );
+            } else {
+                let (h, v) = anchor_for([pref[0], pref[1]]);
+                let at = [q[0] + pref[0], q[1] - pref[1]];
+                let [dx, dy] = l.origin_offset(h, v);
+                let g = self.d.text(
+                    l,
+                    [at[0] + dx, at[1] + dy],
+                    false,
+                    *color,
+                    TextKind::Label,
+                    Some(panel),
+                    &a.text,
+                );
+                let b = self.d.boxes[g].rect;
+                self.room.rect(grow(b, CLEARANCE));
+                placed.push(b);
+            }
         }
     }
 
-    // The inset, where it covers nothing.
-    if let Some(inset) = &ax.inset {
+    /// The inset, where it covers nothing.
+    fn inset(&mut self, inner: [f64; 4], next_panel: &mut usize) -> Result<(), PlotError> {
+        let Some(inset) = &self.ax.inset else {
+            return Ok(());
+        };
+        let (setup, s, panel) = (self.setup, self.s, self.panel);
+        let [x0, y0, x1, y1] = self.f.rect;
         let [a, b, c, e] = inset.rect;
         if !([a, b, c, e].iter().all(|v| v.is_finite()) && c > a && e > b) {
             return Err(PlotError::InvalidFigure(format!(
@@ -793,7 +899,7 @@ pub(crate) fn draw(
         let mut found = None;
         for shrink in [1.0, 0.9, 0.8, 0.7, 0.6, 0.5] {
             let size = [full[0] * shrink, full[1] * shrink];
-            if let Some(spot) = spot_near(room, inner, size, [pref[0], pref[1]]) {
+            if let Some(spot) = spot_near(self.room, inner, size, [pref[0], pref[1]]) {
                 found = Some([spot[0], spot[1], spot[0] + size[0], spot[1] + size[1]]);
                 break;
             }
@@ -801,6 +907,7 @@ pub(crate) fn draw(
         let r = found.unwrap_or(pref);
         let id = *next_panel;
         *next_panel += 1;
+        let d = &mut *self.d;
         let grp = d.open_box(
             r,
             TextKind::Inset,
@@ -828,42 +935,48 @@ pub(crate) fn draw(
         inner_axes.inset = None;
         let mut inner_room = Room::new(d.width, d.height);
         draw(d, &mut inner_room, &inner_axes, r, &sub, id, next_panel)?;
-        room.rect(grow(r, CLEARANCE));
-    }
-    // The legend.
-    let list = entries(ax, s.small);
-    let mut fitted = true;
-    if !list.is_empty() && ax.legend != LegendPosition::None {
-        if setup.legend_outside {
-            let g = Geometry::fitting(&list, s.small, cell[2] - cell[0] - 1.0, 4);
-            let at = [
-                x0.min(cell[2] - 0.5 - g.size[0]).max(cell[0] + 0.5),
-                p.legend_top,
-            ];
-            legend::draw(d, &g, &list, at, s.color, Some(panel));
-        } else {
-            let g = Geometry::new(&list, s.small, 1);
-            let corner = match ax.legend {
-                LegendPosition::UpperLeft => Some(0),
-                LegendPosition::UpperRight => Some(1),
-                LegendPosition::LowerLeft => Some(2),
-                LegendPosition::LowerRight => Some(3),
-                _ => None,
-            };
-            match legend_spot(room, inner, g.size, corner) {
-                Some(at) => {
-                    let grp = legend::draw(d, &g, &list, at, s.color, Some(panel));
-                    room.rect(grow(d.boxes[grp].rect, CLEARANCE));
-                }
-                None => fitted = ax.legend == LegendPosition::Outside,
-            }
-            if ax.legend == LegendPosition::Outside {
-                fitted = false;
-            }
-        }
+        self.room.rect(grow(r, CLEARANCE));
+        Ok(())
     }
 
-    Ok(fitted)
+    /// The legend: outside below the panel label, or in a free corner
+    /// inside. False when an inside legend found no room.
+    fn legend(&mut self, p: &Placed, inner: [f64; 4]) -> bool {
+        let (ax, s, cell, panel) = (self.ax, self.s, p.cell, self.panel);
+        let x0 = self.f.rect[0];
+        let list = entries(ax, s.small);
+        let mut fitted = true;
+        if !list.is_empty() && ax.legend != LegendPosition::None {
+            if self.setup.legend_outside {
+                let g = Geometry::fitting(&list, s.small, cell[2] - cell[0] - 1.0, 4);
+                let at = [
+                    x0.min(cell[2] - 0.5 - g.size[0]).max(cell[0] + 0.5),
+                    p.legend_top,
+                ];
+                legend::draw(self.d, &g, &list, at, s.color, Some(panel));
+            } else {
+                let g = Geometry::new(&list, s.small, 1);
+                let corner = match ax.legend {
+                    LegendPosition::UpperLeft => Some(0),
+                    LegendPosition::UpperRight => Some(1),
+                    LegendPosition::LowerLeft => Some(2),
+                    LegendPosition::LowerRight => Some(3),
+                    _ => None,
+                };
+                match legend_spot(self.room, inner, g.size, corner) {
+                    Some(at) => {
+                        let grp = legend::draw(self.d, &g, &list, at, s.color, Some(panel));
+                        self.room.rect(grow(self.d.boxes[grp].rect, CLEARANCE));
+                    }
+                    None => fitted = ax.legend == LegendPosition::Outside,
+                }
+                if ax.legend == LegendPosition::Outside {
+                    fitted = false;
+                }
+            }
+        }
+        fitted
+    }
 }
 
 /// Anchor of a text put on the side `dir` (x right, y up) of a point.
@@ -1179,17 +1292,43 @@ fn thin(pos: &[f64], size: &[f64], gap: f64) -> usize {
 
 /// Frame, inward ticks on all four sides, tick labels, axis labels, panel label.
 fn draw_frame(d: &mut Drawing, p: &Placed, s: &Sizes, panel: usize) {
+    let x_boxes = x_ticks(d, p, s, panel);
+    y_ticks(d, p, s, panel, &x_boxes);
+    let [x0, y0, x1, y1] = p.frame.rect;
+    d.items.push(Item::Shape(crate::draw::Shape {
+        geom: Geom::Polygon(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]),
+        stroke: Some(Stroke {
+            color: BLACK,
+            width: FRAME_WIDTH,
+            dash: None,
+            round: false,
+        }),
+        fill: None,
+        role: Role::Frame { panel },
+    }));
+    axis_labels(d, p, s, panel);
+}
+
+/// Whether `v` lies in `[a, b]` (to a hundredth of a point).
+fn within(v: f64, a: f64, b: f64) -> bool {
+    v >= a - 0.01 && v <= b + 0.01
+}
+
+/// The stroke of the ticks.
+const TICK: Stroke = Stroke {
+    color: BLACK,
+    width: TICK_WIDTH,
+    dash: None,
+    round: false,
+};
+
+/// The x ticks (bottom and top) and their labels (thinned to keep apart);
+/// returns the labels' boxes.
+fn x_ticks(d: &mut Drawing, p: &Placed, s: &Sizes, panel: usize) -> Vec<[f64; 4]> {
     let f = &p.frame;
     let [x0, y0, x1, y1] = f.rect;
-    let within = |v: f64, a: f64, b: f64| v >= a - 0.01 && v <= b + 0.01;
-    let tick = Stroke {
-        color: BLACK,
-        width: TICK_WIDTH,
-        dash: None,
-        round: false,
-    };
+    let tick = TICK;
     let role = Role::Tick { panel };
-
     let mut xpos = Vec::new();
     let mut xlab = Vec::new();
     for t in &p.xt.major {
@@ -1220,7 +1359,16 @@ fn draw_frame(d: &mut Drawing, p: &Placed, s: &Sizes, panel: usize) {
         let g = d.text(l, origin, false, BLACK, TextKind::Tick, Some(panel), &what);
         x_boxes.push(d.boxes[g].rect);
     }
+    x_boxes
+}
 
+/// The y ticks (left and right) and their labels, each giving way to the
+/// x labels' boxes `x_boxes` at the corner.
+fn y_ticks(d: &mut Drawing, p: &Placed, s: &Sizes, panel: usize, x_boxes: &[[f64; 4]]) {
+    let f = &p.frame;
+    let [x0, y0, x1, y1] = f.rect;
+    let tick = TICK;
+    let role = Role::Tick { panel };
     let mut ypos = Vec::new();
     let mut ylab = Vec::new();
     for t in &p.yt.major {
@@ -1254,20 +1402,11 @@ fn draw_frame(d: &mut Drawing, p: &Placed, s: &Sizes, panel: usize) {
         let what = p.yt.major.get(i).map_or(String::new(), |t| t.label.clone());
         d.text(l, origin, false, BLACK, TextKind::Tick, Some(panel), &what);
     }
+}
 
-    d.items.push(Item::Shape(crate::draw::Shape {
-        geom: Geom::Polygon(vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]]),
-        stroke: Some(Stroke {
-            color: BLACK,
-            width: FRAME_WIDTH,
-            dash: None,
-            round: false,
-        }),
-        fill: None,
-        role: Role::Frame { panel },
-    }));
-
-    // Axis labels.
+/// The axis labels and the panel label.
+fn axis_labels(d: &mut Drawing, p: &Placed, s: &Sizes, panel: usize) {
+    let [x0, y0, x1, y1] = p.frame.rect;
     if !p.x_label.is_empty() {
         let l = p.x_label.clone();
         let [dx, dy] = l.origin_offset(HAlign::Center, VAlign::Top);

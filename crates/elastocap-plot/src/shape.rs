@@ -121,81 +121,12 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
     let mut extent = 0.0f64;
 
     for (k, s) in shapes.iter().enumerate() {
-        let mut drop_style = auto_style(k);
-        drop_style.width = DROP_WIDTH;
-        if !single {
-            let grey = match drop_style.color {
-                Color::Grey(g) => g,
-                _ => 0.0,
-            };
-            drop_style.color = Color::Series { index: k, grey };
-        }
-        let drop_label = if single && s.label.trim().is_empty() {
-            "drop".to_string()
-        } else {
-            s.label.clone()
-        };
         for p in &s.drop {
             if p[0].is_finite() {
                 extent = extent.max(p[0].abs());
             }
         }
-        curves.push(Curve {
-            label: drop_label,
-            points: mirrored(&s.drop),
-            stable: None,
-            style: Some(drop_style.clone()),
-        });
-        if !s.rigid {
-            let (w, dr) = if single {
-                (
-                    Style::line(Dash::Solid, WET_GREY, MEMBRANE_WIDTH),
-                    Style::line(Dash::Solid, DRY_GREY, MEMBRANE_WIDTH),
-                )
-            } else {
-                (
-                    membrane(&drop_style, WET_GREY),
-                    membrane(&drop_style, DRY_GREY),
-                )
-            };
-            curves.push(Curve {
-                label: if single {
-                    "wet membrane".into()
-                } else {
-                    String::new()
-                },
-                points: mirrored(&s.wet),
-                stable: None,
-                style: Some(w),
-            });
-            curves.push(Curve {
-                label: if single {
-                    "dry membrane".into()
-                } else {
-                    String::new()
-                },
-                points: mirrored(&s.dry),
-                stable: None,
-                style: Some(dr),
-            });
-        }
-
-        // Triple points.
-        if let Some(&t) = s.drop.last() {
-            curves.push(Curve {
-                label: String::new(),
-                points: vec![[-t[0], t[1]], t],
-                stable: None,
-                style: Some(Style::markers(
-                    Marker::new(MarkerShape::Circle, true)
-                        .sized(2.6)
-                        .on_every_point(),
-                )),
-            });
-            if annotate_angles {
-                angle_marks(s, t, &mut curves, &mut annotations);
-            }
-        }
+        shape_curves(k, s, single, annotate_angles, &mut curves, &mut annotations);
     }
 
     let needle = rigid && shapes.iter().all(|s| s.needle);
@@ -212,7 +143,100 @@ pub fn shape_axes(shapes: &[Shape], annotate_angles: bool) -> Axes {
         });
         return substrate_axes(["$r$", "$z$"], half, annotate_angles, curves, annotations);
     }
+    membrane_axes(single, annotate_angles, curves, annotations)
+}
 
+/// The curves of shape `k` (of one when `single`): the drop, the wet and dry
+/// membranes (unless rigid), the triple points and, with `annotate_angles`,
+/// the angle marks.
+fn shape_curves(
+    k: usize,
+    s: &Shape,
+    single: bool,
+    annotate_angles: bool,
+    curves: &mut Vec<Curve>,
+    annotations: &mut Vec<Annotation>,
+) {
+    let mut drop_style = auto_style(k);
+    drop_style.width = DROP_WIDTH;
+    if !single {
+        let grey = match drop_style.color {
+            Color::Grey(g) => g,
+            _ => 0.0,
+        };
+        drop_style.color = Color::Series { index: k, grey };
+    }
+    let drop_label = if single && s.label.trim().is_empty() {
+        "drop".to_string()
+    } else {
+        s.label.clone()
+    };
+    curves.push(Curve {
+        label: drop_label,
+        points: mirrored(&s.drop),
+        stable: None,
+        style: Some(drop_style.clone()),
+    });
+    if !s.rigid {
+        let (w, dr) = if single {
+            (
+                Style::line(Dash::Solid, WET_GREY, MEMBRANE_WIDTH),
+                Style::line(Dash::Solid, DRY_GREY, MEMBRANE_WIDTH),
+            )
+        } else {
+            (
+                membrane(&drop_style, WET_GREY),
+                membrane(&drop_style, DRY_GREY),
+            )
+        };
+        curves.push(Curve {
+            label: if single {
+                "wet membrane".into()
+            } else {
+                String::new()
+            },
+            points: mirrored(&s.wet),
+            stable: None,
+            style: Some(w),
+        });
+        curves.push(Curve {
+            label: if single {
+                "dry membrane".into()
+            } else {
+                String::new()
+            },
+            points: mirrored(&s.dry),
+            stable: None,
+            style: Some(dr),
+        });
+    }
+
+    // Triple points.
+    if let Some(&t) = s.drop.last() {
+        curves.push(Curve {
+            label: String::new(),
+            points: vec![[-t[0], t[1]], t],
+            stable: None,
+            style: Some(Style::markers(
+                Marker::new(MarkerShape::Circle, true)
+                    .sized(2.6)
+                    .on_every_point(),
+            )),
+        });
+        if annotate_angles {
+            angle_marks(s, t, curves, annotations);
+        }
+    }
+}
+
+/// Axes of shapes on a membrane: `curves` with the keys of the membrane
+/// greys (several shapes), the flat pre-stretched membrane and the clamps.
+fn membrane_axes(
+    single: bool,
+    annotate_angles: bool,
+    mut curves: Vec<Curve>,
+    annotations: Vec<Annotation>,
+) -> Axes {
     // Keys of the membrane greys (several shapes), the flat pre-stretched
     // membrane (last in the legend), and the clamps.
     if !single {

@@ -350,15 +350,65 @@ fn accent(c: char, ink: [f64; 4], size: f64, slant: f64, base_dy: f64) -> Option
     })
 }
 
+/// Ink extents of a layout so far, points, y up.
+struct Ink {
+    top: f64,
+    bottom: f64,
+    left: f64,
+    right: f64,
+}
+
+impl Ink {
+    /// No ink yet.
+    const EMPTY: Ink = Ink {
+        top: f64::NEG_INFINITY,
+        bottom: f64::INFINITY,
+        left: f64::INFINITY,
+        right: f64::NEG_INFINITY,
+    };
+
+    /// How far the ink reaches left of 0 and right of `width` (0 if not).
+    fn overhang(&self, width: f64) -> [f64; 2] {
+        [
+            if self.left.is_finite() {
+                (-self.left).max(0.0)
+            } else {
+                0.0
+            },
+            if self.right.is_finite() {
+                (self.right - width).max(0.0)
+            } else {
+                0.0
+            },
+        ]
+    }
+}
+
+/// The base text without combining marks, and the marks with the byte
+/// index of the base character each sits on (accents are placed on their base).
+fn without_marks(text: &str) -> (String, Vec<(usize, char)>) {
+    let mut base = String::new();
+    let mut marks: Vec<(usize, char)> = Vec::new();
+    for c in text.chars() {
+        if is_combining(c) {
+            if !base.is_empty() {
+                let at = base.char_indices().last().map_or(0, |(i, _)| i);
+                marks.push((at, c));
+            }
+        } else {
+            base.push(c);
+        }
+    }
+    (base, marks)
+}
+
 impl Layout {
     /// Lays out `s` at a base size of `size` points.
     pub fn new(s: &str, size: f64) -> Layout {
         let mut runs = Vec::new();
         let mut accents = Vec::new();
         let mut x = 0.0f64;
-        // ink extents, y up
-        let (mut top, mut bottom) = (f64::NEG_INFINITY, f64::INFINITY);
-        let (mut left, mut right) = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut ink = Ink::EMPTY;
         // a script pair on one base: where the first started and its end
         let mut script_start: Option<(Level, f64, f64)> = None;
         let list = spans(s);
@@ -394,43 +444,31 @@ impl Layout {
                     x
                 }
             };
-            // base text without combining marks; accents placed on their base
-            let mut base = String::new();
-            let mut marks: Vec<(usize, char)> = Vec::new();
-            for c in span.text.chars() {
-                if is_combining(c) {
-                    if !base.is_empty() {
-                        let at = base.char_indices().last().map_or(0, |(i, _)| i);
-                        marks.push((at, c));
-                    }
-                } else {
-                    base.push(c);
-                }
-            }
+            let (base, marks) = without_marks(&span.text);
             let (glyphs, adv) = font::shape(&base, span.italic);
             let slant = font::face(span.italic).slant;
             for g in &glyphs {
-                if let Some(ink) = g.ink {
-                    let b = ink.map(|v| v * sz);
-                    left = left.min(start + b[0]);
-                    right = right.max(start + b[2]);
-                    top = top.max(b[3] - dy);
-                    bottom = bottom.min(b[1] - dy);
+                if let Some(gi) = g.ink {
+                    let b = gi.map(|v| v * sz);
+                    ink.left = ink.left.min(start + b[0]);
+                    ink.right = ink.right.max(start + b[2]);
+                    ink.top = ink.top.max(b[3] - dy);
+                    ink.bottom = ink.bottom.min(b[1] - dy);
                 }
             }
             for (at, c) in marks {
-                let ink = glyphs
+                let base_ink = glyphs
                     .iter()
                     .find(|g| g.cluster == at)
                     .and_then(|g| g.ink)
                     .map(|b| b.map(|v| v * sz));
-                if let Some(ink) = ink {
-                    let shifted = [start + ink[0], ink[1], start + ink[2], ink[3]];
+                if let Some(b) = base_ink {
+                    let shifted = [start + b[0], b[1], start + b[2], b[3]];
                     if let Some(a) = accent(c, shifted, sz, slant, dy) {
                         for p in &a.points {
-                            top = top.max(-p[1] + a.width / 2.0);
-                            left = left.min(p[0] - a.width / 2.0);
-                            right = right.max(p[0] + a.width / 2.0);
+                            ink.top = ink.top.max(-p[1] + a.width / 2.0);
+                            ink.left = ink.left.min(p[0] - a.width / 2.0);
+                            ink.right = ink.right.max(p[0] + a.width / 2.0);
                         }
                         accents.push(a);
                     }
@@ -457,24 +495,17 @@ impl Layout {
             runs,
             accents,
             width,
-            ascent: if top.is_finite() { top.max(cap) } else { cap },
-            descent: if bottom.is_finite() {
-                (-bottom).max(0.0)
+            ascent: if ink.top.is_finite() {
+                ink.top.max(cap)
+            } else {
+                cap
+            },
+            descent: if ink.bottom.is_finite() {
+                (-ink.bottom).max(0.0)
             } else {
                 0.0
             },
-            overhang: [
-                if left.is_finite() {
-                    (-left).max(0.0)
-                } else {
-                    0.0
-                },
-                if right.is_finite() {
-                    (right - width).max(0.0)
-                } else {
-                    0.0
-                },
-            ],
+            overhang: ink.overhang(width),
             size,
             plain: list.iter().map(|s| s.text.as_str()).collect(),
         }
