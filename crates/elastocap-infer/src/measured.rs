@@ -515,57 +515,104 @@ fn experiment(
         });
     };
     let field = |k: &str| format!("{prefix}.{k}");
-    let mut e = Experiment {
-        number,
-        name: None,
-        overrides: Vec::new(),
-        measurements: Vec::new(),
-        profile: None,
+    let mut r = ExperimentReader {
+        e: Experiment {
+            number,
+            name: None,
+            overrides: Vec::new(),
+            measurements: Vec::new(),
+            profile: None,
+        },
+        profile_file: None,
+        profile_sd: None,
     };
-    let mut profile_file: Option<String> = None;
-    let mut profile_sd: Option<f64> = None;
     for (k, v) in t {
         let f = field(k);
         if let Some(o) = Observable::ALL.iter().find(|o| o.key() == k) {
-            e.measurements.push(measurement(&f, *o, v, 1.0)?);
-            continue;
-        }
-        if let Some(si) = si_key(k) {
+            r.e.measurements.push(measurement(&f, *o, v, 1.0)?);
+        } else if let Some(si) = si_key(k) {
             let Some(u) = units else {
                 return Err(needs_units(f));
             };
-            // lengths by r0 (mm -> r0 units), tensions by gamma, volumes by r0^3
-            let mm = u.length_from_mm(1.0);
-            match si {
-                Si::Length(o) => e.measurements.push(measurement(&f, o, v, mm)?),
-                Si::Field(p) => {
-                    let x = num(&f, v, "a number (the scene field's value in SI)")?;
-                    let nd = match p {
-                        Parameter::Volume => u.volume_from_ul(x),
-                        _ => u.tension_from_n_m(x),
-                    };
-                    e.overrides.push(Override::Parameter(p, nd));
-                }
-                Si::ProfileSd => {
-                    let sd = num(&f, v, "a standard deviation > 0 of the profile points (mm)")?;
-                    if !(sd > 0.0) {
-                        return Err(MeasuredError::OutOfRange {
-                            field: f,
-                            value: sd,
-                            allowed: "a standard deviation > 0 of the profile points (mm)",
-                        });
-                    }
-                    if profile_sd.replace(sd * mm).is_some() {
-                        return Err(MeasuredError::Invalid {
-                            field: f,
-                            message: "profile_sd and profile_sd_mm are one number; give one".into(),
-                        });
-                    }
-                }
-            }
-            continue;
+            r.si_entry(f, si, v, u)?;
+        } else {
+            r.entry(k, f, v)?;
         }
-        match k.as_str() {
+    }
+    let mut e = r.finish(&field, dir, units)?;
+    e.measurements.sort_by_key(|m| m.observable);
+    if image {
+        check_image_experiment(&e, &field)?;
+        return Ok(e);
+    }
+    if e.measurements.is_empty() && e.profile.is_none() {
+        return Err(MeasuredError::Missing {
+            field: format!("{prefix}: measurements"),
+            hint: "give at least one of theta_d_deg, theta_wm_deg, theta_dm_deg, \
+                   contact_radius, apex_height, centre_deflection = [value, sd], or a profile",
+        });
+    }
+    Ok(e)
+}
+
+/// An `[[experiment]]` table read so far.
+struct ExperimentReader {
+    e: Experiment,
+    profile_file: Option<String>,
+    profile_sd: Option<f64>,
+}
+
+impl ExperimentReader {
+    /// The key `f` of an SI value (`u`: the scene's units).
+    fn si_entry(
+        &mut self,
+        f: String,
+        si: Si,
+        v: &toml::Value,
+        u: &Units,
+    ) -> Result<(), MeasuredError> {
+        // lengths by r0 (mm -> r0 units), tensions by gamma, volumes by r0^3
+        let mm = u.length_from_mm(1.0);
+        match si {
+            Si::Length(o) => self.e.measurements.push(measurement(&f, o, v, mm)?),
+            Si::Field(p) => {
+                let x = num(&f, v, "a number (the scene field's value in SI)")?;
+                let nd = match p {
+                    Parameter::Volume => u.volume_from_ul(x),
+                    _ => u.tension_from_n_m(x),
+                };
+                self.e.overrides.push(Override::Parameter(p, nd));
+            }
+            Si::ProfileSd => {
+                let sd = num(&f, v, "a standard deviation > 0 of the profile points (mm)")?;
+                if !(sd > 0.0) {
+                    return Err(MeasuredError::OutOfRange {
+                        field: f,
+                        value: sd,
+                        allowed: "a standard deviation > 0 of the profile points (mm)",
+                    });
+                }
+                self.set_profile_sd(f, sd * mm)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The profile's standard deviation, given once (by r0 or in mm).
+    fn set_profile_sd(&mut self, f: String, sd: f64) -> Result<(), MeasuredError> {
+        if self.profile_sd.replace(sd).is_some() {
+            return Err(MeasuredError::Invalid {
+                field: f,
+                message: "profile_sd and profile_sd_mm are one number; give one".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// A key `k` (field `f`) that is neither a measurement nor an SI value.
+    fn entry(&mut self, k: &str, f: String, v: &toml::Value) -> Result<(), MeasuredError> {
+        let e = &mut self.e;
+        match k {
             "name" => match v {
                 toml::Value::String(s) => e.name = Some(s.clone()),
                 _ => {
@@ -603,7 +650,7 @@ fn experiment(
                 }
             },
             "profile" => match v {
-                toml::Value::String(s) => profile_file = Some(s.clone()),
+                toml::Value::String(s) => self.profile_file = Some(s.clone()),
                 _ => {
                     return Err(MeasuredError::WrongType {
                         field: f,
@@ -625,12 +672,7 @@ fn experiment(
                         allowed: "a standard deviation > 0 of the profile points (by r0)",
                     });
                 }
-                if profile_sd.replace(sd).is_some() {
-                    return Err(MeasuredError::Invalid {
-                        field: f,
-                        message: "profile_sd and profile_sd_mm are one number; give one".into(),
-                    });
-                }
+                self.set_profile_sd(f, sd)?;
             }
             other => {
                 let p = Parameter::ALL
@@ -651,60 +693,70 @@ fn experiment(
                 }
             }
         }
+        Ok(())
     }
-    e.measurements.sort_by_key(|m| m.observable);
-    match (profile_file, profile_sd) {
-        (None, None) => {}
-        (Some(_), None) => {
-            return Err(MeasuredError::Missing {
-                field: field("profile_sd"),
-                hint: "a measured profile needs the standard deviation of its points \
-                       (by r0), e.g. profile_sd = 0.002",
-            })
+
+    /// The experiment, its profile read (from `dir`) when a file and its
+    /// standard deviation are both given.
+    fn finish(
+        self,
+        field: &dyn Fn(&str) -> String,
+        dir: &Path,
+        units: Option<&Units>,
+    ) -> Result<Experiment, MeasuredError> {
+        let mut e = self.e;
+        match (self.profile_file, self.profile_sd) {
+            (None, None) => {}
+            (Some(_), None) => {
+                return Err(MeasuredError::Missing {
+                    field: field("profile_sd"),
+                    hint: "a measured profile needs the standard deviation of its points \
+                           (by r0), e.g. profile_sd = 0.002",
+                })
+            }
+            (None, Some(_)) => {
+                return Err(MeasuredError::Missing {
+                    field: field("profile"),
+                    hint: "profile_sd is given without a profile = \"file.csv\"",
+                })
+            }
+            (Some(file), Some(sd)) => {
+                let path = dir.join(&file);
+                e.profile = Some(MeasuredProfile {
+                    points: read_profile(&path, units)?,
+                    path,
+                    sd,
+                });
+            }
         }
-        (None, Some(_)) => {
-            return Err(MeasuredError::Missing {
-                field: field("profile"),
-                hint: "profile_sd is given without a profile = \"file.csv\"",
-            })
-        }
-        (Some(file), Some(sd)) => {
-            let path = dir.join(&file);
-            e.profile = Some(MeasuredProfile {
-                points: read_profile(&path, units)?,
-                path,
-                sd,
-            });
-        }
+        Ok(e)
     }
-    if image {
-        if let Some(m) = e.measurements.first() {
-            return Err(MeasuredError::Invalid {
-                field: field(m.observable.key()),
-                message: "fit-image's measured file holds the unknowns ([free]) and scene \
-                          overrides only: the photograph is the measurement; remove it (or fit \
-                          it with `elastocap infer`)"
-                    .into(),
-            });
-        }
-        if e.profile.is_some() {
-            return Err(MeasuredError::Invalid {
-                field: field("profile"),
-                message: "fit-image's measured file takes no profile: the photograph's edges \
-                          are the profile; remove it"
-                    .into(),
-            });
-        }
-        return Ok(e);
-    }
-    if e.measurements.is_empty() && e.profile.is_none() {
-        return Err(MeasuredError::Missing {
-            field: format!("{prefix}: measurements"),
-            hint: "give at least one of theta_d_deg, theta_wm_deg, theta_dm_deg, \
-                   contact_radius, apex_height, centre_deflection = [value, sd], or a profile",
+}
+
+/// fit-image's experiments hold no measurements and no profile (the
+/// photograph is the measurement).
+fn check_image_experiment(
+    e: &Experiment,
+    field: &dyn Fn(&str) -> String,
+) -> Result<(), MeasuredError> {
+    if let Some(m) = e.measurements.first() {
+        return Err(MeasuredError::Invalid {
+            field: field(m.observable.key()),
+            message: "fit-image's measured file holds the unknowns ([free]) and scene \
+                      overrides only: the photograph is the measurement; remove it (or fit \
+                      it with `elastocap infer`)"
+                .into(),
         });
     }
-    Ok(e)
+    if e.profile.is_some() {
+        return Err(MeasuredError::Invalid {
+            field: field("profile"),
+            message: "fit-image's measured file takes no profile: the photograph's edges \
+                      are the profile; remove it"
+                .into(),
+        });
+    }
+    Ok(())
 }
 
 /// A `[value, sd]` measurement, both multiplied by `scale` (an SI length

@@ -8,7 +8,7 @@
 
 use std::collections::HashSet;
 
-use elastocap_image::{Branch, Frame, Outline, Point};
+use elastocap_image::{Baseline, Branch, Frame, Needle, Outline, Point};
 use elastocap_plot::{
     Axes, Color, Curve, Dash, Figure, LegendPosition, Marker, MarkerShape, Raster, RefLine, Style,
 };
@@ -187,6 +187,42 @@ pub fn frame_figure(
     ax.y_range = Some([ey0, ey1]);
     ax.image = Some(pic);
     ax.legend = LegendPosition::None;
+    let mut legend = Vec::new();
+    edge_points(&mut ax, &mut legend, outline, fit, fh);
+    if let Some(n) = &outline.needle {
+        needle(&mut ax, &mut legend, outline, n, fh);
+    }
+    if let Some(b) = &outline.baseline {
+        baseline(&mut ax, &mut legend, b, reg, fh);
+    }
+    let mut panels = vec![ax];
+    if let Some(f) = fit {
+        panels.push(residual_axes(f, outline));
+    }
+    // the fitted numbers, or the reason
+    let mut lines = vec![format!("{}: {}", result.image, result.status)];
+    match result.status.as_str() {
+        "converged" => lines.extend(numbers(result)),
+        _ => lines.push(result.message.clone().unwrap_or_default()),
+    }
+    legend.extend(lines.into_iter().map(key));
+    let n = panels.len();
+    Figure {
+        legend,
+        panel_labels: n > 1,
+        ..Figure::grid(panels, n, 1)
+    }
+}
+
+/// The edge points: the drop's (inliers), the outliers, the rest of the
+/// scene; and the fitted profile over them. `fh`: the frame's height.
+fn edge_points(
+    ax: &mut Axes,
+    legend: &mut Vec<Curve>,
+    outline: &Outline,
+    fit: Option<&DropFit>,
+    fh: usize,
+) {
     let inliers: HashSet<(u64, u64)> = fit
         .map(|f| {
             f.fit
@@ -222,7 +258,6 @@ pub fn frame_figure(
             scene_pts.push(q);
         }
     }
-    let mut legend = Vec::new();
     ax.curves.push(Curve {
         points: drop_pts,
         style: Some(dot(EDGE, MarkerShape::Circle, 0.9)),
@@ -263,97 +298,86 @@ pub fn frame_figure(
         });
         legend.push(Curve::key("outliers (left out)", x));
     }
-    // the needle's walls over their visible length, its tip; the baseline
-    let span = |line: &elastocap_image::Line, pts: &[Point]| -> Vec<[f64; 2]> {
-        let ts: Vec<f64> = pts
-            .iter()
-            .map(|p| (*p - line.point).dot(line.dir))
-            .collect();
-        let (a, b) = ts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, &t| {
-            (m.0.min(t), m.1.max(t))
-        });
-        if a.is_finite() && b > a {
-            vec![up(fh, line.at(a)), up(fh, line.at(b))]
-        } else {
-            Vec::new()
-        }
-    };
-    if let Some(n) = &outline.needle {
-        let wall = Style::line(Dash::Dashed, 0.0, 0.8).with_color(Color::Rgb(NEEDLE));
-        for (line, b) in [
-            (&n.left, Branch::NeedleLeft),
-            (&n.right, Branch::NeedleRight),
-        ] {
-            let pts: Vec<Point> = outline.branch(b).map(|p| p.point()).collect();
-            let seg = span(line, &pts);
-            if !seg.is_empty() {
-                ax.curves.push(Curve {
-                    points: seg,
-                    style: Some(wall.clone()),
-                    ..Curve::default()
-                });
-            }
-        }
-        let tip = Style::line(Dash::Solid, 0.0, 0.6)
-            .with_color(Color::Rgb(NEEDLE))
-            .with_marker(Marker {
-                shape: MarkerShape::Plus,
-                size: 4.0,
-                filled: false,
-                every_pt: 0.0,
-            });
-        ax.curves.push(Curve {
-            points: vec![
-                up(fh, n.contact_left),
-                up(fh, n.tip),
-                up(fh, n.contact_right),
-            ],
-            style: Some(tip),
-            ..Curve::default()
-        });
-        legend.push(Curve::key(
-            format!("needle walls, tip ({:.2} px wide)", n.diameter_px),
-            wall,
-        ));
+}
+
+/// The part of `line` that `pts` cover, drawn up from the bottom row
+/// (`fh`: the frame's height); empty when they cover none.
+fn span(line: &elastocap_image::Line, pts: &[Point], fh: usize) -> Vec<[f64; 2]> {
+    let ts: Vec<f64> = pts
+        .iter()
+        .map(|p| (*p - line.point).dot(line.dir))
+        .collect();
+    let (a, b) = ts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, &t| {
+        (m.0.min(t), m.1.max(t))
+    });
+    if a.is_finite() && b > a {
+        vec![up(fh, line.at(a)), up(fh, line.at(b))]
+    } else {
+        Vec::new()
     }
-    if let Some(b) = &outline.baseline {
-        let base = Style::line(Dash::DashDot, 0.0, 0.8).with_color(Color::Rgb(BASE));
-        let (cx0, cx1) = (reg[0] as f64, reg[2] as f64 - 1.0);
-        let dir = b.line.dir;
-        if dir.x.abs() > 1e-9 {
-            let at = |x: f64| b.line.at((x - b.line.point.x) / dir.x);
+}
+
+/// The needle's walls over their visible length, its tip.
+fn needle(ax: &mut Axes, legend: &mut Vec<Curve>, outline: &Outline, n: &Needle, fh: usize) {
+    let wall = Style::line(Dash::Dashed, 0.0, 0.8).with_color(Color::Rgb(NEEDLE));
+    for (line, b) in [
+        (&n.left, Branch::NeedleLeft),
+        (&n.right, Branch::NeedleRight),
+    ] {
+        let pts: Vec<Point> = outline.branch(b).map(|p| p.point()).collect();
+        let seg = span(line, &pts, fh);
+        if !seg.is_empty() {
             ax.curves.push(Curve {
-                points: vec![up(fh, at(cx0)), up(fh, at(cx1))],
-                style: Some(base.clone()),
+                points: seg,
+                style: Some(wall.clone()),
                 ..Curve::default()
             });
         }
-        legend.push(Curve::key(
-            if b.mirror {
-                "baseline (mirror plane)"
-            } else {
-                "baseline"
-            },
-            base,
-        ));
     }
-    let mut panels = vec![ax];
-    if let Some(f) = fit {
-        panels.push(residual_axes(f, outline));
+    let tip = Style::line(Dash::Solid, 0.0, 0.6)
+        .with_color(Color::Rgb(NEEDLE))
+        .with_marker(Marker {
+            shape: MarkerShape::Plus,
+            size: 4.0,
+            filled: false,
+            every_pt: 0.0,
+        });
+    ax.curves.push(Curve {
+        points: vec![
+            up(fh, n.contact_left),
+            up(fh, n.tip),
+            up(fh, n.contact_right),
+        ],
+        style: Some(tip),
+        ..Curve::default()
+    });
+    legend.push(Curve::key(
+        format!("needle walls, tip ({:.2} px wide)", n.diameter_px),
+        wall,
+    ));
+}
+
+/// The baseline across the region `reg`.
+fn baseline(ax: &mut Axes, legend: &mut Vec<Curve>, b: &Baseline, reg: [usize; 4], fh: usize) {
+    let base = Style::line(Dash::DashDot, 0.0, 0.8).with_color(Color::Rgb(BASE));
+    let (cx0, cx1) = (reg[0] as f64, reg[2] as f64 - 1.0);
+    let dir = b.line.dir;
+    if dir.x.abs() > 1e-9 {
+        let at = |x: f64| b.line.at((x - b.line.point.x) / dir.x);
+        ax.curves.push(Curve {
+            points: vec![up(fh, at(cx0)), up(fh, at(cx1))],
+            style: Some(base.clone()),
+            ..Curve::default()
+        });
     }
-    // the fitted numbers, or the reason
-    let mut lines = vec![format!("{}: {}", result.image, result.status)];
-    match result.status.as_str() {
-        "converged" => lines.extend(numbers(result)),
-        _ => lines.push(result.message.clone().unwrap_or_default()),
-    }
-    legend.extend(lines.into_iter().map(key));
-    let n = panels.len();
-    Figure {
-        legend,
-        panel_labels: n > 1,
-        ..Figure::grid(panels, n, 1)
-    }
+    legend.push(Curve::key(
+        if b.mirror {
+            "baseline (mirror plane)"
+        } else {
+            "baseline"
+        },
+        base,
+    ));
 }
 
 /// The figure of a membrane frame: [`frame_figure`]'s photograph, edge

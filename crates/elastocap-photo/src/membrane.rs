@@ -33,7 +33,7 @@ use std::time::Instant;
 use elastocap_fe::curve_sensitivity::curve_derivatives;
 use elastocap_fe::{Settings, Solution, Solver};
 use elastocap_image::{Branch, Outline, Point};
-use elastocap_infer::covariance::covariance;
+use elastocap_infer::covariance::{covariance, Covariance};
 use elastocap_infer::free::{Constraint, Setup};
 use elastocap_infer::identifiability;
 use elastocap_infer::measured::Measured;
@@ -581,24 +581,8 @@ pub fn fit_membrane(
         reason,
     };
     let n = ms.scene_unknowns();
-    let s = ms.scale();
     let points = edge_points(outline);
-    let drop_n = points.iter().filter(|p| p.1 == Part::Drop).count();
-    let size_px = outline
-        .drop_points()
-        .map(|p| p.x)
-        .fold(f64::NEG_INFINITY, f64::max)
-        - outline
-            .drop_points()
-            .map(|p| p.x)
-            .fold(f64::INFINITY, f64::min);
-    if drop_n < 40 || !(size_px >= 100.0) {
-        return Err(PhotoError::TooSmall {
-            image,
-            size_px: size_px.max(0.0),
-            min_px: 100.0,
-        });
-    }
+    check_size(outline, &points)?;
     let mut model = Model {
         ms,
         points,
@@ -606,112 +590,11 @@ pub fn fit_membrane(
         last: None,
         solves: 0,
     };
-    // the start: the scene's values (or the last frame's), the image's from the outline
-    let x0: Vec<f64> = match guess {
-        Some(g) if g.len() == n + IMAGE_UNKNOWNS => g.to_vec(),
-        _ => {
-            let xs = ms.setup.start();
-            let sol = model
-                .solve(&xs)
-                .map_err(|e| failed(format!("at the start: {e}")))?;
-            let (d, _) = curves(&sol);
-            let tilt = outline.tilt_deg.to_radians();
-            let down = Point::new(tilt.sin(), tilt.cos());
-            let o = outline.apex + down.scale(s * d[0][1]);
-            let mut x = xs;
-            x.extend([o.x, o.y, tilt, 1.0]);
-            x
-        }
-    };
-    let e = model
-        .evaluate(&x0)
-        .map_err(|e| failed(format!("at the start: {e}")))?;
-    // the image unknowns alone first (no forward solves), then all
-    let image_cols: Vec<usize> = (n..n + IMAGE_UNKNOWNS).collect();
-    let pre = lm(&mut model, e, &image_cols, 100).map_err(failed)?;
-    // the film's thickness needs both edges of the band
-    let count = |part: Part| model.points.iter().filter(|p| p.1 == part).count();
-    let (top, bottom) = (count(Part::Top), count(Part::Bottom));
-    let fit_half = top >= MIN_EDGE_POINTS && bottom >= MIN_EDGE_POINTS;
-    let mut x = pre.e.x.clone();
-    if !fit_half {
-        x[n + 3] = 0.0;
-    }
-    let cols: Vec<usize> = (0..n + if fit_half { 4 } else { 3 }).collect();
-    let e = model.evaluate(&x).map_err(failed)?;
-    let first = lm(&mut model, e, &cols, ms.max_iterations).map_err(failed)?;
-    let mut iterations = pre.iterations + first.iterations;
-    // outliers
-    let mut abs: Vec<f64> = first.e.r.iter().map(|v| v.abs()).collect();
-    abs.sort_by(f64::total_cmp);
-    let robust = 1.4826 * abs[abs.len() / 2];
-    let limit = (OUTLIER_SD * robust).max(OUTLIER_FLOOR_PX);
-    let all = model.points.len();
-    let keep: Vec<(Point, Part)> = model
-        .points
-        .iter()
-        .zip(&first.e.r)
-        .filter(|(_, r)| r.abs() <= limit)
-        .map(|(p, _)| *p)
-        .collect();
-    let outliers = all - keep.len();
-    let mut x = first.e.x.clone();
-    if outliers > 0 {
-        model.points = keep;
-        let e = model.evaluate(&x).map_err(failed)?;
-        let second = lm(&mut model, e, &cols, ms.max_iterations).map_err(failed)?;
-        iterations += second.iterations;
-        x = second.e.x.clone();
-    }
-    // the polish: a cold solve on the grid, then Gauss–Newton steps
-    let mut x = rounded(&x, n);
-    model.solver = Solver::new(fe_settings()).expect("valid settings");
-    model.last = None;
-    let mut e = model.evaluate(&x).map_err(failed)?;
-    let mut j = model.jacobian(&e, &cols).map_err(failed)?;
-    let mut active = Vec::new();
-    let mut held = Vec::new();
-    for _ in 0..crate::lm::POLISH_STEPS {
-        let cons = model.constraints(&e.x, &cols);
-        let scale: Vec<f64> = (0..cols.len())
-            .map(|c| j.column(c).norm().max(1e-12))
-            .collect();
-        // a box of one physical range: never active this close to the fit
-        let ranges = model.ranges(&e.x, &cols);
-        let radii: Vec<f64> = (0..cols.len()).map(|c| ranges[c] * scale[c]).collect();
-        let step = solve_step(&j, &e.r, &cons, &scale, &radii, 1e-12)
-            .map_err(|s| failed(format!("the polish: {s}")))?;
-        active = step
-            .active
-            .iter()
-            .map(|&(i, _)| cons[i].coeffs.clone())
-            .collect();
-        held = step
-            .active
-            .iter()
-            .filter_map(|&(i, _)| match cons[i].coeffs.as_slice() {
-                [(c, _)] => Some(*c),
-                _ => None,
-            })
-            .collect();
-        let mut xn = e.x.clone();
-        for c in 0..cols.len() {
-            xn[cols[c]] += step.d[c];
-        }
-        for &(i, _) in &step.active {
-            if let ([(c, _)], Some(at)) = (cons[i].coeffs.as_slice(), cons[i].at) {
-                xn[cols[*c]] = at;
-            }
-        }
-        let en = model.evaluate(&xn).map_err(failed)?;
-        if en.cost() > e.cost() * (1.0 + 1e-9) {
-            break;
-        }
-        j = model.jacobian(&en, &cols).map_err(failed)?;
-        e = en;
-        x = e.x.clone();
-    }
-    let _ = &x;
+    let x0 = start(&mut model, outline, guess).map_err(|e| failed(format!("at the start: {e}")))?;
+    let fitted = fit_unknowns(&mut model, x0).map_err(failed)?;
+    let cols = &fitted.cols;
+    let polished = polish(&mut model, &fitted.x, cols).map_err(failed)?;
+    let e = &polished.e;
     // the covariance: c s^2 (J^T J)^-1 on the free subspace
     let np = e.r.len();
     if np <= cols.len() + 5 {
@@ -734,14 +617,233 @@ pub fn fit_membrane(
         .max(1.0) as usize;
     let c = inflation(&pts, &e.r, max_lag);
     let noise = (c * s2).sqrt().max(1e-12);
-    let jn = &j / noise;
-    // can the image determine the unknowns?
-    let names: Vec<String> = cols.iter().map(|&k| ms.names()[k].clone()).collect();
-    let free: Vec<usize> = (0..cols.len()).filter(|k| !held.contains(k)).collect();
-    let ranges = model.ranges(&e.x, &cols);
-    if let Err(u) = identifiability::check(&jn, &free, &names, &ranges) {
+    let jn = &polished.j / noise;
+    check_identifiable(&model, &polished, cols, &jn, &image)?;
+    let cov = covariance(&jn, &polished.active).ok_or_else(|| {
+        failed("the unknowns are not determined by the edge points (singular Jacobian)".into())
+    })?;
+    let (theta_d_se, contact_radius_se) =
+        derived_std_errors(&mut model, e, cols, &cov).map_err(failed)?;
+    let rep = elastocap_fe::report::report(&e.sol);
+    let u = &ms.units;
+    let (parameters, volume_ul) = parameter_estimates(ms, &e.x, &cov);
+    let tilt_k = cols
+        .iter()
+        .position(|&k| k == n + 2)
+        .expect("tilt is fitted");
+    let place = model.placement(&e.x);
+    let view = model.view(&e.sol, &place);
+    let result = FrameResult {
+        image: outline.image.clone(),
+        status: "converged".into(),
+        message: Some(summary(&model, outline, &e.x, cols, &cov, fitted.fit_half)),
+        kind: Some("membrane".into()),
+        volume_ul,
+        contact_angle_deg: Some(Estimate::new(rep.theta_d_deg, theta_d_se)),
+        contact_radius_mm: Some(Estimate::new(
+            u.length_mm(rep.contact_radius),
+            u.length_mm(contact_radius_se),
+        )),
+        tilt_deg: Some(Estimate::new(
+            e.x[n + 2].to_degrees(),
+            cov.std_error[tilt_k].unwrap_or(0.0).to_degrees(),
+        )),
+        px_per_mm: Some(Estimate::new(ms.px_per_mm, 0.0)),
+        residual_rms_px: Some(rms),
+        points: Some(np),
+        outliers: Some(fitted.outliers),
+        correlation_inflation: Some(c),
+        iterations: Some(fitted.iterations),
+        parameters: Some(parameters),
+        fit_ms: t0.elapsed().as_secs_f64() * 1e3,
+        ..Default::default()
+    };
+    Ok(MembraneFit {
+        result,
+        curves_px: view.frame_polylines(&place),
+        x: polished.e.x,
+    })
+}
+
+/// At least 40 points on the drop, and the drop at least 100 px wide.
+fn check_size(outline: &Outline, points: &[(Point, Part)]) -> Result<(), PhotoError> {
+    let drop_n = points.iter().filter(|p| p.1 == Part::Drop).count();
+    let size_px = outline
+        .drop_points()
+        .map(|p| p.x)
+        .fold(f64::NEG_INFINITY, f64::max)
+        - outline
+            .drop_points()
+            .map(|p| p.x)
+            .fold(f64::INFINITY, f64::min);
+    if drop_n < 40 || !(size_px >= 100.0) {
+        return Err(PhotoError::TooSmall {
+            image: outline.image.clone(),
+            size_px: size_px.max(0.0),
+            min_px: 100.0,
+        });
+    }
+    Ok(())
+}
+
+/// The start: the scene's values (or the last frame's `guess`), the
+/// image's from the outline.
+fn start(model: &mut Model, outline: &Outline, guess: Option<&[f64]>) -> Result<Vec<f64>, String> {
+    let ms = model.ms;
+    let n = ms.scene_unknowns();
+    Ok(match guess {
+        Some(g) if g.len() == n + IMAGE_UNKNOWNS => g.to_vec(),
+        _ => {
+            let xs = ms.setup.start();
+            let sol = model.solve(&xs)?;
+            let (d, _) = curves(&sol);
+            let tilt = outline.tilt_deg.to_radians();
+            let down = Point::new(tilt.sin(), tilt.cos());
+            let o = outline.apex + down.scale(ms.scale() * d[0][1]);
+            let mut x = xs;
+            x.extend([o.x, o.y, tilt, 1.0]);
+            x
+        }
+    })
+}
+
+/// The unknowns after the bounded LM, before the polish.
+struct Fitted {
+    x: Vec<f64>,
+    /// The fitted unknowns (the film's half-thickness only with both edges).
+    cols: Vec<usize>,
+    fit_half: bool,
+    iterations: usize,
+    outliers: usize,
+}
+
+/// The image unknowns alone first (no forward solves), then all; then,
+/// with the outliers left out of `model.points`, all again.
+fn fit_unknowns(model: &mut Model, x0: Vec<f64>) -> Result<Fitted, String> {
+    let ms = model.ms;
+    let n = ms.scene_unknowns();
+    let e = model
+        .evaluate(&x0)
+        .map_err(|e| format!("at the start: {e}"))?;
+    let image_cols: Vec<usize> = (n..n + IMAGE_UNKNOWNS).collect();
+    let pre = lm(model, e, &image_cols, 100)?;
+    // the film's thickness needs both edges of the band
+    let count = |part: Part| model.points.iter().filter(|p| p.1 == part).count();
+    let (top, bottom) = (count(Part::Top), count(Part::Bottom));
+    let fit_half = top >= MIN_EDGE_POINTS && bottom >= MIN_EDGE_POINTS;
+    let mut x = pre.e.x.clone();
+    if !fit_half {
+        x[n + 3] = 0.0;
+    }
+    let cols: Vec<usize> = (0..n + if fit_half { 4 } else { 3 }).collect();
+    let e = model.evaluate(&x)?;
+    let first = lm(model, e, &cols, ms.max_iterations)?;
+    let mut iterations = pre.iterations + first.iterations;
+    // outliers
+    let mut abs: Vec<f64> = first.e.r.iter().map(|v| v.abs()).collect();
+    abs.sort_by(f64::total_cmp);
+    let robust = 1.4826 * abs[abs.len() / 2];
+    let limit = (OUTLIER_SD * robust).max(OUTLIER_FLOOR_PX);
+    let all = model.points.len();
+    let keep: Vec<(Point, Part)> = model
+        .points
+        .iter()
+        .zip(&first.e.r)
+        .filter(|(_, r)| r.abs() <= limit)
+        .map(|(p, _)| *p)
+        .collect();
+    let outliers = all - keep.len();
+    let mut x = first.e.x.clone();
+    if outliers > 0 {
+        model.points = keep;
+        let e = model.evaluate(&x)?;
+        let second = lm(model, e, &cols, ms.max_iterations)?;
+        iterations += second.iterations;
+        x = second.e.x.clone();
+    }
+    Ok(Fitted {
+        x,
+        cols,
+        fit_half,
+        iterations,
+        outliers,
+    })
+}
+
+/// The polished fit: its evaluation, Jacobian, active constraint rows and
+/// the columns a bound holds.
+struct Polished {
+    e: Eval,
+    j: DMatrix<f64>,
+    active: Vec<Vec<(usize, f64)>>,
+    held: Vec<usize>,
+}
+
+/// The polish: a cold solve on the grid, then Gauss–Newton steps.
+fn polish(model: &mut Model, x: &[f64], cols: &[usize]) -> Result<Polished, String> {
+    let x = rounded(x, model.ms.scene_unknowns());
+    model.solver = Solver::new(fe_settings()).expect("valid settings");
+    model.last = None;
+    let mut e = model.evaluate(&x)?;
+    let mut j = model.jacobian(&e, cols)?;
+    let mut active = Vec::new();
+    let mut held = Vec::new();
+    for _ in 0..crate::lm::POLISH_STEPS {
+        let cons = model.constraints(&e.x, cols);
+        let scale: Vec<f64> = (0..cols.len())
+            .map(|c| j.column(c).norm().max(1e-12))
+            .collect();
+        // a box of one physical range: never active this close to the fit
+        let ranges = model.ranges(&e.x, cols);
+        let radii: Vec<f64> = (0..cols.len()).map(|c| ranges[c] * scale[c]).collect();
+        let step = solve_step(&j, &e.r, &cons, &scale, &radii, 1e-12)
+            .map_err(|s| format!("the polish: {s}"))?;
+        active = step
+            .active
+            .iter()
+            .map(|&(i, _)| cons[i].coeffs.clone())
+            .collect();
+        held = step
+            .active
+            .iter()
+            .filter_map(|&(i, _)| match cons[i].coeffs.as_slice() {
+                [(c, _)] => Some(*c),
+                _ => None,
+            })
+            .collect();
+        let mut xn = e.x.clone();
+        for c in 0..cols.len() {
+            xn[cols[c]] += step.d[c];
+        }
+        for &(i, _) in &step.active {
+            if let ([(c, _)], Some(at)) = (cons[i].coeffs.as_slice(), cons[i].at) {
+                xn[cols[*c]] = at;
+            }
+        }
+        let en = model.evaluate(&xn)?;
+        if en.cost() > e.cost() * (1.0 + 1e-9) {
+            break;
+        }
+        j = model.jacobian(&en, cols)?;
+        e = en;
+    }
+    Ok(Polished { e, j, active, held })
+}
+
+/// Can the image determine the unknowns? (`jn`: the noise-scaled Jacobian.)
+fn check_identifiable(
+    model: &Model,
+    p: &Polished,
+    cols: &[usize],
+    jn: &DMatrix<f64>,
+    image: &str,
+) -> Result<(), PhotoError> {
+    let names: Vec<String> = cols.iter().map(|&k| model.ms.names()[k].clone()).collect();
+    let free: Vec<usize> = (0..cols.len()).filter(|k| !p.held.contains(k)).collect();
+    let ranges = model.ranges(&p.e.x, cols);
+    if let Err(u) = identifiability::check(jn, &free, &names, &ranges) {
         return Err(PhotoError::Unidentifiable {
-            image,
+            image: image.to_string(),
             message: u
                 .with_advice(
                     "the photograph cannot separate these parameters: fix one of them \
@@ -752,20 +854,27 @@ pub fn fit_membrane(
                 .message(),
         });
     }
-    let cov = covariance(&jn, &active).ok_or_else(|| {
-        failed("the unknowns are not determined by the edge points (singular Jacobian)".into())
-    })?;
-    // the report's derived quantities with their standard errors
-    let rep = elastocap_fe::report::report(&e.sol);
+    Ok(())
+}
+
+/// The standard errors of the report's derived quantities (the contact
+/// angle, the contact radius) from the solver's sensitivities.
+fn derived_std_errors(
+    model: &mut Model,
+    e: &Eval,
+    cols: &[usize],
+    cov: &Covariance,
+) -> Result<(f64, f64), String> {
+    let ms = model.ms;
     let mut grads: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
     for q in ["theta_d_deg", "contact_radius"] {
         grads.insert(q, vec![0.0; cols.len()]);
     }
-    for k in 0..n {
+    for k in 0..ms.scene_unknowns() {
         let sens = model
             .solver
             .sensitivity(&e.sol, ms.setup.unknowns[k].parameter)
-            .map_err(|err| failed(err.to_string()))?;
+            .map_err(|err| err.to_string())?;
         for (q, g) in grads.iter_mut() {
             g[k] = sens.of(q);
         }
@@ -779,11 +888,23 @@ pub fn fit_membrane(
         }
         v.max(0.0).sqrt()
     };
+    Ok((
+        se_of(&grads["theta_d_deg"]),
+        se_of(&grads["contact_radius"]),
+    ))
+}
+
+/// The scene's fitted parameters (with their SI values) and the volume, µl.
+fn parameter_estimates(
+    ms: &MembraneSetup,
+    x: &[f64],
+    cov: &Covariance,
+) -> (BTreeMap<String, FreeEstimate>, Option<Estimate>) {
     let u = &ms.units;
     let mut parameters = BTreeMap::new();
     let mut volume_ul = None;
     for (k, unk) in ms.setup.unknowns.iter().enumerate() {
-        let (v, se) = (e.x[k], cov.std_error[k]);
+        let (v, se) = (x[k], cov.std_error[k]);
         let si = elastocap_infer::si::field(unk.parameter).map(|(_, unit)| SiEstimate {
             name: elastocap_infer::si::name(&unk.name, unk.parameter),
             value: elastocap_infer::si::to_si(u, unk.parameter, v),
@@ -807,65 +928,43 @@ pub fn fit_membrane(
             },
         );
     }
-    let tilt_k = cols
-        .iter()
-        .position(|&k| k == n + 2)
-        .expect("tilt is fitted");
+    (parameters, volume_ul)
+}
+
+/// The result's message: the forward solves, the image unknowns.
+fn summary(
+    model: &Model,
+    outline: &Outline,
+    x: &[f64],
+    cols: &[usize],
+    cov: &Covariance,
+    fit_half: bool,
+) -> String {
+    let n = model.ms.scene_unknowns();
     let img_se = |k: usize| {
         cols.iter()
             .position(|&q| q == k)
             .and_then(|c| cov.std_error[c])
     };
-    let place = model.placement(&e.x);
-    let view = model.view(&e.sol, &place);
     let mut message = vec![format!(
         "membrane scene: {} forward solves; image unknowns axis_x_px {:.3} +- {:.3}, \
          clamp_y_px {:.3} +- {:.3}, film_half_thickness_px {:.3}{}",
         model.solves,
-        e.x[n],
+        x[n],
         img_se(n).unwrap_or(f64::NAN),
-        e.x[n + 1],
+        x[n + 1],
         img_se(n + 1).unwrap_or(f64::NAN),
-        e.x[n + 3],
+        x[n + 3],
         if fit_half {
             format!(" +- {:.3}", img_se(n + 3).unwrap_or(f64::NAN))
         } else {
             " (held: the band's two edges are not both seen)".into()
         }
     )];
-    if outline.roi.is_none() && outline.frame_size[0] as f64 > 2.0 * s {
+    if outline.roi.is_none() && outline.frame_size[0] as f64 > 2.0 * model.ms.scale() {
         message.push("the frame is wider than the clamp: points beyond it are not modelled".into());
     }
-    let result = FrameResult {
-        image: outline.image.clone(),
-        status: "converged".into(),
-        message: Some(message.join("; ")),
-        kind: Some("membrane".into()),
-        volume_ul,
-        contact_angle_deg: Some(Estimate::new(rep.theta_d_deg, se_of(&grads["theta_d_deg"]))),
-        contact_radius_mm: Some(Estimate::new(
-            u.length_mm(rep.contact_radius),
-            u.length_mm(se_of(&grads["contact_radius"])),
-        )),
-        tilt_deg: Some(Estimate::new(
-            e.x[n + 2].to_degrees(),
-            cov.std_error[tilt_k].unwrap_or(0.0).to_degrees(),
-        )),
-        px_per_mm: Some(Estimate::new(ms.px_per_mm, 0.0)),
-        residual_rms_px: Some(rms),
-        points: Some(np),
-        outliers: Some(outliers),
-        correlation_inflation: Some(c),
-        iterations: Some(iterations),
-        parameters: Some(parameters),
-        fit_ms: t0.elapsed().as_secs_f64() * 1e3,
-        ..Default::default()
-    };
-    Ok(MembraneFit {
-        result,
-        curves_px: view.frame_polylines(&place),
-        x: e.x,
-    })
+    message.join("; ")
 }
 
 #[cfg(test)]

@@ -147,21 +147,7 @@ pub fn fit_pendant(
     r.area_mm2 = Some(Estimate::new(a, a * a_se.hypot(2.0 * rel_scale)));
     let mut notes = Vec::new();
     if let Some(w) = settings.weight_density() {
-        // gamma = w b0^2 / beta, b0 in m
-        let b0_m = b0 / ppm * 1e-3;
-        let gamma = w * b0_m * b0_m / beta; // N/m
-        let (vb, vbeta, cbb) = (f.cov[(2, 2)], f.cov[(3, 3)], f.cov[(2, 3)]);
-        let rel2 = 4.0 * vb / (b0 * b0) + vbeta / (beta * beta) - 4.0 * cbb / (b0 * beta)
-            + 4.0 * rel_scale * rel_scale;
-        r.surface_tension_mn_m = Some(Estimate::new(
-            gamma * 1e3,
-            gamma * 1e3 * rel2.max(0.0).sqrt(),
-        ));
-        if settings.fold && gamma > 0.0 && w > 0.0 {
-            let l = (gamma / w).sqrt(); // m
-            let rn = 0.5 * needle.diameter_px / ppm * 1e-3 / l;
-            r.fold_volume_ul = fold_volume(rn).map(|v| v * (l * 1e3).powi(3));
-        }
+        surface_tension(&mut r, &f, w, [ppm, rel_scale], &needle, settings);
     } else {
         notes.push("no --density: the surface tension needs the densities".to_string());
     }
@@ -178,6 +164,35 @@ pub fn fit_pendant(
         x: f.x.clone(),
         fit: f,
     })
+}
+
+/// The surface tension (and, with `settings.fold`, the fold volume) into
+/// `r`: `w` the weight density, `scale` the px per mm and its relative error.
+fn surface_tension(
+    r: &mut FrameResult,
+    f: &ShapeFit,
+    w: f64,
+    scale: [f64; 2],
+    needle: &Needle,
+    settings: &PhotoSettings,
+) {
+    let [ppm, rel_scale] = scale;
+    let (b0, beta) = (f.x[2], f.x[3]);
+    // gamma = w b0^2 / beta, b0 in m
+    let b0_m = b0 / ppm * 1e-3;
+    let gamma = w * b0_m * b0_m / beta; // N/m
+    let (vb, vbeta, cbb) = (f.cov[(2, 2)], f.cov[(3, 3)], f.cov[(2, 3)]);
+    let rel2 = 4.0 * vb / (b0 * b0) + vbeta / (beta * beta) - 4.0 * cbb / (b0 * beta)
+        + 4.0 * rel_scale * rel_scale;
+    r.surface_tension_mn_m = Some(Estimate::new(
+        gamma * 1e3,
+        gamma * 1e3 * rel2.max(0.0).sqrt(),
+    ));
+    if settings.fold && gamma > 0.0 && w > 0.0 {
+        let l = (gamma / w).sqrt(); // m
+        let rn = 0.5 * needle.diameter_px / ppm * 1e-3 / l;
+        r.fold_volume_ul = fold_volume(rn).map(|v| v * (l * 1e3).powi(3));
+    }
 }
 
 /// The fields both kinds share.

@@ -46,12 +46,7 @@ pub fn fit_sessile(
         .baseline
         .ok_or_else(|| failed("a sessile drop without a baseline".into()))?;
     let cut = Cut::Baseline(baseline.line);
-    let size = (baseline.contact_right - baseline.contact_left).norm().max(
-        outline
-            .drop_points()
-            .map(|p| baseline.line.offset(p.point()).abs())
-            .fold(0.0, f64::max),
-    );
+    let size = drop_size(outline, &baseline);
     if size < settings.min_drop_px {
         return Err(PhotoError::TooSmall {
             image,
@@ -82,7 +77,7 @@ pub fn fit_sessile(
         settings.max_iterations,
     )
     .map_err(&failed)?;
-    let (b0, beta) = (f.x[2], f.x[3]);
+    let b0 = f.x[2];
     // the quantities at the baseline, as functions of the unknowns and of
     // the baseline's offset (px, along its normal) and turn (rad) about
     // the contacts' midpoint: the profile fit does not depend on the
@@ -154,21 +149,9 @@ pub fn fit_sessile(
         r.volume_ul = Some(Estimate::new(v, v * (v_se / v_px).hypot(3.0 * rel)));
         r.area_mm2 = Some(Estimate::new(a, a * (a_se / a_px).hypot(2.0 * rel)));
         if let Some(w) = settings.weight_density() {
-            let b0_m = b0 / ppm * 1e-3;
-            let (vb, vbeta, cbb) = (f.cov[(2, 2)], f.cov[(3, 3)], f.cov[(2, 3)]);
-            let rel2 = 4.0 * vb / (b0 * b0) + vbeta / (beta * beta) - 4.0 * cbb / (b0 * beta)
-                + 4.0 * rel * rel;
-            let rel_err = rel2.max(0.0).sqrt();
-            if beta > 0.0 && rel_err <= settings.max_sessile_gamma_error {
-                let gamma = w * b0_m * b0_m / beta * 1e3;
-                r.surface_tension_mn_m = Some(Estimate::new(gamma, gamma * rel_err));
-            } else {
-                notes.push(format!(
-                    "surface tension not determined: Bond = {beta:.3} +- {:.3} leaves it to more than {:.0}%; \
-                     gravity must flatten the drop more (Bond >= ~0.5: a larger drop)",
-                    f.cov[(3, 3)].max(0.0).sqrt(),
-                    100.0 * settings.max_sessile_gamma_error
-                ));
+            match surface_tension(&f, w, ppm, rel, settings) {
+                Ok(gamma) => r.surface_tension_mn_m = Some(gamma),
+                Err(note) => notes.push(note),
             }
         }
     } else {
@@ -184,6 +167,46 @@ pub fn fit_sessile(
         x: f.x.clone(),
         fit: f,
     })
+}
+
+/// The drop's size, px: the larger of its contacts' distance and its height
+/// over the baseline.
+fn drop_size(outline: &Outline, baseline: &elastocap_image::Baseline) -> f64 {
+    (baseline.contact_right - baseline.contact_left).norm().max(
+        outline
+            .drop_points()
+            .map(|p| baseline.line.offset(p.point()).abs())
+            .fold(0.0, f64::max),
+    )
+}
+
+/// The surface tension, mN/m, gamma = w b0^2 / beta (`w`: the weight
+/// density, `ppm` the scale and `rel` its relative error), or why gravity
+/// does not determine it.
+fn surface_tension(
+    f: &ShapeFit,
+    w: f64,
+    ppm: f64,
+    rel: f64,
+    settings: &PhotoSettings,
+) -> Result<Estimate, String> {
+    let (b0, beta) = (f.x[2], f.x[3]);
+    let b0_m = b0 / ppm * 1e-3;
+    let (vb, vbeta, cbb) = (f.cov[(2, 2)], f.cov[(3, 3)], f.cov[(2, 3)]);
+    let rel2 =
+        4.0 * vb / (b0 * b0) + vbeta / (beta * beta) - 4.0 * cbb / (b0 * beta) + 4.0 * rel * rel;
+    let rel_err = rel2.max(0.0).sqrt();
+    if beta > 0.0 && rel_err <= settings.max_sessile_gamma_error {
+        let gamma = w * b0_m * b0_m / beta * 1e3;
+        Ok(Estimate::new(gamma, gamma * rel_err))
+    } else {
+        Err(format!(
+            "surface tension not determined: Bond = {beta:.3} +- {:.3} leaves it to more than {:.0}%; \
+             gravity must flatten the drop more (Bond >= ~0.5: a larger drop)",
+            f.cov[(3, 3)].max(0.0).sqrt(),
+            100.0 * settings.max_sessile_gamma_error
+        ))
+    }
 }
 
 /// The baseline's point between the contacts (the contacts' midpoint
@@ -222,41 +245,7 @@ pub fn baseline_cov(outline: &Outline, f: &ShapeFit) -> Option<[[f64; 2]; 2]> {
             })
             .unzip()
     } else {
-        let reflect = |q: [f64; 2]| -> Vec<Point> {
-            let (sa, ca) = q[1].sin_cos();
-            let dir = d.scale(ca) + n.scale(sa);
-            let nn = dir.perp();
-            let o = mid + n.scale(q[0]);
-            pts.iter()
-                .map(|&p| p - nn.scale(2.0 * (p - o).dot(nn)))
-                .collect()
-        };
-        let resid = |q: [f64; 2]| -> Option<Vec<f64>> {
-            let m = Model {
-                points: reflect(q),
-                ..f.model.clone()
-            };
-            Some(m.evaluate(&f.x, false)?.r)
-        };
-        let r0 = resid([0.0, 0.0])?;
-        let h = [1e-3, 1e-6];
-        let mut cols = Vec::new();
-        for k in 0..2 {
-            let (mut qp, mut qm) = ([0.0; 2], [0.0; 2]);
-            qp[k] = h[k];
-            qm[k] = -h[k];
-            let (a, c) = (resid(qp)?, resid(qm)?);
-            cols.push(
-                a.iter()
-                    .zip(&c)
-                    .map(|(a, c)| (a - c) / (2.0 * h[k]))
-                    .collect::<Vec<f64>>(),
-            );
-        }
-        (
-            r0.clone(),
-            (0..r0.len()).map(|i| [cols[0][i], cols[1][i]]).collect(),
-        )
+        mirror_residuals(&pts, mid, d, n, f)?
     };
     // the mirror image's points that fall on the drop (not those beyond
     // its seen outline, nor outliers): within 5 robust sd
@@ -307,4 +296,51 @@ pub fn baseline_cov(outline: &Outline, f: &ShapeFit) -> Option<[[f64; 2]; 2]> {
         [c * inv[0][0], c * inv[0][1]],
         [c * inv[1][0], c * inv[1][1]],
     ])
+}
+
+/// The residuals of the mirror image's points reflected across the plane
+/// moved by q = (offset, turn) and their Jacobian in q at q = 0 (central
+/// differences); `mid` the pivot, `d` and `n` the plane's direction and normal.
+fn mirror_residuals(
+    pts: &[Point],
+    mid: Point,
+    d: Point,
+    n: Point,
+    f: &ShapeFit,
+) -> Option<(Vec<f64>, Vec<[f64; 2]>)> {
+    let reflect = |q: [f64; 2]| -> Vec<Point> {
+        let (sa, ca) = q[1].sin_cos();
+        let dir = d.scale(ca) + n.scale(sa);
+        let nn = dir.perp();
+        let o = mid + n.scale(q[0]);
+        pts.iter()
+            .map(|&p| p - nn.scale(2.0 * (p - o).dot(nn)))
+            .collect()
+    };
+    let resid = |q: [f64; 2]| -> Option<Vec<f64>> {
+        let m = Model {
+            points: reflect(q),
+            ..f.model.clone()
+        };
+        Some(m.evaluate(&f.x, false)?.r)
+    };
+    let r0 = resid([0.0, 0.0])?;
+    let h = [1e-3, 1e-6];
+    let mut cols = Vec::new();
+    for k in 0..2 {
+        let (mut qp, mut qm) = ([0.0; 2], [0.0; 2]);
+        qp[k] = h[k];
+        qm[k] = -h[k];
+        let (a, c) = (resid(qp)?, resid(qm)?);
+        cols.push(
+            a.iter()
+                .zip(&c)
+                .map(|(a, c)| (a - c) / (2.0 * h[k]))
+                .collect::<Vec<f64>>(),
+        );
+    }
+    Some((
+        r0.clone(),
+        (0..r0.len()).map(|i| [cols[0][i], cols[1][i]]).collect(),
+    ))
 }
