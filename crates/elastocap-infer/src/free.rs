@@ -150,173 +150,199 @@ fn form_of(s: &Scene) -> SurfaceForm {
     }
 }
 
+/// The experiments' scenes: SCENE with each experiment's overrides, on one
+/// fixed mesh.
+fn experiment_scenes(scene: &Scene, measured: &Measured) -> Result<Vec<Scene>, InferError> {
+    let mut scenes = Vec::new();
+    for e in &measured.experiments {
+        let mut s = scene.clone();
+        let mut values = Vec::new();
+        for o in &e.overrides {
+            match *o {
+                Override::Kind(k) => s = s.with_kind(k),
+                Override::Elements(n) => s = s.with_elements(n)?,
+                Override::Parameter(p, v) => values.push((p, v)),
+            }
+        }
+        let s = with_values(&s, &values).map_err(|err| InferError::Experiment {
+            experiment: e.number,
+            source: err,
+        })?;
+        // a fit needs one fixed mesh: a mesh refined to a tolerance would
+        // change between iterates (the objective would jump) and on the
+        // coarse levels of the discretization estimate
+        if let Some(t) = s.mesh().tolerance {
+            return Err(InferError::Setup {
+                field: "mesh.tolerance".into(),
+                message: format!(
+                    "mesh.tolerance = {t} refines the mesh per solve, but a fit solves every \
+                     iterate on one fixed mesh (and estimates its estimates' discretization \
+                     error from N/2 and N/4 elements); give mesh.elements instead"
+                ),
+            });
+        }
+        scenes.push(s);
+    }
+    Ok(scenes)
+}
+
+/// One parametrization of the surface energies for all experiments (the
+/// free one's, else the first scene's); the scenes moved to it.
+fn one_surface_form(scenes: &mut [Scene], measured: &Measured) -> Result<SurfaceForm, InferError> {
+    let has = |p: Parameter| measured.free.iter().any(|f| f.parameter == p);
+    // one parametrization of the surface energies for all experiments
+    let form = if has(Parameter::GammaSl) {
+        SurfaceForm::Energies
+    } else if has(Parameter::YoungAngleDeg) {
+        SurfaceForm::Young
+    } else {
+        form_of(&scenes[0])
+    };
+    for (i, s) in scenes.iter_mut().enumerate() {
+        if s.surface().is_none() {
+            continue;
+        }
+        let v = match form {
+            SurfaceForm::Energies => (Parameter::GammaSl, s.gamma_sl()),
+            SurfaceForm::Young => (
+                Parameter::YoungAngleDeg,
+                s.parameter(Parameter::YoungAngleDeg).expect("surface"),
+            ),
+            SurfaceForm::None => continue,
+        };
+        if form_of(s) != form {
+            *s = with_values(s, &[v]).map_err(|err| InferError::Experiment {
+                experiment: i + 1,
+                source: err,
+            })?;
+        }
+    }
+    Ok(form)
+}
+
+/// The unknowns of `[free]`, each checked against the scenes it sets.
+fn unknowns_of(scenes: &[Scene], measured: &Measured) -> Result<Vec<Unknown>, InferError> {
+    let mut unknowns = Vec::new();
+    for f in &measured.free {
+        let p = f.parameter;
+        let targets: Vec<usize> = match f.experiment {
+            Some(k) => vec![k - 1],
+            None => (0..scenes.len()).collect(),
+        };
+        for &e in &targets {
+            if p == Parameter::Alpha0 {
+                alpha0_identifiable(&scenes[e], e)?;
+            }
+            if scenes[e].parameter(p).is_none() {
+                let (table, hint) = match p {
+                    Parameter::Omega2 => (
+                        "[gravity]",
+                        "add [gravity] with a starting omega2 (or [units] with rho_kg_m3)",
+                    ),
+                    Parameter::Pretension | Parameter::Alpha0 => (
+                        "[membrane]",
+                        "a drop on a rigid [substrate] has no membrane to fit",
+                    ),
+                    _ => (
+                        "[surface]",
+                        "add [surface] with starting values, e.g. gamma_sv = 0.5 and \
+                         gamma_sl = 0.3",
+                    ),
+                };
+                return Err(InferError::Setup {
+                    field: format!("free.\"{}\"", p.field()),
+                    message: format!(
+                        "{p} is free but experiment {}'s scene has no {table} table: the \
+                         effect does not exist there, so the data cannot depend on it; {hint}",
+                        e + 1
+                    ),
+                });
+            }
+        }
+        // one unknown per drop for the volume; shared otherwise
+        let per_experiment = f.experiment.is_some() || p == Parameter::Volume;
+        if per_experiment {
+            for &e in &targets {
+                unknowns.push(Unknown {
+                    name: if scenes.len() == 1 && f.experiment.is_none() {
+                        p.field().to_string()
+                    } else {
+                        format!("{}[{}]", p.field(), e + 1)
+                    },
+                    parameter: p,
+                    experiment: Some(e),
+                    lower: f.lower,
+                    upper: f.upper,
+                    start: scenes[e].parameter(p).expect("checked"),
+                    si: f.si,
+                });
+            }
+        } else {
+            let starts: Vec<f64> = targets
+                .iter()
+                .map(|&e| scenes[e].parameter(p).expect("checked"))
+                .collect();
+            if let Some(k) = starts.iter().position(|&v| v != starts[0]) {
+                return Err(InferError::Setup {
+                    field: format!("free.\"{}\"", p.field()),
+                    message: format!(
+                        "{p} is free and shared by all experiments, but experiments 1 and {} \
+                         start from different values ({} and {}); free \"{p}[k]\" per \
+                         experiment, or give the experiments one value",
+                        k + 1,
+                        starts[0],
+                        starts[k]
+                    ),
+                });
+            }
+            unknowns.push(Unknown {
+                name: p.field().to_string(),
+                parameter: p,
+                experiment: None,
+                lower: f.lower,
+                upper: f.upper,
+                start: starts[0],
+                si: f.si,
+            });
+        }
+    }
+    Ok(unknowns)
+}
+
+/// Every start within its bounds.
+fn check_starts(unknowns: &[Unknown]) -> Result<(), InferError> {
+    for u in unknowns {
+        let out_lo = u.lower.is_some_and(|l| u.start < l);
+        let out_hi = u.upper.is_some_and(|h| u.start > h);
+        if out_lo || out_hi {
+            return Err(InferError::Setup {
+                field: format!("free.\"{}\"", u.name),
+                message: format!(
+                    "the starting value {} lies outside the bounds [{}, {}]{}; change the \
+                     scene's (or the experiment's) value or the bounds",
+                    u.start,
+                    u.lower.unwrap_or(f64::NEG_INFINITY),
+                    u.upper.unwrap_or(f64::INFINITY),
+                    if u.si {
+                        " (nondimensional here: the SI bounds divided by the scene's scales)"
+                    } else {
+                        ""
+                    }
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 impl Setup {
     /// The experiments' scenes (SCENE with each experiment's overrides) and
     /// the unknowns of `[free]`, checked against them.
     pub fn new(scene: &Scene, measured: &Measured) -> Result<Setup, InferError> {
-        let mut scenes = Vec::new();
-        for e in &measured.experiments {
-            let mut s = scene.clone();
-            let mut values = Vec::new();
-            for o in &e.overrides {
-                match *o {
-                    Override::Kind(k) => s = s.with_kind(k),
-                    Override::Elements(n) => s = s.with_elements(n)?,
-                    Override::Parameter(p, v) => values.push((p, v)),
-                }
-            }
-            let s = with_values(&s, &values).map_err(|err| InferError::Experiment {
-                experiment: e.number,
-                source: err,
-            })?;
-            // a fit needs one fixed mesh: a mesh refined to a tolerance would
-            // change between iterates (the objective would jump) and on the
-            // coarse levels of the discretization estimate
-            if let Some(t) = s.mesh().tolerance {
-                return Err(InferError::Setup {
-                    field: "mesh.tolerance".into(),
-                    message: format!(
-                        "mesh.tolerance = {t} refines the mesh per solve, but a fit solves every \
-                         iterate on one fixed mesh (and estimates its estimates' discretization \
-                         error from N/2 and N/4 elements); give mesh.elements instead"
-                    ),
-                });
-            }
-            scenes.push(s);
-        }
-        let has = |p: Parameter| measured.free.iter().any(|f| f.parameter == p);
-        // one parametrization of the surface energies for all experiments
-        let form = if has(Parameter::GammaSl) {
-            SurfaceForm::Energies
-        } else if has(Parameter::YoungAngleDeg) {
-            SurfaceForm::Young
-        } else {
-            form_of(&scenes[0])
-        };
-        for (i, s) in scenes.iter_mut().enumerate() {
-            if s.surface().is_none() {
-                continue;
-            }
-            let v = match form {
-                SurfaceForm::Energies => (Parameter::GammaSl, s.gamma_sl()),
-                SurfaceForm::Young => (
-                    Parameter::YoungAngleDeg,
-                    s.parameter(Parameter::YoungAngleDeg).expect("surface"),
-                ),
-                SurfaceForm::None => continue,
-            };
-            if form_of(s) != form {
-                *s = with_values(s, &[v]).map_err(|err| InferError::Experiment {
-                    experiment: i + 1,
-                    source: err,
-                })?;
-            }
-        }
-        let mut unknowns = Vec::new();
-        for f in &measured.free {
-            let p = f.parameter;
-            let targets: Vec<usize> = match f.experiment {
-                Some(k) => vec![k - 1],
-                None => (0..scenes.len()).collect(),
-            };
-            for &e in &targets {
-                if p == Parameter::Alpha0 {
-                    alpha0_identifiable(&scenes[e], e)?;
-                }
-                if scenes[e].parameter(p).is_none() {
-                    let (table, hint) = match p {
-                        Parameter::Omega2 => (
-                            "[gravity]",
-                            "add [gravity] with a starting omega2 (or [units] with rho_kg_m3)",
-                        ),
-                        Parameter::Pretension | Parameter::Alpha0 => (
-                            "[membrane]",
-                            "a drop on a rigid [substrate] has no membrane to fit",
-                        ),
-                        _ => (
-                            "[surface]",
-                            "add [surface] with starting values, e.g. gamma_sv = 0.5 and \
-                             gamma_sl = 0.3",
-                        ),
-                    };
-                    return Err(InferError::Setup {
-                        field: format!("free.\"{}\"", p.field()),
-                        message: format!(
-                            "{p} is free but experiment {}'s scene has no {table} table: the \
-                             effect does not exist there, so the data cannot depend on it; {hint}",
-                            e + 1
-                        ),
-                    });
-                }
-            }
-            // one unknown per drop for the volume; shared otherwise
-            let per_experiment = f.experiment.is_some() || p == Parameter::Volume;
-            if per_experiment {
-                for &e in &targets {
-                    unknowns.push(Unknown {
-                        name: if scenes.len() == 1 && f.experiment.is_none() {
-                            p.field().to_string()
-                        } else {
-                            format!("{}[{}]", p.field(), e + 1)
-                        },
-                        parameter: p,
-                        experiment: Some(e),
-                        lower: f.lower,
-                        upper: f.upper,
-                        start: scenes[e].parameter(p).expect("checked"),
-                        si: f.si,
-                    });
-                }
-            } else {
-                let starts: Vec<f64> = targets
-                    .iter()
-                    .map(|&e| scenes[e].parameter(p).expect("checked"))
-                    .collect();
-                if let Some(k) = starts.iter().position(|&v| v != starts[0]) {
-                    return Err(InferError::Setup {
-                        field: format!("free.\"{}\"", p.field()),
-                        message: format!(
-                            "{p} is free and shared by all experiments, but experiments 1 and {} \
-                             start from different values ({} and {}); free \"{p}[k]\" per \
-                             experiment, or give the experiments one value",
-                            k + 1,
-                            starts[0],
-                            starts[k]
-                        ),
-                    });
-                }
-                unknowns.push(Unknown {
-                    name: p.field().to_string(),
-                    parameter: p,
-                    experiment: None,
-                    lower: f.lower,
-                    upper: f.upper,
-                    start: starts[0],
-                    si: f.si,
-                });
-            }
-        }
-        for u in &unknowns {
-            let out_lo = u.lower.is_some_and(|l| u.start < l);
-            let out_hi = u.upper.is_some_and(|h| u.start > h);
-            if out_lo || out_hi {
-                return Err(InferError::Setup {
-                    field: format!("free.\"{}\"", u.name),
-                    message: format!(
-                        "the starting value {} lies outside the bounds [{}, {}]{}; change the \
-                         scene's (or the experiment's) value or the bounds",
-                        u.start,
-                        u.lower.unwrap_or(f64::NEG_INFINITY),
-                        u.upper.unwrap_or(f64::INFINITY),
-                        if u.si {
-                            " (nondimensional here: the SI bounds divided by the scene's scales)"
-                        } else {
-                            ""
-                        }
-                    ),
-                });
-            }
-        }
+        let mut scenes = experiment_scenes(scene, measured)?;
+        let form = one_surface_form(&mut scenes, measured)?;
+        let unknowns = unknowns_of(&scenes, measured)?;
+        check_starts(&unknowns)?;
         Ok(Setup {
             scenes,
             unknowns,
@@ -372,15 +398,10 @@ impl Setup {
     /// (exact for the linear ones, linearized for gamma_sl >= 0 in the Young
     /// form).
     pub fn constraints(&self, x: &[f64]) -> Vec<Constraint> {
-        let mut out: Vec<Constraint> = Vec::new();
-        let mut add = |c: Constraint| {
-            if !c.coeffs.is_empty() && !out.iter().any(|o| o.label == c.label) {
-                out.push(c);
-            }
-        };
+        let mut out = Constraints(Vec::new());
         for (k, u) in self.unknowns.iter().enumerate() {
             if let Some(l) = u.lower {
-                add(Constraint::bound(
+                out.add(Constraint::bound(
                     format!("{} >= {l}", u.name),
                     x[k] - l,
                     k,
@@ -389,7 +410,7 @@ impl Setup {
                 ));
             }
             if let Some(h) = u.upper {
-                add(Constraint::bound(
+                out.add(Constraint::bound(
                     format!("{} <= {h}", u.name),
                     h - x[k],
                     k,
@@ -399,121 +420,167 @@ impl Setup {
             }
         }
         for e in 0..self.scenes.len() {
-            let s = &self.scenes[e];
-            let idx = |p: Parameter| self.index(p, e);
-            let val = |p: Parameter| match idx(p) {
-                Some(k) => x[k],
-                None => s.parameter(p).unwrap_or(0.0),
-            };
-            let name = |p: Parameter| match idx(p) {
-                Some(k) => self.unknowns[k].name.clone(),
-                None => format!("{}", val(p)),
-            };
-            let terms = |list: &[(Parameter, f64)]| -> Vec<(usize, f64)> {
-                list.iter()
-                    .filter_map(|&(p, c)| idx(p).map(|k| (k, c)))
-                    .collect()
-            };
-            use Parameter::*;
-            add(Constraint::new(
-                format!("{} > 0", name(Volume)),
-                val(Volume) - MIN_VOLUME,
-                terms(&[(Volume, 1.0)]),
-            ));
-            add(Constraint::new(
-                format!("{} >= 0", name(Omega2)),
-                val(Omega2),
-                terms(&[(Omega2, 1.0)]),
-            ));
-            add(Constraint::new(
-                format!("{} > 0", name(Alpha0)),
-                val(Alpha0) - MARGIN,
-                terms(&[(Alpha0, 1.0)]),
-            ));
-            // (3.1) with c1 = 1: T0 - 2 gamma_sv = alpha0 (1 - lambda0^-6) < alpha0
-            if s.membrane()
-                .and_then(|m| m.material().c1())
-                .is_some_and(|c1| c1 >= 1.0)
-            {
-                add(Constraint::new(
-                    format!(
-                        "{} > {} - 2 {} (neo-Hookean reach)",
-                        name(Alpha0),
-                        name(Pretension),
-                        name(GammaSv)
-                    ),
-                    val(Alpha0) - val(Pretension) + 2.0 * val(GammaSv) - MARGIN,
-                    terms(&[(Alpha0, 1.0), (Pretension, -1.0), (GammaSv, 2.0)]),
-                ));
-            }
-            if self.form == SurfaceForm::None {
-                add(Constraint::new(
-                    format!("{} > 0", name(Pretension)),
-                    val(Pretension) - MARGIN,
-                    terms(&[(Pretension, 1.0)]),
-                ));
-                continue;
-            }
-            let (gsv, t0) = (val(GammaSv), val(Pretension));
-            add(Constraint::new(
-                format!("{} >= 0", name(GammaSv)),
-                gsv,
-                terms(&[(GammaSv, 1.0)]),
-            ));
-            // no compression (3.14); a rigid substrate has no membrane
-            if s.membrane().is_some() {
-                add(Constraint::new(
-                    format!("{} > 2 {}", name(Pretension), name(GammaSv)),
-                    t0 - 2.0 * gsv - MARGIN,
-                    terms(&[(Pretension, 1.0), (GammaSv, -2.0)]),
-                ));
-            }
-            match self.form {
-                SurfaceForm::Energies => {
-                    let gsl = val(GammaSl);
-                    add(Constraint::new(
-                        format!("{} >= 0", name(GammaSl)),
-                        gsl,
-                        terms(&[(GammaSl, 1.0)]),
-                    ));
-                    add(Constraint::new(
-                        format!("{} - {} < 1", name(GammaSv), name(GammaSl)),
-                        1.0 - MARGIN - (gsv - gsl),
-                        terms(&[(GammaSv, -1.0), (GammaSl, 1.0)]),
-                    ));
-                    add(Constraint::new(
-                        format!("{} - {} < 1", name(GammaSl), name(GammaSv)),
-                        1.0 - MARGIN - (gsl - gsv),
-                        terms(&[(GammaSv, 1.0), (GammaSl, -1.0)]),
-                    ));
-                }
-                SurfaceForm::Young => {
-                    let th = val(YoungAngleDeg);
-                    let rad = std::f64::consts::PI / 180.0;
-                    add(Constraint::new(
-                        format!(
-                            "{} - cos({}) >= 0 (gamma_sl)",
-                            name(GammaSv),
-                            name(YoungAngleDeg)
-                        ),
-                        gsv - cos_deg(th),
-                        terms(&[(GammaSv, 1.0), (YoungAngleDeg, th.to_radians().sin() * rad)]),
-                    ));
-                    add(Constraint::new(
-                        format!("{} > 0", name(YoungAngleDeg)),
-                        th - MARGIN,
-                        terms(&[(YoungAngleDeg, 1.0)]),
-                    ));
-                    add(Constraint::new(
-                        format!("{} < 180", name(YoungAngleDeg)),
-                        180.0 - MARGIN - th,
-                        terms(&[(YoungAngleDeg, -1.0)]),
-                    ));
-                }
-                SurfaceForm::None => {}
+            let at = At { setup: self, e, x };
+            at.physical(&mut out);
+            if self.form != SurfaceForm::None {
+                at.surface(&mut out);
             }
         }
-        out
+        out.0
+    }
+}
+
+/// Constraints collected once each (by label), none without coefficients.
+struct Constraints(Vec<Constraint>);
+
+impl Constraints {
+    fn add(&mut self, c: Constraint) {
+        if !c.coeffs.is_empty() && !self.0.iter().any(|o| o.label == c.label) {
+            self.0.push(c);
+        }
+    }
+}
+
+/// Experiment `e`'s parameters at `x`: an unknown's value, else its scene's.
+struct At<'a> {
+    setup: &'a Setup,
+    e: usize,
+    x: &'a [f64],
+}
+
+impl At<'_> {
+    fn idx(&self, p: Parameter) -> Option<usize> {
+        self.setup.index(p, self.e)
+    }
+
+    fn val(&self, p: Parameter) -> f64 {
+        match self.idx(p) {
+            Some(k) => self.x[k],
+            None => self.setup.scenes[self.e].parameter(p).unwrap_or(0.0),
+        }
+    }
+
+    fn name(&self, p: Parameter) -> String {
+        match self.idx(p) {
+            Some(k) => self.setup.unknowns[k].name.clone(),
+            None => format!("{}", self.val(p)),
+        }
+    }
+
+    fn terms(&self, list: &[(Parameter, f64)]) -> Vec<(usize, f64)> {
+        list.iter()
+            .filter_map(|&(p, c)| self.idx(p).map(|k| (k, c)))
+            .collect()
+    }
+
+    /// The volume, omega2, alpha0 and the membrane's reach; the pre-tension
+    /// without a surface.
+    fn physical(&self, out: &mut Constraints) {
+        use Parameter::*;
+        let s = &self.setup.scenes[self.e];
+        out.add(Constraint::new(
+            format!("{} > 0", self.name(Volume)),
+            self.val(Volume) - MIN_VOLUME,
+            self.terms(&[(Volume, 1.0)]),
+        ));
+        out.add(Constraint::new(
+            format!("{} >= 0", self.name(Omega2)),
+            self.val(Omega2),
+            self.terms(&[(Omega2, 1.0)]),
+        ));
+        out.add(Constraint::new(
+            format!("{} > 0", self.name(Alpha0)),
+            self.val(Alpha0) - MARGIN,
+            self.terms(&[(Alpha0, 1.0)]),
+        ));
+        // (3.1) with c1 = 1: T0 - 2 gamma_sv = alpha0 (1 - lambda0^-6) < alpha0
+        if s.membrane()
+            .and_then(|m| m.material().c1())
+            .is_some_and(|c1| c1 >= 1.0)
+        {
+            out.add(Constraint::new(
+                format!(
+                    "{} > {} - 2 {} (neo-Hookean reach)",
+                    self.name(Alpha0),
+                    self.name(Pretension),
+                    self.name(GammaSv)
+                ),
+                self.val(Alpha0) - self.val(Pretension) + 2.0 * self.val(GammaSv) - MARGIN,
+                self.terms(&[(Alpha0, 1.0), (Pretension, -1.0), (GammaSv, 2.0)]),
+            ));
+        }
+        if self.setup.form == SurfaceForm::None {
+            out.add(Constraint::new(
+                format!("{} > 0", self.name(Pretension)),
+                self.val(Pretension) - MARGIN,
+                self.terms(&[(Pretension, 1.0)]),
+            ));
+        }
+    }
+
+    /// The surface energies (or the Young angle) and no compression.
+    fn surface(&self, out: &mut Constraints) {
+        use Parameter::*;
+        let s = &self.setup.scenes[self.e];
+        let name = |p| self.name(p);
+        let (gsv, t0) = (self.val(GammaSv), self.val(Pretension));
+        out.add(Constraint::new(
+            format!("{} >= 0", name(GammaSv)),
+            gsv,
+            self.terms(&[(GammaSv, 1.0)]),
+        ));
+        // no compression (3.14); a rigid substrate has no membrane
+        if s.membrane().is_some() {
+            out.add(Constraint::new(
+                format!("{} > 2 {}", name(Pretension), name(GammaSv)),
+                t0 - 2.0 * gsv - MARGIN,
+                self.terms(&[(Pretension, 1.0), (GammaSv, -2.0)]),
+            ));
+        }
+        match self.setup.form {
+            SurfaceForm::Energies => {
+                let gsl = self.val(GammaSl);
+                out.add(Constraint::new(
+                    format!("{} >= 0", name(GammaSl)),
+                    gsl,
+                    self.terms(&[(GammaSl, 1.0)]),
+                ));
+                out.add(Constraint::new(
+                    format!("{} - {} < 1", name(GammaSv), name(GammaSl)),
+                    1.0 - MARGIN - (gsv - gsl),
+                    self.terms(&[(GammaSv, -1.0), (GammaSl, 1.0)]),
+                ));
+                out.add(Constraint::new(
+                    format!("{} - {} < 1", name(GammaSl), name(GammaSv)),
+                    1.0 - MARGIN - (gsl - gsv),
+                    self.terms(&[(GammaSv, 1.0), (GammaSl, -1.0)]),
+                ));
+            }
+            SurfaceForm::Young => {
+                let th = self.val(YoungAngleDeg);
+                let rad = std::f64::consts::PI / 180.0;
+                out.add(Constraint::new(
+                    format!(
+                        "{} - cos({}) >= 0 (gamma_sl)",
+                        name(GammaSv),
+                        name(YoungAngleDeg)
+                    ),
+                    gsv - cos_deg(th),
+                    self.terms(&[(GammaSv, 1.0), (YoungAngleDeg, th.to_radians().sin() * rad)]),
+                ));
+                out.add(Constraint::new(
+                    format!("{} > 0", name(YoungAngleDeg)),
+                    th - MARGIN,
+                    self.terms(&[(YoungAngleDeg, 1.0)]),
+                ));
+                out.add(Constraint::new(
+                    format!("{} < 180", name(YoungAngleDeg)),
+                    180.0 - MARGIN - th,
+                    self.terms(&[(YoungAngleDeg, -1.0)]),
+                ));
+            }
+            SurfaceForm::None => {}
+        }
     }
 }
 

@@ -11,7 +11,7 @@ use elastocap_image::{Branch, Outline, Point};
 use crate::error::PhotoError;
 use crate::lm::Bounds;
 use crate::pendant::common;
-use crate::profile::Side;
+use crate::profile::{Node, Side};
 use crate::residuals::{Cut, Model};
 use crate::result::Estimate;
 use crate::settings::PhotoSettings;
@@ -78,54 +78,17 @@ pub fn fit_sessile(
     )
     .map_err(&failed)?;
     let b0 = f.x[2];
-    // the quantities at the baseline, as functions of the unknowns and of
-    // the baseline's offset (px, along its normal) and turn (rad) about
-    // the contacts' midpoint: the profile fit does not depend on the
-    // baseline, so the two uncertainties add
-    let mid = pivot(&baseline);
-    let moved = |q: [f64; 2]| {
-        if q == [0.0, 0.0] {
-            return cut;
-        }
-        let (d, n) = (baseline.line.dir, baseline.line.dir.perp());
-        let (sa, ca) = q[1].sin_cos();
-        Cut::Baseline(elastocap_image::Line {
-            point: mid + n.scale(q[0]),
-            dir: d.scale(ca) + n.scale(sa),
-        })
+    let ab = AtBaseline {
+        f: &f,
+        baseline,
+        cut,
+        mid: pivot(&baseline),
+        cov: baseline_cov(outline, &f),
     };
-    let at = |x: &[f64], q: [f64; 2]| -> Option<crate::profile::Node> {
-        let p = f.model.profile(x)?;
-        p.at_height(moved(q).height_px(x) / x[2])
-    };
-    let at_base = |x: &[f64]| at(x, [0.0, 0.0]);
-    let node = at_base(&f.x)
+    let node = ab
+        .at(&f.x, [0.0, 0.0])
         .ok_or_else(|| failed("the fitted profile closes before it reaches the baseline".into()))?;
-    let h_fd = [1e-3, 1e-3, 1e-5 * b0, 1e-6, 1e-6];
-    let base_cov = baseline_cov(outline, &f);
-    // delta-method standard error of g over the unknowns and the baseline
-    let se = |g: &dyn Fn(&crate::profile::Node, &[f64]) -> f64| -> f64 {
-        let fit_se =
-            delta_se(&f.cov, &f.x, &h_fd, |x| at_base(x).map(|n| g(&n, x))).unwrap_or(f64::NAN);
-        let Some(c) = base_cov else {
-            return fit_se;
-        };
-        let hq = [1e-3, 1e-6];
-        let mut grad = [0.0; 2];
-        for k in 0..2 {
-            let (mut qp, mut qm) = ([0.0; 2], [0.0; 2]);
-            qp[k] = hq[k];
-            qm[k] = -hq[k];
-            match (at(&f.x, qp), at(&f.x, qm)) {
-                (Some(a), Some(b)) => grad[k] = (g(&a, &f.x) - g(&b, &f.x)) / (2.0 * hq[k]),
-                _ => return f64::NAN,
-            }
-        }
-        let v = grad[0] * grad[0] * c[0][0]
-            + 2.0 * grad[0] * grad[1] * c[0][1]
-            + grad[1] * grad[1] * c[1][1];
-        (fit_se * fit_se + v.max(0.0)).sqrt()
-    };
+    let se = |g: &dyn Fn(&Node, &[f64]) -> f64| ab.se(g);
     let mut r = common(outline, &f, settings);
     r.kind = Some("sessile".into());
     r.reference_tilt_deg = Some(outline.tilt_deg);
@@ -167,6 +130,70 @@ pub fn fit_sessile(
         x: f.x.clone(),
         fit: f,
     })
+}
+
+/// The quantities at the baseline, as functions of the unknowns and of
+/// the baseline's offset (px, along its normal) and turn (rad) about
+/// the contacts' midpoint: the profile fit does not depend on the
+/// baseline, so the two uncertainties add.
+struct AtBaseline<'a> {
+    f: &'a ShapeFit,
+    baseline: elastocap_image::Baseline,
+    /// The cut at the baseline as found.
+    cut: Cut,
+    /// The pivot of the baseline's turn.
+    mid: Point,
+    /// The baseline's covariance in (offset, turn), when known.
+    cov: Option<[[f64; 2]; 2]>,
+}
+
+impl AtBaseline<'_> {
+    /// The baseline moved by `q` = (offset, turn).
+    fn moved(&self, q: [f64; 2]) -> Cut {
+        if q == [0.0, 0.0] {
+            return self.cut;
+        }
+        let (d, n) = (self.baseline.line.dir, self.baseline.line.dir.perp());
+        let (sa, ca) = q[1].sin_cos();
+        Cut::Baseline(elastocap_image::Line {
+            point: self.mid + n.scale(q[0]),
+            dir: d.scale(ca) + n.scale(sa),
+        })
+    }
+
+    /// The profile of unknowns `x` where it meets the baseline moved by `q`.
+    fn at(&self, x: &[f64], q: [f64; 2]) -> Option<Node> {
+        let p = self.f.model.profile(x)?;
+        p.at_height(self.moved(q).height_px(x) / x[2])
+    }
+
+    /// Delta-method standard error of g over the unknowns and the baseline.
+    fn se(&self, g: &dyn Fn(&Node, &[f64]) -> f64) -> f64 {
+        let f = self.f;
+        let h_fd = [1e-3, 1e-3, 1e-5 * f.x[2], 1e-6, 1e-6];
+        let fit_se = delta_se(&f.cov, &f.x, &h_fd, |x| {
+            self.at(x, [0.0, 0.0]).map(|n| g(&n, x))
+        })
+        .unwrap_or(f64::NAN);
+        let Some(c) = self.cov else {
+            return fit_se;
+        };
+        let hq = [1e-3, 1e-6];
+        let mut grad = [0.0; 2];
+        for k in 0..2 {
+            let (mut qp, mut qm) = ([0.0; 2], [0.0; 2]);
+            qp[k] = hq[k];
+            qm[k] = -hq[k];
+            match (self.at(&f.x, qp), self.at(&f.x, qm)) {
+                (Some(a), Some(b)) => grad[k] = (g(&a, &f.x) - g(&b, &f.x)) / (2.0 * hq[k]),
+                _ => return f64::NAN,
+            }
+        }
+        let v = grad[0] * grad[0] * c[0][0]
+            + 2.0 * grad[0] * grad[1] * c[0][1]
+            + grad[1] * grad[1] * c[1][1];
+        (fit_se * fit_se + v.max(0.0)).sqrt()
+    }
 }
 
 /// The drop's size, px: the larger of its contacts' distance and its height
