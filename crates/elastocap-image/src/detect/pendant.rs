@@ -7,38 +7,7 @@ impl Ctx<'_> {
     /// A pendant drop: one chain enters and leaves at the top edge.
     pub(super) fn pendant(&self) -> Result<Outline, ImageError> {
         let (w, h) = (self.map.width, self.map.height);
-        let tol = self.end_tol();
-        let chain = self
-            .map
-            .chains
-            .iter()
-            .find(|c| {
-                !c.closed
-                    && edge_of(c.edges[0].p, w, h, tol) == Some("top")
-                    && edge_of(c.edges[c.edges.len() - 1].p, w, h, tol) == Some("top")
-            })
-            .ok_or_else(|| {
-                // say why: a cut drop or no object from the top
-                for c in &self.map.chains {
-                    if c.closed {
-                        continue;
-                    }
-                    for e in [c.edges[0].p, c.edges[c.edges.len() - 1].p] {
-                        if let Some(side) = edge_of(e, w, h, tol) {
-                            if side != "top" {
-                                return ImageError::DropCut {
-                                    image: self.name.to_string(),
-                                    side,
-                                };
-                            }
-                        }
-                    }
-                }
-                ImageError::NoNeedle {
-                    image: self.name.to_string(),
-                    detail: "no dark object enters from the top edge of the frame (or roi)".into(),
-                }
-            })?;
+        let chain = self.pendant_chain()?;
         let e = &chain.edges;
         let down = Point::new(0.0, 1.0);
         let fwd: Vec<Point> = e.iter().map(|x| x.p).collect();
@@ -58,17 +27,7 @@ impl Ctx<'_> {
                 detail: "the dark object from the top edge is straight-walled throughout: a needle with no drop".into(),
             });
         }
-        let (mut la, mut lb) = (fa.line, fb.line);
-        la.dir = if la.dir.dot(down) < 0.0 {
-            la.dir.scale(-1.0)
-        } else {
-            la.dir
-        };
-        lb.dir = if lb.dir.dot(down) < 0.0 {
-            lb.dir.scale(-1.0)
-        } else {
-            lb.dir
-        };
+        let (la, lb) = (pointing(fa.line, down), pointing(fb.line, down));
         let wall_angle = la.dir.cross(lb.dir).asin().to_degrees();
         if wall_angle.abs() > 1.5 {
             return Err(ImageError::NoNeedle {
@@ -85,23 +44,7 @@ impl Ctx<'_> {
         if d1 <= d0 + self.s.min_drop_points {
             return Err(self.too_few(d1.saturating_sub(d0)));
         }
-        // a needle with nothing hanging from it: the part between the walls is flat
-        {
-            let chord = Line {
-                point: e[d0].p,
-                dir: e[d1 - 1].p.sub(e[d0].p).unit(),
-            };
-            let bulge = e[d0..d1]
-                .iter()
-                .map(|x| chord.offset(x.p).abs())
-                .fold(0.0, f64::max);
-            if bulge < 3.0 {
-                return Err(ImageError::NoDrop {
-                    image: self.name.to_string(),
-                    detail: format!("the needle's end bulges only {bulge:.1} px: a needle with no drop hanging from it"),
-                });
-            }
-        }
+        self.check_bulge(&e[d0..d1])?;
         // contact points: each wall line met by its side of the drop
         let span = 24.0;
         let ca = extrapolate_to_line(&e[d0..index_at(e, sa + ex + span)], &la, false)
@@ -143,6 +86,36 @@ impl Ctx<'_> {
             origin: apex,
             down: dir,
         };
+        let (points, near) = self.pendant_points(e, [na, ib, d0, d1], a_is_left, &axis);
+        let tilt = dir.x.atan2(dir.y).to_degrees();
+        Ok(Outline {
+            image: self.name.to_string(),
+            frame_size: [w, h],
+            roi: None,
+            kind: DropKind::Pendant,
+            stats: self.stats(&points, near),
+            points,
+            axis,
+            tilt_deg: tilt,
+            apex,
+            apex_visible: true,
+            needle: Some(needle),
+            baseline: None,
+            scale: None,
+        })
+    }
+
+    /// The edge points by branch: the walls (`..na` and `ib..`, less the
+    /// rim corners' exclusion), the drop (`d0..d1`) by side of `axis`; and
+    /// how many near the corners or crowded are left out.
+    fn pendant_points(
+        &self,
+        e: &[Edge],
+        [na, ib, d0, d1]: [usize; 4],
+        a_is_left: bool,
+        axis: &Axis,
+    ) -> (Vec<EdgePoint>, usize) {
+        let ex = self.s.corner_exclusion_px;
         let mut points = Vec::with_capacity(e.len());
         let wall_a = if a_is_left {
             Branch::NeedleLeft
@@ -161,7 +134,7 @@ impl Ctx<'_> {
             } else if k >= ib + ex_count(e, k, ib, false, ex) {
                 Some(wall_b)
             } else if k >= d0 && k < d1 && !x.crowded {
-                Some(side_of(&axis, x.p))
+                Some(side_of(axis, x.p))
             } else {
                 near += 1;
                 None
@@ -170,21 +143,72 @@ impl Ctx<'_> {
                 points.push(point(x, b));
             }
         }
-        let tilt = dir.x.atan2(dir.y).to_degrees();
-        Ok(Outline {
-            image: self.name.to_string(),
-            frame_size: [w, h],
-            roi: None,
-            kind: DropKind::Pendant,
-            stats: self.stats(&points, near),
-            points,
-            axis,
-            tilt_deg: tilt,
-            apex,
-            apex_visible: true,
-            needle: Some(needle),
-            baseline: None,
-            scale: None,
-        })
+        (points, near)
     }
+
+    /// The pendant drop's chain: it enters and leaves by the top edge.
+    fn pendant_chain(&self) -> Result<&EdgeChain, ImageError> {
+        let (w, h) = (self.map.width, self.map.height);
+        let tol = self.end_tol();
+        self.map
+            .chains
+            .iter()
+            .find(|c| {
+                !c.closed
+                    && edge_of(c.edges[0].p, w, h, tol) == Some("top")
+                    && edge_of(c.edges[c.edges.len() - 1].p, w, h, tol) == Some("top")
+            })
+            .ok_or_else(|| {
+                // say why: a cut drop or no object from the top
+                for c in &self.map.chains {
+                    if c.closed {
+                        continue;
+                    }
+                    for e in [c.edges[0].p, c.edges[c.edges.len() - 1].p] {
+                        if let Some(side) = edge_of(e, w, h, tol) {
+                            if side != "top" {
+                                return ImageError::DropCut {
+                                    image: self.name.to_string(),
+                                    side,
+                                };
+                            }
+                        }
+                    }
+                }
+                ImageError::NoNeedle {
+                    image: self.name.to_string(),
+                    detail: "no dark object enters from the top edge of the frame (or roi)".into(),
+                }
+            })
+    }
+
+    /// A needle with nothing hanging from it: the part between the walls
+    /// (`drop`) is flat.
+    fn check_bulge(&self, drop: &[Edge]) -> Result<(), ImageError> {
+        let chord = Line {
+            point: drop[0].p,
+            dir: drop[drop.len() - 1].p.sub(drop[0].p).unit(),
+        };
+        let bulge = drop
+            .iter()
+            .map(|x| chord.offset(x.p).abs())
+            .fold(0.0, f64::max);
+        if bulge < 3.0 {
+            return Err(ImageError::NoDrop {
+                image: self.name.to_string(),
+                detail: format!("the needle's end bulges only {bulge:.1} px: a needle with no drop hanging from it"),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// `l` directed along `down` (its direction flipped when it points up).
+fn pointing(mut l: Line, down: Point) -> Line {
+    l.dir = if l.dir.dot(down) < 0.0 {
+        l.dir.scale(-1.0)
+    } else {
+        l.dir
+    };
+    l
 }
