@@ -9,40 +9,7 @@ impl Ctx<'_> {
     /// two corners; the rest is the membrane's silhouette.
     pub(super) fn membrane(&self) -> Result<Outline, ImageError> {
         let (w, h) = (self.map.width, self.map.height);
-        let tol = self.end_tol();
-        let spans: Vec<&EdgeChain> = self
-            .map
-            .chains
-            .iter()
-            .filter(|c| {
-                !c.closed && {
-                    let a = edge_of(c.edges[0].p, w, h, tol);
-                    let b = edge_of(c.edges[c.edges.len() - 1].p, w, h, tol);
-                    matches!(
-                        (a, b),
-                        (Some("left"), Some("right")) | (Some("right"), Some("left"))
-                    )
-                }
-            })
-            .collect();
-        if spans.is_empty() {
-            return Err(ImageError::NoBaseline {
-                image: self.name.to_string(),
-                detail: "no membrane silhouette spans the frame from the left to the right edge"
-                    .into(),
-            });
-        }
-        // the bump: the largest departure from the line through the chain's ends
-        let bump = |c: &EdgeChain| -> (f64, usize) {
-            let e = &c.edges;
-            let l = Line {
-                point: e[0].p,
-                dir: e[e.len() - 1].p.sub(e[0].p).unit(),
-            };
-            (0..e.len())
-                .map(|k| (l.offset(e[k].p).abs(), k))
-                .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
-        };
+        let spans = self.membrane_spans()?;
         let (ci, (_, top)) = spans
             .iter()
             .enumerate()
@@ -63,26 +30,7 @@ impl Ctx<'_> {
         let ex = self.s.corner_exclusion_px;
         let span = 24.0;
         let (sa, sb) = (e[ka].s, e[kb].s);
-        let raw = Line {
-            point: e[ka].p,
-            dir: e[kb].p.sub(e[ka].p).unit(),
-        };
-        let drop_a = &e[index_at(e, sa + ex)..index_at(e, sa + ex + span)];
-        let drop_b = &e[index_at(e, sb - ex - span)..index_at(e, sb - ex)];
-        let out_a = &e[index_at(e, (sa - ex - span).max(0.0))..index_at(e, sa - ex)];
-        let out_b = &e[index_at(e, sb + ex)..index_at(e, sb + ex + span)];
-        let meet = |d: &[Edge], o: &[Edge], d_end: bool, fallback: Point| -> Point {
-            // intersect the two branches' tangent extensions
-            let fl = |x: &[Edge]| {
-                fit_line(&x.iter().map(|q| q.p).collect::<Vec<_>>(), raw.dir).map(|f| f.line)
-            };
-            match (fl(o), extrapolate_to_line(d, &fl(o).unwrap_or(raw), d_end)) {
-                (Some(_), Some(p)) => p,
-                _ => fallback,
-            }
-        };
-        let ca = meet(drop_a, out_a, false, e[ka].p);
-        let cb = meet(drop_b, out_b, true, e[kb].p);
+        let (ca, cb) = contacts(e, [ka, kb], ex, span);
         let (cl, cr) = if ca.x < cb.x { (ca, cb) } else { (cb, ca) };
         let mut line = Line {
             point: cl,
@@ -107,27 +55,7 @@ impl Ctx<'_> {
             down = down.scale(-1.0);
         }
         let axis = Axis { origin: apex, down };
-        let mut points = Vec::new();
-        let mut near = 0;
-        for (ch_i, c) in spans.iter().enumerate() {
-            for (k, x) in c.edges.iter().enumerate() {
-                let b = if ch_i != ci {
-                    Some(Branch::Membrane)
-                } else if x.crowded && k >= d0 && k < d1 {
-                    None
-                } else if k >= d0 && k < d1 {
-                    Some(side_of(&axis, x.p))
-                } else if (x.s - sa).abs() < ex || (x.s - sb).abs() < ex {
-                    None
-                } else {
-                    Some(Branch::Membrane)
-                };
-                match b {
-                    Some(b) => points.push(point(x, b)),
-                    None => near += 1,
-                }
-            }
-        }
+        let (points, near) = membrane_points(&spans, ci, [d0, d1], [sa, sb], ex, &axis);
         let needle = self.dosing_needle(chain);
         Ok(Outline {
             image: self.name.to_string(),
@@ -151,4 +79,110 @@ impl Ctx<'_> {
             scale: None,
         })
     }
+
+    /// The chains from the left to the right edge: the membrane's silhouette.
+    fn membrane_spans(&self) -> Result<Vec<&EdgeChain>, ImageError> {
+        let (w, h) = (self.map.width, self.map.height);
+        let tol = self.end_tol();
+        let spans: Vec<&EdgeChain> = self
+            .map
+            .chains
+            .iter()
+            .filter(|c| {
+                !c.closed && {
+                    let a = edge_of(c.edges[0].p, w, h, tol);
+                    let b = edge_of(c.edges[c.edges.len() - 1].p, w, h, tol);
+                    matches!(
+                        (a, b),
+                        (Some("left"), Some("right")) | (Some("right"), Some("left"))
+                    )
+                }
+            })
+            .collect();
+        if spans.is_empty() {
+            return Err(ImageError::NoBaseline {
+                image: self.name.to_string(),
+                detail: "no membrane silhouette spans the frame from the left to the right edge"
+                    .into(),
+            });
+        }
+        Ok(spans)
+    }
+}
+
+/// The bump of a chain: the largest departure from the line through its
+/// ends, and where.
+fn bump(c: &EdgeChain) -> (f64, usize) {
+    let e = &c.edges;
+    let l = Line {
+        point: e[0].p,
+        dir: e[e.len() - 1].p.sub(e[0].p).unit(),
+    };
+    (0..e.len())
+        .map(|k| (l.offset(e[k].p).abs(), k))
+        .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
+}
+
+/// The contact points at the corners `ka`, `kb` of chain `e`: where the
+/// drop's and the membrane's tangent extensions meet (`ex` from the corner,
+/// over `span`); the corners themselves where they do not.
+fn contacts(e: &[Edge], [ka, kb]: [usize; 2], ex: f64, span: f64) -> (Point, Point) {
+    let (sa, sb) = (e[ka].s, e[kb].s);
+    let raw = Line {
+        point: e[ka].p,
+        dir: e[kb].p.sub(e[ka].p).unit(),
+    };
+    let drop_a = &e[index_at(e, sa + ex)..index_at(e, sa + ex + span)];
+    let drop_b = &e[index_at(e, sb - ex - span)..index_at(e, sb - ex)];
+    let out_a = &e[index_at(e, (sa - ex - span).max(0.0))..index_at(e, sa - ex)];
+    let out_b = &e[index_at(e, sb + ex)..index_at(e, sb + ex + span)];
+    let meet = |d: &[Edge], o: &[Edge], d_end: bool, fallback: Point| -> Point {
+        // intersect the two branches' tangent extensions
+        let fl = |x: &[Edge]| {
+            fit_line(&x.iter().map(|q| q.p).collect::<Vec<_>>(), raw.dir).map(|f| f.line)
+        };
+        match (fl(o), extrapolate_to_line(d, &fl(o).unwrap_or(raw), d_end)) {
+            (Some(_), Some(p)) => p,
+            _ => fallback,
+        }
+    };
+    (
+        meet(drop_a, out_a, false, e[ka].p),
+        meet(drop_b, out_b, true, e[kb].p),
+    )
+}
+
+/// The edge points by branch: the drop's chain `spans[ci]` between `d0`
+/// and `d1` by side of `axis`, the rest membrane away from the contacts at
+/// arc lengths `sa`, `sb` (by `ex`); and how many are left out.
+fn membrane_points(
+    spans: &[&EdgeChain],
+    ci: usize,
+    [d0, d1]: [usize; 2],
+    [sa, sb]: [f64; 2],
+    ex: f64,
+    axis: &Axis,
+) -> (Vec<EdgePoint>, usize) {
+    let mut points = Vec::new();
+    let mut near = 0;
+    for (ch_i, c) in spans.iter().enumerate() {
+        for (k, x) in c.edges.iter().enumerate() {
+            let b = if ch_i != ci {
+                Some(Branch::Membrane)
+            } else if x.crowded && k >= d0 && k < d1 {
+                None
+            } else if k >= d0 && k < d1 {
+                Some(side_of(axis, x.p))
+            } else if (x.s - sa).abs() < ex || (x.s - sb).abs() < ex {
+                None
+            } else {
+                Some(Branch::Membrane)
+            };
+            match b {
+                Some(b) => points.push(point(x, b)),
+                None => near += 1,
+            }
+        }
+    }
+    (points, near)
 }
