@@ -87,41 +87,10 @@ pub fn fit_step(
     s: &StepSettings,
     start: Option<&StepFit>,
 ) -> Option<StepFit> {
-    let (img, w, h) = (px.data, px.width, px.height);
-    let t = n.perp();
-    let r = s.half_along.hypot(s.half_across);
-    let (i0, i1) = (
-        (c.x - r).floor().max(0.0) as usize,
-        (c.x + r).ceil().min(w as f64 - 1.0) as usize,
-    );
-    let (j0, j1) = (
-        (c.y - r).floor().max(0.0) as usize,
-        (c.y + r).ceil().min(h as f64 - 1.0) as usize,
-    );
-    if c.x - r < 0.0 || c.y - r < 0.0 || c.x + r > (w - 1) as f64 || c.y + r > (h - 1) as f64 {
-        return None;
-    }
     let kappa = kappa.clamp(-0.5, 0.5);
-    let mut ds = [0.0f64; 1024];
-    let mut vs = [0.0f64; 1024];
-    let mut m = 0;
-    for j in j0..=j1 {
-        for i in i0..=i1 {
-            let q = Point::new(i as f64, j as f64).sub(c);
-            let along = q.dot(t);
-            if along.abs() > s.half_along {
-                continue;
-            }
-            let d = q.dot(n) + 0.5 * kappa * along * along;
-            if d.abs() > s.half_across || m == ds.len() {
-                continue;
-            }
-            ds[m] = d;
-            vs[m] = img[j * w + i] as f64;
-            m += 1;
-        }
-    }
-    let (ds, vs) = (&ds[..m], &vs[..m]);
+    let win = Window::sample(px, c, n, kappa, s)?;
+    let m = win.m;
+    let (ds, vs) = (&win.ds[..m], &win.vs[..m]);
     if m < 12 {
         return None;
     }
@@ -150,65 +119,10 @@ pub fn fit_step(
         .sum::<f64>()
         / m as f64;
     let s0 = (s.half_across * (1.0 - 2.0 * bright)).clamp(-1.5, 1.5);
-    let mut p = start.map_or([a0, b0, s0, 1.0], |g| {
+    let p = start.map_or([a0, b0, s0, 1.0], |g| {
         [g.low, g.contrast, g.offset, g.width]
     });
-    // cost, J^T J and J^T r at p, in one pass
-    let eval = |p: &[f64; 4]| -> (f64, [f64; 16], [f64; 4]) {
-        let (mut f, mut jtj, mut jtr) = (0.0, [0.0f64; 16], [0.0f64; 4]);
-        let iw = 1.0 / p[3];
-        for (&d, &v) in ds.iter().zip(vs) {
-            let z = (d - p[2]) * iw;
-            let (cdf, pdf) = phi_pdf(z);
-            let r = v - p[0] - p[1] * cdf;
-            f += r * r;
-            let gs = -p[1] * pdf * iw;
-            let g = [1.0, cdf, gs, gs * z];
-            for a in 0..4 {
-                jtr[a] += g[a] * r;
-                for b in a..4 {
-                    jtj[a * 4 + b] += g[a] * g[b];
-                }
-            }
-        }
-        for a in 0..4 {
-            for b in 0..a {
-                jtj[a * 4 + b] = jtj[b * 4 + a];
-            }
-        }
-        (f, jtj, jtr)
-    };
-    let (mut f, mut jtj, mut jtr) = eval(&p);
-    let mut lambda = 1e-3;
-    for _ in 0..40 {
-        let mut moved = None;
-        for _ in 0..10 {
-            let mut a = jtj;
-            for k in 0..4 {
-                a[k * 5] *= 1.0 + lambda;
-                a[k * 5] += 1e-12;
-            }
-            let mut b = jtr;
-            let dp = crate::geometry::solve(&mut a, &mut b, 4)?;
-            let mut q = p;
-            for k in 0..4 {
-                q[k] += dp[k];
-            }
-            q[3] = q[3].clamp(0.08, 2.0 * s.max_width);
-            let (fq, jq, rq) = eval(&q);
-            if fq <= f {
-                moved = Some((q[2] - p[2]).abs().max((q[3] - p[3]).abs()));
-                (p, f, jtj, jtr) = (q, fq, jq, rq);
-                lambda = (lambda * 0.2).max(1e-9);
-                break;
-            }
-            lambda *= 8.0;
-        }
-        match moved {
-            Some(step) if step > 1e-4 => {}
-            _ => break,
-        }
-    }
+    let (p, f, jtj) = levenberg_marquardt(ds, vs, p, s.max_width)?;
     let dof = (m - 4) as f64;
     let s2 = f / dof;
     let (width, contrast) = (p[3], p[1]);
@@ -244,6 +158,125 @@ pub fn fit_step(
         rms,
         n: m,
     })
+}
+
+/// The pixels of a step's window: each one's distance `d` across the
+/// (curved) edge and its value; `m` of them.
+struct Window {
+    ds: [f64; 1024],
+    vs: [f64; 1024],
+    m: usize,
+}
+
+impl Window {
+    /// The pixels within `s.half_along` along and `s.half_across` across the
+    /// edge at `c` (normal `n`, curvature `kappa`); None at the frame's border.
+    fn sample(px: &Pixels, c: Point, n: Point, kappa: f64, s: &StepSettings) -> Option<Window> {
+        let (img, w, h) = (px.data, px.width, px.height);
+        let t = n.perp();
+        let r = s.half_along.hypot(s.half_across);
+        let (i0, i1) = (
+            (c.x - r).floor().max(0.0) as usize,
+            (c.x + r).ceil().min(w as f64 - 1.0) as usize,
+        );
+        let (j0, j1) = (
+            (c.y - r).floor().max(0.0) as usize,
+            (c.y + r).ceil().min(h as f64 - 1.0) as usize,
+        );
+        if c.x - r < 0.0 || c.y - r < 0.0 || c.x + r > (w - 1) as f64 || c.y + r > (h - 1) as f64 {
+            return None;
+        }
+        let mut ds = [0.0f64; 1024];
+        let mut vs = [0.0f64; 1024];
+        let mut m = 0;
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                let q = Point::new(i as f64, j as f64).sub(c);
+                let along = q.dot(t);
+                if along.abs() > s.half_along {
+                    continue;
+                }
+                let d = q.dot(n) + 0.5 * kappa * along * along;
+                if d.abs() > s.half_across || m == ds.len() {
+                    continue;
+                }
+                ds[m] = d;
+                vs[m] = img[j * w + i] as f64;
+                m += 1;
+            }
+        }
+        Some(Window { ds, vs, m })
+    }
+}
+
+/// Cost, J^T J and J^T r at p, in one pass (the model `v = low + contrast
+/// Phi((d - offset) / width)`).
+fn eval(ds: &[f64], vs: &[f64], p: &[f64; 4]) -> (f64, [f64; 16], [f64; 4]) {
+    // cost, J^T J and J^T r at p, in one pass
+    let (mut f, mut jtj, mut jtr) = (0.0, [0.0f64; 16], [0.0f64; 4]);
+    let iw = 1.0 / p[3];
+    for (&d, &v) in ds.iter().zip(vs) {
+        let z = (d - p[2]) * iw;
+        let (cdf, pdf) = phi_pdf(z);
+        let r = v - p[0] - p[1] * cdf;
+        f += r * r;
+        let gs = -p[1] * pdf * iw;
+        let g = [1.0, cdf, gs, gs * z];
+        for a in 0..4 {
+            jtr[a] += g[a] * r;
+            for b in a..4 {
+                jtj[a * 4 + b] += g[a] * g[b];
+            }
+        }
+    }
+    for a in 0..4 {
+        for b in 0..a {
+            jtj[a * 4 + b] = jtj[b * 4 + a];
+        }
+    }
+    (f, jtj, jtr)
+}
+
+/// Damped Gauss–Newton from `p` (the width kept in `[0.08, 2 max_width]`):
+/// the parameters, the cost and J^T J there.
+fn levenberg_marquardt(
+    ds: &[f64],
+    vs: &[f64],
+    mut p: [f64; 4],
+    max_width: f64,
+) -> Option<([f64; 4], f64, [f64; 16])> {
+    let (mut f, mut jtj, mut jtr) = eval(ds, vs, &p);
+    let mut lambda = 1e-3;
+    for _ in 0..40 {
+        let mut moved = None;
+        for _ in 0..10 {
+            let mut a = jtj;
+            for k in 0..4 {
+                a[k * 5] *= 1.0 + lambda;
+                a[k * 5] += 1e-12;
+            }
+            let mut b = jtr;
+            let dp = crate::geometry::solve(&mut a, &mut b, 4)?;
+            let mut q = p;
+            for k in 0..4 {
+                q[k] += dp[k];
+            }
+            q[3] = q[3].clamp(0.08, 2.0 * max_width);
+            let (fq, jq, rq) = eval(ds, vs, &q);
+            if fq <= f {
+                moved = Some((q[2] - p[2]).abs().max((q[3] - p[3]).abs()));
+                (p, f, jtj, jtr) = (q, fq, jq, rq);
+                lambda = (lambda * 0.2).max(1e-9);
+                break;
+            }
+            lambda *= 8.0;
+        }
+        match moved {
+            Some(step) if step > 1e-4 => {}
+            _ => break,
+        }
+    }
+    Some((p, f, jtj))
 }
 
 /// The standard normal distribution function and density at `z`, with one
