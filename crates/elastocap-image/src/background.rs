@@ -103,79 +103,8 @@ impl Background {
 /// flattened intensities (background ~ 1) and the surface.
 pub fn flatten(data: &[f32], w: usize, h: usize) -> (Vec<f32>, Background) {
     let (t0, _, _) = otsu(subsample(data, w).into_iter());
-    let step = (w.min(h) / 64).clamp(2, 16);
-    let gap = 3usize;
-    let mut samples: Vec<(f64, f64, f64)> = Vec::new();
-    let at = |i: usize, j: usize| data[j * w + i];
-    let mut j = gap;
-    while j + gap < h {
-        let mut i = gap;
-        while i + gap < w {
-            let v = at(i, j);
-            if v > t0
-                && at(i - gap, j) > t0
-                && at(i + gap, j) > t0
-                && at(i, j - gap) > t0
-                && at(i, j + gap) > t0
-            {
-                samples.push((
-                    i as f64 / w as f64 - 0.5,
-                    j as f64 / h as f64 - 0.5,
-                    v as f64,
-                ));
-            }
-            i += step;
-        }
-        j += step;
-    }
-    let mut coef = [0.0f64; 6];
-    let mut used = samples.len();
-    let level = |s: &[(f64, f64, f64)]| -> f64 {
-        let mut v: Vec<f64> = s.iter().map(|p| p.2).collect();
-        v.sort_by(f64::total_cmp);
-        v.get(v.len() / 2).copied().unwrap_or(1.0)
-    };
-    coef[0] = level(&samples).max(1e-6);
-    if samples.len() >= 30 {
-        let mut keep = vec![true; samples.len()];
-        for _round in 0..3 {
-            let mut a = [0.0f64; 36];
-            let mut b = [0.0f64; 6];
-            for (s, k) in samples.iter().zip(&keep) {
-                if !k {
-                    continue;
-                }
-                let f = [1.0, s.0, s.1, s.0 * s.0, s.0 * s.1, s.1 * s.1];
-                for r in 0..6 {
-                    b[r] += f[r] * s.2;
-                    for c in 0..6 {
-                        a[r * 6 + c] += f[r] * f[c];
-                    }
-                }
-            }
-            let Some(c) = crate::geometry::solve(&mut a, &mut b, 6) else {
-                break;
-            };
-            coef.copy_from_slice(&c);
-            let bg = Background {
-                coefficients: coef,
-                samples: 0,
-                variation: 0.0,
-            };
-            let mut res: Vec<f64> = samples.iter().map(|s| s.2 - bg.eval(s.0, s.1)).collect();
-            let mut abs: Vec<f64> = res.iter().map(|r| r.abs()).collect();
-            abs.sort_by(f64::total_cmp);
-            let mad = abs[abs.len() / 2].max(1e-6) * 1.4826;
-            used = 0;
-            for (k, r) in keep.iter_mut().zip(res.iter_mut()) {
-                *k = r.abs() < 3.0 * mad;
-                used += *k as usize;
-            }
-            if used < 30 {
-                break;
-            }
-        }
-    }
+    let samples = bright_samples(data, w, h, t0);
+    let (coef, used) = fit_surface(&samples);
     let mut bg = Background {
         coefficients: coef,
         samples: used,
@@ -219,6 +148,94 @@ pub fn flatten(data: &[f32], w: usize, h: usize) -> (Vec<f32>, Background) {
         }
     }
     (out, bg)
+}
+
+/// Background samples `(u, v, value)` (u, v in `[-0.5, 0.5]`) on a grid:
+/// pixels brighter than `t0` with bright neighbours `gap` px away.
+fn bright_samples(data: &[f32], w: usize, h: usize, t0: f32) -> Vec<(f64, f64, f64)> {
+    let step = (w.min(h) / 64).clamp(2, 16);
+    let gap = 3usize;
+    let mut samples: Vec<(f64, f64, f64)> = Vec::new();
+    let at = |i: usize, j: usize| data[j * w + i];
+    let mut j = gap;
+    while j + gap < h {
+        let mut i = gap;
+        while i + gap < w {
+            let v = at(i, j);
+            if v > t0
+                && at(i - gap, j) > t0
+                && at(i + gap, j) > t0
+                && at(i, j - gap) > t0
+                && at(i, j + gap) > t0
+            {
+                samples.push((
+                    i as f64 / w as f64 - 0.5,
+                    j as f64 / h as f64 - 0.5,
+                    v as f64,
+                ));
+            }
+            i += step;
+        }
+        j += step;
+    }
+    samples
+}
+
+/// The samples' median value (1 with none).
+fn level(s: &[(f64, f64, f64)]) -> f64 {
+    let mut v: Vec<f64> = s.iter().map(|p| p.2).collect();
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(1.0)
+}
+
+/// The quadratic surface through the samples (three rounds, each leaving
+/// out those beyond 3 robust sd), and how many it kept; the median level
+/// alone with fewer than 30 samples.
+fn fit_surface(samples: &[(f64, f64, f64)]) -> ([f64; 6], usize) {
+    let mut coef = [0.0f64; 6];
+    let mut used = samples.len();
+    coef[0] = level(samples).max(1e-6);
+    if samples.len() >= 30 {
+        let mut keep = vec![true; samples.len()];
+        for _round in 0..3 {
+            let mut a = [0.0f64; 36];
+            let mut b = [0.0f64; 6];
+            for (s, k) in samples.iter().zip(&keep) {
+                if !k {
+                    continue;
+                }
+                let f = [1.0, s.0, s.1, s.0 * s.0, s.0 * s.1, s.1 * s.1];
+                for r in 0..6 {
+                    b[r] += f[r] * s.2;
+                    for c in 0..6 {
+                        a[r * 6 + c] += f[r] * f[c];
+                    }
+                }
+            }
+            let Some(c) = crate::geometry::solve(&mut a, &mut b, 6) else {
+                break;
+            };
+            coef.copy_from_slice(&c);
+            let bg = Background {
+                coefficients: coef,
+                samples: 0,
+                variation: 0.0,
+            };
+            let mut res: Vec<f64> = samples.iter().map(|s| s.2 - bg.eval(s.0, s.1)).collect();
+            let mut abs: Vec<f64> = res.iter().map(|r| r.abs()).collect();
+            abs.sort_by(f64::total_cmp);
+            let mad = abs[abs.len() / 2].max(1e-6) * 1.4826;
+            used = 0;
+            for (k, r) in keep.iter_mut().zip(res.iter_mut()) {
+                *k = r.abs() < 3.0 * mad;
+                used += *k as usize;
+            }
+            if used < 30 {
+                break;
+            }
+        }
+    }
+    (coef, used)
 }
 
 #[cfg(test)]

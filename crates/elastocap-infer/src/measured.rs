@@ -802,6 +802,63 @@ fn measurement(
     })
 }
 
+/// A `[free]` key (field `f`): the parameter's name and the experiment
+/// (1-based) of a `name[k]` key.
+fn free_key<'k>(
+    k: &'k str,
+    f: &str,
+    experiments: usize,
+) -> Result<(&'k str, Option<usize>), MeasuredError> {
+    Ok(match k.split_once('[') {
+        None => (k, None),
+        Some((n, rest)) => {
+            let idx = rest
+                .strip_suffix(']')
+                .and_then(|s| s.parse::<usize>().ok())
+                .filter(|&i| i >= 1 && i <= experiments);
+            match idx {
+                Some(i) => (n, Some(i)),
+                None => {
+                    return Err(MeasuredError::Invalid {
+                        field: f.to_string(),
+                        message: format!(
+                            "[k] must name an experiment 1..={experiments} (in file order)"
+                        ),
+                    })
+                }
+            }
+        }
+    })
+}
+
+/// A `[free]` entry's bounds: `[]` (the physical bounds only) or `[min, max]`.
+fn free_bounds(f: &str, v: &toml::Value) -> Result<(Option<f64>, Option<f64>), MeasuredError> {
+    match v {
+        toml::Value::Array(a) if a.is_empty() => Ok((None, None)),
+        toml::Value::Array(a) if a.len() == 2 => {
+            let lo = num(f, &a[0], "[min, max] with min < max")?;
+            let hi = num(f, &a[1], "[min, max] with min < max")?;
+            if !(lo < hi) {
+                return Err(MeasuredError::Invalid {
+                    field: f.to_string(),
+                    message: format!(
+                        "bounds [{}, {}] are empty; allowed: [min, max] with min < max, or [] \
+                         for the physical bounds only",
+                        Num(lo),
+                        Num(hi)
+                    ),
+                });
+            }
+            Ok((Some(lo), Some(hi)))
+        }
+        _ => Err(MeasuredError::WrongType {
+            field: f.to_string(),
+            value: show(v),
+            allowed: "[] (physical bounds only) or [min, max]",
+        }),
+    }
+}
+
 fn free(
     t: &toml::Table,
     experiments: usize,
@@ -810,26 +867,7 @@ fn free(
     let mut out: Vec<FreeSpec> = Vec::new();
     for (k, v) in t {
         let f = format!("free.\"{k}\"");
-        let (name, experiment) = match k.split_once('[') {
-            None => (k.as_str(), None),
-            Some((n, rest)) => {
-                let idx = rest
-                    .strip_suffix(']')
-                    .and_then(|s| s.parse::<usize>().ok())
-                    .filter(|&i| i >= 1 && i <= experiments);
-                match idx {
-                    Some(i) => (n, Some(i)),
-                    None => {
-                        return Err(MeasuredError::Invalid {
-                            field: f,
-                            message: format!(
-                                "[k] must name an experiment 1..={experiments} (in file order)"
-                            ),
-                        })
-                    }
-                }
-            }
-        };
+        let (name, experiment) = free_key(k, &f, experiments)?;
         // an SI name ("surface.gamma_sv_n_m"): bounds in its unit
         let si_parameter = crate::si::parameter(name);
         if si_parameter.is_some() && units.is_none() {
@@ -843,32 +881,7 @@ fn free(
                 allowed: ALLOWED_FREE,
             })?,
         };
-        let mut bounds = match v {
-            toml::Value::Array(a) if a.is_empty() => (None, None),
-            toml::Value::Array(a) if a.len() == 2 => {
-                let lo = num(&f, &a[0], "[min, max] with min < max")?;
-                let hi = num(&f, &a[1], "[min, max] with min < max")?;
-                if !(lo < hi) {
-                    return Err(MeasuredError::Invalid {
-                        field: f,
-                        message: format!(
-                            "bounds [{}, {}] are empty; allowed: [min, max] with min < max, or [] \
-                             for the physical bounds only",
-                            Num(lo),
-                            Num(hi)
-                        ),
-                    });
-                }
-                (Some(lo), Some(hi))
-            }
-            _ => {
-                return Err(MeasuredError::WrongType {
-                    field: f,
-                    value: show(v),
-                    allowed: "[] (physical bounds only) or [min, max]",
-                })
-            }
-        };
+        let mut bounds = free_bounds(&f, v)?;
         let si = si_parameter.is_some();
         if let (Some(u), true, Some(lo), Some(hi)) = (units, si, bounds.0, bounds.1) {
             bounds = (
