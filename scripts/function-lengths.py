@@ -9,7 +9,8 @@ are matched.
 prints `lines file:line name` for each function of at least N lines (default
 0), longest first; PATH defaults to crates/.
 """
-import re, sys, os
+import os, re, signal, sys
+signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # quiet under `| head`
 FN = re.compile(r'^\s*(?:pub(?:\([^)]*\))?\s+)?(?:const\s+)?(?:async\s+)?(?:unsafe\s+)?(?:extern\s+"[^"]*"\s+)?fn\s+([A-Za-z_][A-Za-z0-9_]*)')
 def strip(src):
     # blank out comments, strings and char literals, keep newlines
