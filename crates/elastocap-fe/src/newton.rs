@@ -7,7 +7,8 @@
 //! factorization reused). Inertia control: at a constrained minimum the KKT
 //! matrix has exactly one negative eigenvalue (Sylvester:
 //! n_neg(K) = n_neg(W) + [g^T W^-1 g > 0]); while it has not, W is shifted
-//! by delta I as interior-point codes do. Globalization: iterates are kept
+//! by delta D as interior-point codes do (D: each block of unknowns' mean
+//! |diagonal|, so the drop is damped like the membrane). Globalization: iterates are kept
 //! on the constraint V = V0 (a scalar projection along W^-1 g), and an
 //! Armijo backtracking on E, with a mesh-validity check, accepts steps.
 
@@ -372,6 +373,36 @@ fn blocks(layout: &Layout) -> [std::ops::Range<usize>; 4] {
     [0..drop, tp..tp + 2, drop..tp, a..a + 1]
 }
 
+/// The inertia shift's weight of each unknown into `out`: its block's mean
+/// |diagonal| of W ([`blocks`]; at least the drop's) over the whole's
+/// `mean`, so that the shift damps every block alike. With one uniform
+/// delta I (1e-4 of the mean |diagonal| first, the membrane's at T0 1e6)
+/// the drop's unknowns, whose stiffness lies 1e6 lower, did not move:
+/// warm starts of a Young 178 deg pendent drop failed their line searches
+/// at residuals of 7e-3, its walks crept, and the solve ran out of time.
+fn block_weights(layout: &Layout, pat: &HessianPattern, w: &[f64], mean: f64, out: &mut Vec<f64>) {
+    let n = pat.n;
+    out.clear();
+    out.resize(n, 1.0);
+    let mean_of = |b: &std::ops::Range<usize>| {
+        b.clone()
+            .map(|k| w[pat.diag[k] as usize].abs())
+            .sum::<f64>()
+            / b.len().max(1) as f64
+    };
+    let bs = blocks(layout).map(|b| b.start.min(n)..b.end.min(n));
+    // no block is shifted less than the drop's (the triple point's and A's
+    // few unknowns may have a vanishing diagonal)
+    let drop = mean_of(&bs[0]);
+    for b in bs {
+        if b.is_empty() {
+            continue;
+        }
+        let weight = (mean_of(&b).max(drop) / mean).max(1e-12);
+        out[b].iter_mut().for_each(|x| *x = weight);
+    }
+}
+
 /// The scaled KKT residual: over the blocks B of unknowns (the drop, the
 /// triple point, the membrane, A), max_{k in B} |dL/du_k| / max_{k in B}
 /// gross_k, gross_k = sum of the magnitudes of the element contributions to
@@ -430,11 +461,13 @@ pub(crate) fn kkt_point(
 /// the loop once they have their size).
 struct Work {
     pt: Point,
-    /// w = (W + delta I)^-1 g
+    /// w = (W + delta D)^-1 g
     wg: Vec<f64>,
     dx: Vec<f64>,
     trial: Vec<f64>,
     base: Vec<f64>,
+    /// the inertia shift's weights ([`block_weights`])
+    weights: Vec<f64>,
     check: Checker,
 }
 
@@ -566,12 +599,26 @@ impl Run<'_> {
             / n as f64;
         let scale = mean_diag.max(1e-12);
         let mut delta = 0.0;
+        let mut weighted = false;
         let mut tries = 0;
         loop {
             // W + delta I in place (the shift is taken off again at once)
+            // the shift of each unknown: delta times its block's weight
+            // ([`block_weights`]; the drop's stiffness lies 1e6 below the
+            // membrane's at T0 1e6, where one uniform shift froze the drop)
             if delta > 0.0 {
-                for &d in &pat.diag {
-                    work.pt.w[d as usize] += delta;
+                if !weighted {
+                    block_weights(
+                        &self.cache.layout,
+                        pat,
+                        &work.pt.w,
+                        scale,
+                        &mut work.weights,
+                    );
+                    weighted = true;
+                }
+                for (&d, &q) in pat.diag.iter().zip(&work.weights) {
+                    work.pt.w[d as usize] += delta * q;
                 }
             }
             let f = bordered_inertia_into(
@@ -582,8 +629,8 @@ impl Run<'_> {
                 &mut work.wg,
             );
             if delta > 0.0 {
-                for &d in &pat.diag {
-                    work.pt.w[d as usize] -= delta;
+                for (&d, &q) in pat.diag.iter().zip(&work.weights) {
+                    work.pt.w[d as usize] -= delta * q;
                 }
             }
             if let Some((s, inertia)) = f {
@@ -633,6 +680,7 @@ impl Run<'_> {
             dx: vec![0.0; n],
             trial: Vec::with_capacity(n),
             base: Vec::with_capacity(n),
+            weights: Vec::with_capacity(n),
             check: Checker::default(),
         };
         // start on the constraint, unless the start is a warm one (then the
