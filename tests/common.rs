@@ -238,13 +238,24 @@ pub fn outcomes_agree(
                 Err(bad.join("; "))
             }
         }
-        (false, Err(e)) => match (
-            sol.outcome().reason().map(|r| r.name()),
-            e.reason().map(|r| r.name()),
-        ) {
-            (Some(x), Some(y)) if x == y => Ok(format!("both refuse: {x}")),
-            (a, b) => Err(format!("FE {} {a:?} vs shooting {b:?} ({e})", sol.status())),
-        },
+        (false, Err(e)) => {
+            use elastocap_model::NoEquilibrium::Fold;
+            // a fold: the same V_max within 1% (issue 18)
+            if let (Some(Fold { limit: a, .. }), Some(Fold { limit: b, .. })) =
+                (sol.outcome().reason(), e.reason())
+            {
+                if !((a / b - 1.0).abs() <= 0.01) {
+                    return Err(format!("both fold, FE limit {a:e} vs shooting {b:e}"));
+                }
+            }
+            match (
+                sol.outcome().reason().map(|r| r.name()),
+                e.reason().map(|r| r.name()),
+            ) {
+                (Some(x), Some(y)) if x == y => Ok(format!("both refuse: {x}")),
+                (a, b) => Err(format!("FE {} {a:?} vs shooting {b:?} ({e})", sol.status())),
+            }
+        }
         (true, Err(e)) => Err(format!("only the FE converged; shooting: {e}")),
         (false, Ok(_)) => Err(format!(
             "only the shooting converged; FE: {} {:?} {:?}",

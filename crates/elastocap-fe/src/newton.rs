@@ -373,9 +373,14 @@ fn blocks(layout: &Layout) -> [std::ops::Range<usize>; 4] {
     [0..drop, tp..tp + 2, drop..tp, a..a + 1]
 }
 
+/// Blocks whose mean |diagonal| lies within this factor of the drop's are
+/// shifted uniformly ([`block_weights`]): a like shift damps them alike.
+const SHIFT_CONTRAST: f64 = 1e3;
+
 /// The inertia shift's weight of each unknown into `out`: its block's mean
 /// |diagonal| of W ([`blocks`]; at least the drop's) over the whole's
-/// `mean`, so that the shift damps every block alike. With one uniform
+/// `mean`, so that the shift damps every block alike; 1 everywhere when
+/// no block is more than [`SHIFT_CONTRAST`] stiffer than the drop. With one uniform
 /// delta I (1e-4 of the mean |diagonal| first, the membrane's at T0 1e6)
 /// the drop's unknowns, whose stiffness lies 1e6 lower, did not move:
 /// warm starts of a Young 178 deg pendent drop failed their line searches
@@ -394,6 +399,11 @@ fn block_weights(layout: &Layout, pat: &HessianPattern, w: &[f64], mean: f64, ou
     // no block is shifted less than the drop's (the triple point's and A's
     // few unknowns may have a vanishing diagonal)
     let drop = mean_of(&bs[0]);
+    let stiffest = bs.iter().map(&mean_of).fold(0.0f64, f64::max);
+    // blocks of like stiffness keep the uniform shift
+    if !(stiffest > SHIFT_CONTRAST * drop) {
+        return;
+    }
     for b in bs {
         if b.is_empty() {
             continue;
