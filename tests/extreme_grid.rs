@@ -12,25 +12,31 @@
 //! given count (the solve refines until resolved); the others 1600
 //! elements. The Young 178 deg pendent drops (V_max 1.29358e-6, a contact
 //! radius of 1.5e-4 of the clamp under a drop of height 1e-2), plain solve
-//! (debug build, a loaded 2-core machine), against the shooting:
+//! (release build, a loaded 2-core machine), against the shooting:
 //!
 //! | T0  | V/V_max | outcome | FE | shooting | time |
 //! | --- | --- | --- | --- | --- | --- |
-//! | 1e2 | 0.5  | converged, 3200 | theta_d 177.98375 +- 0.0105 | 177.99392 | 0.6 s |
-//! | 1e4 | 0.5  | converged, 3200 | theta_d 177.98981 +- 0.0107 | 177.99994 | 0.7 s |
-//! | 1e6 | 0.5  | converged, 3200 | theta_d 177.98993 +- 0.0254 | 177.99999 | 0.7 s |
-//! | 1e2 | 1.03 | fold | V_max 1.29364e-6 +- 3.1e-8 | 1.29358e-6 | 19 s |
-//! | 1e4 | 1.03 | fold | V_max 1.29368e-6 +- 3.1e-8 | 1.29358e-6 | 31 s |
-//! | 1e6 | 1.03 | not resolved (1600, budget) | theta_d orders 1.45, 1.39 | fold | 66 s |
+//! | 1e2 | 0.5  | converged | agree within the estimates | 177.99392 | 0.2 s |
+//! | 1e4 | 0.5  | converged | agree within the estimates | 177.99994 | 0.3 s |
+//! | 1e6 | 0.5  | converged | agree within the estimates | 177.99999 | 0.2 s |
+//! | 1e2 | 1.03 | fold | V_max 1.29364e-6 +- 3.1e-8 | 1.29358e-6 | 7 s |
+//! | 1e4 | 1.03 | fold | V_max 1.29366e-6 +- 3.1e-8 | 1.29358e-6 | 7 s |
+//! | 1e6 | 1.03 | fold | V_max 1.28599e-6 +- 3.2e-8 | 1.29358e-6 | 30 s |
 //!
-//! Before, they ended stalled (4), not resolved (1) and time limit (1) at
-//! 6400 given elements: the line search judged Newton steps by an energy
-//! (~ pi T0) whose rounding exceeded the drop's changes (docs/theory.md
-//! §4). At 6400 given elements now: T0 1e2 and 1e4 at 0.5 V_max
-//! converged (theta_d 177.99136 +- 0.0026, 177.99740 +- 0.0026), T0 1e6
-//! not resolved (theta_d orders -, 0.81; 62 s), T0 1e2 and 1e4 at 1.03
-//! the fold (1.29362e-6 +- 7.8e-9, 13 s; 1.29368e-6 +- 7.9e-9, 45 s), T0
-//! 1e6 at 1.03 the time limit (60 s). Default settings throughout: the Newton
+//! The whole grid (release, `--ignored`, 100 s): 54 of 54 agree — 39
+//! converged within 3x their estimates of the shooting answer, 12 folds
+//! (V_max within 1% of the shooting's, checked), 3 wrinkling refusals;
+//! none stalled. Before (main at 73fd0c8, 127 s) 53 of 54 (11 folds): T0
+//! 1e6 at 1.03 V_max ended `not resolved (1600, budget)` after 61 s. Its cause: the inertia
+//! shift delta I was uniform, sized by the mean |diagonal| of W, which at
+//! T0 1e6 is the membrane's; the drop's stiffness lies 1e6 lower, so a
+//! shifted step did not move the drop at all (residual 7e-3 unchanged at
+//! every step length, predicted decreases of 1e-11 below the energy's
+//! rounding): every warm continuation step from a predictor failed its
+//! line search, the walks crept by pseudo-arclength at its smallest steps,
+//! and the 3200-element solve ran out of time. The shift is now weighted
+//! per block of unknowns (`newton::block_weights`) where a block is more
+//! than 1e3 stiffer than the drop. Default settings throughout: the Newton
 //! stopping test measures each block of unknowns (the drop, the triple
 //! point, the membrane, A) against its own forces; when the drop's block
 //! was measured against the membrane's forces (T0 >= 1e3, or a contact
