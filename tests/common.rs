@@ -244,7 +244,8 @@ pub fn outcomes_agree(
             if let (Some(Fold { limit: a, .. }), Some(Fold { limit: b, .. })) =
                 (sol.outcome().reason(), e.reason())
             {
-                if !((a / b - 1.0).abs() <= 0.01) {
+                let off = (a / b - 1.0).abs();
+                if off.is_nan() || off > 0.01 {
                     return Err(format!("both fold, FE limit {a:e} vs shooting {b:e}"));
                 }
             }
