@@ -1200,4 +1200,41 @@ mod tests {
         let covered = drop.len() + tp.len() + membrane.len() + a.len();
         assert_eq!(covered, l.n_unknowns(), "every unknown in one block");
     }
+
+    /// The inertia shift's weights: uniform where the blocks' stiffnesses
+    /// are alike (T0 2), each block's own where the membrane is 1e6 times
+    /// stiffer than the drop (T0 1e6, the Young 178 deg pendent drop of
+    /// tests/extreme_grid.rs, whose shifted steps did not move the drop
+    /// under one uniform shift).
+    #[test]
+    fn the_shift_is_weighted_per_block_only_at_a_strong_contrast() {
+        let weights = |t0: f64| {
+            let scene = elastocap_model::Scene::from_toml_str(&format!(
+                "kind = \"pendent\"\n[drop]\nvolume = 1.3e-6\n[membrane]\npretension = {t0}\n\
+                 [surface]\ngamma_sv = 0.5\nyoung_angle_deg = 178\n[gravity]\nomega2 = 10\n"
+            ))
+            .unwrap();
+            let problem = Problem::new(&scene);
+            let layout = crate::initial_guess::layout(&problem, 400);
+            let family = crate::initial_guess::family(&problem, layout);
+            let (mesh, u, p) =
+                crate::initial_guess::spherical_cap(&problem, layout, family, None).unwrap();
+            let pat = HessianPattern::new(&mesh);
+            let pt = kkt_point(&problem, &pat, &mesh, &u, p, None);
+            let mean = pat
+                .diag
+                .iter()
+                .map(|&d| pt.w[d as usize].abs())
+                .sum::<f64>()
+                / pat.n as f64;
+            let mut out = Vec::new();
+            block_weights(&layout, &pat, &pt.w, mean, &mut out);
+            let [drop, _, membrane, _] = blocks(&layout);
+            (out[drop.start], out[membrane.start], out.len() == pat.n)
+        };
+        let (drop, membrane, sized) = weights(2.0);
+        assert!(sized && drop == 1.0 && membrane == 1.0, "{drop} {membrane}");
+        let (drop, membrane, sized) = weights(1e6);
+        assert!(sized && drop < 1e-4 && membrane > 0.5, "{drop} {membrane}");
+    }
 }
