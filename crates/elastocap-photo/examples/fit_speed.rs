@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use elastocap_image::OutlineSettings;
-use elastocap_photo::{fit_paths, BatchSettings, PhotoSettings};
+use elastocap_photo::{fit_paths, BatchSettings, FrameResult, PhotoSettings};
 use support::render::{render_pendant, Look, Place};
 use support::young_laplace::pendant;
 
@@ -115,27 +115,7 @@ fn main() {
         "batch without the fold volume: {:.1} ms CPU a frame",
         (t4 - t3) * 1e3 / rows.len() as f64
     );
-    // the batch across the cores: the same rows, the wall time a frame
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let parallel = BatchSettings {
-        threads,
-        ..settings.clone()
-    };
-    let w0 = Instant::now();
-    let spread = fit_paths(&paths, 0, &parallel, |_| {});
-    let w_par = w0.elapsed().as_secs_f64();
-    let w1 = Instant::now();
-    let _ = fit_paths(&paths, 0, &settings, |_| {});
-    let w_one = w1.elapsed().as_secs_f64();
-    let same = spread.iter().zip(&rows).all(|(a, b)| {
-        a.surface_tension_mn_m == b.surface_tension_mn_m && a.volume_ul == b.volume_ul
-    });
-    println!(
-        "batch on {threads} threads: {:.1} ms wall a frame (one thread {:.1}: {:.2}x); the same estimates: {same}",
-        w_par * 1e3 / rows.len() as f64,
-        w_one * 1e3 / rows.len() as f64,
-        w_one / w_par
-    );
+    spread_over_cores(&paths, &settings, &rows);
     for r in &rows {
         println!(
             "{} {}: gamma {:?} V {:?} Wo {:?} fold V {:?} last before fold {:?} ({:.1} ms, fit {:.1} ms) {}",
@@ -152,4 +132,28 @@ fn main() {
         );
     }
     println!("frames in {}", dir.display());
+}
+
+/// The batch across the cores: the same rows, the wall time a frame.
+fn spread_over_cores(paths: &[PathBuf], settings: &BatchSettings, rows: &[FrameResult]) {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let parallel = BatchSettings {
+        threads,
+        ..settings.clone()
+    };
+    let w0 = Instant::now();
+    let spread = fit_paths(paths, 0, &parallel, |_| {});
+    let w_par = w0.elapsed().as_secs_f64();
+    let w1 = Instant::now();
+    let _ = fit_paths(paths, 0, settings, |_| {});
+    let w_one = w1.elapsed().as_secs_f64();
+    let same = spread.iter().zip(rows).all(|(a, b)| {
+        a.surface_tension_mn_m == b.surface_tension_mn_m && a.volume_ul == b.volume_ul
+    });
+    println!(
+        "batch on {threads} threads: {:.1} ms wall a frame (one thread {:.1}: {:.2}x); the same estimates: {same}",
+        w_par * 1e3 / rows.len() as f64,
+        w_one * 1e3 / rows.len() as f64,
+        w_one / w_par
+    );
 }
