@@ -205,7 +205,7 @@ impl Solver {
                     && req.frozen_contact_reference.is_none();
                 match req.scene.mesh().tolerance {
                     Some(tol) if sol.equilibrium() => self.refine(problem, sol, tol, req)?,
-                    None if plain && sol.status() == Status::NotResolved => {
+                    None if plain && (sol.status() == Status::NotResolved || bare_fold(&sol)) => {
                         self.resolve(problem, sol, req, t0)?
                     }
                     _ => sol,
@@ -511,7 +511,12 @@ impl Solver {
     /// A plain solve's refinement: double the elements until the state is
     /// resolved, within [`REFINE_MAX_ELEMENTS`] and the scene's time limit;
     /// a state still unresolved then is refused (`not resolved`, its cause
-    /// the refinement budget).
+    /// the refinement budget). A fold located on a level without its
+    /// estimate (no coarser fold to compare: its V_max carries that mesh's
+    /// error, 6 % at T0 1e6, Young 178 deg, 1600 elements) is refined too;
+    /// where the finer level's walk stalls, it is re-walked towards just
+    /// past the coarser fold ([`Solver::refold`]), and a fold it still
+    /// cannot locate keeps the coarser one.
     fn resolve(
         &mut self,
         problem: Arc<Problem>,
@@ -520,7 +525,7 @@ impl Solver {
         t0: Instant,
     ) -> Result<Solution, SolveError> {
         let limit = req.scene.budget().time_limit();
-        while sol.status() == Status::NotResolved {
+        while sol.status() == Status::NotResolved || bare_fold(&sol) {
             let next = 2 * sol.elements();
             if next > REFINE_MAX_ELEMENTS || t0.elapsed() > limit / 2 {
                 return Ok(refused(sol));
@@ -531,12 +536,18 @@ impl Solver {
                     sol.elements()
                 );
             }
-            let s = self.cold(
+            let mut s = self.cold(
                 problem.clone(),
                 next,
                 req.initial_angle_deg.map(f64::to_radians),
                 None,
             )?;
+            if bare_fold(&sol) && !(s.equilibrium() || estimated_fold(&s)) {
+                match self.refold(&problem, &sol, next, req)? {
+                    Some(f) => s = f,
+                    None => return Ok(sol),
+                }
+            }
             // a finer mesh that fails keeps the coarser, unresolved state
             if !s.equilibrium() && s.status() != Status::NoEquilibrium {
                 return Ok(refused(sol));
@@ -544,6 +555,46 @@ impl Solver {
             sol = s;
         }
         Ok(sol)
+    }
+
+    /// The fold of `coarse` (a volume fold without its estimate) located on
+    /// `elements` by a walk towards 3 % past it (not to `problem`'s volume,
+    /// whose natural steps of up to a factor 2 can land past the finer
+    /// level's fold, on the spurious stationary points there, and stall);
+    /// `None` unless that walk ends in a fold with its estimate, which is
+    /// reported against the requested volume.
+    fn refold(
+        &mut self,
+        problem: &Arc<Problem>,
+        coarse: &Solution,
+        elements: usize,
+        req: &Request,
+    ) -> Result<Option<Solution>, SolveError> {
+        let Some(NoEquilibrium::Fold {
+            parameter: elastocap_model::Parameter::Volume,
+            limit,
+            ..
+        }) = coarse.outcome().reason()
+        else {
+            return Ok(None);
+        };
+        let v = problem.scene().volume();
+        let Ok(near) = problem.scene().with_volume((1.03 * limit).min(v)) else {
+            return Ok(None);
+        };
+        let mut s = self.cold(
+            Arc::new(Problem::new(&near)),
+            elements,
+            req.initial_angle_deg.map(f64::to_radians),
+            None,
+        )?;
+        if !estimated_fold(&s) {
+            return Ok(None);
+        }
+        if let Some(NoEquilibrium::Fold { requested, .. }) = s.outcome.reason_mut() {
+            *requested = v;
+        }
+        Ok(Some(s))
     }
 
     /// The derivatives of `sol`'s reported quantities with respect to
@@ -1163,6 +1214,29 @@ fn not_resolved(sol: &Solution) -> Option<NotResolved> {
 }
 
 /// An unresolved state that refinement gave up on: refused for its budget.
+/// A fold located without its estimate (no coarser level's fold to
+/// compare with).
+fn bare_fold(sol: &Solution) -> bool {
+    matches!(
+        sol.outcome().reason(),
+        Some(NoEquilibrium::Fold {
+            limit_error: None,
+            ..
+        })
+    )
+}
+
+/// A fold located with its estimate.
+fn estimated_fold(sol: &Solution) -> bool {
+    matches!(
+        sol.outcome().reason(),
+        Some(NoEquilibrium::Fold {
+            limit_error: Some(_),
+            ..
+        })
+    )
+}
+
 fn refused(mut sol: Solution) -> Solution {
     if let Some(n) = sol.outcome.not_resolved_mut() {
         n.cause = Unresolved::RefinementBudget;
