@@ -558,7 +558,10 @@ impl Solver {
     }
 
     /// The fold of `coarse` (a volume fold without its estimate) located on
-    /// `elements` by a walk towards 3 % past it (not to `problem`'s volume,
+    /// `elements` by a walk towards 3 % past it, else 3 % or 6 % before it
+    /// ([`REFOLD_TARGETS`]; the finer level's fold lies below: 1.31e-6
+    /// against 1.42e-6 at 3200 and 1600 elements, T0 1e4, Young 178 deg;
+    /// not to `problem`'s volume,
     /// whose natural steps of up to a factor 2 can land past the finer
     /// level's fold, on the spurious stationary points there, and stall);
     /// `None` unless that walk ends in a fold with its estimate, which is
@@ -579,22 +582,31 @@ impl Solver {
             return Ok(None);
         };
         let v = problem.scene().volume();
-        let Ok(near) = problem.scene().with_volume((1.03 * limit).min(v)) else {
-            return Ok(None);
-        };
-        let mut s = self.cold(
-            Arc::new(Problem::new(&near)),
-            elements,
-            req.initial_angle_deg.map(f64::to_radians),
-            None,
-        )?;
-        if !estimated_fold(&s) {
-            return Ok(None);
+        let t0 = Instant::now();
+        for f in REFOLD_TARGETS {
+            if t0.elapsed() > problem.scene().budget().time_limit() / 2 {
+                break;
+            }
+            let Ok(near) = problem.scene().with_volume((f * limit).min(v)) else {
+                continue;
+            };
+            let mut s = self.cold(
+                Arc::new(Problem::new(&near)),
+                elements,
+                req.initial_angle_deg.map(f64::to_radians),
+                None,
+            )?;
+            if let Some(NoEquilibrium::Fold {
+                requested,
+                limit_error: Some(_),
+                ..
+            }) = s.outcome.reason_mut()
+            {
+                *requested = v;
+                return Ok(Some(s));
+            }
         }
-        if let Some(NoEquilibrium::Fold { requested, .. }) = s.outcome.reason_mut() {
-            *requested = v;
-        }
-        Ok(Some(s))
+        Ok(None)
     }
 
     /// The derivatives of `sol`'s reported quantities with respect to
@@ -1214,6 +1226,10 @@ fn not_resolved(sol: &Solution) -> Option<NotResolved> {
 }
 
 /// An unresolved state that refinement gave up on: refused for its budget.
+/// The volumes, in units of a coarser level's fold, that [`Solver::refold`]
+/// walks to on the finer level.
+const REFOLD_TARGETS: [f64; 3] = [1.03, 0.97, 0.94];
+
 /// A fold located without its estimate (no coarser level's fold to
 /// compare with).
 fn bare_fold(sol: &Solution) -> bool {
