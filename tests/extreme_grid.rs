@@ -99,6 +99,11 @@ fn grid() -> Vec<Case> {
             }
         }
     }
+    // the Young 178 deg drops also far past the fold, where the plain
+    // solve's first level (1600) meets its own fold 6-10 % too high
+    for t0 in [1e2, 1e4, 1e6] {
+        out.push(pendent_at(178.0, t0, 1.2));
+    }
     // solved as a user solves them (no element count: the solve refines
     // until resolved): near 180 deg the contact line's quantities converge
     // at order 1.1 up to 1600 elements (Young 179.9, V 0.01), which a given
@@ -183,15 +188,30 @@ fn a_seeded_sample_of_the_extreme_grid_agrees() {
     let all = grid();
     let mut rng = Lcg(20261218);
     let mut pick: Vec<Case> = Vec::new();
-    // the grid is in blocks: pendent (24, of them 18 at Young 150-170 on
+    // the grid is in blocks: pendent (27, of them 18 at Young 150-170 on
     // 1600 elements; the Young 178 ones, plain solves of up to a minute,
-    // only in the whole grid), sessile (12), T0 (4), near compression (6), swelling (8)
-    for (start, len, n) in [(0, 18, 4), (24, 12, 3), (36, 4, 1), (40, 6, 2), (46, 8, 2)] {
+    // only in the whole grid and `a_plain_solve_far_past_the_fold_...`),
+    // sessile (12), T0 (4), near compression (6), swelling (8)
+    for (start, len, n) in [(0, 18, 4), (27, 12, 3), (39, 4, 1), (43, 6, 2), (49, 8, 2)] {
         for _ in 0..n {
             pick.push(all[start + (rng.next() as usize) % len].clone());
         }
     }
     check(&pick);
+}
+
+/// Young 178 deg, T0 1e4, at 1.2 V_max, a plain solve: its first level
+/// (1600 elements) meets its own fold at 1.420e-6 (9.8 % above the
+/// shooting's 1.29358e-6) with no coarser fold to estimate it by, and the
+/// 3200-element walk towards 1.2 V_max stalls past that level's fold. The
+/// solve refines the unestimated fold and re-walks the finer level to
+/// near the coarser fold: V_max 1.29387e-6 +- 3.1e-8 (was 1.42015e-6, no
+/// estimate).
+#[test]
+fn a_plain_solve_far_past_the_fold_locates_the_resolved_fold() {
+    // (both fold; the FE V_max within 1 % of the shooting, checked)
+    let (label, s) = pendent_at(178.0, 1e4, 1.2);
+    check(&[(label, s)]);
 }
 
 /// The whole grid (run with --ignored).
