@@ -21,12 +21,23 @@
 //! | 1e6 | 0.5  | converged | agree within the estimates | 177.99999 | 0.2 s |
 //! | 1e2 | 1.03 | fold | V_max 1.29364e-6 +- 3.1e-8 | 1.29358e-6 | 7 s |
 //! | 1e4 | 1.03 | fold | V_max 1.29366e-6 +- 3.1e-8 | 1.29358e-6 | 7 s |
-//! | 1e6 | 1.03 | fold | V_max 1.28599e-6 +- 3.2e-8 | 1.29358e-6 | 30 s |
+//! | 1e6 | 1.03 | fold | V_max 1.28611e-6 +- 3.2e-8 | 1.29358e-6 | 18 s |
+//! | 1e2 | 1.2  | fold | V_max 1.29348e-6 +- 3.1e-8 | 1.29358e-6 | 10 s |
+//! | 1e4 | 1.2  | fold | V_max 1.29387e-6 +- 3.1e-8 | 1.29358e-6 | 14 s |
+//! | 1e6 | 1.2  | fold | V_max 1.28916e-6 +- 3.1e-8 | 1.29358e-6 | 30 s |
 //!
-//! The whole grid (release, `--ignored`, 100 s): 54 of 54 agree — 39
-//! converged within 3x their estimates of the shooting answer, 12 folds
-//! (V_max within 1% of the shooting's, checked), 3 wrinkling refusals;
-//! none stalled. Before (main at 73fd0c8, 127 s) 53 of 54 (11 folds): T0
+//! At 1.2 V_max the first level (1600) meets its own fold 6-10 % high
+//! (1.420e-6, 1.420e-6, 1.3755e-6) with no coarser fold to estimate it by;
+//! before, that unestimated fold was the answer (the 3200-element walk to
+//! 1.2 V_max stalls past its level's fold at T0 1e4 and 1e6). A plain
+//! solve now refines such a fold and re-walks the finer level towards the
+//! coarser fold (`Solver::refold`, docs/theory.md §8).
+//!
+//! The whole grid (`--ignored`, 153 s in the test profile): 57 of 57
+//! agree — 39 converged within 3x their estimates of the shooting answer,
+//! 15 folds (V_max within 1% of the shooting's, checked), 3 wrinkling
+//! refusals; none stalled (before the refold, the three 1.2 V_max rows
+//! failed the 1% check). Before (main at 73fd0c8, 127 s) 53 of 54 (11 folds): T0
 //! 1e6 at 1.03 V_max ended `not resolved (1600, budget)` after 61 s. Its cause: the inertia
 //! shift delta I was uniform, sized by the mean |diagonal| of W, which at
 //! T0 1e6 is the membrane's; the drop's stiffness lies 1e6 lower, so a
