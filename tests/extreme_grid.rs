@@ -21,12 +21,23 @@
 //! | 1e6 | 0.5  | converged | agree within the estimates | 177.99999 | 0.2 s |
 //! | 1e2 | 1.03 | fold | V_max 1.29364e-6 +- 3.1e-8 | 1.29358e-6 | 7 s |
 //! | 1e4 | 1.03 | fold | V_max 1.29366e-6 +- 3.1e-8 | 1.29358e-6 | 7 s |
-//! | 1e6 | 1.03 | fold | V_max 1.28599e-6 +- 3.2e-8 | 1.29358e-6 | 30 s |
+//! | 1e6 | 1.03 | fold | V_max 1.28611e-6 +- 3.2e-8 | 1.29358e-6 | 18 s |
+//! | 1e2 | 1.2  | fold | V_max 1.29348e-6 +- 3.1e-8 | 1.29358e-6 | 10 s |
+//! | 1e4 | 1.2  | fold | V_max 1.29387e-6 +- 3.1e-8 | 1.29358e-6 | 14 s |
+//! | 1e6 | 1.2  | fold | V_max 1.28916e-6 +- 3.1e-8 | 1.29358e-6 | 30 s |
 //!
-//! The whole grid (release, `--ignored`, 100 s): 54 of 54 agree — 39
-//! converged within 3x their estimates of the shooting answer, 12 folds
-//! (V_max within 1% of the shooting's, checked), 3 wrinkling refusals;
-//! none stalled. Before (main at 73fd0c8, 127 s) 53 of 54 (11 folds): T0
+//! At 1.2 V_max the first level (1600) meets its own fold 6-10 % high
+//! (1.420e-6, 1.420e-6, 1.3755e-6) with no coarser fold to estimate it by;
+//! before, that unestimated fold was the answer (the 3200-element walk to
+//! 1.2 V_max stalls past its level's fold at T0 1e4 and 1e6). A plain
+//! solve now refines such a fold and re-walks the finer level towards the
+//! coarser fold (`Solver::refold`, docs/theory.md §8).
+//!
+//! The whole grid (`--ignored`, 153 s in the test profile): 57 of 57
+//! agree — 39 converged within 3x their estimates of the shooting answer,
+//! 15 folds (V_max within 1% of the shooting's, checked), 3 wrinkling
+//! refusals; none stalled (before the refold, the three 1.2 V_max rows
+//! failed the 1% check). Before (main at 73fd0c8, 127 s) 53 of 54 (11 folds): T0
 //! 1e6 at 1.03 V_max ended `not resolved (1600, budget)` after 61 s. Its cause: the inertia
 //! shift delta I was uniform, sized by the mean |diagonal| of W, which at
 //! T0 1e6 is the membrane's; the drop's stiffness lies 1e6 lower, so a
@@ -98,6 +109,11 @@ fn grid() -> Vec<Case> {
                 out.push(pendent_at(young, t0, fraction));
             }
         }
+    }
+    // the Young 178 deg drops also far past the fold, where the plain
+    // solve's first level (1600) meets its own fold 6-10 % too high
+    for t0 in [1e2, 1e4, 1e6] {
+        out.push(pendent_at(178.0, t0, 1.2));
     }
     // solved as a user solves them (no element count: the solve refines
     // until resolved): near 180 deg the contact line's quantities converge
@@ -183,15 +199,30 @@ fn a_seeded_sample_of_the_extreme_grid_agrees() {
     let all = grid();
     let mut rng = Lcg(20261218);
     let mut pick: Vec<Case> = Vec::new();
-    // the grid is in blocks: pendent (24, of them 18 at Young 150-170 on
+    // the grid is in blocks: pendent (27, of them 18 at Young 150-170 on
     // 1600 elements; the Young 178 ones, plain solves of up to a minute,
-    // only in the whole grid), sessile (12), T0 (4), near compression (6), swelling (8)
-    for (start, len, n) in [(0, 18, 4), (24, 12, 3), (36, 4, 1), (40, 6, 2), (46, 8, 2)] {
+    // only in the whole grid and `a_plain_solve_far_past_the_fold_...`),
+    // sessile (12), T0 (4), near compression (6), swelling (8)
+    for (start, len, n) in [(0, 18, 4), (27, 12, 3), (39, 4, 1), (43, 6, 2), (49, 8, 2)] {
         for _ in 0..n {
             pick.push(all[start + (rng.next() as usize) % len].clone());
         }
     }
     check(&pick);
+}
+
+/// Young 178 deg, T0 1e4, at 1.2 V_max, a plain solve: its first level
+/// (1600 elements) meets its own fold at 1.420e-6 (9.8 % above the
+/// shooting's 1.29358e-6) with no coarser fold to estimate it by, and the
+/// 3200-element walk towards 1.2 V_max stalls past that level's fold. The
+/// solve refines the unestimated fold and re-walks the finer level to
+/// near the coarser fold: V_max 1.29387e-6 +- 3.1e-8 (was 1.42015e-6, no
+/// estimate).
+#[test]
+fn a_plain_solve_far_past_the_fold_locates_the_resolved_fold() {
+    // (both fold; the FE V_max within 1 % of the shooting, checked)
+    let (label, s) = pendent_at(178.0, 1e4, 1.2);
+    check(&[(label, s)]);
 }
 
 /// The whole grid (run with --ignored).
