@@ -1225,7 +1225,6 @@ fn not_resolved(sol: &Solution) -> Option<NotResolved> {
     })
 }
 
-/// An unresolved state that refinement gave up on: refused for its budget.
 /// The volumes, in units of a coarser level's fold, that [`Solver::refold`]
 /// walks to on the finer level.
 const REFOLD_TARGETS: [f64; 3] = [1.03, 0.97, 0.94];
@@ -1253,6 +1252,7 @@ fn estimated_fold(sol: &Solution) -> bool {
     )
 }
 
+/// An unresolved state that refinement gave up on: refused for its budget.
 fn refused(mut sol: Solution) -> Solution {
     if let Some(n) = sol.outcome.not_resolved_mut() {
         n.cause = Unresolved::RefinementBudget;
