@@ -172,7 +172,7 @@ where
             if window.is_empty() {
                 break;
             }
-            for done in fit_window(window, first, threads, settings) {
+            for done in fit_window(window, first, settings) {
                 emit(done);
             }
         }
@@ -185,20 +185,17 @@ where
 /// frame is fitted cold (see [`fit_sources_with`]).
 pub const CHUNK: usize = 4;
 
-/// One window of frames (`(k, (name, load))`, k from 0 in the batch)
-/// fitted on `threads` scoped threads, chunk by chunk; the results in
-/// frame order.
+/// One window of frames (`(k, (name, load))`, k from 0 in the batch; at
+/// most `threads` chunks of [`CHUNK`]) fitted one chunk a scoped thread;
+/// the results in frame order.
 fn fit_window<F>(
     window: Vec<(usize, (String, F))>,
     first: usize,
-    threads: usize,
     settings: &BatchSettings,
 ) -> Vec<Done>
 where
     F: FnOnce() -> Result<Frame, PhotoError> + Send,
 {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    use std::sync::Mutex;
     let mut chunks: Vec<Chunk<F>> = Vec::new();
     for item in window {
         match chunks.last_mut() {
@@ -206,31 +203,24 @@ where
             _ => chunks.push(vec![item]),
         }
     }
-    let todo: Vec<Mutex<Option<Chunk<F>>>> =
-        chunks.into_iter().map(|c| Mutex::new(Some(c))).collect();
-    let done: Vec<Mutex<Vec<Done>>> = todo.iter().map(|_| Mutex::new(Vec::new())).collect();
-    let next = AtomicUsize::new(0);
     std::thread::scope(|scope| {
-        for _ in 0..threads.min(todo.len()) {
-            scope.spawn(|| loop {
-                let c = next.fetch_add(1, Ordering::Relaxed);
-                let Some(slot) = todo.get(c) else { break };
-                let chunk = slot.lock().map(|mut s| s.take()).ok().flatten();
-                let mut chain = Chain::new(settings);
-                let fitted: Vec<Done> = chunk
-                    .into_iter()
-                    .flatten()
-                    .map(|(k, (name, load))| chain.fit(name, first + k, load))
-                    .collect();
-                if let Ok(mut d) = done[c].lock() {
-                    *d = fitted;
-                }
-            });
-        }
-    });
-    done.into_iter()
-        .flat_map(|d| d.into_inner().unwrap_or_default())
-        .collect()
+        let handles: Vec<_> = chunks
+            .into_iter()
+            .map(|chunk| {
+                scope.spawn(move || {
+                    let mut chain = Chain::new(settings);
+                    chunk
+                        .into_iter()
+                        .map(|(k, (name, load))| chain.fit(name, first + k, load))
+                        .collect::<Vec<Done>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    })
 }
 
 /// Consecutive frames for one thread: `(k, (name, load))`.
