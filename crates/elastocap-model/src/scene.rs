@@ -44,8 +44,8 @@ pub use crate::angle::cos_deg;
 pub use budget::{Budget, MeshSpec, DEFAULT_TIME_LIMIT_S};
 pub use default::DEFAULT_SCENE_TOML;
 pub use limits::{
-    DEFAULT_ELEMENTS, MAX_ELEMENTS, MAX_FILE_BYTES, MAX_MAGNITUDE, MAX_TIME_LIMIT_S, MAX_TOLERANCE,
-    MAX_VOLUME, MIN_ELEMENTS, MIN_TOLERANCE, MIN_VOLUME,
+    ALLOWED_ELEMENTS, DEFAULT_ELEMENTS, MAX_ELEMENTS, MAX_FILE_BYTES, MAX_MAGNITUDE,
+    MAX_TIME_LIMIT_S, MAX_TOLERANCE, MAX_VOLUME, MIN_ELEMENTS, MIN_TOLERANCE, MIN_VOLUME,
 };
 pub use support::{Membrane, Support, Surface};
 pub use validated::{strain_term_name, Scene};

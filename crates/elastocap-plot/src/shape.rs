@@ -189,26 +189,14 @@ fn shape_curves(
                 membrane(&drop_style, DRY_GREY),
             )
         };
-        curves.push(Curve {
-            label: if single {
-                "wet membrane".into()
-            } else {
-                String::new()
-            },
-            points: mirrored(&s.wet),
-            stable: None,
-            style: Some(w),
-        });
-        curves.push(Curve {
-            label: if single {
-                "dry membrane".into()
-            } else {
-                String::new()
-            },
-            points: mirrored(&s.dry),
-            stable: None,
-            style: Some(dr),
-        });
+        for (label, side, style) in [("wet membrane", &s.wet, w), ("dry membrane", &s.dry, dr)] {
+            curves.push(Curve {
+                label: if single { label.into() } else { String::new() },
+                points: mirrored(side),
+                stable: None,
+                style: Some(style),
+            });
+        }
     }
 
     // Triple points.

@@ -6,6 +6,7 @@
 
 use std::path::PathBuf;
 
+use elastocap_app::sweep::MAX_THREADS;
 use elastocap_image::{Expect, Frame, OutlineSettings, ReadLimits, Roi};
 use elastocap_photo::{fit_sources_with, BatchSettings, MembraneSetup, PhotoError, PhotoSettings};
 use numpy::{PyArray2, PyReadonlyArray2};
@@ -151,8 +152,11 @@ pub fn _fit_image<'py>(
     let threads = match threads {
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
         Some(n) => match usize::try_from(n) {
-            Ok(n) if (1..=1024).contains(&n) => n,
-            _ => return Err(settings_error(py, "threads", n.to_string(), "1 to 1024")),
+            Ok(n) if (1..=MAX_THREADS).contains(&n) => n,
+            _ => {
+                let allowed = format!("1 to {MAX_THREADS}");
+                return Err(settings_error(py, "threads", n.to_string(), &allowed));
+            }
         },
     };
     let roi = match roi {

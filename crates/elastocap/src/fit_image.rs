@@ -59,7 +59,7 @@ pub struct Args {
     pub shard: Option<String>,
     /// threads fitting frames at once (default: the machine's cores; the rows are
     /// the same for any count)
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=elastocap_app::sweep::MAX_THREADS as i64))]
     pub threads: Option<u32>,
     /// join the outputs (--json or --jsonl files) of the shards, in frame order
     #[arg(long, value_name = "PART", num_args = 1..)]

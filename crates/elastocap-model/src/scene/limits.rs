@@ -50,7 +50,8 @@ pub(super) const ALLOWED_GAMMA_SL: &str =
 pub(super) const ALLOWED_YOUNG: &str = "a Young angle strictly between 0 and 180 degrees";
 pub(super) const ALLOWED_OMEGA2: &str =
     "0 <= omega2 = (r0/l_c)^2 <= 1e6 (leave [gravity] out for none)";
-pub(super) const ALLOWED_ELEMENTS: &str = "a whole number of elements from 24 to 1000000";
+/// What `mesh.elements` (and `--elements`) may be.
+pub const ALLOWED_ELEMENTS: &str = "a whole number of elements from 24 to 1000000";
 pub(super) const ALLOWED_ITERATIONS: &str = "a whole number of Newton iterations >= 1";
 pub(super) const ALLOWED_TIME_LIMIT: &str = "a wall-clock limit 0 < time_limit_s <= 1e6 seconds";
 
